@@ -1,0 +1,256 @@
+"""grow(params) -> Groom: clusters of twisted NURBS strands on a base, as arrays.
+
+The hair is pure numpy until a mesh is asked for: :attr:`Groom.surface`,
+:attr:`Groom.centerlines` and :attr:`Groom.base` build ``pyvista.PolyData``
+on first access (through :mod:`hairvtk.mesh`).
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+from functools import cached_property
+
+import numpy as np
+
+from .params import HairParams, ParamError
+from .roots import place_roots
+from .strands import StrandEvaluator, control_nets, ring_centers
+
+#: Strands grown per batch: bounds the temporaries and paces the progress bar.
+BATCH = 8192
+DEFAULT_SIZES = {"plane": 400.0, "sphere": 100.0, "torus": 100.0}
+
+
+class MemoryLimitError(ParamError):
+    """The groom would take more memory than allowed."""
+
+
+def bytes_per_strand(params: HairParams) -> int:
+    """Bytes one strand takes in the final mesh and its arrays."""
+    m = params.samples_along * params.samples_around
+    quads = (params.samples_along - 1) * (params.samples_around - 1)
+    # float32 points, normals, (s, around) tcoords, s; int32 strand and cluster ids; int32 quads
+    mesh = m * (12 + 12 + 8 + 4 + 4 + 4) + quads * 16
+    arrays = (params.parts + 1) * 3 * 8 * 2 + params.samples_along * 12
+    return mesh + arrays
+
+
+def estimate_bytes(params: HairParams) -> int:
+    """Estimated bytes of the groom before it is grown (mesh, arrays, working space)."""
+    n = params.n_strands
+    working = min(n, BATCH) * (params.parts + 1) * 9 * 3 * 8 * 3
+    return n * bytes_per_strand(params) + working
+
+
+def available_memory() -> int:
+    """Bytes of memory available now (``MemAvailable``), or 8 GiB if unknown."""
+    try:
+        with open("/proc/meminfo") as handle:
+            for line in handle:
+                if line.startswith("MemAvailable:"):
+                    return int(line.split()[1]) * 1024
+    except OSError:
+        pass
+    return 8 * 2**30
+
+
+def check_memory(params: HairParams) -> int:
+    """Refuse a groom whose estimate is over the limit; returns the estimate."""
+    need = estimate_bytes(params)
+    limit = params.max_memory if params.max_memory is not None else available_memory() / 2
+    if need > limit:
+        raise MemoryLimitError(
+            f"the groom needs about {need / 2**30:.3g} GiB ({params.n_strands} strands x "
+            f"{params.samples_along}x{params.samples_around} samples), over the limit of "
+            f"{limit / 2**30:.3g} GiB; lower clusters, strands_per_cluster or samples, "
+            f"or raise max_memory (--max-memory BYTES)"
+        )
+    return need
+
+
+def make_shape(params: HairParams):
+    """The base :class:`hairvtk.shapes.Shape` for ``params``."""
+    from . import shapes
+
+    size = params.base_size if params.base_size is not None else DEFAULT_SIZES.get(params.base)
+    resolution = (params.base_resolution, params.base_resolution)
+    if params.base == "plane":
+        return shapes.plane_shape(size, resolution=(params.base_resolution + 1,) * 2)
+    if params.base == "sphere":
+        return shapes.sphere_shape(size, resolution=resolution)
+    if params.base == "torus":
+        return shapes.torus_shape(size, params.minor_radius, resolution=resolution)
+    from .bases import mesh_shape
+
+    return mesh_shape(params.base, size=params.base_size)
+
+
+def read_density_map(path: str) -> np.ndarray:
+    """Grayscale image as floats in ``[0, 1]``, row 0 at the top (v = 1)."""
+    from skimage import io, util
+    from skimage.color import rgb2gray, rgba2rgb
+
+    try:
+        image = io.imread(path)
+    except Exception as error:  # noqa: BLE001 - any reader failure means "not an image"
+        raise ParamError(f"density_map is not a readable image: {path!r} ({type(error).__name__})") from None
+    image = np.asarray(image)
+    if image.ndim == 3 and image.shape[-1] == 4:
+        image = rgba2rgb(image)
+    if image.ndim == 3 and image.shape[-1] == 3:
+        image = rgb2gray(image)
+    if image.ndim != 2 or image.size == 0:
+        raise ParamError(f"density_map must be a 2-D grayscale image, got shape {image.shape} from {path!r}")
+    return np.clip(util.img_as_float(image), 0.0, 1.0)
+
+
+def sample_density(image: np.ndarray, uv: np.ndarray) -> np.ndarray:
+    """Nearest-pixel lookup of ``image`` at texture coordinates ``uv`` (black stays exactly 0)."""
+    rows, cols = image.shape
+    col = np.clip(np.rint(uv[:, 0] * (cols - 1)), 0, cols - 1).astype(int)
+    row = np.clip(np.rint((1.0 - uv[:, 1]) * (rows - 1)), 0, rows - 1).astype(int)
+    return image[row, col]
+
+
+def _progress(total, enabled):
+    if not enabled:
+        return None
+    from tqdm import tqdm
+
+    return tqdm(total=total, unit="strand", desc="growing", leave=False)
+
+
+def grow(params: HairParams | None = None, *, progress: bool | None = None, **changes) -> "Groom":
+    """Grow a groom.
+
+    Parameters
+    ----------
+    params : HairParams, optional
+        The parameters (default ``HairParams()``); keyword ``changes`` replace fields.
+    progress : bool, optional
+        Show a tqdm bar; by default only for large grooms on a terminal.
+
+    Returns
+    -------
+    Groom
+
+    Examples
+    --------
+    >>> from hairvtk import HairParams, grow
+    >>> groom = grow(HairParams(clusters=4, strands_per_cluster=3, parts=4))
+    >>> groom.roots.shape, groom.ring_centers.shape
+    ((12, 3), (12, 5, 3))
+    """
+    if params is None:
+        params = HairParams()
+    if not isinstance(params, HairParams):
+        raise TypeError(f"params must be a HairParams, got {type(params).__name__}")
+    if changes:
+        params = params.replace(**changes)
+    check_memory(params)
+    shape = make_shape(params)
+    root_rng, twist_rng, density_rng = (np.random.default_rng(s)
+                                        for s in np.random.SeedSequence(params.seed).spawn(3))
+    n_c, per = params.clusters, params.strands_per_cluster
+    roots, normals, uv = place_roots(shape, n_c, per, root_rng, mode=params.roots)
+    cluster_ids = np.repeat(np.arange(n_c, dtype=np.int32), per)
+    if params.style == "messy":
+        draws = twist_rng.random((n_c * per, params.parts, 3))
+    else:  # combed: one draw per cluster, shared by its strands
+        draws = np.repeat(twist_rng.random((n_c, params.parts, 3)), per, axis=0)
+    keep_draws = density_rng.random(n_c * per)
+    if params.density_map is not None:
+        keep = keep_draws < sample_density(read_density_map(params.density_map), uv)
+        roots, normals, uv, draws, cluster_ids = (a[keep] for a in (roots, normals, uv, draws, cluster_ids))
+    centers = ring_centers(roots, normals, draws, length_range=params.length_range,
+                           rest_angle_range=params.rest_angle_range, twist=params.twist)
+    evaluator = StrandEvaluator(params.parts, params.samples_along, params.samples_around)
+    n = len(roots)
+    shape_out = (n, params.samples_along, params.samples_around, 3)
+    points = np.empty(shape_out, dtype=np.float32)
+    point_normals = np.empty(shape_out, dtype=np.float32)
+    if progress is None:
+        progress = n >= 4 * BATCH and sys.stderr.isatty()
+    bar = _progress(n, progress)
+    for start in range(0, n, BATCH):  # batches of thousands of strands
+        stop = min(start + BATCH, n)
+        nets = control_nets(centers[start:stop], params.thickness, rings=params.rings,
+                            taper=params.taper)
+        evaluator.grid.evaluate(nets.transpose(1, 0, 2, 3), evaluator.weights,
+                                out=points[start:stop], normals_out=point_normals[start:stop])
+        if bar is not None:
+            bar.update(stop - start)
+    if bar is not None:
+        bar.close()
+    directions = normals
+    return Groom(params, shape, roots, directions, centers, cluster_ids, uv, points,
+                 point_normals, evaluator.centerlines(centers))
+
+
+class Groom:
+    """A grown groom: arrays, and meshes built from them on first use.
+
+    Attributes
+    ----------
+    params : HairParams
+    roots : (n_strands, 3) ndarray
+        Root points on the base.
+    directions : (n_strands, 3) ndarray
+        Unit base normals at the roots (growth directions).
+    ring_centers : (n_strands, parts + 1, 3) ndarray
+        Ring centres, ``ring_centers[:, 0] == roots``.
+    cluster_ids : (n_strands,) int32 ndarray
+    root_uv : (n_strands, 2) ndarray
+        Texture coordinates of the roots on the base.
+    points, normals : (n_strands, samples_along, samples_around, 3) float32 ndarray
+        The tessellated strand surfaces.
+    spines : (n_strands, samples_along, 3) ndarray
+        Centre curves ``sum N_i(u) c_i``.
+    shape : hairvtk.shapes.Shape
+        The base as arrays.
+    """
+
+    def __init__(self, params, shape, roots, directions, ring_centers, cluster_ids, root_uv,
+                 points, normals, spines):
+        self.params = params
+        self.shape = shape
+        self.roots = roots
+        self.directions = directions
+        self.ring_centers = ring_centers
+        self.cluster_ids = cluster_ids
+        self.root_uv = root_uv
+        self.points = points
+        self.normals = normals
+        self.spines = spines
+
+    @property
+    def n_strands(self) -> int:
+        """Number of strands grown."""
+        return len(self.roots)
+
+    @cached_property
+    def surface(self):
+        """Every strand in one ``pyvista.PolyData`` (see :func:`hairvtk.mesh.strands_mesh`)."""
+        from .mesh import strands_mesh
+
+        return strands_mesh(self)
+
+    @cached_property
+    def centerlines(self):
+        """One polyline per strand, point data ``strand_id``, ``cluster_id``, ``s``."""
+        from .mesh import centerlines_mesh
+
+        return centerlines_mesh(self)
+
+    @cached_property
+    def base(self):
+        """The base as ``pyvista.PolyData`` with normals, texture coordinates and area."""
+        from .mesh import shape_mesh
+
+        return shape_mesh(self.shape)
+
+    def __repr__(self):
+        p = self.params
+        return (f"Groom({self.n_strands} strands, base={p.base!r}, style={p.style!r}, "
+                f"parts={p.parts}, seed={p.seed})")

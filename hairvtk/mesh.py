@@ -1,0 +1,169 @@
+"""Arrays to ``pyvista.PolyData``: the one place that builds VTK cells.
+
+Connectivity is built once for one strand's grid and offset with numpy for
+all of them; points, normals and point data are handed to VTK as views of
+the numpy arrays (float32, int32 connectivity in VTK's fixed-size 32-bit
+cell storage), not copied.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pyvista as pv
+
+from .shapes import grid_faces
+
+
+def grid_cells(n_grids: int, n_rows: int, n_cols: int, *, dtype=np.int32) -> np.ndarray:
+    """Quads of ``n_grids`` point grids of ``n_rows x n_cols`` stored one after another."""
+    one = grid_faces(n_rows, n_cols).astype(dtype)
+    offsets = (np.arange(n_grids, dtype=dtype) * dtype(n_rows * n_cols))[:, None, None]
+    return (one[None] + offsets).reshape(-1, 4)
+
+
+def grid_strips(n_grids: int, n_rows: int, n_cols: int) -> pv.CellArray:
+    """Triangle strips, one per pair of rows of each grid."""
+    row = np.arange(n_cols)
+    one = np.stack([row, row + n_cols], axis=1).ravel()  # zig-zag between two rows
+    per_grid = one[None, :] + (np.arange(n_rows - 1) * n_cols)[:, None]
+    strips = per_grid[None] + (np.arange(n_grids) * n_rows * n_cols)[:, None, None]
+    return pv.CellArray.from_regular_cells(strips.reshape(-1, 2 * n_cols).astype(np.int32))
+
+
+def polydata(points, *, quads=None, strips=None, lines=None, normals=None, tcoords=None,
+             point_data=None, field_data=None) -> pv.PolyData:
+    """Wrap arrays as ``pyvista.PolyData`` without copying them.
+
+    Parameters
+    ----------
+    points : (n, 3) ndarray
+    quads : (m, 4) int ndarray, optional
+    strips : pyvista.CellArray, optional
+    lines : (k, l) int ndarray, optional
+        Polylines of equal length.
+    normals : (n, 3) ndarray, optional
+    tcoords : (n, 2) ndarray, optional
+    point_data, field_data : dict, optional
+    """
+    mesh = pv.PolyData()
+    mesh.SetPoints(pv.vtk_points(np.ascontiguousarray(points), deep=False))
+    if quads is not None:
+        mesh.SetPolys(pv.CellArray.from_regular_cells(np.ascontiguousarray(quads)))
+    if strips is not None:
+        mesh.SetStrips(strips)
+    if lines is not None:
+        mesh.SetLines(pv.CellArray.from_regular_cells(np.ascontiguousarray(lines)))
+    if normals is not None:
+        mesh.point_data["Normals"] = np.ascontiguousarray(normals)
+        mesh.point_data.active_normals_name = "Normals"
+    if tcoords is not None:
+        mesh.point_data["TCoords"] = np.ascontiguousarray(tcoords)
+        mesh.point_data.active_texture_coordinates_name = "TCoords"
+    for name, values in (point_data or {}).items():
+        mesh.point_data[name] = np.ascontiguousarray(values)
+    for name, values in (field_data or {}).items():
+        mesh.field_data[name] = values
+    return mesh
+
+
+def strands_mesh(groom) -> pv.PolyData:
+    """All strands of a groom in one ``PolyData`` (one actor, never one per strand).
+
+    Point data: ``Normals``, ``TCoords`` (s along the strand, t around it),
+    ``strand_id``, ``cluster_id`` and ``s`` (0 at the root, 1 at the tip);
+    field data ``params`` holds the parameters as JSON.
+    """
+    n, m_u, m_v, _ = groom.points.shape
+    per = m_u * m_v
+    s_one = np.repeat(np.linspace(0.0, 1.0, m_u, dtype=np.float32), m_v)
+    t_one = np.tile(np.linspace(0.0, 1.0, m_v, dtype=np.float32), m_u)
+    tcoords = np.tile(np.column_stack([s_one, t_one]), (n, 1))
+    return polydata(
+        groom.points.reshape(-1, 3),
+        quads=grid_cells(n, m_u, m_v),
+        normals=groom.normals.reshape(-1, 3),
+        tcoords=tcoords,
+        point_data={
+            "strand_id": np.repeat(np.arange(n, dtype=np.int32), per),
+            "cluster_id": np.repeat(groom.cluster_ids.astype(np.int32), per),
+            "s": tcoords[:, 0],
+        },
+        field_data={"params": [groom.params.to_json()]},
+    )
+
+
+def centerlines_mesh(groom) -> pv.PolyData:
+    """One polyline per strand along its spine."""
+    n, m, _ = groom.spines.shape
+    lines = np.arange(n * m, dtype=np.int32).reshape(n, m)
+    return polydata(
+        groom.spines.reshape(-1, 3),
+        lines=lines,
+        point_data={
+            "strand_id": np.repeat(np.arange(n, dtype=np.int32), m),
+            "cluster_id": np.repeat(groom.cluster_ids.astype(np.int32), m),
+            "s": np.tile(np.linspace(0.0, 1.0, m), n),
+        },
+        field_data={"params": [groom.params.to_json()]},
+    )
+
+
+def shape_mesh(shape) -> pv.PolyData:
+    """A base :class:`~hairvtk.shapes.Shape` as ``PolyData``; field data ``area`` and ``base``."""
+    faces = shape.faces.astype(np.int32)
+    return polydata(
+        shape.points,
+        quads=faces if faces.shape[1] == 4 else None,
+        normals=shape.normals,
+        tcoords=shape.uv,
+        field_data={"area": [shape.area], "base": [shape.kind]},
+    ) if faces.shape[1] == 4 else _triangles(shape)
+
+
+def _triangles(shape) -> pv.PolyData:
+    mesh = pv.PolyData.from_regular_faces(shape.points, shape.faces.astype(np.int32))
+    mesh.point_data["Normals"] = shape.normals
+    mesh.point_data.active_normals_name = "Normals"
+    mesh.point_data["TCoords"] = shape.uv
+    mesh.point_data.active_texture_coordinates_name = "TCoords"
+    mesh.field_data["area"] = [shape.area]
+    mesh.field_data["base"] = [shape.kind]
+    return mesh
+
+
+def tessellate(surface, resolution=(20, 20), *, cells: str = "quads") -> pv.PolyData:
+    """A :class:`~hairvtk.nurbs.NurbsSurface` as ``PolyData``.
+
+    Parameters
+    ----------
+    surface : NurbsSurface
+    resolution : (int, int), default: (20, 20)
+        Points in u and in v, ends of the domain included.
+    cells : {"quads", "strips"}, default: "quads"
+        Quadrilaterals, or one triangle strip per row of the grid.
+
+    Returns
+    -------
+    pyvista.PolyData
+        Points, exact unit normals ``Normals`` (``S_u x S_v``) and ``(u, v)``
+        texture coordinates scaled to ``[0, 1]``.
+
+    Examples
+    --------
+    >>> from hairvtk.bases import sphere_surface
+    >>> mesh = tessellate(sphere_surface(1.0), (10, 12))
+    >>> mesh.n_points, mesh.n_cells
+    (120, 99)
+    """
+    from ._checks import check_choice, check_int
+
+    n_u = check_int(resolution[0], "resolution[0]", minimum=2)
+    n_v = check_int(resolution[1], "resolution[1]", minimum=2)
+    check_choice(cells, "cells", ("quads", "strips"))
+    u = np.linspace(*surface.domain_u, n_u)
+    v = np.linspace(*surface.domain_v, n_v)
+    uu, vv = np.meshgrid(np.linspace(0, 1, n_u), np.linspace(0, 1, n_v), indexing="ij")
+    kwargs = {"quads": grid_cells(1, n_u, n_v)} if cells == "quads" else {
+        "strips": grid_strips(1, n_u, n_v)}
+    return polydata(surface.evaluate(u, v).reshape(-1, 3), normals=surface.normals(u, v).reshape(-1, 3),
+                    tcoords=np.column_stack([uu.ravel(), vv.ravel()]), **kwargs)

@@ -1,0 +1,22 @@
+"""hairvtk's own NURBS evaluator: pure numpy, vectorized, no VTK.
+
+References: L. Piegl and W. Tiller, *The NURBS Book*, 2nd ed., Springer 1997.
+"""
+
+from .basis import basis_matrix
+from .curve import NurbsCurve, circle
+from .knots import clamped_uniform_knots, find_spans, validate_knots
+from .surface import GridEvaluator, NurbsSurface, evaluate_surfaces, unit_normals
+
+__all__ = [
+    "GridEvaluator",
+    "NurbsCurve",
+    "NurbsSurface",
+    "basis_matrix",
+    "circle",
+    "clamped_uniform_knots",
+    "evaluate_surfaces",
+    "find_spans",
+    "unit_normals",
+    "validate_knots",
+]

@@ -1,0 +1,94 @@
+"""B-spline basis functions as dense matrices (parameters x control points).
+
+The non-zero functions at each parameter come from a vectorized form of
+*The NURBS Book* (Piegl and Tiller, 2nd ed.) Algorithm A2.2 (``BasisFuns``);
+first derivatives use equation (2.9),
+
+    N'_{i,p} = p / (u_{i+p} - u_i) N_{i,p-1} - p / (u_{i+p+1} - u_{i+1}) N_{i+1,p-1}.
+
+Every loop runs over the degree only; all parameters are handled at once.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .knots import find_spans
+
+
+def _nonzero_basis(knots: np.ndarray, degree: int, t: np.ndarray, spans: np.ndarray):
+    """Algorithm A2.2 over all parameters: the table of every degree up to ``degree``.
+
+    Returns a list ``table`` where ``table[d]`` has shape ``(len(t), d + 1)``
+    and holds ``N_{span-d+r, d}(t)`` for ``r = 0..d``.
+    """
+    n_t = t.size
+    left = np.empty((n_t, degree + 1))
+    right = np.empty((n_t, degree + 1))
+    current = np.ones((n_t, 1))
+    table = [current]
+    for j in range(1, degree + 1):
+        left[:, j] = t - knots[spans + 1 - j]
+        right[:, j] = knots[spans + j] - t
+        nxt = np.empty((n_t, j + 1))
+        saved = np.zeros(n_t)
+        for r in range(j):
+            temp = current[:, r] / (right[:, r + 1] + left[:, j - r])
+            nxt[:, r] = saved + right[:, r + 1] * temp
+            saved = left[:, j - r] * temp
+        nxt[:, j] = saved
+        current = nxt
+        table.append(current)
+    return table
+
+
+def basis_matrix(knots: np.ndarray, degree: int, t: np.ndarray, *, derivative: int = 0) -> np.ndarray:
+    """Dense basis matrix ``B[k, i] = N_{i,degree}(t[k])`` (or its first derivative).
+
+    Parameters
+    ----------
+    knots : (n_control + degree + 1,) ndarray
+        A validated, non-decreasing knot vector.
+    degree : int
+        Polynomial degree.
+    t : (n_t,) ndarray
+        Parameters inside the knot domain.
+    derivative : {0, 1}, default: 0
+        0 for the functions, 1 for their first derivatives.
+
+    Returns
+    -------
+    (n_t, n_control) ndarray
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> knots = np.array([0, 0, 0, 1, 1, 1.0])
+    >>> basis_matrix(knots, 2, np.array([0.0, 0.5, 1.0]))
+    array([[1.  , 0.  , 0.  ],
+           [0.25, 0.5 , 0.25],
+           [0.  , 0.  , 1.  ]])
+    """
+    if derivative not in (0, 1):
+        raise ValueError(f"derivative must be 0 or 1, got {derivative!r}")
+    t = np.asarray(t, dtype=float)
+    n_control = knots.size - degree - 1
+    spans = find_spans(knots, degree, t)
+    table = _nonzero_basis(knots, degree, t, spans)
+    if derivative == 0:
+        values = table[degree]
+    else:
+        lower = table[degree - 1]  # N_{span-p+1+r, p-1}, r = 0..p-1
+        values = np.zeros((t.size, degree + 1))
+        for r in range(degree + 1):
+            i = spans - degree + r  # index of N_{i,p}
+            if r >= 1:  # N_{i,p-1} is lower[:, r-1]
+                gap = knots[i + degree] - knots[i]
+                values[:, r] += degree * lower[:, r - 1] / gap
+            if r <= degree - 1:  # N_{i+1,p-1} is lower[:, r]
+                gap = knots[i + degree + 1] - knots[i + 1]
+                values[:, r] -= degree * lower[:, r] / gap
+    matrix = np.zeros((t.size, n_control))
+    columns = spans[:, None] - degree + np.arange(degree + 1)
+    np.put_along_axis(matrix, columns, values, axis=1)
+    return matrix

@@ -1,0 +1,105 @@
+"""Knot vectors: clamped uniform construction, validation and span search."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .._checks import check_array, check_int, check_float
+
+
+def clamped_uniform_knots(n_control: int, degree: int, *, domain=(0.0, 1.0)) -> np.ndarray:
+    """Clamped (open) uniform knot vector.
+
+    The first and last knots are repeated ``degree + 1`` times, so the curve
+    interpolates its first and last control points; the interior knots are
+    evenly spaced.
+
+    Parameters
+    ----------
+    n_control : int
+        Number of control points, at least ``degree + 1``.
+    degree : int
+        Polynomial degree, at least 1.
+    domain : (2,) sequence of float, default: (0.0, 1.0)
+        Parameter interval ``[start, end]``.
+
+    Returns
+    -------
+    knots : (n_control + degree + 1,) ndarray
+
+    Examples
+    --------
+    >>> clamped_uniform_knots(5, 2)
+    array([0.        , 0.        , 0.        , 0.33333333, 0.66666667,
+           1.        , 1.        , 1.        ])
+    """
+    degree = check_int(degree, "degree", minimum=1)
+    n_control = check_int(n_control, "n_control", minimum=degree + 1)
+    start = check_float(domain[0], "domain[0]")
+    end = check_float(domain[1], "domain[1]")
+    if not end > start:
+        raise ValueError(f"domain must be increasing, got {tuple(domain)}")
+    interior = np.linspace(start, end, n_control - degree + 1)[1:-1]
+    return np.concatenate([np.full(degree + 1, start), interior, np.full(degree + 1, end)])
+
+
+def validate_knots(knots, degree: int, n_control: int, name: str = "knots") -> np.ndarray:
+    """Check a full knot vector for ``n_control`` control points of ``degree``.
+
+    The vector must be finite, non-decreasing, of length
+    ``n_control + degree + 1``, with a non-empty domain
+    ``[knots[degree], knots[n_control]]`` and no knot repeated more than
+    ``degree + 1`` times.
+    """
+    knots = check_array(knots, name, ndim=1)
+    want = n_control + degree + 1
+    if knots.size != want:
+        raise ValueError(
+            f"{name} must have n_control + degree + 1 = {want} values, got {knots.size}"
+        )
+    steps = np.diff(knots)
+    if np.any(steps < 0):
+        i = int(np.argmax(steps < 0))
+        raise ValueError(
+            f"{name} must be non-decreasing, got {knots[i]} before {knots[i + 1]} at index {i + 1}"
+        )
+    if not knots[n_control] > knots[degree]:
+        raise ValueError(f"{name} has an empty domain [{knots[degree]}, {knots[n_control]}]")
+    _, counts = np.unique(knots, return_counts=True)
+    if counts.max() > degree + 1:
+        raise ValueError(
+            f"{name} repeats a knot {counts.max()} times, more than degree + 1 = {degree + 1}"
+        )
+    return knots
+
+
+def domain(knots: np.ndarray, degree: int) -> tuple[float, float]:
+    """The parameter interval ``[knots[degree], knots[-degree - 1]]``."""
+    return float(knots[degree]), float(knots[-degree - 1])
+
+
+def check_parameters(t, knots: np.ndarray, degree: int, name: str = "t") -> np.ndarray:
+    """Convert ``t`` to a 1-D float array inside the knot domain, or raise."""
+    t = check_array(t, name, dtype=float)
+    t = np.atleast_1d(t)
+    if t.ndim != 1:
+        raise ValueError(f"{name} must be 1-D, got shape {t.shape}")
+    start, end = domain(knots, degree)
+    # Allow a rounding-level excursion past the ends (linspace can land there).
+    tolerance = 1e-12 * max(1.0, abs(start), abs(end))
+    bad = (t < start - tolerance) | (t > end + tolerance)
+    if np.any(bad):
+        raise ValueError(f"{name} must lie in the knot domain [{start}, {end}], got {t[bad][0]}")
+    return np.clip(t, start, end)
+
+
+def find_spans(knots: np.ndarray, degree: int, t: np.ndarray) -> np.ndarray:
+    """Knot span index of every parameter (vectorized Algorithm A2.1).
+
+    Returns ``i`` with ``knots[i] <= t < knots[i + 1]`` and a non-empty span;
+    the end of the domain belongs to the last non-empty span, as in
+    *The NURBS Book* (Piegl and Tiller, 2nd ed.), Algorithm A2.1.
+    """
+    n_control = knots.size - degree - 1
+    spans = np.searchsorted(knots, t, side="right") - 1
+    return np.clip(spans, degree, n_control - 1)

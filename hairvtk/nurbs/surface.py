@@ -1,0 +1,465 @@
+"""Tensor-product NURBS surfaces, one at a time or many sharing knots.
+
+A surface is evaluated as in splipy and *The NURBS Book* (Piegl and Tiller,
+2nd ed.) Algorithm A4.3: basis matrices in u and v are contracted with the
+homogeneous control net ``[w P, w]`` and the weight is divided out at the end.
+Derivatives of the rational surface follow equation (4.20) for first order:
+
+    S_u = (A_u - w_u S) / w,   S_v = (A_v - w_v S) / w,
+    S_uv = (A_uv - w_uv S - w_u S_v - w_v S_u) / w.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .._checks import check_array, check_int
+from ._validate import check_degree, check_weights, homogeneous
+from .basis import basis_matrix
+from .knots import check_parameters, domain, validate_knots
+
+#: Strands per BLAS block in :func:`evaluate_surfaces`: large enough for fast
+#: GEMMs, small enough that the temporaries stay in cache.
+CHUNK = 128
+
+
+def _cross(a, b, axis):
+    return np.cross(a, b, axisa=axis, axisb=axis, axisc=axis)
+
+
+def _normalize(vectors, axis=-1):
+    length = np.linalg.norm(vectors, axis=axis, keepdims=True)
+    return np.divide(vectors, length, out=np.zeros_like(vectors), where=length > 0)
+
+
+def unit_normals(s_u, s_v, s_uv, u_side, v_side):
+    """Unit normals ``S_u x S_v`` with the degenerate points resolved.
+
+    Where ``S_v`` vanishes (a pole, as on a sphere), the normal is the limit
+    ``S_u x S_uv`` toward the inside of the domain; where ``S_u`` vanishes,
+    ``S_uv x S_v`` likewise. ``u_side`` and ``v_side`` are +1 where the
+    parameter sits in the lower half of its domain and -1 in the upper half
+    (the sign of the step that leads into the domain). Points degenerate in
+    both directions get the zero vector.
+    """
+    normals = np.cross(s_u, s_v)
+    len_u = np.linalg.norm(s_u, axis=-1)
+    len_v = np.linalg.norm(s_v, axis=-1)
+    len_n = np.linalg.norm(normals, axis=-1)
+    degenerate = len_n <= 1e-10 * np.maximum(len_u, len_v) ** 2
+    if np.any(degenerate):
+        v_flat = degenerate & (len_v <= len_u)
+        u_flat = degenerate & ~v_flat
+        limit_v = np.cross(s_u, s_uv) * u_side[..., None]
+        limit_u = np.cross(s_uv, s_v) * v_side[..., None]
+        normals = np.where(v_flat[..., None], limit_v, normals)
+        normals = np.where(u_flat[..., None], limit_u, normals)
+    return _normalize(normals)
+
+
+def _side(t, knots, degree):
+    start, end = domain(knots, degree)
+    return np.where(t - start <= end - t, 1.0, -1.0)
+
+
+class NurbsSurface:
+    """A NURBS surface of degree ``(degree_u, degree_v)``.
+
+    Parameters
+    ----------
+    control_points : (n_u, n_v, 3) array_like
+        Euclidean control net.
+    weights : (n_u, n_v) array_like
+        Positive weights.
+    knots_u : (n_u + degree_u + 1,) array_like
+        Full knot vector in u, over any domain.
+    knots_v : (n_v + degree_v + 1,) array_like
+        Full knot vector in v.
+    degree_u, degree_v : int
+        Degrees, ``1 <= degree <= n - 1``.
+
+    Notes
+    -----
+    :meth:`normals` are ``S_u x S_v`` normalised: the factories in
+    :mod:`hairvtk.bases` order u and v so that this points outward.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> net = np.zeros((2, 2, 3)); net[1, :, 0] = 1; net[:, 1, 1] = 1
+    >>> square = NurbsSurface(net, np.ones((2, 2)), [0, 0, 1, 1], [0, 0, 1, 1], 1, 1)
+    >>> square.evaluate([0.5], [0.5])
+    array([[[0.5, 0.5, 0. ]]])
+    >>> square.normals([0.5], [0.5])
+    array([[[0., 0., 1.]]])
+    """
+
+    def __init__(self, control_points, weights, knots_u, knots_v, degree_u, degree_v):
+        self.control_points = check_array(control_points, "control_points", shape=(None, None, 3))
+        n_u, n_v, _ = self.control_points.shape
+        if n_u < 2 or n_v < 2:
+            raise ValueError(f"control_points must be at least 2 x 2, got {n_u} x {n_v}")
+        self.weights = check_weights(weights, (n_u, n_v))
+        self.degree_u = check_degree(degree_u, n_u, "degree_u")
+        self.degree_v = check_degree(degree_v, n_v, "degree_v")
+        self.knots_u = validate_knots(knots_u, self.degree_u, n_u, "knots_u")
+        self.knots_v = validate_knots(knots_v, self.degree_v, n_v, "knots_v")
+        self._homogeneous = homogeneous(self.control_points, self.weights)
+
+    @property
+    def domain_u(self) -> tuple[float, float]:
+        """Parameter interval in u."""
+        return domain(self.knots_u, self.degree_u)
+
+    @property
+    def domain_v(self) -> tuple[float, float]:
+        """Parameter interval in v."""
+        return domain(self.knots_v, self.degree_v)
+
+    def _params(self, u, v):
+        return (check_parameters(u, self.knots_u, self.degree_u, "u"),
+                check_parameters(v, self.knots_v, self.degree_v, "v"))
+
+    def _bases(self, u, v):
+        return [(basis_matrix(self.knots_u, self.degree_u, u, derivative=k),
+                 basis_matrix(self.knots_v, self.degree_v, v, derivative=k)) for k in (0, 1)]
+
+    def _grid_derivatives(self, u, v):
+        (bu, bv), (dbu, dbv) = self._bases(u, v)
+        h = self._homogeneous
+
+        def grid(b_u, b_v):
+            return np.einsum("ai,bj,ijk->abk", b_u, b_v, h, optimize=True)
+
+        return _rational(grid(bu, bv), grid(dbu, bv), grid(bu, dbv), grid(dbu, dbv))
+
+    def evaluate(self, u, v) -> np.ndarray:
+        """Points on the grid ``u x v``, shape ``(len(u), len(v), 3)``."""
+        u, v = self._params(u, v)
+        bu = basis_matrix(self.knots_u, self.degree_u, u)
+        bv = basis_matrix(self.knots_v, self.degree_v, v)
+        a = np.einsum("ai,bj,ijk->abk", bu, bv, self._homogeneous, optimize=True)
+        return a[..., :3] / a[..., 3:]
+
+    def derivatives(self, u, v):
+        """First partial derivatives ``(S_u, S_v)`` on the grid, each ``(len(u), len(v), 3)``."""
+        u, v = self._params(u, v)
+        _, s_u, s_v, _ = self._grid_derivatives(u, v)
+        return s_u, s_v
+
+    def normals(self, u, v) -> np.ndarray:
+        """Unit normals ``S_u x S_v / |S_u x S_v|`` on the grid, ``(len(u), len(v), 3)``.
+
+        At points where one derivative vanishes (a sphere's poles) the
+        normal is its limit from inside the domain, ``S_u x S_uv`` or
+        ``S_uv x S_v`` with the sign of the step inward; see
+        :func:`unit_normals`.
+        """
+        u, v = self._params(u, v)
+        _, s_u, s_v, s_uv = self._grid_derivatives(u, v)
+        u_side = np.broadcast_to(_side(u, self.knots_u, self.degree_u)[:, None], s_u.shape[:2])
+        v_side = np.broadcast_to(_side(v, self.knots_v, self.degree_v)[None, :], s_u.shape[:2])
+        return unit_normals(s_u, s_v, s_uv, u_side, v_side)
+
+    def sample(self, u, v):
+        """Points and unit normals at scattered parameter pairs ``(u[k], v[k])``.
+
+        Returns ``(points, normals)``, each ``(len(u), 3)``.
+        """
+        u, v = self._params(u, v)
+        if u.shape != v.shape:
+            raise ValueError(f"u and v must have the same length, got {u.size} and {v.size}")
+        (bu, bv), (dbu, dbv) = self._bases(u, v)
+        h = self._homogeneous
+
+        def pairs(b_u, b_v):
+            return np.einsum("ni,nj,ijk->nk", b_u, b_v, h, optimize=True)
+
+        s, s_u, s_v, s_uv = _rational(pairs(bu, bv), pairs(dbu, bv), pairs(bu, dbv), pairs(dbu, dbv))
+        normals = unit_normals(s_u, s_v, s_uv, _side(u, self.knots_u, self.degree_u),
+                               _side(v, self.knots_v, self.degree_v))
+        return s, normals
+
+    def derivatives_at(self, u, v):
+        """``(S_u, S_v)`` at scattered parameter pairs, each ``(len(u), 3)``."""
+        u, v = self._params(u, v)
+        (bu, bv), (dbu, dbv) = self._bases(u, v)
+        h = self._homogeneous
+
+        def pairs(b_u, b_v):
+            return np.einsum("ni,nj,ijk->nk", b_u, b_v, h, optimize=True)
+
+        _, s_u, s_v, _ = _rational(pairs(bu, bv), pairs(dbu, bv), pairs(bu, dbv), pairs(dbu, dbv))
+        return s_u, s_v
+
+    def area_elements(self, u, v) -> np.ndarray:
+        """``|S_u x S_v|`` on the grid ``u x v`` (the surface's area density)."""
+        s_u, s_v = self.derivatives(u, v)
+        return np.linalg.norm(np.cross(s_u, s_v), axis=-1)
+
+
+def _rational(a, a_u, a_v, a_uv):
+    """Rational point and first derivatives from homogeneous ones (weight last)."""
+    w, w_u, w_v, w_uv = a[..., 3:], a_u[..., 3:], a_v[..., 3:], a_uv[..., 3:]
+    s = a[..., :3] / w
+    s_u = (a_u[..., :3] - w_u * s) / w
+    s_v = (a_v[..., :3] - w_v * s) / w
+    s_uv = (a_uv[..., :3] - w_uv * s - w_u * s_v - w_v * s_u) / w
+    return s, s_u, s_v, s_uv
+
+
+class GridEvaluator:
+    """Evaluate many surfaces that share knots, degrees and a parameter grid.
+
+    The basis matrices are computed once. When the weights are shared and
+    separable, ``w[i, j] = a[i] * b[j]`` (true of strands, spheres, tori and
+    every surface of revolution), the rational surface factors exactly into
+    rational bases, ``S = sum R_i(u) R_j(v) P_ij`` with
+    ``R_i = N_i a_i / sum_k N_k a_k``: no homogeneous coordinate and no
+    division per point, and the contraction runs in the output's dtype
+    (float32 GEMMs for a float32 ``out``). Other weights go through the
+    homogeneous form with the weight divided out at the end. Either way a
+    block of :data:`CHUNK` surfaces takes two GEMMs.
+    """
+
+    def __init__(self, knots_u, knots_v, degree_u, degree_v, u, v, *, n_u: int, n_v: int):
+        self.n_u, self.n_v = n_u, n_v
+        self.degree_u = check_degree(degree_u, n_u, "degree_u")
+        self.degree_v = check_degree(degree_v, n_v, "degree_v")
+        self.knots_u = validate_knots(knots_u, self.degree_u, n_u, "knots_u")
+        self.knots_v = validate_knots(knots_v, self.degree_v, n_v, "knots_v")
+        self.u = check_parameters(u, self.knots_u, self.degree_u, "u")
+        self.v = check_parameters(v, self.knots_v, self.degree_v, "v")
+        self._bu = basis_matrix(self.knots_u, self.degree_u, self.u)
+        self._bv = basis_matrix(self.knots_v, self.degree_v, self.v)
+        self._dbu = basis_matrix(self.knots_u, self.degree_u, self.u, derivative=1)
+        self._dbv = basis_matrix(self.knots_v, self.degree_v, self.v, derivative=1)
+        self._u_side = _side(self.u, self.knots_u, self.degree_u)
+        self._v_side = _side(self.v, self.knots_v, self.degree_v)
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        """Grid size ``(len(u), len(v))``."""
+        return self.u.size, self.v.size
+
+    @property
+    def basis_u(self) -> np.ndarray:
+        """Non-rational basis matrix in u, ``(len(u), n_u)``."""
+        return self._bu
+
+    def evaluate(self, control_points, weights, *, out, normals_out=None):
+        """Fill ``out`` (and ``normals_out`` if given), each ``(n, len(u), len(v), 3)``.
+
+        ``control_points`` may be a transposed view of an ``(n_u, n, n_v, 3)``
+        buffer: the fast path then reads it without a copy.
+        """
+        factors = _separable(weights) if weights.ndim == 2 else None
+        if factors is None:
+            self._evaluate_homogeneous(control_points, weights, out, normals_out)
+        else:
+            self._evaluate_separable(control_points, *factors, out, normals_out)
+        return out
+
+    # -- separable weights: rational bases, real GEMMs in the output dtype --------------
+
+    def _rational_bases(self, a, b, dtype):
+        def rational(n, dn, w):
+            total, d_total = n @ w, dn @ w
+            r = n * w / total[:, None]
+            dr = (dn * w - r * d_total[:, None]) / total[:, None]
+            return r, dr
+
+        ru, dru = rational(self._bu, self._dbu, a)
+        rv, drv = rational(self._bv, self._dbv, b)
+        eye = np.eye(3)
+        # Kronecker factors kron(R_v^T, I_3): columns (b, k), so a GEMM writes xyz interleaved.
+        k_points = np.einsum("bj,kl->jkbl", rv, eye).reshape(self.n_v * 3, -1)
+        cast = lambda m: np.ascontiguousarray(m, dtype=dtype)  # noqa: E731
+        return cast(ru), cast(dru), cast(rv), cast(drv), cast(k_points)
+
+    def _evaluate_separable(self, control_points, a, b, out, normals_out):
+        n = control_points.shape[0]
+        m_u, m_v = self.shape
+        n_u, n_v = self.n_u, self.n_v
+        dtype = out.dtype
+        ru, dru, rv, drv, k_points = self._rational_bases(a, b, dtype)
+        by_u = control_points.transpose(1, 0, 2, 3)  # (n_u, n, n_v, 3)
+        if not (by_u.flags.c_contiguous and by_u.dtype == dtype):
+            by_u = np.ascontiguousarray(by_u, dtype=dtype)
+        if normals_out is not None:  # scratch reused by every block
+            r_both = np.vstack([ru, dru])  # (2 m_u, n_u)
+            rv_t, drv_t = np.ascontiguousarray(rv.T), np.ascontiguousarray(drv.T)
+            planes = np.empty((3, n_u, CHUNK, n_v), dtype=dtype)
+            s_u = np.empty((3, m_u, CHUNK, m_v), dtype=dtype)
+            s_v = np.empty_like(s_u)
+            normals = np.empty_like(s_u)
+            tmp = np.empty((m_u, CHUNK, m_v), dtype=dtype)
+
+        for start in range(0, n, CHUNK):  # blocks of surfaces, not single ones
+            stop = min(start + CHUNK, n)
+            c = stop - start
+            block = by_u[:, start:stop]
+            h = block.reshape(n_u, c * n_v * 3)
+            t = (ru @ h).reshape(m_u, c, n_v * 3)
+            # (m_u, c, n_v*3) @ kron(R_v^T, I_3) written straight into (c, m_u, m_v, 3).
+            np.matmul(t, k_points, out=out[start:stop].reshape(c, m_u, m_v * 3).transpose(1, 0, 2))
+            if normals_out is None:
+                continue
+            # Derivatives component by component on contiguous planes (a, s, b).
+            p = planes[:, :, :c]
+            np.copyto(p, block.transpose(3, 0, 1, 2))
+            su, sv, nrm, scratch = s_u[:, :, :c], s_v[:, :, :c], normals[:, :, :c], tmp[:, :c]
+            for k in range(3):
+                both = (r_both @ p[k].reshape(n_u, c * n_v)).reshape(2 * m_u * c, n_v)
+                np.matmul(both[: m_u * c], drv_t, out=sv[k].reshape(m_u * c, m_v))
+                np.matmul(both[m_u * c:], rv_t, out=su[k].reshape(m_u * c, m_v))
+            bad = _cross_normalize(su, sv, nrm, scratch)
+            np.copyto(normals_out[start:stop], nrm.transpose(2, 1, 3, 0))
+            if np.any(bad):  # degenerate points (poles): resolve exactly, surface by surface
+                hit = start + np.unique(np.nonzero(bad)[1])
+                fixed = np.empty((hit.size, m_u, m_v, 3))
+                self._evaluate_homogeneous(control_points[hit], np.outer(a, b),
+                                           np.empty_like(fixed), fixed)
+                normals_out[hit] = fixed
+
+    # -- general weights: homogeneous coordinates, divide at the end -----------------------
+
+    def _contract(self, control_points, weights, b_u, b_v_t):
+        """Homogeneous grid values with layout ``(rows_u, n, 4, rows_v)``."""
+        n = control_points.shape[0]
+        n_u, n_v = self.n_u, self.n_v
+        h = np.empty((n_u, n, 4, n_v))
+        if weights.ndim == 2:
+            w = weights[:, None, None, :]
+        else:
+            w = weights.transpose(1, 0, 2)[:, :, None, :]
+        np.multiply(control_points.transpose(1, 0, 3, 2), w, out=h[:, :, :3, :])
+        h[:, :, 3:, :] = w
+        t = b_u @ h.reshape(n_u, -1)
+        return (t.reshape(-1, n_v) @ b_v_t).reshape(b_u.shape[0], n, 4, b_v_t.shape[1])
+
+    def _evaluate_homogeneous(self, control_points, weights, out, normals_out):
+        n = control_points.shape[0]
+        m_u, m_v = self.shape
+        b_u = np.vstack([self._bu, self._dbu]) if normals_out is not None else self._bu
+        b_v_t = (np.vstack([self._bv, self._dbv]) if normals_out is not None else self._bv).T
+        for start in range(0, n, CHUNK):
+            stop = min(start + CHUNK, n)
+            w = weights if weights.ndim == 2 else weights[start:stop]
+            r = self._contract(control_points[start:stop], w, b_u, b_v_t).transpose(1, 0, 3, 2)
+            a = r[:, :m_u, :m_v]
+            np.divide(a[..., :3], a[..., 3:], out=out[start:stop])
+            if normals_out is not None:
+                s, s_u, s_v, s_uv = _rational(a, r[:, m_u:, :m_v], r[:, :m_u, m_v:], r[:, m_u:, m_v:])
+                shape = s_u.shape[:-1]
+                normals_out[start:stop] = unit_normals(
+                    s_u, s_v, s_uv,
+                    np.broadcast_to(self._u_side[None, :, None], shape),
+                    np.broadcast_to(self._v_side[None, None, :], shape),
+                )
+
+
+def _cross_normalize(s_u, s_v, normals, tmp):
+    """``normals = s_u x s_v / |s_u x s_v|`` on component planes; returns the degenerate mask.
+
+    ``s_u``, ``s_v`` and ``normals`` are ``(3, ...)`` (x, y, z planes, so every
+    operation runs on contiguous memory); ``tmp`` is scratch of shape ``(...)``.
+    """
+    for k, (i, j) in enumerate(((1, 2), (2, 0), (0, 1))):
+        np.multiply(s_u[i], s_v[j], out=normals[k])
+        np.multiply(s_u[j], s_v[i], out=tmp)
+        normals[k] -= tmp
+    length = np.einsum("k...,k...->...", normals, normals)
+    scale = np.einsum("k...,k...->...", s_u, s_u)
+    scale *= np.einsum("k...,k...->...", s_v, s_v)
+    bad = length <= 1e-20 * scale
+    np.sqrt(length, out=length)
+    length[bad] = 1.0
+    normals /= length
+    return bad
+
+
+def _separable(weights):
+    """``(a, b)`` with ``weights == outer(a, b)`` to rounding, else ``None``."""
+    a = weights[:, 0] / weights[0, 0]
+    b = weights[0, :]
+    if np.allclose(np.outer(a, b), weights, rtol=1e-13, atol=0):
+        return a, b
+    return None
+
+
+def evaluate_surfaces(control_points, weights, knots_u, knots_v, degree_u, degree_v, u, v, *,
+                      out=None, dtype=None, normals: bool = False):
+    """Evaluate many NURBS surfaces that share knots, degrees and parameters.
+
+    This is the hot path for hair: every strand is one surface. The basis
+    matrices are built once and the homogeneous control nets of a block of
+    surfaces are contracted with them in two GEMMs (u, then v); the weight
+    is divided out while writing the result.
+
+    Parameters
+    ----------
+    control_points : (n_surfaces, n_u, n_v, 3) array_like
+        Euclidean control nets.
+    weights : (n_u, n_v) or (n_surfaces, n_u, n_v) array_like
+        Positive weights, shared or per surface.
+    knots_u, knots_v : array_like
+        Full knot vectors of lengths ``n_u + degree_u + 1`` and ``n_v + degree_v + 1``.
+    degree_u, degree_v : int
+        Degrees.
+    u, v : (m_u,), (m_v,) array_like
+        Parameters of the grid, inside the knot domains.
+    out : (n_surfaces, m_u, m_v, 3) ndarray, optional
+        Where to write the points (any float dtype, float32 included).
+    dtype : numpy dtype, default: float64
+        Dtype of a newly allocated ``out``.
+    normals : bool, default: False
+        Also return unit normals ``S_u x S_v`` (same shape and dtype).
+
+    Returns
+    -------
+    points : (n_surfaces, m_u, m_v, 3) ndarray
+        Or ``(points, normals)`` when ``normals=True``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from hairvtk.nurbs import circle, clamped_uniform_knots
+    >>> ring = circle(1.0).control_points
+    >>> nets = np.stack([ring + [0, 0, z] for z in (0.0, 1.0, 2.0)])[None]  # one tube
+    >>> weights = np.tile(circle().weights, (3, 1))
+    >>> pts = evaluate_surfaces(nets, weights, clamped_uniform_knots(3, 2), circle().knots,
+    ...                         2, 2, [0.0, 0.5, 1.0], [0.0, 0.25])
+    >>> pts.shape
+    (1, 3, 2, 3)
+    >>> np.round(pts[0, 1], 12)
+    array([[1., 0., 1.],
+           [0., 1., 1.]])
+    """
+    control_points = check_array(control_points, "control_points", shape=(None, None, None, 3))
+    n_surfaces, n_u, n_v, _ = control_points.shape
+    if n_u < 2 or n_v < 2:
+        raise ValueError(f"control_points must be at least 2 x 2 per surface, got {n_u} x {n_v}")
+    weights = np.asarray(weights, dtype=float)
+    if weights.ndim == 3:
+        weights = check_weights(weights, (n_surfaces, n_u, n_v))
+    else:
+        weights = check_weights(weights, (n_u, n_v))
+    evaluator = GridEvaluator(knots_u, knots_v, degree_u, degree_v, u, v, n_u=n_u, n_v=n_v)
+    shape = (n_surfaces, *evaluator.shape, 3)
+    out = _output(out, shape, dtype, "out")
+    normals_out = _output(None, shape, out.dtype, "normals_out") if normals else None
+    evaluator.evaluate(control_points, weights, out=out, normals_out=normals_out)
+    return (out, normals_out) if normals else out
+
+
+def _output(out, shape, dtype, name):
+    if out is None:
+        return np.empty(shape, dtype=np.float64 if dtype is None else dtype)
+    if not isinstance(out, np.ndarray):
+        raise TypeError(f"{name} must be a numpy array, got {type(out).__name__}")
+    if out.shape != shape:
+        raise ValueError(f"{name} must have shape {shape}, got {out.shape}")
+    if out.dtype.kind != "f":
+        raise TypeError(f"{name} must have a float dtype, got {out.dtype}")
+    return out

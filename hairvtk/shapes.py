@@ -1,0 +1,177 @@
+"""The bases hair grows on, as pure numpy data: exact NURBS sphere and torus, a plane.
+
+A :class:`Shape` holds what :func:`hairvtk.grow` needs from a base: its
+tessellated vertices with unit outward normals and texture coordinates, its
+area, and a way to draw root points with exact normals. The VTK side (turning
+a shape into ``pyvista.PolyData``, reading mesh files) is in
+:mod:`hairvtk.bases`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ._checks import check_float, check_int
+from .nurbs import NurbsSurface, clamped_uniform_knots
+from .nurbs.curve import CIRCLE_KNOTS, CIRCLE_UNIT_POINTS, CIRCLE_WEIGHTS
+
+#: Knots and weights of the rational half circle (two 90-degree arcs).
+HALF_KNOTS = np.array([0, 0, 0, 0.5, 0.5, 1, 1, 1], dtype=float)
+HALF_WEIGHTS = np.array([1, np.sqrt(0.5), 1, np.sqrt(0.5), 1])
+
+
+def revolve(profile_xz, profile_weights, profile_knots, *, center=(0.0, 0.0, 0.0)) -> NurbsSurface:
+    """Surface of revolution about the z axis (The NURBS Book, Algorithm A8.1).
+
+    The profile is a NURBS curve in the ``(x, z)`` half plane, ``x >= 0``;
+    u runs along the profile and v once around the axis, counter-clockwise
+    seen from ``+z``. The net is the profile scaled onto the 9-point
+    circle's square, with weights ``w_profile[i] * w_circle[j]``.
+    """
+    profile_xz = np.asarray(profile_xz, dtype=float)
+    x, z = profile_xz[:, 0], profile_xz[:, 1]
+    net = np.empty((x.size, 9, 3))
+    net[..., 0] = x[:, None] * CIRCLE_UNIT_POINTS[None, :, 0]
+    net[..., 1] = x[:, None] * CIRCLE_UNIT_POINTS[None, :, 1]
+    net[..., 2] = z[:, None]
+    weights = np.outer(profile_weights, CIRCLE_WEIGHTS)
+    return NurbsSurface(net + np.asarray(center, dtype=float), weights, profile_knots,
+                        CIRCLE_KNOTS, 2, 2)
+
+
+def sphere_surface(radius: float = 1.0) -> NurbsSurface:
+    """Exact NURBS sphere of degree 2 x 2 (5 x 9 control points), centred at the origin.
+
+    u runs from the north pole (u = 0) to the south pole (u = 1) along a
+    rational half circle, v once around the z axis, so ``S_u x S_v`` points
+    outward.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> s = sphere_surface(2.0)
+    >>> pts = s.evaluate(np.linspace(0, 1, 7), np.linspace(0, 1, 9))
+    >>> bool(np.allclose(np.linalg.norm(pts, axis=-1), 2.0, atol=1e-12))
+    True
+    """
+    radius = check_float(radius, "radius", minimum=0.0, strict_minimum=True)
+    profile = radius * np.array([[0, 1], [1, 1], [1, 0], [1, -1], [0, -1]], dtype=float)
+    return revolve(profile, HALF_WEIGHTS, HALF_KNOTS)
+
+
+def torus_surface(major_radius: float = 1.0, minor_radius: float = 0.4) -> NurbsSurface:
+    """Exact NURBS torus of degree 2 x 2 (9 x 9 control points) around the z axis.
+
+    u runs once around the tube, clockwise in the ``(x, z)`` profile plane
+    starting at the outer equator, v once around the z axis, so that
+    ``S_u x S_v`` points outward.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> t = torus_surface(3.0, 1.0)
+    >>> p = t.evaluate(np.linspace(0, 1, 5), np.linspace(0, 1, 5))
+    >>> rho = np.hypot(p[..., 0], p[..., 1])
+    >>> bool(np.allclose(np.hypot(rho - 3.0, p[..., 2]), 1.0, atol=1e-12))
+    True
+    """
+    major_radius = check_float(major_radius, "major_radius", minimum=0.0, strict_minimum=True)
+    minor_radius = check_float(minor_radius, "minor_radius", minimum=0.0, strict_minimum=True)
+    if minor_radius >= major_radius:
+        raise ValueError(
+            f"minor_radius must be < major_radius = {major_radius}, got {minor_radius}"
+        )
+    # Clockwise in (x, z): flip the circle's second coordinate.
+    square = CIRCLE_UNIT_POINTS * [1.0, -1.0]
+    profile = np.column_stack([major_radius + minor_radius * square[:, 0], minor_radius * square[:, 1]])
+    return revolve(profile, CIRCLE_WEIGHTS, CIRCLE_KNOTS)
+
+
+@dataclass(frozen=True, eq=False)
+class Shape:
+    """A base as arrays: tessellation, exact area and root sampling.
+
+    Attributes
+    ----------
+    kind : str
+        ``"plane"``, ``"sphere"``, ``"torus"`` or ``"mesh"``.
+    points : (n_points, 3) ndarray
+        Tessellated vertices.
+    normals : (n_points, 3) ndarray
+        Unit outward vertex normals.
+    uv : (n_points, 2) ndarray
+        Texture coordinates in ``[0, 1]``.
+    faces : (n_faces, k) ndarray
+        Quads (NURBS and plane) or triangles (meshes), indices into ``points``.
+    area : float
+        Surface area (exact for plane, sphere and torus).
+    surface : NurbsSurface or None
+        The exact surface of a NURBS base.
+    size : float
+        A length scale: plane side, sphere radius, torus major radius, mesh diagonal.
+    """
+
+    kind: str
+    points: np.ndarray
+    normals: np.ndarray
+    uv: np.ndarray
+    faces: np.ndarray
+    area: float
+    surface: NurbsSurface | None = None
+    size: float = 1.0
+    grid_shape: tuple = field(default=(0, 0))
+
+
+def grid_faces(n_rows: int, n_cols: int) -> np.ndarray:
+    """Quads of an ``n_rows x n_cols`` point grid (row-major), counter-clockwise in (row, col)."""
+    i, j = np.meshgrid(np.arange(n_rows - 1), np.arange(n_cols - 1), indexing="ij")
+    first = (i * n_cols + j).ravel()
+    return np.column_stack([first, first + n_cols, first + n_cols + 1, first + 1])
+
+
+def nurbs_shape(kind: str, surface: NurbsSurface, area: float, size: float, resolution) -> Shape:
+    """Tessellate a NURBS base ``resolution = (n_u, n_v)`` points, ends included."""
+    n_u = check_int(resolution[0], "base_resolution", minimum=3)
+    n_v = check_int(resolution[1], "base_resolution", minimum=3)
+    u = np.linspace(*surface.domain_u, n_u)
+    v = np.linspace(*surface.domain_v, n_v)
+    points = surface.evaluate(u, v).reshape(-1, 3)
+    normals = surface.normals(u, v).reshape(-1, 3)
+    uu, vv = np.meshgrid((u - u[0]) / (u[-1] - u[0]), (v - v[0]) / (v[-1] - v[0]), indexing="ij")
+    uv = np.column_stack([vv.ravel(), 1.0 - uu.ravel()])
+    return Shape(kind, points, normals, uv, grid_faces(n_u, n_v), area, surface, size, (n_u, n_v))
+
+
+def sphere_shape(radius: float = 100.0, *, resolution=(20, 20)) -> Shape:
+    """The NURBS sphere as a :class:`Shape`, area ``4 pi r^2``."""
+    radius = check_float(radius, "radius", minimum=0.0, strict_minimum=True)
+    return nurbs_shape("sphere", sphere_surface(radius), 4 * np.pi * radius**2, radius, resolution)
+
+
+def torus_shape(major_radius: float = 100.0, minor_radius: float | None = None, *,
+                resolution=(20, 20)) -> Shape:
+    """The NURBS torus as a :class:`Shape`, area ``4 pi^2 R r``; ``minor_radius`` defaults to ``0.4 R``."""
+    major_radius = check_float(major_radius, "major_radius", minimum=0.0, strict_minimum=True)
+    if minor_radius is None:
+        minor_radius = 0.4 * major_radius
+    surface = torus_surface(major_radius, minor_radius)
+    return nurbs_shape("torus", surface, 4 * np.pi**2 * major_radius * minor_radius,
+                       major_radius, resolution)
+
+
+def plane_shape(size: float = 400.0, *, resolution=(11, 11)) -> Shape:
+    """A square in the ``y = 0`` plane, side ``size``, centred at the origin, normal ``+y``.
+
+    Polygonal, as in the paper; hair on it grows along ``+y``.
+    """
+    size = check_float(size, "size", minimum=0.0, strict_minimum=True)
+    n_x = check_int(resolution[0], "base_resolution", minimum=2)
+    n_z = check_int(resolution[1], "base_resolution", minimum=2)
+    s, t = np.meshgrid(np.linspace(0, 1, n_z), np.linspace(0, 1, n_x), indexing="ij")
+    # Rows run along z and columns along x, so the grid's quads face +y.
+    points = np.column_stack([(t.ravel() - 0.5) * size, np.zeros(t.size), (s.ravel() - 0.5) * size])
+    normals = np.tile([0.0, 1.0, 0.0], (t.size, 1))
+    uv = np.column_stack([t.ravel(), s.ravel()])
+    return Shape("plane", points, normals, uv, grid_faces(n_z, n_x), size**2, None, size, (n_z, n_x))

@@ -1,0 +1,218 @@
+"""Strand geometry as arrays: ring centres (the paper's Figure 9), control nets
+(Figure 10) and their evaluation as twisted NURBS cylinders.
+
+Random draws are uniform numbers ``U`` in ``[0, 1)`` of shape
+``(n_strands, parts, 3)``, one per part and component, consumed the same way
+by both twist rules, so ``twist="frame"`` on the plane reproduces
+``twist="paper"`` exactly for the same seed. The paper's ``random(x)`` is read as
+
+* ``random(rest_angle_range) = (U - 1/2) * rest_angle_range``, in
+  ``[-x/2, x/2]``: a twist offset is symmetric, so strands wander around
+  their root instead of drifting to one side;
+* ``random(length_range) = U * length_range``, in ``[0, x]``: a growth step
+  is never negative, so hair "will always grow upward" (section 4).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .nurbs import GridEvaluator, clamped_uniform_knots
+from .nurbs.curve import CIRCLE_KNOTS, CIRCLE_UNIT_POINTS, CIRCLE_WEIGHTS
+
+#: Components of the base normal smaller than this twist instead of growing (Figure 9).
+PAPER_EPSILON = 1e-4
+
+
+def tangent_frames(normals: np.ndarray):
+    """Two unit tangents ``(t1, t2)`` per unit normal, with ``(t1, n, t2)`` right-handed.
+
+    ``t1`` is the x axis projected onto the tangent plane (the z axis where
+    the normal is within 45 degrees of x), so neighbouring roots share a
+    combing direction and the plane's frame is exactly ``(x, y, z)``.
+    """
+    axis = np.where(np.abs(normals[:, :1]) < np.sqrt(0.5), [[1.0, 0.0, 0.0]], [[0.0, 0.0, 1.0]])
+    t1 = axis - np.sum(axis * normals, axis=1, keepdims=True) * normals
+    t1 /= np.linalg.norm(t1, axis=1, keepdims=True)
+    t2 = np.cross(t1, normals)
+    return t1, t2
+
+
+def ring_centers(roots, normals, draws, *, length_range, rest_angle_range, twist="frame"):
+    """Centres of the ``parts + 1`` rings of every strand.
+
+    Parameters
+    ----------
+    roots : (n, 3) ndarray
+        Root points on the base.
+    normals : (n, 3) ndarray
+        Unit base normals at the roots (the growth directions).
+    draws : (n, parts, 3) ndarray
+        Uniform numbers in ``[0, 1)``.
+    length_range, rest_angle_range : float
+        The paper's length range and rest angle range.
+    twist : {"frame", "paper"}, default: "frame"
+        ``"paper"`` applies Figure 9 to the world x, y, z components:
+        components of the normal with ``|n| < 1e-4`` wander around the root
+        by ``random(rest_angle_range)``, the others grow by
+        ``n * random(length_range)`` from the previous centre. ``"frame"``
+        applies the same rule in the root's frame ``(t1, n, t2)``: the
+        tangent components wander, the normal component grows.
+
+    Returns
+    -------
+    (n, parts + 1, 3) ndarray
+        With ``[:, 0] == roots``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> roots = np.zeros((1, 3)); up = np.array([[0.0, 1.0, 0.0]])
+    >>> draws = np.full((1, 2, 3), 0.5)
+    >>> ring_centers(roots, up, draws, length_range=2.0, rest_angle_range=1.0)[0]
+    array([[0., 0., 0.],
+           [0., 1., 0.],
+           [0., 2., 0.]])
+    """
+    twists = (draws - 0.5) * rest_angle_range
+    steps = draws * length_range
+    n, parts, _ = draws.shape
+    centers = np.empty((n, parts + 1, 3))
+    centers[:, 0] = roots
+    if twist == "paper":
+        grows = np.abs(normals) >= PAPER_EPSILON  # (n, 3)
+        grown = roots[:, None, :] + np.cumsum(normals[:, None, :] * steps, axis=1)
+        wander = roots[:, None, :] + twists
+        centers[:, 1:] = np.where(grows[:, None, :], grown, wander)
+    else:
+        t1, t2 = tangent_frames(normals)
+        height = np.cumsum(steps[..., 1], axis=1)
+        centers[:, 1:] = (roots[:, None, :] + twists[..., 0, None] * t1[:, None, :]
+                          + height[..., None] * normals[:, None, :]
+                          + twists[..., 2, None] * t2[:, None, :])
+    return centers
+
+
+def centerline_tangents(centers: np.ndarray) -> np.ndarray:
+    """Unit tangents of the control polygon at every ring centre (central differences)."""
+    tangents = np.empty_like(centers)
+    tangents[:, 1:-1] = centers[:, 2:] - centers[:, :-2]
+    tangents[:, 0] = centers[:, 1] - centers[:, 0]
+    tangents[:, -1] = centers[:, -1] - centers[:, -2]
+    length = np.linalg.norm(tangents, axis=-1, keepdims=True)
+    return np.divide(tangents, length, out=np.zeros_like(tangents), where=length > 0)
+
+
+def rotation_minimizing_frames(centers, tangents, first):
+    """Reference vectors along each centreline by the double reflection method.
+
+    W. Wang, B. Juttler, D. Zheng and Y. Liu, "Computation of rotation
+    minimizing frames", ACM TOG 27(1), 2008, Algorithm 1. Vectorized over
+    strands; the loop runs over the (few) parts.
+
+    Parameters
+    ----------
+    centers, tangents : (n, k, 3) ndarray
+    first : (n, 3) ndarray
+        Initial reference vectors, projected perpendicular to ``tangents[:, 0]``.
+
+    Returns
+    -------
+    (n, k, 3) ndarray
+        Unit reference vectors ``r_i`` perpendicular to ``tangents[:, i]``.
+    """
+    def dot(a, b):
+        return np.sum(a * b, axis=-1, keepdims=True)
+
+    def reflect(x, normal, norm2):
+        safe = norm2 > 1e-30
+        return np.where(safe, x - (2.0 / np.where(safe, norm2, 1.0)) * dot(normal, x) * normal, x)
+
+    frames = np.empty_like(centers)
+    r = first - dot(first, tangents[:, 0]) * tangents[:, 0]
+    frames[:, 0] = r / np.linalg.norm(r, axis=-1, keepdims=True)
+    for i in range(centers.shape[1] - 1):
+        v1 = centers[:, i + 1] - centers[:, i]
+        c1 = dot(v1, v1)
+        r_l = reflect(frames[:, i], v1, c1)
+        t_l = reflect(tangents[:, i], v1, c1)
+        v2 = tangents[:, i + 1] - t_l
+        r_next = reflect(r_l, v2, dot(v2, v2))
+        r_next -= dot(r_next, tangents[:, i + 1]) * tangents[:, i + 1]  # keep it exact
+        frames[:, i + 1] = r_next / np.linalg.norm(r_next, axis=-1, keepdims=True)
+    return frames
+
+
+def control_nets(centers, radius, *, rings="aligned", taper=0.0, first_reference=None):
+    """The paper's Figure 10: a 9-point circle at every ring centre.
+
+    Parameters
+    ----------
+    centers : (n, k, 3) ndarray
+        Ring centres.
+    radius : float
+        Strand thickness (circle radius) at the root.
+    rings : {"aligned", "translate"}, default: "aligned"
+        ``"translate"`` moves the original circle (in the x-z plane) to each
+        centre, as the paper does. ``"aligned"`` turns each ring
+        perpendicular to the centreline with rotation-minimizing frames.
+    taper : float, default: 0.0
+        Fraction by which the radius shrinks linearly to the tip, in ``[0, 1)``.
+    first_reference : (n, 3) ndarray, optional
+        Start of the rotation-minimizing frames (default: the x axis).
+
+    Returns
+    -------
+    (k, n, 9, 3) ndarray
+        Control points ordered ring-major, the layout
+        :class:`hairvtk.nurbs.GridEvaluator` reads without a copy; use
+        ``.transpose(1, 0, 2, 3)`` for ``(n, k, 9, 3)``.
+    """
+    n, k, _ = centers.shape
+    scale = radius * (1.0 - taper * np.linspace(0.0, 1.0, k))  # (k,)
+    if rings == "translate":
+        first = np.broadcast_to([1.0, 0.0, 0.0], (n, k, 3))
+        second = np.broadcast_to([0.0, 0.0, 1.0], (n, k, 3))
+    else:
+        tangents = centerline_tangents(centers)
+        if first_reference is None:
+            first_reference = np.tile([1.0, 0.0, 0.0], (n, 1))
+            along_x = np.abs(tangents[:, 0, 0]) > np.sqrt(0.5)
+            first_reference[along_x] = [0.0, 0.0, 1.0]
+        first = rotation_minimizing_frames(centers, tangents, first_reference)
+        second = np.cross(first, tangents)
+    by_ring = lambda a: np.ascontiguousarray(np.swapaxes(a, 0, 1))  # noqa: E731
+    c, f, s = by_ring(centers), by_ring(first), by_ring(second)
+    x = CIRCLE_UNIT_POINTS[:, 0][None, None, :, None]
+    y = CIRCLE_UNIT_POINTS[:, 1][None, None, :, None]
+    scale = scale[:, None, None, None]
+    return c[:, :, None, :] + scale * (x * f[:, :, None, :] + y * s[:, :, None, :])
+
+
+class StrandEvaluator:
+    """Basis matrices for strands of ``parts`` parts on a ``samples`` grid, built once."""
+
+    def __init__(self, parts: int, samples_along: int = 20, samples_around: int = 20):
+        self.parts = parts
+        self.degree_u = min(2, parts)
+        self.knots_u = clamped_uniform_knots(parts + 1, self.degree_u)
+        self.u = np.linspace(0.0, 1.0, samples_along)
+        self.v = np.linspace(0.0, 1.0, samples_around)
+        self.grid = GridEvaluator(self.knots_u, CIRCLE_KNOTS, self.degree_u, 2, self.u, self.v,
+                                  n_u=parts + 1, n_v=9)
+        self.weights = np.tile(CIRCLE_WEIGHTS, (parts + 1, 1))
+
+    def surfaces(self, nets_by_ring, *, dtype=np.float32, normals=True):
+        """Points (and unit normals) ``(n, samples_along, samples_around, 3)``."""
+        n = nets_by_ring.shape[1]
+        shape = (n, self.u.size, self.v.size, 3)
+        points = np.empty(shape, dtype=dtype)
+        normals_out = np.empty(shape, dtype=dtype) if normals else None
+        self.grid.evaluate(nets_by_ring.transpose(1, 0, 2, 3), self.weights, out=points,
+                           normals_out=normals_out)
+        return points, normals_out
+
+    def centerlines(self, centers):
+        """The spine ``sum N_i(u) c_i`` sampled at the grid's u, ``(n, samples_along, 3)``."""
+        basis = self.grid.basis_u
+        return np.einsum("ai,nik->nak", basis, centers, optimize=True)

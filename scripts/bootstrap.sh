@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# Install what hairvtk needs on a fresh Debian 12 machine, into ./.venv.
+#   scripts/bootstrap.sh          the package (off-screen rendering through Mesa's EGL)
+#   scripts/bootstrap.sh test     plus the test tools and Xvfb for the window tests
+set -euo pipefail
+cd "$(dirname "$0")/.."
+extras="${1:-}"
+
+packages="libegl1 libegl-mesa0 libgl1 libgl1-mesa-dri libglx-mesa0 libx11-6 libxrender1"
+if [ "$extras" = test ]; then packages="$packages xvfb xauth xdotool"; fi
+python3 -c "import ensurepip, venv" 2>/dev/null || packages="$packages python3-venv"
+missing=""
+for p in $packages; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="$missing $p"
+done
+if [ -n "$missing" ]; then
+  sudo=""; [ "$(id -u)" -ne 0 ] && sudo="sudo"
+  echo "installing system packages:$missing" >&2
+  $sudo apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends $missing >/dev/null
+fi
+
+[ -x .venv/bin/python ] || python3 -m venv .venv
+.venv/bin/python -m pip install -q --disable-pip-version-check --upgrade pip
+if [ -n "$extras" ]; then
+  .venv/bin/python -m pip install -q --disable-pip-version-check -e ".[$extras]"
+else
+  .venv/bin/python -m pip install -q --disable-pip-version-check -e .
+fi
