@@ -1,0 +1,83 @@
+"""Named parameter sets: the paper's Figures 11-16, in ``data/presets/``.
+
+A preset file is JSON, either ``{"description": ..., "params": {...}}`` or a
+bare object of :class:`~hairvtk.params.HairParams` fields.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+from .params import HairParams, ParamError
+
+_DIRS = (
+    Path(__file__).resolve().parent.parent / "data" / "presets",  # a source checkout
+    Path(sys.prefix) / "share" / "hairvtk" / "presets",  # an installed wheel
+)
+
+
+def preset_dir() -> Path:
+    """The folder holding the bundled presets."""
+    for folder in _DIRS:
+        if folder.is_dir():
+            return folder
+    raise ParamError("no preset folder found (looked in " + ", ".join(map(str, _DIRS)) + ")")
+
+
+def preset_names() -> list[str]:
+    """Names of the bundled presets, e.g. ``["fig11", ..., "fig16"]``."""
+    return sorted(p.stem for p in preset_dir().glob("*.json"))
+
+
+def read_preset_file(path) -> tuple[dict, str]:
+    """``(fields, description)`` from a preset JSON file."""
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as error:
+        raise ParamError(f"preset file cannot be read: {str(path)!r} ({type(error).__name__})") from None
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError as error:
+        raise ParamError(f"preset file {str(path)!r} is not valid JSON: {error.msg} at line {error.lineno}") from None
+    if not isinstance(data, dict):
+        raise ParamError(f"preset file {str(path)!r} must hold a JSON object, got {type(data).__name__}")
+    if "params" in data:
+        fields, description = data["params"], str(data.get("description", ""))
+    else:
+        fields, description = data, ""
+    if not isinstance(fields, dict):
+        raise ParamError(f"preset file {str(path)!r}: 'params' must be an object")
+    return fields, description
+
+
+def load_preset(name_or_path, **changes) -> HairParams:
+    """A preset by name (``"fig13"``) or JSON file path, with optional field changes.
+
+    Examples
+    --------
+    >>> p = load_preset("fig13")
+    >>> p.base, p.style, p.clusters, p.strands_per_cluster
+    ('sphere', 'messy', 100, 50)
+    """
+    if not isinstance(name_or_path, (str, Path)):
+        raise ParamError(f"preset must be a name or a JSON file path, got {name_or_path!r}")
+    candidate = Path(name_or_path)
+    if candidate.suffix.lower() == ".json" or candidate.is_file():
+        path = candidate
+        if not path.is_file():
+            raise ParamError(f"preset file does not exist: {str(name_or_path)!r}")
+    else:
+        path = preset_dir() / f"{name_or_path}.json"
+        if not path.is_file():
+            raise ParamError(f"unknown preset {str(name_or_path)!r} (known: {', '.join(preset_names())})")
+    fields, _ = read_preset_file(path)
+    fields = {**fields, **changes}
+    return HairParams.from_dict(fields)
+
+
+def describe_preset(name: str) -> str:
+    """The description stored with a bundled preset."""
+    return read_preset_file(preset_dir() / f"{name}.json")[1]
