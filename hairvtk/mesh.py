@@ -16,9 +16,9 @@ from .shapes import grid_faces
 
 def grid_cells(n_grids: int, n_rows: int, n_cols: int, *, dtype=np.int32) -> np.ndarray:
     """Quads of ``n_grids`` point grids of ``n_rows x n_cols`` stored one after another."""
-    one = grid_faces(n_rows, n_cols).astype(dtype)
-    offsets = (np.arange(n_grids, dtype=dtype) * dtype(n_rows * n_cols))[:, None, None]
-    return (one[None] + offsets).reshape(-1, 4)
+    one = grid_faces(n_rows, n_cols).astype(dtype).ravel()
+    offsets = np.arange(n_grids, dtype=dtype) * dtype(n_rows * n_cols)
+    return np.add(one[None, :], offsets[:, None]).reshape(-1, 4)  # long inner loop
 
 
 def grid_strips(n_grids: int, n_rows: int, n_cols: int) -> pv.CellArray:
@@ -78,6 +78,7 @@ def strands_mesh(groom) -> pv.PolyData:
     s_one = np.repeat(np.linspace(0.0, 1.0, m_u, dtype=np.float32), m_v)
     t_one = np.tile(np.linspace(0.0, 1.0, m_v, dtype=np.float32), m_u)
     tcoords = np.tile(np.column_stack([s_one, t_one]), (n, 1))
+    s = np.tile(s_one, n)
     return polydata(
         groom.points.reshape(-1, 3),
         quads=grid_cells(n, m_u, m_v),
@@ -86,7 +87,7 @@ def strands_mesh(groom) -> pv.PolyData:
         point_data={
             "strand_id": np.repeat(np.arange(n, dtype=np.int32), per),
             "cluster_id": np.repeat(groom.cluster_ids.astype(np.int32), per),
-            "s": tcoords[:, 0],
+            "s": s,
         },
         field_data={"params": [groom.params.to_json()]},
     )

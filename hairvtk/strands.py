@@ -143,7 +143,8 @@ def rotation_minimizing_frames(centers, tangents, first):
     return frames
 
 
-def control_nets(centers, radius, *, rings="aligned", taper=0.0, first_reference=None):
+def control_nets(centers, radius, *, rings="aligned", taper=0.0, first_reference=None,
+                 dtype=np.float32):
     """The paper's Figure 10: a 9-point circle at every ring centre.
 
     Parameters
@@ -160,6 +161,8 @@ def control_nets(centers, radius, *, rings="aligned", taper=0.0, first_reference
         Fraction by which the radius shrinks linearly to the tip, in ``[0, 1)``.
     first_reference : (n, 3) ndarray, optional
         Start of the rotation-minimizing frames (default: the x axis).
+    dtype : numpy dtype, default: float32
+        Dtype of the nets (float32 is what the mesh is evaluated in).
 
     Returns
     -------
@@ -181,12 +184,21 @@ def control_nets(centers, radius, *, rings="aligned", taper=0.0, first_reference
             first_reference[along_x] = [0.0, 0.0, 1.0]
         first = rotation_minimizing_frames(centers, tangents, first_reference)
         second = np.cross(first, tangents)
-    by_ring = lambda a: np.ascontiguousarray(np.swapaxes(a, 0, 1))  # noqa: E731
-    c, f, s = by_ring(centers), by_ring(first), by_ring(second)
-    x = CIRCLE_UNIT_POINTS[:, 0][None, None, :, None]
-    y = CIRCLE_UNIT_POINTS[:, 1][None, None, :, None]
-    scale = scale[:, None, None, None]
-    return c[:, :, None, :] + scale * (x * f[:, :, None, :] + y * s[:, :, None, :])
+    # One GEMM, [f*r, s*r, c] (k*n, 9) @ CIRCLE_MAP (9, 27), writes every net in the
+    # ring-major layout the evaluator reads without a copy.
+    frames = np.empty((k, n, 9), dtype=dtype)
+    np.multiply(np.swapaxes(first, 0, 1), scale[:, None, None], out=frames[..., 0:3], casting="same_kind")
+    np.multiply(np.swapaxes(second, 0, 1), scale[:, None, None], out=frames[..., 3:6], casting="same_kind")
+    frames[..., 6:9] = np.swapaxes(centers, 0, 1)
+    return (frames.reshape(k * n, 9) @ CIRCLE_MAP.astype(dtype)).reshape(k, n, 9, 3)
+
+
+#: Maps ``[f, s, c]`` to the 9 circle control points ``c + X_j f + Y_j s`` (x, y, z interleaved).
+CIRCLE_MAP = np.concatenate([
+    np.kron(CIRCLE_UNIT_POINTS[:, 0][None, :], np.eye(3)),
+    np.kron(CIRCLE_UNIT_POINTS[:, 1][None, :], np.eye(3)),
+    np.kron(np.ones((1, 9)), np.eye(3)),
+])
 
 
 class StrandEvaluator:

@@ -314,7 +314,8 @@ class GridEvaluator:
                 np.matmul(both[: m_u * c], drv_t, out=sv[k].reshape(m_u * c, m_v))
                 np.matmul(both[m_u * c:], rv_t, out=su[k].reshape(m_u * c, m_v))
             bad = _cross_normalize(su, sv, nrm, scratch)
-            np.copyto(normals_out[start:stop], nrm.transpose(2, 1, 3, 0))
+            for k in range(3):  # interleave x, y, z: one strided pass per component
+                np.copyto(normals_out[start:stop, ..., k], nrm[k].transpose(1, 0, 2))
             if np.any(bad):  # degenerate points (poles): resolve exactly, surface by surface
                 hit = start + np.unique(np.nonzero(bad)[1])
                 fixed = np.empty((hit.size, m_u, m_v, 3))
@@ -370,9 +371,9 @@ def _cross_normalize(s_u, s_v, normals, tmp):
         np.multiply(s_u[j], s_v[i], out=tmp)
         normals[k] -= tmp
     length = np.einsum("k...,k...->...", normals, normals)
-    scale = np.einsum("k...,k...->...", s_u, s_u)
-    scale *= np.einsum("k...,k...->...", s_v, s_v)
-    bad = length <= 1e-20 * scale
+    # Degenerate where the normal is negligible against the block's largest one
+    # (a pole gives |S_u x S_v| ~ 1e-16 of it; a real surface never comes near).
+    bad = length <= 1e-20 * length.max(initial=0.0)
     np.sqrt(length, out=length)
     length[bad] = 1.0
     normals /= length
