@@ -102,4 +102,7 @@ def find_spans(knots: np.ndarray, degree: int, t: np.ndarray) -> np.ndarray:
     """
     n_control = knots.size - degree - 1
     spans = np.searchsorted(knots, t, side="right") - 1
-    return np.clip(spans, degree, n_control - 1)
+    # The last non-empty span ends at the domain's end; knots equal to the end that sit
+    # before index n_control (an unclamped vector) would otherwise give an empty span.
+    last = int(np.searchsorted(knots, knots[n_control], side="left")) - 1
+    return np.clip(spans, degree, last)

@@ -256,8 +256,12 @@ class GridEvaluator:
         factors = _separable(weights) if weights.ndim == 2 else None
         if factors is None:
             self._evaluate_homogeneous(control_points, weights, out, normals_out)
-        else:
+        elif out.flags.c_contiguous:
             self._evaluate_separable(control_points, *factors, out, normals_out)
+        else:  # the GEMMs write through reshaped views, which need a C-contiguous target
+            target = np.empty(out.shape, dtype=out.dtype)
+            self._evaluate_separable(control_points, *factors, target, normals_out)
+            np.copyto(out, target)
         return out
 
     # -- separable weights: rational bases, real GEMMs in the output dtype --------------
@@ -286,14 +290,14 @@ class GridEvaluator:
         by_u = control_points.transpose(1, 0, 2, 3)  # (n_u, n, n_v, 3)
         if not (by_u.flags.c_contiguous and by_u.dtype == dtype):
             by_u = np.ascontiguousarray(by_u, dtype=dtype)
-        if normals_out is not None:  # scratch reused by every block
+        if normals_out is not None:  # flat scratch reused by every block
             r_both = np.vstack([ru, dru])  # (2 m_u, n_u)
             rv_t, drv_t = np.ascontiguousarray(rv.T), np.ascontiguousarray(drv.T)
-            planes = np.empty((3, n_u, CHUNK, n_v), dtype=dtype)
-            s_u = np.empty((3, m_u, CHUNK, m_v), dtype=dtype)
-            s_v = np.empty_like(s_u)
-            normals = np.empty_like(s_u)
-            tmp = np.empty((m_u, CHUNK, m_v), dtype=dtype)
+            block_size = min(CHUNK, n)
+            planes_buffer = np.empty(3 * n_u * block_size * n_v, dtype=dtype)
+            grid_buffers = np.empty((3, 3 * m_u * block_size * m_v), dtype=dtype)
+            tmp_buffer = np.empty(m_u * block_size * m_v, dtype=dtype)
+            tolerance = _degenerate_tolerance(dtype)
 
         for start in range(0, n, CHUNK):  # blocks of surfaces, not single ones
             stop = min(start + CHUNK, n)
@@ -305,15 +309,19 @@ class GridEvaluator:
             np.matmul(t, k_points, out=out[start:stop].reshape(c, m_u, m_v * 3).transpose(1, 0, 2))
             if normals_out is None:
                 continue
-            # Derivatives component by component on contiguous planes (a, s, b).
-            p = planes[:, :, :c]
+            # Derivatives component by component on contiguous planes (a, s, b). Views of
+            # the flat buffers stay contiguous for a short last block, so every reshape
+            # below is a view and every GEMM writes in place.
+            p = planes_buffer[: 3 * n_u * c * n_v].reshape(3, n_u, c, n_v)
             np.copyto(p, block.transpose(3, 0, 1, 2))
-            su, sv, nrm, scratch = s_u[:, :, :c], s_v[:, :, :c], normals[:, :, :c], tmp[:, :c]
+            su, sv, nrm = (grid_buffers[i, : 3 * m_u * c * m_v].reshape(3, m_u, c, m_v)
+                           for i in range(3))
+            scratch = tmp_buffer[: m_u * c * m_v].reshape(m_u, c, m_v)
             for k in range(3):
                 both = (r_both @ p[k].reshape(n_u, c * n_v)).reshape(2 * m_u * c, n_v)
                 np.matmul(both[: m_u * c], drv_t, out=sv[k].reshape(m_u * c, m_v))
                 np.matmul(both[m_u * c:], rv_t, out=su[k].reshape(m_u * c, m_v))
-            bad = _cross_normalize(su, sv, nrm, scratch)
+            bad = _cross_normalize(su, sv, nrm, scratch, tolerance)
             for k in range(3):  # interleave x, y, z: one strided pass per component
                 np.copyto(normals_out[start:stop, ..., k], nrm[k].transpose(1, 0, 2))
             if np.any(bad):  # degenerate points (poles): resolve exactly, surface by surface
@@ -360,20 +368,34 @@ class GridEvaluator:
                 )
 
 
-def _cross_normalize(s_u, s_v, normals, tmp):
+def _degenerate_tolerance(dtype) -> float:
+    """Relative size of ``|S_u x S_v|`` below which a fast-path normal is recomputed.
+
+    ``1e-10`` as in :func:`unit_normals` for float64; at lower precision the
+    rounding noise of a vanishing derivative is larger, so the threshold grows
+    with the machine epsilon (the recomputation is exact, in float64).
+    """
+    return max(1e-10, 1e4 * float(np.finfo(dtype).eps))
+
+
+def _cross_normalize(s_u, s_v, normals, tmp, tolerance):
     """``normals = s_u x s_v / |s_u x s_v|`` on component planes; returns the degenerate mask.
 
     ``s_u``, ``s_v`` and ``normals`` are ``(3, ...)`` (x, y, z planes, so every
     operation runs on contiguous memory); ``tmp`` is scratch of shape ``(...)``.
+    A point is degenerate, as in :func:`unit_normals`, when
+    ``|s_u x s_v| <= tolerance * max(|s_u|, |s_v|) ** 2``: a derivative that
+    vanishes up to rounding (a pole) must not give a normal made of noise.
     """
     for k, (i, j) in enumerate(((1, 2), (2, 0), (0, 1))):
         np.multiply(s_u[i], s_v[j], out=normals[k])
         np.multiply(s_u[j], s_v[i], out=tmp)
         normals[k] -= tmp
     length = np.einsum("k...,k...->...", normals, normals)
-    # Degenerate where the normal is negligible against the block's largest one
-    # (a pole gives |S_u x S_v| ~ 1e-16 of it; a real surface never comes near).
-    bad = length <= 1e-20 * length.max(initial=0.0)
+    scale = np.einsum("k...,k...->...", s_u, s_u)
+    np.maximum(scale, np.einsum("k...,k...->...", s_v, s_v, out=tmp), out=scale)
+    scale *= scale
+    bad = length <= (tolerance * tolerance) * scale
     np.sqrt(length, out=length)
     length[bad] = 1.0
     normals /= length
