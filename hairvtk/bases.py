@@ -7,6 +7,7 @@ coordinates, and its surface area in field data ``area``.
 
 from __future__ import annotations
 
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -66,7 +67,9 @@ def read_mesh(source) -> pv.PolyData:
         if not path.is_file():
             raise ParamError(f"base mesh file does not exist: {str(source)!r}")
         try:
-            mesh = pv.read(path)
+            with warnings.catch_warnings():
+                warnings.simplefilter("error")  # a reader's complaint means a bad file
+                mesh = pv.read(path)
         except Exception as error:  # noqa: BLE001 - any reader failure: not a mesh
             raise ParamError(f"base is not a readable mesh file: {str(source)!r} "
                              f"({type(error).__name__})") from None

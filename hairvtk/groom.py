@@ -15,7 +15,7 @@ import numpy as np
 
 from .params import HairParams, ParamError
 from .roots import place_roots
-from .strands import StrandEvaluator, control_nets, ring_centers
+from .strands import StrandEvaluator, control_nets, ring_offsets
 
 #: Strands grown per batch: bounds the temporaries and paces the progress bar.
 BATCH = 8192
@@ -163,8 +163,9 @@ def grow(params: HairParams | None = None, *, progress: bool | None = None, **ch
     if params.density_map is not None:
         keep = keep_draws < sample_density(read_density_map(params.density_map), uv)
         roots, normals, uv, draws, cluster_ids = (a[keep] for a in (roots, normals, uv, draws, cluster_ids))
-    centers = ring_centers(roots, normals, draws, length_range=params.length_range,
+    offsets = ring_offsets(normals, draws, length_range=params.length_range,
                            rest_angle_range=params.rest_angle_range, twist=params.twist)
+    centers = roots[:, None, :] + offsets
     evaluator = StrandEvaluator(params.parts, params.samples_along, params.samples_around)
     n = len(roots)
     shape_out = (n, params.samples_along, params.samples_around, 3)
@@ -184,7 +185,7 @@ def grow(params: HairParams | None = None, *, progress: bool | None = None, **ch
     if bar is not None:
         bar.close()
     directions = normals
-    return Groom(params, shape, roots, directions, centers, cluster_ids, uv, points,
+    return Groom(params, shape, roots, directions, centers, offsets, cluster_ids, uv, points,
                  point_normals, evaluator.centerlines(centers))
 
 
@@ -200,6 +201,9 @@ class Groom:
         Unit base normals at the roots (growth directions).
     ring_centers : (n_strands, parts + 1, 3) ndarray
         Ring centres, ``ring_centers[:, 0] == roots``.
+    offsets : (n_strands, parts + 1, 3) ndarray
+        Ring centres relative to the root (``ring_centers = roots + offsets``);
+        identical within a combed cluster on the plane.
     cluster_ids : (n_strands,) int32 ndarray
     root_uv : (n_strands, 2) ndarray
         Texture coordinates of the roots on the base.
@@ -211,13 +215,14 @@ class Groom:
         The base as arrays.
     """
 
-    def __init__(self, params, shape, roots, directions, ring_centers, cluster_ids, root_uv,
-                 points, normals, spines):
+    def __init__(self, params, shape, roots, directions, ring_centers, offsets, cluster_ids,
+                 root_uv, points, normals, spines):
         self.params = params
         self.shape = shape
         self.roots = roots
         self.directions = directions
         self.ring_centers = ring_centers
+        self.offsets = offsets
         self.cluster_ids = cluster_ids
         self.root_uv = root_uv
         self.points = points

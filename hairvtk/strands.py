@@ -74,23 +74,31 @@ def ring_centers(roots, normals, draws, *, length_range, rest_angle_range, twist
            [0., 1., 0.],
            [0., 2., 0.]])
     """
+    return roots[:, None, :] + ring_offsets(normals, draws, length_range=length_range,
+                                            rest_angle_range=rest_angle_range, twist=twist)
+
+
+def ring_offsets(normals, draws, *, length_range, rest_angle_range, twist="frame"):
+    """Ring centres relative to the root, ``(n, parts + 1, 3)``; see :func:`ring_centers`.
+
+    Depends on the draws and the normals only, so strands sharing both (a
+    combed cluster on the plane) share their offsets bit for bit.
+    """
     twists = (draws - 0.5) * rest_angle_range
     steps = draws * length_range
     n, parts, _ = draws.shape
-    centers = np.empty((n, parts + 1, 3))
-    centers[:, 0] = roots
+    offsets = np.zeros((n, parts + 1, 3))
     if twist == "paper":
         grows = np.abs(normals) >= PAPER_EPSILON  # (n, 3)
-        grown = roots[:, None, :] + np.cumsum(normals[:, None, :] * steps, axis=1)
-        wander = roots[:, None, :] + twists
-        centers[:, 1:] = np.where(grows[:, None, :], grown, wander)
+        grown = np.cumsum(normals[:, None, :] * steps, axis=1)
+        offsets[:, 1:] = np.where(grows[:, None, :], grown, twists)
     else:
         t1, t2 = tangent_frames(normals)
         height = np.cumsum(steps[..., 1], axis=1)
-        centers[:, 1:] = (roots[:, None, :] + twists[..., 0, None] * t1[:, None, :]
+        offsets[:, 1:] = (twists[..., 0, None] * t1[:, None, :]
                           + height[..., None] * normals[:, None, :]
                           + twists[..., 2, None] * t2[:, None, :])
-    return centers
+    return offsets
 
 
 def centerline_tangents(centers: np.ndarray) -> np.ndarray:
