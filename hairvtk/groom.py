@@ -7,8 +7,10 @@ on first access (through :mod:`hairvtk.mesh`).
 
 from __future__ import annotations
 
+import contextlib
 import os
 import sys
+from concurrent.futures import ThreadPoolExecutor
 from functools import cached_property
 
 import numpy as np
@@ -19,6 +21,9 @@ from .strands import StrandEvaluator, control_nets, ring_offsets
 
 #: Strands grown per batch: bounds the temporaries and paces the progress bar.
 BATCH = 8192
+#: Threads that grow batches side by side (numpy and BLAS release the GIL).
+THREADS = max(1, min(4, len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity")
+                     else os.cpu_count() or 1))
 DEFAULT_SIZES = {"plane": 400.0, "sphere": 100.0, "torus": 100.0}
 
 
@@ -113,6 +118,16 @@ def sample_density(image: np.ndarray, uv: np.ndarray) -> np.ndarray:
     return image[row, col]
 
 
+@contextlib.contextmanager
+def _blas_single_thread():
+    """One BLAS thread per batch thread: the GEMMs here are small, and OpenBLAS's own
+    threads on them were erratic and up to 4x slower on these 2-core machines."""
+    from threadpoolctl import threadpool_limits
+
+    with threadpool_limits(limits=1, user_api="blas"):
+        yield
+
+
 def _progress(total, enabled):
     if not enabled:
         return None
@@ -174,14 +189,22 @@ def grow(params: HairParams | None = None, *, progress: bool | None = None, **ch
     if progress is None:
         progress = n >= 4 * BATCH and sys.stderr.isatty()
     bar = _progress(n, progress)
-    for start in range(0, n, BATCH):  # batches of thousands of strands
-        stop = min(start + BATCH, n)
+
+    def build(span):  # one batch of thousands of strands; numpy and BLAS release the GIL
+        start, stop = span
         nets = control_nets(centers[start:stop], params.thickness, rings=params.rings,
                             taper=params.taper)
         evaluator.grid.evaluate(nets.transpose(1, 0, 2, 3), evaluator.weights,
                                 out=points[start:stop], normals_out=point_normals[start:stop])
-        if bar is not None:
-            bar.update(stop - start)
+        return stop - start
+
+    workers = min(THREADS, max(1, n // 1000))
+    size = min(BATCH, -(-n // workers))
+    spans = [(start, min(start + size, n)) for start in range(0, n, size)]
+    with _blas_single_thread(), ThreadPoolExecutor(workers) as pool:
+        for done in pool.map(build, spans):
+            if bar is not None:
+                bar.update(done)
     if bar is not None:
         bar.close()
     directions = normals
