@@ -1,0 +1,483 @@
+"""The ``hairvtk`` command line: ``render``, ``show``, ``export``, ``stats``, ``figures``.
+
+Every :class:`~hairvtk.params.HairParams` field is an option of the groom
+commands, generated from the dataclass (``strands_per_cluster`` is
+``--strands-per-cluster``) with the help text of its docstring. Options given
+override the ``--preset`` (by default ``fig13``, the paper's Figure 13).
+
+Bad input never gives a traceback: one line on stderr naming the option and
+the value, exit status 2, and no output file (parameters, output paths and
+the memory estimate are checked before any work; every file is written
+atomically). Ctrl-C exits with status 130 and leaves no partial file.
+
+Examples
+--------
+>>> main(["stats", "--preset", "none", "--clusters", "2", "--strands-per-cluster", "3",
+...       "--parts", "2", "--json"])  # doctest: +ELLIPSIS
+{
+  "base": "plane",
+...
+0
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+import os
+import re
+import sys
+import typing
+
+from .params import BASES, RINGS, ROOTS, STYLES, TWISTS, HairParams, ParamError
+
+PROG = "hairvtk"
+DEFAULT_PRESET = "fig13"
+CHOICES = {"style": STYLES, "twist": TWISTS, "rings": RINGS, "roots": ROOTS}
+METAVARS = {"base": "{" + ",".join(BASES) + ",FILE}", "density_map": "IMAGE", "max_memory": "BYTES",
+            "seed": "N"}
+LODS = ("full", "auto", "lines")
+COLOR_BY = ("strand_id", "cluster_id", "s")
+WINDOW_LIMITS = (16, 8192)
+DEFAULT_WINDOW = (1024, 768)
+_UNITS = {"": 1, "k": 2**10, "m": 2**20, "g": 2**30, "t": 2**40}
+
+
+class CommandError(Exception):
+    """Bad command-line input: printed as one line, exit status 2."""
+
+
+def option_name(field: str) -> str:
+    """``strands_per_cluster`` -> ``--strands-per-cluster``."""
+    return "--" + field.replace("_", "-")
+
+
+FIELDS = [f.name for f in dataclasses.fields(HairParams)]
+_FIELD_PATTERN = re.compile(r"\b(" + "|".join(sorted((f for f in FIELDS if "_" in f), key=len,
+                                                      reverse=True)) + r")\b")
+
+
+def option_message(message: str) -> str:
+    """A :class:`ParamError` message in the command line's words (``parts`` -> ``--parts``)."""
+    head, sep, rest = message.partition(" ")
+    if head in FIELDS:
+        message = option_name(head) + sep + rest
+    return _FIELD_PATTERN.sub(lambda m: option_name(m.group(1)), message)
+
+
+# ---------------------------------------------------------------- HairParams as options
+
+
+def _field_docs() -> dict:
+    """``{field: (type text, description)}`` from HairParams' numpydoc ``Parameters``."""
+    doc = HairParams.__doc__ or ""
+    section = doc.split("----------", 1)[-1]
+    docs, names, lines = {}, [], []
+
+    def flush():
+        for name in names:
+            docs[name] = " ".join(lines)
+
+    for line in section.splitlines():
+        stripped = line.strip()
+        if not stripped:
+            continue
+        indent = len(line) - len(line.lstrip())
+        if indent <= 4 and " : " in stripped:
+            flush()
+            head, _ = stripped.split(" : ", 1)
+            names, lines = [n.strip() for n in head.split(",")], []
+        elif names:
+            lines.append(stripped)
+    flush()
+    return docs
+
+
+def _kind(field) -> str:
+    hints = typing.get_type_hints(HairParams)
+    hint = hints[field.name]
+    args = set(typing.get_args(hint)) - {type(None)}
+    base = args.pop() if args else hint
+    return {int: "int", float: "float"}.get(base, "str")
+
+
+def _optional(field) -> bool:
+    return type(None) in typing.get_args(typing.get_type_hints(HairParams)[field.name])
+
+
+def add_param_options(parser: argparse.ArgumentParser) -> None:
+    """One option per HairParams field, plus ``--preset``."""
+    group = parser.add_argument_group(
+        "hair parameters",
+        f"The groom, in the paper's words. Options given override the preset's values "
+        f"(--preset, default {DEFAULT_PRESET}: the paper's Figure 13).")
+    group.add_argument("--preset", default=DEFAULT_PRESET, metavar="NAME|FILE.json",
+                       help="start from a bundled preset (fig11 ... fig16), a preset JSON file, "
+                            "or 'none' for HairParams' defaults (default: %(default)s)")
+    docs = _field_docs()
+    for field in dataclasses.fields(HairParams):
+        kind = _kind(field)
+        description = docs.get(field.name, "")
+        default = field.default
+        text = f"{description} [default without a preset: {default!r}]"
+        if _optional(field):
+            text += "; 'none' unsets it"
+        if field.name == "max_memory":
+            text += "; suffixes K, M, G, T (powers of 1024), e.g. 8G"
+        if field.name in CHOICES:
+            metavar = "{" + ",".join(CHOICES[field.name]) + "}"
+        else:
+            metavar = METAVARS.get(field.name, {"int": "N", "float": "X"}.get(kind, "TEXT"))
+        group.add_argument(option_name(field.name), dest=field.name, default=argparse.SUPPRESS,
+                           metavar=metavar, help=text.replace("%", "%%"))
+
+
+def _parse_int(text: str, option: str) -> int:
+    try:
+        return int(text.strip(), 10)
+    except ValueError:
+        pass
+    try:  # "1e3" is an integer written as a float
+        value = float(text)
+    except ValueError:
+        value = None
+    if value is not None and value.is_integer():
+        return int(value)
+    raise CommandError(f"{option} must be an integer, got {text!r}")
+
+
+def _parse_float(text: str, option: str) -> float:
+    try:
+        return float(text)
+    except ValueError:
+        raise CommandError(f"{option} must be a number, got {text!r}") from None
+
+
+def _parse_bytes(text: str, option: str) -> float:
+    match = re.fullmatch(r"\s*([-+0-9.eEinfatyINFATY]+)\s*([kKmMgGtT]?)(?:i?[bB])?\s*", text)
+    if match is None:
+        raise CommandError(f"{option} must be a number of bytes (e.g. 8G, 512M), got {text!r}")
+    return _parse_float(match.group(1), option) * _UNITS[match.group(2).lower()]
+
+
+def param_changes(namespace) -> dict:
+    """The HairParams fields given on the command line, converted from text."""
+    changes = {}
+    for field in dataclasses.fields(HairParams):
+        if not hasattr(namespace, field.name):
+            continue
+        text = getattr(namespace, field.name)
+        option = option_name(field.name)
+        if _optional(field) and text.strip().lower() == "none":
+            changes[field.name] = None
+        elif field.name == "max_memory":
+            changes[field.name] = _parse_bytes(text, option)
+        elif _kind(field) == "int":
+            changes[field.name] = _parse_int(text, option)
+        elif _kind(field) == "float":
+            changes[field.name] = _parse_float(text, option)
+        else:
+            changes[field.name] = text
+    return changes
+
+
+def build_params(namespace) -> HairParams:
+    """HairParams from ``--preset`` and the field options; errors name the option."""
+    changes = param_changes(namespace)
+    preset = namespace.preset
+    if preset.strip().lower() == "none":
+        start = HairParams()
+    else:
+        from .presets import load_preset
+
+        try:
+            start = load_preset(preset)
+        except ParamError as error:
+            text = str(error)
+            where = "--preset" if repr(preset) in text or preset in text else f"--preset {preset!r}"
+            raise CommandError(f"{where}: {text}") from None
+    try:
+        return start.replace(**changes)
+    except ParamError as error:
+        raise CommandError(option_message(str(error))) from None
+
+
+def check_memory(params: HairParams) -> int:
+    """The memory guard, before any work, with the options to change in the message."""
+    from .groom import available_memory, estimate_bytes
+
+    need = estimate_bytes(params)
+    limit = params.max_memory if params.max_memory is not None else available_memory() / 2
+    if need > limit:
+        raise CommandError(
+            f"--clusters {params.clusters} x --strands-per-cluster {params.strands_per_cluster} = "
+            f"{params.n_strands} strands of {params.samples_along}x{params.samples_around} samples "
+            f"need about {_gib(need)}, over the memory limit of {_gib(limit)}"
+            f"{' (half the available memory)' if params.max_memory is None else ''}; "
+            f"ask for fewer strands or samples, or raise the limit with --max-memory BYTES "
+            f"(e.g. --max-memory {max(1, int(need / 2**30) + 1)}G)")
+    return need
+
+
+def _gib(n_bytes: float) -> str:
+    return f"{n_bytes / 2**30:.3g} GiB"
+
+
+def window_size(values) -> tuple[int, int]:
+    """``--window-size W H`` as two integers within :data:`WINDOW_LIMITS`."""
+    if values is None:
+        return DEFAULT_WINDOW
+    low, high = WINDOW_LIMITS
+    text = " ".join(values)
+    try:
+        size = tuple(int(v, 10) for v in values)
+    except ValueError:
+        size = None
+    if size is None or len(size) != 2 or not all(low <= v <= high for v in size):
+        raise CommandError(f"--window-size must be two integers W H between {low} and {high}, "
+                           f"got {text!r}")
+    return size
+
+
+def output_path(path: str, suffixes, option: str = "--output"):
+    """Check an output path before any work (suffix, existing writable folder)."""
+    from .io import OutputError, check_output_path
+
+    try:
+        return check_output_path(path, suffixes=suffixes, name=option)
+    except OutputError as error:
+        raise CommandError(str(error)) from None
+
+
+# ---------------------------------------------------------------- the parser
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse with one-line errors raised as :class:`CommandError`."""
+
+    def error(self, message):
+        raise CommandError(f"{message} (see '{self.prog} --help')")
+
+
+def _formatter(prog):
+    return argparse.HelpFormatter(prog, max_help_position=34, width=100)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The ``hairvtk`` argument parser."""
+    from . import __version__
+
+    parser = _Parser(prog=PROG, formatter_class=_formatter,
+                     description="Hair and fur as twisted NURBS cylinders (Sokol, 'Modeling Hair "
+                                 "and Fur with NURBS'), on VTK and pyvista.",
+                     epilog="Run 'hairvtk COMMAND --help' for a command's options. Quick start: "
+                            "hairvtk render --preset fig13 -o fig13.png")
+    parser.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
+    commands = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+
+    def command(name, help_text, description):
+        return commands.add_parser(name, help=help_text, description=description,
+                                   formatter_class=_formatter)
+
+    render = command("render", "render a groom to a PNG file (off-screen)",
+                     "Grow a groom and render it off-screen to a PNG file, with the parameters "
+                     "in the PNG's text metadata (hairvtk:params).")
+    render.add_argument("-o", "--output", required=True, metavar="FILE.png",
+                        help="the PNG file to write")
+    _add_window(render)
+    render.add_argument("--lod", default="full", choices=LODS,
+                        help="level of detail: full strand surfaces, lines (centrelines), or auto "
+                             "(lines when the surfaces would be too many triangles) "
+                             "(default: %(default)s)")
+    render.add_argument("--color-by", choices=COLOR_BY, default=None,
+                        help="colour the hair by a point array instead of a hair colour")
+    render.add_argument("--wireframe", action="store_true",
+                        help="draw the strands as wireframe (the paper's Figure 2a)")
+    render.add_argument("--no-base", action="store_true", help="do not draw the base surface")
+    add_param_options(render)
+
+    show = command("show", "open the interactive window (the paper's Figure 17)",
+                   "Open the interactive window: sliders for the rest angle range, parts, length "
+                   "range, strands per cluster and clusters; toggles for messy/combed and "
+                   "wireframe/smooth. Needs a display.")
+    show.add_argument("--screenshot", metavar="FILE.png", default=None,
+                      help="render the window once with its widgets, save it to FILE.png and exit")
+    _add_window(show)
+    add_param_options(show)
+
+    export = command("export", "write a groom to a mesh file (.vtp .vtk .ply .obj .stl .gltf .hair)",
+                     "Grow a groom and write it to a mesh file; the format follows the suffix: "
+                     ".vtp (every point array and the parameters kept), .vtk, .ply, .obj, .stl, "
+                     ".gltf, or .hair (Cem Yuksel's HAIR format: the strands' centrelines).")
+    export.add_argument("-o", "--output", required=True, metavar="FILE",
+                        help="the file to write (.vtp, .vtk, .ply, .obj, .stl, .gltf or .hair)")
+    export.add_argument("--centerlines", action="store_true",
+                        help="write the strands' centre curves as polylines instead of their "
+                             "surfaces (.vtp, .vtk, .obj, .gltf)")
+    add_param_options(export)
+
+    stats = command("stats", "print density and twist statistics of a groom",
+                    "Grow a groom and print its density and twist statistics as a table, or as "
+                    "JSON with --json.")
+    stats.add_argument("--json", action="store_true", help="print JSON instead of a table")
+    add_param_options(stats)
+
+    figures = command("figures", "regenerate the paper's figures into a folder",
+                      "Regenerate the paper's figures (fig01 ... fig16, and fig17 when a display "
+                      "is available) with a manifest.json of their captions, parameters, seeds "
+                      "and times. Figures whose inputs have not changed are skipped.")
+    figures.add_argument("--outdir", required=True, metavar="DIR",
+                         help="folder for the PNG files and manifest.json (made if missing)")
+    figures.add_argument("--force", action="store_true", help="redo figures that are up to date")
+    figures.add_argument("--only", nargs="+", metavar="NAME", default=None,
+                         help="only these figures (e.g. --only fig01 fig13)")
+    _add_window(figures)
+    return parser
+
+
+def _add_window(parser):
+    parser.add_argument("--window-size", nargs=2, metavar=("W", "H"), default=None,
+                        help=f"image size in pixels (default: {DEFAULT_WINDOW[0]} "
+                             f"{DEFAULT_WINDOW[1]})")
+
+
+# ---------------------------------------------------------------- the commands
+
+
+def _grow(params):
+    from .groom import grow
+
+    return grow(params)
+
+
+def run_render(args) -> int:
+    params = build_params(args)
+    output = output_path(args.output, {".png"})
+    size = window_size(args.window_size)
+    check_memory(params)
+    groom = _grow(params)
+    from .view import render
+
+    render(groom, output, window_size=size, color_by=args.color_by, wireframe=args.wireframe,
+           show_base=not args.no_base, lod=args.lod)
+    print(f"wrote {output} ({size[0]}x{size[1]}, {groom.n_strands} strands)")
+    return 0
+
+
+def run_show(args) -> int:
+    params = build_params(args)
+    screenshot = output_path(args.screenshot, {".png"}, "--screenshot") if args.screenshot else None
+    size = window_size(args.window_size)
+    if not os.environ.get("DISPLAY") and not os.environ.get("WAYLAND_DISPLAY"):
+        raise CommandError("show needs a display and DISPLAY is not set; render off-screen "
+                           "with 'hairvtk render -o FILE.png'")
+    check_memory(params)
+    from .view import show
+
+    status = show(params, screenshot=screenshot, window_size=size)
+    return int(status or 0)
+
+
+def run_export(args) -> int:
+    from .io import EXPORT_SUFFIXES, export
+
+    params = build_params(args)
+    output = output_path(args.output, set(EXPORT_SUFFIXES))
+    if args.centerlines and output.suffix.lower() in (".stl", ".ply"):
+        raise CommandError(f"--centerlines cannot be written to {output.suffix} (it drops lines), "
+                           f"got --output {str(output)!r}")
+    check_memory(params)
+    groom = _grow(params)
+    export(groom, output, centerlines=args.centerlines)
+    print(f"wrote {output} ({groom.n_strands} strands, {output.stat().st_size} bytes)")
+    return 0
+
+
+def run_stats(args) -> int:
+    params = build_params(args)
+    check_memory(params)
+    groom = _grow(params)
+    from .stats import format_summary, summarize
+
+    summary = summarize(groom)
+    if args.json:
+        print(json.dumps(summary, indent=2))
+    else:
+        print(format_summary(summary))
+    return 0
+
+
+def run_figures(args) -> int:
+    from pathlib import Path
+
+    from .figures import FIGURES, make_figures
+
+    size = window_size(args.window_size)
+    if args.only:
+        unknown = [name for name in args.only if name not in FIGURES]
+        if unknown:
+            raise CommandError(f"--only must name figures among {', '.join(FIGURES)}, "
+                               f"got {unknown[0]!r}")
+    outdir = Path(args.outdir)
+    if outdir.exists() and not outdir.is_dir():
+        raise CommandError(f"--outdir is not a folder: {str(outdir)!r}")
+    try:
+        outdir.mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        raise CommandError(f"--outdir cannot be made: {str(outdir)!r} "
+                           f"({error.strerror or error})") from None
+    if not os.access(outdir, os.W_OK):
+        raise CommandError(f"--outdir is not writable: {str(outdir)!r}")
+    manifest = make_figures(outdir, force=args.force, only=args.only, window_size=size)
+    counts = {}
+    for entry in manifest["figures"].values():
+        if args.only is None or entry["name"] in args.only:
+            counts[entry["status"]] = counts.get(entry["status"], 0) + 1
+    done = ", ".join(f"{n} {status}" for status, n in sorted(counts.items()))
+    print(f"figures in {outdir}: {done}")
+    return 0
+
+
+RUNNERS = {"render": run_render, "show": run_show, "export": run_export, "stats": run_stats,
+           "figures": run_figures}
+
+
+def main(argv=None) -> int:
+    """Run the command line; returns the exit status.
+
+    0 on success, 2 on bad input (one line on stderr), 1 when a file cannot
+    be written, 130 on Ctrl-C.
+    """
+    from .io import HairFormatError
+
+    parser = build_parser()
+    try:
+        try:
+            args = parser.parse_args(argv)
+        except SystemExit as done:  # --help, --version
+            return int(done.code or 0)
+        if args.command is None:
+            raise CommandError(f"a command is required: {', '.join(RUNNERS)} "
+                               f"(see '{PROG} --help')")
+        return RUNNERS[args.command](args)
+    except CommandError as error:
+        return _fail(str(error), 2)
+    except (ParamError, HairFormatError) as error:  # raised while growing (base mesh, density map)
+        return _fail(option_message(str(error)), 2)
+    except KeyboardInterrupt:
+        print(f"{PROG}: interrupted", file=sys.stderr)
+        return 130
+    except OSError as error:
+        where = f" {error.filename!r}" if getattr(error, "filename", None) else ""
+        return _fail(f"cannot write{where}: {error.strerror or error}", 1)
+
+
+def _fail(message: str, status: int) -> int:
+    message = " ".join(message.split())  # one line
+    print(f"{PROG}: error: {message}", file=sys.stderr)
+    return status
+
+
+if __name__ == "__main__":
+    sys.exit(main())
