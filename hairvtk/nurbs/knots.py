@@ -65,10 +65,12 @@ def validate_knots(knots, degree: int, n_control: int, name: str = "knots") -> n
         )
     if not knots[n_control] > knots[degree]:
         raise ValueError(f"{name} has an empty domain [{knots[degree]}, {knots[n_control]}]")
-    _, counts = np.unique(knots, return_counts=True)
+    values, counts = np.unique(knots, return_counts=True)
     if counts.max() > degree + 1:
+        worst = int(np.argmax(counts))
         raise ValueError(
-            f"{name} repeats a knot {counts.max()} times, more than degree + 1 = {degree + 1}"
+            f"{name} repeats the knot {values[worst]} {counts[worst]} times, "
+            f"more than degree + 1 = {degree + 1}"
         )
     return knots
 

@@ -223,7 +223,8 @@ class GridEvaluator:
     """
 
     def __init__(self, knots_u, knots_v, degree_u, degree_v, u, v, *, n_u: int, n_v: int):
-        self.n_u, self.n_v = n_u, n_v
+        self.n_u = n_u = check_int(n_u, "n_u", minimum=2)
+        self.n_v = n_v = check_int(n_v, "n_v", minimum=2)
         self.degree_u = check_degree(degree_u, n_u, "degree_u")
         self.degree_v = check_degree(degree_v, n_v, "degree_v")
         self.knots_u = validate_knots(knots_u, self.degree_u, n_u, "knots_u")
@@ -251,8 +252,54 @@ class GridEvaluator:
         """Fill ``out`` (and ``normals_out`` if given), each ``(n, len(u), len(v), 3)``.
 
         ``control_points`` may be a transposed view of an ``(n_u, n, n_v, 3)``
-        buffer: the fast path then reads it without a copy.
+        buffer: the fast path then reads it without a copy. Only shapes are
+        checked here (this is the strands' hot path); values are the caller's
+        responsibility, as in :func:`evaluate_surfaces`, which checks them.
+
+        Parameters
+        ----------
+        control_points : (n, n_u, n_v, 3) ndarray
+            Euclidean control nets.
+        weights : (n_u, n_v) or (n, n_u, n_v) ndarray
+            Positive weights, shared or per surface.
+        out : (n, len(u), len(v), 3) float ndarray
+            Points, written in place.
+        normals_out : (n, len(u), len(v), 3) float ndarray, optional
+            Unit normals ``S_u x S_v``, written in place.
+
+        Returns
+        -------
+        out : (n, len(u), len(v), 3) ndarray
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> from hairvtk.nurbs import circle, clamped_uniform_knots
+        >>> grid = GridEvaluator(clamped_uniform_knots(2, 1), circle().knots, 1, 2,
+        ...                      [0.0, 1.0], [0.0, 0.25, 0.5], n_u=2, n_v=9)
+        >>> nets = np.stack([circle().control_points, circle().control_points + [0, 0, 1]])
+        >>> weights = np.tile(circle().weights, (2, 1))
+        >>> out, normals = np.empty((1, 2, 3, 3)), np.empty((1, 2, 3, 3))
+        >>> np.round(grid.evaluate(nets[None], weights, out=out, normals_out=normals)[0, 1], 12)
+        array([[ 1.,  0.,  1.],
+               [ 0.,  1.,  1.],
+               [-1.,  0.,  1.]])
+        >>> np.round(normals[0, 0], 12) + 0.0  # the tube's normals S_u x S_v point inward
+        array([[-1.,  0.,  0.],
+               [ 0., -1.,  0.],
+               [ 1.,  0.,  0.]])
         """
+        n = control_points.shape[0] if np.ndim(control_points) == 4 else -1
+        if n < 0 or control_points.shape[1:] != (self.n_u, self.n_v, 3):
+            raise ValueError(f"control_points must have shape (n, {self.n_u}, {self.n_v}, 3), "
+                             f"got {np.shape(control_points)}")
+        if np.shape(weights) not in ((self.n_u, self.n_v), (n, self.n_u, self.n_v)):
+            raise ValueError(f"weights must have shape ({self.n_u}, {self.n_v}) or "
+                             f"({n}, {self.n_u}, {self.n_v}), got {np.shape(weights)}")
+        shape = (n, *self.shape, 3)
+        for name, array in (("out", out), ("normals_out", normals_out)):
+            if array is not None and np.shape(array) != shape:
+                raise ValueError(f"{name} must have shape {shape}, got {np.shape(array)}")
         factors = _separable(weights) if weights.ndim == 2 else None
         if factors is None:
             self._evaluate_homogeneous(control_points, weights, out, normals_out)
@@ -463,7 +510,7 @@ def evaluate_surfaces(control_points, weights, knots_u, knots_v, degree_u, degre
     n_surfaces, n_u, n_v, _ = control_points.shape
     if n_u < 2 or n_v < 2:
         raise ValueError(f"control_points must be at least 2 x 2 per surface, got {n_u} x {n_v}")
-    weights = np.asarray(weights, dtype=float)
+    weights = check_array(weights, "weights")
     if weights.ndim == 3:
         weights = check_weights(weights, (n_surfaces, n_u, n_v))
     else:
@@ -476,7 +523,21 @@ def evaluate_surfaces(control_points, weights, knots_u, knots_v, degree_u, degre
     return (out, normals_out) if normals else out
 
 
+def _float_dtype(dtype, name="dtype") -> np.dtype:
+    """``dtype`` as a numpy floating dtype, or raise naming ``name``."""
+    try:
+        result = np.dtype(dtype)
+    except TypeError:
+        raise TypeError(f"{name} must be a float dtype, got {dtype!r}") from None
+    if result.kind != "f":
+        raise TypeError(f"{name} must be a float dtype, got {result}")
+    return result
+
+
 def _output(out, shape, dtype, name):
+    """A new array of ``shape`` and ``dtype`` (float64 by default), or ``out`` checked."""
+    if dtype is not None:
+        dtype = _float_dtype(dtype)
     if out is None:
         return np.empty(shape, dtype=np.float64 if dtype is None else dtype)
     if not isinstance(out, np.ndarray):
@@ -485,4 +546,8 @@ def _output(out, shape, dtype, name):
         raise ValueError(f"{name} must have shape {shape}, got {out.shape}")
     if out.dtype.kind != "f":
         raise TypeError(f"{name} must have a float dtype, got {out.dtype}")
+    if dtype is not None and dtype != out.dtype:
+        raise ValueError(f"dtype must match {name}.dtype = {out.dtype}, got {dtype}")
+    if not out.flags.writeable:
+        raise ValueError(f"{name} must be writeable, got a read-only array of shape {out.shape}")
     return out
