@@ -106,6 +106,7 @@ def _named_temp(path: Path, suffix: str = "") -> Path:
     fd, tmp_name = tempfile.mkstemp(prefix=f".{path.name}.{os.getpid()}.", suffix=".tmp" + suffix,
                                     dir=_folder(path))
     os.close(fd)
+    os.chmod(tmp_name, 0o666 & ~_umask())  # mkstemp makes 0600; give the file ordinary permissions
     return Path(tmp_name)
 
 
@@ -615,7 +616,7 @@ def read_hair_arrays(path) -> tuple[dict, dict]:
     for key in ("points", "thickness", "transparency", "color"):
         array = arrays[key]
         if array is not None and not np.all(np.isfinite(array)):
-            index = int(np.flatnonzero(~np.isfinite(array.reshape(len(array), -1)).any(axis=1))[0])
+            index = int(np.flatnonzero((~np.isfinite(array.reshape(len(array), -1))).any(axis=1))[0])
             raise bad(f"{key} of point {index} is not finite ({array[index]})")
     if arrays["thickness"] is not None and (arrays["thickness"] < 0).any():
         index = int(np.flatnonzero(arrays["thickness"] < 0)[0])
@@ -627,6 +628,6 @@ def read_hair_arrays(path) -> tuple[dict, dict]:
         "n_hairs": n_hairs, "n_points": n_points, "flags": flags,
         "default_segments": default_segments, "default_thickness": default_thickness,
         "default_transparency": default_transparency, "default_color": (r, g, b),
-        "info": info.split(b"\0", 1)[0].decode("ascii", "replace"),
+        "info": info.split(b"\0", 1)[0].decode("ascii", "backslashreplace"),
     }
     return arrays, header

@@ -1,0 +1,283 @@
+"""Atomic writes, PNG metadata, mesh export, and reproducible files across processes."""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+import pyvista as pv
+
+from hairvtk import HairParams, grow
+from hairvtk.io import (EXPORT_SUFFIXES, OutputError, atomic_path, check_output_path, export,
+                        read_hair, read_png_metadata, remove_stale_temporaries, save_png,
+                        write_bytes_atomic, write_text_atomic)
+
+HAIRVTK = Path(sys.executable).with_name("hairvtk")
+SMALL = dict(clusters=4, strands_per_cluster=5, parts=4)
+
+
+@pytest.fixture(scope="module")
+def groom():
+    return grow(HairParams(base="sphere", seed=3, **SMALL))
+
+
+def names(folder):
+    return sorted(p.name for p in Path(folder).iterdir())
+
+
+# ---------------------------------------------------------------- atomic writes
+
+
+def test_write_bytes_atomic_replaces_and_leaves_nothing_else(tmp_path):
+    target = tmp_path / "a.bin"
+    write_bytes_atomic(target, b"old")
+    write_bytes_atomic(target, b"new content")
+    assert target.read_bytes() == b"new content"
+    assert names(tmp_path) == ["a.bin"]
+    assert write_text_atomic(tmp_path / "t.txt", "héllo").read_text(encoding="utf-8") == "héllo"
+
+
+def test_written_files_have_ordinary_permissions(tmp_path):
+    mask = os.umask(0o022)
+    try:
+        write_bytes_atomic(tmp_path / "a.bin", b"x")
+        with atomic_path(tmp_path / "b.txt") as tmp:
+            tmp.write_text("y")
+    finally:
+        os.umask(mask)
+    assert (tmp_path / "a.bin").stat().st_mode & 0o777 == 0o644
+    assert (tmp_path / "b.txt").stat().st_mode & 0o777 == 0o644
+
+
+def test_atomic_path_keeps_old_file_on_error(tmp_path):
+    target = tmp_path / "keep.txt"
+    target.write_text("old")
+    with pytest.raises(RuntimeError, match="boom"):
+        with atomic_path(target) as tmp:
+            tmp.write_text("half")
+            assert tmp.suffix == ".txt" and tmp.parent == tmp_path
+            raise RuntimeError("boom")
+    assert target.read_text() == "old"
+    assert names(tmp_path) == ["keep.txt"]
+
+
+def test_failed_png_leaves_nothing(tmp_path):
+    with pytest.raises(ValueError, match="uint8"):
+        save_png(tmp_path / "x.png", np.zeros((4, 4, 3), dtype=float))
+    assert names(tmp_path) == []
+
+
+def test_png_metadata_round_trip(tmp_path):
+    image = np.random.default_rng(0).integers(0, 255, (12, 20, 3), dtype=np.uint8)
+    params = HairParams(**SMALL)
+    path = save_png(tmp_path / "i.png", image, metadata={"hairvtk:params": params.to_json()})
+    assert HairParams.from_json(read_png_metadata(path)["hairvtk:params"]) == params
+    from PIL import Image
+
+    with Image.open(path) as read:
+        np.testing.assert_array_equal(np.asarray(read), image)
+
+
+def test_stale_temporaries_of_dead_processes_are_removed(tmp_path):
+    dead = subprocess.Popen([sys.executable, "-c", "pass"])
+    dead.wait()
+    stale = tmp_path / f".x.png.{dead.pid}.abcd1234.tmp.png"
+    live = tmp_path / f".x.png.{os.getppid()}.abcd1234.tmp.png"
+    unrelated = tmp_path / ".x.png.notapid.tmp"
+    for path in (stale, live, unrelated):
+        path.write_bytes(b"partial")
+    write_bytes_atomic(tmp_path / "other.bin", b"data")  # any atomic write sweeps the folder
+    assert not stale.exists()
+    assert live.exists() and unrelated.exists()
+    assert remove_stale_temporaries(tmp_path) == []
+
+
+# ---------------------------------------------------------------- output paths
+
+
+@pytest.mark.parametrize("path, match", [
+    ("out.txt", "must end in one of"),
+    ("missing/out.vtp", "folder does not exist"),
+    ("", "must be a file path"),
+])
+def test_check_output_path(tmp_path, monkeypatch, path, match):
+    monkeypatch.chdir(tmp_path)
+    with pytest.raises(OutputError, match=match):
+        check_output_path(path, suffixes=set(EXPORT_SUFFIXES))
+
+
+def test_check_output_path_folder_and_unwritable(tmp_path):
+    (tmp_path / "d.vtp").mkdir()
+    with pytest.raises(OutputError, match="is a folder"):
+        check_output_path(tmp_path / "d.vtp", suffixes={".vtp"})
+    locked = tmp_path / "locked"
+    locked.mkdir()
+    locked.chmod(0o500)
+    try:
+        if os.access(locked, os.W_OK):
+            pytest.skip("running as a user that can write anywhere")
+        with pytest.raises(OutputError, match="not writable"):
+            check_output_path(locked / "x.vtp", suffixes={".vtp"})
+    finally:
+        locked.chmod(0o700)
+
+
+# ---------------------------------------------------------------- export
+
+
+def read_mesh(path):
+    mesh = read_hair(path) if path.suffix == ".hair" else pv.read(path)
+    return mesh.combine() if isinstance(mesh, pv.MultiBlock) else mesh
+
+
+@pytest.mark.parametrize("suffix", EXPORT_SUFFIXES)
+def test_export_every_format_reads_back(tmp_path, groom, suffix):
+    path = export(groom, tmp_path / f"hair{suffix}")
+    assert names(tmp_path) == [path.name]
+    mesh = read_mesh(path)
+    n, m_u, m_v, _ = groom.points.shape
+    quads = n * (m_u - 1) * (m_v - 1)
+    if suffix == ".hair":
+        assert (mesh.n_points, mesh.n_lines) == (n * m_u, n)
+    elif suffix == ".stl":  # triangles, points merged by the reader
+        assert mesh.n_cells == 2 * quads
+    else:
+        assert mesh.n_points == n * m_u * m_v
+        assert mesh.n_cells in (quads, 2 * quads)  # glTF holds triangles
+    bounds = np.array(mesh.bounds).reshape(3, 2)
+    want = np.stack([groom.points.reshape(-1, 3).min(0), groom.points.reshape(-1, 3).max(0)], 1)
+    if suffix == ".hair":
+        want = np.stack([groom.spines.reshape(-1, 3).min(0), groom.spines.reshape(-1, 3).max(0)], 1)
+    np.testing.assert_allclose(bounds, want, rtol=1e-5, atol=1e-3)
+
+
+def test_vtp_keeps_point_data_and_params(tmp_path, groom):
+    mesh = pv.read(export(groom, tmp_path / "hair.vtp"))
+    for name in ("Normals", "TCoords", "strand_id", "cluster_id", "s"):
+        np.testing.assert_array_equal(mesh.point_data[name], groom.surface.point_data[name])
+    np.testing.assert_array_equal(mesh.points, groom.points.reshape(-1, 3))
+    assert HairParams.from_json(mesh.field_data["params"][0]) == groom.params
+    assert set(np.unique(mesh.point_data["cluster_id"])) == set(range(4))
+
+
+@pytest.mark.parametrize("suffix", [".vtp", ".vtk", ".obj"])
+def test_export_centerlines_as_polylines(tmp_path, groom, suffix):
+    mesh = pv.read(export(groom, tmp_path / f"lines{suffix}", centerlines=True))
+    assert mesh.n_lines == groom.n_strands
+    np.testing.assert_allclose(mesh.points, groom.spines.reshape(-1, 3), rtol=1e-5, atol=1e-4)
+
+
+@pytest.mark.parametrize("suffix", [".stl", ".ply"])
+def test_centerlines_refused_where_lines_are_dropped(tmp_path, groom, suffix):
+    with pytest.raises(OutputError, match="cannot hold centerlines"):
+        export(groom, tmp_path / f"lines{suffix}", centerlines=True)
+    assert names(tmp_path) == []
+
+
+def test_export_refuses_unknown_suffix(tmp_path, groom):
+    with pytest.raises(OutputError, match="must end in one of"):
+        export(groom, tmp_path / "hair.fbx")
+    assert names(tmp_path) == []
+
+
+def run_export(folder, *args):
+    return subprocess.run([str(HAIRVTK), "export", "--preset", "none", *args], cwd=folder,
+                          capture_output=True, text=True, timeout=120)
+
+
+def test_same_params_same_bytes_across_processes(tmp_path):
+    small = ["--clusters", "3", "--strands-per-cluster", "4", "--parts", "5", "--base", "torus"]
+    for run in ("a", "b", "c"):
+        (tmp_path / run).mkdir()
+        seed = "9" if run != "c" else "10"
+        for name in ("hair.vtp", "hair.hair"):
+            result = run_export(tmp_path / run, *small, "--seed", seed, "-o", name)
+            assert result.returncode == 0, result.stderr
+    for name in ("hair.vtp", "hair.hair"):
+        a, b, c = ((tmp_path / run / name).read_bytes() for run in "abc")
+        assert a == b
+        assert a != c  # the seed does change the geometry
+
+
+# ---------------------------------------------------------------- kill -9
+
+
+def _unnamed_temp_open(pid, folder):
+    """True once process ``pid`` holds an unnamed (O_TMPFILE) file in ``folder``."""
+    try:
+        fds = os.listdir(f"/proc/{pid}/fd")
+    except OSError:
+        return False
+    for fd in fds:
+        try:
+            target = os.readlink(f"/proc/{pid}/fd/{fd}")
+        except OSError:
+            continue
+        if target.startswith(str(folder) + "/#") and target.endswith("(deleted)"):
+            return True
+    return False
+
+
+def _kill_when(process, ready, timeout=60.0):
+    start = time.monotonic()
+    while time.monotonic() - start < timeout:
+        if process.poll() is not None:
+            return False
+        if ready():
+            process.send_signal(signal.SIGKILL)
+            process.wait()
+            return True
+        time.sleep(0.0005)
+    process.kill()
+    raise AssertionError("the export never started writing")
+
+
+LARGE = ["--clusters", "40", "--strands-per-cluster", "50", "--parts", "10"]
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="watches /proc")
+@pytest.mark.parametrize("old", [b"the old file", None])
+def test_kill_9_during_vtp_export_leaves_old_file_or_nothing(tmp_path, old):
+    out = tmp_path / "out"
+    out.mkdir()
+    target = out / "hair.vtp"
+    if old is not None:
+        target.write_bytes(old)
+    process = subprocess.Popen([str(HAIRVTK), "export", "--preset", "none", *LARGE, "-o",
+                                str(target)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    assert _kill_when(process, lambda: _unnamed_temp_open(process.pid, out)), \
+        "the export finished before it could be killed"
+    assert process.returncode == -signal.SIGKILL
+    if old is None:
+        assert names(out) == []
+    else:
+        assert names(out) == ["hair.vtp"] and target.read_bytes() == old
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="watches /proc")
+def test_kill_9_during_named_temporary_write_then_swept(tmp_path):
+    """PLY goes through a named temporary: a kill leaves the old file, and the next write cleans up."""
+    target = tmp_path / "hair.ply"
+    target.write_bytes(b"old ply")
+    process = subprocess.Popen([str(HAIRVTK), "export", "--preset", "none", *LARGE, "-o",
+                                str(target)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    temporaries = lambda: [n for n in names(tmp_path) if n.startswith(".hair.ply.")]  # noqa: E731
+    assert _kill_when(process, lambda: bool(temporaries()) and os.path.getsize(
+        tmp_path / temporaries()[0]) > 0 if temporaries() else False)
+    assert target.read_bytes() == b"old ply"
+    assert len(temporaries()) == 1  # the killed process could not remove it
+    write_bytes_atomic(tmp_path / "next.bin", b"x")
+    assert names(tmp_path) == ["hair.ply", "next.bin"]
+
+
+def test_export_command_reports_what_it_wrote(tmp_path):
+    result = run_export(tmp_path, "--clusters", "2", "--strands-per-cluster", "2", "--parts", "3",
+                        "-o", "h.obj")
+    assert result.returncode == 0 and result.stderr == ""
+    assert result.stdout.startswith("wrote h.obj (4 strands")
+    assert json.loads(json.dumps(names(tmp_path))) == ["h.obj"]
