@@ -20,7 +20,7 @@ from .roots import place_roots
 from .strands import StrandEvaluator, control_nets, ring_offsets
 
 #: Strands grown per batch: bounds the temporaries and paces the progress bar.
-BATCH = 8192
+SPAN = 1024
 #: Threads that grow batches side by side (numpy and BLAS release the GIL).
 THREADS = max(1, min(4, len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity")
                      else os.cpu_count() or 1))
@@ -44,7 +44,7 @@ def bytes_per_strand(params: HairParams) -> int:
 def estimate_bytes(params: HairParams) -> int:
     """Estimated bytes of the groom before it is grown (mesh, arrays, working space)."""
     n = params.n_strands
-    working = min(n, BATCH) * (params.parts + 1) * 9 * 3 * 8 * 3
+    working = min(n, SPAN) * THREADS * (params.parts + 1) * 9 * 3 * 8 * 3
     return n * bytes_per_strand(params) + working
 
 
@@ -187,7 +187,7 @@ def grow(params: HairParams | None = None, *, progress: bool | None = None, **ch
     points = np.empty(shape_out, dtype=np.float32)
     point_normals = np.empty(shape_out, dtype=np.float32)
     if progress is None:
-        progress = n >= 4 * BATCH and sys.stderr.isatty()
+        progress = n >= 32 * SPAN and sys.stderr.isatty()
     bar = _progress(n, progress)
 
     def build(span):  # one batch of thousands of strands; numpy and BLAS release the GIL
@@ -198,9 +198,10 @@ def grow(params: HairParams | None = None, *, progress: bool | None = None, **ch
                                 out=points[start:stop], normals_out=point_normals[start:stop])
         return stop - start
 
-    workers = min(THREADS, max(1, n // 1000))
-    size = min(BATCH, -(-n // workers))
-    spans = [(start, min(start + size, n)) for start in range(0, n, size)]
+    # Fixed spans, whatever the number of threads, so the arithmetic (BLAS blocking
+    # included) and hence every bit of the result is the same on any machine.
+    spans = [(start, min(start + SPAN, n)) for start in range(0, n, SPAN)]
+    workers = min(THREADS, len(spans))
     with _blas_single_thread(), ThreadPoolExecutor(workers) as pool:
         for done in pool.map(build, spans):
             if bar is not None:

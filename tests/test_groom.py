@@ -266,3 +266,16 @@ def test_full_paper_groom_has_5000_strands():
     assert g.surface.n_cells == 5000 * 19 * 19
     assert not np.isnan(g.points).any() and not np.isnan(g.normals).any()
     assert np.all(on_base_distance(g) < 1e-9 * g.shape.size)
+
+
+def test_result_does_not_depend_on_the_number_of_threads(monkeypatch):
+    import hairvtk.groom as groom_module
+    params = HairParams(clusters=30, strands_per_cluster=90, parts=5, samples_along=6,
+                        samples_around=7)
+    results = []
+    for threads in (1, 2, 3):
+        monkeypatch.setattr(groom_module, "THREADS", threads)
+        results.append(grow(params))
+    for other in results[1:]:
+        np.testing.assert_array_equal(results[0].points, other.points)
+        np.testing.assert_array_equal(results[0].normals, other.normals)
