@@ -439,6 +439,38 @@ def run_figures(args) -> int:
     return 0
 
 
+_ARGPARSE_NEGATIVE = re.compile(r"^-\d+$|^-\d*\.\d+$")  # what argparse itself takes as a value
+_MULTI_VALUE = {"--window-size", "--only"}
+
+
+def join_negative_values(argv):
+    """``--thickness -inf`` -> ``--thickness=-inf``: argparse would read ``-inf`` as an option.
+
+    Only for values argparse does not already take as negative numbers
+    (``-inf``, ``-nan``, ``-1e5``) after a single-value option.
+    """
+    joined, i = [], 0
+    while i < len(argv):
+        token = argv[i]
+        if (token.startswith("--") and "=" not in token and token not in _MULTI_VALUE
+                and i + 1 < len(argv) and argv[i + 1].startswith("-")
+                and not _ARGPARSE_NEGATIVE.match(argv[i + 1]) and _is_number(argv[i + 1])):
+            joined.append(f"{token}={argv[i + 1]}")
+            i += 2
+            continue
+        joined.append(token)
+        i += 1
+    return joined
+
+
+def _is_number(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
+
+
 RUNNERS = {"render": run_render, "show": run_show, "export": run_export, "stats": run_stats,
            "figures": run_figures}
 
@@ -454,7 +486,8 @@ def main(argv=None) -> int:
     parser = build_parser()
     try:
         try:
-            args = parser.parse_args(argv)
+            args = parser.parse_args(join_negative_values(sys.argv[1:] if argv is None
+                                                          else [str(a) for a in argv]))
         except SystemExit as done:  # --help, --version
             return int(done.code or 0)
         if args.command is None:

@@ -1,0 +1,431 @@
+"""The paper's figures, regenerated from their captions, with a ``manifest.json``.
+
+:func:`make_figures` writes ``fig01.png`` ... ``fig16.png`` (Figures 9 and 10
+are code listings) and ``fig17.png`` (the interactive window) when a display
+is available. Each figure is written atomically and recorded in
+``manifest.json`` (caption, parameters, seed, file, seconds, a hash of its
+inputs) as soon as it is done, so an interrupted batch resumes where it
+stopped; a figure whose inputs hash is unchanged and whose file exists is
+skipped unless ``force=True``.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import hashlib
+import json
+import math
+import os
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+
+from .params import HairParams
+
+MANIFEST = "manifest.json"
+EGL = {"VTK_DEFAULT_OPENGL_WINDOW": "vtkEGLRenderWindow"}
+#: Colours of the scenes drawn here (the hair itself is coloured by hairvtk.view).
+BASE_COLOR = "#d9d4cc"
+EDGE_COLOR = "#4a4a4a"
+ARROW_COLOR = "#c0392b"
+
+
+@dataclass(frozen=True)
+class Figure:
+    """One of the paper's figures: caption, parameters and how to draw it."""
+
+    name: str
+    caption: str
+    draw: Callable = field(repr=False)
+    params: HairParams | None = None
+    needs_display: bool = False
+
+    @property
+    def file(self) -> str:
+        return f"{self.name}.png"
+
+    @property
+    def seed(self):
+        return None if self.params is None else self.params.seed
+
+
+# ---------------------------------------------------------------- scene helpers
+
+
+@contextlib.contextmanager
+def _egl():
+    """Off-screen VTK through EGL while a plotter is created (no X, no warning)."""
+    saved = {key: os.environ.get(key) for key in EGL}
+    os.environ.update(EGL)
+    try:
+        yield
+    finally:
+        for key, value in saved.items():
+            if value is None:
+                os.environ.pop(key, None)
+            else:
+                os.environ[key] = value
+
+
+def _plotter(window_size, **kwargs):
+    import pyvista as pv
+
+    with _egl():
+        plotter = pv.Plotter(off_screen=True, window_size=list(window_size), **kwargs)
+    plotter.set_background("white")
+    with contextlib.suppress(AttributeError, RuntimeError):
+        plotter.enable_anti_aliasing("ssaa")
+    return plotter
+
+
+def _screenshot(plotter) -> np.ndarray:
+    image = plotter.screenshot(return_img=True)
+    plotter.close()
+    return np.ascontiguousarray(image[..., :3])
+
+
+def _metadata(figure: Figure) -> dict:
+    data = {"hairvtk:figure": figure.name, "hairvtk:caption": figure.caption}
+    if figure.params is not None:
+        data["hairvtk:params"] = figure.params.to_json()
+    return data
+
+
+def _save(figure: Figure, path: Path, image: np.ndarray) -> None:
+    from .io import save_png
+
+    save_png(path, image, metadata=_metadata(figure))
+
+
+def _label(image: np.ndarray, text: str) -> np.ndarray:
+    """Draw ``text`` in the top-left corner of an RGB image (PIL's default font)."""
+    from PIL import Image, ImageDraw, ImageFont
+
+    picture = Image.fromarray(image)
+    draw = ImageDraw.Draw(picture)
+    size = max(14, image.shape[0] // 22)
+    try:
+        font = ImageFont.load_default(size=size)
+    except TypeError:  # Pillow < 10.1
+        font = ImageFont.load_default()
+    draw.text((size // 2, size // 3), text, fill=(20, 20, 20), font=font)
+    return np.asarray(picture)
+
+
+# ---------------------------------------------------------------- the figures
+
+
+def draw_circle(figure: Figure, path: Path, window_size) -> None:
+    """Figure 1: the rational circle, its 9 control points and their weights."""
+    import matplotlib
+
+    matplotlib.use("Agg", force=False)
+    import matplotlib.pyplot as plt
+    from io import BytesIO
+
+    from PIL import Image
+
+    from .nurbs import circle
+
+    curve = circle(1.0)
+    points = curve.control_points[:, :2]
+    weights = curve.weights
+    dpi = 100
+    fig, ax = plt.subplots(figsize=(window_size[0] / dpi, window_size[1] / dpi), dpi=dpi)
+    t = np.linspace(0.0, 1.0, 721)
+    xy = curve.evaluate(t)[:, :2]
+    ax.plot(xy[:, 0], xy[:, 1], color="#8b5a2b", lw=2.5, label="NURBS circle (degree 2)")
+    ax.plot(points[:, 0], points[:, 1], "--", color="0.45", lw=1.2, label="control polygon")
+    ax.scatter(points[:-1, 0], points[:-1, 1], s=60, zorder=3, color="#1f4e79",
+               label="control points")
+    for i, ((x, y), w) in enumerate(zip(points, weights)):
+        if i == 8:  # P8 repeats P0 to close the circle
+            continue
+        weight = "1" if math.isclose(w, 1.0) else r"$\sqrt{2}/2$"
+        label = f"$P_{i}$" + (" = $P_8$" if i == 0 else "") + f"\nw = {weight}"
+        direction = np.array([x, y]) / max(np.hypot(x, y), 1e-12)
+        ax.annotate(label, (x, y), xytext=(x + 0.17 * direction[0], y + 0.17 * direction[1]),
+                    ha="center", va="center", fontsize=10)
+    ax.set_aspect("equal")
+    ax.set_xlim(-1.55, 1.55)
+    ax.set_ylim(-1.45, 1.45)
+    ax.axis("off")
+    ax.legend(loc="lower right", fontsize=8, frameon=False, bbox_to_anchor=(1.12, -0.04))
+    ax.set_title("Knots 0,0,0, 1/4,1/4, 1/2,1/2, 3/4,3/4, 1,1,1", fontsize=9, color="0.3")
+    fig.tight_layout()
+    buffer = BytesIO()
+    fig.savefig(buffer, format="png", dpi=dpi, facecolor="white")
+    plt.close(fig)
+    buffer.seek(0)
+    with Image.open(buffer) as picture:
+        image = np.asarray(picture.convert("RGB"))
+    _save(figure, path, image)
+
+
+def draw_strand(figure: Figure, path: Path, window_size) -> None:
+    """Figure 2: one strand as (a) wireframe and (b) smooth, side by side."""
+    from .groom import grow
+    from .view import plotter
+
+    groom = grow(figure.params)
+    half = (max(16, window_size[0] // 2), window_size[1])
+    images = []
+    for wireframe, text in ((True, "(a) wireframe"), (False, "(b) smooth")):
+        scene = plotter(groom, window_size=half, wireframe=wireframe, show_base=False)
+        _side_view(scene, groom)
+        images.append(_label(_screenshot(scene), text))
+    image = np.concatenate(images, axis=1)
+    _save(figure, path, image)
+
+
+def _side_view(scene, groom) -> None:
+    """Look at the hair from the side (perpendicular to the growth direction), framed tight."""
+    points = groom.spines.reshape(-1, 3)
+    center = 0.5 * (points.min(axis=0) + points.max(axis=0))
+    up = np.asarray(groom.directions[0], dtype=float)
+    side = np.cross(up, [0.0, 0.0, 1.0] if abs(up[2]) < 0.9 else [1.0, 0.0, 0.0])
+    side /= np.linalg.norm(side)
+    extent = float(np.ptp(points, axis=0).max()) + 4 * groom.params.thickness
+    scene.camera_position = [tuple(center + 2.2 * extent * side), tuple(center), tuple(up)]
+    scene.reset_camera()
+    scene.camera.zoom(1.15)
+
+
+def draw_cluster(figure: Figure, path: Path, window_size) -> None:
+    """Figures 3 and 4: one cluster of 50 strands, messy or combed."""
+    from .groom import grow
+    from .view import render
+
+    groom = grow(figure.params)
+    image = render(groom, window_size=window_size)
+    _save(figure, path, np.ascontiguousarray(image[..., :3]))
+
+
+def draw_base(figure: Figure, path: Path, window_size) -> None:
+    """Figures 5-7: the plane, the sphere and the torus with their tessellation."""
+    from .groom import make_shape
+    from .mesh import shape_mesh
+
+    mesh = shape_mesh(make_shape(figure.params))
+    scene = _plotter(window_size)
+    scene.add_mesh(mesh, color=BASE_COLOR, show_edges=True, edge_color=EDGE_COLOR, line_width=1.0,
+                   smooth_shading=figure.params.base != "plane", specular=0.2)
+    if figure.params.base == "plane":
+        scene.camera_position = [(0.9, 0.75, 1.3), (0, 0, 0), (0, 1, 0)]
+    elif figure.params.base == "torus":
+        scene.camera_position = [(0.0, -1.6, 1.0), (0, 0, 0), (0, 0, 1)]
+    else:
+        scene.camera_position = [(1.0, -1.4, 0.7), (0, 0, 0), (0, 0, 1)]
+    scene.reset_camera()
+    scene.camera.zoom({"plane": 1.2, "sphere": 1.4, "torus": 1.3}[figure.params.base])
+    _save(figure, path, _screenshot(scene))
+
+
+def draw_vertex_strand(figure: Figure, path: Path, window_size) -> None:
+    """Figure 8: a strand rooted on a vertex of the tessellated sphere, its normal as an arrow."""
+    import pyvista as pv
+
+    from .groom import grow
+    from .view import plotter
+
+    groom = grow(figure.params)
+    scene = plotter(groom, window_size=window_size, show_base=True)
+    scene.add_mesh(groom.base.extract_all_edges(), color=EDGE_COLOR, line_width=1.0)
+    root = np.asarray(groom.roots[0], dtype=float)
+    normal = np.asarray(groom.directions[0], dtype=float)
+    radius = groom.shape.size
+    arrow = pv.Arrow(start=root, direction=normal, scale=0.45 * radius, tip_length=0.2,
+                     tip_radius=0.06, shaft_radius=0.02)
+    scene.add_mesh(arrow, color=ARROW_COLOR, smooth_shading=True)
+    scene.add_mesh(pv.Sphere(radius=0.04 * radius, center=root), color="#1f4e79")
+    # look at the root from the side, so the strand and the normal are both seen
+    side = np.cross(normal, [0.0, 0.0, 1.0] if abs(normal[2]) < 0.9 else [1.0, 0.0, 0.0])
+    side /= np.linalg.norm(side)
+    focus = root + 0.6 * radius * normal
+    eye = focus + 3.2 * radius * side + 0.8 * radius * normal
+    scene.camera_position = [tuple(eye), tuple(focus), tuple(normal)]
+    scene.camera.view_angle = 30.0
+    _save(figure, path, _screenshot(scene))
+
+
+def draw_preset(figure: Figure, path: Path, window_size) -> None:
+    """Figures 11-16: the paper's 5,000-strand results."""
+    from .groom import grow
+    from .view import render
+
+    groom = grow(figure.params)
+    image = render(groom, window_size=window_size)
+    _save(figure, path, np.ascontiguousarray(image[..., :3]))
+
+
+def draw_window(figure: Figure, path: Path, window_size) -> None:
+    """Figure 17: the interactive window, saved once with its widgets."""
+    from .view import show
+
+    status = show(figure.params, screenshot=str(path), window_size=window_size)
+    if status not in (0, None) or not path.is_file():
+        raise RuntimeError(f"the interactive window did not save {str(path)!r} (status {status})")
+
+
+def _figures() -> dict:
+    from .presets import describe_preset, load_preset
+
+    strand = HairParams(base="plane", clusters=1, strands_per_cluster=1, parts=6, length_range=30.0,
+                        rest_angle_range=30.0, thickness=5.0, base_size=20.0, seed=2)
+    cluster = HairParams(base="plane", clusters=1, strands_per_cluster=50, parts=10,
+                         length_range=40.0, rest_angle_range=40.0, base_size=40.0, seed=1)
+    figures = [
+        Figure("fig01", "Figure 1: The thickness of each strand with 9 control points", draw_circle),
+        Figure("fig02", "Figure 2: Individual strand seen as (a) wireframe and (b) smooth.",
+               draw_strand, strand),
+        Figure("fig03", "Figure 3: Messy hair in one cluster", draw_cluster, cluster),
+        Figure("fig04", "Figure 4: Combed hair in one cluster", draw_cluster,
+               cluster.replace(style="combed")),
+        Figure("fig05", "Figure 5: The plain", draw_base,
+               HairParams(base="plane", base_size=400.0, base_resolution=10)),
+        Figure("fig06", "Figure 6: The sphere", draw_base, HairParams(base="sphere", base_size=100.0)),
+        Figure("fig07", "Figure 7: The torus", draw_base, HairParams(base="torus", base_size=100.0)),
+        Figure("fig08", "Figure 8: An individual strand attached on surface vertex.",
+               draw_vertex_strand,
+               HairParams(base="sphere", base_size=100.0, clusters=1, strands_per_cluster=1,
+                          roots="vertex", parts=10, length_range=14.0, rest_angle_range=14.0,
+                          thickness=1.5, base_resolution=20, seed=4)),
+    ]
+    for number in range(11, 17):
+        name = f"fig{number}"
+        figures.append(Figure(name, describe_preset(name), draw_preset, load_preset(name)))
+    figures.append(Figure("fig17", "Figure 17: The user interface", draw_window,
+                          load_preset("fig13"), needs_display=True))
+    return {figure.name: figure for figure in figures}
+
+
+#: Names of the figures :func:`make_figures` knows, in order.
+FIGURES = ("fig01", "fig02", "fig03", "fig04", "fig05", "fig06", "fig07", "fig08",
+           "fig11", "fig12", "fig13", "fig14", "fig15", "fig16", "fig17")
+
+
+# ---------------------------------------------------------------- hashing and the manifest
+
+
+def code_hash() -> str:
+    """Hash of the package's source that shapes the pictures (every module but the CLI)."""
+    digest = hashlib.sha256()
+    root = Path(__file__).resolve().parent
+    for path in sorted(root.rglob("*.py")):
+        if path.name == "cli.py":
+            continue
+        digest.update(str(path.relative_to(root)).encode())
+        digest.update(path.read_bytes())
+    return digest.hexdigest()
+
+
+def inputs_hash(figure: Figure, window_size, code: str) -> str:
+    """Hash of everything a figure depends on: caption, parameters, window size, code."""
+    inputs = {
+        "name": figure.name,
+        "caption": figure.caption,
+        "params": None if figure.params is None else figure.params.to_dict(),
+        "window_size": list(window_size),
+        "code": code,
+    }
+    return hashlib.sha256(json.dumps(inputs, sort_keys=True).encode()).hexdigest()
+
+
+def read_manifest(outdir) -> dict:
+    """The manifest in ``outdir``, or an empty one if missing or unreadable."""
+    path = Path(outdir) / MANIFEST
+    try:
+        manifest = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return {"figures": {}}
+    if not isinstance(manifest, dict) or not isinstance(manifest.get("figures"), dict):
+        return {"figures": {}}
+    return manifest
+
+
+def _write_manifest(outdir: Path, manifest: dict) -> None:
+    from .io import write_text_atomic
+
+    write_text_atomic(outdir / MANIFEST, json.dumps(manifest, indent=2, sort_keys=False) + "\n")
+
+
+def _has_display() -> bool:
+    return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
+
+
+def make_figures(outdir, *, force: bool = False, only=None, window_size=(1024, 768),
+                 progress: bool | None = None) -> dict:
+    """Regenerate the paper's figures into ``outdir``.
+
+    Parameters
+    ----------
+    outdir : str or Path
+        Folder for the PNG files and ``manifest.json`` (made if missing).
+    force : bool, default: False
+        Redo figures that are up to date.
+    only : sequence of str, optional
+        Names of the figures to make (default: all of :data:`FIGURES`).
+    window_size : (int, int), default: (1024, 768)
+        Size of each picture in pixels (Figure 2 puts two halves side by side).
+    progress : bool, optional
+        Show a tqdm progress bar (default: only when stderr is a terminal).
+
+    Returns
+    -------
+    dict
+        The manifest: ``{"hairvtk_version", "window_size", "figures": {name: entry}}``;
+        each entry has ``name``, ``file``, ``caption``, ``params``, ``seed``,
+        ``seconds``, ``inputs_hash`` and ``status`` (``"written"``,
+        ``"up to date"`` or ``"skipped"`` with a ``reason``).
+    """
+    from . import __version__
+    from ._checks import check_int
+
+    outdir = Path(outdir)
+    if not isinstance(window_size, (tuple, list)) or len(window_size) != 2:
+        raise ValueError(f"window_size must be two integers (width, height), got {window_size!r}")
+    window_size = tuple(check_int(v, "window_size", minimum=16, maximum=8192) for v in window_size)
+    names = list(FIGURES) if only is None else list(only)
+    unknown = [name for name in names if name not in FIGURES]
+    if unknown:
+        raise ValueError(f"only must name figures among {', '.join(FIGURES)}, got {unknown[0]!r}")
+    outdir.mkdir(parents=True, exist_ok=True)
+    figures = _figures()
+    code = code_hash()
+    manifest = read_manifest(outdir)
+    manifest.update({"hairvtk_version": __version__, "window_size": list(window_size)})
+    entries = manifest["figures"]
+    if progress is None:
+        progress = sys.stderr.isatty()
+    from tqdm import tqdm
+
+    bar = tqdm(names, desc="figures", unit="fig", disable=not progress, leave=False)
+    for name in bar:
+        figure = figures[name]
+        bar.set_postfix_str(name)
+        digest = inputs_hash(figure, window_size, code)
+        path = outdir / figure.file
+        entry = {
+            "name": name, "file": figure.file, "caption": figure.caption,
+            "params": None if figure.params is None else figure.params.to_dict(),
+            "seed": figure.seed, "inputs_hash": digest,
+        }
+        previous = entries.get(name, {})
+        if figure.needs_display and not _has_display():
+            entry.update(status="skipped", reason="no display (DISPLAY is not set)", seconds=None)
+        elif (not force and previous.get("inputs_hash") == digest and path.is_file()
+              and previous.get("status") in ("written", "up to date")):
+            entry.update(status="up to date", seconds=previous.get("seconds"))
+        else:
+            start = time.perf_counter()
+            figure.draw(figure, path, window_size)
+            entry.update(status="written", seconds=round(time.perf_counter() - start, 3))
+        entries[name] = entry
+        manifest["figures"] = {key: entries[key] for key in FIGURES if key in entries}
+        _write_manifest(outdir, manifest)  # after every figure: an interrupted batch resumes
+    bar.close()
+    return manifest
