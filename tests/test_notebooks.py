@@ -35,15 +35,11 @@ def output_texts(notebook):
 
 
 def run(path: Path, workdir: Path):
+    """Execute a notebook in a fresh kernel (which sets its own VTK window variable)."""
     notebook = nbformat.read(path, as_version=4)
-    env_backup = os.environ.get("VTK_DEFAULT_OPENGL_WINDOW")
     client = nbclient.NotebookClient(notebook, timeout=300, kernel_name="python3",
                                      resources={"metadata": {"path": str(workdir)}})
-    try:
-        client.execute()
-    finally:
-        if env_backup is not None:
-            os.environ["VTK_DEFAULT_OPENGL_WINDOW"] = env_backup
+    client.execute()
     return notebook
 
 

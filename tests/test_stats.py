@@ -359,6 +359,42 @@ def test_orientation_coherence_defaults_to_the_hair_pixels():
     assert stats.orientation_coherence(image) > 0.95
 
 
+def strokes(angles, *, size=160, length=40, seed=0):
+    """White image with dark straight strokes at the given angles, at random places."""
+    from skimage.draw import line_aa
+
+    rng = np.random.default_rng(seed)
+    image = np.ones((size, size))
+    for angle in angles:
+        r, c = rng.uniform(length, size - length, 2)
+        dr, dc = 0.5 * length * np.sin(angle), 0.5 * length * np.cos(angle)
+        rr, cc, value = line_aa(int(r - dr), int(c - dc), int(r + dr), int(c + dc))
+        image[rr, cc] = np.minimum(image[rr, cc], 1 - value)
+    return (np.stack([image] * 3, axis=-1) * 255).astype(np.uint8)
+
+
+def test_parallel_strokes_read_more_ordered_than_crossing_ones():
+    rng = np.random.default_rng(8)
+    combed = strokes(np.full(60, 1.2) + rng.normal(0, 0.05, 60), seed=1)
+    messy = strokes(rng.uniform(0, np.pi, 60), seed=1)
+    assert stats.orientation_coherence(combed) > stats.orientation_coherence(messy) + 0.2
+
+
+def test_density_map_resolution_needs_a_grid_base(tmp_path):
+    import pyvista as pv
+
+    path = tmp_path / "ball.vtp"
+    pv.Sphere(radius=50.0).save(path)
+    groom = grow(HairParams(base=str(path), clusters=5, strands_per_cluster=4, **CHEAP))
+    mesh = stats.density_map(groom)  # nearest face centroid on a triangle mesh
+    assert mesh.cell_data["strand_count"].sum() == 20
+    assert mesh.cell_data["cell_area"].sum() == pytest.approx(groom.shape.area)
+    with pytest.raises(ValueError, match="resolution applies to the plane, sphere and torus"):
+        stats.density_map(groom, resolution=8)
+    with pytest.raises(ValueError, match="resolution must be an integer >= 3"):
+        stats.density_map(grow(HairParams(clusters=2, strands_per_cluster=2, **CHEAP)), resolution=2)
+
+
 def test_image_errors():
     with pytest.raises(ValueError, match="image must be"):
         stats.image_coverage(np.zeros((3, 3, 2)))
