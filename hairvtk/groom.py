@@ -177,6 +177,9 @@ def grow(params: HairParams | None = None, *, progress: bool | None = None, **ch
     keep_draws = density_rng.random(n_c * per)
     if params.density_map is not None:
         keep = keep_draws < sample_density(read_density_map(params.density_map), uv)
+        if not keep.any():
+            raise ParamError(f"density_map leaves no strand: {params.density_map!r} is black "
+                             f"wherever the {len(keep)} roots fall; lighten it or add clusters")
         roots, normals, uv, draws, cluster_ids = (a[keep] for a in (roots, normals, uv, draws, cluster_ids))
     offsets = ring_offsets(normals, draws, length_range=params.length_range,
                            rest_angle_range=params.rest_angle_range, twist=params.twist)

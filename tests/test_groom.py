@@ -279,3 +279,12 @@ def test_result_does_not_depend_on_the_number_of_threads(monkeypatch):
     for other in results[1:]:
         np.testing.assert_array_equal(results[0].points, other.points)
         np.testing.assert_array_equal(results[0].normals, other.normals)
+
+
+def test_all_black_density_map_is_a_clear_error(tmp_path):
+    from skimage import io
+    from hairvtk import ParamError
+    path = tmp_path / "black.png"
+    io.imsave(path, np.zeros((8, 8), dtype=np.uint8), check_contrast=False)
+    with pytest.raises(ParamError, match="density_map leaves no strand"):
+        grow(HairParams(density_map=str(path), **SMALL))
