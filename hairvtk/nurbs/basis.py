@@ -45,6 +45,11 @@ def _nonzero_basis(knots: np.ndarray, degree: int, t: np.ndarray, spans: np.ndar
 def basis_matrix(knots: np.ndarray, degree: int, t: np.ndarray, *, derivative: int = 0) -> np.ndarray:
     """Dense basis matrix ``B[k, i] = N_{i,degree}(t[k])`` (or its first derivative).
 
+    The non-zero functions come from Algorithm A2.2 of *The NURBS Book*, their
+    derivatives from equation (2.9), all parameters at once. At a knot the
+    functions are continuous from the right, and the end of the domain takes
+    the limit from inside it (Algorithm A2.1's last span).
+
     Parameters
     ----------
     knots : (n_control + degree + 1,) ndarray
@@ -68,27 +73,52 @@ def basis_matrix(knots: np.ndarray, degree: int, t: np.ndarray, *, derivative: i
     array([[1.  , 0.  , 0.  ],
            [0.25, 0.5 , 0.25],
            [0.  , 0.  , 1.  ]])
+    >>> basis_matrix(knots, 2, np.array([0.0, 0.5, 1.0]), derivative=1)
+    array([[-2.,  2.,  0.],
+           [-1.,  0.,  1.],
+           [ 0., -2.,  2.]])
     """
     if derivative not in (0, 1):
         raise ValueError(f"derivative must be 0 or 1, got {derivative!r}")
+    return basis_matrices(knots, degree, t, derivative=bool(derivative))[derivative]
+
+
+def basis_matrices(knots: np.ndarray, degree: int, t: np.ndarray, *, derivative: bool = True):
+    """``(B, dB)``: the basis matrix and its first derivative from one A2.2 table.
+
+    Same conventions as :func:`basis_matrix`; ``dB`` is ``None`` when
+    ``derivative`` is false. Sharing the table halves the work of building
+    both, which :class:`~hairvtk.nurbs.GridEvaluator` needs.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> b, db = basis_matrices(np.array([0, 0, 1, 2, 2.0]), 1, np.array([0.5, 2.0]))
+    >>> b
+    array([[0.5, 0.5, 0. ],
+           [0. , 0. , 1. ]])
+    >>> db
+    array([[-1.,  1.,  0.],
+           [ 0., -1.,  1.]])
+    """
     t = np.asarray(t, dtype=float)
     n_control = knots.size - degree - 1
     spans = find_spans(knots, degree, t)
     table = _nonzero_basis(knots, degree, t, spans)
-    if derivative == 0:
-        values = table[degree]
-    else:
-        lower = table[degree - 1]  # N_{span-p+1+r, p-1}, r = 0..p-1
-        values = np.zeros((t.size, degree + 1))
-        for r in range(degree + 1):
-            i = spans - degree + r  # index of N_{i,p}
-            if r >= 1:  # N_{i,p-1} is lower[:, r-1]
-                gap = knots[i + degree] - knots[i]
-                values[:, r] += degree * lower[:, r - 1] / gap
-            if r <= degree - 1:  # N_{i+1,p-1} is lower[:, r]
-                gap = knots[i + degree + 1] - knots[i + 1]
-                values[:, r] -= degree * lower[:, r] / gap
-    matrix = np.zeros((t.size, n_control))
     columns = spans[:, None] - degree + np.arange(degree + 1)
-    np.put_along_axis(matrix, columns, values, axis=1)
-    return matrix
+
+    def dense(values):
+        matrix = np.zeros((t.size, n_control))
+        np.put_along_axis(matrix, columns, values, axis=1)
+        return matrix
+
+    if not derivative:
+        return dense(table[degree]), None
+    # Equation (2.9): N'_{i,p} = p N_{i,p-1} / (u_{i+p} - u_i) - p N_{i+1,p-1} / (u_{i+p+1} - u_{i+1}),
+    # with lower[:, r] = N_{span-p+1+r, p-1}. On a non-empty span no gap below is zero.
+    lower = table[degree - 1]
+    i = columns  # index of N_{i,p} for r = 0..p
+    values = np.zeros((t.size, degree + 1))
+    values[:, 1:] += degree * lower / (knots[i[:, 1:] + degree] - knots[i[:, 1:]])
+    values[:, :-1] -= degree * lower / (knots[i[:, :-1] + degree + 1] - knots[i[:, :-1] + 1])
+    return dense(table[degree]), dense(values)

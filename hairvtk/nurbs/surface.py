@@ -15,12 +15,16 @@ import numpy as np
 
 from .._checks import check_array, check_int
 from ._validate import check_degree, check_weights, homogeneous
-from .basis import basis_matrix
+from .basis import basis_matrices, basis_matrix
 from .knots import check_parameters, domain, validate_knots
 
 #: Strands per BLAS block in :func:`evaluate_surfaces`: large enough for fast
 #: GEMMs, small enough that the temporaries stay in cache.
 CHUNK = 128
+
+#: Strands per block for the points of the separable path (its intermediate is
+#: ``n_u x 3 m_v`` per strand and stays in L1/L2 at this size).
+POINTS_CHUNK = 32
 
 
 def _cross(a, b, axis):
@@ -231,10 +235,8 @@ class GridEvaluator:
         self.knots_v = validate_knots(knots_v, self.degree_v, n_v, "knots_v")
         self.u = check_parameters(u, self.knots_u, self.degree_u, "u")
         self.v = check_parameters(v, self.knots_v, self.degree_v, "v")
-        self._bu = basis_matrix(self.knots_u, self.degree_u, self.u)
-        self._bv = basis_matrix(self.knots_v, self.degree_v, self.v)
-        self._dbu = basis_matrix(self.knots_u, self.degree_u, self.u, derivative=1)
-        self._dbv = basis_matrix(self.knots_v, self.degree_v, self.v, derivative=1)
+        self._bu, self._dbu = basis_matrices(self.knots_u, self.degree_u, self.u)
+        self._bv, self._dbv = basis_matrices(self.knots_v, self.degree_v, self.v)
         self._u_side = _side(self.u, self.knots_u, self.degree_u)
         self._v_side = _side(self.v, self.knots_v, self.degree_v)
 
@@ -328,39 +330,66 @@ class GridEvaluator:
         cast = lambda m: np.ascontiguousarray(m, dtype=dtype)  # noqa: E731
         return cast(ru), cast(dru), cast(rv), cast(drv), cast(k_points)
 
+    def _points_block(self, block, out_block, ru, k_points, scratch):
+        """Points of a block of surfaces on the separable path, written into ``out_block``.
+
+        ``block`` is ``(c, n_u, n_v, 3)`` in the output's dtype, either C-contiguous or
+        a view of a ring-major ``(n_u, n, n_v, 3)`` buffer; ``out_block`` is a
+        C-contiguous ``(c, m_u, m_v, 3)``. v first: one GEMM with
+        ``kron(R_v^T, I_3)`` gives ``T = (c, n_u, m_v * 3)`` with x, y, z already
+        interleaved; then ``R_u @ T[s]`` for every surface, straight into ``out``.
+        """
+        c, n_u = block.shape[:2]
+        m_u, m_v = self.shape
+        rows = block.reshape(c, n_u, -1)  # a view: (n_v, 3) are adjacent in both layouts
+        target = out_block.reshape(c, m_u, m_v * 3)
+        size = c * n_u * m_v * 3
+        if rows.flags.c_contiguous:
+            t = scratch[:size].reshape(c, n_u, m_v * 3)
+            np.matmul(rows.reshape(c * n_u, -1), k_points, out=t.reshape(c * n_u, m_v * 3))
+            np.matmul(ru, t, out=target)
+        else:  # ring-major: n_u GEMMs of (c, n_v * 3) rows, T kept ring-major too
+            t = scratch[:size].reshape(n_u, c, m_v * 3)
+            np.matmul(rows.transpose(1, 0, 2), k_points, out=t)
+            np.matmul(ru, t.transpose(1, 0, 2), out=target)
+
     def _evaluate_separable(self, control_points, a, b, out, normals_out):
         n = control_points.shape[0]
         m_u, m_v = self.shape
         n_u, n_v = self.n_u, self.n_v
         dtype = out.dtype
         ru, dru, rv, drv, k_points = self._rational_bases(a, b, dtype)
-        by_u = control_points.transpose(1, 0, 2, 3)  # (n_u, n, n_v, 3)
-        if not (by_u.flags.c_contiguous and by_u.dtype == dtype):
-            by_u = np.ascontiguousarray(by_u, dtype=dtype)
-        if normals_out is not None:  # flat scratch reused by every block
-            r_both = np.vstack([ru, dru])  # (2 m_u, n_u)
-            rv_t, drv_t = np.ascontiguousarray(rv.T), np.ascontiguousarray(drv.T)
-            block_size = min(CHUNK, n)
-            planes_buffer = np.empty(3 * n_u * block_size * n_v, dtype=dtype)
-            grid_buffers = np.empty((3, 3 * m_u * block_size * m_v), dtype=dtype)
-            tmp_buffer = np.empty(m_u * block_size * m_v, dtype=dtype)
-            tolerance = _degenerate_tolerance(dtype)
+        if control_points.dtype != dtype:
+            control_points = control_points.astype(dtype)
+        points_scratch = np.empty(POINTS_CHUNK * n_u * m_v * 3, dtype=dtype)
+        if normals_out is None:
+            for start in range(0, n, POINTS_CHUNK):  # small blocks: T stays in cache
+                stop = min(start + POINTS_CHUNK, n)
+                self._points_block(control_points[start:stop], out[start:stop], ru, k_points,
+                                   points_scratch)
+            return
+        # flat scratch for the derivatives, reused by every block
+        r_both = np.vstack([ru, dru])  # (2 m_u, n_u)
+        rv_t, drv_t = np.ascontiguousarray(rv.T), np.ascontiguousarray(drv.T)
+        block_size = min(CHUNK, n)
+        planes_buffer = np.empty(3 * n_u * block_size * n_v, dtype=dtype)
+        grid_buffers = np.empty((3, 3 * m_u * block_size * m_v), dtype=dtype)
+        tmp_buffer = np.empty(m_u * block_size * m_v, dtype=dtype)
+        tolerance = _degenerate_tolerance(dtype)
 
         for start in range(0, n, CHUNK):  # blocks of surfaces, not single ones
             stop = min(start + CHUNK, n)
             c = stop - start
-            block = by_u[:, start:stop]
-            h = block.reshape(n_u, c * n_v * 3)
-            t = (ru @ h).reshape(m_u, c, n_v * 3)
-            # (m_u, c, n_v*3) @ kron(R_v^T, I_3) written straight into (c, m_u, m_v, 3).
-            np.matmul(t, k_points, out=out[start:stop].reshape(c, m_u, m_v * 3).transpose(1, 0, 2))
-            if normals_out is None:
-                continue
+            block = control_points[start:stop]  # (c, n_u, n_v, 3)
+            for first in range(start, stop, POINTS_CHUNK):
+                last = min(first + POINTS_CHUNK, stop)
+                self._points_block(control_points[first:last], out[first:last], ru, k_points,
+                                   points_scratch)
             # Derivatives component by component on contiguous planes (a, s, b). Views of
             # the flat buffers stay contiguous for a short last block, so every reshape
             # below is a view and every GEMM writes in place.
             p = planes_buffer[: 3 * n_u * c * n_v].reshape(3, n_u, c, n_v)
-            np.copyto(p, block.transpose(3, 0, 1, 2))
+            np.copyto(p, block.transpose(3, 1, 0, 2))
             su, sv, nrm = (grid_buffers[i, : 3 * m_u * c * m_v].reshape(3, m_u, c, m_v)
                            for i in range(3))
             scratch = tmp_buffer[: m_u * c * m_v].reshape(m_u, c, m_v)
@@ -380,33 +409,47 @@ class GridEvaluator:
 
     # -- general weights: homogeneous coordinates, divide at the end -----------------------
 
-    def _contract(self, control_points, weights, b_u, b_v_t):
-        """Homogeneous grid values with layout ``(rows_u, n, 4, rows_v)``."""
-        n = control_points.shape[0]
-        n_u, n_v = self.n_u, self.n_v
-        h = np.empty((n_u, n, 4, n_v))
-        if weights.ndim == 2:
-            w = weights[:, None, None, :]
-        else:
-            w = weights.transpose(1, 0, 2)[:, :, None, :]
-        np.multiply(control_points.transpose(1, 0, 3, 2), w, out=h[:, :, :3, :])
-        h[:, :, 3:, :] = w
-        t = b_u @ h.reshape(n_u, -1)
-        return (t.reshape(-1, n_v) @ b_v_t).reshape(b_u.shape[0], n, 4, b_v_t.shape[1])
-
     def _evaluate_homogeneous(self, control_points, weights, out, normals_out):
+        """Homogeneous form: ``[w P, w]`` contracted with the bases, the weight divided out.
+
+        Per block of surfaces, v first: one GEMM of the ``(c n_u, n_v 4)`` homogeneous
+        rows with ``kron(B_v^T, I_4)`` (``[B_v; B_v']`` with normals), then
+        ``B_u @ T[s]`` (``[B_u; B_u']``) for every surface. The grid comes out
+        as ``(c, rows_u, rows_v, 4)``, so the division reads and writes
+        contiguous memory. Always float64, whatever ``out``'s dtype.
+        """
         n = control_points.shape[0]
         m_u, m_v = self.shape
-        b_u = np.vstack([self._bu, self._dbu]) if normals_out is not None else self._bu
-        b_v_t = (np.vstack([self._bv, self._dbv]) if normals_out is not None else self._bv).T
-        for start in range(0, n, CHUNK):
-            stop = min(start + CHUNK, n)
-            w = weights if weights.ndim == 2 else weights[start:stop]
-            r = self._contract(control_points[start:stop], w, b_u, b_v_t).transpose(1, 0, 3, 2)
-            a = r[:, :m_u, :m_v]
-            np.divide(a[..., :3], a[..., 3:], out=out[start:stop])
-            if normals_out is not None:
-                s, s_u, s_v, s_uv = _rational(a, r[:, m_u:, :m_v], r[:, :m_u, m_v:], r[:, m_u:, m_v:])
+        n_u, n_v = self.n_u, self.n_v
+        with_normals = normals_out is not None
+        b_u = np.vstack([self._bu, self._dbu]) if with_normals else self._bu  # (rows_u, n_u)
+        b_v = np.vstack([self._bv, self._dbv]) if with_normals else self._bv  # (rows_v, n_v)
+        rows_u, rows_v = b_u.shape[0], b_v.shape[0]
+        k_homogeneous = np.einsum("bj,kl->jkbl", b_v, np.eye(4)).reshape(n_v * 4, rows_v * 4)
+        block_size = min(CHUNK if with_normals else POINTS_CHUNK, n)
+        h = np.empty((block_size, n_u, n_v, 4))
+        t = np.empty((block_size, n_u, rows_v * 4))
+        grid = np.empty((block_size, rows_u, rows_v, 4))
+        for start in range(0, n, block_size):
+            stop = min(start + block_size, n)
+            c = stop - start
+            hb, tb, gb = h[:c], t[:c], grid[:c]
+            w = weights[None] if weights.ndim == 2 else weights[start:stop]
+            # Component by component: each call is one long strided loop, where
+            # broadcasting over a trailing axis of 3 would loop 3 elements at a time.
+            block = control_points[start:stop]
+            for k in range(3):
+                np.multiply(block[..., k], w, out=hb[..., k])
+            hb[..., 3] = w
+            np.matmul(hb.reshape(c * n_u, n_v * 4), k_homogeneous,
+                      out=tb.reshape(c * n_u, rows_v * 4))
+            np.matmul(b_u, tb, out=gb.reshape(c, rows_u, rows_v * 4))
+            a = gb[:, :m_u, :m_v]
+            for k in range(3):
+                np.divide(a[..., k], a[..., 3], out=out[start:stop, ..., k])
+            if with_normals:
+                s, s_u, s_v, s_uv = _rational(a, gb[:, m_u:, :m_v], gb[:, :m_u, m_v:],
+                                              gb[:, m_u:, m_v:])
                 shape = s_u.shape[:-1]
                 normals_out[start:stop] = unit_normals(
                     s_u, s_v, s_uv,
@@ -418,9 +461,10 @@ class GridEvaluator:
 def _degenerate_tolerance(dtype) -> float:
     """Relative size of ``|S_u x S_v|`` below which a fast-path normal is recomputed.
 
-    ``1e-10`` as in :func:`unit_normals` for float64; at lower precision the
-    rounding noise of a vanishing derivative is larger, so the threshold grows
-    with the machine epsilon (the recomputation is exact, in float64).
+    ``1e-10`` for float64; at lower precision the rounding noise of a vanishing
+    derivative is larger, so the threshold grows with the machine epsilon
+    (``1.2e-3`` for float32). Points under it are recomputed exactly, in float64,
+    by the homogeneous path, so a generous threshold costs time, never accuracy.
     """
     return max(1e-10, 1e4 * float(np.finfo(dtype).eps))
 
@@ -430,19 +474,18 @@ def _cross_normalize(s_u, s_v, normals, tmp, tolerance):
 
     ``s_u``, ``s_v`` and ``normals`` are ``(3, ...)`` (x, y, z planes, so every
     operation runs on contiguous memory); ``tmp`` is scratch of shape ``(...)``.
-    A point is degenerate, as in :func:`unit_normals`, when
-    ``|s_u x s_v| <= tolerance * max(|s_u|, |s_v|) ** 2``: a derivative that
-    vanishes up to rounding (a pole) must not give a normal made of noise.
+    A point is flagged when ``|s_u x s_v| <= tolerance * max |s_u x s_v|`` over
+    the block: at a pole the cross product is rounding noise, far below the
+    block's largest normal. The test is cheap (one reduction) and may flag more
+    than the poles (a tiny surface next to big ones); flagged surfaces are
+    recomputed exactly, so that costs time only.
     """
     for k, (i, j) in enumerate(((1, 2), (2, 0), (0, 1))):
         np.multiply(s_u[i], s_v[j], out=normals[k])
         np.multiply(s_u[j], s_v[i], out=tmp)
         normals[k] -= tmp
     length = np.einsum("k...,k...->...", normals, normals)
-    scale = np.einsum("k...,k...->...", s_u, s_u)
-    np.maximum(scale, np.einsum("k...,k...->...", s_v, s_v, out=tmp), out=scale)
-    scale *= scale
-    bad = length <= (tolerance * tolerance) * scale
+    bad = length <= (tolerance * tolerance) * length.max(initial=0.0)
     np.sqrt(length, out=length)
     length[bad] = 1.0
     normals /= length
