@@ -18,7 +18,19 @@ def _show(value) -> str:
 
 
 def check_int(value, name: str, *, minimum: int | None = None, maximum: int | None = None) -> int:
-    """Return ``value`` as an ``int`` or raise naming ``name``."""
+    """Return ``value`` as an ``int`` or raise naming ``name``.
+
+    Integral floats (``3.0``) are accepted; booleans are not.
+
+    Examples
+    --------
+    >>> check_int(3.0, "parts", minimum=1)
+    3
+    >>> check_int(0, "parts", minimum=1)
+    Traceback (most recent call last):
+    ...
+    ValueError: parts must be an integer >= 1, got 0
+    """
     if isinstance(value, bool) or not isinstance(value, numbers.Integral):
         if isinstance(value, float) and value.is_integer() and math.isfinite(value):
             value = int(value)
@@ -34,7 +46,17 @@ def check_int(value, name: str, *, minimum: int | None = None, maximum: int | No
 
 def check_float(value, name: str, *, minimum: float | None = None, maximum: float | None = None,
                 strict_minimum: bool = False, strict_maximum: bool = False) -> float:
-    """Return ``value`` as a finite ``float`` or raise naming ``name``."""
+    """Return ``value`` as a finite ``float`` or raise naming ``name``.
+
+    Examples
+    --------
+    >>> check_float(2, "radius", minimum=0.0, strict_minimum=True)
+    2.0
+    >>> check_float(float("nan"), "radius")
+    Traceback (most recent call last):
+    ...
+    ValueError: radius must be finite, got nan
+    """
     if isinstance(value, bool) or not isinstance(value, numbers.Real):
         raise TypeError(f"{name} must be a number, got {_show(value)}")
     value = float(value)
@@ -54,7 +76,17 @@ def check_float(value, name: str, *, minimum: float | None = None, maximum: floa
 
 
 def check_choice(value, name: str, choices) -> str:
-    """Return ``value`` if it is one of ``choices`` or raise naming ``name``."""
+    """Return ``value`` if it is one of ``choices`` or raise naming ``name``.
+
+    Examples
+    --------
+    >>> check_choice("messy", "style", ("messy", "combed"))
+    'messy'
+    >>> check_choice("wavy", "style", ("messy", "combed"))
+    Traceback (most recent call last):
+    ...
+    ValueError: style must be one of 'messy', 'combed', got 'wavy'
+    """
     if not isinstance(value, str) or value not in choices:
         listed = ", ".join(repr(c) for c in choices)
         raise ValueError(f"{name} must be one of {listed}, got {_show(value)}")
@@ -66,6 +98,15 @@ def check_array(value, name: str, *, ndim: int | None = None, shape: tuple | Non
     """Convert to a finite ndarray of ``dtype`` and check its shape.
 
     ``shape`` may hold ``None`` for axes of any length.
+
+    Examples
+    --------
+    >>> check_array([[0, 1, 2]], "points", shape=(None, 3))
+    array([[0., 1., 2.]])
+    >>> check_array([0, float("inf")], "weights")
+    Traceback (most recent call last):
+    ...
+    ValueError: weights must be finite (no NaN or inf), got inf
     """
     try:
         array = np.asarray(value, dtype=dtype)

@@ -45,7 +45,8 @@ N_RINGS = 11  # control points along the strand (parts + 1)
 N_AROUND = 9  # the 9-point rational circle
 DEGREE = 2
 SAMPLES = 20
-TARGETS = {"geomdl": 1000.0, "scipy NdBSpline": 3.0, "copy floor": 1 / 20}
+#: At least 1000x geomdl and 3x NdBSpline; at most 20x the time of the copy floor.
+TARGETS = {"geomdl": 1000.0, "scipy NdBSpline": 3.0, "copy floor": 20.0}
 
 
 def strand_nets(n_surfaces: int, *, seed: int = 2024):
@@ -74,14 +75,18 @@ def strand_nets(n_surfaces: int, *, seed: int = 2024):
     return nets, weights
 
 
-def best_time(function, repeats: int, *, min_time: float = 0.0) -> float:
-    """Best wall time of ``repeats`` calls (more calls while the total is under ``min_time``)."""
-    best, total, calls = float("inf"), 0.0, 0
-    while calls < repeats or total < min_time:
-        start = time.perf_counter()
-        function()
-        elapsed = time.perf_counter() - start
-        best, total, calls = min(best, elapsed), total + elapsed, calls + 1
+def best_times(functions: dict, rounds: int) -> dict:
+    """Best wall time of each function over ``rounds`` rounds, the functions taking turns.
+
+    Round-robin rather than one function after another: on a shared machine a
+    burst of load then hits every method alike instead of one of them.
+    """
+    best = dict.fromkeys(functions, float("inf"))
+    for _ in range(rounds):
+        for name, function in functions.items():
+            start = time.perf_counter()
+            function()
+            best[name] = min(best[name], time.perf_counter() - start)
     return best
 
 
@@ -227,26 +232,32 @@ def measure(n_surfaces: int, repeats: int, geomdl_subset: int) -> dict:
             ("copy floor (np.copyto into out=)", lambda: np.copyto(floor_target, floor_source),
              n_points),
         ]
-        for name, function, points in rows:
-            slow = name.startswith(("geomdl", "splipy"))
-            seconds = best_time(function, max(2, repeats // 5) if slow else repeats,
-                                min_time=0.0 if slow else 0.5)
-            timings[name] = {"seconds": seconds * n_points / points,
-                             "points_per_second": points / seconds}
+        slow, floors = ("geomdl", "splipy"), ("copy floor",)
+        fast = {name: f for name, f, _ in rows if not name.startswith(slow + floors)}
+        seconds = best_times(fast, repeats)
+        seconds.update(best_times({name: f for name, f, _ in rows if name.startswith(slow)},
+                                  max(2, repeats // 5)))
+        # The floor alone in a tight loop, its buffers warm: the fastest it gets.
+        for name, function, _ in rows:
+            if name.startswith(floors):
+                seconds[name] = best_times({name: function}, repeats)[name]
+        for name, _, points in rows:
+            timings[name] = {"seconds": seconds[name] * n_points / points,
+                             "points_per_second": points / seconds[name]}
 
     def time_of(prefix):
         return next(v["seconds"] for k, v in timings.items() if k.startswith(prefix))
 
     ours = timings["hairvtk float64"]["seconds"]
     ours_out = timings["hairvtk float64 into out="]["seconds"]
-    ratios = {
-        "geomdl": time_of("geomdl") / ours,
-        "splipy": time_of("splipy") / ours,
-        "scipy NdBSpline": time_of("scipy NdBSpline") / ours,
-        "copy floor": time_of("copy floor (np.copy)") / ours,
-        "copy floor (into out=)": time_of("copy floor (np.copyto") / ours_out,
-    }
-    met = {name: bool(ratios[name] >= target) for name, target in TARGETS.items()}
+    # How many times faster hairvtk (float64, new array) is than each peer ...
+    speedups = {name: time_of(name) / ours for name in ("geomdl", "splipy", "scipy NdBSpline")}
+    # ... and how many times the memory floor it takes (new array / into out=).
+    floor = {"np.copy": ours / time_of("copy floor (np.copy)"),
+             "np.copyto into out=": ours_out / time_of("copy floor (np.copyto")}
+    met = {"geomdl": bool(speedups["geomdl"] >= TARGETS["geomdl"]),
+           "scipy NdBSpline": bool(speedups["scipy NdBSpline"] >= TARGETS["scipy NdBSpline"]),
+           "copy floor": bool(floor["np.copy"] <= TARGETS["copy floor"])}
     return {
         "workload": {"n_surfaces": n_surfaces, "control_net": [N_RINGS, N_AROUND],
                      "degree": [DEGREE, DEGREE], "grid": [SAMPLES, SAMPLES],
@@ -257,7 +268,8 @@ def measure(n_surfaces: int, repeats: int, geomdl_subset: int) -> dict:
                     "OPENBLAS_CORETYPE": os.environ.get("OPENBLAS_CORETYPE")},
         "agreement_max_abs_difference": agreement,
         "timings": timings,
-        "ratios": ratios,
+        "speedups": speedups,
+        "times_copy_floor": floor,
         "targets": {"geomdl": ">= 1000x", "scipy NdBSpline": ">= 3x",
                     "copy floor": "hairvtk within 20x of np.copy"},
         "targets_met": met,
@@ -275,39 +287,40 @@ def _cpu_name() -> str:
     return platform.processor() or "unknown"
 
 
-def markdown(results: dict) -> str:
+def markdown_lines(results: dict) -> list[str]:
+    """The table and its notes as Markdown lines (no title)."""
     work, machine = results["workload"], results["machine"]
     ours = results["timings"]["hairvtk float64"]["seconds"]
     lines = [
-        "# NURBS evaluator benchmark",
-        "",
         f"Measured by `scripts/bench_nurbs.py`: {work['n_surfaces']:,} twisted strand surfaces "
         f"({work['control_net'][0]} x {work['control_net'][1]} control nets, degree "
         f"{work['degree'][0]} x {work['degree'][1]}, {work['grid'][0]} x {work['grid'][1]} grid "
-        f"with both ends, {work['n_points']:,} points), best of {work['repeats']} (geomdl and "
-        "splipy: fewer repeats), BLAS pinned to one thread.",
+        f"with both ends, {work['n_points']:,} points), best of {work['repeats']} rounds in which "
+        "the methods take turns (geomdl and splipy: a fifth of that; the copy floor alone in a "
+        "tight loop, its buffers warm), BLAS pinned to one thread.",
         "",
         f"Machine: {machine['processor']}, {machine['cores']} cores, Python {machine['python']}, "
         f"numpy {machine['numpy']}, BLAS {', '.join(machine['blas']) or 'unknown'}.",
         "",
-        "| method | time for all surfaces (ms) | M points/s | hairvtk float64 is faster by |",
+        "| method | time for all surfaces (ms) | M points/s | time / hairvtk float64 |",
         "|---|---:|---:|---:|",
     ]
     for name, row in results["timings"].items():
         lines.append(f"| {name} | {1e3 * row['seconds']:.2f} | "
                      f"{row['points_per_second'] / 1e6:.3g} | {row['seconds'] / ours:.3g}x |")
-    ratios, met = results["ratios"], results["targets_met"]
+    speedups, floor, met = results["speedups"], results["times_copy_floor"], results["targets_met"]
     lines += [
         "",
         "Targets:",
         "",
-        f"- at least 1000x geomdl: {ratios['geomdl']:,.0f}x "
+        f"- at least 1000x geomdl: {speedups['geomdl']:,.0f}x "
         f"({'met' if met['geomdl'] else 'MISSED'});",
-        f"- at least 3x scipy's batched NdBSpline: {ratios['scipy NdBSpline']:.2f}x "
-        f"({'met' if met['scipy NdBSpline'] else 'MISSED'});",
-        f"- within 20x of the copy floor: hairvtk takes {1 / ratios['copy floor']:.2f}x the "
+        f"- at least 3x scipy's batched NdBSpline: {speedups['scipy NdBSpline']:.2f}x "
+        f"({'met' if met['scipy NdBSpline'] else 'MISSED'}); splipy: "
+        f"{speedups['splipy']:.0f}x;",
+        f"- within 20x of the copy floor: hairvtk takes {floor['np.copy']:.2f}x the "
         f"time of `np.copy` ({'met' if met['copy floor'] else 'MISSED'}); into a preallocated "
-        f"`out=` it takes {1 / ratios['copy floor (into out=)']:.2f}x `np.copyto`.",
+        f"`out=` it takes {floor['np.copyto into out=']:.2f}x `np.copyto`.",
         "",
         "Every peer agreed with hairvtk before timing (max abs difference): "
         + ", ".join(f"{k} {v:.2g}" for k, v in results["agreement_max_abs_difference"].items())
@@ -319,16 +332,26 @@ def markdown(results: dict) -> str:
         "its time covers the call and the division by the weight, not building `c`, and leaves "
         "the result in scipy's (points, surfaces, 3) layout. hairvtk's times include input "
         "validation and building the basis matrices on every call.",
-        "",
     ]
-    return "\n".join(lines)
+    return lines
 
 
-def main(argv=None) -> int:
+def markdown(results: dict) -> str:
+    """A Markdown page: title, table and notes."""
+    return "\n".join(["# NURBS evaluator benchmark", "", *markdown_lines(results), ""])
+
+
+def main(argv=None) -> dict:
+    """Run the benchmark, print it, write the files asked for; return the results.
+
+    The returned dict (what ``--json`` writes, plus ``"markdown"``: the table
+    as a list of lines) is what ``scripts/bench.py`` collects.
+    """
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--json", metavar="PATH", help="write the results as JSON")
     parser.add_argument("--markdown", metavar="PATH", help="write the results as a Markdown table")
-    parser.add_argument("--repeats", type=int, default=20, help="repeats per timing (default 20)")
+    parser.add_argument("--repeats", type=int, default=50,
+                        help="rounds of timings, best kept (default 50; geomdl, splipy: 1/5)")
     parser.add_argument("--surfaces", type=int, default=N_SURFACES,
                         help=f"number of strand surfaces (default {N_SURFACES})")
     parser.add_argument("--geomdl-subset", type=int, default=5,
@@ -348,15 +371,18 @@ def main(argv=None) -> int:
     for name, row in results["timings"].items():
         print(f"{name:<{width}}  {1e3 * row['seconds']:9.2f} ms  "
               f"{row['points_per_second'] / 1e6:9.3g} M points/s  x{row['seconds'] / ours:.3g}")
-    for name, ratio in results["ratios"].items():
-        print(f"hairvtk vs {name}: {ratio:.3g}x")
+    for name, speedup in results["speedups"].items():
+        print(f"hairvtk float64 is {speedup:.3g}x faster than {name}")
+    for name, multiple in results["times_copy_floor"].items():
+        print(f"hairvtk float64 takes {multiple:.3g}x the time of {name}")
     print("targets met:", ", ".join(f"{k}: {v}" for k, v in results["targets_met"].items()))
     if args.json:
         write_text_atomic(args.json, json.dumps(results, indent=2) + "\n")
     if args.markdown:
         write_text_atomic(args.markdown, markdown(results))
-    return 0 if all(results["targets_met"].values()) else 1
+    return {**results, "markdown": markdown_lines(results)}
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    # Exit status 1 when a target is missed, so a script run can gate on it.
+    sys.exit(0 if all(main()["targets_met"].values()) else 1)

@@ -52,12 +52,28 @@ class NurbsCurve:
         return basis_matrix(self.knots, self.degree, t, derivative=derivative) @ self._homogeneous
 
     def evaluate(self, t) -> np.ndarray:
-        """Points at parameters ``t``, shape ``(len(t), dim)``."""
+        """Points at parameters ``t``, shape ``(len(t), dim)`` (The NURBS Book eq. 4.2).
+
+        The homogeneous curve ``sum N_i [w_i P_i, w_i]`` is one matrix product
+        (Algorithm A4.1 for all parameters at once); the weight is divided out.
+        """
         a = self._contract(t, 0)
         return a[:, :-1] / a[:, -1:]
 
     def derivative(self, t) -> np.ndarray:
-        """First derivative ``C'(t)``, shape ``(len(t), dim)`` (The NURBS Book eq. 4.8)."""
+        """First derivative ``C'(t)``, shape ``(len(t), dim)`` (The NURBS Book eq. 4.8).
+
+        ``C' = (A' - w' C) / w`` with ``A = sum N_i w_i P_i`` and ``w = sum N_i w_i``.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> quarter = NurbsCurve([[1, 0], [1, 1], [0, 1]], [1, np.sqrt(0.5), 1],
+        ...                      [0, 0, 0, 1, 1, 1], 2)
+        >>> quarter.derivative([0.0, 1.0])  # along +y at (1, 0), along -x at (0, 1)
+        array([[ 0.        ,  1.41421356],
+               [-1.41421356,  0.        ]])
+        """
         a = self._contract(t, 0)
         da = self._contract(t, 1)
         w, dw = a[:, -1:], da[:, -1:]

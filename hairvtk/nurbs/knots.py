@@ -50,6 +50,30 @@ def validate_knots(knots, degree: int, n_control: int, name: str = "knots") -> n
     ``n_control + degree + 1``, with a non-empty domain
     ``[knots[degree], knots[n_control]]`` and no knot repeated more than
     ``degree + 1`` times.
+
+    Parameters
+    ----------
+    knots : (n_control + degree + 1,) array_like
+        Full knot vector.
+    degree : int
+        Polynomial degree (already checked).
+    n_control : int
+        Number of control points.
+    name : str, default: "knots"
+        Argument name used in error messages.
+
+    Returns
+    -------
+    knots : (n_control + degree + 1,) float ndarray
+
+    Examples
+    --------
+    >>> validate_knots([-1, -1, -1, 0.5, 3, 3, 3], 2, 4)
+    array([-1. , -1. , -1. ,  0.5,  3. ,  3. ,  3. ])
+    >>> validate_knots([0, 0, 1, 0.5, 1, 1], 2, 3, "knots_u")
+    Traceback (most recent call last):
+    ...
+    ValueError: knots_u must be non-decreasing, got 1.0 before 0.5 at index 3
     """
     knots = check_array(knots, name, ndim=1)
     want = n_control + degree + 1
@@ -76,12 +100,34 @@ def validate_knots(knots, degree: int, n_control: int, name: str = "knots") -> n
 
 
 def domain(knots: np.ndarray, degree: int) -> tuple[float, float]:
-    """The parameter interval ``[knots[degree], knots[-degree - 1]]``."""
+    """The parameter interval ``[knots[degree], knots[-degree - 1]]``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> domain(np.array([-2, -1, 0, 1, 2, 3.0]), 2)
+    (0.0, 1.0)
+    """
     return float(knots[degree]), float(knots[-degree - 1])
 
 
 def check_parameters(t, knots: np.ndarray, degree: int, name: str = "t") -> np.ndarray:
-    """Convert ``t`` to a 1-D float array inside the knot domain, or raise."""
+    """Convert ``t`` to a 1-D float array inside the knot domain, or raise.
+
+    Values within ``1e-12`` (relative) outside the domain, as ``linspace`` can
+    produce, are clipped onto it; anything further out is an error.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> knots = np.array([0, 0, 1, 2, 2.0])
+    >>> check_parameters(0.5, knots, 1)
+    array([0.5])
+    >>> check_parameters([2.5], knots, 1, "u")
+    Traceback (most recent call last):
+    ...
+    ValueError: u must lie in the knot domain [0.0, 2.0], got 2.5
+    """
     t = check_array(t, name, dtype=float)
     t = np.atleast_1d(t)
     if t.ndim != 1:
@@ -101,6 +147,13 @@ def find_spans(knots: np.ndarray, degree: int, t: np.ndarray) -> np.ndarray:
     Returns ``i`` with ``knots[i] <= t < knots[i + 1]`` and a non-empty span;
     the end of the domain belongs to the last non-empty span, as in
     *The NURBS Book* (Piegl and Tiller, 2nd ed.), Algorithm A2.1.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> knots = np.array([0, 0, 0, 0.5, 1, 1, 1.0])
+    >>> find_spans(knots, 2, np.array([0.0, 0.25, 0.5, 1.0]))
+    array([2, 2, 3, 3])
     """
     n_control = knots.size - degree - 1
     spans = np.searchsorted(knots, t, side="right") - 1

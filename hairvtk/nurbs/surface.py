@@ -43,8 +43,27 @@ def unit_normals(s_u, s_v, s_uv, u_side, v_side):
     ``S_u x S_uv`` toward the inside of the domain; where ``S_u`` vanishes,
     ``S_uv x S_v`` likewise. ``u_side`` and ``v_side`` are +1 where the
     parameter sits in the lower half of its domain and -1 in the upper half
-    (the sign of the step that leads into the domain). Points degenerate in
+    (the sign of the step that leads into the domain). A point is degenerate
+    when ``|S_u x S_v| <= 1e-10 max(|S_u|, |S_v|)^2``. Points degenerate in
     both directions get the zero vector.
+
+    Parameters
+    ----------
+    s_u, s_v, s_uv : (..., 3) ndarray
+        First partial derivatives and the mixed second derivative.
+    u_side, v_side : (...) ndarray
+        +1 or -1, as above.
+
+    Returns
+    -------
+    (..., 3) ndarray
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> s_u, s_uv = np.array([[1.0, 0, 0]]), np.array([[0, 1.0, 0]])
+    >>> unit_normals(s_u, np.zeros((1, 3)), s_uv, np.array([1.0]), np.array([1.0]))
+    array([[0., 0., 1.]])
     """
     normals = np.cross(s_u, s_v)
     len_u = np.linalg.norm(s_u, axis=-1)
@@ -146,7 +165,20 @@ class NurbsSurface:
         return a[..., :3] / a[..., 3:]
 
     def derivatives(self, u, v):
-        """First partial derivatives ``(S_u, S_v)`` on the grid, each ``(len(u), len(v), 3)``."""
+        """First partial derivatives ``(S_u, S_v)`` on the grid, each ``(len(u), len(v), 3)``.
+
+        Equation (4.20) of The NURBS Book: ``S_u = (A_u - w_u S) / w``, likewise
+        in v, with ``A`` the homogeneous surface and ``w`` its weight.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> net = np.zeros((2, 2, 3)); net[1, :, 0] = 2; net[:, 1, 1] = 3
+        >>> plane = NurbsSurface(net, np.ones((2, 2)), [0, 0, 1, 1], [0, 0, 1, 1], 1, 1)
+        >>> s_u, s_v = plane.derivatives([0.5], [0.5])
+        >>> s_u[0, 0], s_v[0, 0]
+        (array([2., 0., 0.]), array([0., 3., 0.]))
+        """
         u, v = self._params(u, v)
         _, s_u, s_v, _ = self._grid_derivatives(u, v)
         return s_u, s_v
@@ -158,6 +190,14 @@ class NurbsSurface:
         normal is its limit from inside the domain, ``S_u x S_uv`` or
         ``S_uv x S_v`` with the sign of the step inward; see
         :func:`unit_normals`.
+
+        Examples
+        --------
+        >>> from hairvtk.shapes import sphere_surface
+        >>> sphere_surface(2.0).normals([0.0, 0.5, 1.0], [0.0]).round(12)[:, 0] + 0.0
+        array([[ 0.,  0.,  1.],
+               [ 1.,  0.,  0.],
+               [ 0.,  0., -1.]])
         """
         u, v = self._params(u, v)
         _, s_u, s_v, s_uv = self._grid_derivatives(u, v)
@@ -169,6 +209,14 @@ class NurbsSurface:
         """Points and unit normals at scattered parameter pairs ``(u[k], v[k])``.
 
         Returns ``(points, normals)``, each ``(len(u), 3)``.
+
+        Examples
+        --------
+        >>> from hairvtk.shapes import sphere_surface
+        >>> points, normals = sphere_surface(2.0).sample([0.5, 0.5], [0.0, 0.25])
+        >>> points.round(12) + 0.0
+        array([[2., 0., 0.],
+               [0., 2., 0.]])
         """
         u, v = self._params(u, v)
         if u.shape != v.shape:
@@ -185,7 +233,17 @@ class NurbsSurface:
         return s, normals
 
     def derivatives_at(self, u, v):
-        """``(S_u, S_v)`` at scattered parameter pairs, each ``(len(u), 3)``."""
+        """``(S_u, S_v)`` at scattered parameter pairs, each ``(len(u), 3)``.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> net = np.zeros((2, 2, 3)); net[1, :, 0] = 2; net[:, 1, 1] = 3
+        >>> plane = NurbsSurface(net, np.ones((2, 2)), [0, 0, 1, 1], [0, 0, 1, 1], 1, 1)
+        >>> plane.derivatives_at([0.1, 0.9], [0.3, 0.7])[0]
+        array([[2., 0., 0.],
+               [2., 0., 0.]])
+        """
         u, v = self._params(u, v)
         (bu, bv), (dbu, dbv) = self._bases(u, v)
         h = self._homogeneous
@@ -197,7 +255,17 @@ class NurbsSurface:
         return s_u, s_v
 
     def area_elements(self, u, v) -> np.ndarray:
-        """``|S_u x S_v|`` on the grid ``u x v`` (the surface's area density)."""
+        """``|S_u x S_v|`` on the grid ``u x v`` (the surface's area density).
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> net = np.zeros((2, 2, 3)); net[1, :, 0] = 2; net[:, 1, 1] = 3
+        >>> plane = NurbsSurface(net, np.ones((2, 2)), [0, 0, 1, 1], [0, 0, 1, 1], 1, 1)
+        >>> plane.area_elements([0.0, 1.0], [0.5])  # a 2 x 3 rectangle on [0, 1]^2
+        array([[6.],
+               [6.]])
+        """
         s_u, s_v = self.derivatives(u, v)
         return np.linalg.norm(np.cross(s_u, s_v), axis=-1)
 
@@ -223,7 +291,28 @@ class GridEvaluator:
     division per point, and the contraction runs in the output's dtype
     (float32 GEMMs for a float32 ``out``). Other weights go through the
     homogeneous form with the weight divided out at the end. Either way a
-    block of :data:`CHUNK` surfaces takes two GEMMs.
+    block of surfaces takes two GEMMs (v first, with ``kron(R_v^T, I_3)`` so
+    that x, y, z come out interleaved, then ``R_u`` surface by surface).
+
+    Parameters
+    ----------
+    knots_u, knots_v : array_like
+        Full knot vectors of lengths ``n_u + degree_u + 1`` and ``n_v + degree_v + 1``.
+    degree_u, degree_v : int
+        Degrees.
+    u, v : (m_u,), (m_v,) array_like
+        The parameter grid, inside the knot domains.
+    n_u, n_v : int
+        Control points per surface in u and v.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from hairvtk.nurbs import circle, clamped_uniform_knots
+    >>> grid = GridEvaluator(clamped_uniform_knots(3, 2), circle().knots, 2, 2,
+    ...                      np.linspace(0, 1, 5), np.linspace(0, 1, 8), n_u=3, n_v=9)
+    >>> grid.shape, grid.basis_u.shape
+    ((5, 8), (5, 3))
     """
 
     def __init__(self, knots_u, knots_v, degree_u, degree_v, u, v, *, n_u: int, n_v: int):
@@ -506,9 +595,12 @@ def evaluate_surfaces(control_points, weights, knots_u, knots_v, degree_u, degre
     """Evaluate many NURBS surfaces that share knots, degrees and parameters.
 
     This is the hot path for hair: every strand is one surface. The basis
-    matrices are built once and the homogeneous control nets of a block of
-    surfaces are contracted with them in two GEMMs (u, then v); the weight
-    is divided out while writing the result.
+    matrices are built once (:class:`GridEvaluator`) and each block of
+    surfaces is contracted with them in two GEMMs, v then u. Shared weights
+    that factor as ``outer(a, b)`` (strands, spheres, tori) fold into
+    rational bases, so the GEMMs run in ``out``'s dtype with no division;
+    other weights use the homogeneous net ``[w P, w]`` in float64 and divide
+    the weight out while writing the result.
 
     Parameters
     ----------
