@@ -239,7 +239,7 @@ def test_evaluate_surfaces_into_a_non_contiguous_out(order):
 def test_grid_evaluator_reads_ring_major_nets_as_strands_do():
     """strands.py passes an (n_u, n, n_v, 3) buffer transposed to (n, n_u, n_v, 3)."""
     rng = np.random.default_rng(15)
-    n, n_u = 40, 6
+    n, n_u = CHUNK + 5, 6  # a short last block, read through the ring-major view
     knots_u = clamped_uniform_knots(n_u, 2)
     u = np.linspace(0.0, 1.0, 20)
     v = np.linspace(0.0, 1.0, 20)
@@ -251,7 +251,7 @@ def test_grid_evaluator_reads_ring_major_nets_as_strands_do():
     out = np.empty((n, 20, 20, 3), dtype=np.float32)
     normals_out = np.empty_like(out)
     grid.evaluate(by_ring.transpose(1, 0, 2, 3), weights, out=out, normals_out=normals_out)
-    for k in (0, n - 1):
+    for k in (0, CHUNK - 1, CHUNK, n - 1):
         surface = NurbsSurface(by_ring[:, k], weights, knots_u, circle().knots, 2, 2)
         np.testing.assert_allclose(out[k], surface.evaluate(u, v), rtol=0, atol=1e-5)
         np.testing.assert_allclose(normals_out[k], surface.normals(u, v), rtol=0, atol=1e-3)
@@ -332,3 +332,38 @@ def test_torus_normals_point_outward():
     _, normals = evaluate_surfaces(torus.control_points[None], torus.weights, torus.knots_u,
                                    torus.knots_v, 2, 2, u, v, normals=True)
     np.testing.assert_allclose(normals[0], outward, rtol=0, atol=1e-12)
+
+
+@settings(max_examples=20, deadline=None)
+@given(knot_vectors(max_degree=3), knot_vectors(max_degree=3), st.booleans())
+def test_evaluate_surfaces_on_random_knots_matches_nurbs_surface(case_u, case_v, separable):
+    (knots_u, p, n_u), (knots_v, q, n_v) = case_u, case_v
+    rng = np.random.default_rng(16)
+    nets = rng.uniform(-2.0, 2.0, size=(3, n_u, n_v, 3))
+    weights = (np.outer(rng.uniform(0.3, 3.0, n_u), rng.uniform(0.3, 3.0, n_v)) if separable
+               else rng.uniform(0.3, 3.0, size=(3, n_u, n_v)))
+    u, v = parameters(knots_u, p, n_random=6), parameters(knots_v, q, n_random=6)
+    points, normals = evaluate_surfaces(nets, weights, knots_u, knots_v, p, q, u, v, normals=True)
+    each = weights if weights.ndim == 3 else [weights] * 3
+    for k, (net, w) in enumerate(zip(nets, each)):
+        surface = NurbsSurface(net, w, knots_u, knots_v, p, q)
+        np.testing.assert_allclose(points[k], surface.evaluate(u, v), rtol=0, atol=1e-12)
+        expected = surface.normals(u, v)
+        # Where the surface is nearly degenerate the normal is ill-conditioned: compare
+        # where |S_u x S_v| is well above rounding.
+        s_u, s_v = surface.derivatives(u, v)
+        size = np.linalg.norm(np.cross(s_u, s_v), axis=-1)
+        regular = size > 1e-6 * (np.linalg.norm(s_u, axis=-1) * np.linalg.norm(s_v, axis=-1))
+        np.testing.assert_allclose(normals[k][regular], expected[regular], rtol=0, atol=1e-8)
+
+
+def test_tiny_surface_among_big_ones_gets_exact_float32_normals():
+    """The fast path's degenerate test is relative to its block: a tiny strand next to big
+    ones is flagged and recomputed exactly, so its normals are still right."""
+    args, points, normals = many_surfaces("shared-separable", seed=17)
+    nets = args[0].copy()
+    nets[5] *= 1e-4  # a strand ten thousand times smaller
+    surface = NurbsSurface(nets[5], args[1], *args[2:6])
+    _, ours = evaluate_surfaces(nets, *args[1:], normals=True, dtype=np.float32)
+    np.testing.assert_allclose(ours[5], surface.normals(*args[6:]), rtol=0, atol=1e-5)
+    np.testing.assert_allclose(ours[6], normals[6], rtol=0, atol=1e-4)
