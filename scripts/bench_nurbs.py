@@ -331,7 +331,10 @@ def markdown_lines(results: dict) -> list[str]:
         "surface's homogeneous net as trailing dimensions of `c` and one call for all surfaces; "
         "its time covers the call and the division by the weight, not building `c`, and leaves "
         "the result in scipy's (points, surfaces, 3) layout. hairvtk's times include input "
-        "validation and building the basis matrices on every call.",
+        "validation and building the basis matrices on every call. Writing into a "
+        "preallocated `out=` measures slower than a new array here because, with the methods "
+        "taking turns, that buffer has left the cache by the next call, while a new array "
+        "reuses memory another method has just freed.",
     ]
     return lines
 
@@ -367,7 +370,8 @@ def main(argv=None) -> dict:
     results = measure(args.surfaces, args.repeats, args.geomdl_subset)
     ours = results["timings"]["hairvtk float64"]["seconds"]
     width = max(len(name) for name in results["timings"])
-    print(f"{results['workload']['n_points']:,} points; BLAS: {', '.join(results['machine']['blas'])}")
+    blas = ", ".join(results["machine"]["blas"])
+    print(f"{results['workload']['n_points']:,} points; BLAS: {blas}")
     for name, row in results["timings"].items():
         print(f"{name:<{width}}  {1e3 * row['seconds']:9.2f} ms  "
               f"{row['points_per_second'] / 1e6:9.3g} M points/s  x{row['seconds'] / ours:.3g}")

@@ -297,7 +297,8 @@ def test_sphere_poles_through_evaluate_surfaces(dtype, atol, weights_kind):
     for k, (r, s) in enumerate(zip(turns, shifts)):
         axis = r[:, 2]  # the turned z axis
         np.testing.assert_allclose(normals[k, 0], np.broadcast_to(axis, (17, 3)), rtol=0, atol=atol)
-        np.testing.assert_allclose(normals[k, 2], np.broadcast_to(-axis, (17, 3)), rtol=0, atol=atol)
+        np.testing.assert_allclose(normals[k, 2], np.broadcast_to(-axis, (17, 3)),
+                                   rtol=0, atol=atol)
         radial = (points[k].astype(float) - s) / 1.5
         np.testing.assert_allclose(normals[k], radial, rtol=0, atol=10 * atol)
 

@@ -281,5 +281,6 @@ def test_every_pattern_starts_with_an_argument_name(pattern):
 def test_parameters_within_rounding_of_the_domain_are_accepted():
     c = curve()
     np.testing.assert_allclose(c.evaluate([3.0 + 1e-13]), c.evaluate([3.0]), rtol=0, atol=0)
-    with pytest.raises(ValueError, match=r"t must lie in the knot domain \[-1\.0, 3\.0\], got 3\.0"):
+    domain_error = r"t must lie in the knot domain \[-1\.0, 3\.0\], got 3\.0"
+    with pytest.raises(ValueError, match=domain_error):
         c.evaluate([3.0 + 1e-9])

@@ -42,7 +42,8 @@ def _nonzero_basis(knots: np.ndarray, degree: int, t: np.ndarray, spans: np.ndar
     return table
 
 
-def basis_matrix(knots: np.ndarray, degree: int, t: np.ndarray, *, derivative: int = 0) -> np.ndarray:
+def basis_matrix(knots: np.ndarray, degree: int, t: np.ndarray, *,
+                 derivative: int = 0) -> np.ndarray:
     """Dense basis matrix ``B[k, i] = N_{i,degree}(t[k])`` (or its first derivative).
 
     The non-zero functions come from Algorithm A2.2 of *The NURBS Book*, their
@@ -114,7 +115,8 @@ def basis_matrices(knots: np.ndarray, degree: int, t: np.ndarray, *, derivative:
 
     if not derivative:
         return dense(table[degree]), None
-    # Equation (2.9): N'_{i,p} = p N_{i,p-1} / (u_{i+p} - u_i) - p N_{i+1,p-1} / (u_{i+p+1} - u_{i+1}),
+    # Equation (2.9): N'_{i,p} = p N_{i,p-1} / (u_{i+p} - u_i)
+    #                        - p N_{i+1,p-1} / (u_{i+p+1} - u_{i+1}),
     # with lower[:, r] = N_{span-p+1+r, p-1}. On a non-empty span no gap below is zero.
     lower = table[degree - 1]
     i = columns  # index of N_{i,p} for r = 0..p

@@ -227,7 +227,8 @@ class NurbsSurface:
         def pairs(b_u, b_v):
             return np.einsum("ni,nj,ijk->nk", b_u, b_v, h, optimize=True)
 
-        s, s_u, s_v, s_uv = _rational(pairs(bu, bv), pairs(dbu, bv), pairs(bu, dbv), pairs(dbu, dbv))
+        s, s_u, s_v, s_uv = _rational(pairs(bu, bv), pairs(dbu, bv), pairs(bu, dbv),
+                                      pairs(dbu, dbv))
         normals = unit_normals(s_u, s_v, s_uv, _side(u, self.knots_u, self.degree_u),
                                _side(v, self.knots_v, self.degree_v))
         return s, normals
