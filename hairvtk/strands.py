@@ -102,7 +102,7 @@ def ring_offsets(normals, draws, *, length_range, rest_angle_range, twist="frame
 
 
 def centerline_tangents(centers: np.ndarray) -> np.ndarray:
-    """Unit tangents of the control polygon at every ring centre (central differences)."""
+    """Unit tangents ``(n, k, 3)`` of the control polygon at every ring centre (central differences)."""
     tangents = np.empty_like(centers)
     tangents[:, 1:-1] = centers[:, 2:] - centers[:, :-2]
     tangents[:, 0] = centers[:, 1] - centers[:, 0]
@@ -111,12 +111,56 @@ def centerline_tangents(centers: np.ndarray) -> np.ndarray:
     return np.divide(tangents, length, out=np.zeros_like(tangents), where=length > 0)
 
 
+def _planar_tangents(planar: np.ndarray) -> np.ndarray:
+    """:func:`centerline_tangents` for planar centres ``(k, 3, n)``."""
+    tangents = np.empty_like(planar)
+    tangents[1:-1] = planar[2:] - planar[:-2]
+    tangents[0] = planar[1] - planar[0]
+    tangents[-1] = planar[-1] - planar[-2]
+    length = np.sqrt(np.einsum("kcn,kcn->kn", tangents, tangents))[:, None, :]
+    return np.divide(tangents, length, out=np.zeros_like(tangents), where=length > 0)
+
+
+def _dot(a, b):
+    """Row-wise dot product of planar vectors ``(3, n)``: contiguous adds, no short reduction."""
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+
+def _cross(a, b):
+    """Cross product of planar vectors ``(3, n)``."""
+    return np.stack([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
+
+
+def _reflect(x, normal, norm2):
+    """Reflect planar ``x`` in the plane through 0 normal to ``normal`` (``|normal|^2 = norm2``)."""
+    safe = norm2 > 1e-30
+    factor = np.where(safe, 2.0 / np.where(safe, norm2, 1.0), 0.0) * _dot(normal, x)
+    return x - factor * normal
+
+
+def _planar_rmf(centers, tangents, first):
+    """Double-reflection frames on planar arrays: centres and tangents ``(k, 3, n)``, first ``(3, n)``."""
+    frames = np.empty_like(centers)
+    r = first - _dot(first, tangents[0]) * tangents[0]
+    frames[0] = r / np.sqrt(_dot(r, r))
+    for i in range(centers.shape[0] - 1):  # over the (few) rings, all strands at once
+        v1 = centers[i + 1] - centers[i]
+        c1 = _dot(v1, v1)
+        r_l = _reflect(frames[i], v1, c1)
+        t_l = _reflect(tangents[i], v1, c1)
+        v2 = tangents[i + 1] - t_l
+        r_next = _reflect(r_l, v2, _dot(v2, v2))
+        r_next -= _dot(r_next, tangents[i + 1]) * tangents[i + 1]  # keep it exact
+        frames[i + 1] = r_next / np.sqrt(_dot(r_next, r_next))
+    return frames
+
+
 def rotation_minimizing_frames(centers, tangents, first):
     """Reference vectors along each centreline by the double reflection method.
 
     W. Wang, B. Juttler, D. Zheng and Y. Liu, "Computation of rotation
     minimizing frames", ACM TOG 27(1), 2008, Algorithm 1. Vectorized over
-    strands; the loop runs over the (few) parts.
+    strands (on planar x, y, z rows); the loop runs over the (few) rings.
 
     Parameters
     ----------
@@ -128,27 +172,20 @@ def rotation_minimizing_frames(centers, tangents, first):
     -------
     (n, k, 3) ndarray
         Unit reference vectors ``r_i`` perpendicular to ``tangents[:, i]``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> centers = np.array([[[0, 0, 0], [0, 0, 1], [0, 0, 2.0]]])
+    >>> tangents = centerline_tangents(centers)
+    >>> rotation_minimizing_frames(centers, tangents, np.array([[1.0, 0, 0]]))[0]
+    array([[1., 0., 0.],
+           [1., 0., 0.],
+           [1., 0., 0.]])
     """
-    def dot(a, b):
-        return np.sum(a * b, axis=-1, keepdims=True)
-
-    def reflect(x, normal, norm2):
-        safe = norm2 > 1e-30
-        return np.where(safe, x - (2.0 / np.where(safe, norm2, 1.0)) * dot(normal, x) * normal, x)
-
-    frames = np.empty_like(centers)
-    r = first - dot(first, tangents[:, 0]) * tangents[:, 0]
-    frames[:, 0] = r / np.linalg.norm(r, axis=-1, keepdims=True)
-    for i in range(centers.shape[1] - 1):
-        v1 = centers[:, i + 1] - centers[:, i]
-        c1 = dot(v1, v1)
-        r_l = reflect(frames[:, i], v1, c1)
-        t_l = reflect(tangents[:, i], v1, c1)
-        v2 = tangents[:, i + 1] - t_l
-        r_next = reflect(r_l, v2, dot(v2, v2))
-        r_next -= dot(r_next, tangents[:, i + 1]) * tangents[:, i + 1]  # keep it exact
-        frames[:, i + 1] = r_next / np.linalg.norm(r_next, axis=-1, keepdims=True)
-    return frames
+    planar = lambda a: np.ascontiguousarray(a.transpose(1, 2, 0))  # noqa: E731
+    frames = _planar_rmf(planar(centers), planar(tangents), np.ascontiguousarray(first.T))
+    return frames.transpose(2, 0, 1)
 
 
 def control_nets(centers, radius, *, rings="aligned", taper=0.0, first_reference=None,
@@ -168,7 +205,8 @@ def control_nets(centers, radius, *, rings="aligned", taper=0.0, first_reference
     taper : float, default: 0.0
         Fraction by which the radius shrinks linearly to the tip, in ``[0, 1)``.
     first_reference : (n, 3) ndarray, optional
-        Start of the rotation-minimizing frames (default: the x axis).
+        Start of the rotation-minimizing frames (default: the x axis, or the
+        z axis where the first tangent is within 45 degrees of x).
     dtype : numpy dtype, default: float32
         Dtype of the nets (float32 is what the mesh is evaluated in).
 
@@ -181,24 +219,30 @@ def control_nets(centers, radius, *, rings="aligned", taper=0.0, first_reference
     """
     n, k, _ = centers.shape
     scale = radius * (1.0 - taper * np.linspace(0.0, 1.0, k))  # (k,)
+    # Planar rows [f * r, s * r, c] of shape (k, 9, n); one batched GEMM with
+    # CIRCLE_MAP (9, 27) turns them into the nets, ring-major.
+    frames = np.empty((k, 9, n), dtype=dtype)
+    frames[:, 6:9] = centers.transpose(1, 2, 0)
     if rings == "translate":
-        first = np.broadcast_to([1.0, 0.0, 0.0], (n, k, 3))
-        second = np.broadcast_to([0.0, 0.0, 1.0], (n, k, 3))
+        frames[:, 0:6] = 0.0
+        frames[:, 0] = scale[:, None]  # f = x
+        frames[:, 5] = scale[:, None]  # s = z
     else:
-        tangents = centerline_tangents(centers)
+        planar = np.ascontiguousarray(centers.transpose(1, 2, 0))  # (k, 3, n)
+        tangents = _planar_tangents(planar)
         if first_reference is None:
-            first_reference = np.tile([1.0, 0.0, 0.0], (n, 1))
-            along_x = np.abs(tangents[:, 0, 0]) > np.sqrt(0.5)
-            first_reference[along_x] = [0.0, 0.0, 1.0]
-        first = rotation_minimizing_frames(centers, tangents, first_reference)
-        second = np.cross(first, tangents)
-    # One GEMM, [f*r, s*r, c] (k*n, 9) @ CIRCLE_MAP (9, 27), writes every net in the
-    # ring-major layout the evaluator reads without a copy.
-    frames = np.empty((k, n, 9), dtype=dtype)
-    np.multiply(np.swapaxes(first, 0, 1), scale[:, None, None], out=frames[..., 0:3], casting="same_kind")
-    np.multiply(np.swapaxes(second, 0, 1), scale[:, None, None], out=frames[..., 3:6], casting="same_kind")
-    frames[..., 6:9] = np.swapaxes(centers, 0, 1)
-    return (frames.reshape(k * n, 9) @ CIRCLE_MAP.astype(dtype)).reshape(k, n, 9, 3)
+            along_x = np.abs(tangents[0, 0]) > np.sqrt(0.5)
+            first_reference = np.zeros((3, n))
+            first_reference[0] = ~along_x
+            first_reference[2] = along_x
+        else:
+            first_reference = np.ascontiguousarray(np.asarray(first_reference, dtype=float).T)
+        first = _planar_rmf(planar, tangents, first_reference)
+        np.multiply(first, scale[:, None, None], out=frames[:, 0:3], casting="same_kind")
+        for i in range(k):  # s = f x t, ring by ring on planar rows
+            frames[i, 3:6] = _cross(first[i], tangents[i]) * scale[i]
+    nets = np.matmul(frames.transpose(0, 2, 1), CIRCLE_MAP.astype(dtype))  # (k, n, 27)
+    return nets.reshape(k, n, 9, 3)
 
 
 #: Maps ``[f, s, c]`` to the 9 circle control points ``c + X_j f + Y_j s`` (x, y, z interleaved).

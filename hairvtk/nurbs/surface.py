@@ -225,7 +225,7 @@ class NurbsSurface:
         h = self._homogeneous
 
         def pairs(b_u, b_v):
-            return np.einsum("ni,nj,ijk->nk", b_u, b_v, h, optimize=True)
+            return _pairs(b_u, b_v, h)
 
         s, s_u, s_v, s_uv = _rational(pairs(bu, bv), pairs(dbu, bv), pairs(bu, dbv),
                                       pairs(dbu, dbv))
@@ -250,7 +250,7 @@ class NurbsSurface:
         h = self._homogeneous
 
         def pairs(b_u, b_v):
-            return np.einsum("ni,nj,ijk->nk", b_u, b_v, h, optimize=True)
+            return _pairs(b_u, b_v, h)
 
         _, s_u, s_v, _ = _rational(pairs(bu, bv), pairs(dbu, bv), pairs(bu, dbv), pairs(dbu, dbv))
         return s_u, s_v
@@ -269,6 +269,12 @@ class NurbsSurface:
         """
         s_u, s_v = self.derivatives(u, v)
         return np.linalg.norm(np.cross(s_u, s_v), axis=-1)
+
+
+def _pairs(b_u, b_v, h):
+    """``sum_ij b_u[n, i] b_v[n, j] h[i, j]`` for every n: one outer product and one GEMM."""
+    n = b_u.shape[0]
+    return (b_u[:, :, None] * b_v[:, None, :]).reshape(n, -1) @ h.reshape(-1, h.shape[-1])
 
 
 def _rational(a, a_u, a_v, a_uv):
@@ -487,9 +493,10 @@ class GridEvaluator:
                 both = (r_both @ p[k].reshape(n_u, c * n_v)).reshape(2 * m_u * c, n_v)
                 np.matmul(both[: m_u * c], drv_t, out=sv[k].reshape(m_u * c, m_v))
                 np.matmul(both[m_u * c:], rv_t, out=su[k].reshape(m_u * c, m_v))
-            bad = _cross_normalize(su, sv, nrm, scratch, tolerance)
-            for k in range(3):  # interleave x, y, z: one strided pass per component
-                np.copyto(normals_out[start:stop, ..., k], nrm[k].transpose(1, 0, 2))
+            bad, inverse = _cross_inverse_length(su, sv, nrm, scratch, tolerance)
+            for k in range(3):  # normalize while interleaving x, y, z: one pass each
+                np.multiply(nrm[k].transpose(1, 0, 2), inverse.transpose(1, 0, 2),
+                            out=normals_out[start:stop, ..., k])
             if np.any(bad):  # degenerate points (poles): resolve exactly, surface by surface
                 hit = start + np.unique(np.nonzero(bad)[1])
                 fixed = np.empty((hit.size, m_u, m_v, 3))
@@ -559,27 +566,28 @@ def _degenerate_tolerance(dtype) -> float:
     return max(1e-10, 1e4 * float(np.finfo(dtype).eps))
 
 
-def _cross_normalize(s_u, s_v, normals, tmp, tolerance):
-    """``normals = s_u x s_v / |s_u x s_v|`` on component planes; returns the degenerate mask.
+def _cross_inverse_length(s_u, s_v, normals, tmp, tolerance):
+    """``normals = s_u x s_v`` on component planes, and ``1 / |s_u x s_v|``.
 
     ``s_u``, ``s_v`` and ``normals`` are ``(3, ...)`` (x, y, z planes, so every
-    operation runs on contiguous memory); ``tmp`` is scratch of shape ``(...)``.
-    A point is flagged when ``|s_u x s_v| <= tolerance * max |s_u x s_v|`` over
-    the block: at a pole the cross product is rounding noise, far below the
-    block's largest normal. The test is cheap (one reduction) and may flag more
-    than the poles (a tiny surface next to big ones); flagged surfaces are
-    recomputed exactly, so that costs time only.
+    operation runs on contiguous memory); ``tmp`` is scratch of shape ``(...)``
+    and receives the inverse lengths. Returns ``(bad, inverse)``: a point is
+    flagged ``bad`` when ``|s_u x s_v| <= tolerance * max |s_u x s_v|`` over
+    the block (at a pole the cross product is rounding noise, far below the
+    block's largest normal); its inverse length is 1. The test is cheap (one
+    reduction) and may flag more than the poles (a tiny surface next to big
+    ones); flagged surfaces are recomputed exactly, so that costs time only.
     """
     for k, (i, j) in enumerate(((1, 2), (2, 0), (0, 1))):
         np.multiply(s_u[i], s_v[j], out=normals[k])
         np.multiply(s_u[j], s_v[i], out=tmp)
         normals[k] -= tmp
-    length = np.einsum("k...,k...->...", normals, normals)
+    length = np.einsum("k...,k...->...", normals, normals, out=tmp)
     bad = length <= (tolerance * tolerance) * length.max(initial=0.0)
-    np.sqrt(length, out=length)
     length[bad] = 1.0
-    normals /= length
-    return bad
+    np.sqrt(length, out=length)
+    np.reciprocal(length, out=length)
+    return bad, length
 
 
 def _separable(weights):
