@@ -234,21 +234,31 @@ def draw_vertex_strand(figure: Figure, path: Path, window_size) -> None:
 
     groom = grow(figure.params)
     scene = plotter(groom, window_size=window_size, show_base=True)
-    scene.add_mesh(groom.base.extract_all_edges(), color=EDGE_COLOR, line_width=1.0)
+    radius = groom.shape.size
+    # the tessellation, lifted off the surface a little so that it is not hidden in it
+    edges = groom.base.copy()
+    edges.points = edges.points + 0.004 * radius * edges.point_data["Normals"]
+    scene.add_mesh(edges.extract_all_edges(), color=EDGE_COLOR, line_width=1.0)
     root = np.asarray(groom.roots[0], dtype=float)
     normal = np.asarray(groom.directions[0], dtype=float)
-    radius = groom.shape.size
-    arrow = pv.Arrow(start=root, direction=normal, scale=0.45 * radius, tip_length=0.2,
+    spine = np.asarray(groom.spines[0], dtype=float)
+    length = float(np.linalg.norm(spine - root, axis=1).max())
+    arrow = pv.Arrow(start=root, direction=normal, scale=0.6 * length, tip_length=0.2,
                      tip_radius=0.06, shaft_radius=0.02)
     scene.add_mesh(arrow, color=ARROW_COLOR, smooth_shading=True)
-    scene.add_mesh(pv.Sphere(radius=0.04 * radius, center=root), color="#1f4e79")
-    # look at the root from the side, so the strand and the normal are both seen
+    scene.add_mesh(pv.Sphere(radius=0.025 * radius, center=root), color="#1f4e79",
+                   smooth_shading=True)
+    # from the side and a little above, so the strand, the normal and the vertex's
+    # neighbourhood of the tessellation are all seen
     side = np.cross(normal, [0.0, 0.0, 1.0] if abs(normal[2]) < 0.9 else [1.0, 0.0, 0.0])
     side /= np.linalg.norm(side)
-    focus = root + 0.6 * radius * normal
-    eye = focus + 3.2 * radius * side + 0.8 * radius * normal
-    scene.camera_position = [tuple(eye), tuple(focus), tuple(normal)]
+    focus = 0.5 * (root + spine[-1])
+    elevation = np.radians(28.0)
+    eye = focus + 2.9 * length * (np.cos(elevation) * side + np.sin(elevation) * normal)
+    up = normal - np.dot(normal, eye - focus) / np.dot(eye - focus, eye - focus) * (eye - focus)
+    scene.camera_position = [tuple(eye), tuple(focus), tuple(up / np.linalg.norm(up))]
     scene.camera.view_angle = 30.0
+    scene.camera.clipping_range = (0.05 * length, 20.0 * radius)
     _save(figure, path, _screenshot(scene))
 
 
@@ -293,7 +303,7 @@ def _figures() -> dict:
                draw_vertex_strand,
                HairParams(base="sphere", base_size=100.0, clusters=1, strands_per_cluster=1,
                           roots="vertex", parts=10, length_range=14.0, rest_angle_range=14.0,
-                          thickness=1.5, base_resolution=20, seed=4)),
+                          thickness=2.0, base_resolution=20, seed=4)),
     ]
     for number in range(11, 17):
         name = f"fig{number}"

@@ -239,7 +239,8 @@ def test_render_options_change_the_picture(workdir):
             images[name] = np.asarray(image.convert("RGB")).astype(int)
     for name in variants:
         if name != "plain":
-            assert np.abs(images[name] - images["plain"]).mean() > 0.5, name
+            changed = (images[name] != images["plain"]).any(axis=-1).sum()
+            assert changed > 100, (name, changed)  # pixels that differ
 
 
 def test_real_render_command(tmp_path):

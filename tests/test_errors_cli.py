@@ -37,6 +37,9 @@ def workdir(tmp_path, monkeypatch):
     (inputs / "garbage.stl").write_bytes(b"solid nothing\nendsolid\n")
     (inputs / "flat.obj").write_text("v 0 0 0\nv 1 0 0\nv 2 0 0\nl 1 2 3\n")
     (inputs / "afile").write_text("a file, not a folder")
+    from PIL import Image
+
+    Image.fromarray(np.zeros((4, 4), dtype=np.uint8)).save(inputs / "black.png")
     (tmp_path / "out" / "taken.png").mkdir()
     return tmp_path
 
@@ -107,6 +110,8 @@ CASES = [
     (["render", "-o", "out/taken.png"], ["--output", "out/taken.png", "folder"]),
     (["render"], ["-o/--output", "required"]),
     (["export", "-o", "out/hair.fbx"], ["--output", "out/hair.fbx"]),
+    (["export", "-o", "out/hair.hair", *SMALL, "--density-map", "in/black.png"],
+     ["--density-map", "in/black.png", "no strand"]),
     (["export", "--centerlines", "-o", "out/hair.stl"], ["--centerlines", "out/hair.stl"]),
     (["show", "--screenshot", "out/shot.jpg"], ["--screenshot", "out/shot.jpg"]),
     (["figures", "--outdir", "in/afile"], ["--outdir", "in/afile"]),
