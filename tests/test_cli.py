@@ -258,3 +258,18 @@ def test_show_without_display_is_a_clear_error(workdir, capsys, monkeypatch):
     err = capsys.readouterr().err
     assert len(err.splitlines()) == 1 and "DISPLAY" in err
     assert list(workdir.iterdir()) == []
+
+
+@pytest.mark.window
+def test_show_screenshot_with_a_display(workdir, capsys):
+    import os
+
+    if not os.environ.get("DISPLAY"):
+        pytest.skip("NO DISPLAY: Xvfb (pytest-xvfb) is needed for the interactive window")
+    assert main(["show", *SMALL, "--window-size", "640", "480", "--screenshot", "window.png"]) == 0
+    from PIL import Image
+
+    with Image.open("window.png") as image:
+        assert image.size == (640, 480)
+    params = HairParams.from_json(read_png_metadata("window.png")["hairvtk:params"])
+    assert params.n_strands == 20
