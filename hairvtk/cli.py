@@ -306,7 +306,8 @@ def build_parser() -> argparse.ArgumentParser:
     _add_window(show)
     add_param_options(show)
 
-    export = command("export", "write a groom to a mesh file (.vtp .vtk .ply .obj .stl .gltf .hair)",
+    export = command("export",
+                     "write a groom to a mesh file (.vtp .vtk .ply .obj .stl .gltf .hair)",
                      "Grow a groom and write it to a mesh file; the format follows the suffix: "
                      ".vtp (every point array and the parameters kept), .vtk, .ply, .obj, .stl, "
                      ".gltf, or .hair (Cem Yuksel's HAIR format: the strands' centrelines).")

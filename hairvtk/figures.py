@@ -289,7 +289,8 @@ def _figures() -> dict:
     cluster = HairParams(base="plane", clusters=1, strands_per_cluster=50, parts=10,
                          length_range=40.0, rest_angle_range=40.0, base_size=40.0, seed=1)
     figures = [
-        Figure("fig01", "Figure 1: The thickness of each strand with 9 control points", draw_circle),
+        Figure("fig01", "Figure 1: The thickness of each strand with 9 control points",
+               draw_circle),
         Figure("fig02", "Figure 2: Individual strand seen as (a) wireframe and (b) smooth.",
                draw_strand, strand),
         Figure("fig03", "Figure 3: Messy hair in one cluster", draw_cluster, cluster),
@@ -297,8 +298,10 @@ def _figures() -> dict:
                cluster.replace(style="combed")),
         Figure("fig05", "Figure 5: The plain", draw_base,
                HairParams(base="plane", base_size=400.0, base_resolution=10)),
-        Figure("fig06", "Figure 6: The sphere", draw_base, HairParams(base="sphere", base_size=100.0)),
-        Figure("fig07", "Figure 7: The torus", draw_base, HairParams(base="torus", base_size=100.0)),
+        Figure("fig06", "Figure 6: The sphere", draw_base,
+               HairParams(base="sphere", base_size=100.0)),
+        Figure("fig07", "Figure 7: The torus", draw_base,
+               HairParams(base="torus", base_size=100.0)),
         Figure("fig08", "Figure 8: An individual strand attached on surface vertex.",
                draw_vertex_strand,
                HairParams(base="sphere", base_size=100.0, clusters=1, strands_per_cluster=1,

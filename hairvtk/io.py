@@ -9,7 +9,7 @@ VTK writers for ``.vtp``, ``.vtk``, ``.stl``, ``.obj``, ``.gltf``), the
 temporary file is created *unnamed* (Linux ``O_TMPFILE``) and only given a
 name once it is complete, so even ``kill -9`` in the middle of a write leaves
 no temporary file behind. Elsewhere a hidden named temporary file
-``.NAME.PID.XXXX.tmp.SUFFIX`` is used; one left behind by a killed process is
+``.NAME.hairvtk-PID-XXXX.tmp.SUFFIX`` is used; one left behind by a killed process is
 removed by the next atomic write into the same folder.
 """
 
@@ -62,7 +62,7 @@ def check_output_path(path, *, suffixes=None, name: str = "output") -> Path:
 
 # ---------------------------------------------------------------- atomic writes
 
-_TEMP_NAME = re.compile(r"^\.(?P<name>.+)\.(?P<pid>\d+)\.[^.]+\.tmp")
+_TEMP_NAME = re.compile(r"^\..+\.hairvtk-(?P<pid>\d+)-[^.]+\.tmp")
 
 
 def _folder(path: Path) -> Path:
@@ -82,7 +82,7 @@ def _pid_alive(pid: int) -> bool:
 def remove_stale_temporaries(folder) -> list[Path]:
     """Remove hidden temporary files left in ``folder`` by killed hairvtk processes.
 
-    Only files named like our temporaries (``.NAME.PID.XXXX.tmp...``) whose
+    Only files named like our temporaries (``.NAME.hairvtk-PID-XXXX.tmp...``) whose
     process no longer exists are removed. Returns the removed paths.
     """
     removed = []
@@ -103,8 +103,8 @@ def remove_stale_temporaries(folder) -> list[Path]:
 
 
 def _named_temp(path: Path, suffix: str = "") -> Path:
-    fd, tmp_name = tempfile.mkstemp(prefix=f".{path.name}.{os.getpid()}.", suffix=".tmp" + suffix,
-                                    dir=_folder(path))
+    fd, tmp_name = tempfile.mkstemp(prefix=f".{path.name}.hairvtk-{os.getpid()}-",
+                                    suffix=".tmp" + suffix, dir=_folder(path))
     os.close(fd)
     os.chmod(tmp_name, 0o666 & ~_umask())  # mkstemp makes 0600; give the file ordinary permissions
     return Path(tmp_name)
@@ -189,7 +189,7 @@ def _publish(fd: int, path: Path) -> None:
     os.fsync(fd)
     linkat = _linkat()
     for _ in range(100):
-        tmp = _folder(path) / f".{path.name}.{os.getpid()}.{os.urandom(4).hex()}.tmp"
+        tmp = _folder(path) / f".{path.name}.hairvtk-{os.getpid()}-{os.urandom(4).hex()}.tmp"
         source = f"/proc/self/fd/{fd}".encode()
         if linkat(_AT_FDCWD, source, _AT_FDCWD, os.fsencode(tmp), _AT_SYMLINK_FOLLOW) == 0:
             break
@@ -383,7 +383,9 @@ def _run_writer(writer, target: str, path: Path) -> None:
 # ---------------------------------------------------------------- the .hair format
 
 HAIR_HEADER = struct.Struct("<4sIIIIff3f88s")  # 128 bytes
-HAIR_SEGMENTS, HAIR_POINTS, HAIR_THICKNESS, HAIR_TRANSPARENCY, HAIR_COLOR = (1 << i for i in range(5))
+#: Bits of the header's flags: which arrays follow the header, in this order.
+HAIR_SEGMENTS, HAIR_POINTS, HAIR_THICKNESS, HAIR_TRANSPARENCY, HAIR_COLOR = (
+    1 << i for i in range(5))
 HAIR_FLAGS = HAIR_SEGMENTS | HAIR_POINTS | HAIR_THICKNESS | HAIR_TRANSPARENCY | HAIR_COLOR
 #: Default colour written to ``.hair`` files (a mid brown).
 HAIR_DEFAULT_COLOR = (0.45, 0.30, 0.18)
@@ -449,7 +451,8 @@ def write_hair(path, points, *, segments=None, thickness=1.0, transparency=0.0,
             raise ValueError("segments must be in [0, 65535]")
         n_hairs, default_segments = segment_array.size, 0
         if points.ndim != 2 or points.shape[-1] != 3:
-            raise ValueError(f"points must have shape (n_points, 3) with segments, got {points.shape}")
+            raise ValueError(f"points must have shape (n_points, 3) with segments, "
+                             f"got {points.shape}")
         if int(segment_array.sum()) + n_hairs != len(points):
             raise ValueError(f"segments add up to {int(segment_array.sum()) + n_hairs} points, "
                              f"got {len(points)} points")
@@ -586,7 +589,8 @@ def read_hair_arrays(path) -> tuple[dict, dict]:
         raise bad(f"{n_points} points cannot make {n_hairs} hairs")
     sizes = [("segments", HAIR_SEGMENTS, 2 * n_hairs), ("points", HAIR_POINTS, 12 * n_points),
              ("thickness", HAIR_THICKNESS, 4 * n_points),
-             ("transparency", HAIR_TRANSPARENCY, 4 * n_points), ("color", HAIR_COLOR, 12 * n_points)]
+             ("transparency", HAIR_TRANSPARENCY, 4 * n_points),
+             ("color", HAIR_COLOR, 12 * n_points)]
     expected = HAIR_HEADER.size + sum(size for _, bit, size in sizes if flags & bit)
     if len(data) != expected:
         have = "truncated" if len(data) < expected else "has trailing bytes"
@@ -598,7 +602,8 @@ def read_hair_arrays(path) -> tuple[dict, dict]:
             arrays[key] = None
             continue
         dtype = "<u2" if key == "segments" else "<f4"
-        array = np.frombuffer(data, dtype=dtype, count=size // np.dtype(dtype).itemsize, offset=offset)
+        array = np.frombuffer(data, dtype=dtype, count=size // np.dtype(dtype).itemsize,
+                              offset=offset)
         offset += size
         if key in ("points", "color"):
             array = array.reshape(-1, 3)
@@ -616,7 +621,8 @@ def read_hair_arrays(path) -> tuple[dict, dict]:
     for key in ("points", "thickness", "transparency", "color"):
         array = arrays[key]
         if array is not None and not np.all(np.isfinite(array)):
-            index = int(np.flatnonzero((~np.isfinite(array.reshape(len(array), -1))).any(axis=1))[0])
+            bad_rows = (~np.isfinite(array.reshape(len(array), -1))).any(axis=1)
+            index = int(np.flatnonzero(bad_rows)[0])
             raise bad(f"{key} of point {index} is not finite ({array[index]})")
     if arrays["thickness"] is not None and (arrays["thickness"] < 0).any():
         index = int(np.flatnonzero(arrays["thickness"] < 0)[0])

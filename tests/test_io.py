@@ -86,14 +86,15 @@ def test_png_metadata_round_trip(tmp_path):
 def test_stale_temporaries_of_dead_processes_are_removed(tmp_path):
     dead = subprocess.Popen([sys.executable, "-c", "pass"])
     dead.wait()
-    stale = tmp_path / f".x.png.{dead.pid}.abcd1234.tmp.png"
-    live = tmp_path / f".x.png.{os.getppid()}.abcd1234.tmp.png"
+    stale = tmp_path / f".x.png.hairvtk-{dead.pid}-abcd1234.tmp.png"
+    live = tmp_path / f".x.png.hairvtk-{os.getppid()}-abcd1234.tmp.png"
     unrelated = tmp_path / ".x.png.notapid.tmp"
-    for path in (stale, live, unrelated):
+    foreign = tmp_path / f".x.png.{dead.pid}.abcd1234.tmp"  # another program's: not ours to remove
+    for path in (stale, live, unrelated, foreign):
         path.write_bytes(b"partial")
     write_bytes_atomic(tmp_path / "other.bin", b"data")  # any atomic write sweeps the folder
     assert not stale.exists()
-    assert live.exists() and unrelated.exists()
+    assert live.exists() and unrelated.exists() and foreign.exists()
     assert remove_stale_temporaries(tmp_path) == []
 
 
