@@ -32,6 +32,8 @@ EGL = {"VTK_DEFAULT_OPENGL_WINDOW": "vtkEGLRenderWindow"}
 BASE_COLOR = "#d9d4cc"
 EDGE_COLOR = "#4a4a4a"
 ARROW_COLOR = "#c0392b"
+#: Draw the bases' tessellation (Figures 5-7).
+SHOW_EDGES = True
 
 
 @dataclass(frozen=True)
@@ -207,12 +209,14 @@ def draw_cluster(figure: Figure, path: Path, window_size) -> None:
 
 def draw_base(figure: Figure, path: Path, window_size) -> None:
     """Figures 5-7: the plane, the sphere and the torus with their tessellation."""
+    from . import view
     from .groom import make_shape
     from .mesh import shape_mesh
 
     mesh = shape_mesh(make_shape(figure.params))
     scene = _plotter(window_size)
-    scene.add_mesh(mesh, color=BASE_COLOR, show_edges=True, edge_color=EDGE_COLOR, line_width=1.0,
+    color = getattr(view, "BASE_COLOR", BASE_COLOR)  # the colour of the base under the hair
+    scene.add_mesh(mesh, color=color, show_edges=SHOW_EDGES, edge_color=EDGE_COLOR, line_width=1.0,
                    smooth_shading=figure.params.base != "plane", specular=0.2)
     if figure.params.base == "plane":
         scene.camera_position = [(0.9, 0.75, 1.3), (0, 0, 0), (0, 1, 0)]

@@ -172,3 +172,23 @@ def test_window_figure_with_a_display(tmp_path):
     assert manifest["figures"]["fig17"]["status"] == "written"
     image = load(tmp_path / "fig17.png")
     assert image.shape == (480, 640, 3) and image.std() > 10
+
+
+def _detail(image):
+    """Pixels of strong local contrast (a discrete Laplacian): lines, silhouettes."""
+    grey = image.astype(float).mean(axis=-1)
+    laplacian = np.abs(4 * grey[1:-1, 1:-1] - grey[:-2, 1:-1] - grey[2:, 1:-1] - grey[1:-1, :-2]
+                       - grey[1:-1, 2:])
+    return int((laplacian > 20).sum())
+
+
+def test_bases_show_their_tessellation(tmp_path, monkeypatch):
+    """The tessellation lines add detail to the pictures of the bases."""
+    names = ["fig05", "fig06", "fig07"]
+    make_figures(tmp_path / "edges", only=names, window_size=SIZE, progress=False)
+    monkeypatch.setattr(figures, "SHOW_EDGES", False)
+    make_figures(tmp_path / "control", only=names, window_size=SIZE, progress=False)
+    for name in names:
+        edges = _detail(load(tmp_path / "edges" / f"{name}.png"))
+        control = _detail(load(tmp_path / "control" / f"{name}.png"))
+        assert edges > 2 * control + 500, (name, edges, control)
