@@ -204,7 +204,7 @@ def grow(params: HairParams | None = None, *, progress: bool | None = None, **ch
     # Fixed spans, whatever the number of threads, so the arithmetic (BLAS blocking
     # included) and hence every bit of the result is the same on any machine.
     spans = [(start, min(start + SPAN, n)) for start in range(0, n, SPAN)]
-    workers = min(THREADS, len(spans))
+    workers = max(1, min(THREADS, len(spans)))
     with _blas_single_thread(), ThreadPoolExecutor(workers) as pool:
         for done in pool.map(build, spans):
             if bar is not None:

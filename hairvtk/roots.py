@@ -7,9 +7,14 @@ How a cluster's strands gather around its centre:
   cluster's cell, at ``y = 0``;
 * sphere and torus, ``roots="area"``: cluster centres are area-uniform on
   the exact NURBS surface; each strand sits in a square patch of side
-  ``h = sqrt(area / clusters)`` (measured on the surface at the centre) around
-  it, so the clusters cover the surface about once, as the plane's cells
-  do; points and normals come from the exact surface;
+  ``h = sqrt(min(4 / clusters, 0.04) * area)`` (measured on the surface at the centre)
+  around it. Patches of a cluster's share of the area (side
+  ``sqrt(area / clusters)``) would leave ``exp(-1)``, 37 %, of the surface
+  bare between randomly placed centres; four shares leave ``exp(-4)``,
+  under 2 %, while a cluster still gathers in one place. A patch never
+  exceeds 4 % of the base, so fewer than 100 clusters stay separate tufts.
+  Points and normals come from the exact surface, and one-strand clusters
+  are area-uniform;
 * ``roots="vertex"``: the paper's rule, every strand on a random vertex of
   the tessellated base; clusters then only share their twist;
 * meshes: centres area-uniform on the triangles, each strand area-uniform on
@@ -20,6 +25,11 @@ from __future__ import annotations
 
 import numpy as np
 from scipy.spatial import cKDTree
+
+#: Area of a cluster's patch on a NURBS base, in shares of ``area / clusters`` ...
+PATCH_SHARES = 4.0
+#: ... but never more than this fraction of the base, so few clusters stay tufts.
+MAX_PATCH_FRACTION = 0.04
 
 
 def plane_roots(shape, clusters, per_cluster, rng):
@@ -80,7 +90,7 @@ def nurbs_roots(shape, clusters, per_cluster, rng, *, mode="area"):
     else:
         cu, cv = _area_uniform_parameters(surface, clusters, rng)
         s_u, s_v = surface.derivatives_at(cu, cv)
-        h = np.sqrt(shape.area / clusters)
+        h = np.sqrt(min(PATCH_SHARES / clusters, MAX_PATCH_FRACTION) * shape.area)
         du = np.minimum(h / np.maximum(np.linalg.norm(s_u, axis=-1), 1e-300), u1 - u0)
         dv = np.minimum(h / np.maximum(np.linalg.norm(s_v, axis=-1), 1e-300), v1 - v0)
         offsets = rng.random((clusters, per_cluster, 2)) - 0.5
