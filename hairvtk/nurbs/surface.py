@@ -241,7 +241,7 @@ class NurbsSurface:
         >>> import numpy as np
         >>> net = np.zeros((2, 2, 3)); net[1, :, 0] = 2; net[:, 1, 1] = 3
         >>> plane = NurbsSurface(net, np.ones((2, 2)), [0, 0, 1, 1], [0, 0, 1, 1], 1, 1)
-        >>> plane.derivatives_at([0.1, 0.9], [0.3, 0.7])[0]
+        >>> np.round(plane.derivatives_at([0.1, 0.9], [0.3, 0.7])[0], 12)
         array([[2., 0., 0.],
                [2., 0., 0.]])
         """
