@@ -38,8 +38,10 @@ import numpy as np
 from ._checks import check_choice, check_float, check_int
 
 LODS = ("full", "auto", "lines")
-#: Largest distance, in pixels, between an ``auto`` silhouette and the true one.
-AROUND_TOLERANCE = 0.4
+#: Strands narrower than this (pixels) are drawn by ``auto`` as flat facing ribbons.
+RIBBON_WIDTH = 2.5
+#: Projected width, in pixels, per ``auto`` segment across wider strands.
+AROUND_PIXELS = 1.5
 #: Largest distance, in pixels, between an ``auto`` centreline and the full polyline.
 ALONG_TOLERANCE = 0.5
 #: Strands handled per block when building an ``auto`` mesh (bounds temporaries).
@@ -192,22 +194,25 @@ def _along_choice(screen, tolerance):
     return choice, candidates
 
 
-def around_segments(radius_px, max_segments: int, tolerance: float = AROUND_TOLERANCE) -> np.ndarray:
-    """Segments over the visible half circle so the silhouette error is at most ``tolerance`` px.
+def around_segments(width_px, max_segments: int, pixels: float = AROUND_PIXELS,
+                    ribbon: float = RIBBON_WIDTH) -> np.ndarray:
+    """Segments across the visible half of strands ``width_px`` pixels wide.
 
-    A half circle of radius ``r`` pixels cut into ``K`` chords is off by at most
-    ``r (1 - cos(pi / 2K))``; at least 2 (silhouette, front, silhouette).
+    The facing half tube spans the exact silhouettes whatever the count, so
+    the count only sets how finely shading (and depth) is sampled across the
+    strand: strands narrower than ``ribbon`` pixels are flat ribbons (1
+    segment: their shading is not resolved anyway), wider ones get one
+    segment per ``pixels`` of width (at least 2, at most ``max_segments``).
 
     Examples
     --------
-    >>> around_segments(np.array([0.5, 1.0, 5.0, 50.0]), 9)
-    array([2, 2, 5, 9])
+    >>> around_segments(np.array([1.0, 2.4, 2.6, 10.0, 100.0]), 9)
+    array([1, 1, 2, 7, 9])
     """
-    radius_px = np.asarray(radius_px, dtype=float)
-    ratio = np.clip(1.0 - tolerance / np.maximum(radius_px, 1e-9), -1.0, 1.0)
-    with np.errstate(divide="ignore"):
-        needed = np.ceil(np.pi / (2.0 * np.arccos(ratio)))
-    return np.clip(needed, 2, max(2, max_segments)).astype(int)
+    width_px = np.asarray(width_px, dtype=float)
+    segments = np.clip(np.ceil(width_px / pixels), 2, max(2, max_segments))
+    segments[width_px < ribbon] = 1
+    return np.minimum(segments, max(1, max_segments)).astype(int)
 
 
 @dataclass(frozen=True)
@@ -232,17 +237,17 @@ class Plan:
 
 
 def plan_samples(groom, window_size, camera, *, along_tolerance: float = ALONG_TOLERANCE,
-                 around_tolerance: float = AROUND_TOLERANCE) -> Plan:
+                 around_pixels: float = AROUND_PIXELS, ribbon_width: float = RIBBON_WIDTH) -> Plan:
     """The per-strand sampling :func:`level_of_detail` uses for ``"auto"``."""
     width, height = check_window_size(window_size)
     view = as_view(camera)
     along_tolerance = check_float(along_tolerance, "along_tolerance", minimum=0.0, strict_minimum=True)
-    around_tolerance = check_float(around_tolerance, "around_tolerance", minimum=0.0,
-                                   strict_minimum=True)
+    around_pixels = check_float(around_pixels, "around_pixels", minimum=0.0, strict_minimum=True)
+    ribbon_width = check_float(ribbon_width, "ribbon_width", minimum=0.0)
     spines = groom.spines
     n, m, _ = spines.shape
     params = groom.params
-    max_segments = max(2, (params.samples_around - 1) // 2)
+    max_segments = max(1, (params.samples_around - 1) // 2)
     if n == 0:
         return Plan(along_candidates(m), np.zeros(0, dtype=int), np.zeros(0, dtype=int))
     along = np.empty(n, dtype=int)
@@ -256,8 +261,9 @@ def plan_samples(groom, window_size, camera, *, along_tolerance: float = ALONG_T
         along[start:start + BLOCK], _ = _along_choice(screen, along_tolerance)
         radius_px = radius * view.pixels_per_unit(block, height)
         visible = np.all(np.abs(screen) <= half + radius_px[..., None] + 1.0, axis=-1).any(axis=1)
-        segs = around_segments(radius_px.max(axis=1), max_segments, around_tolerance)
-        segs[~visible] = 2  # off screen: the fewest
+        segs = around_segments(2.0 * radius_px.max(axis=1), max_segments, around_pixels,
+                               ribbon_width)
+        segs[~visible] = 1  # off screen: the fewest
         along[start:start + BLOCK][~visible] = len(candidates) - 1
         segments[start:start + BLOCK] = segs
     return Plan(candidates, along, segments)
@@ -309,17 +315,23 @@ def line_width(groom, window_size, camera) -> float:
 
 
 def _frames(groom, strands):
-    """Ring centres and scaled ring axes ``[c | a | b]`` as ``(len(strands), parts + 1, 9)``."""
+    """Ring centres and scaled ring axes ``[c | a | b]``, float32 ``(len(strands), parts + 1, 9)``.
+
+    A ring of the control net is ``c + X_j a + Y_j b`` over the 9 circle points
+    ``(X_j, Y_j)``, so ``a = (P_0 - P_4) / 2`` and ``b = (P_2 - P_6) / 2``.
+    """
     from .strands import control_nets
 
     params = groom.params
-    nets = control_nets(groom.ring_centers[strands], params.thickness, rings=params.rings,
-                        taper=params.taper, dtype=np.float64)  # (k, n, 9, 3)
-    out = np.empty((len(strands), nets.shape[0], 9))
+    centers = groom.ring_centers[strands]
+    nets = control_nets(centers, params.thickness, rings=params.rings, taper=params.taper,
+                        dtype=np.float64)  # (k, n, 9, 3); float64 is the fast path here
+    out = np.empty((len(strands), nets.shape[0], 9), dtype=np.float32)
     p0, p2, p4, p6 = (nets[:, :, j].transpose(1, 0, 2) for j in (0, 2, 4, 6))
-    out[..., 0:3] = 0.5 * (p0 + p4)  # centre
-    out[..., 3:6] = 0.5 * (p0 - p4)  # r f
-    out[..., 6:9] = 0.5 * (p2 - p6)  # r s
+    out[..., 0:3] = centers
+    np.subtract(p0, p4, out=out[..., 3:6])
+    np.subtract(p2, p6, out=out[..., 6:9])
+    out[..., 3:9] *= 0.5
     return out
 
 
@@ -335,103 +347,207 @@ def _cross(x, y):
     return out
 
 
-def _facing_tube(groom, strands, kept, n_segments, view, points_out, normals_out):
-    """Facing half tubes of ``strands`` into ``points_out``/``normals_out``.
-
-    Both are ``(len(strands), len(kept), n_segments + 1, 3)`` float32 views.
-    Returns the ``u`` of the kept samples.
-    """
+def _bases(params, kept):
+    """Basis functions and their derivatives at the kept ``u``: float32 ``(2 len(kept), parts + 1)``."""
     from .nurbs import basis_matrix, clamped_uniform_knots
 
-    params = groom.params
     degree = min(2, params.parts)
     knots = clamped_uniform_knots(params.parts + 1, degree)
     u = np.linspace(0.0, 1.0, params.samples_along)[kept]
-    bases = np.concatenate([basis_matrix(knots, degree, u),
-                            basis_matrix(knots, degree, u, derivative=1)])  # (2m, k)
-    rings = np.matmul(bases, _frames(groom, strands)).astype(np.float32)  # (n, 2m, 9)
-    m = len(kept)
-    c, a, b = rings[:, :m, 0:3], rings[:, :m, 3:6], rings[:, :m, 6:9]
-    dc, da, db = rings[:, m:, 0:3], rings[:, m:, 3:6], rings[:, m:, 6:9]
+    return np.concatenate([basis_matrix(knots, degree, u),
+                           basis_matrix(knots, degree, u, derivative=1)]).astype(np.float32), u
+
+
+def _facing_tube(groom, strands, bases, n_segments, view, points_out, normals_out):
+    """Facing half tubes of ``strands`` into ``points_out`` and ``normals_out``.
+
+    Both are float32 views ``(len(strands), n_segments + 1, m, 3)``: across the
+    strand, then along it (so each of the ``n_segments`` bands is one triangle
+    strip). ``bases`` comes from :func:`_bases` for ``m`` kept samples.
+    """
+    m = bases.shape[0] // 2
+    rings = np.matmul(bases, _frames(groom, strands))  # (n, 2m, 9)
+    c, a, b = (rings[:, None, :m, i:i + 3] for i in (0, 3, 6))  # (n, 1, m, 3)
+    dc, da, db = (rings[:, None, m:, i:i + 3] for i in (0, 3, 6))
     if view.parallel_scale is None:
         toward = view.position.astype(np.float32) - c
     else:
         toward = np.broadcast_to((-view.forward).astype(np.float32), c.shape)
     side = _cross(dc, toward)  # silhouette direction: across the strand and the view ray
     end_on = _dot(side, side) <= 1e-12 * _dot(dc, dc) * _dot(toward, toward)
-    side[end_on] = a[end_on]
+    side[end_on] = np.broadcast_to(a, side.shape)[end_on]
     # The ellipse c + cos(t) a + sin(t) b is widest along `side` at t0 (and t0 + pi).
-    cos0, sin0 = _dot(a, side), _dot(b, side)
+    cos0, sin0 = _dot(a, side), _dot(b, side)  # (n, 1, m)
     norm = np.sqrt(cos0 * cos0 + sin0 * sin0)
     norm[norm == 0] = 1.0
     cos0 /= norm
     sin0 /= norm
     # Half from t0 through the side facing the camera (t0 + pi/2 or t0 - pi/2).
-    turn = np.where(-sin0 * _dot(a, toward) + cos0 * _dot(b, toward) >= 0, 1.0, -1.0).astype(np.float32)
-    steps = np.linspace(0.0, np.pi, n_segments + 1)
-    cos_k, sin_k = np.cos(steps).astype(np.float32), np.sin(steps).astype(np.float32)
-    cos = cos0[..., None] * cos_k - (turn * sin0)[..., None] * sin_k  # (n, m, K+1)
-    sin = sin0[..., None] * cos_k + (turn * cos0)[..., None] * sin_k
-    cos, sin = cos[..., None], sin[..., None]
-    radial = cos * a[:, :, None] + sin * b[:, :, None]
-    np.add(c[:, :, None], radial, out=points_out)
-    s_u = dc[:, :, None] + cos * da[:, :, None] + sin * db[:, :, None]
-    s_theta = cos * b[:, :, None] - sin * a[:, :, None]
+    turn = np.where(_dot(b, toward) * cos0 >= _dot(a, toward) * sin0, 1.0, -1.0).astype(np.float32)
+    turn_sin0, turn_cos0 = turn * sin0, turn * cos0
+
+    def angles(steps):
+        cos_k = np.cos(steps).astype(np.float32)[None, :, None]
+        sin_k = np.sin(steps).astype(np.float32)[None, :, None]
+        return ((cos0 * cos_k - turn_sin0 * sin_k)[..., None],  # (n, K+1, m, 1)
+                (sin0 * cos_k + turn_cos0 * sin_k)[..., None])
+
+    cos, sin = angles(np.linspace(0.0, np.pi, n_segments + 1))
+    radial = cos * a + sin * b
+    np.add(c, radial, out=points_out)
+    if n_segments == 1:
+        # A flat ribbon from silhouette to silhouette; its normals are the surface's
+        # halfway to the front, so shading across it averages the tube's.
+        cos, sin = angles(np.array([0.25, 0.75]) * np.pi)
+        radial = cos * a + sin * b
+    s_u = cos * da + sin * db
+    s_u += dc
+    s_theta = cos * b - sin * a
     normal = _cross(s_theta, s_u)
-    scale = 1.0 / np.sqrt(np.maximum(_dot(normal, normal), 1e-30))
+    scale = _dot(normal, normal)
+    np.maximum(scale, 1e-30, out=scale)
+    np.sqrt(scale, out=scale)
+    np.divide(1.0, scale, out=scale)
     scale[_dot(normal, radial) < 0] *= -1.0  # outward
     np.multiply(normal, scale[..., None], out=normals_out)
-    return u
 
 
-def auto_mesh(groom, window_size, camera, *, plan: Plan | None = None):
+def _band_cells(n_along: int, n_segments: int, cells: str) -> np.ndarray:
+    """One strand's cells on its ``(n_segments + 1) x n_along`` grid (across, then along).
+
+    Counter-clockwise in (along, across), so the faces seen are front faces
+    (VTK's two-sided lighting flips the normals of back faces). ``"strips"``:
+    ``(n_segments, 2 n_along)`` triangle strips, one per band along the strand;
+    ``"quads"``: ``(n_segments (n_along - 1), 4)``.
+    """
+    from .mesh import grid_cells
+
+    if cells == "quads":
+        return np.ascontiguousarray(grid_cells(1, n_segments + 1, n_along)[:, ::-1])
+    row = np.arange(n_along, dtype=np.int32)
+    one = np.stack([row + n_along, row], axis=1).ravel()  # zig-zag between two rows
+    return one[None, :] + (np.arange(n_segments, dtype=np.int32) * n_along)[:, None]
+
+
+def near_to_far(groom, view) -> np.ndarray:
+    """Strand indices sorted by the depth of their mean spine point, nearest first.
+
+    Drawing opaque strands front to back lets the rasterizer's depth test
+    discard hidden fragments before they are shaded (about 2x faster for
+    dense hair in llvmpipe).
+    """
+    if groom.n_strands == 0:
+        return np.zeros(0, dtype=np.int64)
+    depth = (groom.spines.mean(axis=1) - view.position) @ view.forward
+    return np.argsort(depth, kind="stable")
+
+
+def _starts(sizes, order):
+    """Start of each strand's slice when the strands are laid out in ``order``."""
+    starts = np.empty(len(sizes), dtype=np.int64)
+    ordered = sizes[order]
+    starts[order] = np.cumsum(ordered) - ordered
+    return starts
+
+
+def auto_mesh(groom, window_size, camera, *, plan: Plan | None = None, cells: str = "strips"):
     """The ``"auto"`` mesh: facing half tubes sampled per strand (see the module text).
 
-    Point data ``Normals``, ``strand_id``, ``cluster_id``, ``s``; field data
-    ``params`` and ``lod``.
-    """
-    from .mesh import grid_cells, polydata
+    Strands are stored nearest to the camera first (see :func:`near_to_far`).
 
+    Parameters
+    ----------
+    groom : hairvtk.Groom
+    window_size : (int, int)
+    camera : pyvista.Camera, View or [position, focal_point, up]
+    plan : Plan, optional
+        From :func:`plan_samples` (made if not given).
+    cells : {"strips", "quads"}, default: "strips"
+        One triangle strip per band along each strand (fastest to draw), or
+        quadrilaterals (for a wireframe that shows the sampling grid).
+
+    Returns
+    -------
+    pyvista.PolyData
+        Point data ``Normals``, ``strand_id``, ``cluster_id``, ``s``; field
+        data ``params`` and ``lod``.
+    """
+    import pyvista as pv
+
+    from .mesh import polydata
+
+    check_choice(cells, "cells", ("strips", "quads"))
     view = as_view(camera)
     if plan is None:
         plan = plan_samples(groom, window_size, view)
-    per_strand = plan.samples_along * plan.samples_around
-    total = int(per_strand.sum())
+    order = near_to_far(groom, view)
+    along, segments = plan.samples_along, plan.segments
+    point_sizes = along * (segments + 1)
+    if cells == "strips":
+        cell_counts, cell_sizes = segments, 2 * along
+    else:
+        cell_counts, cell_sizes = segments * (along - 1), np.full(len(along), 4)
+    point_start = _starts(point_sizes, order)
+    index_start = _starts(cell_counts * cell_sizes, order)
+    total = int(point_sizes.sum())
+    dtype = np.int32 if total < 2**31 else np.int64
     points = np.empty((total, 3), dtype=np.float32)
     normals = np.empty((total, 3), dtype=np.float32)
     strand_id = np.empty(total, dtype=np.int32)
     s_values = np.empty(total, dtype=np.float32)
-    cells = np.empty((int(np.sum((plan.samples_along - 1) * plan.segments)), 4), dtype=np.int32)
-    offset = cell_offset = 0
-    keys = plan.along * 1000 + plan.segments
-    for key in np.unique(keys):
-        group = np.flatnonzero(keys == key)
-        kept = plan.candidates[key // 1000]
-        n_segments = int(key % 1000)
-        n_u, n_v = len(kept), n_segments + 1
-        for start in range(0, len(group), BLOCK):
-            strands = group[start:start + BLOCK]
-            size = len(strands) * n_u * n_v
-            shape = (len(strands), n_u, n_v, 3)
-            u = _facing_tube(groom, strands, kept, n_segments, view,
-                             points[offset:offset + size].reshape(shape),
-                             normals[offset:offset + size].reshape(shape))
-            strand_id[offset:offset + size] = np.repeat(strands.astype(np.int32), n_u * n_v)
-            s_values[offset:offset + size] = np.tile(np.repeat(u.astype(np.float32), n_v), len(strands))
-            quads = grid_cells(len(strands), n_u, n_v)
-            quads += np.int32(offset)
-            cells[cell_offset:cell_offset + len(quads)] = quads
-            offset += size
-            cell_offset += len(quads)
-    return polydata(
+    connectivity = np.empty(int(np.sum(cell_counts * cell_sizes)), dtype=dtype)
+    keys = plan.along * 1000 + segments
+    cache = {}
+
+    def layout(key):
+        if key not in cache:
+            bases, u = _bases(groom.params, plan.candidates[key // 1000])
+            n_segments = int(key % 1000)
+            cache[key] = (bases, u.astype(np.float32), n_segments,
+                          _band_cells(len(u), n_segments, cells).ravel().astype(dtype))
+        return cache[key]
+
+    for start in range(0, len(order), BLOCK):  # in drawing order, nearest first
+        chunk = order[start:start + BLOCK]
+        chunk_keys = keys[chunk]
+        for key in np.unique(chunk_keys):
+            strands = chunk[chunk_keys == key]
+            bases, u, n_segments, local = layout(key)
+            n_v, n_u = n_segments + 1, len(u)
+            size = n_v * n_u
+            shape = (len(strands), n_v, n_u, 3)
+            first = point_start[strands[0]]
+            if len(strands) == len(chunk):  # one layout: the chunk's slices are contiguous
+                where = slice(first, first + len(strands) * size)
+                slots = slice(index_start[strands[0]], index_start[strands[0]] + len(strands) * local.size)
+            else:
+                where = (point_start[strands][:, None] + np.arange(size)).ravel()
+                slots = (index_start[strands][:, None] + np.arange(local.size)).ravel()
+            block_points = np.empty(shape, dtype=np.float32)
+            block_normals = np.empty(shape, dtype=np.float32)
+            _facing_tube(groom, strands, bases, n_segments, view, block_points, block_normals)
+            points[where] = block_points.reshape(-1, 3)
+            normals[where] = block_normals.reshape(-1, 3)
+            strand_id[where] = np.repeat(strands.astype(np.int32), size)
+            s_values[where] = np.tile(u, len(strands) * n_v)
+            connectivity[slots] = (local[None, :] + point_start[strands][:, None].astype(dtype)).ravel()
+    sizes = np.repeat(cell_sizes[order], cell_counts[order]).astype(dtype)
+    offsets = np.zeros(len(sizes) + 1, dtype=dtype)
+    np.cumsum(sizes, out=offsets[1:])
+    cell_array = pv.CellArray.from_arrays(offsets, connectivity)
+    mesh = polydata(
         points,
-        quads=cells,
         normals=normals,
         point_data={"strand_id": strand_id,
                     "cluster_id": groom.cluster_ids.astype(np.int32)[strand_id],
                     "s": s_values},
         field_data={"params": [groom.params.to_json()], "lod": ["auto"]},
     )
+    if cells == "strips":
+        mesh.SetStrips(cell_array)
+    else:
+        mesh.SetPolys(cell_array)
+    return mesh
 
 
 def level_of_detail(groom, lod: str, window_size, camera):

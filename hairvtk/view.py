@@ -6,9 +6,10 @@ warning); the interactive window is made without it and needs a display.
 
 Defaults: warm brown hair with some specular highlight under pyvista's light
 kit, a lighter skin/wood base drawn under the hair, a camera that frames the
-whole groom (the plane from a three-quarter view above, the sphere and torus
-isometric), and super-sampling anti-aliasing (FXAA is not available with
-EGL; SSAA costs about 1.5x no anti-aliasing here, MSAA x8 about 4x).
+whole groom (the plane from a three-quarter view above, the torus from 55
+degrees up, the sphere isometric), and super-sampling anti-aliasing (FXAA is
+not available with EGL; SSAA costs about 1.5x no anti-aliasing here, MSAA x8
+about 4x).
 """
 
 from __future__ import annotations
@@ -40,7 +41,11 @@ VIEWS = {
     "yz": ((1.0, 0.0, 0.0), (0.0, 0.0, 1.0)),
     "front": ((0.0, 0.0, 1.0), (0.0, 1.0, 0.0)),
     "three_quarter": ((1.0, 0.8, 1.0), (0.0, 1.0, 0.0)),
+    "high": ((1.0, 1.0, 2.0), (0.0, 0.0, 1.0)),
 }
+#: Default view per base: the plane from a three-quarter view above, the torus from
+#: higher up (55 degrees) so its hole shows through the hair, anything else isometric.
+DEFAULT_VIEWS = {"plane": "three_quarter", "torus": "high"}
 #: vtkSSAAPass draws at this many times the window's width and height, so line widths
 #: (in its pixels) are scaled by it (measured: a 12 px line comes out 5.35 px wide).
 SSAA_SCALE = math.sqrt(5.0)
@@ -160,9 +165,9 @@ def frame_view(points, direction, up, window_size, *, view_angle: float = 30.0,
 
 
 def default_camera(groom, window_size, view: str | None = None) -> View:
-    """The camera that frames ``groom``: the plane from a three-quarter view above, else iso."""
+    """The camera that frames ``groom``, from ``view`` (default: :data:`DEFAULT_VIEWS`)."""
     if view is None:
-        view = "three_quarter" if groom.params.base == "plane" else "iso"
+        view = DEFAULT_VIEWS.get(groom.params.base, "iso")
     direction, up = VIEWS[view]
     step = max(1, groom.n_strands // 20000)
     spines = groom.spines[::step].reshape(-1, 3)
