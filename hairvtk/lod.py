@@ -30,6 +30,7 @@ spends most of them on strands one or two pixels wide. Three levels:
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -60,6 +61,9 @@ class View:
     parallel_scale : float or None, default: None
         Half the visible height in world units for a parallel projection;
         ``None`` for perspective.
+    window_center : (float, float), default: (0.0, 0.0)
+        VTK's ``WindowCenter``: the view axis lands at ``-window_center``
+        in the window's ``[-1, 1]`` coordinates (an off-centre projection).
     """
 
     position: np.ndarray
@@ -67,6 +71,7 @@ class View:
     up: np.ndarray
     view_angle: float = 30.0
     parallel_scale: float | None = None
+    window_center: tuple = (0.0, 0.0)
 
     @property
     def forward(self) -> np.ndarray:
@@ -85,6 +90,10 @@ class View:
         right = right / norm
         return right, np.cross(right, forward), forward
 
+    def depth(self, points) -> np.ndarray:
+        """Distance of ``points`` in front of the camera along the view direction."""
+        return (np.asarray(points) - self.position) @ self.forward
+
     def pixels_per_unit(self, points, height: int) -> np.ndarray:
         """Pixels per world unit at ``points`` (their depth), for an image ``height`` tall."""
         if self.parallel_scale is not None:
@@ -98,7 +107,9 @@ class View:
         right, up, _ = self.axes()
         relative = np.asarray(points) - self.position
         scale = self.pixels_per_unit(points, window_size[1])
-        return np.stack([relative @ right * scale, relative @ up * scale], axis=-1)
+        shift_x = -self.window_center[0] * window_size[0] / 2.0
+        shift_y = -self.window_center[1] * window_size[1] / 2.0
+        return np.stack([relative @ right * scale + shift_x, relative @ up * scale + shift_y], axis=-1)
 
     def camera_position(self):
         """``[position, focal_point, up]`` as pyvista's ``camera_position`` takes it."""
@@ -119,13 +130,16 @@ def as_view(camera) -> View:
         return camera
     if hasattr(camera, "GetPosition") and hasattr(camera, "GetFocalPoint"):
         parallel = camera.GetParallelProjection()
-        return _checked_view(camera.GetPosition(), camera.GetFocalPoint(), camera.GetViewUp(),
+        view = _checked_view(camera.GetPosition(), camera.GetFocalPoint(), camera.GetViewUp(),
                              camera.GetViewAngle(), camera.GetParallelScale() if parallel else None)
-    try:
-        position, focal_point, up = camera
-        return _checked_view(position, focal_point, up, 30.0, None)
-    except (TypeError, ValueError):
-        pass
+        return dataclasses.replace(view, window_center=tuple(camera.GetWindowCenter()))
+    if not isinstance(camera, (str, bytes)):
+        try:
+            position, focal_point, up = camera
+        except (TypeError, ValueError):
+            pass
+        else:
+            return _checked_view(position, focal_point, up, 30.0, None)
     raise TypeError("camera must be a pyvista.Camera, a View or [position, focal_point, up], "
                     f"got {camera!r}"[:200])
 
@@ -259,10 +273,12 @@ def plan_samples(groom, window_size, camera, *, along_tolerance: float = ALONG_T
         block = spines[start:start + BLOCK]
         screen = view.project(block, (width, height))
         along[start:start + BLOCK], _ = _along_choice(screen, along_tolerance)
-        radius_px = radius * view.pixels_per_unit(block, height)
-        visible = np.all(np.abs(screen) <= half + radius_px[..., None] + 1.0, axis=-1).any(axis=1)
-        segs = around_segments(2.0 * radius_px.max(axis=1), max_segments, around_pixels,
-                               ribbon_width)
+        in_front = view.depth(block) > 0
+        radius_px = np.where(in_front, radius * view.pixels_per_unit(block, height), 0.0)
+        inside = np.all(np.abs(screen) <= half + radius_px[..., None] + 1.0, axis=-1) & in_front
+        visible = inside.any(axis=1)
+        segs = around_segments(2.0 * np.where(inside, radius_px, 0.0).max(axis=1), max_segments,
+                               around_pixels, ribbon_width)
         segs[~visible] = 1  # off screen: the fewest
         along[start:start + BLOCK][~visible] = len(candidates) - 1
         segments[start:start + BLOCK] = segs
@@ -550,7 +566,7 @@ def auto_mesh(groom, window_size, camera, *, plan: Plan | None = None, cells: st
     return mesh
 
 
-def level_of_detail(groom, lod: str, window_size, camera):
+def level_of_detail(groom, lod: str, window_size, camera, *, cells: str = "strips"):
     """The strands' mesh at level ``lod`` for ``window_size`` pixels seen by ``camera``.
 
     Parameters
@@ -559,6 +575,8 @@ def level_of_detail(groom, lod: str, window_size, camera):
     lod : {"full", "auto", "lines"}
     window_size : (int, int)
     camera : pyvista.Camera, View or [position, focal_point, up]
+    cells : {"strips", "quads"}, default: "strips"
+        Cells of the ``"auto"`` mesh (quads show its sampling grid in a wireframe).
 
     Returns
     -------
@@ -582,7 +600,7 @@ def level_of_detail(groom, lod: str, window_size, camera):
     if lod == "full":
         return groom.surface
     if lod == "auto":
-        return auto_mesh(groom, window_size, camera)
+        return auto_mesh(groom, window_size, camera, cells=cells)
     lines = groom.centerlines.copy(deep=False)
     lines.field_data["line_width"] = [line_width(groom, window_size, camera)]
     lines.field_data["lod"] = ["lines"]

@@ -15,6 +15,7 @@ about 4x).
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import math
 import os
 import time
@@ -60,6 +61,8 @@ SLIDERS = (
     ("clusters", (1, 400), True),
 )
 BASES = ("plane", "sphere", "torus")
+#: Fraction of the interactive window's width taken by the controls on the left.
+PANEL = 0.3
 
 
 # ------------------------------------------------------------------ environment
@@ -101,6 +104,11 @@ class HairPlotter(pv.Plotter):
     #: Interactive window only: its state, and checkbox widgets by name.
     hair_window = None
     hair_checkboxes = None
+
+    @property
+    def slider_widgets(self):
+        """The slider widgets, in the order they were added (``widgets.slider_widgets``)."""
+        return self.widgets.slider_widgets
 
 
 def _new_plotter(*, off_screen: bool, window_size) -> HairPlotter:
@@ -164,15 +172,23 @@ def frame_view(points, direction, up, window_size, *, view_angle: float = 30.0,
     return View(center + distance * back, center, true_up, view_angle, None)
 
 
-def default_camera(groom, window_size, view: str | None = None) -> View:
-    """The camera that frames ``groom``, from ``view`` (default: :data:`DEFAULT_VIEWS`)."""
+def default_camera(groom, window_size, view: str | None = None, *, left_margin: float = 0.0) -> View:
+    """The camera that frames ``groom``, from ``view`` (default: :data:`DEFAULT_VIEWS`).
+
+    ``left_margin`` is a fraction of the window's width kept free on the left
+    (for the interactive window's controls): the groom is framed in the rest.
+    """
     if view is None:
         view = DEFAULT_VIEWS.get(groom.params.base, "iso")
     direction, up = VIEWS[view]
     step = max(1, groom.n_strands // 20000)
     spines = groom.spines[::step].reshape(-1, 3)
     points = np.concatenate([spines, np.asarray(groom.shape.points, dtype=float).reshape(-1, 3)])
-    return frame_view(points, direction, up, window_size)
+    width, height = check_window_size(window_size)
+    framed = frame_view(points, direction, up, (max(16, round(width * (1.0 - left_margin))), height))
+    if left_margin:
+        framed = dataclasses.replace(framed, window_center=(-left_margin, 0.0))
+    return framed
 
 
 def _camera(groom, camera, window_size) -> View:
@@ -187,6 +203,7 @@ def _camera(groom, camera, window_size) -> View:
 def _apply_camera(pl, view: View):
     pl.camera_position = view.camera_position()
     pl.camera.view_angle = view.view_angle
+    pl.camera.SetWindowCenter(*view.window_center)
     if view.parallel_scale is not None:
         pl.camera.enable_parallel_projection()
         pl.camera.parallel_scale = view.parallel_scale
@@ -263,7 +280,7 @@ def _base_actor(pl, groom):
 
 def _build_scene(pl, groom, *, window_size, color_by, wireframe, show_base, lod, view,
                  line_scale=1.0):
-    mesh = level_of_detail(groom, lod, window_size, view)
+    mesh = level_of_detail(groom, lod, window_size, view, cells="quads" if wireframe else "strips")
     pl.hair_mesh = mesh
     pl.hair_actor = _hair_actor(pl, mesh, lod=lod, color_by=color_by, wireframe=wireframe,
                                 line_scale=line_scale)
@@ -407,14 +424,14 @@ def _preset_sizes() -> dict:
 
 
 def _next_free(path: Path) -> Path:
-    """``path`` itself if free, else ``stem-001.png``, ``stem-002.png``, ..."""
+    """``path`` itself if free, else the first free ``stem-001.png``, ``stem-002.png``, ..."""
     if not path.exists():
         return path
     for number in range(1, 100000):
         candidate = path.with_name(f"{path.stem}-{number:03d}{path.suffix}")
         if not candidate.exists():
             return candidate
-    return path
+    raise ValueError(f"screenshot_path: no free name left beside {str(path)!r}")
 
 
 class _Window:
@@ -425,7 +442,8 @@ class _Window:
         self.window_size = window_size
         self.lod = lod
         self.wireframe = False
-        self.screenshot_path = screenshot_path
+        self.screenshot_base = Path(screenshot_path)
+        self.screenshot_path = _next_free(self.screenshot_base)
         self.base_sizes = _preset_sizes()
         if params.base in BASES:
             self.base_sizes[params.base] = {"base_size": params.base_size,
@@ -454,7 +472,7 @@ class _Window:
             self.update_text()
             return False
         if reframe or pl.hair_view is None:
-            pl.hair_view = default_camera(groom, self.window_size)
+            pl.hair_view = default_camera(groom, self.window_size, left_margin=PANEL)
             _apply_camera(pl, pl.hair_view)
         view = as_view(pl.camera) if pl.hair_view is not None else None
         _build_scene(pl, groom, window_size=self.window_size, color_by=None,
@@ -500,6 +518,12 @@ class _Window:
         self.wireframe = bool(state)
         if self.lod == "lines":
             return
+        if self.lod == "auto":  # its wireframe shows quads, not strips: rebuild
+            _build_scene(self.pl, self.pl.groom, window_size=self.window_size, color_by=None,
+                         wireframe=self.wireframe, show_base=True, lod="auto",
+                         view=as_view(self.pl.camera))
+            self.update_text()
+            return
         prop = self.pl.hair_actor.prop
         prop.style = "wireframe" if self.wireframe else "surface"
         prop.interpolation = "flat" if self.wireframe else "phong"
@@ -542,7 +566,7 @@ class _Window:
         return "\n".join(lines)
 
     def update_text(self):
-        self.pl.add_text(self.status(), position="upper_right", font_size=10, color="black",
+        self.pl.add_text(self.status(), position="lower_right", font_size=10, color="black",
                          name="status")
 
     def save_screenshot(self, path=None) -> Path:
@@ -555,8 +579,7 @@ class _Window:
         save_png(path, image, metadata=_metadata(self.pl.hair_params, image.shape[1::-1],
                                                  lod=self.lod, wireframe=self.wireframe))
         self.message = f"saved {path}"
-        if path == self.screenshot_path:
-            self.screenshot_path = _next_free(self.screenshot_path)
+        self.screenshot_path = _next_free(self.screenshot_base)
         self.update_text()
         return path
 
@@ -628,7 +651,7 @@ def interactive(params, *, window_size=(1280, 900), lod: str = "full", screensho
     try:
         pl.set_background("white")
         pl.hair_view = None
-        state = _Window(pl, params, window_size, lod, _next_free(Path(screenshot_path)))
+        state = _Window(pl, params, window_size, lod, screenshot_path)
         pl.hair_window = state
         if not state.regrow(params, reframe=True):
             raise ValueError(state.message)
