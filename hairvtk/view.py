@@ -32,8 +32,8 @@ HAIR_COLOR = "#7b4a2a"
 #: Light skin / wood tone for the base.
 BASE_COLOR = "#e6c9a2"
 COLOR_BY = (None, "strand_id", "cluster_id", "s")
-#: Colormaps for ``color_by``: ids cycle through 20 distinct colours.
-COLORMAPS = {"strand_id": "tab20", "cluster_id": "tab20", "s": "viridis"}
+#: Colormaps for ``color_by``: ids cycle through 10 distinct hues; ``s`` is continuous.
+COLORMAPS = {"strand_id": "tab10", "cluster_id": "tab10", "s": "viridis"}
 #: Named view directions (towards the camera) and up vectors for ``camera=``.
 VIEWS = {
     "iso": ((1.0, 1.0, 1.0), (0.0, 0.0, 1.0)),
@@ -255,10 +255,12 @@ def _hair_actor(pl, mesh, *, lod, color_by, wireframe, line_scale=1.0):
         values = np.asarray(mesh.point_data[color_by])
         if color_by == "s":
             kwargs.update(scalars=values.astype(np.float32), cmap=COLORMAPS["s"], clim=(0.0, 1.0),
-                          show_scalar_bar=True, scalar_bar_args={"title": "s (root 0, tip 1)"})
+                          show_scalar_bar=True,
+                          scalar_bar_args={"title": "s (root 0, tip 1)", "n_labels": 3,
+                                           "fmt": "%.1f", "color": "black"})
         else:
-            kwargs.update(scalars=(values % 20).astype(np.float32), cmap=COLORMAPS[color_by],
-                          clim=(-0.5, 19.5), n_colors=20)
+            kwargs.update(scalars=(values % 10).astype(np.float32), cmap=COLORMAPS[color_by],
+                          clim=(-0.5, 9.5), n_colors=10)
         del kwargs["color"]
     if lod == "lines":
         width = float(mesh.field_data["line_width"][0]) if "line_width" in mesh.field_data else 1.0
@@ -305,7 +307,7 @@ def plotter(groom, *, off_screen: bool = True, window_size=(1024, 768), color_by
     window_size : (int, int), default: (1024, 768)
     color_by : {None, "strand_id", "cluster_id", "s"}, default: None
         Hair colour, or point data shown through a colormap (ids cycle through
-        ``tab20``; ``s`` from root to tip on ``viridis``).
+        the 10 hues of ``tab10``; ``s`` from root to tip on ``viridis``).
     wireframe : bool, default: False
         The tessellation's edges (the paper's Figure 2a) instead of smooth shading.
     show_base : bool, default: True

@@ -1,0 +1,226 @@
+"""Off-screen pictures: size, hair and base present, colouring, wireframe, framing,
+PNG files written atomically with the parameters, errors that name the argument."""
+
+import os
+import warnings
+
+import numpy as np
+import pytest
+
+from hairvtk import HairParams, grow
+from hairvtk.io import read_png_metadata
+from hairvtk.view import (BASE_COLOR, HAIR_COLOR, default_camera, frame_view, has_display,
+                          plotter, render, show)
+
+SIZE = (320, 240)
+WHITE = np.array([255, 255, 255])
+
+
+def _rgb(hex_color):
+    return np.array([int(hex_color[i:i + 2], 16) for i in (1, 3, 5)])
+
+
+@pytest.fixture(scope="module")
+def groom():
+    return grow(HairParams(clusters=4, strands_per_cluster=5, parts=4, base_size=60.0,
+                           length_range=10.0, rest_angle_range=10.0))
+
+
+@pytest.fixture(scope="module")
+def picture(groom):
+    return render(groom, window_size=SIZE)
+
+
+def _not_background(image):
+    return np.any(image != WHITE, axis=-1)
+
+
+def test_image_has_the_window_size(groom, picture):
+    assert picture.shape == (SIZE[1], SIZE[0], 3) and picture.dtype == np.uint8
+    wide = render(groom, window_size=(200, 100), lod="lines")
+    assert wide.shape == (100, 200, 3)
+
+
+def test_hair_is_drawn_in_hair_colours(groom):
+    image = render(groom, window_size=SIZE, show_base=False)
+    hair = _not_background(image)
+    assert 0.02 < hair.mean() < 0.9
+    colours = image[hair].astype(float)
+    # warm brown: red over green over blue, like HAIR_COLOR, and darker than the background
+    assert np.median(colours[:, 0]) > np.median(colours[:, 1]) > np.median(colours[:, 2])
+    assert colours.mean() < 200
+    # shading shows the strands' shape: many levels of brightness, not one flat colour
+    assert np.ptp(colours.sum(axis=1)) > 150
+    assert np.linalg.norm(np.median(colours, axis=0) - _rgb(HAIR_COLOR)) < 80
+
+
+def test_base_is_drawn_under_the_hair(groom, picture):
+    bald = render(groom, window_size=SIZE, show_base=False)
+    base = np.any(picture != bald, axis=-1)
+    assert base.mean() > 0.05
+    # where only the base differs from the background it has the base's light tone
+    only_base = base & ~_not_background(bald)
+    colour = np.median(picture[only_base].astype(float), axis=0)
+    assert np.linalg.norm(colour - _rgb(BASE_COLOR)) < 90
+    assert colour.sum() > np.median(picture[_not_background(bald)].astype(float), axis=0).sum()
+
+
+def test_default_camera_frames_the_whole_groom():
+    for base in ("plane", "sphere", "torus"):
+        groom = grow(HairParams(base=base, clusters=6, strands_per_cluster=4, parts=5))
+        view = default_camera(groom, SIZE)
+        points = np.concatenate([groom.spines.reshape(-1, 3), groom.shape.points])
+        screen = view.project(points, SIZE)
+        half = np.array(SIZE) / 2
+        assert np.all(np.abs(screen) <= half), base
+        extent = (screen.max(axis=0) - screen.min(axis=0)) / np.array(SIZE)
+        assert extent.max() > 0.85, base  # fills the window in one direction
+
+
+def test_frame_view_centres_and_fits():
+    rng = np.random.default_rng(7)
+    points = rng.normal(size=(500, 3)) * [3.0, 1.0, 0.5] + [10.0, -4.0, 2.0]
+    view = frame_view(points, (1, 2, 3), (0, 0, 1), (400, 300), fill=0.8)
+    screen = view.project(points, (400, 300))
+    low, high = screen.min(axis=0), screen.max(axis=0)
+    assert np.allclose(low + high, 0.0, atol=1e-3 * 400)  # centred
+    assert np.isclose(max(high[0] / 200, high[1] / 150), 0.8, atol=1e-3)  # fits tightly
+
+
+def test_color_by_changes_the_picture(groom, picture):
+    images = {key: render(groom, window_size=SIZE, color_by=key)
+              for key in ("strand_id", "cluster_id", "s")}
+    for key, image in images.items():
+        assert np.mean(np.any(image != picture, axis=-1)) > 0.01, key
+    assert np.any(images["strand_id"] != images["cluster_id"])
+    # colouring by cluster shows several distinct hues among the hair pixels
+    hair = _not_background(render(groom, window_size=SIZE, color_by="cluster_id", show_base=False))
+    hues = {tuple(c) for c in (render(groom, window_size=SIZE, color_by="cluster_id",
+                                      show_base=False)[hair] // 64)}
+    assert len(hues) >= 4
+
+
+def test_wireframe_differs_from_smooth(groom, picture):
+    wire = render(groom, window_size=SIZE, wireframe=True)
+    assert np.mean(np.any(wire != picture, axis=-1)) > 0.005
+    pl = plotter(groom, window_size=SIZE, wireframe=True)
+    try:
+        assert pl.hair_actor.prop.style == "Wireframe"
+    finally:
+        pl.close()
+    pl = plotter(groom, window_size=SIZE, wireframe=True, lod="auto")
+    try:  # the auto wireframe shows its sampling grid as quads
+        assert pl.hair_mesh.GetNumberOfPolys() > 0 and pl.hair_mesh.GetNumberOfStrips() == 0
+    finally:
+        pl.close()
+
+
+def test_renders_are_repeatable(groom, picture):
+    assert np.array_equal(render(groom, window_size=SIZE), picture)
+
+
+def test_camera_argument(groom, picture):
+    from_top = render(groom, window_size=SIZE, camera="xz")
+    assert np.mean(np.any(from_top != picture, axis=-1)) > 0.05
+    view = default_camera(groom, SIZE)
+    same = render(groom, window_size=SIZE, camera=view.camera_position())
+    assert np.mean(np.any(same != picture, axis=-1)) < 0.01
+
+
+def test_background(groom):
+    image = render(groom, window_size=SIZE, background="black")
+    assert np.all(image[0, 0] == 0)
+
+
+def test_png_is_written_atomically_with_the_parameters(groom, picture, tmp_path):
+    from PIL import Image
+
+    path = tmp_path / "hair.png"
+    image = render(groom, path, window_size=SIZE, lod="auto")
+    assert sorted(os.listdir(tmp_path)) == ["hair.png"]  # no temporary left behind
+    with Image.open(path) as png:
+        assert png.size == SIZE
+        assert np.array_equal(np.asarray(png.convert("RGB")), image)
+    metadata = read_png_metadata(path)
+    assert HairParams.from_json(metadata["hairvtk:params"]) == groom.params
+    assert metadata["hairvtk:lod"] == "auto" and metadata["hairvtk:window_size"] == "320x240"
+
+
+def test_a_failed_render_leaves_the_old_file(groom, tmp_path, monkeypatch):
+    import hairvtk.view as view
+
+    path = tmp_path / "hair.png"
+    path.write_bytes(b"old picture")
+
+    def broken(*args, **kwargs):
+        raise RuntimeError("the renderer broke")
+
+    monkeypatch.setattr(view.HairPlotter, "screenshot", broken)
+    with pytest.raises(RuntimeError, match="renderer broke"):
+        render(groom, path, window_size=SIZE)
+    assert path.read_bytes() == b"old picture"
+    assert sorted(os.listdir(tmp_path)) == ["hair.png"]
+
+
+def test_rendering_prints_no_warnings(groom, capfd):
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        render(groom, window_size=(64, 48), lod="lines")
+        render(groom, window_size=(64, 48), lod="auto", color_by="s")
+    captured = capfd.readouterr()
+    assert captured.out == "" and captured.err == ""
+
+
+@pytest.mark.parametrize("kwargs, error, match", [
+    ({"window_size": (0, 240)}, ValueError, "window_size width"),
+    ({"window_size": (320, 10**6)}, ValueError, "window_size height"),
+    ({"window_size": "320x240"}, TypeError, "window_size"),
+    ({"window_size": (320.5, 240)}, TypeError, "window_size width"),
+    ({"color_by": "hue"}, ValueError, "color_by"),
+    ({"wireframe": "yes"}, TypeError, "wireframe"),
+    ({"show_base": 1}, TypeError, "show_base"),
+    ({"lod": "medium"}, ValueError, "lod"),
+    ({"background": "not-a-colour"}, ValueError, "background"),
+    ({"camera": "top"}, ValueError, "camera"),
+    ({"camera": [(0, 0, 0), (0, 0, 0), (0, 1, 0)]}, ValueError, "camera position"),
+    ({"camera": 3}, TypeError, "camera"),
+])
+def test_bad_arguments_name_the_argument(groom, kwargs, error, match):
+    with pytest.raises(error, match=match):
+        render(groom, **{"window_size": SIZE, **kwargs})
+
+
+def test_bad_filename_is_refused_before_rendering(groom, tmp_path):
+    with pytest.raises(ValueError, match="filename"):
+        render(groom, tmp_path / "hair.jpg", window_size=SIZE)
+    with pytest.raises(ValueError, match="filename"):
+        render(groom, tmp_path / "missing" / "hair.png", window_size=SIZE)
+    assert os.listdir(tmp_path) == []
+
+
+def test_not_a_groom():
+    with pytest.raises(TypeError, match="groom"):
+        render(HairParams(), window_size=SIZE)
+    with pytest.raises(TypeError, match="groom"):
+        plotter("hair")
+
+
+def test_show_without_a_display_says_so(monkeypatch, tmp_path):
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    assert not has_display()
+    with pytest.raises(RuntimeError, match="DISPLAY is not set.*hairvtk render -o"):
+        show(HairParams(clusters=2, strands_per_cluster=2, parts=3),
+             screenshot=tmp_path / "window.png")
+    assert os.listdir(tmp_path) == []
+
+
+def test_offscreen_plotter_uses_egl_and_restores_the_environment(groom, monkeypatch):
+    monkeypatch.delenv("VTK_DEFAULT_OPENGL_WINDOW", raising=False)
+    pl = plotter(groom, window_size=SIZE)
+    try:
+        assert type(pl.render_window).__name__ == "vtkEGLRenderWindow"
+        assert pl.groom is groom and pl.hair_view is not None
+    finally:
+        pl.close()
+    assert "VTK_DEFAULT_OPENGL_WINDOW" not in os.environ

@@ -1,0 +1,219 @@
+"""The interactive window (the paper's Figure 17), driven for real under Xvfb.
+
+pytest-xvfb starts Xvfb for the session (``xvfb_colordepth = 24`` in setup.cfg).
+Without Xvfb DISPLAY stays unset and every test here FAILS, loudly: install
+Debian's ``xvfb`` package.
+"""
+
+import os
+
+import numpy as np
+import pytest
+
+from hairvtk import HairParams
+from hairvtk.io import read_png_metadata
+
+pytestmark = pytest.mark.window
+
+SIZE = (640, 480)
+PARAMS = HairParams(clusters=4, strands_per_cluster=5, parts=4, base_size=60.0,
+                    length_range=10.0, rest_angle_range=10.0)
+
+
+@pytest.fixture(autouse=True)
+def display():
+    if not os.environ.get("DISPLAY"):
+        pytest.fail("DISPLAY is not set: the window tests need Xvfb (Debian package 'xvfb'), "
+                    "which pytest-xvfb starts; install it instead of skipping these tests")
+
+
+@pytest.fixture
+def window(tmp_path):
+    from hairvtk.view import interactive
+
+    pl = interactive(PARAMS, window_size=SIZE, screenshot_path=tmp_path / "window.png")
+    yield pl
+    pl.close()
+
+
+def _slider(pl, name):
+    titles = [w.GetRepresentation().GetTitleText() for w in pl.slider_widgets]
+    return pl.slider_widgets[titles.index(name)]
+
+
+def _release(widget, value):
+    widget.GetRepresentation().SetValue(value)
+    widget.InvokeEvent("EndInteractionEvent")
+
+
+def _click(widget, state):
+    widget.GetRepresentation().SetState(int(state))
+    widget.InvokeEvent("StateChangedEvent")
+
+
+def test_it_is_a_real_window_with_the_papers_sliders(window):
+    assert type(window.render_window).__name__ == "vtkXOpenGLRenderWindow"
+    assert not window.off_screen
+    titles = [w.GetRepresentation().GetTitleText() for w in window.slider_widgets]
+    assert titles == ["rest_angle_range", "parts", "length_range", "strands_per_cluster",
+                      "clusters"]
+    values = [w.GetRepresentation().GetValue() for w in window.slider_widgets]
+    assert values == pytest.approx([10.0, 4, 10.0, 5, 4])
+    assert set(window.hair_checkboxes) == {"combed", "wireframe", "plane", "sphere", "torus"}
+    assert window.hair_params == PARAMS and window.groom.n_strands == 20
+
+
+def test_creating_the_sliders_does_not_regrow(tmp_path, monkeypatch):
+    import hairvtk.groom
+    from hairvtk.view import interactive
+
+    calls = []
+    real = hairvtk.groom.grow
+    monkeypatch.setattr(hairvtk.groom, "grow", lambda p, **k: calls.append(p) or real(p, **k))
+    pl = interactive(PARAMS, window_size=SIZE, screenshot_path=tmp_path / "w.png")
+    try:
+        assert len(calls) == 1
+    finally:
+        pl.close()
+
+
+@pytest.mark.parametrize("name, value, check", [
+    ("parts", 7, lambda g: g.ring_centers.shape[1] == 8),
+    ("clusters", 6, lambda g: g.n_strands == 30),
+    ("strands_per_cluster", 9, lambda g: g.n_strands == 36),
+    ("length_range", 30.0, lambda g: np.ptp(g.ring_centers[..., 1]) > 10 * 4 * 1.2),
+    ("rest_angle_range", 0.0, lambda g: np.allclose(g.ring_centers[..., [0, 2]],
+                                                    g.roots[:, None][..., [0, 2]])),
+])
+def test_releasing_a_slider_regrows_with_its_value(window, name, value, check):
+    before = window.groom
+    _release(_slider(window, name), value)
+    assert getattr(window.hair_params, name) == value
+    assert window.groom is not before and check(window.groom)
+    assert window.hair_mesh.n_points == window.groom.surface.n_points
+    assert f"{window.groom.n_strands:,} strands" in window.hair_window.status()
+
+
+def test_integer_sliders_round(window):
+    _release(_slider(window, "parts"), 6.4)
+    assert window.hair_params.parts == 6
+
+
+def test_messy_and_combed_toggle(window):
+    _click(window.hair_checkboxes["combed"], True)
+    assert window.hair_params.style == "combed"
+    groom = window.groom
+    # combed: every strand of a cluster shares its twist, so offsets from the root agree
+    offsets = groom.ring_centers - groom.roots[:, None]
+    for cluster in range(4):
+        members = offsets[groom.cluster_ids == cluster]
+        assert np.allclose(members, members[0])
+    _click(window.hair_checkboxes["combed"], False)
+    assert window.hair_params.style == "messy"
+    offsets = window.groom.ring_centers - window.groom.roots[:, None]
+    assert not np.allclose(offsets[0], offsets[1])
+
+
+def test_wireframe_toggle(window):
+    window.show(interactive=False, auto_close=False)
+    smooth = window.screenshot(return_img=True)
+    _click(window.hair_checkboxes["wireframe"], True)
+    assert window.hair_actor.prop.style == "Wireframe"
+    wire = window.screenshot(return_img=True)
+    assert np.mean(np.any(wire != smooth, axis=-1)) > 0.002
+    _click(window.hair_checkboxes["wireframe"], False)
+    assert window.hair_actor.prop.style == "Surface"
+
+
+def test_the_base_is_a_radio_choice(window):
+    _click(window.hair_checkboxes["sphere"], True)
+    assert window.hair_params.base == "sphere"
+    states = {b: window.hair_checkboxes[b].GetRepresentation().GetState()
+              for b in ("plane", "sphere", "torus")}
+    assert states == {"plane": 0, "sphere": 1, "torus": 0}
+    assert np.allclose(np.linalg.norm(window.groom.roots, axis=1), window.groom.shape.size, rtol=1e-3)
+    _click(window.hair_checkboxes["sphere"], False)  # clicking the chosen base keeps it
+    assert window.hair_params.base == "sphere"
+    assert window.hair_checkboxes["sphere"].GetRepresentation().GetState() == 1
+    _click(window.hair_checkboxes["torus"], True)
+    assert window.hair_params.base == "torus" and window.groom.base.n_points > 0
+
+
+def test_a_bad_value_keeps_the_hair_and_says_why(window):
+    before = window.groom
+    window.hair_window.change(thickness=-1.0)
+    assert window.groom is before and "thickness" in window.hair_window.message
+
+
+def test_key_s_saves_the_window_with_its_widgets(window, tmp_path):
+    window.show(interactive=False, auto_close=False)
+    name = window.hair_window.screenshot_path
+    assert name == tmp_path / "window.png" and name.name in window.hair_window.status()
+    window.iren.interactor.SetKeySym("s")
+    window.iren.interactor.InvokeEvent("KeyPressEvent")
+    assert name.exists()
+    from PIL import Image
+
+    with Image.open(name) as png:
+        assert png.size == SIZE
+        image = np.asarray(png.convert("RGB"))
+    assert HairParams.from_json(read_png_metadata(name)["hairvtk:params"]) == window.hair_params
+    # the slider panel on the left is drawn (grey tubes on white)
+    panel = image[: SIZE[1] // 2, : int(SIZE[0] * 0.25)]
+    assert np.mean(np.any(panel != 255, axis=-1)) > 0.05
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["window.png"]  # atomic: no temporary
+    # the next press goes to a new, numbered file named in the window
+    assert window.hair_window.screenshot_path == tmp_path / "window-001.png"
+    assert "window-001.png" in window.hair_window.status()
+    window.iren.interactor.InvokeEvent("KeyPressEvent")
+    assert (tmp_path / "window-001.png").exists()
+
+
+def test_vtk_key_s_does_not_undo_the_wireframe(window):
+    _click(window.hair_checkboxes["wireframe"], True)
+    window.iren.interactor.SetKeyCode("s")
+    window.iren.interactor.SetKeySym("s")
+    window.iren.interactor.CharEvent()  # VTK's own 's' turns every actor to surface
+    assert window.hair_actor.prop.style == "Wireframe"
+
+
+def test_auto_lod_is_redone_when_a_rotation_ends(tmp_path):
+    from hairvtk.view import interactive
+
+    pl = interactive(PARAMS, window_size=SIZE, lod="auto", screenshot_path=tmp_path / "w.png")
+    try:
+        pl.show(interactive=False, auto_close=False)
+        before = pl.hair_mesh
+        assert before.field_data["lod"][0] == "auto"
+        pl.camera.azimuth += 60
+        pl.iren.interactor.GetInteractorStyle().InvokeEvent("EndInteractionEvent")
+        assert pl.hair_mesh is not before
+        # the new mesh faces the new camera: no normal points away from it (the
+        # silhouettes' are perpendicular to the ray), and the old mesh's do
+        position = np.array(pl.camera.position)
+
+        def facing(mesh):
+            normals = np.asarray(mesh.point_data["Normals"])
+            toward = position - np.asarray(mesh.points)
+            toward /= np.linalg.norm(toward, axis=1, keepdims=True)
+            return np.sum(normals * toward, axis=1)
+
+        assert np.mean(facing(pl.hair_mesh) > -0.2) > 0.99
+        assert np.mean(facing(before) > -0.2) < 0.9
+    finally:
+        pl.close()
+
+
+def test_show_with_screenshot_renders_once_and_closes(tmp_path):
+    from hairvtk.view import show
+
+    path = tmp_path / "fig17.png"
+    assert show(PARAMS, screenshot=path, window_size=SIZE) == 0
+    from PIL import Image
+
+    with Image.open(path) as png:
+        assert png.size == SIZE
+        image = np.asarray(png.convert("RGB"))
+    hair = np.all(np.abs(image.astype(int) - [123, 74, 42]) < 60, axis=-1)
+    assert hair.mean() > 0.005
+    assert HairParams.from_json(read_png_metadata(path)["hairvtk:params"]) == PARAMS
