@@ -61,6 +61,8 @@ SLIDERS = (
     ("clusters", (1, 400), True),
 )
 BASES = ("plane", "sphere", "torus")
+NO_DISPLAY = ("show needs a display: DISPLAY is not set; use hairvtk render -o FILE.png "
+              "or run under xvfb-run")
 #: Fraction of the interactive window's width taken by the controls on the left.
 PANEL = 0.3
 
@@ -425,6 +427,10 @@ def _preset_sizes() -> dict:
     return sizes
 
 
+def _camera_key(camera) -> tuple:
+    return (tuple(camera.position), tuple(camera.focal_point), tuple(camera.up), camera.view_angle)
+
+
 def _next_free(path: Path) -> Path:
     """``path`` itself if free, else the first free ``stem-001.png``, ``stem-002.png``, ..."""
     if not path.exists():
@@ -476,10 +482,9 @@ class _Window:
         if reframe or pl.hair_view is None:
             pl.hair_view = default_camera(groom, self.window_size, left_margin=PANEL)
             _apply_camera(pl, pl.hair_view)
-        view = as_view(pl.camera) if pl.hair_view is not None else None
         _build_scene(pl, groom, window_size=self.window_size, color_by=None,
-                     wireframe=self.wireframe, show_base=True, lod=self.lod, view=view)
-        self._lod_camera = pl.camera_position
+                     wireframe=self.wireframe, show_base=True, lod=self.lod, view=as_view(pl.camera))
+        self._lod_camera = _camera_key(pl.camera)
         pl.renderer.ResetCameraClippingRange()
         pl.hair_params = params
         self.regrow_seconds = time.perf_counter() - start
@@ -540,9 +545,9 @@ class _Window:
                 return
             if state:
                 self._set_base_boxes(base)
-                sizes = self.base_sizes.get(base, {"base_size": None, "minor_radius": None})
-                self.change(base=base, **{k: v for k, v in sizes.items() if k != "thickness"},
-                            **({"thickness": sizes["thickness"]} if sizes.get("thickness") else {}))
+                # the size (and strand thickness) this base had, or its preset's
+                self.change(base=base, **self.base_sizes.get(base, {"base_size": None,
+                                                                   "minor_radius": None}))
         return callback
 
     def _set_base_boxes(self, base):
@@ -557,9 +562,7 @@ class _Window:
 
     def status(self) -> str:
         groom = self.pl.groom
-        cells = self.pl.hair_mesh.n_cells
-        kind = "lines" if self.lod == "lines" else "quads"
-        lines = [f"{groom.n_strands:,} strands, {cells:,} {kind} (lod {self.lod})",
+        lines = [f"{groom.n_strands:,} strands, {_count(self.pl.hair_mesh)} (lod {self.lod})",
                  f"regrown in {self.regrow_seconds:.2f} s"
                  + (f", last frame {self.frame_seconds:.2f} s" if self.frame_seconds else ""),
                  f"press s to save {self.screenshot_path.name}"]
@@ -592,12 +595,12 @@ class _Window:
 
     def on_interaction_end(self, *_):
         """Rebuild the ``auto`` mesh for the camera the user left."""
-        if self.lod != "auto" or self.pl.camera_position == self._lod_camera:
+        if self.lod != "auto" or _camera_key(self.pl.camera) == self._lod_camera:
             return
         start = time.perf_counter()
         _build_scene(self.pl, self.pl.groom, window_size=self.window_size, color_by=None,
                      wireframe=self.wireframe, show_base=True, lod="auto", view=as_view(self.pl.camera))
-        self._lod_camera = self.pl.camera_position
+        self._lod_camera = _camera_key(self.pl.camera)
         self.message = f"level of detail redone in {time.perf_counter() - start:.2f} s"
         self.update_text()
         self.pl.render()
@@ -609,6 +612,17 @@ class _Window:
         if self._frame_start is not None:
             self.frame_seconds = time.perf_counter() - self._frame_start
             self._frame_start = None
+
+
+def _count(mesh) -> str:
+    """``"1,234 triangles"`` (quads count twice, strips by their length) or line segments."""
+    if mesh.GetNumberOfLines():
+        return f"{mesh.n_points - mesh.GetNumberOfLines():,} line segments"
+    strips = mesh.GetStrips()
+    triangles = strips.GetNumberOfConnectivityIds() - 2 * strips.GetNumberOfCells()
+    polys = mesh.GetPolys()
+    triangles += polys.GetNumberOfConnectivityIds() - 2 * polys.GetNumberOfCells()
+    return f"{triangles:,} triangles"
 
 
 def interactive(params, *, window_size=(1280, 900), lod: str = "full", screenshot_path=None):
@@ -646,6 +660,8 @@ def interactive(params, *, window_size=(1280, 900), lod: str = "full", screensho
         raise TypeError(f"params must be a HairParams, got {type(params).__name__}")
     window_size = check_window_size(window_size)
     lod = check_choice(lod, "lod", LODS)
+    if not has_display():
+        raise RuntimeError(NO_DISPLAY)
     screenshot_path = check_output_path(screenshot_path if screenshot_path is not None
                                         else Path.cwd() / "hairvtk-window.png",
                                         suffixes={".png"}, name="screenshot_path")
@@ -729,8 +745,7 @@ def show(params, *, screenshot=None, window_size=(1280, 900), lod: str = "full")
     window_size = check_window_size(window_size)
     lod = check_choice(lod, "lod", LODS)
     if not has_display():
-        raise RuntimeError("show needs a display: DISPLAY is not set; use hairvtk render -o "
-                           "FILE.png or run under xvfb-run")
+        raise RuntimeError(NO_DISPLAY)
     pl = interactive(params, window_size=window_size, lod=lod)
     try:
         if screenshot is not None:

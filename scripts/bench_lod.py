@@ -3,7 +3,8 @@
 Renders the paper's 5,000-strand figure (preset ``fig13``) off-screen at
 1024x768 at every level of detail, compares the pictures with SSIM
 (scikit-image) and times them, then renders a 100,000-strand groom
-(``fig13`` with 2,000 clusters) at ``auto`` and ``lines``. Times are the best
+(``fig13`` with 2,000 clusters) at ``auto`` and ``lines``, and each of the six
+paper figures once at ``full`` and ``auto`` (SSIM and speed-up). Times are the best
 of ``--repeats`` runs after a warm-up render (wall clock, and the process's
 CPU time, which counts llvmpipe's threads). Prints ratios against the
 5,000-strand ``full`` render measured in the same run.
@@ -95,6 +96,17 @@ def main(argv=None) -> int:
         for lod, image in images.items():
             save_png(f"{args.save}/lod_5k_{lod}.png", image)
 
+    # every paper figure, once: does auto look the same, and how much faster is it?
+    results["presets"] = {}
+    for name in ("fig11", "fig12", "fig13", "fig14", "fig15", "fig16"):
+        preset = hairvtk.grow(load_preset(name))
+        wall_full, _, full = timed(lambda: render(preset, window_size=size), 1)
+        wall_auto, _, auto = timed(lambda: render(preset, window_size=size, lod="auto"), 1)
+        rgb, _ = ssim(full, auto)
+        results["presets"][name] = {"full_s": wall_full, "auto_s": wall_auto, "ssim_auto": rgb}
+        print(f"{name}: full {wall_full:5.2f} s, auto {wall_auto:5.2f} s "
+              f"({wall_full / wall_auto:4.1f}x), SSIM {rgb:.4f}", flush=True)
+
     big_params = load_preset("fig13", clusters=args.clusters_big)
     start = time.perf_counter()
     big = hairvtk.grow(big_params)
@@ -136,8 +148,10 @@ def main(argv=None) -> int:
           f"{ratios['auto_big_over_full_5k_cpu']:.2f}x cpu   (target <= 3); with growing: "
           f"{ratios['auto_big_with_grow_over_full_5k_with_grow']:.2f}x "
           f"(grow {results['grow_5k_s']:.2f} s / {results['grow_big_s']:.2f} s)")
+    worst = min(p["ssim_auto"] for p in results["presets"].values())
+    print(f"lowest SSIM of auto against full over fig11-fig16: {worst:.4f}")
     ok = (ratios["full_over_auto_5k_wall"] >= 3 and results["ssim_5k_auto"]["rgb"] >= 0.97
-          and ratios["auto_big_over_full_5k_wall"] <= 3)
+          and ratios["auto_big_over_full_5k_wall"] <= 3 and worst >= 0.97)
     print("targets met" if ok else "TARGETS NOT MET")
     if args.json:
         from hairvtk.io import write_text_atomic

@@ -224,3 +224,12 @@ def test_offscreen_plotter_uses_egl_and_restores_the_environment(groom, monkeypa
     finally:
         pl.close()
     assert "VTK_DEFAULT_OPENGL_WINDOW" not in os.environ
+
+
+def test_the_window_without_a_display_says_so(monkeypatch):
+    from hairvtk.view import interactive
+
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    with pytest.raises(RuntimeError, match="DISPLAY is not set"):
+        interactive(HairParams(clusters=2, strands_per_cluster=2, parts=3))
