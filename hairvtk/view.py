@@ -258,8 +258,10 @@ def _hair_actor(pl, mesh, *, lod, color_by, wireframe, line_scale=1.0):
         if color_by == "s":
             kwargs.update(scalars=values.astype(np.float32), cmap=COLORMAPS["s"], clim=(0.0, 1.0),
                           show_scalar_bar=True,
-                          scalar_bar_args={"title": "s (root 0, tip 1)", "n_labels": 3,
-                                           "fmt": "%.1f", "color": "black"})
+                          scalar_bar_args={"title": "s", "n_labels": 3, "fmt": "%.1f",
+                                           "color": "black", "vertical": True,
+                                           "position_x": 0.9, "position_y": 0.25,
+                                           "height": 0.5, "width": 0.05})
         else:
             kwargs.update(scalars=(values % 10).astype(np.float32), cmap=COLORMAPS[color_by],
                           clim=(-0.5, 9.5), n_colors=10)
