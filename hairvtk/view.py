@@ -8,8 +8,9 @@ Defaults: warm brown hair with some specular highlight under pyvista's light
 kit, a lighter skin/wood base drawn under the hair, a camera that frames the
 whole groom (the plane from a three-quarter view above, the torus from 55
 degrees up, the sphere isometric), and super-sampling anti-aliasing (FXAA is
-not available with EGL; SSAA costs about 1.5x no anti-aliasing here, MSAA x8
-about 4x).
+not available with EGL). Measured here on the 5,000-strand figure at 1024x768:
+SSAA takes 1.9x the time of no anti-aliasing at ``lod="full"`` (1.6x at
+``"auto"``), MSAA x8 (pyvista's default) 3.9x (2.1x).
 """
 
 from __future__ import annotations
