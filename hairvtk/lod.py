@@ -13,16 +13,21 @@ spends most of them on strands one or two pixels wide. Three levels:
     with ``C = sum N_i c_i``, ``A = sum N_i r_i f_i``, ``B = sum N_i r_i s_i``
     from the control nets of :func:`hairvtk.strands.control_nets`. Only the
     half facing the camera can be seen, so ``auto`` samples that half, from
-    silhouette to silhouette (the points where the surface normal is
-    perpendicular to the view ray), with as few segments as keep the
-    silhouette within :data:`AROUND_TOLERANCE` pixels of the true curve;
-    along the strand it keeps the fewest of the groom's own ``u`` samples
-    whose polyline stays within :data:`ALONG_TOLERANCE` pixels of the full
-    one on screen. Points lie on the NURBS surface and normals are its exact
-    normals ``S_theta x S_u``. The choice is per strand, from its projected
-    width (radius times pixels per unit at its depth) and its projected path.
-    The mesh faces that one camera: rebuild it when the camera moves
-    (:func:`hairvtk.view.interactive` does, when a rotation ends).
+    silhouette to silhouette (where the tube's normal is perpendicular to the
+    view ray), so the strand's projected width is exact at any sampling.
+    Across, strands narrower than :data:`RIBBON_WIDTH` pixels are one flat
+    facing ribbon (their shading is not resolved anyway; normals halfway to
+    the front), wider ones get a segment per :data:`AROUND_PIXELS`. Along,
+    it keeps the fewest of the groom's own ``u`` samples whose polyline stays
+    within :data:`ALONG_TOLERANCE` pixels of the full one on screen. Points
+    lie on the NURBS surface and normals are its exact normals
+    ``S_theta x S_u``. The choice is per strand, from its projected width
+    (radius times pixels per unit at its depth) and its projected path;
+    strands off screen get the fewest samples. Strands are stored nearest
+    first, as triangle strips, so the depth test rejects hidden fragments
+    before they are shaded. The mesh faces that one camera: rebuild it when
+    the camera moves (:func:`hairvtk.view.interactive` does, when a rotation
+    ends).
 ``"lines"``
     The centrelines (:attr:`hairvtk.Groom.centerlines`) drawn as lines whose
     width is the strands' median projected width.
@@ -300,15 +305,16 @@ def choose_samples(groom, window_size, camera) -> tuple[np.ndarray, np.ndarray]:
     samples_along : (n_strands,) int ndarray
         How many of the groom's own ``samples_along`` are kept (ends included).
     samples_around : (n_strands,) int ndarray
-        Samples across the visible half of the strand, silhouette to silhouette
-        (3 for strands a few pixels wide; at most ``samples_around // 2 + 1``).
+        Samples across the visible half of the strand, silhouette to silhouette:
+        2 (a flat ribbon) for strands under :data:`RIBBON_WIDTH` pixels, at most
+        ``(samples_around - 1) // 2 + 1`` of the groom's.
 
     Examples
     --------
     >>> from hairvtk import HairParams, grow
     >>> groom = grow(HairParams(clusters=2, strands_per_cluster=2, parts=4, base_size=50.0))
     >>> along, around = choose_samples(groom, (320, 240), [(300, 300, 300), (0, 0, 0), (0, 1, 0)])
-    >>> bool((along <= 20).all() and (around == 3).all())
+    >>> bool((along <= 20).all() and (around == 2).all())
     True
     """
     plan = plan_samples(groom, window_size, camera)
