@@ -286,10 +286,7 @@ def build_parser() -> argparse.ArgumentParser:
     render.add_argument("-o", "--output", required=True, metavar="FILE.png",
                         help="the PNG file to write")
     _add_window(render)
-    render.add_argument("--lod", default="full", choices=LODS,
-                        help="level of detail: full strand surfaces, lines (centrelines), or auto "
-                             "(lines when the surfaces would be too many triangles) "
-                             "(default: %(default)s)")
+    _add_lod(render)
     render.add_argument("--color-by", choices=COLOR_BY, default=None,
                         help="colour the hair by a point array instead of a hair colour")
     render.add_argument("--wireframe", action="store_true",
@@ -300,10 +297,11 @@ def build_parser() -> argparse.ArgumentParser:
     show = command("show", "open the interactive window (the paper's Figure 17)",
                    "Open the interactive window: sliders for the rest angle range, parts, length "
                    "range, strands per cluster and clusters; toggles for messy/combed and "
-                   "wireframe/smooth. Needs a display.")
+                   "wireframe/smooth, the base; 's' saves a screenshot. Needs a display.")
     show.add_argument("--screenshot", metavar="FILE.png", default=None,
                       help="render the window once with its widgets, save it to FILE.png and exit")
     _add_window(show)
+    _add_lod(show)
     add_param_options(show)
 
     export = command("export",
@@ -346,10 +344,18 @@ def _add_window(parser):
 # ---------------------------------------------------------------- the commands
 
 
-def _grow(params):
+def _add_lod(parser):
+    parser.add_argument("--lod", default="full", choices=LODS,
+                        help="level of detail: full (the 20 x 20 strand surfaces), auto "
+                             "(samples from each strand's width in pixels: the same picture, "
+                             "far fewer triangles) or lines (centrelines as tubes) "
+                             "(default: %(default)s)")
+
+
+def _grow(params, *, tessellate=True):
     from .groom import grow
 
-    return grow(params)
+    return grow(params, tessellate=tessellate)
 
 
 def run_render(args) -> int:
@@ -357,7 +363,7 @@ def run_render(args) -> int:
     output = output_path(args.output, {".png"})
     size = window_size(args.window_size)
     check_memory(params)
-    groom = _grow(params)
+    groom = _grow(params, tessellate=args.lod == "full")  # auto and lines sample their own
     from .view import render
 
     render(groom, output, window_size=size, color_by=args.color_by, wireframe=args.wireframe,
@@ -376,7 +382,7 @@ def run_show(args) -> int:
     check_memory(params)
     from .view import show
 
-    status = show(params, screenshot=screenshot, window_size=size)
+    status = show(params, screenshot=screenshot, window_size=size, lod=args.lod)
     return int(status or 0)
 
 

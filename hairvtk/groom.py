@@ -136,7 +136,8 @@ def _progress(total, enabled):
     return tqdm(total=total, unit="strand", desc="growing", leave=False)
 
 
-def grow(params: HairParams | None = None, *, progress: bool | None = None, **changes) -> "Groom":
+def grow(params: HairParams | None = None, *, progress: bool | None = None, tessellate: bool = True,
+         **changes) -> "Groom":
     """Grow a groom.
 
     Parameters
@@ -145,6 +146,11 @@ def grow(params: HairParams | None = None, *, progress: bool | None = None, **ch
         The parameters (default ``HairParams()``); keyword ``changes`` replace fields.
     progress : bool, optional
         Show a tqdm bar; by default only for large grooms on a terminal.
+    tessellate : bool, default: True
+        Evaluate the strand surfaces now. With ``False`` the centrelines,
+        roots and ring centres are ready at once and :attr:`Groom.points` /
+        :attr:`Groom.normals` are evaluated on first use (a level-of-detail
+        render that never needs the full tessellation skips it).
 
     Returns
     -------
@@ -185,7 +191,20 @@ def grow(params: HairParams | None = None, *, progress: bool | None = None, **ch
                            rest_angle_range=params.rest_angle_range, twist=params.twist)
     centers = roots[:, None, :] + offsets
     evaluator = StrandEvaluator(params.parts, params.samples_along, params.samples_around)
-    n = len(roots)
+    groom = Groom(params, shape, roots, normals, centers, offsets, cluster_ids, uv,
+                  evaluator.centerlines(centers), evaluator=evaluator)
+    if tessellate:
+        groom.tessellate(progress=progress)
+    return groom
+
+
+def tessellate_strands(params, centers, evaluator, *, progress=None):
+    """Points and unit normals of every strand surface, ``(n, samples_along, samples_around, 3)`` float32.
+
+    Strands are built in fixed spans of :data:`SPAN` on up to :data:`THREADS`
+    threads (numpy and BLAS release the GIL), BLAS pinned to one thread.
+    """
+    n = len(centers)
     shape_out = (n, params.samples_along, params.samples_around, 3)
     points = np.empty(shape_out, dtype=np.float32)
     point_normals = np.empty(shape_out, dtype=np.float32)
@@ -193,7 +212,7 @@ def grow(params: HairParams | None = None, *, progress: bool | None = None, **ch
         progress = n >= 32 * SPAN and sys.stderr.isatty()
     bar = _progress(n, progress)
 
-    def build(span):  # one batch of thousands of strands; numpy and BLAS release the GIL
+    def build(span):  # one batch of a thousand strands
         start, stop = span
         nets = control_nets(centers[start:stop], params.thickness, rings=params.rings,
                             taper=params.taper)
@@ -211,9 +230,7 @@ def grow(params: HairParams | None = None, *, progress: bool | None = None, **ch
                 bar.update(done)
     if bar is not None:
         bar.close()
-    directions = normals
-    return Groom(params, shape, roots, directions, centers, offsets, cluster_ids, uv, points,
-                 point_normals, evaluator.centerlines(centers))
+    return points, point_normals
 
 
 class Groom:
@@ -243,7 +260,7 @@ class Groom:
     """
 
     def __init__(self, params, shape, roots, directions, ring_centers, offsets, cluster_ids,
-                 root_uv, points, normals, spines):
+                 root_uv, spines, *, evaluator=None, points=None, normals=None):
         self.params = params
         self.shape = shape
         self.roots = roots
@@ -252,9 +269,29 @@ class Groom:
         self.offsets = offsets
         self.cluster_ids = cluster_ids
         self.root_uv = root_uv
-        self.points = points
-        self.normals = normals
         self.spines = spines
+        self._evaluator = evaluator
+        self._points, self._normals = points, normals
+
+    def tessellate(self, *, progress=None) -> "Groom":
+        """Evaluate the strand surfaces (once); returns the groom."""
+        if self._points is None:
+            if self._evaluator is None:
+                self._evaluator = StrandEvaluator(self.params.parts, self.params.samples_along,
+                                                  self.params.samples_around)
+            self._points, self._normals = tessellate_strands(self.params, self.ring_centers,
+                                                             self._evaluator, progress=progress)
+        return self
+
+    @property
+    def points(self) -> np.ndarray:
+        """Strand surface points ``(n_strands, samples_along, samples_around, 3)`` float32."""
+        return self.tessellate()._points
+
+    @property
+    def normals(self) -> np.ndarray:
+        """Unit surface normals ``S_u x S_v``, same shape as :attr:`points`, float32."""
+        return self.tessellate()._normals
 
     @property
     def n_strands(self) -> int:
