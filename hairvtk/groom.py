@@ -10,6 +10,7 @@ from __future__ import annotations
 import contextlib
 import os
 import sys
+import warnings
 from concurrent.futures import ThreadPoolExecutor
 from functools import cached_property
 
@@ -97,7 +98,9 @@ def read_density_map(path: str) -> np.ndarray:
     from skimage.color import rgb2gray, rgba2rgb
 
     try:
-        image = io.imread(path)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # plugin chatter while probing a non-image
+            image = io.imread(path)
     except Exception as error:  # noqa: BLE001 - any reader failure means "not an image"
         raise ParamError(f"density_map is not a readable image: {path!r} ({type(error).__name__})") from None
     image = np.asarray(image)
