@@ -477,7 +477,7 @@ class _Window:
         pl = self.pl
         start = time.perf_counter()
         try:
-            groom = grow(params)
+            groom = grow(params, tessellate=self.lod == "full")
         except ParamError as error:
             self.message = f"not regrown: {error}"
             self.update_text()
