@@ -205,19 +205,19 @@ def build_params(namespace) -> HairParams:
 
 def check_memory(params: HairParams) -> int:
     """The memory guard, before any work, with the options to change in the message."""
-    from .groom import available_memory, estimate_bytes
+    from .groom import MemoryLimitError, check_memory as guard
 
-    need = estimate_bytes(params)
-    limit = params.max_memory if params.max_memory is not None else available_memory() / 2
-    if need > limit:
+    try:
+        return guard(params)
+    except MemoryLimitError as error:
+        need, limit = error.need, error.limit
         raise CommandError(
             f"--clusters {params.clusters} x --strands-per-cluster {params.strands_per_cluster} = "
             f"{params.n_strands} strands of {params.samples_along}x{params.samples_around} samples "
             f"need about {_gib(need)}, over the memory limit of {_gib(limit)}"
             f"{' (half the available memory)' if params.max_memory is None else ''}; "
             f"ask for fewer strands or samples, or raise the limit with --max-memory BYTES "
-            f"(e.g. --max-memory {max(1, int(need / 2**30) + 1)}G)")
-    return need
+            f"(e.g. --max-memory {max(1, int(need / 2**30) + 1)}G)") from None
 
 
 def _gib(n_bytes: float) -> str:

@@ -29,7 +29,11 @@ DEFAULT_SIZES = {"plane": 400.0, "sphere": 100.0, "torus": 100.0}
 
 
 class MemoryLimitError(ParamError):
-    """The groom would take more memory than allowed."""
+    """The groom would take more memory than allowed (``need`` and ``limit`` in bytes)."""
+
+    def __init__(self, message, *, need: int = 0, limit: float = 0.0):
+        super().__init__(message)
+        self.need, self.limit = need, limit
 
 
 def bytes_per_strand(params: HairParams) -> int:
@@ -61,17 +65,21 @@ def available_memory() -> int:
     return 8 * 2**30
 
 
+def memory_limit(params: HairParams) -> float:
+    """Bytes a groom may take: ``params.max_memory``, else half the available memory."""
+    return params.max_memory if params.max_memory is not None else available_memory() / 2
+
+
 def check_memory(params: HairParams) -> int:
-    """Refuse a groom whose estimate is over the limit; returns the estimate."""
+    """Refuse a groom whose estimate is over :func:`memory_limit`; returns the estimate."""
     need = estimate_bytes(params)
-    limit = params.max_memory if params.max_memory is not None else available_memory() / 2
+    limit = memory_limit(params)
     if need > limit:
         raise MemoryLimitError(
             f"the groom needs about {need / 2**30:.3g} GiB ({params.n_strands} strands x "
             f"{params.samples_along}x{params.samples_around} samples), over the limit of "
             f"{limit / 2**30:.3g} GiB; lower clusters, strands_per_cluster or samples, "
-            f"or raise max_memory (--max-memory BYTES)"
-        )
+            f"or raise max_memory (--max-memory BYTES)", need=need, limit=limit)
     return need
 
 
@@ -119,6 +127,33 @@ def sample_density(image: np.ndarray, uv: np.ndarray) -> np.ndarray:
     col = np.clip(np.rint(uv[:, 0] * (cols - 1)), 0, cols - 1).astype(int)
     row = np.clip(np.rint((1.0 - uv[:, 1]) * (rows - 1)), 0, rows - 1).astype(int)
     return image[row, col]
+
+
+#: Grooms estimated above this many bytes are built on ordinary 4 KiB pages.
+SMALL_PAGES_ABOVE = 256 * 2**20
+
+
+@contextlib.contextmanager
+def page_policy(n_bytes: int):
+    """Build big arrays on ordinary pages: numpy asks Linux for transparent huge
+    pages (``madvise``), and once free huge pages run out every large allocation
+    stalls in compaction. Measured here: 100,000 strands grew and meshed in 5.8 s
+    with huge pages and 1.9 s without (10,000 strands: the same either way).
+    The setting is numpy's and process-wide, so it is restored on exit."""
+    try:
+        from numpy._core import multiarray  # numpy >= 2
+    except ImportError:  # pragma: no cover - numpy 1.x
+        from numpy.core import multiarray
+
+    setter = getattr(multiarray, "_set_madvise_hugepage", None)
+    if setter is None or n_bytes <= SMALL_PAGES_ABOVE:
+        yield
+        return
+    previous = setter(False)
+    try:
+        yield
+    finally:
+        setter(previous)
 
 
 @contextlib.contextmanager
@@ -227,7 +262,8 @@ def tessellate_strands(params, centers, evaluator, *, progress=None):
     # included) and hence every bit of the result is the same on any machine.
     spans = [(start, min(start + SPAN, n)) for start in range(0, n, SPAN)]
     workers = max(1, min(THREADS, len(spans)))
-    with _blas_single_thread(), ThreadPoolExecutor(workers) as pool:
+    with page_policy(n * bytes_per_strand(params)), _blas_single_thread(), \
+            ThreadPoolExecutor(workers) as pool:
         for done in pool.map(build, spans):
             if bar is not None:
                 bar.update(done)
@@ -263,7 +299,7 @@ class Groom:
     """
 
     def __init__(self, params, shape, roots, directions, ring_centers, offsets, cluster_ids,
-                 root_uv, spines, *, evaluator=None, points=None, normals=None):
+                 root_uv, spines, *, evaluator=None, points=None, normals=None):  # noqa: D107
         self.params = params
         self.shape = shape
         self.roots = roots
@@ -306,7 +342,9 @@ class Groom:
         """Every strand in one ``pyvista.PolyData`` (see :func:`hairvtk.mesh.strands_mesh`)."""
         from .mesh import strands_mesh
 
-        return strands_mesh(self)
+        points = self.points  # tessellate first, then build the mesh arrays
+        with page_policy(points.shape[0] * bytes_per_strand(self.params)):
+            return strands_mesh(self)
 
     @cached_property
     def centerlines(self):

@@ -49,7 +49,7 @@ from hairvtk import grow, estimate_bytes
 from hairvtk.presets import load_preset
 clusters = int(sys.argv[1])
 params = load_preset("fig13", clusters=clusters)
-grow(load_preset("fig13", clusters=2, strands_per_cluster=5))  # warm imports
+grow(load_preset("fig13", clusters=2, strands_per_cluster=5)).surface  # warm imports (pyvista too)
 rss0 = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
 tracemalloc.start()
 t0 = time.perf_counter()

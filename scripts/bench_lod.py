@@ -109,7 +109,7 @@ def main(argv=None) -> int:
 
     big_params = load_preset("fig13", clusters=args.clusters_big)
     start = time.perf_counter()
-    big = hairvtk.grow(big_params)
+    big = hairvtk.grow(big_params, tessellate=False)  # auto samples its own surfaces
     results["grow_big_s"] = time.perf_counter() - start
     results["big_strands"] = big.n_strands
     big_plan = plan_samples(big, size, default_camera(big, size))
