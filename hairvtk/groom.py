@@ -130,7 +130,7 @@ def sample_density(image: np.ndarray, uv: np.ndarray) -> np.ndarray:
 
 
 #: Grooms estimated above this many bytes are built on ordinary 4 KiB pages.
-SMALL_PAGES_ABOVE = 256 * 2**20
+SMALL_PAGES_ABOVE = 32 * 2**20
 
 
 @contextlib.contextmanager
@@ -244,8 +244,9 @@ def tessellate_strands(params, centers, evaluator, *, progress=None):
     """
     n = len(centers)
     shape_out = (n, params.samples_along, params.samples_around, 3)
-    points = np.empty(shape_out, dtype=np.float32)
-    point_normals = np.empty(shape_out, dtype=np.float32)
+    with page_policy(n * bytes_per_strand(params)):
+        points = np.empty(shape_out, dtype=np.float32)
+        point_normals = np.empty(shape_out, dtype=np.float32)
     if progress is None:
         progress = n >= 32 * SPAN and sys.stderr.isatty()
     bar = _progress(n, progress)
