@@ -207,7 +207,12 @@ def grow(params: HairParams | None = None, *, progress: bool | None = None, tess
         raise TypeError(f"params must be a HairParams, got {type(params).__name__}")
     if changes:
         params = params.replace(**changes)
-    check_memory(params)
+    need = check_memory(params)
+    with page_policy(need):
+        return _grow(params, progress=progress, tessellate=tessellate)
+
+
+def _grow(params, *, progress, tessellate):
     shape = make_shape(params)
     root_rng, twist_rng, density_rng = (np.random.default_rng(s)
                                         for s in np.random.SeedSequence(params.seed).spawn(3))
