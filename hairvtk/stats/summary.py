@@ -84,6 +84,10 @@ def summarize(groom, *, image=None) -> dict:
     >>> json.loads(json.dumps(summary)) == summary
     True
     """
+    from ..groom import Groom
+
+    if not isinstance(groom, Groom):
+        raise TypeError(f"groom must be a hairvtk.Groom, got {type(groom).__name__}")
     shape = groom.shape
     n = groom.n_strands
     result = {

@@ -171,6 +171,8 @@ def _curves(curves):
     curves = check_array(curves, "curves")
     if curves.ndim < 2 or curves.shape[-1] != 3:
         raise ValueError(f"curves must have shape (..., m, 3), got {curves.shape}")
+    if curves.shape[-2] < 2:
+        raise ValueError(f"curves must have at least 2 points each, got shape {curves.shape}")
     return curves
 
 
