@@ -23,7 +23,7 @@ fi
 [ -x .venv/bin/python ] || python3 -m venv .venv
 .venv/bin/python -m pip install -q --disable-pip-version-check --upgrade pip
 if [ -n "$extras" ]; then
-  .venv/bin/python -m pip install -q --disable-pip-version-check -e ".[$extras]"
+  PYTHONWARNINGS=ignore .venv/bin/python -m pip install -q --disable-pip-version-check -e ".[$extras]"
 else
-  .venv/bin/python -m pip install -q --disable-pip-version-check -e .
+  PYTHONWARNINGS=ignore .venv/bin/python -m pip install -q --disable-pip-version-check -e .
 fi
