@@ -43,39 +43,42 @@ def load_script(name):
 
 
 SCALE_CHILD = r"""
-import json, resource, sys, time, tracemalloc
-from threadpoolctl import threadpool_limits
+import json, sys, time, tracemalloc
 from hairvtk import grow, estimate_bytes
 from hairvtk.presets import load_preset
-clusters = int(sys.argv[1])
+clusters, trace = int(sys.argv[1]), sys.argv[2] == "memory"
 params = load_preset("fig13", clusters=clusters)
 grow(load_preset("fig13", clusters=2, strands_per_cluster=5)).surface  # warm imports (pyvista too)
-rss0 = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
-tracemalloc.start()
+if trace:  # tracemalloc slows numpy's many allocations: memory and time are separate runs
+    tracemalloc.start()
 t0 = time.perf_counter()
 groom = grow(params)
 t1 = time.perf_counter()
 mesh = groom.surface
 t2 = time.perf_counter()
-current, peak = tracemalloc.get_traced_memory()
-rss1 = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
+peak = tracemalloc.get_traced_memory()[1] if trace else None
+cells = mesh.GetPolys().GetConnectivityArray()
 final = mesh.points.nbytes + sum(mesh.point_data[k].nbytes for k in mesh.point_data.keys())
-final += mesh.GetPolys().GetConnectivityArray().GetNumberOfValues() * mesh.GetPolys().GetConnectivityArray().GetDataTypeSize()
+final += cells.GetNumberOfValues() * cells.GetDataTypeSize()
 print(json.dumps({"n_strands": groom.n_strands, "grow_s": t1 - t0, "mesh_s": t2 - t1,
                   "estimate_bytes": estimate_bytes(params), "final_mesh_bytes": final,
-                  "peak_traced_bytes": peak, "peak_rss_increase_bytes": rss1 - rss0,
-                  "points_dtype": str(mesh.points.dtype),
-                  "connectivity_bits": 8 * mesh.GetPolys().GetConnectivityArray().GetDataTypeSize()}))
+                  "peak_traced_bytes": peak, "points_dtype": str(mesh.points.dtype),
+                  "connectivity_bits": 8 * cells.GetDataTypeSize()}))
 """
 
 
+def _child(clusters, mode):
+    out = subprocess.run([sys.executable, "-c", SCALE_CHILD, str(clusters), mode], capture_output=True,
+                         text=True, check=True, env={**os.environ, "OPENBLAS_NUM_THREADS": "1"})
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
 def scaling(sizes):
-    """Grow + mesh at several sizes, each in a fresh process (clean peak memory)."""
+    """Grow + mesh at several sizes, each in fresh processes: one timed, one for peak memory."""
     rows = []
     for clusters in sizes:
-        out = subprocess.run([sys.executable, "-c", SCALE_CHILD, str(clusters)], capture_output=True,
-                             text=True, check=True, env={**os.environ, "OPENBLAS_NUM_THREADS": "1"})
-        row = json.loads(out.stdout.strip().splitlines()[-1])
+        row = _child(clusters, "time")
+        row["peak_traced_bytes"] = _child(clusters, "memory")["peak_traced_bytes"]
         row["peak_over_final"] = row["peak_traced_bytes"] / row["final_mesh_bytes"]
         rows.append(row)
         print(f"  {row['n_strands']:>7} strands: grow {row['grow_s']:.3f} s, mesh {row['mesh_s']:.3f} s, "
