@@ -130,16 +130,19 @@ def sample_density(image: np.ndarray, uv: np.ndarray) -> np.ndarray:
 
 
 #: Grooms estimated above this many bytes are built on ordinary 4 KiB pages.
-SMALL_PAGES_ABOVE = 32 * 2**20
+SMALL_PAGES_ABOVE = 1024 * 2**20
 
 
 @contextlib.contextmanager
 def page_policy(n_bytes: int):
-    """Build big arrays on ordinary pages: numpy asks Linux for transparent huge
-    pages (``madvise``), and once free huge pages run out every large allocation
-    stalls in compaction. Measured here: 100,000 strands grew and meshed in 5.8 s
-    with huge pages and 1.9 s without (10,000 strands: the same either way).
-    The setting is numpy's and process-wide, so it is restored on exit."""
+    """Build grooms over :data:`SMALL_PAGES_ABOVE` bytes on ordinary pages.
+
+    numpy asks Linux for transparent huge pages (``madvise``) for large arrays;
+    once free huge pages run out, every large allocation stalls in compaction.
+    Measured here: 100,000 strands grew and meshed in 5.8 s with huge pages and
+    1.9 s without, while the 5,000-strand figure was faster with them (67 ms
+    against 84 ms), so only grooms over a GiB switch. The setting is numpy's
+    and process-wide, so it is restored on exit."""
     try:
         from numpy._core import multiarray  # numpy >= 2
     except ImportError:  # pragma: no cover - numpy 1.x

@@ -56,6 +56,10 @@ def main(argv=None):
 
         t_ours, (groom, mesh) = best_of(ours, args.repeat)
         t_grow, _ = best_of(lambda: grow(params), args.repeat)
+        out_bytes = groom.points.nbytes + groom.normals.nbytes + sum(
+            mesh.point_data[k].nbytes for k in ("TCoords", "s", "strand_id", "cluster_id"))
+        out_bytes += mesh.GetPolys().GetConnectivityArray().GetNumberOfValues() * 4
+        t_floor, _ = best_of(lambda: np.ones(out_bytes // 4, dtype=np.float32), args.repeat)
         t_base, base_mesh = best_of(
             lambda: hand_written(groom.ring_centers, params.thickness, params.samples_along,
                                  params.samples_around), args.baseline_repeat)
@@ -66,6 +70,9 @@ def main(argv=None):
         "hairvtk_grow_and_mesh_s": t_ours,
         "pyvista_spline_tube_merge_s": t_base,
         "speedup": t_base / t_ours,
+        "output_bytes": out_bytes,
+        "fresh_memory_floor_s": t_floor,
+        "speedup_bound_by_floor": t_base / t_floor,
         "hairvtk_points": mesh.n_points,
         "baseline_points": base_mesh.n_points,
     }
@@ -73,6 +80,8 @@ def main(argv=None):
     print(f"  hairvtk grow (arrays)            {t_grow * 1e3:8.1f} ms")
     print(f"  hairvtk grow + PolyData          {t_ours * 1e3:8.1f} ms  ({mesh.n_points} points)")
     print(f"  pyvista Spline+tube+merge        {t_base * 1e3:8.1f} ms  ({base_mesh.n_points} points)")
+    print(f"  writing the {out_bytes / 2**20:.0f} MiB of output arrays into fresh memory: "
+          f"{t_floor * 1e3:.1f} ms (the floor: at most {t_base / t_floor:.0f} x the baseline)")
     print(f"  speedup                          {result['speedup']:8.1f} x  (target >= 50 x)")
     if args.json:
         from hairvtk.io import write_text_atomic
