@@ -8,79 +8,26 @@ on first access (through :mod:`hairvtk.mesh`).
 from __future__ import annotations
 
 import contextlib
-import os
 import sys
-import warnings
 from concurrent.futures import ThreadPoolExecutor
 from functools import cached_property
 
 import numpy as np
 
+from .density_map import read_density_map, sample_density
+from .memory import (SPAN, MemoryLimitError, available_memory, bytes_per_strand, check_memory,
+                     estimate_bytes, memory_limit, page_policy, threads)
 from .params import HairParams, ParamError
 from .roots import place_roots
 from .strands import StrandEvaluator, control_nets, ring_offsets
 
-#: Strands grown per batch: bounds the temporaries and paces the progress bar.
-SPAN = 1024
 #: Threads that grow batches side by side (numpy and BLAS release the GIL).
-THREADS = max(1, min(4, len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity")
-                     else os.cpu_count() or 1))
+THREADS = threads()
+
+__all__ = ["Groom", "MemoryLimitError", "available_memory", "bytes_per_strand", "check_memory",
+           "estimate_bytes", "grow", "make_shape", "memory_limit", "read_density_map",
+           "sample_density", "tessellate_strands"]
 DEFAULT_SIZES = {"plane": 400.0, "sphere": 100.0, "torus": 100.0}
-
-
-class MemoryLimitError(ParamError):
-    """The groom would take more memory than allowed (``need`` and ``limit`` in bytes)."""
-
-    def __init__(self, message, *, need: int = 0, limit: float = 0.0):
-        super().__init__(message)
-        self.need, self.limit = need, limit
-
-
-def bytes_per_strand(params: HairParams) -> int:
-    """Bytes one strand takes in the final mesh and its arrays."""
-    m = params.samples_along * params.samples_around
-    quads = (params.samples_along - 1) * (params.samples_around - 1)
-    # float32 points, normals, (s, around) tcoords, s; int32 strand and cluster ids; int32 quads
-    mesh = m * (12 + 12 + 8 + 4 + 4 + 4) + quads * 16
-    arrays = (params.parts + 1) * 3 * 8 * 2 + params.samples_along * 12
-    return mesh + arrays
-
-
-def estimate_bytes(params: HairParams) -> int:
-    """Estimated bytes of the groom before it is grown (mesh, arrays, working space)."""
-    n = params.n_strands
-    working = min(n, SPAN) * THREADS * (params.parts + 1) * 9 * 3 * 8 * 3
-    return n * bytes_per_strand(params) + working
-
-
-def available_memory() -> int:
-    """Bytes of memory available now (``MemAvailable``), or 8 GiB if unknown."""
-    try:
-        with open("/proc/meminfo") as handle:
-            for line in handle:
-                if line.startswith("MemAvailable:"):
-                    return int(line.split()[1]) * 1024
-    except OSError:
-        pass
-    return 8 * 2**30
-
-
-def memory_limit(params: HairParams) -> float:
-    """Bytes a groom may take: ``params.max_memory``, else half the available memory."""
-    return params.max_memory if params.max_memory is not None else available_memory() / 2
-
-
-def check_memory(params: HairParams) -> int:
-    """Refuse a groom whose estimate is over :func:`memory_limit`; returns the estimate."""
-    need = estimate_bytes(params)
-    limit = memory_limit(params)
-    if need > limit:
-        raise MemoryLimitError(
-            f"the groom needs about {need / 2**30:.3g} GiB ({params.n_strands} strands x "
-            f"{params.samples_along}x{params.samples_around} samples), over the limit of "
-            f"{limit / 2**30:.3g} GiB; lower clusters, strands_per_cluster or samples, "
-            f"or raise max_memory (--max-memory BYTES)", need=need, limit=limit)
-    return need
 
 
 def make_shape(params: HairParams):
@@ -98,65 +45,6 @@ def make_shape(params: HairParams):
     from .bases import mesh_shape
 
     return mesh_shape(params.base, size=params.base_size)
-
-
-def read_density_map(path: str) -> np.ndarray:
-    """Grayscale image as floats in ``[0, 1]``, row 0 at the top (v = 1)."""
-    from skimage import io, util
-    from skimage.color import rgb2gray, rgba2rgb
-
-    try:
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")  # plugin chatter while probing a non-image
-            image = io.imread(path)
-    except Exception as error:  # noqa: BLE001 - any reader failure means "not an image"
-        raise ParamError(f"density_map is not a readable image: {path!r} ({type(error).__name__})") from None
-    image = np.asarray(image)
-    if image.ndim == 3 and image.shape[-1] == 4:
-        image = rgba2rgb(image)
-    if image.ndim == 3 and image.shape[-1] == 3:
-        image = rgb2gray(image)
-    if image.ndim != 2 or image.size == 0:
-        raise ParamError(f"density_map must be a 2-D grayscale image, got shape {image.shape} from {path!r}")
-    return np.clip(util.img_as_float(image), 0.0, 1.0)
-
-
-def sample_density(image: np.ndarray, uv: np.ndarray) -> np.ndarray:
-    """Nearest-pixel lookup of ``image`` at texture coordinates ``uv`` (black stays exactly 0)."""
-    rows, cols = image.shape
-    col = np.clip(np.rint(uv[:, 0] * (cols - 1)), 0, cols - 1).astype(int)
-    row = np.clip(np.rint((1.0 - uv[:, 1]) * (rows - 1)), 0, rows - 1).astype(int)
-    return image[row, col]
-
-
-#: Grooms estimated above this many bytes are built on ordinary 4 KiB pages.
-SMALL_PAGES_ABOVE = 1024 * 2**20
-
-
-@contextlib.contextmanager
-def page_policy(n_bytes: int):
-    """Build grooms over :data:`SMALL_PAGES_ABOVE` bytes on ordinary pages.
-
-    numpy asks Linux for transparent huge pages (``madvise``) for large arrays;
-    once free huge pages run out, every large allocation stalls in compaction.
-    Measured here: 100,000 strands grew and meshed in 5.8 s with huge pages and
-    1.9 s without, while the 5,000-strand figure was faster with them (67 ms
-    against 84 ms), so only grooms over a GiB switch. The setting is numpy's
-    and process-wide, so it is restored on exit."""
-    try:
-        from numpy._core import multiarray  # numpy >= 2
-    except ImportError:  # pragma: no cover - numpy 1.x
-        from numpy.core import multiarray
-
-    setter = getattr(multiarray, "_set_madvise_hugepage", None)
-    if setter is None or n_bytes <= SMALL_PAGES_ABOVE:
-        yield
-        return
-    previous = setter(False)
-    try:
-        yield
-    finally:
-        setter(previous)
 
 
 @contextlib.contextmanager

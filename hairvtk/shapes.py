@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ._checks import check_float, check_int
-from .nurbs import NurbsSurface, clamped_uniform_knots
+from .nurbs import NurbsSurface
 from .nurbs.curve import CIRCLE_KNOTS, CIRCLE_UNIT_POINTS, CIRCLE_WEIGHTS
 
 #: Knots and weights of the rational half circle (two 90-degree arcs).

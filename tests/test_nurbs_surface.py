@@ -101,7 +101,7 @@ def test_points_and_derivatives_match_geomdl(degree_u, degree_v):
 @SETTINGS
 @given(knot_vectors(clamped=True), knot_vectors(clamped=True))
 def test_clamped_surface_interpolates_corners_and_boundary_curves(case_u, case_v):
-    (knots_u, p, n_u), (knots_v, q, n_v) = case_u, case_v
+    (knots_u, p, _), (knots_v, q, _) = case_u, case_v
     surface = random_surface(knots_u, p, knots_v, q, seed=3)
     (u0, u1), (v0, v1) = surface.domain_u, surface.domain_v
     corners = surface.evaluate([u0, u1], [v0, v1])

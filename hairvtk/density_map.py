@@ -1,0 +1,38 @@
+"""Density maps: a grayscale image over the base's texture coordinates."""
+
+from __future__ import annotations
+
+import warnings
+
+import numpy as np
+
+from .params import ParamError
+
+
+def read_density_map(path: str) -> np.ndarray:
+    """Grayscale image as floats in ``[0, 1]``, row 0 at the top (v = 1)."""
+    from skimage import io, util
+    from skimage.color import rgb2gray, rgba2rgb
+
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # plugin chatter while probing a non-image
+            image = io.imread(path)
+    except Exception as error:  # noqa: BLE001 - any reader failure means "not an image"
+        raise ParamError(f"density_map is not a readable image: {path!r} ({type(error).__name__})") from None
+    image = np.asarray(image)
+    if image.ndim == 3 and image.shape[-1] == 4:
+        image = rgba2rgb(image)
+    if image.ndim == 3 and image.shape[-1] == 3:
+        image = rgb2gray(image)
+    if image.ndim != 2 or image.size == 0:
+        raise ParamError(f"density_map must be a 2-D grayscale image, got shape {image.shape} from {path!r}")
+    return np.clip(util.img_as_float(image), 0.0, 1.0)
+
+
+def sample_density(image: np.ndarray, uv: np.ndarray) -> np.ndarray:
+    """Nearest-pixel lookup of ``image`` at texture coordinates ``uv`` (black stays exactly 0)."""
+    rows, cols = image.shape
+    col = np.clip(np.rint(uv[:, 0] * (cols - 1)), 0, cols - 1).astype(int)
+    row = np.clip(np.rint((1.0 - uv[:, 1]) * (rows - 1)), 0, rows - 1).astype(int)
+    return image[row, col]

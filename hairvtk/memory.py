@@ -1,0 +1,105 @@
+"""The memory guard: what a groom will take, refused before it is grown, and page policy."""
+
+from __future__ import annotations
+
+import contextlib
+
+from .params import HairParams, ParamError
+
+#: Strands grown per batch (see :mod:`hairvtk.groom`); sets the working space.
+SPAN = 1024
+
+
+class MemoryLimitError(ParamError):
+    """The groom would take more memory than allowed (``need`` and ``limit`` in bytes)."""
+
+    def __init__(self, message, *, need: int = 0, limit: float = 0.0):
+        super().__init__(message)
+        self.need, self.limit = need, limit
+
+
+def bytes_per_strand(params: HairParams) -> int:
+    """Bytes one strand takes in the final mesh and its arrays."""
+    m = params.samples_along * params.samples_around
+    quads = (params.samples_along - 1) * (params.samples_around - 1)
+    # float32 points, normals, (s, around) tcoords, s; int32 strand and cluster ids; int32 quads
+    mesh = m * (12 + 12 + 8 + 4 + 4 + 4) + quads * 16
+    arrays = (params.parts + 1) * 3 * 8 * 2 + params.samples_along * 12
+    return mesh + arrays
+
+
+def estimate_bytes(params: HairParams) -> int:
+    """Estimated bytes of the groom before it is grown (mesh, arrays, working space)."""
+    n = params.n_strands
+    working = min(n, SPAN) * threads() * (params.parts + 1) * 9 * 3 * 8 * 3
+    return n * bytes_per_strand(params) + working
+
+
+def available_memory() -> int:
+    """Bytes of memory available now (``MemAvailable``), or 8 GiB if unknown."""
+    try:
+        with open("/proc/meminfo") as handle:
+            for line in handle:
+                if line.startswith("MemAvailable:"):
+                    return int(line.split()[1]) * 1024
+    except OSError:
+        pass
+    return 8 * 2**30
+
+
+def memory_limit(params: HairParams) -> float:
+    """Bytes a groom may take: ``params.max_memory``, else half the available memory."""
+    return params.max_memory if params.max_memory is not None else available_memory() / 2
+
+
+def check_memory(params: HairParams) -> int:
+    """Refuse a groom whose estimate is over :func:`memory_limit`; returns the estimate."""
+    need = estimate_bytes(params)
+    limit = memory_limit(params)
+    if need > limit:
+        raise MemoryLimitError(
+            f"the groom needs about {need / 2**30:.3g} GiB ({params.n_strands} strands x "
+            f"{params.samples_along}x{params.samples_around} samples), over the limit of "
+            f"{limit / 2**30:.3g} GiB; lower clusters, strands_per_cluster or samples, "
+            f"or raise max_memory (--max-memory BYTES)", need=need, limit=limit)
+    return need
+
+
+#: Grooms estimated above this many bytes are built on ordinary 4 KiB pages.
+SMALL_PAGES_ABOVE = 1024 * 2**20
+
+
+@contextlib.contextmanager
+def page_policy(n_bytes: int):
+    """Build grooms over :data:`SMALL_PAGES_ABOVE` bytes on ordinary pages.
+
+    numpy asks Linux for transparent huge pages (``madvise``) for large arrays;
+    once free huge pages run out, every large allocation stalls in compaction.
+    Measured here: 100,000 strands grew and meshed in 5.8 s with huge pages and
+    1.9 s without, while the 5,000-strand figure was faster with them (67 ms
+    against 84 ms), so only grooms over a GiB switch. The setting is numpy's
+    and process-wide, so it is restored on exit."""
+    try:
+        from numpy._core import multiarray  # numpy >= 2
+    except ImportError:  # pragma: no cover - numpy 1.x
+        from numpy.core import multiarray
+
+    setter = getattr(multiarray, "_set_madvise_hugepage", None)
+    if setter is None or n_bytes <= SMALL_PAGES_ABOVE:
+        yield
+        return
+    previous = setter(False)
+    try:
+        yield
+    finally:
+        setter(previous)
+
+
+
+
+def threads() -> int:
+    """Threads that grow batches side by side (numpy and BLAS release the GIL)."""
+    import os
+
+    count = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
+    return max(1, min(4, count or 1))
