@@ -144,8 +144,10 @@ class NurbsSurface:
                 check_parameters(v, self.knots_v, self.degree_v, "v"))
 
     def _bases(self, u, v):
-        return [(basis_matrix(self.knots_u, self.degree_u, u, derivative=k),
-                 basis_matrix(self.knots_v, self.degree_v, v, derivative=k)) for k in (0, 1)]
+        """``[(B_u, B_v), (B_u', B_v')]``, each pair from one A2.2 table per direction."""
+        bu, dbu = basis_matrices(self.knots_u, self.degree_u, u)
+        bv, dbv = basis_matrices(self.knots_v, self.degree_v, v)
+        return [(bu, bv), (dbu, dbv)]
 
     def _grid_derivatives(self, u, v):
         (bu, bv), (dbu, dbv) = self._bases(u, v)
