@@ -20,6 +20,7 @@ from .memory import (SPAN, MemoryLimitError, available_memory, bytes_per_strand,
 from .params import HairParams, ParamError
 from .roots import place_roots
 from .strands import StrandEvaluator, control_nets, ring_offsets
+from .topology import strand_topology
 
 #: Threads that grow batches side by side (numpy and BLAS release the GIL).
 THREADS = threads()
@@ -208,16 +209,36 @@ class Groom:
         self.spines = spines
         self._evaluator = evaluator
         self._points, self._normals = points, normals
+        self._topology = None
 
     def tessellate(self, *, progress=None) -> "Groom":
-        """Evaluate the strand surfaces (once); returns the groom."""
+        """Evaluate the strand surfaces (once); returns the groom.
+
+        The mesh's connectivity and point data (:meth:`topology`) are built
+        on a side thread meanwhile: plain memory writes, which overlap with
+        the evaluation's arithmetic on a second core.
+        """
         if self._points is None:
             if self._evaluator is None:
                 self._evaluator = StrandEvaluator(self.params.parts, self.params.samples_along,
                                                   self.params.samples_around)
-            self._points, self._normals = tessellate_strands(self.params, self.ring_centers,
-                                                             self._evaluator, progress=progress)
+            with ThreadPoolExecutor(1) as side:
+                topology = side.submit(self._build_topology) if self._topology is None else None
+                self._points, self._normals = tessellate_strands(
+                    self.params, self.ring_centers, self._evaluator, progress=progress)
+                if topology is not None:
+                    self._topology = topology.result()
         return self
+
+    def _build_topology(self):
+        return strand_topology(self.n_strands, self.params.samples_along,
+                               self.params.samples_around, self.cluster_ids)
+
+    def topology(self) -> dict:
+        """Cells and point data of :attr:`surface` (see :func:`hairvtk.topology.strand_topology`)."""
+        if self._topology is None:
+            self._topology = self._build_topology()
+        return self._topology
 
     @property
     def points(self) -> np.ndarray:

@@ -11,14 +11,7 @@ from __future__ import annotations
 import numpy as np
 import pyvista as pv
 
-from .shapes import grid_faces
-
-
-def grid_cells(n_grids: int, n_rows: int, n_cols: int, *, dtype=np.int32) -> np.ndarray:
-    """Quads of ``n_grids`` point grids of ``n_rows x n_cols`` stored one after another."""
-    one = grid_faces(n_rows, n_cols).astype(dtype).ravel()
-    offsets = np.arange(n_grids, dtype=dtype) * dtype(n_rows * n_cols)
-    return np.add(one[None, :], offsets[:, None]).reshape(-1, 4)  # long inner loop
+from .topology import grid_cells, strand_topology
 
 
 def grid_strips(n_grids: int, n_rows: int, n_cols: int) -> pv.CellArray:
@@ -74,21 +67,13 @@ def strands_mesh(groom) -> pv.PolyData:
     field data ``params`` holds the parameters as JSON.
     """
     n, m_u, m_v, _ = groom.points.shape
-    per = m_u * m_v
-    s_one = np.repeat(np.linspace(0.0, 1.0, m_u, dtype=np.float32), m_v)
-    t_one = np.tile(np.linspace(0.0, 1.0, m_v, dtype=np.float32), m_u)
-    tcoords = np.tile(np.column_stack([s_one, t_one]), (n, 1))
-    s = np.tile(s_one, n)
+    arrays = groom.topology()
     return polydata(
         groom.points.reshape(-1, 3),
-        quads=grid_cells(n, m_u, m_v),
+        quads=arrays["quads"],
         normals=groom.normals.reshape(-1, 3),
-        tcoords=tcoords,
-        point_data={
-            "strand_id": np.repeat(np.arange(n, dtype=np.int32), per),
-            "cluster_id": np.repeat(groom.cluster_ids.astype(np.int32), per),
-            "s": s,
-        },
+        tcoords=arrays["TCoords"],
+        point_data={name: arrays[name] for name in ("strand_id", "cluster_id", "s")},
         field_data={"params": [groom.params.to_json()]},
     )
 
