@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 import pyvista as pv
 
-from .topology import grid_cells, strand_topology
+from .topology import grid_cells
 
 
 def grid_strips(n_grids: int, n_rows: int, n_cols: int) -> pv.CellArray:
