@@ -496,9 +496,13 @@ class GridEvaluator:
                 np.matmul(both[: m_u * c], drv_t, out=sv[k].reshape(m_u * c, m_v))
                 np.matmul(both[m_u * c:], rv_t, out=su[k].reshape(m_u * c, m_v))
             bad, inverse = _cross_inverse_length(su, sv, nrm, scratch, tolerance)
-            for k in range(3):  # normalize while interleaving x, y, z: one pass each
-                np.multiply(nrm[k].transpose(1, 0, 2), inverse.transpose(1, 0, 2),
-                            out=normals_out[start:stop, ..., k])
+            nrm *= inverse  # contiguous planes
+            # (a, s, b) planes to strand-major (s, a, b) with contiguous runs of m_v, in the
+            # s_u scratch (no longer needed); then one strided pass per component.
+            by_strand = su.reshape(3, c, m_u, m_v)
+            np.copyto(by_strand, nrm.transpose(0, 2, 1, 3))
+            for k in range(3):
+                np.copyto(normals_out[start:stop, ..., k], by_strand[k])
             if np.any(bad):  # degenerate points (poles): resolve exactly, surface by surface
                 hit = start + np.unique(np.nonzero(bad)[1])
                 fixed = np.empty((hit.size, m_u, m_v, 3))
