@@ -28,21 +28,24 @@ THREADS = threads()
 __all__ = ["Groom", "MemoryLimitError", "available_memory", "bytes_per_strand", "check_memory",
            "estimate_bytes", "grow", "make_shape", "memory_limit", "read_density_map",
            "sample_density", "tessellate_strands"]
-DEFAULT_SIZES = {"plane": 400.0, "sphere": 100.0, "torus": 100.0}
 
 
 def make_shape(params: HairParams):
     """The base :class:`hairvtk.shapes.Shape` for ``params``."""
     from . import shapes
 
-    size = params.base_size if params.base_size is not None else DEFAULT_SIZES.get(params.base)
+    # Without base_size, each factory's own default (plane 400, sphere and torus 100).
+    def sized(name):
+        return {} if params.base_size is None else {name: params.base_size}
+
     resolution = (params.base_resolution, params.base_resolution)
     if params.base == "plane":
-        return shapes.plane_shape(size, resolution=(params.base_resolution + 1,) * 2)
+        return shapes.plane_shape(**sized("size"), resolution=(params.base_resolution + 1,) * 2)
     if params.base == "sphere":
-        return shapes.sphere_shape(size, resolution=resolution)
+        return shapes.sphere_shape(**sized("radius"), resolution=resolution)
     if params.base == "torus":
-        return shapes.torus_shape(size, params.minor_radius, resolution=resolution)
+        return shapes.torus_shape(**sized("major_radius"), minor_radius=params.minor_radius,
+                                  resolution=resolution)
     from .bases import mesh_shape
 
     return mesh_shape(params.base, size=params.base_size)
@@ -197,7 +200,7 @@ class Groom:
     """
 
     def __init__(self, params, shape, roots, directions, ring_centers, offsets, cluster_ids,
-                 root_uv, spines, *, evaluator=None, points=None, normals=None):  # noqa: D107
+                 root_uv, spines, *, evaluator=None, points=None, normals=None):
         self.params = params
         self.shape = shape
         self.roots = roots

@@ -23,14 +23,16 @@ def grid_strips(n_grids: int, n_rows: int, n_cols: int) -> pv.CellArray:
     return pv.CellArray.from_regular_cells(strips.reshape(-1, 2 * n_cols).astype(np.int32))
 
 
-def polydata(points, *, quads=None, strips=None, lines=None, normals=None, tcoords=None,
+def polydata(points, *, faces=None, strips=None, lines=None, normals=None, tcoords=None,
              point_data=None, field_data=None) -> pv.PolyData:
     """Wrap arrays as ``pyvista.PolyData`` without copying them.
 
     Parameters
     ----------
     points : (n, 3) ndarray
-    quads : (m, 4) int ndarray, optional
+    faces : (m, k) int ndarray, optional
+        Polygons of ``k`` points each (quads for strands and NURBS bases,
+        triangles for meshes).
     strips : pyvista.CellArray, optional
     lines : (k, l) int ndarray, optional
         Polylines of equal length.
@@ -40,8 +42,8 @@ def polydata(points, *, quads=None, strips=None, lines=None, normals=None, tcoor
     """
     mesh = pv.PolyData()
     mesh.SetPoints(pv.vtk_points(np.ascontiguousarray(points), deep=False))
-    if quads is not None:
-        mesh.SetPolys(pv.CellArray.from_regular_cells(np.ascontiguousarray(quads)))
+    if faces is not None:
+        mesh.SetPolys(pv.CellArray.from_regular_cells(np.ascontiguousarray(faces)))
     if strips is not None:
         mesh.SetStrips(strips)
     if lines is not None:
@@ -70,7 +72,7 @@ def strands_mesh(groom) -> pv.PolyData:
     arrays = groom.topology()
     return polydata(
         groom.points.reshape(-1, 3),
-        quads=arrays["quads"],
+        faces=arrays["quads"],
         normals=groom.normals.reshape(-1, 3),
         tcoords=arrays["TCoords"],
         point_data={name: arrays[name] for name in ("strand_id", "cluster_id", "s")},
@@ -96,25 +98,8 @@ def centerlines_mesh(groom) -> pv.PolyData:
 
 def shape_mesh(shape) -> pv.PolyData:
     """A base :class:`~hairvtk.shapes.Shape` as ``PolyData``; field data ``area`` and ``base``."""
-    faces = shape.faces.astype(np.int32)
-    return polydata(
-        shape.points,
-        quads=faces if faces.shape[1] == 4 else None,
-        normals=shape.normals,
-        tcoords=shape.uv,
-        field_data={"area": [shape.area], "base": [shape.kind]},
-    ) if faces.shape[1] == 4 else _triangles(shape)
-
-
-def _triangles(shape) -> pv.PolyData:
-    mesh = pv.PolyData.from_regular_faces(shape.points, shape.faces.astype(np.int32))
-    mesh.point_data["Normals"] = shape.normals
-    mesh.point_data.active_normals_name = "Normals"
-    mesh.point_data["TCoords"] = shape.uv
-    mesh.point_data.active_texture_coordinates_name = "TCoords"
-    mesh.field_data["area"] = [shape.area]
-    mesh.field_data["base"] = [shape.kind]
-    return mesh
+    return polydata(shape.points, faces=shape.faces.astype(np.int32), normals=shape.normals,
+                    tcoords=shape.uv, field_data={"area": [shape.area], "base": [shape.kind]})
 
 
 def tessellate(surface, resolution=(20, 20), *, cells: str = "quads") -> pv.PolyData:
@@ -149,7 +134,7 @@ def tessellate(surface, resolution=(20, 20), *, cells: str = "quads") -> pv.Poly
     u = np.linspace(*surface.domain_u, n_u)
     v = np.linspace(*surface.domain_v, n_v)
     uu, vv = np.meshgrid(np.linspace(0, 1, n_u), np.linspace(0, 1, n_v), indexing="ij")
-    kwargs = {"quads": grid_cells(1, n_u, n_v)} if cells == "quads" else {
+    kwargs = {"faces": grid_cells(1, n_u, n_v)} if cells == "quads" else {
         "strips": grid_strips(1, n_u, n_v)}
     return polydata(surface.evaluate(u, v).reshape(-1, 3), normals=surface.normals(u, v).reshape(-1, 3),
                     tcoords=np.column_stack([uu.ravel(), vv.ravel()]), **kwargs)

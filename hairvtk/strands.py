@@ -103,12 +103,8 @@ def ring_offsets(normals, draws, *, length_range, rest_angle_range, twist="frame
 
 def centerline_tangents(centers: np.ndarray) -> np.ndarray:
     """Unit tangents ``(n, k, 3)`` of the control polygon at every ring centre (central differences)."""
-    tangents = np.empty_like(centers)
-    tangents[:, 1:-1] = centers[:, 2:] - centers[:, :-2]
-    tangents[:, 0] = centers[:, 1] - centers[:, 0]
-    tangents[:, -1] = centers[:, -1] - centers[:, -2]
-    length = np.linalg.norm(tangents, axis=-1, keepdims=True)
-    return np.divide(tangents, length, out=np.zeros_like(tangents), where=length > 0)
+    planar = np.ascontiguousarray(centers.transpose(1, 2, 0))  # (k, 3, n)
+    return _planar_tangents(planar).transpose(2, 0, 1)
 
 
 def _planar_tangents(planar: np.ndarray) -> np.ndarray:
