@@ -8,6 +8,7 @@ on first access (through :mod:`hairvtk.mesh`).
 from __future__ import annotations
 
 import contextlib
+import functools
 import sys
 from concurrent.futures import ThreadPoolExecutor
 from functools import cached_property
@@ -19,7 +20,7 @@ from .memory import (SPAN, MemoryLimitError, available_memory, bytes_per_strand,
                      estimate_bytes, memory_limit, page_policy, threads)
 from .params import HairParams, ParamError
 from .roots import place_roots
-from .strands import StrandEvaluator, control_nets, ring_offsets
+from .strands import ring_frames, ring_offsets, strand_evaluator
 from .topology import strand_topology
 
 #: Threads that grow batches side by side (numpy and BLAS release the GIL).
@@ -31,24 +32,36 @@ __all__ = ["Groom", "MemoryLimitError", "available_memory", "bytes_per_strand", 
 
 
 def make_shape(params: HairParams):
-    """The base :class:`hairvtk.shapes.Shape` for ``params``."""
-    from . import shapes
+    """The base :class:`hairvtk.shapes.Shape` for ``params``.
 
-    # Without base_size, each factory's own default (plane 400, sphere and torus 100).
-    def sized(name):
-        return {} if params.base_size is None else {name: params.base_size}
-
-    resolution = (params.base_resolution, params.base_resolution)
-    if params.base == "plane":
-        return shapes.plane_shape(**sized("size"), resolution=(params.base_resolution + 1,) * 2)
-    if params.base == "sphere":
-        return shapes.sphere_shape(**sized("radius"), resolution=resolution)
-    if params.base == "torus":
-        return shapes.torus_shape(**sized("major_radius"), minor_radius=params.minor_radius,
-                                  resolution=resolution)
+    Plane, sphere and torus shapes are built once per size and resolution and
+    shared by every groom on them (their arrays are read-only); mesh bases
+    are read each time (the file may change).
+    """
+    if params.base in ("plane", "sphere", "torus"):
+        return _builtin_shape(params.base, params.base_size, params.base_resolution,
+                              params.minor_radius)
     from .bases import mesh_shape
 
     return mesh_shape(params.base, size=params.base_size)
+
+
+@functools.lru_cache(maxsize=16)
+def _builtin_shape(base, base_size, resolution, minor_radius):
+    from . import shapes
+
+    # Without base_size, each factory's own default (plane 400, sphere and torus 100).
+    sized = (lambda name: {}) if base_size is None else (lambda name: {name: base_size})
+    if base == "plane":
+        shape = shapes.plane_shape(**sized("size"), resolution=(resolution + 1,) * 2)
+    elif base == "sphere":
+        shape = shapes.sphere_shape(**sized("radius"), resolution=(resolution, resolution))
+    else:
+        shape = shapes.torus_shape(**sized("major_radius"), minor_radius=minor_radius,
+                                   resolution=(resolution, resolution))
+    for array in (shape.points, shape.normals, shape.uv, shape.faces):
+        array.setflags(write=False)
+    return shape
 
 
 @contextlib.contextmanager
@@ -112,27 +125,38 @@ def _grow(params, *, progress, tessellate):
     root_rng, twist_rng, density_rng = (np.random.default_rng(s)
                                         for s in np.random.SeedSequence(params.seed).spawn(3))
     n_c, per = params.clusters, params.strands_per_cluster
-    roots, normals, uv = place_roots(shape, n_c, per, root_rng, mode=params.roots)
     cluster_ids = np.repeat(np.arange(n_c, dtype=np.int32), per)
-    if params.style == "messy":
-        draws = twist_rng.random((n_c * per, params.parts, 3))
-    else:  # combed: one draw per cluster, shared by its strands
-        draws = np.repeat(twist_rng.random((n_c, params.parts, 3)), per, axis=0)
-    keep_draws = density_rng.random(n_c * per)
-    if params.density_map is not None:
-        keep = keep_draws < sample_density(read_density_map(params.density_map), uv)
-        if not keep.any():
-            raise ParamError(f"density_map leaves no strand: {params.density_map!r} is black "
-                             f"wherever the {len(keep)} roots fall; lighten it or add clusters")
-        roots, normals, uv, draws, cluster_ids = (a[keep] for a in (roots, normals, uv, draws, cluster_ids))
-    offsets = ring_offsets(normals, draws, length_range=params.length_range,
-                           rest_angle_range=params.rest_angle_range, twist=params.twist)
-    centers = roots[:, None, :] + offsets
-    evaluator = StrandEvaluator(params.parts, params.samples_along, params.samples_around)
-    groom = Groom(params, shape, roots, normals, centers, offsets, cluster_ids, uv,
-                  evaluator.centerlines(centers), evaluator=evaluator)
-    if tessellate:
-        groom.tessellate(progress=progress)
+    along, around = params.samples_along, params.samples_around
+    # The mesh's connectivity and point data need only the cluster ids: they are built
+    # on a second core while the strands grow and are evaluated (from the start, unless
+    # a density map decides which strands grow).
+    with ThreadPoolExecutor(1) as side:
+        def build_topology(ids):
+            return side.submit(strand_topology, len(ids), along, around, ids) if tessellate else None
+
+        pending = build_topology(cluster_ids) if params.density_map is None else None
+        roots, normals, uv = place_roots(shape, n_c, per, root_rng, mode=params.roots)
+        if params.style == "messy":
+            draws = twist_rng.random((n_c * per, params.parts, 3))
+        else:  # combed: one draw per cluster, shared by its strands
+            draws = np.repeat(twist_rng.random((n_c, params.parts, 3)), per, axis=0)
+        keep_draws = density_rng.random(n_c * per)
+        if params.density_map is not None:
+            keep = keep_draws < sample_density(read_density_map(params.density_map), uv)
+            if not keep.any():
+                raise ParamError(f"density_map leaves no strand: {params.density_map!r} is black "
+                                 f"wherever the {len(keep)} roots fall; lighten it or add clusters")
+            roots, normals, uv, draws, cluster_ids = (a[keep] for a in (roots, normals, uv, draws,
+                                                                         cluster_ids))
+            pending = build_topology(cluster_ids)
+        evaluator = strand_evaluator(params.parts, along, around)
+        offsets = ring_offsets(normals, draws, length_range=params.length_range,
+                               rest_angle_range=params.rest_angle_range, twist=params.twist)
+        centers = roots[:, None, :] + offsets
+        groom = Groom(params, shape, roots, normals, centers, offsets, cluster_ids, uv,
+                      evaluator.centerlines(centers), evaluator=evaluator)
+        if tessellate:
+            groom._evaluate(progress, pending)
     return groom
 
 
@@ -151,12 +175,14 @@ def tessellate_strands(params, centers, evaluator, *, progress=None):
         progress = n >= 32 * SPAN and sys.stderr.isatty()
     bar = _progress(n, progress)
 
+    # Every ring's frame at once (a loop over rings, vectorized over all strands);
+    # then the surfaces span by span.
+    frames = ring_frames(centers, params.thickness, rings=params.rings, taper=params.taper)
+
     def build(span):  # one batch of a thousand strands
         start, stop = span
-        nets = control_nets(centers[start:stop], params.thickness, rings=params.rings,
-                            taper=params.taper)
-        evaluator.grid.evaluate(nets.transpose(1, 0, 2, 3), evaluator.weights,
-                                out=points[start:stop], normals_out=point_normals[start:stop])
+        evaluator.sweep.evaluate(frames[:, :, start:stop], out=points[start:stop],
+                                 normals_out=point_normals[start:stop])
         return stop - start
 
     # Fixed spans, whatever the number of threads, so the arithmetic (BLAS blocking
@@ -222,16 +248,20 @@ class Groom:
         the evaluation's arithmetic on a second core.
         """
         if self._points is None:
-            if self._evaluator is None:
-                self._evaluator = StrandEvaluator(self.params.parts, self.params.samples_along,
-                                                  self.params.samples_around)
             with ThreadPoolExecutor(1) as side:
-                topology = side.submit(self._build_topology) if self._topology is None else None
-                self._points, self._normals = tessellate_strands(
-                    self.params, self.ring_centers, self._evaluator, progress=progress)
-                if topology is not None:
-                    self._topology = topology.result()
+                pending = side.submit(self._build_topology) if self._topology is None else None
+                self._evaluate(progress, pending)
         return self
+
+    def _evaluate(self, progress, pending_topology):
+        """Points and normals now; the topology from ``pending_topology`` (a future) if given."""
+        if self._evaluator is None:
+            self._evaluator = strand_evaluator(self.params.parts, self.params.samples_along,
+                                               self.params.samples_around)
+        self._points, self._normals = tessellate_strands(
+            self.params, self.ring_centers, self._evaluator, progress=progress)
+        if pending_topology is not None:
+            self._topology = pending_topology.result()
 
     def _build_topology(self):
         return strand_topology(self.n_strands, self.params.samples_along,

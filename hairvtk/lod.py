@@ -11,7 +11,7 @@ spends most of them on strands one or two pixels wide. Three levels:
     ``S(u, theta) = C(u) + cos(theta) A(u) + sin(theta) B(u)`` (the circle's
     weights do not depend on ``u``, and the 9-point rational circle is exact),
     with ``C = sum N_i c_i``, ``A = sum N_i r_i f_i``, ``B = sum N_i r_i s_i``
-    from the control nets of :func:`hairvtk.strands.control_nets`. Only the
+    from the ring frames of :func:`hairvtk.strands.ring_frames`. Only the
     half facing the camera can be seen, so ``auto`` samples that half, from
     silhouette to silhouette (where the tube's normal is perpendicular to the
     view ray), so the strand's projected width is exact at any sampling.
@@ -340,20 +340,17 @@ def _frames(groom, strands):
     """Ring centres and scaled ring axes ``[c | a | b]``, float32 ``(len(strands), parts + 1, 9)``.
 
     A ring of the control net is ``c + X_j a + Y_j b`` over the 9 circle points
-    ``(X_j, Y_j)``, so ``a = (P_0 - P_4) / 2`` and ``b = (P_2 - P_6) / 2``.
+    ``(X_j, Y_j)``: ``a`` and ``b`` are :func:`hairvtk.strands.ring_frames`' ``f`` and ``s``.
     """
-    from .strands import control_nets
+    from .strands import ring_frames
 
     params = groom.params
     centers = groom.ring_centers[strands]
-    nets = control_nets(centers, params.thickness, rings=params.rings, taper=params.taper,
-                        dtype=np.float64)  # (k, n, 9, 3); float64 is the fast path here
-    out = np.empty((len(strands), nets.shape[0], 9), dtype=np.float32)
-    p0, p2, p4, p6 = (nets[:, :, j].transpose(1, 0, 2) for j in (0, 2, 4, 6))
+    frames = ring_frames(centers, params.thickness, rings=params.rings, taper=params.taper,
+                         dtype=np.float64)  # (k, 9, n)
+    out = np.empty((len(strands), frames.shape[0], 9), dtype=np.float32)
     out[..., 0:3] = centers
-    np.subtract(p0, p4, out=out[..., 3:6])
-    np.subtract(p2, p6, out=out[..., 6:9])
-    out[..., 3:9] *= 0.5
+    out[..., 3:9] = frames[:, 0:6].transpose(2, 0, 1)
     return out
 
 

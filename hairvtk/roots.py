@@ -23,6 +23,8 @@ How a cluster's strands gather around its centre:
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 from scipy.spatial import cKDTree
 
@@ -47,11 +49,21 @@ def plane_roots(shape, clusters, per_cluster, rng):
     return points, normals, uv
 
 
-def _area_uniform_parameters(surface, n, rng, *, grid=96):
+@functools.lru_cache(maxsize=16)
+def _area_bound(surface, grid=96):
+    """An upper bound of ``|S_u x S_v|``: 1.05 x its largest value on a ``grid x grid`` sampling.
+
+    Kept per surface object (the built-in bases are shared between grooms).
+    """
+    (u0, u1), (v0, v1) = surface.domain_u, surface.domain_v
+    return 1.05 * float(surface.area_elements(np.linspace(u0, u1, grid),
+                                              np.linspace(v0, v1, grid)).max())
+
+
+def _area_uniform_parameters(surface, n, rng):
     """``(u, v)`` distributed by area on a NURBS surface (rejection under a grid bound)."""
     (u0, u1), (v0, v1) = surface.domain_u, surface.domain_v
-    jac = surface.area_elements(np.linspace(u0, u1, grid), np.linspace(v0, v1, grid))
-    bound = 1.05 * jac.max()
+    bound = _area_bound(surface)
     us, vs, have = [], [], 0
     while have < n:  # a few rounds of vectorized proposals
         m = max(64, int(1.6 * (n - have)))

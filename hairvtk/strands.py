@@ -15,9 +15,12 @@ by both twist rules, so ``twist="frame"`` on the plane reproduces
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
-from .nurbs import GridEvaluator, clamped_uniform_knots
+from .nurbs import GridEvaluator, circle, clamped_uniform_knots
+from .nurbs.sweep import SweepEvaluator
 from .nurbs.curve import CIRCLE_KNOTS, CIRCLE_UNIT_POINTS, CIRCLE_WEIGHTS
 
 #: Components of the base normal smaller than this twist instead of growing (Figure 9).
@@ -184,6 +187,40 @@ def rotation_minimizing_frames(centers, tangents, first):
     return frames.transpose(2, 0, 1)
 
 
+def ring_frames(centers, radius, *, rings="aligned", taper=0.0, first_reference=None,
+                dtype=np.float32):
+    """Each ring's frame ``[f, s, c]``: the circle ``c + X_j f + Y_j s`` at every ring centre.
+
+    Parameters are those of :func:`control_nets`. Returns planar rows
+    ``(k, 9, n)``: ``f`` (x, y, z), ``s`` (x, y, z), ``c`` (x, y, z) for each
+    ring and strand, scaled by the ring's radius; the layout
+    :class:`hairvtk.nurbs.sweep.SweepEvaluator` evaluates.
+    """
+    n, k, _ = centers.shape
+    scale = radius * (1.0 - taper * np.linspace(0.0, 1.0, k))  # (k,)
+    frames = np.empty((k, 9, n), dtype=dtype)
+    frames[:, 6:9] = centers.transpose(1, 2, 0)
+    if rings == "translate":
+        frames[:, 0:6] = 0.0
+        frames[:, 0] = scale[:, None]  # f = x
+        frames[:, 5] = scale[:, None]  # s = z
+        return frames
+    planar = np.ascontiguousarray(centers.transpose(1, 2, 0))  # (k, 3, n)
+    tangents = _planar_tangents(planar)
+    if first_reference is None:
+        along_x = np.abs(tangents[0, 0]) > np.sqrt(0.5)
+        first_reference = np.zeros((3, n))
+        first_reference[0] = ~along_x
+        first_reference[2] = along_x
+    else:
+        first_reference = np.ascontiguousarray(np.asarray(first_reference, dtype=float).T)
+    first = _planar_rmf(planar, tangents, first_reference)
+    np.multiply(first, scale[:, None, None], out=frames[:, 0:3], casting="same_kind")
+    for i in range(k):  # s = f x t, ring by ring on planar rows
+        frames[i, 3:6] = _cross(first[i], tangents[i]) * scale[i]
+    return frames
+
+
 def control_nets(centers, radius, *, rings="aligned", taper=0.0, first_reference=None,
                  dtype=np.float32):
     """The paper's Figure 10: a 9-point circle at every ring centre.
@@ -213,32 +250,11 @@ def control_nets(centers, radius, *, rings="aligned", taper=0.0, first_reference
         :class:`hairvtk.nurbs.GridEvaluator` reads without a copy; use
         ``.transpose(1, 0, 2, 3)`` for ``(n, k, 9, 3)``.
     """
-    n, k, _ = centers.shape
-    scale = radius * (1.0 - taper * np.linspace(0.0, 1.0, k))  # (k,)
-    # Planar rows [f * r, s * r, c] of shape (k, 9, n); one batched GEMM with
-    # CIRCLE_MAP (9, 27) turns them into the nets, ring-major.
-    frames = np.empty((k, 9, n), dtype=dtype)
-    frames[:, 6:9] = centers.transpose(1, 2, 0)
-    if rings == "translate":
-        frames[:, 0:6] = 0.0
-        frames[:, 0] = scale[:, None]  # f = x
-        frames[:, 5] = scale[:, None]  # s = z
-    else:
-        planar = np.ascontiguousarray(centers.transpose(1, 2, 0))  # (k, 3, n)
-        tangents = _planar_tangents(planar)
-        if first_reference is None:
-            along_x = np.abs(tangents[0, 0]) > np.sqrt(0.5)
-            first_reference = np.zeros((3, n))
-            first_reference[0] = ~along_x
-            first_reference[2] = along_x
-        else:
-            first_reference = np.ascontiguousarray(np.asarray(first_reference, dtype=float).T)
-        first = _planar_rmf(planar, tangents, first_reference)
-        np.multiply(first, scale[:, None, None], out=frames[:, 0:3], casting="same_kind")
-        for i in range(k):  # s = f x t, ring by ring on planar rows
-            frames[i, 3:6] = _cross(first[i], tangents[i]) * scale[i]
+    frames = ring_frames(centers, radius, rings=rings, taper=taper,
+                         first_reference=first_reference, dtype=dtype)
+    # One batched GEMM with CIRCLE_MAP (9, 27) turns the planar rows into the nets.
     nets = np.matmul(frames.transpose(0, 2, 1), CIRCLE_MAP.astype(dtype))  # (k, n, 27)
-    return nets.reshape(k, n, 9, 3)
+    return nets.reshape(frames.shape[0], centers.shape[0], 9, 3)
 
 
 #: Maps ``[f, s, c]`` to the 9 circle control points ``c + X_j f + Y_j s`` (x, y, z interleaved).
@@ -260,6 +276,8 @@ class StrandEvaluator:
         self.v = np.linspace(0.0, 1.0, samples_around)
         self.grid = GridEvaluator(self.knots_u, CIRCLE_KNOTS, self.degree_u, 2, self.u, self.v,
                                   n_u=parts + 1, n_v=9)
+        self.sweep = SweepEvaluator(circle(), self.knots_u, self.degree_u, parts + 1, self.u,
+                                    self.v)
         self.weights = np.tile(CIRCLE_WEIGHTS, (parts + 1, 1))
 
     def surfaces(self, nets_by_ring, *, dtype=np.float32, normals=True):
@@ -276,3 +294,9 @@ class StrandEvaluator:
         """The spine ``sum N_i(u) c_i`` sampled at the grid's u, ``(n, samples_along, 3)``."""
         basis = self.grid.basis_u
         return np.einsum("ai,nik->nak", basis, centers, optimize=True)
+
+
+@functools.lru_cache(maxsize=16)
+def strand_evaluator(parts: int, samples_along: int = 20, samples_around: int = 20) -> StrandEvaluator:
+    """The :class:`StrandEvaluator` of a grid, built once and shared (it is never modified)."""
+    return StrandEvaluator(parts, samples_along, samples_around)

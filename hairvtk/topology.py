@@ -45,10 +45,28 @@ def strand_topology(n: int, samples_along: int, samples_around: int, cluster_ids
     per = samples_along * samples_around
     s_one = np.repeat(np.linspace(0.0, 1.0, samples_along, dtype=np.float32), samples_around)
     t_one = np.tile(np.linspace(0.0, 1.0, samples_around, dtype=np.float32), samples_along)
+    cluster_ids = np.asarray(cluster_ids, dtype=np.int32)
     return {
         "quads": grid_cells(n, samples_along, samples_around),
-        "TCoords": np.tile(np.column_stack([s_one, t_one]), (n, 1)),
-        "s": np.tile(s_one, n),
-        "strand_id": np.repeat(np.arange(n, dtype=np.int32), per),
-        "cluster_id": np.repeat(np.asarray(cluster_ids, dtype=np.int32), per),
+        "TCoords": _repeat_rows(np.column_stack([s_one, t_one]), n),
+        "s": _repeat_rows(s_one, n),
+        "strand_id": _per_point(np.arange(n, dtype=np.int32), per),
+        "cluster_id": _per_point(cluster_ids, per),
     }
+
+
+# Broadcast copies, not np.tile / np.repeat: numpy releases the GIL for these, so the
+# topology built on a side thread (see hairvtk.groom) does not stall the main one.
+
+def _repeat_rows(one, n):
+    """``one`` (one strand's values) for each of ``n`` strands, stacked: ``(n * len(one), ...)``."""
+    out = np.empty((n, *one.shape), dtype=one.dtype)
+    np.copyto(out, one[None])
+    return out.reshape(-1, *one.shape[1:])
+
+
+def _per_point(values, per):
+    """Each strand's value on its ``per`` points: ``np.repeat(values, per)``."""
+    out = np.empty((len(values), per), dtype=values.dtype)
+    np.copyto(out, values[:, None])
+    return out.reshape(-1)

@@ -288,3 +288,25 @@ def test_all_black_density_map_is_a_clear_error(tmp_path):
     io.imsave(path, np.zeros((8, 8), dtype=np.uint8), check_contrast=False)
     with pytest.raises(ParamError, match="density_map leaves no strand"):
         grow(HairParams(density_map=str(path), **SMALL))
+
+
+@pytest.mark.parametrize("changes", [dict(base="sphere"), dict(base="torus", rings="translate"),
+                                     dict(base="plane", taper=0.5, twist="paper")])
+def test_strand_surfaces_are_the_control_nets_nurbs_surfaces(changes):
+    """The groom's factored evaluation (hairvtk.nurbs.sweep) against the full NURBS surface
+    of each strand's control net, in float64."""
+    from hairvtk.nurbs import NurbsSurface, circle, clamped_uniform_knots
+    from hairvtk.strands import control_nets
+
+    g = grow(HairParams(**{**SMALL, **changes}))
+    p = g.params
+    nets = control_nets(g.ring_centers, p.thickness, rings=p.rings, taper=p.taper,
+                        dtype=np.float64)
+    u, v = np.linspace(0, 1, p.samples_along), np.linspace(0, 1, p.samples_around)
+    for k in (0, g.n_strands // 2, g.n_strands - 1):
+        surface = NurbsSurface(nets[:, k], np.tile(circle().weights, (p.parts + 1, 1)),
+                               clamped_uniform_knots(p.parts + 1, 2), circle().knots, 2, 2)
+        scale = np.abs(g.points[k]).max()
+        np.testing.assert_allclose(g.points[k], surface.evaluate(u, v), rtol=0, atol=2e-6 * scale)
+        np.testing.assert_allclose(g.normals[k], surface.normals(u, v), rtol=0, atol=1e-3)
+    np.testing.assert_allclose(np.linalg.norm(g.normals, axis=-1), 1.0, rtol=0, atol=1e-6)
