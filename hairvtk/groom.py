@@ -21,10 +21,11 @@ from .memory import (SPAN, MemoryLimitError, available_memory, bytes_per_strand,
 from .params import HairParams, ParamError
 from .roots import place_roots
 from .strands import ring_frames, ring_offsets, strand_evaluator
+from .buffers import MeshBuffers, spans
 from .topology import strand_topology
 
-#: Threads that grow batches side by side (numpy and BLAS release the GIL).
-THREADS = threads()
+#: Threads beside the evaluating one that map the mesh's pages and fill its topology.
+SIDE_THREADS = max(1, threads() - 1)
 
 __all__ = ["Groom", "MemoryLimitError", "available_memory", "bytes_per_strand", "check_memory",
            "estimate_bytes", "grow", "make_shape", "memory_limit", "read_density_map",
@@ -127,14 +128,15 @@ def _grow(params, *, progress, tessellate):
     n_c, per = params.clusters, params.strands_per_cluster
     cluster_ids = np.repeat(np.arange(n_c, dtype=np.int32), per)
     along, around = params.samples_along, params.samples_around
-    # The mesh's connectivity and point data need only the cluster ids: they are built
-    # on a second core while the strands grow and are evaluated (from the start, unless
-    # a density map decides which strands grow).
-    with ThreadPoolExecutor(1) as side:
-        def build_topology(ids):
-            return side.submit(strand_topology, len(ids), along, around, ids) if tessellate else None
+    # The mesh's arrays need only the number of strands and their cluster ids: a side
+    # thread maps their pages and fills the connectivity and point data from here on
+    # (from the start, unless a density map decides which strands grow), while this
+    # thread grows the strands and then evaluates them.
+    with ThreadPoolExecutor(SIDE_THREADS) as side:
+        def buffers(ids):
+            return MeshBuffers(side, params, ids) if tessellate else None
 
-        pending = build_topology(cluster_ids) if params.density_map is None else None
+        pending = buffers(cluster_ids) if params.density_map is None else None
         roots, normals, uv = place_roots(shape, n_c, per, root_rng, mode=params.roots)
         if params.style == "messy":
             draws = twist_rng.random((n_c * per, params.parts, 3))
@@ -148,7 +150,7 @@ def _grow(params, *, progress, tessellate):
                                  f"wherever the {len(keep)} roots fall; lighten it or add clusters")
             roots, normals, uv, draws, cluster_ids = (a[keep] for a in (roots, normals, uv, draws,
                                                                          cluster_ids))
-            pending = build_topology(cluster_ids)
+            pending = buffers(cluster_ids)
         evaluator = strand_evaluator(params.parts, along, around)
         offsets = ring_offsets(normals, draws, length_range=params.length_range,
                                rest_angle_range=params.rest_angle_range, twist=params.twist)
@@ -160,40 +162,34 @@ def _grow(params, *, progress, tessellate):
     return groom
 
 
-def tessellate_strands(params, centers, evaluator, *, progress=None):
+def tessellate_strands(params, centers, evaluator, *, progress=None, out=None):
     """Points and unit normals of every strand surface, ``(n, samples_along, samples_around, 3)`` float32.
 
-    Strands are built in fixed spans of :data:`SPAN` on up to :data:`THREADS`
-    threads (numpy and BLAS release the GIL), BLAS pinned to one thread.
+    Evaluated on this thread in fixed spans of :data:`hairvtk.memory.SPAN`
+    strands, BLAS pinned to one thread, into ``out = (points, normals)`` if
+    given. One thread on purpose: the evaluation is many numpy calls of tens
+    of microseconds, and two threads making them only trade the GIL
+    (measured here: no faster than one); a side thread is better spent on
+    the mesh's memory (:class:`hairvtk.buffers.MeshBuffers`).
     """
     n = len(centers)
-    shape_out = (n, params.samples_along, params.samples_around, 3)
-    with page_policy(n * bytes_per_strand(params)):
-        points = np.empty(shape_out, dtype=np.float32)
-        point_normals = np.empty(shape_out, dtype=np.float32)
+    if out is None:
+        shape_out = (n, params.samples_along, params.samples_around, 3)
+        with page_policy(n * bytes_per_strand(params)):
+            out = np.empty(shape_out, dtype=np.float32), np.empty(shape_out, dtype=np.float32)
+    points, point_normals = out
     if progress is None:
         progress = n >= 32 * SPAN and sys.stderr.isatty()
     bar = _progress(n, progress)
-
     # Every ring's frame at once (a loop over rings, vectorized over all strands);
     # then the surfaces span by span.
     frames = ring_frames(centers, params.thickness, rings=params.rings, taper=params.taper)
-
-    def build(span):  # one batch of a thousand strands
-        start, stop = span
-        evaluator.sweep.evaluate(frames[:, :, start:stop], out=points[start:stop],
-                                 normals_out=point_normals[start:stop])
-        return stop - start
-
-    # Fixed spans, whatever the number of threads, so the arithmetic (BLAS blocking
-    # included) and hence every bit of the result is the same on any machine.
-    spans = [(start, min(start + SPAN, n)) for start in range(0, n, SPAN)]
-    workers = max(1, min(THREADS, len(spans)))
-    with page_policy(n * bytes_per_strand(params)), _blas_single_thread(), \
-            ThreadPoolExecutor(workers) as pool:
-        for done in pool.map(build, spans):
+    with _blas_single_thread():
+        for start, stop in spans(n):
+            evaluator.sweep.evaluate(frames[:, :, start:stop], out=points[start:stop],
+                                     normals_out=point_normals[start:stop])
             if bar is not None:
-                bar.update(done)
+                bar.update(stop - start)
     if bar is not None:
         bar.close()
     return points, point_normals
@@ -243,25 +239,27 @@ class Groom:
     def tessellate(self, *, progress=None) -> "Groom":
         """Evaluate the strand surfaces (once); returns the groom.
 
-        The mesh's connectivity and point data (:meth:`topology`) are built
-        on a side thread meanwhile: plain memory writes, which overlap with
-        the evaluation's arithmetic on a second core.
+        The mesh's connectivity and point data (:meth:`topology`) are filled
+        by the same worker threads, span by span, ahead of the surfaces.
         """
         if self._points is None:
-            with ThreadPoolExecutor(1) as side:
-                pending = side.submit(self._build_topology) if self._topology is None else None
-                self._evaluate(progress, pending)
+            with ThreadPoolExecutor(SIDE_THREADS) as side:
+                buffers = MeshBuffers(side, self.params, self.cluster_ids,
+                                      with_topology=self._topology is None)
+                self._evaluate(progress, buffers)
         return self
 
-    def _evaluate(self, progress, pending_topology):
-        """Points and normals now; the topology from ``pending_topology`` (a future) if given."""
+    def _evaluate(self, progress, buffers):
+        """Points and normals into ``buffers`` (:class:`hairvtk.buffers.MeshBuffers`), and its topology."""
         if self._evaluator is None:
             self._evaluator = strand_evaluator(self.params.parts, self.params.samples_along,
                                                self.params.samples_around)
         self._points, self._normals = tessellate_strands(
-            self.params, self.ring_centers, self._evaluator, progress=progress)
-        if pending_topology is not None:
-            self._topology = pending_topology.result()
+            self.params, self.ring_centers, self._evaluator, progress=progress,
+            out=(buffers.points, buffers.normals))
+        topology = buffers.topology()
+        if self._topology is None:
+            self._topology = topology
 
     def _build_topology(self):
         return strand_topology(self.n_strands, self.params.samples_along,

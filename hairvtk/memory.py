@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import contextlib
+import functools
 
 from .params import HairParams, ParamError
 
@@ -95,6 +96,49 @@ def page_policy(n_bytes: int):
         setter(previous)
 
 
+#: ``madvise`` advice that populates pages as if written (Linux 5.14 and later).
+MADV_POPULATE_WRITE = 23
+
+
+def prefault(array) -> bool:
+    """Map the pages of ``array``'s memory now, as a first write would (zero-filled).
+
+    The first write to fresh memory costs a page fault per 4 KiB page, a
+    good part of building a large groom; doing it here, on a side thread,
+    takes that work off the thread that then computes into the array. Uses
+    ``madvise(MADV_POPULATE_WRITE)`` (one system call, the GIL released);
+    returns ``False``, leaving the array as it was, where that is not
+    available (other systems, older kernels).
+    """
+    import ctypes
+    import mmap
+    import sys
+
+    if not sys.platform.startswith("linux") or array.nbytes == 0:
+        return False
+    libc = _libc()
+    if libc is None:
+        return False
+    start = array.__array_interface__["data"][0]
+    first = -(-start // mmap.PAGESIZE) * mmap.PAGESIZE  # whole pages inside the buffer only
+    last = (start + array.nbytes) // mmap.PAGESIZE * mmap.PAGESIZE
+    if last <= first:
+        return False
+    return libc.madvise(ctypes.c_void_p(first), ctypes.c_size_t(last - first),
+                        ctypes.c_int(MADV_POPULATE_WRITE)) == 0
+
+
+@functools.lru_cache(maxsize=1)
+def _libc():
+    import ctypes
+
+    try:
+        libc = ctypes.CDLL(None, use_errno=True)
+        libc.madvise.argtypes = [ctypes.c_void_p, ctypes.c_size_t, ctypes.c_int]
+        libc.madvise.restype = ctypes.c_int
+        return libc
+    except (OSError, AttributeError):  # pragma: no cover - no libc
+        return None
 
 
 def threads() -> int:

@@ -26,6 +26,9 @@ from .nurbs.curve import CIRCLE_KNOTS, CIRCLE_UNIT_POINTS, CIRCLE_WEIGHTS
 #: Components of the base normal smaller than this twist instead of growing (Figure 9).
 PAPER_EPSILON = 1e-4
 
+#: Strands per block of the per-strand geometry (offsets, frames): temporaries stay in cache.
+STRAND_BLOCK = 8192
+
 
 def tangent_frames(normals: np.ndarray):
     """Two unit tangents ``(t1, t2)`` per unit normal, with ``(t1, n, t2)`` right-handed.
@@ -87,6 +90,16 @@ def ring_offsets(normals, draws, *, length_range, rest_angle_range, twist="frame
     Depends on the draws and the normals only, so strands sharing both (a
     combed cluster on the plane) share their offsets bit for bit.
     """
+    n, parts, _ = draws.shape
+    offsets = np.empty((n, parts + 1, 3))
+    for start in range(0, n, STRAND_BLOCK):  # blocks: the temporaries stay in cache
+        block = slice(start, start + STRAND_BLOCK)
+        offsets[block] = _ring_offsets(normals[block], draws[block], length_range,
+                                       rest_angle_range, twist)
+    return offsets
+
+
+def _ring_offsets(normals, draws, length_range, rest_angle_range, twist):
     twists = (draws - 0.5) * rest_angle_range
     steps = draws * length_range
     n, parts, _ = draws.shape
@@ -205,6 +218,16 @@ def ring_frames(centers, radius, *, rings="aligned", taper=0.0, first_reference=
         frames[:, 0] = scale[:, None]  # f = x
         frames[:, 5] = scale[:, None]  # s = z
         return frames
+    for start in range(0, n, STRAND_BLOCK):  # blocks: the per-ring rows stay in cache
+        block = slice(start, start + STRAND_BLOCK)
+        reference = None if first_reference is None else np.asarray(first_reference)[block]
+        _aligned_frames(centers[block], scale, reference, frames[:, 0:6, block])
+    return frames
+
+
+def _aligned_frames(centers, scale, first_reference, out):
+    """Rotation-minimizing ``[f, s]`` rows ``(k, 6, n)`` of :func:`ring_frames`, into ``out``."""
+    n, k, _ = centers.shape
     planar = np.ascontiguousarray(centers.transpose(1, 2, 0))  # (k, 3, n)
     tangents = _planar_tangents(planar)
     if first_reference is None:
@@ -215,10 +238,9 @@ def ring_frames(centers, radius, *, rings="aligned", taper=0.0, first_reference=
     else:
         first_reference = np.ascontiguousarray(np.asarray(first_reference, dtype=float).T)
     first = _planar_rmf(planar, tangents, first_reference)
-    np.multiply(first, scale[:, None, None], out=frames[:, 0:3], casting="same_kind")
+    np.multiply(first, scale[:, None, None], out=out[:, 0:3], casting="same_kind")
     for i in range(k):  # s = f x t, ring by ring on planar rows
-        frames[i, 3:6] = _cross(first[i], tangents[i]) * scale[i]
-    return frames
+        out[i, 3:6] = _cross(first[i], tangents[i]) * scale[i]
 
 
 def control_nets(centers, radius, *, rings="aligned", taper=0.0, first_reference=None,

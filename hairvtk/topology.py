@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .memory import prefault
 from .shapes import grid_faces
 
 
@@ -25,15 +26,63 @@ def grid_cells(n_grids: int, n_rows: int, n_cols: int, *, dtype=np.int32) -> np.
     return np.add(one[None, :], offsets[:, None]).reshape(-1, 4)  # long inner loop
 
 
-def strand_topology(n: int, samples_along: int, samples_around: int, cluster_ids) -> dict:
-    """Everything but the points and normals of the strands' mesh.
+class StrandTopology:
+    """The strands' mesh arrays, allocated at once and filled span by span (on any thread).
 
-    Returns
-    -------
-    dict
-        ``quads`` (int32 cells), ``TCoords`` (float32 ``(s, t)``: along and
-        around), ``s`` (float32, 0 at the root, 1 at the tip), ``strand_id``
-        and ``cluster_id`` (int32), one row per point, strand-major.
+    ``arrays`` holds ``quads`` (int32 cells), ``TCoords`` (float32 ``(s, t)``:
+    along and around), ``s`` (float32, 0 at the root, 1 at the tip),
+    ``strand_id`` and ``cluster_id`` (int32), one row per point, strand-major.
+    :meth:`fill` writes the rows of a range of strands from one strand's
+    pattern with broadcast copies and adds, which release the GIL, so spans
+    fill in parallel with each other and with the strands' evaluation, and
+    each thread first-touches the memory it writes.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> topology = StrandTopology(2, 3, 4, np.array([0, 5]))
+    >>> topology.fill(0, 2).arrays["quads"].shape, topology.arrays["cluster_id"][11:13]
+    ((12, 4), array([0, 5], dtype=int32))
+    """
+
+    def __init__(self, n: int, samples_along: int, samples_around: int, cluster_ids):
+        self.n, self.per = n, samples_along * samples_around
+        self.cluster_ids = np.asarray(cluster_ids, dtype=np.int32)
+        self._quads = grid_faces(samples_along, samples_around).astype(np.int32).ravel()
+        s_one = np.repeat(np.linspace(0.0, 1.0, samples_along, dtype=np.float32), samples_around)
+        t_one = np.tile(np.linspace(0.0, 1.0, samples_around, dtype=np.float32), samples_along)
+        self._tcoords, self._s = np.column_stack([s_one, t_one]), s_one
+        n_quads = self._quads.size // 4
+        self.arrays = {
+            "quads": np.empty((n * n_quads, 4), dtype=np.int32),
+            "TCoords": np.empty((n * self.per, 2), dtype=np.float32),
+            "s": np.empty(n * self.per, dtype=np.float32),
+            "strand_id": np.empty(n * self.per, dtype=np.int32),
+            "cluster_id": np.empty(n * self.per, dtype=np.int32),
+        }
+
+    def fill(self, start: int = 0, stop: int | None = None) -> "StrandTopology":
+        """Write the rows of strands ``start:stop`` (default: all); returns ``self``."""
+        stop = self.n if stop is None else stop
+        per, a = self.per, self.arrays
+        rows = {"quads": (start * self._quads.size // 4, stop * self._quads.size // 4)}
+        for name, array in a.items():  # map the pages in one call each, then write them
+            first, last = rows.get(name, (start * per, stop * per))
+            prefault(array[first:last])
+        quads = a["quads"].reshape(self.n, -1)[start:stop]
+        np.add(self._quads[None, :], (np.arange(start, stop, dtype=np.int32) * np.int32(per))[:, None],
+               out=quads)
+        np.copyto(a["TCoords"].reshape(self.n, per, 2)[start:stop], self._tcoords[None])
+        np.copyto(a["s"].reshape(self.n, per)[start:stop], self._s[None])
+        np.copyto(a["strand_id"].reshape(self.n, per)[start:stop],
+                  np.arange(start, stop, dtype=np.int32)[:, None])
+        np.copyto(a["cluster_id"].reshape(self.n, per)[start:stop],
+                  self.cluster_ids[start:stop, None])
+        return self
+
+
+def strand_topology(n: int, samples_along: int, samples_around: int, cluster_ids) -> dict:
+    """Everything but the points and normals of the strands' mesh (see :class:`StrandTopology`).
 
     Examples
     --------
@@ -42,31 +91,4 @@ def strand_topology(n: int, samples_along: int, samples_around: int, cluster_ids
     >>> arrays["quads"].shape, arrays["cluster_id"][11:13]
     ((12, 4), array([0, 5], dtype=int32))
     """
-    per = samples_along * samples_around
-    s_one = np.repeat(np.linspace(0.0, 1.0, samples_along, dtype=np.float32), samples_around)
-    t_one = np.tile(np.linspace(0.0, 1.0, samples_around, dtype=np.float32), samples_along)
-    cluster_ids = np.asarray(cluster_ids, dtype=np.int32)
-    return {
-        "quads": grid_cells(n, samples_along, samples_around),
-        "TCoords": _repeat_rows(np.column_stack([s_one, t_one]), n),
-        "s": _repeat_rows(s_one, n),
-        "strand_id": _per_point(np.arange(n, dtype=np.int32), per),
-        "cluster_id": _per_point(cluster_ids, per),
-    }
-
-
-# Broadcast copies, not np.tile / np.repeat: numpy releases the GIL for these, so the
-# topology built on a side thread (see hairvtk.groom) does not stall the main one.
-
-def _repeat_rows(one, n):
-    """``one`` (one strand's values) for each of ``n`` strands, stacked: ``(n * len(one), ...)``."""
-    out = np.empty((n, *one.shape), dtype=one.dtype)
-    np.copyto(out, one[None])
-    return out.reshape(-1, *one.shape[1:])
-
-
-def _per_point(values, per):
-    """Each strand's value on its ``per`` points: ``np.repeat(values, per)``."""
-    out = np.empty((len(values), per), dtype=values.dtype)
-    np.copyto(out, values[:, None])
-    return out.reshape(-1)
+    return StrandTopology(n, samples_along, samples_around, cluster_ids).fill().arrays

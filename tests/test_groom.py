@@ -274,7 +274,7 @@ def test_result_does_not_depend_on_the_number_of_threads(monkeypatch):
                         samples_around=7)
     results = []
     for threads in (1, 2, 3):
-        monkeypatch.setattr(groom_module, "THREADS", threads)
+        monkeypatch.setattr(groom_module, "SIDE_THREADS", threads)
         results.append(grow(params))
     for other in results[1:]:
         np.testing.assert_array_equal(results[0].points, other.points)

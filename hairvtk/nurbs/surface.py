@@ -21,6 +21,8 @@ from .knots import check_parameters, domain, validate_knots
 #: Strands per BLAS block in :func:`evaluate_surfaces`: large enough for fast
 #: GEMMs, small enough that the temporaries stay in cache.
 CHUNK = 128
+#: Scattered points per block of :meth:`NurbsSurface.sample`.
+SAMPLE_BLOCK = 8192
 
 #: Strands per block for the points of the separable path (its intermediate is
 #: ``n_u x 3 m_v`` per strand and stays in L1/L2 at this size).
@@ -223,6 +225,13 @@ class NurbsSurface:
         u, v = self._params(u, v)
         if u.shape != v.shape:
             raise ValueError(f"u and v must have the same length, got {u.size} and {v.size}")
+        points, normals = np.empty((u.size, 3)), np.empty((u.size, 3))
+        for start in range(0, u.size, SAMPLE_BLOCK):  # blocks: the temporaries stay in cache
+            block = slice(start, start + SAMPLE_BLOCK)
+            points[block], normals[block] = self._sample(u[block], v[block])
+        return points, normals
+
+    def _sample(self, u, v):
         (bu, bv), (dbu, dbv) = self._bases(u, v)
         h = self._homogeneous
 
