@@ -20,20 +20,28 @@ class MemoryLimitError(ParamError):
 
 
 def bytes_per_strand(params: HairParams) -> int:
-    """Bytes one strand takes in the final mesh and its arrays."""
+    """Bytes one strand takes in the final mesh and its arrays (and its share while growing)."""
     m = params.samples_along * params.samples_around
     quads = (params.samples_along - 1) * (params.samples_around - 1)
     # float32 points, normals, (s, around) tcoords, s; int32 strand and cluster ids; int32 quads
     mesh = m * (12 + 12 + 8 + 4 + 4 + 4) + quads * 16
-    arrays = (params.parts + 1) * 3 * 8 * 2 + params.samples_along * 12
+    k = params.parts + 1
+    # float64 ring centres and offsets, spines, draws, roots, normals, uv; float32 ring frames
+    arrays = k * 3 * 8 * 2 + params.samples_along * 3 * 8 + params.parts * 3 * 8 + 8 * 8 + k * 9 * 4
     return mesh + arrays
+
+
+#: Strands per block of the per-strand geometry (see :mod:`hairvtk.strands`).
+STRAND_BLOCK = 8192
 
 
 def estimate_bytes(params: HairParams) -> int:
     """Estimated bytes of the groom before it is grown (mesh, arrays, working space)."""
     n = params.n_strands
-    working = min(n, SPAN) * threads() * (params.parts + 1) * 9 * 3 * 8 * 3
-    return n * bytes_per_strand(params) + working
+    k = params.parts + 1
+    span = min(n, SPAN) * (9 * k + 36 * params.samples_along) * 4  # one span's evaluation
+    block = min(n, STRAND_BLOCK) * k * 3 * 8 * 12  # one block's frames and offsets
+    return n * bytes_per_strand(params) + span + block
 
 
 def available_memory() -> int:
@@ -67,7 +75,7 @@ def check_memory(params: HairParams) -> int:
 
 
 #: Grooms estimated above this many bytes are built on ordinary 4 KiB pages.
-SMALL_PAGES_ABOVE = 1024 * 2**20
+SMALL_PAGES_ABOVE = 32 * 2**20
 
 
 @contextlib.contextmanager
@@ -75,11 +83,14 @@ def page_policy(n_bytes: int):
     """Build grooms over :data:`SMALL_PAGES_ABOVE` bytes on ordinary pages.
 
     numpy asks Linux for transparent huge pages (``madvise``) for large arrays;
-    once free huge pages run out, every large allocation stalls in compaction.
-    Measured here: 100,000 strands grew and meshed in 5.8 s with huge pages and
-    1.9 s without, while the 5,000-strand figure was faster with them (67 ms
-    against 84 ms), so only grooms over a GiB switch. The setting is numpy's
-    and process-wide, so it is restored on exit."""
+    on these machines a fresh process rarely finds free huge pages, and each
+    allocation then stalls in compaction. Measured here, growing and meshing
+    in a fresh process: 10,000 strands took 0.11-0.35 s (mostly 0.35) with
+    huge pages and 0.14-0.17 s without; 100,000 strands 5.8 s against 1.9 s.
+    The 5,000-strand figure is no faster with them (0.07-0.09 s either way,
+    and 45-51 against 57 ms when regrown in one process), since a side
+    thread maps the pages ahead of the evaluation (:func:`prefault`). The
+    setting is numpy's and process-wide, so it is restored on exit."""
     try:
         from numpy._core import multiarray  # numpy >= 2
     except ImportError:  # pragma: no cover - numpy 1.x

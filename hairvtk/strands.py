@@ -19,6 +19,7 @@ import functools
 
 import numpy as np
 
+from .memory import STRAND_BLOCK
 from .nurbs import GridEvaluator, circle, clamped_uniform_knots
 from .nurbs.sweep import SweepEvaluator
 from .nurbs.curve import CIRCLE_KNOTS, CIRCLE_UNIT_POINTS, CIRCLE_WEIGHTS
@@ -26,8 +27,6 @@ from .nurbs.curve import CIRCLE_KNOTS, CIRCLE_UNIT_POINTS, CIRCLE_WEIGHTS
 #: Components of the base normal smaller than this twist instead of growing (Figure 9).
 PAPER_EPSILON = 1e-4
 
-#: Strands per block of the per-strand geometry (offsets, frames): temporaries stay in cache.
-STRAND_BLOCK = 8192
 
 
 def tangent_frames(normals: np.ndarray):

@@ -11,8 +11,8 @@ same process, BLAS pinned to one thread):
    (``scripts/bench_grow.py``).
 3. The grow / mesh / render split of that figure, and the render against VTK
    rendering a plain mesh of the same triangle count (our overhead on top of VTK).
-4. Scaling over 1k, 10k, 100k strands: time and peak memory against the final
-   mesh's arrays (each size in a fresh process).
+4. Scaling over 1k, 10k, 100k strands: time (one process, the sizes taking turns)
+   and peak memory against the final mesh's arrays (a fresh process per size).
 5. Level of detail (``scripts/bench_lod.py``), if present.
 """
 
@@ -42,52 +42,80 @@ def load_script(name):
     return module
 
 
-SCALE_CHILD = r"""
-import json, sys, time, tracemalloc
+MEMORY_CHILD = r"""
+import json, sys, tracemalloc
 from hairvtk import grow, estimate_bytes
 from hairvtk.presets import load_preset
-clusters, trace = int(sys.argv[1]), sys.argv[2] == "memory"
+clusters = int(sys.argv[1])
 params = load_preset("fig13", clusters=clusters)
 grow(load_preset("fig13", clusters=2, strands_per_cluster=5)).surface  # warm imports (pyvista too)
-if trace:  # tracemalloc slows numpy's many allocations: memory and time are separate runs
-    tracemalloc.start()
-t0 = time.perf_counter()
+tracemalloc.start()  # it slows numpy's many allocations: memory and time are separate runs
 groom = grow(params)
-t1 = time.perf_counter()
 mesh = groom.surface
-t2 = time.perf_counter()
-peak = tracemalloc.get_traced_memory()[1] if trace else None
+peak = tracemalloc.get_traced_memory()[1]
 cells = mesh.GetPolys().GetConnectivityArray()
 final = mesh.points.nbytes + sum(mesh.point_data[k].nbytes for k in mesh.point_data.keys())
 final += cells.GetNumberOfValues() * cells.GetDataTypeSize()
-print(json.dumps({"n_strands": groom.n_strands, "grow_s": t1 - t0, "mesh_s": t2 - t1,
-                  "estimate_bytes": estimate_bytes(params), "final_mesh_bytes": final,
-                  "peak_traced_bytes": peak, "points_dtype": str(mesh.points.dtype),
+print(json.dumps({"n_strands": groom.n_strands, "estimate_bytes": estimate_bytes(params),
+                  "final_mesh_bytes": final, "peak_traced_bytes": peak,
+                  "points_dtype": str(mesh.points.dtype),
                   "connectivity_bits": 8 * cells.GetDataTypeSize()}))
 """
 
+TIME_CHILD = r"""
+import gc, json, sys, time
+from threadpoolctl import threadpool_limits
+from hairvtk import grow
+from hairvtk.presets import load_preset
+sizes, rounds = [int(a) for a in sys.argv[1].split(",")], int(sys.argv[2])
+times = {c: [] for c in sizes}
+with threadpool_limits(1):
+    grow(load_preset("fig13", clusters=2, strands_per_cluster=5)).surface  # warm imports
+    for _ in range(rounds):  # the sizes take turns, so drift hits them alike
+        for c in sizes:
+            params = load_preset("fig13", clusters=c)
+            t0 = time.perf_counter()
+            groom = grow(params)
+            t1 = time.perf_counter()
+            groom.surface
+            t2 = time.perf_counter()
+            times[c].append((t1 - t0, t2 - t1, groom.n_strands))
+            del groom
+            gc.collect()
+print(json.dumps({str(c): v for c, v in times.items()}))
+"""
 
-def _child(clusters, mode):
-    out = subprocess.run([sys.executable, "-c", SCALE_CHILD, str(clusters), mode], capture_output=True,
+
+def _run(child, *args):
+    out = subprocess.run([sys.executable, "-c", child, *map(str, args)], capture_output=True,
                          text=True, check=True, env={**os.environ, "OPENBLAS_NUM_THREADS": "1"})
     return json.loads(out.stdout.strip().splitlines()[-1])
 
 
-def scaling(sizes):
-    """Grow + mesh at several sizes, each in fresh processes: one timed, one for peak memory."""
+def scaling(sizes, rounds=3):
+    """Grow + mesh at several sizes: time in one process, the sizes taking turns (best of
+    ``rounds``, and the first round, the first touch of the memory, on its own); peak
+    memory in a fresh process per size."""
+    times = _run(TIME_CHILD, ",".join(map(str, sizes)), rounds)
     rows = []
     for clusters in sizes:
-        row = _child(clusters, "time")
-        row["peak_traced_bytes"] = _child(clusters, "memory")["peak_traced_bytes"]
+        runs = times[str(clusters)]
+        grow_s, mesh_s, n = min(runs, key=lambda r: r[0] + r[1])
+        row = {"n_strands": n, "grow_s": grow_s, "mesh_s": mesh_s,
+               "first_round_s": runs[0][0] + runs[0][1],
+               "rounds_s": [g + m for g, m, _ in runs], **_run(MEMORY_CHILD, clusters)}
         row["peak_over_final"] = row["peak_traced_bytes"] / row["final_mesh_bytes"]
         rows.append(row)
-        print(f"  {row['n_strands']:>7} strands: grow {row['grow_s']:.3f} s, mesh {row['mesh_s']:.3f} s, "
-              f"final mesh {row['final_mesh_bytes'] / 2**20:.0f} MiB, peak {row['peak_over_final']:.2f}x of it")
+        print(f"  {n:>7} strands: grow {grow_s:.3f} s, mesh {mesh_s:.3f} s (best of {rounds}; "
+              f"first round {row['first_round_s']:.3f} s), final mesh "
+              f"{row['final_mesh_bytes'] / 2**20:.0f} MiB, peak {row['peak_over_final']:.2f}x of it")
     for a, b in zip(rows, rows[1:]):
         ratio = (b["grow_s"] + b["mesh_s"]) / (a["grow_s"] + a["mesh_s"])
-        print(f"  {a['n_strands']} -> {b['n_strands']}: {ratio:.1f}x the time "
-              f"for {b['n_strands'] / a['n_strands']:.0f}x the strands")
+        first = b["first_round_s"] / a["first_round_s"]
+        print(f"  {a['n_strands']} -> {b['n_strands']}: {ratio:.1f}x the time (first rounds: "
+              f"{first:.1f}x) for {b['n_strands'] / a['n_strands']:.0f}x the strands")
         b["time_ratio_to_previous"] = ratio
+        b["first_round_ratio_to_previous"] = first
     return rows
 
 
@@ -155,14 +183,19 @@ def markdown(results):
                   f"{r['render_overhead']:.2f}x |", ""]
     s = results.get("scaling")
     if s:
-        lines += ["## Scaling (each size in a fresh process)", "",
-                  "| strands | grow | mesh | final mesh | peak / final | time vs previous |",
-                  "|---|---|---|---|---|---|"]
+        lines += ["## Scaling", "",
+                  "Time: one process, the sizes taking turns, best of three rounds (the first "
+                  "round, which also pays for this machine's first touch of fresh memory, "
+                  "separately). Peak memory: a fresh process per size (tracemalloc).", "",
+                  "| strands | grow | mesh | time vs previous | first round | first round vs previous "
+                  "| final mesh | peak / final |",
+                  "|---|---|---|---|---|---|---|---|"]
         for row in s:
-            ratio = row.get("time_ratio_to_previous")
+            ratio, first = row.get("time_ratio_to_previous"), row.get("first_round_ratio_to_previous")
             lines.append(f"| {row['n_strands']} | {row['grow_s']:.3f} s | {row['mesh_s']:.3f} s | "
-                         f"{row['final_mesh_bytes'] / 2**20:.0f} MiB | {row['peak_over_final']:.2f}x | "
-                         f"{'' if ratio is None else f'{ratio:.1f}x'} |")
+                         f"{'' if ratio is None else f'{ratio:.1f}x'} | "
+                         f"{row['first_round_s']:.3f} s | {'' if first is None else f'{first:.1f}x'} | "
+                         f"{row['final_mesh_bytes'] / 2**20:.0f} MiB | {row['peak_over_final']:.2f}x |")
         lines.append("")
     lod = results.get("lod")
     if lod and isinstance(lod, dict) and lod.get("markdown"):
