@@ -17,15 +17,15 @@ import numpy as np
 
 from .density_map import read_density_map, sample_density
 from .memory import (SPAN, MemoryLimitError, available_memory, bytes_per_strand, check_memory,
-                     estimate_bytes, memory_limit, page_policy, threads)
+                     estimate_bytes, memory_limit, page_policy, side_threads)
 from .params import HairParams, ParamError
 from .roots import place_roots
 from .strands import ring_frames, ring_offsets, strand_evaluator
 from .buffers import MeshBuffers, spans
 from .topology import strand_topology
 
-#: Threads beside the evaluating one that map the mesh's pages and fill its topology.
-SIDE_THREADS = max(1, threads() - 1)
+#: Side threads for the mesh's memory, or ``None``: :func:`hairvtk.memory.side_threads`.
+SIDE_THREADS = None
 
 __all__ = ["Groom", "MemoryLimitError", "available_memory", "bytes_per_strand", "check_memory",
            "estimate_bytes", "grow", "make_shape", "memory_limit", "read_density_map",
@@ -118,10 +118,10 @@ def grow(params: HairParams | None = None, *, progress: bool | None = None, tess
         params = params.replace(**changes)
     need = check_memory(params)
     with page_policy(need):
-        return _grow(params, progress=progress, tessellate=tessellate)
+        return _grow(params, need, progress=progress, tessellate=tessellate)
 
 
-def _grow(params, *, progress, tessellate):
+def _grow(params, need, *, progress, tessellate):
     shape = make_shape(params)
     root_rng, twist_rng, density_rng = (np.random.default_rng(s)
                                         for s in np.random.SeedSequence(params.seed).spawn(3))
@@ -132,7 +132,7 @@ def _grow(params, *, progress, tessellate):
     # thread maps their pages and fills the connectivity and point data from here on
     # (from the start, unless a density map decides which strands grow), while this
     # thread grows the strands and then evaluates them.
-    with ThreadPoolExecutor(SIDE_THREADS) as side:
+    with ThreadPoolExecutor(SIDE_THREADS or side_threads(need)) as side:
         def buffers(ids):
             return MeshBuffers(side, params, ids) if tessellate else None
 
@@ -243,7 +243,8 @@ class Groom:
         by the same worker threads, span by span, ahead of the surfaces.
         """
         if self._points is None:
-            with ThreadPoolExecutor(SIDE_THREADS) as side:
+            need = self.n_strands * bytes_per_strand(self.params)
+            with ThreadPoolExecutor(SIDE_THREADS or side_threads(need)) as side:
                 buffers = MeshBuffers(side, self.params, self.cluster_ids,
                                       with_topology=self._topology is None)
                 self._evaluate(progress, buffers)

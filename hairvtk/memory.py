@@ -152,6 +152,24 @@ def _libc():
         return None
 
 
+#: Grooms estimated above this many bytes get a second side thread for their memory.
+PARALLEL_TOUCH_ABOVE = 1024 * 2**20
+
+
+def side_threads(n_bytes: int) -> int:
+    """Threads beside the evaluating one that map a groom's pages and fill its topology.
+
+    One, or two for grooms over :data:`PARALLEL_TOUCH_ABOVE` on machines with two
+    cores or more. On these virtual machines the first touch of memory the host
+    has not backed yet is slow and runs better in parallel: 100,000 strands in a
+    fresh process took 1.1-1.2 s with two side threads and 1.9-3.1 s with one.
+    Regrown in one process (memory the host has backed) two are slower (1.13
+    against 0.93 s), as they compete with the evaluation for the cores; a
+    groom that large is mostly grown once, so the first touch decides.
+    """
+    return 2 if n_bytes > PARALLEL_TOUCH_ABOVE and threads() >= 2 else 1
+
+
 def threads() -> int:
     """Threads that grow batches side by side (numpy and BLAS release the GIL)."""
     import os

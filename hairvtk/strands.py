@@ -313,8 +313,7 @@ class StrandEvaluator:
 
     def centerlines(self, centers):
         """The spine ``sum N_i(u) c_i`` sampled at the grid's u, ``(n, samples_along, 3)``."""
-        basis = self.grid.basis_u
-        return np.einsum("ai,nik->nak", basis, centers, optimize=True)
+        return np.matmul(self.grid.basis_u, centers)  # (samples_along, k) @ (n, k, 3)
 
 
 @functools.lru_cache(maxsize=16)

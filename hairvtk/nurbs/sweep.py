@@ -218,11 +218,12 @@ class SweepEvaluator:
             normals_out[hit] = fixed
 
 
-def _cross(a, b, out):
-    """``out = a x b`` on planar ``(3, m)`` rows."""
+def _cross(a, b, out, tmp):
+    """``out = a x b`` on planar ``(3, m)`` rows (``tmp``: ``(m,)`` scratch)."""
     for k, (i, j) in enumerate(((1, 2), (2, 0), (0, 1))):
         np.multiply(a[i], b[j], out=out[k])
-        out[k] -= a[j] * b[i]
+        np.multiply(a[j], b[i], out=tmp)
+        out[k] -= tmp
 
 
 def _cross_terms(curves, d_curves):
@@ -230,6 +231,7 @@ def _cross_terms(curves, d_curves):
     f, g = curves[0:3], curves[3:6]
     d_f, d_g, d_c = d_curves[0:3], d_curves[3:6], d_curves[6:9]
     terms = np.empty((3, 6, curves.shape[1]), dtype=curves.dtype)
+    tmp = np.empty(curves.shape[1], dtype=curves.dtype)
     for t, (a, b) in enumerate(((d_c, f), (d_c, g), (d_f, f), (d_f, g), (d_g, f), (d_g, g))):
-        _cross(a, b, terms[:, t])
+        _cross(a, b, terms[:, t], tmp)
     return terms
