@@ -329,6 +329,11 @@ def export(groom, path, *, centerlines: bool = False) -> Path:
     return path
 
 
+def _polygons(mesh):
+    """``mesh`` with its triangle strips as triangles (for writers that ignore strips)."""
+    return mesh.triangulate() if mesh.n_cells and mesh.GetNumberOfStrips() else mesh
+
+
 def write_mesh(mesh, path) -> Path:
     """Write ``pyvista.PolyData`` atomically in the format of ``path``'s suffix."""
     import vtk
@@ -338,7 +343,7 @@ def write_mesh(mesh, path) -> Path:
     if suffix == ".ply":  # vtkPLYWriter appends ".ply" to other names: use a named temporary
         writer = vtk.vtkPLYWriter()
         writer.SetFileTypeToBinary()
-        writer.SetInputData(mesh)
+        writer.SetInputData(_polygons(mesh))  # it writes polygons only, not strips
         with atomic_path(path) as tmp:
             _run_writer(writer, str(tmp), path)
         return path
@@ -355,7 +360,7 @@ def write_mesh(mesh, path) -> Path:
     elif suffix == ".stl":
         writer = vtk.vtkSTLWriter()
         writer.SetFileTypeToBinary()
-        writer.SetInputData(mesh.triangulate() if mesh.n_cells else mesh)
+        writer.SetInputData(mesh.triangulate() if mesh.n_cells else mesh)  # triangles only
     elif suffix == ".obj":
         writer = vtk.vtkOBJWriter()
         writer.SetInputData(mesh)

@@ -579,12 +579,14 @@ def level_of_detail(groom, lod: str, window_size, camera, *, cells: str = "strip
     window_size : (int, int)
     camera : pyvista.Camera, View or [position, focal_point, up]
     cells : {"strips", "quads"}, default: "strips"
-        Cells of the ``"auto"`` mesh (quads show its sampling grid in a wireframe).
+        Cells of the ``"full"`` and ``"auto"`` meshes (quads show the sampling
+        grid in a wireframe).
 
     Returns
     -------
     pyvista.PolyData
-        ``"full"``: ``groom.surface`` itself. ``"auto"``: see :func:`auto_mesh`.
+        ``"full"``: ``groom.surface`` itself (with quads, the same points on the
+        grid's quadrilaterals). ``"auto"``: see :func:`auto_mesh`.
         ``"lines"``: a shallow copy of ``groom.centerlines`` with field data
         ``line_width`` (pixels).
 
@@ -601,6 +603,10 @@ def level_of_detail(groom, lod: str, window_size, camera, *, cells: str = "strip
     check_choice(lod, "lod", LODS)
     window_size = check_window_size(window_size)
     if lod == "full":
+        if cells == "quads":
+            from .mesh import strands_mesh
+
+            return strands_mesh(groom, cells="quads")
         return groom.surface
     if lod == "auto":
         return auto_mesh(groom, window_size, camera, cells=cells)

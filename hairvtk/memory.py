@@ -22,9 +22,9 @@ class MemoryLimitError(ParamError):
 def bytes_per_strand(params: HairParams) -> int:
     """Bytes one strand takes in the final mesh and its arrays (and its share while growing)."""
     m = params.samples_along * params.samples_around
-    quads = (params.samples_along - 1) * (params.samples_around - 1)
-    # float32 points, normals, (s, around) tcoords, s; int32 strand and cluster ids; int32 quads
-    mesh = m * (12 + 12 + 8 + 4 + 4 + 4) + quads * 16
+    strips = (params.samples_along - 1) * 2 * params.samples_around
+    # float32 points, normals, (s, around) tcoords, s; int32 strand and cluster ids; int32 strips
+    mesh = m * (12 + 12 + 8 + 4 + 4 + 4) + strips * 4
     k = params.parts + 1
     # float64 ring centres and offsets, spines, draws, roots, normals, uv; float32 ring frames
     arrays = k * 3 * 8 * 2 + params.samples_along * 3 * 8 + params.parts * 3 * 8 + 8 * 8 + k * 9 * 4

@@ -11,16 +11,13 @@ from __future__ import annotations
 import numpy as np
 import pyvista as pv
 
+from . import topology
 from .topology import grid_cells
 
 
 def grid_strips(n_grids: int, n_rows: int, n_cols: int) -> pv.CellArray:
-    """Triangle strips, one per pair of rows of each grid."""
-    row = np.arange(n_cols)
-    one = np.stack([row, row + n_cols], axis=1).ravel()  # zig-zag between two rows
-    per_grid = one[None, :] + (np.arange(n_rows - 1) * n_cols)[:, None]
-    strips = per_grid[None] + (np.arange(n_grids) * n_rows * n_cols)[:, None, None]
-    return pv.CellArray.from_regular_cells(strips.reshape(-1, 2 * n_cols).astype(np.int32))
+    """Triangle strips, one per pair of rows of each grid (:func:`hairvtk.topology.grid_strips`)."""
+    return pv.CellArray.from_regular_cells(topology.grid_strips(n_grids, n_rows, n_cols))
 
 
 def polydata(points, *, faces=None, strips=None, lines=None, normals=None, tcoords=None,
@@ -61,22 +58,39 @@ def polydata(points, *, faces=None, strips=None, lines=None, normals=None, tcoor
     return mesh
 
 
-def strands_mesh(groom) -> pv.PolyData:
+def strands_mesh(groom, *, cells: str = "strips") -> pv.PolyData:
     """All strands of a groom in one ``PolyData`` (one actor, never one per strand).
 
     Point data: ``Normals``, ``TCoords`` (s along the strand, t around it),
     ``strand_id``, ``cluster_id`` and ``s`` (0 at the root, 1 at the tip);
     field data ``params`` holds the parameters as JSON.
+
+    Parameters
+    ----------
+    groom : hairvtk.Groom
+    cells : {"strips", "quads"}, default: "strips"
+        ``"strips"``: one triangle strip per band between two rings of samples
+        (``samples_along - 1`` per strand; the representation VTK's own tube
+        filter makes, drawn as the same triangles as the quads, in about half
+        their connectivity memory). ``"quads"``: the sampling grid's
+        quadrilaterals, built here (what a wireframe of the grid shows).
     """
+    from ._checks import check_choice
+
+    check_choice(cells, "cells", ("strips", "quads"))
     n, m_u, m_v, _ = groom.points.shape
     arrays = groom.topology()
+    if cells == "strips":
+        kwargs = {"strips": pv.CellArray.from_regular_cells(arrays["strips"])}
+    else:
+        kwargs = {"faces": grid_cells(n, m_u, m_v)}
     return polydata(
         groom.points.reshape(-1, 3),
-        faces=arrays["quads"],
         normals=groom.normals.reshape(-1, 3),
         tcoords=arrays["TCoords"],
         point_data={name: arrays[name] for name in ("strand_id", "cluster_id", "s")},
         field_data={"params": [groom.params.to_json()]},
+        **kwargs,
     )
 
 

@@ -12,6 +12,29 @@ from .memory import prefault
 from .shapes import grid_faces
 
 
+def strip_pattern(n_rows: int, n_cols: int, *, dtype=np.int32) -> np.ndarray:
+    """Triangle strips of one ``n_rows x n_cols`` grid: ``(n_rows - 1, 2 n_cols)``.
+
+    Strip ``i`` zig-zags between rows ``i`` and ``i + 1``, so its triangles turn
+    the way the grid's quads (:func:`grid_cells`) do.
+
+    Examples
+    --------
+    >>> strip_pattern(2, 3)
+    array([[0, 3, 1, 4, 2, 5]], dtype=int32)
+    """
+    row = np.arange(n_cols, dtype=dtype)
+    one = np.stack([row, row + dtype(n_cols)], axis=1).ravel()
+    return one[None, :] + (np.arange(n_rows - 1, dtype=dtype) * dtype(n_cols))[:, None]
+
+
+def grid_strips(n_grids: int, n_rows: int, n_cols: int, *, dtype=np.int32) -> np.ndarray:
+    """Triangle strips ``(n_grids * (n_rows - 1), 2 n_cols)`` of grids stored one after another."""
+    one = strip_pattern(n_rows, n_cols, dtype=dtype).ravel()
+    offsets = np.arange(n_grids, dtype=dtype) * dtype(n_rows * n_cols)
+    return np.add(one[None, :], offsets[:, None]).reshape(-1, 2 * n_cols)
+
+
 def grid_cells(n_grids: int, n_rows: int, n_cols: int, *, dtype=np.int32) -> np.ndarray:
     """Quads ``(n_grids * (n_rows - 1) * (n_cols - 1), 4)`` of grids stored one after another.
 
@@ -29,7 +52,8 @@ def grid_cells(n_grids: int, n_rows: int, n_cols: int, *, dtype=np.int32) -> np.
 class StrandTopology:
     """The strands' mesh arrays, allocated at once and filled span by span (on any thread).
 
-    ``arrays`` holds ``quads`` (int32 cells), ``TCoords`` (float32 ``(s, t)``:
+    ``arrays`` holds ``strips`` (int32 triangle strips, one per band between
+    two rings of samples, as :func:`grid_strips`), ``TCoords`` (float32 ``(s, t)``:
     along and around), ``s`` (float32, 0 at the root, 1 at the tip),
     ``strand_id`` and ``cluster_id`` (int32), one row per point, strand-major.
     :meth:`fill` writes the rows of a range of strands from one strand's
@@ -41,20 +65,19 @@ class StrandTopology:
     --------
     >>> import numpy as np
     >>> topology = StrandTopology(2, 3, 4, np.array([0, 5]))
-    >>> topology.fill(0, 2).arrays["quads"].shape, topology.arrays["cluster_id"][11:13]
-    ((12, 4), array([0, 5], dtype=int32))
+    >>> topology.fill(0, 2).arrays["strips"].shape, topology.arrays["cluster_id"][11:13]
+    ((4, 8), array([0, 5], dtype=int32))
     """
 
     def __init__(self, n: int, samples_along: int, samples_around: int, cluster_ids):
         self.n, self.per = n, samples_along * samples_around
         self.cluster_ids = np.asarray(cluster_ids, dtype=np.int32)
-        self._quads = grid_faces(samples_along, samples_around).astype(np.int32).ravel()
+        self._strips = strip_pattern(samples_along, samples_around).ravel()
         s_one = np.repeat(np.linspace(0.0, 1.0, samples_along, dtype=np.float32), samples_around)
         t_one = np.tile(np.linspace(0.0, 1.0, samples_around, dtype=np.float32), samples_along)
         self._tcoords, self._s = np.column_stack([s_one, t_one]), s_one
-        n_quads = self._quads.size // 4
         self.arrays = {
-            "quads": np.empty((n * n_quads, 4), dtype=np.int32),
+            "strips": np.empty((n * (samples_along - 1), 2 * samples_around), dtype=np.int32),
             "TCoords": np.empty((n * self.per, 2), dtype=np.float32),
             "s": np.empty(n * self.per, dtype=np.float32),
             "strand_id": np.empty(n * self.per, dtype=np.int32),
@@ -64,20 +87,16 @@ class StrandTopology:
     def fill(self, start: int = 0, stop: int | None = None) -> "StrandTopology":
         """Write the rows of strands ``start:stop`` (default: all); returns ``self``."""
         stop = self.n if stop is None else stop
-        per, a = self.per, self.arrays
-        rows = {"quads": (start * self._quads.size // 4, stop * self._quads.size // 4)}
-        for name, array in a.items():  # map the pages in one call each, then write them
-            first, last = rows.get(name, (start * per, stop * per))
-            prefault(array[first:last])
-        quads = a["quads"].reshape(self.n, -1)[start:stop]
-        np.add(self._quads[None, :], (np.arange(start, stop, dtype=np.int32) * np.int32(per))[:, None],
-               out=quads)
-        np.copyto(a["TCoords"].reshape(self.n, per, 2)[start:stop], self._tcoords[None])
-        np.copyto(a["s"].reshape(self.n, per)[start:stop], self._s[None])
-        np.copyto(a["strand_id"].reshape(self.n, per)[start:stop],
-                  np.arange(start, stop, dtype=np.int32)[:, None])
-        np.copyto(a["cluster_id"].reshape(self.n, per)[start:stop],
-                  self.cluster_ids[start:stop, None])
+        rows = {name: array.reshape(self.n, -1)[start:stop] for name, array in self.arrays.items()}
+        for block in rows.values():  # map the pages in one call each, then write them
+            prefault(block)
+        np.add(self._strips[None, :],
+               (np.arange(start, stop, dtype=np.int32) * np.int32(self.per))[:, None],
+               out=rows["strips"])
+        np.copyto(rows["TCoords"], self._tcoords.reshape(1, -1))
+        np.copyto(rows["s"], self._s[None])
+        np.copyto(rows["strand_id"], np.arange(start, stop, dtype=np.int32)[:, None])
+        np.copyto(rows["cluster_id"], self.cluster_ids[start:stop, None])
         return self
 
 
@@ -88,7 +107,7 @@ def strand_topology(n: int, samples_along: int, samples_around: int, cluster_ids
     --------
     >>> import numpy as np
     >>> arrays = strand_topology(2, 3, 4, np.array([0, 5]))
-    >>> arrays["quads"].shape, arrays["cluster_id"][11:13]
-    ((12, 4), array([0, 5], dtype=int32))
+    >>> arrays["strips"].shape, arrays["cluster_id"][11:13]
+    ((4, 8), array([0, 5], dtype=int32))
     """
     return StrandTopology(n, samples_along, samples_around, cluster_ids).fill().arrays

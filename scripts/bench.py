@@ -53,7 +53,7 @@ tracemalloc.start()  # it slows numpy's many allocations: memory and time are se
 groom = grow(params)
 mesh = groom.surface
 peak = tracemalloc.get_traced_memory()[1]
-cells = mesh.GetPolys().GetConnectivityArray()
+cells = mesh.GetStrips().GetConnectivityArray()
 final = mesh.points.nbytes + sum(mesh.point_data[k].nbytes for k in mesh.point_data.keys())
 final += cells.GetNumberOfValues() * cells.GetDataTypeSize()
 print(json.dumps({"n_strands": groom.n_strands, "estimate_bytes": estimate_bytes(params),
@@ -136,7 +136,8 @@ def render_split(window_size=(1024, 768)):
     t2 = time.perf_counter()
     render(groom, window_size=window_size)
     t3 = time.perf_counter()
-    n_triangles = 2 * mesh.n_cells
+    strips = mesh.GetStrips()
+    n_triangles = strips.GetNumberOfConnectivityIds() - 2 * strips.GetNumberOfCells()
     side = int(np.ceil(np.sqrt(n_triangles / 2))) + 1
     plain = pv.Plane(i_resolution=side - 1, j_resolution=side - 1).triangulate()
     os.environ["VTK_DEFAULT_OPENGL_WINDOW"] = "vtkEGLRenderWindow"

@@ -58,7 +58,7 @@ def main(argv=None):
         t_grow, _ = best_of(lambda: grow(params), args.repeat)
         out_bytes = groom.points.nbytes + groom.normals.nbytes + sum(
             mesh.point_data[k].nbytes for k in ("TCoords", "s", "strand_id", "cluster_id"))
-        out_bytes += mesh.GetPolys().GetConnectivityArray().GetNumberOfValues() * 4
+        out_bytes += mesh.GetStrips().GetConnectivityArray().GetNumberOfValues() * 4
         t_floor, _ = best_of(lambda: np.ones(out_bytes // 4, dtype=np.float32), args.repeat)
         t_base, base_mesh = best_of(
             lambda: hand_written(groom.ring_centers, params.thickness, params.samples_along,

@@ -79,7 +79,7 @@ def main(argv=None) -> int:
 
     view = default_camera(groom, size)
     plan = plan_samples(groom, size, view)
-    results["triangles_5k"] = {"full": 2 * groom.surface.n_cells, "auto": plan.n_triangles,
+    results["triangles_5k"] = {"full": groom.n_strands * 2 * (groom.params.samples_along - 1) * (groom.params.samples_around - 1), "auto": plan.n_triangles,
                                "auto_samples_along": np.bincount(plan.samples_along).tolist(),
                                "auto_samples_around": np.bincount(plan.samples_around).tolist()}
     images = {}

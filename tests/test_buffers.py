@@ -8,7 +8,7 @@ import pytest
 from hairvtk import HairParams, grow
 from hairvtk.buffers import MeshBuffers, spans
 from hairvtk.memory import PARALLEL_TOUCH_ABOVE, SPAN, prefault, side_threads
-from hairvtk.topology import StrandTopology, grid_cells, strand_topology
+from hairvtk.topology import StrandTopology, grid_strips, strand_topology
 
 SMALL = dict(clusters=6, strands_per_cluster=7, parts=4, samples_along=5, samples_around=6)
 
@@ -29,7 +29,7 @@ def test_topology_filled_by_spans_equals_it_filled_at_once(cuts):
         parts.fill(start, stop)
     for name, array in whole.items():
         np.testing.assert_array_equal(parts.arrays[name], array, err_msg=name)
-    np.testing.assert_array_equal(whole["quads"], grid_cells(42, 5, 6))
+    np.testing.assert_array_equal(whole["strips"], grid_strips(42, 5, 6))
     np.testing.assert_array_equal(whole["strand_id"], np.repeat(np.arange(42), 30))
     np.testing.assert_array_equal(whole["cluster_id"], np.repeat(ids, 30))
     np.testing.assert_allclose(whole["TCoords"][:30, 0], whole["s"][:30])
@@ -82,4 +82,4 @@ def test_lazy_tessellation_gives_the_same_mesh():
     np.testing.assert_array_equal(lazy.normals, eager.normals)
     for name in ("TCoords", "s", "strand_id", "cluster_id", "Normals"):
         np.testing.assert_array_equal(mesh.point_data[name], eager.surface.point_data[name])
-    np.testing.assert_array_equal(mesh.regular_faces, eager.surface.regular_faces)
+    np.testing.assert_array_equal(mesh.strips, eager.surface.strips)

@@ -67,7 +67,8 @@ def test_shapes_and_counts(base):
     np.testing.assert_array_equal(g.cluster_ids, np.repeat(np.arange(3), 7))
     s = g.surface
     assert s.n_points == 21 * 9 * 11
-    assert s.n_cells == 21 * 8 * 10
+    assert s.n_cells == s.n_strips == 21 * 8  # one triangle strip per band between rings
+    assert s.triangulate().n_cells == 21 * 8 * 10 * 2
     for name in ("strand_id", "cluster_id", "s", "Normals", "TCoords"):
         assert name in s.point_data
     assert s.point_data["s"].min() == 0 and s.point_data["s"].max() == 1
@@ -263,7 +264,7 @@ def test_presets_are_the_papers_figures(name):
 def test_full_paper_groom_has_5000_strands():
     g = grow(load_preset("fig15"))
     assert g.n_strands == 5000
-    assert g.surface.n_cells == 5000 * 19 * 19
+    assert g.surface.n_strips == 5000 * 19
     assert not np.isnan(g.points).any() and not np.isnan(g.normals).any()
     assert np.all(on_base_distance(g) < 1e-9 * g.shape.size)
 

@@ -142,14 +142,16 @@ def test_export_every_format_reads_back(tmp_path, groom, suffix):
     assert names(tmp_path) == [path.name]
     mesh = read_mesh(path)
     n, m_u, m_v, _ = groom.points.shape
-    quads = n * (m_u - 1) * (m_v - 1)
+    quads, strips = n * (m_u - 1) * (m_v - 1), n * (m_u - 1)
     if suffix == ".hair":
         assert (mesh.n_points, mesh.n_lines) == (n * m_u, n)
     elif suffix == ".stl":  # triangles, points merged by the reader
         assert mesh.n_cells == 2 * quads
-    else:
+    elif suffix in (".vtp", ".vtk"):  # VTK's own formats keep the triangle strips
+        assert (mesh.n_points, mesh.n_cells, mesh.n_strips) == (n * m_u * m_v, strips, strips)
+    else:  # the others hold the strips' triangles
         assert mesh.n_points == n * m_u * m_v
-        assert mesh.n_cells in (quads, 2 * quads)  # glTF holds triangles
+        assert mesh.triangulate().n_cells == 2 * quads
     bounds = np.array(mesh.bounds).reshape(3, 2)
     want = np.stack([groom.points.reshape(-1, 3).min(0), groom.points.reshape(-1, 3).max(0)], 1)
     if suffix == ".hair":

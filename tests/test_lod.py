@@ -197,7 +197,7 @@ def test_auto_has_far_fewer_triangles_than_full(groom, view):
     assert full is groom.surface
     n_auto = auto.triangulate().n_cells
     assert n_auto == plan_samples(groom, SIZE, view).n_triangles
-    assert n_auto * 5 < 2 * full.n_cells
+    assert n_auto * 5 < full.triangulate().n_cells
 
 
 def test_auto_looks_the_same_as_full(groom, view):

@@ -113,7 +113,7 @@ def test_memory_estimate_is_close_to_the_real_arrays():
     g = grow(p)
     mesh = g.surface
     real = sum(mesh.point_data[k].nbytes for k in mesh.point_data.keys()) + mesh.points.nbytes
-    real += mesh.GetPolys().GetConnectivityArray().GetNumberOfValues() * 4
+    real += mesh.GetStrips().GetConnectivityArray().GetNumberOfValues() * 4
     assert 0.9 < p.n_strands * bytes_per_strand(p) / real < 1.2
     assert estimate_bytes(p) >= real
 
