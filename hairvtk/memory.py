@@ -109,6 +109,8 @@ def page_policy(n_bytes: int):
 
 #: ``madvise`` advice that populates pages as if written (Linux 5.14 and later).
 MADV_POPULATE_WRITE = 23
+#: Bytes populated per ``madvise`` call (see :func:`prefault`).
+PREFAULT_PIECE = 1 << 20
 
 
 def prefault(array) -> bool:
@@ -135,8 +137,14 @@ def prefault(array) -> bool:
     last = (start + array.nbytes) // mmap.PAGESIZE * mmap.PAGESIZE
     if last <= first:
         return False
-    return libc.madvise(ctypes.c_void_p(first), ctypes.c_size_t(last - first),
-                        ctypes.c_int(MADV_POPULATE_WRITE)) == 0
+    # In pieces: the kernel holds the address space's lock for each call, and a long
+    # hold would stall the other threads' allocations (mmap, munmap) behind it.
+    for piece in range(first, last, PREFAULT_PIECE):
+        size = min(PREFAULT_PIECE, last - piece)
+        if libc.madvise(ctypes.c_void_p(piece), ctypes.c_size_t(size),
+                        ctypes.c_int(MADV_POPULATE_WRITE)) != 0:
+            return False
+    return True
 
 
 @functools.lru_cache(maxsize=1)

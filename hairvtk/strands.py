@@ -107,12 +107,12 @@ def _ring_offsets(normals, draws, length_range, rest_angle_range, twist):
         grows = np.abs(normals) >= PAPER_EPSILON  # (n, 3)
         grown = np.cumsum(normals[:, None, :] * steps, axis=1)
         offsets[:, 1:] = np.where(grows[:, None, :], grown, twists)
-    else:
+    else:  # (twist_1, height, twist_2) in the root's frame (t1, n, t2), one small product each
         t1, t2 = tangent_frames(normals)
-        height = np.cumsum(steps[..., 1], axis=1)
-        offsets[:, 1:] = (twists[..., 0, None] * t1[:, None, :]
-                          + height[..., None] * normals[:, None, :]
-                          + twists[..., 2, None] * t2[:, None, :])
+        local = np.empty((n, parts, 3))
+        local[..., 0], local[..., 2] = twists[..., 0], twists[..., 2]
+        np.cumsum(steps[..., 1], axis=1, out=local[..., 1])
+        np.matmul(local, np.stack([t1, normals, t2], axis=1), out=offsets[:, 1:])
     return offsets
 
 

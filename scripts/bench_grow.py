@@ -6,7 +6,7 @@ thickness and tessellation (20 points along, 20 sides), then one ``merge``.
 Both run in this process on the same ring centres; BLAS is pinned to one
 thread. Prints the times and the ratio (target: hairvtk at least 50x faster).
 
-    python scripts/bench_grow.py [--preset fig13] [--repeat 5] [--json out.json]
+    python scripts/bench_grow.py [--preset fig13] [--repeat 15] [--json out.json]
 """
 
 from __future__ import annotations
@@ -42,7 +42,7 @@ def best_of(function, repeat):
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--preset", default="fig13")
-    parser.add_argument("--repeat", type=int, default=5)
+    parser.add_argument("--repeat", type=int, default=15)
     parser.add_argument("--baseline-repeat", type=int, default=2)
     parser.add_argument("--json", help="write the results here")
     args = parser.parse_args(argv)
