@@ -160,22 +160,28 @@ def _libc():
         return None
 
 
-#: Grooms estimated above this many bytes get a second side thread for their memory.
+#: Grooms estimated above this many bytes get a second side thread for their memory ...
 PARALLEL_TOUCH_ABOVE = 1024 * 2**20
+#: ... when they are larger than any groom this process has grown before (bytes).
+_largest_grown = [0]
 
 
 def side_threads(n_bytes: int) -> int:
     """Threads beside the evaluating one that map a groom's pages and fill its topology.
 
-    One, or two for grooms over :data:`PARALLEL_TOUCH_ABOVE` on machines with two
-    cores or more. On these virtual machines the first touch of memory the host
-    has not backed yet is slow and runs better in parallel: 100,000 strands in a
-    fresh process took 1.1-1.2 s with two side threads and 1.9-3.1 s with one.
-    Regrown in one process (memory the host has backed) two are slower (1.13
-    against 0.93 s), as they compete with the evaluation for the cores; a
-    groom that large is mostly grown once, so the first touch decides.
+    One, or two for a groom over :data:`PARALLEL_TOUCH_ABOVE` that is the largest
+    this process has grown (on machines with two cores or more). These virtual
+    machines hand freed memory back to their host, and the first touch of
+    memory the host has not backed is slow and runs better in parallel:
+    100,000 strands in a fresh process took 1.11-1.36 s with two side threads
+    and 1.24-1.61 s with one. Regrown in one process, the memory the last
+    groom freed is still backed, and a second side thread only competes with
+    the evaluation for the cores: 10k -> 100k strands took 8.5-9.2x the time
+    with one and 10.0-10.4x with two (best of 5 rounds each).
     """
-    return 2 if n_bytes > PARALLEL_TOUCH_ABOVE and threads() >= 2 else 1
+    largest, _largest_grown[0] = _largest_grown[0], max(_largest_grown[0], n_bytes)
+    cold = n_bytes > largest
+    return 2 if n_bytes > PARALLEL_TOUCH_ABOVE and cold and threads() >= 2 else 1
 
 
 def threads() -> int:

@@ -92,7 +92,7 @@ def _run(child, *args):
     return json.loads(out.stdout.strip().splitlines()[-1])
 
 
-def scaling(sizes, rounds=3):
+def scaling(sizes, rounds=5):
     """Grow + mesh at several sizes: time in one process, the sizes taking turns (best of
     ``rounds``, and the first round, the first touch of the memory, on its own); peak
     memory in a fresh process per size."""
@@ -185,7 +185,7 @@ def markdown(results):
     s = results.get("scaling")
     if s:
         lines += ["## Scaling", "",
-                  "Time: one process, the sizes taking turns, best of three rounds (the first "
+                  "Time: one process, the sizes taking turns, best of five rounds (the first "
                   "round, which also pays for this machine's first touch of fresh memory, "
                   "separately). Peak memory: a fresh process per size (tracemalloc).", "",
                   "| strands | grow | mesh | time vs previous | first round | first round vs previous "

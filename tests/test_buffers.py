@@ -49,9 +49,17 @@ def test_prefault_maps_pages_without_changing_values():
     assert prefault(np.empty(8, dtype=np.uint8)) is False  # inside one page: nothing whole
 
 
-def test_side_threads_grow_with_the_groom():
-    assert side_threads(2**20) == 1
-    assert side_threads(PARALLEL_TOUCH_ABOVE + 1) in (1, 2)
+def test_side_threads_for_the_first_touch_of_large_grooms(monkeypatch):
+    import hairvtk.memory as memory
+    monkeypatch.setattr(memory, "_largest_grown", [0])
+    monkeypatch.setattr(memory, "threads", lambda: 2)
+    assert side_threads(2**20) == 1  # small: one side thread
+    big = PARALLEL_TOUCH_ABOVE + 1
+    assert side_threads(big) == 2  # larger than anything grown before: fresh memory
+    assert side_threads(big) == 1  # regrown: the memory the last one freed is backed
+    assert side_threads(2 * big) == 2
+    monkeypatch.setattr(memory, "threads", lambda: 1)
+    assert side_threads(4 * big) == 1  # one core: no second thread
 
 
 @pytest.mark.parametrize("with_topology", [True, False])
