@@ -1,14 +1,21 @@
 """hairvtk: hair and fur as twisted NURBS cylinders on VTK and pyvista.
 
-The maths (``hairvtk.nurbs``, strands, roots, parameters) is pure numpy;
-meshes (``hairvtk.mesh``, ``hairvtk.bases``) and pictures (``hairvtk.view``)
-load pyvista only when used.
+Layers, each importing only the ones above it:
+
+* :mod:`hairvtk.nurbs`: the NURBS evaluator (numpy);
+* :mod:`hairvtk.groom`: curves, parameters, bases, roots and ``grow`` (numpy);
+* :mod:`hairvtk.stats`: measures of a groom (numpy);
+* :mod:`hairvtk.mesh`: the one VTK edge, arrays to ``pyvista.PolyData``;
+* :mod:`hairvtk.io`: files;
+* :mod:`hairvtk.view`: pictures, the window.
+
+``import hairvtk`` loads neither VTK nor pyvista.
 """
 
-from .groom import Groom, MemoryLimitError, estimate_bytes, grow
-from .params import HairParams, ParamError
+from .groom import (Groom, HairParams, MemoryLimitError, ParamError, estimate_bytes, grow,
+                    load_preset)
 
-__version__ = "0.1.0"
+__version__ = "0.2.0"
 
 __all__ = ["Groom", "HairParams", "MemoryLimitError", "ParamError", "estimate_bytes", "grow",
-           "__version__"]
+           "load_preset", "__version__"]

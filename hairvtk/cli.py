@@ -30,7 +30,7 @@ import re
 import sys
 import typing
 
-from .params import BASES, RINGS, ROOTS, STYLES, TWISTS, HairParams, ParamError
+from .groom.params import BASES, RINGS, ROOTS, STYLES, TWISTS, HairParams, ParamError
 
 PROG = "hairvtk"
 DEFAULT_PRESET = "fig13"
@@ -189,7 +189,7 @@ def build_params(namespace) -> HairParams:
     if preset.strip().lower() == "none":
         start = HairParams()
     else:
-        from .presets import load_preset
+        from .groom.presets import load_preset
 
         try:
             start = load_preset(preset)
@@ -205,7 +205,7 @@ def build_params(namespace) -> HairParams:
 
 def check_memory(params: HairParams) -> int:
     """The memory guard, before any work, with the options to change in the message."""
-    from .groom import MemoryLimitError, check_memory as guard
+    from .groom.model import MemoryLimitError, check_memory as guard
 
     try:
         return guard(params)
@@ -353,7 +353,7 @@ def _add_lod(parser):
 
 
 def _grow(params, *, tessellate=True):
-    from .groom import grow
+    from .groom.model import grow
 
     return grow(params, tessellate=tessellate)
 
@@ -364,7 +364,7 @@ def run_render(args) -> int:
     size = window_size(args.window_size)
     check_memory(params)
     groom = _grow(params, tessellate=args.lod == "full")  # auto and lines sample their own
-    from .view import render
+    from .view.figure import render
 
     render(groom, output, window_size=size, color_by=args.color_by, wireframe=args.wireframe,
            show_base=not args.no_base, lod=args.lod)
@@ -380,7 +380,7 @@ def run_show(args) -> int:
         raise CommandError("show needs a display and DISPLAY is not set; render off-screen "
                            "with 'hairvtk render -o FILE.png'")
     check_memory(params)
-    from .view import show
+    from .view.figure import show
 
     status = show(params, screenshot=screenshot, window_size=size, lod=args.lod)
     return int(status or 0)
@@ -418,7 +418,7 @@ def run_stats(args) -> int:
 def run_figures(args) -> int:
     from pathlib import Path
 
-    from .figures import FIGURES, make_figures
+    from .view.paper import FIGURES, make_figures
 
     size = window_size(args.window_size)
     if args.only:

@@ -45,7 +45,7 @@ def load_script(name):
 MEMORY_CHILD = r"""
 import json, sys, tracemalloc
 from hairvtk import grow, estimate_bytes
-from hairvtk.presets import load_preset
+from hairvtk.groom.presets import load_preset
 clusters = int(sys.argv[1])
 params = load_preset("fig13", clusters=clusters)
 grow(load_preset("fig13", clusters=2, strands_per_cluster=5)).surface  # warm imports (pyvista too)
@@ -66,7 +66,7 @@ TIME_CHILD = r"""
 import gc, json, sys, time
 from threadpoolctl import threadpool_limits
 from hairvtk import grow
-from hairvtk.presets import load_preset
+from hairvtk.groom.presets import load_preset
 sizes, rounds = [int(a) for a in sys.argv[1].split(",")], int(sys.argv[2])
 times = {c: [] for c in sizes}
 with threadpool_limits(1):
@@ -125,7 +125,7 @@ def render_split(window_size=(1024, 768)):
     import pyvista as pv
 
     from hairvtk import grow
-    from hairvtk.presets import load_preset
+    from hairvtk.groom.presets import load_preset
     from hairvtk.view import render
 
     params = load_preset("fig13")

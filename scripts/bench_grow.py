@@ -20,7 +20,7 @@ import pyvista as pv
 from threadpoolctl import threadpool_limits
 
 from hairvtk import grow
-from hairvtk.presets import load_preset
+from hairvtk.groom.presets import load_preset
 
 
 def hand_written(ring_centers, radius, samples_along, samples_around):

@@ -4,10 +4,10 @@ import numpy as np
 import pytest
 import pyvista as pv
 
-from hairvtk import bases
+from hairvtk.mesh import bases
 from hairvtk.mesh import tessellate
-from hairvtk.params import ParamError
-from hairvtk.shapes import sphere_surface, torus_surface
+from hairvtk.groom.params import ParamError
+from hairvtk.groom.shapes import sphere_surface, torus_surface
 
 
 @pytest.mark.parametrize("radius", [0.5, 1.0, 150.0])

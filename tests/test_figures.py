@@ -9,10 +9,10 @@ import numpy as np
 import pytest
 from PIL import Image
 
-import hairvtk.figures as figures
+import hairvtk.view.paper as figures
 from hairvtk import HairParams
 from hairvtk.cli import main
-from hairvtk.figures import FIGURES, MANIFEST, inputs_hash, make_figures, read_manifest
+from hairvtk.view.paper import FIGURES, MANIFEST, inputs_hash, make_figures, read_manifest
 from hairvtk.io import read_png_metadata
 
 SIZE = (320, 240)

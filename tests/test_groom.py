@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from hairvtk import HairParams, grow
-from hairvtk.presets import load_preset, preset_names
-from hairvtk.strands import PAPER_EPSILON, ring_centers, tangent_frames
+from hairvtk.groom.presets import load_preset, preset_names
+from hairvtk.groom.strands import PAPER_EPSILON, ring_centers, tangent_frames
 
 SMALL = dict(clusters=4, strands_per_cluster=5, parts=4)
 
@@ -168,7 +168,7 @@ def test_frame_mode_on_sphere_side_twists_like_the_plane():
 def test_translate_rings_are_the_papers_circles_moved():
     g = grow(HairParams(rings="translate", **SMALL))
     # Every ring lies in a plane y = const (the x-z circle moved), radius 1.
-    from hairvtk.strands import control_nets
+    from hairvtk.groom.strands import control_nets
     nets = control_nets(g.ring_centers, 1.0, rings="translate", dtype=np.float64)
     ring_y = np.swapaxes(g.ring_centers, 0, 1)[..., 1]
     np.testing.assert_allclose(nets[..., 1], np.broadcast_to(ring_y[..., None], nets.shape[:3]))
@@ -177,7 +177,7 @@ def test_translate_rings_are_the_papers_circles_moved():
 
 
 def test_aligned_rings_are_perpendicular_to_the_centreline():
-    from hairvtk.strands import centerline_tangents, control_nets
+    from hairvtk.groom.strands import centerline_tangents, control_nets
     g = grow(HairParams(base="sphere", **SMALL))
     nets = control_nets(g.ring_centers, 1.0, dtype=np.float64)  # (k, n, 9, 3)
     tangents = np.swapaxes(centerline_tangents(g.ring_centers), 0, 1)
@@ -220,7 +220,7 @@ def test_density_map_black_means_no_hair(tmp_path):
 
 def test_mesh_base_grows_on_the_mesh():
     import pyvista as pv
-    from hairvtk import bases
+    from hairvtk.mesh import bases
     mesh = pv.Icosphere(radius=80.0, nsub=3)
     base = bases.from_mesh(mesh)
     import tempfile, os
@@ -297,7 +297,7 @@ def test_strand_surfaces_are_the_control_nets_nurbs_surfaces(changes):
     """The groom's factored evaluation (hairvtk.nurbs.sweep) against the full NURBS surface
     of each strand's control net, in float64."""
     from hairvtk.nurbs import NurbsSurface, circle, clamped_uniform_knots
-    from hairvtk.strands import control_nets
+    from hairvtk.groom.strands import control_nets
 
     g = grow(HairParams(**{**SMALL, **changes}))
     p = g.params

@@ -8,7 +8,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from hairvtk import HairParams, grow
-from hairvtk.io import (HAIR_HEADER, HairFormatError, export, read_hair, read_hair_arrays,
+from hairvtk.io.hair import HAIR_HEADER
+from hairvtk.io import (HairFormatError, export, read_hair, read_hair_arrays,
                         write_hair)
 
 HEADER = 128

@@ -5,9 +5,9 @@ import numpy as np
 import pytest
 
 from hairvtk import HairParams, grow
-from hairvtk.lod import (View, along_candidates, around_segments, as_view, auto_mesh,
+from hairvtk.mesh.lod import (View, along_candidates, around_segments, as_view, auto_mesh,
                          choose_samples, level_of_detail, line_width, near_to_far, plan_samples)
-from hairvtk.strands import StrandEvaluator, control_nets
+from hairvtk.groom.strands import StrandEvaluator, control_nets
 
 SIZE = (320, 240)
 

@@ -19,7 +19,7 @@ from hairvtk.nurbs import (
     find_spans,
 )
 from hairvtk.nurbs.surface import CHUNK
-from hairvtk.shapes import sphere_surface, torus_surface
+from hairvtk.groom.shapes import sphere_surface, torus_surface
 
 from test_nurbs_basis import knot_vectors, parameters
 

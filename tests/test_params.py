@@ -8,7 +8,7 @@ import pytest
 from hypothesis import given, settings, strategies as st
 
 from hairvtk import HairParams, MemoryLimitError, ParamError, estimate_bytes, grow
-from hairvtk.groom import bytes_per_strand
+from hairvtk.groom.memory import bytes_per_strand
 
 NAN, INF = float("nan"), float("inf")
 

@@ -10,7 +10,7 @@ from hypothesis import strategies as st
 
 from hairvtk import HairParams, grow
 from hairvtk import stats
-from hairvtk.strands import ring_centers
+from hairvtk.groom.strands import ring_centers
 
 DENSITY = Path(__file__).resolve().parent.parent / "data" / "density"
 #: Cheap strands: the statistics of roots and ring centres do not need a fine surface.

@@ -98,7 +98,7 @@ def cluster_areas(roots, directions, cluster_ids) -> np.ndarray:
     >>> cluster_areas(square, up, np.zeros(5, int))
     array([4.])
     """
-    from ..strands import tangent_frames
+    from ..groom.strands import tangent_frames
 
     roots = check_array(roots, "roots", shape=(None, 3))
     directions = check_array(directions, "directions", shape=(len(roots), 3))
@@ -293,14 +293,14 @@ def density_map(groom, *, resolution: int | None = None):
     >>> mesh.n_cells, int(mesh.cell_data["strand_count"].sum())
     (36, 180)
     """
-    from ..mesh import shape_mesh
+    from ..mesh.polydata import shape_mesh
 
     shape = groom.shape
     if resolution is not None:
         resolution = check_int(resolution, "resolution", minimum=3, maximum=4096)
         if shape.kind not in ("plane", "sphere", "torus"):
             raise ValueError(f"resolution applies to the plane, sphere and torus, not a {shape.kind} base")
-        from ..groom import make_shape
+        from ..groom.model import make_shape
 
         shape = make_shape(groom.params.replace(base_resolution=resolution))
     counts, areas = cell_counts(shape, groom.roots, groom.root_uv)

@@ -84,7 +84,7 @@ def summarize(groom, *, image=None) -> dict:
     >>> json.loads(json.dumps(summary)) == summary
     True
     """
-    from ..groom import Groom
+    from ..groom.model import Groom
 
     if not isinstance(groom, Groom):
         raise TypeError(f"groom must be a hairvtk.Groom, got {type(groom).__name__}")

@@ -58,7 +58,7 @@ def lateral_offsets(ring_centers, directions=None) -> np.ndarray:
     array([[ 1.,  2.],
            [-3.,  0.]])
     """
-    from ..strands import tangent_frames
+    from ..groom.strands import tangent_frames
 
     centers, directions = _centers_and_directions(ring_centers, directions)
     t1, t2 = tangent_frames(directions)

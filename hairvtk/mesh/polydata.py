@@ -75,7 +75,7 @@ def strands_mesh(groom, *, cells: str = "strips") -> pv.PolyData:
         their connectivity memory). ``"quads"``: the sampling grid's
         quadrilaterals, built here (what a wireframe of the grid shows).
     """
-    from ._checks import check_choice
+    from .._checks import check_choice
 
     check_choice(cells, "cells", ("strips", "quads"))
     n, m_u, m_v, _ = groom.points.shape
@@ -140,7 +140,7 @@ def tessellate(surface, resolution=(20, 20), *, cells: str = "quads") -> pv.Poly
     >>> mesh.n_points, mesh.n_cells
     (120, 99)
     """
-    from ._checks import check_choice, check_int
+    from .._checks import check_choice, check_int
 
     n_u = check_int(resolution[0], "resolution[0]", minimum=2)
     n_v = check_int(resolution[1], "resolution[1]", minimum=2)

@@ -13,7 +13,7 @@ from pathlib import Path
 from .params import HairParams, ParamError
 
 _DIRS = (
-    Path(__file__).resolve().parent.parent / "data" / "presets",  # a source checkout
+    Path(__file__).resolve().parents[2] / "data" / "presets",  # a source checkout
     Path(sys.prefix) / "share" / "hairvtk" / "presets",  # an installed wheel
 )
 

@@ -13,9 +13,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ._checks import check_float, check_int
-from .nurbs import NurbsSurface
-from .nurbs.curve import CIRCLE_KNOTS, CIRCLE_UNIT_POINTS, CIRCLE_WEIGHTS
+from .._checks import check_float, check_int
+from ..nurbs import NurbsSurface
+from ..nurbs.curve import CIRCLE_KNOTS, CIRCLE_UNIT_POINTS, CIRCLE_WEIGHTS
 
 #: Knots and weights of the rational half circle (two 90-degree arcs).
 HALF_KNOTS = np.array([0, 0, 0, 0.5, 0.5, 1, 1, 1], dtype=float)

@@ -22,7 +22,7 @@ from .params import HairParams, ParamError
 from .roots import place_roots
 from .strands import ring_frames, ring_offsets, strand_evaluator
 from .buffers import MeshBuffers, spans
-from .topology import strand_topology
+from ..mesh.topology import strand_topology
 
 #: Side threads for the mesh's memory, or ``None``: :func:`hairvtk.memory.side_threads`.
 SIDE_THREADS = None
@@ -42,7 +42,7 @@ def make_shape(params: HairParams):
     if params.base in ("plane", "sphere", "torus"):
         return _builtin_shape(params.base, params.base_size, params.base_resolution,
                               params.minor_radius)
-    from .bases import mesh_shape
+    from ..mesh.bases import mesh_shape
 
     return mesh_shape(params.base, size=params.base_size)
 
@@ -290,7 +290,7 @@ class Groom:
     @cached_property
     def surface(self):
         """Every strand in one ``pyvista.PolyData`` (see :func:`hairvtk.mesh.strands_mesh`)."""
-        from .mesh import strands_mesh
+        from ..mesh.polydata import strands_mesh
 
         points = self.points  # tessellate first, then build the mesh arrays
         with page_policy(points.shape[0] * bytes_per_strand(self.params)):
@@ -299,14 +299,14 @@ class Groom:
     @cached_property
     def centerlines(self):
         """One polyline per strand, point data ``strand_id``, ``cluster_id``, ``s``."""
-        from .mesh import centerlines_mesh
+        from ..mesh.polydata import centerlines_mesh
 
         return centerlines_mesh(self)
 
     @cached_property
     def base(self):
         """The base as ``pyvista.PolyData`` with normals, texture coordinates and area."""
-        from .mesh import shape_mesh
+        from ..mesh.polydata import shape_mesh
 
         return shape_mesh(self.shape)
 

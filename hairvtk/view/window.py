@@ -12,9 +12,9 @@ from pathlib import Path
 
 import numpy as np
 
-from ._checks import check_choice
-from .lod import LODS, as_view, check_window_size
-from .view import (_apply_camera, _build_scene, _metadata, _new_plotter, default_camera,
+from .._checks import check_choice
+from ..mesh.lod import LODS, as_view, check_window_size
+from .figure import (_apply_camera, _build_scene, _metadata, _new_plotter, default_camera,
                    has_display)
 
 #: The interactive window's sliders, in the paper's order: name, range, integer?
@@ -34,7 +34,7 @@ PANEL = 0.3
 
 def _preset_sizes() -> dict:
     """Base sizes per base (the paper's figures' presets), used when the base is switched."""
-    from .presets import load_preset
+    from ..groom.presets import load_preset
 
     sizes = {}
     for base, name in (("plane", "fig11"), ("sphere", "fig13"), ("torus", "fig15")):
@@ -88,8 +88,8 @@ class _Window:
 
     def regrow(self, params, *, reframe=False):
         """Grow ``params`` and show it; on a bad value keep the old hair and say why."""
-        from .groom import grow
-        from .params import ParamError
+        from ..groom.model import grow
+        from ..groom.params import ParamError
 
         pl = self.pl
         start = time.perf_counter()
@@ -196,7 +196,7 @@ class _Window:
 
     def save_screenshot(self, path=None) -> Path:
         """Save the window (widgets included) as PNG, atomically; returns the path."""
-        from .io import check_output_path, save_png
+        from ..io import check_output_path, save_png
 
         path = check_output_path(path if path is not None else self.screenshot_path,
                                  suffixes={".png"}, name="screenshot")
@@ -273,8 +273,8 @@ def interactive(params, *, window_size=(1280, 900), lod: str = "full", screensho
         With ``hair_params`` (current parameters), ``groom``, ``hair_checkboxes``
         (name -> widget), ``hair_window`` (state; ``hair_window.save_screenshot()``).
     """
-    from .io import check_output_path
-    from .params import HairParams
+    from ..io import check_output_path
+    from ..groom.params import HairParams
 
     if not isinstance(params, HairParams):
         raise TypeError(f"params must be a HairParams, got {type(params).__name__}")
@@ -358,7 +358,7 @@ def show(params, *, screenshot=None, window_size=(1280, 900), lod: str = "full")
     int
         0 when the window was closed (or the screenshot written).
     """
-    from .io import check_output_path
+    from ..io import check_output_path
 
     if screenshot is not None:
         screenshot = check_output_path(screenshot, suffixes={".png"}, name="screenshot")

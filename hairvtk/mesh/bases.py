@@ -13,9 +13,9 @@ from pathlib import Path
 import numpy as np
 import pyvista as pv
 
-from .mesh import shape_mesh
-from .params import ParamError
-from .shapes import (Shape, plane_shape, sphere_shape, sphere_surface, torus_shape,
+from .polydata import shape_mesh
+from ..groom.params import ParamError
+from ..groom.shapes import (Shape, plane_shape, sphere_shape, sphere_surface, torus_shape,
                      torus_surface)
 
 __all__ = ["plane", "sphere", "torus", "from_mesh", "mesh_shape", "sphere_surface", "torus_surface"]

@@ -24,7 +24,7 @@ from typing import Callable
 
 import numpy as np
 
-from .params import HairParams
+from ..groom.params import HairParams
 
 MANIFEST = "manifest.json"
 EGL = {"VTK_DEFAULT_OPENGL_WINDOW": "vtkEGLRenderWindow"}
@@ -98,7 +98,7 @@ def _metadata(figure: Figure) -> dict:
 
 
 def _save(figure: Figure, path: Path, image: np.ndarray) -> None:
-    from .io import save_png
+    from ..io import save_png
 
     save_png(path, image, metadata=_metadata(figure))
 
@@ -131,7 +131,7 @@ def draw_circle(figure: Figure, path: Path, window_size) -> None:
 
     from PIL import Image
 
-    from .nurbs import circle
+    from ..nurbs import circle
 
     curve = circle(1.0)
     points = curve.control_points[:, :2]
@@ -170,8 +170,8 @@ def draw_circle(figure: Figure, path: Path, window_size) -> None:
 
 def draw_strand(figure: Figure, path: Path, window_size) -> None:
     """Figure 2: one strand as (a) wireframe and (b) smooth, side by side."""
-    from .groom import grow
-    from .view import plotter
+    from ..groom.model import grow
+    from .figure import plotter
 
     groom = grow(figure.params)
     half = (max(16, window_size[0] // 2), window_size[1])
@@ -199,8 +199,8 @@ def _side_view(scene, groom) -> None:
 
 def draw_cluster(figure: Figure, path: Path, window_size) -> None:
     """Figures 3 and 4: one cluster of 50 strands, messy or combed."""
-    from .groom import grow
-    from .view import render
+    from ..groom.model import grow
+    from .figure import render
 
     groom = grow(figure.params)
     image = render(groom, window_size=window_size)
@@ -209,9 +209,9 @@ def draw_cluster(figure: Figure, path: Path, window_size) -> None:
 
 def draw_base(figure: Figure, path: Path, window_size) -> None:
     """Figures 5-7: the plane, the sphere and the torus with their tessellation."""
-    from . import view
-    from .groom import make_shape
-    from .mesh import shape_mesh
+    from . import figure as view
+    from ..groom.model import make_shape
+    from ..mesh.polydata import shape_mesh
 
     mesh = shape_mesh(make_shape(figure.params))
     scene = _plotter(window_size)
@@ -233,8 +233,8 @@ def draw_vertex_strand(figure: Figure, path: Path, window_size) -> None:
     """Figure 8: a strand rooted on a vertex of the tessellated sphere, its normal as an arrow."""
     import pyvista as pv
 
-    from .groom import grow
-    from .view import plotter
+    from ..groom.model import grow
+    from .figure import plotter
 
     groom = grow(figure.params)
     scene = plotter(groom, window_size=window_size, show_base=True)
@@ -268,8 +268,8 @@ def draw_vertex_strand(figure: Figure, path: Path, window_size) -> None:
 
 def draw_preset(figure: Figure, path: Path, window_size) -> None:
     """Figures 11-16: the paper's 5,000-strand results."""
-    from .groom import grow
-    from .view import render
+    from ..groom.model import grow
+    from .figure import render
 
     groom = grow(figure.params)
     image = render(groom, window_size=window_size)
@@ -278,7 +278,7 @@ def draw_preset(figure: Figure, path: Path, window_size) -> None:
 
 def draw_window(figure: Figure, path: Path, window_size) -> None:
     """Figure 17: the interactive window, saved once with its widgets."""
-    from .view import show
+    from .figure import show
 
     status = show(figure.params, screenshot=str(path), window_size=window_size)
     if status not in (0, None) or not path.is_file():
@@ -286,7 +286,7 @@ def draw_window(figure: Figure, path: Path, window_size) -> None:
 
 
 def _figures() -> dict:
-    from .presets import describe_preset, load_preset
+    from ..groom.presets import describe_preset, load_preset
 
     strand = HairParams(base="plane", clusters=1, strands_per_cluster=1, parts=6, length_range=30.0,
                         rest_angle_range=30.0, thickness=5.0, base_size=20.0, seed=2)
@@ -331,7 +331,7 @@ FIGURES = ("fig01", "fig02", "fig03", "fig04", "fig05", "fig06", "fig07", "fig08
 def code_hash() -> str:
     """Hash of the package's source that shapes the pictures (every module but the CLI)."""
     digest = hashlib.sha256()
-    root = Path(__file__).resolve().parent
+    root = Path(__file__).resolve().parents[1]
     for path in sorted(root.rglob("*.py")):
         if path.name == "cli.py":
             continue
@@ -365,7 +365,7 @@ def read_manifest(outdir) -> dict:
 
 
 def _write_manifest(outdir: Path, manifest: dict) -> None:
-    from .io import write_text_atomic
+    from ..io import write_text_atomic
 
     write_text_atomic(outdir / MANIFEST, json.dumps(manifest, indent=2, sort_keys=False) + "\n")
 
@@ -399,8 +399,8 @@ def make_figures(outdir, *, force: bool = False, only=None, window_size=(1024, 7
         ``seconds``, ``inputs_hash`` and ``status`` (``"written"``,
         ``"up to date"`` or ``"skipped"`` with a ``reason``).
     """
-    from . import __version__
-    from ._checks import check_int
+    from .. import __version__
+    from .._checks import check_int
 
     outdir = Path(outdir)
     if not isinstance(window_size, (tuple, list)) or len(window_size) != 2:

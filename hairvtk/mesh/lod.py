@@ -41,7 +41,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ._checks import check_choice, check_float, check_int
+from .._checks import check_choice, check_float, check_int
 
 LODS = ("full", "auto", "lines")
 #: Strands narrower than this (pixels) are drawn by ``auto`` as flat facing ribbons.
@@ -150,7 +150,7 @@ def as_view(camera) -> View:
 
 
 def _checked_view(position, focal_point, up, view_angle, parallel_scale) -> View:
-    from ._checks import check_array
+    from .._checks import check_array
 
     position = check_array(position, "camera position", shape=(3,))
     focal_point = check_array(focal_point, "camera focal_point", shape=(3,))
@@ -342,7 +342,7 @@ def _frames(groom, strands):
     A ring of the control net is ``c + X_j a + Y_j b`` over the 9 circle points
     ``(X_j, Y_j)``: ``a`` and ``b`` are :func:`hairvtk.strands.ring_frames`' ``f`` and ``s``.
     """
-    from .strands import ring_frames
+    from ..groom.strands import ring_frames
 
     params = groom.params
     centers = groom.ring_centers[strands]
@@ -368,7 +368,7 @@ def _cross(x, y):
 
 def _bases(params, kept):
     """Basis functions and their derivatives at the kept ``u``: float32 ``(2 len(kept), parts + 1)``."""
-    from .nurbs import basis_matrix, clamped_uniform_knots
+    from ..nurbs import basis_matrix, clamped_uniform_knots
 
     degree = min(2, params.parts)
     knots = clamped_uniform_knots(params.parts + 1, degree)
@@ -439,7 +439,7 @@ def _band_cells(n_along: int, n_segments: int, cells: str) -> np.ndarray:
     ``(n_segments, 2 n_along)`` triangle strips, one per band along the strand;
     ``"quads"``: ``(n_segments (n_along - 1), 4)``.
     """
-    from .mesh import grid_cells
+    from .polydata import grid_cells
 
     if cells == "quads":
         return np.ascontiguousarray(grid_cells(1, n_segments + 1, n_along)[:, ::-1])
@@ -493,7 +493,7 @@ def auto_mesh(groom, window_size, camera, *, plan: Plan | None = None, cells: st
     """
     import pyvista as pv
 
-    from .mesh import polydata
+    from .polydata import polydata
 
     check_choice(cells, "cells", ("strips", "quads"))
     view = as_view(camera)
@@ -604,7 +604,7 @@ def level_of_detail(groom, lod: str, window_size, camera, *, cells: str = "strip
     window_size = check_window_size(window_size)
     if lod == "full":
         if cells == "quads":
-            from .mesh import strands_mesh
+            from .polydata import strands_mesh
 
             return strands_mesh(groom, cells="quads")
         return groom.surface

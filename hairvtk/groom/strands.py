@@ -20,9 +20,9 @@ import functools
 import numpy as np
 
 from .memory import STRAND_BLOCK
-from .nurbs import GridEvaluator, circle, clamped_uniform_knots
-from .nurbs.sweep import SweepEvaluator
-from .nurbs.curve import CIRCLE_KNOTS, CIRCLE_UNIT_POINTS, CIRCLE_WEIGHTS
+from ..nurbs import GridEvaluator, circle, clamped_uniform_knots
+from ..nurbs.sweep import SweepEvaluator
+from ..nurbs.curve import CIRCLE_KNOTS, CIRCLE_UNIT_POINTS, CIRCLE_WEIGHTS
 
 #: Components of the base normal smaller than this twist instead of growing (Figure 9).
 PAPER_EPSILON = 1e-4

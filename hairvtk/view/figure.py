@@ -24,8 +24,8 @@ import os
 import numpy as np
 import pyvista as pv
 
-from ._checks import check_choice
-from .lod import LODS, View, as_view, check_window_size, level_of_detail
+from .._checks import check_choice
+from ..mesh.lod import LODS, View, as_view, check_window_size, level_of_detail
 
 #: Warm brown hair.
 HAIR_COLOR = "#7b4a2a"
@@ -201,7 +201,7 @@ def _apply_camera(pl, view: View):
 
 
 def _check_groom(groom):
-    from .groom import Groom
+    from ..groom.model import Groom
 
     if not isinstance(groom, Groom):
         raise TypeError(f"groom must be a hairvtk.Groom (from hairvtk.grow), got {type(groom).__name__}")
@@ -366,7 +366,7 @@ def render(groom, filename=None, *, window_size=(1024, 768), color_by=None, wire
     >>> image.shape, image.dtype
     ((120, 160, 3), dtype('uint8'))
     """
-    from .io import check_output_path, save_png
+    from ..io import check_output_path, save_png
 
     _check_groom(groom)
     if filename is not None:
@@ -387,7 +387,7 @@ def render(groom, filename=None, *, window_size=(1024, 768), color_by=None, wire
 
 
 def _metadata(params, window_size, **options) -> dict:
-    from . import __version__
+    from .. import __version__
 
     data = {"hairvtk:params": params.to_json(), "hairvtk:window_size": f"{window_size[0]}x{window_size[1]}",
             "Software": f"hairvtk {__version__}"}
@@ -397,10 +397,3 @@ def _metadata(params, window_size, **options) -> dict:
 
 
 # ------------------------------------------------------------------ the interactive window
-
-
-# The interactive window lives in hairvtk/window.py; its entry points stay here.
-from .window import interactive, show  # noqa: E402,F401  (re-exported)
-
-__all__ = ["render", "plotter", "interactive", "show", "default_camera", "frame_view",
-           "has_display", "HairPlotter"]

@@ -15,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 
 from .memory import SPAN, bytes_per_strand, page_policy, prefault
-from .topology import StrandTopology
+from ..mesh.topology import StrandTopology
 
 
 def spans(n: int) -> list[tuple[int, int]]:

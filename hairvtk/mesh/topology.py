@@ -8,8 +8,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .memory import prefault
-from .shapes import grid_faces
+from ..groom.memory import prefault
+from ..groom.shapes import grid_faces
 
 
 def strip_pattern(n_rows: int, n_cols: int, *, dtype=np.int32) -> np.ndarray:

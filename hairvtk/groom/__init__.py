@@ -1,0 +1,13 @@
+"""The groom as numpy arrays: curves, parameters, bases as NURBS data, roots, growth.
+
+Nothing here imports VTK or pyvista; :mod:`hairvtk.mesh` turns a groom into
+``pyvista.PolyData``.
+"""
+
+from .memory import MemoryLimitError, estimate_bytes
+from .model import Groom, grow
+from .params import HairParams, ParamError
+from .presets import load_preset
+
+__all__ = ["Groom", "HairParams", "MemoryLimitError", "ParamError", "estimate_bytes", "grow",
+           "load_preset"]

@@ -1,0 +1,10 @@
+"""Files: atomic writes, PNG with metadata, mesh export, hair formats."""
+
+from .atomic import (OutputError, atomic_path, check_output_path, read_png_metadata, save_png,
+                     write_bytes_atomic, write_text_atomic)
+from .hair import HairFormatError, read_hair, read_hair_arrays, write_hair
+from .meshes import EXPORT_SUFFIXES, export, write_mesh
+
+__all__ = ["EXPORT_SUFFIXES", "HairFormatError", "OutputError", "atomic_path", "check_output_path",
+           "export", "read_hair", "read_hair_arrays", "read_png_metadata", "save_png",
+           "write_bytes_atomic", "write_hair", "write_mesh", "write_text_atomic"]

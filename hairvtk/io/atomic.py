@@ -1,0 +1,277 @@
+"""Atomic writes and PNG with metadata.
+
+Every write goes to a temporary file in the destination folder and is then
+renamed over the target (``os.replace``), so a failed or killed write leaves
+the old file or nothing, never a truncated one.
+
+Where the writer can write to any file name (our own bytes, PNG, and the
+VTK writers for ``.vtp``, ``.vtk``, ``.stl``, ``.obj``, ``.gltf``), the
+temporary file is created *unnamed* (Linux ``O_TMPFILE``) and only given a
+name once it is complete, so even ``kill -9`` in the middle of a write leaves
+no temporary file behind. Elsewhere a hidden named temporary file
+``.NAME.hairvtk-PID-XXXX.tmp.SUFFIX`` is used; one left behind by a killed process is
+removed by the next atomic write into the same folder.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import ctypes
+import io as _pyio
+import os
+import re
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from ..groom.params import ParamError
+
+
+class OutputError(ParamError):
+    """An output path cannot be written; the message names the path."""
+
+
+def check_output_path(path, *, suffixes=None, name: str = "output") -> Path:
+    """Validate an output path before any work: known suffix, existing writable folder."""
+    if not isinstance(path, (str, os.PathLike)) or not str(path):
+        raise OutputError(f"{name} must be a file path, got {path!r}")
+    path = Path(path)
+    if suffixes is not None and path.suffix.lower() not in suffixes:
+        raise OutputError(
+            f"{name} must end in one of {', '.join(sorted(suffixes))}, got {str(path)!r}"
+        )
+    folder = path.parent if str(path.parent) else Path(".")
+    if not folder.is_dir():
+        raise OutputError(f"{name} folder does not exist: {str(folder)!r}")
+    if not os.access(folder, os.W_OK):
+        raise OutputError(f"{name} folder is not writable: {str(folder)!r}")
+    if path.is_dir():
+        raise OutputError(f"{name} is a folder, not a file: {str(path)!r}")
+    return path
+
+
+# ---------------------------------------------------------------- atomic writes
+
+_TEMP_NAME = re.compile(r"^\..+\.hairvtk-(?P<pid>\d+)-[^.]+\.tmp")
+
+
+def _folder(path: Path) -> Path:
+    return path.parent if str(path.parent) else Path(".")
+
+
+def _pid_alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except (PermissionError, OverflowError):
+        return True
+    return True
+
+
+def remove_stale_temporaries(folder) -> list[Path]:
+    """Remove hidden temporary files left in ``folder`` by killed hairvtk processes.
+
+    Only files named like our temporaries (``.NAME.hairvtk-PID-XXXX.tmp...``) whose
+    process no longer exists are removed. Returns the removed paths.
+    """
+    removed = []
+    try:
+        entries = list(os.scandir(folder))
+    except OSError:
+        return removed
+    for entry in entries:
+        match = _TEMP_NAME.match(entry.name)
+        if match is None or not entry.is_file(follow_symlinks=False):
+            continue
+        pid = int(match["pid"])
+        if pid != os.getpid() and not _pid_alive(pid):
+            with contextlib.suppress(OSError):
+                os.unlink(entry.path)
+                removed.append(Path(entry.path))
+    return removed
+
+
+def _named_temp(path: Path, suffix: str = "") -> Path:
+    fd, tmp_name = tempfile.mkstemp(prefix=f".{path.name}.hairvtk-{os.getpid()}-",
+                                    suffix=".tmp" + suffix, dir=_folder(path))
+    os.close(fd)
+    os.chmod(tmp_name, 0o666 & ~_umask())  # mkstemp makes 0600; give the file ordinary permissions
+    return Path(tmp_name)
+
+
+def _fsync_dir(folder: Path) -> None:
+    with contextlib.suppress(OSError):
+        fd = os.open(folder, os.O_RDONLY)
+        try:
+            os.fsync(fd)
+        finally:
+            os.close(fd)
+
+
+@contextlib.contextmanager
+def atomic_path(path):
+    """Yield a temporary path beside ``path``; on success rename it over ``path``.
+
+    The temporary path keeps ``path``'s suffix (writers that choose the format
+    from the suffix work). On any error (or interruption) the temporary file
+    is removed and ``path`` is left as it was.
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> target = pathlib.Path(tempfile.mkdtemp()) / "a.txt"
+    >>> with atomic_path(target) as tmp:
+    ...     _ = tmp.write_text("hello")
+    >>> target.read_text()
+    'hello'
+    """
+    path = Path(path)
+    remove_stale_temporaries(_folder(path))
+    tmp = _named_temp(path, path.suffix)
+    try:
+        yield tmp
+        with open(tmp, "rb+") as handle:
+            os.fsync(handle.fileno())
+        os.replace(tmp, path)
+        _fsync_dir(_folder(path))
+    except BaseException:
+        with contextlib.suppress(OSError):
+            tmp.unlink()
+        raise
+
+
+_AT_FDCWD = -100
+_AT_SYMLINK_FOLLOW = 0x400
+
+
+def _linkat():
+    """libc ``linkat`` (Python's ``os.link`` does not follow ``/proc/self/fd`` links)."""
+    try:
+        libc = ctypes.CDLL(None, use_errno=True)
+        function = libc.linkat
+    except (OSError, AttributeError):
+        return None
+    function.argtypes = [ctypes.c_int, ctypes.c_char_p, ctypes.c_int, ctypes.c_char_p, ctypes.c_int]
+    function.restype = ctypes.c_int
+    return function
+
+
+def _open_unnamed(folder: Path):
+    """An ``O_TMPFILE`` descriptor in ``folder``, or ``None`` where unsupported."""
+    flag = getattr(os, "O_TMPFILE", None)
+    if flag is None or _linkat() is None or not Path("/proc/self/fd").is_dir():
+        return None
+    try:
+        return os.open(folder, flag | os.O_RDWR, 0o666 & ~_umask())
+    except OSError:
+        return None
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
+def _publish(fd: int, path: Path) -> None:
+    """Give the complete unnamed file ``fd`` a temporary name, then rename it over ``path``."""
+    os.fsync(fd)
+    linkat = _linkat()
+    for _ in range(100):
+        tmp = _folder(path) / f".{path.name}.hairvtk-{os.getpid()}-{os.urandom(4).hex()}.tmp"
+        source = f"/proc/self/fd/{fd}".encode()
+        if linkat(_AT_FDCWD, source, _AT_FDCWD, os.fsencode(tmp), _AT_SYMLINK_FOLLOW) == 0:
+            break
+        error = ctypes.get_errno()
+        if error != 17:  # EEXIST: try another name
+            raise OSError(error, os.strerror(error), str(tmp))
+    else:
+        raise OSError(17, "no free temporary name", str(path))
+    try:
+        os.replace(tmp, path)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            tmp.unlink()
+        raise
+    _fsync_dir(_folder(path))
+
+
+@contextlib.contextmanager
+def _atomic_target(path):
+    """Yield a file name to write ``path``'s new content to, for writers that ignore suffixes.
+
+    On Linux the name is ``/proc/self/fd/N`` of an unnamed temporary file in
+    the destination folder: nothing is visible in the folder until the file is
+    complete. Elsewhere it is :func:`atomic_path`'s named temporary.
+    """
+    path = Path(path)
+    remove_stale_temporaries(_folder(path))
+    fd = _open_unnamed(_folder(path))
+    if fd is None:
+        with atomic_path(path) as tmp:
+            yield str(tmp)
+        return
+    try:
+        yield f"/proc/self/fd/{fd}"
+        _publish(fd, path)
+    finally:
+        os.close(fd)
+
+
+def write_bytes_atomic(path, data: bytes) -> Path:
+    """Write ``data`` to ``path`` atomically."""
+    path = Path(path)
+    remove_stale_temporaries(_folder(path))
+    fd = _open_unnamed(_folder(path))
+    if fd is None:
+        with atomic_path(path) as tmp:
+            tmp.write_bytes(data)
+        return path
+    try:
+        view = memoryview(data)
+        while view:
+            written = os.write(fd, view[: 1 << 26])
+            view = view[written:]
+        _publish(fd, path)
+    finally:
+        os.close(fd)
+    return path
+
+
+def write_text_atomic(path, text: str) -> Path:
+    """Write ``text`` (UTF-8) to ``path`` atomically."""
+    return write_bytes_atomic(path, text.encode("utf-8"))
+
+
+def save_png(path, image, *, metadata: dict | None = None) -> Path:
+    """Write an RGB(A) ``uint8`` image as PNG atomically, with text ``metadata`` chunks.
+
+    Parameters
+    ----------
+    path : str or Path
+        Destination ``.png`` file.
+    image : (h, w, 3) or (h, w, 4) uint8 ndarray
+    metadata : dict, optional
+        Text chunks (for instance ``{"hairvtk:params": params.to_json()}``).
+    """
+    from PIL import Image, PngImagePlugin
+
+    image = np.asarray(image)
+    if image.ndim != 3 or image.shape[-1] not in (3, 4) or image.dtype != np.uint8:
+        raise ValueError(f"image must be (h, w, 3|4) uint8, got {image.shape} {image.dtype}")
+    info = PngImagePlugin.PngInfo()
+    for key, value in (metadata or {}).items():
+        info.add_text(str(key), str(value))
+    buffer = _pyio.BytesIO()
+    Image.fromarray(image).save(buffer, format="PNG", pnginfo=info)
+    return write_bytes_atomic(path, buffer.getvalue())
+
+
+def read_png_metadata(path) -> dict:
+    """Text chunks of a PNG file."""
+    from PIL import Image
+
+    with Image.open(path) as image:
+        return dict(getattr(image, "text", {}))
