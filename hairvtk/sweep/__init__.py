@@ -1,0 +1,15 @@
+"""Parameter studies of grooms on Dask: ``run(spec, outdir)`` and ``hairvtk sweep``.
+
+A sweep grows one groom per row (the grid's combinations x random samples x
+seeds), measures it with :func:`hairvtk.stats.summarize`, optionally renders
+a thumbnail, and writes ``results.parquet``, ``results.csv``, ``spec.json``,
+``contact_sheet.png`` and ``plots/`` (see :func:`run`). The tasks run on a
+``distributed.LocalCluster`` by default, or on any Dask cluster through its
+client. Needs ``pip install hairvtk[sweep]`` (dask[distributed], pandas, pyarrow).
+"""
+
+from .engine import MissingExtraError, SweepError, connect, local_client, run
+from .spec import Spec, SpecError, Task, load_spec, validate_spec
+
+__all__ = ["MissingExtraError", "Spec", "SpecError", "SweepError", "Task", "connect",
+           "load_spec", "local_client", "run", "validate_spec"]

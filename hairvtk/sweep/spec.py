@@ -1,0 +1,456 @@
+"""The sweep specification: JSON in, validated, out as a list of tasks.
+
+A spec is a JSON object::
+
+    {
+      "params": "fig13",                        # a preset, or {"preset": ..., field: value, ...}
+      "grid": {"rest_angle_range": [0, 20, 40], "parts": [5, 10]},
+      "random": {"n": 8, "ranges": {"length_range": [10, 60]}, "seed": 0},
+      "seeds": 10,                              # or a list: [0, 1, 2]
+      "render": {"window_size": [320, 240], "lod": "auto", "camera": "front"},
+      "files": ["groom.hair"]
+    }
+
+Every key is optional, but a spec must ask for something (``params``,
+``grid``, ``random`` or ``files``). The grid's combinations are crossed with
+the random samples and the seeds; every combination of the grid is checked
+here (a bad value is an error before any work), while random samples are
+checked in their task, so one bad draw fails only its own row.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import inspect
+import itertools
+import json
+import math
+import numbers
+import typing
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from ..groom.params import HairParams, ParamError
+
+#: Top-level keys a spec may have.
+SPEC_KEYS = ("description", "params", "grid", "random", "seeds", "render", "files")
+#: Fields that cannot be swept by ``grid`` or ``random`` (``seeds`` sets the seed; the memory
+#: limit is not a parameter of the groom).
+UNSWEPT = ("seed", "max_memory")
+#: Thumbnail options used unless the spec's ``render`` says otherwise.
+RENDER_DEFAULTS = {"window_size": (320, 240), "lod": "auto"}
+#: Most rows one spec may ask for.
+MAX_ROWS = 1_000_000
+#: ``hairvtk.view.render`` arguments that are not options.
+_RENDER_POSITIONAL = ("groom", "filename")
+
+
+class SpecError(ParamError):
+    """A bad sweep spec; the message names the key and the value."""
+
+
+@dataclass(frozen=True)
+class Task:
+    """One row of a sweep: a groom to grow (or a file to load), measured and maybe pictured.
+
+    Parameters
+    ----------
+    key : str
+        Hash of the groom's parameters and seed (or of the file's path and bytes).
+    kind : {"groom", "file"}
+    params : dict
+        Every :class:`~hairvtk.HairParams` field (``kind="groom"``); random draws
+        are not validated until the task runs.
+    swept : dict
+        The swept fields' values in this row.
+    seed : int or None
+    file : str or None
+    index : int
+        Position in the sweep's order (grid order, then random samples, then seeds).
+    """
+
+    key: str
+    kind: str
+    params: dict
+    swept: dict
+    seed: int | None
+    file: str | None
+    index: int
+
+
+@dataclass(frozen=True)
+class Spec:
+    """A validated sweep spec (see :func:`validate_spec`).
+
+    ``base`` is the starting :class:`~hairvtk.HairParams` (or None for a spec
+    of files only), ``grid`` maps fields to value lists, ``random`` is
+    ``(n, ranges, seed)`` or None, ``render`` the thumbnail options (or None
+    if the spec has no ``render``), ``data`` the spec as plain JSON.
+    """
+
+    base: HairParams | None
+    grid: dict
+    random: tuple | None
+    seeds: tuple
+    render: dict | None
+    files: tuple
+    data: dict = field(repr=False)
+
+    @property
+    def swept_fields(self) -> list[str]:
+        """The grid's fields, then the random ranges' fields."""
+        names = list(self.grid)
+        if self.random is not None:
+            names += [name for name in self.random[1] if name not in names]
+        return names
+
+    def tasks(self) -> list[Task]:
+        """Every row, in the grid's order (the last field fastest), then samples, then seeds."""
+        tasks = []
+        if self.base is not None:
+            base = self.base.to_dict()
+            for combination in self._combinations():
+                for seed in self.seeds:
+                    params = {**base, **combination, "seed": seed}
+                    tasks.append(Task(key=groom_key(params), kind="groom", params=params,
+                                      swept=dict(combination), seed=seed, file=None,
+                                      index=len(tasks)))
+        for path in self.files:
+            tasks.append(Task(key=file_key(path), kind="file", params={}, swept={}, seed=None,
+                              file=str(path), index=len(tasks)))
+        return tasks
+
+    def _combinations(self):
+        names = list(self.grid)
+        base = self.base
+        grid = [dict(zip(names, values)) for values in itertools.product(*self.grid.values())]
+        # validated values (20 -> 20.0), so equal parameters hash alike
+        grid = [{name: getattr(base.replace(**c), name) for name in c} for c in grid]
+        if self.random is None:
+            return grid
+        n, ranges, seed = self.random
+        rng = np.random.default_rng(seed)
+        samples = []
+        for _ in range(n):
+            sample = {}
+            for name, (low, high, kind) in ranges.items():
+                if kind == "int":
+                    sample[name] = int(rng.integers(low, high, endpoint=True))
+                else:
+                    sample[name] = float(rng.uniform(low, high))
+            samples.append(sample)
+        return [{**c, **s} for c in grid for s in samples]
+
+
+def groom_key(params: dict) -> str:
+    """Hash of a groom's parameters and seed (the memory limit left out: it changes no geometry).
+
+    Examples
+    --------
+    >>> a = groom_key({"parts": 5, "seed": 0, "max_memory": None})
+    >>> a == groom_key({"seed": 0, "parts": 5, "max_memory": 2e9}), len(a)
+    (True, 16)
+    """
+    data = {k: v for k, v in params.items() if k != "max_memory"}
+    text = json.dumps(data, sort_keys=True, default=str)
+    return hashlib.sha256(("groom:" + text).encode()).hexdigest()[:16]
+
+
+def file_key(path) -> str:
+    """Hash of a hair file's path and bytes."""
+    digest = hashlib.sha256(b"file:" + str(Path(path).resolve()).encode())
+    with open(path, "rb") as handle:
+        for block in iter(lambda: handle.read(1 << 20), b""):
+            digest.update(block)
+    return digest.hexdigest()[:16]
+
+
+# ---------------------------------------------------------------- validation
+
+
+def load_spec(spec, *, name: str | None = None) -> Spec:
+    """A :class:`Spec` from a path to a JSON file, a dictionary, or a :class:`Spec`.
+
+    Relative paths in the spec (``files``, a preset file, a base mesh, a
+    density map) are read relative to the spec file's folder.
+    """
+    if isinstance(spec, Spec):
+        return spec
+    if isinstance(spec, dict):
+        return validate_spec(spec, name=name or "spec")
+    if not isinstance(spec, (str, Path)):
+        raise SpecError(f"spec must be a JSON file path or a dict, got {type(spec).__name__}")
+    path = Path(spec)
+    where = f"spec {str(path)!r}"
+    try:
+        text = path.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as error:
+        reason = getattr(error, "strerror", None) or type(error).__name__
+        raise SpecError(f"{where} cannot be read ({reason})") from None
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError as error:
+        raise SpecError(f"{where} is not valid JSON: {error.msg} at line {error.lineno} "
+                        f"column {error.colno}") from None
+    return validate_spec(data, name=where, folder=path.parent)
+
+
+def validate_spec(data, *, name: str = "spec", folder=None) -> Spec:
+    """Check a spec dictionary and return it as a :class:`Spec`.
+
+    Parameters
+    ----------
+    data : dict
+        The spec (see :mod:`hairvtk.sweep.spec`).
+    name : str, default: "spec"
+        How error messages name the spec.
+    folder : str or Path, optional
+        Folder that relative paths are read from (default: the current folder).
+
+    Raises
+    ------
+    SpecError
+        One line naming the key and the value.
+
+    Examples
+    --------
+    >>> spec = validate_spec({"params": {"clusters": 2, "strands_per_cluster": 3},
+    ...                       "grid": {"parts": [2, 4]}, "seeds": 3})
+    >>> len(spec.tasks()), spec.swept_fields, spec.seeds
+    (6, ['parts'], (0, 1, 2))
+    >>> validate_spec({"grid": {"parts": [0]}})
+    Traceback (most recent call last):
+    ...
+    hairvtk.sweep.spec.SpecError: spec: grid: parts=0: parts must be an integer >= 1, got 0
+    """
+    def fail(message):
+        raise SpecError(f"{name}: {message}")
+
+    if not isinstance(data, dict):
+        fail(f"must be a JSON object, got {type(data).__name__}")
+    unknown = [key for key in data if key not in SPEC_KEYS]
+    if unknown:
+        fail(f"unknown key {unknown[0]!r} (known: {', '.join(SPEC_KEYS)})")
+    folder = Path(folder) if folder is not None else None
+    if not any(key in data for key in ("params", "grid", "random", "files")):
+        fail("asks for nothing: give 'params', 'grid', 'random' or 'files'")
+
+    grooms = any(key in data for key in ("params", "grid", "random"))
+    base = _base(data.get("params", {}), folder, fail) if grooms else None
+    grid = _grid(data.get("grid", {}), base, fail) if grooms else {}
+    random = _random(data["random"], grid, fail) if "random" in data else None
+    seeds = _seeds(data.get("seeds"), base, fail)
+    render = _render(data["render"], fail) if "render" in data else None
+    files = _files(data.get("files", []), folder, fail)
+    n_rows = (math.prod(len(v) for v in grid.values()) * (random[0] if random else 1)
+              * len(seeds)) if grooms else 0
+    if n_rows + len(files) > MAX_ROWS:
+        fail(f"asks for {n_rows + len(files)} rows, over the limit of {MAX_ROWS}")
+    if "description" in data and not isinstance(data["description"], str):
+        fail(f"description must be a string, got {data['description']!r}")
+    return Spec(base=base, grid=grid, random=random, seeds=seeds, render=render, files=files,
+                data=json.loads(json.dumps(data)))
+
+
+def _resolve(path, folder):
+    path = Path(path)
+    return path if folder is None or path.is_absolute() else folder / path
+
+
+def _base(value, folder, fail) -> HairParams:
+    from ..groom.presets import load_preset, preset_names
+
+    if isinstance(value, str):
+        value = {"preset": value}
+    if not isinstance(value, dict):
+        fail(f"params must be a preset name or an object of HairParams fields, got {value!r}")
+    fields = dict(value)
+    preset = fields.pop("preset", None)
+    from ..groom.params import BASES
+
+    if isinstance(fields.get("base"), str) and fields["base"] not in BASES:
+        fields["base"] = str(_resolve(fields["base"], folder))  # a mesh file next to the spec
+    if isinstance(fields.get("density_map"), str):
+        fields["density_map"] = str(_resolve(fields["density_map"], folder))
+    known = [f.name for f in dataclasses.fields(HairParams)]
+    unknown = [key for key in fields if key not in known]
+    if unknown:
+        fail(f"params: unknown field {unknown[0]!r} (known: preset, {', '.join(known)})")
+    try:
+        if preset is None:
+            return HairParams(**fields)
+        if not isinstance(preset, str):
+            fail(f"params: preset must be a preset name or a JSON file, got {preset!r}")
+        if preset not in preset_names():
+            candidate = _resolve(preset, folder)
+            if candidate.suffix == ".json" or candidate.is_file():
+                preset = str(candidate)
+        return load_preset(preset, **fields)
+    except ParamError as error:
+        fail(f"params: {error}")
+
+
+def _field_kind(name) -> str:
+    hint = typing.get_type_hints(HairParams)[name]
+    args = set(typing.get_args(hint)) - {type(None)}
+    hint = args.pop() if len(args) == 1 else hint
+    return {int: "int", float: "float"}.get(hint, "str")
+
+
+def _check_field(name, where, fail):
+    known = [f.name for f in dataclasses.fields(HairParams)]
+    if name in UNSWEPT:
+        fail(f"{where}: {name!r} cannot be swept"
+             + (" (use 'seeds')" if name == "seed" else ""))
+    if name not in known:
+        fail(f"{where}: unknown field {name!r} (known: "
+             f"{', '.join(k for k in known if k not in UNSWEPT)})")
+
+
+def _grid(value, base, fail) -> dict:
+    if not isinstance(value, dict):
+        fail(f"grid must be an object of field -> list of values, got {value!r}")
+    grid = {}
+    for name, values in value.items():
+        _check_field(name, "grid", fail)
+        if not isinstance(values, list) or not values:
+            fail(f"grid: {name} must be a non-empty list of values, got {values!r}")
+        for item in values:
+            try:
+                base.replace(**{name: item})
+            except ParamError as error:
+                fail(f"grid: {name}={item!r}: {error}")
+        normalized = [getattr(base.replace(**{name: item}), name) for item in values]
+        if len(set(map(repr, normalized))) != len(normalized):
+            fail(f"grid: {name} repeats a value, got {values!r}")
+        grid[name] = list(values)
+    for values in itertools.product(*grid.values()):
+        combination = dict(zip(grid, values))
+        try:
+            base.replace(**combination)
+        except ParamError as error:
+            text = ", ".join(f"{k}={v!r}" for k, v in combination.items())
+            fail(f"grid: {text}: {error}")
+    return grid
+
+
+def _random(value, grid, fail) -> tuple:
+    if not isinstance(value, dict):
+        fail(f"random must be an object {{\"n\": N, \"ranges\": {{field: [lo, hi]}}}}, "
+             f"got {value!r}")
+    unknown = [key for key in value if key not in ("n", "ranges", "seed")]
+    if unknown:
+        fail(f"random: unknown key {unknown[0]!r} (known: n, ranges, seed)")
+    n = value.get("n")
+    if isinstance(n, bool) or not isinstance(n, numbers.Integral) or n < 1:
+        fail(f"random: n must be an integer >= 1, got {n!r}")
+    seed = value.get("seed", 0)
+    if isinstance(seed, bool) or not isinstance(seed, numbers.Integral) or seed < 0:
+        fail(f"random: seed must be an integer >= 0, got {seed!r}")
+    ranges = value.get("ranges")
+    if not isinstance(ranges, dict) or not ranges:
+        fail(f"random: ranges must be a non-empty object of field -> [lo, hi], got {ranges!r}")
+    checked = {}
+    for name, bounds in ranges.items():
+        _check_field(name, "random.ranges", fail)
+        if name in grid:
+            fail(f"random.ranges: {name!r} is also in grid")
+        kind = _field_kind(name)
+        if kind == "str":
+            fail(f"random.ranges: {name} is not numeric and cannot be drawn from a range")
+        if (not isinstance(bounds, list) or len(bounds) != 2
+                or not all(isinstance(b, numbers.Real) and not isinstance(b, bool)
+                           and math.isfinite(b) for b in bounds) or bounds[0] > bounds[1]):
+            fail(f"random.ranges: {name} must be [lo, hi] with finite lo <= hi, got {bounds!r}")
+        if kind == "int" and not all(float(b).is_integer() for b in bounds):
+            fail(f"random.ranges: {name} is an integer field, its bounds must be integers, "
+                 f"got {bounds!r}")
+        low, high = (int(b) for b in bounds) if kind == "int" else (float(b) for b in bounds)
+        checked[name] = (low, high, kind)
+    return int(n), checked, int(seed)
+
+
+def _seeds(value, base, fail) -> tuple:
+    if value is None:
+        return (base.seed if base is not None else 0,)
+    if isinstance(value, bool):
+        fail(f"seeds must be a count >= 1 or a list of integers >= 0, got {value!r}")
+    if isinstance(value, numbers.Integral):
+        if value < 1:
+            fail(f"seeds must be a count >= 1 or a list of integers >= 0, got {value!r}")
+        return tuple(range(int(value)))
+    if (not isinstance(value, list) or not value
+            or not all(isinstance(s, numbers.Integral) and not isinstance(s, bool)
+                       and 0 <= s < 2**63 for s in value)):
+        fail(f"seeds must be a count >= 1 or a list of integers >= 0, got {value!r}")
+    if len(set(value)) != len(value):
+        fail(f"seeds repeats a seed, got {value!r}")
+    return tuple(int(s) for s in value)
+
+
+def default_render() -> dict:
+    """The thumbnail options of a spec without ``render`` (:data:`RENDER_DEFAULTS`)."""
+    return {**RENDER_DEFAULTS, "window_size": list(RENDER_DEFAULTS["window_size"])}
+
+
+def render_options() -> list[str]:
+    """The keyword options :func:`hairvtk.view.render` accepts (from its signature)."""
+    from ..view import render
+
+    return [name for name, p in inspect.signature(render).parameters.items()
+            if name not in _RENDER_POSITIONAL
+            and p.kind in (p.KEYWORD_ONLY, p.POSITIONAL_OR_KEYWORD)]
+
+
+def _render(value, fail) -> dict:
+    if value is True:
+        value = {}
+    if not isinstance(value, dict):
+        fail(f"render must be an object of hairvtk.view.render options, got {value!r}")
+    known = render_options()
+    unknown = [key for key in value if key not in known]
+    if unknown:
+        fail(f"render: unknown option {unknown[0]!r} (known: {', '.join(known)})")
+    options = {**RENDER_DEFAULTS, **value}
+    size = options["window_size"]
+    if (not isinstance(size, (list, tuple)) or len(size) != 2
+            or not all(isinstance(v, numbers.Integral) and not isinstance(v, bool)
+                       and 16 <= v <= 8192 for v in size)):
+        fail(f"render: window_size must be two integers [W, H] between 16 and 8192, got {size!r}")
+    options["window_size"] = [int(v) for v in size]
+    from ..mesh.lod import LODS
+    from ..view.figure import VIEWS
+
+    if options["lod"] not in LODS:
+        fail(f"render: lod must be one of {', '.join(LODS)}, got {options['lod']!r}")
+    camera = options.get("camera")
+    if isinstance(camera, str):
+        if camera not in VIEWS:
+            fail(f"render: camera must be one of {', '.join(VIEWS)} or [position, focal_point, "
+                 f"up], got {camera!r}")
+    elif camera is not None:
+        try:
+            ok = np.asarray(camera, dtype=float).shape == (3, 3)
+        except (TypeError, ValueError):
+            ok = False
+        if not ok or not np.all(np.isfinite(np.asarray(camera, dtype=float))):
+            fail(f"render: camera must be a view name or [position, focal_point, up] (three "
+                 f"points), got {camera!r}")
+    return options
+
+
+def _files(value, folder, fail) -> tuple:
+    if not isinstance(value, list) or not all(isinstance(v, str) and v for v in value):
+        fail(f"files must be a list of hair file paths, got {value!r}")
+    paths = []
+    for item in value:
+        path = _resolve(item, folder)
+        if not path.is_file():
+            fail(f"files: no such file {item!r}")
+        paths.append(str(path))
+    if len(set(paths)) != len(paths):
+        fail(f"files repeats a file, got {value!r}")
+    return tuple(paths)
