@@ -332,6 +332,7 @@ def build_parser() -> argparse.ArgumentParser:
     figures.add_argument("--only", nargs="+", metavar="NAME", default=None,
                          help="only these figures (e.g. --only fig01 fig13)")
     _add_window(figures)
+    add_sweep_command(command)
     return parser
 
 
@@ -478,8 +479,10 @@ def _is_number(text: str) -> bool:
     return True
 
 
+from .sweep.cli import add_sweep_command, run_sweep  # noqa: E402 (it imports this module lazily)
+
 RUNNERS = {"render": run_render, "show": run_show, "export": run_export, "stats": run_stats,
-           "figures": run_figures}
+           "figures": run_figures, "sweep": run_sweep}
 
 
 def main(argv=None) -> int:
