@@ -1,6 +1,7 @@
 """Cem Yuksel's .hair format: round trips, and clear errors for every kind of damaged file."""
 
 import struct
+import warnings
 
 import numpy as np
 import pytest
@@ -8,7 +9,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from hairvtk import HairParams, grow
-from hairvtk.io.hair import HAIR_HEADER
+from hairvtk.io.hair import HAIR_HEADER, HairFormatWarning
 from hairvtk.io import (HairFormatError, export, read_hair, read_hair_arrays,
                         write_hair)
 
@@ -97,7 +98,7 @@ def test_round_trip_property(tmp_path_factory, segments, seed, with_thickness):
     path = tmp_path_factory.mktemp("prop") / "p.hair"
     write_hair(path, points, segments=segments, thickness=rng.random(n) if with_thickness else 2.0)
     arrays, header = read_hair_arrays(path)
-    np.testing.assert_array_equal(arrays["segments"], segments)
+    np.testing.assert_array_equal(arrays["counts"], segments + 1)
     np.testing.assert_array_equal(arrays["points"], points.astype(np.float32))
     assert (arrays["thickness"] is not None) == with_thickness
     assert header["n_hairs"] == len(segments) and header["n_points"] == n
@@ -131,16 +132,18 @@ def test_every_truncation_is_an_error(tmp_path):
     cut = tmp_path / "cut.hair"
     for size in range(len(data)):  # every prefix, through every section
         cut.write_bytes(data[:size])
-        with pytest.raises(HairFormatError, match="truncated|shorter than the 128-byte header") as info:
+        with pytest.raises(HairFormatError, match="truncated") as info:
             read_hair(cut)
         assert str(cut) in str(info.value)
 
 
-def test_trailing_bytes_are_an_error(tmp_path):
-    path, _ = full_file(tmp_path)
-    path.write_bytes(path.read_bytes() + b"\0")
-    with pytest.raises(HairFormatError, match="trailing bytes"):
-        read_hair(path)
+def test_trailing_bytes_are_a_warning(tmp_path):
+    """cyHairFile stops reading after the last array: so do we, and say so."""
+    path, n = full_file(tmp_path)
+    path.write_bytes(path.read_bytes() + b"\0extra")
+    with pytest.warns(HairFormatWarning, match="ignoring 6 trailing bytes"):
+        arrays, header = read_hair_arrays(path)
+    assert header["trailing_bytes"] == 6 and len(arrays["points"]) == n
 
 
 @pytest.mark.parametrize("signature", [b"HAIQ", b"hair", b"\0\0\0\0", b"RIAH"])
@@ -157,15 +160,27 @@ def test_bad_signature(tmp_path, signature):
 def test_counts_inconsistent_with_file_size(tmp_path, n_hairs, n_points):
     path, _ = full_file(tmp_path)
     patch(path, 4, "<II", n_hairs, n_points)
-    with pytest.raises(HairFormatError, match="bytes|points cannot make"):
-        read_hair(path)
+    with pytest.raises(HairFormatError, match="truncated|adds up|cannot make") as info:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", HairFormatWarning)
+            read_hair(path)
+    assert str(path) in str(info.value)
 
 
-def test_zero_hairs(tmp_path):
+@pytest.mark.parametrize("flags", [0, 0b10, 0b11111])
+def test_zero_hairs_is_a_valid_empty_file(tmp_path, flags):
     path = tmp_path / "zero.hair"
-    path.write_bytes(HAIR_HEADER.pack(b"HAIR", 0, 0, 0b10, 0, 1.0, 0.0, 0, 0, 0, b""))
-    with pytest.raises(HairFormatError, match="0 hairs"):
-        read_hair(path)
+    path.write_bytes(HAIR_HEADER.pack(b"HAIR", 0, 0, flags, 0, 1.0, 0.0, 0, 0, 0, b""))
+    arrays, header = read_hair_arrays(path)
+    assert header["n_hairs"] == 0 and arrays["points"].shape == (0, 3)
+    assert arrays["counts"].shape == (0,)
+    assert read_hair(path).n_points == 0
+
+
+def test_write_and_read_an_empty_file(tmp_path):
+    path = write_hair(tmp_path / "empty.hair", np.zeros((0, 3)), counts=np.zeros(0, int))
+    arrays, header = read_hair_arrays(path)
+    assert header["n_hairs"] == 0 and len(path.read_bytes()) == HEADER
 
 
 def test_fewer_points_than_hairs(tmp_path):
@@ -197,11 +212,13 @@ def test_no_points_flag(tmp_path):
         read_hair(path)
 
 
-def test_unknown_flag_bits(tmp_path):
-    path, _ = full_file(tmp_path)
+def test_unknown_flag_bits_are_a_warning(tmp_path):
+    """cyHairFile reads the arrays it knows and ignores other bits: so do we, and say so."""
+    path, n = full_file(tmp_path)
     patch(path, 12, "<I", 0b11111 | 1 << 7)
-    with pytest.raises(HairFormatError, match="unknown flag bits 0x80"):
-        read_hair(path)
+    with pytest.warns(HairFormatWarning, match="unknown flag bits 0x80"):
+        arrays, _ = read_hair_arrays(path)
+    assert len(arrays["points"]) == n
 
 
 # offsets in the 3-hair file: segments 128..134, points 134..218, thickness 218..246,
@@ -259,7 +276,9 @@ def test_random_corruption_never_crashes(tmp_path_factory, flips):
         data[offset] = byte
     path.write_bytes(bytes(data))
     try:
-        mesh = read_hair(path)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", HairFormatWarning)
+            mesh = read_hair(path)
     except HairFormatError as error:
         assert str(path) in str(error)
         return
@@ -274,7 +293,6 @@ def test_random_corruption_never_crashes(tmp_path_factory, flips):
 @pytest.mark.parametrize("kwargs, match", [
     (dict(points=np.zeros((4, 3))), r"shape \(n_hairs, n_points_per_hair, 3\)"),
     (dict(points=np.full((1, 2, 3), np.nan)), "points must be finite"),
-    (dict(points=np.zeros((0, 2, 3))), "at least one strand"),
     (dict(points=np.zeros((5, 3)), segments=np.array([1, 1])), "segments add up to 4 points"),
     (dict(points=np.zeros((5, 3)), segments=np.array([1.0, 2.0])), "integer array"),
     (dict(points=np.zeros((5, 3)), segments=np.array([-1, 4])), r"\[0, 65535\]"),

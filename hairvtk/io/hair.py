@@ -1,17 +1,58 @@
-"""Cem Yuksel's ``.hair`` format: read and write, validated."""
+"""Cem Yuksel's ``.hair`` format: read and write, validated, at memory speed.
+
+The format (https://www.cemyuksel.com/research/hairmodels/, ``cyHairFile.h``):
+a 128-byte little-endian header
+
+====== ======= =================================================
+bytes  type    field
+====== ======= =================================================
+0-3    char[4] ``"HAIR"``
+4-7    uint32  hair (strand) count
+8-11   uint32  point count (all strands)
+12-15  uint32  bit flags: which arrays follow (segments 1, points 2,
+               thickness 4, transparency 8, colour 16)
+16-19  uint32  default segments (when there is no segments array)
+20-23  float32 default thickness
+24-27  float32 default transparency
+28-39  float32 default colour (RGB)
+40-127 char[88] file information
+====== ======= =================================================
+
+then, in the order of the bits, ``uint16`` segments per strand (its point
+count minus one), ``float32`` xyz points, thickness, transparency and RGB
+colour per point.
+
+The reader follows ``cyHairFile::LoadFromFile`` where it is lenient: bytes
+after the last array are ignored (with a :class:`HairFormatWarning`), flag
+bits it does not know are ignored (a warning too: they name no array it
+reads), a file of zero strands is a valid empty groom, and the info field
+need not be NUL-terminated. It is strict where a read would be silently
+wrong: a point count that disagrees with the segments (the reference reader
+would index past its arrays), a file shorter than its header says, NaN or
+infinite values, negative thickness, transparency outside ``[0, 1]``.
+
+Every array is read with one ``readinto`` into a numpy buffer and viewed with
+``np.frombuffer``-style casts: no Python loop over strands or points.
+"""
 
 from __future__ import annotations
 
+import os
 import struct
+import warnings
 from pathlib import Path
 
 import numpy as np
 
-from .atomic import write_bytes_atomic
+from .atomic import check_output_path, write_bytes_atomic
 
 
 class HairFormatError(ValueError):
     """A hair file is malformed; the message names the file and what is wrong."""
+
+
+class HairFormatWarning(UserWarning):
+    """A hair file has something the reference reader ignores (trailing bytes, unknown flags)."""
 
 
 HAIR_HEADER = struct.Struct("<4sIIIIff3f88s")  # 128 bytes
@@ -21,50 +62,82 @@ HAIR_SEGMENTS, HAIR_POINTS, HAIR_THICKNESS, HAIR_TRANSPARENCY, HAIR_COLOR = (
 HAIR_FLAGS = HAIR_SEGMENTS | HAIR_POINTS | HAIR_THICKNESS | HAIR_TRANSPARENCY | HAIR_COLOR
 #: Default colour written to ``.hair`` files (a mid brown).
 HAIR_DEFAULT_COLOR = (0.45, 0.30, 0.18)
+#: Bytes of the info field; the writer keeps one for the terminating NUL.
+HAIR_INFO_SIZE = 88
+#: The optional arrays: (key, flag bit, bytes per item, values per item, dtype), in file order.
+HAIR_ARRAYS = (("segments", HAIR_SEGMENTS, 2, 1, "<u2"), ("points", HAIR_POINTS, 12, 3, "<f4"),
+               ("thickness", HAIR_THICKNESS, 4, 1, "<f4"),
+               ("transparency", HAIR_TRANSPARENCY, 4, 1, "<f4"),
+               ("color", HAIR_COLOR, 12, 3, "<f4"))
 
 
 def _per_point(value, name, n_points, width):
-    """``None`` (use the default), or a finite float32 array of ``n_points`` rows."""
+    """``None`` (a header default), or a finite float32 array of ``n_points`` rows."""
     array = np.asarray(value, dtype=np.float64)
     if array.ndim == 0 or (width == 3 and array.shape == (3,)):
+        if not np.all(np.isfinite(array)):
+            raise ValueError(f"{name} must be finite (no NaN or inf), got {array.tolist()}")
         return None
+    if array.size != n_points * width:
+        raise ValueError(f"{name} must be a number or one value per point ({n_points} points), "
+                         f"got shape {array.shape}")
     array = array.reshape(n_points, width) if width == 3 else array.reshape(n_points)
     if not np.all(np.isfinite(array)):
         raise ValueError(f"{name} must be finite (no NaN or inf)")
     return array.astype("<f4")
 
 
-def write_hair(path, points, *, segments=None, thickness=1.0, transparency=0.0,
+def write_hair(path, points, *, segments=None, counts=None, thickness=1.0, transparency=0.0,
                color=HAIR_DEFAULT_COLOR, info: str = "") -> Path:
     """Write strands as Cem Yuksel's HAIR file, atomically.
-
-    The format (https://www.cemyuksel.com/research/hairmodels/): a 128-byte
-    little-endian header (``"HAIR"``, hair count, point count, bit flags,
-    default segments, thickness, transparency and colour, 88 bytes of file
-    information), then the arrays the flags name: ``uint16`` segments per
-    hair, ``float32`` points, thickness, transparency and RGB colours.
 
     Parameters
     ----------
     path : str or Path
         Destination ``.hair`` file.
     points : (n_hairs, n_points_per_hair, 3) or (n_points, 3) array_like
-        Equal-length strands (then no segments array is written), or all
-        points one strand after another with ``segments``.
+        Equal-length strands (then no segments array is written, the
+        header's default segments say it), or all points one strand after
+        another with ``segments`` or ``counts``.
     segments : (n_hairs,) array_like of int, optional
-        Segments of each strand (its point count minus one), <= 65535.
+        Segments of each strand (its point count minus one), in ``[0, 65535]``.
+    counts : (n_hairs,) array_like of int, optional
+        Points of each strand (``segments + 1``); give one of the two.
+        Strands of equal length are written without a segments array.
     thickness, transparency : float or (n_points,) array_like, default: 1.0, 0.0
-        A header default, or one value per point.
+        A header default, or one value per point. hairvtk writes the strand
+        *radius* as the thickness (see :func:`read_hair_arrays`).
     color : (3,) or (n_points, 3) array_like, default: HAIR_DEFAULT_COLOR
     info : str, default: ""
-        File information, at most 88 bytes of ASCII (longer is cut).
+        File information: at most 87 bytes of ASCII (longer is cut), always
+        NUL-terminated.
 
     Returns
     -------
     Path
+
+    Examples
+    --------
+    >>> import tempfile, pathlib, numpy as np
+    >>> path = pathlib.Path(tempfile.mkdtemp()) / "two.hair"
+    >>> _ = write_hair(path, np.zeros((5, 3)), counts=[2, 3], thickness=0.05)
+    >>> arrays, header = read_hair_arrays(path)
+    >>> arrays["counts"].tolist(), header["default_thickness"] == np.float32(0.05)
+    ([2, 3], True)
     """
     path = check_output_path(path, suffixes={".hair"})
     points = np.asarray(points, dtype=np.float64)
+    if segments is not None and counts is not None:
+        raise ValueError("give segments or counts, not both")
+    if counts is not None:
+        counts = np.asarray(counts)
+        if counts.ndim != 1 or (counts.size and counts.dtype.kind not in "iu"):
+            raise ValueError(f"counts must be a 1-D integer array, got {counts.dtype} "
+                             f"{counts.shape}")
+        if counts.size and counts.min() < 1:
+            raise ValueError(f"counts must be >= 1 (a .hair strand has a point), got "
+                             f"{int(counts.min())}")
+        segments = counts.astype(np.int64) - 1
     if segments is None:
         if points.ndim != 3 or points.shape[-1] != 3 or points.shape[1] < 1:
             raise ValueError(f"points must have shape (n_hairs, n_points_per_hair, 3) without "
@@ -76,22 +149,25 @@ def write_hair(path, points, *, segments=None, thickness=1.0, transparency=0.0,
         points = points.reshape(-1, 3)
     else:
         segment_array = np.asarray(segments)
-        if segment_array.ndim != 1 or segment_array.dtype.kind not in "iu":
+        if segment_array.ndim != 1 or (segment_array.size and segment_array.dtype.kind not in "iu"):
             raise ValueError(f"segments must be a 1-D integer array, got {segment_array.dtype} "
                              f"{segment_array.shape}")
         if segment_array.size and (segment_array.min() < 0 or segment_array.max() > 0xFFFF):
-            raise ValueError("segments must be in [0, 65535]")
-        n_hairs, default_segments = segment_array.size, 0
+            raise ValueError(f"segments must be in [0, 65535] (a .hair strand holds at most "
+                             f"65536 points), got [{int(segment_array.min())}, "
+                             f"{int(segment_array.max())}]")
+        n_hairs = segment_array.size
         if points.ndim != 2 or points.shape[-1] != 3:
             raise ValueError(f"points must have shape (n_points, 3) with segments, "
                              f"got {points.shape}")
-        if int(segment_array.sum()) + n_hairs != len(points):
-            raise ValueError(f"segments add up to {int(segment_array.sum()) + n_hairs} points, "
-                             f"got {len(points)} points")
-        segment_array = segment_array.astype("<u2")
+        total = int(segment_array.sum()) + n_hairs
+        if total != len(points):
+            raise ValueError(f"segments add up to {total} points, got {len(points)} points")
+        if n_hairs and np.all(segment_array == segment_array[0]):  # the header says it
+            default_segments, segment_array = int(segment_array[0]), None
+        else:
+            default_segments, segment_array = 0, segment_array.astype("<u2")
     n_points = len(points)
-    if n_hairs == 0:
-        raise ValueError("a .hair file needs at least one strand")
     if n_hairs > 0xFFFFFFFF or n_points > 0xFFFFFFFF:
         raise ValueError(f"too many strands or points for a .hair file: {n_hairs}, {n_points}")
     if not np.all(np.isfinite(points)):
@@ -99,6 +175,8 @@ def write_hair(path, points, *, segments=None, thickness=1.0, transparency=0.0,
     thickness_array = _per_point(thickness, "thickness", n_points, 1)
     transparency_array = _per_point(transparency, "transparency", n_points, 1)
     color_array = _per_point(color, "color", n_points, 3)
+    if np.any(np.asarray(thickness) < 0):
+        raise ValueError("thickness must be >= 0")
     flags = HAIR_POINTS
     arrays = []
     if segment_array is not None:
@@ -112,38 +190,169 @@ def write_hair(path, points, *, segments=None, thickness=1.0, transparency=0.0,
             arrays.append(array)
     default_color = (np.asarray(color, dtype=float).reshape(-1, 3)[0] if color_array is None
                      else HAIR_DEFAULT_COLOR)
+    info_bytes = info.encode("ascii", "replace")[:HAIR_INFO_SIZE - 1]
     header = HAIR_HEADER.pack(
         b"HAIR", n_hairs, n_points, flags, default_segments,
         float(thickness) if thickness_array is None else 1.0,
         float(transparency) if transparency_array is None else 0.0,
         *map(float, default_color),
-        info.encode("ascii", "replace")[:88],
+        info_bytes,  # struct pads with NULs: always terminated
     )
     return write_bytes_atomic(path, header + b"".join(a.tobytes() for a in arrays))
 
 
-def hair_thickness(groom) -> np.ndarray | float:
-    """Strand radius at every spine sample (a float when there is no taper)."""
-    p = groom.params
-    if p.taper == 0:
-        return p.thickness
-    from ..groom.strands import StrandEvaluator
-
-    basis = StrandEvaluator(p.parts, p.samples_along, 3).grid.basis_u  # (samples_along, parts + 1)
-    scale = p.thickness * (1.0 - p.taper * np.linspace(0.0, 1.0, p.parts + 1))
-    return np.tile(np.asarray(basis) @ scale, groom.n_strands)
+def _where(path) -> str:
+    return repr(str(path))
 
 
-def write_groom_hair(groom, path) -> Path:
-    """A groom's centrelines as a ``.hair`` file; thickness is the strand radius
-    (``params.thickness``, per point when ``params.taper > 0``)."""
-    from .. import __version__
+def read_hair_arrays(path, *, max_memory: float | None = None) -> tuple[dict, dict]:
+    """The arrays and header of a ``.hair`` file, validated.
 
-    p = groom.params
-    info = f"hairvtk {__version__} {p.base} {p.style} seed={p.seed}"
-    if groom.n_strands == 0:
-        raise ValueError("the groom has no strands to write")
-    return write_hair(path, groom.spines, thickness=hair_thickness(groom), info=info)
+    Thickness is read as given; hairvtk takes it for the strand **radius**
+    (the format says only "thickness"; hairvtk has always written the
+    radius there, so its own files round-trip exactly, and renderers that
+    read the format directly, such as Embree's hair tutorials, put it in the
+    curve's radius). Give ``radius=`` to :func:`hairvtk.load` for files
+    that hold diameters.
+
+    Parameters
+    ----------
+    path : str or Path
+    max_memory : float, optional
+        Bytes the read may allocate; by default the loading memory guard's
+        limit (half the available memory). Checked from the header, before
+        any array is allocated.
+
+    Returns
+    -------
+    arrays : dict
+        ``counts (n_hairs,) int64`` points per strand, ``segments (n_hairs,)
+        uint16`` (or ``None`` without a segments array), ``points (n_points, 3)
+        float32``, and ``thickness``, ``transparency`` ``(n_points,) float32``
+        and ``color (n_points, 3) float32`` (``None`` when absent).
+    header : dict
+        ``n_hairs``, ``n_points``, ``flags``, ``default_segments``,
+        ``default_thickness``, ``default_transparency``, ``default_color``,
+        ``info`` (text up to the first NUL) and ``trailing_bytes``.
+
+    Raises
+    ------
+    HairFormatError
+        If the file cannot be read or is not a well-formed HAIR file (bad
+        signature, truncated, counts that disagree with each other, no
+        points, NaN or inf values, negative thickness, transparency outside
+        ``[0, 1]``), naming the file and the fault.
+    hairvtk.groom.MemoryLimitError
+        If the header asks for more memory than ``max_memory``.
+    """
+    where = _where(path)
+
+    def bad(what):
+        return HairFormatError(f"{where} is not a valid .hair file: {what}")
+
+    try:
+        handle = open(path, "rb")
+    except OSError as error:
+        raise HairFormatError(f"cannot read .hair file {where}: {error.strerror or error}") from None
+    with handle:
+        try:
+            size = os.fstat(handle.fileno()).st_size
+            head = handle.read(HAIR_HEADER.size)
+        except OSError as error:
+            raise HairFormatError(f"cannot read .hair file {where}: "
+                                  f"{error.strerror or error}") from None
+        if len(head) < HAIR_HEADER.size:
+            raise bad(f"truncated: {len(head)} bytes, shorter than the {HAIR_HEADER.size}-byte "
+                      f"header")
+        (signature, n_hairs, n_points, flags, default_segments, default_thickness,
+         default_transparency, r, g, b, info) = HAIR_HEADER.unpack(head)
+        if signature != b"HAIR":
+            raise bad(f"signature {signature!r}, expected b'HAIR'")
+        unknown = flags & ~HAIR_FLAGS
+        if unknown:
+            warnings.warn(f"{where}: ignoring unknown flag bits {unknown:#x} in flags {flags:#x} "
+                          f"(as cyHairFile does)", HairFormatWarning, stacklevel=2)
+            flags &= HAIR_FLAGS
+        if n_hairs and not flags & HAIR_POINTS:
+            raise bad(f"it has {n_hairs} hairs but no points array (flag bit 1 is not set)")
+        if n_points < n_hairs:
+            raise bad(f"{n_points} points cannot make {n_hairs} hairs (each has at least one)")
+        items = {"segments": n_hairs}
+        sizes = [(key, (n_hairs if key == "segments" else n_points) * nbytes)
+                 for key, bit, nbytes, _, _ in HAIR_ARRAYS if flags & bit]
+        expected = HAIR_HEADER.size + sum(n for _, n in sizes)
+        if size < expected:
+            raise bad(f"truncated: {size} bytes, but the header's {n_hairs} hairs and {n_points} "
+                      f"points with flags {flags:#x} need {expected} bytes")
+        if not flags & HAIR_SEGMENTS and n_points != n_hairs * (default_segments + 1):
+            raise bad(f"{n_hairs} hairs of {default_segments} default segments need "
+                      f"{n_hairs * (default_segments + 1)} points, the header says {n_points}")
+        defaults = np.array([default_thickness, default_transparency, r, g, b])
+        if not np.all(np.isfinite(defaults)):
+            raise bad(f"the header's default values are not finite: {defaults.tolist()}")
+        if default_thickness < 0:
+            raise bad(f"the header's default thickness is negative ({default_thickness})")
+        from .load import check_read_memory
+
+        check_read_memory(path, expected - HAIR_HEADER.size + 8 * n_hairs, max_memory=max_memory)
+        body = np.empty(expected - HAIR_HEADER.size, dtype=np.uint8)
+        try:
+            got = handle.readinto(memoryview(body))
+        except OSError as error:
+            raise HairFormatError(f"cannot read .hair file {where}: "
+                                  f"{error.strerror or error}") from None
+        if got != body.size:  # the file shrank while it was read
+            raise bad(f"truncated: read {HAIR_HEADER.size + got} bytes of {expected}")
+    trailing = size - expected
+    if trailing:
+        warnings.warn(f"{where}: ignoring {trailing} trailing bytes after the arrays "
+                      f"(as cyHairFile does)", HairFormatWarning, stacklevel=2)
+    arrays, offset = {}, 0
+    for key, bit, nbytes, width, dtype in HAIR_ARRAYS:
+        if not flags & bit:
+            arrays[key] = None
+            continue
+        count = items.get(key, n_points)
+        array = body[offset:offset + count * nbytes].view(dtype)
+        offset += count * nbytes
+        arrays[key] = array.reshape(count, 3) if width == 3 else array
+    if arrays["segments"] is None:
+        counts = np.full(n_hairs, default_segments + 1, dtype=np.int64)
+    else:
+        counts = arrays["segments"].astype(np.int64)
+        counts += 1
+        total = int(counts.sum())
+        if total != n_points:
+            raise bad(f"the segments array adds up to {total} points (segments + 1 per hair), "
+                      f"the header says {n_points}")
+    arrays["counts"] = counts
+    if arrays["points"] is None:
+        arrays["points"] = np.empty((0, 3), dtype=np.float32)
+    for key in ("points", "thickness", "transparency", "color"):
+        array = arrays[key]
+        if array is None:
+            continue
+        finite = np.isfinite(array)
+        if not finite.all():
+            rows = ~finite.reshape(len(array), -1).all(axis=1)
+            index = int(np.argmax(rows))
+            raise bad(f"{key} of point {index} is not finite ({array[index]})")
+    thickness = arrays["thickness"]
+    if thickness is not None and (thickness < 0).any():
+        index = int(np.argmax(thickness < 0))
+        raise bad(f"thickness of point {index} is negative ({thickness[index]})")
+    transparency = arrays["transparency"]
+    if transparency is not None and ((transparency < 0) | (transparency > 1)).any():
+        index = int(np.argmax((transparency < 0) | (transparency > 1)))
+        raise bad(f"transparency of point {index} is outside [0, 1] ({transparency[index]})")
+    header = {
+        "n_hairs": n_hairs, "n_points": n_points, "flags": flags,
+        "default_segments": default_segments, "default_thickness": default_thickness,
+        "default_transparency": default_transparency, "default_color": (r, g, b),
+        "info": info.split(b"\0", 1)[0].decode("ascii", "backslashreplace"),
+        "trailing_bytes": trailing,
+    }
+    return arrays, header
 
 
 def read_hair(path):
@@ -164,15 +373,12 @@ def read_hair(path):
     Raises
     ------
     HairFormatError
-        If the file is not a well-formed HAIR file (bad signature, counts
-        that disagree with the file size or with each other, unknown flags,
-        no points, NaN or inf values, negative thickness).
+        See :func:`read_hair_arrays`.
     """
     import pyvista as pv
 
     arrays, header = read_hair_arrays(path)
-    points, segments = arrays["points"], arrays["segments"]
-    counts = segments.astype(np.int64) + 1
+    points, counts = arrays["points"], arrays["counts"]
     offsets = np.zeros(len(counts) + 1, dtype=np.int64)
     np.cumsum(counts, out=offsets[1:])
     mesh = pv.PolyData()
@@ -180,7 +386,7 @@ def read_hair(path):
     mesh.lines = pv.CellArray.from_arrays(offsets, np.arange(len(points), dtype=np.int64))
     mesh.point_data["strand_id"] = np.repeat(np.arange(len(counts), dtype=np.int32), counts)
     for name in ("thickness", "transparency", "color"):
-        if arrays[name] is not None:
+        if arrays[name] is not None and len(points):
             mesh.point_data[name] = arrays[name]
     mesh.field_data["info"] = [header["info"]]
     for name in ("default_thickness", "default_transparency", "default_segments"):
@@ -189,83 +395,22 @@ def read_hair(path):
     return mesh
 
 
-def read_hair_arrays(path) -> tuple[dict, dict]:
-    """The arrays and header of a ``.hair`` file, validated (see :func:`read_hair`).
+def hair_thickness(groom) -> np.ndarray | float:
+    """Strand radius at every centreline sample of a groom (:attr:`~hairvtk.Groom.spines`):
+    a float when it is the same everywhere, else ``(n_strands * samples_along,)``."""
+    radius = np.asarray(groom.spine_radius, dtype=np.float64).reshape(-1)
+    if radius.size and np.allclose(radius, radius[0], rtol=1e-12, atol=0):
+        return float(radius[0])
+    return radius
 
-    Returns ``(arrays, header)``: ``arrays`` has ``segments (n_hairs,)``,
-    ``points (n_points, 3)`` and ``thickness``, ``transparency`` ``(n_points,)``
-    and ``color (n_points, 3)`` (``None`` when absent).
-    """
-    name = repr(str(path))
-    try:
-        data = Path(path).read_bytes()
-    except OSError as error:
-        raise HairFormatError(f"cannot read .hair file {name}: {error.strerror or error}") from None
 
-    def bad(what):
-        return HairFormatError(f"{name} is not a valid .hair file: {what}")
+def write_groom_hair(groom, path) -> Path:
+    """A groom's centrelines as a ``.hair`` file; thickness is the strand radius
+    (per point when it varies: the taper)."""
+    from .. import __version__
 
-    if len(data) < HAIR_HEADER.size:
-        raise bad(f"{len(data)} bytes, shorter than the {HAIR_HEADER.size}-byte header")
-    (signature, n_hairs, n_points, flags, default_segments, default_thickness,
-     default_transparency, r, g, b, info) = HAIR_HEADER.unpack_from(data)
-    if signature != b"HAIR":
-        raise bad(f"signature {signature!r}, expected b'HAIR'")
-    if flags & ~HAIR_FLAGS:
-        raise bad(f"unknown flag bits {flags & ~HAIR_FLAGS:#x} in flags {flags:#x}")
-    if not flags & HAIR_POINTS:
-        raise bad("it has no points array (flag bit 1 is not set)")
-    if n_hairs == 0:
-        raise bad("it holds 0 hairs")
-    if n_points < n_hairs:
-        raise bad(f"{n_points} points cannot make {n_hairs} hairs")
-    sizes = [("segments", HAIR_SEGMENTS, 2 * n_hairs), ("points", HAIR_POINTS, 12 * n_points),
-             ("thickness", HAIR_THICKNESS, 4 * n_points),
-             ("transparency", HAIR_TRANSPARENCY, 4 * n_points),
-             ("color", HAIR_COLOR, 12 * n_points)]
-    expected = HAIR_HEADER.size + sum(size for _, bit, size in sizes if flags & bit)
-    if len(data) != expected:
-        have = "truncated" if len(data) < expected else "has trailing bytes"
-        raise bad(f"{have}: {len(data)} bytes, but the header's {n_hairs} hairs and {n_points} "
-                  f"points with flags {flags:#x} need {expected} bytes")
-    arrays, offset = {}, HAIR_HEADER.size
-    for key, bit, size in sizes:
-        if not flags & bit:
-            arrays[key] = None
-            continue
-        dtype = "<u2" if key == "segments" else "<f4"
-        array = np.frombuffer(data, dtype=dtype, count=size // np.dtype(dtype).itemsize,
-                              offset=offset)
-        offset += size
-        if key in ("points", "color"):
-            array = array.reshape(-1, 3)
-        arrays[key] = array.astype(np.int64 if key == "segments" else np.float32)
-    if arrays["segments"] is None:
-        if n_points != n_hairs * (default_segments + 1):
-            raise bad(f"{n_hairs} hairs of {default_segments} default segments need "
-                      f"{n_hairs * (default_segments + 1)} points, the header says {n_points}")
-        arrays["segments"] = np.full(n_hairs, default_segments, dtype=np.int64)
-    else:
-        total = int(arrays["segments"].sum()) + n_hairs
-        if total != n_points:
-            raise bad(f"the segments array adds up to {total} points (segments + 1 per hair), "
-                      f"the header says {n_points}")
-    for key in ("points", "thickness", "transparency", "color"):
-        array = arrays[key]
-        if array is not None and not np.all(np.isfinite(array)):
-            bad_rows = (~np.isfinite(array.reshape(len(array), -1))).any(axis=1)
-            index = int(np.flatnonzero(bad_rows)[0])
-            raise bad(f"{key} of point {index} is not finite ({array[index]})")
-    if arrays["thickness"] is not None and (arrays["thickness"] < 0).any():
-        index = int(np.flatnonzero(arrays["thickness"] < 0)[0])
-        raise bad(f"thickness of point {index} is negative ({arrays['thickness'][index]})")
-    defaults = np.array([default_thickness, default_transparency, r, g, b])
-    if not np.all(np.isfinite(defaults)):
-        raise bad(f"the header's default values are not finite: {defaults.tolist()}")
-    header = {
-        "n_hairs": n_hairs, "n_points": n_points, "flags": flags,
-        "default_segments": default_segments, "default_thickness": default_thickness,
-        "default_transparency": default_transparency, "default_color": (r, g, b),
-        "info": info.split(b"\0", 1)[0].decode("ascii", "backslashreplace"),
-    }
-    return arrays, header
+    p = getattr(groom, "params", None)
+    info = (f"hairvtk {__version__} {p.base} {p.style} seed={p.seed}" if p is not None
+            and hasattr(p, "style") else f"hairvtk {__version__}")
+    spines = np.asarray(groom.spines)
+    return write_hair(path, spines, thickness=hair_thickness(groom), info=info)

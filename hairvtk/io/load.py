@@ -1,0 +1,533 @@
+"""``hairvtk.load(path)``: any hair file as a :class:`~hairvtk.Groom`.
+
+Every reader gives the same neutral result, :class:`HairArrays` (points,
+counts, optional radius, named per-point and per-curve attributes, metadata),
+and :func:`load` turns it into a groom through :meth:`hairvtk.Groom.from_curves`.
+:func:`save_curves` writes the same arrays to any of the formats, so
+``hairvtk convert`` is :func:`read_curves` then :func:`save_curves`.
+
+=================== ==============================================================
+suffix              reader
+=================== ==============================================================
+``.hair``           :func:`hairvtk.io.hair.read_hair_arrays` (Cem Yuksel's format)
+``.data``           :func:`hairvtk.io.salon.read_salon_arrays` (USC-HairSalon)
+``.vtp``, ``.vtk``  VTK polylines (line cells), through VTK's readers
+``.usd[a|c]``       every ``BasisCurves`` prim (:mod:`hairvtk.io.usd`, needs usd-core)
+``.npz``            ``points``, ``counts`` and optional ``radius``
+=================== ==============================================================
+
+The memory guard (:func:`check_read_memory`) refuses a file whose header asks
+for more than the limit before anything is allocated.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import os
+import re
+import warnings
+import zipfile
+from pathlib import Path
+
+import numpy as np
+
+from .hair import HairFormatError, HairFormatWarning
+
+#: Suffixes :func:`load` reads, and the name of each format.
+LOAD_SUFFIXES = {".hair": "Cem Yuksel's .hair", ".data": "USC-HairSalon .data",
+                 ".vtp": "VTK XML polylines", ".vtk": "legacy VTK polylines",
+                 ".usd": "USD", ".usda": "USD (text)", ".usdc": "USD (crate)",
+                 ".npz": "numpy .npz"}
+#: Suffixes :func:`save_curves` writes.
+SAVE_SUFFIXES = tuple(LOAD_SUFFIXES)
+#: Without a radius in the file or from the caller: this fraction of the bounding box's diagonal.
+DEFAULT_RADIUS_FRACTION = 1e-3
+
+
+@dataclasses.dataclass
+class HairArrays:
+    """Strands as a reader gives them, before they become a groom.
+
+    Attributes
+    ----------
+    points : (n_points, 3) float32 ndarray
+    counts : (n_strands,) int64 ndarray
+    radius : float, (n_strands,) or (n_points,) ndarray, or None
+        The file's radius (``None``: the file says none).
+    point_data : dict of str to (n_points, ...) ndarray
+    curve_data : dict of str to (n_strands, ...) ndarray
+    metadata : dict
+        ``source``, ``format``, and what the reader skipped or noted.
+    """
+
+    points: np.ndarray
+    counts: np.ndarray
+    radius: object = None
+    point_data: dict = dataclasses.field(default_factory=dict)
+    curve_data: dict = dataclasses.field(default_factory=dict)
+    metadata: dict = dataclasses.field(default_factory=dict)
+
+    @property
+    def n_strands(self) -> int:
+        return len(self.counts)
+
+    def without_short_strands(self) -> "HairArrays":
+        """Strands of fewer than two points removed (vectorized), counted in ``skipped_roots``."""
+        keep = self.counts >= 2
+        if keep.all():
+            return self
+        rows = np.repeat(keep, self.counts)
+        radius = self.radius
+        if isinstance(radius, np.ndarray) and radius.ndim == 1:
+            radius = radius[rows] if len(radius) == len(self.points) else radius[keep]
+        metadata = dict(self.metadata)
+        metadata["skipped_roots"] = metadata.get("skipped_roots", 0) + int((self.counts == 1).sum())
+        empty = int((self.counts == 0).sum())
+        if empty:
+            metadata["empty_strands"] = metadata.get("empty_strands", 0) + empty
+        return HairArrays(self.points[rows], self.counts[keep], radius,
+                          {k: v[rows] for k, v in self.point_data.items()},
+                          {k: v[keep] for k, v in self.curve_data.items()}, metadata)
+
+
+# ---------------------------------------------------------------- the memory guard
+
+
+def read_limit(max_memory: float | None = None) -> float:
+    """Bytes a read may allocate: ``max_memory``, else half the available memory."""
+    from ..groom.memory import available_memory
+
+    return available_memory() / 2 if max_memory is None else float(max_memory)
+
+
+def check_read_memory(path, need: float, *, max_memory: float | None = None) -> float:
+    """Refuse to read ``path`` when its header asks for ``need`` bytes, over the limit.
+
+    Raises
+    ------
+    hairvtk.groom.MemoryLimitError
+        Naming the file, the bytes its header asks for and the limit.
+    """
+    from ..groom.memory import MemoryLimitError
+
+    limit = read_limit(max_memory)
+    if need > limit:
+        raise MemoryLimitError(
+            f"{str(path)!r}: its header asks for about {need / 2**30:.3g} GiB, over the memory "
+            f"limit of {limit / 2**30:.3g} GiB (max_memory / --max-memory)",
+            need=int(need), limit=limit)
+    return need
+
+
+# ---------------------------------------------------------------- readers
+
+
+def _suffix(path) -> str:
+    return Path(path).suffix.lower()
+
+
+def _check_input(path) -> Path:
+    if not isinstance(path, (str, os.PathLike)) or not str(path):
+        raise HairFormatError(f"a hair file must be a path, got {path!r}")
+    path = Path(path)
+    suffix = _suffix(path)
+    if suffix not in LOAD_SUFFIXES:
+        raise HairFormatError(f"{str(path)!r} is not a hair file hairvtk reads: unknown suffix "
+                              f"{suffix or '(none)'!r} (expected one of "
+                              f"{', '.join(LOAD_SUFFIXES)})")
+    if not path.exists():
+        raise HairFormatError(f"cannot read hair file {str(path)!r}: no such file")
+    if not path.is_file():
+        raise HairFormatError(f"cannot read hair file {str(path)!r}: not a file")
+    return path
+
+
+def read_curves(path, *, max_memory: float | None = None) -> HairArrays:
+    """The strands of any hair file :func:`load` reads, as :class:`HairArrays`.
+
+    Parameters
+    ----------
+    path : str or Path
+        ``.hair``, ``.data``, ``.vtp``, ``.vtk``, ``.usd``, ``.usda``,
+        ``.usdc`` or ``.npz``.
+    max_memory : float, optional
+        Bytes the read may allocate (default: half the available memory).
+
+    Returns
+    -------
+    HairArrays
+        Strands of fewer than two points are removed and counted in
+        ``metadata["skipped_roots"]``.
+
+    Raises
+    ------
+    HairFormatError
+        One line naming the file and the fault.
+    """
+    path = _check_input(path)
+    suffix = _suffix(path)
+    if suffix == ".hair":
+        hair = _read_hair(path, max_memory)
+    elif suffix == ".data":
+        hair = _read_salon(path, max_memory)
+    elif suffix == ".npz":
+        hair = read_npz(path, max_memory=max_memory)
+    elif suffix in (".vtp", ".vtk"):
+        hair = read_polylines(path, max_memory=max_memory)
+    else:
+        from .usd import read_usd_curves
+
+        hair = read_usd_curves(path, max_memory=max_memory)
+    hair.metadata.setdefault("source", str(path))
+    hair.metadata.setdefault("format", LOAD_SUFFIXES[suffix])
+    return hair.without_short_strands()
+
+
+def _read_hair(path, max_memory) -> HairArrays:
+    from .hair import read_hair_arrays
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", HairFormatWarning)
+        arrays, header = read_hair_arrays(path, max_memory=max_memory)
+    for warning in caught:
+        warnings.warn(str(warning.message), HairFormatWarning, stacklevel=3)
+    thickness = arrays["thickness"]
+    radius = thickness if thickness is not None else float(header["default_thickness"])
+    point_data = {"thickness": thickness} if thickness is not None else {}
+    for key in ("transparency", "color"):
+        if arrays[key] is not None:
+            point_data[key] = arrays[key]
+    metadata = {"info": header["info"], "default_thickness": header["default_thickness"],
+                "default_transparency": header["default_transparency"],
+                "default_color": list(header["default_color"])}
+    if header["trailing_bytes"]:
+        metadata["trailing_bytes"] = header["trailing_bytes"]
+    return HairArrays(arrays["points"], arrays["counts"], radius, point_data, {}, metadata)
+
+
+def _read_salon(path, max_memory) -> HairArrays:
+    from .salon import read_salon_arrays
+
+    arrays, info = read_salon_arrays(path, max_memory=max_memory)
+    metadata = {key: value for key, value in info.items() if value or key == "skipped_roots"}
+    return HairArrays(arrays["points"], arrays["counts"], None, {}, {}, metadata)
+
+
+def read_npz(path, *, max_memory: float | None = None) -> HairArrays:
+    """``points (n_points, 3)``, ``counts (n_strands,)`` and optional ``radius`` from a ``.npz``.
+
+    Other arrays of ``n_points`` or ``n_strands`` rows are kept as point or
+    curve attributes (``cluster_id`` among them). Pickled objects are refused.
+    """
+    where = repr(str(path))
+
+    def bad(what):
+        return HairFormatError(f"{where} is not a valid hair .npz file: {what}")
+
+    try:
+        archive = np.load(path, allow_pickle=False)
+    except (OSError, ValueError, EOFError, zipfile.BadZipFile) as error:
+        raise bad(f"{type(error).__name__}: {error}") from None
+    if not isinstance(archive, np.lib.npyio.NpzFile):
+        raise bad("it holds one array, not an archive of points and counts")
+    with archive:
+        names = set(archive.files)
+        missing = {"points", "counts"} - names
+        if missing:
+            raise bad(f"it has no {' or '.join(sorted(missing))} array (it has "
+                      f"{', '.join(sorted(names)) or 'none'})")
+        need = 0
+        for name in archive.files:  # the memory guard, from the arrays' headers
+            try:
+                with archive.zip.open(name + ".npy") as member:
+                    version = np.lib.format.read_magic(member)
+                    shape, _, dtype = np.lib.format._read_array_header(member, version)
+            except (OSError, ValueError, EOFError, zipfile.BadZipFile, KeyError) as error:
+                raise bad(f"array {name!r}: {error}") from None
+            need += int(np.prod(shape, dtype=np.float64)) * max(dtype.itemsize, 4) * 2
+        check_read_memory(path, need, max_memory=max_memory)
+        arrays = {}
+        for name in archive.files:
+            try:
+                arrays[name] = archive[name]
+            except (OSError, ValueError, EOFError, zipfile.BadZipFile) as error:
+                raise bad(f"array {name!r}: {type(error).__name__}: {error}") from None
+    points, counts = arrays.pop("points"), arrays.pop("counts")
+    if points.ndim != 2 or points.shape[1:] != (3,) or points.dtype.kind not in "fiu":
+        raise bad(f"points must be a (n_points, 3) number array, got {points.dtype} "
+                  f"{points.shape}")
+    if counts.ndim != 1 or (counts.size and counts.dtype.kind not in "iu"):
+        raise bad(f"counts must be a 1-D integer array, got {counts.dtype} {counts.shape}")
+    counts = counts.astype(np.int64)
+    if counts.size and counts.min() < 0:
+        raise bad(f"counts must be >= 0, got {int(counts.min())}")
+    if int(counts.sum()) != len(points):
+        raise bad(f"counts add up to {int(counts.sum())} points, points has {len(points)}")
+    points = points.astype(np.float32, copy=False)
+    _check_finite(points, "points", bad)
+    radius = arrays.pop("radius", None)
+    if radius is not None:
+        radius = np.asarray(radius, dtype=np.float64)
+        if radius.ndim == 0:
+            radius = float(radius)
+        elif radius.shape not in ((len(points),), (len(counts),)):
+            raise bad(f"radius must be a number, one per strand ({len(counts)}) or one per point "
+                      f"({len(points)}), got shape {radius.shape}")
+        _check_radius(radius, bad)
+    point_data, curve_data = {}, {}
+    for name, values in arrays.items():
+        if values.ndim >= 1 and len(values) == len(points) and values.dtype.kind in "fiub":
+            point_data[name] = values
+        elif values.ndim >= 1 and len(values) == len(counts) and values.dtype.kind in "fiub":
+            curve_data[name] = values
+    return HairArrays(points, counts, radius, point_data, curve_data, {})
+
+
+def _check_finite(values, name, bad):
+    finite = np.isfinite(values)
+    if not finite.all():
+        index = int(np.argmax(~finite.reshape(len(values), -1).all(axis=1)))
+        raise bad(f"{name} of point {index} is not finite ({values[index]})")
+
+
+def _check_radius(radius, bad):
+    values = np.asarray(radius, dtype=np.float64)
+    if not np.all(np.isfinite(values)):
+        raise bad("radius has NaN or infinite values")
+    if values.size and values.min() <= 0:
+        raise bad(f"radius must be > 0, got {float(values.min())}")
+
+
+# ---------------------------------------------------------------- VTK polylines
+
+#: Counts in a legacy ``.vtk`` header (``POINTS n``, ``LINES n size``, arrays' tuples).
+_LEGACY_COUNTS = re.compile(rb"(?m)^(POINTS|LINES|POLYGONS|VERTICES|TRIANGLE_STRIPS|POINT_DATA|"
+                            rb"CELL_DATA|OFFSETS|CONNECTIVITY)[ \t]+(\d+)(?:[ \t]+(\d+))?")
+_XML_COUNTS = re.compile(rb"(NumberOf\w+|offset)=\"(\d+)\"")
+
+
+def _check_vtk_header(path, size, max_memory, bad):
+    """Counts a VTK file's header gives, against its size and the memory guard, before VTK reads it."""
+    with open(path, "rb") as handle:
+        head = handle.read(1 << 16) if _suffix(path) == ".vtp" else handle.read()
+    pattern = _XML_COUNTS if _suffix(path) == ".vtp" else _LEGACY_COUNTS
+    largest = 0
+    for match in pattern.finditer(head):
+        for group in match.groups()[1:]:
+            if group is not None:
+                value = int(group)
+                largest = max(largest, value)
+                if value > 64 * size + 1024:  # no compression packs a count this far
+                    raise bad(f"its header gives a count of {value}, more than a "
+                              f"{size}-byte file can hold")
+    check_read_memory(path, 24 * largest + 4 * size, max_memory=max_memory)
+
+
+def read_polylines(path, *, max_memory: float | None = None) -> HairArrays:
+    """The line cells of a ``.vtp`` or legacy ``.vtk`` file as strands.
+
+    Point data ``radius`` (or ``thickness``, taken as a radius) sets the
+    radius; other point and cell arrays are kept as attributes (cell arrays
+    are the strands' ``curve_data``). VTK's error messages become one
+    :class:`HairFormatError`.
+    """
+    import vtk
+    from vtk.util.numpy_support import vtk_to_numpy
+
+    where = repr(str(path))
+
+    def bad(what):
+        return HairFormatError(f"{where} is not a valid hair {_suffix(path)} file: {what}")
+
+    size = Path(path).stat().st_size
+    if size == 0:
+        raise bad("it is empty")
+    _check_vtk_header(path, size, max_memory, bad)
+    if _suffix(path) == ".vtp":
+        reader = vtk.vtkXMLPolyDataReader()
+    else:
+        reader = vtk.vtkPolyDataReader()
+        reader.ReadAllScalarsOn()
+        reader.ReadAllVectorsOn()
+        reader.ReadAllFieldsOn()
+    messages = []
+    catcher = vtk.vtkStringOutputWindow()
+    previous = vtk.vtkOutputWindow.GetInstance()
+    vtk.vtkOutputWindow.SetInstance(catcher)
+    try:
+        def note(caller, event):
+            messages.append(event)
+
+        for event in ("ErrorEvent", "WarningEvent"):
+            reader.AddObserver(event, note)
+        reader.SetFileName(str(path))
+        reader.Update()
+        text = catcher.GetOutput()
+    finally:
+        vtk.vtkOutputWindow.SetInstance(previous)
+    if text.strip() or messages:
+        lines = [line.strip() for line in text.splitlines() if line.strip()]
+        detail = next((line for line in lines if not line.startswith(("ERROR:", "Warning:", "Algo"))),
+                      lines[-1] if lines else "")
+        detail = re.sub(r"^vtk\w+ \(0x[0-9a-f]+\): ", "", detail)
+        raise bad(f"VTK could not read it ({detail[:200] or 'error'})")
+    mesh = reader.GetOutput()
+    if mesh is None or mesh.GetNumberOfPoints() == 0:
+        raise bad("it has no points")
+    lines = mesh.GetLines()
+    if lines is None or lines.GetNumberOfCells() == 0:
+        raise bad(f"it has no line cells (polylines), so no strands: "
+                  f"{mesh.GetNumberOfPolys()} polygons, {mesh.GetNumberOfStrips()} strips")
+    offsets = vtk_to_numpy(lines.GetOffsetsArray()).astype(np.int64)
+    connectivity = vtk_to_numpy(lines.GetConnectivityArray())
+    all_points = vtk_to_numpy(mesh.GetPoints().GetData())
+    n_points = len(all_points)
+    if connectivity.size and (connectivity.min() < 0 or connectivity.max() >= n_points):
+        raise bad(f"a line refers to point {int(connectivity.max())} of {n_points}")
+    identity = (len(connectivity) == n_points
+                and np.array_equal(connectivity, np.arange(n_points, dtype=connectivity.dtype)))
+    rows = None if identity else connectivity
+    points = (all_points if rows is None else all_points[rows]).astype(np.float32, copy=False)
+    _check_finite(points, "points", bad)
+    counts = np.diff(offsets)
+    point_data, curve_data, radius = {}, {}, None
+    pd = mesh.GetPointData()
+    for i in range(pd.GetNumberOfArrays()):
+        array = pd.GetArray(i)
+        if array is None or array.GetName() is None:
+            continue
+        values = vtk_to_numpy(array)
+        values = values if rows is None else values[rows]
+        point_data[array.GetName()] = values
+    n_verts = mesh.GetNumberOfVerts()
+    cd = mesh.GetCellData()
+    for i in range(cd.GetNumberOfArrays()):
+        array = cd.GetArray(i)
+        if array is None or array.GetName() is None:
+            continue
+        values = vtk_to_numpy(array)[n_verts:n_verts + len(counts)]  # lines follow the verts
+        if len(values) == len(counts):
+            curve_data[array.GetName()] = values
+    for name in ("radius", "thickness"):
+        if name in point_data and point_data[name].ndim == 1:
+            radius = point_data.pop(name).astype(np.float64)
+            _check_radius(radius, bad)
+            break
+    for name in ("strand_id", "s"):  # hairvtk's own, made again by the groom
+        point_data.pop(name, None)
+    if "cluster_id" in point_data and "cluster_id" not in curve_data and len(counts):
+        ids = point_data.pop("cluster_id")
+        curve_data["cluster_id"] = ids[offsets[:-1]] if len(ids) else ids
+    return HairArrays(points, counts, radius, point_data, curve_data, {})
+
+
+# ---------------------------------------------------------------- load
+
+
+def load(path, *, base=None, radius=None, through_points: bool = True,
+         max_memory: float | None = None, samples_along: int = 20, samples_around: int = 20):
+    """Read a hair file as a :class:`~hairvtk.Groom`: every strand a twisted NURBS cylinder.
+
+    Parameters
+    ----------
+    path : str or Path
+        ``.hair`` (Cem Yuksel's format), ``.data`` (USC-HairSalon), ``.vtp``
+        or ``.vtk`` (polylines), ``.usd``, ``.usda``, ``.usdc`` (every
+        ``BasisCurves`` prim; needs ``pip install hairvtk[usd]``) or ``.npz``
+        (``points``, ``counts``, optional ``radius``).
+    base : {"plane", "sphere", "torus"}, mesh file path, or None, default: None
+        The surface under the hair. ``None``: nothing is drawn under it and
+        the statistics that need a base are absent.
+    radius : float or array_like, optional
+        Tube radius, overriding the file's (``.hair`` thickness, USD
+        ``widths / 2``, a ``radius`` array). Files without one get
+        :data:`DEFAULT_RADIUS_FRACTION` of their bounding box's diagonal.
+    through_points : bool, default: True
+        The centrelines pass through the file's points (``False``: the
+        points are control points).
+    max_memory : float, optional
+        Bytes the read may allocate (default: half the available memory).
+    samples_along, samples_around : int, default: 20
+        Tessellation of every tube.
+
+    Returns
+    -------
+    hairvtk.Groom
+        With ``metadata`` ``source``, ``format``, ``radius_source`` and what
+        the reader skipped (``skipped_roots``); the file's other attributes
+        (``.hair`` transparency and colour, USD primvars) in
+        ``groom.strands.point_data`` / ``curve_data``.
+
+    Raises
+    ------
+    HairFormatError
+        The file is missing, not a hair file, or damaged (one line naming it
+        and the fault).
+
+    Examples
+    --------
+    >>> import tempfile, pathlib, numpy as np
+    >>> from hairvtk.io.hair import write_hair
+    >>> path = write_hair(pathlib.Path(tempfile.mkdtemp()) / "two.hair",
+    ...                   np.zeros((2, 4, 3)) + np.arange(4)[:, None], thickness=0.1)
+    >>> groom = load(path)
+    >>> groom.n_strands, groom.metadata["format"], groom.shape is None
+    (2, "Cem Yuksel's .hair", True)
+    """
+    hair = read_curves(path, max_memory=max_memory)
+    return groom_from_arrays(hair, base=base, radius=radius, through_points=through_points,
+                             samples_along=samples_along, samples_around=samples_around)
+
+
+def groom_from_arrays(hair: HairArrays, *, base=None, radius=None, through_points: bool = True,
+                      samples_along: int = 20, samples_around: int = 20):
+    """A groom from :class:`HairArrays` (see :func:`load`)."""
+    from ..groom import MemoryLimitError
+    from ..groom.model import Groom
+
+    where = repr(hair.metadata.get("source", "the curves"))
+    metadata = dict(hair.metadata)
+    if radius is not None:
+        metadata["radius_source"] = "given"
+    elif hair.radius is not None:
+        radius = hair.radius
+        metadata["radius_source"] = "file"
+    else:
+        radius = _default_radius(hair.points)
+        metadata["radius_source"] = (f"default: {DEFAULT_RADIUS_FRACTION:g} of the bounding "
+                                     f"box's diagonal")
+    if np.ndim(radius) == 0:
+        metadata["radius"] = float(radius)
+    cluster_ids = hair.curve_data.get("cluster_id")
+    if cluster_ids is not None and (np.ndim(cluster_ids) != 1 or cluster_ids.dtype.kind not in "iu"):
+        cluster_ids = None
+    try:
+        groom = Groom.from_curves(hair.points, hair.counts, radius=radius, base=base,
+                                  cluster_ids=cluster_ids, through_points=through_points,
+                                  samples_along=samples_along, samples_around=samples_around,
+                                  metadata=metadata)
+    except MemoryLimitError as error:
+        raise MemoryLimitError(f"{where}: {error}", need=error.need, limit=error.limit) from None
+    except (ValueError, TypeError) as error:
+        if "base" in str(error) or isinstance(error, HairFormatError):
+            raise
+        raise HairFormatError(f"{where}: {error}") from None
+    strands = groom.strands
+    for key, values in hair.point_data.items():
+        strands.point_data.setdefault(key, values)
+    for key, values in hair.curve_data.items():
+        strands.curve_data.setdefault(key, values)
+    return groom
+
+
+def _default_radius(points) -> float:
+    if len(points) == 0:
+        return 1.0
+    diagonal = float(np.linalg.norm(points.max(axis=0).astype(np.float64)
+                                    - points.min(axis=0).astype(np.float64)))
+    return diagonal * DEFAULT_RADIUS_FRACTION if diagonal > 0 else 1.0
+
+
+def is_hair_file(text) -> bool:
+    """Whether ``text`` names a file by a suffix :func:`load` reads (the CLI's ``FILE``)."""
+    return isinstance(text, (str, os.PathLike)) and _suffix(text) in LOAD_SUFFIXES
