@@ -1,6 +1,6 @@
 """The ``hairvtk`` command line: ``render``, ``show``, ``export``, ``stats``, ``figures``.
 
-Every :class:`~hairvtk.params.HairParams` field is an option of the groom
+Every :class:`~hairvtk.groom.params.HairParams` field is an option of the groom
 commands, generated from the dataclass (``strands_per_cluster`` is
 ``--strands-per-cluster``) with the help text of its docstring. Options given
 override the ``--preset`` (by default ``fig13``, the paper's Figure 13).
@@ -205,18 +205,21 @@ def build_params(namespace) -> HairParams:
 
 def check_memory(params: HairParams) -> int:
     """The memory guard, before any work, with the options to change in the message."""
-    from .groom.model import MemoryLimitError, check_memory as guard
+    from .groom.memory import MemoryLimitError, check_memory as guard, largest_field
 
     try:
         return guard(params)
     except MemoryLimitError as error:
         need, limit = error.need, error.limit
+        field = largest_field(params)
         raise CommandError(
-            f"--clusters {params.clusters} x --strands-per-cluster {params.strands_per_cluster} = "
-            f"{params.n_strands} strands of {params.samples_along}x{params.samples_around} samples "
-            f"need about {_gib(need)}, over the memory limit of {_gib(limit)}"
-            f"{' (half the available memory)' if params.max_memory is None else ''}; "
-            f"ask for fewer strands or samples, or raise the limit with --max-memory BYTES "
+            f"{option_name(field)} {getattr(params, field)} makes the groom too large: "
+            f"{params.n_strands} strands (--clusters {params.clusters} x --strands-per-cluster "
+            f"{params.strands_per_cluster}) of {params.parts} parts and "
+            f"{params.samples_along}x{params.samples_around} samples need about {_gib(need)}, over "
+            f"the memory limit of {_gib(limit)}"
+            f"{' (half the available memory)' if params.max_memory is None else ''}; lower "
+            f"{option_name(field)}, or raise the limit with --max-memory BYTES "
             f"(e.g. --max-memory {max(1, int(need / 2**30) + 1)}G)") from None
 
 
@@ -381,7 +384,7 @@ def run_show(args) -> int:
         raise CommandError("show needs a display and DISPLAY is not set; render off-screen "
                            "with 'hairvtk render -o FILE.png'")
     check_memory(params)
-    from .view.figure import show
+    from .view import show
 
     status = show(params, screenshot=screenshot, window_size=size, lod=args.lod)
     return int(status or 0)

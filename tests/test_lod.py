@@ -7,7 +7,8 @@ import pytest
 from hairvtk import HairParams, grow
 from hairvtk.mesh.lod import (View, along_candidates, around_segments, as_view, auto_mesh,
                          choose_samples, level_of_detail, line_width, near_to_far, plan_samples)
-from hairvtk.groom.strands import StrandEvaluator, control_nets
+from hairvtk.groom.tubes import centerline_knots, control_nets
+from hairvtk.nurbs import circle, evaluate_surfaces
 
 SIZE = (320, 240)
 
@@ -100,10 +101,12 @@ def test_auto_points_lie_on_the_nurbs_surface(groom, view):
     """Each auto point is on the strand's ring at its own u (the groom's u grid)."""
     params = groom.params
     n_around = 2881
-    evaluator = StrandEvaluator(params.parts, params.samples_along, n_around)
+    k = params.parts + 1
     nets = control_nets(groom.ring_centers, params.thickness, rings=params.rings,
-                        taper=params.taper, dtype=np.float64)
-    fine, _ = evaluator.surfaces(nets, dtype=np.float64, normals=False)
+                        taper=params.taper, dtype=np.float64).transpose(1, 0, 2, 3)
+    fine = evaluate_surfaces(nets, np.tile(circle().weights, (k, 1)), centerline_knots(k),
+                             circle().knots, min(2, params.parts), 2,
+                             np.linspace(0, 1, params.samples_along), np.linspace(0, 1, n_around))
     mesh = auto_mesh(groom, SIZE, view, cells="quads")
     strand = np.asarray(mesh.point_data["strand_id"])
     s = np.asarray(mesh.point_data["s"], dtype=float)

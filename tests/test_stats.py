@@ -10,7 +10,8 @@ from hypothesis import strategies as st
 
 from hairvtk import HairParams, grow
 from hairvtk import stats
-from hairvtk.groom.strands import ring_centers
+from hairvtk.groom.growth import ring_centers
+from hairvtk.mesh import density_mesh
 
 DENSITY = Path(__file__).resolve().parent.parent / "data" / "density"
 #: Cheap strands: the statistics of roots and ring centres do not need a fine surface.
@@ -32,13 +33,13 @@ def test_density_map_of_a_known_layout_is_strands_over_cell_area():
     # 16 clusters tile the 400 x 400 plane in 4 x 4 cells of 100 x 100; a 4 x 4 base puts
     # every cluster in exactly one face, so every face holds 30 strands on 10^4 units of area.
     groom = grow(HairParams(clusters=16, strands_per_cluster=30, base_resolution=4, **CHEAP))
-    mesh = stats.density_map(groom)
+    mesh = density_mesh(groom)
     assert mesh.n_cells == 16
     np.testing.assert_array_equal(mesh.cell_data["strand_count"], np.full(16, 30))
     np.testing.assert_allclose(mesh.cell_data["cell_area"], 1e4, rtol=1e-12)
     np.testing.assert_allclose(mesh.cell_data["strand_density"], 30 / 1e4, rtol=1e-12)
     # a finer map of the same groom: counts still add up to every strand
-    fine = stats.density_map(groom, resolution=10)
+    fine = density_mesh(groom, resolution=10)
     assert fine.n_cells == 100 and fine.cell_data["strand_count"].sum() == 480
 
 
@@ -57,7 +58,7 @@ def test_density_map_cell_areas_are_the_exact_surface_area(base):
 
 def test_density_map_cells_contain_their_roots():
     groom = grow(HairParams(base="sphere", clusters=30, strands_per_cluster=20, base_resolution=12, **CHEAP))
-    mesh = stats.density_map(groom)
+    mesh = density_mesh(groom)
     centres = mesh.cell_centers().points
     # each root lies nearer to its own cell's centre than the cell's diameter (on a 12 x 12 sphere)
     from hairvtk.stats.density import _grid_axes, _grid_lookup
@@ -81,14 +82,14 @@ def test_black_half_of_a_density_map_has_no_roots(base):
     assert 0 < groom.n_strands < full.n_strands
     assert groom.root_uv[:, 0].min() >= 0.5  # the left half of the image is black
     assert np.sum(full.root_uv[:, 0] >= 0.5) == groom.n_strands  # the white half keeps all
-    mesh = stats.density_map(groom)
+    mesh = density_mesh(groom)
     uv = groom.shape.uv[groom.shape.faces]  # (n_faces, 4, 2)
     left = uv[..., 0].max(axis=1) <= 0.5
     right = uv[..., 0].min(axis=1) >= 0.5
     assert left.sum() > 0 and np.all(mesh.cell_data["strand_density"][left] == 0)
     assert mesh.cell_data["strand_count"].sum() == groom.n_strands
     # the white half keeps every root: its cells are as dense as without the map
-    before = stats.density_map(full).cell_data["strand_density"]
+    before = density_mesh(full).cell_data["strand_density"]
     np.testing.assert_array_equal(mesh.cell_data["strand_density"][right], before[right])
     assert np.any(before[left] > 0)
 
@@ -386,13 +387,13 @@ def test_density_map_resolution_needs_a_grid_base(tmp_path):
     path = tmp_path / "ball.vtp"
     pv.Sphere(radius=50.0).save(path)
     groom = grow(HairParams(base=str(path), clusters=5, strands_per_cluster=4, **CHEAP))
-    mesh = stats.density_map(groom)  # nearest face centroid on a triangle mesh
+    mesh = density_mesh(groom)  # nearest face centroid on a triangle mesh
     assert mesh.cell_data["strand_count"].sum() == 20
     assert mesh.cell_data["cell_area"].sum() == pytest.approx(groom.shape.area)
     with pytest.raises(ValueError, match="resolution applies to the plane, sphere and torus"):
-        stats.density_map(groom, resolution=8)
+        density_mesh(groom, resolution=8)
     with pytest.raises(ValueError, match="resolution must be an integer >= 3"):
-        stats.density_map(grow(HairParams(clusters=2, strands_per_cluster=2, **CHEAP)), resolution=2)
+        density_mesh(grow(HairParams(clusters=2, strands_per_cluster=2, **CHEAP)), resolution=2)
 
 
 def test_image_errors():

@@ -1,50 +1,54 @@
-"""grow(params) -> Groom: clusters of twisted NURBS strands on a base, as arrays.
+"""The groom: strand curves, the base they stand on, and their NURBS tubes.
 
-The hair is pure numpy until a mesh is asked for: :attr:`Groom.surface`,
-:attr:`Groom.centerlines` and :attr:`Groom.base` build ``pyvista.PolyData``
-on first access (through :mod:`hairvtk.mesh`).
+:func:`grow` makes the paper's groom; :meth:`Groom.from_curves` makes one from
+any curves (a file, a tracker, guides). Both give the same :class:`Groom`: a
+:class:`~hairvtk.groom.Curves` of strands plus the tube settings. The
+tessellation (:mod:`hairvtk.groom.tubes`) is evaluated on first use, and
+meshes (:attr:`Groom.surface`, :attr:`Groom.centerlines`, :attr:`Groom.base`)
+are built by :mod:`hairvtk.mesh` on first access: nothing here imports VTK.
 """
 
 from __future__ import annotations
 
-import contextlib
 import functools
+import json
+import os
 import sys
-from concurrent.futures import ThreadPoolExecutor
 from functools import cached_property
 
 import numpy as np
 
+from .._checks import check_array, check_choice, check_int
+from .curves import Curves
 from .density_map import read_density_map, sample_density
-from .memory import (SPAN, MemoryLimitError, available_memory, bytes_per_strand, check_memory,
-                     estimate_bytes, memory_limit, page_policy, side_threads)
-from .params import HairParams, ParamError
+from .growth import ring_offsets
+from .memory import check_memory, check_tube_memory
+from .params import BASES, RINGS, HairParams, ParamError
 from .roots import place_roots
-from .strands import ring_frames, ring_offsets, strand_evaluator
-from .buffers import MeshBuffers, spans
-from ..mesh.topology import strand_topology
+from . import tubes
 
-#: Side threads for the mesh's memory, or ``None``: :func:`hairvtk.memory.side_threads`.
-SIDE_THREADS = None
-
-__all__ = ["Groom", "MemoryLimitError", "available_memory", "bytes_per_strand", "check_memory",
-           "estimate_bytes", "grow", "make_shape", "memory_limit", "read_density_map",
-           "sample_density", "tessellate_strands"]
+__all__ = ["Groom", "base_shape", "grow", "make_shape"]
 
 
 def make_shape(params: HairParams):
-    """The base :class:`hairvtk.shapes.Shape` for ``params``.
+    """The base :class:`hairvtk.groom.shapes.Shape` for ``params``."""
+    return base_shape(params.base, size=params.base_size, resolution=params.base_resolution,
+                      minor_radius=params.minor_radius)
+
+
+def base_shape(base, *, size=None, resolution: int = 20, minor_radius=None):
+    """A base :class:`~hairvtk.groom.shapes.Shape`: ``"plane"``, ``"sphere"``, ``"torus"`` or a mesh file.
 
     Plane, sphere and torus shapes are built once per size and resolution and
-    shared by every groom on them (their arrays are read-only); mesh bases
-    are read each time (the file may change).
+    shared by every groom on them (their arrays are read-only). A mesh file
+    is read through pyvista (:func:`hairvtk.mesh.bases.mesh_shape`), the one
+    place the groom layer reaches the VTK edge, and only for a file base.
     """
-    if params.base in ("plane", "sphere", "torus"):
-        return _builtin_shape(params.base, params.base_size, params.base_resolution,
-                              params.minor_radius)
+    if base in BASES:
+        return _builtin_shape(base, size, resolution, minor_radius)
     from ..mesh.bases import mesh_shape
 
-    return mesh_shape(params.base, size=params.base_size)
+    return mesh_shape(base, size=size)
 
 
 @functools.lru_cache(maxsize=16)
@@ -65,37 +69,19 @@ def _builtin_shape(base, base_size, resolution, minor_radius):
     return shape
 
 
-@contextlib.contextmanager
-def _blas_single_thread():
-    """One BLAS thread per batch thread: the GEMMs here are small, and OpenBLAS's own
-    threads on them were erratic and up to 4x slower on these 2-core machines."""
-    from threadpoolctl import threadpool_limits
-
-    with threadpool_limits(limits=1, user_api="blas"):
-        yield
-
-
-def _progress(total, enabled):
-    if not enabled:
-        return None
-    from tqdm import tqdm
-
-    return tqdm(total=total, unit="strand", desc="growing", leave=False)
-
-
 def grow(params: HairParams | None = None, *, progress: bool | None = None, tessellate: bool = True,
          **changes) -> "Groom":
-    """Grow a groom.
+    """Grow the paper's groom: clusters of twisted NURBS strands on a base.
 
     Parameters
     ----------
     params : HairParams, optional
         The parameters (default ``HairParams()``); keyword ``changes`` replace fields.
     progress : bool, optional
-        Show a tqdm bar; by default only for large grooms on a terminal.
+        Show a tqdm bar while tessellating; by default only for large grooms on a terminal.
     tessellate : bool, default: True
-        Evaluate the strand surfaces now. With ``False`` the centrelines,
-        roots and ring centres are ready at once and :attr:`Groom.points` /
+        Evaluate the strand surfaces now. With ``False`` the curves, roots
+        and centrelines are ready at once and :attr:`Groom.points` /
         :attr:`Groom.normals` are evaluated on first use (a level-of-detail
         render that never needs the full tessellation skips it).
 
@@ -107,8 +93,8 @@ def grow(params: HairParams | None = None, *, progress: bool | None = None, tess
     --------
     >>> from hairvtk import HairParams, grow
     >>> groom = grow(HairParams(clusters=4, strands_per_cluster=3, parts=4))
-    >>> groom.roots.shape, groom.ring_centers.shape
-    ((12, 3), (12, 5, 3))
+    >>> groom.roots.shape, groom.ring_centers.shape, groom.strands.n_curves
+    ((12, 3), (12, 5, 3), 12)
     """
     if params is None:
         params = HairParams()
@@ -116,161 +102,263 @@ def grow(params: HairParams | None = None, *, progress: bool | None = None, tess
         raise TypeError(f"params must be a HairParams, got {type(params).__name__}")
     if changes:
         params = params.replace(**changes)
-    need = check_memory(params)
-    with page_policy(need):
-        return _grow(params, need, progress=progress, tessellate=tessellate)
-
-
-def _grow(params, need, *, progress, tessellate):
+    check_memory(params)
     shape = make_shape(params)
     root_rng, twist_rng, density_rng = (np.random.default_rng(s)
                                         for s in np.random.SeedSequence(params.seed).spawn(3))
     n_c, per = params.clusters, params.strands_per_cluster
     cluster_ids = np.repeat(np.arange(n_c, dtype=np.int32), per)
-    along, around = params.samples_along, params.samples_around
-    # The mesh's arrays need only the number of strands and their cluster ids: a side
-    # thread maps their pages and fills the connectivity and point data from here on
-    # (from the start, unless a density map decides which strands grow), while this
-    # thread grows the strands and then evaluates them.
-    with ThreadPoolExecutor(SIDE_THREADS or side_threads(need)) as side:
-        def buffers(ids):
-            return MeshBuffers(side, params, ids) if tessellate else None
-
-        pending = buffers(cluster_ids) if params.density_map is None else None
-        roots, normals, uv = place_roots(shape, n_c, per, root_rng, mode=params.roots)
-        if params.style == "messy":
-            draws = twist_rng.random((n_c * per, params.parts, 3))
-        else:  # combed: one draw per cluster, shared by its strands
-            draws = np.repeat(twist_rng.random((n_c, params.parts, 3)), per, axis=0)
-        keep_draws = density_rng.random(n_c * per)
-        if params.density_map is not None:
-            keep = keep_draws < sample_density(read_density_map(params.density_map), uv)
-            if not keep.any():
-                raise ParamError(f"density_map leaves no strand: {params.density_map!r} is black "
-                                 f"wherever the {len(keep)} roots fall; lighten it or add clusters")
-            roots, normals, uv, draws, cluster_ids = (a[keep] for a in (roots, normals, uv, draws,
-                                                                         cluster_ids))
-            pending = buffers(cluster_ids)
-        evaluator = strand_evaluator(params.parts, along, around)
-        offsets = ring_offsets(normals, draws, length_range=params.length_range,
-                               rest_angle_range=params.rest_angle_range, twist=params.twist)
-        centers = roots[:, None, :] + offsets
-        groom = Groom(params, shape, roots, normals, centers, offsets, cluster_ids, uv,
-                      evaluator.centerlines(centers), evaluator=evaluator)
-        if tessellate:
-            groom._evaluate(progress, pending)
+    roots, normals, uv = place_roots(shape, n_c, per, root_rng, mode=params.roots)
+    if params.style == "messy":
+        draws = twist_rng.random((n_c * per, params.parts, 3))
+    else:  # combed: one draw per cluster, shared by its strands
+        draws = np.repeat(twist_rng.random((n_c, params.parts, 3)), per, axis=0)
+    keep_draws = density_rng.random(n_c * per)
+    if params.density_map is not None:
+        keep = keep_draws < sample_density(read_density_map(params.density_map), uv)
+        if not keep.any():
+            raise ParamError(f"density_map leaves no strand: {params.density_map!r} is black "
+                             f"wherever the {len(keep)} roots fall; lighten it or add clusters")
+        roots, normals, uv, draws, cluster_ids = (a[keep] for a in (roots, normals, uv, draws,
+                                                                     cluster_ids))
+    offsets = ring_offsets(normals, draws, length_range=params.length_range,
+                           rest_angle_range=params.rest_angle_range, twist=params.twist)
+    centers = roots[:, None, :] + offsets
+    k = params.parts + 1
+    radius = np.broadcast_to(tubes.taper_radii(params.thickness, params.taper, k),
+                             (len(roots), k)).reshape(-1)
+    strands = Curves.from_array(centers, point_data={"radius": radius},
+                                curve_data={"root": roots, "direction": normals,
+                                            "cluster_id": cluster_ids, "root_uv": uv})
+    groom = Groom(strands, through_points=False, base=shape, params=params,
+                  samples_along=params.samples_along, samples_around=params.samples_around,
+                  rings=params.rings)
+    if tessellate:
+        groom.tessellate(progress=progress)
     return groom
 
 
-def tessellate_strands(params, centers, evaluator, *, progress=None, out=None):
-    """Points and unit normals of every strand surface, ``(n, samples_along, samples_around, 3)`` float32.
-
-    Evaluated on this thread in fixed spans of :data:`hairvtk.memory.SPAN`
-    strands, BLAS pinned to one thread, into ``out = (points, normals)`` if
-    given. One thread on purpose: the evaluation is many numpy calls of tens
-    of microseconds, and two threads making them only trade the GIL
-    (measured here: no faster than one); a side thread is better spent on
-    the mesh's memory (:class:`hairvtk.buffers.MeshBuffers`).
-    """
-    n = len(centers)
-    if out is None:
-        shape_out = (n, params.samples_along, params.samples_around, 3)
-        with page_policy(n * bytes_per_strand(params)):
-            out = np.empty(shape_out, dtype=np.float32), np.empty(shape_out, dtype=np.float32)
-    points, point_normals = out
-    if progress is None:
-        progress = n >= 32 * SPAN and sys.stderr.isatty()
-    bar = _progress(n, progress)
-    # Every ring's frame at once (a loop over rings, vectorized over all strands);
-    # then the surfaces span by span.
-    frames = ring_frames(centers, params.thickness, rings=params.rings, taper=params.taper)
-    with _blas_single_thread():
-        for start, stop in spans(n):
-            evaluator.sweep.evaluate(frames[:, :, start:stop], out=points[start:stop],
-                                     normals_out=point_normals[start:stop])
-            if bar is not None:
-                bar.update(stop - start)
-    if bar is not None:
-        bar.close()
-    return points, point_normals
-
-
 class Groom:
-    """A grown groom: arrays, and meshes built from them on first use.
+    """Strands as curves with attributes, their NURBS tubes, and the base under them.
+
+    Parameters
+    ----------
+    strands : Curves
+        The strands. ``point_data["radius"]`` is the tube radius at every
+        point (default 1); ``curve_data`` may hold ``root`` and ``direction``
+        ``(n, 3)``, ``cluster_id`` ``(n,)`` and ``root_uv`` ``(n, 2)``.
+    through_points : bool, default: False
+        The centreline passes through the points (``True``) or takes them as
+        its control points (``False``, the paper's ring centres).
+    base : Shape or None, default: None
+        The base as arrays (:func:`base_shape`); ``None``: no base.
+    params : HairParams or None, default: None
+        The parameters a grown groom was grown from.
+    samples_along, samples_around : int, default: 20
+        Tessellation of every tube.
+    rings : {"aligned", "translate"}, default: "aligned"
+    metadata : dict, optional
+        Anything worth keeping with the groom (its source, counts a reader skipped).
 
     Attributes
     ----------
-    params : HairParams
-    roots : (n_strands, 3) ndarray
-        Root points on the base.
-    directions : (n_strands, 3) ndarray
-        Unit base normals at the roots (growth directions).
-    ring_centers : (n_strands, parts + 1, 3) ndarray
-        Ring centres, ``ring_centers[:, 0] == roots``.
-    offsets : (n_strands, parts + 1, 3) ndarray
-        Ring centres relative to the root (``ring_centers = roots + offsets``);
-        identical within a combed cluster on the plane.
-    cluster_ids : (n_strands,) int32 ndarray
-    root_uv : (n_strands, 2) ndarray
-        Texture coordinates of the roots on the base.
-    points, normals : (n_strands, samples_along, samples_around, 3) float32 ndarray
-        The tessellated strand surfaces.
-    spines : (n_strands, samples_along, 3) ndarray
-        Centre curves ``sum N_i(u) c_i``.
-    shape : hairvtk.shapes.Shape
+    strands : Curves
+    params : HairParams or None
+    shape : Shape or None
         The base as arrays.
+    metadata : dict
     """
 
-    def __init__(self, params, shape, roots, directions, ring_centers, offsets, cluster_ids,
-                 root_uv, spines, *, evaluator=None, points=None, normals=None):
+    def __init__(self, strands: Curves, *, through_points: bool = False, base=None, params=None,
+                 samples_along: int = 20, samples_around: int = 20, rings: str = "aligned",
+                 metadata: dict | None = None):
+        if not isinstance(strands, Curves):
+            raise TypeError(f"strands must be a hairvtk.groom.Curves, got {type(strands).__name__}")
+        if strands.n_curves and strands.counts.min() < 2:
+            index = int(np.argmin(strands.counts))
+            raise ValueError(f"counts must be >= 2 points per strand, got {int(strands.counts[index])} "
+                             f"for strand {index}")
+        self.strands = strands
+        self.through_points = bool(through_points)
+        self.shape = base
         self.params = params
-        self.shape = shape
-        self.roots = roots
-        self.directions = directions
-        self.ring_centers = ring_centers
-        self.offsets = offsets
-        self.cluster_ids = cluster_ids
-        self.root_uv = root_uv
-        self.spines = spines
-        self._evaluator = evaluator
-        self._points, self._normals = points, normals
-        self._topology = None
+        self.samples_along = check_int(samples_along, "samples_along", minimum=3, maximum=4096)
+        self.samples_around = check_int(samples_around, "samples_around", minimum=3, maximum=4096)
+        self.rings = check_choice(rings, "rings", RINGS)
+        self.metadata = dict(metadata or {})
+        self._points = self._normals = None
 
-    def tessellate(self, *, progress=None) -> "Groom":
-        """Evaluate the strand surfaces (once); returns the groom.
+    # ------------------------------------------------------------ from any curves
 
-        The mesh's connectivity and point data (:meth:`topology`) are filled
-        by the same worker threads, span by span, ahead of the surfaces.
+    @classmethod
+    def from_curves(cls, points, counts, *, radius=1.0, base=None, cluster_ids=None,
+                    through_points: bool = True, samples_along: int = 20,
+                    samples_around: int = 20, rings: str = "aligned",
+                    metadata: dict | None = None) -> "Groom":
+        """A groom from any curves: every strand becomes the paper's twisted NURBS cylinder.
+
+        Parameters
+        ----------
+        points : (n_points, 3) array_like
+            Every strand's points, root first, one strand after another.
+        counts : (n_strands,) array_like of int
+            Points per strand, each >= 2.
+        radius : float, (n_strands,) or (n_points,) array_like, default: 1.0
+            Tube radius: one for all, per strand, or per point (taper).
+        base : {"plane", "sphere", "torus"}, path, Shape or None, default: None
+            The base under the hair (default sizes for the named ones); the
+            roots' directions and texture coordinates are its normal and
+            ``uv`` at the nearest base vertex. ``None``: no base.
+        cluster_ids : (n_strands,) array_like of int, optional
+            Clusters of the strands (default: none, ``-1``).
+        through_points : bool, default: True
+            ``True``: the centreline passes through the points (global
+            interpolation, :func:`hairvtk.groom.tubes.interpolation_matrix`),
+            for measured hair. ``False``: the points are the centreline's
+            control points, as the paper's ring centres are.
+        samples_along, samples_around : int, default: 20
+            Tessellation of every tube.
+        rings : {"aligned", "translate"}, default: "aligned"
+        metadata : dict, optional
+
+        Returns
+        -------
+        Groom
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> from hairvtk import Groom
+        >>> points = [[0, 0, 0], [0, 1, 0], [0, 2, 0], [1, 0, 0], [1, 1, 0.5], [1, 2, 0], [1, 3, 0]]
+        >>> groom = Groom.from_curves(points, [3, 4], radius=0.1)
+        >>> groom.n_strands, groom.points.shape
+        (2, (2, 20, 20, 3))
+        >>> np.allclose(groom.spines[1, -1], [1, 3, 0])  # through the last point
+        True
         """
+        points = check_array(points, "points", shape=(None, 3))
+        counts = np.asarray(counts)
+        if counts.ndim != 1 or (counts.size and not np.issubdtype(counts.dtype, np.integer)):
+            raise ValueError(f"counts must be a 1-d array of integers, got {counts.dtype} "
+                             f"shape {counts.shape}")
+        if counts.size and counts.min() < 2:
+            index = int(np.argmin(counts))
+            raise ValueError(f"counts must be >= 2 points per strand, got {int(counts[index])} "
+                             f"for strand {index}")
+        if int(counts.sum()) != len(points):
+            raise ValueError(f"counts add up to {int(counts.sum())} points, but points has "
+                             f"{len(points)}")
+        n, n_points = len(counts), len(points)
+        check_tube_memory(n, n_points, samples_along, samples_around)
+        radius = _per_point(radius, counts, n_points)
+        offsets = np.zeros(n + 1, dtype=np.int64)
+        np.cumsum(counts, out=offsets[1:])
+        roots = points[offsets[:-1]]
+        first = points[offsets[:-1] + 1] - roots
+        length = np.linalg.norm(first, axis=1, keepdims=True)
+        directions = np.divide(first, length, out=np.zeros_like(first), where=length > 0)
+        curve_data = {"root": roots, "direction": directions}
+        if cluster_ids is not None:
+            ids = check_array(cluster_ids, "cluster_ids", shape=(n,), dtype=np.int64)
+            curve_data["cluster_id"] = ids.astype(np.int32)
+        shape = None
+        if base is not None:
+            shape = base if hasattr(base, "faces") else base_shape(
+                os.fspath(base) if isinstance(base, os.PathLike) else base)
+            if n:
+                from scipy.spatial import cKDTree
+
+                _, nearest = cKDTree(shape.points).query(roots)
+                curve_data["direction"] = np.asarray(shape.normals)[nearest]
+                curve_data["root_uv"] = np.asarray(shape.uv)[nearest]
+        strands = Curves(points, offsets, point_data={"radius": radius}, curve_data=curve_data)
+        return cls(strands, through_points=through_points, base=shape,
+                   samples_along=samples_along, samples_around=samples_around, rings=rings,
+                   metadata=metadata)
+
+    # ------------------------------------------------------------ the strands' arrays
+
+    @property
+    def n_strands(self) -> int:
+        """Number of strands."""
+        return self.strands.n_curves
+
+    @property
+    def roots(self) -> np.ndarray:
+        """Root points ``(n_strands, 3)``: on the base, the first point of each strand."""
+        return self.strands.curve_data.get("root", self.strands.points[self.strands.offsets[:-1]])
+
+    @property
+    def directions(self) -> np.ndarray:
+        """Unit growth directions ``(n_strands, 3)``: the base normal at the root."""
+        return self.strands.curve_data["direction"]
+
+    @property
+    def cluster_ids(self) -> np.ndarray:
+        """Cluster of every strand ``(n_strands,)`` int32; ``-1`` where there are no clusters."""
+        ids = self.strands.curve_data.get("cluster_id")
+        return np.full(self.n_strands, -1, dtype=np.int32) if ids is None else ids
+
+    @property
+    def root_uv(self) -> np.ndarray | None:
+        """Texture coordinates ``(n_strands, 2)`` of the roots on the base (``None`` without one)."""
+        return self.strands.curve_data.get("root_uv")
+
+    @property
+    def radius(self) -> np.ndarray:
+        """Tube radius at every point of :attr:`strands`, ``(n_points,)``."""
+        return self.strands.point_attribute_per_point("radius", 1.0)
+
+    @cached_property
+    def control_points(self) -> np.ndarray:
+        """Centreline control points ``(n_points, 3)``, laid out as :attr:`strands`."""
+        return tubes.control_points(self.strands, through_points=self.through_points)
+
+    @property
+    def ring_centers(self) -> np.ndarray:
+        """Control points ``(n_strands, k, 3)`` when every strand has ``k`` (the paper's ``parts + 1``)."""
+        return self.strands.replace(points=self.control_points).as_array()
+
+    @property
+    def offsets(self) -> np.ndarray:
+        """Ring centres relative to the root, ``(n_strands, k, 3)``."""
+        return self.ring_centers - self.roots[:, None, :]
+
+    @cached_property
+    def spines(self) -> np.ndarray:
+        """Centrelines at the tessellation's ``u``: ``(n_strands, samples_along, 3)``."""
+        return self.sample_centerlines(self.samples_along)
+
+    def sample_centerlines(self, n_samples: int) -> np.ndarray:
+        """Centrelines at ``n_samples`` even parameters: ``(n_strands, n_samples, 3)``."""
+        n_samples = check_int(n_samples, "n_samples", minimum=2)
+        return tubes.sample_centerlines(self.strands, self.control_points,
+                                        tubes.along_parameters(n_samples))
+
+    @cached_property
+    def tangents(self) -> np.ndarray:
+        """Unit centreline tangents at the tessellation's ``u`` (the NURBS derivative), like :attr:`spines`."""
+        u = tubes.along_parameters(self.samples_along)
+        return tubes.sample_centerlines(self.strands, self.control_points, u, derivative=True)
+
+    @property
+    def spine_radius(self) -> np.ndarray:
+        """Tube radius at every spine sample, ``(n_strands, samples_along)`` (the radii's B-spline)."""
+        u = tubes.along_parameters(self.samples_along)
+        return tubes.sample_centerlines(self.strands, self.radius, u)
+
+    # ------------------------------------------------------------ the tubes
+
+    def tessellate(self, *, progress: bool | None = None) -> "Groom":
+        """Evaluate the strand surfaces (once); returns the groom."""
         if self._points is None:
-            need = self.n_strands * bytes_per_strand(self.params)
-            with ThreadPoolExecutor(SIDE_THREADS or side_threads(need)) as side:
-                buffers = MeshBuffers(side, self.params, self.cluster_ids,
-                                      with_topology=self._topology is None)
-                self._evaluate(progress, buffers)
+            if progress is None:
+                progress = self.n_strands >= 32 * tubes.SPAN and sys.stderr.isatty()
+            self._points, self._normals = tubes.tessellate(
+                self.strands, self.control_points, self.radius, rings=self.rings,
+                samples_along=self.samples_along, samples_around=self.samples_around,
+                progress=progress)
         return self
-
-    def _evaluate(self, progress, buffers):
-        """Points and normals into ``buffers`` (:class:`hairvtk.buffers.MeshBuffers`), and its topology."""
-        if self._evaluator is None:
-            self._evaluator = strand_evaluator(self.params.parts, self.params.samples_along,
-                                               self.params.samples_around)
-        self._points, self._normals = tessellate_strands(
-            self.params, self.ring_centers, self._evaluator, progress=progress,
-            out=(buffers.points, buffers.normals))
-        topology = buffers.topology()
-        if self._topology is None:
-            self._topology = topology
-
-    def _build_topology(self):
-        return strand_topology(self.n_strands, self.params.samples_along,
-                               self.params.samples_around, self.cluster_ids)
-
-    def topology(self) -> dict:
-        """Cells and point data of :attr:`surface` (see :func:`hairvtk.topology.strand_topology`)."""
-        if self._topology is None:
-            self._topology = self._build_topology()
-        return self._topology
 
     @property
     def points(self) -> np.ndarray:
@@ -282,35 +370,63 @@ class Groom:
         """Unit surface normals ``S_u x S_v``, same shape as :attr:`points`, float32."""
         return self.tessellate()._normals
 
-    @property
-    def n_strands(self) -> int:
-        """Number of strands grown."""
-        return len(self.roots)
+    # ------------------------------------------------------------ meshes (hairvtk.mesh)
 
     @cached_property
     def surface(self):
         """Every strand in one ``pyvista.PolyData`` (see :func:`hairvtk.mesh.strands_mesh`)."""
-        from ..mesh.polydata import strands_mesh
+        from ..mesh import strands_mesh
 
-        points = self.points  # tessellate first, then build the mesh arrays
-        with page_policy(points.shape[0] * bytes_per_strand(self.params)):
-            return strands_mesh(self)
+        return strands_mesh(self)
 
     @cached_property
     def centerlines(self):
         """One polyline per strand, point data ``strand_id``, ``cluster_id``, ``s``."""
-        from ..mesh.polydata import centerlines_mesh
+        from ..mesh import centerlines_mesh
 
         return centerlines_mesh(self)
 
     @cached_property
     def base(self):
-        """The base as ``pyvista.PolyData`` with normals, texture coordinates and area."""
-        from ..mesh.polydata import shape_mesh
+        """The base as ``pyvista.PolyData`` with normals, texture coordinates and area (``None`` without one)."""
+        if self.shape is None:
+            return None
+        from ..mesh import shape_mesh
 
         return shape_mesh(self.shape)
 
+    @property
+    def base_kind(self) -> str | None:
+        """``"plane"``, ``"sphere"``, ``"torus"``, ``"mesh"`` or ``None``."""
+        return None if self.shape is None else self.shape.kind
+
+    def describe(self) -> str:
+        """JSON of what made the groom: the parameters, or the metadata of a groom from curves."""
+        if self.params is not None:
+            return self.params.to_json()
+        return json.dumps({"from_curves": True, "n_strands": self.n_strands,
+                           "through_points": self.through_points, **self.metadata},
+                          sort_keys=True, default=str)
+
     def __repr__(self):
         p = self.params
-        return (f"Groom({self.n_strands} strands, base={p.base!r}, style={p.style!r}, "
-                f"parts={p.parts}, seed={p.seed})")
+        if p is not None:
+            return (f"Groom({self.n_strands} strands, base={p.base!r}, style={p.style!r}, "
+                    f"parts={p.parts}, seed={p.seed})")
+        return (f"Groom({self.n_strands} strands from curves, {self.strands.n_points} points, "
+                f"base={self.base_kind!r})")
+
+
+def _per_point(radius, counts, n_points) -> np.ndarray:
+    """A radius for every point from a number, a per-strand or a per-point array."""
+    values = check_array(radius, "radius")
+    if values.ndim == 0:
+        values = np.full(n_points, float(values))
+    elif values.shape == (len(counts),) and len(counts) != n_points:
+        values = np.repeat(values, counts)
+    elif values.shape != (n_points,):
+        raise ValueError(f"radius must be a number, one per strand ({len(counts)}) or one per "
+                         f"point ({n_points}), got shape {values.shape}")
+    if values.size and values.min() <= 0:
+        raise ValueError(f"radius must be > 0, got {float(values.min())}")
+    return values

@@ -1,7 +1,7 @@
 """Named parameter sets: the paper's Figures 11-16, in ``data/presets/``.
 
 A preset file is JSON, either ``{"description": ..., "params": {...}}`` or a
-bare object of :class:`~hairvtk.params.HairParams` fields.
+bare object of :class:`~hairvtk.groom.params.HairParams` fields.
 """
 
 from __future__ import annotations

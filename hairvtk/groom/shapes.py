@@ -4,7 +4,7 @@ A :class:`Shape` holds what :func:`hairvtk.grow` needs from a base: its
 tessellated vertices with unit outward normals and texture coordinates, its
 area, and a way to draw root points with exact normals. The VTK side (turning
 a shape into ``pyvista.PolyData``, reading mesh files) is in
-:mod:`hairvtk.bases`.
+:mod:`hairvtk.mesh.bases`.
 """
 
 from __future__ import annotations

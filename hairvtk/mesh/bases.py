@@ -83,7 +83,7 @@ def read_mesh(source) -> pv.PolyData:
 
 
 def mesh_shape(source, *, size: float | None = None) -> Shape:
-    """A mesh base as a :class:`~hairvtk.shapes.Shape`, normals from VTK.
+    """A mesh base as a :class:`~hairvtk.groom.shapes.Shape`, normals from VTK.
 
     Texture coordinates are kept if the mesh has them, else made by VTK's
     planar texture mapping. ``size`` rescales the mesh so that its bounding

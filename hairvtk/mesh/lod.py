@@ -11,7 +11,7 @@ spends most of them on strands one or two pixels wide. Three levels:
     ``S(u, theta) = C(u) + cos(theta) A(u) + sin(theta) B(u)`` (the circle's
     weights do not depend on ``u``, and the 9-point rational circle is exact),
     with ``C = sum N_i c_i``, ``A = sum N_i r_i f_i``, ``B = sum N_i r_i s_i``
-    from the ring frames of :func:`hairvtk.strands.ring_frames`. Only the
+    from the ring frames of :func:`hairvtk.groom.tubes.ring_frames`. Only the
     half facing the camera can be seen, so ``auto`` samples that half, from
     silhouette to silhouette (where the tube's normal is perpendicular to the
     view ray), so the strand's projected width is exact at any sampling.
@@ -265,13 +265,12 @@ def plan_samples(groom, window_size, camera, *, along_tolerance: float = ALONG_T
     ribbon_width = check_float(ribbon_width, "ribbon_width", minimum=0.0)
     spines = groom.spines
     n, m, _ = spines.shape
-    params = groom.params
-    max_segments = max(1, (params.samples_around - 1) // 2)
+    max_segments = max(1, (groom.samples_around - 1) // 2)
     if n == 0:
         return Plan(along_candidates(m), np.zeros(0, dtype=int), np.zeros(0, dtype=int))
     along = np.empty(n, dtype=int)
     segments = np.empty(n, dtype=int)
-    radius = params.thickness * (1.0 - params.taper * np.linspace(0.0, 1.0, m))
+    radii = groom.spine_radius  # (n, m)
     half = np.array([width, height]) / 2.0
     candidates = along_candidates(m)
     for start in range(0, n, BLOCK):
@@ -279,7 +278,8 @@ def plan_samples(groom, window_size, camera, *, along_tolerance: float = ALONG_T
         screen = view.project(block, (width, height))
         along[start:start + BLOCK], _ = _along_choice(screen, along_tolerance)
         in_front = view.depth(block) > 0
-        radius_px = np.where(in_front, radius * view.pixels_per_unit(block, height), 0.0)
+        radius_px = np.where(in_front, radii[start:start + BLOCK] * view.pixels_per_unit(block, height),
+                             0.0)
         inside = np.all(np.abs(screen) <= half + radius_px[..., None] + 1.0, axis=-1) & in_front
         visible = inside.any(axis=1)
         segs = around_segments(2.0 * np.where(inside, radius_px, 0.0).max(axis=1), max_segments,
@@ -329,24 +329,25 @@ def line_width(groom, window_size, camera) -> float:
         return 1.0
     step = max(1, groom.n_strands // 4096)
     sample = groom.spines[::step]
-    widths = 2.0 * groom.params.thickness * view.pixels_per_unit(sample, height)
+    widths = 2.0 * groom.spine_radius[::step] * view.pixels_per_unit(sample, height)
     return float(max(1.0, np.median(widths)))
 
 
 # ------------------------------------------------------------------ building meshes
 
 
-def _frames(groom, strands):
-    """Ring centres and scaled ring axes ``[c | a | b]``, float32 ``(len(strands), parts + 1, 9)``.
+def _frames(groom, strands, k):
+    """Ring centres and scaled ring axes ``[c | a | b]``, float32 ``(len(strands), k, 9)``.
 
-    A ring of the control net is ``c + X_j a + Y_j b`` over the 9 circle points
-    ``(X_j, Y_j)``: ``a`` and ``b`` are :func:`hairvtk.strands.ring_frames`' ``f`` and ``s``.
+    ``strands`` all have ``k`` control points. A ring of the control net is
+    ``c + X_j a + Y_j b`` over the 9 circle points ``(X_j, Y_j)``: ``a`` and
+    ``b`` are :func:`hairvtk.groom.tubes.ring_frames`' ``f`` and ``s``.
     """
-    from ..groom.strands import ring_frames
+    from ..groom.tubes import ring_frames
 
-    params = groom.params
-    centers = groom.ring_centers[strands]
-    frames = ring_frames(centers, params.thickness, rings=params.rings, taper=params.taper,
+    rows = groom.strands.offsets[:-1][strands][:, None] + np.arange(k)
+    centers = groom.control_points[rows]
+    frames = ring_frames(centers, groom.radius[rows], rings=groom.rings,
                          dtype=np.float64)  # (k, 9, n)
     out = np.empty((len(strands), frames.shape[0], 9), dtype=np.float32)
     out[..., 0:3] = centers
@@ -366,18 +367,18 @@ def _cross(x, y):
     return out
 
 
-def _bases(params, kept):
-    """Basis functions and their derivatives at the kept ``u``: float32 ``(2 len(kept), parts + 1)``."""
-    from ..nurbs import basis_matrix, clamped_uniform_knots
+def _bases(k, samples_along, kept):
+    """Basis functions and their derivatives at the kept ``u``: float32 ``(2 len(kept), k)``."""
+    from ..groom.tubes import along_parameters, centerline_degree, centerline_knots
+    from ..nurbs import basis_matrix
 
-    degree = min(2, params.parts)
-    knots = clamped_uniform_knots(params.parts + 1, degree)
-    u = np.linspace(0.0, 1.0, params.samples_along)[kept]
+    degree, knots = centerline_degree(k), centerline_knots(k)
+    u = along_parameters(samples_along)[kept]
     return np.concatenate([basis_matrix(knots, degree, u),
                            basis_matrix(knots, degree, u, derivative=1)]).astype(np.float32), u
 
 
-def _facing_tube(groom, strands, bases, n_segments, view, points_out, normals_out):
+def _facing_tube(groom, strands, k, bases, n_segments, view, points_out, normals_out):
     """Facing half tubes of ``strands`` into ``points_out`` and ``normals_out``.
 
     Both are float32 views ``(len(strands), n_segments + 1, m, 3)``: across the
@@ -385,7 +386,7 @@ def _facing_tube(groom, strands, bases, n_segments, view, points_out, normals_ou
     strip). ``bases`` comes from :func:`_bases` for ``m`` kept samples.
     """
     m = bases.shape[0] // 2
-    rings = np.matmul(bases, _frames(groom, strands))  # (n, 2m, 9)
+    rings = np.matmul(bases, _frames(groom, strands, k))  # (n, 2m, 9)
     c, a, b = (rings[:, None, :m, i:i + 3] for i in (0, 3, 6))  # (n, 1, m, 3)
     dc, da, db = (rings[:, None, m:, i:i + 3] for i in (0, 3, 6))
     if view.parallel_scale is None:
@@ -515,14 +516,15 @@ def auto_mesh(groom, window_size, camera, *, plan: Plan | None = None, cells: st
     strand_id = np.empty(total, dtype=np.int32)
     s_values = np.empty(total, dtype=np.float32)
     connectivity = np.empty(int(np.sum(cell_counts * cell_sizes)), dtype=dtype)
-    keys = plan.along * 1000 + segments
+    # One layout per point count, samples kept along and segments across.
+    keys = (groom.strands.counts * 1000 + plan.along) * 1000 + segments
     cache = {}
 
     def layout(key):
         if key not in cache:
-            bases, u = _bases(groom.params, plan.candidates[key // 1000])
-            n_segments = int(key % 1000)
-            cache[key] = (bases, u.astype(np.float32), n_segments,
+            k, along_index, n_segments = int(key // 10**6), int(key // 1000 % 1000), int(key % 1000)
+            bases, u = _bases(k, groom.samples_along, plan.candidates[along_index])
+            cache[key] = (k, bases, u.astype(np.float32), n_segments,
                           _band_cells(len(u), n_segments, cells).ravel().astype(dtype))
         return cache[key]
 
@@ -531,7 +533,7 @@ def auto_mesh(groom, window_size, camera, *, plan: Plan | None = None, cells: st
         chunk_keys = keys[chunk]
         for key in np.unique(chunk_keys):
             strands = chunk[chunk_keys == key]
-            bases, u, n_segments, local = layout(key)
+            k, bases, u, n_segments, local = layout(key)
             n_v, n_u = n_segments + 1, len(u)
             size = n_v * n_u
             shape = (len(strands), n_v, n_u, 3)
@@ -544,7 +546,7 @@ def auto_mesh(groom, window_size, camera, *, plan: Plan | None = None, cells: st
                 slots = (index_start[strands][:, None] + np.arange(local.size)).ravel()
             block_points = np.empty(shape, dtype=np.float32)
             block_normals = np.empty(shape, dtype=np.float32)
-            _facing_tube(groom, strands, bases, n_segments, view, block_points, block_normals)
+            _facing_tube(groom, strands, k, bases, n_segments, view, block_points, block_normals)
             points[where] = block_points.reshape(-1, 3)
             normals[where] = block_normals.reshape(-1, 3)
             strand_id[where] = np.repeat(strands.astype(np.int32), size)
@@ -560,7 +562,7 @@ def auto_mesh(groom, window_size, camera, *, plan: Plan | None = None, cells: st
         point_data={"strand_id": strand_id,
                     "cluster_id": groom.cluster_ids.astype(np.int32)[strand_id],
                     "s": s_values},
-        field_data={"params": [groom.params.to_json()], "lod": ["auto"]},
+        field_data={"params": [groom.describe()], "lod": ["auto"]},
     )
     if cells == "strips":
         mesh.SetStrips(cell_array)

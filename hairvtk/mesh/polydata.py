@@ -11,12 +11,13 @@ from __future__ import annotations
 import numpy as np
 import pyvista as pv
 
+from ..groom.tubes import along_parameters
 from . import topology
 from .topology import grid_cells
 
 
 def grid_strips(n_grids: int, n_rows: int, n_cols: int) -> pv.CellArray:
-    """Triangle strips, one per pair of rows of each grid (:func:`hairvtk.topology.grid_strips`)."""
+    """Triangle strips, one per pair of rows of each grid (:func:`hairvtk.mesh.topology.grid_strips`)."""
     return pv.CellArray.from_regular_cells(topology.grid_strips(n_grids, n_rows, n_cols))
 
 
@@ -55,6 +56,7 @@ def polydata(points, *, faces=None, strips=None, lines=None, normals=None, tcoor
         mesh.point_data[name] = np.ascontiguousarray(values)
     for name, values in (field_data or {}).items():
         mesh.field_data[name] = values
+    mesh.set_active_scalars(None)  # normals stay the active normals; plot() colours nothing
     return mesh
 
 
@@ -79,7 +81,7 @@ def strands_mesh(groom, *, cells: str = "strips") -> pv.PolyData:
 
     check_choice(cells, "cells", ("strips", "quads"))
     n, m_u, m_v, _ = groom.points.shape
-    arrays = groom.topology()
+    arrays = topology.strand_topology(n, m_u, m_v, groom.cluster_ids)
     if cells == "strips":
         kwargs = {"strips": pv.CellArray.from_regular_cells(arrays["strips"])}
     else:
@@ -89,7 +91,7 @@ def strands_mesh(groom, *, cells: str = "strips") -> pv.PolyData:
         normals=groom.normals.reshape(-1, 3),
         tcoords=arrays["TCoords"],
         point_data={name: arrays[name] for name in ("strand_id", "cluster_id", "s")},
-        field_data={"params": [groom.params.to_json()]},
+        field_data={"params": [groom.describe()]},
         **kwargs,
     )
 
@@ -104,14 +106,14 @@ def centerlines_mesh(groom) -> pv.PolyData:
         point_data={
             "strand_id": np.repeat(np.arange(n, dtype=np.int32), m),
             "cluster_id": np.repeat(groom.cluster_ids.astype(np.int32), m),
-            "s": np.tile(np.linspace(0.0, 1.0, m), n),
+            "s": np.tile(along_parameters(m), n),
         },
-        field_data={"params": [groom.params.to_json()]},
+        field_data={"params": [groom.describe()]},
     )
 
 
 def shape_mesh(shape) -> pv.PolyData:
-    """A base :class:`~hairvtk.shapes.Shape` as ``PolyData``; field data ``area`` and ``base``."""
+    """A base :class:`~hairvtk.groom.shapes.Shape` as ``PolyData``; field data ``area`` and ``base``."""
     return polydata(shape.points, faces=shape.faces.astype(np.int32), normals=shape.normals,
                     tcoords=shape.uv, field_data={"area": [shape.area], "base": [shape.kind]})
 
@@ -135,7 +137,7 @@ def tessellate(surface, resolution=(20, 20), *, cells: str = "quads") -> pv.Poly
 
     Examples
     --------
-    >>> from hairvtk.bases import sphere_surface
+    >>> from hairvtk.mesh.bases import sphere_surface
     >>> mesh = tessellate(sphere_surface(1.0), (10, 12))
     >>> mesh.n_points, mesh.n_cells
     (120, 99)

@@ -8,8 +8,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..groom.memory import prefault
 from ..groom.shapes import grid_faces
+from ..groom.tubes import along_parameters, around_parameters
 
 
 def strip_pattern(n_rows: int, n_cols: int, *, dtype=np.int32) -> np.ndarray:
@@ -73,8 +73,8 @@ class StrandTopology:
         self.n, self.per = n, samples_along * samples_around
         self.cluster_ids = np.asarray(cluster_ids, dtype=np.int32)
         self._strips = strip_pattern(samples_along, samples_around).ravel()
-        s_one = np.repeat(np.linspace(0.0, 1.0, samples_along, dtype=np.float32), samples_around)
-        t_one = np.tile(np.linspace(0.0, 1.0, samples_around, dtype=np.float32), samples_along)
+        s_one = np.repeat(along_parameters(samples_along).astype(np.float32), samples_around)
+        t_one = np.tile(around_parameters(samples_around).astype(np.float32), samples_along)
         self._tcoords, self._s = np.column_stack([s_one, t_one]), s_one
         self.arrays = {
             "strips": np.empty((n * (samples_along - 1), 2 * samples_around), dtype=np.int32),
@@ -88,8 +88,6 @@ class StrandTopology:
         """Write the rows of strands ``start:stop`` (default: all); returns ``self``."""
         stop = self.n if stop is None else stop
         rows = {name: array.reshape(self.n, -1)[start:stop] for name, array in self.arrays.items()}
-        for block in rows.values():  # map the pages in one call each, then write them
-            prefault(block)
         np.add(self._strips[None, :],
                (np.arange(start, stop, dtype=np.int32) * np.int32(self.per))[:, None],
                out=rows["strips"])

@@ -12,7 +12,7 @@ Small pure functions in the manner of ``skimage.measure``:
 """
 
 from .density import (base_perimeter, cell_counts, clark_evans, cluster_areas, cluster_density,
-                      density_map, expected_nn_distance, nearest_neighbor_distances, root_spacing,
+                      expected_nn_distance, nearest_neighbor_distances, root_spacing,
                       strands_per_area)
 from .image import border_color, hair_mask, image_coverage, orientation_coherence
 from .summary import DESCRIPTIONS, compare, format_summary, summarize
@@ -21,7 +21,7 @@ from .twist import (cluster_coherence, curvature, lateral_offsets, lateral_rms, 
 
 __all__ = [
     "DESCRIPTIONS", "base_perimeter", "border_color", "cell_counts", "clark_evans", "cluster_areas",
-    "cluster_coherence", "cluster_density", "compare", "curvature", "density_map",
+    "cluster_coherence", "cluster_density", "compare", "curvature",
     "expected_nn_distance", "format_summary", "hair_mask", "image_coverage", "lateral_offsets",
     "lateral_rms", "nearest_neighbor_distances", "offset_angles", "orientation_coherence",
     "root_spacing", "strands_per_area", "summarize", "torsion", "tortuosity", "twist_per_part",

@@ -1,7 +1,7 @@
-"""Density statistics: strands per area, cluster footprints, density maps, root spacing.
+"""Density statistics: strands per area, cluster footprints, cell counts, root spacing.
 
-Pure numpy and scipy on a groom's arrays; :func:`density_map` is the one
-function that returns a ``pyvista.PolyData`` (built by :mod:`hairvtk.mesh`).
+Pure numpy and scipy on a groom's arrays; :func:`hairvtk.mesh.density_mesh`
+shows :func:`cell_counts` on the base as ``pyvista.PolyData``.
 """
 
 from __future__ import annotations
@@ -43,7 +43,7 @@ def base_perimeter(shape) -> float:
 
     Examples
     --------
-    >>> from hairvtk.shapes import plane_shape, sphere_shape
+    >>> from hairvtk.groom.shapes import plane_shape, sphere_shape
     >>> base_perimeter(plane_shape(10.0)), base_perimeter(sphere_shape(1.0))
     (40.0, 0.0)
     """
@@ -98,7 +98,7 @@ def cluster_areas(roots, directions, cluster_ids) -> np.ndarray:
     >>> cluster_areas(square, up, np.zeros(5, int))
     array([4.])
     """
-    from ..groom.strands import tangent_frames
+    from ..groom.growth import tangent_frames
 
     roots = check_array(roots, "roots", shape=(None, 3))
     directions = check_array(directions, "directions", shape=(len(roots), 3))
@@ -227,7 +227,7 @@ def cell_counts(shape, roots, root_uv):
 
     Parameters
     ----------
-    shape : hairvtk.shapes.Shape
+    shape : hairvtk.groom.shapes.Shape
     roots : (n, 3) ndarray
     root_uv : (n, 2) ndarray
 
@@ -239,7 +239,7 @@ def cell_counts(shape, roots, root_uv):
     Examples
     --------
     >>> import numpy as np
-    >>> from hairvtk.shapes import plane_shape
+    >>> from hairvtk.groom.shapes import plane_shape
     >>> shape = plane_shape(2.0, resolution=(3, 3))  # four 1 x 1 cells
     >>> uv = np.array([[0.1, 0.1], [0.2, 0.3], [0.9, 0.9]])
     >>> counts, areas = cell_counts(shape, np.zeros((3, 3)), uv)
@@ -266,50 +266,6 @@ def cell_counts(shape, roots, root_uv):
         areas = _polygon_areas(shape.points, faces)
     areas = areas * (shape.area / areas.sum())
     return np.bincount(cell, minlength=len(faces)), areas
-
-
-def density_map(groom, *, resolution: int | None = None):
-    """The base as ``pyvista.PolyData`` with the strand density of every cell.
-
-    Parameters
-    ----------
-    groom : hairvtk.Groom
-    resolution : int, optional
-        Tessellate the base as with ``HairParams(base_resolution=resolution)``
-        instead of the groom's own tessellation (plane, sphere and torus).
-
-    Returns
-    -------
-    pyvista.PolyData
-        Cell data ``strand_density`` (roots per unit area), ``strand_count``
-        and ``cell_area`` (see :func:`cell_counts`); point data and field
-        data as :attr:`hairvtk.Groom.base`.
-
-    Examples
-    --------
-    >>> from hairvtk import HairParams, grow
-    >>> groom = grow(HairParams(clusters=9, strands_per_cluster=20, parts=2))
-    >>> mesh = density_map(groom, resolution=6)
-    >>> mesh.n_cells, int(mesh.cell_data["strand_count"].sum())
-    (36, 180)
-    """
-    from ..mesh.polydata import shape_mesh
-
-    shape = groom.shape
-    if resolution is not None:
-        resolution = check_int(resolution, "resolution", minimum=3, maximum=4096)
-        if shape.kind not in ("plane", "sphere", "torus"):
-            raise ValueError(f"resolution applies to the plane, sphere and torus, not a {shape.kind} base")
-        from ..groom.model import make_shape
-
-        shape = make_shape(groom.params.replace(base_resolution=resolution))
-    counts, areas = cell_counts(shape, groom.roots, groom.root_uv)
-    mesh = shape_mesh(shape)
-    mesh.cell_data["strand_count"] = counts.astype(np.int64)
-    mesh.cell_data["cell_area"] = areas
-    mesh.cell_data["strand_density"] = counts / areas
-    mesh.cell_data.active_scalars_name = "strand_density"
-    return mesh
 
 
 def nearest_neighbor_distances(points, *, sphere_radius: float | None = None) -> np.ndarray:

@@ -90,38 +90,43 @@ def summarize(groom, *, image=None) -> dict:
         raise TypeError(f"groom must be a hairvtk.Groom, got {type(groom).__name__}")
     shape = groom.shape
     n = groom.n_strands
-    result = {
-        "base": shape.kind,
-        "style": groom.params.style,
-        "n_strands": n,
-        "n_clusters": int(np.unique(groom.cluster_ids).size),
-        "parts": groom.params.parts,
-        "base_area": shape.area,
-        "strands_per_area": density.strands_per_area(groom),
-    }
-    if n >= 2:
-        spacing = density.root_spacing(groom)
-        expected = density.expected_nn_distance(n, shape.area, perimeter=density.base_perimeter(shape))
-        result.update(cluster_density_mean=_mean(density.cluster_density(groom)),
-                      nn_distance_mean=spacing.mean(), nn_distance_expected=expected,
-                      clark_evans=spacing.mean() / expected)
-    else:
-        result.update(cluster_density_mean=None, nn_distance_mean=None, nn_distance_expected=None,
-                      clark_evans=None)
+    params = groom.params
+    clustered = n >= 1 and bool(np.all(groom.cluster_ids >= 0))
+    uniform = groom.strands.uniform_count() is not None
+    result = {key: None for key in DESCRIPTIONS}
+    result.update(
+        base=None if shape is None else shape.kind,
+        style=None if params is None else params.style,
+        n_strands=n,
+        n_clusters=int(np.unique(groom.cluster_ids).size) if clustered else None,
+        parts=None if params is None else params.parts,
+    )
+    if shape is not None:
+        result.update(base_area=shape.area, strands_per_area=density.strands_per_area(groom))
+        if n >= 2:
+            spacing = density.root_spacing(groom)
+            expected = density.expected_nn_distance(n, shape.area,
+                                                    perimeter=density.base_perimeter(shape))
+            result.update(nn_distance_mean=spacing.mean(), nn_distance_expected=expected,
+                          clark_evans=spacing.mean() / expected)
+            if clustered:
+                result.update(cluster_density_mean=_mean(density.cluster_density(groom)))
     if n >= 1:
         spines = groom.spines
         result.update(
-            twist_per_part_mean=_mean(np.abs(twist.twist_per_part(groom))),
-            winding_mean=_mean(np.abs(twist.winding(groom))),
-            lateral_rms_mean=_mean(twist.lateral_rms(groom)),
             tortuosity_mean=_mean(twist.tortuosity(spines)),
             curvature_mean=_mean(twist.curvature(spines)),
             torsion_mean=_mean(np.abs(twist.torsion(spines))),
-            cluster_coherence_mean=_mean(twist.cluster_coherence(groom)),
             length_mean=_mean(np.linalg.norm(np.diff(spines, axis=1), axis=-1).sum(axis=1)),
         )
-    else:
-        result.update({key: None for key in DESCRIPTIONS if key not in result})
+        if uniform:  # the ring centres' twist, in each root's frame
+            result.update(
+                twist_per_part_mean=_mean(np.abs(twist.twist_per_part(groom))),
+                winding_mean=_mean(np.abs(twist.winding(groom))),
+                lateral_rms_mean=_mean(twist.lateral_rms(groom)),
+            )
+            if clustered:
+                result.update(cluster_coherence_mean=_mean(twist.cluster_coherence(groom)))
     if image is not None:
         from .image import image_coverage, orientation_coherence
 
@@ -157,7 +162,7 @@ def _ordered_keys(*summaries):
 def _as_summary(item, name):
     if isinstance(item, dict):
         return item
-    if hasattr(item, "ring_centers"):
+    if hasattr(item, "strands"):
         return summarize(item)
     raise TypeError(f"{name} must be a summary dict or a Groom, got {type(item).__name__}")
 

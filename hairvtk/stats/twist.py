@@ -5,7 +5,7 @@ centres around the root, across the growth direction. Every function here
 takes the ring centres and the unit growth directions as arrays; passing a
 :class:`hairvtk.Groom` as the first argument reads both from it. Offsets
 are measured in each root's frame ``(t1, t2)`` of
-:func:`hairvtk.strands.tangent_frames`, the frame the strands were grown in.
+:func:`hairvtk.groom.growth.tangent_frames`, the frame the strands were grown in.
 """
 
 from __future__ import annotations
@@ -48,7 +48,7 @@ def lateral_offsets(ring_centers, directions=None) -> np.ndarray:
     -------
     (n, parts, 2) ndarray
         Components along ``t1`` and ``t2`` of
-        :func:`hairvtk.strands.tangent_frames`.
+        :func:`hairvtk.groom.growth.tangent_frames`.
 
     Examples
     --------
@@ -58,7 +58,7 @@ def lateral_offsets(ring_centers, directions=None) -> np.ndarray:
     array([[ 1.,  2.],
            [-3.,  0.]])
     """
-    from ..groom.strands import tangent_frames
+    from ..groom.growth import tangent_frames
 
     centers, directions = _centers_and_directions(ring_centers, directions)
     t1, t2 = tangent_frames(directions)

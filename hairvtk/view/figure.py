@@ -1,4 +1,4 @@
-"""Pictures of a groom: off-screen figures (and, from :mod:`hairvtk.window`, the paper's
+"""Pictures of a groom: off-screen figures (and, from :mod:`hairvtk.view.window`, the paper's
 interactive window, Figure 17).
 
 Off-screen plotters are made with ``VTK_DEFAULT_OPENGL_WINDOW=vtkEGLRenderWindow``
@@ -84,7 +84,7 @@ class HairPlotter(pv.Plotter):
     hair_actor = None
     base_actor = None
     hair_mesh = None
-    #: The :class:`hairvtk.lod.View` the scene was framed (and its LOD made) for.
+    #: The :class:`hairvtk.mesh.lod.View` the scene was framed (and its LOD made) for.
     hair_view = None
     #: ``color_by``, ``wireframe``, ``show_base``, ``lod`` as given.
     hair_style = None
@@ -166,11 +166,13 @@ def default_camera(groom, window_size, view: str | None = None, *, left_margin: 
     (for the interactive window's controls): the groom is framed in the rest.
     """
     if view is None:
-        view = DEFAULT_VIEWS.get(groom.params.base, "iso")
+        view = DEFAULT_VIEWS.get(groom.base_kind, "iso")
     direction, up = VIEWS[view]
     step = max(1, groom.n_strands // 20000)
-    spines = groom.spines[::step].reshape(-1, 3)
-    points = np.concatenate([spines, np.asarray(groom.shape.points, dtype=float).reshape(-1, 3)])
+    points = [groom.spines[::step].reshape(-1, 3)]
+    if groom.shape is not None:
+        points.append(np.asarray(groom.shape.points, dtype=float).reshape(-1, 3))
+    points = np.concatenate(points)
     width, height = check_window_size(window_size)
     framed = frame_view(points, direction, up, (max(16, round(width * (1.0 - left_margin))), height))
     if left_margin:
@@ -275,7 +277,7 @@ def _build_scene(pl, groom, *, window_size, color_by, wireframe, show_base, lod,
     pl.hair_mesh = mesh
     pl.hair_actor = _hair_actor(pl, mesh, lod=lod, color_by=color_by, wireframe=wireframe,
                                 line_scale=line_scale)
-    if show_base:
+    if show_base and groom.base is not None:
         pl.base_actor = _base_actor(pl, groom)
     else:
         pl.remove_actor("base")
@@ -301,7 +303,7 @@ def plotter(groom, *, off_screen: bool = True, window_size=(1024, 768), color_by
         The tessellation's edges (the paper's Figure 2a) instead of smooth shading.
     show_base : bool, default: True
     lod : {"full", "auto", "lines"}, default: "full"
-        See :mod:`hairvtk.lod`; ``"auto"`` is tessellated for this camera and size.
+        See :mod:`hairvtk.mesh.lod`; ``"auto"`` is tessellated for this camera and size.
     camera : None, str, pyvista.Camera or [position, focal_point, up], default: None
         ``None`` frames the groom; a name from :data:`VIEWS` frames it from there.
     background : colour, default: "white"
@@ -312,7 +314,7 @@ def plotter(groom, *, off_screen: bool = True, window_size=(1024, 768), color_by
     -------
     pyvista.Plotter
         With attributes ``groom``, ``hair_actor``, ``base_actor``, ``hair_mesh``,
-        ``hair_view`` (the :class:`hairvtk.lod.View` the LOD was made for).
+        ``hair_view`` (the :class:`hairvtk.mesh.lod.View` the LOD was made for).
     """
     _check_groom(groom)
     window_size, color_by, wireframe, show_base, lod = _check_options(
@@ -381,15 +383,15 @@ def render(groom, filename=None, *, window_size=(1024, 768), color_by=None, wire
     finally:
         pl.close()
     if filename is not None:
-        save_png(filename, image, metadata=_metadata(groom.params, window_size, lod=lod,
+        save_png(filename, image, metadata=_metadata(groom.describe(), window_size, lod=lod,
                                                      color_by=color_by, wireframe=wireframe))
     return image
 
 
-def _metadata(params, window_size, **options) -> dict:
+def _metadata(params_json: str, window_size, **options) -> dict:
     from .. import __version__
 
-    data = {"hairvtk:params": params.to_json(), "hairvtk:window_size": f"{window_size[0]}x{window_size[1]}",
+    data = {"hairvtk:params": params_json, "hairvtk:window_size": f"{window_size[0]}x{window_size[1]}",
             "Software": f"hairvtk {__version__}"}
     for key, value in options.items():
         data[f"hairvtk:{key}"] = str(value)

@@ -278,7 +278,7 @@ def draw_preset(figure: Figure, path: Path, window_size) -> None:
 
 def draw_window(figure: Figure, path: Path, window_size) -> None:
     """Figure 17: the interactive window, saved once with its widgets."""
-    from .figure import show
+    from .window import show
 
     status = show(figure.params, screenshot=str(path), window_size=window_size)
     if status not in (0, None) or not path.is_file():

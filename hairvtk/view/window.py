@@ -88,7 +88,7 @@ class _Window:
 
     def regrow(self, params, *, reframe=False):
         """Grow ``params`` and show it; on a bad value keep the old hair and say why."""
-        from ..groom.model import grow
+        from ..groom import grow
         from ..groom.params import ParamError
 
         pl = self.pl
@@ -201,7 +201,7 @@ class _Window:
         path = check_output_path(path if path is not None else self.screenshot_path,
                                  suffixes={".png"}, name="screenshot")
         image = np.asarray(self.pl.screenshot(return_img=True))[..., :3].copy()
-        save_png(path, image, metadata=_metadata(self.pl.hair_params, image.shape[1::-1],
+        save_png(path, image, metadata=_metadata(self.pl.groom.describe(), image.shape[1::-1],
                                                  lod=self.lod, wireframe=self.wireframe))
         self.message = f"saved {path}"
         self.screenshot_path = _next_free(self.screenshot_base)

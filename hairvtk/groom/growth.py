@@ -1,0 +1,111 @@
+"""The paper's growth (its Figure 9): ring centres of twisted strands from random draws.
+
+Random draws are uniform numbers ``U`` in ``[0, 1)`` of shape
+``(n_strands, parts, 3)``, one per part and component, consumed the same way
+by both twist rules, so ``twist="frame"`` on the plane reproduces
+``twist="paper"`` exactly for the same seed. The paper's ``random(x)`` is read as
+
+* ``random(rest_angle_range) = (U - 1/2) * rest_angle_range``, in
+  ``[-x/2, x/2]``: a twist offset is symmetric, so strands wander around
+  their root instead of drifting to one side;
+* ``random(length_range) = U * length_range``, in ``[0, x]``: a growth step
+  is never negative, so hair "will always grow upward" (section 4).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+#: Strands per block of the per-strand arithmetic (its temporaries stay in the cache).
+BLOCK = 8192
+
+#: Components of the base normal smaller than this twist instead of growing (Figure 9).
+PAPER_EPSILON = 1e-4
+
+
+
+def tangent_frames(normals: np.ndarray):
+    """Two unit tangents ``(t1, t2)`` per unit normal, with ``(t1, n, t2)`` right-handed.
+
+    ``t1`` is the x axis projected onto the tangent plane (the z axis where
+    the normal is within 45 degrees of x), so neighbouring roots share a
+    combing direction and the plane's frame is exactly ``(x, y, z)``.
+    """
+    axis = np.where(np.abs(normals[:, :1]) < np.sqrt(0.5), [[1.0, 0.0, 0.0]], [[0.0, 0.0, 1.0]])
+    t1 = axis - np.sum(axis * normals, axis=1, keepdims=True) * normals
+    t1 /= np.linalg.norm(t1, axis=1, keepdims=True)
+    t2 = np.cross(t1, normals)
+    return t1, t2
+
+
+def ring_centers(roots, normals, draws, *, length_range, rest_angle_range, twist="frame"):
+    """Centres of the ``parts + 1`` rings of every strand.
+
+    Parameters
+    ----------
+    roots : (n, 3) ndarray
+        Root points on the base.
+    normals : (n, 3) ndarray
+        Unit base normals at the roots (the growth directions).
+    draws : (n, parts, 3) ndarray
+        Uniform numbers in ``[0, 1)``.
+    length_range, rest_angle_range : float
+        The paper's length range and rest angle range.
+    twist : {"frame", "paper"}, default: "frame"
+        ``"paper"`` applies Figure 9 to the world x, y, z components:
+        components of the normal with ``|n| < 1e-4`` wander around the root
+        by ``random(rest_angle_range)``, the others grow by
+        ``n * random(length_range)`` from the previous centre. ``"frame"``
+        applies the same rule in the root's frame ``(t1, n, t2)``: the
+        tangent components wander, the normal component grows.
+
+    Returns
+    -------
+    (n, parts + 1, 3) ndarray
+        With ``[:, 0] == roots``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> roots = np.zeros((1, 3)); up = np.array([[0.0, 1.0, 0.0]])
+    >>> draws = np.full((1, 2, 3), 0.5)
+    >>> ring_centers(roots, up, draws, length_range=2.0, rest_angle_range=1.0)[0]
+    array([[0., 0., 0.],
+           [0., 1., 0.],
+           [0., 2., 0.]])
+    """
+    return roots[:, None, :] + ring_offsets(normals, draws, length_range=length_range,
+                                            rest_angle_range=rest_angle_range, twist=twist)
+
+
+def ring_offsets(normals, draws, *, length_range, rest_angle_range, twist="frame"):
+    """Ring centres relative to the root, ``(n, parts + 1, 3)``; see :func:`ring_centers`.
+
+    Depends on the draws and the normals only, so strands sharing both (a
+    combed cluster on the plane) share their offsets bit for bit.
+    """
+    n, parts, _ = draws.shape
+    offsets = np.empty((n, parts + 1, 3))
+    for start in range(0, n, BLOCK):  # blocks: the temporaries stay in cache
+        block = slice(start, start + BLOCK)
+        offsets[block] = _ring_offsets(normals[block], draws[block], length_range,
+                                       rest_angle_range, twist)
+    return offsets
+
+
+def _ring_offsets(normals, draws, length_range, rest_angle_range, twist):
+    twists = (draws - 0.5) * rest_angle_range
+    steps = draws * length_range
+    n, parts, _ = draws.shape
+    offsets = np.zeros((n, parts + 1, 3))
+    if twist == "paper":
+        grows = np.abs(normals) >= PAPER_EPSILON  # (n, 3)
+        grown = np.cumsum(normals[:, None, :] * steps, axis=1)
+        offsets[:, 1:] = np.where(grows[:, None, :], grown, twists)
+    else:  # (twist_1, height, twist_2) in the root's frame (t1, n, t2), one small product each
+        t1, t2 = tangent_frames(normals)
+        local = np.empty((n, parts, 3))
+        local[..., 0], local[..., 2] = twists[..., 0], twists[..., 2]
+        np.cumsum(steps[..., 1], axis=1, out=local[..., 1])
+        np.matmul(local, np.stack([t1, normals, t2], axis=1), out=offsets[:, 1:])
+    return offsets

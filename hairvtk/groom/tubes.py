@@ -1,0 +1,438 @@
+"""Strands as twisted NURBS cylinders: the paper's 9-point circle swept along each curve.
+
+Any :class:`~hairvtk.groom.Curves` becomes tubes here, grown or loaded: each
+curve's points are the control points of a degree-2 B-spline centreline
+(``through_points=False``, the paper's ring centres), or points it passes
+through (``True``, measured hair, see :func:`interpolation_matrix`); a ring
+frame at every control point (rotation-minimizing, Wang et al. 2008) places
+the circle; :class:`hairvtk.nurbs.sweep.SweepEvaluator` evaluates all the
+surfaces of one point count in one contraction per block of strands.
+
+The rules, each defined once here: the centreline's knots
+(:func:`centerline_knots`), the sample grids along and around
+(:func:`along_parameters`, :func:`around_parameters`) and the taper
+(:func:`taper_radii`).
+"""
+
+from __future__ import annotations
+
+import functools
+
+import numpy as np
+
+from ..nurbs import basis_matrix, circle, clamped_uniform_knots
+from ..nurbs.basis import basis_matrices
+from ..nurbs.curve import CIRCLE_UNIT_POINTS
+from ..nurbs.sweep import SweepEvaluator
+
+#: Degree of the centreline (and of the section circle): the paper's 2.
+DEGREE = 2
+#: Strands evaluated per call of the sweep evaluator: its scratch stays in the cache
+#: (5,000 strands into fresh memory: 27 ms in spans of 1,024 against 34 ms at once).
+SPAN = 1024
+#: Strands per block of the per-strand frame arithmetic.
+BLOCK = 8192
+
+
+def centerline_knots(n_control: int) -> np.ndarray:
+    """The knot rule: clamped uniform, degree ``min(2, n_control - 1)``.
+
+    Examples
+    --------
+    >>> centerline_knots(4)
+    array([0. , 0. , 0. , 0.5, 1. , 1. , 1. ])
+    """
+    return clamped_uniform_knots(n_control, centerline_degree(n_control))
+
+
+def centerline_degree(n_control: int) -> int:
+    """Degree of a centreline of ``n_control`` points: 2, or 1 for a single segment."""
+    return min(DEGREE, n_control - 1)
+
+
+def along_parameters(samples_along: int) -> np.ndarray:
+    """The ``u`` (and ``s``) samples along every strand: ``samples_along`` evenly from 0 to 1."""
+    return np.linspace(0.0, 1.0, samples_along)
+
+
+def around_parameters(samples_around: int) -> np.ndarray:
+    """The ``v`` samples around every strand: ``samples_around`` evenly from 0 to 1."""
+    return np.linspace(0.0, 1.0, samples_around)
+
+
+def taper_radii(thickness, taper: float, n_rings: int) -> np.ndarray:
+    """The taper rule: radius ``thickness * (1 - taper * i / (n_rings - 1))`` at ring ``i``.
+
+    Examples
+    --------
+    >>> taper_radii(2.0, 0.5, 3)
+    array([2. , 1.5, 1. ])
+    """
+    return thickness * (1.0 - taper * np.linspace(0.0, 1.0, n_rings))
+
+
+@functools.lru_cache(maxsize=64)
+def interpolation_matrix(n_points: int) -> np.ndarray:
+    """``(n, n)`` matrix turning ``n`` points into control points of a centreline through them.
+
+    Global interpolation (*The NURBS Book*, Algorithm A9.1) with the
+    centreline's own knot vector (:func:`centerline_knots`) and the points'
+    parameters at its Greville abscissae (the knot averages
+    ``(u_{i+1} + ... + u_{i+p}) / p``, where a B-spline reproduces a straight
+    line from its control polygon). The book's averaging rule would take the
+    knots from per-strand chord lengths instead; sharing one knot vector and
+    one parameter set over every strand of a point count keeps the
+    interpolation one matrix product for all of them and the evaluation one
+    contraction. For hair sampled at near-even steps along its length (the
+    public models are) the Greville parameters are the chord-length ones to
+    within the first and last half-steps. Schoenberg-Whitney holds, so the
+    matrix exists.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> points = np.array([[0.0, 0, 0], [1, 1, 0], [2, 0, 0], [3, 1, 0]])
+    >>> control = interpolation_matrix(4) @ points
+    >>> knots, t = centerline_knots(4), greville_parameters(4)
+    >>> np.allclose(basis_matrix(knots, 2, t) @ control, points)
+    True
+    """
+    knots = centerline_knots(n_points)
+    basis = basis_matrix(knots, centerline_degree(n_points), greville_parameters(n_points))
+    return np.linalg.inv(basis)
+
+
+def greville_parameters(n_control: int) -> np.ndarray:
+    """Greville abscissae ``(n_control,)`` of :func:`centerline_knots`."""
+    knots, p = centerline_knots(n_control), centerline_degree(n_control)
+    windows = np.lib.stride_tricks.sliding_window_view(knots[1:-1], p)
+    return windows.mean(axis=1)[:n_control]
+
+
+class TubeEvaluator:
+    """Basis matrices for strands of ``n_control`` control points on one sample grid, built once.
+
+    Parameters
+    ----------
+    n_control : int
+        Control points of every centreline (the paper's ``parts + 1``), >= 2.
+    samples_along, samples_around : int, default: 20
+    """
+
+    def __init__(self, n_control: int, samples_along: int = 20, samples_around: int = 20):
+        self.n_control = n_control
+        self.degree_u = centerline_degree(n_control)
+        self.knots_u = centerline_knots(n_control)
+        self.u = along_parameters(samples_along)
+        self.v = around_parameters(samples_around)
+        self.sweep = SweepEvaluator(circle(), self.knots_u, self.degree_u, n_control, self.u, self.v)
+        self.basis_u, self.d_basis_u = basis_matrices(self.knots_u, self.degree_u, self.u)
+
+    def centerlines(self, centers: np.ndarray) -> np.ndarray:
+        """The centreline ``sum N_i(u) c_i`` at the grid's ``u``: ``(n, samples_along, 3)``."""
+        return np.matmul(self.basis_u, centers)
+
+    def tangents(self, centers: np.ndarray) -> np.ndarray:
+        """Unit centreline derivatives ``C'(u) / |C'(u)|`` at the grid's ``u``: ``(n, samples_along, 3)``."""
+        d = np.matmul(self.d_basis_u, centers)
+        length = np.linalg.norm(d, axis=-1, keepdims=True)
+        return np.divide(d, length, out=np.zeros_like(d), where=length > 0)
+
+
+@functools.lru_cache(maxsize=64)
+def tube_evaluator(n_control: int, samples_along: int = 20, samples_around: int = 20) -> TubeEvaluator:
+    """The shared :class:`TubeEvaluator` of a grid (it is never modified)."""
+    return TubeEvaluator(n_control, samples_along, samples_around)
+
+
+def count_groups(counts: np.ndarray):
+    """``[(count, strands)]``: the strands of each point count, ``strands`` a slice when all share one."""
+    counts = np.asarray(counts)
+    if counts.size and np.all(counts == counts[0]):
+        return [(int(counts[0]), slice(None))]
+    order = np.argsort(counts, kind="stable")
+    values, starts = np.unique(counts[order], return_index=True)
+    return [(int(k), index) for k, index in zip(values, np.split(order, starts[1:]))]
+
+
+def _rows(offsets, strands, k):
+    """Point indices ``(n, k)`` of ``strands``, all of ``k`` points."""
+    return offsets[:-1][strands][:, None] + np.arange(k)
+
+
+def _gather(values, offsets, strands, k):
+    """Values ``(n_points, d)`` of ``strands`` (all of ``k`` points) as ``(n, k, d)``; a view for all."""
+    if isinstance(strands, slice):
+        return values.reshape(-1, k, *values.shape[1:])
+    return values[_rows(offsets, strands, k)]
+
+
+def control_points(curves, *, through_points: bool) -> np.ndarray:
+    """Centreline control points ``(n_points, 3)`` for ``curves``' points (same offsets).
+
+    ``through_points=False``: the points themselves. ``True``: the control
+    points of the centreline through them, :func:`interpolation_matrix`
+    applied to all curves of a point count at once.
+    """
+    if not through_points:
+        return curves.points
+    out = np.empty(curves.points.shape, dtype=float)
+    for k, strands in count_groups(curves.counts):
+        control = np.matmul(interpolation_matrix(k), _gather(curves.points, curves.offsets, strands, k))
+        if isinstance(strands, slice):
+            out[:] = control.reshape(-1, 3)
+        else:
+            out[_rows(curves.offsets, strands, k)] = control
+    return out
+
+
+def sample_centerlines(curves, control, u, *, derivative: bool = False) -> np.ndarray:
+    """Centrelines of every strand at parameters ``u``: ``(n_curves, len(u), d)``.
+
+    ``control`` holds the control values ``(n_points, d)`` laid out as
+    ``curves`` (points, or any per-point quantity: radius, colour).
+    ``derivative=True`` gives unit tangents ``C'(u) / |C'(u)|`` instead.
+    """
+    u = np.asarray(u, dtype=float)
+    control = np.asarray(control)
+    if control.ndim == 1:
+        return sample_centerlines(curves, control[:, None], u, derivative=derivative)[..., 0]
+    out = np.empty((curves.n_curves, u.size, control.shape[1]))
+    for k, strands in count_groups(curves.counts):
+        knots, p = centerline_knots(k), centerline_degree(k)
+        basis = basis_matrices(knots, p, u)[1] if derivative else basis_matrix(knots, p, u)
+        out[strands] = np.matmul(basis, _gather(control, curves.offsets, strands, k))
+    if derivative:
+        length = np.linalg.norm(out, axis=-1, keepdims=True)
+        np.divide(out, length, out=out, where=length > 0)
+    return out
+
+
+def tessellate(curves, control, radius, *, rings: str = "aligned", samples_along: int = 20,
+               samples_around: int = 20, dtype=np.float32, progress: bool = False):
+    """Points and unit normals of every strand's tube: two ``(n, samples_along, samples_around, 3)``.
+
+    Parameters
+    ----------
+    curves : hairvtk.groom.Curves
+        The strands (their ``offsets`` say which control points are whose).
+    control : (n_points, 3) ndarray
+        Centreline control points (:func:`control_points`).
+    radius : (n_points,) ndarray
+        Tube radius at every control point.
+    rings : {"aligned", "translate"}, default: "aligned"
+        See :func:`ring_frames`.
+    samples_along, samples_around : int, default: 20
+    dtype : numpy dtype, default: float32
+    progress : bool, default: False
+        Show a tqdm bar.
+
+    Returns
+    -------
+    points, normals : (n, samples_along, samples_around, 3) ndarray
+    """
+    n = curves.n_curves
+    shape = (n, samples_along, samples_around, 3)
+    points, normals = np.empty(shape, dtype=dtype), np.empty(shape, dtype=dtype)
+    bar = None
+    if progress:
+        from tqdm import tqdm
+
+        bar = tqdm(total=n, unit="strand", desc="tessellating", leave=False)
+    for k, strands in count_groups(curves.counts):
+        evaluator = tube_evaluator(k, samples_along, samples_around)
+        centers = _gather(control, curves.offsets, strands, k)
+        frames = ring_frames(centers, _gather(radius, curves.offsets, strands, k), rings=rings,
+                             dtype=dtype)
+        whole = isinstance(strands, slice)
+        pts = points if whole else np.empty((len(centers), *shape[1:]), dtype)
+        nrm = normals if whole else np.empty_like(pts)
+        for start in range(0, len(centers), SPAN):
+            stop = start + SPAN
+            evaluator.sweep.evaluate(frames[:, :, start:stop], out=pts[start:stop],
+                                     normals_out=nrm[start:stop])
+            if bar is not None:
+                bar.update(min(stop, len(centers)) - start)
+        if not whole:
+            points[strands], normals[strands] = pts, nrm
+    if bar is not None:
+        bar.close()
+    return points, normals
+
+
+def centerline_tangents(centers: np.ndarray) -> np.ndarray:
+    """Unit tangents ``(n, k, 3)`` of the control polygon at every ring centre (central differences)."""
+    planar = np.ascontiguousarray(centers.transpose(1, 2, 0))  # (k, 3, n)
+    return _planar_tangents(planar).transpose(2, 0, 1)
+
+
+def _planar_tangents(planar: np.ndarray) -> np.ndarray:
+    """:func:`centerline_tangents` for planar centres ``(k, 3, n)``."""
+    tangents = np.empty_like(planar)
+    tangents[1:-1] = planar[2:] - planar[:-2]
+    tangents[0] = planar[1] - planar[0]
+    tangents[-1] = planar[-1] - planar[-2]
+    length = np.sqrt(np.einsum("kcn,kcn->kn", tangents, tangents))[:, None, :]
+    return np.divide(tangents, length, out=np.zeros_like(tangents), where=length > 0)
+
+
+def _dot(a, b):
+    """Row-wise dot product of planar vectors ``(3, n)``: contiguous adds, no short reduction."""
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+
+def _cross(a, b):
+    """Cross product of planar vectors ``(3, n)``."""
+    return np.stack([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
+
+
+def _reflect(x, normal, norm2):
+    """Reflect planar ``x`` in the plane through 0 normal to ``normal`` (``|normal|^2 = norm2``)."""
+    safe = norm2 > 1e-30
+    factor = np.where(safe, 2.0 / np.where(safe, norm2, 1.0), 0.0) * _dot(normal, x)
+    return x - factor * normal
+
+
+def _planar_rmf(centers, tangents, first):
+    """Double-reflection frames on planar arrays: centres and tangents ``(k, 3, n)``, first ``(3, n)``."""
+    frames = np.empty_like(centers)
+    r = first - _dot(first, tangents[0]) * tangents[0]
+    frames[0] = r / np.sqrt(_dot(r, r))
+    for i in range(centers.shape[0] - 1):  # over the (few) rings, all strands at once
+        v1 = centers[i + 1] - centers[i]
+        c1 = _dot(v1, v1)
+        r_l = _reflect(frames[i], v1, c1)
+        t_l = _reflect(tangents[i], v1, c1)
+        v2 = tangents[i + 1] - t_l
+        r_next = _reflect(r_l, v2, _dot(v2, v2))
+        r_next -= _dot(r_next, tangents[i + 1]) * tangents[i + 1]  # keep it exact
+        frames[i + 1] = r_next / np.sqrt(_dot(r_next, r_next))
+    return frames
+
+
+def rotation_minimizing_frames(centers, tangents, first):
+    """Reference vectors along each centreline by the double reflection method.
+
+    W. Wang, B. Juttler, D. Zheng and Y. Liu, "Computation of rotation
+    minimizing frames", ACM TOG 27(1), 2008, Algorithm 1. Vectorized over
+    strands (on planar x, y, z rows); the loop runs over the (few) rings.
+
+    Parameters
+    ----------
+    centers, tangents : (n, k, 3) ndarray
+    first : (n, 3) ndarray
+        Initial reference vectors, projected perpendicular to ``tangents[:, 0]``.
+
+    Returns
+    -------
+    (n, k, 3) ndarray
+        Unit reference vectors ``r_i`` perpendicular to ``tangents[:, i]``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> centers = np.array([[[0, 0, 0], [0, 0, 1], [0, 0, 2.0]]])
+    >>> tangents = centerline_tangents(centers)
+    >>> rotation_minimizing_frames(centers, tangents, np.array([[1.0, 0, 0]]))[0]
+    array([[1., 0., 0.],
+           [1., 0., 0.],
+           [1., 0., 0.]])
+    """
+    planar = lambda a: np.ascontiguousarray(a.transpose(1, 2, 0))  # noqa: E731
+    frames = _planar_rmf(planar(centers), planar(tangents), np.ascontiguousarray(first.T))
+    return frames.transpose(2, 0, 1)
+
+
+def ring_frames(centers, radius, *, rings="aligned", taper=0.0, first_reference=None,
+                dtype=np.float32):
+    """Each ring's frame ``[f, s, c]``: the circle ``c + X_j f + Y_j s`` at every ring centre.
+
+    Parameters
+    ----------
+    centers : (n, k, 3) ndarray
+        Ring centres (centreline control points).
+    radius : float, (k,) or (n, k) ndarray
+        Circle radius: one for all, per ring, or per strand and ring.
+    rings : {"aligned", "translate"}, default: "aligned"
+        ``"translate"`` moves the original circle (in the x-z plane) to each
+        centre, as the paper does. ``"aligned"`` turns each ring
+        perpendicular to the centreline with rotation-minimizing frames.
+    taper : float, default: 0.0
+        Fraction by which the radius shrinks to the last ring (:func:`taper_radii`).
+    first_reference : (n, 3) ndarray, optional
+        Start of the rotation-minimizing frames (default: the x axis, or the
+        z axis where the first tangent is within 45 degrees of x).
+    dtype : numpy dtype, default: float32
+
+    Returns
+    -------
+    (k, 9, n) ndarray
+        Planar rows ``f`` (x, y, z), ``s`` (x, y, z), ``c`` (x, y, z) for each
+        ring and strand, ``f`` and ``s`` scaled by the ring's radius; the
+        layout :class:`hairvtk.nurbs.sweep.SweepEvaluator` evaluates.
+    """
+    n, k, _ = centers.shape
+    radii = taper_radii(np.asarray(radius, dtype=float), taper, k)  # (k,) or (n, k)
+    scale = radii[:, None] if radii.ndim == 1 else radii.T  # (k, 1) or (k, n)
+    frames = np.empty((k, 9, n), dtype=dtype)
+    frames[:, 6:9] = centers.transpose(1, 2, 0)
+    if rings == "translate":
+        frames[:, 0:6] = 0.0
+        frames[:, 0] = scale  # f = x
+        frames[:, 5] = scale  # s = z
+        return frames
+    for start in range(0, n, BLOCK):  # blocks: the per-ring rows stay in cache
+        block = slice(start, start + BLOCK)
+        reference = None if first_reference is None else np.asarray(first_reference)[block]
+        _aligned_frames(centers[block], scale[:, block] if scale.shape[1] > 1 else scale,
+                        reference, frames[:, 0:6, block])
+    return frames
+
+
+def _aligned_frames(centers, scale, first_reference, out):
+    """Rotation-minimizing ``[f, s]`` rows ``(k, 6, n)`` of :func:`ring_frames`, into ``out``.
+
+    ``scale`` is ``(k, 1)`` or ``(k, n)``.
+    """
+    n, k, _ = centers.shape
+    planar = np.ascontiguousarray(centers.transpose(1, 2, 0))  # (k, 3, n)
+    tangents = _planar_tangents(planar)
+    if first_reference is None:
+        along_x = np.abs(tangents[0, 0]) > np.sqrt(0.5)
+        first_reference = np.zeros((3, n))
+        first_reference[0] = ~along_x
+        first_reference[2] = along_x
+    else:
+        first_reference = np.ascontiguousarray(np.asarray(first_reference, dtype=float).T)
+    first = _planar_rmf(planar, tangents, first_reference)
+    np.multiply(first, scale[:, None, :], out=out[:, 0:3], casting="same_kind")
+    for i in range(k):  # s = f x t, ring by ring on planar rows
+        out[i, 3:6] = _cross(first[i], tangents[i]) * scale[i]
+
+
+def control_nets(centers, radius, *, rings="aligned", taper=0.0, first_reference=None,
+                 dtype=np.float32):
+    """The paper's Figure 10: a 9-point circle at every ring centre.
+
+    Parameters are those of :func:`ring_frames`.
+
+    Returns
+    -------
+    (k, n, 9, 3) ndarray
+        Control points ordered ring-major, the layout
+        :class:`hairvtk.nurbs.GridEvaluator` reads without a copy; use
+        ``.transpose(1, 0, 2, 3)`` for ``(n, k, 9, 3)``.
+    """
+    frames = ring_frames(centers, radius, rings=rings, taper=taper,
+                         first_reference=first_reference, dtype=dtype)
+    # One batched GEMM with CIRCLE_MAP (9, 27) turns the planar rows into the nets.
+    nets = np.matmul(frames.transpose(0, 2, 1), CIRCLE_MAP.astype(dtype))  # (k, n, 27)
+    return nets.reshape(frames.shape[0], centers.shape[0], 9, 3)
+
+
+#: Maps ``[f, s, c]`` to the 9 circle control points ``c + X_j f + Y_j s`` (x, y, z interleaved).
+CIRCLE_MAP = np.concatenate([
+    np.kron(CIRCLE_UNIT_POINTS[:, 0][None, :], np.eye(3)),
+    np.kron(CIRCLE_UNIT_POINTS[:, 1][None, :], np.eye(3)),
+    np.kron(np.ones((1, 9)), np.eye(3)),
+])
