@@ -106,7 +106,7 @@ class NurbsSurface:
     Notes
     -----
     :meth:`normals` are ``S_u x S_v`` normalised: the factories in
-    :mod:`hairvtk.bases` order u and v so that this points outward.
+    :mod:`hairvtk.mesh.bases` order u and v so that this points outward.
 
     Examples
     --------
@@ -197,7 +197,7 @@ class NurbsSurface:
 
         Examples
         --------
-        >>> from hairvtk.shapes import sphere_surface
+        >>> from hairvtk.groom.shapes import sphere_surface
         >>> sphere_surface(2.0).normals([0.0, 0.5, 1.0], [0.0]).round(12)[:, 0] + 0.0
         array([[ 0.,  0.,  1.],
                [ 1.,  0.,  0.],
@@ -216,7 +216,7 @@ class NurbsSurface:
 
         Examples
         --------
-        >>> from hairvtk.shapes import sphere_surface
+        >>> from hairvtk.groom.shapes import sphere_surface
         >>> points, normals = sphere_surface(2.0).sample([0.5, 0.5], [0.0, 0.25])
         >>> points.round(12) + 0.0
         array([[2., 0., 0.],
