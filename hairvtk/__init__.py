@@ -15,7 +15,9 @@ Layers, each importing only the ones above it:
 from .groom import (Groom, HairParams, MemoryLimitError, ParamError, estimate_bytes, grow,
                     load_preset)
 
+from .io.load import load
+
 __version__ = "0.2.0"
 
 __all__ = ["Groom", "HairParams", "MemoryLimitError", "ParamError", "estimate_bytes", "grow",
-           "load_preset", "__version__"]
+           "load", "load_preset", "__version__"]

@@ -4,7 +4,12 @@ from .atomic import (OutputError, atomic_path, check_output_path, read_png_metad
                      write_bytes_atomic, write_text_atomic)
 from .hair import HairFormatError, read_hair, read_hair_arrays, write_hair
 from .meshes import EXPORT_SUFFIXES, export, write_mesh
+from .hair import HairFormatWarning
+from .load import LOAD_SUFFIXES, HairArrays, load, read_curves
+from .convert import convert, save_curves
 
 __all__ = ["EXPORT_SUFFIXES", "HairFormatError", "OutputError", "atomic_path", "check_output_path",
            "export", "read_hair", "read_hair_arrays", "read_png_metadata", "save_png",
-           "write_bytes_atomic", "write_hair", "write_mesh", "write_text_atomic"]
+           "write_bytes_atomic", "write_hair", "write_mesh", "write_text_atomic",
+           "HairArrays", "HairFormatWarning", "LOAD_SUFFIXES", "convert", "load", "read_curves",
+           "save_curves"]

@@ -241,7 +241,9 @@ def read_npz(path, *, max_memory: float | None = None) -> HairArrays:
             try:
                 with archive.zip.open(name + ".npy") as member:
                     version = np.lib.format.read_magic(member)
-                    shape, _, dtype = np.lib.format._read_array_header(member, version)
+                    read_header = (np.lib.format.read_array_header_1_0 if version == (1, 0)
+                                   else np.lib.format.read_array_header_2_0)
+                    shape, _, dtype = read_header(member)
             except (OSError, ValueError, EOFError, zipfile.BadZipFile, KeyError) as error:
                 raise bad(f"array {name!r}: {error}") from None
             need += int(np.prod(shape, dtype=np.float64)) * max(dtype.itemsize, 4) * 2

@@ -7,7 +7,9 @@ from pathlib import Path
 from .atomic import OutputError, _atomic_target, atomic_path, check_output_path
 
 #: Suffixes :func:`export` writes.
-EXPORT_SUFFIXES = (".vtp", ".vtk", ".ply", ".obj", ".stl", ".gltf", ".hair")
+EXPORT_SUFFIXES = (".vtp", ".vtk", ".ply", ".obj", ".stl", ".gltf", ".hair", ".usd", ".usda", ".usdc")
+#: Suffixes written by VTK's writers (:func:`write_mesh`).
+MESH_SUFFIXES = (".vtp", ".vtk", ".ply", ".obj", ".stl", ".gltf")
 
 
 
@@ -45,6 +47,10 @@ def export(groom, path, *, centerlines: bool = False) -> Path:
         from .hair import write_groom_hair
 
         return write_groom_hair(groom, path)
+    if suffix in (".usd", ".usda", ".usdc"):  # the centrelines, exactly, as cubic Bezier curves
+        from .usd import write_groom_usd
+
+        return write_groom_usd(groom, path)
     if centerlines and suffix in (".stl", ".ply"):
         raise OutputError(f"output {suffix} cannot hold centerlines (polylines), use .vtp, .vtk, "
                           f".obj, .gltf or .hair: {str(path)!r}")
@@ -62,7 +68,7 @@ def write_mesh(mesh, path) -> Path:
     """Write ``pyvista.PolyData`` atomically in the format of ``path``'s suffix."""
     import vtk
 
-    path = check_output_path(path, suffixes=EXPORT_SUFFIXES[:-1])
+    path = check_output_path(path, suffixes=MESH_SUFFIXES)
     suffix = path.suffix.lower()
     if suffix == ".ply":  # vtkPLYWriter appends ".ply" to other names: use a named temporary
         writer = vtk.vtkPLYWriter()

@@ -1,0 +1,130 @@
+"""Hair files to hair files: :func:`save_curves` writes :class:`~hairvtk.io.load.HairArrays`
+to any format :func:`~hairvtk.io.load.load` reads, and :func:`convert` joins the two.
+
+The strands are written as read (their points, not a resampled centreline),
+so ``convert`` between any two formats keeps counts and float32 points; the
+radius goes to each format's own field (``.hair`` thickness, USD ``widths``
+as twice the radius, a ``radius`` array in ``.vtp``/``.vtk``/``.npz``), and
+``.data`` keeps only the points.
+"""
+
+from __future__ import annotations
+
+import io as _pyio
+from pathlib import Path
+
+import numpy as np
+
+from .atomic import check_output_path, write_bytes_atomic
+from .load import SAVE_SUFFIXES, HairArrays, read_curves
+
+
+def curves_of_groom(groom) -> HairArrays:
+    """A groom's strands (points, counts, radius, cluster ids) as :class:`HairArrays`."""
+    strands = groom.strands
+    curve_data = {}
+    ids = strands.curve_data.get("cluster_id")
+    if ids is not None:
+        curve_data["cluster_id"] = np.asarray(ids)
+    point_data = {k: v for k, v in strands.point_data.items() if k != "radius"}
+    return HairArrays(np.asarray(strands.points, dtype=np.float32), strands.counts,
+                      np.asarray(groom.radius, dtype=np.float64), point_data, curve_data,
+                      dict(groom.metadata))
+
+
+def save_curves(hair: HairArrays, path) -> Path:
+    """Write strands to ``path``, atomically; the format follows the suffix.
+
+    Parameters
+    ----------
+    hair : HairArrays
+    path : str or Path
+        ``.hair``, ``.data``, ``.vtp``, ``.vtk``, ``.usd``, ``.usda``, ``.usdc`` or ``.npz``.
+
+    Returns
+    -------
+    Path
+    """
+    path = check_output_path(path, suffixes=set(SAVE_SUFFIXES))
+    suffix = path.suffix.lower()
+    radius = hair.radius
+    n_points = len(hair.points)
+    if radius is not None and np.ndim(radius) == 1 and len(radius) == len(hair.counts) != n_points:
+        radius = np.repeat(radius, hair.counts)
+    if suffix == ".hair":
+        from .hair import write_hair
+
+        extra = {key: hair.point_data[key] for key in ("transparency", "color")
+                 if key in hair.point_data}
+        return write_hair(path, hair.points, counts=hair.counts,
+                          thickness=1.0 if radius is None else _compact(radius),
+                          info=str(hair.metadata.get("info", ""))[:87], **extra)
+    if suffix == ".data":
+        from .salon import write_salon
+
+        return write_salon(path, hair.points, hair.counts)
+    if suffix == ".npz":
+        arrays = {"points": hair.points, "counts": hair.counts}
+        if radius is not None:
+            arrays["radius"] = np.asarray(radius)
+        for key, values in {**hair.point_data, **hair.curve_data}.items():
+            arrays.setdefault(key, np.asarray(values))
+        buffer = _pyio.BytesIO()
+        np.savez(buffer, **arrays)
+        return write_bytes_atomic(path, buffer.getvalue())
+    if suffix in (".vtp", ".vtk"):
+        from .meshes import write_mesh
+
+        point_data = dict(hair.point_data)
+        if radius is not None:
+            point_data["radius"] = np.broadcast_to(np.asarray(radius, np.float64), (n_points,))
+        return write_mesh(polylines_mesh(hair.points, hair.counts, point_data=point_data,
+                                         cell_data=hair.curve_data), path)
+    from .usd import write_usd
+
+    return write_usd(path, hair.points, hair.counts,
+                     radius=1.0 if radius is None else _compact(radius),
+                     cluster_ids=hair.curve_data.get("cluster_id"), curve_data=hair.curve_data)
+
+
+def polylines_mesh(points, counts, *, point_data=None, cell_data=None):
+    """Strands as ``pyvista.PolyData`` polylines (one line cell each), arrays handed over as views."""
+    import pyvista as pv
+
+    counts = np.asarray(counts, dtype=np.int64)
+    offsets = np.zeros(len(counts) + 1, dtype=np.int64)
+    np.cumsum(counts, out=offsets[1:])
+    mesh = pv.PolyData()
+    mesh.SetPoints(pv.vtk_points(np.ascontiguousarray(points, dtype=np.float32), deep=False))
+    if len(counts):
+        mesh.lines = pv.CellArray.from_arrays(offsets, np.arange(int(offsets[-1]), dtype=np.int64))
+    for key, values in (point_data or {}).items():
+        mesh.point_data[key] = np.ascontiguousarray(values)
+    for key, values in (cell_data or {}).items():
+        mesh.cell_data[key] = np.ascontiguousarray(values)
+    return mesh
+
+
+def _compact(radius):
+    """A constant radius as one number (the formats' header default), else the array."""
+    values = np.asarray(radius, dtype=np.float64)
+    if values.ndim == 0 or (values.size and np.all(values == values.flat[0])):
+        return float(values.flat[0]) if values.size else 1.0
+    return values
+
+
+def convert(source, target, *, max_memory: float | None = None) -> Path:
+    """Read any hair file and write it in the format of ``target``'s suffix.
+
+    Examples
+    --------
+    >>> import tempfile, pathlib, numpy as np
+    >>> from hairvtk.io.salon import write_salon
+    >>> folder = pathlib.Path(tempfile.mkdtemp())
+    >>> _ = write_salon(folder / "a.data", np.arange(18.0).reshape(6, 3), [3, 3])
+    >>> out = convert(folder / "a.data", folder / "a.hair")
+    >>> read_curves(out).counts.tolist()
+    [3, 3]
+    """
+    target = check_output_path(target, suffixes=set(SAVE_SUFFIXES))
+    return save_curves(read_curves(source, max_memory=max_memory), target)
