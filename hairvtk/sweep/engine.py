@@ -182,7 +182,7 @@ def local_client(n_workers: int | None = None):
     environ.update(WORKER_ENV)
     with dask.config.set({"distributed.nanny.pre-spawn-environ": environ}):
         cluster = LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True,
-                               dashboard_address=None, silence_logs=logging.ERROR,
+                               dashboard_address=":0", silence_logs=logging.ERROR,
                                host="127.0.0.1")
     return Client(cluster)
 

@@ -1,0 +1,477 @@
+"""Parameter sweeps on Dask (issue 15): the spec, the rows, the engines, resuming, failures.
+
+The engines are real: a ``distributed.LocalCluster`` of two worker processes,
+and a ``dask scheduler`` with two ``dask worker`` processes on 127.0.0.1
+(started here and always stopped), one of which is killed mid-sweep.
+"""
+
+import json
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import threading
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+pd = pytest.importorskip("pandas")
+pytest.importorskip("pyarrow")
+distributed = pytest.importorskip("distributed")
+
+from hairvtk import HairParams, grow  # noqa: E402
+from hairvtk.cli import main  # noqa: E402
+from hairvtk.stats import summarize  # noqa: E402
+from hairvtk.sweep import SpecError, SweepError, run, validate_spec  # noqa: E402
+from hairvtk.sweep.engine import read_rows  # noqa: E402
+from hairvtk.sweep.spec import render_options  # noqa: E402
+
+SMALL = {"clusters": 4, "strands_per_cluster": 5}
+STATS_KEYS = None  # filled lazily: the keys of ``hairvtk stats --json``
+
+
+def stats_keys():
+    global STATS_KEYS
+    if STATS_KEYS is None:
+        STATS_KEYS = list(summarize(grow(HairParams(**SMALL, parts=2))))
+    return STATS_KEYS
+
+
+def small_spec(**extra):
+    spec = {"params": dict(SMALL), "grid": {"parts": [2, 4], "style": ["messy", "combed"]},
+            "seeds": 2}
+    spec.update(extra)
+    return spec
+
+
+# ---------------------------------------------------------------- the spec
+
+
+@pytest.mark.parametrize("spec, message", [
+    ([], r"spec: must be a JSON object, got list"),
+    ({"params": {}, "grids": {}}, r"unknown key 'grids'"),
+    ({"seeds": 3}, r"asks for nothing"),
+    ({"params": "fig99"}, r"params: unknown preset 'fig99'"),
+    ({"params": {"clusterz": 3}}, r"params: unknown field 'clusterz'"),
+    ({"params": {"parts": 0}}, r"params: parts must be an integer >= 1, got 0"),
+    ({"grid": {"parts": 3}}, r"grid: parts must be a non-empty list of values, got 3"),
+    ({"grid": {"parts": []}}, r"grid: parts must be a non-empty list"),
+    ({"grid": {"seed": [1, 2]}}, r"grid: 'seed' cannot be swept \(use 'seeds'\)"),
+    ({"grid": {"colour": [1]}}, r"grid: unknown field 'colour'"),
+    ({"grid": {"parts": [2, -1]}}, r"grid: parts=-1: parts must be an integer >= 1, got -1"),
+    ({"grid": {"style": ["messy", "wavy"]}}, r"grid: style='wavy': style must be one of"),
+    ({"grid": {"parts": [2, 2.0]}}, r"grid: parts repeats a value"),
+    ({"params": {"base": "torus", "base_size": 100}, "grid": {"minor_radius": [50, 120]}},
+     r"grid: minor_radius=120: minor_radius must be < base_size"),
+    ({"random": {"n": 0, "ranges": {"parts": [1, 3]}}}, r"random: n must be an integer >= 1, got 0"),
+    ({"random": {"n": 2, "ranges": {}}}, r"random: ranges must be a non-empty object"),
+    ({"random": {"n": 2, "ranges": {"parts": [3, 1]}}}, r"random.ranges: parts must be \[lo, hi\]"),
+    ({"random": {"n": 2, "ranges": {"parts": [1, 2.5]}}}, r"parts is an integer field"),
+    ({"random": {"n": 2, "ranges": {"style": [0, 1]}}}, r"style is not numeric"),
+    ({"random": {"n": 2, "ranges": {"parts": [1, 3]}, "sed": 1}}, r"random: unknown key 'sed'"),
+    ({"grid": {"parts": [2]}, "random": {"n": 2, "ranges": {"parts": [1, 3]}}},
+     r"'parts' is also in grid"),
+    ({"params": {}, "seeds": 0}, r"seeds must be a count >= 1 or a list of integers >= 0, got 0"),
+    ({"params": {}, "seeds": [1, -2]}, r"seeds must be .* got \[1, -2\]"),
+    ({"params": {}, "seeds": [1, 1]}, r"seeds repeats a seed"),
+    ({"params": {}, "render": {"window_size": [10, 10]}}, r"render: window_size must be two"),
+    ({"params": {}, "render": {"lod": "medium"}}, r"render: lod must be one of full, auto, lines"),
+    ({"params": {}, "render": {"camera": "above"}}, r"render: camera must be one of"),
+    ({"params": {}, "render": {"colour": "red"}}, r"render: unknown option 'colour' \(known: "),
+    ({"files": ["no/such.hair"]}, r"files: no such file 'no/such.hair'"),
+    ({"params": {}, "description": 3}, r"description must be a string"),
+])
+def test_bad_specs_are_one_line_errors_naming_the_key_and_value(spec, message):
+    with pytest.raises(SpecError, match=message) as info:
+        validate_spec(spec)
+    assert "\n" not in str(info.value)
+
+
+def test_render_options_follow_the_render_signature():
+    options = render_options()
+    assert {"window_size", "lod", "camera"} <= set(options)
+    assert "groom" not in options and "filename" not in options
+    spec = validate_spec({"params": {}, "render": {"camera": "front", "window_size": [64, 48]}})
+    assert spec.render == {"window_size": [64, 48], "lod": "auto", "camera": "front"}
+
+
+def test_tasks_cross_the_grid_random_samples_and_seeds_in_order():
+    spec = validate_spec({"params": {"preset": "fig13", **SMALL},
+                          "grid": {"parts": [2, 4], "style": ["messy", "combed"]},
+                          "random": {"n": 3, "ranges": {"length_range": [10, 20],
+                                                        "rest_angle_range": [0, 30]}},
+                          "seeds": [5, 7]})
+    tasks = spec.tasks()
+    assert len(tasks) == 2 * 2 * 3 * 2
+    assert [t.seed for t in tasks[:4]] == [5, 7, 5, 7]
+    assert [(t.swept["parts"], t.swept["style"]) for t in tasks[::6]] == [
+        (2, "messy"), (2, "combed"), (4, "messy"), (4, "combed")]
+    draws = [t.swept["length_range"] for t in tasks[:6:2]]
+    assert len(set(draws)) == 3 and all(10 <= d <= 20 for d in draws)
+    assert [t.params["base"] for t in tasks] == ["sphere"] * len(tasks)  # the preset's base
+    assert len({t.key for t in tasks}) == len(tasks)
+    again = validate_spec(json.loads(json.dumps(spec.data))).tasks()
+    assert [t.key for t in again] == [t.key for t in tasks]  # same parameters, same keys
+    other = validate_spec({**spec.data, "random": {**spec.data["random"], "seed": 1}}).tasks()
+    assert other[0].swept["length_range"] != tasks[0].swept["length_range"]
+
+
+def test_keys_ignore_how_a_value_is_written():
+    a = validate_spec({"params": {}, "grid": {"rest_angle_range": [20]}}).tasks()
+    b = validate_spec({"params": {"rest_angle_range": 20.0}}).tasks()
+    assert a[0].key == b[0].key
+
+
+# ---------------------------------------------------------------- rows, serially
+
+
+@pytest.fixture(scope="module")
+def serial_sweep(tmp_path_factory):
+    outdir = tmp_path_factory.mktemp("serial")
+    return outdir, run(small_spec(), outdir, client="serial")
+
+
+def test_rows_hold_the_swept_fields_seed_and_every_statistic(serial_sweep):
+    outdir, table = serial_sweep
+    assert len(table) == 8 and (table["status"] == "ok").all()
+    for column in ["key", "parts", "style", "seed", "seconds", "thumbnail", "error", *stats_keys()]:
+        assert column in table.columns, column
+    assert list(table["parts"]) == [2] * 4 + [4] * 4
+    assert list(table["seed"]) == [0, 1] * 4
+    assert (table["seconds"] > 0).all() and table["thumbnail"].isna().all()
+    # identical statistics to growing the same groom here
+    row = table.iloc[7]  # parts 4, combed, seed 1
+    expected = summarize(grow(HairParams(**SMALL, parts=int(row["parts"]), style=row["style"],
+                                         seed=int(row["seed"]))))
+    for key, value in expected.items():
+        if isinstance(value, float):
+            assert row[key] == value, key
+        elif key not in ("parts", "style"):
+            assert row[key] == value, key
+    assert expected["cluster_coherence_mean"] == 1.0 and row["style"] == "combed"
+
+
+def test_tables_and_spec_are_written(serial_sweep):
+    outdir, table = serial_sweep
+    parquet = pd.read_parquet(outdir / "results.parquet")
+    csv = pd.read_csv(outdir / "results.csv")
+    assert list(parquet["key"]) == list(table["key"]) == list(csv["key"])
+    np.testing.assert_allclose(csv["tortuosity_mean"], table["tortuosity_mean"], rtol=1e-12)
+    assert json.loads((outdir / "spec.json").read_text()) == small_spec()
+    assert len(list((outdir / "rows").glob("*.json"))) == 8
+    plots = sorted(p.name for p in (outdir / "plots").glob("*.png"))
+    assert "tortuosity_mean_vs_parts.png" in plots and "cluster_coherence_mean_vs_style.png" in plots
+    assert "n_strands_vs_parts.png" not in plots  # constant over the sweep: nothing to plot
+    assert not (outdir / "contact_sheet.png").exists()  # no thumbnails asked for
+
+
+def test_rerun_skips_finished_rows(serial_sweep, tmp_path):
+    outdir, table = serial_sweep
+    work = tmp_path / "again"
+    shutil.copytree(outdir, work)
+    before = {p.name: p.stat().st_mtime_ns for p in (work / "rows").iterdir()}
+    spec = small_spec(grid={"parts": [2, 4, 6], "style": ["messy", "combed"]})  # 4 rows more
+    again = run(spec, work, client="serial", plots=False)
+    assert again.attrs["skipped"] == 8 and len(again) == 12
+    after = {p.name: p.stat().st_mtime_ns for p in (work / "rows").iterdir()}
+    assert all(after[name] == stamp for name, stamp in before.items())
+    pd.testing.assert_frame_equal(again[again["parts"] < 6].reset_index(drop=True)
+                                  .drop(columns="seconds"),
+                                  table.drop(columns="seconds"), check_dtype=False)
+
+
+def test_failed_rows_are_recorded_and_retried_on_force(tmp_path):
+    spec = {"params": dict(SMALL, parts=2), "random": {"n": 6, "ranges":
+                                                       {"rest_angle_range": [-30.0, 10.0]}}}
+    table = run(spec, tmp_path, client="serial", plots=False)
+    failed = table[table["status"] == "error"]
+    assert len(table) == 6 and 0 < len(failed) < 6  # the draws below 0 fail, the sweep goes on
+    assert (failed["rest_angle_range"] < 0).all()
+    assert failed["error"].str.contains("rest_angle_range must be >= 0").all()
+    assert failed["tortuosity_mean"].isna().all()
+    ok = table[table["status"] == "ok"]
+    assert ok["error"].isna().all() and ok["tortuosity_mean"].notna().all()
+    rows = read_rows(tmp_path)
+    again = run(spec, tmp_path, client="serial", plots=False)
+    assert again.attrs["skipped"] == 6  # failures are kept without --force
+    forced = run(spec, tmp_path, client="serial", plots=False, force=True)
+    assert forced.attrs["skipped"] == len(ok)
+    retried = read_rows(tmp_path)
+    for key in failed["key"]:
+        assert retried[key]["seconds"] != rows[key]["seconds"]  # ran again
+    for key in ok["key"]:
+        assert retried[key] == rows[key]
+
+
+def test_the_memory_guard_applies_to_each_row(tmp_path):
+    table = run({"params": dict(SMALL, max_memory=1000.0), "seeds": 2}, tmp_path,
+                client="serial", plots=False)
+    assert (table["status"] == "error").all()
+    assert table["error"].str.startswith("MemoryLimitError: the groom needs about").all()
+
+
+def test_file_rows(tmp_path):
+    import hairvtk
+
+    groom = grow(HairParams(**SMALL, parts=3))
+    path = tmp_path / "groom.hair"
+    hairvtk.io.write_hair(path, groom.spines)
+    table = run({"files": [str(path)]}, tmp_path / "out", client="serial")
+    assert list(table["kind"]) == ["file"] and table["file"][0] == str(path)
+    if hasattr(hairvtk, "load"):
+        assert table["status"][0] == "ok"
+        assert table["n_strands"][0] == groom.n_strands
+    else:  # until hairvtk.load exists: the row says what is missing, the sweep goes on
+        assert table["status"][0] == "error"
+        assert "needs hairvtk.load" in table["error"][0]
+
+
+def test_run_rejects_bad_arguments(tmp_path):
+    (tmp_path / "file").write_text("x")
+    with pytest.raises(SweepError, match="outdir is not a folder"):
+        run(small_spec(), tmp_path / "file", client="serial")
+    with pytest.raises(SweepError, match="workers must be an integer between 1 and 1024, got 0"):
+        run(small_spec(), tmp_path / "a", workers=0)
+    with pytest.raises(SweepError, match="client must be a distributed.Client, 'serial' or None"):
+        run(small_spec(), tmp_path / "a", client="local")
+    with pytest.raises(SweepError, match="force must be True or False, got 'yes'"):
+        run(small_spec(), tmp_path / "a", client="serial", force="yes")
+    assert not (tmp_path / "a").exists()
+
+
+# ---------------------------------------------------------------- a LocalCluster
+
+
+@pytest.fixture(scope="module")
+def local_client():
+    from hairvtk.sweep import local_client as make
+
+    client = make(2)
+    yield client
+    cluster = client.cluster
+    client.close()
+    cluster.close()
+
+
+@pytest.mark.timeout(180)
+def test_local_cluster_gives_the_serial_rows_with_thumbnails(local_client, serial_sweep, tmp_path):
+    _, serial = serial_sweep
+    spec = small_spec(render={"window_size": [96, 72]})
+    table = run(spec, tmp_path, client=local_client)
+    assert len(local_client.scheduler_info()["workers"]) == 2
+    assert (table["status"] == "ok").all()
+    assert table["worker"].str.startswith("tcp://127.0.0.1:").all()
+    columns = ["key", "parts", "style", "seed", *stats_keys()[1:]]
+    pd.testing.assert_frame_equal(table[columns], serial[columns])  # same numbers in any process
+    from PIL import Image
+
+    for relative in table["thumbnail"]:
+        with Image.open(tmp_path / relative) as image:
+            assert image.size == (96, 72)
+            pixels = np.asarray(image.convert("RGB"))
+        assert (pixels != pixels[0, 0]).any(axis=-1).mean() > 0.05  # hair and base were drawn
+    with Image.open(tmp_path / "contact_sheet.png") as sheet:
+        width, height = sheet.size
+    assert width > 2 * 240 and height > 4 * 180  # two seeds a line, four combinations
+    # the first tile is the first row's thumbnail
+    tile = np.asarray(Image.open(tmp_path / table["thumbnail"][0]).convert("RGB")
+                      .resize((240, 180), Image.LANCZOS), dtype=float)
+    first = np.asarray(Image.open(tmp_path / "contact_sheet.png").convert("RGB"),
+                       dtype=float)[6:186, 6:246]
+    assert np.abs(first - tile).mean() < 1.0
+
+
+@pytest.mark.timeout(120)
+def test_cli_sweep_on_a_local_cluster(tmp_path, capsys):
+    spec = tmp_path / "spec.json"
+    spec.write_text(json.dumps({"params": dict(SMALL), "grid": {"parts": [2, 3]}}))
+    assert main(["sweep", spec, "--outdir", tmp_path / "out", "--workers", "2"]) == 0
+    out = capsys.readouterr().out
+    assert "2 rows (2 ok, 0 failed), 0 already done" in out
+    assert len(pd.read_parquet(tmp_path / "out" / "results.parquet")) == 2
+    assert main(["sweep", spec, "--outdir", tmp_path / "out"]) == 0
+    assert "2 already done" in capsys.readouterr().out
+
+
+# ---------------------------------------------------------------- the command line's errors
+
+
+@pytest.mark.parametrize("spec_text, options, message", [
+    ('{"params": {}, "grid": {"parts": [0]}}', [], "grid: parts=0: parts must be an integer >= 1"),
+    ('{"params": {}', [], "is not valid JSON"),
+    ('{"params": {}}', ["--workers", "two"], "--workers must be an integer between 1 and 1024, "
+                                             "got 'two'"),
+    ('{"params": {}}', ["--workers", "2", "--scheduler", "tcp://127.0.0.1:9"],
+     "--workers applies to the local cluster only"),
+])
+def test_cli_errors_are_one_line_exit_2_and_write_nothing(tmp_path, capsys, spec_text, options,
+                                                         message):
+    spec = tmp_path / "spec.json"
+    spec.write_text(spec_text)
+    assert main(["sweep", spec, "--outdir", tmp_path / "out", *options]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("hairvtk: error: ") and message in err and err.count("\n") == 1
+    assert not (tmp_path / "out").exists()
+
+
+def test_cli_missing_extra_says_what_to_install(tmp_path):
+    spec = tmp_path / "spec.json"
+    spec.write_text('{"params": {}}')
+    code = ("import sys; sys.modules['pyarrow'] = None\n"
+            "from hairvtk.cli import main\n"
+            f"sys.exit(main(['sweep', {str(spec)!r}, '--outdir', {str(tmp_path / 'out')!r}]))")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert done.returncode == 2, done.stderr
+    assert done.stderr.strip() == ("hairvtk: error: sweeps need pyarrow, which is not installed: "
+                                   "pip install 'hairvtk[sweep]'")
+    assert not (tmp_path / "out").exists()
+
+
+# ---------------------------------------------------------------- an existing cluster
+
+
+def _dask_command():
+    found = shutil.which("dask", path=str(Path(sys.executable).parent)) or shutil.which("dask")
+    if found is None:
+        pytest.fail("the 'dask' command is not installed (pip install 'hairvtk[sweep]')")
+    return found
+
+
+class Cluster:
+    """A ``dask scheduler`` and two ``dask worker`` processes (no nannies) on 127.0.0.1."""
+
+    def __init__(self, folder: Path):
+        self.folder = folder
+        self.processes = []
+        dask = _dask_command()
+        scheduler_file = folder / "scheduler.json"
+        env = dict(os.environ, OMP_NUM_THREADS="1", OPENBLAS_NUM_THREADS="1",
+                   VTK_DEFAULT_OPENGL_WINDOW="vtkEGLRenderWindow")
+        self._start([dask, "scheduler", "--host", "127.0.0.1", "--port", "0", "--no-dashboard",
+                     "--scheduler-file", str(scheduler_file)], env, "scheduler")
+        deadline = time.monotonic() + 60
+        while not scheduler_file.is_file() and time.monotonic() < deadline:
+            time.sleep(0.1)
+        self.address = json.loads(scheduler_file.read_text())["address"]
+        self.workers = [self._start([dask, "worker", self.address, "--host", "127.0.0.1",
+                                     "--nthreads", "1", "--no-nanny", "--no-dashboard",
+                                     "--name", f"w{i}"], env, f"worker{i}") for i in range(2)]
+        client = distributed.Client(self.address, timeout="30s")
+        try:
+            client.wait_for_workers(2, timeout=60)
+            info = client.scheduler_info()["workers"]
+            self.worker_addresses = {v["name"]: k for k, v in info.items()}
+        finally:
+            client.close()
+
+    def _start(self, command, env, name):
+        log = open(self.folder / f"{name}.log", "wb")
+        process = subprocess.Popen(command, env=env, stdout=log, stderr=subprocess.STDOUT,
+                                   start_new_session=True)
+        log.close()
+        self.processes.append(process)
+        return process
+
+    def close(self):
+        for process in self.processes:  # the scheduler first: workers then have nothing to wait for
+            if process.poll() is None:
+                process.terminate()
+            try:
+                process.wait(timeout=3)
+            except subprocess.TimeoutExpired:
+                process.kill()
+                process.wait(timeout=10)
+
+
+@pytest.fixture
+def cluster(tmp_path):
+    started = Cluster(tmp_path)
+    yield started
+    started.close()
+
+
+def _wait_for_rows(outdir: Path, n: int, timeout: float) -> int:
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        count = len(list((outdir / "rows").glob("*.json"))) if (outdir / "rows").is_dir() else 0
+        if count >= n:
+            return count
+        time.sleep(0.02)
+    raise AssertionError(f"fewer than {n} rows after {timeout} s")
+
+
+BIG = {"clusters": 40, "strands_per_cluster": 50}  # 2,000 strands: ~0.1 s a row
+
+
+@pytest.mark.timeout(180)
+def test_killing_a_worker_mid_sweep_loses_no_row_and_repeats_none(cluster, tmp_path):
+    spec = {"params": dict(BIG), "grid": {"parts": [3, 5, 7, 9]}, "seeds": 8}  # 32 rows
+    outdir = tmp_path / "out"
+    client = distributed.Client(cluster.address, timeout="30s")
+    result = {}
+
+    def sweep():
+        try:
+            result["table"] = run(spec, outdir, client=client, plots=False)
+        except BaseException as error:  # reported by the assertion below
+            result["error"] = error
+
+    thread = threading.Thread(target=sweep)
+    try:
+        thread.start()
+        arrived = _wait_for_rows(outdir, 4, timeout=60)
+        victim = cluster.workers[0]
+        victim.send_signal(signal.SIGKILL)
+        victim.wait(timeout=10)
+        thread.join(timeout=150)
+        assert not thread.is_alive(), "the sweep did not finish after a worker was killed"
+    finally:
+        client.close()
+    assert "error" not in result, result.get("error")
+    table = result["table"]
+    assert arrived < 32, "the sweep finished before the worker was killed"
+    assert len(table) == 32 and table["key"].is_unique and (table["status"] == "ok").all()
+    assert len(list((outdir / "rows").glob("*.json"))) == 32
+    parquet = pd.read_parquet(outdir / "results.parquet")
+    assert sorted(parquet["key"]) == sorted(table["key"])
+    killed, survivor = cluster.worker_addresses["w0"], cluster.worker_addresses["w1"]
+    assert set(table["worker"]) <= {killed, survivor}
+    assert (table["worker"] == killed).sum() >= 1  # it did work before it died
+    assert (table["worker"] == survivor).sum() > 32 - arrived - 1  # the rest fell to the survivor
+    # the rows computed on the cluster are the ones this process grows
+    row = table.iloc[-1]
+    expected = summarize(grow(HairParams(**BIG, parts=int(row["parts"]), seed=int(row["seed"]))))
+    assert row["tortuosity_mean"] == expected["tortuosity_mean"]
+
+
+@pytest.mark.timeout(180)
+def test_killing_the_client_mid_sweep_keeps_the_finished_rows(cluster, tmp_path):
+    spec_path = tmp_path / "spec.json"
+    spec_path.write_text(json.dumps({"params": dict(BIG), "grid": {"parts": [3, 5, 7, 9]},
+                                     "seeds": 8}))
+    outdir = tmp_path / "out"
+    command = [sys.executable, "-m", "hairvtk", "sweep", str(spec_path), "--outdir", str(outdir),
+               "--scheduler", cluster.address]
+    client_process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    try:
+        _wait_for_rows(outdir, 3, timeout=90)
+        client_process.send_signal(signal.SIGKILL)
+        client_process.wait(timeout=10)
+    finally:
+        if client_process.poll() is None:
+            client_process.kill()
+            client_process.wait(timeout=10)
+    kept = read_rows(outdir)
+    assert 3 <= len(kept) < 32, "the sweep finished before the client was killed"
+    stamps = {p.name: p.stat().st_mtime_ns for p in (outdir / "rows").iterdir()}
+    done = subprocess.run(command, capture_output=True, text=True, timeout=150)
+    assert done.returncode == 0, done.stderr
+    assert f"32 rows (32 ok, 0 failed), {len(kept)} already done" in done.stdout
+    table = pd.read_parquet(outdir / "results.parquet")
+    assert len(table) == 32 and table["key"].is_unique
+    for name, stamp in stamps.items():  # the rows kept were not redone
+        assert (outdir / "rows" / name).stat().st_mtime_ns == stamp
+    assert set(cluster.worker_addresses.values()) >= set(table["worker"])
