@@ -31,16 +31,14 @@ import sys
 import typing
 
 from .groom.params import BASES, RINGS, ROOTS, STYLES, TWISTS, HairParams, ParamError
+from .mesh.lod import LODS, WINDOW_LIMITS
+from .view.options import COLOR_BY, DEFAULT_WINDOW, NO_DISPLAY, has_display
 
 PROG = "hairvtk"
 DEFAULT_PRESET = "fig13"
 CHOICES = {"style": STYLES, "twist": TWISTS, "rings": RINGS, "roots": ROOTS}
 METAVARS = {"base": "{" + ",".join(BASES) + ",FILE}", "density_map": "IMAGE", "max_memory": "BYTES",
             "seed": "N"}
-LODS = ("full", "auto", "lines")
-COLOR_BY = ("strand_id", "cluster_id", "s")
-WINDOW_LIMITS = (16, 8192)
-DEFAULT_WINDOW = (1024, 768)
 _UNITS = {"": 1, "k": 2**10, "m": 2**20, "g": 2**30, "t": 2**40}
 
 
@@ -296,6 +294,7 @@ def build_parser() -> argparse.ArgumentParser:
                         help="draw the strands as wireframe (the paper's Figure 2a)")
     render.add_argument("--no-base", action="store_true", help="do not draw the base surface")
     add_param_options(render)
+    add_file_argument(render)
 
     show = command("show", "open the interactive window (the paper's Figure 17)",
                    "Open the interactive window: sliders for the rest angle range, parts, length "
@@ -306,6 +305,7 @@ def build_parser() -> argparse.ArgumentParser:
     _add_window(show)
     _add_lod(show)
     add_param_options(show)
+    add_file_argument(show)
 
     export = command("export",
                      "write a groom to a mesh file (.vtp .vtk .ply .obj .stl .gltf .hair)",
@@ -318,12 +318,15 @@ def build_parser() -> argparse.ArgumentParser:
                         help="write the strands' centre curves as polylines instead of their "
                              "surfaces (.vtp, .vtk, .obj, .gltf)")
     add_param_options(export)
+    add_file_argument(export)
 
     stats = command("stats", "print density and twist statistics of a groom",
                     "Grow a groom and print its density and twist statistics as a table, or as "
                     "JSON with --json.")
     stats.add_argument("--json", action="store_true", help="print JSON instead of a table")
     add_param_options(stats)
+    add_file_argument(stats, stats=True)
+    add_convert_command(commands, _formatter)
 
     figures = command("figures", "regenerate the paper's figures into a folder",
                       "Regenerate the paper's figures (fig01 ... fig16, and fig17 when a display "
@@ -363,6 +366,8 @@ def _grow(params, *, tessellate=True):
 
 
 def run_render(args) -> int:
+    if args.file:
+        return run_file_command("render", args)
     params = build_params(args)
     output = output_path(args.output, {".png"})
     size = window_size(args.window_size)
@@ -377,12 +382,13 @@ def run_render(args) -> int:
 
 
 def run_show(args) -> int:
+    if args.file:
+        return run_file_command("show", args)
     params = build_params(args)
     screenshot = output_path(args.screenshot, {".png"}, "--screenshot") if args.screenshot else None
     size = window_size(args.window_size)
-    if not os.environ.get("DISPLAY") and not os.environ.get("WAYLAND_DISPLAY"):
-        raise CommandError("show needs a display and DISPLAY is not set; render off-screen "
-                           "with 'hairvtk render -o FILE.png'")
+    if not has_display():
+        raise CommandError(NO_DISPLAY)
     check_memory(params)
     from .view import show
 
@@ -391,6 +397,8 @@ def run_show(args) -> int:
 
 
 def run_export(args) -> int:
+    if args.file:
+        return run_file_command("export", args)
     from .io import EXPORT_SUFFIXES, export
 
     params = build_params(args)
@@ -406,6 +414,8 @@ def run_export(args) -> int:
 
 
 def run_stats(args) -> int:
+    if args.file:
+        return run_file_command("stats", args)
     params = build_params(args)
     check_memory(params)
     groom = _grow(params)
@@ -483,9 +493,11 @@ def _is_number(text: str) -> bool:
 
 
 from .sweep.cli import add_sweep_command, run_sweep  # noqa: E402 (it imports this module lazily)
+from .io.filecli import (add_convert_command, add_file_argument, run_convert,  # noqa: E402
+                         run_file_command)
 
 RUNNERS = {"render": run_render, "show": run_show, "export": run_export, "stats": run_stats,
-           "figures": run_figures, "sweep": run_sweep}
+           "figures": run_figures, "sweep": run_sweep, "convert": run_convert}
 
 
 def main(argv=None) -> int:

@@ -167,14 +167,19 @@ def _checked_view(position, focal_point, up, view_angle, parallel_scale) -> View
     return View(position, focal_point, up, view_angle, parallel_scale)
 
 
+#: Smallest and largest picture width and height, in pixels.
+WINDOW_LIMITS = (16, 8192)
+
+
 def check_window_size(window_size, name: str = "window_size") -> tuple[int, int]:
-    """``(width, height)`` as two integers in ``[16, 16384]``, or raise naming ``name``."""
+    """``(width, height)`` as two integers within :data:`WINDOW_LIMITS`, or raise naming ``name``."""
     try:
         width, height = window_size
     except (TypeError, ValueError):
         raise TypeError(f"{name} must be (width, height), got {window_size!r}") from None
-    return (check_int(width, f"{name} width", minimum=16, maximum=16384),
-            check_int(height, f"{name} height", minimum=16, maximum=16384))
+    low, high = WINDOW_LIMITS
+    return (check_int(width, f"{name} width", minimum=low, maximum=high),
+            check_int(height, f"{name} height", minimum=low, maximum=high))
 
 
 # ------------------------------------------------------------------ choosing samples

@@ -16,22 +16,20 @@ SSAA takes 1.9x the time of no anti-aliasing at ``lod="full"`` (1.6x at
 
 from __future__ import annotations
 
-import contextlib
 import dataclasses
 import math
-import os
 
 import numpy as np
 import pyvista as pv
 
 from .._checks import check_choice
 from ..mesh.lod import LODS, View, as_view, check_window_size, level_of_detail
+from .options import COLOR_BY, render_window_env
 
 #: Warm brown hair.
 HAIR_COLOR = "#7b4a2a"
 #: Light skin / wood tone for the base.
 BASE_COLOR = "#e6c9a2"
-COLOR_BY = (None, "strand_id", "cluster_id", "s")
 #: Colormaps for ``color_by``: ids cycle through 10 distinct hues; ``s`` is continuous.
 COLORMAPS = {"strand_id": "tab10", "cluster_id": "tab10", "s": "viridis"}
 #: Named view directions (towards the camera) and up vectors for ``camera=``.
@@ -53,24 +51,6 @@ SSAA_SCALE = math.sqrt(5.0)
 #: Fraction of the window the framed groom fills.
 FILL = 0.92
 # ------------------------------------------------------------------ environment
-
-
-@contextlib.contextmanager
-def _render_window_env(off_screen: bool):
-    """Set (off-screen) or clear (window) ``VTK_DEFAULT_OPENGL_WINDOW`` while a window is made."""
-    name = "VTK_DEFAULT_OPENGL_WINDOW"
-    saved = os.environ.get(name)
-    if off_screen:
-        os.environ[name] = "vtkEGLRenderWindow"
-    else:
-        os.environ.pop(name, None)
-    try:
-        yield
-    finally:
-        if saved is None:
-            os.environ.pop(name, None)
-        else:
-            os.environ[name] = saved
 
 
 class HairPlotter(pv.Plotter):
@@ -99,13 +79,8 @@ class HairPlotter(pv.Plotter):
 
 
 def _new_plotter(*, off_screen: bool, window_size) -> HairPlotter:
-    with _render_window_env(off_screen):
+    with render_window_env(off_screen):
         return HairPlotter(off_screen=off_screen, window_size=list(window_size))
-
-
-def has_display() -> bool:
-    """Whether an X (or Wayland) display is named in the environment."""
-    return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
 
 
 # ------------------------------------------------------------------ the camera
@@ -227,7 +202,7 @@ def _check_color(value, name):
 def _check_options(window_size, color_by, wireframe, show_base, lod):
     window_size = check_window_size(window_size)
     if color_by is not None:
-        check_choice(color_by, "color_by", COLOR_BY[1:])
+        check_choice(color_by, "color_by", COLOR_BY)
     return (window_size, color_by, _check_bool(wireframe, "wireframe"),
             _check_bool(show_base, "show_base"), check_choice(lod, "lod", LODS))
 

@@ -15,7 +15,6 @@ import contextlib
 import hashlib
 import json
 import math
-import os
 import sys
 import time
 from dataclasses import dataclass, field
@@ -25,9 +24,9 @@ from typing import Callable
 import numpy as np
 
 from ..groom.params import HairParams
+from .options import has_display, render_window_env
 
 MANIFEST = "manifest.json"
-EGL = {"VTK_DEFAULT_OPENGL_WINDOW": "vtkEGLRenderWindow"}
 #: Colours of the scenes drawn here (the hair itself is coloured by hairvtk.view).
 BASE_COLOR = "#d9d4cc"
 EDGE_COLOR = "#4a4a4a"
@@ -58,25 +57,10 @@ class Figure:
 # ---------------------------------------------------------------- scene helpers
 
 
-@contextlib.contextmanager
-def _egl():
-    """Off-screen VTK through EGL while a plotter is created (no X, no warning)."""
-    saved = {key: os.environ.get(key) for key in EGL}
-    os.environ.update(EGL)
-    try:
-        yield
-    finally:
-        for key, value in saved.items():
-            if value is None:
-                os.environ.pop(key, None)
-            else:
-                os.environ[key] = value
-
-
 def _plotter(window_size, **kwargs):
     import pyvista as pv
 
-    with _egl():
+    with render_window_env(True):
         plotter = pv.Plotter(off_screen=True, window_size=list(window_size), **kwargs)
     plotter.set_background("white")
     with contextlib.suppress(AttributeError, RuntimeError):
@@ -370,10 +354,6 @@ def _write_manifest(outdir: Path, manifest: dict) -> None:
     write_text_atomic(outdir / MANIFEST, json.dumps(manifest, indent=2, sort_keys=False) + "\n")
 
 
-def _has_display() -> bool:
-    return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
-
-
 def make_figures(outdir, *, force: bool = False, only=None, window_size=(1024, 768),
                  progress: bool | None = None) -> dict:
     """Regenerate the paper's figures into ``outdir``.
@@ -432,7 +412,7 @@ def make_figures(outdir, *, force: bool = False, only=None, window_size=(1024, 7
             "seed": figure.seed, "inputs_hash": digest,
         }
         previous = entries.get(name, {})
-        if figure.needs_display and not _has_display():
+        if figure.needs_display and not has_display():
             entry.update(status="skipped", reason="no display (DISPLAY is not set)", seconds=None)
         elif (not force and previous.get("inputs_hash") == digest and path.is_file()
               and previous.get("status") in ("written", "up to date")):

@@ -14,8 +14,9 @@ import numpy as np
 
 from .._checks import check_choice
 from ..mesh.lod import LODS, as_view, check_window_size
-from .figure import (_apply_camera, _build_scene, _metadata, _new_plotter, default_camera,
-                   has_display)
+from ..groom.params import BASES
+from .figure import _apply_camera, _build_scene, _metadata, _new_plotter, default_camera
+from .options import check_display
 
 #: The interactive window's sliders, in the paper's order: name, range, integer?
 SLIDERS = (
@@ -25,9 +26,6 @@ SLIDERS = (
     ("strands_per_cluster", (1, 200), True),
     ("clusters", (1, 400), True),
 )
-BASES = ("plane", "sphere", "torus")
-NO_DISPLAY = ("show needs a display: DISPLAY is not set; use hairvtk render -o FILE.png "
-              "or run under xvfb-run")
 #: Fraction of the interactive window's width taken by the controls on the left.
 PANEL = 0.3
 
@@ -280,8 +278,7 @@ def interactive(params, *, window_size=(1280, 900), lod: str = "full", screensho
         raise TypeError(f"params must be a HairParams, got {type(params).__name__}")
     window_size = check_window_size(window_size)
     lod = check_choice(lod, "lod", LODS)
-    if not has_display():
-        raise RuntimeError(NO_DISPLAY)
+    check_display()
     screenshot_path = check_output_path(screenshot_path if screenshot_path is not None
                                         else Path.cwd() / "hairvtk-window.png",
                                         suffixes={".png"}, name="screenshot_path")
@@ -364,8 +361,7 @@ def show(params, *, screenshot=None, window_size=(1280, 900), lod: str = "full")
         screenshot = check_output_path(screenshot, suffixes={".png"}, name="screenshot")
     window_size = check_window_size(window_size)
     lod = check_choice(lod, "lod", LODS)
-    if not has_display():
-        raise RuntimeError(NO_DISPLAY)
+    check_display()
     pl = interactive(params, window_size=window_size, lod=lod)
     try:
         if screenshot is not None:
