@@ -31,16 +31,14 @@ import sys
 import typing
 
 from .groom.params import BASES, RINGS, ROOTS, STYLES, TWISTS, HairParams, ParamError
+from .mesh.lod import LODS, WINDOW_LIMITS
+from .view.options import COLOR_BY, DEFAULT_WINDOW, NO_DISPLAY, has_display
 
 PROG = "hairvtk"
 DEFAULT_PRESET = "fig13"
 CHOICES = {"style": STYLES, "twist": TWISTS, "rings": RINGS, "roots": ROOTS}
 METAVARS = {"base": "{" + ",".join(BASES) + ",FILE}", "density_map": "IMAGE", "max_memory": "BYTES",
             "seed": "N"}
-LODS = ("full", "auto", "lines")
-COLOR_BY = ("strand_id", "cluster_id", "s")
-WINDOW_LIMITS = (16, 8192)
-DEFAULT_WINDOW = (1024, 768)
 _UNITS = {"": 1, "k": 2**10, "m": 2**20, "g": 2**30, "t": 2**40}
 
 
@@ -389,9 +387,8 @@ def run_show(args) -> int:
     params = build_params(args)
     screenshot = output_path(args.screenshot, {".png"}, "--screenshot") if args.screenshot else None
     size = window_size(args.window_size)
-    if not os.environ.get("DISPLAY") and not os.environ.get("WAYLAND_DISPLAY"):
-        raise CommandError("show needs a display and DISPLAY is not set; render off-screen "
-                           "with 'hairvtk render -o FILE.png'")
+    if not has_display():
+        raise CommandError(NO_DISPLAY)
     check_memory(params)
     from .view import show
 
