@@ -4,10 +4,11 @@ Nothing here imports VTK or pyvista; :mod:`hairvtk.mesh` turns a groom into
 ``pyvista.PolyData``.
 """
 
+from .curves import Curves
 from .memory import MemoryLimitError, estimate_bytes
 from .model import Groom, grow
 from .params import HairParams, ParamError
 from .presets import load_preset
 
-__all__ = ["Groom", "HairParams", "MemoryLimitError", "ParamError", "estimate_bytes", "grow",
+__all__ = ["Curves", "Groom", "HairParams", "MemoryLimitError", "ParamError", "estimate_bytes", "grow",
            "load_preset"]
