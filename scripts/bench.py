@@ -201,6 +201,9 @@ def markdown(results):
     lod = results.get("lod")
     if lod and isinstance(lod, dict) and lod.get("markdown"):
         lines += ["## Level of detail", ""] + lod["markdown"] + [""]
+    files = results.get("files")
+    if files and isinstance(files, dict) and files.get("markdown"):
+        lines += [files["markdown"]]
     return "\n".join(lines) + "\n"
 
 
@@ -229,6 +232,10 @@ def main(argv=None):
         if lod is not None and not args.quick:
             print("\n== level of detail ==")
             results["lod"] = lod.main([])
+        files = load_script("bench_files")
+        if files is not None and not args.quick:
+            print("\n== hair files ==")
+            results["files"] = files.main([])
     write_text_atomic(args.json, json.dumps(results, indent=2, default=str) + "\n")
     write_text_atomic(args.markdown, markdown(results))
     print(f"\nwrote {args.json} and {args.markdown}")
