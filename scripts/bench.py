@@ -14,6 +14,7 @@ same process, BLAS pinned to one thread):
 4. Scaling over 1k, 10k, 100k strands: time (one process, the sizes taking turns)
    and peak memory against the final mesh's arrays (a fresh process per size).
 5. Level of detail (``scripts/bench_lod.py``), if present.
+6. Sweeps on Dask against the same sweep run serially (``scripts/bench_sweep.py``), if present.
 """
 
 from __future__ import annotations
@@ -204,6 +205,9 @@ def markdown(results):
     files = results.get("files")
     if files and isinstance(files, dict) and files.get("markdown"):
         lines += [files["markdown"]]
+    sweep = results.get("sweep")
+    if sweep and isinstance(sweep, dict) and sweep.get("markdown"):
+        lines += ["## Sweeps on Dask (32 grooms of 5,000 strands)", ""] + sweep["markdown"] + [""]
     return "\n".join(lines) + "\n"
 
 
@@ -236,6 +240,10 @@ def main(argv=None):
         if files is not None and not args.quick:
             print("\n== hair files ==")
             results["files"] = files.main([])
+        sweep = load_script("bench_sweep")
+        if sweep is not None:
+            print("\n== sweeps on Dask ==")
+            results["sweep"] = sweep.main(["--rounds", "1"] if args.quick else [])
     write_text_atomic(args.json, json.dumps(results, indent=2, default=str) + "\n")
     write_text_atomic(args.markdown, markdown(results))
     print(f"\nwrote {args.json} and {args.markdown}")

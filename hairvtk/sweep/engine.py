@@ -26,10 +26,10 @@ from .spec import Task, default_render, load_spec
 #: Modules a sweep needs beyond hairvtk's own (``pip install hairvtk[sweep]``).
 REQUIRED = {"dask": "dask", "distributed": "dask[distributed]", "pandas": "pandas",
             "pyarrow": "pyarrow"}
-#: Environment of the workers a :func:`local_client` starts: BLAS on one thread per worker,
-#: VTK straight to EGL off-screen.
+#: Environment of the workers a :func:`local_client` starts: BLAS and Mesa's software
+#: rasterizer (llvmpipe) on one thread per worker, VTK straight to EGL off-screen.
 WORKER_ENV = {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1",
-              "VTK_DEFAULT_OPENGL_WINDOW": "vtkEGLRenderWindow"}
+              "LP_NUM_THREADS": "1", "VTK_DEFAULT_OPENGL_WINDOW": "vtkEGLRenderWindow"}
 #: Seconds between rewrites of the tables while rows arrive.
 TABLE_EVERY = 2.0
 ROWS = "rows"
