@@ -193,6 +193,9 @@ def test_interrupt_exits_130_without_a_file(workdir, capsys, monkeypatch):
     (["export", "-o", "x.vtp", "--clusters", "1000000", "--strands-per-cluster", "1000"],
      "--max-memory"),
     (["render", "-o", "x.png", "--nope"], "--nope"),
+    (["render", "-o", "/proc/x.png"], "--output"),
+    (["export", "-o", "x.vtp", "--parts", "100000000"], "--parts"),
+    (["render", "-o", "x.png", "--base", "/dev/null"], "--base"),
 ])
 def test_real_command_exit_status_and_one_line(tmp_path, argv, option):
     result = subprocess.run([str(HAIRVTK), *argv], cwd=tmp_path, capture_output=True, text=True,
@@ -204,27 +207,18 @@ def test_real_command_exit_status_and_one_line(tmp_path, argv, option):
     assert list(tmp_path.iterdir()) == []
 
 
-@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="watches /proc")
-def test_ctrl_c_during_export_exits_130_without_a_file(tmp_path):
-    import signal
-    import time
-
-    from test_io import _unnamed_temp_open
-
-    process = subprocess.Popen(
-        [str(HAIRVTK), "export", "--preset", "none", "--clusters", "40", "--strands-per-cluster",
-         "50", "-o", "hair.vtp"], cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-        text=True)
-    start = time.monotonic()
-    while not _unnamed_temp_open(process.pid, tmp_path):
-        assert process.poll() is None, "the export finished before it could be interrupted"
-        assert time.monotonic() - start < 60
-        time.sleep(0.0005)
-    process.send_signal(signal.SIGINT)
-    out, err = process.communicate(timeout=60)
-    assert process.returncode == 130
-    assert err.strip() == "hairvtk: interrupted"
-    assert list(tmp_path.iterdir()) == []
+@pytest.mark.parametrize("content", [b"", b"solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0\n",
+                                     bytes(range(256)) * 2])
+@pytest.mark.parametrize("suffix", [".stl", ".vtp", ".ply"])
+def test_a_corrupt_base_mesh_gets_one_line_and_no_vtk_messages(tmp_path, content, suffix):
+    base = tmp_path / f"bad{suffix}"
+    base.write_bytes(content)
+    result = subprocess.run([str(HAIRVTK), "render", "--base", str(base), "-o", "x.png"],
+                            cwd=tmp_path, capture_output=True, text=True, timeout=120)
+    assert result.returncode == 2
+    assert len(result.stderr.splitlines()) == 1, result.stderr
+    assert result.stderr.startswith("hairvtk: error: --base ") and str(base) in result.stderr
+    assert sorted(p.name for p in tmp_path.iterdir()) == [base.name]
 
 
 def test_density_map_values_do_not_break_validation(workdir, capsys):

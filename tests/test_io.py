@@ -5,7 +5,6 @@ import os
 import signal
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
@@ -211,72 +210,71 @@ def test_same_params_same_bytes_across_processes(tmp_path):
 # ---------------------------------------------------------------- kill -9
 
 
-def _unnamed_temp_open(pid, folder):
-    """True once process ``pid`` holds an unnamed (O_TMPFILE) file in ``folder``."""
-    try:
-        fds = os.listdir(f"/proc/{pid}/fd")
-    except OSError:
-        return False
-    for fd in fds:
-        try:
-            target = os.readlink(f"/proc/{pid}/fd/{fd}")
-        except OSError:
-            continue
-        if target.startswith(str(folder) + "/#") and target.endswith("(deleted)"):
-            return True
-    return False
+#: Run the command line with a fault injected at a known point of the atomic write.
+FAULTY = """
+import os, signal, sys
+import hairvtk.io.atomic as atomic
+point, fault = sys.argv[1], sys.argv[2]
+
+def faulty(*args, **kwargs):
+    if fault == "kill":
+        os.kill(os.getpid(), signal.SIGKILL)
+    raise KeyboardInterrupt
+
+owner, name = (atomic.os, point[3:]) if point.startswith("os.") else (atomic, point)
+setattr(owner, name, faulty)
+from hairvtk.cli import main
+sys.exit(main(sys.argv[3:]))
+"""
 
 
-def _kill_when(process, ready, timeout=60.0):
-    start = time.monotonic()
-    while time.monotonic() - start < timeout:
-        if process.poll() is not None:
-            return False
-        if ready():
-            process.send_signal(signal.SIGKILL)
-            process.wait()
-            return True
-        time.sleep(0.0005)
-    process.kill()
-    raise AssertionError("the export never started writing")
+def run_with_fault(point, fault, argv, cwd):
+    """Run ``hairvtk argv`` with ``point`` (``_publish``: naming the complete unnamed file;
+    ``os.replace``: renaming a named temporary) replaced by a kill -9 or a Ctrl-C."""
+    return subprocess.run([sys.executable, "-c", FAULTY, point, fault, *argv], cwd=cwd,
+                          capture_output=True, text=True, timeout=120)
 
 
-LARGE = ["--clusters", "40", "--strands-per-cluster", "50", "--parts", "10"]
+LARGE = ["--clusters", "4", "--strands-per-cluster", "5", "--parts", "4"]
 
 
-@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="watches /proc")
 @pytest.mark.parametrize("old", [b"the old file", None])
-def test_kill_9_during_vtp_export_leaves_old_file_or_nothing(tmp_path, old):
-    out = tmp_path / "out"
-    out.mkdir()
-    target = out / "hair.vtp"
+def test_kill_9_before_an_unnamed_file_is_published_leaves_old_file_or_nothing(tmp_path, old):
+    """.vtp is written complete into an unnamed file, then named: killed in between, the
+    folder holds the old file or nothing."""
+    target = tmp_path / "hair.vtp"
     if old is not None:
         target.write_bytes(old)
-    process = subprocess.Popen([str(HAIRVTK), "export", "--preset", "none", *LARGE, "-o",
-                                str(target)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    assert _kill_when(process, lambda: _unnamed_temp_open(process.pid, out)), \
-        "the export finished before it could be killed"
-    assert process.returncode == -signal.SIGKILL
+    result = run_with_fault("_publish", "kill", ["export", "--preset", "none", *LARGE, "-o",
+                                                 str(target)], tmp_path)
+    assert result.returncode == -signal.SIGKILL
     if old is None:
-        assert names(out) == []
+        assert names(tmp_path) == []
     else:
-        assert names(out) == ["hair.vtp"] and target.read_bytes() == old
+        assert names(tmp_path) == ["hair.vtp"] and target.read_bytes() == old
 
 
-@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="watches /proc")
 def test_kill_9_during_named_temporary_write_then_swept(tmp_path):
-    """PLY goes through a named temporary: a kill leaves the old file, and the next write cleans up."""
+    """PLY goes through a named temporary: killed before the rename, the old file stays and
+    the temporary is left; the next write into the folder removes it."""
     target = tmp_path / "hair.ply"
     target.write_bytes(b"old ply")
-    process = subprocess.Popen([str(HAIRVTK), "export", "--preset", "none", *LARGE, "-o",
-                                str(target)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    temporaries = lambda: [n for n in names(tmp_path) if n.startswith(".hair.ply.")]  # noqa: E731
-    assert _kill_when(process, lambda: bool(temporaries()) and os.path.getsize(
-        tmp_path / temporaries()[0]) > 0 if temporaries() else False)
+    result = run_with_fault("os.replace", "kill", ["export", "--preset", "none", *LARGE, "-o",
+                                                 str(target)], tmp_path)
+    assert result.returncode == -signal.SIGKILL
+    temporaries = [n for n in names(tmp_path) if n.startswith(".hair.ply.")]
     assert target.read_bytes() == b"old ply"
-    assert len(temporaries()) == 1  # the killed process could not remove it
+    assert len(temporaries) == 1 and (tmp_path / temporaries[0]).stat().st_size > 0
     write_bytes_atomic(tmp_path / "next.bin", b"x")
     assert names(tmp_path) == ["hair.ply", "next.bin"]
+
+
+@pytest.mark.parametrize("point, suffix", [("_publish", ".vtp"), ("os.replace", ".ply")])
+def test_ctrl_c_during_the_write_exits_130_and_leaves_nothing(tmp_path, point, suffix):
+    result = run_with_fault(point, "interrupt", ["export", "--preset", "none", *LARGE, "-o",
+                                                 f"hair{suffix}"], tmp_path)
+    assert result.returncode == 130 and result.stderr.strip() == "hairvtk: interrupted"
+    assert names(tmp_path) == []
 
 
 def test_export_command_reports_what_it_wrote(tmp_path):

@@ -33,7 +33,12 @@ class OutputError(ParamError):
 
 
 def check_output_path(path, *, suffixes=None, name: str = "output") -> Path:
-    """Validate an output path before any work: known suffix, existing writable folder."""
+    """Validate an output path before any work: known suffix, a folder that can hold it.
+
+    The folder is tried for real: a temporary file is created in it and
+    removed (permission bits say nothing on a kernel pseudo-filesystem such
+    as ``/proc``, or a read-only mount).
+    """
     if not isinstance(path, (str, os.PathLike)) or not str(path):
         raise OutputError(f"{name} must be a file path, got {path!r}")
     path = Path(path)
@@ -48,6 +53,12 @@ def check_output_path(path, *, suffixes=None, name: str = "output") -> Path:
         raise OutputError(f"{name} folder is not writable: {str(folder)!r}")
     if path.is_dir():
         raise OutputError(f"{name} is a folder, not a file: {str(path)!r}")
+    try:
+        with tempfile.NamedTemporaryFile(dir=folder, prefix=f".{path.name}.hairvtk-probe-"):
+            pass
+    except OSError as error:
+        raise OutputError(f"{name} folder cannot hold files: {str(folder)!r} "
+                          f"({error.strerror or error})") from None
     return path
 
 

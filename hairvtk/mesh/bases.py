@@ -7,12 +7,12 @@ coordinates, and its surface area in field data ``area``.
 
 from __future__ import annotations
 
-import warnings
 from pathlib import Path
 
 import numpy as np
 import pyvista as pv
 
+from .messages import quiet_vtk
 from .polydata import shape_mesh
 from ..groom.params import ParamError
 from ..groom.shapes import (Shape, plane_shape, sphere_shape, sphere_surface, torus_shape,
@@ -67,12 +67,12 @@ def read_mesh(source) -> pv.PolyData:
         if not path.is_file():
             raise ParamError(f"base mesh file does not exist: {str(source)!r}")
         try:
-            with warnings.catch_warnings():
-                warnings.simplefilter("error")  # a reader's complaint means a bad file
+            with quiet_vtk() as messages:
                 mesh = pv.read(path)
         except Exception as error:  # noqa: BLE001 - any reader failure: not a mesh
+            reason = messages[0] if messages else str(error).splitlines()[0] if str(error) else ""
             raise ParamError(f"base is not a readable mesh file: {str(source)!r} "
-                             f"({type(error).__name__})") from None
+                             f"({reason or type(error).__name__})") from None
     if isinstance(mesh, pv.MultiBlock):
         mesh = mesh.combine()
     mesh = mesh.extract_surface(algorithm="dataset_surface") if not isinstance(mesh, pv.PolyData) else mesh
