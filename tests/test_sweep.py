@@ -119,6 +119,22 @@ def test_tasks_cross_the_grid_random_samples_and_seeds_in_order():
     assert other[0].swept["length_range"] != tasks[0].swept["length_range"]
 
 
+def test_the_grid_may_sweep_presets():
+    spec = validate_spec({"params": dict(SMALL), "grid": {"preset": ["fig11", "fig13", "fig15"],
+                                                          "style": ["messy", "combed"]}})
+    tasks = spec.tasks()
+    assert [(t.swept["preset"], t.swept["style"]) for t in tasks[:3]] == [
+        ("fig11", "messy"), ("fig11", "combed"), ("fig13", "messy")]
+    assert [t.params["base"] for t in tasks[::2]] == ["plane", "sphere", "torus"]
+    assert [t.params["base_size"] for t in tasks[::2]] == [400.0, 250.0, 450.0]  # the presets'
+    assert all(t.params["clusters"] == 4 for t in tasks)  # params' own fields over the presets'
+    assert spec.swept_fields == ["preset", "style"]
+    with pytest.raises(SpecError, match=r"grid: preset must be a preset name or a JSON file, got 3"):
+        validate_spec({"grid": {"preset": ["fig11", 3]}})
+    with pytest.raises(SpecError, match=r"grid: preset='fig99': unknown preset 'fig99'"):
+        validate_spec({"grid": {"preset": ["fig11", "fig99"]}})
+
+
 def test_keys_ignore_how_a_value_is_written():
     a = validate_spec({"params": {}, "grid": {"rest_angle_range": [20]}}).tasks()
     b = validate_spec({"params": {"rest_angle_range": 20.0}}).tasks()

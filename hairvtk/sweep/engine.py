@@ -108,7 +108,8 @@ def run_task(task: Task, outdir, render: dict | None) -> dict:
     -------
     dict
         ``key``, ``status`` (``"ok"`` or ``"error"``), ``error`` (one line or
-        None), ``stats`` (the dictionary of ``hairvtk stats --json``),
+        None), ``stats`` (the dictionary of ``hairvtk stats --json``, plus the
+        thumbnail's ``image_coverage`` and ``orientation_coherence`` when rendered),
         ``seconds``, ``thumbnail`` (relative path or None), ``worker``.
     """
     from threadpoolctl import threadpool_limits
@@ -121,13 +122,14 @@ def run_task(task: Task, outdir, render: dict | None) -> dict:
             groom = _make_groom(task, render)
             from ..stats import summarize
 
-            row["stats"] = summarize(groom)
+            image = None
             if render is not None:
                 from ..view import render as render_groom
 
                 relative = f"{THUMBNAILS}/{task.key}.png"
-                render_groom(groom, Path(outdir) / relative, **render)
+                image = render_groom(groom, Path(outdir) / relative, **render)
                 row["thumbnail"] = relative
+            row["stats"] = summarize(groom, image=image)
     except Exception as error:  # one bad groom is a row, never the end of the sweep
         row.update(status="error", error=_one_line(error))
         if not isinstance(error, (ValueError, TypeError, OSError, MemoryError)):

@@ -158,11 +158,11 @@ def plotted_statistics(frame, spec) -> list[str]:
     """Numeric statistics that vary over the rows that succeeded (what :func:`plots` draws)."""
     from pandas.api.types import is_numeric_dtype
 
-    from ..stats.summary import DESCRIPTIONS
+    from ..stats.summary import DESCRIPTIONS, IMAGE_DESCRIPTIONS
 
     ok = frame[frame["status"] == "ok"]
     names = []
-    for name in DESCRIPTIONS:
+    for name in [*DESCRIPTIONS, *IMAGE_DESCRIPTIONS]:
         if name in LABELS or name not in ok or name in spec.swept_fields:
             continue
         values = ok[name].dropna()
@@ -187,7 +187,9 @@ def plots(frame, spec, outdir) -> list[Path]:
     from matplotlib.figure import Figure
 
     from ..io import write_bytes_atomic
-    from ..stats.summary import DESCRIPTIONS
+    from ..stats.summary import DESCRIPTIONS, IMAGE_DESCRIPTIONS
+
+    descriptions = {**DESCRIPTIONS, **IMAGE_DESCRIPTIONS}
 
     ok = frame[(frame["status"] == "ok") & (frame["kind"] == "groom")]
     folder = Path(outdir) / "plots"
@@ -223,7 +225,7 @@ def plots(frame, spec, outdir) -> list[Path]:
             axes.set_xlabel(field)
             axes.set_ylabel(stat)
             n_seeds = len(spec.seeds)
-            axes.set_title(f"{DESCRIPTIONS.get(stat, stat)}\nmean and std over "
+            axes.set_title(f"{descriptions.get(stat, stat)}\nmean and std over "
                            f"{n_seeds} seed{'s' if n_seeds != 1 else ''}", fontsize=9)
             axes.grid(alpha=0.3)
             if any(name != () for name, _ in groups):

@@ -4,7 +4,7 @@ A spec is a JSON object::
 
     {
       "params": "fig13",                        # a preset, or {"preset": ..., field: value, ...}
-      "grid": {"rest_angle_range": [0, 20, 40], "parts": [5, 10]},
+      "grid": {"rest_angle_range": [0, 20, 40], "parts": [5, 10]},   # or "preset": [...]
       "random": {"n": 8, "ranges": {"length_range": [10, 60]}, "seed": 0},
       "seeds": 10,                              # or a list: [0, 1, 2]
       "render": {"window_size": [320, 240], "lod": "auto", "camera": "front"},
@@ -12,7 +12,10 @@ A spec is a JSON object::
     }
 
 Every key is optional, but a spec must ask for something (``params``,
-``grid``, ``random`` or ``files``). The grid's combinations are crossed with
+``grid``, ``random`` or ``files``). The grid may sweep ``"preset"`` too
+(``["fig11", "fig13", "fig15"]``: the paper's messy hair on the three bases);
+each combination starts from its preset, then takes ``params``' own fields,
+then the grid's other fields. The grid's combinations are crossed with
 the random samples and the seeds; every combination of the grid is checked
 here (a bad value is an error before any work), while random samples are
 checked in their task, so one bad draw fails only its own row.
@@ -86,12 +89,15 @@ class Spec:
     """A validated sweep spec (see :func:`validate_spec`).
 
     ``base`` is the starting :class:`~hairvtk.HairParams` (or None for a spec
-    of files only), ``grid`` maps fields to value lists, ``random`` is
+    of files only): ``preset`` (or HairParams' defaults) with ``overrides``,
+    the fields ``params`` gives; ``grid`` maps fields (and maybe ``"preset"``) to value lists, ``random`` is
     ``(n, ranges, seed)`` or None, ``render`` the thumbnail options (or None
     if the spec has no ``render``), ``data`` the spec as plain JSON.
     """
 
     base: HairParams | None
+    preset: str | None
+    overrides: dict
     grid: dict
     random: tuple | None
     seeds: tuple
@@ -111,10 +117,10 @@ class Spec:
         """Every row, in the grid's order (the last field fastest), then samples, then seeds."""
         tasks = []
         if self.base is not None:
-            base = self.base.to_dict()
-            for combination in self._combinations():
+            for combination, start in self._combinations():
                 for seed in self.seeds:
-                    params = {**base, **combination, "seed": seed}
+                    params = {**start, **combination, "seed": seed}
+                    params.pop("preset", None)
                     tasks.append(Task(key=groom_key(params), kind="groom", params=params,
                                       swept=dict(combination), seed=seed, file=None,
                                       index=len(tasks)))
@@ -123,12 +129,23 @@ class Spec:
                               file=str(path), index=len(tasks)))
         return tasks
 
+    def params_for(self, combination: dict) -> HairParams:
+        """The parameters of one grid combination (its preset, ``params``' fields, the grid's)."""
+        fields = {k: v for k, v in combination.items() if k != "preset"}
+        if "preset" not in combination:
+            return self.base.replace(**fields)
+        return _start(combination["preset"], self.overrides).replace(**fields)
+
     def _combinations(self):
+        """``(combination, starting parameters as a dict)`` per grid point and random sample."""
         names = list(self.grid)
-        base = self.base
-        grid = [dict(zip(names, values)) for values in itertools.product(*self.grid.values())]
-        # validated values (20 -> 20.0), so equal parameters hash alike
-        grid = [{name: getattr(base.replace(**c), name) for name in c} for c in grid]
+        grid = []
+        for values in itertools.product(*self.grid.values()):
+            combination = dict(zip(names, values))
+            params = self.params_for(combination)
+            # validated values (20 -> 20.0), so equal parameters hash alike
+            grid.append(({k: (v if k == "preset" else getattr(params, k))
+                          for k, v in combination.items()}, params.to_dict()))
         if self.random is None:
             return grid
         n, ranges, seed = self.random
@@ -142,7 +159,7 @@ class Spec:
                 else:
                     sample[name] = float(rng.uniform(low, high))
             samples.append(sample)
-        return [{**c, **s} for c in grid for s in samples]
+        return [({**c, **s}, start) for c, start in grid for s in samples]
 
 
 def groom_key(params: dict) -> str:
@@ -239,8 +256,9 @@ def validate_spec(data, *, name: str = "spec", folder=None) -> Spec:
         fail("asks for nothing: give 'params', 'grid', 'random' or 'files'")
 
     grooms = any(key in data for key in ("params", "grid", "random"))
-    base = _base(data.get("params", {}), folder, fail) if grooms else None
-    grid = _grid(data.get("grid", {}), base, fail) if grooms else {}
+    preset, overrides, base = _base(data.get("params", {}), folder, fail) if grooms else (
+        None, {}, None)
+    grid = _grid(data.get("grid", {}), base, overrides, folder, fail) if grooms else {}
     random = _random(data["random"], grid, fail) if "random" in data else None
     seeds = _seeds(data.get("seeds"), base, fail)
     render = _render(data["render"], fail) if "render" in data else None
@@ -251,7 +269,7 @@ def validate_spec(data, *, name: str = "spec", folder=None) -> Spec:
         fail(f"asks for {n_rows + len(files)} rows, over the limit of {MAX_ROWS}")
     if "description" in data and not isinstance(data["description"], str):
         fail(f"description must be a string, got {data['description']!r}")
-    return Spec(base=base, grid=grid, random=random, seeds=seeds, render=render, files=files,
+    return Spec(base=base, preset=preset, overrides=overrides, grid=grid, random=random, seeds=seeds, render=render, files=files,
                 data=json.loads(json.dumps(data)))
 
 
@@ -260,9 +278,27 @@ def _resolve(path, folder):
     return path if folder is None or path.is_absolute() else folder / path
 
 
-def _base(value, folder, fail) -> HairParams:
-    from ..groom.presets import load_preset, preset_names
+def _start(preset, overrides) -> HairParams:
+    from ..groom.presets import load_preset
 
+    return HairParams(**overrides) if preset is None else load_preset(preset, **overrides)
+
+
+def _preset_path(preset, folder, where, fail) -> str:
+    """A preset name as given, or a preset file resolved next to the spec."""
+    from ..groom.presets import preset_names
+
+    if not isinstance(preset, str) or not preset:
+        fail(f"{where} must be a preset name or a JSON file, got {preset!r}")
+    if preset not in preset_names():
+        candidate = _resolve(preset, folder)
+        if candidate.suffix == ".json" or candidate.is_file():
+            return str(candidate)
+    return preset
+
+
+def _base(value, folder, fail) -> tuple:
+    """``(preset, overrides, HairParams)`` from the spec's ``params``."""
     if isinstance(value, str):
         value = {"preset": value}
     if not isinstance(value, dict):
@@ -279,16 +315,10 @@ def _base(value, folder, fail) -> HairParams:
     unknown = [key for key in fields if key not in known]
     if unknown:
         fail(f"params: unknown field {unknown[0]!r} (known: preset, {', '.join(known)})")
+    if preset is not None:
+        preset = _preset_path(preset, folder, "params: preset", fail)
     try:
-        if preset is None:
-            return HairParams(**fields)
-        if not isinstance(preset, str):
-            fail(f"params: preset must be a preset name or a JSON file, got {preset!r}")
-        if preset not in preset_names():
-            candidate = _resolve(preset, folder)
-            if candidate.suffix == ".json" or candidate.is_file():
-                preset = str(candidate)
-        return load_preset(preset, **fields)
+        return preset, fields, _start(preset, fields)
     except ParamError as error:
         fail(f"params: {error}")
 
@@ -310,14 +340,26 @@ def _check_field(name, where, fail):
              f"{', '.join(k for k in known if k not in UNSWEPT)})")
 
 
-def _grid(value, base, fail) -> dict:
+def _grid(value, base, overrides, folder, fail) -> dict:
     if not isinstance(value, dict):
         fail(f"grid must be an object of field -> list of values, got {value!r}")
     grid = {}
     for name, values in value.items():
-        _check_field(name, "grid", fail)
+        if name != "preset":
+            _check_field(name, "grid", fail)
         if not isinstance(values, list) or not values:
             fail(f"grid: {name} must be a non-empty list of values, got {values!r}")
+        if name == "preset":
+            values = [_preset_path(v, folder, "grid: preset", fail) for v in values]
+            for item in values:
+                try:
+                    _start(item, overrides)
+                except ParamError as error:
+                    fail(f"grid: preset={item!r}: {error}")
+            if len(set(values)) != len(values):
+                fail(f"grid: preset repeats a value, got {values!r}")
+            grid[name] = values
+            continue
         for item in values:
             try:
                 base.replace(**{name: item})
@@ -329,8 +371,10 @@ def _grid(value, base, fail) -> dict:
         grid[name] = list(values)
     for values in itertools.product(*grid.values()):
         combination = dict(zip(grid, values))
+        fields = {k: v for k, v in combination.items() if k != "preset"}
         try:
-            base.replace(**combination)
+            start = _start(combination["preset"], overrides) if "preset" in combination else base
+            start.replace(**fields)
         except ParamError as error:
             text = ", ".join(f"{k}={v!r}" for k, v in combination.items())
             fail(f"grid: {text}: {error}")
