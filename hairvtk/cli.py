@@ -366,6 +366,7 @@ def _grow(params, *, tessellate=True):
 
 
 def run_render(args) -> int:
+    """`hairvtk render`: grow (or load) a groom and render it to a PNG file."""
     if args.file:
         return run_file_command("render", args)
     params = build_params(args)
@@ -382,6 +383,7 @@ def run_render(args) -> int:
 
 
 def run_show(args) -> int:
+    """`hairvtk show`: the interactive window."""
     if args.file:
         return run_file_command("show", args)
     params = build_params(args)
@@ -397,6 +399,7 @@ def run_show(args) -> int:
 
 
 def run_export(args) -> int:
+    """`hairvtk export`: write a groom to a mesh or hair file."""
     if args.file:
         return run_file_command("export", args)
     from .io import EXPORT_SUFFIXES, export
@@ -414,6 +417,7 @@ def run_export(args) -> int:
 
 
 def run_stats(args) -> int:
+    """`hairvtk stats`: print a groom's statistics (or two side by side)."""
     if args.file:
         return run_file_command("stats", args)
     params = build_params(args)
@@ -430,6 +434,7 @@ def run_stats(args) -> int:
 
 
 def run_figures(args) -> int:
+    """`hairvtk figures`: regenerate the paper's figures into a folder."""
     from pathlib import Path
 
     from .view.paper import FIGURES, make_figures
