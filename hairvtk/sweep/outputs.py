@@ -207,7 +207,8 @@ def plots(frame, spec, outdir) -> list[Path]:
             groups = [((), ok)]
         categories = _categories(ok[field])
         for stat in plotted_statistics(frame, spec):
-            figure = Figure(figsize=(5.6, 3.8), dpi=100, layout="constrained")
+            figure = Figure(figsize=(5.6, 3.8), dpi=100)
+            figure.subplots_adjust(left=0.15, right=0.97, top=0.86, bottom=0.14)
             FigureCanvasAgg(figure)
             axes = figure.add_subplot()
             for name, group in groups:
