@@ -383,8 +383,11 @@ def _bases(k, samples_along, kept):
                            basis_matrix(knots, degree, u, derivative=1)]).astype(np.float32), u
 
 
-def _facing_tube(groom, strands, k, bases, n_segments, view, points_out, normals_out):
+def _facing_tube(groom, strands, k, bases, n_segments, view, points_out, normals_out,
+                 tangents_out=None):
     """Facing half tubes of ``strands`` into ``points_out`` and ``normals_out``.
+
+    ``tangents_out`` (optional, like them) gets the unit centreline derivative ``C'``.
 
     Both are float32 views ``(len(strands), n_segments + 1, m, 3)``: across the
     strand, then along it (so each of the ``n_segments`` bands is one triangle
@@ -435,6 +438,9 @@ def _facing_tube(groom, strands, k, bases, n_segments, view, points_out, normals
     np.divide(1.0, scale, out=scale)
     scale[_dot(normal, radial) < 0] *= -1.0  # outward
     np.multiply(normal, scale[..., None], out=normals_out)
+    if tangents_out is not None:
+        length = np.sqrt(np.maximum(_dot(dc, dc), 1e-30))[..., None]
+        np.divide(np.broadcast_to(dc, tangents_out.shape), length, out=tangents_out)
 
 
 def _band_cells(n_along: int, n_segments: int, cells: str) -> np.ndarray:
@@ -494,8 +500,9 @@ def auto_mesh(groom, window_size, camera, *, plan: Plan | None = None, cells: st
     Returns
     -------
     pyvista.PolyData
-        Point data ``Normals``, ``strand_id``, ``cluster_id``, ``s``; field
-        data ``params`` and ``lod``.
+        Point data ``Normals``, ``strand_id``, ``cluster_id``, ``s``,
+        ``Tangents`` (the unit centreline derivative); field data ``params``
+        and ``lod``.
     """
     import pyvista as pv
 
@@ -518,6 +525,7 @@ def auto_mesh(groom, window_size, camera, *, plan: Plan | None = None, cells: st
     dtype = np.int32 if total < 2**31 else np.int64
     points = np.empty((total, 3), dtype=np.float32)
     normals = np.empty((total, 3), dtype=np.float32)
+    tangents = np.empty((total, 3), dtype=np.float32)
     strand_id = np.empty(total, dtype=np.int32)
     s_values = np.empty(total, dtype=np.float32)
     connectivity = np.empty(int(np.sum(cell_counts * cell_sizes)), dtype=dtype)
@@ -551,9 +559,12 @@ def auto_mesh(groom, window_size, camera, *, plan: Plan | None = None, cells: st
                 slots = (index_start[strands][:, None] + np.arange(local.size)).ravel()
             block_points = np.empty(shape, dtype=np.float32)
             block_normals = np.empty(shape, dtype=np.float32)
-            _facing_tube(groom, strands, k, bases, n_segments, view, block_points, block_normals)
+            block_tangents = np.empty(shape, dtype=np.float32)
+            _facing_tube(groom, strands, k, bases, n_segments, view, block_points, block_normals,
+                         block_tangents)
             points[where] = block_points.reshape(-1, 3)
             normals[where] = block_normals.reshape(-1, 3)
+            tangents[where] = block_tangents.reshape(-1, 3)
             strand_id[where] = np.repeat(strands.astype(np.int32), size)
             s_values[where] = np.tile(u, len(strands) * n_v)
             connectivity[slots] = (local[None, :] + point_start[strands][:, None].astype(dtype)).ravel()
@@ -566,7 +577,7 @@ def auto_mesh(groom, window_size, camera, *, plan: Plan | None = None, cells: st
         normals=normals,
         point_data={"strand_id": strand_id,
                     "cluster_id": groom.cluster_ids.astype(np.int32)[strand_id],
-                    "s": s_values},
+                    "s": s_values, "Tangents": tangents},
         field_data={"params": [groom.describe()], "lod": ["auto"]},
     )
     if cells == "strips":

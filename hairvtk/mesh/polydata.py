@@ -64,7 +64,9 @@ def strands_mesh(groom, *, cells: str = "strips") -> pv.PolyData:
     """All strands of a groom in one ``PolyData`` (one actor, never one per strand).
 
     Point data: ``Normals``, ``TCoords`` (s along the strand, t around it),
-    ``strand_id``, ``cluster_id`` and ``s`` (0 at the root, 1 at the tip);
+    ``strand_id``, ``cluster_id`` and ``s`` (0 at the root, 1 at the tip),
+    ``Tangents`` (the unit centreline derivative :attr:`hairvtk.Groom.tangents`,
+    the same around each ring: what hair shading lights);
     field data ``params`` holds the parameters as JSON.
 
     Parameters
@@ -90,7 +92,9 @@ def strands_mesh(groom, *, cells: str = "strips") -> pv.PolyData:
         groom.points.reshape(-1, 3),
         normals=groom.normals.reshape(-1, 3),
         tcoords=arrays["TCoords"],
-        point_data={name: arrays[name] for name in ("strand_id", "cluster_id", "s")},
+        point_data={**{name: arrays[name] for name in ("strand_id", "cluster_id", "s")},
+                    "Tangents": np.repeat(np.asarray(groom.tangents, dtype=np.float32)[:, :, None],
+                                          m_v, axis=2).reshape(-1, 3)},
         field_data={"params": [groom.describe()]},
         **kwargs,
     )
@@ -107,6 +111,7 @@ def centerlines_mesh(groom) -> pv.PolyData:
             "strand_id": np.repeat(np.arange(n, dtype=np.int32), m),
             "cluster_id": np.repeat(groom.cluster_ids.astype(np.int32), m),
             "s": np.tile(along_parameters(m), n),
+            "Tangents": np.asarray(groom.tangents, dtype=np.float32).reshape(-1, 3),
         },
         field_data={"params": [groom.describe()]},
     )

@@ -24,32 +24,19 @@ import pyvista as pv
 
 from .._checks import check_choice
 from ..mesh.lod import LODS, View, as_view, check_window_size, level_of_detail
+from .camera import (DEFAULT_VIEWS, FILL, VIEWS, default_camera, frame_view,  # noqa: F401
+                     resolve_camera)
+from .look import BASE_COLOR, HAIR_COLOR, Look, as_look  # noqa: F401
 from .options import COLOR_BY, render_window_env
 
-#: Warm brown hair.
-HAIR_COLOR = "#7b4a2a"
-#: Light skin / wood tone for the base.
-BASE_COLOR = "#e6c9a2"
 #: Colormaps for ``color_by``: ids cycle through 10 distinct hues; ``s`` is continuous.
 COLORMAPS = {"strand_id": "tab10", "cluster_id": "tab10", "s": "viridis"}
-#: Named view directions (towards the camera) and up vectors for ``camera=``.
-VIEWS = {
-    "iso": ((1.0, 1.0, 1.0), (0.0, 0.0, 1.0)),
-    "xy": ((0.0, 0.0, 1.0), (0.0, 1.0, 0.0)),
-    "xz": ((0.0, -1.0, 0.0), (0.0, 0.0, 1.0)),
-    "yz": ((1.0, 0.0, 0.0), (0.0, 0.0, 1.0)),
-    "front": ((0.0, 0.0, 1.0), (0.0, 1.0, 0.0)),
-    "three_quarter": ((1.0, 0.8, 1.0), (0.0, 1.0, 0.0)),
-    "high": ((1.0, 1.0, 2.0), (0.0, 0.0, 1.0)),
-}
-#: Default view per base: the plane from a three-quarter view above, the torus from
-#: higher up (55 degrees) so its hole shows through the hair, anything else isometric.
-DEFAULT_VIEWS = {"plane": "three_quarter", "torus": "high"}
 #: vtkSSAAPass draws at this many times the window's width and height, so line widths
 #: (in its pixels) are scaled by it (measured: a 12 px line comes out 5.35 px wide).
 SSAA_SCALE = math.sqrt(5.0)
-#: Fraction of the window the framed groom fills.
-FILL = 0.92
+#: pyvista's ``enable_ssao`` settings for ``occlusion="ssao"``: radius and bias as fractions
+#: of the groom's size, kernel size, blur.
+SSAO = {"radius": 0.04, "bias": 0.002, "kernel_size": 64, "blur": True}
 # ------------------------------------------------------------------ environment
 
 
@@ -68,6 +55,8 @@ class HairPlotter(pv.Plotter):
     hair_view = None
     #: ``color_by``, ``wireframe``, ``show_base``, ``lod`` as given.
     hair_style = None
+    #: The :class:`hairvtk.view.look.Look` of the hair, base and background.
+    hair_look = None
     #: Interactive window only: its state, and checkbox widgets by name.
     hair_window = None
     hair_checkboxes = None
@@ -86,82 +75,8 @@ def _new_plotter(*, off_screen: bool, window_size) -> HairPlotter:
 # ------------------------------------------------------------------ the camera
 
 
-def frame_view(points, direction, up, window_size, *, view_angle: float = 30.0,
-               fill: float = FILL) -> View:
-    """A perspective camera looking along ``-direction`` that fits ``points`` in the window.
-
-    The camera distance is the smallest at which every point is inside the
-    ``fill`` fraction of the view in both width and height; the focal point is
-    then moved sideways so the points' projected extent is centred.
-
-    Parameters
-    ----------
-    points : (n, 3) ndarray
-    direction : (3,) array_like
-        From the focal point towards the camera.
-    up : (3,) array_like
-    window_size : (int, int)
-
-    Examples
-    --------
-    >>> cube = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)], float)
-    >>> view = frame_view(cube, (0, 0, 1), (0, 1, 0), (400, 400))
-    >>> np.round(view.focal_point, 6) + 0.0, round(float(view.position[2]), 2)
-    (array([0., 0., 0.]), 5.06)
-    """
-    points = np.asarray(points, dtype=float).reshape(-1, 3)
-    width, height = check_window_size(window_size)
-    back = np.asarray(direction, dtype=float)
-    back = back / np.linalg.norm(back)
-    right = np.cross(-back, up)
-    right /= np.linalg.norm(right)
-    true_up = np.cross(right, -back)
-    tan_y = math.tan(math.radians(view_angle) / 2.0) * fill
-    tan_x = tan_y * width / height
-    center = 0.5 * (points.min(axis=0) + points.max(axis=0))
-    for _ in range(4):
-        relative = points - center
-        x, y, z = relative @ right, relative @ true_up, relative @ back
-        distance = max(np.max(np.abs(x) / tan_x + z), np.max(np.abs(y) / tan_y + z), 1e-9)
-        sx, sy = x / (distance - z), y / (distance - z)
-        shift_x, shift_y = 0.5 * (sx.max() + sx.min()), 0.5 * (sy.max() + sy.min())
-        if abs(shift_x) < 1e-6 * tan_x and abs(shift_y) < 1e-6 * tan_y:
-            break
-        center = center + distance * (shift_x * right + shift_y * true_up)
-    relative = points - center
-    x, y, z = relative @ right, relative @ true_up, relative @ back
-    distance = max(np.max(np.abs(x) / tan_x + z), np.max(np.abs(y) / tan_y + z), 1e-9)
-    return View(center + distance * back, center, true_up, view_angle, None)
-
-
-def default_camera(groom, window_size, view: str | None = None, *, left_margin: float = 0.0) -> View:
-    """The camera that frames ``groom``, from ``view`` (default: :data:`DEFAULT_VIEWS`).
-
-    ``left_margin`` is a fraction of the window's width kept free on the left
-    (for the interactive window's controls): the groom is framed in the rest.
-    """
-    if view is None:
-        view = DEFAULT_VIEWS.get(groom.base_kind, "iso")
-    direction, up = VIEWS[view]
-    step = max(1, groom.n_strands // 20000)
-    points = [groom.spines[::step].reshape(-1, 3)]
-    if groom.shape is not None:
-        points.append(np.asarray(groom.shape.points, dtype=float).reshape(-1, 3))
-    points = np.concatenate(points)
-    width, height = check_window_size(window_size)
-    framed = frame_view(points, direction, up, (max(16, round(width * (1.0 - left_margin))), height))
-    if left_margin:
-        framed = dataclasses.replace(framed, window_center=(-left_margin, 0.0))
-    return framed
-
-
 def _camera(groom, camera, window_size) -> View:
-    if camera is None or isinstance(camera, str):
-        if isinstance(camera, str) and camera not in VIEWS:
-            raise ValueError(f"camera must be one of {', '.join(map(repr, VIEWS))}, a "
-                             f"pyvista.Camera or [position, focal_point, up], got {camera!r}")
-        return default_camera(groom, window_size, camera)
-    return as_view(camera)
+    return resolve_camera(groom, camera, window_size)
 
 
 def _apply_camera(pl, view: View):
@@ -191,14 +106,6 @@ def _check_bool(value, name):
     return bool(value)
 
 
-def _check_color(value, name):
-    try:
-        return pv.Color(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a colour (a name, '#rrggbb' or an RGB triple), "
-                         f"got {value!r}") from None
-
-
 def _check_options(window_size, color_by, wireframe, show_base, lod):
     window_size = check_window_size(window_size)
     if color_by is not None:
@@ -207,27 +114,113 @@ def _check_options(window_size, color_by, wireframe, show_base, lod):
             _check_bool(show_base, "show_base"), check_choice(lod, "lod", LODS))
 
 
+def _look(look, color, tip_color, color_spread, base_color, background, shading, occlusion):
+    """A :class:`Look` from ``look=`` or the separate options (not both)."""
+    options = {"color": color, "tip_color": tip_color, "color_spread": color_spread,
+               "base_color": base_color, "background": background, "occlusion": occlusion}
+    if look is not None:
+        given = [name for name, value in options.items() if value is not None]
+        if given or shading != "hair":
+            raise TypeError(f"look= and {given[0] if given else 'shading'}= cannot both be given")
+        return as_look(look)
+    return as_look(None, shading=shading, **options)
+
+
 # ------------------------------------------------------------------ the scene
 
 
-def _hair_actor(pl, mesh, *, lod, color_by, wireframe, line_scale=1.0):
-    """Add (or replace) the hair actor named ``"hair"``."""
-    kwargs = dict(name="hair", color=HAIR_COLOR, ambient=0.12, diffuse=0.85, specular=0.35,
-                  specular_power=24.0, smooth_shading=False, show_scalar_bar=False, reset_camera=False)
-    if color_by is not None:
-        mesh = mesh.copy(deep=False)
-        values = np.asarray(mesh.point_data[color_by])
-        if color_by == "s":
-            kwargs.update(scalars=values.astype(np.float32), cmap=COLORMAPS["s"], clim=(0.0, 1.0),
-                          show_scalar_bar=True,
-                          scalar_bar_args={"title": "s", "n_labels": 3, "fmt": "%.1f",
-                                           "color": "black", "vertical": True,
-                                           "position_x": 0.9, "position_y": 0.25,
-                                           "height": 0.5, "width": 0.05})
+def _density(pl, groom):
+    """The groom's hair density for occlusion (kept on the plotter for this groom)."""
+    from .look import hair_density
+
+    cached = getattr(pl, "_hair_density", None)
+    if cached is None or cached[0] is not groom:
+        cached = (groom, hair_density(groom))
+        pl._hair_density = cached
+    return cached[1]
+
+
+def hair_mesh(mesh, groom, look: Look, *, density=None):
+    """A shallow copy of a strand mesh with what :mod:`hairvtk.view.shading` reads.
+
+    Point data added: ``HairColor`` (RGB uint8: the gradient and per-strand
+    variation), and for hair shading ``HairOcclusion`` (float32, the light kept)
+    and ``Tangents`` when the mesh has none.
+    """
+    from . import look as looks
+    from .shading import COLORS, OCCLUSION, TANGENTS
+
+    mesh = mesh.copy(deep=False)
+    strand_id = np.asarray(mesh.point_data["strand_id"])
+    s = np.asarray(mesh.point_data["s"])
+    if look.graded or look.shading == "hair":
+        mesh.point_data[COLORS] = looks.point_colors(look, strand_id, s, groom.n_strands,
+                                                     looks.groom_seed(groom, look))
+    if look.shading == "hair":
+        if look.occlusion == "groom" and groom.n_strands:
+            samples = looks.occlusion_samples(groom, density)
+            mesh.point_data[OCCLUSION] = looks.point_values(samples, strand_id, s).astype(np.float32)
         else:
-            kwargs.update(scalars=(values % 10).astype(np.float32), cmap=COLORMAPS[color_by],
-                          clim=(-0.5, 9.5), n_colors=10)
-        del kwargs["color"]
+            mesh.point_data[OCCLUSION] = np.ones(mesh.n_points, dtype=np.float32)
+        if TANGENTS not in mesh.point_data:  # a mesh made elsewhere: from the groom's tangents
+            tangents = np.asarray(groom.tangents, dtype=np.float32)
+            t = np.stack([looks.point_values(tangents[..., i], strand_id, s) for i in range(3)], 1)
+            t /= np.maximum(np.linalg.norm(t, axis=1, keepdims=True), 1e-12)
+            mesh.point_data[TANGENTS] = t.astype(np.float32)
+    mesh.set_active_scalars(None)
+    return mesh
+
+
+def _hair_actor(pl, mesh, *, lod, color_by, wireframe, line_scale=1.0, look=None, groom=None):
+    """Add (or replace) the hair actor named ``"hair"``."""
+    look = look if look is not None else Look()
+    if color_by is not None:
+        return _colormap_actor(pl, mesh, lod=lod, color_by=color_by, wireframe=wireframe,
+                               line_scale=line_scale)
+    from .shading import apply_hair_shader, hair_mapper
+
+    shaded = look.shading == "hair"
+    if groom is not None:
+        mesh = hair_mesh(mesh, groom, look, density=_density(pl, groom) if shaded else None)
+    colors = "HairColor" in mesh.point_data
+    actor = pv.Actor(mapper=hair_mapper(mesh, colors=colors))
+    prop = actor.prop
+    prop.color = look.color
+    if shaded:
+        prop.ambient, prop.diffuse, prop.specular = 0.0, 1.0, 0.0
+    else:
+        prop.ambient, prop.diffuse, prop.specular, prop.specular_power = 0.12, 0.85, 0.35, 24.0
+    if lod == "lines":
+        width = float(mesh.field_data["line_width"][0]) if "line_width" in mesh.field_data else 1.0
+        prop.line_width = width * line_scale
+        prop.render_lines_as_tubes = True
+    elif wireframe:
+        prop.style = "wireframe"
+        prop.line_width = line_scale
+    else:
+        prop.interpolation = "phong"
+    if shaded:
+        apply_hair_shader(actor)
+    pl.add_actor(actor, name="hair", reset_camera=False, render=False)
+    return actor
+
+
+def _colormap_actor(pl, mesh, *, lod, color_by, wireframe, line_scale):
+    """The hair coloured by a point array through a colormap, under Phong lighting."""
+    kwargs = dict(name="hair", ambient=0.12, diffuse=0.85, specular=0.35, specular_power=24.0,
+                  smooth_shading=False, show_scalar_bar=False, reset_camera=False)
+    mesh = mesh.copy(deep=False)
+    values = np.asarray(mesh.point_data[color_by])
+    if color_by == "s":
+        kwargs.update(scalars=values.astype(np.float32), cmap=COLORMAPS["s"], clim=(0.0, 1.0),
+                      show_scalar_bar=True,
+                      scalar_bar_args={"title": "s", "n_labels": 3, "fmt": "%.1f",
+                                       "color": "black", "vertical": True,
+                                       "position_x": 0.9, "position_y": 0.25,
+                                       "height": 0.5, "width": 0.05})
+    else:
+        kwargs.update(scalars=(values % 10).astype(np.float32), cmap=COLORMAPS[color_by],
+                      clim=(-0.5, 9.5), n_colors=10)
     if lod == "lines":
         width = float(mesh.field_data["line_width"][0]) if "line_width" in mesh.field_data else 1.0
         kwargs.update(line_width=width * line_scale, render_lines_as_tubes=True)
@@ -239,30 +232,53 @@ def _hair_actor(pl, mesh, *, lod, color_by, wireframe, line_scale=1.0):
     return actor
 
 
-def _base_actor(pl, groom):
-    actor = pl.add_mesh(groom.base, name="base", color=BASE_COLOR, ambient=0.15, diffuse=0.8,
-                        specular=0.1, smooth_shading=False, reset_camera=False)
+def _base_actor(pl, groom, look=None):
+    """The base, in the look's base colour, darkened under the hair for hair shading."""
+    from .look import base_occlusion
+
+    look = look if look is not None else (pl.hair_look or Look())
+    mesh = groom.base
+    kwargs = dict(name="base", color=look.base_color)
+    if look.shading == "hair" and look.occlusion == "groom" and groom.n_strands:
+        kept = base_occlusion(groom, _density(pl, groom))
+        mesh = mesh.copy(deep=False)
+        rgb = np.asarray(look.base_color, dtype=np.float32)[None, :] * kept[:, None]
+        mesh.point_data["BaseColor"] = np.clip(np.rint(rgb * 255), 0, 255).astype(np.uint8)
+        kwargs = dict(name="base", scalars="BaseColor", rgb=True)
+    actor = pl.add_mesh(mesh, ambient=0.15, diffuse=0.8, specular=0.1, smooth_shading=False,
+                        reset_camera=False, **kwargs)
     actor.prop.interpolation = "phong"
     return actor
 
 
 def _build_scene(pl, groom, *, window_size, color_by, wireframe, show_base, lod, view,
-                 line_scale=1.0):
+                 line_scale=1.0, look=None):
+    look = look if look is not None else (pl.hair_look or Look())
     mesh = level_of_detail(groom, lod, window_size, view, cells="quads" if wireframe else "strips")
     pl.hair_mesh = mesh
     pl.hair_actor = _hair_actor(pl, mesh, lod=lod, color_by=color_by, wireframe=wireframe,
-                                line_scale=line_scale)
+                                line_scale=line_scale, look=look, groom=groom)
     if show_base and groom.base is not None:
-        pl.base_actor = _base_actor(pl, groom)
+        pl.base_actor = _base_actor(pl, groom, look)
     else:
         pl.remove_actor("base")
         pl.base_actor = None
     pl.groom = groom
 
 
+def _enable_ssao(pl, groom):
+    """pyvista's screen-space ambient occlusion, scaled to the groom's size."""
+    size = float(np.ptp(np.asarray(groom.spines).reshape(-1, 3), axis=0).max()) if groom.n_strands \
+        else 1.0
+    pl.enable_ssao(radius=SSAO["radius"] * size, bias=SSAO["bias"] * size,
+                   kernel_size=SSAO["kernel_size"], blur=SSAO["blur"])
+
+
 def plotter(groom, *, off_screen: bool = True, window_size=(1024, 768), color_by=None,
             wireframe: bool = False, show_base: bool = True, lod: str = "full", camera=None,
-            background="white", anti_aliasing: bool = True):
+            background=None, anti_aliasing: bool = True, color=None, tip_color=None,
+            color_spread=None, base_color=None, shading: str = "hair", occlusion=None,
+            look=None):
     """A pyvista plotter holding the groom's scene (hair, base, lights, camera).
 
     Parameters
@@ -273,41 +289,61 @@ def plotter(groom, *, off_screen: bool = True, window_size=(1024, 768), color_by
     window_size : (int, int), default: (1024, 768)
     color_by : {None, "strand_id", "cluster_id", "s"}, default: None
         Hair colour, or point data shown through a colormap (ids cycle through
-        the 10 hues of ``tab10``; ``s`` from root to tip on ``viridis``).
+        the 10 hues of ``tab10``; ``s`` from root to tip on ``viridis``), lit
+        with Phong.
     wireframe : bool, default: False
         The tessellation's edges (the paper's Figure 2a) instead of smooth shading.
     show_base : bool, default: True
     lod : {"full", "auto", "lines"}, default: "full"
         See :mod:`hairvtk.mesh.lod`; ``"auto"`` is tessellated for this camera and size.
-    camera : None, str, pyvista.Camera or [position, focal_point, up], default: None
-        ``None`` frames the groom; a name from :data:`VIEWS` frames it from there.
+    camera : None, str, (azimuth, elevation, zoom), path, pyvista.Camera or [position, focal_point, view_up]
+        ``None`` frames the groom; a name from :data:`hairvtk.view.camera.VIEWS`
+        frames it from there; three numbers orbit the framing camera (degrees,
+        degrees, zoom factor); a ``.json`` camera file (:mod:`hairvtk.view.camera`).
     background : colour, default: "white"
     anti_aliasing : bool, default: True
         Super-sampling (SSAA) off-screen, FXAA in a window.
+    color, tip_color : colour or palette name, optional
+        Hair colour at the root and at the tip (:func:`hairvtk.view.look.make_look`;
+        ``color`` may name a palette of :data:`hairvtk.view.look.PALETTES`).
+    color_spread : float in [0, 1], optional
+        Per-strand variation of value and hue (default 0.12 for hair shading, 0 for phong).
+    base_color : colour, optional
+    shading : {"hair", "phong"}, default: "hair"
+        Kajiya-Kay along the strands' tangents (:mod:`hairvtk.view.shading`), or
+        VTK's Phong lighting in one colour (the look before hair shading).
+    occlusion : {"groom", "ssao", "none"}, optional
+        Darkening inside the hair (default ``"groom"`` for hair shading).
+    look : hairvtk.view.look.Look, optional
+        All of the colour and shading options at once (instead of them).
 
     Returns
     -------
     pyvista.Plotter
         With attributes ``groom``, ``hair_actor``, ``base_actor``, ``hair_mesh``,
-        ``hair_view`` (the :class:`hairvtk.mesh.lod.View` the LOD was made for).
+        ``hair_view`` (the :class:`hairvtk.mesh.lod.View` the LOD was made for),
+        ``hair_look``.
     """
     _check_groom(groom)
     window_size, color_by, wireframe, show_base, lod = _check_options(
         window_size, color_by, wireframe, show_base, lod)
     off_screen = _check_bool(off_screen, "off_screen")
     anti_aliasing = _check_bool(anti_aliasing, "anti_aliasing")
-    background = _check_color(background, "background")
+    look = _look(look, color, tip_color, color_spread, base_color, background, shading, occlusion)
     view = _camera(groom, camera, window_size)
     pl = _new_plotter(off_screen=off_screen, window_size=window_size)
     try:
-        pl.set_background(background)
+        pl.hair_look = look
+        pl.set_background(look.background)
         _build_scene(pl, groom, window_size=window_size, color_by=color_by, wireframe=wireframe,
                      show_base=show_base, lod=lod, view=view,
-                     line_scale=SSAA_SCALE if off_screen and anti_aliasing else 1.0)
+                     line_scale=SSAA_SCALE if off_screen and anti_aliasing else 1.0, look=look)
         _apply_camera(pl, view)
         pl.hair_view = view
         pl.hair_style = {"color_by": color_by, "wireframe": wireframe, "show_base": show_base,
                          "lod": lod}
+        if look.occlusion == "ssao":
+            _enable_ssao(pl, groom)
         if anti_aliasing:
             pl.enable_anti_aliasing("ssaa" if off_screen else "fxaa")
         else:
@@ -319,7 +355,9 @@ def plotter(groom, *, off_screen: bool = True, window_size=(1024, 768), color_by
 
 
 def render(groom, filename=None, *, window_size=(1024, 768), color_by=None, wireframe=False,
-           show_base=True, lod="full", background="white", camera=None) -> np.ndarray:
+           show_base=True, lod="full", background=None, camera=None, color=None, tip_color=None,
+           color_spread=None, base_color=None, shading="hair", occlusion=None,
+           look=None) -> np.ndarray:
     """An off-screen picture of a groom.
 
     Parameters
@@ -327,8 +365,8 @@ def render(groom, filename=None, *, window_size=(1024, 768), color_by=None, wire
     groom : hairvtk.Groom
     filename : str or Path, optional
         Write the picture there as PNG (atomically), with the parameters as
-        ``hairvtk:params`` text metadata.
-    window_size, color_by, wireframe, show_base, lod, background, camera
+        ``hairvtk:params`` text metadata (and the look and camera used).
+    window_size, color_by, wireframe, show_base, lod, background, camera, color, tip_color, color_spread, base_color, shading, occlusion, look
         As for :func:`plotter`.
 
     Returns
@@ -343,23 +381,28 @@ def render(groom, filename=None, *, window_size=(1024, 768), color_by=None, wire
     >>> image.shape, image.dtype
     ((120, 160, 3), dtype('uint8'))
     """
+    import json
+
     from ..io import check_output_path, save_png
+    from .camera import camera_dict
 
     _check_groom(groom)
     if filename is not None:
         filename = check_output_path(filename, suffixes={".png"}, name="filename")
     window_size, color_by, wireframe, show_base, lod = _check_options(
         window_size, color_by, wireframe, show_base, lod)
+    look = _look(look, color, tip_color, color_spread, base_color, background, shading, occlusion)
     pl = plotter(groom, off_screen=True, window_size=window_size, color_by=color_by,
-                 wireframe=wireframe, show_base=show_base, lod=lod, camera=camera,
-                 background=background)
+                 wireframe=wireframe, show_base=show_base, lod=lod, camera=camera, look=look)
     try:
         image = np.asarray(pl.screenshot(return_img=True))[..., :3].copy()
+        view = pl.hair_view
     finally:
         pl.close()
     if filename is not None:
-        save_png(filename, image, metadata=_metadata(groom.describe(), window_size, lod=lod,
-                                                     color_by=color_by, wireframe=wireframe))
+        save_png(filename, image, metadata=_metadata(
+            groom.describe(), window_size, lod=lod, color_by=color_by, wireframe=wireframe,
+            look=json.dumps(look.to_dict()), camera=json.dumps(camera_dict(view))))
     return image
 
 

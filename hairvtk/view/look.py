@@ -1,0 +1,338 @@
+"""How hair looks: colours, root-to-tip gradient, per-strand variation, occlusion, shading.
+
+Everything here is numbers (numpy, scipy): what colour every point of a hair
+mesh gets and how much of the light reaches it. :mod:`hairvtk.view.shading`
+turns them into an actor; :mod:`hairvtk.view.figure`, the interactive window
+and the web view all call :func:`make_look` with the user's options.
+
+A :class:`Look` is validated once (every error names the option) and is the
+same for the command line and Python:
+
+- ``color``: the hair's colour at the root: a colour name, ``#rrggbb``, an RGB
+  triple, or a palette name from :data:`PALETTES` (which also sets the tip);
+- ``tip_color``: the colour at the tip (default: the palette's, or the root
+  colour lighter and less saturated, as sun-bleached ends are);
+- ``color_spread``: per-strand variation, from 0 (none) to 1: each strand's
+  value varies by up to ``+-color_spread`` (a fraction) and its hue by up to
+  ``+-color_spread / 10`` of the hue circle, from a generator seeded with the
+  groom's seed (same groom, same colours);
+- ``base_color``, ``background``;
+- ``shading``: ``"hair"`` (Kajiya-Kay along the strands' tangents, with the
+  occlusion below) or ``"phong"`` (VTK's Phong lighting and one colour: the
+  look before hair shading);
+- ``occlusion``: ``"groom"`` (per point, from the groom itself, the default),
+  ``"ssao"`` (pyvista's screen-space ambient occlusion) or ``"none"``.
+
+The groom's occlusion (:func:`occlusion_samples`) darkens towards the root
+and inside dense hair: the strands' length per unit volume is binned on a
+grid (cells of :data:`GRID` across the groom, at least 4 strand radii),
+blurred, and turned into an optical depth ``tau = density x 2 r x reach``
+over :data:`REACH` cells, minus a lone strand's own share; a point keeps
+``1 - DENSITY_OCCLUSION (1 - exp(-tau))`` of the light, times
+``1 - ROOT_OCCLUSION (1 - s)^2`` towards the root. The base under the hair is
+darkened by the same density (the scalp in the hair's shadow).
+"""
+
+from __future__ import annotations
+
+import colorsys
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .._checks import check_choice, check_float, check_int
+
+#: Warm brown hair (the root colour by default).
+HAIR_COLOR = "#7b4a2a"
+#: Light skin / wood tone for the base.
+BASE_COLOR = "#e6c9a2"
+#: Background of every picture.
+BACKGROUND = "white"
+#: Lighting models of the hair actor.
+SHADINGS = ("hair", "phong")
+#: Where the darkening inside the hair comes from.
+OCCLUSIONS = ("groom", "ssao", "none")
+#: Default per-strand spread (``color_spread``) for hair shading; phong has none.
+COLOR_SPREAD = 0.12
+#: Named hair palettes: root colour, tip colour.
+PALETTES = {
+    "brown": ("#6b3e22", "#a8754a"),
+    "dark_brown": ("#3b2416", "#6e4a30"),
+    "black": ("#1c1714", "#3e342d"),
+    "blonde": ("#9c7a48", "#e3c88f"),
+    "auburn": ("#6e2a17", "#b0573a"),
+    "ginger": ("#9a4a1c", "#d98a4e"),
+    "grey": ("#6d6a66", "#c9c6c0"),
+}
+#: Darkening at the root (fraction of the light lost at s = 0, falling off as (1 - s)^2).
+ROOT_OCCLUSION = 0.45
+#: Largest darkening inside dense hair (fraction of the light lost as tau grows).
+DENSITY_OCCLUSION = 0.6
+#: Largest darkening of the base under dense hair.
+BASE_OCCLUSION = 0.75
+#: Grid cells across the groom's largest extent for the density.
+GRID = 48
+#: Distance, in grid cells, over which the density's optical depth is taken.
+REACH = 3.0
+#: Gaussian blur of the binned density, in grid cells.
+BLUR = 1.25
+
+
+@dataclass(frozen=True)
+class Look:
+    """Validated picture options (see the module text); colours are RGB floats in [0, 1]."""
+
+    color: tuple = (0.482, 0.290, 0.165)
+    tip_color: tuple = (0.482, 0.290, 0.165)
+    color_spread: float = 0.0
+    base_color: tuple = (0.902, 0.788, 0.635)
+    background: tuple = (1.0, 1.0, 1.0)
+    shading: str = "hair"
+    occlusion: str = "groom"
+    #: Seed of the per-strand variation (None: the groom's own seed, or 0).
+    seed: int | None = None
+
+    @property
+    def graded(self) -> bool:
+        """Whether the hair needs per-point colours (a gradient or a spread)."""
+        return self.color_spread > 0 or not np.allclose(self.color, self.tip_color)
+
+    def to_dict(self) -> dict:
+        """Plain JSON-ready values (colours as ``#rrggbb``), for PNG metadata and hashes."""
+        return {"color": to_hex(self.color), "tip_color": to_hex(self.tip_color),
+                "color_spread": self.color_spread, "base_color": to_hex(self.base_color),
+                "background": to_hex(self.background), "shading": self.shading,
+                "occlusion": self.occlusion, "seed": self.seed}
+
+
+def to_hex(rgb) -> str:
+    """``(r, g, b)`` floats in [0, 1] as ``#rrggbb``."""
+    return "#" + "".join(f"{int(round(255 * min(1.0, max(0.0, c)))):02x}" for c in rgb)
+
+
+def parse_color(value, name: str) -> tuple:
+    """An RGB float triple from a colour name, ``#rrggbb`` or a triple; errors name ``name``.
+
+    Examples
+    --------
+    >>> parse_color("#ff8000", "color")
+    (1.0, 0.502, 0.0)
+    >>> parse_color("plaid", "tip_color")
+    Traceback (most recent call last):
+    ...
+    ValueError: tip_color must be a colour (a name, '#rrggbb' or an RGB triple), got 'plaid'
+    """
+    import pyvista as pv
+
+    try:
+        color = pv.Color(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a colour (a name, '#rrggbb' or an RGB triple), "
+                         f"got {value!r}"[:200]) from None
+    return tuple(round(c, 3) for c in color.float_rgb)
+
+
+def _lighter(rgb) -> tuple:
+    """The default tip: the root colour lighter and a little less saturated."""
+    h, s, v = colorsys.rgb_to_hsv(*rgb)
+    return tuple(round(c, 3) for c in colorsys.hsv_to_rgb(h, s * 0.9, min(1.0, v * 1.22 + 0.03)))
+
+
+def make_look(*, color=None, tip_color=None, color_spread=None, base_color=None, background=None,
+              shading: str = "hair", occlusion: str | None = None, seed=None) -> Look:
+    """A validated :class:`Look` from the picture options (``None``: the default).
+
+    Examples
+    --------
+    >>> look = make_look(color="blonde")
+    >>> to_hex(look.color), to_hex(look.tip_color), look.shading
+    ('#9c7a48', '#e3c88f', 'hair')
+    >>> make_look(shading="phong").graded   # today's single colour
+    False
+    >>> make_look(color_spread=2)
+    Traceback (most recent call last):
+    ...
+    ValueError: color_spread must be <= 1.0, got 2.0
+    """
+    shading = check_choice(shading, "shading", SHADINGS)
+    if occlusion is None:
+        occlusion = "groom" if shading == "hair" else "none"
+    occlusion = check_choice(occlusion, "occlusion", OCCLUSIONS)
+    palette_tip = None
+    if color is None:
+        root = parse_color(HAIR_COLOR, "color")
+    elif isinstance(color, str) and color.strip().lower() in PALETTES:
+        root, palette_tip = (parse_color(c, "color") for c in PALETTES[color.strip().lower()])
+    else:
+        root = parse_color(color, "color")
+    if tip_color is not None:
+        tip = parse_color(tip_color, "tip_color")
+    elif palette_tip is not None:
+        tip = palette_tip
+    else:
+        tip = _lighter(root) if shading == "hair" else root
+    if color_spread is None:
+        color_spread = COLOR_SPREAD if shading == "hair" else 0.0
+    color_spread = check_float(color_spread, "color_spread", minimum=0.0, maximum=1.0)
+    base = parse_color(BASE_COLOR if base_color is None else base_color, "base_color")
+    back = parse_color(BACKGROUND if background is None else background, "background")
+    if seed is not None:
+        seed = check_int(seed, "seed", minimum=0)
+    return Look(root, tip, color_spread, base, back, shading, occlusion, seed)
+
+
+def as_look(look=None, **options) -> Look:
+    """``look`` itself (a :class:`Look`), or :func:`make_look` of the options."""
+    if look is None:
+        return make_look(**options)
+    if not isinstance(look, Look):
+        raise TypeError(f"look must be a hairvtk.view.look.Look (from make_look), got "
+                        f"{type(look).__name__}")
+    return look
+
+
+# ------------------------------------------------------------------ colours
+
+
+def strand_colors(look: Look, n_strands: int, seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
+    """Root and tip colour of every strand, ``(n_strands, 3)`` float32 each, with the spread.
+
+    The spread draws two uniforms in ``[-1, 1]`` per strand from
+    ``numpy.random.default_rng(seed)``: one scales the value (brightness) by
+    ``1 + color_spread u``, the other turns the hue by ``color_spread v / 10``;
+    root and tip move together, so a strand keeps its own shade along its length.
+    """
+    from matplotlib.colors import hsv_to_rgb, rgb_to_hsv
+
+    ends = np.array([look.color, look.tip_color], dtype=float)  # (2, 3)
+    out = np.broadcast_to(ends[:, None, :], (2, n_strands, 3)).copy()
+    if look.color_spread > 0 and n_strands:
+        draws = np.random.default_rng(seed).uniform(-1.0, 1.0, size=(n_strands, 2))
+        hsv = rgb_to_hsv(np.clip(out, 0.0, 1.0))
+        hsv[..., 0] = (hsv[..., 0] + look.color_spread * 0.1 * draws[:, 1]) % 1.0
+        hsv[..., 2] = np.clip(hsv[..., 2] * (1.0 + look.color_spread * draws[:, 0]), 0.0, 1.0)
+        out = hsv_to_rgb(hsv)
+    return out[0].astype(np.float32), out[1].astype(np.float32)
+
+
+def gradient(s) -> np.ndarray:
+    """Weight of the tip colour at ``s`` (0 root, 1 tip): smoothstep, so roots and tips stay their colour."""
+    s = np.clip(np.asarray(s, dtype=np.float32), 0.0, 1.0)
+    return s * s * (3.0 - 2.0 * s)
+
+
+def point_colors(look: Look, strand_id, s, n_strands: int, seed: int = 0) -> np.ndarray:
+    """RGB ``(n_points, 3)`` uint8 for mesh points of strands ``strand_id`` at ``s``."""
+    roots, tips = strand_colors(look, n_strands, seed)
+    strand_id = np.asarray(strand_id)
+    w = gradient(s)[:, None]
+    rgb = roots[strand_id] * (1.0 - w) + tips[strand_id] * w
+    return np.clip(np.rint(rgb * 255.0), 0, 255).astype(np.uint8)
+
+
+def groom_seed(groom, look: Look) -> int:
+    """The variation's seed: the look's, else the groom's parameters' seed, else 0."""
+    if look.seed is not None:
+        return look.seed
+    params = getattr(groom, "params", None)
+    return int(params.seed) if params is not None else 0
+
+
+# ------------------------------------------------------------------ occlusion
+
+
+@dataclass(frozen=True)
+class Density:
+    """Hair length per unit volume on a grid, blurred; looked up by :meth:`tau`."""
+
+    grid: np.ndarray  # (nx, ny, nz) float32, length per unit volume
+    origin: np.ndarray  # (3,)
+    cell: float
+    radius: float  # median strand radius
+
+    def sigma(self, points) -> np.ndarray:
+        """Extinction (projected strand area per unit volume) at ``points`` ``(k, 3)``."""
+        from scipy.ndimage import map_coordinates
+
+        coords = ((np.asarray(points, dtype=float) - self.origin) / self.cell - 0.5).T
+        density = map_coordinates(self.grid, coords, order=1, mode="nearest")
+        return density * (2.0 * self.radius)
+
+    def tau(self, points) -> np.ndarray:
+        """Optical depth over :data:`REACH` cells at ``points``, a lone strand's own share removed."""
+        reach = REACH * self.cell
+        lone = 2.0 * self.radius / (2.0 * math.pi * (BLUR * self.cell) ** 2)
+        return np.maximum(self.sigma(points) * reach - lone * reach, 0.0)
+
+
+def hair_density(groom) -> Density | None:
+    """The strands' blurred length density (``None`` for a groom without strands)."""
+    from scipy.ndimage import gaussian_filter
+
+    if groom.n_strands == 0:
+        return None
+    spines = np.asarray(groom.spines, dtype=float)  # (n, m, 3)
+    radius = float(np.median(groom.spine_radius))
+    segment = np.linalg.norm(np.diff(spines, axis=1), axis=-1)  # (n, m-1)
+    length = np.zeros(spines.shape[:2])
+    length[:, :-1] += 0.5 * segment
+    length[:, 1:] += 0.5 * segment
+    points = spines.reshape(-1, 3)
+    low, high = points.min(axis=0), points.max(axis=0)
+    cell = max(float((high - low).max()) / GRID, 4.0 * radius, 1e-9)
+    pad = 3
+    origin = low - pad * cell
+    shape = np.ceil((high - low) / cell).astype(int) + 1 + 2 * pad
+    index = np.clip(((points - origin) / cell).astype(int), 0, shape - 1)
+    flat = np.ravel_multi_index(index.T, shape)
+    grid = np.bincount(flat, weights=length.ravel(), minlength=int(np.prod(shape)))
+    grid = gaussian_filter(grid.reshape(shape) / cell**3, BLUR, mode="constant")
+    return Density(grid.astype(np.float32), origin, cell, radius)
+
+
+def occlusion_samples(groom, density: Density | None = None) -> np.ndarray:
+    """Light kept at every spine sample, ``(n_strands, samples_along)`` float32 in (0, 1].
+
+    Examples
+    --------
+    >>> from hairvtk import HairParams, grow
+    >>> groom = grow(HairParams(clusters=20, strands_per_cluster=20, parts=5, base="sphere"))
+    >>> ao = occlusion_samples(groom)
+    >>> bool(ao[:, 0].mean() < ao[:, -1].mean() <= 1.0)   # darker at the roots
+    True
+    """
+    from ..groom.tubes import along_parameters
+
+    n, m = groom.n_strands, groom.samples_along
+    s = along_parameters(m)
+    kept = np.broadcast_to(1.0 - ROOT_OCCLUSION * (1.0 - s) ** 2, (n, m))
+    if density is None:
+        density = hair_density(groom)
+    if density is not None:
+        tau = density.tau(groom.spines.reshape(-1, 3)).reshape(n, m)
+        kept = kept * (1.0 - DENSITY_OCCLUSION * (1.0 - np.exp(-tau)))
+    return np.ascontiguousarray(kept, dtype=np.float32)
+
+
+def point_values(samples, strand_id, s) -> np.ndarray:
+    """Values at the spine samples ``(n, m)`` interpolated to mesh points (``strand_id``, ``s``)."""
+    samples = np.asarray(samples, dtype=np.float32)
+    m = samples.shape[1]
+    position = np.clip(np.asarray(s, dtype=np.float32), 0.0, 1.0) * (m - 1)
+    first = np.minimum(position.astype(np.int64), m - 2)
+    frac = position - first
+    strand_id = np.asarray(strand_id)
+    return samples[strand_id, first] * (1.0 - frac) + samples[strand_id, first + 1] * frac
+
+
+def base_occlusion(groom, density: Density | None) -> np.ndarray | None:
+    """Light kept at every base vertex under the hair (``None`` without a base)."""
+    if groom.shape is None:
+        return None
+    points = np.asarray(groom.shape.points, dtype=float)
+    if density is None:
+        return np.ones(len(points), dtype=np.float32)
+    lifted = points + np.asarray(groom.shape.normals, dtype=float) * density.cell
+    tau = 1.5 * density.tau(lifted)
+    return (1.0 - BASE_OCCLUSION * (1.0 - np.exp(-tau))).astype(np.float32)
