@@ -423,7 +423,12 @@ def test_summary_is_json_ready_and_consistent(base):
     assert summary["base_area"] == groom.shape.area
     assert summary["strands_per_area"] == stats.strands_per_area(groom)
     assert summary["cluster_coherence_mean"] == pytest.approx(1.0, abs=1e-9)
-    assert summary["tortuosity_mean"] == pytest.approx(np.mean(stats.tortuosity(groom.spines)))
+    measures = stats.strand_measures(groom)
+    assert summary["tortuosity_mean"] == pytest.approx(np.mean(measures["tortuosity"]))
+    # the fine centreline is longer than the coarse spine polyline, and close to it
+    spine_tortuosity = np.mean(stats.tortuosity(groom.spines))
+    assert spine_tortuosity <= summary["tortuosity_mean"] <= 1.01 * spine_tortuosity
+    assert summary["n_points"] == groom.strands.n_points == 72 * 6
     assert summary["winding_mean"] == pytest.approx(np.mean(np.abs(stats.winding(groom))))
     text = stats.format_summary(summary)
     for key in summary:

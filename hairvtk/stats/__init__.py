@@ -5,25 +5,33 @@ Small pure functions in the manner of ``skimage.measure``:
 * :mod:`hairvtk.stats.density`: strands per area overall and per cluster,
   density maps on the base, nearest-neighbour root spacing, Clark-Evans ratio;
 * :mod:`hairvtk.stats.twist`: offset angles, twist per part, winding,
-  lateral displacement, curvature, torsion, tortuosity, cluster coherence;
+  lateral displacement, cluster coherence (ring centres), and the discrete
+  curvature, torsion and tortuosity of polylines;
+* :mod:`hairvtk.stats.curl`: length, curvature, torsion, curl diameter and
+  tortuosity of every strand on its finely sampled centreline;
+* :mod:`hairvtk.stats.alignment`: how parallel each strand is to its nearest
+  neighbours by root;
 * :mod:`hairvtk.stats.image`: hair coverage and orientation coherence of renders;
 * :mod:`hairvtk.stats.summary`: :func:`summarize` (JSON-ready dict),
   :func:`format_summary` and :func:`compare` (text tables).
 """
 
+from .alignment import nearest_neighbors, neighbor_alignment, strand_directions
+from .curl import curl_measures, polyline_angles, strand_measures
 from .density import (base_perimeter, cell_counts, clark_evans, cluster_areas, cluster_density,
                       expected_nn_distance, nearest_neighbor_distances, root_spacing,
                       strands_per_area)
 from .image import border_color, hair_mask, image_coverage, orientation_coherence
-from .summary import DESCRIPTIONS, compare, format_summary, summarize
+from .summary import DESCRIPTIONS, KEYS, UNITS, compare, format_summary, keys_help, summarize
 from .twist import (cluster_coherence, curvature, lateral_offsets, lateral_rms, offset_angles,
                     torsion, tortuosity, twist_per_part, winding)
 
 __all__ = [
-    "DESCRIPTIONS", "base_perimeter", "border_color", "cell_counts", "clark_evans", "cluster_areas",
-    "cluster_coherence", "cluster_density", "compare", "curvature",
-    "expected_nn_distance", "format_summary", "hair_mask", "image_coverage", "lateral_offsets",
-    "lateral_rms", "nearest_neighbor_distances", "offset_angles", "orientation_coherence",
-    "root_spacing", "strands_per_area", "summarize", "torsion", "tortuosity", "twist_per_part",
-    "winding",
+    "DESCRIPTIONS", "KEYS", "UNITS", "base_perimeter", "border_color", "cell_counts", "clark_evans",
+    "cluster_areas", "cluster_coherence", "cluster_density", "compare", "curl_measures",
+    "curvature", "expected_nn_distance", "format_summary", "hair_mask", "image_coverage",
+    "keys_help", "lateral_offsets", "lateral_rms", "nearest_neighbor_distances",
+    "nearest_neighbors", "neighbor_alignment", "offset_angles", "orientation_coherence",
+    "polyline_angles", "root_spacing", "strand_directions", "strand_measures",
+    "strands_per_area", "summarize", "torsion", "tortuosity", "twist_per_part", "winding",
 ]
