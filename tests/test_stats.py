@@ -152,7 +152,8 @@ def test_clark_evans_area_uniform_roots_are_random_and_clusters_are_clustered():
     r = uniform.shape.size
     ratio = stats.clark_evans(uniform.roots, uniform.shape.area, sphere_radius=r)
     assert 0.95 < ratio < 1.05  # the standard error is 0.523 / sqrt(2000) = 0.012
-    assert stats.clark_evans(clustered.roots, clustered.shape.area, sphere_radius=r) < 0.85
+    # clusters tile the base (Voronoi cells, hairvtk.groom.roots): roots stay unclumped
+    assert stats.clark_evans(clustered.roots, clustered.shape.area, sphere_radius=r) > 0.9
     assert stats.summarize(uniform)["clark_evans"] == pytest.approx(ratio)
 
 

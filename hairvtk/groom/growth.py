@@ -27,15 +27,80 @@ PAPER_EPSILON = 1e-4
 def tangent_frames(normals: np.ndarray):
     """Two unit tangents ``(t1, t2)`` per unit normal, with ``(t1, n, t2)`` right-handed.
 
-    ``t1`` is the x axis projected onto the tangent plane (the z axis where
-    the normal is within 45 degrees of x), so neighbouring roots share a
-    combing direction and the plane's frame is exactly ``(x, y, z)``.
+    ``t1`` is the x axis projected onto the tangent plane, a tangent field
+    that turns smoothly over the base, so neighbouring roots (the strands of
+    one combed cluster) get nearly the same frame and their shared twist
+    stays parallel. A smooth tangent field on a closed surface must vanish
+    somewhere (the hairy ball theorem); this one vanishes only where the
+    normal is +-x (two points of the sphere, four of the torus), where
+    ``t1`` turns about the point like the whorl of a crown (at exactly +-x
+    it is the z axis). On the plane the frame is exactly ``(x, y, z)``.
     """
-    axis = np.where(np.abs(normals[:, :1]) < np.sqrt(0.5), [[1.0, 0.0, 0.0]], [[0.0, 0.0, 1.0]])
-    t1 = axis - np.sum(axis * normals, axis=1, keepdims=True) * normals
-    t1 /= np.linalg.norm(t1, axis=1, keepdims=True)
+    t1 = -normals[:, :1] * normals
+    t1[:, 0] += 1.0
+    length = np.linalg.norm(t1, axis=1, keepdims=True)
+    pole = length[:, 0] < 1e-9
+    if pole.any():  # the normal is +-x: project z instead
+        z = np.array([0.0, 0.0, 1.0])
+        t1[pole] = z - normals[pole, 2:3] * normals[pole]
+        length[pole] = np.linalg.norm(t1[pole], axis=1, keepdims=True)
+    t1 /= length
     t2 = np.cross(t1, normals)
     return t1, t2
+
+
+#: A combed cluster grows in one frame when every strand's normal is within
+#: ``acos(SHARED_MIN_COS)`` (37 degrees) of the cluster's mean normal.
+SHARED_MIN_COS = 0.8
+
+
+def shared_normals(normals, draws):
+    """The normal each strand's frame is built on: its cluster's mean where the draws are shared.
+
+    Not used by :func:`hairvtk.grow` yet: its strands grow along their own
+    normals, which are also their ``direction`` (the twist statistics
+    measure in that frame); growing combed clusters on these normals needs
+    ``direction`` to follow them. Measured on Figures 13-16 it raises the
+    render's coherence gap from 0.044 to 0.103 (sphere) and 0.039 to 0.062
+    (torus).
+
+    Strands with the same first-part draws are one combed cluster (the
+    draws are continuous uniforms: distinct strands never share them). Where
+    the base under a cluster is nearly flat (every strand's normal within
+    ``acos(SHARED_MIN_COS)`` of the cluster's mean unit normal ``m``: the
+    cells of the presets' 100 clusters), every strand of the cluster takes
+    ``m``, so the cluster's strands are translated copies of one curve and
+    stay parallel, as a combed cluster does on the plane; in each root's
+    own frame the copies fan out with the base's normals and cross where the
+    base is concave. A cluster spanning more of a curved base (a few
+    clusters on a sphere) keeps each root's own normal, so no strand grows
+    into the base. On the plane ``m = n`` exactly. Messy strands keep their
+    own normals.
+
+    Parameters
+    ----------
+    normals : (n, 3) ndarray
+        Unit base normals at the roots.
+    draws : (n, parts, 3) ndarray
+        The strands' uniform draws.
+
+    Returns
+    -------
+    (n, 3) ndarray
+        Unit normals.
+    """
+    _, first, group = np.unique(draws[:, 0, 0], return_index=True, return_inverse=True)
+    if len(first) == len(normals):  # every strand its own draws (messy)
+        return normals
+    group = group.ravel()
+    sums = np.zeros((len(first), 3))
+    np.add.at(sums, group, normals)
+    mean = sums / np.linalg.norm(sums, axis=1, keepdims=True)
+    cos = np.sum(normals * mean[group], axis=1)
+    lowest = np.full(len(first), np.inf)
+    np.minimum.at(lowest, group, cos)
+    flat = (lowest >= SHARED_MIN_COS)[group]
+    return np.where(flat[:, None], mean[group], normals)
 
 
 def ring_centers(roots, normals, draws, *, length_range, rest_angle_range, twist="frame"):
