@@ -235,14 +235,27 @@ def test_file_rows(tmp_path):
     groom = grow(HairParams(**SMALL, parts=3))
     path = tmp_path / "groom.hair"
     hairvtk.io.write_hair(path, groom.spines)
-    table = run({"files": [str(path)]}, tmp_path / "out", client="serial")
-    assert list(table["kind"]) == ["file"] and table["file"][0] == str(path)
-    if hasattr(hairvtk, "load"):
-        assert table["status"][0] == "ok"
-        assert table["n_strands"][0] == groom.n_strands
-    else:  # until hairvtk.load exists: the row says what is missing, the sweep goes on
-        assert table["status"][0] == "error"
-        assert "needs hairvtk.load" in table["error"][0]
+    (tmp_path / "bad.hair").write_bytes(b"HAIR but not really")
+    spec = {"params": dict(SMALL, parts=3), "files": ["groom.hair", "bad.hair"]}
+    (tmp_path / "spec.json").write_text(json.dumps(spec))  # files are read next to the spec
+    table = run(tmp_path / "spec.json", tmp_path / "out", client="serial")
+    assert list(table["kind"]) == ["groom", "file", "file"]
+    assert list(table["file"][1:]) == [str(path), str(tmp_path / "bad.hair")]
+    assert table["status"][2] == "error" and "bad.hair" in table["error"][2]
+    if not hasattr(hairvtk, "load"):  # until hairvtk.load exists: the row says what is missing
+        assert "needs hairvtk.load" in table["error"][1]
+        return
+    assert table["status"][1] == "ok", table["error"][1]
+    assert table["n_strands"][1] == groom.n_strands
+    assert table["seed"].isna()[1] and table["seed"][0] == 0
+    expected = summarize(hairvtk.load(path))
+    assert table["tortuosity_mean"][1] == expected["tortuosity_mean"]
+    with pytest.raises(SpecError, match=r"files: unknown option 'radios' for 'groom.hair' "
+                                        r"\(known: path, base, radius"):
+        validate_spec({"files": [{"path": "groom.hair", "radios": 2}]}, folder=tmp_path)
+    options = validate_spec({"files": [{"path": "groom.hair", "radius": 2.0}]},
+                            folder=tmp_path).tasks()
+    assert options[0].params == {"radius": 2.0} and options[0].key != table["key"][1]
 
 
 def test_run_rejects_bad_arguments(tmp_path):

@@ -146,7 +146,7 @@ def _make_groom(task: Task, render):
         if loader is None:
             raise ParamError(f"reading hair files needs hairvtk.load, which this hairvtk "
                              f"({hairvtk.__version__}) does not have: {task.file!r}")
-        return loader(task.file)
+        return loader(task.file, **task.params)
     from .. import HairParams, grow
 
     params = HairParams.from_dict(task.params)

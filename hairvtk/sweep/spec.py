@@ -8,7 +8,7 @@ A spec is a JSON object::
       "random": {"n": 8, "ranges": {"length_range": [10, 60]}, "seed": 0},
       "seeds": 10,                              # or a list: [0, 1, 2]
       "render": {"window_size": [320, 240], "lod": "auto", "camera": "front"},
-      "files": ["groom.hair"]
+      "files": ["groom.hair", {"path": "scan.data", "base": "sphere"}]
     }
 
 Every key is optional, but a spec must ask for something (``params``,
@@ -65,8 +65,9 @@ class Task:
         Hash of the groom's parameters and seed (or of the file's path and bytes).
     kind : {"groom", "file"}
     params : dict
-        Every :class:`~hairvtk.HairParams` field (``kind="groom"``); random draws
-        are not validated until the task runs.
+        Every :class:`~hairvtk.HairParams` field (``kind="groom"``; random draws
+        are not validated until the task runs), or the ``hairvtk.load``
+        options (``kind="file"``).
     swept : dict
         The swept fields' values in this row.
     seed : int or None
@@ -124,9 +125,9 @@ class Spec:
                     tasks.append(Task(key=groom_key(params), kind="groom", params=params,
                                       swept=dict(combination), seed=seed, file=None,
                                       index=len(tasks)))
-        for path in self.files:
-            tasks.append(Task(key=file_key(path), kind="file", params={}, swept={}, seed=None,
-                              file=str(path), index=len(tasks)))
+        for path, options in self.files:
+            tasks.append(Task(key=file_key(path, options), kind="file", params=dict(options),
+                              swept={}, seed=None, file=str(path), index=len(tasks)))
         return tasks
 
     def params_for(self, combination: dict) -> HairParams:
@@ -176,9 +177,10 @@ def groom_key(params: dict) -> str:
     return hashlib.sha256(("groom:" + text).encode()).hexdigest()[:16]
 
 
-def file_key(path) -> str:
-    """Hash of a hair file's path and bytes."""
-    digest = hashlib.sha256(b"file:" + str(Path(path).resolve()).encode())
+def file_key(path, options=None) -> str:
+    """Hash of a hair file's path, bytes and ``hairvtk.load`` options."""
+    digest = hashlib.sha256(b"file:" + str(Path(path).resolve()).encode()
+                            + json.dumps(options or {}, sort_keys=True, default=str).encode())
     with open(path, "rb") as handle:
         for block in iter(lambda: handle.read(1 << 20), b""):
             digest.update(block)
@@ -486,15 +488,44 @@ def _render(value, fail) -> dict:
     return options
 
 
+def load_options() -> list[str]:
+    """The keyword options ``hairvtk.load`` accepts (from its signature; empty without it)."""
+    import hairvtk
+
+    loader = getattr(hairvtk, "load", None)
+    if loader is None:
+        return []
+    return [name for name, p in inspect.signature(loader).parameters.items()
+            if p.kind == p.KEYWORD_ONLY]
+
+
 def _files(value, folder, fail) -> tuple:
-    if not isinstance(value, list) or not all(isinstance(v, str) and v for v in value):
+    """``((path, load options), ...)`` from ``files``: paths, or ``{"path": ..., option: ...}``."""
+    if not isinstance(value, list):
         fail(f"files must be a list of hair file paths, got {value!r}")
-    paths = []
+    files = []
     for item in value:
-        path = _resolve(item, folder)
+        options = {}
+        if isinstance(item, dict):
+            options = dict(item)
+            name = options.pop("path", None)
+            known = load_options()
+            unknown = [key for key in options if key not in known]
+            if unknown:
+                fail(f"files: unknown option {unknown[0]!r} for {name!r} (known: path, "
+                     f"{', '.join(known)})")
+            if isinstance(options.get("base"), str) and options["base"] not in (
+                    "plane", "sphere", "torus"):
+                options["base"] = str(_resolve(options["base"], folder))
+        else:
+            name = item
+        if not isinstance(name, str) or not name:
+            fail(f"files: each item must be a path or an object with 'path', got {item!r}")
+        path = _resolve(name, folder)
         if not path.is_file():
-            fail(f"files: no such file {item!r}")
-        paths.append(str(path))
+            fail(f"files: no such file {name!r}")
+        files.append((str(path), options))
+    paths = [path for path, _ in files]
     if len(set(paths)) != len(paths):
         fail(f"files repeats a file, got {value!r}")
-    return tuple(paths)
+    return tuple(files)
