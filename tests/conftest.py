@@ -26,3 +26,19 @@ def small_groom(request):
 @pytest.fixture
 def rng():
     return np.random.default_rng(12345)
+
+
+@pytest.fixture
+def display():
+    """The X display (Xvfb, started by pytest-xvfb): skipped with the reason where there is
+    none, except under CI (``CI=true``), where a missing Xvfb fails the test (issue 11)."""
+    import os
+
+    name = os.environ.get("DISPLAY")
+    if not name:
+        reason = ("DISPLAY is not set: the window tests need Xvfb (Debian package 'xvfb', "
+                  "installed by 'scripts/bootstrap.sh test'), which pytest-xvfb starts")
+        if os.environ.get("CI", "").lower() == "true":
+            pytest.fail(f"{reason}; under CI this is a broken install, not a skip")
+        pytest.skip(reason)
+    return name

@@ -1,11 +1,12 @@
 """The interactive window (the paper's Figure 17), driven for real under Xvfb.
 
 pytest-xvfb starts Xvfb for the session (``xvfb_colordepth = 24`` in setup.cfg).
-Without Xvfb DISPLAY stays unset and every test here FAILS, loudly: install
-Debian's ``xvfb`` package.
+Without Xvfb DISPLAY stays unset: every test here is skipped with the reason
+on a developer's machine, and FAILS under CI (``CI=true``), where a missing
+Xvfb is a broken install (the ``display`` fixture in ``tests/conftest.py``).
 """
 
-import os
+import time
 
 import numpy as np
 import pytest
@@ -21,19 +22,27 @@ PARAMS = HairParams(clusters=4, strands_per_cluster=5, parts=4, base_size=60.0,
 
 
 @pytest.fixture(autouse=True)
-def display():
-    if not os.environ.get("DISPLAY"):
-        pytest.fail("DISPLAY is not set: the window tests need Xvfb (Debian package 'xvfb'), "
-                    "which pytest-xvfb starts; install it instead of skipping these tests")
+def _needs_display(display):
+    """Every test here needs the X display (skip, or fail under CI: see ``display``)."""
 
 
 @pytest.fixture
 def window(tmp_path):
     from hairvtk.view import interactive
 
-    pl = interactive(PARAMS, window_size=SIZE, screenshot_path=tmp_path / "window.png")
+    pl = interactive(PARAMS, window_size=SIZE, lod="full", screenshot_path=tmp_path / "window.png")
+    pl.show(interactive=False, auto_close=False)  # mapped, with its event loop's timers
     yield pl
     pl.close()
+
+
+def _settle(pl, seconds=5.0):
+    """Run the window's event loop until the still level of detail is drawn (bounded)."""
+    deadline = time.monotonic() + seconds
+    while pl.hair_window.refining and time.monotonic() < deadline:
+        pl.iren.interactor.ProcessEvents()
+        time.sleep(0.005)
+    assert not pl.hair_window.refining, "the still level of detail was not drawn in time"
 
 
 def _slider(pl, name):
@@ -90,7 +99,12 @@ def test_releasing_a_slider_regrows_with_its_value(window, name, value, check):
     _release(_slider(window, name), value)
     assert getattr(window.hair_params, name) == value
     assert window.groom is not before and check(window.groom)
+    # at once the new hair's centrelines, then (from the event loop) its full mesh
+    assert window.hair_mesh.field_data["lod"][0] == "moving"
+    assert window.hair_mesh.n_cells == window.groom.n_strands
+    _settle(window)
     assert window.hair_mesh.n_points == window.groom.surface.n_points
+    assert window.hair_actor.GetVisibility() and not window.actors["hair_moving"].GetVisibility()
     assert f"{window.groom.n_strands:,} strands" in window.hair_window.status()
 
 
@@ -177,6 +191,29 @@ def test_vtk_key_s_does_not_undo_the_wireframe(window):
     assert window.hair_actor.prop.style == "Wireframe"
 
 
+def test_the_camera_moves_with_centrelines_and_stops_with_the_full_mesh(window):
+    window.show(interactive=False, auto_close=False)
+    still = window.screenshot(return_img=True)
+    style = window.iren.interactor.GetInteractorStyle()
+    style.InvokeEvent("StartInteractionEvent")  # what a mouse button down on the view does
+    assert window.hair_mesh.field_data["lod"][0] == "moving"
+    assert not window.hair_actor.GetVisibility()
+    window.render()  # as the style does on every move
+    moving = window.screenshot(return_img=True)
+    hair = np.array([123, 74, 42])
+
+    def coverage(image):
+        return np.mean(np.all(np.abs(image[..., :3].astype(int) - hair) < 60, axis=-1))
+
+    assert 0.1 * coverage(still) < coverage(moving) < coverage(still)  # thinner, same place
+    style.InvokeEvent("EndInteractionEvent")
+    assert window.hair_window.refining  # not yet: a wheel's many short moves stay coarse
+    _settle(window)
+    assert window.hair_actor.GetVisibility() and window.hair_mesh is window.groom.surface
+    above_text = slice(0, SIZE[1] - 80)  # the status text (lower right) gives the frame time
+    assert np.array_equal(window.screenshot(return_img=True)[above_text], still[above_text])
+
+
 def test_auto_lod_is_redone_when_a_rotation_ends(tmp_path):
     from hairvtk.view import interactive
 
@@ -185,9 +222,12 @@ def test_auto_lod_is_redone_when_a_rotation_ends(tmp_path):
         pl.show(interactive=False, auto_close=False)
         before = pl.hair_mesh
         assert before.field_data["lod"][0] == "auto"
+        style = pl.iren.interactor.GetInteractorStyle()
+        style.InvokeEvent("StartInteractionEvent")
         pl.camera.azimuth += 60
-        pl.iren.interactor.GetInteractorStyle().InvokeEvent("EndInteractionEvent")
-        assert pl.hair_mesh is not before
+        style.InvokeEvent("EndInteractionEvent")
+        _settle(pl)
+        assert pl.hair_mesh is not before and pl.hair_mesh.field_data["lod"][0] == "auto"
         # the new mesh faces the new camera: no normal points away from it (the
         # silhouettes' are perpendicular to the ray), and the old mesh's do
         position = np.array(pl.camera.position)
