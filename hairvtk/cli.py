@@ -293,6 +293,7 @@ def build_parser() -> argparse.ArgumentParser:
     render.add_argument("--wireframe", action="store_true",
                         help="draw the strands as wireframe (the paper's Figure 2a)")
     render.add_argument("--no-base", action="store_true", help="do not draw the base surface")
+    add_view_options(render)
     add_param_options(render)
     add_file_argument(render)
 
@@ -304,6 +305,7 @@ def build_parser() -> argparse.ArgumentParser:
                       help="render the window once with its widgets, save it to FILE.png and exit")
     _add_window(show)
     _add_lod(show)
+    add_view_options(show)
     add_param_options(show)
     add_file_argument(show)
 
@@ -317,12 +319,20 @@ def build_parser() -> argparse.ArgumentParser:
     export.add_argument("--centerlines", action="store_true",
                         help="write the strands' centre curves as polylines instead of their "
                              "surfaces (.vtp, .vtk, .obj, .gltf)")
+    export.add_argument("--with-base", action="store_true",
+                        help="add the base surface to the mesh (.vtp .vtk .ply .obj .stl .gltf)")
     add_param_options(export)
     add_file_argument(export)
 
-    stats = command("stats", "print density and twist statistics of a groom",
-                    "Grow a groom and print its density and twist statistics as a table, or as "
-                    "JSON with --json.")
+    from .stats.summary import keys_help  # numpy and scipy only: no VTK for --help
+
+    stats = commands.add_parser(
+        "stats", help="print length, curl, alignment, density and twist statistics of a groom",
+        description="Grow a groom, or read a hair FILE, and print its statistics as a table, or "
+                    "as JSON with --json;\ntwo FILEs (or a FILE and a preset) side by side.",
+        epilog=keys_help(width=100),
+        formatter_class=lambda prog: argparse.RawDescriptionHelpFormatter(
+            prog, max_help_position=34, width=100))
     stats.add_argument("--json", action="store_true", help="print JSON instead of a table")
     add_param_options(stats)
     add_file_argument(stats, stats=True)
@@ -338,6 +348,7 @@ def build_parser() -> argparse.ArgumentParser:
     figures.add_argument("--only", nargs="+", metavar="NAME", default=None,
                          help="only these figures (e.g. --only fig01 fig13)")
     _add_window(figures)
+    add_view_options(figures)
     add_sweep_command(command)
     return parser
 
@@ -346,6 +357,75 @@ def _add_window(parser):
     parser.add_argument("--window-size", nargs=2, metavar=("W", "H"), default=None,
                         help=f"image size in pixels (default: {DEFAULT_WINDOW[0]} "
                              f"{DEFAULT_WINDOW[1]})")
+
+
+def add_view_options(parser):
+    """The picture options: colours, shading and the camera (:func:`view_options` reads them)."""
+    group = parser.add_argument_group(
+        "picture", "How the hair looks (see hairvtk.view.look) and where the camera is.")
+    group.add_argument("--color", default=None, metavar="COLOR|PALETTE",
+                       help="hair colour at the root: a name, #rrggbb, or a palette "
+                            "(brown, dark_brown, black, blonde, auburn, ginger, grey) that also "
+                            "sets the tip (default: #7b4a2a)")
+    group.add_argument("--tip-color", default=None, metavar="COLOR",
+                       help="hair colour at the tip (default: the palette's, or the root colour "
+                            "lighter)")
+    group.add_argument("--color-spread", default=None, metavar="X",
+                       help="per-strand variation of value and hue, 0 to 1 (default: 0.12 for "
+                            "hair shading, 0 for phong)")
+    group.add_argument("--base-color", default=None, metavar="COLOR",
+                       help="colour of the base (default: #e6c9a2)")
+    group.add_argument("--background", default=None, metavar="COLOR",
+                       help="background colour (default: white)")
+    group.add_argument("--shading", default="hair", choices=("hair", "phong"),
+                       help="hair: Kajiya-Kay along the strands with occlusion; phong: VTK's "
+                            "Phong lighting in one colour (default: %(default)s)")
+    group.add_argument("--camera", nargs="+", default=None,
+                       metavar="AZIMUTH ELEVATION ZOOM | FILE.json",
+                       help="orbit the framing camera (degrees, degrees, zoom factor), or a "
+                            "camera file (keys position, focal_point, view_up, view_angle; "
+                            "'s' in the window saves one)")
+
+
+_LOOK_OPTIONS = ("color", "tip_color", "color_spread", "base_color", "background", "shading")
+
+
+def view_options(args) -> dict:
+    """``{look, camera}`` from the picture options, validated; errors name the option."""
+    from .view.camera import check_camera
+    from .view.look import make_look
+
+    options = {name: getattr(args, name, None) for name in _LOOK_OPTIONS}
+    if options["color_spread"] is not None:
+        options["color_spread"] = _parse_float(options["color_spread"], "--color-spread")
+    options["shading"] = options["shading"] or "hair"
+    try:
+        look = make_look(**options)
+    except (TypeError, ValueError) as error:
+        raise CommandError(_option_words(str(error), _LOOK_OPTIONS)) from None
+    camera = getattr(args, "camera", None)
+    if camera is not None:
+        text = " ".join(camera)
+        if len(camera) == 1 and camera[0].lower().endswith(".json"):
+            camera = camera[0]
+        elif len(camera) == 3:
+            camera = tuple(_parse_float(v, "--camera") for v in camera)
+        else:
+            raise CommandError(f"--camera must be AZIMUTH ELEVATION ZOOM (three numbers) or a "
+                               f"FILE.json, got {text!r}")
+        try:
+            camera = check_camera(camera)
+        except (TypeError, ValueError) as error:
+            message = str(error)
+            raise CommandError(("--" + message) if message.startswith("camera") else
+                               f"--camera: {message}") from None
+    return {"look": look, "camera": camera}
+
+
+def _option_words(message: str, names) -> str:
+    """``color_spread must ...`` -> ``--color-spread must ...``."""
+    head, sep, rest = message.partition(" ")
+    return (option_name(head) + sep + rest) if head in names else message
 
 
 # ---------------------------------------------------------------- the commands
@@ -372,12 +452,13 @@ def run_render(args) -> int:
     params = build_params(args)
     output = output_path(args.output, {".png"})
     size = window_size(args.window_size)
+    view = view_options(args)
     check_memory(params)
     groom = _grow(params, tessellate=args.lod == "full")  # auto and lines sample their own
     from .view.figure import render
 
     render(groom, output, window_size=size, color_by=args.color_by, wireframe=args.wireframe,
-           show_base=not args.no_base, lod=args.lod)
+           show_base=not args.no_base, lod=args.lod, **view)
     print(f"wrote {output} ({size[0]}x{size[1]}, {groom.n_strands} strands)")
     return 0
 
@@ -389,12 +470,13 @@ def run_show(args) -> int:
     params = build_params(args)
     screenshot = output_path(args.screenshot, {".png"}, "--screenshot") if args.screenshot else None
     size = window_size(args.window_size)
+    view = view_options(args)
     if not has_display():
         raise CommandError(NO_DISPLAY)
     check_memory(params)
     from .view import show
 
-    status = show(params, screenshot=screenshot, window_size=size, lod=args.lod)
+    status = show(params, screenshot=screenshot, window_size=size, lod=args.lod, **view)
     return int(status or 0)
 
 
@@ -411,7 +493,7 @@ def run_export(args) -> int:
                            f"got --output {str(output)!r}")
     check_memory(params)
     groom = _grow(params)
-    export(groom, output, centerlines=args.centerlines)
+    export(groom, output, centerlines=args.centerlines, with_base=args.with_base)
     print(f"wrote {output} ({groom.n_strands} strands, {output.stat().st_size} bytes)")
     return 0
 
@@ -440,6 +522,7 @@ def run_figures(args) -> int:
     from .view.paper import FIGURES, make_figures
 
     size = window_size(args.window_size)
+    view = view_options(args)
     if args.only:
         unknown = [name for name in args.only if name not in FIGURES]
         if unknown:
@@ -455,7 +538,7 @@ def run_figures(args) -> int:
                            f"({error.strerror or error})") from None
     if not os.access(outdir, os.W_OK):
         raise CommandError(f"--outdir is not writable: {str(outdir)!r}")
-    manifest = make_figures(outdir, force=args.force, only=args.only, window_size=size)
+    manifest = make_figures(outdir, force=args.force, only=args.only, window_size=size, **view)
     counts = {}
     for entry in manifest["figures"].values():
         if args.only is None or entry["name"] in args.only:
@@ -466,7 +549,7 @@ def run_figures(args) -> int:
 
 
 _ARGPARSE_NEGATIVE = re.compile(r"^-\d+$|^-\d*\.\d+$")  # what argparse itself takes as a value
-_MULTI_VALUE = {"--window-size", "--only"}
+_MULTI_VALUE = {"--window-size", "--only", "--camera"}
 
 
 def join_negative_values(argv):
