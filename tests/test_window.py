@@ -175,7 +175,8 @@ def test_key_s_saves_the_window_with_its_widgets(window, tmp_path):
     # the slider panel on the left is drawn (grey tubes on white)
     panel = image[: SIZE[1] // 2, : int(SIZE[0] * 0.25)]
     assert np.mean(np.any(panel != 255, axis=-1)) > 0.05
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["window.png"]  # atomic: no temporary
+    # atomic: no temporary; the camera beside it (for --camera FILE)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["window.json", "window.png"]
     # the next press goes to a new, numbered file named in the window
     assert window.hair_window.screenshot_path == tmp_path / "window-001.png"
     assert "window-001.png" in window.hair_window.status()

@@ -247,10 +247,8 @@ class _Window:
             self.pl.iren.interactor.DestroyTimer(self._timer)
         self._timer = None
 
-    def on_timer(self, *_):
-        # One timer at a time (a new one destroys the old), so any TimerEvent while it is
-        # pending is ours (VTK's Python callbacks do not see the timer's id).
-        if self._timer is not None:
+    def on_timer(self, timer_id):
+        if self._timer is not None and timer_id == self._timer:
             self._timer = None
             self.refine()
 
@@ -404,6 +402,17 @@ class _Window:
             self._frame_start = None
 
 
+def _timer_callback(state):
+    """A TimerEvent observer that is given the timer's id (VTK passes it as call data)."""
+    from vtkmodules.util.vtkConstants import VTK_INT
+
+    def callback(_interactor, _event, timer_id):
+        state.on_timer(timer_id)
+
+    callback.CallDataType = VTK_INT
+    return callback
+
+
 def moving_mesh(groom):
     """What the window draws while the camera moves: each strand's centreline, coarsely.
 
@@ -530,7 +539,7 @@ def interactive(params, *, window_size=(1280, 900), lod: str = "auto", screensho
         if pl.iren is not None:
             iren = pl.iren.interactor
             iren.AddObserver("CharEvent", state.on_char, -1.0)
-            iren.AddObserver("TimerEvent", state.on_timer)
+            iren.AddObserver("TimerEvent", _timer_callback(state))
             for source in filter(None, [iren, iren.GetInteractorStyle()]):
                 source.AddObserver("StartInteractionEvent", state.start_interaction)
                 source.AddObserver("EndInteractionEvent", state.end_interaction, -1.0)
