@@ -21,7 +21,7 @@ the polyline through those samples with the discrete Frenet frame
   osculating circle, the *curve diameter* of hair science (the diameter of
   the circle that fits a curl: de la Mettrie et al. 2007, "Shape variability
   and classification of human hair: a worldwide approach", Human Biology
-  79(3); Bailey and Schliebe 2017);
+  79(3), 265-281, who measure it with a template of circles);
 * **tortuosity**: arc length over chord (1 straight).
 
 Why fine samples of the spline and not its exact derivatives: a degree-2
