@@ -411,10 +411,101 @@ class Groom:
     def __repr__(self):
         p = self.params
         if p is not None:
-            return (f"Groom({self.n_strands} strands, base={p.base!r}, style={p.style!r}, "
+            head = (f"Groom({self.n_strands} strands, base={p.base!r}, style={p.style!r}, "
                     f"parts={p.parts}, seed={p.seed})")
-        return (f"Groom({self.n_strands} strands from curves, {self.strands.n_points} points, "
-                f"base={self.base_kind!r})")
+        else:
+            head = (f"Groom({self.n_strands} strands from curves, {self.strands.n_points} points, "
+                    f"base={self.base_kind!r})")
+        rows = self._summary()
+        width = max(len(name) for name, _ in rows)
+        return head + "".join(f"\n  {name:<{width}}  {value}" for name, value in rows)
+
+    def _summary(self) -> list:
+        """``(name, text)`` rows of the repr and the notebook table: counts, parameters, bounds."""
+        ids = self.cluster_ids
+        clusters = int(np.unique(ids[ids >= 0]).size)
+        rows = [("strands", f"{self.n_strands:,} in {clusters:,} clusters" if clusters
+                 else f"{self.n_strands:,}"),
+                ("curve points", f"{self.strands.n_points:,}"),
+                ("tessellation", f"{self.samples_along} x {self.samples_around} per strand "
+                                 f"({self.n_strands * self.samples_along * self.samples_around:,} "
+                                 f"surface points), rings {self.rings!r}"),
+                ("base", repr(self.base_kind))]
+        if self.params is not None:
+            rows.append(("parameters", ", ".join(f"{k}={v!r}" for k, v in self.params.to_dict().items()
+                                                 if v is not None)))
+        elif self.metadata:
+            rows.append(("metadata", ", ".join(f"{k}={v!r}" for k, v in self.metadata.items())[:300]))
+        rows.append(("bounds", self._bounds_text()))
+        return rows
+
+    def _bounds_text(self) -> str:
+        """The groom's bounds (strand control points plus their radius, and the base)."""
+        points = [self.control_points] if self.n_strands else []
+        if self.shape is not None:
+            points.append(np.asarray(self.shape.points, dtype=float))
+        if not points:
+            return "empty"
+        pad = float(self.radius.max()) if self.n_strands else 0.0
+        stacked = np.concatenate([np.asarray(p, dtype=float).reshape(-1, 3) for p in points])
+        low, high = stacked.min(axis=0) - pad, stacked.max(axis=0) + pad
+        return "  ".join(f"{axis} [{lo:.4g}, {hi:.4g}]" for axis, lo, hi in zip("xyz", low, high))
+
+    def _repr_html_(self) -> str:
+        """The notebook's table: counts, parameters and bounds."""
+        import html
+
+        rows = self._summary()
+        if self.params is not None:  # one row per parameter
+            rows = [row for row in rows if row[0] != "parameters"]
+            rows[-1:-1] = [(k, repr(v)) for k, v in self.params.to_dict().items()]
+        body = "".join(f"<tr><th style='text-align:left'>{html.escape(name)}</th>"
+                       f"<td style='text-align:left'>{html.escape(value)}</td></tr>"
+                       for name, value in rows)
+        return f"<table><caption>hairvtk.Groom</caption>{body}</table>"
+
+    def plot(self, **kwargs):
+        """Show the groom as pyvista datasets' ``plot`` does (a window, or inline in a notebook).
+
+        Keyword arguments of :func:`hairvtk.view.plotter` (``window_size``,
+        ``lod``, ``camera``, ``color``, ``shading``, ...) make the scene; the
+        rest go to ``pyvista.Plotter.show`` (``screenshot``, ``jupyter_backend``,
+        ``return_img``, ``return_cpos``, ...). ``off_screen`` defaults to
+        ``pyvista.OFF_SCREEN``, and to ``True`` without a display.
+
+        Returns
+        -------
+        What ``pyvista.Plotter.show`` returns.
+        """
+        import inspect
+
+        import pyvista
+
+        from ..view.figure import plotter
+        from ..view.options import has_display
+
+        names = set(inspect.signature(plotter).parameters) - {"groom"}
+        scene = {key: kwargs.pop(key) for key in list(kwargs) if key in names}
+        if scene.get("off_screen") is None:
+            scene["off_screen"] = bool(pyvista.OFF_SCREEN or not has_display())
+        pl = plotter(self, **scene)
+        kwargs.setdefault("auto_close", True)
+        try:
+            return pl.show(**kwargs)
+        finally:
+            if kwargs["auto_close"]:
+                pl.close()
+
+    def save(self, path, **kwargs):
+        """Write the groom to a file as pyvista datasets' ``save`` does; the format follows the suffix.
+
+        :func:`hairvtk.io.export`: ``.vtp`` ``.vtk`` ``.ply`` ``.obj`` ``.stl``
+        ``.gltf`` ``.hair`` ``.usd*``; keywords ``centerlines`` and ``with_base``.
+        Returns the path written.
+        """
+        from ..io import export
+
+        return export(self, path, **kwargs)
 
 
 def _per_point(radius, counts, n_points) -> np.ndarray:

@@ -82,15 +82,16 @@ def run_file_command(name: str, args) -> int:
 
 
 def _render(args) -> int:
-    from ..cli import window_size
+    from ..cli import view_options, window_size
 
     output = _output(args, {".png"})
     size = window_size(args.window_size)
+    view = view_options(args)
     groom = file_groom(args, args.file, lod=args.lod)
     from ..view.figure import render
 
     render(groom, output, window_size=size, color_by=args.color_by, wireframe=args.wireframe,
-           show_base=not args.no_base, lod=args.lod)
+           show_base=not args.no_base, lod=args.lod, **view)
     print(f"wrote {output} ({size[0]}x{size[1]}, {groom.n_strands} strands from {args.file})")
     return 0
 
@@ -98,17 +99,18 @@ def _render(args) -> int:
 def _show(args) -> int:
     import os
 
-    from ..cli import CommandError, output_path, window_size
+    from ..cli import CommandError, output_path, view_options, window_size
 
     screenshot = output_path(args.screenshot, {".png"}, "--screenshot") if args.screenshot else None
     size = window_size(args.window_size)
+    view = view_options(args)
     if not os.environ.get("DISPLAY") and not os.environ.get("WAYLAND_DISPLAY"):
         raise CommandError("show needs a display and DISPLAY is not set; render off-screen "
                            "with 'hairvtk render FILE -o FILE.png'")
     groom = file_groom(args, args.file, lod=args.lod)
     from ..view.figure import plotter
 
-    pl = plotter(groom, off_screen=False, window_size=size, lod=args.lod)
+    pl = plotter(groom, off_screen=False, window_size=size, lod=args.lod, **view)
     try:
         if screenshot is not None:
             from .atomic import save_png
@@ -131,7 +133,7 @@ def _export(args) -> int:
         raise CommandError(f"--centerlines cannot be written to {output.suffix} (it drops lines), "
                            f"got --output {str(output)!r}")
     groom = file_groom(args, args.file)
-    export(groom, output, centerlines=args.centerlines)
+    export(groom, output, centerlines=args.centerlines, with_base=args.with_base)
     print(f"wrote {output} ({groom.n_strands} strands from {args.file}, "
           f"{output.stat().st_size} bytes)")
     return 0

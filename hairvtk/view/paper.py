@@ -105,7 +105,7 @@ def _label(image: np.ndarray, text: str) -> np.ndarray:
 # ---------------------------------------------------------------- the figures
 
 
-def draw_circle(figure: Figure, path: Path, window_size) -> None:
+def draw_circle(figure: Figure, path: Path, window_size, view=None) -> None:
     """Figure 1: the rational circle, its 9 control points and their weights."""
     import matplotlib
 
@@ -152,16 +152,17 @@ def draw_circle(figure: Figure, path: Path, window_size) -> None:
     _save(figure, path, image)
 
 
-def draw_strand(figure: Figure, path: Path, window_size) -> None:
+def draw_strand(figure: Figure, path: Path, window_size, view=None) -> None:
     """Figure 2: one strand as (a) wireframe and (b) smooth, side by side."""
     from ..groom.model import grow
     from .figure import plotter
 
+    look = _view(view)["look"]
     groom = grow(figure.params)
     half = (max(16, window_size[0] // 2), window_size[1])
     images = []
     for wireframe, text in ((True, "(a) wireframe"), (False, "(b) smooth")):
-        scene = plotter(groom, window_size=half, wireframe=wireframe, show_base=False)
+        scene = plotter(groom, window_size=half, wireframe=wireframe, show_base=False, look=look)
         _side_view(scene, groom)
         images.append(_label(_screenshot(scene), text))
     image = np.concatenate(images, axis=1)
@@ -181,25 +182,26 @@ def _side_view(scene, groom) -> None:
     scene.camera.zoom(1.15)
 
 
-def draw_cluster(figure: Figure, path: Path, window_size) -> None:
+def draw_cluster(figure: Figure, path: Path, window_size, view=None) -> None:
     """Figures 3 and 4: one cluster of 50 strands, messy or combed."""
     from ..groom.model import grow
     from .figure import render
 
     groom = grow(figure.params)
-    image = render(groom, window_size=window_size)
+    image = render(groom, window_size=window_size, **_view(view))
     _save(figure, path, np.ascontiguousarray(image[..., :3]))
 
 
-def draw_base(figure: Figure, path: Path, window_size) -> None:
+def draw_base(figure: Figure, path: Path, window_size, view=None) -> None:
     """Figures 5-7: the plane, the sphere and the torus with their tessellation."""
-    from . import figure as view
     from ..groom.model import make_shape
     from ..mesh.polydata import shape_mesh
 
+    look = _view(view)["look"]
     mesh = shape_mesh(make_shape(figure.params))
     scene = _plotter(window_size)
-    color = getattr(view, "BASE_COLOR", BASE_COLOR)  # the colour of the base under the hair
+    scene.set_background(look.background)
+    color = look.base_color  # the colour of the base under the hair
     scene.add_mesh(mesh, color=color, show_edges=SHOW_EDGES, edge_color=EDGE_COLOR, line_width=1.0,
                    smooth_shading=figure.params.base != "plane", specular=0.2)
     if figure.params.base == "plane":
@@ -213,7 +215,7 @@ def draw_base(figure: Figure, path: Path, window_size) -> None:
     _save(figure, path, _screenshot(scene))
 
 
-def draw_vertex_strand(figure: Figure, path: Path, window_size) -> None:
+def draw_vertex_strand(figure: Figure, path: Path, window_size, view=None) -> None:
     """Figure 8: a strand rooted on a vertex of the tessellated sphere, its normal as an arrow."""
     import pyvista as pv
 
@@ -221,7 +223,7 @@ def draw_vertex_strand(figure: Figure, path: Path, window_size) -> None:
     from .figure import plotter
 
     groom = grow(figure.params)
-    scene = plotter(groom, window_size=window_size, show_base=True)
+    scene = plotter(groom, window_size=window_size, show_base=True, look=_view(view)["look"])
     radius = groom.shape.size
     # the tessellation, lifted off the surface a little so that it is not hidden in it
     edges = groom.base.copy()
@@ -250,23 +252,34 @@ def draw_vertex_strand(figure: Figure, path: Path, window_size) -> None:
     _save(figure, path, _screenshot(scene))
 
 
-def draw_preset(figure: Figure, path: Path, window_size) -> None:
+def draw_preset(figure: Figure, path: Path, window_size, view=None) -> None:
     """Figures 11-16: the paper's 5,000-strand results."""
     from ..groom.model import grow
     from .figure import render
 
     groom = grow(figure.params)
-    image = render(groom, window_size=window_size)
+    image = render(groom, window_size=window_size, **_view(view))
     _save(figure, path, np.ascontiguousarray(image[..., :3]))
 
 
-def draw_window(figure: Figure, path: Path, window_size) -> None:
+def draw_window(figure: Figure, path: Path, window_size, view=None) -> None:
     """Figure 17: the interactive window, saved once with its widgets."""
     from .window import show
 
-    status = show(figure.params, screenshot=str(path), window_size=window_size)
+    status = show(figure.params, screenshot=str(path), window_size=window_size, **_view(view))
     if status not in (0, None) or not path.is_file():
         raise RuntimeError(f"the interactive window did not save {str(path)!r} (status {status})")
+
+
+def _view(view) -> dict:
+    """``{look, camera}`` for the figures' pictures (the default look, the framing camera)."""
+    from .look import make_look
+
+    view = dict(view or {})
+    if view.get("look") is None:
+        view["look"] = make_look()
+    view.setdefault("camera", None)
+    return view
 
 
 def _figures() -> dict:
@@ -324,13 +337,21 @@ def code_hash() -> str:
     return digest.hexdigest()
 
 
-def inputs_hash(figure: Figure, window_size, code: str) -> str:
-    """Hash of everything a figure depends on: caption, parameters, window size, code."""
+def inputs_hash(figure: Figure, window_size, code: str, view=None) -> str:
+    """Hash of everything a figure depends on: caption, parameters, window size, look, camera, code."""
+    from .camera import camera_dict
+
+    view = _view(view)
+    camera = view["camera"]
+    if camera is not None and not isinstance(camera, (str, tuple)):
+        camera = camera_dict(camera)
     inputs = {
         "name": figure.name,
         "caption": figure.caption,
         "params": None if figure.params is None else figure.params.to_dict(),
         "window_size": list(window_size),
+        "look": view["look"].to_dict(),
+        "camera": camera,
         "code": code,
     }
     return hashlib.sha256(json.dumps(inputs, sort_keys=True).encode()).hexdigest()
@@ -355,7 +376,7 @@ def _write_manifest(outdir: Path, manifest: dict) -> None:
 
 
 def make_figures(outdir, *, force: bool = False, only=None, window_size=(1024, 768),
-                 progress: bool | None = None) -> dict:
+                 progress: bool | None = None, look=None, camera=None) -> dict:
     """Regenerate the paper's figures into ``outdir``.
 
     Parameters
@@ -370,6 +391,11 @@ def make_figures(outdir, *, force: bool = False, only=None, window_size=(1024, 7
         Size of each picture in pixels (Figure 2 puts two halves side by side).
     progress : bool, optional
         Show a tqdm progress bar (default: only when stderr is a terminal).
+    look : hairvtk.view.look.Look, optional
+        Colours and shading of every figure (default :func:`~hairvtk.view.look.make_look`).
+    camera : optional
+        As ``render``'s ``camera=``, for the figures framed by the default
+        camera (3, 4, 11-16, 17); the others keep the views the paper shows.
 
     Returns
     -------
@@ -382,6 +408,10 @@ def make_figures(outdir, *, force: bool = False, only=None, window_size=(1024, 7
     from .. import __version__
     from .._checks import check_int
 
+    from .camera import check_camera
+    from .look import as_look
+
+    view = {"look": as_look(look), "camera": check_camera(camera)}
     outdir = Path(outdir)
     if not isinstance(window_size, (tuple, list)) or len(window_size) != 2:
         raise ValueError(f"window_size must be two integers (width, height), got {window_size!r}")
@@ -404,7 +434,7 @@ def make_figures(outdir, *, force: bool = False, only=None, window_size=(1024, 7
     for name in bar:
         figure = figures[name]
         bar.set_postfix_str(name)
-        digest = inputs_hash(figure, window_size, code)
+        digest = inputs_hash(figure, window_size, code, view)
         path = outdir / figure.file
         entry = {
             "name": name, "file": figure.file, "caption": figure.caption,
@@ -419,7 +449,7 @@ def make_figures(outdir, *, force: bool = False, only=None, window_size=(1024, 7
             entry.update(status="up to date", seconds=previous.get("seconds"))
         else:
             start = time.perf_counter()
-            figure.draw(figure, path, window_size)
+            figure.draw(figure, path, window_size, view)
             entry.update(status="written", seconds=round(time.perf_counter() - start, 3))
         entries[name] = entry
         manifest["figures"] = {key: entries[key] for key in FIGURES if key in entries}
