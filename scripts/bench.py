@@ -15,6 +15,8 @@ same process, BLAS pinned to one thread):
    and peak memory against the final mesh's arrays (a fresh process per size).
 5. Level of detail (``scripts/bench_lod.py``), if present.
 6. Sweeps on Dask against the same sweep run serially (``scripts/bench_sweep.py``), if present.
+7. The interactive window: frames per second while the camera moves and still, regrow
+   latency, against the window without its moving level of detail (``scripts/bench_window.py``).
 """
 
 from __future__ import annotations
@@ -208,6 +210,9 @@ def markdown(results):
     sweep = results.get("sweep")
     if sweep and isinstance(sweep, dict) and sweep.get("markdown"):
         lines += ["## Sweeps on Dask (32 grooms of 5,000 strands)", ""] + sweep["markdown"] + [""]
+    window = results.get("window")
+    if window and isinstance(window, dict) and window.get("markdown"):
+        lines += ["## The interactive window", ""] + window["markdown"] + [""]
     return "\n".join(lines) + "\n"
 
 
@@ -244,6 +249,10 @@ def main(argv=None):
         if sweep is not None:
             print("\n== sweeps on Dask ==")
             results["sweep"] = sweep.main(["--rounds", "1"] if args.quick else [])
+        window = load_script("bench_window")
+        if window is not None:
+            print("\n== the interactive window ==")
+            results["window"] = window.main(["--seconds", "2"] if args.quick else [])
     write_text_atomic(args.json, json.dumps(results, indent=2, default=str) + "\n")
     write_text_atomic(args.markdown, markdown(results))
     print(f"\nwrote {args.json} and {args.markdown}")

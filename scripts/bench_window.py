@@ -1,0 +1,246 @@
+"""The interactive window at the paper's 5,000 strands: frames per second and regrow latency.
+
+    python scripts/bench_window.py [--seconds 3] [--json out.json]
+
+Drives the real window (``hairvtk.view.interactive``, Figure 13, 1280 x 900,
+``lod="auto"``) under X (Xvfb: started with ``xvfb-run`` when DISPLAY is
+unset). Camera orbits are real mouse drags sent by ``xdotool`` from a
+separate process while the window runs its own event loop (a thread in this
+process would be starved while VTK renders); the frames are the render
+window's ``EndEvent``s between the interactor style's
+``StartInteractionEvent`` and ``EndInteractionEvent``. Still frames are the
+same scene rendered with the camera at rest. Slider changes go through the
+widgets' callbacks (``SetValue`` + ``EndInteractionEvent``), and the latency is
+the time from the release to the end of the first frame that shows the new
+hair, then to the frame at the window's full level of detail.
+
+Baseline, in the same process: the same window with
+``hair_window.coarse_while_moving = False`` (the window before issue 14: the
+still mesh drawn while moving, the regrow built in full before its frame).
+Software rendering here shares two cores with whatever else runs: the load
+average is printed with the numbers.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+SIZE = (1280, 900)
+#: Slider releases measured: (slider, value), in turn.
+CHANGES = [("strands_per_cluster", 45), ("length_range", 30.0), ("rest_angle_range", 60.0),
+           ("strands_per_cluster", 50), ("length_range", 40.0), ("rest_angle_range", 40.0)]
+
+
+def _pump(pl, until, seconds):
+    """Run the window's event loop (timers included) until ``until()`` or ``seconds``."""
+    deadline = time.monotonic() + seconds
+    while not until() and time.monotonic() < deadline:
+        pl.iren.interactor.ProcessEvents()
+        time.sleep(0.002)
+
+
+def _window_id(title):
+    out = subprocess.run(["xdotool", "search", "--sync", "--limit", "1", "--name", title],
+                         capture_output=True, text=True, timeout=10, check=True)
+    return out.stdout.split()[0]
+
+
+def _drag_command(window_id, seconds, *, step_ms=15):
+    """One xdotool invocation: press in the view, move right for ``seconds``, release."""
+    x, y = int(SIZE[0] * 0.65), int(SIZE[1] * 0.5)
+    command = ["xdotool", "sleep", "0.3", "mousemove", "--window", window_id, str(x), str(y),
+               "mousedown", "1"]
+    for _ in range(int(seconds * 1000 / step_ms)):
+        command += ["sleep", f"{step_ms / 1000:.3f}", "mousemove_relative", "--", "3", "0"]
+    return command + ["mouseup", "1", "sleep", "0.6"]
+
+
+def orbit(pl, seconds):
+    """Drag the camera with xdotool; frames per second while moving, and the release."""
+    state = pl.hair_window
+    events = []
+    iren = pl.iren.interactor
+    style = iren.GetInteractorStyle()
+    tags = [style.AddObserver("StartInteractionEvent", lambda *_: events.append(("start", time.perf_counter())), 10.0),
+            style.AddObserver("EndInteractionEvent", lambda *_: events.append(("end", time.perf_counter())), 10.0),
+            pl.render_window.AddObserver("EndEvent", lambda *_: events.append(("frame", time.perf_counter())))]
+    before = pl.camera.GetPosition()
+    drag = subprocess.Popen(_drag_command(_window_id(pl.render_window.GetWindowName()), seconds))
+    try:
+        deadline = time.monotonic() + seconds + 20
+        while drag.poll() is None and time.monotonic() < deadline:
+            iren.ProcessEvents()
+            time.sleep(0.001)
+        _pump(pl, lambda: not state.refining, 10)
+    finally:
+        if drag.poll() is None:
+            drag.kill()
+        drag.wait(5)
+        for tag in tags[:2]:
+            style.RemoveObserver(tag)
+        pl.render_window.RemoveObserver(tags[2])
+    starts = [t for kind, t in events if kind == "start"]
+    ends = [t for kind, t in events if kind == "end"]
+    if not starts or not ends or pl.camera.GetPosition() == before:
+        raise RuntimeError("the drag did not reach the window (no interaction events)")
+    start, end = starts[0], ends[-1]
+    frames = [t for kind, t in events if kind == "frame" and start < t <= end]
+    after = [t for kind, t in events if kind == "frame" and t > end]
+    return {"moving_fps": len(frames) / (end - start), "moving_frames": len(frames),
+            "moving_seconds": end - start,
+            "release_to_still_s": (after[-1] - end) if after else None}
+
+
+def still_fps(pl, n=5):
+    """The scene at rest, rendered ``n`` times (the camera nudged by 0.2 degrees)."""
+    times = []
+    for _ in range(n):
+        pl.camera.Azimuth(0.2)
+        t0 = time.perf_counter()
+        pl.render_window.Render()
+        times.append(time.perf_counter() - t0)
+    times.sort()
+    return 1.0 / times[len(times) // 2]
+
+
+def regrow_latency(pl):
+    """Release each slider of :data:`CHANGES`; seconds to the first new frame and to full detail."""
+    state = pl.hair_window
+    titles = [w.GetRepresentation().GetTitleText() for w in pl.slider_widgets]
+    frames = []
+    tag = pl.render_window.AddObserver("EndEvent", lambda *_: frames.append(time.perf_counter()))
+    shown, detailed = [], []
+    try:
+        for name, value in CHANGES:
+            widget = pl.slider_widgets[titles.index(name)]
+            _pump(pl, lambda: not state.refining, 10)
+            frames.clear()
+            t0 = time.perf_counter()
+            widget.GetRepresentation().SetValue(value)
+            widget.InvokeEvent("EndInteractionEvent")
+            if not frames:  # the window renders once the callback returns
+                pl.render()
+            if getattr(pl.hair_params, name) != value:
+                raise RuntimeError(f"the {name} slider did not regrow")
+            shown.append(frames[0] - t0)
+            _pump(pl, lambda: not state.refining, 10)
+            detailed.append(frames[-1] - t0)
+    finally:
+        pl.render_window.RemoveObserver(tag)
+    return {"shown_s": sorted(shown)[len(shown) // 2], "shown_max_s": max(shown),
+            "detail_s": sorted(detailed)[len(detailed) // 2], "runs": len(shown)}
+
+
+def where_the_time_goes(pl):
+    """One regrow of Figure 13 split: grow (no tessellation), the moving mesh, the auto mesh."""
+    from hairvtk.groom import grow
+    from hairvtk.mesh.lod import as_view, level_of_detail
+    from hairvtk.view.window import moving_mesh
+
+    params = pl.hair_params
+    t0 = time.perf_counter()
+    groom = grow(params, tessellate=False)
+    t1 = time.perf_counter()
+    moving_mesh(groom)
+    t2 = time.perf_counter()
+    level_of_detail(groom, "auto", SIZE, as_view(pl.camera))
+    t3 = time.perf_counter()
+    groom.surface
+    t4 = time.perf_counter()
+    return {"grow_s": t1 - t0, "moving_mesh_s": t2 - t1, "auto_mesh_s": t3 - t2,
+            "full_tessellation_s": t4 - t3}
+
+
+def measure(seconds):
+    from hairvtk.groom.presets import load_preset
+    from hairvtk.view import interactive
+
+    params = load_preset("fig13")
+    results = {"n_strands": params.n_strands, "window_size": list(SIZE), "lod": "auto",
+               "load_average_before": os.getloadavg()[0]}
+    for mode, coarse in (("baseline", False), ("window", True)):
+        with tempfile.TemporaryDirectory() as folder:
+            pl = interactive(params, window_size=SIZE, lod="auto",
+                             screenshot_path=Path(folder) / "w.png")
+            try:
+                pl.hair_window.coarse_while_moving = coarse
+                pl.show(title=f"hairvtk-bench-{mode}", interactive=False, auto_close=False)
+                row = orbit(pl, seconds)
+                row["still_fps"] = still_fps(pl)
+                row.update(regrow_latency(pl))
+                if coarse:
+                    row["split"] = where_the_time_goes(pl)
+                results[mode] = row
+            finally:
+                pl.close()
+        print(f"  {mode}: {row['moving_fps']:.1f} frames/s moving ({row['moving_frames']} in "
+              f"{row['moving_seconds']:.1f} s), {row['still_fps']:.1f} still; regrow shown in "
+              f"{row['shown_s']:.2f} s (worst {row['shown_max_s']:.2f}), full detail "
+              f"{row['detail_s']:.2f} s", flush=True)
+    base, new = results["baseline"], results["window"]
+    results["moving_speedup"] = new["moving_fps"] / base["moving_fps"]
+    results["regrow_speedup"] = base["shown_s"] / new["shown_s"]
+    results["load_average_after"] = os.getloadavg()[0]
+    return results
+
+
+def markdown(r) -> list:
+    base, new, split = r["baseline"], r["window"], r["window"]["split"]
+    lines = [f"Figure 13 ({r['n_strands']:,} strands) in the real window, {r['window_size'][0]} x "
+             f"{r['window_size'][1]} under Xvfb (llvmpipe), `lod=\"auto\"` when still; camera "
+             f"dragged with xdotool, sliders released through their callbacks. Load average "
+             f"{r['load_average_before']:.1f} before, {r['load_average_after']:.1f} after (2 cores, "
+             f"shared).",
+             "",
+             "| window | frames/s moving | frames/s still | new hair shown after a release "
+             "| full detail after a release |",
+             "|---|---|---|---|---|",
+             f"| before (still mesh while moving, regrow built in full) | {base['moving_fps']:.1f} | "
+             f"{base['still_fps']:.1f} | {base['shown_s']:.2f} s | {base['detail_s']:.2f} s |",
+             f"| now (centrelines while moving and until the full mesh is ready) | "
+             f"{new['moving_fps']:.1f} | {new['still_fps']:.1f} | {new['shown_s']:.2f} s "
+             f"(worst {new['shown_max_s']:.2f} s) | {new['detail_s']:.2f} s |",
+             f"| **ratio** | **{r['moving_speedup']:.1f}x** | | **{r['regrow_speedup']:.1f}x** | |",
+             "",
+             f"Where a regrow's time goes: grow without tessellation {split['grow_s']:.3f} s, "
+             f"the moving mesh {split['moving_mesh_s']:.3f} s, the `auto` mesh "
+             f"{split['auto_mesh_s']:.3f} s (the full tessellation would be "
+             f"{split['full_tessellation_s']:.3f} s); the rest is rendering."]
+    return lines
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--seconds", type=float, default=3.0, help="length of each drag")
+    parser.add_argument("--json", default=None, help="also write the results there")
+    args = parser.parse_args(argv)
+    if not os.environ.get("DISPLAY"):
+        if not shutil.which("xvfb-run"):
+            raise SystemExit("bench_window: no DISPLAY and no xvfb-run (Debian package 'xvfb')")
+        with tempfile.TemporaryDirectory() as folder:
+            out = Path(folder) / "window.json"
+            subprocess.run(["xvfb-run", "-a", "-s", "-screen 0 1600x1200x24", sys.executable,
+                            __file__, "--seconds", str(args.seconds), "--json", str(out)],
+                           check=True, timeout=600)
+            return json.loads(out.read_text())  # the child printed the table
+    else:
+        if not shutil.which("xdotool"):
+            raise SystemExit("bench_window: xdotool is missing (Debian package 'xdotool')")
+        results = measure(args.seconds)
+        results["markdown"] = markdown(results)
+        if args.json:
+            Path(args.json).write_text(json.dumps(results, indent=2))
+    print("\n".join(results["markdown"]))
+    return results
+
+
+if __name__ == "__main__":
+    main()
