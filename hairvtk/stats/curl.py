@@ -56,7 +56,7 @@ from .._checks import check_array, check_int
 #: Fine samples per knot span of a centreline (the samples fall on the knots).
 SAMPLES_PER_SPAN = 8
 #: Samples measured at once: blocks of strands of about this many samples cap the memory.
-BLOCK_SAMPLES = 1 << 18
+BLOCK_SAMPLES = 1 << 15
 #: A sample is curly when its span-averaged curvature is at least this fraction of the strand's.
 CURLY_FRACTION = 0.25
 #: The strand's own curvature scale: this quantile of its span-averaged curvatures.
@@ -310,13 +310,18 @@ def strand_measures(groom, *, samples_per_span: int = SAMPLES_PER_SPAN) -> dict:
     for k, members in count_groups(strands.counts):
         members = np.arange(strands.n_curves)[members]
         u = fine_parameters(k, samples_per_span=samples_per_span)
-        basis = basis_matrix(centerline_knots(k), centerline_degree(k), u)
+        degree = centerline_degree(k)
+        basis = basis_matrix(centerline_knots(k), degree, u)  # (m, k), degree + 1 nonzeros a row
+        first = np.minimum(np.argmax(basis != 0, axis=1), k - 1 - degree)  # each row's first
+        columns = first[:, None] + np.arange(degree + 1)  # (m, degree + 1)
+        weights = np.take_along_axis(basis, columns, axis=1)
         block = max(1, BLOCK_SAMPLES // u.size)
         for start in range(0, members.size, block):  # blocks of strands, all at once within
             chunk = members[start:start + block]
-            centers = control[starts[chunk][:, None] + np.arange(k)]  # (b, k, 3)
-            planar = centers.transpose(1, 2, 0).reshape(k, -1)  # (k, 3 b): one product for all
-            points = (basis @ planar).reshape(u.size, 3, -1).transpose(1, 0, 2)  # (3, m, b)
+            planar = control[starts[chunk][:, None] + np.arange(k)].transpose(2, 1, 0)  # (3, k, b)
+            points = weights[None, :, 0, None] * planar[:, columns[:, 0]]  # (3, m, b)
+            for r in range(1, degree + 1):  # the spline's few nonzero basis functions per sample
+                points += weights[None, :, r, None] * planar[:, columns[:, r]]
             measures = _planar_measures(points, samples_per_span)
             for key in MEASURES:
                 out[key][chunk] = measures[key]
