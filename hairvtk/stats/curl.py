@@ -4,7 +4,10 @@ Every strand's centreline (the degree-2 B-spline of :mod:`hairvtk.groom.tubes`)
 is sampled finely, :data:`SAMPLES_PER_SPAN` samples per knot span, at
 parameters that fall on its knots (:func:`fine_parameters`), and measured as
 the polyline through those samples with the discrete Frenet frame
-(:func:`polyline_angles`):
+(:func:`polyline_angles`; the Frenet-Serret frame of M. do Carmo, *Differential
+Geometry of Curves and Surfaces*, 1976, section 1-5, and its discrete form in
+T. Hoffmann, *Discrete Differential Geometry of Curves and Surfaces*, 2009, and
+M. Bergou et al., "Discrete elastic rods", ACM TOG 27(3), 2008):
 
 * **curvature** ``k`` (Frenet-Serret, ``|T'(s)|``): the tangent's turning
   angle at each sample over the arc length around it (the turning-angle
@@ -44,7 +47,10 @@ typical curvature would turn them by at least :data:`MIN_CURL_TURNING`
 radians over their length (others are straight: no curly part). The curl
 diameter and the torsion are measured over the curly part only (the Frenet
 frame is undefined where the strand is straight); a straight strand has no
-curl diameter (NaN, ``None`` in summaries) and torsion 0.
+curl diameter (NaN, ``None`` in summaries) and torsion 0. The torsion is
+measured from half a span after the root to half a span before the tip: no
+knot lies nearer the ends, so those half-spans would add length without
+twist.
 """
 
 from __future__ import annotations
@@ -143,10 +149,10 @@ def polyline_angles(curves):
     curves = _polylines(curves)
     lead, m = curves.shape[:-2], curves.shape[-2]
     planar = np.ascontiguousarray(curves.reshape(-1, m, 3).transpose(2, 1, 0))
-    if m < 3:
-        lengths = np.sqrt(_dot(*(2 * [np.diff(planar, axis=1)])))
+    if m < 3:  # one edge: no turning
+        edges = np.diff(planar, axis=1)
         empty = np.zeros((0, planar.shape[2]))
-        results = (lengths, empty, empty, empty.astype(bool))
+        results = (np.sqrt(_dot(edges, edges)), empty, empty, empty.astype(bool))
     else:
         results = _planar_angles(planar)
     return tuple(np.moveaxis(r, 0, -1).reshape(*lead, r.shape[0]) for r in results)
