@@ -130,8 +130,11 @@ def grow(params: HairParams | None = None, *, progress: bool | None = None, tess
     strands = Curves.from_array(centers, point_data={"radius": radius},
                                 curve_data={"root": roots, "direction": normals,
                                             "cluster_id": cluster_ids, "root_uv": uv})
+    from .modifiers import apply_modifiers  # the modifier stack (and length_scale)
+
+    strands, samples_along = apply_modifiers(strands, params, shape=shape)
     groom = Groom(strands, through_points=False, base=shape, params=params,
-                  samples_along=params.samples_along, samples_around=params.samples_around,
+                  samples_along=samples_along, samples_around=params.samples_around,
                   rings=params.rings)
     if tessellate:
         groom.tessellate(progress=progress)

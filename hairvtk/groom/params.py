@@ -15,6 +15,7 @@ STYLES = ("messy", "combed")
 TWISTS = ("frame", "paper")
 RINGS = ("aligned", "translate")
 ROOTS = ("area", "vertex")
+LENGTH_SCALES = ("absolute", "base")
 
 #: Largest count accepted for any one integer field (the memory guard judges the product).
 MAX_COUNT = 10**9
@@ -75,6 +76,15 @@ class HairParams:
         Tessellation of each strand (the paper's 20 x 20).
     max_memory : float or None, default: None
         Largest groom to build, in bytes (default: half the available memory).
+    modifiers : tuple of dict, default: ()
+        The modifier stack, applied in order to the strand curves after the
+        paper's growth and before the tubes (:mod:`hairvtk.groom.modifiers`):
+        dicts ``{"type": "curl", "radius": 2.0, ...}`` or the modifier
+        classes (``Curl(radius=2)``), stored as plain dicts.
+    length_scale : {"absolute", "base"}, default: "absolute"
+        ``"base"``: lengths (``length_range``, ``rest_angle_range``,
+        ``thickness`` and the modifiers' lengths) are fractions of the base
+        size (plane side, sphere radius, torus major radius, mesh diagonal).
     """
 
     base: str = "plane"
@@ -97,6 +107,8 @@ class HairParams:
     samples_along: int = 20
     samples_around: int = 20
     max_memory: float | None = None
+    modifiers: tuple = ()
+    length_scale: str = "absolute"
 
     def __post_init__(self):
         try:
@@ -117,6 +129,10 @@ class HairParams:
         check_choice(self.twist, "twist", TWISTS)
         check_choice(self.rings, "rings", RINGS)
         check_choice(self.roots, "roots", ROOTS)
+        check_choice(self.length_scale, "length_scale", LENGTH_SCALES)
+        from .modifiers.base import check_modifiers
+
+        put("modifiers", check_modifiers(self.modifiers))
         for name in ("clusters", "strands_per_cluster", "parts"):
             put(name, check_int(getattr(self, name), name, minimum=1, maximum=MAX_COUNT))
         put("seed", check_int(self.seed, "seed", minimum=0, maximum=2**63 - 1))
@@ -149,13 +165,18 @@ class HairParams:
         """Strands asked for: ``clusters * strands_per_cluster`` (before any density map)."""
         return self.clusters * self.strands_per_cluster
 
+    def __hash__(self):
+        return hash(self.to_json())
+
     def replace(self, **changes) -> "HairParams":
         """A copy with some fields changed (validated again)."""
         return dataclasses.replace(self, **changes)
 
     def to_dict(self) -> dict:
-        """Plain dictionary of every field."""
-        return dataclasses.asdict(self)
+        """Plain dictionary of every field (``modifiers`` a list of dicts, as JSON reads it back)."""
+        data = dataclasses.asdict(self)
+        data["modifiers"] = [dict(m) for m in data["modifiers"]]
+        return data
 
     @classmethod
     def from_dict(cls, data: dict) -> "HairParams":

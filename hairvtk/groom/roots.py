@@ -276,3 +276,21 @@ def place_roots(shape, clusters, per_cluster, rng, *, mode="area"):
     if shape.surface is not None:
         return nurbs_roots(shape, clusters, per_cluster, rng, mode=mode)
     return mesh_roots(shape, clusters, per_cluster, rng, mode=mode)
+
+
+def sample_base(shape, n, rng):
+    """``n`` points ``(points, normals, uv)`` area-uniform on any base (exact on NURBS bases).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from hairvtk.groom.shapes import plane_shape
+    >>> points, normals, uv = sample_base(plane_shape(2.0), 5, np.random.default_rng(0))
+    >>> points.shape, bool(np.all(points[:, 1] == 0))
+    ((5, 3), True)
+    """
+    if shape.kind == "plane":
+        return _plane_sampler(shape)(n, rng)
+    if shape.surface is not None:
+        return _nurbs_sampler(shape)(n, rng)
+    return _mesh_sampler(shape)(n, rng)

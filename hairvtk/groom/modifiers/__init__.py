@@ -1,0 +1,283 @@
+"""The modifier stack: grooming operations on strand curves, after the paper's growth.
+
+Grooming tools (Blender's hair node groups, Houdini's groom, XGen's
+modifiers) shape hair with a few operations on curves. Each is a class here
+that converts to and from a plain dict (:attr:`hairvtk.HairParams.modifiers`
+stores the dicts, in order):
+
+* :class:`Interpolate` guides and children,
+* :class:`Clump` strands pulled towards their cluster's guide curve,
+* :class:`Curl` a helix around the strand,
+* :class:`Frizz` seeded noise growing along the strand,
+* :class:`Cut` trims strands to a fraction of their length,
+* :class:`Gravity` bends strands towards a world direction, keeping length.
+
+:func:`apply_modifiers` runs a stack on :class:`~hairvtk.groom.Curves`
+(vectorized over all strands: numpy only), :func:`modify` on any
+:class:`~hairvtk.Groom` (a loaded one too).
+
+**Points along a strand.** A modifier that moves points off the paper's
+control polygon (curl, frizz, cut, gravity) works on points *on the
+centreline*: the stack first samples every strand's centreline at ``m``
+points of even arc length, ``m`` the largest of the strand's own count,
+``4 parts + 1`` (:data:`~hairvtk.groom.modifiers.length.POINTS_PER_SPAN`
+per span of the paper's centreline), 16 points per curl turn and 6 per
+frizz kink over the longest strand (capped at :data:`MAX_POINTS`). Clump
+and interpolate alone combine control points linearly, which combines the
+curves exactly, and keep the strands' own points. The result is the
+tube's control polygon (``through_points=False``, as the paper's ring
+centres are): a polygon of 16 points a turn is within 0.1 % of its
+degree-2 B-spline's radius once widened (see :class:`Curl`), and the tube
+needs no interpolation matrix per point count. The tessellation along the
+strand follows: ``samples_along = max(params.samples_along, m)``, one ring
+of the tube per control point, so what a modifier asks for is what the
+tube shows.
+
+**Seeds.** Modifier ``i`` of the stack draws from its own generator,
+``SeedSequence(seed, spawn_key=(13, i))``: changing one modifier changes
+no other's draws, and the paper's growth draws nothing from them.
+
+**Length scale.** With ``length_scale="base"`` the lengths of a groom
+(``length_range``, ``rest_angle_range``, ``thickness`` and every length
+parameter of its modifiers; frequencies per unit length inversely) are
+fractions of the base's size (plane side, sphere radius, torus major
+radius, mesh diagonal). Hair longer than ten times the base's size gets a
+warning.
+"""
+
+from __future__ import annotations
+
+import warnings
+
+import numpy as np
+
+from ..curves import Curves
+from .. import tubes
+from .base import MODIFIERS, SEED_KEY, Modifier, Param, State, check_modifiers, resample
+from .clump import Clump
+from .interpolate import Interpolate
+from .length import POINTS_PER_SPAN, Cut, Gravity
+from .shape import Curl, Frizz
+
+__all__ = ["MODIFIERS", "Clump", "Curl", "Cut", "Frizz", "Gravity", "Interpolate", "Modifier",
+           "apply_modifiers", "check_modifiers", "modify", "modifier_rng", "strand_points"]
+
+#: Most points along a strand a stack may ask for.
+MAX_POINTS = 2048
+#: Hair over this many times the base's size gets a warning.
+WARN_SIZE = 10.0
+#: Fine samples per output point when a centreline is sampled before resampling by arc length.
+FINE = 4
+
+
+def modifier_rng(seed: int, index: int) -> np.random.Generator:
+    """The generator of modifier ``index`` of a stack under ``seed``."""
+    return np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(SEED_KEY, index)))
+
+
+def _polygon_lengths(points):
+    return np.linalg.norm(np.diff(points, axis=1), axis=-1).sum(axis=1)
+
+
+def strand_points(modifiers, lengths, n_points: int) -> int:
+    """The points along every strand a stack needs (the rule in the module's notes).
+
+    Parameters
+    ----------
+    modifiers : sequence of Modifier
+    lengths : (n,) ndarray
+        Strand lengths.
+    n_points : int
+        Points each strand has now.
+
+    Returns
+    -------
+    int
+        ``n_points`` when no modifier needs points on the curve.
+    """
+    m = n_points
+    for i, modifier in enumerate(modifiers):
+        if modifier.dense:
+            m = max(m, POINTS_PER_SPAN * (n_points - 1) + 1)
+        need = modifier.points_needed(lengths)
+        if need > MAX_POINTS:
+            key = "frequency" if "frequency" in modifier.values else modifier.main
+            raise ValueError(f"modifiers[{i}].{key} needs {need} points along the longest strand "
+                             f"(over {MAX_POINTS}), got {modifier.values[key]!r}; lower it or cut "
+                             f"the hair first")
+        m = max(m, need)
+    return m
+
+
+def _dense_state(strands, control, m, *, shape, params, curve_data):
+    """Every strand's centreline at ``m`` points of even arc length, and its radius there."""
+    fine_count = max(FINE * m, 8 * int(strands.counts.max(initial=2)))
+    u = tubes.along_parameters(fine_count)
+    fine = tubes.sample_centerlines(strands, control, u)
+    radius = tubes.sample_centerlines(strands, strands.point_attribute_per_point("radius", 1.0), u)
+    points, radius = resample(fine, m, extra=radius[..., None])
+    return State(points, radius[..., 0], dict(curve_data), shape=shape, dense=True,
+                 params=params)
+
+
+def apply_modifiers(strands: Curves, params=None, *, modifiers=None, shape=None, seed=None,
+                    through_points: bool = False, samples_along=None, length_scale=None):
+    """Run a modifier stack on strands: ``(Curves, samples_along)``.
+
+    Parameters
+    ----------
+    strands : Curves
+        The strands; ``point_data["radius"]`` and ``curve_data`` (``root``,
+        ``direction``, ``cluster_id``, ``root_uv``) are carried along.
+    params : HairParams, optional
+        Supplies ``modifiers``, ``seed``, ``samples_along``,
+        ``samples_around``, ``max_memory``, ``density_map`` and ``length_scale``.
+    modifiers : sequence of dict or Modifier, optional
+        Instead of ``params.modifiers``.
+    shape : Shape, optional
+        The base (children are rooted on it; maps read its texture coordinates).
+    seed : int, optional
+        Instead of ``params.seed`` (default 0).
+    through_points : bool, default: False
+        How the strands' points define their centrelines (as for :class:`~hairvtk.Groom`).
+    samples_along : int, optional
+        Instead of ``params.samples_along`` (default 20).
+    length_scale : {"absolute", "base"}, optional
+        Instead of ``params.length_scale``.
+
+    Returns
+    -------
+    strands : Curves
+        Equal point counts; the points are the tubes' control points.
+    samples_along : int
+        Rings along every tube: ``max(samples_along, points per strand)``
+        when the stack resampled the strands, else ``samples_along``.
+
+    Examples
+    --------
+    >>> from hairvtk import HairParams, grow
+    >>> from hairvtk.groom.modifiers import Curl
+    >>> groom = grow(HairParams(clusters=2, strands_per_cluster=2, parts=4,
+    ...                         modifiers=[Curl(radius=2, frequency=0.1)]))
+    >>> groom.strands.uniform_count(), groom.samples_along
+    (34, 34)
+    """
+    from ..memory import check_tube_memory
+
+    if modifiers is None:
+        modifiers = () if params is None else params.modifiers
+    stack = [Modifier.from_dict(m, name=f"modifiers[{i}]") for i, m in enumerate(modifiers)]
+    seed = (0 if params is None else params.seed) if seed is None else seed
+    if samples_along is None:
+        samples_along = 20 if params is None else params.samples_along
+    if length_scale is None:
+        length_scale = "absolute" if params is None else params.length_scale
+    if length_scale == "base" and shape is not None:
+        size = float(shape.size)
+        roots = strands.points[strands.offsets[:-1]]
+        root_of_point = np.repeat(roots, strands.counts, axis=0)
+        radius = strands.point_attribute_per_point("radius", 1.0) * size
+        strands = strands.replace(points=root_of_point + size * (strands.points - root_of_point),
+                                  point_data={**strands.point_data, "radius": radius})
+        stack = [m.scaled(size) for m in stack]
+    if not stack:
+        _warn_size(strands, shape)
+        return strands, samples_along
+    control = tubes.control_points(strands, through_points=through_points)
+    k = strands.uniform_count()
+    polygon = Curves(control, strands.offsets, point_data=strands.point_data)
+    lengths = _lengths(control, strands.offsets)
+    n_points = k if k is not None else int(strands.counts.max(initial=2))
+    m = strand_points(stack, lengths, n_points)
+    dense = k is None or m > k or any(mod.dense for mod in stack) or through_points
+    if dense:
+        state = _dense_state(polygon, control, m, shape=shape, params=params,
+                             curve_data=strands.curve_data)
+    else:
+        state = State(control.reshape(-1, k, 3).copy(),
+                      strands.point_attribute_per_point("radius", 1.0).reshape(-1, k),
+                      dict(strands.curve_data), shape=shape, dense=False, params=params)
+    for i, modifier in enumerate(stack):  # over the (few) modifiers
+        try:
+            state = modifier.apply(state, modifier_rng(seed, i))
+        except ValueError as error:
+            text = str(error)
+            prefix = f"{modifier.kind}."
+            text = text[len(prefix):] if text.startswith(prefix) else text
+            raise ValueError(f"modifiers[{i}].{text}" if text != str(error) else
+                             f"modifiers[{i}]: {text}") from None
+    if dense:
+        state = state.replace(points=sharpen(state.points))
+    n, m = state.points.shape[:2]
+    out_along = max(samples_along, m) if dense else samples_along
+    check_tube_memory(n, n * m, out_along, 20 if params is None else params.samples_around,
+                      limit=None if params is None else params.max_memory,
+                      source="the modified strands")
+    curve_data = dict(state.curve_data)
+    curve_data["root"] = np.ascontiguousarray(state.points[:, 0])
+    out = Curves.from_array(np.ascontiguousarray(state.points),
+                            point_data={"radius": np.ascontiguousarray(state.radius).reshape(-1)},
+                            curve_data=curve_data)
+    _warn_size(out, shape)
+    return out, out_along
+
+
+def sharpen(points):
+    """Control points whose degree-2 B-spline passes (nearly) through ``points`` ``(n, m, 3)``.
+
+    A uniform quadratic B-spline runs at ``(P_{i-1} + 6 P_i + P_{i+1}) / 8``
+    near control point ``i``, a quarter of the polygon's second difference
+    in from it; moving every interior point out by that amount (one step of
+    the inverse) leaves the curve within ``O(h^4)`` of the points instead of
+    ``O(h^2)``: a curl's radius and a cut's length are what was asked for.
+    """
+    out = points.copy()
+    out[:, 1:-1] -= (points[:, :-2] - 2.0 * points[:, 1:-1] + points[:, 2:]) / 8.0
+    return out
+
+
+def _lengths(points, offsets):
+    """Polyline length of every curve ``(n,)`` of a flat layout."""
+    if len(offsets) < 2:
+        return np.zeros(0)
+    edges = np.linalg.norm(np.diff(points, axis=0), axis=1)
+    inside = np.ones(len(edges), bool)
+    inside[offsets[1:-1] - 1] = False  # the edges from one curve's tip to the next root
+    ends = np.cumsum(np.r_[0.0, np.where(inside, edges, 0.0)])
+    return ends[offsets[1:] - 1] - ends[offsets[:-1]]
+
+
+def _warn_size(strands, shape):
+    if shape is None or strands.n_curves == 0:
+        return
+    longest = float(_lengths(strands.points, strands.offsets).max())
+    if longest > WARN_SIZE * shape.size:
+        warnings.warn(f"hair up to {longest:.4g} long on a base of size {shape.size:.4g} "
+                      f"(over {WARN_SIZE:g}x): the base may be buried; length_scale='base' makes "
+                      f"lengths fractions of the base size", stacklevel=3)
+
+
+def modify(groom, modifiers, *, seed: int = 0, length_scale: str = "absolute"):
+    """A new :class:`~hairvtk.Groom`: ``groom``'s strands through a modifier stack.
+
+    For any groom, grown or loaded (:meth:`hairvtk.Groom.from_curves`);
+    ``groom.params`` (when present) supplies the tessellation and the memory limit.
+
+    Examples
+    --------
+    >>> from hairvtk import HairParams, grow
+    >>> from hairvtk.groom.modifiers import Cut, modify
+    >>> short = modify(grow(HairParams(clusters=2, strands_per_cluster=2, parts=4)), [Cut(fraction=0.5)])
+    >>> short.n_strands
+    4
+    """
+    from ..model import Groom
+
+    strands, along = apply_modifiers(groom.strands, modifiers=modifiers, shape=groom.shape,
+                                     seed=seed, through_points=groom.through_points,
+                                     samples_along=groom.samples_along, length_scale=length_scale,
+                                     params=None)
+    changed = strands is not groom.strands
+    return Groom(strands, through_points=groom.through_points and not changed, base=groom.shape,
+                 samples_along=along, samples_around=groom.samples_around, rings=groom.rings,
+                 metadata={**groom.metadata, "modifiers": list(check_modifiers(modifiers))})

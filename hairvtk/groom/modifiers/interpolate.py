@@ -1,0 +1,136 @@
+"""Interpolate: guides and children (Blender's Interpolate Curves)."""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+from ..growth import tangent_frames
+from .base import Modifier, Param, State, register
+
+#: Rounds of candidate roots drawn to place ``count`` children under a density map.
+MAX_ROUNDS = 200
+
+
+def frames(directions):
+    """Root frames ``(n, 3, 3)``, rows ``(t1, n, t2)`` (:func:`hairvtk.groom.growth.tangent_frames`)."""
+    t1, t2 = tangent_frames(directions)
+    return np.stack([t1, directions, t2], axis=1)
+
+
+def child_roots(shape, count, rng, density_map=None):
+    """``count`` roots ``(points, normals, uv)`` area-uniform on the base, thinned by a density map."""
+    from ..roots import sample_base
+
+    if density_map is None:
+        return sample_base(shape, count, rng)
+    from ..density_map import read_density_map, sample_density
+
+    image = read_density_map(density_map)
+    pieces, have = [], 0
+    for _ in range(MAX_ROUNDS):  # rounds of candidates, each kept with the map's grey
+        points, normals, uv = sample_base(shape, max(count, 64), rng)
+        keep = rng.random(len(points)) < sample_density(image, uv)
+        pieces.append((points[keep], normals[keep], uv[keep]))
+        have += int(keep.sum())
+        if have >= count:
+            break
+    else:
+        raise ValueError(f"interpolate.count: the density map {density_map!r} leaves too few roots "
+                         f"for {count} children")
+    return tuple(np.concatenate([p[i] for p in pieces])[:count] for i in range(3))
+
+
+@register
+class Interpolate(Modifier):
+    """Guides and children: ``count`` children rooted on the base, shaped by their nearest guides.
+
+    The strands so far become guides. Each child is rooted area-uniform on
+    the base (kept by the groom's ``density_map`` where there is one) and
+    takes the shape of its ``neighbors`` nearest guides by root (nearest in
+    3-D, a ``cKDTree``), weighted by inverse squared distance (Shepard), in
+    each guide's root frame ``(t1, n, t2)``: a child's offsets from its root
+    in its own frame are the weighted mean of its guides' offsets in
+    theirs, so at every ``s`` it lies in the convex hull of its guides'
+    shapes (in the root frames). Radius is the weighted mean; ``cluster_id``
+    and any other curve attribute come from the nearest guide. With
+    ``guide_group`` (a curve attribute, e.g. ``cluster_id``), a child only
+    takes guides of its nearest guide's group, so partings stay apart.
+    ``keep_guides`` keeps the guides in the groom (first).
+    """
+
+    kind = "interpolate"
+    PARAMS = {
+        "count": Param("int", 1000, minimum=1, maximum=10**9, mappable=False,
+                       doc="children to grow"),
+        "neighbors": Param("int", 4, minimum=1, maximum=64, mappable=False,
+                           doc="guides each child follows"),
+        "keep_guides": Param("bool", False, doc="keep the guides as strands too"),
+        "guide_group": Param("text", None, mappable=False,
+                             doc="curve attribute that keeps groups of guides apart"),
+    }
+    main = "count"
+
+    def apply(self, state, rng):
+        if state.shape is None:
+            raise ValueError("interpolate: children need a base to grow on, got strands without one")
+        count, k = self.values["count"], min(self.values["neighbors"], state.n)
+        if state.n == 0:
+            raise ValueError("interpolate: there are no guides to interpolate")
+        density = None if state.params is None else state.params.density_map
+        roots, normals, uv = child_roots(state.shape, count, rng, density)
+        guide_roots = state.roots
+        tree = cKDTree(guide_roots)
+        _, nearest = tree.query(roots)
+        index = np.empty((count, k), np.int64)
+        dist = np.empty((count, k))
+        group_key = self.values["guide_group"]
+        if group_key is None:
+            d, i = tree.query(roots, k=k)
+            dist[:], index[:] = np.reshape(d, (count, k)), np.reshape(i, (count, k))
+        else:
+            if group_key not in state.curve_data:
+                raise ValueError(f"interpolate.guide_group must be a curve attribute "
+                                 f"({', '.join(state.curve_data)}), got {group_key!r}")
+            groups = np.asarray(state.curve_data[group_key])
+            child_group = groups[nearest]
+            for value in np.unique(child_group):  # over the (few) groups
+                members = np.flatnonzero(groups == value)
+                children = np.flatnonzero(child_group == value)
+                kk = min(k, len(members))
+                d, i = cKDTree(guide_roots[members]).query(roots[children], k=kk)
+                d, i = np.reshape(d, (len(children), kk)), np.reshape(i, (len(children), kk))
+                pad = k - kk  # fewer guides in the group: repeat the nearest with no weight
+                dist[children] = np.pad(d, ((0, 0), (0, pad)), constant_values=np.inf)
+                index[children] = members[np.pad(i, ((0, 0), (0, pad)), mode="edge")]
+        scale = max(float(np.max(np.abs(guide_roots), initial=1.0)), 1e-300)
+        with np.errstate(divide="ignore"):
+            weights = 1.0 / (dist**2 + (1e-9 * scale) ** 2)
+        weights /= weights.sum(axis=1, keepdims=True)
+        guide_frames = frames(state.directions)
+        local = np.matmul(state.points - guide_roots[:, None, :], guide_frames.transpose(0, 2, 1))
+        child_local = np.zeros((count, state.m, 3))
+        child_radius = np.zeros((count, state.m))
+        for j in range(k):  # over the (few) neighbours, all children at once
+            w = weights[:, j]
+            child_local += w[:, None, None] * local[index[:, j]]
+            child_radius += w[:, None] * state.radius[index[:, j]]
+        points = roots[:, None, :] + np.matmul(child_local, frames(normals))
+        curve_data = {key: np.asarray(value)[nearest] for key, value in state.curve_data.items()
+                      if key not in ("root", "direction", "root_uv")}
+        curve_data.update(root=roots, direction=normals, root_uv=uv)
+        if self.values["keep_guides"]:
+            points = np.concatenate([state.points, points])
+            child_radius = np.concatenate([state.radius, child_radius])
+            merged = {}
+            for key, value in curve_data.items():
+                guide_value = state.curve_data.get(key)
+                if guide_value is None and key == "root":
+                    guide_value = state.roots
+                if guide_value is None and key == "direction":
+                    guide_value = state.directions
+                if guide_value is not None:
+                    merged[key] = np.concatenate([np.asarray(guide_value), value])
+            curve_data = merged
+        return State(points, child_radius, curve_data, shape=state.shape, dense=state.dense,
+                     params=state.params)
