@@ -259,22 +259,24 @@ def _planar_measures(points, window):
 def fine_parameters(n_control: int, *, samples_per_span: int = SAMPLES_PER_SPAN) -> np.ndarray:
     """The ``u`` at which a centreline of ``n_control`` points is measured: on its knots and between.
 
-    ``samples_per_span * n_spans + 1`` even samples in ``[0, 1]``, with
-    ``n_spans = n_control - degree`` the spans of
-    :func:`hairvtk.groom.tubes.centerline_knots` (clamped uniform), so that
-    every knot is a sample.
+    ``samples_per_span`` even samples in every knot span of
+    :func:`hairvtk.groom.tubes.centerline_knots`, and the last knot: every
+    knot is a sample (``samples_per_span * n_spans + 1`` in all, even for the
+    clamped uniform knots).
 
     Examples
     --------
     >>> fine_parameters(4, samples_per_span=2)  # knots 0, 0.5, 1
     array([0.  , 0.25, 0.5 , 0.75, 1.  ])
     """
-    from ..groom.tubes import centerline_degree
+    from ..groom.tubes import centerline_knots
 
     n_control = check_int(n_control, "n_control", minimum=2)
     samples_per_span = check_int(samples_per_span, "samples_per_span", minimum=1)
-    n_spans = n_control - centerline_degree(n_control)
-    return np.linspace(0.0, 1.0, samples_per_span * n_spans + 1)
+    breaks = np.unique(centerline_knots(n_control))
+    steps = np.arange(samples_per_span) / samples_per_span
+    inside = breaks[:-1, None] + steps[None, :] * np.diff(breaks)[:, None]
+    return np.append(inside.ravel(), breaks[-1])
 
 
 def strand_measures(groom, *, samples_per_span: int = SAMPLES_PER_SPAN) -> dict:
