@@ -30,13 +30,14 @@ import re
 import sys
 import typing
 
-from .groom.params import BASES, RINGS, ROOTS, STYLES, TWISTS, HairParams, ParamError
+from .groom.params import BASES, LENGTH_SCALES, RINGS, ROOTS, STYLES, TWISTS, HairParams, ParamError
 from .mesh.lod import LODS, WINDOW_LIMITS
 from .view.options import COLOR_BY, DEFAULT_WINDOW, NO_DISPLAY, has_display
 
 PROG = "hairvtk"
 DEFAULT_PRESET = "fig13"
-CHOICES = {"style": STYLES, "twist": TWISTS, "rings": RINGS, "roots": ROOTS}
+CHOICES = {"style": STYLES, "twist": TWISTS, "rings": RINGS, "roots": ROOTS,
+           "length_scale": LENGTH_SCALES}
 METAVARS = {"base": "{" + ",".join(BASES) + ",FILE}", "density_map": "IMAGE", "max_memory": "BYTES",
             "seed": "N"}
 _UNITS = {"": 1, "k": 2**10, "m": 2**20, "g": 2**30, "t": 2**40}
@@ -115,6 +116,8 @@ def add_param_options(parser: argparse.ArgumentParser) -> None:
                             "or 'none' for HairParams' defaults (default: %(default)s)")
     docs = _field_docs()
     for field in dataclasses.fields(HairParams):
+        if field.name == "modifiers":  # --modifier, below
+            continue
         kind = _kind(field)
         description = docs.get(field.name, "")
         default = field.default
@@ -129,6 +132,13 @@ def add_param_options(parser: argparse.ArgumentParser) -> None:
             metavar = METAVARS.get(field.name, {"int": "N", "float": "X"}.get(kind, "TEXT"))
         group.add_argument(option_name(field.name), dest=field.name, default=argparse.SUPPRESS,
                            metavar=metavar, help=text.replace("%", "%%"))
+    group.add_argument("--modifier", dest="modifier_specs", action="append", default=argparse.SUPPRESS,
+                       metavar="TYPE:KEY=VALUE,...",
+                       help="a modifier of the stack, repeatable, applied in order (they replace "
+                            "the preset's; 'none' for no stack): TYPE one of "
+                            "interpolate, clump, curl, frizz, cut, gravity; a VALUE is a number, "
+                            "true/false, a word, x/y/z for a direction, or map:IMAGE:MIN:MAX for a "
+                            "texture map, e.g. curl:radius=2,frequency=0.1")
 
 
 def _parse_int(text: str, option: str) -> int:
@@ -159,9 +169,56 @@ def _parse_bytes(text: str, option: str) -> float:
     return _parse_float(match.group(1), option) * _UNITS[match.group(2).lower()]
 
 
+def parse_modifier(text: str) -> dict:
+    """``TYPE:key=value,key=value`` as a modifier dict (checked); errors name ``--modifier`` and the text.
+
+    Values: numbers, ``true``/``false``, ``x/y/z`` (three numbers: a
+    direction), ``map:IMAGE:MIN:MAX`` (a texture map), else a word.
+
+    Examples
+    --------
+    >>> parse_modifier("curl:radius=2,frequency=0.1")["radius"]
+    2.0
+    """
+    from .groom.modifiers import Modifier
+
+    kind, _, rest = text.strip().partition(":")
+    data = {"type": kind.strip()}
+    for item in filter(None, (part.strip() for part in rest.split(","))):
+        key, sep, value = item.partition("=")
+        if not sep or not key.strip():
+            raise CommandError(f"--modifier {text!r}: expected key=value, got {item!r}")
+        data[key.strip()] = _modifier_value(value.strip(), text)
+    try:
+        return Modifier.from_dict(data, name=data["type"] or "modifier").to_dict()
+    except (TypeError, ValueError) as error:
+        raise CommandError(f"--modifier {text!r}: {error}") from None
+
+
+def _modifier_value(value: str, text: str):
+    if value.startswith("map:"):
+        parts = value[4:].rsplit(":", 2)
+        if len(parts) != 3:
+            raise CommandError(f"--modifier {text!r}: a map is map:IMAGE:MIN:MAX, got {value!r}")
+        return {"map": parts[0], "min": _parse_float(parts[1], "--modifier map MIN"),
+                "max": _parse_float(parts[2], "--modifier map MAX")}
+    if value.lower() in ("true", "false"):
+        return value.lower() == "true"
+    if "/" in value:
+        return [_parse_float(v, f"--modifier {text!r}: a direction") for v in value.split("/")]
+    try:
+        return float(value)
+    except ValueError:
+        return value
+
+
 def param_changes(namespace) -> dict:
     """The HairParams fields given on the command line, converted from text."""
     changes = {}
+    specs = getattr(namespace, "modifier_specs", None)
+    if specs is not None:
+        specs = [spec for spec in specs if spec.strip().lower() != "none"]
+        changes["modifiers"] = tuple(parse_modifier(spec) for spec in specs)
     for field in dataclasses.fields(HairParams):
         if not hasattr(namespace, field.name):
             continue
@@ -304,7 +361,7 @@ def build_parser() -> argparse.ArgumentParser:
     show.add_argument("--screenshot", metavar="FILE.png", default=None,
                       help="render the window once with its widgets, save it to FILE.png and exit")
     _add_window(show)
-    _add_lod(show)
+    _add_lod(show, default="auto")  # the window redraws on every move: auto by default
     add_view_options(show)
     add_param_options(show)
     add_file_argument(show)
@@ -350,6 +407,7 @@ def build_parser() -> argparse.ArgumentParser:
     _add_window(figures)
     add_view_options(figures)
     add_sweep_command(command)
+    add_serve_command(commands, _formatter)
     return parser
 
 
@@ -431,8 +489,8 @@ def _option_words(message: str, names) -> str:
 # ---------------------------------------------------------------- the commands
 
 
-def _add_lod(parser):
-    parser.add_argument("--lod", default="full", choices=LODS,
+def _add_lod(parser, default="full"):
+    parser.add_argument("--lod", default=default, choices=LODS,
                         help="level of detail: full (the 20 x 20 strand surfaces), auto "
                              "(samples from each strand's width in pixels: the same picture, "
                              "far fewer triangles) or lines (centrelines as tubes) "
@@ -583,9 +641,10 @@ def _is_number(text: str) -> bool:
 from .sweep.cli import add_sweep_command, run_sweep  # noqa: E402 (it imports this module lazily)
 from .io.filecli import (add_convert_command, add_file_argument, run_convert,  # noqa: E402
                          run_file_command)
+from .view.web import add_serve_command, run_serve  # noqa: E402
 
 RUNNERS = {"render": run_render, "show": run_show, "export": run_export, "stats": run_stats,
-           "figures": run_figures, "sweep": run_sweep, "convert": run_convert}
+           "figures": run_figures, "sweep": run_sweep, "convert": run_convert, "serve": run_serve}
 
 
 def main(argv=None) -> int:
