@@ -66,6 +66,20 @@ def test_helix_curvature_torsion_and_curl_diameter_match_the_closed_forms(radius
     assert summary["tortuosity_mean"] == pytest.approx(length / (6 * pitch), rel=0.01)
 
 
+@pytest.mark.parametrize("radius, pitch", [(1.0, 3.0), (2.0, 4.0), (2.0, 10.0), (1.0, 30.0),
+                                           (0.5, 60.0)])
+def test_the_curl_modifier_on_straight_hair_measures_as_its_helix(radius, pitch):
+    params = HairParams(clusters=2, strands_per_cluster=3, rest_angle_range=0.0, seed=4,
+                        modifiers=({"type": "curl", "radius": radius, "frequency": 1 / pitch},),
+                        samples_along=5, samples_around=3)
+    summary = stats.summarize(grow(params))
+    k, t = closed_forms(radius, pitch)
+    assert summary["curl_diameter_mean"] == pytest.approx(2 * radius, rel=0.05)
+    assert summary["curvature_mean"] == pytest.approx(k, rel=0.05)
+    assert summary["torsion_mean"] == pytest.approx(t, rel=0.05)
+    assert summary["curly_fraction"] == pytest.approx(1.0)
+
+
 def test_helix_measures_converge_with_the_points_per_turn():
     errors = []
     for per_turn in (8, 16, 32):
