@@ -474,30 +474,16 @@ class Groom:
         ``lod``, ``camera``, ``color``, ``shading``, ...) make the scene; the
         rest go to ``pyvista.Plotter.show`` (``screenshot``, ``jupyter_backend``,
         ``return_img``, ``return_cpos``, ...). ``off_screen`` defaults to
-        ``pyvista.OFF_SCREEN``, and to ``True`` without a display.
+        ``pyvista.OFF_SCREEN``, and to ``True`` without a display
+        (:func:`hairvtk.view.figure.show_groom`).
 
         Returns
         -------
         What ``pyvista.Plotter.show`` returns.
         """
-        import inspect
+        from ..view.figure import show_groom
 
-        import pyvista
-
-        from ..view.figure import plotter
-        from ..view.options import has_display
-
-        names = set(inspect.signature(plotter).parameters) - {"groom"}
-        scene = {key: kwargs.pop(key) for key in list(kwargs) if key in names}
-        if scene.get("off_screen") is None:
-            scene["off_screen"] = bool(pyvista.OFF_SCREEN or not has_display())
-        pl = plotter(self, **scene)
-        kwargs.setdefault("auto_close", True)
-        try:
-            return pl.show(**kwargs)
-        finally:
-            if kwargs["auto_close"]:
-                pl.close()
+        return show_groom(self, **kwargs)
 
     def save(self, path, **kwargs):
         """Write the groom to a file as pyvista datasets' ``save`` does; the format follows the suffix.

@@ -406,6 +406,36 @@ def render(groom, filename=None, *, window_size=(1024, 768), color_by=None, wire
     return image
 
 
+def show_groom(groom, **kwargs):
+    """:meth:`hairvtk.Groom.plot`: the groom's scene shown as pyvista datasets' ``plot`` does.
+
+    Keyword arguments of :func:`plotter` (``window_size``, ``lod``, ``camera``,
+    ``color``, ``shading``, ...) make the scene; the rest go to
+    ``pyvista.Plotter.show`` (``screenshot``, ``jupyter_backend``,
+    ``return_img``, ``return_cpos``, ...). ``off_screen`` defaults to
+    ``pyvista.OFF_SCREEN``, and to ``True`` without a display.
+
+    Returns
+    -------
+    What ``pyvista.Plotter.show`` returns.
+    """
+    import inspect
+
+    from .options import has_display
+
+    names = set(inspect.signature(plotter).parameters) - {"groom"}
+    scene = {key: kwargs.pop(key) for key in list(kwargs) if key in names}
+    if scene.get("off_screen") is None:
+        scene["off_screen"] = bool(pv.OFF_SCREEN or not has_display())
+    pl = plotter(groom, **scene)
+    kwargs.setdefault("auto_close", True)
+    try:
+        return pl.show(**kwargs)
+    finally:
+        if kwargs["auto_close"]:
+            pl.close()
+
+
 def _metadata(params_json: str, window_size, **options) -> dict:
     from .. import __version__
 
