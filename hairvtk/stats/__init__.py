@@ -1,4 +1,4 @@
-"""Measure the hair: strand density and twist statistics over a groom's arrays.
+"""Measure the hair: lengths, curl, alignment, density and twist statistics over a groom's arrays.
 
 Small pure functions in the manner of ``skimage.measure``:
 
