@@ -10,7 +10,7 @@ from hypothesis import strategies as st
 
 from hairvtk import Groom, HairParams, grow
 from hairvtk.groom import Curves
-from hairvtk.groom.tubes import (centerline_knots, greville_parameters, interpolation_matrix,
+from hairvtk.groom.tubes import (centerline_knots, interpolation_parameters, interpolation_matrix,
                                  sample_centerlines)
 from hairvtk.nurbs import basis_matrix
 
@@ -87,14 +87,22 @@ def test_interpolation_passes_through_the_points(k):
     rng = np.random.default_rng(k)
     points = rng.normal(size=(3, k, 3))
     control = np.matmul(interpolation_matrix(k), points)
-    through = basis_matrix(centerline_knots(k), min(2, k - 1), greville_parameters(k)) @ control
+    through = basis_matrix(centerline_knots(k), min(2, k - 1), interpolation_parameters(k)) @ control
     np.testing.assert_allclose(through, points, atol=1e-9)
 
 
-def test_greville_parameters_are_increasing_from_0_to_1():
-    for k in range(2, 30):
-        t = greville_parameters(k)
-        assert t[0] == 0.0 and t[-1] == 1.0 and np.all(np.diff(t) > 0)
+def test_interpolation_follows_a_circle_to_its_ends():
+    """24 points on a half circle: the centreline's curvature is the circle's to 0.6 %."""
+    theta = np.linspace(0.0, np.pi, 24)
+    points = np.column_stack([np.cos(theta), np.sin(theta), np.zeros(24)])
+    groom = Groom.from_curves(points, [24], radius=0.01)
+    u = np.linspace(0.0, 1.0, 4001)
+    curve = sample_centerlines(groom.strands, groom.control_points, u)[0]
+    d1 = np.gradient(curve, u, axis=0)
+    d2 = np.gradient(d1, u, axis=0)
+    curvature = np.linalg.norm(np.cross(d1, d2), axis=1) / np.linalg.norm(d1, axis=1) ** 3
+    np.testing.assert_allclose(curvature[20:-20], 1.0, rtol=6e-3)
+    np.testing.assert_allclose(np.linalg.norm(curve, axis=1), 1.0, atol=1e-3)
 
 
 # ------------------------------------------------------------------ from_curves
@@ -128,7 +136,7 @@ def test_through_points_passes_through_every_point(rng):
     offsets = groom.strands.offsets
     for i, k in enumerate(counts):
         curve = sample_centerlines(groom.strands.subset([i]), groom.control_points[offsets[i]:offsets[i + 1]],
-                                   greville_parameters(k))[0]
+                                   interpolation_parameters(k))[0]
         np.testing.assert_allclose(curve, points[offsets[i]:offsets[i + 1]], atol=1e-9)
     np.testing.assert_allclose(groom.spines[:, 0], groom.roots, atol=1e-12)
     np.testing.assert_allclose(groom.spines[:, -1], points[offsets[1:] - 1], atol=1e-12)
