@@ -22,22 +22,25 @@ def profile(shape: str, s):
 class Clump(Modifier):
     """Strands pulled towards their cluster's guide curve, the mean of its strands.
 
-    Point ``j`` of a strand (``s = j / (m - 1)``) moves to
-    ``P + tightness * w(s) * (G + d - P)``: ``G`` the guide (the mean curve
-    of the cluster's strands that are not stray), ``w`` the :func:`profile`
-    (``"tip"``: tight at the tip, free at the root; ``"root"``: the
-    reverse), ``d`` a random offset in the root's tangent plane, uniform in
-    a disc of radius ``tip_spread``. A ``stray`` fraction of the strands,
-    drawn at random, is left alone; ``preserve_length`` scales every edge
-    back to its length. Strands without a cluster (``cluster_id`` -1) are
-    left alone.
+    Each strand moves towards ``T(s) = G(s) + (1 - w(s)) (R - G(0)) + w(s) d``
+    by ``tightness``: ``P + tightness (T - P)``. ``G`` is the guide (the mean
+    curve of the cluster's strands that are not stray), ``R`` the strand's
+    root, ``w`` the :func:`profile` along ``s = j / (m - 1)`` (``"tip"``:
+    tight at the tip, free at the root; ``"root"``: the reverse) and ``d`` a
+    random offset in the root's tangent plane, uniform in a disc of radius
+    ``tip_spread``. So at tightness 1 every strand takes the guide's shape
+    from its own root (``w = 0``) and meets the guide where ``w = 1``. A
+    ``stray`` fraction of the strands, drawn at random, is left alone;
+    ``preserve_length`` scales every edge back to its length. Strands
+    without a cluster (``cluster_id`` -1) are left alone.
 
     Combed and clumped: a combed cluster shares one twist, so its strands
-    are translated copies of one curve, parallel but as far apart as their
-    roots all the way up; clump tightness 1 makes them meet the guide at the
-    tip. On a combed cluster the guide is that same curve moved to the
-    roots' centroid, so clumping combed hair gathers the parallel copies
-    into one lock; on messy hair the guide averages the strands' twists.
+    are translated copies of one curve; that is ``T`` with ``w = 0``
+    everywhere, the guide's shape at every root. Clump tightness 1 is that
+    shared shape gathered into the guide along the profile: combed hair
+    whose tips (``"tip"``) meet. Clumping messy hair at tightness 1 makes it
+    combed around the cluster's mean twist; clumping combed hair leaves the
+    shape and only gathers the copies.
     """
 
     kind = "clump"
@@ -71,9 +74,15 @@ class Clump(Modifier):
         angle = rng.random((n, 1)) * 2 * np.pi
         disc = spread * np.sqrt(rng.random((n, 1))) * (np.cos(angle) * t1 + np.sin(angle) * t2)
         s = np.linspace(0.0, 1.0, m)[None, :]
-        w = tightness * profile(self.values["shape"], s) * pulled[:, None]
-        target = guides[np.maximum(ids, 0)] + disc[:, None, :] if n_clusters else state.points
-        points = state.points + w[..., None] * (target - state.points)
+        w = profile(self.values["shape"], s)[..., None]  # (1, m, 1)
+        if n_clusters:
+            guide = guides[np.maximum(ids, 0)]
+            moved = state.points[:, :1] - guide[:, :1]  # from the guide's root to this root
+            target = guide + (1.0 - w) * moved + w * disc[:, None, :]
+        else:
+            target = state.points
+        pull = (tightness * pulled[:, None])[..., None]
+        points = state.points + pull * (target - state.points)
         if self.values["preserve_length"]:
             points = keep_length(points, state.points)
         return state.replace(points=points)
