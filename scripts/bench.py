@@ -14,6 +14,7 @@ same process, BLAS pinned to one thread):
 4. Scaling over 1k, 10k, 100k strands: time (one process, the sizes taking turns)
    and peak memory against the final mesh's arrays (a fresh process per size).
 5. Level of detail (``scripts/bench_lod.py``), if present.
+   Hair shading against Phong (``scripts/bench_shading.py``), if present.
 6. Sweeps on Dask against the same sweep run serially (``scripts/bench_sweep.py``), if present.
 7. The interactive window: frames per second while the camera moves and still, regrow
    latency, against the window without its moving level of detail (``scripts/bench_window.py``).
@@ -204,6 +205,9 @@ def markdown(results):
     lod = results.get("lod")
     if lod and isinstance(lod, dict) and lod.get("markdown"):
         lines += ["## Level of detail", ""] + lod["markdown"] + [""]
+    shading = results.get("shading")
+    if shading and isinstance(shading, dict) and shading.get("markdown"):
+        lines += ["## Hair shading", ""] + shading["markdown"] + [""]
     files = results.get("files")
     if files and isinstance(files, dict) and files.get("markdown"):
         lines += [files["markdown"]]
@@ -241,6 +245,10 @@ def main(argv=None):
         if lod is not None and not args.quick:
             print("\n== level of detail ==")
             results["lod"] = lod.main([])
+        shading = load_script("bench_shading")
+        if shading is not None and not args.quick:
+            print("\n== hair shading ==")
+            results["shading"] = shading.main([])
         files = load_script("bench_files")
         if files is not None and not args.quick:
             print("\n== hair files ==")
