@@ -7,7 +7,7 @@ cd "$(dirname "$0")/.."
 extras="${1:-}"
 
 packages="libegl1 libegl-mesa0 libgl1 libgl1-mesa-dri libglx-mesa0 libx11-6 libxrender1"
-if [ "$extras" = test ]; then packages="$packages xvfb xauth xdotool"; fi
+if [ "$extras" = test ]; then packages="$packages xvfb xauth xdotool chromium chromium-driver"; fi
 python3 -c "import ensurepip, venv" 2>/dev/null || packages="$packages python3-venv"
 missing=""
 for p in $packages; do

@@ -1,0 +1,296 @@
+"""``hairvtk serve``: the checks a client's values go through, and the page in a real browser.
+
+The browser tests start the server in a subprocess on a free port of
+127.0.0.1 (always stopped in a finalizer) and drive Debian's ``chromium``
+headless through selenium and Debian's ``/usr/bin/chromedriver`` (nothing
+downloads a browser). Without them the browser tests are skipped with the
+reason, except under CI (``CI=true``), where they fail.
+"""
+
+import io
+import json
+import math
+import os
+import shutil
+import signal
+import socket
+import subprocess
+import sys
+import threading
+import time
+
+import numpy as np
+import pytest
+
+from hairvtk import HairParams
+
+pytest.importorskip("trame")
+pytest.importorskip("trame_vtk")
+
+SMALL = HairParams(base="sphere", clusters=20, strands_per_cluster=10, parts=6, base_size=100.0,
+                   length_range=20.0, rest_angle_range=40.0, thickness=1.5)
+CHROMIUM, CHROMEDRIVER = "/usr/bin/chromium", "/usr/bin/chromedriver"
+
+
+# ------------------------------------------------------------------ the checks (no browser)
+
+
+@pytest.fixture(scope="module")
+def app():
+    from hairvtk.view.web import HairApp
+
+    app = HairApp(SMALL, window_size=(320, 240))
+    yield app
+    app.close()
+
+
+@pytest.mark.parametrize("name, value, words", [
+    ("parts", 0, "--parts must be an integer >= 1, got 0"),
+    ("parts", 2.5, "--parts must be an integer, got '2.5'"),
+    ("parts", "seven", "--parts must be an integer, got 'seven'"),
+    ("parts", True, "--parts must be a number, got True"),
+    ("parts", [3], "--parts must be a number, got [3]"),
+    ("parts", {"x": 1}, "--parts must be a number"),
+    ("parts", None, "--parts must be a number, got None"),
+    ("length_range", math.nan, "--length-range"),
+    ("length_range", "inf", "--length-range"),
+    ("rest_angle_range", -1.0, "--rest-angle-range"),
+    ("clusters", 10**9, "too large"),                      # the memory guard
+    ("strands_per_cluster", 1e300, "--strands-per-cluster"),
+    ("combed", "yes", "combed must be true or false"),
+    ("wireframe", 1, "wireframe must be true or false"),
+    ("base", "/etc/passwd", "--base must be one of plane, sphere, torus"),  # never a file
+    ("base", ["sphere"], "--base must be one of"),
+    ("color", "plaid", "color must be a colour"),
+    ("color", [1, 0, 0], "--color must be a colour"),
+    ("color", "x" * 10000, "--color must be a colour"),
+    ("density_map", "/etc/hostname", "unknown control 'density_map'"),  # no file options at all
+    ("max_memory", 1e18, "unknown control 'max_memory'"),
+    (["parts"], 3, "unknown control ['parts']"),
+])
+def test_a_bad_value_is_one_line_and_keeps_the_hair(app, name, value, words):
+    groom, params = app.groom, app.params
+    assert app.apply(name, value) is False
+    assert words in app.message and "\n" not in app.message and len(app.message) < 400
+    assert app.groom is groom and app.params == params
+    assert app.values()["error"] == app.message
+
+
+def test_values_are_read_as_the_command_line_reads_them(app):
+    from hairvtk.cli import main
+
+    assert app.apply("parts", "1e1") and app.params.parts == 10  # the CLI takes --parts 1e1
+    assert app.apply("parts", 7.0) and app.params.parts == 7
+    assert app.groom.ring_centers.shape[1] == 8 and app.message == ""
+    assert main(["stats", "--preset", "none", "--parts", "2.5"]) == 2  # as refused above
+    assert app.apply("combed", True) and app.params.style == "combed"
+    assert app.apply("base", "plane") and app.groom.base_kind == "plane"
+    assert app.values()["base"] == "plane" and app.values()["parts"] == 7
+
+
+def test_modifiers_present_get_controls():
+    from hairvtk.view.web import HairApp
+
+    params = SMALL.replace(clusters=4, modifiers=({"type": "curl", "radius": 2.0, "frequency": 0.1},))
+    app = HairApp(params, window_size=(160, 120))
+    try:
+        names = [c[0] for c in app.modifiers]
+        assert "modifier_0_radius" in names and "modifier_0_frequency" in names
+        assert app.apply("modifier_0_radius", 4.0)
+        assert app.params.modifiers[0]["radius"] == 4.0
+        assert not app.apply("modifier_0_radius", math.nan) and "radius" in app.message
+        assert not app.apply("modifier_0_radius", {"map": "/etc/passwd"})
+        assert app.params.modifiers[0]["radius"] == 4.0
+    finally:
+        app.close()
+
+
+def test_every_address_warns_and_bad_addresses_are_refused():
+    from hairvtk.cli import main
+    from hairvtk.view.web import check_address
+
+    with pytest.raises(ValueError, match="--port must be an integer between 1 and 65535, got 0"):
+        check_address("127.0.0.1", 0)
+    with pytest.raises(ValueError, match="--host"):
+        check_address("bad host", 8080)
+    assert main(["serve", "--port", "70000"]) == 2
+    assert main(["serve", "nosuchpreset"]) == 2
+
+
+# ------------------------------------------------------------------ the server and the browser
+
+
+def _needs(display_ok: bool, what: str):
+    if display_ok:
+        return
+    if os.environ.get("CI", "").lower() == "true":
+        pytest.fail(f"{what} (under CI this is a broken install, not a skip)")
+    pytest.skip(what)
+
+
+def _free_port() -> int:
+    with socket.socket() as probe:
+        probe.bind(("127.0.0.1", 0))
+        return probe.getsockname()[1]
+
+
+class Server:
+    """``hairvtk serve`` in a subprocess; ``url`` once it printed it."""
+
+    def __init__(self, folder, params):
+        path = folder / "params.json"
+        path.write_text(params.to_json())
+        self.port = _free_port()
+        self.process = subprocess.Popen(
+            [sys.executable, "-m", "hairvtk", "serve", str(path), "--port", str(self.port)],
+            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        self.lines = []
+        self.ready = threading.Event()
+        self.reader = threading.Thread(target=self._read, daemon=True)
+        self.reader.start()
+        if not self.ready.wait(60):
+            self.stop()
+            raise RuntimeError(f"hairvtk serve did not start: {self.lines} "
+                               f"{self.process.stderr.read() if self.process.poll() is not None else ''}")
+        self.url = f"http://127.0.0.1:{self.port}/"
+
+    def _read(self):
+        for line in self.process.stdout:
+            self.lines.append(line)
+            if "http://" in line:
+                self.ready.set()
+
+    def stop(self, timeout=15):
+        if self.process.poll() is None:
+            self.process.send_signal(signal.SIGTERM)
+            try:
+                self.process.wait(timeout)
+            except subprocess.TimeoutExpired:
+                self.process.kill()
+                self.process.wait(5)
+        self.reader.join(5)
+        return self.process.returncode
+
+
+@pytest.fixture(scope="module")
+def server(tmp_path_factory):
+    server = Server(tmp_path_factory.mktemp("serve"), SMALL)
+    yield server
+    server.stop()
+
+
+@pytest.fixture(scope="module")
+def browser():
+    _needs(os.path.exists(CHROMIUM) and os.path.exists(CHROMEDRIVER),
+           "Debian's chromium and chromium-driver are needed ('scripts/bootstrap.sh test')")
+    webdriver = pytest.importorskip("selenium.webdriver")
+    from selenium.webdriver.chrome.service import Service
+
+    options = webdriver.ChromeOptions()
+    options.binary_location = CHROMIUM
+    for argument in ("--headless=new", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage",
+                     "--window-size=1400,1000", "--force-device-scale-factor=1"):
+        options.add_argument(argument)
+    driver = webdriver.Chrome(service=Service(CHROMEDRIVER), options=options)
+    driver.set_page_load_timeout(30)
+    driver.set_script_timeout(30)
+    yield driver
+    driver.quit()
+
+
+def _wait(condition, seconds, what):
+    deadline = time.monotonic() + seconds
+    while time.monotonic() < deadline:
+        value = condition()
+        if value is not None and value is not False and (not hasattr(value, "__len__")
+                                                         or len(value)):
+            return value
+        time.sleep(0.2)
+    raise AssertionError(f"timed out after {seconds} s waiting for {what}")
+
+
+def _view_image(driver, *, more_than=0.01):
+    """The view's picture once it shows more than ``more_than`` hair, else None."""
+    from PIL import Image
+    from selenium.webdriver.common.by import By
+
+    found = driver.find_elements(By.CSS_SELECTOR, "#hair-view img")
+    if not found:
+        return None
+    image = np.asarray(Image.open(io.BytesIO(found[0].screenshot_as_png)).convert("RGB"))
+    return image if _hair(image).mean() > more_than else None
+
+
+def _hair(image):
+    """Pixels that are not the white background."""
+    return np.any(image < 235, axis=-1)
+
+
+def test_the_page_regrows_on_a_slider_and_shows_the_servers_render(server, browser):
+    from selenium.webdriver.common.action_chains import ActionChains
+    from selenium.webdriver.common.by import By
+    from skimage.metrics import structural_similarity
+
+    from hairvtk import grow
+    from hairvtk.view import default_camera, render
+    from hairvtk.view.web import VIEW_SIZE
+
+    browser.get(server.url)
+    status = _wait(lambda: browser.find_elements(By.ID, "hair-status"), 30, "the page")[0]
+    assert status.text.startswith("200 strands")
+    before = _wait(lambda: _view_image(browser), 30, "the first picture")
+    assert before.shape[:2] == VIEW_SIZE[::-1]
+
+    label = browser.find_element(By.ID, "slider-strands_per_cluster")
+    thumb = label.find_element(By.XPATH, "./ancestor::div[contains(@class,'v-slider')][1]"
+                                         "//div[contains(@class,'v-slider-thumb')]")
+    ActionChains(browser).click_and_hold(thumb).move_by_offset(60, 0).release().perform()
+    value = int(thumb.get_attribute("aria-valuenow"))
+    assert value > 10
+    _wait(lambda: status.text.startswith(f"{20 * value:,} strands"), 30, "the regrow")
+    more = 1.3 * _hair(before).mean()
+    after = _wait(lambda: _view_image(browser, more_than=more), 30, "the new picture")
+
+    # the same parameters rendered off-screen here, from the camera that framed the first
+    # groom (a regrow keeps the camera): the page shows the server's render. The app bar's
+    # shadow falls on the view's top rows.
+    first = grow(SMALL)
+    camera = default_camera(first, VIEW_SIZE)
+    expected = render(grow(SMALL.replace(strands_per_cluster=value)), window_size=VIEW_SIZE,
+                      lod="auto", camera=camera)
+    below_bar = slice(10, None)
+
+    def similarity(a, b):
+        return structural_similarity(a[below_bar], b[below_bar], channel_axis=-1)
+
+    ssim = similarity(after, expected)
+    assert ssim > 0.9, ssim
+    assert abs(_hair(after).mean() - _hair(expected).mean()) < 0.01
+    assert similarity(before, render(first, window_size=VIEW_SIZE, lod="auto")) > 0.9
+    assert similarity(before, expected) < ssim - 0.05  # the comparison tells grooms apart
+
+
+def test_a_bad_value_from_the_page_is_shown_and_the_server_keeps_serving(server, browser):
+    from selenium.webdriver.common.by import By
+    from selenium.webdriver.common.keys import Keys
+
+    if browser.current_url != server.url:
+        browser.get(server.url)
+    field = _wait(lambda: browser.find_elements(By.CSS_SELECTOR, "#text-color"), 30, "the page")[0]
+    field.clear()
+    field.send_keys("plaid", Keys.ENTER)
+    error = _wait(lambda: (lambda e: e if e.is_displayed() and e.text else None)(
+        browser.find_element(By.ID, "hair-error")), 20, "the error line")
+    assert "color must be a colour" in error.text and "plaid" in error.text
+    field.clear()
+    field.send_keys("#d8b070", Keys.ENTER)
+    _wait(lambda: not browser.find_element(By.ID, "hair-error").is_displayed(), 20,
+          "the error to clear")
+    assert server.process.poll() is None
+
+
+def test_the_server_stops_cleanly_on_sigterm(tmp_path):
+    server = Server(tmp_path, SMALL.replace(clusters=2))
+    assert "127.0.0.1" in server.url
+    assert server.stop() == 0
+    assert any("stopped" in line for line in server.lines), server.lines
