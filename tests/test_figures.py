@@ -81,10 +81,10 @@ def test_inputs_hash_follows_parameters_and_size():
 def test_interrupted_batch_resumes(tmp_path, monkeypatch):
     real = figures.draw_base
 
-    def stop_on_sphere(figure, path, window_size):
+    def stop_on_sphere(figure, path, window_size, view=None):
         if figure.name == "fig06":
             raise KeyboardInterrupt
-        real(figure, path, window_size)
+        real(figure, path, window_size, view)
 
     monkeypatch.setattr(figures, "draw_base", stop_on_sphere)
     with pytest.raises(KeyboardInterrupt):
