@@ -257,3 +257,23 @@ def test_apply_modifiers_without_a_stack_changes_nothing():
     groom = grow(HairParams(**SMALL))
     strands, along = apply_modifiers(groom.strands, groom.params, shape=groom.shape)
     assert strands is groom.strands and along == 20
+
+
+@pytest.mark.window
+def test_the_window_has_a_slider_per_modifier_and_regrows_with_it(display, tmp_path):
+    from hairvtk.view import interactive
+
+    params = HairParams(base="sphere", clusters=4, strands_per_cluster=5, parts=4, length_range=10.0,
+                        modifiers=[Clump(tightness=0.5), Curl(radius=1.0, frequency=0.1)])
+    pl = interactive(params, window_size=(640, 480), lod="full", screenshot_path=tmp_path / "w.png")
+    try:
+        titles = [w.GetRepresentation().GetTitleText() for w in pl.slider_widgets]
+        assert "1. clump tightness" in titles and "2. curl radius" in titles
+        widget = pl.slider_widgets[titles.index("2. curl radius")]
+        widget.GetRepresentation().SetValue(3.0)
+        widget.InvokeEvent("EndInteractionEvent")
+        assert pl.hair_params.modifiers[1]["radius"] == 3.0
+        assert pl.hair_params.modifiers[0] == params.modifiers[0]
+        assert pl.groom.params == pl.hair_params and pl.groom.samples_along > 20
+    finally:
+        pl.close()

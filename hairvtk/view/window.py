@@ -308,6 +308,17 @@ class _Window:
             self.change(**{name: value})
         return callback
 
+    def modifier_slider(self, index, key, integer):
+        """A slider's callback for parameter ``key`` of modifier ``index`` of the stack."""
+        def callback(value):
+            if self.updating:
+                return
+            value = int(round(value)) if integer else round(float(value), 3)
+            stack = [dict(m) for m in self.pl.hair_params.modifiers]
+            stack[index][key] = value
+            self.change(modifiers=tuple(stack))
+        return callback
+
     def style_toggle(self, state):
         if not self.updating:
             self.change(style="combed" if state else "messy")
@@ -567,6 +578,20 @@ def _add_controls(pl, state, params, window_size):
             pl.add_slider_widget(state.slider(name, integer), [low, high], value=value, title=name,
                                  pointa=(0.02, y), pointb=(0.26, y), interaction_event="end",
                                  title_height=0.018, fmt="%.0f" if integer else "%.1f",
+                                 color="black", style="modern")
+        from ..groom.modifiers import SLIDERS as MODIFIER_SLIDERS
+
+        for row, (index, modifier) in enumerate(  # the stack's main parameters, top right
+                [(i, m) for i, m in enumerate(params.modifiers)
+                 if not isinstance(m.get(MODIFIER_SLIDERS[m["type"]][0]), dict)][:4]):
+            key, (low, high), integer = MODIFIER_SLIDERS[modifier["type"]]
+            value = modifier[key]
+            low, high = min(low, value), max(high, value)
+            y = 0.93 - 0.115 * row
+            pl.add_slider_widget(state.modifier_slider(index, key, integer), [low, high],
+                                 value=value, title=f"{index + 1}. {modifier['type']} {key}",
+                                 pointa=(0.76, y), pointb=(0.98, y), interaction_event="end",
+                                 title_height=0.018, fmt="%.0f" if integer else "%.2f",
                                  color="black", style="modern")
         size, gap, x = 24, 34, 12
         boxes = [("combed", params.style == "combed", state.style_toggle, "combed (off: messy)"),

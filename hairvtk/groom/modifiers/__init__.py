@@ -59,8 +59,18 @@ from .interpolate import Interpolate
 from .length import POINTS_PER_SPAN, Cut, Gravity
 from .shape import Curl, Frizz
 
-__all__ = ["MODIFIERS", "Clump", "Curl", "Cut", "Frizz", "Gravity", "Interpolate", "Modifier",
+__all__ = ["MODIFIERS", "SLIDERS", "Clump", "Curl", "Cut", "Frizz", "Gravity", "Interpolate", "Modifier",
            "apply_modifiers", "check_modifiers", "modify", "modifier_rng", "strand_points"]
+
+#: The window's slider for each modifier's main parameter: ``{type: (key, (low, high), integer)}``.
+SLIDERS = {
+    "interpolate": ("count", (100, 50000), True),
+    "clump": ("tightness", (0.0, 1.0), False),
+    "curl": ("radius", (0.0, 20.0), False),
+    "frizz": ("amplitude", (0.0, 10.0), False),
+    "cut": ("fraction", (0.05, 1.0), False),
+    "gravity": ("strength", (0.0, 5.0), False),
+}
 
 #: Most points along a strand a stack may ask for.
 MAX_POINTS = 2048
