@@ -37,6 +37,8 @@ SPEC = {"params": "fig13", "grid": {"rest_angle_range": [20, 40, 60, 80], "parts
 WARM = {"params": {"preset": "fig13", "clusters": 2, "strands_per_cluster": 5},
         "seeds": 4}
 TARGETS = {"stats": 1.6, "thumbnails": 1.5}
+#: The 1-minute load average after each timed run (these machines are shared).
+LOADS = []
 
 
 def _noop(i):
@@ -65,6 +67,7 @@ def timed_run(spec, client, *, render, work):
     start = time.perf_counter()
     table = run(spec, outdir, client=client, render=render, plots=False)
     wall = time.perf_counter() - start
+    LOADS.append(os.getloadavg()[0])
     if not (table["status"] == "ok").all() or len(table) != 32:
         raise RuntimeError(f"the sweep failed: {table[table['status'] != 'ok']['error'].tolist()}")
     shutil.rmtree(outdir)
@@ -133,7 +136,9 @@ def main(argv=None):
     print(f"cluster start {results['cluster_start_s']:.2f} s, workers warmed in "
           f"{results['cluster_warm_s']:.2f} s, no-op task round trip "
           f"{results['noop_task_overhead_s'] * 1e3:.2f} ms, {results['n_plots']} plots in "
-          f"{results['plots_s']:.2f} s")
+          f"{results['plots_s']:.2f} s; load average {min(LOADS):.1f}-{max(LOADS):.1f} "
+          f"on {results['cores']} cores")
+    results["load_average"] = {"min": min(LOADS), "max": max(LOADS)}
     results["markdown"] = markdown(results)
     if args.json:
         Path(args.json).write_text(json.dumps(results, indent=2) + "\n")
@@ -151,7 +156,10 @@ def markdown(results) -> list[str]:
         f"process and on a `LocalCluster` of {w} single-threaded workers on "
         f"{results['cores']} cores. Best of {results['rounds']} rounds, the two taking turns; "
         f"both warm (imports and first render done), plots left out (drawn on the client, the "
-        f"same for both).", "",
+        f"same for both). The machine's 1-minute load average after the timed runs was "
+        f"{results['load_average']['min']:.1f}-{results['load_average']['max']:.1f} on "
+        f"{results['cores']} cores (other work shares these machines; above "
+        f"{results['cores']} the workers did not have a core each).", "",
         f"| sweep | serial | {w} workers | speedup | target | task (serial / on a worker) "
         f"| Dask overhead per task |",
         "|---|---:|---:|---:|---:|---:|---:|"]

@@ -325,6 +325,40 @@ def test_cli_sweep_on_a_local_cluster(tmp_path, capsys):
     assert "2 already done" in capsys.readouterr().out
 
 
+@pytest.mark.timeout(120)
+def test_ctrl_c_keeps_the_finished_rows_and_stops_the_local_cluster(tmp_path):
+    spec = tmp_path / "spec.json"
+    spec.write_text(json.dumps({"params": dict(BIG), "grid": {"parts": [3, 5, 7, 9]}, "seeds": 8}))
+    outdir = tmp_path / "out"
+    process = subprocess.Popen([sys.executable, "-m", "hairvtk", "sweep", str(spec), "--outdir",
+                                str(outdir), "--workers", "2"], stdout=subprocess.PIPE,
+                               stderr=subprocess.PIPE, text=True, start_new_session=True)
+    try:
+        _wait_for_rows(outdir, 3, timeout=90)
+        process.send_signal(signal.SIGINT)
+        out, err = process.communicate(timeout=60)
+    finally:
+        if process.poll() is None:
+            os.killpg(process.pid, signal.SIGKILL)
+            process.wait(timeout=10)
+    assert process.returncode == 130, err
+    assert err.strip().splitlines()[-1] == "hairvtk: interrupted"
+    rows = read_rows(outdir)
+    assert 3 <= len(rows) < 32, "the sweep finished before Ctrl-C"
+    table = pd.read_parquet(outdir / "results.parquet")  # rewritten from the finished rows
+    assert sorted(table["key"]) == sorted(rows) and (table["status"] == "ok").all()
+    deadline = time.monotonic() + 15
+    while time.monotonic() < deadline:  # the cluster's worker processes went with it
+        try:
+            os.killpg(process.pid, 0)
+        except ProcessLookupError:
+            break
+        time.sleep(0.1)
+    else:
+        os.killpg(process.pid, signal.SIGKILL)
+        raise AssertionError("worker processes outlived the interrupted sweep")
+
+
 # ---------------------------------------------------------------- the command line's errors
 
 

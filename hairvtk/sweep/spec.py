@@ -91,9 +91,11 @@ class Spec:
 
     ``base`` is the starting :class:`~hairvtk.HairParams` (or None for a spec
     of files only): ``preset`` (or HairParams' defaults) with ``overrides``,
-    the fields ``params`` gives; ``grid`` maps fields (and maybe ``"preset"``) to value lists, ``random`` is
-    ``(n, ranges, seed)`` or None, ``render`` the thumbnail options (or None
-    if the spec has no ``render``), ``data`` the spec as plain JSON.
+    the fields ``params`` gives; ``grid`` maps fields (and maybe ``"preset"``)
+    to value lists, ``random`` is ``(n, {field: (low, high, kind)}, seed)`` or
+    None, ``render`` the thumbnail options (or None if the spec has no
+    ``render``), ``files`` ``(path, load options)`` pairs, ``data`` the spec
+    as plain JSON.
     """
 
     base: HairParams | None
