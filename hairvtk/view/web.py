@@ -199,6 +199,7 @@ class HairApp:
             look = make_look(color=value)
             self.color = value
             self.pl.hair_look = look
+            self._moving = (None, None)  # its colours too
             self._rebuild()
             return True
         if self.params is None:
@@ -298,7 +299,7 @@ class HairApp:
         pl.renderer.ResetCameraClippingRange()
 
     def _start_interaction(self, *_):
-        from .window import moving_mesh
+        from .window import add_moving_actor, moving_mesh
 
         pl = self.pl
         self._interacting = True
@@ -306,15 +307,7 @@ class HairApp:
         actor = pl.actors.get("hair_moving")
         if groom is not pl.groom or actor is None:
             mesh = moving_mesh(pl.groom)
-            look = pl.hair_look
-            color = look.color if look is not None else pl.hair_actor.prop.color
-            saved = pl.suppress_rendering
-            pl.suppress_rendering = True
-            try:
-                actor = pl.add_mesh(mesh, name="hair_moving", color=color, line_width=1.0,
-                                    ambient=0.35, diffuse=0.65, specular=0.0, reset_camera=False)
-            finally:
-                pl.suppress_rendering = saved
+            actor = add_moving_actor(pl, mesh)
             self._moving = (pl.groom, mesh)
         actor.SetVisibility(True)
         pl.hair_actor.SetVisibility(False)

@@ -196,11 +196,7 @@ class _Window:
         actor = pl.actors.get(MOVING_ACTOR)
         if groom is not pl.groom or actor is None:
             mesh = moving_mesh(pl.groom)
-            color = pl.hair_actor.prop.color if pl.hair_actor is not None else HAIR_COLOR
-            with _quiet(pl):
-                actor = pl.add_mesh(mesh, name=MOVING_ACTOR, color=color, line_width=1.0,
-                                    ambient=0.35, diffuse=0.65, specular=0.0,
-                                    reset_camera=False)
+            actor = add_moving_actor(pl, mesh)
             self._moving = (pl.groom, mesh)
         return actor
 
@@ -462,6 +458,30 @@ def moving_mesh(groom):
                     point_data={"strand_id": np.repeat(np.arange(n, dtype=np.int32), k),
                                 "s": np.tile(s_values, n)},
                     field_data={"lod": ["moving"]})
+
+
+def add_moving_actor(pl, mesh):
+    """Add :func:`moving_mesh` ``mesh`` to ``pl`` (hidden), coloured as the hair is.
+
+    With the plotter's look (``pl.hair_look``), every point gets the hair's own
+    root-to-tip colour and per-strand variation; otherwise the hair actor's colour.
+    """
+    from .look import groom_seed, point_colors
+
+    look = getattr(pl, "hair_look", None)
+    kwargs = dict(name=MOVING_ACTOR, line_width=1.0, ambient=0.4, diffuse=0.6, specular=0.0,
+                  reset_camera=False, show_scalar_bar=False)
+    if look is not None and pl.groom is not None:
+        colors = point_colors(look, np.asarray(mesh.point_data["strand_id"]),
+                              np.asarray(mesh.point_data["s"]), pl.groom.n_strands,
+                              seed=groom_seed(pl.groom, look))
+        kwargs.update(scalars=colors, rgb=True)
+    else:
+        kwargs["color"] = pl.hair_actor.prop.color if pl.hair_actor is not None else HAIR_COLOR
+    with _quiet(pl):
+        actor = pl.add_mesh(mesh.copy(deep=False), **kwargs)
+    actor.SetVisibility(False)
+    return actor
 
 
 def _count(mesh) -> str:
