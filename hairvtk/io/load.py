@@ -26,7 +26,6 @@ import dataclasses
 import os
 import re
 import warnings
-import zipfile
 from pathlib import Path
 
 import numpy as np
@@ -119,6 +118,99 @@ def check_read_memory(path, need: float, *, max_memory: float | None = None) -> 
     return need
 
 
+# ---------------------------------------------------------------- reading in a child process
+
+#: The child process of :func:`read_isolated`.
+_CHILD = r"""
+import importlib, json, resource, sys
+module, function, path, out, limit = sys.argv[1:6]
+limit = float(limit)
+address_space = int(limit) + 4 * 2**30  # the interpreter's and the library's own mappings too
+resource.setrlimit(resource.RLIMIT_AS, (address_space, address_space))
+from hairvtk.io.load import save_arrays
+try:
+    read = getattr(importlib.import_module(module), function)
+    save_arrays(read(path, limit, *map(int, sys.argv[6:])), out)
+except Exception as error:
+    print(json.dumps({"kind": type(error).__name__, "message": str(error),
+                      "need": getattr(error, "need", 0), "limit": getattr(error, "limit", 0)}))
+    sys.exit(3)
+"""
+
+
+def read_isolated(module: str, function: str, path, limit: float, *args, library: str):
+    """Run the reader ``module.function(path, limit, *args)`` in a child process.
+
+    For readers whose library can crash on a damaged file (usd-core's crate
+    reader, VTK's legacy reader): a crash, or memory exhausted past the
+    child's address-space limit (the memory guard's limit plus the
+    interpreter's own), becomes one :class:`HairFormatError` line naming the
+    file, instead of taking the caller down. The arrays come back through a
+    temporary ``.npz`` file.
+    """
+    import json
+    import signal
+    import subprocess
+    import sys
+    import tempfile
+
+    from ..groom.memory import MemoryLimitError
+
+    with tempfile.TemporaryDirectory(prefix="hairvtk-read-") as folder:
+        out = Path(folder) / "curves.npz"
+        done = subprocess.run([sys.executable, "-c", _CHILD, module, function, str(path),
+                               str(out), repr(float(limit)), *map(str, args)],
+                              capture_output=True, text=True, errors="replace")
+        if done.returncode == 0:
+            return load_arrays(out)
+    where = repr(str(path))
+    if done.returncode == 3:
+        report = json.loads(done.stdout.strip().splitlines()[-1])
+        if report["kind"] == "MemoryLimitError":
+            raise MemoryLimitError(report["message"], need=report["need"], limit=report["limit"])
+        raise HairFormatError(report["message"])
+    if done.returncode < 0:
+        name = signal.Signals(-done.returncode).name
+        raise HairFormatError(f"{where} is not a valid hair {_suffix(path)} file: {library} "
+                              f"crashed reading it ({name}): the file is damaged")
+    lines = [line for line in done.stderr.splitlines() if line.strip()]
+    raise HairFormatError(f"{where} is not a valid hair {_suffix(path)} file: {library} failed "
+                          f"reading it (exit status {done.returncode}"
+                          f"{': ' + lines[-1][:200] if lines else ''})")
+
+
+def save_arrays(hair: "HairArrays", out) -> None:
+    """:class:`HairArrays` to an uncompressed ``.npz`` (the child's answer)."""
+    import json
+
+    arrays = {"points": hair.points, "counts": hair.counts}
+    if hair.radius is not None:
+        arrays["radius"] = np.asarray(hair.radius)
+    for prefix, data in (("point_data:", hair.point_data), ("curve_data:", hair.curve_data)):
+        for key, values in data.items():
+            arrays[prefix + key] = values
+    arrays["metadata"] = np.array(json.dumps(hair.metadata, default=str))
+    np.savez(out, **arrays)
+
+
+def load_arrays(out) -> "HairArrays":
+    """The :class:`HairArrays` :func:`save_arrays` wrote."""
+    import json
+
+    with np.load(out, allow_pickle=False) as archive:
+        arrays = {name: archive[name] for name in archive.files}
+    radius = arrays.pop("radius", None)
+    if radius is not None and radius.ndim == 0:
+        radius = float(radius)
+    data = {"point_data:": {}, "curve_data:": {}}
+    for name, values in arrays.items():
+        for prefix in data:
+            if name.startswith(prefix):
+                data[prefix][name[len(prefix):]] = values
+    return HairArrays(arrays["points"], arrays["counts"], radius, data["point_data:"],
+                      data["curve_data:"], json.loads(str(arrays["metadata"])))
+
+
 # ---------------------------------------------------------------- readers
 
 
@@ -172,8 +264,11 @@ def read_curves(path, *, max_memory: float | None = None) -> HairArrays:
         hair = _read_salon(path, max_memory)
     elif suffix == ".npz":
         hair = read_npz(path, max_memory=max_memory)
-    elif suffix in (".vtp", ".vtk"):
+    elif suffix == ".vtp":
         hair = read_polylines(path, max_memory=max_memory)
+    elif suffix == ".vtk":  # VTK's legacy reader can crash on a damaged file: in a child
+        hair = read_isolated("hairvtk.io.load", "_read_polylines_child", path,
+                             read_limit(max_memory), library="VTK")
     else:
         from .usd import read_usd_curves
 
@@ -226,7 +321,7 @@ def read_npz(path, *, max_memory: float | None = None) -> HairArrays:
 
     try:
         archive = np.load(path, allow_pickle=False)
-    except (OSError, ValueError, EOFError, zipfile.BadZipFile) as error:
+    except Exception as error:  # zipfile and numpy raise many kinds on a damaged archive
         raise bad(f"{type(error).__name__}: {error}") from None
     if not isinstance(archive, np.lib.npyio.NpzFile):
         raise bad("it holds one array, not an archive of points and counts")
@@ -244,15 +339,15 @@ def read_npz(path, *, max_memory: float | None = None) -> HairArrays:
                     read_header = (np.lib.format.read_array_header_1_0 if version == (1, 0)
                                    else np.lib.format.read_array_header_2_0)
                     shape, _, dtype = read_header(member)
-            except (OSError, ValueError, EOFError, zipfile.BadZipFile, KeyError) as error:
-                raise bad(f"array {name!r}: {error}") from None
+            except Exception as error:  # noqa: BLE001 - any damage is one line
+                raise bad(f"array {name!r}: {type(error).__name__}: {error}") from None
             need += int(np.prod(shape, dtype=np.float64)) * max(dtype.itemsize, 4) * 2
         check_read_memory(path, need, max_memory=max_memory)
         arrays = {}
         for name in archive.files:
             try:
                 arrays[name] = archive[name]
-            except (OSError, ValueError, EOFError, zipfile.BadZipFile) as error:
+            except Exception as error:  # noqa: BLE001 - any damage is one line
                 raise bad(f"array {name!r}: {type(error).__name__}: {error}") from None
     points, counts = arrays.pop("points"), arrays.pop("counts")
     if points.ndim != 2 or points.shape[1:] != (3,) or points.dtype.kind not in "fiu":
@@ -356,6 +451,8 @@ def read_polylines(path, *, max_memory: float | None = None) -> HairArrays:
     catcher = vtk.vtkStringOutputWindow()
     previous = vtk.vtkOutputWindow.GetInstance()
     vtk.vtkOutputWindow.SetInstance(catcher)
+    verbosity = vtk.vtkLogger.GetCurrentVerbosityCutoff()
+    vtk.vtkLogger.SetStderrVerbosity(vtk.vtkLogger.VERBOSITY_OFF)
     try:
         def note(caller, event):
             messages.append(event)
@@ -367,6 +464,7 @@ def read_polylines(path, *, max_memory: float | None = None) -> HairArrays:
         text = catcher.GetOutput()
     finally:
         vtk.vtkOutputWindow.SetInstance(previous)
+        vtk.vtkLogger.SetStderrVerbosity(verbosity)
     if text.strip() or messages:
         lines = [line.strip() for line in text.splitlines() if line.strip()]
         detail = next((line for line in lines if not line.startswith(("ERROR:", "Warning:", "Algo"))),
@@ -384,6 +482,11 @@ def read_polylines(path, *, max_memory: float | None = None) -> HairArrays:
     connectivity = vtk_to_numpy(lines.GetConnectivityArray())
     all_points = vtk_to_numpy(mesh.GetPoints().GetData())
     n_points = len(all_points)
+    if (offsets.size == 0 or offsets[0] != 0 or offsets[-1] != len(connectivity)
+            or np.any(np.diff(offsets) < 0)):
+        raise bad("its line cells' offsets do not rise from 0 to the connectivity's length")
+    if _suffix(path) == ".vtk":
+        _check_legacy_read(path, mesh, len(offsets) - 1, bad)
     if connectivity.size and (connectivity.min() < 0 or connectivity.max() >= n_points):
         raise bad(f"a line refers to point {int(connectivity.max())} of {n_points}")
     identity = (len(connectivity) == n_points
@@ -421,6 +524,41 @@ def read_polylines(path, *, max_memory: float | None = None) -> HairArrays:
         ids = point_data.pop("cluster_id")
         curve_data["cluster_id"] = ids[offsets[:-1]] if len(ids) else ids
     return HairArrays(points, counts, radius, point_data, curve_data, {})
+
+
+def _read_polylines_child(path, limit):
+    return read_polylines(path, max_memory=limit)
+
+
+def _check_legacy_read(path, mesh, n_lines, bad):
+    """What the legacy header declares (points, lines, named arrays) against what VTK read.
+
+    VTK's legacy reader stops quietly at a truncated section and returns what
+    it read before; this makes that an error rather than a groom missing
+    strands or attributes.
+    """
+    data = Path(path).read_bytes()
+    version = re.match(rb"# vtk DataFile Version (\d+)\.(\d+)\r?\n", data)
+    if version is None:
+        raise bad("its first line is not '# vtk DataFile Version X.Y'")
+    new_cells = int(version.group(1)) >= 5
+    points = re.search(rb"(?m)^POINTS[ \t]+(\d+)", data)
+    if points is None or int(points.group(1)) != mesh.GetNumberOfPoints():
+        raise bad(f"VTK read {mesh.GetNumberOfPoints()} points, the header declares "
+                  f"{points.group(1).decode() if points else 'none'} (truncated?)")
+    lines = re.search(rb"(?m)^LINES[ \t]+(\d+)", data)
+    declared = None if lines is None else int(lines.group(1)) - (1 if new_cells else 0)
+    if declared != n_lines:
+        raise bad(f"VTK read {n_lines} lines, the header declares {declared} (truncated?)")
+    if re.search(rb"(?m)^(POINT_DATA|CELL_DATA)[ \t]+\d+[ \t]*(\r?\n\s*)?\Z", data):
+        raise bad("truncated: it ends after a POINT_DATA or CELL_DATA line, before its arrays")
+    names = {m.group(2).decode("ascii", "replace") for m in re.finditer(
+        rb"(?m)^(SCALARS|VECTORS|NORMALS|TEXTURE_COORDINATES|TENSORS)[ \t]+(\S+)", data)}
+    have = {mesh.GetPointData().GetArrayName(i) for i in range(mesh.GetPointData().GetNumberOfArrays())}
+    have |= {mesh.GetCellData().GetArrayName(i) for i in range(mesh.GetCellData().GetNumberOfArrays())}
+    missing = sorted(names - have)
+    if missing:
+        raise bad(f"VTK did not read its array {missing[0]!r} (truncated or damaged)")
 
 
 # ---------------------------------------------------------------- load

@@ -160,16 +160,46 @@ def _bad(path, what):
     return HairFormatError(f"{str(path)!r} is not a valid hair USD file: {what}")
 
 
-def read_usd_curves(path, *, max_memory=None, samples_per_segment: int = 4):
+def read_usd_curves(path, *, max_memory=None, samples_per_segment: int = 4,
+                    isolate: bool = True):
     """Every ``BasisCurves`` prim of a USD stage as :class:`~hairvtk.io.load.HairArrays`.
 
     Points are taken to world space (each prim's local-to-world transform at
     the default time); the radius is half the ``widths``; cubic curves are
     evaluated to ``samples_per_segment`` points per segment. Per-curve
-    primvars (``uniform``) and per-vertex primvars of linear curves are kept
-    as attributes.
+    (``uniform``) primvars are kept as curve attributes.
+
+    The stage is read in a child process (``isolate=True``,
+    :func:`hairvtk.io.load.read_isolated`): usd-core's crate reader can crash
+    or exhaust memory on a damaged ``.usdc`` file (seen here: SIGSEGV and
+    terabyte ``madvise`` calls on flipped bytes), and that must not take the
+    caller with it. Any failure comes back as one :class:`HairFormatError` line.
     """
-    pxr = _pxr()
+    from .load import read_isolated, read_limit
+
+    _pxr()
+    limit = read_limit(max_memory)
+    if not isolate:
+        return _read_guarded(path, limit, samples_per_segment)
+    return read_isolated("hairvtk.io.usd", "_read_guarded", path, limit, samples_per_segment,
+                         library="usd-core")
+
+
+def _read_guarded(path, limit, samples_per_segment):
+    """:func:`_read_usd_curves` with usd-core's errors turned into :class:`HairFormatError`."""
+    from ..groom.memory import MemoryLimitError
+
+    try:
+        return _read_usd_curves(path, max_memory=limit, samples_per_segment=samples_per_segment)
+    except (HairFormatError, MemoryLimitError):
+        raise
+    except Exception as error:  # noqa: BLE001 - usd-core's errors on damaged files vary
+        raise _bad(path, f"{type(error).__name__}: {_first_line(error)}") from None
+
+
+def _read_usd_curves(path, *, max_memory=None, samples_per_segment: int = 4):
+    """The reading itself, in this process (see :func:`read_usd_curves`)."""
+    _pxr()
     from pxr import Tf, Usd, UsdGeom
 
     from .load import HairArrays, check_read_memory
@@ -181,7 +211,7 @@ def read_usd_curves(path, *, max_memory=None, samples_per_segment: int = 4):
     if stage is None:
         raise _bad(path, "USD could not open it")
     cache = UsdGeom.XformCache(Usd.TimeCode.Default())
-    parts, radii, curve_parts, names = [], [], {}, []
+    parts, radii, curve_parts, names, empty_prims = [], [], {}, [], []
     for prim in stage.Traverse():
         if not prim.IsA(UsdGeom.BasisCurves):
             continue
@@ -193,6 +223,7 @@ def read_usd_curves(path, *, max_memory=None, samples_per_segment: int = 4):
         except Tf.ErrorException as error:
             raise _bad(path, f"{where}: {_first_line(error)}") from None
         if counts.size == 0:
+            empty_prims.append(where)
             continue
         if counts.min() < 0:
             raise _bad(path, f"{where}: negative curveVertexCounts ({int(counts.min())})")
@@ -249,9 +280,11 @@ def read_usd_curves(path, *, max_memory=None, samples_per_segment: int = 4):
         for key, values in uniform.items():
             curve_parts.setdefault(key, []).append((len(names), values))
         names.append(where)
+    if not names and not empty_prims:
+        raise _bad(path, "it has no BasisCurves prim, so no strands")
     if not parts:
         return HairArrays(np.empty((0, 3), np.float32), np.empty(0, np.int64), None, {}, {},
-                          {"prims": []})
+                          {"prims": empty_prims})
     points = np.concatenate([p for p, _ in parts]).astype(np.float32)
     counts = np.concatenate([c for _, c in parts])
     radius = None
