@@ -41,7 +41,7 @@ MISSING = "hairvtk serve needs trame: pip install hairvtk[web]"
 DEFAULT_HOST = "127.0.0.1"
 DEFAULT_PORT = 8080
 #: Size of the rendered view in the page, in pixels (fixed, so the picture is framed for it).
-VIEW_SIZE = (960, 720)
+VIEW_SIZE = (800, 600)
 #: Longest colour text accepted from a client.
 MAX_TEXT = 64
 #: Hosts that mean "every address".
