@@ -115,7 +115,7 @@ def test_ssao_and_no_occlusion_render(groom):
     ssao = render(groom, window_size=SIZE, occlusion="ssao")
     groom_ao = render(groom, window_size=SIZE)
     assert plain.mean() > groom_ao.mean()  # the groom's occlusion darkens
-    assert np.abs(ssao.astype(int) - plain.astype(int)).mean() > 0.02
+    assert ssao.mean() < plain.mean() - 0.3  # SSAO reaches the hair through VTK's light tag
 
 
 def test_hair_shading_in_the_window_under_xvfb(groom, display):
@@ -173,7 +173,7 @@ def test_occlusion_darkens_roots_and_dense_hair():
         assert kept[:, 0].mean() < kept[:, -1].mean()
     assert occlusion_samples(dense).mean() < occlusion_samples(sparse).mean() - 0.05
     one = grow(HairParams(clusters=1, strands_per_cluster=1, parts=5))
-    np.testing.assert_allclose(occlusion_samples(one)[0, -1], 1.0, atol=0.02)  # a lone strand
+    np.testing.assert_allclose(occlusion_samples(one)[0], 1.0, atol=0.02)  # a lone strand
     assert hair_density(one).cell >= 4 * float(np.median(one.spine_radius))
 
 

@@ -36,7 +36,7 @@ COLORMAPS = {"strand_id": "tab10", "cluster_id": "tab10", "s": "viridis"}
 SSAA_SCALE = math.sqrt(5.0)
 #: pyvista's ``enable_ssao`` settings for ``occlusion="ssao"``: radius and bias as fractions
 #: of the groom's size, kernel size, blur.
-SSAO = {"radius": 0.04, "bias": 0.002, "kernel_size": 64, "blur": True}
+SSAO = {"radius": 0.08, "bias": 0.002, "kernel_size": 64, "blur": True}
 # ------------------------------------------------------------------ environment
 
 

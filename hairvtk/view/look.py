@@ -29,7 +29,9 @@ grid (cells of :data:`GRID` across the groom, at least 4 strand radii),
 blurred, and turned into an optical depth ``tau = density x 2 r x reach``
 over :data:`REACH` cells, minus a lone strand's own share; a point keeps
 ``1 - DENSITY_OCCLUSION (1 - exp(-tau))`` of the light, times
-``1 - ROOT_OCCLUSION (1 - s)^2`` towards the root. The base under the hair is
+``1 - ROOT_OCCLUSION c (1 - s)^2`` towards the root, where
+``c = 1 - exp(-tau_root / ROOT_CROWD)`` says how crowded the root is (a lone
+strand is not darkened). The base under the hair is
 darkened by the same density (the scalp in the hair's shadow).
 """
 
@@ -67,6 +69,8 @@ PALETTES = {
 }
 #: Darkening at the root (fraction of the light lost at s = 0, falling off as (1 - s)^2).
 ROOT_OCCLUSION = 0.45
+#: Optical depth at the root at which the root term is at 63 % of its strength.
+ROOT_CROWD = 0.3
 #: Largest darkening inside dense hair (fraction of the light lost as tau grows).
 DENSITY_OCCLUSION = 0.6
 #: Largest darkening of the base under dense hair.
@@ -306,12 +310,15 @@ def occlusion_samples(groom, density: Density | None = None) -> np.ndarray:
 
     n, m = groom.n_strands, groom.samples_along
     s = along_parameters(m)
-    kept = np.broadcast_to(1.0 - ROOT_OCCLUSION * (1.0 - s) ** 2, (n, m))
     if density is None:
         density = hair_density(groom)
-    if density is not None:
-        tau = density.tau(groom.spines.reshape(-1, 3)).reshape(n, m)
-        kept = kept * (1.0 - DENSITY_OCCLUSION * (1.0 - np.exp(-tau)))
+    if density is None:
+        return np.ones((n, m), dtype=np.float32)
+    tau = density.tau(groom.spines.reshape(-1, 3)).reshape(n, m)
+    # the root term as strong as the hair around the root is dense (a lone strand keeps its light)
+    crowd = 1.0 - np.exp(-tau[:, :1] / ROOT_CROWD)
+    kept = ((1.0 - ROOT_OCCLUSION * crowd * (1.0 - s) ** 2)
+            * (1.0 - DENSITY_OCCLUSION * (1.0 - np.exp(-tau))))
     return np.ascontiguousarray(kept, dtype=np.float32)
 
 

@@ -6,8 +6,9 @@ hair actor's own ``vtkPolyDataMapper`` feeds it to the vertex shader as the
 attribute ``hairTangentMC`` (``MapDataArrayToVertexAttribute``), with the
 occlusion term ``HairOcclusion`` as ``hairOcclusionMC``; shader replacements
 on the actor's ``vtkOpenGLShaderProperty`` carry both to the fragment shader
-(through the geometry shader VTK uses for wide lines, for ``lod="lines"``) and
-replace VTK's light loop (``//VTK::Light::Impl``) by, for each light ``L``
+(through the geometry shader VTK uses for wide lines, for ``lod="lines"``) and,
+after VTK's light loop (``//VTK::Light::Impl``, kept: render passes such as
+SSAO add their own code there), overwrite its colour with, for each light ``L``
 (in camera coordinates, so they move with the camera like pyvista's light
 kit), with ``T`` the tangent, ``N`` the surface normal, ``V`` the eye direction
 and ``H = normalize(L + V)``:
@@ -115,7 +116,9 @@ def apply_hair_shader(actor) -> None:
         "//VTK::Normal::Dec", True,
         "//VTK::Normal::Dec\nin vec3 hairTangentVCVSOutput;\nin float hairOcclusionVCVSOutput;\n",
         False)
-    sp.AddFragmentShaderReplacement("//VTK::Light::Impl", True, fragment_lighting(), False)
+    # after VTK's own light loop, keeping its tag: render passes (SSAO) hook into it
+    sp.AddFragmentShaderReplacement("//VTK::Light::Impl", False,
+                                    "//VTK::Light::Impl\n" + fragment_lighting(), False)
 
 
 def hair_mapper(mesh, *, colors: bool):
