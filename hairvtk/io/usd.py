@@ -265,13 +265,18 @@ def _read_usd_curves(path, *, max_memory=None, samples_per_segment: int = 4):
             if values.ndim >= 1 and len(values) == len(counts) and values.dtype.kind in "fiub":
                 uniform[primvar.GetPrimvarName()] = values
         if kind == "cubic":
+            varying = radius if isinstance(radius, _Varying) else None
+            per_vertex = None if radius is None or varying is not None else radius[:, None]
             try:
                 points, new_counts, radius_out = evaluate_cubic(
                     points, counts, basis=basis, wrap=wrap, samples_per_segment=samples_per_segment,
-                    values=None if radius is None else radius[:, None])
+                    values=per_vertex)
             except ValueError as error:
                 raise _bad(path, f"{where}: {error}") from None
-            radius = None if radius is None else radius_out[:, 0]
+            if varying is not None:
+                radius = varying.at_samples(samples_per_segment)
+            else:
+                radius = None if radius is None else radius_out[:, 0]
             counts = new_counts
         elif wrap == "periodic":  # a closed polyline: the first point again at the end
             points, counts, radius = _close(points, counts, radius)
@@ -334,17 +339,34 @@ def _widths_per_vertex(radius, interpolation, counts, kind, basis, wrap, path, w
                          f"{int(expected.sum())}")
     if kind == "linear":
         return radius
-    starts = np.zeros(len(counts) + 1, dtype=np.int64)
-    np.cumsum(expected, out=starts[1:])
-    curve = np.repeat(np.arange(len(counts)), counts)
-    offsets = np.zeros(len(counts) + 1, dtype=np.int64)
-    np.cumsum(counts, out=offsets[1:])
-    position = (np.arange(n_points) - offsets[:-1][curve]) / np.maximum(counts[curve] - 1, 1)
-    x = position * np.maximum(expected[curve] - 1, 0)
-    low = np.floor(x).astype(np.int64)
-    high = np.minimum(low + 1, expected[curve] - 1)
-    w = x - low
-    return (1 - w) * radius[starts[:-1][curve] + low] + w * radius[starts[:-1][curve] + high]
+    return _Varying(radius, n_segments, wrap == "periodic")
+
+
+class _Varying:
+    """Cubic curves' ``varying`` widths: one per segment boundary, linear within a segment."""
+
+    def __init__(self, values, n_segments, periodic):
+        self.values, self.n_segments, self.periodic = values, n_segments, periodic
+
+    def at_samples(self, m: int) -> np.ndarray:
+        """The values at :func:`evaluate_cubic`'s ``m * n_segments + 1`` samples per curve."""
+        n_seg = self.n_segments
+        per_curve = n_seg + (0 if self.periodic else 1)
+        starts = np.zeros(len(n_seg) + 1, dtype=np.int64)
+        np.cumsum(per_curve, out=starts[1:])
+        out_counts = m * n_seg + 1
+        curve = np.repeat(np.arange(len(n_seg)), out_counts)
+        first = np.zeros(len(n_seg) + 1, dtype=np.int64)
+        np.cumsum(out_counts, out=first[1:])
+        j = np.arange(int(first[-1])) - first[:-1][curve]
+        segment = np.minimum(j // m, n_seg[curve] - 1)
+        t = (j - segment * m) / m
+        following = segment + 1
+        if self.periodic:
+            following %= n_seg[curve]
+        low = self.values[starts[:-1][curve] + segment]
+        high = self.values[starts[:-1][curve] + following]
+        return (1 - t) * low + t * high
 
 
 def _first_line(error) -> str:
