@@ -265,7 +265,8 @@ def test_the_page_regrows_on_a_slider_and_shows_the_servers_render(server, brows
 
     ssim = similarity(after, expected)
     assert ssim > 0.9, ssim
-    assert abs(_hair(after).mean() - _hair(expected).mean()) < 0.01
+    coverage = [_hair(image[below_bar]).mean() for image in (after, expected)]
+    assert coverage[0] == pytest.approx(coverage[1], rel=0.03)
     assert similarity(before, render(first, window_size=VIEW_SIZE, lod="auto")) > 0.9
     assert similarity(before, expected) < ssim - 0.05  # the comparison tells grooms apart
 
