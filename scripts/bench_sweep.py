@@ -179,8 +179,8 @@ def markdown(results) -> list[str]:
               f"workers (imports, the first render) {results['cluster_warm_s']:.2f} s, paid once "
               f"per `hairvtk sweep`; the {results['n_plots']} plots took "
               f"{results['plots_s']:.2f} s on the client. A task on a worker runs slower than "
-              f"the same task alone (the two workers share the memory bus and caches), so the "
-              f"speedup stays below {w}x."]
+              f"the same task alone (the workers share the memory bus and caches, and on a loaded "
+              f"machine the cores with other work), so the speedup stays below {w}x."]
     return lines
 
 
