@@ -52,7 +52,16 @@ def test_hair_is_drawn_in_hair_colours(groom):
     assert colours.mean() < 200
     # shading shows the strands' shape: many levels of brightness, not one flat colour
     assert np.ptp(colours.sum(axis=1)) > 150
-    assert np.linalg.norm(np.median(colours, axis=0) - _rgb(HAIR_COLOR)) < 80
+    # hair shading runs from the root colour to a lighter tip: the median is near that gradient
+    from hairvtk.view.look import make_look
+
+    tip = np.array(make_look().tip_color) * 255
+    t = np.linspace(0, 1, 11)[:, None]
+    segment = _rgb(HAIR_COLOR) * (1 - t) + tip * t
+    assert np.linalg.norm(segment - np.median(colours, axis=0), axis=1).min() < 60
+    phong = render(groom, window_size=SIZE, show_base=False, shading="phong")
+    flat = phong[_not_background(phong)].astype(float)
+    assert np.linalg.norm(np.median(flat, axis=0) - _rgb(HAIR_COLOR)) < 80  # today's one colour
 
 
 def test_base_is_drawn_under_the_hair(groom, picture):

@@ -34,6 +34,8 @@ COLORMAPS = {"strand_id": "tab10", "cluster_id": "tab10", "s": "viridis"}
 #: vtkSSAAPass draws at this many times the window's width and height, so line widths
 #: (in its pixels) are scaled by it (measured: a 12 px line comes out 5.35 px wide).
 SSAA_SCALE = math.sqrt(5.0)
+#: How much of the hair's root colour the base takes where the hair shades it.
+SCALP_TINT = 0.55
 #: pyvista's ``enable_ssao`` settings for ``occlusion="ssao"``: radius and bias as fractions
 #: of the groom's size, kernel size, blur.
 SSAO = {"radius": 0.08, "bias": 0.002, "kernel_size": 64, "blur": True}
@@ -242,7 +244,10 @@ def _base_actor(pl, groom, look=None):
     if look.shading == "hair" and look.occlusion == "groom" and groom.n_strands:
         kept = base_occlusion(groom, _density(pl, groom))
         mesh = mesh.copy(deep=False)
-        rgb = np.asarray(look.base_color, dtype=np.float32)[None, :] * kept[:, None]
+        # in the hair's shadow the scalp takes the roots' colour: dense hair reads as hair, not skin
+        shadow = (1.0 - kept)[:, None]
+        rgb = (np.asarray(look.base_color, dtype=np.float32)[None, :] * kept[:, None]
+               + np.asarray(look.color, dtype=np.float32)[None, :] * (SCALP_TINT * shadow))
         mesh.point_data["BaseColor"] = np.clip(np.rint(rgb * 255), 0, 255).astype(np.uint8)
         kwargs = dict(name="base", scalars="BaseColor", rgb=True)
     actor = pl.add_mesh(mesh, ambient=0.15, diffuse=0.8, specular=0.1, smooth_shading=False,
