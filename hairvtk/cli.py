@@ -438,11 +438,10 @@ def add_view_options(parser):
     group.add_argument("--shading", default="hair", choices=("hair", "phong"),
                        help="hair: Kajiya-Kay along the strands with occlusion; phong: VTK's "
                             "Phong lighting in one colour (default: %(default)s)")
-    group.add_argument("--camera", nargs="+", default=None,
-                       metavar="AZIMUTH ELEVATION ZOOM | FILE.json",
-                       help="orbit the framing camera (degrees, degrees, zoom factor), or a "
-                            "camera file (keys position, focal_point, view_up, view_angle; "
-                            "'s' in the window saves one)")
+    group.add_argument("--camera", nargs="+", default=None, metavar="VALUE",
+                       help="AZIMUTH ELEVATION ZOOM: orbit the framing camera (degrees, degrees, "
+                            "zoom factor), or FILE.json: a camera file (keys position, "
+                            "focal_point, view_up, view_angle; 's' in the window saves one)")
 
 
 _LOOK_OPTIONS = ("color", "tip_color", "color_spread", "base_color", "background", "shading")
