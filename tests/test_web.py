@@ -105,6 +105,23 @@ def test_modifiers_present_get_controls():
         app.close()
 
 
+def test_a_hair_file_is_shown_not_regrown(tmp_path):
+    from hairvtk import grow, load
+    from hairvtk.io import export
+    from hairvtk.view.web import HairApp
+
+    path = tmp_path / "small.hair"
+    export(grow(SMALL.replace(clusters=3)), path)
+    app = HairApp(groom=load(path), window_size=(160, 120))
+    try:
+        assert app.groom.n_strands == 30 and app.image().shape == (120, 160, 3)
+        assert not app.apply("parts", 3) and "loaded from a file" in app.message
+        assert app.apply("wireframe", True) and app.apply("color", "#d8b070")
+        assert "parts" not in app.values()
+    finally:
+        app.close()
+
+
 def test_every_address_warns_and_bad_addresses_are_refused():
     from hairvtk.cli import main
     from hairvtk.view.web import check_address
@@ -269,6 +286,18 @@ def test_the_page_regrows_on_a_slider_and_shows_the_servers_render(server, brows
     assert coverage[0] == pytest.approx(coverage[1], rel=0.03)
     assert similarity(before, render(first, window_size=VIEW_SIZE, lod="auto")) > 0.9
     assert similarity(before, expected) < ssim - 0.05  # the comparison tells grooms apart
+
+    # a drag on the view turns the camera on the server (centrelines while it moves)
+    view = browser.find_element(By.CSS_SELECTOR, "#hair-view img")
+    ActionChains(browser).move_to_element(view).click_and_hold().move_by_offset(120, 0) \
+        .move_by_offset(120, 0).release().perform()
+
+    def turned(image):  # another view, drawn with the full mesh again (lines cover far less)
+        return (image is not None and similarity(image, after) < 0.8
+                and _hair(image[below_bar]).mean() > 0.6 * coverage[0])
+
+    _wait(lambda: (lambda image: image if turned(image) else None)(_view_image(browser)), 30,
+          "the turned picture")
 
 
 def test_a_bad_value_from_the_page_is_shown_and_the_server_keeps_serving(server, browser):
