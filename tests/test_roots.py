@@ -14,8 +14,8 @@ def test_every_root_is_in_its_own_centres_cell(shape):
     rng = np.random.default_rng(1)
     clusters, per = 30, 12  # 30 is not a square: the plane takes the Voronoi rule too
     sample = roots._plane_sampler(shape) if shape.kind == "plane" else roots._nurbs_sampler(shape)
-    centers = roots.relaxed_centers(sample, clusters, np.random.default_rng(1))
-    points, normals, uv = roots.voronoi_roots(sample, clusters, per, rng)
+    points, normals, uv, centers = roots.voronoi_roots(sample, clusters, per, rng,
+                                                       return_centers=True)
     assert points.shape == (clusters * per, 3) and uv.shape == (clusters * per, 2)
     _, owner = cKDTree(centers).query(points)
     np.testing.assert_array_equal(owner, np.repeat(np.arange(clusters), per))

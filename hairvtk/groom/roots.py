@@ -6,7 +6,9 @@ to any other, and its ``strands_per_cluster`` roots are uniform in that cell.
 The cells cover the base without gaps or overlap, so a combed cluster (one
 twist for all its strands) reads as one patch of parallel hair on any base.
 
-* Centres: area-uniform on the base, then relaxed by a few Lloyd steps
+* Centres: area-stratified on the base (a jittered grid through the
+  sphere's and torus's area-preserving parametrization; independent draws
+  on meshes), then relaxed by a few Lloyd steps
   (:data:`LLOYD_STEPS`) towards blue noise, so the cells have near-equal
   areas and, with the same count in each, the strand density is near
   uniform (area-uniform centres alone leave cells from a tenth to three
@@ -15,7 +17,9 @@ twist for all its strands) reads as one patch of parallel hair on any base.
   cell, snapped back to the nearest point of the cloud (so centres stay on
   the surface whatever its shape).
 * Roots: candidates area-uniform on the exact surface (exact NURBS points
-  and normals on the sphere and torus), each given to its nearest centre,
+  and normals on the sphere and torus, whose area element factors into a
+  function of ``u`` times one of ``v``: see :class:`_NurbsSampler`), each
+  given to its nearest centre,
   drawn in rounds until every cell holds ``strands_per_cluster``; the first
   ones of each cell are kept, cluster-major. Every cluster holds the same
   count, the paper's "strands per cluster". One-strand clusters are their
@@ -44,7 +48,9 @@ from scipy.spatial import cKDTree
 #: Lloyd relaxation steps of the cluster centres (blue-noise cells of near-equal area).
 LLOYD_STEPS = 4
 #: Points of the area-uniform cloud per cluster the Lloyd steps average over.
-CLOUD_PER_CLUSTER = 24
+CLOUD_PER_CLUSTER = 16
+#: Candidate roots drawn per strand in the first round.
+POOL = 1.25
 #: Candidate rounds before giving up on filling every cell (never reached on relaxed cells).
 MAX_ROUNDS = 200
 
@@ -64,58 +70,130 @@ def plane_grid_roots(shape, clusters, per_cluster, rng):
     return points, normals, uv
 
 
-@functools.lru_cache(maxsize=16)
-def _area_bound(surface, grid=96):
-    """An upper bound of ``|S_u x S_v|``: 1.05 x its largest value on a ``grid x grid`` sampling.
+class Sampler:
+    """Area-uniform points on a base, in two steps: ``propose`` points, ``finish`` the kept ones.
 
-    Kept per surface object (the built-in bases are shared between grooms).
+    ``propose(n, rng) -> (points, state)`` draws ``n`` area-uniform points
+    ``(n, 3)`` (and whatever ``finish`` needs, rows matching the points);
+    ``finish(state) -> (points, normals, uv)`` completes the rows kept
+    (candidate roots are many; normals and texture coordinates are only
+    needed for the roots). Calling the sampler does both.
     """
-    (u0, u1), (v0, v1) = surface.domain_u, surface.domain_v
-    return 1.05 * float(surface.area_elements(np.linspace(u0, u1, grid),
-                                              np.linspace(v0, v1, grid)).max())
+
+    def __call__(self, n, rng):
+        return self.finish(self.propose(n, rng)[1])
+
+    def stratified(self, n, rng):
+        """``n`` points spread more evenly than independent draws (default: independent)."""
+        return self.propose(n, rng)[0]
+
+    def take(self, state, rows):
+        """The rows ``rows`` of a ``state``."""
+        return tuple(array[rows] for array in state)
 
 
-def _area_uniform_parameters(surface, n, rng):
-    """``(u, v)`` distributed by area on a NURBS surface (rejection under a grid bound)."""
+class _NurbsSampler(Sampler):
+    """The sphere and the torus: surfaces of revolution, whose area element factors.
+
+    For ``S(u, v) = (x(u) C(v), z(u))`` with ``C`` the rational unit circle,
+    ``|S_u x S_v| = |x(u)| |(x', z')(u)| |C'(v)|``: a function of ``u`` times
+    one of ``v``, so ``u`` and ``v`` are drawn independently from their own
+    densities by inverting tabulated distribution functions (:data:`TABLE`
+    intervals each, linear in between), and the points are evaluated on the
+    exact surface.
+    """
+
+    def __init__(self, shape):
+        self.surface = shape.surface
+        (self.u0, self.u1), (self.v0, self.v1) = self.surface.domain_u, self.surface.domain_v
+        self.tables = _area_tables(self.surface)
+
+    def parameters(self, n, rng):
+        (u_grid, u_cdf), (v_grid, v_cdf) = self.tables
+        return np.interp(rng.random(n), u_cdf, u_grid), np.interp(rng.random(n), v_cdf, v_grid)
+
+    def propose(self, n, rng):
+        u, v = self.parameters(n, rng)
+        return _surface_points(self.surface, u, v), (u, v)
+
+    def stratified(self, n, rng):
+        """Jittered-grid points: the map from the unit square of the two distribution
+        functions to the surface preserves area, so ``n`` of the ``k x k`` squares
+        (``k = ceil(sqrt(n))``), a random point in each, are stratified by area."""
+        k = int(np.ceil(np.sqrt(n)))
+        cells = rng.choice(k * k, size=n, replace=False) if k * k > n else np.arange(n)
+        square = (np.column_stack([cells // k, cells % k]) + rng.random((n, 2))) / k
+        (u_grid, u_cdf), (v_grid, v_cdf) = self.tables
+        u, v = np.interp(square[:, 0], u_cdf, u_grid), np.interp(square[:, 1], v_cdf, v_grid)
+        return _surface_points(self.surface, u, v)
+
+    def finish(self, state):
+        u, v = state
+        points, normals = self.surface.sample(u, v)
+        uv = np.column_stack([(v - self.v0) / (self.v1 - self.v0),
+                              1.0 - (u - self.u0) / (self.u1 - self.u0)])
+        return points, normals, uv
+
+
+#: Intervals of the tabulated distribution functions of the sphere's and torus's parameters.
+TABLE = 4096
+
+
+@functools.lru_cache(maxsize=16)
+def _area_tables(surface):
+    """``((u_grid, u_cdf), (v_grid, v_cdf))``: the parameters' distribution functions by area."""
     (u0, u1), (v0, v1) = surface.domain_u, surface.domain_v
-    bound = _area_bound(surface)
-    us, vs, have = [], [], 0
-    while have < n:  # a few rounds of vectorized proposals
-        m = max(64, int(1.6 * (n - have)))
-        u = u0 + (u1 - u0) * rng.random(m)
-        v = v0 + (v1 - v0) * rng.random(m)
-        s_u, s_v = surface.derivatives_at(u, v)
-        keep = rng.random(m) * bound < np.linalg.norm(np.cross(s_u, s_v), axis=-1)
-        us.append(u[keep])
-        vs.append(v[keep])
-        have += int(keep.sum())
-    return np.concatenate(us)[:n], np.concatenate(vs)[:n]
+    u_grid, v_grid = np.linspace(u0, u1, TABLE + 1), np.linspace(v0, v1, TABLE + 1)
+    # the factors, each along a line of the other parameter where it is not zero
+    f = surface.area_elements(u_grid, [0.5 * (v0 + v1)])[:, 0]
+    g = surface.area_elements([0.5 * (u0 + u1)], v_grid)[0]
+
+    def cdf(grid, density):
+        cumulative = np.concatenate([[0.0], np.cumsum(0.5 * (density[1:] + density[:-1])
+                                                       * np.diff(grid))])
+        return grid, cumulative / cumulative[-1]
+
+    return cdf(u_grid, f), cdf(v_grid, g)
+
+
+def _surface_points(surface, u, v):
+    """Points ``S(u, v)`` at scattered parameter pairs (one of ``sample``'s four products)."""
+    from ..nurbs.surface import SAMPLE_BLOCK, _pairs
+
+    u, v = surface._params(u, v)
+    h = surface._homogeneous
+    out = np.empty((u.size, 3))
+    for start in range(0, u.size, SAMPLE_BLOCK):  # blocks: the temporaries stay in cache
+        block = slice(start, start + SAMPLE_BLOCK)
+        (bu, bv), _ = surface._bases(u[block], v[block])
+        a = _pairs(bu, bv, h)
+        out[block] = a[:, :3] / a[:, 3:]
+    return out
 
 
 def _nurbs_sampler(shape):
-    """``sample(n, rng) -> (points, normals, uv)``: area-uniform on the exact NURBS surface."""
-    surface = shape.surface
-    (u0, u1), (v0, v1) = surface.domain_u, surface.domain_v
+    """The area-uniform :class:`Sampler` of a NURBS base (sphere or torus)."""
+    return _NurbsSampler(shape)
 
-    def sample(n, rng):
-        u, v = _area_uniform_parameters(surface, n, rng)
-        points, normals = surface.sample(u, v)
-        uv = np.column_stack([(v - v0) / (v1 - v0), 1.0 - (u - u0) / (u1 - u0)])
-        return points, normals, uv
 
-    return sample
+class _PlaneSampler(Sampler):
+    """Uniform on the square plane ``y = 0``."""
+
+    def __init__(self, shape):
+        self.side = shape.size
+
+    def propose(self, n, rng):
+        xz = (rng.random((n, 2)) - 0.5) * self.side
+        return np.column_stack([xz[:, 0], np.zeros(n), xz[:, 1]]), (xz,)
+
+    def finish(self, state):
+        (xz,) = state
+        points = np.column_stack([xz[:, 0], np.zeros(len(xz)), xz[:, 1]])
+        return points, np.tile([0.0, 1.0, 0.0], (len(xz), 1)), xz / self.side + 0.5
 
 
 def _plane_sampler(shape):
-    """``sample(n, rng)``: uniform on the square plane ``y = 0``."""
-    side = shape.size
-
-    def sample(n, rng):
-        xz = (rng.random((n, 2)) - 0.5) * side
-        points = np.column_stack([xz[:, 0], np.zeros(n), xz[:, 1]])
-        return points, np.tile([0.0, 1.0, 0.0], (n, 1)), xz / side + 0.5
-
-    return sample
+    return _PlaneSampler(shape)
 
 
 def _triangle_points(shape, tri, rng):
@@ -134,76 +212,112 @@ def _triangle_points(shape, tri, rng):
     return blend(shape.points), normals, blend(shape.uv)
 
 
+class _MeshSampler(Sampler):
+    """Area-uniform on a triangle mesh."""
+
+    def __init__(self, shape):
+        self.shape = shape
+        tri_points = shape.points[shape.faces]
+        areas = 0.5 * np.linalg.norm(np.cross(tri_points[:, 1] - tri_points[:, 0],
+                                              tri_points[:, 2] - tri_points[:, 0]), axis=1)
+        self.cdf = np.cumsum(areas) / areas.sum()
+
+    def propose(self, n, rng):
+        tri = np.minimum(np.searchsorted(self.cdf, rng.random(n), side="right"), len(self.cdf) - 1)
+        points, normals, uv = _triangle_points(self.shape, tri, rng)
+        return points, (points, normals, uv)
+
+    def finish(self, state):
+        return state
+
+
 def _mesh_sampler(shape):
-    """``sample(n, rng)``: area-uniform on a triangle mesh."""
-    tri_points = shape.points[shape.faces]
-    areas = 0.5 * np.linalg.norm(np.cross(tri_points[:, 1] - tri_points[:, 0],
-                                          tri_points[:, 2] - tri_points[:, 0]), axis=1)
-    cdf = np.cumsum(areas) / areas.sum()
-
-    def sample(n, rng):
-        tri = np.minimum(np.searchsorted(cdf, rng.random(n), side="right"), len(areas) - 1)
-        return _triangle_points(shape, tri, rng)
-
-    return sample
+    return _MeshSampler(shape)
 
 
-def relaxed_centers(sample, clusters, rng, *, steps=LLOYD_STEPS):
+def _lloyd(centers, cloud, steps):
+    """``steps`` Lloyd steps of ``centers`` over the area-uniform point ``cloud``.
+
+    Each centre moves to the mean of the cloud points in its cell (a
+    restricted centroidal Voronoi step): slightly off a curved base, which
+    only matters through the partition it makes of the base, nearest
+    centre by nearest centre.
+    """
+    clusters = len(centers)
+    for _ in range(steps):  # over the (few) steps; every centre at once
+        _, owner = cKDTree(centers).query(cloud)
+        counts = np.bincount(owner, minlength=clusters)
+        sums = np.column_stack([np.bincount(owner, weights=cloud[:, i], minlength=clusters)
+                                for i in range(3)])
+        has = counts > 0
+        centers = centers.copy()
+        centers[has] = sums[has] / counts[has, None]
+    return centers
+
+
+def relaxed_centers(sample, clusters, rng, *, steps=LLOYD_STEPS, pool=None):
     """Cluster centres ``(clusters, 3)``: area-uniform, then ``steps`` Lloyd steps on a point cloud.
 
     Parameters
     ----------
-    sample : callable
-        ``sample(n, rng) -> (points, normals, uv)`` area-uniform on the base.
+    sample : Sampler
+        Area-uniform points on the base.
     clusters : int
     rng : numpy.random.Generator
     steps : int, default: LLOYD_STEPS
+    pool : (m, 3) ndarray, optional
+        The area-uniform cloud the steps average over (default: drawn,
+        :data:`CLOUD_PER_CLUSTER` points per cluster).
 
     Returns
     -------
     (clusters, 3) ndarray
-        Points of the base.
+        Points of the base (after Lloyd steps: cell centroids, a little off a curved base).
     """
-    centers = sample(clusters, rng)[0]
+    centers = sample.stratified(clusters, rng)
     if steps == 0 or clusters == 1:
         return centers
-    cloud = sample(CLOUD_PER_CLUSTER * clusters, rng)[0]
-    cloud_tree = cKDTree(cloud)
-    for _ in range(steps):  # over the (few) steps; every centre at once
-        _, owner = cKDTree(centers).query(cloud)
-        counts = np.bincount(owner, minlength=clusters)
-        sums = np.zeros((clusters, 3))
-        np.add.at(sums, owner, cloud)
-        has = counts > 0
-        means = sums[has] / counts[has, None]
-        centers = centers.copy()
-        centers[has] = cloud[cloud_tree.query(means)[1]]  # back onto the base
-    return centers
+    if pool is None:
+        pool = sample.propose(CLOUD_PER_CLUSTER * clusters, rng)[0]
+    return _lloyd(centers, pool, steps)
 
 
-def voronoi_roots(sample, clusters, per_cluster, rng):
+def voronoi_roots(sample, clusters, per_cluster, rng, *, return_centers=False):
     """``per_cluster`` roots uniform in each cluster's Voronoi cell, cluster-major.
+
+    Candidates: ``POOL * clusters * per_cluster`` area-uniform points, then
+    rounds of more for the cells still short of ``per_cluster``, each round
+    sized for the emptiest short cell by its share so far.
 
     Returns
     -------
     points, normals : (clusters * per_cluster, 3) ndarray
     uv : (clusters * per_cluster, 2) ndarray
+    centers : (clusters, 3) ndarray
+        With ``return_centers=True``.
     """
     if per_cluster == 1:  # each root is its own cell's centre: area-uniform, not relaxed
-        return sample(clusters, rng)
+        roots = sample(clusters, rng)
+        return (*roots, roots[0]) if return_centers else roots
+    n = clusters * per_cluster
     centers = relaxed_centers(sample, clusters, rng)
     tree = cKDTree(centers)
-    n = clusters * per_cluster
     pieces, owners = [], []
     filled = np.zeros(clusters, dtype=np.int64)
-    for _ in range(MAX_ROUNDS):  # rounds of candidates, all at once; a few on relaxed cells
-        points, normals, uv = sample(n, rng)
+    drawn, size = 0, int(np.ceil(POOL * n))
+    for _ in range(MAX_ROUNDS):  # rounds of candidates, all at once
+        points, state = sample.propose(max(size, 64), rng)
         owner = tree.query(points)[1]
-        pieces.append((points, normals, uv))
+        pieces.append(state)
         owners.append(owner)
         filled += np.bincount(owner, minlength=clusters)
+        drawn += len(points)
         if filled.min() >= per_cluster:
             break
+        # the next round: enough for the emptiest short cell, by its share so far
+        short = filled < per_cluster
+        share = np.maximum(filled[short], 1) / drawn
+        size = int(min(4 * n, np.ceil(1.2 * np.max((per_cluster - filled[short]) / share))))
     else:
         raise ValueError(f"clusters: could not fill every cell with {per_cluster} strands after "
                          f"{MAX_ROUNDS} rounds (a cell of the base too small for its centre)")
@@ -211,7 +325,9 @@ def voronoi_roots(sample, clusters, per_cluster, rng):
     order = np.argsort(owner, kind="stable")  # cluster-major, candidates in draw order
     starts = np.searchsorted(owner[order], np.arange(clusters))
     pick = order[(starts[:, None] + np.arange(per_cluster)).ravel()]
-    return tuple(np.concatenate([piece[i] for piece in pieces])[pick] for i in range(3))
+    state = tuple(np.concatenate([piece[i] for piece in pieces]) for i in range(len(pieces[0])))
+    roots = sample.finish(sample.take(state, pick))
+    return (*roots, centers) if return_centers else roots
 
 
 def nurbs_roots(shape, clusters, per_cluster, rng, *, mode="area"):

@@ -53,7 +53,7 @@ import numpy as np
 
 from ..curves import Curves
 from .. import tubes
-from .base import MODIFIERS, SEED_KEY, Modifier, Param, State, check_modifiers, resample
+from .base import MODIFIERS, SEED_KEY, Modifier, State, check_modifiers, resample
 from .clump import Clump
 from .interpolate import Interpolate
 from .length import POINTS_PER_SPAN, Cut, Gravity

@@ -63,7 +63,7 @@ class Gravity(Modifier):
     main = "strength"
 
     def apply(self, state, rng):
-        n, m = state.n, state.m
+        n = state.n
         strength = per_strand(state.values(self, "strength"), n)
         stiffness = per_strand(state.values(self, "stiffness"), n)
         g = np.asarray(self.values["direction"], dtype=float)

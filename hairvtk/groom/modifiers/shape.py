@@ -74,7 +74,6 @@ class Curl(Modifier):
         phi = 2 * np.pi * frequency * (t - t0) + phase0
         ramp = np.where(t0 > 0, smoothstep((t - t0) * frequency / RAMP_TURNS),
                         (t >= t0).astype(float))
-        amplitude = radius * ramp
         tangents, e1 = strand_frames(state)
         e2 = np.cross(tangents, e1)
         radial = np.cos(phi)[..., None] * e1 + np.sin(phi)[..., None] * e2
@@ -111,7 +110,7 @@ class Frizz(Modifier):
         return int(np.ceil(POINTS_PER_KINK * kinks)) + 1
 
     def apply(self, state, rng):
-        n, m = state.n, state.m
+        n = state.n
         amplitude = per_strand(state.values(self, "amplitude"), n)
         shape = per_strand(state.values(self, "shape"), n)
         frequency = per_strand(state.values(self, "frequency"), n)
