@@ -135,6 +135,22 @@ def test_the_grid_may_sweep_presets():
         validate_spec({"grid": {"preset": ["fig11", "fig99"]}})
 
 
+def test_modifier_stacks_can_be_swept(tmp_path):
+    if "modifiers" not in HairParams.__dataclass_fields__:
+        pytest.skip("this HairParams has no modifiers")
+    curl = {"type": "curl", "radius": 2.0}
+    spec = {"params": dict(SMALL, parts=4), "grid": {"modifiers": [[], [curl]]}, "seeds": 2}
+    table = run(spec, tmp_path, client="serial")
+    assert (table["status"] == "ok").all(), table["error"].tolist()
+    assert table["modifiers"][0] == "[]" and json.loads(table["modifiers"][2])[0]["type"] == "curl"
+    plain = table[table["modifiers"] == "[]"]["tortuosity_mean"].to_numpy()
+    curled = table[table["modifiers"] != "[]"]["tortuosity_mean"].to_numpy()
+    assert (curled > plain).all()  # a curl lengthens the spines
+    assert (tmp_path / "plots" / "tortuosity_mean_vs_modifiers.png").is_file()
+    expected = summarize(grow(HairParams(**SMALL, parts=4, modifiers=[curl], seed=1)))
+    assert table["tortuosity_mean"][3] == expected["tortuosity_mean"]
+
+
 def test_keys_ignore_how_a_value_is_written():
     a = validate_spec({"params": {}, "grid": {"rest_angle_range": [20]}}).tasks()
     b = validate_spec({"params": {"rest_angle_range": 20.0}}).tasks()

@@ -358,6 +358,7 @@ def run(spec, outdir, *, client=None, workers: int | None = None, render: bool |
         bar.close()
         if own_client and client is not None and client != "serial":
             _close(client)
+        rows.update(read_rows(outdir))  # the files are the truth (Ctrl-C may fall between)
         frame = outputs.table(spec, tasks, rows)
         outputs.write_tables(frame, outdir)
     if render:

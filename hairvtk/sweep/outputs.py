@@ -7,6 +7,7 @@ rerun or an interrupted sweep always writes tables that agree with them.
 from __future__ import annotations
 
 import io
+import json
 import math
 from pathlib import Path
 
@@ -58,7 +59,8 @@ def table(spec, tasks, rows):
         row = rows.get(task.key)
         if row is None:
             continue
-        record = {"key": task.key, "kind": task.kind, **{f: task.swept.get(f) for f in swept},
+        record = {"key": task.key, "kind": task.kind,
+                  **{f: _cell(task.swept.get(f)) for f in swept},
                   "seed": task.seed, "file": task.file, "status": row.get("status"),
                   "error": row.get("error")}
         stats = row.get("stats") or {}
@@ -75,6 +77,13 @@ def table(spec, tasks, rows):
     return frame
 
 
+def _cell(value):
+    """A table cell: lists and dicts (a modifier stack) as JSON text."""
+    if isinstance(value, (list, tuple, dict)):
+        return json.dumps(value, sort_keys=True)
+    return value
+
+
 def write_tables(frame, outdir) -> None:
     """``results.parquet`` and ``results.csv`` in ``outdir``, each written atomically."""
     from ..io import write_bytes_atomic, write_text_atomic
@@ -85,10 +94,11 @@ def write_tables(frame, outdir) -> None:
     write_text_atomic(Path(outdir) / "results.csv", frame.to_csv(index=False))
 
 
-def _value_text(value) -> str:
+def _value_text(value, *, width: int = 28) -> str:
     if isinstance(value, float):
         return f"{value:.4g}"
-    return str(value)
+    text = str(value)
+    return text if len(text) <= width else text[:width - 3] + "..."
 
 
 def row_label(record, swept) -> list[str]:

@@ -145,10 +145,11 @@ class Spec:
         grid = []
         for values in itertools.product(*self.grid.values()):
             combination = dict(zip(names, values))
-            params = self.params_for(combination)
-            # validated values (20 -> 20.0), so equal parameters hash alike
-            grid.append(({k: (v if k == "preset" else getattr(params, k))
-                          for k, v in combination.items()}, params.to_dict()))
+            params = self.params_for(combination).to_dict()
+            # validated values (20 -> 20.0, modifiers with their defaults), so equal
+            # parameters hash alike
+            grid.append(({k: (v if k == "preset" else params[k])
+                          for k, v in combination.items()}, params))
         if self.random is None:
             return grid
         n, ranges, seed = self.random
