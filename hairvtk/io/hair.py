@@ -122,7 +122,7 @@ def write_hair(path, points, *, segments=None, counts=None, thickness=1.0, trans
     >>> path = pathlib.Path(tempfile.mkdtemp()) / "two.hair"
     >>> _ = write_hair(path, np.zeros((5, 3)), counts=[2, 3], thickness=0.05)
     >>> arrays, header = read_hair_arrays(path)
-    >>> arrays["counts"].tolist(), header["default_thickness"] == np.float32(0.05)
+    >>> arrays["counts"].tolist(), bool(header["default_thickness"] == np.float32(0.05))
     ([2, 3], True)
     """
     path = check_output_path(path, suffixes={".hair"})

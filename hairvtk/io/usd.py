@@ -177,7 +177,10 @@ def read_usd_curves(path, *, max_memory=None, samples_per_segment: int = 4,
     """
     from .load import read_isolated, read_limit
 
-    _pxr()
+    try:
+        _pxr()
+    except HairFormatError:
+        raise HairFormatError(f"cannot read {str(path)!r}: {USD_HINT}") from None
     limit = read_limit(max_memory)
     if not isolate:
         return _read_guarded(path, limit, samples_per_segment)
@@ -469,7 +472,10 @@ def write_usd(path, points, counts, *, radius, basis: str = "linear", cluster_id
     -------
     Path
     """
-    _pxr()
+    try:
+        _pxr()
+    except HairFormatError:
+        raise HairFormatError(f"cannot write {str(path)!r}: {USD_HINT}") from None
     from pxr import Sdf, Usd, UsdGeom, Vt
 
     from .atomic import atomic_path, check_output_path
