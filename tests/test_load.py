@@ -237,7 +237,7 @@ def test_polylines_every_truncation(tmp_path, suffix, capfd):
     data = save_curves(hair, tmp_path / f"h{suffix}").read_bytes()
     cut = tmp_path / f"cut{suffix}"
     read_ok = 0
-    for size in range(0, len(data), 1 if suffix == ".vtk" else 7):
+    for size in range(len(data)):
         cut.write_bytes(data[:size])
         try:
             read = read_polylines(cut)
@@ -368,3 +368,12 @@ def test_memory_guard_on_a_huge_header(tmp_path):
         from hairvtk.io.load import check_read_memory
 
         check_read_memory(path, 2.0**50)
+
+
+def test_zero_thickness_is_an_error_naming_the_file(tmp_path):
+    path = write_hair(tmp_path / "flat.hair", np.zeros((1, 3, 3)) + np.arange(3)[:, None],
+                      thickness=0.0)
+    with pytest.raises(HairFormatError, match="radius must be > 0") as info:
+        load(path)
+    assert str(path) in str(info.value)
+    assert load(path, radius=0.1).n_strands == 1  # a radius given replaces the file's
