@@ -17,7 +17,7 @@ nbformat = pytest.importorskip("nbformat")
 nbclient = pytest.importorskip("nbclient")
 
 NOTEBOOKS = Path(__file__).resolve().parent.parent / "notebooks"
-NAMES = ["messy_vs_combed.ipynb", "density.ipynb", "sweep.ipynb", "real_hair.ipynb"]
+NAMES = ["messy_vs_combed.ipynb", "density.ipynb", "sweep.ipynb", "real_hair.ipynb", "grooming.ipynb"]
 FORBIDDEN = ("warning", "bad x server", "traceback")
 
 
