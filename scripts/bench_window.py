@@ -47,10 +47,10 @@ def _pump(pl, until, seconds):
         time.sleep(0.002)
 
 
-def _window_id(title):
-    out = subprocess.run(["xdotool", "search", "--sync", "--limit", "1", "--name", title],
-                         capture_output=True, text=True, timeout=10, check=True)
-    return out.stdout.split()[0]
+def _window_id(render_window):
+    """The X window's id, from VTK (``'_0000000000400002_p_void'`` is window 0x400002)."""
+    pointer = render_window.GetGenericWindowId()
+    return str(int(pointer.strip("_").split("_")[0], 16))
 
 
 def _drag_command(window_id, seconds, *, step_ms=15):
@@ -69,11 +69,19 @@ def orbit(pl, seconds):
     events = []
     iren = pl.iren.interactor
     style = iren.GetInteractorStyle()
-    tags = [style.AddObserver("StartInteractionEvent", lambda *_: events.append(("start", time.perf_counter())), 10.0),
-            style.AddObserver("EndInteractionEvent", lambda *_: events.append(("end", time.perf_counter())), 10.0),
+    cpu = {}
+
+    def mark(kind):
+        def observer(*_):
+            events.append((kind, time.perf_counter()))
+            cpu.setdefault(kind, time.process_time())  # this process: VTK and llvmpipe's threads
+        return observer
+
+    tags = [style.AddObserver("StartInteractionEvent", mark("start"), 10.0),
+            style.AddObserver("EndInteractionEvent", mark("end"), 10.0),
             pl.render_window.AddObserver("EndEvent", lambda *_: events.append(("frame", time.perf_counter())))]
     before = pl.camera.GetPosition()
-    drag = subprocess.Popen(_drag_command(_window_id(pl.render_window.GetWindowName()), seconds))
+    drag = subprocess.Popen(_drag_command(_window_id(pl.render_window), seconds))
     try:
         deadline = time.monotonic() + seconds + 20
         while drag.poll() is None and time.monotonic() < deadline:
@@ -95,20 +103,21 @@ def orbit(pl, seconds):
     frames = [t for kind, t in events if kind == "frame" and start < t <= end]
     after = [t for kind, t in events if kind == "frame" and t > end]
     return {"moving_fps": len(frames) / (end - start), "moving_frames": len(frames),
+            "moving_cpu_per_frame_s": (cpu["end"] - cpu["start"]) / max(1, len(frames)),
             "moving_seconds": end - start,
             "release_to_still_s": (after[-1] - end) if after else None}
 
 
 def still_fps(pl, n=5):
     """The scene at rest, rendered ``n`` times (the camera nudged by 0.2 degrees)."""
-    times = []
+    times, cpu = [], []
     for _ in range(n):
         pl.camera.Azimuth(0.2)
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         pl.render_window.Render()
         times.append(time.perf_counter() - t0)
-    times.sort()
-    return 1.0 / times[len(times) // 2]
+        cpu.append(time.process_time() - c0)
+    return 1.0 / sorted(times)[n // 2], sorted(cpu)[n // 2]
 
 
 def regrow_latency(pl):
@@ -174,7 +183,7 @@ def measure(seconds):
                 pl.hair_window.coarse_while_moving = coarse
                 pl.show(title=f"hairvtk-bench-{mode}", interactive=False, auto_close=False)
                 row = orbit(pl, seconds)
-                row["still_fps"] = still_fps(pl)
+                row["still_fps"], row["still_cpu_per_frame_s"] = still_fps(pl)
                 row.update(regrow_latency(pl))
                 if coarse:
                     row["split"] = where_the_time_goes(pl)
@@ -200,15 +209,23 @@ def markdown(r) -> list:
              f"{r['load_average_before']:.1f} before, {r['load_average_after']:.1f} after (2 cores, "
              f"shared).",
              "",
-             "| window | frames/s moving | frames/s still | new hair shown after a release "
-             "| full detail after a release |",
-             "|---|---|---|---|---|",
+             "| window | frames/s moving | CPU s per moving frame | frames/s still | CPU s per "
+             "still frame | new hair shown after a release | full detail after a release |",
+             "|---|---|---|---|---|---|---|",
              f"| before (still mesh while moving, regrow built in full) | {base['moving_fps']:.1f} | "
-             f"{base['still_fps']:.1f} | {base['shown_s']:.2f} s | {base['detail_s']:.2f} s |",
+             f"{base['moving_cpu_per_frame_s']:.3f} | {base['still_fps']:.1f} | "
+             f"{base['still_cpu_per_frame_s']:.3f} | {base['shown_s']:.2f} s | "
+             f"{base['detail_s']:.2f} s |",
              f"| now (centrelines while moving and until the full mesh is ready) | "
-             f"{new['moving_fps']:.1f} | {new['still_fps']:.1f} | {new['shown_s']:.2f} s "
+             f"{new['moving_fps']:.1f} | {new['moving_cpu_per_frame_s']:.3f} | "
+             f"{new['still_fps']:.1f} | {new['still_cpu_per_frame_s']:.3f} | {new['shown_s']:.2f} s "
              f"(worst {new['shown_max_s']:.2f} s) | {new['detail_s']:.2f} s |",
-             f"| **ratio** | **{r['moving_speedup']:.1f}x** | | **{r['regrow_speedup']:.1f}x** | |",
+             f"| **ratio** | **{r['moving_speedup']:.1f}x** | | | | **{r['regrow_speedup']:.1f}x** | |",
+             "",
+             "CPU seconds are this process's (VTK and llvmpipe's threads, not Xvfb's copy of "
+             "the image), which do not grow with the other work on the machine: on two idle "
+             "cores a moving frame needs about that long or less, "
+             f"{1 / new['moving_cpu_per_frame_s']:.0f} frames/s or more.",
              "",
              f"Where a regrow's time goes: grow without tessellation {split['grow_s']:.3f} s, "
              f"the moving mesh {split['moving_mesh_s']:.3f} s, the `auto` mesh "
