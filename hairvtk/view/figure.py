@@ -26,7 +26,7 @@ from .._checks import check_choice
 from ..mesh.lod import LODS, View, as_view, check_window_size, level_of_detail
 from .camera import (DEFAULT_VIEWS, FILL, VIEWS, default_camera, frame_view,  # noqa: F401
                      resolve_camera)
-from .look import BASE_COLOR, HAIR_COLOR, Look, as_look  # noqa: F401
+from .look import BASE_COLOR, HAIR_COLOR, Look, as_look, make_look  # noqa: F401
 from .options import COLOR_BY, render_window_env
 
 #: Colormaps for ``color_by``: ids cycle through 10 distinct hues; ``s`` is continuous.
@@ -175,7 +175,7 @@ def hair_mesh(mesh, groom, look: Look, *, density=None):
 
 def _hair_actor(pl, mesh, *, lod, color_by, wireframe, line_scale=1.0, look=None, groom=None):
     """Add (or replace) the hair actor named ``"hair"``."""
-    look = look if look is not None else Look()
+    look = look if look is not None else make_look()
     if color_by is not None:
         return _colormap_actor(pl, mesh, lod=lod, color_by=color_by, wireframe=wireframe,
                                line_scale=line_scale)
@@ -184,6 +184,11 @@ def _hair_actor(pl, mesh, *, lod, color_by, wireframe, line_scale=1.0, look=None
     shaded = look.shading == "hair"
     if groom is not None:
         mesh = hair_mesh(mesh, groom, look, density=_density(pl, groom) if shaded else None)
+    elif shaded:  # a mesh without its groom: hair shading needs its tangents, else Phong
+        shaded = "Tangents" in mesh.point_data
+        if shaded and "HairOcclusion" not in mesh.point_data:
+            mesh = mesh.copy(deep=False)
+            mesh.point_data["HairOcclusion"] = np.ones(mesh.n_points, dtype=np.float32)
     colors = "HairColor" in mesh.point_data
     actor = pv.Actor(mapper=hair_mapper(mesh, colors=colors))
     prop = actor.prop
@@ -238,7 +243,7 @@ def _base_actor(pl, groom, look=None):
     """The base, in the look's base colour, darkened under the hair for hair shading."""
     from .look import base_occlusion
 
-    look = look if look is not None else (pl.hair_look or Look())
+    look = look if look is not None else (pl.hair_look or make_look())
     mesh = groom.base
     kwargs = dict(name="base", color=look.base_color)
     if look.shading == "hair" and look.occlusion == "groom" and groom.n_strands:
@@ -258,7 +263,7 @@ def _base_actor(pl, groom, look=None):
 
 def _build_scene(pl, groom, *, window_size, color_by, wireframe, show_base, lod, view,
                  line_scale=1.0, look=None):
-    look = look if look is not None else (pl.hair_look or Look())
+    look = look if look is not None else (pl.hair_look or make_look())
     mesh = level_of_detail(groom, lod, window_size, view, cells="quads" if wireframe else "strips")
     pl.hair_mesh = mesh
     pl.hair_actor = _hair_actor(pl, mesh, lod=lod, color_by=color_by, wireframe=wireframe,

@@ -85,7 +85,11 @@ BLUR = 1.25
 
 @dataclass(frozen=True)
 class Look:
-    """Validated picture options (see the module text); colours are RGB floats in [0, 1]."""
+    """Validated picture options (see the module text); colours are RGB floats in [0, 1].
+
+    Make one with :func:`make_look` (the defaults there: a lighter tip and a
+    spread for hair shading); the field defaults here are only the plain values.
+    """
 
     color: tuple = (0.482, 0.290, 0.165)
     tip_color: tuple = (0.482, 0.290, 0.165)
