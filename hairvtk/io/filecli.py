@@ -52,9 +52,12 @@ def add_convert_command(commands, formatter) -> None:
 
 def file_groom(args, path, *, lod: str = "full"):
     """The groom of hair file ``path`` with the command's tube options."""
-    from ..cli import CommandError, option_name, param_changes
+    from ..cli import DEFAULT_PRESET, CommandError, option_name, param_changes
     from .load import load
 
+    if getattr(args, "preset", DEFAULT_PRESET) != DEFAULT_PRESET:
+        raise CommandError(f"--preset {args.preset} grows hair and does not apply to a hair file "
+                           f"({str(path)!r}); give one or the other")
     changes = param_changes(args)
     refused = [name for name in changes if name not in FILE_OPTIONS]
     if refused:
