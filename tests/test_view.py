@@ -243,3 +243,21 @@ def test_the_window_without_a_display_says_so(monkeypatch):
     monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
     with pytest.raises(RuntimeError, match="DISPLAY is not set"):
         interactive(HairParams(clusters=2, strands_per_cluster=2, parts=3))
+
+
+def test_readme_shows_every_argument_of_render():
+    import inspect
+    import re
+    from pathlib import Path
+
+    text = (Path(__file__).resolve().parents[1] / "README.md").read_text()
+    match = re.search(r"`hairvtk\.view\.render\((.*?)\)`", text, re.S)
+    assert match, "README has no render(...) signature"
+    shown = " ".join(match.group(1).split())
+    parts = []
+    for parameter in inspect.signature(render).parameters.values():
+        if parameter.kind == parameter.KEYWORD_ONLY and "*" not in parts:
+            parts.append("*")
+        parts.append(str(parameter))
+    wanted = ", ".join(parts)
+    assert shown.replace("'", '"') == wanted.replace("'", '"')
