@@ -377,3 +377,23 @@ def test_zero_thickness_is_an_error_naming_the_file(tmp_path):
         load(path)
     assert str(path) in str(info.value)
     assert load(path, radius=0.1).n_strands == 1  # a radius given replaces the file's
+
+
+@pytest.mark.parametrize("suffix", [".npz", ".vtp"])
+def test_random_corruption_in_process_readers(tmp_path, suffix):
+    """Seeded byte flips: one line naming the file, or strands consistent with themselves."""
+    data = save_curves(small_curves(), tmp_path / f"h{suffix}").read_bytes()
+    rng = np.random.default_rng(17)
+    path = tmp_path / f"damaged{suffix}"
+    for _ in range(150):
+        damaged = bytearray(data)
+        for offset in rng.integers(0, len(data), size=rng.integers(1, 6)):
+            damaged[offset] = rng.integers(256)
+        path.write_bytes(bytes(damaged))
+        try:
+            read = read_curves(path)
+        except HairFormatError as error:
+            assert str(path) in str(error) and "\n" not in str(error)
+        else:
+            assert int(read.counts.sum()) == len(read.points)
+            assert np.isfinite(read.points).all()

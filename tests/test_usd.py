@@ -207,3 +207,22 @@ def test_damaged_crate_files_never_crash_the_caller(tmp_path):
             assert str(path) in str(error) and "\n" not in str(error)
         else:
             assert int(read.counts.sum()) == len(read.points)
+
+
+def test_random_corruption_of_usda_in_process(tmp_path):
+    hair = curves_of_groom(grow(clusters=1, strands_per_cluster=2, parts=2))
+    data = save_curves(hair, tmp_path / "h.usda").read_bytes()
+    rng = np.random.default_rng(23)
+    path = tmp_path / "damaged.usda"
+    for _ in range(100):
+        damaged = bytearray(data)
+        for offset in rng.integers(0, len(data), size=rng.integers(1, 5)):
+            damaged[offset] = rng.integers(256)
+        path.write_bytes(bytes(damaged))
+        try:
+            read = read_usd_curves(path, isolate=False)
+        except HairFormatError as error:
+            assert str(path) in str(error) and "\n" not in str(error)
+        else:
+            assert int(read.counts.sum()) == len(read.points)
+            assert np.isfinite(read.points).all()
