@@ -76,6 +76,28 @@ def test_inputs_hash_follows_parameters_and_size():
     changed = figures.Figure("fig06", figs["fig06"].caption, figs["fig06"].draw,
                              figs["fig06"].params.replace(base_resolution=21))
     assert base != inputs_hash(changed, SIZE, "code")
+    # the look and the camera are inputs too: a new colour or view redoes the figure
+    from hairvtk.view.look import make_look
+
+    assert base == inputs_hash(figs["fig06"], SIZE, "code", {"look": make_look()})
+    assert base != inputs_hash(figs["fig06"], SIZE, "code", {"look": make_look(color="blonde")})
+    assert base != inputs_hash(figs["fig06"], SIZE, "code", {"camera": (10.0, 0.0, 1.0)})
+
+
+def test_figures_take_the_look_and_camera(tmp_path):
+    manifest = make_figures(tmp_path, only=["fig03"], window_size=SIZE, progress=False,
+                            look=figures._view({})["look"], camera=(40.0, 10.0, 1.2))
+    assert manifest["figures"]["fig03"]["status"] == "written"
+    plain = np.asarray(Image.open(tmp_path / "fig03.png"))
+    from hairvtk.view.look import make_look
+
+    make_figures(tmp_path, only=["fig03"], window_size=SIZE, progress=False,
+                 look=make_look(color="#1040c0", tip_color="#1040c0"), camera=(40.0, 10.0, 1.2))
+    blue = np.asarray(Image.open(tmp_path / "fig03.png"))
+    hair = np.any(blue != 255, axis=-1)
+    assert np.median(blue[hair][:, 2]) > np.median(blue[hair][:, 0])  # the hair took the colour
+    assert np.median(plain[hair][:, 0]) > np.median(plain[hair][:, 2])
+    assert main(["figures", "--outdir", str(tmp_path), "--only", "fig03", "--color", "x"]) == 2
 
 
 def test_interrupted_batch_resumes(tmp_path, monkeypatch):
