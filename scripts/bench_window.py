@@ -247,7 +247,10 @@ def main(argv=None):
             subprocess.run(["xvfb-run", "-a", "-s", "-screen 0 1600x1200x24", sys.executable,
                             __file__, "--seconds", str(args.seconds), "--json", str(out)],
                            check=True, timeout=600)
-            return json.loads(out.read_text())  # the child printed the table
+            results = json.loads(out.read_text())  # the child printed the table
+        if args.json:
+            Path(args.json).write_text(json.dumps(results, indent=2))
+        return results
     else:
         if not shutil.which("xdotool"):
             raise SystemExit("bench_window: xdotool is missing (Debian package 'xdotool')")
