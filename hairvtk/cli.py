@@ -438,13 +438,17 @@ def add_view_options(parser):
     group.add_argument("--shading", default="hair", choices=("hair", "phong"),
                        help="hair: Kajiya-Kay along the strands with occlusion; phong: VTK's "
                             "Phong lighting in one colour (default: %(default)s)")
+    group.add_argument("--occlusion", default=None, choices=("groom", "ssao", "none"),
+                       help="darkening inside the hair: from the groom's density (default with "
+                            "hair shading), pyvista's screen-space ambient occlusion, or none")
     group.add_argument("--camera", nargs="+", default=None, metavar="VALUE",
                        help="AZIMUTH ELEVATION ZOOM: orbit the framing camera (degrees, degrees, "
                             "zoom factor), or FILE.json: a camera file (keys position, "
                             "focal_point, view_up, view_angle; 's' in the window saves one)")
 
 
-_LOOK_OPTIONS = ("color", "tip_color", "color_spread", "base_color", "background", "shading")
+_LOOK_OPTIONS = ("color", "tip_color", "color_spread", "base_color", "background", "shading",
+                 "occlusion")
 
 
 def view_options(args) -> dict:

@@ -256,7 +256,7 @@ def test_cli_picture_options(tmp_path, capsys):
                                      (160, 120)), 10, 10, 1.0), cam)
     for extra in (["--color", "auburn", "--tip-color", "gold", "--color-spread", "0.3",
                    "--base-color", "#303030", "--background", "black", "--camera", "-30", "20", "1.2"],
-                  ["--shading", "phong", "--camera", str(cam)]):
+                  ["--shading", "phong", "--camera", str(cam)], ["--occlusion", "none"]):
         assert run("-o", str(out), *extra) == 0, capsys.readouterr().err
     image = np.asarray(__import__("PIL.Image", fromlist=["Image"]).open(out))
     assert image.shape == (120, 160, 3)
