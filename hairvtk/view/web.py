@@ -48,6 +48,10 @@ MAX_TEXT = 64
 EVERY_ADDRESS = ("0.0.0.0", "::", "")
 
 
+class ListenError(RuntimeError):
+    """The server cannot listen where it was told to."""
+
+
 class RejectedValue(ValueError):
     """A value a client sent that the command line would refuse (the message is shown)."""
 
@@ -475,6 +479,9 @@ def serve(params=None, groom=None, *, host: str = DEFAULT_HOST, port: int = DEFA
                      timeout=0, disable_logging=True)
     except KeyboardInterrupt:
         pass
+    except OSError as error:  # the port is taken, or the address is not this machine's
+        raise ListenError(f"--port {port}: cannot listen on {host}: "
+                          f"{str(error).split(': ')[-1]}") from None
     finally:
         sys.argv = argv
         signal.signal(signal.SIGTERM, previous)
@@ -551,4 +558,7 @@ def run_serve(args) -> int:
             raise CommandError(f"serve: {source!r} is neither a preset, a parameters file nor "
                                f"a hair file: {error}") from None
         check_memory(params)
-    return serve(params, groom, host=host, port=port, lod=args.lod)
+    try:
+        return serve(params, groom, host=host, port=port, lod=args.lod)
+    except ListenError as error:
+        raise CommandError(str(error)) from None
