@@ -155,13 +155,24 @@ def hair_mesh(mesh, groom, look: Look, *, density=None):
     mesh = mesh.copy(deep=False)
     strand_id = np.asarray(mesh.point_data["strand_id"])
     s = np.asarray(mesh.point_data["s"])
+    n, m = groom.n_strands, groom.samples_along
+    flat = looks.sample_index(strand_id, s, m)  # points on the spine samples: one gather each
     if look.graded or look.shading == "hair":
-        mesh.point_data[COLORS] = looks.point_colors(look, strand_id, s, groom.n_strands,
-                                                     looks.groom_seed(groom, look))
+        seed = looks.groom_seed(groom, look)
+        if flat is None:
+            rgb = looks.point_colors(look, strand_id, s, n, seed)
+        else:
+            from ..groom.tubes import along_parameters
+
+            table = looks.point_colors(look, np.repeat(np.arange(n), m),
+                                       np.tile(along_parameters(m), n), n, seed)
+            rgb = table[flat]
+        mesh.point_data[COLORS] = rgb
     if look.shading == "hair":
         if look.occlusion == "groom" and groom.n_strands:
             samples = looks.occlusion_samples(groom, density)
-            mesh.point_data[OCCLUSION] = looks.point_values(samples, strand_id, s).astype(np.float32)
+            mesh.point_data[OCCLUSION] = (looks.point_values(samples, strand_id, s) if flat is None
+                                          else samples.reshape(-1)[flat]).astype(np.float32)
         else:
             mesh.point_data[OCCLUSION] = np.ones(mesh.n_points, dtype=np.float32)
         if TANGENTS not in mesh.point_data:  # a mesh made elsewhere: from the groom's tangents

@@ -326,6 +326,20 @@ def occlusion_samples(groom, density: Density | None = None) -> np.ndarray:
     return np.ascontiguousarray(kept, dtype=np.float32)
 
 
+def sample_index(strand_id, s, samples_along: int):
+    """Flat index ``strand * samples_along + sample`` of mesh points lying on the spine samples.
+
+    Every level of detail samples the strands at (a subset of) the groom's own
+    ``u``, so values per spine sample reach its points by one gather; ``None``
+    when some point's ``s`` is between samples (then :func:`point_values` interpolates).
+    """
+    position = np.asarray(s, dtype=np.float32) * np.float32(samples_along - 1)
+    index = np.rint(position)
+    if position.size and np.abs(position - index).max() > 1e-3:
+        return None
+    return np.asarray(strand_id, dtype=np.int64) * samples_along + index.astype(np.int64)
+
+
 def point_values(samples, strand_id, s) -> np.ndarray:
     """Values at the spine samples ``(n, m)`` interpolated to mesh points (``strand_id``, ``s``)."""
     samples = np.asarray(samples, dtype=np.float32)
