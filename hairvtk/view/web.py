@@ -400,13 +400,14 @@ def build_page(app: HairApp, server):
                     if not regrowable:
                         continue
                     value = getattr(app.params, name)
-                    v3.VSlider(v_model=(name,), label=name.replace("_", " "),
+                    v3.VSlider(v_model=(name,), label=(f"'{name.replace('_', ' ')} ' + {name}",),
                                min=min(low, value), max=max(high, value), step=1 if integer else 0.5,
                                thumb_label=True, hide_details=True, density="compact",
                                id=f"slider-{name}", classes="mb-1",
                                end=(ctrl.hair_apply, f"['{name}', $event]"))
                 for control, label, low, high, integer in app.modifiers:
-                    v3.VSlider(v_model=(control,), label=label, min=low, max=high,
+                    v3.VSlider(v_model=(control,), label=(f"'{label} ' + {control}",), min=low,
+                               max=high,
                                step=1 if integer else (high - low) / 100.0, thumb_label=True,
                                hide_details=True, density="compact", id=f"slider-{control}",
                                end=(ctrl.hair_apply, f"['{control}', $event]"))
