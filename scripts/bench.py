@@ -15,6 +15,8 @@ same process, BLAS pinned to one thread):
    and peak memory against the final mesh's arrays (a fresh process per size).
 5. Level of detail (``scripts/bench_lod.py``), if present.
    Hair shading against Phong (``scripts/bench_shading.py``), if present.
+   Grooming: children from guides against paper strands, a modifier stack against the
+   tessellation it feeds (``scripts/bench_groom.py``), if present.
 6. Sweeps on Dask against the same sweep run serially (``scripts/bench_sweep.py``), if present.
 7. The interactive window: frames per second while the camera moves and still, regrow
    latency, against the window without its moving level of detail (``scripts/bench_window.py``).
@@ -208,6 +210,9 @@ def markdown(results):
     shading = results.get("shading")
     if shading and isinstance(shading, dict) and shading.get("markdown"):
         lines += ["## Hair shading", ""] + shading["markdown"] + [""]
+    groom = results.get("groom")
+    if groom and isinstance(groom, dict) and groom.get("markdown"):
+        lines += ["## Grooming", ""] + groom["markdown"] + [""]
     files = results.get("files")
     if files and isinstance(files, dict) and files.get("markdown"):
         lines += [files["markdown"]]
@@ -249,6 +254,10 @@ def main(argv=None):
         if shading is not None and not args.quick:
             print("\n== hair shading ==")
             results["shading"] = shading.main([])
+        groom = load_script("bench_groom")
+        if groom is not None and not args.quick:
+            print("\n== grooming ==")
+            results["groom"] = groom.main([])
         files = load_script("bench_files")
         if files is not None and not args.quick:
             print("\n== hair files ==")

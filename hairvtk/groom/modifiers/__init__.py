@@ -76,8 +76,9 @@ SLIDERS = {
 MAX_POINTS = 2048
 #: Hair over this many times the base's size gets a warning.
 WARN_SIZE = 10.0
-#: Fine samples per output point when a centreline is sampled before resampling by arc length.
-FINE = 4
+#: Fine samples per span of a strand's centreline, sampled before resampling by arc length
+#: (the chords of 32 samples a span sit within 1e-3 of a span's length of the curve).
+FINE = 32
 
 
 def modifier_rng(seed: int, index: int) -> np.random.Generator:
@@ -121,7 +122,8 @@ def strand_points(modifiers, lengths, n_points: int) -> int:
 
 def _dense_state(strands, control, m, *, shape, params, curve_data):
     """Every strand's centreline at ``m`` points of even arc length, and its radius there."""
-    fine_count = max(FINE * m, 8 * int(strands.counts.max(initial=2)))
+    # enough to follow the original centreline (FINE samples per span), not the output's m
+    fine_count = FINE * (int(strands.counts.max(initial=2)) - 1) + 1
     u = tubes.along_parameters(fine_count)
     fine = tubes.sample_centerlines(strands, control, u)
     radius = tubes.sample_centerlines(strands, strands.point_attribute_per_point("radius", 1.0), u)

@@ -314,7 +314,7 @@ class State:
 
     def arc_lengths(self) -> np.ndarray:
         """Cumulative arc length ``(n, m)`` of the polylines, 0 at the root."""
-        edges = np.linalg.norm(np.diff(self.points, axis=1), axis=-1)
+        edges = norm(np.diff(self.points, axis=1))
         out = np.zeros((self.n, self.m))
         np.cumsum(edges, axis=1, out=out[:, 1:])
         return out
@@ -360,7 +360,7 @@ def resample(points, m, *, stop=None, extra=None):
     [0.0, 1.0, 2.0, 3.0]
     """
     n, k, _ = points.shape
-    edges = np.linalg.norm(np.diff(points, axis=1), axis=-1)
+    edges = norm(np.diff(points, axis=1))
     cumulative = np.zeros((n, k))
     np.cumsum(edges, axis=1, out=cumulative[:, 1:])
     total = cumulative[:, -1:]
@@ -376,10 +376,12 @@ def resample(points, m, *, stop=None, extra=None):
     t = np.divide(targets - low, span, out=np.zeros_like(targets), where=span > 0)
     t = np.clip(t, 0.0, 1.0)[..., None]
 
+    flat = (index + (np.arange(n) * k)[:, None]).ravel()  # rows of the flat (n * k, d) values
+
     def lerp(values):
-        a = np.take_along_axis(values, index[..., None], axis=1)
-        b = np.take_along_axis(values, index[..., None] + 1, axis=1)
-        return a + t * (b - a)
+        rows = values.reshape(n * k, -1)
+        a, b = rows[flat], rows[flat + 1]
+        return (a + t.reshape(-1, 1) * (b - a)).reshape(n, m, -1)
 
     return lerp(points), None if extra is None else lerp(extra)
 
@@ -391,14 +393,19 @@ def keep_length(new_points, old_points):
     the length the old one, exactly.
     """
     new_edges = np.diff(new_points, axis=1)
-    old_length = np.linalg.norm(np.diff(old_points, axis=1), axis=-1, keepdims=True)
-    norm = np.linalg.norm(new_edges, axis=-1, keepdims=True)
-    unit = np.divide(new_edges, norm, out=np.zeros_like(new_edges), where=norm > 0)
+    old_length = norm(np.diff(old_points, axis=1))[..., None]
+    length = norm(new_edges)[..., None]
+    unit = np.divide(new_edges, length, out=np.zeros_like(new_edges), where=length > 0)
     out = np.empty_like(new_points)
     out[:, 0] = new_points[:, 0]
     np.cumsum(unit * old_length, axis=1, out=out[:, 1:])
     out[:, 1:] += new_points[:, :1]
     return out
+
+
+def norm(vectors):
+    """Lengths of vectors along the last axis (``sqrt`` of an ``einsum``: no temporaries of squares)."""
+    return np.sqrt(np.einsum("...i,...i->...", vectors, vectors))
 
 
 def smoothstep(x):

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .base import Modifier, Param, keep_length, per_strand, register, resample
+from .base import Modifier, Param, keep_length, norm, per_strand, register, resample
 
 #: Points per span of the paper's centreline when a modifier needs points on the curve.
 POINTS_PER_SPAN = 4
@@ -73,8 +73,8 @@ class Gravity(Modifier):
         mid = 0.5 * (s[:, 1:] + s[:, :-1])  # at the edges
         w = np.clip((mid - stiffness) / (1.0 - stiffness), 0.0, 1.0)
         edges = np.diff(state.points, axis=1)
-        norm = np.linalg.norm(edges, axis=-1, keepdims=True)
-        unit = np.divide(edges, norm, out=np.zeros_like(edges), where=norm > 0)
+        length = norm(edges)[..., None]
+        unit = np.divide(edges, length, out=np.zeros_like(edges), where=length > 0)
         bent = unit + (strength * w)[..., None] * g
         points = np.empty_like(state.points)
         points[:, 0] = state.points[:, 0]
