@@ -132,7 +132,8 @@ def add_param_options(parser: argparse.ArgumentParser) -> None:
             metavar = METAVARS.get(field.name, {"int": "N", "float": "X"}.get(kind, "TEXT"))
         group.add_argument(option_name(field.name), dest=field.name, default=argparse.SUPPRESS,
                            metavar=metavar, help=text.replace("%", "%%"))
-    group.add_argument("--modifier", dest="modifier_specs", action="append", default=argparse.SUPPRESS,
+    group.add_argument("--modifier", "--modifiers", dest="modifier_specs", action="append",
+                       default=argparse.SUPPRESS,
                        metavar="TYPE:KEY=VALUE,...",
                        help="a modifier of the stack, repeatable, applied in order (they replace "
                             "the preset's; 'none' for no stack): TYPE one of "
