@@ -20,7 +20,7 @@ DESCRIPTION = (
 
 
 def add_sweep_command(command) -> None:
-    """Add the ``sweep`` subcommand through ``build_parser``'s ``command(name, help, description)``."""
+    """Add ``sweep`` through ``build_parser``'s ``command(name, help, description)``."""
     sweep = command("sweep", "run a parameter sweep of grooms on Dask", DESCRIPTION)
     sweep.add_argument("spec", metavar="SPEC.json", help="the sweep spec (JSON)")
     sweep.add_argument("--outdir", required=True, metavar="DIR",

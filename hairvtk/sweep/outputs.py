@@ -147,7 +147,8 @@ def contact_sheet(frame, spec, outdir, *, tile_width: int = 240):
     for i, record in enumerate(records):
         x = gap + (i % n_columns) * (tile_width + gap)
         y = gap + (i // n_columns) * (tile_height + gap)
-        path = outdir / str(record["thumbnail"]) if isinstance(record.get("thumbnail"), str) else None
+        thumbnail = record.get("thumbnail")
+        path = outdir / thumbnail if isinstance(thumbnail, str) else None
         if path is not None and path.is_file():
             with Image.open(path) as image:
                 sheet.paste(image.convert("RGB").resize((tile_width, thumb_height),

@@ -274,7 +274,8 @@ def validate_spec(data, *, name: str = "spec", folder=None) -> Spec:
         fail(f"asks for {n_rows + len(files)} rows, over the limit of {MAX_ROWS}")
     if "description" in data and not isinstance(data["description"], str):
         fail(f"description must be a string, got {data['description']!r}")
-    return Spec(base=base, preset=preset, overrides=overrides, grid=grid, random=random, seeds=seeds, render=render, files=files,
+    return Spec(base=base, preset=preset, overrides=overrides, grid=grid, random=random,
+                seeds=seeds, render=render, files=files,
                 data=json.loads(json.dumps(data)))
 
 
