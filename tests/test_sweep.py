@@ -305,7 +305,7 @@ def local_client():
 def test_local_cluster_gives_the_serial_rows_with_thumbnails(local_client, serial_sweep, tmp_path):
     _, serial = serial_sweep
     spec = small_spec(render={"window_size": [96, 72]})
-    table = run(spec, tmp_path, client=local_client)
+    table = run(spec, tmp_path, client=local_client, plots=False)  # plots: see serial_sweep
     assert len(local_client.scheduler_info()["workers"]) == 2
     assert (table["status"] == "ok").all()
     assert table["worker"].str.startswith("tcp://127.0.0.1:").all()
