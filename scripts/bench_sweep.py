@@ -39,6 +39,8 @@ WARM = {"params": {"preset": "fig13", "clusters": 2, "strands_per_cluster": 5},
 TARGETS = {"stats": 1.6, "thumbnails": 1.5}
 #: The 1-minute load average after each timed run (these machines are shared).
 LOADS = []
+#: CPU seconds (the client's and, on a cluster, every worker's) of each timed run.
+CPU = []
 
 
 def _noop(i):
@@ -60,13 +62,31 @@ def task_overhead(client, n_tasks=400):
     return best
 
 
+def _cpu_seconds():
+    """CPU time (user + system) of this process and its threads so far."""
+    import resource
+
+    usage = resource.getrusage(resource.RUSAGE_SELF)
+    return usage.ru_utime + usage.ru_stime
+
+
+def _all_cpu_seconds(client):
+    """CPU seconds of this process plus, on a cluster, of every worker process."""
+    total = _cpu_seconds()
+    if client != "serial":
+        total += sum(client.run(_cpu_seconds).values())
+    return total
+
+
 def timed_run(spec, client, *, render, work):
     from hairvtk.sweep import run
 
     outdir = Path(tempfile.mkdtemp(dir=work))
+    cpu = _all_cpu_seconds(client)
     start = time.perf_counter()
     table = run(spec, outdir, client=client, render=render, plots=False)
     wall = time.perf_counter() - start
+    CPU.append(_all_cpu_seconds(client) - cpu)
     LOADS.append(os.getloadavg()[0])
     if not (table["status"] == "ok").all() or len(table) != 32:
         raise RuntimeError(f"the sweep failed: {table[table['status'] != 'ok']['error'].tolist()}")
@@ -102,10 +122,12 @@ def main(argv=None):
             results["cluster_warm_s"] = time.perf_counter() - start
             results["noop_task_overhead_s"] = task_overhead(client)
             for name, render in (("stats", False), ("thumbnails", True)):
-                serial, dask = [], []
+                serial, dask, serial_cpu, dask_cpu = [], [], [], []
                 for _ in range(args.rounds):  # taking turns, so drift hits both alike
                     serial.append(timed_run(SPEC, "serial", render=render, work=work))
+                    serial_cpu.append(CPU[-1])
                     dask.append(timed_run(SPEC, client, render=render, work=work))
+                    dask_cpu.append(CPU[-1])
                 s_wall, s_busy, table = min(serial, key=lambda r: r[0])
                 d_wall, d_busy, _ = min(dask, key=lambda r: r[0])
                 row = {"serial_s": s_wall, "dask_s": d_wall, "speedup": s_wall / d_wall,
@@ -113,6 +135,8 @@ def main(argv=None):
                        "serial_task_s": s_busy / 32, "dask_task_s": d_busy / 32,
                        "dask_overhead_per_task_s": (d_wall * args.workers - d_busy) / 32,
                        "serial_overhead_per_task_s": (s_wall - s_busy) / 32,
+                       "serial_cpu_per_groom_s": min(serial_cpu) / 32,
+                       "dask_cpu_per_groom_s": min(dask_cpu) / 32,
                        "serial_rounds_s": [r[0] for r in serial],
                        "dask_rounds_s": [r[0] for r in dask]}
                 results[name] = row
@@ -120,7 +144,9 @@ def main(argv=None):
                       f"-> {row['speedup']:.2f}x (target {TARGETS[name]}x); task "
                       f"{row['serial_task_s'] * 1e3:.0f} ms serial, "
                       f"{row['dask_task_s'] * 1e3:.0f} ms on a worker; Dask overhead "
-                      f"{row['dask_overhead_per_task_s'] * 1e3:.1f} ms/task")
+                      f"{row['dask_overhead_per_task_s'] * 1e3:.1f} ms/task; CPU per groom "
+                      f"{row['serial_cpu_per_groom_s'] * 1e3:.0f} ms serial, "
+                      f"{row['dask_cpu_per_groom_s'] * 1e3:.0f} ms on Dask")
             from hairvtk.sweep import validate_spec
 
             start = time.perf_counter()
@@ -161,19 +187,24 @@ def markdown(results) -> list[str]:
         f"{results['cores']} cores (other work shares these machines; above "
         f"{results['cores']} the workers did not have a core each).", "",
         f"| sweep | serial | {w} workers | speedup | target | task (serial / on a worker) "
-        f"| Dask overhead per task |",
-        "|---|---:|---:|---:|---:|---:|---:|"]
+        f"| Dask overhead per task | CPU per groom (serial / Dask) |",
+        "|---|---:|---:|---:|---:|---:|---:|---:|"]
     for name in ("stats", "thumbnails"):
         r = results[name]
         met = "met" if r["speedup"] >= r["target"] else "NOT met"
         lines.append(f"| {name} | {r['serial_s']:.2f} s | {r['dask_s']:.2f} s | "
                      f"**{r['speedup']:.2f}x** | {r['target']}x ({met}) | "
                      f"{r['serial_task_s'] * 1e3:.0f} / {r['dask_task_s'] * 1e3:.0f} ms | "
-                     f"{r['dask_overhead_per_task_s'] * 1e3:.1f} ms |")
+                     f"{r['dask_overhead_per_task_s'] * 1e3:.1f} ms | "
+                     f"{r['serial_cpu_per_groom_s'] * 1e3:.0f} / "
+                     f"{r['dask_cpu_per_groom_s'] * 1e3:.0f} ms |")
     lines += ["",
               f"Dask overhead per task is `(wall time x {w} - the tasks' own time) / tasks`: "
               f"scheduling, moving each task's small input and row, and the client writing the "
-              f"row file. A no-op task's round trip on the same cluster (submit, run, "
+              f"row file. CPU per groom counts the CPU time of every process of the run (this "
+              f"one and, on Dask, the workers) over the grooms: when it is about the same both "
+              f"ways, the work is the same and a speedup under {w}x is cores the machine did "
+              f"not give. A no-op task's round trip on the same cluster (submit, run, "
               f"`as_completed`, 400 at once) takes {results['noop_task_overhead_s'] * 1e3:.2f} ms. "
               f"Starting the cluster took {results['cluster_start_s']:.2f} s and warming its "
               f"workers (imports, the first render) {results['cluster_warm_s']:.2f} s, paid once "
