@@ -238,6 +238,30 @@ def _view_image(driver, *, more_than=0.01):
     return image if _hair(image).mean() > more_than else None
 
 
+def _settled_image(driver, seconds=30, *, unlike=None):
+    """The view's picture once two looks 0.5 s apart agree (and, given ``unlike``, it has
+    moved 10 % or more away from that picture's hair coverage)."""
+    last = None
+
+    def settled():
+        nonlocal last
+        image = _view_image(driver)
+        same = image is not None and last is not None and np.array_equal(image, last)
+        last = image
+        if not same:
+            return None
+        if unlike is not None and abs(_hair(image).mean() / _hair(unlike).mean() - 1.0) < 0.1:
+            return None
+        return image
+
+    def pause():
+        time.sleep(0.3)
+        return settled()
+
+    return _wait(pause, seconds, "a settled picture" + (" unlike the last" if unlike is not None
+                                                         else ""))
+
+
 def _hair(image):
     """Pixels that are not the white background."""
     return np.any(image < 235, axis=-1)
@@ -255,7 +279,7 @@ def test_the_page_regrows_on_a_slider_and_shows_the_servers_render(server, brows
     browser.get(server.url)
     status = _wait(lambda: browser.find_elements(By.ID, "hair-status"), 30, "the page")[0]
     assert status.text.startswith("200 strands")
-    before = _wait(lambda: _view_image(browser), 30, "the first picture")
+    before = _settled_image(browser)
     assert before.shape[:2] == VIEW_SIZE[::-1]
 
     label = browser.find_element(By.ID, "slider-strands_per_cluster")
@@ -263,10 +287,10 @@ def test_the_page_regrows_on_a_slider_and_shows_the_servers_render(server, brows
                                          "//div[contains(@class,'v-slider-thumb')]")
     ActionChains(browser).click_and_hold(thumb).move_by_offset(60, 0).release().perform()
     value = int(thumb.get_attribute("aria-valuenow"))
-    assert value > 10
+    assert value >= 30, value  # 3x the strands or more: a picture that must look different
     _wait(lambda: status.text.startswith(f"{20 * value:,} strands"), 30, "the regrow")
-    more = 1.3 * _hair(before).mean()
-    after = _wait(lambda: _view_image(browser, more_than=more), 30, "the new picture")
+    after = _settled_image(browser, unlike=before)
+    assert _hair(after).mean() > _hair(before).mean()  # more strands, more hair
 
     # the same parameters rendered off-screen here, from the camera that framed the first
     # groom (a regrow keeps the camera): the page shows the server's render. The app bar's

@@ -380,6 +380,9 @@ def build_page(app: HairApp, server):
 
     def push():
         state.update(app.values())
+        # the image is sent only for a render window newer than the last image: new actors
+        # change the renderer, not the window, so say so
+        app.pl.render_window.Modified()
         ctrl.view_update()
 
     def on_apply(name, value):
