@@ -167,12 +167,15 @@ def apply_modifiers(strands: Curves, params=None, *, modifiers=None, shape=None,
 
     Examples
     --------
+    >>> import numpy as np
     >>> from hairvtk import HairParams, grow
     >>> from hairvtk.groom.modifiers import Curl
     >>> groom = grow(HairParams(clusters=2, strands_per_cluster=2, parts=4,
     ...                         modifiers=[Curl(radius=2, frequency=0.1)]))
-    >>> groom.strands.uniform_count(), groom.samples_along
-    (34, 34)
+    >>> plain = grow(HairParams(clusters=2, strands_per_cluster=2, parts=4))
+    >>> longest = max(np.linalg.norm(np.diff(plain.sample_centerlines(400), axis=1), axis=-1).sum(axis=1))
+    >>> bool(groom.samples_along == groom.strands.uniform_count() >= 16 * 0.1 * longest)  # 16 a turn
+    True
     """
     from ..memory import check_tube_memory
 
