@@ -108,6 +108,15 @@ def test_releasing_a_slider_regrows_with_its_value(window, name, value, check):
     assert f"{window.groom.n_strands:,} strands" in window.hair_window.status()
 
 
+def test_a_dragged_slider_moves_with_centrelines(window):
+    widget = _slider(window, "parts")
+    widget.InvokeEvent("StartInteractionEvent")  # the handle grabbed: the window redraws on moves
+    assert window.hair_mesh.field_data["lod"][0] == "moving"
+    _release(widget, 6)
+    _settle(window)
+    assert window.hair_params.parts == 6 and window.hair_mesh is window.groom.surface
+
+
 def test_integer_sliders_round(window):
     _release(_slider(window, "parts"), 6.4)
     assert window.hair_params.parts == 6
