@@ -124,7 +124,10 @@ def test_a_hair_file_is_shown_not_regrown(tmp_path):
 
 def test_every_address_warns_and_bad_addresses_are_refused():
     from hairvtk.cli import main
-    from hairvtk.view.web import check_address
+    from hairvtk.view.web import address_warning, check_address
+
+    assert "every address" in address_warning("0.0.0.0") and "every address" in address_warning("::")
+    assert address_warning("127.0.0.1") is None and address_warning("localhost") is None
 
     with pytest.raises(ValueError, match="--port must be an integer between 1 and 65535, got 0"):
         check_address("127.0.0.1", 0)

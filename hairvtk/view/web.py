@@ -459,9 +459,9 @@ def serve(params=None, groom=None, *, host: str = DEFAULT_HOST, port: int = DEFA
     _require_trame()
     host, port = check_address(host, port)
     out = sys.stdout if out is None else out
-    if host in EVERY_ADDRESS:
-        print(f"hairvtk: warning: --host {host or repr(host)} listens on every address: anyone "
-              f"who can reach this machine can use the server", file=sys.stderr)
+    warning = address_warning(host)
+    if warning:
+        print(f"hairvtk: warning: {warning}", file=sys.stderr)
     from trame.app import get_server
 
     app = HairApp(params, groom, lod=lod, window_size=window_size)
@@ -492,6 +492,22 @@ def serve(params=None, groom=None, *, host: str = DEFAULT_HOST, port: int = DEFA
         app.close()
     print("hairvtk serve: stopped", file=out, flush=True)
     return 0
+
+
+def address_warning(host: str) -> str | None:
+    """What ``serve`` warns about listening on ``host`` (None for one address).
+
+    Examples
+    --------
+    >>> address_warning("127.0.0.1") is None
+    True
+    >>> address_warning("0.0.0.0")
+    '--host 0.0.0.0 listens on every address: anyone who can reach this machine can use the server'
+    """
+    if host not in EVERY_ADDRESS:
+        return None
+    return (f"--host {host or repr(host)} listens on every address: anyone who can reach this "
+            f"machine can use the server")
 
 
 def check_address(host, port) -> tuple[str, int]:
