@@ -64,8 +64,13 @@ class Clump(Modifier):
         n_clusters = int(ids.max()) + 1 if n and ids.max() >= 0 else 0
         flat = state.points.reshape(n, -1)
         sums = np.zeros((n_clusters, flat.shape[1]))
-        np.add.at(sums, ids[member], flat[member])
         counts = np.bincount(ids[member], minlength=n_clusters)
+        if member.any():  # one reduceat over the members sorted by cluster (np.add.at is slow)
+            rows = np.flatnonzero(member)
+            rows = rows[np.argsort(ids[rows], kind="stable")]
+            present = np.flatnonzero(counts)
+            starts = np.concatenate([[0], np.cumsum(counts[present])[:-1]])
+            sums[present] = np.add.reduceat(flat[rows], starts, axis=0)
         guides = (sums / np.maximum(counts, 1)[:, None]).reshape(n_clusters, m, 3)
         pulled = member & (counts[np.maximum(ids, 0)] > 0) if n_clusters else member
         tightness = per_strand(state.values(self, "tightness"), n)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .base import Modifier, Param, keep_length, norm, per_strand, register, resample
+from .base import Modifier, Param, norm, per_strand, register, resample
 
 #: Points per span of the paper's centreline when a modifier needs points on the curve.
 POINTS_PER_SPAN = 4
@@ -68,16 +68,20 @@ class Gravity(Modifier):
         stiffness = per_strand(state.values(self, "stiffness"), n)
         g = np.asarray(self.values["direction"], dtype=float)
         g = g / np.linalg.norm(g)
-        t = state.arc_lengths()
-        s = t / np.maximum(t[:, -1:], 1e-300)
-        mid = 0.5 * (s[:, 1:] + s[:, :-1])  # at the edges
-        w = np.clip((mid - stiffness) / (1.0 - stiffness), 0.0, 1.0)
         edges = np.diff(state.points, axis=1)
-        length = norm(edges)[..., None]
-        unit = np.divide(edges, length, out=np.zeros_like(edges), where=length > 0)
-        bent = unit + (strength * w)[..., None] * g
+        length = norm(edges)  # (n, m - 1), kept
+        t = np.cumsum(length, axis=1)
+        total = np.maximum(t[:, -1:], 1e-300)
+        mid = (t - 0.5 * length) / total  # s at the edges' middles
+        w = np.clip((mid - stiffness) / (1.0 - stiffness), 0.0, 1.0)
+        unit = np.divide(edges, length[..., None], out=np.zeros_like(edges),
+                         where=length[..., None] > 0)
+        unit += (strength * w)[..., None] * g
+        bent = norm(unit)[..., None]
+        np.divide(unit, bent, out=unit, where=bent > 0)
+        unit *= length[..., None]
         points = np.empty_like(state.points)
         points[:, 0] = state.points[:, 0]
-        np.cumsum(bent, axis=1, out=points[:, 1:])
+        np.cumsum(unit, axis=1, out=points[:, 1:])
         points[:, 1:] += state.points[:, :1]
-        return state.replace(points=keep_length(points, state.points))
+        return state.replace(points=points)

@@ -17,6 +17,15 @@ RAMP_TURNS = 0.25
 POINTS_PER_KINK = 6
 
 
+def _cross(a, b):
+    """Cross products along the last axis (faster than ``np.cross`` on large arrays)."""
+    out = np.empty_like(a)
+    out[..., 0] = a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1]
+    out[..., 1] = a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2]
+    out[..., 2] = a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
+    return out
+
+
 def strand_frames(state: State):
     """Unit tangents and rotation-minimizing normals ``(n, m, 3)`` along the strands.
 
@@ -75,7 +84,7 @@ class Curl(Modifier):
         ramp = np.where(t0 > 0, smoothstep((t - t0) * frequency / RAMP_TURNS),
                         (t >= t0).astype(float))
         tangents, e1 = strand_frames(state)
-        e2 = np.cross(tangents, e1)
+        e2 = _cross(tangents, e1)
         radial = np.cos(phi)[..., None] * e1 + np.sin(phi)[..., None] * e2
         # the radial direction where the curl begins: the helix's axis is the strand moved
         # by -r u(t0), so the curl starts on the strand, without a kink
