@@ -301,6 +301,21 @@ def local_client():
     cluster.close()
 
 
+def _worker_environ():
+    names = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "LP_NUM_THREADS",
+             "VTK_DEFAULT_OPENGL_WINDOW", "MALLOC_TRIM_THRESHOLD_")
+    return {name: os.environ.get(name) for name in names}
+
+
+def test_local_cluster_workers_are_single_threaded_with_the_default_allocator(local_client):
+    environs = local_client.run(_worker_environ)
+    assert len(environs) == 2
+    for environ in environs.values():
+        assert environ == {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1",
+                           "LP_NUM_THREADS": "1", "VTK_DEFAULT_OPENGL_WINDOW": "vtkEGLRenderWindow",
+                           "MALLOC_TRIM_THRESHOLD_": None}
+
+
 @pytest.mark.timeout(180)
 def test_local_cluster_gives_the_serial_rows_with_thumbnails(local_client, serial_sweep, tmp_path):
     _, serial = serial_sweep

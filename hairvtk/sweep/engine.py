@@ -30,6 +30,11 @@ REQUIRED = {"dask": "dask", "distributed": "dask[distributed]", "pandas": "panda
 #: rasterizer (llvmpipe) on one thread per worker, VTK straight to EGL off-screen.
 WORKER_ENV = {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1",
               "LP_NUM_THREADS": "1", "VTK_DEFAULT_OPENGL_WINDOW": "vtkEGLRenderWindow"}
+#: Dask's nanny sets ``MALLOC_TRIM_THRESHOLD_=65536`` for its workers, which turns off glibc's
+#: dynamic mmap threshold: every large numpy temporary of a groom is then mapped afresh and
+#: page-faulted (measured: 88-106 ms of system time more per 5,000-strand groom, a third more
+#: time). The workers of :func:`local_client` keep glibc's default, as a plain process has.
+UNSET_WORKER_ENV = ("MALLOC_TRIM_THRESHOLD_",)
 #: Seconds between rewrites of the tables while rows arrive.
 TABLE_EVERY = 2.0
 ROWS = "rows"
@@ -171,6 +176,9 @@ def _warm(render: bool) -> None:
 def local_client(n_workers: int | None = None):
     """A ``distributed.Client`` on a new ``LocalCluster``: one single-threaded process per core.
 
+    The workers get :data:`WORKER_ENV` and glibc's default memory allocation
+    (:data:`UNSET_WORKER_ENV`).
+
     Parameters
     ----------
     n_workers : int, default: the number of cores
@@ -182,6 +190,7 @@ def local_client(n_workers: int | None = None):
     n_workers = _check_workers(n_workers)
     environ = dict(dask.config.get("distributed.nanny.pre-spawn-environ", {}))
     environ.update(WORKER_ENV)
+    environ.update({name: None for name in UNSET_WORKER_ENV})  # None: not set
     with dask.config.set({"distributed.nanny.pre-spawn-environ": environ}):
         cluster = LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True,
                                dashboard_address=":0", silence_logs=logging.ERROR,
