@@ -34,8 +34,12 @@ def _hair(image):
 
 
 @pytest.mark.parametrize("lod", ["full", "auto", "lines"])
-def test_every_level_of_detail_carries_unit_nurbs_tangents(groom, lod):
-    mesh = level_of_detail(groom, lod, SIZE, default_camera(groom, SIZE))
+def test_every_level_of_detail_is_shaded_with_unit_nurbs_tangents(groom, lod):
+    from hairvtk.view.figure import hair_mesh
+    from hairvtk.view.look import as_look
+
+    mesh = hair_mesh(level_of_detail(groom, lod, SIZE, default_camera(groom, SIZE)), groom,
+                     as_look(None))
     tangents = np.asarray(mesh.point_data["Tangents"])
     assert tangents.dtype == np.float32 and tangents.shape == (mesh.n_points, 3)
     np.testing.assert_allclose(np.linalg.norm(tangents, axis=1), 1.0, atol=1e-5)

@@ -157,18 +157,8 @@ def _area_tables(surface):
 
 
 def _surface_points(surface, u, v):
-    """Points ``S(u, v)`` at scattered parameter pairs (one of ``sample``'s four products)."""
-    from ..nurbs.surface import SAMPLE_BLOCK, _pairs
-
-    u, v = surface._params(u, v)
-    h = surface._homogeneous
-    out = np.empty((u.size, 3))
-    for start in range(0, u.size, SAMPLE_BLOCK):  # blocks: the temporaries stay in cache
-        block = slice(start, start + SAMPLE_BLOCK)
-        (bu, bv), _ = surface._bases(u[block], v[block])
-        a = _pairs(bu, bv, h)
-        out[block] = a[:, :3] / a[:, 3:]
-    return out
+    """Points ``S(u, v)`` at scattered parameter pairs (no normals)."""
+    return surface.points_at(u, v)
 
 
 def _nurbs_sampler(shape):

@@ -64,10 +64,11 @@ def strands_mesh(groom, *, cells: str = "strips") -> pv.PolyData:
     """All strands of a groom in one ``PolyData`` (one actor, never one per strand).
 
     Point data: ``Normals``, ``TCoords`` (s along the strand, t around it),
-    ``strand_id``, ``cluster_id`` and ``s`` (0 at the root, 1 at the tip),
-    ``Tangents`` (the unit centreline derivative :attr:`hairvtk.Groom.tangents`,
-    the same around each ring: what hair shading lights);
-    field data ``params`` holds the parameters as JSON.
+    ``strand_id``, ``cluster_id`` and ``s`` (0 at the root, 1 at the tip);
+    field data ``params`` holds the parameters as JSON. Hair shading's
+    ``Tangents`` (:attr:`hairvtk.Groom.tangents` around each ring) are added
+    by the view to its own shallow copy, so the groom's mesh stays as lean as
+    the tessellation.
 
     Parameters
     ----------
@@ -92,9 +93,7 @@ def strands_mesh(groom, *, cells: str = "strips") -> pv.PolyData:
         groom.points.reshape(-1, 3),
         normals=groom.normals.reshape(-1, 3),
         tcoords=arrays["TCoords"],
-        point_data={**{name: arrays[name] for name in ("strand_id", "cluster_id", "s")},
-                    "Tangents": np.repeat(np.asarray(groom.tangents, dtype=np.float32)[:, :, None],
-                                          m_v, axis=2).reshape(-1, 3)},
+        point_data={name: arrays[name] for name in ("strand_id", "cluster_id", "s")},
         field_data={"params": [groom.describe()]},
         **kwargs,
     )

@@ -104,17 +104,38 @@ def basis_matrices(knots: np.ndarray, degree: int, t: np.ndarray, *, derivative:
     """
     t = np.asarray(t, dtype=float)
     n_control = knots.size - degree - 1
+    columns, values, d_values = local_basis(knots, degree, t, derivative=derivative)
+
+    def dense(entries):
+        matrix = np.zeros((t.size, n_control))
+        np.put_along_axis(matrix, columns, entries, axis=1)
+        return matrix
+
+    return dense(values), None if d_values is None else dense(d_values)
+
+
+def local_basis(knots: np.ndarray, degree: int, t: np.ndarray, *, derivative: bool = True):
+    """The ``degree + 1`` non-zero basis functions at each parameter, and where they sit.
+
+    Returns ``(columns, values, d_values)``, each ``(len(t), degree + 1)``:
+    ``values[k, r] = N_{columns[k, r], degree}(t[k])`` and ``d_values`` their
+    first derivatives (``None`` when ``derivative`` is false). Scattered
+    parameters are evaluated from these directly (a few products a point
+    instead of a row of the dense matrix).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> columns, values, _ = local_basis(np.array([0, 0, 0, 0.5, 1, 1, 1.0]), 2, np.array([0.25]))
+    >>> columns, values
+    (array([[0, 1, 2]]), array([[0.25 , 0.625, 0.125]]))
+    """
+    t = np.asarray(t, dtype=float)
     spans = find_spans(knots, degree, t)
     table = _nonzero_basis(knots, degree, t, spans)
     columns = spans[:, None] - degree + np.arange(degree + 1)
-
-    def dense(values):
-        matrix = np.zeros((t.size, n_control))
-        np.put_along_axis(matrix, columns, values, axis=1)
-        return matrix
-
     if not derivative:
-        return dense(table[degree]), None
+        return columns, table[degree], None
     # Equation (2.9): N'_{i,p} = p N_{i,p-1} / (u_{i+p} - u_i)
     #                        - p N_{i+1,p-1} / (u_{i+p+1} - u_{i+1}),
     # with lower[:, r] = N_{span-p+1+r, p-1}. On a non-empty span no gap below is zero.
@@ -123,4 +144,4 @@ def basis_matrices(knots: np.ndarray, degree: int, t: np.ndarray, *, derivative:
     values = np.zeros((t.size, degree + 1))
     values[:, 1:] += degree * lower / (knots[i[:, 1:] + degree] - knots[i[:, 1:]])
     values[:, :-1] -= degree * lower / (knots[i[:, :-1] + degree + 1] - knots[i[:, :-1] + 1])
-    return dense(table[degree]), dense(values)
+    return columns, table[degree], values

@@ -15,7 +15,7 @@ import numpy as np
 
 from .._checks import check_array, check_int
 from ._validate import check_degree, check_weights, homogeneous
-from .basis import basis_matrices, basis_matrix
+from .basis import basis_matrices, basis_matrix, local_basis
 from .knots import check_parameters, domain, validate_knots
 
 #: Strands per BLAS block in :func:`evaluate_surfaces`: large enough for fast
@@ -231,15 +231,42 @@ class NurbsSurface:
             points[block], normals[block] = self._sample(u[block], v[block])
         return points, normals
 
-    def _sample(self, u, v):
-        (bu, bv), (dbu, dbv) = self._bases(u, v)
-        h = self._homogeneous
+    def _local_sums(self, u, v):
+        """Homogeneous ``A, A_u, A_v, A_uv`` at scattered pairs, from the non-zero bases only."""
+        cu, bu, dbu = local_basis(self.knots_u, self.degree_u, u)
+        cv, bv, dbv = local_basis(self.knots_v, self.degree_v, v)
+        net = self._homogeneous[cu[:, :, None], cv[:, None, :]]  # (n, p + 1, q + 1, 4)
 
         def pairs(b_u, b_v):
-            return _pairs(b_u, b_v, h)
+            return np.einsum("nij,nijk->nk", b_u[:, :, None] * b_v[:, None, :], net)
 
-        s, s_u, s_v, s_uv = _rational(pairs(bu, bv), pairs(dbu, bv), pairs(bu, dbv),
-                                      pairs(dbu, dbv))
+        return pairs(bu, bv), pairs(dbu, bv), pairs(bu, dbv), pairs(dbu, dbv)
+
+    def points_at(self, u, v) -> np.ndarray:
+        """Points at scattered parameter pairs ``(u[k], v[k])``, ``(len(u), 3)``.
+
+        Examples
+        --------
+        >>> from hairvtk.groom.shapes import sphere_surface
+        >>> sphere_surface(2.0).points_at([0.5, 0.5], [0.0, 0.25]).round(12) + 0.0
+        array([[2., 0., 0.],
+               [0., 2., 0.]])
+        """
+        u, v = self._params(u, v)
+        if u.shape != v.shape:
+            raise ValueError(f"u and v must have the same length, got {u.size} and {v.size}")
+        out = np.empty((u.size, 3))
+        for start in range(0, u.size, SAMPLE_BLOCK):  # blocks: the temporaries stay in cache
+            block = slice(start, start + SAMPLE_BLOCK)
+            cu, bu, _ = local_basis(self.knots_u, self.degree_u, u[block], derivative=False)
+            cv, bv, _ = local_basis(self.knots_v, self.degree_v, v[block], derivative=False)
+            net = self._homogeneous[cu[:, :, None], cv[:, None, :]]
+            a = np.einsum("nij,nijk->nk", bu[:, :, None] * bv[:, None, :], net)
+            out[block] = a[:, :3] / a[:, 3:]
+        return out
+
+    def _sample(self, u, v):
+        s, s_u, s_v, s_uv = _rational(*self._local_sums(u, v))
         normals = unit_normals(s_u, s_v, s_uv, _side(u, self.knots_u, self.degree_u),
                                _side(v, self.knots_v, self.degree_v))
         return s, normals
@@ -257,13 +284,7 @@ class NurbsSurface:
                [2., 0., 0.]])
         """
         u, v = self._params(u, v)
-        (bu, bv), (dbu, dbv) = self._bases(u, v)
-        h = self._homogeneous
-
-        def pairs(b_u, b_v):
-            return _pairs(b_u, b_v, h)
-
-        _, s_u, s_v, _ = _rational(pairs(bu, bv), pairs(dbu, bv), pairs(bu, dbv), pairs(dbu, dbv))
+        _, s_u, s_v, _ = _rational(*self._local_sums(u, v))
         return s_u, s_v
 
     def area_elements(self, u, v) -> np.ndarray:
@@ -280,12 +301,6 @@ class NurbsSurface:
         """
         s_u, s_v = self.derivatives(u, v)
         return np.linalg.norm(np.cross(s_u, s_v), axis=-1)
-
-
-def _pairs(b_u, b_v, h):
-    """``sum_ij b_u[n, i] b_v[n, j] h[i, j]`` for every n: one outer product and one GEMM."""
-    n = b_u.shape[0]
-    return (b_u[:, :, None] * b_v[:, None, :]).reshape(n, -1) @ h.reshape(-1, h.shape[-1])
 
 
 def _rational(a, a_u, a_v, a_uv):

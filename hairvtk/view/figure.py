@@ -175,11 +175,15 @@ def hair_mesh(mesh, groom, look: Look, *, density=None):
                                           else samples.reshape(-1)[flat]).astype(np.float32)
         else:
             mesh.point_data[OCCLUSION] = np.ones(mesh.n_points, dtype=np.float32)
-        if TANGENTS not in mesh.point_data:  # a mesh made elsewhere: from the groom's tangents
+        if TANGENTS not in mesh.point_data:  # the full mesh (or one made elsewhere)
             tangents = np.asarray(groom.tangents, dtype=np.float32)
-            t = np.stack([looks.point_values(tangents[..., i], strand_id, s) for i in range(3)], 1)
-            t /= np.maximum(np.linalg.norm(t, axis=1, keepdims=True), 1e-12)
-            mesh.point_data[TANGENTS] = t.astype(np.float32)
+            if flat is not None:  # points on the spine samples: one gather
+                t = tangents.reshape(-1, 3)[flat]
+            else:
+                t = np.stack([looks.point_values(tangents[..., i], strand_id, s)
+                              for i in range(3)], 1)
+                t /= np.maximum(np.linalg.norm(t, axis=1, keepdims=True), 1e-12)
+            mesh.point_data[TANGENTS] = t.astype(np.float32, copy=False)
     mesh.set_active_scalars(None)
     return mesh
 

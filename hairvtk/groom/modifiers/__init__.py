@@ -262,10 +262,16 @@ def _lengths(points, offsets):
     return ends[offsets[1:] - 1] - ends[offsets[:-1]]
 
 
+#: Strands measured for the size warning.
+WARN_SAMPLE = 1024
+
+
 def _warn_size(strands, shape):
     if shape is None or strands.n_curves == 0:
         return
-    longest = float(_lengths(strands.points, strands.offsets).max())
+    # a warning, not a measurement: at most WARN_SAMPLE strands, evenly spread, are measured
+    sample = strands.subset(np.arange(0, strands.n_curves, -(-strands.n_curves // WARN_SAMPLE)))
+    longest = float(_lengths(sample.points, sample.offsets).max())
     if longest > WARN_SIZE * shape.size:
         warnings.warn(f"hair up to {longest:.4g} long on a base of size {shape.size:.4g} "
                       f"(over {WARN_SIZE:g}x): the base may be buried; length_scale='base' makes "
