@@ -316,6 +316,7 @@ def test_local_cluster_workers_are_single_threaded_with_the_default_allocator(lo
                            "MALLOC_TRIM_THRESHOLD_": None}
 
 
+@pytest.mark.slow
 @pytest.mark.timeout(180)
 def test_local_cluster_gives_the_serial_rows_with_thumbnails(local_client, serial_sweep, tmp_path):
     _, serial = serial_sweep
@@ -344,6 +345,7 @@ def test_local_cluster_gives_the_serial_rows_with_thumbnails(local_client, seria
     assert np.abs(first - tile).mean() < 1.0
 
 
+@pytest.mark.slow
 @pytest.mark.timeout(120)
 def test_cli_sweep_on_a_local_cluster(tmp_path, capsys):
     spec = tmp_path / "spec.json"
@@ -356,6 +358,7 @@ def test_cli_sweep_on_a_local_cluster(tmp_path, capsys):
     assert "2 already done" in capsys.readouterr().out
 
 
+@pytest.mark.slow
 @pytest.mark.timeout(120)
 def test_ctrl_c_keeps_the_finished_rows_and_stops_the_local_cluster(tmp_path):
     spec = tmp_path / "spec.json"
@@ -500,6 +503,7 @@ def _wait_for_rows(outdir: Path, n: int, timeout: float) -> int:
 BIG = {"clusters": 40, "strands_per_cluster": 50}  # 2,000 strands: ~0.1 s a row
 
 
+@pytest.mark.slow
 @pytest.mark.timeout(180)
 def test_killing_a_worker_mid_sweep_loses_no_row_and_repeats_none(cluster, tmp_path):
     spec = {"params": dict(BIG), "grid": {"parts": [3, 5, 7, 9]}, "seeds": 8}  # 32 rows
@@ -541,6 +545,7 @@ def test_killing_a_worker_mid_sweep_loses_no_row_and_repeats_none(cluster, tmp_p
     assert row["tortuosity_mean"] == expected["tortuosity_mean"]
 
 
+@pytest.mark.slow
 @pytest.mark.timeout(180)
 def test_killing_the_client_mid_sweep_keeps_the_finished_rows(cluster, tmp_path):
     spec_path = tmp_path / "spec.json"
