@@ -54,53 +54,54 @@ def tangent_frames(normals: np.ndarray):
 SHARED_MIN_COS = 0.8
 
 
-def shared_normals(normals, draws):
-    """The normal each strand's frame is built on: its cluster's mean where the draws are shared.
+def combed_directions(normals, cluster_ids):
+    """Growth directions of combed strands: their cluster's mean normal where the base is flat enough.
 
-    Not used by :func:`hairvtk.grow` yet: its strands grow along their own
-    normals, which are also their ``direction`` (the twist statistics
-    measure in that frame); growing combed clusters on these normals needs
-    ``direction`` to follow them. Measured on Figures 13-16 it raises the
-    render's coherence gap from 0.044 to 0.103 (sphere) and 0.039 to 0.062
-    (torus).
-
-    Strands with the same first-part draws are one combed cluster (the
-    draws are continuous uniforms: distinct strands never share them). Where
-    the base under a cluster is nearly flat (every strand's normal within
-    ``acos(SHARED_MIN_COS)`` of the cluster's mean unit normal ``m``: the
-    cells of the presets' 100 clusters), every strand of the cluster takes
-    ``m``, so the cluster's strands are translated copies of one curve and
-    stay parallel, as a combed cluster does on the plane; in each root's
-    own frame the copies fan out with the base's normals and cross where the
-    base is concave. A cluster spanning more of a curved base (a few
-    clusters on a sphere) keeps each root's own normal, so no strand grows
-    into the base. On the plane ``m = n`` exactly. Messy strands keep their
-    own normals.
+    A combed cluster shares its twist; grown along each root's own normal,
+    its strands fan out with a curved base and cross where it is concave, so
+    combed reads as messy on the sphere and the torus. Where every normal of
+    a cluster is within ``acos(SHARED_MIN_COS)`` (37 degrees) of the
+    cluster's mean unit normal ``m`` (the cells of the presets' 100
+    clusters), every strand grows along ``m``: the cluster's strands are
+    translated copies of one curve, parallel as a combed cluster is on the
+    plane (where ``m = n`` exactly). A cluster spanning more of a curved base
+    (a few clusters on a sphere) keeps each root's own normal, so no strand
+    grows into the base.
 
     Parameters
     ----------
     normals : (n, 3) ndarray
         Unit base normals at the roots.
-    draws : (n, parts, 3) ndarray
-        The strands' uniform draws.
+    cluster_ids : (n,) int ndarray
+        Cluster of every strand, in ``[0, n_clusters)``.
 
     Returns
     -------
     (n, 3) ndarray
-        Unit normals.
+        Unit growth directions.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> normals = np.array([[0.0, 1, 0], [0.6, 0.8, 0], [1, 0, 0]])
+    >>> combed_directions(normals, np.array([0, 0, 1])).round(3)
+    array([[0.316, 0.949, 0.   ],
+           [0.316, 0.949, 0.   ],
+           [1.   , 0.   , 0.   ]])
     """
-    _, first, group = np.unique(draws[:, 0, 0], return_index=True, return_inverse=True)
-    if len(first) == len(normals):  # every strand its own draws (messy)
+    if len(normals) == 0:
         return normals
-    group = group.ravel()
-    sums = np.zeros((len(first), 3))
-    np.add.at(sums, group, normals)
-    mean = sums / np.linalg.norm(sums, axis=1, keepdims=True)
-    cos = np.sum(normals * mean[group], axis=1)
-    lowest = np.full(len(first), np.inf)
-    np.minimum.at(lowest, group, cos)
-    flat = (lowest >= SHARED_MIN_COS)[group]
-    return np.where(flat[:, None], mean[group], normals)
+    ids = np.asarray(cluster_ids)
+    n_clusters = int(ids.max()) + 1
+    sums = np.column_stack([np.bincount(ids, weights=normals[:, i], minlength=n_clusters)
+                            for i in range(3)])
+    length = np.linalg.norm(sums, axis=1, keepdims=True)
+    mean = np.divide(sums, length, out=np.zeros_like(sums), where=length > 0)
+    cos = np.sum(normals * mean[ids], axis=1)
+    lowest = np.full(n_clusters, np.inf)
+    np.minimum.at(lowest, ids, cos)
+    flat = (lowest >= SHARED_MIN_COS)[ids]
+    return np.where(flat[:, None], mean[ids], normals)
 
 
 def ring_centers(roots, normals, draws, *, length_range, rest_angle_range, twist="frame"):

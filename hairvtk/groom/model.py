@@ -21,7 +21,7 @@ import numpy as np
 from .._checks import check_array, check_choice, check_int
 from .curves import Curves
 from .density_map import read_density_map, sample_density
-from .growth import ring_offsets
+from .growth import combed_directions, ring_offsets
 from .memory import check_memory, check_tube_memory
 from .params import BASES, RINGS, HairParams, ParamError
 from .roots import place_roots
@@ -121,6 +121,8 @@ def grow(params: HairParams | None = None, *, progress: bool | None = None, tess
                              f"wherever the {len(keep)} roots fall; lighten it or add clusters")
         roots, normals, uv, draws, cluster_ids = (a[keep] for a in (roots, normals, uv, draws,
                                                                      cluster_ids))
+    if params.style == "combed":  # parallel copies within a cluster (see combed_directions)
+        normals = combed_directions(normals, cluster_ids)
     offsets = ring_offsets(normals, draws, length_range=params.length_range,
                            rest_angle_range=params.rest_angle_range, twist=params.twist)
     centers = roots[:, None, :] + offsets
