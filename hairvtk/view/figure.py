@@ -369,8 +369,12 @@ def plotter(groom, *, off_screen: bool = True, window_size=(1024, 768), color_by
                          "lod": lod}
         if look.occlusion == "ssao":
             _enable_ssao(pl, groom)
-        if anti_aliasing:
-            pl.enable_anti_aliasing("ssaa" if off_screen else "fxaa")
+        if anti_aliasing and off_screen:
+            pl.enable_anti_aliasing("ssaa")
+        elif anti_aliasing:  # the window: VTK's FXAA pass, cheap enough to keep up
+            # (pyvista refuses FXAA on EGL/OSMesa builds of VTK with a warning and
+            # runs SSAA, 2-4x the cost of a frame; the renderer's own switch works)
+            pl.renderer.SetUseFXAA(True)
         else:
             pl.disable_anti_aliasing()
     except BaseException:
