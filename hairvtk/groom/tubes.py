@@ -24,6 +24,7 @@ from ..nurbs import basis_matrix, circle, clamped_uniform_knots
 from ..nurbs.basis import basis_matrices
 from ..nurbs.curve import CIRCLE_UNIT_POINTS
 from ..nurbs.sweep import SweepEvaluator
+from ._pages import empty as fresh_array
 
 #: Degree of the centreline (and of the section circle): the paper's 2.
 DEGREE = 2
@@ -234,7 +235,7 @@ def tessellate(curves, control, radius, *, rings: str = "aligned", samples_along
     """
     n = curves.n_curves
     shape = (n, samples_along, samples_around, 3)
-    points, normals = np.empty(shape, dtype=dtype), np.empty(shape, dtype=dtype)
+    points, normals = fresh_array(shape, dtype), fresh_array(shape, dtype)
     bar = None
     if progress:
         from tqdm import tqdm

@@ -9,6 +9,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..groom.shapes import grid_faces
+from ..groom._pages import empty
 from ..groom.tubes import along_parameters, around_parameters
 
 
@@ -77,11 +78,11 @@ class StrandTopology:
         t_one = np.tile(around_parameters(samples_around).astype(np.float32), samples_along)
         self._tcoords, self._s = np.column_stack([s_one, t_one]), s_one
         self.arrays = {
-            "strips": np.empty((n * (samples_along - 1), 2 * samples_around), dtype=np.int32),
-            "TCoords": np.empty((n * self.per, 2), dtype=np.float32),
-            "s": np.empty(n * self.per, dtype=np.float32),
-            "strand_id": np.empty(n * self.per, dtype=np.int32),
-            "cluster_id": np.empty(n * self.per, dtype=np.int32),
+            "strips": empty((n * (samples_along - 1), 2 * samples_around), dtype=np.int32),
+            "TCoords": empty((n * self.per, 2), dtype=np.float32),
+            "s": empty(n * self.per, dtype=np.float32),
+            "strand_id": empty(n * self.per, dtype=np.int32),
+            "cluster_id": empty(n * self.per, dtype=np.int32),
         }
 
     def fill(self, start: int = 0, stop: int | None = None) -> "StrandTopology":
