@@ -1,0 +1,34 @@
+"""Large fresh arrays are advised onto ordinary pages (hairvtk.groom._pages)."""
+
+import sys
+
+import numpy as np
+import pytest
+
+from hairvtk.groom._pages import SMALL_PAGES_ABOVE, empty
+
+
+def vm_flags(array):
+    """The VmFlags of the mapping holding ``array``'s first byte (from /proc/self/smaps)."""
+    address = array.__array_interface__["data"][0]
+    flags, inside = None, False
+    with open("/proc/self/smaps") as smaps:
+        for line in smaps:
+            head = line.split()[0]
+            if "-" in head and not head.endswith(":"):
+                low, high = (int(x, 16) for x in head.split("-"))
+                inside = low <= address < high
+            elif inside and line.startswith("VmFlags:"):
+                flags = line.split()[1:]
+    return flags
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="madvise and /proc are Linux's")
+def test_large_arrays_are_advised_no_huge_pages_small_ones_are_not():
+    large = empty((SMALL_PAGES_ABOVE // 4 + 1024,), np.float32)
+    plain = np.empty(SMALL_PAGES_ABOVE // 4 + 1024, np.float32)
+    assert large.shape == plain.shape and large.dtype == np.float32
+    assert "nh" in vm_flags(large)
+    assert "nh" not in vm_flags(plain)  # numpy's own allocation keeps its advice
+    large[:] = 1.0
+    assert float(large.sum()) == large.size
