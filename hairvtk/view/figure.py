@@ -71,7 +71,12 @@ class HairPlotter(pv.Plotter):
 
 def _new_plotter(*, off_screen: bool, window_size) -> HairPlotter:
     with render_window_env(off_screen):
-        return HairPlotter(off_screen=off_screen, window_size=list(window_size))
+        pl = HairPlotter(off_screen=off_screen, window_size=list(window_size))
+    if not off_screen:
+        # The window anti-aliases with FXAA; the multisampled framebuffer pyvista asks for
+        # by default would multiply every frame's fragment work in software rendering.
+        pl.render_window.SetMultiSamples(0)
+    return pl
 
 
 # ------------------------------------------------------------------ the camera

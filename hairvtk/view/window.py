@@ -579,7 +579,7 @@ def interactive(params, *, window_size=(1280, 900), lod: str = "auto", screensho
                 slider.AddObserver("EndInteractionEvent", state.end_slider, -1.0)
         pl.render_window.AddObserver("StartEvent", state.on_render_start)
         pl.render_window.AddObserver("EndEvent", state.on_render_end)
-        pl.enable_anti_aliasing("fxaa")
+        pl.renderer.SetUseFXAA(True)  # FXAA itself (pyvista may take this VTK for EGL and run SSAA)
         state.update_text()
     except BaseException:
         pl.close()
