@@ -32,3 +32,17 @@ def test_large_arrays_are_advised_no_huge_pages_small_ones_are_not():
     assert "nh" not in vm_flags(plain)  # numpy's own allocation keeps its advice
     large[:] = 1.0
     assert float(large.sum()) == large.size
+
+
+def test_the_side_thread_changes_no_number(monkeypatch):
+    """The topology built alongside the tessellation equals the one built after it."""
+    import hairvtk.groom._pages as pages
+    from hairvtk import HairParams, grow
+
+    params = HairParams(base="torus", clusters=6, strands_per_cluster=7, parts=4)
+    after = grow(params)
+    monkeypatch.setattr(pages, "SIDE_THREAD_ABOVE", 0)
+    beside = grow(params)
+    np.testing.assert_array_equal(after.points, beside.points)
+    for name, array in after.topology().items():
+        np.testing.assert_array_equal(array, beside.topology()[name])

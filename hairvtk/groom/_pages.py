@@ -1,4 +1,4 @@
-"""Large fresh arrays on ordinary 4 KiB pages: hairvtk's one memory trick, in one place.
+"""Memory tricks, in one place: large fresh arrays on ordinary pages, and work on the side.
 
 numpy asks Linux for transparent huge pages (``madvise(MADV_HUGEPAGE)``) for
 every large array; where the kernel then compacts memory on the spot (THP
@@ -7,7 +7,13 @@ large groom's arrays stalls. :func:`empty` gives the arrays of the
 tessellation and the mesh ``MADV_NOHUGEPAGE`` right after they are made,
 before any page is touched: the advice is the array's own, and nothing
 process-wide changes. Elsewhere (other systems, small arrays) it is
-``np.empty``. ``docs/benchmarks.md`` has what it measures.
+``np.empty``.
+
+:func:`alongside` runs a second job (the mesh's topology) on a side thread
+while this thread tessellates, for grooms large enough that writing fresh
+memory is much of the work: the side job is a few large numpy calls that
+release the GIL. Below :data:`SIDE_THREAD_ABOVE` bytes it runs after the
+first, on this thread. ``docs/benchmarks.md`` has what both measure.
 """
 
 from __future__ import annotations
@@ -16,6 +22,7 @@ import ctypes
 import functools
 import mmap
 import sys
+from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 
@@ -23,6 +30,21 @@ import numpy as np
 SMALL_PAGES_ABOVE = 32 * 2**20
 #: Linux's ``madvise`` advice for "no transparent huge pages here".
 MADV_NOHUGEPAGE = 15
+#: Side jobs for outputs larger than this (bytes) run on a side thread (see :func:`alongside`).
+SIDE_THREAD_ABOVE = 256 * 2**20
+
+
+def alongside(work, side, *, n_bytes: int):
+    """``(work(), side())``: ``side`` on a side thread while ``work`` runs here, for large outputs.
+
+    Both must be independent (no shared writes). Results are the same either
+    way; only the time differs.
+    """
+    if n_bytes <= SIDE_THREAD_ABOVE:
+        return work(), side()
+    with ThreadPoolExecutor(1) as pool:
+        future = pool.submit(side)
+        return work(), future.result()
 
 
 def empty(shape, dtype) -> np.ndarray:

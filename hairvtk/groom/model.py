@@ -22,10 +22,11 @@ from .._checks import check_array, check_choice, check_int
 from .curves import Curves
 from .density_map import read_density_map, sample_density
 from .growth import combed_directions, ring_offsets
-from .memory import check_memory, check_tube_memory
+from ._pages import alongside
+from .memory import check_memory, check_tube_memory, tube_bytes
 from .params import BASES, RINGS, HairParams, ParamError
 from .roots import place_roots
-from . import tubes
+from . import topology, tubes
 
 __all__ = ["Groom", "base_shape", "grow", "make_shape"]
 
@@ -191,7 +192,7 @@ class Groom:
         self.samples_around = check_int(samples_around, "samples_around", minimum=3, maximum=4096)
         self.rings = check_choice(rings, "rings", RINGS)
         self.metadata = dict(metadata or {})
-        self._points = self._normals = None
+        self._points = self._normals = self._topology = None
 
     # ------------------------------------------------------------ from any curves
 
@@ -359,11 +360,26 @@ class Groom:
         if self._points is None:
             if progress is None:
                 progress = self.n_strands >= 32 * tubes.SPAN and sys.stderr.isatty()
-            self._points, self._normals = tubes.tessellate(
-                self.strands, self.control_points, self.radius, rings=self.rings,
-                samples_along=self.samples_along, samples_around=self.samples_around,
-                progress=progress)
+            n, along, around = self.n_strands, self.samples_along, self.samples_around
+
+            def work():
+                return tubes.tessellate(self.strands, self.control_points, self.radius,
+                                        rings=self.rings, samples_along=along,
+                                        samples_around=around, progress=progress)
+
+            def side():
+                return topology.strand_topology(n, along, around, self.cluster_ids)
+
+            (self._points, self._normals), self._topology = alongside(
+                work, side, n_bytes=n * tube_bytes(1, 0, along, around))
         return self
+
+    def topology(self) -> dict:
+        """The mesh's cells and point data (:func:`hairvtk.groom.topology.strand_topology`), once."""
+        if self._topology is None:
+            self._topology = topology.strand_topology(self.n_strands, self.samples_along,
+                                                      self.samples_around, self.cluster_ids)
+        return self._topology
 
     @property
     def points(self) -> np.ndarray:

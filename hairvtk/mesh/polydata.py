@@ -12,8 +12,8 @@ import numpy as np
 import pyvista as pv
 
 from ..groom.tubes import along_parameters
-from . import topology
-from .topology import grid_cells
+from ..groom import topology
+from ..groom.topology import grid_cells
 
 
 def grid_strips(n_grids: int, n_rows: int, n_cols: int) -> pv.CellArray:
@@ -84,7 +84,7 @@ def strands_mesh(groom, *, cells: str = "strips") -> pv.PolyData:
 
     check_choice(cells, "cells", ("strips", "quads"))
     n, m_u, m_v, _ = groom.points.shape
-    arrays = topology.strand_topology(n, m_u, m_v, groom.cluster_ids)
+    arrays = groom.topology()
     if cells == "strips":
         kwargs = {"strips": pv.CellArray.from_regular_cells(arrays["strips"])}
     else:

@@ -8,9 +8,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..groom.shapes import grid_faces
-from ..groom._pages import empty
-from ..groom.tubes import along_parameters, around_parameters
+from .shapes import grid_faces
+from ._pages import empty
+from .tubes import along_parameters, around_parameters
 
 
 def strip_pattern(n_rows: int, n_cols: int, *, dtype=np.int32) -> np.ndarray:
