@@ -4,7 +4,7 @@ Arrays are handed to VTK as views, not copied (:func:`polydata`). Names load
 their module on first use, so ``hairvtk.mesh.lod``'s constants need no VTK.
 """
 
-import importlib
+from .._lazy import lazy_exports
 
 _EXPORTS = {
     "centerlines_mesh": "polydata", "polydata": "polydata", "shape_mesh": "polydata",
@@ -15,11 +15,4 @@ _EXPORTS = {
 __all__ = sorted(_EXPORTS)
 
 
-def __getattr__(name):
-    if name in _EXPORTS:
-        return getattr(importlib.import_module(f".{_EXPORTS[name]}", __name__), name)
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-
-
-def __dir__():
-    return sorted(set(globals()) | set(_EXPORTS))
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)

@@ -57,7 +57,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .._checks import check_array, check_int
+from .._checks import check_int
+from .twist import _curves
 
 #: Fine samples per knot span of a centreline (the samples fall on the knots).
 SAMPLES_PER_SPAN = 8
@@ -75,15 +76,6 @@ COLLINEAR_SINE = 1e-9
 #: The per-strand measures of :func:`curl_measures` and :func:`strand_measures`.
 MEASURES = ("length", "chord", "tortuosity", "curvature", "torsion", "curl_diameter",
             "curly_length")
-
-
-def _polylines(curves):
-    curves = check_array(curves, "curves")
-    if curves.ndim < 2 or curves.shape[-1] != 3:
-        raise ValueError(f"curves must have shape (..., m, 3), got {curves.shape}")
-    if curves.shape[-2] < 2:
-        raise ValueError(f"curves must have at least 2 points each, got shape {curves.shape}")
-    return curves
 
 
 def _dot(a, b):
@@ -146,7 +138,7 @@ def polyline_angles(curves):
     >>> lengths, np.degrees(turning), twisting, defined
     (array([1., 1., 1.]), array([90., 90.]), array([0.]), array([ True]))
     """
-    curves = _polylines(curves)
+    curves = _curves(curves)
     lead, m = curves.shape[:-2], curves.shape[-2]
     planar = np.ascontiguousarray(curves.reshape(-1, m, 3).transpose(2, 1, 0))
     if m < 3:  # one edge: no turning
@@ -205,7 +197,7 @@ def curl_measures(curves, *, window: int = SAMPLES_PER_SPAN) -> dict:
     >>> [round(float(measures[key][0]), 3) for key in ("curvature", "torsion", "curl_diameter")]
     [0.471, 0.118, 4.0]
     """
-    curves = _polylines(curves)
+    curves = _curves(curves)
     if curves.ndim != 3:
         raise ValueError(f"curves must have shape (n, m, 3), got {curves.shape}")
     window = check_int(window, "window", minimum=1)

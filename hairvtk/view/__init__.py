@@ -4,7 +4,7 @@ The only layer that opens plotters. Names load their module on first use
 (``hairvtk.view.options`` needs no VTK; the rest loads pyvista's plotting side).
 """
 
-import importlib
+from .._lazy import lazy_exports
 
 _EXPORTS = {
     "HairPlotter": "figure", "default_camera": "figure", "frame_view": "figure",
@@ -16,11 +16,4 @@ _EXPORTS = {
 __all__ = sorted(_EXPORTS)
 
 
-def __getattr__(name):
-    if name in _EXPORTS:
-        return getattr(importlib.import_module(f".{_EXPORTS[name]}", __name__), name)
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-
-
-def __dir__():
-    return sorted(set(globals()) | set(_EXPORTS))
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
