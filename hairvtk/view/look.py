@@ -230,13 +230,21 @@ def gradient(s) -> np.ndarray:
     return s * s * (3.0 - 2.0 * s)
 
 
+#: Points coloured per block (the float64 temporaries stay a few MiB).
+COLOR_BLOCK = 65536
+
+
 def point_colors(look: Look, strand_id, s, n_strands: int, seed: int = 0) -> np.ndarray:
     """RGB ``(n_points, 3)`` uint8 for mesh points of strands ``strand_id`` at ``s``."""
     roots, tips = strand_colors(look, n_strands, seed)
-    strand_id = np.asarray(strand_id)
-    w = gradient(s)[:, None]
-    rgb = roots[strand_id] * (1.0 - w) + tips[strand_id] * w
-    return np.clip(np.rint(rgb * 255.0), 0, 255).astype(np.uint8)
+    strand_id, s = np.asarray(strand_id), np.asarray(s)
+    out = np.empty((len(strand_id), 3), dtype=np.uint8)
+    for start in range(0, len(strand_id), COLOR_BLOCK):  # blocks: bounded temporaries
+        rows = slice(start, start + COLOR_BLOCK)
+        ids, w = strand_id[rows], gradient(s[rows])[:, None]
+        rgb = roots[ids] * (1.0 - w) + tips[ids] * w
+        out[rows] = np.clip(np.rint(rgb * 255.0), 0, 255)
+    return out
 
 
 def groom_seed(groom, look: Look) -> int:
@@ -263,9 +271,13 @@ class Density:
         """Extinction (projected strand area per unit volume) at ``points`` ``(k, 3)``."""
         from scipy.ndimage import map_coordinates
 
-        coords = ((np.asarray(points, dtype=float) - self.origin) / self.cell - 0.5).T
-        density = map_coordinates(self.grid, coords, order=1, mode="nearest")
-        return density * (2.0 * self.radius)
+        points = np.asarray(points, dtype=float)
+        out = np.empty(len(points))
+        for start in range(0, len(points), COLOR_BLOCK):  # blocks: bounded temporaries
+            coords = ((points[start:start + COLOR_BLOCK] - self.origin) / self.cell - 0.5).T
+            out[start:start + COLOR_BLOCK] = map_coordinates(self.grid, coords, order=1,
+                                                             mode="nearest")
+        return out * (2.0 * self.radius)
 
     def tau(self, points) -> np.ndarray:
         """Optical depth over :data:`REACH` cells at ``points``, a lone strand's own share removed."""
@@ -335,9 +347,15 @@ def sample_index(strand_id, s, samples_along: int):
     """
     position = np.asarray(s, dtype=np.float32) * np.float32(samples_along - 1)
     index = np.rint(position)
-    if position.size and np.abs(position - index).max() > 1e-3:
+    np.abs(np.subtract(position, index, out=position), out=position)  # in place: no temporaries
+    if position.size and position.max() > 1e-3:
         return None
-    return np.asarray(strand_id, dtype=np.int64) * samples_along + index.astype(np.int64)
+    strand_id = np.asarray(strand_id)
+    dtype = np.int32 if (int(strand_id.max(initial=0)) + 1) * samples_along < 2**31 else np.int64
+    flat = strand_id.astype(dtype)
+    flat *= samples_along
+    flat += index.astype(dtype)
+    return flat
 
 
 def point_values(samples, strand_id, s) -> np.ndarray:
