@@ -205,6 +205,55 @@ def _where(path) -> str:
     return repr(str(path))
 
 
+class BinaryReader:
+    """A hair file open for reading, whose faults become one-line :class:`HairFormatError`s.
+
+    ``kind`` (``".hair"``, ``".data"``) names the format in the messages:
+    ``cannot read .hair file 'x': ...`` for the system's errors, ``'x' is not
+    a valid .hair file: ...`` for :meth:`bad`.
+    """
+
+    def __init__(self, path, kind: str):
+        self.path, self.kind, self.where = path, kind, _where(path)
+
+    def bad(self, what) -> HairFormatError:
+        """The error for a malformed file: ``what`` is wrong."""
+        return HairFormatError(f"{self.where} is not a valid {self.kind} file: {what}")
+
+    def _cannot(self, error) -> HairFormatError:
+        return HairFormatError(f"cannot read {self.kind} file {self.where}: "
+                               f"{error.strerror or error}")
+
+    def __enter__(self) -> "BinaryReader":
+        try:
+            self.handle = open(self.path, "rb")
+        except OSError as error:
+            raise self._cannot(error) from None
+        try:
+            self.size = os.fstat(self.handle.fileno()).st_size
+        except OSError as error:
+            self.handle.close()
+            raise self._cannot(error) from None
+        return self
+
+    def __exit__(self, *exc):
+        self.handle.close()
+
+    def read(self, n: int) -> bytes:
+        """Up to ``n`` bytes."""
+        try:
+            return self.handle.read(n)
+        except OSError as error:
+            raise self._cannot(error) from None
+
+    def readinto(self, array) -> int:
+        """Fill ``array``'s bytes; returns the bytes read."""
+        try:
+            return self.handle.readinto(memoryview(array).cast("B"))
+        except OSError as error:
+            raise self._cannot(error) from None
+
+
 def read_hair_arrays(path, *, max_memory: float | None = None) -> tuple[dict, dict]:
     """The arrays and header of a ``.hair`` file, validated.
 
@@ -245,22 +294,9 @@ def read_hair_arrays(path, *, max_memory: float | None = None) -> tuple[dict, di
     hairvtk.groom.MemoryLimitError
         If the header asks for more memory than ``max_memory``.
     """
-    where = _where(path)
-
-    def bad(what):
-        return HairFormatError(f"{where} is not a valid .hair file: {what}")
-
-    try:
-        handle = open(path, "rb")
-    except OSError as error:
-        raise HairFormatError(f"cannot read .hair file {where}: {error.strerror or error}") from None
-    with handle:
-        try:
-            size = os.fstat(handle.fileno()).st_size
-            head = handle.read(HAIR_HEADER.size)
-        except OSError as error:
-            raise HairFormatError(f"cannot read .hair file {where}: "
-                                  f"{error.strerror or error}") from None
+    with BinaryReader(path, ".hair") as reader:
+        where, bad, size = reader.where, reader.bad, reader.size
+        head = reader.read(HAIR_HEADER.size)
         if len(head) < HAIR_HEADER.size:
             raise bad(f"truncated: {len(head)} bytes, shorter than the {HAIR_HEADER.size}-byte "
                       f"header")
@@ -296,11 +332,7 @@ def read_hair_arrays(path, *, max_memory: float | None = None) -> tuple[dict, di
 
         check_read_memory(path, expected - HAIR_HEADER.size + 8 * n_hairs, max_memory=max_memory)
         body = np.empty(expected - HAIR_HEADER.size, dtype=np.uint8)
-        try:
-            got = handle.readinto(memoryview(body))
-        except OSError as error:
-            raise HairFormatError(f"cannot read .hair file {where}: "
-                                  f"{error.strerror or error}") from None
+        got = reader.readinto(body)
         if got != body.size:  # the file shrank while it was read
             raise bad(f"truncated: read {HAIR_HEADER.size + got} bytes of {expected}")
     trailing = size - expected

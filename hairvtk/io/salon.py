@@ -26,14 +26,13 @@ chain is sequential by nature; it is followed here without a Python loop:
 
 from __future__ import annotations
 
-import os
 import warnings
 from pathlib import Path
 
 import numpy as np
 
 from .atomic import check_output_path, write_bytes_atomic
-from .hair import HairFormatError, HairFormatWarning
+from .hair import BinaryReader, HairFormatError, HairFormatWarning
 
 #: The largest point count one strand may have.
 MAX_POINTS = 1 << 24
@@ -93,10 +92,6 @@ def write_salon(path, points, counts) -> Path:
     words[heads] = counts
     words.view("<f4")[coordinates] = points.astype("<f4").ravel()
     return write_bytes_atomic(path, words.tobytes())
-
-
-def _where(path) -> str:
-    return repr(str(path))
 
 
 def _chain(table: np.ndarray, start: int, n: int) -> np.ndarray:
@@ -206,22 +201,9 @@ def read_salon_arrays(path, *, max_memory: float | None = None) -> tuple[dict, d
     hairvtk.groom.MemoryLimitError
         If the file needs more memory than ``max_memory``.
     """
-    where = _where(path)
-
-    def bad(what):
-        return HairFormatError(f"{where} is not a valid .data file: {what}")
-
-    try:
-        handle = open(path, "rb")
-    except OSError as error:
-        raise HairFormatError(f"cannot read .data file {where}: {error.strerror or error}") from None
-    with handle:
-        try:
-            size = os.fstat(handle.fileno()).st_size
-            head = handle.read(4)
-        except OSError as error:
-            raise HairFormatError(f"cannot read .data file {where}: "
-                                  f"{error.strerror or error}") from None
+    with BinaryReader(path, ".data") as reader:
+        where, bad, size = reader.where, reader.bad, reader.size
+        head = reader.read(4)
         if len(head) < 4:
             raise bad(f"truncated: {len(head)} bytes, shorter than the 4-byte strand count")
         n_strands = int(np.frombuffer(head, dtype="<i4")[0])
@@ -235,11 +217,7 @@ def read_salon_arrays(path, *, max_memory: float | None = None) -> tuple[dict, d
 
         check_read_memory(path, 2 * size + 32 * n_strands, max_memory=max_memory)
         words = np.empty(n_words, dtype="<i4")
-        try:
-            got = handle.readinto(memoryview(words).cast("B"))
-        except OSError as error:
-            raise HairFormatError(f"cannot read .data file {where}: "
-                                  f"{error.strerror or error}") from None
+        got = reader.readinto(words)
         if got != words.nbytes:
             raise bad(f"truncated: read {4 + got} bytes of {size}")
     heads = strand_headers(words, n_strands, where=where)
