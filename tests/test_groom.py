@@ -124,6 +124,30 @@ def test_combed_on_sphere_shares_local_offsets():
         np.testing.assert_allclose(block, np.broadcast_to(block[:1], block.shape), atol=1e-9)
 
 
+@pytest.mark.parametrize("preset", ["fig14", "fig16"])
+def test_combed_strands_grow_near_parallel_and_never_far_from_their_normal(preset):
+    from hairvtk.groom.growth import SHARED_MIN_COS, combed_directions
+
+    g = grow(load_preset(preset), tessellate=False)
+    ids, d = g.cluster_ids, g.directions
+    # every cell of the sphere's 100 grows one direction; the torus's fan less than their normals
+    spread = np.array([np.degrees(np.arccos(np.clip(d[ids == c] @ d[ids == c].mean(0)
+                                                    / np.linalg.norm(d[ids == c].mean(0)), -1, 1))).max()
+                       for c in range(ids.max() + 1)])
+    if preset == "fig14":
+        assert spread.max() < 1e-6
+    else:
+        assert np.median(spread) < 1e-6 and spread.max() < 25
+    # against the base's own normals: never more than 37 degrees off
+    rng = np.random.default_rng(0)
+    n = rng.normal(size=(2000, 3))
+    n /= np.linalg.norm(n, axis=1, keepdims=True)
+    cells = rng.integers(0, 30, 2000)
+    out = combed_directions(n, cells)
+    assert np.all(np.sum(out * n, axis=1) >= SHARED_MIN_COS - 1e-12)
+    np.testing.assert_allclose(np.linalg.norm(out, axis=1), 1.0)
+
+
 @pytest.mark.parametrize("base", ["plane", "sphere", "torus"])
 def test_rest_angle_zero_gives_straight_strands(base):
     g = grow(HairParams(base=base, rest_angle_range=0.0, **SMALL))

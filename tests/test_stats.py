@@ -283,6 +283,33 @@ def test_combed_clusters_are_coherent_and_messy_ones_are_not(base):
     assert abs(np.mean(messy)) < 0.05
 
 
+def test_cluster_coherence_ignores_lean():
+    # straight strands leaning every way have no twist: their sequences are all lean
+    rng = np.random.default_rng(0)
+    lean = rng.normal(size=(20, 3)) * [1, 0, 1]
+    centers = np.arange(5)[None, :, None] * (lean[:, None, :] + [0, 1, 0])
+    up = np.tile([0.0, 1.0, 0.0], (20, 1))
+    np.testing.assert_allclose(stats.cluster_coherence(centers, up, np.zeros(20, int)), 1.0)
+    # one bend shared, leans different: near 1; bends drawn apart: near 0
+    bend = np.sin(np.pi * np.arange(5) / 4)[None, :, None] * [5.0, 0, 0]
+    shared = stats.cluster_coherence(centers + bend, up, np.zeros(20, int))
+    own = stats.cluster_coherence(centers + bend * rng.normal(size=(20, 1, 1)) * [[[1, 0, 0]]]
+                                  + rng.normal(size=(20, 5, 3)) * [1, 0, 1], up, np.zeros(20, int))
+    assert shared[0] > 0.99 and abs(own[0]) < 0.3
+
+
+def test_clump_tightness_one_makes_a_cluster_coherent():
+    # the check: clumped into its guide at the tip, a messy cluster bends alike
+    from hairvtk.groom.modifiers import Clump
+
+    params = HairParams(base="sphere", base_size=250.0, clusters=100, strands_per_cluster=8,
+                        parts=6, seed=2)
+    loose = np.nanmean(stats.cluster_coherence(grow(params, tessellate=False)))
+    tight = grow(params.replace(modifiers=[Clump(tightness=1.0)]), tessellate=False)
+    assert abs(loose) < 0.05
+    assert np.nanmean(stats.cluster_coherence(tight)) > 0.95
+
+
 def test_cluster_coherence_of_known_sequences():
     up = np.tile([0.0, 1.0, 0.0], (4, 1))
     centers = np.zeros((4, 3, 3))
@@ -292,7 +319,7 @@ def test_cluster_coherence_of_known_sequences():
     centers[2, 1:, 2] = [1, 0]    # (0,1, 0,0): orthogonal to both
     centers[3, 1:, 0] = [-1, 0]   # opposite: cosine -1 with the first two
     coherence = stats.cluster_coherence(centers, up, np.array([0, 0, 1, 1]))
-    np.testing.assert_allclose(coherence, [1.0, 0.0])
+    np.testing.assert_allclose(coherence, [1.0, 0.0], atol=1e-12)
     everyone = stats.cluster_coherence(centers, up, np.zeros(4, int))
     # pairs: (0,1)=1, (0,2)=0, (0,3)=-1, (1,2)=0, (1,3)=-1, (2,3)=0 -> -1/6
     assert everyone[0] == pytest.approx(-1 / 6)

@@ -49,24 +49,29 @@ def tangent_frames(normals: np.ndarray):
     return t1, t2
 
 
-#: A combed cluster grows in one frame when every strand's normal is within
-#: ``acos(SHARED_MIN_COS)`` (37 degrees) of the cluster's mean normal.
+#: A combed strand grows at most ``acos(SHARED_MIN_COS)`` (37 degrees) from its root's normal.
 SHARED_MIN_COS = 0.8
 
 
 def combed_directions(normals, cluster_ids):
-    """Growth directions of combed strands: their cluster's mean normal where the base is flat enough.
+    """Growth directions of combed strands: their cluster's mean normal, turned towards their own where needed.
 
     A combed cluster shares its twist; grown along each root's own normal,
     its strands fan out with a curved base and cross where it is concave, so
-    combed reads as messy on the sphere and the torus. Where every normal of
-    a cluster is within ``acos(SHARED_MIN_COS)`` (37 degrees) of the
-    cluster's mean unit normal ``m`` (the cells of the presets' 100
-    clusters), every strand grows along ``m``: the cluster's strands are
-    translated copies of one curve, parallel as a combed cluster is on the
-    plane (where ``m = n`` exactly). A cluster spanning more of a curved base
-    (a few clusters on a sphere) keeps each root's own normal, so no strand
-    grows into the base.
+    combed reads as messy on the sphere and the torus. Grown along the
+    cluster's mean unit normal ``m`` they are translated copies of one
+    curve, parallel as a combed cluster is on the plane (where ``m = n``
+    exactly). No strand may grow more than ``theta_max = acos(SHARED_MIN_COS)``
+    (37 degrees) from its own normal ``n_i`` (with the rest angle on top,
+    a strand must still leave the base), so each cluster turns its strands
+    from ``m`` towards their normals along the great circle by the least
+    common fraction that keeps them all within it:
+    ``d_i = slerp(m, n_i, lam)``, ``lam = max_i max(0, 1 - theta_max / theta_i)``,
+    ``theta_i`` the angle between ``n_i`` and ``m``. A cluster whose normals
+    are all within ``theta_max`` of ``m`` (every cell of the sphere's 100
+    clusters) has ``lam = 0``: parallel copies; a cell spanning more of a
+    curved base (the torus's, 160 across on a tube of radius 150) fans by
+    ``lam`` of its normals' spread, not all of it.
 
     Parameters
     ----------
@@ -78,7 +83,7 @@ def combed_directions(normals, cluster_ids):
     Returns
     -------
     (n, 3) ndarray
-        Unit growth directions.
+        Unit growth directions, each within ``theta_max`` of its normal.
 
     Examples
     --------
@@ -88,6 +93,10 @@ def combed_directions(normals, cluster_ids):
     array([[0.316, 0.949, 0.   ],
            [0.316, 0.949, 0.   ],
            [1.   , 0.   , 0.   ]])
+    >>> wide = np.array([[0.0, 1, 0], [1, 0, 0]])  # 90 degrees apart: each turns to 37 of its own
+    >>> combed_directions(wide, np.array([0, 0])).round(3)
+    array([[0.6, 0.8, 0. ],
+           [0.8, 0.6, 0. ]])
     """
     if len(normals) == 0:
         return normals
@@ -96,12 +105,25 @@ def combed_directions(normals, cluster_ids):
     sums = np.column_stack([np.bincount(ids, weights=normals[:, i], minlength=n_clusters)
                             for i in range(3)])
     length = np.linalg.norm(sums, axis=1, keepdims=True)
-    mean = np.divide(sums, length, out=np.zeros_like(sums), where=length > 0)
-    cos = np.sum(normals * mean[ids], axis=1)
-    lowest = np.full(n_clusters, np.inf)
-    np.minimum.at(lowest, ids, cos)
-    flat = (lowest >= SHARED_MIN_COS)[ids]
-    return np.where(flat[:, None], mean[ids], normals)
+    mean = np.divide(sums, length, out=np.zeros_like(sums), where=length > 0)[ids]
+    theta = np.arccos(np.clip(np.sum(normals * mean, axis=1), -1.0, 1.0))
+    theta_max = np.arccos(SHARED_MIN_COS)
+    need = 1.0 - theta_max / np.maximum(theta, theta_max)  # 0 within theta_max
+    lam = np.zeros(n_clusters)
+    np.maximum.at(lam, ids, need)
+    lam = lam[ids]
+    # slerp(m, n, lam) = (sin((1 - lam) theta) m + sin(lam theta) n) / sin(theta), whose limit
+    # at theta = 0 is (1 - lam) m + lam n
+    sine = np.sin(theta)
+    small = sine < 1e-9
+    safe = np.where(small, 1.0, sine)
+    a = np.where(small, 1.0 - lam, np.sin((1.0 - lam) * theta) / safe)
+    b = np.where(small, lam, np.sin(lam * theta) / safe)
+    directions = a[:, None] * mean + b[:, None] * normals
+    # a mean of zero (normals cancelling) or a normal opposite the mean: the strand's own normal
+    own = (length[ids, 0] == 0) | (small & (theta > 1.0))
+    directions[own] = normals[own]
+    return directions / np.linalg.norm(directions, axis=1, keepdims=True)
 
 
 def ring_centers(roots, normals, draws, *, length_range, rest_angle_range, twist="frame"):

@@ -52,8 +52,9 @@ KEYS = (
                                 "curly-part curvature k and torsion t (2/k for a plane curl; "
                                 "straight strands left out; none if all are straight)"),
     ("curly_fraction", "1", "fraction of the total hair length in curly parts"),
-    ("cluster_coherence_mean", "1", "mean within-cluster twist coherence (1 combed; cluster ids "
-                                    "and equal point counts)"),
+    ("cluster_coherence_mean", "1", "mean within-cluster twist coherence: how alike the strands "
+                                    "bend, their lean left out (1 combed or clumped, about 0 "
+                                    "messy; cluster ids and equal point counts)"),
 )
 
 #: Keys ``summarize`` always returns, in display order, each with its description and [unit].

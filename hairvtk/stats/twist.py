@@ -279,12 +279,16 @@ def tortuosity(curves) -> np.ndarray:
 def cluster_coherence(ring_centers, directions=None, cluster_ids=None) -> np.ndarray:
     """How alike the twist of the strands of each cluster is: the mean pairwise cosine.
 
-    Every strand's twist sequence is its :func:`lateral_offsets` flattened
-    to a vector of ``2 * parts`` numbers; the coherence of a cluster is the
-    mean cosine similarity over all pairs of its strands. Combed strands
-    share their sequence and score 1; messy strands draw theirs
-    independently around the root (mean zero) and score near 0, with a
-    spread of about ``1 / sqrt(2 parts)`` per pair.
+    Every strand's twist sequence is its :func:`lateral_offsets` less its
+    lean (the least-squares part linear along the strand, ``s_j c`` with
+    ``s_j = j / parts``: a straight strand that leans has no twist),
+    flattened to a vector of ``2 * parts`` numbers; the coherence of a
+    cluster is the mean cosine similarity over all pairs of its strands.
+    Combed strands share their sequence and score 1; messy strands draw
+    theirs independently around the root (mean zero) and score near 0, with
+    a spread of about ``1 / sqrt(2 parts)`` per pair. Strands clumped
+    into their guide at the tip (:class:`hairvtk.groom.modifiers.Clump`,
+    tightness 1) lean towards it by different amounts but bend alike: near 1.
 
     Parameters
     ----------
@@ -315,7 +319,10 @@ def cluster_coherence(ring_centers, directions=None, cluster_ids=None) -> np.nda
     if ids.size and ids.min() < 0:
         raise ValueError(f"cluster_ids must be >= 0, got {ids.min()}")
     n_clusters = int(ids.max()) + 1 if ids.size else 0
-    sequences = lateral_offsets(centers, directions).reshape(len(centers), -1)
+    offsets = lateral_offsets(centers, directions)
+    s = np.arange(1, offsets.shape[1] + 1) / max(offsets.shape[1], 1)
+    lean = np.einsum("p,npc->nc", s, offsets) / (float(s @ s) if s.size else 1.0)
+    sequences = (offsets - s[:, None] * lean[:, None, :]).reshape(len(centers), -1)
     norm = np.linalg.norm(sequences, axis=1)
     nonzero = norm > _tolerance(centers)
     unit = np.divide(sequences, norm[:, None], out=np.zeros_like(sequences), where=nonzero[:, None])
