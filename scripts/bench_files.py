@@ -1,6 +1,7 @@
 """Real hair files: rendering a 50,000-strand file, against what a pyvista user does today.
 
     python scripts/bench_files.py [--strands 50000] [--points 25] [--rounds 2] [--json out.json]
+    python scripts/bench_files.py --memory-only   # the peak memory alone (no timings)
 
 A groom of ``--strands`` strands of ``--points`` points each (1.25 million
 points by default, the size of the large public ``.hair`` models) is written
@@ -117,6 +118,24 @@ def load_speed(path: Path, rounds: int = 5) -> dict:
             "n_points": len(arrays["points"])}
 
 
+def memory(hair: Path, folder: Path) -> dict:
+    """The peak of numpy's memory during ``render --lod auto`` in a fresh process, and the mesh's."""
+    child = subprocess.run([sys.executable, "-c", MEMORY_CHILD, str(hair),
+                            str(folder / "memory.png")], capture_output=True, text=True,
+                           check=True)
+    return json.loads(child.stdout.strip().splitlines()[-1])
+
+
+def bench_memory(n_strands=50_000, n_points=25) -> dict:
+    """Only the memory part of :func:`bench`."""
+    with tempfile.TemporaryDirectory() as folder:
+        folder = Path(folder)
+        hair, _, _ = make_files(folder, n_strands, n_points)
+        result = memory(hair, folder)
+    return {"n_strands": n_strands, "points_per_strand": n_points, "memory": result,
+            "peak_over_mesh": result["peak_traced_bytes"] / result["tube_mesh_bytes"]}
+
+
 def bench(n_strands=50_000, n_points=25, rounds=2) -> dict:
     with tempfile.TemporaryDirectory() as folder:
         folder = Path(folder)
@@ -127,19 +146,25 @@ def bench(n_strands=50_000, n_points=25, rounds=2) -> dict:
             times["pyvista"].append(run_pyvista(vtp, folder / "pyvista.png", radius))
             times["hairvtk"].append(run_hairvtk(hair, folder / "hairvtk.png"))
         speed = load_speed(hair)
-        child = subprocess.run([sys.executable, "-c", MEMORY_CHILD, str(hair),
-                                str(folder / "memory.png")], capture_output=True, text=True,
-                               check=True)
-        memory = json.loads(child.stdout.strip().splitlines()[-1])
+        peak = memory(hair, folder)
     best = {k: min(v) for k, v in times.items()}
     return {"n_strands": n_strands, "points_per_strand": n_points, "rounds": rounds,
             "times_s": times, "best_s": best, "speedup": best["pyvista"] / best["hairvtk"],
-            "load": speed, "memory": memory,
-            "peak_over_mesh": memory["peak_traced_bytes"] / memory["tube_mesh_bytes"]}
+            "load": speed, "memory": peak,
+            "peak_over_mesh": peak["peak_traced_bytes"] / peak["tube_mesh_bytes"]}
+
+
+def memory_line(result: dict) -> str:
+    memory = result["memory"]
+    return (f"- Peak memory numpy allocated during `render --lod auto` (tracemalloc, a fresh "
+            f"process): {memory['peak_traced_bytes'] / 2**20:.0f} MiB, "
+            f"{result['peak_over_mesh']:.2f}x the tube mesh's arrays "
+            f"({memory['tube_mesh_bytes'] / 2**20:.0f} MiB, {memory['tube_mesh_points']:,} points); "
+            f"target under 2x ({'met' if result['peak_over_mesh'] < 2 else 'not met'}).")
 
 
 def markdown(result: dict) -> str:
-    load, memory = result["load"], result["memory"]
+    load = result["load"]
     return "\n".join([
         f"## Hair files: a {result['n_strands']:,}-strand file of {result['points_per_strand']} "
         f"points per strand",
@@ -163,11 +188,7 @@ def markdown(result: dict) -> str:
         f"{1e3 * load['read_s']:.1f} ms, {load['read_gb_s']:.2f} GB/s, "
         f"{load['ratio_to_fromfile']:.2f}x the time of `np.fromfile` of its bytes "
         f"({1e3 * load['fromfile_s']:.1f} ms).",
-        f"- Peak memory numpy allocated during `render --lod auto` (tracemalloc, a fresh "
-        f"process): {memory['peak_traced_bytes'] / 2**20:.0f} MiB, "
-        f"{result['peak_over_mesh']:.2f}x the tube mesh's arrays "
-        f"({memory['tube_mesh_bytes'] / 2**20:.0f} MiB, {memory['tube_mesh_points']:,} points); "
-        f"target under 2x ({'met' if result['peak_over_mesh'] < 2 else 'not met'}).",
+        memory_line(result),
         "",
     ])
 
@@ -178,12 +199,17 @@ def main(argv=None):
     parser.add_argument("--points", type=int, default=25)
     parser.add_argument("--rounds", type=int, default=2)
     parser.add_argument("--json", default=None)
+    parser.add_argument("--memory-only", action="store_true",
+                        help="only the peak memory of render --lod auto (no timings)")
     args = parser.parse_args(argv)
     from threadpoolctl import threadpool_limits
 
     with threadpool_limits(limits=1, user_api="blas"):
-        result = bench(args.strands, args.points, args.rounds)
-    result["markdown"] = markdown(result)
+        if args.memory_only:
+            result = bench_memory(args.strands, args.points)
+        else:
+            result = bench(args.strands, args.points, args.rounds)
+    result["markdown"] = memory_line(result) if args.memory_only else markdown(result)
     print(result["markdown"])
     if args.json:
         Path(args.json).write_text(json.dumps(result, indent=2) + "\n")

@@ -307,6 +307,52 @@ def test_load_default_radius_is_a_fraction_of_the_size(tmp_path):
     assert "default" in groom.metadata["radius_source"]
 
 
+def test_one_radius_is_not_stored_per_point(tmp_path):
+    rng = np.random.default_rng(5)
+    path = write_hair(tmp_path / "a.hair", rng.normal(size=(4, 6, 3)))  # the default thickness
+    groom = load(path)
+    radius = groom.strands.point_data["radius"]
+    assert radius.shape == (24,) and radius.strides == (0,)  # a view of one number
+    np.testing.assert_array_equal(groom.radius, groom.metadata["radius"])
+    stored = Groom.from_curves(groom.strands.points, groom.strands.counts,
+                               radius=groom.metadata["radius"])
+    np.testing.assert_array_equal(groom.spine_radius, stored.spine_radius)
+
+
+def test_keep_points_false_draws_the_same_groom_from_its_control_points(tmp_path):
+    groom = grow(base="sphere", clusters=4, strands_per_cluster=5, parts=6, seed=2)
+    path = save_curves(curves_of_groom(groom), tmp_path / "g.hair")
+    kept, drawn = load(path), load(path, keep_points=False)
+    assert drawn.strands.points is drawn.control_points  # one array of points
+    np.testing.assert_array_equal(drawn.control_points, kept.control_points)
+    np.testing.assert_array_equal(drawn.spines, kept.spines)
+    np.testing.assert_array_equal(drawn.tangents, kept.tangents)
+    np.testing.assert_array_equal(drawn.roots, kept.roots)
+    np.testing.assert_array_equal(drawn.directions, kept.directions)
+    np.testing.assert_array_equal(drawn.radius, kept.radius)
+    assert drawn.describe() == kept.describe()
+    np.testing.assert_array_equal(drawn.tessellate().points, kept.tessellate().points)
+    unchanged = load(path, through_points=False, keep_points=False)
+    np.testing.assert_array_equal(unchanged.strands.points, kept.strands.points)
+
+
+def test_keep_points_false_keeps_the_render_memory_down(tmp_path):
+    """The points a drawn groom holds: the control points only (not the file's points too)."""
+    rng = np.random.default_rng(1)
+    path = write_hair(tmp_path / "a.hair", rng.normal(size=(2000, 10, 3)).cumsum(axis=1))
+    sizes = {}
+    for keep in (True, False):
+        tracemalloc.start()
+        groom = load(path, keep_points=keep)
+        groom.control_points
+        sizes[keep] = tracemalloc.get_traced_memory()[0]
+        tracemalloc.stop()
+        del groom
+    points = 2000 * 10 * 3 * 8
+    assert sizes[True] - sizes[False] > 0.9 * points
+    assert sizes[False] < 1.3 * points  # and the roots, directions, offsets
+
+
 @pytest.mark.parametrize("base", ["plane", "sphere", "torus"])
 def test_load_with_a_base(tmp_path, base):
     groom = grow(base=base, clusters=3, strands_per_cluster=3, parts=4)

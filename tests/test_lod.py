@@ -194,6 +194,18 @@ def test_auto_is_stored_near_to_far(groom, view):
     assert np.array_equal(cluster, groom.cluster_ids[strand])
 
 
+def test_auto_is_the_same_whatever_the_block_of_strands(groom, view, monkeypatch):
+    import hairvtk.mesh.lod as lod
+
+    whole = auto_mesh(groom, SIZE, view)
+    monkeypatch.setattr(lod, "BLOCK", 7)  # blocks of several layouts, and a short last one
+    blocks = auto_mesh(groom, SIZE, view)
+    for name in ("Normals", "Tangents", "strand_id", "s", "cluster_id"):
+        np.testing.assert_array_equal(blocks.point_data[name], whole.point_data[name])
+    np.testing.assert_array_equal(blocks.points, whole.points)
+    np.testing.assert_array_equal(blocks.strips, whole.strips)
+
+
 def test_auto_has_far_fewer_triangles_than_full(groom, view):
     full = level_of_detail(groom, "full", SIZE, view)
     auto = level_of_detail(groom, "auto", SIZE, view)

@@ -75,6 +75,36 @@ def test_base_is_drawn_under_the_hair(groom, picture):
     assert colour.sum() > np.median(picture[_not_background(bald)].astype(float), axis=0).sum()
 
 
+@pytest.mark.parametrize("lod", ["full", "auto", "lines"])
+def test_the_looks_arrays_are_the_samples_values_at_the_points(groom, lod, monkeypatch):
+    """Colours, occlusion and tangents gathered in blocks: each point gets its spine sample's."""
+    from hairvtk.mesh.lod import level_of_detail
+    from hairvtk.view import look as looks
+    from hairvtk.view.figure import hair_mesh
+
+    monkeypatch.setattr(looks, "COLOR_BLOCK", 1000)  # several blocks, a short last one
+    look = looks.as_look(None)
+    mesh = level_of_detail(groom, lod, (320, 240), default_camera(groom, (320, 240)))
+    if lod == "full" and "Tangents" in mesh.point_data:  # without them: gathered from the groom's
+        mesh = mesh.copy(deep=False)
+        mesh.point_data.remove("Tangents")
+    shaded = hair_mesh(mesh, groom, look)
+    strand = np.asarray(mesh.point_data["strand_id"])
+    n, m = groom.n_strands, groom.samples_along
+    flat = strand * m + np.rint(np.asarray(mesh.point_data["s"]) * (m - 1)).astype(int)
+    np.testing.assert_array_equal(looks.sample_index(strand, mesh.point_data["s"], m), flat)
+    colors = looks.point_colors(look, np.repeat(np.arange(n), m),
+                                np.tile(np.linspace(0, 1, m), n), n, looks.groom_seed(groom, look))
+    np.testing.assert_array_equal(shaded.point_data["HairColor"], colors[flat])
+    np.testing.assert_array_equal(looks.sample_colors(look, n, m, looks.groom_seed(groom, look)),
+                                  colors)
+    occlusion = looks.occlusion_samples(groom).reshape(-1)
+    np.testing.assert_array_equal(shaded.point_data["HairOcclusion"], occlusion[flat])
+    if lod == "full":
+        np.testing.assert_array_equal(shaded.point_data["Tangents"],
+                                      groom.tangents.astype(np.float32).reshape(-1, 3)[flat])
+
+
 def test_default_camera_frames_the_whole_groom():
     for base in ("plane", "sphere", "torus"):
         groom = grow(HairParams(base=base, clusters=6, strands_per_cluster=4, parts=5))

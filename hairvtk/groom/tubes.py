@@ -180,11 +180,11 @@ def control_points(curves, *, through_points: bool) -> np.ndarray:
         return curves.points
     out = np.empty(curves.points.shape, dtype=float)
     for k, strands in count_groups(curves.counts):
-        control = np.matmul(interpolation_matrix(k), _gather(curves.points, curves.offsets, strands, k))
-        if isinstance(strands, slice):
-            out[:] = control.reshape(-1, 3)
+        points = _gather(curves.points, curves.offsets, strands, k)
+        if isinstance(strands, slice):  # straight into the output, no temporary
+            np.matmul(interpolation_matrix(k), points, out=out.reshape(-1, k, 3))
         else:
-            out[_rows(curves.offsets, strands, k)] = control
+            out[_rows(curves.offsets, strands, k)] = np.matmul(interpolation_matrix(k), points)
     return out
 
 
@@ -203,7 +203,15 @@ def sample_centerlines(curves, control, u, *, derivative: bool = False) -> np.nd
     for k, strands in count_groups(curves.counts):
         knots, p = centerline_knots(k), centerline_degree(k)
         basis = basis_matrices(knots, p, u)[1] if derivative else basis_matrix(knots, p, u)
-        out[strands] = np.matmul(basis, _gather(control, curves.offsets, strands, k))
+        values = _gather(control, curves.offsets, strands, k)
+        if not isinstance(strands, slice):
+            out[strands] = np.matmul(basis, values)
+        elif values.flags.c_contiguous:  # straight into the output, no temporary
+            np.matmul(basis, values, out=out)
+        else:  # a broadcast (one radius for all): contiguous blocks, BLAS's own sums
+            for start in range(0, len(values), BLOCK):
+                np.matmul(basis, np.ascontiguousarray(values[start:start + BLOCK]),
+                          out=out[start:start + BLOCK])
     if derivative:
         length = np.linalg.norm(out, axis=-1, keepdims=True)
         np.divide(out, length, out=out, where=length > 0)

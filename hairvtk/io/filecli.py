@@ -50,7 +50,7 @@ def add_convert_command(commands, formatter) -> None:
                               "suffixes K, M, G, T, e.g. 8G")
 
 
-def file_groom(args, path, *, lod: str = "full"):
+def file_groom(args, path, *, lod: str = "full", keep_points: bool = True):
     """The groom of hair file ``path`` with the command's tube options."""
     from ..cli import DEFAULT_PRESET, CommandError, option_name, param_changes
     from .load import load
@@ -67,7 +67,7 @@ def file_groom(args, path, *, lod: str = "full"):
     options = {FILE_OPTIONS[name]: value for name, value in changes.items()}
     if "radius" in options and not options["radius"] > 0:
         raise CommandError(f"--thickness must be a number > 0, got {options['radius']}")
-    groom = load(path, **options)
+    groom = load(path, keep_points=keep_points, **options)
     if lod == "full":
         groom.tessellate()
     return groom
@@ -90,7 +90,7 @@ def _render(args) -> int:
     output = _output(args, {".png"})
     size = window_size(args.window_size)
     view = view_options(args)
-    groom = file_groom(args, args.file, lod=args.lod)
+    groom = file_groom(args, args.file, lod=args.lod, keep_points=False)  # only drawn
     from ..view.figure import render
 
     render(groom, output, window_size=size, color_by=args.color_by, wireframe=args.wireframe,

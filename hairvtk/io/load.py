@@ -565,7 +565,8 @@ def _check_legacy_read(path, mesh, n_lines, bad):
 
 
 def load(path, *, base=None, radius=None, through_points: bool = True,
-         max_memory: float | None = None, samples_along: int = 20, samples_around: int = 20):
+         max_memory: float | None = None, samples_along: int = 20, samples_around: int = 20,
+         keep_points: bool = True):
     """Read a hair file as a :class:`~hairvtk.Groom`: every strand a twisted NURBS cylinder.
 
     Parameters
@@ -589,6 +590,12 @@ def load(path, *, base=None, radius=None, through_points: bool = True,
         Bytes the read may allocate (default: half the available memory).
     samples_along, samples_around : int, default: 20
         Tessellation of every tube.
+    keep_points : bool, default: True
+        ``False``, for a groom that is only drawn (``hairvtk render FILE``):
+        with ``through_points``, the strands hold the centrelines' control
+        points in place of the file's points (one array of points, not two:
+        the same tubes, pictures and description; statistics and exports of
+        such a groom see the control polygon).
 
     Returns
     -------
@@ -615,8 +622,33 @@ def load(path, *, base=None, radius=None, through_points: bool = True,
     (2, "Cem Yuksel's .hair", True)
     """
     hair = read_curves(path, max_memory=max_memory)
-    return groom_from_arrays(hair, base=base, radius=radius, through_points=through_points,
-                             samples_along=samples_along, samples_around=samples_around)
+    groom = groom_from_arrays(hair, base=base, radius=radius, through_points=through_points,
+                              samples_along=samples_along, samples_around=samples_around)
+    del hair  # the file's own arrays
+    return groom if keep_points else control_points_only(groom)
+
+
+def control_points_only(groom):
+    """The same groom with its centrelines' control points as its points (the points dropped).
+
+    A groom whose centrelines pass through its points (``through_points``)
+    keeps both the points and the control points computed from them; for
+    drawing, the control points are enough. The result has the same control
+    points (the very array), per-strand data (roots, directions, from the
+    points) and description, so the same tubes and pictures; its
+    ``strands.points`` are the control polygon.
+    """
+    from ..groom.model import Groom
+
+    if not groom.through_points:
+        return groom
+    control = groom.control_points
+    metadata = dict(groom.metadata)
+    # describe() names how the file's points were taken (passed through), as before
+    metadata.setdefault("through_points", True)
+    return Groom(groom.strands.replace(points=control), through_points=False, base=groom.shape,
+                 params=groom.params, samples_along=groom.samples_along,
+                 samples_around=groom.samples_around, rings=groom.rings, metadata=metadata)
 
 
 def groom_from_arrays(hair: HairArrays, *, base=None, radius=None, through_points: bool = True,
@@ -638,6 +670,8 @@ def groom_from_arrays(hair: HairArrays, *, base=None, radius=None, through_point
                                      f"box's diagonal")
     if np.ndim(radius) == 0:
         metadata["radius"] = float(radius)
+        # one radius for every point as a read-only view: nothing per point is stored
+        radius = np.broadcast_to(np.float64(radius), (len(hair.points),))
     cluster_ids = hair.curve_data.get("cluster_id")
     if cluster_ids is not None and (np.ndim(cluster_ids) != 1 or cluster_ids.dtype.kind not in "iu"):
         cluster_ids = None

@@ -50,8 +50,9 @@ RIBBON_WIDTH = 2.5
 AROUND_PIXELS = 1.5
 #: Largest distance, in pixels, between an ``auto`` centreline and the full polyline.
 ALONG_TOLERANCE = 0.5
-#: Strands handled per block when building an ``auto`` mesh (bounds temporaries).
-BLOCK = 8192
+#: Strands handled per block when building an ``auto`` mesh (bounds temporaries: 2,048
+#: strands keep them under 10 MiB and take no longer than larger blocks).
+BLOCK = 2048
 
 
 @dataclass(frozen=True)

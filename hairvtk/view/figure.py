@@ -161,34 +161,39 @@ def hair_mesh(mesh, groom, look: Look, *, density=None):
     strand_id = np.asarray(mesh.point_data["strand_id"])
     s = np.asarray(mesh.point_data["s"])
     n, m = groom.n_strands, groom.samples_along
-    flat = looks.sample_index(strand_id, s, m)  # points on the spine samples: one gather each
+    # points on the spine samples: values per sample reach them by one gather each
+    on_samples = looks.on_samples(s, m)
+    tables, names = [], []  # per spine sample, gathered together below
     if look.graded or look.shading == "hair":
         seed = looks.groom_seed(groom, look)
-        if flat is None:
-            rgb = looks.point_colors(look, strand_id, s, n, seed)
+        if on_samples:
+            tables.append(looks.sample_colors(look, n, m, seed))
+            names.append(COLORS)
         else:
-            from ..groom.tubes import along_parameters
-
-            table = looks.point_colors(look, np.repeat(np.arange(n), m),
-                                       np.tile(along_parameters(m), n), n, seed)
-            rgb = table[flat]
-        mesh.point_data[COLORS] = rgb
+            mesh.point_data[COLORS] = looks.point_colors(look, strand_id, s, n, seed)
     if look.shading == "hair":
         if look.occlusion == "groom" and groom.n_strands:
             samples = looks.occlusion_samples(groom, density)
-            mesh.point_data[OCCLUSION] = (looks.point_values(samples, strand_id, s) if flat is None
-                                          else samples.reshape(-1)[flat]).astype(np.float32)
+            if on_samples:
+                tables.append(samples.reshape(-1))
+                names.append(OCCLUSION)
+            else:
+                mesh.point_data[OCCLUSION] = looks.point_values(samples, strand_id,
+                                                                s).astype(np.float32)
         else:
             mesh.point_data[OCCLUSION] = np.ones(mesh.n_points, dtype=np.float32)
         if TANGENTS not in mesh.point_data:  # the full mesh (or one made elsewhere)
             tangents = np.asarray(groom.tangents, dtype=np.float32)
-            if flat is not None:  # points on the spine samples: one gather
-                t = tangents.reshape(-1, 3)[flat]
+            if on_samples:
+                tables.append(tangents.reshape(-1, 3))
+                names.append(TANGENTS)
             else:
                 t = np.stack([looks.point_values(tangents[..., i], strand_id, s)
                               for i in range(3)], 1)
                 t /= np.maximum(np.linalg.norm(t, axis=1, keepdims=True), 1e-12)
-            mesh.point_data[TANGENTS] = t.astype(np.float32, copy=False)
+                mesh.point_data[TANGENTS] = t.astype(np.float32, copy=False)
+    for name, values in zip(names, looks.gather_samples(tables, strand_id, s, m)):
+        mesh.point_data[name] = values
     mesh.set_active_scalars(None)
     return mesh
 

@@ -239,12 +239,37 @@ def point_colors(look: Look, strand_id, s, n_strands: int, seed: int = 0) -> np.
     roots, tips = strand_colors(look, n_strands, seed)
     strand_id, s = np.asarray(strand_id), np.asarray(s)
     out = np.empty((len(strand_id), 3), dtype=np.uint8)
+    _blend(roots, tips, strand_id, s, out)
+    return out
+
+
+def sample_colors(look: Look, n_strands: int, samples_along: int, seed: int = 0) -> np.ndarray:
+    """RGB ``(n_strands * samples_along, 3)`` uint8 at every spine sample, strand by strand.
+
+    The values of :func:`point_colors` for the spine samples' strand ids and
+    ``s``, without making those arrays (blocks of strands).
+    """
+    from ..groom.tubes import along_parameters
+
+    roots, tips = strand_colors(look, n_strands, seed)
+    m = samples_along
+    s = along_parameters(m)
+    out = np.empty((n_strands * m, 3), dtype=np.uint8)
+    per = max(1, COLOR_BLOCK // m)
+    for start in range(0, n_strands, per):
+        stop = min(n_strands, start + per)
+        _blend(roots, tips, np.repeat(np.arange(start, stop), m), np.tile(s, stop - start),
+               out[start * m:stop * m])
+    return out
+
+
+def _blend(roots, tips, strand_id, s, out):
+    """Root-to-tip colours of points ``strand_id`` at ``s`` into ``out`` (uint8), in blocks."""
     for start in range(0, len(strand_id), COLOR_BLOCK):  # blocks: bounded temporaries
         rows = slice(start, start + COLOR_BLOCK)
         ids, w = strand_id[rows], gradient(s[rows])[:, None]
         rgb = roots[ids] * (1.0 - w) + tips[ids] * w
         out[rows] = np.clip(np.rint(rgb * 255.0), 0, 255)
-    return out
 
 
 def groom_seed(groom, look: Look) -> int:
@@ -294,19 +319,27 @@ def hair_density(groom) -> Density | None:
         return None
     spines = np.asarray(groom.spines, dtype=float)  # (n, m, 3)
     radius = float(np.median(groom.spine_radius))
-    segment = np.linalg.norm(np.diff(spines, axis=1), axis=-1)  # (n, m-1)
-    length = np.zeros(spines.shape[:2])
-    length[:, :-1] += 0.5 * segment
-    length[:, 1:] += 0.5 * segment
+    n, m, _ = spines.shape
     points = spines.reshape(-1, 3)
     low, high = points.min(axis=0), points.max(axis=0)
     cell = max(float((high - low).max()) / GRID, 4.0 * radius, 1e-9)
     pad = 3
     origin = low - pad * cell
     shape = np.ceil((high - low) / cell).astype(int) + 1 + 2 * pad
-    index = np.clip(((points - origin) / cell).astype(int), 0, shape - 1)
-    flat = np.ravel_multi_index(index.T, shape)
-    grid = np.bincount(flat, weights=length.ravel(), minlength=int(np.prod(shape)))
+    # Each sample's cell and the length around it, in blocks of strands (bounded
+    # temporaries); one bincount over all of them, so the sums are the same.
+    flat = np.empty((n, m), dtype=np.intp)
+    length = np.zeros((n, m))
+    per = max(1, COLOR_BLOCK // m)
+    for start in range(0, n, per):
+        block = spines[start:start + per]
+        segment = np.linalg.norm(np.diff(block, axis=1), axis=-1)  # (b, m-1)
+        length[start:start + per, :-1] += 0.5 * segment
+        length[start:start + per, 1:] += 0.5 * segment
+        index = np.clip(((block.reshape(-1, 3) - origin) / cell).astype(int), 0, shape - 1)
+        flat[start:start + per] = np.ravel_multi_index(index.T, shape).reshape(-1, m)
+    grid = np.bincount(flat.ravel(), weights=length.ravel(), minlength=int(np.prod(shape)))
+    del flat, length
     grid = gaussian_filter(grid.reshape(shape) / cell**3, BLUR, mode="constant")
     return Density(grid.astype(np.float32), origin, cell, radius)
 
@@ -330,12 +363,17 @@ def occlusion_samples(groom, density: Density | None = None) -> np.ndarray:
         density = hair_density(groom)
     if density is None:
         return np.ones((n, m), dtype=np.float32)
-    tau = density.tau(groom.spines.reshape(-1, 3)).reshape(n, m)
-    # the root term as strong as the hair around the root is dense (a lone strand keeps its light)
-    crowd = 1.0 - np.exp(-tau[:, :1] / ROOT_CROWD)
-    kept = ((1.0 - ROOT_OCCLUSION * crowd * (1.0 - s) ** 2)
-            * (1.0 - DENSITY_OCCLUSION * (1.0 - np.exp(-tau))))
-    return np.ascontiguousarray(kept, dtype=np.float32)
+    spines = groom.spines
+    out = np.empty((n, m), dtype=np.float32)
+    per = max(1, COLOR_BLOCK // m)
+    for start in range(0, n, per):  # blocks of strands: bounded float64 temporaries
+        block = spines[start:start + per]
+        tau = density.tau(block.reshape(-1, 3)).reshape(len(block), m)
+        # the root term as strong as the hair around the root is dense (a lone strand keeps its light)
+        crowd = 1.0 - np.exp(-tau[:, :1] / ROOT_CROWD)
+        out[start:start + per] = ((1.0 - ROOT_OCCLUSION * crowd * (1.0 - s) ** 2)
+                                  * (1.0 - DENSITY_OCCLUSION * (1.0 - np.exp(-tau))))
+    return out
 
 
 def sample_index(strand_id, s, samples_along: int):
@@ -345,16 +383,56 @@ def sample_index(strand_id, s, samples_along: int):
     ``u``, so values per spine sample reach its points by one gather; ``None``
     when some point's ``s`` is between samples (then :func:`point_values` interpolates).
     """
-    position = np.asarray(s, dtype=np.float32) * np.float32(samples_along - 1)
-    index = np.rint(position)
-    np.abs(np.subtract(position, index, out=position), out=position)  # in place: no temporaries
-    if position.size and position.max() > 1e-3:
+    strand_id, s = np.asarray(strand_id), np.asarray(s)
+    if not on_samples(s, samples_along):
         return None
-    strand_id = np.asarray(strand_id)
-    dtype = np.int32 if (int(strand_id.max(initial=0)) + 1) * samples_along < 2**31 else np.int64
+    flat = np.empty(len(s), dtype=_index_dtype(strand_id, samples_along))
+    for rows in _blocks(len(s)):
+        flat[rows] = _sample_index(strand_id[rows], s[rows], samples_along, flat.dtype)
+    return flat
+
+
+def on_samples(s, samples_along: int) -> bool:
+    """Whether every ``s`` lies on one of the ``samples_along`` spine samples (within 1e-3 of a step)."""
+    s = np.asarray(s)
+    scale = np.float32(samples_along - 1)
+    for rows in _blocks(len(s)):  # blocks: no temporaries the size of the mesh
+        position = np.asarray(s[rows], dtype=np.float32) * scale
+        np.abs(np.subtract(position, np.rint(position), out=position), out=position)
+        if position.size and position.max() > 1e-3:
+            return False
+    return True
+
+
+def gather_samples(tables, strand_id, s, samples_along: int) -> list:
+    """Values per spine sample (each table ``(n_strands * samples_along, ...)``) at mesh points.
+
+    The gathers through :func:`sample_index`, block by block (the points'
+    index is never made whole); the points must lie on the samples
+    (:func:`on_samples`).
+    """
+    strand_id, s = np.asarray(strand_id), np.asarray(s)
+    dtype = _index_dtype(strand_id, samples_along)
+    outs = [np.empty((len(s),) + table.shape[1:], dtype=table.dtype) for table in tables]
+    for rows in _blocks(len(s)):
+        flat = _sample_index(strand_id[rows], s[rows], samples_along, dtype)
+        for table, out in zip(tables, outs):
+            np.take(table, flat, axis=0, out=out[rows])
+    return outs
+
+
+def _blocks(n: int):
+    return (slice(start, start + COLOR_BLOCK) for start in range(0, n, COLOR_BLOCK))
+
+
+def _index_dtype(strand_id, samples_along: int):
+    return np.int32 if (int(strand_id.max(initial=0)) + 1) * samples_along < 2**31 else np.int64
+
+
+def _sample_index(strand_id, s, samples_along: int, dtype) -> np.ndarray:
     flat = strand_id.astype(dtype)
     flat *= samples_along
-    flat += index.astype(dtype)
+    flat += np.rint(np.asarray(s, dtype=np.float32) * np.float32(samples_along - 1)).astype(dtype)
     return flat
 
 
