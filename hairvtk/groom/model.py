@@ -212,9 +212,13 @@ class Groom:
         radius : float, (n_strands,) or (n_points,) array_like, default: 1.0
             Tube radius: one for all, per strand, or per point (taper).
         base : {"plane", "sphere", "torus"}, path, Shape or None, default: None
-            The base under the hair (default sizes for the named ones); the
-            roots' directions and texture coordinates are its normal and
-            ``uv`` at the nearest base vertex. ``None``: no base.
+            The base under the hair; the roots' directions and texture
+            coordinates are its normal and ``uv`` at the nearest base
+            vertex. A named base is fitted to the roots
+            (:func:`hairvtk.groom.fit.fit_base`: the least-squares sphere,
+            the roots' plane, the torus around their axis); a
+            :class:`~hairvtk.groom.shapes.Shape` (``base_shape("sphere",
+            size=...)``) or a mesh file is used as it is. ``None``: no base.
         cluster_ids : (n_strands,) array_like of int, optional
             Clusters of the strands (default: none, ``-1``).
         through_points : bool, default: True
@@ -269,8 +273,13 @@ class Groom:
             curve_data["cluster_id"] = ids.astype(np.int32)
         shape = None
         if base is not None:
-            shape = base if hasattr(base, "faces") else base_shape(
-                os.fspath(base) if isinstance(base, os.PathLike) else base)
+            if isinstance(base, str) and base in BASES and n:
+                from .fit import fit_base
+
+                shape = fit_base(base, roots, directions)
+            else:
+                shape = base if hasattr(base, "faces") else base_shape(
+                    os.fspath(base) if isinstance(base, os.PathLike) else base)
             if n:
                 from scipy.spatial import cKDTree
 

@@ -64,8 +64,9 @@ def plane_grid_roots(shape, clusters, per_cluster, rng):
     corner = np.column_stack([k % n_cols, k // n_cols]) * cell - side / 2  # (x, z)
     offsets = rng.random((clusters, per_cluster, 2)) * cell
     xz = (corner[:, None, :] + offsets).reshape(-1, 2)
-    points = np.column_stack([xz[:, 0], np.zeros(len(xz)), xz[:, 1]])
-    normals = np.tile([0.0, 1.0, 0.0], (len(xz), 1))
+    axes = np.asarray(shape.axes)
+    points = _plane_points(xz, np.asarray(shape.origin), axes)
+    normals = np.tile(axes[:, 1], (len(xz), 1))
     uv = xz / side + 0.5
     return points, normals, uv
 
@@ -167,19 +168,25 @@ def _nurbs_sampler(shape):
 
 
 class _PlaneSampler(Sampler):
-    """Uniform on the square plane ``y = 0``."""
+    """Uniform on the square plane ``y = 0`` of the base's own frame."""
 
     def __init__(self, shape):
         self.side = shape.size
+        self.origin, self.axes = np.asarray(shape.origin), np.asarray(shape.axes)
 
     def propose(self, n, rng):
         xz = (rng.random((n, 2)) - 0.5) * self.side
-        return np.column_stack([xz[:, 0], np.zeros(n), xz[:, 1]]), (xz,)
+        return _plane_points(xz, self.origin, self.axes), (xz,)
 
     def finish(self, state):
         (xz,) = state
-        points = np.column_stack([xz[:, 0], np.zeros(len(xz)), xz[:, 1]])
-        return points, np.tile([0.0, 1.0, 0.0], (len(xz), 1)), xz / self.side + 0.5
+        normals = np.tile(self.axes[:, 1], (len(xz), 1))
+        return _plane_points(xz, self.origin, self.axes), normals, xz / self.side + 0.5
+
+
+def _plane_points(xz, origin, axes):
+    """Points of the plane's square at its own ``(x, z)``, in the world."""
+    return origin + np.outer(xz[:, 0], axes[:, 0]) + np.outer(xz[:, 1], axes[:, 2])
 
 
 def _plane_sampler(shape):

@@ -9,7 +9,7 @@ a shape into ``pyvista.PolyData``, reading mesh files) is in
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -111,6 +111,15 @@ class Shape:
         The exact surface of a NURBS base.
     size : float
         A length scale: plane side, sphere radius, torus major radius, mesh diagonal.
+    grid_shape : (int, int)
+        Rows and columns of a grid tessellation.
+    origin : (3,) ndarray
+        Where the base's own frame sits (0 for the factories' bases).
+    axes : (3, 3) ndarray
+        The base's own axes as columns (the identity for the factories'
+        bases): ``world = origin + axes @ local``. :func:`place` moves a
+        base; the plane's samplers work in its own frame (the square in its
+        ``y = 0`` plane), the NURBS bases' on their moved surface.
     """
 
     kind: str
@@ -122,6 +131,35 @@ class Shape:
     surface: NurbsSurface | None = None
     size: float = 1.0
     grid_shape: tuple = field(default=(0, 0))
+    origin: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    axes: np.ndarray = field(default_factory=lambda: np.eye(3))
+
+
+def place(shape: Shape, axes, origin) -> Shape:
+    """``shape`` turned by the rotation ``axes`` (columns: its new x, y, z) and moved to ``origin``.
+
+    Exact for the NURBS bases (a rigid motion of the control net, NURBS
+    being affinely invariant); normals turn with the base, texture
+    coordinates, area and size stay.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> ball = place(sphere_shape(2.0), np.eye(3), [10.0, 0, 0])
+    >>> bool(np.allclose(np.linalg.norm(ball.points - [10, 0, 0], axis=1), 2.0))
+    True
+    """
+    axes = np.asarray(axes, dtype=float)
+    origin = np.asarray(origin, dtype=float)
+    if axes.shape != (3, 3) or not np.allclose(axes.T @ axes, np.eye(3), atol=1e-9) \
+            or np.linalg.det(axes) < 0:
+        raise ValueError(f"axes must be a rotation (3 x 3, orthonormal, det +1), got {axes.tolist()}")
+    surface = shape.surface
+    if surface is not None:
+        surface = NurbsSurface(surface.control_points @ axes.T + origin, surface.weights,
+                               surface.knots_u, surface.knots_v, surface.degree_u, surface.degree_v)
+    return replace(shape, points=shape.points @ axes.T + origin, normals=shape.normals @ axes.T,
+                   surface=surface, origin=shape.origin @ axes.T + origin, axes=axes @ shape.axes)
 
 
 def grid_faces(n_rows: int, n_cols: int) -> np.ndarray:

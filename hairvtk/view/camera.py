@@ -100,12 +100,20 @@ def frame_view(points, direction, up, window_size, *, view_angle: float = 30.0,
 def default_camera(groom, window_size, view: str | None = None, *, left_margin: float = 0.0) -> View:
     """The camera that frames ``groom``, from ``view`` (default: :data:`DEFAULT_VIEWS`).
 
+    The default view is in the base's own frame (``shape.axes``: the
+    identity for a grown groom's base, turned for one fitted under loaded
+    hair), so a fitted plane is seen from three quarters above it.
+
     ``left_margin`` is a fraction of the window's width kept free on the left
     (for the interactive window's controls): the groom is framed in the rest.
     """
-    if view is None:
+    own = view is None  # the base's own view, turned with a base fitted under loaded hair
+    if own:
         view = DEFAULT_VIEWS.get(groom.base_kind, "iso")
     direction, up = VIEWS[view]
+    if own and groom.shape is not None:
+        axes = np.asarray(groom.shape.axes, dtype=float)
+        direction, up = axes @ np.asarray(direction, float), axes @ np.asarray(up, float)
     step = max(1, groom.n_strands // 20000)
     points = [groom.spines[::step].reshape(-1, 3)]
     if groom.shape is not None:
