@@ -13,8 +13,16 @@ stores the dicts, in order):
 * :class:`Gravity` bends strands towards a world direction, keeping length.
 
 :func:`apply_modifiers` runs a stack on :class:`~hairvtk.groom.Curves`
-(vectorized over all strands: numpy only), :func:`modify` on any
+(vectorized over all strands and points: numpy only), :func:`modify` on any
 :class:`~hairvtk.Groom` (a loaded one too).
+
+**Working state.** While a stack runs the strands are planar arrays
+``(3, n, m)`` of points relative to their roots (the roots float64, apart),
+float32 for points on the curve (:data:`~hairvtk.groom.modifiers.base.DENSE_DTYPE`),
+and every modifier works through them in blocks of strands that stay in the
+CPU cache (:func:`~hairvtk.groom.modifiers.base.blocks`), in place. Random
+draws are made for all strands before the blocks, so the result does not
+depend on the block size.
 
 **Points along a strand.** A modifier that moves points off the paper's
 control polygon (curl, frizz, cut, gravity) works on points *on the
@@ -53,7 +61,7 @@ import numpy as np
 
 from ..curves import Curves
 from .. import tubes
-from .base import MODIFIERS, SEED_KEY, Modifier, State, check_modifiers, resample
+from .base import DENSE_DTYPE, MODIFIERS, SEED_KEY, Modifier, State, blocks, check_modifiers, resample
 from .clump import Clump
 from .interpolate import Interpolate
 from .length import POINTS_PER_SPAN, Cut, Gravity
@@ -121,15 +129,36 @@ def strand_points(modifiers, lengths, n_points: int) -> int:
 
 
 def _dense_state(strands, control, m, *, shape, params, curve_data):
-    """Every strand's centreline at ``m`` points of even arc length, and its radius there."""
+    """Every strand's centreline at ``m`` points of even arc length, and its radius there.
+
+    The centreline is sampled at :data:`FINE` points a span and those chords
+    resampled by arc length, block by block (:func:`~hairvtk.groom.modifiers.base.blocks`),
+    in :data:`~hairvtk.groom.modifiers.base.DENSE_DTYPE` relative to the root.
+    """
+    n, offsets = strands.n_curves, strands.offsets
     # enough to follow the original centreline (FINE samples per span), not the output's m
     fine_count = FINE * (int(strands.counts.max(initial=2)) - 1) + 1
     u = tubes.along_parameters(fine_count)
-    fine = tubes.sample_centerlines(strands, control, u)
-    radius = tubes.sample_centerlines(strands, strands.point_attribute_per_point("radius", 1.0), u)
-    points, radius = resample(fine, m, extra=radius[..., None])
-    return State(points, radius[..., 0], dict(curve_data), shape=shape, dense=True,
-                 params=params)
+    roots = np.array(control[offsets[:-1]], dtype=float)
+    radius_control = strands.point_attribute_per_point("radius", 1.0)
+    xyz = np.empty((3, n, m), DENSE_DTYPE)
+    radius = np.empty((n, m), DENSE_DTYPE)
+    for k, group in tubes.count_groups(strands.counts):  # over the (few) point counts
+        basis = tubes.basis_matrix(tubes.centerline_knots(k), tubes.centerline_degree(k), u)
+        basis = np.ascontiguousarray(basis.T, dtype=DENSE_DTYPE)  # (k, fine_count)
+        rows = np.arange(n)[group]
+        index = offsets[:-1][rows][:, None] + np.arange(k)  # (g, k) control points
+        values = np.empty((4, len(rows), k), DENSE_DTYPE)  # x, y, z relative to the root, radius
+        values[:3] = (control[index] - roots[rows][:, None]).transpose(2, 0, 1)
+        values[3] = radius_control[index]
+        for block in blocks(len(rows), max(m, fine_count)):  # over blocks of strands
+            fine = np.matmul(values[:, block], basis)  # (4, c, fine_count)
+            points, r = resample(fine[:3], m, extra=fine[3])
+            if isinstance(group, slice):
+                xyz[:, block], radius[block] = points, r
+            else:
+                xyz[:, rows[block]], radius[rows[block]] = points, r
+    return State(roots, xyz, radius, dict(curve_data), shape=shape, dense=True, params=params)
 
 
 def apply_modifiers(strands: Curves, params=None, *, modifiers=None, shape=None, seed=None,
@@ -209,9 +238,9 @@ def apply_modifiers(strands: Curves, params=None, *, modifiers=None, shape=None,
         state = _dense_state(polygon, control, m, shape=shape, params=params,
                              curve_data=strands.curve_data)
     else:
-        state = State(control.reshape(-1, k, 3).copy(),
-                      strands.point_attribute_per_point("radius", 1.0).reshape(-1, k),
-                      dict(strands.curve_data), shape=shape, dense=False, params=params)
+        state = State.from_points(control.reshape(-1, k, 3),
+                                  strands.point_attribute_per_point("radius", 1.0).reshape(-1, k),
+                                  dict(strands.curve_data), shape=shape, dense=False, params=params)
     for i, modifier in enumerate(stack):  # over the (few) modifiers
         try:
             state = modifier.apply(state, modifier_rng(seed, i))
@@ -221,24 +250,37 @@ def apply_modifiers(strands: Curves, params=None, *, modifiers=None, shape=None,
             text = text[len(prefix):] if text.startswith(prefix) else text
             raise ValueError(f"modifiers[{i}].{text}" if text != str(error) else
                              f"modifiers[{i}]: {text}") from None
-    if dense:
-        state = state.replace(points=sharpen(state.points))
-    n, m = state.points.shape[:2]
+    n, m = state.n, state.m
     out_along = max(samples_along, m) if dense else samples_along
     check_tube_memory(n, n * m, out_along, 20 if params is None else params.samples_around,
                       limit=None if params is None else params.max_memory,
                       source="the modified strands")
+    points = np.empty((n, m, 3))
+    for block in blocks(n, m):  # over blocks of strands: back to absolute (n, m, 3) float64
+        xyz = state.xyz[:, block]
+        for i in range(3):  # over the coordinates
+            out = points[block, :, i]
+            np.add(xyz[i], state.roots[block, i, None], out=out)
+            if dense:
+                out[:, 1:-1] -= sharpening(xyz[i])
     curve_data = dict(state.curve_data)
-    curve_data["root"] = np.ascontiguousarray(state.points[:, 0])
-    out = Curves.from_array(np.ascontiguousarray(state.points),
-                            point_data={"radius": np.ascontiguousarray(state.radius).reshape(-1)},
+    curve_data["root"] = state.roots.copy()
+    out = Curves.from_array(points, point_data={"radius": state.radius.astype(float).reshape(-1)},
                             curve_data=curve_data)
     _warn_size(out, shape)
     return out, out_along
 
 
-def sharpen(points):
-    """Control points whose degree-2 B-spline passes (nearly) through ``points`` ``(n, m, 3)``.
+def sharpening(xyz):
+    """How far :func:`sharpen` moves the interior points of ``xyz`` ``(..., m)``: ``(..., m - 2)`` to subtract."""
+    second = xyz[..., :-2] + xyz[..., 2:]
+    second -= 2.0 * xyz[..., 1:-1]
+    second *= 0.125
+    return second
+
+
+def sharpen(xyz):
+    """Control points whose degree-2 B-spline passes (nearly) through points ``xyz`` ``(..., m)`` (planar).
 
     A uniform quadratic B-spline runs at ``(P_{i-1} + 6 P_i + P_{i+1}) / 8``
     near control point ``i``, a quarter of the polygon's second difference
@@ -246,8 +288,8 @@ def sharpen(points):
     the inverse) leaves the curve within ``O(h^4)`` of the points instead of
     ``O(h^2)``: a curl's radius and a cut's length are what was asked for.
     """
-    out = points.copy()
-    out[:, 1:-1] -= (points[:, :-2] - 2.0 * points[:, 1:-1] + points[:, 2:]) / 8.0
+    out = xyz.copy()
+    out[..., 1:-1] -= sharpening(xyz)
     return out
 
 
@@ -270,8 +312,14 @@ def _warn_size(strands, shape):
     if shape is None or strands.n_curves == 0:
         return
     # a warning, not a measurement: at most WARN_SAMPLE strands, evenly spread, are measured
-    sample = strands.subset(np.arange(0, strands.n_curves, -(-strands.n_curves // WARN_SAMPLE)))
-    longest = float(_lengths(sample.points, sample.offsets).max())
+    k = strands.uniform_count()
+    if k is not None:  # equal counts: the sampled strands as an array, no subset
+        sample = strands.as_array()[::-(-strands.n_curves // WARN_SAMPLE)]
+        edges = np.diff(sample, axis=1)
+        longest = float(np.sqrt(np.einsum("nki,nki->nk", edges, edges)).sum(axis=1).max())
+    else:
+        sample = strands.subset(np.arange(0, strands.n_curves, -(-strands.n_curves // WARN_SAMPLE)))
+        longest = float(_lengths(sample.points, sample.offsets).max())
     if longest > WARN_SIZE * shape.size:
         warnings.warn(f"hair up to {longest:.4g} long on a base of size {shape.size:.4g} "
                       f"(over {WARN_SIZE:g}x): the base may be buried; length_scale='base' makes "

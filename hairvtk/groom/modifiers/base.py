@@ -265,16 +265,38 @@ def check_modifiers(modifiers) -> tuple:
 
 # ---------------------------------------------------------------- the strands while modified
 
+#: Working precision of points on the curve (``State.dense``): float32, relative to the
+#: root. Its rounding (6e-8 of a strand's length) is far below the dense samples' own
+#: error (the chords of :data:`~hairvtk.groom.modifiers.FINE` samples a span, 1e-3 of a
+#: span); the roots stay float64, exact. A control polygon (not dense) stays float64.
+DENSE_DTYPE = np.float32
+#: Points in one block of strands: a block's working arrays stay in the CPU cache.
+BLOCK_POINTS = 1 << 14
+
+
+def blocks(n: int, m: int):
+    """Slices of strands, each about :data:`BLOCK_POINTS` points of ``m`` a strand.
+
+    Every modifier runs over these blocks, each block vectorized over its
+    strands and points; the loop runs over blocks, not over strands.
+    """
+    step = max(1, BLOCK_POINTS // max(m, 1))
+    return [slice(start, min(start + step, n)) for start in range(0, n, step)]
+
 
 class State:
-    """The strands while a stack runs: every strand ``m`` points (arrays ``(n, m, ...)``).
+    """The strands while a stack runs: every strand ``m`` points.
+
+    The modifiers change ``xyz`` and ``radius`` in place (the stack owns them).
 
     Attributes
     ----------
-    points : (n, m, 3) ndarray
-        Centreline control points; ``dense`` says whether they are points
-        on the curve at even arc length (what most modifiers need) or the
-        original control polygon.
+    roots : (n, 3) float64 ndarray
+    xyz : (3, n, m) ndarray
+        Centreline control points relative to the root, planar (one
+        ``(n, m)`` array per coordinate): :data:`DENSE_DTYPE` when ``dense``
+        (points on the curve at even arc length, what most modifiers need),
+        float64 for the original control polygon.
     radius : (n, m) ndarray
     curve_data : dict of (n, ...) ndarray
         ``root``, ``direction``, ``cluster_id``, ``root_uv`` (and any other).
@@ -283,129 +305,197 @@ class State:
     dense : bool
     """
 
-    def __init__(self, points, radius, curve_data, *, shape=None, dense=False, params=None):
-        self.points, self.radius = points, radius
+    def __init__(self, roots, xyz, radius, curve_data, *, shape=None, dense=False, params=None):
+        self.roots, self.xyz, self.radius = roots, xyz, radius
         self.curve_data = curve_data
         self.shape, self.dense, self.params = shape, dense, params
 
+    @classmethod
+    def from_points(cls, points, radius, curve_data, *, dtype=float, **options) -> "State":
+        """A state from points ``(n, m, 3)`` (copied)."""
+        points = np.asarray(points, dtype=float)
+        roots = points[:, 0].copy()
+        xyz = np.ascontiguousarray((points - roots[:, None]).transpose(2, 0, 1), dtype=dtype)
+        return cls(roots, xyz, np.asarray(radius, dtype=dtype).copy(), curve_data, **options)
+
     @property
     def n(self) -> int:
-        return len(self.points)
+        return self.xyz.shape[1]
 
     @property
     def m(self) -> int:
-        return self.points.shape[1]
+        return self.xyz.shape[2]
+
+    @property
+    def dtype(self):
+        return self.xyz.dtype
+
+    @property
+    def points(self) -> np.ndarray:
+        """Absolute points ``(n, m, 3)`` float64 (a new array)."""
+        return self.roots[:, None, :] + self.xyz.transpose(1, 2, 0)
 
     @property
     def root_uv(self):
         return self.curve_data.get("root_uv")
 
     @property
-    def roots(self):
-        return self.points[:, 0]
-
-    @property
     def directions(self):
         direction = self.curve_data.get("direction")
         if direction is None:
-            first = self.points[:, 1] - self.points[:, 0]
+            first = self.xyz[:, :, 1].T.astype(float)
             direction = first / np.maximum(np.linalg.norm(first, axis=1, keepdims=True), 1e-300)
         return direction
-
-    def arc_lengths(self) -> np.ndarray:
-        """Cumulative arc length ``(n, m)`` of the polylines, 0 at the root."""
-        edges = norm(np.diff(self.points, axis=1))
-        out = np.zeros((self.n, self.m))
-        np.cumsum(edges, axis=1, out=out[:, 1:])
-        return out
 
     def values(self, modifier, key):
         """Parameter ``key`` of ``modifier`` per strand: a float or ``(n,)`` from its map."""
         return map_values(modifier.values[key], self.root_uv, self.n, f"{modifier.kind}.{key}")
 
+    def per_strand(self, modifier, key):
+        """Parameter ``key`` per strand as ``(n, 1)`` in the working dtype."""
+        return per_strand(self.values(modifier, key), self.n, self.dtype)
+
     def replace(self, **changes) -> "State":
-        data = dict(points=self.points, radius=self.radius, curve_data=self.curve_data)
+        data = dict(roots=self.roots, xyz=self.xyz, radius=self.radius, curve_data=self.curve_data)
         data.update({k: v for k, v in changes.items() if k in data})
-        return State(data["points"], data["radius"], data["curve_data"], shape=self.shape,
-                     dense=changes.get("dense", self.dense), params=self.params)
+        return State(data["roots"], data["xyz"], data["radius"], data["curve_data"],
+                     shape=self.shape, dense=changes.get("dense", self.dense), params=self.params)
 
 
-def per_strand(value, n):
+def per_strand(value, n, dtype=float):
     """A float or ``(n,)`` array as ``(n, 1)`` for broadcasting along the strands."""
-    return np.broadcast_to(np.asarray(value, dtype=float), (n,))[:, None]
+    return np.broadcast_to(np.asarray(value, dtype=dtype), (n,))[:, None]
 
 
-def resample(points, m, *, stop=None, extra=None):
-    """Polylines resampled at ``m`` points of even arc length, vectorized over all of them.
+def edge_lengths(edges):
+    """Lengths ``(c, m - 1)`` of planar edge vectors ``(3, c, m - 1)`` (``xyz[..., 1:] - xyz[..., :-1]``)."""
+    return np.sqrt(dot(edges, edges))
+
+
+def arc_lengths(xyz, lengths=None):
+    """Cumulative arc length ``(c, m)`` of planar polylines ``(3, c, m)``, 0 at the root."""
+    if lengths is None:
+        lengths = edge_lengths(xyz[..., 1:] - xyz[..., :-1])
+    out = np.empty(xyz.shape[1:], xyz.dtype)
+    out[:, 0] = 0.0
+    np.cumsum(lengths, axis=1, out=out[:, 1:])
+    return out
+
+
+def dot(a, b, axis=0):
+    """Dot products of planar vectors, the coordinates along ``axis`` (``(3, c, m)``: ``(c, m)``)."""
+    a, b = np.moveaxis(a, axis, 0), np.moveaxis(b, axis, 0)
+    return np.einsum("i...,i...->...", a, b)
+
+
+def normalize(vectors, axis=0):
+    """Planar vectors (coordinates along ``axis``) scaled to unit length in place (zero ones stay zero)."""
+    inverse = dot(vectors, vectors, axis)
+    np.sqrt(inverse, out=inverse)
+    np.maximum(inverse, np.finfo(vectors.dtype).tiny, out=inverse)
+    np.divide(1.0, inverse, out=inverse)
+    vectors *= np.expand_dims(inverse, axis)
+    return vectors
+
+
+def tangents(xyz, edges=None):
+    """Unit tangents ``(3, c, m)`` of planar polylines by central differences (one-sided at the ends).
+
+    The same rule as :func:`hairvtk.groom.tubes.centerline_tangents`;
+    ``edges`` are ``xyz[..., 1:] - xyz[..., :-1]`` when known.
+    """
+    out = np.empty_like(xyz)
+    if edges is None:
+        np.subtract(xyz[..., 2:], xyz[..., :-2], out=out[..., 1:-1])
+        np.subtract(xyz[..., 1], xyz[..., 0], out=out[..., 0])
+        np.subtract(xyz[..., -1], xyz[..., -2], out=out[..., -1])
+    else:
+        np.add(edges[..., 1:], edges[..., :-1], out=out[..., 1:-1])
+        out[..., 0], out[..., -1] = edges[..., 0], edges[..., -1]
+    return normalize(out)
+
+
+def resample(xyz, m, *, stop=None, extra=None, lengths=None):
+    """Planar polylines resampled at ``m`` points of even arc length, vectorized over all of them.
 
     Parameters
     ----------
-    points : (n, k, 3) ndarray
+    xyz : (3, c, k) ndarray
     m : int
-    stop : (n,) ndarray, optional
+    stop : (c,) ndarray, optional
         Fraction of each polyline's length to keep (default 1: all of it).
-    extra : (n, k, d) ndarray, optional
+    extra : (c, k) ndarray, optional
         Values along the polylines (radius) resampled the same way.
+    lengths : (c, k) ndarray, optional
+        The polylines' :func:`arc_lengths`, when known.
 
     Returns
     -------
-    points : (n, m, 3) ndarray
-    extra : (n, m, d) ndarray or None
+    xyz : (3, c, m) ndarray
+    extra : (c, m) ndarray or None
 
     Examples
     --------
     >>> import numpy as np
-    >>> line = np.array([[[0, 0, 0], [1, 0, 0], [3, 0, 0.0]]])
-    >>> resample(line, 4)[0][0, :, 0].tolist()
-    [0.0, 1.0, 2.0, 3.0]
+    >>> line = np.array([[[0, 0, 0], [1, 0, 0], [3, 0, 0.0]]]).transpose(2, 0, 1)  # planar
+    >>> resample(line, 4)[0][0].tolist()
+    [[0.0, 1.0, 2.0, 3.0]]
     """
-    n, k, _ = points.shape
-    edges = norm(np.diff(points, axis=1))
-    cumulative = np.zeros((n, k))
-    np.cumsum(edges, axis=1, out=cumulative[:, 1:])
-    total = cumulative[:, -1:]
-    fraction = np.ones((n, 1)) if stop is None else np.asarray(stop, dtype=float).reshape(n, 1)
-    targets = np.linspace(0.0, 1.0, m)[None, :] * total * fraction  # (n, m)
-    # one searchsorted for all strands: strand i's lengths shifted to [2 i L, 2 i L + L]
-    shift = 2.0 * (np.arange(n)[:, None] + 1.0) * np.maximum(total.max(), 1e-300)
-    index = np.searchsorted((cumulative + shift).ravel(), (targets + shift).ravel(), side="right")
-    index = index.reshape(n, m) - np.arange(n)[:, None] * k - 1
-    index = np.clip(index, 0, k - 2)
-    low = np.take_along_axis(cumulative, index, axis=1)
-    span = np.take_along_axis(edges, index, axis=1)
-    t = np.divide(targets - low, span, out=np.zeros_like(targets), where=span > 0)
-    t = np.clip(t, 0.0, 1.0)[..., None]
-
-    flat = (index + (np.arange(n) * k)[:, None]).ravel()  # rows of the flat (n * k, d) values
+    _, c, k = xyz.shape
+    cumulative = arc_lengths(xyz) if lengths is None else lengths
+    step = cumulative[:, -1] / (m - 1)
+    if stop is not None:
+        step = step * np.asarray(stop, dtype=xyz.dtype)
+    step = np.maximum(step, np.finfo(xyz.dtype).tiny)[:, None]
+    # target j (at j * step) lies on edge i when first[i] <= j < first[i + 1], first[i] the first
+    # target at or after point i: each edge repeated for its targets (no search), the targets
+    # past the last point on the last edge
+    first = np.ceil(cumulative / step)
+    np.minimum(first, m, out=first)
+    first = first.astype(np.intp)
+    counts = np.zeros((c, k), np.intp)
+    np.subtract(first[:, 1:], first[:, :-1], out=counts[:, :-1])
+    counts[:, -2] += m - first[:, -1]
+    index = np.repeat(np.arange(c * k), counts.ravel()).reshape(c, m)  # into the flat (c * k) rows
+    low = cumulative.take(index)
+    span = cumulative.take(index + 1)
+    span -= low
+    np.maximum(span, np.finfo(xyz.dtype).tiny, out=span)
+    t = np.arange(m, dtype=xyz.dtype) * step
+    t -= low
+    t /= span
+    np.clip(t, 0.0, 1.0, out=t)
+    after = index + 1
 
     def lerp(values):
-        rows = values.reshape(n * k, -1)
-        a, b = rows[flat], rows[flat + 1]
-        return (a + t.reshape(-1, 1) * (b - a)).reshape(n, m, -1)
+        flat = values.reshape(*values.shape[:-2], c * k)
+        a = flat.take(index, axis=-1)
+        b = flat.take(after, axis=-1)
+        b -= a
+        b *= t
+        b += a
+        return b
 
-    return lerp(points), None if extra is None else lerp(extra)
+    return lerp(xyz), None if extra is None else lerp(extra)
 
 
-def keep_length(new_points, old_points):
-    """``new_points`` with every edge scaled back to its length in ``old_points`` (same root).
+def keep_length(new, old):
+    """Planar ``new`` polylines ``(3, c, m)`` with every edge scaled back to its length in ``old``.
 
-    The edges keep their new directions, so the shape is the new one and
-    the length the old one, exactly.
+    Both relative to the same root (``[..., 0]`` is 0). The edges keep their
+    new directions, so the shape is the new one and the length the old one.
     """
-    new_edges = np.diff(new_points, axis=1)
-    old_length = norm(np.diff(old_points, axis=1))[..., None]
-    length = norm(new_edges)[..., None]
-    unit = np.divide(new_edges, length, out=np.zeros_like(new_edges), where=length > 0)
-    out = np.empty_like(new_points)
-    out[:, 0] = new_points[:, 0]
-    np.cumsum(unit * old_length, axis=1, out=out[:, 1:])
-    out[:, 1:] += new_points[:, :1]
+    old_length = edge_lengths(old[..., 1:] - old[..., :-1])
+    edges = new[..., 1:] - new[..., :-1]
+    length = np.sqrt(dot(edges, edges))
+    np.maximum(length, np.finfo(new.dtype).tiny, out=length)
+    np.divide(old_length, length, out=length)
+    edges *= length
+    out = np.empty_like(new)
+    out[..., 0] = new[..., 0]
+    np.cumsum(edges, axis=-1, out=out[..., 1:])
+    out[..., 1:] += new[..., :1]
     return out
-
-
-def norm(vectors):
-    """Lengths of vectors along the last axis (``sqrt`` of an ``einsum``: no temporaries of squares)."""
-    return np.sqrt(np.einsum("...i,...i->...", vectors, vectors))
 
 
 def smoothstep(x):

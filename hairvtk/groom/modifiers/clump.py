@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..growth import tangent_frames
-from .base import Modifier, Param, keep_length, per_strand, register
+from .base import Modifier, Param, blocks, keep_length, per_strand, register
 
 #: With ``shape="root"``, the pull rises from 0 at the root over this fraction of the strand.
 ROOT_RAMP = 0.1
@@ -55,39 +55,44 @@ class Clump(Modifier):
     main = "tightness"
 
     def apply(self, state, rng):
-        n, m = state.n, state.m
+        from scipy.sparse import csr_array
+
+        n, m, dtype = state.n, state.m, state.dtype
         ids = state.curve_data.get("cluster_id")
         ids = np.full(n, -1, np.int64) if ids is None else np.asarray(ids, np.int64)
         stray_fraction = per_strand(state.values(self, "stray"), n)[:, 0]
         stray = rng.random(n) < stray_fraction
         member = (ids >= 0) & ~stray
         n_clusters = int(ids.max()) + 1 if n and ids.max() >= 0 else 0
-        flat = state.points.reshape(n, -1)
-        sums = np.zeros((n_clusters, flat.shape[1]))
-        counts = np.bincount(ids[member], minlength=n_clusters)
-        if member.any():  # one reduceat over the members sorted by cluster (np.add.at is slow)
-            rows = np.flatnonzero(member)
-            rows = rows[np.argsort(ids[rows], kind="stable")]
-            present = np.flatnonzero(counts)
-            starts = np.concatenate([[0], np.cumsum(counts[present])[:-1]])
-            sums[present] = np.add.reduceat(flat[rows], starts, axis=0)
-        guides = (sums / np.maximum(counts, 1)[:, None]).reshape(n_clusters, m, 3)
-        pulled = member & (counts[np.maximum(ids, 0)] > 0) if n_clusters else member
-        tightness = per_strand(state.values(self, "tightness"), n)
+        tightness = per_strand(state.values(self, "tightness"), n)[:, 0]
         spread = per_strand(state.values(self, "tip_spread"), n)
         t1, t2 = tangent_frames(state.directions)
         angle = rng.random((n, 1)) * 2 * np.pi
         disc = spread * np.sqrt(rng.random((n, 1))) * (np.cos(angle) * t1 + np.sin(angle) * t2)
-        s = np.linspace(0.0, 1.0, m)[None, :]
-        w = profile(self.values["shape"], s)[..., None]  # (1, m, 1)
-        if n_clusters:
-            guide = guides[np.maximum(ids, 0)]
-            moved = state.points[:, :1] - guide[:, :1]  # from the guide's root to this root
-            target = guide + (1.0 - w) * moved + w * disc[:, None, :]
-        else:
-            target = state.points
-        pull = (tightness * pulled[:, None])[..., None]
-        points = state.points + pull * (target - state.points)
-        if self.values["preserve_length"]:
-            points = keep_length(points, state.points)
-        return state.replace(points=points)
+        if not member.any():
+            return state
+        # the guides: the mean of each cluster's members (one sparse product a coordinate), as
+        # the mean root G(0) and the mean shape G(s) - G(0) of the points relative to their roots
+        rows = np.flatnonzero(member)
+        counts = np.bincount(ids[rows], minlength=n_clusters)
+        mean = csr_array(((1.0 / counts[ids[rows]]).astype(dtype), (ids[rows], rows)),
+                         shape=(n_clusters, n))
+        guide_shapes = np.stack([mean @ state.xyz[i] for i in range(3)])  # (3, clusters, m)
+        guide_roots = np.stack([np.bincount(ids[rows], state.roots[rows, i], n_clusters)
+                                for i in range(3)], axis=1) / np.maximum(counts, 1)[:, None]
+        # T - R = (G(s) - G(0)) + w(s) (G(0) - R + d): the target relative to the strand's root
+        ids = np.maximum(ids, 0)
+        towards = (guide_roots[ids] - state.roots + disc).T.astype(dtype)  # (3, n)
+        pull = (tightness * member).astype(dtype)
+        w = profile(self.values["shape"], np.linspace(0.0, 1.0, m)).astype(dtype)
+        for block in blocks(n, m):  # over blocks of strands
+            xyz = state.xyz[:, block]
+            step = guide_shapes.take(ids[block], axis=1)
+            step += towards[:, block, None] * w
+            step -= xyz
+            step *= pull[block, None]
+            if self.values["preserve_length"]:
+                xyz[...] = keep_length(xyz + step, xyz)
+            else:
+                xyz += step
+        return state

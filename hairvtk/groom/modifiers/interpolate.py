@@ -107,20 +107,25 @@ class Interpolate(Modifier):
         with np.errstate(divide="ignore"):
             weights = 1.0 / (dist**2 + (1e-9 * scale) ** 2)
         weights /= weights.sum(axis=1, keepdims=True)
-        guide_frames = frames(state.directions)
-        local = np.matmul(state.points - guide_roots[:, None, :], guide_frames.transpose(0, 2, 1))
-        child_local = np.zeros((count, state.m, 3))
-        child_radius = np.zeros((count, state.m))
+        # offsets from the root in the guide's root frame (rows t1, n, t2), planar (3, n, m)
+        guide_frames = frames(state.directions).astype(state.dtype)
+        local = np.stack([sum(guide_frames[:, i, d, None] * state.xyz[d] for d in range(3))
+                          for i in range(3)])
+        child_local = np.zeros((3, count, state.m), state.dtype)
+        child_radius = np.zeros((count, state.m), state.dtype)
         for j in range(k):  # over the (few) neighbours, all children at once
-            w = weights[:, j]
-            child_local += w[:, None, None] * local[index[:, j]]
+            w = weights[:, j].astype(state.dtype)
+            child_local += w[:, None] * local[:, index[:, j]]
             child_radius += w[:, None] * state.radius[index[:, j]]
-        points = roots[:, None, :] + np.matmul(child_local, frames(normals))
+        child_frames = frames(normals).astype(state.dtype)
+        xyz = np.stack([sum(child_frames[:, i, d, None] * child_local[i] for i in range(3))
+                        for d in range(3)])
         curve_data = {key: np.asarray(value)[nearest] for key, value in state.curve_data.items()
                       if key not in ("root", "direction", "root_uv")}
         curve_data.update(root=roots, direction=normals, root_uv=uv)
         if self.values["keep_guides"]:
-            points = np.concatenate([state.points, points])
+            roots = np.concatenate([state.roots, roots])
+            xyz = np.concatenate([state.xyz, xyz], axis=1)
             child_radius = np.concatenate([state.radius, child_radius])
             merged = {}
             for key, value in curve_data.items():
@@ -132,5 +137,5 @@ class Interpolate(Modifier):
                 if guide_value is not None:
                     merged[key] = np.concatenate([np.asarray(guide_value), value])
             curve_data = merged
-        return State(points, child_radius, curve_data, shape=state.shape, dense=state.dense,
-                     params=state.params)
+        return State(np.asarray(roots, dtype=float), xyz, child_radius, curve_data,
+                     shape=state.shape, dense=state.dense, params=state.params)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .base import Modifier, Param, norm, per_strand, register, resample
+from .base import Modifier, Param, blocks, dot, per_strand, register, resample
 
 #: Points per span of the paper's centreline when a modifier needs points on the curve.
 POINTS_PER_SPAN = 4
@@ -31,12 +31,15 @@ class Cut(Modifier):
     main = "fraction"
 
     def apply(self, state, rng):
-        n = state.n
+        n, m = state.n, state.m
         fraction = per_strand(state.values(self, "fraction"), n)[:, 0]
         spread = per_strand(state.values(self, "random"), n)[:, 0]
         keep = fraction * (1.0 - spread * rng.random(n))
-        points, radius = resample(state.points, state.m, stop=keep, extra=state.radius[..., None])
-        return state.replace(points=points, radius=radius[..., 0])
+        for block in blocks(n, m):  # over blocks of strands
+            xyz = state.xyz[:, block]
+            xyz[...], state.radius[block] = resample(xyz, m, stop=keep[block],
+                                                     extra=state.radius[block])
+        return state
 
 
 @register
@@ -63,25 +66,30 @@ class Gravity(Modifier):
     main = "strength"
 
     def apply(self, state, rng):
-        n = state.n
-        strength = per_strand(state.values(self, "strength"), n)
-        stiffness = per_strand(state.values(self, "stiffness"), n)
+        n, m, dtype = state.n, state.m, state.dtype
+        strength = state.per_strand(self, "strength")
+        stiffness = state.per_strand(self, "stiffness")
         g = np.asarray(self.values["direction"], dtype=float)
-        g = g / np.linalg.norm(g)
-        edges = np.diff(state.points, axis=1)
-        length = norm(edges)  # (n, m - 1), kept
-        t = np.cumsum(length, axis=1)
-        total = np.maximum(t[:, -1:], 1e-300)
-        mid = (t - 0.5 * length) / total  # s at the edges' middles
-        w = np.clip((mid - stiffness) / (1.0 - stiffness), 0.0, 1.0)
-        unit = np.divide(edges, length[..., None], out=np.zeros_like(edges),
-                         where=length[..., None] > 0)
-        unit += (strength * w)[..., None] * g
-        bent = norm(unit)[..., None]
-        np.divide(unit, bent, out=unit, where=bent > 0)
-        unit *= length[..., None]
-        points = np.empty_like(state.points)
-        points[:, 0] = state.points[:, 0]
-        np.cumsum(unit, axis=1, out=points[:, 1:])
-        points[:, 1:] += state.points[:, :1]
-        return state.replace(points=points)
+        g = (g / np.linalg.norm(g)).astype(dtype)
+        for block in blocks(n, m):  # over blocks of strands
+            xyz = state.xyz[:, block]
+            edges = xyz[..., 1:] - xyz[..., :-1]
+            length = np.sqrt(dot(edges, edges))  # (c, m - 1), kept
+            t = np.cumsum(length, axis=1)
+            total = np.maximum(t[:, -1:], np.finfo(dtype).tiny)
+            t -= 0.5 * length  # s at the edges' middles
+            t /= total
+            t -= stiffness[block]
+            t /= 1.0 - stiffness[block]
+            np.clip(t, 0.0, 1.0, out=t)
+            # e / |e| + strength w g, scaled back to |e|: e + strength w |e| g, times |e| / |that|
+            t *= strength[block]
+            t *= length
+            for i in np.flatnonzero(g):  # over the (3) coordinates
+                edges[i] += g[i] * t
+            bent = np.sqrt(dot(edges, edges))
+            np.maximum(bent, np.finfo(dtype).tiny, out=bent)
+            np.divide(length, bent, out=length)
+            edges *= length
+            np.cumsum(edges, axis=-1, out=xyz[..., 1:])  # the root stays at 0
+        return state

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import tubes
 from ..growth import tangent_frames
-from .base import Modifier, Param, State, per_strand, register, smoothstep, value_max
+from .base import (Modifier, Param, arc_lengths, blocks, dot, edge_lengths, normalize, register,
+                   smoothstep, tangents, value_max)
 
 #: Points per curl turn: the centreline through 16 points a turn (sharpened, see
 #: :func:`hairvtk.groom.modifiers.sharpen`) keeps the helix's radius to 0.1 %.
@@ -17,25 +17,68 @@ RAMP_TURNS = 0.25
 POINTS_PER_KINK = 6
 
 
-def _cross(a, b):
-    """Cross products along the last axis (faster than ``np.cross`` on large arrays)."""
-    out = np.empty_like(a)
-    out[..., 0] = a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1]
-    out[..., 1] = a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2]
-    out[..., 2] = a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
+def cross(a, b):
+    """Cross products of planar vectors ``(3, ...)``."""
+    out = np.empty(np.broadcast_shapes(a.shape, b.shape), np.result_type(a, b))
+    np.multiply(a[1], b[2], out=out[0])
+    out[0] -= a[2] * b[1]
+    np.multiply(a[2], b[0], out=out[1])
+    out[1] -= a[0] * b[2]
+    np.multiply(a[0], b[1], out=out[2])
+    out[2] -= a[1] * b[0]
     return out
 
 
-def strand_frames(state: State):
-    """Unit tangents and rotation-minimizing normals ``(n, m, 3)`` along the strands.
+def reference_normals(tangent):
+    """Unit normals ``(3, c, m)`` to planar unit tangents: ``t x x`` where ``|t_x| < 0.6``, else ``t x y``.
 
-    The frames start from the root's ``t1`` (:func:`hairvtk.groom.growth.tangent_frames`),
-    so neighbouring strands start their curls in the same direction.
+    Any unit normal field does for :func:`frame_angles` (it may jump); this
+    one is never shorter than 0.6 before normalizing.
     """
-    tangents = tubes.centerline_tangents(state.points)
-    first, _ = tangent_frames(state.directions)
-    normals = tubes.rotation_minimizing_frames(state.points, tangents, first)
-    return tangents, normals
+    tx, ty, tz = tangent
+    use_x = (np.abs(tx) < 0.6).astype(tangent.dtype)  # 1 or 0: arithmetic, no masked writes
+    use_y = 1.0 - use_x
+    normal = np.empty_like(tangent)  # t x (1, 0, 0) = (0, tz, -ty); t x (0, 1, 0) = (-tz, 0, tx)
+    np.multiply(tz, use_y, out=normal[0])
+    np.negative(normal[0], out=normal[0])
+    np.multiply(tz, use_x, out=normal[1])
+    np.multiply(tx, use_y, out=normal[2])
+    normal[2] -= ty * use_x
+    return normalize(normal)
+
+
+def frame_angles(tangent, normal, binormal, first, plus=None):
+    """The rotation-minimizing frame along planar polylines, as angles ``(c, m)`` from ``normal``.
+
+    The frame at point ``j`` is ``cos a_j normal_j + sin a_j binormal_j``
+    (``binormal = tangent x normal``). It starts as ``first`` ``(3, c)``
+    made normal to the first tangent, and each point's is the previous one
+    carried by the minimal rotation between their tangents (the rotation
+    method of discrete parallel transport; Wang et al. 2008 compare it with
+    the double reflection, which agrees to ``O(h^2)``). Carried by that
+    rotation, ``normal_j`` arrives at angle ``d_j`` from ``normal_{j+1}``,
+    a local quantity: so ``a = a_0 + cumsum(d)``, for all points at once.
+    ``plus`` ``(c, m - 1)`` adds to every ``d`` (one cumulative sum for both).
+    """
+    ahead, here = tangent[..., 1:], tangent[..., :-1]
+    # the minimal rotation from t to t': v -> v - (v . t') / (1 + t . t') (t + t'), for v normal to t
+    scale = dot(normal[..., :-1], ahead)
+    bend = dot(here, ahead)
+    bend += 1.0
+    np.maximum(bend, np.finfo(bend.dtype).eps, out=bend)
+    scale /= bend
+    carried = here + ahead
+    carried *= scale
+    np.subtract(normal[..., :-1], carried, out=carried)
+    step = np.arctan2(dot(carried, binormal[..., 1:]), dot(carried, normal[..., 1:]))
+    if plus is not None:
+        step += plus
+    start = first - dot(first, tangent[..., 0]) * tangent[..., 0]
+    angles = np.empty(tangent.shape[1:], tangent.dtype)
+    angles[:, 0] = np.arctan2(dot(start, binormal[..., 0]), dot(start, normal[..., 0]))
+    np.cumsum(step, axis=1, out=angles[:, 1:])
+    angles[:, 1:] += angles[:, :1]
+    return angles
 
 
 @register
@@ -45,7 +88,8 @@ class Curl(Modifier):
     Every point at arc length ``t`` (of the strand before curling) moves by
     ``a(t) (u(t) - u(t0))``, ``u = cos phi e1 + sin phi e2``,
     ``phi = 2 pi frequency (t - t0) + phi0``, in the strand's
-    rotation-minimizing frame ``(e1, e2)`` (Wang et al. 2008),
+    rotation-minimizing frame ``(e1, e2)`` (the rotation method of discrete
+    parallel transport along the strand's points, :func:`frame_angles`),
     ``t0 = start * L``, a random phase ``phi0`` per strand, and ``a``
     ``radius`` around an axis moved by ``-radius u(t0)``, so the curl begins
     on the strand. With ``start > 0``, ``a`` rises smoothly from 0 over the
@@ -72,26 +116,47 @@ class Curl(Modifier):
         return int(np.ceil(POINTS_PER_TURN * turns)) + 1
 
     def apply(self, state, rng):
-        n = state.n
-        radius = per_strand(state.values(self, "radius"), n)
-        frequency = per_strand(state.values(self, "frequency"), n)
-        start = per_strand(state.values(self, "start"), n)
-        phase0 = rng.random((n, 1)) * 2 * np.pi
-        t = state.arc_lengths()
-        length = t[:, -1:]
-        t0 = start * length
-        phi = 2 * np.pi * frequency * (t - t0) + phase0
-        ramp = np.where(t0 > 0, smoothstep((t - t0) * frequency / RAMP_TURNS),
-                        (t >= t0).astype(float))
-        tangents, e1 = strand_frames(state)
-        e2 = _cross(tangents, e1)
-        radial = np.cos(phi)[..., None] * e1 + np.sin(phi)[..., None] * e2
-        # the radial direction where the curl begins: the helix's axis is the strand moved
-        # by -r u(t0), so the curl starts on the strand, without a kink
-        begin = np.argmax(t >= t0, axis=1)
-        radial_0 = np.take_along_axis(radial, begin[:, None, None], axis=1)
-        offset = (radius * ramp)[..., None] * (radial - radial_0)
-        return state.replace(points=state.points + offset)
+        n, m, dtype = state.n, state.m, state.dtype
+        radius = state.per_strand(self, "radius")
+        frequency = state.per_strand(self, "frequency")
+        start = state.per_strand(self, "start")
+        phase0 = (rng.random((n, 1)) * 2 * np.pi).astype(dtype)
+        # the frames start from the root's t1, so neighbouring strands start their curls alike
+        first = tangent_frames(state.directions)[0].T.astype(dtype)  # (3, n)
+        angular = (2 * np.pi * frequency).astype(dtype)
+        for block in blocks(n, m):  # over blocks of strands
+            xyz = state.xyz[:, block]
+            edges = xyz[..., 1:] - xyz[..., :-1]
+            lengths = edge_lengths(edges)
+            t0 = start[block] * lengths.sum(axis=1, keepdims=True)  # where the curl begins
+            tangent = tangents(xyz, edges)
+            normal = reference_normals(tangent)
+            binormal = cross(tangent, normal)
+            # the phase phi0 + 2 pi f (t - t0) in the rotation-minimizing frame, as an angle from
+            # the reference normal: one cumulative sum of the frame's steps and 2 pi f |e|
+            lengths *= angular[block]
+            phi = frame_angles(tangent, normal, binormal, first[:, block], plus=lengths)
+            phi += phase0[block] - angular[block] * t0
+            normal *= np.cos(phi)
+            radial = binormal
+            radial *= np.sin(phi)
+            radial += normal
+            # the radial direction where the curl begins: the helix's axis is the strand moved
+            # by -r u(t0), so the curl starts on the strand, without a kink
+            if np.any(start[block] > 0):
+                t = arc_lengths(xyz)
+                t -= t0
+                begin = np.argmax(t >= 0, axis=1) + m * np.arange(len(t))
+                radial -= radial.reshape(3, -1).take(begin, axis=1)[..., None]
+                later = (t0 > 0).astype(dtype)  # (c, 1): ramp up after t0, else a step at t0
+                ramp = later * smoothstep(t * frequency[block] / RAMP_TURNS)
+                ramp += (1.0 - later) * (t >= 0)
+                radial *= radius[block] * ramp
+            else:  # the curl begins at the root
+                radial -= radial[..., :1]
+                radial *= radius[block]
+            xyz += radial
+        return state
 
 
 @register
@@ -119,22 +184,40 @@ class Frizz(Modifier):
         return int(np.ceil(POINTS_PER_KINK * kinks)) + 1
 
     def apply(self, state, rng):
-        n = state.n
-        amplitude = per_strand(state.values(self, "amplitude"), n)
-        shape = per_strand(state.values(self, "shape"), n)
-        frequency = per_strand(state.values(self, "frequency"), n)
-        t = state.arc_lengths()
-        length = t[:, -1:]
+        n, m, dtype = state.n, state.m, state.dtype
+        amplitude = state.per_strand(self, "amplitude")
+        shape = state.per_strand(self, "shape")
+        frequency = state.per_strand(self, "frequency")
+        t = np.empty((n, m), dtype)
+        for block in blocks(n, m):  # over blocks of strands: the arc lengths first
+            t[block] = arc_lengths(state.xyz[:, block])
         x = t * frequency  # position in kinks
         n_kinks = int(np.ceil(float(np.max(x, initial=0.0)))) + 2
-        kinks = rng.standard_normal((n, n_kinks, 3))
-        low = np.minimum(np.floor(x).astype(np.int64), n_kinks - 2)
-        w = (x - low)[..., None]
-        a = np.take_along_axis(kinks, low[..., None], axis=1)
-        b = np.take_along_axis(kinks, low[..., None] + 1, axis=1)
-        noise = a + w * (b - a)
-        tangents = tubes.centerline_tangents(state.points)
-        noise -= np.sum(noise * tangents, axis=-1, keepdims=True) * tangents
-        s = np.divide(t, length, out=np.zeros_like(t), where=length > 0)
-        offset = (amplitude * s**shape)[..., None] * noise
-        return state.replace(points=state.points + offset)
+        kinks = rng.standard_normal((3, n, n_kinks), dtype=np.float32).astype(dtype, copy=False)
+        ahead = np.diff(kinks, axis=-1)  # (3, n, n_kinks - 1): from each kink to the next
+        power = shape[0, 0] if np.all(shape == shape[0, 0]) else None
+        for block in blocks(n, m):  # over blocks of strands
+            xyz = state.xyz[:, block]
+            c = xyz.shape[1]
+            xb = x[block]
+            low = np.floor(xb)
+            xb -= low  # the weight of the next kink
+            index = low.astype(np.intp)
+            np.minimum(index, n_kinks - 2, out=index)
+            noise = kinks[:, block].reshape(3, c * n_kinks).take(index + n_kinks * np.arange(c)[:, None], axis=-1)
+            step = ahead[:, block].reshape(3, c * (n_kinks - 1)).take(
+                index + (n_kinks - 1) * np.arange(c)[:, None], axis=-1)
+            step *= xb
+            noise += step
+            tangent = tangents(xyz)
+            noise -= dot(noise, tangent) * tangent
+            tb = t[block]
+            s = tb * (1.0 / np.maximum(tb[:, -1:], np.finfo(dtype).tiny))
+            if power is None:
+                s **= shape[block]
+            elif power != 1:
+                s **= power
+            s *= amplitude[block]
+            noise *= s
+            xyz += noise
+        return state
