@@ -61,7 +61,8 @@ import numpy as np
 
 from ..curves import Curves
 from .. import tubes
-from .base import DENSE_DTYPE, MODIFIERS, SEED_KEY, Modifier, State, blocks, check_modifiers, resample
+from .base import (DENSE_DTYPE, MODIFIERS, SEED_KEY, Modifier, State, arc_lengths, blocks,
+                   check_modifiers, resample)
 from .clump import Clump
 from .interpolate import Interpolate
 from .length import POINTS_PER_SPAN, Cut, Gravity
@@ -151,13 +152,15 @@ def _dense_state(strands, control, m, *, shape, params, curve_data):
         values = np.empty((4, len(rows), k), DENSE_DTYPE)  # x, y, z relative to the root, radius
         values[:3] = (control[index] - roots[rows][:, None]).transpose(2, 0, 1)
         values[3] = radius_control[index]
+        rows_sampled = 3 if np.all(values[3] == values[3, :, :1]) else 4  # a constant radius stays
         for block in blocks(len(rows), max(m, fine_count)):  # over blocks of strands
-            fine = np.matmul(values[:, block], basis)  # (4, c, fine_count)
-            points, r = resample(fine[:3], m, extra=fine[3])
+            fine = np.matmul(values[:rows_sampled, block], basis)  # (3 or 4, c, fine_count)
+            dense = resample(fine, m)[0]  # with the radius as a fourth row unless constant
+            r = dense[3] if rows_sampled == 4 else values[3, block, :1]
             if isinstance(group, slice):
-                xyz[:, block], radius[block] = points, r
+                xyz[:, block], radius[block] = dense[:3], r
             else:
-                xyz[:, rows[block]], radius[rows[block]] = points, r
+                xyz[:, rows[block]], radius[rows[block]] = dense[:3], r
     return State(roots, xyz, radius, dict(curve_data), shape=shape, dense=True, params=params)
 
 
@@ -257,26 +260,18 @@ def apply_modifiers(strands: Curves, params=None, *, modifiers=None, shape=None,
                       source="the modified strands")
     points = np.empty((n, m, 3))
     for block in blocks(n, m):  # over blocks of strands: back to absolute (n, m, 3) float64
-        xyz = state.xyz[:, block]
+        xyz = sharpen(state.xyz[:, block]) if dense else state.xyz[:, block]
         for i in range(3):  # over the coordinates
-            out = points[block, :, i]
-            np.add(xyz[i], state.roots[block, i, None], out=out)
-            if dense:
-                out[:, 1:-1] -= sharpening(xyz[i])
+            np.add(xyz[i], state.roots[block, i, None], out=points[block, :, i])
     curve_data = dict(state.curve_data)
     curve_data["root"] = state.roots.copy()
     out = Curves.from_array(points, point_data={"radius": state.radius.astype(float).reshape(-1)},
                             curve_data=curve_data)
-    _warn_size(out, shape)
+    if shape is not None and n:  # the size warning on the planar state (_warn_size's sample)
+        sample = state.xyz[:, ::-(-n // WARN_SAMPLE)]
+        sample = sharpen(sample) if dense else sample
+        _warn_longest(float(arc_lengths(sample)[:, -1].max(initial=0.0)), shape, stacklevel=3)
     return out, out_along
-
-
-def sharpening(xyz):
-    """How far :func:`sharpen` moves the interior points of ``xyz`` ``(..., m)``: ``(..., m - 2)`` to subtract."""
-    second = xyz[..., :-2] + xyz[..., 2:]
-    second -= 2.0 * xyz[..., 1:-1]
-    second *= 0.125
-    return second
 
 
 def sharpen(xyz):
@@ -289,7 +284,11 @@ def sharpen(xyz):
     ``O(h^2)``: a curl's radius and a cut's length are what was asked for.
     """
     out = xyz.copy()
-    out[..., 1:-1] -= sharpening(xyz)
+    inner = out[..., 1:-1]
+    inner *= 1.25  # P_i - (P_{i-1} - 2 P_i + P_{i+1}) / 8
+    sides = xyz[..., :-2] + xyz[..., 2:]
+    sides *= 0.125
+    inner -= sides
     return out
 
 
@@ -312,18 +311,15 @@ def _warn_size(strands, shape):
     if shape is None or strands.n_curves == 0:
         return
     # a warning, not a measurement: at most WARN_SAMPLE strands, evenly spread, are measured
-    k = strands.uniform_count()
-    if k is not None:  # equal counts: the sampled strands as an array, no subset
-        sample = strands.as_array()[::-(-strands.n_curves // WARN_SAMPLE)]
-        edges = np.diff(sample, axis=1)
-        longest = float(np.sqrt(np.einsum("nki,nki->nk", edges, edges)).sum(axis=1).max())
-    else:
-        sample = strands.subset(np.arange(0, strands.n_curves, -(-strands.n_curves // WARN_SAMPLE)))
-        longest = float(_lengths(sample.points, sample.offsets).max())
+    sample = strands.subset(np.arange(0, strands.n_curves, -(-strands.n_curves // WARN_SAMPLE)))
+    _warn_longest(float(_lengths(sample.points, sample.offsets).max()), shape, stacklevel=4)
+
+
+def _warn_longest(longest, shape, *, stacklevel):
     if longest > WARN_SIZE * shape.size:
         warnings.warn(f"hair up to {longest:.4g} long on a base of size {shape.size:.4g} "
                       f"(over {WARN_SIZE:g}x): the base may be buried; length_scale='base' makes "
-                      f"lengths fractions of the base size", stacklevel=3)
+                      f"lengths fractions of the base size", stacklevel=stacklevel)
 
 
 def modify(groom, modifiers, *, seed: int = 0, length_scale: str = "absolute"):

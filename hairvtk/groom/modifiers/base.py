@@ -420,7 +420,9 @@ def resample(xyz, m, *, stop=None, extra=None, lengths=None):
 
     Parameters
     ----------
-    xyz : (3, c, k) ndarray
+    xyz : (d, c, k) ndarray
+        The points (``d = 3``), or the points and more values (``d > 3``:
+        resampled alike; the lengths are those of the first three).
     m : int
     stop : (c,) ndarray, optional
         Fraction of each polyline's length to keep (default 1: all of it).
@@ -431,7 +433,7 @@ def resample(xyz, m, *, stop=None, extra=None, lengths=None):
 
     Returns
     -------
-    xyz : (3, c, m) ndarray
+    xyz : (d, c, m) ndarray
     extra : (c, m) ndarray or None
 
     Examples
@@ -442,7 +444,7 @@ def resample(xyz, m, *, stop=None, extra=None, lengths=None):
     [[0.0, 1.0, 2.0, 3.0]]
     """
     _, c, k = xyz.shape
-    cumulative = arc_lengths(xyz) if lengths is None else lengths
+    cumulative = arc_lengths(xyz[:3]) if lengths is None else lengths
     step = cumulative[:, -1] / (m - 1)
     if stop is not None:
         step = step * np.asarray(stop, dtype=xyz.dtype)
@@ -457,15 +459,15 @@ def resample(xyz, m, *, stop=None, extra=None, lengths=None):
     np.subtract(first[:, 1:], first[:, :-1], out=counts[:, :-1])
     counts[:, -2] += m - first[:, -1]
     index = np.repeat(np.arange(c * k), counts.ravel()).reshape(c, m)  # into the flat (c * k) rows
+    after = index + 1
     low = cumulative.take(index)
-    span = cumulative.take(index + 1)
+    span = cumulative.take(after)
     span -= low
     np.maximum(span, np.finfo(xyz.dtype).tiny, out=span)
     t = np.arange(m, dtype=xyz.dtype) * step
     t -= low
     t /= span
     np.clip(t, 0.0, 1.0, out=t)
-    after = index + 1
 
     def lerp(values):
         flat = values.reshape(*values.shape[:-2], c * k)
@@ -476,7 +478,11 @@ def resample(xyz, m, *, stop=None, extra=None, lengths=None):
         b += a
         return b
 
-    return lerp(xyz), None if extra is None else lerp(extra)
+    if extra is None:
+        return lerp(xyz), None
+    if np.all(extra == extra[:, :1]):  # constant along every polyline: it stays so, exactly
+        return lerp(xyz), np.repeat(extra[:, :1], m, axis=1)
+    return lerp(xyz), lerp(extra)
 
 
 def keep_length(new, old):

@@ -41,6 +41,16 @@ def child_roots(shape, count, rng, density_map=None):
     return tuple(np.concatenate([p[i] for p in pieces])[:count] for i in range(3))
 
 
+def rotated(xyz, matrices):
+    """Planar vectors ``(3, n, m)`` times each strand's matrix ``(n, 3, 3)``: ``out_d = sum_i x_i M[i, d]``."""
+    out = np.empty_like(xyz)
+    for d in range(3):  # over the coordinates
+        np.multiply(xyz[0], matrices[:, 0, d, None], out=out[d])
+        out[d] += xyz[1] * matrices[:, 1, d, None]
+        out[d] += xyz[2] * matrices[:, 2, d, None]
+    return out
+
+
 @register
 class Interpolate(Modifier):
     """Guides and children: ``count`` children rooted on the base, shaped by their nearest guides.
@@ -109,17 +119,14 @@ class Interpolate(Modifier):
         weights /= weights.sum(axis=1, keepdims=True)
         # offsets from the root in the guide's root frame (rows t1, n, t2), planar (3, n, m)
         guide_frames = frames(state.directions).astype(state.dtype)
-        local = np.stack([sum(guide_frames[:, i, d, None] * state.xyz[d] for d in range(3))
-                          for i in range(3)])
+        local = rotated(state.xyz, guide_frames.transpose(0, 2, 1))
         child_local = np.zeros((3, count, state.m), state.dtype)
         child_radius = np.zeros((count, state.m), state.dtype)
         for j in range(k):  # over the (few) neighbours, all children at once
             w = weights[:, j].astype(state.dtype)
-            child_local += w[:, None] * local[:, index[:, j]]
-            child_radius += w[:, None] * state.radius[index[:, j]]
-        child_frames = frames(normals).astype(state.dtype)
-        xyz = np.stack([sum(child_frames[:, i, d, None] * child_local[i] for i in range(3))
-                        for d in range(3)])
+            child_local += w[:, None] * np.take(local, index[:, j], axis=1)
+            child_radius += w[:, None] * np.take(state.radius, index[:, j], axis=0)
+        xyz = rotated(child_local, frames(normals).astype(state.dtype))
         curve_data = {key: np.asarray(value)[nearest] for key, value in state.curve_data.items()
                       if key not in ("root", "direction", "root_uv")}
         curve_data.update(root=roots, direction=normals, root_uv=uv)

@@ -17,41 +17,42 @@ RAMP_TURNS = 0.25
 POINTS_PER_KINK = 6
 
 
-def cross(a, b):
-    """Cross products of planar vectors ``(3, ...)``."""
-    out = np.empty(np.broadcast_shapes(a.shape, b.shape), np.result_type(a, b))
-    np.multiply(a[1], b[2], out=out[0])
-    out[0] -= a[2] * b[1]
-    np.multiply(a[2], b[0], out=out[1])
-    out[1] -= a[0] * b[2]
-    np.multiply(a[0], b[1], out=out[2])
-    out[2] -= a[1] * b[0]
-    return out
+def reference_frame(tangent):
+    """A normal field to planar unit tangents ``(3, c, m)`` and its binormals, both of length ``l``.
 
-
-def reference_normals(tangent):
-    """Unit normals ``(3, c, m)`` to planar unit tangents: ``t x x`` where ``|t_x| < 0.6``, else ``t x y``.
-
-    Any unit normal field does for :func:`frame_angles` (it may jump); this
-    one is never shorter than 0.6 before normalizing.
+    ``normal = t x a`` and ``binormal = t x normal = (t . a) t - a`` for the
+    axis ``a`` = x where ``|t_x| < 0.6``, else y, so ``l^2 = 1 - (t . a)^2``
+    is never below 0.36. Returns ``(normal, binormal, 1 / l)``: the two at
+    every point span the plane normal to the tangent (any such field does for
+    :func:`frame_angles`; this one may jump where the axis changes).
     """
     tx, ty, tz = tangent
     use_x = (np.abs(tx) < 0.6).astype(tangent.dtype)  # 1 or 0: arithmetic, no masked writes
     use_y = 1.0 - use_x
+    along = tx * use_x  # t . a
+    along += ty * use_y
     normal = np.empty_like(tangent)  # t x (1, 0, 0) = (0, tz, -ty); t x (0, 1, 0) = (-tz, 0, tx)
     np.multiply(tz, use_y, out=normal[0])
     np.negative(normal[0], out=normal[0])
     np.multiply(tz, use_x, out=normal[1])
     np.multiply(tx, use_y, out=normal[2])
     normal[2] -= ty * use_x
-    return normalize(normal)
+    binormal = tangent * along
+    binormal[0] -= use_x
+    binormal[1] -= use_y
+    inverse = np.square(along, out=along)
+    np.subtract(1.0, inverse, out=inverse)
+    np.sqrt(inverse, out=inverse)
+    np.divide(1.0, inverse, out=inverse)
+    return normal, binormal, inverse
 
 
 def frame_angles(tangent, normal, binormal, first, plus=None):
     """The rotation-minimizing frame along planar polylines, as angles ``(c, m)`` from ``normal``.
 
     The frame at point ``j`` is ``cos a_j normal_j + sin a_j binormal_j``
-    (``binormal = tangent x normal``). It starts as ``first`` ``(3, c)``
+    (``binormal = tangent x normal``, both of one length at each point, not
+    necessarily 1: the angles do not depend on it). It starts as ``first`` ``(3, c)``
     made normal to the first tangent, and each point's is the previous one
     carried by the minimal rotation between their tangents (the rotation
     method of discrete parallel transport; Wang et al. 2008 compare it with
@@ -73,9 +74,10 @@ def frame_angles(tangent, normal, binormal, first, plus=None):
     step = np.arctan2(dot(carried, binormal[..., 1:]), dot(carried, normal[..., 1:]))
     if plus is not None:
         step += plus
-    start = first - dot(first, tangent[..., 0]) * tangent[..., 0]
+    root_tangent, root_normal = tangent[..., 0].copy(), normal[..., 0].copy()  # (3, c)
+    start = first - (first * root_tangent).sum(axis=0) * root_tangent
     angles = np.empty(tangent.shape[1:], tangent.dtype)
-    angles[:, 0] = np.arctan2(dot(start, binormal[..., 0]), dot(start, normal[..., 0]))
+    angles[:, 0] = np.arctan2((start * binormal[..., 0]).sum(axis=0), (start * root_normal).sum(axis=0))
     np.cumsum(step, axis=1, out=angles[:, 1:])
     angles[:, 1:] += angles[:, :1]
     return angles
@@ -130,8 +132,7 @@ class Curl(Modifier):
             lengths = edge_lengths(edges)
             t0 = start[block] * lengths.sum(axis=1, keepdims=True)  # where the curl begins
             tangent = tangents(xyz, edges)
-            normal = reference_normals(tangent)
-            binormal = cross(tangent, normal)
+            normal, binormal, inverse = reference_frame(tangent)
             # the phase phi0 + 2 pi f (t - t0) in the rotation-minimizing frame, as an angle from
             # the reference normal: one cumulative sum of the frame's steps and 2 pi f |e|
             lengths *= angular[block]
@@ -141,6 +142,7 @@ class Curl(Modifier):
             radial = binormal
             radial *= np.sin(phi)
             radial += normal
+            radial *= inverse  # unit
             # the radial direction where the curl begins: the helix's axis is the strand moved
             # by -r u(t0), so the curl starts on the strand, without a kink
             if np.any(start[block] > 0):
