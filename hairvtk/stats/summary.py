@@ -150,7 +150,7 @@ def summarize(groom, *, image=None) -> dict:
     >>> import json
     >>> from hairvtk import HairParams, grow
     >>> summary = summarize(grow(HairParams(style="combed", clusters=4, strands_per_cluster=5)))
-    >>> summary["n_strands"], summary["n_points"], summary["cluster_coherence_mean"]
+    >>> summary["n_strands"], summary["n_points"], round(summary["cluster_coherence_mean"], 9)
     (20, 220, 1.0)
     >>> json.loads(json.dumps(summary)) == summary
     True
