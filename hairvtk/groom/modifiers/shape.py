@@ -138,11 +138,11 @@ class Curl(Modifier):
             lengths *= angular[block]
             phi = frame_angles(tangent, normal, binormal, first[:, block], plus=lengths)
             phi += phase0[block] - angular[block] * t0
-            normal *= np.cos(phi)
+            inverse *= radius[block]  # normal and binormal scaled to the radius
+            normal *= np.cos(phi) * inverse
             radial = binormal
-            radial *= np.sin(phi)
-            radial += normal
-            radial *= inverse  # unit
+            radial *= np.sin(phi) * inverse
+            radial += normal  # r u(t)
             # the radial direction where the curl begins: the helix's axis is the strand moved
             # by -r u(t0), so the curl starts on the strand, without a kink
             if np.any(start[block] > 0):
@@ -153,10 +153,9 @@ class Curl(Modifier):
                 later = (t0 > 0).astype(dtype)  # (c, 1): ramp up after t0, else a step at t0
                 ramp = later * smoothstep(t * frequency[block] / RAMP_TURNS)
                 ramp += (1.0 - later) * (t >= 0)
-                radial *= radius[block] * ramp
+                radial *= ramp
             else:  # the curl begins at the root
                 radial -= radial[..., :1]
-                radial *= radius[block]
             xyz += radial
         return state
 
@@ -196,7 +195,8 @@ class Frizz(Modifier):
         x = t * frequency  # position in kinks
         n_kinks = int(np.ceil(float(np.max(x, initial=0.0)))) + 2
         kinks = rng.standard_normal((3, n, n_kinks), dtype=np.float32).astype(dtype, copy=False)
-        ahead = np.diff(kinks, axis=-1)  # (3, n, n_kinks - 1): from each kink to the next
+        ahead = np.zeros_like(kinks)  # from each kink to the next (0 after the last)
+        np.subtract(kinks[..., 1:], kinks[..., :-1], out=ahead[..., :-1])
         power = shape[0, 0] if np.all(shape == shape[0, 0]) else None
         for block in blocks(n, m):  # over blocks of strands
             xyz = state.xyz[:, block]
@@ -204,11 +204,10 @@ class Frizz(Modifier):
             xb = x[block]
             low = np.floor(xb)
             xb -= low  # the weight of the next kink
-            index = low.astype(np.intp)
-            np.minimum(index, n_kinks - 2, out=index)
-            noise = kinks[:, block].reshape(3, c * n_kinks).take(index + n_kinks * np.arange(c)[:, None], axis=-1)
-            step = ahead[:, block].reshape(3, c * (n_kinks - 1)).take(
-                index + (n_kinks - 1) * np.arange(c)[:, None], axis=-1)
+            index = low.astype(np.intp)  # <= n_kinks - 2: n_kinks covers the longest strand
+            index += n_kinks * np.arange(c)[:, None]  # into the block's flat (c * n_kinks) kinks
+            noise = kinks[:, block].reshape(3, c * n_kinks).take(index, axis=-1)
+            step = ahead[:, block].reshape(3, c * n_kinks).take(index, axis=-1)
             step *= xb
             noise += step
             tangent = tangents(xyz)
