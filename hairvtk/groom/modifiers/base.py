@@ -415,7 +415,7 @@ def tangents(xyz, edges=None):
     return normalize(out)
 
 
-def resample(xyz, m, *, stop=None, extra=None, lengths=None):
+def resample(xyz, m, *, stop=None, extra=None, lengths=None, out=None):
     """Planar polylines resampled at ``m`` points of even arc length, vectorized over all of them.
 
     Parameters
@@ -430,6 +430,8 @@ def resample(xyz, m, *, stop=None, extra=None, lengths=None):
         Values along the polylines (radius) resampled the same way.
     lengths : (c, k) ndarray, optional
         The polylines' :func:`arc_lengths`, when known.
+    out : (d, c, m) ndarray, optional
+        Where to write the points (it may be ``xyz`` itself when ``k == m``).
 
     Returns
     -------
@@ -469,20 +471,19 @@ def resample(xyz, m, *, stop=None, extra=None, lengths=None):
     t /= span
     np.clip(t, 0.0, 1.0, out=t)
 
-    def lerp(values):
+    def lerp(values, out=None):
         flat = values.reshape(*values.shape[:-2], c * k)
         a = flat.take(index, axis=-1)
         b = flat.take(after, axis=-1)
         b -= a
         b *= t
-        b += a
-        return b
+        return np.add(b, a, out=b if out is None else out)
 
     if extra is None:
-        return lerp(xyz), None
+        return lerp(xyz, out), None
     if np.all(extra == extra[:, :1]):  # constant along every polyline: it stays so, exactly
-        return lerp(xyz), np.repeat(extra[:, :1], m, axis=1)
-    return lerp(xyz), lerp(extra)
+        return lerp(xyz, out), np.repeat(extra[:, :1], m, axis=1)
+    return lerp(xyz, out), lerp(extra)
 
 
 def keep_length(new, old):

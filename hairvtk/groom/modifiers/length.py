@@ -37,8 +37,8 @@ class Cut(Modifier):
         keep = fraction * (1.0 - spread * rng.random(n))
         for block in blocks(n, m):  # over blocks of strands
             xyz = state.xyz[:, block]
-            xyz[...], state.radius[block] = resample(xyz, m, stop=keep[block],
-                                                     extra=state.radius[block])
+            state.radius[block] = resample(xyz, m, stop=keep[block], extra=state.radius[block],
+                                           out=xyz)[1]
         return state
 
 
