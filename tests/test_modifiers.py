@@ -171,6 +171,17 @@ def test_stack_is_deterministic_and_keeps_attributes():
     assert a.surface.n_points == a.n_strands * a.samples_along * a.samples_around
 
 
+def test_stack_does_not_depend_on_the_block_size(monkeypatch):
+    from hairvtk.groom.modifiers import base
+
+    stack = [Clump(tightness=0.7), Curl(radius=1.0, frequency=0.05, start=0.2), Frizz(amplitude=0.5),
+             Cut(fraction=0.9, random=0.2), Gravity(strength=0.5)]
+    params = HairParams(**SMALL, modifiers=stack)
+    default = grow(params).strands.points
+    monkeypatch.setattr(base, "BLOCK_POINTS", 64)  # a block of one strand
+    np.testing.assert_array_equal(grow(params).strands.points, default)
+
+
 def test_modifiers_round_trip_through_json_and_presets(tmp_path):
     params = HairParams(**SMALL, modifiers=[Curl(radius=2, frequency=0.1), {"type": "cut", "fraction": 0.5}])
     assert params.modifiers[0] == {"type": "curl", "radius": 2.0, "frequency": 0.1, "start": 0.0}
