@@ -178,8 +178,27 @@ def test_stack_does_not_depend_on_the_block_size(monkeypatch):
              Cut(fraction=0.9, random=0.2), Gravity(strength=0.5)]
     params = HairParams(**SMALL, modifiers=stack)
     default = grow(params).strands.points
-    monkeypatch.setattr(base, "BLOCK_POINTS", 64)  # a block of one strand
+    monkeypatch.setattr(base, "BLOCK_POINTS", 64)  # a block of one strand, shared by two threads
+    monkeypatch.setattr(base, "THREADS", 2)
     np.testing.assert_array_equal(grow(params).strands.points, default)
+    monkeypatch.setattr(base, "THREADS", 1)  # the same on one thread
+    np.testing.assert_array_equal(grow(params).strands.points, default)
+
+
+def test_an_error_in_a_shared_block_is_raised(monkeypatch):
+    from hairvtk.groom.modifiers import base
+
+    monkeypatch.setattr(base, "THREADS", 2)
+    seen = []
+
+    def work(block):
+        seen.append(block.start)
+        if block.start == 3:
+            raise ValueError("block 3")
+
+    with pytest.raises(ValueError, match="block 3"):
+        base.each_block(work, 8, base.BLOCK_POINTS)  # eight blocks of one strand
+    assert 3 in seen
 
 
 def test_modifiers_round_trip_through_json_and_presets(tmp_path):

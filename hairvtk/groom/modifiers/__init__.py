@@ -20,9 +20,10 @@ stores the dicts, in order):
 ``(3, n, m)`` of points relative to their roots (the roots float64, apart),
 float32 for points on the curve (:data:`~hairvtk.groom.modifiers.base.DENSE_DTYPE`),
 and every modifier works through them in blocks of strands that stay in the
-CPU cache (:func:`~hairvtk.groom.modifiers.base.blocks`), in place. Random
-draws are made for all strands before the blocks, so the result does not
-depend on the block size.
+CPU cache (:func:`~hairvtk.groom.modifiers.base.blocks`), in place, two
+threads sharing the blocks (:func:`~hairvtk.groom.modifiers.base.each_block`).
+Random draws are made for all strands before the blocks, so the result does
+not depend on the block size or the threads.
 
 **Points along a strand.** A modifier that moves points off the paper's
 control polygon (curl, frizz, cut, gravity) works on points *on the
@@ -61,7 +62,7 @@ import numpy as np
 
 from ..curves import Curves
 from .. import tubes
-from .base import (DENSE_DTYPE, MODIFIERS, SEED_KEY, Modifier, State, arc_lengths, blocks,
+from .base import (DENSE_DTYPE, MODIFIERS, SEED_KEY, Modifier, State, arc_lengths, each_block,
                    check_modifiers, resample)
 from .clump import Clump
 from .interpolate import Interpolate
@@ -153,7 +154,7 @@ def _dense_state(strands, control, m, *, shape, params, curve_data):
         values[:3] = (control[index] - roots[rows][:, None]).transpose(2, 0, 1)
         values[3] = radius_control[index]
         rows_sampled = 3 if np.all(values[3] == values[3, :, :1]) else 4  # a constant radius stays
-        for block in blocks(len(rows), max(m, fine_count)):  # over blocks of strands
+        def work(block):  # one block of strands
             fine = np.matmul(values[:rows_sampled, block], basis)  # (3 or 4, c, fine_count)
             dense = resample(fine, m)[0]  # with the radius as a fourth row unless constant
             r = dense[3] if rows_sampled == 4 else values[3, block, :1]
@@ -161,6 +162,7 @@ def _dense_state(strands, control, m, *, shape, params, curve_data):
                 xyz[:, block], radius[block] = dense[:3], r
             else:
                 xyz[:, rows[block]], radius[rows[block]] = dense[:3], r
+        each_block(work, len(rows), max(m, fine_count))
     return State(roots, xyz, radius, dict(curve_data), shape=shape, dense=True, params=params)
 
 
@@ -259,10 +261,11 @@ def apply_modifiers(strands: Curves, params=None, *, modifiers=None, shape=None,
                       limit=None if params is None else params.max_memory,
                       source="the modified strands")
     points = np.empty((n, m, 3))
-    for block in blocks(n, m):  # over blocks of strands: back to absolute (n, m, 3) float64
+    def work(block):  # one block of strands
         xyz = sharpen(state.xyz[:, block]) if dense else state.xyz[:, block]
         for i in range(3):  # over the coordinates
             np.add(xyz[i], state.roots[block, i, None], out=points[block, :, i])
+    each_block(work, n, m)
     curve_data = dict(state.curve_data)
     curve_data["root"] = state.roots.copy()
     out = Curves.from_array(points, point_data={"radius": state.radius.astype(float).reshape(-1)},

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..growth import tangent_frames
-from .base import Modifier, Param, blocks, keep_length, per_strand, register
+from .base import Modifier, Param, each_block, keep_length, per_strand, register
 
 #: With ``shape="root"``, the pull rises from 0 at the root over this fraction of the strand.
 ROOT_RAMP = 0.1
@@ -85,7 +85,7 @@ class Clump(Modifier):
         towards = (guide_roots[ids] - state.roots + disc).T.astype(dtype)  # (3, n)
         pull = (tightness * member).astype(dtype)
         w = profile(self.values["shape"], np.linspace(0.0, 1.0, m)).astype(dtype)
-        for block in blocks(n, m):  # over blocks of strands
+        def work(block):  # one block of strands
             xyz = state.xyz[:, block]
             step = guide_shapes.take(ids[block], axis=1)
             step += towards[:, block, None] * w
@@ -95,4 +95,5 @@ class Clump(Modifier):
                 xyz[...] = keep_length(xyz + step, xyz)
             else:
                 xyz += step
+        each_block(work, n, m)
         return state

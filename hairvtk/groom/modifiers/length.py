@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .base import Modifier, Param, blocks, dot, per_strand, register, resample
+from .base import Modifier, Param, each_block, dot, per_strand, register, resample
 
 #: Points per span of the paper's centreline when a modifier needs points on the curve.
 POINTS_PER_SPAN = 4
@@ -35,10 +35,11 @@ class Cut(Modifier):
         fraction = per_strand(state.values(self, "fraction"), n)[:, 0]
         spread = per_strand(state.values(self, "random"), n)[:, 0]
         keep = fraction * (1.0 - spread * rng.random(n))
-        for block in blocks(n, m):  # over blocks of strands
+        def work(block):  # one block of strands
             xyz = state.xyz[:, block]
             state.radius[block] = resample(xyz, m, stop=keep[block], extra=state.radius[block],
                                            out=xyz)[1]
+        each_block(work, n, m)
         return state
 
 
@@ -71,7 +72,7 @@ class Gravity(Modifier):
         stiffness = state.per_strand(self, "stiffness")
         g = np.asarray(self.values["direction"], dtype=float)
         g = (g / np.linalg.norm(g)).astype(dtype)
-        for block in blocks(n, m):  # over blocks of strands
+        def work(block):  # one block of strands
             xyz = state.xyz[:, block]
             edges = xyz[..., 1:] - xyz[..., :-1]
             length = np.sqrt(dot(edges, edges))  # (c, m - 1), kept
@@ -92,4 +93,5 @@ class Gravity(Modifier):
             np.divide(length, bent, out=length)
             edges *= length
             np.cumsum(edges, axis=-1, out=xyz[..., 1:])  # the root stays at 0
+        each_block(work, n, m)
         return state

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..growth import tangent_frames
-from .base import (Modifier, Param, arc_lengths, blocks, dot, edge_lengths, normalize, register,
+from .base import (Modifier, Param, arc_lengths, each_block, dot, edge_lengths, normalize, register,
                    smoothstep, tangents, value_max)
 
 #: Points per curl turn: the centreline through 16 points a turn (sharpened, see
@@ -126,7 +126,7 @@ class Curl(Modifier):
         # the frames start from the root's t1, so neighbouring strands start their curls alike
         first = tangent_frames(state.directions)[0].T.astype(dtype)  # (3, n)
         angular = (2 * np.pi * frequency).astype(dtype)
-        for block in blocks(n, m):  # over blocks of strands
+        def work(block):  # one block of strands
             xyz = state.xyz[:, block]
             edges = xyz[..., 1:] - xyz[..., :-1]
             lengths = edge_lengths(edges)
@@ -157,6 +157,7 @@ class Curl(Modifier):
             else:  # the curl begins at the root
                 radial -= radial[..., :1]
             xyz += radial
+        each_block(work, n, m)
         return state
 
 
@@ -190,15 +191,16 @@ class Frizz(Modifier):
         shape = state.per_strand(self, "shape")
         frequency = state.per_strand(self, "frequency")
         t = np.empty((n, m), dtype)
-        for block in blocks(n, m):  # over blocks of strands: the arc lengths first
+        def work(block):  # one block of strands
             t[block] = arc_lengths(state.xyz[:, block])
+        each_block(work, n, m)
         x = t * frequency  # position in kinks
         n_kinks = int(np.ceil(float(np.max(x, initial=0.0)))) + 2
         kinks = rng.standard_normal((3, n, n_kinks), dtype=np.float32).astype(dtype, copy=False)
         ahead = np.zeros_like(kinks)  # from each kink to the next (0 after the last)
         np.subtract(kinks[..., 1:], kinks[..., :-1], out=ahead[..., :-1])
         power = shape[0, 0] if np.all(shape == shape[0, 0]) else None
-        for block in blocks(n, m):  # over blocks of strands
+        def work(block):  # one block of strands
             xyz = state.xyz[:, block]
             c = xyz.shape[1]
             xb = x[block]
@@ -221,4 +223,5 @@ class Frizz(Modifier):
             s *= amplitude[block]
             noise *= s
             xyz += noise
+        each_block(work, n, m)
         return state
