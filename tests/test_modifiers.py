@@ -185,6 +185,31 @@ def test_stack_does_not_depend_on_the_block_size(monkeypatch):
     np.testing.assert_array_equal(grow(params).strands.points, default)
 
 
+def test_a_forked_child_shares_its_blocks_on_its_own_thread(monkeypatch):
+    import os
+    import time
+
+    from hairvtk.groom.modifiers import base
+
+    monkeypatch.setattr(base, "THREADS", 2)
+    base.each_block(lambda block: None, 8, base.BLOCK_POINTS)  # the pool exists here
+    pid = os.fork()
+    if pid == 0:  # the child: the parent's pool thread is not here; a hang would fail the wait
+        done = []
+        base.each_block(lambda block: done.append(block.start), 8, base.BLOCK_POINTS)
+        os._exit(0 if sorted(done) == list(range(8)) else 1)
+    for _ in range(200):  # up to 20 s
+        finished, status = os.waitpid(pid, os.WNOHANG)
+        if finished:
+            break
+        time.sleep(0.1)
+    else:
+        os.kill(pid, 9)
+        os.waitpid(pid, 0)
+        pytest.fail("the forked child hung sharing its blocks")
+    assert os.waitstatus_to_exitcode(status) == 0
+
+
 def test_an_error_in_a_shared_block_is_raised(monkeypatch):
     from hairvtk.groom.modifiers import base
 

@@ -291,6 +291,8 @@ def blocks(n: int, m: int):
 #: the five-modifier stack 1.4x faster on this machine's two cores, the output identical).
 THREADS = min(2, os.cpu_count() or 1)
 _POOL = []
+# a forked child has the pool but not its thread: it starts its own
+os.register_at_fork(after_in_child=_POOL.clear)
 
 
 def each_block(work, n: int, m: int):
