@@ -92,7 +92,6 @@ def test_the_looks_arrays_are_the_samples_values_at_the_points(groom, lod, monke
     strand = np.asarray(mesh.point_data["strand_id"])
     n, m = groom.n_strands, groom.samples_along
     flat = strand * m + np.rint(np.asarray(mesh.point_data["s"]) * (m - 1)).astype(int)
-    np.testing.assert_array_equal(looks.sample_index(strand, mesh.point_data["s"], m), flat)
     colors = looks.point_colors(look, np.repeat(np.arange(n), m),
                                 np.tile(np.linspace(0, 1, m), n), n, looks.groom_seed(groom, look))
     np.testing.assert_array_equal(shaded.point_data["HairColor"], colors[flat])

@@ -376,22 +376,6 @@ def occlusion_samples(groom, density: Density | None = None) -> np.ndarray:
     return out
 
 
-def sample_index(strand_id, s, samples_along: int):
-    """Flat index ``strand * samples_along + sample`` of mesh points lying on the spine samples.
-
-    Every level of detail samples the strands at (a subset of) the groom's own
-    ``u``, so values per spine sample reach its points by one gather; ``None``
-    when some point's ``s`` is between samples (then :func:`point_values` interpolates).
-    """
-    strand_id, s = np.asarray(strand_id), np.asarray(s)
-    if not on_samples(s, samples_along):
-        return None
-    flat = np.empty(len(s), dtype=_index_dtype(strand_id, samples_along))
-    for rows in _blocks(len(s)):
-        flat[rows] = _sample_index(strand_id[rows], s[rows], samples_along, flat.dtype)
-    return flat
-
-
 def on_samples(s, samples_along: int) -> bool:
     """Whether every ``s`` lies on one of the ``samples_along`` spine samples (within 1e-3 of a step)."""
     s = np.asarray(s)
@@ -407,8 +391,8 @@ def on_samples(s, samples_along: int) -> bool:
 def gather_samples(tables, strand_id, s, samples_along: int) -> list:
     """Values per spine sample (each table ``(n_strands * samples_along, ...)``) at mesh points.
 
-    The gathers through :func:`sample_index`, block by block (the points'
-    index is never made whole); the points must lie on the samples
+    Each point's flat index ``strand * samples_along + sample`` is made and
+    used block by block (the points' index is never made whole); the points must lie on the samples
     (:func:`on_samples`).
     """
     strand_id, s = np.asarray(strand_id), np.asarray(s)

@@ -154,6 +154,7 @@ def _dense_state(strands, control, m, *, shape, params, curve_data):
         values[:3] = (control[index] - roots[rows][:, None]).transpose(2, 0, 1)
         values[3] = radius_control[index]
         rows_sampled = 3 if np.all(values[3] == values[3, :, :1]) else 4  # a constant radius stays
+
         def work(block):  # one block of strands
             fine = np.matmul(values[:rows_sampled, block], basis)  # (3 or 4, c, fine_count)
             dense = resample(fine, m)[0]  # with the radius as a fourth row unless constant
@@ -261,6 +262,7 @@ def apply_modifiers(strands: Curves, params=None, *, modifiers=None, shape=None,
                       limit=None if params is None else params.max_memory,
                       source="the modified strands")
     points = np.empty((n, m, 3))
+
     def work(block):  # one block of strands
         xyz = sharpen(state.xyz[:, block]) if dense else state.xyz[:, block]
         for i in range(3):  # over the coordinates

@@ -14,7 +14,6 @@ from __future__ import annotations
 import functools
 import numbers
 import os
-import os
 from pathlib import Path
 
 import numpy as np
@@ -371,11 +370,6 @@ class State:
         return self.xyz.dtype
 
     @property
-    def points(self) -> np.ndarray:
-        """Absolute points ``(n, m, 3)`` float64 (a new array)."""
-        return self.roots[:, None, :] + self.xyz.transpose(1, 2, 0)
-
-    @property
     def root_uv(self):
         return self.curve_data.get("root_uv")
 
@@ -394,12 +388,6 @@ class State:
     def per_strand(self, modifier, key):
         """Parameter ``key`` per strand as ``(n, 1)`` in the working dtype."""
         return per_strand(self.values(modifier, key), self.n, self.dtype)
-
-    def replace(self, **changes) -> "State":
-        data = dict(roots=self.roots, xyz=self.xyz, radius=self.radius, curve_data=self.curve_data)
-        data.update({k: v for k, v in changes.items() if k in data})
-        return State(data["roots"], data["xyz"], data["radius"], data["curve_data"],
-                     shape=self.shape, dense=changes.get("dense", self.dense), params=self.params)
 
 
 def per_strand(value, n, dtype=float):
@@ -422,20 +410,18 @@ def arc_lengths(xyz, lengths=None):
     return out
 
 
-def dot(a, b, axis=0):
-    """Dot products of planar vectors, the coordinates along ``axis`` (``(3, c, m)``: ``(c, m)``)."""
-    if axis:  # the planar (3, c, m) layout needs no move (moveaxis costs more than the sum here)
-        a, b = np.moveaxis(a, axis, 0), np.moveaxis(b, axis, 0)
+def dot(a, b):
+    """Dot products of planar vectors, the coordinates first (``(3, c, m)``: ``(c, m)``)."""
     return np.einsum("i...,i...->...", a, b)
 
 
-def normalize(vectors, axis=0):
-    """Planar vectors (coordinates along ``axis``) scaled to unit length in place (zero ones stay zero)."""
-    inverse = dot(vectors, vectors, axis)
+def normalize(vectors):
+    """Planar vectors (coordinates first) scaled to unit length in place (zero ones stay zero)."""
+    inverse = dot(vectors, vectors)
     np.sqrt(inverse, out=inverse)
     np.maximum(inverse, np.finfo(vectors.dtype).tiny, out=inverse)
     np.divide(1.0, inverse, out=inverse)
-    vectors *= np.expand_dims(inverse, axis)
+    vectors *= inverse
     return vectors
 
 

@@ -85,6 +85,7 @@ class Clump(Modifier):
         towards = (guide_roots[ids] - state.roots + disc).T.astype(dtype)  # (3, n)
         pull = (tightness * member).astype(dtype)
         w = profile(self.values["shape"], np.linspace(0.0, 1.0, m)).astype(dtype)
+
         def work(block):  # one block of strands
             xyz = state.xyz[:, block]
             step = guide_shapes.take(ids[block], axis=1)

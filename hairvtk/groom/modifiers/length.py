@@ -35,6 +35,7 @@ class Cut(Modifier):
         fraction = per_strand(state.values(self, "fraction"), n)[:, 0]
         spread = per_strand(state.values(self, "random"), n)[:, 0]
         keep = fraction * (1.0 - spread * rng.random(n))
+
         def work(block):  # one block of strands
             xyz = state.xyz[:, block]
             state.radius[block] = resample(xyz, m, stop=keep[block], extra=state.radius[block],
@@ -72,6 +73,7 @@ class Gravity(Modifier):
         stiffness = state.per_strand(self, "stiffness")
         g = np.asarray(self.values["direction"], dtype=float)
         g = (g / np.linalg.norm(g)).astype(dtype)
+
         def work(block):  # one block of strands
             xyz = state.xyz[:, block]
             edges = xyz[..., 1:] - xyz[..., :-1]

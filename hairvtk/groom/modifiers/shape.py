@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..growth import tangent_frames
-from .base import (Modifier, Param, arc_lengths, each_block, dot, edge_lengths, normalize, register,
+from .base import (Modifier, Param, arc_lengths, each_block, dot, edge_lengths, register,
                    smoothstep, tangents, value_max)
 
 #: Points per curl turn: the centreline through 16 points a turn (sharpened, see
@@ -126,6 +126,7 @@ class Curl(Modifier):
         # the frames start from the root's t1, so neighbouring strands start their curls alike
         first = tangent_frames(state.directions)[0].T.astype(dtype)  # (3, n)
         angular = (2 * np.pi * frequency).astype(dtype)
+
         def work(block):  # one block of strands
             xyz = state.xyz[:, block]
             edges = xyz[..., 1:] - xyz[..., :-1]
@@ -191,6 +192,7 @@ class Frizz(Modifier):
         shape = state.per_strand(self, "shape")
         frequency = state.per_strand(self, "frequency")
         t = np.empty((n, m), dtype)
+
         def work(block):  # one block of strands
             t[block] = arc_lengths(state.xyz[:, block])
         each_block(work, n, m)
@@ -200,6 +202,7 @@ class Frizz(Modifier):
         ahead = np.zeros_like(kinks)  # from each kink to the next (0 after the last)
         np.subtract(kinks[..., 1:], kinks[..., :-1], out=ahead[..., :-1])
         power = shape[0, 0] if np.all(shape == shape[0, 0]) else None
+
         def work(block):  # one block of strands
             xyz = state.xyz[:, block]
             c = xyz.shape[1]
