@@ -126,19 +126,34 @@ def test_combed_on_sphere_shares_local_offsets():
 
 @pytest.mark.parametrize("preset", ["fig14", "fig16"])
 def test_combed_strands_grow_near_parallel_and_never_far_from_their_normal(preset):
-    from hairvtk.groom.growth import SHARED_MIN_COS, combed_directions
+    from hairvtk.groom.growth import SHARED_MAX_ANGLE, SHARED_MIN_COS, combed_directions
 
-    g = grow(load_preset(preset), tessellate=False)
+    params = load_preset(preset)
+    g = grow(params, tessellate=False)
     ids, d = g.cluster_ids, g.directions
-    # every cell of the sphere's 100 grows one direction; the torus's fan less than their normals
-    spread = np.array([np.degrees(np.arccos(np.clip(d[ids == c] @ d[ids == c].mean(0)
-                                                    / np.linalg.norm(d[ids == c].mean(0)), -1, 1))).max()
-                       for c in range(ids.max() + 1)])
+
+    def spread(v):  # per cell: the widest angle of its vectors from their mean, degrees
+        return np.array([np.degrees(np.arccos(np.clip(v[ids == c] @ v[ids == c].mean(0)
+                                                      / np.linalg.norm(v[ids == c].mean(0)), -1, 1))).max()
+                         for c in range(ids.max() + 1)])
+
+    # every cell of the sphere's 100 grows one direction; the torus's fan far less than their normals
     if preset == "fig14":
-        assert spread.max() < 1e-6
+        assert spread(d).max() < 1e-6
     else:
-        assert np.median(spread) < 1e-6 and spread.max() < 25
-    # against the base's own normals: never more than 37 degrees off
+        x = g.roots  # the torus's exact normals, about the z axis
+        rim = params.base_size * np.c_[x[:, :2] / np.hypot(x[:, 0], x[:, 1])[:, None], np.zeros(len(x))]
+        normals = (x - rim) / params.minor_radius
+        fan, normal_spread = spread(d), spread(normals)
+        assert np.mean(fan < 1e-6) > 0.3 and np.all(fan <= 0.5 * normal_spread)
+        angle = np.degrees(np.arccos(np.clip(np.sum(d * normals, axis=1), -1, 1)))
+        assert angle.max() <= SHARED_MAX_ANGLE + 1e-9
+        # and the strands stay out of the base: the rest angle's wander puts a few ring centres
+        # just below the surface (as it does, fewer, in messy hair), none deep
+        c = g.ring_centers[:, 1:].reshape(-1, 3)
+        depth = params.minor_radius - np.hypot(np.hypot(c[:, 0], c[:, 1]) - params.base_size, c[:, 2])
+        assert np.mean(depth > 0) < 0.01 and depth.max() < params.minor_radius / 4
+    # against the base's own normals: never more than SHARED_MAX_ANGLE (45 degrees) off
     rng = np.random.default_rng(0)
     n = rng.normal(size=(2000, 3))
     n /= np.linalg.norm(n, axis=1, keepdims=True)

@@ -126,7 +126,7 @@ def test_the_grid_may_sweep_presets():
     assert [(t.swept["preset"], t.swept["style"]) for t in tasks[:3]] == [
         ("fig11", "messy"), ("fig11", "combed"), ("fig13", "messy")]
     assert [t.params["base"] for t in tasks[::2]] == ["plane", "sphere", "torus"]
-    assert [t.params["base_size"] for t in tasks[::2]] == [400.0, 250.0, 450.0]  # the presets'
+    assert [t.params["base_size"] for t in tasks[::2]] == [400.0, 250.0, 400.0]  # the presets'
     assert all(t.params["clusters"] == 4 for t in tasks)  # params' own fields over the presets'
     assert spec.swept_fields == ["preset", "style"]
     with pytest.raises(SpecError, match=r"grid: preset must be a preset name or a JSON file, got 3"):

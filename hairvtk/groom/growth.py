@@ -49,8 +49,10 @@ def tangent_frames(normals: np.ndarray):
     return t1, t2
 
 
-#: A combed strand grows at most ``acos(SHARED_MIN_COS)`` (37 degrees) from its root's normal.
-SHARED_MIN_COS = 0.8
+#: A combed strand grows at most this many degrees from its root's normal (see :func:`combed_directions`).
+SHARED_MAX_ANGLE = 45.0
+#: ``cos(SHARED_MAX_ANGLE)``.
+SHARED_MIN_COS = float(np.cos(np.radians(SHARED_MAX_ANGLE)))
 
 
 def combed_directions(normals, cluster_ids):
@@ -61,17 +63,19 @@ def combed_directions(normals, cluster_ids):
     combed reads as messy on the sphere and the torus. Grown along the
     cluster's mean unit normal ``m`` they are translated copies of one
     curve, parallel as a combed cluster is on the plane (where ``m = n``
-    exactly). No strand may grow more than ``theta_max = acos(SHARED_MIN_COS)``
-    (37 degrees) from its own normal ``n_i`` (with the rest angle on top,
-    a strand must still leave the base), so each cluster turns its strands
+    exactly). No strand may grow more than ``theta_max`` (:data:`SHARED_MAX_ANGLE`,
+    45 degrees) from its own normal ``n_i``: its axis leaves the base at 45
+    degrees or more, so the rest angle's wander on top of it puts few ring
+    centres below the surface, and those shallow (measured in the README),
+    so each cluster turns its strands
     from ``m`` towards their normals along the great circle by the least
     common fraction that keeps them all within it:
     ``d_i = slerp(m, n_i, lam)``, ``lam = max_i max(0, 1 - theta_max / theta_i)``,
     ``theta_i`` the angle between ``n_i`` and ``m``. A cluster whose normals
     are all within ``theta_max`` of ``m`` (every cell of the sphere's 100
     clusters) has ``lam = 0``: parallel copies; a cell spanning more of a
-    curved base (the torus's, 160 across on a tube of radius 150) fans by
-    ``lam`` of its normals' spread, not all of it.
+    curved base (some of the torus's, 110 across on a tube of radius 80)
+    fans by ``lam`` of its normals' spread, not all of it.
 
     Parameters
     ----------
@@ -93,10 +97,10 @@ def combed_directions(normals, cluster_ids):
     array([[0.316, 0.949, 0.   ],
            [0.316, 0.949, 0.   ],
            [1.   , 0.   , 0.   ]])
-    >>> wide = np.array([[0.0, 1, 0], [1, 0, 0]])  # 90 degrees apart: each turns to 37 of its own
+    >>> wide = np.array([[0.0, 1, 0], [0.866, -0.5, 0]])  # 120 degrees apart: each turns to 45 of its own
     >>> combed_directions(wide, np.array([0, 0])).round(3)
-    array([[0.6, 0.8, 0. ],
-           [0.8, 0.6, 0. ]])
+    array([[0.707, 0.707, 0.   ],
+           [0.966, 0.259, 0.   ]])
     """
     if len(normals) == 0:
         return normals
@@ -107,7 +111,7 @@ def combed_directions(normals, cluster_ids):
     length = np.linalg.norm(sums, axis=1, keepdims=True)
     mean = np.divide(sums, length, out=np.zeros_like(sums), where=length > 0)[ids]
     theta = np.arccos(np.clip(np.sum(normals * mean, axis=1), -1.0, 1.0))
-    theta_max = np.arccos(SHARED_MIN_COS)
+    theta_max = np.radians(SHARED_MAX_ANGLE)
     need = 1.0 - theta_max / np.maximum(theta, theta_max)  # 0 within theta_max
     lam = np.zeros(n_clusters)
     np.maximum.at(lam, ids, need)
