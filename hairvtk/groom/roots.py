@@ -29,7 +29,7 @@ twist for all its strands) reads as one patch of parallel hair on any base.
   the sphere that is exactly the geodesic nearest (distance along the
   surface grows with the chord); on the torus and on meshes the two agree
   wherever the base's other parts are farther away than a cell is wide
-  (the presets' torus: cells about 160 across, the hole 600 across).
+  (the presets' torus: cells about 110 across, its tube 160 thick, its hole 640 across).
 * The plane with a square number of clusters (the paper's 100) keeps its
   ``sqrt(clusters)``-wide grid: the grid's squares are exactly the Voronoi
   cells of their centres, so roots are drawn uniform in each square
