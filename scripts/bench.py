@@ -17,6 +17,8 @@ same process, BLAS pinned to one thread):
    Hair shading against Phong (``scripts/bench_shading.py``), if present.
    Grooming: children from guides against paper strands, a modifier stack against the
    tessellation it feeds (``scripts/bench_groom.py``), if present.
+   Hair files (``scripts/bench_files.py``) and OBJ export against VTK's writer
+   (``scripts/bench_export.py``), if present.
 6. Sweeps on Dask against the same sweep run serially (``scripts/bench_sweep.py``), if present.
 7. The interactive window: frames per second while the camera moves and still, regrow
    latency, against the window without its moving level of detail (``scripts/bench_window.py``).
@@ -216,6 +218,9 @@ def markdown(results):
     files = results.get("files")
     if files and isinstance(files, dict) and files.get("markdown"):
         lines += [files["markdown"]]
+    export = results.get("export")
+    if export and isinstance(export, dict) and export.get("markdown"):
+        lines += ["## OBJ export (Figure 14, 2,000,000 points)", ""] + export["markdown"] + [""]
     sweep = results.get("sweep")
     if sweep and isinstance(sweep, dict) and sweep.get("markdown"):
         lines += ["## Sweeps on Dask (32 grooms of 5,000 strands)", ""] + sweep["markdown"] + [""]
@@ -262,6 +267,10 @@ def main(argv=None):
         if files is not None and not args.quick:
             print("\n== hair files ==")
             results["files"] = files.main([])
+        export = load_script("bench_export")
+        if export is not None and not args.quick:
+            print("\n== OBJ export ==")
+            results["export"] = export.main([])
         sweep = load_script("bench_sweep")
         if sweep is not None:
             print("\n== sweeps on Dask ==")

@@ -117,6 +117,32 @@ def test_obj_has_no_needless_precision_and_reads_back(tmp_path, groom):
     assert path.stat().st_size < 0.6 * vtk_obj.stat().st_size
 
 
+@pytest.mark.parametrize("decimals", [0, 3, 4, 9])
+def test_obj_numbers_are_printf_numbers(decimals):
+    from hairvtk.io._text import format_rows
+
+    rng = np.random.default_rng(decimals)
+    scale = rng.choice([1e-5, 1.0, 250.0, 1e6], size=(5000, 1))
+    values = (rng.normal(size=(5000, 3)) * scale).astype(np.float32)
+    values[:4] = [[0.0, -0.0, 1e-12], [0.5, -0.5, 1.5], [999.9996, -999.9996, 9.99995], [-1e6, 1e6, -7.0]]
+    text = format_rows("v ", [(values[:, i], decimals) for i in range(3)], [" ", " "]).decode()
+    printf = "".join(f"v %.{decimals}f %.{decimals}f %.{decimals}f\n" % tuple(row) for row in values.tolist())
+    # the same numbers, printed alike; only zero's sign differs ("-0.000" is written "0.000")
+    assert text.split() == [t[1:] if t.startswith("-") and float(t) == 0 else t for t in printf.split()]
+    assert text.count("\n") == len(values) and text.endswith("\n")
+    # what int64 cannot hold, or not a number, is printed by printf
+    odd = np.array([[np.nan, np.inf, 1e30]])
+    assert format_rows("v ", [(odd[:, i], decimals) for i in range(3)], [" ", " "]).decode() == \
+        f"v %.{decimals}f %.{decimals}f %.{decimals}f\n" % tuple(odd[0])
+    faces = rng.integers(1, 3_000_000, size=(1000, 4))
+    faces[0] = [1, 9, 10, 2_999_999]
+    columns = [faces[:, k] for k in range(4)]  # each given thrice, as the OBJ writer does
+    text = format_rows("f ", [(column, None) for column in columns for _ in range(3)],
+                       ["/", "/", " "] * 3 + ["/", "/"]).decode()
+    assert text == "".join("f %d/%d/%d %d/%d/%d %d/%d/%d %d/%d/%d\n" % tuple(np.repeat(row, 3))
+                           for row in faces.tolist())
+
+
 def test_obj_decimals_follow_the_radius():
     assert [obj_decimals(r) for r in (1.0, 1.5, 0.05, 10.0, 1e-6)] == [3, 3, 5, 2, 9]
 

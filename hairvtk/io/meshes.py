@@ -7,8 +7,9 @@
   ``cluster_id``, ``s`` as vertex properties, on the strands' quads.
 - OBJ is written with the precision the geometry needs: positions to a
   thousandth of the thinnest strand's radius, normals and texture coordinates
-  to 4 decimals, quads (not triangles). Figure 14 was 567 MB from VTK's
-  writer (17 digits per number, triangles): see ``docs/benchmarks.md``.
+  to 4 decimals, quads (not triangles), its text made by numpy
+  (``_text.py``). Figure 14 was 567 MB in 6.3 s from VTK's writer (17 digits
+  per number, triangles), 303 MB in 3.5 s here: see ``docs/benchmarks.md``.
 - ``with_base=True`` adds the base: its points carry ``strand_id`` =
   ``cluster_id`` = -1 and ``s`` = -1 where the format keeps point data.
 """
@@ -270,23 +271,27 @@ def write_obj(mesh, path, *, base=None, decimals: int = 3) -> Path:
     """Wavefront OBJ: ``v`` to ``decimals`` places, ``vn``/``vt`` to 4, faces ``f v/vt/vn``."""
     path = check_output_path(path, suffixes={".obj"})
     arrays, faces = _surface_arrays(mesh, base)
-    with _atomic_target(path) as target, open(target, "w", encoding="ascii") as handle:
-        handle.write("# written by hairvtk\n")
-        _write_rows(handle, f"v %.{decimals}f %.{decimals}f %.{decimals}f\n", arrays["points"])
-        _write_rows(handle, "vt %.4f %.4f\n", arrays["tcoords"])
-        _write_rows(handle, "vn %.4f %.4f %.4f\n", arrays["normals"])
-        for block in faces:
-            k = block.shape[1]
-            one = np.repeat(block + 1, 3, axis=1)  # v/vt/vn share their index
-            _write_rows(handle, "f " + " ".join(["%d/%d/%d"] * k) + "\n", one)
+    with _atomic_target(path) as target, open(target, "wb") as handle:
+        handle.write(b"# written by hairvtk\n")
+        _write_rows(handle, "v ", arrays["points"], decimals)
+        _write_rows(handle, "vt ", arrays["tcoords"], 4)
+        _write_rows(handle, "vn ", arrays["normals"], 4)
+        for block in faces:  # v/vt/vn share their index: each column thrice
+            _write_rows(handle, "f ", block + 1, None, repeat=3,
+                        separators=["/", "/", " "] * (block.shape[1] - 1) + ["/", "/"])
     return path
 
 
-def _write_rows(handle, row_format: str, array, rows: int = 65536) -> None:
-    """Write ``array``'s rows through ``row_format``, a block of rows per ``%`` (formatting in C)."""
-    for start in range(0, len(array), rows):
-        block = array[start:start + rows]
-        handle.write((row_format * len(block)) % tuple(block.ravel().tolist()))
+def _write_rows(handle, prefix, array, decimals, *, separators=None, repeat: int = 1) -> None:
+    """Write ``array``'s rows after ``prefix``, ``decimals`` places (None: integers), a block at a time."""
+    from ._text import BLOCK_ROWS, format_rows
+
+    separators = separators or [" "] * (array.shape[1] - 1)
+    for start in range(0, len(array), BLOCK_ROWS):
+        block = array[start:start + BLOCK_ROWS]
+        columns = [(block[:, i], decimals) for i in range(block.shape[1])]
+        handle.write(format_rows(prefix, [column for column in columns for _ in range(repeat)],
+                                 separators))
 
 
 def _polygons(mesh):
