@@ -301,6 +301,56 @@ def local_client():
     cluster.close()
 
 
+class _CrashOnNineParts(distributed.WorkerPlugin):
+    """On every worker, also those started again: a row of ``parts`` = 9 ends the worker's
+    process at once, as a segfault in a reader or the renderer would."""
+
+    def setup(self, worker):
+        import hairvtk.sweep.engine as engine
+
+        real = engine.run_task
+
+        def run_task(task, outdir, render):
+            if task.params.get("parts") == 9:
+                os._exit(70)
+            return real(task, outdir, render)
+
+        engine.run_task = run_task
+
+
+@pytest.mark.slow
+@pytest.mark.timeout(240)
+def test_a_groom_that_kills_every_worker_it_meets_is_an_error_row(tmp_path):
+    import dask
+
+    from hairvtk.sweep import local_client as make
+
+    with dask.config.set({"distributed.scheduler.allowed-failures": 1}):
+        client = make(2)
+    try:
+        client.register_plugin(_CrashOnNineParts(), name="crash-on-nine-parts")
+        spec = {"params": dict(SMALL), "grid": {"parts": [2, 9, 3]}, "seeds": 2}
+        table = run(spec, tmp_path, client=client, plots=False)
+        # the sweep ends: the killer's rows are errors naming the deaths, the others measured
+        assert len(table) == 6 and table["key"].is_unique
+        killed = table[table["parts"] == 9]
+        assert (killed["status"] == "error").all()
+        assert killed["error"].str.contains("died", case=False).all(), killed["error"].tolist()
+        assert (killed["error"].str.count("\n") == 0).all()
+        assert killed["tortuosity_mean"].isna().all()
+        rest = table[table["parts"] != 9]
+        assert (rest["status"] == "ok").all() and rest["tortuosity_mean"].notna().all()
+        assert len(list((tmp_path / "rows").glob("*.json"))) == 6
+        # the cluster started its workers again and goes on
+        client.wait_for_workers(2, timeout=60)
+        again = run(spec, tmp_path, client=client, plots=False)
+        assert again.attrs["skipped"] == 6
+    finally:
+        cluster = client.cluster
+        client.close()
+        cluster.close()
+
+
 def _worker_environ():
     names = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "LP_NUM_THREADS",
              "VTK_DEFAULT_OPENGL_WINDOW", "MALLOC_TRIM_THRESHOLD_")
