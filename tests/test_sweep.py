@@ -339,7 +339,7 @@ def test_a_groom_that_kills_every_worker_it_meets_is_an_error_row(tmp_path):
         assert (killed["error"].str.count("\n") == 0).all()
         assert killed["tortuosity_mean"].isna().all()
         rest = table[table["parts"] != 9]
-        assert (rest["status"] == "ok").all() and rest["tortuosity_mean"].notna().all()
+        assert (rest["status"] == "ok").all() and rest["tortuosity_mean"].notna().all(), rest["error"].tolist()
         assert len(list((tmp_path / "rows").glob("*.json"))) == 6
         # the cluster started its workers again and goes on
         client.wait_for_workers(2, timeout=60)

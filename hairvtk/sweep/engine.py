@@ -379,35 +379,46 @@ def run(spec, outdir, *, client=None, workers: int | None = None, render: bool |
 
 
 def _run_distributed(client, todo, outdir, options, arrived) -> None:
+    client.run(_warm, options is not None)
+    suspects = _submit(client, todo, outdir, options, arrived, defer_failures=True)
+    # Dask blames a dead worker on every task it held, so a row that only stood in the queue
+    # beside the one that crashed it may have been failed with it: each row the cluster lost
+    # runs again alone, and what still fails then is its own row's error.
+    for task in suspects:
+        _submit(client, [task], outdir, options, arrived, defer_failures=False, tag="-alone")
+
+
+def _submit(client, tasks, outdir, options, arrived, *, defer_failures, tag=""):
+    """Run ``tasks`` on the cluster; rows arrive as they finish. ``run_task`` makes a row of
+    every error of its own, so a future that fails was lost by the cluster (its workers died,
+    it was cancelled): those tasks are returned instead of arriving when ``defer_failures``."""
     from distributed import as_completed
 
-    client.run(_warm, options is not None)
     by_key = {}
     futures = []
-    for task in todo:
-        future = client.submit(run_task, task, outdir, options, key=f"hairvtk-sweep-{task.key}",
-                               pure=False)
+    for task in tasks:
+        future = client.submit(run_task, task, outdir, options,
+                               key=f"hairvtk-sweep-{task.key}{tag}", pure=False)
         by_key[future.key] = task
         futures.append(future)
+    lost = []
     try:
         for future in as_completed(futures):
             task = by_key[future.key]
-            if future.status == "finished":
-                try:
-                    row = future.result()
-                except Exception as error:  # lost between finishing and arriving
-                    row = _failed_future_row(task, error)
-            else:  # a worker died under it too many times, or it was cancelled
-                try:
-                    error = future.exception()
-                except Exception as lost:
-                    error = lost
+            try:
+                row = future.result()
+            except Exception as error:  # KilledWorker: a worker died under it too many times
+                if defer_failures:
+                    lost.append(task)
+                    future.release()
+                    continue
                 row = _failed_future_row(task, error)
             future.release()
             arrived(row)
     except BaseException:
         client.cancel(futures)
         raise
+    return lost
 
 
 def _close(client) -> None:
