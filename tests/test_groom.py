@@ -126,7 +126,7 @@ def test_combed_on_sphere_shares_local_offsets():
 
 @pytest.mark.parametrize("preset", ["fig14", "fig16"])
 def test_combed_strands_grow_near_parallel_and_never_far_from_their_normal(preset):
-    from hairvtk.groom.growth import SHARED_MAX_ANGLE, SHARED_MIN_COS, combed_directions
+    from hairvtk.groom.growth import SHARED_MAX_ANGLE, combed_directions
 
     params = load_preset(preset)
     g = grow(params, tessellate=False)
@@ -159,7 +159,7 @@ def test_combed_strands_grow_near_parallel_and_never_far_from_their_normal(prese
     n /= np.linalg.norm(n, axis=1, keepdims=True)
     cells = rng.integers(0, 30, 2000)
     out = combed_directions(n, cells)
-    assert np.all(np.sum(out * n, axis=1) >= SHARED_MIN_COS - 1e-12)
+    assert np.all(np.sum(out * n, axis=1) >= np.cos(np.radians(SHARED_MAX_ANGLE)) - 1e-12)
     np.testing.assert_allclose(np.linalg.norm(out, axis=1), 1.0)
 
 

@@ -51,8 +51,6 @@ def tangent_frames(normals: np.ndarray):
 
 #: A combed strand grows at most this many degrees from its root's normal (see :func:`combed_directions`).
 SHARED_MAX_ANGLE = 45.0
-#: ``cos(SHARED_MAX_ANGLE)``.
-SHARED_MIN_COS = float(np.cos(np.radians(SHARED_MAX_ANGLE)))
 
 
 def combed_directions(normals, cluster_ids):
@@ -64,10 +62,10 @@ def combed_directions(normals, cluster_ids):
     cluster's mean unit normal ``m`` they are translated copies of one
     curve, parallel as a combed cluster is on the plane (where ``m = n``
     exactly). No strand may grow more than ``theta_max`` (:data:`SHARED_MAX_ANGLE`,
-    45 degrees) from its own normal ``n_i``: its axis leaves the base at 45
-    degrees or more, so the rest angle's wander on top of it puts few ring
-    centres below the surface, and those shallow (measured in the README),
-    so each cluster turns its strands
+    45 degrees) from its own normal ``n_i`` (its axis then leaves the base at
+    45 degrees or more, and the rest angle's wander puts few ring centres
+    below the surface, all shallow: measured in the README), so each cluster
+    turns its strands
     from ``m`` towards their normals along the great circle by the least
     common fraction that keeps them all within it:
     ``d_i = slerp(m, n_i, lam)``, ``lam = max_i max(0, 1 - theta_max / theta_i)``,
