@@ -28,21 +28,19 @@ BLOCK_ROWS = 4096
 _GROUPS = np.frombuffer("".join(f"{k:04d}" for k in range(10_000)).encode("ascii"), dtype=np.uint32)
 
 
-def _fits(values, decimals) -> bool:
-    """Whether a float column's scaled values are finite integers int64 holds."""
-    values = np.asarray(values, dtype=np.float64)
-    return bool(np.isfinite(values).all()) and float(np.abs(values).max(initial=0)) * 10.0 ** decimals < 2**62
-
-
 def _scaled(values, decimals):
-    """The column as integers (``values * 10**decimals`` to the nearest) and its text's widest width."""
+    """The column as integers (``values * 10**decimals`` to the nearest) and its text's widest
+    width, or None for a float column that is not finite or too large for int64."""
     if decimals is None:
         scaled = np.asarray(values).astype(np.int64)
     else:
-        scaled = np.rint(np.asarray(values, dtype=np.float64) * 10.0 ** decimals).astype(np.int64)
+        values = np.asarray(values, dtype=np.float64)
+        if not np.isfinite(values).all() or np.abs(values).max(initial=0) * 10.0 ** decimals >= 2**62:
+            return None
+        scaled = np.rint(values * 10.0 ** decimals).astype(np.int64)
     places = decimals or 0
     digits = max(places + 1, len(str(int(np.abs(scaled).max(initial=0)))))
-    return scaled, digits
+    return scaled, digits, places
 
 
 def _fill(chars, keep, scaled, digits, places):
@@ -87,12 +85,14 @@ def format_rows(prefix: str, columns, separators) -> bytes:
     b'v 1.25 10.00\\nv -0.50 0.00\\n'
     """
     n = len(columns[0][0])
-    if not all(decimals is None or _fits(values, decimals) for values, decimals in columns):
+    once = {(id(values), decimals): (values, decimals) for values, decimals in columns}
+    once = {key: _scaled(*column) for key, column in once.items()}  # a column given again: once
+    scaled = [once[id(values), decimals] for values, decimals in columns]
+    if any(column is None for column in scaled):
         row = prefix + "".join("%" + ("d" if d is None else f".{d}f") + sep
                                for (_, d), sep in zip(columns, list(separators) + ["\n"]))
         table = np.column_stack([values for values, _ in columns]).astype(object)
         return ((row * n) % tuple(table.ravel().tolist())).encode("ascii")
-    scaled = [_scaled(values, decimals) + (decimals or 0,) for values, decimals in columns]
     texts = [prefix, *separators, "\n"]
     width = sum(len(t) for t in texts) + sum(1 + digits + (places > 0) for _, digits, places in scaled)
     chars = np.empty((n, width), np.uint8)
@@ -106,7 +106,7 @@ def format_rows(prefix: str, columns, separators) -> bytes:
         at += len(text)
 
     literal(prefix)
-    done = {}  # a column given again (OBJ's v/vt/vn share an index) is copied, not formatted again
+    done = {}  # a column given again (OBJ's v/vt/vn share an index) is copied, not written again
     for i, ((values, digits, places), (given, decimals)) in enumerate(zip(scaled, columns)):
         size = 1 + digits + (places > 0)
         here = slice(at, at + size)

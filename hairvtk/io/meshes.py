@@ -8,8 +8,8 @@
 - OBJ is written with the precision the geometry needs: positions to a
   thousandth of the thinnest strand's radius, normals and texture coordinates
   to 4 decimals, quads (not triangles), its text made by numpy
-  (``_text.py``). Figure 14 was 567 MB in 6.3 s from VTK's writer (17 digits
-  per number, triangles), 303 MB in 3.5 s here: see ``docs/benchmarks.md``.
+  (``_text.py``). Figure 14 was 567 MB in 6.1 s from VTK's writer (17 digits
+  per number, triangles), 303 MB in 3.0 s here: see ``docs/benchmarks.md``.
 - ``with_base=True`` adds the base: its points carry ``strand_id`` =
   ``cluster_id`` = -1 and ``s`` = -1 where the format keeps point data.
 """
