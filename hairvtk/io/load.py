@@ -428,8 +428,8 @@ def read_polylines(path, *, max_memory: float | None = None) -> HairArrays:
     are the strands' ``curve_data``). VTK's error messages become one
     :class:`HairFormatError`.
     """
-    import vtk
-    from vtk.util.numpy_support import vtk_to_numpy
+    from ..mesh import _vtk as vtk
+    from ..mesh._vtk import vtk_to_numpy
 
     where = repr(str(path))
 

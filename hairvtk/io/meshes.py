@@ -119,7 +119,7 @@ def _base_arrays(mesh, base):
 
 def with_base_mesh(mesh, base):
     """``mesh`` and the ``base`` in one ``PolyData`` (point arrays kept: see the module text)."""
-    import vtk
+    from ..mesh import _vtk as vtk
     import pyvista as pv
 
     append = vtk.vtkAppendPolyData()
@@ -145,7 +145,7 @@ def write_gltf(mesh, path, *, base=None) -> Path:
     VTK's writer makes the file (one glTF mesh per block: the hair, then the
     base); its JSON is then given :data:`GLTF_MATERIALS`, one per mesh.
     """
-    import vtk
+    from ..mesh import _vtk as vtk
 
     path = check_output_path(path, suffixes={".gltf"})
     blocks = [mesh] + ([base] if base is not None else [])
@@ -224,7 +224,7 @@ def _surface_arrays(mesh, base):
 
 
 def _vtk_to_numpy(array):
-    from vtkmodules.util.numpy_support import vtk_to_numpy
+    from ..mesh._vtk import vtk_to_numpy
 
     return vtk_to_numpy(array).astype(np.int64, copy=False)
 
@@ -301,7 +301,7 @@ def _polygons(mesh):
 
 def write_mesh(mesh, path) -> Path:
     """Write ``pyvista.PolyData`` atomically in the format of ``path``'s suffix."""
-    import vtk
+    from ..mesh import _vtk as vtk
 
     path = check_output_path(path, suffixes=MESH_SUFFIXES)
     suffix = path.suffix.lower()

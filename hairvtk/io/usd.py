@@ -6,6 +6,12 @@ diameters), and evaluates cubic curves (``bspline``, ``catmullRom``,
 ``bezier``; ``nonperiodic``, ``periodic`` and ``pinned`` wrap) to points with
 numpy, ``samples_per_segment`` per segment, before the tubes are built.
 
+The strands' own look is read from the ``displayColor`` and ``displayOpacity``
+primvars (``constant``, ``uniform``, ``vertex`` or ``varying``, indexed or
+not, evaluated along cubic curves as the widths are) into the point
+attributes ``color`` and ``opacity``; prims without them get
+:data:`~hairvtk.io.hair.HAIR_DEFAULT_COLOR` and opacity 1 when others have them.
+
 Writing puts the strands in one ``BasisCurves`` prim. A groom's centreline
 is a clamped uniform degree-2 B-spline, which USD's uniform cubic
 ``bspline`` basis cannot say; it is converted *exactly* instead: Bezier
@@ -14,7 +20,9 @@ elevation makes each a cubic Bezier segment (``type = "cubic"``, ``basis =
 "bezier"``, ``3 * n_segments + 1`` vertices per strand). The radius, a
 B-spline over the same knots, is converted the same way and written as
 ``widths`` (twice the radius) with ``vertex`` interpolation, so a USD
-renderer sees the groom's own tubes. Per-strand ``cluster_id`` and
+renderer sees the groom's own tubes; a colour and opacity (a loaded file's)
+are ``displayColor`` and ``displayOpacity``, ``constant``, ``uniform`` or
+``vertex`` as they vary, converted along the curve in the same way. Per-strand ``cluster_id`` and
 ``strand_id`` are ``uniform`` primvars; the base is a ``Mesh`` prim; the
 stage's up axis and metres per unit are set.
 """
@@ -25,21 +33,14 @@ from pathlib import Path
 
 import numpy as np
 
-from .hair import HairFormatError
+from ..nurbs.cubic import (BASIS_MATRICES, basis_weights, evaluate_cubic,  # noqa: F401 (basis_weights)
+                           quadratic_to_cubic_bezier, segment_layout, varying_at_samples)
+from ..groom.curves import COLOR, OPACITY
+from .hair import HAIR_DEFAULT_COLOR, HairFormatError
 
 #: What to install for USD files.
 USD_HINT = "USD files need usd-core: pip install hairvtk[usd] (or pip install usd-core)"
 USD_SUFFIXES = (".usd", ".usda", ".usdc")
-
-#: Cubic basis matrices, rows for the powers ``t^3, t^2, t, 1``, columns the 4 control points.
-BASIS_MATRICES = {
-    "bezier": np.array([[-1, 3, -3, 1], [3, -6, 3, 0], [-3, 3, 0, 0], [1, 0, 0, 0]], float),
-    "bspline": np.array([[-1, 3, -3, 1], [3, -6, 3, 0], [-3, 0, 3, 0], [1, 4, 1, 0]], float) / 6,
-    "catmullRom": np.array([[-1, 3, -3, 1], [2, -5, 4, -1], [-1, 0, 1, 0], [0, 2, 0, 0]],
-                           float) / 2,
-}
-#: Vertices between one segment's first control point and the next segment's.
-VSTEP = {"bezier": 3, "bspline": 1, "catmullRom": 1}
 
 
 def _pxr():
@@ -50,110 +51,6 @@ def _pxr():
     import pxr
 
     return pxr
-
-
-def basis_weights(basis: str, t: np.ndarray) -> np.ndarray:
-    """Weights ``(len(t), 4)`` of a segment's 4 control points at parameters ``t`` in ``[0, 1]``."""
-    t = np.asarray(t, dtype=np.float64)
-    powers = np.stack([t**3, t**2, t, np.ones_like(t)], axis=1)
-    return powers @ BASIS_MATRICES[basis]
-
-
-def _segment_layout(counts, basis, wrap):
-    """Per curve: number of segments, and the control-point index of each segment's 4 points."""
-    step = VSTEP[basis]
-    counts = np.asarray(counts, dtype=np.int64)
-    if wrap == "periodic":
-        n_segments = counts // step
-        bad = (counts < 3) if step == 1 else ((counts < 3) | (counts % 3 != 0))
-    else:
-        n_segments = (counts - 4) // step + 1
-        bad = (counts < 4) | ((counts - 4) % step != 0)
-        if wrap == "pinned" and step == 1:  # phantom end points: n - 1 segments, n >= 2
-            n_segments = counts - 1
-            bad = counts < 2
-    return np.where(bad, 0, n_segments), bad
-
-
-def evaluate_cubic(points, counts, *, basis: str, wrap: str, samples_per_segment: int = 4,
-                   values=None):
-    """Cubic USD curves evaluated to polylines, all curves at once.
-
-    Parameters
-    ----------
-    points : (n_points, 3) ndarray
-        Control vertices, one curve after another.
-    counts : (n_curves,) array_like of int
-        Control vertices per curve.
-    basis : {"bezier", "bspline", "catmullRom"}
-    wrap : {"nonperiodic", "periodic", "pinned"}
-        ``pinned`` B-spline and Catmull-Rom curves get the phantom end points
-        ``2 P_0 - P_1`` and ``2 P_{n-1} - P_{n-2}`` (USD's rule), so they end
-        at their end vertices.
-    samples_per_segment : int, default: 4
-    values : (n_points, d) ndarray, optional
-        Other vertex values (``vertex`` widths) evaluated with the same basis.
-
-    Returns
-    -------
-    points : (m, 3) ndarray
-    counts : (n_curves,) int64 ndarray
-        ``samples_per_segment * n_segments + 1`` per curve (periodic curves
-        are closed: their first point repeated at the end).
-    values : (m, d) ndarray or None
-    """
-    points = np.asarray(points, dtype=np.float64)
-    counts = np.asarray(counts, dtype=np.int64)
-    n_segments, bad = _segment_layout(counts, basis, wrap)
-    if bad.any():
-        index = int(np.argmax(bad))
-        raise ValueError(f"curve {index} has {int(counts[index])} vertices, which is not a "
-                         f"{wrap} cubic {basis} curve")
-    data = points if values is None else np.hstack([points, np.asarray(values, float).reshape(
-        len(points), -1)])
-    offsets = np.zeros(len(counts) + 1, dtype=np.int64)
-    np.cumsum(counts, out=offsets[1:])
-    if wrap == "pinned" and VSTEP[basis] == 1:
-        # pad every curve with its phantom points: n + 2 vertices per curve
-        first, last = offsets[:-1], offsets[1:] - 1
-        front = 2 * data[first] - data[first + 1]
-        back = 2 * data[last] - data[last - 1]
-        padded_counts = counts + 2
-        padded_offsets = np.zeros(len(counts) + 1, dtype=np.int64)
-        np.cumsum(padded_counts, out=padded_offsets[1:])
-        padded = np.empty((int(padded_offsets[-1]), data.shape[1]))
-        body = np.ones(len(padded), dtype=bool)
-        body[padded_offsets[:-1]] = False
-        body[padded_offsets[1:] - 1] = False
-        padded[body] = data
-        padded[padded_offsets[:-1]] = front
-        padded[padded_offsets[1:] - 1] = back
-        data, counts, offsets = padded, padded_counts, padded_offsets
-    step = VSTEP[basis]
-    curve_of_segment = np.repeat(np.arange(len(counts)), n_segments)
-    segment_starts = np.zeros(len(n_segments) + 1, dtype=np.int64)
-    np.cumsum(n_segments, out=segment_starts[1:])
-    local = np.arange(int(segment_starts[-1])) - segment_starts[:-1][curve_of_segment]
-    index = local[:, None] * step + np.arange(4)[None, :]  # (n_seg, 4) within the curve
-    if wrap == "periodic":
-        index %= counts[curve_of_segment][:, None]
-    index += offsets[:-1][curve_of_segment][:, None]
-    m = int(samples_per_segment)
-    weights = basis_weights(basis, np.arange(m) / m)  # (m, 4)
-    samples = np.einsum("mk,skd->smd", weights, data[index])  # (n_seg, m, d)
-    samples = samples.reshape(-1, data.shape[1])
-    # each curve's end point: t = 1 of its last segment
-    ends = np.einsum("k,skd->sd", basis_weights(basis, np.ones(1))[0],
-                     data[index[segment_starts[1:] - 1]])
-    out_counts = m * n_segments + 1
-    out_offsets = np.zeros(len(counts) + 1, dtype=np.int64)
-    np.cumsum(out_counts, out=out_offsets[1:])
-    out = np.empty((int(out_offsets[-1]), data.shape[1]))
-    body = np.ones(len(out), dtype=bool)
-    body[out_offsets[1:] - 1] = False
-    out[body] = samples
-    out[out_offsets[1:] - 1] = ends
-    return out[:, :3], out_counts, (out[:, 3:] if values is not None else None)
 
 
 def _bad(path, what):
@@ -214,7 +111,7 @@ def _read_usd_curves(path, *, max_memory=None, samples_per_segment: int = 4):
     if stage is None:
         raise _bad(path, "USD could not open it")
     cache = UsdGeom.XformCache(Usd.TimeCode.Default())
-    parts, radii, curve_parts, names, empty_prims = [], [], {}, [], []
+    parts, radii, looks, curve_parts, names, empty_prims = [], [], [], {}, [], []
     for prim in stage.Traverse():
         if not prim.IsA(UsdGeom.BasisCurves):
             continue
@@ -254,12 +151,24 @@ def _read_usd_curves(path, *, max_memory=None, samples_per_segment: int = 4):
                 raise _bad(path, f"{where}: widths must be finite and > 0")
             radius = _widths_per_vertex(widths / 2, interpolation, counts, kind, basis, wrap,
                                         path, where)
+        look = {}
+        for key, primvar in ((COLOR, curves.GetDisplayColorPrimvar()),
+                             (OPACITY, curves.GetDisplayOpacityPrimvar())):
+            values = primvar.ComputeFlattened() if primvar and primvar.HasValue() else None
+            if values is None or len(values) == 0:
+                continue
+            values = np.asarray(values, dtype=np.float64)
+            if not np.all(np.isfinite(values)):
+                raise _bad(path, f"{where}: {primvar.GetPrimvarName()} has NaN or infinite values")
+            look[key] = _widths_per_vertex(values, primvar.GetInterpolation(), counts, kind, basis,
+                                           wrap, path, where, name=primvar.GetPrimvarName())
         matrix = np.asarray(cache.GetLocalToWorldTransform(prim), dtype=np.float64)
         if not np.allclose(matrix, np.eye(4)):
             points = points @ matrix[:3, :3] + matrix[3, :3]  # row vectors, as USD's
         uniform = {}
         for primvar in UsdGeom.PrimvarsAPI(prim).GetPrimvars():
-            if primvar.GetInterpolation() != UsdGeom.Tokens.uniform:
+            if (primvar.GetInterpolation() != UsdGeom.Tokens.uniform
+                    or primvar.GetPrimvarName() in ("displayColor", "displayOpacity")):
                 continue
             values = primvar.Get()
             if values is None:
@@ -268,23 +177,36 @@ def _read_usd_curves(path, *, max_memory=None, samples_per_segment: int = 4):
             if values.ndim >= 1 and len(values) == len(counts) and values.dtype.kind in "fiub":
                 uniform[primvar.GetPrimvarName()] = values
         if kind == "cubic":
-            varying = radius if isinstance(radius, _Varying) else None
-            per_vertex = None if radius is None or varying is not None else radius[:, None]
+            # the radius, colour and opacity per vertex evaluated with the points, in one go
+            fields = {"radius": radius, **look}
+            vertex = {key: v.reshape(len(v), -1) for key, v in fields.items()
+                      if v is not None and not isinstance(v, _Varying)}
             try:
-                points, new_counts, radius_out = evaluate_cubic(
+                points, new_counts, vertex_out = evaluate_cubic(
                     points, counts, basis=basis, wrap=wrap, samples_per_segment=samples_per_segment,
-                    values=per_vertex)
+                    values=np.hstack(list(vertex.values())) if vertex else None)
             except ValueError as error:
                 raise _bad(path, f"{where}: {error}") from None
-            if varying is not None:
-                radius = varying.at_samples(samples_per_segment)
-            else:
-                radius = None if radius is None else radius_out[:, 0]
+            column = 0
+            for key, v in vertex.items():
+                out = vertex_out[:, column:column + v.shape[1]]
+                fields[key] = out if fields[key].ndim == 2 else out[:, 0]
+                column += v.shape[1]
+            for key, v in fields.items():
+                if isinstance(v, _Varying):  # a colour's rows one at a time
+                    fields[key] = (v.at_samples(samples_per_segment) if v.values.ndim == 1 else
+                                   np.stack([_Varying(v.values[:, i], v.n_segments, v.periodic)
+                                             .at_samples(samples_per_segment)
+                                             for i in range(v.values.shape[1])], axis=1))
+            radius = fields.pop("radius")
+            look = fields
             counts = new_counts
         elif wrap == "periodic":  # a closed polyline: the first point again at the end
+            look = {key: _close(points, counts, v)[2] for key, v in look.items()}
             points, counts, radius = _close(points, counts, radius)
         parts.append((points, counts))
         radii.append(radius)
+        looks.append(look)
         for key, values in uniform.items():
             curve_parts.setdefault(key, []).append((len(names), values))
         names.append(where)
@@ -305,7 +227,13 @@ def _read_usd_curves(path, *, max_memory=None, samples_per_segment: int = 4):
         if len(pieces) == len(parts) and len({v.dtype.kind for _, v in pieces}) == 1:
             curve_data[key] = np.concatenate([v for _, v in pieces])
     curve_data.pop("strand_id", None)
-    return HairArrays(points, counts, radius, {}, curve_data, {"prims": names})
+    point_data = {}
+    for key, fill in ((COLOR, HAIR_DEFAULT_COLOR), (OPACITY, 1.0)):
+        if any(key in look for look in looks):  # prims without it: the format's default
+            point_data[key] = np.concatenate([
+                look[key] if key in look else np.broadcast_to(fill, (int(c.sum()),) + np.shape(fill))
+                for look, (_, c) in zip(looks, parts)]).astype(np.float32)
+    return HairArrays(points, counts, radius, point_data, curve_data, {"prims": names})
 
 
 def _close(points, counts, radius):
@@ -315,30 +243,32 @@ def _close(points, counts, radius):
     return points[rows], counts + 1, (None if radius is None else radius[rows])
 
 
-def _widths_per_vertex(radius, interpolation, counts, kind, basis, wrap, path, where):
-    """USD widths as one radius per control vertex (``vertex`` interpolation's layout)."""
+def _widths_per_vertex(radius, interpolation, counts, kind, basis, wrap, path, where,
+                       name="widths"):
+    """USD widths as one radius per control vertex (``vertex`` interpolation's layout);
+    any other primvar ``name`` too (``displayColor``: rows of 3)."""
     from pxr import UsdGeom
 
     n_points = int(counts.sum())
     tokens = UsdGeom.Tokens
     if interpolation == tokens.constant or len(radius) == 1:
-        return np.full(n_points, radius[0])
+        return np.repeat(radius[:1], n_points, axis=0)
     if interpolation == tokens.uniform:
         if len(radius) != len(counts):
-            raise _bad(path, f"{where}: {len(radius)} uniform widths for {len(counts)} curves")
-        return np.repeat(radius, counts)
+            raise _bad(path, f"{where}: {len(radius)} uniform {name} for {len(counts)} curves")
+        return np.repeat(radius, counts, axis=0)
     if interpolation == tokens.vertex:
         if len(radius) != n_points:
-            raise _bad(path, f"{where}: {len(radius)} vertex widths for {n_points} vertices")
+            raise _bad(path, f"{where}: {len(radius)} vertex {name} for {n_points} vertices")
         return radius
     # varying / faceVarying: one per segment end; spread linearly over each curve's vertices
     if kind == "linear":
         expected = counts
     else:
-        n_segments, _ = _segment_layout(counts, basis, wrap)
+        n_segments, _ = segment_layout(counts, basis, wrap)
         expected = n_segments + (wrap != "periodic")
     if len(radius) != int(expected.sum()):
-        raise _bad(path, f"{where}: {len(radius)} varying widths, the curves need "
+        raise _bad(path, f"{where}: {len(radius)} varying {name}, the curves need "
                          f"{int(expected.sum())}")
     if kind == "linear":
         return radius
@@ -353,23 +283,7 @@ class _Varying:
 
     def at_samples(self, m: int) -> np.ndarray:
         """The values at :func:`evaluate_cubic`'s ``m * n_segments + 1`` samples per curve."""
-        n_seg = self.n_segments
-        per_curve = n_seg + (0 if self.periodic else 1)
-        starts = np.zeros(len(n_seg) + 1, dtype=np.int64)
-        np.cumsum(per_curve, out=starts[1:])
-        out_counts = m * n_seg + 1
-        curve = np.repeat(np.arange(len(n_seg)), out_counts)
-        first = np.zeros(len(n_seg) + 1, dtype=np.int64)
-        np.cumsum(out_counts, out=first[1:])
-        j = np.arange(int(first[-1])) - first[:-1][curve]
-        segment = np.minimum(j // m, n_seg[curve] - 1)
-        t = (j - segment * m) / m
-        following = segment + 1
-        if self.periodic:
-            following %= n_seg[curve]
-        low = self.values[starts[:-1][curve] + segment]
-        high = self.values[starts[:-1][curve] + following]
-        return (1 - t) * low + t * high
+        return varying_at_samples(self.values, self.n_segments, m, periodic=self.periodic)
 
 
 def _first_line(error) -> str:
@@ -384,67 +298,9 @@ def _first_line(error) -> str:
 # ---------------------------------------------------------------- writing
 
 
-def quadratic_to_cubic_bezier(control, counts):
-    """Clamped uniform degree-2 B-splines as cubic Bezier control points, exactly.
-
-    Bezier extraction: over knot span ``j`` of a clamped uniform quadratic of
-    ``k`` control points, the Bezier points are ``(c_j + c_{j+1}) / 2`` (``c_0``
-    on the first span), ``c_{j+1}``, and ``(c_{j+1} + c_{j+2}) / 2``
-    (``c_{k-1}`` on the last); degree elevation then gives
-    ``B_0, (B_0 + 2 B_1) / 3, (2 B_1 + B_2) / 3, B_2``. A strand of two points
-    (degree 1) is the quadratic with its midpoint as middle control point.
-
-    Parameters
-    ----------
-    control : (n_points, d) ndarray
-        Control points (or any values on the same B-spline: the radius).
-    counts : (n_curves,) array_like of int, each >= 2
-
-    Returns
-    -------
-    (m, d) ndarray
-        ``3 * (k - 2) + 1`` Bezier vertices per curve (4 for ``k = 2``).
-    (n_curves,) int64 ndarray
-        Their counts.
-    """
-    control = np.asarray(control, dtype=np.float64)
-    if control.ndim == 1:
-        return tuple(a[:, 0] if i == 0 else a for i, a in
-                     enumerate(quadratic_to_cubic_bezier(control[:, None], counts)))
-    counts = np.asarray(counts, dtype=np.int64)
-    offsets = np.zeros(len(counts) + 1, dtype=np.int64)
-    np.cumsum(counts, out=offsets[1:])
-    two = counts == 2
-    if two.any():  # degree 1 -> the same line as a quadratic: insert each midpoint
-        mids = (control[offsets[:-1][two]] + control[offsets[:-1][two] + 1]) / 2
-        control = np.insert(control, offsets[:-1][two] + 1, mids, axis=0)
-        counts = counts + two
-        np.cumsum(counts, out=offsets[1:])
-    n_spans = counts - 2
-    curve = np.repeat(np.arange(len(counts)), n_spans)
-    span_start = np.zeros(len(counts) + 1, dtype=np.int64)
-    np.cumsum(n_spans, out=span_start[1:])
-    j = np.arange(int(span_start[-1])) - span_start[:-1][curve]
-    base = offsets[:-1][curve] + j  # c_j of every span
-    first, last = j == 0, j == n_spans[curve] - 1
-    b0 = np.where(first[:, None], control[base], (control[base] + control[base + 1]) / 2)
-    b1 = control[base + 1]
-    b2 = np.where(last[:, None], control[base + 2], (control[base + 1] + control[base + 2]) / 2)
-    cubic_counts = 3 * n_spans + 1
-    out_offsets = np.zeros(len(counts) + 1, dtype=np.int64)
-    np.cumsum(cubic_counts, out=out_offsets[1:])
-    out = np.empty((int(out_offsets[-1]), control.shape[1]))
-    rows = out_offsets[:-1][curve] + 3 * j
-    out[rows] = b0
-    out[rows + 1] = (b0 + 2 * b1) / 3
-    out[rows + 2] = (2 * b1 + b2) / 3
-    out[out_offsets[1:] - 1] = control[offsets[1:] - 1]
-    return out, cubic_counts
-
-
 def write_usd(path, points, counts, *, radius, basis: str = "linear", cluster_ids=None,
               curve_data=None, base=None, up_axis: str = "Z", meters_per_unit: float = 0.01,
-              comment: str = "") -> Path:
+              comment: str = "", color=None, opacity=None) -> Path:
     """Strands as one ``BasisCurves`` prim (and a base ``Mesh``) in a USD stage, atomically.
 
     Parameters
@@ -467,6 +323,11 @@ def write_usd(path, points, counts, *, radius, basis: str = "linear", cluster_id
         Written as the ``/Groom/Base`` ``Mesh`` prim (triangulated).
     up_axis : {"Y", "Z"}, default: "Z"
     meters_per_unit : float, default: 0.01
+    color : (3,) or (n_points, 3) array_like, optional
+        RGB in [0, 1]: the ``displayColor`` primvar, ``constant`` when one
+        colour, ``uniform`` when each curve has one, else ``vertex``.
+    opacity : float or (n_points,) array_like, optional
+        The ``displayOpacity`` primvar, the same way.
 
     Returns
     -------
@@ -528,16 +389,39 @@ def write_usd(path, points, counts, *, radius, basis: str = "linear", cluster_id
                 primvar = primvars.CreatePrimvar(key, Sdf.ValueTypeNames.FloatArray,
                                                  UsdGeom.Tokens.uniform)
                 primvar.Set(Vt.FloatArray.FromNumpy(values.astype(np.float32)))
+        for values, create, width in ((color, curves.CreateDisplayColorPrimvar, 3),
+                                      (opacity, curves.CreateDisplayOpacityPrimvar, 1)):
+            if values is not None:
+                interpolation, values = _look_interpolation(values, counts, width)
+                create(interpolation).Set(Vt.Vec3fArray.FromNumpy(values) if width == 3
+                                          else Vt.FloatArray.FromNumpy(values))
         if base is not None:
             _write_base(stage, base)
         layer.Save()
     return path
 
 
+def _look_interpolation(values, counts, width):
+    """A colour (``width`` 3) or opacity (1) as a USD interpolation and its values, float32:
+    ``constant`` (one value), ``uniform`` (one per curve) or ``vertex``."""
+    from pxr import UsdGeom
+
+    values = np.asarray(values, dtype=np.float32)
+    one = (width,) if width == 3 else ()
+    if values.shape == one or (len(values) and np.all(values == values[0])):
+        return UsdGeom.Tokens.constant, np.ascontiguousarray(values.reshape((-1,) + one)[:1])
+    offsets = np.zeros(len(counts) + 1, dtype=np.int64)
+    np.cumsum(counts, out=offsets[1:])
+    first = values[offsets[:-1]]
+    if np.array_equal(np.repeat(first, counts, axis=0), values):
+        return UsdGeom.Tokens.uniform, np.ascontiguousarray(first)
+    return UsdGeom.Tokens.vertex, np.ascontiguousarray(values)
+
+
 def _write_base(stage, mesh):
     from pxr import UsdGeom, Vt
 
-    from vtk.util.numpy_support import vtk_to_numpy
+    from ..mesh._vtk import vtk_to_numpy
 
     triangles = mesh.triangulate() if mesh.n_cells else mesh
     faces = vtk_to_numpy(triangles.GetPolys().GetConnectivityArray()).astype(np.int32)
@@ -567,10 +451,16 @@ def write_groom_usd(groom, path) -> Path:
     radius = np.asarray(groom.radius, dtype=np.float64)
     bezier_radius, _ = quadratic_to_cubic_bezier(radius, counts)
     constant = radius.size and np.all(radius == radius[0])
+    look = {}  # a loaded groom's own colour and opacity: B-splines too, converted the same way
+    for key, values in (("color", groom.color), ("opacity", groom.opacity)):
+        if values is not None:
+            values = np.asarray(values, dtype=np.float64)
+            look[key] = (values[0] if np.all(values == values[0])
+                         else np.clip(quadratic_to_cubic_bezier(values, counts)[0], 0.0, 1.0))
     return write_usd(path, bezier, bezier_counts, basis="bezier", up_axis="Y",
                      radius=float(radius[0]) if constant else bezier_radius,
                      cluster_ids=groom.cluster_ids, base=groom.base,
-                     comment=f"hairvtk {__version__}: {groom.describe()}")
+                     comment=f"hairvtk {__version__}: {groom.describe()}", **look)
 
 
 def check_compliance(path) -> list[str]:

@@ -123,9 +123,9 @@ def apply_hair_shader(actor) -> None:
 
 def hair_mapper(mesh, *, colors: bool):
     """A ``vtkPolyDataMapper`` for ``mesh``; with ``colors``, its :data:`COLORS` RGB drawn as is."""
-    import vtk
+    from ..mesh._vtk import vtkPolyDataMapper
 
-    mapper = vtk.vtkPolyDataMapper()
+    mapper = vtkPolyDataMapper()
     mapper.SetInputData(mesh)
     if colors:
         mapper.SetScalarModeToUsePointFieldData()

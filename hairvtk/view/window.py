@@ -411,7 +411,7 @@ class _Window:
 
 def _timer_callback(state):
     """A TimerEvent observer that is given the timer's id (VTK passes it as call data)."""
-    from vtkmodules.util.vtkConstants import VTK_INT
+    from ..mesh._vtk import VTK_INT
 
     def callback(_interactor, _event, timer_id):
         state.on_timer(timer_id)

@@ -1,0 +1,244 @@
+"""Uniform cubic curves, numpy only: Bezier, B-spline and Catmull-Rom segments, batched.
+
+The curves USD's ``BasisCurves`` hold (``type = "cubic"``): each segment is
+four control points and a basis matrix ``M`` (rows for ``t^3, t^2, t, 1``),
+so a segment's point at ``t`` is ``[t^3, t^2, t, 1] M P``. Every curve of
+every length is evaluated in one contraction (:func:`evaluate_cubic`). A
+groom's clamped uniform degree-2 NURBS centreline is written as cubic Bezier
+segments exactly by Bezier extraction and degree elevation
+(:func:`quadratic_to_cubic_bezier`; The NURBS Book, sections 5.3 and 5.5).
+:mod:`hairvtk.io.usd` reads and writes USD through these.
+
+Examples
+--------
+>>> control = np.array([[0, 0, 0], [1, 1, 0], [2, 0, 0]], float)
+>>> bezier, counts = quadratic_to_cubic_bezier(control, [3])
+>>> points, _, _ = evaluate_cubic(bezier, counts, basis="bezier", wrap="nonperiodic",
+...                               samples_per_segment=2)
+>>> points[:, 1].round(3).tolist()
+[0.0, 0.5, 0.0]
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+#: Cubic basis matrices, rows for the powers ``t^3, t^2, t, 1``, columns the 4 control points.
+BASIS_MATRICES = {
+    "bezier": np.array([[-1, 3, -3, 1], [3, -6, 3, 0], [-3, 3, 0, 0], [1, 0, 0, 0]], float),
+    "bspline": np.array([[-1, 3, -3, 1], [3, -6, 3, 0], [-3, 0, 3, 0], [1, 4, 1, 0]], float) / 6,
+    "catmullRom": np.array([[-1, 3, -3, 1], [2, -5, 4, -1], [-1, 0, 1, 0], [0, 2, 0, 0]],
+                           float) / 2,
+}
+#: Vertices between one segment's first control point and the next segment's.
+SEGMENT_STEP = {"bezier": 3, "bspline": 1, "catmullRom": 1}
+
+
+def basis_weights(basis: str, t: np.ndarray) -> np.ndarray:
+    """Weights ``(len(t), 4)`` of a segment's 4 control points at parameters ``t`` in ``[0, 1]``."""
+    t = np.asarray(t, dtype=np.float64)
+    powers = np.stack([t**3, t**2, t, np.ones_like(t)], axis=1)
+    return powers @ BASIS_MATRICES[basis]
+
+
+def segment_layout(counts, basis, wrap):
+    """Per curve: number of segments, and the control-point index of each segment's 4 points."""
+    step = SEGMENT_STEP[basis]
+    counts = np.asarray(counts, dtype=np.int64)
+    if wrap == "periodic":
+        n_segments = counts // step
+        bad = (counts < 3) if step == 1 else ((counts < 3) | (counts % 3 != 0))
+    else:
+        n_segments = (counts - 4) // step + 1
+        bad = (counts < 4) | ((counts - 4) % step != 0)
+        if wrap == "pinned" and step == 1:  # phantom end points: n - 1 segments, n >= 2
+            n_segments = counts - 1
+            bad = counts < 2
+    return np.where(bad, 0, n_segments), bad
+
+
+def evaluate_cubic(points, counts, *, basis: str, wrap: str, samples_per_segment: int = 4,
+                   values=None):
+    """Uniform cubic curves (USD's ``BasisCurves`` rules) evaluated to polylines, all at once.
+
+    Parameters
+    ----------
+    points : (n_points, 3) ndarray
+        Control vertices, one curve after another.
+    counts : (n_curves,) array_like of int
+        Control vertices per curve.
+    basis : {"bezier", "bspline", "catmullRom"}
+    wrap : {"nonperiodic", "periodic", "pinned"}
+        ``pinned`` B-spline and Catmull-Rom curves get the phantom end points
+        ``2 P_0 - P_1`` and ``2 P_{n-1} - P_{n-2}`` (USD's rule), so they end
+        at their end vertices.
+    samples_per_segment : int, default: 4
+    values : (n_points, d) ndarray, optional
+        Other vertex values (``vertex`` widths) evaluated with the same basis.
+
+    Raises
+    ------
+    ValueError
+        A curve whose vertex count does not fit the basis and wrap.
+
+    Returns
+    -------
+    points : (m, 3) ndarray
+    counts : (n_curves,) int64 ndarray
+        ``samples_per_segment * n_segments + 1`` per curve (periodic curves
+        are closed: their first point repeated at the end).
+    values : (m, d) ndarray or None
+    """
+    points = np.asarray(points, dtype=np.float64)
+    counts = np.asarray(counts, dtype=np.int64)
+    n_segments, bad = segment_layout(counts, basis, wrap)
+    if bad.any():
+        index = int(np.argmax(bad))
+        raise ValueError(f"curve {index} has {int(counts[index])} vertices, which is not a "
+                         f"{wrap} cubic {basis} curve")
+    data = points if values is None else np.hstack([points, np.asarray(values, float).reshape(
+        len(points), -1)])
+    offsets = np.zeros(len(counts) + 1, dtype=np.int64)
+    np.cumsum(counts, out=offsets[1:])
+    if wrap == "pinned" and SEGMENT_STEP[basis] == 1:
+        # pad every curve with its phantom points: n + 2 vertices per curve
+        first, last = offsets[:-1], offsets[1:] - 1
+        front = 2 * data[first] - data[first + 1]
+        back = 2 * data[last] - data[last - 1]
+        padded_counts = counts + 2
+        padded_offsets = np.zeros(len(counts) + 1, dtype=np.int64)
+        np.cumsum(padded_counts, out=padded_offsets[1:])
+        padded = np.empty((int(padded_offsets[-1]), data.shape[1]))
+        body = np.ones(len(padded), dtype=bool)
+        body[padded_offsets[:-1]] = False
+        body[padded_offsets[1:] - 1] = False
+        padded[body] = data
+        padded[padded_offsets[:-1]] = front
+        padded[padded_offsets[1:] - 1] = back
+        data, counts, offsets = padded, padded_counts, padded_offsets
+    step = SEGMENT_STEP[basis]
+    curve_of_segment = np.repeat(np.arange(len(counts)), n_segments)
+    segment_starts = np.zeros(len(n_segments) + 1, dtype=np.int64)
+    np.cumsum(n_segments, out=segment_starts[1:])
+    local = np.arange(int(segment_starts[-1])) - segment_starts[:-1][curve_of_segment]
+    index = local[:, None] * step + np.arange(4)[None, :]  # (n_seg, 4) within the curve
+    if wrap == "periodic":
+        index %= counts[curve_of_segment][:, None]
+    index += offsets[:-1][curve_of_segment][:, None]
+    m = int(samples_per_segment)
+    weights = basis_weights(basis, np.arange(m) / m)  # (m, 4)
+    samples = np.einsum("mk,skd->smd", weights, data[index])  # (n_seg, m, d)
+    samples = samples.reshape(-1, data.shape[1])
+    # each curve's end point: t = 1 of its last segment
+    ends = np.einsum("k,skd->sd", basis_weights(basis, np.ones(1))[0],
+                     data[index[segment_starts[1:] - 1]])
+    out_counts = m * n_segments + 1
+    out_offsets = np.zeros(len(counts) + 1, dtype=np.int64)
+    np.cumsum(out_counts, out=out_offsets[1:])
+    out = np.empty((int(out_offsets[-1]), data.shape[1]))
+    body = np.ones(len(out), dtype=bool)
+    body[out_offsets[1:] - 1] = False
+    out[body] = samples
+    out[out_offsets[1:] - 1] = ends
+    return out[:, :3], out_counts, (out[:, 3:] if values is not None else None)
+
+
+def varying_at_samples(values, n_segments, samples_per_segment: int, *, periodic: bool):
+    """Values given at segment ends, linear within each segment, at :func:`evaluate_cubic`'s samples.
+
+    USD's ``varying`` interpolation on cubic curves: one value per segment
+    boundary (``n_segments + 1`` per curve, ``n_segments`` when periodic).
+
+    Parameters
+    ----------
+    values : (n_values,) ndarray
+    n_segments : (n_curves,) ndarray of int
+    samples_per_segment : int
+    periodic : bool
+
+    Returns
+    -------
+    (sum(samples_per_segment * n_segments + 1),) ndarray
+
+    Examples
+    --------
+    >>> varying_at_samples(np.array([0.0, 1.0, 3.0]), np.array([2]), 2, periodic=False)
+    array([0. , 0.5, 1. , 2. , 3. ])
+    """
+    values = np.asarray(values, dtype=np.float64)
+    n_seg = np.asarray(n_segments, dtype=np.int64)
+    m = int(samples_per_segment)
+    per_curve = n_seg + (0 if periodic else 1)
+    starts = np.zeros(len(n_seg) + 1, dtype=np.int64)
+    np.cumsum(per_curve, out=starts[1:])
+    out_counts = m * n_seg + 1
+    curve = np.repeat(np.arange(len(n_seg)), out_counts)
+    first = np.zeros(len(n_seg) + 1, dtype=np.int64)
+    np.cumsum(out_counts, out=first[1:])
+    j = np.arange(int(first[-1])) - first[:-1][curve]
+    segment = np.minimum(j // m, n_seg[curve] - 1)
+    t = (j - segment * m) / m
+    following = segment + 1
+    if periodic:
+        following %= n_seg[curve]
+    low = values[starts[:-1][curve] + segment]
+    high = values[starts[:-1][curve] + following]
+    return (1 - t) * low + t * high
+
+
+def quadratic_to_cubic_bezier(control, counts):
+    """Clamped uniform degree-2 B-splines as cubic Bezier control points, exactly.
+
+    Bezier extraction: over knot span ``j`` of a clamped uniform quadratic of
+    ``k`` control points, the Bezier points are ``(c_j + c_{j+1}) / 2`` (``c_0``
+    on the first span), ``c_{j+1}``, and ``(c_{j+1} + c_{j+2}) / 2``
+    (``c_{k-1}`` on the last); degree elevation then gives
+    ``B_0, (B_0 + 2 B_1) / 3, (2 B_1 + B_2) / 3, B_2``. A strand of two points
+    (degree 1) is the quadratic with its midpoint as middle control point.
+
+    Parameters
+    ----------
+    control : (n_points, d) ndarray
+        Control points (or any values on the same B-spline: the radius).
+    counts : (n_curves,) array_like of int, each >= 2
+
+    Returns
+    -------
+    (m, d) ndarray
+        ``3 * (k - 2) + 1`` Bezier vertices per curve (4 for ``k = 2``).
+    (n_curves,) int64 ndarray
+        Their counts.
+    """
+    control = np.asarray(control, dtype=np.float64)
+    if control.ndim == 1:
+        return tuple(a[:, 0] if i == 0 else a for i, a in
+                     enumerate(quadratic_to_cubic_bezier(control[:, None], counts)))
+    counts = np.asarray(counts, dtype=np.int64)
+    offsets = np.zeros(len(counts) + 1, dtype=np.int64)
+    np.cumsum(counts, out=offsets[1:])
+    two = counts == 2
+    if two.any():  # degree 1 -> the same line as a quadratic: insert each midpoint
+        mids = (control[offsets[:-1][two]] + control[offsets[:-1][two] + 1]) / 2
+        control = np.insert(control, offsets[:-1][two] + 1, mids, axis=0)
+        counts = counts + two
+        np.cumsum(counts, out=offsets[1:])
+    n_spans = counts - 2
+    curve = np.repeat(np.arange(len(counts)), n_spans)
+    span_start = np.zeros(len(counts) + 1, dtype=np.int64)
+    np.cumsum(n_spans, out=span_start[1:])
+    j = np.arange(int(span_start[-1])) - span_start[:-1][curve]
+    base = offsets[:-1][curve] + j  # c_j of every span
+    first, last = j == 0, j == n_spans[curve] - 1
+    b0 = np.where(first[:, None], control[base], (control[base] + control[base + 1]) / 2)
+    b1 = control[base + 1]
+    b2 = np.where(last[:, None], control[base + 2], (control[base + 1] + control[base + 2]) / 2)
+    cubic_counts = 3 * n_spans + 1
+    out_offsets = np.zeros(len(counts) + 1, dtype=np.int64)
+    np.cumsum(cubic_counts, out=out_offsets[1:])
+    out = np.empty((int(out_offsets[-1]), control.shape[1]))
+    rows = out_offsets[:-1][curve] + 3 * j
+    out[rows] = b0
+    out[rows + 1] = (b0 + 2 * b1) / 3
+    out[rows + 2] = (2 * b1 + b2) / 3
+    out[out_offsets[1:] - 1] = control[offsets[1:] - 1]
+    return out, cubic_counts
