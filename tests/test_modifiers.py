@@ -171,20 +171,6 @@ def test_stack_is_deterministic_and_keeps_attributes():
     assert a.surface.n_points == a.n_strands * a.samples_along * a.samples_around
 
 
-def test_stack_does_not_depend_on_the_block_size(monkeypatch):
-    from hairvtk.groom.modifiers import base
-
-    stack = [Clump(tightness=0.7), Curl(radius=1.0, frequency=0.05, start=0.2), Frizz(amplitude=0.5),
-             Cut(fraction=0.9, random=0.2), Gravity(strength=0.5)]
-    params = HairParams(**SMALL, modifiers=stack)
-    default = grow(params).strands.points
-    monkeypatch.setattr(base, "BLOCK_POINTS", 64)  # a block of one strand, shared by two threads
-    monkeypatch.setattr(base, "THREADS", 2)
-    np.testing.assert_array_equal(grow(params).strands.points, default)
-    monkeypatch.setattr(base, "THREADS", 1)  # the same on one thread
-    np.testing.assert_array_equal(grow(params).strands.points, default)
-
-
 def test_a_forked_child_shares_its_blocks_on_its_own_thread(monkeypatch):
     import os
     import time

@@ -16,6 +16,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..nurbs.exact import matmul
+
 #: Strands per block of the per-strand arithmetic (its temporaries stay in the cache).
 BLOCK = 8192
 
@@ -197,5 +199,5 @@ def _ring_offsets(normals, draws, length_range, rest_angle_range, twist):
         local = np.empty((n, parts, 3))
         local[..., 0], local[..., 2] = twists[..., 0], twists[..., 2]
         np.cumsum(steps[..., 1], axis=1, out=local[..., 1])
-        np.matmul(local, np.stack([t1, normals, t2], axis=1), out=offsets[:, 1:])
+        matmul(local, np.stack([t1, normals, t2], axis=1), out=offsets[:, 1:])
     return offsets

@@ -43,6 +43,8 @@ from __future__ import annotations
 import functools
 
 import numpy as np
+
+from ..nurbs.exact import matmul
 from scipy.spatial import cKDTree
 
 #: Lloyd relaxation steps of the cluster centres (blue-noise cells of near-equal area).
@@ -202,7 +204,7 @@ def _triangle_points(shape, tri, rng):
     corners = shape.faces[tri]  # (n, 3)
 
     def blend(values):
-        return np.einsum("nc,nck->nk", weights, values[corners])
+        return matmul(weights[:, None, :], values[corners])[:, 0]  # fixed order, no BLAS
 
     normals = blend(shape.normals)
     normals /= np.linalg.norm(normals, axis=1, keepdims=True)

@@ -21,7 +21,8 @@ import functools
 import numpy as np
 
 from ..nurbs import basis_matrix, circle, clamped_uniform_knots
-from ..nurbs.basis import basis_matrices
+from ..nurbs.basis import local_basis
+from ..nurbs.exact import banded, dot3, matmul
 from ..nurbs.curve import CIRCLE_UNIT_POINTS
 from ..nurbs.sweep import SweepEvaluator
 from ._pages import empty as fresh_array
@@ -128,17 +129,6 @@ class TubeEvaluator:
         self.u = along_parameters(samples_along)
         self.v = around_parameters(samples_around)
         self.sweep = SweepEvaluator(circle(), self.knots_u, self.degree_u, n_control, self.u, self.v)
-        self.basis_u, self.d_basis_u = basis_matrices(self.knots_u, self.degree_u, self.u)
-
-    def centerlines(self, centers: np.ndarray) -> np.ndarray:
-        """The centreline ``sum N_i(u) c_i`` at the grid's ``u``: ``(n, samples_along, 3)``."""
-        return np.matmul(self.basis_u, centers)
-
-    def tangents(self, centers: np.ndarray) -> np.ndarray:
-        """Unit centreline derivatives ``C'(u) / |C'(u)|`` at the grid's ``u``: ``(n, samples_along, 3)``."""
-        d = np.matmul(self.d_basis_u, centers)
-        length = np.linalg.norm(d, axis=-1, keepdims=True)
-        return np.divide(d, length, out=np.zeros_like(d), where=length > 0)
 
 
 @functools.lru_cache(maxsize=64)
@@ -181,10 +171,12 @@ def control_points(curves, *, through_points: bool) -> np.ndarray:
     out = np.empty(curves.points.shape, dtype=float)
     for k, strands in count_groups(curves.counts):
         points = _gather(curves.points, curves.offsets, strands, k)
-        if isinstance(strands, slice):  # straight into the output, no temporary
-            np.matmul(interpolation_matrix(k), points, out=out.reshape(-1, k, 3))
+        planar = np.ascontiguousarray(points.transpose(1, 0, 2)).reshape(k, -1)  # (k, n 3)
+        control = matmul(interpolation_matrix(k), planar).reshape(k, -1, 3).transpose(1, 0, 2)
+        if isinstance(strands, slice):
+            out.reshape(-1, k, 3)[...] = control
         else:
-            out[_rows(curves.offsets, strands, k)] = np.matmul(interpolation_matrix(k), points)
+            out[_rows(curves.offsets, strands, k)] = control
     return out
 
 
@@ -201,17 +193,12 @@ def sample_centerlines(curves, control, u, *, derivative: bool = False) -> np.nd
         return sample_centerlines(curves, control[:, None], u, derivative=derivative)[..., 0]
     out = np.empty((curves.n_curves, u.size, control.shape[1]))
     for k, strands in count_groups(curves.counts):
-        knots, p = centerline_knots(k), centerline_degree(k)
-        basis = basis_matrices(knots, p, u)[1] if derivative else basis_matrix(knots, p, u)
-        values = _gather(control, curves.offsets, strands, k)
-        if not isinstance(strands, slice):
-            out[strands] = np.matmul(basis, values)
-        elif values.flags.c_contiguous:  # straight into the output, no temporary
-            np.matmul(basis, values, out=out)
-        else:  # a broadcast (one radius for all): contiguous blocks, BLAS's own sums
-            for start in range(0, len(values), BLOCK):
-                np.matmul(basis, np.ascontiguousarray(values[start:start + BLOCK]),
-                          out=out[start:start + BLOCK])
+        columns, values, d_values = local_basis(centerline_knots(k), centerline_degree(k), u,
+                                                derivative=derivative)
+        planar = np.moveaxis(_gather(control, curves.offsets, strands, k), 1, 0)  # (k, n, d)
+        planar = np.ascontiguousarray(planar, dtype=float)
+        sampled = banded(columns, d_values if derivative else values, planar)  # (len(u), n, d)
+        out[strands] = sampled.transpose(1, 0, 2)
     if derivative:
         length = np.linalg.norm(out, axis=-1, keepdims=True)
         np.divide(out, length, out=out, where=length > 0)
@@ -282,7 +269,8 @@ def _planar_tangents(planar: np.ndarray) -> np.ndarray:
     tangents[1:-1] = planar[2:] - planar[:-2]
     tangents[0] = planar[1] - planar[0]
     tangents[-1] = planar[-1] - planar[-2]
-    length = np.sqrt(np.einsum("kcn,kcn->kn", tangents, tangents))[:, None, :]
+    planes = tangents.transpose(1, 0, 2)
+    length = np.sqrt(dot3(planes, planes))[:, None, :]
     return np.divide(tangents, length, out=np.zeros_like(tangents), where=length > 0)
 
 
@@ -435,8 +423,8 @@ def control_nets(centers, radius, *, rings="aligned", taper=0.0, first_reference
     """
     frames = ring_frames(centers, radius, rings=rings, taper=taper,
                          first_reference=first_reference, dtype=dtype)
-    # One batched GEMM with CIRCLE_MAP (9, 27) turns the planar rows into the nets.
-    nets = np.matmul(frames.transpose(0, 2, 1), CIRCLE_MAP.astype(dtype))  # (k, n, 27)
+    # CIRCLE_MAP (9, 27) turns the planar rows into the nets (summed in a fixed order).
+    nets = matmul(frames.transpose(0, 2, 1), CIRCLE_MAP.astype(dtype))  # (k, n, 27)
     return nets.reshape(frames.shape[0], centers.shape[0], 9, 3)
 
 

@@ -16,6 +16,7 @@ import numpy as np
 from .._checks import check_array, check_int
 from ._validate import check_degree, check_weights, homogeneous
 from .basis import basis_matrices, basis_matrix, local_basis
+from .exact import matmul
 from .knots import check_parameters, domain, validate_knots
 
 #: Strands per BLAS block in :func:`evaluate_surfaces`: large enough for fast
@@ -155,17 +156,14 @@ class NurbsSurface:
         (bu, bv), (dbu, dbv) = self._bases(u, v)
         h = self._homogeneous
 
-        def grid(b_u, b_v):
-            return np.einsum("ai,bj,ijk->abk", b_u, b_v, h, optimize=True)
-
-        return _rational(grid(bu, bv), grid(dbu, bv), grid(bu, dbv), grid(dbu, dbv))
+        return _rational(_grid(bu, bv, h), _grid(dbu, bv, h), _grid(bu, dbv, h), _grid(dbu, dbv, h))
 
     def evaluate(self, u, v) -> np.ndarray:
         """Points on the grid ``u x v``, shape ``(len(u), len(v), 3)``."""
         u, v = self._params(u, v)
         bu = basis_matrix(self.knots_u, self.degree_u, u)
         bv = basis_matrix(self.knots_v, self.degree_v, v)
-        a = np.einsum("ai,bj,ijk->abk", bu, bv, self._homogeneous, optimize=True)
+        a = _grid(bu, bv, self._homogeneous)
         return a[..., :3] / a[..., 3:]
 
     def derivatives(self, u, v):
@@ -583,6 +581,18 @@ class GridEvaluator:
                     np.broadcast_to(self._u_side[None, :, None], shape),
                     np.broadcast_to(self._v_side[None, None, :], shape),
                 )
+
+
+def _grid(b_u, b_v, homogeneous):
+    """``sum_ij b_u[a, i] b_v[b, j] h[i, j]``: one surface on a grid, ``(len(u), len(v), 4)``.
+
+    In :func:`hairvtk.nurbs.exact.matmul`'s fixed order (the bases a base is
+    rooted on must not depend on the BLAS kernel).
+    """
+    n_u, n_v, d = homogeneous.shape
+    along_u = matmul(b_u, homogeneous.reshape(n_u, n_v * d))  # (m_u, n_v d)
+    across = np.ascontiguousarray(along_u.reshape(-1, n_v, d).transpose(1, 0, 2)).reshape(n_v, -1)
+    return matmul(b_v, across).reshape(b_v.shape[0], -1, d).transpose(1, 0, 2)
 
 
 def _degenerate_tolerance(dtype) -> float:

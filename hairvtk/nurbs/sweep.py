@@ -16,25 +16,29 @@ where ``C = sum N_i c_i`` (``F``, ``G`` likewise) are curves in ``u`` and
 ``(X, Y)`` is the rational section curve itself. The general path
 (:class:`hairvtk.nurbs.GridEvaluator`) contracts the full ``n_u x n_v`` net
 for every point and forms ``S_u x S_v`` point by point; here the net is
-contracted once per ``u`` sample (9 numbers a ring instead of 27), and both
-the points and the unnormalized normals come out of one matrix product each
-against a fixed ``(terms, len(v))`` table. Only the normalization is done
-point by point, on contiguous component planes.
+contracted once per ``u`` sample (9 numbers a ring instead of 27) by the
+``u`` basis's band, and the points and the unnormalized normals are these
+few terms times fixed ``len(v)`` tables, summed in one fixed order on
+contiguous coordinate planes (:mod:`hairvtk.nurbs.exact`: no BLAS, so a
+surface's bits do not depend on the block, the threads or the CPU's BLAS
+kernel).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from .basis import basis_matrices
+from .basis import local_basis
 from .curve import NurbsCurve
 from .knots import check_parameters, validate_knots
 from ._validate import check_degree
 from .._checks import check_int
+from .exact import banded, matmul
 from .surface import GridEvaluator, _degenerate_tolerance
 
-#: Surfaces per block of the normalization (its scratch stays in the L2 cache).
-BLOCK = 64
+#: Surfaces per block (a block's planes stay in the L2 cache, and the copies into the
+#: interleaved output stay fast: 0.6-0.7 ns a value up to 128 surfaces of 20 x 20, 2-3 at 256).
+BLOCK = 128
 
 #: Rows of a frame: ``f`` (x, y, z), ``g`` (x, y, z), ``c`` (x, y, z).
 FRAME_ROWS = 9
@@ -91,14 +95,11 @@ class SweepEvaluator:
         self.knots_u = validate_knots(knots_u, self.degree_u, n_u, "knots_u")
         self.u = check_parameters(u, self.knots_u, self.degree_u, "u")
         self.v = check_parameters(v, section.knots, section.degree, "v")
-        b_u, db_u = basis_matrices(self.knots_u, self.degree_u, self.u)
-        self._bases_t = (np.ascontiguousarray(b_u.T), np.ascontiguousarray(db_u.T))  # (n_u, m_u)
+        self._local = local_basis(self.knots_u, self.degree_u, self.u)  # the u basis's band
         xy, dxy = section.evaluate(self.v)[:, :2], section.derivative(self.v)[:, :2]
         x, y, dx, dy = xy[:, 0], xy[:, 1], dxy[:, 0], dxy[:, 1]
+        self._section_xy = (x, y)
         eye = np.eye(3)
-        # Points: [f | g | c] rows times (X, Y, 1); columns (v, xyz) so the product is interleaved.
-        self._point_table = np.einsum("mb,kl->mkbl", np.stack([x, y, np.ones_like(x)]),
-                                      eye).reshape(FRAME_ROWS, -1)
         # Normals: the six cross products times X', Y', X X', X Y', Y X', Y Y'.
         self._normal_table = np.stack([dx, dy, x * dx, x * dy, y * dx, y * dy])
         # The full net's weights and a general evaluator, for degenerate points only.
@@ -120,14 +121,16 @@ class SweepEvaluator:
     def control_nets(self, frames) -> np.ndarray:
         """The equivalent control nets ``(n, n_u, n_v, 3)`` of ``frames`` ``(n_u, 9, n)``."""
         frames = np.asarray(frames)
-        nets = np.matmul(frames.transpose(2, 0, 1), self._section_map.astype(frames.dtype))
+        nets = matmul(frames.transpose(2, 0, 1), self._section_map.astype(frames.dtype))
         return nets.reshape(frames.shape[2], self.n_u, -1, 3)
 
     def _tables(self, dtype):
         if dtype not in self._cast:
+            columns, values, d_values = self._local
             cast = lambda a: np.ascontiguousarray(a, dtype=dtype)  # noqa: E731
-            self._cast[dtype] = (*map(cast, self._bases_t), cast(self._point_table),
-                                 cast(self._normal_table))
+            x, y = (cast(c)[:, None] for c in self._section_xy)
+            self._cast[dtype] = (columns, cast(values), cast(d_values), x, y,
+                                 cast(self._normal_table)[:, :, None])
         return self._cast[dtype]
 
     def evaluate(self, frames, *, out, normals_out=None):
@@ -144,7 +147,7 @@ class SweepEvaluator:
             Points, written in place; its dtype is the arithmetic's.
         normals_out : (n, len(u), len(v), 3) float ndarray, optional
             Unit normals ``S_u x S_v``, written in place. Where ``S_u x S_v``
-            vanishes (to rounding, relative to the block's largest), the
+            vanishes (to rounding, relative to the surface's own largest), the
             surface is evaluated again by the general path, which takes the
             limit (see :func:`hairvtk.nurbs.unit_normals`).
 
@@ -169,53 +172,77 @@ class SweepEvaluator:
         return out
 
     def _evaluate(self, frames, out, normals_out):
+        """Block by block of :data:`BLOCK` surfaces, in :mod:`hairvtk.nurbs.exact`'s fixed order.
+
+        Per block: ``F, G, C`` (and their ``u`` derivatives) at every ``u`` by the
+        basis's band, then each coordinate plane ``(v, rows)`` of the points
+        ``C + X F + Y G`` and of the normal's six terms, long contiguous rows
+        that numpy runs fast, copied into the interleaved output.
+        """
         n = frames.shape[2]
         m_u, m_v = self.shape
         dtype = out.dtype
-        basis_t, d_basis_t, point_table, normal_table = self._tables(dtype)
-        rows = np.ascontiguousarray(frames.transpose(1, 2, 0), dtype=dtype)  # (9, n, n_u)
-        flat = rows.reshape(FRAME_ROWS * n, self.n_u)
-        curves = np.matmul(flat, basis_t).reshape(FRAME_ROWS, n * m_u)  # F, G, C at each u
-        np.matmul(curves.T, point_table, out=out.reshape(n * m_u, m_v * 3))
-        if normals_out is None:
-            return
-        d_curves = np.matmul(flat, d_basis_t).reshape(FRAME_ROWS, n * m_u)
-        terms = _cross_terms(curves, d_curves)  # (3, 6, n m_u)
-        self._normalize_blocks(terms, normal_table, normals_out, frames)
-
-    def _normalize_blocks(self, terms, normal_table, normals_out, frames):
-        n, m_u, m_v, _ = normals_out.shape
-        dtype = normals_out.dtype
+        columns, values, d_values, x, y, normal_table = self._tables(dtype)
+        rows = min(BLOCK, n) * m_u
+        plane, tmp = np.empty((2, m_v, rows), dtype)
+        planes = np.empty((3, m_v, rows), dtype)
+        terms = np.empty((6, 3, rows), dtype)
+        scratch = np.empty(rows, dtype)
         tolerance2 = _degenerate_tolerance(dtype) ** 2
-        block_rows = min(BLOCK, n) * m_u
-        planes_buffer = np.empty((3, block_rows, m_v), dtype=dtype)
-        length_buffer = np.empty((2, block_rows, m_v), dtype=dtype)
-        by_row = normals_out.reshape(n * m_u, m_v, 3)
-        bad_rows = []
-        for start in range(0, n * m_u, block_rows):
-            stop = min(start + block_rows, n * m_u)
-            planes = planes_buffer[:, : stop - start]
-            length, tmp = length_buffer[:, : stop - start]
-            for k in range(3):  # the normal's x, y, z planes, one product each
-                np.matmul(terms[k, :, start:stop].T, normal_table, out=planes[k])
-            np.multiply(planes[0], planes[0], out=length)
+        bad_strands = []
+        for start in range(0, n, BLOCK):  # blocks of surfaces, each vectorized over its points
+            stop = min(start + BLOCK, n)
+            c = stop - start
+            r = c * m_u
+            block = frames[:, :, start:stop].astype(dtype, copy=False)
+            # (9, c, m_u) -> (9, r): rows in the output's (surface, u) order
+            curves = _rows(banded(columns, values, block), r)
+            p, q = plane[:, :r], tmp[:, :r]
+            by_row = out[start:stop].reshape(r, m_v, 3)
+            for k in range(3):  # C + X F + Y G, one coordinate plane at a time
+                np.multiply(x, curves[k], out=p)
+                np.multiply(y, curves[3 + k], out=q)
+                p += q
+                p += curves[6 + k]
+                np.copyto(by_row[:, :, k], p.T)
+            if normals_out is None:
+                continue
+            d_curves = _rows(banded(columns, d_values, block), r)
+            _cross_terms(curves, d_curves, terms[:, :, :r], scratch[:r])
+            normals = planes[:, :, :r]
+            for k in range(3):  # the six terms times X', Y', X X', X Y', Y X', Y Y'
+                np.multiply(normal_table[0], terms[0, k, :r], out=normals[k])
+                for t in range(1, 6):
+                    np.multiply(normal_table[t], terms[t, k, :r], out=q)
+                    normals[k] += q
+            length = np.multiply(normals[0], normals[0], out=p)
             for k in (1, 2):
-                np.multiply(planes[k], planes[k], out=tmp)
-                length += tmp
-            bad = length <= tolerance2 * length.max(initial=0.0)
+                np.multiply(normals[k], normals[k], out=q)
+                length += q
+            # degenerate where |S_u x S_v| vanishes against the surface's own largest
+            largest = length.max(axis=0).reshape(c, m_u).max(axis=1)
+            bad = length <= tolerance2 * np.repeat(largest, m_u)
             if bad.any():
                 length[bad] = 1.0
-                bad_rows.append(start + np.nonzero(bad.any(axis=1))[0])
+                bad_strands.append(start + np.unique(np.nonzero(bad)[1] // m_u))
             np.sqrt(length, out=length)
             np.reciprocal(length, out=length)
-            for k in range(3):  # one long strided pass per component into the output
-                np.multiply(planes[k], length, out=by_row[start:stop, :, k])
-        if bad_rows:  # degenerate points: the general path takes the limit, surface by surface
-            hit = np.unique(np.concatenate(bad_rows) // m_u)
-            nets = self.control_nets(np.asarray(frames[:, :, hit], dtype=np.float64))
-            fixed = np.empty((hit.size, m_u, m_v, 3))
-            self._grid.evaluate(nets, self._weights, out=np.empty_like(fixed), normals_out=fixed)
-            normals_out[hit] = fixed
+            by_row = normals_out[start:stop].reshape(r, m_v, 3)
+            for k in range(3):
+                np.multiply(normals[k], length, out=q)
+                np.copyto(by_row[:, :, k], q.T)
+        if bad_strands:  # degenerate points: the general path takes the limit
+            for i in np.concatenate(bad_strands):  # over the (rare) degenerate surfaces, one by one
+                net = self.control_nets(np.asarray(frames[:, :, i:i + 1], dtype=np.float64))
+                fixed = np.empty((1, m_u, m_v, 3))
+                self._grid.evaluate(net, self._weights, out=np.empty_like(fixed),
+                                    normals_out=fixed)
+                normals_out[i] = fixed[0]
+
+
+def _rows(curves, r):
+    """Curves ``(m_u, 9, c)`` as contiguous planes ``(9, c m_u)``, rows in ``(surface, u)`` order."""
+    return np.ascontiguousarray(curves.transpose(1, 2, 0)).reshape(FRAME_ROWS, r)
 
 
 def _cross(a, b, out, tmp):
@@ -226,12 +253,10 @@ def _cross(a, b, out, tmp):
         out[k] -= tmp
 
 
-def _cross_terms(curves, d_curves):
-    """``C' x F, C' x G, F' x F, F' x G, G' x F, G' x G`` on planar rows, ``(3, 6, m)``."""
+def _cross_terms(curves, d_curves, terms, tmp):
+    """``C' x F, C' x G, F' x F, F' x G, G' x F, G' x G`` on planar rows into ``terms`` ``(6, 3, m)``."""
     f, g = curves[0:3], curves[3:6]
     d_f, d_g, d_c = d_curves[0:3], d_curves[3:6], d_curves[6:9]
-    terms = np.empty((3, 6, curves.shape[1]), dtype=curves.dtype)
-    tmp = np.empty(curves.shape[1], dtype=curves.dtype)
     for t, (a, b) in enumerate(((d_c, f), (d_c, g), (d_f, f), (d_f, g), (d_g, f), (d_g, g))):
-        _cross(a, b, terms[:, t], tmp)
+        _cross(a, b, terms[t], tmp)
     return terms

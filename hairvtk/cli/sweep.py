@@ -1,0 +1,97 @@
+"""``hairvtk sweep SPEC.json --outdir DIR``: the command line of :func:`hairvtk.sweep.run`.
+
+Registered in :mod:`hairvtk.cli` by :func:`add_sweep_command` and
+:func:`run_sweep`. Bad input (the spec, the options, a scheduler that cannot
+be reached, a missing extra) is one line and exit status 2, before anything
+is written.
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+DESCRIPTION = (
+    "Grow, measure (and picture) one groom per row of a sweep spec: the grid's combinations x "
+    "random samples x seeds, plus hair files. Runs on a local Dask cluster (one worker per core) "
+    "or on an existing one (--scheduler). Writes DIR/results.parquet, results.csv, spec.json, "
+    "contact_sheet.png (with thumbnails) and plots/. Rerunning skips the rows already done; "
+    "rows that failed are kept with their message and retried with --force.")
+
+
+def add_sweep_command(command) -> None:
+    """Add ``sweep`` through ``build_parser``'s ``command(name, help, description)``."""
+    sweep = command("sweep", "run a parameter sweep of grooms on Dask", DESCRIPTION)
+    sweep.add_argument("spec", metavar="SPEC.json", help="the sweep spec (JSON)")
+    sweep.add_argument("--outdir", required=True, metavar="DIR",
+                       help="folder for the results (made if missing; rows already there are kept)")
+    sweep.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                       help="an existing Dask scheduler, e.g. tcp://host:8786 (default: a new "
+                            "LocalCluster)")
+    sweep.add_argument("--workers", default=None, metavar="N",
+                       help="worker processes of the LocalCluster (default: one per core)")
+    sweep.add_argument("--render", action="store_true",
+                       help="render a thumbnail per groom (at the spec's 'render' options, or "
+                            "320x240 at --lod auto) and a contact sheet; on if the spec has "
+                            "'render'")
+    sweep.add_argument("--force", action="store_true", help="retry the rows that failed")
+
+
+def _workers(text):
+    from ..cli import CommandError
+
+    if text is None:
+        return None
+    try:
+        value = int(text.strip(), 10)
+    except ValueError:
+        value = None
+    if value is None or not 1 <= value <= 1024:
+        raise CommandError(f"--workers must be an integer between 1 and 1024, got {text!r}")
+    return value
+
+
+def run_sweep(args) -> int:
+    """Run ``hairvtk sweep``; returns the exit status (0, also when some rows failed)."""
+    from ..cli import CommandError
+    from .engine import MissingExtraError, SweepError, connect, require_extra
+    from .spec import SpecError, load_spec
+
+    workers = _workers(args.workers)
+    if workers is not None and args.scheduler is not None:
+        raise CommandError(f"--workers applies to the local cluster only, not with --scheduler "
+                           f"{args.scheduler!r} (its workers are started with 'dask worker')")
+    try:
+        spec = load_spec(args.spec)
+    except SpecError as error:
+        raise CommandError(str(error)) from None
+    try:
+        require_extra()
+    except MissingExtraError as error:
+        raise CommandError(str(error)) from None
+    outdir = Path(args.outdir)
+    if outdir.exists() and not outdir.is_dir():
+        raise CommandError(f"--outdir is not a folder: {str(outdir)!r}")
+    client = None
+    try:
+        if args.scheduler is not None:
+            try:
+                client = connect(args.scheduler)
+            except SweepError as error:
+                raise CommandError(f"--{error}") from None
+        from .engine import run
+
+        try:
+            frame = run(spec, outdir, client=client, workers=workers,
+                        render=True if args.render else None, force=args.force,
+                        progress=sys.stderr.isatty())
+        except SweepError as error:
+            raise CommandError(f"--{error}") from None
+    finally:
+        if client is not None:
+            client.close()
+    n_failed = int((frame["status"] != "ok").sum())
+    skipped = frame.attrs.get("skipped", 0)
+    print(f"sweep in {outdir}: {len(frame)} rows ({len(frame) - n_failed} ok, {n_failed} failed"
+          f"{', see results.csv' if n_failed else ''}), {skipped} already done")
+    return 0
