@@ -17,6 +17,8 @@ same process, BLAS pinned to one thread):
    Hair shading against Phong (``scripts/bench_shading.py``), if present.
    Grooming: children from guides against paper strands, a modifier stack against the
    tessellation it feeds (``scripts/bench_groom.py``), if present.
+   Fixed-order sums (the same bits on every machine) against the BLAS products they
+   replaced, on Figure 13's grow and the five-modifier stack (``scripts/bench_determinism.py``).
    Hair files (``scripts/bench_files.py``) and OBJ export against VTK's writer
    (``scripts/bench_export.py``), if present.
 6. Sweeps on Dask against the same sweep run serially (``scripts/bench_sweep.py``), if present.
@@ -216,6 +218,9 @@ def markdown(results):
     if groom and isinstance(groom, dict) and groom.get("markdown"):
         lines += ["## Grooming", ""] + groom["markdown"] + [""]
     files = results.get("files")
+    determinism = results.get("determinism")
+    if determinism and isinstance(determinism, dict) and determinism.get("markdown"):
+        lines += ["## The same bits on every machine", ""] + determinism["markdown"] + [""]
     if files and isinstance(files, dict) and files.get("markdown"):
         lines += [files["markdown"]]
     export = results.get("export")
@@ -263,6 +268,10 @@ def main(argv=None):
         if groom is not None and not args.quick:
             print("\n== grooming ==")
             results["groom"] = groom.main([])
+        determinism = load_script("bench_determinism")
+        if determinism is not None:
+            print("\n== same bits on every machine: fixed-order sums against BLAS ==")
+            results["determinism"] = determinism.main([])
         files = load_script("bench_files")
         if files is not None and not args.quick:
             print("\n== hair files ==")
