@@ -7,6 +7,8 @@ shows :func:`cell_counts` on the base as ``pyvista.PolyData``.
 from __future__ import annotations
 
 import numpy as np
+
+from ..nurbs.exact import dot3
 from scipy.spatial import ConvexHull, cKDTree
 
 from .._checks import check_array, check_float, check_int
@@ -118,7 +120,7 @@ def cluster_areas(roots, directions, cluster_ids) -> np.ndarray:
             continue
         t1, t2 = tangent_frames((normal / norm)[None])
         local = roots[members] - roots[members].mean(axis=0)
-        flat = np.column_stack([local @ t1[0], local @ t2[0]])
+        flat = np.column_stack([dot3(local.T, t1[0]), dot3(local.T, t2[0])])
         try:
             areas[c] = ConvexHull(flat).volume  # a 2-D hull's "volume" is its area
         except Exception:  # noqa: BLE001 - qhull refuses collinear points: no area

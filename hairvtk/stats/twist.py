@@ -12,6 +12,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..nurbs.exact import dot3, matmul
+
 from .._checks import check_array
 
 #: Lateral offsets shorter than this fraction of the coordinates' scale count as zero.
@@ -63,8 +65,8 @@ def lateral_offsets(ring_centers, directions=None) -> np.ndarray:
     centers, directions = _centers_and_directions(ring_centers, directions)
     t1, t2 = tangent_frames(directions)
     offsets = centers[:, 1:] - centers[:, :1]
-    return np.stack([np.einsum("npk,nk->np", offsets, t1), np.einsum("npk,nk->np", offsets, t2)],
-                    axis=-1)
+    planar = np.moveaxis(offsets, -1, 0)  # (3, n, p): summed x, y, z in a fixed order
+    return np.stack([dot3(planar, t1.T[:, :, None]), dot3(planar, t2.T[:, :, None])], axis=-1)
 
 
 def offset_angles(ring_centers, directions=None) -> np.ndarray:
@@ -321,7 +323,7 @@ def cluster_coherence(ring_centers, directions=None, cluster_ids=None) -> np.nda
     n_clusters = int(ids.max()) + 1 if ids.size else 0
     offsets = lateral_offsets(centers, directions)
     s = np.arange(1, offsets.shape[1] + 1) / max(offsets.shape[1], 1)
-    lean = np.einsum("p,npc->nc", s, offsets) / (float(s @ s) if s.size else 1.0)
+    lean = matmul(s[None, :], offsets)[:, 0] / (float(np.sum(s * s)) if s.size else 1.0)
     sequences = (offsets - s[:, None] * lean[:, None, :]).reshape(len(centers), -1)
     norm = np.linalg.norm(sequences, axis=1)
     nonzero = norm > _tolerance(centers)
