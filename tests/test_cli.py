@@ -1,6 +1,7 @@
 """The command line's happy paths: options from HairParams, presets, render, export, stats."""
 
 import json
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -32,15 +33,20 @@ def exported_params(path) -> HairParams:
 # ---------------------------------------------------------------- help and options
 
 
-@pytest.mark.parametrize("command", ["render", "show", "export", "stats", "figures"])
+COMMANDS = ["render", "show", "export", "stats", "convert", "figures", "sweep", "serve"]
+GROOM_COMMANDS = ["render", "show", "export", "stats", "serve"]
+
+
+@pytest.mark.parametrize("command", COMMANDS)
 def test_help_of_every_command(capsys, command):
     assert main([command, "--help"]) == 0
     text = capsys.readouterr().out
     assert text.startswith(f"usage: hairvtk {command}")
-    if command != "figures":
+    if command in GROOM_COMMANDS:
         for field in FIELDS:
             assert option_name(field) in text
         assert "--preset" in text and "Strands in each cluster" in text
+        assert "PRESET|PARAMS.json|FILE" in text  # every groom is named the same way
     if command in ("render", "show", "figures"):
         assert "--window-size W H" in text
     if command in ("render", "export"):
@@ -63,12 +69,36 @@ def test_every_field_is_an_option():
             "--no-base"} <= options
 
 
+@pytest.mark.parametrize("command", ["", *COMMANDS])
+def test_help_is_plain_text(capsys, command):
+    """No reST from the docstrings the help is made of: no ``literals``, no :func:`roles`."""
+    assert main([command, "--help"] if command else ["--help"]) == 0
+    text = capsys.readouterr().out
+    assert "``" not in text and "`" not in text, [line for line in text.splitlines() if "`" in line]
+    assert not re.search(r":(func|class|mod|meth|attr|data|ref|doc):", text)
+    if command in GROOM_COMMANDS:  # the docstrings' field names in the options' words
+        assert "[0, --length-range]" in text and "length_range" not in text
+
+
 def test_help_does_not_import_vtk():
-    code = ("import sys; from hairvtk.cli import main; main(['render', '--help']); "
-            "print('VTK', any(m.startswith(('vtkmodules', 'pyvista')) for m in sys.modules))")
+    code = ("import sys; from hairvtk.cli import main\n"
+            f"for command in {COMMANDS!r}: main([command, '--help'])\n"
+            "print('VTK', any(m.startswith(('vtkmodules', 'pyvista', 'trame')) for m in sys.modules))")
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
     assert result.returncode == 0, result.stderr
     assert result.stdout.strip().endswith("VTK False")
+
+
+def test_the_command_line_is_a_package_of_one_module_per_command():
+    import importlib
+
+    from hairvtk.cli import COMMANDS as modules
+
+    assert list(modules) == COMMANDS
+    for name, module in modules.items():
+        assert module is importlib.import_module(f"hairvtk.cli.{name}")
+        assert callable(module.add_parser) and callable(module.run)
+    assert build_parser().parse_args(["render", "-o", "x.png"]).color is None  # the groom's own
 
 
 def test_option_messages_name_options():
@@ -109,6 +139,47 @@ def test_named_preset_with_overrides(workdir):
     assert (params.base, params.style, params.taper, params.rest_angle_range) == \
         ("torus", "messy", 0.25, 12.5)
     assert params.minor_radius == load_preset("fig16").minor_radius
+
+
+def test_the_groom_as_positional_or_preset(workdir):
+    """PRESET|PARAMS.json|FILE names the groom as --preset does, with the same options."""
+    assert main(["export", "fig16", *SMALL, "--seed", "3", "-o", "a.vtp"]) == 0
+    assert main(["export", "--preset", "fig16", *SMALL, "--seed", "3", "-o", "b.vtp"]) == 0
+    assert exported_params("a.vtp") == exported_params("b.vtp") == load_preset(
+        "fig16", clusters=4, strands_per_cluster=5, parts=4, seed=3)
+    Path("mine.json").write_text(json.dumps({"params": {"base": "sphere", "clusters": 3}}))
+    assert main(["export", "mine.json", "--parts", "3", "-o", "c.vtp"]) == 0
+    assert (exported_params("c.vtp").base, exported_params("c.vtp").parts) == ("sphere", 3)
+
+
+def test_serve_takes_the_groom_as_every_command_does(workdir, monkeypatch, capsys):
+    """``serve`` parses the groom options and builds what it serves (the server is not started)."""
+    pytest.importorskip("trame")
+    import hairvtk.view.web as web
+
+    served = []
+    monkeypatch.setattr(web, "serve", lambda params=None, groom=None, **kw: served.append(
+        (params, groom, kw)) or 0)
+    assert main(["serve", "--preset", "fig11", "--clusters", "5"]) == 0
+    assert main(["serve", "fig11", "--clusters", "5", "--port", "9001", "--lod", "lines"]) == 0
+    (first, none, _), (second, _, options) = served
+    assert first == second == load_preset("fig11", clusters=5) and none is None
+    assert options == {"host": "127.0.0.1", "port": 9001, "lod": "lines"}
+    assert main(["serve", "--preset", "none", "--modifier", "curl:radius=2", *SMALL]) == 0
+    assert served[-1][0].modifiers[0]["type"] == "curl"
+    assert main(["export", "--preset", "none", *SMALL, "-o", "g.hair"]) == 0
+    assert main(["serve", "g.hair", "--thickness", "0.5"]) == 0  # a file: loaded, shown
+    params, groom, _ = served[-1]
+    assert params is None and groom.n_strands == 20 and float(groom.radius.max()) == 0.5
+    capsys.readouterr()
+    for argv, words in [(["serve", "fig11", "--preset", "fig12"], "--preset fig12"),
+                        (["serve", "g.hair", "--clusters", "5"], "--clusters shapes grown hair"),
+                        (["serve", "--clusters", "0"], "--clusters must be an integer >= 1, got 0"),
+                        (["serve", "fig99"], "'fig99'")]:
+        assert main(argv) == 2
+        err = capsys.readouterr().err
+        assert err.count("\n") == 1 and words in err, (argv, err)
+    assert len(served) == 4
 
 
 def test_preset_file(workdir):

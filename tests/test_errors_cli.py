@@ -116,6 +116,25 @@ CASES = [
     (["show", "--screenshot", "out/shot.jpg"], ["--screenshot", "out/shot.jpg"]),
     (["figures", "--outdir", "in/afile"], ["--outdir", "in/afile"]),
     (["figures", "--outdir", "out/figs", "--only", "fig99"], ["--only", "'fig99'"]),
+    # colours: a name, #rgb, #rrggbb or R,G,B from 0 to 1; nothing else
+    (["render", *OUT, "--color", "#12345"], ["--color", "'#12345'", "#rrggbb"]),
+    (["render", *OUT, "--color", "#1234567"], ["--color", "'#1234567'"]),
+    (["render", *OUT, "--tip-color", "0.5,0.5"], ["--tip-color", "'0.5,0.5'"]),
+    (["render", *OUT, "--base-color", "1.5,0,0"], ["--base-color", "'1.5,0,0'"]),
+    (["render", *OUT, "--background", "255,255,255"], ["--background", "'255,255,255'",
+                                                       "'#ffffff'"]),
+    (["render", *OUT, "--background", "nan,0,0"], ["--background", "'nan,0,0'"]),
+    (["render", *OUT, "--color", "notacolour"], ["--color", "'notacolour'"]),
+    (["figures", "--outdir", "out/figs", "--base-color", "#12345"], ["--base-color", "'#12345'"]),
+    (["export", *EXPORT, "--preset", "none", "--modifier", "curl:radius=x/1"], ["--modifier"]),
+    # the groom, named once
+    (["render", *OUT, "fig11", "--preset", "fig12"], ["--preset fig12", "'fig11'", "one or the other"]),
+    (["render", *OUT, "fig99"], ["'fig99'", "neither a hair file", "unknown preset"]),
+    (["export", *EXPORT, "in/malformed.json"], ["in/malformed.json", "JSON"]),
+    (["stats", "fig11", "fig12", "fig13"], ["stats takes one groom, or two", "got 3"]),
+    (["serve", "--preset", "fig11", "--parts", "0"], ["--parts", "0"]),
+    (["serve", "fig11", "--preset", "fig12"], ["--preset fig12", "'fig11'"]),
+    (["serve", "--port", "http"], ["--port", "'http'"]),
     # window sizes
     (["render", *OUT, "--window-size", "0", "240"], ["--window-size", "'0 240'"]),
     (["render", *OUT, "--window-size", "320", "abc"], ["--window-size", "'320 abc'"]),
@@ -176,12 +195,12 @@ def test_unwritable_output_folder(workdir, capsys):
 
 
 def test_interrupt_exits_130_without_a_file(workdir, capsys, monkeypatch):
-    import hairvtk.cli
+    import hairvtk.cli.source
 
-    def interrupted(params):
+    def interrupted(params, **_):
         raise KeyboardInterrupt
 
-    monkeypatch.setattr(hairvtk.cli, "_grow", interrupted)
+    monkeypatch.setattr(hairvtk.cli.source, "grow", interrupted)
     assert main(["export", *EXPORT, *SMALL]) == 130
     assert capsys.readouterr().err.strip() == "hairvtk: interrupted"
     assert list((workdir / "out").iterdir()) == [workdir / "out" / "taken.png"]
@@ -196,6 +215,8 @@ def test_interrupt_exits_130_without_a_file(workdir, capsys, monkeypatch):
     (["render", "-o", "/proc/x.png"], "--output"),
     (["export", "-o", "x.vtp", "--parts", "100000000"], "--parts"),
     (["render", "-o", "x.png", "--base", "/dev/null"], "--base"),
+    (["render", "-o", "x.png", "--color", "#12345"], "--color"),
+    (["serve", "fig11", "--clusters", "-1"], "--clusters"),
 ])
 def test_real_command_exit_status_and_one_line(tmp_path, argv, option):
     result = subprocess.run([str(HAIRVTK), *argv], cwd=tmp_path, capture_output=True, text=True,

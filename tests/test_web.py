@@ -64,6 +64,9 @@ def app():
     ("color", "plaid", "color must be a colour"),
     ("color", [1, 0, 0], "--color must be a colour"),
     ("color", "x" * 10000, "--color must be a colour"),
+    ("color", "#12345", "--color must be a colour (a name, #rgb, #rrggbb, or R,G,B with each "
+                        "from 0 to 1), got '#12345'"),  # as the command line says it
+    ("color", "255,0,0", "0-255 values are written '#ff0000'"),
     ("density_map", "/etc/hostname", "unknown control 'density_map'"),  # no file options at all
     ("max_memory", 1e18, "unknown control 'max_memory'"),
     (["parts"], 3, "unknown control ['parts']"),
@@ -135,6 +138,23 @@ def test_every_address_warns_and_bad_addresses_are_refused():
         check_address("bad host", 8080)
     assert main(["serve", "--port", "70000"]) == 2
     assert main(["serve", "nosuchpreset"]) == 2
+    assert main(["serve", "--preset", "nosuchpreset"]) == 2
+
+
+def test_the_page_reads_values_with_the_command_lines_reader(app):
+    """The page's checks are hairvtk.values, as the command line's are (no argparse)."""
+    import ast
+    from pathlib import Path
+
+    import hairvtk.view.web as web
+
+    tree = ast.parse(Path(web.__file__).read_text(encoding="utf-8"))
+    names = {alias.name for node in ast.walk(tree) if isinstance(node, (ast.Import, ast.ImportFrom))
+             for alias in node.names}
+    modules = {node.module for node in ast.walk(tree) if isinstance(node, ast.ImportFrom)}
+    assert "argparse" not in names and "cli" not in modules and "values" in modules
+    assert app.apply("color", "0.9,0.8,0.5") and app.apply("color", "#d8b070")
+    assert app.apply("color", "blonde")  # a palette, as --color takes
 
 
 # ------------------------------------------------------------------ the server and the browser

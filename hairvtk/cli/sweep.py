@@ -1,7 +1,6 @@
 """``hairvtk sweep SPEC.json --outdir DIR``: the command line of :func:`hairvtk.sweep.run`.
 
-Registered in :mod:`hairvtk.cli` by :func:`add_sweep_command` and
-:func:`run_sweep`. Bad input (the spec, the options, a scheduler that cannot
+Bad input (the spec, the options, a scheduler that cannot
 be reached, a missing extra) is one line and exit status 2, before anything
 is written.
 """
@@ -11,6 +10,9 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
+from ..values import TextError, parse_int
+from .options import CommandError, add_command
+
 DESCRIPTION = (
     "Grow, measure (and picture) one groom per row of a sweep spec: the grid's combinations x "
     "random samples x seeds, plus hair files. Runs on a local Dask cluster (one worker per core) "
@@ -19,9 +21,8 @@ DESCRIPTION = (
     "rows that failed are kept with their message and retried with --force.")
 
 
-def add_sweep_command(command) -> None:
-    """Add ``sweep`` through ``build_parser``'s ``command(name, help, description)``."""
-    sweep = command("sweep", "run a parameter sweep of grooms on Dask", DESCRIPTION)
+def add_parser(commands):
+    sweep = add_command(commands, "sweep", "run a parameter sweep of grooms on Dask", DESCRIPTION)
     sweep.add_argument("spec", metavar="SPEC.json", help="the sweep spec (JSON)")
     sweep.add_argument("--outdir", required=True, metavar="DIR",
                        help="folder for the results (made if missing; rows already there are kept)")
@@ -35,27 +36,25 @@ def add_sweep_command(command) -> None:
                             "320x240 at --lod auto) and a contact sheet; on if the spec has "
                             "'render'")
     sweep.add_argument("--force", action="store_true", help="retry the rows that failed")
+    return sweep
 
 
 def _workers(text):
-    from ..cli import CommandError
-
     if text is None:
         return None
     try:
-        value = int(text.strip(), 10)
-    except ValueError:
+        value = parse_int(text, "--workers")
+    except TextError:
         value = None
     if value is None or not 1 <= value <= 1024:
         raise CommandError(f"--workers must be an integer between 1 and 1024, got {text!r}")
     return value
 
 
-def run_sweep(args) -> int:
+def run(args) -> int:
     """Run ``hairvtk sweep``; returns the exit status (0, also when some rows failed)."""
-    from ..cli import CommandError
-    from .engine import MissingExtraError, SweepError, connect, require_extra
-    from .spec import SpecError, load_spec
+    from ..sweep.engine import MissingExtraError, SweepError, connect, require_extra
+    from ..sweep.spec import SpecError, load_spec
 
     workers = _workers(args.workers)
     if workers is not None and args.scheduler is not None:
@@ -79,10 +78,10 @@ def run_sweep(args) -> int:
                 client = connect(args.scheduler)
             except SweepError as error:
                 raise CommandError(f"--{error}") from None
-        from .engine import run
+        from ..sweep.engine import run as run_sweep
 
         try:
-            frame = run(spec, outdir, client=client, workers=workers,
+            frame = run_sweep(spec, outdir, client=client, workers=workers,
                         render=True if args.render else None, force=args.force,
                         progress=sys.stderr.isatty())
         except SweepError as error:

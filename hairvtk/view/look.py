@@ -120,7 +120,12 @@ def to_hex(rgb) -> str:
 
 
 def parse_color(value, name: str) -> tuple:
-    """An RGB float triple from a colour name, ``#rrggbb`` or a triple; errors name ``name``.
+    """An RGB float triple from a colour name, ``#rgb``, ``#rrggbb`` or a triple; errors name ``name``.
+
+    Text is read by :func:`hairvtk.values.parse_color` (as the command line
+    and the web page read it: ``R,G,B`` from 0 to 1, a five-digit hex
+    refused); a sequence of three numbers as pyvista reads it (floats from 0
+    to 1, integers from 0 to 255).
 
     Examples
     --------
@@ -129,14 +134,18 @@ def parse_color(value, name: str) -> tuple:
     >>> parse_color("plaid", "tip_color")
     Traceback (most recent call last):
     ...
-    ValueError: tip_color must be a colour (a name, '#rrggbb' or an RGB triple), got 'plaid'
+    hairvtk.values.TextError: tip_color must be a colour (a name, #rgb, #rrggbb, or R,G,B with each from 0 to 1), got 'plaid'
     """
+    if isinstance(value, str):
+        from ..values import parse_color as parse_text
+
+        return tuple(round(c, 3) for c in parse_text(value, name))
     import pyvista as pv
 
     try:
         color = pv.Color(value)
     except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a colour (a name, '#rrggbb' or an RGB triple), "
+        raise ValueError(f"{name} must be a colour (a name, #rgb, #rrggbb or an RGB triple), "
                          f"got {value!r}"[:200]) from None
     return tuple(round(c, 3) for c in color.float_rgb)
 

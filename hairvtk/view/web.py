@@ -15,17 +15,18 @@ of the modifiers the groom started with, and the hair colour. The hair
 regrows when a slider is released.
 
 A client can send anything. Every value goes through :meth:`HairApp.apply`,
-which checks it exactly as the command line checks its options
-(:func:`hairvtk.cli.param_changes`, ``HairParams`` and the memory guard) and
+which reads it with the command line's own reader, :mod:`hairvtk.values`
+(:func:`~hairvtk.values.param_changes`, :func:`~hairvtk.values.parse_color`,
+``HairParams`` and :func:`~hairvtk.values.check_memory`), and
 answers a bad one with one line shown in the page, leaving the hair as it
 was; controls other than these do not exist, the base is one of the built-in
 shapes, and no value names a file (the server never reads or writes a file a
-client names). The server binds to 127.0.0.1 unless told otherwise.
+client names). The server binds to 127.0.0.1 unless told otherwise. The
+command ``hairvtk serve`` is :mod:`hairvtk.cli.serve`.
 """
 
 from __future__ import annotations
 
-import argparse
 import math
 import signal
 import sys
@@ -35,6 +36,7 @@ import numpy as np
 from .._checks import check_choice
 from ..groom.params import BASES, HairParams
 from ..mesh.lod import LODS, as_view, check_window_size
+from ..values import COLOR_FORMS, TextError, option_message, param_changes, parse_color
 
 #: What a missing trame says.
 MISSING = "hairvtk serve needs trame: pip install hairvtk[web]"
@@ -56,7 +58,8 @@ class RejectedValue(ValueError):
     """A value a client sent that the command line would refuse (the message is shown)."""
 
 
-def _require_trame():
+def require_trame():
+    """Raise ``RuntimeError`` (:data:`MISSING`) without trame, trame-vtk and trame-vuetify."""
     try:
         import trame  # noqa: F401
         import trame_vtk  # noqa: F401
@@ -198,8 +201,12 @@ class HairApp:
                 self._rebuild()
             return True
         if name == "color":
+            from .look import PALETTES
+
             if not isinstance(value, str) or len(value) > MAX_TEXT:
-                raise RejectedValue(f"--color must be a colour (a name or '#rrggbb'), got {_show(value)}")
+                raise RejectedValue(f"--color must be a colour ({COLOR_FORMS}), got {_show(value)}")
+            if value.strip().lower() not in PALETTES:
+                parse_color(value, "--color")  # as the command line reads --color
             look = make_look(color=value)
             self.color = value
             self.pl.hair_look = look
@@ -208,7 +215,6 @@ class HairApp:
             return True
         if self.params is None:
             raise RejectedValue(f"{name}: this groom was loaded from a file and is not regrown")
-        from ..cli import option_message
         from ..groom.params import ParamError
 
         changes = self._param_changes(name, value)
@@ -219,7 +225,7 @@ class HairApp:
         return self._regrow(params, reframe="base" in changes)
 
     def _param_changes(self, name, value) -> dict:
-        from ..cli import CommandError, option_message, option_name, param_changes
+        from ..values import option_name
 
         params = self.params
         if name == "combed":
@@ -236,11 +242,7 @@ class HairApp:
                                                                  "minor_radius": None})}
         sliders = {slider_name for slider_name, _, _ in _sliders()}
         if name in sliders:
-            text = _number_text(value, option_name(name))
-            try:
-                return param_changes(argparse.Namespace(**{name: text}))
-            except CommandError as error:
-                raise RejectedValue(option_message(str(error))) from None
+            return param_changes({name: _number_text(value, option_name(name))})
         for control, _, _, _, integer in self.modifiers:
             if name == control:
                 return {"modifiers": self._modifier_change(name, value, integer)}
@@ -275,8 +277,6 @@ class HairApp:
         try:
             groom = grow(params, tessellate=self.lod == "full")
         except ParamError as error:
-            from ..cli import option_message
-
             raise RejectedValue(f"not regrown: {option_message(str(error))}") from None
         self.params = params
         if reframe:
@@ -359,11 +359,11 @@ def _camera_key(camera) -> tuple:
 
 
 def _check_memory(params):
-    from ..cli import CommandError, check_memory
+    from ..values import check_memory
 
     try:
         check_memory(params)
-    except CommandError as error:
+    except TextError as error:
         raise RejectedValue(f"not regrown: {error}") from None
 
 
@@ -456,7 +456,7 @@ def serve(params=None, groom=None, *, host: str = DEFAULT_HOST, port: int = DEFA
     out : file, default: sys.stdout
         Where the URL is printed.
     """
-    _require_trame()
+    require_trame()
     host, port = check_address(host, port)
     out = sys.stdout if out is None else out
     warning = address_warning(host)
@@ -517,68 +517,3 @@ def check_address(host, port) -> tuple[str, int]:
     if isinstance(port, bool) or not isinstance(port, (int, np.integer)) or not 1 <= port <= 65535:
         raise ValueError(f"--port must be an integer between 1 and 65535, got {port!r}")
     return host, int(port)
-
-
-# ------------------------------------------------------------------ the command line
-
-
-def add_serve_command(commands, formatter) -> None:
-    """The ``serve`` subcommand (registered by :mod:`hairvtk.cli`)."""
-    serve_parser = commands.add_parser(
-        "serve", help="serve the interactive window as a web page (trame)",
-        description="Serve the window's controls (the paper's five sliders, messy/combed, the "
-                    "base, wireframe, the modifiers, the colour) as a web page rendered on this "
-                    "machine (off-screen, no GPU needed). Binds to 127.0.0.1 unless --host says "
-                    "otherwise. Ctrl-C or SIGTERM stops it. Needs pip install hairvtk[web].",
-        formatter_class=formatter)
-    serve_parser.add_argument("source", nargs="?", default=None, metavar="PRESET|PARAMS.json|FILE",
-                              help="a preset name (default fig13), a parameters JSON file, or a "
-                                   "hair file to show (not regrown)")
-    serve_parser.add_argument("--port", default=str(DEFAULT_PORT), metavar="N",
-                              help="port to listen on (default: %(default)s)")
-    serve_parser.add_argument("--host", default=DEFAULT_HOST, metavar="ADDRESS",
-                              help="address to bind (default: %(default)s; 0.0.0.0 listens on "
-                                   "every address)")
-    serve_parser.add_argument("--lod", default="auto", choices=LODS,
-                              help="level of detail when the camera is still (default: "
-                                   "%(default)s)")
-
-
-def run_serve(args) -> int:
-    """``hairvtk serve``: check everything, then serve until stopped."""
-    from ..cli import CommandError, DEFAULT_PRESET, check_memory
-    from ..groom.params import ParamError
-
-    try:
-        _require_trame()
-    except RuntimeError as error:
-        raise CommandError(str(error)) from None
-    try:
-        port = int(args.port, 10)
-    except ValueError:
-        raise CommandError(f"--port must be an integer between 1 and 65535, got {args.port!r}") from None
-    try:
-        host, port = check_address(args.host, port)
-    except ValueError as error:
-        raise CommandError(str(error)) from None
-    source = args.source if args.source is not None else DEFAULT_PRESET
-    params, groom = None, None
-    from ..io.load import is_hair_file
-
-    if is_hair_file(source):
-        from ..io.load import load
-
-        groom = load(source)
-    else:
-        from ..groom.presets import load_preset
-
-        try:
-            params = load_preset(source)
-        except ParamError as error:
-            raise CommandError(f"serve: {source!r} is neither a preset, a parameters file nor "
-                               f"a hair file: {error}") from None
-        check_memory(params)
-    try:
-        return serve(params, groom, host=host, port=port, lod=args.lod)
-    except ListenError as error:
-        raise CommandError(str(error)) from None

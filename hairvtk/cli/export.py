@@ -1,0 +1,41 @@
+"""``hairvtk export``: a groom written to a mesh or hair file."""
+
+from __future__ import annotations
+
+from . import source as groom_source
+from .options import CommandError, add_command, output_path
+
+SUFFIXES = ".vtp .vtk .ply .obj .stl .gltf .hair"
+
+
+def add_parser(commands):
+    parser = add_command(commands, "export", f"write a groom to a mesh file ({SUFFIXES})",
+                         "Grow a groom, or read a hair file, and write it to a mesh file; the "
+                         "format follows the suffix: .vtp (every point array and the parameters "
+                         "kept), .vtk, .ply, .obj, .stl, .gltf, or .hair (Cem Yuksel's HAIR "
+                         "format: the strands' centrelines).")
+    parser.add_argument("-o", "--output", required=True, metavar="FILE",
+                        help="the file to write (.vtp, .vtk, .ply, .obj, .stl, .gltf or .hair)")
+    parser.add_argument("--centerlines", action="store_true",
+                        help="write the strands' centre curves as polylines instead of their "
+                             "surfaces (.vtp, .vtk, .obj, .gltf)")
+    parser.add_argument("--with-base", action="store_true",
+                        help="add the base surface to the mesh (.vtp .vtk .ply .obj .stl .gltf)")
+    groom_source.add_groom_options(parser)
+    return parser
+
+
+def run(args) -> int:
+    """Grow (or load) the groom and write it."""
+    from ..io import EXPORT_SUFFIXES, export
+
+    source = groom_source.source(args)
+    output = output_path(args.output, set(EXPORT_SUFFIXES))
+    if args.centerlines and output.suffix.lower() in (".stl", ".ply"):
+        raise CommandError(f"--centerlines cannot be written to {output.suffix} (it drops lines), "
+                           f"got --output {str(output)!r}")
+    groom = source.groom()
+    export(groom, output, centerlines=args.centerlines, with_base=args.with_base)
+    print(f"wrote {output} ({groom.n_strands} strands{source.from_file}, "
+          f"{output.stat().st_size} bytes)")
+    return 0

@@ -1,0 +1,201 @@
+"""What the commands share: the parser, one-line errors, plain help, the picture options, outputs.
+
+The values themselves are read by :mod:`hairvtk.values` (the web page reads
+its values there too); this module only says which options exist and hands
+their text over.
+"""
+
+from __future__ import annotations
+
+import argparse
+import re
+
+from ..mesh.lod import LODS
+from ..values import option_message, parse_camera, parse_float, parse_window_size
+from ..view.options import DEFAULT_WINDOW
+
+PROG = "hairvtk"
+
+
+class CommandError(Exception):
+    """Bad command-line input: printed as one line, exit status 2."""
+
+
+class Parser(argparse.ArgumentParser):
+    """argparse with one-line errors raised as :class:`CommandError`."""
+
+    def error(self, message):
+        raise CommandError(f"{message} (see '{self.prog} --help')")
+
+
+def formatter(prog):
+    """The help layout of every command."""
+    return argparse.HelpFormatter(prog, max_help_position=34, width=100)
+
+
+def add_command(commands, name: str, help_text: str, description: str, **kwargs):
+    """A subcommand parser of ``hairvtk`` (``commands`` is the subparsers action)."""
+    kwargs.setdefault("formatter_class", formatter)
+    return commands.add_parser(name, help=help_text, description=description, **kwargs)
+
+
+_ROLE = re.compile(r":[a-z]+(?::[a-z]+)?:`~?([^`<]*?)(?:\s*<[^>]*>)?`")
+
+
+def plain(text: str) -> str:
+    """Docstring text as plain help: no ``literal`` quotes, no :func:`roles`.
+
+    Examples
+    --------
+    >>> plain("a ``parts + 1`` ring; see :func:`~hairvtk.grow` and `x`")
+    'a parts + 1 ring; see grow and x'
+    """
+    text = _ROLE.sub(lambda m: m.group(1).rsplit(".", 1)[-1] if "~" in m.group(0)
+                     else m.group(1), text)
+    return text.replace("``", "").replace("`", "")
+
+
+# ---------------------------------------------------------------- the picture
+
+
+def add_window(parser) -> None:
+    """``--window-size W H``."""
+    parser.add_argument("--window-size", nargs=2, metavar=("W", "H"), default=None,
+                        help=f"image size in pixels (default: {DEFAULT_WINDOW[0]} "
+                             f"{DEFAULT_WINDOW[1]})")
+
+
+def window_size(values) -> tuple[int, int]:
+    """``--window-size W H`` (or the default size)."""
+    return DEFAULT_WINDOW if values is None else parse_window_size(values, "--window-size")
+
+
+def add_lod(parser, default: str = "full") -> None:
+    """``--lod {full,auto,lines}``."""
+    parser.add_argument("--lod", default=default, choices=LODS,
+                        help="level of detail: full (the 20 x 20 strand surfaces), auto "
+                             "(samples from each strand's width in pixels: the same picture, "
+                             "far fewer triangles) or lines (centrelines as tubes) "
+                             "(default: %(default)s)")
+
+
+#: How a colour is written on the command line (see hairvtk.values.parse_color).
+COLOR_TEXT = ("a CSS or matplotlib colour name (e.g. saddlebrown, tab:brown), #rgb, #rrggbb, or "
+              "R,G,B with each from 0 to 1 (0-255 values: write them as #rrggbb)")
+
+
+def add_view_options(parser) -> None:
+    """The picture options: colours, shading and the camera (:func:`view_options` reads them)."""
+    group = parser.add_argument_group(
+        "picture", "How the hair looks (see hairvtk.view.look) and where the camera is. "
+                   f"A COLOR is {COLOR_TEXT}.")
+    group.add_argument("--color", default=None, metavar="COLOR|PALETTE",
+                       help="hair colour at the root: a COLOR, or a palette (brown, dark_brown, "
+                            "black, blonde, auburn, ginger, grey) that also sets the tip "
+                            "(default: the groom's own colour where it has one, as a hair file "
+                            "may, else #7b4a2a)")
+    group.add_argument("--tip-color", default=None, metavar="COLOR",
+                       help="hair colour at the tip (default: the palette's, or the root colour "
+                            "lighter)")
+    group.add_argument("--color-spread", default=None, metavar="X",
+                       help="per-strand variation of value and hue, 0 to 1 (default: 0.12 for "
+                            "hair shading, 0 for phong)")
+    group.add_argument("--base-color", default=None, metavar="COLOR",
+                       help="colour of the base (default: #e6c9a2)")
+    group.add_argument("--background", default=None, metavar="COLOR",
+                       help="background colour (default: white)")
+    group.add_argument("--shading", default="hair", choices=("hair", "phong"),
+                       help="hair: Kajiya-Kay along the strands with occlusion; phong: VTK's "
+                            "Phong lighting in one colour (default: %(default)s)")
+    group.add_argument("--occlusion", default=None, choices=("groom", "ssao", "none"),
+                       help="darkening inside the hair: from the groom's density (default with "
+                            "hair shading), pyvista's screen-space ambient occlusion, or none")
+    group.add_argument("--camera", nargs="+", default=None, metavar="VALUE",
+                       help="AZIMUTH ELEVATION ZOOM: orbit the framing camera (degrees, degrees, "
+                            "zoom factor), or FILE.json: a camera file (keys position, "
+                            "focal_point, view_up, view_angle; 's' in the window saves one)")
+
+
+LOOK_OPTIONS = ("color", "tip_color", "color_spread", "base_color", "background", "shading",
+                "occlusion")
+
+
+def view_options(args) -> dict:
+    """``{look, camera}`` from the picture options, validated; errors name the option.
+
+    ``--color`` left out is None: the groom's own colour where it has one
+    (else the default hair colour), as :func:`hairvtk.view.look.make_look` says.
+    """
+    from ..view.camera import check_camera
+    from ..view.look import make_look
+
+    options = {name: getattr(args, name, None) for name in LOOK_OPTIONS}
+    if options["color_spread"] is not None:
+        options["color_spread"] = parse_float(options["color_spread"], "--color-spread")
+    options["shading"] = options["shading"] or "hair"
+    try:
+        look = make_look(**options)
+    except (TypeError, ValueError) as error:
+        raise CommandError(option_message(str(error), LOOK_OPTIONS)) from None
+    camera = getattr(args, "camera", None)
+    if camera is not None:
+        camera = parse_camera(camera, "--camera")
+        try:
+            camera = check_camera(camera)
+        except (TypeError, ValueError) as error:
+            message = str(error)
+            raise CommandError(("--" + message) if message.startswith("camera") else
+                               f"--camera: {message}") from None
+    return {"look": look, "camera": camera}
+
+
+# ---------------------------------------------------------------- files out
+
+
+def output_path(path: str, suffixes, option: str = "--output"):
+    """Check an output path before any work (suffix, existing writable folder)."""
+    from ..io import OutputError, check_output_path
+
+    try:
+        return check_output_path(path, suffixes=suffixes, name=option)
+    except OutputError as error:
+        raise CommandError(str(error)) from None
+
+
+# ---------------------------------------------------------------- argv
+
+_ARGPARSE_NEGATIVE = re.compile(r"^-\d+$|^-\d*\.\d+$")  # what argparse itself takes as a value
+_MULTI_VALUE = {"--window-size", "--only", "--camera"}
+
+
+def join_negative_values(argv):
+    """``--thickness -inf`` -> ``--thickness=-inf``: argparse would read ``-inf`` as an option.
+
+    Only for values argparse does not already take as negative numbers
+    (``-inf``, ``-nan``, ``-1e5``) after a single-value option.
+
+    Examples
+    --------
+    >>> join_negative_values(["--thickness", "-inf", "--parts", "-3"])
+    ['--thickness=-inf', '--parts', '-3']
+    """
+    joined, i = [], 0
+    while i < len(argv):
+        token = argv[i]
+        if (token.startswith("--") and "=" not in token and token not in _MULTI_VALUE
+                and i + 1 < len(argv) and argv[i + 1].startswith("-")
+                and not _ARGPARSE_NEGATIVE.match(argv[i + 1]) and _is_number(argv[i + 1])):
+            joined.append(f"{token}={argv[i + 1]}")
+            i += 2
+            continue
+        joined.append(token)
+        i += 1
+    return joined
+
+
+def _is_number(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True

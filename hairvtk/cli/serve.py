@@ -1,0 +1,60 @@
+"""``hairvtk serve``: the interactive window's controls as a web page (trame).
+
+The groom is named as for every command (``PRESET|PARAMS.json|FILE`` or
+``--preset``, and the parameter options); a hair file is shown, not regrown.
+The page itself is :mod:`hairvtk.view.web`.
+"""
+
+from __future__ import annotations
+
+from ..mesh.lod import LODS
+from ..values import TextError, parse_int
+from ..view.web import DEFAULT_HOST, DEFAULT_PORT
+from . import source as groom_source
+from .options import CommandError, add_command
+
+
+def add_parser(commands):
+    parser = add_command(
+        commands, "serve", "serve the interactive window as a web page (trame)",
+        "Serve the window's controls (the paper's five sliders, messy/combed, the base, "
+        "wireframe, the modifiers, the colour) as a web page rendered on this machine "
+        "(off-screen, no GPU needed); a hair file is shown as it is, not regrown. Binds to "
+        "127.0.0.1 unless --host says otherwise. Ctrl-C or SIGTERM stops it. Needs pip install "
+        "hairvtk[web].")
+    parser.add_argument("--port", default=str(DEFAULT_PORT), metavar="N",
+                        help="port to listen on (default: %(default)s)")
+    parser.add_argument("--host", default=DEFAULT_HOST, metavar="ADDRESS",
+                        help="address to bind (default: %(default)s; 0.0.0.0 listens on every "
+                             "address)")
+    parser.add_argument("--lod", default="auto", choices=LODS,
+                        help="level of detail when the camera is still (default: %(default)s)")
+    groom_source.add_groom_options(parser)
+    return parser
+
+
+def run(args) -> int:
+    """Check everything, then serve until stopped."""
+    from ..view import web
+
+    try:
+        web.require_trame()
+    except RuntimeError as error:
+        raise CommandError(str(error)) from None
+    try:
+        port = parse_int(args.port, "--port")
+    except TextError:
+        port = None
+    if port is None or not 1 <= port <= 65535:
+        raise CommandError(f"--port must be an integer between 1 and 65535, got {args.port!r}")
+    try:
+        host, port = web.check_address(args.host, port)
+    except ValueError as error:
+        raise CommandError(str(error)) from None
+    source = groom_source.source(args)
+    source.check_memory()
+    groom = None if source.params is not None else source.groom(lod=args.lod)
+    try:
+        return web.serve(source.params, groom, host=host, port=port, lod=args.lod)
+    except web.ListenError as error:
+        raise CommandError(str(error)) from None
