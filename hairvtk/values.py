@@ -16,10 +16,10 @@ Examples
 {'parts': 10, 'base_size': None, 'max_memory': 2147483648.0}
 >>> parse_color("#f80", "--color")
 (1.0, 0.5333333333333333, 0.0)
->>> parse_color("#12345", "--color")
+>>> parse_color("#12345", "--color")  # doctest: +ELLIPSIS
 Traceback (most recent call last):
 ...
-hairvtk.values.TextError: --color must be a colour (a name, #rgb, #rrggbb, or R,G,B with each from 0 to 1), got '#12345'
+hairvtk.values.TextError: --color must be a colour (a name, #rgb, #rrggbb, ...), got '#12345'
 """
 
 from __future__ import annotations
@@ -118,7 +118,7 @@ def parse_int(text: str, name: str) -> int:
 
 
 def parse_float(text: str, name: str) -> float:
-    """A number from ``text`` (``inf`` and ``nan`` are read; the parameter's own check refuses them)."""
+    """A number from ``text`` (``inf`` and ``nan`` are read: the parameter's check refuses them)."""
     text = _text(text, name, "a number")
     try:
         return float(text)
@@ -256,10 +256,10 @@ def parse_color(text, name: str) -> tuple:
     (0.5450980392156862, 0.27058823529411763, 0.07450980392156863)
     >>> parse_color("0.2, 0.3,0.4", "--color")
     (0.2, 0.3, 0.4)
-    >>> parse_color("255,128,0", "--color")
+    >>> parse_color("255,128,0", "--color")  # doctest: +ELLIPSIS
     Traceback (most recent call last):
     ...
-    hairvtk.values.TextError: --color must be a colour (a name, #rgb, #rrggbb, or R,G,B with each from 0 to 1), got '255,128,0'; 0-255 values are written '#ff8000'
+    hairvtk.values.TextError: --color ... got '255,128,0'; 0-255 values are written '#ff8000'
     """
     refused = f"{name} must be a colour ({COLOR_FORMS}), got {_show(text)}"
     if not isinstance(text, str) or len(text) > MAX_TEXT:

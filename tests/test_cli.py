@@ -83,7 +83,8 @@ def test_help_is_plain_text(capsys, command):
 def test_help_does_not_import_vtk():
     code = ("import sys; from hairvtk.cli import main\n"
             f"for command in {COMMANDS!r}: main([command, '--help'])\n"
-            "print('VTK', any(m.startswith(('vtkmodules', 'pyvista', 'trame')) for m in sys.modules))")
+            "print('VTK', any(m.startswith(('vtkmodules', 'pyvista', 'trame'))\n"
+            "                 for m in sys.modules))")
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
     assert result.returncode == 0, result.stderr
     assert result.stdout.strip().endswith("VTK False")

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 from ..view.options import COLOR_BY
 from . import source as groom_source
-from .options import add_command, add_lod, add_view_options, add_window, output_path, view_options, \
-    window_size
+from .options import (add_command, add_lod, add_view_options, add_window, output_path,
+                      view_options, window_size)
 
 
 def add_parser(commands):

@@ -75,7 +75,7 @@ def add_groom_options(parser, *, compare: bool = False) -> None:
                             help=f"{what}; a second groom is shown side by side")
     else:
         parser.add_argument("source", nargs="?", default=None, metavar=SOURCE_METAVAR, help=what)
-    group = parser.add_argument_group("hair parameters", textwrap.fill(  # wrapped for stats' raw help
+    group = parser.add_argument_group("hair parameters", textwrap.fill(  # stats' help is raw
         f"The groom, in the paper's words. Options given override the preset's values "
         f"(default preset {DEFAULT_PRESET}: the paper's Figure 13). A hair file takes "
         f"{', '.join(option_name(n) for n in FILE_OPTIONS)} (--thickness is its radius).",
@@ -112,8 +112,8 @@ def add_groom_options(parser, *, compare: bool = False) -> None:
 
 def option_texts(args) -> dict:
     """``{field: text}`` of the parameter options given (``modifiers``: the list of specs)."""
-    texts = {field: getattr(args, field) for field in (f.name for f in dataclasses.fields(HairParams))
-             if field != "modifiers" and hasattr(args, field)}
+    fields = (f.name for f in dataclasses.fields(HairParams) if f.name != "modifiers")
+    texts = {field: getattr(args, field) for field in fields if hasattr(args, field)}
     if getattr(args, "modifier_specs", None) is not None:
         texts["modifiers"] = args.modifier_specs
     return texts

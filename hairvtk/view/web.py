@@ -426,7 +426,8 @@ def build_page(app: HairApp, server):
                 v3.VSwitch(v_model=("wireframe",), label="wireframe (off: smooth)",
                            hide_details=True, density="compact", id="switch-wireframe",
                            update_modelValue=(ctrl.hair_apply, "['wireframe', $event]"))
-                v3.VTextField(v_model=("color",), label="hair colour (name or #rrggbb)",
+                v3.VTextField(v_model=("color",),
+                              label="hair colour (name, #rgb, #rrggbb or R,G,B)",
                               density="compact", hide_details=True, id="text-color",
                               change=(ctrl.hair_apply, "['color', $event.target.value]"))
                 html.Div("{{ status }}", classes="text-caption mt-2", id="hair-status")
