@@ -99,14 +99,27 @@ def test_degenerate_surfaces_take_the_general_paths_limit():
     frames = random_frames(6, 2 * BLOCK + 1, 11)
     frames[:, :, 5] = frames[0, :, 5]  # strand 5: one ring repeated
     u, v = np.linspace(0.0, 1.0, 8), np.linspace(0.0, 1.0, 8)
-    general = GridEvaluator.evaluate
-    with mock.patch.object(GridEvaluator, "evaluate", autospec=True, side_effect=general) as spy:
+    from hairvtk.nurbs import sweep as sweep_module
+
+    general = sweep_module.grid_normals
+    with mock.patch.object(sweep_module, "grid_normals", side_effect=general) as spy:
         out, normals, ref, ref_normals, _ = evaluate_both(circle(), frames, 2, u, v)
-    assert spy.call_count == 2  # the reference, and the sweep's fallback for strand 5 only
-    assert spy.call_args_list[0].args[1].shape[0] == 1
+    assert spy.call_count == 1  # the sweep's fallback, once, for strand 5 only
+    homogeneous_nets = spy.call_args_list[0].args[0]
+    assert homogeneous_nets.shape == (1, 6, 9, 4)
+    np.testing.assert_allclose(homogeneous_nets[0, ..., :3] / homogeneous_nets[0, ..., 3:],
+                               sweep_nets(frames, u, v)[5], rtol=1e-14, atol=1e-12)
     assert np.all(np.isfinite(normals))
-    np.testing.assert_allclose(normals, ref_normals, rtol=0, atol=1e-7)
+    # strand 5 is its own limit (its S_u and S_uv vanish, so rounding picks the direction)
+    np.testing.assert_array_equal(normals[5], general(*spy.call_args_list[0].args)[0])
+    others = np.arange(len(normals)) != 5
+    np.testing.assert_allclose(normals[others], ref_normals[others], rtol=0, atol=1e-7)
     np.testing.assert_allclose(out, ref, rtol=0, atol=1e-10)
+
+
+def sweep_nets(frames, u, v):
+    n_u = frames.shape[0]
+    return SweepEvaluator(circle(), clamped_uniform_knots(n_u, 2), 2, n_u, u, v).control_nets(frames)
 
 
 def test_points_only_and_non_contiguous_outputs():

@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..nurbs.exact import matmul
 
 #: Strands per block of the per-strand arithmetic (its temporaries stay in the cache).
 BLOCK = 8192
@@ -196,8 +195,15 @@ def _ring_offsets(normals, draws, length_range, rest_angle_range, twist):
         offsets[:, 1:] = np.where(grows[:, None, :], grown, twists)
     else:  # (twist_1, height, twist_2) in the root's frame (t1, n, t2), one small product each
         t1, t2 = tangent_frames(normals)
-        local = np.empty((n, parts, 3))
-        local[..., 0], local[..., 2] = twists[..., 0], twists[..., 2]
-        np.cumsum(steps[..., 1], axis=1, out=local[..., 1])
-        matmul(local, np.stack([t1, normals, t2], axis=1), out=offsets[:, 1:])
+        # on planar (parts, n) rows: twist_1 t1 + height n + twist_2 t2, summed in that order
+        local = (twists[..., 0].T, np.cumsum(steps[..., 1], axis=1).T, twists[..., 2].T)
+        axes = (t1.T, normals.T, t2.T)  # (3 coordinates, n) each
+        planes = np.empty((3, parts, n))
+        term = np.empty((parts, n))
+        for c in range(3):
+            np.multiply(local[0], axes[0][c], out=planes[c])
+            for k in (1, 2):
+                np.multiply(local[k], axes[k][c], out=term)
+                planes[c] += term
+        offsets[:, 1:] = planes.transpose(2, 1, 0)
     return offsets

@@ -14,9 +14,11 @@ sequence of numpy element-wise operations: ``out = a_0 b_0``, then
 IEEE 754 rounds each of them exactly, SIMD or not, so an output element
 depends on its own inputs only: not on the array's shape, the block, the
 threads, the BLAS kernel or the CPU's vector width. No function here calls
-BLAS. The price is a pass over the output per term, which is why the
-basis matrices are applied by their non-zero band (:func:`banded`) and the
-swept sections by their structure (:mod:`hairvtk.nurbs.sweep`).
+BLAS. Basis matrices are applied by their non-zero band as sparse
+matrices (:func:`banded`: scipy's CSR product sums each output's entries
+in order, as fast as BLAS here), small products term by term
+(:func:`matmul`: a pass over the output per term), and the swept sections
+by their structure (:mod:`hairvtk.nurbs.sweep`).
 """
 
 from __future__ import annotations
@@ -24,12 +26,15 @@ from __future__ import annotations
 import numpy as np
 
 
-def banded(columns, values, array, *, axis: int = 0, out=None):
+def banded(columns, values, array, *, axis: int = 0):
     """``sum_t values[j, t] * array[columns[j, t]]`` along ``axis``: a basis matrix by its band.
 
     A B-spline basis matrix ``B[j, i]`` has ``degree + 1`` non-zero entries a
-    row (:func:`hairvtk.nurbs.basis.local_basis` gives where and what); this
-    applies it to ``array``'s ``axis`` term by term, in increasing ``t``.
+    row (:func:`hairvtk.nurbs.basis.local_basis` gives where and what). It is
+    applied here as a sparse matrix (scipy's CSR product): every output is
+    ``0 + B[j, i_0] a_0 + B[j, i_1] a_1 + ...`` over its row's entries in
+    column order, one multiply and one add at a time, whatever the other
+    columns of ``array``; no BLAS.
 
     Parameters
     ----------
@@ -38,12 +43,11 @@ def banded(columns, values, array, *, axis: int = 0, out=None):
     array : ndarray
         ``array.shape[axis]`` control values.
     axis : int, default: 0
-    out : ndarray, optional
-        Result, ``array``'s shape with ``m`` along ``axis`` (and its dtype).
 
     Returns
     -------
     ndarray
+        ``array``'s shape with ``m`` along ``axis``, in ``array``'s dtype.
 
     Examples
     --------
@@ -52,21 +56,18 @@ def banded(columns, values, array, *, axis: int = 0, out=None):
     ...        np.array([0.0, 2.0, 4.0]))
     array([1. , 3.5])
     """
+    from scipy.sparse import csr_array
+
     array = np.asarray(array)
     axis = axis % array.ndim
-    shape = [1] * array.ndim
-    shape[axis] = -1
-    weights = np.asarray(values, dtype=array.dtype)
-    if out is None:
-        out = np.empty(array.shape[:axis] + (len(columns),) + array.shape[axis + 1:], array.dtype)
-    np.take(array, columns[:, 0], axis=axis, out=out)
-    out *= weights[:, 0].reshape(shape)
-    term = np.empty_like(out)
-    for t in range(1, columns.shape[1]):  # over the (few) non-zero functions
-        np.take(array, columns[:, t], axis=axis, out=term)
-        term *= weights[:, t].reshape(shape)
-        out += term
-    return out
+    m, p = columns.shape
+    n = array.shape[axis]
+    matrix = csr_array((np.asarray(values, dtype=array.dtype).ravel(), np.asarray(columns).ravel(),
+                        np.arange(0, m * p + 1, p)), shape=(m, n))
+    moved = np.moveaxis(array, axis, 0)
+    result = matrix @ np.ascontiguousarray(moved).reshape(n, -1)  # (m, everything else)
+    result = np.moveaxis(result.reshape(m, *moved.shape[1:]), 0, axis)
+    return result if axis == 0 else np.ascontiguousarray(result)
 
 
 def matmul(a, b, *, out=None):

@@ -16,7 +16,7 @@ import numpy as np
 from .._checks import check_array, check_int
 from ._validate import check_degree, check_weights, homogeneous
 from .basis import basis_matrices, basis_matrix, local_basis
-from .exact import matmul
+from .exact import banded
 from .knots import check_parameters, domain, validate_knots
 
 #: Strands per BLAS block in :func:`evaluate_surfaces`: large enough for fast
@@ -146,24 +146,16 @@ class NurbsSurface:
         return (check_parameters(u, self.knots_u, self.degree_u, "u"),
                 check_parameters(v, self.knots_v, self.degree_v, "v"))
 
-    def _bases(self, u, v):
-        """``[(B_u, B_v), (B_u', B_v')]``, each pair from one A2.2 table per direction."""
-        bu, dbu = basis_matrices(self.knots_u, self.degree_u, u)
-        bv, dbv = basis_matrices(self.knots_v, self.degree_v, v)
-        return [(bu, bv), (dbu, dbv)]
-
     def _grid_derivatives(self, u, v):
-        (bu, bv), (dbu, dbv) = self._bases(u, v)
-        h = self._homogeneous
-
-        return _rational(_grid(bu, bv, h), _grid(dbu, bv, h), _grid(bu, dbv, h), _grid(dbu, dbv, h))
+        return _grid_derivatives(self._homogeneous, self.knots_u, self.knots_v, self.degree_u,
+                                 self.degree_v, u, v)
 
     def evaluate(self, u, v) -> np.ndarray:
         """Points on the grid ``u x v``, shape ``(len(u), len(v), 3)``."""
         u, v = self._params(u, v)
-        bu = basis_matrix(self.knots_u, self.degree_u, u)
-        bv = basis_matrix(self.knots_v, self.degree_v, v)
-        a = _grid(bu, bv, self._homogeneous)
+        a = _grid(local_basis(self.knots_u, self.degree_u, u, derivative=False)[:2],
+                  local_basis(self.knots_v, self.degree_v, v, derivative=False)[:2],
+                  self._homogeneous)
         return a[..., :3] / a[..., 3:]
 
     def derivatives(self, u, v):
@@ -202,10 +194,8 @@ class NurbsSurface:
                [ 0.,  0., -1.]])
         """
         u, v = self._params(u, v)
-        _, s_u, s_v, s_uv = self._grid_derivatives(u, v)
-        u_side = np.broadcast_to(_side(u, self.knots_u, self.degree_u)[:, None], s_u.shape[:2])
-        v_side = np.broadcast_to(_side(v, self.knots_v, self.degree_v)[None, :], s_u.shape[:2])
-        return unit_normals(s_u, s_v, s_uv, u_side, v_side)
+        return grid_normals(self._homogeneous, self.knots_u, self.knots_v, self.degree_u,
+                            self.degree_v, u, v)
 
     def sample(self, u, v):
         """Points and unit normals at scattered parameter pairs ``(u[k], v[k])``.
@@ -583,16 +573,39 @@ class GridEvaluator:
                 )
 
 
-def _grid(b_u, b_v, homogeneous):
-    """``sum_ij b_u[a, i] b_v[b, j] h[i, j]``: one surface on a grid, ``(len(u), len(v), 4)``.
+def _grid(band_u, band_v, homogeneous):
+    """``sum_ij N_i(u_a) N_j(v_b) h[..., i, j]``: surfaces on a grid, ``(..., len(u), len(v), 4)``.
 
-    In :func:`hairvtk.nurbs.exact.matmul`'s fixed order (the bases a base is
-    rooted on must not depend on the BLAS kernel).
+    Each basis by its band (``(columns, values)`` of
+    :func:`~hairvtk.nurbs.basis.local_basis`), in
+    :func:`hairvtk.nurbs.exact.banded`'s fixed order: the bases a groom is
+    rooted on, and a degenerate strand's limit, do not depend on the BLAS kernel.
     """
-    n_u, n_v, d = homogeneous.shape
-    along_u = matmul(b_u, homogeneous.reshape(n_u, n_v * d))  # (m_u, n_v d)
-    across = np.ascontiguousarray(along_u.reshape(-1, n_v, d).transpose(1, 0, 2)).reshape(n_v, -1)
-    return matmul(b_v, across).reshape(b_v.shape[0], -1, d).transpose(1, 0, 2)
+    along_u = banded(*band_u, homogeneous, axis=-3)
+    return banded(*band_v, along_u, axis=-2)
+
+
+def _grid_derivatives(homogeneous, knots_u, knots_v, degree_u, degree_v, u, v):
+    """``(S, S_u, S_v, S_uv)`` of surfaces sharing knots, on the grid ``u x v``."""
+    columns_u, b_u, db_u = local_basis(knots_u, degree_u, u)
+    columns_v, b_v, db_v = local_basis(knots_v, degree_v, v)
+    u0, u1, v0, v1 = (columns_u, b_u), (columns_u, db_u), (columns_v, b_v), (columns_v, db_v)
+    h = homogeneous
+    return _rational(_grid(u0, v0, h), _grid(u1, v0, h), _grid(u0, v1, h), _grid(u1, v1, h))
+
+
+def grid_normals(homogeneous, knots_u, knots_v, degree_u, degree_v, u, v):
+    """Unit normals ``(..., len(u), len(v), 3)`` of surfaces sharing knots, on the grid ``u x v``.
+
+    ``homogeneous`` is ``(..., n_u, n_v, 4)`` (weight last). Degenerate points
+    take their limit from inside the domain (:func:`unit_normals`). Summed in
+    a fixed order, so each surface's normals depend on its own net only.
+    """
+    _, s_u, s_v, s_uv = _grid_derivatives(homogeneous, knots_u, knots_v, degree_u, degree_v, u, v)
+    shape = s_u.shape[:-1]
+    u_side = np.broadcast_to(_side(u, knots_u, degree_u)[:, None], shape)
+    v_side = np.broadcast_to(_side(v, knots_v, degree_v)[None, :], shape)
+    return unit_normals(s_u, s_v, s_uv, u_side, v_side)
 
 
 def _degenerate_tolerance(dtype) -> float:

@@ -34,11 +34,12 @@ from .knots import check_parameters, validate_knots
 from ._validate import check_degree
 from .._checks import check_int
 from .exact import banded, matmul
-from .surface import GridEvaluator, _degenerate_tolerance
+from ._validate import homogeneous
+from .surface import _degenerate_tolerance, grid_normals
 
 #: Surfaces per block (a block's planes stay in the L2 cache, and the copies into the
 #: interleaved output stay fast: 0.6-0.7 ns a value up to 128 surfaces of 20 x 20, 2-3 at 256).
-BLOCK = 128
+BLOCK = 64
 
 #: Rows of a frame: ``f`` (x, y, z), ``g`` (x, y, z), ``c`` (x, y, z).
 FRAME_ROWS = 9
@@ -99,13 +100,18 @@ class SweepEvaluator:
         xy, dxy = section.evaluate(self.v)[:, :2], section.derivative(self.v)[:, :2]
         x, y, dx, dy = xy[:, 0], xy[:, 1], dxy[:, 0], dxy[:, 1]
         self._section_xy = (x, y)
+        # the section under v -> 1 - v: X even, Y odd (the circle), on samples symmetric in v
+        lo, hi = section.knots[section.degree], section.knots[-section.degree - 1]
+        scale = max(float(np.abs(xy).max(initial=0.0)), 1e-300)
+        self._mirror = bool(
+            np.allclose(self.v + self.v[::-1], lo + hi, rtol=0.0, atol=1e-14 * (hi - lo))
+            and np.allclose(x[::-1], x, rtol=0.0, atol=1e-12 * scale)
+            and np.allclose(y[::-1], -y, rtol=0.0, atol=1e-12 * scale))
         eye = np.eye(3)
         # Normals: the six cross products times X', Y', X X', X Y', Y X', Y Y'.
         self._normal_table = np.stack([dx, dy, x * dx, x * dy, y * dx, y * dy])
-        # The full net's weights and a general evaluator, for degenerate points only.
+        # The full net's weights, for degenerate points only.
         self._weights = np.tile(section.weights, (n_u, 1))
-        self._grid = GridEvaluator(self.knots_u, section.knots, self.degree_u, section.degree,
-                                   self.u, self.v, n_u=n_u, n_v=len(section.weights))
         self._section_map = np.concatenate([
             np.kron(section.control_points[:, 0][None, :], eye),
             np.kron(section.control_points[:, 1][None, :], eye),
@@ -125,12 +131,28 @@ class SweepEvaluator:
         return nets.reshape(frames.shape[2], self.n_u, -1, 3)
 
     def _tables(self, dtype):
+        """The ``v`` tables in ``dtype``, split by the section's mirror (see :meth:`_evaluate`)."""
         if dtype not in self._cast:
-            columns, values, d_values = self._local
-            cast = lambda a: np.ascontiguousarray(a, dtype=dtype)  # noqa: E731
-            x, y = (cast(c)[:, None] for c in self._section_xy)
-            self._cast[dtype] = (columns, cast(values), cast(d_values), x, y,
-                                 cast(self._normal_table)[:, :, None])
+            cast = lambda a: np.ascontiguousarray(a, dtype=dtype)[:, None]  # noqa: E731
+            x, y = self._section_xy
+            table = self._normal_table
+            m_v = len(x)
+            if self._mirror:  # on the first half of v: X, Y' even; Y, X' odd under v -> 1 - v
+                h = (m_v + 1) // 2
+                odd_rows = (0, 2, 5)  # X', X X', Y Y'
+                x_h, y_h, table_h = x[:h].copy(), y[:h].copy(), table[:, :h].copy()
+                if m_v % 2:  # the middle sample is its own mirror: its odd parts are 0
+                    y_h[-1] = 0.0
+                    table_h[list(odd_rows), -1] = 0.0
+                points = ([(0, cast(x_h))], [(1, cast(y_h))])
+                normals = ([(t, cast(table_h[t])) for t in (1, 3, 4)],
+                           [(t, cast(table_h[t])) for t in odd_rows])
+            else:
+                h = m_v
+                points = ([(0, cast(x)), (1, cast(y))], [])
+                normals = ([(t, cast(table[t])) for t in range(6)], [])
+            self._cast[dtype] = (h, points, normals, np.asarray(self._local[1], dtype),
+                                 np.asarray(self._local[2], dtype))
         return self._cast[dtype]
 
     def evaluate(self, frames, *, out, normals_out=None):
@@ -172,49 +194,49 @@ class SweepEvaluator:
         return out
 
     def _evaluate(self, frames, out, normals_out):
-        """Block by block of :data:`BLOCK` surfaces, in :mod:`hairvtk.nurbs.exact`'s fixed order.
+        """In :mod:`hairvtk.nurbs.exact`'s fixed order: no BLAS, nothing shared between surfaces.
 
-        Per block: ``F, G, C`` (and their ``u`` derivatives) at every ``u`` by the
-        basis's band, then each coordinate plane ``(v, rows)`` of the points
-        ``C + X F + Y G`` and of the normal's six terms, long contiguous rows
-        that numpy runs fast, copied into the interleaved output.
+        ``F, G, C`` and their ``u`` derivatives at every ``u`` by the basis's
+        band, and the normal's six cross terms, for all the surfaces of the
+        call at once; then block by block of :data:`BLOCK` surfaces, each
+        coordinate plane ``(v, rows)`` of the points ``C + X F + Y G`` and of
+        the normals (long contiguous rows, which numpy runs fast), copied into
+        the interleaved output. A section symmetric under ``v -> 1 - v`` (the
+        circle: ``X`` even and ``Y`` odd) is evaluated on half its samples:
+        the even part plus the odd part there, minus it at the mirror samples.
         """
         n = frames.shape[2]
         m_u, m_v = self.shape
         dtype = out.dtype
-        columns, values, d_values, x, y, normal_table = self._tables(dtype)
+        h, point_terms, normal_terms, values, d_values = self._tables(dtype)
+        frames = np.ascontiguousarray(frames, dtype=dtype)
+        curves = _rows(self._along(frames, values), n * m_u)  # (9, n m_u), rows (surface, u)
+        if normals_out is not None:
+            d_curves = _rows(self._along(frames, d_values), n * m_u)
+            terms = _cross_terms(curves, d_curves, np.empty((6, 3, n * m_u), dtype),
+                                 np.empty(n * m_u, dtype))
         rows = min(BLOCK, n) * m_u
+        scratch = np.empty((3, h, rows), dtype)
         plane, tmp = np.empty((2, m_v, rows), dtype)
         planes = np.empty((3, m_v, rows), dtype)
-        terms = np.empty((6, 3, rows), dtype)
-        scratch = np.empty(rows, dtype)
         tolerance2 = _degenerate_tolerance(dtype) ** 2
         bad_strands = []
         for start in range(0, n, BLOCK):  # blocks of surfaces, each vectorized over its points
             stop = min(start + BLOCK, n)
             c = stop - start
             r = c * m_u
-            block = frames[:, :, start:stop].astype(dtype, copy=False)
-            # (9, c, m_u) -> (9, r): rows in the output's (surface, u) order
-            curves = _rows(banded(columns, values, block), r)
-            p, q = plane[:, :r], tmp[:, :r]
+            block = slice(start * m_u, stop * m_u)
+            work, p, q = scratch[:, :, :r], plane[:, :r], tmp[:, :r]
             by_row = out[start:stop].reshape(r, m_v, 3)
             for k in range(3):  # C + X F + Y G, one coordinate plane at a time
-                np.multiply(x, curves[k], out=p)
-                np.multiply(y, curves[3 + k], out=q)
-                p += q
-                p += curves[6 + k]
+                _combine(point_terms, (curves[k, block], curves[3 + k, block]),
+                         curves[6 + k, block], p, work)
                 np.copyto(by_row[:, :, k], p.T)
             if normals_out is None:
                 continue
-            d_curves = _rows(banded(columns, d_values, block), r)
-            _cross_terms(curves, d_curves, terms[:, :, :r], scratch[:r])
             normals = planes[:, :, :r]
             for k in range(3):  # the six terms times X', Y', X X', X Y', Y X', Y Y'
-                np.multiply(normal_table[0], terms[0, k, :r], out=normals[k])
-                for t in range(1, 6):
-                    np.multiply(normal_table[t], terms[t, k, :r], out=q)
-                    normals[k] += q
+                _combine(normal_terms, terms[:, k, block], None, normals[k], work)
             length = np.multiply(normals[0], normals[0], out=p)
             for k in (1, 2):
                 np.multiply(normals[k], normals[k], out=q)
@@ -231,13 +253,52 @@ class SweepEvaluator:
             for k in range(3):
                 np.multiply(normals[k], length, out=q)
                 np.copyto(by_row[:, :, k], q.T)
-        if bad_strands:  # degenerate points: the general path takes the limit
-            for i in np.concatenate(bad_strands):  # over the (rare) degenerate surfaces, one by one
-                net = self.control_nets(np.asarray(frames[:, :, i:i + 1], dtype=np.float64))
-                fixed = np.empty((1, m_u, m_v, 3))
-                self._grid.evaluate(net, self._weights, out=np.empty_like(fixed),
-                                    normals_out=fixed)
-                normals_out[i] = fixed[0]
+        if bad_strands:  # degenerate points: the general path takes the limit, in float64
+            hit = np.concatenate(bad_strands)
+            nets = self.control_nets(np.asarray(frames[:, :, hit], dtype=np.float64))
+            weights = np.broadcast_to(self._weights, nets.shape[:-1])
+            normals_out[hit] = grid_normals(homogeneous(nets, weights), self.knots_u,
+                                            self.section.knots, self.degree_u,
+                                            self.section.degree, self.u, self.v)
+
+    def _along(self, frames, values):
+        """``sum_t values[j, t] frames[columns[j, t]]``: ``(m_u, 9, n)`` from ``(n_u, 9, n)``."""
+        columns = self._local[0]
+        out = np.empty((len(columns), *frames.shape[1:]), frames.dtype)
+        tmp = np.empty(frames.shape[1:], frames.dtype)
+        for j in range(len(columns)):  # over the u samples, all surfaces at once
+            np.multiply(frames[columns[j, 0]], values[j, 0], out=out[j])
+            for t in range(1, columns.shape[1]):  # the (few) non-zero functions, in order
+                np.multiply(frames[columns[j, t]], values[j, t], out=tmp)
+                out[j] += tmp
+        return out
+
+
+def _combine(terms, sources, constant, out, work):
+    """``out (m_v, r) = sum table_i (v) x sources[i] (r)`` (+ ``constant``), in a fixed order.
+
+    ``terms`` is ``(even, odd)``: lists of ``(i, table)``, the tables on the
+    first ``h`` samples. Without odd terms that is all of ``v``; with them,
+    the even part plus the odd part on the first half and minus it on the
+    mirrored half (``out[::-1]``). ``work`` is ``(3, h, r)`` scratch.
+    """
+    even, odd = terms
+    h = work.shape[1]
+    total, odd_total, tmp = work
+
+    def accumulate(pairs, target):
+        for number, (i, table) in enumerate(pairs):
+            np.multiply(table, sources[i], out=target if number == 0 else tmp)
+            if number:
+                target += tmp
+
+    accumulate(even, out[:h] if not odd else total)
+    if constant is not None:
+        (out[:h] if not odd else total)[...] += constant
+    if odd:
+        accumulate(odd, odd_total)
+        np.add(total, odd_total, out=out[:h])
+        np.subtract(total, odd_total, out=out[::-1][:h])
 
 
 def _rows(curves, r):
