@@ -141,3 +141,28 @@ def test_results_agree_across_blas_kernels_and_threads(tmp_path):
             assert summary["stats"][key] == pytest.approx(value, rel=BOUND, abs=BOUND), (name, key)
     # one configuration, the threads changed: the same bits
     assert runs["threads=1"][0]["hash"] == reference["hash"]
+
+
+def test_a_strands_level_of_detail_is_the_same_alone_and_beside_others():
+    from hairvtk.mesh.lod import auto_mesh
+    from hairvtk.view import default_camera
+
+    grown = grow(HairParams(base="plane", clusters=6, strands_per_cluster=6, parts=5, seed=4,
+                            length_range=8.0, rest_angle_range=8.0, thickness=0.4,
+                            base_size=60.0), tessellate=False)
+    curves = grown.strands
+    whole = Groom.from_curves(curves.points, curves.counts, radius=0.4)
+    pick = np.array([2, 11, 12, 30])
+    offsets = np.concatenate([[0], np.cumsum(curves.counts)])
+    rows = np.concatenate([np.arange(offsets[i], offsets[i + 1]) for i in pick])
+    alone = Groom.from_curves(curves.points[rows], curves.counts[pick], radius=0.4)
+    camera = default_camera(whole, (320, 240))
+    meshes = auto_mesh(whole, (320, 240), camera), auto_mesh(alone, (320, 240), camera)
+    for new_id, old_id in enumerate(pick):
+        mine = meshes[1].point_data["strand_id"] == new_id
+        theirs = meshes[0].point_data["strand_id"] == old_id
+        assert mine.any()
+        assert meshes[1].points[mine].tobytes() == meshes[0].points[theirs].tobytes()
+        for name in ("Normals", "Tangents"):
+            assert (meshes[1].point_data[name][mine].tobytes()
+                    == meshes[0].point_data[name][theirs].tobytes())

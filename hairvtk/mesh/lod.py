@@ -98,13 +98,13 @@ class View:
 
     def depth(self, points) -> np.ndarray:
         """Distance of ``points`` in front of the camera along the view direction."""
-        return (np.asarray(points) - self.position) @ self.forward
+        return _dot(np.asarray(points) - self.position, self.forward)
 
     def pixels_per_unit(self, points, height: int) -> np.ndarray:
         """Pixels per world unit at ``points`` (their depth), for an image ``height`` tall."""
         if self.parallel_scale is not None:
             return np.full(np.shape(points)[:-1], height / (2.0 * self.parallel_scale))
-        depth = (np.asarray(points) - self.position) @ self.forward
+        depth = _dot(np.asarray(points) - self.position, self.forward)
         depth = np.maximum(depth, 1e-6 * np.linalg.norm(self.focal_point - self.position))
         return height / (2.0 * depth * math.tan(math.radians(self.view_angle) / 2.0))
 
@@ -115,7 +115,8 @@ class View:
         scale = self.pixels_per_unit(points, window_size[1])
         shift_x = -self.window_center[0] * window_size[0] / 2.0
         shift_y = -self.window_center[1] * window_size[1] / 2.0
-        return np.stack([relative @ right * scale + shift_x, relative @ up * scale + shift_y], axis=-1)
+        return np.stack([_dot(relative, right) * scale + shift_x, _dot(relative, up) * scale + shift_y],
+                        axis=-1)
 
     def camera_position(self):
         """``[position, focal_point, up]`` as pyvista's ``camera_position`` takes it."""
@@ -362,7 +363,18 @@ def _frames(groom, strands, k):
 
 
 def _dot(x, y):
+    """Dot products over a last axis of 3, summed x, y, z (no BLAS: a strand's bits are its own)."""
     return x[..., 0] * y[..., 0] + x[..., 1] * y[..., 1] + x[..., 2] * y[..., 2]
+
+
+def _along(bases, frames):
+    """``bases (2m, k) @ frames (n, k, 9)`` as a sparse product: each row's terms in order, no BLAS."""
+    from scipy.sparse import csr_array
+
+    n, k, width = frames.shape
+    moved = np.ascontiguousarray(frames.transpose(1, 0, 2)).reshape(k, n * width)
+    rings = (csr_array(bases) @ moved).reshape(len(bases), n, width)
+    return np.ascontiguousarray(rings.transpose(1, 0, 2))
 
 
 def _cross(x, y):
@@ -395,7 +407,7 @@ def _facing_tube(groom, strands, k, bases, n_segments, view, points_out, normals
     strip). ``bases`` comes from :func:`_bases` for ``m`` kept samples.
     """
     m = bases.shape[0] // 2
-    rings = np.matmul(bases, _frames(groom, strands, k))  # (n, 2m, 9)
+    rings = _along(bases, _frames(groom, strands, k))  # (n, 2m, 9)
     c, a, b = (rings[:, None, :m, i:i + 3] for i in (0, 3, 6))  # (n, 1, m, 3)
     dc, da, db = (rings[:, None, m:, i:i + 3] for i in (0, 3, 6))
     if view.parallel_scale is None:
@@ -470,7 +482,7 @@ def near_to_far(groom, view) -> np.ndarray:
     """
     if groom.n_strands == 0:
         return np.zeros(0, dtype=np.int64)
-    depth = (groom.spines.mean(axis=1) - view.position) @ view.forward
+    depth = _dot(groom.spines.mean(axis=1) - view.position, view.forward)
     return np.argsort(depth, kind="stable")
 
 
