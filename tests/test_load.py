@@ -287,13 +287,15 @@ def test_load_hair_file_radius_and_attributes(tmp_path):
     rng = np.random.default_rng(3)
     points = rng.normal(size=(12, 3))
     thickness = rng.random(12) + 0.1
+    transparency = rng.random(12)
     path = write_hair(tmp_path / "a.hair", points, counts=[5, 7], thickness=thickness,
-                      transparency=rng.random(12), info="two strands")
+                      transparency=transparency, info="two strands")
     groom = load(path)
     assert isinstance(groom, Groom) and groom.n_strands == 2
     np.testing.assert_allclose(groom.radius, thickness.astype(np.float32))
     assert groom.metadata["radius_source"] == "file" and groom.metadata["info"] == "two strands"
-    assert "transparency" in groom.strands.point_data
+    # the file's transparency is the groom's opacity (tests/test_file_colors.py)
+    np.testing.assert_allclose(groom.opacity, 1 - transparency.astype(np.float32), rtol=1e-6)
     assert groom.shape is None and groom.base is None
     given = load(path, radius=0.5)
     np.testing.assert_allclose(given.radius, 0.5)

@@ -14,6 +14,13 @@ import numpy as np
 
 from .._checks import check_array
 
+#: The point (or curve) attributes that hold the strands' own look: ``color`` RGB
+#: ``(n, 3)`` in [0, 1] and ``opacity`` ``(n,)`` in [0, 1] (1 - a ``.hair`` file's
+#: transparency, USD's ``displayOpacity``). Readers fill them from the file, the
+#: modifier stack carries them as it carries the radius, and pictures use them
+#: unless a colour is given (:mod:`hairvtk.view.look`).
+COLOR, OPACITY = "color", "opacity"
+
 
 class Curves:
     """Polylines of varying point counts in one flat layout.

@@ -19,7 +19,7 @@ from functools import cached_property
 import numpy as np
 
 from .._checks import check_array, check_choice, check_int
-from .curves import Curves
+from .curves import COLOR, OPACITY, Curves
 from .density_map import read_density_map, sample_density
 from .growth import combed_directions, ring_offsets
 from ._pages import alongside
@@ -200,7 +200,7 @@ class Groom:
     def from_curves(cls, points, counts, *, radius=1.0, base=None, cluster_ids=None,
                     through_points: bool = True, samples_along: int = 20,
                     samples_around: int = 20, rings: str = "aligned",
-                    metadata: dict | None = None) -> "Groom":
+                    metadata: dict | None = None, color=None, opacity=None) -> "Groom":
         """A groom from any curves: every strand becomes the paper's twisted NURBS cylinder.
 
         Parameters
@@ -230,6 +230,14 @@ class Groom:
             Tessellation of every tube.
         rings : {"aligned", "translate"}, default: "aligned"
         metadata : dict, optional
+        color : (3,), (n_strands, 3) or (n_points, 3) array_like, optional
+            The strands' own RGB colour in [0, 1]: one for all, per strand or
+            per point. Kept as ``strands.point_data["color"]``; pictures use
+            it unless they are given a colour (:mod:`hairvtk.view.look`).
+            Default: none (pictures use their default colour).
+        opacity : float, (n_strands,) or (n_points,) array_like, optional
+            The strands' own opacity in [0, 1] (1 opaque), kept as
+            ``point_data["opacity"]``.
 
         Returns
         -------
@@ -240,9 +248,9 @@ class Groom:
         >>> import numpy as np
         >>> from hairvtk import Groom
         >>> points = [[0, 0, 0], [0, 1, 0], [0, 2, 0], [1, 0, 0], [1, 1, 0.5], [1, 2, 0], [1, 3, 0]]
-        >>> groom = Groom.from_curves(points, [3, 4], radius=0.1)
-        >>> groom.n_strands, groom.points.shape
-        (2, (2, 20, 20, 3))
+        >>> groom = Groom.from_curves(points, [3, 4], radius=0.1, color=(0.9, 0.8, 0.5))
+        >>> groom.n_strands, groom.points.shape, groom.color.shape
+        (2, (2, 20, 20, 3), (7, 3))
         >>> np.allclose(groom.spines[1, -1], [1, 3, 0])  # through the last point
         True
         """
@@ -286,7 +294,11 @@ class Groom:
                 _, nearest = cKDTree(shape.points).query(roots)
                 curve_data["direction"] = np.asarray(shape.normals)[nearest]
                 curve_data["root_uv"] = np.asarray(shape.uv)[nearest]
-        strands = Curves(points, offsets, point_data={"radius": radius}, curve_data=curve_data)
+        point_data = {"radius": radius}
+        for key, values, width in ((COLOR, color, 3), (OPACITY, opacity, 1)):
+            if values is not None:
+                point_data[key] = _look_per_point(values, key, counts, n_points, width)
+        strands = Curves(points, offsets, point_data=point_data, curve_data=curve_data)
         return cls(strands, through_points=through_points, base=shape,
                    samples_along=samples_along, samples_around=samples_around, rings=rings,
                    metadata=metadata)
@@ -323,6 +335,21 @@ class Groom:
     def radius(self) -> np.ndarray:
         """Tube radius at every point of :attr:`strands`, ``(n_points,)``."""
         return self.strands.point_attribute_per_point("radius", 1.0)
+
+    @property
+    def color(self) -> np.ndarray | None:
+        """The strands' own RGB colour at every point of :attr:`strands`, ``(n_points, 3)``
+        (a file's, or given to :meth:`from_curves`); ``None`` when they have none."""
+        if COLOR not in self.strands.point_data and COLOR not in self.strands.curve_data:
+            return None
+        return self.strands.point_attribute_per_point(COLOR, 0.0)
+
+    @property
+    def opacity(self) -> np.ndarray | None:
+        """The strands' own opacity at every point, ``(n_points,)``; ``None`` when they have none."""
+        if OPACITY not in self.strands.point_data and OPACITY not in self.strands.curve_data:
+            return None
+        return self.strands.point_attribute_per_point(OPACITY, 1.0)
 
     @cached_property
     def control_points(self) -> np.ndarray:
@@ -522,6 +549,24 @@ class Groom:
         from ..io import export
 
         return export(self, path, **kwargs)
+
+
+def _look_per_point(values, name, counts, n_points, width) -> np.ndarray:
+    """A colour (``width`` 3) or opacity (1) for every point: one for all (a read-only
+    broadcast view, nothing stored per point), per strand, or per point; finite, in [0, 1]."""
+    values = check_array(values, name)
+    one = values.shape == ((3,) if width == 3 else ())
+    row = (width,) if width == 3 else ()
+    if not one and values.shape == (len(counts),) + row and len(counts) != n_points:
+        values = np.repeat(values, counts, axis=0)
+    elif not one and values.shape != (n_points,) + row:
+        what = "an RGB triple" if width == 3 else "a number"
+        raise ValueError(f"{name} must be {what}, one per strand ({len(counts)}) or one per point "
+                         f"({n_points}), got shape {values.shape}")
+    if values.size and (values.min() < 0 or values.max() > 1):
+        raise ValueError(f"{name} must be in [0, 1], got values from {float(values.min())} to "
+                         f"{float(values.max())}")
+    return np.broadcast_to(values, (n_points,) + row) if one else values
 
 
 def _per_point(radius, counts, n_points) -> np.ndarray:

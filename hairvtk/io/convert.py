@@ -5,7 +5,11 @@ The strands are written as read (their points, not a resampled centreline),
 so ``convert`` between any two formats keeps counts and float32 points; the
 radius goes to each format's own field (``.hair`` thickness, USD ``widths``
 as twice the radius, a ``radius`` array in ``.vtp``/``.vtk``/``.npz``), and
-``.data`` keeps only the points.
+so do the strands' own colour and opacity (``.hair`` colour array, or the
+header's default colour when every point has one colour, and transparency
+``1 - opacity``; USD ``displayColor`` and ``displayOpacity``, ``constant``,
+``uniform`` or ``vertex`` as the values vary; ``color`` and ``opacity`` point
+arrays in ``.vtp``/``.vtk``/``.npz``). ``.data`` keeps only the points.
 """
 
 from __future__ import annotations
@@ -16,7 +20,8 @@ from pathlib import Path
 import numpy as np
 
 from .atomic import check_output_path, write_bytes_atomic
-from .load import SAVE_SUFFIXES, HairArrays, read_curves
+from ..groom.curves import COLOR, OPACITY
+from .load import SAVE_SUFFIXES, HairArrays, look_arrays, read_curves
 
 
 def curves_of_groom(groom) -> HairArrays:
@@ -51,11 +56,15 @@ def save_curves(hair: HairArrays, path) -> Path:
     n_points = len(hair.points)
     if radius is not None and np.ndim(radius) == 1 and len(radius) == len(hair.counts) != n_points:
         radius = np.repeat(radius, hair.counts)
+    color, opacity = look_arrays(hair)
     if suffix == ".hair":
         from .hair import write_hair
 
-        extra = {key: hair.point_data[key] for key in ("transparency", "color")
-                 if key in hair.point_data}
+        extra = {}
+        if color is not None:  # one colour: the header's default colour, else per point
+            extra["color"] = color
+        if opacity is not None:  # transparency = 1 - opacity, a header default when uniform
+            extra["transparency"] = 1.0 - np.asarray(opacity, dtype=np.float64)
         return write_hair(path, hair.points, counts=hair.counts,
                           thickness=1.0 if radius is None else _compact(radius),
                           info=str(hair.metadata.get("info", ""))[:87], **extra)
@@ -82,9 +91,11 @@ def save_curves(hair: HairArrays, path) -> Path:
                                          cell_data=hair.curve_data), path)
     from .usd import write_usd
 
+    curve_data = {k: v for k, v in hair.curve_data.items() if k not in (COLOR, OPACITY)}
     return write_usd(path, hair.points, hair.counts,
                      radius=1.0 if radius is None else _compact(radius),
-                     cluster_ids=hair.curve_data.get("cluster_id"), curve_data=hair.curve_data)
+                     cluster_ids=hair.curve_data.get("cluster_id"), curve_data=curve_data,
+                     color=color, opacity=opacity)
 
 
 def polylines_mesh(points, counts, *, point_data=None, cell_data=None):

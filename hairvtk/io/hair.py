@@ -436,13 +436,34 @@ def hair_thickness(groom) -> np.ndarray | float:
     return radius
 
 
+def spine_values(groom, values):
+    """Per-point ``values`` of a groom's strands (its colour, opacity) at every centreline
+    sample, as the radius is (:attr:`~hairvtk.Groom.spine_radius`): a float or a triple when
+    they are the same everywhere, else ``(n_strands * samples_along, ...)``."""
+    from ..groom import tubes
+
+    values = np.asarray(values, dtype=np.float64)
+    if values.size and np.all(values == values[0]):
+        first = values[0]
+        return float(first) if first.ndim == 0 else first
+    u = tubes.along_parameters(groom.samples_along)
+    samples = tubes.sample_centerlines(groom.strands, values, u)
+    return np.clip(samples.reshape((-1,) + values.shape[1:]), 0.0, 1.0)
+
+
 def write_groom_hair(groom, path) -> Path:
     """A groom's centrelines as a ``.hair`` file; thickness is the strand radius
-    (per point when it varies: the taper)."""
+    (per point when it varies: the taper); the groom's own colour and opacity (a loaded
+    file's) as the colour and transparency, the header's defaults when uniform."""
     from .. import __version__
 
     p = getattr(groom, "params", None)
     info = (f"hairvtk {__version__} {p.base} {p.style} seed={p.seed}" if p is not None
             and hasattr(p, "style") else f"hairvtk {__version__}")
     spines = np.asarray(groom.spines)
-    return write_hair(path, spines, thickness=hair_thickness(groom), info=info)
+    look = {}
+    if groom.color is not None:
+        look["color"] = spine_values(groom, groom.color)
+    if groom.opacity is not None:
+        look["transparency"] = 1.0 - np.asarray(spine_values(groom, groom.opacity))
+    return write_hair(path, spines, thickness=hair_thickness(groom), info=info, **look)

@@ -30,6 +30,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..groom.curves import COLOR, OPACITY
 from .hair import HairFormatError, HairFormatWarning
 
 #: Suffixes :func:`load` reads, and the name of each format.
@@ -87,6 +88,61 @@ class HairArrays:
         return HairArrays(self.points[rows], self.counts[keep], radius,
                           {k: v[rows] for k, v in self.point_data.items()},
                           {k: v[keep] for k, v in self.curve_data.items()}, metadata)
+
+
+def look_arrays(hair) -> tuple:
+    """The strands' own colour and opacity, from point or curve attributes ``color``, ``opacity``.
+
+    Parameters
+    ----------
+    hair : HairArrays or hairvtk.groom.Curves
+
+    Returns
+    -------
+    color : (3,) or (n_points, 3) float ndarray, or None
+        One RGB triple when every point has the same colour, else one per
+        point; 8-bit colours (``uint8``) are scaled to [0, 1]; the alpha of an
+        RGBA array is the opacity when there is no ``opacity``.
+    opacity : float, (n_points,) float ndarray, or None
+        One number when every point has the same.
+    """
+    point_data, curve_data = hair.point_data, hair.curve_data
+    counts = np.diff(hair.offsets) if hasattr(hair, "offsets") else hair.counts
+
+    def per_point(name):
+        if name in point_data:
+            return np.asarray(point_data[name])
+        if name in curve_data:
+            values = np.asarray(curve_data[name])
+            return values if len(values) == 0 else np.repeat(values, counts, axis=0)
+        return None
+
+    color, opacity = per_point(COLOR), per_point(OPACITY)
+    if color is not None:
+        scale = 255.0 if color.dtype == np.uint8 else 1.0
+        if color.ndim == 2 and color.shape[1] == 4:  # RGBA
+            if opacity is None:
+                opacity = color[:, 3] / scale
+            color = color[:, :3]
+        if color.ndim != 2 or color.shape[1] != 3 or color.dtype.kind not in "fiu":
+            color = None  # not a colour: left as an attribute
+        else:
+            color = _uniform(color) / scale if scale != 1.0 else _uniform(color)
+    if opacity is not None:
+        opacity = _uniform(opacity) if opacity.ndim == 1 and opacity.dtype.kind == "f" else None
+        if isinstance(opacity, np.ndarray) and opacity.ndim == 0:
+            opacity = float(opacity)
+    return color, opacity
+
+
+def _uniform(values):
+    """``values[0]`` when every row is the same (a broadcast view is seen at once), else ``values``."""
+    values = np.asarray(values)
+    if len(values) == 0:
+        return values
+    if values.strides[0] == 0 or np.all(values == values[0]):
+        return values[0].astype(np.float64)
+    return values
 
 
 # ---------------------------------------------------------------- the memory guard
@@ -289,9 +345,20 @@ def _read_hair(path, max_memory) -> HairArrays:
     thickness = arrays["thickness"]
     radius = thickness if thickness is not None else float(header["default_thickness"])
     point_data = {"thickness": thickness} if thickness is not None else {}
-    for key in ("transparency", "color"):
-        if arrays[key] is not None:
-            point_data[key] = arrays[key]
+    n_points = len(arrays["points"])
+    # the file's look: its colour array or the header's default colour (which every .hair
+    # file has, as cyHairFile's readers use it), and opacity = 1 - transparency (float64:
+    # 1 - (1 - t) gives the float32 transparency back exactly)
+    color = arrays["color"]
+    if color is None:
+        color = np.broadcast_to(np.asarray(header["default_color"], np.float32), (n_points, 3))
+    point_data[COLOR] = color
+    transparency = arrays["transparency"]
+    if transparency is not None:
+        point_data[OPACITY] = 1.0 - transparency.astype(np.float64)
+    elif header["default_transparency"] != 0:
+        point_data[OPACITY] = np.broadcast_to(1.0 - np.float64(header["default_transparency"]),
+                                              (n_points,))
     metadata = {"info": header["info"], "default_thickness": header["default_thickness"],
                 "default_transparency": header["default_transparency"],
                 "default_color": list(header["default_color"])}
@@ -601,9 +668,13 @@ def load(path, *, base=None, radius=None, through_points: bool = True,
     -------
     hairvtk.Groom
         With ``metadata`` ``source``, ``format``, ``radius_source`` and what
-        the reader skipped (``skipped_roots``); the file's other attributes
-        (``.hair`` transparency and colour, USD primvars) in
-        ``groom.strands.point_data`` / ``curve_data``.
+        the reader skipped (``skipped_roots``). The file's own colour and
+        opacity (``.hair`` colour array or header default colour, ``1 -``
+        transparency; USD ``displayColor``, ``displayOpacity``; ``color``,
+        ``opacity`` arrays of ``.vtp``, ``.vtk``, ``.npz``) are
+        ``groom.color`` / ``groom.opacity`` (``strands.point_data["color"]``,
+        ``["opacity"]``), which pictures use unless given a colour; its other
+        attributes (USD primvars) are in ``groom.strands.point_data`` / ``curve_data``.
 
     Raises
     ------
@@ -675,11 +746,13 @@ def groom_from_arrays(hair: HairArrays, *, base=None, radius=None, through_point
     cluster_ids = hair.curve_data.get("cluster_id")
     if cluster_ids is not None and (np.ndim(cluster_ids) != 1 or cluster_ids.dtype.kind not in "iu"):
         cluster_ids = None
+    # the file's own look; values outside [0, 1] (a high-dynamic-range displayColor) are clipped
+    color, opacity = (None if v is None else np.clip(v, 0.0, 1.0) for v in look_arrays(hair))
     try:
         groom = Groom.from_curves(hair.points, hair.counts, radius=radius, base=base,
                                   cluster_ids=cluster_ids, through_points=through_points,
                                   samples_along=samples_along, samples_around=samples_around,
-                                  metadata=metadata)
+                                  metadata=metadata, color=color, opacity=opacity)
     except MemoryLimitError as error:
         raise MemoryLimitError(f"{where}: {error}", need=error.need, limit=error.limit) from None
     except (ValueError, TypeError) as error:
@@ -688,9 +761,11 @@ def groom_from_arrays(hair: HairArrays, *, base=None, radius=None, through_point
         raise HairFormatError(f"{where}: {error}") from None
     strands = groom.strands
     for key, values in hair.point_data.items():
-        strands.point_data.setdefault(key, values)
+        if key not in (COLOR, OPACITY):  # those are the groom's own, from look_arrays
+            strands.point_data.setdefault(key, values)
     for key, values in hair.curve_data.items():
-        strands.curve_data.setdefault(key, values)
+        if key not in (COLOR, OPACITY):
+            strands.curve_data.setdefault(key, values)
     return groom
 
 

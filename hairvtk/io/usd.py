@@ -6,6 +6,12 @@ diameters), and evaluates cubic curves (``bspline``, ``catmullRom``,
 ``bezier``; ``nonperiodic``, ``periodic`` and ``pinned`` wrap) to points with
 numpy, ``samples_per_segment`` per segment, before the tubes are built.
 
+The strands' own look is read from the ``displayColor`` and ``displayOpacity``
+primvars (``constant``, ``uniform``, ``vertex`` or ``varying``, indexed or
+not, evaluated along cubic curves as the widths are) into the point
+attributes ``color`` and ``opacity``; prims without them get
+:data:`~hairvtk.io.hair.HAIR_DEFAULT_COLOR` and opacity 1 when others have them.
+
 Writing puts the strands in one ``BasisCurves`` prim. A groom's centreline
 is a clamped uniform degree-2 B-spline, which USD's uniform cubic
 ``bspline`` basis cannot say; it is converted *exactly* instead: Bezier
@@ -14,7 +20,9 @@ elevation makes each a cubic Bezier segment (``type = "cubic"``, ``basis =
 "bezier"``, ``3 * n_segments + 1`` vertices per strand). The radius, a
 B-spline over the same knots, is converted the same way and written as
 ``widths`` (twice the radius) with ``vertex`` interpolation, so a USD
-renderer sees the groom's own tubes. Per-strand ``cluster_id`` and
+renderer sees the groom's own tubes; a colour and opacity (a loaded file's)
+are ``displayColor`` and ``displayOpacity``, ``constant``, ``uniform`` or
+``vertex`` as they vary, converted along the curve in the same way. Per-strand ``cluster_id`` and
 ``strand_id`` are ``uniform`` primvars; the base is a ``Mesh`` prim; the
 stage's up axis and metres per unit are set.
 """
@@ -27,7 +35,8 @@ import numpy as np
 
 from ..nurbs.cubic import (BASIS_MATRICES, basis_weights, evaluate_cubic,  # noqa: F401 (basis_weights)
                            quadratic_to_cubic_bezier, segment_layout, varying_at_samples)
-from .hair import HairFormatError
+from ..groom.curves import COLOR, OPACITY
+from .hair import HAIR_DEFAULT_COLOR, HairFormatError
 
 #: What to install for USD files.
 USD_HINT = "USD files need usd-core: pip install hairvtk[usd] (or pip install usd-core)"
@@ -102,7 +111,7 @@ def _read_usd_curves(path, *, max_memory=None, samples_per_segment: int = 4):
     if stage is None:
         raise _bad(path, "USD could not open it")
     cache = UsdGeom.XformCache(Usd.TimeCode.Default())
-    parts, radii, curve_parts, names, empty_prims = [], [], {}, [], []
+    parts, radii, looks, curve_parts, names, empty_prims = [], [], [], {}, [], []
     for prim in stage.Traverse():
         if not prim.IsA(UsdGeom.BasisCurves):
             continue
@@ -142,12 +151,24 @@ def _read_usd_curves(path, *, max_memory=None, samples_per_segment: int = 4):
                 raise _bad(path, f"{where}: widths must be finite and > 0")
             radius = _widths_per_vertex(widths / 2, interpolation, counts, kind, basis, wrap,
                                         path, where)
+        look = {}
+        for key, primvar in ((COLOR, curves.GetDisplayColorPrimvar()),
+                             (OPACITY, curves.GetDisplayOpacityPrimvar())):
+            values = primvar.ComputeFlattened() if primvar and primvar.HasValue() else None
+            if values is None or len(values) == 0:
+                continue
+            values = np.asarray(values, dtype=np.float64)
+            if not np.all(np.isfinite(values)):
+                raise _bad(path, f"{where}: {primvar.GetPrimvarName()} has NaN or infinite values")
+            look[key] = _widths_per_vertex(values, primvar.GetInterpolation(), counts, kind, basis,
+                                           wrap, path, where, name=primvar.GetPrimvarName())
         matrix = np.asarray(cache.GetLocalToWorldTransform(prim), dtype=np.float64)
         if not np.allclose(matrix, np.eye(4)):
             points = points @ matrix[:3, :3] + matrix[3, :3]  # row vectors, as USD's
         uniform = {}
         for primvar in UsdGeom.PrimvarsAPI(prim).GetPrimvars():
-            if primvar.GetInterpolation() != UsdGeom.Tokens.uniform:
+            if (primvar.GetInterpolation() != UsdGeom.Tokens.uniform
+                    or primvar.GetPrimvarName() in ("displayColor", "displayOpacity")):
                 continue
             values = primvar.Get()
             if values is None:
@@ -156,23 +177,36 @@ def _read_usd_curves(path, *, max_memory=None, samples_per_segment: int = 4):
             if values.ndim >= 1 and len(values) == len(counts) and values.dtype.kind in "fiub":
                 uniform[primvar.GetPrimvarName()] = values
         if kind == "cubic":
-            varying = radius if isinstance(radius, _Varying) else None
-            per_vertex = None if radius is None or varying is not None else radius[:, None]
+            # the radius, colour and opacity per vertex evaluated with the points, in one go
+            fields = {"radius": radius, **look}
+            vertex = {key: v.reshape(len(v), -1) for key, v in fields.items()
+                      if v is not None and not isinstance(v, _Varying)}
             try:
-                points, new_counts, radius_out = evaluate_cubic(
+                points, new_counts, vertex_out = evaluate_cubic(
                     points, counts, basis=basis, wrap=wrap, samples_per_segment=samples_per_segment,
-                    values=per_vertex)
+                    values=np.hstack(list(vertex.values())) if vertex else None)
             except ValueError as error:
                 raise _bad(path, f"{where}: {error}") from None
-            if varying is not None:
-                radius = varying.at_samples(samples_per_segment)
-            else:
-                radius = None if radius is None else radius_out[:, 0]
+            column = 0
+            for key, v in vertex.items():
+                out = vertex_out[:, column:column + v.shape[1]]
+                fields[key] = out if fields[key].ndim == 2 else out[:, 0]
+                column += v.shape[1]
+            for key, v in fields.items():
+                if isinstance(v, _Varying):  # a colour's rows one at a time
+                    fields[key] = (v.at_samples(samples_per_segment) if v.values.ndim == 1 else
+                                   np.stack([_Varying(v.values[:, i], v.n_segments, v.periodic)
+                                             .at_samples(samples_per_segment)
+                                             for i in range(v.values.shape[1])], axis=1))
+            radius = fields.pop("radius")
+            look = fields
             counts = new_counts
         elif wrap == "periodic":  # a closed polyline: the first point again at the end
+            look = {key: _close(points, counts, v)[2] for key, v in look.items()}
             points, counts, radius = _close(points, counts, radius)
         parts.append((points, counts))
         radii.append(radius)
+        looks.append(look)
         for key, values in uniform.items():
             curve_parts.setdefault(key, []).append((len(names), values))
         names.append(where)
@@ -193,7 +227,13 @@ def _read_usd_curves(path, *, max_memory=None, samples_per_segment: int = 4):
         if len(pieces) == len(parts) and len({v.dtype.kind for _, v in pieces}) == 1:
             curve_data[key] = np.concatenate([v for _, v in pieces])
     curve_data.pop("strand_id", None)
-    return HairArrays(points, counts, radius, {}, curve_data, {"prims": names})
+    point_data = {}
+    for key, fill in ((COLOR, HAIR_DEFAULT_COLOR), (OPACITY, 1.0)):
+        if any(key in look for look in looks):  # prims without it: the format's default
+            point_data[key] = np.concatenate([
+                look[key] if key in look else np.broadcast_to(fill, (int(c.sum()),) + np.shape(fill))
+                for look, (_, c) in zip(looks, parts)]).astype(np.float32)
+    return HairArrays(points, counts, radius, point_data, curve_data, {"prims": names})
 
 
 def _close(points, counts, radius):
@@ -203,21 +243,23 @@ def _close(points, counts, radius):
     return points[rows], counts + 1, (None if radius is None else radius[rows])
 
 
-def _widths_per_vertex(radius, interpolation, counts, kind, basis, wrap, path, where):
-    """USD widths as one radius per control vertex (``vertex`` interpolation's layout)."""
+def _widths_per_vertex(radius, interpolation, counts, kind, basis, wrap, path, where,
+                       name="widths"):
+    """USD widths as one radius per control vertex (``vertex`` interpolation's layout);
+    any other primvar ``name`` too (``displayColor``: rows of 3)."""
     from pxr import UsdGeom
 
     n_points = int(counts.sum())
     tokens = UsdGeom.Tokens
     if interpolation == tokens.constant or len(radius) == 1:
-        return np.full(n_points, radius[0])
+        return np.repeat(radius[:1], n_points, axis=0)
     if interpolation == tokens.uniform:
         if len(radius) != len(counts):
-            raise _bad(path, f"{where}: {len(radius)} uniform widths for {len(counts)} curves")
-        return np.repeat(radius, counts)
+            raise _bad(path, f"{where}: {len(radius)} uniform {name} for {len(counts)} curves")
+        return np.repeat(radius, counts, axis=0)
     if interpolation == tokens.vertex:
         if len(radius) != n_points:
-            raise _bad(path, f"{where}: {len(radius)} vertex widths for {n_points} vertices")
+            raise _bad(path, f"{where}: {len(radius)} vertex {name} for {n_points} vertices")
         return radius
     # varying / faceVarying: one per segment end; spread linearly over each curve's vertices
     if kind == "linear":
@@ -226,7 +268,7 @@ def _widths_per_vertex(radius, interpolation, counts, kind, basis, wrap, path, w
         n_segments, _ = segment_layout(counts, basis, wrap)
         expected = n_segments + (wrap != "periodic")
     if len(radius) != int(expected.sum()):
-        raise _bad(path, f"{where}: {len(radius)} varying widths, the curves need "
+        raise _bad(path, f"{where}: {len(radius)} varying {name}, the curves need "
                          f"{int(expected.sum())}")
     if kind == "linear":
         return radius
@@ -258,7 +300,7 @@ def _first_line(error) -> str:
 
 def write_usd(path, points, counts, *, radius, basis: str = "linear", cluster_ids=None,
               curve_data=None, base=None, up_axis: str = "Z", meters_per_unit: float = 0.01,
-              comment: str = "") -> Path:
+              comment: str = "", color=None, opacity=None) -> Path:
     """Strands as one ``BasisCurves`` prim (and a base ``Mesh``) in a USD stage, atomically.
 
     Parameters
@@ -281,6 +323,11 @@ def write_usd(path, points, counts, *, radius, basis: str = "linear", cluster_id
         Written as the ``/Groom/Base`` ``Mesh`` prim (triangulated).
     up_axis : {"Y", "Z"}, default: "Z"
     meters_per_unit : float, default: 0.01
+    color : (3,) or (n_points, 3) array_like, optional
+        RGB in [0, 1]: the ``displayColor`` primvar, ``constant`` when one
+        colour, ``uniform`` when each curve has one, else ``vertex``.
+    opacity : float or (n_points,) array_like, optional
+        The ``displayOpacity`` primvar, the same way.
 
     Returns
     -------
@@ -342,10 +389,33 @@ def write_usd(path, points, counts, *, radius, basis: str = "linear", cluster_id
                 primvar = primvars.CreatePrimvar(key, Sdf.ValueTypeNames.FloatArray,
                                                  UsdGeom.Tokens.uniform)
                 primvar.Set(Vt.FloatArray.FromNumpy(values.astype(np.float32)))
+        for values, create, width in ((color, curves.CreateDisplayColorPrimvar, 3),
+                                      (opacity, curves.CreateDisplayOpacityPrimvar, 1)):
+            if values is not None:
+                interpolation, values = _look_interpolation(values, counts, width)
+                create(interpolation).Set(Vt.Vec3fArray.FromNumpy(values) if width == 3
+                                          else Vt.FloatArray.FromNumpy(values))
         if base is not None:
             _write_base(stage, base)
         layer.Save()
     return path
+
+
+def _look_interpolation(values, counts, width):
+    """A colour (``width`` 3) or opacity (1) as a USD interpolation and its values, float32:
+    ``constant`` (one value), ``uniform`` (one per curve) or ``vertex``."""
+    from pxr import UsdGeom
+
+    values = np.asarray(values, dtype=np.float32)
+    one = (width,) if width == 3 else ()
+    if values.shape == one or (len(values) and np.all(values == values[0])):
+        return UsdGeom.Tokens.constant, np.ascontiguousarray(values.reshape((-1,) + one)[:1])
+    offsets = np.zeros(len(counts) + 1, dtype=np.int64)
+    np.cumsum(counts, out=offsets[1:])
+    first = values[offsets[:-1]]
+    if np.array_equal(np.repeat(first, counts, axis=0), values):
+        return UsdGeom.Tokens.uniform, np.ascontiguousarray(first)
+    return UsdGeom.Tokens.vertex, np.ascontiguousarray(values)
 
 
 def _write_base(stage, mesh):
@@ -381,10 +451,16 @@ def write_groom_usd(groom, path) -> Path:
     radius = np.asarray(groom.radius, dtype=np.float64)
     bezier_radius, _ = quadratic_to_cubic_bezier(radius, counts)
     constant = radius.size and np.all(radius == radius[0])
+    look = {}  # a loaded groom's own colour and opacity: B-splines too, converted the same way
+    for key, values in (("color", groom.color), ("opacity", groom.opacity)):
+        if values is not None:
+            values = np.asarray(values, dtype=np.float64)
+            look[key] = (values[0] if np.all(values == values[0])
+                         else np.clip(quadratic_to_cubic_bezier(values, counts)[0], 0.0, 1.0))
     return write_usd(path, bezier, bezier_counts, basis="bezier", up_axis="Y",
                      radius=float(radius[0]) if constant else bezier_radius,
                      cluster_ids=groom.cluster_ids, base=groom.base,
-                     comment=f"hairvtk {__version__}: {groom.describe()}")
+                     comment=f"hairvtk {__version__}: {groom.describe()}", **look)
 
 
 def check_compliance(path) -> list[str]:

@@ -26,7 +26,7 @@ from .._checks import check_choice
 from ..mesh.lod import LODS, View, as_view, check_window_size, level_of_detail
 from .camera import (DEFAULT_VIEWS, FILL, VIEWS, default_camera, frame_view,  # noqa: F401
                      resolve_camera)
-from .look import BASE_COLOR, HAIR_COLOR, Look, as_look, make_look  # noqa: F401
+from .look import BASE_COLOR, HAIR_COLOR, Look, as_look, groom_look, make_look  # noqa: F401
 from .options import COLOR_BY, render_window_env
 
 #: Colormaps for ``color_by``: ids cycle through 10 distinct hues; ``s`` is continuous.
@@ -151,8 +151,10 @@ def hair_mesh(mesh, groom, look: Look, *, density=None):
     """A shallow copy of a strand mesh with what :mod:`hairvtk.view.shading` reads.
 
     Point data added: ``HairColor`` (RGB uint8: the gradient and per-strand
-    variation), and for hair shading ``HairOcclusion`` (float32, the light kept)
-    and ``Tangents`` when the mesh has none.
+    variation, around the groom's own colours where the look takes them; RGBA
+    with the groom's opacity, :func:`hairvtk.view.look.groom_sample_colors`),
+    and for hair shading ``HairOcclusion`` (float32, the light kept) and
+    ``Tangents`` when the mesh has none.
     """
     from . import look as looks
     from .shading import COLORS, OCCLUSION, TANGENTS
@@ -164,13 +166,16 @@ def hair_mesh(mesh, groom, look: Look, *, density=None):
     # points on the spine samples: values per sample reach them by one gather each
     on_samples = looks.on_samples(s, m)
     tables, names = [], []  # per spine sample, gathered together below
-    if look.graded or look.shading == "hair":
-        seed = looks.groom_seed(groom, look)
+    look = looks.groom_look(look, groom)  # the groom's own colour, unless one was given
+    if look.graded or look.shading == "hair" or looks.has_own_values(groom, look):
+        # the full level of detail's closed tubes cover a pixel twice (front and back)
+        layers = 1 if "lod" in mesh.field_data else 2
         if on_samples:
-            tables.append(looks.sample_colors(look, n, m, seed))
+            tables.append(looks.groom_sample_colors(groom, look, layers=layers))
             names.append(COLORS)
         else:
-            mesh.point_data[COLORS] = looks.point_colors(look, strand_id, s, n, seed)
+            mesh.point_data[COLORS] = looks.groom_point_colors(groom, look, strand_id, s,
+                                                               layers=layers)
     if look.shading == "hair":
         if look.occlusion == "groom" and groom.n_strands:
             samples = looks.occlusion_samples(groom, density)
@@ -208,6 +213,7 @@ def _hair_actor(pl, mesh, *, lod, color_by, wireframe, line_scale=1.0, look=None
 
     shaded = look.shading == "hair"
     if groom is not None:
+        look = groom_look(look, groom)  # the groom's own colour, unless one was given
         mesh = hair_mesh(mesh, groom, look, density=_density(pl, groom) if shaded else None)
     elif shaded:  # a mesh without its groom: hair shading needs its tangents, else Phong
         shaded = "Tangents" in mesh.point_data
@@ -268,7 +274,7 @@ def _base_actor(pl, groom, look=None):
     """The base, in the look's base colour, darkened under the hair for hair shading."""
     from .look import base_occlusion
 
-    look = look if look is not None else (pl.hair_look or make_look())
+    look = groom_look(look if look is not None else (pl.hair_look or make_look()), groom)
     mesh = groom.base
     kwargs = dict(name="base", color=look.base_color)
     if look.shading == "hair" and look.occlusion == "groom" and groom.n_strands:
@@ -341,6 +347,9 @@ def plotter(groom, *, off_screen: bool = True, window_size=(1024, 768), color_by
     color, tip_color : colour or palette name, optional
         Hair colour at the root and at the tip (:func:`hairvtk.view.look.make_look`;
         ``color`` may name a palette of :data:`hairvtk.view.look.PALETTES`).
+        ``color=None``: the groom's own colour where it has one (a file's,
+        :attr:`hairvtk.Groom.color`; :func:`hairvtk.view.look.groom_look`), else
+        the default brown. The groom's opacity is drawn whatever the colour.
     color_spread : float in [0, 1], optional
         Per-strand variation of value and hue (default 0.12 for hair shading, 0 for phong).
     base_color : colour, optional
@@ -441,7 +450,8 @@ def render(groom, filename=None, *, window_size=(1024, 768), color_by=None, wire
     if filename is not None:
         save_png(filename, image, metadata=_metadata(
             groom.describe(), window_size, lod=lod, color_by=color_by, wireframe=wireframe,
-            look=json.dumps(look.to_dict()), camera=json.dumps(camera_dict(view))))
+            look=json.dumps(groom_look(look, groom).to_dict()),
+            camera=json.dumps(camera_dict(view))))
     return image
 
 

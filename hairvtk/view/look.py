@@ -9,7 +9,10 @@ A :class:`Look` is validated once (every error names the option) and is the
 same for the command line and Python:
 
 - ``color``: the hair's colour at the root: a colour name, ``#rrggbb``, an RGB
-  triple, or a palette name from :data:`PALETTES` (which also sets the tip);
+  triple, or a palette name from :data:`PALETTES` (which also sets the tip).
+  ``None`` (the default): the groom's own colour where it has one (a file's,
+  :attr:`hairvtk.Groom.color`, see "The groom's own colour" below), else
+  :data:`HAIR_COLOR`;
 - ``tip_color``: the colour at the tip (default: the palette's, or the root
   colour lighter and less saturated, as sun-bleached ends are);
 - ``color_spread``: per-strand variation, from 0 (none) to 1: each strand's
@@ -22,6 +25,23 @@ same for the command line and Python:
   look before hair shading);
 - ``occlusion``: ``"groom"`` (per point, from the groom itself, the default),
   ``"ssao"`` (pyvista's screen-space ambient occlusion) or ``"none"``.
+
+**The groom's own colour.** A groom read from a file carries the file's
+colour and opacity as point attributes (:attr:`hairvtk.Groom.color`,
+:attr:`~hairvtk.Groom.opacity`). Without ``color``, :func:`groom_look` makes
+the look for that groom: a groom of one colour (a ``.hair`` header's default
+colour, a ``constant`` ``displayColor``) is drawn exactly as ``color=`` that
+colour would draw it (the lighter tip, the per-strand spread, the shading);
+colours that vary (per point or per strand) are used as they are at every
+point, with the per-strand spread around them and no tip of their own (the
+file has painted its own), blended to ``tip_color`` only when that is given.
+A ``color`` given wins over the file's. Opacity (kept whatever the colour) is
+drawn as the alpha of every vertex: VTK blends the hair as translucent
+geometry (order-independent, one pass; no slower here), the tubes of the
+``full`` level of detail, whose front and back both cover a pixel, get
+``1 - sqrt(1 - opacity)`` each so that the strand shows ``opacity``; and the
+occlusion counts each strand's length times its opacity, so translucent hair
+also darkens itself less.
 
 The groom's occlusion (:func:`occlusion_samples`) darkens towards the root
 and inside dense hair: the strands' length per unit volume is binned on a
@@ -38,6 +58,7 @@ darkened by the same density (the scalp in the hair's shadow).
 from __future__ import annotations
 
 import colorsys
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -100,6 +121,11 @@ class Look:
     occlusion: str = "groom"
     #: Seed of the per-strand variation (None: the groom's own seed, or 0).
     seed: int | None = None
+    #: Whether the groom's own colour (:attr:`hairvtk.Groom.color`), where it has one, takes
+    #: the place of ``color`` (``make_look(color=None)``; see :func:`groom_look`).
+    own_color: bool = False
+    #: With ``own_color``: whether the tip follows that colour (no ``tip_color`` given).
+    own_tip: bool = False
 
     @property
     def graded(self) -> bool:
@@ -111,7 +137,7 @@ class Look:
         return {"color": to_hex(self.color), "tip_color": to_hex(self.tip_color),
                 "color_spread": self.color_spread, "base_color": to_hex(self.base_color),
                 "background": to_hex(self.background), "shading": self.shading,
-                "occlusion": self.occlusion, "seed": self.seed}
+                "occlusion": self.occlusion, "seed": self.seed, "own_color": self.own_color}
 
 
 def to_hex(rgb) -> str:
@@ -160,11 +186,16 @@ def make_look(*, color=None, tip_color=None, color_spread=None, base_color=None,
               shading: str = "hair", occlusion: str | None = None, seed=None) -> Look:
     """A validated :class:`Look` from the picture options (``None``: the default).
 
+    ``color=None`` means the groom's own colour where it has one (``own_color``,
+    :func:`groom_look`), else :data:`HAIR_COLOR`.
+
     Examples
     --------
     >>> look = make_look(color="blonde")
-    >>> to_hex(look.color), to_hex(look.tip_color), look.shading
-    ('#9c7a48', '#e3c88f', 'hair')
+    >>> to_hex(look.color), to_hex(look.tip_color), look.shading, look.own_color
+    ('#9c7a48', '#e3c88f', 'hair', False)
+    >>> make_look().own_color   # a file's own colour, else the default brown
+    True
     >>> make_look(shading="phong").graded   # today's single colour
     False
     >>> make_look(color_spread=2)
@@ -196,7 +227,8 @@ def make_look(*, color=None, tip_color=None, color_spread=None, base_color=None,
     back = parse_color(BACKGROUND if background is None else background, "background")
     if seed is not None:
         seed = check_int(seed, "seed", minimum=0)
-    return Look(root, tip, color_spread, base, back, shading, occlusion, seed)
+    return Look(root, tip, color_spread, base, back, shading, occlusion, seed,
+                own_color=color is None, own_tip=color is None and tip_color is None)
 
 
 def as_look(look=None, **options) -> Look:
@@ -281,6 +313,158 @@ def _blend(roots, tips, strand_id, s, out):
         out[rows] = np.clip(np.rint(rgb * 255.0), 0, 255)
 
 
+# ------------------------------------------------------------------ the groom's own colour
+
+
+def own_color(groom):
+    """The groom's own colour (:attr:`hairvtk.Groom.color`) clipped to [0, 1]: ``None``, one
+    RGB triple ``(3,)`` when every point has it, or ``(n_points, 3)``."""
+    color = getattr(groom, "color", None)
+    if color is None or groom.n_strands == 0:
+        return None
+    color = np.asarray(color)
+    if color.strides[0] == 0 or np.all(color == color[0]):  # a broadcast view: one colour
+        return np.clip(np.asarray(color[0], dtype=float), 0.0, 1.0)
+    return np.clip(color, 0.0, 1.0)
+
+
+def groom_look(look: Look, groom) -> Look:
+    """The look as drawn for ``groom``: with ``own_color``, its colour in place of ``color``.
+
+    A groom of one colour gets that colour as ``color`` (read as
+    :func:`parse_color` reads a triple) and, unless a tip colour was given, the tip
+    :func:`make_look` gives that colour; so it is drawn as ``color=`` it. For
+    colours that vary, ``color`` is their mean at the roots (the base's tint
+    under the hair, the actor's colour); the points get their own colours
+    (:func:`groom_sample_colors`). Without ``own_color`` or a colour of the
+    groom's: ``look`` itself.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from hairvtk import Groom
+    >>> groom = Groom.from_curves(np.arange(12.0).reshape(4, 3), [2, 2], color=(0.9, 0.8, 0.5))
+    >>> look = groom_look(make_look(), groom)
+    >>> to_hex(look.color), to_hex(look.tip_color)
+    ('#e6cc80', '#ffe599')
+    >>> to_hex(groom_look(make_look(color="black"), groom).color)   # a colour given wins
+    '#1c1714'
+    """
+    if not look.own_color:
+        return look
+    color = own_color(groom)
+    if color is None:
+        return look
+    # as make_look reads a colour (8 bits a channel), so one colour draws as color= it does
+    root = parse_color(tuple(float(c) for c in (
+        color if color.ndim == 1 else color[groom.strands.offsets[:-1]].mean(axis=0))), "color")
+    tip = look.tip_color
+    if look.own_tip:
+        tip = _lighter(root) if look.shading == "hair" else root
+    return dataclasses.replace(look, color=root, tip_color=tip)
+
+
+def varying_colors(groom, look: Look) -> np.ndarray | None:
+    """The groom's own colours at every spine sample, ``(n_strands, samples_along, 3)``, when
+    the look takes them and they vary (else ``None``): the B-spline of the point colours
+    over the centreline's knots, as the radius is (:attr:`hairvtk.Groom.spine_radius`)."""
+    from ..groom.tubes import along_parameters, sample_centerlines
+
+    if not look.own_color:
+        return None
+    color = own_color(groom)
+    if color is None or color.ndim == 1:
+        return None
+    samples = sample_centerlines(groom.strands, color, along_parameters(groom.samples_along))
+    return np.clip(samples, 0.0, 1.0)
+
+
+def sample_opacity(groom) -> np.ndarray | None:
+    """The groom's own opacity at every spine sample, ``(n_strands, samples_along)`` in [0, 1]
+    (``None`` when it has none, or every point is opaque)."""
+    from ..groom.tubes import along_parameters, sample_centerlines
+
+    opacity = getattr(groom, "opacity", None)
+    if opacity is None or groom.n_strands == 0:
+        return None
+    opacity = np.asarray(opacity, dtype=float)
+    if np.all(opacity >= 1.0):
+        return None
+    if opacity.strides[0] == 0 or np.all(opacity == opacity[0]):
+        return np.full((groom.n_strands, groom.samples_along), float(np.clip(opacity[0], 0, 1)))
+    samples = sample_centerlines(groom.strands, opacity, along_parameters(groom.samples_along))
+    return np.clip(samples, 0.0, 1.0)
+
+
+def _own_sample_colors(look: Look, colors, seed: int) -> np.ndarray:
+    """RGB uint8 ``(n * m, 3)`` from the groom's colours at the samples ``(n, m, 3)``: blended
+    to a given tip, then the per-strand spread (the draws of :func:`strand_colors`)."""
+    from matplotlib.colors import hsv_to_rgb, rgb_to_hsv
+
+    from ..groom.tubes import along_parameters
+
+    n, m, _ = colors.shape
+    out = np.array(colors, dtype=float)
+    if not look.own_tip:
+        w = gradient(along_parameters(m)).astype(float)[None, :, None]
+        out = out * (1.0 - w) + np.asarray(look.tip_color, dtype=float) * w
+    if look.color_spread > 0 and n:
+        draws = np.random.default_rng(seed).uniform(-1.0, 1.0, size=(n, 2))
+        hsv = rgb_to_hsv(np.clip(out, 0.0, 1.0))
+        hsv[..., 0] = (hsv[..., 0] + look.color_spread * 0.1 * draws[:, 1, None]) % 1.0
+        hsv[..., 2] = np.clip(hsv[..., 2] * (1.0 + look.color_spread * draws[:, 0, None]), 0.0, 1.0)
+        out = hsv_to_rgb(hsv)
+    return np.clip(np.rint(out.reshape(n * m, 3) * 255.0), 0, 255).astype(np.uint8)
+
+
+def groom_sample_colors(groom, look: Look, *, layers: int = 1) -> np.ndarray:
+    """The hair's colours at every spine sample of ``groom``: ``(n_strands * samples_along, 3)``
+    uint8 RGB, or ``(..., 4)`` RGBA when the groom has an opacity below 1.
+
+    The look's gradient and spread (:func:`sample_colors`), around the
+    groom's own colours where the look takes them (:func:`groom_look`). The
+    alpha is the groom's opacity, for a surface seen through ``layers`` times
+    (2 for closed tubes: ``1 - sqrt(1 - opacity)`` each).
+    """
+    look = groom_look(look, groom)
+    n, m = groom.n_strands, groom.samples_along
+    seed = groom_seed(groom, look)
+    colors = varying_colors(groom, look)
+    rgb = sample_colors(look, n, m, seed) if colors is None else _own_sample_colors(look, colors, seed)
+    opacity = sample_opacity(groom)
+    if opacity is None:
+        return rgb
+    alpha = opacity.reshape(-1)
+    if layers > 1:
+        alpha = 1.0 - (1.0 - alpha) ** (1.0 / layers)
+    rgba = np.empty((len(rgb), 4), dtype=np.uint8)
+    rgba[:, :3] = rgb
+    rgba[:, 3] = np.clip(np.rint(alpha * 255.0), 0, 255)
+    return rgba
+
+
+def has_own_values(groom, look: Look) -> bool:
+    """Whether the groom's points need colours of their own: the look takes the groom's
+    colours and they vary from point to point, or the groom has an opacity below 1."""
+    color = own_color(groom) if look.own_color else None
+    return (color is not None and color.ndim == 2) or sample_opacity(groom) is not None
+
+
+def groom_point_colors(groom, look: Look, strand_id, s, *, layers: int = 1) -> np.ndarray:
+    """:func:`groom_sample_colors` at mesh points of strands ``strand_id`` at ``s`` (uint8, 3 or 4
+    columns): :func:`point_colors` itself when the groom has no colours or opacity of its own."""
+    look = groom_look(look, groom)
+    if not has_own_values(groom, look):
+        return point_colors(look, strand_id, s, groom.n_strands, groom_seed(groom, look))
+    table = groom_sample_colors(groom, look, layers=layers)
+    n, m = groom.n_strands, groom.samples_along
+    table = table.reshape(n, m, -1).astype(np.float32)
+    out = np.empty((len(np.asarray(s)), table.shape[2]), dtype=np.uint8)
+    for i in range(table.shape[2]):  # over the 3 or 4 channels
+        out[:, i] = np.clip(np.rint(point_values(table[..., i], strand_id, s)), 0, 255)
+    return out
+
+
 def groom_seed(groom, look: Look) -> int:
     """The variation's seed: the look's, else the groom's parameters' seed, else 0."""
     if look.seed is not None:
@@ -347,6 +531,9 @@ def hair_density(groom) -> Density | None:
         length[start:start + per, 1:] += 0.5 * segment
         index = np.clip(((block.reshape(-1, 3) - origin) / cell).astype(int), 0, shape - 1)
         flat[start:start + per] = np.ravel_multi_index(index.T, shape).reshape(-1, m)
+    opacity = sample_opacity(groom)
+    if opacity is not None:  # a translucent strand blocks that share of the light
+        length *= opacity
     grid = np.bincount(flat.ravel(), weights=length.ravel(), minlength=int(np.prod(shape)))
     del flat, length
     grid = gaussian_filter(grid.reshape(shape) / cell**3, BLUR, mode="constant")

@@ -207,8 +207,9 @@ class HairApp:
                 raise RejectedValue(f"--color must be a colour ({COLOR_FORMS}), got {_show(value)}")
             if value.strip().lower() not in PALETTES:
                 parse_color(value, "--color")  # as the command line reads --color
-            look = make_look(color=value)
-            self.color = value
+            # an empty colour: the groom's own (a file's), else the default brown
+            look = make_look(color=value.strip() or None)
+            self.color = value.strip() or None
             self.pl.hair_look = look
             self._moving = (None, None)  # its colours too
             self._rebuild()

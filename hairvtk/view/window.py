@@ -466,15 +466,14 @@ def add_moving_actor(pl, mesh):
     With the plotter's look (``pl.hair_look``), every point gets the hair's own
     root-to-tip colour and per-strand variation; otherwise the hair actor's colour.
     """
-    from .look import groom_seed, point_colors
+    from .look import groom_point_colors
 
     look = getattr(pl, "hair_look", None)
     kwargs = dict(name=MOVING_ACTOR, line_width=1.0, ambient=0.4, diffuse=0.6, specular=0.0,
                   reset_camera=False, show_scalar_bar=False)
-    if look is not None and pl.groom is not None:
-        colors = point_colors(look, np.asarray(mesh.point_data["strand_id"]),
-                              np.asarray(mesh.point_data["s"]), pl.groom.n_strands,
-                              seed=groom_seed(pl.groom, look))
+    if look is not None and pl.groom is not None:  # the groom's own colours too
+        colors = groom_point_colors(pl.groom, look, np.asarray(mesh.point_data["strand_id"]),
+                                    np.asarray(mesh.point_data["s"]))
         kwargs.update(scalars=colors, rgb=True)
     else:
         kwargs["color"] = pl.hair_actor.prop.color if pl.hair_actor is not None else HAIR_COLOR

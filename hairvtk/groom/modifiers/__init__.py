@@ -62,8 +62,8 @@ import numpy as np
 
 from ..curves import Curves
 from .. import tubes
-from .base import (DENSE_DTYPE, MODIFIERS, SEED_KEY, Modifier, State, arc_lengths, each_block,
-                   check_modifiers, resample)
+from .base import (DENSE_DTYPE, MODIFIERS, SEED_KEY, Modifier, State, arc_lengths, carried_rows,
+                   each_block, check_modifiers, resample)
 from .clump import Clump
 from .interpolate import Interpolate
 from .length import POINTS_PER_SPAN, Cut, Gravity
@@ -130,8 +130,9 @@ def strand_points(modifiers, lengths, n_points: int) -> int:
     return m
 
 
-def _dense_state(strands, control, m, *, shape, params, curve_data):
-    """Every strand's centreline at ``m`` points of even arc length, and its radius there.
+def _dense_state(strands, control, m, *, shape, params, curve_data, carried=None):
+    """Every strand's centreline at ``m`` points of even arc length, and its radius there
+    (and the ``carried`` values, ``{name: (n_points, w)}``: the strands' colour, opacity).
 
     The centreline is sampled at :data:`FINE` points a span and those chords
     resampled by arc length, block by block (:func:`~hairvtk.groom.modifiers.base.blocks`),
@@ -145,26 +146,40 @@ def _dense_state(strands, control, m, *, shape, params, curve_data):
     radius_control = strands.point_attribute_per_point("radius", 1.0)
     xyz = np.empty((3, n, m), DENSE_DTYPE)
     radius = np.empty((n, m), DENSE_DTYPE)
+    carried = carried or {}
+    # the carried values follow the radius as more rows: the same B-spline, the same resampling
+    widths = [values.shape[1] for values in carried.values()]
+    extra = np.concatenate(list(carried.values()), axis=1) if carried else None
+    extra_out = np.empty((sum(widths), n, m), DENSE_DTYPE)
     for k, group in tubes.count_groups(strands.counts):  # over the (few) point counts
         basis = tubes.basis_matrix(tubes.centerline_knots(k), tubes.centerline_degree(k), u)
         basis = np.ascontiguousarray(basis.T, dtype=DENSE_DTYPE)  # (k, fine_count)
         rows = np.arange(n)[group]
         index = offsets[:-1][rows][:, None] + np.arange(k)  # (g, k) control points
-        values = np.empty((4, len(rows), k), DENSE_DTYPE)  # x, y, z relative to the root, radius
+        # x, y, z relative to the root, radius, then the carried values
+        values = np.empty((4 + sum(widths), len(rows), k), DENSE_DTYPE)
         values[:3] = (control[index] - roots[rows][:, None]).transpose(2, 0, 1)
         values[3] = radius_control[index]
-        rows_sampled = 3 if np.all(values[3] == values[3, :, :1]) else 4  # a constant radius stays
+        if extra is not None:
+            values[4:] = extra[index].transpose(2, 0, 1)
+        constant = np.all(values[3] == values[3, :, :1])  # a constant radius stays
+        rows_sampled = len(values) if extra is not None else 3 if constant else 4
 
         def work(block):  # one block of strands
-            fine = np.matmul(values[:rows_sampled, block], basis)  # (3 or 4, c, fine_count)
+            fine = np.matmul(values[:rows_sampled, block], basis)  # (3 or more, c, fine_count)
             dense = resample(fine, m)[0]  # with the radius as a fourth row unless constant
-            r = dense[3] if rows_sampled == 4 else values[3, block, :1]
-            if isinstance(group, slice):
-                xyz[:, block], radius[block] = dense[:3], r
-            else:
-                xyz[:, rows[block]], radius[rows[block]] = dense[:3], r
+            r = values[3, block, :1] if constant else dense[3]
+            target = block if isinstance(group, slice) else rows[block]
+            xyz[:, target], radius[target] = dense[:3], r
+            if extra is not None:
+                extra_out[:, target] = dense[4:]
         each_block(work, len(rows), max(m, fine_count))
-    return State(roots, xyz, radius, dict(curve_data), shape=shape, dense=True, params=params)
+    point_data, row = {}, 0
+    for name, width in zip(carried, widths):
+        point_data[name] = extra_out[row:row + width]
+        row += width
+    return State(roots, xyz, radius, dict(curve_data), shape=shape, dense=True, params=params,
+                 point_data=point_data)
 
 
 def apply_modifiers(strands: Curves, params=None, *, modifiers=None, shape=None, seed=None,
@@ -174,8 +189,11 @@ def apply_modifiers(strands: Curves, params=None, *, modifiers=None, shape=None,
     Parameters
     ----------
     strands : Curves
-        The strands; ``point_data["radius"]`` and ``curve_data`` (``root``,
-        ``direction``, ``cluster_id``, ``root_uv``) are carried along.
+        The strands; ``point_data["radius"]``, the strands' own ``color`` and
+        ``opacity`` (point or curve attributes: resampled and combined as the
+        radius is, so a colour along a strand stays along it) and
+        ``curve_data`` (``root``, ``direction``, ``cluster_id``, ``root_uv``)
+        are carried along; other point attributes are dropped.
     params : HairParams, optional
         Supplies ``modifiers``, ``seed``, ``samples_along``,
         ``samples_around``, ``max_memory``, ``density_map`` and ``length_scale``.
@@ -240,13 +258,17 @@ def apply_modifiers(strands: Curves, params=None, *, modifiers=None, shape=None,
     n_points = k if k is not None else int(strands.counts.max(initial=2))
     m = strand_points(stack, lengths, n_points)
     dense = k is None or m > k or any(mod.dense for mod in stack) or through_points
+    carried = carried_rows(strands)  # the strands' own colour and opacity, as the radius
     if dense:
         state = _dense_state(polygon, control, m, shape=shape, params=params,
-                             curve_data=strands.curve_data)
+                             curve_data=strands.curve_data, carried=carried)
     else:
         state = State.from_points(control.reshape(-1, k, 3),
                                   strands.point_attribute_per_point("radius", 1.0).reshape(-1, k),
                                   dict(strands.curve_data), shape=shape, dense=False, params=params)
+        state.point_data = {name: np.ascontiguousarray(values.reshape(-1, k, values.shape[1])
+                                                       .transpose(2, 0, 1))
+                            for name, values in carried.items()}
     for i, modifier in enumerate(stack):  # over the (few) modifiers
         try:
             state = modifier.apply(state, modifier_rng(seed, i))
@@ -270,8 +292,11 @@ def apply_modifiers(strands: Curves, params=None, *, modifiers=None, shape=None,
     each_block(work, n, m)
     curve_data = dict(state.curve_data)
     curve_data["root"] = state.roots.copy()
-    out = Curves.from_array(points, point_data={"radius": state.radius.astype(float).reshape(-1)},
-                            curve_data=curve_data)
+    point_data = {"radius": state.radius.astype(float).reshape(-1)}
+    for name, values in state.point_data.items():  # (w, n, m) -> (n * m, w), or (n * m,)
+        values = np.clip(values.astype(float), 0.0, 1.0).transpose(1, 2, 0).reshape(n * m, -1)
+        point_data[name] = values[:, 0] if values.shape[1] == 1 else values
+    out = Curves.from_array(points, point_data=point_data, curve_data=curve_data)
     if shape is not None and n:  # the size warning on the planar state (_warn_size's sample)
         sample = state.xyz[:, ::-(-n // WARN_SAMPLE)]
         sample = sharpen(sample) if dense else sample

@@ -342,12 +342,18 @@ class State:
     shape : Shape or None
         The base.
     dense : bool
+    point_data : dict of (w, n, m) ndarray
+        The other values along the strands the stack carries (:data:`CARRIED`:
+        colour, ``w = 3``, and opacity, ``w = 1``), planar as ``xyz``; every
+        modifier that resamples or combines the radius does the same to them.
     """
 
-    def __init__(self, roots, xyz, radius, curve_data, *, shape=None, dense=False, params=None):
+    def __init__(self, roots, xyz, radius, curve_data, *, shape=None, dense=False, params=None,
+                 point_data=None):
         self.roots, self.xyz, self.radius = roots, xyz, radius
         self.curve_data = curve_data
         self.shape, self.dense, self.params = shape, dense, params
+        self.point_data = {} if point_data is None else point_data
 
     @classmethod
     def from_points(cls, points, radius, curve_data, *, dtype=float, **options) -> "State":
@@ -388,6 +394,20 @@ class State:
     def per_strand(self, modifier, key):
         """Parameter ``key`` per strand as ``(n, 1)`` in the working dtype."""
         return per_strand(self.values(modifier, key), self.n, self.dtype)
+
+
+#: Point attributes the stack carries besides the radius: the strands' own colour and opacity.
+CARRIED = ("color", "opacity")
+
+
+def carried_rows(strands) -> dict:
+    """The :data:`CARRIED` point attributes of ``strands`` (a Curves), ``{name: (n_points, w)}`` float."""
+    out = {}
+    for name in CARRIED:
+        if name in strands.point_data or name in strands.curve_data:
+            values = np.asarray(strands.point_attribute_per_point(name, 0.0), dtype=float)
+            out[name] = values.reshape(len(values), -1)
+    return out
 
 
 def per_strand(value, n, dtype=float):
@@ -453,8 +473,8 @@ def resample(xyz, m, *, stop=None, extra=None, lengths=None, out=None):
     m : int
     stop : (c,) ndarray, optional
         Fraction of each polyline's length to keep (default 1: all of it).
-    extra : (c, k) ndarray, optional
-        Values along the polylines (radius) resampled the same way.
+    extra : (c, k) or (e, c, k) ndarray, optional
+        Values along the polylines (radius; colour) resampled the same way.
     lengths : (c, k) ndarray, optional
         The polylines' :func:`arc_lengths`, when known.
     out : (d, c, m) ndarray, optional
@@ -463,7 +483,7 @@ def resample(xyz, m, *, stop=None, extra=None, lengths=None, out=None):
     Returns
     -------
     xyz : (d, c, m) ndarray
-    extra : (c, m) ndarray or None
+    extra : (c, m) or (e, c, m) ndarray or None
 
     Examples
     --------
@@ -508,8 +528,8 @@ def resample(xyz, m, *, stop=None, extra=None, lengths=None, out=None):
 
     if extra is None:
         return lerp(xyz, out), None
-    if np.all(extra == extra[:, :1]):  # constant along every polyline: it stays so, exactly
-        return lerp(xyz, out), np.repeat(extra[:, :1], m, axis=1)
+    if np.all(extra == extra[..., :1]):  # constant along every polyline: it stays so, exactly
+        return lerp(xyz, out), np.repeat(extra[..., :1], m, axis=-1)
     return lerp(xyz, out), lerp(extra)
 
 

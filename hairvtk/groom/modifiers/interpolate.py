@@ -62,7 +62,8 @@ class Interpolate(Modifier):
     each guide's root frame ``(t1, n, t2)``: a child's offsets from its root
     in its own frame are the weighted mean of its guides' offsets in
     theirs, so at every ``s`` it lies in the convex hull of its guides'
-    shapes (in the root frames). Radius is the weighted mean; ``cluster_id``
+    shapes (in the root frames). Radius (and the strands' own colour and
+    opacity) is the weighted mean; ``cluster_id``
     and any other curve attribute come from the nearest guide. With
     ``guide_group`` (a curve attribute, e.g. ``cluster_id``), a child only
     takes guides of its nearest guide's group, so partings stay apart.
@@ -122,10 +123,14 @@ class Interpolate(Modifier):
         local = rotated(state.xyz, guide_frames.transpose(0, 2, 1))
         child_local = np.zeros((3, count, state.m), state.dtype)
         child_radius = np.zeros((count, state.m), state.dtype)
+        child_data = {key: np.zeros((len(v), count, state.m), v.dtype)
+                      for key, v in state.point_data.items()}
         for j in range(k):  # over the (few) neighbours, all children at once
             w = weights[:, j].astype(state.dtype)
             child_local += w[:, None] * np.take(local, index[:, j], axis=1)
             child_radius += w[:, None] * np.take(state.radius, index[:, j], axis=0)
+            for key, values in state.point_data.items():  # colour, opacity: as the radius
+                child_data[key] += w[:, None] * np.take(values, index[:, j], axis=1)
         xyz = rotated(child_local, frames(normals).astype(state.dtype))
         curve_data = {key: np.asarray(value)[nearest] for key, value in state.curve_data.items()
                       if key not in ("root", "direction", "root_uv")}
@@ -134,6 +139,8 @@ class Interpolate(Modifier):
             roots = np.concatenate([state.roots, roots])
             xyz = np.concatenate([state.xyz, xyz], axis=1)
             child_radius = np.concatenate([state.radius, child_radius])
+            child_data = {key: np.concatenate([state.point_data[key], values], axis=1)
+                          for key, values in child_data.items()}
             merged = {}
             for key, value in curve_data.items():
                 guide_value = state.curve_data.get(key)
@@ -145,4 +152,5 @@ class Interpolate(Modifier):
                     merged[key] = np.concatenate([np.asarray(guide_value), value])
             curve_data = merged
         return State(np.asarray(roots, dtype=float), xyz, child_radius, curve_data,
-                     shape=state.shape, dense=state.dense, params=state.params)
+                     shape=state.shape, dense=state.dense, params=state.params,
+                     point_data=child_data)

@@ -17,7 +17,7 @@ class Cut(Modifier):
     Strand ``i`` keeps ``fraction * (1 - random * U_i)`` of its arc length
     (``U_i`` uniform in ``[0, 1)``), resampled at as many even points as it
     had; the radius is the one the kept part had (a taper stays a taper of
-    the uncut strand).
+    the uncut strand), and so are the strands' own colour and opacity.
     """
 
     kind = "cut"
@@ -36,10 +36,21 @@ class Cut(Modifier):
         spread = per_strand(state.values(self, "random"), n)[:, 0]
         keep = fraction * (1.0 - spread * rng.random(n))
 
+        carried = list(state.point_data.values())  # colour, opacity: cut as the radius is
+
         def work(block):  # one block of strands
             xyz = state.xyz[:, block]
-            state.radius[block] = resample(xyz, m, stop=keep[block], extra=state.radius[block],
-                                           out=xyz)[1]
+            if not carried:
+                state.radius[block] = resample(xyz, m, stop=keep[block], extra=state.radius[block],
+                                               out=xyz)[1]
+                return
+            extra = np.concatenate([state.radius[None, block]] + [v[:, block] for v in carried])
+            extra = resample(xyz, m, stop=keep[block], extra=extra, out=xyz)[1]
+            state.radius[block] = extra[0]
+            row = 1
+            for values in carried:
+                values[:, block] = extra[row:row + len(values)]
+                row += len(values)
         each_block(work, n, m)
         return state
 
