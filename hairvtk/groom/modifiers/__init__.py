@@ -60,6 +60,8 @@ import warnings
 
 import numpy as np
 
+from ...nurbs.basis import local_basis
+from ...nurbs.exact import banded
 from ..curves import Curves
 from .. import tubes
 from .base import (DENSE_DTYPE, MODIFIERS, SEED_KEY, Modifier, State, arc_lengths, carried_rows,
@@ -152,8 +154,9 @@ def _dense_state(strands, control, m, *, shape, params, curve_data, carried=None
     extra = np.concatenate(list(carried.values()), axis=1) if carried else None
     extra_out = np.empty((sum(widths), n, m), DENSE_DTYPE)
     for k, group in tubes.count_groups(strands.counts):  # over the (few) point counts
-        basis = tubes.basis_matrix(tubes.centerline_knots(k), tubes.centerline_degree(k), u)
-        basis = np.ascontiguousarray(basis.T, dtype=DENSE_DTYPE)  # (k, fine_count)
+        # the basis's band (fixed-order sums, no BLAS: a strand's bits do not depend on its block)
+        columns, weights, _ = local_basis(tubes.centerline_knots(k), tubes.centerline_degree(k), u,
+                                          derivative=False)
         rows = np.arange(n)[group]
         index = offsets[:-1][rows][:, None] + np.arange(k)  # (g, k) control points
         # x, y, z relative to the root, radius, then the carried values
@@ -166,7 +169,7 @@ def _dense_state(strands, control, m, *, shape, params, curve_data, carried=None
         rows_sampled = len(values) if extra is not None else 3 if constant else 4
 
         def work(block):  # one block of strands
-            fine = np.matmul(values[:rows_sampled, block], basis)  # (3 or more, c, fine_count)
+            fine = banded(columns, weights, values[:rows_sampled, block], axis=-1)  # (3+, c, fine)
             dense = resample(fine, m)[0]  # with the radius as a fourth row unless constant
             r = values[3, block, :1] if constant else dense[3]
             target = block if isinstance(group, slice) else rows[block]

@@ -19,6 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from ..._checks import _show, check_choice, check_float, check_int
+from ...nurbs.exact import dot3
 
 #: ``{type: class}`` of every modifier, filled by :func:`register`.
 MODIFIERS: dict = {}
@@ -285,17 +286,44 @@ def blocks(n: int, m: int):
     return [slice(start, min(start + step, n)) for start in range(0, n, step)]
 
 
-#: Threads that share a modifier's blocks: numpy lets go of the interpreter inside each
+#: Most threads that share a modifier's blocks: numpy lets go of the interpreter inside each
 #: block's operations, so a second core takes every other block (``scripts/bench_groom.py``:
 #: the five-modifier stack 1.4x faster on this machine's two cores, the output identical).
-THREADS = min(2, os.cpu_count() or 1)
+THREADS = 2
+#: The environment variables that limit the threads (the first set one wins): hairvtk's own,
+#: then the ones Dask's workers, OpenMP and OpenBLAS set for a process pinned to N threads.
+THREAD_LIMITS = ("HAIRVTK_THREADS", "OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS")
+
+
+def modifier_threads() -> int:
+    """Threads the stack may use now: :data:`THREADS`, within the process's limits.
+
+    The limits are the first of :data:`THREAD_LIMITS` that is set (a Dask
+    worker pinned to one thread sets ``OMP_NUM_THREADS=1``) and the CPUs the
+    process may run on. The result does not depend on it (every draw is made
+    before the blocks), only the speed.
+    """
+    limit = THREADS
+    for name in THREAD_LIMITS:
+        value = os.environ.get(name, "").strip()
+        if value:
+            try:
+                limit = min(limit, max(1, int(value)))
+            except ValueError:
+                raise ValueError(f"{name} must be a whole number of threads, got {value!r}") from None
+            break
+    try:
+        cpus = len(os.sched_getaffinity(0))
+    except (AttributeError, OSError):  # not on Linux
+        cpus = os.cpu_count() or 1
+    return max(1, min(limit, cpus))
 _POOL = []
 # a forked child has the pool but not its thread: it starts its own
 os.register_at_fork(after_in_child=_POOL.clear)
 
 
 def each_block(work, n: int, m: int):
-    """``work(block)`` for every one of :func:`blocks`, the blocks shared among :data:`THREADS` threads.
+    """``work(block)`` for every one of :func:`blocks`, shared among :func:`modifier_threads` threads.
 
     This thread takes the even blocks and one pooled thread the odd ones
     (two long tasks, not one a block: the threads then seldom wait for each
@@ -305,7 +333,8 @@ def each_block(work, n: int, m: int):
     place the stack uses threads.
     """
     chunks = blocks(n, m)
-    if THREADS < 2 or len(chunks) < 2 * THREADS:
+    threads = modifier_threads()
+    if threads < 2 or len(chunks) < 2 * threads:
         for block in chunks:  # over blocks of strands
             work(block)
         return
@@ -432,7 +461,7 @@ def arc_lengths(xyz, lengths=None):
 
 def dot(a, b):
     """Dot products of planar vectors, the coordinates first (``(3, c, m)``: ``(c, m)``)."""
-    return np.einsum("i...,i...->...", a, b)
+    return dot3(a, b)
 
 
 def normalize(vectors):
