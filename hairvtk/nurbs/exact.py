@@ -111,7 +111,3 @@ def dot3(a, b):
     out += a[2] * b[2]
     return out
 
-
-def dot_last(a, b):
-    """Dot products over a last axis of 3 (``(..., 3)``), in the order x, y, z."""
-    return dot3(np.moveaxis(np.asarray(a), -1, 0), np.moveaxis(np.asarray(b), -1, 0))
