@@ -165,13 +165,19 @@ def test_serve_takes_the_groom_as_every_command_does(workdir, monkeypatch, capsy
     assert main(["serve", "fig11", "--clusters", "5", "--port", "9001", "--lod", "lines"]) == 0
     (first, none, _), (second, _, options) = served
     assert first == second == load_preset("fig11", clusters=5) and none is None
-    assert options == {"host": "127.0.0.1", "port": 9001, "lod": "lines"}
+    assert {k: options[k] for k in ("host", "port", "lod")} == {
+        "host": "127.0.0.1", "port": 9001, "lod": "lines"}
+    assert options["camera"] is None and options["look"].shading == "hair"  # the view options
     assert main(["serve", "--preset", "none", "--modifier", "curl:radius=2", *SMALL]) == 0
     assert served[-1][0].modifiers[0]["type"] == "curl"
     assert main(["export", "--preset", "none", *SMALL, "-o", "g.hair"]) == 0
     assert main(["serve", "g.hair", "--thickness", "0.5"]) == 0  # a file: loaded, shown
     params, groom, _ = served[-1]
     assert params is None and groom.n_strands == 20 and float(groom.radius.max()) == 0.5
+    # the same view options as grown hair
+    assert main(["serve", "g.hair", "--color", "blonde", "--camera", "30", "10", "1.2"]) == 0
+    _, groom, options = served[-1]
+    assert groom.n_strands == 20 and options["camera"] == (30.0, 10.0, 1.2)
     capsys.readouterr()
     for argv, words in [(["serve", "fig11", "--preset", "fig12"], "--preset fig12"),
                         (["serve", "g.hair", "--clusters", "5"], "--clusters shapes grown hair"),
@@ -180,7 +186,7 @@ def test_serve_takes_the_groom_as_every_command_does(workdir, monkeypatch, capsy
         assert main(argv) == 2
         err = capsys.readouterr().err
         assert err.count("\n") == 1 and words in err, (argv, err)
-    assert len(served) == 4
+    assert len(served) == 5
 
 
 def test_preset_file(workdir):

@@ -238,10 +238,12 @@ def test_bad_filename_is_refused_before_rendering(groom, tmp_path):
 
 
 def test_not_a_groom():
+    with pytest.raises(TypeError, match="groom must be a hairvtk.Groom, a HairParams or a hair"):
+        render(3, window_size=SIZE)
     with pytest.raises(TypeError, match="groom"):
-        render(HairParams(), window_size=SIZE)
-    with pytest.raises(TypeError, match="groom"):
-        plotter("hair")
+        plotter(["hair"])
+    with pytest.raises(ValueError, match="hair"):  # a path: read as a hair file
+        plotter("hair.nosuchsuffix")
 
 
 def test_show_without_a_display_says_so(monkeypatch, tmp_path):

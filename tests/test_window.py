@@ -65,9 +65,10 @@ def test_it_is_a_real_window_with_the_papers_sliders(window):
     assert not window.off_screen
     titles = [w.GetRepresentation().GetTitleText() for w in window.slider_widgets]
     assert titles == ["rest_angle_range", "parts", "length_range", "strands_per_cluster",
-                      "clusters"]
+                      "clusters",  # the paper's, then the modifiers every groom gets
+                      "1. clump tightness", "2. curl radius", "3. cut fraction"]
     values = [w.GetRepresentation().GetValue() for w in window.slider_widgets]
-    assert values == pytest.approx([10.0, 4, 10.0, 5, 4])
+    assert values == pytest.approx([10.0, 4, 10.0, 5, 4, 0.0, 0.0, 1.0])
     assert set(window.hair_checkboxes) == {"combed", "wireframe", "plane", "sphere", "torus"}
     assert window.hair_params == PARAMS and window.groom.n_strands == 20
 

@@ -11,7 +11,7 @@ from ..mesh.lod import LODS
 from ..values import TextError, parse_int
 from ..view.web import DEFAULT_HOST, DEFAULT_PORT
 from . import source as groom_source
-from .options import CommandError, add_command
+from .options import CommandError, add_command, add_view_options, view_options
 
 
 def add_parser(commands):
@@ -19,7 +19,8 @@ def add_parser(commands):
         commands, "serve", "serve the interactive window as a web page (trame)",
         "Serve the window's controls (the paper's five sliders, messy/combed, the base, "
         "wireframe, the modifiers, the colour) as a web page rendered on this machine "
-        "(off-screen, no GPU needed); a hair file is shown as it is, not regrown. Binds to "
+        "(off-screen, no GPU needed); a hair file gets the modifier sliders (clump, curl, cut), "
+        "wireframe and the colour, and is not regrown. Binds to "
         "127.0.0.1 unless --host says otherwise. Ctrl-C or SIGTERM stops it. Needs pip install "
         "hairvtk[web].")
     parser.add_argument("--port", default=str(DEFAULT_PORT), metavar="N",
@@ -29,6 +30,7 @@ def add_parser(commands):
                              "address)")
     parser.add_argument("--lod", default="auto", choices=LODS,
                         help="level of detail when the camera is still (default: %(default)s)")
+    add_view_options(parser)
     groom_source.add_groom_options(parser)
     return parser
 
@@ -52,9 +54,10 @@ def run(args) -> int:
     except ValueError as error:
         raise CommandError(str(error)) from None
     source = groom_source.source(args)
+    view = view_options(args)
     source.check_memory()
-    groom = None if source.params is not None else source.groom(lod=args.lod)
+    groom = None if source.params is not None else source.groom(lod="auto")
     try:
-        return web.serve(source.params, groom, host=host, port=port, lod=args.lod)
+        return web.serve(source.params, groom, host=host, port=port, lod=args.lod, **view)
     except web.ListenError as error:
         raise CommandError(str(error)) from None

@@ -16,8 +16,10 @@ def add_parser(commands):
     parser = add_command(commands, "show", "open the interactive window (the paper's Figure 17)",
                          "Open the interactive window: sliders for the rest angle range, parts, "
                          "length range, strands per cluster and clusters; toggles for "
-                         "messy/combed and wireframe/smooth, the base; 's' saves a screenshot. "
-                         "A hair file is shown as it is (no sliders). Needs a display.")
+                         "messy/combed and wireframe/smooth, the base; sliders for the modifiers (clump, "
+                         "curl, cut, and the groom's own); 's' saves a screenshot. A hair file is "
+                         "shown with the modifier sliders and wireframe (it is not regrown). "
+                         "Needs a display.")
     parser.add_argument("--screenshot", metavar="FILE.png", default=None,
                         help="render the window once with its widgets, save it to FILE.png and "
                              "exit")
@@ -29,33 +31,17 @@ def add_parser(commands):
 
 
 def run(args) -> int:
-    """Open the window on the groom (grown: with its sliders; a file: as it is)."""
+    """Open the window on the groom: grown or read from a file, through the same scene (a file
+    offers the modifier sliders, grown hair the paper's too)."""
     source = groom_source.source(args)
     screenshot = output_path(args.screenshot, {".png"}, "--screenshot") if args.screenshot else None
     size = window_size(args.window_size)
     view = view_options(args)
-    if source.params is not None:
-        if not has_display():
-            raise CommandError(NO_DISPLAY)
-        source.check_memory()
-        from ..view import show
-
-        status = show(source.params, screenshot=screenshot, window_size=size, lod=args.lod, **view)
-        return int(status or 0)
     if not has_display():
-        raise CommandError(NO_DISPLAY_FILE)
-    groom = source.groom(lod=args.lod)
-    from ..view.figure import plotter
+        raise CommandError(NO_DISPLAY if source.params is not None else NO_DISPLAY_FILE)
+    source.check_memory()
+    groom = source.params if source.params is not None else source.groom(lod="auto")
+    from ..view import show
 
-    pl = plotter(groom, off_screen=False, window_size=size, lod=args.lod, **view)
-    try:
-        if screenshot is not None:
-            from ..io.atomic import save_png
-
-            pl.show(interactive=False, auto_close=False)
-            save_png(screenshot, pl.screenshot(return_img=True))
-        else:
-            pl.show(title=f"hairvtk {source.path}", auto_close=False)
-    finally:
-        pl.close()
-    return 0
+    status = show(groom, screenshot=screenshot, window_size=size, lod=args.lod, **view)
+    return int(status or 0)

@@ -62,6 +62,18 @@ class HairPlotter(pv.Plotter):
     #: Interactive window only: its state, and checkbox widgets by name.
     hair_window = None
     hair_checkboxes = None
+    #: The :class:`hairvtk.view.scene.Scene` drawn, and what it keeps here: the fraction of
+    #: the width kept for controls, the line-width factor, what the still mesh was made for
+    #: (groom, wireframe, look, color_by), the still mesh, the camera its LOD was made for,
+    #: the moving mesh an actor was made for, and that actor's look.
+    hair_scene = None
+    hair_margin = 0.0
+    hair_line_scale = 1.0
+    hair_drawn = None
+    hair_still = None
+    hair_lod_camera = None
+    hair_moving_for = None
+    hair_moving_look = None
 
     @property
     def slider_widgets(self):
@@ -324,7 +336,9 @@ def plotter(groom, *, off_screen: bool = True, window_size=(1024, 768), color_by
 
     Parameters
     ----------
-    groom : hairvtk.Groom
+    groom : hairvtk.Groom, HairParams, str or Path
+        The groom; parameters to grow; or a hair file, read with :func:`hairvtk.load`
+        (the scene is a :class:`hairvtk.view.scene.Scene`).
     off_screen : bool, default: True
         Off-screen through EGL; ``False`` opens a window (needs a display).
     window_size : (int, int), default: (1024, 768)
@@ -368,38 +382,22 @@ def plotter(groom, *, off_screen: bool = True, window_size=(1024, 768), color_by
         ``hair_view`` (the :class:`hairvtk.mesh.lod.View` the LOD was made for),
         ``hair_look``.
     """
-    _check_groom(groom)
-    window_size, color_by, wireframe, show_base, lod = _check_options(
-        window_size, color_by, wireframe, show_base, lod)
     off_screen = _check_bool(off_screen, "off_screen")
     anti_aliasing = _check_bool(anti_aliasing, "anti_aliasing")
-    look = _look(look, color, tip_color, color_spread, base_color, background, shading, occlusion)
-    view = _camera(groom, camera, window_size)
-    pl = _new_plotter(off_screen=off_screen, window_size=window_size)
-    try:
-        pl.hair_look = look
-        pl.set_background(look.background)
-        _build_scene(pl, groom, window_size=window_size, color_by=color_by, wireframe=wireframe,
-                     show_base=show_base, lod=lod, view=view,
-                     line_scale=SSAA_SCALE if off_screen and anti_aliasing else 1.0, look=look)
-        _apply_camera(pl, view)
-        pl.hair_view = view
-        pl.hair_style = {"color_by": color_by, "wireframe": wireframe, "show_base": show_base,
-                         "lod": lod}
-        if look.occlusion == "ssao":
-            _enable_ssao(pl, groom)
-        if anti_aliasing and off_screen:
-            pl.enable_anti_aliasing("ssaa")
-        elif anti_aliasing:  # the window: VTK's FXAA pass, cheap enough to keep up
-            # (pyvista refuses FXAA on EGL/OSMesa builds of VTK with a warning and
-            # runs SSAA, 2-4x the cost of a frame; the renderer's own switch works)
-            pl.renderer.SetUseFXAA(True)
-        else:
-            pl.disable_anti_aliasing()
-    except BaseException:
-        pl.close()
-        raise
-    return pl
+    scene = _scene(groom, window_size, color_by, wireframe, show_base, lod, camera,
+                   _look(look, color, tip_color, color_spread, base_color, background, shading,
+                         occlusion))
+    return scene.plotter(off_screen=off_screen, anti_aliasing=anti_aliasing)
+
+
+def _scene(source, window_size, color_by, wireframe, show_base, lod, camera, look):
+    """The :class:`~hairvtk.view.scene.Scene` of ``source`` (a Groom, HairParams or path)."""
+    from .scene import Scene
+
+    window_size, color_by, wireframe, show_base, lod = _check_options(
+        window_size, color_by, wireframe, show_base, lod)
+    return Scene(source, lod=lod, look=look, camera=camera, window_size=window_size,
+                 wireframe=wireframe, show_base=show_base, color_by=color_by)
 
 
 def render(groom, filename=None, *, window_size=(1024, 768), color_by=None, wireframe=False,
@@ -410,7 +408,8 @@ def render(groom, filename=None, *, window_size=(1024, 768), color_by=None, wire
 
     Parameters
     ----------
-    groom : hairvtk.Groom
+    groom : hairvtk.Groom, HairParams, str or Path
+        As for :func:`plotter`.
     filename : str or Path, optional
         Write the picture there as PNG (atomically), with the parameters as
         ``hairvtk:params`` text metadata (and the look and camera used).
@@ -429,30 +428,13 @@ def render(groom, filename=None, *, window_size=(1024, 768), color_by=None, wire
     >>> image.shape, image.dtype
     ((120, 160, 3), dtype('uint8'))
     """
-    import json
+    from ..io import check_output_path
 
-    from ..io import check_output_path, save_png
-    from .camera import camera_dict
-
-    _check_groom(groom)
-    if filename is not None:
+    if filename is not None:  # before any work (a file is read after every check)
         filename = check_output_path(filename, suffixes={".png"}, name="filename")
-    window_size, color_by, wireframe, show_base, lod = _check_options(
-        window_size, color_by, wireframe, show_base, lod)
     look = _look(look, color, tip_color, color_spread, base_color, background, shading, occlusion)
-    pl = plotter(groom, off_screen=True, window_size=window_size, color_by=color_by,
-                 wireframe=wireframe, show_base=show_base, lod=lod, camera=camera, look=look)
-    try:
-        image = np.asarray(pl.screenshot(return_img=True))[..., :3].copy()
-        view = pl.hair_view
-    finally:
-        pl.close()
-    if filename is not None:
-        save_png(filename, image, metadata=_metadata(
-            groom.describe(), window_size, lod=lod, color_by=color_by, wireframe=wireframe,
-            look=json.dumps(groom_look(look, groom).to_dict()),
-            camera=json.dumps(camera_dict(view))))
-    return image
+    scene = _scene(groom, window_size, color_by, wireframe, show_base, lod, camera, look)
+    return scene.render(filename)
 
 
 def show_groom(groom, **kwargs):

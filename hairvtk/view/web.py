@@ -9,10 +9,12 @@ sends the mouse back to the render window's interactor. While the camera
 moves the page gets the centrelines (:func:`hairvtk.view.window.moving_mesh`),
 and the full level of detail when the mouse is released.
 
-The page's controls are the window's: the paper's five sliders, messy or
-combed, the base (plane, sphere, torus), wireframe, a slider for every number
-of the modifiers the groom started with, and the hair colour. The hair
-regrows when a slider is released.
+The page draws through a :class:`hairvtk.view.scene.Scene`, as the window
+does, and offers its controls: for grown hair the paper's five sliders, messy
+or combed and the base (plane, sphere, torus); for every groom, a loaded one
+too, a slider for every number of the scene's modifier stack (the groom's own,
+then clump, curl and cut), wireframe, and the hair colour. The hair changes
+when a slider is released.
 
 A client can send anything. Every value goes through :meth:`HairApp.apply`,
 which reads it with the command line's own reader, :mod:`hairvtk.values`
@@ -69,34 +71,22 @@ def require_trame():
 
 
 def _sliders():
-    from .window import SLIDERS
+    from .scene import PARAM_SLIDERS
 
-    return SLIDERS
+    return PARAM_SLIDERS
 
 
-def modifier_controls(params) -> list:
-    """``(name, label, low, high, integer)`` for each number of ``params.modifiers``.
+def modifier_controls(source) -> list:
+    """``(name, label, low, high, integer)`` for each number of the scene's modifier stack.
 
-    Only parameters holding plain numbers (not texture maps) get a slider;
-    the name is ``modifier_<index>_<parameter>``.
+    ``source`` is a :class:`~hairvtk.view.scene.Scene` (or what makes one: a
+    ``HairParams``, a ``Groom``). Only parameters holding plain numbers (not
+    texture maps) get a slider; the name is ``modifier_<index>_<parameter>``.
     """
-    from ..groom.modifiers import MODIFIERS
+    from .scene import Scene
 
-    controls = []
-    for index, modifier in enumerate(params.modifiers if params is not None else ()):
-        kind = modifier.get("type")
-        cls = MODIFIERS.get(kind)
-        if cls is None:
-            continue
-        for key, param in cls.PARAMS.items():
-            value = modifier.get(key, param.default)
-            if param.kind not in ("float", "int") or isinstance(value, (dict, bool)) or value is None:
-                continue
-            low = param.minimum if param.minimum is not None else min(0.0, float(value))
-            high = param.maximum if param.maximum is not None else max(1.0, 2.0 * abs(float(value)))
-            controls.append((f"modifier_{index}_{key}", f"{kind}: {key}", float(low), float(high),
-                             param.kind == "int"))
-    return controls
+    scene = source if isinstance(source, Scene) else Scene(source)
+    return [(c.name, c.label, c.low, c.high, c.integer) for c in scene.modifier_controls()]
 
 
 def _number_text(value, option: str) -> str:
@@ -122,53 +112,57 @@ def _check_bool(value, name) -> bool:
 
 
 class HairApp:
-    """The web view's state: current parameters and look, the plotter, and the checks.
+    """The web view's state: the :class:`~hairvtk.view.scene.Scene`, its plotter, and the checks.
 
     Parameters
     ----------
     params : HairParams, optional
         The groom to grow and regrow.
-    groom : hairvtk.Groom, optional
-        A loaded groom (``hairvtk.load``): shown, not regrown.
+    groom : hairvtk.Groom, str or Path, optional
+        A loaded groom (``hairvtk.load``) or a hair file: shown, modified, not regrown.
     lod : {"full", "auto", "lines"}, default: "auto"
     window_size : (int, int), default: :data:`VIEW_SIZE`
+    look, camera : optional
+        As for :func:`hairvtk.view.render`.
     """
 
-    def __init__(self, params=None, groom=None, *, lod: str = "auto", window_size=VIEW_SIZE):
-        from ..groom import grow
-        from .figure import plotter
-        from .window import _preset_sizes
+    def __init__(self, params=None, groom=None, *, lod: str = "auto", window_size=VIEW_SIZE,
+                 look=None, camera=None):
+        from .scene import Scene
 
         if (params is None) == (groom is None):
             raise TypeError("HairApp takes params (a HairParams) or groom (a loaded Groom)")
         if params is not None and not isinstance(params, HairParams):
             raise TypeError(f"params must be a HairParams, got {type(params).__name__}")
-        self.lod = check_choice(lod, "lod", LODS)
-        self.window_size = check_window_size(window_size)
-        self.params = params
-        self.wireframe = False
-        self.color = None
-        self.message = ""
-        self.base_sizes = _preset_sizes()
         if params is not None:
             _check_memory(params)
-            groom = grow(params, tessellate=self.lod == "full")
-            if params.base in BASES:
-                self.base_sizes[params.base] = {"base_size": params.base_size,
-                                                "minor_radius": params.minor_radius,
-                                                "thickness": params.thickness}
-        self.modifiers = modifier_controls(params)
-        self.pl = plotter(groom, off_screen=True, window_size=self.window_size, lod=self.lod)
-        self._moving = (None, None)
-        self._interacting = False
+        self.scene = Scene(params if params is not None else groom, lod=lod, look=look,
+                           camera=camera, window_size=window_size)
+        self.lod = self.scene.lod
+        self.window_size = self.scene.window_size
+        self.color = None
+        self.message = ""
+        self.pl = self.scene.plotter(off_screen=True)
         style = self.pl.iren.interactor.GetInteractorStyle()
         style.AddObserver("StartInteractionEvent", self._start_interaction)
         style.AddObserver("EndInteractionEvent", self._end_interaction)
-        self._camera = None
 
     @property
     def groom(self):
-        return self.pl.groom
+        return self.scene.groom
+
+    @property
+    def params(self):
+        return self.scene.params
+
+    @property
+    def wireframe(self) -> bool:
+        return self.scene.wireframe
+
+    @property
+    def modifiers(self) -> list:
+        """``(name, label, low, high, integer)`` of every modifier control (:func:`modifier_controls`)."""
+        return modifier_controls(self.scene)
 
     # -- the checks
 
@@ -187,18 +181,19 @@ class HairApp:
             self.message = "not regrown: out of memory"
             return False
         self.message = ""
+        if changed:
+            self._redraw()
         return changed
 
     def _apply(self, name, value) -> bool:
+        from ..groom.params import ParamError
         from .look import make_look
 
         if not isinstance(name, str) or len(name) > MAX_TEXT:
             raise RejectedValue(f"unknown control {_show(name)}")
+        scene = self.scene
         if name == "wireframe":
-            wireframe = _check_bool(value, "wireframe")
-            if wireframe != self.wireframe:
-                self.wireframe = wireframe
-                self._rebuild()
+            scene.set("wireframe", _check_bool(value, "wireframe"))
             return True
         if name == "color":
             from .look import PALETTES
@@ -208,27 +203,36 @@ class HairApp:
             if value.strip().lower() not in PALETTES:
                 parse_color(value, "--color")  # as the command line reads --color
             # an empty colour: the groom's own (a file's), else the default brown
-            look = make_look(color=value.strip() or None)
+            scene.set_look(make_look(color=value.strip() or None))
             self.color = value.strip() or None
-            self.pl.hair_look = look
-            self._moving = (None, None)  # its colours too
-            self._rebuild()
             return True
+        for control, _, _, _, integer in self.modifiers:
+            if name == control:
+                try:
+                    return scene.set(name, self._modifier_number(name, value, integer))
+                except ParamError as error:
+                    raise RejectedValue(f"not changed: {option_message(str(error))}") from None
         if self.params is None:
             raise RejectedValue(f"{name}: this groom was loaded from a file and is not regrown")
-        from ..groom.params import ParamError
-
         changes = self._param_changes(name, value)
         try:
             params = self.params.replace(**changes)
         except ParamError as error:  # HairParams' own checks, in the command line's words
             raise RejectedValue(option_message(str(error))) from None
-        return self._regrow(params, reframe="base" in changes)
+        if params == self.params:
+            return False
+        _check_memory(params)
+        try:
+            changed = scene.set_params(params)
+        except ParamError as error:
+            raise RejectedValue(f"not regrown: {option_message(str(error))}") from None
+        scene.reframe = scene.reframe or "base" in changes
+        return changed
 
     def _param_changes(self, name, value) -> dict:
         from ..values import option_name
+        from .scene import _preset_sizes
 
-        params = self.params
         if name == "combed":
             return {"style": "combed" if _check_bool(value, "combed") else "messy"}
         if name == "style":
@@ -239,108 +243,53 @@ class HairApp:
             if not isinstance(value, str) or value not in BASES:
                 raise RejectedValue(f"--base must be one of {', '.join(BASES)} here (no files), "
                                     f"got {_show(value)}")
-            return {"base": value, **self.base_sizes.get(value, {"base_size": None,
-                                                                 "minor_radius": None})}
+            sizes = self.scene.base_sizes.get(value) or _preset_sizes().get(value) or {
+                "base_size": None, "minor_radius": None}
+            return {"base": value, **sizes}
         sliders = {slider_name for slider_name, _, _ in _sliders()}
         if name in sliders:
             return param_changes({name: _number_text(value, option_name(name))})
-        for control, _, _, _, integer in self.modifiers:
-            if name == control:
-                return {"modifiers": self._modifier_change(name, value, integer)}
         raise RejectedValue(f"unknown control {_show(name)}")
 
-    def _modifier_change(self, name, value, integer) -> tuple:
-        index, key = name[len("modifier_"):].split("_", 1)
-        index = int(index)
+    @staticmethod
+    def _modifier_number(name, value, integer):
         text = _number_text(value, name)
         try:
             number = float(text)
         except ValueError:
             raise RejectedValue(f"{name} must be a number, got {_show(value)}") from None
+        if not math.isfinite(number):
+            raise RejectedValue(f"{name} must be a finite number, got {_show(value)}")
         if integer:
-            if not math.isfinite(number) or not number.is_integer():
+            if not number.is_integer():
                 raise RejectedValue(f"{name} must be an integer, got {_show(value)}")
             number = int(number)
-        modifiers = [dict(m) for m in self.params.modifiers]
-        modifiers[index][key] = number
-        return tuple(modifiers)
+        return number
 
-    # -- growing and drawing
+    # -- drawing
 
-    def _regrow(self, params, *, reframe=False) -> bool:
-        from ..groom import grow
-        from ..groom.params import ParamError
-        from .figure import _apply_camera, default_camera
-
-        if params == self.params:
-            return False
-        _check_memory(params)
-        try:
-            groom = grow(params, tessellate=self.lod == "full")
-        except ParamError as error:
-            raise RejectedValue(f"not regrown: {option_message(str(error))}") from None
-        self.params = params
-        if reframe:
-            _apply_camera(self.pl, default_camera(groom, self.window_size))
-        self._rebuild(groom)
-        return True
-
-    def _rebuild(self, groom=None):
-        from .figure import _build_scene
-
+    def _redraw(self):
+        """The still level of detail of the new groom or look (the page has no event loop
+        of its own to wait for: the next image is the still one)."""
         pl = self.pl
-        saved = pl.suppress_rendering
-        pl.suppress_rendering = True
-        try:
-            _build_scene(pl, groom if groom is not None else pl.groom, window_size=self.window_size,
-                         color_by=None, wireframe=self.wireframe, show_base=True, lod=self.lod,
-                         view=as_view(pl.camera))
-            actor = pl.actors.get("hair_moving")
-            if actor is not None:
-                actor.SetVisibility(False)
-        finally:
-            pl.suppress_rendering = saved
-        self._camera = _camera_key(pl.camera)
-        pl.renderer.ResetCameraClippingRange()
+        with _quiet(pl):
+            self.scene.refine(pl)
+
+    def _rebuild(self, groom=None):  # kept for callers of the old name
+        self._redraw()
 
     def _start_interaction(self, *_):
-        from .window import add_moving_actor, moving_mesh
-
-        pl = self.pl
-        self._interacting = True
-        groom, _ = self._moving
-        actor = pl.actors.get("hair_moving")
-        if groom is not pl.groom or actor is None:
-            mesh = moving_mesh(pl.groom)
-            actor = add_moving_actor(pl, mesh)
-            self._moving = (pl.groom, mesh)
-        actor.SetVisibility(True)
-        pl.hair_actor.SetVisibility(False)
+        with _quiet(self.pl):
+            self.scene.show_moving(self.pl)
 
     def _end_interaction(self, *_):
-        pl = self.pl
-        self._interacting = False
-        if self.lod == "auto" and _camera_key(pl.camera) != self._camera:
-            self._rebuild()
-        else:
-            actor = pl.actors.get("hair_moving")
-            if actor is not None:
-                actor.SetVisibility(False)
-            pl.hair_actor.SetVisibility(True)
+        self._redraw()
 
     def values(self) -> dict:
         """The controls' current values (what the page shows)."""
-        values = {"wireframe": self.wireframe, "color": self.color or "",
-                  "error": self.message, "status": self.status()}
-        params = self.params
-        if params is not None:
-            for name, _, _ in _sliders():
-                values[name] = getattr(params, name)
-            values["combed"] = params.style == "combed"
-            values["base"] = params.base if params.base in BASES else None
-            for control, _, _, _, _ in self.modifiers:
-                index, key = control[len("modifier_"):].split("_", 1)
-                values[control] = params.modifiers[int(index)][key]
+        values = self.scene.values()
+        values.update({"color": self.color or "", "error": self.message,
+                       "status": self.status()})
         return values
 
     def status(self) -> str:
@@ -355,8 +304,10 @@ class HairApp:
         self.pl.close()
 
 
-def _camera_key(camera) -> tuple:
-    return (tuple(camera.position), tuple(camera.focal_point), tuple(camera.up))
+def _quiet(pl):
+    from .scene import quiet
+
+    return quiet(pl)
 
 
 def _check_memory(params):
@@ -442,14 +393,14 @@ def build_page(app: HairApp, server):
 
 
 def serve(params=None, groom=None, *, host: str = DEFAULT_HOST, port: int = DEFAULT_PORT,
-          lod: str = "auto", window_size=VIEW_SIZE, out=None) -> int:
+          lod: str = "auto", window_size=VIEW_SIZE, out=None, look=None, camera=None) -> int:
     """Serve the web view until Ctrl-C or SIGTERM; returns 0.
 
     Parameters
     ----------
     params : HairParams, optional
-    groom : hairvtk.Groom, optional
-        A loaded groom instead of ``params`` (shown, not regrown).
+    groom : hairvtk.Groom, str or Path, optional
+        A loaded groom (or a hair file) instead of ``params``: shown and modified, not regrown.
     host : str, default: "127.0.0.1"
         ``"0.0.0.0"`` listens on every address (with a warning on stderr).
     port : int, default: 8080
@@ -457,6 +408,8 @@ def serve(params=None, groom=None, *, host: str = DEFAULT_HOST, port: int = DEFA
     window_size : (int, int), default: :data:`VIEW_SIZE`
     out : file, default: sys.stdout
         Where the URL is printed.
+    look, camera : optional
+        As for :func:`hairvtk.view.render`.
     """
     require_trame()
     host, port = check_address(host, port)
@@ -466,7 +419,7 @@ def serve(params=None, groom=None, *, host: str = DEFAULT_HOST, port: int = DEFA
         print(f"hairvtk: warning: {warning}", file=sys.stderr)
     from trame.app import get_server
 
-    app = HairApp(params, groom, lod=lod, window_size=window_size)
+    app = HairApp(params, groom, lod=lod, window_size=window_size, look=look, camera=camera)
     server = get_server(f"hairvtk-{id(app)}", client_type="vue3")
     build_page(app, server)
     shown = f"[{host}]" if ":" in host else (host or "0.0.0.0")

@@ -7,214 +7,149 @@ the window is made without ``VTK_DEFAULT_OPENGL_WINDOW`` and needs a display
 
 from __future__ import annotations
 
-import contextlib
+import os
 import time
 from pathlib import Path
 
 import numpy as np
 
 from .._checks import check_choice
-from ..mesh.lod import LODS, as_view, check_window_size
+from ..mesh.lod import LODS, check_window_size
 from ..groom.params import BASES
-from .figure import (HAIR_COLOR, _apply_camera, _build_scene, _metadata, _new_plotter,
-                     default_camera)
+from .figure import _metadata
 from .options import check_display
+from .scene import (MOVING_ACTOR, MOVING_SAMPLES, PARAM_SLIDERS, Scene,  # noqa: F401
+                    add_moving_actor, camera_key as _camera_key, moving_mesh, next_free as _next_free,
+                    quiet as _quiet, _preset_sizes)
 
 #: The interactive window's sliders, in the paper's order: name, range, integer?
-SLIDERS = (
-    ("rest_angle_range", (0.0, 120.0), False),
-    ("parts", (1, 30), True),
-    ("length_range", (1.0, 120.0), False),
-    ("strands_per_cluster", (1, 200), True),
-    ("clusters", (1, 400), True),
-)
+SLIDERS = PARAM_SLIDERS
 #: Fraction of the interactive window's width taken by the controls on the left.
 PANEL = 0.3
-#: Samples kept along each strand in the mesh drawn while the camera moves (ends included).
-MOVING_SAMPLES = 8
 #: Milliseconds of stillness after a camera move before the full level of detail is drawn
 #: again (a scroll of the mouse wheel is many short moves: they stay coarse until it stops).
 SETTLE_MS = 150
-#: Name of the actor drawn while moving.
-MOVING_ACTOR = "hair_moving"
-
-
-def _preset_sizes() -> dict:
-    """Base sizes per base (the paper's figures' presets), used when the base is switched."""
-    from ..groom.presets import load_preset
-
-    sizes = {}
-    for base, name in (("plane", "fig11"), ("sphere", "fig13"), ("torus", "fig15")):
-        try:
-            preset = load_preset(name)
-        except (ValueError, OSError):
-            continue
-        sizes[base] = {"base_size": preset.base_size, "minor_radius": preset.minor_radius,
-                       "thickness": preset.thickness}
-    return sizes
-
-
-@contextlib.contextmanager
-def _quiet(pl):
-    """No render while actors are added (pyvista renders on every ``add_mesh``/``add_text``)."""
-    saved = pl.suppress_rendering
-    pl.suppress_rendering = True
-    try:
-        yield
-    finally:
-        pl.suppress_rendering = saved
-
-
-def _camera_key(camera) -> tuple:
-    return (tuple(camera.position), tuple(camera.focal_point), tuple(camera.up), camera.view_angle)
-
-
-def _next_free(path: Path) -> Path:
-    """``path`` itself if free, else the first free ``stem-001.png``, ``stem-002.png``, ..."""
-    if not path.exists():
-        return path
-    for number in range(1, 100000):
-        candidate = path.with_name(f"{path.stem}-{number:03d}{path.suffix}")
-        if not candidate.exists():
-            return candidate
-    raise ValueError(f"screenshot_path: no free name left beside {str(path)!r}")
+#: Modifier sliders shown at most (top right), one per modifier's main parameter.
+MODIFIER_ROWS = 6
 
 
 class _Window:
-    """State and callbacks of the interactive window (kept on the plotter as ``hair_window``)."""
+    """State and callbacks of the interactive window (kept on the plotter as ``hair_window``).
 
-    def __init__(self, pl, params, window_size, lod, screenshot_path):
+    What is drawn is the :class:`~hairvtk.view.scene.Scene`'s (``scene``); this
+    adds the event loop: the moving mesh while the camera moves or a slider is
+    dragged, the still level of detail :data:`SETTLE_MS` after it stops.
+    """
+
+    def __init__(self, pl, scene, screenshot_path):
         self.pl = pl
-        self.window_size = window_size
-        self.lod = lod
-        self.wireframe = False
+        self.scene = scene
+        self.window_size = scene.window_size
+        self.lod = scene.lod
         self.screenshot_base = Path(screenshot_path)
         self.screenshot_path = _next_free(self.screenshot_base)
-        self.base_sizes = _preset_sizes()
-        if params.base in BASES:
-            self.base_sizes[params.base] = {"base_size": params.base_size,
-                                            "minor_radius": params.minor_radius,
-                                            "thickness": params.thickness}
-        self.regrow_seconds = 0.0
         self.frame_seconds = None
         self.message = ""
         self.updating = False
         self._frame_start = None
-        self._lod_camera = None
         #: Draw :func:`moving_mesh` while the camera moves or a slider is dragged, and after a
         #: regrow until the full level of detail is ready (``False``: the old window, always the
         #: full one; ``scripts/bench_window.py`` measures both).
         self.coarse_while_moving = True
         self.interacting = False
-        #: The still mesh (``lod``) is out of date: for another groom, or ``auto`` for another camera.
-        self.stale = False
         self.refine_seconds = None
         self.detail_seconds = None
         self.fxaa = True
-        self._moving = (None, None)  # (groom, mesh): the moving mesh is made once per groom
         self._timer = None
         self._grown_at = None
-        self._still = None
 
-    # -- growing
+    @property
+    def wireframe(self) -> bool:
+        return self.scene.wireframe
 
-    def regrow(self, params, *, reframe=False):
-        """Grow ``params`` and show it; on a bad value keep the old hair and say why.
+    @property
+    def regrow_seconds(self) -> float:
+        return self.scene.regrow_seconds
 
-        The new hair is drawn at once as :func:`moving_mesh` (its centrelines), and
+    # -- changing the groom
+
+    def apply(self, name, value) -> bool:
+        """Set a scene control and show the result; on a bad value keep the hair and say why.
+
+        A new groom is drawn at once as :func:`moving_mesh` (its centrelines), and
         at the window's level of detail right after (:meth:`refine`, from the event
         loop), so a slider's release shows the new groom without waiting for its
         full tessellation.
         """
-        from ..groom import grow
-        from ..groom.params import ParamError
-
-        pl = self.pl
         start = time.perf_counter()
+        groom = self.scene.groom
         try:
-            groom = grow(params, tessellate=self.lod == "full" and not self.coarse_while_moving)
-        except ParamError as error:
+            changed = self.scene.set(name, value)
+        except (ValueError, TypeError) as error:
             self.message = f"not regrown: {error}"
             self.update_text()
             return False
-        if reframe or pl.hair_view is None:
-            pl.hair_view = default_camera(groom, self.window_size, left_margin=PANEL)
-            _apply_camera(pl, pl.hair_view)
-        pl.hair_params = params
-        self._grown_at = start
-        if self.coarse_while_moving and pl.groom is not None:
-            base_changed = pl.groom.shape is not groom.shape
-            pl.groom = groom
-            if base_changed:
-                self._show_base(groom)
-            self.stale = True
-            self._show_moving()
-            pl.renderer.ResetCameraClippingRange()
-            self.message = ""
-            self.update_text()
-            self.pl.render()
-            self.regrow_seconds = time.perf_counter() - start
-            self.schedule_refine(1)
-            return True
-        self._build(groom)
-        pl.renderer.ResetCameraClippingRange()
-        self.regrow_seconds = time.perf_counter() - start
+        if not changed:
+            return False
         self.message = ""
-        self.update_text()
+        self._show_change(start, groom)
         return True
 
-    def _build(self, groom):
-        """The still scene: hair at the window's level of detail, and the base."""
+    def _show_change(self, start, groom):
         pl = self.pl
-        with _quiet(pl):
-            _build_scene(pl, groom, window_size=self.window_size, color_by=None,
-                         wireframe=self.wireframe, show_base=True, lod=self.lod,
-                         view=as_view(pl.camera))
-        self._lod_camera = _camera_key(pl.camera)
-        self._still = pl.hair_mesh
-        self.stale = False
-        actor = pl.actors.get(MOVING_ACTOR)
-        if actor is not None:
-            actor.SetVisibility(False)
+        if self.scene.groom is not groom:
+            self._grown_at = start
+            if self.coarse_while_moving:
+                self.scene.show_moving(pl)
+                self.update_text()
+                pl.render()
+                self.schedule_refine(1)
+                return
+        self.scene.refine(pl, fxaa=self.fxaa)
+        self.update_text()
+        pl.render()
 
-    def _show_base(self, groom):
-        from .figure import _base_actor
+    def regrow(self, params, *, reframe=False):
+        """Grow ``params`` and show it (a grown groom's window); ``False`` if refused."""
+        start = time.perf_counter()
+        groom = self.scene.groom
+        try:
+            changed = self.scene.set_params(params)
+        except ValueError as error:
+            self.message = f"not regrown: {error}"
+            self.update_text()
+            return False
+        self.scene.reframe = self.scene.reframe or reframe
+        if changed:
+            self.message = ""
+            self._show_change(start, groom)
+        return True
 
-        if groom.base is not None:
-            with _quiet(self.pl):
-                self.pl.base_actor = _base_actor(self.pl, groom)
-        else:
-            self.pl.remove_actor("base")
-            self.pl.base_actor = None
+    def change(self, **changes):
+        """Regrow with some fields changed, unless they are already the current values."""
+        params = self.scene.params
+        if params is None:
+            self.message = "not regrown: this groom was loaded from a file"
+            self.update_text()
+            return False
+        if all(getattr(params, key) == value for key, value in changes.items()):
+            return False
+        try:
+            new = params.replace(**changes)
+        except ValueError as error:
+            self.message = f"not regrown: {error}"
+            self.update_text()
+            return False
+        return self.regrow(new, reframe="base" in changes)
 
     # -- level of detail while moving
-
-    def moving_actor(self):
-        """The actor of :func:`moving_mesh` for the current groom (made once per groom)."""
-        pl = self.pl
-        groom, mesh = self._moving
-        actor = pl.actors.get(MOVING_ACTOR)
-        if groom is not pl.groom or actor is None:
-            mesh = moving_mesh(pl.groom)
-            actor = add_moving_actor(pl, mesh)
-            self._moving = (pl.groom, mesh)
-        return actor
-
-    def _show_moving(self):
-        pl = self.pl
-        actor = self.moving_actor()
-        actor.SetVisibility(True)
-        if pl.hair_actor is not None:
-            pl.hair_actor.SetVisibility(False)
-        pl.hair_mesh = self._moving[1]
-        pl.renderer.SetUseFXAA(False)
 
     def start_interaction(self, *_):
         """The camera starts moving (or a slider is grabbed): draw the moving mesh."""
         self.interacting = True
         self._cancel_timer()
         if self.coarse_while_moving and self.pl.groom is not None:
-            self._show_moving()
+            self.scene.show_moving(self.pl)
 
     def end_interaction(self, *_):
         """The camera stopped: the full level of detail once it has been still a moment."""
@@ -251,7 +186,11 @@ class _Window:
     @property
     def refining(self) -> bool:
         """Whether the full level of detail is still to be drawn."""
-        return self._timer is not None or self.pl.hair_mesh is self._moving[1]
+        return self._timer is not None or self.scene.moving(self.pl)
+
+    @property
+    def stale(self) -> bool:
+        return self.scene.stale(self.pl)
 
     def refine(self):
         """Draw the still level of detail: rebuilt for a new groom, or ``auto`` for a new camera."""
@@ -260,18 +199,7 @@ class _Window:
         if self.interacting or pl.groom is None:
             return
         start = time.perf_counter()
-        rebuilt = self.stale or (self.lod == "auto" and _camera_key(pl.camera) != self._lod_camera)
-        if rebuilt:
-            self._build(pl.groom)
-        else:
-            pl.hair_mesh = self._still
-            actor = pl.actors.get(MOVING_ACTOR)
-            if actor is not None:
-                actor.SetVisibility(False)
-            pl.hair_actor.SetVisibility(True)
-        pl.renderer.SetUseFXAA(self.fxaa)
-        pl.renderer.ResetCameraClippingRange()
-        if rebuilt:
+        if self.scene.refine(pl, fxaa=self.fxaa):
             self.refine_seconds = time.perf_counter() - start
             self.message = f"level of detail redone in {self.refine_seconds:.2f} s"
         self.update_text()
@@ -281,19 +209,6 @@ class _Window:
             self._grown_at = None
             self.update_text()
 
-    def change(self, **changes):
-        """Regrow with some fields changed, unless they are already the current values."""
-        params = self.pl.hair_params
-        if all(getattr(params, key) == value for key, value in changes.items()):
-            return False
-        try:
-            new = params.replace(**changes)
-        except ValueError as error:
-            self.message = f"not regrown: {error}"
-            self.update_text()
-            return False
-        return self.regrow(new, reframe="base" in changes)
-
     # -- controls
 
     def slider(self, name, integer):
@@ -301,36 +216,27 @@ class _Window:
             if self.updating:
                 return
             value = int(round(value)) if integer else round(float(value), 2)
-            self.change(**{name: value})
+            self.apply(name, value)
         return callback
 
-    def modifier_slider(self, index, key, integer):
-        """A slider's callback for parameter ``key`` of modifier ``index`` of the stack."""
+    def modifier_slider(self, name, integer):
+        """A slider's callback for modifier control ``name`` (``modifier_<index>_<key>``)."""
         def callback(value):
             if self.updating:
                 return
             value = int(round(value)) if integer else round(float(value), 3)
-            stack = [dict(m) for m in self.pl.hair_params.modifiers]
-            stack[index][key] = value
-            self.change(modifiers=tuple(stack))
+            self.apply(name, value)
         return callback
 
     def style_toggle(self, state):
         if not self.updating:
-            self.change(style="combed" if state else "messy")
+            self.apply("combed", bool(state))
 
     def wireframe_toggle(self, state):
         if self.updating:
             return
-        self.wireframe = bool(state)
-        if self.lod == "lines":
-            return
-        if self.lod == "auto" or self.stale:  # auto's wireframe shows quads, not strips: rebuild
-            self._build(self.pl.groom)
-        else:
-            prop = self.pl.hair_actor.prop
-            prop.style = "wireframe" if self.wireframe else "surface"
-            prop.interpolation = "flat" if self.wireframe else "phong"
+        if self.scene.set("wireframe", bool(state)) and self.lod != "lines":
+            self.scene.refine(self.pl, fxaa=self.fxaa)
         self.update_text()
         self.pl.render()
 
@@ -338,21 +244,21 @@ class _Window:
         def callback(state):
             if self.updating:
                 return
-            if not state and self.pl.hair_params.base == base:  # a radio button stays on
+            params = self.scene.params
+            if not state and params.base == base:  # a radio button stays on
                 self._set_base_boxes(base)
                 return
             if state:
                 self._set_base_boxes(base)
-                # the size (and strand thickness) this base had, or its preset's
-                self.change(base=base, **self.base_sizes.get(base, {"base_size": None,
-                                                                   "minor_radius": None}))
+                self.apply("base", base)  # the size (and thickness) this base had, or its preset's
         return callback
 
     def _set_base_boxes(self, base):
         self.updating = True
         try:
-            for name in BASES:
-                self.pl.hair_checkboxes[name].GetRepresentation().SetState(int(name == base))
+            for name in self.pl.hair_checkboxes:
+                if name in BASES:
+                    self.pl.hair_checkboxes[name].GetRepresentation().SetState(int(name == base))
         finally:
             self.updating = False
 
@@ -360,8 +266,9 @@ class _Window:
 
     def status(self) -> str:
         groom = self.pl.groom
+        what = "regrown" if self.scene.regrowable else "modified"
         lines = [f"{groom.n_strands:,} strands, {_count(self.pl.hair_mesh)} (lod {self.lod})",
-                 f"regrown in {self.regrow_seconds:.2f} s"
+                 f"{what} in {self.regrow_seconds:.2f} s"
                  + (f" (full detail {self.detail_seconds:.2f} s)" if self.detail_seconds else "")
                  + (f", last frame {self.frame_seconds:.2f} s" if self.frame_seconds else ""),
                  f"press s to save {self.screenshot_path.name}"]
@@ -420,69 +327,6 @@ def _timer_callback(state):
     return callback
 
 
-def moving_mesh(groom):
-    """What the window draws while the camera moves: each strand's centreline, coarsely.
-
-    At most :data:`MOVING_SAMPLES` of the strand's own spine samples, evenly
-    spaced, ends included (7 of 20), as one polyline drawn one pixel wide:
-    30,000 line segments for the
-    paper's 5,000 strands, which software rendering draws well over 10 times a
-    second (``scripts/bench_window.py``).
-
-    Parameters
-    ----------
-    groom : hairvtk.Groom
-
-    Returns
-    -------
-    pyvista.PolyData
-        Polylines, point data ``strand_id`` and ``s``; field data ``lod`` = ``"moving"``.
-
-    Examples
-    --------
-    >>> from hairvtk import HairParams, grow
-    >>> mesh = moving_mesh(grow(HairParams(clusters=2, strands_per_cluster=3, parts=4)))
-    >>> mesh.n_cells, mesh.n_points
-    (6, 42)
-    """
-    from ..mesh.lod import along_candidates
-    from ..mesh.polydata import polydata
-
-    spines = groom.spines
-    n, m, _ = spines.shape
-    keep = next((c for c in along_candidates(m) if len(c) <= MOVING_SAMPLES), np.arange(m))
-    k = len(keep)
-    points = np.ascontiguousarray(spines[:, keep], dtype=np.float32).reshape(-1, 3)
-    s_values = (keep / max(1, m - 1)).astype(np.float32)
-    return polydata(points, lines=np.arange(n * k, dtype=np.int32).reshape(n, k),
-                    point_data={"strand_id": np.repeat(np.arange(n, dtype=np.int32), k),
-                                "s": np.tile(s_values, n)},
-                    field_data={"lod": ["moving"]})
-
-
-def add_moving_actor(pl, mesh):
-    """Add :func:`moving_mesh` ``mesh`` to ``pl`` (hidden), coloured as the hair is.
-
-    With the plotter's look (``pl.hair_look``), every point gets the hair's own
-    root-to-tip colour and per-strand variation; otherwise the hair actor's colour.
-    """
-    from .look import groom_point_colors
-
-    look = getattr(pl, "hair_look", None)
-    kwargs = dict(name=MOVING_ACTOR, line_width=1.0, ambient=0.4, diffuse=0.6, specular=0.0,
-                  reset_camera=False, show_scalar_bar=False)
-    if look is not None and pl.groom is not None:  # the groom's own colours too
-        colors = groom_point_colors(pl.groom, look, np.asarray(mesh.point_data["strand_id"]),
-                                    np.asarray(mesh.point_data["s"]))
-        kwargs.update(scalars=colors, rgb=True)
-    else:
-        kwargs["color"] = pl.hair_actor.prop.color if pl.hair_actor is not None else HAIR_COLOR
-    with _quiet(pl):
-        actor = pl.add_mesh(mesh.copy(deep=False), **kwargs)
-    actor.SetVisibility(False)
-    return actor
-
-
 def _count(mesh) -> str:
     """``"1,234 triangles"`` (quads count twice, strips by their length) or line segments."""
     if mesh.GetNumberOfLines():
@@ -494,17 +338,22 @@ def _count(mesh) -> str:
     return f"{triangles:,} triangles"
 
 
-def interactive(params, *, window_size=(1280, 900), lod: str = "auto", screenshot_path=None,
+def interactive(groom, *, window_size=(1280, 900), lod: str = "auto", screenshot_path=None,
                 look=None, camera=None):
     """The paper's Figure 17 window, built but not shown.
 
-    Controls (the hair regrows when a control is released):
+    Controls (the hair changes when a control is released):
 
-    * sliders ``rest_angle_range``, ``parts``, ``length_range``,
-      ``strands_per_cluster``, ``clusters`` (in ``plotter.slider_widgets``, in
-      that order);
-    * checkboxes (lower left): *combed* (off: messy), *wireframe* (off: smooth),
-      and the base as radio buttons *plane*, *sphere*, *torus*;
+    * for a grown groom (``HairParams``), the paper's sliders
+      ``rest_angle_range``, ``parts``, ``length_range``,
+      ``strands_per_cluster``, ``clusters`` (the first in
+      ``plotter.slider_widgets``, in that order), and checkboxes (lower left)
+      *combed* (off: messy) and the base as radio buttons *plane*, *sphere*,
+      *torus*: they regrow it;
+    * for every groom (a loaded one too), a slider (top right) for the main
+      parameter of each modifier of the scene's stack: the groom's own, then
+      clump, curl and cut (:class:`hairvtk.view.scene.Scene`), applied at once;
+    * checkbox *wireframe* (off: smooth);
     * key ``s``: save the window as PNG (atomically) to the file named in the
       window's text (``screenshot_path``, default ``hairvtk-window.png`` in the
       current folder, numbered when it exists), and the camera beside it as
@@ -512,12 +361,13 @@ def interactive(params, *, window_size=(1280, 900), lod: str = "auto", screensho
 
     Parameters
     ----------
-    params : HairParams
+    groom : hairvtk.Groom, HairParams, str or Path
+        A groom, parameters to grow, or a hair file (read with :func:`hairvtk.load`).
     window_size : (int, int), default: (1280, 900)
     lod : {"full", "auto", "lines"}, default: "auto"
         The still level of detail; ``"auto"`` is rebuilt for the new camera when
         a rotation ends. While the camera moves (and a slider is dragged), and
-        after a regrow until the still mesh is ready, the window draws
+        after a change until the still mesh is ready, the window draws
         :func:`moving_mesh` instead.
     screenshot_path : str or Path, optional
     look : hairvtk.view.look.Look, optional
@@ -529,16 +379,15 @@ def interactive(params, *, window_size=(1280, 900), lod: str = "auto", screensho
     Returns
     -------
     pyvista.Plotter
-        With ``hair_params`` (current parameters), ``groom``, ``hair_checkboxes``
+        With ``hair_scene`` (the :class:`~hairvtk.view.scene.Scene`), ``hair_params``
+        (current parameters, None for a loaded groom), ``groom``, ``hair_checkboxes``
         (name -> widget), ``hair_window`` (state; ``hair_window.save_screenshot()``).
     """
     from ..io import check_output_path
-    from ..groom.params import HairParams
     from .camera import check_camera
     from .look import as_look
+    from .scene import as_source
 
-    if not isinstance(params, HairParams):
-        raise TypeError(f"params must be a HairParams, got {type(params).__name__}")
     look, camera = as_look(look), check_camera(camera)
     window_size = check_window_size(window_size)
     lod = check_choice(lod, "lod", LODS)
@@ -546,25 +395,20 @@ def interactive(params, *, window_size=(1280, 900), lod: str = "auto", screensho
     screenshot_path = check_output_path(screenshot_path if screenshot_path is not None
                                         else Path.cwd() / "hairvtk-window.png",
                                         suffixes={".png"}, name="screenshot_path")
-    pl = _new_plotter(off_screen=False, window_size=window_size)
-    try:
-        pl.hair_look = look
-        pl.set_background(look.background)
-        pl.hair_view = None
-        state = _Window(pl, params, window_size, lod, screenshot_path)
-        pl.hair_window = state
-        if not state.regrow(params, reframe=True):
-            raise ValueError(state.message)
-        if camera is not None:
-            from .camera import orbit
+    params, loaded = as_source(groom)
+    scene = Scene(params if params is not None else loaded, lod=lod, look=look, camera=camera,
+                  window_size=window_size)
+    return _window(scene, screenshot_path)
 
-            pl.hair_view = (orbit(pl.hair_view, *camera) if isinstance(camera, tuple)
-                            else as_view(camera))
-            _apply_camera(pl, pl.hair_view)
-            state.stale = True
-            state.refine()
+
+def _window(scene, screenshot_path):
+    """The window of ``scene`` (see :func:`interactive`)."""
+    pl = scene.plotter(off_screen=False, left_margin=PANEL)
+    try:
+        state = _Window(pl, scene, screenshot_path)
+        pl.hair_window = state
         pl.hair_checkboxes = {}
-        _add_controls(pl, state, params, window_size)
+        _add_controls(pl, state, scene)
         pl.add_key_event("s", state.save_screenshot)
         if pl.iren is not None:
             iren = pl.iren.interactor
@@ -573,7 +417,7 @@ def interactive(params, *, window_size=(1280, 900), lod: str = "auto", screensho
             for source in filter(None, [iren, iren.GetInteractorStyle()]):
                 source.AddObserver("StartInteractionEvent", state.start_interaction)
                 source.AddObserver("EndInteractionEvent", state.end_interaction, -1.0)
-            for slider in pl.slider_widgets:  # after the slider's own callback (the regrow)
+            for slider in pl.slider_widgets:  # after the slider's own callback (the change)
                 slider.AddObserver("StartInteractionEvent", state.start_interaction)
                 slider.AddObserver("EndInteractionEvent", state.end_slider, -1.0)
         pl.render_window.AddObserver("StartEvent", state.on_render_start)
@@ -586,37 +430,39 @@ def interactive(params, *, window_size=(1280, 900), lod: str = "auto", screensho
     return pl
 
 
-def _add_controls(pl, state, params, window_size):
-    width, height = window_size
+def _add_controls(pl, state, scene):
+    controls = scene.controls()
     state.updating = True  # the sliders' callbacks fire once when made
     try:
-        for row, (name, (low, high), integer) in enumerate(SLIDERS):
-            value = getattr(params, name)
-            low, high = min(low, value), max(high, value)
+        params = [c for c in controls if c.group == "params" and c.kind == "slider"]
+        for row, control in enumerate(params):
+            value = getattr(scene.params, control.name)
             y = 0.93 - 0.115 * row
-            pl.add_slider_widget(state.slider(name, integer), [low, high], value=value, title=name,
+            pl.add_slider_widget(state.slider(control.name, control.integer),
+                                 [control.low, control.high], value=value, title=control.name,
                                  pointa=(0.02, y), pointb=(0.26, y), interaction_event="end",
-                                 title_height=0.018, fmt="%.0f" if integer else "%.1f",
+                                 title_height=0.018, fmt="%.0f" if control.integer else "%.1f",
                                  color="black", style="modern")
-        from ..groom.modifiers import SLIDERS as MODIFIER_SLIDERS
-
-        for row, (index, modifier) in enumerate(  # the stack's main parameters, top right
-                [(i, m) for i, m in enumerate(params.modifiers)
-                 if not isinstance(m.get(MODIFIER_SLIDERS[m["type"]][0]), dict)][:4]):
-            key, (low, high), integer = MODIFIER_SLIDERS[modifier["type"]]
-            value = modifier[key]
-            low, high = min(low, value), max(high, value)
+        values = scene.values()
+        modifiers = [c for c in controls if c.group == "modifier" and c.main][:MODIFIER_ROWS]
+        for row, control in enumerate(modifiers):  # the stack's main parameters, top right
             y = 0.93 - 0.115 * row
-            pl.add_slider_widget(state.modifier_slider(index, key, integer), [low, high],
-                                 value=value, title=f"{index + 1}. {modifier['type']} {key}",
-                                 pointa=(0.76, y), pointb=(0.98, y), interaction_event="end",
-                                 title_height=0.018, fmt="%.0f" if integer else "%.2f",
+            pl.add_slider_widget(state.modifier_slider(control.name, control.integer),
+                                 [control.low, control.high], value=values[control.name],
+                                 title=control.label, pointa=(0.76, y), pointb=(0.98, y),
+                                 interaction_event="end", title_height=0.018,
+                                 fmt="%.0f" if control.integer else "%.2f",
                                  color="black", style="modern")
         size, gap, x = 24, 34, 12
-        boxes = [("combed", params.style == "combed", state.style_toggle, "combed (off: messy)"),
-                 ("wireframe", False, state.wireframe_toggle, "wireframe (off: smooth)")]
-        boxes += [(base, params.base == base, state.base_toggle(base), f"base: {base}")
-                  for base in BASES]
+        boxes = []
+        if scene.regrowable:
+            boxes.append(("combed", scene.params.style == "combed", state.style_toggle,
+                          "combed (off: messy)"))
+        boxes.append(("wireframe", scene.wireframe, state.wireframe_toggle,
+                      "wireframe (off: smooth)"))
+        if scene.regrowable:
+            boxes += [(base, scene.params.base == base, state.base_toggle(base), f"base: {base}")
+                      for base in BASES]
         for row, (name, value, callback, label) in enumerate(reversed(boxes)):
             y = 12 + gap * row
             widget = pl.add_checkbox_button_widget(callback, value=value, position=(x, y), size=size,
@@ -629,13 +475,14 @@ def _add_controls(pl, state, params, window_size):
         state.updating = False
 
 
-def show(params, *, screenshot=None, window_size=(1280, 900), lod: str = "auto", look=None,
+def show(groom, *, screenshot=None, window_size=(1280, 900), lod: str = "auto", look=None,
          camera=None) -> int:
     """Open the interactive window (needs a display).
 
     Parameters
     ----------
-    params : HairParams
+    groom : hairvtk.Groom, HairParams, str or Path
+        As for :func:`interactive`.
     screenshot : str or Path, optional
         Render the window once with its widgets, save it there as PNG
         (atomically) and close, instead of waiting for the user.
@@ -656,13 +503,14 @@ def show(params, *, screenshot=None, window_size=(1280, 900), lod: str = "auto",
     window_size = check_window_size(window_size)
     lod = check_choice(lod, "lod", LODS)
     check_display()
-    pl = interactive(params, window_size=window_size, lod=lod, look=look, camera=camera)
+    pl = interactive(groom, window_size=window_size, lod=lod, look=look, camera=camera)
     try:
         if screenshot is not None:
             pl.show(interactive=False, auto_close=False)
             pl.hair_window.save_screenshot(screenshot)
         else:
-            pl.show(title="hairvtk", auto_close=False)
+            named = isinstance(groom, (str, os.PathLike))
+            pl.show(title=f"hairvtk {groom}" if named else "hairvtk", auto_close=False)
     finally:
         pl.close()
     return 0
