@@ -177,9 +177,10 @@ def _free_port() -> int:
 class Server:
     """``hairvtk serve`` in a subprocess; ``url`` once it printed it."""
 
-    def __init__(self, folder, params):
-        path = folder / "params.json"
-        path.write_text(params.to_json())
+    def __init__(self, folder, params, *, path=None):
+        if path is None:  # parameters to grow; else a hair file's path
+            path = folder / "params.json"
+            path.write_text(params.to_json())
         self.port = _free_port()
         self.process = subprocess.Popen(
             [sys.executable, "-m", "hairvtk", "serve", str(path), "--port", str(self.port)],
@@ -364,6 +365,39 @@ def test_a_bad_value_from_the_page_is_shown_and_the_server_keeps_serving(server,
     _wait(lambda: not browser.find_element(By.ID, "hair-error").is_displayed(), 20,
           "the error to clear")
     assert server.process.poll() is None
+
+
+@pytest.mark.subprocess
+def test_the_page_for_a_hair_file_has_the_modifier_sliders_and_cuts_at_once(tmp_path, browser):
+    """``hairvtk serve FILE``: the page of a loaded groom, clumped, curled and cut on the page."""
+    from selenium.webdriver.common.action_chains import ActionChains
+    from selenium.webdriver.common.by import By
+
+    from hairvtk import grow
+    from hairvtk.io import export
+
+    path = tmp_path / "small.hair"
+    export(grow(SMALL), path)
+    server = Server(tmp_path, None, path=path)
+    try:
+        browser.get(server.url)
+        status = _wait(lambda: browser.find_elements(By.ID, "hair-status"), 30, "the page")[0]
+        assert status.text.startswith("200 strands")
+        assert not browser.find_elements(By.ID, "slider-parts")  # not regrown: no paper sliders
+        assert not browser.find_elements(By.ID, "switch-combed")
+        before = _settled_image(browser)
+        label = browser.find_element(By.ID, "slider-modifier_2_fraction")  # cut
+        thumb = label.find_element(By.XPATH, "./ancestor::div[contains(@class,'v-slider')][1]"
+                                             "//div[contains(@class,'v-slider-thumb')]")
+        ActionChains(browser).click_and_hold(thumb).move_by_offset(-150, 0).release().perform()
+        value = float(thumb.get_attribute("aria-valuenow"))
+        assert value < 0.6, value
+        after = _settled_image(browser, unlike=before)
+        assert _hair(after).mean() < _hair(before).mean()  # shorter hair, less of it
+        assert browser.find_element(By.ID, "hair-status").text.startswith("200 strands")
+        assert server.process.poll() is None
+    finally:
+        assert server.stop() == 0
 
 
 def test_the_server_stops_cleanly_on_sigterm(tmp_path):

@@ -268,3 +268,78 @@ def test_show_with_screenshot_renders_once_and_closes(tmp_path):
     hair = np.all(np.abs(image.astype(int) - [123, 74, 42]) < 60, axis=-1)
     assert hair.mean() > 0.005
     assert HairParams.from_json(read_png_metadata(path)["hairvtk:params"]) == PARAMS
+
+
+@pytest.fixture
+def file_window(tmp_path):
+    from hairvtk import grow
+    from hairvtk.io import export
+    from hairvtk.view import interactive
+
+    path = tmp_path / "small.hair"
+    export(grow(PARAMS), path)
+    pl = interactive(path, window_size=SIZE, lod="auto", screenshot_path=tmp_path / "file.png")
+    pl.show(interactive=False, auto_close=False)
+    yield pl
+    pl.close()
+
+
+def test_a_loaded_file_gets_the_modifier_sliders_and_is_modified_at_once(file_window):
+    pl = file_window
+    titles = [w.GetRepresentation().GetTitleText() for w in pl.slider_widgets]
+    assert titles == ["1. clump tightness", "2. curl radius", "3. cut fraction"]
+    assert set(pl.hair_checkboxes) == {"wireframe"} and pl.hair_params is None
+    loaded = pl.groom
+    assert loaded.n_strands == 20 and pl.hair_mesh.field_data["lod"][0] == "auto"
+    _release(_slider(pl, "3. cut fraction"), 0.5)
+    assert pl.groom is not loaded and pl.groom.n_strands == 20
+    assert pl.hair_mesh.field_data["lod"][0] == "moving"  # the cut hair's centrelines at once
+    _settle(pl)
+    assert pl.hair_mesh.field_data["lod"][0] == "auto" and pl.hair_mesh is not None
+    assert np.ptp(pl.groom.spines[..., 1]) < 0.7 * np.ptp(loaded.spines[..., 1])
+    assert "modified in" in pl.hair_window.status()
+    _click(pl.hair_checkboxes["wireframe"], True)
+    assert pl.hair_actor.prop.style == "Wireframe"
+
+
+def test_a_loaded_file_moves_and_refines_as_grown_hair_does(file_window):
+    pl = file_window
+    before = pl.hair_mesh
+    style = pl.iren.interactor.GetInteractorStyle()
+    style.InvokeEvent("StartInteractionEvent")
+    assert pl.hair_mesh.field_data["lod"][0] == "moving" and not pl.hair_actor.GetVisibility()
+    pl.camera.azimuth += 60
+    style.InvokeEvent("EndInteractionEvent")
+    assert pl.hair_window.refining
+    _settle(pl)
+    assert pl.hair_mesh is not before and pl.hair_mesh.field_data["lod"][0] == "auto"
+    path = pl.hair_window.save_screenshot()
+    assert path.exists() and path.with_suffix(".json").exists()
+
+
+def test_show_takes_a_groom_and_a_file(tmp_path):
+    from hairvtk import grow, load
+    from hairvtk.io import export
+    from hairvtk.view import show
+
+    path = tmp_path / "small.hair"
+    export(grow(PARAMS), path)
+    for source, name in ((load(path), "groom.png"), (path, "file.png")):
+        assert show(source, screenshot=tmp_path / name, window_size=SIZE) == 0
+        assert (tmp_path / name).exists()
+
+
+def test_show_file_takes_the_view_options_of_grown_hair(tmp_path, monkeypatch):
+    from PIL import Image
+
+    from hairvtk import grow
+    from hairvtk.cli import main
+    from hairvtk.io import export
+
+    monkeypatch.chdir(tmp_path)
+    export(grow(PARAMS), tmp_path / "small.hair")
+    assert main(["show", "small.hair", "--window-size", "320", "240", "--lod", "full",
+                 "--color", "blonde", "--camera", "30", "10", "1.2", "--screenshot", "s.png"]) == 0
+    with Image.open("s.png") as png:
+        assert png.size == (320, 240)
+    assert (tmp_path / "s.json").exists()  # the camera beside it, as the window's 's' saves

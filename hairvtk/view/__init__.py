@@ -1,5 +1,7 @@
 """Pictures of a groom: off-screen figures, the interactive window, the paper's figures.
 
+Every one draws a :class:`~hairvtk.view.scene.Scene` (``hairvtk.view.Scene``).
+
 The only layer that opens plotters. Names load their module on first use
 (``hairvtk.view.options`` needs no VTK; the rest loads pyvista's plotting side).
 """
@@ -9,7 +11,7 @@ from .._lazy import lazy_exports
 _EXPORTS = {
     "HairPlotter": "figure", "default_camera": "figure", "frame_view": "figure",
     "plotter": "figure", "render": "figure",
-    "interactive": "window", "show": "window",
+    "interactive": "window", "show": "window", "Scene": "scene",
     "has_display": "options", "off_screen_plotter": "options",
 }
 
