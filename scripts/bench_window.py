@@ -1,6 +1,12 @@
 """The interactive window at the paper's 5,000 strands: frames per second and regrow latency.
 
-    python scripts/bench_window.py [--seconds 3] [--json out.json]
+    python scripts/bench_window.py [--seconds 3] [--json out.json] [--file FILE]
+    python scripts/bench_window.py --write-file hair.hair [--strands 10000] [--points 16]
+
+With ``--file``, the window is opened on that hair file instead (``interactive(path)``:
+the same scene, moving mesh and refinement), and the releases are of its modifier
+sliders (cut, clump). ``--write-file`` writes such a file (grown on the sphere, the
+strands' ring centres as their points) and exits.
 
 Drives the real window (``hairvtk.view.interactive``, Figure 13, 1280 x 900,
 ``lod="auto"``) under X (Xvfb: started with ``xvfb-run`` when DISPLAY is
@@ -37,6 +43,9 @@ SIZE = (1280, 900)
 #: Slider releases measured: (slider, value), in turn.
 CHANGES = [("strands_per_cluster", 45), ("length_range", 30.0), ("rest_angle_range", 60.0),
            ("strands_per_cluster", 50), ("length_range", 40.0), ("rest_angle_range", 40.0)]
+#: Slider releases measured on a file: (slider title, value), in turn.
+FILE_CHANGES = [("3. cut fraction", 0.8), ("1. clump tightness", 0.5), ("3. cut fraction", 0.6),
+                ("1. clump tightness", 0.2), ("3. cut fraction", 0.9), ("1. clump tightness", 0.0)]
 
 
 def _pump(pl, until, seconds):
@@ -121,24 +130,27 @@ def still_fps(pl, n=5):
 
 
 def regrow_latency(pl):
-    """Release each slider of :data:`CHANGES`; seconds to the first new frame and to full detail."""
+    """Release each slider of :data:`CHANGES` (a file: :data:`FILE_CHANGES`); seconds to the
+    first new frame and to full detail."""
     state = pl.hair_window
     titles = [w.GetRepresentation().GetTitleText() for w in pl.slider_widgets]
+    changes = CHANGES if pl.hair_params is not None else FILE_CHANGES
     frames = []
     tag = pl.render_window.AddObserver("EndEvent", lambda *_: frames.append(time.perf_counter()))
     shown, detailed = [], []
     try:
-        for name, value in CHANGES:
+        for name, value in changes:
             widget = pl.slider_widgets[titles.index(name)]
             _pump(pl, lambda: not state.refining, 10)
             frames.clear()
+            before = pl.groom
             t0 = time.perf_counter()
             widget.GetRepresentation().SetValue(value)
             widget.InvokeEvent("EndInteractionEvent")
             if not frames:  # the window renders once the callback returns
                 pl.render()
-            if getattr(pl.hair_params, name) != value:
-                raise RuntimeError(f"the {name} slider did not regrow")
+            if pl.groom is before:
+                raise RuntimeError(f"the {name} slider did not change the groom")
             shown.append(frames[0] - t0)
             _pump(pl, lambda: not state.refining, 10)
             detailed.append(frames[-1] - t0)
@@ -156,7 +168,7 @@ def where_the_time_goes(pl):
 
     params = pl.hair_params
     t0 = time.perf_counter()
-    groom = grow(params, tessellate=False)
+    groom = grow(params, tessellate=False) if params is not None else pl.hair_scene.loaded
     t1 = time.perf_counter()
     moving_mesh(groom)
     t2 = time.perf_counter()
@@ -168,16 +180,32 @@ def where_the_time_goes(pl):
             "full_tessellation_s": t4 - t3}
 
 
-def measure(seconds):
+def write_file(path, n_strands, n_points):
+    """A hair file of ``n_strands`` strands of ``n_points`` points (grown on the sphere)."""
+    from hairvtk.groom import grow
+    from hairvtk.groom.presets import load_preset
+    from hairvtk.io import export
+
+    clusters = max(1, int(round(n_strands ** 0.5)))
+    params = load_preset("fig13", clusters=clusters, strands_per_cluster=n_strands // clusters,
+                         parts=n_points - 1, samples_along=n_points)
+    export(grow(params, tessellate=False), path)
+    return path
+
+
+def measure(seconds, file=None):
     from hairvtk.groom.presets import load_preset
     from hairvtk.view import interactive
+    from hairvtk.view.scene import as_source
 
-    params = load_preset("fig13")
-    results = {"n_strands": params.n_strands, "window_size": list(SIZE), "lod": "auto",
+    source = load_preset("fig13") if file is None else file
+    n_strands = source.n_strands if file is None else as_source(file)[1].n_strands
+    results = {"n_strands": n_strands, "window_size": list(SIZE), "lod": "auto",
+               "file": None if file is None else str(file),
                "load_average_before": os.getloadavg()[0]}
     for mode, coarse in (("baseline", False), ("window", True)):
         with tempfile.TemporaryDirectory() as folder:
-            pl = interactive(params, window_size=SIZE, lod="auto",
+            pl = interactive(source, window_size=SIZE, lod="auto",
                              screenshot_path=Path(folder) / "w.png")
             try:
                 pl.hair_window.coarse_while_moving = coarse
@@ -203,7 +231,10 @@ def measure(seconds):
 
 def markdown(r) -> list:
     base, new, split = r["baseline"], r["window"], r["window"]["split"]
-    lines = [f"Figure 13 ({r['n_strands']:,} strands) in the real window, {r['window_size'][0]} x "
+    what = (f"Figure 13 ({r['n_strands']:,} strands)" if not r.get("file") else
+            f"The file {Path(r['file']).name} ({r['n_strands']:,} strands; releases of its "
+            f"modifier sliders, not regrows)")
+    lines = [f"{what} in the real window, {r['window_size'][0]} x "
              f"{r['window_size'][1]} under Xvfb (llvmpipe), `lod=\"auto\"` when still; camera "
              f"dragged with xdotool, sliders released through their callbacks. Load average "
              f"{r['load_average_before']:.1f} before, {r['load_average_after']:.1f} after (2 cores, "
@@ -227,7 +258,8 @@ def markdown(r) -> list:
              "cores a moving frame needs about that long or less, "
              f"{1 / new['moving_cpu_per_frame_s']:.0f} frames/s or more.",
              "",
-             f"Where a regrow's time goes: grow without tessellation {split['grow_s']:.3f} s, "
+             f"Where a regrow's time goes: grow without tessellation {split['grow_s']:.3f} s "
+             f"(a file: nothing, it is read once), "
              f"the moving mesh {split['moving_mesh_s']:.3f} s, the `auto` mesh "
              f"{split['auto_mesh_s']:.3f} s (the full tessellation would be "
              f"{split['full_tessellation_s']:.3f} s); the rest is rendering."]
@@ -238,14 +270,23 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seconds", type=float, default=3.0, help="length of each drag")
     parser.add_argument("--json", default=None, help="also write the results there")
+    parser.add_argument("--file", default=None, help="open the window on this hair file")
+    parser.add_argument("--write-file", default=None, metavar="FILE",
+                        help="write a hair file of --strands strands of --points points and exit")
+    parser.add_argument("--strands", type=int, default=10000)
+    parser.add_argument("--points", type=int, default=16)
     args = parser.parse_args(argv)
+    if args.write_file:
+        print(write_file(args.write_file, args.strands, args.points))
+        return None
     if not os.environ.get("DISPLAY"):
         if not shutil.which("xvfb-run"):
             raise SystemExit("bench_window: no DISPLAY and no xvfb-run (Debian package 'xvfb')")
         with tempfile.TemporaryDirectory() as folder:
             out = Path(folder) / "window.json"
             subprocess.run(["xvfb-run", "-a", "-s", "-screen 0 1600x1200x24", sys.executable,
-                            __file__, "--seconds", str(args.seconds), "--json", str(out)],
+                            __file__, "--seconds", str(args.seconds), "--json", str(out)]
+                           + (["--file", args.file] if args.file else []),
                            check=True, timeout=600)
             results = json.loads(out.read_text())  # the child printed the table
         if args.json:
@@ -254,7 +295,7 @@ def main(argv=None):
     else:
         if not shutil.which("xdotool"):
             raise SystemExit("bench_window: xdotool is missing (Debian package 'xdotool')")
-        results = measure(args.seconds)
+        results = measure(args.seconds, args.file)
         results["markdown"] = markdown(results)
         if args.json:
             Path(args.json).write_text(json.dumps(results, indent=2))
