@@ -351,3 +351,24 @@ def test_show_screenshot_with_a_display(workdir, capsys):
         assert image.size == (640, 480)
     params = HairParams.from_json(read_png_metadata("window.png")["hairvtk:params"])
     assert params.n_strands == 20
+
+
+def test_a_file_takes_the_modifier_stack_and_the_view_options(workdir):
+    """render FILE: the picture options of grown hair, and --modifier applied to its curves."""
+    from hairvtk import load
+    from hairvtk.io import read_png_metadata
+
+    assert main(["export", "--preset", "none", *SMALL, "-o", "g.hair"]) == 0
+    assert main(["render", "g.hair", "--window-size", "160", "120", "--lod", "auto",
+                 "--color", "blonde", "--camera", "30", "10", "1.2", "-o", "plain.png"]) == 0
+    assert main(["render", "g.hair", "--window-size", "160", "120", "--lod", "auto",
+                 "--modifier", "cut:fraction=0.5", "-o", "cut.png"]) == 0
+    described = json.loads(read_png_metadata("cut.png")["hairvtk:params"])
+    assert [m["type"] for m in described["modifiers"]] == ["cut"]
+    from hairvtk.cli import source as groom_source
+
+    source = groom_source.source(build_parser().parse_args(
+        ["render", "g.hair", "--modifier", "cut:fraction=0.5", "-o", "x.png"]))
+    cut, whole = source.groom(lod="auto"), load("g.hair")
+    assert cut.n_strands == whole.n_strands
+    assert np.ptp(cut.spines[..., 1]) < 0.7 * np.ptp(whole.spines[..., 1])

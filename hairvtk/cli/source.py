@@ -8,8 +8,9 @@ to draw as it is; ``--preset NAME|FILE.json`` says the same as the first two
 ``--strands-per-cluster``, with the help text of its docstring), and the
 options given override the preset's values. A hair file takes the options
 that describe its tubes (``--base``, ``--thickness`` as the radius,
-``--samples-along``, ``--samples-around``, ``--max-memory``) and refuses the
-paper's generator options, naming the option.
+``--samples-along``, ``--samples-around``, ``--max-memory``) and the modifier
+stack (``--modifier``, applied to its curves as to grown hair's), and refuses
+the paper's generator options, naming the option.
 """
 
 from __future__ import annotations
@@ -78,7 +79,8 @@ def add_groom_options(parser, *, compare: bool = False) -> None:
     group = parser.add_argument_group("hair parameters", textwrap.fill(  # stats' help is raw
         f"The groom, in the paper's words. Options given override the preset's values "
         f"(default preset {DEFAULT_PRESET}: the paper's Figure 13). A hair file takes "
-        f"{', '.join(option_name(n) for n in FILE_OPTIONS)} (--thickness is its radius).",
+        f"{', '.join(option_name(n) for n in FILE_OPTIONS)} (--thickness is its radius) and "
+        f"--modifier.",
         width=96))
     group.add_argument("--preset", default=None, metavar="NAME|FILE.json",
                        help=f"start from a bundled preset (as {SOURCE_METAVAR}), a preset JSON "
@@ -127,6 +129,8 @@ class Source:
     params: HairParams | None = None
     path: str | None = None
     load_options: dict = dataclasses.field(default_factory=dict)
+    #: A file's modifier stack (``--modifier``), applied to its curves after reading.
+    modifiers: tuple = ()
 
     @property
     def from_file(self) -> str:
@@ -145,7 +149,12 @@ class Source:
             return grow(self.params, tessellate=lod == "full")  # auto and lines sample their own
         from ..io.load import load
 
-        groom = load(self.path, keep_points=keep_points, **self.load_options)
+        groom = load(self.path, keep_points=keep_points or bool(self.modifiers),
+                     **self.load_options)
+        if self.modifiers:
+            from ..groom.modifiers import modify
+
+            groom = modify(groom, self.modifiers)
         if lod == "full":
             groom.tessellate()
         return groom
@@ -213,12 +222,21 @@ def _grown(text: str, changes: dict, *, option: str | None = None, kinds: str = 
 
 
 def _loaded(path: str, changes: dict) -> Source:
-    refused = [name for name in changes if name not in FILE_OPTIONS]
+    refused = [name for name in changes if name not in FILE_OPTIONS and name != "modifiers"]
     if refused:
         raise CommandError(f"{option_name(refused[0])} shapes grown hair and does not apply to "
                            f"a hair file ({path!r}); the options for a file are "
-                           f"{', '.join(option_name(n) for n in FILE_OPTIONS)}")
+                           f"{', '.join(option_name(n) for n in FILE_OPTIONS)} and --modifier")
+    changes = dict(changes)  # shared by the grooms compared
+    modifiers = changes.pop("modifiers", ())
     options = {FILE_OPTIONS[name]: value for name, value in changes.items()}
     if "radius" in options and not options["radius"] > 0:
         raise CommandError(f"--thickness must be a number > 0, got {options['radius']}")
-    return Source(path, path=path, load_options=options)
+    if modifiers:
+        from ..groom.modifiers import check_modifiers
+
+        try:
+            modifiers = check_modifiers(modifiers)
+        except (TypeError, ValueError) as error:
+            raise CommandError(option_message(str(error))) from None
+    return Source(path, path=path, load_options=options, modifiers=tuple(modifiers or ()))
