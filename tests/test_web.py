@@ -121,6 +121,15 @@ def test_a_hair_file_is_shown_not_regrown(tmp_path):
         assert not app.apply("parts", 3) and "loaded from a file" in app.message
         assert app.apply("wireframe", True) and app.apply("color", "#d8b070")
         assert "parts" not in app.values()
+        # the modifier controls apply to a loaded groom: cut, then the picture is the cut one
+        names = [c[0] for c in app.modifiers]
+        assert {"modifier_0_tightness", "modifier_1_radius", "modifier_2_fraction"} <= set(names)
+        loaded, image = app.groom, app.image()
+        assert app.apply("modifier_2_fraction", "0.4") and app.groom is not loaded
+        assert app.values()["modifier_2_fraction"] == 0.4 and app.groom.n_strands == 30
+        assert not np.array_equal(app.image(), image)
+        assert not app.apply("modifier_2_fraction", 0) and "fraction" in app.message
+        assert not app.apply("modifier_2_fraction", "nan") and app.values()["modifier_2_fraction"] == 0.4
     finally:
         app.close()
 

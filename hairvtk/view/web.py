@@ -298,6 +298,7 @@ class HairApp:
 
     def image(self) -> np.ndarray:
         """The current picture, ``(height, width, 3)`` uint8 (for tests and thumbnails)."""
+        self.pl.render()  # the screenshot alone would give the last frame drawn
         return np.asarray(self.pl.screenshot(return_img=True))[..., :3].copy()
 
     def close(self):
