@@ -62,12 +62,12 @@ class HairPlotter(pv.Plotter):
     #: Interactive window only: its state, and checkbox widgets by name.
     hair_window = None
     hair_checkboxes = None
-    #: The :class:`hairvtk.view.scene.Scene` drawn, and what it keeps here: the fraction of
-    #: the width kept for controls, the line-width factor, what the still mesh was made for
+    #: The :class:`hairvtk.view.scene.Scene` drawn, and what it keeps here: the fractions of
+    #: the width kept for controls (left, right), the line-width factor, what the still mesh was made for
     #: (groom, wireframe, look, color_by), the still mesh, the camera its LOD was made for,
     #: the moving mesh an actor was made for, and that actor's look.
     hair_scene = None
-    hair_margin = 0.0
+    hair_margins = (0.0, 0.0)
     hair_line_scale = 1.0
     hair_drawn = None
     hair_still = None
@@ -240,7 +240,7 @@ def _hair_actor(pl, mesh, *, lod, color_by, wireframe, line_scale=1.0, look=None
         prop.ambient, prop.diffuse, prop.specular = 0.0, 1.0, 0.0
     else:
         prop.ambient, prop.diffuse, prop.specular, prop.specular_power = 0.12, 0.85, 0.35, 24.0
-    if lod == "lines":
+    if lod == "lines" and mesh.n_lines:  # (the lines level is ribbons: mesh.lod.lines_mesh)
         width = float(mesh.field_data["line_width"][0]) if "line_width" in mesh.field_data else 1.0
         prop.line_width = width * line_scale
         prop.render_lines_as_tubes = True
@@ -271,13 +271,13 @@ def _colormap_actor(pl, mesh, *, lod, color_by, wireframe, line_scale):
     else:
         kwargs.update(scalars=(values % 10).astype(np.float32), cmap=COLORMAPS[color_by],
                       clim=(-0.5, 9.5), n_colors=10)
-    if lod == "lines":
+    if lod == "lines" and mesh.n_lines:
         width = float(mesh.field_data["line_width"][0]) if "line_width" in mesh.field_data else 1.0
         kwargs.update(line_width=width * line_scale, render_lines_as_tubes=True)
     elif wireframe:
         kwargs.update(style="wireframe", line_width=line_scale)
     actor = pl.add_mesh(mesh, **kwargs)
-    if lod != "lines" and not wireframe:
+    if not mesh.n_lines and not wireframe:
         actor.prop.interpolation = "phong"
     return actor
 

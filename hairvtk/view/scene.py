@@ -206,6 +206,7 @@ class Scene:
         self.color_by = color_by
         self.params = params
         self.base_sizes = {}
+        start = time.perf_counter()
         if params is not None:
             from ..groom import grow
 
@@ -230,7 +231,8 @@ class Scene:
         #: :data:`VIEW_STACK`'s modifiers it lacks (left out while they change nothing).
         self.modifiers = own + check_modifiers(added)
         self.reframe = False
-        self.regrow_seconds = 0.0
+        #: Seconds the last grow (or modifier stack) took.
+        self.regrow_seconds = time.perf_counter() - start if params is not None else 0.0
 
     # -- what it offers
 
@@ -427,22 +429,24 @@ class Scene:
             self._moving = cached
         return cached[1]
 
-    def view(self, window_size=None, *, left_margin: float = 0.0):
-        """The :class:`~hairvtk.mesh.lod.View` of :attr:`camera` on the current groom."""
-        from .camera import default_camera, orbit, resolve_camera
+    def view(self, window_size=None, *, margins=(0.0, 0.0)):
+        """The :class:`~hairvtk.mesh.lod.View` of :attr:`camera` on the current groom; a framing
+        camera (None, a name, an orbit) frames it between ``margins`` (fractions of the width
+        kept free on the left and on the right, for controls)."""
+        from .camera import orbit, resolve_camera
 
         size = self.window_size if window_size is None else window_size
         camera = self.camera
-        if left_margin and (camera is None or isinstance(camera, (str, tuple))):
-            framed = default_camera(self.groom, size, camera if isinstance(camera, str) else None,
-                                    left_margin=left_margin)
+        if any(margins) and (camera is None or isinstance(camera, (str, tuple))):
+            framed = framing_camera(self.groom, size, camera if isinstance(camera, str) else None,
+                                    margins=margins)
             return orbit(framed, *camera) if isinstance(camera, tuple) else framed
         return resolve_camera(self.groom, camera, size)
 
     # -- drawing into a plotter
 
     def plotter(self, *, off_screen: bool = True, anti_aliasing: bool = True,
-                left_margin: float = 0.0):
+                margins=(0.0, 0.0)):
         """A :class:`~hairvtk.view.figure.HairPlotter` holding the scene, framed by its camera."""
         from .figure import _apply_camera, _enable_ssao, _new_plotter
 
@@ -450,10 +454,10 @@ class Scene:
         try:
             pl.hair_scene = self
             pl.hair_look = self.look
-            pl.hair_margin = left_margin
+            pl.hair_margins = tuple(margins)
             pl.hair_line_scale = _line_scale(off_screen, anti_aliasing)
             pl.set_background(self.look.background)
-            view = self.view(left_margin=left_margin)
+            view = self.view(margins=margins)
             _apply_camera(pl, view)
             pl.hair_view = view
             pl.hair_params = self.params
@@ -499,11 +503,11 @@ class Scene:
 
     def frame(self, pl):
         """Frame the current groom (after a change of base)."""
-        from .figure import _apply_camera, default_camera
+        from .figure import _apply_camera
 
         self.reframe = False
-        pl.hair_view = default_camera(self.groom, self.window_size,
-                                      left_margin=getattr(pl, "hair_margin", 0.0))
+        pl.hair_view = framing_camera(self.groom, self.window_size,
+                                      margins=getattr(pl, "hair_margins", (0.0, 0.0)))
         _apply_camera(pl, pl.hair_view)
 
     def stale(self, pl) -> bool:
@@ -599,6 +603,19 @@ class Scene:
         kind = "grown" if self.regrowable else "loaded"
         return (f"Scene({kind}, {self.groom.n_strands:,} strands, lod={self.lod!r}, "
                 f"{len(self.controls())} controls)")
+
+
+def framing_camera(groom, window_size, view=None, *, margins=(0.0, 0.0)):
+    """:func:`~hairvtk.view.camera.default_camera` framing ``groom`` between ``margins``
+    (fractions of the width kept free on the left and on the right)."""
+    from .camera import default_camera
+
+    left, right = (float(m) for m in margins)
+    width, height = check_window_size(window_size)
+    framed = default_camera(groom, (max(16, round(width * (1.0 - left - right))), height), view)
+    if left or right:  # the free band's centre, in the view's normalized coordinates
+        framed = dataclasses.replace(framed, window_center=(right - left, 0.0))
+    return framed
 
 
 def _line_scale(off_screen, anti_aliasing) -> float:

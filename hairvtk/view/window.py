@@ -24,8 +24,10 @@ from .scene import (MOVING_ACTOR, MOVING_SAMPLES, PARAM_SLIDERS, Scene,  # noqa:
 
 #: The interactive window's sliders, in the paper's order: name, range, integer?
 SLIDERS = PARAM_SLIDERS
-#: Fraction of the interactive window's width taken by the controls on the left.
+#: Fraction of the interactive window's width taken by the controls on the left (the paper's).
 PANEL = 0.3
+#: Fraction of the width taken by the modifier sliders on the right.
+RIGHT_PANEL = 0.22
 #: Milliseconds of stillness after a camera move before the full level of detail is drawn
 #: again (a scroll of the mouse wheel is many short moves: they stay coarse until it stops).
 SETTLE_MS = 150
@@ -403,7 +405,8 @@ def interactive(groom, *, window_size=(1280, 900), lod: str = "auto", screenshot
 
 def _window(scene, screenshot_path):
     """The window of ``scene`` (see :func:`interactive`)."""
-    pl = scene.plotter(off_screen=False, left_margin=PANEL)
+    right = RIGHT_PANEL if any(c.group == "modifier" and c.main for c in scene.controls()) else 0.0
+    pl = scene.plotter(off_screen=False, margins=(PANEL if scene.regrowable else 0.0, right))
     try:
         state = _Window(pl, scene, screenshot_path)
         pl.hair_window = state
@@ -449,7 +452,8 @@ def _add_controls(pl, state, scene):
             y = 0.93 - 0.115 * row
             pl.add_slider_widget(state.modifier_slider(control.name, control.integer),
                                  [control.low, control.high], value=values[control.name],
-                                 title=control.label, pointa=(0.76, y), pointb=(0.98, y),
+                                 title=control.label, pointa=(1.0 - RIGHT_PANEL + 0.02, y),
+                                 pointb=(0.98, y),
                                  interaction_event="end", title_height=0.018,
                                  fmt="%.0f" if control.integer else "%.2f",
                                  color="black", style="modern")
