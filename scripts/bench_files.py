@@ -1,23 +1,30 @@
 """Real hair files: rendering a 50,000-strand file, against what a pyvista user does today.
 
-    python scripts/bench_files.py [--strands 50000] [--points 25] [--rounds 2] [--json out.json]
+    python scripts/bench_files.py [--strands 50000] [--points 25] [--widths 1 5 10 15] [--rounds 2]
+                                  [--json out.json]
     python scripts/bench_files.py --memory-only   # the peak memory alone (no timings)
 
-A groom of ``--strands`` strands of ``--points`` points each (1.25 million
-points by default, the size of the large public ``.hair`` models) is written
-once as ``.hair`` and, the same polylines, as ``.vtp``. Then, in this
-process, taking turns:
+For each strand width (the median projected width in pixels of the strands
+in the default camera at 1024 x 768), a groom of ``--strands`` strands of
+``--points`` points each (1.25 million points by default, the size of the
+large public ``.hair`` models) is grown at the thickness that gives that
+width and written once as ``.hair`` and, the same polylines, as ``.vtp``.
+Then, in this process, taking turns, best of ``--rounds``:
 
-* **hairvtk**: ``hairvtk render FILE.hair --lod auto -o out.png`` end to end
-  (``hairvtk.cli.main``: read, groom, level-of-detail tubes, off-screen
-  render, PNG);
-* **pyvista**: ``pv.read(FILE.vtp).tube(radius=r, n_sides=8)``, an
-  off-screen plotter at the same size, a screenshot to PNG.
+* **hairvtk**: ``hairvtk render FILE.hair --lod auto -o out.png`` and the
+  same with ``--lod lines``, end to end (``hairvtk.cli.main``: read, groom,
+  level-of-detail mesh, off-screen render, PNG);
+* **pyvista**: ``pv.read(FILE.vtp).tube(radius=r, n_sides=8)`` (``r`` the
+  file's radius, untapered), an off-screen plotter at the same size, a
+  screenshot to PNG.
 
-Also measured: reading the ``.hair`` file against ``np.fromfile`` of its bytes
-(memory speed), and, in a fresh process, the peak of the memory numpy
-allocates (tracemalloc) during ``render --lod auto`` against the arrays of
-the tube mesh it renders.
+Peak memory: each of the three run once more in a fresh child process
+(imports, one render, the PNG), which reports its own peak resident set size
+(``VmHWM`` of ``/proc/self/status``; ``ru_maxrss`` would also count this
+process's size at the fork): everything the child touched,
+VTK's buffers and llvmpipe's binned triangles included, the shared
+libraries' pages too). Also measured: reading the ``.hair`` file against
+``np.fromfile`` of its bytes (memory speed).
 """
 
 from __future__ import annotations
@@ -33,50 +40,67 @@ from pathlib import Path
 import numpy as np
 
 WINDOW = (1024, 768)
+WIDTHS = (1.0, 5.0, 10.0, 15.0)
 
 MEMORY_CHILD = r"""
-import json, sys, tracemalloc
-import numpy as np
-from hairvtk.cli import main
-from hairvtk.io import load
-from hairvtk.view.figure import plotter
-path, out = sys.argv[1], sys.argv[2]
-main(["render", path, "--lod", "auto", "-o", out])  # warm: imports, shaders
-tracemalloc.start()
-main(["render", path, "--lod", "auto", "-o", out])
-peak = tracemalloc.get_traced_memory()[1]
-tracemalloc.stop()
-pl = plotter(load(path), lod="auto", window_size=(1024, 768))
-mesh = pl.hair_mesh
-arrays = mesh.points.nbytes + sum(mesh.point_data[k].nbytes for k in mesh.point_data.keys())
-for cells in (mesh.GetStrips(), mesh.GetPolys(), mesh.GetLines()):
-    for array in (cells.GetConnectivityArray(), cells.GetOffsetsArray()):
-        arrays += array.GetNumberOfValues() * array.GetDataTypeSize()
-n_triangles = mesh.n_cells
-pl.close()
-print(json.dumps({"peak_traced_bytes": peak, "tube_mesh_bytes": arrays,
-                  "tube_mesh_points": mesh.n_points}))
+import json, sys, time
+start = time.perf_counter()
+what, path, out, radius = sys.argv[1], sys.argv[2], sys.argv[3], float(sys.argv[4])
+if what == "pyvista":
+    import pyvista as pv
+    from hairvtk.io import save_png
+    from hairvtk.view.options import render_window_env
+    tubes = pv.read(path).tube(radius=radius, n_sides=8)
+    with render_window_env():
+        pl = pv.Plotter(off_screen=True, window_size=(1024, 768))
+        pl.add_mesh(tubes, color="saddlebrown")
+        image = pl.screenshot(return_img=True)
+        pl.close()
+    save_png(out, image)
+else:
+    from hairvtk.cli import main
+    status = main(["render", path, "--lod", what, "-o", out, "--window-size", "1024", "768"])
+    assert status == 0
+# VmHWM: this process's own peak (ru_maxrss would also count the parent's size at the fork)
+hwm = next(int(line.split()[1]) for line in open("/proc/self/status") if line.startswith("VmHWM"))
+print(json.dumps({"max_rss_bytes": hwm * 1024, "fresh_process_s": time.perf_counter() - start}))
 """
 
 
-def make_files(folder: Path, n_strands: int, n_points: int):
-    """A grown groom's strands (``n_points`` ring centres each) as ``.hair`` and ``.vtp``."""
+def make_files(folder: Path, n_strands: int, n_points: int, width_px: float = 1.0):
+    """A grown groom's strands (``n_points`` ring centres each), ``width_px`` pixels wide (the
+    median in the default camera at :data:`WINDOW`), as ``.hair`` and ``.vtp``.
+
+    Returns the two paths, the radius (thickness) and the measured median width.
+    """
     from hairvtk import grow
     from hairvtk.io.convert import curves_of_groom, save_curves
+    from hairvtk.mesh.lod import line_width
+    from hairvtk.view.camera import resolve_camera
 
     clusters = max(1, n_strands // 50)
-    groom = grow(base="sphere", clusters=clusters, strands_per_cluster=n_strands // clusters,
-                 parts=n_points - 1, length_range=12.0, rest_angle_range=30.0, thickness=0.25,
-                 seed=3, tessellate=False)
+
+    def grown(thickness):
+        return grow(base="sphere", clusters=clusters, strands_per_cluster=n_strands // clusters,
+                    parts=n_points - 1, length_range=12.0, rest_angle_range=30.0,
+                    thickness=thickness, seed=3, tessellate=False)
+
+    def width(groom):
+        return line_width(groom, WINDOW, resolve_camera(groom, None, WINDOW))
+
+    thickness = width_px / width(grown(4.0)) * 4.0  # projected width goes with the radius
+    groom = grown(thickness)
     hair = curves_of_groom(groom)
-    return save_curves(hair, folder / "groom.hair"), save_curves(hair, folder / "groom.vtp"), 0.25
+    tag = f"{width_px:g}px"
+    return (save_curves(hair, folder / f"groom-{tag}.hair"),
+            save_curves(hair, folder / f"groom-{tag}.vtp"), thickness, width(groom))
 
 
-def run_hairvtk(path: Path, out: Path) -> float:
+def run_hairvtk(path: Path, out: Path, lod: str = "auto") -> float:
     from hairvtk.cli import main
 
     start = time.perf_counter()
-    status = main(["render", str(path), "--lod", "auto", "-o", str(out), "--window-size",
+    status = main(["render", str(path), "--lod", lod, "-o", str(out), "--window-size",
                    str(WINDOW[0]), str(WINDOW[1])])
     elapsed = time.perf_counter() - start
     if status != 0:
@@ -118,79 +142,90 @@ def load_speed(path: Path, rounds: int = 5) -> dict:
             "n_points": len(arrays["points"])}
 
 
-def memory(hair: Path, folder: Path) -> dict:
-    """The peak of numpy's memory during ``render --lod auto`` in a fresh process, and the mesh's."""
-    child = subprocess.run([sys.executable, "-c", MEMORY_CHILD, str(hair),
-                            str(folder / "memory.png")], capture_output=True, text=True,
-                           check=True)
+def peak_memory(what: str, path: Path, out: Path, radius: float) -> dict:
+    """Peak RSS of a fresh process that renders once (``what``: auto, lines or pyvista)."""
+    child = subprocess.run([sys.executable, "-c", MEMORY_CHILD, what, str(path), str(out),
+                            str(radius)], capture_output=True, text=True, check=True)
     return json.loads(child.stdout.strip().splitlines()[-1])
 
 
-def bench_memory(n_strands=50_000, n_points=25) -> dict:
-    """Only the memory part of :func:`bench`."""
-    with tempfile.TemporaryDirectory() as folder:
-        folder = Path(folder)
-        hair, _, _ = make_files(folder, n_strands, n_points)
-        result = memory(hair, folder)
-    return {"n_strands": n_strands, "points_per_strand": n_points, "memory": result,
-            "peak_over_mesh": result["peak_traced_bytes"] / result["tube_mesh_bytes"]}
+RUNS = ("pyvista", "auto", "lines")
 
 
-def bench(n_strands=50_000, n_points=25, rounds=2) -> dict:
-    with tempfile.TemporaryDirectory() as folder:
-        folder = Path(folder)
-        hair, vtp, radius = make_files(folder, n_strands, n_points)
-        times = {"hairvtk": [], "pyvista": []}
+def bench_width(folder: Path, n_strands, n_points, width_px, rounds, *, timings=True) -> dict:
+    hair, vtp, radius, measured = make_files(folder, n_strands, n_points, width_px)
+    times = {name: [] for name in RUNS}
+    if timings:
         run_hairvtk(hair, folder / "warm.png")  # imports, EGL, shaders for both
         for _ in range(rounds):
             times["pyvista"].append(run_pyvista(vtp, folder / "pyvista.png", radius))
-            times["hairvtk"].append(run_hairvtk(hair, folder / "hairvtk.png"))
-        speed = load_speed(hair)
-        peak = memory(hair, folder)
-    best = {k: min(v) for k, v in times.items()}
+            times["auto"].append(run_hairvtk(hair, folder / "auto.png", "auto"))
+            times["lines"].append(run_hairvtk(hair, folder / "lines.png", "lines"))
+    memory = {name: peak_memory(name, vtp if name == "pyvista" else hair, folder / "memory.png",
+                                radius) for name in RUNS}
+    result = {"width_px": width_px, "measured_width_px": measured, "radius": radius,
+              "times_s": times, "memory": memory}
+    if timings:
+        best = {name: min(values) for name, values in times.items()}
+        result.update(best_s=best, speedup={name: best["pyvista"] / best[name]
+                                            for name in ("auto", "lines")})
+    return result
+
+
+def bench(n_strands=50_000, n_points=25, rounds=2, widths=WIDTHS, *, timings=True) -> dict:
+    with tempfile.TemporaryDirectory() as folder:
+        folder = Path(folder)
+        rows = [bench_width(folder, n_strands, n_points, w, rounds, timings=timings)
+                for w in widths]
+        speed = load_speed(folder / f"groom-{widths[0]:g}px.hair")
     return {"n_strands": n_strands, "points_per_strand": n_points, "rounds": rounds,
-            "times_s": times, "best_s": best, "speedup": best["pyvista"] / best["hairvtk"],
-            "load": speed, "memory": peak,
-            "peak_over_mesh": peak["peak_traced_bytes"] / peak["tube_mesh_bytes"]}
-
-
-def memory_line(result: dict) -> str:
-    memory = result["memory"]
-    return (f"- Peak memory numpy allocated during `render --lod auto` (tracemalloc, a fresh "
-            f"process): {memory['peak_traced_bytes'] / 2**20:.0f} MiB, "
-            f"{result['peak_over_mesh']:.2f}x the tube mesh's arrays "
-            f"({memory['tube_mesh_bytes'] / 2**20:.0f} MiB, {memory['tube_mesh_points']:,} points); "
-            f"target under 2x ({'met' if result['peak_over_mesh'] < 2 else 'not met'}).")
+            "window": WINDOW, "widths": rows, "load": speed}
 
 
 def markdown(result: dict) -> str:
     load = result["load"]
-    return "\n".join([
+    timed = "best_s" in result["widths"][0]
+    mib = 2**20
+    lines = [
         f"## Hair files: a {result['n_strands']:,}-strand file of {result['points_per_strand']} "
         f"points per strand",
         "",
         f"Measured by `scripts/bench_files.py`: a grown groom's strands written once as `.hair` "
-        f"and as `.vtp` ({result['n_strands'] * result['points_per_strand']:,} points); in one "
-        f"process, taking turns, best of {result['rounds']}: `hairvtk render FILE.hair --lod auto` "
-        f"end to end (`hairvtk.cli.main`) against `pv.read(FILE.vtp).tube(radius, n_sides=8)` with "
-        f"an off-screen render and PNG, both at {WINDOW[0]}x{WINDOW[1]}.",
+        f"and as `.vtp` ({result['n_strands'] * result['points_per_strand']:,} points) at each "
+        f"strand width (the median projected width in the default camera); in one process, "
+        f"taking turns, best of {result['rounds']}: `hairvtk render FILE.hair --lod auto` and "
+        f"`--lod lines` end to end (`hairvtk.cli.main`) against "
+        f"`pv.read(FILE.vtp).tube(radius, n_sides=8)` with an off-screen render and PNG, all at "
+        f"{WINDOW[0]}x{WINDOW[1]}. Peak memory: the peak resident set size "
+        f"(`VmHWM`) of a fresh child process rendering once (imports, EGL, VTK's buffers and "
+        f"llvmpipe's binned triangles included).",
         "",
-        "| what | time (s) | |",
-        "|---|---:|---:|",
-        f"| pyvista: `pv.read` + `.tube(n_sides=8)` + render | {result['best_s']['pyvista']:.2f} "
-        f"| 1x |",
-        f"| hairvtk: `render FILE --lod auto` | {result['best_s']['hairvtk']:.2f} | "
-        f"{result['speedup']:.1f}x faster |",
+    ]
+    if timed:
+        lines += ["| width (px) | pyvista tubes (s) | `--lod auto` (s) | auto vs pyvista | "
+                  "`--lod lines` (s) | lines vs pyvista | peak RSS pyvista / auto / lines (MiB) |",
+                  "|---:|---:|---:|---:|---:|---:|---:|"]
+        for row in result["widths"]:
+            b, sp, m = row["best_s"], row["speedup"], row["memory"]
+            lines.append(
+                f"| {row['measured_width_px']:.1f} | {b['pyvista']:.2f} | {b['auto']:.2f} | "
+                f"{sp['auto']:.1f}x | {b['lines']:.2f} | {sp['lines']:.1f}x | "
+                + " / ".join(f"{m[n]['max_rss_bytes'] / mib:.0f}" for n in RUNS) + " |")
+    else:
+        lines += ["| width (px) | peak RSS pyvista / auto / lines (MiB) |", "|---:|---:|"]
+        for row in result["widths"]:
+            m = row["memory"]
+            lines.append(f"| {row['measured_width_px']:.1f} | "
+                         + " / ".join(f"{m[n]['max_rss_bytes'] / mib:.0f}" for n in RUNS) + " |")
+    lines += [
         "",
-        f"- Target at least 4x: {result['speedup']:.1f}x "
-        f"({'met' if result['speedup'] >= 4 else 'not met'}).",
         f"- Reading the `.hair` file ({load['bytes'] / 1e6:.1f} MB, {load['n_points']:,} points): "
         f"{1e3 * load['read_s']:.1f} ms, {load['read_gb_s']:.2f} GB/s, "
         f"{load['ratio_to_fromfile']:.2f}x the time of `np.fromfile` of its bytes "
         f"({1e3 * load['fromfile_s']:.1f} ms).",
-        memory_line(result),
         "",
-    ])
+    ]
+    return "\n".join(lines)
 
 
 def main(argv=None):
@@ -198,18 +233,17 @@ def main(argv=None):
     parser.add_argument("--strands", type=int, default=50_000)
     parser.add_argument("--points", type=int, default=25)
     parser.add_argument("--rounds", type=int, default=2)
+    parser.add_argument("--widths", type=float, nargs="+", default=list(WIDTHS))
     parser.add_argument("--json", default=None)
     parser.add_argument("--memory-only", action="store_true",
-                        help="only the peak memory of render --lod auto (no timings)")
+                        help="only the peak memory of each way (no timings)")
     args = parser.parse_args(argv)
     from threadpoolctl import threadpool_limits
 
     with threadpool_limits(limits=1, user_api="blas"):
-        if args.memory_only:
-            result = bench_memory(args.strands, args.points)
-        else:
-            result = bench(args.strands, args.points, args.rounds)
-    result["markdown"] = memory_line(result) if args.memory_only else markdown(result)
+        result = bench(args.strands, args.points, args.rounds, tuple(args.widths),
+                       timings=not args.memory_only)
+    result["markdown"] = markdown(result)
     print(result["markdown"])
     if args.json:
         Path(args.json).write_text(json.dumps(result, indent=2) + "\n")

@@ -5,8 +5,9 @@ import numpy as np
 import pytest
 
 from hairvtk import HairParams, grow
-from hairvtk.mesh.lod import (View, along_candidates, around_segments, as_view, auto_mesh,
-                         choose_samples, level_of_detail, line_width, near_to_far, plan_samples)
+from hairvtk.mesh.lod import (RIBBON_WIDTH, View, along_candidates, around_segments, as_view,
+                              auto_mesh, choose_samples, level_of_detail, line_width, near_to_far,
+                              plan_samples)
 from hairvtk.groom.tubes import centerline_knots, control_nets
 from hairvtk.nurbs import circle, evaluate_surfaces
 
@@ -46,16 +47,22 @@ def test_around_segments_grow_with_width_and_stay_in_bounds():
     segments = around_segments(widths, 9)
     assert np.all(np.diff(segments) >= 0)
     assert segments.min() == 1 and segments.max() == 9
-    assert np.all(segments[widths < 2.5] == 1) and np.all(segments[widths >= 2.5] >= 2)
+    assert np.all(segments[widths < RIBBON_WIDTH] == 1)
+    assert np.all(segments[widths >= RIBBON_WIDTH] >= 2)
     assert np.all(around_segments(widths, 1) == 1)
+    fine = around_segments(widths, 9, pixels=1.5, ribbon=2.5)
+    assert np.all(fine[widths < 2.5] == 1) and np.all(fine[widths >= 2.5] >= 2)
 
 
 def test_nearer_camera_gets_more_samples(groom, view):
     """Per strand: the same groom seen from half as far is tessellated at least as finely."""
     near = View(view.focal_point + 0.5 * (view.position - view.focal_point), view.focal_point,
                 view.up)
-    along_far, around_far = choose_samples(groom, SIZE, view)
-    along_near, around_near = choose_samples(groom, SIZE, near)
+    fine = dict(ribbon_width=2.5, around_pixels=1.5)  # tubes from 2.5 px (default: close-ups)
+    far_plan, near_plan = plan_samples(groom, SIZE, view, **fine), plan_samples(groom, SIZE, near, **fine)
+    along_far, around_far = far_plan.samples_along, far_plan.samples_around
+    around_near = near_plan.samples_around
+    assert np.array_equal(choose_samples(groom, SIZE, view)[0], along_far)
     inside = np.all(np.abs(near.project(groom.spines, SIZE)) < np.array(SIZE) / 2, axis=(1, 2))
     assert inside.sum() > groom.n_strands // 4
     assert np.all(around_near[inside] >= around_far[inside])
@@ -158,7 +165,8 @@ def test_auto_faces_are_front_faces_and_face_the_camera(groom, view, cells):
 
 
 def test_auto_silhouettes_are_where_the_normal_is_perpendicular_to_the_ray(groom, view):
-    plan = plan_samples(groom, SIZE, view)
+    # half tubes of several segments (the default makes them only for close-ups)
+    plan = plan_samples(groom, SIZE, view, ribbon_width=2.5, around_pixels=1.5)
     tubes = plan.segments >= 2
     assert tubes.any()
     mesh = auto_mesh(groom, SIZE, view, plan=plan, cells="quads")
@@ -230,15 +238,37 @@ def test_auto_looks_the_same_as_full(groom, view):
     assert structural_similarity(full, other, channel_axis=2) < 0.8
 
 
-def test_lines_are_the_centrelines_with_a_pixel_width(groom, view):
+def test_lines_are_ribbons_along_the_centrelines_a_line_width_wide(groom, view):
     lines = level_of_detail(groom, "lines", SIZE, view)
-    assert lines.n_lines == groom.n_strands
-    assert np.allclose(lines.points, groom.centerlines.points)
+    n, m = groom.n_strands, groom.samples_along
+    assert lines.n_lines == 0 and lines.GetStrips().GetNumberOfCells() == n
     width = float(lines.field_data["line_width"][0])
     assert width == pytest.approx(line_width(groom, SIZE, view))
     expected = 2 * groom.params.thickness * np.median(view.pixels_per_unit(groom.spines, SIZE[1]))
     assert width == pytest.approx(max(1.0, expected), rel=0.05)
-    assert "line_width" not in groom.centerlines.field_data  # a copy, not the groom's mesh
+    # each strand (nearest first): two rows across, m samples along, centred on its spine
+    points = np.asarray(lines.points, dtype=float).reshape(n, 2, m, 3)
+    order = near_to_far(groom, view)
+    strand = np.asarray(lines.point_data["strand_id"]).reshape(n, 2 * m)
+    assert np.array_equal(strand[:, 0], order) and np.all(strand == strand[:, :1])
+    np.testing.assert_allclose(points.mean(axis=1), groom.spines[order], atol=1e-3)
+    # a line_width wide on screen, across the strand
+    screen = view.project(points, SIZE)
+    across = np.linalg.norm(screen[:, 0] - screen[:, 1], axis=-1)
+    np.testing.assert_allclose(np.median(across), width, rtol=0.05)
+    normals = np.asarray(lines.point_data["Normals"], dtype=float)
+    assert np.allclose(np.linalg.norm(normals, axis=1), 1.0, atol=1e-5)
+    # front faces: the strips' winding agrees with the normals (toward the camera)
+    triangles = lines.triangulate().regular_faces
+    flat = np.asarray(lines.points, dtype=float)
+    a, b, c = (flat[triangles[:, i]] for i in range(3))
+    geometric = np.cross(b - a, c - a)
+    toward = view.position - (a + b + c) / 3
+    toward /= np.linalg.norm(toward, axis=1, keepdims=True)
+    projected = np.sum(geometric * toward, axis=1)  # a band twists where its strand turns end on
+    assert -projected[projected < 0].sum() < 0.01 * np.abs(projected).sum()
+    agree = np.sum(normals[triangles].mean(axis=1) * geometric, axis=1)
+    assert np.abs(projected)[agree < 0].sum() < 0.01 * np.abs(projected).sum()
 
 
 # ------------------------------------------------------------------ cameras

@@ -16,8 +16,12 @@ spends most of them on strands one or two pixels wide. Three levels:
     silhouette to silhouette (where the tube's normal is perpendicular to the
     view ray), so the strand's projected width is exact at any sampling.
     Across, strands narrower than :data:`RIBBON_WIDTH` pixels are one flat
-    facing ribbon (their shading is not resolved anyway; normals halfway to
-    the front), wider ones get a segment per :data:`AROUND_PIXELS`. Along,
+    facing ribbon, its two edges carrying the tube's normals halfway to the
+    front (:data:`RIBBON_NORMALS`), which the fragment shader interpolates
+    across the strand: the Kajiya-Kay shading gives the roundness that more
+    triangles would (llvmpipe's time and memory go with triangles, see
+    ``docs/benchmarks.md``); wider ones (close-ups) get a segment per
+    :data:`AROUND_PIXELS`. Along,
     it keeps the fewest of the groom's own ``u`` samples whose polyline stays
     within :data:`ALONG_TOLERANCE` pixels of the full one on screen. Points
     lie on the NURBS surface and normals are its exact normals
@@ -29,8 +33,9 @@ spends most of them on strands one or two pixels wide. Three levels:
     the camera moves (:func:`hairvtk.view.interactive` does, when a rotation
     ends).
 ``"lines"``
-    The centrelines (:attr:`hairvtk.Groom.centerlines`) drawn as lines whose
-    width is the strands' median projected width.
+    The centrelines (:attr:`hairvtk.Groom.spines`) drawn as flat ribbons facing
+    the camera, all of the strands' median projected width (no NURBS frames:
+    the cheapest to build and to draw).
 """
 
 from __future__ import annotations
@@ -44,10 +49,15 @@ import numpy as np
 from .._checks import check_choice, check_float, check_int
 
 LODS = ("full", "auto", "lines")
-#: Strands narrower than this (pixels) are drawn by ``auto`` as flat facing ribbons.
-RIBBON_WIDTH = 2.5
+#: Strands narrower than this (pixels) are drawn by ``auto`` as flat facing ribbons. Under
+#: llvmpipe a frame's time and memory go with its triangles: 50,000 strands 13 px wide took
+#: 20 s a frame as half tubes of 9 segments, 2.4 s as ribbons (``docs/benchmarks.md``).
+RIBBON_WIDTH = 16.0
+#: Where a ribbon's two edges take the tube's normals, as fractions of the half turn from
+#: one silhouette to the other (interpolated across the ribbon by the fragment shader).
+RIBBON_NORMALS = (0.25, 0.75)
 #: Projected width, in pixels, per ``auto`` segment across wider strands.
-AROUND_PIXELS = 1.5
+AROUND_PIXELS = 12.0
 #: Largest distance, in pixels, between an ``auto`` centreline and the full polyline.
 ALONG_TOLERANCE = 0.5
 #: Strands handled per block when building an ``auto`` mesh (bounds temporaries: 2,048
@@ -232,8 +242,10 @@ def around_segments(width_px, max_segments: int, pixels: float = AROUND_PIXELS,
 
     Examples
     --------
-    >>> around_segments(np.array([1.0, 2.4, 2.6, 10.0, 100.0]), 9)
+    >>> around_segments(np.array([1.0, 2.4, 2.6, 10.0, 100.0]), 9, pixels=1.5, ribbon=2.5)
     array([1, 1, 2, 7, 9])
+    >>> around_segments(np.array([1.0, 15.0, 17.0, 30.0, 200.0]), 9)
+    array([1, 1, 2, 3, 9])
     """
     width_px = np.asarray(width_px, dtype=float)
     segments = np.clip(np.ceil(width_px / pixels), 2, max(2, max_segments))
@@ -439,7 +451,7 @@ def _facing_tube(groom, strands, k, bases, n_segments, view, points_out, normals
     if n_segments == 1:
         # A flat ribbon from silhouette to silhouette; its normals are the surface's
         # halfway to the front, so shading across it averages the tube's.
-        cos, sin = angles(np.array([0.25, 0.75]) * np.pi)
+        cos, sin = angles(np.array(RIBBON_NORMALS) * np.pi)
         radial = cos * a + sin * b
     s_u = cos * da + sin * db
     s_u += dc
@@ -600,6 +612,82 @@ def auto_mesh(groom, window_size, camera, *, plan: Plan | None = None, cells: st
     return mesh
 
 
+def lines_mesh(groom, window_size, camera):
+    """The ``"lines"`` mesh: each centreline a flat ribbon facing the camera.
+
+    Every strand is :func:`line_width` pixels wide (the median projected
+    width) at every point, whatever its radius: two points across each of the
+    groom's ``u`` samples, ``C +- w side`` with ``side`` across the tangent and
+    the view ray, one triangle strip per strand, nearest strand first. The
+    edges carry normals :data:`RIBBON_NORMALS` of the way round from one
+    silhouette to the other, as ``auto``'s ribbons do. Under llvmpipe this is
+    several times faster than wide GL lines (``render_lines_as_tubes`` goes
+    through a geometry shader: 50,000 strands 13 px wide took 19 s a frame as
+    lines, 2.5 s as ribbons).
+
+    Returns
+    -------
+    pyvista.PolyData
+        Point data ``Normals``, ``strand_id``, ``cluster_id``, ``s``,
+        ``Tangents``; field data ``params``, ``lod`` (``"lines"``) and
+        ``line_width`` (pixels).
+    """
+    import pyvista as pv
+
+    from ..groom.tubes import along_parameters
+    from .polydata import polydata
+
+    window_size = check_window_size(window_size)
+    view = as_view(camera)
+    width_px = line_width(groom, window_size, view)
+    n, m = groom.n_strands, groom.samples_along
+    order = near_to_far(groom, view)
+    points = np.empty((n, 2, m, 3), dtype=np.float32)  # across, then along (as auto's bands)
+    normals = np.empty_like(points)
+    tangents = np.empty_like(points)
+    edges = np.array(RIBBON_NORMALS) * np.pi
+    across = np.array([1.0, -1.0])[None, :, None, None]
+    spines, unit_tangents = groom.spines, groom.tangents
+    for start in range(0, n, BLOCK):  # in drawing order, nearest first
+        rows = slice(start, start + BLOCK)
+        strands = order[rows]
+        c = spines[strands][:, None]  # (b, 1, m, 3)
+        t = np.asarray(unit_tangents[strands], dtype=np.float64)[:, None]
+        if view.parallel_scale is None:
+            toward = view.position - c
+        else:
+            toward = np.broadcast_to(-view.forward, c.shape)
+        side = _cross(t, toward)
+        length = np.sqrt(_dot(side, side))[..., None]
+        end_on = length[..., 0] <= 1e-12 * np.sqrt(_dot(toward, toward))
+        side = np.where(end_on[..., None], _cross(t, view.axes()[0]), side)  # seen end on
+        length = np.where(end_on[..., None], np.sqrt(_dot(side, side))[..., None], length)
+        side = side / np.maximum(length, 1e-30)
+        front = _cross(side, t)  # toward the camera, across the strand
+        half = (0.5 * width_px / view.pixels_per_unit(c[..., 0, :, :], window_size[1]))[:, None, :, None]
+        points[rows] = c + across * half * side
+        normals[rows] = np.cos(edges)[None, :, None, None] * side \
+            + np.sin(edges)[None, :, None, None] * front
+        tangents[rows] = t
+    local = _band_cells(m, 1, "strips").ravel()
+    dtype = np.int32 if 2 * n * m < 2**31 else np.int64
+    connectivity = (local[None, :].astype(dtype)
+                    + (2 * m * np.arange(n, dtype=dtype))[:, None]).ravel()
+    offsets = (2 * m * np.arange(n + 1)).astype(dtype)
+    strand_id = np.repeat(order.astype(np.int32), 2 * m)
+    u = along_parameters(m).astype(np.float32)
+    mesh = polydata(
+        points.reshape(-1, 3),
+        normals=normals.reshape(-1, 3),
+        point_data={"strand_id": strand_id,
+                    "cluster_id": groom.cluster_ids.astype(np.int32)[strand_id],
+                    "s": np.tile(u, 2 * n), "Tangents": tangents.reshape(-1, 3)},
+        field_data={"params": [groom.describe()], "lod": ["lines"], "line_width": [width_px]},
+    )
+    mesh.SetStrips(pv.CellArray.from_arrays(offsets, connectivity))
+    return mesh
+
+
 def level_of_detail(groom, lod: str, window_size, camera, *, cells: str = "strips"):
     """The strands' mesh at level ``lod`` for ``window_size`` pixels seen by ``camera``.
 
@@ -618,8 +706,8 @@ def level_of_detail(groom, lod: str, window_size, camera, *, cells: str = "strip
     pyvista.PolyData
         ``"full"``: ``groom.surface`` itself (with quads, the same points on the
         grid's quadrilaterals). ``"auto"``: see :func:`auto_mesh`.
-        ``"lines"``: a shallow copy of ``groom.centerlines`` with field data
-        ``line_width`` (pixels).
+        ``"lines"``: :func:`lines_mesh` (camera-facing ribbons along the
+        centrelines, field data ``line_width`` in pixels).
 
     Examples
     --------
@@ -641,7 +729,4 @@ def level_of_detail(groom, lod: str, window_size, camera, *, cells: str = "strip
         return groom.surface
     if lod == "auto":
         return auto_mesh(groom, window_size, camera, cells=cells)
-    lines = groom.centerlines.copy(deep=False)
-    lines.field_data["line_width"] = [line_width(groom, window_size, camera)]
-    lines.field_data["lod"] = ["lines"]
-    return lines
+    return lines_mesh(groom, window_size, camera)
