@@ -178,3 +178,14 @@ def test_render_takes_params_as_a_groom():
 
     assert np.array_equal(render(PARAMS, window_size=SIZE, lod="auto"),
                           render(grow(PARAMS), window_size=SIZE, lod="auto"))
+
+
+def test_a_grown_groom_is_regrown_from_its_params_and_a_modified_one_is_not():
+    from hairvtk.groom.modifiers import Cut, modify
+
+    groom = grow(PARAMS)
+    scene = _scene(groom)
+    assert scene.regrowable and scene.groom is groom and scene.params == PARAMS  # not regrown
+    assert scene.set("parts", 5) and scene.groom.ring_centers.shape[1] == 6
+    cut = modify(groom, [Cut(fraction=0.5)])
+    assert not _scene(cut).regrowable  # curves now, not the paper's parameters

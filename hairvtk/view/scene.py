@@ -93,14 +93,17 @@ def _preset_sizes() -> dict:
 
 
 def as_source(source):
-    """``(params, groom)`` of a ``Groom``, a ``HairParams`` or a hair file's path."""
+    """``(params, groom)`` of a ``Groom``, a ``HairParams`` or a hair file's path.
+
+    A grown ``Groom`` (one with ``params``) gives both: it is regrown from them.
+    """
     from ..groom.model import Groom
     from ..groom.params import HairParams
 
     if isinstance(source, HairParams):
         return source, None
     if isinstance(source, Groom):
-        return None, source
+        return (source.params if isinstance(source.params, HairParams) else None), source
     if isinstance(source, (str, os.PathLike)):
         from ..io.load import load
 
@@ -165,8 +168,9 @@ class Scene:
     Parameters
     ----------
     source : hairvtk.Groom, HairParams, str or Path
-        A groom; parameters to grow (and regrow with the paper's controls); or
-        a hair file, read with :func:`hairvtk.load`.
+        A groom; parameters to grow (and regrow with the paper's controls: so is
+        a grown ``Groom``, one with ``params``); or a hair file, read with
+        :func:`hairvtk.load`.
     lod : {"full", "auto", "lines"}, default: "auto"
         The still level of detail (``auto`` is redone when the camera stops).
     look : hairvtk.view.look.Look, optional
@@ -207,7 +211,7 @@ class Scene:
         self.params = params
         self.base_sizes = {}
         start = time.perf_counter()
-        if params is not None:
+        if params is not None and groom is None:
             from ..groom import grow
 
             groom = grow(params, tessellate=False)  # each level of detail samples its own

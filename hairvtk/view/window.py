@@ -388,7 +388,6 @@ def interactive(groom, *, window_size=(1280, 900), lod: str = "auto", screenshot
     from ..io import check_output_path
     from .camera import check_camera
     from .look import as_look
-    from .scene import as_source
 
     look, camera = as_look(look), check_camera(camera)
     window_size = check_window_size(window_size)
@@ -397,9 +396,7 @@ def interactive(groom, *, window_size=(1280, 900), lod: str = "auto", screenshot
     screenshot_path = check_output_path(screenshot_path if screenshot_path is not None
                                         else Path.cwd() / "hairvtk-window.png",
                                         suffixes={".png"}, name="screenshot_path")
-    params, loaded = as_source(groom)
-    scene = Scene(params if params is not None else loaded, lod=lod, look=look, camera=camera,
-                  window_size=window_size)
+    scene = Scene(groom, lod=lod, look=look, camera=camera, window_size=window_size)
     return _window(scene, screenshot_path)
 
 
