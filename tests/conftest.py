@@ -1,8 +1,32 @@
-"""Shared fixtures: small grooms, and off-screen VTK through EGL.
+"""Shared fixtures, and which tests make the quick loop and which wait for ``--all``.
+
+``python -m pytest`` runs the quick set (the numpy layers, small renders, the
+command line in-process, the readers, serial sweeps, the doctests): about a
+minute here. ``python -m pytest --all`` runs everything, which CI (``.ci/run``)
+does.
+
+A test belongs to the full run when it carries one of the markers in
+``FULL_RUN`` (registered in setup.cfg); without ``--all`` it is skipped with the
+reason "full run only: use --all". The markers are given here, in one place: by
+the fixtures a test uses (``FIXTURES``: the window's display, the browser, a Dask
+cluster, the notebooks' kernels) and by module or test name (``CLASSIFIED``:
+what starts processes of its own, large renders, long loops). A few test files
+also mark tests themselves (``pytestmark``, ``@pytest.mark.subprocess``), which
+counts the same. A name in ``CLASSIFIED`` that matches no collected test is an
+error, so a renamed test cannot slip into the quick set.
+
+Readers that run in a child process (VTK's legacy reader, usd-core: see
+``hairvtk.io.load.read_isolated``) run in this process instead, on the valid
+files the tests write, with the same arrays and errors back; tests marked
+``subprocess`` get the real child (the damaged-file tests, and one test that
+the two agree).
 
 ``VTK_DEFAULT_OPENGL_WINDOW`` is not set here: hairvtk.view sets it while it
 creates an off-screen plotter, and the interactive-window tests need it unset.
 """
+
+import importlib
+import os
 
 import numpy as np
 import pytest
@@ -11,6 +35,145 @@ from hairvtk import HairParams, grow
 
 
 SMALL = dict(clusters=4, strands_per_cluster=5, parts=4)
+
+#: The markers that keep a test out of the quick set (each registered in setup.cfg).
+FULL_RUN = ("slow", "window", "browser", "cluster", "notebook", "subprocess")
+
+#: Fixtures that make a test part of the full run, with the markers they give it.
+FIXTURES = {
+    "display": ["window"],                 # the real window under Xvfb (conftest.py)
+    "browser": ["browser"],                # Debian's headless chromium (test_web.py)
+    "server": ["subprocess"],              # `hairvtk serve` in a process (test_web.py)
+    "local_client": ["cluster"],           # the session's LocalCluster (conftest.py)
+    "cluster": ["cluster", "subprocess"],  # dask scheduler and workers (test_sweep.py)
+    "executions": ["notebook"],            # the notebooks in their own kernels (test_notebooks.py)
+}
+
+#: Test modules, tests (``module::name``, any parameters) or single parameter sets
+#: (``module::name[id]``) of the full run, with their markers.
+CLASSIFIED = {
+    # the window, where no fixture says so
+    "test_cli.py::test_show_screenshot_with_a_display": ["window"],
+    "test_figures.py::test_window_figure_with_a_display": ["window"],
+    # Dask clusters of their own: the command line's LocalCluster, in-process and interrupted
+    "test_sweep.py::test_cli_sweep_on_a_local_cluster": ["cluster"],
+    "test_sweep.py::test_ctrl_c_keeps_the_finished_rows_and_stops_the_local_cluster":
+        ["cluster", "subprocess"],
+    # new processes: the console script, a fresh interpreter, kill -9 and Ctrl-C, child readers
+    "test_cli.py::test_help_does_not_import_vtk": ["subprocess"],
+    "test_cli.py::test_real_render_command": ["subprocess"],
+    "test_errors_cli.py::test_real_command_exit_status_and_one_line": ["subprocess"],
+    "test_errors_cli.py::test_a_corrupt_base_mesh_in_the_real_command": ["subprocess"],
+    "test_curves.py::test_the_numpy_layers_load_no_vtk": ["subprocess"],
+    "test_values.py::test_reading_values_loads_no_vtk": ["subprocess"],
+    "test_figures.py::test_figures_command_and_script": ["subprocess"],
+    "test_groom.py::test_identical_in_two_processes": ["subprocess"],
+    "test_io.py::test_same_params_same_bytes_across_processes": ["subprocess"],
+    "test_io.py::test_kill_9_before_an_unnamed_file_is_published_leaves_old_file_or_nothing":
+        ["subprocess"],
+    "test_io.py::test_kill_9_during_named_temporary_write_then_swept": ["subprocess"],
+    "test_io.py::test_ctrl_c_during_the_write_exits_130_and_leaves_nothing": ["subprocess"],
+    "test_io.py::test_export_command_reports_what_it_wrote": ["subprocess"],
+    "test_load.py::test_legacy_vtk_random_corruption_in_a_child_process": ["subprocess"],
+    "test_convert.py::test_the_child_reader_gives_what_the_reader_in_process_gives":
+        ["subprocess"],
+    "test_usd.py::test_damaged_crate_files_never_crash_the_caller": ["subprocess"],
+    "test_sweep.py::test_cli_missing_extra_says_what_to_install": ["subprocess"],
+    "test_web.py::test_the_server_stops_cleanly_on_sigterm": ["subprocess"],
+    # large renders and long loops
+    "test_image_regression.py": ["slow"],  # the paper's figures, 5,000 strands each
+    # one flip (offset="306" made "v06") takes VTK's XML reader 16-20 s to refuse
+    "test_load.py::test_random_corruption_in_process_readers[.vtp]": ["slow"],
+}
+
+#: README blocks (tests/test_readme.py) holding one of these run in the full run only: a
+#: sweep (its plots) and the paper's 5,000-strand groom drawn at 1024x768.
+SLOW_README_BLOCKS = ("hairvtk.sweep", "clusters=100")
+
+
+def pytest_addoption(parser):
+    parser.addoption("--all", action="store_true", dest="run_all", default=False,
+                     help="run the full suite (notebooks, Dask clusters, the browser, the window "
+                          "under Xvfb, subprocesses and kills, large renders); without it, the "
+                          "quick set only")
+
+
+def _keys(item):
+    """``module::name`` and ``module::name[id]`` of a test, and its module's file name."""
+    module = os.path.basename(str(item.path))
+    name = getattr(item, "originalname", None) or item.name.split("[")[0]
+    keys = [module, f"{module}::{name}"]
+    if item.name != name:
+        keys.append(f"{module}::{item.name}")
+    return keys
+
+
+def pytest_collection_modifyitems(config, items):
+    used, modules = set(), set()
+    for item in items:
+        keys = _keys(item)
+        modules.add(keys[0])
+        for key in keys:
+            for marker in CLASSIFIED.get(key, ()):
+                item.add_marker(marker)
+                used.add(key)
+        for fixture in FIXTURES.keys() & set(getattr(item, "fixturenames", ())):
+            for marker in FIXTURES[fixture]:
+                item.add_marker(marker)
+        if keys[1] == "test_readme.py::test_readme_python_block_runs":
+            block = item.module.BLOCKS[item.callspec.params["index"]]
+            if any(word in block for word in SLOW_README_BLOCKS):
+                item.add_marker("slow")
+    # whole modules collected, no selection: every entry of theirs must name a test
+    selected = (config.getoption("keyword") or config.getoption("markexpr")
+                or config.getoption("deselect") or any("::" in arg for arg in config.args))
+    stale = sorted(key for key in CLASSIFIED if key.split("::")[0] in modules and key not in used)
+    if stale and not selected:
+        raise pytest.UsageError("tests/conftest.py CLASSIFIED names tests that were not "
+                                f"collected (renamed or removed?): {', '.join(stale)}")
+    if config.getoption("run_all"):
+        return
+    for item in items:
+        kinds = [name for name in FULL_RUN if item.get_closest_marker(name)]
+        if kinds:
+            item.add_marker(pytest.mark.skip(
+                reason=f"full run only: use --all ({', '.join(kinds)})"))
+
+
+@pytest.fixture(autouse=True)
+def _readers_in_process(request, monkeypatch):
+    """The child-process readers run here instead (the files are the tests' own, valid),
+    except in tests marked ``subprocess``."""
+    if request.node.get_closest_marker("subprocess"):
+        return
+    load = importlib.import_module("hairvtk.io.load")  # hairvtk.io.load is also a function
+    monkeypatch.setattr(load, "read_isolated", read_in_process)
+
+
+def read_in_process(module, function, path, limit, *args, library):
+    """:func:`hairvtk.io.load.read_isolated` without the child: the same call as the child
+    makes, the same round trip of the arrays through ``.npz``, the same errors."""
+    import tempfile
+    from pathlib import Path
+
+    from hairvtk.groom.memory import MemoryLimitError
+    from hairvtk.io import HairFormatError
+    from hairvtk.io.load import load_arrays, save_arrays
+
+    read = getattr(importlib.import_module(module), function)
+    try:
+        hair = read(str(path), float(limit), *map(int, args))
+    except MemoryLimitError:
+        raise
+    except Exception as error:  # the child reports any error as one HairFormatError line
+        raise HairFormatError(str(error)) from None
+    with tempfile.TemporaryDirectory(prefix="hairvtk-read-") as folder:
+        out = Path(folder) / "curves.npz"
+        save_arrays(hair, out)
+        return load_arrays(out)
+
+
+# ---------------------------------------------------------------- shared fixtures
 
 
 @pytest.fixture(scope="session")
@@ -32,8 +195,6 @@ def rng():
 def display():
     """The X display (Xvfb, started by pytest-xvfb): skipped with the reason where there is
     none, except under CI (``CI=true``), where a missing Xvfb fails the test (issue 11)."""
-    import os
-
     name = os.environ.get("DISPLAY")
     if not name:
         reason = ("DISPLAY is not set: the window tests need Xvfb (Debian package 'xvfb', "
@@ -42,3 +203,17 @@ def display():
             pytest.fail(f"{reason}; under CI this is a broken install, not a skip")
         pytest.skip(reason)
     return name
+
+
+@pytest.fixture(scope="session")
+def local_client():
+    """A ``distributed.Client`` on one LocalCluster of two single-threaded worker processes
+    (``hairvtk.sweep.local_client``), shared by the session's tests."""
+    pytest.importorskip("distributed")
+    from hairvtk.sweep import local_client as make
+
+    client = make(2)
+    yield client
+    cluster = client.cluster
+    client.close()
+    cluster.close()

@@ -62,6 +62,42 @@ def test_file_to_file(tmp_path, source, target):
         np.testing.assert_allclose(back.radius, hair.radius, rtol=1e-6)
 
 
+def test_the_child_reader_gives_what_the_reader_in_process_gives(tmp_path):
+    """The readers that run in a child process (VTK's legacy reader, usd-core's) give the same
+    arrays through the child as in this process, where the rest of the suite reads the files
+    it writes (tests/conftest.py)."""
+    from hairvtk.io.load import read_isolated, read_limit
+
+    rng = np.random.default_rng(3)
+    counts = np.array([2, 7, 3])
+    hair = HairArrays(rng.normal(size=(counts.sum(), 3)).astype(np.float32), counts,
+                      rng.random(counts.sum()) + 0.05, {},
+                      {"cluster_id": np.array([0, 1, 1], np.int32)}, {})
+    readers = {".vtk": ("hairvtk.io.load", "_read_polylines_child", (), "VTK")}
+    try:
+        import pxr  # noqa: F401
+    except ImportError:
+        pass
+    else:
+        readers.update({suffix: ("hairvtk.io.usd", "_read_guarded", (4,), "usd-core")
+                        for suffix in (".usda", ".usdc")})
+    for suffix, (module, function, args, library) in readers.items():
+        path = save_curves(hair, tmp_path / f"h{suffix}")
+        child = read_isolated(module, function, path, read_limit(None), *args, library=library)
+        read = getattr(__import__(module, fromlist=[function]), function)
+        here = read(str(path), read_limit(None), *args)
+        np.testing.assert_array_equal(child.points, here.points)
+        np.testing.assert_array_equal(child.points, hair.points)
+        np.testing.assert_array_equal(child.counts, here.counts)
+        np.testing.assert_array_equal(child.radius, here.radius)
+        for field in ("point_data", "curve_data"):
+            one, other = getattr(child, field), getattr(here, field)
+            assert sorted(one) == sorted(other), (suffix, field)
+            for key in one:
+                np.testing.assert_array_equal(one[key], other[key])
+        assert child.metadata == here.metadata, suffix
+
+
 def test_hair_attributes_survive_convert(tmp_path):
     rng = np.random.default_rng(2)
     n = 9

@@ -231,9 +231,24 @@ def test_real_command_exit_status_and_one_line(tmp_path, argv, option):
 @pytest.mark.parametrize("content", [b"", b"solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0\n",
                                      bytes(range(256)) * 2])
 @pytest.mark.parametrize("suffix", [".stl", ".vtp", ".ply"])
-def test_a_corrupt_base_mesh_gets_one_line_and_no_vtk_messages(tmp_path, content, suffix):
+def test_a_corrupt_base_mesh_gets_one_line_and_no_vtk_messages(tmp_path, monkeypatch, capfd,
+                                                               content, suffix):
+    """In-process; ``capfd`` reads file descriptor 2, where VTK's own messages would go."""
+    monkeypatch.chdir(tmp_path)
     base = tmp_path / f"bad{suffix}"
     base.write_bytes(content)
+    assert main(["render", "--base", str(base), "-o", "x.png"]) == 2
+    captured = capfd.readouterr()
+    assert captured.out == "" and len(captured.err.splitlines()) == 1, captured.err
+    assert captured.err.startswith("hairvtk: error: --base ") and str(base) in captured.err
+    assert sorted(p.name for p in tmp_path.iterdir()) == [base.name]
+
+
+@pytest.mark.parametrize("suffix", [".stl", ".vtp", ".ply"])
+def test_a_corrupt_base_mesh_in_the_real_command(tmp_path, suffix):
+    """The same through the console script, in a fresh process (VTK's first messages)."""
+    base = tmp_path / f"bad{suffix}"
+    base.write_bytes(bytes(range(256)) * 2)
     result = subprocess.run([str(HAIRVTK), "render", "--base", str(base), "-o", "x.png"],
                             cwd=tmp_path, capture_output=True, text=True, timeout=120)
     assert result.returncode == 2

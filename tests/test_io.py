@@ -193,15 +193,31 @@ def run_export(folder, *args):
                           capture_output=True, text=True, timeout=120)
 
 
-def test_same_params_same_bytes_across_processes(tmp_path):
+#: ``hairvtk export ARGV -o NAME`` for each NAME, in one fresh process.
+EXPORTS = """
+import sys
+from hairvtk.cli import main
+argv, names = sys.argv[1:sys.argv.index("--")], sys.argv[sys.argv.index("--") + 1:]
+sys.exit(max(main(["export", "--preset", "none", *argv, "-o", name]) for name in names))
+"""
+
+
+def test_same_params_same_bytes_across_processes(tmp_path, monkeypatch):
     small = ["--clusters", "3", "--strands-per-cluster", "4", "--parts", "5", "--base", "torus"]
-    for run in ("a", "b", "c"):
+    files = ["hair.vtp", "hair.hair"]
+    for run in ("a", "b"):  # two processes, the same seed
         (tmp_path / run).mkdir()
-        seed = "9" if run != "c" else "10"
-        for name in ("hair.vtp", "hair.hair"):
-            result = run_export(tmp_path / run, *small, "--seed", seed, "-o", name)
-            assert result.returncode == 0, result.stderr
-    for name in ("hair.vtp", "hair.hair"):
+        result = subprocess.run([sys.executable, "-c", EXPORTS, *small, "--seed", "9", "--",
+                                 *files], cwd=tmp_path / run, capture_output=True, text=True,
+                                timeout=120)
+        assert result.returncode == 0, result.stderr
+    from hairvtk.cli import main
+
+    (tmp_path / "c").mkdir()
+    monkeypatch.chdir(tmp_path / "c")  # another seed: here is enough
+    for name in files:
+        assert main(["export", "--preset", "none", *small, "--seed", "10", "-o", name]) == 0
+    for name in files:
         a, b, c = ((tmp_path / run / name).read_bytes() for run in "abc")
         assert a == b
         assert a != c  # the seed does change the geometry

@@ -2,8 +2,11 @@
 
 Each notebook is executed with nbclient in a temporary copy (the saved one,
 with its outputs, is left alone), from the notebooks folder so relative paths
-resolve as they do for a reader. Every output (streams, text, HTML, markdown)
-is searched for warning text, including VTK's "bad X server connection".
+resolve as they do for a reader; each in a fresh kernel of its own, two kernels
+at a time (the ``executions`` fixture: each kernel spends much of its time on
+one core), and each test waits for its notebook. Every output (streams, text,
+HTML, markdown) is searched for warning text, including VTK's "bad X server
+connection".
 """
 
 import os
@@ -54,15 +57,36 @@ def test_saved_notebook_has_outputs_and_no_warnings(name):
         assert not any(word in text.lower() for word in FORBIDDEN), (index, kind, text[:300])
 
 
+@pytest.fixture(scope="module")
+def executions(tmp_path_factory):
+    """``executions(name)``: the notebook executed (started with all the others, two at a
+    time, when the first test asks for one)."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    pool = ThreadPoolExecutor(max_workers=2, thread_name_prefix="notebook")
+    futures = {}
+
+    def executed(name):
+        if not futures:
+            for each in NAMES:  # the folders made here, the kernels run in the pool's threads
+                folder = tmp_path_factory.mktemp(each.removesuffix(".ipynb"))
+                work = folder / "notebooks"
+                work.mkdir()
+                shutil.copy(NOTEBOOKS / each, work / each)
+                if (NOTEBOOKS.parent / "data").is_dir():  # notebooks read ../data/density/*.png
+                    os.symlink(NOTEBOOKS.parent / "data", folder / "data")
+                futures[each] = pool.submit(run, work / each, work)
+        return futures[name].result()
+
+    yield executed
+    for future in futures.values():
+        future.cancel()
+    pool.shutdown(wait=True)
+
+
 @pytest.mark.parametrize("name", NAMES)
-def test_notebook_executes_without_errors_or_warnings(name, tmp_path):
-    work = tmp_path / "notebooks"
-    work.mkdir()
-    copy = work / name
-    shutil.copy(NOTEBOOKS / name, copy)
-    if (NOTEBOOKS.parent / "data").is_dir():  # notebooks read ../data/density/*.png
-        os.symlink(NOTEBOOKS.parent / "data", tmp_path / "data")
-    executed = run(copy, work)
+def test_notebook_executes_without_errors_or_warnings(name, executions):
+    executed = executions(name)
     errors = [o for cell in executed.cells for o in cell.get("outputs", [])
               if o.get("output_type") == "error"]
     assert not errors, "\n".join("\n".join(o["traceback"]) for o in errors)

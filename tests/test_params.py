@@ -1,7 +1,7 @@
 """HairParams validation, JSON round trip, the memory guard, grow across the parameter space."""
 
 import json
-import time
+import tracemalloc
 
 import numpy as np
 import pytest
@@ -124,11 +124,17 @@ def test_memory_estimate_is_close_to_the_real_arrays():
     dict(parts=10**9, clusters=1, strands_per_cluster=1),
     dict(samples_along=4096, samples_around=4096, clusters=10**4),
 ])
-def test_memory_guard_refuses_fast(changes):
-    start = time.perf_counter()
-    with pytest.raises(MemoryLimitError) as info:
-        grow(HairParams(**changes))
-    assert time.perf_counter() - start < 1.0
+def test_memory_guard_refuses_before_allocating(changes):
+    """The guard answers from the parameters alone: refusing allocates next to nothing
+    (a few MB at most, against the GiB these grooms would need)."""
+    tracemalloc.start()
+    try:
+        with pytest.raises(MemoryLimitError) as info:
+            grow(HairParams(**changes))
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    assert peak < 16 * 2**20, peak
     text = str(info.value)
     assert "GiB" in text and "max_memory" in text and "--max-memory" in text
 

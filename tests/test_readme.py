@@ -15,9 +15,13 @@ def test_readme_python_block_runs(index, tmp_path, monkeypatch):
     exec(compile(BLOCKS[index], f"README block {index}", "exec"), {})
 
 
+#: The README's test command, which CI runs exactly: the full run.
+FULL_RUN = "scripts/bootstrap.sh test && .venv/bin/python -m pytest --all"
+
+
 def test_readme_has_the_two_quick_start_commands():
     text = README.read_text(encoding="utf-8")
     assert "scripts/bootstrap.sh && .venv/bin/hairvtk render --preset fig13 -o fig13.png" in text
-    assert "scripts/bootstrap.sh test && .venv/bin/python -m pytest" in text
-    assert "scripts/bootstrap.sh test && .venv/bin/python -m pytest" in (
-        README.parent / ".ci" / "run").read_text(encoding="utf-8")
+    assert f"\n{FULL_RUN}\n" in text
+    ci = (README.parent / ".ci" / "run").read_text(encoding="utf-8")
+    assert [line for line in ci.splitlines() if "python -m pytest" in line] == [FULL_RUN]

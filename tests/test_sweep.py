@@ -1,8 +1,12 @@
 """Parameter sweeps on Dask (issue 15): the spec, the rows, the engines, resuming, failures.
 
-The engines are real: a ``distributed.LocalCluster`` of two worker processes,
-and a ``dask scheduler`` with two ``dask worker`` processes on 127.0.0.1
-(started here and always stopped), one of which is killed mid-sweep.
+The engines are real: a ``distributed.LocalCluster`` of two worker processes
+(one for the session: the ``local_client`` fixture in conftest.py), and a
+``dask scheduler`` with two ``dask worker`` processes on 127.0.0.1 (one for the
+module, started again if a test killed a worker; always stopped), one of which is
+killed mid-sweep. The interrupt and kill tests cannot race the sweep: its last rows
+wait for a gate (a file) that the test opens only after the interrupt or the kill,
+so the sweep is never done before them, and the tests poll for the rows they need.
 """
 
 import json
@@ -290,17 +294,6 @@ def test_run_rejects_bad_arguments(tmp_path):
 # ---------------------------------------------------------------- a LocalCluster
 
 
-@pytest.fixture(scope="module")
-def local_client():
-    from hairvtk.sweep import local_client as make
-
-    client = make(2)
-    yield client
-    cluster = client.cluster
-    client.close()
-    cluster.close()
-
-
 class _CrashOnNineParts(distributed.WorkerPlugin):
     """On every worker, also those started again: a row of ``parts`` = 9 ends the worker's
     process at once, as a segfault in a reader or the renderer would."""
@@ -315,20 +308,22 @@ class _CrashOnNineParts(distributed.WorkerPlugin):
                 os._exit(70)
             return real(task, outdir, render)
 
+        self.real = real
         engine.run_task = run_task
 
+    def teardown(self, worker):
+        import hairvtk.sweep.engine as engine
 
-@pytest.mark.slow
+        engine.run_task = self.real
+
+
 @pytest.mark.timeout(240)
-def test_a_groom_that_kills_every_worker_it_meets_is_an_error_row(tmp_path):
-    import dask
-
-    from hairvtk.sweep import local_client as make
-
-    with dask.config.set({"distributed.scheduler.allowed-failures": 1}):
-        client = make(2)
+def test_a_groom_that_kills_every_worker_it_meets_is_an_error_row(local_client, tmp_path):
+    client = local_client  # the session's cluster: its scheduler allows one death per task here
+    scheduler = client.cluster.scheduler
+    allowed, scheduler.allowed_failures = scheduler.allowed_failures, 1
+    client.register_plugin(_CrashOnNineParts(), name="crash-on-nine-parts")
     try:
-        client.register_plugin(_CrashOnNineParts(), name="crash-on-nine-parts")
         spec = {"params": dict(SMALL), "grid": {"parts": [2, 9, 3]}, "seeds": 2}
         table = run(spec, tmp_path, client=client, plots=False)
         # the sweep ends: the killer's rows are errors naming the deaths, the others measured
@@ -346,9 +341,9 @@ def test_a_groom_that_kills_every_worker_it_meets_is_an_error_row(tmp_path):
         again = run(spec, tmp_path, client=client, plots=False)
         assert again.attrs["skipped"] == 6
     finally:
-        cluster = client.cluster
-        client.close()
-        cluster.close()
+        scheduler.allowed_failures = allowed
+        client.unregister_worker_plugin("crash-on-nine-parts")
+        client.wait_for_workers(2, timeout=60)
 
 
 def _worker_environ():
@@ -366,7 +361,6 @@ def test_local_cluster_workers_are_single_threaded_with_the_default_allocator(lo
                            "MALLOC_TRIM_THRESHOLD_": None}
 
 
-@pytest.mark.slow
 @pytest.mark.timeout(180)
 def test_local_cluster_gives_the_serial_rows_with_thumbnails(local_client, serial_sweep, tmp_path):
     _, serial = serial_sweep
@@ -395,7 +389,6 @@ def test_local_cluster_gives_the_serial_rows_with_thumbnails(local_client, seria
     assert np.abs(first - tile).mean() < 1.0
 
 
-@pytest.mark.slow
 @pytest.mark.timeout(120)
 def test_cli_sweep_on_a_local_cluster(tmp_path, capsys):
     spec = tmp_path / "spec.json"
@@ -408,15 +401,80 @@ def test_cli_sweep_on_a_local_cluster(tmp_path, capsys):
     assert "2 already done" in capsys.readouterr().out
 
 
-@pytest.mark.slow
+# ---------------------------------------------------------------- interrupted and killed sweeps
+
+#: 32 rows; the last 8 (``parts`` = 9) wait for the gate, so none of these sweeps can be
+#: done before the test interrupts or kills it.
+GATED = {"params": {"clusters": 10, "strands_per_cluster": 20}, "grid": {"parts": [3, 5, 7, 9]},
+         "seeds": 8}
+
+#: A Dask worker preload (``dask worker --preload``, or the ``distributed.worker.preload``
+#: setting): rows of ``parts`` = 9 wait until the file ``$HAIRVTK_TEST_GATE`` exists, for
+#: 120 s at most; a worker waiting there says so in a file ``waiting-NAME`` beside it.
+GATE_PRELOAD = """
+import os
+import time
+from pathlib import Path
+
+
+def dask_setup(worker):
+    import hairvtk.sweep.engine as engine
+
+    gate, real = Path(os.environ["HAIRVTK_TEST_GATE"]), engine.run_task
+
+    def run_task(task, outdir, render):
+        if task.params.get("parts") == 9 and not gate.exists():
+            gate.with_name(f"waiting-{worker.name}").touch()
+            deadline = time.monotonic() + 120
+            while not gate.exists() and time.monotonic() < deadline:
+                time.sleep(0.02)
+        return real(task, outdir, render)
+
+    engine.run_task = run_task
+"""
+
+
+def _gate(folder: Path):
+    """The preload script and the (closed) gate it waits for, in ``folder``."""
+    preload = folder / "gate_preload.py"
+    preload.write_text(GATE_PRELOAD)
+    gate = folder / "gate"
+    gate.unlink(missing_ok=True)
+    return preload, gate
+
+
+def _wait_for(path: Path, timeout: float) -> None:
+    deadline = time.monotonic() + timeout
+    while not path.exists():
+        if time.monotonic() > deadline:
+            raise AssertionError(f"no {path.name} after {timeout} s")
+        time.sleep(0.02)
+
+
+def _wait_for_rows(outdir: Path, n: int, timeout: float, *, worker: str | None = None) -> int:
+    """Poll until ``n`` rows are written (one of them, given ``worker``, by that worker)."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        rows = sorted((outdir / "rows").glob("*.json")) if (outdir / "rows").is_dir() else []
+        if len(rows) >= n and (worker is None or any(
+                json.loads(path.read_text()).get("worker") == worker for path in rows)):
+            return len(rows)
+        time.sleep(0.02)
+    raise AssertionError(f"fewer than {n} rows{f' (one by {worker})' if worker else ''} "
+                         f"after {timeout} s")
+
+
 @pytest.mark.timeout(120)
 def test_ctrl_c_keeps_the_finished_rows_and_stops_the_local_cluster(tmp_path):
     spec = tmp_path / "spec.json"
-    spec.write_text(json.dumps({"params": dict(BIG), "grid": {"parts": [3, 5, 7, 9]}, "seeds": 8}))
+    spec.write_text(json.dumps(GATED))
     outdir = tmp_path / "out"
+    preload, gate = _gate(tmp_path)
+    env = dict(os.environ, HAIRVTK_TEST_GATE=str(gate),
+               DASK_DISTRIBUTED__WORKER__PRELOAD=json.dumps([str(preload)]))
     process = subprocess.Popen([sys.executable, "-m", "hairvtk", "sweep", str(spec), "--outdir",
                                 str(outdir), "--workers", "2"], stdout=subprocess.PIPE,
-                               stderr=subprocess.PIPE, text=True, start_new_session=True)
+                               stderr=subprocess.PIPE, text=True, start_new_session=True, env=env)
     try:
         _wait_for_rows(outdir, 3, timeout=90)
         process.send_signal(signal.SIGINT)
@@ -428,7 +486,7 @@ def test_ctrl_c_keeps_the_finished_rows_and_stops_the_local_cluster(tmp_path):
     assert process.returncode == 130, err
     assert err.strip().splitlines()[-1] == "hairvtk: interrupted"
     rows = read_rows(outdir)
-    assert 3 <= len(rows) < 32, "the sweep finished before Ctrl-C"
+    assert 3 <= len(rows) <= 24  # the gated rows never ran
     table = pd.read_parquet(outdir / "results.parquet")  # rewritten from the finished rows
     assert sorted(table["key"]) == sorted(rows) and (table["status"] == "ok").all()
     deadline = time.monotonic() + 15
@@ -488,24 +546,24 @@ def _dask_command():
 
 
 class Cluster:
-    """A ``dask scheduler`` and two ``dask worker`` processes (no nannies) on 127.0.0.1."""
+    """A ``dask scheduler`` and two ``dask worker`` processes (no nannies) on 127.0.0.1, whose
+    rows of ``parts`` = 9 wait for ``self.gate`` (:data:`GATE_PRELOAD`)."""
 
     def __init__(self, folder: Path):
         self.folder = folder
         self.processes = []
         dask = _dask_command()
+        preload, self.gate = _gate(folder)
         scheduler_file = folder / "scheduler.json"
         env = dict(os.environ, OMP_NUM_THREADS="1", OPENBLAS_NUM_THREADS="1",
-                   VTK_DEFAULT_OPENGL_WINDOW="vtkEGLRenderWindow")
+                   VTK_DEFAULT_OPENGL_WINDOW="vtkEGLRenderWindow", HAIRVTK_TEST_GATE=str(self.gate))
         self._start([dask, "scheduler", "--host", "127.0.0.1", "--port", "0", "--no-dashboard",
                      "--scheduler-file", str(scheduler_file)], env, "scheduler")
-        deadline = time.monotonic() + 60
-        while not scheduler_file.is_file() and time.monotonic() < deadline:
-            time.sleep(0.1)
-        self.address = json.loads(scheduler_file.read_text())["address"]
+        self.address = self._address(scheduler_file, timeout=60)
         self.workers = [self._start([dask, "worker", self.address, "--host", "127.0.0.1",
                                      "--nthreads", "1", "--no-nanny", "--no-dashboard",
-                                     "--name", f"w{i}"], env, f"worker{i}") for i in range(2)]
+                                     "--preload", str(preload), "--name", f"w{i}"], env,
+                                    f"worker{i}") for i in range(2)]
         client = distributed.Client(self.address, timeout="30s")
         try:
             client.wait_for_workers(2, timeout=60)
@@ -514,6 +572,20 @@ class Cluster:
         finally:
             client.close()
 
+    def _address(self, scheduler_file: Path, timeout: float) -> str:
+        """The scheduler's address, once its file is there and whole (it is not written
+        atomically)."""
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline:
+            if self.processes[0].poll() is not None:
+                break
+            try:
+                return json.loads(scheduler_file.read_text())["address"]
+            except (OSError, ValueError, KeyError):
+                time.sleep(0.05)
+        log = (self.folder / "scheduler.log").read_text(errors="replace")[-2000:]
+        raise AssertionError(f"dask scheduler did not start in {timeout} s: {log}")
+
     def _start(self, command, env, name):
         log = open(self.folder / f"{name}.log", "wb")
         process = subprocess.Popen(command, env=env, stdout=log, stderr=subprocess.STDOUT,
@@ -521,6 +593,10 @@ class Cluster:
         log.close()
         self.processes.append(process)
         return process
+
+    def whole(self) -> bool:
+        """Every process still runs (a test may have killed a worker)."""
+        return all(process.poll() is None for process in self.processes)
 
     def close(self):
         for process in self.processes:  # the scheduler first: workers then have nothing to wait for
@@ -533,74 +609,35 @@ class Cluster:
                 process.wait(timeout=10)
 
 
+@pytest.fixture(scope="module")
+def _clusters(tmp_path_factory):
+    """One scheduler and two workers for the module, started again only after a test
+    killed one of them."""
+    started = []
+
+    def whole_cluster():
+        if started and not started[-1].whole():
+            started.pop().close()
+        if not started:
+            started.append(Cluster(tmp_path_factory.mktemp("cluster")))
+        for path in (started[-1].gate, *started[-1].folder.glob("waiting-*")):
+            path.unlink(missing_ok=True)  # the gate closed at the start of every test
+        return started[-1]
+
+    yield whole_cluster
+    for cluster in started:
+        cluster.close()
+
+
 @pytest.fixture
-def cluster(tmp_path):
-    started = Cluster(tmp_path)
-    yield started
-    started.close()
+def cluster(_clusters):
+    return _clusters()
 
 
-def _wait_for_rows(outdir: Path, n: int, timeout: float) -> int:
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        count = len(list((outdir / "rows").glob("*.json"))) if (outdir / "rows").is_dir() else 0
-        if count >= n:
-            return count
-        time.sleep(0.02)
-    raise AssertionError(f"fewer than {n} rows after {timeout} s")
-
-
-BIG = {"clusters": 40, "strands_per_cluster": 50}  # 2,000 strands: ~0.1 s a row
-
-
-@pytest.mark.slow
 @pytest.mark.timeout(180)
-def test_killing_a_worker_mid_sweep_loses_no_row_and_repeats_none(cluster, tmp_path):
-    spec = {"params": dict(BIG), "grid": {"parts": [3, 5, 7, 9]}, "seeds": 8}  # 32 rows
-    outdir = tmp_path / "out"
-    client = distributed.Client(cluster.address, timeout="30s")
-    result = {}
-
-    def sweep():
-        try:
-            result["table"] = run(spec, outdir, client=client, plots=False)
-        except BaseException as error:  # reported by the assertion below
-            result["error"] = error
-
-    thread = threading.Thread(target=sweep)
-    try:
-        thread.start()
-        arrived = _wait_for_rows(outdir, 4, timeout=60)
-        victim = cluster.workers[0]
-        victim.send_signal(signal.SIGKILL)
-        victim.wait(timeout=10)
-        thread.join(timeout=150)
-        assert not thread.is_alive(), "the sweep did not finish after a worker was killed"
-    finally:
-        client.close()
-    assert "error" not in result, result.get("error")
-    table = result["table"]
-    assert arrived < 32, "the sweep finished before the worker was killed"
-    assert len(table) == 32 and table["key"].is_unique and (table["status"] == "ok").all()
-    assert len(list((outdir / "rows").glob("*.json"))) == 32
-    parquet = pd.read_parquet(outdir / "results.parquet")
-    assert sorted(parquet["key"]) == sorted(table["key"])
-    killed, survivor = cluster.worker_addresses["w0"], cluster.worker_addresses["w1"]
-    assert set(table["worker"]) <= {killed, survivor}
-    assert (table["worker"] == killed).sum() >= 1  # it did work before it died
-    assert (table["worker"] == survivor).sum() > 32 - arrived - 1  # the rest fell to the survivor
-    # the rows computed on the cluster are the ones this process grows
-    row = table.iloc[-1]
-    expected = summarize(grow(HairParams(**BIG, parts=int(row["parts"]), seed=int(row["seed"]))))
-    assert row["tortuosity_mean"] == expected["tortuosity_mean"]
-
-
-@pytest.mark.slow
-@pytest.mark.timeout(180)
-def test_killing_the_client_mid_sweep_keeps_the_finished_rows(cluster, tmp_path):
+def test_killing_the_client_mid_sweep_keeps_the_finished_rows(cluster, tmp_path, capsys):
     spec_path = tmp_path / "spec.json"
-    spec_path.write_text(json.dumps({"params": dict(BIG), "grid": {"parts": [3, 5, 7, 9]},
-                                     "seeds": 8}))
+    spec_path.write_text(json.dumps(GATED))
     outdir = tmp_path / "out"
     command = [sys.executable, "-m", "hairvtk", "sweep", str(spec_path), "--outdir", str(outdir),
                "--scheduler", cluster.address]
@@ -614,13 +651,59 @@ def test_killing_the_client_mid_sweep_keeps_the_finished_rows(cluster, tmp_path)
             client_process.kill()
             client_process.wait(timeout=10)
     kept = read_rows(outdir)
-    assert 3 <= len(kept) < 32, "the sweep finished before the client was killed"
+    assert 3 <= len(kept) <= 24  # the gated rows never ran
     stamps = {p.name: p.stat().st_mtime_ns for p in (outdir / "rows").iterdir()}
-    done = subprocess.run(command, capture_output=True, text=True, timeout=150)
-    assert done.returncode == 0, done.stderr
-    assert f"32 rows (32 ok, 0 failed), {len(kept)} already done" in done.stdout
+    cluster.gate.touch()
+    assert main(command[3:]) == 0  # the same command again, here: it resumes
+    assert f"32 rows (32 ok, 0 failed), {len(kept)} already done" in capsys.readouterr().out
     table = pd.read_parquet(outdir / "results.parquet")
     assert len(table) == 32 and table["key"].is_unique
     for name, stamp in stamps.items():  # the rows kept were not redone
         assert (outdir / "rows" / name).stat().st_mtime_ns == stamp
     assert set(cluster.worker_addresses.values()) >= set(table["worker"])
+
+
+@pytest.mark.timeout(180)
+def test_killing_a_worker_mid_sweep_loses_no_row_and_repeats_none(cluster, tmp_path):
+    spec = GATED
+    outdir = tmp_path / "out"
+    killed, survivor = cluster.worker_addresses["w0"], cluster.worker_addresses["w1"]
+    client = distributed.Client(cluster.address, timeout="30s")
+    result = {}
+
+    def sweep():
+        try:
+            result["table"] = run(spec, outdir, client=client, plots=False)
+        except BaseException as error:  # reported by the assertion below
+            result["error"] = error
+
+    thread = threading.Thread(target=sweep)
+    try:
+        thread.start()
+        # every row before the gate is in (so no finished result is still to be fetched
+        # from w0 when it dies), one of them made by w0, and w0 waits at the gate
+        arrived = _wait_for_rows(outdir, 24, timeout=60, worker=killed)
+        _wait_for(cluster.gate.with_name("waiting-w0"), timeout=60)
+        victim = cluster.workers[0]
+        victim.send_signal(signal.SIGKILL)
+        victim.wait(timeout=10)
+        cluster.gate.touch()  # the gated rows go on, on the survivor
+        thread.join(timeout=150)
+        assert not thread.is_alive(), "the sweep did not finish after a worker was killed"
+    finally:
+        client.close()
+    assert "error" not in result, result.get("error")
+    table = result["table"]
+    assert arrived == 24  # the gated rows had not run when the worker was killed
+    assert len(table) == 32 and table["key"].is_unique and (table["status"] == "ok").all()
+    assert len(list((outdir / "rows").glob("*.json"))) == 32
+    parquet = pd.read_parquet(outdir / "results.parquet")
+    assert sorted(parquet["key"]) == sorted(table["key"])
+    assert set(table["worker"]) <= {killed, survivor}
+    assert (table["worker"] == killed).sum() >= 1  # it did work before it died
+    assert (table[table["parts"] == 9]["worker"] == survivor).all()  # gated until w0 died
+    # the rows computed on the cluster are the ones this process grows
+    row = table.iloc[-1]
+    expected = summarize(grow(HairParams(**GATED["params"], parts=int(row["parts"]),
+                                         seed=int(row["seed"]))))
+    assert row["tortuosity_mean"] == expected["tortuosity_mean"]
