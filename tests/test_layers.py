@@ -49,7 +49,7 @@ def _is(module: str, top: str) -> bool:
 def test_the_resolver_reads_relative_imports(tmp_path):
     path = PACKAGE / "view" / "web.py"
     modules = imported_modules(path)
-    assert "hairvtk.values" in modules and "hairvtk.mesh.lod" in modules
+    assert "hairvtk.values" in modules and "hairvtk.groom.params" in modules
     assert "hairvtk.view.look" in modules  # from .look import ... inside a method
 
 

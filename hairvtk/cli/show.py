@@ -16,10 +16,10 @@ def add_parser(commands):
     parser = add_command(commands, "show", "open the interactive window (the paper's Figure 17)",
                          "Open the interactive window: sliders for the rest angle range, parts, "
                          "length range, strands per cluster and clusters; toggles for "
-                         "messy/combed and wireframe/smooth, the base; sliders for the modifiers (clump, "
-                         "curl, cut, and the groom's own); 's' saves a screenshot. A hair file is "
-                         "shown with the modifier sliders and wireframe (it is not regrown). "
-                         "Needs a display.")
+                         "messy/combed and wireframe/smooth, the base; sliders for the modifiers "
+                         "(clump, curl, cut, and the groom's own); 's' saves a screenshot. A hair "
+                         "file is shown with the modifier sliders and wireframe (it is not "
+                         "regrown). Needs a display.")
     parser.add_argument("--screenshot", metavar="FILE.png", default=None,
                         help="render the window once with its widgets, save it to FILE.png and "
                              "exit")

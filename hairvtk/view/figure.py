@@ -62,10 +62,10 @@ class HairPlotter(pv.Plotter):
     #: Interactive window only: its state, and checkbox widgets by name.
     hair_window = None
     hair_checkboxes = None
-    #: The :class:`hairvtk.view.scene.Scene` drawn, and what it keeps here: the fractions of
-    #: the width kept for controls (left, right), the line-width factor, what the still mesh was made for
-    #: (groom, wireframe, look, color_by), the still mesh, the camera its LOD was made for,
-    #: the moving mesh an actor was made for, and that actor's look.
+    #: The :class:`hairvtk.view.scene.Scene` drawn, and what it keeps here: the fractions
+    #: of the width kept for controls (left, right), the line-width factor, what the still
+    #: mesh was made for (groom, wireframe, look, color_by), the still mesh, the camera its
+    #: LOD was made for, the moving mesh an actor was made for, and that actor's look.
     hair_scene = None
     hair_margins = (0.0, 0.0)
     hair_line_scale = 1.0

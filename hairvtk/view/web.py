@@ -35,9 +35,7 @@ import sys
 
 import numpy as np
 
-from .._checks import check_choice
 from ..groom.params import BASES, HairParams
-from ..mesh.lod import LODS, as_view, check_window_size
 from ..values import COLOR_FORMS, TextError, option_message, param_changes, parse_color
 
 #: What a missing trame says.
@@ -161,7 +159,7 @@ class HairApp:
 
     @property
     def modifiers(self) -> list:
-        """``(name, label, low, high, integer)`` of every modifier control (:func:`modifier_controls`)."""
+        """``(name, label, low, high, integer)`` of each modifier control (:func:`modifier_controls`)."""
         return modifier_controls(self.scene)
 
     # -- the checks

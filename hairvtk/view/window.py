@@ -19,8 +19,8 @@ from ..groom.params import BASES
 from .figure import _metadata
 from .options import check_display
 from .scene import (MOVING_ACTOR, MOVING_SAMPLES, PARAM_SLIDERS, Scene,  # noqa: F401
-                    add_moving_actor, camera_key as _camera_key, moving_mesh, next_free as _next_free,
-                    quiet as _quiet, _preset_sizes)
+                    add_moving_actor, camera_key as _camera_key, moving_mesh,
+                    next_free as _next_free, quiet as _quiet, _preset_sizes)
 
 #: The interactive window's sliders, in the paper's order: name, range, integer?
 SLIDERS = PARAM_SLIDERS
