@@ -144,7 +144,7 @@ def test_results_agree_across_blas_kernels_and_threads(tmp_path):
 
 
 def test_a_strands_level_of_detail_is_the_same_alone_and_beside_others():
-    from hairvtk.mesh.lod import auto_mesh
+    from hairvtk.mesh.lod import auto_mesh, lines_mesh
     from hairvtk.view import default_camera
 
     grown = grow(HairParams(base="plane", clusters=6, strands_per_cluster=6, parts=5, seed=4,
@@ -166,3 +166,12 @@ def test_a_strands_level_of_detail_is_the_same_alone_and_beside_others():
         for name in ("Normals", "Tangents"):
             assert (meshes[1].point_data[name][mine].tobytes()
                     == meshes[0].point_data[name][theirs].tobytes())
+    # the lines' ribbons: their width is the median of the strands drawn, their directions a
+    # strand's own
+    lines = lines_mesh(whole, (320, 240), camera), lines_mesh(alone, (320, 240), camera)
+    for new_id, old_id in enumerate(pick):
+        mine = lines[1].point_data["strand_id"] == new_id
+        theirs = lines[0].point_data["strand_id"] == old_id
+        for name in ("Normals", "Tangents"):
+            assert (lines[1].point_data[name][mine].tobytes()
+                    == lines[0].point_data[name][theirs].tobytes())
