@@ -75,7 +75,7 @@ def add_lod(parser, default: str = "full") -> None:
     parser.add_argument("--lod", default=default, choices=LODS,
                         help="level of detail: full (the 20 x 20 strand surfaces), auto "
                              "(samples from each strand's width in pixels: the same picture, "
-                             "far fewer triangles) or lines (centrelines as tubes) "
+                             "far fewer triangles) or lines (centrelines as camera-facing ribbons) "
                              "(default: %(default)s)")
 
 

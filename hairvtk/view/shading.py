@@ -6,7 +6,7 @@ hair actor's own ``vtkPolyDataMapper`` feeds it to the vertex shader as the
 attribute ``hairTangentMC`` (``MapDataArrayToVertexAttribute``), with the
 occlusion term ``HairOcclusion`` as ``hairOcclusionMC``; shader replacements
 on the actor's ``vtkOpenGLShaderProperty`` carry both to the fragment shader
-(through the geometry shader VTK uses for wide lines, for ``lod="lines"``) and,
+(through the geometry shader VTK uses for wide lines, when a mesh of lines is drawn) and,
 after VTK's light loop (``//VTK::Light::Impl``, kept: render passes such as
 SSAO add their own code there), overwrite its colour with, for each light ``L``
 (in camera coordinates, so they move with the camera like pyvista's light
