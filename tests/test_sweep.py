@@ -317,11 +317,15 @@ class _CrashOnNineParts(distributed.WorkerPlugin):
         engine.run_task = self.real
 
 
-@pytest.mark.timeout(240)
-def test_a_groom_that_kills_every_worker_it_meets_is_an_error_row(local_client, tmp_path):
-    client = local_client  # the session's cluster: its scheduler allows one death per task here
+@pytest.mark.cluster
+@pytest.mark.timeout(300)
+def test_a_groom_that_kills_every_worker_it_meets_is_an_error_row(tmp_path):
+    from hairvtk.sweep import local_client as make
+
+    # a cluster of its own: the deaths and restarts must not reach the session's shared one
+    client = make(2)
     scheduler = client.cluster.scheduler
-    allowed, scheduler.allowed_failures = scheduler.allowed_failures, 1
+    scheduler.allowed_failures = 1  # one death per task here
     client.register_plugin(_CrashOnNineParts(), name="crash-on-nine-parts")
     try:
         spec = {"params": dict(SMALL), "grid": {"parts": [2, 9, 3]}, "seeds": 2}
@@ -337,13 +341,13 @@ def test_a_groom_that_kills_every_worker_it_meets_is_an_error_row(local_client, 
         assert (rest["status"] == "ok").all() and rest["tortuosity_mean"].notna().all(), rest["error"].tolist()
         assert len(list((tmp_path / "rows").glob("*.json"))) == 6
         # the cluster started its workers again and goes on
-        client.wait_for_workers(2, timeout=60)
+        client.wait_for_workers(2, timeout=180)
         again = run(spec, tmp_path, client=client, plots=False)
         assert again.attrs["skipped"] == 6
     finally:
-        scheduler.allowed_failures = allowed
-        client.unregister_worker_plugin("crash-on-nine-parts")
-        client.wait_for_workers(2, timeout=60)
+        cluster = client.cluster
+        client.close()
+        cluster.close()
 
 
 def _worker_environ():
