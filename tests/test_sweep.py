@@ -468,7 +468,7 @@ def _wait_for_rows(outdir: Path, n: int, timeout: float, *, worker: str | None =
                          f"after {timeout} s")
 
 
-@pytest.mark.timeout(120)
+@pytest.mark.timeout(360)
 def test_ctrl_c_keeps_the_finished_rows_and_stops_the_local_cluster(tmp_path):
     spec = tmp_path / "spec.json"
     spec.write_text(json.dumps(GATED))
@@ -482,7 +482,9 @@ def test_ctrl_c_keeps_the_finished_rows_and_stops_the_local_cluster(tmp_path):
     try:
         _wait_for_rows(outdir, 3, timeout=90)
         process.send_signal(signal.SIGINT)
-        out, err = process.communicate(timeout=60)
+        # a worker held at the gate may be waited for (the gate gives up after 120 s): under
+        # load the cluster's close has outlasted 60 s (seen twice in full runs on 2 busy cores)
+        out, err = process.communicate(timeout=180)
     finally:
         if process.poll() is None:
             os.killpg(process.pid, signal.SIGKILL)
