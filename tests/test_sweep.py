@@ -320,34 +320,42 @@ class _CrashOnNineParts(distributed.WorkerPlugin):
 @pytest.mark.cluster
 @pytest.mark.timeout(300)
 def test_a_groom_that_kills_every_worker_it_meets_is_an_error_row(tmp_path):
+    import dask
+
     from hairvtk.sweep import local_client as make
 
-    # a cluster of its own: the deaths and restarts must not reach the session's shared one
-    client = make(2)
-    scheduler = client.cluster.scheduler
-    scheduler.allowed_failures = 1  # one death per task here
-    client.register_plugin(_CrashOnNineParts(), name="crash-on-nine-parts")
-    try:
-        spec = {"params": dict(SMALL), "grid": {"parts": [2, 9, 3]}, "seeds": 2}
-        table = run(spec, tmp_path, client=client, plots=False)
-        # the sweep ends: the killer's rows are errors naming the deaths, the others measured
-        assert len(table) == 6 and table["key"].is_unique
-        killed = table[table["parts"] == 9]
-        assert (killed["status"] == "error").all()
-        assert killed["error"].str.contains("died", case=False).all(), killed["error"].tolist()
-        assert (killed["error"].str.count("\n") == 0).all()
-        assert killed["tortuosity_mean"].isna().all()
-        rest = table[table["parts"] != 9]
-        assert (rest["status"] == "ok").all() and rest["tortuosity_mean"].notna().all(), rest["error"].tolist()
-        assert len(list((tmp_path / "rows").glob("*.json"))) == 6
-        # the cluster started its workers again and goes on
-        client.wait_for_workers(2, timeout=180)
-        again = run(spec, tmp_path, client=client, plots=False)
-        assert again.attrs["skipped"] == 6
-    finally:
-        cluster = client.cluster
-        client.close()
-        cluster.close()
+    # A cluster of its own: the deaths and restarts must not reach the session's shared one.
+    # The LocalCluster closes a worker's nanny for good when no worker of its name is back
+    # ``distributed.deploy.lost-worker-timeout`` (15 s) after a death; here the same worker
+    # dies again and again, and under load one of those checks fell between a death and the
+    # restart (the cluster was one worker short for good): the check is put off here.
+    with dask.config.set({"distributed.deploy.lost-worker-timeout": "1h"}):
+        client = make(2)
+        scheduler = client.cluster.scheduler
+        scheduler.allowed_failures = 1  # one death per task here
+        client.register_plugin(_CrashOnNineParts(), name="crash-on-nine-parts")
+        try:
+            spec = {"params": dict(SMALL), "grid": {"parts": [2, 9, 3]}, "seeds": 2}
+            table = run(spec, tmp_path, client=client, plots=False)
+            # the sweep ends: the killer's rows are errors naming the deaths, the others measured
+            assert len(table) == 6 and table["key"].is_unique
+            killed = table[table["parts"] == 9]
+            assert (killed["status"] == "error").all()
+            assert killed["error"].str.contains("died", case=False).all(), killed["error"].tolist()
+            assert (killed["error"].str.count("\n") == 0).all()
+            assert killed["tortuosity_mean"].isna().all()
+            rest = table[table["parts"] != 9]
+            assert (rest["status"] == "ok").all() and rest["tortuosity_mean"].notna().all(), \
+                rest["error"].tolist()
+            assert len(list((tmp_path / "rows").glob("*.json"))) == 6
+            # the cluster started its workers again and goes on
+            client.wait_for_workers(2, timeout=180)
+            again = run(spec, tmp_path, client=client, plots=False)
+            assert again.attrs["skipped"] == 6
+        finally:
+            cluster = client.cluster
+            client.close()
+            cluster.close()
 
 
 def _worker_environ():
@@ -414,7 +422,9 @@ GATED = {"params": {"clusters": 10, "strands_per_cluster": 20}, "grid": {"parts"
 
 #: A Dask worker preload (``dask worker --preload``, or the ``distributed.worker.preload``
 #: setting): rows of ``parts`` = 9 wait until the file ``$HAIRVTK_TEST_GATE`` exists, for
-#: 120 s at most; a worker waiting there says so in a file ``waiting-NAME`` beside it.
+#: 120 s at most; a worker waiting there says so in a file ``waiting-NAME`` beside it. A
+#: worker asked to close stops waiting at once (its row fails), so the gate never holds up
+#: the close of an interrupted sweep's cluster.
 GATE_PRELOAD = """
 import os
 import time
@@ -422,15 +432,20 @@ from pathlib import Path
 
 
 def dask_setup(worker):
+    from distributed.core import Status
+
     import hairvtk.sweep.engine as engine
 
     gate, real = Path(os.environ["HAIRVTK_TEST_GATE"]), engine.run_task
+    closing = (Status.closing, Status.closed, Status.failed)
 
     def run_task(task, outdir, render):
         if task.params.get("parts") == 9 and not gate.exists():
             gate.with_name(f"waiting-{worker.name}").touch()
             deadline = time.monotonic() + 120
             while not gate.exists() and time.monotonic() < deadline:
+                if worker.status in closing:
+                    raise RuntimeError("the worker is closing: the gated row is not run")
                 time.sleep(0.02)
         return real(task, outdir, render)
 
@@ -482,8 +497,8 @@ def test_ctrl_c_keeps_the_finished_rows_and_stops_the_local_cluster(tmp_path):
     try:
         _wait_for_rows(outdir, 3, timeout=90)
         process.send_signal(signal.SIGINT)
-        # a worker held at the gate may be waited for (the gate gives up after 120 s): under
-        # load the cluster's close has outlasted 60 s (seen twice in full runs on 2 busy cores)
+        # the workers at the gate stop waiting when asked to close (GATE_PRELOAD); under load
+        # the cluster's close outlasted 60 s twice in full runs on 2 busy cores, when they did not
         out, err = process.communicate(timeout=180)
     finally:
         if process.poll() is None:
