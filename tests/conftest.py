@@ -15,6 +15,10 @@ also mark tests themselves (``pytestmark``, ``@pytest.mark.subprocess``), which
 counts the same. A name in ``CLASSIFIED`` that matches no collected test is an
 error, so a renamed test cannot slip into the quick set.
 
+In a full run the notebooks execute in the background from the session's first
+test on, two kernels at a time, beside the other tests (which mostly keep one
+core of the two busy); each notebook's test waits for its own.
+
 Readers that run in a child process (VTK's legacy reader, usd-core: see
 ``hairvtk.io.load.read_isolated``) run in this process instead, on the valid
 files the tests write, with the same arrays and errors back; tests marked
@@ -203,6 +207,66 @@ def display():
             pytest.fail(f"{reason}; under CI this is a broken install, not a skip")
         pytest.skip(reason)
     return name
+
+
+class _Notebooks:
+    """The notebooks of tests/test_notebooks.py executed in fresh kernels, two at a time,
+    in the background (their kernels are processes of their own)."""
+
+    def __init__(self, tmp_path_factory):
+        self.factory = tmp_path_factory
+        self.futures = {}
+        self.pool = None
+        # the environment the session started with: no test's monkeypatching reaches a kernel
+        self.env = {k: v for k, v in os.environ.items() if k != "PYTEST_CURRENT_TEST"}
+
+    def start(self, names):
+        import shutil
+        from concurrent.futures import ThreadPoolExecutor
+
+        from test_notebooks import NOTEBOOKS, run
+
+        if self.pool is None:
+            self.pool = ThreadPoolExecutor(max_workers=2, thread_name_prefix="notebook")
+        for name in names:
+            if name in self.futures:
+                continue
+            folder = self.factory.mktemp(name.removesuffix(".ipynb"))
+            work = folder / "notebooks"
+            work.mkdir()
+            shutil.copy(NOTEBOOKS / name, work / name)
+            if (NOTEBOOKS.parent / "data").is_dir():  # notebooks read ../data/density/*.png
+                os.symlink(NOTEBOOKS.parent / "data", folder / "data")
+            self.futures[name] = self.pool.submit(run, work / name, work, self.env)
+
+    def __call__(self, name):
+        self.start([name])
+        return self.futures[name].result()
+
+    def close(self):
+        for future in self.futures.values():
+            future.cancel()
+        if self.pool is not None:
+            self.pool.shutdown(wait=True)
+
+
+@pytest.fixture(scope="session")
+def executions(tmp_path_factory):
+    """``executions(name)``: the notebook ``name`` executed (tests/test_notebooks.py)."""
+    notebooks = _Notebooks(tmp_path_factory)
+    yield notebooks
+    notebooks.close()
+
+
+@pytest.fixture(scope="session", autouse=True)
+def _notebooks_beside_the_other_tests(request):
+    """In a full run the notebooks start with the session's first test and run beside the
+    others (most tests keep one core of two busy); each notebook's test waits for its own."""
+    names = [item.callspec.params["name"] for item in request.session.items
+             if "executions" in getattr(item, "fixturenames", ())
+             and not item.get_closest_marker("skip")]
+    if names:
+        request.getfixturevalue("executions").start(names)
 
 
 @pytest.fixture(scope="session")

@@ -2,15 +2,13 @@
 
 Each notebook is executed with nbclient in a temporary copy (the saved one,
 with its outputs, is left alone), from the notebooks folder so relative paths
-resolve as they do for a reader; each in a fresh kernel of its own, two kernels
-at a time (the ``executions`` fixture: each kernel spends much of its time on
-one core), and each test waits for its notebook. Every output (streams, text,
-HTML, markdown) is searched for warning text, including VTK's "bad X server
-connection".
+resolve as they do for a reader, each in a fresh kernel of its own. In a full
+run they all start at the session's first test, two kernels at a time, beside
+the other tests (the ``executions`` fixture in conftest.py), and each test here
+waits for its own notebook. Every output (streams, text, HTML, markdown) is
+searched for warning text, including VTK's "bad X server connection".
 """
 
-import os
-import shutil
 import sys
 from pathlib import Path
 
@@ -37,12 +35,13 @@ def output_texts(notebook):
                     yield index, mime, value if isinstance(value, str) else "".join(value)
 
 
-def run(path: Path, workdir: Path):
-    """Execute a notebook in a fresh kernel (which sets its own VTK window variable)."""
+def run(path: Path, workdir: Path, env: dict | None = None):
+    """Execute a notebook in a fresh kernel (which sets its own VTK window variable), with
+    the environment ``env`` (default: this process's)."""
     notebook = nbformat.read(path, as_version=4)
     client = nbclient.NotebookClient(notebook, timeout=300, kernel_name="python3",
                                      resources={"metadata": {"path": str(workdir)}})
-    client.execute()
+    client.execute(**({} if env is None else {"env": env}))
     return notebook
 
 
@@ -55,33 +54,6 @@ def test_saved_notebook_has_outputs_and_no_warnings(name):
                for cell in code for o in cell.get("outputs", [])), "saved without its figures"
     for index, kind, text in output_texts(notebook):
         assert not any(word in text.lower() for word in FORBIDDEN), (index, kind, text[:300])
-
-
-@pytest.fixture(scope="module")
-def executions(tmp_path_factory):
-    """``executions(name)``: the notebook executed (started with all the others, two at a
-    time, when the first test asks for one)."""
-    from concurrent.futures import ThreadPoolExecutor
-
-    pool = ThreadPoolExecutor(max_workers=2, thread_name_prefix="notebook")
-    futures = {}
-
-    def executed(name):
-        if not futures:
-            for each in NAMES:  # the folders made here, the kernels run in the pool's threads
-                folder = tmp_path_factory.mktemp(each.removesuffix(".ipynb"))
-                work = folder / "notebooks"
-                work.mkdir()
-                shutil.copy(NOTEBOOKS / each, work / each)
-                if (NOTEBOOKS.parent / "data").is_dir():  # notebooks read ../data/density/*.png
-                    os.symlink(NOTEBOOKS.parent / "data", folder / "data")
-                futures[each] = pool.submit(run, work / each, work)
-        return futures[name].result()
-
-    yield executed
-    for future in futures.values():
-        future.cancel()
-    pool.shutdown(wait=True)
 
 
 @pytest.mark.parametrize("name", NAMES)
