@@ -23,5 +23,6 @@ def test_readme_has_the_two_quick_start_commands():
     text = README.read_text(encoding="utf-8")
     assert "scripts/bootstrap.sh && .venv/bin/hairvtk render --preset fig13 -o fig13.png" in text
     assert f"\n{FULL_RUN}\n" in text
+    assert "\n## Tests\n" in text  # the quick start links to it: the quick set and the full run
     ci = (README.parent / ".ci" / "run").read_text(encoding="utf-8")
     assert [line for line in ci.splitlines() if "python -m pytest" in line] == [FULL_RUN]
