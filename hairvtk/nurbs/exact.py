@@ -15,10 +15,10 @@ IEEE 754 rounds each of them exactly, SIMD or not, so an output element
 depends on its own inputs only: not on the array's shape, the block, the
 threads, the BLAS kernel or the CPU's vector width. No function here calls
 BLAS. Basis matrices are applied by their non-zero band as sparse
-matrices (:func:`banded`: scipy's CSR product sums each output's entries
-in order, as fast as BLAS here), small products term by term
-(:func:`matmul`: a pass over the output per term), and the swept sections
-by their structure (:mod:`hairvtk.nurbs.sweep`).
+matrices (:func:`banded`, :func:`band_matrix`: scipy's CSR product sums
+each output's entries in order, as fast as BLAS here), small products term
+by term (:func:`matmul`: a pass over the output per term), and the swept
+sections by their structure (:mod:`hairvtk.nurbs.sweep`).
 """
 
 from __future__ import annotations
@@ -56,18 +56,32 @@ def banded(columns, values, array, *, axis: int = 0):
     ...        np.array([0.0, 2.0, 4.0]))
     array([1. , 3.5])
     """
-    from scipy.sparse import csr_array
-
     array = np.asarray(array)
     axis = axis % array.ndim
-    m, p = columns.shape
+    m = len(columns)
     n = array.shape[axis]
-    matrix = csr_array((np.asarray(values, dtype=array.dtype).ravel(), np.asarray(columns).ravel(),
-                        np.arange(0, m * p + 1, p)), shape=(m, n))
+    matrix = band_matrix(columns, values, n, array.dtype)
     moved = np.moveaxis(array, axis, 0)
     result = matrix @ np.ascontiguousarray(moved).reshape(n, -1)  # (m, everything else)
     result = np.moveaxis(result.reshape(m, *moved.shape[1:]), 0, axis)
     return result if axis == 0 else np.ascontiguousarray(result)
+
+
+def band_matrix(columns, values, n: int, dtype):
+    """The sparse ``(m, n)`` matrix whose row ``j`` is ``values[j, t]`` at ``columns[j, t]``.
+
+    ``matrix @ array`` (scipy's CSR product) is :func:`banded`'s sum, for
+    callers that apply one matrix many times: each output is
+    ``0 + values[j, 0] a_0 + values[j, 1] a_1 + ...`` in the row's order
+    (``columns`` increasing along each row), whatever the other columns of
+    ``array``.
+    """
+    from scipy.sparse import csr_array
+
+    columns = np.asarray(columns)
+    m, p = columns.shape
+    return csr_array((np.asarray(values, dtype=dtype).ravel(), columns.ravel(),
+                      np.arange(0, m * p + 1, p)), shape=(m, n))
 
 
 def matmul(a, b, *, out=None):

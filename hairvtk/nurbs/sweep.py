@@ -18,10 +18,10 @@ where ``C = sum N_i c_i`` (``F``, ``G`` likewise) are curves in ``u`` and
 for every point and forms ``S_u x S_v`` point by point; here the net is
 contracted once per ``u`` sample (9 numbers a ring instead of 27) by the
 ``u`` basis's band, and the points and the unnormalized normals are these
-few terms times fixed ``len(v)`` tables, summed in one fixed order on
-contiguous coordinate planes (:mod:`hairvtk.nurbs.exact`: no BLAS, so a
-surface's bits do not depend on the block, the threads or the CPU's BLAS
-kernel).
+few terms times fixed ``len(v)`` tables: for each coordinate plane, one
+sparse product of the tables with the terms (:func:`hairvtk.nurbs.exact.band_matrix`:
+each output summed in one fixed order, no BLAS, so a surface's bits do not
+depend on the block, the threads or the CPU's BLAS kernel).
 """
 
 from __future__ import annotations
@@ -33,7 +33,7 @@ from .curve import NurbsCurve
 from .knots import check_parameters, validate_knots
 from ._validate import check_degree
 from .._checks import check_int
-from .exact import banded, matmul
+from .exact import band_matrix, matmul
 from ._validate import homogeneous
 from .surface import _degenerate_tolerance, grid_normals
 
@@ -100,13 +100,6 @@ class SweepEvaluator:
         xy, dxy = section.evaluate(self.v)[:, :2], section.derivative(self.v)[:, :2]
         x, y, dx, dy = xy[:, 0], xy[:, 1], dxy[:, 0], dxy[:, 1]
         self._section_xy = (x, y)
-        # the section under v -> 1 - v: X even, Y odd (the circle), on samples symmetric in v
-        lo, hi = section.knots[section.degree], section.knots[-section.degree - 1]
-        scale = max(float(np.abs(xy).max(initial=0.0)), 1e-300)
-        self._mirror = bool(
-            np.allclose(self.v + self.v[::-1], lo + hi, rtol=0.0, atol=1e-14 * (hi - lo))
-            and np.allclose(x[::-1], x, rtol=0.0, atol=1e-12 * scale)
-            and np.allclose(y[::-1], -y, rtol=0.0, atol=1e-12 * scale))
         eye = np.eye(3)
         # Normals: the six cross products times X', Y', X X', X Y', Y X', Y Y'.
         self._normal_table = np.stack([dx, dy, x * dx, x * dy, y * dx, y * dy])
@@ -131,27 +124,18 @@ class SweepEvaluator:
         return nets.reshape(frames.shape[2], self.n_u, -1, 3)
 
     def _tables(self, dtype):
-        """The ``v`` tables in ``dtype``, split by the section's mirror (see :meth:`_evaluate`)."""
+        """The ``v`` tables as sparse matrices, and the ``u`` band's values, in ``dtype``.
+
+        Points: row ``(k, j)`` of a ``(3 len(v), 9)`` matrix takes coordinate
+        ``k`` of ``F, G, C`` times ``X_j, Y_j, 1``; normals: of a
+        ``(3 len(v), 18)`` one, coordinate ``k`` of the six cross terms times
+        ``X', Y', X X', X Y', Y X', Y Y'`` at ``v_j``.
+        """
         if dtype not in self._cast:
-            cast = lambda a: np.ascontiguousarray(a, dtype=dtype)[:, None]  # noqa: E731
             x, y = self._section_xy
-            table = self._normal_table
-            m_v = len(x)
-            if self._mirror:  # on the first half of v: X, Y' even; Y, X' odd under v -> 1 - v
-                h = (m_v + 1) // 2
-                odd_rows = (0, 2, 5)  # X', X X', Y Y'
-                x_h, y_h, table_h = x[:h].copy(), y[:h].copy(), table[:, :h].copy()
-                if m_v % 2:  # the middle sample is its own mirror: its odd parts are 0
-                    y_h[-1] = 0.0
-                    table_h[list(odd_rows), -1] = 0.0
-                points = ([(0, cast(x_h))], [(1, cast(y_h))])
-                normals = ([(t, cast(table_h[t])) for t in (1, 3, 4)],
-                           [(t, cast(table_h[t])) for t in odd_rows])
-            else:
-                h = m_v
-                points = ([(0, cast(x)), (1, cast(y))], [])
-                normals = ([(t, cast(table[t])) for t in range(6)], [])
-            self._cast[dtype] = (h, points, normals, np.asarray(self._local[1], dtype),
+            points = _plane_matrix(np.stack([x, y, np.ones_like(x)]), dtype)
+            normals = _plane_matrix(self._normal_table, dtype)
+            self._cast[dtype] = (points, normals, np.asarray(self._local[1], dtype),
                                  np.asarray(self._local[2], dtype))
         return self._cast[dtype]
 
@@ -198,27 +182,22 @@ class SweepEvaluator:
 
         ``F, G, C`` and their ``u`` derivatives at every ``u`` by the basis's
         band, and the normal's six cross terms, for all the surfaces of the
-        call at once; then block by block of :data:`BLOCK` surfaces, each
-        coordinate plane ``(v, rows)`` of the points ``C + X F + Y G`` and of
-        the normals (long contiguous rows, which numpy runs fast), copied into
-        the interleaved output. A section symmetric under ``v -> 1 - v`` (the
-        circle: ``X`` even and ``Y`` odd) is evaluated on half its samples:
-        the even part plus the odd part there, minus it at the mirror samples.
+        call at once; then block by block of :data:`BLOCK` surfaces, the
+        coordinate planes ``(v, rows)`` of the points ``C + X F + Y G`` and of
+        the normals, each one sparse product of a table with the terms (long
+        contiguous rows), copied into the interleaved output.
         """
         n = frames.shape[2]
         m_u, m_v = self.shape
         dtype = out.dtype
-        h, point_terms, normal_terms, values, d_values = self._tables(dtype)
+        point_table, normal_table, values, d_values = self._tables(dtype)
         frames = np.ascontiguousarray(frames, dtype=dtype)
         curves = _rows(self._along(frames, values), n * m_u)  # (9, n m_u), rows (surface, u)
         if normals_out is not None:
             d_curves = _rows(self._along(frames, d_values), n * m_u)
             terms = _cross_terms(curves, d_curves, np.empty((6, 3, n * m_u), dtype),
-                                 np.empty(n * m_u, dtype))
-        rows = min(BLOCK, n) * m_u
-        scratch = np.empty((3, h, rows), dtype)
-        plane, tmp = np.empty((2, m_v, rows), dtype)
-        planes = np.empty((3, m_v, rows), dtype)
+                                 np.empty(n * m_u, dtype)).reshape(18, n * m_u)
+        plane, tmp = np.empty((2, m_v, min(BLOCK, n) * m_u), dtype)
         tolerance2 = _degenerate_tolerance(dtype) ** 2
         bad_strands = []
         for start in range(0, n, BLOCK):  # blocks of surfaces, each vectorized over its points
@@ -226,25 +205,22 @@ class SweepEvaluator:
             c = stop - start
             r = c * m_u
             block = slice(start * m_u, stop * m_u)
-            work, p, q = scratch[:, :, :r], plane[:, :r], tmp[:, :r]
+            p, q = plane[:, :r], tmp[:, :r]
+            points = (point_table @ curves[:, block]).reshape(3, m_v, r)  # C + X F + Y G
             by_row = out[start:stop].reshape(r, m_v, 3)
-            for k in range(3):  # C + X F + Y G, one coordinate plane at a time
-                _combine(point_terms, (curves[k, block], curves[3 + k, block]),
-                         curves[6 + k, block], p, work)
-                np.copyto(by_row[:, :, k], p.T)
+            for k in range(3):
+                np.copyto(by_row[:, :, k], points[k].T)
             if normals_out is None:
                 continue
-            normals = planes[:, :, :r]
-            for k in range(3):  # the six terms times X', Y', X X', X Y', Y X', Y Y'
-                _combine(normal_terms, terms[:, k, block], None, normals[k], work)
+            normals = (normal_table @ terms[:, block]).reshape(3, m_v, r)
             length = np.multiply(normals[0], normals[0], out=p)
             for k in (1, 2):
                 np.multiply(normals[k], normals[k], out=q)
                 length += q
             # degenerate where |S_u x S_v| vanishes against the surface's own largest
-            largest = length.max(axis=0).reshape(c, m_u).max(axis=1)
-            bad = length <= tolerance2 * np.repeat(largest, m_u)
-            if bad.any():
+            largest = np.repeat(length.max(axis=0).reshape(c, m_u).max(axis=1), m_u)
+            if np.any(length.min(axis=0) <= tolerance2 * largest):
+                bad = length <= tolerance2 * largest
                 length[bad] = 1.0
                 bad_strands.append(start + np.unique(np.nonzero(bad)[1] // m_u))
             np.sqrt(length, out=length)
@@ -274,31 +250,18 @@ class SweepEvaluator:
         return out
 
 
-def _combine(terms, sources, constant, out, work):
-    """``out (m_v, r) = sum table_i (v) x sources[i] (r)`` (+ ``constant``), in a fixed order.
+def _plane_matrix(table, dtype):
+    """``(3 m_v, 3 t)`` sparse: row ``(k, j)`` is ``table[i, j]`` at column ``3 i + k``, for each ``i``.
 
-    ``terms`` is ``(even, odd)``: lists of ``(i, table)``, the tables on the
-    first ``h`` samples. Without odd terms that is all of ``v``; with them,
-    the even part plus the odd part on the first half and minus it on the
-    mirrored half (``out[::-1]``). ``work`` is ``(3, h, r)`` scratch.
+    Times sources laid out ``(t, 3, rows)`` (source ``i``'s coordinate ``k`` at
+    row ``3 i + k``), it gives the coordinate planes ``(3, m_v, rows)`` of
+    ``sum_i table[i, v] source_i``, each summed in increasing ``i``.
     """
-    even, odd = terms
-    h = work.shape[1]
-    total, odd_total, tmp = work
-
-    def accumulate(pairs, target):
-        for number, (i, table) in enumerate(pairs):
-            np.multiply(table, sources[i], out=target if number == 0 else tmp)
-            if number:
-                target += tmp
-
-    accumulate(even, out[:h] if not odd else total)
-    if constant is not None:
-        (out[:h] if not odd else total)[...] += constant
-    if odd:
-        accumulate(odd, odd_total)
-        np.add(total, odd_total, out=out[:h])
-        np.subtract(total, odd_total, out=out[::-1][:h])
+    t, m_v = table.shape
+    sources = 3 * np.arange(t)
+    columns = np.stack([sources + k for k in range(3) for _ in range(m_v)])
+    values = np.concatenate([table.T] * 3)
+    return band_matrix(columns, values, 3 * t, dtype)
 
 
 def _rows(curves, r):
