@@ -16,8 +16,9 @@ from .groom import (Groom, HairParams, MemoryLimitError, ParamError, estimate_by
                     load_preset)
 
 from .io.load import load
+from .groom.dynamics import Animation, simulate
 
 __version__ = "0.2.0"
 
-__all__ = ["Groom", "HairParams", "MemoryLimitError", "ParamError", "estimate_bytes", "grow",
-           "load", "load_preset", "__version__"]
+__all__ = ["Animation", "Groom", "HairParams", "MemoryLimitError", "ParamError", "estimate_bytes", "grow",
+           "load", "load_preset", "simulate", "__version__"]

@@ -186,7 +186,8 @@ def _dense_state(strands, control, m, *, shape, params, curve_data, carried=None
 
 
 def apply_modifiers(strands: Curves, params=None, *, modifiers=None, shape=None, seed=None,
-                    through_points: bool = False, samples_along=None, length_scale=None):
+                    through_points: bool = False, samples_along=None, length_scale=None,
+                    first_index: int = 0, memo: dict | None = None):
     """Run a modifier stack on strands: ``(Curves, samples_along)``.
 
     Parameters
@@ -212,6 +213,14 @@ def apply_modifiers(strands: Curves, params=None, *, modifiers=None, shape=None,
         Instead of ``params.samples_along`` (default 20).
     length_scale : {"absolute", "base"}, optional
         Instead of ``params.length_scale``.
+    first_index : int, default: 0
+        Where ``modifiers`` start in the whole stack (the seeds of modifier
+        ``first_index + i``): the part of a stack after the guides, run on
+        every frame of an animation (:mod:`hairvtk.groom.dynamics`).
+    memo : dict, optional
+        Kept between calls on strands of the same topology: the points along
+        every strand, and what ``interpolate`` computes once (the children's
+        roots, guides and weights, which depend on the guides' roots only).
 
     Returns
     -------
@@ -259,7 +268,8 @@ def apply_modifiers(strands: Curves, params=None, *, modifiers=None, shape=None,
     polygon = Curves(control, strands.offsets, point_data=strands.point_data)
     lengths = _lengths(control, strands.offsets)
     n_points = k if k is not None else int(strands.counts.max(initial=2))
-    m = strand_points(stack, lengths, n_points)
+    m = strand_points(stack, lengths, n_points) if memo is None else memo.setdefault(
+        "points_along", strand_points(stack, lengths, n_points))
     dense = k is None or m > k or any(mod.dense for mod in stack) or through_points
     carried = carried_rows(strands)  # the strands' own colour and opacity, as the radius
     if dense:
@@ -272,8 +282,9 @@ def apply_modifiers(strands: Curves, params=None, *, modifiers=None, shape=None,
         state.point_data = {name: np.ascontiguousarray(values.reshape(-1, k, values.shape[1])
                                                        .transpose(2, 0, 1))
                             for name, values in carried.items()}
-    for i, modifier in enumerate(stack):  # over the (few) modifiers
+    for i, modifier in enumerate(stack, start=first_index):  # over the (few) modifiers
         try:
+            state.memo, state.memo_key = memo, i
             state = modifier.apply(state, modifier_rng(seed, i))
         except ValueError as error:
             text = str(error)

@@ -383,6 +383,8 @@ class State:
         self.curve_data = curve_data
         self.shape, self.dense, self.params = shape, dense, params
         self.point_data = {} if point_data is None else point_data
+        #: What a modifier may keep between frames of an animation (``{key: value}``), or None.
+        self.memo, self.memo_key = None, 0
 
     @classmethod
     def from_points(cls, points, radius, curve_data, *, dtype=float, **options) -> "State":

@@ -88,6 +88,18 @@ class Interpolate(Modifier):
         count, k = self.values["count"], min(self.values["neighbors"], state.n)
         if state.n == 0:
             raise ValueError("interpolate: there are no guides to interpolate")
+        key = ("interpolate", state.memo_key)
+        if state.memo is not None and key in state.memo:  # an animation's frame: the same plan
+            plan = state.memo[key]
+        else:
+            plan = self._plan(state, rng, count, k)
+            if state.memo is not None:
+                state.memo[key] = plan
+        roots, normals, uv, nearest, index, weights = plan
+        return self._follow(state, count, k, roots, normals, uv, nearest, index, weights)
+
+    def _plan(self, state, rng, count, k):
+        """The children's roots, nearest guide, guides and weights (from the guides' roots only)."""
         density = None if state.params is None else state.params.density_map
         roots, normals, uv = child_roots(state.shape, count, rng, density)
         guide_roots = state.roots
@@ -118,6 +130,10 @@ class Interpolate(Modifier):
         with np.errstate(divide="ignore"):
             weights = 1.0 / (dist**2 + (1e-9 * scale) ** 2)
         weights /= weights.sum(axis=1, keepdims=True)
+        return roots, normals, uv, nearest, index, weights
+
+    def _follow(self, state, count, k, roots, normals, uv, nearest, index, weights):
+        """The children from the guides' shapes, by the plan's weights."""
         # offsets from the root in the guide's root frame (rows t1, n, t2), planar (3, n, m)
         guide_frames = frames(state.directions).astype(state.dtype)
         local = rotated(state.xyz, guide_frames.transpose(0, 2, 1))

@@ -1,0 +1,21 @@
+"""Hair that moves: strands as inextensible chains with bending stiffness, stepped by XPBD.
+
+numpy only, no VTK. :func:`simulate` steps a groom's guides in time and
+returns an :class:`Animation`; the children of an ``interpolate`` modifier
+follow their guides, and the modifiers after it run on every frame.
+The model and its references are in :mod:`.solver`; collisions with the
+base in :mod:`.colliders`; wind in :mod:`.wind`. Self-collision is not modelled.
+"""
+
+from .animation import (DAMPING, METERS_PER_UNIT, STIFFNESS, Animation, Rig, Simulation,
+                        auto_substeps, check_settings, default_gravity, meters_per_unit,
+                        rigidity_of, simulate)
+from .colliders import (Collider, GridCollider, PlaneCollider, SphereCollider, TorusCollider,
+                        collider_for)
+from .solver import Chains
+from .wind import Wind
+
+__all__ = ["Animation", "Chains", "Collider", "DAMPING", "GridCollider", "METERS_PER_UNIT",
+           "PlaneCollider", "Rig", "STIFFNESS", "Simulation", "SphereCollider", "TorusCollider",
+           "Wind", "auto_substeps", "check_settings", "collider_for", "default_gravity",
+           "meters_per_unit", "rigidity_of", "simulate"]

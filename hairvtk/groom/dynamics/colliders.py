@@ -1,0 +1,162 @@
+"""Collisions with the base: exact signed distances for the plane, sphere and torus, a grid for a mesh.
+
+Every collider gives the signed distance of points to the base (negative
+inside) and its gradient, and pushes points closer than the collision
+thickness back out along the gradient. A mesh base's signed distances are
+sampled once on a regular grid at the mesh edge
+(:func:`hairvtk.mesh.sdf.signed_distance_grid`, VTK) and come here as an
+array, read by trilinear interpolation (numpy, no VTK).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .solver import dot
+
+
+class Collider:
+    """A base to collide with: :meth:`distance` and :meth:`push` on planar points ``(3, ...)``."""
+
+    def distance(self, x):
+        """Signed distances ``(...)`` and unit gradients ``(3, ...)``."""
+        raise NotImplementedError
+
+    def push(self, x, thickness, free):
+        """Move points of ``x`` (planar, in place) closer than ``thickness`` out to it (``free``
+        ones); whether any moved."""
+        d, g = self.distance(x)
+        depth = thickness - d
+        np.maximum(depth, 0.0, out=depth)
+        depth *= free
+        if not depth.any():
+            return False
+        g *= depth
+        x += g
+        return True
+
+
+class PlaneCollider(Collider):
+    """The half space above a plane through ``origin`` with unit ``normal``."""
+
+    def __init__(self, origin, normal):
+        self.origin = np.asarray(origin, float).reshape(3, 1, 1)
+        normal = np.asarray(normal, float)
+        self.normal = (normal / np.linalg.norm(normal)).reshape(3, 1, 1)
+
+    def distance(self, x):
+        d = dot(x - self.origin, self.normal)
+        return d, np.broadcast_to(self.normal, x.shape).copy()
+
+
+class SphereCollider(Collider):
+    """Outside a sphere of ``radius`` about ``center``."""
+
+    def __init__(self, center, radius):
+        self.center = np.asarray(center, float).reshape(3, 1, 1)
+        self.radius = float(radius)
+
+    def distance(self, x):
+        q = x - self.center
+        r = np.sqrt(dot(q, q))
+        q /= np.maximum(r, 1e-300)
+        return r - self.radius, q
+
+
+class TorusCollider(Collider):
+    """Outside a torus of radii ``major`` and ``minor`` about ``center``, around unit ``axis``."""
+
+    def __init__(self, center, axis, major, minor):
+        self.center = np.asarray(center, float).reshape(3, 1, 1)
+        axis = np.asarray(axis, float)
+        self.axis = (axis / np.linalg.norm(axis)).reshape(3, 1, 1)
+        self.major, self.minor = float(major), float(minor)
+
+    def distance(self, x):
+        q = x - self.center
+        z = dot(q, self.axis)
+        radial = q - z * self.axis
+        rho = np.sqrt(dot(radial, radial))
+        radial /= np.maximum(rho, 1e-300)
+        s = q - self.major * radial  # from the tube's centre circle
+        ds = np.sqrt(dot(s, s))
+        s /= np.maximum(ds, 1e-300)
+        return ds - self.minor, s
+
+
+class GridCollider(Collider):
+    """Outside a mesh, by its signed distances on a regular grid (trilinear; far outside the grid: none).
+
+    Parameters
+    ----------
+    origin : (3,) array_like
+        The grid's first corner.
+    spacing : (3,) array_like
+        Grid steps.
+    values : (nx, ny, nz) ndarray
+        Signed distances at the grid points (negative inside).
+    """
+
+    def __init__(self, origin, spacing, values):
+        self.origin = np.asarray(origin, float)
+        self.spacing = np.asarray(spacing, float)
+        self.values = np.ascontiguousarray(values, dtype=float)
+        if self.values.ndim != 3 or min(self.values.shape) < 2:
+            raise ValueError(f"values must be a 3-d grid of at least 2 points a side, "
+                             f"got shape {self.values.shape}")
+
+    def distance(self, x):
+        shape = np.array(self.values.shape)
+        cells, fractions, outside = [], [], np.zeros(x.shape[1:], bool)
+        for axis in range(3):  # over the coordinates
+            u = (x[axis] - self.origin[axis]) / self.spacing[axis]
+            outside |= (u < 0) | (u > shape[axis] - 1)
+            i = np.clip(np.floor(u), 0, shape[axis] - 2).astype(np.intp)
+            cells.append(i)
+            fractions.append(np.clip(u - i, 0.0, 1.0))
+        v = self.values
+        fx, fy, fz = fractions
+        ix, iy, iz = cells
+        c = {(a, b, e): v[ix + a, iy + b, iz + e] for a in (0, 1) for b in (0, 1) for e in (0, 1)}
+        # trilinear value and its exact gradient
+        c00 = c[0, 0, 0] + fx * (c[1, 0, 0] - c[0, 0, 0])
+        c10 = c[0, 1, 0] + fx * (c[1, 1, 0] - c[0, 1, 0])
+        c01 = c[0, 0, 1] + fx * (c[1, 0, 1] - c[0, 0, 1])
+        c11 = c[0, 1, 1] + fx * (c[1, 1, 1] - c[0, 1, 1])
+        c0 = c00 + fy * (c10 - c00)
+        c1 = c01 + fy * (c11 - c01)
+        d = c0 + fz * (c1 - c0)
+        dx0 = (c[1, 0, 0] - c[0, 0, 0]) + fy * ((c[1, 1, 0] - c[0, 1, 0]) - (c[1, 0, 0] - c[0, 0, 0]))
+        dx1 = (c[1, 0, 1] - c[0, 0, 1]) + fy * ((c[1, 1, 1] - c[0, 1, 1]) - (c[1, 0, 1] - c[0, 0, 1]))
+        gx = (dx0 + fz * (dx1 - dx0)) / self.spacing[0]
+        gy = ((c10 - c00) + fz * ((c11 - c01) - (c10 - c00))) / self.spacing[1]
+        gz = (c1 - c0) / self.spacing[2]
+        g = np.stack([gx, gy, gz])
+        norm = np.sqrt(dot(g, g))
+        g /= np.maximum(norm, 1e-300)
+        d = np.where(outside, np.inf, d)
+        return d, g
+
+
+def collider_for(shape, *, sdf=None):
+    """The collider of a base :class:`~hairvtk.groom.shapes.Shape` (``None``: no base).
+
+    A mesh base needs its signed-distance grid ``sdf = (origin, spacing, values)``.
+    """
+    if shape is None:
+        return None
+    origin, axes = np.asarray(shape.origin, float), np.asarray(shape.axes, float)
+    if shape.kind == "plane":
+        return PlaneCollider(origin, axes[:, 1])
+    if shape.kind == "sphere":
+        return SphereCollider(origin, shape.size)
+    if shape.kind == "torus":
+        axis = axes[:, 2]
+        q = np.asarray(shape.points, float) - origin
+        z = (q * axis).sum(axis=1)
+        rho = np.sqrt(np.maximum((q * q).sum(axis=1) - z**2, 0.0))
+        minor = float(np.median(np.hypot(rho - shape.size, z)))
+        return TorusCollider(origin, axis, shape.size, minor)
+    if sdf is None:
+        raise ValueError(f"a {shape.kind} base needs its signed-distance grid (sdf=) to collide with")
+    return GridCollider(*sdf)
