@@ -116,6 +116,59 @@ def add_view_options(parser) -> None:
                             "focal_point, view_up, view_angle; 's' in the window saves one)")
 
 
+def add_engine_options(parser) -> None:
+    """``--engine {vtk,mitsuba}``, ``--spp``, ``--melanin``, ``--variant`` (:func:`engine_options`)."""
+    group = parser.add_argument_group(
+        "renderer", "VTK (the default: Kajiya-Kay hair shading, a second or two) or Mitsuba 3's "
+                    "path tracer (Chiang et al.'s physically based hair BSDF; pip install "
+                    "'hairvtk[pbr]'). The same scene, camera and framing either way.")
+    group.add_argument("--engine", default="vtk", metavar="{vtk,mitsuba}",
+                       help="the renderer (default: %(default)s)")
+    group.add_argument("--spp", default=None, metavar="N",
+                       help="mitsuba: samples per pixel (default: 64)")
+    group.add_argument("--melanin", default=None, metavar="X",
+                       help="mitsuba: total melanin (eumelanin + pheomelanin), >= 0, instead of "
+                            "the one mapped from the hair colour (blond about 0.3, brown 1.3, "
+                            "black 8)")
+    group.add_argument("--variant", default=None, metavar="{scalar_rgb,llvm_ad_rgb}",
+                       help="mitsuba: the variant (default: llvm_ad_rgb where Dr.Jit's LLVM "
+                            "backend works, else scalar_rgb with one line saying why)")
+
+
+def engine_options(args) -> dict:
+    """``{engine, spp, melanin, variant}`` for :func:`hairvtk.view.render`, validated before any
+    work (Mitsuba importable too); errors name the option. VTK's picture gets ``{}``."""
+    from ..values import parse_choice, parse_int
+
+    engine = parse_choice(getattr(args, "engine", None) or "vtk", "--engine", ("vtk", "mitsuba"))
+    texts = {name: getattr(args, name, None) for name in ("spp", "melanin", "variant")}
+    if engine == "vtk":
+        given = [name for name, value in texts.items() if value is not None]
+        if given:
+            raise CommandError(f"--{given[0]} applies to --engine mitsuba, not --engine vtk")
+        return {}
+    from ..view import pbr
+
+    options = {"engine": "mitsuba", "spp": pbr.DEFAULT_SPP, "melanin": None, "variant": None}
+    if texts["spp"] is not None:
+        spp = parse_int(texts["spp"], "--spp")
+        if spp < 1:
+            raise CommandError(f"--spp must be an integer >= 1, got {spp}")
+        options["spp"] = spp
+    if texts["melanin"] is not None:
+        melanin = parse_float(texts["melanin"], "--melanin")
+        if not melanin >= 0 or melanin == float("inf"):
+            raise CommandError(f"--melanin must be a number >= 0, got {texts['melanin']!r}")
+        options["melanin"] = melanin
+    if texts["variant"] is not None:
+        options["variant"] = parse_choice(texts["variant"], "--variant", pbr.VARIANTS)
+    try:
+        pbr.require()
+    except pbr.PbrError as error:
+        raise CommandError(f"--engine mitsuba: {error}") from None
+    return options
+
+
 LOOK_OPTIONS = ("color", "tip_color", "color_spread", "base_color", "background", "shading",
                 "occlusion")
 

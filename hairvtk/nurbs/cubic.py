@@ -242,3 +242,135 @@ def quadratic_to_cubic_bezier(control, counts):
     out[rows + 2] = (2 * b1 + b2) / 3
     out[out_offsets[1:] - 1] = control[offsets[1:] - 1]
     return out, cubic_counts
+
+
+
+#: Samples per cubic segment at which :func:`quadratic_to_uniform_bspline` fits, and twice
+#: as many at which it measures the error (every fitting sample and one between each two).
+FIT_SAMPLES = 4
+#: Cubic segments per quadratic knot span :func:`quadratic_to_uniform_bspline` fits with, in
+#: order, before it takes the exact segments (measured on the paper's strands, 11 control
+#: points 1.5 thick: 2.3, 0.31, 0.091, 0.024 radii off at 1, 2, 4 and 8 segments a span).
+SEGMENTS_PER_SPAN = (1, 2)
+#: Curves of more knot spans than this take the exact segments without a fit (a fit's
+#: least squares grow with the square of the spans; the segments are as many either way).
+FIT_MAX_SPANS = 64
+#: A cubic Bezier segment's four points -> the four control points of the uniform cubic
+#: B-spline segment that is the same polynomial (``M_bspline^-1 M_bezier``).
+BEZIER_TO_BSPLINE = np.linalg.solve(BASIS_MATRICES["bspline"], BASIS_MATRICES["bezier"])
+
+
+def _bspline_basis(n_control: int, samples_per_segment: int) -> np.ndarray:
+    """``(samples, n_control)``: a uniform cubic B-spline of ``n_control`` points at
+    ``samples_per_segment`` even parameters per segment (end included): :func:`evaluate_cubic`
+    of the identity."""
+    _, _, basis = evaluate_cubic(np.zeros((n_control, 3)), [n_control], basis="bspline",
+                                 wrap="nonperiodic", samples_per_segment=samples_per_segment,
+                                 values=np.eye(n_control))
+    return basis
+
+
+def quadratic_to_uniform_bspline(control, counts, radius, *, tolerance: float = 0.01):
+    """Clamped uniform degree-2 B-splines, with their radii, as uniform cubic B-spline curves.
+
+    Each curve of ``k`` control points (``k - 2`` knot spans; a curve of two
+    points is its line) becomes either
+
+    - **one** uniform cubic B-spline of ``q (k - 2)`` segments (``q (k - 2) + 3``
+      control points, nonperiodic: the curves of Mitsuba's ``bsplinecurve`` and
+      USD's ``bspline`` basis), the least-squares fit to the exact curve at
+      :data:`FIT_SAMPLES` even parameters per segment (one pseudo-inverse for all
+      curves of one length), for the first ``q`` of :data:`SEGMENTS_PER_SPAN` at
+      which the distance between the two at equal parameters plus the
+      difference of the radii stays within ``tolerance`` times the curve's
+      largest radius at twice as many samples; or
+    - ``k - 2`` uniform cubic B-splines of **one segment** each, exactly its knot
+      spans: Bezier extraction and degree elevation
+      (:func:`quadratic_to_cubic_bezier`), then each Bezier segment's points
+      times :data:`BEZIER_TO_BSPLINE`. They meet end to end with one tangent
+      (the quadratic is C1 at its knots; a C2 cubic cannot follow its jumps of
+      curvature, which is why a fit may not do).
+
+    Parameters
+    ----------
+    control : (n_points, 3) ndarray
+        Control points, one curve after another.
+    counts : (n_curves,) array_like of int, each >= 2
+    radius : (n_points,) ndarray
+        The radius's control values (a B-spline over the same knots).
+    tolerance : float, default: 0.01
+        Allowed error of a fit, as a fraction of each curve's largest radius.
+
+    Returns
+    -------
+    points : (m, 3) ndarray
+        Control points of the cubic curves, one after another.
+    radii : (m,) ndarray
+    counts : (n_cubic,) int64 ndarray
+        Control points of each cubic curve.
+    strand : (n_cubic,) int64 ndarray
+        The input curve each cubic curve belongs to (ascending).
+    error : (n_curves,) ndarray
+        Each input curve's largest error over its largest radius (0 for exact segments).
+
+    Examples
+    --------
+    >>> control = np.array([[0, 0, 0], [0, 1, 0], [1, 2, 0], [2, 2, 0]], float)
+    >>> points, radii, n, strand, error = quadratic_to_uniform_bspline(control, [4], np.full(4, 0.5))
+    >>> n.tolist(), strand.tolist(), bool(error[0] <= 0.01)
+    ([5], [0], True)
+    """
+    control = np.asarray(control, dtype=np.float64).reshape(-1, 3)
+    radius = np.asarray(radius, dtype=np.float64).reshape(-1)
+    counts = np.asarray(counts, dtype=np.int64)
+    tolerance = float(tolerance)
+    if not len(counts):
+        return (np.zeros((0, 3)), np.zeros(0), np.zeros(0, dtype=np.int64),
+                np.zeros(0, dtype=np.int64), np.zeros(0))
+    data, cubic_counts = quadratic_to_cubic_bezier(np.column_stack([control, radius]), counts)
+    spans = (cubic_counts - 1) // 3
+    starts = np.zeros(len(counts) + 1, dtype=np.int64)
+    np.cumsum(cubic_counts, out=starts[1:])
+    scale = np.maximum.reduceat(np.abs(radius), np.concatenate([[0], np.cumsum(counts)[:-1]]))
+    scale = np.where(scale > 0, scale, 1.0)
+    pieces = [None] * len(counts)  # per curve: (control values (c, 4), their counts)
+    error = np.zeros(len(counts))
+    for n_spans in np.unique(spans):
+        curves = np.flatnonzero(spans == n_spans)
+        bezier = data[starts[curves][:, None] + np.arange(3 * n_spans + 1)[None, :]]
+        left = np.arange(len(curves))  # positions in curves still without a fit
+        group = np.full(len(curves), 3 * n_spans + 1)
+        for q in SEGMENTS_PER_SPAN:
+            if not len(left) or n_spans > FIT_MAX_SPANS:
+                break
+            n_control = int(q * n_spans) + 3
+            if n_control >= 4 * n_spans:  # no fewer points than the exact segments
+                break
+            flat = bezier[left].reshape(-1, 4)
+            targets = []
+            for samples in (FIT_SAMPLES, 2 * FIT_SAMPLES):
+                xyz, _, r = evaluate_cubic(flat[:, :3], group[left], basis="bezier",
+                                           wrap="nonperiodic", samples_per_segment=q * samples,
+                                           values=flat[:, 3:])
+                targets.append(np.concatenate([xyz, r], axis=1).reshape(len(left), -1, 4))
+            solution = np.einsum("kr,crd->ckd", np.linalg.pinv(_bspline_basis(n_control,
+                                                                               FIT_SAMPLES)),
+                                 targets[0], optimize=True)
+            again = np.einsum("rk,ckd->crd", _bspline_basis(n_control, 2 * FIT_SAMPLES), solution,
+                              optimize=True)
+            miss = (np.linalg.norm(again[..., :3] - targets[1][..., :3], axis=2)
+                    + np.abs(again[..., 3] - targets[1][..., 3])).max(axis=1) / scale[curves[left]]
+            for index in np.flatnonzero(miss <= tolerance):
+                curve = curves[left[index]]
+                pieces[curve] = (solution[index], [n_control])
+                error[curve] = miss[index]
+            left = left[miss > tolerance]
+        if len(left):  # exact: one B-spline segment per knot span
+            segments = np.stack([bezier[left][:, 3 * j:3 * j + 4] for j in range(n_spans)], 1)
+            exact = np.einsum("ij,csjd->csid", BEZIER_TO_BSPLINE, segments, optimize=True)
+            for index, values in zip(left, exact):
+                pieces[curves[index]] = (values.reshape(-1, 4), [4] * int(n_spans))
+    out = np.concatenate([values for values, _ in pieces])
+    out_counts = np.concatenate([n for _, n in pieces]).astype(np.int64)
+    strand = np.repeat(np.arange(len(counts)), [len(n) for _, n in pieces])
+    return out[:, :3], out[:, 3], out_counts, strand, error

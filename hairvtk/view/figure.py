@@ -403,8 +403,8 @@ def _scene(source, window_size, color_by, wireframe, show_base, lod, camera, loo
 def render(groom, filename=None, *, window_size=(1024, 768), color_by=None, wireframe=False,
            show_base=True, lod="full", background=None, camera=None, color=None, tip_color=None,
            color_spread=None, base_color=None, shading="hair", occlusion=None,
-           look=None) -> np.ndarray:
-    """An off-screen picture of a groom.
+           look=None, engine="vtk", spp=None, melanin=None, variant=None) -> np.ndarray:
+    """An off-screen picture of a groom, drawn by VTK or path-traced by Mitsuba 3.
 
     Parameters
     ----------
@@ -415,6 +415,16 @@ def render(groom, filename=None, *, window_size=(1024, 768), color_by=None, wire
         ``hairvtk:params`` text metadata (and the look and camera used).
     window_size, color_by, wireframe, show_base, lod, background, camera, color, tip_color, color_spread, base_color, shading, occlusion, look
         As for :func:`plotter`.
+    engine : {"vtk", "mitsuba"}, default: "vtk"
+        ``"mitsuba"``: the same scene path-traced with Chiang et al.'s hair BSDF
+        (:mod:`hairvtk.view.pbr`; ``pip install hairvtk[pbr]``). ``shading`` and
+        ``occlusion`` are VTK's; ``color_by`` and ``wireframe`` are VTK only.
+    spp : int, default: 64
+        Samples per pixel (``engine="mitsuba"``).
+    melanin : float >= 0, optional
+        Total melanin, overriding the one mapped from the colour (``engine="mitsuba"``).
+    variant : {None, "scalar_rgb", "llvm_ad_rgb"}, default: None
+        Mitsuba's variant; ``None`` the fastest that works here (``engine="mitsuba"``).
 
     Returns
     -------
@@ -430,10 +440,25 @@ def render(groom, filename=None, *, window_size=(1024, 768), color_by=None, wire
     """
     from ..io import check_output_path
 
+    from .pbr import check_engine, check_melanin, check_spp, check_variant
+
     if filename is not None:  # before any work (a file is read after every check)
         filename = check_output_path(filename, suffixes={".png"}, name="filename")
+    engine = check_engine(engine)
+    pbr = {"spp": spp, "melanin": melanin, "variant": variant}
+    if engine == "vtk":
+        given = [name for name, value in pbr.items() if value is not None]
+        if given:
+            raise ValueError(f"{given[0]} applies to engine='mitsuba', not engine='vtk'")
+    else:
+        pbr = {"spp": check_spp(64 if spp is None else spp), "melanin": check_melanin(melanin),
+               "variant": check_variant(variant)}
     look = _look(look, color, tip_color, color_spread, base_color, background, shading, occlusion)
     scene = _scene(groom, window_size, color_by, wireframe, show_base, lod, camera, look)
+    if engine == "mitsuba":
+        from .pbr import render_scene
+
+        return render_scene(scene, filename, **pbr)
     return scene.render(filename)
 
 
