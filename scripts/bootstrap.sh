@@ -6,7 +6,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 extras="${1:-}"
 
-packages="libegl1 libegl-mesa0 libgl1 libgl1-mesa-dri libglx-mesa0 libx11-6 libxrender1"
+# libllvm19: Dr.Jit's LLVM backend for Mitsuba's llvm_ad_rgb variant (Debian 12's default LLVM 15 crashes it)
+packages="libegl1 libegl-mesa0 libgl1 libgl1-mesa-dri libglx-mesa0 libx11-6 libxrender1 libllvm19"
 if [ "$extras" = test ]; then packages="$packages xvfb xauth xdotool chromium chromium-driver"; fi
 python3 -c "import ensurepip, venv" 2>/dev/null || packages="$packages python3-venv"
 missing=""
