@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import os
 
-from .options import (CommandError, add_command, add_view_options, add_window, view_options,
-                      window_size)
+from .options import (CommandError, add_command, add_engine_options, add_view_options, add_window,
+                      engine_options, view_options, window_size)
 
 
 def add_parser(commands):
@@ -21,6 +21,7 @@ def add_parser(commands):
                         help="only these figures (e.g. --only fig01 fig13)")
     add_window(parser)
     add_view_options(parser)
+    add_engine_options(parser)
     return parser
 
 
@@ -32,6 +33,7 @@ def run(args) -> int:
 
     size = window_size(args.window_size)
     view = view_options(args)
+    view.update(engine_options(args))
     if args.only:
         unknown = [name for name in args.only if name not in FIGURES]
         if unknown:

@@ -188,7 +188,7 @@ def draw_cluster(figure: Figure, path: Path, window_size, view=None) -> None:
     from .figure import render
 
     groom = grow(figure.params)
-    image = render(groom, window_size=window_size, **_view(view))
+    image = render(groom, window_size=window_size, **_view(view), **_engine(view))
     _save(figure, path, np.ascontiguousarray(image[..., :3]))
 
 
@@ -258,7 +258,7 @@ def draw_preset(figure: Figure, path: Path, window_size, view=None) -> None:
     from .figure import render
 
     groom = grow(figure.params)
-    image = render(groom, window_size=window_size, **_view(view))
+    image = render(groom, window_size=window_size, **_view(view), **_engine(view))
     _save(figure, path, np.ascontiguousarray(image[..., :3]))
 
 
@@ -275,11 +275,16 @@ def _view(view) -> dict:
     """``{look, camera}`` for the figures' pictures (the default look, the framing camera)."""
     from .look import make_look
 
-    view = dict(view or {})
+    view = {key: value for key, value in dict(view or {}).items() if key != "engine"}
     if view.get("look") is None:
         view["look"] = make_look()
     view.setdefault("camera", None)
     return view
+
+
+def _engine(view) -> dict:
+    """The renderer's options of the figures of hair (``engine``, ``spp``, ...): ``{}`` for VTK."""
+    return dict((view or {}).get("engine") or {})
 
 
 def _figures() -> dict:
@@ -354,6 +359,8 @@ def inputs_hash(figure: Figure, window_size, code: str, view=None) -> str:
         "camera": camera,
         "code": code,
     }
+    if _engine(view):  # path-traced figures (3, 4, 11-16) are other pictures
+        inputs["engine"] = _engine(view)
     return hashlib.sha256(json.dumps(inputs, sort_keys=True).encode()).hexdigest()
 
 
@@ -376,7 +383,8 @@ def _write_manifest(outdir: Path, manifest: dict) -> None:
 
 
 def make_figures(outdir, *, force: bool = False, only=None, window_size=(1024, 768),
-                 progress: bool | None = None, look=None, camera=None) -> dict:
+                 progress: bool | None = None, look=None, camera=None, engine: str = "vtk",
+                 spp=None, melanin=None, variant=None) -> dict:
     """Regenerate the paper's figures into ``outdir``.
 
     Parameters
@@ -396,6 +404,10 @@ def make_figures(outdir, *, force: bool = False, only=None, window_size=(1024, 7
     camera : optional
         As ``render``'s ``camera=``, for the figures framed by the default
         camera (3, 4, 11-16, 17); the others keep the views the paper shows.
+    engine : {"vtk", "mitsuba"}, default: "vtk"
+        The renderer of the figures of hair (3, 4, 11-16), with ``spp``, ``melanin``
+        and ``variant`` as :func:`hairvtk.view.render` takes them; the diagrams
+        (1, 2, 5-8) and the window (17) are VTK's.
 
     Returns
     -------
@@ -411,7 +423,14 @@ def make_figures(outdir, *, force: bool = False, only=None, window_size=(1024, 7
     from .camera import check_camera
     from .look import as_look
 
+    from .pbr import check_engine, check_melanin, check_spp, check_variant
+
     view = {"look": as_look(look), "camera": check_camera(camera)}
+    if check_engine(engine) == "mitsuba":
+        view["engine"] = {"engine": "mitsuba", "spp": check_spp(64 if spp is None else spp),
+                          "melanin": check_melanin(melanin), "variant": check_variant(variant)}
+    elif any(value is not None for value in (spp, melanin, variant)):
+        raise ValueError("spp, melanin and variant apply to engine='mitsuba', not engine='vtk'")
     outdir = Path(outdir)
     if not isinstance(window_size, (tuple, list)) or len(window_size) != 2:
         raise ValueError(f"window_size must be two integers (width, height), got {window_size!r}")
@@ -441,6 +460,8 @@ def make_figures(outdir, *, force: bool = False, only=None, window_size=(1024, 7
             "params": None if figure.params is None else figure.params.to_dict(),
             "seed": figure.seed, "inputs_hash": digest,
         }
+        if _engine(view) and figure.draw in (draw_cluster, draw_preset):
+            entry["engine"] = _engine(view)
         previous = entries.get(name, {})
         if figure.needs_display and not has_display():
             entry.update(status="skipped", reason="no display (DISPLAY is not set)", seconds=None)
