@@ -465,6 +465,22 @@ def _render(value, fail) -> dict:
     if unknown:
         fail(f"render: unknown option {unknown[0]!r} (known: {', '.join(known)})")
     options = {**RENDER_DEFAULTS, **value}
+    if options.get("engine", "vtk") != "vtk" or any(
+            options.get(key) is not None for key in ("spp", "melanin", "variant")):
+        from ..view import pbr  # numpy only until a picture is made
+
+        try:
+            pbr.check_engine(options.get("engine", "vtk"))
+            if options.get("engine", "vtk") == "vtk":
+                given = next(key for key in ("spp", "melanin", "variant") if options.get(key)
+                             is not None)
+                raise ValueError(f"{given} applies to engine 'mitsuba', not 'vtk'")
+            pbr.check_spp(options.get("spp", pbr.DEFAULT_SPP))
+            pbr.check_melanin(options.get("melanin"))
+            pbr.check_variant(options.get("variant"))
+            pbr.require()
+        except ValueError as error:
+            fail(f"render: {error}")
     size = options["window_size"]
     if (not isinstance(size, (list, tuple)) or len(size) != 2
             or not all(isinstance(v, numbers.Integral) and not isinstance(v, bool)
