@@ -189,3 +189,36 @@ def test_a_grown_groom_is_regrown_from_its_params_and_a_modified_one_is_not():
     assert scene.set("parts", 5) and scene.groom.ring_centers.shape[1] == 6
     cut = modify(groom, [Cut(fraction=0.5)])
     assert not _scene(cut).regrowable  # curves now, not the paper's parameters
+
+
+def _mesa_threads():
+    import glob
+
+    names = []
+    for path in glob.glob("/proc/self/task/*/comm"):
+        try:
+            with open(path) as f:
+                names.append(f.read().strip())
+        except OSError:  # the thread ended
+            pass
+    return [name for name in names if name.startswith("llvmpipe")]
+
+
+def test_large_pictures_rasterize_in_this_thread_with_the_same_pixels(monkeypatch):
+    import os
+
+    from hairvtk.view import scene as scene_module
+
+    scene = _scene(PARAMS, lod="full")
+    assert scene.triangles() == 2 * 20 * 19 * 19
+    before = os.environ.get("LP_NUM_THREADS")
+    pl = scene.plotter(off_screen=True, serial=True)
+    try:
+        serial_threads = _mesa_threads()
+        assert os.environ.get("LP_NUM_THREADS") == before  # only while the window started
+    finally:
+        pl.close()
+    assert serial_threads == []
+    threaded = scene.render()
+    monkeypatch.setattr(scene_module, "SERIAL_RASTER_TRIANGLES", scene.triangles() - 1)
+    assert np.array_equal(scene.render(), threaded)

@@ -81,9 +81,13 @@ class HairPlotter(pv.Plotter):
         return self.widgets.slider_widgets
 
 
-def _new_plotter(*, off_screen: bool, window_size) -> HairPlotter:
-    with render_window_env(off_screen):
+def _new_plotter(*, off_screen: bool, window_size, serial: bool = False) -> HairPlotter:
+    """A plotter; off-screen with ``serial``, its EGL window started at once with Mesa's
+    rasterizing in this thread (:func:`~hairvtk.view.options.render_window_env`)."""
+    with render_window_env(off_screen, serial=serial):
         pl = HairPlotter(off_screen=off_screen, window_size=list(window_size))
+        if serial and off_screen:
+            pl.render_window.Initialize()
     if not off_screen:
         # The window anti-aliases with FXAA; the multisampled framebuffer pyvista asks for
         # by default would multiply every frame's fragment work in software rendering.

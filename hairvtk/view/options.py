@@ -31,27 +31,41 @@ def check_display() -> None:
         raise RuntimeError(NO_DISPLAY)
 
 
+#: Off-screen pictures whose hair has more triangles than this are rasterized by Mesa in the
+#: calling thread (see :func:`render_window_env`): llvmpipe keeps every scene of binned
+#: triangles queued for its threads (about 400 bytes a triangle with the hair's varyings,
+#: more under SSAA), so a 50,000-strand file peaked at 1.46 GiB threaded and 0.76 GiB serial.
+SERIAL_RASTER_TRIANGLES = 1_000_000
+
+
 @contextlib.contextmanager
-def render_window_env(off_screen: bool = True):
+def render_window_env(off_screen: bool = True, *, serial: bool = False):
     """While a render window is made: EGL off-screen, or the platform's window.
 
     Sets ``VTK_DEFAULT_OPENGL_WINDOW`` to :data:`EGL_WINDOW` for off-screen
     windows (so VTK goes straight to EGL and prints nothing on a machine
-    without a display) and clears it for a real window; restores it after.
+    without a display) and clears it for a real window; with ``serial``,
+    also ``LP_NUM_THREADS=0``, so that an off-screen window initialized
+    inside (Mesa reads it when EGL starts) rasterizes in the calling thread,
+    one scene of binned triangles at a time. Restores both after.
     """
-    name = "VTK_DEFAULT_OPENGL_WINDOW"
-    saved = os.environ.get(name)
-    if off_screen:
-        os.environ[name] = EGL_WINDOW
-    else:
-        os.environ.pop(name, None)
+    settings = {"VTK_DEFAULT_OPENGL_WINDOW": EGL_WINDOW if off_screen else None}
+    if serial and off_screen:
+        settings["LP_NUM_THREADS"] = "0"
+    saved = {name: os.environ.get(name) for name in settings}
+    for name, value in settings.items():
+        if value is None:
+            os.environ.pop(name, None)
+        else:
+            os.environ[name] = value
     try:
         yield
     finally:
-        if saved is None:
-            os.environ.pop(name, None)
-        else:
-            os.environ[name] = saved
+        for name, value in saved.items():
+            if value is None:
+                os.environ.pop(name, None)
+            else:
+                os.environ[name] = value
 
 
 def off_screen_plotter(**kwargs):

@@ -30,7 +30,7 @@ import numpy as np
 
 from .._checks import check_choice
 from ..mesh.lod import LODS, as_view, check_window_size
-from .options import DEFAULT_WINDOW
+from .options import DEFAULT_WINDOW, SERIAL_RASTER_TRIANGLES
 
 #: The paper's sliders (its Figure 17), in its order: name, range, integer?
 PARAM_SLIDERS = (
@@ -450,11 +450,12 @@ class Scene:
     # -- drawing into a plotter
 
     def plotter(self, *, off_screen: bool = True, anti_aliasing: bool = True,
-                margins=(0.0, 0.0)):
-        """A :class:`~hairvtk.view.figure.HairPlotter` holding the scene, framed by its camera."""
+                margins=(0.0, 0.0), serial: bool = False):
+        """A :class:`~hairvtk.view.figure.HairPlotter` holding the scene, framed by its camera
+        (off-screen with ``serial``: Mesa rasterizing in this thread, for memory)."""
         from .figure import _apply_camera, _enable_ssao, _new_plotter
 
-        pl = _new_plotter(off_screen=off_screen, window_size=self.window_size)
+        pl = _new_plotter(off_screen=off_screen, window_size=self.window_size, serial=serial)
         try:
             pl.hair_scene = self
             pl.hair_look = self.look
@@ -589,7 +590,8 @@ class Scene:
 
         if filename is not None:
             filename = check_output_path(filename, suffixes={".png"}, name="filename")
-        pl = self.plotter(off_screen=True, anti_aliasing=anti_aliasing)
+        pl = self.plotter(off_screen=True, anti_aliasing=anti_aliasing,
+                          serial=self.triangles() > SERIAL_RASTER_TRIANGLES)
         try:
             image = np.asarray(pl.screenshot(return_img=True))[..., :3].copy()
             view = pl.hair_view
@@ -602,6 +604,14 @@ class Scene:
                 look=json.dumps(groom_look(self.look, self.groom).to_dict()),
                 camera=json.dumps(camera_dict(view))))
         return image
+
+    def triangles(self) -> int:
+        """About how many triangles the still hair has: tubes at ``full``, otherwise a
+        ribbon (two triangles a segment along) per strand."""
+        groom = self.groom
+        along = max(int(groom.samples_along) - 1, 1)
+        across = max(int(groom.samples_around) - 1, 1) if self.lod == "full" else 1
+        return 2 * int(groom.n_strands) * along * across
 
     def __repr__(self) -> str:
         kind = "grown" if self.regrowable else "loaded"
