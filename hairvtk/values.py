@@ -126,6 +126,29 @@ def parse_float(text: str, name: str) -> float:
         raise TextError(f"{name} must be a number, got {text!r}") from None
 
 
+def parse_vector(text: str, name: str) -> tuple:
+    """Three finite numbers ``X,Y,Z`` from ``text`` (``--gravity 0,-981,0``).
+
+    Examples
+    --------
+    >>> parse_vector("0,-9.8,0", "--gravity")
+    (0.0, -9.8, 0.0)
+    >>> parse_vector("1,2", "--wind")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    hairvtk.values.TextError: --wind must be three numbers X,Y,Z, got '1,2'
+    """
+    text = _text(text, name, "three numbers X,Y,Z")
+    parts = text.split(",")
+    try:
+        values = tuple(float(part) for part in parts)
+    except ValueError:
+        values = ()
+    if len(values) != 3 or not all(math.isfinite(v) for v in values):
+        raise TextError(f"{name} must be three numbers X,Y,Z, got {text!r}")
+    return values
+
+
 def parse_bytes(text: str, name: str) -> float:
     """A number of bytes: ``8G``, ``512M``, ``1.5k``, ``2GiB`` (powers of 1024).
 

@@ -1,7 +1,7 @@
 """The ``hairvtk`` command line: one module per command, over :mod:`hairvtk.values`.
 
 ``render``, ``show``, ``export``, ``stats``, ``convert``, ``figures``,
-``sweep`` and ``serve`` are each a module here with ``add_parser(commands)``
+``sweep``, ``serve`` and ``simulate`` are each a module here with ``add_parser(commands)``
 and ``run(args) -> int``. Every command that takes a groom takes it the same
 way (:mod:`hairvtk.cli.source`): a positional ``PRESET|PARAMS.json|FILE`` or
 ``--preset``, and one option per :class:`~hairvtk.groom.params.HairParams`
@@ -31,13 +31,13 @@ import sys
 
 from ..groom.params import ParamError
 from ..values import FIELDS, TextError, option_message, option_name  # noqa: F401 (the CLI's words)
-from . import convert, export, figures, render, serve, show, stats, sweep
+from . import convert, export, figures, render, serve, show, simulate, stats, sweep
 from .options import PROG, CommandError, Parser, formatter, join_negative_values
 from .source import DEFAULT_PRESET  # noqa: F401
 
 #: The commands, in the order ``--help`` lists them: name -> module (add_parser, run).
 COMMANDS = {"render": render, "show": show, "export": export, "stats": stats, "convert": convert,
-            "figures": figures, "sweep": sweep, "serve": serve}
+            "figures": figures, "sweep": sweep, "serve": serve, "simulate": simulate}
 
 
 def build_parser() -> Parser:

@@ -247,8 +247,9 @@ def join_negative_values(argv):
 
 
 def _is_number(text: str) -> bool:
+    """A number, or numbers joined by commas (``-1,0,0`` for ``--gravity``)."""
     try:
-        float(text)
+        [float(part) for part in text.split(",")]
     except ValueError:
         return False
     return True

@@ -300,7 +300,7 @@ def _first_line(error) -> str:
 
 def write_usd(path, points, counts, *, radius, basis: str = "linear", cluster_ids=None,
               curve_data=None, base=None, up_axis: str = "Z", meters_per_unit: float = 0.01,
-              comment: str = "", color=None, opacity=None) -> Path:
+              comment: str = "", color=None, opacity=None, time_samples=None) -> Path:
     """Strands as one ``BasisCurves`` prim (and a base ``Mesh``) in a USD stage, atomically.
 
     Parameters
@@ -328,6 +328,11 @@ def write_usd(path, points, counts, *, radius, basis: str = "linear", cluster_id
         colour, ``uniform`` when each curve has one, else ``vertex``.
     opacity : float or (n_points,) array_like, optional
         The ``displayOpacity`` primvar, the same way.
+    time_samples : (frames, fps), optional
+        An animation: ``frames`` ``(n_frames, n_points, 3)`` become time
+        samples of ``points`` (and of the extent) at time codes ``0 ..
+        n_frames - 1``, ``fps`` the stage's time codes (and frames) per second;
+        ``points`` is then the default (frame 0) value.
 
     Returns
     -------
@@ -370,8 +375,23 @@ def write_usd(path, points, counts, *, radius, basis: str = "linear", cluster_id
         if len(points):
             low, high = points.min(axis=0), points.max(axis=0)
             pad = float(radius.max()) if radius.size else 0.0
-            curves.CreateExtentAttr(Vt.Vec3fArray.FromNumpy(
+            extent = curves.CreateExtentAttr(Vt.Vec3fArray.FromNumpy(
                 np.stack([low - pad, high + pad]).astype(np.float32)))
+            if time_samples is not None:
+                from pxr import Usd
+
+                frames, fps = time_samples
+                frames = np.asarray(frames, dtype=np.float32)
+                stage.SetStartTimeCode(0)
+                stage.SetEndTimeCode(len(frames) - 1)
+                stage.SetTimeCodesPerSecond(float(fps))
+                stage.SetFramesPerSecond(float(fps))
+                attribute = curves.GetPointsAttr()
+                for i, frame in enumerate(frames):  # over the frames: one time sample each
+                    time = Usd.TimeCode(i)
+                    attribute.Set(Vt.Vec3fArray.FromNumpy(np.ascontiguousarray(frame)), time)
+                    extent.Set(Vt.Vec3fArray.FromNumpy(np.stack(
+                        [frame.min(axis=0) - pad, frame.max(axis=0) + pad]).astype(np.float32)), time)
         primvars = UsdGeom.PrimvarsAPI(curves.GetPrim())
         ids = {"strand_id": np.arange(len(counts), dtype=np.int32)}
         if cluster_ids is not None:

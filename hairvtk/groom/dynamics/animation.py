@@ -391,7 +391,8 @@ def simulate(groom_or_params, *, seconds, fps=30, substeps=None, gravity=None, w
     return Animation(rig, frames, settings["fps"], energy=energy, substeps=simulation.substeps,
                      settings={**settings, "gravity": simulation.gravity.tolist(),
                                "wind": simulation.wind_vector.tolist(),
-                               "substeps": simulation.substeps}, max_memory=limit)
+                               "substeps": simulation.substeps,
+                               "meters_per_unit": meters_per_unit(rig)}, max_memory=limit)
 
 
 def _limit(rig, max_memory):

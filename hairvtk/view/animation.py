@@ -1,0 +1,182 @@
+"""An :class:`~hairvtk.groom.dynamics.Animation` as pictures: video files, and playing in a notebook.
+
+Every frame is drawn off-screen through one :class:`~hairvtk.view.scene.Scene`
+(the look and the level of detail of every other picture), from one camera
+fixed on frame 0, and written with imageio (``.gif`` by Pillow, ``.mp4`` by
+imageio-ffmpeg's own ffmpeg binary) atomically. With a Dask ``client`` the
+frames are drawn on its workers, a run of frames per task, as sweeps draw
+their thumbnails.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+#: What to install for video files.
+VIDEO_HINT = "mp4 and gif animations need imageio and imageio-ffmpeg: pip install 'hairvtk[video]'"
+#: Default picture size of a video frame.
+VIDEO_SIZE = (640, 480)
+#: The level of detail of video frames: camera-facing ribbons (a frame in a fraction of a second).
+LOD = "lines"
+#: Super-sampling of video frames (off: a frame in a third of the time; GIFs dither anyway).
+ANTI_ALIASING = False
+#: Frames a Dask task draws.
+CHUNK = 8
+
+
+class MissingVideoError(ImportError):
+    """imageio or imageio-ffmpeg is missing (the message says what to install)."""
+
+
+def require_video(suffix: str = ".mp4") -> None:
+    """Raise :class:`MissingVideoError` (one line) if what ``suffix`` needs is missing."""
+    try:
+        import imageio  # noqa: F401
+
+        if suffix.lower() == ".mp4":
+            import imageio_ffmpeg  # noqa: F401
+    except ImportError:
+        raise MissingVideoError(VIDEO_HINT) from None
+
+
+def _scene(groom, *, window_size, look, camera, lod):
+    from .scene import Scene
+
+    return Scene(groom, lod=lod, look=look, camera=camera, window_size=window_size)
+
+
+def fixed_camera(animation, *, window_size=VIDEO_SIZE, camera=None, look=None, lod=LOD):
+    """The camera of frame 0 (framing it, or ``camera`` resolved on it): a :class:`~hairvtk.mesh.lod.View`."""
+    return _scene(animation.rest, window_size=window_size, look=look, camera=camera,
+                  lod=lod).view()
+
+
+def render_frames(animation, indices, *, window_size=VIDEO_SIZE, look=None, camera=None,
+                  lod=LOD) -> np.ndarray:
+    """Frames ``indices`` drawn off-screen, ``(len(indices), height, width, 3)`` uint8.
+
+    ``camera`` should be fixed (a View, :func:`fixed_camera`): a framing
+    camera would follow the hair.
+    """
+    indices = list(indices)
+    scene = _scene(animation.frame(indices[0]), window_size=window_size, look=look, camera=camera,
+                   lod=lod)
+    pl = scene.plotter(off_screen=True, anti_aliasing=ANTI_ALIASING)
+    try:
+        images = []
+        for n, i in enumerate(indices):  # over the frames of this run
+            if n:
+                scene.groom = animation.frame(i)
+                scene.draw(pl, pl.hair_view)
+                pl.render()
+            images.append(np.asarray(pl.screenshot(return_img=True))[..., :3].copy())
+    finally:
+        pl.close()
+    return np.stack(images)
+
+
+def _render_chunk(animation, indices, options):
+    return render_frames(animation, indices, **options)
+
+
+def frames_images(animation, *, window_size=VIDEO_SIZE, look=None, camera=None, lod=LOD,
+                  client=None, progress=None, every: int = 1) -> np.ndarray:
+    """Every ``every``-th frame's picture ``(n, height, width, 3)`` uint8, here or on ``client``."""
+    camera = fixed_camera(animation, window_size=window_size, camera=camera, look=look, lod=lod)
+    options = dict(window_size=window_size, look=look, camera=camera, lod=lod)
+    indices = list(range(0, animation.n_frames, int(every)))
+    chunks = [indices[i:i + CHUNK] for i in range(0, len(indices), CHUNK)]
+    bar = None
+    if progress:
+        from tqdm import tqdm
+
+        bar = tqdm(total=len(indices), desc="rendering", unit="frame")
+    try:
+        if client is None:
+            parts = []
+            for chunk in chunks:  # a run of frames in one plotter
+                parts.append(render_frames(animation, chunk, **options))
+                if bar is not None:
+                    bar.update(len(chunk))
+        else:
+            from distributed import as_completed
+
+            shared = client.scatter(animation, broadcast=True)
+            futures = [client.submit(_render_chunk, shared, chunk, options, pure=False)
+                       for chunk in chunks]
+            done = {}
+            for future in as_completed(futures):  # as the workers finish
+                done[future.key] = future.result()
+                if bar is not None:
+                    bar.update(len(done[future.key]))
+            parts = [done[f.key] for f in futures]
+    finally:
+        if bar is not None:
+            bar.close()
+    return np.concatenate(parts)
+
+
+def encode(images, suffix: str, fps: float) -> bytes:
+    """Pictures ``(n, h, w, 3)`` as ``.gif`` or ``.mp4`` bytes (imageio)."""
+    require_video(suffix)
+    import imageio.v3 as iio
+
+    suffix = suffix.lower()
+    if suffix == ".gif":
+        return iio.imwrite("<bytes>", images, extension=".gif", duration=1000.0 / fps, loop=0)
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as folder:  # ffmpeg writes a file
+        path = Path(folder) / "video.mp4"
+        h, w = images.shape[1:3]
+        images = images[:, : h - h % 2, : w - w % 2]  # yuv420p wants even sizes
+        iio.imwrite(path, images, plugin="FFMPEG", fps=fps, codec="libx264",
+                    output_params=["-pix_fmt", "yuv420p"], macro_block_size=1)
+        return path.read_bytes()
+
+
+def write_video(animation, path, *, window_size=VIDEO_SIZE, look=None, camera=None, lod=LOD,
+                client=None, progress=None, every: int = 1) -> Path:
+    """Draw every frame off-screen and write ``path`` (``.mp4`` or ``.gif``) atomically.
+
+    Parameters
+    ----------
+    animation : Animation
+    path : str or Path
+    window_size : (int, int), default: (640, 480)
+    look, camera, lod
+        As :func:`hairvtk.view.render`; a framing camera frames frame 0 and stays.
+    client : distributed.Client, optional
+        Draw the frames on its workers.
+    progress : bool, optional
+        A tqdm bar (default: on a terminal).
+    every : int, default: 1
+        Draw every ``every``-th frame (the video keeps the animation's speed).
+    """
+    import sys
+
+    from ..io import check_output_path, write_bytes_atomic
+
+    path = check_output_path(path, suffixes={".mp4", ".gif"})
+    require_video(path.suffix)
+    if progress is None:
+        progress = sys.stderr.isatty()
+    images = frames_images(animation, window_size=window_size, look=look, camera=camera, lod=lod,
+                           client=client, progress=progress, every=every)
+    return write_bytes_atomic(path, encode(images, path.suffix, animation.fps / int(every)))
+
+
+def play(animation, *, window_size=(480, 360), look=None, camera=None, lod=LOD, every: int = 1):
+    """Play ``animation`` in a notebook: an animated GIF (``IPython.display.Image``) of its frames.
+
+    A GIF plays in any notebook front end and stays in the saved notebook.
+    """
+    from IPython.display import Image
+
+    images = frames_images(animation, window_size=window_size, look=look, camera=camera, lod=lod,
+                           every=every)
+    return Image(data=encode(images, ".gif", animation.fps / int(every)), format="gif")
+
+
