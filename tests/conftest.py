@@ -88,6 +88,12 @@ CLASSIFIED = {
     "test_image_regression.py": ["slow"],  # the paper's figures, 5,000 strands each
     # one flip (offset="306" made "v06") takes VTK's XML reader 16-20 s to refuse
     "test_load.py::test_random_corruption_in_process_readers[.vtp]": ["slow"],
+    # path-traced pictures (Mitsuba 3): small, but a few seconds together
+    "test_pbr.py::test_mitsuba_silhouette_matches_vtk": ["slow"],
+    "test_pbr.py::test_mitsuba_render_writes_the_png_with_its_settings": ["slow"],
+    "test_pbr.py::test_ctrl_c_or_a_failure_leaves_no_file": ["slow"],
+    "test_pbr.py::test_llvm_variant_where_it_works": ["slow"],
+    "test_pbr.py::test_render_and_figures_commands_with_mitsuba": ["slow"],
 }
 
 #: README blocks (tests/test_readme.py) holding one of these run in the full run only: a

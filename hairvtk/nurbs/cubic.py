@@ -248,6 +248,10 @@ def quadratic_to_cubic_bezier(control, counts):
 #: Samples per cubic segment at which :func:`quadratic_to_uniform_bspline` fits, and twice
 #: as many at which it measures the error (every fitting sample and one between each two).
 FIT_SAMPLES = 4
+#: Samples per cubic segment of the exact curve a fit is measured against (as a polyline).
+REFERENCE_SAMPLES = 32
+#: A fit whose miss at equal parameters is over this many tolerances is not measured further.
+SCREEN = 10.0
 #: Cubic segments per quadratic knot span :func:`quadratic_to_uniform_bspline` fits with, in
 #: order, before it takes the exact segments (measured on the paper's strands, 11 control
 #: points 1.5 thick: 2.3, 0.31, 0.091, 0.024 radii off at 1, 2, 4 and 8 segments a span).
@@ -258,6 +262,29 @@ FIT_MAX_SPANS = 64
 #: A cubic Bezier segment's four points -> the four control points of the uniform cubic
 #: B-spline segment that is the same polynomial (``M_bspline^-1 M_bezier``).
 BEZIER_TO_BSPLINE = np.linalg.solve(BASIS_MATRICES["bspline"], BASIS_MATRICES["bezier"])
+
+
+def _polyline_miss(points, reference, step: int, window: int, block: int = 256) -> np.ndarray:
+    """Per curve, the largest distance from ``points`` ``(c, p, 4)`` (xyz and radius) to the
+    ``reference`` polyline ``(c, r, 4)`` near them (point ``i`` against the reference's
+    segments within ``window`` of its sample ``step * i``), plus the radius's difference there."""
+    c, p, _ = points.shape
+    n_segments = reference.shape[1] - 1
+    offsets = np.arange(-window, window)
+    out = np.empty(c)
+    index = np.clip(step * np.arange(p)[:, None] + offsets[None, :], 0, n_segments - 1)  # (p, w)
+    for start in range(0, c, block):
+        ref = reference[start:start + block]
+        a, b = ref[:, index], ref[:, index + 1]  # (k, p, w, 4)
+        here = points[start:start + block, :, None, :]
+        ab = b[..., :3] - a[..., :3]
+        t = np.clip(np.einsum("kpwd,kpwd->kpw", here[..., :3] - a[..., :3], ab)
+                    / np.maximum(np.einsum("kpwd,kpwd->kpw", ab, ab), 1e-300), 0.0, 1.0)
+        nearest = a + t[..., None] * (b - a)
+        off = (np.linalg.norm(here[..., :3] - nearest[..., :3], axis=-1)
+               + np.abs(here[..., 3] - nearest[..., 3]))
+        out[start:start + block] = off.min(axis=2).max(axis=1)
+    return out
 
 
 def _bspline_basis(n_control: int, samples_per_segment: int) -> np.ndarray:
@@ -281,9 +308,11 @@ def quadratic_to_uniform_bspline(control, counts, radius, *, tolerance: float = 
       USD's ``bspline`` basis), the least-squares fit to the exact curve at
       :data:`FIT_SAMPLES` even parameters per segment (one pseudo-inverse for all
       curves of one length), for the first ``q`` of :data:`SEGMENTS_PER_SPAN` at
-      which the distance between the two at equal parameters plus the
-      difference of the radii stays within ``tolerance`` times the curve's
-      largest radius at twice as many samples; or
+      which the fit's distance from the exact curve (at twice as many samples; to
+      the exact curve as a polyline of :data:`REFERENCE_SAMPLES` points a segment
+      where the distance at equal parameters, which bounds it, is over the
+      tolerance but within :data:`SCREEN` times it) plus the difference of the radii
+      stays within ``tolerance`` times the curve's largest radius; or
     - ``k - 2`` uniform cubic B-splines of **one segment** each, exactly its knot
       spans: Bezier extraction and degree elevation
       (:func:`quadratic_to_cubic_bezier`), then each Bezier segment's points
@@ -348,7 +377,7 @@ def quadratic_to_uniform_bspline(control, counts, radius, *, tolerance: float = 
                 break
             flat = bezier[left].reshape(-1, 4)
             targets = []
-            for samples in (FIT_SAMPLES, 2 * FIT_SAMPLES):
+            for samples in (FIT_SAMPLES, REFERENCE_SAMPLES):
                 xyz, _, r = evaluate_cubic(flat[:, :3], group[left], basis="bezier",
                                            wrap="nonperiodic", samples_per_segment=q * samples,
                                            values=flat[:, 3:])
@@ -358,18 +387,27 @@ def quadratic_to_uniform_bspline(control, counts, radius, *, tolerance: float = 
                                  targets[0], optimize=True)
             again = np.einsum("rk,ckd->crd", _bspline_basis(n_control, 2 * FIT_SAMPLES), solution,
                               optimize=True)
-            miss = (np.linalg.norm(again[..., :3] - targets[1][..., :3], axis=2)
-                    + np.abs(again[..., 3] - targets[1][..., 3])).max(axis=1) / scale[curves[left]]
+            reference = targets[1][:, ::REFERENCE_SAMPLES // (2 * FIT_SAMPLES)]
+            miss = (np.linalg.norm(again[..., :3] - reference[..., :3], axis=2)
+                    + np.abs(again[..., 3] - reference[..., 3])).max(axis=1) / scale[curves[left]]
+            # at equal parameters the miss bounds the distance; near it, measure the distance
+            near = (miss > tolerance) & (miss <= SCREEN * tolerance)
+            if near.any():
+                miss[near] = _polyline_miss(again[near], targets[1][near],
+                                            REFERENCE_SAMPLES // (2 * FIT_SAMPLES),
+                                            REFERENCE_SAMPLES) / scale[curves[left[near]]]
             for index in np.flatnonzero(miss <= tolerance):
                 curve = curves[left[index]]
-                pieces[curve] = (solution[index], [n_control])
+                pieces[curve] = (solution[index], np.array([n_control], dtype=np.int64))
                 error[curve] = miss[index]
             left = left[miss > tolerance]
         if len(left):  # exact: one B-spline segment per knot span
-            segments = np.stack([bezier[left][:, 3 * j:3 * j + 4] for j in range(n_spans)], 1)
-            exact = np.einsum("ij,csjd->csid", BEZIER_TO_BSPLINE, segments, optimize=True)
+            rows = 3 * np.arange(n_spans)[:, None] + np.arange(4)[None, :]  # (spans, 4)
+            exact = np.einsum("ij,csjd->csid", BEZIER_TO_BSPLINE, bezier[left][:, rows],
+                              optimize=True)
+            spans_counts = np.full(int(n_spans), 4, dtype=np.int64)
             for index, values in zip(left, exact):
-                pieces[curves[index]] = (values.reshape(-1, 4), [4] * int(n_spans))
+                pieces[curves[index]] = (values.reshape(-1, 4), spans_counts)
     out = np.concatenate([values for values, _ in pieces])
     out_counts = np.concatenate([n for _, n in pieces]).astype(np.int64)
     strand = np.repeat(np.arange(len(counts)), [len(n) for _, n in pieces])
