@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 #: Grid points along the longest side, and the margin around the mesh (a fraction of its size).
-RESOLUTION, MARGIN = 64, 0.25
+RESOLUTION, MARGIN = 40, 0.25
 
 
 def signed_distance_grid(base, *, resolution: int = RESOLUTION, margin: float = MARGIN):
@@ -21,7 +21,7 @@ def signed_distance_grid(base, *, resolution: int = RESOLUTION, margin: float = 
     ----------
     base : Shape or pyvista.PolyData
         A base :class:`~hairvtk.groom.shapes.Shape` (its triangles) or any surface.
-    resolution : int, default: 64
+    resolution : int, default: 40
         Grid points along the longest side of the padded bounding box.
     margin : float, default: 0.25
         Padding around the mesh's bounding box, a fraction of its diagonal.

@@ -29,8 +29,9 @@ substeps of ``h`` seconds, each:
    M. Müller, B. Heidelberger, M. Hennix, J. Ratcliff, *Position Based
    Dynamics*, 2007);
 4. collisions with the base (:mod:`.colliders`): points closer than the
-   collision thickness are pushed out along the distance's gradient, then
-   the lengths are projected once more;
+   collision thickness (the strand radius) are pushed out along the
+   distance's gradient; where any was, the lengths are projected again,
+   the points pushed again and the lengths projected last;
 5. velocities from positions, ``(x' - x) / h``, damped by ``exp(-damping h)``.
 
 This is position-based dynamics in the split of its later forms (XPBD and
@@ -214,8 +215,11 @@ class Chains:
         new = x + h * v
         self._inextensible(new, PROJECTIONS)
         if collider is not None and collider.push(new, thickness, free):
-            self._inextensible(new, 1)  # only when a point touched
+            # only when a point touched: the lengths again, the base, the lengths last (a
+            # point ends within a small fraction of the thickness of where the base put it)
+            self._inextensible(new, 1)
             collider.push(new, thickness, free)
+            self._inextensible(new, 1)
         v = new - x
         v *= np.exp(-damping * h) / h
         self.v = v
