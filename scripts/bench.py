@@ -24,6 +24,9 @@ same process, BLAS pinned to one thread):
 6. Sweeps on Dask against the same sweep run serially (``scripts/bench_sweep.py``), if present.
 7. The interactive window: frames per second while the camera moves and still, regrow
    latency, against the window without its moving level of detail (``scripts/bench_window.py``).
+8. Path-traced hair: Mitsuba 3's variants against VTK on Figure 13 and a straight.hair,
+   and Blender Cycles where a Python with ``bpy`` is given in ``HAIRVTK_BPY_PYTHON``
+   (``scripts/bench_pbr.py``), if present and not ``--quick``.
 """
 
 from __future__ import annotations
@@ -232,6 +235,9 @@ def markdown(results):
     window = results.get("window")
     if window and isinstance(window, dict) and window.get("markdown"):
         lines += ["## The interactive window", ""] + window["markdown"] + [""]
+    pbr = results.get("pbr")
+    if pbr and isinstance(pbr, dict) and pbr.get("markdown"):
+        lines += ["## Path-traced hair (Mitsuba 3, Cycles)", ""] + pbr["markdown"] + [""]
     return "\n".join(lines) + "\n"
 
 
@@ -288,6 +294,11 @@ def main(argv=None):
         if window is not None:
             print("\n== the interactive window ==")
             results["window"] = window.main(["--seconds", "2"] if args.quick else [])
+        pbr = load_script("bench_pbr")
+        if pbr is not None and not args.quick:
+            print("\n== path-traced hair ==")
+            bpy_python = os.environ.get("HAIRVTK_BPY_PYTHON")
+            results["pbr"] = pbr.main(["--cycles-python", bpy_python] if bpy_python else [])
     write_text_atomic(args.json, json.dumps(results, indent=2, default=str) + "\n")
     write_text_atomic(args.markdown, markdown(results))
     print(f"\nwrote {args.json} and {args.markdown}")
