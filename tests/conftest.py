@@ -94,6 +94,10 @@ CLASSIFIED = {
     "test_pbr.py::test_ctrl_c_or_a_failure_leaves_no_file": ["slow"],
     "test_pbr.py::test_llvm_variant_where_it_works": ["slow"],
     "test_pbr.py::test_render_and_figures_commands_with_mitsuba": ["slow"],
+    # hair that moves: a mesh base's signed-distance grid, six simulations, a GIF's frames drawn
+    "test_dynamics.py::test_no_point_ends_inside_a_mesh_base": ["slow"],
+    "test_dynamics.py::test_a_stiffer_groom_droops_less_monotonically": ["slow"],
+    "test_simulate_cli.py::test_gif_frames_move": ["slow"],
 }
 
 #: README blocks (tests/test_readme.py) holding one of these run in the full run only: a

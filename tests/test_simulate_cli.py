@@ -1,0 +1,106 @@
+"""``hairvtk simulate``: the files it writes, and the bad values it refuses in one line."""
+
+import builtins
+import json
+
+import numpy as np
+import pytest
+
+from hairvtk.cli import main
+
+GROOM = ["none", "--clusters", "2", "--strands-per-cluster", "2", "--parts", "4"]
+
+
+def test_npz_holds_every_frame(tmp_path, capsys):
+    out = tmp_path / "hair.npz"
+    assert main(["simulate", *GROOM, "--seconds", "0.5", "--fps", "10", "--wind", "-200,0,0",
+                 "-o", str(out)]) == 0
+    assert "wrote" in capsys.readouterr().out
+    data = np.load(out)
+    assert data["points"].shape == (6, 20, 3) and data["points"].dtype == np.float32
+    assert data["counts"].tolist() == [5] * 4
+    np.testing.assert_allclose(data["times"], np.arange(6) / 10)
+    settings = json.loads(str(data["settings"]))
+    assert settings["wind"] == [-200.0, 0.0, 0.0] and settings["substeps"] == 12
+    assert not np.array_equal(data["points"][0], data["points"][-1])
+
+
+def test_usd_is_time_sampled_basis_curves(tmp_path):
+    pytest.importorskip("pxr")
+    from pxr import Usd, UsdGeom
+
+    out = tmp_path / "hair.usda"
+    assert main(["simulate", *GROOM, "--seconds", "0.2", "-o", str(out)]) == 0
+    stage = Usd.Stage.Open(str(out))
+    curves = UsdGeom.BasisCurves(stage.GetPrimAtPath("/Groom/Hair"))
+    assert curves.GetPointsAttr().GetTimeSamples() == [float(i) for i in range(7)]
+    assert stage.GetTimeCodesPerSecond() == 30 and stage.GetEndTimeCode() == 6
+    assert curves.GetWidthsAttr().Get() is not None
+    assert stage.GetPrimAtPath("/Groom/Base").IsValid()
+    assert UsdGeom.GetStageMetersPerUnit(stage) == pytest.approx(0.01)
+    first = np.array(curves.GetPointsAttr().Get(0))
+    last = np.array(curves.GetPointsAttr().Get(6))
+    assert np.abs(first - last).max() > 0.1
+
+
+@pytest.mark.parametrize("options, message", [
+    (["--seconds", "-1"], "--seconds must be > 0"),
+    (["--seconds", "x"], "--seconds must be a number, got 'x'"),
+    (["--seconds", "1", "--fps", "0"], "--fps must be > 0"),
+    (["--seconds", "1", "--substeps", "2.5"], "--substeps must be an integer"),
+    (["--seconds", "1", "--gravity", "0,-9"], "--gravity must be three numbers X,Y,Z"),
+    (["--seconds", "1", "--wind", "1,nan,0"], "--wind must be three numbers"),
+    (["--seconds", "1", "--turbulence", "-1"], "--turbulence must be >= 0"),
+    (["--seconds", "1", "--stiffness", "-1"], "--stiffness must be >= 0"),
+    (["--seconds", "1", "--damping", "inf"], "--damping must be"),
+    (["--seconds", "1", "--stiffness", "1", "--rigidity", "2"], "give one"),
+    (["--seconds", "1", "--workers", "2"], "--workers and --scheduler render video"),
+    (["--seconds", "1", "--parts", "0"], "--parts must be"),
+])
+def test_bad_values_one_line_status_2_no_file(tmp_path, capsys, options, message):
+    out = tmp_path / "hair.npz"
+    assert main(["simulate", *GROOM, *options, "-o", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert message in err and err.count("\n") == 1
+    assert not out.exists() and list(tmp_path.iterdir()) == []
+
+
+def test_a_bad_output_suffix_is_refused_first(tmp_path, capsys):
+    assert main(["simulate", *GROOM, "--seconds", "1", "-o", str(tmp_path / "a.png")]) == 2
+    assert "--output" in capsys.readouterr().err
+
+
+def test_a_missing_video_extra_says_what_to_install(tmp_path, capsys, monkeypatch):
+    real = builtins.__import__
+
+    def no_imageio(name, *args, **kwargs):
+        if name.startswith("imageio"):
+            raise ImportError(name)
+        return real(name, *args, **kwargs)
+
+    monkeypatch.setattr(builtins, "__import__", no_imageio)
+    out = tmp_path / "hair.mp4"
+    assert main(["simulate", *GROOM, "--seconds", "0.2", "-o", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert "pip install 'hairvtk[video]'" in err and err.count("\n") == 1
+    assert not out.exists()
+
+
+def test_gif_frames_move(tmp_path):
+    iio = pytest.importorskip("imageio.v3")
+    out = tmp_path / "hair.gif"
+    assert main(["simulate", *GROOM, "--seconds", "0.3", "--fps", "10", "--wind", "600,0,0",
+                 "--window-size", "96", "72", "-o", str(out)]) == 0
+    frames = iio.imread(out, index=None)
+    assert frames.shape[0] == 4 and frames.shape[1:3] == (72, 96)
+    assert np.abs(frames[0].astype(int) - frames[-1]).max() > 0
+
+
+def test_mp4_rendered_on_the_dask_cluster(tmp_path, local_client):
+    iio = pytest.importorskip("imageio.v3")
+    pytest.importorskip("imageio_ffmpeg")
+    out = tmp_path / "hair.mp4"
+    assert main(["simulate", *GROOM, "--seconds", "0.3", "--fps", "10", "--window-size", "96",
+                 "72", "--scheduler", local_client.scheduler.address, "-o", str(out)]) == 0
+    frames = iio.imread(out, index=None, plugin="FFMPEG")
+    assert frames.shape[0] == 4
