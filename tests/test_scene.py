@@ -222,3 +222,20 @@ def test_large_pictures_rasterize_in_this_thread_with_the_same_pixels(monkeypatc
     threaded = scene.render()
     monkeypatch.setattr(scene_module, "SERIAL_RASTER_TRIANGLES", scene.triangles() - 1)
     assert np.array_equal(scene.render(), threaded)
+
+
+def test_a_large_groom_moves_as_an_even_subset_of_its_strands(monkeypatch):
+    from hairvtk.view import scene as scene_module
+
+    groom = grow(PARAMS)
+    whole = scene_module.moving_mesh(groom)
+    assert whole.n_cells == groom.n_strands
+    points = np.asarray(whole.points).reshape(groom.n_strands, -1, 3)
+    size = np.ptp(points.reshape(-1, 3), axis=0).max()
+    lengths = np.linalg.norm(np.diff(points, axis=1), axis=2).sum(axis=1)
+    monkeypatch.setattr(scene_module, "MOVING_LENGTH", lengths.sum() / size / 4)
+    part = scene_module.moving_mesh(groom)
+    ids = np.asarray(part.point_data["strand_id"]).reshape(part.n_cells, -1)[:, 0]
+    assert part.n_cells == groom.n_strands // 4
+    assert np.array_equal(ids, np.arange(part.n_cells) * groom.n_strands // part.n_cells)
+    assert np.array_equal(np.asarray(part.points).reshape(part.n_cells, -1, 3), points[ids])

@@ -52,6 +52,11 @@ REFERENCE_LENGTH = 200.0
 STRANDS_PER_CLUMP = 20
 #: Samples kept along each strand in the mesh drawn while the camera moves (ends included).
 MOVING_SAMPLES = 8
+#: Most line the moving mesh draws, in sizes of the groom (the largest side of its box): a
+#: one-pixel line costs llvmpipe about its length in pixels whatever its segments, and the
+#: framing camera shows the groom about a window high. Figure 13's 5,000 strands come to
+#: 1,050 (all drawn, 34 frames/s); a groom of more draws an even subset of its strands.
+MOVING_LENGTH = 1200.0
 #: Name of the actor drawn while moving.
 MOVING_ACTOR = "hair_moving"
 
@@ -657,12 +662,16 @@ def _number(value, name, integer):
 
 
 def moving_mesh(groom):
-    """What a scene draws while the camera moves: each strand's centreline, coarsely.
+    """What a scene draws while the camera moves: the strands' centrelines, coarsely.
 
     At most :data:`MOVING_SAMPLES` of the strand's own spine samples, evenly
     spaced, ends included (7 of 20), as one polyline drawn one pixel wide:
     30,000 line segments for the paper's 5,000 strands, which software
     rendering draws well over 10 times a second (``scripts/bench_window.py``).
+    A groom whose centrelines add up to more than :data:`MOVING_LENGTH` times
+    its size gets an even subset of its strands (every strand's share of the
+    length the same), so a frame costs about the same whatever the groom:
+    a 50,000-strand file of curly strands draws about 2,000 while moving.
 
     Parameters
     ----------
@@ -687,11 +696,20 @@ def moving_mesh(groom):
     n, m, _ = spines.shape
     keep = next((c for c in along_candidates(m) if len(c) <= MOVING_SAMPLES), np.arange(m))
     k = len(keep)
-    points = np.ascontiguousarray(spines[:, keep], dtype=np.float32).reshape(-1, 3)
+    lines = np.asarray(spines[:, keep], dtype=np.float32)
+    strands = np.arange(n, dtype=np.int32)
+    if n:
+        size = float(np.ptp(lines.reshape(-1, 3), axis=0).max())
+        length = float(np.linalg.norm(np.diff(lines, axis=1), axis=2).sum())
+        if size > 0 and length > MOVING_LENGTH * size:  # an even subset of the strands
+            shown = max(1, int(n * MOVING_LENGTH * size / length))
+            strands = (np.arange(shown, dtype=np.int64) * n // shown).astype(np.int32)
+            lines = lines[strands]
+    count = len(strands)
+    points = np.ascontiguousarray(lines).reshape(-1, 3)
     s_values = (keep / max(1, m - 1)).astype(np.float32)
-    return polydata(points, lines=np.arange(n * k, dtype=np.int32).reshape(n, k),
-                    point_data={"strand_id": np.repeat(np.arange(n, dtype=np.int32), k),
-                                "s": np.tile(s_values, n)},
+    return polydata(points, lines=np.arange(count * k, dtype=np.int32).reshape(count, k),
+                    point_data={"strand_id": np.repeat(strands, k), "s": np.tile(s_values, count)},
                     field_data={"lod": ["moving"]})
 
 
