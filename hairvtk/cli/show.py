@@ -23,6 +23,9 @@ def add_parser(commands):
     parser.add_argument("--screenshot", metavar="FILE.png", default=None,
                         help="render the window once with its widgets, save it to FILE.png and "
                              "exit")
+    parser.add_argument("--simulate", action="store_true",
+                        help="run the simulation live (hairvtk simulate's model): play/pause, and "
+                             "sliders for the wind and gravity")
     add_window(parser)
     add_lod(parser, default="auto")  # the window redraws on every move: auto by default
     add_view_options(parser)
@@ -41,6 +44,10 @@ def run(args) -> int:
         raise CommandError(NO_DISPLAY if source.params is not None else NO_DISPLAY_FILE)
     source.check_memory()
     groom = source.params if source.params is not None else source.groom(lod="auto")
+    if args.simulate:
+        from ..groom.dynamics import Simulation
+
+        groom = Simulation(groom)
     from ..view import show
 
     status = show(groom, screenshot=screenshot, window_size=size, lod=args.lod, **view)

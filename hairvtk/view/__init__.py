@@ -13,6 +13,7 @@ _EXPORTS = {
     "plotter": "figure", "render": "figure",
     "interactive": "window", "show": "window", "Scene": "scene",
     "has_display": "options", "off_screen_plotter": "options",
+    "play": "animation", "write_video": "animation", "Player": "player", "play_window": "player",
 }
 
 __all__ = sorted(_EXPORTS)

@@ -482,8 +482,11 @@ def show(groom, *, screenshot=None, window_size=(1280, 900), lod: str = "auto", 
 
     Parameters
     ----------
-    groom : hairvtk.Groom, HairParams, str or Path
-        As for :func:`interactive`.
+    groom : hairvtk.Groom, HairParams, str or Path, Animation or Simulation
+        As for :func:`interactive`; an :class:`~hairvtk.groom.dynamics.Animation`
+        is played (play/pause, a time slider) and a
+        :class:`~hairvtk.groom.dynamics.Simulation` run live (wind and gravity
+        sliders) by :mod:`hairvtk.view.player`.
     screenshot : str or Path, optional
         Render the window once with its widgets, save it there as PNG
         (atomically) and close, instead of waiting for the user.
@@ -497,6 +500,7 @@ def show(groom, *, screenshot=None, window_size=(1280, 900), lod: str = "auto", 
     int
         0 when the window was closed (or the screenshot written).
     """
+    from ..groom.dynamics import Animation, Simulation
     from ..io import check_output_path
 
     if screenshot is not None:
@@ -504,6 +508,11 @@ def show(groom, *, screenshot=None, window_size=(1280, 900), lod: str = "auto", 
     window_size = check_window_size(window_size)
     lod = check_choice(lod, "lod", LODS)
     check_display()
+    if isinstance(groom, (Animation, Simulation)):  # hair that moves: play, pause, time, forces
+        from .player import play_window
+
+        return play_window(groom, screenshot=screenshot, window_size=window_size, lod=lod,
+                           look=look, camera=camera)
     pl = interactive(groom, window_size=window_size, lod=lod, look=look, camera=camera)
     try:
         if screenshot is not None:

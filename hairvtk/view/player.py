@@ -1,0 +1,272 @@
+"""Hair that moves in the window: an :class:`~hairvtk.groom.dynamics.Animation` played, or a
+simulation run live.
+
+The window draws the scene (:class:`~hairvtk.view.scene.Scene`: base, look,
+camera) and, while the hair moves, every strand's control polygon as one
+polyline actor whose points are overwritten in place each frame (one array
+copy and a ``Modified``, no new actors): 5,000 strands from 100 simulated
+guides keep well over 10 frames a second in software rendering
+(``scripts/bench_dynamics.py``). When paused, the current frame is drawn at
+the scene's level of detail. Controls: *play* (a checkbox), for an animation
+a *time* slider (drag to scrub), for a live simulation *wind x*, *wind z*
+and *gravity* sliders (gravity as a multiple of the default), applied from
+the next substep.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+#: Name of the moving hair's actor.
+PLAYER_ACTOR = "hair_playing"
+#: Range of the wind sliders (length units / s^2) and of the gravity slider (x the default).
+WIND_RANGE, GRAVITY_RANGE = (-3000.0, 3000.0), (0.0, 3.0)
+
+
+def _lines(groom):
+    """Every strand's points as one polyline each (the control polygon), ``PolyData``."""
+    from ..mesh.polydata import polydata
+
+    strands = groom.strands
+    counts = strands.counts
+    points = np.ascontiguousarray(strands.points, dtype=np.float32)
+    n = strands.n_curves
+    s = (np.arange(strands.n_points) - np.repeat(strands.offsets[:-1], counts)) / np.repeat(
+        np.maximum(counts - 1, 1), counts)
+    import pyvista as pv
+
+    cells = np.insert(np.arange(strands.n_points), strands.offsets[:-1], counts)
+    mesh = pv.PolyData(points, lines=cells.astype(np.int64))
+    mesh.point_data["strand_id"] = np.repeat(np.arange(n, dtype=np.int32), counts)
+    mesh.point_data["s"] = s.astype(np.float32)
+    del polydata
+    return mesh
+
+
+class Player:
+    """The window's (or an off-screen plotter's) animation: frames, controls, the timer.
+
+    Parameters
+    ----------
+    source : Animation or Simulation
+        Frames to play (a time slider scrubs them), or a simulation to run live
+        (wind and gravity sliders).
+    window_size, look, camera, lod
+        As for :func:`hairvtk.view.show`.
+    off_screen : bool, default: False
+    """
+
+    def __init__(self, source, *, window_size=(1280, 900), look=None, camera=None, lod="auto",
+                 off_screen=False):
+        from ..groom.dynamics import Animation, Simulation
+        from .look import groom_point_colors
+        from .scene import Scene, quiet
+
+        if isinstance(source, Animation):
+            self.animation, self.simulation = source, None
+            first = source.rest
+            self.fps = source.fps
+        elif isinstance(source, Simulation):
+            self.animation, self.simulation = None, source
+            first = source.rig.groom(source.guide_points())
+            self.fps = source.fps
+        else:
+            raise TypeError(f"source must be an Animation or a Simulation, got "
+                            f"{type(source).__name__}")
+        self.scene = Scene(first, lod=lod, look=look, camera=camera, window_size=window_size)
+        self.pl = pl = self.scene.plotter(off_screen=off_screen, margins=(0.0, 0.0))
+        self.index = 0
+        self.playing = False
+        self.groom = first
+        self.frames_drawn = 0
+        self.advance_seconds = []
+        self.mesh = _lines(first)
+        colors = groom_point_colors(first, self.scene.look, np.asarray(self.mesh["strand_id"]),
+                                    np.asarray(self.mesh["s"]))
+        with quiet(pl):
+            self.actor = pl.add_mesh(self.mesh, scalars=colors, rgb=True, name=PLAYER_ACTOR,
+                                     line_width=1.0, ambient=0.4, diffuse=0.6, specular=0.0,
+                                     reset_camera=False, show_scalar_bar=False)
+        self.actor.SetVisibility(False)
+        self._timer = None
+        self.widgets = {}
+        self._add_controls()
+        pl._hair_player = self  # (a private name: HairPlotter takes no new public ones)
+
+    # -- frames
+
+    def _points(self):
+        return self.mesh.GetPoints()
+
+    def show_frame(self, groom):
+        """Draw ``groom`` (a frame) as the moving polylines."""
+        self.groom = groom
+        view = self.mesh.points  # a numpy view of the VTK points
+        view[:] = groom.strands.points
+        self._points().Modified()
+        if self.pl.hair_actor is not None:
+            self.pl.hair_actor.SetVisibility(False)
+        self.actor.SetVisibility(True)
+        self.frames_drawn += 1
+
+    def step(self):
+        """The next frame: the animation's next (looping), or the simulation advanced once."""
+        start = time.perf_counter()
+        if self.animation is not None:
+            self.index = (self.index + 1) % self.animation.n_frames
+            groom = self.animation.frame(self.index)
+            self._set_time_slider()
+        else:
+            groom = self.simulation.rig.groom(self.simulation.advance())
+            self.index += 1
+        self.advance_seconds.append(time.perf_counter() - start)
+        self.show_frame(groom)
+
+    def seek(self, index):
+        """Show frame ``index`` of the animation (the time slider)."""
+        if self.animation is None:
+            return
+        self.index = int(np.clip(index, 0, self.animation.n_frames - 1))
+        self.show_frame(self.animation.frame(self.index))
+        if not self.playing:
+            self.still()
+
+    def still(self):
+        """The current frame at the scene's level of detail (when paused)."""
+        self.scene.groom = self.groom
+        self.scene.draw(self.pl, self.pl.hair_view)
+        self.actor.SetVisibility(False)
+
+    def play(self, on=True):
+        """Start (or stop) playing; the window's timer steps it at the frame rate."""
+        self.playing = bool(on)
+        if self.playing:
+            if self.pl.hair_actor is not None:
+                self.pl.hair_actor.SetVisibility(False)
+            self.actor.SetVisibility(True)
+            self._start_timer()
+        else:
+            self._stop_timer()
+            self.still()
+        box = self.widgets.get("play")
+        if box is not None:
+            box.GetRepresentation().SetState(int(self.playing))
+
+    # -- the event loop
+
+    def _start_timer(self):
+        iren = self.pl.iren.interactor if self.pl.iren is not None else None
+        if iren is None or self._timer is not None:
+            return
+        if not getattr(self, "_observing", False):
+            iren.AddObserver("TimerEvent", self._on_timer)
+            self._observing = True
+        if iren.GetInitialized():
+            self._timer = iren.CreateRepeatingTimer(max(1, int(1000 / self.fps)))
+
+    def _stop_timer(self):
+        if self._timer is not None and self.pl.iren is not None:
+            self.pl.iren.interactor.DestroyTimer(self._timer)
+        self._timer = None
+
+    def _on_timer(self, *_):
+        if not self.playing:
+            return
+        self.step()
+        self.pl.render()
+
+    # -- controls
+
+    def _add_controls(self):
+        pl = self.pl
+        box = pl.add_checkbox_button_widget(lambda state: self.play(bool(state)), value=False,
+                                            position=(12, 12), size=24, border_size=3,
+                                            color_on="#7b4a2a", color_off="#dddddd")
+        self.widgets["play"] = box
+        pl.add_text("play", position=(46, 15), font_size=10, color="black", name="label_play")
+        self._updating = False
+        if self.animation is not None:
+            seconds = float(self.animation.times[-1])
+            self.widgets["time"] = pl.add_slider_widget(
+                self._time_callback, [0.0, max(seconds, 1e-6)], value=0.0, title="time (s)",
+                pointa=(0.30, 0.06), pointb=(0.95, 0.06), interaction_event="always",
+                title_height=0.018, fmt="%.2f", color="black", style="modern")
+            return
+        sim = self.simulation
+        rows = (("wind x", WIND_RANGE, float(sim.wind_vector[0]), self._wind(0)),
+                ("wind z", WIND_RANGE, float(sim.wind_vector[2]), self._wind(2)),
+                ("gravity", GRAVITY_RANGE, 1.0, self._gravity))
+        self._gravity0 = np.array(sim.gravity, dtype=float)
+        for row, (title, span, value, callback) in enumerate(rows):
+            y = 0.93 - 0.115 * row
+            self.widgets[title] = pl.add_slider_widget(
+                callback, list(span), value=value, title=title, pointa=(0.76, y),
+                pointb=(0.98, y), interaction_event="end", title_height=0.018, fmt="%.0f"
+                if title != "gravity" else "%.2f", color="black", style="modern")
+
+    def _time_callback(self, value):
+        if self._updating or self.animation is None:
+            return
+        self.seek(int(round(float(value) * self.animation.fps)))
+
+    def _set_time_slider(self):
+        widget = self.widgets.get("time")
+        if widget is None:
+            return
+        self._updating = True
+        try:
+            widget.GetRepresentation().SetValue(self.index / self.animation.fps)
+        finally:
+            self._updating = False
+
+    def _wind(self, axis):
+        def callback(value):
+            wind = np.array(self.simulation.wind_vector, dtype=float)
+            wind[axis] = float(value)
+            self.simulation.set_forces(wind=wind)
+        return callback
+
+    def _gravity(self, value):
+        self.simulation.set_forces(gravity=self._gravity0 * float(value))
+
+    def close(self):
+        self._stop_timer()
+        self.pl.close()
+
+
+def player(source, **options) -> Player:
+    """A :class:`Player` (its plotter is ``.pl``), built but not shown."""
+    return Player(source, **options)
+
+
+def play_window(source, *, seconds=None, screenshot=None, **options) -> int:
+    """Open the window on an Animation or a live Simulation, playing (needs a display).
+
+    ``seconds`` closes it after that long (the benchmarks); ``screenshot`` saves
+    the window after a second of playing and closes it.
+    """
+    from .options import check_display
+
+    check_display()
+    p = Player(source, **options)
+    pl = p.pl
+    try:
+        pl.show(interactive_update=True, auto_close=False)
+        p.play(True)
+        if seconds is not None or screenshot is not None:
+            end = time.perf_counter() + (1.0 if seconds is None else float(seconds))
+            while time.perf_counter() < end:
+                pl.iren.process_events()
+                p.step()
+                pl.render()
+            if screenshot is not None:
+                from ..io import save_png
+
+                save_png(screenshot, np.asarray(pl.screenshot(return_img=True))[..., :3].copy())
+            return 0
+        pl.iren.interactor.Start()
+    finally:
+        p.close()
+    return 0
