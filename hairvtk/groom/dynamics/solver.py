@@ -55,8 +55,10 @@ from __future__ import annotations
 
 import numpy as np
 
-#: Newton steps of the fast projection per substep.
+#: Newton steps of the fast projection per substep, at most.
 PROJECTIONS = 2
+#: Edge length error (a fraction of the shortest edge) below which the projection stops.
+TOLERANCE = 1e-6
 
 
 def dot(a, b):
@@ -232,6 +234,8 @@ class Chains:
             diagonal = w[:-1] + w[1:]
             self._diagonal = np.where(alive > 0, np.maximum(diagonal, 1e-300), 1.0)
             self._coupling = -w[1:-1] * alive[:-1] * alive[1:]
+            self._tolerance = TOLERANCE * float(self.rest_length.min(
+                initial=np.inf, where=self.rest_length > 0))
         w, diagonal, k = self.w, self._diagonal, self.m - 1
         for _ in range(iterations):  # Newton steps
             d = x[:, 1:] - x[:, :-1]  # (3, m - 1, n)
@@ -241,6 +245,8 @@ class Chains:
             c = length
             c -= self.rest_length
             c *= self.edge_alive
+            if np.abs(c).max(initial=0.0) <= self._tolerance:  # already there: no more steps
+                break
             off = dot(unit[:, :-1], unit[:, 1:])  # A[j, j+1] = -w_{j+1} n_j . n_{j+1}
             off *= self._coupling
             lam = c
