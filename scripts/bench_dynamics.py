@@ -139,27 +139,44 @@ def window(seconds=6.0):
     player = Player(simulation, window_size=(1024, 768), lod="auto")
     pl = player.pl
     pl.show(interactive_update=True, auto_close=False)
-    player.play(True)
     renders = []
     pl.render_window.AddObserver("EndEvent", lambda *_: renders.append(time.perf_counter()))
+    timing = []
+    step = player.step
+
+    def timed_step():  # the player's own step, timed in parts
+        t0 = time.perf_counter()
+        step()
+        timing.append(time.perf_counter() - t0)
+    player.step = timed_step
+    player.play(True)  # the window's repeating timer steps and renders it, at most at 30 fps
+    start, cpu = time.perf_counter(), time.process_time()
+    while time.perf_counter() - start < seconds:  # the event loop, as the window runs it
+        pl.iren.process_events()
+        time.sleep(0.001)
+    elapsed = time.perf_counter() - start
+    cpu = time.process_time() - cpu
+    frames = player.frames_drawn
+    # the split of a frame, measured apart: simulation, children, polylines and render
     sim_s, child_s, draw_s = [], [], []
-    start = time.perf_counter()
-    while time.perf_counter() - start < seconds:  # the player's loop, as its timer runs it
+    player.play(False)
+    for _ in range(10):
         t0 = time.perf_counter()
         guides = simulation.advance()
         t1 = time.perf_counter()
         groom = simulation.rig.groom(guides)
         t2 = time.perf_counter()
         player.show_frame(groom)
+        pl.renderer.SetUseFXAA(False)
         pl.render()
-        pl.iren.process_events()
         t3 = time.perf_counter()
         sim_s.append(t1 - t0), child_s.append(t2 - t1), draw_s.append(t3 - t2)
     elapsed = time.perf_counter() - start
-    frames = len(sim_s)
     strands = player.groom.n_strands
     player.close()
     return {"strands": strands, "guides": 100, "frames_per_second": frames / elapsed,
+            "cap": player.fps, "cpu_s_per_frame": cpu / max(frames, 1),
+            "load": os.getloadavg()[0], "step_ms": 1e3 * float(np.median(timing)) if timing else None,
             "renders": len(renders), "simulate_ms": 1e3 * float(np.median(sim_s)),
             "children_ms": 1e3 * float(np.median(child_s)),
             "draw_ms": 1e3 * float(np.median(draw_s))}
@@ -199,7 +216,8 @@ def markdown(result) -> list:
     if w and "error" not in w:
         lines.append(
             f"- the window, live: {w['strands']:,} strands driven by {w['guides']} guides, "
-            f"{w['frames_per_second']:.1f} frames/s under Xvfb (target: 10); a frame: "
+            f"{w['frames_per_second']:.1f} frames/s under Xvfb at load {w['load']:.1f} on 2 "
+            f"cores ({w['cpu_s_per_frame']:.3f} CPU s a frame; target: 10); a frame: "
             f"simulation {w['simulate_ms']:.1f} ms, children {w['children_ms']:.1f} ms, "
             f"polylines and VTK's render {w['draw_ms']:.1f} ms.")
     elif w:

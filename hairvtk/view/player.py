@@ -2,7 +2,8 @@
 simulation run live.
 
 The window draws the scene (:class:`~hairvtk.view.scene.Scene`: base, look,
-camera) and, while the hair moves, every strand's control polygon as one
+camera) and, while the hair moves, every strand's control polygon (at most
+8 of its points, ends included, as the window's moving mesh) as one
 polyline actor whose points are overwritten in place each frame (one array
 copy and a ``Modified``, no new actors): 5,000 strands from 100 simulated
 guides keep well over 10 frames a second in software rendering
@@ -25,23 +26,43 @@ PLAYER_ACTOR = "hair_playing"
 WIND_RANGE, GRAVITY_RANGE = (-3000.0, 3000.0), (0.0, 3.0)
 
 
-def _lines(groom):
-    """Every strand's points as one polyline each (the control polygon), ``PolyData``."""
-    from ..mesh.polydata import polydata
+def _keep(groom):
+    """Points kept along every strand while it moves: at most :data:`~hairvtk.view.scene.MOVING_SAMPLES`
+    of equal-count strands, ends included (as the window's moving mesh); all of mixed counts."""
+    from ..mesh.lod import along_candidates
+    from .scene import MOVING_SAMPLES
 
+    k = groom.strands.uniform_count()
+    if k is None or k <= MOVING_SAMPLES:
+        return None
+    return next((c for c in along_candidates(k) if len(c) <= MOVING_SAMPLES), np.arange(k))
+
+
+def _moving_points(groom, keep):
     strands = groom.strands
-    counts = strands.counts
-    points = np.ascontiguousarray(strands.points, dtype=np.float32)
-    n = strands.n_curves
-    s = (np.arange(strands.n_points) - np.repeat(strands.offsets[:-1], counts)) / np.repeat(
-        np.maximum(counts - 1, 1), counts)
+    if keep is None:
+        return strands.points
+    return strands.as_array()[:, keep].reshape(-1, 3)
+
+
+def _lines(groom, keep):
+    """Every strand's (kept) points as one polyline each (its control polygon), ``PolyData``."""
     import pyvista as pv
 
-    cells = np.insert(np.arange(strands.n_points), strands.offsets[:-1], counts)
+    strands = groom.strands
+    if keep is None:
+        counts, offsets = strands.counts, strands.offsets
+    else:
+        counts = np.full(strands.n_curves, len(keep))
+        offsets = np.arange(strands.n_curves + 1) * len(keep)
+    n_points = int(counts.sum())
+    points = np.ascontiguousarray(_moving_points(groom, keep), dtype=np.float32)
+    s = (np.arange(n_points) - np.repeat(offsets[:-1], counts)) / np.repeat(
+        np.maximum(counts - 1, 1), counts)
+    cells = np.insert(np.arange(n_points), offsets[:-1], counts)
     mesh = pv.PolyData(points, lines=cells.astype(np.int64))
-    mesh.point_data["strand_id"] = np.repeat(np.arange(n, dtype=np.int32), counts)
+    mesh.point_data["strand_id"] = np.repeat(np.arange(strands.n_curves, dtype=np.int32), counts)
     mesh.point_data["s"] = s.astype(np.float32)
-    del polydata
     return mesh
 
 
@@ -82,7 +103,8 @@ class Player:
         self.groom = first
         self.frames_drawn = 0
         self.advance_seconds = []
-        self.mesh = _lines(first)
+        self.keep = _keep(first)
+        self.mesh = _lines(first, self.keep)
         colors = groom_point_colors(first, self.scene.look, np.asarray(self.mesh["strand_id"]),
                                     np.asarray(self.mesh["s"]))
         with quiet(pl):
@@ -104,7 +126,7 @@ class Player:
         """Draw ``groom`` (a frame) as the moving polylines."""
         self.groom = groom
         view = self.mesh.points  # a numpy view of the VTK points
-        view[:] = groom.strands.points
+        view[:] = _moving_points(groom, self.keep)
         self._points().Modified()
         if self.pl.hair_actor is not None:
             self.pl.hair_actor.SetVisibility(False)
@@ -146,10 +168,13 @@ class Player:
             if self.pl.hair_actor is not None:
                 self.pl.hair_actor.SetVisibility(False)
             self.actor.SetVisibility(True)
+            self.pl.renderer.SetUseFXAA(False)  # one-pixel lines: FXAA would take half a frame
             self._start_timer()
         else:
             self._stop_timer()
             self.still()
+            if not self.pl.off_screen:
+                self.pl.renderer.SetUseFXAA(True)
         box = self.widgets.get("play")
         if box is not None:
             box.GetRepresentation().SetState(int(self.playing))

@@ -1,0 +1,80 @@
+"""Hair that moves in the window: an Animation played (play, pause, time), a simulation live."""
+
+import numpy as np
+import pytest
+
+from hairvtk import HairParams, simulate
+from hairvtk.groom.dynamics import Simulation
+
+PARAMS = HairParams(clusters=3, strands_per_cluster=2, parts=6, seed=2)
+
+
+def test_an_animation_plays_and_its_time_slider_scrubs():
+    from hairvtk.view.player import Player
+
+    animation = simulate(PARAMS, seconds=0.5, wind=(800.0, 0.0, 0.0))
+    player = Player(animation, off_screen=True, window_size=(160, 120))
+    try:
+        first = np.array(player.mesh.points)
+        player.step()
+        player.step()
+        assert player.index == 2
+        assert np.abs(np.array(player.mesh.points) - first).max() > 0
+        slider = player.widgets["time"]
+        slider.GetRepresentation().SetValue(0.4)
+        slider.InvokeEvent("InteractionEvent")
+        assert player.index == 12
+        np.testing.assert_allclose(player.groom.strands.points, animation.frame(12).strands.points)
+        assert not player.actor.GetVisibility()  # paused: the still level of detail
+        box = player.widgets["play"]
+        box.GetRepresentation().SetState(1)
+        box.InvokeEvent("StateChangedEvent")
+        assert player.playing and player.actor.GetVisibility()
+        for _ in range(animation.n_frames - player.index):  # loops back to the start
+            player.step()
+        assert player.index == 0
+    finally:
+        player.close()
+
+
+def test_live_simulation_takes_its_wind_and_gravity_from_the_sliders():
+    from hairvtk.view.player import Player
+
+    simulation = Simulation(PARAMS)
+    player = Player(simulation, off_screen=True, window_size=(160, 120))
+    try:
+        wind = player.widgets["wind x"]
+        wind.GetRepresentation().SetValue(1500.0)
+        wind.InvokeEvent("EndInteractionEvent")
+        gravity = player.widgets["gravity"]
+        gravity.GetRepresentation().SetValue(0.5)
+        gravity.InvokeEvent("EndInteractionEvent")
+        np.testing.assert_allclose(simulation.wind_vector, [1500.0, 0.0, 0.0])
+        np.testing.assert_allclose(simulation.gravity, [0.0, -980.665 / 2, 0.0])
+        before = simulation.guide_points()
+        for _ in range(5):
+            player.step()
+        assert simulation.guide_points()[:, 0].mean() > before[:, 0].mean()  # blown along +x
+    finally:
+        player.close()
+
+
+def test_show_simulate_in_the_real_window(display, tmp_path, capsys):
+    from hairvtk.cli import main
+
+    shot = tmp_path / "live.png"
+    assert main(["show", "--simulate", "none", "--clusters", "3", "--strands-per-cluster", "2",
+                 "--parts", "6", "--window-size", "320", "240", "--screenshot", str(shot)]) == 0
+    from hairvtk.io import read_png_metadata  # noqa: F401 (a PNG was written)
+
+    assert shot.stat().st_size > 1000
+
+
+def test_play_in_a_notebook_gives_an_animated_gif():
+    pytest.importorskip("IPython")
+    pytest.importorskip("imageio")
+    from hairvtk.view import play
+
+    animation = simulate(PARAMS, seconds=0.2, fps=10)
+    image = play(animation, window_size=(80, 60))
+    assert image.data[:6] in (b"GIF87a", b"GIF89a")
