@@ -101,8 +101,8 @@ CLASSIFIED = {
 }
 
 #: README blocks (tests/test_readme.py) holding one of these run in the full run only: a
-#: sweep (its plots) and the paper's 5,000-strand groom drawn at 1024x768.
-SLOW_README_BLOCKS = ("hairvtk.sweep", "clusters=100")
+#: sweep (its plots), the paper's 5,000-strand groom drawn at 1024x768, a path-traced picture.
+SLOW_README_BLOCKS = ("hairvtk.sweep", "clusters=100", 'engine="mitsuba"')
 
 
 def pytest_addoption(parser):

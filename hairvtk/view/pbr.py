@@ -60,6 +60,11 @@ VARIANTS = ("llvm_ad_rgb", "scalar_rgb")
 DEFAULT_SPP = 64
 #: Samples per pixel of one pass: the progress bar moves, and Ctrl-C is taken, between passes.
 PASS_SPP = 8
+#: Most samples (pixels x samples per pixel) one llvm_ad_rgb pass takes (at least one sample
+#: per pixel): it traces a pass as one wavefront, and Mitsuba 3.9.1 crashed (SIGSEGV in its
+#: compiled kernel) on Figure 13 at 1024 x 768 with 2, 4 and 8 samples a pixel in one pass
+#: (1.6 to 6.3 million lanes), not with one sample a pass (0.8 million).
+PASS_SAMPLES = 2**20
 #: Oldest LLVM Dr.Jit renders with here (Debian 12's LLVM 15 crashes it; 19 works).
 MIN_LLVM = 16
 #: Where :func:`llvm_library` looks for ``libLLVM`` (besides ``DRJIT_LIBLLVM_PATH``).
@@ -489,7 +494,8 @@ def render_scene(scene, filename=None, *, spp: int = DEFAULT_SPP, melanin=None, 
         the look, the camera and the renderer's settings as text metadata. Ctrl-C
         or a failure writes nothing.
     spp : int, default: 64
-        Samples per pixel (rendered in passes of :data:`PASS_SPP`).
+        Samples per pixel, rendered in passes of :data:`PASS_SPP` (with llvm_ad_rgb
+        fewer, down to one, where a pass would take more than :data:`PASS_SAMPLES`).
     melanin : float >= 0, optional
         Total melanin concentration, overriding the colour's (its redness kept).
     variant : {None, "scalar_rgb", "llvm_ad_rgb"}, default: None
@@ -522,7 +528,10 @@ def render_scene(scene, filename=None, *, spp: int = DEFAULT_SPP, melanin=None, 
     from tqdm import tqdm
 
     view = scene.view()
-    passes = [PASS_SPP] * (spp // PASS_SPP) + ([spp % PASS_SPP] if spp % PASS_SPP else [])
+    width, height = scene.window_size
+    per_pass = PASS_SPP if chosen == "scalar_rgb" else max(1, min(
+        PASS_SPP, PASS_SAMPLES // (width * height)))
+    passes = [per_pass] * (spp // per_pass) + ([spp % per_pass] if spp % per_pass else [])
     if progress is None:
         progress = sys.stderr.isatty()
     with tempfile.TemporaryDirectory(prefix="hairvtk-mitsuba-") as folder:
