@@ -78,3 +78,29 @@ def test_play_in_a_notebook_gives_an_animated_gif():
     animation = simulate(PARAMS, seconds=0.2, fps=10)
     image = play(animation, window_size=(80, 60))
     assert image.data[:6] in (b"GIF87a", b"GIF89a")
+
+
+def test_the_page_plays_and_refuses_bad_values_in_one_line():
+    from hairvtk.view.web_player import AnimationApp
+
+    animation = simulate(PARAMS, seconds=0.5)
+    app = AnimationApp(animation, window_size=(160, 120))
+    try:
+        assert app.apply("time", 0.3) and app.player.index == 9
+        assert app.values()["time"] == pytest.approx(0.3)
+        for name, value in (("time", 9.0), ("time", "0.1"), ("time", float("nan")),
+                            ("wind_x", 1.0), ("playing", "yes")):
+            assert not app.apply(name, value)
+            assert app.message and "\n" not in app.message
+        assert app.player.index == 9
+        assert app.apply("playing", True) and app.player.playing
+        assert app.apply("playing", False) and not app.player.playing
+    finally:
+        app.close()
+    live = AnimationApp(Simulation(PARAMS), window_size=(160, 120))
+    try:
+        assert live.apply("wind_x", 1000.0) and live.values()["wind_x"] == 1000.0
+        assert not live.apply("wind_x", 1e9) and "wind x must be a number from" in live.message
+        assert not live.apply("time", 0.0)
+    finally:
+        live.close()

@@ -28,6 +28,9 @@ def add_parser(commands):
     parser.add_argument("--host", default=DEFAULT_HOST, metavar="ADDRESS",
                         help="address to bind (default: %(default)s; 0.0.0.0 listens on every "
                              "address)")
+    parser.add_argument("--simulate", action="store_true",
+                        help="run the simulation live in the page (play, wind and gravity "
+                             "sliders), as 'hairvtk show --simulate' does in the window")
     parser.add_argument("--lod", default="auto", choices=LODS,
                         help="level of detail when the camera is still (default: %(default)s)")
     add_view_options(parser)
@@ -57,6 +60,15 @@ def run(args) -> int:
     view = view_options(args)
     source.check_memory()
     groom = None if source.params is not None else source.groom(lod="auto")
+    if args.simulate:
+        from ..groom.dynamics import Simulation
+        from ..view.web_player import serve_animation
+
+        try:
+            return serve_animation(Simulation(source.params if groom is None else groom),
+                                   host=host, port=port, lod=args.lod, **view)
+        except web.ListenError as error:
+            raise CommandError(str(error)) from None
     try:
         return web.serve(source.params, groom, host=host, port=port, lod=args.lod, **view)
     except web.ListenError as error:

@@ -1,0 +1,180 @@
+"""Hair that moves in the web page: an Animation played, or a simulation run live (trame).
+
+The page of ``hairvtk serve --simulate`` (and :func:`serve_animation` for any
+:class:`~hairvtk.groom.dynamics.Animation`): the same :class:`~hairvtk.view.player.Player`
+as the window, off-screen, streamed by trame-vtk's remote view; *play* (a
+switch), for an animation a *time* slider, for a live simulation *wind x*,
+*wind z* and *gravity* sliders. While playing, a task on the server's event
+loop steps the player at the frame rate (as the window's timer does) and
+pushes each frame. Every value a client sends goes through
+:meth:`AnimationApp.apply`: a bad one gets one line in the page and changes nothing.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import math
+import signal
+import sys
+
+from .player import GRAVITY_RANGE, WIND_RANGE
+from .web import DEFAULT_HOST, DEFAULT_PORT, VIEW_SIZE, ListenError, RejectedValue, require_trame
+
+
+class AnimationApp:
+    """The page's state: an off-screen :class:`~hairvtk.view.player.Player` and the checks."""
+
+    def __init__(self, source, *, lod="auto", window_size=VIEW_SIZE, look=None, camera=None):
+        from .player import Player
+
+        self.player = Player(source, window_size=window_size, look=look, camera=camera, lod=lod,
+                             off_screen=True)
+        self.pl = self.player.pl
+        self.window_size = self.player.scene.window_size
+        self.message = ""
+
+    @property
+    def live(self) -> bool:
+        return self.player.simulation is not None
+
+    def controls(self) -> dict:
+        """``{name: (low, high)}`` of the sliders the page offers."""
+        if not self.live:
+            return {"time": (0.0, float(self.player.animation.times[-1]))}
+        return {"wind_x": WIND_RANGE, "wind_z": WIND_RANGE, "gravity": GRAVITY_RANGE}
+
+    def apply(self, name, value) -> bool:
+        """Set ``name`` (``playing``, a slider) from a client's value; a bad one is refused in
+        one line (:attr:`message`) and changes nothing."""
+        try:
+            self._apply(name, value)
+        except RejectedValue as error:
+            self.message = str(error)
+            return False
+        self.message = ""
+        return True
+
+    def _apply(self, name, value):
+        if name == "playing":
+            if not isinstance(value, bool):
+                raise RejectedValue(f"playing must be true or false, got {value!r}")
+            self.player.play(value)
+            return
+        span = self.controls().get(name)
+        if span is None:
+            raise RejectedValue(f"there is no control {name!r}")
+        if isinstance(value, bool) or not isinstance(value, (int, float)) \
+                or not math.isfinite(value) or not span[0] <= value <= span[1]:
+            raise RejectedValue(f"{name.replace('_', ' ')} must be a number from {span[0]:g} to "
+                                f"{span[1]:g}, got {value!r}")
+        player = self.player
+        if name == "time":
+            player.seek(int(round(value * player.animation.fps)))
+        elif name == "gravity":
+            player._gravity(value)
+        else:
+            player._wind(0 if name == "wind_x" else 2)(value)
+
+    def values(self) -> dict:
+        player = self.player
+        values = {"playing": player.playing, "error": self.message,
+                  "status": f"{player.groom.n_strands:,} strands, frame {player.index}"}
+        if self.live:
+            wind = player.simulation.wind_vector
+            values.update(wind_x=float(wind[0]), wind_z=float(wind[2]))
+        else:
+            values["time"] = player.index / player.animation.fps
+        return values
+
+    def close(self):
+        self.player.close()
+
+
+def build_animation_page(app: AnimationApp, server):
+    """The trame page: play, the sliders, the server-rendered view."""
+    from trame.ui.vuetify3 import SinglePageWithDrawerLayout
+    from trame.widgets import html, vtk as vtk_widgets, vuetify3 as v3
+
+    state, ctrl = server.state, server.controller
+    state.update(app.values())
+
+    def push():
+        state.update(app.values())
+        app.pl.render_window.Modified()
+        ctrl.view_update()
+
+    async def playing():  # steps the player while it plays, as the window's timer does
+        while app.player.playing:
+            app.player.step()
+            with state:
+                push()
+            await asyncio.sleep(1.0 / app.player.fps)
+
+    def on_apply(name, value):
+        was = app.player.playing
+        app.apply(name, value)
+        push()
+        if app.player.playing and not was:
+            asyncio.ensure_future(playing())
+
+    ctrl.hair_apply = on_apply
+    with SinglePageWithDrawerLayout(server, full_height=True) as layout:
+        layout.title.set_text("hairvtk: hair that moves")
+        with layout.drawer as drawer:
+            drawer.width = 320
+            with v3.VContainer(classes="pa-3"):
+                v3.VAlert(v_show="error", text=("error",), type="error", density="compact",
+                          id="hair-error")
+                v3.VSwitch(v_model=("playing",), label="play", hide_details=True, id="switch-play",
+                           update_modelValue=(ctrl.hair_apply, "['playing', $event]"))
+                for name, (low, high) in app.controls().items():
+                    v3.VSlider(v_model=(name,), label=name.replace("_", " "), min=low, max=high,
+                               step=(high - low) / 100.0, thumb_label=True, hide_details=True,
+                               density="compact", id=f"slider-{name}",
+                               end=(ctrl.hair_apply, f"['{name}', $event]"))
+                html.Div("{{ status }}", classes="text-caption mt-2", id="hair-status")
+        with layout.content:
+            with html.Div(style=f"width: {app.window_size[0]}px; height: {app.window_size[1]}px;",
+                          id="hair-view"):
+                view = vtk_widgets.VtkRemoteView(app.pl.render_window, interactive_ratio=1)
+                ctrl.view_update = view.update
+    return layout
+
+
+def serve_animation(source, *, host: str = DEFAULT_HOST, port: int = DEFAULT_PORT, lod="auto",
+                    window_size=VIEW_SIZE, out=None, look=None, camera=None) -> int:
+    """Serve an Animation (or a live Simulation) as a page until Ctrl-C or SIGTERM; returns 0."""
+    require_trame()
+    from trame.app import get_server
+
+    from .web import check_address
+
+    host, port = check_address(host, port)
+    out = sys.stdout if out is None else out
+    app = AnimationApp(source, lod=lod, window_size=window_size, look=look, camera=camera)
+    server = get_server(f"hairvtk-motion-{id(app)}", client_type="vue3")
+    build_animation_page(app, server)
+
+    def ready(**_):
+        print(f"hairvtk serve: http://{host}:{port}/ (Ctrl-C to stop)", file=out, flush=True)
+
+    def stop(*_):
+        raise KeyboardInterrupt
+
+    server.controller.on_server_ready.add(ready)
+    previous = signal.signal(signal.SIGTERM, stop)
+    argv, sys.argv = sys.argv, sys.argv[:1]
+    try:
+        server.start(host=host, port=port, open_browser=False, show_connection_info=False,
+                     timeout=0, disable_logging=True)
+    except KeyboardInterrupt:
+        pass
+    except OSError as error:
+        raise ListenError(f"--port {port}: cannot listen on {host}: "
+                          f"{str(error).split(': ')[-1]}") from None
+    finally:
+        sys.argv = argv
+        signal.signal(signal.SIGTERM, previous)
+        app.close()
+    print("hairvtk serve: stopped", file=out, flush=True)
+    return 0
