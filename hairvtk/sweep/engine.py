@@ -421,18 +421,13 @@ def _submit(client, tasks, outdir, options, arrived, *, defer_failures, tag=""):
     return lost
 
 
-#: Seconds the client and then the local cluster get to close before Dask stops waiting (the
-#: cluster then ends its worker processes): a sweep interrupted on a loaded machine ends.
-CLOSE_SECONDS = 20
-
-
 def _close(client) -> None:
     cluster = client.cluster
     with contextlib.suppress(Exception):
-        client.close(timeout=CLOSE_SECONDS)
+        client.close()
     if cluster is not None:
         with contextlib.suppress(Exception):
-            cluster.close(timeout=CLOSE_SECONDS)
+            cluster.close()
 
 
 class _NoBar:
