@@ -491,9 +491,12 @@ def test_ctrl_c_keeps_the_finished_rows_and_stops_the_local_cluster(tmp_path):
     preload, gate = _gate(tmp_path)
     env = dict(os.environ, HAIRVTK_TEST_GATE=str(gate),
                DASK_DISTRIBUTED__WORKER__PRELOAD=json.dumps([str(preload)]))
+    # SIGINT at its default in the child, as at a terminal: a suite started in the background
+    # by a shell inherits it ignored, and Python then makes no KeyboardInterrupt of it
     process = subprocess.Popen([sys.executable, "-m", "hairvtk", "sweep", str(spec), "--outdir",
                                 str(outdir), "--workers", "2"], stdout=subprocess.PIPE,
-                               stderr=subprocess.PIPE, text=True, start_new_session=True, env=env)
+                               stderr=subprocess.PIPE, text=True, start_new_session=True, env=env,
+                               preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     try:
         _wait_for_rows(outdir, 3, timeout=90)
         process.send_signal(signal.SIGINT)
