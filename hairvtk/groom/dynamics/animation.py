@@ -37,7 +37,7 @@ def meters_per_unit(groom) -> float:
 
 def default_gravity(groom=None) -> np.ndarray:
     """``-9.80665 / meters_per_unit`` along ``-y``: 980.665 units / s^2 for hair in centimetres."""
-    return -UP * STANDARD_GRAVITY / (METERS_PER_UNIT if groom is None else meters_per_unit(groom))
+    return UP * (-STANDARD_GRAVITY / (METERS_PER_UNIT if groom is None else meters_per_unit(groom))) + 0.0
 
 
 def rigidity_of(stiffness, lengths, g0):
@@ -217,7 +217,7 @@ class Simulation:
         self.rig = rig = groom_or_params if isinstance(groom_or_params, Rig) else Rig(groom_or_params)
         self.fps = settings["fps"]
         g0 = STANDARD_GRAVITY / meters_per_unit(rig)
-        self.gravity = (-UP * g0 if settings["gravity"] is None else settings["gravity"])
+        self.gravity = (UP * -g0 + 0.0 if settings["gravity"] is None else settings["gravity"])
         self.wind_vector = np.zeros(3) if settings["wind"] is None else settings["wind"]
         rest, counts = _padded(rig.guides)
         self.counts = counts
