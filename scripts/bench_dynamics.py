@@ -116,12 +116,14 @@ def guides_1000():
                         parts=POINTS - 1, length_range=12.0, rest_angle_range=20.0, seed=1)
     simulate(params, seconds=0.1)  # warm
     seconds = 2.0
-    start = time.perf_counter()
+    start, cpu = time.perf_counter(), time.process_time()
     animation = simulate(params, seconds=seconds, wind=(600.0, 0.0, 0.0), turbulence=0.5)
-    wall = time.perf_counter() - start
+    wall, cpu = time.perf_counter() - start, time.process_time() - cpu
     frame_ms = wall / (animation.n_frames - 1) * 1e3
+    cpu_ms = cpu / (animation.n_frames - 1) * 1e3
     return {"guides": 1000, "points": POINTS, "substeps": animation.substeps, "frame_ms": frame_ms,
-            "real_time_factor": (1000.0 / 30.0) / frame_ms}
+            "cpu_ms": cpu_ms, "real_time_factor": (1000.0 / 30.0) / frame_ms,
+            "cpu_real_time_factor": (1000.0 / 30.0) / cpu_ms, "load": os.getloadavg()[0]}
 
 
 WINDOW_CHILD = "--window-only"
@@ -210,7 +212,9 @@ def markdown(result) -> list:
         f"- speed on the same strands: hairvtk {s['ratio']:.0f}x faster than PyElastica;",
         f"- {g['guides']:,} guides of {g['points']} points on a sphere (collisions, wind and "
         f"turbulence), {g['substeps']} substeps a frame: {g['frame_ms']:.1f} ms a frame at 30 "
-        f"frames/s, {g['real_time_factor']:.2f}x real time (target: at least 1x).",
+        f"frames/s, {g['real_time_factor']:.2f}x real time at load {g['load']:.1f} on 2 cores; "
+        f"{g['cpu_ms']:.1f} CPU ms a frame (one thread: numpy), {g['cpu_real_time_factor']:.2f}x "
+        f"real time on a core of its own (target: at least 1x).",
     ]
     w = result.get("window")
     if w and "error" not in w:

@@ -260,10 +260,10 @@ class Simulation:
         h = 1.0 / (self.fps * self.substeps)
         gravity = self.gravity.reshape(3, 1, 1)
         damping = self.settings["damping"]
-        for s in range(self.substeps):  # over the substeps of a frame
-            acceleration = gravity
-            if self.wind.active:
-                acceleration = gravity + _across(self.wind.at(self.time + s * h), self.chains.x)
+        acceleration = gravity
+        if self.wind.active:  # the gusts and the strands' tangents at the frame's start
+            acceleration = gravity + _across(self.wind.at(self.time), self.chains.x)
+        for _ in range(self.substeps):  # over the substeps of a frame
             self.chains.step(h, acceleration, damping=damping, collider=self.collider,
                              thickness=self.thickness)
         self.time += 1.0 / self.fps

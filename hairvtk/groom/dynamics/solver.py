@@ -190,15 +190,20 @@ class Chains:
     def _solve(self, r):
         """``(M + h^2 K)^-1 r`` for planar ``r`` ``(3, m, n)``, in place."""
         l1, l2, d, m = self._l1, self._l2, self._d, self.m
+        tmp = np.empty(r.shape[::2])
         for j in range(1, m):  # L y = r
-            r[:, j] -= l1[j] * r[:, j - 1]
+            np.multiply(l1[j], r[:, j - 1], out=tmp)
+            r[:, j] -= tmp
             if j >= 2:
-                r[:, j] -= l2[j] * r[:, j - 2]
+                np.multiply(l2[j], r[:, j - 2], out=tmp)
+                r[:, j] -= tmp
         r /= d
         for j in range(m - 2, -1, -1):  # L^T u = y / D
-            r[:, j] -= l1[j + 1] * r[:, j + 1]
+            np.multiply(l1[j + 1], r[:, j + 1], out=tmp)
+            r[:, j] -= tmp
             if j + 2 < m:
-                r[:, j] -= l2[j + 2] * r[:, j + 2]
+                np.multiply(l2[j + 2], r[:, j + 2], out=tmp)
+                r[:, j] -= tmp
         return r
 
     # ------------------------------------------------------------ one substep
@@ -252,17 +257,21 @@ class Chains:
             lam = c
             np.negative(lam, out=lam)
             cp = np.empty_like(c)
+            tmp, denominator = np.empty(self.n), np.empty(self.n)
             lam[0] /= diagonal[0]
             if k > 1:
                 np.divide(off[0], diagonal[0], out=cp[0])
             for j in range(1, k):  # forward sweep along the chain (Thomas), all strands at once
-                denominator = diagonal[j] - off[j - 1] * cp[j - 1]
+                np.multiply(off[j - 1], cp[j - 1], out=tmp)
+                np.subtract(diagonal[j], tmp, out=denominator)
                 if j < k - 1:
                     np.divide(off[j], denominator, out=cp[j])
-                lam[j] -= off[j - 1] * lam[j - 1]
+                np.multiply(off[j - 1], lam[j - 1], out=tmp)
+                lam[j] -= tmp
                 lam[j] /= denominator
             for j in range(k - 2, -1, -1):  # back substitution
-                lam[j] -= cp[j] * lam[j + 1]
+                np.multiply(cp[j], lam[j + 1], out=tmp)
+                lam[j] -= tmp
             unit *= lam
             x[:, 1:] += w[1:] * unit
             x[:, :-1] -= w[:-1] * unit
