@@ -27,6 +27,8 @@ same process, BLAS pinned to one thread):
 8. Path-traced hair: Mitsuba 3's variants against VTK on Figure 13 and a straight.hair,
    and Blender Cycles where a Python with ``bpy`` is given in ``HAIRVTK_BPY_PYTHON``
    (``scripts/bench_pbr.py``), if present and not ``--quick``.
+9. Hair that moves: the dynamics against PyElastica on the same strands, 1,000 guides
+   against real time, the live window (``scripts/bench_dynamics.py``), if present.
 """
 
 from __future__ import annotations
@@ -238,6 +240,9 @@ def markdown(results):
     pbr = results.get("pbr")
     if pbr and isinstance(pbr, dict) and pbr.get("markdown"):
         lines += ["## Path-traced hair (Mitsuba 3, Cycles)", ""] + pbr["markdown"] + [""]
+    dynamics = results.get("dynamics")
+    if dynamics and isinstance(dynamics, dict) and dynamics.get("markdown"):
+        lines += ["## Hair that moves (against PyElastica)", ""] + dynamics["markdown"] + [""]
     return "\n".join(lines) + "\n"
 
 
@@ -299,6 +304,10 @@ def main(argv=None):
             print("\n== path-traced hair ==")
             bpy_python = os.environ.get("HAIRVTK_BPY_PYTHON")
             results["pbr"] = pbr.main(["--cycles-python", bpy_python] if bpy_python else [])
+        dynamics = load_script("bench_dynamics")
+        if dynamics is not None:
+            print("\n== hair that moves ==")
+            results["dynamics"] = dynamics.main(["--elastica-seconds", "0.02"] if args.quick else [])
     write_text_atomic(args.json, json.dumps(results, indent=2, default=str) + "\n")
     write_text_atomic(args.markdown, markdown(results))
     print(f"\nwrote {args.json} and {args.markdown}")
