@@ -17,17 +17,16 @@ VIDEO_SUFFIXES = (".mp4", ".gif")
 ANIMATION_SUFFIXES = (".npz",) + tuple(s for s in USD_SUFFIXES) + VIDEO_SUFFIXES
 
 
-def save_animation(animation, path, **options) -> Path:
-    """Write ``animation`` to ``path`` by its suffix (:data:`ANIMATION_SUFFIXES`), atomically."""
-    path = check_output_path(path, suffixes=set(ANIMATION_SUFFIXES))
-    suffix = path.suffix.lower()
-    if suffix == ".npz":
-        return write_animation_npz(animation, path)
-    if suffix in USD_SUFFIXES:
-        return write_animation_usd(animation, path)
-    from ..view.animation import write_video
+def save_animation(animation, path) -> Path:
+    """Write ``animation`` to ``path`` (``.npz`` or USD) by its suffix, atomically.
 
-    return write_video(animation, path, **options)
+    Videos are pictures: :func:`hairvtk.view.animation.write_video` (what
+    :meth:`~hairvtk.groom.dynamics.Animation.save` calls for ``.mp4`` and ``.gif``).
+    """
+    path = check_output_path(path, suffixes={".npz", *USD_SUFFIXES})
+    if path.suffix.lower() == ".npz":
+        return write_animation_npz(animation, path)
+    return write_animation_usd(animation, path)
 
 
 def write_animation_npz(animation, path) -> Path:

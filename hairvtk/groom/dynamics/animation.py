@@ -478,6 +478,15 @@ class Animation:
         Video options (``window_size``, ``look``, ``camera``, ``lod``, ``client``, ``workers``,
         ``progress``) go to :func:`hairvtk.view.animation.write_video`.
         """
-        from ...io.animation import save_animation
+        from pathlib import Path
 
-        return save_animation(self, path, **options)
+        from ...io.animation import VIDEO_SUFFIXES, save_animation
+
+        if Path(path).suffix.lower() in VIDEO_SUFFIXES:  # pictures: the view layer draws them
+            from ...view.animation import write_video
+
+            return write_video(self, path, **options)
+        if options:
+            raise TypeError(f"{', '.join(sorted(options))}: options of a video, not of "
+                            f"{Path(path).suffix or path!r}")
+        return save_animation(self, path)
