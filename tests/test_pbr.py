@@ -309,11 +309,9 @@ def test_llvm_variant_where_it_works():
     if pbr.choose_variant() != "llvm_ad_rgb":
         pytest.skip("Dr.Jit's LLVM backend did not start")
     groom = grow(SMALL)
-    llvm = render(groom, window_size=SIZE, engine="mitsuba", spp=4, variant="llvm_ad_rgb",
-                  show_base=False, color="black")
-    scalar = render(groom, window_size=SIZE, engine="mitsuba", spp=4, variant="scalar_rgb",
-                    show_base=False, color="black")
-    a, b = _mask(llvm), _mask(scalar)
+    common = dict(window_size=SIZE, show_base=False, color="black")
+    llvm = render(groom, engine="mitsuba", spp=4, variant="llvm_ad_rgb", **common)
+    a, b = _mask(llvm), _mask(render(groom, **common))
     assert (a & b).sum() / (a | b).sum() >= 0.9
 
 
