@@ -33,7 +33,7 @@ def exported_params(path) -> HairParams:
 # ---------------------------------------------------------------- help and options
 
 
-COMMANDS = ["render", "show", "export", "stats", "convert", "figures", "sweep", "serve"]
+COMMANDS = ["render", "show", "export", "stats", "convert", "figures", "sweep", "serve", "simulate"]
 GROOM_COMMANDS = ["render", "show", "export", "stats", "serve"]
 
 
