@@ -242,3 +242,14 @@ def test_a_loaded_groom_of_mixed_counts_keeps_its_topology():
 def test_curves_of_a_groom_layout():
     curves = Curves.from_counts(np.zeros((4, 3)), [2, 2])
     assert curves.n_curves == 2
+
+
+def test_a_loaded_groom_with_its_own_stack_simulates_its_guides():
+    groom = grow(HairParams(**SMALL), tessellate=False)
+    loaded = Groom.from_curves(groom.strands.points, groom.strands.counts, radius=0.5,
+                               base=groom.shape)
+    animation = simulate(loaded, seconds=0.3, wind=(500.0, 0.0, 0.0),
+                         modifiers=[{"type": "interpolate", "count": 30},
+                                    {"type": "curl", "radius": 1.0, "frequency": 0.1}])
+    assert animation.rig.guides.n_curves == 9 and animation.frame(-1).n_strands == 30
+    assert np.array_equal(animation.frame(0).strands.offsets, animation.frame(-1).strands.offsets)

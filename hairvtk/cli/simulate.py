@@ -142,13 +142,21 @@ def run(args) -> int:
             raise CommandError(str(error)) from None
     source = groom_source.source(args)
     source.check_memory()
-    groom = source.params if source.params is not None else source.groom(lod="lines")
+    stack = None
+    if source.params is not None:
+        groom = source.params
+    else:  # a file: its --modifier stack runs in the simulation (children follow their guides)
+        from ..io.load import load
+
+        groom = load(source.path, **source.load_options)
+        stack = list(source.modifiers) or None
     from ..groom.dynamics import simulate
     from ..groom.params import ParamError
 
     progress = sys.stderr.isatty()
     try:
-        animation = simulate(groom, progress=progress, collide=not args.no_collide, **settings)
+        animation = simulate(groom, progress=progress, collide=not args.no_collide,
+                             modifiers=stack, **settings)
     except ParamError:
         raise
     except (TypeError, ValueError) as error:

@@ -100,14 +100,19 @@ class Rig:
     ``interpolate`` run on every frame. Any other groom is its own guides.
     """
 
-    def __init__(self, source):
-        from ..model import Groom, grow, make_shape
+    def __init__(self, source, *, modifiers=None):
+        from ..model import Groom, grow
 
         params = source if isinstance(source, HairParams) else getattr(source, "params", None)
         if not isinstance(source, (HairParams, Groom)):
             raise TypeError(f"groom must be a hairvtk.Groom or HairParams, got {type(source).__name__}")
-        split = None if params is None else _interpolate_index(params.modifiers)
         self.memo = {}
+        if modifiers is not None:
+            if not isinstance(source, Groom):
+                raise TypeError("modifiers= is for a Groom (a HairParams has its own stack)")
+            self._loaded(source, modifiers)
+            return
+        split = None if params is None else _interpolate_index(params.modifiers)
         if isinstance(source, Groom) and split is None:
             self.template, self.params, self.suffix = source, source.params, None
             self.guides = even(source.strands)
@@ -134,6 +139,24 @@ class Rig:
         self.suffix = suffix
         self.rest = self.groom(self.guides.points)  # the plan computed once, here
 
+    def _loaded(self, groom, modifiers):
+        """A groom with a stack of its own to run (a loaded file's ``--modifier``): the strands
+        before ``interpolate`` are the guides, its children follow them."""
+        from ..modifiers import check_modifiers, modify
+
+        stack = list(check_modifiers(modifiers))
+        split = _interpolate_index(stack)
+        before = stack if split is None else stack[:split]
+        guide_groom = modify(groom, before) if before else groom
+        self.params, self.shape = groom.params, groom.shape
+        self.template = guide_groom
+        self.guides = even(guide_groom.strands)
+        self.metadata = dict(groom.metadata)
+        self.split = split
+        self.suffix = None if split is None else [m for m in stack[split:]]
+        if self.suffix is not None:
+            self.rest = self.groom(self.guides.points)
+
     def groom(self, guide_points):
         """The whole groom with the guides at ``guide_points`` ``(n_guide_points, 3)``."""
         from ..model import Groom
@@ -148,9 +171,11 @@ class Rig:
 
         params = self.params
         out, along = apply_modifiers(strands, params, modifiers=self.suffix, shape=self.shape,
-                                     length_scale="absolute", first_index=self.split, memo=self.memo)
+                                     length_scale="absolute", first_index=self.split, memo=self.memo,
+                                     through_points=t.through_points, samples_along=t.samples_along)
         return Groom(out, through_points=False, base=self.shape, params=params, samples_along=along,
-                     samples_around=params.samples_around, rings=params.rings)
+                     samples_around=t.samples_around, rings=t.rings,
+                     metadata=t.metadata if params is None else None)
 
 
 def even(curves: Curves) -> Curves:
@@ -299,7 +324,8 @@ def _across(push, x):
 
 def simulate(groom_or_params, *, seconds, fps=30, substeps=None, gravity=None, wind=None,
              turbulence=0.0, stiffness=STIFFNESS, damping=DAMPING, seed=None, rigidity=None,
-             thickness=None, sdf=None, collide=True, progress=None, max_memory=None):
+             thickness=None, sdf=None, collide=True, progress=None, max_memory=None,
+             modifiers=None):
     """Hair that moves: the groom's guides as inextensible XPBD chains, children following.
 
     Parameters
@@ -345,6 +371,10 @@ def simulate(groom_or_params, *, seconds, fps=30, substeps=None, gravity=None, w
     max_memory : float, optional
         Bytes the frames may take (default: the groom's ``max_memory``, else
         half the available memory).
+    modifiers : sequence of dict, optional
+        A stack to run on a :class:`~hairvtk.Groom`'s strands (a loaded file's, as
+        :func:`~hairvtk.groom.modifiers.modify` would): with ``interpolate``, the
+        strands before it are simulated and its children follow them.
 
     Returns
     -------
@@ -361,7 +391,8 @@ def simulate(groom_or_params, *, seconds, fps=30, substeps=None, gravity=None, w
                               turbulence=turbulence, stiffness=stiffness, damping=damping, seed=seed,
                               rigidity=rigidity, thickness=thickness)
     n_frames = int(round(settings["seconds"] * settings["fps"])) + 1
-    rig = groom_or_params if isinstance(groom_or_params, Rig) else Rig(groom_or_params)
+    rig = groom_or_params if isinstance(groom_or_params, Rig) else Rig(groom_or_params,
+                                                                       modifiers=modifiers)
     limit = _limit(rig, max_memory)
     n_guide = rig.guides.n_points
     need = n_frames * n_guide * 12
