@@ -64,9 +64,15 @@ def run(args) -> int:
         from ..groom.dynamics import Simulation
         from ..view.web_player import serve_animation
 
+        if groom is not None:  # a file's --modifier stack runs in the simulation
+            from ..io.load import load
+
+            live = Simulation(load(source.path, **source.load_options),
+                              modifiers=list(source.modifiers) or None)
+        else:
+            live = Simulation(source.params)
         try:
-            return serve_animation(Simulation(source.params if groom is None else groom),
-                                   host=host, port=port, lod=args.lod, **view)
+            return serve_animation(live, host=host, port=port, lod=args.lod, **view)
         except web.ListenError as error:
             raise CommandError(str(error)) from None
     try:

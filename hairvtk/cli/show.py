@@ -43,11 +43,18 @@ def run(args) -> int:
     if not has_display():
         raise CommandError(NO_DISPLAY if source.params is not None else NO_DISPLAY_FILE)
     source.check_memory()
-    groom = source.params if source.params is not None else source.groom(lod="auto")
     if args.simulate:
         from ..groom.dynamics import Simulation
 
-        groom = Simulation(groom)
+        if source.params is not None:
+            groom = Simulation(source.params)
+        else:  # a file's --modifier stack runs in the simulation: children follow their guides
+            from ..io.load import load
+
+            groom = Simulation(load(source.path, **source.load_options),
+                               modifiers=list(source.modifiers) or None)
+    else:
+        groom = source.params if source.params is not None else source.groom(lod="auto")
     from ..view import show
 
     status = show(groom, screenshot=screenshot, window_size=size, lod=args.lod, **view)

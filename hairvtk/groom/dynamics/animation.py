@@ -233,13 +233,14 @@ class Simulation:
 
     def __init__(self, groom_or_params, *, fps=30.0, substeps=None, gravity=None, wind=None,
                  turbulence=0.0, stiffness=STIFFNESS, damping=DAMPING, seed=None, rigidity=None,
-                 thickness=None, sdf=None, collide=True):
+                 thickness=None, sdf=None, collide=True, modifiers=None):
         settings = check_settings(seconds=1.0, fps=fps, substeps=substeps, gravity=gravity,
                                   wind=wind, turbulence=turbulence, stiffness=stiffness,
                                   damping=damping, seed=seed, rigidity=rigidity,
                                   thickness=thickness)
         self.settings = settings
-        self.rig = rig = groom_or_params if isinstance(groom_or_params, Rig) else Rig(groom_or_params)
+        self.rig = rig = (groom_or_params if isinstance(groom_or_params, Rig)
+                          else Rig(groom_or_params, modifiers=modifiers))
         self.fps = settings["fps"]
         g0 = STANDARD_GRAVITY / meters_per_unit(rig)
         self.gravity = (UP * -g0 + 0.0 if settings["gravity"] is None else settings["gravity"])
