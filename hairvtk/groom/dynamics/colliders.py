@@ -15,6 +15,12 @@ import numpy as np
 from .solver import dot
 
 
+def _length(vector) -> float:
+    """``|vector|`` of a 3-vector, element-wise (``np.linalg.norm`` of a vector calls BLAS's dot)."""
+    x, y, z = (float(v) for v in vector)
+    return (x * x + y * y + z * z) ** 0.5
+
+
 class Collider:
     """A base to collide with: :meth:`distance` and :meth:`push` on planar points ``(3, ...)``."""
 
@@ -42,7 +48,7 @@ class PlaneCollider(Collider):
     def __init__(self, origin, normal):
         self.origin = np.asarray(origin, float).reshape(3, 1, 1)
         normal = np.asarray(normal, float)
-        self.normal = (normal / np.linalg.norm(normal)).reshape(3, 1, 1)
+        self.normal = (normal / _length(normal)).reshape(3, 1, 1)
 
     def distance(self, x):
         d = dot(x - self.origin, self.normal)
@@ -69,7 +75,7 @@ class TorusCollider(Collider):
     def __init__(self, center, axis, major, minor):
         self.center = np.asarray(center, float).reshape(3, 1, 1)
         axis = np.asarray(axis, float)
-        self.axis = (axis / np.linalg.norm(axis)).reshape(3, 1, 1)
+        self.axis = (axis / _length(axis)).reshape(3, 1, 1)
         self.major, self.minor = float(major), float(minor)
 
     def distance(self, x):

@@ -31,7 +31,7 @@ class Wind:
     def __init__(self, wind, turbulence, roots, size, seed):
         self.wind = np.asarray(wind, float)
         self.turbulence = float(turbulence)
-        self.strength = float(np.linalg.norm(self.wind))
+        self.strength = float(np.sqrt((self.wind * self.wind).sum()))  # element-wise, no BLAS
         rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(22,)))
         self.omega = 2 * np.pi * rng.uniform(*FREQUENCIES, size=(4, N_WAVES))
         directions = rng.normal(size=(4, N_WAVES, 3))
