@@ -97,7 +97,12 @@ CLASSIFIED = {
     # hair that moves: a mesh base's signed-distance grid, six simulations, a GIF's frames drawn
     "test_dynamics.py::test_no_point_ends_inside_a_mesh_base": ["slow"],
     "test_dynamics.py::test_a_stiffer_groom_droops_less_monotonically": ["slow"],
+    "test_dynamics.py::test_under_gravity_alone_it_comes_to_rest": ["slow"],
+    "test_dynamics.py::test_the_grid_collider_is_the_distance_to_a_sphere": ["slow"],
     "test_simulate_cli.py::test_gif_frames_move": ["slow"],
+    "test_player.py::test_an_animation_plays_and_its_time_slider_scrubs": ["slow"],
+    "test_player.py::test_play_in_a_notebook_gives_an_animated_gif": ["slow"],
+    "test_player.py::test_the_page_plays_and_refuses_bad_values_in_one_line": ["slow"],
 }
 
 #: README blocks (tests/test_readme.py) holding one of these run in the full run only: a
