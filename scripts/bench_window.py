@@ -1,6 +1,6 @@
 """The interactive window at the paper's 5,000 strands: frames per second and regrow latency.
 
-    python scripts/bench_window.py [--seconds 3] [--json out.json] [--file FILE]
+    python scripts/bench_window.py [--seconds 3] [--json out.json] [--file FILE] [--size W H]
     python scripts/bench_window.py --write-file hair.hair [--strands 10000] [--points 16]
 
 With ``--file``, the window is opened on that hair file instead (``interactive(path)``:
@@ -267,6 +267,7 @@ def markdown(r) -> list:
 
 
 def main(argv=None):
+    global SIZE
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seconds", type=float, default=3.0, help="length of each drag")
     parser.add_argument("--json", default=None, help="also write the results there")
@@ -275,7 +276,10 @@ def main(argv=None):
                         help="write a hair file of --strands strands of --points points and exit")
     parser.add_argument("--strands", type=int, default=10000)
     parser.add_argument("--points", type=int, default=16)
+    parser.add_argument("--size", type=int, nargs=2, default=list(SIZE), metavar=("W", "H"),
+                        help="window size in pixels (default: %(default)s)")
     args = parser.parse_args(argv)
+    SIZE = tuple(args.size)
     if args.write_file:
         print(write_file(args.write_file, args.strands, args.points))
         return None
@@ -285,7 +289,8 @@ def main(argv=None):
         with tempfile.TemporaryDirectory() as folder:
             out = Path(folder) / "window.json"
             subprocess.run(["xvfb-run", "-a", "-s", "-screen 0 1600x1200x24", sys.executable,
-                            __file__, "--seconds", str(args.seconds), "--json", str(out)]
+                            __file__, "--seconds", str(args.seconds), "--json", str(out),
+                            "--size", *map(str, SIZE)]
                            + (["--file", args.file] if args.file else []),
                            check=True, timeout=600)
             results = json.loads(out.read_text())  # the child printed the table

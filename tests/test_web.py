@@ -357,6 +357,34 @@ def test_the_page_regrows_on_a_slider_and_shows_the_servers_render(server, brows
           "the turned picture")
 
 
+#: Stamps every new picture of the view (the remote view streams the server's renders as the
+#: ``src`` of its image) into ``window.hairFrames``.
+FRAME_OBSERVER = """
+window.hairFrames = [];
+new MutationObserver(() => window.hairFrames.push(performance.now()))
+    .observe(document.querySelector('#hair-view img'), {attributes: true, attributeFilter: ['src']});
+"""
+
+
+def test_the_page_streams_pictures_while_the_camera_turns(server, browser):
+    from selenium.webdriver.common.action_chains import ActionChains
+    from selenium.webdriver.common.by import By
+
+    browser.get(server.url)
+    _settled_image(browser)
+    browser.execute_script(FRAME_OBSERVER)
+    view = browser.find_element(By.CSS_SELECTOR, "#hair-view img")
+    chain = ActionChains(browser, duration=20).move_to_element(view).click_and_hold()
+    for _ in range(100):
+        chain = chain.move_by_offset(3, 0)
+    chain.perform()  # the button still down
+    during = len(browser.execute_script("return window.hairFrames"))
+    ActionChains(browser).release().perform()
+    # before: none until the release (the server drew each step unseen, and trame-vtk sent a
+    # picture only when the render window's modified time moved)
+    assert during >= 3, during
+
+
 def test_a_bad_value_from_the_page_is_shown_and_the_server_keeps_serving(server, browser):
     from selenium.webdriver.common.by import By
     from selenium.webdriver.common.keys import Keys

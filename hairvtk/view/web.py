@@ -140,9 +140,18 @@ class HairApp:
         self.window_size = self.scene.window_size
         self.color = None
         self.message = ""
-        self.pl = self.scene.plotter(off_screen=True)
-        style = self.pl.iren.interactor.GetInteractorStyle()
+        # anti-aliased as the window is, by FXAA: SSAA made every frame of a drag 5x the
+        # pixels (140-300 ms a frame for a few dozen strands at 800 x 600 here)
+        self.pl = self.scene.plotter(off_screen=True, anti_aliasing=False)
+        self.pl.renderer.SetUseFXAA(True)
+        interactor = self.pl.iren.interactor
+        # trame-vtk renders the view for each picture it sends, when the render window's
+        # modified time moved: the mouse's camera moves mark it so (InteractionEvent), and the
+        # interactor renders nothing itself (each step of a drag was drawn twice, once unseen)
+        interactor.SetEnableRender(False)
+        style = interactor.GetInteractorStyle()
         style.AddObserver("StartInteractionEvent", self._start_interaction)
+        style.AddObserver("InteractionEvent", self._interaction)
         style.AddObserver("EndInteractionEvent", self._end_interaction)
 
     @property
@@ -272,6 +281,7 @@ class HairApp:
         pl = self.pl
         with _quiet(pl):
             self.scene.refine(pl)
+        pl.renderer.SetUseFXAA(True)
 
     def _rebuild(self, groom=None):  # kept for callers of the old name
         self._redraw()
@@ -280,8 +290,12 @@ class HairApp:
         with _quiet(self.pl):
             self.scene.show_moving(self.pl)
 
+    def _interaction(self, *_):
+        self.pl.render_window.Modified()
+
     def _end_interaction(self, *_):
         self._redraw()
+        self.pl.render_window.Modified()
 
     def values(self) -> dict:
         """The controls' current values (what the page shows)."""

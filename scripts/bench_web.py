@@ -1,0 +1,232 @@
+"""The web page against the window: frames per second while the camera turns, and a change's latency.
+
+    python scripts/bench_web.py [--seconds 3] [--file FILE] [--json out.json]
+
+``hairvtk serve`` (Figure 13, or ``--file``) runs in a subprocess and Debian's
+chromium opens the page headless (selenium and ``/usr/bin/chromedriver``).
+A ``MutationObserver`` in the page stamps every new picture of the view (the
+``src`` of ``#hair-view img``: trame-vtk's remote view streams the server's
+renders as images). The camera is turned by a real mouse drag on the view
+(``ActionChains``: a move of 3 pixels every 15 ms for ``--seconds``); the
+page's frame rate is the pictures that arrived during the drag over its
+length. A change is a slider released (``strands_per_cluster`` for grown hair,
+the cut fraction for a file): the time to the first new picture, and to the
+last one (the full level of detail) once the pictures stop for 1.5 s.
+
+Side by side: the window (``scripts/bench_window.py``) on the same groom at
+the page's view size, :data:`hairvtk.view.web.VIEW_SIZE`, in a process of its
+own under Xvfb. Both share two cores with whatever else runs; the load
+average is printed with the numbers.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import signal
+import socket
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent
+CHROMIUM, CHROMEDRIVER = "/usr/bin/chromium", "/usr/bin/chromedriver"
+#: Stamps each new picture of the view (performance.now(), ms) into window.hairFrames.
+OBSERVER = """
+window.hairFrames = [];
+const img = document.querySelector('#hair-view img');
+new MutationObserver(() => window.hairFrames.push(performance.now()))
+    .observe(img, {attributes: true, attributeFilter: ['src']});
+"""
+
+
+def _free_port() -> int:
+    with socket.socket() as probe:
+        probe.bind(("127.0.0.1", 0))
+        return probe.getsockname()[1]
+
+
+def start_server(source):
+    """``hairvtk serve SOURCE`` on a free port; ``(process, url)`` once it is listening."""
+    port = _free_port()
+    process = subprocess.Popen([sys.executable, "-m", "hairvtk", "serve", str(source), "--port",
+                                str(port)], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                               text=True)
+    ready = threading.Event()
+
+    def read():
+        for line in process.stdout:
+            if "http://" in line:
+                ready.set()
+
+    threading.Thread(target=read, daemon=True).start()
+    if not ready.wait(120):
+        process.kill()
+        raise RuntimeError(f"hairvtk serve did not start: {process.stderr.read()}")
+    return process, f"http://127.0.0.1:{port}/"
+
+
+def stop_server(process):
+    process.send_signal(signal.SIGTERM)
+    try:
+        process.wait(15)
+    except subprocess.TimeoutExpired:
+        process.kill()
+        process.wait(5)
+
+
+def browser():
+    from selenium import webdriver
+    from selenium.webdriver.chrome.service import Service
+
+    options = webdriver.ChromeOptions()
+    options.binary_location = CHROMIUM
+    for argument in ("--headless=new", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage",
+                     "--window-size=1400,1000", "--force-device-scale-factor=1"):
+        options.add_argument(argument)
+    driver = webdriver.Chrome(service=Service(CHROMEDRIVER), options=options)
+    driver.set_page_load_timeout(60)
+    driver.set_script_timeout(60)
+    return driver
+
+
+def _frames(driver):
+    return driver.execute_script("return window.hairFrames.slice();")
+
+
+def _now(driver):
+    return driver.execute_script("return performance.now();")
+
+
+def _quiet(driver, since, gap=1.5, limit=60.0):
+    """The page's frames after ``since`` (ms), once none has come for ``gap`` seconds."""
+    deadline = time.monotonic() + limit
+    while time.monotonic() < deadline:
+        frames = [t for t in _frames(driver) if t > since]
+        if _now(driver) - max(frames, default=since) > gap * 1000:
+            return frames
+        time.sleep(0.1)
+    raise RuntimeError("the page's pictures did not settle")
+
+
+def drag(driver, seconds):
+    """Turn the camera by a mouse drag on the view; frames per second while it moved."""
+    from selenium.webdriver.common.action_chains import ActionChains
+    from selenium.webdriver.common.by import By
+
+    view = driver.find_element(By.CSS_SELECTOR, "#hair-view img")
+    steps = int(seconds / 0.015)
+    chain = ActionChains(driver, duration=0).move_to_element(view).click_and_hold()
+    for _ in range(steps):
+        chain = chain.pause(0.015).move_by_offset(3 if _ % 200 < 100 else -3, 0)
+    start = _now(driver)
+    chain.release().perform()
+    end = _now(driver)
+    moving = [t for t in _frames(driver) if start < t <= end]
+    after = _quiet(driver, end)
+    return {"moving_fps": len(moving) / ((end - start) / 1000), "moving_frames": len(moving),
+            "moving_seconds": (end - start) / 1000,
+            "release_to_still_s": (max(after) - end) / 1000 if after else None}
+
+
+def change(driver, slider_id, offset):
+    """Release a slider ``offset`` pixels along; seconds to the first and the last new picture."""
+    from selenium.webdriver.common.action_chains import ActionChains
+    from selenium.webdriver.common.by import By
+
+    label = driver.find_element(By.ID, slider_id)
+    thumb = label.find_element(By.XPATH, "./ancestor::div[contains(@class,'v-slider')][1]"
+                                         "//div[contains(@class,'v-slider-thumb')]")
+    ActionChains(driver).click_and_hold(thumb).move_by_offset(offset, 0).perform()
+    start = _now(driver)
+    ActionChains(driver).release().perform()
+    frames = _quiet(driver, start)
+    if not frames:
+        raise RuntimeError(f"no new picture after {slider_id} was released")
+    return (min(frames) - start) / 1000, (max(frames) - start) / 1000
+
+
+def measure_page(source, seconds, changes):
+    from selenium.webdriver.common.by import By
+
+    process, url = start_server(source)
+    driver = browser()
+    try:
+        driver.get(url)
+        deadline = time.monotonic() + 60
+        while not driver.find_elements(By.CSS_SELECTOR, "#hair-view img"):
+            if time.monotonic() > deadline:
+                raise RuntimeError("the page showed no view")
+            time.sleep(0.2)
+        time.sleep(2.0)  # the first picture, shaders compiled
+        driver.execute_script(OBSERVER)
+        _quiet(driver, 0.0)
+        row = drag(driver, seconds)
+        shown, detailed = [], []
+        for slider_id, offset in changes:
+            first, last = change(driver, slider_id, offset)
+            shown.append(first)
+            detailed.append(last)
+        row.update(shown_s=sorted(shown)[len(shown) // 2], shown_max_s=max(shown),
+                   detail_s=sorted(detailed)[len(detailed) // 2], runs=len(shown))
+        return row
+    finally:
+        driver.quit()
+        stop_server(process)
+
+
+def measure_window(source, seconds, size):
+    """``bench_window.py`` on the same groom at ``size`` (its own process, under Xvfb)."""
+    with tempfile.TemporaryDirectory() as folder:
+        out = Path(folder) / "window.json"
+        command = [sys.executable, str(ROOT / "bench_window.py"), "--seconds", str(seconds),
+                   "--json", str(out), "--size", str(size[0]), str(size[1])]
+        if source != "fig13":
+            command += ["--file", str(source)]
+        subprocess.run(command, check=True, timeout=900, stdout=subprocess.DEVNULL)
+        return json.loads(out.read_text())["window"]
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--seconds", type=float, default=3.0, help="length of the drag")
+    parser.add_argument("--file", default=None, help="serve this hair file (default: Figure 13)")
+    parser.add_argument("--json", default=None, help="also write the results there")
+    args = parser.parse_args(argv)
+    for path in (CHROMIUM, CHROMEDRIVER):
+        if not os.path.exists(path):
+            raise SystemExit(f"bench_web: {path} is missing (Debian's chromium and "
+                             f"chromium-driver: 'scripts/bootstrap.sh test')")
+    from hairvtk.view.web import VIEW_SIZE
+
+    source = args.file or "fig13"
+    changes = ([("slider-modifier_2_fraction", -120), ("slider-modifier_2_fraction", 80)] if args.file else
+               [("slider-strands_per_cluster", 40), ("slider-strands_per_cluster", -40)])
+    load_before = os.getloadavg()[0]
+    page = measure_page(source, args.seconds, changes)
+    window = measure_window(source, args.seconds, VIEW_SIZE)
+    result = {"source": source, "size": list(VIEW_SIZE), "page": page, "window": window,
+              "load_average_before": load_before, "load_average_after": os.getloadavg()[0]}
+    lines = [f"{'Figure 13' if source == 'fig13' else Path(source).name} at {VIEW_SIZE[0]} x "
+             f"{VIEW_SIZE[1]}, the page in headless chromium against the window under Xvfb "
+             f"(load average {load_before:.1f} before, {result['load_average_after']:.1f} after):",
+             "",
+             "| | frames/s while the camera turns | new hair shown after a release | "
+             "full detail after a release |",
+             "|---|---:|---:|---:|"]
+    for name, row in (("page (`hairvtk serve`)", page), ("window (`hairvtk show`)", window)):
+        lines.append(f"| {name} | {row['moving_fps']:.1f} | {row['shown_s']:.2f} s | "
+                     f"{row['detail_s']:.2f} s |")
+    result["markdown"] = lines
+    print("\n".join(lines))
+    if args.json:
+        Path(args.json).write_text(json.dumps(result, indent=2))
+    return result
+
+
+if __name__ == "__main__":
+    main()
