@@ -191,34 +191,55 @@ def test_a_grown_groom_is_regrown_from_its_params_and_a_modified_one_is_not():
     assert not _scene(cut).regrowable  # curves now, not the paper's parameters
 
 
-def _mesa_threads():
-    import glob
+#: In a fresh interpreter (an EGL display another window of the process holds keeps its
+#: threads): Mesa's rasterizer threads with and without ``serial``, and that the setting is
+#: gone once the window started.
+SERIAL_CHILD = r"""
+import glob, json, os
+from hairvtk import HairParams
+from hairvtk.view.scene import Scene
 
+def threads():
     names = []
     for path in glob.glob("/proc/self/task/*/comm"):
         try:
-            with open(path) as f:
-                names.append(f.read().strip())
-        except OSError:  # the thread ended
+            names.append(open(path).read().strip())
+        except OSError:
             pass
-    return [name for name in names if name.startswith("llvmpipe")]
+    return sum(name.startswith("llvmpipe") for name in names)
+
+scene = Scene(HairParams(clusters=2, strands_per_cluster=3, parts=4), window_size=(64, 48))
+seen = {}
+for serial in (True, False):
+    pl = scene.plotter(off_screen=True, serial=serial)
+    pl.screenshot(return_img=True)
+    seen[str(serial)] = [threads(), os.environ.get("LP_NUM_THREADS")]
+    pl.close()
+print(json.dumps(seen))
+"""
 
 
-def test_large_pictures_rasterize_in_this_thread_with_the_same_pixels(monkeypatch):
+def test_serial_pictures_start_mesa_without_its_threads():
+    import json
     import os
+    import subprocess
+    import sys
 
+    env = {k: v for k, v in os.environ.items() if k != "LP_NUM_THREADS"}
+    child = subprocess.run([sys.executable, "-c", SERIAL_CHILD], capture_output=True, text=True,
+                           env=env, timeout=120)
+    assert child.returncode == 0, child.stderr
+    seen = json.loads(child.stdout.strip().splitlines()[-1])
+    assert seen["True"] == [0, None]  # rasterized in the calling thread; the setting restored
+    if (os.cpu_count() or 1) > 1:
+        assert seen["False"][0] > 0  # a later window is threaded again
+
+
+def test_large_pictures_rasterize_serially_with_the_same_pixels(monkeypatch):
     from hairvtk.view import scene as scene_module
 
     scene = _scene(PARAMS, lod="full")
     assert scene.triangles() == 2 * 20 * 19 * 19
-    before = os.environ.get("LP_NUM_THREADS")
-    pl = scene.plotter(off_screen=True, serial=True)
-    try:
-        serial_threads = _mesa_threads()
-        assert os.environ.get("LP_NUM_THREADS") == before  # only while the window started
-    finally:
-        pl.close()
-    assert serial_threads == []
     threaded = scene.render()
     monkeypatch.setattr(scene_module, "SERIAL_RASTER_TRIANGLES", scene.triangles() - 1)
     assert np.array_equal(scene.render(), threaded)
