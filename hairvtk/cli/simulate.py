@@ -9,6 +9,8 @@ from . import source as groom_source
 from .options import (CommandError, add_command, add_view_options, add_window, output_path,
                       view_options, window_size)
 
+#: A video frame's size without --window-size (hairvtk.view.animation.VIDEO_SIZE).
+VIDEO_FRAME = (640, 480)
 #: Outputs, by suffix.
 SUFFIXES = (".usdc", ".usda", ".usd", ".npz", ".mp4", ".gif")
 #: Options named after simulate()'s settings (the settings' errors name them).
@@ -24,7 +26,8 @@ def add_parser(commands):
         "Simulate the groom under gravity and wind (its guides as inextensible chains with bending "
         "stiffness, children following through interpolate) and write the frames: .usdc/.usda "
         "(time-sampled BasisCurves with widths and the base, which Blender plays), .npz, or "
-        ".mp4/.gif (frames rendered off-screen; needs pip install 'hairvtk[video]'). Lengths are "
+        ".mp4/.gif (frames rendered off-screen, 640 x 480 unless --window-size says; needs pip "
+        "install 'hairvtk[video]'). Lengths are "
         "in the groom's units: a unit is a centimetre (the USD export's metersPerUnit 0.01), so "
         "gravity defaults to 0,-980.665,0.")
     parser.add_argument("-o", "--output", required=True, metavar="OUT",
@@ -117,7 +120,7 @@ def run(args) -> int:
                            f"not .mp4 or .gif")
     if workers is not None and args.scheduler is not None:
         raise CommandError("--workers applies to a local cluster, not with --scheduler")
-    size = window_size(args.window_size)
+    size = window_size(args.window_size) if args.window_size is not None else VIDEO_FRAME
     view = view_options(args) if video else {}
     if video:
         from ..view.animation import MissingVideoError, require_video
