@@ -7,7 +7,7 @@ chromium opens the page headless (selenium and ``/usr/bin/chromedriver``).
 A ``MutationObserver`` in the page stamps every new picture of the view (the
 ``src`` of ``#hair-view img``: trame-vtk's remote view streams the server's
 renders as images). The camera is turned by a real mouse drag on the view
-(``ActionChains``: a move of 3 pixels every 15 ms for ``--seconds``); the
+(``ActionChains``: moves of 3 pixels, 20 ms each, for about ``--seconds``); the
 page's frame rate is the pictures that arrived during the drag over its
 length. A change is a slider released (``strands_per_cluster`` for grown hair,
 the cut fraction for a file): the time to the first new picture, and to the
@@ -102,12 +102,13 @@ def _now(driver):
     return driver.execute_script("return performance.now();")
 
 
-def _quiet(driver, since, gap=1.5, limit=60.0):
-    """The page's frames after ``since`` (ms), once none has come for ``gap`` seconds."""
+def _quiet(driver, since, gap=1.5, limit=120.0, *, first=False):
+    """The page's frames after ``since`` (ms), once none has come for ``gap`` seconds (with
+    ``first``, after at least one came)."""
     deadline = time.monotonic() + limit
     while time.monotonic() < deadline:
         frames = [t for t in _frames(driver) if t > since]
-        if _now(driver) - max(frames, default=since) > gap * 1000:
+        if (frames or not first) and _now(driver) - max(frames, default=since) > gap * 1000:
             return frames
         time.sleep(0.1)
     raise RuntimeError("the page's pictures did not settle")
@@ -119,10 +120,11 @@ def drag(driver, seconds):
     from selenium.webdriver.common.by import By
 
     view = driver.find_element(By.CSS_SELECTOR, "#hair-view img")
-    steps = int(seconds / 0.015)
-    chain = ActionChains(driver, duration=0).move_to_element(view).click_and_hold()
-    for _ in range(steps):
-        chain = chain.pause(0.015).move_by_offset(3 if _ % 200 < 100 else -3, 0)
+    # moves of 20 ms each (chromium drops pointer moves of no duration, and so gets no drag)
+    steps = int(seconds / 0.035)  # each move takes about 35 ms here, the protocol included
+    chain = ActionChains(driver, duration=20).move_to_element(view).click_and_hold()
+    for step in range(steps):
+        chain = chain.move_by_offset(3 if step % 200 < 100 else -3, 0)
     start = _now(driver)
     chain.release().perform()
     end = _now(driver)
@@ -144,7 +146,7 @@ def change(driver, slider_id, offset):
     ActionChains(driver).click_and_hold(thumb).move_by_offset(offset, 0).perform()
     start = _now(driver)
     ActionChains(driver).release().perform()
-    frames = _quiet(driver, start)
+    frames = _quiet(driver, start, first=True)
     if not frames:
         raise RuntimeError(f"no new picture after {slider_id} was released")
     return (min(frames) - start) / 1000, (max(frames) - start) / 1000

@@ -29,6 +29,7 @@ command ``hairvtk serve`` is :mod:`hairvtk.cli.serve`.
 
 from __future__ import annotations
 
+import asyncio
 import math
 import signal
 import sys
@@ -44,6 +45,11 @@ DEFAULT_HOST = "127.0.0.1"
 DEFAULT_PORT = 8080
 #: Size of the rendered view in the page, in pixels (fixed, so the picture is framed for it).
 VIEW_SIZE = (800, 600)
+#: Seconds between a change's picture of centrelines and the start of its still level of detail,
+#: which holds the server's event loop: trame-vtk sends a picture whose JPEG was not ready
+#: 0.5 s later, so the centrelines reach the page first (Figure 13 regrown to 8,000 strands:
+#: a first picture after 0.98 s against 1.58 s, with 0.05 s).
+REFINE_AFTER = 0.6
 #: Longest colour text accepted from a client.
 MAX_TEXT = 64
 #: Hosts that mean "every address".
@@ -140,6 +146,7 @@ class HairApp:
         self.window_size = self.scene.window_size
         self.color = None
         self.message = ""
+        self.refine_pending = False
         # anti-aliased as the window is, by FXAA: SSAA made every frame of a drag 5x the
         # pixels (140-300 ms a frame for a few dozen strands at 800 x 600 here)
         self.pl = self.scene.plotter(off_screen=True, anti_aliasing=False)
@@ -173,11 +180,14 @@ class HairApp:
 
     # -- the checks
 
-    def apply(self, name, value) -> bool:
+    def apply(self, name, value, *, moving_first: bool = False) -> bool:
         """Set control ``name`` to ``value`` from a client; ``False`` (and :attr:`message`) if refused.
 
         Never raises for a client's input: every refusal is one line in
-        :attr:`message`, and the hair stays as it was.
+        :attr:`message`, and the hair stays as it was. The new hair is drawn at
+        the still level of detail; with ``moving_first`` (the page), as the
+        window does, first as its centrelines (the moving mesh), and at the
+        still level of detail by :meth:`finish`.
         """
         try:
             changed = self._apply(name, value)
@@ -188,9 +198,21 @@ class HairApp:
             self.message = "not regrown: out of memory"
             return False
         self.message = ""
-        if changed:
+        if changed and moving_first:
+            with _quiet(self.pl):
+                self.scene.show_moving(self.pl)
+            self.refine_pending = True
+        elif changed:
             self._redraw()
         return changed
+
+    def finish(self) -> bool:
+        """The still level of detail after :meth:`apply` drew the centrelines; ``True`` if it did."""
+        if not self.refine_pending:
+            return False
+        self.refine_pending = False
+        self._redraw()
+        return True
 
     def _apply(self, name, value) -> bool:
         from ..groom.params import ParamError
@@ -350,9 +372,15 @@ def build_page(app: HairApp, server):
         app.pl.render_window.Modified()
         ctrl.view_update()
 
+    def refine():
+        if app.finish():
+            push()
+
     def on_apply(name, value):
-        app.apply(name, value)
+        app.apply(name, value, moving_first=True)
         push()
+        if app.refine_pending:  # after the centrelines' picture has gone out
+            asyncio.get_event_loop().call_later(REFINE_AFTER, refine)
 
     ctrl.hair_apply = on_apply
     regrowable = app.params is not None
