@@ -101,6 +101,7 @@ CLASSIFIED = {
     "test_dynamics.py::test_under_gravity_alone_it_comes_to_rest": ["slow"],
     "test_dynamics.py::test_the_grid_collider_is_the_distance_to_a_sphere": ["slow"],
     "test_simulate_cli.py::test_gif_frames_move": ["slow"],
+    "test_simulate_cli.py::test_the_time_sampled_usd_passes_usd_core_validators": ["slow"],
     "test_player.py::test_an_animation_plays_and_its_time_slider_scrubs": ["slow"],
     "test_player.py::test_play_in_a_notebook_gives_an_animated_gif": ["slow"],
     "test_player.py::test_the_page_plays_and_refuses_bad_values_in_one_line": ["slow"],

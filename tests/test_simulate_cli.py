@@ -38,12 +38,18 @@ def test_usd_is_time_sampled_basis_curves(tmp_path):
     assert curves.GetWidthsAttr().Get() is not None
     assert stage.GetPrimAtPath("/Groom/Base").IsValid()
     assert UsdGeom.GetStageMetersPerUnit(stage) == pytest.approx(0.01)
-    from hairvtk.io.usd import check_compliance
-
-    assert check_compliance(out) == []  # usdchecker's rules
     first = np.array(curves.GetPointsAttr().Get(0))
     last = np.array(curves.GetPointsAttr().Get(6))
     assert np.abs(first - last).max() > 0.1
+
+
+def test_the_time_sampled_usd_passes_usd_core_validators(tmp_path):
+    pytest.importorskip("pxr")
+    from hairvtk.io.usd import check_compliance
+
+    out = tmp_path / "hair.usdc"
+    assert main(["simulate", *GROOM, "--seconds", "0.1", "-o", str(out)]) == 0
+    assert check_compliance(out) == []  # usdchecker's rules
 
 
 @pytest.mark.parametrize("options, message", [
