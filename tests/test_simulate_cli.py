@@ -113,3 +113,16 @@ def test_mp4_rendered_on_the_dask_cluster(tmp_path, local_client):
                  "72", "--scheduler", local_client.scheduler.address, "-o", str(out)]) == 0
     frames = iio.imread(out, index=None, plugin="FFMPEG")
     assert frames.shape[0] == 4
+
+
+def test_a_usd_file_says_its_unit_and_gravity_follows_it(tmp_path):
+    pytest.importorskip("pxr")
+    from hairvtk import HairParams, grow, load, simulate
+    from hairvtk.io.usd import write_usd
+
+    groom = grow(HairParams(clusters=2, strands_per_cluster=2, parts=4))
+    path = tmp_path / "metres.usda"
+    write_usd(path, groom.strands.points, groom.strands.counts, radius=0.01, meters_per_unit=1.0)
+    loaded = load(path)
+    assert loaded.metadata["meters_per_unit"] == 1.0
+    np.testing.assert_allclose(simulate(loaded, seconds=0.1).settings["gravity"], [0, -9.80665, 0])

@@ -233,7 +233,10 @@ def _read_usd_curves(path, *, max_memory=None, samples_per_segment: int = 4):
             point_data[key] = np.concatenate([
                 look[key] if key in look else np.broadcast_to(fill, (int(c.sum()),) + np.shape(fill))
                 for look, (_, c) in zip(looks, parts)]).astype(np.float32)
-    return HairArrays(points, counts, radius, point_data, curve_data, {"prims": names})
+    metadata = {"prims": names}
+    if UsdGeom.StageHasAuthoredMetersPerUnit(stage):  # the unit (simulate's gravity follows it)
+        metadata["meters_per_unit"] = float(UsdGeom.GetStageMetersPerUnit(stage))
+    return HairArrays(points, counts, radius, point_data, curve_data, metadata)
 
 
 def _close(points, counts, radius):
