@@ -122,7 +122,8 @@ def test_a_usd_file_says_its_unit_and_gravity_follows_it(tmp_path):
 
     groom = grow(HairParams(clusters=2, strands_per_cluster=2, parts=4))
     path = tmp_path / "metres.usda"
-    write_usd(path, groom.strands.points, groom.strands.counts, radius=0.01, meters_per_unit=1.0)
+    write_usd(path, groom.strands.points, groom.strands.counts, radius=0.01, meters_per_unit=1.0,
+              up_axis="Z")
     loaded = load(path)
-    assert loaded.metadata["meters_per_unit"] == 1.0
-    np.testing.assert_allclose(simulate(loaded, seconds=0.1).settings["gravity"], [0, -9.80665, 0])
+    assert loaded.metadata["meters_per_unit"] == 1.0 and loaded.metadata["up_axis"] == "Z"
+    np.testing.assert_allclose(simulate(loaded, seconds=0.1).settings["gravity"], [0, 0, -9.80665])

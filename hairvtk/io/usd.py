@@ -236,6 +236,8 @@ def _read_usd_curves(path, *, max_memory=None, samples_per_segment: int = 4):
     metadata = {"prims": names}
     if UsdGeom.StageHasAuthoredMetersPerUnit(stage):  # the unit (simulate's gravity follows it)
         metadata["meters_per_unit"] = float(UsdGeom.GetStageMetersPerUnit(stage))
+    if stage.HasAuthoredMetadata("upAxis"):  # and which way is up (gravity points down it)
+        metadata["up_axis"] = str(UsdGeom.GetStageUpAxis(stage))
     return HairArrays(points, counts, radius, point_data, curve_data, metadata)
 
 

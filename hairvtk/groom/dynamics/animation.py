@@ -35,9 +35,17 @@ def meters_per_unit(groom) -> float:
     return float(value)
 
 
+def up_axis(groom) -> np.ndarray:
+    """The groom's up: ``+z`` for a file whose ``metadata["up_axis"]`` is ``"Z"`` (a Z-up USD
+    stage), else :data:`UP` (``+y``: the bases and the USD export)."""
+    axis = str(getattr(groom, "metadata", {}).get("up_axis", "Y")).upper()
+    return np.array([0.0, 0.0, 1.0]) if axis == "Z" else UP
+
+
 def default_gravity(groom=None) -> np.ndarray:
-    """``-9.80665 / meters_per_unit`` along ``-y``: 980.665 units / s^2 for hair in centimetres."""
-    return UP * (-STANDARD_GRAVITY / (METERS_PER_UNIT if groom is None else meters_per_unit(groom))) + 0.0
+    """``-9.80665 / meters_per_unit`` along ``-up``: 980.665 units / s^2 for hair in centimetres."""
+    up = UP if groom is None else up_axis(groom)
+    return up * (-STANDARD_GRAVITY / (METERS_PER_UNIT if groom is None else meters_per_unit(groom))) + 0.0
 
 
 def rigidity_of(stiffness, lengths, g0):
@@ -243,7 +251,8 @@ class Simulation:
                           else Rig(groom_or_params, modifiers=modifiers))
         self.fps = settings["fps"]
         g0 = STANDARD_GRAVITY / meters_per_unit(rig)
-        self.gravity = (UP * -g0 + 0.0 if settings["gravity"] is None else settings["gravity"])
+        self.gravity = (up_axis(rig) * -g0 + 0.0 if settings["gravity"] is None
+                        else settings["gravity"])
         self.wind_vector = np.zeros(3) if settings["wind"] is None else settings["wind"]
         rest, counts = _padded(rig.guides)
         self.counts = counts
