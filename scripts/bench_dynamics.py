@@ -12,8 +12,8 @@
 3. 1,000 guides of 20 points grown on a sphere (curved, colliding with it,
    wind with turbulence): wall time per frame at 30 frames/s with the
    default substeps, against real time (33.3 ms a frame).
-4. The window: 5,000 strands driven by 100 simulated guides (interpolate),
-   played live in the real window under Xvfb (the player's timer loop: the
+4. The window: Figure 13's 5,000 strands as children of 100 simulated guides
+   (interpolate), played live in the real window under Xvfb (the player's timer loop: the
    simulation, the children, the polyline update and VTK's render): frames
    drawn per second, and the split of a frame.
 
@@ -135,8 +135,11 @@ def window(seconds=6.0):
     from hairvtk.groom.dynamics import Simulation
     from hairvtk.view.player import Player
 
-    params = HairParams(base="sphere", base_size=100.0, clusters=100, strands_per_cluster=1,
-                        parts=10, seed=1, modifiers=({"type": "interpolate", "count": 5000},))
+    from hairvtk import load_preset
+
+    # the paper's Figure 13 (5,000 strands on a sphere), its strands children of 100 guides
+    params = load_preset("fig13").replace(clusters=100, strands_per_cluster=1, modifiers=(
+        {"type": "interpolate", "count": 5000},))
     simulation = Simulation(params, wind=(800.0, 0.0, 0.0), turbulence=0.5)
     player = Player(simulation, window_size=(1024, 768), lod="auto")
     pl = player.pl
