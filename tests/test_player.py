@@ -1,5 +1,8 @@
 """Hair that moves in the window: an Animation played (play, pause, time), a simulation live."""
 
+import os
+import time
+
 import numpy as np
 import pytest
 
@@ -104,3 +107,73 @@ def test_the_page_plays_and_refuses_bad_values_in_one_line():
         assert not live.apply("time", 0.0)
     finally:
         live.close()
+
+
+@pytest.fixture(scope="module")
+def browser():
+    """Debian's headless chromium through selenium (as tests/test_web.py drives it)."""
+    pytest.importorskip("trame")
+    import test_web
+
+    test_web._needs(os.path.exists(test_web.CHROMIUM) and os.path.exists(test_web.CHROMEDRIVER),
+                    "Debian's chromium and chromium-driver are needed ('scripts/bootstrap.sh test')")
+    webdriver = pytest.importorskip("selenium.webdriver")
+    from selenium.webdriver.chrome.service import Service
+
+    options = webdriver.ChromeOptions()
+    options.binary_location = test_web.CHROMIUM
+    for argument in ("--headless=new", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage",
+                     "--window-size=1400,1000"):
+        options.add_argument(argument)
+    driver = webdriver.Chrome(service=Service(test_web.CHROMEDRIVER), options=options)
+    driver.set_page_load_timeout(30)
+    yield driver
+    driver.quit()
+
+
+def test_the_page_plays_the_live_simulation_in_a_browser(tmp_path, browser):
+    """``hairvtk serve --simulate``: the play switch steps the simulation on the server."""
+    import re
+    import signal
+    import subprocess
+    import sys
+    import threading
+
+    from selenium.webdriver.common.by import By
+    from test_web import _free_port, _wait
+
+    port = _free_port()
+    process = subprocess.Popen(
+        [sys.executable, "-m", "hairvtk", "serve", "--simulate", "none", "--clusters", "3",
+         "--strands-per-cluster", "2", "--parts", "6", "--port", str(port)],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    ready = threading.Event()
+    threading.Thread(target=lambda: [ready.set() for line in process.stdout if "http://" in line],
+                     daemon=True).start()
+    try:
+        assert ready.wait(60), "hairvtk serve --simulate did not start"
+        browser.get(f"http://127.0.0.1:{port}/")
+
+        def frame():
+            found = browser.find_elements(By.ID, "hair-status")
+            match = found and re.search(r"frame (\d+)", found[0].text)
+            return int(match.group(1)) if match else None
+
+        assert _wait(lambda: frame() == 0, 30, "the page at frame 0")
+        assert browser.find_elements(By.ID, "slider-wind_x")
+        def toggle():  # the switch's input (vuetify puts the id on it)
+            browser.execute_script("arguments[0].click()", browser.find_element(By.ID, "switch-play"))
+
+        toggle()
+        _wait(lambda: (frame() or 0) >= 3, 30, "frames played")
+        toggle()
+        stopped = _wait(frame, 10, "the frame")
+        time.sleep(1.0)
+        assert frame() - stopped <= 1  # paused (one step may have been on its way)
+        assert process.poll() is None
+    finally:
+        process.send_signal(signal.SIGTERM)
+        try:
+            process.wait(15)
+        except subprocess.TimeoutExpired:
+            process.kill()
