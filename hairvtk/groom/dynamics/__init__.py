@@ -1,4 +1,10 @@
-"""Hair that moves: strands as inextensible chains with bending stiffness, stepped by XPBD.
+"""Hair that moves: strands as inextensible chains with bending stiffness, position-based.
+
+Each substep takes the bending implicitly (backward Euler on the discrete
+Euler-Bernoulli energy, one banded solve along every chain), projects the
+lengths back (Goldenthal et al.'s fast projection), collides with the base
+and takes the velocities from the positions (Müller et al.'s position-based
+dynamics, in XPBD's small-steps split).
 
 numpy only, no VTK. :func:`simulate` steps a groom's guides in time and
 returns an :class:`Animation`; the children of an ``interpolate`` modifier
