@@ -322,6 +322,8 @@ def test_the_page_regrows_on_a_slider_and_shows_the_servers_render(server, brows
     value = int(thumb.get_attribute("aria-valuenow"))
     assert value >= 30, value  # 3x the strands or more: a picture that must look different
     _wait(lambda: status.text.startswith(f"{20 * value:,} strands"), 30, "the regrow")
+    # centrelines first, then the still level of detail, which the status says
+    _wait(lambda: "next" not in status.text, 30, f"the full look (status {status.text!r})")
     after = _settled_image(browser, unlike=before)
     assert _hair(after).mean() > _hair(before).mean()  # more strands, more hair
 

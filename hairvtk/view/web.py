@@ -327,7 +327,10 @@ class HairApp:
         return values
 
     def status(self) -> str:
+        """The strands and what is drawn: ``"(centrelines, lod auto next)"`` until :meth:`finish`."""
         groom = self.groom
+        if self.refine_pending:
+            return f"{groom.n_strands:,} strands (centrelines, lod {self.lod} next)"
         return f"{groom.n_strands:,} strands (lod {self.lod})"
 
     def image(self) -> np.ndarray:
@@ -372,9 +375,10 @@ def build_page(app: HairApp, server):
         app.pl.render_window.Modified()
         ctrl.view_update()
 
-    def refine():
+    def refine():  # on the event loop, outside a client's call: flush the state by hand
         if app.finish():
-            push()
+            with state:
+                push()
 
     def on_apply(name, value):
         app.apply(name, value, moving_first=True)
