@@ -14,7 +14,8 @@ unset). Camera orbits are real mouse drags sent by ``xdotool`` from a
 separate process while the window runs its own event loop (a thread in this
 process would be starved while VTK renders); the frames are the render
 window's ``EndEvent``s between the interactor style's
-``StartInteractionEvent`` and ``EndInteractionEvent``. Still frames are the
+``StartInteractionEvent`` and ``EndInteractionEvent``, and the full look's
+return is the time from that end to the last frame after it (the refinement). Still frames are the
 same scene rendered with the camera at rest. Slider changes go through the
 widgets' callbacks (``SetValue`` + ``EndInteractionEvent``), and the latency is
 the time from the release to the end of the first frame that shows the new
@@ -219,7 +220,8 @@ def measure(seconds, file=None):
             finally:
                 pl.close()
         print(f"  {mode}: {row['moving_fps']:.1f} frames/s moving ({row['moving_frames']} in "
-              f"{row['moving_seconds']:.1f} s), {row['still_fps']:.1f} still; regrow shown in "
+              f"{row['moving_seconds']:.1f} s), {row['still_fps']:.1f} still, full look "
+              f"{_seconds(row['release_to_still_s'])} after the mouse stops; regrow shown in "
               f"{row['shown_s']:.2f} s (worst {row['shown_max_s']:.2f}), full detail "
               f"{row['detail_s']:.2f} s", flush=True)
     base, new = results["baseline"], results["window"]
@@ -227,6 +229,10 @@ def measure(seconds, file=None):
     results["regrow_speedup"] = base["shown_s"] / new["shown_s"]
     results["load_average_after"] = os.getloadavg()[0]
     return results
+
+
+def _seconds(value) -> str:
+    return "-" if value is None else f"{value:.2f} s"
 
 
 def markdown(r) -> list:
@@ -241,17 +247,20 @@ def markdown(r) -> list:
              f"shared).",
              "",
              "| window | frames/s moving | CPU s per moving frame | frames/s still | CPU s per "
-             "still frame | new hair shown after a release | full detail after a release |",
-             "|---|---|---|---|---|---|---|",
+             "still frame | full look after the mouse stops | new hair shown after a release | "
+             "full detail after a release |",
+             "|---|---|---|---|---|---|---|---|",
              f"| before (still mesh while moving, regrow built in full) | {base['moving_fps']:.1f} | "
              f"{base['moving_cpu_per_frame_s']:.3f} | {base['still_fps']:.1f} | "
-             f"{base['still_cpu_per_frame_s']:.3f} | {base['shown_s']:.2f} s | "
+             f"{base['still_cpu_per_frame_s']:.3f} | {_seconds(base['release_to_still_s'])} | "
+             f"{base['shown_s']:.2f} s | "
              f"{base['detail_s']:.2f} s |",
              f"| now (centrelines while moving and until the full mesh is ready) | "
              f"{new['moving_fps']:.1f} | {new['moving_cpu_per_frame_s']:.3f} | "
-             f"{new['still_fps']:.1f} | {new['still_cpu_per_frame_s']:.3f} | {new['shown_s']:.2f} s "
+             f"{new['still_fps']:.1f} | {new['still_cpu_per_frame_s']:.3f} | "
+             f"{_seconds(new['release_to_still_s'])} | {new['shown_s']:.2f} s "
              f"(worst {new['shown_max_s']:.2f} s) | {new['detail_s']:.2f} s |",
-             f"| **ratio** | **{r['moving_speedup']:.1f}x** | | | | **{r['regrow_speedup']:.1f}x** | |",
+             f"| **ratio** | **{r['moving_speedup']:.1f}x** | | | | | **{r['regrow_speedup']:.1f}x** | |",
              "",
              "CPU seconds are this process's (VTK and llvmpipe's threads, not Xvfb's copy of "
              "the image), which do not grow with the other work on the machine: on two idle "
