@@ -154,6 +154,11 @@ def write_video(animation, path, *, window_size=VIDEO_SIZE, look=None, camera=No
         A tqdm bar (default: on a terminal).
     every : int, default: 1
         Draw every ``every``-th frame (the video keeps the animation's speed).
+
+    Returns
+    -------
+    Path
+        ``path``, written.
     """
     import sys
 
@@ -172,6 +177,20 @@ def play(animation, *, window_size=(480, 360), look=None, camera=None, lod=LOD, 
     """Play ``animation`` in a notebook: an animated GIF (``IPython.display.Image``) of its frames.
 
     A GIF plays in any notebook front end and stays in the saved notebook.
+
+    Parameters
+    ----------
+    animation : Animation
+    window_size : (int, int), default: (480, 360)
+    look, camera, lod
+        As :func:`hairvtk.view.render`; a framing camera frames frame 0 and stays.
+    every : int, default: 1
+        Draw every ``every``-th frame (the GIF keeps the animation's speed).
+
+    Returns
+    -------
+    IPython.display.Image
+        The animated GIF; shown when it is the cell's value.
     """
     from IPython.display import Image
 

@@ -64,6 +64,15 @@ def frame_view(points, direction, up, window_size, *, view_angle: float = 30.0,
         From the focal point towards the camera.
     up : (3,) array_like
     window_size : (int, int)
+    view_angle : float, default: 30.0
+        Vertical field of view in degrees.
+    fill : float, default: :data:`FILL`
+        Fraction of the window the points fill.
+
+    Returns
+    -------
+    View
+        Perspective (``parallel_scale`` None), centred on the points' projected extent.
 
     Examples
     --------
@@ -106,6 +115,23 @@ def default_camera(groom, window_size, view: str | None = None, *, left_margin: 
 
     ``left_margin`` is a fraction of the window's width kept free on the left
     (for the interactive window's controls): the groom is framed in the rest.
+
+    Parameters
+    ----------
+    groom : hairvtk.Groom
+        Framed by its spines (every ``n_strands // 20000``-th strand) and its base's points.
+    window_size : (int, int)
+    view : str, optional
+        A key of :data:`VIEWS` (``"iso"``, ``"xy"``, ``"xz"``, ``"yz"``, ``"front"``,
+        ``"three_quarter"``, ``"high"``), in world axes. Default: the base kind's
+        :data:`DEFAULT_VIEWS` entry (else ``"iso"``), in the base's own frame.
+    left_margin : float, default: 0.0
+        Fraction of the window's width kept free on the left.
+
+    Returns
+    -------
+    View
+        From :func:`frame_view`; with a margin, ``window_center`` is ``(-left_margin, 0)``.
     """
     own = view is None  # the base's own view, turned with a base fitted under loaded hair
     if own:

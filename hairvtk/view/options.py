@@ -21,7 +21,13 @@ NO_DISPLAY = ("show needs a display: DISPLAY is not set; render off-screen with 
 
 
 def has_display() -> bool:
-    """Whether an X (or Wayland) display is named in the environment."""
+    """Whether an X (or Wayland) display is named in the environment.
+
+    Returns
+    -------
+    bool
+        True when ``DISPLAY`` or ``WAYLAND_DISPLAY`` is set and not empty.
+    """
     return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
 
 
@@ -78,6 +84,17 @@ def off_screen_plotter(**kwargs):
         pl = off_screen_plotter(window_size=(800, 600))
         pl.add_mesh(groom.surface, color="saddlebrown")
         pl.screenshot("hair.png")
+
+    Parameters
+    ----------
+    **kwargs
+        Passed to ``pyvista.Plotter`` (``window_size``, ``shape``, ...), besides
+        ``off_screen``.
+
+    Returns
+    -------
+    pyvista.Plotter
+        Off-screen, its render window made through EGL.
     """
     import pyvista as pv
 

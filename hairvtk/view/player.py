@@ -123,7 +123,13 @@ class Player:
         return self.mesh.GetPoints()
 
     def show_frame(self, groom):
-        """Draw ``groom`` (a frame) as the moving polylines."""
+        """Draw ``groom`` (a frame) as the moving polylines.
+
+        Parameters
+        ----------
+        groom : hairvtk.Groom
+            A frame of the animation or simulation (the same strands as the first).
+        """
         self.groom = groom
         view = self.mesh.points  # a numpy view of the VTK points
         view[:] = _moving_points(groom, self.keep)
@@ -147,7 +153,14 @@ class Player:
         self.show_frame(groom)
 
     def seek(self, index):
-        """Show frame ``index`` of the animation (the time slider)."""
+        """Show frame ``index`` of the animation (the time slider).
+
+        Parameters
+        ----------
+        index : int
+            Frame number, clipped to ``[0, n_frames - 1]``; nothing happens when
+            playing a live simulation.
+        """
         if self.animation is None:
             return
         self.index = int(np.clip(index, 0, self.animation.n_frames - 1))
@@ -162,7 +175,14 @@ class Player:
         self.actor.SetVisibility(False)
 
     def play(self, on=True):
-        """Start (or stop) playing; the window's timer steps it at the frame rate."""
+        """Start (or stop) playing; the window's timer steps it at the frame rate.
+
+        Parameters
+        ----------
+        on : bool, default: True
+            Play; ``False`` pauses and draws the current frame at the scene's level
+            of detail.
+        """
         self.playing = bool(on)
         if self.playing:
             if self.pl.hair_actor is not None:
@@ -271,6 +291,22 @@ def play_window(source, *, seconds=None, screenshot=None, **options) -> int:
 
     ``seconds`` closes it after that long (the benchmarks); ``screenshot`` saves
     the window after a second of playing and closes it.
+
+    Parameters
+    ----------
+    source : Animation or Simulation
+        As for :class:`Player`.
+    seconds : float, optional
+        Play for that many seconds, then close the window (default: until it is closed).
+    screenshot : str or Path, optional
+        Play for a second (or ``seconds``), write the window as PNG there and close it.
+    **options
+        ``window_size``, ``look``, ``camera``, ``lod``: as for :class:`Player`.
+
+    Returns
+    -------
+    int
+        0 when the window was closed (or the screenshot written).
     """
     from .options import check_display
 

@@ -251,7 +251,15 @@ class Scene:
         return self.params is not None
 
     def controls(self) -> list[Control]:
-        """The controls that apply: the paper's for grown grooms, the modifiers' for all."""
+        """The controls that apply: the paper's for grown grooms, the modifiers' for all.
+
+        Returns
+        -------
+        list of Control
+            For a grown groom, the paper's sliders (:data:`PARAM_SLIDERS`), ``combed``
+            and ``base`` (group ``"params"``); then :meth:`modifier_controls`; then
+            the ``wireframe`` toggle.
+        """
         from ..groom.params import BASES
 
         controls = []
@@ -267,7 +275,15 @@ class Scene:
         return controls
 
     def modifier_controls(self) -> list[Control]:
-        """A slider for each number of each modifier of :attr:`modifiers` (not texture maps)."""
+        """A slider for each number of each modifier of :attr:`modifiers` (not texture maps).
+
+        Returns
+        -------
+        list of Control
+            Sliders named ``modifier_{index}_{key}`` (group ``"modifier"``); ``main``
+            marks each modifier's main parameter, whose range is
+            :data:`hairvtk.groom.modifiers.SLIDERS`' (lengths scaled to a loaded groom).
+        """
         from ..groom.modifiers import MODIFIERS, SLIDERS
 
         controls = []
@@ -297,7 +313,13 @@ class Scene:
         return controls
 
     def values(self) -> dict:
-        """The controls' current values."""
+        """The controls' current values.
+
+        Returns
+        -------
+        dict
+            Control name (as in :meth:`controls`) -> current value.
+        """
         values = {"wireframe": self.wireframe}
         if self.regrowable:
             from ..groom.params import BASES
@@ -318,6 +340,21 @@ class Scene:
 
         Raises ``ValueError`` (``ParamError`` for the groom's own checks) or
         ``TypeError`` for a bad value, and keeps everything as it was.
+
+        Parameters
+        ----------
+        name : str
+            A control's name (:meth:`controls`): ``"wireframe"``, ``"modifier_{index}_{key}"``,
+            or for a grown groom one of :data:`PARAM_SLIDERS`, ``"combed"``, ``"base"``
+            (or ``"style"``).
+        value
+            Its new value: a number for a slider (rounded for an integer one), a bool
+            for a toggle, a base name for ``"base"``.
+
+        Returns
+        -------
+        bool
+            Whether the groom or the picture changed.
         """
         from ..groom.params import BASES
 
@@ -357,7 +394,21 @@ class Scene:
         return self.set_params(self.params.replace(**{name: value}))
 
     def set_modifiers(self, stack) -> bool:
-        """Apply a new modifier stack (as :attr:`modifiers`: the own ones, then the view's)."""
+        """Apply a new modifier stack (as :attr:`modifiers`: the own ones, then the view's).
+
+        Parameters
+        ----------
+        stack : sequence of dict
+            Modifier dicts, as many as :attr:`modifiers` and in its order; checked with
+            :func:`hairvtk.groom.modifiers.check_modifiers`. The view's own modifiers
+            are applied only where they change something.
+
+        Returns
+        -------
+        bool
+            ``False`` if the stack is the current one (or not as long); ``True`` when the
+            groom was regrown or modified.
+        """
         from ..groom.modifiers import check_modifiers
 
         stack = check_modifiers(stack)
@@ -393,7 +444,20 @@ class Scene:
                                   if m[identity[m["type"]][0]] != identity[m["type"]][1])
 
     def set_params(self, params, *, modifiers=None) -> bool:
-        """Regrow with ``params`` (a grown scene); ``False`` if they are the current ones."""
+        """Regrow with ``params`` (a grown scene); ``False`` if they are the current ones.
+
+        Parameters
+        ----------
+        params : HairParams
+            The new parameters.
+        modifiers : sequence of dict, optional
+            The new :attr:`modifiers` (default: ``params``' own modifiers, then the view's).
+
+        Returns
+        -------
+        bool
+            Whether the groom was regrown.
+        """
         from ..groom import grow
 
         if not self.regrowable:
@@ -424,6 +488,13 @@ class Scene:
         return True
 
     def set_look(self, look) -> None:
+        """Change the look (:attr:`look`); drawn at the next :meth:`draw`.
+
+        Parameters
+        ----------
+        look : hairvtk.view.look.Look, optional
+            From :func:`hairvtk.view.look.make_look`; None for the default look.
+        """
         from .look import as_look
 
         self.look = as_look(look)
@@ -431,7 +502,13 @@ class Scene:
     # -- meshes
 
     def moving_mesh(self):
-        """:func:`moving_mesh` of the current groom (made once per groom)."""
+        """:func:`moving_mesh` of the current groom (made once per groom).
+
+        Returns
+        -------
+        pyvista.PolyData
+            Polylines, point data ``strand_id`` and ``s``.
+        """
         cached = getattr(self, "_moving", None)
         if cached is None or cached[0] is not self.groom:
             cached = (self.groom, moving_mesh(self.groom))
@@ -441,7 +518,19 @@ class Scene:
     def view(self, window_size=None, *, margins=(0.0, 0.0)):
         """The :class:`~hairvtk.mesh.lod.View` of :attr:`camera` on the current groom; a framing
         camera (None, a name, an orbit) frames it between ``margins`` (fractions of the width
-        kept free on the left and on the right, for controls)."""
+        kept free on the left and on the right, for controls).
+
+        Parameters
+        ----------
+        window_size : (int, int), optional
+            Default: :attr:`window_size`.
+        margins : (float, float), default: (0.0, 0.0)
+            Fractions of the width kept free on the left and on the right.
+
+        Returns
+        -------
+        hairvtk.mesh.lod.View
+        """
         from .camera import orbit, resolve_camera
 
         size = self.window_size if window_size is None else window_size
@@ -457,7 +546,25 @@ class Scene:
     def plotter(self, *, off_screen: bool = True, anti_aliasing: bool = True,
                 margins=(0.0, 0.0), serial: bool = False):
         """A :class:`~hairvtk.view.figure.HairPlotter` holding the scene, framed by its camera
-        (off-screen with ``serial``: Mesa rasterizing in this thread, for memory)."""
+        (off-screen with ``serial``: Mesa rasterizing in this thread, for memory).
+
+        Parameters
+        ----------
+        off_screen : bool, default: True
+            Off-screen through EGL; ``False`` for a window.
+        anti_aliasing : bool, default: True
+            SSAA off-screen, VTK's FXAA in a window.
+        margins : (float, float), default: (0.0, 0.0)
+            As for :meth:`view`.
+        serial : bool, default: False
+            Off-screen, Mesa rasterizes in the calling thread (less memory).
+
+        Returns
+        -------
+        hairvtk.view.figure.HairPlotter
+            With ``hair_scene`` (this scene), ``hair_look``, ``hair_view``, ``hair_params``
+            and the scene drawn (:meth:`draw`).
+        """
         from .figure import _apply_camera, _enable_ssao, _new_plotter
 
         pl = _new_plotter(off_screen=off_screen, window_size=self.window_size, serial=serial)
@@ -491,7 +598,15 @@ class Scene:
 
     def draw(self, pl, view=None):
         """The still scene in ``pl``: the hair at :attr:`lod` for ``view`` (default: ``pl``'s
-        camera) and the base; the moving mesh hidden."""
+        camera) and the base; the moving mesh hidden.
+
+        Parameters
+        ----------
+        pl : hairvtk.view.figure.HairPlotter
+            A plotter from :meth:`plotter`.
+        view : hairvtk.mesh.lod.View, optional
+            The camera the level of detail is made for (default: ``pl``'s).
+        """
         from .figure import _build_scene
 
         if self.reframe:
@@ -512,7 +627,13 @@ class Scene:
         pl.renderer.ResetCameraClippingRange()
 
     def frame(self, pl):
-        """Frame the current groom (after a change of base)."""
+        """Frame the current groom (after a change of base).
+
+        Parameters
+        ----------
+        pl : hairvtk.view.figure.HairPlotter
+            Its camera is set (and its ``hair_view``), between its ``hair_margins``.
+        """
         from .figure import _apply_camera
 
         self.reframe = False
@@ -521,7 +642,16 @@ class Scene:
         _apply_camera(pl, pl.hair_view)
 
     def stale(self, pl) -> bool:
-        """Whether ``pl``'s still mesh is out of date (another groom, look or camera for auto)."""
+        """Whether ``pl``'s still mesh is out of date (another groom, look or camera for auto).
+
+        Parameters
+        ----------
+        pl : hairvtk.view.figure.HairPlotter
+
+        Returns
+        -------
+        bool
+        """
         drawn = getattr(pl, "hair_drawn", None)
         if drawn is None or drawn[0] is not self.groom or drawn[1] != self.wireframe \
                 or drawn[2] is not self.look or drawn[3] != self.color_by:
@@ -529,12 +659,26 @@ class Scene:
         return self.lod == "auto" and camera_key(pl.camera) != pl.hair_lod_camera
 
     def moving(self, pl) -> bool:
-        """Whether ``pl`` shows the moving mesh."""
+        """Whether ``pl`` shows the moving mesh.
+
+        Parameters
+        ----------
+        pl : hairvtk.view.figure.HairPlotter
+
+        Returns
+        -------
+        bool
+        """
         return pl.hair_mesh is not None and pl.hair_mesh is getattr(self, "_moving", (0, 0))[1]
 
     def show_moving(self, pl):
         """Draw :func:`moving_mesh` instead of the still hair (the camera moves, or a new groom
-        waits for its still mesh)."""
+        waits for its still mesh).
+
+        Parameters
+        ----------
+        pl : hairvtk.view.figure.HairPlotter
+        """
         from .figure import _base_actor
 
         if self.reframe:
@@ -566,7 +710,19 @@ class Scene:
         pl.renderer.ResetCameraClippingRange()
 
     def refine(self, pl, *, fxaa: bool = True) -> bool:
-        """The still level of detail in ``pl`` again: rebuilt if :meth:`stale`; ``True`` if so."""
+        """The still level of detail in ``pl`` again: rebuilt if :meth:`stale`; ``True`` if so.
+
+        Parameters
+        ----------
+        pl : hairvtk.view.figure.HairPlotter
+        fxaa : bool, default: True
+            In a window, turn VTK's FXAA back on (it is off while moving).
+
+        Returns
+        -------
+        bool
+            Whether the still mesh was rebuilt.
+        """
         rebuilt = self.stale(pl)
         if rebuilt:
             self.draw(pl)
@@ -585,7 +741,19 @@ class Scene:
 
     def render(self, filename=None, *, anti_aliasing: bool = True) -> np.ndarray:
         """An off-screen picture, ``(height, width, 3)`` uint8; written as PNG to ``filename``
-        (atomically, with the groom's description, look and camera as text metadata)."""
+        (atomically, with the groom's description, look and camera as text metadata).
+
+        Parameters
+        ----------
+        filename : str or Path, optional
+            A ``.png`` file to write (checked before drawing).
+        anti_aliasing : bool, default: True
+            SSAA.
+
+        Returns
+        -------
+        (height, width, 3) uint8 ndarray
+        """
         import json
 
         from ..io import check_output_path, save_png
@@ -612,7 +780,12 @@ class Scene:
 
     def triangles(self) -> int:
         """About how many triangles the still hair has: tubes at ``full``, otherwise a
-        ribbon (two triangles a segment along) per strand."""
+        ribbon (two triangles a segment along) per strand.
+
+        Returns
+        -------
+        int
+        """
         groom = self.groom
         along = max(int(groom.samples_along) - 1, 1)
         across = max(int(groom.samples_around) - 1, 1) if self.lod == "full" else 1
