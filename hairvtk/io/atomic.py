@@ -38,6 +38,26 @@ def check_output_path(path, *, suffixes=None, name: str = "output") -> Path:
     The folder is tried for real: a temporary file is created in it and
     removed (permission bits say nothing on a kernel pseudo-filesystem such
     as ``/proc``, or a read-only mount).
+
+    Parameters
+    ----------
+    path : str or Path
+        The file to be written.
+    suffixes : set of str, optional
+        Lower-case suffixes allowed (with the dot, e.g. ``{".png"}``); default: any.
+    name : str, default: "output"
+        What the error messages call the path.
+
+    Returns
+    -------
+    Path
+        ``path``.
+
+    Raises
+    ------
+    OutputError
+        For a suffix not in ``suffixes``, a missing, unwritable or full folder, or a
+        folder at ``path``.
     """
     if not isinstance(path, (str, os.PathLike)) or not str(path):
         raise OutputError(f"{name} must be a file path, got {path!r}")
@@ -128,6 +148,17 @@ def atomic_path(path):
     The temporary path keeps ``path``'s suffix (writers that choose the format
     from the suffix work). On any error (or interruption) the temporary file
     is removed and ``path`` is left as it was.
+
+    Parameters
+    ----------
+    path : str or Path
+        The file to write.
+
+    Yields
+    ------
+    Path
+        A hidden temporary file in ``path``'s folder, with ``path``'s suffix; write it
+        inside the ``with`` block.
 
     Examples
     --------
@@ -232,7 +263,18 @@ def _atomic_target(path):
 
 
 def write_bytes_atomic(path, data: bytes) -> Path:
-    """Write ``data`` to ``path`` atomically."""
+    """Write ``data`` to ``path`` atomically.
+
+    Parameters
+    ----------
+    path : str or Path
+    data : bytes or bytes-like
+
+    Returns
+    -------
+    Path
+        ``path``.
+    """
     path = Path(path)
     remove_stale_temporaries(_folder(path))
     fd = _open_unnamed(_folder(path))
@@ -252,7 +294,18 @@ def write_bytes_atomic(path, data: bytes) -> Path:
 
 
 def write_text_atomic(path, text: str) -> Path:
-    """Write ``text`` (UTF-8) to ``path`` atomically."""
+    """Write ``text`` (UTF-8) to ``path`` atomically.
+
+    Parameters
+    ----------
+    path : str or Path
+    text : str
+
+    Returns
+    -------
+    Path
+        ``path``.
+    """
     return write_bytes_atomic(path, text.encode("utf-8"))
 
 
@@ -266,6 +319,11 @@ def save_png(path, image, *, metadata: dict | None = None) -> Path:
     image : (h, w, 3) or (h, w, 4) uint8 ndarray
     metadata : dict, optional
         Text chunks (for instance ``{"hairvtk:params": params.to_json()}``).
+
+    Returns
+    -------
+    Path
+        ``path``.
     """
     from PIL import Image, PngImagePlugin
 
@@ -281,7 +339,18 @@ def save_png(path, image, *, metadata: dict | None = None) -> Path:
 
 
 def read_png_metadata(path) -> dict:
-    """Text chunks of a PNG file."""
+    """Text chunks of a PNG file.
+
+    Parameters
+    ----------
+    path : str or Path
+        A PNG file (as written by :func:`save_png`).
+
+    Returns
+    -------
+    dict of str to str
+        Its text chunks (empty when it has none).
+    """
     from PIL import Image
 
     with Image.open(path) as image:

@@ -127,6 +127,21 @@ def _compact(radius):
 def convert(source, target, *, max_memory: float | None = None) -> Path:
     """Read any hair file and write it in the format of ``target``'s suffix.
 
+    Parameters
+    ----------
+    source : str or Path
+        A hair file :func:`read_curves` reads (``.hair``, ``.data``, ``.vtp``, ``.vtk``,
+        ``.usd``/``.usda``/``.usdc``, ``.npz``).
+    target : str or Path
+        The file to write, one of the same suffixes (checked before reading).
+    max_memory : float, optional
+        Bytes the read may allocate (default: half the available memory).
+
+    Returns
+    -------
+    Path
+        ``target``, written atomically.
+
     Examples
     --------
     >>> import tempfile, pathlib, numpy as np

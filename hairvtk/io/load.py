@@ -72,7 +72,16 @@ class HairArrays:
         return len(self.counts)
 
     def without_short_strands(self) -> "HairArrays":
-        """Strands of fewer than two points removed (vectorized), counted in ``skipped_roots``."""
+        """Strands of fewer than two points removed (vectorized), counted in ``skipped_roots``.
+
+        Returns
+        -------
+        HairArrays
+            ``self`` when every strand has two points or more; else a new one, its
+            radius, point and curve data subset alike, ``metadata["skipped_roots"]``
+            raised by the one-point strands and ``metadata["empty_strands"]`` by the
+            empty ones.
+        """
         keep = self.counts >= 2
         if keep.all():
             return self

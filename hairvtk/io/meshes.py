@@ -300,7 +300,22 @@ def _polygons(mesh):
 
 
 def write_mesh(mesh, path) -> Path:
-    """Write ``pyvista.PolyData`` atomically in the format of ``path``'s suffix."""
+    """Write ``pyvista.PolyData`` atomically in the format of ``path``'s suffix.
+
+    Parameters
+    ----------
+    mesh : pyvista.PolyData
+        Written as it is; triangle strips are triangulated for ``.ply`` and ``.stl``
+        (which take triangles only).
+    path : str or Path
+        Its suffix (:data:`MESH_SUFFIXES`: ``.vtp``, ``.vtk``, ``.ply``, ``.obj``,
+        ``.stl``, ``.gltf``) chooses the VTK writer.
+
+    Returns
+    -------
+    Path
+        ``path``.
+    """
     from ..mesh import _vtk as vtk
 
     path = check_output_path(path, suffixes=MESH_SUFFIXES)
