@@ -110,14 +110,31 @@ class Curves:
         return np.repeat(np.arange(self.n_curves), self.counts)
 
     def uniform_count(self) -> int | None:
-        """The common point count when every curve has the same, else ``None``."""
+        """The common point count when every curve has the same, else ``None``.
+
+        Returns
+        -------
+        int or None
+            ``None`` also when there are no curves.
+        """
         counts = self.counts
         if counts.size == 0:
             return None
         return int(counts[0]) if np.all(counts == counts[0]) else None
 
     def as_array(self) -> np.ndarray:
-        """Points as ``(n_curves, n_per_curve, 3)`` (a view); curves must have equal counts."""
+        """Points as ``(n_curves, n_per_curve, 3)`` (a view); curves must have equal counts.
+
+        Returns
+        -------
+        (n_curves, n_per_curve, 3) ndarray
+            A view of :attr:`points`; ``(0, 0, 3)`` without curves.
+
+        Raises
+        ------
+        ValueError
+            When the curves have different point counts.
+        """
         k = self.uniform_count()
         if k is None:
             if self.n_curves == 0:
@@ -127,11 +144,36 @@ class Curves:
         return self.points.reshape(self.n_curves, k, 3)
 
     def curve(self, index: int) -> np.ndarray:
-        """Points of curve ``index``, ``(count, 3)`` (a view)."""
+        """Points of curve ``index``, ``(count, 3)`` (a view).
+
+        Parameters
+        ----------
+        index : int
+            In ``[0, n_curves)``.
+
+        Returns
+        -------
+        (count, 3) ndarray
+            A view of :attr:`points`.
+        """
         return self.points[self.offsets[index]:self.offsets[index + 1]]
 
     def point_attribute_per_point(self, name: str, default) -> np.ndarray:
-        """Point attribute ``name``, else the curve attribute repeated per point, else ``default``."""
+        """Point attribute ``name``, else the curve attribute repeated per point, else ``default``.
+
+        Parameters
+        ----------
+        name : str
+            An attribute of :attr:`point_data` or :attr:`curve_data` (e.g. ``"radius"``).
+        default : float
+            The value of every point when neither has ``name``.
+
+        Returns
+        -------
+        (n_points, ...) ndarray
+            The point attribute itself (not a copy), the curve attribute repeated
+            ``counts`` times, or ``(n_points,)`` floats of ``default``.
+        """
         if name in self.point_data:
             return self.point_data[name]
         if name in self.curve_data:
@@ -139,7 +181,18 @@ class Curves:
         return np.full(self.n_points, default, dtype=float)
 
     def subset(self, curves) -> "Curves":
-        """The curves picked by an index array or boolean mask, attributes kept (vectorized)."""
+        """The curves picked by an index array or boolean mask, attributes kept (vectorized).
+
+        Parameters
+        ----------
+        curves : array_like of int or (n_curves,) array_like of bool
+            Curve indices (in that order, repeats allowed) or a mask.
+
+        Returns
+        -------
+        Curves
+            New arrays: the picked curves' points, point and curve data.
+        """
         index = np.arange(self.n_curves)[np.asarray(curves)]
         counts = self.counts[index]
         starts = self.offsets[:-1][index]
@@ -151,7 +204,21 @@ class Curves:
                                   curve_data={k: v[index] for k, v in self.curve_data.items()})
 
     def replace(self, *, points=None, offsets=None, point_data=None, curve_data=None) -> "Curves":
-        """A copy with some parts replaced (the arrays not replaced are shared)."""
+        """A copy with some parts replaced (the arrays not replaced are shared).
+
+        Parameters
+        ----------
+        points : (n_points, 3) array_like, optional
+        offsets : (n_curves + 1,) array_like of int, optional
+        point_data : dict of str to (n_points, ...) ndarray, optional
+        curve_data : dict of str to (n_curves, ...) ndarray, optional
+            Each replaces the part of the same name (as in :class:`Curves`); the
+            whole is checked again.
+
+        Returns
+        -------
+        Curves
+        """
         return Curves(self.points if points is None else points,
                       self.offsets if offsets is None else offsets,
                       point_data=self.point_data if point_data is None else point_data,

@@ -36,7 +36,20 @@ def bytes_per_strand(params: HairParams) -> int:
 
 
 def estimate_bytes(params: HairParams) -> int:
-    """Estimated bytes of the groom before it is grown (mesh, arrays, working space)."""
+    """Estimated bytes of the groom before it is grown (mesh, arrays, working space).
+
+    Parameters
+    ----------
+    params : HairParams
+        Its strands (``clusters * strands_per_cluster``), ``parts`` and
+        tessellation (``samples_along``, ``samples_around``) count.
+
+    Returns
+    -------
+    int
+        Bytes: :func:`tube_bytes` of the tubes, plus the random draws and one
+        block's working space.
+    """
     n = params.n_strands
     k = params.parts + 1
     draws = n * params.parts * 3 * 8 * 2  # the random draws and the offsets

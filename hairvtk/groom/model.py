@@ -372,7 +372,17 @@ class Groom:
         return self.sample_centerlines(self.samples_along)
 
     def sample_centerlines(self, n_samples: int) -> np.ndarray:
-        """Centrelines at ``n_samples`` even parameters: ``(n_strands, n_samples, 3)``."""
+        """Centrelines at ``n_samples`` even parameters: ``(n_strands, n_samples, 3)``.
+
+        Parameters
+        ----------
+        n_samples : int
+            Samples along each strand, root and tip included (at least 2).
+
+        Returns
+        -------
+        (n_strands, n_samples, 3) float ndarray
+        """
         n_samples = check_int(n_samples, "n_samples", minimum=2)
         return tubes.sample_centerlines(self.strands, self.control_points,
                                         tubes.along_parameters(n_samples))
@@ -392,7 +402,18 @@ class Groom:
     # ------------------------------------------------------------ the tubes
 
     def tessellate(self, *, progress: bool | None = None) -> "Groom":
-        """Evaluate the strand surfaces (once); returns the groom."""
+        """Evaluate the strand surfaces (once); returns the groom.
+
+        Parameters
+        ----------
+        progress : bool, optional
+            A tqdm bar (default: for large grooms on a terminal).
+
+        Returns
+        -------
+        Groom
+            ``self``, with :attr:`points`, :attr:`normals` and :meth:`topology` made.
+        """
         if self._points is None:
             if progress is None:
                 progress = self.n_strands >= 32 * tubes.SPAN and sys.stderr.isatty()
@@ -411,7 +432,15 @@ class Groom:
         return self
 
     def topology(self) -> dict:
-        """The mesh's cells and point data (:func:`hairvtk.groom.topology.strand_topology`), once."""
+        """The mesh's cells and point data (:func:`hairvtk.groom.topology.strand_topology`), once.
+
+        Returns
+        -------
+        dict of str to ndarray
+            ``strips`` (int32 triangle strips), ``TCoords`` (float32 ``(s, t)``), ``s``
+            (float32), ``strand_id`` and ``cluster_id`` (int32), one row per surface
+            point, strand-major.
+        """
         if self._topology is None:
             self._topology = topology.strand_topology(self.n_strands, self.samples_along,
                                                       self.samples_around, self.cluster_ids)
@@ -458,7 +487,14 @@ class Groom:
         return None if self.shape is None else self.shape.kind
 
     def describe(self) -> str:
-        """JSON of what made the groom: the parameters, or the metadata of a groom from curves."""
+        """JSON of what made the groom: the parameters, or the metadata of a groom from curves.
+
+        Returns
+        -------
+        str
+            :meth:`HairParams.to_json` of a grown groom; else a JSON object with
+            ``from_curves``, ``n_strands``, ``through_points`` and the metadata (keys sorted).
+        """
         if self.params is not None:
             return self.params.to_json()
         return json.dumps({"from_curves": True, "n_strands": self.n_strands,
@@ -531,6 +567,11 @@ class Groom:
         ``pyvista.OFF_SCREEN``, and to ``True`` without a display
         (:func:`hairvtk.view.figure.show_groom`).
 
+        Parameters
+        ----------
+        **kwargs
+            Keywords of :func:`hairvtk.view.plotter` and of ``pyvista.Plotter.show``.
+
         Returns
         -------
         What ``pyvista.Plotter.show`` returns.
@@ -545,6 +586,18 @@ class Groom:
         :func:`hairvtk.io.export`: ``.vtp`` ``.vtk`` ``.ply`` ``.obj`` ``.stl``
         ``.gltf`` ``.hair`` ``.usd*``; keywords ``centerlines`` and ``with_base``.
         Returns the path written.
+
+        Parameters
+        ----------
+        path : str or Path
+            The file; its suffix picks the format.
+        **kwargs
+            ``centerlines`` and ``with_base``, as for :func:`hairvtk.io.export`.
+
+        Returns
+        -------
+        Path
+            The path written.
         """
         from ..io import export
 

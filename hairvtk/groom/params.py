@@ -169,11 +169,32 @@ class HairParams:
         return hash(self.to_json())
 
     def replace(self, **changes) -> "HairParams":
-        """A copy with some fields changed (validated again)."""
+        """A copy with some fields changed (validated again).
+
+        Parameters
+        ----------
+        **changes
+            Fields and their new values (e.g. ``parts=10, seed=3``).
+
+        Returns
+        -------
+        HairParams
+
+        Raises
+        ------
+        ParamError
+            For a value that does not validate.
+        """
         return dataclasses.replace(self, **changes)
 
     def to_dict(self) -> dict:
-        """Plain dictionary of every field (``modifiers`` a list of dicts, as JSON reads it back)."""
+        """Plain dictionary of every field (``modifiers`` a list of dicts, as JSON reads it back).
+
+        Returns
+        -------
+        dict
+            Field name -> value, every field; :meth:`from_dict` takes it back.
+        """
         data = dataclasses.asdict(self)
         data["modifiers"] = [dict(m) for m in data["modifiers"]]
         return data
@@ -190,7 +211,13 @@ class HairParams:
         return cls(**data)
 
     def to_json(self) -> str:
-        """JSON text of :meth:`to_dict`."""
+        """JSON text of :meth:`to_dict`.
+
+        Returns
+        -------
+        str
+            Keys sorted (equal parameters give equal text); :meth:`from_json` reads it.
+        """
         return json.dumps(self.to_dict(), sort_keys=True)
 
     @classmethod

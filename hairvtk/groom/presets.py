@@ -56,6 +56,24 @@ def read_preset_file(path) -> tuple[dict, str]:
 def load_preset(name_or_path, **changes) -> HairParams:
     """A preset by name (``"fig13"``) or JSON file path, with optional field changes.
 
+    Parameters
+    ----------
+    name_or_path : str or Path
+        A bundled preset's name (:func:`preset_names`), or a JSON file: the fields,
+        or ``{"params": fields, "description": text}``.
+    **changes
+        Fields to change from the preset's (e.g. ``clusters=10``).
+
+    Returns
+    -------
+    HairParams
+
+    Raises
+    ------
+    ParamError
+        For an unknown preset, a file that cannot be read or is not such JSON, or
+        fields that do not validate.
+
     Examples
     --------
     >>> p = load_preset("fig13")
