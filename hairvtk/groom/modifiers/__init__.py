@@ -94,7 +94,21 @@ FINE = 32
 
 
 def modifier_rng(seed: int, index: int) -> np.random.Generator:
-    """The generator of modifier ``index`` of a stack under ``seed``."""
+    """The generator of modifier ``index`` of a stack under ``seed``.
+
+    Parameters
+    ----------
+    seed : int
+        The stack's seed (a grown groom's ``params.seed``).
+    index : int
+        The modifier's place in the stack.
+
+    Returns
+    -------
+    numpy.random.Generator
+        From ``SeedSequence(seed, spawn_key=(SEED_KEY, index))``: independent of the
+        growth's draws and of the other modifiers'.
+    """
     return np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(SEED_KEY, index)))
 
 
@@ -371,6 +385,22 @@ def modify(groom, modifiers, *, seed: int = 0, length_scale: str = "absolute"):
 
     For any groom, grown or loaded (:meth:`hairvtk.Groom.from_curves`);
     ``groom.params`` (when present) supplies the tessellation and the memory limit.
+
+    Parameters
+    ----------
+    groom : hairvtk.Groom
+    modifiers : sequence of dict or Modifier
+        The stack, applied in order (checked with :func:`check_modifiers`).
+    seed : int, default: 0
+        Seeds the modifiers' generators (:func:`modifier_rng`).
+    length_scale : {"absolute", "base"}, default: "absolute"
+        ``"base"``: the modifiers' lengths are fractions of the base's size.
+
+    Returns
+    -------
+    hairvtk.Groom
+        The modified strands on the same base, tessellation and rings; ``metadata``
+        gains ``modifiers`` (the checked stack).
 
     Examples
     --------

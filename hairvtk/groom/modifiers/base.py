@@ -191,7 +191,13 @@ class Modifier:
         return type(self) is type(other) and self.values == other.values
 
     def to_dict(self) -> dict:
-        """The plain dict: ``{"type": kind, **parameters}`` (every parameter, defaults filled)."""
+        """The plain dict: ``{"type": kind, **parameters}`` (every parameter, defaults filled).
+
+        Returns
+        -------
+        dict
+            :meth:`from_dict` takes it back; maps and lists are copies.
+        """
         return {"type": self.kind, **{k: (dict(v) if isinstance(v, dict) else
                                           list(v) if isinstance(v, list) else v)
                                       for k, v in self.values.items()}}
@@ -221,7 +227,19 @@ class Modifier:
                               else f"{name}: {text}") from None
 
     def scaled(self, size: float) -> "Modifier":
-        """A copy with its length parameters in units of ``size`` (``length_scale="base"``)."""
+        """A copy with its length parameters in units of ``size`` (``length_scale="base"``).
+
+        Parameters
+        ----------
+        size : float
+            The base's size: a parameter of length power ``p`` (``Param.length``) is
+            multiplied by ``size ** p`` (both ends of a map).
+
+        Returns
+        -------
+        Modifier
+            Of the same type, checked again.
+        """
         values = {}
         for key, value in self.values.items():
             power = self.PARAMS[key].length
@@ -235,13 +253,39 @@ class Modifier:
         return type(self)(**values)
 
     def points_needed(self, lengths) -> int:
-        """Points along every strand this modifier needs (0: it works on any count)."""
+        """Points along every strand this modifier needs (0: it works on any count).
+
+        Parameters
+        ----------
+        lengths : (n,) ndarray
+            Strand lengths.
+
+        Returns
+        -------
+        int
+            0 here; subclasses that need points on the curve say how many.
+        """
         return 0
 
     #: Whether the modifier works on points on the curve (True) or on any control polygon.
     dense = False
 
     def apply(self, state: "State", rng: np.random.Generator) -> "State":
+        """Change the strands (subclasses implement it).
+
+        Parameters
+        ----------
+        state : State
+            The strands, every strand ``m`` points (points on the curve when
+            :attr:`dense`).
+        rng : numpy.random.Generator
+            This modifier's generator (:func:`~hairvtk.groom.modifiers.modifier_rng`).
+
+        Returns
+        -------
+        State
+            ``state`` changed in place, or a new one.
+        """
         raise NotImplementedError
 
 
@@ -249,6 +293,22 @@ def check_modifiers(modifiers) -> tuple:
     """``modifiers`` as a tuple of plain dicts (every parameter filled in), checked.
 
     Errors name ``modifiers[i].key`` and the value.
+
+    Parameters
+    ----------
+    modifiers : sequence of dict or Modifier, or None
+        Dicts ``{"type": kind, ...}`` or modifier instances.
+
+    Returns
+    -------
+    tuple of dict
+        :meth:`Modifier.to_dict` of each; ``()`` for None.
+
+    Raises
+    ------
+    TypeError, ValueError
+        For a value that is not a list of modifiers, an unknown type or parameter,
+        or a parameter out of range.
 
     Examples
     --------

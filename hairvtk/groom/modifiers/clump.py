@@ -55,6 +55,20 @@ class Clump(Modifier):
     main = "tightness"
 
     def apply(self, state, rng):
+        """Pull the strands towards their clusters' guides.
+
+        Parameters
+        ----------
+        state : State
+            The strands, every strand ``m`` points; changed in place.
+        rng : numpy.random.Generator
+            This modifier's generator (:func:`~hairvtk.groom.modifiers.modifier_rng`).
+
+        Returns
+        -------
+        State
+            ``state``, changed.
+        """
         from scipy.sparse import csr_array
 
         n, m, dtype = state.n, state.m, state.dtype

@@ -83,6 +83,21 @@ class Interpolate(Modifier):
     main = "count"
 
     def apply(self, state, rng):
+        """Grow the children from the strands as guides.
+
+        Parameters
+        ----------
+        state : State
+            The strands, every strand ``m`` points; the guides (with a base: ``state.shape``).
+        rng : numpy.random.Generator
+            This modifier's generator (:func:`~hairvtk.groom.modifiers.modifier_rng`).
+
+        Returns
+        -------
+        State
+            A new state of the children (after the guides with ``keep_guides``);
+            an animation's frames reuse the first frame's plan (``state.memo``).
+        """
         if state.shape is None:
             raise ValueError("interpolate: children need a base to grow on, got strands without one")
         count, k = self.values["count"], min(self.values["neighbors"], state.n)

@@ -31,6 +31,20 @@ class Cut(Modifier):
     main = "fraction"
 
     def apply(self, state, rng):
+        """Cut every strand, resampled at its ``m`` points.
+
+        Parameters
+        ----------
+        state : State
+            The strands, every strand ``m`` points; changed in place.
+        rng : numpy.random.Generator
+            This modifier's generator (:func:`~hairvtk.groom.modifiers.modifier_rng`).
+
+        Returns
+        -------
+        State
+            ``state``, changed.
+        """
         n, m = state.n, state.m
         fraction = per_strand(state.values(self, "fraction"), n)[:, 0]
         spread = per_strand(state.values(self, "random"), n)[:, 0]
@@ -79,6 +93,20 @@ class Gravity(Modifier):
     main = "strength"
 
     def apply(self, state, rng):
+        """Bend the strands towards ``direction``.
+
+        Parameters
+        ----------
+        state : State
+            The strands, every strand ``m`` points; changed in place.
+        rng : numpy.random.Generator
+            This modifier's generator (:func:`~hairvtk.groom.modifiers.modifier_rng`).
+
+        Returns
+        -------
+        State
+            ``state``, changed.
+        """
         n, m, dtype = state.n, state.m, state.dtype
         strength = state.per_strand(self, "strength")
         stiffness = state.per_strand(self, "stiffness")

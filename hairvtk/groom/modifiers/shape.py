@@ -114,10 +114,37 @@ class Curl(Modifier):
     main = "radius"
 
     def points_needed(self, lengths):
+        """Points along every strand this modifier needs: 16 a turn.
+
+        Parameters
+        ----------
+        lengths : (n,) ndarray
+            Strand lengths.
+
+        Returns
+        -------
+        int
+            ``ceil(:data:`POINTS_PER_TURN` * frequency * max(lengths)) + 1``, with the largest ``frequency``
+            (a map's larger end).
+        """
         turns = value_max(self.values["frequency"]) * float(np.max(lengths, initial=0.0))
         return int(np.ceil(POINTS_PER_TURN * turns)) + 1
 
     def apply(self, state, rng):
+        """Curl the strands (points on the curve).
+
+        Parameters
+        ----------
+        state : State
+            The strands, every strand ``m`` points; changed in place.
+        rng : numpy.random.Generator
+            This modifier's generator (:func:`~hairvtk.groom.modifiers.modifier_rng`).
+
+        Returns
+        -------
+        State
+            ``state``, changed.
+        """
         n, m, dtype = state.n, state.m, state.dtype
         radius = state.per_strand(self, "radius")
         frequency = state.per_strand(self, "frequency")
@@ -183,10 +210,37 @@ class Frizz(Modifier):
     main = "amplitude"
 
     def points_needed(self, lengths):
+        """Points along every strand this modifier needs: 6 a kink.
+
+        Parameters
+        ----------
+        lengths : (n,) ndarray
+            Strand lengths.
+
+        Returns
+        -------
+        int
+            ``ceil(:data:`POINTS_PER_KINK` * frequency * max(lengths)) + 1``, with the largest ``frequency``
+            (a map's larger end).
+        """
         kinks = value_max(self.values["frequency"]) * float(np.max(lengths, initial=0.0))
         return int(np.ceil(POINTS_PER_KINK * kinks)) + 1
 
     def apply(self, state, rng):
+        """Kink the strands (points on the curve).
+
+        Parameters
+        ----------
+        state : State
+            The strands, every strand ``m`` points; changed in place.
+        rng : numpy.random.Generator
+            This modifier's generator (:func:`~hairvtk.groom.modifiers.modifier_rng`).
+
+        Returns
+        -------
+        State
+            ``state``, changed.
+        """
         n, m, dtype = state.n, state.m, state.dtype
         amplitude = state.per_strand(self, "amplitude")
         shape = state.per_strand(self, "shape")
