@@ -30,7 +30,18 @@ MAX_FPS, MAX_SECONDS = 1000.0, 3600.0
 
 
 def meters_per_unit(groom) -> float:
-    """The groom's ``metadata["meters_per_unit"]``, else :data:`METERS_PER_UNIT`."""
+    """The groom's ``metadata["meters_per_unit"]``, else :data:`METERS_PER_UNIT`.
+
+    Parameters
+    ----------
+    groom : hairvtk.Groom or Rig
+        Anything with a ``metadata`` dict (none: the default).
+
+    Returns
+    -------
+    float
+        Metres per length unit.
+    """
     value = getattr(groom, "metadata", {}).get("meters_per_unit", METERS_PER_UNIT)
     return float(value)
 
@@ -43,7 +54,18 @@ def up_axis(groom) -> np.ndarray:
 
 
 def default_gravity(groom=None) -> np.ndarray:
-    """``-9.80665 / meters_per_unit`` along ``-up``: 980.665 units / s^2 for hair in centimetres."""
+    """``-9.80665 / meters_per_unit`` along ``-up``: 980.665 units / s^2 for hair in centimetres.
+
+    Parameters
+    ----------
+    groom : hairvtk.Groom or Rig, optional
+        Its ``metadata``'s ``meters_per_unit`` and ``up_axis`` (default: centimetres, +y up).
+
+    Returns
+    -------
+    (3,) float ndarray
+        Length units / s^2.
+    """
     up = UP if groom is None else up_axis(groom)
     return up * (-STANDARD_GRAVITY / (METERS_PER_UNIT if groom is None else meters_per_unit(groom))) + 0.0
 
@@ -55,6 +77,20 @@ def rigidity_of(stiffness, lengths, g0):
     with clamped root would droop ``L / (8 stiffness)`` at its tip under the
     default gravity ``g0`` by linear (Euler-Bernoulli) theory, ``g L^4 / (8 B)``,
     whatever its length or the units.
+
+    Parameters
+    ----------
+    stiffness : float
+        Relative bending stiffness.
+    lengths : float or (n,) array_like
+        Strand lengths ``L``.
+    g0 : float
+        The default gravity's magnitude, length units / s^2.
+
+    Returns
+    -------
+    float or (n,) float ndarray
+        ``B`` per strand, length^4 / s^2.
     """
     return float(stiffness) * float(g0) * np.asarray(lengths, float) ** 3
 
@@ -69,7 +105,27 @@ def _vector(value, name):
 
 def check_settings(*, seconds, fps, substeps, gravity, wind, turbulence, stiffness, damping, seed,
                    rigidity=None, thickness=None):
-    """The settings of :func:`simulate`, checked: errors name the setting and the value."""
+    """The settings of :func:`simulate`, checked: errors name the setting and the value.
+
+    Parameters
+    ----------
+    seconds, fps, substeps, gravity, wind, turbulence, stiffness, damping, seed, rigidity, thickness
+        As for :func:`simulate` (``substeps``, ``gravity``, ``wind``, ``seed``,
+        ``rigidity``, ``thickness`` may be None). ``seconds`` in (0, 3600], ``fps``
+        in (0, 1000], ``substeps`` in [1, 10000], ``turbulence`` in [0, 100],
+        ``stiffness`` in [0, 1e6], ``damping`` in [0, 1e4].
+
+    Returns
+    -------
+    dict
+        The same keys: floats and ints, ``gravity`` and ``wind`` ``(3,)`` ndarrays (or
+        None), ``seed`` 0 when None.
+
+    Raises
+    ------
+    TypeError, ValueError
+        For a value of the wrong kind or out of range.
+    """
     seconds = check_float(seconds, "seconds", minimum=0.0, maximum=MAX_SECONDS, strict_minimum=True)
     fps = check_float(fps, "fps", minimum=0.0, maximum=MAX_FPS, strict_minimum=True)
     if substeps is not None:
@@ -166,7 +222,20 @@ class Rig:
             self.rest = self.groom(self.guides.points)
 
     def groom(self, guide_points):
-        """The whole groom with the guides at ``guide_points`` ``(n_guide_points, 3)``."""
+        """The whole groom with the guides at ``guide_points`` ``(n_guide_points, 3)``.
+
+        Parameters
+        ----------
+        guide_points : (n_guide_points, 3) array_like
+            The guides' points in their layout (``self.guides``: a frame of
+            :class:`Animation`, or :meth:`Simulation.advance`).
+
+        Returns
+        -------
+        hairvtk.Groom
+            The guides themselves, or the children made from them by the modifiers
+            after ``interpolate`` (the plan computed once, kept in ``memo``).
+        """
         from ..model import Groom
 
         strands = self.guides.replace(points=np.asarray(guide_points, dtype=float))
@@ -227,6 +296,17 @@ def auto_substeps(fps: float) -> int:
     The bending is implicit and the lengths projected, so any step is stable;
     the substeps keep a point's motion in one small against the collision
     thickness and the base's curvature.
+
+    Parameters
+    ----------
+    fps : float
+        Frames per second.
+
+    Returns
+    -------
+    int
+        ``ceil(SUBSTEPS_PER_SECOND / fps)``, within :data:`MIN_SUBSTEPS` and
+        :data:`MAX_SUBSTEPS`.
     """
     return int(min(MAX_SUBSTEPS, max(MIN_SUBSTEPS, math.ceil(SUBSTEPS_PER_SECOND / fps))))
 
@@ -282,7 +362,15 @@ class Simulation:
         self._rows = _flat_index(rig.guides, rest.shape[1], inverse=True)
 
     def set_forces(self, *, gravity=None, wind=None):
-        """Change gravity or wind (vectors, length units / s^2) from the next substep on."""
+        """Change gravity or wind (vectors, length units / s^2) from the next substep on.
+
+        Parameters
+        ----------
+        gravity : (3,) array_like, optional
+            The new gravity (default: unchanged).
+        wind : (3,) array_like, optional
+            The new wind (default: unchanged); the turbulence and seed are kept.
+        """
         if gravity is not None:
             self.gravity = _vector(gravity, "gravity")
         if wind is not None:
@@ -291,7 +379,13 @@ class Simulation:
                              self.size, self.settings["seed"])
 
     def advance(self) -> np.ndarray:
-        """One frame: ``substeps`` XPBD substeps; the guide points ``(n_guide_points, 3)`` float32."""
+        """One frame: ``substeps`` XPBD substeps; the guide points ``(n_guide_points, 3)`` float32.
+
+        Returns
+        -------
+        (n_guide_points, 3) float32 ndarray
+            :meth:`guide_points` after the frame.
+        """
         h = 1.0 / (self.fps * self.substeps)
         gravity = self.gravity.reshape(3, 1, 1)
         damping = self.settings["damping"]
@@ -305,7 +399,13 @@ class Simulation:
         return self.guide_points()
 
     def guide_points(self) -> np.ndarray:
-        """The guides' points now, in the groom's layout ``(n_guide_points, 3)`` float32."""
+        """The guides' points now, in the groom's layout ``(n_guide_points, 3)`` float32.
+
+        Returns
+        -------
+        (n_guide_points, 3) float32 ndarray
+            For :meth:`Rig.groom`.
+        """
         return self.chains.points().reshape(-1, 3)[self._rows]
 
 
@@ -484,7 +584,17 @@ class Animation:
                 f"guides, {self.substeps} substeps a frame)")
 
     def frame(self, i: int):
-        """Frame ``i`` as a :class:`~hairvtk.Groom` (the same topology on every frame)."""
+        """Frame ``i`` as a :class:`~hairvtk.Groom` (the same topology on every frame).
+
+        Parameters
+        ----------
+        i : int
+            In ``[-n_frames, n_frames)``; negative counts from the end.
+
+        Returns
+        -------
+        hairvtk.Groom
+        """
         i = check_int(i, "frame", minimum=-self.n_frames, maximum=self.n_frames - 1) % self.n_frames
         return self.rig.groom(self.guides[i])
 
@@ -518,6 +628,18 @@ class Animation:
 
         Video options (``window_size``, ``look``, ``camera``, ``lod``, ``client``, ``workers``,
         ``progress``) go to :func:`hairvtk.view.animation.write_video`.
+
+        Parameters
+        ----------
+        path : str or Path
+            Its suffix picks the format.
+        **options
+            For a video only (others raise ``TypeError``).
+
+        Returns
+        -------
+        Path
+            The path written.
         """
         from pathlib import Path
 

@@ -25,12 +25,40 @@ class Collider:
     """A base to collide with: :meth:`distance` and :meth:`push` on planar points ``(3, ...)``."""
 
     def distance(self, x):
-        """Signed distances ``(...)`` and unit gradients ``(3, ...)``."""
+        """Signed distances ``(...)`` and unit gradients ``(3, ...)``.
+
+        Parameters
+        ----------
+        x : (3, ...) ndarray
+            Planar points (one array per coordinate).
+
+        Returns
+        -------
+        distance : (...) ndarray
+            Negative inside.
+        gradient : (3, ...) ndarray
+            Unit gradients of the distance.
+        """
         raise NotImplementedError
 
     def push(self, x, thickness, free):
         """Move points of ``x`` (planar, in place) closer than ``thickness`` out to it (``free``
-        ones); whether any moved."""
+        ones); whether any moved.
+
+        Parameters
+        ----------
+        x : (3, m, n) ndarray
+            Planar points, moved in place along the distance's gradient.
+        thickness : float or ndarray
+            How far points stay from the base (broadcast against the distances).
+        free : ndarray
+            1 (or True) for points that may move, 0 for pinned ones (broadcast alike).
+
+        Returns
+        -------
+        bool
+            Whether any point moved.
+        """
         d, g = self.distance(x)
         depth = thickness - d
         np.maximum(depth, 0.0, out=depth)
@@ -51,6 +79,20 @@ class PlaneCollider(Collider):
         self.normal = (normal / _length(normal)).reshape(3, 1, 1)
 
     def distance(self, x):
+        """Signed distances ``(...)`` and unit gradients ``(3, ...)`` to the plane.
+
+        Parameters
+        ----------
+        x : (3, ...) ndarray
+            Planar points (one array per coordinate).
+
+        Returns
+        -------
+        distance : (...) ndarray
+            Negative inside (below the plane).
+        gradient : (3, ...) ndarray
+            Unit gradients of the distance (a new array).
+        """
         d = dot(x - self.origin, self.normal)
         return d, np.broadcast_to(self.normal, x.shape).copy()
 
@@ -63,6 +105,20 @@ class SphereCollider(Collider):
         self.radius = float(radius)
 
     def distance(self, x):
+        """Signed distances ``(...)`` and unit gradients ``(3, ...)`` to the sphere.
+
+        Parameters
+        ----------
+        x : (3, ...) ndarray
+            Planar points (one array per coordinate).
+
+        Returns
+        -------
+        distance : (...) ndarray
+            Negative inside.
+        gradient : (3, ...) ndarray
+            Unit gradients of the distance (a new array).
+        """
         q = x - self.center
         r = np.sqrt(dot(q, q))
         q /= np.maximum(r, 1e-300)
@@ -79,6 +135,20 @@ class TorusCollider(Collider):
         self.major, self.minor = float(major), float(minor)
 
     def distance(self, x):
+        """Signed distances ``(...)`` and unit gradients ``(3, ...)`` to the torus.
+
+        Parameters
+        ----------
+        x : (3, ...) ndarray
+            Planar points (one array per coordinate).
+
+        Returns
+        -------
+        distance : (...) ndarray
+            Negative inside.
+        gradient : (3, ...) ndarray
+            Unit gradients of the distance (a new array).
+        """
         q = x - self.center
         z = dot(q, self.axis)
         radial = q - z * self.axis
@@ -112,6 +182,20 @@ class GridCollider(Collider):
                              f"got shape {self.values.shape}")
 
     def distance(self, x):
+        """Signed distances ``(...)`` and unit gradients ``(3, ...)``, trilinear in the grid.
+
+        Parameters
+        ----------
+        x : (3, ...) ndarray
+            Planar points (one array per coordinate).
+
+        Returns
+        -------
+        distance : (...) ndarray
+            Negative inside; ``inf`` outside the grid.
+        gradient : (3, ...) ndarray
+            Unit gradients of the distance (a new array).
+        """
         shape = np.array(self.values.shape)
         cells, fractions, outside = [], [], np.zeros(x.shape[1:], bool)
         for axis in range(3):  # over the coordinates
@@ -148,6 +232,24 @@ def collider_for(shape, *, sdf=None):
     """The collider of a base :class:`~hairvtk.groom.shapes.Shape` (``None``: no base).
 
     A mesh base needs its signed-distance grid ``sdf = (origin, spacing, values)``.
+
+    Parameters
+    ----------
+    shape : hairvtk.groom.shapes.Shape or None
+        The base.
+    sdf : (origin, spacing, values), optional
+        A mesh base's signed-distance grid (as :class:`GridCollider` takes it).
+
+    Returns
+    -------
+    Collider or None
+        :class:`PlaneCollider`, :class:`SphereCollider`, :class:`TorusCollider` (its
+        minor radius the median over the base's points) or :class:`GridCollider`.
+
+    Raises
+    ------
+    ValueError
+        For a mesh base without ``sdf``.
     """
     if shape is None:
         return None

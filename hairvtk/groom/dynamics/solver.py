@@ -123,15 +123,41 @@ class Chains:
     # ------------------------------------------------------------ views and measures
 
     def points(self, dtype=np.float32):
-        """Positions ``(n, m, 3)``."""
+        """Positions ``(n, m, 3)``.
+
+        Parameters
+        ----------
+        dtype : numpy dtype, default: numpy.float32
+
+        Returns
+        -------
+        (n, m, 3) ndarray
+            A copy (padding points included).
+        """
         return np.ascontiguousarray(self.x.transpose(2, 1, 0), dtype=dtype)
 
     def kinetic_energy(self) -> float:
-        """``1/2 sum m v^2`` over the free points (mass 1 per unit length)."""
+        """``1/2 sum m v^2`` over the free points (mass 1 per unit length).
+
+        Returns
+        -------
+        float
+        """
         return 0.5 * float((self.mass * self.free * dot(self.v, self.v)).sum())
 
     def bend_residual(self, x):
-        """``C_i`` for every bend, ``(3, m - 1, n)``."""
+        """``C_i`` for every bend, ``(3, m - 1, n)``.
+
+        Parameters
+        ----------
+        x : (3, m, n) ndarray
+            Planar positions.
+
+        Returns
+        -------
+        (3, m - 1, n) ndarray
+            A new array (zero at rest).
+        """
         prev = self._prev
         np.subtract(x[:, 0], self.ghost, out=prev[:, 0])
         np.subtract(x[:, 1:-1], x[:, :-2], out=prev[:, 1:])
@@ -142,7 +168,18 @@ class Chains:
         return c
 
     def bend_force(self, x):
-        """``f = -sum_i k_i C_i grad C_i`` on every point ``(3, m, n)`` (the root's is dropped)."""
+        """``f = -sum_i k_i C_i grad C_i`` on every point ``(3, m, n)`` (the root's is dropped).
+
+        Parameters
+        ----------
+        x : (3, m, n) ndarray
+            Planar positions.
+
+        Returns
+        -------
+        (3, m, n) ndarray
+            The chains' own work array, overwritten by the next call.
+        """
         kc = self.bend_residual(x)
         kc *= self.k  # zero for the bends of padding
         f = self._force
@@ -209,7 +246,21 @@ class Chains:
     # ------------------------------------------------------------ one substep
 
     def step(self, h, acceleration, *, damping=0.0, collider=None, thickness=0.0):
-        """Advance by ``h`` seconds under ``acceleration`` (planar, broadcast to ``(3, m, n)``)."""
+        """Advance by ``h`` seconds under ``acceleration`` (planar, broadcast to ``(3, m, n)``).
+
+        Parameters
+        ----------
+        h : float
+            Seconds (the bending matrix is factored again when it changes).
+        acceleration : ndarray
+            Length units / s^2, broadcast to ``(3, m, n)`` (e.g. ``(3, 1, 1)`` gravity).
+        damping : float, default: 0.0
+            Velocity damping, 1 / s.
+        collider : Collider, optional
+            The base to push points out of.
+        thickness : float or ndarray, default: 0.0
+            How far points stay from the collider.
+        """
         if self._h != h:
             self._factor(h)
         x, free = self.x, self.free

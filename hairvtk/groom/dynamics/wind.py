@@ -49,7 +49,19 @@ class Wind:
         return self.strength > 0
 
     def at(self, t):
-        """Acceleration ``(3, 1, n)`` at time ``t`` for every strand."""
+        """Acceleration ``(3, 1, n)`` at time ``t`` for every strand.
+
+        Parameters
+        ----------
+        t : float
+            Seconds.
+
+        Returns
+        -------
+        (3, 1, n) float ndarray
+            Length units / s^2 (a new array): the steady wind when there is no
+            turbulence.
+        """
         base = np.broadcast_to(self.wind.reshape(3, 1, 1), (3, 1, self.n)).copy()
         if self.turbulence == 0 or not self.active:
             return base
