@@ -64,7 +64,21 @@ class Curves:
 
     @classmethod
     def from_counts(cls, points, counts, *, point_data=None, curve_data=None) -> "Curves":
-        """Curves from the number of points of each curve, ``(n_curves,)``."""
+        """Curves from the number of points of each curve, ``(n_curves,)``.
+
+        Parameters
+        ----------
+        points : (n_points, 3) array_like
+            Every curve's points, one curve after another (reshaped to ``(-1, 3)``).
+        counts : (n_curves,) array_like of int
+            Points of each curve, >= 0, adding up to ``n_points``.
+        point_data, curve_data : dict, optional
+            As for :class:`Curves`.
+
+        Returns
+        -------
+        Curves
+        """
         counts = np.asarray(counts)
         if counts.ndim != 1 or (counts.size and not np.issubdtype(counts.dtype, np.integer)):
             raise ValueError(f"counts must be a 1-d array of integers, got {counts.dtype} "
@@ -81,7 +95,18 @@ class Curves:
 
     @classmethod
     def from_array(cls, curves, *, point_data=None, curve_data=None) -> "Curves":
-        """Curves of equal point counts from ``(n_curves, n_per_curve, 3)`` (a view, not a copy)."""
+        """Curves of equal point counts from ``(n_curves, n_per_curve, 3)`` (a view, not a copy).
+
+        Parameters
+        ----------
+        curves : (n_curves, n_per_curve, 3) array_like
+        point_data, curve_data : dict, optional
+            As for :class:`Curves`.
+
+        Returns
+        -------
+        Curves
+        """
         curves = np.asarray(curves)
         if curves.ndim != 3 or curves.shape[2] != 3:
             raise ValueError(f"curves must have shape (n_curves, n_per_curve, 3), got {curves.shape}")

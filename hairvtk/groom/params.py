@@ -201,7 +201,24 @@ class HairParams:
 
     @classmethod
     def from_dict(cls, data: dict) -> "HairParams":
-        """Build from a dictionary; unknown keys are an error naming them."""
+        """Build from a dictionary; unknown keys are an error naming them.
+
+        Parameters
+        ----------
+        data : dict
+            Field name -> value (as :meth:`to_dict` gives); fields left out take
+            their defaults.
+
+        Returns
+        -------
+        HairParams
+
+        Raises
+        ------
+        ParamError
+            For a value that is not a dict, an unknown key, or a value that does not
+            validate.
+        """
         if not isinstance(data, dict):
             raise ParamError(f"parameters must be a JSON object, got {type(data).__name__}")
         known = {f.name for f in fields(cls)}
@@ -222,7 +239,22 @@ class HairParams:
 
     @classmethod
     def from_json(cls, text: str) -> "HairParams":
-        """Inverse of :meth:`to_json`."""
+        """Inverse of :meth:`to_json`.
+
+        Parameters
+        ----------
+        text : str
+            A JSON object of fields.
+
+        Returns
+        -------
+        HairParams
+
+        Raises
+        ------
+        ParamError
+            For text that is not valid JSON, or as :meth:`from_dict`.
+        """
         try:
             data = json.loads(text)
         except json.JSONDecodeError as error:

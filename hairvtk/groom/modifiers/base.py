@@ -204,7 +204,27 @@ class Modifier:
 
     @staticmethod
     def from_dict(data, *, name="modifier") -> "Modifier":
-        """The modifier a dict describes; errors name ``name.key`` and the value."""
+        """The modifier a dict describes; errors name ``name.key`` and the value.
+
+        Parameters
+        ----------
+        data : dict or Modifier
+            ``{"type": kind, **parameters}`` (parameters left out take their defaults);
+            a modifier is returned as it is.
+        name : str, default: "modifier"
+            What the error messages call it (e.g. ``"modifiers[2]"``).
+
+        Returns
+        -------
+        Modifier
+            An instance of the registered class of ``data["type"]``.
+
+        Raises
+        ------
+        TypeError, ValueError
+            For a value that is not a dict, an unknown type or parameter, or a
+            parameter that does not check.
+        """
         if isinstance(data, Modifier):
             return data
         if not isinstance(data, dict):

@@ -124,8 +124,8 @@ class Curl(Modifier):
         Returns
         -------
         int
-            ``ceil(:data:`POINTS_PER_TURN` * frequency * max(lengths)) + 1``, with the largest ``frequency``
-            (a map's larger end).
+            ``ceil(POINTS_PER_TURN * frequency * max(lengths)) + 1`` (:data:`POINTS_PER_TURN`),
+            with the largest ``frequency`` (a map's larger end).
         """
         turns = value_max(self.values["frequency"]) * float(np.max(lengths, initial=0.0))
         return int(np.ceil(POINTS_PER_TURN * turns)) + 1
@@ -220,8 +220,8 @@ class Frizz(Modifier):
         Returns
         -------
         int
-            ``ceil(:data:`POINTS_PER_KINK` * frequency * max(lengths)) + 1``, with the largest ``frequency``
-            (a map's larger end).
+            ``ceil(POINTS_PER_KINK * frequency * max(lengths)) + 1`` (:data:`POINTS_PER_KINK`),
+            with the largest ``frequency`` (a map's larger end).
         """
         kinks = value_max(self.values["frequency"]) * float(np.max(lengths, initial=0.0))
         return int(np.ceil(POINTS_PER_KINK * kinks)) + 1
