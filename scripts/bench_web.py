@@ -7,7 +7,8 @@ chromium opens the page headless (selenium and ``/usr/bin/chromedriver``).
 A ``MutationObserver`` in the page stamps every new picture of the view (the
 ``src`` of ``#hair-view img``: trame-vtk's remote view streams the server's
 renders as images). The camera is turned by a real mouse drag on the view
-(``ActionChains``: moves of 3 pixels, 20 ms each, for about ``--seconds``); the
+(chromium's own mouse events through the DevTools protocol: a move of 3 pixels every
+15 ms, as xdotool drags the window, for ``--seconds``); the
 page's frame rate is the pictures that arrived during the drag over its
 length. A change is a slider released (``strands_per_cluster`` for grown hair,
 the cut fraction for a file): the time to the first new picture, and to the
@@ -114,24 +115,56 @@ def _quiet(driver, since, gap=1.5, limit=120.0, *, first=False):
     raise RuntimeError("the page's pictures did not settle")
 
 
-def drag(driver, seconds):
-    """Turn the camera by a mouse drag on the view; frames per second while it moved."""
-    from selenium.webdriver.common.action_chains import ActionChains
+def _cpu_seconds(match) -> float:
+    """CPU seconds used so far by the processes whose command line contains ``match``."""
+    total, tick = 0.0, os.sysconf("SC_CLK_TCK")
+    for entry in Path("/proc").iterdir():
+        try:
+            if match in (entry / "cmdline").read_bytes().replace(b"\0", b" ").decode(errors="replace"):
+                fields = (entry / "stat").read_text().rsplit(")", 1)[1].split()
+                total += (int(fields[11]) + int(fields[12])) / tick  # utime, stime
+        except (OSError, ValueError, IndexError):
+            continue
+    return total
+
+
+def drag(driver, seconds, *, step_ms=15, server=None):
+    """Turn the camera by a mouse drag on the view; frames per second while it moved.
+
+    The drag is real input, as xdotool's is for the window: chromium's own mouse events
+    (``Input.dispatchMouseEvent`` through the DevTools protocol), a move of 3 pixels every
+    ``step_ms``, the rate ``bench_window.py`` drags the window at.
+    """
     from selenium.webdriver.common.by import By
 
     view = driver.find_element(By.CSS_SELECTOR, "#hair-view img")
-    # moves of 20 ms each (chromium drops pointer moves of no duration, and so gets no drag)
-    steps = int(seconds / 0.035)  # each move takes about 35 ms here, the protocol included
-    chain = ActionChains(driver, duration=20).move_to_element(view).click_and_hold()
-    for step in range(steps):
-        chain = chain.move_by_offset(3 if step % 200 < 100 else -3, 0)
+    box = view.rect
+    x, y = box["x"] + 0.65 * box["width"], box["y"] + 0.5 * box["height"]
+
+    def mouse(kind, x, **extra):
+        driver.execute_cdp_cmd("Input.dispatchMouseEvent",
+                               {"type": kind, "x": x, "y": y, "button": "left", **extra})
+
+    mouse("mouseMoved", x, buttons=0)
+    cpu = {what: _cpu_seconds(what) for what in ("chromium", server or "hairvtk serve")}
     start = _now(driver)
-    chain.release().perform()
+    mouse("mousePressed", x, buttons=1, clickCount=1)
+    moves, deadline = 0, time.monotonic() + seconds
+    while time.monotonic() < deadline:
+        x += 3 if moves % 200 < 100 else -3
+        mouse("mouseMoved", x, buttons=1)
+        moves += 1
+        time.sleep(step_ms / 1000)
+    mouse("mouseReleased", x, buttons=0, clickCount=1)
     end = _now(driver)
+    cpu = {what: _cpu_seconds(what) - used for what, used in cpu.items()}
     moving = [t for t in _frames(driver) if start < t <= end]
     after = _quiet(driver, end)
+    frames = max(1, len(moving))
     return {"moving_fps": len(moving) / ((end - start) / 1000), "moving_frames": len(moving),
-            "moving_seconds": (end - start) / 1000,
+            "moving_seconds": (end - start) / 1000, "moves": moves,
+            "server_cpu_per_frame_s": cpu[server or "hairvtk serve"] / frames,
+            "browser_cpu_per_frame_s": cpu["chromium"] / frames,
             "release_to_still_s": (max(after) - end) / 1000 if after else None}
 
 
@@ -167,13 +200,14 @@ def measure_page(source, seconds, changes):
         time.sleep(2.0)  # the first picture, shaders compiled
         driver.execute_script(OBSERVER)
         _quiet(driver, 0.0)
-        row = drag(driver, seconds)
+        row = drag(driver, seconds, server=f"--port {url.rsplit(':', 1)[1].strip('/')}")
         shown, detailed = [], []
         for slider_id, offset in changes:
             first, last = change(driver, slider_id, offset)
             shown.append(first)
             detailed.append(last)
-        row.update(shown_s=sorted(shown)[len(shown) // 2], shown_max_s=max(shown),
+        row.update(shown_s=sorted(shown)[len(shown) // 2], shown_max_s=max(shown), shown=shown,
+                   detailed=detailed,
                    detail_s=sorted(detailed)[len(detailed) // 2], runs=len(shown))
         return row
     finally:
@@ -206,8 +240,9 @@ def main(argv=None):
     from hairvtk.view.web import VIEW_SIZE
 
     source = args.file or "fig13"
-    changes = ([("slider-modifier_2_fraction", -120), ("slider-modifier_2_fraction", 80)] if args.file else
-               [("slider-strands_per_cluster", 40), ("slider-strands_per_cluster", -40)])
+    slider, offset = (("slider-modifier_2_fraction", 100) if args.file else
+                      ("slider-strands_per_cluster", 40))
+    changes = [(slider, -offset if i % 2 else offset) for i in range(6)]
     load_before = os.getloadavg()[0]
     page = measure_page(source, args.seconds, changes)
     window = measure_window(source, args.seconds, VIEW_SIZE)
@@ -217,11 +252,15 @@ def main(argv=None):
              f"{VIEW_SIZE[1]}, the page in headless chromium against the window under Xvfb "
              f"(load average {load_before:.1f} before, {result['load_average_after']:.1f} after):",
              "",
-             "| | frames/s while the camera turns | new hair shown after a release | "
-             "full detail after a release |",
-             "|---|---:|---:|---:|"]
-    for name, row in (("page (`hairvtk serve`)", page), ("window (`hairvtk show`)", window)):
-        lines.append(f"| {name} | {row['moving_fps']:.1f} | {row['shown_s']:.2f} s | "
+             "| | frames/s while the camera turns | CPU s per moving frame | new hair shown "
+             "after a release | full detail after a release |",
+             "|---|---:|---:|---:|---:|"]
+    cpu = {"page": f"{page['server_cpu_per_frame_s']:.3f} server + "
+                   f"{page['browser_cpu_per_frame_s']:.3f} chromium",
+           "window": f"{window['moving_cpu_per_frame_s']:.3f}"}
+    for name, key, row in (("page (`hairvtk serve`)", "page", page),
+                           ("window (`hairvtk show`)", "window", window)):
+        lines.append(f"| {name} | {row['moving_fps']:.1f} | {cpu[key]} | {row['shown_s']:.2f} s | "
                      f"{row['detail_s']:.2f} s |")
     result["markdown"] = lines
     print("\n".join(lines))

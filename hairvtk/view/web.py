@@ -45,11 +45,14 @@ DEFAULT_HOST = "127.0.0.1"
 DEFAULT_PORT = 8080
 #: Size of the rendered view in the page, in pixels (fixed, so the picture is framed for it).
 VIEW_SIZE = (800, 600)
+#: Seconds before trame-vtk sends a picture whose JPEG was still being encoded when it was
+#: rendered (its encoder runs in a thread; trame-vtk's own wait is 0.5 s, which delayed every
+#: change's first picture and the last picture of a drag by half a second).
+IMAGE_RETRY = 0.02
+
 #: Seconds between a change's picture of centrelines and the start of its still level of detail,
-#: which holds the server's event loop: trame-vtk sends a picture whose JPEG was not ready
-#: 0.5 s later, so the centrelines reach the page first (Figure 13 regrown to 8,000 strands:
-#: a first picture after 0.98 s against 1.58 s, with 0.05 s).
-REFINE_AFTER = 0.6
+#: which holds the server's event loop (the window waits as long after the camera stops).
+REFINE_AFTER = 0.15
 #: Longest colour text accepted from a client.
 MAX_TEXT = 64
 #: Hosts that mean "every address".
@@ -467,6 +470,7 @@ def serve(params=None, groom=None, *, host: str = DEFAULT_HOST, port: int = DEFA
     app = HairApp(params, groom, lod=lod, window_size=window_size, look=look, camera=camera)
     server = get_server(f"hairvtk-{id(app)}", client_type="vue3")
     build_page(app, server)
+    server.add_protocol_to_configure(_prompt_images)
     shown = f"[{host}]" if ":" in host else (host or "0.0.0.0")
 
     def ready(**_):
@@ -492,6 +496,13 @@ def serve(params=None, groom=None, *, host: str = DEFAULT_HOST, port: int = DEFA
         app.close()
     print("hairvtk serve: stopped", file=out, flush=True)
     return 0
+
+
+def _prompt_images(protocol):
+    """trame-vtk's image delivery retries an image still being encoded after :data:`IMAGE_RETRY`."""
+    for link in protocol.linkProtocols:
+        if hasattr(link, "delta_stale_time_before_render"):
+            link.delta_stale_time_before_render = IMAGE_RETRY
 
 
 def address_warning(host: str) -> str | None:
