@@ -149,12 +149,12 @@ def drag(driver, seconds, *, step_ms=15, server=None):
     cpu = {what: _cpu_seconds(what) for what in ("chromium", server or "hairvtk serve")}
     start = _now(driver)
     mouse("mousePressed", x, buttons=1, clickCount=1)
-    moves, deadline = 0, time.monotonic() + seconds
-    while time.monotonic() < deadline:
+    moves, began = 0, time.monotonic()
+    while time.monotonic() < began + seconds:
         x += 3 if moves % 200 < 100 else -3
-        mouse("mouseMoved", x, buttons=1)
+        mouse("mouseMoved", x, buttons=1)  # a call of the DevTools protocol takes ~18 ms itself
         moves += 1
-        time.sleep(step_ms / 1000)
+        time.sleep(max(0.0, began + moves * step_ms / 1000 - time.monotonic()))
     mouse("mouseReleased", x, buttons=0, clickCount=1)
     end = _now(driver)
     cpu = {what: _cpu_seconds(what) - used for what, used in cpu.items()}
