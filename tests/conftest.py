@@ -87,8 +87,6 @@ CLASSIFIED = {
     "test_web.py::test_the_server_stops_cleanly_on_sigterm": ["subprocess"],
     # large renders and long loops
     "test_image_regression.py": ["slow"],  # the paper's figures, 5,000 strands each
-    # one flip (offset="306" made "v06") takes VTK's XML reader 16-20 s to refuse
-    "test_load.py::test_random_corruption_in_process_readers[.vtp]": ["slow"],
     # path-traced pictures (Mitsuba 3): small, but a few seconds together
     "test_pbr.py::test_mitsuba_silhouette_matches_vtk": ["slow"],
     "test_pbr.py::test_mitsuba_render_writes_the_png_with_its_settings": ["slow"],

@@ -427,6 +427,30 @@ def test_zero_thickness_is_an_error_naming_the_file(tmp_path):
     assert load(path, radius=0.1).n_strands == 1  # a radius given replaces the file's
 
 
+def test_damaged_appended_headers_are_refused_before_vtk_reads(tmp_path):
+    """VTK trusts an appended array's offset and block header: a flipped byte there made it
+    count blocks that are not in the file (22 s to refuse a 3 kB file)."""
+    import re
+
+    data = save_curves(small_curves(), tmp_path / "h.vtp").read_bytes()
+    last = list(re.finditer(rb'offset="(\d+)"', data))[-1]
+    bad_offset = data[:last.end(1) - 1] + b"v" + data[last.end(1):]
+    (tmp_path / "offset.vtp").write_bytes(bad_offset)
+    with pytest.raises(HairFormatError, match="offset is not a whole number") as info:
+        read_curves(tmp_path / "offset.vtp")
+    assert "offset.vtp" in str(info.value) and "\n" not in str(info.value)
+
+    start = data.index(b"_", data.index(b"<AppendedData")) + 1  # the first array's header
+    blocks = data[:start] + struct.pack("<I", 2**28) + data[start + 4:]
+    (tmp_path / "blocks.vtp").write_bytes(blocks)
+    with pytest.raises(HairFormatError, match="268435456 compressed blocks"):
+        read_curves(tmp_path / "blocks.vtp")
+    sizes = data[:start + 12] + struct.pack("<I", 2**31) + data[start + 16:]
+    (tmp_path / "sizes.vtp").write_bytes(sizes)
+    with pytest.raises(HairFormatError, match="compressed blocks hold"):
+        read_curves(tmp_path / "sizes.vtp")
+
+
 @pytest.mark.parametrize("suffix", [".npz", ".vtp"])
 def test_random_corruption_in_process_readers(tmp_path, suffix):
     """Seeded byte flips: one line naming the file, or strands consistent with themselves."""

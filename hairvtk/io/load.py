@@ -494,6 +494,64 @@ def _check_vtk_header(path, size, max_memory, bad):
                     raise bad(f"its header gives a count of {value}, more than a "
                               f"{size}-byte file can hold")
     check_read_memory(path, 24 * largest + 4 * size, max_memory=max_memory)
+    if _suffix(path) == ".vtp":
+        _check_appended(path, head, size, bad)
+
+
+#: An XML VTK file's settings in its first tag, and an array's ``offset`` attribute (any text).
+_XML_FILE = re.compile(rb"<VTKFile\b[^>]*>")
+_XML_OFFSET = re.compile(rb"\boffset=\"([^\"]*)\"")
+
+
+def _check_appended(path, head, size, bad):
+    """Each appended array's block header (``offset``) lies in the file and describes blocks that do.
+
+    VTK trusts these headers: a damaged offset or header made it read a made-up block count
+    (a 3 kB file took 22 s to refuse). Raw appended data only; base64 and inline arrays are
+    checked by VTK as it parses them.
+    """
+    offsets = [match.group(1) for match in _XML_OFFSET.finditer(head)]
+    for value in offsets:
+        if not value.isdigit():
+            raise bad(f"an array's offset is not a whole number: {value[:40].decode(errors='replace')!r}")
+    marker = head.find(b"<AppendedData")
+    if not offsets or marker < 0:
+        return
+    tag = _XML_FILE.search(head)
+    settings = tag.group(0) if tag else b""
+    if b'encoding="raw"' not in head[marker:marker + 200]:
+        return
+    start = head.find(b"_", marker)
+    if start < 0:
+        raise bad("its appended data has no '_' marker")
+    start += 1
+    word = 8 if b'header_type="UInt64"' in settings else 4
+    compressed = b"compressor=" in settings
+    order = ">" if b'byte_order="BigEndian"' in settings else "<"
+    kind = np.dtype(f"{order}u{word}")
+    with open(path, "rb") as handle:
+        for value in offsets:
+            at = start + int(value)
+            if at + word > size:
+                raise bad(f"an array's offset {int(value)} is past the end of the file")
+            handle.seek(at)
+            first = np.frombuffer(handle.read(word), kind)
+            if not compressed:  # one header: the array's bytes
+                if at + word + int(first[0]) > size:
+                    raise bad(f"an array at offset {int(value)} says it holds {int(first[0])} "
+                              f"bytes, more than the file has after it")
+                continue
+            blocks = int(first[0])
+            rest = at + (3 + blocks) * word
+            if rest > size:
+                raise bad(f"an array at offset {int(value)} says it has {blocks} compressed "
+                          f"blocks, more than the {size}-byte file can hold")
+            handle.seek(at + 3 * word)
+            sizes = np.frombuffer(handle.read(blocks * word), kind)
+            if rest + int(sizes.sum(dtype=np.uint64)) > size:
+                raise bad(f"an array at offset {int(value)} says its compressed blocks hold "
+                          f"{int(sizes.sum(dtype=np.uint64))} bytes, more than the file has "
+                          f"after it")
 
 
 def read_polylines(path, *, max_memory: float | None = None) -> HairArrays:
