@@ -323,13 +323,11 @@ def test_the_page_regrows_on_a_slider_and_shows_the_servers_render(server, brows
     assert value >= 30, value  # 3x the strands or more: a picture that must look different
     _wait(lambda: status.text.startswith(f"{20 * value:,} strands"), 30, "the regrow")
     # centrelines first, then the still level of detail, which the status says
-    _wait(lambda: "next" not in status.text, 30, f"the full look (status {status.text!r})")
-    after = _settled_image(browser, unlike=before)
-    assert _hair(after).mean() > _hair(before).mean()  # more strands, more hair
+    _wait(lambda: "next" not in status.text, 30, "the status of the full look")
 
     # the same parameters rendered off-screen here, from the camera that framed the first
-    # groom (a regrow keeps the camera): the page shows the server's render. The app bar's
-    # shadow falls on the view's top rows.
+    # groom (a regrow keeps the camera): the page comes to show the server's render. The app
+    # bar's shadow falls on the view's top rows.
     first = grow(SMALL)
     camera = default_camera(first, VIEW_SIZE)
     expected = render(grow(SMALL.replace(strands_per_cluster=value)), window_size=VIEW_SIZE,
@@ -339,8 +337,13 @@ def test_the_page_regrows_on_a_slider_and_shows_the_servers_render(server, brows
     def similarity(a, b):
         return structural_similarity(a[below_bar], b[below_bar], channel_axis=-1)
 
+    def full_look():
+        image = _view_image(browser)
+        return image if image is not None and similarity(image, expected) > 0.9 else None
+
+    after = _wait(full_look, 30, "the page's picture of the new hair at full detail")
+    assert _hair(after).mean() > _hair(before).mean()  # more strands, more hair
     ssim = similarity(after, expected)
-    assert ssim > 0.9, ssim
     coverage = [_hair(image[below_bar]).mean() for image in (after, expected)]
     assert coverage[0] == pytest.approx(coverage[1], rel=0.03)
     assert similarity(before, render(first, window_size=VIEW_SIZE, lod="auto")) > 0.9

@@ -46,13 +46,15 @@ DEFAULT_PORT = 8080
 #: Size of the rendered view in the page, in pixels (fixed, so the picture is framed for it).
 VIEW_SIZE = (800, 600)
 #: Seconds before trame-vtk sends a picture whose JPEG was still being encoded when it was
-#: rendered (its encoder runs in a thread; trame-vtk's own wait is 0.5 s, which delayed every
-#: change's first picture and the last picture of a drag by half a second).
-IMAGE_RETRY = 0.02
+#: rendered (its encoder runs in a thread; its own wait is 0.5 s, which delayed every change's
+#: first picture by half a second). It retries once only: a second wait gives up (it asks for
+#: twice the wait and comes after one), and the picture then stays unsent until the next
+#: change. So the wait must outlast any JPEG: 20 ms lost the full look's picture in tests.
+IMAGE_RETRY = 0.25
 
 #: Seconds between a change's picture of centrelines and the start of its still level of detail,
-#: which holds the server's event loop (the window waits as long after the camera stops).
-REFINE_AFTER = 0.15
+#: which holds the server's event loop: after the centrelines' retry, so that they go out first.
+REFINE_AFTER = 0.3
 #: Longest colour text accepted from a client.
 MAX_TEXT = 64
 #: Hosts that mean "every address".
