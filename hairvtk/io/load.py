@@ -530,28 +530,26 @@ def _check_appended(path, head, size, bad):
     order = ">" if b'byte_order="BigEndian"' in settings else "<"
     kind = np.dtype(f"{order}u{word}")
     with open(path, "rb") as handle:
-        for value in offsets:
-            at = start + int(value)
+        for offset in map(int, offsets):
+            at = start + offset
             if at + word > size:
-                raise bad(f"an array's offset {int(value)} is past the end of the file")
+                raise bad(f"an array's offset {offset} is past the end of the file")
             handle.seek(at)
-            first = np.frombuffer(handle.read(word), kind)
+            first = int(np.frombuffer(handle.read(word), kind)[0])
             if not compressed:  # one header: the array's bytes
-                if at + word + int(first[0]) > size:
-                    raise bad(f"an array at offset {int(value)} says it holds {int(first[0])} "
-                              f"bytes, more than the file has after it")
+                if at + word + first > size:
+                    raise bad(f"an array at offset {offset} says it holds {first} bytes, more "
+                              f"than the file has after it")
                 continue
-            blocks = int(first[0])
-            rest = at + (3 + blocks) * word
+            rest = at + (3 + first) * word  # the block count, two block sizes, each block's size
             if rest > size:
-                raise bad(f"an array at offset {int(value)} says it has {blocks} compressed "
-                          f"blocks, more than the {size}-byte file can hold")
+                raise bad(f"an array at offset {offset} says it has {first} compressed blocks, "
+                          f"more than the {size}-byte file can hold")
             handle.seek(at + 3 * word)
-            sizes = np.frombuffer(handle.read(blocks * word), kind)
-            if rest + int(sizes.sum(dtype=np.uint64)) > size:
-                raise bad(f"an array at offset {int(value)} says its compressed blocks hold "
-                          f"{int(sizes.sum(dtype=np.uint64))} bytes, more than the file has "
-                          f"after it")
+            held = int(np.frombuffer(handle.read(first * word), kind).sum(dtype=np.uint64))
+            if rest + held > size:
+                raise bad(f"an array at offset {offset} says its compressed blocks hold {held} "
+                          f"bytes, more than the file has after it")
 
 
 def read_polylines(path, *, max_memory: float | None = None) -> HairArrays:
