@@ -36,7 +36,7 @@ def test_grow_does_not_depend_on_the_block_size(monkeypatch, base_name):
     points, normals = reference.points.copy(), reference.normals.copy()
     for block, span in ((1, 1), (5, 3), (64, 1024), (1000, 7)):
         monkeypatch.setattr(sweep, "BLOCK", block)
-        monkeypatch.setattr(tubes, "SPAN", span)
+        monkeypatch.setattr(sweep, "SPAN", span)
         again = grow(params)
         assert again.points.tobytes() == points.tobytes(), (block, span)
         assert again.normals.tobytes() == normals.tobytes(), (block, span)

@@ -19,7 +19,7 @@ from hairvtk.nurbs import (
     find_spans,
 )
 from hairvtk.nurbs.surface import CHUNK
-from hairvtk.groom.shapes import sphere_surface, torus_surface
+from hairvtk.groom.shapes import place, sphere_shape, sphere_surface, torus_shape, torus_surface
 
 from test_nurbs_basis import knot_vectors, parameters
 
@@ -368,3 +368,30 @@ def test_tiny_surface_among_big_ones_gets_exact_float32_normals():
     _, ours = evaluate_surfaces(nets, *args[1:], normals=True, dtype=np.float32)
     np.testing.assert_allclose(ours[5], surface.normals(*args[6:]), rtol=0, atol=1e-5)
     np.testing.assert_allclose(ours[6], normals[6], rtol=0, atol=1e-4)
+
+
+@pytest.mark.parametrize("make", [lambda: sphere_shape(250.0), lambda: torus_shape(100.0, 40.0)])
+@pytest.mark.parametrize("moved", [False, True])
+def test_revolved_surface_agrees_with_its_net_at_scattered_points(make, moved):
+    """The factored sums (profile times circle) give the tensor product's points, S_u, S_v, normals."""
+    from hairvtk.nurbs.revolution import RevolvedSurface
+
+    shape = make()
+    if moved:  # a turned and moved base stays a RevolvedSurface
+        shape = place(shape, [[0.0, 0, 1], [1, 0, 0], [0, 1, 0]], [5.0, -3.0, 2.0])
+    surface = shape.surface
+    assert isinstance(surface, RevolvedSurface)
+    net = NurbsSurface(surface.control_points, surface.weights, surface.knots_u, surface.knots_v,
+                       2, 2)
+    rng = np.random.default_rng(4)
+    u, v = rng.random(500), rng.random(500)
+    u[:6], v[:6] = [0, 1, 0.5, 0.25, 0, 1], [0, 1, 0.25, 0.5, 0.75, 0]  # ends, knots and poles
+    scale = np.abs(surface.control_points).max()
+    np.testing.assert_allclose(surface.points_at(u, v), net.points_at(u, v), rtol=0,
+                               atol=1e-13 * scale)
+    for mine, theirs in zip(surface.derivatives_at(u, v), net.derivatives_at(u, v)):
+        np.testing.assert_allclose(mine, theirs, rtol=0, atol=1e-12 * scale)
+    points, normals = surface.sample(u, v)
+    ref_points, ref_normals = net.sample(u, v)
+    np.testing.assert_allclose(points, ref_points, rtol=0, atol=1e-13 * scale)
+    np.testing.assert_allclose(normals, ref_normals, rtol=0, atol=1e-11)

@@ -5,7 +5,8 @@ from __future__ import annotations
 import dataclasses
 
 from .params import HairParams, ParamError
-from .tubes import BLOCK, SPAN
+from ..nurbs.sweep import SPAN
+from .tubes import BLOCK
 
 
 class MemoryLimitError(ParamError):

@@ -19,6 +19,7 @@ from functools import cached_property
 import numpy as np
 
 from .._checks import check_array, check_choice, check_int
+from ..nurbs.sweep import SPAN
 from .curves import COLOR, OPACITY, Curves
 from .density_map import read_density_map, sample_density
 from .growth import combed_directions, ring_offsets
@@ -416,7 +417,7 @@ class Groom:
         """
         if self._points is None:
             if progress is None:
-                progress = self.n_strands >= 32 * tubes.SPAN and sys.stderr.isatty()
+                progress = self.n_strands >= 32 * SPAN and sys.stderr.isatty()
             n, along, around = self.n_strands, self.samples_along, self.samples_around
 
             def work():

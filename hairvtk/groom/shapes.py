@@ -15,33 +15,15 @@ import numpy as np
 
 from .._checks import check_float, check_int
 from ..nurbs import NurbsSurface
-from ..nurbs.curve import CIRCLE_KNOTS, CIRCLE_UNIT_POINTS, CIRCLE_WEIGHTS
+from ..nurbs.curve import CIRCLE_KNOTS, CIRCLE_UNIT_POINTS, CIRCLE_WEIGHTS  # noqa: F401
+from ..nurbs.revolution import RevolvedSurface
 
 #: Knots and weights of the rational half circle (two 90-degree arcs).
 HALF_KNOTS = np.array([0, 0, 0, 0.5, 0.5, 1, 1, 1], dtype=float)
 HALF_WEIGHTS = np.array([1, np.sqrt(0.5), 1, np.sqrt(0.5), 1])
 
 
-def revolve(profile_xz, profile_weights, profile_knots, *, center=(0.0, 0.0, 0.0)) -> NurbsSurface:
-    """Surface of revolution about the z axis (The NURBS Book, Algorithm A8.1).
-
-    The profile is a NURBS curve in the ``(x, z)`` half plane, ``x >= 0``;
-    u runs along the profile and v once around the axis, counter-clockwise
-    seen from ``+z``. The net is the profile scaled onto the 9-point
-    circle's square, with weights ``w_profile[i] * w_circle[j]``.
-    """
-    profile_xz = np.asarray(profile_xz, dtype=float)
-    x, z = profile_xz[:, 0], profile_xz[:, 1]
-    net = np.empty((x.size, 9, 3))
-    net[..., 0] = x[:, None] * CIRCLE_UNIT_POINTS[None, :, 0]
-    net[..., 1] = x[:, None] * CIRCLE_UNIT_POINTS[None, :, 1]
-    net[..., 2] = z[:, None]
-    weights = np.outer(profile_weights, CIRCLE_WEIGHTS)
-    return NurbsSurface(net + np.asarray(center, dtype=float), weights, profile_knots,
-                        CIRCLE_KNOTS, 2, 2)
-
-
-def sphere_surface(radius: float = 1.0) -> NurbsSurface:
+def sphere_surface(radius: float = 1.0) -> RevolvedSurface:
     """Exact NURBS sphere of degree 2 x 2 (5 x 9 control points), centred at the origin.
 
     u runs from the north pole (u = 0) to the south pole (u = 1) along a
@@ -58,10 +40,10 @@ def sphere_surface(radius: float = 1.0) -> NurbsSurface:
     """
     radius = check_float(radius, "radius", minimum=0.0, strict_minimum=True)
     profile = radius * np.array([[0, 1], [1, 1], [1, 0], [1, -1], [0, -1]], dtype=float)
-    return revolve(profile, HALF_WEIGHTS, HALF_KNOTS)
+    return RevolvedSurface(profile, HALF_WEIGHTS, HALF_KNOTS)
 
 
-def torus_surface(major_radius: float = 1.0, minor_radius: float = 0.4) -> NurbsSurface:
+def torus_surface(major_radius: float = 1.0, minor_radius: float = 0.4) -> RevolvedSurface:
     """Exact NURBS torus of degree 2 x 2 (9 x 9 control points) around the z axis.
 
     u runs once around the tube, clockwise in the ``(x, z)`` profile plane
@@ -86,7 +68,7 @@ def torus_surface(major_radius: float = 1.0, minor_radius: float = 0.4) -> Nurbs
     # Clockwise in (x, z): flip the circle's second coordinate.
     square = CIRCLE_UNIT_POINTS * [1.0, -1.0]
     profile = np.column_stack([major_radius + minor_radius * square[:, 0], minor_radius * square[:, 1]])
-    return revolve(profile, CIRCLE_WEIGHTS, CIRCLE_KNOTS)
+    return RevolvedSurface(profile, CIRCLE_WEIGHTS, CIRCLE_KNOTS)
 
 
 @dataclass(frozen=True, eq=False)
@@ -155,7 +137,9 @@ def place(shape: Shape, axes, origin) -> Shape:
             or np.linalg.det(axes) < 0:
         raise ValueError(f"axes must be a rotation (3 x 3, orthonormal, det +1), got {axes.tolist()}")
     surface = shape.surface
-    if surface is not None:
+    if isinstance(surface, RevolvedSurface):
+        surface = surface.moved(axes, origin)
+    elif surface is not None:
         surface = NurbsSurface(surface.control_points @ axes.T + origin, surface.weights,
                                surface.knots_u, surface.knots_v, surface.degree_u, surface.degree_v)
     return replace(shape, points=shape.points @ axes.T + origin, normals=shape.normals @ axes.T,

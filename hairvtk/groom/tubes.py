@@ -29,9 +29,6 @@ from ._pages import empty as fresh_array
 
 #: Degree of the centreline (and of the section circle): the paper's 2.
 DEGREE = 2
-#: Strands evaluated per call of the sweep evaluator: its scratch stays in the cache
-#: (5,000 strands into fresh memory: 27 ms in spans of 1,024 against 34 ms at once).
-SPAN = 1024
 #: Strands per block of the per-strand frame arithmetic.
 BLOCK = 8192
 
@@ -244,12 +241,8 @@ def tessellate(curves, control, radius, *, rings: str = "aligned", samples_along
         whole = isinstance(strands, slice)
         pts = points if whole else np.empty((len(centers), *shape[1:]), dtype)
         nrm = normals if whole else np.empty_like(pts)
-        for start in range(0, len(centers), SPAN):
-            stop = start + SPAN
-            evaluator.sweep.evaluate(frames[:, :, start:stop], out=pts[start:stop],
-                                     normals_out=nrm[start:stop])
-            if bar is not None:
-                bar.update(min(stop, len(centers)) - start)
+        evaluator.sweep.evaluate(frames, out=pts, normals_out=nrm,
+                                 progress=None if bar is None else bar.update)
         if not whole:
             points[strands], normals[strands] = pts, nrm
     if bar is not None:

@@ -40,6 +40,9 @@ from .surface import _degenerate_tolerance, grid_normals
 #: Surfaces per block (a block's planes stay in the L2 cache, and the copies into the
 #: interleaved output stay fast: 0.6-0.7 ns a value up to 128 surfaces of 20 x 20, 2-3 at 256).
 BLOCK = 64
+#: Surfaces per span: a span's curves and terms (scratch made once per call) stay in the
+#: cache (5,000 strands into fresh memory: 27 ms in spans of 1,024 against 34 ms at once).
+SPAN = 1024
 
 #: Rows of a frame: ``f`` (x, y, z), ``g`` (x, y, z), ``c`` (x, y, z).
 FRAME_ROWS = 9
@@ -139,7 +142,7 @@ class SweepEvaluator:
                                  np.asarray(self._local[2], dtype))
         return self._cast[dtype]
 
-    def evaluate(self, frames, *, out, normals_out=None):
+    def evaluate(self, frames, *, out, normals_out=None, progress=None):
         """Fill ``out`` (and ``normals_out``), each ``(n, len(u), len(v), 3)``, from the frames.
 
         Parameters
@@ -156,6 +159,8 @@ class SweepEvaluator:
             vanishes (to rounding, relative to the surface's own largest), the
             surface is evaluated again by the general path, which takes the
             limit (see :func:`hairvtk.nurbs.unit_normals`).
+        progress : callable, optional
+            Called with the number of surfaces done after each span of :data:`SPAN`.
 
         Returns
         -------
@@ -171,64 +176,82 @@ class SweepEvaluator:
                 raise ValueError(f"{name} must have shape {shape}, got {np.shape(array)}")
         targets = [a if a is None or a.flags.c_contiguous else np.empty(a.shape, a.dtype)
                    for a in (out, normals_out)]
-        self._evaluate(frames, *targets)
+        self._evaluate(frames, *targets, progress)
         for given, target in zip((out, normals_out), targets):
             if given is not None and given is not target:
                 np.copyto(given, target)
         return out
 
-    def _evaluate(self, frames, out, normals_out):
+    def _evaluate(self, frames, out, normals_out, progress):
         """In :mod:`hairvtk.nurbs.exact`'s fixed order: no BLAS, nothing shared between surfaces.
 
-        ``F, G, C`` and their ``u`` derivatives at every ``u`` by the basis's
-        band, and the normal's six cross terms, for all the surfaces of the
-        call at once; then block by block of :data:`BLOCK` surfaces, the
+        Span by span of :data:`SPAN` surfaces, into scratch made once per
+        call: ``F, G, C`` and their ``u`` derivatives at every ``u`` by the
+        basis's band, and the normal's six cross terms, for all the span's
+        surfaces at once; then block by block of :data:`BLOCK` surfaces, the
         coordinate planes ``(v, rows)`` of the points ``C + X F + Y G`` and of
         the normals, each one sparse product of a table with the terms (long
-        contiguous rows), copied into the interleaved output.
+        contiguous rows), copied into the interleaved output. Degenerate
+        surfaces of the whole call are recomputed at the end, in one call of
+        the general path.
         """
         n = frames.shape[2]
+        if n == 0:
+            return
         m_u, m_v = self.shape
         dtype = out.dtype
         point_table, normal_table, values, d_values = self._tables(dtype)
-        frames = np.ascontiguousarray(frames, dtype=dtype)
-        curves = _rows(self._along(frames, values), n * m_u)  # (9, n m_u), rows (surface, u)
+        span = min(max(SPAN, 1), n)
+        along = np.empty((m_u, FRAME_ROWS, span), dtype)  # F, G, C at each u
+        curves = np.empty((FRAME_ROWS, span * m_u), dtype)  # ... as rows (surface, u)
         if normals_out is not None:
-            d_curves = _rows(self._along(frames, d_values), n * m_u)
-            terms = _cross_terms(curves, d_curves, np.empty((6, 3, n * m_u), dtype),
-                                 np.empty(n * m_u, dtype)).reshape(18, n * m_u)
+            d_curves = np.empty_like(curves)
+            terms = np.empty((6, 3, span * m_u), dtype)
+            scratch = np.empty(span * m_u, dtype)
         plane, tmp = np.empty((2, m_v, min(BLOCK, n) * m_u), dtype)
         tolerance2 = _degenerate_tolerance(dtype) ** 2
         bad_strands = []
-        for start in range(0, n, BLOCK):  # blocks of surfaces, each vectorized over its points
-            stop = min(start + BLOCK, n)
-            c = stop - start
-            r = c * m_u
-            block = slice(start * m_u, stop * m_u)
-            p, q = plane[:, :r], tmp[:, :r]
-            points = (point_table @ curves[:, block]).reshape(3, m_v, r)  # C + X F + Y G
-            by_row = out[start:stop].reshape(r, m_v, 3)
-            for k in range(3):
-                np.copyto(by_row[:, :, k], points[k].T)
-            if normals_out is None:
-                continue
-            normals = (normal_table @ terms[:, block]).reshape(3, m_v, r)
-            length = np.multiply(normals[0], normals[0], out=p)
-            for k in (1, 2):
-                np.multiply(normals[k], normals[k], out=q)
-                length += q
-            # degenerate where |S_u x S_v| vanishes against the surface's own largest
-            largest = np.repeat(length.max(axis=0).reshape(c, m_u).max(axis=1), m_u)
-            if np.any(length.min(axis=0) <= tolerance2 * largest):
-                bad = length <= tolerance2 * largest
-                length[bad] = 1.0
-                bad_strands.append(start + np.unique(np.nonzero(bad)[1] // m_u))
-            np.sqrt(length, out=length)
-            np.reciprocal(length, out=length)
-            by_row = normals_out[start:stop].reshape(r, m_v, 3)
-            for k in range(3):
-                np.multiply(normals[k], length, out=q)
-                np.copyto(by_row[:, :, k], q.T)
+        for span_start in range(0, n, span):
+            span_stop = min(span_start + span, n)
+            s = span_stop - span_start
+            part = np.ascontiguousarray(frames[:, :, span_start:span_stop], dtype=dtype)
+            rows = slice(0, s * m_u)
+            _rows(self._along(part, values, along[:, :, :s]), curves[:, rows])
+            if normals_out is not None:
+                _rows(self._along(part, d_values, along[:, :, :s]), d_curves[:, rows])
+                _cross_terms(curves[:, rows], d_curves[:, rows], terms[:, :, rows],
+                             scratch[rows])
+            for start in range(span_start, span_stop, BLOCK):  # blocks, each vectorized over its points
+                stop = min(start + BLOCK, span_stop)
+                c = stop - start
+                r = c * m_u
+                block = slice((start - span_start) * m_u, (stop - span_start) * m_u)
+                p, q = plane[:, :r], tmp[:, :r]
+                points = (point_table @ curves[:, block]).reshape(3, m_v, r)  # C + X F + Y G
+                by_row = out[start:stop].reshape(r, m_v, 3)
+                for k in range(3):
+                    np.copyto(by_row[:, :, k], points[k].T)
+                if normals_out is None:
+                    continue
+                normals = (normal_table @ terms[:, :, block].reshape(18, r)).reshape(3, m_v, r)
+                length = np.multiply(normals[0], normals[0], out=p)
+                for k in (1, 2):
+                    np.multiply(normals[k], normals[k], out=q)
+                    length += q
+                # degenerate where |S_u x S_v| vanishes against the surface's own largest
+                largest = np.repeat(length.max(axis=0).reshape(c, m_u).max(axis=1), m_u)
+                if np.any(length.min(axis=0) <= tolerance2 * largest):
+                    bad = length <= tolerance2 * largest
+                    length[bad] = 1.0
+                    bad_strands.append(start + np.unique(np.nonzero(bad)[1] // m_u))
+                np.sqrt(length, out=length)
+                np.reciprocal(length, out=length)
+                by_row = normals_out[start:stop].reshape(r, m_v, 3)
+                for k in range(3):
+                    np.multiply(normals[k], length, out=q)
+                    np.copyto(by_row[:, :, k], q.T)
+            if progress is not None:
+                progress(s)
         if bad_strands:  # degenerate points: the general path takes the limit, in float64
             hit = np.concatenate(bad_strands)
             nets = self.control_nets(np.asarray(frames[:, :, hit], dtype=np.float64))
@@ -237,10 +260,9 @@ class SweepEvaluator:
                                             self.section.knots, self.degree_u,
                                             self.section.degree, self.u, self.v)
 
-    def _along(self, frames, values):
-        """``sum_t values[j, t] frames[columns[j, t]]``: ``(m_u, 9, n)`` from ``(n_u, 9, n)``."""
+    def _along(self, frames, values, out):
+        """``sum_t values[j, t] frames[columns[j, t]]`` into ``out`` ``(m_u, 9, n)`` from ``(n_u, 9, n)``."""
         columns = self._local[0]
-        out = np.empty((len(columns), *frames.shape[1:]), frames.dtype)
         tmp = np.empty(frames.shape[1:], frames.dtype)
         for j in range(len(columns)):  # over the u samples, all surfaces at once
             np.multiply(frames[columns[j, 0]], values[j, 0], out=out[j])
@@ -264,9 +286,11 @@ def _plane_matrix(table, dtype):
     return band_matrix(columns, values, 3 * t, dtype)
 
 
-def _rows(curves, r):
-    """Curves ``(m_u, 9, c)`` as contiguous planes ``(9, c m_u)``, rows in ``(surface, u)`` order."""
-    return np.ascontiguousarray(curves.transpose(1, 2, 0)).reshape(FRAME_ROWS, r)
+def _rows(along, out):
+    """Curves ``(m_u, 9, c)`` into contiguous planes ``out`` ``(9, c m_u)``, rows in ``(surface, u)`` order."""
+    m_u, rows, c = along.shape
+    np.copyto(out.reshape(rows, c, m_u), along.transpose(1, 2, 0))
+    return out
 
 
 def _cross(a, b, out, tmp):
