@@ -19,24 +19,24 @@ from .knots import find_spans
 def _nonzero_basis(knots: np.ndarray, degree: int, t: np.ndarray, spans: np.ndarray):
     """Algorithm A2.2 over all parameters: the table of every degree up to ``degree``.
 
-    Returns a list ``table`` where ``table[d]`` has shape ``(len(t), d + 1)``
-    and holds ``N_{span-d+r, d}(t)`` for ``r = 0..d``.
+    Returns a list ``table`` where ``table[d]`` is a list of ``d + 1`` arrays
+    ``(len(t),)``, ``table[d][r] = N_{span-d+r, d}(t)`` for ``r = 0..d``
+    (one contiguous array per function: every step is a pass over all
+    parameters).
     """
-    n_t = t.size
-    left = np.empty((n_t, degree + 1))
-    right = np.empty((n_t, degree + 1))
-    current = np.ones((n_t, 1))
+    left = [None] + [t - knots[spans + 1 - j] for j in range(1, degree + 1)]
+    right = [None] + [knots[spans + j] - t for j in range(1, degree + 1)]
+    current = [np.ones(t.size)]
     table = [current]
     for j in range(1, degree + 1):
-        left[:, j] = t - knots[spans + 1 - j]
-        right[:, j] = knots[spans + j] - t
-        nxt = np.empty((n_t, j + 1))
-        saved = np.zeros(n_t)
+        nxt = []
+        saved = None
         for r in range(j):
-            temp = current[:, r] / (right[:, r + 1] + left[:, j - r])
-            nxt[:, r] = saved + right[:, r + 1] * temp
-            saved = left[:, j - r] * temp
-        nxt[:, j] = saved
+            temp = current[r] / (right[r + 1] + left[j - r])
+            term = right[r + 1] * temp
+            nxt.append(term if saved is None else saved + term)
+            saved = left[j - r] * temp
+        nxt.append(saved)
         current = nxt
         table.append(current)
     return table
@@ -134,14 +134,21 @@ def local_basis(knots: np.ndarray, degree: int, t: np.ndarray, *, derivative: bo
     spans = find_spans(knots, degree, t)
     table = _nonzero_basis(knots, degree, t, spans)
     columns = spans[:, None] - degree + np.arange(degree + 1)
+    values = np.stack(table[degree], axis=1)
     if not derivative:
-        return columns, table[degree], None
+        return columns, values, None
     # Equation (2.9): N'_{i,p} = p N_{i,p-1} / (u_{i+p} - u_i)
     #                        - p N_{i+1,p-1} / (u_{i+p+1} - u_{i+1}),
-    # with lower[:, r] = N_{span-p+1+r, p-1}. On a non-empty span no gap below is zero.
+    # with lower[r] = N_{span-p+1+r, p-1}. On a non-empty span no gap below is zero.
     lower = table[degree - 1]
-    i = columns  # index of N_{i,p} for r = 0..p
-    values = np.zeros((t.size, degree + 1))
-    values[:, 1:] += degree * lower / (knots[i[:, 1:] + degree] - knots[i[:, 1:]])
-    values[:, :-1] -= degree * lower / (knots[i[:, :-1] + degree + 1] - knots[i[:, :-1] + 1])
-    return columns, table[degree], values
+    first = spans - degree  # index of N_{i,p} for r = 0
+    up = [degree * lower[r - 1] / (knots[first + r + degree] - knots[first + r])
+          for r in range(1, degree + 1)]  # the first term, for r = 1..p
+    down = [degree * lower[r] / (knots[first + r + degree + 1] - knots[first + r + 1])
+            for r in range(degree)]  # the second, for r = 0..p-1
+    d_values = np.empty_like(values)
+    np.subtract(0.0, down[0], out=d_values[:, 0])  # 0 - x, not -x: no negative zeros
+    for r in range(1, degree):
+        d_values[:, r] = up[r - 1] - down[r]
+    d_values[:, degree] = up[degree - 1]
+    return columns, values, d_values
