@@ -264,7 +264,7 @@ def _planar_tangents(planar: np.ndarray) -> np.ndarray:
     tangents[-1] = planar[-1] - planar[-2]
     planes = tangents.transpose(1, 0, 2)
     length = np.sqrt(dot3(planes, planes))[:, None, :]
-    return np.divide(tangents, length, out=np.zeros_like(tangents), where=length > 0)
+    return np.divide(tangents, length, out=tangents, where=length > 0)  # a zero step stays 0
 
 
 def _dot(a, b):
@@ -366,8 +366,8 @@ def ring_frames(centers, radius, *, rings="aligned", taper=0.0, first_reference=
     radii = taper_radii(np.asarray(radius, dtype=float), taper, k)  # (k,) or (n, k)
     scale = radii[:, None] if radii.ndim == 1 else radii.T  # (k, 1) or (k, n)
     frames = np.empty((k, 9, n), dtype=dtype)
-    frames[:, 6:9] = centers.transpose(1, 2, 0)
     if rings == "translate":
+        frames[:, 6:9] = centers.transpose(1, 2, 0)
         frames[:, 0:6] = 0.0
         frames[:, 0] = scale  # f = x
         frames[:, 5] = scale  # s = z
@@ -376,17 +376,18 @@ def ring_frames(centers, radius, *, rings="aligned", taper=0.0, first_reference=
         block = slice(start, start + BLOCK)
         reference = None if first_reference is None else np.asarray(first_reference)[block]
         _aligned_frames(centers[block], scale[:, block] if scale.shape[1] > 1 else scale,
-                        reference, frames[:, 0:6, block])
+                        reference, frames[:, :, block])
     return frames
 
 
 def _aligned_frames(centers, scale, first_reference, out):
-    """Rotation-minimizing ``[f, s]`` rows ``(k, 6, n)`` of :func:`ring_frames`, into ``out``.
+    """Rotation-minimizing ``[f, s, c]`` rows ``(k, 9, n)`` of :func:`ring_frames`, into ``out``.
 
     ``scale`` is ``(k, 1)`` or ``(k, n)``.
     """
     n, k, _ = centers.shape
     planar = np.ascontiguousarray(centers.transpose(1, 2, 0))  # (k, 3, n)
+    out[:, 6:9] = planar
     tangents = _planar_tangents(planar)
     if first_reference is None:
         along_x = np.abs(tangents[0, 0]) > np.sqrt(0.5)
