@@ -134,6 +134,55 @@ def test_a_hair_file_is_shown_not_regrown(tmp_path):
         app.close()
 
 
+class _FakeDelivery:
+    """trame-vtk's image delivery as :class:`hairvtk.view.web._Pictures` sees it."""
+
+    def __init__(self, stale_for):
+        self.tracking_views, self.views_in_animations = {"7": {}}, []
+        self.last_stale_time, self.stale_for, self.pushes = {}, stale_for, 0
+        self.delta_stale_time_before_render, self.max_frame_rate = 0.5, 30
+
+    def get_global_id(self, view):
+        return 7
+
+    def push_render(self, view):
+        self.pushes += 1  # the encoder is done after `stale_for` asks
+        self.last_stale_time[view] = 1.0 if self.pushes <= self.stale_for else 0
+
+
+@pytest.mark.parametrize("stale_for, pushes", [(0, 1), (3, 4), (100, 50)])
+def test_a_change_is_sent_as_soon_as_encoded_then_the_still_look(stale_for, pushes):
+    """flush asks until the picture went out (at most FLUSH_TRIES times), then calls back."""
+    import asyncio
+    from types import SimpleNamespace
+
+    from hairvtk.view.web import FLUSH_TRIES, IMAGE_RETRY, MAX_FRAME_RATE, _Pictures
+
+    delivery = _FakeDelivery(stale_for)
+    pictures = _Pictures(render_window=object())
+    pictures.configure(SimpleNamespace(linkProtocols=[object(), delivery]))
+    assert pictures.link is delivery
+    assert (delivery.delta_stale_time_before_render, delivery.max_frame_rate) == (IMAGE_RETRY,
+                                                                                  MAX_FRAME_RATE)
+    done = []
+
+    async def run():
+        pictures.flush(then=lambda: done.append(delivery.pushes))
+        while not done:
+            await asyncio.sleep(0.005)
+
+    asyncio.run(asyncio.wait_for(run(), 10))
+    assert done == [min(pushes, FLUSH_TRIES)]
+    unlinked = _Pictures(render_window=object())  # no page yet: the callback comes at once
+
+    async def alone():
+        unlinked.flush(then=lambda: done.append("alone"))
+        await asyncio.sleep(0.01)
+
+    asyncio.run(alone())
+    assert done[-1] == "alone"
+
+
 def test_every_address_warns_and_bad_addresses_are_refused():
     from hairvtk.cli import main
     from hairvtk.view.web import address_warning, check_address
@@ -375,6 +424,8 @@ def test_the_page_streams_pictures_while_the_camera_turns(server, browser):
     from selenium.webdriver.common.action_chains import ActionChains
     from selenium.webdriver.common.by import By
 
+    from hairvtk.view.web import MOVING_RATIO, VIEW_SIZE
+
     browser.get(server.url)
     _settled_image(browser)
     browser.execute_script(FRAME_OBSERVER)
@@ -384,10 +435,18 @@ def test_the_page_streams_pictures_while_the_camera_turns(server, browser):
         chain = chain.move_by_offset(3, 0)
     chain.perform()  # the button still down
     during = len(browser.execute_script("return window.hairFrames"))
+    natural = "const i = document.querySelector('#hair-view img'); return [i.naturalWidth, i.naturalHeight];"
+    moving_size = browser.execute_script(natural)
     ActionChains(browser).release().perform()
     # before: none until the release (the server drew each step unseen, and trame-vtk sent a
     # picture only when the render window's modified time moved)
     assert during >= 3, during
+    # the drag went through orbit.js (its own element over the view), at MOVING_RATIO, and
+    # the still picture after the release is full size again
+    assert browser.execute_script("return document.querySelector('#hair-orbit').dataset.hairOrbit") == "on"
+    assert moving_size == [round(MOVING_RATIO * n) for n in VIEW_SIZE], moving_size
+    _wait(lambda: browser.execute_script(natural) == list(VIEW_SIZE) or None, 30,
+          "the full-size still picture after the release")
 
 
 def test_a_bad_value_from_the_page_is_shown_and_the_server_keeps_serving(server, browser):

@@ -4,10 +4,15 @@ A trame application (``pip install hairvtk[web]``: trame, trame-vtk,
 trame-vuetify). The scene is the off-screen plotter of
 :func:`hairvtk.view.figure.plotter`, made through Mesa's EGL
 (:func:`hairvtk.view.options.render_window_env`), so it needs no display and
-no GPU; trame-vtk's remote view streams its frames to the page as images and
-sends the mouse back to the render window's interactor. While the camera
-moves the page gets the centrelines (:func:`hairvtk.view.window.moving_mesh`),
-and the full level of detail when the mouse is released.
+no GPU; trame-vtk's remote view streams its frames to the page as images.
+A drag on the view goes back to the render window's interactor through
+``orbit.js`` (next to this module), as fast as the server draws: vtk.js's own
+remote style sends at most 30 mouse moves a second and the page cannot change
+that. While the camera moves the page gets the centrelines
+(:func:`hairvtk.view.window.moving_mesh`) at :data:`MOVING_RATIO` of the
+view's size, and the full level of detail, full size, when the mouse is
+released; after a change, :class:`_Pictures` sends each picture as soon as it
+is encoded.
 
 The page draws through a :class:`hairvtk.view.scene.Scene`, as the window
 does, and offers its controls: for grown hair the paper's five sliders, messy
@@ -33,6 +38,7 @@ import asyncio
 import math
 import signal
 import sys
+from pathlib import Path
 
 import numpy as np
 
@@ -52,9 +58,23 @@ VIEW_SIZE = (800, 600)
 #: change. So the wait must outlast any JPEG: 20 ms lost the full look's picture in tests.
 IMAGE_RETRY = 0.25
 
-#: Seconds between a change's picture of centrelines and the start of its still level of detail,
-#: which holds the server's event loop: after the centrelines' retry, so that they go out first.
-REFINE_AFTER = 0.3
+#: Pictures a second trame-vtk's image stream may send while the camera turns (its own cap is
+#: 30; it lowers the rate by itself while a frame takes longer than that).
+MAX_FRAME_RATE = 60
+#: After a change, the page asks every this many seconds for the picture being encoded
+#: (trame-vtk's encoder runs in a thread and answers with the last picture done), up to
+#: :data:`FLUSH_TRIES` times, instead of waiting :data:`IMAGE_RETRY`.
+FLUSH_EVERY = 0.01
+FLUSH_TRIES = 50
+#: Seconds the event loop gets to write a picture out before work that holds it (the still
+#: level of detail after a change's centrelines).
+SEND_GRACE = 0.02
+#: The view's JPEG quality while the camera turns, and still.
+MOVING_QUALITY, STILL_QUALITY = 70, 95
+#: The picture's scale while the camera turns (the still picture is full size). Every pixel
+#: costs here: the render, its read-back, the JPEG and the browser's decoding of it (at full
+#: size 0.039 s of server CPU a picture, 26 a second; at 0.6, 0.021 s and 40 a second).
+MOVING_RATIO = 0.5
 #: Longest colour text accepted from a client.
 MAX_TEXT = 64
 #: Hosts that mean "every address".
@@ -152,6 +172,7 @@ class HairApp:
         self.color = None
         self.message = ""
         self.refine_pending = False
+        self.on_still = None  # called when the camera has stopped and the still look is drawn
         # anti-aliased as the window is, by FXAA: SSAA made every frame of a drag 5x the
         # pixels (140-300 ms a frame for a few dozen strands at 800 x 600 here)
         self.pl = self.scene.plotter(off_screen=True, anti_aliasing=False)
@@ -323,6 +344,8 @@ class HairApp:
     def _end_interaction(self, *_):
         self._redraw()
         self.pl.render_window.Modified()
+        if self.on_still is not None:  # the page's stream: send the still picture once drawn
+            self.on_still()
 
     def values(self) -> dict:
         """The controls' current values (what the page shows)."""
@@ -372,13 +395,18 @@ def build_page(app: HairApp, server):
 
     state, ctrl = server.state, server.controller
     state.update(app.values())
+    pictures = _Pictures(app.pl.render_window)
+    app.on_still = pictures.flush
+    server.enable_module({"serve": {"hairvtk": str(Path(__file__).parent)},
+                          "scripts": ["hairvtk/orbit.js"]})
 
-    def push():
+    def push(then=None):
         state.update(app.values())
         # the image is sent only for a render window newer than the last image: new actors
         # change the renderer, not the window, so say so
         app.pl.render_window.Modified()
         ctrl.view_update()
+        pictures.flush(then=then)
 
     def refine():  # on the event loop, outside a client's call: flush the state by hand
         if app.finish():
@@ -387,9 +415,8 @@ def build_page(app: HairApp, server):
 
     def on_apply(name, value):
         app.apply(name, value, moving_first=True)
-        push()
-        if app.refine_pending:  # after the centrelines' picture has gone out
-            asyncio.get_event_loop().call_later(REFINE_AFTER, refine)
+        # the still level of detail holds the event loop: after the centrelines' picture
+        push(then=refine if app.refine_pending else None)
 
     ctrl.hair_apply = on_apply
     regrowable = app.params is not None
@@ -436,9 +463,22 @@ def build_page(app: HairApp, server):
         with layout.content:
             with html.Div(style=f"width: {app.window_size[0]}px; height: {app.window_size[1]}px; "
                                 "position: relative;", id="hair-view"):
-                view = vtk_widgets.VtkRemoteView(app.pl.render_window, interactive_ratio=1,
-                                                 interactive_quality=70, still_quality=95)
+                view = vtk_widgets.VtkRemoteView(app.pl.render_window, ref="hair_view",
+                                                 interactive_ratio=MOVING_RATIO,
+                                                 interactive_quality=MOVING_QUALITY,
+                                                 still_quality=STILL_QUALITY)
                 ctrl.view_update = view.update
+                # drags go to the server's interactor through orbit.js, not vtk.js's throttle
+                html.Div(id="hair-orbit", data_view_key="hair_viewId",
+                         data_moving_quality=MOVING_QUALITY, data_still_quality=STILL_QUALITY,
+                         data_moving_ratio=MOVING_RATIO,
+                         __properties=[("data_view_key", "data-view-key"),
+                                       ("data_moving_quality", "data-moving-quality"),
+                                       ("data_still_quality", "data-still-quality"),
+                                       ("data_moving_ratio", "data-moving-ratio")],
+                         style="position: absolute; inset: 0; z-index: 1; touch-action: none;")
+    # after the remote view's own (trame-vtk registers its image delivery with the view)
+    server.add_protocol_to_configure(pictures.configure)
     return layout
 
 
@@ -472,7 +512,6 @@ def serve(params=None, groom=None, *, host: str = DEFAULT_HOST, port: int = DEFA
     app = HairApp(params, groom, lod=lod, window_size=window_size, look=look, camera=camera)
     server = get_server(f"hairvtk-{id(app)}", client_type="vue3")
     build_page(app, server)
-    server.add_protocol_to_configure(_prompt_images)
     shown = f"[{host}]" if ":" in host else (host or "0.0.0.0")
 
     def ready(**_):
@@ -500,11 +539,51 @@ def serve(params=None, groom=None, *, host: str = DEFAULT_HOST, port: int = DEFA
     return 0
 
 
-def _prompt_images(protocol):
-    """trame-vtk's image delivery retries an image still being encoded after :data:`IMAGE_RETRY`."""
-    for link in protocol.linkProtocols:
-        if hasattr(link, "delta_stale_time_before_render"):
-            link.delta_stale_time_before_render = IMAGE_RETRY
+class _Pictures:
+    """The page's picture stream: trame-vtk's image delivery, made prompt.
+
+    trame-vtk renders a picture when asked and answers with the last one its
+    encoder (a thread) has finished, then asks again after a wait
+    (:data:`IMAGE_RETRY`, once). :meth:`flush` asks every :data:`FLUSH_EVERY`
+    seconds instead until the new picture has gone out, so a change is seen
+    as soon as it is drawn; the stream may also send :data:`MAX_FRAME_RATE`
+    pictures a second while the camera turns.
+    """
+
+    def __init__(self, render_window):
+        self.render_window = render_window
+        self.link = None
+
+    def configure(self, protocol):
+        for link in protocol.linkProtocols:
+            if hasattr(link, "delta_stale_time_before_render"):
+                link.delta_stale_time_before_render = IMAGE_RETRY
+                link.max_frame_rate = MAX_FRAME_RATE
+                self.link = link
+
+    def flush(self, *, then=None, tries: int = FLUSH_TRIES):
+        """Send the picture being encoded as soon as it is done, then call ``then``.
+
+        On the server's event loop; ``then`` runs when the picture has gone
+        out (or after :data:`FLUSH_TRIES` asks, or at once without a page).
+        """
+        loop = asyncio.get_event_loop()
+        if self.link is None:
+            if then is not None:
+                loop.call_soon(then)
+            return
+        loop.call_later(FLUSH_EVERY, self._send, tries, then)
+
+    def _send(self, tries, then):
+        link, loop = self.link, asyncio.get_event_loop()
+        view = str(link.get_global_id(self.render_window))
+        if view in link.tracking_views and not link.views_in_animations:
+            link.push_render(view)  # (while the camera turns, the stream sends by itself)
+            if link.last_stale_time.get(view) and tries > 1:
+                loop.call_later(FLUSH_EVERY, self._send, tries - 1, then)
+                return
+        if then is not None:
+            loop.call_later(SEND_GRACE, then)
 
 
 def address_warning(host: str) -> str | None:
