@@ -140,7 +140,11 @@ class _FakeDelivery:
     def __init__(self, stale_for):
         self.tracking_views, self.views_in_animations = {"7": {}}, []
         self.last_stale_time, self.stale_for, self.pushes = {}, stale_for, 0
-        self.delta_stale_time_before_render, self.max_frame_rate = 0.5, 30
+        self.delta_stale_time_before_render = 0.5
+        self.animations = 0
+
+    def start_view_animation(self, view_id="-1"):
+        self.animations += 1
 
     def get_global_id(self, view):
         return 7
@@ -156,14 +160,15 @@ def test_a_change_is_sent_as_soon_as_encoded_then_the_still_look(stale_for, push
     import asyncio
     from types import SimpleNamespace
 
-    from hairvtk.view.web import FLUSH_TRIES, IMAGE_RETRY, MAX_FRAME_RATE, _Pictures
+    from hairvtk.view.web import FLUSH_TRIES, IMAGE_RETRY, _Pictures
 
     delivery = _FakeDelivery(stale_for)
     pictures = _Pictures(render_window=object())
     pictures.configure(SimpleNamespace(linkProtocols=[object(), delivery]))
     assert pictures.link is delivery
-    assert (delivery.delta_stale_time_before_render, delivery.max_frame_rate) == (IMAGE_RETRY,
-                                                                                  MAX_FRAME_RATE)
+    assert delivery.delta_stale_time_before_render == IMAGE_RETRY
+    delivery.start_view_animation("7")  # each drag call pushes its own picture instead
+    assert delivery.animations == 0
     done = []
 
     async def run():
@@ -447,6 +452,21 @@ def test_the_page_streams_pictures_while_the_camera_turns(server, browser):
     assert moving_size == [round(MOVING_RATIO * n) for n in VIEW_SIZE], moving_size
     _wait(lambda: browser.execute_script(natural) == list(VIEW_SIZE) or None, 30,
           "the full-size still picture after the release")
+
+
+def test_the_wheel_zooms_through_the_element_over_the_view(server, browser):
+    """orbit.js's element takes the drags and hands wheel events on to vtk.js's view."""
+    from selenium.webdriver.common.by import By
+
+    browser.get(server.url)
+    before = _settled_image(browser)
+    box = browser.find_element(By.CSS_SELECTOR, "#hair-orbit").rect
+    for _ in range(3):  # towards the hair: it covers more of the view
+        browser.execute_cdp_cmd("Input.dispatchMouseEvent", {
+            "type": "mouseWheel", "x": box["x"] + box["width"] / 2,
+            "y": box["y"] + box["height"] / 2, "deltaX": 0, "deltaY": -120})
+    after = _settled_image(browser, unlike=before)
+    assert _hair(after).mean() > 1.1 * _hair(before).mean()
 
 
 def test_a_bad_value_from_the_page_is_shown_and_the_server_keeps_serving(server, browser):

@@ -58,9 +58,6 @@ VIEW_SIZE = (800, 600)
 #: change. So the wait must outlast any JPEG: 20 ms lost the full look's picture in tests.
 IMAGE_RETRY = 0.25
 
-#: Pictures a second trame-vtk's image stream may send while the camera turns (its own cap is
-#: 30; it lowers the rate by itself while a frame takes longer than that).
-MAX_FRAME_RATE = 60
 #: After a change, the page asks every this many seconds for the picture being encoded
 #: (trame-vtk's encoder runs in a thread and answers with the last picture done), up to
 #: :data:`FLUSH_TRIES` times, instead of waiting :data:`IMAGE_RETRY`.
@@ -539,6 +536,10 @@ def serve(params=None, groom=None, *, host: str = DEFAULT_HOST, port: int = DEFA
     return 0
 
 
+def _no_animation(*_):
+    """trame-vtk's animation loop, not started: each drag call pushes its own picture."""
+
+
 class _Pictures:
     """The page's picture stream: trame-vtk's image delivery, made prompt.
 
@@ -546,8 +547,8 @@ class _Pictures:
     encoder (a thread) has finished, then asks again after a wait
     (:data:`IMAGE_RETRY`, once). :meth:`flush` asks every :data:`FLUSH_EVERY`
     seconds instead until the new picture has gone out, so a change is seen
-    as soon as it is drawn; the stream may also send :data:`MAX_FRAME_RATE`
-    pictures a second while the camera turns.
+    as soon as it is drawn. While the camera turns, each of ``orbit.js``'s
+    calls pushes its picture (trame-vtk's own animation loop is not started).
     """
 
     def __init__(self, render_window):
@@ -558,7 +559,11 @@ class _Pictures:
         for link in protocol.linkProtocols:
             if hasattr(link, "delta_stale_time_before_render"):
                 link.delta_stale_time_before_render = IMAGE_RETRY
-                link.max_frame_rate = MAX_FRAME_RATE
+                # While the mouse is down trame-vtk would send pictures from a loop of its
+                # own (at most 30 a second, each leaving 5 ms to spare). orbit.js's calls
+                # each end in a push (the mouse handler's UpdateEvent), one call in flight,
+                # which keeps up with the server: 52-54 pictures a second against 49.
+                link.start_view_animation = _no_animation
                 self.link = link
 
     def flush(self, *, then=None, tries: int = FLUSH_TRIES):
