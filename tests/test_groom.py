@@ -133,9 +133,14 @@ def test_combed_strands_grow_near_parallel_and_never_far_from_their_normal(prese
     ids, d = g.cluster_ids, g.directions
 
     def spread(v):  # per cell: the widest angle of its vectors from their mean, degrees
-        return np.array([np.degrees(np.arccos(np.clip(v[ids == c] @ v[ids == c].mean(0)
-                                                      / np.linalg.norm(v[ids == c].mean(0)), -1, 1))).max()
-                         for c in range(ids.max() + 1)])
+        # atan2(|v x m|, v . m): exact near 0, where arccos of a rounded cosine is not (one
+        # ulp below 1 is 8.5e-7 degrees); element-wise, with no BLAS product to round
+        def widest(cell):
+            mean = cell.mean(0)
+            return np.degrees(np.arctan2(np.linalg.norm(np.cross(cell, mean), axis=1),
+                                         np.sum(cell * mean, axis=1))).max()
+
+        return np.array([widest(v[ids == c]) for c in range(ids.max() + 1)])
 
     # every cell of the sphere's 100 grows one direction; the torus's fan far less than their normals
     if preset == "fig14":
