@@ -7,8 +7,9 @@ chromium opens the page headless (selenium and ``/usr/bin/chromedriver``).
 A ``MutationObserver`` in the page stamps every new picture of the view (the
 ``src`` of ``#hair-view img``: trame-vtk's remote view streams the server's
 renders as images). The camera is turned by a real mouse drag on the view
-(chromium's own mouse events through the DevTools protocol: a move of 3 pixels every
-15 ms, as xdotool drags the window, for ``--seconds``); the
+(chromium's own mouse events through the DevTools protocol, on a connection of the
+script's own that does not wait for answers: a move of 3 pixels every 15 ms, as xdotool
+drags the window, for ``--seconds``); the
 page's frame rate is the pictures that arrived during the drag over its
 length. A change is a slider released (``strands_per_cluster`` for grown hair,
 the cut fraction for a file): the time to the first new picture, and to the
@@ -128,35 +129,91 @@ def _cpu_seconds(match) -> float:
     return total
 
 
+class DevTools:
+    """Chromium's DevTools protocol on a connection of our own, calls sent without waiting.
+
+    selenium's ``execute_cdp_cmd`` waits for each answer (about 18 ms a call here), which
+    would cap a drag at 55-60 moves a second; this sends each move on time, as xdotool
+    does for the window, and reads the answers on the side.
+    """
+
+    def __init__(self, driver):
+        import asyncio
+        import json as _json
+        import urllib.request
+
+        address = driver.capabilities["goog:chromeOptions"]["debuggerAddress"]
+        with urllib.request.urlopen(f"http://{address}/json") as reply:
+            targets = _json.load(reply)
+        url = next(t["webSocketDebuggerUrl"] for t in targets if t["type"] == "page")
+        self.loop = asyncio.new_event_loop()
+        self.thread = threading.Thread(target=self.loop.run_forever, daemon=True)
+        self.thread.start()
+        self.ws = self._run(self._connect(url))
+        self.count = 0
+
+    async def _connect(self, url):
+        import aiohttp
+
+        self.session = aiohttp.ClientSession()
+        ws = await self.session.ws_connect(url, max_msg_size=0)
+        self.loop.create_task(self._drain(ws))
+        return ws
+
+    async def _drain(self, ws):
+        async for _ in ws:  # the answers, unread
+            pass
+
+    def _run(self, coroutine):
+        import asyncio
+
+        return asyncio.run_coroutine_threadsafe(coroutine, self.loop).result(30)
+
+    def send(self, method, params):
+        self.count += 1
+        message = json.dumps({"id": self.count, "method": method, "params": params})
+        self._run(self.ws.send_str(message))  # sent, not answered
+
+    def close(self):
+        self._run(self.ws.close())
+        self._run(self.session.close())
+        self.loop.call_soon_threadsafe(self.loop.stop)
+
+
 def drag(driver, seconds, *, step_ms=15, server=None):
     """Turn the camera by a mouse drag on the view; frames per second while it moved.
 
     The drag is real input, as xdotool's is for the window: chromium's own mouse events
-    (``Input.dispatchMouseEvent`` through the DevTools protocol), a move of 3 pixels every
-    ``step_ms``, the rate ``bench_window.py`` drags the window at.
+    (``Input.dispatchMouseEvent`` of the DevTools protocol, on a connection of our own that
+    does not wait for answers), a move of 3 pixels every ``step_ms``, the rate
+    ``bench_window.py`` drags the window at.
     """
     from selenium.webdriver.common.by import By
 
     view = driver.find_element(By.CSS_SELECTOR, "#hair-view img")
     box = view.rect
     x, y = box["x"] + 0.65 * box["width"], box["y"] + 0.5 * box["height"]
+    tools = DevTools(driver)
 
     def mouse(kind, x, **extra):
-        driver.execute_cdp_cmd("Input.dispatchMouseEvent",
-                               {"type": kind, "x": x, "y": y, "button": "left", **extra})
+        tools.send("Input.dispatchMouseEvent", {"type": kind, "x": x, "y": y, "button": "left",
+                                                **extra})
 
-    mouse("mouseMoved", x, buttons=0)
-    cpu = {what: _cpu_seconds(what) for what in ("chromium", server or "hairvtk serve")}
-    start = _now(driver)
-    mouse("mousePressed", x, buttons=1, clickCount=1)
-    moves, began = 0, time.monotonic()
-    while time.monotonic() < began + seconds:
-        x += 3 if moves % 200 < 100 else -3
-        mouse("mouseMoved", x, buttons=1)  # a call of the DevTools protocol takes ~18 ms itself
-        moves += 1
-        time.sleep(max(0.0, began + moves * step_ms / 1000 - time.monotonic()))
-    mouse("mouseReleased", x, buttons=0, clickCount=1)
-    end = _now(driver)
+    try:
+        mouse("mouseMoved", x, buttons=0)
+        cpu = {what: _cpu_seconds(what) for what in ("chromium", server or "hairvtk serve")}
+        start = _now(driver)
+        mouse("mousePressed", x, buttons=1, clickCount=1)
+        moves, began = 0, time.monotonic()
+        while time.monotonic() < began + seconds:
+            x += 3 if moves % 200 < 100 else -3
+            mouse("mouseMoved", x, buttons=1)
+            moves += 1
+            time.sleep(max(0.0, began + moves * step_ms / 1000 - time.monotonic()))
+        mouse("mouseReleased", x, buttons=0, clickCount=1)
+        end = _now(driver)
+    finally:
+        tools.close()
     cpu = {what: _cpu_seconds(what) - used for what, used in cpu.items()}
     moving = [t for t in _frames(driver) if start < t <= end]
     after = _quiet(driver, end)
