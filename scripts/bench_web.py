@@ -11,9 +11,11 @@ renders as images). The camera is turned by a real mouse drag on the view
 script's own that does not wait for answers: a move of 3 pixels every 15 ms, as xdotool
 drags the window, for ``--seconds``); the
 page's frame rate is the pictures that arrived during the drag over its
-length. A change is a slider released (``strands_per_cluster`` for grown hair,
-the cut fraction for a file): the time to the first new picture, and to the
-last one (the full level of detail) once the pictures stop for 1.5 s.
+length. A change is a slider dragged to a value and released, the same six
+releases ``bench_window.py`` makes in the window (strands per cluster, length
+and rest angle ranges for grown hair; cut fraction and clump tightness for a
+file): the time to the first new picture, and to the last one (the full level
+of detail) once the pictures stop for 1.5 s.
 
 Side by side: the window (``scripts/bench_window.py``) on the same groom at
 the page's view size, :data:`hairvtk.view.web.VIEW_SIZE`, in a process of its
@@ -225,20 +227,58 @@ def drag(driver, seconds, *, step_ms=15, server=None):
             "release_to_still_s": (max(after) - end) / 1000 if after else None}
 
 
-def change(driver, slider_id, offset):
-    """Release a slider ``offset`` pixels along; seconds to the first and the last new picture."""
-    from selenium.webdriver.common.action_chains import ActionChains
+def page_changes(grown: bool):
+    """The window's slider releases (``bench_window.py``'s ``CHANGES`` or ``FILE_CHANGES``),
+    as ``(slider id, value)`` of the page."""
+    import bench_window
+
+    if grown:
+        return [(f"slider-{name}", value) for name, value in bench_window.CHANGES]
+    # the window's "3. cut fraction" is the page's modifier_2_fraction
+    return [(f"slider-modifier_{int(title.split('.')[0]) - 1}_{title.split()[-1]}", value)
+            for title, value in bench_window.FILE_CHANGES]
+
+
+def change(driver, slider_id, value):
+    """Set a slider to ``value`` and release it; seconds to the first and the last new picture.
+
+    The value is set exactly with the thumb's arrow keys (which only move it: the page
+    regrows on a release), then the thumb is pressed and released where it sits, as a drag
+    ends; the time runs from the release (a drag by pixels landed a few steps off).
+    """
     from selenium.webdriver.common.by import By
+    from selenium.webdriver.common.keys import Keys
 
     label = driver.find_element(By.ID, slider_id)
-    thumb = label.find_element(By.XPATH, "./ancestor::div[contains(@class,'v-slider')][1]"
-                                         "//div[contains(@class,'v-slider-thumb')]")
-    ActionChains(driver).click_and_hold(thumb).move_by_offset(offset, 0).perform()
+    slider = label.find_element(By.XPATH, "./ancestor::div[contains(@class,'v-slider')][1]")
+    thumb = slider.find_element(By.CSS_SELECTOR, ".v-slider-thumb")
+    driver.execute_script("arguments[0].focus();", thumb)
+    for _ in range(1000):  # an arrow key moves the thumb one step
+        now = float(thumb.get_attribute("aria-valuenow"))
+        if abs(now - value) < 1e-9:
+            break
+        thumb.send_keys(Keys.ARROW_RIGHT if value > now else Keys.ARROW_LEFT)
+        moved = float(thumb.get_attribute("aria-valuenow"))
+        if abs(moved - value) >= abs(now - value):
+            raise RuntimeError(f"{slider_id}: the arrow keys cannot reach {value} from {now}")
+    time.sleep(0.5)  # the thumb slides to its new place
+    at = thumb.rect
+    x, y = at["x"] + at["width"] / 2, at["y"] + at["height"] / 2
+
+    def mouse(kind, **extra):
+        driver.execute_cdp_cmd("Input.dispatchMouseEvent",
+                               {"type": kind, "x": x, "y": y, "button": "left", **extra})
+
+    mouse("mouseMoved", buttons=0)
+    mouse("mousePressed", buttons=1, clickCount=1)
     start = _now(driver)
-    ActionChains(driver).release().perform()
+    mouse("mouseReleased", buttons=0, clickCount=1)
     frames = _quiet(driver, start, first=True)
     if not frames:
         raise RuntimeError(f"no new picture after {slider_id} was released")
+    reached = float(thumb.get_attribute("aria-valuenow"))
+    if abs(reached - value) > 1e-9:
+        raise RuntimeError(f"{slider_id} went to {reached}, not {value}")
     return (min(frames) - start) / 1000, (max(frames) - start) / 1000
 
 
@@ -259,8 +299,8 @@ def measure_page(source, seconds, changes):
         _quiet(driver, 0.0)
         row = drag(driver, seconds, server=f"--port {url.rsplit(':', 1)[1].strip('/')}")
         shown, detailed = [], []
-        for slider_id, offset in changes:
-            first, last = change(driver, slider_id, offset)
+        for slider_id, value in changes:
+            first, last = change(driver, slider_id, value)
             shown.append(first)
             detailed.append(last)
         row.update(shown_s=sorted(shown)[len(shown) // 2], shown_max_s=max(shown), shown=shown,
@@ -297,9 +337,7 @@ def main(argv=None):
     from hairvtk.view.web import VIEW_SIZE
 
     source = args.file or "fig13"
-    slider, offset = (("slider-modifier_2_fraction", 100) if args.file else
-                      ("slider-strands_per_cluster", 40))
-    changes = [(slider, -offset if i % 2 else offset) for i in range(6)]
+    changes = page_changes(grown=args.file is None)  # the same releases as the window's
     load_before = os.getloadavg()[0]
     page = measure_page(source, args.seconds, changes)
     window = measure_window(source, args.seconds, VIEW_SIZE)
