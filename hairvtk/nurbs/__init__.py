@@ -6,12 +6,14 @@ References: L. Piegl and W. Tiller, *The NURBS Book*, 2nd ed., Springer 1997.
 from .basis import basis_matrix
 from .curve import NurbsCurve, circle
 from .knots import clamped_uniform_knots, find_spans, validate_knots
+from .revolution import RevolvedSurface
 from .surface import GridEvaluator, NurbsSurface, evaluate_surfaces, unit_normals
 
 __all__ = [
     "GridEvaluator",
     "NurbsCurve",
     "NurbsSurface",
+    "RevolvedSurface",
     "basis_matrix",
     "circle",
     "clamped_uniform_knots",
