@@ -170,6 +170,18 @@ def test_the_page_plays_the_live_simulation_in_a_browser(tmp_path, browser):
         stopped = _wait(frame, 10, "the frame")
         time.sleep(1.0)
         assert frame() - stopped <= 1  # paused (one step may have been on its way)
+        # the camera turns as on the groom's page: a drag through orbit.js's element
+        from selenium.webdriver.common.action_chains import ActionChains
+
+        assert _wait(lambda: browser.execute_script(
+            "const o = document.querySelector('#hair-orbit'); return o && o.dataset.hairOrbit;"),
+            30, "orbit.js on the view") == "on"
+        before = browser.execute_script("return document.querySelector('#hair-view img').src")
+        ActionChains(browser).move_to_element(browser.find_element(By.ID, "hair-orbit")) \
+            .click_and_hold().move_by_offset(80, 0).move_by_offset(80, 0).release().perform()
+        _wait(lambda: browser.execute_script(
+            "return document.querySelector('#hair-view img').src") != before, 30,
+            "a new picture after the drag")
         assert process.poll() is None
     finally:
         process.send_signal(signal.SIGTERM)

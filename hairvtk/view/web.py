@@ -388,14 +388,12 @@ def _check_memory(params):
 def build_page(app: HairApp, server):
     """The trame page: controls in a drawer, the server-rendered view beside them."""
     from trame.ui.vuetify3 import SinglePageWithDrawerLayout
-    from trame.widgets import html, vtk as vtk_widgets, vuetify3 as v3
+    from trame.widgets import html, vuetify3 as v3
 
     state, ctrl = server.state, server.controller
     state.update(app.values())
     pictures = _Pictures(app.pl.render_window)
     app.on_still = pictures.flush
-    server.enable_module({"serve": {"hairvtk": str(Path(__file__).parent)},
-                          "scripts": ["hairvtk/orbit.js"]})
 
     def push(then=None):
         state.update(app.values())
@@ -458,25 +456,52 @@ def build_page(app: HairApp, server):
                               change=(ctrl.hair_apply, "['color', $event.target.value]"))
                 html.Div("{{ status }}", classes="text-caption mt-2", id="hair-status")
         with layout.content:
-            with html.Div(style=f"width: {app.window_size[0]}px; height: {app.window_size[1]}px; "
-                                "position: relative;", id="hair-view"):
-                view = vtk_widgets.VtkRemoteView(app.pl.render_window, ref="hair_view",
-                                                 interactive_ratio=MOVING_RATIO,
-                                                 interactive_quality=MOVING_QUALITY,
-                                                 still_quality=STILL_QUALITY)
-                ctrl.view_update = view.update
-                # drags go to the server's interactor through orbit.js, not vtk.js's throttle
-                html.Div(id="hair-orbit", data_view_key="hair_viewId",
-                         data_moving_quality=MOVING_QUALITY, data_still_quality=STILL_QUALITY,
-                         data_moving_ratio=MOVING_RATIO,
-                         __properties=[("data_view_key", "data-view-key"),
-                                       ("data_moving_quality", "data-moving-quality"),
-                                       ("data_still_quality", "data-still-quality"),
-                                       ("data_moving_ratio", "data-moving-ratio")],
-                         style="position: absolute; inset: 0; z-index: 1; touch-action: none;")
+            ctrl.view_update = remote_view(server, app.pl.render_window, app.window_size,
+                                           pictures).update
+    return layout
+
+
+def remote_view(server, render_window, window_size, pictures):
+    """The page's view: trame-vtk's remote view of ``render_window``, drags through orbit.js.
+
+    Made inside the page's layout (as ``#hair-view``, ``window_size`` pixels), with
+    ``orbit.js``'s element (``#hair-orbit``) over it; ``pictures`` (a :class:`_Pictures` of
+    the same window) is configured on trame-vtk's image delivery. Both pages, the groom's
+    and the moving hair's, show their hair through this.
+
+    Parameters
+    ----------
+    server : trame server
+    render_window : vtkRenderWindow
+    window_size : (int, int)
+    pictures : _Pictures
+
+    Returns
+    -------
+    trame_vtk.widgets.vtk.VtkRemoteView
+    """
+    from trame.widgets import html, vtk as vtk_widgets
+
+    server.enable_module({"serve": {"hairvtk": str(Path(__file__).parent)},
+                          "scripts": ["hairvtk/orbit.js"]})
+    with html.Div(style=f"width: {window_size[0]}px; height: {window_size[1]}px; "
+                        "position: relative;", id="hair-view"):
+        view = vtk_widgets.VtkRemoteView(render_window, ref="hair_view",
+                                         interactive_ratio=MOVING_RATIO,
+                                         interactive_quality=MOVING_QUALITY,
+                                         still_quality=STILL_QUALITY)
+        # drags go to the server's interactor through orbit.js, not vtk.js's throttle
+        html.Div(id="hair-orbit", data_view_key="hair_viewId",
+                 data_moving_quality=MOVING_QUALITY, data_still_quality=STILL_QUALITY,
+                 data_moving_ratio=MOVING_RATIO,
+                 __properties=[("data_view_key", "data-view-key"),
+                               ("data_moving_quality", "data-moving-quality"),
+                               ("data_still_quality", "data-still-quality"),
+                               ("data_moving_ratio", "data-moving-ratio")],
+                 style="position: absolute; inset: 0; z-index: 1; touch-action: none;")
     # after the remote view's own (trame-vtk registers its image delivery with the view)
     server.add_protocol_to_configure(pictures.configure)
-    return layout
+    return view
 
 
 def serve(params=None, groom=None, *, host: str = DEFAULT_HOST, port: int = DEFAULT_PORT,

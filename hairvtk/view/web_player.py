@@ -18,7 +18,8 @@ import signal
 import sys
 
 from .player import GRAVITY_RANGE, WIND_RANGE
-from .web import DEFAULT_HOST, DEFAULT_PORT, VIEW_SIZE, ListenError, RejectedValue, require_trame
+from .web import (DEFAULT_HOST, DEFAULT_PORT, VIEW_SIZE, ListenError, RejectedValue, _Pictures,
+                  remote_view, require_trame)
 
 
 class AnimationApp:
@@ -93,15 +94,20 @@ class AnimationApp:
 def build_animation_page(app: AnimationApp, server):
     """The trame page: play, the sliders, the server-rendered view."""
     from trame.ui.vuetify3 import SinglePageWithDrawerLayout
-    from trame.widgets import html, vtk as vtk_widgets, vuetify3 as v3
+    from trame.widgets import html, vuetify3 as v3
 
     state, ctrl = server.state, server.controller
     state.update(app.values())
+    pictures = _Pictures(app.pl.render_window)
+    # the still picture after a drag, as soon as it is encoded (as the groom's page does)
+    app.pl.iren.interactor.GetInteractorStyle().AddObserver(
+        "EndInteractionEvent", lambda *_: pictures.flush())
 
     def push():
         state.update(app.values())
         app.pl.render_window.Modified()
         ctrl.view_update()
+        pictures.flush()
 
     async def playing():  # steps the player while it plays, as the window's timer does
         while app.player.playing:
@@ -134,10 +140,8 @@ def build_animation_page(app: AnimationApp, server):
                                end=(ctrl.hair_apply, f"['{name}', $event]"))
                 html.Div("{{ status }}", classes="text-caption mt-2", id="hair-status")
         with layout.content:
-            with html.Div(style=f"width: {app.window_size[0]}px; height: {app.window_size[1]}px;",
-                          id="hair-view"):
-                view = vtk_widgets.VtkRemoteView(app.pl.render_window, interactive_ratio=1)
-                ctrl.view_update = view.update
+            ctrl.view_update = remote_view(server, app.pl.render_window, app.window_size,
+                                           pictures).update
     return layout
 
 
