@@ -11,7 +11,8 @@ renders as images). The camera is turned by a real mouse drag on the view
 script's own that does not wait for answers: a move of 3 pixels every 15 ms, as xdotool
 drags the window, for ``--seconds``); the
 page's frame rate is the pictures that arrived during the drag over its
-length. A change is a slider dragged to a value and released, the same six
+length. A change is a slider set to a value (by its thumb's arrow keys) and
+released (its thumb pressed and let go), the same six
 releases ``bench_window.py`` makes in the window (strands per cluster, length
 and rest angle ranges for grown hair; cut fraction and clump tightness for a
 file): the time to the first new picture, and to the last one (the full level
@@ -141,12 +142,11 @@ class DevTools:
 
     def __init__(self, driver):
         import asyncio
-        import json as _json
         import urllib.request
 
         address = driver.capabilities["goog:chromeOptions"]["debuggerAddress"]
         with urllib.request.urlopen(f"http://{address}/json") as reply:
-            targets = _json.load(reply)
+            targets = json.load(reply)
         url = next(t["webSocketDebuggerUrl"] for t in targets if t["type"] == "page")
         self.loop = asyncio.new_event_loop()
         self.thread = threading.Thread(target=self.loop.run_forever, daemon=True)

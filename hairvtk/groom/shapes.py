@@ -15,7 +15,7 @@ import numpy as np
 
 from .._checks import check_float, check_int
 from ..nurbs import NurbsSurface
-from ..nurbs.curve import CIRCLE_KNOTS, CIRCLE_UNIT_POINTS, CIRCLE_WEIGHTS  # noqa: F401
+from ..nurbs.curve import CIRCLE_KNOTS, CIRCLE_UNIT_POINTS, CIRCLE_WEIGHTS
 from ..nurbs.revolution import RevolvedSurface
 
 #: Knots and weights of the rational half circle (two 90-degree arcs).

@@ -91,8 +91,8 @@
     });
     overlay.addEventListener("contextmenu", (e) => e.preventDefault());
     overlay.addEventListener("wheel", (e) => {  // zoom: vtk.js's own handler, underneath
-      const view = overlay.parentElement.querySelector("img, canvas");
-      if (view) view.dispatchEvent(new WheelEvent("wheel", e));
+      const underneath = overlay.parentElement.querySelector("img, canvas");
+      if (underneath) underneath.dispatchEvent(new WheelEvent("wheel", e));
       e.preventDefault();
     }, { passive: false });
   }

@@ -392,8 +392,6 @@ def build_page(app: HairApp, server):
 
     state, ctrl = server.state, server.controller
     state.update(app.values())
-    pictures = _Pictures(app.pl.render_window)
-    app.on_still = pictures.flush
 
     def push(then=None):
         state.update(app.values())
@@ -456,17 +454,18 @@ def build_page(app: HairApp, server):
                               change=(ctrl.hair_apply, "['color', $event.target.value]"))
                 html.Div("{{ status }}", classes="text-caption mt-2", id="hair-status")
         with layout.content:
-            ctrl.view_update = remote_view(server, app.pl.render_window, app.window_size,
-                                           pictures).update
+            view, pictures = remote_view(server, app.pl.render_window, app.window_size)
+    ctrl.view_update = view.update
+    app.on_still = pictures.flush
     return layout
 
 
-def remote_view(server, render_window, window_size, pictures):
+def remote_view(server, render_window, window_size):
     """The page's view: trame-vtk's remote view of ``render_window``, drags through orbit.js.
 
     Made inside the page's layout (as ``#hair-view``, ``window_size`` pixels), with
-    ``orbit.js``'s element (``#hair-orbit``) over it; ``pictures`` (a :class:`_Pictures` of
-    the same window) is configured on trame-vtk's image delivery. Both pages, the groom's
+    ``orbit.js``'s element (``#hair-orbit``) over it, and its picture stream, a
+    :class:`_Pictures` configured on trame-vtk's image delivery. Both pages, the groom's
     and the moving hair's, show their hair through this.
 
     Parameters
@@ -474,11 +473,11 @@ def remote_view(server, render_window, window_size, pictures):
     server : trame server
     render_window : vtkRenderWindow
     window_size : (int, int)
-    pictures : _Pictures
 
     Returns
     -------
-    trame_vtk.widgets.vtk.VtkRemoteView
+    view : trame_vtk.widgets.vtk.VtkRemoteView
+    pictures : _Pictures
     """
     from trame.widgets import html, vtk as vtk_widgets
 
@@ -499,9 +498,10 @@ def remote_view(server, render_window, window_size, pictures):
                                ("data_still_quality", "data-still-quality"),
                                ("data_moving_ratio", "data-moving-ratio")],
                  style="position: absolute; inset: 0; z-index: 1; touch-action: none;")
+    pictures = _Pictures(render_window)
     # after the remote view's own (trame-vtk registers its image delivery with the view)
     server.add_protocol_to_configure(pictures.configure)
-    return view
+    return view, pictures
 
 
 def serve(params=None, groom=None, *, host: str = DEFAULT_HOST, port: int = DEFAULT_PORT,
@@ -607,8 +607,9 @@ class _Pictures:
     def _send(self, tries, then):
         link, loop = self.link, asyncio.get_event_loop()
         view = str(link.get_global_id(self.render_window))
+        # (trame-vtk's own loop, if a client started it, sends by itself)
         if view in link.tracking_views and not link.views_in_animations:
-            link.push_render(view)  # (while the camera turns, the stream sends by itself)
+            link.push_render(view)
             if link.last_stale_time.get(view) and tries > 1:
                 loop.call_later(FLUSH_EVERY, self._send, tries - 1, then)
                 return

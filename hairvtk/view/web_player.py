@@ -18,8 +18,8 @@ import signal
 import sys
 
 from .player import GRAVITY_RANGE, WIND_RANGE
-from .web import (DEFAULT_HOST, DEFAULT_PORT, VIEW_SIZE, ListenError, RejectedValue, _Pictures,
-                  remote_view, require_trame)
+from .web import (DEFAULT_HOST, DEFAULT_PORT, VIEW_SIZE, ListenError, RejectedValue, remote_view,
+                  require_trame)
 
 
 class AnimationApp:
@@ -98,10 +98,6 @@ def build_animation_page(app: AnimationApp, server):
 
     state, ctrl = server.state, server.controller
     state.update(app.values())
-    pictures = _Pictures(app.pl.render_window)
-    # the still picture after a drag, as soon as it is encoded (as the groom's page does)
-    app.pl.iren.interactor.GetInteractorStyle().AddObserver(
-        "EndInteractionEvent", lambda *_: pictures.flush())
 
     def push():
         state.update(app.values())
@@ -140,8 +136,11 @@ def build_animation_page(app: AnimationApp, server):
                                end=(ctrl.hair_apply, f"['{name}', $event]"))
                 html.Div("{{ status }}", classes="text-caption mt-2", id="hair-status")
         with layout.content:
-            ctrl.view_update = remote_view(server, app.pl.render_window, app.window_size,
-                                           pictures).update
+            view, pictures = remote_view(server, app.pl.render_window, app.window_size)
+    ctrl.view_update = view.update
+    # the still picture after a drag, as soon as it is encoded (as the groom's page does)
+    app.pl.iren.interactor.GetInteractorStyle().AddObserver(
+        "EndInteractionEvent", lambda *_: pictures.flush())
     return layout
 
 
