@@ -449,6 +449,8 @@ def test_the_page_streams_pictures_while_the_camera_turns(server, browser):
     # the drag went through orbit.js (its own element over the view), at MOVING_RATIO, and
     # the still picture after the release is full size again
     assert browser.execute_script("return document.querySelector('#hair-orbit').dataset.hairOrbit") == "on"
+    # and the pictures came as ArrayBuffers, not Blobs (orbit.js switched trame's socket)
+    assert browser.execute_script("return document.documentElement.dataset.hairSocket") == "arraybuffer"
     assert moving_size == [round(MOVING_RATIO * n) for n in VIEW_SIZE], moving_size
     _wait(lambda: browser.execute_script(natural) == list(VIEW_SIZE) or None, 30,
           "the full-size still picture after the release")

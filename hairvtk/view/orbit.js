@@ -8,9 +8,56 @@
 // call in flight, the newest move replacing a waiting one, presses and releases never
 // dropped. The server's interactor style (the window's) turns the camera; trame-vtk's
 // image stream sends the pictures. Wheel events go on to the view underneath.
+//
+// It also hands trame's client its messages as ArrayBuffers (see arrayBuffers below).
 (function () {
   "use strict";
   const RPC = "viewport.mouse.interaction";
+
+  // trame's client (wslink) takes its socket's messages as Blobs, and reads each one through
+  // Blob.slice and Blob.arrayBuffer, twice a message. In chromium every one of those is a
+  // call to the browser process: a third of the page's CPU for each picture. The first
+  // message the page sends switches that socket to ArrayBuffers, each handed on wrapped in
+  // the three members of Blob that wslink reads (size, slice, arrayBuffer). Messages that
+  // arrive as Blobs (before the switch) go on as they are.
+  class Chunk {
+    constructor(buffer, start, end) {
+      this.buffer = buffer;
+      this.start = start;
+      this.end = end;
+    }
+
+    get size() {
+      return this.end - this.start;
+    }
+
+    slice(from = 0, to = this.size) {  // Blob.slice: offsets from the end when negative
+      const at = (offset) => Math.min(Math.max(offset < 0 ? this.size + offset : offset, 0), this.size);
+      const start = at(from);
+      return new Chunk(this.buffer, this.start + start, this.start + Math.max(at(to), start));
+    }
+
+    arrayBuffer() {
+      return Promise.resolve(this.buffer.slice(this.start, this.end));
+    }
+  }
+
+  function arrayBuffers() {
+    const send = WebSocket.prototype.send;
+    WebSocket.prototype.send = function (...args) {
+      const trame = window.trame;
+      const url = trame && trame.client ? trame.client.getConnection().getUrl() : null;
+      if (url && this.url === url) {
+        WebSocket.prototype.send = send;
+        const deliver = this.onmessage;
+        this.binaryType = "arraybuffer";
+        this.onmessage = (e) => deliver(e.data instanceof ArrayBuffer
+          ? { data: new Chunk(e.data, 0, e.data.byteLength) } : e);
+        document.documentElement.dataset.hairSocket = "arraybuffer";
+      }
+      return send.apply(this, args);
+    };
+  }
 
   function session() {
     const trame = window.trame;
@@ -101,6 +148,7 @@
     document.querySelectorAll("#hair-orbit").forEach(attach);
   }
 
+  arrayBuffers();
   new MutationObserver(scan).observe(document.documentElement, { childList: true, subtree: true });
   scan();
 })();

@@ -72,6 +72,10 @@ MOVING_QUALITY, STILL_QUALITY = 70, 95
 #: costs here: the render, its read-back, the JPEG and the browser's decoding of it (at full
 #: size 0.039 s of server CPU a picture, 26 a second; at 0.6, 0.021 s and 40 a second).
 MOVING_RATIO = 0.5
+#: trame's own command-line options for both pages: no permessage-deflate on the websocket.
+#: Nearly every byte sent is a JPEG already, and deflating each picture cost the server
+#: 2-3 ms of CPU and the browser as much again (``scripts/bench_web.py``).
+TRAME_OPTIONS = ["--no-ws-compress"]
 #: Longest colour text accepted from a client.
 MAX_TEXT = 64
 #: Hosts that mean "every address".
@@ -534,6 +538,28 @@ def serve(params=None, groom=None, *, host: str = DEFAULT_HOST, port: int = DEFA
     app = HairApp(params, groom, lod=lod, window_size=window_size, look=look, camera=camera)
     server = get_server(f"hairvtk-{id(app)}", client_type="vue3")
     build_page(app, server)
+    return run(server, host, port, out=out, close=app.close)
+
+
+def run(server, host: str, port: int, *, out, close) -> int:
+    """Run a page's trame ``server`` until Ctrl-C or SIGTERM, then ``close()``; returns 0.
+
+    Prints the URL to ``out`` once listening. The websocket is not compressed
+    (:data:`TRAME_OPTIONS`). Both pages, the groom's and the moving hair's, are
+    served through this.
+
+    Parameters
+    ----------
+    server : trame server
+    host : str
+    port : int
+    out : file
+    close : callable
+
+    Returns
+    -------
+    int
+    """
     shown = f"[{host}]" if ":" in host else (host or "0.0.0.0")
 
     def ready(**_):
@@ -544,7 +570,7 @@ def serve(params=None, groom=None, *, host: str = DEFAULT_HOST, port: int = DEFA
 
     server.controller.on_server_ready.add(ready)
     previous = signal.signal(signal.SIGTERM, stop)
-    argv, sys.argv = sys.argv, sys.argv[:1]  # trame reads its own options from sys.argv
+    argv, sys.argv = sys.argv, sys.argv[:1] + TRAME_OPTIONS  # trame reads its options there
     try:
         server.start(host=host, port=port, open_browser=False, show_connection_info=False,
                      timeout=0, disable_logging=True)
@@ -556,7 +582,7 @@ def serve(params=None, groom=None, *, host: str = DEFAULT_HOST, port: int = DEFA
     finally:
         sys.argv = argv
         signal.signal(signal.SIGTERM, previous)
-        app.close()
+        close()
     print("hairvtk serve: stopped", file=out, flush=True)
     return 0
 

@@ -14,12 +14,10 @@ from __future__ import annotations
 
 import asyncio
 import math
-import signal
 import sys
 
 from .player import GRAVITY_RANGE, WIND_RANGE
-from .web import (DEFAULT_HOST, DEFAULT_PORT, VIEW_SIZE, ListenError, RejectedValue, remote_view,
-                  require_trame)
+from .web import DEFAULT_HOST, DEFAULT_PORT, VIEW_SIZE, RejectedValue, remote_view, require_trame
 
 
 class AnimationApp:
@@ -150,34 +148,11 @@ def serve_animation(source, *, host: str = DEFAULT_HOST, port: int = DEFAULT_POR
     require_trame()
     from trame.app import get_server
 
-    from .web import check_address
+    from .web import check_address, run
 
     host, port = check_address(host, port)
     out = sys.stdout if out is None else out
     app = AnimationApp(source, lod=lod, window_size=window_size, look=look, camera=camera)
     server = get_server(f"hairvtk-motion-{id(app)}", client_type="vue3")
     build_animation_page(app, server)
-
-    def ready(**_):
-        print(f"hairvtk serve: http://{host}:{port}/ (Ctrl-C to stop)", file=out, flush=True)
-
-    def stop(*_):
-        raise KeyboardInterrupt
-
-    server.controller.on_server_ready.add(ready)
-    previous = signal.signal(signal.SIGTERM, stop)
-    argv, sys.argv = sys.argv, sys.argv[:1]
-    try:
-        server.start(host=host, port=port, open_browser=False, show_connection_info=False,
-                     timeout=0, disable_logging=True)
-    except KeyboardInterrupt:
-        pass
-    except OSError as error:
-        raise ListenError(f"--port {port}: cannot listen on {host}: "
-                          f"{str(error).split(': ')[-1]}") from None
-    finally:
-        sys.argv = argv
-        signal.signal(signal.SIGTERM, previous)
-        app.close()
-    print("hairvtk serve: stopped", file=out, flush=True)
-    return 0
+    return run(server, host, port, out=out, close=app.close)
