@@ -154,17 +154,32 @@ class _FakeDelivery:
         self.last_stale_time[view] = 1.0 if self.pushes <= self.stale_for else 0
 
 
-@pytest.mark.parametrize("stale_for, pushes", [(0, 1), (3, 4), (100, 50)])
-def test_a_change_is_sent_as_soon_as_encoded_then_the_still_look(stale_for, pushes):
-    """flush asks until the picture went out (at most FLUSH_TRIES times), then calls back."""
+class _FakeMonitor:
+    """wslink's count of messages in hand: the picture is written out after `writing` asks."""
+
+    def __init__(self, writing):
+        self.writing, self.asks = writing, 0
+
+    @property
+    def pending(self):
+        self.asks += 1
+        return int(self.asks <= self.writing)
+
+
+@pytest.mark.parametrize("stale_for, writing, pushes, asks", [
+    (0, 0, 1, 1), (3, 0, 4, 1), (3, 2, 4, 3), (300, 0, 170, 1), (0, 300, 1, 169)])
+def test_a_change_is_sent_as_soon_as_encoded_then_the_still_look(stale_for, writing, pushes, asks):
+    """flush asks until the picture is encoded, then until it is written out (at most
+    FLUSH_TRIES times each), then calls back."""
     import asyncio
     from types import SimpleNamespace
 
     from hairvtk.view.web import FLUSH_TRIES, IMAGE_RETRY, _Pictures
 
-    delivery = _FakeDelivery(stale_for)
+    assert FLUSH_TRIES == 170
+    delivery, monitor = _FakeDelivery(stale_for), _FakeMonitor(writing)
     pictures = _Pictures(render_window=object())
-    pictures.configure(SimpleNamespace(linkProtocols=[object(), delivery]))
+    pictures.configure(SimpleNamespace(linkProtocols=[object(), delivery], network_monitor=monitor))
     assert pictures.link is delivery
     assert delivery.delta_stale_time_before_render == IMAGE_RETRY
     delivery.start_view_animation("7")  # each drag call pushes its own picture instead
@@ -172,12 +187,12 @@ def test_a_change_is_sent_as_soon_as_encoded_then_the_still_look(stale_for, push
     done = []
 
     async def run():
-        pictures.flush(then=lambda: done.append(delivery.pushes))
+        pictures.flush(then=lambda: done.append((delivery.pushes, monitor.asks)))
         while not done:
             await asyncio.sleep(0.005)
 
     asyncio.run(asyncio.wait_for(run(), 10))
-    assert done == [min(pushes, FLUSH_TRIES)]
+    assert done == [(pushes, asks)]
     unlinked = _Pictures(render_window=object())  # no page yet: the callback comes at once
 
     async def alone():

@@ -61,11 +61,8 @@ IMAGE_RETRY = 0.25
 #: After a change, the page asks every this many seconds for the picture being encoded
 #: (trame-vtk's encoder runs in a thread and answers with the last picture done), up to
 #: :data:`FLUSH_TRIES` times, instead of waiting :data:`IMAGE_RETRY`.
-FLUSH_EVERY = 0.01
-FLUSH_TRIES = 50
-#: Seconds the event loop gets to write a picture out before work that holds it (the still
-#: level of detail after a change's centrelines).
-SEND_GRACE = 0.02
+FLUSH_EVERY = 0.003
+FLUSH_TRIES = 170
 #: The view's JPEG quality while the camera turns, and still.
 MOVING_QUALITY, STILL_QUALITY = 70, 95
 #: The picture's scale while the camera turns (the still picture is full size). Every pixel
@@ -332,9 +329,6 @@ class HairApp:
             self.scene.refine(pl)
         pl.renderer.SetUseFXAA(True)
 
-    def _rebuild(self, groom=None):  # kept for callers of the old name
-        self._redraw()
-
     def _start_interaction(self, *_):
         with _quiet(self.pl):
             self.scene.show_moving(self.pl)
@@ -399,6 +393,8 @@ def build_page(app: HairApp, server):
 
     def push(then=None):
         state.update(app.values())
+        # a change's centrelines as the camera's moving pictures are (smaller, sooner)
+        pictures.moving(app.refine_pending)
         # the image is sent only for a render window newer than the last image: new actors
         # change the renderer, not the window, so say so
         app.pl.render_window.Modified()
@@ -604,9 +600,11 @@ class _Pictures:
 
     def __init__(self, render_window):
         self.render_window = render_window
-        self.link = None
+        self.link = self.monitor = None
 
     def configure(self, protocol):
+        # wslink's count of messages being handled or written out (the pictures among them)
+        self.monitor = getattr(protocol, "network_monitor", None)
         for link in protocol.linkProtocols:
             if hasattr(link, "delta_stale_time_before_render"):
                 link.delta_stale_time_before_render = IMAGE_RETRY
@@ -616,6 +614,15 @@ class _Pictures:
                 # which keeps up with the server: 52-54 pictures a second against 49.
                 link.start_view_animation = _no_animation
                 self.link = link
+
+    def moving(self, moving: bool):
+        """The next pictures at :data:`MOVING_RATIO` and :data:`MOVING_QUALITY`, as while the
+        camera turns, or (``False``) full size at :data:`STILL_QUALITY`."""
+        link = self.link
+        view = str(link.get_global_id(self.render_window)) if link is not None else None
+        if view in getattr(link, "tracking_views", ()):
+            quality, ratio = (MOVING_QUALITY, MOVING_RATIO) if moving else (STILL_QUALITY, 1)
+            link.set_view_quality(view, quality, ratio)
 
     def flush(self, *, then=None, tries: int = FLUSH_TRIES):
         """Send the picture being encoded as soon as it is done, then call ``then``.
@@ -639,8 +646,19 @@ class _Pictures:
             if link.last_stale_time.get(view) and tries > 1:
                 loop.call_later(FLUSH_EVERY, self._send, tries - 1, then)
                 return
-        if then is not None:
-            loop.call_later(SEND_GRACE, then)
+        self._when_sent(then, FLUSH_TRIES)
+
+    def _when_sent(self, then, tries):
+        """``then`` once wslink has written out what it was given (the picture), asked every
+        :data:`FLUSH_EVERY` seconds, :data:`FLUSH_TRIES` times at most: the still level of
+        detail holds the event loop, and a picture still queued would wait for it."""
+        if then is None:
+            return
+        loop = asyncio.get_event_loop()
+        if tries > 1 and getattr(self.monitor, "pending", 0):
+            loop.call_later(FLUSH_EVERY, self._when_sent, then, tries - 1)
+        else:
+            loop.call_soon(then)
 
 
 def address_warning(host: str) -> str | None:
