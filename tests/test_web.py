@@ -149,9 +149,31 @@ class _FakeDelivery:
     def get_global_id(self, view):
         return 7
 
-    def push_render(self, view):
+    def push_render(self, view, ignore_animation=False, stale_count=0):
         self.pushes += 1  # the encoder is done after `stale_for` asks
         self.last_stale_time[view] = 1.0 if self.pushes <= self.stale_for else 0
+
+
+def test_a_picture_is_drawn_after_the_call_that_asked_for_it_is_answered():
+    """trame-vtk's push_render, once configured, draws on the loop's next turn, once for
+    every ask made before it."""
+    import asyncio
+    from types import SimpleNamespace
+
+    from hairvtk.view.web import _Pictures
+
+    delivery = _FakeDelivery(0)
+    pictures = _Pictures(render_window=object())
+    pictures.configure(SimpleNamespace(linkProtocols=[delivery]))
+
+    async def run():
+        delivery.push_render("7")  # as the mouse handler's UpdateEvent does
+        delivery.push_render("7", True)
+        during = delivery.pushes
+        await asyncio.sleep(0.01)
+        return during, delivery.pushes
+
+    assert asyncio.run(run()) == (0, 1)
 
 
 class _FakeMonitor:
