@@ -119,7 +119,10 @@
       post("down", e);
       e.preventDefault();
     });
-    overlay.addEventListener("pointermove", (e) => {
+    // Chromium hands pointermove to the page at most once a display frame (60 a second,
+    // merging the rest); pointerrawupdate comes for every move, as the window's X events do.
+    const MOVE = "onpointerrawupdate" in window ? "pointerrawupdate" : "pointermove";
+    overlay.addEventListener(MOVE, (e) => {
       if (pressed !== null) post("move", e);
     });
     const release = (e) => {
