@@ -1,6 +1,6 @@
 """The web page against the window: frames per second while the camera turns, and a change's latency.
 
-    python scripts/bench_web.py [--seconds 3] [--file FILE] [--json out.json]
+    python scripts/bench_web.py [--seconds 3] [--rounds 3] [--file FILE] [--json out.json]
 
 ``hairvtk serve`` (Figure 13, or ``--file``) runs in a subprocess and Debian's
 chromium opens the page headless (selenium and ``/usr/bin/chromedriver``).
@@ -20,8 +20,11 @@ of detail) once the pictures stop for 1.5 s.
 
 Side by side: the window (``scripts/bench_window.py``) on the same groom at
 the page's view size, :data:`hairvtk.view.web.VIEW_SIZE`, in a process of its
-own under Xvfb. Both share two cores with whatever else runs; the load
-average is printed with the numbers.
+own under Xvfb. Both share two cores with whatever else runs (the load
+average is printed with the numbers), and these machines are faster some
+minutes than others: the page and the window are measured in turn,
+``--rounds`` times, and the medians and the median of each round's ratio are
+shown.
 """
 
 from __future__ import annotations
@@ -324,12 +327,22 @@ def measure_window(source, seconds, size):
         return json.loads(out.read_text())["window"]
 
 
+def _median(values):
+    values = sorted(values)
+    middle = len(values) // 2
+    return values[middle] if len(values) % 2 else (values[middle - 1] + values[middle]) / 2
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seconds", type=float, default=3.0, help="length of the drag")
+    parser.add_argument("--rounds", type=int, default=3,
+                        help="page and window measured in turn this many times (medians shown)")
     parser.add_argument("--file", default=None, help="serve this hair file (default: Figure 13)")
     parser.add_argument("--json", default=None, help="also write the results there")
     args = parser.parse_args(argv)
+    if args.rounds < 1:
+        parser.error(f"--rounds must be at least 1, got {args.rounds}")
     for path in (CHROMIUM, CHROMEDRIVER):
         if not os.path.exists(path):
             raise SystemExit(f"bench_web: {path} is missing (Debian's chromium and "
@@ -339,24 +352,43 @@ def main(argv=None):
     source = args.file or "fig13"
     changes = page_changes(grown=args.file is None)  # the same releases as the window's
     load_before = os.getloadavg()[0]
-    page = measure_page(source, args.seconds, changes)
-    window = measure_window(source, args.seconds, VIEW_SIZE)
-    result = {"source": source, "size": list(VIEW_SIZE), "page": page, "window": window,
-              "load_average_before": load_before, "load_average_after": os.getloadavg()[0]}
+    rounds = []
+    for number in range(args.rounds):  # in turn: a slower minute slows both
+        page = measure_page(source, args.seconds, changes)
+        window = measure_window(source, args.seconds, VIEW_SIZE)
+        rounds.append({"page": page, "window": window})
+        print(f"round {number + 1}: page {page['moving_fps']:.1f} / window "
+              f"{window['moving_fps']:.1f} pictures a second; a change's first picture "
+              f"{page['shown_s']:.2f} / {window['shown_s']:.2f} s, its full look "
+              f"{page['detail_s']:.2f} / {window['detail_s']:.2f} s", flush=True)
+    keys = {"page": ("moving_fps", "server_cpu_per_frame_s", "browser_cpu_per_frame_s",
+                     "shown_s", "detail_s"),
+            "window": ("moving_fps", "moving_cpu_per_frame_s", "shown_s", "detail_s")}
+    median = {side: {key: _median([r[side][key] for r in rounds]) for key in names}
+              for side, names in keys.items()}
+    ratio = {key: _median([r["page"][key] / r["window"][key] for r in rounds])
+             for key in ("moving_fps", "shown_s", "detail_s")}
+    result = {"source": source, "size": list(VIEW_SIZE), "rounds": rounds, "median": median,
+              "page_over_window": ratio, "load_average_before": load_before,
+              "load_average_after": os.getloadavg()[0]}
+    page, window = median["page"], median["window"]
     lines = [f"{'Figure 13' if source == 'fig13' else Path(source).name} at {VIEW_SIZE[0]} x "
-             f"{VIEW_SIZE[1]}, the page in headless chromium against the window under Xvfb "
-             f"(load average {load_before:.1f} before, {result['load_average_after']:.1f} after):",
+             f"{VIEW_SIZE[1]}, the page in headless chromium against the window under Xvfb, "
+             f"medians of {args.rounds} rounds measured in turn (load average "
+             f"{load_before:.1f} before, {result['load_average_after']:.1f} after):",
              "",
              "| | frames/s while the camera turns | CPU s per moving frame | new hair shown "
              "after a release | full detail after a release |",
-             "|---|---:|---:|---:|---:|"]
-    cpu = {"page": f"{page['server_cpu_per_frame_s']:.3f} server + "
-                   f"{page['browser_cpu_per_frame_s']:.3f} chromium",
-           "window": f"{window['moving_cpu_per_frame_s']:.3f}"}
-    for name, key, row in (("page (`hairvtk serve`)", "page", page),
-                           ("window (`hairvtk show`)", "window", window)):
-        lines.append(f"| {name} | {row['moving_fps']:.1f} | {cpu[key]} | {row['shown_s']:.2f} s | "
-                     f"{row['detail_s']:.2f} s |")
+             "|---|---:|---:|---:|---:|",
+             f"| page (`hairvtk serve`) | {page['moving_fps']:.1f} | "
+             f"{page['server_cpu_per_frame_s']:.3f} server + "
+             f"{page['browser_cpu_per_frame_s']:.3f} chromium | {page['shown_s']:.2f} s | "
+             f"{page['detail_s']:.2f} s |",
+             f"| window (`hairvtk show`) | {window['moving_fps']:.1f} | "
+             f"{window['moving_cpu_per_frame_s']:.3f} | {window['shown_s']:.2f} s | "
+             f"{window['detail_s']:.2f} s |",
+             f"| page / window (median of the rounds' ratios) | {ratio['moving_fps']:.2f} | | "
+             f"{ratio['shown_s']:.2f} | {ratio['detail_s']:.2f} |"]
     result["markdown"] = lines
     print("\n".join(lines))
     if args.json:
