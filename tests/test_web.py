@@ -552,6 +552,14 @@ def test_the_page_for_a_hair_file_has_the_modifier_sliders_and_cuts_at_once(tmp_
         ActionChains(browser).click_and_hold(thumb).move_by_offset(-150, 0).release().perform()
         value = float(thumb.get_attribute("aria-valuenow"))
         assert value < 0.6, value
+        # each label shows its value to three significant digits, not the raw float (the curl's
+        # frequency is the groom's own 1/length, 0.0163779...)
+        shown = {e.get_attribute("id"): e.text
+                 for e in browser.find_elements(By.CSS_SELECTOR, "label[id^='slider-modifier_']")}
+        numbers = {name: text.split()[-1] for name, text in shown.items()}
+        assert len(numbers) >= 5 and all(
+            len(n.replace(".", "").replace("-", "").lstrip("0")) <= 3 for n in numbers.values()), shown
+        assert float(numbers["slider-modifier_2_fraction"]) == float(f"{value:.3g}"), (numbers, value)
         after = _settled_image(browser, unlike=before)
         assert _hair(after).mean() < _hair(before).mean()  # shorter hair, less of it
         assert browser.find_element(By.ID, "hair-status").text.startswith("200 strands")

@@ -431,7 +431,10 @@ def build_page(app: HairApp, server):
                                id=f"slider-{name}", classes="mb-1",
                                end=(ctrl.hair_apply, f"['{name}', $event]"))
                 for control, label, low, high, integer in app.modifiers:
-                    v3.VSlider(v_model=(control,), label=(f"'{label} ' + {control}",), min=low,
+                    # (three significant digits: a groom's own value may be any float)
+                    v3.VSlider(v_model=(control,),
+                               label=(f"'{label} ' + Number(Number({control}).toPrecision(3))",),
+                               min=low,
                                max=high,
                                step=1 if integer else (high - low) / 100.0, thumb_label=True,
                                hide_details=True, density="compact", id=f"slider-{control}",
