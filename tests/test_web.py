@@ -553,7 +553,7 @@ def test_the_page_for_a_hair_file_has_the_modifier_sliders_and_cuts_at_once(tmp_
         value = float(thumb.get_attribute("aria-valuenow"))
         assert value < 0.6, value
         # each label shows its value to three significant digits, not the raw float (the curl's
-        # frequency is the groom's own 1/length, 0.0163779...)
+        # frequency is turns over the groom's median length, 0.0163779... for Figure 13)
         shown = {e.get_attribute("id"): e.text
                  for e in browser.find_elements(By.CSS_SELECTOR, "label[id^='slider-modifier_']")}
         numbers = {name: text.split()[-1] for name, text in shown.items()}
