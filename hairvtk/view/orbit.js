@@ -45,9 +45,7 @@
   function arrayBuffers() {
     const send = WebSocket.prototype.send;
     WebSocket.prototype.send = function (...args) {
-      const trame = window.trame;
-      const url = trame && trame.client ? trame.client.getConnection().getUrl() : null;
-      if (url && this.url === url) {
+      if (this.url === trameUrl()) {
         WebSocket.prototype.send = send;
         const deliver = this.onmessage;
         this.binaryType = "arraybuffer";
@@ -59,9 +57,19 @@
     };
   }
 
-  function session() {
+  function connection() {  // trame's websocket connection, null before it exists
     const trame = window.trame;
-    return trame && trame.client ? trame.client.getConnection().getSession() : null;
+    return (trame && trame.client && trame.client.getConnection()) || null;
+  }
+
+  function trameUrl() {
+    const link = connection();
+    return link ? link.getUrl() : undefined;
+  }
+
+  function session() {
+    const link = connection();
+    return link ? link.getSession() : null;
   }
 
   function attach(overlay) {
