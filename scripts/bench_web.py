@@ -34,6 +34,7 @@ import json
 import os
 import signal
 import socket
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -327,12 +328,6 @@ def measure_window(source, seconds, size):
         return json.loads(out.read_text())["window"]
 
 
-def _median(values):
-    values = sorted(values)
-    middle = len(values) // 2
-    return values[middle] if len(values) % 2 else (values[middle - 1] + values[middle]) / 2
-
-
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seconds", type=float, default=3.0, help="length of the drag")
@@ -364,9 +359,9 @@ def main(argv=None):
     keys = {"page": ("moving_fps", "server_cpu_per_frame_s", "browser_cpu_per_frame_s",
                      "shown_s", "detail_s"),
             "window": ("moving_fps", "moving_cpu_per_frame_s", "shown_s", "detail_s")}
-    median = {side: {key: _median([r[side][key] for r in rounds]) for key in names}
+    median = {side: {key: statistics.median([r[side][key] for r in rounds]) for key in names}
               for side, names in keys.items()}
-    ratio = {key: _median([r["page"][key] / r["window"][key] for r in rounds])
+    ratio = {key: statistics.median([r["page"][key] / r["window"][key] for r in rounds])
              for key in ("moving_fps", "shown_s", "detail_s")}
     result = {"source": source, "size": list(VIEW_SIZE), "rounds": rounds, "median": median,
               "page_over_window": ratio, "load_average_before": load_before,

@@ -136,12 +136,7 @@ def place(shape: Shape, axes, origin) -> Shape:
     if axes.shape != (3, 3) or not np.allclose(axes.T @ axes, np.eye(3), atol=1e-9) \
             or np.linalg.det(axes) < 0:
         raise ValueError(f"axes must be a rotation (3 x 3, orthonormal, det +1), got {axes.tolist()}")
-    surface = shape.surface
-    if isinstance(surface, RevolvedSurface):
-        surface = surface.moved(axes, origin)
-    elif surface is not None:
-        surface = NurbsSurface(surface.control_points @ axes.T + origin, surface.weights,
-                               surface.knots_u, surface.knots_v, surface.degree_u, surface.degree_v)
+    surface = shape.surface if shape.surface is None else shape.surface.moved(axes, origin)
     return replace(shape, points=shape.points @ axes.T + origin, normals=shape.normals @ axes.T,
                    surface=surface, origin=shape.origin @ axes.T + origin, axes=axes @ shape.axes)
 

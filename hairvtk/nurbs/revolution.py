@@ -80,7 +80,7 @@ class RevolvedSurface(NurbsSurface):
         self._circle = np.column_stack([c * CIRCLE_UNIT_POINTS[:, 0], c * CIRCLE_UNIT_POINTS[:, 1], c])
 
     def moved(self, axes, origin) -> "RevolvedSurface":
-        """This surface after the rigid motion ``world = axes @ p + origin``."""
+        """:meth:`NurbsSurface.moved`, kept a surface of revolution (the profile, new axes)."""
         axes, origin = np.asarray(axes, dtype=float), np.asarray(origin, dtype=float)
         return RevolvedSurface(self.profile_xz, self.profile_weights, self.knots_u,
                                axes=axes @ self.axes, origin=self.origin @ axes.T + origin)
@@ -106,15 +106,9 @@ class RevolvedSurface(NurbsSurface):
             a[k] += a[3] * self.origin[k]
         return a.T
 
-    def points_at(self, u, v) -> np.ndarray:
-        u, v = self._params(u, v)
-        if u.shape != v.shape:
-            raise ValueError(f"u and v must have the same length, got {u.size} and {v.size}")
+    def _point_sums(self, u, v):
         (p,), (q,) = self._factors(u, v, derivative=False)
-        a = self._homogeneous_point(p, q)
-        return np.ascontiguousarray(a[:, :3] / a[:, 3:])
-
-    points_at.__doc__ = NurbsSurface.points_at.__doc__
+        return self._homogeneous_point(p, q)
 
     def _local_sums(self, u, v):
         (p, dp), (q, dq) = self._factors(u, v, derivative=True)

@@ -246,12 +246,34 @@ class NurbsSurface:
         out = np.empty((u.size, 3))
         for start in range(0, u.size, SAMPLE_BLOCK):  # blocks: the temporaries stay in cache
             block = slice(start, start + SAMPLE_BLOCK)
-            cu, bu, _ = local_basis(self.knots_u, self.degree_u, u[block], derivative=False)
-            cv, bv, _ = local_basis(self.knots_v, self.degree_v, v[block], derivative=False)
-            net = self._homogeneous[cu[:, :, None], cv[:, None, :]]
-            a = np.einsum("nij,nijk->nk", bu[:, :, None] * bv[:, None, :], net)
+            a = self._point_sums(u[block], v[block])
             out[block] = a[:, :3] / a[:, 3:]
         return out
+
+    def _point_sums(self, u, v):
+        """Homogeneous ``A`` ``(n, 4)`` at scattered pairs, from the non-zero bases only."""
+        cu, bu, _ = local_basis(self.knots_u, self.degree_u, u, derivative=False)
+        cv, bv, _ = local_basis(self.knots_v, self.degree_v, v, derivative=False)
+        net = self._homogeneous[cu[:, :, None], cv[:, None, :]]
+        return np.einsum("nij,nijk->nk", bu[:, :, None] * bv[:, None, :], net)
+
+    def moved(self, axes, origin) -> "NurbsSurface":
+        """This surface after the rigid motion ``world = axes @ p + origin``.
+
+        Parameters
+        ----------
+        axes : (3, 3) array_like
+            A rotation (columns: the surface's own axes in the world).
+        origin : (3,) array_like
+
+        Returns
+        -------
+        NurbsSurface
+            Of the same kind (a :class:`~hairvtk.nurbs.RevolvedSurface` stays one).
+        """
+        axes, origin = np.asarray(axes, dtype=float), np.asarray(origin, dtype=float)
+        return NurbsSurface(self.control_points @ axes.T + origin, self.weights, self.knots_u,
+                            self.knots_v, self.degree_u, self.degree_v)
 
     def _sample(self, u, v):
         s, s_u, s_v, s_uv = _rational(*self._local_sums(u, v))

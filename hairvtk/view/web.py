@@ -634,14 +634,19 @@ class _Pictures:
         ignore_animation, stale_count = self._waiting.pop(view)
         self._render(view, ignore_animation, stale_count)
 
+    def _tracked(self):
+        """trame-vtk's id of the view, once a page follows it (else None)."""
+        link = self.link
+        view = str(link.get_global_id(self.render_window)) if link is not None else None
+        return view if view in getattr(link, "tracking_views", ()) else None
+
     def moving(self, moving: bool):
         """The next pictures at :data:`MOVING_RATIO` and :data:`MOVING_QUALITY`, as while the
         camera turns, or (``False``) full size at :data:`STILL_QUALITY`."""
-        link = self.link
-        view = str(link.get_global_id(self.render_window)) if link is not None else None
-        if view in getattr(link, "tracking_views", ()):
+        view = self._tracked()
+        if view is not None:
             quality, ratio = (MOVING_QUALITY, MOVING_RATIO) if moving else (STILL_QUALITY, 1)
-            link.set_view_quality(view, quality, ratio)
+            self.link.set_view_quality(view, quality, ratio)
 
     def flush(self, *, then=None, tries: int = FLUSH_TRIES):
         """Send the picture being encoded as soon as it is done, then call ``then``.
@@ -657,13 +662,12 @@ class _Pictures:
         loop.call_later(FLUSH_EVERY, self._send, tries, then)
 
     def _send(self, tries, then):
-        link, loop = self.link, asyncio.get_event_loop()
-        view = str(link.get_global_id(self.render_window))
+        link, view = self.link, self._tracked()
         # (trame-vtk's own loop, if a client started it, sends by itself)
-        if view in link.tracking_views and not link.views_in_animations:
+        if view is not None and not link.views_in_animations:
             self._render(view)  # now: whether it is still being encoded is the answer
             if link.last_stale_time.get(view) and tries > 1:
-                loop.call_later(FLUSH_EVERY, self._send, tries - 1, then)
+                asyncio.get_event_loop().call_later(FLUSH_EVERY, self._send, tries - 1, then)
                 return
         self._when_sent(then, FLUSH_TRIES)
 

@@ -17,7 +17,8 @@ import math
 import sys
 
 from .player import GRAVITY_RANGE, WIND_RANGE
-from .web import DEFAULT_HOST, DEFAULT_PORT, VIEW_SIZE, RejectedValue, remote_view, require_trame
+from .web import (DEFAULT_HOST, DEFAULT_PORT, VIEW_SIZE, RejectedValue, check_address, remote_view,
+                  require_trame, run)
 
 
 class AnimationApp:
@@ -147,8 +148,6 @@ def serve_animation(source, *, host: str = DEFAULT_HOST, port: int = DEFAULT_POR
     """Serve an Animation (or a live Simulation) as a page until Ctrl-C or SIGTERM; returns 0."""
     require_trame()
     from trame.app import get_server
-
-    from .web import check_address, run
 
     host, port = check_address(host, port)
     out = sys.stdout if out is None else out
