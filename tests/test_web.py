@@ -137,11 +137,10 @@ def test_a_hair_file_is_shown_not_regrown(tmp_path):
 class _FakeDelivery:
     """trame-vtk's image delivery as :class:`hairvtk.view.web._Pictures` sees it."""
 
-    def __init__(self, stale_for):
+    def __init__(self, window=None):
         self.tracking_views, self.views_in_animations = {"7": {}}, []
-        self.last_stale_time, self.stale_for, self.pushes = {}, stale_for, 0
-        self.delta_stale_time_before_render = 0.5
-        self.animations = 0
+        self.window, self.pushes, self.animations, self.decode = window, 0, 0, True
+        self.quality = None
 
     def start_view_animation(self, view_id="-1"):
         self.animations += 1
@@ -149,79 +148,131 @@ class _FakeDelivery:
     def get_global_id(self, view):
         return 7
 
+    def get_view(self, view_id):
+        return self.window
+
+    def set_view_quality(self, view_id, quality, ratio=1):
+        self.quality = (view_id, quality, ratio)
+
     def push_render(self, view, ignore_animation=False, stale_count=0):
-        self.pushes += 1  # the encoder is done after `stale_for` asks
-        self.last_stale_time[view] = 1.0 if self.pushes <= self.stale_for else 0
+        self.pushes += 1
+
+    def still_render(self, options):
+        raise AssertionError("trame-vtk's own still_render (VTK's encoder thread) was used")
 
 
 def test_a_picture_is_drawn_after_the_call_that_asked_for_it_is_answered():
     """trame-vtk's push_render, once configured, draws on the loop's next turn, once for
-    every ask made before it."""
+    every ask made before it; trame-vtk's animation loop never starts."""
     import asyncio
     from types import SimpleNamespace
 
     from hairvtk.view.web import _Pictures
 
-    delivery = _FakeDelivery(0)
+    delivery = _FakeDelivery()
     pictures = _Pictures(render_window=object())
-    pictures.configure(SimpleNamespace(linkProtocols=[delivery]))
+    pictures.configure(SimpleNamespace(linkProtocols=[object(), delivery]))
+    assert pictures.link is delivery and delivery.decode is False
+    delivery.start_view_animation("7")  # each drag call pushes its own picture instead
+    assert delivery.animations == 0
 
     async def run():
         delivery.push_render("7")  # as the mouse handler's UpdateEvent does
         delivery.push_render("7", True)
         during = delivery.pushes
         await asyncio.sleep(0.01)
+        pictures.send()  # a change's picture: at once
         return during, delivery.pushes
 
-    assert asyncio.run(run()) == (0, 1)
+    assert asyncio.run(run()) == (0, 2)
+
+
+def test_each_picture_is_the_view_just_drawn_as_a_jpeg():
+    """still_render draws the view at the size asked, reads it back the right way up and
+    sends it as a JPEG of the quality asked, never stale."""
+    from types import SimpleNamespace
+
+    import pyvista as pv
+    from PIL import Image
+
+    from hairvtk.view.figure import _new_plotter
+    from hairvtk.view.web import _Pictures
+
+    pl = _new_plotter(off_screen=True, window_size=(200, 150))
+    try:
+        pl.set_background("black")
+        pl.add_mesh(pv.Plane(center=(0, 0.25, 0), i_size=2, j_size=0.5), color="red",
+                    lighting=False)
+        pl.camera.position, pl.camera.focal_point, pl.camera.up = (0, 0, 5), (0, 0, 0), (0, 1, 0)
+        pl.camera.parallel_projection = True
+        pl.camera.parallel_scale = 0.5
+        delivery = _FakeDelivery(pl.render_window)
+        pictures = _Pictures(pl.render_window)
+        pictures.configure(SimpleNamespace(linkProtocols=[delivery]))
+        sizes = {}
+        for size, quality in (((200, 150), 95), ((100, 76), 40)):
+            reply = delivery.still_render({"view": "7", "size": list(size), "quality": quality})
+            assert reply["stale"] is False and reply["format"] == "jpeg"
+            assert reply["size"] == list(size) and reply["memsize"] == len(reply["image"])
+            picture = np.asarray(Image.open(io.BytesIO(reply["image"])).convert("RGB"))
+            assert picture.shape == (size[1], size[0], 3)
+            red = picture[..., 0].astype(float)
+            # the red band fills the top half (y from 0 to 0.5 of a view 1 high), not the bottom
+            assert red[: size[1] // 2 - 3].mean() > 200 and red[size[1] // 2 + 3:].mean() < 30
+            sizes[quality] = len(reply["image"])
+        assert sizes[40] < sizes[95]
+        screenshot = np.asarray(pl.screenshot(return_img=True))[..., :3]
+        assert screenshot.shape == (76, 100, 3)
+        assert np.abs(screenshot.astype(float) - picture).mean() < 8
+    finally:
+        pl.close()
 
 
 class _FakeMonitor:
-    """wslink's count of messages in hand: the picture is written out after `writing` asks."""
+    """wslink's count of messages in hand: the picture is written out after `writing` s."""
 
     def __init__(self, writing):
-        self.writing, self.asks = writing, 0
+        self.pending, self.writing = 1, writing
 
-    @property
-    def pending(self):
-        self.asks += 1
-        return int(self.asks <= self.writing)
+    async def completion(self):
+        import asyncio
+
+        await asyncio.sleep(self.writing)
+        self.pending = 0
 
 
-@pytest.mark.parametrize("stale_for, writing, pushes, asks", [
-    (0, 0, 1, 1), (3, 0, 4, 1), (3, 2, 4, 3), (300, 0, 170, 1), (0, 300, 1, 169)])
-def test_a_change_is_sent_as_soon_as_encoded_then_the_still_look(stale_for, writing, pushes, asks):
-    """flush asks until the picture is encoded, then until it is written out (at most
-    FLUSH_TRIES times each), then calls back."""
+@pytest.mark.parametrize("writing, waited", [(0.0, True), (0.05, True), (30.0, False)])
+def test_the_still_look_is_made_once_the_first_picture_is_written(writing, waited):
+    """after_sent calls back once wslink has written out what it had in hand, or after
+    SEND_WAIT seconds; without a page, on the loop's next turn."""
     import asyncio
     from types import SimpleNamespace
 
-    from hairvtk.view.web import FLUSH_TRIES, IMAGE_RETRY, _Pictures
+    from hairvtk.view.web import SEND_WAIT, _Pictures
 
-    assert FLUSH_TRIES == 170
-    delivery, monitor = _FakeDelivery(stale_for), _FakeMonitor(writing)
+    assert SEND_WAIT == 0.5
+    monitor = _FakeMonitor(writing)
     pictures = _Pictures(render_window=object())
-    pictures.configure(SimpleNamespace(linkProtocols=[object(), delivery], network_monitor=monitor))
-    assert pictures.link is delivery
-    assert delivery.delta_stale_time_before_render == IMAGE_RETRY
-    delivery.start_view_animation("7")  # each drag call pushes its own picture instead
-    assert delivery.animations == 0
+    pictures.configure(SimpleNamespace(linkProtocols=[_FakeDelivery()], network_monitor=monitor))
     done = []
 
     async def run():
-        pictures.flush(then=lambda: done.append((delivery.pushes, monitor.asks)))
+        began = time.monotonic()
+        pictures.after_sent(lambda: done.append((monitor.pending, time.monotonic() - began)))
         while not done:
             await asyncio.sleep(0.005)
 
     asyncio.run(asyncio.wait_for(run(), 10))
-    assert done == [(pushes, asks)]
-    unlinked = _Pictures(render_window=object())  # no page yet: the callback comes at once
+    (pending, took), = done
+    assert pending == (0 if waited else 1)
+    assert took >= min(writing, SEND_WAIT) and took < SEND_WAIT + 1.0
+    alone = _Pictures(render_window=object())  # no page yet: the callback comes at once
 
-    async def alone():
-        unlinked.flush(then=lambda: done.append("alone"))
+    async def unlinked():
+        alone.after_sent(lambda: done.append("alone"))
         await asyncio.sleep(0.01)
 
-    asyncio.run(alone())
+    asyncio.run(unlinked())
     assert done[-1] == "alone"
 
 

@@ -18,7 +18,7 @@ from vtkmodules.vtkIOGeometry import vtkGLTFWriter, vtkOBJWriter, vtkSTLWriter
 from vtkmodules.vtkIOLegacy import vtkPolyDataReader, vtkPolyDataWriter
 from vtkmodules.vtkIOPLY import vtkPLYWriter
 from vtkmodules.vtkIOXML import vtkXMLPolyDataReader, vtkXMLPolyDataWriter
-from vtkmodules.vtkRenderingCore import vtkPolyDataMapper
+from vtkmodules.vtkRenderingCore import vtkPolyDataMapper, vtkWindowToImageFilter
 import vtkmodules.vtkRenderingOpenGL2  # the OpenGL implementations of the rendering classes
 
 __all__ = [
@@ -35,6 +35,7 @@ __all__ = [
     "vtkPolyDataWriter",
     "vtkSTLWriter",
     "vtkStringOutputWindow",
+    "vtkWindowToImageFilter",
     "vtkXMLPolyDataReader",
     "vtkXMLPolyDataWriter",
     "vtk_to_numpy",

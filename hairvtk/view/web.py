@@ -11,8 +11,8 @@ remote style sends at most 30 mouse moves a second and the page cannot change
 that. While the camera moves the page gets the centrelines
 (:func:`hairvtk.view.window.moving_mesh`) at :data:`MOVING_RATIO` of the
 view's size, and the full level of detail, full size, when the mouse is
-released; after a change, :class:`_Pictures` sends each picture as soon as it
-is encoded.
+released. :class:`_Pictures` draws each picture, makes it a JPEG and sends it
+in one step (trame-vtk's own delivery sent the picture drawn before).
 
 The page draws through a :class:`hairvtk.view.scene.Scene`, as the window
 does, and offers its controls: for grown hair the paper's five sliders, messy
@@ -35,9 +35,12 @@ command ``hairvtk serve`` is :mod:`hairvtk.cli.serve`.
 from __future__ import annotations
 
 import asyncio
+import contextlib
+import io
 import math
 import signal
 import sys
+import time
 from pathlib import Path
 
 import numpy as np
@@ -51,18 +54,9 @@ DEFAULT_HOST = "127.0.0.1"
 DEFAULT_PORT = 8080
 #: Size of the rendered view in the page, in pixels (fixed, so the picture is framed for it).
 VIEW_SIZE = (800, 600)
-#: Seconds before trame-vtk sends a picture whose JPEG was still being encoded when it was
-#: rendered (its encoder runs in a thread; its own wait is 0.5 s, which delayed every change's
-#: first picture by half a second). It retries once only: a second wait gives up (it asks for
-#: twice the wait and comes after one), and the picture then stays unsent until the next
-#: change. So the wait must outlast any JPEG: 20 ms lost the full look's picture in tests.
-IMAGE_RETRY = 0.25
-
-#: After a change, the page asks every this many seconds for the picture being encoded
-#: (trame-vtk's encoder runs in a thread and answers with the last picture done), up to
-#: :data:`FLUSH_TRIES` times, instead of waiting :data:`IMAGE_RETRY`.
-FLUSH_EVERY = 0.003
-FLUSH_TRIES = 170
+#: Longest wait, in seconds, for a change's first picture to be written out before the
+#: still level of detail is made (:meth:`_Pictures.after_sent`).
+SEND_WAIT = 0.5
 #: The view's JPEG quality while the camera turns, and still.
 MOVING_QUALITY, STILL_QUALITY = 70, 95
 #: The picture's scale while the camera turns (the still picture is full size). Every pixel
@@ -170,15 +164,14 @@ class HairApp:
         self.color = None
         self.message = ""
         self.refine_pending = False
-        self.on_still = None  # called when the camera has stopped and the still look is drawn
         # anti-aliased as the window is, by FXAA: SSAA made every frame of a drag 5x the
         # pixels (140-300 ms a frame for a few dozen strands at 800 x 600 here)
         self.pl = self.scene.plotter(off_screen=True, anti_aliasing=False)
         self.pl.renderer.SetUseFXAA(True)
         interactor = self.pl.iren.interactor
-        # trame-vtk renders the view for each picture it sends, when the render window's
-        # modified time moved: the mouse's camera moves mark it so (InteractionEvent), and the
-        # interactor renders nothing itself (each step of a drag was drawn twice, once unseen)
+        # trame-vtk sends a picture after a mouse call that moved the render window's modified
+        # time: the mouse's camera moves mark it so (InteractionEvent), and the interactor
+        # renders nothing itself (each step of a drag was drawn twice, once unseen)
         interactor.SetEnableRender(False)
         style = interactor.GetInteractorStyle()
         style.AddObserver("StartInteractionEvent", self._start_interaction)
@@ -339,8 +332,6 @@ class HairApp:
     def _end_interaction(self, *_):
         self._redraw()
         self.pl.render_window.Modified()
-        if self.on_still is not None:  # the page's stream: send the still picture once drawn
-            self.on_still()
 
     def values(self) -> dict:
         """The controls' current values (what the page shows)."""
@@ -391,15 +382,11 @@ def build_page(app: HairApp, server):
     state, ctrl = server.state, server.controller
     state.update(app.values())
 
-    def push(then=None):
-        state.update(app.values())
+    def push():
         # a change's centrelines as the camera's moving pictures are (smaller, sooner)
         pictures.moving(app.refine_pending)
-        # the image is sent only for a render window newer than the last image: new actors
-        # change the renderer, not the window, so say so
-        app.pl.render_window.Modified()
-        ctrl.view_update()
-        pictures.flush(then=then)
+        pictures.send()  # before the state: the browser shows it before redrawing the drawer
+        state.update(app.values())
 
     def refine():  # on the event loop, outside a client's call: flush the state by hand
         if app.finish():
@@ -408,8 +395,9 @@ def build_page(app: HairApp, server):
 
     def on_apply(name, value):
         app.apply(name, value, moving_first=True)
-        # the still level of detail holds the event loop: after the centrelines' picture
-        push(then=refine if app.refine_pending else None)
+        push()
+        if app.refine_pending:  # it holds the event loop: after the centrelines' picture
+            pictures.after_sent(refine)
 
     ctrl.hair_apply = on_apply
     regrowable = app.params is not None
@@ -457,9 +445,7 @@ def build_page(app: HairApp, server):
                               change=(ctrl.hair_apply, "['color', $event.target.value]"))
                 html.Div("{{ status }}", classes="text-caption mt-2", id="hair-status")
         with layout.content:
-            view, pictures = remote_view(server, app.pl.render_window, app.window_size)
-    ctrl.view_update = view.update
-    app.on_still = pictures.flush
+            pictures = remote_view(server, app.pl.render_window, app.window_size)
     return layout
 
 
@@ -479,8 +465,8 @@ def remote_view(server, render_window, window_size):
 
     Returns
     -------
-    view : trame_vtk.widgets.vtk.VtkRemoteView
-    pictures : _Pictures
+    _Pictures
+        The view's picture stream (:meth:`_Pictures.send` sends the view's picture).
     """
     from trame.widgets import html, vtk as vtk_widgets
 
@@ -488,10 +474,9 @@ def remote_view(server, render_window, window_size):
                           "scripts": ["hairvtk/orbit.js"]})
     with html.Div(style=f"width: {window_size[0]}px; height: {window_size[1]}px; "
                         "position: relative;", id="hair-view"):
-        view = vtk_widgets.VtkRemoteView(render_window, ref="hair_view",
-                                         interactive_ratio=MOVING_RATIO,
-                                         interactive_quality=MOVING_QUALITY,
-                                         still_quality=STILL_QUALITY)
+        vtk_widgets.VtkRemoteView(render_window, ref="hair_view", interactive_ratio=MOVING_RATIO,
+                                  interactive_quality=MOVING_QUALITY,
+                                  still_quality=STILL_QUALITY)
         # drags go to the server's interactor through orbit.js, not vtk.js's throttle
         html.Div(id="hair-orbit", data_view_key="hair_viewId",
                  data_moving_quality=MOVING_QUALITY, data_still_quality=STILL_QUALITY,
@@ -504,7 +489,7 @@ def remote_view(server, render_window, window_size):
     pictures = _Pictures(render_window)
     # after the remote view's own (trame-vtk registers its image delivery with the view)
     server.add_protocol_to_configure(pictures.configure)
-    return view, pictures
+    return pictures
 
 
 def serve(params=None, groom=None, *, host: str = DEFAULT_HOST, port: int = DEFAULT_PORT,
@@ -591,15 +576,18 @@ def _no_animation(*_):
 
 
 class _Pictures:
-    """The page's picture stream: trame-vtk's image delivery, made prompt.
+    """The page's picture stream: trame-vtk's image delivery, each picture drawn and sent at once.
 
-    trame-vtk renders a picture when asked and answers with the last one its
-    encoder (a thread) has finished, then asks again after a wait
-    (:data:`IMAGE_RETRY`, once). :meth:`flush` asks every :data:`FLUSH_EVERY`
-    seconds instead until the new picture has gone out, so a change is seen
-    as soon as it is drawn. While the camera turns, each of ``orbit.js``'s
-    calls pushes its picture (trame-vtk's own animation loop is not started),
-    drawn once the call has been answered.
+    trame-vtk draws through VTK's ``vtkWebApplication``, whose encoder thread
+    (VTK's libjpeg: 9 ms for an 800 x 600 picture at quality 95) answers each
+    draw with the last picture it had finished, the one before, and the new one
+    only when asked again. Here trame-vtk's ``still_render`` is
+    :meth:`_still_render`: the view is drawn, read back and made a JPEG by
+    Pillow (libjpeg-turbo, 1.5 ms) in the same call, and sent with the answer.
+    Each ask is drawn on the event loop's next turn, after the call that made
+    it has been answered; asks made before then make one picture. While the
+    camera turns each of ``orbit.js``'s calls pushes its picture (trame-vtk's own
+    animation loop is not started).
     """
 
     def __init__(self, render_window):
@@ -611,8 +599,7 @@ class _Pictures:
         # wslink's count of messages being handled or written out (the pictures among them)
         self.monitor = getattr(protocol, "network_monitor", None)
         for link in protocol.linkProtocols:
-            if hasattr(link, "delta_stale_time_before_render"):
-                link.delta_stale_time_before_render = IMAGE_RETRY
+            if hasattr(link, "tracking_views") and hasattr(link, "still_render"):
                 # While the mouse is down trame-vtk would send pictures from a loop of its
                 # own (at most 30 a second, each leaving 5 ms to spare). orbit.js's calls
                 # each end in a push (the mouse handler's UpdateEvent), one call in flight,
@@ -622,6 +609,8 @@ class _Pictures:
                 # orbit.js sends its next move while the server draws (54.6 -> 58.0 pictures a
                 # second in bench_web's pairs), and asks made before it is drawn make one picture.
                 self._render, link.push_render = link.push_render, self._render_soon
+                link.still_render = self._still_render
+                link.decode = False  # the reply holds the JPEG's bytes, not base64
                 self.link = link
 
     def _render_soon(self, view, ignore_animation=False, stale_count=0):
@@ -634,11 +623,33 @@ class _Pictures:
         ignore_animation, stale_count = self._waiting.pop(view)
         self._render(view, ignore_animation, stale_count)
 
+    def _still_render(self, options: dict) -> dict:
+        """trame-vtk's ``still_render``: the view drawn now at ``options``' size, as a JPEG
+        of ``options``' quality (never stale: the picture is the one just drawn)."""
+        began = time.perf_counter()
+        window = self.link.get_view(options["view"])
+        size = [int(n) for n in options.get("size") or window.GetSize()[:2]]
+        if size != list(window.GetSize()[:2]) and min(size) > 10:
+            window.SetSize(size)
+        window.Render()
+        image = jpeg(window, int(options.get("quality", STILL_QUALITY)))
+        return {"stale": False, "image": image, "mtime": window.GetMTime(),
+                "size": list(window.GetSize()[:2]), "memsize": len(image), "format": "jpeg",
+                "global_id": str(self.link.get_global_id(window)),
+                "localTime": options.get("localTime", 0),
+                "workTime": round((time.perf_counter() - began) * 1000)}
+
     def _tracked(self):
         """trame-vtk's id of the view, once a page follows it (else None)."""
         link = self.link
         view = str(link.get_global_id(self.render_window)) if link is not None else None
         return view if view in getattr(link, "tracking_views", ()) else None
+
+    def send(self):
+        """Draw the view and send its picture now (once a page follows it)."""
+        view = self._tracked()
+        if view is not None:
+            self._render(view)
 
     def moving(self, moving: bool):
         """The next pictures at :data:`MOVING_RATIO` and :data:`MOVING_QUALITY`, as while the
@@ -648,40 +659,48 @@ class _Pictures:
             quality, ratio = (MOVING_QUALITY, MOVING_RATIO) if moving else (STILL_QUALITY, 1)
             self.link.set_view_quality(view, quality, ratio)
 
-    def flush(self, *, then=None, tries: int = FLUSH_TRIES):
-        """Send the picture being encoded as soon as it is done, then call ``then``.
+    def after_sent(self, then):
+        """Call ``then`` on the event loop once the pictures asked for have been written out.
 
-        On the server's event loop; ``then`` runs when the picture has gone
-        out (or after :data:`FLUSH_TRIES` asks, or at once without a page).
+        The still level of detail holds the event loop, and a picture still
+        queued would wait for it. wslink counts what it has in hand; ``then``
+        runs when that count is back to zero, or after :data:`SEND_WAIT` seconds.
         """
-        loop = asyncio.get_event_loop()
-        if self.link is None:
-            if then is not None:
-                loop.call_soon(then)
-            return
-        loop.call_later(FLUSH_EVERY, self._send, tries, then)
+        async def wait():
+            if self.monitor is not None:
+                with contextlib.suppress(asyncio.TimeoutError):
+                    await asyncio.wait_for(self.monitor.completion(), SEND_WAIT)
+            then()
 
-    def _send(self, tries, then):
-        link, view = self.link, self._tracked()
-        # (trame-vtk's own loop, if a client started it, sends by itself)
-        if view is not None and not link.views_in_animations:
-            self._render(view)  # now: whether it is still being encoded is the answer
-            if link.last_stale_time.get(view) and tries > 1:
-                asyncio.get_event_loop().call_later(FLUSH_EVERY, self._send, tries - 1, then)
-                return
-        self._when_sent(then, FLUSH_TRIES)
+        # a task's first step comes after the pictures asked for before it (both call_soon)
+        asyncio.ensure_future(wait())
 
-    def _when_sent(self, then, tries):
-        """``then`` once wslink has written out what it was given (the picture), asked every
-        :data:`FLUSH_EVERY` seconds, :data:`FLUSH_TRIES` times at most: the still level of
-        detail holds the event loop, and a picture still queued would wait for it."""
-        if then is None:
-            return
-        loop = asyncio.get_event_loop()
-        if tries > 1 and getattr(self.monitor, "pending", 0):
-            loop.call_later(FLUSH_EVERY, self._when_sent, then, tries - 1)
-        else:
-            loop.call_soon(then)
+
+def jpeg(render_window, quality: int) -> bytes:
+    """What ``render_window`` last drew, as JPEG bytes of ``quality`` (1-100).
+
+    Read back without drawing again (``vtkWindowToImageFilter``) and encoded
+    by Pillow, whose libjpeg-turbo takes 1.5 ms for 800 x 600 at quality 95
+    where VTK's own JPEG writer takes 9 ms. VTK's rows run bottom to top, and
+    Pillow reads them so (a negative stride), with no copy made for it.
+    """
+    from PIL import Image
+
+    from ..mesh._vtk import vtk_to_numpy, vtkWindowToImageFilter
+
+    grab = vtkWindowToImageFilter()
+    grab.SetInput(render_window)
+    grab.ShouldRerenderOff()
+    grab.ReadFrontBufferOff()
+    grab.SetInputBufferTypeToRGB()
+    grab.Update()
+    picture = grab.GetOutput()
+    width, height = picture.GetDimensions()[:2]
+    pixels = vtk_to_numpy(picture.GetPointData().GetScalars())
+    out = io.BytesIO()
+    Image.frombuffer("RGB", (width, height), pixels, "raw", "RGB", 0, -1).save(
+        out, "JPEG", quality=quality)
+    return out.getvalue()
 
 
 def address_warning(host: str) -> str | None:

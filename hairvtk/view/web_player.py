@@ -99,10 +99,8 @@ def build_animation_page(app: AnimationApp, server):
     state.update(app.values())
 
     def push():
+        pictures.send()
         state.update(app.values())
-        app.pl.render_window.Modified()
-        ctrl.view_update()
-        pictures.flush()
 
     async def playing():  # steps the player while it plays, as the window's timer does
         while app.player.playing:
@@ -135,11 +133,7 @@ def build_animation_page(app: AnimationApp, server):
                                end=(ctrl.hair_apply, f"['{name}', $event]"))
                 html.Div("{{ status }}", classes="text-caption mt-2", id="hair-status")
         with layout.content:
-            view, pictures = remote_view(server, app.pl.render_window, app.window_size)
-    ctrl.view_update = view.update
-    # the still picture after a drag, as soon as it is encoded (as the groom's page does)
-    app.pl.iren.interactor.GetInteractorStyle().AddObserver(
-        "EndInteractionEvent", lambda *_: pictures.flush())
+            pictures = remote_view(server, app.pl.render_window, app.window_size)
     return layout
 
 
