@@ -15,8 +15,9 @@ length. A change is a slider set to a value (by its thumb's arrow keys) and
 released (its thumb pressed and let go), the same six
 releases ``bench_window.py`` makes in the window (strands per cluster, length
 and rest angle ranges for grown hair; cut fraction and clump tightness for a
-file): the time to the first new picture, and to the last one (the full level
-of detail) once the pictures stop for 1.5 s.
+file): the time from the release, as the page gets it, to the first new
+picture, and to the last one (the full level of detail) once the pictures stop
+for 1.5 s.
 
 Side by side: the window (``scripts/bench_window.py``) on the same groom at
 the page's view size, :data:`hairvtk.view.web.VIEW_SIZE`, in a process of its
@@ -44,12 +45,16 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent
 CHROMIUM, CHROMEDRIVER = "/usr/bin/chromium", "/usr/bin/chromedriver"
-#: Stamps each new picture of the view (performance.now(), ms) into window.hairFrames.
+#: Stamps each new picture of the view (performance.now(), ms) into window.hairFrames, and
+#: each mouse release as the page gets it (before its own handlers) into window.hairReleases.
 OBSERVER = """
 window.hairFrames = [];
+window.hairReleases = [];
 const img = document.querySelector('#hair-view img');
 new MutationObserver(() => window.hairFrames.push(performance.now()))
     .observe(img, {attributes: true, attributeFilter: ['src']});
+document.addEventListener('pointerup', () => window.hairReleases.push(performance.now()),
+                          {capture: true});
 """
 
 
@@ -248,7 +253,10 @@ def change(driver, slider_id, value):
 
     The value is set exactly with the thumb's arrow keys (which only move it: the page
     regrows on a release), then the thumb is pressed and released where it sits, as a drag
-    ends; the time runs from the release (a drag by pixels landed a few steps off).
+    ends (a drag by pixels landed a few steps off). The time runs from the release as the
+    page gets it (its ``pointerup``, before the slider's own handler), as ``bench_window.py``'s
+    runs from the slider's event in the window: not from the DevTools call that makes it,
+    which goes through chromedriver and took another 2-6 ms.
     """
     from selenium.webdriver.common.by import By
     from selenium.webdriver.common.keys import Keys
@@ -275,9 +283,11 @@ def change(driver, slider_id, value):
 
     mouse("mouseMoved", buttons=0)
     mouse("mousePressed", buttons=1, clickCount=1)
-    start = _now(driver)
+    sent = _now(driver)
     mouse("mouseReleased", buttons=0, clickCount=1)
-    frames = _quiet(driver, start, first=True)
+    frames = _quiet(driver, sent, first=True)
+    # from the release as the page got it, as the window's time runs from its slider's event
+    start = max(t for t in driver.execute_script("return window.hairReleases;") if t > sent)
     if not frames:
         raise RuntimeError(f"no new picture after {slider_id} was released")
     reached = float(thumb.get_attribute("aria-valuenow"))
