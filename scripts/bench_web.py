@@ -265,14 +265,21 @@ def change(driver, slider_id, value):
     slider = label.find_element(By.XPATH, "./ancestor::div[contains(@class,'v-slider')][1]")
     thumb = slider.find_element(By.CSS_SELECTOR, ".v-slider-thumb")
     driver.execute_script("arguments[0].focus();", thumb)
+    target = value
     for _ in range(1000):  # an arrow key moves the thumb one step
         now = float(thumb.get_attribute("aria-valuenow"))
-        if abs(now - value) < 1e-9:
+        if abs(now - target) < 1e-9:
             break
         thumb.send_keys(Keys.ARROW_RIGHT if value > now else Keys.ARROW_LEFT)
         moved = float(thumb.get_attribute("aria-valuenow"))
         if abs(moved - value) >= abs(now - value):
-            raise RuntimeError(f"{slider_id}: the arrow keys cannot reach {value} from {now}")
+            # past it: ``value`` lies between two steps (a modifier's slider has 100 steps
+            # over its range); the nearer one, a fraction of a step off, is released
+            if abs(moved - now) < 1e-9 or abs(moved - value) >= abs(moved - now):
+                raise RuntimeError(f"{slider_id}: the arrow keys cannot reach {value} from {now}")
+            target = min((now, moved), key=lambda step: abs(step - value))
+            if target == now:
+                thumb.send_keys(Keys.ARROW_LEFT if value > now else Keys.ARROW_RIGHT)
     time.sleep(0.5)  # the thumb slides to its new place
     at = thumb.rect
     x, y = at["x"] + at["width"] / 2, at["y"] + at["height"] / 2
@@ -291,8 +298,8 @@ def change(driver, slider_id, value):
     if not frames:
         raise RuntimeError(f"no new picture after {slider_id} was released")
     reached = float(thumb.get_attribute("aria-valuenow"))
-    if abs(reached - value) > 1e-9:
-        raise RuntimeError(f"{slider_id} went to {reached}, not {value}")
+    if abs(reached - target) > 1e-9:
+        raise RuntimeError(f"{slider_id} went to {reached}, not {target}")
     return (min(frames) - start) / 1000, (max(frames) - start) / 1000
 
 

@@ -172,6 +172,35 @@ def test_per_point_colours_are_drawn_at_their_points(tmp_path):
     assert hair_pixels(top)[1][2] + 0.2 < hair_pixels(bottom)[1][2]
 
 
+def test_a_grooms_colour_table_is_made_once_for_its_moving_and_still_meshes(tmp_path):
+    """The last groom's table is given again for the same look and layers (read-only), and
+    made anew for another look, other layers or another groom, with the same values."""
+    import gc
+    import weakref
+
+    from hairvtk.view.look import groom_sample_colors, make_look
+
+    path = write_hair(tmp_path / "ombre.hair", strands(), thickness=0.15, color=gradient_colors())
+    groom, look = hairvtk.load(path), make_look(color_spread=0.2)
+    table = groom_sample_colors(groom, look)
+    assert groom_sample_colors(groom, make_look(color_spread=0.2)) is table
+    assert not table.flags.writeable
+    with pytest.raises(ValueError):
+        table[0, 0] = 0
+    other = groom_sample_colors(groom, make_look(color_spread=0.1))
+    assert other is not table and not np.array_equal(other, table)
+    again = groom_sample_colors(groom, look)
+    assert again is not table and np.array_equal(again, table)
+    assert groom_sample_colors(groom, look, layers=2) is not again
+    twin = hairvtk.load(path)
+    assert groom_sample_colors(twin, look) is not again
+    np.testing.assert_array_equal(groom_sample_colors(twin, look), again)
+    kept = weakref.ref(twin)
+    del groom, twin
+    gc.collect()
+    assert kept() is None  # the kept table keeps no groom alive
+
+
 def test_opacity_makes_the_hair_lighter(tmp_path):
     from hairvtk.view import render
 

@@ -224,6 +224,9 @@ def test_each_picture_is_the_view_just_drawn_as_a_jpeg():
         screenshot = np.asarray(pl.screenshot(return_img=True))[..., :3]
         assert screenshot.shape == (76, 100, 3)
         assert np.abs(screenshot.astype(float) - picture).mean() < 8
+        delivery.window = None  # a view that is gone sends nothing
+        assert delivery.still_render({"view": "7", "quality": 95}) == {"stale": False,
+                                                                       "image": None}
     finally:
         pl.close()
 

@@ -60,6 +60,7 @@ from __future__ import annotations
 import colorsys
 import dataclasses
 import math
+import weakref
 from dataclasses import dataclass
 
 import numpy as np
@@ -417,16 +418,35 @@ def _own_sample_colors(look: Look, colors, seed: int) -> np.ndarray:
     return np.clip(np.rint(out.reshape(n * m, 3) * 255.0), 0, 255).astype(np.uint8)
 
 
+#: The last groom's colour table, ``(weakref to the groom, look, layers, table)``: a change
+#: draws the moving mesh and then the still mesh of one groom, and a groom's own colours cost
+#: the table's HSV spread at every sample each time (0.18 s for a 10,000-strand file of 61
+#: samples a strand; the new hair's centrelines came 0.17 s later for it).
+_last_table = None
+
+
 def groom_sample_colors(groom, look: Look, *, layers: int = 1) -> np.ndarray:
     """The hair's colours at every spine sample of ``groom``: ``(n_strands * samples_along, 3)``
-    uint8 RGB, or ``(..., 4)`` RGBA when the groom has an opacity below 1.
+    uint8 RGB, or ``(..., 4)`` RGBA when the groom has an opacity below 1 (read-only).
 
     The look's gradient and spread (:func:`sample_colors`), around the
     groom's own colours where the look takes them (:func:`groom_look`). The
     alpha is the groom's opacity, for a surface seen through ``layers`` times
-    (2 for closed tubes: ``1 - sqrt(1 - opacity)`` each).
+    (2 for closed tubes: ``1 - sqrt(1 - opacity)`` each). The last groom's
+    table is kept and given again for the same groom, look and ``layers``.
     """
+    global _last_table
     look = groom_look(look, groom)
+    last = _last_table
+    if last is not None and last[0]() is groom and last[1] == look and last[2] == layers:
+        return last[3]
+    table = _sample_color_table(groom, look, layers)
+    table.flags.writeable = False
+    _last_table = (weakref.ref(groom), look, layers, table)
+    return table
+
+
+def _sample_color_table(groom, look: Look, layers: int) -> np.ndarray:
     n, m = groom.n_strands, groom.samples_along
     seed = groom_seed(groom, look)
     colors = varying_colors(groom, look)

@@ -628,6 +628,8 @@ class _Pictures:
         of ``options``' quality (never stale: the picture is the one just drawn)."""
         began = time.perf_counter()
         window = self.link.get_view(options["view"])
+        if not window:  # the view is gone: nothing to send
+            return {"stale": False, "image": None}
         size = [int(n) for n in options.get("size") or window.GetSize()[:2]]
         if size != list(window.GetSize()[:2]) and min(size) > 10:
             window.SetSize(size)
