@@ -201,6 +201,33 @@ def test_a_grooms_colour_table_is_made_once_for_its_moving_and_still_meshes(tmp_
     assert kept() is None  # the kept table keeps no groom alive
 
 
+@pytest.mark.parametrize("see_through", [False, True])
+def test_the_moving_meshs_colours_are_the_tables_at_its_few_samples(tmp_path, rng, see_through):
+    """The moving mesh (7 of the spine samples) gets its colours from a table of those
+    samples alone, value for value those of the whole table (RGB, or RGBA with an opacity)."""
+    import hairvtk.view.look as looks
+    from hairvtk.view.look import groom_point_colors, groom_sample_colors, make_look
+    from hairvtk.view.scene import moving_mesh
+
+    transparency = rng.uniform(0.0, 0.6, N_STRANDS * N_POINTS) if see_through else 0.0
+    path = write_hair(tmp_path / "ombre.hair", strands(), thickness=0.15, color=gradient_colors(),
+                      transparency=transparency)
+    groom = hairvtk.load(path)
+    mesh = moving_mesh(groom)
+    strand_id, s = np.asarray(mesh["strand_id"]), np.asarray(mesh["s"])
+    assert len(np.unique(s)) * 2 <= groom.samples_along
+    for look in (make_look(color_spread=0.3), make_look(color="#804020", color_spread=0.3),
+                 make_look(tip_color="white", color_spread=0.0)):
+        looks._last_table = None
+        few = groom_point_colors(groom, look, strand_id, s)
+        assert looks._last_table is None  # no whole table was made for them
+        table = groom_sample_colors(groom, look)
+        assert few.shape == (mesh.n_points, 4 if see_through else 3)
+        np.testing.assert_array_equal(few, groom_point_colors(groom, look, strand_id, s))
+        sample = np.rint(s * (groom.samples_along - 1)).astype(int)
+        np.testing.assert_array_equal(few, table[strand_id * groom.samples_along + sample])
+
+
 def test_opacity_makes_the_hair_lighter(tmp_path):
     from hairvtk.view import render
 

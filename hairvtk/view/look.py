@@ -285,17 +285,19 @@ def point_colors(look: Look, strand_id, s, n_strands: int, seed: int = 0) -> np.
     return out
 
 
-def sample_colors(look: Look, n_strands: int, samples_along: int, seed: int = 0) -> np.ndarray:
+def sample_colors(look: Look, n_strands: int, samples_along: int, seed: int = 0, *,
+                  samples=None) -> np.ndarray:
     """RGB ``(n_strands * samples_along, 3)`` uint8 at every spine sample, strand by strand.
 
     The values of :func:`point_colors` for the spine samples' strand ids and
-    ``s``, without making those arrays (blocks of strands).
+    ``s``, without making those arrays (blocks of strands); with ``samples``
+    (indices of spine samples), at those samples only: ``(n_strands * len(samples), 3)``.
     """
     from ..groom.tubes import along_parameters
 
     roots, tips = strand_colors(look, n_strands, seed)
-    m = samples_along
-    s = along_parameters(m)
+    s = _parameters(samples_along, samples)
+    m = len(s)
     out = np.empty((n_strands * m, 3), dtype=np.uint8)
     per = max(1, COLOR_BLOCK // m)
     for start in range(0, n_strands, per):
@@ -365,25 +367,35 @@ def groom_look(look: Look, groom) -> Look:
     return dataclasses.replace(look, color=root, tip_color=tip)
 
 
-def varying_colors(groom, look: Look) -> np.ndarray | None:
+def _parameters(samples_along: int, samples=None) -> np.ndarray:
+    """The spine samples' parameters along the strand (those of indices ``samples`` only)."""
+    from ..groom.tubes import along_parameters
+
+    t = along_parameters(samples_along)
+    return t if samples is None else t[np.asarray(samples)]
+
+
+def varying_colors(groom, look: Look, samples=None) -> np.ndarray | None:
     """The groom's own colours at every spine sample, ``(n_strands, samples_along, 3)``, when
     the look takes them and they vary (else ``None``): the B-spline of the point colours
-    over the centreline's knots, as the radius is (:attr:`hairvtk.Groom.spine_radius`)."""
-    from ..groom.tubes import along_parameters, sample_centerlines
+    over the centreline's knots, as the radius is (:attr:`hairvtk.Groom.spine_radius`).
+    With ``samples`` (indices of spine samples), at those samples only."""
+    from ..groom.tubes import sample_centerlines
 
     if not look.own_color:
         return None
     color = own_color(groom)
     if color is None or color.ndim == 1:
         return None
-    samples = sample_centerlines(groom.strands, color, along_parameters(groom.samples_along))
-    return np.clip(samples, 0.0, 1.0)
+    t = _parameters(groom.samples_along, samples)
+    return np.clip(sample_centerlines(groom.strands, color, t), 0.0, 1.0)
 
 
-def sample_opacity(groom) -> np.ndarray | None:
+def sample_opacity(groom, samples=None) -> np.ndarray | None:
     """The groom's own opacity at every spine sample, ``(n_strands, samples_along)`` in [0, 1]
-    (``None`` when it has none, or every point is opaque)."""
-    from ..groom.tubes import along_parameters, sample_centerlines
+    (``None`` when it has none, or every point is opaque); with ``samples`` (indices of spine
+    samples), at those samples only."""
+    from ..groom.tubes import sample_centerlines
 
     opacity = getattr(groom, "opacity", None)
     if opacity is None or groom.n_strands == 0:
@@ -391,23 +403,22 @@ def sample_opacity(groom) -> np.ndarray | None:
     opacity = np.asarray(opacity, dtype=float)
     if np.all(opacity >= 1.0):
         return None
+    t = _parameters(groom.samples_along, samples)
     if opacity.strides[0] == 0 or np.all(opacity == opacity[0]):
-        return np.full((groom.n_strands, groom.samples_along), float(np.clip(opacity[0], 0, 1)))
-    samples = sample_centerlines(groom.strands, opacity, along_parameters(groom.samples_along))
-    return np.clip(samples, 0.0, 1.0)
+        return np.full((groom.n_strands, len(t)), float(np.clip(opacity[0], 0, 1)))
+    return np.clip(sample_centerlines(groom.strands, opacity, t), 0.0, 1.0)
 
 
-def _own_sample_colors(look: Look, colors, seed: int) -> np.ndarray:
-    """RGB uint8 ``(n * m, 3)`` from the groom's colours at the samples ``(n, m, 3)``: blended
-    to a given tip, then the per-strand spread (the draws of :func:`strand_colors`)."""
+def _own_sample_colors(look: Look, colors, seed: int, t) -> np.ndarray:
+    """RGB uint8 ``(n * m, 3)`` from the groom's colours at the samples ``(n, m, 3)`` of
+    parameters ``t``: blended to a given tip, then the per-strand spread (the draws of
+    :func:`strand_colors`)."""
     from matplotlib.colors import hsv_to_rgb, rgb_to_hsv
-
-    from ..groom.tubes import along_parameters
 
     n, m, _ = colors.shape
     out = np.array(colors, dtype=float)
     if not look.own_tip:
-        w = gradient(along_parameters(m)).astype(float)[None, :, None]
+        w = gradient(t).astype(float)[None, :, None]
         out = out * (1.0 - w) + np.asarray(look.tip_color, dtype=float) * w
     if look.color_spread > 0 and n:
         draws = np.random.default_rng(seed).uniform(-1.0, 1.0, size=(n, 2))
@@ -446,12 +457,16 @@ def groom_sample_colors(groom, look: Look, *, layers: int = 1) -> np.ndarray:
     return table
 
 
-def _sample_color_table(groom, look: Look, layers: int) -> np.ndarray:
+def _sample_color_table(groom, look: Look, layers: int, samples=None) -> np.ndarray:
+    """:func:`groom_sample_colors`' table (at spine samples ``samples`` only, if given)."""
     n, m = groom.n_strands, groom.samples_along
     seed = groom_seed(groom, look)
-    colors = varying_colors(groom, look)
-    rgb = sample_colors(look, n, m, seed) if colors is None else _own_sample_colors(look, colors, seed)
-    opacity = sample_opacity(groom)
+    colors = varying_colors(groom, look, samples)
+    if colors is None:
+        rgb = sample_colors(look, n, m, seed, samples=samples)
+    else:
+        rgb = _own_sample_colors(look, colors, seed, _parameters(m, samples))
+    opacity = sample_opacity(groom, samples)
     if opacity is None:
         return rgb
     alpha = opacity.reshape(-1)
@@ -476,8 +491,18 @@ def groom_point_colors(groom, look: Look, strand_id, s, *, layers: int = 1) -> n
     look = groom_look(look, groom)
     if not has_own_values(groom, look):
         return point_colors(look, strand_id, s, groom.n_strands, groom_seed(groom, look))
-    table = groom_sample_colors(groom, look, layers=layers)
     n, m = groom.n_strands, groom.samples_along
+    last = _last_table
+    kept = last is not None and last[0]() is groom and last[1] == look and last[2] == layers
+    if not kept and n and on_samples(s, m):
+        # on a few of the spine samples (the moving mesh's 7): a table of those alone
+        index = np.rint(np.asarray(s, dtype=np.float32) * (m - 1)).astype(np.int64)
+        used = np.unique(index)
+        if 2 * len(used) <= m:
+            table = _sample_color_table(groom, look, layers, used)
+            rows = np.asarray(strand_id, dtype=np.int64) * len(used)
+            return table[rows + np.searchsorted(used, index)]
+    table = groom_sample_colors(groom, look, layers=layers)
     table = table.reshape(n, m, -1).astype(np.float32)
     out = np.empty((len(np.asarray(s)), table.shape[2]), dtype=np.uint8)
     for i in range(table.shape[2]):  # over the 3 or 4 channels
