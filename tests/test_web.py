@@ -463,6 +463,12 @@ def test_the_page_regrows_on_a_slider_and_shows_the_servers_render(server, brows
     label = browser.find_element(By.ID, "slider-strands_per_cluster")
     thumb = label.find_element(By.XPATH, "./ancestor::div[contains(@class,'v-slider')][1]"
                                          "//div[contains(@class,'v-slider-thumb')]")
+    # page.css: nothing animates (each frame of vuetify's would take the server's cores)
+    moves = browser.execute_script(
+        "const e = [...arguments[0].querySelectorAll('*'), arguments[0]];"
+        "return e.map(x => getComputedStyle(x)).flatMap(c => [c.transitionDuration,"
+        " c.animationDuration]).filter(d => d.split(',').some(v => parseFloat(v) > 0));", thumb)
+    assert moves == []
     ActionChains(browser).click_and_hold(thumb).move_by_offset(60, 0).release().perform()
     value = int(thumb.get_attribute("aria-valuenow"))
     assert value >= 30, value  # 3x the strands or more: a picture that must look different

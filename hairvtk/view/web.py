@@ -453,7 +453,8 @@ def remote_view(server, render_window, window_size):
     """The page's view: trame-vtk's remote view of ``render_window``, drags through orbit.js.
 
     Made inside the page's layout (as ``#hair-view``, ``window_size`` pixels), with
-    ``orbit.js``'s element (``#hair-orbit``) over it, and its picture stream, a
+    ``orbit.js``'s element (``#hair-orbit``) over it (and ``page.css``: no transitions or
+    animations), and its picture stream, a
     :class:`_Pictures` configured on trame-vtk's image delivery. Both pages, the groom's
     and the moving hair's, show their hair through this.
 
@@ -471,7 +472,7 @@ def remote_view(server, render_window, window_size):
     from trame.widgets import html, vtk as vtk_widgets
 
     server.enable_module({"serve": {"hairvtk": str(Path(__file__).parent)},
-                          "scripts": ["hairvtk/orbit.js"]})
+                          "scripts": ["hairvtk/orbit.js"], "styles": ["hairvtk/page.css"]})
     with html.Div(style=f"width: {window_size[0]}px; height: {window_size[1]}px; "
                         "position: relative;", id="hair-view"):
         vtk_widgets.VtkRemoteView(render_window, ref="hair_view", interactive_ratio=MOVING_RATIO,
