@@ -293,8 +293,6 @@ def sample_colors(look: Look, n_strands: int, samples_along: int, seed: int = 0,
     ``s``, without making those arrays (blocks of strands); with ``samples``
     (indices of spine samples), at those samples only: ``(n_strands * len(samples), 3)``.
     """
-    from ..groom.tubes import along_parameters
-
     roots, tips = strand_colors(look, n_strands, seed)
     s = _parameters(samples_along, samples)
     m = len(s)
@@ -429,11 +427,19 @@ def _own_sample_colors(look: Look, colors, seed: int, t) -> np.ndarray:
     return np.clip(np.rint(out.reshape(n * m, 3) * 255.0), 0, 255).astype(np.uint8)
 
 
-#: The last groom's colour table, ``(weakref to the groom, look, layers, table)``: a change
-#: draws the moving mesh and then the still mesh of one groom, and a groom's own colours cost
-#: the table's HSV spread at every sample each time (0.18 s for a 10,000-strand file of 61
-#: samples a strand; the new hair's centrelines came 0.17 s later for it).
+#: The last groom's colour table, ``(weakref to the groom, look, layers, table)``: at
+#: ``auto`` every stop of the camera makes the same groom's still mesh again, and a groom's
+#: own colours cost the table's HSV spread at every sample each time (0.18 s for a
+#: 10,000-strand file of 61 samples a strand).
 _last_table = None
+
+
+def _kept_table(groom, look: Look, layers: int):
+    """The kept table (:data:`_last_table`) if it is ``groom``'s for ``look`` and ``layers``."""
+    last = _last_table
+    if last is not None and last[0]() is groom and last[1] == look and last[2] == layers:
+        return last[3]
+    return None
 
 
 def groom_sample_colors(groom, look: Look, *, layers: int = 1) -> np.ndarray:
@@ -448,9 +454,9 @@ def groom_sample_colors(groom, look: Look, *, layers: int = 1) -> np.ndarray:
     """
     global _last_table
     look = groom_look(look, groom)
-    last = _last_table
-    if last is not None and last[0]() is groom and last[1] == look and last[2] == layers:
-        return last[3]
+    kept = _kept_table(groom, look, layers)
+    if kept is not None:
+        return kept
     table = _sample_color_table(groom, look, layers)
     table.flags.writeable = False
     _last_table = (weakref.ref(groom), look, layers, table)
@@ -492,13 +498,11 @@ def groom_point_colors(groom, look: Look, strand_id, s, *, layers: int = 1) -> n
     if not has_own_values(groom, look):
         return point_colors(look, strand_id, s, groom.n_strands, groom_seed(groom, look))
     n, m = groom.n_strands, groom.samples_along
-    last = _last_table
-    kept = last is not None and last[0]() is groom and last[1] == look and last[2] == layers
-    if not kept and n and on_samples(s, m):
+    if _kept_table(groom, look, layers) is None and n and on_samples(s, m):
         # on a few of the spine samples (the moving mesh's 7): a table of those alone
         index = np.rint(np.asarray(s, dtype=np.float32) * (m - 1)).astype(np.int64)
         used = np.unique(index)
-        if 2 * len(used) <= m:
+        if 0 < 2 * len(used) <= m:
             table = _sample_color_table(groom, look, layers, used)
             rows = np.asarray(strand_id, dtype=np.int64) * len(used)
             return table[rows + np.searchsorted(used, index)]

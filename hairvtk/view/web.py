@@ -686,6 +686,18 @@ def jpeg(render_window, quality: int) -> bytes:
     by Pillow, whose libjpeg-turbo takes 1.5 ms for 800 x 600 at quality 95
     where VTK's own JPEG writer takes 9 ms. VTK's rows run bottom to top, and
     Pillow reads them so (a negative stride), with no copy made for it.
+
+    Parameters
+    ----------
+    render_window : vtkRenderWindow
+        Drawn already (nothing is drawn here).
+    quality : int
+        Pillow's JPEG quality.
+
+    Returns
+    -------
+    bytes
+        The JPEG file's bytes, the window's size.
     """
     from PIL import Image
 
