@@ -592,6 +592,7 @@ def test_the_page_for_a_hair_file_has_the_modifier_sliders_and_cuts_at_once(tmp_
     """``hairvtk serve FILE``: the page of a loaded groom, clumped, curled and cut on the page."""
     from selenium.webdriver.common.action_chains import ActionChains
     from selenium.webdriver.common.by import By
+    from selenium.webdriver.common.keys import Keys
 
     from hairvtk import grow
     from hairvtk.io import export
@@ -623,6 +624,15 @@ def test_the_page_for_a_hair_file_has_the_modifier_sliders_and_cuts_at_once(tmp_
         after = _settled_image(browser, unlike=before)
         assert _hair(after).mean() < _hair(before).mean()  # shorter hair, less of it
         assert browser.find_element(By.ID, "hair-status").text.startswith("200 strands")
+        # the thumb's label to three significant digits too: a step (a hundredth of the
+        # range) off the top lands on four (0.9905)
+        browser.execute_script("arguments[0].focus();", thumb)
+        thumb.send_keys(Keys.END, Keys.ARROW_LEFT)
+        raw = float(thumb.get_attribute("aria-valuenow"))
+        assert len(f"{raw:g}".replace(".", "").lstrip("0")) > 3, raw
+        bubble = _wait(lambda: thumb.find_elements(By.CSS_SELECTOR, ".v-slider-thumb__label"), 10,
+                       "the thumb's label")[0]
+        assert bubble.get_attribute("textContent").strip() == f"{float(f'{raw:.3g}'):g}", raw
         assert server.process.poll() is None
     finally:
         assert server.stop() == 0

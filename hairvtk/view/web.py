@@ -67,6 +67,8 @@ MOVING_RATIO = 0.5
 #: Nearly every byte sent is a JPEG already, and deflating each picture cost the server
 #: 2-3 ms of CPU and the browser as much again (``scripts/bench_web.py``).
 TRAME_OPTIONS = ["--no-ws-compress"]
+#: A page expression showing a number to three significant digits (``.format(expression)``).
+_PRECISION = "Number(Number({}).toPrecision(3))"
 #: Longest colour text accepted from a client.
 MAX_TEXT = 64
 #: Hosts that mean "every address".
@@ -419,14 +421,16 @@ def build_page(app: HairApp, server):
                                id=f"slider-{name}", classes="mb-1",
                                end=(ctrl.hair_apply, f"['{name}', $event]"))
                 for control, label, low, high, integer in app.modifiers:
-                    # (three significant digits: a groom's own value may be any float)
-                    v3.VSlider(v_model=(control,),
-                               label=(f"'{label} ' + Number(Number({control}).toPrecision(3))",),
-                               min=low,
-                               max=high,
-                               step=1 if integer else (high - low) / 100.0, thumb_label=True,
-                               hide_details=True, density="compact", id=f"slider-{control}",
-                               end=(ctrl.hair_apply, f"['{control}', $event]"))
+                    # (three significant digits, the thumb's too: a groom's own value may be
+                    # any float, and a step of a hundredth of the range lands on 0.8005)
+                    with v3.VSlider(v_model=(control,),
+                                    label=(f"'{label} ' + {_PRECISION.format(control)}",),
+                                    min=low, max=high,
+                                    step=1 if integer else (high - low) / 100.0, thumb_label=True,
+                                    hide_details=True, density="compact", id=f"slider-{control}",
+                                    end=(ctrl.hair_apply, f"['{control}', $event]")):
+                        with v3.Template(v_slot_thumb_label="{ modelValue }"):
+                            html.Span(f"{{{{ {_PRECISION.format('modelValue')} }}}}")
                 if regrowable:
                     v3.VSwitch(v_model=("combed",), label="combed (off: messy)", hide_details=True,
                                density="compact", id="switch-combed",
