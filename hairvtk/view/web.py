@@ -679,7 +679,8 @@ class _Pictures:
                     await asyncio.wait_for(self.monitor.completion(), SEND_WAIT)
             then()
 
-        # a task's first step comes after the pictures asked for before it (both call_soon)
+        # (a picture :meth:`send` drew is handed to wslink already; one asked for through
+        # push_render is drawn first: its turn was taken before this task's first step)
         asyncio.ensure_future(wait())
 
 
