@@ -16,8 +16,8 @@ released (its thumb pressed and let go), the same six
 releases ``bench_window.py`` makes in the window (strands per cluster, length
 and rest angle ranges for grown hair; cut fraction and clump tightness for a
 file): the time from the release, as the page gets it, to the first new
-picture, and to the last one (the full level of detail) once the pictures stop
-for 1.5 s.
+picture, and to the last one (the full level of detail) once the page's status
+says it is drawn and no picture has come for 0.5 s.
 
 Side by side: the window (``scripts/bench_window.py``) on the same groom at
 the page's view size, :data:`hairvtk.view.web.VIEW_SIZE`, in a process of its
@@ -45,16 +45,21 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent
 CHROMIUM, CHROMEDRIVER = "/usr/bin/chromium", "/usr/bin/chromedriver"
-#: Stamps each new picture of the view (performance.now(), ms) into window.hairFrames, and
-#: each mouse release as the page gets it (before its own handlers) into window.hairReleases.
+#: Stamps each new picture of the view (performance.now(), ms) into window.hairFrames, each
+#: mouse release as the page gets it (before its own handlers) into window.hairReleases, and
+#: each status line the page shows, with its time, into window.hairStatus.
 OBSERVER = """
 window.hairFrames = [];
 window.hairReleases = [];
+window.hairStatus = [];
 const img = document.querySelector('#hair-view img');
 new MutationObserver(() => window.hairFrames.push(performance.now()))
     .observe(img, {attributes: true, attributeFilter: ['src']});
 document.addEventListener('pointerup', () => window.hairReleases.push(performance.now()),
                           {capture: true});
+const status = document.querySelector('#hair-status');
+new MutationObserver(() => window.hairStatus.push([performance.now(), status.textContent]))
+    .observe(status, {childList: true, characterData: true, subtree: true});
 """
 
 
@@ -126,6 +131,21 @@ def _quiet(driver, since, gap=1.5, limit=120.0, *, first=False):
             return frames
         time.sleep(0.1)
     raise RuntimeError("the page's pictures did not settle")
+
+
+def _refined(driver, since, limit=120.0):
+    """Wait until the page's status, after ``since`` (ms), has said that the still level of
+    detail was next and then no longer does (the page sends it after that picture), as
+    ``bench_window.py`` waits for the window's refinement."""
+    deadline = time.monotonic() + limit
+    while time.monotonic() < deadline:
+        shown = [text for t, text in driver.execute_script("return window.hairStatus;")
+                 if t > since]
+        waiting = next((i for i, text in enumerate(shown) if "next" in text), None)
+        if waiting is not None and any("next" not in text for text in shown[waiting:]):
+            return
+        time.sleep(0.05)
+    raise RuntimeError("the page's still level of detail did not come")
 
 
 def _cpu_seconds(match) -> float:
@@ -265,21 +285,23 @@ def change(driver, slider_id, value):
     slider = label.find_element(By.XPATH, "./ancestor::div[contains(@class,'v-slider')][1]")
     thumb = slider.find_element(By.CSS_SELECTOR, ".v-slider-thumb")
     driver.execute_script("arguments[0].focus();", thumb)
-    target = value
     for _ in range(1000):  # an arrow key moves the thumb one step
         now = float(thumb.get_attribute("aria-valuenow"))
-        if abs(now - target) < 1e-9:
+        if abs(now - value) < 1e-9:
             break
-        thumb.send_keys(Keys.ARROW_RIGHT if value > now else Keys.ARROW_LEFT)
+        toward, back = (Keys.ARROW_RIGHT, Keys.ARROW_LEFT) if value > now else \
+            (Keys.ARROW_LEFT, Keys.ARROW_RIGHT)
+        thumb.send_keys(toward)
         moved = float(thumb.get_attribute("aria-valuenow"))
-        if abs(moved - value) >= abs(now - value):
-            # past it: ``value`` lies between two steps (a modifier's slider has 100 steps
-            # over its range); the nearer one, a fraction of a step off, is released
-            if abs(moved - now) < 1e-9 or abs(moved - value) >= abs(moved - now):
-                raise RuntimeError(f"{slider_id}: the arrow keys cannot reach {value} from {now}")
-            target = min((now, moved), key=lambda step: abs(step - value))
-            if target == now:
-                thumb.send_keys(Keys.ARROW_LEFT if value > now else Keys.ARROW_RIGHT)
+        if abs(moved - now) < 1e-9:
+            raise RuntimeError(f"{slider_id}: the arrow keys cannot reach {value} from {now}")
+        if (moved - value) * (now - value) <= 0:
+            # on it, or past it: ``value`` lies between two steps (a modifier's slider has
+            # 100 steps over its range), and the nearer one, a fraction of a step off, is kept
+            if abs(now - value) < abs(moved - value):
+                thumb.send_keys(back)
+            break
+    target = float(thumb.get_attribute("aria-valuenow"))
     time.sleep(0.5)  # the thumb slides to its new place
     at = thumb.rect
     x, y = at["x"] + at["width"] / 2, at["y"] + at["height"] / 2
@@ -292,7 +314,8 @@ def change(driver, slider_id, value):
     mouse("mousePressed", buttons=1, clickCount=1)
     sent = _now(driver)
     mouse("mouseReleased", buttons=0, clickCount=1)
-    frames = _quiet(driver, sent, first=True)
+    _refined(driver, sent)
+    frames = _quiet(driver, sent, gap=0.5, first=True)
     # from the release as the page got it, as the window's time runs from its slider's event
     start = max(t for t in driver.execute_script("return window.hairReleases;") if t > sent)
     if not frames:

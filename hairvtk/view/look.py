@@ -500,12 +500,14 @@ def groom_point_colors(groom, look: Look, strand_id, s, *, layers: int = 1) -> n
     n, m = groom.n_strands, groom.samples_along
     if _kept_table(groom, look, layers) is None and n and on_samples(s, m):
         # on a few of the spine samples (the moving mesh's 7): a table of those alone
-        index = np.rint(np.asarray(s, dtype=np.float32) * (m - 1)).astype(np.int64)
-        used = np.unique(index)
+        index = np.rint(np.asarray(s, dtype=np.float32) * np.float32(m - 1)).astype(np.int64)
+        present = np.zeros(m, dtype=bool)
+        present[index] = True
+        used = np.flatnonzero(present)
         if 0 < 2 * len(used) <= m:
             table = _sample_color_table(groom, look, layers, used)
-            rows = np.asarray(strand_id, dtype=np.int64) * len(used)
-            return table[rows + np.searchsorted(used, index)]
+            column = np.cumsum(present) - 1  # each used sample's column in that table
+            return table[np.asarray(strand_id, dtype=np.int64) * len(used) + column[index]]
     table = groom_sample_colors(groom, look, layers=layers)
     table = table.reshape(n, m, -1).astype(np.float32)
     out = np.empty((len(np.asarray(s)), table.shape[2]), dtype=np.uint8)
