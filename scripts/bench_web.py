@@ -33,6 +33,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import re
 import signal
 import socket
 import statistics
@@ -42,6 +43,7 @@ import tempfile
 import threading
 import time
 from pathlib import Path
+from urllib.parse import urlsplit
 
 ROOT = Path(__file__).resolve().parent
 CHROMIUM, CHROMEDRIVER = "/usr/bin/chromium", "/usr/bin/chromedriver"
@@ -75,18 +77,19 @@ def start_server(source):
     process = subprocess.Popen([sys.executable, "-m", "hairvtk", "serve", str(source), "--port",
                                 str(port)], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                                text=True)
-    ready = threading.Event()
+    ready, urls = threading.Event(), []
 
     def read():
         for line in process.stdout:
             if "http://" in line:
+                urls.append(re.search(r"http://\S+", line).group(0))  # with the page's token
                 ready.set()
 
     threading.Thread(target=read, daemon=True).start()
     if not ready.wait(120):
         process.kill()
         raise RuntimeError(f"hairvtk serve did not start: {process.stderr.read()}")
-    return process, f"http://127.0.0.1:{port}/"
+    return process, urls[0]
 
 
 def stop_server(process):
@@ -341,7 +344,7 @@ def measure_page(source, seconds, changes):
         time.sleep(2.0)  # the first picture, shaders compiled
         driver.execute_script(OBSERVER)
         _quiet(driver, 0.0)
-        row = drag(driver, seconds, server=f"--port {url.rsplit(':', 1)[1].strip('/')}")
+        row = drag(driver, seconds, server=f"--port {urlsplit(url).port}")
         shown, detailed = [], []
         for slider_id, value in changes:
             first, last = change(driver, slider_id, value)

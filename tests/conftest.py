@@ -85,6 +85,8 @@ CLASSIFIED = {
     "test_usd.py::test_damaged_crate_files_never_crash_the_caller": ["subprocess"],
     "test_sweep.py::test_cli_missing_extra_says_what_to_install": ["subprocess"],
     "test_web.py::test_the_server_stops_cleanly_on_sigterm": ["subprocess"],
+    "test_web.py::test_without_a_token_a_loopback_server_still_checks_origin_and_host": [
+        "subprocess"],
     # large renders and long loops
     "test_image_regression.py": ["slow"],  # the paper's figures, 5,000 strands each
     # path-traced pictures (Mitsuba 3): small, but a few seconds together

@@ -140,19 +140,24 @@ def test_the_page_plays_the_live_simulation_in_a_browser(tmp_path, browser):
     import threading
 
     from selenium.webdriver.common.by import By
-    from test_web import _free_port, _wait
+    from test_web import _ask, _free_port, _wait, printed_url
 
     port = _free_port()
     process = subprocess.Popen(
         [sys.executable, "-m", "hairvtk", "serve", "--simulate", "none", "--clusters", "3",
          "--strands-per-cluster", "2", "--parts", "6", "--port", str(port)],
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    ready = threading.Event()
-    threading.Thread(target=lambda: [ready.set() for line in process.stdout if "http://" in line],
-                     daemon=True).start()
+    ready, lines = threading.Event(), []
+    threading.Thread(target=lambda: [(lines.append(line), ready.set()) for line in process.stdout
+                                     if "http://" in line], daemon=True).start()
     try:
         assert ready.wait(60), "hairvtk serve --simulate did not start"
-        browser.get(f"http://127.0.0.1:{port}/")
+        url = printed_url(lines)  # the moving hair's page asks for its token too
+        assert "?token=" in url
+        assert _ask(port, "/ws", websocket=True)[0] == 403
+        assert _ask(port, url[url.index("/?"):].replace("/?", "/ws?"), websocket=True,
+                    origin="http://evil.example")[0] == 403
+        browser.get(url)
 
         def frame():
             found = browser.find_elements(By.ID, "hair-status")

@@ -11,6 +11,7 @@ import io
 import json
 import math
 import os
+import re
 import shutil
 import signal
 import socket
@@ -18,6 +19,7 @@ import subprocess
 import sys
 import threading
 import time
+from urllib.parse import parse_qs, urlsplit
 
 import numpy as np
 import pytest
@@ -328,17 +330,22 @@ def _free_port() -> int:
         return probe.getsockname()[1]
 
 
-class Server:
-    """``hairvtk serve`` in a subprocess; ``url`` once it printed it."""
+def printed_url(lines) -> str:
+    """The URL ``hairvtk serve`` printed (the page's address and its token)."""
+    return next(re.search(r"http://\S+", line).group(0) for line in lines if "http://" in line)
 
-    def __init__(self, folder, params, *, path=None):
+
+class Server:
+    """``hairvtk serve`` in a subprocess; ``url`` (with its token) once it printed it."""
+
+    def __init__(self, folder, params, *, path=None, options=()):
         if path is None:  # parameters to grow; else a hair file's path
             path = folder / "params.json"
             path.write_text(params.to_json())
         self.port = _free_port()
         self.process = subprocess.Popen(
-            [sys.executable, "-m", "hairvtk", "serve", str(path), "--port", str(self.port)],
-            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+            [sys.executable, "-m", "hairvtk", "serve", str(path), "--port", str(self.port),
+             *options], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         self.lines = []
         self.ready = threading.Event()
         self.reader = threading.Thread(target=self._read, daemon=True)
@@ -347,7 +354,8 @@ class Server:
             self.stop()
             raise RuntimeError(f"hairvtk serve did not start: {self.lines} "
                                f"{self.process.stderr.read() if self.process.poll() is not None else ''}")
-        self.url = f"http://127.0.0.1:{self.port}/"
+        self.url = printed_url(self.lines)  # with its token
+        self.token = parse_qs(urlsplit(self.url).query).get("token", [None])[0]
 
     def _read(self):
         for line in self.process.stdout:
@@ -643,3 +651,241 @@ def test_the_server_stops_cleanly_on_sigterm(tmp_path):
     assert "127.0.0.1" in server.url
     assert server.stop() == 0
     assert any("stopped" in line for line in server.lines), server.lines
+
+
+# ------------------------------------------------------------------ who may drive the page
+
+
+def _ask(port, path, *, origin=None, cookie=None, host=None, websocket=False):
+    """One GET of ``path`` (with ``websocket``, a websocket's opening handshake, as a browser
+    sends it); ``(status, headers, body)`` of the answer."""
+    import base64
+    import http.client
+
+    headers = {}
+    if websocket:
+        headers.update({"Upgrade": "websocket", "Connection": "Upgrade",
+                        "Sec-WebSocket-Key": base64.b64encode(os.urandom(16)).decode(),
+                        "Sec-WebSocket-Version": "13"})
+    for name, value in (("Origin", origin), ("Cookie", cookie), ("Host", host)):
+        if value is not None:
+            headers[name] = value
+    connection = http.client.HTTPConnection("127.0.0.1", port, timeout=20)
+    try:
+        connection.request("GET", path, headers=headers)
+        answer = connection.getresponse()
+        return answer.status, answer.headers, answer.read().decode("utf-8", "replace")
+    finally:
+        connection.close()
+
+
+def _cookie(server, token=None):
+    return f"hairvtk-token-{server.port}={server.token if token is None else token}"
+
+
+def test_a_foreign_origin_is_refused(server):
+    """Cross-site websocket hijacking: a page of another origin, holding the token, is refused."""
+    port, token = server.port, server.token
+    own = f"http://127.0.0.1:{port}"
+    for origin in ("http://evil.example", f"http://127.0.0.1:{_free_port()}",
+                   f"http://localhost:{port}", f"https://127.0.0.1:{port}", "null"):
+        for path, cookie, websocket in ((f"/ws?token={token}", None, True),
+                                        ("/ws", _cookie(server), True),
+                                        ("/index.html", _cookie(server), False),
+                                        (f"/?token={token}", None, False)):
+            status, _, body = _ask(port, path, origin=origin, cookie=cookie, websocket=websocket)
+            assert status == 403, (origin, path, status)
+            assert body.count("\n") <= 1 and f"Origin {origin!r}" in body and own in body, body
+    # the page's own origin, with the token, is let through
+    assert _ask(port, "/ws", origin=own, cookie=_cookie(server), websocket=True)[0] == 101
+    assert _ask(port, "/index.html", origin=own, cookie=_cookie(server))[0] == 200
+
+
+def test_a_missing_or_wrong_token_is_refused(server):
+    """The page, its files and the websocket, with no token, a wrong one or a wrong cookie."""
+    port, own = server.port, f"http://127.0.0.1:{server.port}"
+    wrong = "0" * len(server.token)
+    asks = [(path, cookie, websocket)
+            for path, websocket in (("/", False), ("/index.html", False), ("/ws", True))
+            for cookie in (None, _cookie(server, wrong), _cookie(server, ""))]
+    asks += [(f"{path}?token={token}", None, websocket)
+             for path, websocket in (("/", False), ("/index.html", False), ("/ws", True))
+             for token in (wrong, "", server.token[:-1], server.token + "0")]
+    for path, cookie, websocket in asks:
+        status, _, body = _ask(port, path, origin=own, cookie=cookie, websocket=websocket)
+        assert status == 403, (path, cookie, status)
+        assert body.count("\n") <= 1 and "token" in body and server.token not in body, body
+
+
+def test_the_token_in_the_url_opens_the_page_and_is_kept_in_a_cookie(server):
+    from http.cookies import SimpleCookie
+
+    port, token = server.port, server.token
+    assert len(token) >= 32 and server.url == f"http://127.0.0.1:{port}/?token={token}"
+    status, headers, _ = _ask(port, f"/?token={token}")
+    assert status == 302 and headers["Location"] == "/"  # the token leaves the address bar
+    morsel = SimpleCookie(headers["Set-Cookie"])[f"hairvtk-token-{port}"]
+    assert morsel.value == token and morsel["httponly"] and morsel["path"] == "/"
+    assert morsel["samesite"] == "Strict"
+    status, headers, _ = _ask(port, f"/index.html?token={token}&ui=main")
+    assert status == 302 and headers["Location"] == "/index.html?ui=main"
+    status, _, body = _ask(port, "/index.html", cookie=_cookie(server))
+    assert status == 200 and "<html" in body.lower()
+    # the websocket: with the cookie (the page's), or the token in its URL (another client)
+    assert _ask(port, "/ws", cookie=_cookie(server), websocket=True,
+                origin=f"http://127.0.0.1:{port}")[0] == 101
+    assert _ask(port, f"/ws?token={token}", websocket=True)[0] == 101
+
+
+def test_the_guard_on_an_aiohttp_application():
+    """``web_access.guard`` in the process (the quick set): the same checks as the server's."""
+    import asyncio
+
+    from aiohttp import DummyCookieJar, web
+    from aiohttp.test_utils import TestClient, TestServer
+
+    from hairvtk.view.web_access import cookie_name, guard, make_token
+
+    token = make_token()
+    assert len(token) == 48 and token != make_token()
+
+    async def page(request):
+        return web.Response(text="<html>the page</html>", content_type="text/html")
+
+    async def socket(request):
+        ws = web.WebSocketResponse()
+        await ws.prepare(request)
+        await ws.close()
+        return ws
+
+    async def asks(token):
+        app = web.Application()
+        app.router.add_get("/", page)
+        app.router.add_get("/ws", socket)
+        port = _free_port()
+        app.middlewares.append(guard(token=token, host="127.0.0.1", port=port))
+        async with TestClient(TestServer(app, host="127.0.0.1", port=port),
+                              cookie_jar=DummyCookieJar()) as client:  # only the cookies given
+            own, name = f"http://127.0.0.1:{client.port}", cookie_name(client.port)
+            upgrade = {"Upgrade": "websocket", "Connection": "Upgrade", "Sec-WebSocket-Version":
+                       "13", "Sec-WebSocket-Key": "dGhlIHNhbXBsZSBub25jZQ=="}
+
+            async def status(path, **headers):
+                async with client.get(path, headers=headers, allow_redirects=False) as answer:
+                    text = await answer.text()
+                    assert answer.status != 403 or text.count("\n") == 1, text
+                    return answer.status
+
+            found = [await status("/", Origin=own), await status("/ws", Origin=own, **upgrade),
+                     await status("/ws", Origin="http://evil.example", **upgrade),
+                     await status("/", Host=f"evil.example:{client.port}",
+                                  Origin=f"http://evil.example:{client.port}")]
+            if token is None:
+                return found
+            found += [await status(f"/?token={token}", Origin=own),
+                      await status("/", Cookie=f"{name}={token}"),
+                      await status("/ws", Cookie=f"{name}={token}", Origin=own, **upgrade),
+                      await status(f"/ws?token={token}", **upgrade),
+                      await status("/ws", Cookie=f"{name}={token}", Origin="http://evil.example",
+                                   **upgrade),
+                      await status(f"/?token={token[::-1]}"), await status("/", Cookie=f"{name}=x")]
+            return found
+
+    assert asyncio.run(asks(token)) == [403, 403, 403, 403, 302, 200, 101, 101, 403, 403, 403]
+    assert asyncio.run(asks(None)) == [200, 101, 403, 403]  # --no-token: Origin and Host only
+
+
+def test_no_token_is_refused_off_loopback(capsys):
+    from hairvtk.cli import main
+    from hairvtk.view.web import check_address
+
+    for host in ("0.0.0.0", "::", "192.168.1.5", "example.org"):
+        capsys.readouterr()
+        assert main(["serve", "--no-token", "--host", host, "--port", "8080"]) == 2
+        error = capsys.readouterr().err.strip()
+        assert "\n" not in error and "--no-token" in error and repr(host) in error, error
+        with pytest.raises(ValueError, match="--no-token"):
+            check_address(host, 8080, token=False)
+    for host in ("127.0.0.1", "127.0.0.2", "::1", "localhost"):
+        assert check_address(host, 8080, token=False) == (host, 8080)
+
+
+def test_without_a_token_a_loopback_server_still_checks_origin_and_host(tmp_path):
+    """``--no-token`` on 127.0.0.1: no token asked, but a foreign Origin and a Host that is
+    not this machine's loopback name (DNS rebinding) are refused."""
+    server = Server(tmp_path, SMALL.replace(clusters=2), options=["--no-token"])
+    try:
+        port, own = server.port, f"http://127.0.0.1:{server.port}"
+        assert server.token is None and server.url == f"{own}/"
+        assert _ask(server.port, "/")[0] == 302
+        assert _ask(port, "/index.html", origin=own)[0] == 200
+        assert _ask(port, "/ws", origin=own, websocket=True)[0] == 101
+        assert _ask(port, "/ws", origin="http://evil.example", websocket=True)[0] == 403
+        # evil.example made to resolve to 127.0.0.1: the origin matches the Host it sends
+        rebound = f"evil.example:{port}"
+        status, _, body = _ask(port, "/ws", origin=f"http://{rebound}", host=rebound,
+                               websocket=True)
+        assert status == 403 and repr(rebound) in body, body
+        assert _ask(port, "/index.html", host=f"localhost:{port}")[0] == 200
+    finally:
+        assert server.stop() == 0
+
+
+#: A page of another origin that opens the hairvtk page's websocket (``{url}``) and writes
+#: what happened in its title.
+FOREIGN_PAGE = """<!doctype html><title>waiting</title><script>
+const ws = new WebSocket("{url}");
+ws.onopen = () => {{ document.title = "open"; ws.close(); }};
+ws.onclose = (e) => {{ if (document.title !== "open") document.title = "refused " + e.code; }};
+</script>"""
+
+
+def test_the_page_needs_its_token_in_chromium(server, browser):
+    """The bare address is refused; the printed URL opens the page, which then reloads and
+    opens at the bare address (the cookie); a page of another origin cannot open its socket."""
+    import http.server
+
+    from selenium.webdriver.common.by import By
+
+    bare = f"http://127.0.0.1:{server.port}/"
+    browser.execute_cdp_cmd("Network.clearBrowserCookies", {})
+    browser.get(bare)
+    assert "token" in browser.find_element(By.TAG_NAME, "body").text
+    assert not browser.find_elements(By.ID, "hair-status")
+    for url in (server.url, None, bare):  # the printed URL, a reload, the bare address
+        if url is None:
+            browser.refresh()
+        else:
+            browser.get(url)
+        _wait(lambda: browser.find_elements(By.ID, "hair-status"), 30, f"the page at {url}")
+        assert "token" not in browser.current_url
+    socket_url = f"ws://127.0.0.1:{server.port}/ws"
+    opened = browser.execute_async_script(
+        "const ws = new WebSocket(arguments[0]), done = arguments[1];"
+        "ws.onopen = () => { ws.close(); done('open'); }; ws.onclose = () => done('closed');",
+        socket_url)
+    assert opened == "open"  # the page's own origin may: the check below can fail
+
+    page = FOREIGN_PAGE.format(url=socket_url).encode()
+
+    class Foreign(http.server.BaseHTTPRequestHandler):
+        def do_GET(self):
+            self.send_response(200)
+            self.send_header("Content-Type", "text/html")
+            self.end_headers()
+            self.wfile.write(page)
+
+        def log_message(self, *_):
+            pass
+
+    # another port of this machine: the same site, so chromium sends the page's cookie along
+    foreign = http.server.ThreadingHTTPServer(("127.0.0.1", 0), Foreign)
+    threading.Thread(target=foreign.serve_forever, daemon=True).start()
+    try:
+        browser.get(f"http://127.0.0.1:{foreign.server_address[1]}/")
+        title = _wait(lambda: browser.title if browser.title != "waiting" else None, 20,
+                      "the foreign page's socket")
+        assert title.startswith("refused"), title
+    finally:
+        foreign.shutdown()
+        foreign.server_close()

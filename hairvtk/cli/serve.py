@@ -21,13 +21,18 @@ def add_parser(commands):
         "wireframe, the modifiers, the colour) as a web page rendered on this machine "
         "(off-screen, no GPU needed); a hair file gets the modifier sliders (clump, curl, cut), "
         "wireframe and the colour, and is not regrown. Binds to "
-        "127.0.0.1 unless --host says otherwise. Ctrl-C or SIGTERM stops it. Needs pip install "
-        "hairvtk[web].")
+        "127.0.0.1 unless --host says otherwise. The URL it prints holds a random token, made at "
+        "each start: the page and its websocket are refused without it (the first visit keeps "
+        "it in a cookie), and from a page of another origin. Ctrl-C or SIGTERM stops it. "
+        "Needs pip install hairvtk[web].")
     parser.add_argument("--port", default=str(DEFAULT_PORT), metavar="N",
                         help="port to listen on (default: %(default)s)")
     parser.add_argument("--host", default=DEFAULT_HOST, metavar="ADDRESS",
                         help="address to bind (default: %(default)s; 0.0.0.0 listens on every "
                              "address)")
+    parser.add_argument("--no-token", action="store_true",
+                        help="ask for no token (with a loopback --host only: 127.0.0.1, ::1 or "
+                             "localhost); a page of another origin is still refused")
     parser.add_argument("--simulate", action="store_true",
                         help="run the simulation live in the page (play, wind and gravity "
                              "sliders), as 'hairvtk show --simulate' does in the window")
@@ -53,7 +58,7 @@ def run(args) -> int:
     if port is None or not 1 <= port <= 65535:
         raise CommandError(f"--port must be an integer between 1 and 65535, got {args.port!r}")
     try:
-        host, port = web.check_address(args.host, port)
+        host, port = web.check_address(args.host, port, token=not args.no_token)
     except ValueError as error:
         raise CommandError(str(error)) from None
     source = groom_source.source(args)
@@ -72,10 +77,12 @@ def run(args) -> int:
         else:
             live = Simulation(source.params)
         try:
-            return serve_animation(live, host=host, port=port, lod=args.lod, **view)
+            return serve_animation(live, host=host, port=port, token=not args.no_token,
+                                   lod=args.lod, **view)
         except web.ListenError as error:
             raise CommandError(str(error)) from None
     try:
-        return web.serve(source.params, groom, host=host, port=port, lod=args.lod, **view)
+        return web.serve(source.params, groom, host=host, port=port, token=not args.no_token,
+                         lod=args.lod, **view)
     except web.ListenError as error:
         raise CommandError(str(error)) from None

@@ -28,8 +28,10 @@ which reads it with the command line's own reader, :mod:`hairvtk.values`
 answers a bad one with one line shown in the page, leaving the hair as it
 was; controls other than these do not exist, the base is one of the built-in
 shapes, and no value names a file (the server never reads or writes a file a
-client names). The server binds to 127.0.0.1 unless told otherwise. The
-command ``hairvtk serve`` is :mod:`hairvtk.cli.serve`.
+client names). The server binds to 127.0.0.1 unless told otherwise, and only
+a client holding the token printed in the page's URL, from the page's own
+origin, may use it (:mod:`hairvtk.view.web_access`). The command ``hairvtk
+serve`` is :mod:`hairvtk.cli.serve`.
 """
 
 from __future__ import annotations
@@ -498,7 +500,8 @@ def remote_view(server, render_window, window_size):
 
 
 def serve(params=None, groom=None, *, host: str = DEFAULT_HOST, port: int = DEFAULT_PORT,
-          lod: str = "auto", window_size=VIEW_SIZE, out=None, look=None, camera=None) -> int:
+          token: bool = True, lod: str = "auto", window_size=VIEW_SIZE, out=None, look=None,
+          camera=None) -> int:
     """Serve the web view until Ctrl-C or SIGTERM; returns 0.
 
     Parameters
@@ -509,6 +512,9 @@ def serve(params=None, groom=None, *, host: str = DEFAULT_HOST, port: int = DEFA
     host : str, default: "127.0.0.1"
         ``"0.0.0.0"`` listens on every address (with a warning on stderr).
     port : int, default: 8080
+    token : bool, default: True
+        Ask for a random token, printed in the URL (:func:`run`); ``False``
+        (``--no-token``) only with a loopback ``host``.
     lod : {"full", "auto", "lines"}, default: "auto"
     window_size : (int, int), default: :data:`VIEW_SIZE`
     out : file, default: sys.stdout
@@ -517,7 +523,7 @@ def serve(params=None, groom=None, *, host: str = DEFAULT_HOST, port: int = DEFA
         As for :func:`hairvtk.view.render`.
     """
     require_trame()
-    host, port = check_address(host, port)
+    host, port = check_address(host, port, token=token)
     out = sys.stdout if out is None else out
     warning = address_warning(host)
     if warning:
@@ -527,15 +533,19 @@ def serve(params=None, groom=None, *, host: str = DEFAULT_HOST, port: int = DEFA
     app = HairApp(params, groom, lod=lod, window_size=window_size, look=look, camera=camera)
     server = get_server(f"hairvtk-{id(app)}", client_type="vue3")
     build_page(app, server)
-    return run(server, host, port, out=out, close=app.close)
+    return run(server, host, port, out=out, close=app.close, token=token)
 
 
-def run(server, host: str, port: int, *, out, close) -> int:
+def run(server, host: str, port: int, *, out, close, token: bool = True) -> int:
     """Run a page's trame ``server`` until Ctrl-C or SIGTERM, then ``close()``; returns 0.
 
-    Prints the URL to ``out`` once listening. The websocket is not compressed
-    (:data:`TRAME_OPTIONS`). Both pages, the groom's and the moving hair's, are
-    served through this.
+    Prints the URL to ``out`` once listening, with this run's random token
+    (``http://127.0.0.1:8080/?token=...``). Every request, the page's and the
+    websocket's, goes through :func:`hairvtk.view.web_access.guard`, put on
+    wslink's aiohttp application before it starts: a foreign ``Origin``, and a
+    missing or wrong token, are refused with 403 (the first visit keeps the
+    token in a cookie). The websocket is not compressed (:data:`TRAME_OPTIONS`).
+    Both pages, the groom's and the moving hair's, are served through this.
 
     Parameters
     ----------
@@ -544,19 +554,31 @@ def run(server, host: str, port: int, *, out, close) -> int:
     port : int
     out : file
     close : callable
+    token : bool, default: True
+        ``False`` (``--no-token``) asks for no token: on a loopback ``host`` only
+        (``ValueError`` otherwise); the Origin and Host checks stay.
 
     Returns
     -------
     int
     """
+    from .web_access import check_token, guard, make_token
+
+    check_token(host, token)
+    secret = make_token() if token else None
     shown = f"[{host}]" if ":" in host else (host or "0.0.0.0")
+    url = f"http://{shown}:{port}/" + (f"?token={secret}" if secret else "")
+
+    def bind(web_server):  # wslink's server, its aiohttp application not started yet
+        web_server.app.middlewares.insert(0, guard(token=secret, host=host, port=port))
 
     def ready(**_):
-        print(f"hairvtk serve: http://{shown}:{port}/ (Ctrl-C to stop)", file=out, flush=True)
+        print(f"hairvtk serve: {url} (Ctrl-C to stop)", file=out, flush=True)
 
     def stop(*_):
         raise KeyboardInterrupt
 
+    server.controller.on_server_bind.add(bind)
     server.controller.on_server_ready.add(ready)
     previous = signal.signal(signal.SIGTERM, stop)
     argv, sys.argv = sys.argv, sys.argv[:1] + TRAME_OPTIONS  # trame reads its options there
@@ -730,19 +752,25 @@ def address_warning(host: str) -> str | None:
     --------
     >>> address_warning("127.0.0.1") is None
     True
-    >>> address_warning("0.0.0.0")
-    '--host 0.0.0.0 listens on every address: anyone who can reach this machine can use the server'
+    >>> address_warning("0.0.0.0").split(": ")[0]
+    '--host 0.0.0.0 listens on every address'
     """
     if host not in EVERY_ADDRESS:
         return None
     return (f"--host {host or repr(host)} listens on every address: anyone who can reach this "
-            f"machine can use the server")
+            f"machine and has the URL's token can use the server (plain http: the token "
+            f"crosses the network unencrypted)")
 
 
-def check_address(host, port) -> tuple[str, int]:
-    """``host`` and ``port`` checked: a host name or address, a port in 1-65535."""
+def check_address(host, port, *, token: bool = True) -> tuple[str, int]:
+    """``host`` and ``port`` checked: a host name or address, a port in 1-65535; without a
+    ``token`` (``--no-token``), a loopback host
+    (:func:`~hairvtk.view.web_access.check_token`)."""
+    from .web_access import check_token
+
     if not isinstance(host, str) or len(host) > 255 or any(c.isspace() for c in host):
         raise ValueError(f"--host must be a host name or address, got {host!r}")
     if isinstance(port, bool) or not isinstance(port, (int, np.integer)) or not 1 <= port <= 65535:
         raise ValueError(f"--port must be an integer between 1 and 65535, got {port!r}")
+    check_token(host, token)
     return host, int(port)

@@ -137,15 +137,20 @@ def build_animation_page(app: AnimationApp, server):
     return layout
 
 
-def serve_animation(source, *, host: str = DEFAULT_HOST, port: int = DEFAULT_PORT, lod="auto",
-                    window_size=VIEW_SIZE, out=None, look=None, camera=None) -> int:
-    """Serve an Animation (or a live Simulation) as a page until Ctrl-C or SIGTERM; returns 0."""
+def serve_animation(source, *, host: str = DEFAULT_HOST, port: int = DEFAULT_PORT,
+                    token: bool = True, lod="auto", window_size=VIEW_SIZE, out=None, look=None,
+                    camera=None) -> int:
+    """Serve an Animation (or a live Simulation) as a page until Ctrl-C or SIGTERM; returns 0.
+
+    ``host``, ``port`` and ``token`` as for :func:`hairvtk.view.web.serve` (the URL printed
+    holds the page's token).
+    """
     require_trame()
     from trame.app import get_server
 
-    host, port = check_address(host, port)
+    host, port = check_address(host, port, token=token)
     out = sys.stdout if out is None else out
     app = AnimationApp(source, lod=lod, window_size=window_size, look=look, camera=camera)
     server = get_server(f"hairvtk-motion-{id(app)}", client_type="vue3")
     build_animation_page(app, server)
-    return run(server, host, port, out=out, close=app.close)
+    return run(server, host, port, out=out, close=app.close, token=token)
