@@ -253,3 +253,128 @@ def test_a_loaded_groom_with_its_own_stack_simulates_its_guides():
                                     {"type": "curl", "radius": 1.0, "frequency": 0.1}])
     assert animation.rig.guides.n_curves == 9 and animation.frame(-1).n_strands == 30
     assert np.array_equal(animation.frame(0).strands.offsets, animation.frame(-1).strands.offsets)
+
+
+# ------------------------------------------------------------------ issue 30: it starts from the groom
+
+#: The issue's groom: its control polygons zig-zag, edges within a strand up to 22x apart.
+ISSUE30 = dict(base="sphere", base_size=100.0, clusters=20, strands_per_cluster=5, parts=19,
+               length_range=10.0, rest_angle_range=20.0, seed=3)
+
+
+def mixed_counts_groom():
+    """The issue's strands at 4, 7, 20 and 33 points through their centrelines, on its sphere."""
+    groom = grow(HairParams(**ISSUE30), tessellate=False)
+    counts = np.array([4, 7, 20, 33])[np.arange(groom.n_strands) % 4]
+    lines = {k: groom.sample_centerlines(int(k)) for k in np.unique(counts)}
+    points = np.concatenate([lines[k][i] for i, k in enumerate(counts)])
+    return Groom.from_curves(points, counts, radius=0.4, base=groom.shape, through_points=True)
+
+
+def loaded_groom(tmp_path):
+    """A ``.hair`` file of the curly preset's ringlets, read back (no base: they fall freely)."""
+    from hairvtk import load, load_preset
+
+    params = load_preset("curly").replace(clusters=6, strands_per_cluster=2)
+    path = tmp_path / "curly.hair"
+    grow(params).save(path)
+    return load(path)
+
+
+def segment_drift(animation):
+    """Largest relative change of any segment from frame 0's: the groom's own (every frame's
+    points) and the solver's chains (``animation.guides``)."""
+    worst = []
+    for frames, curves in (([animation.frame(i).strands.points for i in range(animation.n_frames)],
+                            animation.rest.strands),
+                           (animation.guides.astype(float), animation.rig.guides)):
+        d = np.linalg.norm(np.diff(np.asarray(frames, float), axis=1), axis=-1)
+        inside = np.ones(d.shape[1], bool)
+        inside[curves.offsets[1:-1] - 1] = False  # from one strand's tip to the next root
+        d = d[:, inside]
+        worst.append(float(np.abs(d / d[0] - 1).max()))
+    return worst
+
+
+def test_frame_0_is_the_groom_bit_for_bit():
+    params = HairParams(**ISSUE30)
+    groom = grow(params, tessellate=False)
+    for source in (groom, params):
+        animation = simulate(source, seconds=0.1)
+        assert np.array_equal(animation.frame(0).strands.points, groom.strands.points)
+        assert np.array_equal(animation.rest.strands.points, groom.strands.points)
+        assert np.array_equal(animation.points[0], groom.strands.points.astype(np.float32))
+    children = params.replace(clusters=12, strands_per_cluster=1, modifiers=(
+        {"type": "interpolate", "count": 60}, {"type": "curl", "radius": 2.0, "frequency": 0.1}))
+    animation = simulate(children, seconds=0.1)
+    assert np.array_equal(animation.frame(0).strands.points, grow(children).strands.points)
+
+
+def test_frame_0_of_a_mixed_groom_and_of_a_file_is_the_groom_bit_for_bit(tmp_path):
+    for groom in (mixed_counts_groom(), loaded_groom(tmp_path)):
+        animation = simulate(groom, seconds=0.1)
+        assert np.array_equal(animation.frame(0).strands.points, groom.strands.points)
+        assert np.array_equal(animation.frame(0).strands.counts, groom.strands.counts)
+
+
+@pytest.mark.parametrize("base", ["sphere", "torus", "plane"])
+def test_without_gravity_or_wind_every_frame_is_the_groom_bit_for_bit(base):
+    groom = grow(HairParams(**{**ISSUE30, "base": base}), tessellate=False)
+    animation = simulate(groom, seconds=2.0, fps=15, gravity=(0, 0, 0), turbulence=1.0)
+    for i in range(animation.n_frames):
+        assert np.array_equal(animation.frame(i).strands.points, groom.strands.points), i
+    assert np.array_equal(animation.guides, np.broadcast_to(animation.guides[0],
+                                                            animation.guides.shape))
+
+
+def test_without_gravity_or_wind_a_mixed_groom_stays_bit_for_bit():
+    groom = mixed_counts_groom()
+    animation = simulate(groom, seconds=1.0, fps=10, gravity=(0, 0, 0))
+    for i in range(animation.n_frames):
+        assert np.array_equal(animation.frame(i).strands.points, groom.strands.points), i
+
+
+def test_the_issue_groom_keeps_its_segment_lengths_within_0_1_percent():
+    """Under the default gravity for 1 s at 30 frames/s (0.38 % before issue 30)."""
+    animation = simulate(HairParams(**ISSUE30), seconds=1.0, fps=30)
+    own, chains = segment_drift(animation)
+    assert own < 1e-3 and chains < 1e-3, (own, chains)
+    assert np.abs(animation.frame(-1).strands.points - animation.frame(0).strands.points).max() > 5
+
+
+def test_a_mixed_groom_keeps_its_segment_lengths_within_0_1_percent():
+    animation = simulate(mixed_counts_groom(), seconds=1.0, fps=30)
+    own, chains = segment_drift(animation)
+    assert own < 1e-3 and chains < 1e-3, (own, chains)
+    assert np.abs(animation.frame(-1).strands.points - animation.frame(0).strands.points).max() > 5
+
+
+def test_a_loaded_file_keeps_its_segment_lengths_within_0_1_percent(tmp_path):
+    groom = loaded_groom(tmp_path)
+    animation = simulate(groom, seconds=1.0, fps=30)
+    own, chains = segment_drift(animation)
+    assert own < 1e-3 and chains < 1e-3, (own, chains)
+    assert np.abs(animation.frame(-1).strands.points - groom.strands.points).max() > 5
+
+
+def test_the_groom_follows_its_chains_by_arc_length():
+    """Every point of the groom stays where the chain is at its arc length, give or take what
+    the groom itself lies off its chain at rest."""
+    params = HairParams(**ISSUE30)
+    animation = simulate(params, seconds=1.0, wind=(800.0, 0.0, 0.0), turbulence=0.5)
+    rest, chains = animation.rig.guides, animation.rig.chains
+    lengths = np.linalg.norm(np.diff(rest.as_array(), axis=1), axis=-1).sum(axis=1)
+    def off(points, chain):  # each point's distance to its chain polyline, a fraction of its length
+        p = points.reshape(rest.n_curves, -1, 3)
+        c = chain.reshape(rest.n_curves, -1, 3)
+        a, b = c[:, None, :-1], c[:, None, 1:]
+        t = np.clip(((p[:, :, None] - a) * (b - a)).sum(-1) / ((b - a) ** 2).sum(-1), 0, 1)
+        d = np.linalg.norm(p[:, :, None] - (a + t[..., None] * (b - a)), axis=-1).min(axis=2)
+        return d / lengths[:, None]
+    at_rest = off(rest.points, chains.points)
+    moved = off(animation.frame(-1).strands.points, animation.guides[-1].astype(float))
+    assert np.abs(animation.guides[-1] - animation.guides[0]).max() > 20  # it swung
+    assert moved.max() < at_rest.max() + 0.02, (moved.max(), at_rest.max())
+    tips = animation.frame(-1).strands.as_array()[:, -1]
+    chain_tips = animation.guides[-1].reshape(rest.n_curves, -1, 3)[:, -1]
+    assert (np.linalg.norm(tips - chain_tips, axis=-1) / lengths).max() < 0.03

@@ -62,6 +62,31 @@ def test_live_simulation_takes_its_wind_and_gravity_from_the_sliders():
         player.close()
 
 
+def test_the_live_simulation_starts_from_the_groom_without_a_jump():
+    """``show --simulate``: the still drawn first is the groom itself, the moving lines drawn when
+    play starts lie on its centrelines, and a frame moves them as little as 1/30 s of gravity."""
+    from hairvtk import grow
+    from hairvtk.view.player import Player
+
+    params = HairParams(base="sphere", base_size=100.0, clusters=20, strands_per_cluster=5,
+                        parts=19, length_range=10.0, rest_angle_range=20.0, seed=3)
+    groom = grow(params)
+    dense = groom.sample_centerlines(400)
+    length = np.linalg.norm(np.diff(dense, axis=1), axis=-1).sum(axis=1)
+    player = Player(Simulation(params), off_screen=True, window_size=(160, 120))
+    try:
+        assert np.array_equal(player.groom.strands.points, groom.strands.points)
+        player.play(True)
+        lines = np.array(player.mesh.points).reshape(groom.n_strands, -1, 3)
+        off = np.linalg.norm(lines[:, :, None] - dense[:, None], axis=-1).min(axis=2)
+        assert (off / length[:, None]).max() < 2e-3  # on the still's centrelines
+        player.step()
+        moved = np.linalg.norm(np.array(player.mesh.points).reshape(lines.shape) - lines, axis=-1)
+        assert 0 < (moved / length[:, None]).max() < 0.01
+    finally:
+        player.close()
+
+
 def test_show_simulate_in_the_real_window(display, tmp_path, capsys):
     from hairvtk.cli import main
 

@@ -127,3 +127,16 @@ def test_a_usd_file_says_its_unit_and_gravity_follows_it(tmp_path):
     loaded = load(path)
     assert loaded.metadata["meters_per_unit"] == 1.0 and loaded.metadata["up_axis"] == "Z"
     np.testing.assert_allclose(simulate(loaded, seconds=0.1).settings["gravity"], [0, 0, -9.80665])
+
+
+def test_a_video_comes_out_at_the_size_the_help_gives(tmp_path, capsys):
+    """One default (640 x 480) for --window-size, and ``simulate --help`` says it."""
+    iio = pytest.importorskip("imageio.v3")
+    assert main(["simulate", "--help"]) == 0
+    text = " ".join(capsys.readouterr().out.split())
+    assert "--window-size W H video frame size in pixels (default: 640 480)" in text
+    assert "1024" not in text
+    out = tmp_path / "hair.gif"
+    assert main(["simulate", *GROOM, "--seconds", "0.1", "--fps", "10", "-o", str(out)]) == 0
+    frames = iio.imread(out, index=None)
+    assert frames.shape[1:3] == (480, 640)
