@@ -54,10 +54,10 @@ def test_live_simulation_takes_its_wind_and_gravity_from_the_sliders():
         gravity.InvokeEvent("EndInteractionEvent")
         np.testing.assert_allclose(simulation.wind_vector, [1500.0, 0.0, 0.0])
         np.testing.assert_allclose(simulation.gravity, [0.0, -980.665 / 2, 0.0])
-        before = simulation.guide_points()
+        before = simulation.chain_points()
         for _ in range(5):
             player.step()
-        assert simulation.guide_points()[:, 0].mean() > before[:, 0].mean()  # blown along +x
+        assert simulation.chain_points()[:, 0].mean() > before[:, 0].mean()  # blown along +x
     finally:
         player.close()
 

@@ -135,8 +135,24 @@ def test_a_video_comes_out_at_the_size_the_help_gives(tmp_path, capsys):
     assert main(["simulate", "--help"]) == 0
     text = " ".join(capsys.readouterr().out.split())
     assert "--window-size W H video frame size in pixels (default: 640 480)" in text
-    assert "1024" not in text
+    assert "1024 768" not in text and "1024 x 768" not in text
     out = tmp_path / "hair.gif"
     assert main(["simulate", *GROOM, "--seconds", "0.1", "--fps", "10", "-o", str(out)]) == 0
     frames = iio.imread(out, index=None)
     assert frames.shape[1:3] == (480, 640)
+
+
+def test_npz_guides_and_their_counts_agree_for_a_file_of_long_strands(tmp_path):
+    """A file's strands of more points than a chain has: ``guides`` are the chains' frames."""
+    from hairvtk import Groom, simulate
+
+    t = np.linspace(0.0, 1.0, 50)
+    strand = np.column_stack([np.zeros_like(t), 40 * t, 3 * np.sin(12 * t)])
+    groom = Groom.from_curves(np.concatenate([strand, strand + [10.0, 0, 0]]), [50, 50],
+                              radius=0.3)
+    out = tmp_path / "file.npz"
+    simulate(groom, seconds=0.2).save(out)
+    data = np.load(out)
+    assert data["points"].shape[1] == 100 and data["counts"].tolist() == [50, 50]
+    assert data["guides"].shape[1] == data["guide_counts"].sum() < 100
+    np.testing.assert_array_equal(data["points"][0], groom.strands.points.astype(np.float32))

@@ -58,16 +58,16 @@ def plain(text: str) -> str:
 # ---------------------------------------------------------------- the picture
 
 
-def add_window(parser) -> None:
-    """``--window-size W H``."""
+def add_window(parser, default=DEFAULT_WINDOW, what="image size") -> None:
+    """``--window-size W H``; its help gives ``default``, the size :func:`window_size` takes
+    without it."""
     parser.add_argument("--window-size", nargs=2, metavar=("W", "H"), default=None,
-                        help=f"image size in pixels (default: {DEFAULT_WINDOW[0]} "
-                             f"{DEFAULT_WINDOW[1]})")
+                        help=f"{what} in pixels (default: {default[0]} {default[1]})")
 
 
-def window_size(values) -> tuple[int, int]:
-    """``--window-size W H`` (or the default size)."""
-    return DEFAULT_WINDOW if values is None else parse_window_size(values, "--window-size")
+def window_size(values, default=DEFAULT_WINDOW) -> tuple[int, int]:
+    """``--window-size W H`` (or ``default``, the size :func:`add_window`'s help gives)."""
+    return tuple(default) if values is None else parse_window_size(values, "--window-size")
 
 
 def add_lod(parser, default: str = "full") -> None:

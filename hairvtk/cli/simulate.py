@@ -5,12 +5,11 @@ from __future__ import annotations
 import sys
 
 from ..values import TextError, parse_float, parse_int, parse_vector
+from ..view.animation import VIDEO_SIZE
 from . import source as groom_source
 from .options import (CommandError, add_command, add_view_options, add_window, output_path,
                       view_options, window_size)
 
-#: A video frame's size without --window-size (hairvtk.view.animation.VIDEO_SIZE).
-VIDEO_FRAME = (640, 480)
 #: Outputs, by suffix.
 SUFFIXES = (".usdc", ".usda", ".usd", ".npz", ".mp4", ".gif")
 #: Options named after simulate()'s settings (the settings' errors name them).
@@ -26,8 +25,8 @@ def add_parser(commands):
         "Simulate the groom under gravity and wind (its guides as inextensible chains with bending "
         "stiffness, children following through interpolate) and write the frames: .usdc/.usda "
         "(time-sampled BasisCurves with widths and the base, which Blender plays), .npz, or "
-        ".mp4/.gif (frames rendered off-screen, 640 x 480 unless --window-size says; needs pip "
-        "install 'hairvtk[video]'). Lengths are "
+        f".mp4/.gif (frames rendered off-screen, {VIDEO_SIZE[0]} x {VIDEO_SIZE[1]} unless "
+        "--window-size says; needs pip install 'hairvtk[video]'). Lengths are "
         "in the groom's units: a unit is a centimetre (the USD export's metersPerUnit 0.01), so "
         "gravity defaults to 0,-980.665,0.")
     parser.add_argument("-o", "--output", required=True, metavar="OUT",
@@ -63,7 +62,7 @@ def add_parser(commands):
     video.add_argument("--scheduler", default=None, metavar="ADDRESS",
                        help="render the frames on an existing Dask scheduler, e.g. "
                             "tcp://host:8786")
-    add_window(parser)
+    add_window(parser, VIDEO_SIZE, "video frame size")
     add_view_options(parser)
     groom_source.add_groom_options(parser)
     return parser
@@ -120,7 +119,7 @@ def run(args) -> int:
                            f"not .mp4 or .gif")
     if workers is not None and args.scheduler is not None:
         raise CommandError("--workers applies to a local cluster, not with --scheduler")
-    size = window_size(args.window_size) if args.window_size is not None else VIDEO_FRAME
+    size = window_size(args.window_size, VIDEO_SIZE)
     view = view_options(args) if video else {}
     if video:
         from ..view.animation import MissingVideoError, require_video

@@ -31,13 +31,14 @@ def save_animation(animation, path) -> Path:
 
 def write_animation_npz(animation, path) -> Path:
     """``points (n_frames, n_points, 3)`` float32, ``counts``, ``radius``, ``times``, ``fps``,
-    ``guides`` (the simulated strands' frames), ``guide_counts`` and ``settings`` (JSON)."""
+    ``guides`` (the simulated chains' frames), ``guide_counts`` (their counts) and ``settings``
+    (JSON)."""
     path = Path(path)
     rest = animation.rest
     arrays = dict(points=animation.points, counts=rest.strands.counts.astype(np.int64),
                   radius=np.asarray(rest.radius, np.float32), times=animation.times,
                   fps=np.float64(animation.fps), guides=animation.guides,
-                  guide_counts=animation.rig.guides.counts.astype(np.int64),
+                  guide_counts=animation.rig.chains.counts.astype(np.int64),
                   settings=np.array(json.dumps(animation.settings, default=float)))
     with atomic_path(path) as tmp:
         with open(tmp, "wb") as handle:

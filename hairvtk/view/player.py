@@ -2,8 +2,9 @@
 simulation run live.
 
 The window draws the scene (:class:`~hairvtk.view.scene.Scene`: base, look,
-camera) and, while the hair moves, every strand's control polygon (at most
-8 of its points, ends included, as the window's moving mesh) as one
+camera) and, while the hair moves, every strand's centreline (at most 8 of
+its spine samples, ends included, as the window's moving mesh: on the curves
+the still picture draws, so nothing jumps when play starts) as one
 polyline actor whose points are overwritten in place each frame (one array
 copy and a ``Modified``, no new actors): 5,000 strands from 100 simulated
 guides keep well over 10 frames a second in software rendering
@@ -26,43 +27,36 @@ PLAYER_ACTOR = "hair_playing"
 WIND_RANGE, GRAVITY_RANGE = (-3000.0, 3000.0), (0.0, 3.0)
 
 
-def _keep(groom):
-    """Points kept along every strand while it moves: at most :data:`~hairvtk.view.scene.MOVING_SAMPLES`
-    of equal-count strands, ends included (as the window's moving mesh); all of mixed counts."""
+def _along(groom):
+    """Where the moving lines sample every strand's centreline: at most
+    :data:`~hairvtk.view.scene.MOVING_SAMPLES` of the groom's own spine samples, ends included
+    (the samples of the scene's moving mesh, on the centrelines the still picture draws)."""
+    from ..groom.tubes import along_parameters
     from ..mesh.lod import along_candidates
     from .scene import MOVING_SAMPLES
 
-    k = groom.strands.uniform_count()
-    if k is None or k <= MOVING_SAMPLES:
-        return None
-    return next((c for c in along_candidates(k) if len(c) <= MOVING_SAMPLES), np.arange(k))
+    m = groom.samples_along
+    keep = next((c for c in along_candidates(m) if len(c) <= MOVING_SAMPLES), np.arange(m))
+    return along_parameters(m)[keep]
 
 
-def _moving_points(groom, keep):
-    strands = groom.strands
-    if keep is None:
-        return strands.points
-    return strands.as_array()[:, keep].reshape(-1, 3)
+def _moving_points(groom, along):
+    """Every strand's centreline at ``along``, ``(n_strands * len(along), 3)``."""
+    from ..groom.tubes import sample_centerlines
+
+    return sample_centerlines(groom.strands, groom.control_points, along).reshape(-1, 3)
 
 
-def _lines(groom, keep):
-    """Every strand's (kept) points as one polyline each (its control polygon), ``PolyData``."""
+def _lines(groom, along):
+    """Every strand's centreline at ``along`` as one polyline each, ``PolyData``."""
     import pyvista as pv
 
-    strands = groom.strands
-    if keep is None:
-        counts, offsets = strands.counts, strands.offsets
-    else:
-        counts = np.full(strands.n_curves, len(keep))
-        offsets = np.arange(strands.n_curves + 1) * len(keep)
-    n_points = int(counts.sum())
-    points = np.ascontiguousarray(_moving_points(groom, keep), dtype=np.float32)
-    s = (np.arange(n_points) - np.repeat(offsets[:-1], counts)) / np.repeat(
-        np.maximum(counts - 1, 1), counts)
-    cells = np.insert(np.arange(n_points), offsets[:-1], counts)
+    n, k = groom.strands.n_curves, len(along)
+    points = np.ascontiguousarray(_moving_points(groom, along), dtype=np.float32)
+    cells = np.insert(np.arange(n * k), np.arange(n) * k, k)
     mesh = pv.PolyData(points, lines=cells.astype(np.int64))
-    mesh.point_data["strand_id"] = np.repeat(np.arange(strands.n_curves, dtype=np.int32), counts)
-    mesh.point_data["s"] = s.astype(np.float32)
+    mesh.point_data["strand_id"] = np.repeat(np.arange(n, dtype=np.int32), k)
+    mesh.point_data["s"] = np.tile(np.asarray(along, dtype=np.float32), n)
     return mesh
 
 
@@ -91,7 +85,7 @@ class Player:
             self.fps = source.fps
         elif isinstance(source, Simulation):
             self.animation, self.simulation = None, source
-            first = source.rig.groom(source.guide_points())
+            first = source.rig.groom(source.chain_points())
             self.fps = source.fps
         else:
             raise TypeError(f"source must be an Animation or a Simulation, got "
@@ -103,8 +97,8 @@ class Player:
         self.groom = first
         self.frames_drawn = 0
         self.advance_seconds = []
-        self.keep = _keep(first)
-        self.mesh = _lines(first, self.keep)
+        self.along = _along(first)
+        self.mesh = _lines(first, self.along)
         colors = groom_point_colors(first, self.scene.look, np.asarray(self.mesh["strand_id"]),
                                     np.asarray(self.mesh["s"]))
         with quiet(pl):
@@ -132,7 +126,7 @@ class Player:
         """
         self.groom = groom
         view = self.mesh.points  # a numpy view of the VTK points
-        view[:] = _moving_points(groom, self.keep)
+        view[:] = _moving_points(groom, self.along)
         self._points().Modified()
         if self.pl.hair_actor is not None:
             self.pl.hair_actor.SetVisibility(False)

@@ -11,6 +11,7 @@ from ..curves import Curves
 from ..memory import MemoryLimitError, available_memory
 from ..params import HairParams
 from .colliders import collider_for
+from .follow import Follower, chains
 from .solver import Chains, dot
 from .wind import Wind
 
@@ -162,6 +163,18 @@ class Rig:
     strands the stack has made before ``interpolate``); the children follow
     them through weights computed once, and the modifiers after
     ``interpolate`` run on every frame. Any other groom is its own guides.
+
+    The solver steps ``chains``: the guides' centrelines at even arc length
+    (:func:`~hairvtk.groom.dynamics.follow.chains`), rounded to float32 as the
+    frames are kept. The guides' own points follow them by arc length
+    (:class:`~hairvtk.groom.dynamics.follow.Follower`), so frame 0 is the groom.
+
+    Attributes
+    ----------
+    guides : Curves
+        The simulated strands at rest, the groom's own points.
+    chains : Curves
+        The solver's chains at rest, laid out as ``guides``.
     """
 
     def __init__(self, source, *, modifiers=None):
@@ -179,7 +192,7 @@ class Rig:
         split = None if params is None else _interpolate_index(params.modifiers)
         if isinstance(source, Groom) and split is None:
             self.template, self.params, self.suffix = source, source.params, None
-            self.guides = even(source.strands)
+            self._chains(source.strands)
             self.shape = source.shape
             self.metadata = dict(source.metadata)
             return
@@ -188,7 +201,7 @@ class Rig:
                                 else params.modifiers)
         guide_groom = grow(prefix, tessellate=False)
         self.template, self.shape = guide_groom, guide_groom.shape
-        self.guides = even(guide_groom.strands)
+        self._chains(guide_groom.strands)
         self.metadata = dict(getattr(source, "metadata", {}) or {})
         self.split = split
         if split is None:
@@ -201,7 +214,14 @@ class Rig:
         if params.length_scale == "base" and self.shape is not None:
             suffix = [m.scaled(float(self.shape.size)) for m in suffix]
         self.suffix = suffix
-        self.rest = self.groom(self.guides.points)  # the plan computed once, here
+        self.rest = self.groom(self.chains.points)  # the plan computed once, here
+
+    def _chains(self, guides):
+        """The guides, their chains (float32 as the frames are kept) and how the guides follow."""
+        self.guides = guides
+        rest, arcs = chains(guides, through_points=self.template.through_points)
+        self.chains = rest.replace(points=rest.points.astype(np.float32).astype(float))
+        self.follower = Follower(guides, self.chains, arcs)
 
     def _loaded(self, groom, modifiers):
         """A groom with a stack of its own to run (a loaded file's ``--modifier``): the strands
@@ -214,31 +234,32 @@ class Rig:
         guide_groom = modify(groom, before) if before else groom
         self.params, self.shape = groom.params, groom.shape
         self.template = guide_groom
-        self.guides = even(guide_groom.strands)
+        self._chains(guide_groom.strands)
         self.metadata = dict(groom.metadata)
         self.split = split
         self.suffix = None if split is None else [m for m in stack[split:]]
         if self.suffix is not None:
-            self.rest = self.groom(self.guides.points)
+            self.rest = self.groom(self.chains.points)
 
-    def groom(self, guide_points):
-        """The whole groom with the guides at ``guide_points`` ``(n_guide_points, 3)``.
+    def groom(self, chain_points):
+        """The whole groom with the chains at ``chain_points`` ``(n_chain_points, 3)``.
 
         Parameters
         ----------
-        guide_points : (n_guide_points, 3) array_like
-            The guides' points in their layout (``self.guides``: a frame of
-            :class:`Animation`, or :meth:`Simulation.advance`).
+        chain_points : (n_chain_points, 3) array_like
+            The chains' points, laid out as ``chains`` (a frame of :class:`Animation`'s
+            ``guides``, or :meth:`Simulation.advance`).
 
         Returns
         -------
         hairvtk.Groom
-            The guides themselves, or the children made from them by the modifiers
-            after ``interpolate`` (the plan computed once, kept in ``memo``).
+            The guides, their own points following the chains, or the children made
+            from them by the modifiers after ``interpolate`` (the plan computed once,
+            kept in ``memo``). With the chains at rest, the groom itself, bit for bit.
         """
         from ..model import Groom
 
-        strands = self.guides.replace(points=np.asarray(guide_points, dtype=float))
+        strands = self.guides.replace(points=self.follower.points(chain_points))
         t = self.template
         if self.suffix is None:
             return Groom(strands, through_points=t.through_points, base=t.shape, params=t.params,
@@ -253,27 +274,6 @@ class Rig:
         return Groom(out, through_points=False, base=self.shape, params=params, samples_along=along,
                      samples_around=t.samples_around, rings=t.rings,
                      metadata=t.metadata if params is None else None)
-
-
-def even(curves: Curves) -> Curves:
-    """The same curves with their points moved to even arc length, counts kept.
-
-    Bending stiffness per edge goes as ``1 / l^4``: one short edge among long
-    ones would set the substeps of all. Even edges keep the chain's highest
-    bending frequency where its length and point count put it.
-    """
-    from ..modifiers.base import resample
-
-    points = np.array(curves.points, dtype=float)
-    counts = curves.counts
-    for k in np.unique(counts):  # over the (few) point counts
-        if k < 3:
-            continue
-        rows = np.flatnonzero(counts == k)
-        index = curves.offsets[rows][:, None] + np.arange(k)
-        planar = np.ascontiguousarray(points[index].transpose(2, 0, 1))
-        points[index] = resample(planar, int(k))[0].transpose(1, 2, 0)
-    return curves.replace(points=points)
 
 
 # ------------------------------------------------------------------ the simulation
@@ -315,8 +315,8 @@ class Simulation:
     """A groom's guides, stepped frame by frame (what :func:`simulate` and the live window run).
 
     Parameters are those of :func:`simulate`; :meth:`advance` steps one frame
-    and returns the guide points ``(n_guide_points, 3)`` float32;
-    ``gravity`` and ``wind`` may be changed between frames.
+    and returns the chains' points ``(n_chain_points, 3)`` float32 (for
+    :meth:`Rig.groom`); ``gravity`` and ``wind`` may be changed between frames.
     """
 
     def __init__(self, groom_or_params, *, fps=30.0, substeps=None, gravity=None, wind=None,
@@ -334,7 +334,7 @@ class Simulation:
         self.gravity = (up_axis(rig) * -g0 + 0.0 if settings["gravity"] is None
                         else settings["gravity"])
         self.wind_vector = np.zeros(3) if settings["wind"] is None else settings["wind"]
-        rest, counts = _padded(rig.guides)
+        rest, counts = _padded(rig.chains)
         self.counts = counts
         lengths = np.linalg.norm(np.diff(rest, axis=1), axis=-1).sum(axis=1)
         self.rigidity = (np.full(len(rest), settings["rigidity"]) if settings["rigidity"] is not None
@@ -342,8 +342,8 @@ class Simulation:
         self.chains = Chains(rest, self.rigidity, counts=counts)
         self.substeps = (settings["substeps"] if settings["substeps"] is not None
                          else auto_substeps(self.fps))
-        radius = rig.guides.point_attribute_per_point("radius", 1.0)
-        radius = radius[_flat_index(rig.guides, rest.shape[1])].reshape(rest.shape[:2]).T
+        radius = rig.chains.point_attribute_per_point("radius", 1.0)
+        radius = radius[_flat_index(rig.chains, rest.shape[1])].reshape(rest.shape[:2]).T
         self.thickness = (radius if settings["thickness"] is None
                           else np.full_like(radius, settings["thickness"])).astype(float)
         shape = rig.shape
@@ -354,12 +354,16 @@ class Simulation:
 
                 sdf = signed_distance_grid(shape)
             self.collider = collider_for(shape, sdf=sdf)
+            # a point the groom puts nearer the base than the thickness keeps its own distance:
+            # the groom at rest is never pushed
+            np.minimum(self.thickness, self.collider.distance(self.chains.x)[0],
+                       out=self.thickness)
         size = float(np.ptp(rest.reshape(-1, 3), axis=0).max()) if rest.size else 1.0
         self.size = max(size, 1e-300)
         self.wind = Wind(self.wind_vector, settings["turbulence"], rest[:, 0], self.size,
                          settings["seed"])
         self.time = 0.0
-        self._rows = _flat_index(rig.guides, rest.shape[1], inverse=True)
+        self._rows = _flat_index(rig.chains, rest.shape[1], inverse=True)
 
     def set_forces(self, *, gravity=None, wind=None):
         """Change gravity or wind (vectors, length units / s^2) from the next substep on.
@@ -379,12 +383,12 @@ class Simulation:
                              self.size, self.settings["seed"])
 
     def advance(self) -> np.ndarray:
-        """One frame: ``substeps`` XPBD substeps; the guide points ``(n_guide_points, 3)`` float32.
+        """One frame: ``substeps`` XPBD substeps; the chains' points ``(n_chain_points, 3)`` float32.
 
         Returns
         -------
-        (n_guide_points, 3) float32 ndarray
-            :meth:`guide_points` after the frame.
+        (n_chain_points, 3) float32 ndarray
+            :meth:`chain_points` after the frame.
         """
         h = 1.0 / (self.fps * self.substeps)
         gravity = self.gravity.reshape(3, 1, 1)
@@ -396,15 +400,15 @@ class Simulation:
             self.chains.step(h, acceleration, damping=damping, collider=self.collider,
                              thickness=self.thickness)
         self.time += 1.0 / self.fps
-        return self.guide_points()
+        return self.chain_points()
 
-    def guide_points(self) -> np.ndarray:
-        """The guides' points now, in the groom's layout ``(n_guide_points, 3)`` float32.
+    def chain_points(self) -> np.ndarray:
+        """The chains' points now, laid out as ``rig.chains``, ``(n_chain_points, 3)`` float32.
 
         Returns
         -------
-        (n_guide_points, 3) float32 ndarray
-            For :meth:`Rig.groom`.
+        (n_chain_points, 3) float32 ndarray
+            For :meth:`Rig.groom` (the guides' own points follow them).
         """
         return self.chains.points().reshape(-1, 3)[self._rows]
 
@@ -504,11 +508,11 @@ def simulate(groom_or_params, *, seconds, fps=30, substeps=None, gravity=None, w
     rig = groom_or_params if isinstance(groom_or_params, Rig) else Rig(groom_or_params,
                                                                        modifiers=modifiers)
     limit = _limit(rig, max_memory)
-    n_guide = rig.guides.n_points
+    n_guide = rig.chains.n_points
     need = n_frames * n_guide * 12
     if need > limit:
         raise MemoryLimitError(f"the simulation's frames need about {need / 2**30:.3g} GiB "
-                               f"({n_frames} frames of {n_guide} guide points), over the limit of "
+                               f"({n_frames} frames of {n_guide} chain points), over the limit of "
                                f"{limit / 2**30:.3g} GiB: lower seconds or fps", need=need, limit=limit)
     simulation = Simulation(rig, fps=settings["fps"], substeps=settings["substeps"], gravity=gravity,
                             wind=wind, turbulence=turbulence, stiffness=stiffness, damping=damping,
@@ -516,7 +520,7 @@ def simulate(groom_or_params, *, seconds, fps=30, substeps=None, gravity=None, w
                             collide=collide)
     frames = np.empty((n_frames, n_guide, 3), np.float32)
     energy = np.zeros(n_frames)
-    frames[0] = simulation.guide_points()
+    frames[0] = simulation.chain_points()
     steps = range(1, n_frames)
     if progress is None:
         import sys
@@ -554,8 +558,10 @@ class Animation:
     times : (n_frames,) ndarray
         Seconds, ``i / fps``.
     fps : float
-    guides : (n_frames, n_guide_points, 3) float32 ndarray
-        The simulated strands.
+    guides : (n_frames, n_chain_points, 3) float32 ndarray
+        The simulated strands: the solver's chains (the guides' centrelines at even arc
+        length, laid out as ``rig.chains``); :meth:`frame` makes the guides' own points
+        follow them.
     kinetic_energy : (n_frames,) ndarray
         Of the guides (mass 1 per unit length).
     settings : dict

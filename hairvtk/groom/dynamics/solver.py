@@ -27,11 +27,14 @@ substeps of ``h`` seconds, each:
    points moved by ``W J^T lambda``: a projection weighted by mass, so the
    velocities taken after it stay consistent (position-based dynamics:
    M. Müller, B. Heidelberger, M. Hennix, J. Ratcliff, *Position Based
-   Dynamics*, 2007);
+   Dynamics*, 2007); one step here;
 4. collisions with the base (:mod:`.colliders`): points closer than the
-   collision thickness (the strand radius) are pushed out along the
-   distance's gradient; where any was, the lengths are projected again,
-   the points pushed again and the lengths projected last;
+   collision thickness (the strand radius, or a point's own distance at
+   rest where the groom puts it nearer) are pushed out along the distance's
+   gradient; where any was, a Newton step and the push again; then the
+   lengths are projected last, every strand until its edges are within
+   :data:`TOLERANCE` of its shortest (at most :data:`PROJECTIONS` steps;
+   two or three, and later steps take only the strands not there yet);
 5. velocities from positions, ``(x' - x) / h``, damped by ``exp(-damping h)``.
 
 This is position-based dynamics in the split of its later forms (XPBD and
@@ -55,9 +58,9 @@ from __future__ import annotations
 
 import numpy as np
 
-#: Newton steps of the fast projection per substep, at most.
-PROJECTIONS = 2
-#: Edge length error (a fraction of the shortest edge) below which the projection stops.
+#: Newton steps of a substep's last projection, at most (it stops at :data:`TOLERANCE`).
+PROJECTIONS = 8
+#: Edge length error (a fraction of the strand's shortest edge) where a strand's projection stops.
 TOLERANCE = 1e-6
 
 
@@ -109,16 +112,18 @@ class Chains:
         # bends i = 0 .. m-2: points i-1 (the ghost for i = 0), i, i+1
         prev_length = np.concatenate([length[:1], length[:-1]])
         self.rho = np.where(prev_length > 0, length / np.where(prev_length > 0, prev_length, 1.0), 0.0)
-        prev_edges = np.concatenate([edges[:, :1], edges[:, :-1]], axis=1)
-        self.bend_rest = (edges - self.rho * prev_edges) * self.edge_alive  # b_i, (3, m - 1, n)
         self._one_rho = 1.0 + self.rho
+        self._prev = np.zeros((3, m - 1, n))
+        # b_i, (3, m - 1, n): the rest bends by the very sums bend_residual makes, so that a chain
+        # at rest has no force on it, to the bit (and stays where it is without gravity or wind)
+        self.bend_rest = np.zeros((3, m - 1, n))
+        self.bend_rest = self.bend_residual(self.x) * self.edge_alive
         rigidity = np.broadcast_to(np.asarray(rigidity, dtype=float), (n,))
         mean = 0.5 * (prev_length + length)
         self.k = np.where((mean > 0) & (self.edge_alive > 0),
                           rigidity[None, :] / np.where(mean > 0, mean, 1.0) ** 3, 0.0)  # (m - 1, n)
         self._h = self._diagonal = None
         self._force = np.zeros_like(self.x)
-        self._prev = np.zeros((3, m - 1, n))
 
     # ------------------------------------------------------------ views and measures
 
@@ -271,58 +276,104 @@ class Chains:
         v = self._solve(r)
         v *= free
         new = x + h * v
-        self._inextensible(new, PROJECTIONS)
+        self.inextensible(new, 1, last_look=False)
         if collider is not None and collider.push(new, thickness, free):
-            # only when a point touched: the lengths again, the base, the lengths last (a
-            # point ends within a small fraction of the thickness of where the base put it)
-            self._inextensible(new, 1)
+            # only when a point touched: a step on the lengths, the base again, and the
+            # lengths last (a point ends within a small fraction of the thickness of where
+            # the base put it)
+            self.inextensible(new, 1, last_look=False)
             collider.push(new, thickness, free)
-            self._inextensible(new, 1)
+        self.inextensible(new, PROJECTIONS)  # to the tolerance
         v = new - x
         v *= np.exp(-damping * h) / h
         self.v = v
         self.x[...] = new
 
-    def _inextensible(self, x, iterations):
-        """Edges back at their rest lengths, in place: Newton steps of the fast projection."""
+    def inextensible(self, x, iterations=PROJECTIONS, *, last_look=True):
+        """Edges back at their rest lengths, in place: Newton steps of the fast projection.
+
+        A strand's steps stop when its edges are within :data:`TOLERANCE` of its
+        shortest; one already there is not touched, and once most strands are there
+        the steps take only the others (the same sums, strand by strand, on fewer).
+
+        Parameters
+        ----------
+        x : (3, m, n) ndarray
+            Planar positions, moved in place (the pinned roots and padding stay).
+        iterations : int, default: PROJECTIONS
+            Newton steps at most.
+        last_look : bool, default: True
+            Measure the lengths after the last step (for what is returned).
+
+        Returns
+        -------
+        (n,) bool ndarray
+            The strands off their lengths when the steps ended (none, nearly always; without
+            ``last_look``, as they were before the last step).
+        """
         if self._diagonal is None:
             alive, w = self.edge_alive, self.w
             diagonal = w[:-1] + w[1:]
             self._diagonal = np.where(alive > 0, np.maximum(diagonal, 1e-300), 1.0)
             self._coupling = -w[1:-1] * alive[:-1] * alive[1:]
-            self._tolerance = TOLERANCE * float(self.rest_length.min(
-                initial=np.inf, where=self.rest_length > 0))
-        w, diagonal, k = self.w, self._diagonal, self.m - 1
-        for _ in range(iterations):  # Newton steps
-            d = x[:, 1:] - x[:, :-1]  # (3, m - 1, n)
-            length = np.sqrt(dot(d, d))
-            unit = d
-            unit /= np.maximum(length, 1e-300)
-            c = length
-            c -= self.rest_length
-            c *= self.edge_alive
-            if np.abs(c).max(initial=0.0) <= self._tolerance:  # already there: no more steps
+            # each strand's own: its steps never depend on the strands beside it
+            self._tolerance = TOLERANCE * self.rest_length.min(
+                axis=0, initial=np.inf, where=self.rest_length > 0)
+        rows = None  # the strands stepped: all of them, then those not there yet
+        for step in range(iterations + last_look):  # Newton steps (and a last look)
+            part = x if rows is None else x[:, :, rows]
+            moving = self._newton(part, rows, apply=step < iterations)
+            if rows is not None:
+                x[:, :, rows] = part
+            off = np.flatnonzero(moving) if rows is None else rows[moving]
+            if not len(off):  # all there: no more steps
                 break
-            off = dot(unit[:, :-1], unit[:, 1:])  # A[j, j+1] = -w_{j+1} n_j . n_{j+1}
-            off *= self._coupling
-            lam = c
-            np.negative(lam, out=lam)
-            cp = np.empty_like(c)
-            tmp, denominator = np.empty(self.n), np.empty(self.n)
-            lam[0] /= diagonal[0]
-            if k > 1:
-                np.divide(off[0], diagonal[0], out=cp[0])
-            for j in range(1, k):  # forward sweep along the chain (Thomas), all strands at once
-                np.multiply(off[j - 1], cp[j - 1], out=tmp)
-                np.subtract(diagonal[j], tmp, out=denominator)
-                if j < k - 1:
-                    np.divide(off[j], denominator, out=cp[j])
-                np.multiply(off[j - 1], lam[j - 1], out=tmp)
-                lam[j] -= tmp
-                lam[j] /= denominator
-            for j in range(k - 2, -1, -1):  # back substitution
-                np.multiply(cp[j], lam[j + 1], out=tmp)
-                lam[j] -= tmp
-            unit *= lam
-            x[:, 1:] += w[1:] * unit
-            x[:, :-1] -= w[:-1] * unit
+            if rows is not None or 2 * len(off) < self.n:
+                rows = off
+        out = np.zeros(self.n, bool)
+        out[off] = True
+        return out
+
+    def _newton(self, x, rows, *, apply):
+        """One Newton step on the strands ``rows`` (all for None) whose planar points are ``x``
+        (moved in place); which of them were not at their lengths before it."""
+        def of(a):
+            return a if rows is None else a[..., rows]
+
+        w, diagonal, coupling = of(self.w), of(self._diagonal), of(self._coupling)
+        rest_length, k = of(self.rest_length), self.m - 1
+        d = x[:, 1:] - x[:, :-1]  # (3, m - 1, n)
+        length = np.sqrt(dot(d, d))
+        unit = d
+        unit /= np.maximum(length, 1e-300)
+        c = length
+        c -= rest_length
+        c *= of(self.edge_alive)
+        moving = np.abs(c).max(axis=0, initial=0.0) > of(self._tolerance)
+        if not apply or not moving.any():
+            return moving
+        c *= moving  # a strand already there is left as it is, to the bit
+        off = dot(unit[:, :-1], unit[:, 1:])  # A[j, j+1] = -w_{j+1} n_j . n_{j+1}
+        off *= coupling
+        lam = c
+        np.negative(lam, out=lam)
+        cp = np.empty_like(c)
+        tmp, denominator = np.empty(c.shape[1]), np.empty(c.shape[1])
+        lam[0] /= diagonal[0]
+        if k > 1:
+            np.divide(off[0], diagonal[0], out=cp[0])
+        for j in range(1, k):  # forward sweep along the chain (Thomas), all strands at once
+            np.multiply(off[j - 1], cp[j - 1], out=tmp)
+            np.subtract(diagonal[j], tmp, out=denominator)
+            if j < k - 1:
+                np.divide(off[j], denominator, out=cp[j])
+            np.multiply(off[j - 1], lam[j - 1], out=tmp)
+            lam[j] -= tmp
+            lam[j] /= denominator
+        for j in range(k - 2, -1, -1):  # back substitution
+            np.multiply(cp[j], lam[j + 1], out=tmp)
+            lam[j] -= tmp
+        unit *= lam
+        x[:, 1:] += w[1:] * unit
+        x[:, :-1] -= w[:-1] * unit
+        return moving
