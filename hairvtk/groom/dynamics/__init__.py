@@ -7,10 +7,12 @@ and takes the velocities from the positions (Müller et al.'s position-based
 dynamics, in XPBD's small-steps split).
 
 numpy only, no VTK. :func:`simulate` steps a groom's guides in time and
-returns an :class:`Animation`; the children of an ``interpolate`` modifier
-follow their guides, and the modifiers after it run on every frame.
-The model and its references are in :mod:`.solver`; collisions with the
-base in :mod:`.colliders`; wind in :mod:`.wind`. Self-collision is not modelled.
+returns an :class:`Animation` whose frame 0 is the groom; the children of an
+``interpolate`` modifier follow their guides, and the modifiers after it run
+on every frame. The model and its references are in :mod:`.solver`; the
+evenly spaced chains it steps, and how the guides' own points follow them, in
+:mod:`.follow`; collisions with the base in :mod:`.colliders`; wind in
+:mod:`.wind`. Self-collision is not modelled.
 """
 
 from .animation import (DAMPING, METERS_PER_UNIT, STIFFNESS, Animation, Rig, Simulation,
