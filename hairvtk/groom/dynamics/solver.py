@@ -321,9 +321,10 @@ class Chains:
                 axis=0, initial=np.inf, where=self.rest_length > 0)
         rows = None  # the strands stepped: all of them, then those not there yet
         for step in range(iterations + last_look):  # Newton steps (and a last look)
+            apply = step < iterations
             part = x if rows is None else x[:, :, rows]
-            moving = self._newton(part, rows, apply=step < iterations)
-            if rows is not None:
+            moving = self._newton(part, rows, apply=apply)
+            if rows is not None and apply:
                 x[:, :, rows] = part
             off = np.flatnonzero(moving) if rows is None else rows[moving]
             if not len(off):  # all there: no more steps
@@ -344,14 +345,13 @@ class Chains:
         rest_length, k = of(self.rest_length), self.m - 1
         d = x[:, 1:] - x[:, :-1]  # (3, m - 1, n)
         length = np.sqrt(dot(d, d))
-        unit = d
-        unit /= np.maximum(length, 1e-300)
-        c = length
-        c -= rest_length
+        c = length - rest_length
         c *= of(self.edge_alive)
         moving = np.abs(c).max(axis=0, initial=0.0) > of(self._tolerance)
         if not apply or not moving.any():
             return moving
+        unit = d
+        unit /= np.maximum(length, 1e-300)
         c *= moving  # a strand already there is left as it is, to the bit
         off = dot(unit[:, :-1], unit[:, 1:])  # A[j, j+1] = -w_{j+1} n_j . n_{j+1}
         off *= coupling
