@@ -174,7 +174,7 @@ class Rig:
     guides : Curves
         The simulated strands at rest, the groom's own points.
     chains : Curves
-        The solver's chains at rest, laid out as ``guides``.
+        The solver's chains at rest, one a guide, of its point count up to 32.
     """
 
     def __init__(self, source, *, modifiers=None):
