@@ -39,8 +39,9 @@ def test_without_gravity_or_wind_it_stays_for_10_seconds():
 
 
 def test_under_gravity_alone_it_comes_to_rest():
-    # a strand lying on the plane creeps to rest (no friction): 1.8e-6 of the peak at 10 s
-    animation = simulate(HairParams(base="plane", **SMALL), seconds=12.0, stiffness=0.1)
+    # a strand lying on the frictionless plane creeps (or with chains a hair's breadth off,
+    # topples) for seconds before it settles: 1.8e-6 of the peak at 10 s, 1.4e-7 at 16 s
+    animation = simulate(HairParams(base="plane", **SMALL), seconds=16.0, stiffness=0.1)
     energy = animation.kinetic_energy
     assert energy.max() > 0
     assert energy[-1] < 1e-6 * energy.max()

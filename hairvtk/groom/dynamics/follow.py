@@ -42,7 +42,7 @@ FOLDED = 1e-9
 CHAIN_POINTS = 32
 #: Samples of the centreline from one of a guide's points to the next, where the chains are
 #: walked along it.
-DENSE = 4
+DENSE = 8
 #: Strands at a time there.
 BLOCK = 4096
 
