@@ -382,25 +382,29 @@ def parse_choice(text, name: str, choices) -> str:
 # ---------------------------------------------------------------- the memory guard
 
 
-def check_memory(params: HairParams) -> int:
+def check_memory(params: HairParams, *, output: str = "tubes") -> int:
     """The memory guard, in the options' words: the estimate, or :class:`TextError`.
 
-    The message names the option that makes the groom large and how to
-    raise the limit (``--max-memory``); the command line and the web page
-    show it as it is.
+    ``output`` is what the command makes of the groom (``"tubes"`` for a
+    mesh or a picture, ``"curves"`` for a curve file), as for
+    :func:`hairvtk.groom.memory.check_memory`. The message names the option
+    that makes the groom large and how to raise the limit
+    (``--max-memory``); the command line and the web page show it as it is.
     """
     from .groom.memory import MemoryLimitError, check_memory as guard, largest_field
 
     try:
-        return guard(params)
+        return guard(params, output=output)
     except MemoryLimitError as error:
         need, limit = error.need, error.limit
-        field = largest_field(params)
+        field = largest_field(params, output=output)
+        made = (f" and {params.samples_along}x{params.samples_around} samples"
+                if output == "tubes" and not params.modifiers else ", as curves,")
         raise TextError(
             f"{option_name(field)} {getattr(params, field)} makes the groom too large: "
             f"{params.n_strands} strands (--clusters {params.clusters} x --strands-per-cluster "
-            f"{params.strands_per_cluster}) of {params.parts} parts and "
-            f"{params.samples_along}x{params.samples_around} samples need about {_gib(need)}, over "
+            f"{params.strands_per_cluster}) of {params.parts} parts{made} need about "
+            f"{_gib(need)}, over "
             f"the memory limit of {_gib(limit)}"
             f"{' (half the available memory)' if params.max_memory is None else ''}; lower "
             f"{option_name(field)}, or raise the limit with --max-memory BYTES "

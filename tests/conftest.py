@@ -69,6 +69,7 @@ CLASSIFIED = {
     "test_cli.py::test_real_render_command": ["subprocess"],
     "test_errors_cli.py::test_real_command_exit_status_and_one_line": ["subprocess"],
     "test_errors_cli.py::test_a_corrupt_base_mesh_in_the_real_command": ["subprocess"],
+    "test_memory_guard.py::test_a_real_allocation_failure_is_one_line": ["subprocess"],
     "test_curves.py::test_the_numpy_layers_load_no_vtk": ["subprocess"],
     "test_values.py::test_reading_values_loads_no_vtk": ["subprocess"],
     "test_figures.py::test_figures_command_and_script": ["subprocess"],

@@ -12,8 +12,10 @@ the picture options, the parser and its one-line errors are in
 
 Bad input never gives a traceback: one line on stderr naming the option and
 the value, exit status 2, and no output file (parameters, output paths and
-the memory estimate are checked before any work; every file is written
-atomically). Ctrl-C exits with status 130 and leaves no partial file.
+the memory estimate are checked before any work, a modifier stack's as soon
+as its guides exist; every file is written atomically). An allocation that
+fails all the same (numpy's ``ArrayMemoryError``) is one line too, with exit
+status 2. Ctrl-C exits with status 130 and leaves no partial file.
 
 Examples
 --------
@@ -59,8 +61,8 @@ def build_parser() -> Parser:
 def main(argv=None) -> int:
     """Run the command line; returns the exit status.
 
-    0 on success, 2 on bad input (one line on stderr), 1 when a file cannot
-    be written, 130 on Ctrl-C.
+    0 on success, 2 on bad input or too little memory (one line on stderr),
+    1 when a file cannot be written, 130 on Ctrl-C.
     """
     from ..io import HairFormatError
 
@@ -79,12 +81,32 @@ def main(argv=None) -> int:
         return _fail(str(error), 2)
     except (ParamError, HairFormatError) as error:  # raised while growing (base mesh, density map)
         return _fail(option_message(str(error)), 2)
+    except MemoryError as error:  # numpy's ArrayMemoryError too: what the guard did not foresee
+        return _fail(out_of_memory(error), 2)
     except KeyboardInterrupt:
         print(f"{PROG}: interrupted", file=sys.stderr)
         return 130
     except OSError as error:
         where = f" {error.filename!r}" if getattr(error, "filename", None) else ""
         return _fail(f"cannot write{where}: {error.strerror or error}", 1)
+
+
+def out_of_memory(error: MemoryError) -> str:
+    """The one line for an allocation that failed (numpy's ``ArrayMemoryError`` names its size).
+
+    Examples
+    --------
+    >>> out_of_memory(MemoryError())  # doctest: +ELLIPSIS
+    'out of memory; make the groom smaller (fewer strands, or fewer points along them), ...'
+    """
+    size, shape = getattr(error, "_total_size", None), getattr(error, "shape", None)
+    if size is not None and shape is not None:  # numpy's ArrayMemoryError
+        text = (f"numpy could not allocate {size / 2**30:.3g} GiB for an array of shape "
+                f"{tuple(shape)} ({getattr(error, 'dtype', '')})")
+    else:
+        text = " ".join(str(error).split()).rstrip(".")
+    return (f"out of memory{': ' + text if text else ''}; make the groom smaller (fewer strands, "
+            f"or fewer points along them), or free memory and run it again")
 
 
 def _fail(message: str, status: int) -> int:

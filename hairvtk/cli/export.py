@@ -27,6 +27,7 @@ def add_parser(commands):
 
 def run(args) -> int:
     """Grow (or load) the groom and write it."""
+    from ..groom.memory import WRITERS
     from ..io import EXPORT_SUFFIXES, export
 
     source = groom_source.source(args)
@@ -34,7 +35,11 @@ def run(args) -> int:
     if args.centerlines and output.suffix.lower() in (".stl", ".ply"):
         raise CommandError(f"--centerlines cannot be written to {output.suffix} (it drops lines), "
                            f"got --output {str(output)!r}")
-    groom = source.groom()
+    # a curve file holds the strands' curves: the memory guard counts those and its writer, not
+    # tubes (centrelines and surfaces in a mesh file are counted as tubes)
+    made = output.suffix.lower() if output.suffix.lower() in WRITERS else "tubes"
+    source.check_memory(output=made)
+    groom = source.groom(output=made)
     export(groom, output, centerlines=args.centerlines, with_base=args.with_base)
     print(f"wrote {output} ({groom.n_strands} strands{source.from_file}, "
           f"{output.stat().st_size} bytes)")

@@ -137,16 +137,22 @@ class Source:
         """`` from FILE`` for a file's messages, else empty."""
         return f" from {self.path}" if self.path is not None else ""
 
-    def check_memory(self) -> None:
-        """The memory guard, before any work (a file's is its reader's, given --max-memory)."""
+    def check_memory(self, *, output: str = "tubes") -> None:
+        """The memory guard on the parameters, before any work, counting what the command makes
+        (``output``: ``"tubes"``, or a curve file's suffix, see
+        :data:`hairvtk.groom.memory.OUTPUTS`). A modifier stack is checked as soon as its guides
+        exist, before it runs; a file's memory is its reader's (given --max-memory)."""
         if self.params is not None:
-            check_memory(self.params)
+            check_memory(self.params, output=output)
 
-    def groom(self, *, lod: str = "full", keep_points: bool = True):
-        """Grow the parameters or load the file; tessellated for ``lod="full"``."""
+    def groom(self, *, lod: str = "full", keep_points: bool = True, output: str = "tubes"):
+        """Grow the parameters or load the file; tessellated for ``lod="full"`` when the output
+        is tubes (a curve file's suffix, ``".usdc"``: never tessellated, the guard counts the
+        curves and the file's writer)."""
+        tessellate = lod == "full" and output == "tubes"  # auto and lines sample their own
         if self.params is not None:
-            self.check_memory()
-            return grow(self.params, tessellate=lod == "full")  # auto and lines sample their own
+            self.check_memory(output=output)
+            return grow(self.params, tessellate=tessellate, output=output)
         from ..io.load import load
 
         groom = load(self.path, keep_points=keep_points or bool(self.modifiers),
@@ -154,17 +160,18 @@ class Source:
         if self.modifiers:
             from ..groom.modifiers import modify
 
-            groom = modify(groom, self.modifiers)
-        if lod == "full":
+            groom = modify(groom, self.modifiers, output=output,
+                           max_memory=self.load_options.get("max_memory"))
+        if tessellate:
             groom.tessellate()
         return groom
 
 
-def grow(params, *, tessellate: bool = True):
+def grow(params, *, tessellate: bool = True, output: str = "tubes"):
     """``hairvtk.grow`` (the one place the commands grow hair)."""
     from ..groom.model import grow as grow_groom
 
-    return grow_groom(params, tessellate=tessellate)
+    return grow_groom(params, tessellate=tessellate, output=output)
 
 
 def sources(args, *, at_most: int = 1) -> list[Source]:

@@ -1,12 +1,41 @@
-"""The memory guard: what a groom will take, refused before it is grown."""
+"""The memory guard: what a groom will take, refused before it is made.
+
+Every step of making a groom states the bytes it will hold at its peak, from
+the sizes it is handed and its parameters: the paper's growth
+(:func:`growth_bytes`), each modifier of the stack
+(:meth:`hairvtk.groom.modifiers.Modifier.memory`, added up by
+:func:`hairvtk.groom.modifiers.stack_memory`), and what is made in the end:
+the strands' curves for a curve file, their tubes for a mesh or a picture
+(:data:`OUTPUTS`). The guard refuses a groom whose largest step is over the
+limit (:func:`memory_limit`), before that step's work: the growth from the
+parameters alone (:func:`check_memory`), the stack as soon as the guides
+exist, before any modifier runs (:func:`check_steps`).
+"""
 
 from __future__ import annotations
 
 import dataclasses
 
+from .._checks import check_choice
 from .params import HairParams, ParamError
-from ..nurbs.sweep import SPAN
+from ..nurbs.sweep import GENERAL_POINTS, SPAN
 from .tubes import BLOCK
+
+#: What a groom is made for, which the guard counts: ``"tubes"`` (a mesh, a picture: the
+#: tessellated tubes), ``"curves"`` (the strands' curves only), or a curve file's suffix (a key of
+#: :data:`WRITERS`: the curves and what its writer takes beside them).
+OUTPUTS = ("tubes", "curves")
+#: Bytes a strand and a point of the curves that a curve file's writer takes beside them, by the
+#: file's suffix (the Bezier conversion, usd-core's arrays, the text of ``.usda``): measured by
+#: ``scripts/bench_guard.py``, with a margin.
+WRITERS = {".hair": (1536, 24), ".usd": (512, 224), ".usdc": (512, 224), ".usda": (512, 576)}
+#: Bytes a point and a strand of the paper's growth take at its peak (the draws, offsets,
+#: ring centres and radius; roots, normals, texture coordinates and cluster ids), float64.
+GROWTH_POINT_BYTES = 96
+GROWTH_STRAND_BYTES = 96
+#: Bytes any groom takes however small: the bases' samplers, the small arrays of a plan, the
+#: Python objects around them.
+FLOOR = 1 << 20
 
 
 class MemoryLimitError(ParamError):
@@ -17,8 +46,10 @@ class MemoryLimitError(ParamError):
         self.need, self.limit = need, limit
 
 
-def tube_bytes(n_strands: int, n_points: int, samples_along: int, samples_around: int) -> int:
-    """Bytes of ``n_strands`` tubes of ``n_points`` control points in all: the mesh and its arrays."""
+def tube_bytes(n_strands: int, n_points: int, samples_along: int, samples_around: int, *,
+               working: bool = True) -> int:
+    """Bytes of ``n_strands`` tubes of ``n_points`` control points in all: the mesh and its arrays,
+    and (``working``) the tessellation's working space."""
     m = samples_along * samples_around
     strips = (samples_along - 1) * 2 * samples_around
     # float32 points, normals, (s, around) tcoords, s; int32 strand and cluster ids; int32 strips
@@ -27,48 +58,134 @@ def tube_bytes(n_strands: int, n_points: int, samples_along: int, samples_around
     # radius, float32 ring frames
     per_strand = mesh + samples_along * 3 * 8 + 8 * 8
     per_point = 3 * 8 * 2 + 8 + 9 * 4
-    span = min(n_strands, SPAN) * 36 * samples_along * 4  # one span's evaluation
-    return n_strands * per_strand + n_points * per_point + span
+    arrays = n_strands * per_strand + n_points * per_point
+    if not working:
+        return arrays
+    k = -(-n_points // max(n_strands, 1))  # control points a strand
+    # one span's evaluation (F, G, C, their derivatives and the cross terms, float32, and its
+    # frames), one block's ring frames in float64, one call of the general path
+    span = min(n_strands, SPAN) * (46 * samples_along + 9 * k) * 4
+    frames = min(n_strands, BLOCK) * k * 10 * 8
+    general = min(n_strands * m, GENERAL_POINTS) * 256
+    return arrays + span + frames + general
 
 
-def bytes_per_strand(params: HairParams) -> int:
-    """Bytes one strand of ``params`` takes in the final mesh and its arrays."""
-    return tube_bytes(1, params.parts + 1, params.samples_along, params.samples_around)
+def curve_bytes(n_strands: int, n_points: int, *, width: int = 0, strand_bytes: int = 68) -> int:
+    """Bytes of strands' curves (:class:`~hairvtk.groom.Curves`): float64 points, radius and
+    ``width`` carried values (colour, opacity) a point; offsets and ``strand_bytes`` of curve
+    attributes a strand (root, direction, texture coordinates, cluster id)."""
+    return n_points * 8 * (3 + 1 + width) + n_strands * (8 + strand_bytes)
 
 
-def estimate_bytes(params: HairParams) -> int:
-    """Estimated bytes of the groom before it is grown (mesh, arrays, working space).
+def check_output(output: str) -> str:
+    """``output`` if it is one of :data:`OUTPUTS` or a key of :data:`WRITERS`."""
+    return check_choice(output, "output", OUTPUTS + tuple(WRITERS))
+
+
+def output_bytes(output: str, n_strands: int, n_points: int, samples_along: int,
+                 samples_around: int) -> int:
+    """Bytes of what is made of the strands' curves beside them: their tubes
+    (:func:`tube_bytes`), a curve file's writer (:data:`WRITERS`), or nothing (``"curves"``)."""
+    if output == "tubes":
+        return tube_bytes(n_strands, n_points, samples_along, samples_around)
+    per_strand, per_point = WRITERS.get(output, (0, 0))
+    return n_strands * per_strand + n_points * per_point
+
+
+def growth_bytes(params: HairParams) -> int:
+    """Bytes of the paper's growth at its peak: the guides' curves and the arrays that make them.
 
     Parameters
     ----------
     params : HairParams
-        Its strands (``clusters * strands_per_cluster``), ``parts`` and
-        tessellation (``samples_along``, ``samples_around``) count.
+        Its strands (``clusters * strands_per_cluster``) and ``parts``.
 
     Returns
     -------
     int
-        Bytes: :func:`tube_bytes` of the tubes, plus the random draws and one
-        block's working space.
+        :data:`GROWTH_POINT_BYTES` a point, :data:`GROWTH_STRAND_BYTES` a strand,
+        one block's working space and the :data:`FLOOR`.
     """
+    n, k = params.n_strands, params.parts + 1
+    return (n * k * GROWTH_POINT_BYTES + n * GROWTH_STRAND_BYTES + min(n, BLOCK) * k * 3 * 8 * 12
+            + FLOOR)
+
+
+def bytes_per_strand(params: HairParams) -> int:
+    """Bytes one strand of ``params`` takes in the final mesh and its arrays."""
+    return tube_bytes(1, params.parts + 1, params.samples_along, params.samples_around,
+                      working=False)
+
+
+def estimate_bytes(params: HairParams, *, output: str = "tubes") -> int:
+    """Estimated bytes of the groom at its peak, before it is grown (arrays and working space).
+
+    Parameters
+    ----------
+    params : HairParams
+        Its strands (``clusters * strands_per_cluster``), ``parts``,
+        tessellation (``samples_along``, ``samples_around``) and modifier stack.
+    output : str, default: "tubes"
+        What the groom is made for (:data:`OUTPUTS`): its tubes, its curves,
+        or a curve file (``".usdc"``, a key of :data:`WRITERS`).
+
+    Returns
+    -------
+    int
+        Without a stack, the growth and what is made: :func:`tube_bytes` of
+        the tubes plus the random draws and one block's working space, or
+        the larger of :func:`growth_bytes` and the curves with their
+        writer's bytes (:func:`output_bytes`). With a stack, the largest step of
+        :func:`hairvtk.groom.modifiers.stack_memory`, which needs the guides:
+        they are grown here (the paper's growth, a small part of the groom).
+
+    Examples
+    --------
+    >>> from hairvtk import HairParams
+    >>> from hairvtk.groom.modifiers import Curl
+    >>> params = HairParams(clusters=10, strands_per_cluster=10, parts=4)
+    >>> curled = params.replace(modifiers=[Curl(radius=1, frequency=0.5)])
+    >>> estimate_bytes(params, output="curves") < estimate_bytes(params) < estimate_bytes(curled)
+    True
+    """
+    check_output(output)
+    if not params.modifiers:
+        return _params_bytes(params, output)
+    from .model import grow_guides
+    from .modifiers import stack_memory
+
+    guides, shape = grow_guides(params)
+    steps = stack_memory(guides, params, shape=shape, output=output)
+    return max([growth_bytes(params)] + [step.n_bytes for step in steps])
+
+
+def _params_bytes(params: HairParams, output: str) -> int:
+    """What the parameters alone say: the growth, and without a stack what is made of it."""
+    if params.modifiers:  # a stack's part is counted once the guides exist
+        return growth_bytes(params)
     n = params.n_strands
+    if output != "tubes":  # the curves, and a file writer's bytes beside them
+        return max(growth_bytes(params), curve_bytes(n, n * (params.parts + 1)) + output_bytes(
+            output, n, n * (params.parts + 1), params.samples_along, params.samples_around))
     k = params.parts + 1
     draws = n * params.parts * 3 * 8 * 2  # the random draws and the offsets
     block = min(n, BLOCK) * k * 3 * 8 * 12  # one block's frames and offsets
-    return tube_bytes(n, n * k, params.samples_along, params.samples_around) + draws + block
+    return (tube_bytes(n, n * k, params.samples_along, params.samples_around) + draws + block
+            + FLOOR)
 
 
 #: The fields whose product makes a groom large, in the order they are named.
 SIZE_FIELDS = ("clusters", "strands_per_cluster", "parts", "samples_along", "samples_around")
 
 
-def largest_field(params: HairParams) -> str:
+def largest_field(params: HairParams, *, output: str = "tubes") -> str:
     """The field that makes ``params``' groom large: the one whose default value saves the most."""
     defaults = HairParams()
 
     def saved(name):
         small = min(getattr(params, name), getattr(defaults, name))
-        return estimate_bytes(params) - estimate_bytes(dataclasses.replace(params, **{name: small}))
+        return (_params_bytes(params, output)
+                - _params_bytes(dataclasses.replace(params, **{name: small}), output))
 
     return max(SIZE_FIELDS, key=saved)
 
@@ -90,21 +207,81 @@ def memory_limit(params: HairParams) -> float:
     return params.max_memory if params.max_memory is not None else available_memory() / 2
 
 
-def check_memory(params: HairParams) -> int:
-    """Refuse a groom whose estimate is over :func:`memory_limit`; returns the estimate.
+def check_memory(params: HairParams, *, output: str = "tubes") -> int:
+    """Refuse a groom whose parameters alone are over :func:`memory_limit`; returns the estimate.
 
+    The growth is counted, and without a modifier stack what is made of it
+    (``output``, as for :func:`estimate_bytes`); a stack is checked once the
+    guides are grown, before it runs (:func:`hairvtk.groom.modifiers.stack_memory`).
     The message names the field that makes the groom large (:func:`largest_field`).
     """
-    need = estimate_bytes(params)
+    check_output(output)
+    need = _params_bytes(params, output)
     limit = memory_limit(params)
     if need > limit:
-        field = largest_field(params)
+        field = largest_field(params, output=output)
+        made = (f" x {params.samples_along}x{params.samples_around} samples"
+                if output == "tubes" and not params.modifiers else ", as curves")
         raise MemoryLimitError(
             f"the groom needs about {need / 2**30:.3g} GiB ({params.n_strands} strands of "
-            f"{params.parts} parts x {params.samples_along}x{params.samples_around} samples), over "
+            f"{params.parts} parts{made}), over "
             f"the limit of {limit / 2**30:.3g} GiB: lower {field} (now {getattr(params, field)}), "
             f"or raise max_memory (--max-memory BYTES)", need=need, limit=limit)
     return need
+
+
+@dataclasses.dataclass(frozen=True)
+class Step:
+    """One step of making a groom and the bytes held at its peak (all that is alive then).
+
+    Attributes
+    ----------
+    what : str
+        The step, in the words of the error: ``"modifiers[0] (interpolate: 2500000
+        strands of 1000 points)"``.
+    n_bytes : int
+    lower : tuple of str
+        The parameters that make it large (``"modifiers[0].count"``), the first first.
+    """
+
+    what: str
+    n_bytes: int
+    lower: tuple = ()
+
+
+def check_steps(steps, *, limit: float | None = None) -> int:
+    """Refuse a groom whose largest step is over ``limit``; returns that step's bytes.
+
+    Parameters
+    ----------
+    steps : sequence of Step
+        Every step of making the groom (:func:`hairvtk.groom.modifiers.stack_memory`).
+    limit : float, optional
+        Bytes allowed (default: half the available memory).
+
+    Returns
+    -------
+    int
+
+    Raises
+    ------
+    MemoryLimitError
+        One line naming the step, its bytes, the limit, what to lower and how
+        to raise the limit.
+    """
+    default = limit is None
+    limit = available_memory() / 2 if default else limit
+    peak = max(steps, key=lambda step: step.n_bytes)
+    if peak.n_bytes > limit:
+        need = peak.n_bytes
+        lower = " or ".join(peak.lower) if peak.lower else "the number of strands"
+        at_least = int(need / 2**30) + 1
+        raise MemoryLimitError(
+            f"the groom needs about {need / 2**30:.3g} GiB at {peak.what}, over the memory limit "
+            f"of {limit / 2**30:.3g} GiB{' (half the available memory)' if default else ''}: "
+            f"lower {lower}, or raise max_memory to at least {at_least} GiB "
+            f"(--max-memory {at_least}G)", need=need, limit=limit)
+    return peak.n_bytes
 
 
 def check_tube_memory(n_strands: int, n_points: int, samples_along: int, samples_around: int, *,

@@ -24,7 +24,7 @@ from .curves import COLOR, OPACITY, Curves
 from .density_map import read_density_map, sample_density
 from .growth import combed_directions, ring_offsets
 from ._pages import alongside
-from .memory import check_memory, check_tube_memory, tube_bytes
+from .memory import check_memory, check_output, check_tube_memory, tube_bytes
 from .params import BASES, RINGS, HairParams, ParamError
 from .roots import place_roots
 from . import topology, tubes
@@ -71,9 +71,14 @@ def _builtin_shape(base, base_size, resolution, minor_radius):
     return shape
 
 
-def grow(params: HairParams | None = None, *, progress: bool | None = None, tessellate: bool = True,
-         **changes) -> "Groom":
+def grow(params: HairParams | None = None, *, progress: bool | None = None,
+         tessellate: bool | None = None, output: str = "tubes", **changes) -> "Groom":
     """Grow the paper's groom: clusters of twisted NURBS strands on a base.
+
+    The memory guard refuses a groom over the limit (``params.max_memory``,
+    default half the available memory) before its work: the growth from the
+    parameters alone, a modifier stack once the guides are grown and before
+    any modifier runs (:mod:`hairvtk.groom.memory`).
 
     Parameters
     ----------
@@ -81,15 +86,26 @@ def grow(params: HairParams | None = None, *, progress: bool | None = None, tess
         The parameters (default ``HairParams()``); keyword ``changes`` replace fields.
     progress : bool, optional
         Show a tqdm bar while tessellating; by default only for large grooms on a terminal.
-    tessellate : bool, default: True
-        Evaluate the strand surfaces now. With ``False`` the curves, roots
-        and centrelines are ready at once and :attr:`Groom.points` /
-        :attr:`Groom.normals` are evaluated on first use (a level-of-detail
-        render that never needs the full tessellation skips it).
+    tessellate : bool, optional
+        Evaluate the strand surfaces now (default: for ``output="tubes"``).
+        With ``False`` the curves, roots and centrelines are ready at once and
+        :attr:`Groom.points` / :attr:`Groom.normals` are evaluated on first
+        use (a level-of-detail render that never needs the full tessellation
+        skips it).
+    output : str, default: "tubes"
+        What the groom is made for, which the memory guard counts: its tubes
+        (a mesh, a picture), only its curves (``"curves"``), or a curve file
+        (its suffix, ``".hair"``, ``".usdc"``: the curves and what its writer
+        takes, :data:`~hairvtk.groom.memory.WRITERS`); only tubes are tessellated here.
 
     Returns
     -------
     Groom
+
+    Raises
+    ------
+    MemoryLimitError
+        The groom, or a step of its modifier stack, would take more than the limit.
 
     Examples
     --------
@@ -104,7 +120,40 @@ def grow(params: HairParams | None = None, *, progress: bool | None = None, tess
         raise TypeError(f"params must be a HairParams, got {type(params).__name__}")
     if changes:
         params = params.replace(**changes)
-    check_memory(params)
+    check_output(output)
+    if tessellate is None:
+        tessellate = output == "tubes"
+    elif tessellate and output != "tubes":
+        raise ValueError(f"tessellate=True makes tubes, which output={output!r} does not count")
+    check_memory(params, output=output)
+    strands, shape = grow_guides(params)
+    from .modifiers import apply_modifiers  # the modifier stack (and length_scale)
+
+    strands, samples_along = apply_modifiers(strands, params, shape=shape, output=output)
+    groom = Groom(strands, through_points=False, base=shape, params=params,
+                  samples_along=samples_along, samples_around=params.samples_around,
+                  rings=params.rings)
+    if tessellate:
+        groom.tessellate(progress=progress)
+    return groom
+
+
+def grow_guides(params: HairParams):
+    """The paper's strands of ``params``, before its modifier stack: ``(Curves, Shape)``.
+
+    Parameters
+    ----------
+    params : HairParams
+
+    Returns
+    -------
+    strands : Curves
+        ``parts + 1`` ring centres a strand, ``point_data["radius"]`` and
+        ``curve_data`` ``root``, ``direction``, ``cluster_id``, ``root_uv``
+        (in absolute lengths: ``length_scale`` is the stack's).
+    shape : Shape
+        The base.
+    """
     shape = make_shape(params)
     root_rng, twist_rng, density_rng = (np.random.default_rng(s)
                                         for s in np.random.SeedSequence(params.seed).spawn(3))
@@ -134,15 +183,7 @@ def grow(params: HairParams | None = None, *, progress: bool | None = None, tess
     strands = Curves.from_array(centers, point_data={"radius": radius},
                                 curve_data={"root": roots, "direction": normals,
                                             "cluster_id": cluster_ids, "root_uv": uv})
-    from .modifiers import apply_modifiers  # the modifier stack (and length_scale)
-
-    strands, samples_along = apply_modifiers(strands, params, shape=shape)
-    groom = Groom(strands, through_points=False, base=shape, params=params,
-                  samples_along=samples_along, samples_around=params.samples_around,
-                  rings=params.rings)
-    if tessellate:
-        groom.tessellate(progress=progress)
-    return groom
+    return strands, shape
 
 
 class Groom:
@@ -414,11 +455,21 @@ class Groom:
         -------
         Groom
             ``self``, with :attr:`points`, :attr:`normals` and :meth:`topology` made.
+
+        Raises
+        ------
+        MemoryLimitError
+            The tubes would take more than the memory limit (``params.max_memory``,
+            default half the available memory); checked before they are made.
         """
         if self._points is None:
             if progress is None:
                 progress = self.n_strands >= 32 * SPAN and sys.stderr.isatty()
             n, along, around = self.n_strands, self.samples_along, self.samples_around
+            # the memory guard: a groom made for its curves counted no tubes
+            check_tube_memory(n, len(self.strands.points), along, around,
+                              limit=None if self.params is None else self.params.max_memory,
+                              source="the groom's strands")
 
             def work():
                 return tubes.tessellate(self.strands, self.control_points, self.radius,
@@ -429,7 +480,7 @@ class Groom:
                 return topology.strand_topology(n, along, around, self.cluster_ids)
 
             (self._points, self._normals), self._topology = alongside(
-                work, side, n_bytes=n * tube_bytes(1, 0, along, around))
+                work, side, n_bytes=n * tube_bytes(1, 0, along, around, working=False))
         return self
 
     def topology(self) -> dict:

@@ -46,6 +46,9 @@ SPAN = 1024
 
 #: Rows of a frame: ``f`` (x, y, z), ``g`` (x, y, z), ``c`` (x, y, z).
 FRAME_ROWS = 9
+#: Grid points of degenerate surfaces the general path recomputes in one call: its float64
+#: working arrays (about 250 bytes a point) stay bounded however many surfaces need it.
+GENERAL_POINTS = 1 << 16
 
 
 class SweepEvaluator:
@@ -193,7 +196,7 @@ class SweepEvaluator:
         the normals, each one sparse product of a table with the terms (long
         contiguous rows), copied into the interleaved output. Degenerate
         surfaces of the whole call are recomputed at the end, in one call of
-        the general path.
+        the general path (:data:`GENERAL_POINTS` grid points a call).
         """
         n = frames.shape[2]
         if n == 0:
@@ -254,11 +257,14 @@ class SweepEvaluator:
                 progress(s)
         if bad_strands:  # degenerate points: the general path takes the limit, in float64
             hit = np.concatenate(bad_strands)
-            nets = self.control_nets(np.asarray(frames[:, :, hit], dtype=np.float64))
-            weights = np.broadcast_to(self._weights, nets.shape[:-1])
-            normals_out[hit] = grid_normals(homogeneous(nets, weights), self.knots_u,
-                                            self.section.knots, self.degree_u,
-                                            self.section.degree, self.u, self.v)
+            step = max(1, GENERAL_POINTS // (m_u * m_v))
+            for start in range(0, len(hit), step):  # over chunks of GENERAL_POINTS points
+                chunk = hit[start:start + step]
+                nets = self.control_nets(np.asarray(frames[:, :, chunk], dtype=np.float64))
+                weights = np.broadcast_to(self._weights, nets.shape[:-1])
+                normals_out[chunk] = grid_normals(homogeneous(nets, weights), self.knots_u,
+                                                  self.section.knots, self.degree_u,
+                                                  self.section.degree, self.u, self.v)
 
     def _along(self, frames, values, out):
         """``sum_t values[j, t] frames[columns[j, t]]`` into ``out`` ``(m_u, 9, n)`` from ``(n_u, 9, n)``."""

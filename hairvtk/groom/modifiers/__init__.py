@@ -64,15 +64,16 @@ from ...nurbs.basis import local_basis
 from ...nurbs.exact import banded
 from ..curves import Curves
 from .. import tubes
-from .base import (DENSE_DTYPE, MODIFIERS, SEED_KEY, Modifier, State, arc_lengths, carried_rows,
-                   each_block, check_modifiers, resample)
+from .base import (CARRIED, DENSE_DTYPE, MODIFIERS, SEED_KEY, Modifier, Sizes, State, arc_lengths,
+                   block_work, carried_rows, check_modifiers, each_block, resample, state_bytes)
 from .clump import Clump
 from .interpolate import Interpolate
 from .length import POINTS_PER_SPAN, Cut, Gravity
 from .shape import Curl, Frizz
 
 __all__ = ["MODIFIERS", "SLIDERS", "Clump", "Curl", "Cut", "Frizz", "Gravity", "Interpolate", "Modifier",
-           "apply_modifiers", "check_modifiers", "modify", "modifier_rng", "strand_points"]
+           "Sizes", "apply_modifiers", "check_modifiers", "modify", "modifier_rng", "stack_memory",
+           "strand_points"]
 
 #: The window's slider for each modifier's main parameter: ``{type: (key, (low, high), integer)}``.
 SLIDERS = {
@@ -132,18 +133,26 @@ def strand_points(modifiers, lengths, n_points: int) -> int:
     int
         ``n_points`` when no modifier needs points on the curve.
     """
-    m = n_points
+    return _points_along(modifiers, lengths, n_points)[0]
+
+
+def _points_along(modifiers, lengths, n_points: int, first_index: int = 0):
+    """``(m, key)``: :func:`strand_points` and the parameter that asks for the most points
+    (``"modifiers[1].frequency"``), or None when the strands' own count (or 4 a span) rules."""
+    m, key = n_points, None
     for i, modifier in enumerate(modifiers):
         if modifier.dense:
             m = max(m, POINTS_PER_SPAN * (n_points - 1) + 1)
         need = modifier.points_needed(lengths)
+        name = "frequency" if "frequency" in modifier.values else modifier.main
         if need > MAX_POINTS:
-            key = "frequency" if "frequency" in modifier.values else modifier.main
-            raise ValueError(f"modifiers[{i}].{key} needs {need} points along the longest strand "
-                             f"(over {MAX_POINTS}), got {modifier.values[key]!r}; lower it or cut "
+            raise ValueError(f"modifiers[{first_index + i}].{name} needs {need} points along the "
+                             f"longest strand "
+                             f"(over {MAX_POINTS}), got {modifier.values[name]!r}; lower it or cut "
                              f"the hair first")
-        m = max(m, need)
-    return m
+        if need > m:
+            m, key = need, f"modifiers[{first_index + i}].{name}"
+    return m, key
 
 
 def _dense_state(strands, control, m, *, shape, params, curve_data, carried=None):
@@ -201,8 +210,13 @@ def _dense_state(strands, control, m, *, shape, params, curve_data, carried=None
 
 def apply_modifiers(strands: Curves, params=None, *, modifiers=None, shape=None, seed=None,
                     through_points: bool = False, samples_along=None, length_scale=None,
-                    first_index: int = 0, memo: dict | None = None):
+                    first_index: int = 0, memo: dict | None = None, output: str = "tubes",
+                    max_memory: float | None = None, held: int = 0, samples_around=None):
     """Run a modifier stack on strands: ``(Curves, samples_along)``.
+
+    Before any modifier runs, the memory guard adds up what every step of the
+    stack will hold (:func:`stack_memory`) and refuses the stack when the
+    largest is over the limit.
 
     Parameters
     ----------
@@ -235,6 +249,19 @@ def apply_modifiers(strands: Curves, params=None, *, modifiers=None, shape=None,
         Kept between calls on strands of the same topology: the points along
         every strand, and what ``interpolate`` computes once (the children's
         roots, guides and weights, which depend on the guides' roots only).
+    output : str, default: "tubes"
+        What the strands are for, which the guard counts: their tubes, only
+        their curves (``"curves"``), or a curve file (its suffix, ``".usdc"``:
+        :data:`~hairvtk.groom.memory.WRITERS`).
+    max_memory : float, optional
+        The guard's limit in bytes, instead of ``params.max_memory`` (default:
+        half the available memory).
+    held : int, default: 0
+        Bytes the caller keeps alive beside ``strands`` while the stack runs,
+        counted by the guard.
+    samples_around : int, optional
+        The tubes' samples around (instead of ``params.samples_around``,
+        default 20), for the guard's count of the tubes.
 
     Returns
     -------
@@ -243,6 +270,12 @@ def apply_modifiers(strands: Curves, params=None, *, modifiers=None, shape=None,
     samples_along : int
         Rings along every tube: ``max(samples_along, points per strand)``
         when the stack resampled the strands, else ``samples_along``.
+
+    Raises
+    ------
+    MemoryLimitError
+        When a step of the stack would take more than the limit (one line
+        naming the step and what to lower), before any modifier runs.
 
     Examples
     --------
@@ -256,35 +289,22 @@ def apply_modifiers(strands: Curves, params=None, *, modifiers=None, shape=None,
     >>> bool(groom.samples_along == groom.strands.uniform_count() >= 16 * 0.1 * longest)  # 16 a turn
     True
     """
-    from ..memory import check_tube_memory
+    from ..memory import check_steps
 
-    if modifiers is None:
-        modifiers = () if params is None else params.modifiers
-    stack = [Modifier.from_dict(m, name=f"modifiers[{i}]") for i, m in enumerate(modifiers)]
-    seed = (0 if params is None else params.seed) if seed is None else seed
-    if samples_along is None:
-        samples_along = 20 if params is None else params.samples_along
-    if length_scale is None:
-        length_scale = "absolute" if params is None else params.length_scale
-    if length_scale == "base" and shape is not None:
-        size = float(shape.size)
-        roots = strands.points[strands.offsets[:-1]]
-        root_of_point = np.repeat(roots, strands.counts, axis=0)
-        radius = strands.point_attribute_per_point("radius", 1.0) * size
-        strands = strands.replace(points=root_of_point + size * (strands.points - root_of_point),
-                                  point_data={**strands.point_data, "radius": radius})
-        stack = [m.scaled(size) for m in stack]
+    plan = _plan(strands, params, modifiers=modifiers, shape=shape, through_points=through_points,
+                 samples_along=samples_along, samples_around=samples_around,
+                 length_scale=length_scale, first_index=first_index, memo=memo, output=output,
+                 held=held)
+    strands, stack, samples_along = plan.strands, plan.stack, plan.samples_along
     if not stack:
         _warn_size(strands, shape)
         return strands, samples_along
-    control = tubes.control_points(strands, through_points=through_points)
-    k = strands.uniform_count()
+    if max_memory is None and params is not None:
+        max_memory = params.max_memory
+    check_steps(plan.steps, limit=max_memory)
+    seed = (0 if params is None else params.seed) if seed is None else seed
+    control, k, m, dense = plan.control, plan.k, plan.m, plan.dense
     polygon = Curves(control, strands.offsets, point_data=strands.point_data)
-    lengths = _lengths(control, strands.offsets)
-    n_points = k if k is not None else int(strands.counts.max(initial=2))
-    m = strand_points(stack, lengths, n_points) if memo is None else memo.setdefault(
-        "points_along", strand_points(stack, lengths, n_points))
-    dense = k is None or m > k or any(mod.dense for mod in stack) or through_points
     carried = carried_rows(strands)  # the strands' own colour and opacity, as the radius
     if dense:
         state = _dense_state(polygon, control, m, shape=shape, params=params,
@@ -308,9 +328,6 @@ def apply_modifiers(strands: Curves, params=None, *, modifiers=None, shape=None,
                              f"modifiers[{i}]: {text}") from None
     n, m = state.n, state.m
     out_along = max(samples_along, m) if dense else samples_along
-    check_tube_memory(n, n * m, out_along, 20 if params is None else params.samples_around,
-                      limit=None if params is None else params.max_memory,
-                      source="the modified strands")
     points = np.empty((n, m, 3))
 
     def work(block):  # one block of strands
@@ -330,6 +347,183 @@ def apply_modifiers(strands: Curves, params=None, *, modifiers=None, shape=None,
         sample = sharpen(sample) if dense else sample
         _warn_longest(float(arc_lengths(sample)[:, -1].max(initial=0.0)), shape, stacklevel=3)
     return out, out_along
+
+
+def stack_memory(strands: Curves, params=None, *, modifiers=None, shape=None,
+                 through_points: bool = False, samples_along=None, samples_around=None,
+                 length_scale=None, first_index: int = 0, output: str = "tubes",
+                 held: int = 0) -> list:
+    """What every step of a modifier stack will hold at its peak, before it runs.
+
+    Each modifier states what it allocates from the sizes it is handed
+    (:meth:`Modifier.memory`); this adds them up along the stack with the
+    strands handed in (and ``held``), the working state, the blocks' working
+    space (:func:`~hairvtk.groom.modifiers.base.block_work`) and what is made
+    in the end: the modified strands' curves, and their tubes for ``output="tubes"``
+    or a curve file's writer (:func:`~hairvtk.groom.memory.output_bytes`). The memory guard of
+    :func:`apply_modifiers` refuses the stack on the largest
+    (:func:`~hairvtk.groom.memory.check_steps`).
+
+    Parameters
+    ----------
+    strands, params, modifiers, shape, through_points, samples_along, samples_around
+        As for :func:`apply_modifiers`.
+    length_scale, first_index
+        As for :func:`apply_modifiers`.
+    output : str, default: "tubes"
+        As for :func:`apply_modifiers`.
+    held : int, default: 0
+        Bytes the caller keeps beside ``strands``.
+
+    Returns
+    -------
+    list of Step
+        The resampling of the strands (or their copy as a working state),
+        every modifier, the modified strands, and what is made of them; empty
+        without a stack. Each step's ``n_bytes`` is all that is alive then.
+
+    Examples
+    --------
+    >>> from hairvtk import HairParams
+    >>> from hairvtk.groom.model import grow_guides
+    >>> params = HairParams(clusters=10, strands_per_cluster=10, parts=4,
+    ...                     modifiers=[{"type": "interpolate", "count": 5000}])
+    >>> guides, shape = grow_guides(params)
+    >>> [step.what for step in stack_memory(guides, params, shape=shape, output="curves")]
+    ['the working state (100 strands of 5 points)', 'modifiers[0] (interpolate: 5000 strands of 5 points)', 'the modified strands (5000 strands of 5 points)', 'their curves']
+    """
+    return _plan(strands, params, modifiers=modifiers, shape=shape, through_points=through_points,
+                 samples_along=samples_along, samples_around=samples_around,
+                 length_scale=length_scale, first_index=first_index, output=output,
+                 held=held).steps
+
+
+class _Plan:
+    """A stack ready to run: its strands (scaled), modifiers, control points, points along, steps."""
+
+    def __init__(self, **values):
+        self.__dict__.update(values)
+
+
+def _plan(strands, params, *, modifiers, shape, through_points, samples_along, samples_around,
+          length_scale, first_index, output, held, memo=None) -> _Plan:
+    """The stack of :func:`apply_modifiers` resolved and counted, before anything is allocated
+    for its output (the scaled strands and their control points are of the input's size)."""
+    from ..memory import check_output
+
+    check_output(output)
+    if modifiers is None:
+        modifiers = () if params is None else params.modifiers
+    stack = [Modifier.from_dict(m, name=f"modifiers[{first_index + i}]")
+             for i, m in enumerate(modifiers)]
+    if samples_along is None:
+        samples_along = 20 if params is None else params.samples_along
+    if samples_around is None:
+        samples_around = 20 if params is None else params.samples_around
+    if length_scale is None:
+        length_scale = "absolute" if params is None else params.length_scale
+    copies = 0  # bytes of the input's copies the stack holds (scaled points, control points)
+    if length_scale == "base" and shape is not None:
+        size = float(shape.size)
+        roots = strands.points[strands.offsets[:-1]]
+        root_of_point = np.repeat(roots, strands.counts, axis=0)
+        radius = strands.point_attribute_per_point("radius", 1.0) * size
+        strands = strands.replace(points=root_of_point + size * (strands.points - root_of_point),
+                                  point_data={**strands.point_data, "radius": radius})
+        stack = [m.scaled(size) for m in stack]
+        copies += strands.points.nbytes + radius.nbytes
+    plan = _Plan(strands=strands, stack=stack, samples_along=samples_along, steps=[])
+    if not stack:
+        return plan
+    control = tubes.control_points(strands, through_points=through_points)
+    if control is not strands.points:
+        copies += control.nbytes
+    k = strands.uniform_count()
+    lengths = _lengths(control, strands.offsets)
+    n_points = k if k is not None else int(strands.counts.max(initial=2))
+    if memo is not None and "points_along" in memo:
+        m, key = memo["points_along"], None
+    else:
+        m, key = _points_along(stack, lengths, n_points, first_index)
+        if memo is not None:
+            memo["points_along"] = m
+    dense = k is None or m > k or any(mod.dense for mod in stack) or through_points
+    plan.__dict__.update(control=control, k=k, m=m, dense=dense)
+    plan.steps = _steps(stack, strands, lengths, m, dense=dense, key=key, shape=shape,
+                        first_index=first_index, output=output, samples_along=samples_along,
+                        samples_around=samples_around, held=held, copies=copies)
+    return plan
+
+
+def _carried_width(strands) -> int:
+    """Values a point of :func:`carried_rows` (colour 3, opacity 1), without making them."""
+    width = 0
+    for name in CARRIED:
+        values = strands.point_data.get(name, strands.curve_data.get(name))
+        if values is not None:
+            width += 1 if np.ndim(values) == 1 else int(np.shape(values)[1])
+    return width
+
+
+def _steps(stack, strands, lengths, m, *, dense, key, shape, first_index, output, samples_along,
+           samples_around, held, copies) -> list:
+    """The steps of :func:`stack_memory` (see there), from the strands' sizes alone."""
+    from ..memory import FLOOR, Step, curve_bytes, output_bytes
+
+    n, p = strands.n_curves, len(strands.points)
+    width = _carried_width(strands)
+    strand_bytes = sum(np.asarray(v).nbytes for v in strands.curve_data.values()) // max(n, 1)
+    ids = strands.curve_data.get("cluster_id")
+    clusters = int(np.max(ids)) + 1 if ids is not None and n else 0
+    corners = [strands.points[strands.offsets[:-1]]] if n else []
+    if shape is not None:
+        corners.append(np.asarray(shape.points))
+    extent = float(np.linalg.norm(np.ptp(np.concatenate(corners), axis=0))) if corners else 0.0
+    sizes = Sizes(n=n, m=m, width=width, itemsize=np.dtype(DENSE_DTYPE).itemsize if dense else 8,
+                  clusters=max(clusters, 0), longest=float(np.max(lengths, initial=0.0)),
+                  extent=extent, curve_bytes=strand_bytes)
+    counts = strands.counts
+    fine = FINE * (int(counts.max(initial=2)) - 1) + 1
+    # held all along: the caller's, the strands handed in, their copies, lengths and carried values
+    inputs = held + FLOOR + strands.points.nbytes + strands.offsets.nbytes + sum(
+        np.asarray(v).nbytes for v in (*strands.point_data.values(), *strands.curve_data.values()))
+    base = inputs + copies + n * 8 + p * 8 * width
+    along = f"{n} strands of {m} points"
+    resampled = (key,) if key is not None else ()
+    if dense:  # the centrelines sampled at m points: the fine samples, the gathered control points
+        first = p * (8 + 8 * width + 4 * (4 + width) + 8 + 48) + block_work(n, max(m, fine))
+        what = f"resampling {n} strands at {m} points each" + (f" (for {key})" if key else "")
+    else:  # a copy of the control polygon
+        first = p * 24
+        what = f"the working state ({along})"
+    steps = [Step(what, base + state_bytes(sizes) + first, resampled)]
+    lower = resampled
+    for i, modifier in enumerate(stack, start=first_index):  # over the (few) modifiers
+        after, n_bytes = modifier.memory(sizes)
+        if modifier.kind == "interpolate":
+            lower = (f"modifiers[{i}].count",) + resampled
+        steps.append(Step(f"modifiers[{i}] ({modifier.kind}: {after.n} strands of {m} points)",
+                          base + state_bytes(sizes) + n_bytes + block_work(max(sizes.n, after.n), m), lower))
+        sizes = after
+    n = sizes.n
+    w = sizes.width
+    made = curve_bytes(n, n * m, width=w, strand_bytes=sizes.curve_bytes + 24)
+    # the points (float64), radius, carried values (two copies on the way), finite checks; the
+    # size warning's sample of strands, sharpened and measured
+    warn = min(n, WARN_SAMPLE) * m * sizes.itemsize * 11 if shape is not None else 0
+    out = made + 16 * w * n * m + 3 * n * m + warn
+    steps.append(Step(f"the modified strands ({n} strands of {m} points)",
+                      base + state_bytes(sizes) + out + block_work(n, m), lower))
+    out_along = max(samples_along, m) if dense else samples_along
+    if output == "tubes":
+        what, lower = f"their tubes ({n} strands, {out_along}x{samples_around} samples)", (
+            lower + ("samples_around",))
+    else:
+        what = "their curves" if output == "curves" else f"writing them as {output} ({n} " \
+            f"strands of {m} points)"
+    steps.append(Step(what, inputs + made + output_bytes(output, n, n * m, out_along,
+                                                         samples_around), lower))
+    return steps
 
 
 def sharpen(xyz):
@@ -380,7 +574,8 @@ def _warn_longest(longest, shape, *, stacklevel):
                       f"lengths fractions of the base size", stacklevel=stacklevel)
 
 
-def modify(groom, modifiers, *, seed: int = 0, length_scale: str = "absolute"):
+def modify(groom, modifiers, *, seed: int = 0, length_scale: str = "absolute",
+           output: str = "tubes", max_memory: float | None = None):
     """A new :class:`~hairvtk.Groom`: ``groom``'s strands through a modifier stack.
 
     For any groom, grown or loaded (:meth:`hairvtk.Groom.from_curves`);
@@ -395,6 +590,12 @@ def modify(groom, modifiers, *, seed: int = 0, length_scale: str = "absolute"):
         Seeds the modifiers' generators (:func:`modifier_rng`).
     length_scale : {"absolute", "base"}, default: "absolute"
         ``"base"``: the modifiers' lengths are fractions of the base's size.
+    output : str, default: "tubes"
+        What the new groom is for, which the memory guard counts (as for
+        :func:`apply_modifiers`).
+    max_memory : float, optional
+        The guard's limit in bytes (default: ``groom.params.max_memory`` when
+        it has parameters, else half the available memory).
 
     Returns
     -------
@@ -412,10 +613,13 @@ def modify(groom, modifiers, *, seed: int = 0, length_scale: str = "absolute"):
     """
     from ..model import Groom
 
+    if max_memory is None and groom.params is not None:
+        max_memory = groom.params.max_memory
     strands, along = apply_modifiers(groom.strands, modifiers=modifiers, shape=groom.shape,
                                      seed=seed, through_points=groom.through_points,
                                      samples_along=groom.samples_along, length_scale=length_scale,
-                                     params=None)
+                                     params=None, output=output, max_memory=max_memory,
+                                     samples_around=groom.samples_around)
     changed = strands is not groom.strands
     return Groom(strands, through_points=groom.through_points and not changed, base=groom.shape,
                  samples_along=along, samples_around=groom.samples_around, rings=groom.rings,

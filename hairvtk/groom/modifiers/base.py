@@ -11,6 +11,7 @@ texture coordinate (nearest pixel, as density maps are read).
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import numbers
 import os
@@ -290,6 +291,33 @@ class Modifier:
     #: Whether the modifier works on points on the curve (True) or on any control polygon.
     dense = False
 
+    def memory(self, sizes: "Sizes") -> tuple:
+        """What :meth:`apply` allocates, stated before it runs (the memory guard adds it up).
+
+        Parameters
+        ----------
+        sizes : Sizes
+            The strands it will be handed.
+
+        Returns
+        -------
+        sizes : Sizes
+            The strands it hands on.
+        n_bytes : int
+            Its peak beyond the state it is handed (:func:`state_bytes`): its
+            arrays over all strands, and a new state when it makes one. The
+            blocks' working space is the guard's (:func:`block_work`). Here,
+            for a modifier that works in place, block by block:
+            :data:`PER_STRAND` bytes a strand, and as many again for each
+            parameter given as a map.
+        """
+        return sizes, sizes.n * PER_STRAND * (1 + self.n_maps)
+
+    @property
+    def n_maps(self) -> int:
+        """How many of the parameters are texture maps (each a value a strand)."""
+        return sum(isinstance(value, dict) for value in self.values.values())
+
     def apply(self, state: "State", rng: np.random.Generator) -> "State":
         """Change the strands (subclasses implement it).
 
@@ -430,6 +458,76 @@ def each_block(work, n: int, m: int):
     other = _POOL[0].submit(share, chunks[1::2])
     share(chunks[::2])
     other.result()
+
+
+@dataclasses.dataclass(frozen=True)
+class Sizes:
+    """The strands a modifier is handed, as the memory guard counts them.
+
+    Attributes
+    ----------
+    n : int
+        Strands.
+    m : int
+        Points along each.
+    width : int
+        Values carried along them besides the radius (:data:`CARRIED`: colour 3,
+        opacity 1).
+    itemsize : int
+        Bytes of a coordinate: 4 for points on the curve (:data:`DENSE_DTYPE`),
+        8 for a control polygon.
+    clusters : int
+        Most clusters among them (``cluster_id`` + 1; 0 without clusters).
+    longest : float
+        Length of the longest strand, or a bound on it (frizz's kinks follow it).
+    extent : float
+        Diagonal of the box around the roots and the base (how far clump moves a root).
+    curve_bytes : int
+        Bytes of the curve attributes of one strand (``direction``, ``cluster_id``, ...).
+    """
+
+    n: int
+    m: int
+    width: int = 0
+    itemsize: int = 4
+    clusters: int = 0
+    longest: float = 0.0
+    extent: float = 0.0
+    curve_bytes: int = 0
+
+    def replace(self, **changes) -> "Sizes":
+        """A copy with some fields changed.
+
+        Parameters
+        ----------
+        **changes
+            Fields and their new values.
+
+        Returns
+        -------
+        Sizes
+        """
+        return dataclasses.replace(self, **changes)
+
+
+#: Bytes a strand a modifier takes over all strands when it works in place, block by
+#: block: its values a strand (maps, draws, frames), float64.
+PER_STRAND = 256
+#: Bytes a point of a block the blocks' working space takes at most (every modifier's
+#: temporaries of a block, and the fine samples of :func:`~hairvtk.groom.modifiers._dense_state`).
+BLOCK_POINT_BYTES = 160
+
+
+def state_bytes(sizes: Sizes) -> int:
+    """Bytes of a :class:`State` of ``sizes``: the roots and curve attributes a strand,
+    and points, radius and carried values a point."""
+    return sizes.n * (3 * 8 + sizes.curve_bytes) + sizes.n * sizes.m * sizes.itemsize * (4 + sizes.width)
+
+
+def block_work(n: int, m: int) -> int:
+    """Bytes of the blocks' working space for ``n`` strands of ``m`` points (:func:`each_block`):
+    one block a thread, each :data:`BLOCK_POINTS` points or one strand, at most all of them."""
+    return min(THREADS, n) * min(n * m, max(BLOCK_POINTS, m)) * BLOCK_POINT_BYTES
 
 
 class State:

@@ -5,10 +5,13 @@ from __future__ import annotations
 import numpy as np
 
 from ..growth import tangent_frames
-from .base import Modifier, Param, each_block, keep_length, per_strand, register
+from .base import PER_STRAND, Modifier, Param, each_block, keep_length, per_strand, register, value_max
 
 #: With ``shape="root"``, the pull rises from 0 at the root over this fraction of the strand.
 ROOT_RAMP = 0.1
+#: Bytes a strand clump takes over all strands: its draws, frames, offsets and the sparse
+#: mean's entries (float64), beside the guides' shapes.
+CLUMP_BYTES = 384
 
 
 def profile(shape: str, s):
@@ -53,6 +56,30 @@ class Clump(Modifier):
         "preserve_length": Param("bool", False, doc="keep every strand's length"),
     }
     main = "tightness"
+
+    def memory(self, sizes):
+        """What the pull allocates, stated before it runs.
+
+        Parameters
+        ----------
+        sizes : Sizes
+
+        Returns
+        -------
+        sizes : Sizes
+            The same strands; the longest may grow by how far a strand's tip
+            moves towards its guide (at most ``tightness`` times the roots'
+            extent and ``tip_spread``, twice over the profile's rise and fall).
+        n_bytes : int
+            The guides' shapes (the mean of each cluster, twice while they are
+            stacked) and :data:`CLUMP_BYTES` a strand.
+        """
+        clusters = min(sizes.clusters, sizes.n)
+        guides = 2 * 3 * clusters * sizes.m * sizes.itemsize
+        move = value_max(self.values["tightness"]) * (sizes.extent + value_max(
+            self.values["tip_spread"]))
+        return (sizes.replace(longest=sizes.longest + 2 * move),
+                guides + sizes.n * (CLUMP_BYTES + PER_STRAND * (1 + self.n_maps)))
 
     def apply(self, state, rng):
         """Pull the strands towards their clusters' guides.

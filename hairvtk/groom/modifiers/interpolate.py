@@ -6,10 +6,13 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from ..growth import tangent_frames
-from .base import Modifier, Param, State, register
+from .base import Modifier, Param, State, register, state_bytes
 
 #: Rounds of candidate roots drawn to place ``count`` children under a density map.
 MAX_ROUNDS = 200
+#: Bytes a child takes while its root is drawn and its guides found (the base's samples, the
+#: nearest guides' distances), float64, besides the plan kept (:meth:`Interpolate.memory`).
+ROOT_BYTES = 256
 
 
 def frames(directions):
@@ -81,6 +84,41 @@ class Interpolate(Modifier):
                              doc="curve attribute that keeps groups of guides apart"),
     }
     main = "count"
+
+    def memory(self, sizes):
+        """What growing the children allocates, stated before it runs.
+
+        Parameters
+        ----------
+        sizes : Sizes
+            The guides.
+
+        Returns
+        -------
+        sizes : Sizes
+            The children (after the guides with ``keep_guides``): ``count`` strands
+            of the guides' points, no longer than the longest guide (each is a
+            weighted mean of its guides' shapes).
+        n_bytes : int
+            The plan (roots, guides, weights), the guides in their root frames,
+            the children's state, and the largest of: the sampling of the roots,
+            two temporaries of all children's points while the guides are
+            summed, the rotation out of the root frames, and (``keep_guides``)
+            the state of guides and children together.
+        """
+        count, k = self.values["count"], max(1, min(self.values["neighbors"], sizes.n))
+        children = sizes.replace(n=count)
+        cms = count * sizes.m * sizes.itemsize  # one value a point of every child
+        plan = count * (8 * (3 + 3 + 2 + 1) + 16 * k)
+        local = 3 * sizes.n * sizes.m * sizes.itemsize + sizes.n * 9 * (8 + sizes.itemsize)
+        held = plan + local + state_bytes(children)
+        steps = [count * (ROOT_BYTES + 24 * k),  # the roots' samples, the k-nearest query
+                 2 * cms * max(3, sizes.width),  # a neighbour's points, weighted
+                 4 * cms + count * 9 * (8 + sizes.itemsize) + count * 96]  # rotated, the frames
+        if not self.values["keep_guides"]:
+            return children, held + max(steps)
+        both = sizes.replace(n=sizes.n + count)
+        return both, held + max(max(steps), 3 * cms + state_bytes(both))
 
     def apply(self, state, rng):
         """Grow the children from the strands as guides.

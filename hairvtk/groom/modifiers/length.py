@@ -17,7 +17,8 @@ class Cut(Modifier):
     Strand ``i`` keeps ``fraction * (1 - random * U_i)`` of its arc length
     (``U_i`` uniform in ``[0, 1)``), resampled at as many even points as it
     had; the radius is the one the kept part had (a taper stays a taper of
-    the uncut strand), and so are the strands' own colour and opacity.
+    the uncut strand), and so are the strands' own colour and opacity. It works
+    in place, block by block (what it allocates: :meth:`Modifier.memory`).
     """
 
     kind = "cut"
@@ -79,7 +80,8 @@ class Gravity(Modifier):
     section below ``stiffness`` stands, the rest bends more towards the
     tip. Each edge keeps its length, so the strand keeps its length exactly,
     and every edge's component along ``g`` grows with ``strength``: the tips
-    sink monotonically as it rises.
+    sink monotonically as it rises. It works in place, block by block (what it
+    allocates: :meth:`Modifier.memory`).
     """
 
     kind = "gravity"

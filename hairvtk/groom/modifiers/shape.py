@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 
 from ..growth import tangent_frames
-from .base import (Modifier, Param, arc_lengths, each_block, dot, edge_lengths, register,
-                   smoothstep, tangents, value_max)
+from .base import (PER_STRAND, Modifier, Param, arc_lengths, each_block, dot, edge_lengths,
+                   register, smoothstep, tangents, value_max)
 
 #: Points per curl turn: the centreline through 16 points a turn (sharpened, see
 #: :func:`hairvtk.groom.modifiers.sharpen`) keeps the helix's radius to 0.1 %.
@@ -130,6 +130,28 @@ class Curl(Modifier):
         turns = value_max(self.values["frequency"]) * float(np.max(lengths, initial=0.0))
         return int(np.ceil(POINTS_PER_TURN * turns)) + 1
 
+    def memory(self, sizes):
+        """What curling allocates, stated before it runs: it works in place, block by block.
+
+        Parameters
+        ----------
+        sizes : Sizes
+
+        Returns
+        -------
+        sizes : Sizes
+            The same strands, the longest as long as its helix: ``sqrt(1 + (2 pi
+            frequency radius)^2)`` times, and up to ``4 radius`` more where the
+            curl begins (the largest ``radius`` and ``frequency``, a map's larger end).
+        n_bytes : int
+            :data:`~hairvtk.groom.modifiers.base.PER_STRAND` bytes a strand (the
+            phases and the first frames) and one a parameter given as a map.
+        """
+        radius, frequency = value_max(self.values["radius"]), value_max(self.values["frequency"])
+        helix = float(np.hypot(1.0, 2 * np.pi * frequency * radius))
+        return (sizes.replace(longest=sizes.longest * helix + 4 * radius),
+                sizes.n * PER_STRAND * (1 + self.n_maps))
+
     def apply(self, state, rng):
         """Curl the strands (points on the curve).
 
@@ -225,6 +247,32 @@ class Frizz(Modifier):
         """
         kinks = value_max(self.values["frequency"]) * float(np.max(lengths, initial=0.0))
         return int(np.ceil(POINTS_PER_KINK * kinks)) + 1
+
+    def memory(self, sizes):
+        """What the kinks allocate, stated before they are drawn.
+
+        Parameters
+        ----------
+        sizes : Sizes
+
+        Returns
+        -------
+        sizes : Sizes
+            The same strands, the longest stretched by the kinks' offsets:
+            ``sqrt(1 + (4 amplitude frequency)^2)`` times and ``6 amplitude``
+            more (a bound of four standard deviations between kinks).
+        n_bytes : int
+            The arc length and kink position of every point, and the kinks and
+            their steps (float32, ``3 x n x kinks`` each, the kinks over the
+            longest strand).
+        """
+        amplitude, frequency = (value_max(self.values["amplitude"]),
+                                value_max(self.values["frequency"]))
+        kinks = int(np.ceil(frequency * sizes.longest)) + 2
+        n_bytes = (2 * sizes.n * sizes.m * sizes.itemsize + 2 * 3 * sizes.n * kinks * 4
+                   + sizes.n * PER_STRAND * (1 + self.n_maps))
+        stretch = float(np.hypot(1.0, 4 * amplitude * frequency))
+        return sizes.replace(longest=sizes.longest * stretch + 6 * amplitude), n_bytes
 
     def apply(self, state, rng):
         """Kink the strands (points on the curve).
