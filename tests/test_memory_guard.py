@@ -155,6 +155,34 @@ def test_without_a_stack_a_curve_file_counts_curves_too(tmp_path, monkeypatch, c
     assert one_line(err.strip()) and "makes the groom too large" in err, err
 
 
+def test_a_hair_file_written_as_curves_counts_curves_and_the_writer(tmp_path, monkeypatch,
+                                                                    capsys):
+    """``export FILE.hair -o x.usdc``: the file's curves and the USD writer are counted, not
+    tubes (a limit between the two writes it); under the writer's bytes, one line, no file."""
+    from hairvtk.groom.memory import WRITERS, tube_bytes
+    from hairvtk.io.hair import write_hair
+
+    monkeypatch.chdir(tmp_path)
+    n, k = 2000, 16
+    points = np.cumsum(np.random.default_rng(0).normal(size=(n, k, 3)), axis=1)
+    write_hair(tmp_path / "in.hair", points, thickness=0.2)
+    writer = n * WRITERS[".usdc"][0] + n * k * WRITERS[".usdc"][1]
+    tubes = tube_bytes(n, n * k, 20, 20)
+    assert 3 * writer < tubes
+    monkeypatch.setattr(memory, "available_memory", lambda: tubes)  # the limit: half the tubes
+    assert main(["export", "in.hair", "-o", "out.usdc"]) == 0
+    assert Path("out.usdc").stat().st_size > n * k * 12
+    capsys.readouterr()
+    assert main(["export", "in.hair", "--max-memory", str(writer // 2), "-o", "small.usdc"]) == 2
+    err = capsys.readouterr().err
+    assert one_line(err.strip()) and "at writing in.hair as .usdc (2000 strands, 32000 points)" \
+        in err, err
+    assert not Path("small.usdc").exists()
+    assert main(["export", "in.hair", "-o", "out.vtp"]) == 2  # the tubes are over the limit
+    err = capsys.readouterr().err
+    assert one_line(err.strip()) and "as tubes" in err, err
+
+
 def test_a_groom_made_for_its_curves_checks_its_tubes_when_they_are_made():
     params = HairParams(clusters=20, strands_per_cluster=20, parts=6)
     limit = (estimate_bytes(params, output="curves") + estimate_bytes(params)) / 2
@@ -250,20 +278,30 @@ def modifier_dicts():
     )
 
 
-def check_outcome(make, estimate, limit):
-    """Runs within ``limit`` (and the estimate), or is refused in one line, before the work."""
+def check_outcome(make, estimate, limit, *, inputs=0):
+    """Runs within ``limit`` (and the estimate), or is refused in one line before the work:
+    numpy's peak stays under the limit, a refusal's under the limit or what refusing takes
+    (the :data:`~hairvtk.groom.memory.FLOOR`, and copies of the ``inputs`` bytes handed in:
+    their control points and lengths)."""
+    tracemalloc.start()
     try:
-        _, peak = traced_peak(make)
+        make()
+        outcome = "ran"
     except MemoryLimitError as error:
         assert one_line(str(error)) and "max_memory" in str(error), str(error)
         assert error.need > error.limit == limit
-        return "refused"
+        outcome = "refused"
     except ValueError as error:  # more than MAX_POINTS points along a strand asked for
         assert one_line(str(error)) and "points along the longest strand" in str(error), str(error)
-        return "too many points"
-    assert peak <= limit, (peak, limit)
-    assert peak <= estimate(), (peak, estimate())
-    return "ran"
+        outcome = "too many points"
+    finally:
+        peak = tracemalloc.get_traced_memory()[1]
+        tracemalloc.stop()
+    if outcome == "ran":
+        assert peak <= limit and peak <= estimate(), (peak, limit, estimate())
+    else:
+        assert peak <= max(limit, memory.FLOOR + 4 * inputs), (outcome, peak, limit, inputs)
+    return outcome
 
 
 @pytest.mark.filterwarnings("ignore:hair up to")
@@ -307,5 +345,6 @@ def test_fuzz_a_loaded_groom_runs_within_the_limit_or_is_refused_in_one_line(
                              samples_around=groom.samples_around, output=output)
         return max(step.n_bytes for step in steps)
 
+    inputs = groom.strands.points.nbytes + groom.radius.nbytes
     event(check_outcome(lambda: modify(groom, stack, output=output, max_memory=float(limit)),
-                        estimate, limit))
+                        estimate, limit, inputs=inputs))

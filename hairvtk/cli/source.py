@@ -157,11 +157,15 @@ class Source:
 
         groom = load(self.path, keep_points=keep_points or bool(self.modifiers),
                      **self.load_options)
+        limit = self.load_options.get("max_memory")
         if self.modifiers:
             from ..groom.modifiers import modify
 
-            groom = modify(groom, self.modifiers, output=output,
-                           max_memory=self.load_options.get("max_memory"))
+            groom = modify(groom, self.modifiers, output=output, max_memory=limit)
+        elif output not in ("tubes", "curves"):  # a curve file's writer, before it writes
+            from ..groom.memory import check_writer_memory
+
+            check_writer_memory(groom.strands, output, limit=limit, source=self.path)
         if tessellate:
             groom.tessellate()
         return groom

@@ -16,6 +16,8 @@ from __future__ import annotations
 
 import dataclasses
 
+import numpy as np
+
 from .._checks import check_choice
 from .params import HairParams, ParamError
 from ..nurbs.sweep import GENERAL_POINTS, SPAN
@@ -282,6 +284,23 @@ def check_steps(steps, *, limit: float | None = None) -> int:
             f"lower {lower}, or raise max_memory to at least {at_least} GiB "
             f"(--max-memory {at_least}G)", need=need, limit=limit)
     return peak.n_bytes
+
+
+def check_writer_memory(strands, output: str, *, limit: float | None = None,
+                        source: str = "the curves") -> int:
+    """Refuse writing ``strands`` (a Curves) to a curve file when the curves and the writer's
+    arrays (:func:`output_bytes`) are over ``limit``; returns the estimate.
+
+    ``limit`` defaults to half the available memory; the message names ``source``.
+    """
+    check_output(output)
+    n, n_points = strands.n_curves, len(strands.points)
+    need = (sum(np.asarray(v).nbytes for v in (strands.points, strands.offsets,
+                                                *strands.point_data.values(),
+                                                *strands.curve_data.values()))
+            + output_bytes(output, n, n_points, 0, 0) + FLOOR)
+    return check_steps([Step(f"writing {source} as {output} ({n} strands, {n_points} points)",
+                             need)], limit=limit)
 
 
 def check_tube_memory(n_strands: int, n_points: int, samples_along: int, samples_around: int, *,

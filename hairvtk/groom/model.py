@@ -308,8 +308,7 @@ class Groom:
         if int(counts.sum()) != len(points):
             raise ValueError(f"counts add up to {int(counts.sum())} points, but points has "
                              f"{len(points)}")
-        n, n_points = len(counts), len(points)
-        check_tube_memory(n, n_points, samples_along, samples_around)
+        n, n_points = len(counts), len(points)  # the tubes' memory is checked when made
         radius = _per_point(radius, counts, n_points)
         offsets = np.zeros(n + 1, dtype=np.int64)
         np.cumsum(counts, out=offsets[1:])
@@ -466,7 +465,8 @@ class Groom:
             if progress is None:
                 progress = self.n_strands >= 32 * SPAN and sys.stderr.isatty()
             n, along, around = self.n_strands, self.samples_along, self.samples_around
-            # the memory guard: a groom made for its curves counted no tubes
+            # the memory guard: the tubes of a groom from curves, or made for its curves, are
+            # counted here, when they are made
             check_tube_memory(n, len(self.strands.points), along, around,
                               limit=None if self.params is None else self.params.max_memory,
                               source="the groom's strands")
