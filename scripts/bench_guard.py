@@ -133,8 +133,8 @@ def refusal(rounds: int) -> dict:
 
 
 CASES = [  # (what, changes, output)
-    ("interpolate 20,000 children, curves", dict(modifiers=[{"type": "interpolate", "count": 20000}]),
-     "curves"),
+    ("interpolate 20,000 children, curves",
+     dict(modifiers=[{"type": "interpolate", "count": 20000}]), "curves"),
     ("interpolate and curl, curves", dict(modifiers=[{"type": "interpolate", "count": 5000},
                                                     {"type": "curl", "radius": 0.5,
                                                      "frequency": 0.1}]), "curves"),

@@ -224,10 +224,11 @@ def test_a_real_allocation_failure_is_one_line(tmp_path):
     def limit():
         resource.setrlimit(resource.RLIMIT_AS, (2 * 2**30, 2 * 2**30))
 
-    out = subprocess.run([sys.executable, "-m", "hairvtk", "export", "fig13", "--clusters", "10000",
-                          "--strands-per-cluster", "10000", "--max-memory", "1000G",
-                          "-o", "film.usdc"], cwd=tmp_path, preexec_fn=limit, capture_output=True,
-                         text=True, env=dict(os.environ, PYTHONPATH=str(Path(__file__).parents[1])))
+    argv = [sys.executable, "-m", "hairvtk", "export", "fig13", "--clusters", "10000",
+            "--strands-per-cluster", "10000", "--max-memory", "1000G", "-o", "film.usdc"]
+    out = subprocess.run(argv, cwd=tmp_path, preexec_fn=limit, capture_output=True, text=True,
+                         check=False,
+                         env=dict(os.environ, PYTHONPATH=str(Path(__file__).parents[1])))
     assert out.returncode == 2, out.stderr[-2000:]
     assert one_line(out.stderr.strip()) and "hairvtk: error: out of memory: numpy could not " \
         "allocate" in out.stderr, out.stderr[-2000:]

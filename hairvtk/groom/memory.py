@@ -277,13 +277,19 @@ def check_steps(steps, *, limit: float | None = None) -> int:
     if peak.n_bytes > limit:
         need = peak.n_bytes
         lower = " or ".join(peak.lower) if peak.lower else "the number of strands"
-        at_least = int(need / 2**30) + 1
+        unit, letter = (2**30, "G") if need >= 2**30 else (2**20, "M")
+        at_least = int(need / unit) + 1
         raise MemoryLimitError(
-            f"the groom needs about {need / 2**30:.3g} GiB at {peak.what}, over the memory limit "
-            f"of {limit / 2**30:.3g} GiB{' (half the available memory)' if default else ''}: "
-            f"lower {lower}, or raise max_memory to at least {at_least} GiB "
-            f"(--max-memory {at_least}G)", need=need, limit=limit)
+            f"the groom needs about {_size(need)} at {peak.what}, over the memory limit of "
+            f"{_size(limit)}{' (half the available memory)' if default else ''}: lower {lower}, "
+            f"or raise max_memory to at least {at_least} {letter}iB (--max-memory "
+            f"{at_least}{letter})", need=need, limit=limit)
     return peak.n_bytes
+
+
+def _size(n_bytes: float) -> str:
+    """``597 GiB``, ``3.2 MiB``: three significant digits, in GiB from 1 GiB up, else MiB."""
+    return f"{n_bytes / 2**30:.3g} GiB" if n_bytes >= 2**30 else f"{n_bytes / 2**20:.3g} MiB"
 
 
 def check_writer_memory(strands, output: str, *, limit: float | None = None,

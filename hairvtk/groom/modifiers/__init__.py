@@ -399,7 +399,7 @@ def stack_memory(strands: Curves, params=None, *, modifiers=None, shape=None,
 
 
 class _Plan:
-    """A stack ready to run: its strands (scaled), modifiers, control points, points along, steps."""
+    """A stack ready to run: its strands (scaled), modifiers, control points, points, steps."""
 
     def __init__(self, **values):
         self.__dict__.update(values)
@@ -502,8 +502,9 @@ def _steps(stack, strands, lengths, m, *, dense, key, shape, first_index, output
         after, n_bytes = modifier.memory(sizes)
         if modifier.kind == "interpolate":
             lower = (f"modifiers[{i}].count",) + resampled
+        work = block_work(max(sizes.n, after.n), m)
         steps.append(Step(f"modifiers[{i}] ({modifier.kind}: {after.n} strands of {m} points)",
-                          base + state_bytes(sizes) + n_bytes + block_work(max(sizes.n, after.n), m), lower))
+                          base + state_bytes(sizes) + n_bytes + work, lower))
         sizes = after
     n = sizes.n
     w = sizes.width

@@ -521,7 +521,8 @@ BLOCK_POINT_BYTES = 160
 def state_bytes(sizes: Sizes) -> int:
     """Bytes of a :class:`State` of ``sizes``: the roots and curve attributes a strand,
     and points, radius and carried values a point."""
-    return sizes.n * (3 * 8 + sizes.curve_bytes) + sizes.n * sizes.m * sizes.itemsize * (4 + sizes.width)
+    points = sizes.n * sizes.m * sizes.itemsize * (4 + sizes.width)
+    return sizes.n * (3 * 8 + sizes.curve_bytes) + points
 
 
 def block_work(n: int, m: int) -> int:

@@ -5,7 +5,8 @@ from __future__ import annotations
 import numpy as np
 
 from ..growth import tangent_frames
-from .base import PER_STRAND, Modifier, Param, each_block, keep_length, per_strand, register, value_max
+from .base import (PER_STRAND, Modifier, Param, each_block, keep_length, per_strand, register,
+                   value_max)
 
 #: With ``shape="root"``, the pull rises from 0 at the root over this fraction of the strand.
 ROOT_RAMP = 0.1
