@@ -88,8 +88,29 @@ CLASSIFIED = {
     "test_web.py::test_the_server_stops_cleanly_on_sigterm": ["subprocess"],
     "test_web.py::test_without_a_token_a_loopback_server_still_checks_origin_and_host": [
         "subprocess"],
+    # SIGTERM in every command that writes; a large simulation signalled, and killed, mid-write
+    "test_io.py::test_sigterm_during_any_write_exits_143_and_leaves_nothing": ["subprocess"],
+    "test_io.py::test_sigterm_while_simulate_writes_a_large_usdc_leaves_no_file": ["subprocess"],
+    "test_io.py::test_kill_9_while_simulate_writes_then_the_next_write_sweeps": ["subprocess"],
+    # progress bars, each command under a pseudo-terminal (the sweep on its LocalCluster)
+    "test_progress.py": ["subprocess"],
+    "test_progress.py::test_sweep_shows_its_bar": ["cluster"],
     # large renders and long loops
     "test_image_regression.py": ["slow"],  # the paper's figures, 5,000 strands each
+    # pictures in tiles: a poster, VTK's black frame refused, the stitching checked many ways
+    "test_tiles.py::test_a_poster_above_the_context_limit_is_drawn_in_tiles": ["slow"],
+    "test_tiles.py::test_a_black_frame_is_an_error_and_nothing_is_written": ["slow"],
+    "test_tiles.py::test_stitched_tiles_under_ssaa_differ_as_a_quarter_pixel_shift_does":
+        ["slow"],
+    "test_tiles.py::test_stitched_tiles_are_the_single_frame_without_anti_aliasing[auto]":
+        ["slow"],
+    "test_tiles.py::test_stitched_tiles_are_the_single_frame_without_anti_aliasing[lines]":
+        ["slow"],
+    "test_tiles.py::test_stitched_tiles_are_the_single_frame_without_anti_aliasing[close-up]":
+        ["slow"],
+    "test_tiles.py::test_stitched_tiles_are_the_single_frame_without_anti_aliasing[parallel-xy]":
+        ["slow"],
+    "test_tiles.py::test_a_blank_path_traced_picture_is_an_error_too": ["slow"],
     # path-traced pictures (Mitsuba 3): small, but a few seconds together
     "test_pbr.py::test_mitsuba_silhouette_matches_vtk": ["slow"],
     "test_pbr.py::test_mitsuba_render_writes_the_png_with_its_settings": ["slow"],

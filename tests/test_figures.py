@@ -137,6 +137,16 @@ def test_window_figure_skipped_without_display(tmp_path, monkeypatch):
     assert not (tmp_path / "fig17.png").exists()
 
 
+def test_the_command_names_what_it_skipped_and_why(tmp_path, monkeypatch, capsys):
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    out = tmp_path / "figs"
+    assert main(["figures", "--outdir", str(out), "--only", "fig01", "fig17", "--window-size",
+                 "320", "240"]) == 0
+    assert capsys.readouterr().out.strip() == (
+        f"figures in {out}: 1 skipped (fig17: no display, DISPLAY is not set), 1 written")
+
+
 @pytest.mark.parametrize("kwargs, match", [
     (dict(only=["fig09"]), "fig09"),
     (dict(window_size=(0, 240)), "window_size"),

@@ -5,6 +5,7 @@ import os
 import signal
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import numpy as np
@@ -96,6 +97,26 @@ def test_stale_temporaries_of_dead_processes_are_removed(tmp_path):
     assert not stale.exists()
     assert live.exists() and unrelated.exists() and foreign.exists()
     assert remove_stale_temporaries(tmp_path) == []
+
+
+def test_a_temporary_whose_pid_went_to_a_newer_process_is_removed(tmp_path):
+    """The owner is gone when the process of that PID started after the file was last
+    written: the PID was reused (a temporary of a live owner, written after it started,
+    stays)."""
+    newer = subprocess.Popen([sys.executable, "-c", "import time; time.sleep(60)"])
+    try:
+        reused = tmp_path / f".x.png.hairvtk-{newer.pid}-abcd1234.tmp.png"
+        reused.write_bytes(b"partial")
+        written = time.time() - 3600  # an hour before that process started
+        os.utime(reused, (written, written))
+        current = tmp_path / f".y.png.hairvtk-{newer.pid}-abcd1234.tmp.png"
+        current.write_bytes(b"being written")  # now: after it started
+        assert remove_stale_temporaries(tmp_path) == [reused]
+        assert current.exists()
+    finally:
+        newer.kill()
+        newer.wait()
+    assert remove_stale_temporaries(tmp_path) == [current]  # and once it is gone, this too
 
 
 # ---------------------------------------------------------------- output paths
@@ -235,6 +256,11 @@ point, fault = sys.argv[1], sys.argv[2]
 def faulty(*args, **kwargs):
     if fault == "kill":
         os.kill(os.getpid(), signal.SIGKILL)
+    if fault == "term":  # as `kill PID` does; Python runs the handler at once, inside sleep
+        os.kill(os.getpid(), signal.SIGTERM)
+        import time
+        time.sleep(30)
+        raise AssertionError("SIGTERM was not taken")
     raise KeyboardInterrupt
 
 owner, name = (atomic.os, point[3:]) if point.startswith("os.") else (atomic, point)
@@ -246,9 +272,14 @@ sys.exit(main(sys.argv[3:]))
 
 def run_with_fault(point, fault, argv, cwd):
     """Run ``hairvtk argv`` with ``point`` (``_publish``: naming the complete unnamed file;
-    ``os.replace``: renaming a named temporary) replaced by a kill -9 or a Ctrl-C."""
+    ``os.replace``: renaming a named temporary) replaced by a kill -9, a Ctrl-C or a SIGTERM."""
     return subprocess.run([sys.executable, "-c", FAULTY, point, fault, *argv], cwd=cwd,
-                          capture_output=True, text=True, timeout=120)
+                          capture_output=True, text=True, timeout=180)
+
+
+def files(folder):
+    """Every file under ``folder`` (relative paths; folders themselves not counted)."""
+    return sorted(str(p.relative_to(folder)) for p in Path(folder).rglob("*") if not p.is_dir())
 
 
 LARGE = ["--clusters", "4", "--strands-per-cluster", "5", "--parts", "4"]
@@ -291,6 +322,100 @@ def test_ctrl_c_during_the_write_exits_130_and_leaves_nothing(tmp_path, point, s
                                                  f"hair{suffix}"], tmp_path)
     assert result.returncode == 130 and result.stderr.strip() == "hairvtk: interrupted"
     assert names(tmp_path) == []
+
+
+TINY = ["--clusters", "2", "--strands-per-cluster", "2", "--parts", "3"]
+#: Every command that writes, with the write point where SIGTERM comes: ``(name, argv,
+#: point)``; ``IN.hair`` is made in the folder first, for ``convert``.
+WRITERS = [
+    ("render", ["render", "--preset", "none", *TINY, "--window-size", "64", "48", "-o", "out.png"],
+     "_publish"),
+    ("export-vtp", ["export", "--preset", "none", *TINY, "-o", "out.vtp"], "_publish"),
+    ("export-ply", ["export", "--preset", "none", *TINY, "-o", "out.ply"], "os.replace"),
+    ("convert-usda", ["convert", "IN.hair", "out.usda"], "os.replace"),
+    ("convert-hair", ["convert", "IN.hair", "out.hair"], "_publish"),
+    ("figures", ["figures", "--outdir", "figs", "--only", "fig01", "--window-size", "320", "240"],
+     "_publish"),
+    ("simulate-usdc", ["simulate", "none", *TINY, "--seconds", "0.1", "-o", "out.usdc"],
+     "os.replace"),
+    ("simulate-npz", ["simulate", "none", *TINY, "--seconds", "0.1", "-o", "out.npz"],
+     "os.replace"),
+    ("simulate-gif", ["simulate", "none", *TINY, "--seconds", "0.1", "--window-size", "64", "48",
+                      "-o", "out.gif"], "_publish"),
+    ("sweep", ["sweep", "SPEC.json", "--outdir", "swept"], "_publish"),
+]
+
+
+@pytest.mark.parametrize("argv, point", [w[1:] for w in WRITERS], ids=[w[0] for w in WRITERS])
+def test_sigterm_during_any_write_exits_143_and_leaves_nothing(tmp_path, groom, argv, point):
+    """SIGTERM is Ctrl-C's twin in every command that writes: it stops the write where it is,
+    removes what was not finished (named temporary or unnamed file) and exits with 143."""
+    if "IN.hair" in argv:
+        export(groom, tmp_path / "IN.hair")
+    if "SPEC.json" in argv:
+        (tmp_path / "SPEC.json").write_text(json.dumps({"params": {**SMALL}, "seeds": [1, 2]}))
+    before = files(tmp_path)
+    result = run_with_fault(point, "term", argv, tmp_path)
+    assert result.returncode == 143, result.stderr
+    assert result.stderr.strip() == "hairvtk: terminated"
+    assert files(tmp_path) == before
+
+
+def _wait_for(folder, pattern, process, timeout=120.0):
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline and process.poll() is None:
+        found = list(Path(folder).glob(pattern))
+        if found:
+            return found
+        time.sleep(0.005)
+    raise AssertionError(f"no {pattern} appeared in {folder} (status {process.poll()})")
+
+
+#: A simulation whose .usdc takes a second or more to write here (3,000 strands, 31 frames).
+LARGE_SIMULATION = ["simulate", "fig13", "--clusters", "60", "--strands-per-cluster", "50",
+                    "--seconds", "1"]
+
+
+def test_sigterm_while_simulate_writes_a_large_usdc_leaves_no_file(tmp_path):
+    """The defect as it was seen: SIGTERM while usd-core writes the .usdc left the hidden
+    ``.NAME.hairvtk-PID-*.tmp.usdc`` behind. Sent from outside, as ``kill PID`` does, once the
+    temporary is there: exit 143, the old file as it was, nothing else."""
+    target = tmp_path / "film.usdc"
+    target.write_bytes(b"the old film")
+    process = subprocess.Popen([str(HAIRVTK), *LARGE_SIMULATION, "-o", str(target)],
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        _wait_for(tmp_path, ".film.usdc.hairvtk-*.tmp.usdc", process)
+        process.send_signal(signal.SIGTERM)
+        out, err = process.communicate(timeout=120)
+    finally:
+        if process.poll() is None:
+            process.kill()
+            process.wait()
+    assert process.returncode == 143, err
+    assert err.strip().splitlines()[-1] == "hairvtk: terminated"
+    assert names(tmp_path) == ["film.usdc"] and target.read_bytes() == b"the old film"
+
+
+def test_kill_9_while_simulate_writes_then_the_next_write_sweeps(tmp_path):
+    """kill -9 leaves the temporary (nothing can run in the process); the next write into the
+    folder removes it, its owner gone."""
+    target = tmp_path / "film.usdc"
+    process = subprocess.Popen([str(HAIRVTK), *LARGE_SIMULATION, "-o", str(target)],
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        left = _wait_for(tmp_path, ".film.usdc.hairvtk-*.tmp.usdc", process)
+        process.kill()
+        process.communicate(timeout=60)
+    finally:
+        if process.poll() is None:
+            process.kill()
+            process.wait()
+    assert process.returncode == -signal.SIGKILL
+    assert names(tmp_path) == [left[0].name]
+    result = run_export(tmp_path, *TINY, "-o", "next.vtp")
+    assert result.returncode == 0, result.stderr
+    assert names(tmp_path) == ["next.vtp"]
 
 
 def test_export_command_reports_what_it_wrote(tmp_path):

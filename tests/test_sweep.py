@@ -484,7 +484,11 @@ def _wait_for_rows(outdir: Path, n: int, timeout: float, *, worker: str | None =
 
 
 @pytest.mark.timeout(360)
-def test_ctrl_c_keeps_the_finished_rows_and_stops_the_local_cluster(tmp_path):
+@pytest.mark.parametrize("sent, status, said", [
+    (signal.SIGINT, 130, "hairvtk: interrupted"),
+    (signal.SIGTERM, 143, "hairvtk: terminated"),  # taken as Ctrl-C is
+], ids=["ctrl-c", "sigterm"])
+def test_ctrl_c_keeps_the_finished_rows_and_stops_the_local_cluster(tmp_path, sent, status, said):
     spec = tmp_path / "spec.json"
     spec.write_text(json.dumps(GATED))
     outdir = tmp_path / "out"
@@ -499,7 +503,7 @@ def test_ctrl_c_keeps_the_finished_rows_and_stops_the_local_cluster(tmp_path):
                                preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     try:
         _wait_for_rows(outdir, 3, timeout=90)
-        process.send_signal(signal.SIGINT)
+        process.send_signal(sent)
         # the workers at the gate stop waiting when asked to close (GATE_PRELOAD); under load
         # the cluster's close outlasted 60 s twice in full runs on 2 busy cores, when they did not
         out, err = process.communicate(timeout=180)
@@ -507,8 +511,8 @@ def test_ctrl_c_keeps_the_finished_rows_and_stops_the_local_cluster(tmp_path):
         if process.poll() is None:
             os.killpg(process.pid, signal.SIGKILL)
             process.wait(timeout=10)
-    assert process.returncode == 130, err
-    assert err.strip().splitlines()[-1] == "hairvtk: interrupted"
+    assert process.returncode == status, err
+    assert err.strip().splitlines()[-1] == said
     rows = read_rows(outdir)
     assert 3 <= len(rows) <= 24  # the gated rows never ran
     table = pd.read_parquet(outdir / "results.parquet")  # rewritten from the finished rows

@@ -15,7 +15,10 @@ the value, exit status 2, and no output file (parameters, output paths and
 the memory estimate are checked before any work, a modifier stack's as soon
 as its guides exist; every file is written atomically). An allocation that
 fails all the same (numpy's ``ArrayMemoryError``) is one line too, with exit
-status 2. Ctrl-C exits with status 130 and leaves no partial file.
+status 2. Ctrl-C exits with status 130 and leaves no partial file; SIGTERM
+is taken the same way (the same clean-up, no partial file) and exits with
+status 143. A picture that comes back blank where hair should show is an
+error too (exit status 2, nothing written).
 
 Examples
 --------
@@ -29,7 +32,9 @@ Examples
 
 from __future__ import annotations
 
+import signal
 import sys
+import threading
 
 from ..groom.params import ParamError
 from ..values import FIELDS, TextError, option_message, option_name  # noqa: F401 (the CLI's words)
@@ -58,13 +63,35 @@ def build_parser() -> Parser:
     return parser
 
 
+class Terminated(KeyboardInterrupt):
+    """SIGTERM, raised where the command is, so that it cleans up as it does on Ctrl-C."""
+
+
+def _terminate(signum, frame):
+    signal.signal(signal.SIGTERM, signal.SIG_IGN)  # once: the clean-up runs to its end
+    raise Terminated
+
+
 def main(argv=None) -> int:
     """Run the command line; returns the exit status.
 
     0 on success, 2 on bad input or too little memory (one line on stderr),
-    1 when a file cannot be written, 130 on Ctrl-C.
+    1 when a file cannot be written, 130 on Ctrl-C, 143 on SIGTERM (taken as
+    Ctrl-C is: the command stops where it is and removes what it had not
+    finished writing).
     """
+    main_thread = threading.current_thread() is threading.main_thread()
+    previous = signal.signal(signal.SIGTERM, _terminate) if main_thread else None
+    try:
+        return _run(argv)
+    finally:
+        if main_thread:  # (None: a handler not set from Python, which cannot be put back)
+            signal.signal(signal.SIGTERM, signal.SIG_DFL if previous is None else previous)
+
+
+def _run(argv) -> int:
     from ..io import HairFormatError
+    from ..view.options import BlankPictureError
 
     parser = build_parser()
     try:
@@ -83,6 +110,11 @@ def main(argv=None) -> int:
         return _fail(option_message(str(error)), 2)
     except MemoryError as error:  # numpy's ArrayMemoryError too: what the guard did not foresee
         return _fail(out_of_memory(error), 2)
+    except BlankPictureError as error:
+        return _fail(str(error), 2)
+    except Terminated:
+        print(f"{PROG}: terminated", file=sys.stderr)
+        return 143
     except KeyboardInterrupt:
         print(f"{PROG}: interrupted", file=sys.stderr)
         return 130

@@ -50,10 +50,13 @@ def run(args) -> int:
     if not os.access(outdir, os.W_OK):
         raise CommandError(f"--outdir is not writable: {str(outdir)!r}")
     manifest = make_figures(outdir, force=args.force, only=args.only, window_size=size, **view)
-    counts = {}
+    counts, skipped = {}, []
     for entry in manifest["figures"].values():
         if args.only is None or entry["name"] in args.only:
             counts[entry["status"]] = counts.get(entry["status"], 0) + 1
-    done = ", ".join(f"{n} {status}" for status, n in sorted(counts.items()))
+            if entry["status"] == "skipped":
+                skipped.append(f"{entry['name']}: {entry.get('reason') or 'no reason given'}")
+    done = ", ".join(f"{n} {status}" + (f" ({'; '.join(skipped)})" if status == "skipped" else "")
+                     for status, n in sorted(counts.items()))
     print(f"figures in {outdir}: {done}")
     return 0

@@ -9,8 +9,11 @@ VTK writers for ``.vtp``, ``.vtk``, ``.stl``, ``.obj``, ``.gltf``), the
 temporary file is created *unnamed* (Linux ``O_TMPFILE``) and only given a
 name once it is complete, so even ``kill -9`` in the middle of a write leaves
 no temporary file behind. Elsewhere a hidden named temporary file
-``.NAME.hairvtk-PID-XXXX.tmp.SUFFIX`` is used; one left behind by a killed process is
-removed by the next atomic write into the same folder.
+``.NAME.hairvtk-PID-XXXX.tmp.SUFFIX`` is used. A process stopped by Ctrl-C or
+SIGTERM removes its own (the command line takes SIGTERM as it takes Ctrl-C); one
+left behind by a process killed outright (``kill -9``) is removed by the next
+atomic write into the same folder, once its owner is gone: no process of that
+PID, or only a newer one that started after the file was last written.
 """
 
 from __future__ import annotations
@@ -74,7 +77,8 @@ def check_output_path(path, *, suffixes=None, name: str = "output") -> Path:
     if path.is_dir():
         raise OutputError(f"{name} is a folder, not a file: {str(path)!r}")
     try:
-        with tempfile.NamedTemporaryFile(dir=folder, prefix=f".{path.name}.hairvtk-probe-"):
+        with tempfile.NamedTemporaryFile(dir=folder, suffix=".tmp",
+                                         prefix=f".{path.name}.hairvtk-{os.getpid()}-probe-"):
             pass
     except OSError as error:
         raise OutputError(f"{name} folder cannot hold files: {str(folder)!r} "
@@ -101,11 +105,41 @@ def _pid_alive(pid: int) -> bool:
     return True
 
 
+def _started(pid: int) -> float | None:
+    """When process ``pid`` started (seconds since the epoch, to a second), from ``/proc``;
+    ``None`` where that cannot be read."""
+    try:
+        with open(f"/proc/{pid}/stat", "rb") as handle:
+            fields = handle.read().rsplit(b")", 1)[1].split()
+        with open("/proc/stat", "rb") as handle:
+            boot = next(int(line.split()[1]) for line in handle if line.startswith(b"btime "))
+        return boot + int(fields[19]) / os.sysconf("SC_CLK_TCK")  # field 22: starttime
+    except (OSError, ValueError, IndexError, StopIteration):
+        return None
+
+
+#: Seconds by which a process must have started after a temporary's last write for its PID
+#: to count as reused (generous: the file's time may come from another clock, a file server's).
+REUSED_PID_SLACK = 60.0
+
+
+def _owner_alive(pid: int, written: float) -> bool:
+    """Whether the process that wrote a temporary (``pid``, last written at ``written``) may
+    still be writing it: a process of that PID exists and did not start after the write
+    (if it did, the PID was given to a new process and the owner is gone)."""
+    if not _pid_alive(pid):
+        return False
+    started = _started(pid)
+    return started is None or started <= written + REUSED_PID_SLACK
+
+
 def remove_stale_temporaries(folder) -> list[Path]:
     """Remove hidden temporary files left in ``folder`` by killed hairvtk processes.
 
     Only files named like our temporaries (``.NAME.hairvtk-PID-XXXX.tmp...``) whose
-    process no longer exists are removed. Returns the removed paths.
+    owner is gone are removed: no process of that PID exists, or the one that does
+    started after the file was last written (the PID was reused). Returns the
+    removed paths.
     """
     removed = []
     try:
@@ -116,20 +150,30 @@ def remove_stale_temporaries(folder) -> list[Path]:
         match = _TEMP_NAME.match(entry.name)
         if match is None or not entry.is_file(follow_symlinks=False):
             continue
-        pid = int(match["pid"])
-        if pid != os.getpid() and not _pid_alive(pid):
+        try:
+            written = entry.stat(follow_symlinks=False).st_mtime
+        except OSError:  # removed meanwhile
+            continue
+        if not _owner_alive(int(match["pid"]), written):
             with contextlib.suppress(OSError):
                 os.unlink(entry.path)
                 removed.append(Path(entry.path))
     return removed
 
 
-def _named_temp(path: Path, suffix: str = "") -> Path:
-    fd, tmp_name = tempfile.mkstemp(prefix=f".{path.name}.hairvtk-{os.getpid()}-",
-                                    suffix=".tmp" + suffix, dir=_folder(path))
+def _temp_name(path: Path, suffix: str = "") -> Path:
+    """A fresh name for a temporary beside ``path``: ``.NAME.hairvtk-PID-XXXXXXXX.tmp SUFFIX``."""
+    return _folder(path) / f".{path.name}.hairvtk-{os.getpid()}-{os.urandom(4).hex()}.tmp{suffix}"
+
+
+def _create(name: Path) -> bool:
+    """Create the empty file ``name`` with ordinary permissions; ``False`` if it exists."""
+    try:
+        fd = os.open(name, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)  # (less the umask)
+    except FileExistsError:
+        return False
     os.close(fd)
-    os.chmod(tmp_name, 0o666 & ~_umask())  # mkstemp makes 0600; give the file ordinary permissions
-    return Path(tmp_name)
+    return True
 
 
 def _fsync_dir(folder: Path) -> None:
@@ -171,16 +215,26 @@ def atomic_path(path):
     """
     path = Path(path)
     remove_stale_temporaries(_folder(path))
-    tmp = _named_temp(path, path.suffix)
+    tmp = None
     try:
+        for _ in range(100):
+            # the name is kept before the file is made: Ctrl-C or SIGTERM between the two
+            # still finds it to remove
+            tmp = _temp_name(path, path.suffix)
+            if _create(tmp):
+                break
+            tmp = None
+        else:
+            raise OSError(17, "no free temporary name", str(path))
         yield tmp
         with open(tmp, "rb+") as handle:
             os.fsync(handle.fileno())
         os.replace(tmp, path)
         _fsync_dir(_folder(path))
-    except BaseException:
-        with contextlib.suppress(OSError):
-            tmp.unlink()
+    except BaseException:  # an error, Ctrl-C, SIGTERM (the command line's Terminated)
+        if tmp is not None:
+            with contextlib.suppress(OSError):
+                tmp.unlink()
         raise
 
 
@@ -221,21 +275,26 @@ def _publish(fd: int, path: Path) -> None:
     """Give the complete unnamed file ``fd`` a temporary name, then rename it over ``path``."""
     os.fsync(fd)
     linkat = _linkat()
-    for _ in range(100):
-        tmp = _folder(path) / f".{path.name}.hairvtk-{os.getpid()}-{os.urandom(4).hex()}.tmp"
-        source = f"/proc/self/fd/{fd}".encode()
-        if linkat(_AT_FDCWD, source, _AT_FDCWD, os.fsencode(tmp), _AT_SYMLINK_FOLLOW) == 0:
-            break
-        error = ctypes.get_errno()
-        if error != 17:  # EEXIST: try another name
-            raise OSError(error, os.strerror(error), str(tmp))
-    else:
-        raise OSError(17, "no free temporary name", str(path))
+    named = None
     try:
-        os.replace(tmp, path)
+        source = f"/proc/self/fd/{fd}".encode()
+        for _ in range(100):
+            # kept before the link is made, as in atomic_path (a name taken already has this
+            # process's PID in it: a dead namesake's leftover)
+            named = _temp_name(path)
+            if linkat(_AT_FDCWD, source, _AT_FDCWD, os.fsencode(named), _AT_SYMLINK_FOLLOW) == 0:
+                break
+            named = None
+            error = ctypes.get_errno()
+            if error != 17:  # EEXIST: try another name
+                raise OSError(error, os.strerror(error), str(path))
+        else:
+            raise OSError(17, "no free temporary name", str(path))
+        os.replace(named, path)
     except BaseException:
-        with contextlib.suppress(OSError):
-            tmp.unlink()
+        if named is not None:
+            with contextlib.suppress(OSError):
+                named.unlink()
         raise
     _fsync_dir(_folder(path))
 

@@ -6,6 +6,9 @@ vtkSTLWriter``), so that importing hairvtk, and the command line's
 ``--help``, load no VTK. ``pyvista`` itself is imported where it is used.
 The classes come from their ``vtkmodules`` modules, not from ``import vtk``
 (which loads every VTK module).
+
+It also reads the one fact about the OpenGL context that hairvtk needs
+(:func:`framebuffer_limit`).
 """
 
 # ruff: noqa: F401
@@ -39,4 +42,44 @@ __all__ = [
     "vtkXMLPolyDataReader",
     "vtkXMLPolyDataWriter",
     "vtk_to_numpy",
+    "framebuffer_limit",
 ]
+
+#: The OpenGL limits :func:`framebuffer_limit` reads (their ``GLenum`` values).
+GL_MAX_TEXTURE_SIZE = 0x0D33
+GL_MAX_VIEWPORT_DIMS = 0x0D3A
+GL_MAX_RENDERBUFFER_SIZE = 0x84E8
+
+
+def framebuffer_limit(render_window) -> tuple[int, int] | None:
+    """The widest and the tallest framebuffer the OpenGL context of ``render_window`` draws.
+
+    The least of ``GL_MAX_RENDERBUFFER_SIZE`` (the depth buffer of an off-screen
+    frame), ``GL_MAX_TEXTURE_SIZE`` (the colour textures of render passes such as
+    SSAA) and ``GL_MAX_VIEWPORT_DIMS`` (per axis), read from the context itself
+    through VTK's ``vtkOpenGLState``. The window is initialized first (its
+    context made; nothing is drawn, and its size is not allocated until it is).
+
+    Parameters
+    ----------
+    render_window : vtkOpenGLRenderWindow
+
+    Returns
+    -------
+    (int, int) or None
+        ``(width, height)`` in pixels; ``None`` where the context reports nothing.
+    """
+    render_window.Initialize()
+    state = render_window.GetState()
+    values = {}
+    for name in (GL_MAX_RENDERBUFFER_SIZE, GL_MAX_TEXTURE_SIZE, GL_MAX_VIEWPORT_DIMS):
+        read = [0, 0]
+        state.vtkglGetIntegerv(name, read)
+        values[name] = read
+    width = min(values[GL_MAX_RENDERBUFFER_SIZE][0], values[GL_MAX_TEXTURE_SIZE][0],
+                values[GL_MAX_VIEWPORT_DIMS][0])
+    height = min(values[GL_MAX_RENDERBUFFER_SIZE][0], values[GL_MAX_TEXTURE_SIZE][0],
+                 values[GL_MAX_VIEWPORT_DIMS][1])
+    if width <= 0 or height <= 0:
+        return None
+    return int(width), int(height)

@@ -179,8 +179,10 @@ def _checked_view(position, focal_point, up, view_angle, parallel_scale) -> View
     return View(position, focal_point, up, view_angle, parallel_scale)
 
 
-#: Smallest and largest picture width and height, in pixels.
-WINDOW_LIMITS = (16, 8192)
+#: Smallest and largest picture width and height, in pixels. The largest is a poster's (a
+#: 16384 x 16384 RGB picture is 768 MiB), not the OpenGL context's limit: off-screen pictures
+#: above that are drawn in tiles and stitched (:func:`hairvtk.view.figure.screenshot`).
+WINDOW_LIMITS = (16, 16384)
 
 
 def check_window_size(window_size, name: str = "window_size") -> tuple[int, int]:

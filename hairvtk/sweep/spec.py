@@ -481,11 +481,15 @@ def _render(value, fail) -> dict:
             pbr.require()
         except ValueError as error:
             fail(f"render: {error}")
+    from ..mesh.lod import WINDOW_LIMITS
+
     size = options["window_size"]
+    low, high = WINDOW_LIMITS
     if (not isinstance(size, (list, tuple)) or len(size) != 2
             or not all(isinstance(v, numbers.Integral) and not isinstance(v, bool)
-                       and 16 <= v <= 8192 for v in size)):
-        fail(f"render: window_size must be two integers [W, H] between 16 and 8192, got {size!r}")
+                       and low <= v <= high for v in size)):
+        fail(f"render: window_size must be two integers [W, H] between {low} and {high}, "
+             f"got {size!r}")
     options["window_size"] = [int(v) for v in size]
     from ..mesh.lod import LODS
     from ..view.figure import VIEWS

@@ -60,6 +60,8 @@ def render_frames(animation, indices, *, window_size=VIDEO_SIZE, look=None, came
     ``camera`` should be fixed (a View, :func:`fixed_camera`): a framing
     camera would follow the hair.
     """
+    from .figure import screenshot
+
     indices = list(indices)
     scene = _scene(animation.frame(indices[0]), window_size=window_size, look=look, camera=camera,
                    lod=lod)
@@ -70,8 +72,7 @@ def render_frames(animation, indices, *, window_size=VIDEO_SIZE, look=None, came
             if n:
                 scene.groom = animation.frame(i)
                 scene.draw(pl, pl.hair_view)
-                pl.render()
-            images.append(np.asarray(pl.screenshot(return_img=True))[..., :3].copy())
+            images.append(screenshot(pl))
     finally:
         pl.close()
     return np.stack(images)

@@ -20,6 +20,13 @@ NO_DISPLAY = ("show needs a display: DISPLAY is not set; render off-screen with 
               "'hairvtk render -o FILE.png', or run under xvfb-run")
 
 
+class BlankPictureError(RuntimeError):
+    """A renderer gave back an empty picture, or one of a single colour, where hair should show.
+
+    Nothing is written; the command line makes it one line and exit status 2.
+    """
+
+
 def has_display() -> bool:
     """Whether an X (or Wayland) display is named in the environment.
 

@@ -24,6 +24,7 @@ from typing import Callable
 import numpy as np
 
 from ..groom.params import HairParams
+from ..mesh.lod import WINDOW_LIMITS
 from .options import has_display, render_window_env
 
 MANIFEST = "manifest.json"
@@ -69,9 +70,12 @@ def _plotter(window_size, **kwargs):
 
 
 def _screenshot(plotter) -> np.ndarray:
-    image = plotter.screenshot(return_img=True)
-    plotter.close()
-    return np.ascontiguousarray(image[..., :3])
+    from .figure import screenshot
+
+    try:
+        return screenshot(plotter)  # in tiles above the OpenGL context's limit
+    finally:
+        plotter.close()
 
 
 def _metadata(figure: Figure) -> dict:
@@ -434,7 +438,8 @@ def make_figures(outdir, *, force: bool = False, only=None, window_size=(1024, 7
     outdir = Path(outdir)
     if not isinstance(window_size, (tuple, list)) or len(window_size) != 2:
         raise ValueError(f"window_size must be two integers (width, height), got {window_size!r}")
-    window_size = tuple(check_int(v, "window_size", minimum=16, maximum=8192) for v in window_size)
+    low, high = WINDOW_LIMITS
+    window_size = tuple(check_int(v, "window_size", minimum=low, maximum=high) for v in window_size)
     names = list(FIGURES) if only is None else list(only)
     unknown = [name for name in names if name not in FIGURES]
     if unknown:
@@ -464,7 +469,7 @@ def make_figures(outdir, *, force: bool = False, only=None, window_size=(1024, 7
             entry["engine"] = _engine(view)
         previous = entries.get(name, {})
         if figure.needs_display and not has_display():
-            entry.update(status="skipped", reason="no display (DISPLAY is not set)", seconds=None)
+            entry.update(status="skipped", reason="no display, DISPLAY is not set", seconds=None)
         elif (not force and previous.get("inputs_hash") == digest and path.is_file()
               and previous.get("status") in ("written", "up to date")):
             entry.update(status="up to date", seconds=previous.get("seconds"))

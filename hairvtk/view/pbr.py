@@ -506,12 +506,18 @@ def render_scene(scene, filename=None, *, spp: int = DEFAULT_SPP, melanin=None, 
     Returns
     -------
     (height, width, 3) uint8 ndarray
+
+    Raises
+    ------
+    hairvtk.view.options.BlankPictureError
+        The picture came back of one colour where the hair should show
+        (:func:`hairvtk.view.figure.check_picture`); nothing is written.
     """
     import json
 
     from ..io import check_output_path, save_png
     from .camera import camera_dict
-    from .figure import _metadata
+    from .figure import _metadata, check_picture
     from .look import groom_look
 
     spp, melanin, variant = check_spp(spp), check_melanin(melanin), check_variant(variant)
@@ -546,8 +552,9 @@ def render_scene(scene, filename=None, *, spp: int = DEFAULT_SPP, melanin=None, 
     rgba = total / spp
     background = srgb_to_linear(groom_look(scene.look, scene.groom).background)
     alpha = np.clip(rgba[..., 3:4], 0.0, 1.0)
-    linear = rgba[..., :3] + (1.0 - alpha) * background[None, None, :]
+    linear = np.nan_to_num(rgba[..., :3] + (1.0 - alpha) * background[None, None, :], nan=0.0)
     picture = np.clip(np.rint(linear_to_srgb(linear) * 255.0), 0, 255).astype(np.uint8)
+    check_picture(picture, scene.groom, view, scene.window_size, engine=f"Mitsuba {chosen}")
     if filename is not None:
         look = groom_look(scene.look, scene.groom)
         save_png(filename, picture, metadata=_metadata(

@@ -758,7 +758,7 @@ class Scene:
 
         from ..io import check_output_path, save_png
         from .camera import camera_dict
-        from .figure import _metadata
+        from .figure import _metadata, screenshot
         from .look import groom_look
 
         if filename is not None:
@@ -766,7 +766,7 @@ class Scene:
         pl = self.plotter(off_screen=True, anti_aliasing=anti_aliasing,
                           serial=self.triangles() > SERIAL_RASTER_TRIANGLES)
         try:
-            image = np.asarray(pl.screenshot(return_img=True))[..., :3].copy()
+            image = screenshot(pl)
             view = pl.hair_view
         finally:
             pl.close()
