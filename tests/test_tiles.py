@@ -238,3 +238,11 @@ def test_a_blank_path_traced_picture_is_an_error_too(monkeypatch, tmp_path, groo
                                                     "all of one colour, rgb.0, 0, 0."):
             render_scene(scene, tmp_path / "blank.png", spp=2, variant="scalar_rgb")
         assert not (tmp_path / "blank.png").exists()
+
+
+def test_a_size_beyond_a_posters_is_one_line_before_any_work(tmp_path, capsys):
+    assert main(["render", "--preset", "none", "--window-size", "16385", "600", "-o",
+                 str(tmp_path / "x.png")]) == 2
+    assert capsys.readouterr().err == ("hairvtk: error: --window-size must be two integers W H "
+                                       "between 16 and 16384, got '16385 600'\n")
+    assert list(tmp_path.iterdir()) == []
