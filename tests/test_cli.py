@@ -353,6 +353,38 @@ def test_show_screenshot_with_a_display(workdir, capsys):
     assert params.n_strands == 20
 
 
+def test_sigterm_closes_the_interactive_window_at_once(display, tmp_path):
+    """The window's event loop runs in VTK's C++: SIGTERM keeps its default there and closes
+    the window at once (a Python handler would run only at the next event: a window taken
+    as Ctrl-C is, as the writing commands are, stayed up)."""
+    import signal
+    import time
+
+    process = subprocess.Popen([str(HAIRVTK), "show", "--preset", "none", *SMALL], cwd=tmp_path,
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        deadline = time.monotonic() + 90
+        while time.monotonic() < deadline and process.poll() is None:  # until it is mapped
+            found = subprocess.run(["xdotool", "search", "--onlyvisible", "--name", "^hairvtk$"],
+                                   capture_output=True, text=True)
+            if found.stdout.strip():
+                break
+            time.sleep(0.2)
+        else:
+            raise AssertionError(f"no window appeared (status {process.poll()})")
+        time.sleep(1.0)  # its event loop started
+        process.send_signal(signal.SIGTERM)
+        try:
+            process.communicate(timeout=20)
+        except subprocess.TimeoutExpired:
+            raise AssertionError("the window did not close on SIGTERM") from None
+    finally:
+        if process.poll() is None:
+            process.kill()
+            process.wait()
+    assert process.returncode == -signal.SIGTERM
+
+
 def test_a_file_takes_the_modifier_stack_and_the_view_options(workdir):
     """render FILE: the picture options of grown hair, and --modifier applied to its curves."""
     from hairvtk import load

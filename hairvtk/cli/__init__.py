@@ -17,7 +17,8 @@ as its guides exist; every file is written atomically). An allocation that
 fails all the same (numpy's ``ArrayMemoryError``) is one line too, with exit
 status 2. Ctrl-C exits with status 130 and leaves no partial file; SIGTERM
 is taken the same way (the same clean-up, no partial file) and exits with
-status 143. A picture that comes back blank where hair should show is an
+status 143, in every command but the interactive window (``show`` without
+``--screenshot``), which it closes at once as before. A picture that comes back blank where hair should show is an
 error too (exit status 2, nothing written).
 
 Examples
@@ -72,6 +73,13 @@ def _terminate(signum, frame):
     raise Terminated
 
 
+def _takes_sigterm(args) -> bool:
+    """Whether the command takes SIGTERM as Ctrl-C: every one but the interactive window, whose
+    event loop runs in VTK's C++ (a Python handler would wait for the next event; SIGTERM
+    closes it at once, as before)."""
+    return not (args.command == "show" and getattr(args, "screenshot", None) is None)
+
+
 def main(argv=None) -> int:
     """Run the command line; returns the exit status.
 
@@ -80,20 +88,11 @@ def main(argv=None) -> int:
     Ctrl-C is: the command stops where it is and removes what it had not
     finished writing).
     """
-    main_thread = threading.current_thread() is threading.main_thread()
-    previous = signal.signal(signal.SIGTERM, _terminate) if main_thread else None
-    try:
-        return _run(argv)
-    finally:
-        if main_thread:  # (None: a handler not set from Python, which cannot be put back)
-            signal.signal(signal.SIGTERM, signal.SIG_DFL if previous is None else previous)
-
-
-def _run(argv) -> int:
     from ..io import HairFormatError
     from ..view.options import BlankPictureError
 
     parser = build_parser()
+    taken, previous = False, None
     try:
         try:
             args = parser.parse_args(join_negative_values(sys.argv[1:] if argv is None
@@ -103,6 +102,8 @@ def _run(argv) -> int:
         if args.command is None:
             raise CommandError(f"a command is required: {', '.join(COMMANDS)} "
                                f"(see '{PROG} --help')")
+        if _takes_sigterm(args) and threading.current_thread() is threading.main_thread():
+            previous, taken = signal.signal(signal.SIGTERM, _terminate), True
         return COMMANDS[args.command].run(args)
     except (CommandError, TextError) as error:
         return _fail(str(error), 2)
@@ -121,6 +122,9 @@ def _run(argv) -> int:
     except OSError as error:
         where = f" {error.filename!r}" if getattr(error, "filename", None) else ""
         return _fail(f"cannot write{where}: {error.strerror or error}", 1)
+    finally:
+        if taken:  # (None: a handler not set from Python, which cannot be put back)
+            signal.signal(signal.SIGTERM, signal.SIG_DFL if previous is None else previous)
 
 
 def out_of_memory(error: MemoryError) -> str:
