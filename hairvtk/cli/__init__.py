@@ -18,8 +18,9 @@ fails all the same (numpy's ``ArrayMemoryError``) is one line too, with exit
 status 2. Ctrl-C exits with status 130 and leaves no partial file; SIGTERM
 is taken the same way (the same clean-up, no partial file) and exits with
 status 143, in every command but the interactive window (``show`` without
-``--screenshot``), which it closes at once as before. A picture that comes back blank where hair should show is an
-error too (exit status 2, nothing written).
+``--screenshot``), which it closes at once as before. A picture that comes
+back blank where hair should show is an error too (exit status 2, nothing
+written).
 
 Examples
 --------
