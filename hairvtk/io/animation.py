@@ -46,28 +46,72 @@ def write_animation_npz(animation, path) -> Path:
     return path
 
 
-def write_animation_usd(animation, path) -> Path:
-    """Time-sampled ``BasisCurves``: every frame's centrelines as exact cubic Bezier points
-    (as :func:`hairvtk.io.usd.write_groom_usd` writes a still groom), widths and the base."""
+#: How far an animation's USD curves may stray from the frames' exact centrelines: this
+#: fraction of each strand's largest radius (:func:`write_animation_usd`).
+CURVE_TOLERANCE = 0.05
+
+
+def write_animation_usd(animation, path, *, tolerance: float = CURVE_TOLERANCE) -> Path:
+    """Time-sampled ``BasisCurves``: every frame's centrelines, widths and the base.
+
+    The curves are uniform cubic B-splines (``basis = "bspline"``) fitted to
+    the frames' clamped quadratic centrelines
+    (:func:`hairvtk.nurbs.cubic.fit_strands`): one control point per knot span
+    more than the groom has, where that stays within ``tolerance`` of each
+    strand's largest radius on every frame, else two or three per span. When
+    a strand needs more (or the fit is no smaller), the frames are the exact
+    cubic Bezier segments that :func:`hairvtk.io.usd.write_groom_usd` writes.
+    The largest error over the strands and frames is the layer's
+    ``customLayerData["hairvtk:curve_error"]`` (a fraction of the radius; 0
+    for Bezier), beside ``"hairvtk:curve_tolerance"``.
+
+    Frames are made one at a time (once per fit tried, and once to write)
+    and the layer is saved as it grows (:func:`hairvtk.io.usd.write_usd`), so
+    the write holds a few frames, never all. Only what changes is
+    time-sampled: the points and the extent, and the widths only if a frame's
+    radius differs from frame 0's.
+    """
     from .. import __version__
-    from .usd import write_usd
+    from ..nurbs.cubic import fit_strands
+    from .usd import stage_axes, write_usd
 
     rest = animation.rest
     counts = rest.strands.counts
-    frames = None
-    for i in range(animation.n_frames):  # over the frames
-        groom = rest if i == 0 else animation.frame(i)
-        bezier, bezier_counts = quadratic_to_cubic_bezier(
-            np.asarray(groom.control_points, dtype=np.float64), counts)
-        if frames is None:
-            frames = np.empty((animation.n_frames,) + bezier.shape, np.float32)
-        frames[i] = bezier
     radius = np.asarray(rest.radius, dtype=np.float64)
+
+    def grooms():
+        yield rest
+        for i in range(1, animation.n_frames):  # over the frames, one at a time
+            yield animation.frame(i)
+
+    fit = fit_strands(counts, lambda: ((g.control_points, g.radius) for g in grooms()),
+                      tolerance=tolerance)
+    if fit is None:
+        def curves(control):
+            return quadratic_to_cubic_bezier(control, counts)[0]
+        curve_counts = quadratic_to_cubic_bezier(radius, counts)[1]
+    else:
+        curves, curve_counts = fit.points, fit.counts
+    # a curve's radius never below its strand's thinnest control value (a tip tapering to 0)
+    low = np.repeat(np.minimum.reduceat(radius, np.concatenate([[0], np.cumsum(counts)[:-1]])),
+                    curve_counts) if len(counts) else np.zeros(0)
+
+    def frames():
+        for i, groom in enumerate(grooms()):
+            same = i == 0 or np.array_equal(np.asarray(groom.radius), np.asarray(rest.radius))
+            yield (curves(np.asarray(groom.control_points, dtype=np.float64)),
+                   None if same else np.maximum(curves(np.asarray(groom.radius, np.float64)), low))
+
     constant = radius.size and np.all(radius == radius[0])
-    bezier_radius, _ = quadratic_to_cubic_bezier(radius, counts)
-    return write_usd(path, frames[0], bezier_counts, basis="bezier", up_axis="Y",
-                     radius=float(radius[0]) if constant else bezier_radius,
+    up_axis, meters_per_unit = stage_axes(rest.metadata)
+    meters_per_unit = float(animation.settings.get("meters_per_unit", meters_per_unit))
+    return write_usd(path, curves(np.asarray(rest.control_points, np.float64)), curve_counts,
+                     basis="bezier" if fit is None else "bspline", up_axis=up_axis,
+                     meters_per_unit=meters_per_unit,
+                     radius=float(radius[0]) if constant else np.maximum(curves(radius), low),
                      cluster_ids=rest.cluster_ids, base=rest.base,
-                     meters_per_unit=float(animation.settings.get("meters_per_unit", 0.01)),
                      comment=f"hairvtk {__version__}: {animation!r} of {rest.describe()}",
-                     time_samples=(frames, animation.fps))
+                     frames=frames(), fps=animation.fps,
+                     custom_data={"hairvtk:curve_tolerance": float(tolerance),
+                                  "hairvtk:curve_error": float(fit.error.max(initial=0.0))
+                                  if fit is not None else 0.0})

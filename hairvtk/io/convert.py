@@ -89,10 +89,12 @@ def save_curves(hair: HairArrays, path) -> Path:
             point_data["radius"] = np.broadcast_to(np.asarray(radius, np.float64), (n_points,))
         return write_mesh(polylines_mesh(hair.points, hair.counts, point_data=point_data,
                                          cell_data=hair.curve_data), path)
-    from .usd import write_usd
+    from .usd import stage_axes, write_usd
 
     curve_data = {k: v for k, v in hair.curve_data.items() if k not in (COLOR, OPACITY)}
-    return write_usd(path, hair.points, hair.counts,
+    up_axis, meters_per_unit = stage_axes(hair.metadata)  # the file's own, else hairvtk's (+y, cm)
+    return write_usd(path, hair.points, hair.counts, up_axis=up_axis,
+                     meters_per_unit=meters_per_unit,
                      radius=1.0 if radius is None else _compact(radius),
                      cluster_ids=hair.curve_data.get("cluster_id"), curve_data=curve_data,
                      color=color, opacity=opacity)

@@ -29,6 +29,7 @@ stage's up axis and metres per unit are set.
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 import numpy as np
@@ -94,7 +95,8 @@ def _read_guarded(path, limit, samples_per_segment):
     except (HairFormatError, MemoryLimitError):
         raise
     except Exception as error:  # noqa: BLE001 - usd-core's errors on damaged files vary
-        raise _bad(path, f"{type(error).__name__}: {_first_line(error)}") from None
+        raise _bad(path, usd_reason(error) if "Error in '" in str(error) else
+                   _shorten(f"{type(error).__name__}: {error}")) from None
 
 
 def _read_usd_curves(path, *, max_memory=None, samples_per_segment: int = 4):
@@ -107,7 +109,7 @@ def _read_usd_curves(path, *, max_memory=None, samples_per_segment: int = 4):
     try:
         stage = Usd.Stage.Open(str(path))
     except Tf.ErrorException as error:
-        raise _bad(path, _first_line(error)) from None
+        raise _bad(path, usd_reason(error)) from None
     if stage is None:
         raise _bad(path, "USD could not open it")
     cache = UsdGeom.XformCache(Usd.TimeCode.Default())
@@ -121,7 +123,7 @@ def _read_usd_curves(path, *, max_memory=None, samples_per_segment: int = 4):
             counts = np.asarray(curves.GetCurveVertexCountsAttr().Get() or [], dtype=np.int64)
             points = np.asarray(curves.GetPointsAttr().Get() or [], dtype=np.float64)
         except Tf.ErrorException as error:
-            raise _bad(path, f"{where}: {_first_line(error)}") from None
+            raise _bad(path, f"{where}: {usd_reason(error)}") from None
         if counts.size == 0:
             empty_prims.append(where)
             continue
@@ -137,8 +139,8 @@ def _read_usd_curves(path, *, max_memory=None, samples_per_segment: int = 4):
         wrap = curves.GetWrapAttr().Get() or "nonperiodic"
         if kind not in ("linear", "cubic") or basis not in BASIS_MATRICES or wrap not in (
                 "nonperiodic", "periodic", "pinned"):
-            raise _bad(path, f"{where}: unknown curve type {kind!r}, basis {basis!r} or wrap "
-                             f"{wrap!r}")
+            raise _bad(path, f"{where}: unknown curve type {_said(kind)}, basis {_said(basis)} "
+                             f"or wrap {_said(wrap)}")
         factor = 1 if kind == "linear" else samples_per_segment
         check_read_memory(path, 64 * factor * len(points) + 64 * len(counts),
                           max_memory=max_memory)
@@ -237,8 +239,16 @@ def _read_usd_curves(path, *, max_memory=None, samples_per_segment: int = 4):
     if UsdGeom.StageHasAuthoredMetersPerUnit(stage):  # the unit (simulate's gravity follows it)
         metadata["meters_per_unit"] = float(UsdGeom.GetStageMetersPerUnit(stage))
     if stage.HasAuthoredMetadata("upAxis"):  # and which way is up (gravity points down it)
-        metadata["up_axis"] = str(UsdGeom.GetStageUpAxis(stage))
+        axis = stage.GetMetadata("upAxis")
+        if axis not in ("Y", "Z"):
+            raise _bad(path, f"upAxis must be \"Y\" or \"Z\", got {_said(axis)}")
+        metadata["up_axis"] = str(axis)
     return HairArrays(points, counts, radius, point_data, curve_data, metadata)
+
+
+def _said(value) -> str:
+    """A token of the file as quoted text (one USD could not read: said so)."""
+    return repr(str(value)) if isinstance(value, str) else "a value USD cannot read"
 
 
 def _close(points, counts, radius):
@@ -291,21 +301,164 @@ class _Varying:
         return varying_at_samples(self.values, self.n_segments, m, periodic=self.periodic)
 
 
-def _first_line(error) -> str:
-    text = str(error).strip().splitlines()
-    lines = [line.strip() for line in text if line.strip()]
-    for line in lines:
-        if "Error" in line or "error" in line or "failed" in line.lower():
-            return line[:200]
-    return (lines[0] if lines else type(error).__name__)[:200]
+#: One error of usd-core's: ``Error in 'FUNCTION' at line N in file FILE : 'MESSAGE'``.
+_USD_ERROR = re.compile(r"Error in '(?P<function>[^']*)' at line \d+ in file \S+ : "
+                        r"'(?P<message>.*?)'\s*(?=\n\s*Error in '|\Z)", re.S)
+#: The text parser's position prefix: ``FILE:LINE:COLUMN: ``.
+_POSITION = re.compile(r"^\S.*?:(?P<line>\d+):(?P<column>\d+): ")
+#: Rules of USD's text grammar (PEGTL) a parse error names, in words.
+_RULES = {"eof": "the end of the file", "TupleValueClose": "')' closing a tuple",
+          "TupleValueOpen": "'(' opening a tuple", "ListValueClose": "']' closing a list",
+          "ListValueOpen": "'[' opening a list", "DictionaryValueClose": "'}' closing a dictionary",
+          "PrimName": "a prim name", "Identifier": "a name", "String": "a quoted string",
+          "Number": "a number", "AssetRef": "an asset path", "PathRef": "a path",
+          "TupleValueItem": "a tuple's values", "ListValueItem": "a list's values",
+          "eolf": "the end of the line", "eol": "the end of the line"}
+#: Names in a grammar rule that say nothing of what was expected (its combinators, padding).
+_RULE_NOISE = {"pad", "seq", "sor", "star", "plus", "opt", "must", "until", "not_one", "one",
+               "internal", "ascii", "utf8", "ListOf", "MultilinePadding", "InlinePadding",
+               "TokenSeparator", "if_must", "list", "rep", "pegtl"}
+#: Longest reason given, in characters (cut at a word, with an ellipsis).
+REASON_LENGTH = 160
+
+
+def usd_reason(error) -> str:
+    """usd-core's error as one line of words: where USD says it is, and why.
+
+    usd-core raises its C++ errors (``Tf.ErrorException``) as a list of
+    ``Error in 'pxrInternal_...::Function' at line N in file ...`` entries.
+    Here the first entry that names a position in the file (else the first)
+    becomes ``line L, column C: <reason>``: the C++ function, the source file
+    and the library's namespaces are left out, a grammar rule is said in words
+    (``TupleValueClose``: "expected ')' closing a tuple"), the quoted text is
+    cut to a few words, and the whole is at most :data:`REASON_LENGTH`
+    characters, cut at a word.
+
+    Parameters
+    ----------
+    error : BaseException or str
+
+    Returns
+    -------
+    str
+        One line.
+
+    Examples
+    --------
+    >>> usd_reason("Error in 'pxrInternal_v0_26_11__pxrReserved__::Sdf_TextFileFormatParser::"
+    ...            "_RaiseErrorPEGTL' at line 48 in file /opt/USD/textParserHelpers.h : '/tmp/h.usda:14:35: "
+    ...            "parse error matching pxrInternal_v0_26_11__pxrReserved__::Sdf_TextFileFormatParser::"
+    ...            "TupleValueClose at '' in </Groom/Hair.points>'")
+    "line 14, column 35: expected ')' closing a tuple, at the end of the text, in /Groom/Hair.points"
+    """
+    text = str(error)
+    entries = [(m["function"], m["message"].strip()) for m in _USD_ERROR.finditer(text)]
+    if not entries:
+        lines = [line.strip() for line in text.splitlines() if line.strip()]
+        return _shorten(lines[0] if lines else type(error).__name__)
+    entries = [e for e in entries if not e[1].startswith("Failed to open layer")] or entries
+    function, message = next((e for e in entries if _POSITION.match(e[1])), entries[0])
+    where = ""
+    position = _POSITION.match(message)
+    if position:
+        where = f"line {position['line']}, column {position['column']}: "
+        message = message[position.end():]
+    return _shorten(where + _words(message, function))
+
+
+def _words(message: str, function: str) -> str:
+    """One usd-core message without its C++ names, its grammar rules in words."""
+    message = " ".join(message.split())
+    message = re.sub(r"pxrInternal_v\w*?__pxrReserved__(_?)::", "", message)
+    quoted = []
+
+    def keep(match):  # the texts USD quotes may hold any character: set aside
+        quoted.append(match[1])
+        return f" at \x00{len(quoted) - 1}\x00"
+
+    message = re.sub(r" at '(.*?)'(?= in <|$)", keep, message)
+    rule = re.match(r"parse error matching (?P<rule>.*?)(?P<rest> at \x00.*|$)", message)
+    if rule:
+        one = re.search(r"one<'\\?(.)'>", rule["rule"])  # a character: a quote's end
+        names = [n for n in re.findall(r"[A-Za-z_]\w*", rule["rule"]) if n not in _RULE_NOISE
+                 and not n.startswith("_")]
+        names = ["eolf" if "eolf" in n else n for n in names]
+        name = one and f"'{one[1]}'" or next((_RULES[n] for n in reversed(names) if n in _RULES),
+                                            None) or _split_words(names[-1] if names else "text")
+        message = f"expected {name}{rule['rest']}"
+    message = re.sub(r"^Expected (\S+?)(?= at \x00|$)", r"expected '\1'", message)
+    message = re.sub(r" ?\(at sub-part \d+ if there are multiple parts\)", "", message)
+    message = message.replace("Error parsing simple value: Failed to parse value",
+                              "a value cannot be read")
+    message = re.sub(r"Error parsing shaped value: Failed to parse at element (\d+)",
+                     r"element \1 of an array cannot be read", message)
+    message = re.sub(r"^Corrupt asset @[^@]*@( - )?", "", message)
+    message = re.sub(r"^Encountered: ", "", message)
+    message = re.sub(r",? while reading @[^@]*@", "", message)
+    message = re.sub(r"^<[^>]*> is not a valid usda layer$",
+                     "it is not a USD file (a text layer starts with '#usda 1.0')", message)
+    message = re.sub(r" in </>$", "", message)
+    message = re.sub(r" in <(/[^>]*)>$", r", in \1", message)
+    message = re.sub(r"[.!]? at \x00", ", at \x00", message)
+    for i, snippet in enumerate(quoted):  # the quoted text back, cut to a few words
+        short = " ".join(snippet.split())
+        short = repr(short[:24].rsplit(" ", 1)[0] + " ..." if len(short) > 24 else short)
+        message = message.replace(f"\x00{i}\x00", short if snippet else "the end of the text")
+    message = message.strip().rstrip(".")
+    if "Crate" in function and "crate" not in message.lower():
+        message = "the crate (binary) file is damaged" + (f": {message}" if message else "")
+    return message or "USD could not read it"
+
+
+def _split_words(name: str) -> str:
+    """``TupleValueClose`` as ``tuple value close``."""
+    return " ".join(re.findall(r"[A-Z]?[a-z]+|[A-Z]+(?![a-z])|\d+", name)).lower() or name
+
+
+def _shorten(text: str, limit: int = REASON_LENGTH) -> str:
+    """``text`` on one line, at most ``limit`` characters, cut at a word with an ellipsis."""
+    text = " ".join(str(text).split())
+    if len(text) <= limit:
+        return text
+    return text[:limit - 4].rsplit(" ", 1)[0] + " ..."
 
 
 # ---------------------------------------------------------------- writing
 
 
-def write_usd(path, points, counts, *, radius, basis: str = "linear", cluster_ids=None,
-              curve_data=None, base=None, up_axis: str = "Z", meters_per_unit: float = 0.01,
-              comment: str = "", color=None, opacity=None, time_samples=None) -> Path:
+#: The up axis and unit of hairvtk's own hair (the bases, the simulation's gravity: see
+#: :data:`hairvtk.groom.dynamics.animation.UP`), when a groom or file does not say.
+UP_AXIS = "Y"
+#: Frames of an animation set between two saves of the layer: the memory a write holds.
+FRAMES_PER_SAVE = 4
+
+
+def stage_axes(metadata) -> tuple[str, float]:
+    """The up axis and metres per unit that hair with ``metadata`` means.
+
+    A USD file's own (``metadata["up_axis"]``, ``["meters_per_unit"]``, as
+    :func:`read_usd_curves` reads them), else hairvtk's: :data:`UP_AXIS`
+    and a centimetre (:data:`hairvtk.groom.dynamics.animation.METERS_PER_UNIT`).
+
+    Parameters
+    ----------
+    metadata : dict
+
+    Returns
+    -------
+    up_axis : {"Y", "Z"}
+    meters_per_unit : float
+    """
+    from ..groom.dynamics.animation import METERS_PER_UNIT
+
+    up = str(metadata.get("up_axis", UP_AXIS)).upper()
+    return ("Z" if up == "Z" else "Y"), float(metadata.get("meters_per_unit", METERS_PER_UNIT))
+
+
+def write_usd(path, points, counts, *, radius, up_axis: str, meters_per_unit: float,
+              basis: str = "linear", cluster_ids=None, curve_data=None, base=None,
+              comment: str = "", color=None, opacity=None, frames=None, fps=None,
+              custom_data=None) -> Path:
     """Strands as one ``BasisCurves`` prim (and a base ``Mesh``) in a USD stage, atomically.
 
     Parameters
@@ -313,31 +466,43 @@ def write_usd(path, points, counts, *, radius, basis: str = "linear", cluster_id
     path : str or Path
         ``.usda`` (text), ``.usdc`` (crate) or ``.usd`` (crate).
     points : (n_points, 3) array_like
-        Vertices, one curve after another.
+        Vertices, one curve after another (an animation's frame 0).
     counts : (n_curves,) array_like of int
     radius : float or (n_points,) array_like
         Written as ``widths = 2 * radius`` (``constant`` or ``vertex``).
-    basis : {"linear", "bezier"}, default: "linear"
-        ``linear`` polylines, or ``cubic`` ``bezier`` curves (``points`` are
-        then Bezier vertices, ``3 * n_segments + 1`` per curve).
+    up_axis : {"Y", "Z"}
+        The stage's ``upAxis``: the axis the points mean as up (every writer
+        says which; :func:`stage_axes` gives a groom's or a file's).
+    meters_per_unit : float
+        The stage's ``metersPerUnit``.
+    basis : {"linear", "bezier", "bspline"}, default: "linear"
+        ``linear`` polylines, or ``cubic`` curves: ``bezier`` (``points`` are
+        Bezier vertices, ``3 * n_segments + 1`` per curve) or ``bspline``
+        (uniform, nonperiodic: ``n_segments + 3`` per curve).
     cluster_ids : (n_curves,) array_like of int, optional
         The ``cluster_id`` primvar; ``strand_id`` is always written.
     curve_data : dict, optional
         More ``uniform`` primvars (numbers, one per curve).
     base : pyvista.PolyData, optional
         Written as the ``/Groom/Base`` ``Mesh`` prim (triangulated).
-    up_axis : {"Y", "Z"}, default: "Z"
-    meters_per_unit : float, default: 0.01
     color : (3,) or (n_points, 3) array_like, optional
         RGB in [0, 1]: the ``displayColor`` primvar, ``constant`` when one
         colour, ``uniform`` when each curve has one, else ``vertex``.
     opacity : float or (n_points,) array_like, optional
         The ``displayOpacity`` primvar, the same way.
-    time_samples : (frames, fps), optional
-        An animation: ``frames`` ``(n_frames, n_points, 3)`` become time
-        samples of ``points`` (and of the extent) at time codes ``0 ..
-        n_frames - 1``, ``fps`` the stage's time codes (and frames) per second;
-        ``points`` is then the default (frame 0) value.
+    frames : iterable of ((n_points, 3) array_like, radius or None), optional
+        An animation, one frame at a time: its points, and its radius
+        (``None``: ``radius``), at time codes ``0, 1, ...``. Only what changes
+        is time-sampled: ``points`` (and the extent) on every frame, the
+        ``widths`` only once a frame's radius differs from ``radius``. The
+        layer is saved every :data:`FRAMES_PER_SAVE` frames, so the write
+        holds a few frames, not all (a ``.usda`` is written through a crate
+        file beside it and exported).
+    fps : float, optional
+        With ``frames``: the stage's time codes (and frames) per second.
+    custom_data : dict, optional
+        The layer's ``customLayerData``, read after the last frame (a frames
+        generator may fill it in).
 
     Returns
     -------
@@ -347,83 +512,153 @@ def write_usd(path, points, counts, *, radius, basis: str = "linear", cluster_id
         _pxr()
     except HairFormatError:
         raise HairFormatError(f"cannot write {str(path)!r}: {USD_HINT}") from None
-    from pxr import Sdf, Usd, UsdGeom, Vt
+    from pxr import Sdf, Usd, UsdGeom
 
-    from .atomic import atomic_path, check_output_path
+    from .atomic import _named_temp, atomic_path, check_output_path
 
+    if up_axis not in ("Y", "Z"):
+        raise ValueError(f"up_axis must be 'Y' or 'Z', got {up_axis!r}")
     path = check_output_path(path, suffixes=set(USD_SUFFIXES))
+    text = path.suffix.lower() == ".usda"
+    with atomic_path(path) as tmp:
+        # an animation is written to a crate file, saved as it grows, and a text file made from it
+        crate = _named_temp(path, ".usdc") if text and frames is not None else tmp
+        try:
+            layer = Sdf.Layer.CreateNew(str(crate), args={"format": "usda" if crate.suffix.lower()
+                                                          == ".usda" else "usdc"})
+            stage = Usd.Stage.Open(layer)
+            UsdGeom.SetStageUpAxis(stage, UsdGeom.Tokens.z if up_axis == "Z" else UsdGeom.Tokens.y)
+            UsdGeom.SetStageMetersPerUnit(stage, float(meters_per_unit))
+            root = UsdGeom.Xform.Define(stage, "/Groom")
+            stage.SetDefaultPrim(root.GetPrim())
+            if comment:
+                layer.comment = comment
+            curves = define_hair(stage, "/Groom/Hair", points, counts, radius=radius, basis=basis,
+                                 cluster_ids=cluster_ids, curve_data=curve_data, color=color,
+                                 opacity=opacity)
+            if base is not None:
+                _write_base(stage, base)
+            if frames is not None:
+                _write_frames(stage, layer, curves, frames, fps, radius)
+            if custom_data:
+                layer.customLayerData = dict(custom_data)
+            layer.Save()
+            if crate != tmp:
+                layer.Export(str(tmp))
+        finally:
+            if crate != tmp:
+                crate.unlink(missing_ok=True)
+    return path
+
+
+def define_hair(stage, where: str, points, counts, *, radius, basis: str = "linear",
+                cluster_ids=None, curve_data=None, color=None, opacity=None):
+    """Define the ``BasisCurves`` prim ``where`` of ``stage``: the one place a hair prim is made.
+
+    Its curves (type, basis, wrap, ``curveVertexCounts``), ``points``,
+    ``widths``, ``extent``, the ``uniform`` primvars ``strand_id``,
+    ``cluster_id`` and ``curve_data``, and ``displayColor`` /
+    ``displayOpacity``. Parameters as :func:`write_usd`'s.
+
+    Returns
+    -------
+    pxr.UsdGeom.BasisCurves
+    """
+    from pxr import Sdf, UsdGeom, Vt
+
+    if basis not in ("linear", "bezier", "bspline"):
+        raise ValueError(f"basis must be 'linear', 'bezier' or 'bspline', got {basis!r}")
     points = np.ascontiguousarray(points, dtype=np.float32)
     counts = np.asarray(counts, dtype=np.int32)
-    with atomic_path(path) as tmp:
-        layer = Sdf.Layer.CreateNew(str(tmp), args={"format": "usda" if path.suffix.lower() ==
-                                                    ".usda" else "usdc"})
-        stage = Usd.Stage.Open(layer)
-        UsdGeom.SetStageUpAxis(stage, UsdGeom.Tokens.z if up_axis == "Z" else UsdGeom.Tokens.y)
-        UsdGeom.SetStageMetersPerUnit(stage, meters_per_unit)
-        root = UsdGeom.Xform.Define(stage, "/Groom")
-        stage.SetDefaultPrim(root.GetPrim())
-        if comment:
-            layer.comment = comment
-        curves = UsdGeom.BasisCurves.Define(stage, "/Groom/Hair")
-        curves.CreateTypeAttr(UsdGeom.Tokens.linear if basis == "linear" else UsdGeom.Tokens.cubic)
-        if basis != "linear":
-            curves.CreateBasisAttr(UsdGeom.Tokens.bezier)
-        curves.CreateWrapAttr(UsdGeom.Tokens.nonperiodic)
-        curves.CreateCurveVertexCountsAttr(Vt.IntArray.FromNumpy(counts))
-        curves.CreatePointsAttr(Vt.Vec3fArray.FromNumpy(points))
-        radius = np.asarray(radius, dtype=np.float32)
-        widths = curves.CreateWidthsAttr(Vt.FloatArray.FromNumpy(
-            np.ascontiguousarray(2 * radius.reshape(-1))))
-        curves.SetWidthsInterpolation(UsdGeom.Tokens.constant if radius.ndim == 0
-                                      else UsdGeom.Tokens.vertex)
-        del widths
-        if len(points):
-            low, high = points.min(axis=0), points.max(axis=0)
-            pad = float(radius.max()) if radius.size else 0.0
-            extent = curves.CreateExtentAttr(Vt.Vec3fArray.FromNumpy(
-                np.stack([low - pad, high + pad]).astype(np.float32)))
-            if time_samples is not None:
-                from pxr import Usd
+    curves = UsdGeom.BasisCurves.Define(stage, where)
+    curves.CreateTypeAttr(UsdGeom.Tokens.linear if basis == "linear" else UsdGeom.Tokens.cubic)
+    if basis != "linear":
+        curves.CreateBasisAttr(getattr(UsdGeom.Tokens, basis))
+    curves.CreateWrapAttr(UsdGeom.Tokens.nonperiodic)
+    curves.CreateCurveVertexCountsAttr(Vt.IntArray.FromNumpy(counts))
+    curves.CreatePointsAttr(Vt.Vec3fArray.FromNumpy(points))
+    radius = np.asarray(radius, dtype=np.float32)
+    curves.CreateWidthsAttr(_widths(radius))
+    curves.SetWidthsInterpolation(UsdGeom.Tokens.constant if radius.ndim == 0
+                                  else UsdGeom.Tokens.vertex)
+    if len(points):
+        curves.CreateExtentAttr(_extent(points, radius))
+    primvars = UsdGeom.PrimvarsAPI(curves.GetPrim())
+    ids = {"strand_id": np.arange(len(counts), dtype=np.int32)}
+    if cluster_ids is not None:
+        ids["cluster_id"] = np.asarray(cluster_ids, dtype=np.int32)
+    for key, values in (curve_data or {}).items():
+        values = np.asarray(values)
+        if key not in ids and values.ndim == 1 and values.dtype.kind in "iuf":
+            ids[key] = values
+    for key, values in ids.items():
+        if values.dtype.kind in "iu":
+            primvar = primvars.CreatePrimvar(key, Sdf.ValueTypeNames.IntArray,
+                                             UsdGeom.Tokens.uniform)
+            primvar.Set(Vt.IntArray.FromNumpy(values.astype(np.int32)))
+        else:
+            primvar = primvars.CreatePrimvar(key, Sdf.ValueTypeNames.FloatArray,
+                                             UsdGeom.Tokens.uniform)
+            primvar.Set(Vt.FloatArray.FromNumpy(values.astype(np.float32)))
+    for values, create, width in ((color, curves.CreateDisplayColorPrimvar, 3),
+                                  (opacity, curves.CreateDisplayOpacityPrimvar, 1)):
+        if values is not None:
+            interpolation, values = _look_interpolation(values, counts, width)
+            create(interpolation).Set(Vt.Vec3fArray.FromNumpy(values) if width == 3
+                                      else Vt.FloatArray.FromNumpy(values))
+    return curves
 
-                frames, fps = time_samples
-                frames = np.asarray(frames, dtype=np.float32)
-                stage.SetStartTimeCode(0)
-                stage.SetEndTimeCode(len(frames) - 1)
-                stage.SetTimeCodesPerSecond(float(fps))
-                stage.SetFramesPerSecond(float(fps))
-                attribute = curves.GetPointsAttr()
-                for i, frame in enumerate(frames):  # over the frames: one time sample each
-                    time = Usd.TimeCode(i)
-                    attribute.Set(Vt.Vec3fArray.FromNumpy(np.ascontiguousarray(frame)), time)
-                    extent.Set(Vt.Vec3fArray.FromNumpy(np.stack(
-                        [frame.min(axis=0) - pad, frame.max(axis=0) + pad]).astype(np.float32)), time)
-        primvars = UsdGeom.PrimvarsAPI(curves.GetPrim())
-        ids = {"strand_id": np.arange(len(counts), dtype=np.int32)}
-        if cluster_ids is not None:
-            ids["cluster_id"] = np.asarray(cluster_ids, dtype=np.int32)
-        for key, values in (curve_data or {}).items():
-            values = np.asarray(values)
-            if key not in ids and values.ndim == 1 and values.dtype.kind in "iuf":
-                ids[key] = values
-        for key, values in ids.items():
-            if values.dtype.kind in "iu":
-                primvar = primvars.CreatePrimvar(key, Sdf.ValueTypeNames.IntArray,
-                                                 UsdGeom.Tokens.uniform)
-                primvar.Set(Vt.IntArray.FromNumpy(values.astype(np.int32)))
-            else:
-                primvar = primvars.CreatePrimvar(key, Sdf.ValueTypeNames.FloatArray,
-                                                 UsdGeom.Tokens.uniform)
-                primvar.Set(Vt.FloatArray.FromNumpy(values.astype(np.float32)))
-        for values, create, width in ((color, curves.CreateDisplayColorPrimvar, 3),
-                                      (opacity, curves.CreateDisplayOpacityPrimvar, 1)):
-            if values is not None:
-                interpolation, values = _look_interpolation(values, counts, width)
-                create(interpolation).Set(Vt.Vec3fArray.FromNumpy(values) if width == 3
-                                          else Vt.FloatArray.FromNumpy(values))
-        if base is not None:
-            _write_base(stage, base)
-        layer.Save()
-    return path
+
+def _widths(radius):
+    from pxr import Vt
+
+    return Vt.FloatArray.FromNumpy(np.ascontiguousarray(2 * np.asarray(radius, np.float32)
+                                                        .reshape(-1)))
+
+
+def _extent(points, radius):
+    """The curves' box: the control points' (which hold every basis's curve), padded by the
+    largest radius."""
+    from pxr import Vt
+
+    pad = float(np.max(radius)) if np.size(radius) else 0.0
+    return Vt.Vec3fArray.FromNumpy(np.stack([points.min(axis=0) - pad,
+                                             points.max(axis=0) + pad]).astype(np.float32))
+
+
+def _write_frames(stage, layer, curves, frames, fps, radius):
+    """Time samples of ``points`` and the extent, one per frame, and of ``widths`` once they
+    change; the layer saved every :data:`FRAMES_PER_SAVE` frames (a crate layer then holds
+    the frames written in its file, not in memory)."""
+    from pxr import Usd, Vt
+
+    if fps is None:
+        raise ValueError("fps: an animation's frames need their frames per second")
+    stage.SetStartTimeCode(0)
+    stage.SetTimeCodesPerSecond(float(fps))
+    stage.SetFramesPerSecond(float(fps))
+    points_attr, widths_attr, extent_attr = (curves.GetPointsAttr(), curves.GetWidthsAttr(),
+                                             curves.GetExtentAttr())
+    rest = np.asarray(radius, dtype=np.float32)
+    sampled = False  # widths time-sampled (from the first frame whose radius differs)
+    n_frames = 0
+    for i, (frame, frame_radius) in enumerate(frames):  # over the frames: one sample each
+        time = Usd.TimeCode(i)
+        frame = np.ascontiguousarray(frame, dtype=np.float32)
+        here = rest if frame_radius is None else np.asarray(frame_radius, dtype=np.float32)
+        if not sampled and not np.array_equal(here, rest):
+            for j in range(i):  # the frames before: the radius they had (one value in a crate)
+                widths_attr.Set(_widths(rest), Usd.TimeCode(j))
+            sampled = True
+        if sampled:
+            widths_attr.Set(_widths(here), time)
+        points_attr.Set(Vt.Vec3fArray.FromNumpy(frame), time)
+        if extent_attr:
+            extent_attr.Set(_extent(frame, here), time)
+        n_frames = i + 1
+        if n_frames % FRAMES_PER_SAVE == 0 and layer.GetFileFormat().formatId == "usdc":
+            layer.Save()
+    stage.SetEndTimeCode(max(n_frames - 1, 0))
 
 
 def _look_interpolation(values, counts, width):
@@ -482,7 +717,9 @@ def write_groom_usd(groom, path) -> Path:
             values = np.asarray(values, dtype=np.float64)
             look[key] = (values[0] if np.all(values == values[0])
                          else np.clip(quadratic_to_cubic_bezier(values, counts)[0], 0.0, 1.0))
-    return write_usd(path, bezier, bezier_counts, basis="bezier", up_axis="Y",
+    up_axis, meters_per_unit = stage_axes(groom.metadata)
+    return write_usd(path, bezier, bezier_counts, basis="bezier", up_axis=up_axis,
+                     meters_per_unit=meters_per_unit,
                      radius=float(radius[0]) if constant else bezier_radius,
                      cluster_ids=groom.cluster_ids, base=groom.base,
                      comment=f"hairvtk {__version__}: {groom.describe()}", **look)

@@ -412,3 +412,212 @@ def quadratic_to_uniform_bspline(control, counts, radius, *, tolerance: float = 
     out_counts = np.concatenate([n for _, n in pieces]).astype(np.int64)
     strand = np.repeat(np.arange(len(counts)), [len(n) for _, n in pieces])
     return out[:, :3], out[:, 3], out_counts, strand, error
+
+
+#: Segments per knot span tried, in order, by :func:`fit_strands` (a strand of ``k`` control
+#: points gets ``q (k - 2) + 3`` B-spline control points; at ``q = 3`` as many as its exact
+#: Bezier segments).
+STRAND_FIT_SEGMENTS = (1, 2, 3)
+#: Curves of more knot spans than this are not fitted by :func:`fit_strands` (its least squares
+#: grow with the cube of the control points).
+STRAND_FIT_MAX_SPANS = 1024
+
+
+def _quadratic_at(n_control: int, per_span: int) -> np.ndarray:
+    """``(per_span * n_spans + 1, n_control)``: a clamped uniform quadratic of ``n_control``
+    points (a line for two) at ``per_span`` even parameters per knot span, end included."""
+    bezier, counts = quadratic_to_cubic_bezier(np.eye(n_control), [n_control])
+    _, _, values = evaluate_cubic(np.zeros((len(bezier), 3)), counts, basis="bezier",
+                                  wrap="nonperiodic", samples_per_segment=per_span, values=bezier)
+    return values
+
+
+class StrandFit:
+    """Uniform cubic B-splines fitted to clamped quadratic strands: one linear map per strand length.
+
+    Made by :func:`fit_strands`. Every strand keeps the number of B-spline
+    control points chosen there, so the same map turns any later position of
+    the strands (an animation's frames) into curves of the same layout.
+
+    Attributes
+    ----------
+    counts : (n_curves,) int64 ndarray
+        B-spline control points per strand.
+    error : (n_curves,) ndarray
+        Each strand's error on the control points it was fitted to (see
+        :meth:`miss`), as a fraction of its largest radius.
+    """
+
+    def __init__(self, in_counts, groups, counts, error):
+        self._in_counts = np.asarray(in_counts, dtype=np.int64)
+        self._in_offsets = np.concatenate([[0], np.cumsum(in_counts)]).astype(np.int64)
+        self._groups = groups  # (k, q, strands, fit map (m, k), output rows)
+        self.counts = counts
+        self.error = error
+
+    def points(self, control) -> np.ndarray:
+        """``(counts.sum(), d)``: the B-spline control points (or any values: the radius) of
+        strands whose quadratic control values are ``control (n_points, d)``."""
+        control = np.asarray(control, dtype=np.float64)
+        flat = control.reshape(len(control), -1)
+        out = np.empty((int(self.counts.sum()), flat.shape[1]))
+        for k, _, strands, fit, rows in self._groups:  # over (length, segments) groups
+            values = flat[self._in_offsets[strands][:, None] + np.arange(k)]  # (c, k, d)
+            out[rows] = np.einsum("mk,ckd->cmd", fit, values, optimize=True).reshape(-1, flat.shape[1])
+        return out.reshape((-1,) + control.shape[1:])
+
+    def miss(self, control, radius, fitted=None) -> np.ndarray:
+        """Each strand's largest distance from its exact curve, plus the radius's difference
+        there, at ``2 *`` :data:`FIT_SAMPLES` even parameters per B-spline segment, over its
+        largest radius.
+
+        Parameters
+        ----------
+        control : (n_points, 3) ndarray
+        radius : (n_points,) ndarray
+        fitted : (counts.sum(), 4) ndarray, optional
+            :meth:`points` of ``control`` and ``radius`` side by side, if already made.
+
+        Returns
+        -------
+        (n_curves,) ndarray
+        """
+        data = np.column_stack([np.asarray(control, np.float64).reshape(-1, 3),
+                                np.asarray(radius, np.float64).reshape(-1)])
+        fitted = self.points(data) if fitted is None else fitted
+        out = np.zeros(len(self.counts))
+        for k, q, strands, fit, rows in self._groups:
+            values = data[self._in_offsets[strands][:, None] + np.arange(k)]
+            out[strands] = _miss(values, fitted[rows].reshape(len(strands), len(fit), 4), q)
+        return out
+
+
+def _quadratic_spans(values, per_span: int) -> np.ndarray:
+    """``(c, n_spans, d, per_span + 1)``: clamped uniform quadratics of ``values (c, k, d)``
+    (a line for ``k = 2``) at ``t = 0, 1 / per_span, ..., 1`` of each knot span."""
+    t = np.arange(per_span + 1) / per_span
+    b0, b1, b2 = (1 - t) ** 2, 2 * t * (1 - t), t**2
+    dtype = values.dtype
+    k = values.shape[1]
+    if k == 2:
+        return np.matmul(np.swapaxes(values, 1, 2), np.stack([1 - t, t]).astype(dtype))[:, None]
+    windows = np.lib.stride_tricks.sliding_window_view(values, 3, axis=1)  # (c, k - 2, d, 3)
+    # a span's Bezier points from its three control points (Bezier extraction, clamped ends)
+    out = np.matmul(windows, np.stack([b0 / 2, b0 / 2 + b1 + b2 / 2, b2 / 2]).astype(dtype))
+    ends = ([(0, [b0, b1, b2])] if k == 3 else
+            [(0, [b0, b1 + b2 / 2, b2 / 2]), (-1, [b0 / 2, b0 / 2 + b1, b2])])
+    for span, weights in ends:
+        out[:, span] = windows[:, span] @ np.stack(weights).astype(dtype)
+    return out
+
+
+def _miss(values, fitted, q: int, block: int = 256) -> np.ndarray:
+    """Per curve of ``values (c, k, 4)`` (xyz and radius): the largest distance of its
+    ``fitted`` B-spline ``(c, m, 4)`` (``q`` segments a span) from it, plus the radius's
+    difference, at ``2 *`` :data:`FIT_SAMPLES` ``+ 1`` equal parameters per segment, over the
+    curve's largest radius (in float32: a measure, not a result)."""
+    samples = 2 * FIT_SAMPLES
+    weights = basis_weights("bspline", np.arange(samples + 1) / samples).T.astype(np.float32)
+    out = np.empty(len(values))
+    for start in range(0, len(values), block):  # blocks of curves: the samples stay small
+        here = values[start:start + block].astype(np.float32)
+        near = fitted[start:start + block].astype(np.float32)
+        n = len(here)
+        exact = _quadratic_spans(here, q * samples)  # (c, spans, 4, q * l + 1)
+        spans = exact.shape[1]
+        windows = np.lib.stride_tricks.sliding_window_view(near, 4, axis=1)  # (c, m - 3, 4, 4)
+        curve = np.matmul(windows, weights).reshape(n, spans, q, 4, samples + 1)
+        off = curve[..., :samples] - exact[..., :-1].reshape(n, spans, 4, q, samples).swapaxes(2, 3)
+        off[..., 3, :] = np.abs(off[..., 3, :])
+        miss = np.sqrt(np.square(off[..., :3, :]).sum(axis=-2)) + off[..., 3, :]
+        end = curve[:, -1, -1, :, -1] - exact[:, -1, :, -1]  # the curve's end
+        end = np.sqrt(np.square(end[:, :3]).sum(axis=1)) + np.abs(end[:, 3])
+        scale = np.abs(here[..., 3]).max(axis=1)
+        out[start:start + n] = (np.maximum(miss.reshape(n, -1).max(axis=1), end)
+                                / np.where(scale > 0, scale, 1.0))
+    return out
+
+
+def fit_strands(counts, frames, *, tolerance: float):
+    """Clamped uniform degree-2 B-splines as uniform cubic B-splines (USD's ``bspline``), if
+    within ``tolerance`` on every frame and fewer points than their exact Bezier segments.
+
+    Each strand of ``k`` control points gets the least-squares fit (at
+    :data:`FIT_SAMPLES` even parameters per segment) of ``q (k - 2) + 3``
+    control points, for the first ``q`` of :data:`STRAND_FIT_SEGMENTS` at
+    which its distance from the exact curve, plus the radius's difference,
+    at twice as many parameters, stays within ``tolerance`` times its
+    largest radius on every frame (:meth:`StrandFit.miss`). The fit is one
+    matrix per strand length and ``q``, so an animation keeps one layout on
+    every frame. The frames are gone through once per ``q`` tried, one at a time.
+
+    Parameters
+    ----------
+    counts : (n_curves,) array_like of int, each >= 2
+        Control points per strand (the same on every frame).
+    frames : callable
+        ``frames()`` gives the frames again from the first, each ``(control
+        (n_points, 3), radius (n_points,))``: the control points and the
+        radius's control values (a B-spline over the same knots).
+    tolerance : float
+        A fraction of each strand's largest radius.
+
+    Returns
+    -------
+    StrandFit or None
+        Its ``error`` each strand's largest over the frames. ``None`` when a
+        strand misses at every ``q``, has more than
+        :data:`STRAND_FIT_MAX_SPANS` spans, or the fit has no fewer points than
+        :func:`quadratic_to_cubic_bezier` gives: take the exact Bezier segments.
+
+    Examples
+    --------
+    A helix of 40 control points, 0.1 thick: 41 B-spline points hold it within 5 %.
+
+    >>> t = np.linspace(0, 1, 40)[:, None]
+    >>> control = np.hstack([np.cos(6 * t), np.sin(6 * t), t])
+    >>> fit = fit_strands([40], lambda: [(control, np.full(40, 0.1))], tolerance=0.05)
+    >>> fit.counts.tolist(), round(float(fit.error[0]), 3)
+    ([41], 0.021)
+    """
+    counts = np.asarray(counts, dtype=np.int64)
+    offsets = np.concatenate([[0], np.cumsum(counts)]).astype(np.int64)
+    spans = np.maximum(counts - 2, 1)
+    if len(counts) and spans.max() > STRAND_FIT_MAX_SPANS:
+        return None
+    chosen, error = np.zeros(len(counts), dtype=np.int64), np.zeros(len(counts))
+    maps = {}
+    left = np.arange(len(counts))
+    for q in STRAND_FIT_SEGMENTS:
+        if not len(left):
+            break
+        lengths = [int(k) for k in np.unique(counts[left])]
+        for k in lengths:
+            basis = _bspline_basis(q * max(k - 2, 1) + 3, FIT_SAMPLES)  # by the normal equations
+            maps[k, q] = np.linalg.solve(basis.T @ basis,
+                                         basis.T @ _quadratic_at(k, q * FIT_SAMPLES))
+        worst = np.zeros(len(left))
+        for control, radius in frames():  # over the frames, one at a time
+            data = np.column_stack([np.asarray(control, np.float64).reshape(-1, 3),
+                                    np.asarray(radius, np.float64).reshape(-1)])
+            for k in lengths:
+                here = np.flatnonzero(counts[left] == k)
+                values = data[offsets[left[here]][:, None] + np.arange(k)]
+                fitted = np.einsum("mk,ckd->cmd", maps[k, q], values, optimize=True)
+                worst[here] = np.maximum(worst[here], _miss(values, fitted, q))
+        good = worst <= tolerance
+        chosen[left[good]], error[left[good]] = q, worst[good]
+        left = left[~good]
+    if len(left):
+        return None
+    fit_counts = chosen * spans + 3
+    if fit_counts.sum() >= (3 * spans + 1).sum():
+        return None
+    out_offsets = np.concatenate([[0], np.cumsum(fit_counts)]).astype(np.int64)
+    groups = []
+    for (k, q), fit in maps.items():
+        strands = np.flatnonzero((counts == k) & (chosen == q))
+        if len(strands):
+            rows = (out_offsets[strands][:, None] + np.arange(len(fit))).reshape(-1)
+            groups.append((k, q, strands, fit, rows))
+    return StrandFit(counts, groups, fit_counts, error)
