@@ -250,7 +250,7 @@ def test_usd_display_color_renders_blond(tmp_path):
 
     points = strands().reshape(-1, 3)
     path = write_usd(tmp_path / "blond.usda", points, np.full(N_STRANDS, N_POINTS), radius=0.15,
-                     color=BLOND)
+                     color=BLOND, up_axis="Y", meters_per_unit=0.01)
     assert "color3f[] primvars:displayColor = [(0.87" in path.read_text()
     groom = hairvtk.load(path)
     np.testing.assert_allclose(groom.color[0], BLOND, rtol=1e-6)
@@ -320,7 +320,7 @@ def test_usd_writes_the_smallest_interpolation(tmp_path):
     for name, color, want in (("one", BLOND, "constant"), ("strand", per_strand, "uniform"),
                               ("point", gradient_colors(), "vertex")):
         path = write_usd(tmp_path / f"{name}.usda", points, counts, radius=0.1, color=color,
-                         opacity=np.full(len(points), 0.5))
+                         opacity=np.full(len(points), 0.5), up_axis="Y", meters_per_unit=0.01)
         stage = Usd.Stage.Open(str(path))  # kept: its prims live as long as it does
         curves = UsdGeom.BasisCurves(stage.GetPrimAtPath("/Groom/Hair"))
         assert curves.GetDisplayColorPrimvar().GetInterpolation() == want

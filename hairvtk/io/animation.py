@@ -47,8 +47,9 @@ def write_animation_npz(animation, path) -> Path:
 
 
 #: How far an animation's USD curves may stray from the frames' exact centrelines: this
-#: fraction of each strand's largest radius (:func:`write_animation_usd`).
-CURVE_TOLERANCE = 0.05
+#: fraction of each strand's largest radius, a twentieth of its width (:func:`write_animation_usd`;
+#: the file sizes it gives are in ``docs/benchmarks.md``, from ``scripts/bench_usd.py``).
+CURVE_TOLERANCE = 0.1
 
 
 def write_animation_usd(animation, path, *, tolerance: float = CURVE_TOLERANCE) -> Path:

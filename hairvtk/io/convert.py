@@ -78,6 +78,9 @@ def save_curves(hair: HairArrays, path) -> Path:
             arrays["radius"] = np.asarray(radius)
         for key, values in {**hair.point_data, **hair.curve_data}.items():
             arrays.setdefault(key, np.asarray(values))
+        for key in ("up_axis", "meters_per_unit"):  # a USD file's own frame, kept for the way back
+            if key in hair.metadata:
+                arrays.setdefault(key, np.asarray(hair.metadata[key]))
         buffer = _pyio.BytesIO()
         np.savez(buffer, **arrays)
         return write_bytes_atomic(path, buffer.getvalue())
@@ -87,8 +90,12 @@ def save_curves(hair: HairArrays, path) -> Path:
         point_data = dict(hair.point_data)
         if radius is not None:
             point_data["radius"] = np.broadcast_to(np.asarray(radius, np.float64), (n_points,))
-        return write_mesh(polylines_mesh(hair.points, hair.counts, point_data=point_data,
-                                         cell_data=hair.curve_data), path)
+        mesh = polylines_mesh(hair.points, hair.counts, point_data=point_data,
+                              cell_data=hair.curve_data)
+        for key in ("up_axis", "meters_per_unit"):  # a USD file's own frame, as field data
+            if key in hair.metadata:
+                mesh.field_data[key] = [hair.metadata[key]]
+        return write_mesh(mesh, path)
     from .usd import stage_axes, write_usd
 
     curve_data = {k: v for k, v in hair.curve_data.items() if k not in (COLOR, OPACITY)}

@@ -447,13 +447,24 @@ def read_npz(path, *, max_memory: float | None = None) -> HairArrays:
             raise bad(f"radius must be a number, one per strand ({len(counts)}) or one per point "
                       f"({len(points)}), got shape {radius.shape}")
         _check_radius(radius, bad)
+    metadata = {}  # the up axis and unit a USD file said (save_curves keeps them)
+    up = arrays.pop("up_axis", None)
+    if up is not None:
+        if up.ndim != 0 or str(up) not in ("Y", "Z"):
+            raise bad(f"up_axis must be 'Y' or 'Z', got {up.tolist()!r}")
+        metadata["up_axis"] = str(up)
+    unit = arrays.pop("meters_per_unit", None)
+    if unit is not None:
+        if unit.ndim != 0 or unit.dtype.kind not in "fiu" or not np.isfinite(unit) or unit <= 0:
+            raise bad(f"meters_per_unit must be a number > 0, got {unit.tolist()!r}")
+        metadata["meters_per_unit"] = float(unit)
     point_data, curve_data = {}, {}
     for name, values in arrays.items():
         if values.ndim >= 1 and len(values) == len(points) and values.dtype.kind in "fiub":
             point_data[name] = values
         elif values.ndim >= 1 and len(values) == len(counts) and values.dtype.kind in "fiub":
             curve_data[name] = values
-    return HairArrays(points, counts, radius, point_data, curve_data, {})
+    return HairArrays(points, counts, radius, point_data, curve_data, metadata)
 
 
 def _check_finite(values, name, bad):
@@ -655,7 +666,19 @@ def read_polylines(path, *, max_memory: float | None = None) -> HairArrays:
     if "cluster_id" in point_data and "cluster_id" not in curve_data and len(counts):
         ids = point_data.pop("cluster_id")
         curve_data["cluster_id"] = ids[offsets[:-1]] if len(ids) else ids
-    return HairArrays(points, counts, radius, point_data, curve_data, {})
+    metadata = {}  # the up axis and unit a USD file said (save_curves keeps them as field data)
+    fields = mesh.GetFieldData()
+    up, unit = fields.GetAbstractArray("up_axis"), fields.GetArray("meters_per_unit")
+    if up is not None and up.GetNumberOfValues():
+        if up.GetValue(0) not in ("Y", "Z"):
+            raise bad(f"its up_axis must be 'Y' or 'Z', got {up.GetValue(0)!r}")
+        metadata["up_axis"] = str(up.GetValue(0))
+    if unit is not None and unit.GetNumberOfTuples():
+        value = float(unit.GetValue(0))
+        if not (np.isfinite(value) and value > 0):
+            raise bad(f"its meters_per_unit must be a number > 0, got {value!r}")
+        metadata["meters_per_unit"] = value
+    return HairArrays(points, counts, radius, point_data, curve_data, metadata)
 
 
 def _read_polylines_child(path, limit):

@@ -112,6 +112,8 @@ def _read_usd_curves(path, *, max_memory=None, samples_per_segment: int = 4):
         raise _bad(path, usd_reason(error)) from None
     if stage is None:
         raise _bad(path, "USD could not open it")
+    if stage.HasAuthoredMetadata("upAxis") and stage.GetMetadata("upAxis") not in ("Y", "Z"):
+        raise _bad(path, f"upAxis must be \"Y\" or \"Z\", got {_said(stage.GetMetadata('upAxis'))}")
     cache = UsdGeom.XformCache(Usd.TimeCode.Default())
     parts, radii, looks, curve_parts, names, empty_prims = [], [], [], {}, [], []
     for prim in stage.Traverse():
@@ -239,10 +241,7 @@ def _read_usd_curves(path, *, max_memory=None, samples_per_segment: int = 4):
     if UsdGeom.StageHasAuthoredMetersPerUnit(stage):  # the unit (simulate's gravity follows it)
         metadata["meters_per_unit"] = float(UsdGeom.GetStageMetersPerUnit(stage))
     if stage.HasAuthoredMetadata("upAxis"):  # and which way is up (gravity points down it)
-        axis = stage.GetMetadata("upAxis")
-        if axis not in ("Y", "Z"):
-            raise _bad(path, f"upAxis must be \"Y\" or \"Z\", got {_said(axis)}")
-        metadata["up_axis"] = str(axis)
+        metadata["up_axis"] = str(stage.GetMetadata("upAxis"))
     return HairArrays(points, counts, radius, point_data, curve_data, metadata)
 
 
@@ -395,6 +394,7 @@ def _words(message: str, function: str) -> str:
     message = re.sub(r"^Corrupt asset @[^@]*@( - )?", "", message)
     message = re.sub(r"^Encountered: ", "", message)
     message = re.sub(r",? while reading @[^@]*@", "", message)
+    message = message.replace("std::bad_alloc", "a size in it is too large to hold in memory")
     message = re.sub(r"^<[^>]*> is not a valid usda layer$",
                      "it is not a USD file (a text layer starts with '#usda 1.0')", message)
     message = re.sub(r" in </>$", "", message)
@@ -628,8 +628,9 @@ def _extent(points, radius):
 
 def _write_frames(stage, layer, curves, frames, fps, radius):
     """Time samples of ``points`` and the extent, one per frame, and of ``widths`` once they
-    change; the layer saved every :data:`FRAMES_PER_SAVE` frames (a crate layer then holds
-    the frames written in its file, not in memory)."""
+    change; the layer saved every :data:`FRAMES_PER_SAVE` frames that differ from the one
+    before (a crate layer then holds the frames written in its file, not in memory; a frame
+    like the one before is the same value again, which a crate file keeps once)."""
     from pxr import Usd, Vt
 
     if fps is None:
@@ -639,25 +640,38 @@ def _write_frames(stage, layer, curves, frames, fps, radius):
     stage.SetFramesPerSecond(float(fps))
     points_attr, widths_attr, extent_attr = (curves.GetPointsAttr(), curves.GetWidthsAttr(),
                                              curves.GetExtentAttr())
+    crate = layer.GetFileFormat().formatId == "usdc"
     rest = np.asarray(radius, dtype=np.float32)
+    last = {}  # name -> (numpy value, its USD value) of the frame before
     sampled = False  # widths time-sampled (from the first frame whose radius differs)
-    n_frames = 0
+    changed = n_frames = 0
+
+    def value(name, array, make):
+        """The USD value of ``array``: the frame before's when equal (one value in a crate)."""
+        nonlocal changed
+        if name in last and np.array_equal(last[name][0], array):
+            return last[name][1]
+        changed += name == "points"
+        last[name] = (array, make(array))
+        return last[name][1]
+
     for i, (frame, frame_radius) in enumerate(frames):  # over the frames: one sample each
         time = Usd.TimeCode(i)
         frame = np.ascontiguousarray(frame, dtype=np.float32)
         here = rest if frame_radius is None else np.asarray(frame_radius, dtype=np.float32)
         if not sampled and not np.array_equal(here, rest):
-            for j in range(i):  # the frames before: the radius they had (one value in a crate)
-                widths_attr.Set(_widths(rest), Usd.TimeCode(j))
+            for j in range(i):  # the frames before: the radius they had
+                widths_attr.Set(value("widths", rest, _widths), Usd.TimeCode(j))
             sampled = True
         if sampled:
-            widths_attr.Set(_widths(here), time)
-        points_attr.Set(Vt.Vec3fArray.FromNumpy(frame), time)
+            widths_attr.Set(value("widths", here, _widths), time)
+        points_attr.Set(value("points", frame, Vt.Vec3fArray.FromNumpy), time)
         if extent_attr:
             extent_attr.Set(_extent(frame, here), time)
         n_frames = i + 1
-        if n_frames % FRAMES_PER_SAVE == 0 and layer.GetFileFormat().formatId == "usdc":
+        if crate and changed >= FRAMES_PER_SAVE:
             layer.Save()
+            changed = 0
     stage.SetEndTimeCode(max(n_frames - 1, 0))
 
 
