@@ -103,6 +103,8 @@ CLASSIFIED = {
     "test_dynamics.py::test_the_grid_collider_is_the_distance_to_a_sphere": ["slow"],
     "test_simulate_cli.py::test_gif_frames_move": ["slow"],
     "test_simulate_cli.py::test_the_time_sampled_usd_passes_usd_core_validators": ["slow"],
+    "test_usd_files.py::test_an_animation_samples_only_what_changes_and_reads_back_to_its_frames"
+    "[.usda]": ["slow"],
     "test_player.py::test_an_animation_plays_and_its_time_slider_scrubs": ["slow"],
     "test_player.py::test_play_in_a_notebook_gives_an_animated_gif": ["slow"],
     "test_player.py::test_the_page_plays_and_refuses_bad_values_in_one_line": ["slow"],
