@@ -18,7 +18,8 @@ from hairvtk.io import HairFormatError, export, read_curves  # noqa: E402
 from hairvtk.io.animation import CURVE_TOLERANCE  # noqa: E402
 from hairvtk.io.convert import curves_of_groom, save_curves  # noqa: E402
 from hairvtk.io.hair import write_hair  # noqa: E402
-from hairvtk.io.usd import REASON_LENGTH, read_usd_curves, write_usd  # noqa: E402
+from hairvtk.io.usd import (REASON_LENGTH, check_compliance, read_usd_curves,  # noqa: E402
+                            write_usd)
 from hairvtk.nurbs.cubic import evaluate_cubic, fit_strands, quadratic_to_cubic_bezier  # noqa: E402
 
 SMALL = dict(clusters=2, strands_per_cluster=2, parts=4)
@@ -244,6 +245,7 @@ def test_an_animation_samples_only_what_changes_and_reads_back_to_its_frames(
     sampled = [a.GetName() for a in curves.GetPrim().GetAttributes() if a.GetNumTimeSamples()]
     assert sorted(sampled) == ["extent", "points"]  # widths, counts, ids: one value each
     assert curves.GetBasisAttr().Get() == "bspline"
+    assert check_compliance(path) == []  # usd-core's validators pass the fitted curves too
     counts = np.asarray(curves.GetCurveVertexCountsAttr().Get())
     n_control = animation.rest.strands.counts
     assert np.all(counts < 3 * (n_control - 2) + 1)  # fewer than the exact Bezier points
