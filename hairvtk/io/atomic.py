@@ -215,27 +215,51 @@ def atomic_path(path):
     """
     path = Path(path)
     remove_stale_temporaries(_folder(path))
+    with scratch_path(path, path.suffix) as tmp:
+        yield tmp
+        with open(tmp, "rb+") as handle:
+            os.fsync(handle.fileno())
+        os.replace(tmp, path)
+        _fsync_dir(_folder(path))
+
+
+@contextlib.contextmanager
+def scratch_path(path, suffix: str = ""):
+    """Yield a fresh, empty temporary file beside ``path``, removed when the block ends.
+
+    Its name is that of :func:`atomic_path`'s temporaries (``.NAME.hairvtk-PID-XXXXXXXX.tmp``
+    and ``suffix``), so one left by a killed process is swept like theirs. A file the block
+    renamed away is not there to remove.
+
+    Parameters
+    ----------
+    path : str or Path
+        The file the scratch file is for (it is made in the same folder).
+    suffix : str, default: ""
+        The scratch file's suffix (writers that choose the format from it).
+
+    Yields
+    ------
+    Path
+        The scratch file.
+    """
+    path = Path(path)
     tmp = None
     try:
         for _ in range(100):
             # the name is kept before the file is made: Ctrl-C or SIGTERM between the two
             # still finds it to remove
-            tmp = _temp_name(path, path.suffix)
+            tmp = _temp_name(path, suffix)
             if _create(tmp):
                 break
             tmp = None
         else:
             raise OSError(17, "no free temporary name", str(path))
         yield tmp
-        with open(tmp, "rb+") as handle:
-            os.fsync(handle.fileno())
-        os.replace(tmp, path)
-        _fsync_dir(_folder(path))
-    except BaseException:  # an error, Ctrl-C, SIGTERM (the command line's Terminated)
+    finally:  # an error, Ctrl-C, SIGTERM (the command line's Terminated), or done
         if tmp is not None:
             with contextlib.suppress(OSError):
                 tmp.unlink()
-        raise
 
 
 _AT_FDCWD = -100

@@ -29,6 +29,7 @@ stage's up axis and metres per unit are set.
 
 from __future__ import annotations
 
+import contextlib
 import re
 from pathlib import Path
 
@@ -514,40 +515,38 @@ def write_usd(path, points, counts, *, radius, up_axis: str, meters_per_unit: fl
         raise HairFormatError(f"cannot write {str(path)!r}: {USD_HINT}") from None
     from pxr import Sdf, Usd, UsdGeom
 
-    from .atomic import _named_temp, atomic_path, check_output_path
+    from .atomic import atomic_path, check_output_path, scratch_path
 
     if up_axis not in ("Y", "Z"):
         raise ValueError(f"up_axis must be 'Y' or 'Z', got {up_axis!r}")
     path = check_output_path(path, suffixes=set(USD_SUFFIXES))
     text = path.suffix.lower() == ".usda"
-    with atomic_path(path) as tmp:
-        # an animation is written to a crate file, saved as it grows, and a text file made from it
-        crate = _named_temp(path, ".usdc") if text and frames is not None else tmp
-        try:
-            layer = Sdf.Layer.CreateNew(str(crate), args={"format": "usda" if crate.suffix.lower()
-                                                          == ".usda" else "usdc"})
-            stage = Usd.Stage.Open(layer)
-            UsdGeom.SetStageUpAxis(stage, UsdGeom.Tokens.z if up_axis == "Z" else UsdGeom.Tokens.y)
-            UsdGeom.SetStageMetersPerUnit(stage, float(meters_per_unit))
-            root = UsdGeom.Xform.Define(stage, "/Groom")
-            stage.SetDefaultPrim(root.GetPrim())
-            if comment:
-                layer.comment = comment
-            curves = define_hair(stage, "/Groom/Hair", points, counts, radius=radius, basis=basis,
-                                 cluster_ids=cluster_ids, curve_data=curve_data, color=color,
-                                 opacity=opacity)
-            if base is not None:
-                _write_base(stage, base)
-            if frames is not None:
-                _write_frames(stage, layer, curves, frames, fps, radius)
-            if custom_data:
-                layer.customLayerData = dict(custom_data)
-            layer.Save()
-            if crate != tmp:
-                layer.Export(str(tmp))
-        finally:
-            if crate != tmp:
-                crate.unlink(missing_ok=True)
+    # an animation is written to a crate file, saved as it grows, and a text file made from it
+    crate_file = (scratch_path(path, ".usdc") if text and frames is not None
+                  else contextlib.nullcontext(None))
+    with atomic_path(path) as tmp, crate_file as crate:
+        crate = crate or tmp
+        layer = Sdf.Layer.CreateNew(str(crate), args={"format": "usda" if crate.suffix.lower()
+                                                      == ".usda" else "usdc"})
+        stage = Usd.Stage.Open(layer)
+        UsdGeom.SetStageUpAxis(stage, UsdGeom.Tokens.z if up_axis == "Z" else UsdGeom.Tokens.y)
+        UsdGeom.SetStageMetersPerUnit(stage, float(meters_per_unit))
+        root = UsdGeom.Xform.Define(stage, "/Groom")
+        stage.SetDefaultPrim(root.GetPrim())
+        if comment:
+            layer.comment = comment
+        curves = define_hair(stage, "/Groom/Hair", points, counts, radius=radius, basis=basis,
+                             cluster_ids=cluster_ids, curve_data=curve_data, color=color,
+                             opacity=opacity)
+        if base is not None:
+            _write_base(stage, base)
+        if frames is not None:
+            _write_frames(stage, layer, curves, frames, fps, radius)
+        if custom_data:
+            layer.customLayerData = dict(custom_data)
+        layer.Save()
+        if crate != tmp:
+            layer.Export(str(tmp))
     return path
 
 
