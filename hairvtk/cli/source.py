@@ -62,9 +62,10 @@ def _field_docs() -> dict:
     return docs
 
 
-def add_groom_options(parser, *, compare: bool = False) -> None:
-    """The positional ``PRESET|PARAMS.json|FILE`` (two with ``compare``), ``--preset`` and one
-    option per HairParams field."""
+def add_groom_options(parser, *, compare: bool = False,
+                      second: str = "a second groom is shown side by side") -> None:
+    """The positional ``PRESET|PARAMS.json|FILE`` (two with ``compare``, ``second`` saying what
+    the second is), ``--preset`` and one option per HairParams field."""
     from ..groom.presets import preset_names
     from ..io.load import LOAD_SUFFIXES
 
@@ -73,7 +74,7 @@ def add_groom_options(parser, *, compare: bool = False) -> None:
             f"or a hair file ({kinds}) drawn as it is (default: {DEFAULT_PRESET})")
     if compare:
         parser.add_argument("source", nargs="*", metavar=SOURCE_METAVAR,
-                            help=f"{what}; a second groom is shown side by side")
+                            help=f"{what}; {second}")
     else:
         parser.add_argument("source", nargs="?", default=None, metavar=SOURCE_METAVAR, help=what)
     group = parser.add_argument_group("hair parameters", textwrap.fill(  # stats' help is raw
