@@ -33,8 +33,9 @@ def exported_params(path) -> HairParams:
 # ---------------------------------------------------------------- help and options
 
 
-COMMANDS = ["render", "show", "export", "stats", "convert", "figures", "sweep", "serve", "simulate"]
-GROOM_COMMANDS = ["render", "show", "export", "stats", "serve"]
+COMMANDS = ["render", "show", "export", "stats", "compare", "convert", "figures", "sweep", "serve",
+            "simulate"]
+GROOM_COMMANDS = ["render", "show", "export", "stats", "compare", "serve"]
 
 
 @pytest.mark.parametrize("command", COMMANDS)
