@@ -735,3 +735,86 @@ def test_killing_a_worker_mid_sweep_loses_no_row_and_repeats_none(cluster, tmp_p
     expected = summarize(grow(HairParams(**GATED["params"], parts=int(row["parts"]),
                                          seed=int(row["seed"]))))
     assert row["tortuosity_mean"] == expected["tortuosity_mean"]
+
+
+# ---------------------------------------------------------------- a reference groom (issue 34)
+
+
+REFERENCE = dict(SMALL, parts=3, style="combed")
+
+
+def test_rows_are_scored_against_the_reference(tmp_path):
+    from hairvtk.stats import precision_recall
+
+    spec = {"params": dict(SMALL, parts=3), "grid": {"style": ["messy", "combed"]}, "seeds": 2,
+            "reference": {"params": REFERENCE, "thresholds": [[2, 20], [40, 45]]}}
+    table = run(spec, tmp_path, client="serial")
+    assert (table["status"] == "ok").all()
+    names = [f"{m}_{t}" for t in ("2mm_20deg", "40mm_45deg")
+             for m in ("precision", "recall", "f1", "strand_consistency")]
+    assert [c for c in table.columns if c.endswith("deg")] == names
+    reference = grow(HairParams(**REFERENCE))
+    for _, row in table.iterrows():
+        groom = grow(HairParams(**SMALL, parts=3, style=row["style"], seed=int(row["seed"])))
+        expected = precision_recall(reference, groom, thresholds=((2, 20), (40, 45)))
+        for k, threshold in enumerate(("2mm_20deg", "40mm_45deg")):
+            for metric in ("precision", "recall", "f1", "strand_consistency"):
+                assert row[f"{metric}_{threshold}"] == expected[metric][k]
+    combed_seed_0 = table[(table["style"] == "combed") & (table["seed"] == 0)].iloc[0]
+    assert combed_seed_0["f1_2mm_20deg"] == 1.0  # the reference itself
+    assert table["f1_40mm_45deg"].nunique() > 1
+    plots = {p.name for p in (tmp_path / "plots").glob("*.png")}
+    assert {"f1_2mm_20deg_vs_style.png", "strand_consistency_40mm_45deg_vs_style.png"} <= plots
+    # another reference: the rows are scored again; without one, the columns are gone
+    again = run({**spec, "reference": {"params": dict(REFERENCE, style="messy")}}, tmp_path,
+                client="serial", plots=False)
+    assert again.attrs["skipped"] == 0
+    assert again[again["style"] == "messy"]["f1_2mm_20deg"].iloc[0] == 1.0
+    plain = run({k: v for k, v in spec.items() if k != "reference"}, tmp_path, client="serial",
+                plots=False)
+    assert plain.attrs["skipped"] == 4 and not any(c.endswith("deg") for c in plain.columns)
+
+
+def test_a_file_reference_and_file_rows_take_a_scale(tmp_path):
+    import hairvtk
+
+    groom = grow(HairParams(**REFERENCE))
+    hairvtk.io.write_hair(tmp_path / "ref.hair", groom.strands.points.reshape(groom.n_strands,
+                                                                            -1, 3))
+    shutil.copy(tmp_path / "ref.hair", tmp_path / "copy.hair")
+    spec = {"params": REFERENCE, "files": [{"path": "ref.hair", "scale": 10}, "copy.hair"],
+            "reference": {"file": "ref.hair", "scale": 10}}
+    (tmp_path / "spec.json").write_text(json.dumps(spec))
+    table = run(tmp_path / "spec.json", tmp_path / "out", client="serial", plots=False)
+    assert list(table["status"]) == ["ok", "ok", "error"]
+    assert list(table["f1_2mm_20deg"][:2]) == [1.0, 1.0]
+    assert "has no units: give scale=" in table["error"][2]
+
+
+@pytest.mark.parametrize("reference, message", [
+    (3, r"reference must be a preset, a parameters or hair file, or an object"),
+    ({"params": "fig13", "file": "a.hair"}, r"reference must have one of 'params'"),
+    ({"parms": "fig13"}, r"reference: unknown key 'parms'"),
+    ({"params": "fig99"}, r"reference: params: unknown preset 'fig99'"),
+    ({"params": "fig13", "scale": 10}, r"reference: scale applies to a hair file"),
+    ("no/such.hair", r"reference: no such file 'no/such.hair'"),
+    ({"file": "groom.json"}, r"reference: file must be a hair file hairvtk reads"),
+    ({"params": "fig13", "thresholds": [[2, 200]]}, r"reference: thresholds: an angle must be"),
+    ({"params": "fig13", "directed": 1}, r"reference: directed must be true or false, got 1"),
+    ({"params": "fig13", "spacing": 0}, r"reference: spacing must be a number of millimetres > 0"),
+])
+def test_bad_references_are_one_line_errors(reference, message):
+    with pytest.raises(SpecError, match=message) as info:
+        validate_spec({"params": SMALL, "reference": reference})
+    assert "\n" not in str(info.value)
+
+
+def test_a_file_scale_needs_a_reference(tmp_path):
+    (tmp_path / "a.hair").write_bytes(b"")
+    with pytest.raises(SpecError, match=r"files: unknown option 'scale' for 'a.hair' .*; scale, "
+                                        r"with a reference"):
+        validate_spec({"files": [{"path": "a.hair", "scale": 10}]}, folder=tmp_path)
+    with pytest.raises(SpecError, match=r"files: scale of 'a.hair' must be a number of "
+                                        r"millimetres per unit > 0, got -1"):
+        validate_spec({"files": [{"path": "a.hair", "scale": -1}], "reference": "fig13"},
+                      folder=tmp_path)

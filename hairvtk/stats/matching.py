@@ -239,6 +239,29 @@ def _scales(scale, reference, candidate) -> tuple:
     return tuple(result)
 
 
+#: The scores of :func:`precision_recall`, in their columns' order.
+METRICS = ("precision", "recall", "f1", "strand_consistency")
+
+
+def score_names(thresholds=DEFAULT_THRESHOLDS) -> list:
+    """Flat names of every score at every threshold (a sweep's columns): ``precision_2mm_20deg``.
+
+    Returns
+    -------
+    list of (str, str, float, float)
+        ``(name, metric, distance_mm, angle_deg)``, the thresholds in order, then the metrics.
+
+    Examples
+    --------
+    >>> [name for name, *_ in score_names([(2, 20), (2.5, 45)])][:3]
+    ['precision_2mm_20deg', 'recall_2mm_20deg', 'f1_2mm_20deg']
+    >>> score_names([(2.5, 45)])[3]
+    ('strand_consistency_2.5mm_45deg', 'strand_consistency', 2.5, 45.0)
+    """
+    return [(f"{metric}_{d:g}mm_{a:g}deg", metric, d, a) for d, a in check_thresholds(thresholds)
+            for metric in METRICS]
+
+
 def _strands(groom, name):
     from ..groom.curves import Curves
 

@@ -98,7 +98,7 @@ def _memory_guard(params) -> None:
     check_memory(params)
 
 
-def run_task(task: Task, outdir, render: dict | None) -> dict:
+def run_task(task: Task, outdir, render: dict | None, reference: dict | None = None) -> dict:
     """Grow (or load), measure and maybe render one row; never raises for a bad groom.
 
     Parameters
@@ -108,6 +108,9 @@ def run_task(task: Task, outdir, render: dict | None) -> dict:
         The sweep's folder (thumbnails go to ``outdir/thumbnails/<key>.png``).
     render : dict or None
         :func:`hairvtk.view.render` options, or None for no thumbnail.
+    reference : dict or None
+        The spec's ``reference`` (:attr:`~hairvtk.sweep.spec.Spec.reference`): the row is
+        scored against it with :func:`hairvtk.stats.precision_recall`.
 
     Returns
     -------
@@ -115,13 +118,16 @@ def run_task(task: Task, outdir, render: dict | None) -> dict:
         ``key``, ``status`` (``"ok"`` or ``"error"``), ``error`` (one line or
         None), ``stats`` (the dictionary of ``hairvtk stats --json``, plus the
         thumbnail's ``image_coverage`` and ``orientation_coherence`` when rendered),
-        ``seconds``, ``thumbnail`` (relative path or None), ``worker``.
+        ``seconds``, ``thumbnail`` (relative path or None), ``worker``; with a
+        reference, ``reference`` (it) and ``scores`` (``{"precision_2mm_20deg": ...}``).
     """
     from threadpoolctl import threadpool_limits
 
     start = time.perf_counter()
     row = {"key": task.key, "status": "ok", "error": None, "stats": {}, "thumbnail": None,
            "render": render, "worker": _worker_address()}
+    if reference is not None:
+        row.update(reference=reference, scores={})
     try:
         with threadpool_limits(1):
             groom = _make_groom(task, render)
@@ -135,6 +141,9 @@ def run_task(task: Task, outdir, render: dict | None) -> dict:
                 image = render_groom(groom, Path(outdir) / relative, **render)
                 row["thumbnail"] = relative
             row["stats"] = summarize(groom, image=image)
+            if reference is not None:
+                row["scores"] = _scores(reference, groom, task.params.get("scale")
+                                        if task.kind == "file" else None)
     except Exception as error:  # one bad groom is a row, never the end of the sweep
         row.update(status="error", error=_one_line(error))
         if not isinstance(error, (ValueError, TypeError, OSError, MemoryError)):
@@ -151,7 +160,8 @@ def _make_groom(task: Task, render):
         if loader is None:
             raise ParamError(f"reading hair files needs hairvtk.load, which this hairvtk "
                              f"({hairvtk.__version__}) does not have: {task.file!r}")
-        return loader(task.file, **task.params)
+        options = {k: v for k, v in task.params.items() if k != "scale"}  # scale: for scores
+        return loader(task.file, **options)
     from .. import HairParams, grow
 
     params = HairParams.from_dict(task.params)
@@ -159,6 +169,40 @@ def _make_groom(task: Task, render):
     # stats need no tessellation; "auto" and "lines" renders sample their own
     return grow(params, tessellate=render is not None and render.get("lod") == "full",
                 progress=False)
+
+
+#: The reference groom of the sweep on this worker: (its spec as JSON, the groom).
+_REFERENCE: list = [None, None]
+
+
+def _reference_groom(reference: dict):
+    """The reference groom, grown or loaded once per process for a given reference."""
+    text = json.dumps({k: reference.get(k) for k in ("params", "file")}, sort_keys=True)
+    if _REFERENCE[0] != text:
+        if "params" in reference:
+            from .. import HairParams, grow
+
+            groom = grow(HairParams.from_dict(reference["params"]), tessellate=False,
+                         progress=False)
+        else:
+            from ..io.load import load
+
+            groom = load(reference["file"])
+        _REFERENCE[:] = [text, groom]
+    return _REFERENCE[1]
+
+
+def _scores(reference: dict, groom, scale) -> dict:
+    """``{"precision_2mm_20deg": ..., ...}`` of ``groom`` against the reference."""
+    from ..stats.matching import precision_recall, score_names
+
+    thresholds = [tuple(pair) for pair in reference["thresholds"]]
+    table = precision_recall(_reference_groom(reference), groom, thresholds=thresholds,
+                             directed=reference["directed"], spacing=reference["spacing"],
+                             scale=(reference.get("scale"), scale))
+    row = {(d, a): k for k, (d, a) in enumerate(zip(table["distance_mm"], table["angle_deg"]))}
+    return {name: float(table[metric][row[d, a]])
+            for name, metric, d, a in score_names(thresholds)}
 
 
 def _warm(render: bool) -> None:
@@ -249,9 +293,12 @@ def read_rows(outdir) -> dict:
     return rows
 
 
-def _finished(row, outdir, render) -> bool:
-    """Whether a stored row answers the task as asked now (a thumbnail if one is wanted)."""
+def _finished(row, outdir, render, reference=None) -> bool:
+    """Whether a stored row answers the task as asked now (a thumbnail if one is wanted, the
+    scores against this reference if there is one)."""
     if row is None:
+        return False
+    if reference is not None and row.get("reference") != reference:
         return False
     if row.get("status") != "ok" or render is None:
         return True
@@ -337,7 +384,8 @@ def run(spec, outdir, *, client=None, workers: int | None = None, render: bool |
     write_text_atomic(outdir / "spec.json", json.dumps(spec.data, indent=2) + "\n")
     tasks = spec.tasks()
     rows = read_rows(outdir)
-    todo = [t for t in tasks if not _finished(rows.get(t.key), outdir, options)
+    reference = spec.reference
+    todo = [t for t in tasks if not _finished(rows.get(t.key), outdir, options, reference)
             or (force and rows[t.key].get("status") != "ok")]
     n_skipped = len(tasks) - len(todo)
 
@@ -358,11 +406,11 @@ def run(spec, outdir, *, client=None, workers: int | None = None, render: bool |
             pass
         elif client == "serial":
             for task in todo:
-                arrived(run_task(task, str(outdir), options))
+                arrived(run_task(task, str(outdir), options, reference))
         else:
             if own_client:
                 client = local_client(workers)
-            _run_distributed(client, todo, str(outdir), options, arrived)
+            _run_distributed(client, todo, str(outdir), options, arrived, reference)
     finally:
         bar.close()
         if own_client and client is not None and client != "serial":
@@ -378,17 +426,19 @@ def run(spec, outdir, *, client=None, workers: int | None = None, render: bool |
     return frame
 
 
-def _run_distributed(client, todo, outdir, options, arrived) -> None:
+def _run_distributed(client, todo, outdir, options, arrived, reference=None) -> None:
     client.run(_warm, options is not None)
-    suspects = _submit(client, todo, outdir, options, arrived, defer_failures=True)
+    suspects = _submit(client, todo, outdir, options, arrived, defer_failures=True,
+                       reference=reference)
     # Dask blames a dead worker on every task it held, so a row that only stood in the queue
     # beside the one that crashed it may have been failed with it: each row the cluster lost
     # runs again alone, and what still fails then is its own row's error.
     for task in suspects:
-        _submit(client, [task], outdir, options, arrived, defer_failures=False, tag="-alone")
+        _submit(client, [task], outdir, options, arrived, defer_failures=False, tag="-alone",
+                reference=reference)
 
 
-def _submit(client, tasks, outdir, options, arrived, *, defer_failures, tag=""):
+def _submit(client, tasks, outdir, options, arrived, *, defer_failures, tag="", reference=None):
     """Run ``tasks`` on the cluster; rows arrive as they finish. ``run_task`` makes a row of
     every error of its own, so a future that fails was lost by the cluster (its workers died,
     it was cancelled): those tasks are returned instead of arriving when ``defer_failures``."""
@@ -397,7 +447,7 @@ def _submit(client, tasks, outdir, options, arrived, *, defer_failures, tag=""):
     by_key = {}
     futures = []
     for task in tasks:
-        future = client.submit(run_task, task, outdir, options,
+        future = client.submit(run_task, task, outdir, options, reference,
                                key=f"hairvtk-sweep-{task.key}{tag}", pure=False)
         by_key[future.key] = task
         futures.append(future)

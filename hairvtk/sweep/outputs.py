@@ -38,7 +38,8 @@ def table(spec, tasks, rows):
     pandas.DataFrame
         Columns ``key``, ``kind``, the swept fields, ``seed``, ``file``,
         ``status``, ``error``, every statistic of ``hairvtk stats --json``
-        (a swept field of the same name keeps its own column), ``seconds``,
+        (a swept field of the same name keeps its own column), with a
+        reference the scores against it (:func:`score_columns`), ``seconds``,
         ``thumbnail`` (relative to the sweep's folder) and ``worker``.
     """
     import pandas as pd
@@ -46,6 +47,7 @@ def table(spec, tasks, rows):
     from ..stats.summary import DESCRIPTIONS
 
     swept = spec.swept_fields
+    scores = score_columns(spec)
     stat_names = list(DESCRIPTIONS)
     for task in tasks:
         row = rows.get(task.key)
@@ -53,7 +55,8 @@ def table(spec, tasks, rows):
             if name not in stat_names:
                 stat_names.append(name)
     stat_names = [name for name in stat_names if name not in swept]
-    columns = [*KEY_COLUMNS, *swept, "seed", "file", "status", "error", *stat_names, *TAIL_COLUMNS]
+    columns = [*KEY_COLUMNS, *swept, "seed", "file", "status", "error", *stat_names, *scores,
+               *TAIL_COLUMNS]
     records = []
     for task in tasks:
         row = rows.get(task.key)
@@ -65,16 +68,36 @@ def table(spec, tasks, rows):
                   "error": row.get("error")}
         stats = row.get("stats") or {}
         record.update({name: stats.get(name) for name in stat_names})
+        row_scores = (row.get("scores") or {}) if row.get("reference") == spec.reference else {}
+        record.update({name: row_scores.get(name) for name in scores})
         record.update({name: row.get(name) for name in TAIL_COLUMNS})
         records.append(record)
     frame = pd.DataFrame.from_records(records, columns=columns)
-    for name in stat_names + ["seconds"]:  # None -> NaN in numeric columns
+    for name in stat_names + list(scores) + ["seconds"]:  # None -> NaN in numeric columns
         if name not in LABELS and name in frame:
             converted = pd.to_numeric(frame[name], errors="coerce")
             if converted.notna().sum() == frame[name].notna().sum():
                 frame[name] = converted
     frame["seed"] = frame["seed"].astype("Int64")
     return frame
+
+
+def score_columns(spec) -> dict:
+    """``{column: description}`` of the scores against the spec's reference (empty without one):
+    ``precision_2mm_20deg``, ``recall_...``, ``f1_...``, ``strand_consistency_...``."""
+    from ..stats.matching import score_names
+
+    if spec.reference is None:
+        return {}
+    reference = spec.reference
+    what = (f"the file {Path(reference['file']).name}" if "file" in reference
+            else "the reference groom")
+    texts = {"precision": "share of the row's points matched by", "recall":
+             "share of the points of", "f1": "F1 of precision and recall against",
+             "strand_consistency": "strand consistency against"}
+    suffix = {"recall": " matched by the row's"}
+    return {name: f"{texts[metric]} {what}{suffix.get(metric, '')} at {d:g} mm, {a:g} deg"
+            for name, metric, d, a in score_names(reference["thresholds"])}
 
 
 def _cell(value):
@@ -173,7 +196,7 @@ def plotted_statistics(frame, spec) -> list[str]:
 
     ok = frame[frame["status"] == "ok"]
     names = []
-    for name in [*DESCRIPTIONS, *IMAGE_DESCRIPTIONS]:
+    for name in [*DESCRIPTIONS, *IMAGE_DESCRIPTIONS, *score_columns(spec)]:
         if name in LABELS or name not in ok or name in spec.swept_fields:
             continue
         values = ok[name].dropna()
@@ -200,7 +223,7 @@ def plots(frame, spec, outdir) -> list[Path]:
     from ..io import write_bytes_atomic
     from ..stats.summary import DESCRIPTIONS, IMAGE_DESCRIPTIONS
 
-    descriptions = {**DESCRIPTIONS, **IMAGE_DESCRIPTIONS}
+    descriptions = {**DESCRIPTIONS, **IMAGE_DESCRIPTIONS, **score_columns(spec)}
 
     ok = frame[(frame["status"] == "ok") & (frame["kind"] == "groom")]
     folder = Path(outdir) / "plots"

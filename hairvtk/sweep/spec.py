@@ -8,7 +8,8 @@ A spec is a JSON object::
       "random": {"n": 8, "ranges": {"length_range": [10, 60]}, "seed": 0},
       "seeds": 10,                              # or a list: [0, 1, 2]
       "render": {"window_size": [320, 240], "lod": "auto", "camera": "front"},
-      "files": ["groom.hair", {"path": "scan.data", "base": "sphere"}]
+      "files": ["groom.hair", {"path": "scan.data", "base": "sphere", "scale": 10}],
+      "reference": "fig13"                      # or {"params": ...} / {"file": ..., "scale": ...}
     }
 
 Every key is optional, but a spec must ask for something (``params``,
@@ -19,6 +20,16 @@ then the grid's other fields. The grid's combinations are crossed with
 the random samples and the seeds; every combination of the grid is checked
 here (a bad value is an error before any work), while random samples are
 checked in their task, so one bad draw fails only its own row.
+
+``reference`` names a groom every row is scored against with
+:func:`hairvtk.stats.precision_recall` (the row's groom the candidate): a
+preset, a parameters JSON file or a hair file by its suffix, or an object
+``{"params": PRESET or {...}}`` or ``{"file": PATH, "scale": MM}``, with
+optional ``"thresholds": [[mm, degrees], ...]``, ``"directed"`` and
+``"spacing"`` (mm). Each row then gets the columns ``precision_2mm_20deg``,
+``recall_...``, ``f1_...`` and ``strand_consistency_...`` per threshold. A
+hair file without units (``.hair``, ``.data``, ...) takes ``"scale"``, its
+millimetres per unit, as the reference or as an item of ``files``.
 """
 
 from __future__ import annotations
@@ -39,7 +50,9 @@ import numpy as np
 from ..groom.params import HairParams, ParamError
 
 #: Top-level keys a spec may have.
-SPEC_KEYS = ("description", "params", "grid", "random", "seeds", "render", "files")
+SPEC_KEYS = ("description", "params", "grid", "random", "seeds", "render", "files", "reference")
+#: Keys of a ``reference`` object.
+REFERENCE_KEYS = ("params", "file", "scale", "thresholds", "directed", "spacing")
 #: Fields that cannot be swept by ``grid`` or ``random`` (``seeds`` sets the seed; the memory
 #: limit is not a parameter of the groom).
 UNSWEPT = ("seed", "max_memory")
@@ -107,6 +120,8 @@ class Spec:
     render: dict | None
     files: tuple
     data: dict = field(repr=False)
+    #: The groom every row is scored against (see :func:`_reference`), or None.
+    reference: dict | None = None
 
     @property
     def swept_fields(self) -> list[str]:
@@ -267,7 +282,8 @@ def validate_spec(data, *, name: str = "spec", folder=None) -> Spec:
     random = _random(data["random"], grid, fail) if "random" in data else None
     seeds = _seeds(data.get("seeds"), base, fail)
     render = _render(data["render"], fail) if "render" in data else None
-    files = _files(data.get("files", []), folder, fail)
+    reference = _reference(data["reference"], folder, fail) if "reference" in data else None
+    files = _files(data.get("files", []), folder, fail, scales=reference is not None)
     n_rows = (math.prod(len(v) for v in grid.values()) * (random[0] if random else 1)
               * len(seeds)) if grooms else 0
     if n_rows + len(files) > MAX_ROWS:
@@ -276,7 +292,7 @@ def validate_spec(data, *, name: str = "spec", folder=None) -> Spec:
         fail(f"description must be a string, got {data['description']!r}")
     return Spec(base=base, preset=preset, overrides=overrides, grid=grid, random=random,
                 seeds=seeds, render=render, files=files,
-                data=json.loads(json.dumps(data)))
+                data=json.loads(json.dumps(data)), reference=reference)
 
 
 def _resolve(path, folder):
@@ -523,8 +539,9 @@ def load_options() -> list[str]:
             if p.kind == p.KEYWORD_ONLY]
 
 
-def _files(value, folder, fail) -> tuple:
-    """``((path, load options), ...)`` from ``files``: paths, or ``{"path": ..., option: ...}``."""
+def _files(value, folder, fail, *, scales: bool = False) -> tuple:
+    """``((path, load options), ...)`` from ``files``: paths, or ``{"path": ..., option: ...}``
+    (and ``"scale"``, kept with the options, when the spec has a reference)."""
     if not isinstance(value, list):
         fail(f"files must be a list of hair file paths, got {value!r}")
     files = []
@@ -533,11 +550,14 @@ def _files(value, folder, fail) -> tuple:
         if isinstance(item, dict):
             options = dict(item)
             name = options.pop("path", None)
-            known = load_options()
+            known = load_options() + (["scale"] if scales else [])
             unknown = [key for key in options if key not in known]
             if unknown:
                 fail(f"files: unknown option {unknown[0]!r} for {name!r} (known: path, "
-                     f"{', '.join(known)})")
+                     f"{', '.join(known)}"
+                     f"{'' if scales else '; scale, with a reference'})")
+            if "scale" in options:
+                options["scale"] = _scale(options["scale"], f"files: scale of {name!r}", fail)
             if isinstance(options.get("base"), str) and options["base"] not in (
                     "plane", "sphere", "torus"):
                 options["base"] = str(_resolve(options["base"], folder))
@@ -553,3 +573,60 @@ def _files(value, folder, fail) -> tuple:
     if len(set(paths)) != len(paths):
         fail(f"files repeats a file, got {value!r}")
     return tuple(files)
+
+
+def _scale(value, where, fail) -> float:
+    if (isinstance(value, bool) or not isinstance(value, numbers.Real) or not math.isfinite(value)
+            or value <= 0):
+        fail(f"{where} must be a number of millimetres per unit > 0, got {value!r}")
+    return float(value)
+
+
+def _reference(value, folder, fail) -> dict:
+    """The ``reference`` as plain JSON: ``{"params": {every HairParams field}}`` or ``{"file":
+    path, "scale": mm or None}``, with ``thresholds``, ``directed`` and ``spacing``."""
+    from ..io.load import is_hair_file
+    from ..stats.matching import DEFAULT_THRESHOLDS, SPACING, check_thresholds
+
+    if isinstance(value, str):
+        value = {"file": value} if is_hair_file(value) else {"params": value}
+    if not isinstance(value, dict):
+        fail(f"reference must be a preset, a parameters or hair file, or an object with "
+             f"'params' or 'file', got {value!r}")
+    unknown = [key for key in value if key not in REFERENCE_KEYS]
+    if unknown:
+        fail(f"reference: unknown key {unknown[0]!r} (known: {', '.join(REFERENCE_KEYS)})")
+    if ("params" in value) == ("file" in value):
+        fail(f"reference must have one of 'params' (a groom to grow) or 'file' (a hair file), "
+             f"got {value!r}")
+    result = {}
+    if "params" in value:
+        if "scale" in value:
+            fail("reference: scale applies to a hair file; a grown groom is in centimetres")
+        _, _, params = _base(value["params"], folder, lambda m: fail(f"reference: {m}"))
+        result["params"] = params.to_dict()
+    else:
+        name = value["file"]
+        if not isinstance(name, str) or not is_hair_file(name):
+            fail(f"reference: file must be a hair file hairvtk reads, got {name!r}")
+        path = _resolve(name, folder)
+        if not path.is_file():
+            fail(f"reference: no such file {name!r}")
+        result["file"] = str(path)
+        result["scale"] = (_scale(value["scale"], "reference: scale", fail)
+                           if value.get("scale") is not None else None)
+    try:
+        thresholds = check_thresholds(value.get("thresholds", DEFAULT_THRESHOLDS),
+                                      "reference: thresholds")
+    except (TypeError, ValueError) as error:
+        fail(str(error))
+    directed = value.get("directed", False)
+    if not isinstance(directed, bool):
+        fail(f"reference: directed must be true or false, got {directed!r}")
+    spacing = value.get("spacing", SPACING)
+    if (isinstance(spacing, bool) or not isinstance(spacing, numbers.Real)
+            or not math.isfinite(spacing) or spacing <= 0):
+        fail(f"reference: spacing must be a number of millimetres > 0, got {spacing!r}")
+    result.update(thresholds=[list(pair) for pair in thresholds], directed=directed,
+                  spacing=float(spacing))
+    return json.loads(json.dumps(result))
