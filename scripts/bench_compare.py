@@ -19,6 +19,10 @@ Timed, best of ``--rounds``, the two taking turns in this process:
 * ``precision_recall`` at the three default thresholds (2 mm, 20 deg), (3 mm,
   30 deg), (4 mm, 40 deg), undirected, end to end (resampling, tangents, the
   KD-trees, the pairs, all four scores);
+* the CPU time of ``precision_recall`` (``time.process_time``, all of this
+  process's threads): on a machine shared with other work the clock counts the
+  waits for a core, the CPU time only the work, close to what a quiet machine's
+  clock shows (most of the work is on one thread: the pairs);
 * the baseline: building scipy's ``cKDTree`` on the reference's points and
   querying every candidate point's nearest neighbour, which any such metric
   does at least; the ratio says how far above that floor the metric is on a
@@ -86,14 +90,16 @@ def main(argv=None) -> int:
     ref, cand = Curves.from_array(reference), Curves.from_array(candidate)
     flat_ref, flat_cand = reference.reshape(-1, 3), candidate.reshape(-1, 3)
     times = {"precision_recall": [], "baseline": []}
+    cpu = []  # this process's CPU seconds in precision_recall: what a quiet machine's clock shows
     scores = None
     for _ in range(args.rounds):
         start = time.perf_counter()
         cKDTree(flat_ref).query(flat_cand, workers=-1)
         times["baseline"].append(time.perf_counter() - start)
-        start = time.perf_counter()
+        start, start_cpu = time.perf_counter(), time.process_time()
         scores = precision_recall(ref, cand, scale=1.0)
         times["precision_recall"].append(time.perf_counter() - start)
+        cpu.append(time.process_time() - start_cpu)
     best = {name: min(values) for name, values in times.items()}
     load = os.getloadavg()[0]
     print(f"two grooms of {args.strands:,} strands x {args.points} points ({args.length:g} mm "
@@ -102,12 +108,14 @@ def main(argv=None) -> int:
     print(scores)
     print(f"precision_recall at 3 thresholds: {best['precision_recall']:.2f} s "
           f"(rounds {', '.join(f'{t:.2f}' for t in times['precision_recall'])})")
+    print(f"precision_recall CPU time (all threads): {min(cpu):.2f} s "
+          f"(rounds {', '.join(f'{t:.2f}' for t in cpu)})")
     print(f"baseline (cKDTree + nearest neighbour): {best['baseline']:.2f} s; ratio "
           f"{best['precision_recall'] / best['baseline']:.1f}x")
     print(f"load average (1 min) {load:.1f} on {os.cpu_count()} cores")
     if args.json:
         with open(args.json, "w", encoding="utf-8") as handle:
-            json.dump({"seconds": best, "rounds": times, "load": load,
+            json.dump({"seconds": best, "rounds": times, "cpu_seconds": cpu, "load": load,
                        "points": [scores.attrs["reference_points"],
                                   scores.attrs["candidate_points"]],
                        "scores": {k: [float(v) for v in scores[k]] for k in scores}},

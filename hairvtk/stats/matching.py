@@ -437,14 +437,19 @@ def _match(ref_points, ref_tangents, ref_strand, cand_points, cand_tangents, can
         if not directed:
             np.abs(cos, out=cos)
         bits = np.zeros(len(i), dtype=kind)
+        passed, near = np.empty(len(i), dtype=bool), np.empty(len(i), dtype=bool)
         for k in range(n_thresholds):
-            passed = (distance <= distances[k]) & (cos >= cosines[k])
-            bits |= passed.astype(kind) << kind(k)
+            np.less_equal(distance, distances[k], out=near)
+            np.greater_equal(cos, cosines[k], out=passed)
+            passed &= near
+            bits |= (passed.view(np.uint8) if kind is np.uint8 else passed.astype(kind)) \
+                << kind(k)
         hit = bits != 0
-        j, bits = j[hit], bits[hit]
+        if not hit.all():
+            i, j, bits = i[hit], j[hit], bits[hit]
         np.bitwise_or.at(cand_bits, j, bits)
         # one sort of (block point, candidate strand) keys with the thresholds' bits below them
-        key = (i[hit] * n_cand + cand_strand[j]).astype(np.uint64) << shift | bits
+        key = (i * n_cand + cand_strand[j]).astype(np.uint64) << shift | bits
         key.sort()
         group = key >> shift
         first = np.flatnonzero(np.r_[True, group[1:] != group[:-1]]) if len(key) else \
