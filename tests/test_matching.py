@@ -301,22 +301,25 @@ def test_usd_units(groom, tmp_path):
     from pxr import Usd, UsdGeom
 
     from hairvtk.io.load import load
-    from hairvtk.io.usd import write_usd
 
-    metres = write_usd(tmp_path / "m.usda", groom.strands.points / 100, groom.strands.counts,
-                       radius=0.001, meters_per_unit=1.0)
-    assert mm_per_unit(load(metres)) == 1000.0
-    np.testing.assert_array_equal(np.asarray(precision_recall(groom, load(metres))["f1"]),
-                                  [1, 1, 1])
+    def stage(name, points, meters_per_unit=None):
+        stage = Usd.Stage.CreateNew(str(tmp_path / name))
+        if meters_per_unit is not None:
+            UsdGeom.SetStageMetersPerUnit(stage, meters_per_unit)
+        curves = UsdGeom.BasisCurves.Define(stage, "/hair")
+        curves.CreatePointsAttr(points.tolist())
+        curves.CreateCurveVertexCountsAttr(groom.strands.counts.tolist())
+        curves.CreateTypeAttr("linear")
+        stage.GetRootLayer().Save()
+        return load(tmp_path / name)
+
+    metres = stage("m.usda", groom.strands.points / 100, meters_per_unit=1.0)
+    assert metres.metadata["meters_per_unit"] == 1.0 and mm_per_unit(metres) == 1000.0
+    np.testing.assert_array_equal(np.asarray(precision_recall(groom, metres)["f1"]), [1, 1, 1])
     # a stage that does not say: USD's fallback, centimetres
-    stage = Usd.Stage.CreateNew(str(tmp_path / "plain.usda"))
-    curves = UsdGeom.BasisCurves.Define(stage, "/hair")
-    curves.CreatePointsAttr(groom.strands.points.tolist())
-    curves.CreateCurveVertexCountsAttr(groom.strands.counts.tolist())
-    curves.CreateTypeAttr("linear")
-    stage.GetRootLayer().Save()
-    plain = load(tmp_path / "plain.usda")
+    plain = stage("plain.usda", groom.strands.points)
     assert "meters_per_unit" not in plain.metadata and mm_per_unit(plain) == 10.0
+    np.testing.assert_array_equal(np.asarray(precision_recall(groom, plain)["f1"]), [1, 1, 1])
 
 
 # ---------------------------------------------------------------- the table and errors

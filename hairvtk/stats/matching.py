@@ -125,8 +125,8 @@ def resample_polylines(points, offsets, *, spacing: float = SPACING):
     --------
     >>> samples, offsets = resample_polylines([[0, 0, 0], [0, 2.5, 0], [5, 0, 0], [5, 1, 0]],
     ...                                       [0, 2, 4], spacing=1.0)
-    >>> samples[:, 1].tolist(), offsets.tolist()
-    [[0.0, 0.8333333333333334, 1.6666666666666667, 2.5], [0.0, 1.0]]
+    >>> samples[:, 1].round(4).tolist(), offsets.tolist()  # 2.5 long: 4 points; 1 long: 2
+    ([0.0, 0.8333, 1.6667, 2.5, 0.0, 1.0], [0, 4, 6])
     """
     points = np.asarray(points, dtype=float)
     offsets = np.asarray(offsets, dtype=np.int64)
