@@ -57,17 +57,19 @@ def test_directed_and_spacing(grooms, capsys):
     result = json.loads(capsys.readouterr().out)
     assert result["directed"] is True and result["spacing_mm"] == 0.5
     expected = precision_recall(grow(params, tessellate=False),
-                                grow(params.replace(style="combed"), tessellate=False), directed=True,
-                                spacing=0.5)
+                                grow(params.replace(style="combed"), tessellate=False),
+                                directed=True, spacing=0.5)
     assert [row["f1"] for row in result["scores"]] == list(expected["f1"])
 
 
 @pytest.mark.parametrize("argv, message", [
-    (["none", "--clusters", "2"], "compare takes two grooms, A (the reference) and B (the candidate), got 1: none"),
+    (["none", "--clusters", "2"],
+     "compare takes two grooms, A (the reference) and B (the candidate), got 1: none"),
     (["none", "none", "none", "--clusters", "2"], "compare takes two grooms"),
     (["none", "none", "--threshold", "2"], "--threshold must be MM,DEG"),
     (["none", "none", "--threshold", "2,x"], "--threshold must be a number, got 'x'"),
-    (["none", "none", "--threshold", "-2,20"], "a distance must be a number of millimetres > 0"),
+    (["none", "none", "--threshold", "-2,20"],
+     "a distance must be a number of millimetres > 0"),
     (["none", "none", "--threshold", "2,200"], r"an angle must be in (0, 180] degrees, got 200"),
     (["none", "none", "--spacing", "0"], "--spacing must be a number > 0, got '0'"),
     (["{small}", "{data}"], "B ('{data}') has no units: give --scale-b MM"),

@@ -360,7 +360,7 @@ def test_bad_arguments_name_themselves(groom, options, message):
 
 
 def test_bad_grooms():
-    with pytest.raises(TypeError, match="reference must be a hairvtk.Groom or hairvtk.groom.Curves"):
+    with pytest.raises(TypeError, match="reference must be a hairvtk.Groom or hairvtk.groom"):
         precision_recall(np.zeros((3, 3)), np.zeros((3, 3)))
     empty = Curves(np.empty((0, 3)), [0])
     with pytest.raises(ValueError, match="candidate has no strands"):

@@ -30,7 +30,8 @@ from .twist import (cluster_coherence, curvature, lateral_offsets, lateral_rms, 
                     torsion, tortuosity, twist_per_part, winding)
 
 __all__ = [
-    "DEFAULT_THRESHOLDS", "DESCRIPTIONS", "KEYS", "SPACING", "UNITS", "base_perimeter", "border_color", "cell_counts", "clark_evans",
+    "DEFAULT_THRESHOLDS", "DESCRIPTIONS", "KEYS", "SPACING", "UNITS", "base_perimeter",
+    "border_color", "cell_counts", "clark_evans",
     "cluster_areas", "cluster_coherence", "cluster_density", "compare", "curl_measures",
     "curvature", "expected_nn_distance", "format_summary", "hair_mask", "image_coverage",
     "keys_help", "lateral_offsets", "lateral_rms", "mm_per_unit", "nearest_neighbor_distances",

@@ -50,7 +50,7 @@ from .._checks import check_float
 DEFAULT_THRESHOLDS = ((2.0, 20.0), (3.0, 30.0), (4.0, 40.0))
 #: The resampling spacing in millimetres: no two neighbouring points of a strand are farther apart.
 SPACING = 1.0
-#: Millimetres per unit of a grown groom (centimetres), and of a USD stage without ``metersPerUnit``.
+#: Millimetres per unit of a grown groom (centimetres), and of a USD stage that does not say.
 GROWN_MM_PER_UNIT = 10.0
 #: Columns of the table :func:`precision_recall` returns, in order.
 COLUMNS = ("distance_mm", "angle_deg", "precision", "recall", "f1", "strand_consistency")
