@@ -12,8 +12,8 @@ DESCRIPTION = (
     "Precision, recall, F1 and strand consistency of groom B (the candidate) against groom A "
     "(the reference), at distance and angle thresholds: the strand metric of hair "
     "reconstruction papers. Both grooms are taken in millimetres (a grown groom is in "
-    "centimetres, a USD file says its metersPerUnit; .hair, .data, .npz, .vtp and .vtk files "
-    "have no units: give --scale-a or --scale-b), resampled along their strands at most 1 mm "
+    "centimetres, a USD file says its metersPerUnit; the other hair formats have no units: "
+    "give --scale-a or --scale-b), resampled along their strands at most 1 mm "
     "apart, and a point is matched when the other groom has a point within the distance whose "
     "tangent is within the angle (as an undirected line unless --directed). Precision is the "
     "share of B's points matched by A, recall of A's points matched by B, F1 their harmonic "
@@ -38,8 +38,8 @@ def add_parser(commands):
                              f"strand, in millimetres (default: {SPACING:g})")
     for side, name in (("a", "A"), ("b", "B")):
         parser.add_argument(f"--scale-{side}", dest=f"scale_{side}", default=None, metavar="MM",
-                            help=f"millimetres per unit of {name}'s coordinates, for a file "
-                                 f"without units (.hair, .data, .npz, .vtp, .vtk): 10 for "
+                            help=f"millimetres per unit of {name}'s coordinates, for a hair "
+                                 f"file without units (every format but USD): 10 for "
                                  f"centimetres, 1000 for metres")
     parser.add_argument("--json", action="store_true", help="print JSON instead of a table")
     groom_source.add_groom_options(parser, compare=True,

@@ -28,9 +28,9 @@ a distance whose tangent is within an angle of its own.
 * **Units.** Millimetres come from each groom's ``metadata["meters_per_unit"]``
   (what the USD reader keeps from a stage's ``metersPerUnit``); a grown groom
   is in centimetres, as is a USD stage that does not say (USD's fallback). A
-  groom without units (``.hair``, ``.data``, ``.npz``, ``.vtp``, ``.vtk``, or
-  ``Groom.from_curves``) needs ``scale=`` in millimetres per unit: nothing is
-  guessed.
+  groom without units (a file of any other format: ``.hair``, ``.data``,
+  ``.npz``, ``.vtp``, ``.vtk``; ``Groom.from_curves``) needs ``scale=`` in
+  millimetres per unit: nothing is guessed.
 
 Pairs of points are found with scipy's KD-trees (``cKDTree``), in blocks of
 reference points bounded by their count of neighbours, so memory stays
@@ -75,8 +75,8 @@ def mm_per_unit(groom) -> float | None:
         ``1000 * metadata["meters_per_unit"]`` when the groom carries it (a USD
         stage's ``metersPerUnit``); :data:`GROWN_MM_PER_UNIT` (centimetres) for a
         grown groom and for a USD file that does not say (USD's fallback unit);
-        ``None`` for every other groom (curves, ``.hair``, ``.data``, ``.npz``,
-        ``.vtp``, ``.vtk``: formats without units).
+        ``None`` for every other groom (curves, and files of the formats
+        without units: ``.hair``, ``.data``, ``.npz``, ``.vtp``, ``.vtk``).
 
     Examples
     --------
