@@ -43,7 +43,7 @@ _ROLE = re.compile(r":[a-z]+(?::[a-z]+)?:`~?([^`<]*?)(?:\s*<[^>]*>)?`")
 
 
 def plain(text: str) -> str:
-    """Docstring text as plain help: no ``literal`` quotes, no :func:`roles`.
+    """Docstring text as plain help: no ``literal`` quotes, no ``:func:`roles```.
 
     Examples
     --------

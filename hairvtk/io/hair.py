@@ -206,7 +206,7 @@ def _where(path) -> str:
 
 
 class BinaryReader:
-    """A hair file open for reading, whose faults become one-line :class:`HairFormatError`s.
+    """A hair file open for reading, whose faults become one-line :class:`HairFormatError` errors.
 
     ``kind`` (``".hair"``, ``".data"``) names the format in the messages:
     ``cannot read .hair file 'x': ...`` for the system's errors, ``'x' is not

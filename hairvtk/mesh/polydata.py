@@ -17,7 +17,7 @@ from ..groom.topology import grid_cells
 
 
 def grid_strips(n_grids: int, n_rows: int, n_cols: int) -> pv.CellArray:
-    """Triangle strips, one per pair of rows of each grid (:func:`hairvtk.mesh.topology.grid_strips`)."""
+    """Triangle strips, one per pair of rows of each grid (:func:`hairvtk.groom.topology.grid_strips`)."""
     return pv.CellArray.from_regular_cells(topology.grid_strips(n_grids, n_rows, n_cols))
 
 
