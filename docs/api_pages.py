@@ -12,6 +12,7 @@ without building, that every public name has its entry.
 from __future__ import annotations
 
 import ast
+import functools
 import importlib
 import inspect
 import pkgutil
@@ -71,7 +72,8 @@ def homes() -> dict[int, str]:
         prefixed = [n for n in names if module == n.rsplit(".", 1)[0]
                     or module.startswith(n.rsplit(".", 1)[0] + ".")]
         best = max(prefixed or names, key=lambda n: (n.count("."), -names.index(n)))
-        if best in MODULES:  # a function named as its module (hairvtk.io.load): on the module's page
+        # a function named as its module (hairvtk.io.load) is documented on its module's page
+        if best in MODULES:
             best = f"{module}.{best.rsplit('.', 1)[1]}"
         result[key] = best
     return result
@@ -100,7 +102,7 @@ def package_page(package: str, home: dict[int, str]) -> str:
     groups = {"class": [], "function": [], "data": []}
     for name in public_names(package):
         groups[_kind(exported(package, name))].append(name)
-    for kind in ("class", "function", "data"):
+    for kind in ("class", "function"):
         if not groups[kind]:
             continue
         here, elsewhere = [], []
@@ -116,6 +118,18 @@ def package_page(package: str, home: dict[int, str]) -> str:
                       ".. currentmodule:: None", "", ".. autosummary::", "   :nosignatures:", ""]
             lines += [f"   ~{where}" for where in elsewhere] + [""]
             lines += [f".. currentmodule:: {package}", ""]
+    if groups["data"]:
+        lines += [HEADINGS["data"], "-" * len(HEADINGS["data"]), ""]
+        inline = []
+        for name in groups["data"]:
+            where = data_home(package, name)
+            if where == package:
+                inline.append(name)
+            else:
+                comment = _comment(where, name)
+                text = f": {comment}" if comment else ""
+                lines += [f"* :data:`{name} <{where}.{name}>`{text}"]
+        lines += [""] + member_directives(module, inline)
     exported_names = set(module.__all__)
     others, _ = documented_members(package, home, skip=exported_names)
     if others:
@@ -169,17 +183,46 @@ def member_directives(module, names) -> list[str]:
     lines = []
     for name in names:
         obj = getattr(module, name)
-        if inspect.isclass(obj):
+        # a class or function defined elsewhere under a name of this module's
+        # (DENSE_DTYPE = np.float32) is one of its constants
+        alias = ((inspect.isclass(obj) or inspect.isroutine(obj))
+                 and _defined_in(obj) != module.__name__)
+        if inspect.isclass(obj) and not alias:
             lines += [f".. autoclass:: {name}", "   :members:", "   :show-inheritance:", ""]
-        elif inspect.isroutine(obj):
+        elif inspect.isroutine(obj) and not alias:
             lines += [f".. autofunction:: {name}", ""]
-        elif name in _commented(module.__name__):
+        elif name in _commented(module.__name__) and not alias:
             lines += [f".. autodata:: {name}", ""]
         else:  # no comment of its own (autodata would show its type's docstring)
             value = repr(obj)
             lines += [f".. py:data:: {name}"] + ([f"   :value: {value}"] if len(value) <= 60
                                                   and "\n" not in value else []) + [""]
     return lines
+
+
+def data_home(package: str, name: str) -> str:
+    """The module that assigns ``package.name`` (a constant) at its top level: the package
+    itself, or the deepest of its modules that holds the same object under that name."""
+    obj = getattr(importlib.import_module(package), name)
+    found = package
+    for module_name in all_modules():
+        if module_name.startswith(package + ".") and name in defined_names(module_name) \
+                and getattr(importlib.import_module(module_name), name) is obj \
+                and module_name.count(".") > found.count("."):
+            found = module_name
+    return found
+
+
+def _comment(module_name: str, name: str) -> str:
+    """The first sentence of a constant's ``#:`` comment (empty without one)."""
+    from sphinx.pycode import ModuleAnalyzer
+
+    try:
+        lines = ModuleAnalyzer.for_module(module_name).find_attr_docs().get(("", name), [])
+    except Exception:
+        return ""
+    text = " ".join(line.strip() for line in lines).strip()
+    return text.split(". ")[0].rstrip(".") + "." if text else ""
 
 
 def _commented(module_name: str) -> set:
@@ -243,3 +286,30 @@ def write_api_pages(folder: Path) -> list[Path]:
         if stale.name not in keep:
             stale.unlink()
     return written
+
+
+def documented_prefixes(path: str) -> list[str]:
+    """The documented names of what the module at ``path`` (under ``hairvtk/``, such as
+    ``"groom/params.py"``) defines: its own page's (``hairvtk.groom.params.``), and where its
+    public classes and functions are documented with their package (``hairvtk.groom.HairParams``).
+    ``docs/conf.py`` keeps these out of numpydoc's validation while their module's docstrings
+    are incomplete."""
+    module_name = "hairvtk." + path[:-3].replace("/", ".")
+    module_name = module_name.removesuffix(".__init__")
+    module = importlib.import_module(module_name)
+    home = _homes()
+    package = path.endswith("__init__.py")  # its submodules are not its own
+    prefixes = [] if package else [module_name + "."]
+    for name in defined_names(module_name):
+        where = home.get(id(getattr(module, name)))
+        if where is not None:
+            prefixes.append(where)
+        elif package:
+            prefixes.append(f"{module_name}.{name}")
+    return prefixes
+
+
+@functools.cache
+def _homes() -> dict[int, str]:
+    MODULES.update(all_modules())
+    return homes()

@@ -59,7 +59,8 @@ def key(obj):
     """What identifies a class, function, method or property, whatever path reached it."""
     if isinstance(obj, (staticmethod, classmethod)):
         obj = obj.__func__
-    obj = getattr(obj, "fget", None) or getattr(obj, "func", None) or obj  # property, cached_property
+    # a property's or a cached_property's function
+    obj = getattr(obj, "fget", None) or getattr(obj, "func", None) or obj
     if inspect.isclass(obj) or inspect.isroutine(obj):
         module, qualname = getattr(obj, "__module__", None), getattr(obj, "__qualname__", None)
         if module and qualname:
