@@ -5,7 +5,7 @@ a table of every name in its ``__all__``) and one page per module (its docstring
 functions and classes it defines). Each object is documented once, at its *home*: the package
 of :data:`API_PACKAGES` nearest to the module that defines it among those that export it (so
 ``hairvtk.Groom`` is documented as ``hairvtk.groom.Groom``, and the ``hairvtk`` page links
-there); module pages leave out what a package page documents. ``tests/test_docs.py`` checks,
+there); module pages leave out what a package page documents. ``tests/test_manual.py`` checks,
 without building, that every public name has its entry.
 """
 
