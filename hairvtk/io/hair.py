@@ -3,20 +3,20 @@
 The format (https://www.cemyuksel.com/research/hairmodels/, ``cyHairFile.h``):
 a 128-byte little-endian header
 
-====== ======= =================================================
-bytes  type    field
-====== ======= =================================================
-0-3    char[4] ``"HAIR"``
-4-7    uint32  hair (strand) count
-8-11   uint32  point count (all strands)
-12-15  uint32  bit flags: which arrays follow (segments 1, points 2,
-               thickness 4, transparency 8, colour 16)
-16-19  uint32  default segments (when there is no segments array)
-20-23  float32 default thickness
-24-27  float32 default transparency
-28-39  float32 default colour (RGB)
+====== ======== =================================================
+bytes  type     field
+====== ======== =================================================
+0-3    char[4]  ``"HAIR"``
+4-7    uint32   hair (strand) count
+8-11   uint32   point count (all strands)
+12-15  uint32   bit flags: which arrays follow (segments 1, points 2,
+                thickness 4, transparency 8, colour 16)
+16-19  uint32   default segments (when there is no segments array)
+20-23  float32  default thickness
+24-27  float32  default transparency
+28-39  float32  default colour (RGB)
 40-127 char[88] file information
-====== ======= =================================================
+====== ======== =================================================
 
 then, in the order of the bits, ``uint16`` segments per strand (its point
 count minus one), ``float32`` xyz points, thickness, transparency and RGB

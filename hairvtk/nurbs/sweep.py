@@ -4,7 +4,7 @@ A strand is a tensor-product surface whose control row ``i`` is the section
 curve's control points ``(x_j, y_j)`` placed in a frame,
 ``P_ij = c_i + x_j f_i + y_j g_i``, with the section's weights ``w_j`` on
 every row. The surface is linear in its control points, so it factors
-exactly (no approximation, only a different order of the same sums):
+exactly (no approximation, only a different order of the same sums)::
 
     S(u, v)   = C(u) + X(v) F(u) + Y(v) G(u)
     S_u       = C'(u) + X F'(u) + Y G'(u)
