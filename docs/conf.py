@@ -22,6 +22,12 @@ sys.path.insert(0, str(DOCS / "_ext"))
 # Off-screen through Mesa's EGL before VTK is imported: no X server, no warning.
 os.environ.setdefault("VTK_DEFAULT_OPENGL_WINDOW", "vtkEGLRenderWindow")
 os.environ.setdefault("PYVISTA_OFF_SCREEN", "true")
+# The gallery's examples run in worker processes too (sphinx-gallery's "parallel"): they read
+# these from the environment, and import the scraper from docs/_ext.
+os.environ["PYVISTA_BUILDING_GALLERY"] = "true"
+os.environ["PYTHONPATH"] = os.pathsep.join(
+    [str(DOCS / "_ext"), str(ROOT)] + [p for p in os.environ.get("PYTHONPATH", "").split(os.pathsep)
+                                       if p])
 
 import pyvista  # noqa: E402
 from api_pages import documented_prefixes, write_api_pages  # noqa: E402
@@ -214,6 +220,8 @@ sphinx_gallery_conf = {
     "show_signature": False,
     "backreferences_dir": None,
     "thumbnail_size": (400, 300),
+    # examples two at a time (these machines have two cores); HAIRVTK_DOCS_JOBS=1 one by one
+    "parallel": int(os.environ.get("HAIRVTK_DOCS_JOBS", "2")),
 }
 
 # -- HTML -------------------------------------------------------------------------------------
@@ -226,10 +234,11 @@ html_theme_options = {
     "navbar_align": "left",
     "show_toc_level": 2,
     "navigation_with_keys": False,
-    "header_links_before_dropdown": 8,
+    "header_links_before_dropdown": 6,
     "secondary_sidebar_items": ["page-toc"],
     "footer_start": ["copyright"],
     "footer_end": ["sphinx-version"],
 }
 html_context = {"default_mode": "light"}
-html_sidebars = {"index": [], "getting_started": [], "benchmarks": [], "changelog": []}
+html_sidebars = {page: [] for page in ("index", "getting_started", "cli", "benchmarks", "changelog",
+                                       "architecture", "contributing", "notebooks")}

@@ -18,5 +18,5 @@ export VTK_DEFAULT_OPENGL_WINDOW=vtkEGLRenderWindow  # off-screen through Mesa's
 export PYVISTA_OFF_SCREEN=true MPLBACKEND=agg
 export OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1      # the examples' Dask workers and notebooks share 2 cores
 start=$(date +%s)
-"$python" -m sphinx -b html -W --keep-going -n -q "$@" docs docs/_build/html
+"$python" -m sphinx -b html -W --keep-going -n -q -j 2 "$@" docs docs/_build/html
 echo "docs: built docs/_build/html in $(( $(date +%s) - start )) s" >&2

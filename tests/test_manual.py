@@ -108,3 +108,21 @@ def test_the_command_line_page_is_made_from_the_parser():
         assert list(commands(build_parser())) == list(COMMANDS)
     finally:
         sys.path.remove(str(DOCS / "_ext"))
+
+
+#: Words of the user guide's Python blocks that name a file the repository does not have (a
+#: public hair model, your own scalp) or open a window: those blocks are not run here.
+NOT_HERE = ("wCurly", "strands00001", "scalp.vtp", "style.usda", "show(", "interactive(")
+PAGES = GUIDE + [DOCS / "getting_started.md", DOCS / "index.md"]
+BLOCKS = [(page, index, block) for page in PAGES
+          for index, block in enumerate(re.findall(r"```python\n(.*?)```", page.read_text(), re.S))
+          if not any(word in block for word in NOT_HERE)]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("page, index, block", BLOCKS,
+                         ids=[f"{page.stem}-{index}" for page, index, _ in BLOCKS])
+def test_the_manuals_python_blocks_run(page, index, block, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "data").symlink_to(ROOT / "data")  # the blocks name data/ as from the clone
+    exec(compile(block, f"{page.name} block {index}", "exec"), {})

@@ -1,8 +1,7 @@
 """The command-line reference, generated from :func:`hairvtk.cli.build_parser`.
 
 ``.. hairvtk-cli::`` writes a section for ``hairvtk`` and for each of its commands, in the
-parser's order: the command's description, then its ``--help`` text exactly as the command
-prints it (argparse's own formatting at 100 columns), so the page cannot drift from ``--help``.
+parser's order, with its ``--help`` text exactly as the command prints it (argparse's own formatting at 100 columns), so the page cannot drift from ``--help``.
 Help text is shown as it is, not read as reST (the option help is plain text).
 """
 
@@ -49,8 +48,6 @@ class CommandLine(SphinxDirective):
                                                    for n, p in commands(parser).items()]:
             section = nodes.section(ids=[nodes.make_id(f"cli {name}")])
             section += nodes.title(text=name)
-            if sub.description and sub is not parser:
-                section += nodes.paragraph(text=" ".join(sub.description.split()))
             text = _help(sub)
             section += nodes.literal_block(text, text, language="text")
             result.append(section)

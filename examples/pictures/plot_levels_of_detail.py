@@ -9,25 +9,27 @@ centrelines as ribbons of the strands' median width. :func:`hairvtk.mesh.level_o
 makes each mesh.
 """
 
-import time
-
 import matplotlib.pyplot as plt
 
 from hairvtk import grow, load_preset
-from hairvtk.view import render
+from hairvtk.mesh import level_of_detail
+from hairvtk.view import default_camera, render
+
+
+def triangles(mesh):
+    """Triangles of a mesh of triangle strips and polygons (as VTK draws them)."""
+    strips = mesh.GetStrips()
+    return (strips.GetNumberOfConnectivityIds() - 2 * strips.GetNumberOfCells()
+            + mesh.GetPolys().GetNumberOfCells())
+
 
 groom = grow(load_preset("fig13"))
+size = (480, 360)
 fig, axes = plt.subplots(1, 3, figsize=(12, 3.6))
 for ax, lod in zip(axes, ["full", "auto", "lines"]):
-    start = time.perf_counter()
-    image = render(groom, window_size=(480, 360), lod=lod)
-    seconds = time.perf_counter() - start
-    from hairvtk.mesh import level_of_detail
-    from hairvtk.view import default_camera
-
-    mesh = level_of_detail(groom, lod, (480, 360), default_camera(groom, (480, 360)))
-    ax.imshow(image)
-    ax.set_title(f'lod="{lod}": {mesh.n_cells:,} cells, {seconds:.1f} s here', fontsize=9)
+    mesh = level_of_detail(groom, lod, size, default_camera(groom, size))
+    ax.imshow(render(groom, window_size=size, lod=lod))
+    ax.set_title(f'lod="{lod}": {triangles(mesh):,} triangles')
     ax.axis("off")
 fig.tight_layout()
 plt.show()

@@ -21,6 +21,7 @@ from hairvtk.sweep import local_client, run
 spec = {"params": {"preset": "fig13", "clusters": 20, "strands_per_cluster": 20},
         "grid": {"style": ["messy", "combed"], "rest_angle_range": [20, 60]}, "seeds": 1,
         "render": {"window_size": [240, 180], "lod": "auto"}}
+# sphinx_gallery_parallel = False
 if __name__ == "__main__":
     outdir = Path(tempfile.mkdtemp())
     with local_client(2) as client:
