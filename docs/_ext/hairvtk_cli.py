@@ -1,8 +1,9 @@
 """The command-line reference, generated from :func:`hairvtk.cli.build_parser`.
 
 ``.. hairvtk-cli::`` writes a section for ``hairvtk`` and for each of its commands, in the
-parser's order, with its ``--help`` text exactly as the command prints it (argparse's own formatting at 100 columns), so the page cannot drift from ``--help``.
-Help text is shown as it is, not read as reST (the option help is plain text).
+parser's order, with its ``--help`` text exactly as the command prints it (argparse's own
+formatting at 100 columns), so the page cannot drift from ``--help``. Help text is shown as
+it is, not read as reST (the option help is plain text).
 """
 
 from __future__ import annotations
