@@ -69,7 +69,8 @@ _OUTSIDE = ("numpy", "np", "scipy", "pyvista", "pv", "vtk", "vtkmodules", "dask"
             "pandas", "pd", "matplotlib", "PIL", "trame", "trame_server", "mitsuba", "pxr",
             "imageio", "tqdm", "skimage", "concurrent", "pathlib", "os", "io", "argparse",
             "collections", "typing", "threading", "numbers", "datetime", "json", "re",
-            "subprocess", "weakref", "dataclasses", "enum", "functools", "abc")
+            "subprocess", "weakref", "dataclasses", "enum", "functools", "abc",
+            *sorted(sys.stdlib_module_names))
 nitpick_ignore_regex = [
     (r"py:.*", rf"({'|'.join(_OUTSIDE)})(\..*)?"),
     # Python's own types and exceptions (builtins)
@@ -175,6 +176,7 @@ DOCSTRINGS_TO_COMPLETE = [
     "view/scene.py",
     "view/shading.py",
     "view/web.py",
+    "view/web_access.py",
     "view/web_player.py",
 ]
 # (By documented name, not numpydoc_validation_exclude_files: numpydoc 1.11 leaves the
