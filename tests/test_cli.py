@@ -315,10 +315,15 @@ def test_render_options_change_the_picture(workdir):
                      f"{name}.png"]) == 0
         with Image.open(f"{name}.png") as image:
             images[name] = np.asarray(image.convert("RGB")).astype(int)
+    # each option changes at least half as many pixels as the hair covers (3,258 here, the
+    # picture without the base): wireframe 1.36 times that, lines 0.93, by cluster 1.19, and
+    # no base 7.0 (the base's pixels turn white)
+    hair = (images["no-base"] != 255).any(axis=-1).sum()
+    assert hair > 1000, hair
     for name in variants:
         if name != "plain":
             changed = (images[name] != images["plain"]).any(axis=-1).sum()
-            assert changed > 100, (name, changed)  # pixels that differ
+            assert changed > 0.5 * hair, (name, changed, hair)
 
 
 def test_real_render_command(tmp_path):
@@ -326,7 +331,18 @@ def test_real_render_command(tmp_path):
                             capture_output=True, text=True, timeout=120)
     assert result.returncode == 0, result.stderr
     assert result.stderr == ""
-    assert (tmp_path / "h.png").stat().st_size > 1000
+    from PIL import Image
+
+    from hairvtk.view import render
+
+    with Image.open(tmp_path / "h.png") as png:
+        picture = np.asarray(png.convert("RGB"))
+    # what render() draws of the same groom here, pixel for pixel: the hair where it should be
+    want = render(load_preset("fig13", clusters=4, strands_per_cluster=5, parts=4),
+                  window_size=(320, 240))
+    np.testing.assert_array_equal(picture, want)
+    hair = picture.astype(int).sum(axis=-1) < 450  # darker than the base (593) and the white
+    assert hair.sum() > 1000, hair.sum()
 
 
 def test_show_without_display_is_a_clear_error(workdir, capsys, monkeypatch):

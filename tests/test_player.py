@@ -1,5 +1,6 @@
 """Hair that moves in the window: an Animation played (play, pause, time), a simulation live."""
 
+import dataclasses
 import os
 import time
 
@@ -88,24 +89,65 @@ def test_the_live_simulation_starts_from_the_groom_without_a_jump():
 
 
 def test_show_simulate_in_the_real_window(display, tmp_path, capsys):
+    from PIL import Image
+    from scipy import ndimage
+
+    from hairvtk import grow
     from hairvtk.cli import main
+    from hairvtk.groom.modifiers import Cut
+    from hairvtk.view import render
+    from hairvtk.view.camera import resolve_camera
 
-    shot = tmp_path / "live.png"
+    shot, size = tmp_path / "live.png", (320, 240)
     assert main(["show", "--simulate", "none", "--clusters", "3", "--strands-per-cluster", "2",
-                 "--parts", "6", "--window-size", "320", "240", "--screenshot", str(shot)]) == 0
-    from hairvtk.io import read_png_metadata  # noqa: F401 (a PNG was written)
-
-    assert shot.stat().st_size > 1000
+                 "--parts", "6", "--window-size", *map(str, size), "--screenshot", str(shot)]) == 0
+    with Image.open(shot) as png:
+        live = np.asarray(png.convert("RGB")).astype(int)
+    # after a second of playing: the base and the background where the still picture of the
+    # groom has them (92 % of the pixels are its own here; the rest are hair and controls)
+    params = HairParams(clusters=3, strands_per_cluster=2, parts=6)
+    groom = grow(params)
+    still = render(groom, window_size=size)
+    assert live.shape == still.shape and (live == still).all(axis=-1).mean() > 0.85
+    # and the hair's lines on every strand's first quarter (pinned at the root, it moves
+    # little): 99.7 % of that quarter's pixels (drawn alone, as tubes) have a line pixel
+    # within 4 pixels here
+    quarter = render(grow(dataclasses.replace(params, modifiers=[Cut(fraction=0.25)])),
+                     window_size=size, show_base=False, camera=resolve_camera(groom, None, size))
+    roots = (quarter != 255).any(axis=-1)
+    lines = (live[..., 0] - live[..., 2] > 0.5 * live[..., 0]) & (live[..., 0] > 20)  # hair brown
+    near = ndimage.binary_dilation(lines, iterations=4)
+    assert roots.sum() > 100 and (roots & near).sum() > 0.9 * roots.sum()
 
 
 def test_play_in_a_notebook_gives_an_animated_gif():
     pytest.importorskip("IPython")
-    pytest.importorskip("imageio")
-    from hairvtk.view import play
+    iio = pytest.importorskip("imageio.v3")
+    from scipy import ndimage
+
+    from hairvtk.view import play, render
+    from hairvtk.view.animation import LOD, fixed_camera
 
     animation = simulate(PARAMS, seconds=0.2, fps=10)
-    image = play(animation, window_size=(80, 60))
+    size = (80, 60)
+    image = play(animation, window_size=size)
     assert image.data[:6] in (b"GIF87a", b"GIF89a")
+    frames = iio.imread(image.data, index=None, extension=".gif")[..., :3].astype(int)
+    assert frames.shape == (animation.n_frames, size[1], size[0], 3)
+    camera = fixed_camera(animation, window_size=size)  # the GIF's: frame 0's, kept
+    alone = []
+    for frame, index in zip(frames, range(animation.n_frames)):
+        # the hair where that frame's hair is: every dark pixel (63-73 a frame here; the
+        # base is 593 in R+G+B) lies on the frame's strands drawn alone
+        hair = (render(animation.frame(index), window_size=size, lod=LOD, show_base=False,
+                       camera=camera) != 255).any(axis=-1)
+        dark = frame.sum(axis=-1) < 450
+        assert dark.sum() > 30 and not (dark & ~ndimage.binary_dilation(hair)).any(), index
+        alone.append(hair)
+    # the frames differ where the hair moved, and only there (107 pixels here)
+    changed = (frames[-1] != frames[0]).any(axis=-1)
+    assert changed.sum() > 50
+    assert not (changed & ~ndimage.binary_dilation(alone[0] | alone[-1])).any()
 
 
 def test_the_page_plays_and_refuses_bad_values_in_one_line():

@@ -30,6 +30,15 @@ def _hair(image):
     return np.any(image != WHITE, axis=-1)
 
 
+def _hue_spread(image):
+    """The standard deviation of the hue (a fraction of the circle) of the hair's pixels, leaving
+    out the near-white highlights and edges."""
+    from skimage.color import rgb2hsv
+
+    pixels = image[_hair(image) & (image.astype(int).sum(axis=-1) < 600)]
+    return float(rgb2hsv(pixels[None])[0, :, 0].std())
+
+
 # ---------------------------------------------------------------- tangents
 
 
@@ -74,9 +83,11 @@ def test_hair_shading_renders_off_screen_and_differs_from_phong(groom, pictures)
     colours = hair[_hair(hair)].astype(float)
     assert np.median(colours[:, 0]) > np.median(colours[:, 1]) > np.median(colours[:, 2])
     assert np.abs(hair.astype(int) - phong.astype(int)).mean() > 3
-    # phong is one colour under VTK's lights; hair has a gradient, a spread and occlusion
-    assert len(np.unique(colours @ [1, 256, 65536])) > len(np.unique(
-        phong[_hair(phong)].astype(float) @ [1, 256, 65536])) * 0.8
+    # phong is one colour under VTK's lights: its hue varies only at the edges (a spread of
+    # 0.0029 of the hue circle here, hair shading without its per-strand spread 0.0024); hair's
+    # strands each get a hue within +-color_spread/10 (0.12 / 10 / sqrt(3) = 0.0069 as a
+    # spread; 0.0075 here)
+    assert _hue_spread(hair) > 0.005 > _hue_spread(phong)
 
 
 def test_phong_keeps_a_single_colour_and_hair_gets_per_point_arrays(groom):
@@ -114,12 +125,18 @@ def test_tip_colour_reaches_the_tips(groom):
     assert (colours[:, 2] > colours[:, 0] + 30).mean() > 0.05  # blue tips
 
 
-def test_ssao_and_no_occlusion_render(groom):
-    plain = render(groom, window_size=SIZE, occlusion="none")
-    ssao = render(groom, window_size=SIZE, occlusion="ssao")
-    groom_ao = render(groom, window_size=SIZE)
-    assert plain.mean() > groom_ao.mean()  # the groom's occlusion darkens
-    assert ssao.mean() < plain.mean() - 0.3  # SSAO reaches the hair through VTK's light tag
+def test_ssao_and_no_occlusion_render():
+    # a groom dense enough to hide its own roots (the module's 48 strands darken themselves
+    # by 0.5 of 255 on average)
+    dense = grow(HairParams(base="sphere", clusters=6, strands_per_cluster=40, parts=5,
+                            base_size=40.0, length_range=12.0, rest_angle_range=12.0, seed=5))
+    plain = render(dense, window_size=SIZE, occlusion="none").astype(float)
+    ssao = render(dense, window_size=SIZE, occlusion="ssao")
+    groom_ao = render(dense, window_size=SIZE)
+    shown = _hair(plain)  # the hair and the base, where the occlusions act
+    # the groom's occlusion darkens them by 6.6 levels of 255 on average here, SSAO by 13.3
+    assert (plain - groom_ao)[shown].mean() > 3
+    assert (plain - ssao)[shown].mean() > 6  # SSAO reaches the hair through VTK's light tag
 
 
 def test_hair_shading_in_the_window_under_xvfb(groom, display):
@@ -253,17 +270,69 @@ def run(*args):
                  "--parts", "3", "--window-size", "160", "120", *args])
 
 
-def test_cli_picture_options(tmp_path, capsys):
-    out = tmp_path / "a.png"
-    cam = tmp_path / "cam.json"
-    save_camera(orbit(default_camera(grow(HairParams(clusters=2, strands_per_cluster=3, parts=3)),
-                                     (160, 120)), 10, 10, 1.0), cam)
-    for extra in (["--color", "auburn", "--tip-color", "gold", "--color-spread", "0.3",
-                   "--base-color", "#303030", "--background", "black", "--camera", "-30", "20", "1.2"],
-                  ["--shading", "phong", "--camera", str(cam)], ["--occlusion", "none"]):
-        assert run("-o", str(out), *extra) == 0, capsys.readouterr().err
-    image = np.asarray(__import__("PIL.Image", fromlist=["Image"]).open(out))
-    assert image.shape == (120, 160, 3)
+#: A groom dense enough for its occlusion to show (the one of test_ssao_and_no_occlusion_render).
+DENSE = dict(base="sphere", clusters=6, strands_per_cluster=40, parts=5, base_size=40.0,
+             length_range=12.0, rest_angle_range=12.0, seed=5)
+
+
+def test_cli_picture_options(tmp_path):
+    """Each picture option is seen in the picture (and the camera in the PNG's metadata)."""
+    from PIL import Image
+
+    groom, size = grow(HairParams(**DENSE)), (240, 180)
+    command = ["render", "--preset", "none", "--window-size", *map(str, size)]
+    for name, value in DENSE.items():
+        command += [f"--{name.replace('_', '-')}", str(value)]
+
+    def picture(*options):
+        out = tmp_path / f"{len(list(tmp_path.iterdir()))}.png"
+        assert main([*command, *options, "-o", str(out)]) == 0
+        with Image.open(out) as png:
+            return np.asarray(png.convert("RGB")).astype(int), read_png_metadata(out)
+
+    plain, _ = picture()
+    hair = _hair(picture("--no-base")[0])  # the hair alone, seen from the same camera
+    base = _hair(plain) & ~hair
+    background = ~_hair(plain)
+    assert hair.sum() > 2000 and base.sum() > 500
+
+    changed, _ = picture("--color", "auburn", "--tip-color", "gold", "--base-color", "#303030",
+                         "--background", "black")
+    assert (changed[background] == 0).all(axis=-1).mean() > 0.99  # black (99.9 % here)
+    grey = changed[base]  # #303030 lit: the median 34/32/30 here (plain: 148/127/99)
+    assert (np.abs(grey[:, 0] - grey[:, 2]) < 8).mean() > 0.9 and np.median(grey) < 80
+    # auburn roots (red more than twice the green: 9 % of the hair's pixels here) and gold
+    # tips (green over 0.7 of the red, blue under 0.6 of the green: 52 %); the default brown
+    # has neither
+    def auburn_and_gold(image):
+        r, g, b = image[hair].T
+        return (r > 2 * g).mean(), ((g > 0.7 * r) & (b < 0.6 * g)).mean()
+
+    roots, tips = auburn_and_gold(changed)
+    assert roots > 0.03 and tips > 0.25
+    assert auburn_and_gold(plain) == (0, 0)
+
+    # per-strand hue: 0.0070 of the circle at the default spread of 0.12, 0.0168 at 0.3
+    assert _hue_spread(picture("--no-base", "--color-spread", "0.3")[0]) > 2 * _hue_spread(
+        picture("--no-base")[0])
+
+    # the groom's occlusion off: the hair and the base brighter by 6.6 levels of 255 here
+    brighter, _ = picture("--occlusion", "none")
+    assert (brighter - plain)[~background].mean() > 3
+
+    turned, meta = picture("--camera", "-30", "20", "1.2")
+    want = resolve_camera(groom, (-30.0, 20.0, 1.2), size)
+    camera = json.loads(meta["hairvtk:camera"])
+    np.testing.assert_allclose(camera["position"], want.position, rtol=1e-6)
+    np.testing.assert_allclose(camera["view_up"], want.up, atol=1e-6)
+    assert (turned != plain).any(axis=-1).mean() > 0.2  # 49 % of the pixels here
+
+    cam = save_camera(orbit(default_camera(groom, size), 10, 10, 1.0), tmp_path / "cam.json")
+    phong, meta = picture("--no-base", "--shading", "phong", "--camera", str(cam))
+    assert json.loads(meta["hairvtk:look"])["shading"] == "phong"
+    np.testing.assert_allclose(json.loads(meta["hairvtk:camera"])["position"],
+                               load_camera(cam).position, rtol=1e-6)
+    assert _hue_spread(phong) < 0.004  # one colour (0.0027 here)
 
 
 @pytest.mark.parametrize("args, message", [
