@@ -27,6 +27,12 @@ the two agree).
 
 ``VTK_DEFAULT_OPENGL_WINDOW`` is not set here: hairvtk.view sets it while it
 creates an off-screen plotter, and the interactive-window tests need it unset.
+
+Under CI (``CI=true``, which ``.ci/run`` sets) a skip is a failure: there every
+dependency is installed (``scripts/bootstrap.sh test``), so a missing display,
+browser, LLVM, usd-core, Mitsuba, selenium or trame is a broken install. The
+skips left standing are those in ``CI_SKIPS``, tests that cannot run there
+(README, "Tests").
 """
 
 import importlib
@@ -46,6 +52,7 @@ FULL_RUN = ("slow", "window", "browser", "cluster", "notebook", "subprocess")
 #: Fixtures that make a test part of the full run, with the markers they give it.
 FIXTURES = {
     "display": ["window"],                 # the real window under Xvfb (conftest.py)
+    "unprivileged": ["subprocess"],        # Python as a user who is not root (conftest.py)
     "browser": ["browser"],                # Debian's headless chromium (test_web.py)
     "server": ["subprocess"],              # `hairvtk serve` in a process (test_web.py)
     "local_client": ["cluster"],           # the session's LocalCluster (conftest.py)
@@ -56,9 +63,6 @@ FIXTURES = {
 #: Test modules, tests (``module::name``, any parameters) or single parameter sets
 #: (``module::name[id]``) of the full run, with their markers.
 CLASSIFIED = {
-    # the window, where no fixture says so
-    "test_cli.py::test_show_screenshot_with_a_display": ["window"],
-    "test_figures.py::test_window_figure_with_a_display": ["window"],
     # Dask clusters of their own: the command line's LocalCluster, in-process and interrupted
     "test_sweep.py::test_cli_sweep_on_a_local_cluster": ["cluster"],
     "test_sweep.py::test_ctrl_c_keeps_the_finished_rows_and_stops_the_local_cluster":
@@ -131,6 +135,14 @@ CLASSIFIED = {
     "test_player.py::test_the_page_plays_and_refuses_bad_values_in_one_line": ["slow"],
 }
 
+#: The skips CI lets stand (their reasons' beginnings): each test cannot run there. Every
+#: other skip fails under CI (README, "Tests", has this list too).
+CI_SKIPS = (
+    "full run only: use --all",  # the quick set run with CI=true: the rest is the full run's
+    "madvise and /proc are Linux's",  # tests/test_pages.py on another system
+    "no user to run as but root",  # root where setpriv or the user nobody is missing
+)
+
 #: README blocks (tests/test_readme.py) holding one of these run in the full run only: a
 #: sweep (its plots), the paper's 5,000-strand groom drawn at 1024x768, a path-traced picture.
 SLOW_README_BLOCKS = ("hairvtk.sweep", "clusters=100", 'engine="mitsuba"')
@@ -183,6 +195,37 @@ def pytest_collection_modifyitems(config, items):
         if kinds:
             item.add_marker(pytest.mark.skip(
                 reason=f"full run only: use --all ({', '.join(kinds)})"))
+
+
+def under_ci() -> bool:
+    """Whether this run is CI's (``CI=true``, as ``.ci/run`` and CI services set it)."""
+    return os.environ.get("CI", "").strip().lower() in ("true", "1", "yes")
+
+
+def _skip_fails_under_ci(report):
+    """Turn a skip ``report`` (a test's or a module's) into a failure under CI, unless its reason
+    is one of :data:`CI_SKIPS`."""
+    if not report.skipped or hasattr(report, "wasxfail") or not under_ci():
+        return
+    reason = report.longrepr[2] if isinstance(report.longrepr, tuple) else str(report.longrepr)
+    reason = reason.removeprefix("Skipped: ")
+    if reason.startswith(CI_SKIPS):
+        return
+    report.outcome = "failed"
+    report.longrepr = (f"skipped under CI: {reason} (CI installs every dependency: this is a "
+                       f"broken install there, not a skip; tests/conftest.py CI_SKIPS)")
+
+
+@pytest.hookimpl(hookwrapper=True)
+def pytest_runtest_makereport(item, call):
+    outcome = yield
+    _skip_fails_under_ci(outcome.get_result())
+
+
+@pytest.hookimpl(hookwrapper=True)
+def pytest_make_collect_report(collector):
+    outcome = yield
+    _skip_fails_under_ci(outcome.get_result())  # a module's importorskip
 
 
 @pytest.fixture(autouse=True)
@@ -239,15 +282,60 @@ def rng():
 @pytest.fixture
 def display():
     """The X display (Xvfb, started by pytest-xvfb): skipped with the reason where there is
-    none, except under CI (``CI=true``), where a missing Xvfb fails the test (issue 11)."""
+    none (a failure under CI, where a missing Xvfb is a broken install)."""
     name = os.environ.get("DISPLAY")
     if not name:
-        reason = ("DISPLAY is not set: the window tests need Xvfb (Debian package 'xvfb', "
-                  "installed by 'scripts/bootstrap.sh test'), which pytest-xvfb starts")
-        if os.environ.get("CI", "").lower() == "true":
-            pytest.fail(f"{reason}; under CI this is a broken install, not a skip")
-        pytest.skip(reason)
+        pytest.skip("DISPLAY is not set: the window tests need Xvfb (Debian package 'xvfb', "
+                    "installed by 'scripts/bootstrap.sh test'), which pytest-xvfb starts")
     return name
+
+
+@pytest.fixture
+def unprivileged():
+    """A user who cannot write where the mode bits say no, to run Python code as: this
+    process's own user, or ``nobody`` (through util-linux's ``setpriv``) when this one is
+    root, who can write anywhere. ``.folder`` is a new folder that user may write in (its home
+    here); ``.run(code)`` runs ``code`` there in a fresh interpreter and returns the
+    ``subprocess.CompletedProcess`` (text). Tests that use it start a process: full run."""
+    user = Unprivileged()
+    yield user
+    import shutil
+
+    shutil.rmtree(user.folder, ignore_errors=True)
+
+
+class Unprivileged:
+    def __init__(self):
+        import shutil
+        import tempfile
+        from pathlib import Path
+
+        self.prefix = []
+        if os.geteuid() == 0:
+            import pwd
+
+            try:
+                pwd.getpwnam("nobody")
+            except KeyError:
+                pytest.skip("no user to run as but root (no user 'nobody'), and root can write "
+                            "into read-only folders")
+            if shutil.which("setpriv") is None:
+                pytest.skip("no user to run as but root (no setpriv, from util-linux), and root "
+                            "can write into read-only folders")
+            self.prefix = ["setpriv", "--reuid=nobody", "--regid=nogroup", "--clear-groups"]
+        self.folder = Path(tempfile.mkdtemp(prefix="hairvtk-unprivileged-"))  # under /tmp
+        self.folder.chmod(0o777)
+
+    def run(self, code):
+        import subprocess
+        import sys
+        from pathlib import Path
+
+        env = {"PATH": os.environ.get("PATH", "/usr/bin:/bin"), "HOME": str(self.folder),
+               "PYTHONPATH": str(Path(__file__).resolve().parents[1]),
+               "VTK_DEFAULT_OPENGL_WINDOW": "vtkEGLRenderWindow"}
+        return subprocess.run([*self.prefix, sys.executable, "-c", code], cwd=self.folder,
+                              env=env, capture_output=True, text=True, timeout=120)
 
 
 class _Notebooks:

@@ -354,12 +354,7 @@ def test_show_without_display_is_a_clear_error(workdir, capsys, monkeypatch):
     assert list(workdir.iterdir()) == []
 
 
-@pytest.mark.window
-def test_show_screenshot_with_a_display(workdir, capsys):
-    import os
-
-    if not os.environ.get("DISPLAY"):
-        pytest.skip("NO DISPLAY: Xvfb (pytest-xvfb) is needed for the interactive window")
+def test_show_screenshot_with_a_display(workdir, capsys, display):
     assert main(["show", *SMALL, "--window-size", "640", "480", "--screenshot", "window.png"]) == 0
     from PIL import Image
 

@@ -73,14 +73,10 @@ def test_the_child_reader_gives_what_the_reader_in_process_gives(tmp_path):
     hair = HairArrays(rng.normal(size=(counts.sum(), 3)).astype(np.float32), counts,
                       rng.random(counts.sum()) + 0.05, {},
                       {"cluster_id": np.array([0, 1, 1], np.int32)}, {})
+    pytest.importorskip("pxr")  # usd-core's readers are two of the three (a failure under CI)
     readers = {".vtk": ("hairvtk.io.load", "_read_polylines_child", (), "VTK")}
-    try:
-        import pxr  # noqa: F401
-    except ImportError:
-        pass
-    else:
-        readers.update({suffix: ("hairvtk.io.usd", "_read_guarded", (4,), "usd-core")
-                        for suffix in (".usda", ".usdc")})
+    readers.update({suffix: ("hairvtk.io.usd", "_read_guarded", (4,), "usd-core")
+                    for suffix in (".usda", ".usdc")})
     for suffix, (module, function, args, library) in readers.items():
         path = save_curves(hair, tmp_path / f"h{suffix}")
         child = read_isolated(module, function, path, read_limit(None), *args, library=library)

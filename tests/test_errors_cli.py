@@ -4,7 +4,6 @@ The table runs in-process (``hairvtk.cli.main``); a few cases run the real
 console script to check exit status and that stderr holds no traceback.
 """
 
-import os
 import subprocess
 import sys
 from pathlib import Path
@@ -180,18 +179,18 @@ def test_table_is_large_enough():
     assert len(CASES) >= 40
 
 
-@pytest.mark.skipif(os.geteuid() == 0, reason="root can write into read-only folders")
-def test_unwritable_output_folder(workdir, capsys):
-    locked = workdir / "locked"
+def test_unwritable_output_folder(unprivileged):
+    """As a user who cannot write there (``nobody`` when the suite runs as root)."""
+    locked = unprivileged.folder / "locked"
     locked.mkdir()
-    locked.chmod(0o500)
-    try:
-        assert main(["render", "-o", "locked/hair.png"]) == 2
-        err = capsys.readouterr().err
-        assert "--output" in err and "not writable" in err and "locked" in err
-        assert list(locked.iterdir()) == []
-    finally:
-        locked.chmod(0o700)
+    locked.chmod(0o555)
+    result = unprivileged.run("import sys\nfrom hairvtk.cli import main\n"
+                              "sys.exit(main(['render', '-o', 'locked/hair.png']))")
+    assert result.returncode == 2, result.stderr
+    err = result.stderr
+    assert err.count("\n") == 1 and err.startswith("hairvtk: error: "), err
+    assert "--output" in err and "not writable" in err and "locked" in err
+    assert list(locked.iterdir()) == [] and result.stdout == ""
 
 
 def test_interrupt_exits_130_without_a_file(workdir, capsys, monkeypatch):

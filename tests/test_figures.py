@@ -194,12 +194,7 @@ def test_hair_figures(tmp_path):
     assert np.abs(left - right).mean() > 1  # wireframe and smooth differ
 
 
-@pytest.mark.window
-def test_window_figure_with_a_display(tmp_path):
-    import os
-
-    if not os.environ.get("DISPLAY"):
-        pytest.skip("NO DISPLAY: Xvfb (pytest-xvfb) is needed for the interactive window")
+def test_window_figure_with_a_display(tmp_path, display):
     manifest = make_figures(tmp_path, only=["fig17"], window_size=(640, 480), progress=False)
     assert manifest["figures"]["fig17"]["status"] == "written"
     image = load(tmp_path / "fig17.png")

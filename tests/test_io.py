@@ -133,20 +133,24 @@ def test_check_output_path(tmp_path, monkeypatch, path, match):
         check_output_path(path, suffixes=set(EXPORT_SUFFIXES))
 
 
-def test_check_output_path_folder_and_unwritable(tmp_path):
+def test_check_output_path_refuses_a_folder(tmp_path):
     (tmp_path / "d.vtp").mkdir()
     with pytest.raises(OutputError, match="is a folder"):
         check_output_path(tmp_path / "d.vtp", suffixes={".vtp"})
-    locked = tmp_path / "locked"
+
+
+def test_check_output_path_refuses_an_unwritable_folder(unprivileged):
+    """As a user who cannot write there (``nobody`` when the suite runs as root)."""
+    locked = unprivileged.folder / "locked"
     locked.mkdir()
-    locked.chmod(0o500)
-    try:
-        if os.access(locked, os.W_OK):
-            pytest.skip("running as a user that can write anywhere")
-        with pytest.raises(OutputError, match="not writable"):
-            check_output_path(locked / "x.vtp", suffixes={".vtp"})
-    finally:
-        locked.chmod(0o700)
+    locked.chmod(0o555)
+    result = unprivileged.run(
+        "from hairvtk.io import OutputError, check_output_path\n"
+        "try:\n    check_output_path('locked/x.vtp', suffixes={'.vtp'})\n"
+        "except OutputError as error:\n    print(error)\n")
+    assert result.returncode == 0 and result.stderr == "", result.stderr
+    assert "not writable" in result.stdout and "locked" in result.stdout, result.stdout
+    assert list(locked.iterdir()) == []
 
 
 # ---------------------------------------------------------------- export

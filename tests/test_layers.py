@@ -13,6 +13,9 @@ import pytest
 
 PACKAGE = Path(__file__).resolve().parent.parent / "hairvtk"
 SOURCES = sorted(PACKAGE.rglob("*.py"))
+#: The command line itself (``hairvtk/cli/``, ``__main__.py``), which may import itself.
+COMMAND_LINE = [p for p in SOURCES if p.relative_to(PACKAGE).parts[0] == "cli"
+                or p.relative_to(PACKAGE) == Path("__main__.py")]
 
 
 def _module_name(path: Path) -> str:
@@ -53,11 +56,10 @@ def test_the_resolver_reads_relative_imports(tmp_path):
     assert "hairvtk.view.look" in modules  # from .look import ... inside a method
 
 
-@pytest.mark.parametrize("path", SOURCES, ids=lambda p: str(p.relative_to(PACKAGE)))
+@pytest.mark.parametrize("path", [p for p in SOURCES if p not in COMMAND_LINE],
+                         ids=lambda p: str(p.relative_to(PACKAGE)))
 def test_nothing_below_imports_the_command_line(path):
     relative = path.relative_to(PACKAGE)
-    if relative.parts[0] == "cli" or relative == Path("__main__.py"):
-        return
     offending = sorted(m for m in imported_modules(path) if _is(m, "hairvtk.cli"))
     assert not offending, f"{relative} imports the command line: {offending}"
 

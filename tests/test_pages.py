@@ -1,6 +1,7 @@
 """Large fresh arrays are advised onto ordinary pages (hairvtk.groom._pages)."""
 
 import sys
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
@@ -24,14 +25,28 @@ def vm_flags(array):
 
 
 @pytest.mark.skipif(not sys.platform.startswith("linux"), reason="madvise and /proc are Linux's")
-def test_large_arrays_are_advised_no_huge_pages_small_ones_are_not():
+def test_large_arrays_are_advised_no_huge_pages_small_ones_are_not(monkeypatch):
+    import mmap
+
+    import hairvtk.groom._pages as pages
+
     large = empty((SMALL_PAGES_ABOVE // 4 + 1024,), np.float32)
-    plain = np.empty(SMALL_PAGES_ABOVE // 4 + 1024, np.float32)
-    assert large.shape == plain.shape and large.dtype == np.float32
-    assert "nh" in vm_flags(large)
-    assert "nh" not in vm_flags(plain)  # numpy's own allocation keeps its advice
+    assert large.shape == (SMALL_PAGES_ABOVE // 4 + 1024,) and large.dtype == np.float32
+    assert "nh" in vm_flags(large) and "nh" in vm_flags(large[-1:])  # its first and last page
     large[:] = 1.0
     assert float(large.sum()) == large.size
+    # what hairvtk asks of the kernel, and only that (which region glibc hands back, and the
+    # advice it carries from before, is glibc's): one call for the array's own pages, over
+    # the limit only
+    calls = []
+    monkeypatch.setattr(pages, "_libc", lambda: SimpleNamespace(
+        madvise=lambda *args: calls.append([a.value for a in args]) or 0))
+    small = empty((SMALL_PAGES_ABOVE // 4,), np.float32)  # at the limit: not over it
+    assert small.nbytes == SMALL_PAGES_ABOVE and calls == []
+    over = empty((SMALL_PAGES_ABOVE // 4 + 1,), np.float32)
+    start = over.__array_interface__["data"][0]
+    first = start // mmap.PAGESIZE * mmap.PAGESIZE
+    assert calls == [[first, start + over.nbytes - first, pages.MADV_NOHUGEPAGE]]
 
 
 def test_the_side_thread_changes_no_number(monkeypatch):

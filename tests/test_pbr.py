@@ -124,16 +124,30 @@ def test_curve_file_has_a_blank_line_between_curves(tmp_path):
 # ---------------------------------------------------------------- colour -> melanin
 
 
+_B = pbr.AZIMUTHAL_ROUGHNESS
+_DENOMINATOR = 5.969 - 0.215 * _B + 2.532 * _B**2 - 10.73 * _B**3 + 5.574 * _B**4 + 0.245 * _B**5
+#: The most blue absorption whose colour the mapping does not clip: linear blue 2e-4 (twice
+#: sigma_a_from_color's floor); blue absorbs most, for either melanin.
+_BLUE_LIMIT = (np.log(1 / 2e-4) / _DENOMINATOR) ** 2
+
+
+@st.composite
+def unclipped_melanins(draw):
+    """Eumelanin and pheomelanin (each up to 3) whose colour is not clipped by the mapping."""
+    eu_blue, pheo_blue = pbr.EUMELANIN_SIGMA_A[2], pbr.PHEOMELANIN_SIGMA_A[2]
+    eumelanin = draw(st.floats(0.0, min(3.0, _BLUE_LIMIT / eu_blue)))
+    room = max(0.0, _BLUE_LIMIT - eu_blue * eumelanin)
+    return eumelanin, draw(st.floats(0.0, min(3.0, room / pheo_blue)))
+
+
 @settings(max_examples=30, deadline=None)
-@given(st.floats(0.0, 3.0), st.floats(0.0, 3.0))
-def test_melanin_mapping_recovers_the_melanin_that_made_the_colour(eumelanin, pheomelanin):
+@given(unclipped_melanins())
+def test_melanin_mapping_recovers_the_melanin_that_made_the_colour(melanins):
+    eumelanin, pheomelanin = melanins
     sigma = (eumelanin * np.array(pbr.EUMELANIN_SIGMA_A)
              + pheomelanin * np.array(pbr.PHEOMELANIN_SIGMA_A))
-    b = pbr.AZIMUTHAL_ROUGHNESS
-    denominator = 5.969 - 0.215 * b + 2.532 * b**2 - 10.73 * b**3 + 5.574 * b**4 + 0.245 * b**5
-    linear = np.exp(-np.sqrt(sigma) * denominator)  # eq. 9 turned round
-    if linear.min() < 2e-4:  # clipped by the mapping: black enough
-        return
+    linear = np.exp(-np.sqrt(sigma) * _DENOMINATOR)  # eq. 9 turned round
+    assert linear.min() >= 2e-4 * (1 - 1e-9)  # inside what the mapping keeps
     got = pbr.melanin_from_color(pbr.linear_to_srgb(linear))
     np.testing.assert_allclose(got / pbr.MELANIN_SCALE, [eumelanin, pheomelanin], atol=2e-3)
 
@@ -304,10 +318,11 @@ def test_ctrl_c_or_a_failure_leaves_no_file(tmp_path, monkeypatch):
 def test_llvm_variant_where_it_works():
     from hairvtk.view import render
 
-    if pbr.llvm_library() is None:
+    library = pbr.llvm_library()
+    if library is None:
         pytest.skip("no LLVM >= 16 here (Debian: apt-get install libllvm19)")
-    if pbr.choose_variant() != "llvm_ad_rgb":
-        pytest.skip("Dr.Jit's LLVM backend did not start")
+    # an LLVM found must work (stderr says why not): a backend that fails is not a skip
+    assert pbr.choose_variant() == "llvm_ad_rgb", f"the LLVM backend did not start with {library}"
     groom = grow(SMALL)
     common = dict(window_size=SIZE, show_base=False, color="black")
     llvm = render(groom, engine="mitsuba", spp=4, variant="llvm_ad_rgb", **common)

@@ -140,8 +140,6 @@ def test_the_grid_may_sweep_presets():
 
 
 def test_modifier_stacks_can_be_swept(tmp_path):
-    if "modifiers" not in HairParams.__dataclass_fields__:
-        pytest.skip("this HairParams has no modifiers")
     curl = {"type": "curl", "radius": 2.0}
     spec = {"params": dict(SMALL, parts=4), "grid": {"modifiers": [[], [curl]]}, "seeds": 2}
     table = run(spec, tmp_path, client="serial")

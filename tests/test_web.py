@@ -237,12 +237,16 @@ class _FakeMonitor:
     """wslink's count of messages in hand: the picture is written out after `writing` s."""
 
     def __init__(self, writing):
-        self.pending, self.writing = 1, writing
+        self.pending, self.writing, self.given_up = 1, writing, False
 
     async def completion(self):
         import asyncio
 
-        await asyncio.sleep(self.writing)
+        try:
+            await asyncio.sleep(self.writing)
+        except asyncio.CancelledError:  # the waiter stopped waiting (its SEND_WAIT was over)
+            self.given_up = True
+            raise
         self.pending = 0
 
 
@@ -262,15 +266,15 @@ def test_the_still_look_is_made_once_the_first_picture_is_written(writing, waite
     done = []
 
     async def run():
-        began = time.monotonic()
-        pictures.after_sent(lambda: done.append((monitor.pending, time.monotonic() - began)))
+        pictures.after_sent(lambda: done.append((monitor.pending, monitor.given_up)))
         while not done:
             await asyncio.sleep(0.005)
 
     asyncio.run(asyncio.wait_for(run(), 10))
-    (pending, took), = done
-    assert pending == (0 if waited else 1)
-    assert took >= min(writing, SEND_WAIT) and took < SEND_WAIT + 1.0
+    # written out: called back after it; never written (30 s): called back once the wait
+    # was given up, the write still pending (no clock read: the order of events says it)
+    (pending, given_up), = done
+    assert (pending, given_up) == ((0, False) if waited else (1, True))
     alone = _Pictures(render_window=object())  # no page yet: the callback comes at once
 
     async def unlinked():

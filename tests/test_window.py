@@ -55,6 +55,19 @@ def _release(widget, value):
     widget.InvokeEvent("EndInteractionEvent")
 
 
+def _picture(path):
+    """A PNG's pixels, RGB, as ints."""
+    from PIL import Image
+
+    with Image.open(path) as png:
+        return np.asarray(png.convert("RGB")).astype(int)
+
+
+def _warm(picture):
+    """The hair's pixels: red well above blue (not the white, the grey controls, the text)."""
+    return picture[..., 0] - picture[..., 2] > 40
+
+
 def _click(widget, state):
     widget.GetRepresentation().SetState(int(state))
     widget.InvokeEvent("StateChangedEvent")
@@ -324,9 +337,16 @@ def test_show_takes_a_groom_and_a_file(tmp_path):
 
     path = tmp_path / "small.hair"
     export(grow(PARAMS), path)
+    pictures = []
     for source, name in ((load(path), "groom.png"), (path, "file.png")):
         assert show(source, screenshot=tmp_path / name, window_size=SIZE) == 0
-        assert (tmp_path / name).exists()
+        pictures.append(_picture(tmp_path / name))
+        assert read_png_metadata(tmp_path / name)["hairvtk:window_size"] == "640x480"
+    groom, file = pictures
+    assert groom.shape == (SIZE[1], SIZE[0], 3)
+    assert _warm(groom).sum() > 10000  # the hair (26,767 pixels of it above the status here)
+    above_text = slice(0, SIZE[1] - 80)  # the status text gives the frame time
+    np.testing.assert_array_equal(groom[above_text], file[above_text])  # the same hair
 
 
 def test_show_file_takes_the_view_options_of_grown_hair(tmp_path, monkeypatch):
@@ -336,10 +356,29 @@ def test_show_file_takes_the_view_options_of_grown_hair(tmp_path, monkeypatch):
     from hairvtk.cli import main
     from hairvtk.io import export
 
+    from hairvtk.view.camera import load_camera, orbit
+
     monkeypatch.chdir(tmp_path)
     export(grow(PARAMS), tmp_path / "small.hair")
     assert main(["show", "small.hair", "--window-size", "320", "240", "--lod", "full",
                  "--color", "blonde", "--camera", "30", "10", "1.2", "--screenshot", "s.png"]) == 0
+    assert main(["show", "small.hair", "--window-size", "320", "240", "--screenshot",
+                 "plain.png"]) == 0
     with Image.open("s.png") as png:
         assert png.size == (320, 240)
-    assert (tmp_path / "s.json").exists()  # the camera beside it, as the window's 's' saves
+    # the camera beside it, as the window's 's' saves: the window's own, turned and zoomed
+    turned, plain = load_camera("s.json"), load_camera("plain.json")
+    want = orbit(plain, 30.0, 10.0, 1.2)
+    np.testing.assert_allclose(turned.position, want.position, rtol=1e-9)
+    assert turned.view_angle == pytest.approx(want.view_angle)
+    assert {read_png_metadata(name)["hairvtk:lod"] for name in ("s.png", "plain.png")} == {
+        "full", "auto"} and read_png_metadata("s.png")["hairvtk:lod"] == "full"
+    # blonde (#9c7a48, red 1.28 times the green) against the file's own brown (1.5): the hair's
+    # pixels' median red / green 1.16 here, and 1.40 without --color
+    ratio = {}
+    for name in ("s.png", "plain.png"):
+        picture = _picture(name)
+        hair = picture[_warm(picture)].astype(float)
+        assert len(hair) > 2000, name
+        ratio[name] = np.median(hair[:, 0] / hair[:, 1])
+    assert ratio["s.png"] < 1.25 < 1.3 < ratio["plain.png"], ratio
