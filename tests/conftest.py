@@ -55,6 +55,7 @@ FIXTURES = {
     "unprivileged": ["subprocess"],        # Python as a user who is not root (conftest.py)
     "browser": ["browser"],                # Debian's headless chromium (test_web.py)
     "server": ["subprocess"],              # `hairvtk serve` in a process (test_web.py)
+    "own_server": ["subprocess"],          # one for a single test (test_web.py)
     "local_client": ["cluster"],           # the session's LocalCluster (conftest.py)
     "cluster": ["cluster", "subprocess"],  # dask scheduler and workers (test_sweep.py)
     "executions": ["notebook"],            # the notebooks in their own kernels (test_notebooks.py)
@@ -316,14 +317,15 @@ class Unprivileged:
             import pwd
 
             try:
-                pwd.getpwnam("nobody")
+                nobody = pwd.getpwnam("nobody")
             except KeyError:
                 pytest.skip("no user to run as but root (no user 'nobody'), and root can write "
                             "into read-only folders")
             if shutil.which("setpriv") is None:
                 pytest.skip("no user to run as but root (no setpriv, from util-linux), and root "
                             "can write into read-only folders")
-            self.prefix = ["setpriv", "--reuid=nobody", "--regid=nogroup", "--clear-groups"]
+            self.prefix = ["setpriv", f"--reuid={nobody.pw_uid}", f"--regid={nobody.pw_gid}",
+                           "--clear-groups"]
         self.folder = Path(tempfile.mkdtemp(prefix="hairvtk-unprivileged-"))  # under /tmp
         self.folder.chmod(0o777)
 

@@ -386,6 +386,16 @@ def server(tmp_path_factory):
     server.stop()
 
 
+@pytest.fixture
+def own_server(tmp_path):
+    """A server of the test's own, for a test that needs the page as it starts: the module's
+    ``server`` keeps what the tests before did to it (the camera turned and zoomed, the
+    colour changed), and they run in any order (``--random-order``)."""
+    server = Server(tmp_path, SMALL)
+    yield server
+    server.stop()
+
+
 @pytest.fixture(scope="module")
 def browser():
     _needs(os.path.exists(CHROMIUM) and os.path.exists(CHROMEDRIVER),
@@ -457,7 +467,7 @@ def _hair(image):
     return np.any(image < 235, axis=-1)
 
 
-def test_the_page_regrows_on_a_slider_and_shows_the_servers_render(server, browser):
+def test_the_page_regrows_on_a_slider_and_shows_the_servers_render(own_server, browser):
     from selenium.webdriver.common.action_chains import ActionChains
     from selenium.webdriver.common.by import By
     from skimage.metrics import structural_similarity
@@ -466,6 +476,7 @@ def test_the_page_regrows_on_a_slider_and_shows_the_servers_render(server, brows
     from hairvtk.view import default_camera, render
     from hairvtk.view.web import VIEW_SIZE
 
+    server = own_server  # the first groom and its camera, which the expected picture has
     browser.get(server.url)
     status = _wait(lambda: browser.find_elements(By.ID, "hair-status"), 30, "the page")[0]
     assert status.text.startswith("200 strands")
