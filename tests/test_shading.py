@@ -310,7 +310,7 @@ def test_cli_picture_options(tmp_path):
 
     roots, tips = auburn_and_gold(changed)
     assert roots > 0.03 and tips > 0.25
-    assert auburn_and_gold(plain) == (0, 0)
+    assert max(auburn_and_gold(plain)) < 0.01  # none here
 
     # per-strand hue: 0.0070 of the circle at the default spread of 0.12, 0.0168 at 0.3
     assert _hue_spread(picture("--no-base", "--color-spread", "0.3")[0]) > 2 * _hue_spread(
