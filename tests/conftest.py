@@ -369,7 +369,10 @@ class _Notebooks:
             shutil.copy(NOTEBOOKS / name, work / name)
             if (NOTEBOOKS.parent / "data").is_dir():  # notebooks read ../data/density/*.png
                 os.symlink(NOTEBOOKS.parent / "data", folder / "data")
-            self.futures[name] = self.pool.submit(run, work / name, work, self.env)
+            # the kernel's own output to a file: a kernel started while a test reads file
+            # descriptor 2 (capfd) would write its start-up warning into that test's capture
+            self.futures[name] = self.pool.submit(run, work / name, work, self.env,
+                                                  folder / "kernel.log")
 
     def __call__(self, name):
         self.start([name])

@@ -36,13 +36,21 @@ def output_texts(notebook):
                     yield index, mime, value if isinstance(value, str) else "".join(value)
 
 
-def run(path: Path, workdir: Path, env: dict | None = None):
+def run(path: Path, workdir: Path, env: dict | None = None, log: Path | None = None):
     """Execute a notebook in a fresh kernel (which sets its own VTK window variable), with
-    the environment ``env`` (default: this process's)."""
+    the environment ``env`` (default: this process's). ``log``: a file for the kernel
+    process's own output (its logging; the notebook's streams come through the kernel's
+    messages), which otherwise goes where this process's file descriptors 1 and 2 point when
+    the kernel starts: in a test run, the capture of whichever test runs then."""
     notebook = nbformat.read(path, as_version=4)
     client = nbclient.NotebookClient(notebook, timeout=300, kernel_name="python3",
                                      resources={"metadata": {"path": str(workdir)}})
-    client.execute(**({} if env is None else {"env": env}))
+    options = {} if env is None else {"env": env}
+    if log is None:
+        client.execute(**options)
+        return notebook
+    with open(log, "ab") as out:
+        client.execute(stdout=out, stderr=out, **options)
     return notebook
 
 
