@@ -10,6 +10,9 @@ header's default colour when every point has one colour, and transparency
 ``1 - opacity``; USD ``displayColor`` and ``displayOpacity``, ``constant``,
 ``uniform`` or ``vertex`` as the values vary; ``color`` and ``opacity`` point
 arrays in ``.vtp``/``.vtk``/``.npz``). ``.data`` keeps only the points.
+TressFX's ``.tfx`` holds strands of one power-of-two point count: they are
+resampled to it (``vertices_per_strand``, default 32), colours and UVs alike.
+CT2Hair's ``.bin`` is read, not written.
 """
 
 from __future__ import annotations
@@ -37,14 +40,17 @@ def curves_of_groom(groom) -> HairArrays:
                       dict(groom.metadata))
 
 
-def save_curves(hair: HairArrays, path) -> Path:
+def save_curves(hair: HairArrays, path, *, vertices_per_strand: int | None = None) -> Path:
     """Write strands to ``path``, atomically; the format follows the suffix.
 
     Parameters
     ----------
     hair : HairArrays
     path : str or Path
-        ``.hair``, ``.data``, ``.vtp``, ``.vtk``, ``.usd``, ``.usda``, ``.usdc`` or ``.npz``.
+        ``.hair``, ``.data``, ``.vtp``, ``.vtk``, ``.usd``, ``.usda``, ``.usdc``, ``.npz`` or
+        ``.tfx``.
+    vertices_per_strand : {4, 8, 16, 32, 64}, optional
+        ``.tfx`` only: the points every strand is resampled to (default 32).
 
     Returns
     -------
@@ -52,6 +58,11 @@ def save_curves(hair: HairArrays, path) -> Path:
     """
     path = check_output_path(path, suffixes=set(SAVE_SUFFIXES))
     suffix = path.suffix.lower()
+    if vertices_per_strand is not None and suffix != ".tfx":
+        raise ValueError(f"vertices_per_strand applies to .tfx files, not {suffix} "
+                         f"({str(path)!r})")
+    if suffix == ".tfx":
+        return _save_tfx(hair, path, vertices_per_strand)
     radius = hair.radius
     n_points = len(hair.points)
     if radius is not None and np.ndim(radius) == 1 and len(radius) == len(hair.counts) != n_points:
@@ -107,6 +118,33 @@ def save_curves(hair: HairArrays, path) -> Path:
                      color=color, opacity=opacity)
 
 
+def _save_tfx(hair: HairArrays, path, vertices_per_strand):
+    """The strands as a TressFX file: colours (RGBA), UVs, strand UVs and thickness kept."""
+    from .tressfx import DEFAULT_VERTICES, write_tfx
+
+    color, opacity = look_arrays(hair)
+    n_points = len(hair.points)
+    rgba = None
+    if color is not None or opacity is not None:
+        rgba = np.ones((n_points, 4))
+        if color is not None:
+            rgba[:, :3] = np.broadcast_to(np.asarray(color, dtype=np.float64), (n_points, 3))
+        if opacity is not None:
+            rgba[:, 3] = np.broadcast_to(np.asarray(opacity, dtype=np.float64), (n_points,))
+    uv = hair.point_data.get("uv")
+    if uv is not None and np.shape(uv) != (n_points, 2):
+        uv = None
+    extra = {}
+    for key in ("strand_uv", "thickness"):
+        values = hair.curve_data.get(key)
+        if values is not None and len(values) == len(hair.counts):
+            extra[key] = values
+    return write_tfx(path, hair.points, hair.counts,
+                     vertices_per_strand=(DEFAULT_VERTICES if vertices_per_strand is None
+                                          else vertices_per_strand),
+                     vertex_uv=uv, vertex_color=rgba, **extra)
+
+
 def polylines_mesh(points, counts, *, point_data=None, cell_data=None):
     """Strands as ``pyvista.PolyData`` polylines (one line cell each), arrays handed over as views."""
     import pyvista as pv
@@ -133,18 +171,21 @@ def _compact(radius):
     return values
 
 
-def convert(source, target, *, max_memory: float | None = None) -> Path:
+def convert(source, target, *, max_memory: float | None = None,
+            vertices_per_strand: int | None = None) -> Path:
     """Read any hair file and write it in the format of ``target``'s suffix.
 
     Parameters
     ----------
     source : str or Path
         A hair file :func:`read_curves` reads (``.hair``, ``.data``, ``.vtp``, ``.vtk``,
-        ``.usd``/``.usda``/``.usdc``, ``.npz``).
+        ``.usd``/``.usda``/``.usdc``, ``.npz``, ``.bin``, ``.tfx``).
     target : str or Path
-        The file to write, one of the same suffixes (checked before reading).
+        The file to write, one of the same suffixes but ``.bin`` (checked before reading).
     max_memory : float, optional
         Bytes the read may allocate (default: half the available memory).
+    vertices_per_strand : {4, 8, 16, 32, 64}, optional
+        A ``.tfx`` target's points per strand (default 32; checked before reading).
 
     Returns
     -------
@@ -162,4 +203,12 @@ def convert(source, target, *, max_memory: float | None = None) -> Path:
     [3, 3]
     """
     target = check_output_path(target, suffixes=set(SAVE_SUFFIXES))
-    return save_curves(read_curves(source, max_memory=max_memory), target)
+    if vertices_per_strand is not None:
+        from .tressfx import check_vertices
+
+        check_vertices(vertices_per_strand)
+        if target.suffix.lower() != ".tfx":
+            raise ValueError(f"vertices_per_strand applies to .tfx files, not "
+                             f"{target.suffix.lower()} ({str(target)!r})")
+    return save_curves(read_curves(source, max_memory=max_memory), target,
+                       vertices_per_strand=vertices_per_strand)

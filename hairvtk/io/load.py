@@ -14,6 +14,8 @@ suffix              reader
 ``.vtp``, ``.vtk``  VTK polylines (line cells), through VTK's readers
 ``.usd[a|c]``       every ``BasisCurves`` prim (:mod:`hairvtk.io.usd`, needs usd-core)
 ``.npz``            ``points``, ``counts`` and optional ``radius``
+``.bin``            :func:`hairvtk.io.ct2hair.read_ct2hair_arrays` (CT2Hair; read only)
+``.tfx``            :func:`hairvtk.io.tressfx.read_tfx_arrays` (AMD TressFX 4)
 =================== ==============================================================
 
 The memory guard (:func:`check_read_memory`) refuses a file whose header asks
@@ -37,9 +39,9 @@ from .hair import HairFormatError, HairFormatWarning
 LOAD_SUFFIXES = {".hair": "Cem Yuksel's .hair", ".data": "USC-HairSalon .data",
                  ".vtp": "VTK XML polylines", ".vtk": "legacy VTK polylines",
                  ".usd": "USD", ".usda": "USD (text)", ".usdc": "USD (crate)",
-                 ".npz": "numpy .npz"}
-#: Suffixes :func:`save_curves` writes.
-SAVE_SUFFIXES = tuple(LOAD_SUFFIXES)
+                 ".npz": "numpy .npz", ".bin": "CT2Hair .bin", ".tfx": "TressFX .tfx"}
+#: Suffixes :func:`save_curves` writes (CT2Hair's ``.bin`` is read only).
+SAVE_SUFFIXES = tuple(suffix for suffix in LOAD_SUFFIXES if suffix != ".bin")
 #: Without a radius in the file or from the caller: this fraction of the bounding box's diagonal.
 DEFAULT_RADIUS_FRACTION = 1e-3
 
@@ -329,6 +331,14 @@ def read_curves(path, *, max_memory: float | None = None) -> HairArrays:
         hair = _read_salon(path, max_memory)
     elif suffix == ".npz":
         hair = read_npz(path, max_memory=max_memory)
+    elif suffix == ".bin":
+        from .ct2hair import read_ct2hair
+
+        hair = read_ct2hair(path, max_memory=max_memory)
+    elif suffix == ".tfx":
+        from .tressfx import read_tfx
+
+        hair = read_tfx(path, max_memory=max_memory)
     elif suffix == ".vtp":
         hair = read_polylines(path, max_memory=max_memory)
     elif suffix == ".vtk":  # VTK's legacy reader can crash on a damaged file: in a child

@@ -107,7 +107,8 @@ def _chain(table: np.ndarray, start: int, n: int) -> np.ndarray:
     return nodes
 
 
-def strand_headers(words: np.ndarray, n_strands: int, *, where: str = "the file") -> np.ndarray:
+def strand_headers(words: np.ndarray, n_strands: int, *, where: str = "the file",
+                   width: int = 3, kind: str = ".data") -> np.ndarray:
     """Word positions of the strand headers of a ``.data`` body (see the module's notes).
 
     Parameters
@@ -116,6 +117,11 @@ def strand_headers(words: np.ndarray, n_strands: int, *, where: str = "the file"
         The file after the strand count.
     n_strands : int
         The strand count from the file's first word.
+    width : int, default: 3
+        Words per point after each header: 3 in a ``.data`` file (xyz), 7 in
+        CT2Hair's ``.bin`` (:mod:`hairvtk.io.ct2hair`).
+    kind : str, default: ".data"
+        The format's name in the messages.
 
     Returns
     -------
@@ -130,14 +136,14 @@ def strand_headers(words: np.ndarray, n_strands: int, *, where: str = "the file"
     size = len(words)
 
     def bad(what):
-        return HairFormatError(f"{where} is not a valid .data file: {what}")
+        return HairFormatError(f"{where} is not a valid {kind} file: {what}")
 
     if n_strands == 0:
         return np.zeros(1, dtype=np.int64)
     if size == 0:
         raise bad(f"truncated: it ends after the strand count, which says {n_strands} strands")
     candidates = np.flatnonzero((words >= 0) & (words <= MAX_POINTS))
-    successors = candidates + 1 + 3 * words[candidates].astype(np.int64)
+    successors = candidates + 1 + width * words[candidates].astype(np.int64)
     if (len(candidates) == n_strands and candidates[0] == 0 and successors[-1] == size
             and np.array_equal(successors[:-1], candidates[1:])):
         return np.append(candidates, size)
