@@ -135,6 +135,12 @@ CLASSIFIED = {
     "test_player.py::test_an_animation_plays_and_its_time_slider_scrubs": ["slow"],
     "test_player.py::test_play_in_a_notebook_gives_an_animated_gif": ["slow"],
     "test_player.py::test_the_page_plays_and_refuses_bad_values_in_one_line": ["slow"],
+    # reconstruction datasets: a thousand strands seen from three cameras, twice over
+    "test_dataset.py::test_the_folder_holds_what_the_issue_names": ["slow"],
+    "test_dataset.py::test_groom_points_land_inside_the_masks": ["slow"],
+    "test_dataset.py::test_orientation_maps_follow_the_projected_tangents": ["slow"],
+    "test_dataset.py::test_depth_is_the_camera_depth": ["slow"],
+    "test_dataset.py::test_png_depth_with_its_scale_and_the_same_cameras": ["slow"],
 }
 
 #: The skips CI lets stand (their reasons' beginnings): each test cannot run there. Every

@@ -63,9 +63,10 @@ def _field_docs() -> dict:
 
 
 def add_groom_options(parser, *, compare: bool = False,
-                      second: str = "a second groom is shown side by side") -> None:
+                      second: str = "a second groom is shown side by side", omit=()) -> None:
     """The positional ``PRESET|PARAMS.json|FILE`` (two with ``compare``, ``second`` saying what
-    the second is), ``--preset`` and one option per HairParams field."""
+    the second is), ``--preset`` and one option per HairParams field but those in ``omit`` (a
+    command's own option of that name)."""
     from ..groom.presets import preset_names
     from ..io.load import LOAD_SUFFIXES
 
@@ -89,7 +90,7 @@ def add_groom_options(parser, *, compare: bool = False,
                             f"{SOURCE_METAVAR}, not both (default: {DEFAULT_PRESET})")
     docs = _field_docs()
     for field in dataclasses.fields(HairParams):
-        if field.name == "modifiers":  # --modifier, below
+        if field.name == "modifiers" or field.name in omit:  # --modifier, below
             continue
         kind = field_kind(field.name)
         text = f"{docs.get(field.name, '')} [default without a preset: {field.default!r}]"

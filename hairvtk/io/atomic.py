@@ -134,11 +134,11 @@ def _owner_alive(pid: int, written: float) -> bool:
 
 
 def remove_stale_temporaries(folder) -> list[Path]:
-    """Remove hidden temporary files left in ``folder`` by killed hairvtk processes.
+    """Remove hidden temporary files (and folders) left in ``folder`` by killed hairvtk processes.
 
-    Only files named like our temporaries (``.NAME.hairvtk-PID-XXXX.tmp...``) whose
-    owner is gone are removed: no process of that PID exists, or the one that does
-    started after the file was last written (the PID was reused). Returns the
+    Only files and folders named like our temporaries (``.NAME.hairvtk-PID-XXXX.tmp...``)
+    whose owner is gone are removed: no process of that PID exists, or the one that
+    does started after the file was last written (the PID was reused). Returns the
     removed paths.
     """
     removed = []
@@ -148,17 +148,72 @@ def remove_stale_temporaries(folder) -> list[Path]:
         return removed
     for entry in entries:
         match = _TEMP_NAME.match(entry.name)
-        if match is None or not entry.is_file(follow_symlinks=False):
+        if match is None or entry.is_symlink():
             continue
         try:
             written = entry.stat(follow_symlinks=False).st_mtime
         except OSError:  # removed meanwhile
             continue
-        if not _owner_alive(int(match["pid"]), written):
+        if _owner_alive(int(match["pid"]), written):
+            continue
+        if entry.is_dir(follow_symlinks=False):  # an atomic_folder's
+            import shutil
+
+            shutil.rmtree(entry.path, ignore_errors=True)
+            if not os.path.exists(entry.path):
+                removed.append(Path(entry.path))
+        else:
             with contextlib.suppress(OSError):
                 os.unlink(entry.path)
                 removed.append(Path(entry.path))
     return removed
+
+
+@contextlib.contextmanager
+def atomic_folder(path):
+    """Yield a hidden temporary folder beside ``path``; on success it becomes ``path``.
+
+    ``path`` must not exist, or be an empty folder (replaced). On any error or
+    interruption the temporary folder and what was written into it are removed,
+    so a folder of outputs appears whole or not at all (one left by a killed
+    process is removed by the next atomic write into the same folder).
+
+    Parameters
+    ----------
+    path : str or Path
+        The folder to make.
+
+    Yields
+    ------
+    Path
+        The temporary folder to write into.
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> target = pathlib.Path(tempfile.mkdtemp()) / "out"
+    >>> with atomic_folder(target) as tmp:
+    ...     _ = (tmp / "a.txt").write_text("hello")
+    >>> sorted(p.name for p in target.iterdir())
+    ['a.txt']
+    """
+    import shutil
+
+    path = Path(path)
+    folder = _folder(path)
+    remove_stale_temporaries(folder)
+    tmp = Path(tempfile.mkdtemp(prefix=f".{path.name}.hairvtk-{os.getpid()}-", suffix=".tmp",
+                                dir=folder))
+    try:
+        os.chmod(tmp, 0o777 & ~_umask())
+        yield tmp
+        if path.is_dir() and not any(path.iterdir()):
+            path.rmdir()
+        os.rename(tmp, path)
+        _fsync_dir(folder)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
 
 
 def _temp_name(path: Path, suffix: str = "") -> Path:
@@ -393,13 +448,14 @@ def write_text_atomic(path, text: str) -> Path:
 
 
 def save_png(path, image, *, metadata: dict | None = None) -> Path:
-    """Write an RGB(A) ``uint8`` image as PNG atomically, with text ``metadata`` chunks.
+    """Write an RGB(A) ``uint8`` image, or a grey one of 8 or 16 bits, as PNG atomically, with
+    text ``metadata`` chunks.
 
     Parameters
     ----------
     path : str or Path
         Destination ``.png`` file.
-    image : (h, w, 3) or (h, w, 4) uint8 ndarray
+    image : (h, w, 3) or (h, w, 4) uint8, or (h, w) uint8 or uint16 ndarray
     metadata : dict, optional
         Text chunks (for instance ``{"hairvtk:params": params.to_json()}``).
 
@@ -411,8 +467,10 @@ def save_png(path, image, *, metadata: dict | None = None) -> Path:
     from PIL import Image, PngImagePlugin
 
     image = np.asarray(image)
-    if image.ndim != 3 or image.shape[-1] not in (3, 4) or image.dtype != np.uint8:
-        raise ValueError(f"image must be (h, w, 3|4) uint8, got {image.shape} {image.dtype}")
+    grey = image.ndim == 2 and image.dtype in (np.uint8, np.uint16)
+    if not grey and (image.ndim != 3 or image.shape[-1] not in (3, 4) or image.dtype != np.uint8):
+        raise ValueError(f"image must be (h, w, 3|4) uint8 or (h, w) uint8|uint16, got "
+                         f"{image.shape} {image.dtype}")
     info = PngImagePlugin.PngInfo()
     for key, value in (metadata or {}).items():
         info.add_text(str(key), str(value))

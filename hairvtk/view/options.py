@@ -13,6 +13,12 @@ import os
 COLOR_BY = ("strand_id", "cluster_id", "s")
 #: Default picture size in pixels.
 DEFAULT_WINDOW = (1024, 768)
+#: A dataset's image size by default (``hairvtk dataset``, :mod:`hairvtk.view.dataset`).
+DATASET_WINDOW = (1000, 1000)
+#: A dataset's depth map formats: float32 ``.npy``, or 16-bit PNG with a scale.
+DEPTH_FORMATS = ("npy", "png")
+#: The most views a dataset has.
+MAX_VIEWS = 10_000
 #: The VTK render window class for off-screen pictures (Mesa's EGL: no X, no warning).
 EGL_WINDOW = "vtkEGLRenderWindow"
 #: What :func:`check_display` says when there is none.
