@@ -66,7 +66,7 @@ def colmap_project(points, K, R, t):
 
 
 def views_of(folder):
-    size, K, images = read_colmap(folder)
+    _, K, images = read_colmap(folder)
     for name, (R, t) in images.items():
         mask = np.asarray(Image.open(folder / "masks" / name)) > 127
         orientation = np.asarray(Image.open(folder / "orientation" / name)).astype(float)
@@ -186,7 +186,7 @@ def test_the_folder_holds_what_the_issue_names(dataset):
     assert image.size == SIZE and image.mode == "RGB"
     assert Image.open(folder / "masks" / names[0]).mode == "L"
     assert np.load(folder / "depth" / "000.npy").dtype == np.float32
-    size, K, images = read_colmap(folder)
+    size, _, images = read_colmap(folder)
     assert size == SIZE and list(images) == names
     assert manifest["groom"]["meters_per_unit"] == 0.01 and manifest["seed"] == 11
 
@@ -253,7 +253,7 @@ def test_depth_is_the_camera_depth(groom, dataset):
 
 
 def test_png_depth_with_its_scale_and_the_same_cameras(groom, dataset, tmp_path):
-    folder, manifest = dataset
+    folder, _ = dataset
     other = tmp_path / "png"
     second = write_dataset(groom, other, n_views=2, window_size=SIZE, seed=11, depth_format="png",
                            progress=False)
@@ -271,7 +271,7 @@ def test_png_depth_with_its_scale_and_the_same_cameras(groom, dataset, tmp_path)
 
 
 def test_an_interrupted_dataset_leaves_nothing(tmp_path, monkeypatch):
-    import hairvtk.io.atomic as atomic
+    from hairvtk.io import atomic
 
     calls = []
     real = atomic.save_png

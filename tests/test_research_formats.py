@@ -384,7 +384,7 @@ def test_tfx_random_corruption(tmp_path_factory, flips):
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", HairFormatWarning)
-            arrays, header = read_tfx_arrays(path, max_memory=1 << 20)
+            arrays, _ = read_tfx_arrays(path, max_memory=1 << 20)
     except (HairFormatError, MemoryLimitError) as error:
         assert one_line_naming(error, path)
         return

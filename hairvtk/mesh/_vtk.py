@@ -14,7 +14,8 @@ It also reads the one fact about the OpenGL context that hairvtk needs
 # ruff: noqa: F401
 from vtkmodules.util.numpy_support import vtk_to_numpy
 from vtkmodules.util.vtkConstants import VTK_INT
-from vtkmodules.vtkCommonCore import vtkLogger, vtkOutputWindow, vtkStringOutputWindow
+from vtkmodules.vtkCommonCore import (vtkFloatArray, vtkLogger, vtkOutputWindow,
+                                      vtkStringOutputWindow)
 from vtkmodules.vtkCommonDataModel import vtkMultiBlockDataSet
 from vtkmodules.vtkFiltersCore import vtkAppendPolyData
 from vtkmodules.vtkIOGeometry import vtkGLTFWriter, vtkOBJWriter, vtkSTLWriter
@@ -27,6 +28,7 @@ import vtkmodules.vtkRenderingOpenGL2  # the OpenGL implementations of the rende
 __all__ = [
     "VTK_INT",
     "vtkAppendPolyData",
+    "vtkFloatArray",
     "vtkGLTFWriter",
     "vtkLogger",
     "vtkMultiBlockDataSet",

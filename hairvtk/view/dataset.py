@@ -48,7 +48,7 @@ import numpy as np
 
 from .._checks import check_choice, check_int
 from ..mesh.lod import View, check_window_size
-from .options import DATASET_WINDOW, DEPTH_FORMATS, MAX_VIEWS  # noqa: F401 (the dataset's words)
+from .options import DATASET_WINDOW, DEPTH_FORMATS, MAX_VIEWS
 
 #: Vertical field of view of the cameras, in degrees.
 VIEW_ANGLE = 30.0
@@ -281,23 +281,52 @@ def reduce_code(image, depth, scale: int) -> tuple[np.ndarray, np.ndarray, np.nd
     >>> mask.tolist(), round(float(angles[0, 0]), 3), d.tolist()
     ([[True, False], [False, False]], 1.571, [[2.0, 0.0], [0.0, 5.0]])
     """
-    hair, angles = decode_angles(image)
-    h, w = hair.shape[0] // scale, hair.shape[1] // scale
+    image = np.asarray(image)
+    h, w = image.shape[0] // scale, image.shape[1] // scale
 
-    def blocks(values):  # (h, w, scale * scale): each pixel's samples
-        return values.reshape(h, scale, w, scale).transpose(0, 2, 1, 3).reshape(h, w, -1)
+    def blocks(values):  # (h, w, scale * scale, ...): each pixel's samples
+        values = values.reshape(h, scale, w, scale, *values.shape[2:])
+        return values.swapaxes(1, 2).reshape(h, w, scale * scale, *values.shape[4:])
 
-    depth = blocks(np.asarray(depth, dtype=np.float64))
-    hair = blocks(hair)
-    mask = hair.any(axis=2)
-    front = np.argmin(np.where(hair & np.isfinite(depth), depth, np.inf), axis=2)[..., None]
-    angle = np.take_along_axis(blocks(angles), front, axis=2)[..., 0]
-    hair_depth = np.take_along_axis(depth, front, axis=2)[..., 0]
+    depth = blocks(np.asarray(depth, dtype=np.float32))
+    hair = blocks(image[..., 2] > 127)
     seen = np.isfinite(depth)
+    mask = hair.any(axis=2)
+    front = np.argmin(np.where(hair & seen, depth, np.inf), axis=2)[..., None]
+    chosen = np.take_along_axis(blocks(image), front[..., None], axis=2)[:, :, 0]
+    _, angles = decode_angles(chosen)  # only the samples kept
+    hair_depth = np.take_along_axis(depth, front, axis=2)[..., 0]
     with np.errstate(invalid="ignore", divide="ignore"):
-        mean = np.where(seen, depth, 0.0).sum(axis=2) / seen.sum(axis=2)
+        mean = np.where(seen, depth, 0.0).sum(axis=2, dtype=np.float64) / seen.sum(axis=2)
     out = np.where(mask, hair_depth, mean)
-    return mask, np.where(mask, angle, 0.0), np.where(np.isfinite(out), out, 0.0)
+    return mask, np.where(mask, angles, 0.0), np.where(np.isfinite(out), out, 0.0)
+
+
+def zbuffer_depth(plotter) -> np.ndarray:
+    """Camera depth ``(h, w)`` of what ``plotter`` drew last, top row first, NaN where nothing.
+
+    VTK's z-buffer (in ``[0, 1]``, the perspective depth between the camera's clipping
+    planes ``n`` and ``f``) turned into the distance along the view direction,
+    ``2 n f / (f + n - (2 z - 1)(f - n))``, as ``pyvista.Plotter.get_image_depth`` does.
+
+    Parameters
+    ----------
+    plotter : pyvista.Plotter
+        Rendered, perspective, its clipping range that of the render.
+
+    Returns
+    -------
+    (h, w) float32 ndarray
+    """
+    from ..mesh._vtk import vtk_to_numpy, vtkFloatArray
+
+    width, height = plotter.render_window.GetSize()
+    buffer = vtkFloatArray()
+    plotter.render_window.GetZbufferData(0, 0, width - 1, height - 1, buffer)
+    z = vtk_to_numpy(buffer).reshape(height, width)[::-1]
+    near, far = plotter.camera.clipping_range
+    depth = (2.0 * near * far) / ((far + near) - (2.0 * z - 1.0) * (far - near))
+    return np.where(z < 1.0, depth, np.nan).astype(np.float32)
 
 
 def orientation_image(angles, mask) -> np.ndarray:
@@ -479,7 +508,7 @@ def write_dataset(groom, folder, *, n_views: int, window_size=DATASET_WINDOW, se
     with atomic_folder(folder) as out:
         for sub in ("images", "masks", "depth", "orientation", "sparse/0"):
             (out / sub).mkdir(parents=True)
-        renders = _Renders(groom, base, size, look)
+        renders = _Renders(groom, base, size, look, views[0])
         try:
             from tqdm import tqdm
 
@@ -567,12 +596,13 @@ class _Renders:
     """The two plotters of a dataset: the scene's colour picture and the code pass (at
     :data:`CODE_SCALE` times the size, reduced by :func:`reduce_code`)."""
 
-    def __init__(self, groom, base, size, look):
+    def __init__(self, groom, base, size, look, first):
         from .figure import _new_plotter
         from .scene import Scene
 
         self.color = self.code = None
-        self.scene = Scene(groom, lod="auto", window_size=size, look=look)
+        self.scene = Scene(groom, lod="auto", window_size=size, look=look, camera=first)
+        self.drawn = first  # the scene's plotter starts drawn for the first view
         self.code_size = (CODE_SCALE * size[0], CODE_SCALE * size[1])
         try:
             self.color = self.scene.plotter(off_screen=True, anti_aliasing=True)
@@ -593,12 +623,17 @@ class _Renders:
         from .figure import _apply_camera
 
         pl = self.color
-        _apply_camera(pl, view)
-        self.scene.draw(pl, view)  # the auto level of detail for this camera
+        if view is not self.drawn:
+            _apply_camera(pl, view)
+            self.scene.draw(pl, view)  # the auto level of detail for this camera
+        self.drawn = None
         pl.render_window.Render()
         color = np.asarray(pl.screenshot(return_img=True))[..., :3].copy()
         groom = self.scene.groom
-        mesh = level_of_detail(groom, "auto", self.code_size, view)  # for the finer pixels
+        # its own level of detail for the finer pixels: samples kept within a quarter of an
+        # image pixel (the colour picture's mesh, within half, drew 91 % of Figure 13's
+        # orientations within 10 degrees at 480 x 360 against 96 %)
+        mesh = level_of_detail(groom, "auto", self.code_size, view)
         tangents = np.asarray(mesh.point_data["Tangents"])
         mesh.point_data.clear()
         mesh.point_data["angle_code"] = angle_colors(image_angles(mesh.points, tangents, *camera))
@@ -608,9 +643,7 @@ class _Renders:
         _apply_camera(code, view)
         code.render_window.Render()
         image = np.asarray(code.screenshot(return_img=True))[..., :3]
-        depth = -np.asarray(code.get_image_depth(fill_value=np.nan,
-                                                 reset_camera_clipping_range=False))
-        return (color, *reduce_code(image, depth, CODE_SCALE))
+        return (color, *reduce_code(image, zbuffer_depth(code), CODE_SCALE))
 
     def close(self):
         for pl in (self.color, self.code):
