@@ -34,7 +34,7 @@ def exported_params(path) -> HairParams:
 
 
 COMMANDS = ["render", "show", "export", "stats", "compare", "convert", "figures", "sweep", "serve",
-            "simulate"]
+            "simulate", "dataset"]
 GROOM_COMMANDS = ["render", "show", "export", "stats", "compare", "serve"]
 
 
@@ -48,7 +48,7 @@ def test_help_of_every_command(capsys, command):
             assert option_name(field) in text
         assert "--preset" in text and "Strands in each cluster" in text
         assert "PRESET|PARAMS.json|FILE" in text  # every groom is named the same way
-    if command in ("render", "show", "figures"):
+    if command in ("render", "show", "figures", "dataset"):
         assert "--window-size W H" in text
     if command in ("render", "export"):
         assert "-o" in text and "--output" in text
