@@ -317,6 +317,7 @@ def test_cli_dataset_with_a_progress_bar(tmp_path, capsys):
     (["--seed", "-1"], "--seed must be an integer >= 0, got -1"),
     (["--depth", "tiff"], "--depth"),
     (["--window-size", "8", "8"], "--window-size"),
+    (["--window-size", "5000", "100"], "--window-size must be at most 4096 4096"),
     (["-o", "{full}"], "must be a new or empty folder"),
     (["-o", "{missing}/d"], "parent folder does not exist"),
     (["-o", "{file}"], "is a file, not a folder"),

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from ..values import parse_choice, parse_int
-from ..view.options import DATASET_WINDOW, DEPTH_FORMATS, MAX_VIEWS
+from ..view.options import DATASET_WINDOW, DEPTH_FORMATS, MAX_DATASET_SIDE, MAX_VIEWS
 from . import source as groom_source
 from .options import CommandError, add_command, add_window, window_size
 
@@ -53,6 +53,9 @@ def run(args) -> int:
         raise CommandError(f"--seed must be an integer >= 0, got {seed}")
     depth = parse_choice(args.depth, "--depth", DEPTH_FORMATS)
     size = window_size(args.window_size, DATASET_WINDOW)
+    if max(size) > MAX_DATASET_SIDE:
+        raise CommandError(f"--window-size must be at most {MAX_DATASET_SIDE} {MAX_DATASET_SIDE} "
+                           f"for a dataset, got {size[0]} {size[1]}")
     source.check_memory()
     groom = source.groom(lod="auto")
     from ..view.dataset import write_dataset

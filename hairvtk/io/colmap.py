@@ -85,8 +85,8 @@ def quaternion_to_rotation(quaternion) -> np.ndarray:
 
     Examples
     --------
-    >>> np.round(quaternion_to_rotation([0.5 ** 0.5, 0, 0, 0.5 ** 0.5]), 6).tolist()[0]
-    [0.0, -1.0, 0.0]
+    >>> np.round(quaternion_to_rotation([0.5 ** 0.5, 0, 0, 0.5 ** 0.5]), 6).tolist()[0] == [0, -1, 0]
+    True
     """
     q = np.asarray(quaternion, dtype=np.float64)
     single = q.ndim == 1

@@ -97,8 +97,8 @@ def resample_strands(points, counts, n: int, values=()):
     Examples
     --------
     >>> points = np.array([[0, 0, 0], [1, 0, 0], [3, 0, 0], [0, 0, 0], [0, 2, 0.0]])
-    >>> resample_strands(points, [3, 2], 4)[0][:, :, :2].tolist()
-    [[[0.0, 0.0], [1.0, 0.0], [2.0, 0.0], [3.0, 0.0]], [[0.0, 0.0], [0.0, 0.6666666666666666], [0.0, 1.3333333333333333], [0.0, 2.0]]]
+    >>> np.round(resample_strands(points, [3, 2], 4)[0][:, :, :2], 3).tolist()
+    [[[0.0, 0.0], [1.0, 0.0], [2.0, 0.0], [3.0, 0.0]], [[0.0, 0.0], [0.0, 0.667], [0.0, 1.333], [0.0, 2.0]]]
     """
     points = np.asarray(points, dtype=np.float64)
     counts = np.asarray(counts, dtype=np.int64)

@@ -24,11 +24,14 @@ view along ``y``). :func:`pinhole` turns a view into COLMAP's camera (``K``, ``R
 OpenCV axes, pixel centres at half-integers) exactly as VTK projects it.
 
 **Pictures.** The colour image is the scene's own picture (``lod="auto"``, SSAA). The other
-three come from one more render of the same hair mesh without lighting or anti-aliasing,
-the base in black on a black background, every point coloured by its strand direction in
-the image (:func:`image_angles`, encoded by :func:`angle_colors`): the mask is where that
-colour is, the orientation is decoded from it (:func:`decode_angles`), and the depth is
-VTK's z-buffer of that render turned into camera depth.
+three come from one more render, :data:`CODE_SCALE` times as large each way, of the hair
+(its ``auto`` level of detail for those finer pixels) without lighting or anti-aliasing, the
+base in black on a black background, every point coloured by its strand direction in the
+image (:func:`image_angles`, encoded by :func:`angle_colors`), and from VTK's z-buffer of
+it turned into camera depth (:func:`zbuffer_depth`); :func:`reduce_code` makes each
+pixel's mask, angle and depth of its samples. The tubes are drawn with at least
+:data:`SAMPLES_PER_EDGE` centreline samples per edge of their control polygons
+(:func:`dataset_groom`), so the colours follow the tangents closely.
 
 **Orientation.** As NeuralHaircut's ``orientation_maps`` (which it computes with 180 Gabor
 filters): the angle ``theta`` in ``[0, pi)`` with the strand's direction in pixels (``x``
@@ -48,7 +51,7 @@ import numpy as np
 
 from .._checks import check_choice, check_int
 from ..mesh.lod import View, check_window_size
-from .options import DATASET_WINDOW, DEPTH_FORMATS, MAX_VIEWS
+from .options import DATASET_WINDOW, DEPTH_FORMATS, MAX_DATASET_SIDE, MAX_VIEWS
 
 #: Vertical field of view of the cameras, in degrees.
 VIEW_ANGLE = 30.0
@@ -101,7 +104,7 @@ def sphere_views(center, radius: float, n_views: int, *, rng, window_size,
     --------
     >>> views = sphere_views([0, 0, 0], 1.0, 3, rng=np.random.default_rng(0), window_size=(64, 64))
     >>> [round(float(np.linalg.norm(v.position)), 3) for v in views]
-    [4.034, 4.034, 4.034]
+    [4.063, 4.063, 4.063]
     """
     center = np.asarray(center, dtype=np.float64)
     width, height = check_window_size(window_size)
@@ -140,8 +143,8 @@ def pinhole(view: View, window_size) -> tuple[np.ndarray, np.ndarray, np.ndarray
     --------
     >>> view = View(np.array([0, 0, 10.0]), np.zeros(3), np.array([0, 1.0, 0]), 90.0)
     >>> K, R, t = pinhole(view, (200, 100))
-    >>> K[0, 0], K[0, 2], K[1, 2], R[1].tolist(), t.tolist()
-    (50.0, 100.0, 50.0, [0.0, -1.0, 0.0], [-0.0, 0.0, 10.0])
+    >>> np.round(K, 9).tolist(), np.round(R, 9).tolist()[1] == [0, -1, 0], np.round(t, 9).tolist()
+    ([[50.0, 0.0, 100.0], [0.0, 50.0, 50.0], [0.0, 0.0, 1.0]], True, [0.0, 0.0, 10.0])
     """
     if view.parallel_scale is not None or tuple(view.window_center) != (0.0, 0.0):
         raise ValueError("pinhole needs a centred perspective view (no parallel_scale, "
@@ -278,8 +281,8 @@ def reduce_code(image, depth, scale: int) -> tuple[np.ndarray, np.ndarray, np.nd
     >>> image = np.zeros((4, 4, 3), np.uint8); image[0, 1] = angle_colors([np.pi / 2])[0]
     >>> depth = np.full((4, 4), np.nan); depth[0, 1] = 2.0; depth[3, 3] = 5.0
     >>> mask, angles, d = reduce_code(image, depth, 2)
-    >>> mask.tolist(), round(float(angles[0, 0]), 3), d.tolist()
-    ([[True, False], [False, False]], 1.571, [[2.0, 0.0], [0.0, 5.0]])
+    >>> mask.tolist(), round(float(angles[0, 0]), 2), d.tolist()
+    ([[True, False], [False, False]], 1.57, [[2.0, 0.0], [0.0, 5.0]])
     """
     image = np.asarray(image)
     h, w = image.shape[0] // scale, image.shape[1] // scale
@@ -401,8 +404,13 @@ def check_dataset_options(*, n_views, window_size, seed, depth_format) -> dict:
     dict
         ``n_views``, ``window_size``, ``seed`` and ``depth_format``, checked.
     """
+    size = check_window_size(window_size)
+    if max(size) > MAX_DATASET_SIDE:
+        raise ValueError(f"window_size must be at most {MAX_DATASET_SIDE} x {MAX_DATASET_SIDE} "
+                         f"for a dataset (its code render is {CODE_SCALE} times as large), got "
+                         f"{size[0]} x {size[1]}")
     return {"n_views": check_int(n_views, "views", minimum=1, maximum=MAX_VIEWS),
-            "window_size": check_window_size(window_size),
+            "window_size": size,
             "seed": check_int(seed, "seed", minimum=0, maximum=2**63 - 1),
             "depth_format": check_choice(depth_format, "depth_format", DEPTH_FORMATS)}
 

@@ -19,6 +19,8 @@ DATASET_WINDOW = (1000, 1000)
 DEPTH_FORMATS = ("npy", "png")
 #: The most views a dataset has.
 MAX_VIEWS = 10_000
+#: The largest side of a dataset's images, in pixels (its code render is twice as large).
+MAX_DATASET_SIDE = 4096
 #: The VTK render window class for off-screen pictures (Mesa's EGL: no X, no warning).
 EGL_WINDOW = "vtkEGLRenderWindow"
 #: What :func:`check_display` says when there is none.
