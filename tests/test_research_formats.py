@@ -432,6 +432,18 @@ def research_files(tmp_path):
     return binary, tfx
 
 
+def test_cli_compare_takes_both(tmp_path, research_files, capsys):
+    """A .tfx file against its own strands as .npz, and a .bin file against itself: 1, 1, 1."""
+    binary, tfx = research_files
+    copy = convert(tfx, tmp_path / "copy.npz")
+    for a, b in ((tfx, copy), (binary, binary)):
+        assert main(["compare", str(a), str(b), "--scale-a", "1", "--scale-b", "1", "--json"]) == 0
+        scores = json.loads(capsys.readouterr().out)["scores"]
+        assert all(row[key] == 1.0 for row in scores for key in ("precision", "recall", "f1"))
+    assert main(["compare", str(tfx), str(binary)]) == 2  # files without units need a scale
+    assert "--scale-a" in capsys.readouterr().err
+
+
 def test_cli_stats_and_convert_take_both(tmp_path, research_files, capsys):
     binary, tfx = research_files
     assert main(["stats", str(binary), "--json"]) == 0
