@@ -90,7 +90,8 @@ def groom_samples(folder, dense=4):
     tangents = spline.derivative()(u)
     tangents /= np.linalg.norm(tangents, axis=-1, keepdims=True)
     r = np.interp(u, np.linspace(0, 1, m), np.arange(m)).round().astype(int)  # nearest sample's
-    return spline(u).reshape(-1, 3), tangents.reshape(-1, 3), radius.reshape(-1, m)[:, r].reshape(-1)
+    radius = radius.reshape(-1, m)[:, r]
+    return spline(u).reshape(-1, 3), tangents.reshape(-1, 3), radius.reshape(-1)
 
 
 def visible(pixels, depth_of_points, radius, depth_map):

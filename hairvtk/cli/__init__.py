@@ -48,8 +48,8 @@ from .source import DEFAULT_PRESET  # noqa: F401
 
 #: The commands, in the order ``--help`` lists them: name -> module (add_parser, run).
 COMMANDS = {"render": render, "show": show, "export": export, "stats": stats, "compare": compare,
-            "convert": convert, "figures": figures, "sweep": sweep, "serve": serve, "simulate": simulate,
-            "dataset": dataset}
+            "convert": convert, "figures": figures, "sweep": sweep, "serve": serve,
+            "simulate": simulate, "dataset": dataset}
 
 
 def build_parser() -> Parser:

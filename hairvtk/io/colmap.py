@@ -56,7 +56,8 @@ def rotation_to_quaternion(rotation) -> np.ndarray:
         if k == 0:
             s = 2.0 * np.sqrt(1.0 + trace[rows])
             q[rows] = np.column_stack([0.25 * s, (m[:, 2, 1] - m[:, 1, 2]) / s,
-                                       (m[:, 0, 2] - m[:, 2, 0]) / s, (m[:, 1, 0] - m[:, 0, 1]) / s])
+                                       (m[:, 0, 2] - m[:, 2, 0]) / s,
+                                       (m[:, 1, 0] - m[:, 0, 1]) / s])
         else:
             i = k - 1
             j, l = (i + 1) % 3, (i + 2) % 3
@@ -85,7 +86,8 @@ def quaternion_to_rotation(quaternion) -> np.ndarray:
 
     Examples
     --------
-    >>> np.round(quaternion_to_rotation([0.5 ** 0.5, 0, 0, 0.5 ** 0.5]), 6).tolist()[0] == [0, -1, 0]
+    >>> quarter = quaternion_to_rotation([0.5 ** 0.5, 0, 0, 0.5 ** 0.5])  # 90 degrees about z
+    >>> np.round(quarter, 6).tolist()[0] == [0, -1, 0]
     True
     """
     q = np.asarray(quaternion, dtype=np.float64)

@@ -97,8 +97,9 @@ def resample_strands(points, counts, n: int, values=()):
     Examples
     --------
     >>> points = np.array([[0, 0, 0], [1, 0, 0], [3, 0, 0], [0, 0, 0], [0, 2, 0.0]])
-    >>> np.round(resample_strands(points, [3, 2], 4)[0][:, :, :2], 3).tolist()
-    [[[0.0, 0.0], [1.0, 0.0], [2.0, 0.0], [3.0, 0.0]], [[0.0, 0.0], [0.0, 0.667], [0.0, 1.333], [0.0, 2.0]]]
+    >>> out, _ = resample_strands(points, [3, 2], 4)
+    >>> out[0, :, 0].tolist(), np.round(out[1, :, 1], 3).tolist()
+    ([0.0, 1.0, 2.0, 3.0], [0.0, 0.667, 1.333, 2.0])
     """
     points = np.asarray(points, dtype=np.float64)
     counts = np.asarray(counts, dtype=np.int64)

@@ -77,7 +77,8 @@ CODE_SCALE = 2
 
 def sphere_views(center, radius: float, n_views: int, *, rng, window_size,
                  view_angle: float = VIEW_ANGLE, fill: float = FILL) -> list[View]:
-    """``n_views`` cameras on a sphere around ``center``, looking at it, directions drawn by ``rng``.
+    """``n_views`` cameras on a sphere around ``center``, looking at it, their directions drawn
+    by ``rng``.
 
     Parameters
     ----------
@@ -333,7 +334,8 @@ def zbuffer_depth(plotter) -> np.ndarray:
 
 
 def orientation_image(angles, mask) -> np.ndarray:
-    """Angles as NeuralHaircut's orientation map: ``round(theta / pi * 180) mod 180``, 0 off ``mask``.
+    """Angles as NeuralHaircut's orientation map: ``round(theta / pi * 180) mod 180``, 0 off
+    ``mask``.
 
     Parameters
     ----------
