@@ -301,10 +301,10 @@ class _CrashOnNineParts(distributed.WorkerPlugin):
 
         real = engine.run_task
 
-        def run_task(task, outdir, render):
+        def run_task(task, outdir, render, *rest):
             if task.params.get("parts") == 9:
                 os._exit(70)
-            return real(task, outdir, render)
+            return real(task, outdir, render, *rest)
 
         self.real = real
         engine.run_task = run_task
@@ -437,7 +437,7 @@ def dask_setup(worker):
     gate, real = Path(os.environ["HAIRVTK_TEST_GATE"]), engine.run_task
     closing = (Status.closing, Status.closed, Status.failed)
 
-    def run_task(task, outdir, render):
+    def run_task(task, outdir, render, *rest):
         if task.params.get("parts") == 9 and not gate.exists():
             gate.with_name(f"waiting-{worker.name}").touch()
             deadline = time.monotonic() + 120
@@ -445,7 +445,7 @@ def dask_setup(worker):
                 if worker.status in closing:
                     raise RuntimeError("the worker is closing: the gated row is not run")
                 time.sleep(0.02)
-        return real(task, outdir, render)
+        return real(task, outdir, render, *rest)
 
     engine.run_task = run_task
 """

@@ -543,8 +543,9 @@ def render_scene(scene, filename=None, *, spp: int = DEFAULT_SPP, melanin=None, 
     with tempfile.TemporaryDirectory(prefix="hairvtk-mitsuba-") as folder:
         loaded = mi.load_dict(scene_dict(scene, folder, spp=passes[0], melanin=melanin, view=view))
         total = None
+        # a pass is slow and there are few of them: every one is drawn (mininterval=0)
         with tqdm(total=spp, desc=f"mitsuba {chosen}", unit="spp", disable=not progress,
-                  leave=False) as bar:
+                  leave=False, mininterval=0) as bar:
             for seed, samples in enumerate(passes):
                 image = np.asarray(mi.render(loaded, spp=samples, seed=seed), dtype=np.float64)
                 total = image * samples if total is None else total + image * samples
