@@ -230,8 +230,10 @@ class Groom:
         self.through_points = bool(through_points)
         self.shape = base
         self.params = params
-        self.samples_along = check_int(samples_along, "samples_along", minimum=3, maximum=4096)
-        self.samples_around = check_int(samples_around, "samples_around", minimum=3, maximum=4096)
+        self.samples_along = check_int(samples_along, "samples_along", minimum=3,
+                                       maximum=tubes.MAX_SAMPLES)
+        self.samples_around = check_int(samples_around, "samples_around", minimum=3,
+                                        maximum=tubes.MAX_SAMPLES)
         self.rings = check_choice(rings, "rings", RINGS)
         self.metadata = dict(metadata or {})
         self._points = self._normals = self._topology = None
@@ -240,7 +242,7 @@ class Groom:
 
     @classmethod
     def from_curves(cls, points, counts, *, radius=1.0, base=None, cluster_ids=None,
-                    through_points: bool = True, samples_along: int = 20,
+                    through_points: bool = True, samples_along: int | None = None,
                     samples_around: int = 20, rings: str = "aligned",
                     metadata: dict | None = None, color=None, opacity=None) -> "Groom":
         """A groom from any curves: every strand becomes the paper's twisted NURBS cylinder.
@@ -268,8 +270,14 @@ class Groom:
             interpolation, :func:`hairvtk.groom.tubes.interpolation_matrix`),
             for measured hair. ``False``: the points are the centreline's
             control points, as the paper's ring centres are.
-        samples_along, samples_around : int, default: 20
-            Tessellation of every tube.
+        samples_along : int, optional
+            Samples along every tube. Default: the curves' own detail, one
+            per point of the longest strand and at least 20
+            (:func:`hairvtk.groom.tubes.own_samples_along`), so strands of
+            many points (a file's tight curls) are drawn as they are, not as
+            20-sample zig-zags. A number given wins.
+        samples_around : int, default: 20
+            Samples around every tube.
         rings : {"aligned", "translate"}, default: "aligned"
         metadata : dict, optional
         color : (3,), (n_strands, 3) or (n_points, 3) array_like, optional
@@ -309,6 +317,8 @@ class Groom:
             raise ValueError(f"counts add up to {int(counts.sum())} points, but points has "
                              f"{len(points)}")
         n, n_points = len(counts), len(points)  # the tubes' memory is checked when made
+        if samples_along is None:
+            samples_along = tubes.own_samples_along(counts)
         radius = _per_point(radius, counts, n_points)
         offsets = np.zeros(n + 1, dtype=np.int64)
         np.cumsum(counts, out=offsets[1:])

@@ -10,8 +10,9 @@ surfaces of one point count in one contraction per block of strands.
 
 The rules, each defined once here: the centreline's knots
 (:func:`centerline_knots`), the sample grids along and around
-(:func:`along_parameters`, :func:`around_parameters`) and the taper
-(:func:`taper_radii`).
+(:func:`along_parameters`, :func:`around_parameters`), how many samples
+along draw curves at their own detail (:func:`own_samples_along`) and the
+taper (:func:`taper_radii`).
 """
 
 from __future__ import annotations
@@ -31,6 +32,10 @@ from ._pages import empty as fresh_array
 DEGREE = 2
 #: Strands per block of the per-strand frame arithmetic.
 BLOCK = 8192
+#: Samples along a tube when nothing asks for more (the paper's 20 x 20 grid).
+SAMPLES_ALONG = 20
+#: Most samples along (and around) a tube.
+MAX_SAMPLES = 4096
 
 
 def centerline_knots(n_control: int) -> np.ndarray:
@@ -52,6 +57,37 @@ def centerline_degree(n_control: int) -> int:
 def along_parameters(samples_along: int) -> np.ndarray:
     """The ``u`` (and ``s``) samples along every strand: ``samples_along`` evenly from 0 to 1."""
     return np.linspace(0.0, 1.0, samples_along)
+
+
+def own_samples_along(counts, minimum: int = SAMPLES_ALONG) -> int:
+    """Samples along every tube that draw curves of ``counts`` points at their own detail.
+
+    One sample per point of the longest strand, at least ``minimum``, at most
+    :data:`MAX_SAMPLES`. A centreline through its points
+    (:func:`interpolation_matrix`) passes them at ``i / (k - 1)``, which are
+    :func:`along_parameters` ``(k)``: a strand of the longest strands' count
+    is sampled exactly at its own points, and the tube follows the file's
+    polyline however tightly it curls; the level of detail (``auto``) then
+    keeps, per strand and camera, only the samples the screen needs.
+
+    Parameters
+    ----------
+    counts : (n_strands,) array_like of int
+        Points per strand.
+    minimum : int, default: :data:`SAMPLES_ALONG`
+
+    Returns
+    -------
+    int
+
+    Examples
+    --------
+    >>> own_samples_along([4, 199, 25]), own_samples_along([4, 7]), own_samples_along([])
+    (199, 20, 20)
+    """
+    counts = np.asarray(counts)
+    longest = int(counts.max()) if counts.size else 0
+    return min(max(int(minimum), longest), MAX_SAMPLES)
 
 
 def around_parameters(samples_around: int) -> np.ndarray:

@@ -730,8 +730,8 @@ def _check_legacy_read(path, mesh, n_lines, bad):
 
 
 def load(path, *, base=None, radius=None, through_points: bool = True,
-         max_memory: float | None = None, samples_along: int = 20, samples_around: int = 20,
-         keep_points: bool = True):
+         max_memory: float | None = None, samples_along: int | None = None,
+         samples_around: int = 20, keep_points: bool = True):
     """Read a hair file as a :class:`~hairvtk.Groom`: every strand a twisted NURBS cylinder.
 
     Parameters
@@ -753,8 +753,14 @@ def load(path, *, base=None, radius=None, through_points: bool = True,
         points are control points).
     max_memory : float, optional
         Bytes the read may allocate (default: half the available memory).
-    samples_along, samples_around : int, default: 20
-        Tessellation of every tube.
+    samples_along : int, optional
+        Samples along every tube. Default: the file's own detail, one per
+        point of its longest strand and at least 20
+        (:func:`hairvtk.groom.tubes.own_samples_along`): a file's strands are
+        drawn through their own points, however tightly they curl. A number
+        given wins (``--samples-along`` on the command line).
+    samples_around : int, default: 20
+        Samples around every tube.
     keep_points : bool, default: True
         ``False``, for a groom that is only drawn (``hairvtk render FILE``):
         with ``through_points``, the strands hold the centrelines' control
@@ -821,7 +827,7 @@ def control_points_only(groom):
 
 
 def groom_from_arrays(hair: HairArrays, *, base=None, radius=None, through_points: bool = True,
-                      samples_along: int = 20, samples_around: int = 20):
+                      samples_along: int | None = None, samples_around: int = 20):
     """A groom from :class:`HairArrays` (see :func:`load`)."""
     from ..groom import MemoryLimitError
     from ..groom.model import Groom

@@ -1,7 +1,9 @@
 """Cameras: the framing camera, orbits around it, and camera files.
 
 Every picture starts from :func:`default_camera`, which frames the whole
-groom (base included) from a view that suits its base (:data:`DEFAULT_VIEWS`).
+groom (base included) from a view that suits its base (:data:`DEFAULT_VIEWS`),
+with the groom's up axis pointing up on the screen (:func:`groom_up`: ``+y``,
+which gravity pulls against, or the file's own up axis).
 ``camera=`` (Python) and ``--camera`` (command line) then take:
 
 - ``None``: that framing camera;
@@ -30,7 +32,8 @@ import numpy as np
 
 from ..mesh.lod import View, as_view, check_window_size
 
-#: Named view directions (towards the camera) and up vectors for ``camera=``.
+#: Named view directions (towards the camera) and up vectors for ``camera=`` (in world
+#: axes; the default view takes only the direction, and the groom's up, :func:`groom_up`).
 VIEWS = {
     "iso": ((1.0, 1.0, 1.0), (0.0, 0.0, 1.0)),
     "xy": ((0.0, 0.0, 1.0), (0.0, 1.0, 0.0)),
@@ -39,10 +42,12 @@ VIEWS = {
     "front": ((0.0, 0.0, 1.0), (0.0, 1.0, 0.0)),
     "three_quarter": ((1.0, 0.8, 1.0), (0.0, 1.0, 0.0)),
     "high": ((1.0, 1.0, 2.0), (0.0, 0.0, 1.0)),
+    "tilted": ((0.0, 1.0, math.sqrt(2.0)), (0.0, 1.0, 0.0)),
 }
-#: Default view per base: the plane from a three-quarter view above, the torus from
-#: higher up (55 degrees) so its hole shows through the hair, anything else isometric.
-DEFAULT_VIEWS = {"plane": "three_quarter", "torus": "high"}
+#: Default view per base: the plane from a three-quarter view above; the torus (around z,
+#: standing in the xy plane when y is up) from 55 degrees above its plane, on the side of +y,
+#: so its hole shows through the hair and y stays up; anything else isometric.
+DEFAULT_VIEWS = {"plane": "three_quarter", "torus": "tilted"}
 #: Fraction of the window the framed groom fills.
 FILL = 0.92
 #: Keys of a camera file.
@@ -106,12 +111,26 @@ def frame_view(points, direction, up, window_size, *, view_angle: float = 30.0,
     return View(center + distance * back, center, true_up, view_angle, None)
 
 
+def groom_up(groom) -> np.ndarray:
+    """The groom's up axis, unit ``(3,)``: what its default view shows pointing up.
+
+    ``+y`` (every base grows its hair along it and gravity pulls along
+    ``-y``), or ``+z`` for a file whose stage says Z is up (the same axis
+    :func:`hairvtk.groom.dynamics.default_gravity` pulls against).
+    """
+    from ..groom.dynamics.animation import up_axis
+
+    return np.asarray(up_axis(groom), dtype=float)
+
+
 def default_camera(groom, window_size, view: str | None = None, *, left_margin: float = 0.0) -> View:
     """The camera that frames ``groom``, from ``view`` (default: :data:`DEFAULT_VIEWS`).
 
-    The default view is in the base's own frame (``shape.axes``: the
-    identity for a grown groom's base, turned for one fitted under loaded
-    hair), so a fitted plane is seen from three quarters above it.
+    The default view's direction is in the base's own frame (``shape.axes``:
+    the identity for a grown groom's base, turned for one fitted under loaded
+    hair), so a fitted plane is seen from three quarters above it; its up is
+    the groom's up axis (:func:`groom_up`), which points straight up on the
+    screen (the base's own up only when the view looks along that axis).
 
     ``left_margin`` is a fraction of the window's width kept free on the left
     (for the interactive window's controls): the groom is framed in the rest.
@@ -123,7 +142,7 @@ def default_camera(groom, window_size, view: str | None = None, *, left_margin: 
     window_size : (int, int)
     view : str, optional
         A key of :data:`VIEWS` (``"iso"``, ``"xy"``, ``"xz"``, ``"yz"``, ``"front"``,
-        ``"three_quarter"``, ``"high"``), in world axes. Default: the base kind's
+        ``"three_quarter"``, ``"high"``, ``"tilted"``), in world axes. Default: the base kind's
         :data:`DEFAULT_VIEWS` entry (else ``"iso"``), in the base's own frame.
     left_margin : float, default: 0.0
         Fraction of the window's width kept free on the left.
@@ -140,6 +159,8 @@ def default_camera(groom, window_size, view: str | None = None, *, left_margin: 
     if own and groom.shape is not None:
         axes = np.asarray(groom.shape.axes, dtype=float)
         direction, up = axes @ np.asarray(direction, float), axes @ np.asarray(up, float)
+    if own:
+        up = _up_across(groom_up(groom), direction, up)
     step = max(1, groom.n_strands // 20000)
     points = [groom.spines[::step].reshape(-1, 3)]
     if groom.shape is not None:
@@ -150,6 +171,13 @@ def default_camera(groom, window_size, view: str | None = None, *, left_margin: 
     if left_margin:
         framed = dataclasses.replace(framed, window_center=(-left_margin, 0.0))
     return framed
+
+
+def _up_across(up, direction, fallback):
+    """``up``, unless the view looks along it (within a degree): then ``fallback``."""
+    up, direction = np.asarray(up, dtype=float), np.asarray(direction, dtype=float)
+    sine = np.linalg.norm(np.cross(up, direction)) / (np.linalg.norm(up) * np.linalg.norm(direction))
+    return up if sine > math.sin(math.radians(1.0)) else np.asarray(fallback, dtype=float)
 
 
 def _rotate(vectors, axis, degrees):
