@@ -264,6 +264,33 @@ def test_auto_follows_the_files_polyline(curly):
         assert worst_in_radii({strand: line}, polylines, radii, [strand])[1] < WITHIN
 
 
+@pytest.mark.parametrize("lod", ["full", "auto"])
+def test_render_draws_the_file_as_the_preset(curly, tmp_path, lod):
+    """``hairvtk render FILE`` and ``hairvtk render curly``, one camera close to the ringlets:
+    the same picture (pixels more than 40 grey levels apart: 0.003 %), where the file at 20
+    samples along differs on 7 % of them."""
+    import imageio.v3 as iio
+
+    from hairvtk.cli import main
+
+    _, path = curly
+    picture = ["--lod", lod, "--window-size", *map(str, WINDOW), "--camera", "25", "5", "2.2",
+               "--color", "blonde", "--samples-around", "10"]
+
+    def render(*source):
+        out = tmp_path / f"{len(list(tmp_path.iterdir()))}.png"
+        assert main(["render", *source, *picture, "-o", str(out)]) == 0
+        return iio.imread(out)[..., :3].astype(int)
+
+    preset = render("curly", "--clusters", str(CURLY["clusters"]))
+
+    def apart(image):  # the fraction of pixels more than 40 grey levels from the preset's
+        return np.mean(np.abs(image - preset).max(axis=-1) > 40)
+
+    assert apart(render(str(path), "--base", "sphere")) < 0.001
+    assert apart(render(str(path), "--base", "sphere", "--samples-along", "20")) > 0.03
+
+
 def test_the_page_draws_the_same_mesh(curly):
     """``hairvtk serve FILE``'s still mesh: the file's polyline on the screen."""
     pytest.importorskip("trame")
