@@ -2,6 +2,7 @@
 
     python scripts/bench_window.py [--seconds 3] [--json out.json] [--file FILE] [--size W H]
     python scripts/bench_window.py --write-file hair.hair [--strands 10000] [--points 16]
+    python scripts/bench_window.py --file FILE --against-samples-along 20
 
 With ``--file``, the window is opened on that hair file instead (``interactive(path)``:
 the same scene, moving mesh and refinement), and the releases are of its modifier
@@ -24,6 +25,10 @@ hair, then to the frame at the window's full level of detail.
 Baseline, in the same process: the same window with
 ``hair_window.coarse_while_moving = False`` (the window before issue 14: the
 still mesh drawn while moving, the regrow built in full before its frame).
+With ``--against-samples-along N`` (and ``--file``), the baseline is instead
+the same window on the file read at ``N`` samples along (``load(FILE,
+samples_along=N)``: with 20, every file before issue 30, which draws a file
+at its own detail).
 Software rendering here shares two cores with whatever else runs: the load
 average is printed with the numbers.
 """
@@ -194,7 +199,8 @@ def write_file(path, n_strands, n_points):
     return path
 
 
-def measure(seconds, file=None):
+def measure(seconds, file=None, against_along=None):
+    from hairvtk import load
     from hairvtk.groom.presets import load_preset
     from hairvtk.view import interactive
     from hairvtk.view.scene import as_source
@@ -204,9 +210,15 @@ def measure(seconds, file=None):
     results = {"n_strands": n_strands, "window_size": list(SIZE), "lod": "auto",
                "file": None if file is None else str(file),
                "load_average_before": os.getloadavg()[0]}
-    for mode, coarse in (("baseline", False), ("window", True)):
+    if against_along is not None:
+        results["against_samples_along"] = against_along
+        results["samples_along"] = load(file).samples_along
+        sources = {"baseline": load(file, samples_along=against_along), "window": source}
+    else:
+        sources = {"baseline": source, "window": source}
+    for mode, coarse in (("baseline", against_along is not None), ("window", True)):
         with tempfile.TemporaryDirectory() as folder:
-            pl = interactive(source, window_size=SIZE, lod="auto",
+            pl = interactive(sources[mode], window_size=SIZE, lod="auto",
                              screenshot_path=Path(folder) / "w.png")
             try:
                 pl.hair_window.coarse_while_moving = coarse
@@ -235,7 +247,46 @@ def _seconds(value) -> str:
     return "-" if value is None else f"{value:.2f} s"
 
 
+def markdown_along(r) -> list:
+    """The table of ``--against-samples-along``: the file at its own detail against N along."""
+    base, new = r["baseline"], r["window"]
+    rows = [(f"{r['samples_along']} along (its own detail)", new),
+            (f"{r['against_samples_along']} along (`load(FILE, samples_along="
+             f"{r['against_samples_along']})`)", base)]
+    lines = [f"The file {Path(r['file']).name} ({r['n_strands']:,} strands) in the real window, "
+             f"{r['window_size'][0]} x {r['window_size'][1]} under Xvfb, `lod=\"auto\"`, at its "
+             f"own detail and at {r['against_samples_along']} samples along, one after the other "
+             f"in one process. Load average {r['load_average_before']:.1f} before, "
+             f"{r['load_average_after']:.1f} after (2 cores, shared).",
+             "",
+             "| samples along | frames/s moving | CPU s per moving frame | frames/s still | CPU s "
+             "per still frame | full look after the mouse stops | a release shown after | its "
+             "full detail after |",
+             "|---|---:|---:|---:|---:|---:|---:|---:|"]
+    for name, row in rows:
+        lines.append(f"| {name} | {row['moving_fps']:.1f} | {row['moving_cpu_per_frame_s']:.3f} | "
+                     f"{row['still_fps']:.1f} | {row['still_cpu_per_frame_s']:.3f} | "
+                     f"{_seconds(row['release_to_still_s'])} | {row['shown_s']:.2f} s | "
+                     f"{row['detail_s']:.2f} s |")
+    lines.append(f"| **own / {r['against_samples_along']}** | "
+                 f"**{new['moving_fps'] / base['moving_fps']:.2f}x** | | "
+                 f"**{new['still_fps'] / base['still_fps']:.2f}x** | | "
+                 f"{_ratio(new['release_to_still_s'], base['release_to_still_s'])} | "
+                 f"{new['shown_s'] / base['shown_s']:.2f}x | "
+                 f"{new['detail_s'] / base['detail_s']:.2f}x |")
+    split = new["split"]
+    lines += ["", f"At its own detail, a release's split: the moving mesh "
+                  f"{split['moving_mesh_s']:.3f} s, the `auto` mesh {split['auto_mesh_s']:.3f} s."]
+    return lines
+
+
+def _ratio(a, b) -> str:
+    return "-" if a is None or b is None else f"{a / b:.2f}x"
+
+
 def markdown(r) -> list:
+    if "against_samples_along" in r:
+        return markdown_along(r)
     base, new, split = r["baseline"], r["window"], r["window"]["split"]
     what = (f"Figure 13 ({r['n_strands']:,} strands)" if not r.get("file") else
             f"The file {Path(r['file']).name} ({r['n_strands']:,} strands; releases of its "
@@ -287,7 +338,11 @@ def main(argv=None):
     parser.add_argument("--points", type=int, default=16)
     parser.add_argument("--size", type=int, nargs=2, default=list(SIZE), metavar=("W", "H"),
                         help="window size in pixels (default: %(default)s)")
+    parser.add_argument("--against-samples-along", type=int, default=None, metavar="N",
+                        help="with --file: the baseline is the file read at N samples along")
     args = parser.parse_args(argv)
+    if args.against_samples_along is not None and not args.file:
+        parser.error("--against-samples-along needs --file")
     SIZE = tuple(args.size)
     if args.write_file:
         print(write_file(args.write_file, args.strands, args.points))
@@ -300,7 +355,9 @@ def main(argv=None):
             subprocess.run(["xvfb-run", "-a", "-s", "-screen 0 1600x1200x24", sys.executable,
                             __file__, "--seconds", str(args.seconds), "--json", str(out),
                             "--size", *map(str, SIZE)]
-                           + (["--file", args.file] if args.file else []),
+                           + (["--file", args.file] if args.file else [])
+                           + (["--against-samples-along", str(args.against_samples_along)]
+                              if args.against_samples_along is not None else []),
                            check=True, timeout=600)
             results = json.loads(out.read_text())  # the child printed the table
         if args.json:
@@ -309,7 +366,7 @@ def main(argv=None):
     else:
         if not shutil.which("xdotool"):
             raise SystemExit("bench_window: xdotool is missing (Debian package 'xdotool')")
-        results = measure(args.seconds, args.file)
+        results = measure(args.seconds, args.file, args.against_samples_along)
         results["markdown"] = markdown(results)
         if args.json:
             Path(args.json).write_text(json.dumps(results, indent=2))
