@@ -5,6 +5,7 @@
     python scripts/bench_files.py --memory-only   # the peak memory alone (no timings)
     python scripts/bench_files.py --before [--widths 1 15]   # also at 20 samples along
     python scripts/bench_files.py --file FILE.hair [--rounds 2]   # a file of your own, --before
+    python scripts/bench_files.py --write-file FILE.hair [--widths 15]   # write the groom's file
 
 For each strand width (the median projected width in pixels of the strands
 in the default camera at 1024 x 768), a groom of ``--strands`` strands of
@@ -32,7 +33,8 @@ libraries' pages too). Also measured: reading the ``.hair`` file against
 ``--samples-along 20``: the path every file took before a file was drawn at
 its own detail (issue 30: one sample along per point of its longest
 strand), so the ratio of the two is measured in one process. ``--file``
-times ``auto`` and ``lines`` on a file of your own, both ways (no pyvista).
+times ``auto`` and ``lines`` on a file of your own, both ways (no pyvista);
+``--write-file`` writes the ``.hair`` file of the first of ``--widths``.
 """
 
 from __future__ import annotations
@@ -326,8 +328,21 @@ def main(argv=None):
                         help="also render with --samples-along 20 (before issue 30), in turn")
     parser.add_argument("--file", default=None,
                         help="time auto and lines on this file, own detail and 20 along")
+    parser.add_argument("--write-file", default=None, metavar="FILE.hair",
+                        help="write the .hair file of the first width and exit")
     args = parser.parse_args(argv)
     from threadpoolctl import threadpool_limits
+
+    if args.write_file:
+        import shutil
+
+        with tempfile.TemporaryDirectory() as folder:
+            hair, _, radius, width = make_files(Path(folder), args.strands, args.points,
+                                                args.widths[0])
+            shutil.move(hair, args.write_file)
+        print(f"wrote {args.write_file} ({args.strands:,} strands of {args.points} points, "
+              f"radius {radius:.4g}, {width:.1f} px wide)")
+        return None
 
     with threadpool_limits(limits=1, user_api="blas"):
         if args.file:
