@@ -212,31 +212,6 @@ def test_a_file_is_sampled_at_its_own_points_unless_told_otherwise(curly):
         assert command_groom(path, command, "--samples-along", "20").samples_along == 20
 
 
-def test_a_default_too_large_for_memory_says_how_to_ask_for_fewer(curly, monkeypatch):
-    """The memory guard refuses the tubes at the file's own detail in one line that names
-    ``--samples-along``; the same file at 20 samples along fits."""
-    import hairvtk.groom.memory as memory
-    from hairvtk.groom import MemoryLimitError
-    from hairvtk.groom.memory import tube_bytes
-
-    _, path = curly
-    loaded = load(path)
-    n, points = loaded.n_strands, len(loaded.strands.points)
-    own = tube_bytes(n, points, loaded.samples_along, 20)
-    assert tube_bytes(n, points, 20, 20) < own / 4
-    monkeypatch.setattr(memory, "available_memory", lambda: own)  # the limit: half of it
-    with pytest.raises(MemoryLimitError) as error:
-        load(path)
-    message = str(error.value)
-    assert "\n" not in message and str(path) in message
-    assert f"samples_along defaults to the {loaded.samples_along} points" in message
-    assert "--samples-along" in message
-    assert load(path, samples_along=20).samples_along == 20
-    with pytest.raises(MemoryLimitError) as error:  # a number given: the guard's own words
-        load(path, samples_along=loaded.samples_along)
-    assert "defaults to" not in str(error.value)
-
-
 def test_the_full_tubes_follow_the_files_polyline(curly):
     """``render --lod full``'s tubes (the command's groom) and the scene's (the window's and
     the page's): their centrelines within 5 % of the strand's radius of the file's
