@@ -1,8 +1,9 @@
 """A hair file drawn at its own detail, and the default view with the groom's up axis up.
 
-A ``.hair`` file exported from the ``curly`` preset has 176-199 points a
-strand; loaded at the paper's 20 samples along, its ringlets were drawn as
-zig-zags 3-9 radii off the file's own polyline. The rendered centreline is
+A ``.hair`` file exported from the ``curly`` preset has 156-199 points a
+strand (fewer clusters, fewer points); loaded at the paper's 20 samples
+along, its ringlets were drawn as zig-zags 2.7-9.9 radii (of the strand's
+tip) off the file's own polyline. The rendered centreline is
 measured here from the meshes the pictures, the window and ``serve`` draw:
 the rings' centres of the ``full`` tubes, the midpoints between the two
 silhouettes of the ``auto`` half tubes.
@@ -215,7 +216,7 @@ def test_a_file_is_sampled_at_its_own_points_unless_told_otherwise(curly):
 def test_the_full_tubes_follow_the_files_polyline(curly):
     """``render --lod full``'s tubes (the command's groom) and the scene's (the window's and
     the page's): their centrelines within 5 % of the strand's radius of the file's
-    polyline, both ways (1.6-9 radii at 20 samples along)."""
+    polyline, both ways (up to 8.6 radii at 20 samples along)."""
     from hairvtk.view.scene import Scene
 
     _, path = curly
@@ -293,8 +294,7 @@ def test_render_draws_the_file_as_the_preset(curly, tmp_path, lod):
 
 def test_the_page_draws_the_same_mesh(curly):
     """``hairvtk serve FILE``'s still mesh: the file's polyline on the screen."""
-    pytest.importorskip("trame")
-    from hairvtk.view.web import HairApp
+    from hairvtk.view.web import HairApp  # trame: the test extra
 
     _, path = curly
     polylines, _ = file_polylines(path)
