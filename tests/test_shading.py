@@ -82,11 +82,13 @@ def test_hair_shading_renders_off_screen_and_differs_from_phong(groom, pictures)
     assert _hair(hair).mean() > 0.05 and abs(_hair(hair).mean() - _hair(phong).mean()) < 0.02
     colours = hair[_hair(hair)].astype(float)
     assert np.median(colours[:, 0]) > np.median(colours[:, 1]) > np.median(colours[:, 2])
-    assert np.abs(hair.astype(int) - phong.astype(int)).mean() > 3
+    # over the hair's pixels (29-30 grey levels measured), not the picture's, which goes with
+    # how much of it the framing gives the hair
+    assert np.abs(hair.astype(int) - phong.astype(int))[_hair(hair)].mean() > 20
     # phong is one colour under VTK's lights: its hue varies only at the edges (a spread of
-    # 0.0029 of the hue circle here, hair shading without its per-strand spread 0.0024); hair's
+    # 0.0031 of the hue circle here, hair shading without its per-strand spread 0.0022); hair's
     # strands each get a hue within +-color_spread/10 (0.12 / 10 / sqrt(3) = 0.0069 as a
-    # spread; 0.0075 here)
+    # spread; 0.0077 here)
     assert _hue_spread(hair) > 0.005 > _hue_spread(phong)
 
 
