@@ -43,7 +43,7 @@ STATED = {
     "groom.roots, groom.directions": lambda n: _per_strand_arrays(n["groom"]),
     "curls.strands ": lambda n: repr(n["curls"].strands).startswith(
         "Curves(2 curves, 45 points, 5-40 points each; "),
-    "curls.surface.n_points ": lambda n: n["curls"].surface.n_points == 800,
+    "curls.surface.n_points ": lambda n: n["curls"].surface.n_points == 1600,
     "ring = circle(radius=1.0)": lambda n: (len(n["ring"].control_points) == 9
                                             and not np.allclose(n["ring"].weights, 1.0)),
     "ring.evaluate(np.linspace(0, 1, 5))": lambda n: _on_a_circle(

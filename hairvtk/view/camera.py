@@ -112,11 +112,19 @@ def frame_view(points, direction, up, window_size, *, view_angle: float = 30.0,
 
 
 def groom_up(groom) -> np.ndarray:
-    """The groom's up axis, unit ``(3,)``: what its default view shows pointing up.
+    """The groom's up axis: what its default view shows pointing up.
 
-    ``+y`` (every base grows its hair along it and gravity pulls along
-    ``-y``), or ``+z`` for a file whose stage says Z is up (the same axis
-    :func:`hairvtk.groom.dynamics.default_gravity` pulls against).
+    Parameters
+    ----------
+    groom : hairvtk.Groom
+        Its ``metadata["up_axis"]`` (a USD stage's) says which, if any.
+
+    Returns
+    -------
+    (3,) float ndarray
+        ``+y`` (every base grows its hair along it and gravity pulls along
+        ``-y``), or ``+z`` for a file whose stage says Z is up: the axis
+        :func:`hairvtk.groom.dynamics.default_gravity` pulls against.
     """
     from ..groom.dynamics.animation import up_axis
 
