@@ -21,6 +21,12 @@ from .._checks import check_array
 #: unless a colour is given (:mod:`hairvtk.view.look`).
 COLOR, OPACITY = "color", "opacity"
 
+#: The curve attributes that tell guides and children apart (the ``interpolate`` modifier's):
+#: ``guide`` ``(n,)`` int8, 1 for a guide; ``closest_guides`` ``(n, k)`` int32, the strands a
+#: child follows (indices into the groom's strands, -1 where none) and ``guide_weights``
+#: ``(n, k)`` float32, how much of each (summing to 1 over a child's guides).
+GUIDE, CLOSEST_GUIDES, GUIDE_WEIGHTS = "guide", "closest_guides", "guide_weights"
+
 
 class Curves:
     """Polylines of varying point counts in one flat layout.

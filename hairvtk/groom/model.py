@@ -254,9 +254,10 @@ class Groom:
         radius : float, (n_strands,) or (n_points,) array_like, default: 1.0
             Tube radius: one for all, per strand, or per point (taper).
         base : {"plane", "sphere", "torus"}, path, Shape or None, default: None
-            The base under the hair; the roots' directions and texture
-            coordinates are its normal and ``uv`` at the nearest base
-            vertex. A named base is fitted to the roots
+            The base under the hair; the roots' directions are its normal at
+            the nearest base vertex, their texture coordinates (``root_uv``)
+            those of the base's nearest point to each root
+            (:func:`hairvtk.groom.attach.project_roots`). A named base is fitted to the roots
             (:func:`hairvtk.groom.fit.fit_base`: the least-squares sphere,
             the roots' plane, the torus around their axis); a
             :class:`~hairvtk.groom.shapes.Shape` (``base_shape("sphere",
@@ -332,9 +333,12 @@ class Groom:
             if n:
                 from scipy.spatial import cKDTree
 
+                from .attach import project_roots
+
                 _, nearest = cKDTree(shape.points).query(roots)
                 curve_data["direction"] = np.asarray(shape.normals)[nearest]
-                curve_data["root_uv"] = np.asarray(shape.uv)[nearest]
+                # where each root is on the base: its nearest point there (exact, not a vertex's)
+                curve_data["root_uv"] = project_roots(shape, roots)[0]
         point_data = {"radius": radius}
         for key, values, width in ((COLOR, color, 3), (OPACITY, opacity, 1)):
             if values is not None:

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.spatial import cKDTree
 
+from ..curves import CLOSEST_GUIDES, GUIDE, GUIDE_WEIGHTS
 from ..growth import tangent_frames
 from .base import Modifier, Param, State, register, state_bytes
 
@@ -71,6 +72,15 @@ class Interpolate(Modifier):
     ``guide_group`` (a curve attribute, e.g. ``cluster_id``), a child only
     takes guides of its nearest guide's group, so partings stay apart.
     ``keep_guides`` keeps the guides in the groom (first).
+
+    Guides and children are told apart in the curve attributes
+    (:data:`~hairvtk.groom.curves.GUIDE` and the others): ``guide`` is 1 for
+    a guide and 0 for a child; with ``keep_guides`` each child also has
+    ``closest_guides`` ``(n, neighbors)`` (the strand index of each guide
+    it follows, ``-1`` where a group has fewer) and ``guide_weights`` (the
+    weights, summing to 1), what Unreal's groom import takes as
+    ``groom_closest_guides`` and ``groom_guide_weights``. Without the guides
+    in the groom the children name none.
     """
 
     kind = "interpolate"
@@ -107,7 +117,8 @@ class Interpolate(Modifier):
             the state of guides and children together.
         """
         count, k = self.values["count"], max(1, min(self.values["neighbors"], sizes.n))
-        children = sizes.replace(n=count)
+        # the guide flag, and the guides named and their weights (int32 and float32 each)
+        children = sizes.replace(n=count, curve_bytes=sizes.curve_bytes + 1 + 8 * k)
         cms = count * sizes.m * sizes.itemsize  # one value a point of every child
         plan = count * (8 * (3 + 3 + 2 + 1) + 16 * k)
         local = 3 * sizes.n * sizes.m * sizes.itemsize + sizes.n * 9 * (8 + sizes.itemsize)
@@ -117,7 +128,7 @@ class Interpolate(Modifier):
                  4 * cms + count * 9 * (8 + sizes.itemsize) + count * 96]  # rotated, the frames
         if not self.values["keep_guides"]:
             return children, held + max(steps)
-        both = sizes.replace(n=sizes.n + count)
+        both = children.replace(n=sizes.n + count)
         return both, held + max(max(steps), 3 * cms + state_bytes(both))
 
     def apply(self, state, rng):
@@ -201,10 +212,17 @@ class Interpolate(Modifier):
             for key, values in state.point_data.items():  # colour, opacity: as the radius
                 child_data[key] += w[:, None] * np.take(values, index[:, j], axis=1)
         xyz = rotated(child_local, frames(normals).astype(state.dtype))
+        own = ("root", "direction", "root_uv", GUIDE, CLOSEST_GUIDES, GUIDE_WEIGHTS)
         curve_data = {key: np.asarray(value)[nearest] for key, value in state.curve_data.items()
-                      if key not in ("root", "direction", "root_uv")}
+                      if key not in own}
         curve_data.update(root=roots, direction=normals, root_uv=uv)
-        if self.values["keep_guides"]:
+        curve_data[GUIDE] = np.zeros(count, np.int8)
+        if self.values["keep_guides"]:  # the children name their guides: strands 0 .. n - 1
+            curve_data[CLOSEST_GUIDES] = np.where(weights > 0, index, -1).astype(np.int32)
+            curve_data[GUIDE_WEIGHTS] = weights.astype(np.float32)
+            guide_data = {GUIDE: np.ones(state.n, np.int8),
+                          CLOSEST_GUIDES: np.full((state.n, k), -1, np.int32),
+                          GUIDE_WEIGHTS: np.zeros((state.n, k), np.float32)}
             roots = np.concatenate([state.roots, roots])
             xyz = np.concatenate([state.xyz, xyz], axis=1)
             child_radius = np.concatenate([state.radius, child_radius])
@@ -212,7 +230,7 @@ class Interpolate(Modifier):
                           for key, values in child_data.items()}
             merged = {}
             for key, value in curve_data.items():
-                guide_value = state.curve_data.get(key)
+                guide_value = guide_data.get(key, state.curve_data.get(key))
                 if guide_value is None and key == "root":
                     guide_value = state.roots
                 if guide_value is None and key == "direction":

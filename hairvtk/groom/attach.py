@@ -1,0 +1,467 @@
+"""Roots bound to their surface: texture coordinates on a base, and the base through the roots.
+
+Pipelines attach a groom to its surface by each root's texture coordinates
+``(u, v)``: Blender's ``surface_uv_coordinate`` (Deform Curves on Surface,
+Snap to Surface), Unreal's ``groom_root_uv``. That holds only where the
+point of the base's *mesh* at a root's ``(u, v)`` is the root itself. Here:
+
+* :func:`project_roots`: the ``(u, v)`` of points on a base, the base's
+  nearest point to each: exact on the NURBS sphere and torus (Gauss-Newton
+  steps on the surface from the nearest tessellation vertex), the plane (its
+  own frame), and triangle meshes (the nearest point of every triangle that
+  could hold it, barycentric texture coordinates). A loaded groom's roots
+  get their ``root_uv`` this way.
+* :func:`locate_uv`: the triangle of a mesh whose texture coordinates hold a
+  ``(u, v)``, and where in it (what an importer's reverse UV lookup does),
+  and :func:`points_at_uv` the mesh's point there.
+* :func:`mesh_through_roots`: the base as a triangle mesh with a vertex at
+  every root its tessellation misses (a grown sphere's roots lie on the exact
+  surface, between the tessellation's flat triangles; a loaded file's roots
+  lie off a fitted base), each vertex at the root with the root's ``(u, v)``,
+  so that the mesh's point at a root's ``(u, v)`` is the root.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+__all__ = ["locate_uv", "mesh_through_roots", "points_at_uv", "project_roots", "triangles"]
+
+#: Gauss-Newton steps at most when projecting onto a NURBS base (they converge in a few).
+MAX_STEPS = 30
+#: Triangles (by centroid) first tried for each query of :func:`locate_uv` and the mesh projection.
+NEAREST = 8
+#: Barycentric coordinates this far below 0 still count as inside a triangle (round-off on edges).
+INSIDE = 1e-9
+
+
+def triangles(shape) -> np.ndarray:
+    """The base's faces as triangles ``(n_triangles, 3)`` int64 (a quad ``abcd``: ``abc``, ``acd``).
+
+    Parameters
+    ----------
+    shape : Shape
+        A base (:func:`hairvtk.groom.model.base_shape`), its faces quads or triangles.
+
+    Returns
+    -------
+    (n_triangles, 3) int64 ndarray
+        Indices into ``shape.points``.
+
+    Examples
+    --------
+    >>> from hairvtk.groom.shapes import plane_shape
+    >>> triangles(plane_shape(2.0, resolution=(2, 2))).tolist()
+    [[0, 2, 3], [0, 3, 1]]
+    """
+    faces = np.asarray(shape.faces, dtype=np.int64)
+    if faces.shape[1] == 3:
+        return faces
+    return np.concatenate([faces[:, [0, 1, 2]], faces[:, [0, 2, 3]]], axis=1).reshape(-1, 3)
+
+
+# ---------------------------------------------------------------- projection onto a base
+
+
+def project_roots(shape, points):
+    """The nearest point of the base to each point, with its texture coordinates and normal.
+
+    Parameters
+    ----------
+    shape : Shape
+        The base.
+    points : (n, 3) array_like
+
+    Returns
+    -------
+    uv : (n, 2) float64 ndarray
+        Texture coordinates, as the base's own (:attr:`Shape.uv`) and a grown
+        groom's ``root_uv`` are laid out.
+    normals : (n, 3) float64 ndarray
+        Unit normals there.
+    nearest : (n, 3) float64 ndarray
+        The base's points.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from hairvtk.groom.shapes import sphere_shape
+    >>> uv, normals, nearest = project_roots(sphere_shape(10.0), [[0.0, 12.0, 6.0], [0, -13.0, 0]])
+    >>> nearest.round(6) + 0.0
+    array([[  0.      ,   8.944272,   4.472136],
+           [  0.      , -10.      ,   0.      ]])
+    >>> uv.round(6) + 0.0  # v runs from the south pole (0) to the north pole (1)
+    array([[0.25    , 0.652057],
+           [0.75    , 0.5     ]])
+    """
+    points = np.asarray(points, dtype=float).reshape(-1, 3)
+    if len(points) == 0:
+        return np.empty((0, 2)), np.empty((0, 3)), np.empty((0, 3))
+    if shape.kind == "plane":
+        return _project_plane(shape, points)
+    if shape.surface is not None:
+        return _project_nurbs(shape, points)
+    return _project_mesh(shape, points)
+
+
+def _project_plane(shape, points):
+    axes, origin, side = np.asarray(shape.axes), np.asarray(shape.origin), float(shape.size)
+    local = (points - origin) @ axes  # (x, height, z) in the plane's own frame
+    xz = np.clip(local[:, [0, 2]], -side / 2, side / 2)
+    nearest = origin + np.outer(xz[:, 0], axes[:, 0]) + np.outer(xz[:, 1], axes[:, 2])
+    return xz / side + 0.5, np.tile(axes[:, 1], (len(points), 1)), nearest
+
+
+def _project_nurbs(shape, points):
+    """Gauss-Newton on ``|S(u, v) - p|^2`` from the nearest tessellation vertex; ``v`` wraps
+    (both bases revolve), ``u`` wraps on the torus and stops at the sphere's poles."""
+    surface = shape.surface
+    (u0, u1), (v0, v1) = surface.domain_u, surface.domain_v
+    n_u, n_v = shape.grid_shape
+    wrap_u = shape.kind == "torus"
+    # start at the nearest vertex off the sphere's poles (where v says nothing, and no step moves it)
+    rows = np.arange(n_u) if wrap_u else np.arange(1, n_u - 1)
+    grid = np.asarray(shape.points).reshape(n_u, n_v, 3)[rows].reshape(-1, 3)
+    _, vertex = cKDTree(grid).query(points)
+    u = np.linspace(u0, u1, n_u)[rows][vertex // n_v]
+    v = np.linspace(v0, v1, n_v)[vertex % n_v]
+    scale = max(float(shape.size), 1e-300)
+    for _ in range(MAX_STEPS):  # Gauss-Newton steps, every point at once
+        s = surface.points_at(u, v)
+        s_u, s_v = surface.derivatives_at(u, v)
+        r = points - s
+        a, b, c = (np.einsum("ij,ij->i", x, y) for x, y in ((s_u, s_u), (s_u, s_v), (s_v, s_v)))
+        g_u, g_v = np.einsum("ij,ij->i", s_u, r), np.einsum("ij,ij->i", s_v, r)
+        damp = 1e-12 * (a + c) + 1e-300  # a pole's S_v = 0: no step in v there
+        det = (a + damp) * (c + damp) - b * b
+        du = ((c + damp) * g_u - b * g_v) / det
+        dv = ((a + damp) * g_v - b * g_u) / det
+        u = _wrap(u + du, u0, u1) if wrap_u else np.clip(u + du, u0, u1)
+        v = _wrap(v + dv, v0, v1)
+        step = np.sqrt(du * du * a + dv * dv * c)  # how far the point moved on the surface
+        if float(step.max(initial=0.0)) <= 1e-13 * scale:
+            break
+    nearest, normals = surface.sample(u, v)
+    uv = np.column_stack([(v - v0) / (v1 - v0), 1.0 - (u - u0) / (u1 - u0)])
+    return uv, normals, nearest
+
+
+def _wrap(t, low, high):
+    return low + np.mod(t - low, high - low)
+
+
+def _project_mesh(shape, points):
+    """The nearest point of a triangle mesh: the triangles nearest by centroid first, more
+    until no other triangle can be nearer (centroid distance less its reach)."""
+    tri = triangles(shape)
+    corners = np.asarray(shape.points, dtype=float)[tri]  # (m, 3, 3)
+    centroids = corners.mean(axis=1)
+    reach = float(np.linalg.norm(corners - centroids[:, None], axis=2).max())
+    tree = cKDTree(centroids)
+    best = np.full(len(points), np.inf)
+    host = np.zeros(len(points), np.int64)
+    weights = np.zeros((len(points), 3))
+    todo = np.arange(len(points))
+    k = min(NEAREST, len(tri))
+    while todo.size:  # rounds of wider searches for the points still in doubt
+        distance, index = tree.query(points[todo], k=k)
+        distance, index = distance.reshape(len(todo), k), index.reshape(len(todo), k)
+        for j in range(k):  # over the candidates, all points at once
+            found, bary = _closest_on_triangles(points[todo], corners[index[:, j]])
+            gap = np.linalg.norm(found - points[todo], axis=1)
+            better = gap < best[todo]
+            rows = todo[better]
+            best[rows], host[rows], weights[rows] = gap[better], index[better, j], bary[better]
+        settled = (k >= len(tri)) | (distance[:, -1] - reach >= best[todo])
+        todo = todo[~settled]
+        k = min(4 * k, len(tri))
+    blend = np.einsum("nk,nkd->nd", weights, np.asarray(shape.uv, dtype=float)[tri[host]])
+    normals = np.einsum("nk,nkd->nd", weights, np.asarray(shape.normals, dtype=float)[tri[host]])
+    normals /= np.maximum(np.linalg.norm(normals, axis=1, keepdims=True), 1e-300)
+    nearest = np.einsum("nk,nkd->nd", weights, corners[host])
+    return blend, normals, nearest
+
+
+def _closest_on_triangles(p, corners):
+    """The nearest point of triangle ``corners[i]`` to ``p[i]`` and its barycentric weights
+    (Ericson, *Real-Time Collision Detection*, 5.1.5: the Voronoi regions of the corners,
+    edges and face, tested in order)."""
+    a, b, c = corners[:, 0], corners[:, 1], corners[:, 2]
+
+    def dot(x, y):
+        return np.einsum("ij,ij->i", x, y)
+
+    ab, ac, ap = b - a, c - a, p - a
+    d1, d2 = dot(ab, ap), dot(ac, ap)
+    bp, cp = p - b, p - c
+    d3, d4 = dot(ab, bp), dot(ac, bp)
+    d5, d6 = dot(ab, cp), dot(ac, cp)
+    va, vb, vc = d3 * d6 - d5 * d4, d5 * d2 - d1 * d6, d1 * d4 - d3 * d2
+    weights = np.empty((len(p), 3))
+    done = np.zeros(len(p), bool)
+
+    def put(mask, w):
+        mask = mask & ~done
+        weights[mask] = w[mask] if np.ndim(w) == 2 else w
+        done[mask] = True
+
+    with np.errstate(divide="ignore", invalid="ignore"):
+        put((d1 <= 0) & (d2 <= 0), np.array([1.0, 0, 0]))  # corner a
+        put((d3 >= 0) & (d4 <= d3), np.array([0, 1.0, 0]))  # corner b
+        t = d1 / (d1 - d3)
+        put((vc <= 0) & (d1 >= 0) & (d3 <= 0) & (d1 > d3), np.column_stack([1 - t, t, 0 * t]))
+        put((d6 >= 0) & (d5 <= d6), np.array([0, 0, 1.0]))  # corner c
+        t = d2 / (d2 - d6)
+        put((vb <= 0) & (d2 >= 0) & (d6 <= 0) & (d2 > d6), np.column_stack([1 - t, 0 * t, t]))
+        t = (d4 - d3) / ((d4 - d3) + (d5 - d6))
+        put((va <= 0) & (d4 - d3 >= 0) & (d5 - d6 >= 0) & ((d4 - d3) + (d5 - d6) > 0),
+            np.column_stack([0 * t, 1 - t, t]))  # edge bc
+        total = va + vb + vc
+        v, w = vb / total, vc / total
+        put(total > 0, np.column_stack([1 - v - w, v, w]))  # the face
+    # a triangle of no area the tests above leave: its nearest corner
+    gaps = np.linalg.norm(corners - p[:, None], axis=2)
+    put(np.ones(len(p), bool), np.eye(3)[np.argmin(gaps, axis=1)])
+    return np.einsum("nk,nkd->nd", weights, corners), weights
+
+
+# ---------------------------------------------------------------- (u, v) on a mesh
+
+
+def locate_uv(uv, faces, queries, *, points=None, near=None):
+    """The triangle whose texture coordinates hold each ``(u, v)``, and the barycentric weights.
+
+    What an importer's reverse UV lookup does (Blender's ``ReverseUVSampler``
+    for ``surface_uv_coordinate``). Where several triangles hold a query
+    (a seam, overlapping UV islands), the one whose point there is nearest
+    to ``near`` is taken (with ``points``), else the first found.
+
+    Parameters
+    ----------
+    uv : (n_vertices, 2) array_like
+        The mesh's texture coordinates, one per vertex.
+    faces : (n_triangles, 3) array_like of int
+    queries : (n, 2) array_like
+    points : (n_vertices, 3) array_like, optional
+        The mesh's vertices, with ``near``.
+    near : (n, 3) array_like, optional
+        Where each query's point is expected.
+
+    Returns
+    -------
+    triangle : (n,) int64 ndarray
+        ``-1`` where no triangle holds the query.
+    weights : (n, 3) float64 ndarray
+        Barycentric weights of the triangle's corners (the nearest triangle's,
+        clipped, where none holds it).
+
+    Examples
+    --------
+    >>> uv = [[0, 0], [1, 0], [0, 1], [1, 1]]
+    >>> triangle, weights = locate_uv(uv, [[0, 1, 2], [1, 3, 2]], [[0.25, 0.25], [0.9, 0.9]])
+    >>> triangle.tolist(), weights.round(3).tolist()
+    ([0, 1], [[0.5, 0.25, 0.25], [0.1, 0.8, 0.1]])
+    """
+    uv = np.asarray(uv, dtype=float)
+    faces = np.asarray(faces, dtype=np.int64)
+    queries = np.asarray(queries, dtype=float).reshape(-1, 2)
+    corners = uv[faces]  # (m, 3, 2)
+    tree = cKDTree(corners.mean(axis=1))
+    n = len(queries)
+    triangle = np.full(n, -1, np.int64)
+    weights = np.zeros((n, 3))
+    best = np.full(n, -np.inf)  # the smallest weight of the best candidate (>= 0 inside)
+    gap = np.full(n, np.inf)  # its point's distance to ``near``
+    todo = np.arange(n)
+    k = min(NEAREST, len(faces))
+    while todo.size and len(faces):  # rounds of wider searches for the queries not found
+        _, index = tree.query(queries[todo], k=k)
+        index = index.reshape(len(todo), k)
+        for j in range(k):  # over the candidates, all queries at once
+            bary = _barycentric_2d(queries[todo], corners[index[:, j]])
+            low = bary.min(axis=1)
+            inside = low >= -INSIDE
+            if points is not None and near is not None:
+                at = np.einsum("nk,nkd->nd", bary, np.asarray(points, float)[faces[index[:, j]]])
+                here = np.linalg.norm(at - np.asarray(near, float)[todo], axis=1)
+            else:
+                here = np.zeros(len(todo))
+            was_inside = best[todo] >= -INSIDE
+            better = np.where(inside, ~was_inside | (here < gap[todo]), ~was_inside &
+                              (low > best[todo]))
+            rows = todo[better]
+            best[rows], gap[rows] = low[better], here[better]
+            triangle[rows], weights[rows] = index[better, j], bary[better]
+        found = best[todo] >= -INSIDE
+        if k >= len(faces):
+            break
+        todo = todo[~found]
+        k = min(8 * k, len(faces))
+    outside = best < -INSIDE
+    triangle[outside] = -1
+    clipped = np.clip(weights, 0.0, None)
+    weights = np.where(outside[:, None], clipped / np.maximum(clipped.sum(1, keepdims=True),
+                                                             1e-300), weights)
+    return triangle, weights
+
+
+def _barycentric_2d(q, corners):
+    """Barycentric weights of ``q[i]`` in the 2-D triangle ``corners[i]`` (-inf for none: a
+    triangle of no area)."""
+    a = corners[:, 0]
+    v0, v1, v2 = corners[:, 1] - a, corners[:, 2] - a, q - a
+    d00 = np.einsum("ij,ij->i", v0, v0)
+    d01 = np.einsum("ij,ij->i", v0, v1)
+    d11 = np.einsum("ij,ij->i", v1, v1)
+    d20 = np.einsum("ij,ij->i", v2, v0)
+    d21 = np.einsum("ij,ij->i", v2, v1)
+    denom = d00 * d11 - d01 * d01
+    flat = np.abs(denom) <= 1e-30 * np.maximum(d00 * d11, 1e-300)
+    denom = np.where(flat, 1.0, denom)
+    beta = (d11 * d20 - d01 * d21) / denom
+    gamma = (d00 * d21 - d01 * d20) / denom
+    out = np.column_stack([1.0 - beta - gamma, beta, gamma])
+    out[flat] = -np.inf
+    return out
+
+
+def points_at_uv(points, uv, faces, queries, *, near=None):
+    """The mesh's point at each ``(u, v)`` (:func:`locate_uv`), ``(n, 3)``; NaN where none.
+
+    Parameters
+    ----------
+    points : (n_vertices, 3) array_like
+    uv : (n_vertices, 2) array_like
+    faces : (n_triangles, 3) array_like of int
+    queries : (n, 2) array_like
+    near : (n, 3) array_like, optional
+        Where the points are expected (picks among triangles that share the ``(u, v)``).
+
+    Returns
+    -------
+    (n, 3) float64 ndarray
+
+    Examples
+    --------
+    >>> points = [[0, 0, 0], [2, 0, 0], [0, 2, 0], [2, 2, 1]]
+    >>> uv = [[0, 0], [1, 0], [0, 1], [1, 1]]
+    >>> points_at_uv(points, uv, [[0, 1, 2], [1, 3, 2]], [[0.5, 0.5], [2.0, 2.0]]).round(3)
+    array([[ 1.,  1.,  0.],
+           [nan, nan, nan]])
+    """
+    points = np.asarray(points, dtype=float)
+    faces = np.asarray(faces, dtype=np.int64)
+    triangle, weights = locate_uv(uv, faces, queries, points=points, near=near)
+    at = np.einsum("nk,nkd->nd", weights, points[faces[np.maximum(triangle, 0)]])
+    at[triangle < 0] = np.nan
+    return at
+
+
+# ---------------------------------------------------------------- the base through the roots
+
+
+def mesh_through_roots(shape, roots, root_uv, *, tolerance: float):
+    """The base as triangles, with a vertex at every root its tessellation misses.
+
+    Each root's ``(u, v)`` is located in the base's triangles
+    (:func:`locate_uv`, the triangle nearest the root where several hold
+    it). Where the triangle's point there is more than ``tolerance`` from the
+    root, the root becomes a vertex of the mesh, with the root's ``(u, v)``
+    and the base's normal there, splitting the triangle that holds it into
+    three (in rounds, one new vertex a triangle each round, all triangles at
+    once). The mesh's point at a root's ``(u, v)`` is then the root.
+
+    Parameters
+    ----------
+    shape : Shape
+        The base.
+    roots : (n, 3) array_like
+    root_uv : (n, 2) array_like
+    tolerance : float
+        How far a root may be from the tessellation's point at its ``(u, v)``
+        and stay off the mesh (the pipeline's: a millionth of the groom's size).
+
+    Returns
+    -------
+    dict
+        ``points`` ``(n_vertices, 3)``, ``uv`` ``(n_vertices, 2)``, ``normals``
+        ``(n_vertices, 3)`` (float64) and ``faces`` ``(n_triangles, 3)``
+        (int64), ``inserted`` (the roots made vertices) and ``missed`` (roots
+        whose ``(u, v)`` no triangle holds: they stay off the mesh).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from hairvtk.groom.shapes import sphere_shape
+    >>> ball = sphere_shape(10.0, resolution=(6, 6))
+    >>> uv = np.array([[0.3, 0.4], [0.7, 0.6]])
+    >>> roots, _ = ball.surface.sample(1 - uv[:, 1], uv[:, 0])
+    >>> mesh = mesh_through_roots(ball, roots, uv, tolerance=1e-6)
+    >>> mesh["inserted"], len(mesh["points"]) - len(ball.points)
+    (2, 2)
+    >>> at = points_at_uv(mesh["points"], mesh["uv"], mesh["faces"], uv, near=roots)
+    >>> bool(np.abs(at - roots).max() < 1e-12)
+    True
+    """
+    points = np.asarray(shape.points, dtype=float)
+    uv = np.asarray(shape.uv, dtype=float)
+    normals = np.asarray(shape.normals, dtype=float)
+    faces = triangles(shape)
+    roots = np.asarray(roots, dtype=float).reshape(-1, 3)
+    root_uv = np.asarray(root_uv, dtype=float).reshape(-1, 2)
+    host, weights = locate_uv(uv, faces, root_uv, points=points, near=roots)
+    at = np.einsum("nk,nkd->nd", weights, points[faces[np.maximum(host, 0)]])
+    off = (host >= 0) & (np.linalg.norm(at - roots, axis=1) > tolerance)
+    # one vertex for roots at the same (u, v) (the first one's position)
+    rows = np.flatnonzero(off)
+    _, first = np.unique(root_uv[rows], axis=0, return_index=True)
+    rows = rows[np.sort(first)]
+    new_normals = np.einsum("nk,nkd->nd", weights[rows], normals[faces[host[rows]]])
+    new_normals /= np.maximum(np.linalg.norm(new_normals, axis=1, keepdims=True), 1e-300)
+    faces = _split(faces, len(points), host[rows], weights[rows])
+    return {"points": np.concatenate([points, roots[rows]]),
+            "uv": np.concatenate([uv, root_uv[rows]]),
+            "normals": np.concatenate([normals, new_normals]),
+            "faces": faces, "inserted": int(len(rows)), "missed": int(np.count_nonzero(host < 0))}
+
+
+def _split(faces, n_vertices, host, weights):
+    """``faces`` with new vertices ``n_vertices + i`` inside triangle ``host[i]`` at barycentric
+    ``weights[i]``: each splits the triangle holding it into three, one per triangle a round.
+
+    Where a point lies is followed in its original triangle's barycentric plane: every
+    triangle keeps its corners' coordinates in that plane, ``(beta, gamma)``."""
+    faces = faces.copy()
+    corner = np.zeros((len(faces), 3, 2))
+    corner[:, 1, 0] = corner[:, 2, 1] = 1.0  # (beta, gamma) of an original triangle's corners
+    where = np.asarray(weights, dtype=float)[:, 1:]
+    current = np.asarray(host, dtype=np.int64).copy()
+    vertex = n_vertices + np.arange(len(current))
+    pending = np.arange(len(current))
+    while pending.size:  # rounds: one new vertex in each triangle that holds one
+        _, first = np.unique(current[pending], return_index=True)
+        now = pending[first]
+        t = current[now]
+        a, b, c = faces[t, 0], faces[t, 1], faces[t, 2]
+        ca, cb, cc = corner[t, 0], corner[t, 1], corner[t, 2]
+        q, v = where[now], vertex[now]
+        m = len(faces)
+        children = np.stack([t, m + np.arange(len(t)), m + len(t) + np.arange(len(t))], axis=1)
+        faces[t] = np.column_stack([v, b, c])
+        corner[t] = np.stack([q, cb, cc], axis=1)
+        faces = np.concatenate([faces, np.column_stack([a, v, c]), np.column_stack([a, b, v])])
+        corner = np.concatenate([corner, np.stack([ca, q, cc], axis=1), np.stack([ca, cb, q], axis=1)])
+        done = np.zeros(len(current), bool)
+        done[now] = True
+        pending = pending[~done[pending]]
+        # the points left in a split triangle: into the child that holds them
+        split = np.full(m, -1, np.int64)
+        split[t] = np.arange(len(t))
+        moved = pending[split[current[pending]] >= 0]
+        if moved.size:
+            kids = children[split[current[moved]]]  # (k, 3)
+            low = np.stack([_barycentric_2d(where[moved], corner[kids[:, j]]).min(axis=1)
+                            for j in range(3)], axis=1)
+            current[moved] = kids[np.arange(len(moved)), np.argmax(low, axis=1)]
+    return faces
