@@ -4,11 +4,12 @@
 
 Each write runs in a child process of its own, which simulates the preset
 (the same frames every time) and writes one file; it reports its peak resident
-memory (``ru_maxrss``) before the write and at the end: ``.usdc`` and ``.usda`` as ``Animation.save``
-writes them (uniform cubic B-splines within
-:data:`hairvtk.io.animation.CURVE_TOLERANCE` of the radius, frames streamed),
-each tolerance in ``--tolerances``, and the exact cubic Bezier segments
-(tolerance 0: no fit holds), the baseline the sizes are given against.
+memory (``ru_maxrss``) before the write and at the end: ``.usdc`` and ``.usda``
+as ``Animation.save`` writes them (linear curves at the strands' points on the
+centreline, the tube's samples along them: what Unreal's groom cache reads),
+frames streamed. Printed beside each: the points a strand, and the largest
+distance from the curves to the exact NURBS centrelines on the first and last
+frames, of the strand's largest radius.
 """
 
 from __future__ import annotations
@@ -21,45 +22,59 @@ import tempfile
 import time
 from pathlib import Path
 
-#: The child: simulate again (same seed, same frames) and write one file.
+#: The child: simulate again (same seed, same frames), write one file, measure its curves.
 CHILD = r"""
 import sys
+import numpy as np
 from hairvtk import grow, load_preset, simulate
 from hairvtk.io.animation import write_animation_usd
-preset, seconds, out, tolerance = sys.argv[1], float(sys.argv[2]), sys.argv[3], float(sys.argv[4])
+preset, seconds, out = sys.argv[1], float(sys.argv[2]), sys.argv[3]
 animation = simulate(grow(load_preset(preset)), seconds=seconds)
 import resource
 before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
-write_animation_usd(animation, out, tolerance=tolerance)
-print(before * 1024, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024)
+write_animation_usd(animation, out)
+peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+from hairvtk.io.pipeline import strand_points
+worst = 0.0
+for i in (0, animation.n_frames - 1):
+    frame = animation.frame(i)
+    points, counts, _ = strand_points(frame)
+    n, m = frame.n_strands, int(counts[0])
+    dense = frame.sample_centerlines(16 * m)
+    line = points.reshape(n, m, 3).astype(float)
+    a, b = line[:, :-1], line[:, 1:]
+    # each dense point's distance to its polyline (the segments near it), of the largest radius
+    seg = np.clip(np.floor(np.linspace(0, m - 1, 16 * m, endpoint=False)).astype(int), 0, m - 2)
+    gap = np.full(dense.shape[:2], np.inf)
+    for step in (-1, 0, 1):
+        s = np.clip(seg + step, 0, m - 2)
+        p, q = a[:, s], b[:, s]
+        t = np.clip(np.einsum("nkd,nkd->nk", dense - p, q - p)
+                    / np.maximum(np.einsum("nkd,nkd->nk", q - p, q - p), 1e-300), 0, 1)
+        gap = np.minimum(gap, np.linalg.norm(dense - p - t[..., None] * (q - p), axis=2))
+    radius = frame.radius.reshape(n, -1).max(axis=1)
+    worst = max(worst, float((gap.max(axis=1) / radius).max()))
+print(before * 1024, peak * 1024, m, worst)
 """
 
 
-def write_one(preset, seconds, out, tolerance):
-    """The file's size, the child's peak resident memory, and its peak before the write."""
+def write_one(preset, seconds, out):
+    """The file's size, the child's peak memory and its peak before the write, the curves."""
     start = time.perf_counter()
-    done = subprocess.run([sys.executable, "-c", CHILD, preset, str(seconds), str(out),
-                           repr(tolerance)], capture_output=True, text=True, check=True)
-    before, peak = map(int, done.stdout.split()[-2:])
+    done = subprocess.run([sys.executable, "-c", CHILD, preset, str(seconds), str(out)],
+                          capture_output=True, text=True, check=True)
+    before, peak, per_strand, error = done.stdout.split()[-4:]
     return {"bytes": Path(out).stat().st_size, "seconds": time.perf_counter() - start,
-            "peak_before_write": before, "peak": peak}
+            "peak_before_write": int(before), "peak": int(peak),
+            "points_per_strand": int(per_strand), "curve_error": float(error)}
 
 
-def bench(preset: str = "curly", seconds: float = 2.0, tolerances=(0.1, 0.05)) -> dict:
-    from pxr import Usd
-
+def bench(preset: str = "curly", seconds: float = 2.0) -> dict:
     results = {}
     with tempfile.TemporaryDirectory() as folder:
-        runs = [(".usdc", t) for t in tolerances] + [(".usda", tolerances[0]), (".usdc", 0.0)]
-        for suffix, tolerance in runs:
-            out = Path(folder) / f"hair-{tolerance}{suffix}"
-            result = write_one(preset, seconds, out, tolerance)
-            stage = Usd.Stage.Open(str(out))
-            data = stage.GetRootLayer().customLayerData
-            result["curve_error"] = float(data.get("hairvtk:curve_error", 0.0))
-            result["basis"] = str(stage.GetPrimAtPath("/Groom/Hair").GetAttribute("basis").Get())
-            del stage
-            results[f"{suffix} tolerance {tolerance:g}"] = result
+        for suffix in (".usdc", ".usda"):
+            out = Path(folder) / f"hair{suffix}"
+            results[suffix] = write_one(preset, seconds, out)
             out.unlink()
     return results
 
@@ -68,17 +83,15 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--preset", default="curly")
     parser.add_argument("--seconds", type=float, default=2.0)
-    parser.add_argument("--tolerances", type=float, nargs="+", default=[0.1, 0.05])
     parser.add_argument("--json")
     args = parser.parse_args(argv)
-    results = bench(args.preset, args.seconds, tuple(args.tolerances))
-    exact = results[".usdc tolerance 0"]["bytes"]
-    print(f"{args.preset}, {args.seconds:g} s simulated")
+    results = bench(args.preset, args.seconds)
+    print(f"{args.preset}, {args.seconds:g} s simulated: linear curves")
     for name, r in results.items():
-        peak = f"{r['peak'] / 2**30:.2f} GiB"
-        print(f"  {name:24} {r['basis']:8} {r['bytes'] / 1e6:8.1f} MB ({r['bytes'] / exact:.2f} of "
-              f"exact)  peak {peak} (simulation alone {r['peak_before_write'] / 2**30:.2f} GiB)  "
-              f"curve error {r['curve_error']:.3f} of the radius  {r['seconds']:.0f} s")
+        print(f"  {name:6} {r['bytes'] / 1e6:8.1f} MB  {r['points_per_strand']} points a strand  "
+              f"peak {r['peak'] / 2**30:.2f} GiB (simulation alone "
+              f"{r['peak_before_write'] / 2**30:.2f} GiB)  off the exact centreline by "
+              f"{r['curve_error']:.3f} of the radius at most  {r['seconds']:.0f} s")
     if args.json:
         Path(args.json).write_text(json.dumps(results, indent=2))
     return 0

@@ -33,8 +33,8 @@ def exported_params(path) -> HairParams:
 # ---------------------------------------------------------------- help and options
 
 
-COMMANDS = ["render", "show", "export", "stats", "compare", "convert", "figures", "sweep", "serve",
-            "simulate"]
+COMMANDS = ["render", "show", "export", "stats", "compare", "convert", "check", "figures", "sweep",
+            "serve", "simulate"]
 GROOM_COMMANDS = ["render", "show", "export", "stats", "compare", "serve"]
 
 

@@ -322,7 +322,7 @@ def test_usd_writes_the_smallest_interpolation(tmp_path):
         path = write_usd(tmp_path / f"{name}.usda", points, counts, radius=0.1, color=color,
                          opacity=np.full(len(points), 0.5), up_axis="Y", meters_per_unit=0.01)
         stage = Usd.Stage.Open(str(path))  # kept: its prims live as long as it does
-        curves = UsdGeom.BasisCurves(stage.GetPrimAtPath("/Groom/Hair"))
+        curves = UsdGeom.BasisCurves(stage.GetPrimAtPath("/Groom/Hair/Strands"))
         assert curves.GetDisplayColorPrimvar().GetInterpolation() == want
         assert curves.GetDisplayOpacityPrimvar().GetInterpolation() == "constant"
         assert check_compliance(path) == []

@@ -32,7 +32,7 @@ def test_usd_is_time_sampled_basis_curves(tmp_path):
     out = tmp_path / "hair.usda"
     assert main(["simulate", *GROOM, "--seconds", "0.2", "-o", str(out)]) == 0
     stage = Usd.Stage.Open(str(out))
-    curves = UsdGeom.BasisCurves(stage.GetPrimAtPath("/Groom/Hair"))
+    curves = UsdGeom.BasisCurves(stage.GetPrimAtPath("/Groom/Hair/Strands"))
     assert curves.GetPointsAttr().GetTimeSamples() == [float(i) for i in range(7)]
     assert stage.GetTimeCodesPerSecond() == 30 and stage.GetEndTimeCode() == 6
     assert curves.GetWidthsAttr().Get() is not None

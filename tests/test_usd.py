@@ -1,5 +1,5 @@
-"""USD BasisCurves through usd-core: cubic bases, exact export of the NURBS centrelines,
-compliance, round trips and damaged stages."""
+"""USD BasisCurves through usd-core: cubic bases, the export's linear curves on the NURBS
+centrelines, compliance, round trips and damaged stages."""
 
 import numpy as np
 import pytest
@@ -10,8 +10,9 @@ from pxr import Gf, Sdf, Usd, UsdGeom, Vt  # noqa: E402
 from hairvtk import grow  # noqa: E402
 from hairvtk.io import HairFormatError, export, load, read_curves  # noqa: E402
 from hairvtk.io.convert import curves_of_groom, save_curves  # noqa: E402
-from hairvtk.io.usd import (basis_weights, check_compliance, evaluate_cubic,  # noqa: E402
-                            quadratic_to_cubic_bezier, read_usd_curves)
+from hairvtk.io.usd import (STRANDS_PATH, basis_weights, check_compliance,  # noqa: E402
+                            evaluate_cubic, read_usd_curves)
+from hairvtk.nurbs.cubic import quadratic_to_cubic_bezier  # noqa: E402
 from hairvtk.nurbs import basis_matrix  # noqa: E402
 from hairvtk.groom.tubes import centerline_degree, centerline_knots  # noqa: E402
 
@@ -95,24 +96,24 @@ def test_quadratic_to_cubic_bezier_is_exact():
 
 
 @pytest.mark.parametrize("suffix", [".usda", ".usdc", ".usd"])
-def test_groom_export_is_compliant_and_exact(tmp_path, suffix):
+def test_groom_export_is_compliant_and_on_the_centrelines(tmp_path, suffix):
     groom = grow(clusters=2, strands_per_cluster=3, parts=5, taper=0.5, seed=2)
     path = export(groom, tmp_path / f"g{suffix}")
     assert check_compliance(path) == []
     stage = Usd.Stage.Open(str(path))
     assert UsdGeom.GetStageUpAxis(stage) == UsdGeom.Tokens.y
     assert UsdGeom.GetStageMetersPerUnit(stage) == pytest.approx(0.01)
-    curves = UsdGeom.BasisCurves(stage.GetPrimAtPath("/Groom/Hair"))
-    assert curves.GetTypeAttr().Get() == "cubic" and curves.GetBasisAttr().Get() == "bezier"
-    assert list(curves.GetCurveVertexCountsAttr().Get()) == [3 * 4 + 1] * 6
+    curves = UsdGeom.BasisCurves(stage.GetPrimAtPath(STRANDS_PATH))
+    assert curves.GetTypeAttr().Get() == "linear"  # importers read points as the strand's
+    m = groom.samples_along
+    assert list(curves.GetCurveVertexCountsAttr().Get()) == [m] * 6
     primvars = UsdGeom.PrimvarsAPI(curves.GetPrim())
     assert list(primvars.GetPrimvar("cluster_id").Get()) == groom.cluster_ids.tolist()
-    assert list(primvars.GetPrimvar("strand_id").Get()) == list(range(6))
+    assert list(primvars.GetPrimvar("groom_id").Get()) == list(range(6))
     assert primvars.GetPrimvar("cluster_id").GetInterpolation() == "uniform"
     assert stage.GetPrimAtPath("/Groom/Base").IsA(UsdGeom.Mesh)
-    # read back: the cubic evaluated lies on the groom's own centreline, radius (taper) too
-    read = read_usd_curves(path, samples_per_segment=4, isolate=False)
-    m = read.counts[0]
+    # read back: the points lie on the groom's own centreline, radius (taper) too
+    read = read_usd_curves(path, isolate=False)
     np.testing.assert_allclose(read.points.reshape(6, m, 3), groom.sample_centerlines(m),
                                atol=1e-4, rtol=1e-5)
     u = np.linspace(0, 1, m)

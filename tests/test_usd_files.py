@@ -15,12 +15,12 @@ from hairvtk import HairParams, grow, load, simulate  # noqa: E402
 from hairvtk.cli import main  # noqa: E402
 from hairvtk.groom.dynamics import default_gravity  # noqa: E402
 from hairvtk.io import HairFormatError, export, read_curves  # noqa: E402
-from hairvtk.io.animation import CURVE_TOLERANCE  # noqa: E402
 from hairvtk.io.convert import curves_of_groom, save_curves  # noqa: E402
 from hairvtk.io.hair import write_hair  # noqa: E402
-from hairvtk.io.usd import (REASON_LENGTH, check_compliance, read_usd_curves,  # noqa: E402
-                            write_usd)
-from hairvtk.nurbs.cubic import evaluate_cubic, fit_strands, quadratic_to_cubic_bezier  # noqa: E402
+from hairvtk.io.pipeline import strand_points  # noqa: E402
+from hairvtk.io.usd import (REASON_LENGTH, STRANDS_PATH, check_compliance,  # noqa: E402
+                            read_usd_curves, write_usd)
+from hairvtk.nurbs.cubic import evaluate_cubic, quadratic_to_cubic_bezier  # noqa: E402
 
 SMALL = dict(clusters=2, strands_per_cluster=2, parts=4)
 
@@ -232,36 +232,44 @@ def curly_animation():
     return simulate(grow(params), seconds=0.2)
 
 
+#: How far an animation's linear curves stray from the exact NURBS centrelines, of the strand's
+#: largest radius. They are the tube's own samples along the strand (what hairvtk draws: one ring
+#: a point), measured 0.66 on this curled and frizzed groom's worst strand and frame.
+LINEAR_ERROR = 1.0
+
+
 @pytest.mark.parametrize("suffix", [".usdc", ".usda"])
 def test_an_animation_samples_only_what_changes_and_reads_back_to_its_frames(
         tmp_path, curly_animation, suffix):
     animation = curly_animation
     path = animation.save(tmp_path / f"a{suffix}")
     stage = Usd.Stage.Open(str(path))
-    curves = UsdGeom.BasisCurves(stage.GetPrimAtPath("/Groom/Hair"))
+    curves = UsdGeom.BasisCurves(stage.GetPrimAtPath(STRANDS_PATH))
     frames = [float(i) for i in range(animation.n_frames)]
+    # what Unreal makes a groom cache of: points at whole time codes, one count layout
     assert curves.GetPointsAttr().GetTimeSamples() == frames
     assert curves.GetExtentAttr().GetTimeSamples() == frames
+    assert stage.GetTimeCodesPerSecond() == animation.fps
     sampled = [a.GetName() for a in curves.GetPrim().GetAttributes() if a.GetNumTimeSamples()]
     assert sorted(sampled) == ["extent", "points"]  # widths, counts, ids: one value each
-    assert curves.GetBasisAttr().Get() == "bspline"
-    assert check_compliance(path) == []  # usd-core's validators pass the fitted curves too
+    assert curves.GetTypeAttr().Get() == "linear"  # Unreal reads points as vertices
+    assert check_compliance(path) == []
     counts = np.asarray(curves.GetCurveVertexCountsAttr().Get())
-    n_control = animation.rest.strands.counts
-    assert np.all(counts < 3 * (n_control - 2) + 1)  # fewer than the exact Bezier points
-    data = stage.GetRootLayer().customLayerData
-    assert data["hairvtk:curve_tolerance"] == CURVE_TOLERANCE
-    assert 0 < data["hairvtk:curve_error"] <= CURVE_TOLERANCE
     radius = np.asarray(animation.rest.radius).reshape(-1)
+    n_control = animation.rest.strands.counts
     largest = np.maximum.reduceat(radius, np.concatenate([[0], np.cumsum(n_control)[:-1]]))
     worst = 0.0
     for i in range(animation.n_frames):  # each frame read back is that frame's hair
-        points = np.asarray(curves.GetPointsAttr().Get(i), dtype=np.float64)
-        read = sample(points, counts, "bspline")
-        for strand, (mine, theirs) in enumerate(zip(read, exact(animation.frame(i)))):
+        frame = animation.frame(i)
+        points, frame_counts, _ = strand_points(frame)
+        np.testing.assert_array_equal(counts, frame_counts)
+        read = np.asarray(curves.GetPointsAttr().Get(i), dtype=np.float32)
+        np.testing.assert_array_equal(read, points)
+        lines = np.split(read.astype(float), np.cumsum(counts)[:-1])
+        for strand, (mine, theirs) in enumerate(zip(lines, exact(frame))):
             worst = max(worst, hausdorff(mine, theirs) / largest[strand])
-    assert worst <= CURVE_TOLERANCE
-    # and through hairvtk's own reader: the last frame is not the first
+    assert worst <= LINEAR_ERROR
+    # and the last frame is not the first
     assert np.abs(np.asarray(curves.GetPointsAttr().Get(animation.n_frames - 1))
                   - np.asarray(curves.GetPointsAttr().Get(0))).max() > 0.1
 
@@ -277,10 +285,10 @@ def test_widths_are_time_sampled_only_once_they_change(tmp_path):
     grows = write_usd(tmp_path / "grows.usdc", points, counts, radius=radius, up_axis="Y",
                       meters_per_unit=0.01, frames=thicker, fps=10)
     stage = Usd.Stage.Open(str(still))  # kept: its prims live as long as it does
-    widths = UsdGeom.BasisCurves(stage.GetPrimAtPath("/Groom/Hair")).GetWidthsAttr()
+    widths = UsdGeom.BasisCurves(stage.GetPrimAtPath(STRANDS_PATH)).GetWidthsAttr()
     assert widths.GetNumTimeSamples() == 0
     stage = Usd.Stage.Open(str(grows))
-    widths = UsdGeom.BasisCurves(stage.GetPrimAtPath("/Groom/Hair")).GetWidthsAttr()
+    widths = UsdGeom.BasisCurves(stage.GetPrimAtPath(STRANDS_PATH)).GetWidthsAttr()
     assert widths.GetTimeSamples() == [0.0, 1.0, 2.0, 3.0, 4.0]
     for i, want in enumerate([0.2, 0.2, 0.2, 0.4, 0.4]):
         np.testing.assert_allclose(widths.Get(i), want, rtol=1e-6)
@@ -300,7 +308,7 @@ def test_frames_that_do_not_move_cost_no_more_file(tmp_path):
     assert still.stat().st_size < 1.1 * one.stat().st_size
     assert moving.stat().st_size > 10 * one.stat().st_size
     stage = Usd.Stage.Open(str(still))
-    points_attr = UsdGeom.BasisCurves(stage.GetPrimAtPath("/Groom/Hair")).GetPointsAttr()
+    points_attr = UsdGeom.BasisCurves(stage.GetPrimAtPath(STRANDS_PATH)).GetPointsAttr()
     assert points_attr.GetNumTimeSamples() == 30
     np.testing.assert_array_equal(np.asarray(points_attr.Get(29)), points.astype(np.float32))
 
@@ -324,22 +332,5 @@ def test_frames_go_to_the_file_as_they_are_made(tmp_path, suffix):
     assert sizes[-1] > 16 * frame_bytes  # 20 of the 24 frames already in the file
     assert not list(tmp_path.glob(".*.tmp*"))  # and nothing left beside the file
     stage = Usd.Stage.Open(str(path))
-    attr = UsdGeom.BasisCurves(stage.GetPrimAtPath("/Groom/Hair")).GetPointsAttr()
+    attr = UsdGeom.BasisCurves(stage.GetPrimAtPath(STRANDS_PATH)).GetPointsAttr()
     np.testing.assert_allclose(np.asarray(attr.Get(23)), points + 23, rtol=1e-6)
-
-
-def test_a_fit_that_misses_gives_the_exact_bezier_segments(tmp_path):
-    """The paper's strands (11 control points, sharp turns) are not fitted: exact curves."""
-    groom = grow(HairParams(**SMALL))
-    fit = fit_strands(groom.strands.counts, lambda: [(groom.control_points, groom.radius)],
-                      tolerance=CURVE_TOLERANCE)
-    assert fit is None
-    animation = simulate(groom, seconds=0.1)
-    stage = Usd.Stage.Open(str(animation.save(tmp_path / "exact.usdc")))
-    curves = UsdGeom.BasisCurves(stage.GetPrimAtPath("/Groom/Hair"))
-    assert curves.GetBasisAttr().Get() == "bezier"
-    assert stage.GetRootLayer().customLayerData["hairvtk:curve_error"] == 0.0
-    points = np.asarray(curves.GetPointsAttr().Get(2), dtype=np.float64)
-    counts = np.asarray(curves.GetCurveVertexCountsAttr().Get())
-    for mine, theirs in zip(sample(points, counts, "bezier"), exact(animation.frame(2))):
-        np.testing.assert_allclose(mine, theirs, atol=1e-4)

@@ -1,7 +1,7 @@
 """The ``hairvtk`` command line: one module per command, over :mod:`hairvtk.values`.
 
-``render``, ``show``, ``export``, ``stats``, ``compare``, ``convert``, ``figures``,
-``sweep``, ``serve`` and ``simulate`` are each a module here with ``add_parser(commands)``
+``render``, ``show``, ``export``, ``stats``, ``compare``, ``convert``, ``check``,
+``figures``, ``sweep``, ``serve`` and ``simulate`` are each a module here with ``add_parser(commands)``
 and ``run(args) -> int``. Every command that takes a groom takes it the same
 way (:mod:`hairvtk.cli.source`): a positional ``PRESET|PARAMS.json|FILE`` or
 ``--preset``, and one option per :class:`~hairvtk.groom.params.HairParams`
@@ -40,13 +40,14 @@ import threading
 
 from ..groom.params import ParamError
 from ..values import FIELDS, TextError, option_message, option_name  # noqa: F401 (the CLI's words)
-from . import compare, convert, export, figures, render, serve, show, simulate, stats, sweep
+from . import check, compare, convert, export, figures, render, serve, show, simulate, stats, sweep
 from .options import PROG, CommandError, Parser, formatter, join_negative_values
 from .source import DEFAULT_PRESET  # noqa: F401
 
 #: The commands, in the order ``--help`` lists them: name -> module (add_parser, run).
 COMMANDS = {"render": render, "show": show, "export": export, "stats": stats, "compare": compare,
-            "convert": convert, "figures": figures, "sweep": sweep, "serve": serve, "simulate": simulate}
+            "convert": convert, "check": check, "figures": figures, "sweep": sweep, "serve": serve,
+            "simulate": simulate}
 
 
 def build_parser() -> Parser:

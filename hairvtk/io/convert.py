@@ -102,8 +102,7 @@ def save_curves(hair: HairArrays, path) -> Path:
     up_axis, meters_per_unit = stage_axes(hair.metadata)  # the file's own, else hairvtk's (+y, cm)
     return write_usd(path, hair.points, hair.counts, up_axis=up_axis,
                      meters_per_unit=meters_per_unit,
-                     radius=1.0 if radius is None else _compact(radius),
-                     cluster_ids=hair.curve_data.get("cluster_id"), curve_data=curve_data,
+                     radius=1.0 if radius is None else _compact(radius), curve_data=curve_data,
                      color=color, opacity=opacity)
 
 

@@ -119,11 +119,22 @@ def _widths(radius) -> Attribute:
     return Attribute(widths, "vertex")
 
 
-def _per_point(values, counts, n_points):
+def _per_point(values, n_points):
     values = np.asarray(values, np.float32)
     if values.shape == (3,):
         return np.broadcast_to(values, (n_points, 3))
     return values
+
+
+def _along(groom, values):
+    """Per-point values of a groom's strands (B-spline control values, as the radius) at the
+    tube's samples along them, clipped to [0, 1] (a colour, an opacity)."""
+    from ..groom import tubes
+
+    values = np.asarray(values, float)
+    along = tubes.along_parameters(groom.samples_along)
+    sampled = tubes.sample_centerlines(groom.strands, values, along)
+    return np.clip(sampled.reshape((-1,) + values.shape[1:]), 0.0, 1.0)
 
 
 def groom_attributes(groom) -> dict:
@@ -146,12 +157,14 @@ def groom_attributes(groom) -> dict:
         the strand's index), ``groom_group_id`` (int32, the cluster, 0 without
         clusters), ``groom_guide`` (int32, 0: every strand is rendered),
         ``guide`` (int8: 1 for the groom's guides), and where the groom has
-        them ``groom_root_uv`` (float32 ``(n, 2)``), ``groom_color`` (float32,
-        vertex: Unreal reads the colour per vertex only),
+        them ``cluster_id`` (int32, hairvtk's own), ``groom_root_uv`` (float32
+        ``(n, 2)``), ``groom_color`` (float32, vertex: Unreal reads the colour
+        per vertex only), ``opacity`` (float32, vertex),
         ``groom_closest_guides`` (int32 ``(n, 3)``) and ``groom_guide_weights``
         (float32 ``(n, 3)``); ``groom_version_major`` and ``_minor`` (int:
         :data:`GROOM_VERSION`) and ``groom_tool`` (str); ``guides``: ``None``,
-        or the guides again as a dict of the same keys (``groom_guide`` 1);
+        or the guides again as a dict of the same keys (``groom_guide`` 1),
+        with ``rows`` and ``point_rows``, their strands' and points' indices;
         ``base``: ``None``, or the base mesh, a dict of ``points``
         ``(v, 3)``, ``uv`` ``(v, 2)``, ``normals`` ``(v, 3)`` (float32),
         ``face_counts`` ``(f,)`` and ``face_indices`` ``(3 f,)`` (int32),
@@ -176,13 +189,9 @@ def groom_attributes(groom) -> dict:
     if hasattr(groom, "strands"):  # a Groom
         points, counts, radius = strand_points(groom)
         curve_data = groom.strands.curve_data
-        color = groom.color
-        if color is not None and not groom.through_points:  # along the centreline, as the radius
-            from ..groom import tubes
-
-            along = tubes.along_parameters(groom.samples_along)
-            color = tubes.sample_centerlines(groom.strands, np.asarray(color, float), along)
-            color = np.clip(color.reshape(-1, 3), 0.0, 1.0)
+        color, opacity = groom.color, groom.opacity
+        if not groom.through_points:  # along the centreline, as the radius
+            color, opacity = (None if v is None else _along(groom, v) for v in (color, opacity))
         metadata = groom.metadata
     else:  # a file's strands as read: its points are the curves
         from .load import look_arrays
@@ -194,7 +203,7 @@ def groom_attributes(groom) -> dict:
                   if np.ndim(groom.radius) == 0 or len(groom.radius) == len(points) else
                   np.repeat(np.asarray(groom.radius, np.float32), counts))
         curve_data = groom.curve_data
-        color = look_arrays(groom)[0]
+        color, opacity = look_arrays(groom)
         metadata = groom.metadata
     n = len(counts)
     up_axis, meters_per_unit = stage_axes(metadata)
@@ -213,9 +222,14 @@ def groom_attributes(groom) -> dict:
     root_uv = curve_data.get("root_uv")
     if root_uv is not None:
         out["groom_root_uv"] = Attribute(np.asarray(root_uv, np.float32), "uniform")
+    if ids is not None:
+        out["cluster_id"] = Attribute(np.asarray(ids, np.int32), "uniform")
     if color is not None:
-        out["groom_color"] = Attribute(np.ascontiguousarray(_per_point(color, counts, len(points))),
+        out["groom_color"] = Attribute(np.ascontiguousarray(_per_point(color, len(points))),
                                        "vertex")
+    if opacity is not None:
+        out["opacity"] = Attribute(np.ascontiguousarray(np.broadcast_to(
+            np.asarray(opacity, np.float32), (len(points),))), "vertex")
     closest = curve_data.get(CLOSEST_GUIDES)
     if closest is not None and np.any(guide == 1):
         ids3, weights3 = unreal_guides(closest, curve_data[GUIDE_WEIGHTS], group, guide)
@@ -287,16 +301,18 @@ def _guides(out, rows) -> dict:
     counts = out["counts"]
     offsets = np.concatenate([[0], np.cumsum(counts, dtype=np.int64)])
     points_of = _point_rows(offsets, rows)
-    guides = {"points": out["points"][points_of], "counts": counts[rows]}
+    guides = {"points": out["points"][points_of], "counts": counts[rows], "rows": rows,
+              "point_rows": points_of}
     widths = out["widths"]
     guides["widths"] = widths if widths.interpolation == "constant" else \
         Attribute(widths.values[points_of], "vertex")
-    for key in ("groom_id", "groom_group_id", "guide", "groom_root_uv"):
+    for key in ("groom_id", "groom_group_id", "guide", "cluster_id", "groom_root_uv"):
         if key in out:
             guides[key] = Attribute(out[key].values[rows], "uniform")
     guides["groom_guide"] = Attribute(np.ones(len(rows), np.int32), "uniform")
-    if "groom_color" in out:
-        guides["groom_color"] = Attribute(out["groom_color"].values[points_of], "vertex")
+    for key in ("groom_color", "opacity"):
+        if key in out:
+            guides[key] = Attribute(out[key].values[points_of], "vertex")
     return guides
 
 
