@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Install what hairvtk needs on a fresh Debian 12 machine, into ./.venv.
 #   scripts/bootstrap.sh          the package (off-screen rendering through Mesa's EGL)
-#   scripts/bootstrap.sh test     plus the test tools and Xvfb for the window tests
+#   scripts/bootstrap.sh test     plus the test tools, Xvfb for the window tests and, in
+#                                 .venv-blender, the bpy wheel (a real Blender for the tests)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 extras="${1:-}"
@@ -27,4 +28,14 @@ if [ -n "$extras" ]; then
   PYTHONWARNINGS=ignore .venv/bin/python -m pip install -q --disable-pip-version-check -e ".[$extras]"
 else
   PYTHONWARNINGS=ignore .venv/bin/python -m pip install -q --disable-pip-version-check -e .
+fi
+
+# The tests that import our files into a real Blender (tests/test_usd_blender.py) run the bpy
+# wheel (Blender 5.0.1 as a Python module, Python 3.11 only) in a venv of its own: it pins
+# numpy < 2, and hairvtk's venv has numpy 2.
+if [ "$extras" = test ]; then
+  python3 -c 'import sys; sys.exit(sys.version_info[:2] != (3, 11))' || {
+    echo "bootstrap: the bpy wheel 5.0.1 needs Python 3.11 (python3 is $(python3 -V))" >&2; exit 2; }
+  [ -x .venv-blender/bin/python ] || python3 -m venv .venv-blender
+  .venv-blender/bin/python -m pip install -q --disable-pip-version-check "bpy==5.0.1"
 fi

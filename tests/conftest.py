@@ -51,6 +51,7 @@ FIXTURES = {
     "local_client": ["cluster"],           # the session's LocalCluster (conftest.py)
     "cluster": ["cluster", "subprocess"],  # dask scheduler and workers (test_sweep.py)
     "executions": ["notebook"],            # the notebooks in their own kernels (test_notebooks.py)
+    "blender_python": ["subprocess"],      # the bpy wheel's own Python (test_usd_blender.py)
 }
 
 #: Test modules, tests (``module::name``, any parameters) or single parameter sets
@@ -322,3 +323,19 @@ def local_client():
     cluster = client.cluster
     client.close()
     cluster.close()
+
+
+#: The Python of the ``bpy`` wheel (Blender as a module), in a venv of its own: ``bpy`` pins
+#: ``numpy < 2``, hairvtk's venv has numpy 2. ``scripts/bootstrap.sh test`` makes it;
+#: ``HAIRVTK_BLENDER_PYTHON`` names another.
+BLENDER_PYTHON = os.environ.get("HAIRVTK_BLENDER_PYTHON") or os.path.join(
+    os.path.dirname(os.path.dirname(os.path.abspath(__file__))), ".venv-blender", "bin", "python")
+
+
+@pytest.fixture(scope="session")
+def blender_python():
+    """The bpy wheel's Python; a test that needs it fails (not skips) when it is missing."""
+    if not os.access(BLENDER_PYTHON, os.X_OK):
+        pytest.fail(f"Blender's Python (the bpy wheel) is missing: {BLENDER_PYTHON}; "
+                    f"scripts/bootstrap.sh test makes it, or set HAIRVTK_BLENDER_PYTHON")
+    return BLENDER_PYTHON
