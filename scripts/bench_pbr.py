@@ -24,7 +24,7 @@ size first so the table shows the render, not the compilation.
 Cycles: where a Python with Blender's ``bpy`` module is given (``--cycles-python``;
 ``pip install bpy`` gives Blender 5.0.1 for Python 3.11, 374 MB: in a virtual
 environment of its own, since its numpy pin would downgrade the project's), the
-groom is exported as USD (``hairvtk.io.export``: exact cubic Bezier centrelines),
+groom is exported as USD (``hairvtk.io.export``: linear curves through the tube's points),
 imported into Blender, given the Principled Hair BSDF (Chiang) with the same
 melanin (Cycles' melanin amount ``1 - exp(-concentration)``, redness the
 pheomelanin share), the same camera, a sun where the key light is and a world of

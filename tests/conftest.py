@@ -327,8 +327,8 @@ def local_client():
 
 #: The Python of the ``bpy`` wheel (Blender as a module), in a venv of its own: ``bpy`` pins
 #: ``numpy < 2``, hairvtk's venv has numpy 2. ``scripts/bootstrap.sh test`` makes it;
-#: ``HAIRVTK_BLENDER_PYTHON`` names another.
-BLENDER_PYTHON = os.environ.get("HAIRVTK_BLENDER_PYTHON") or os.path.join(
+#: ``HAIRVTK_BPY_PYTHON`` names another (as for scripts/bench.py).
+BLENDER_PYTHON = os.environ.get("HAIRVTK_BPY_PYTHON") or os.path.join(
     os.path.dirname(os.path.dirname(os.path.abspath(__file__))), ".venv-blender", "bin", "python")
 
 
@@ -337,5 +337,5 @@ def blender_python():
     """The bpy wheel's Python; a test that needs it fails (not skips) when it is missing."""
     if not os.access(BLENDER_PYTHON, os.X_OK):
         pytest.fail(f"Blender's Python (the bpy wheel) is missing: {BLENDER_PYTHON}; "
-                    f"scripts/bootstrap.sh test makes it, or set HAIRVTK_BLENDER_PYTHON")
+                    f"scripts/bootstrap.sh test makes it, or set HAIRVTK_BPY_PYTHON")
     return BLENDER_PYTHON

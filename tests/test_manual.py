@@ -21,8 +21,8 @@ EXAMPLES = ROOT / "examples"
 GUIDE = sorted(p for p in (DOCS / "guide").glob("*.md") if p.name != "index.md")
 SCRIPTS = sorted(EXAMPLES.glob("*/plot_*.py"))
 #: The user guide's pages, as the issue lists them.
-TASKS = ["growing", "bases", "grooming", "files", "pictures", "window", "web", "path_tracing",
-         "dynamics", "statistics", "sweeps", "determinism"]
+TASKS = ["growing", "bases", "grooming", "files", "pipelines", "pictures", "window", "web",
+         "path_tracing", "dynamics", "statistics", "sweeps", "determinism"]
 
 
 def gallery_label(script: Path) -> str:

@@ -4,6 +4,7 @@ Nothing here imports VTK or pyvista; :mod:`hairvtk.mesh` turns a groom into
 ``pyvista.PolyData``.
 """
 
+from .attach import mesh_through_roots, project_roots
 from .curves import Curves
 from .memory import MemoryLimitError, estimate_bytes
 from .model import Groom, grow
@@ -11,4 +12,4 @@ from .params import HairParams, ParamError
 from .presets import load_preset
 
 __all__ = ["Curves", "Groom", "HairParams", "MemoryLimitError", "ParamError", "estimate_bytes", "grow",
-           "load_preset"]
+           "load_preset", "mesh_through_roots", "project_roots"]

@@ -1,4 +1,4 @@
-"""Files: atomic writes, PNG with metadata, mesh export, hair formats."""
+"""Files: atomic writes, PNG with metadata, mesh export, hair formats, grooms for pipelines."""
 
 from .atomic import (OutputError, atomic_path, check_output_path, read_png_metadata, save_png,
                      write_bytes_atomic, write_text_atomic)
@@ -7,9 +7,11 @@ from .meshes import EXPORT_SUFFIXES, export, write_mesh
 from .hair import HairFormatWarning
 from .load import LOAD_SUFFIXES, HairArrays, load, read_curves
 from .convert import convert, save_curves
+from .pipeline import groom_attributes
+from .check import check_groom
 
 __all__ = ["EXPORT_SUFFIXES", "HairFormatError", "OutputError", "atomic_path", "check_output_path",
            "export", "read_hair", "read_hair_arrays", "read_png_metadata", "save_png",
            "write_bytes_atomic", "write_hair", "write_mesh", "write_text_atomic",
            "HairArrays", "HairFormatWarning", "LOAD_SUFFIXES", "convert", "load", "read_curves",
-           "save_curves"]
+           "save_curves", "check_groom", "groom_attributes"]

@@ -72,7 +72,7 @@ def export(groom, path, *, centerlines: bool = False, with_base: bool = False) -
         from .hair import write_groom_hair
 
         return write_groom_hair(groom, path)
-    if suffix in (".usd", ".usda", ".usdc"):  # the centrelines, exactly, as cubic Bezier curves
+    if suffix in (".usd", ".usda", ".usdc"):  # a groom stage for Unreal and Blender
         from .usd import write_groom_usd
 
         return write_groom_usd(groom, path)

@@ -12,19 +12,16 @@ not, evaluated along cubic curves as the widths are) into the point
 attributes ``color`` and ``opacity``; prims without them get
 :data:`~hairvtk.io.hair.HAIR_DEFAULT_COLOR` and opacity 1 when others have them.
 
-Writing puts the strands in one ``BasisCurves`` prim. A groom's centreline
-is a clamped uniform degree-2 B-spline, which USD's uniform cubic
-``bspline`` basis cannot say; it is converted *exactly* instead: Bezier
-extraction gives one quadratic Bezier segment per knot span, and degree
-elevation makes each a cubic Bezier segment (``type = "cubic"``, ``basis =
-"bezier"``, ``3 * n_segments + 1`` vertices per strand). The radius, a
-B-spline over the same knots, is converted the same way and written as
-``widths`` (twice the radius) with ``vertex`` interpolation, so a USD
-renderer sees the groom's own tubes; a colour and opacity (a loaded file's)
-are ``displayColor`` and ``displayOpacity``, ``constant``, ``uniform`` or
-``vertex`` as they vary, converted along the curve in the same way. Per-strand ``cluster_id`` and
-``strand_id`` are ``uniform`` primvars; the base is a ``Mesh`` prim; the
-stage's up axis and metres per unit are set.
+Writing makes a groom stage that Unreal's USD groom import and Blender's USD
+import take whole (:func:`write_groom_stage`, from
+:func:`hairvtk.io.pipeline.groom_attributes`): the groom :data:`GROOM_PATH`
+applying ``GroomAPI``, its strands and guides as linear ``BasisCurves``
+(:func:`define_hair`: Unreal reads a curve's points as its vertices
+whatever its basis, so the points are the strands' own on the centreline),
+the base a ``Mesh`` through the roots applying ``GroomBindingAPI``; the
+stage's up axis and metres per unit are set. Reading back skips the guides
+(``purpose = "guide"``) and gives the pipeline's primvars hairvtk's names
+(``root_uv``, ``cluster_id``, ``guide``, ``closest_guides``).
 """
 
 from __future__ import annotations

@@ -4,10 +4,12 @@ The curves USD's ``BasisCurves`` hold (``type = "cubic"``): each segment is
 four control points and a basis matrix ``M`` (rows for ``t^3, t^2, t, 1``),
 so a segment's point at ``t`` is ``[t^3, t^2, t, 1] M P``. Every curve of
 every length is evaluated in one contraction (:func:`evaluate_cubic`). A
-groom's clamped uniform degree-2 NURBS centreline is written as cubic Bezier
+groom's clamped uniform degree-2 NURBS centreline is turned into cubic Bezier
 segments exactly by Bezier extraction and degree elevation
-(:func:`quadratic_to_cubic_bezier`; The NURBS Book, sections 5.3 and 5.5).
-:mod:`hairvtk.io.usd` reads and writes USD through these.
+(:func:`quadratic_to_cubic_bezier`; The NURBS Book, sections 5.3 and 5.5), and
+from those into uniform cubic B-splines for the path tracer
+(:func:`quadratic_to_uniform_bspline`). :mod:`hairvtk.io.usd` reads USD's cubic
+curves through these.
 
 Examples
 --------
