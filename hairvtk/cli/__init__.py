@@ -1,7 +1,7 @@
 """The ``hairvtk`` command line: one module per command, over :mod:`hairvtk.values`.
 
-``render``, ``show``, ``export``, ``stats``, ``compare``, ``convert``, ``figures``,
-``sweep``, ``serve``, ``simulate`` and ``dataset`` are each a module here
+``render``, ``show``, ``export``, ``stats``, ``compare``, ``convert``, ``check``,
+``figures``, ``sweep``, ``serve``, ``simulate`` and ``dataset`` are each a module here
 with ``add_parser(commands)`` and ``run(args) -> int``. Every command that
 takes a groom takes it the same way (:mod:`hairvtk.cli.source`): a
 positional ``PRESET|PARAMS.json|FILE`` or
@@ -41,14 +41,14 @@ import threading
 
 from ..groom.params import ParamError
 from ..values import FIELDS, TextError, option_message, option_name  # noqa: F401 (the CLI's words)
-from . import (compare, convert, dataset, export, figures, render, serve, show, simulate, stats,
-               sweep)
+from . import (check, compare, convert, dataset, export, figures, render, serve, show, simulate,
+               stats, sweep)
 from .options import PROG, CommandError, Parser, formatter, join_negative_values
 from .source import DEFAULT_PRESET  # noqa: F401
 
 #: The commands, in the order ``--help`` lists them: name -> module (add_parser, run).
 COMMANDS = {"render": render, "show": show, "export": export, "stats": stats, "compare": compare,
-            "convert": convert, "figures": figures, "sweep": sweep, "serve": serve,
+            "convert": convert, "check": check, "figures": figures, "sweep": sweep, "serve": serve,
             "simulate": simulate, "dataset": dataset}
 
 
