@@ -226,3 +226,23 @@ def test_random_corruption_of_usda_in_process(tmp_path):
         else:
             assert int(read.counts.sum()) == len(read.points)
             assert np.isfinite(read.points).all()
+
+
+def test_quadratic_to_cubic_bezier_one_count_and_mixed_counts_agree():
+    """The equal-counts path (strided views) and the mixed-counts path (masks) give the same
+    bits for the same curves, for points and for 1-D values (the radius)."""
+    rng = np.random.default_rng(4)
+    counts = np.full(50, 6)
+    control = rng.normal(size=(counts.sum(), 3))
+    one, one_counts = quadratic_to_cubic_bezier(control, counts)
+    mixed, mixed_counts = quadratic_to_cubic_bezier(np.vstack([control, rng.normal(size=(4, 3))]),
+                                                    np.append(counts, 4))
+    np.testing.assert_array_equal(mixed[:len(one)], one)
+    np.testing.assert_array_equal(mixed_counts[:-1], one_counts)
+    radius = rng.random(counts.sum())
+    np.testing.assert_array_equal(
+        quadratic_to_cubic_bezier(np.append(radius, [1, 2, 3.0]), np.append(counts, 3))[0][:len(one)],
+        quadratic_to_cubic_bezier(radius, counts)[0])
+    two, two_counts = quadratic_to_cubic_bezier(np.zeros((6, 3)) + np.arange(6)[:, None], [2, 2, 2])
+    assert two_counts.tolist() == [4, 4, 4]
+    np.testing.assert_allclose(two[:4, 0], [0, 1 / 3, 2 / 3, 1])

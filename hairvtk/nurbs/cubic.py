@@ -211,10 +211,11 @@ def quadratic_to_cubic_bezier(control, counts):
     """
     control = np.asarray(control, dtype=np.float64)
     if control.ndim == 1:
-        return tuple(a[:, 0] if i == 0 else a for i, a in
-                     enumerate(quadratic_to_cubic_bezier(control[:, None], counts)))
+        out, cubic_counts = quadratic_to_cubic_bezier(control[:, None], counts)
+        return out[:, 0], cubic_counts
     counts = np.asarray(counts, dtype=np.int64)
-    offsets = np.zeros(len(counts) + 1, dtype=np.int64)
+    n, d = len(counts), control.shape[1]
+    offsets = np.zeros(n + 1, dtype=np.int64)
     np.cumsum(counts, out=offsets[1:])
     two = counts == 2
     if two.any():  # degree 1 -> the same line as a quadratic: insert each midpoint
@@ -222,25 +223,42 @@ def quadratic_to_cubic_bezier(control, counts):
         control = np.insert(control, offsets[:-1][two] + 1, mids, axis=0)
         counts = counts + two
         np.cumsum(counts, out=offsets[1:])
-    n_spans = counts - 2
-    curve = np.repeat(np.arange(len(counts)), n_spans)
-    span_start = np.zeros(len(counts) + 1, dtype=np.int64)
-    np.cumsum(n_spans, out=span_start[1:])
-    j = np.arange(int(span_start[-1])) - span_start[:-1][curve]
-    base = offsets[:-1][curve] + j  # c_j of every span
-    first, last = j == 0, j == n_spans[curve] - 1
-    b0 = np.where(first[:, None], control[base], (control[base] + control[base + 1]) / 2)
-    b1 = control[base + 1]
-    b2 = np.where(last[:, None], control[base + 2], (control[base + 1] + control[base + 2]) / 2)
-    cubic_counts = 3 * n_spans + 1
-    out_offsets = np.zeros(len(counts) + 1, dtype=np.int64)
+    # Per curve of k points the Bezier vertices are the k - 1 "knot" vertices K (c_0, the
+    # midpoints (c_j + c_j+1) / 2 between, c_k-1) every third row, and between K_j and K_j+1
+    # (K_j + 2 c_j+1) / 3 and (2 c_j+1 + K_j+1) / 3: a few whole-array sums, no gathers.
+    cubic_counts = 3 * counts - 5
+    if n and np.all(counts == counts[0]):  # one count (a grown groom): strided views
+        k = int(counts[0])
+        c = control.reshape(n, k, d)
+        out = np.empty((n, 3 * k - 5, d))
+        knots = out[:, ::3]
+        np.add(c[:, :-1], c[:, 1:], out=knots)
+        knots /= 2
+        knots[:, 0], knots[:, -1] = c[:, 0], c[:, -1]
+        twice = c[:, 1:-1] * 2
+        for rows, knot in ((out[:, 1::3], knots[:, :-1]), (out[:, 2::3], knots[:, 1:])):
+            np.add(knot, twice, out=rows)
+            rows /= 3
+        return out.reshape(-1, d), cubic_counts
+    knot_offsets = np.zeros(n + 1, dtype=np.int64)  # any counts: the same sums, masked
+    np.cumsum(counts - 1, out=knot_offsets[1:])
+    between = np.ones(max(len(control) - 1, 0), dtype=bool)
+    between[offsets[1:-1] - 1] = False  # the midpoint across two curves
+    knots = ((control[:-1] + control[1:]) / 2)[between]
+    knots[knot_offsets[:-1]] = control[offsets[:-1]]
+    knots[knot_offsets[1:] - 1] = control[offsets[1:] - 1]
+    inner = np.ones(len(control), dtype=bool)
+    inner[offsets[:-1]] = inner[offsets[1:] - 1] = False
+    twice = control[inner] * 2
+    not_last, not_first = np.ones(len(knots), dtype=bool), np.ones(len(knots), dtype=bool)
+    not_last[knot_offsets[1:] - 1] = not_first[knot_offsets[:-1]] = False
+    out_offsets = np.zeros(n + 1, dtype=np.int64)
     np.cumsum(cubic_counts, out=out_offsets[1:])
-    out = np.empty((int(out_offsets[-1]), control.shape[1]))
-    rows = out_offsets[:-1][curve] + 3 * j
-    out[rows] = b0
-    out[rows + 1] = (b0 + 2 * b1) / 3
-    out[rows + 2] = (2 * b1 + b2) / 3
-    out[out_offsets[1:] - 1] = control[offsets[1:] - 1]
+    phase = (np.arange(int(out_offsets[-1])) - np.repeat(out_offsets[:-1], cubic_counts)) % 3
+    out = np.empty((int(out_offsets[-1]), d))
+    out[phase == 0] = knots
+    out[phase == 1] = (knots[not_last] + twice) / 3
+    out[phase == 2] = (twice + knots[not_first]) / 3
     return out, cubic_counts
 
 
