@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
 # Install what hairvtk needs on a fresh Debian 12 machine, into ./.venv.
 #   scripts/bootstrap.sh          the package (off-screen rendering through Mesa's EGL)
-#   scripts/bootstrap.sh test     plus the test tools and Xvfb for the window tests
+#   scripts/bootstrap.sh test     plus the test tools and Xvfb for the window tests, and
+#                                 Blender's bpy in a Python of its own, ./.venv-blender (bpy pins
+#                                 numpy < 2; the tests and .blend exports find it through
+#                                 HAIRVTK_BPY_PYTHON, which tests/conftest.py sets to it)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 extras="${1:-}"
@@ -27,4 +30,12 @@ if [ -n "$extras" ]; then
   PYTHONWARNINGS=ignore .venv/bin/python -m pip install -q --disable-pip-version-check -e ".[$extras]"
 else
   PYTHONWARNINGS=ignore .venv/bin/python -m pip install -q --disable-pip-version-check -e .
+fi
+
+if [ "$extras" = test ] && [ ! -x .venv-blender/bin/python ]; then
+  # about 30 s and 1 GB (bpy 5.0.1 and numpy 1.26), with the same Python as .venv
+  base="$(.venv/bin/python -c 'import sys; print(sys._base_executable)')"
+  "$base" -m venv .venv-blender
+  PYTHONWARNINGS=ignore .venv-blender/bin/python -m pip install -q --disable-pip-version-check \
+    "bpy==5.0.1"
 fi

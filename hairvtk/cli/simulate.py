@@ -11,7 +11,7 @@ from .options import (CommandError, add_command, add_view_options, add_window, o
                       view_options, window_size)
 
 #: Outputs, by suffix.
-SUFFIXES = (".usdc", ".usda", ".usd", ".npz", ".mp4", ".gif")
+SUFFIXES = (".usdc", ".usda", ".usd", ".abc", ".npz", ".mp4", ".gif")
 #: Options named after simulate()'s settings (the settings' errors name them).
 SETTINGS = {"seconds": "--seconds", "fps": "--fps", "substeps": "--substeps", "gravity": "--gravity",
             "wind": "--wind", "turbulence": "--turbulence", "stiffness": "--stiffness",
@@ -135,6 +135,14 @@ def run(args) -> int:
             from ..io.usd import USD_HINT
 
             raise CommandError(f"cannot write {str(output)!r}: {USD_HINT}") from None
+    if suffix == ".abc":
+        from ..io.alembic import _alembic
+        from ..io.hair import HairFormatError
+
+        try:
+            _alembic()
+        except HairFormatError as error:
+            raise CommandError(f"cannot write {str(output)!r}: {error}") from None
     if workers is not None or args.scheduler is not None:
         from ..sweep.engine import MissingExtraError, require_extra
 

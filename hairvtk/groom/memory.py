@@ -30,7 +30,9 @@ OUTPUTS = ("tubes", "curves")
 #: Bytes a strand and a point of the curves that a curve file's writer takes beside them, by the
 #: file's suffix (the Bezier conversion, usd-core's arrays, the text of ``.usda``): measured by
 #: ``scripts/bench_guard.py``, with a margin.
-WRITERS = {".hair": (1536, 24), ".usd": (512, 224), ".usdc": (512, 224), ".usda": (512, 576)}
+WRITERS = {".hair": (1536, 24), ".usd": (512, 224), ".usdc": (512, 224), ".usda": (512, 576),
+           # not measured: taken as .usdc's (the same centreline conversion and arrays)
+           ".abc": (512, 224), ".blend": (512, 224)}
 #: Bytes a point and a strand of the paper's growth take at its peak (the draws, offsets,
 #: ring centres and radius; roots, normals, texture coordinates and cluster ids), float64.
 GROWTH_POINT_BYTES = 96

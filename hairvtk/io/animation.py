@@ -14,18 +14,22 @@ from .usd import USD_SUFFIXES
 #: Video outputs (rendered by :func:`hairvtk.view.animation.write_video`).
 VIDEO_SUFFIXES = (".mp4", ".gif")
 #: Every suffix an animation is written to.
-ANIMATION_SUFFIXES = (".npz",) + tuple(s for s in USD_SUFFIXES) + VIDEO_SUFFIXES
+ANIMATION_SUFFIXES = (".npz",) + tuple(s for s in USD_SUFFIXES) + (".abc",) + VIDEO_SUFFIXES
 
 
 def save_animation(animation, path) -> Path:
-    """Write ``animation`` to ``path`` (``.npz`` or USD) by its suffix, atomically.
+    """Write ``animation`` to ``path`` (``.npz``, USD or Alembic ``.abc``) by its suffix, atomically.
 
     Videos are pictures: :func:`hairvtk.view.animation.write_video` (what
     :meth:`~hairvtk.groom.dynamics.Animation.save` calls for ``.mp4`` and ``.gif``).
     """
-    path = check_output_path(path, suffixes={".npz", *USD_SUFFIXES})
+    path = check_output_path(path, suffixes={".npz", ".abc", *USD_SUFFIXES})
     if path.suffix.lower() == ".npz":
         return write_animation_npz(animation, path)
+    if path.suffix.lower() == ".abc":  # time samples of the curves (hairvtk.io.alembic)
+        from .alembic import write_animation_abc
+
+        return write_animation_abc(animation, path)
     return write_animation_usd(animation, path)
 
 

@@ -8,7 +8,8 @@ as twice the radius, a ``radius`` array in ``.vtp``/``.vtk``/``.npz``), and
 so do the strands' own colour and opacity (``.hair`` colour array, or the
 header's default colour when every point has one colour, and transparency
 ``1 - opacity``; USD ``displayColor`` and ``displayOpacity``, ``constant``,
-``uniform`` or ``vertex`` as the values vary; ``color`` and ``opacity`` point
+``uniform`` or ``vertex`` as the values vary; Alembic ``widths``, ``groom_color``
+and the ``groom_*`` ids and root UVs of the curve data; ``color`` and ``opacity`` point
 arrays in ``.vtp``/``.vtk``/``.npz``). ``.data`` keeps only the points.
 TressFX's ``.tfx`` holds strands of one power-of-two point count: they are
 resampled to it (``vertices_per_strand``, default 32), colours and UVs alike.
@@ -47,8 +48,8 @@ def save_curves(hair: HairArrays, path, *, vertices_per_strand: int | None = Non
     ----------
     hair : HairArrays
     path : str or Path
-        ``.hair``, ``.data``, ``.vtp``, ``.vtk``, ``.usd``, ``.usda``, ``.usdc``, ``.npz`` or
-        ``.tfx``.
+        ``.hair``, ``.data``, ``.vtp``, ``.vtk``, ``.usd``, ``.usda``, ``.usdc``, ``.abc``,
+        ``.npz`` or ``.tfx``.
     vertices_per_strand : {4, 8, 16, 32, 64}, optional
         ``.tfx`` only: the points every strand is resampled to (default 32).
 
@@ -107,6 +108,8 @@ def save_curves(hair: HairArrays, path, *, vertices_per_strand: int | None = Non
             if key in hair.metadata:
                 mesh.field_data[key] = [hair.metadata[key]]
         return write_mesh(mesh, path)
+    if suffix == ".abc":
+        return _save_abc(hair, path, radius, color)
     from .usd import stage_axes, write_usd
 
     curve_data = {k: v for k, v in hair.curve_data.items() if k not in (COLOR, OPACITY)}
@@ -145,6 +148,30 @@ def _save_tfx(hair: HairArrays, path, vertices_per_strand):
                      vertex_uv=uv, vertex_color=rgba, **extra)
 
 
+def _save_abc(hair, path, radius, color):
+    """Strands as Alembic linear curves, in the file's frame (Y up, centimetres)."""
+    from .alembic import GROOM_PARAMS, write_abc
+    from .usd import stage_axes
+
+    names = {ours: theirs for theirs, ours in GROOM_PARAMS.items()}
+    params = {"groom_id": (np.arange(hair.n_strands, dtype=np.int32), "uniform")}
+    for key, values in hair.curve_data.items():
+        values = np.asarray(values)
+        if key in (COLOR, OPACITY) or values.dtype.kind not in "iuf" or values.ndim > 2:
+            continue
+        width = 1 if values.ndim == 1 else values.shape[1]
+        if width in (1, 2, 3) and not (values.dtype.kind in "iu" and width == 2):
+            params[names.get(key, key)] = (values, "uniform")
+    if color is not None:
+        params["groom_color"] = (np.broadcast_to(np.asarray(color, np.float32),
+                                                 (len(hair.points), 3)), "vertex")
+    up_axis, meters_per_unit = stage_axes(hair.metadata)
+    return write_abc(path, hair.points, hair.counts, up_axis=up_axis,
+                     meters_per_unit=meters_per_unit,
+                     radius=1.0 if radius is None else radius, params=params,
+                     tool=str(hair.metadata.get("groom_tool", "hairvtk")))
+
+
 def polylines_mesh(points, counts, *, point_data=None, cell_data=None):
     """Strands as ``pyvista.PolyData`` polylines (one line cell each), arrays handed over as views."""
     import pyvista as pv
@@ -179,7 +206,7 @@ def convert(source, target, *, max_memory: float | None = None,
     ----------
     source : str or Path
         A hair file :func:`read_curves` reads (``.hair``, ``.data``, ``.vtp``, ``.vtk``,
-        ``.usd``/``.usda``/``.usdc``, ``.npz``, ``.bin``, ``.tfx``).
+        ``.usd``/``.usda``/``.usdc``, ``.abc``, ``.npz``, ``.bin``, ``.tfx``).
     target : str or Path
         The file to write, one of the same suffixes but ``.bin`` (checked before reading).
     max_memory : float, optional

@@ -13,6 +13,7 @@ suffix              reader
 ``.data``           :func:`hairvtk.io.salon.read_salon_arrays` (USC-HairSalon)
 ``.vtp``, ``.vtk``  VTK polylines (line cells), through VTK's readers
 ``.usd[a|c]``       every ``BasisCurves`` prim (:mod:`hairvtk.io.usd`, needs usd-core)
+``.abc``            every ``Curves`` object (:mod:`hairvtk.io.alembic`, needs alembic3d)
 ``.npz``            ``points``, ``counts`` and optional ``radius``
 ``.bin``            :func:`hairvtk.io.ct2hair.read_ct2hair_arrays` (CT2Hair; read only)
 ``.tfx``            :func:`hairvtk.io.tressfx.read_tfx_arrays` (AMD TressFX 4)
@@ -39,7 +40,8 @@ from .hair import HairFormatError, HairFormatWarning
 LOAD_SUFFIXES = {".hair": "Cem Yuksel's .hair", ".data": "USC-HairSalon .data",
                  ".vtp": "VTK XML polylines", ".vtk": "legacy VTK polylines",
                  ".usd": "USD", ".usda": "USD (text)", ".usdc": "USD (crate)",
-                 ".npz": "numpy .npz", ".bin": "CT2Hair .bin", ".tfx": "TressFX .tfx"}
+                 ".abc": "Alembic", ".npz": "numpy .npz", ".bin": "CT2Hair .bin",
+                 ".tfx": "TressFX .tfx"}
 #: Suffixes :func:`save_curves` writes (CT2Hair's ``.bin`` is read only).
 SAVE_SUFFIXES = tuple(suffix for suffix in LOAD_SUFFIXES if suffix != ".bin")
 #: Without a radius in the file or from the caller: this fraction of the bounding box's diagonal.
@@ -308,7 +310,7 @@ def read_curves(path, *, max_memory: float | None = None) -> HairArrays:
     ----------
     path : str or Path
         ``.hair``, ``.data``, ``.vtp``, ``.vtk``, ``.usd``, ``.usda``,
-        ``.usdc`` or ``.npz``.
+        ``.usdc``, ``.abc`` or ``.npz``.
     max_memory : float, optional
         Bytes the read may allocate (default: half the available memory).
 
@@ -344,6 +346,10 @@ def read_curves(path, *, max_memory: float | None = None) -> HairArrays:
     elif suffix == ".vtk":  # VTK's legacy reader can crash on a damaged file: in a child
         hair = read_isolated("hairvtk.io.load", "_read_polylines_child", path,
                              read_limit(max_memory), library="VTK")
+    elif suffix == ".abc":
+        from .alembic import read_abc_curves
+
+        hair = read_abc_curves(path, max_memory=max_memory)
     else:
         from .usd import read_usd_curves
 
@@ -739,7 +745,8 @@ def load(path, *, base=None, radius=None, through_points: bool = True,
     path : str or Path
         ``.hair`` (Cem Yuksel's format), ``.data`` (USC-HairSalon), ``.vtp``
         or ``.vtk`` (polylines), ``.usd``, ``.usda``, ``.usdc`` (every
-        ``BasisCurves`` prim; needs ``pip install hairvtk[usd]``) or ``.npz``
+        ``BasisCurves`` prim; needs ``pip install hairvtk[usd]``), ``.abc``
+        (every ``Curves`` object; needs ``pip install hairvtk[alembic]``) or ``.npz``
         (``points``, ``counts``, optional ``radius``).
     base : {"plane", "sphere", "torus"}, mesh file path, or None, default: None
         The surface under the hair. ``None``: nothing is drawn under it and

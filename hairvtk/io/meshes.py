@@ -25,7 +25,8 @@ import numpy as np
 from .atomic import OutputError, _atomic_target, atomic_path, check_output_path
 
 #: Suffixes :func:`export` writes.
-EXPORT_SUFFIXES = (".vtp", ".vtk", ".ply", ".obj", ".stl", ".gltf", ".hair", ".usd", ".usda", ".usdc")
+EXPORT_SUFFIXES = (".vtp", ".vtk", ".ply", ".obj", ".stl", ".gltf", ".hair", ".usd", ".usda", ".usdc",
+                   ".abc", ".blend")
 #: Suffixes written by VTK's writers (:func:`write_mesh`).
 MESH_SUFFIXES = (".vtp", ".vtk", ".ply", ".obj", ".stl", ".gltf")
 
@@ -46,7 +47,11 @@ def export(groom, path, *, centerlines: bool = False, with_base: bool = False) -
         ``.vtp`` (every point array and the parameters JSON in field data
         ``params`` kept), ``.vtk`` (legacy, binary), ``.ply``, ``.obj``,
         ``.stl`` (triangles), ``.gltf`` (buffers inlined), or ``.hair`` (Cem
-        Yuksel's format: the strands' centrelines, see :func:`write_hair`).
+        Yuksel's format: the strands' centrelines, see :func:`write_hair`),
+        ``.usd``/``.usda``/``.usdc`` (:func:`hairvtk.io.usd.write_groom_usd`),
+        ``.abc`` (Alembic, :func:`hairvtk.io.alembic.write_groom_abc`) or ``.blend``
+        (a Blender file, the curves attached to the base:
+        :func:`hairvtk.io.blender.write_groom_blend`).
     centerlines : bool, default: False
         Write the strands' centre curves as polylines instead of their
         surfaces (not for ``.stl`` and ``.ply``, which drop lines).
@@ -76,6 +81,14 @@ def export(groom, path, *, centerlines: bool = False, with_base: bool = False) -
         from .usd import write_groom_usd
 
         return write_groom_usd(groom, path)
+    if suffix == ".abc":  # Unreal's groom layout (hairvtk.io.alembic)
+        from .alembic import write_groom_abc
+
+        return write_groom_abc(groom, path)
+    if suffix == ".blend":  # attached to its base, through Blender (hairvtk.io.blender)
+        from .blender import write_groom_blend
+
+        return write_groom_blend(groom, path)
     if centerlines and suffix in (".stl", ".ply"):
         raise OutputError(f"output {suffix} cannot hold centerlines (polylines), use .vtp, .vtk, "
                           f".obj, .gltf or .hair: {str(path)!r}")

@@ -213,16 +213,8 @@ def quadratic_to_cubic_bezier(control, counts):
     if control.ndim == 1:
         out, cubic_counts = quadratic_to_cubic_bezier(control[:, None], counts)
         return out[:, 0], cubic_counts
-    counts = np.asarray(counts, dtype=np.int64)
+    control, counts, offsets = _as_quadratics(control, np.asarray(counts, dtype=np.int64))
     n, d = len(counts), control.shape[1]
-    offsets = np.zeros(n + 1, dtype=np.int64)
-    np.cumsum(counts, out=offsets[1:])
-    two = counts == 2
-    if two.any():  # degree 1 -> the same line as a quadratic: insert each midpoint
-        mids = (control[offsets[:-1][two]] + control[offsets[:-1][two] + 1]) / 2
-        control = np.insert(control, offsets[:-1][two] + 1, mids, axis=0)
-        counts = counts + two
-        np.cumsum(counts, out=offsets[1:])
     # Per curve of k points the Bezier vertices are the k - 1 "knot" vertices K (c_0, the
     # midpoints (c_j + c_j+1) / 2 between, c_k-1) every third row, and between K_j and K_j+1
     # (K_j + 2 c_j+1) / 3 and (2 c_j+1 + K_j+1) / 3: a few whole-array sums, no gathers.
@@ -240,18 +232,7 @@ def quadratic_to_cubic_bezier(control, counts):
             np.add(knot, twice, out=rows)
             rows /= 3
         return out.reshape(-1, d), cubic_counts
-    knot_offsets = np.zeros(n + 1, dtype=np.int64)  # any counts: the same sums, masked
-    np.cumsum(counts - 1, out=knot_offsets[1:])
-    between = np.ones(max(len(control) - 1, 0), dtype=bool)
-    between[offsets[1:-1] - 1] = False  # the midpoint across two curves
-    knots = ((control[:-1] + control[1:]) / 2)[between]
-    knots[knot_offsets[:-1]] = control[offsets[:-1]]
-    knots[knot_offsets[1:] - 1] = control[offsets[1:] - 1]
-    inner = np.ones(len(control), dtype=bool)
-    inner[offsets[:-1]] = inner[offsets[1:] - 1] = False
-    twice = control[inner] * 2
-    not_last, not_first = np.ones(len(knots), dtype=bool), np.ones(len(knots), dtype=bool)
-    not_last[knot_offsets[1:] - 1] = not_first[knot_offsets[:-1]] = False
+    knots, twice, not_last, not_first = _knots(control, counts, offsets)  # any counts: masks
     out_offsets = np.zeros(n + 1, dtype=np.int64)
     np.cumsum(cubic_counts, out=out_offsets[1:])
     phase = (np.arange(int(out_offsets[-1])) - np.repeat(out_offsets[:-1], cubic_counts)) % 3
@@ -261,6 +242,87 @@ def quadratic_to_cubic_bezier(control, counts):
     out[phase == 2] = (twice + knots[not_first]) / 3
     return out, cubic_counts
 
+
+
+
+def quadratic_polyline(control, counts):
+    """Clamped uniform degree-2 B-splines as polylines of points on them: every knot and the
+    middle of every knot span.
+
+    At its knots a clamped uniform quadratic is at ``c_0``, the midpoints
+    ``(c_j + c_{j+1}) / 2`` and ``c_{k-1}`` (the Bezier end points of each
+    span, :func:`quadratic_to_cubic_bezier`); in the middle of span ``j``
+    it is ``(K_j + 2 c_{j+1} + K_{j+1}) / 4``. Hair formats whose readers
+    take curve vertices as a polyline (Unreal's groom importers) get these.
+
+    Parameters
+    ----------
+    control : (n_points, d) or (n_points,) ndarray
+        Control points (or any values on the same B-spline: the radius).
+    counts : (n_curves,) array_like of int, each >= 2
+
+    Returns
+    -------
+    (m, d) or (m,) ndarray
+        ``2 * (k - 2) + 1`` points per curve of ``k`` (3 for ``k = 2``, its
+        two ends and middle).
+    (n_curves,) int64 ndarray
+        Their counts.
+
+    Examples
+    --------
+    >>> points, counts = quadratic_polyline(np.array([[0.0, 0], [1, 2], [2, 0]]), [3])
+    >>> points.tolist(), counts.tolist()
+    ([[0.0, 0.0], [1.0, 1.0], [2.0, 0.0]], [3])
+    """
+    control = np.asarray(control, dtype=np.float64)
+    if control.ndim == 1:
+        out, out_counts = quadratic_polyline(control[:, None], counts)
+        return out[:, 0], out_counts
+    control, counts, offsets = _as_quadratics(control, counts)
+    knots, twice, not_last, not_first = _knots(control, counts, offsets)
+    out_counts = 2 * counts - 3
+    out_offsets = np.zeros(len(counts) + 1, dtype=np.int64)
+    np.cumsum(out_counts, out=out_offsets[1:])
+    odd = (np.arange(int(out_offsets[-1])) - np.repeat(out_offsets[:-1], out_counts)) % 2 == 1
+    out = np.empty((int(out_offsets[-1]), control.shape[1]))
+    out[~odd] = knots
+    out[odd] = (knots[not_last] + twice + knots[not_first]) / 4
+    return out, out_counts
+
+
+def _as_quadratics(control, counts):
+    """Curves of two points as the quadratic with the midpoint inserted (the same line);
+    returns ``control, counts, offsets``."""
+    counts = np.asarray(counts, dtype=np.int64)
+    offsets = np.zeros(len(counts) + 1, dtype=np.int64)
+    np.cumsum(counts, out=offsets[1:])
+    two = counts == 2
+    if two.any():
+        mids = (control[offsets[:-1][two]] + control[offsets[:-1][two] + 1]) / 2
+        control = np.insert(control, offsets[:-1][two] + 1, mids, axis=0)
+        counts = counts + two
+        np.cumsum(counts, out=offsets[1:])
+    return control, counts, offsets
+
+
+def _knots(control, counts, offsets):
+    """Clamped quadratics' points at their knots (``k - 1`` per curve: ``c_0``, the midpoints,
+    ``c_{k-1}``), twice their inner control points (``k - 2``), and masks of the knots that
+    are not a curve's last / first."""
+    n = len(counts)
+    knot_offsets = np.zeros(n + 1, dtype=np.int64)
+    np.cumsum(counts - 1, out=knot_offsets[1:])
+    between = np.ones(max(len(control) - 1, 0), dtype=bool)
+    between[offsets[1:-1] - 1] = False  # the midpoint across two curves
+    knots = ((control[:-1] + control[1:]) / 2)[between]
+    knots[knot_offsets[:-1]] = control[offsets[:-1]]
+    knots[knot_offsets[1:] - 1] = control[offsets[1:] - 1]
+    inner = np.ones(len(control), dtype=bool)
+    inner[offsets[:-1]] = inner[offsets[1:] - 1] = False
+    not_last, not_first = np.ones(len(knots), dtype=bool), np.ones(len(knots), dtype=bool)
+    not_last[knot_offsets[1:] - 1] = not_first[knot_offsets[:-1]] = False
+    return knots, control[inner] * 2, not_last, not_first
 
 
 #: Samples per cubic segment at which :func:`quadratic_to_uniform_bspline` fits, and twice

@@ -630,7 +630,8 @@ class Animation:
         return self._points
 
     def save(self, path, **options):
-        """Write the animation: ``.npz``, ``.usd``/``.usda``/``.usdc`` (time-sampled), ``.mp4``/``.gif``.
+        """Write the animation: ``.npz``, ``.usd``/``.usda``/``.usdc`` or ``.abc`` (time-sampled),
+        ``.mp4``/``.gif``.
 
         Video options (``window_size``, ``look``, ``camera``, ``lod``, ``client``, ``workers``,
         ``progress``) go to :func:`hairvtk.view.animation.write_video`.

@@ -1,0 +1,577 @@
+"""Alembic hair: ``.abc`` out and in, through alembic3d (Alembic's own ``alembic`` and
+``imath`` Python bindings, built for PyPI).
+
+Writing makes an Ogawa archive in the layout Unreal's Alembic groom importer
+reads (``AlembicHairTranslator.cpp``, Epic's "Alembic for Grooms" schema 1.5):
+
+- ``/groom``, an ``Xform`` whose user properties are ``groom_version_major``
+  and ``groom_version_minor`` (``int16``, 1 and 5) and ``groom_tool``;
+- ``/groom/hair``, one ``Curves`` object: linear curves, ``widths`` in
+  ``vertex`` scope (diameters), and the ``groom_*`` arbGeomParams of
+  :data:`GROOM_PARAMS` (strand id, cluster as group id, guide flags, root UV,
+  colour, closest guides and their weights);
+- an animation as time samples of the points (and widths once they change),
+  one per frame at ``1 / fps`` seconds.
+
+Unreal's importer takes curve vertices as a polyline whatever their basis
+(its translator records the basis and nothing evaluates it), so a groom's
+clamped quadratic centrelines are written as points on them: every knot and
+every knot span's middle (:func:`hairvtk.nurbs.cubic.quadratic_polyline`).
+No mesh goes in: the importer refuses an archive holding a ``PolyMesh``.
+Alembic has no units or up axis; the convention it is read with, by Unreal
+(centimetres, its ``UNIT_TO_CM`` = 1) and by Blender (Y up), is what is
+written: points in centimetres, Y up (a Z-up groom is turned, ``(x, y, z) ->
+(x, z, -y)``), and read back as such.
+
+Arrays go to Alembic through Imath arrays whose memory numpy fills in place
+(``numpy.asarray`` of an ``imath.V3fArray`` is a writable view), with no Python
+loop over strands or points.
+
+Reading takes every ``Curves`` object (in world space, its ``Xform`` parents'
+matrices applied), linear or cubic (``bezier``, ``bspline``, ``catmullrom``
+bases, evaluated as USD's are), its ``widths`` (halved: the radius), and the
+``groom_*`` arbGeomParams: ``groom_group_id`` as ``cluster_id``,
+``groom_root_uv`` as ``root_uv``, ``groom_guide`` as ``guide``,
+``groom_color`` as the strands' colour; other per-curve numbers keep their
+name. The archive is read in a child process: Alembic's Ogawa reader can
+crash on a damaged file.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .hair import HairFormatError
+
+#: What to install for Alembic files.
+ALEMBIC_HINT = ("Alembic files need alembic3d: pip install hairvtk[alembic] "
+                "(or pip install alembic3d==1.8.12.1)")
+ALEMBIC_SUFFIXES = (".abc",)
+#: Epic's "Alembic for Grooms" schema version written (``groom_version_major``, ``_minor``).
+GROOM_VERSION = (1, 5)
+#: Alembic's convention as Unreal reads it: centimetres (Unreal's ``UNIT_TO_CM`` is 1).
+METERS_PER_UNIT = 0.01
+#: The groom parameters written per strand (``uniform``) or per vertex, and hairvtk's names
+#: for them when read back.
+GROOM_PARAMS = {"groom_id": "groom_id", "groom_group_id": "cluster_id", "groom_guide": "guide",
+                "groom_root_uv": "root_uv", "groom_color": "color",
+                "groom_closest_guides": "closest_guides", "groom_guide_weights": "guide_weights"}
+#: Guides per child Unreal reads (``groom_closest_guides`` is an ``int32[3]``).
+UNREAL_GUIDES = 3
+
+
+def _alembic():
+    try:
+        import imath  # noqa: F401  (alembic3d's top-level Imath module)
+        from alembic3d import Abc, AbcCoreAbstract, AbcGeom  # noqa: F401
+    except ImportError:
+        raise HairFormatError(ALEMBIC_HINT) from None
+    import alembic3d
+
+    return alembic3d
+
+
+def _bad(path, what):
+    return HairFormatError(f"{str(path)!r} is not a valid hair Alembic file: {what}")
+
+
+# ---------------------------------------------------------------- writing
+
+
+def _array(kind, values, dtype):
+    """An Imath array of ``kind`` filled from ``values`` through a numpy view of its memory."""
+    values = np.asarray(values)
+    array = kind(len(values))
+    if len(values):
+        np.asarray(array)[...] = values.astype(dtype, copy=False)
+    return array
+
+
+def to_alembic_frame(points, *, up_axis: str, meters_per_unit: float) -> np.ndarray:
+    """Points of a groom's frame as Alembic's: Y up, centimetres, float32.
+
+    Parameters
+    ----------
+    points : (n, 3) array_like
+    up_axis : {"Y", "Z"}
+    meters_per_unit : float
+
+    Returns
+    -------
+    (n, 3) float32 ndarray
+    """
+    points = np.asarray(points, dtype=np.float64)
+    scale = float(meters_per_unit) / METERS_PER_UNIT
+    out = np.empty(points.shape, dtype=np.float32)
+    if up_axis == "Z":  # (x, y, z) -> (x, z, -y)
+        np.multiply(points[:, 0], scale, out=out[:, 0])
+        np.multiply(points[:, 2], scale, out=out[:, 1])
+        np.multiply(points[:, 1], -scale, out=out[:, 2])
+    else:
+        np.multiply(points, scale, out=out)
+    return out
+
+
+def groom_params(groom, counts) -> dict:
+    """The ``groom_*`` parameters of ``groom``: ``{name: (values, scope)}``, scope
+    ``"uniform"`` (per strand) or ``"vertex"`` (per point of curves of ``counts``).
+
+    .. note:: A stand-in for ``hairvtk.io.pipeline.groom_attributes`` (issue 33's USD
+       part), with its names; to be replaced by it.
+    """
+    n = groom.n_strands
+    data = groom.strands.curve_data
+    params = {"groom_id": (np.arange(n, dtype=np.int32), "uniform"),
+              "groom_group_id": (np.maximum(groom.cluster_ids, 0).astype(np.int32), "uniform")}
+    if "guide" in data:
+        params["groom_guide"] = (np.asarray(data["guide"], dtype=np.int32), "uniform")
+    if groom.root_uv is not None:
+        params["groom_root_uv"] = (np.asarray(groom.root_uv, dtype=np.float32), "uniform")
+    if groom.color is not None:
+        from ..nurbs.cubic import quadratic_polyline
+
+        color = np.asarray(groom.color, dtype=np.float64)
+        params["groom_color"] = (np.clip(quadratic_polyline(color, groom.strands.counts)[0], 0, 1)
+                                 .astype(np.float32), "vertex")
+    if "closest_guides" in data and "guide_weights" in data:
+        guides, weights = unreal_guides(data["closest_guides"], data["guide_weights"])
+        params["groom_closest_guides"] = (guides, "uniform")
+        params["groom_guide_weights"] = (weights, "uniform")
+    return params
+
+
+def unreal_guides(closest, weights):
+    """Closest guides and weights as Unreal reads them: :data:`UNREAL_GUIDES` per child.
+
+    More guides keep the heaviest three, their weights summing to 1 again;
+    fewer are padded with the first guide at weight 0.
+
+    Parameters
+    ----------
+    closest : (n, K) array_like of int
+    weights : (n, K) array_like of float
+
+    Returns
+    -------
+    (n, 3) int32 ndarray, (n, 3) float32 ndarray
+    """
+    closest = np.asarray(closest, dtype=np.int64).reshape(len(closest), -1)
+    weights = np.asarray(weights, dtype=np.float64).reshape(len(closest), -1)
+    k = closest.shape[1]
+    if k > UNREAL_GUIDES:
+        order = np.argsort(-weights, axis=1, kind="stable")[:, :UNREAL_GUIDES]
+        closest = np.take_along_axis(closest, order, axis=1)
+        weights = np.take_along_axis(weights, order, axis=1)
+        total = weights.sum(axis=1, keepdims=True)
+        weights = np.divide(weights, total, out=np.full_like(weights, 1 / UNREAL_GUIDES),
+                            where=total > 0)
+    elif k < UNREAL_GUIDES:
+        pad = UNREAL_GUIDES - k
+        closest = np.hstack([closest, np.repeat(closest[:, :1], pad, axis=1)])
+        weights = np.hstack([weights, np.zeros((len(weights), pad))])
+    return closest.astype(np.int32), weights.astype(np.float32)
+
+
+_KINDS = {  # (dtype kind, width) -> (Imath array, GeomParam, its sample, numpy dtype)
+    ("i", 1): ("IntArray", "OInt32GeomParam", "OInt32GeomParamSample", np.int32),
+    ("i", 3): ("V3iArray", "OV3iGeomParam", "OV3iGeomParamSample", np.int32),
+    ("f", 1): ("FloatArray", "OFloatGeomParam", "OFloatGeomParamSample", np.float32),
+    ("f", 2): ("V2fArray", "OV2fGeomParam", "OV2fGeomParamSample", np.float32),
+    ("f", 3): ("V3fArray", "OV3fGeomParam", "OV3fGeomParamSample", np.float32),
+}
+
+
+def _write_param(schema, name, values, scope):
+    import imath
+    from alembic3d import AbcGeom
+
+    values = np.asarray(values)
+    width = 1 if values.ndim == 1 else values.shape[1]
+    kind = "i" if values.dtype.kind in "iub" else "f"
+    if name == "groom_color" and width == 3:  # a colour, as Unreal's and Houdini's are
+        imath_array, param, sample, dtype = "C3fArray", "OC3fGeomParam", "OC3fGeomParamSample", np.float32
+    elif (kind, width) in _KINDS:
+        imath_array, param, sample, dtype = _KINDS[kind, width]
+    else:
+        raise ValueError(f"curve parameter {name!r}: {values.dtype} values of width {width} "
+                         f"cannot be written to Alembic")
+    geometry_scope = (AbcGeom.GeometryScope.kUniformScope if scope == "uniform"
+                      else AbcGeom.GeometryScope.kVertexScope)
+    prop = getattr(AbcGeom, param)(schema.getArbGeomParams(), name, False, geometry_scope, 1)
+    array = _array(getattr(imath, imath_array), values, dtype)  # held until written: a sample
+    prop.set(getattr(AbcGeom, sample)(array, geometry_scope))  # does not keep its array alive
+
+
+def write_abc(path, points, counts, *, radius, up_axis: str = "Y", meters_per_unit: float = 0.01,
+              params=None, frames=None, fps=None, tool: str = "") -> "Path":
+    """Linear curves with vertex widths under a groom ``Xform`` in an Ogawa archive, atomically.
+
+    Parameters
+    ----------
+    path : str or Path
+        ``.abc``.
+    points : (n_points, 3) array_like
+        Curve vertices, one curve after another (an animation's frame 0), in
+        the groom's frame (``up_axis``, ``meters_per_unit``): written Y up in
+        centimetres.
+    counts : (n_curves,) array_like of int
+    radius : float or (n_points,) array_like
+        Written as ``widths = 2 * radius`` (in centimetres), ``vertex`` scope.
+    up_axis : {"Y", "Z"}, default: "Y"
+    meters_per_unit : float, default: 0.01
+    params : dict, optional
+        ``{name: (values, scope)}`` arbGeomParams, scope ``"uniform"`` or
+        ``"vertex"`` (:func:`groom_params`).
+    frames : iterable of ((n_points, 3) array_like, radius or None), optional
+        An animation, one frame at a time, as :func:`hairvtk.io.usd.write_usd`'s:
+        time samples at ``0, 1 / fps, ...`` seconds.
+    fps : float, optional
+        With ``frames``.
+    tool : str, default: ""
+        The ``groom_tool`` user property.
+
+    Returns
+    -------
+    Path
+    """
+    from pathlib import Path  # noqa: F401
+
+    try:
+        _alembic()
+    except HairFormatError:
+        raise HairFormatError(f"cannot write {str(path)!r}: {ALEMBIC_HINT}") from None
+    import imath
+    from alembic3d import Abc, AbcCoreAbstract, AbcGeom
+
+    from .atomic import atomic_path, check_output_path
+
+    if up_axis not in ("Y", "Z"):
+        raise ValueError(f"up_axis must be 'Y' or 'Z', got {up_axis!r}")
+    if frames is not None and fps is None:
+        raise ValueError("fps: an animation's frames need their frames per second")
+    path = check_output_path(path, suffixes=set(ALEMBIC_SUFFIXES))
+    counts = np.asarray(counts, dtype=np.int32)
+    scale = float(meters_per_unit) / METERS_PER_UNIT
+    n_points = int(counts.sum())
+
+    def widths(values):
+        """The widths' array (held by the caller until written: a sample does not keep its
+        array alive) and their sample."""
+        values = np.broadcast_to(np.asarray(values, dtype=np.float64), (n_points,))
+        array = _array(imath.FloatArray, values * (2 * scale), np.float32)
+        return array, AbcGeom.OFloatGeomParamSample(array, AbcGeom.GeometryScope.kVertexScope)
+
+    with atomic_path(path) as tmp:
+        # every Alembic object is let go inside this function, so the archive is complete
+        # (Alembic writes its index when the last reference to it goes) before the rename
+        def write():
+            archive = Abc.OArchive(str(tmp), asOgawa=True)
+            sampling = 0
+            if frames is not None:
+                sampling = archive.addTimeSampling(AbcCoreAbstract.TimeSampling(1.0 / fps, 0.0))
+            groom = AbcGeom.OXform(archive.getTop(), "groom")
+            user = groom.getSchema().getUserProperties()
+            Abc.OInt16Property(user, "groom_version_major").setValue(GROOM_VERSION[0])
+            Abc.OInt16Property(user, "groom_version_minor").setValue(GROOM_VERSION[1])
+            Abc.OStringProperty(user, "groom_tool").setValue(tool or "hairvtk")
+            curves = AbcGeom.OCurves(groom, "hair", sampling)
+            schema = curves.getSchema()
+            vertex_counts = _array(imath.IntArray, counts, np.int32)
+            positions = imath.V3fArray(n_points)
+            view = np.asarray(positions) if n_points else None
+            rest = np.asarray(radius, dtype=np.float64)
+
+            def sample(frame, frame_radius):
+                if n_points:
+                    view[...] = to_alembic_frame(frame, up_axis=up_axis,
+                                                 meters_per_unit=meters_per_unit)
+                held, widths_sample = widths(frame_radius)
+                schema.set(AbcGeom.OCurvesSchemaSample(
+                    positions, vertex_counts, AbcGeom.CurveType.kLinear,
+                    AbcGeom.CurvePeriodicity.kNonPeriodic, widths_sample,
+                    AbcGeom.OV2fGeomParamSample(), AbcGeom.ON3fGeomParamSample(),
+                    AbcGeom.BasisType.kNoBasis))
+                del held
+
+            if frames is None:
+                sample(points, rest)
+            else:
+                for frame, frame_radius in frames:  # over the frames: one sample each
+                    sample(frame, rest if frame_radius is None else frame_radius)
+            for name, (values, scope) in (params or {}).items():
+                _write_param(schema, name, values, scope)
+
+        write()
+    return path
+
+
+def write_groom_abc(groom, path):
+    """A groom as Alembic: its centrelines as polylines on them, widths and ``groom_*``
+    parameters (see the module text)."""
+    from .. import __version__
+    from ..nurbs.cubic import quadratic_polyline
+    from .usd import stage_axes
+
+    counts = groom.strands.counts
+    points, curve_counts = quadratic_polyline(groom.control_points, counts)
+    radius = np.asarray(groom.radius, dtype=np.float64)
+    up_axis, meters_per_unit = stage_axes(groom.metadata)
+    return write_abc(path, points, curve_counts, radius=quadratic_polyline(radius, counts)[0],
+                     up_axis=up_axis, meters_per_unit=meters_per_unit,
+                     params=groom_params(groom, curve_counts), tool=f"hairvtk {__version__}")
+
+
+def write_animation_abc(animation, path):
+    """An :class:`~hairvtk.groom.dynamics.Animation` as Alembic: one time sample per frame
+    of the points (and of the widths when a frame's radius differs), the rest groom's
+    ``groom_*`` parameters; frames are made one at a time."""
+    from .. import __version__
+    from ..nurbs.cubic import quadratic_polyline
+    from .usd import stage_axes
+
+    rest = animation.rest
+    counts = rest.strands.counts
+    rest_radius = np.asarray(rest.radius, dtype=np.float64)
+    points, curve_counts = quadratic_polyline(rest.control_points, counts)
+
+    def frames():
+        yield points, None
+        for i in range(1, animation.n_frames):  # over the frames, one at a time
+            groom = animation.frame(i)
+            frame_radius = np.asarray(groom.radius, dtype=np.float64)
+            yield (quadratic_polyline(groom.control_points, counts)[0],
+                   None if np.array_equal(frame_radius, rest_radius)
+                   else quadratic_polyline(frame_radius, counts)[0])
+
+    up_axis, meters_per_unit = stage_axes(rest.metadata)
+    meters_per_unit = float(animation.settings.get("meters_per_unit", meters_per_unit))
+    return write_abc(path, points, curve_counts, radius=quadratic_polyline(rest_radius, counts)[0],
+                     up_axis=up_axis, meters_per_unit=meters_per_unit,
+                     params=groom_params(rest, curve_counts), frames=frames(), fps=animation.fps,
+                     tool=f"hairvtk {__version__}")
+
+
+# ---------------------------------------------------------------- reading
+
+
+def read_abc_curves(path, *, max_memory=None, samples_per_segment: int = 4,
+                    isolate: bool = True):
+    """Every ``Curves`` object of an Alembic archive as :class:`~hairvtk.io.load.HairArrays`.
+
+    Read in a child process (``isolate=True``, :func:`hairvtk.io.load.read_isolated`):
+    a crash of Alembic's reader on a damaged file becomes one
+    :class:`HairFormatError` line.
+    """
+    from .load import read_isolated, read_limit
+
+    try:
+        _alembic()
+    except HairFormatError:
+        raise HairFormatError(f"cannot read {str(path)!r}: {ALEMBIC_HINT}") from None
+    limit = read_limit(max_memory)
+    if not isolate:
+        return _read_guarded(path, limit, samples_per_segment)
+    return read_isolated("hairvtk.io.alembic", "_read_guarded", path, limit, samples_per_segment,
+                         library="Alembic")
+
+
+def _read_guarded(path, limit, samples_per_segment):
+    """:func:`_read_abc` with Alembic's errors as one :class:`HairFormatError` line."""
+    from ..groom.memory import MemoryLimitError
+
+    try:
+        return _read_abc(path, limit, samples_per_segment)
+    except (HairFormatError, MemoryLimitError):
+        raise
+    except Exception as error:  # noqa: BLE001 - Alembic's errors on damaged files vary
+        text = " ".join(str(error).split()) or type(error).__name__
+        if "Unknown core type" in text or "Ogawa" in text and "invalid" in text.lower():
+            text = "it is not an Alembic (Ogawa) archive"
+        raise _bad(path, text[:200]) from None
+
+
+_BASES = {"kBezierBasis": "bezier", "kBsplineBasis": "bspline", "kCatmullromBasis": "catmullRom"}
+
+
+def _read_abc(path, limit, samples_per_segment):
+    from pathlib import Path
+
+    _alembic()
+    from alembic3d import Abc, AbcGeom
+
+    from ..groom.curves import COLOR
+    from ..nurbs.cubic import evaluate_cubic
+    from .load import HairArrays, check_read_memory
+
+    size = Path(path).stat().st_size
+    if size == 0:
+        raise _bad(path, "it is empty")
+    with open(path, "rb") as handle:
+        magic = handle.read(5)
+    if magic != b"Ogawa":
+        raise _bad(path, "it is not an Alembic (Ogawa) archive")
+    # Ogawa stores arrays uncompressed: what a read can hold is bounded by the file's size
+    check_read_memory(path, 8.0 * size * (1 + samples_per_segment), max_memory=limit)
+    archive = Abc.IArchive(str(path))
+    wrap = Abc.WrapExistingFlag.kWrapExisting
+    found = []  # (object, world matrix)
+
+    def walk(obj, matrix):  # the object tree (a few objects, not strands)
+        header = obj.getMetaData()
+        if AbcGeom.ICurves.matches(header):
+            found.append((AbcGeom.ICurves(obj, wrap), matrix))
+        elif AbcGeom.IXform.matches(header):
+            local = AbcGeom.IXform(obj, wrap).getSchema().getValue().getMatrix()
+            matrix = np.array([[local[i][j] for j in range(4)] for i in range(4)]) @ matrix
+        for i in range(obj.getNumChildren()):
+            walk(obj.getChild(i), matrix)
+
+    walk(archive.getTop(), np.eye(4))
+    if not found:
+        raise _bad(path, "it has no Curves object, so no strands")
+    parts, radii, colors, curve_parts, names = [], [], [], {}, []
+    for curves, matrix in found:
+        where = curves.getFullName()
+        schema = curves.getSchema()
+        sample = schema.getValue()
+        counts = np.asarray(sample.getCurvesNumVertices(), dtype=np.int64).copy()
+        points = np.asarray(sample.getPositions(), dtype=np.float64).reshape(-1, 3)
+        if counts.size and counts.min() < 0:
+            raise _bad(path, f"{where}: negative curve vertex counts ({int(counts.min())})")
+        if int(counts.sum()) != len(points):
+            raise _bad(path, f"{where}: its vertex counts add up to {int(counts.sum())} points, "
+                             f"it has {len(points)}")
+        if not np.all(np.isfinite(points)):
+            raise _bad(path, f"{where}: points have NaN or infinite values")
+        if not np.allclose(matrix, np.eye(4)):
+            points = points @ matrix[:3, :3] + matrix[3, :3]  # row vectors, as Alembic's
+        kind, basis = str(sample.getType()), str(sample.getBasis())
+        periodic = str(sample.getWrap()).endswith("kPeriodic")
+        if kind.endswith("kVariableOrder") or (kind.endswith("kCubic") and
+                                                basis.split(".")[-1] not in _BASES):
+            raise _bad(path, f"{where}: curves of type {kind.split('.')[-1]} and basis "
+                             f"{basis.split('.')[-1]} are not read (linear, or cubic bezier, "
+                             f"bspline or catmullrom)")
+        radius = None
+        widths_param = schema.getWidthsParam()
+        if widths_param.valid():
+            widths = np.asarray(widths_param.getExpandedValue().getVals(), dtype=np.float64)
+            if len(widths):
+                if not np.all(np.isfinite(widths)) or widths.min() <= 0:
+                    raise _bad(path, f"{where}: widths must be finite and > 0")
+                radius = _per_vertex(widths / 2, counts, path, where, "widths")
+        arb = schema.getArbGeomParams()
+        uniform, color = {}, None
+        if arb.valid():
+            for i in range(arb.getNumProperties()):
+                header = arb.getPropertyHeader(i)
+                name = header.getName()
+                values = _param_values(arb, header)
+                if values is None:
+                    continue
+                if name == "groom_color" and values.ndim == 2 and values.shape[1] == 3:
+                    color = _per_vertex(values.astype(np.float64), counts, path, where, name)
+                elif len(values) == len(counts) and values.dtype.kind in "fiu":
+                    uniform[GROOM_PARAMS.get(name, name)] = values
+        if kind.endswith("kCubic"):
+            fields = [v.reshape(len(points), -1) for v in (radius, color) if v is not None]
+            try:
+                points, new_counts, out = evaluate_cubic(
+                    points, counts, basis=_BASES[basis.split(".")[-1]],
+                    wrap="periodic" if periodic else "nonperiodic",
+                    samples_per_segment=samples_per_segment,
+                    values=np.hstack(fields) if fields else None)
+            except ValueError as error:
+                raise _bad(path, f"{where}: {error}") from None
+            column = 0
+            if radius is not None:
+                radius, column = out[:, 0], 1
+            if color is not None:
+                color = out[:, column:column + 3]
+            counts = new_counts
+        parts.append((points, counts))
+        radii.append(radius)
+        colors.append(color)
+        for key, values in uniform.items():
+            curve_parts.setdefault(key, []).append(values)
+        names.append(where)
+    points = np.concatenate([p for p, _ in parts]).astype(np.float32)
+    counts = np.concatenate([c for _, c in parts])
+    radius = None
+    if any(r is not None for r in radii):
+        fill = float(np.median(np.concatenate([r for r in radii if r is not None])))
+        radius = np.concatenate([r if r is not None else np.full(int(c.sum()), fill)
+                                 for r, (_, c) in zip(radii, parts)])
+    curve_data = {key: np.concatenate(pieces) for key, pieces in curve_parts.items()
+                  if len(pieces) == len(parts) and len({v.dtype.kind for v in pieces}) == 1}
+    point_data = {}
+    if all(c is not None for c in colors):
+        point_data[COLOR] = np.clip(np.concatenate(colors), 0.0, 1.0).astype(np.float32)
+    metadata = {"objects": names, "up_axis": "Y", "meters_per_unit": METERS_PER_UNIT}
+    user = _groom_user_properties(found[0][0])
+    if user:
+        metadata.update(user)
+    return HairArrays(points, counts, radius, point_data, curve_data, metadata)
+
+
+def _per_vertex(values, counts, path, where, name):
+    """A constant, per-curve or per-vertex array as one value per vertex."""
+    n_points = int(counts.sum())
+    if len(values) == n_points:
+        return values
+    if len(values) == 1:
+        return np.repeat(values, n_points, axis=0)
+    if len(values) == len(counts):
+        return np.repeat(values, counts, axis=0)
+    raise _bad(path, f"{where}: {len(values)} {name} for {len(counts)} curves of {n_points} "
+                     f"vertices")
+
+
+def _param_values(arb, header):
+    """An arbGeomParam's values (expanded) as numpy, or ``None`` for kinds not read."""
+    from alembic3d import AbcGeom
+
+    if not header.isArray():
+        return None
+    pod = str(header.getDataType().getPod()).split(".")[-1]
+    extent = header.getDataType().getExtent()
+    interpretation = header.getMetaData().get("interpretation")
+    table = {("kInt32POD", 1): "IInt32GeomParam", ("kInt16POD", 1): "IInt16GeomParam",
+             ("kInt8POD", 1): "ICharGeomParam", ("kInt32POD", 3): "IV3iGeomParam",
+             ("kFloat32POD", 1): "IFloatGeomParam", ("kFloat32POD", 2): "IV2fGeomParam",
+             ("kFloat32POD", 3): ("IC3fGeomParam" if interpretation == "rgb"
+                                  else "IN3fGeomParam" if interpretation == "normal"
+                                  else "IP3fGeomParam" if interpretation == "point"
+                                  else "IV3fGeomParam")}
+    kind = table.get((pod, extent))
+    if kind is None or not hasattr(AbcGeom, kind):
+        return None
+    param = getattr(AbcGeom, kind)(arb, header.getName())
+    values = np.asarray(param.getExpandedValue().getVals()).copy()
+    return values.reshape(len(values), -1)[:, 0] if extent == 1 else values.reshape(len(values),
+                                                                                    extent)
+
+
+def _groom_user_properties(curves) -> dict:
+    """``groom_version_major``/``_minor`` and ``groom_tool`` of the first ``Xform`` above."""
+    from alembic3d import Abc, AbcGeom
+
+    out = {}
+    obj = curves.getParent()
+    while obj.valid() and obj.getName() != "ABC":
+        if AbcGeom.IXform.matches(obj.getMetaData()):
+            user = AbcGeom.IXform(obj, Abc.WrapExistingFlag.kWrapExisting).getSchema() \
+                .getUserProperties()
+            if user.valid():
+                for i in range(user.getNumProperties()):
+                    header = user.getPropertyHeader(i)
+                    name = header.getName()
+                    if name in ("groom_version_major", "groom_version_minor") and header.isScalar():
+                        prop = (Abc.IInt16Property if "Int16" in str(header.getDataType().getPod())
+                                else Abc.IInt32Property)(user, name)
+                        out[name] = int(prop.getValue())
+                    elif name == "groom_tool" and header.isScalar():
+                        out[name] = str(Abc.IStringProperty(user, name).getValue())
+            break
+        obj = obj.getParent()
+    return out
