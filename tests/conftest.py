@@ -37,6 +37,7 @@ skips left standing are those in ``CI_SKIPS``, tests that cannot run there
 
 import importlib
 import os
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -45,6 +46,12 @@ from hairvtk import HairParams, grow
 
 
 SMALL = dict(clusters=4, strands_per_cluster=5, parts=4)
+
+#: The Python with Blender's bpy that scripts/bootstrap.sh test makes (bpy pins numpy < 2):
+#: the .blend export and tests/test_blender.py use it unless HAIRVTK_BPY_PYTHON says otherwise.
+BLENDER_PYTHON = Path(__file__).resolve().parents[1] / ".venv-blender" / "bin" / "python"
+if not os.environ.get("HAIRVTK_BPY_PYTHON") and BLENDER_PYTHON.exists():
+    os.environ["HAIRVTK_BPY_PYTHON"] = str(BLENDER_PYTHON)
 
 #: The markers that keep a test out of the quick set (each registered in setup.cfg).
 FULL_RUN = ("slow", "window", "browser", "cluster", "notebook", "subprocess")

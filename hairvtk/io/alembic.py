@@ -198,7 +198,10 @@ def _write_param(schema, name, values, scope):
     geometry_scope = (AbcGeom.GeometryScope.kUniformScope if scope == "uniform"
                       else AbcGeom.GeometryScope.kVertexScope)
     prop = getattr(AbcGeom, param)(schema.getArbGeomParams(), name, False, geometry_scope, 1)
-    array = _array(getattr(imath, imath_array), values, dtype)  # held until written: a sample
+    if imath_array == "C3fArray":  # no numpy view of a C3fArray: filled from a V3fArray's
+        array = imath.C3fArray(_array(imath.V3fArray, values, dtype))
+    else:
+        array = _array(getattr(imath, imath_array), values, dtype)  # held until written: a sample
     prop.set(getattr(AbcGeom, sample)(array, geometry_scope))  # does not keep its array alive
 
 
@@ -384,10 +387,23 @@ def _read_guarded(path, limit, samples_per_segment):
     except (HairFormatError, MemoryLimitError):
         raise
     except Exception as error:  # noqa: BLE001 - Alembic's errors on damaged files vary
-        text = " ".join(str(error).split()) or type(error).__name__
-        if "Unknown core type" in text or "Ogawa" in text and "invalid" in text.lower():
-            text = "it is not an Alembic (Ogawa) archive"
-        raise _bad(path, text[:200]) from None
+        raise _bad(path, alembic_reason(error)) from None
+
+
+def alembic_reason(error) -> str:
+    """Alembic's error as a few words: the innermost of its ``ERROR: EXCEPTION:`` chain.
+
+    Examples
+    --------
+    >>> alembic_reason(RuntimeError("IObject::getChild() ERROR: EXCEPTION: Ogawa IStreams::read "
+    ...                             "failed."))
+    'the archive is damaged or truncated (Ogawa IStreams::read failed)'
+    """
+    text = " ".join(str(error).split()) or type(error).__name__
+    if "Unknown core type" in text:  # an Ogawa header, and no archive Alembic can open
+        return "the archive is damaged or truncated (Alembic cannot open it)"
+    inner = text.split("EXCEPTION:")[-1].strip().rstrip(".")
+    return f"the archive is damaged or truncated ({inner[:160]})"
 
 
 _BASES = {"kBezierBasis": "bezier", "kBsplineBasis": "bspline", "kCatmullromBasis": "catmullRom"}

@@ -1,0 +1,216 @@
+"""Alembic: the layout Unreal's groom importer reads, out and back in, and damaged files."""
+
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from hairvtk import grow, load
+from hairvtk.io import HairFormatError, convert, export, read_curves
+from hairvtk.io.alembic import (GROOM_VERSION, read_abc_curves, to_alembic_frame, unreal_guides,
+                                write_abc)
+from hairvtk.nurbs.cubic import quadratic_polyline
+
+Abc = pytest.importorskip("alembic3d.Abc")
+from alembic3d import AbcGeom  # noqa: E402
+
+WRAP = Abc.WrapExistingFlag.kWrapExisting
+
+
+def _curves(path):
+    archive = Abc.IArchive(str(path))
+    groom = archive.getTop().getChild(0)
+    return archive, groom, AbcGeom.ICurves(groom.getChild(0), WRAP)
+
+
+@pytest.fixture(scope="module")
+def groom():
+    return grow(clusters=3, strands_per_cluster=4, parts=5, taper=0.5, seed=2)
+
+
+def test_the_archive_is_unreal_s_groom_layout(tmp_path, groom):
+    path = export(groom, tmp_path / "groom.abc")
+    assert path.read_bytes()[:5] == b"Ogawa"
+    archive, xform, curves = _curves(path)
+    assert archive.getTop().getNumChildren() == 1 and xform.getName() == "groom"
+    assert AbcGeom.IXform.matches(xform.getMetaData()) and xform.getNumChildren() == 1
+    user = AbcGeom.IXform(xform, WRAP).getSchema().getUserProperties()
+    for name, value in zip(("groom_version_major", "groom_version_minor"), GROOM_VERSION):
+        header = user.getPropertyHeader(name)
+        assert header.isScalar() and str(header.getDataType().getPod()).endswith("kInt16POD")
+        assert Abc.IInt16Property(user, name).getValue() == value
+    assert Abc.IStringProperty(user, "groom_tool").getValue().startswith("hairvtk ")
+    schema = curves.getSchema()
+    sample = schema.getValue()
+    points, counts = quadratic_polyline(groom.control_points, groom.strands.counts)
+    assert np.asarray(sample.getCurvesNumVertices()).tolist() == counts.tolist()
+    assert str(sample.getType()).endswith("kLinear")
+    # Y up and centimetres, as the groom is: the points as they are
+    np.testing.assert_allclose(np.asarray(sample.getPositions()), points, rtol=1e-6, atol=1e-4)
+    widths = schema.getWidthsParam()
+    assert str(widths.getScope()).endswith("kVertexScope")
+    np.testing.assert_allclose(np.asarray(widths.getExpandedValue().getVals()),
+                               2 * quadratic_polyline(groom.radius, groom.strands.counts)[0],
+                               rtol=1e-6)
+    arb = schema.getArbGeomParams()
+    kinds = {arb.getPropertyHeader(i).getName(): arb.getPropertyHeader(i)
+             for i in range(arb.getNumProperties())}
+    assert set(kinds) == {"groom_id", "groom_group_id", "groom_root_uv"}
+    for name, pod, extent in (("groom_id", "kInt32POD", 1), ("groom_group_id", "kInt32POD", 1),
+                              ("groom_root_uv", "kFloat32POD", 2)):
+        assert str(kinds[name].getDataType().getPod()).endswith(pod)
+        assert kinds[name].getDataType().getExtent() == extent
+    uv = AbcGeom.IV2fGeomParam(arb, "groom_root_uv")
+    assert str(uv.getScope()).endswith("kUniformScope")
+    np.testing.assert_allclose(np.asarray(uv.getExpandedValue().getVals()), groom.root_uv, atol=1e-7)
+    ids = np.asarray(AbcGeom.IInt32GeomParam(arb, "groom_group_id").getExpandedValue().getVals())
+    assert ids.tolist() == groom.cluster_ids.tolist()
+
+
+def test_load_reads_points_widths_ids_and_root_uv(tmp_path, groom):
+    path = export(groom, tmp_path / "groom.abc")
+    back = load(path)
+    points, counts = quadratic_polyline(groom.control_points, groom.strands.counts)
+    assert back.strands.counts.tolist() == counts.tolist()
+    np.testing.assert_allclose(back.strands.points, points, atol=1e-4)
+    np.testing.assert_allclose(back.radius, quadratic_polyline(groom.radius,
+                                                               groom.strands.counts)[0], rtol=1e-6)
+    assert back.cluster_ids.tolist() == groom.cluster_ids.tolist()
+    np.testing.assert_allclose(back.strands.curve_data["root_uv"], groom.root_uv, atol=1e-7)
+    assert back.strands.curve_data["groom_id"].tolist() == list(range(groom.n_strands))
+    assert back.metadata["format"] == "Alembic"
+    assert (back.metadata["up_axis"], back.metadata["meters_per_unit"]) == ("Y", 0.01)
+    assert back.metadata["groom_version_minor"] == 5
+
+
+def test_a_z_up_groom_is_written_y_up_and_a_metre_groom_in_centimetres():
+    points = np.array([[1.0, 2.0, 3.0]])
+    assert to_alembic_frame(points, up_axis="Z", meters_per_unit=0.01).tolist() == [[1, 3, -2]]
+    assert to_alembic_frame(points, up_axis="Y", meters_per_unit=1.0).tolist() == [[100, 200, 300]]
+
+
+def test_guides_beyond_three_keep_the_heaviest_and_fewer_are_padded():
+    guides, weights = unreal_guides([[4, 5, 6, 7]], [[0.1, 0.4, 0.2, 0.3]])
+    assert guides.tolist() == [[5, 7, 6]]
+    np.testing.assert_allclose(weights, [[4 / 9, 3 / 9, 2 / 9]], rtol=1e-6)
+    guides, weights = unreal_guides([[4]], [[1.0]])
+    assert guides.tolist() == [[4, 4, 4]] and weights.tolist() == [[1, 0, 0]]
+
+
+def test_guides_children_and_colour_go_in_as_unreal_reads_them(tmp_path):
+    groom = grow(clusters=2, strands_per_cluster=3, parts=4, seed=1)
+    data = groom.strands.curve_data
+    data["guide"] = (np.arange(6) % 3 == 0).astype(np.int8)
+    data["closest_guides"] = np.zeros((6, 2), np.int32) + [0, 3]
+    data["guide_weights"] = np.zeros((6, 2), np.float32) + [0.75, 0.25]
+    groom.strands.point_data["color"] = np.tile([0.5, 0.25, 0.125], (groom.strands.n_points, 1))
+    path = export(groom, tmp_path / "kids.abc")
+    arb = _curves(path)[2].getSchema().getArbGeomParams()
+    guide = AbcGeom.IInt32GeomParam(arb, "groom_guide")
+    assert np.asarray(guide.getExpandedValue().getVals()).tolist() == [1, 0, 0, 1, 0, 0]
+    closest = AbcGeom.IV3iGeomParam(arb, "groom_closest_guides")
+    assert np.asarray(closest.getExpandedValue().getVals()).tolist() == [[0, 3, 0]] * 6
+    color = arb.getPropertyHeader("groom_color")
+    assert color.getMetaData().get("interpretation") == "rgb"
+    back = read_curves(path)
+    assert back.curve_data["guide"].tolist() == [1, 0, 0, 1, 0, 0]
+    np.testing.assert_allclose(back.point_data["color"][0], [0.5, 0.25, 0.125])
+
+
+def test_simulate_writes_the_animation_as_time_samples(tmp_path):
+    from hairvtk.groom.dynamics import simulate
+
+    animation = simulate(grow(clusters=2, strands_per_cluster=2, parts=4, seed=3), seconds=0.25,
+                         fps=12, progress=False)
+    path = animation.save(tmp_path / "anim.abc")
+    _, _, curves = _curves(path)
+    schema = curves.getSchema()
+    assert schema.getNumSamples() == animation.n_frames
+    sampling = schema.getTimeSampling()
+    assert sampling.getSampleTime(1) == pytest.approx(1 / 12)
+    counts = animation.rest.strands.counts
+    for i in (0, animation.n_frames - 1):
+        frame = np.asarray(schema.getValue(Abc.ISampleSelector(sampling.getSampleTime(i)))
+                           .getPositions())
+        np.testing.assert_allclose(frame, quadratic_polyline(animation.frame(i).control_points,
+                                                             counts)[0], atol=1e-4)
+
+
+@pytest.mark.parametrize("middle", [".usdc", ".vtp"])
+def test_convert_takes_abc_both_ways(tmp_path, groom, middle):
+    start = export(groom, tmp_path / "groom.abc")
+    there = convert(start, tmp_path / f"there{middle}")
+    back = convert(there, tmp_path / "back.abc")
+    a, b = read_curves(start), read_curves(back)
+    assert a.counts.tolist() == b.counts.tolist()
+    np.testing.assert_allclose(a.points, b.points, atol=1e-4)
+    np.testing.assert_allclose(a.radius, b.radius, rtol=1e-6)
+    assert b.curve_data["cluster_id"].tolist() == groom.cluster_ids.tolist()
+    if middle == ".vtp":  # (the USD writer keeps one number per curve: no root UV yet)
+        np.testing.assert_allclose(b.curve_data["root_uv"], groom.root_uv, atol=1e-7)
+
+
+def test_an_empty_groom_and_a_file_with_no_curves(tmp_path):
+    path = write_abc(tmp_path / "none.abc", np.zeros((0, 3)), [], radius=1.0)
+    assert read_curves(path).n_strands == 0
+    archive = Abc.OArchive(str(tmp_path / "mesh.abc"))
+    AbcGeom.OXform(archive.getTop(), "nothing")
+    del archive
+    with pytest.raises(HairFormatError, match=r"mesh.abc' is not a valid hair Alembic file: "
+                                              r"it has no Curves object"):
+        read_curves(tmp_path / "mesh.abc")
+
+
+def _damaged(tmp_path, groom):
+    good = export(groom, tmp_path / "good.abc").read_bytes()
+    rng = np.random.default_rng(7)
+    cases = {"empty": b"", "text": b"not an archive at all\n", "half": good[:len(good) // 2],
+             "header": good[:16]}
+    for i in range(6):
+        flipped = bytearray(good)
+        for at in rng.integers(16, len(good), 8):
+            flipped[at] ^= 0xFF
+        cases[f"flipped{i}"] = bytes(flipped)
+    return cases
+
+
+@pytest.mark.subprocess
+def test_damaged_archives_are_one_line_in_the_child_and_never_crash(tmp_path, groom):
+    for name, data in _damaged(tmp_path, groom).items():
+        path = tmp_path / f"{name}.abc"
+        path.write_bytes(data)
+        try:
+            read_abc_curves(path)
+        except HairFormatError as error:
+            text = str(error)
+            assert "\n" not in text and str(path) in text, (name, text)
+        # a flipped byte in array data can leave a readable archive: then it reads as hair
+
+
+@pytest.mark.subprocess
+def test_the_command_line_exits_2_in_one_line_and_writes_nothing(tmp_path, groom):
+    for name, data in list(_damaged(tmp_path, groom).items())[:4]:
+        path = tmp_path / f"{name}.abc"
+        path.write_bytes(data)
+        out = tmp_path / f"{name}.vtp"
+        done = subprocess.run([sys.executable, "-m", "hairvtk", "convert", str(path), str(out)],
+                              capture_output=True, text=True)
+        assert done.returncode == 2, (name, done.stderr)
+        assert len(done.stderr.strip().splitlines()) == 1 and "Alembic" in done.stderr
+        assert not out.exists()
+        assert sorted(p.name for p in tmp_path.iterdir() if p.name.startswith(".")) == []
+
+
+def test_without_the_extra_abc_is_one_line_saying_what_to_install(tmp_path, groom, monkeypatch,
+                                                                  capsys):
+    from hairvtk.cli import main
+
+    monkeypatch.setitem(sys.modules, "alembic3d", None)
+    with pytest.raises(HairFormatError, match=r"pip install hairvtk\[alembic\]"):
+        export(groom, tmp_path / "g.abc")
+    assert main(["export", "--clusters", "2", "--strands-per-cluster", "2", "-o",
+                 str(tmp_path / "g.abc")]) == 2
+    error = capsys.readouterr().err
+    assert len(error.strip().splitlines()) == 1 and "pip install hairvtk[alembic]" in error
+    assert not (tmp_path / "g.abc").exists()

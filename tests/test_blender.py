@@ -1,0 +1,130 @@
+"""Blender, for real (the bpy wheel, in the Python ``HAIRVTK_BPY_PYTHON`` names): the
+``.blend`` opens with the curves attached, snapping moves no root, the Alembic imports as
+hair curves whose UVs on the base are the groom's root UVs."""
+
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from hairvtk import grow
+from hairvtk.io import HairFormatError, export
+from hairvtk.io.blender import BLENDER_HINT, blender_python, to_blender_frame
+from hairvtk.nurbs.cubic import quadratic_polyline
+
+PROBE = Path(__file__).with_name("blender_probe.py")
+
+
+def _python():
+    try:
+        return blender_python()
+    except HairFormatError as error:  # the full run must have it: scripts/bootstrap.sh test
+        pytest.fail(f"no Blender for the Blender tests ({error}); run scripts/bootstrap.sh test")
+
+
+def _probe(*args):
+    out = Path(args[-1])
+    done = subprocess.run([_python(), str(PROBE), *map(str, args)], capture_output=True,
+                          text=True)
+    assert done.returncode == 0, done.stderr[-2000:]
+    with np.load(out) as arrays:
+        return {name: arrays[name] for name in arrays.files}
+
+
+@pytest.fixture(scope="module")
+def groom():
+    # a plane: the base mesh holds the roots exactly (the roots' UVs on a curved base's
+    # triangles are issue 33's USD part: hairvtk.io.pipeline)
+    return grow(clusters=12, strands_per_cluster=8, parts=6, base="plane", seed=5)
+
+
+@pytest.fixture(scope="module")
+def blend(groom, tmp_path_factory):
+    return export(groom, tmp_path_factory.mktemp("blend") / "groom.blend")
+
+
+def _size(points):
+    return float(np.linalg.norm(points.max(axis=0) - points.min(axis=0)))
+
+
+@pytest.mark.subprocess
+def test_the_blend_opens_with_the_curves_attached(groom, blend, tmp_path):
+    seen = _probe("blend", blend, tmp_path / "seen.npz")
+    assert (str(seen["surface"]), str(seen["surface_uv_map"]), str(seen["parent"])) == (
+        "Base", "UVMap", "Base")
+    assert {"radius", "strand_id", "cluster_id", "surface_uv_coordinate"} <= set(seen["names"])
+    points, counts = quadratic_polyline(groom.control_points, groom.strands.counts)
+    assert np.diff(seen["offsets"]).tolist() == counts.tolist()
+    np.testing.assert_allclose(seen["points"], to_blender_frame(points, up_axis="Y",
+                                                                meters_per_unit=0.01), atol=1e-6)
+    np.testing.assert_allclose(seen["radius"], quadratic_polyline(
+        groom.radius, groom.strands.counts)[0] * 0.01, rtol=1e-6)
+    assert seen["cluster_id"].tolist() == groom.cluster_ids.tolist()
+    assert seen["strand_id"].tolist() == list(range(groom.n_strands))
+    np.testing.assert_allclose(seen["surface_uv_coordinate"], groom.root_uv, atol=1e-7)
+
+
+@pytest.mark.subprocess
+def test_snap_to_nearest_surface_moves_no_root(blend, tmp_path):
+    seen = _probe("blend", blend, tmp_path / "seen.npz")
+    assert str(seen["snap"]) == "{'FINISHED'}"
+    roots = seen["offsets"][:-1]
+    moved = np.linalg.norm(seen["snapped_points"][roots] - seen["points"][roots], axis=1)
+    assert moved.max() <= 1e-5 * _size(seen["points"])
+    np.testing.assert_allclose(seen["snapped_uv"], seen["surface_uv_coordinate"], atol=1e-5)
+
+
+@pytest.mark.subprocess
+def test_the_alembic_imports_as_hair_curves_with_the_groom_s_root_uv(groom, blend, tmp_path):
+    """Blender's Alembic importer reads the curves' points and widths (not arbGeomParams:
+    ``abc_reader_curves.cc``); attached to the base by Snap to Nearest Surface, their
+    ``surface_uv_coordinate`` is the groom's root UV."""
+    abc = export(groom, tmp_path / "groom.abc")
+    seen = _probe("abc", abc, blend, tmp_path / "seen.npz")
+    assert str(seen["imported_type"]) == "CURVES"
+    # the importer's scale (Alembic's centimetres as metres) is the object's
+    np.testing.assert_allclose(seen["matrix"], np.diag([0.01, 0.01, 0.01, 1]), rtol=1e-6)
+    points, counts = quadratic_polyline(groom.control_points, groom.strands.counts)
+    assert np.diff(seen["offsets"]).tolist() == counts.tolist()
+    expected = to_blender_frame(points, up_axis="Y", meters_per_unit=0.01)
+    np.testing.assert_allclose(seen["points"], expected, atol=1e-6)
+    np.testing.assert_allclose(seen["radius"], quadratic_polyline(  # in the object's units
+        groom.radius, groom.strands.counts)[0], rtol=1e-5)
+    roots = seen["offsets"][:-1]
+    moved = np.linalg.norm(seen["snapped_points"][roots] - seen["points"][roots], axis=1)
+    assert moved.max() <= 1e-5 * _size(expected)
+    np.testing.assert_allclose(seen["snapped_uv"], groom.root_uv, atol=1e-5)
+
+
+@pytest.mark.subprocess
+def test_export_command_writes_the_blend(tmp_path):
+    from hairvtk.cli import main
+
+    out = tmp_path / "groom.blend"
+    assert main(["export", "--clusters", "3", "--strands-per-cluster", "2", "--base", "plane",
+                 "-o", str(out)]) == 0
+    assert out.read_bytes()[:7] == b"BLENDER"
+    assert [p.name for p in tmp_path.iterdir()] == ["groom.blend"]
+
+
+def test_without_blender_a_blend_is_one_line_saying_what_to_install(tmp_path, monkeypatch,
+                                                                   capsys):
+    import importlib.util
+
+    from hairvtk.cli import main
+
+    monkeypatch.delenv("HAIRVTK_BPY_PYTHON", raising=False)
+    real = importlib.util.find_spec
+    monkeypatch.setattr(importlib.util, "find_spec",
+                        lambda name, *a: None if name == "bpy" else real(name, *a))
+    with pytest.raises(HairFormatError, match=r"pip install hairvtk\[blender\]"):
+        export(grow(clusters=2, strands_per_cluster=2, parts=3), tmp_path / "g.blend")
+    assert main(["export", "--clusters", "2", "--strands-per-cluster", "2", "-o",
+                 str(tmp_path / "g.blend")]) == 2
+    error = capsys.readouterr().err
+    assert len(error.strip().splitlines()) == 1 and BLENDER_HINT in error
+    monkeypatch.setenv("HAIRVTK_BPY_PYTHON", str(tmp_path / "no-python"))
+    with pytest.raises(HairFormatError, match="HAIRVTK_BPY_PYTHON must name a Python"):
+        blender_python()
+    assert list(tmp_path.iterdir()) == []
