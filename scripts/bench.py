@@ -230,7 +230,7 @@ def markdown(results):
         lines += [files["markdown"]]
     export = results.get("export")
     if export and isinstance(export, dict) and export.get("markdown"):
-        lines += ["## OBJ export (Figure 14, 2,000,000 points)", ""] + export["markdown"] + [""]
+        lines += ["## Exports: OBJ (Figure 14), .usdc, .abc, .blend", ""] + export["markdown"] + [""]
     sweep = results.get("sweep")
     if sweep and isinstance(sweep, dict) and sweep.get("markdown"):
         lines += ["## Sweeps on Dask (32 grooms of 5,000 strands)", ""] + sweep["markdown"] + [""]
@@ -289,7 +289,7 @@ def main(argv=None):
             results["files"] = files.main([])
         export = load_script("bench_export")
         if export is not None and not args.quick:
-            print("\n== OBJ export ==")
+            print("\n== exports: OBJ, .usdc, .abc, .blend ==")
             results["export"] = export.main([])
         sweep = load_script("bench_sweep")
         if sweep is not None:

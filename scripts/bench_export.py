@@ -1,7 +1,20 @@
-"""Writing hair as OBJ: hairvtk's writer against VTK's ``vtkOBJWriter``, on the same mesh.
+"""Writing hair: OBJ against VTK's writer, and ``.usdc``, ``.abc``, ``.blend`` against floors.
 
-    python scripts/bench_export.py [--preset fig14] [--rounds 3] [--json out.json]
+    python scripts/bench_export.py [--preset fig14] [--rounds 3] [--strands 100000]
+                                   [--points 32] [--only obj|curves] [--json out.json]
 
+Curve files: a groom of ``--strands`` strands of ``--points`` control points is
+grown once; ``Groom.save`` to ``.usdc`` (usd-core), ``.abc`` (alembic3d) and
+``.blend`` (Blender's bpy, in the Python ``HAIRVTK_BPY_PYTHON`` names) is
+timed, each against a minimal writer that writes the same values (the arrays
+hairvtk's file holds, computed beforehand) with the same library in the same
+run: usd-core's ``BasisCurves`` with its ``Vt`` arrays, alembic3d's
+``OCurves`` with Imath arrays, and for ``.blend`` a fresh Blender process
+that loads the arrays and saves them with the plainest bpy calls (hairvtk's
+export starts one too). Target: at most 2x the floor plus 0.3 s. Taking
+turns, best of ``--rounds``.
+
+OBJ:
 The preset's groom is grown once; then, in this process and taking turns,
 ``hairvtk.export(groom, "hair.obj")`` (positions to a thousandth of the
 thinnest strand's radius, normals and texture coordinates to 4 places,
@@ -43,6 +56,202 @@ def bench(preset: str = "fig14", rounds: int = 3) -> dict:
             "speedup": best["vtk"] / best["hairvtk"], "bytes": sizes}
 
 
+#: The target: at most this many times the floor, plus :data:`SLACK` seconds.
+FACTOR, SLACK = 2.0, 0.3
+
+_MINIMAL_BLEND = r"""
+import sys, bpy, numpy as np
+a = np.load(sys.argv[1])
+bpy.ops.wm.read_factory_settings(use_empty=True)
+bpy.context.preferences.filepaths.save_version = 0
+mesh = bpy.data.meshes.new("Base")
+mesh.vertices.add(len(a["base_points"])); mesh.vertices.foreach_set("co", a["base_points"].ravel())
+f = a["base_faces"]; mesh.loops.add(f.size); mesh.loops.foreach_set("vertex_index", f.ravel())
+mesh.polygons.add(len(f)); mesh.polygons.foreach_set("loop_start", np.arange(0, f.size, 3, dtype=np.int32))
+mesh.uv_layers.new(name="UVMap").data.foreach_set("uv", a["base_loop_uv"].ravel())
+base = bpy.data.objects.new("Base", mesh); bpy.context.scene.collection.objects.link(base)
+hair = bpy.data.hair_curves.new("Hair"); hair.add_curves(a["counts"].tolist())
+hair.position_data.foreach_set("vector", a["points"].ravel())
+for key in a.files:
+    if key.startswith(("point:", "curve:")):
+        domain, name = key.split(":", 1); v = a[key]
+        kind = {1: "INT" if v.dtype.kind == "i" else "FLOAT", 2: "FLOAT2", 4: "FLOAT_COLOR"}[1 if v.ndim == 1 else v.shape[1]]
+        at = hair.attributes.new(name, kind, "POINT" if domain == "point" else "CURVE")
+        at.data.foreach_set("value" if v.ndim == 1 else "vector" if v.shape[1] == 2 else "color", v.ravel())
+obj = bpy.data.objects.new("Hair", hair); bpy.context.scene.collection.objects.link(obj)
+hair.surface = base; hair.surface_uv_map = "UVMap"; obj.parent = base
+bpy.ops.wm.save_as_mainfile(filepath=sys.argv[2], check_existing=False, compress=False)
+"""
+
+
+def _floor_usdc(groom, path):
+    """usd-core writing what ``write_groom_usd`` writes, from arrays made beforehand."""
+    import numpy as np
+    from pxr import Sdf, Usd, UsdGeom, Vt
+
+    from hairvtk.nurbs.cubic import quadratic_to_cubic_bezier
+    from hairvtk.mesh._vtk import vtk_to_numpy
+
+    counts = groom.strands.counts
+    points, bezier_counts = quadratic_to_cubic_bezier(groom.control_points, counts)
+    points = points.astype(np.float32)
+    widths = (2 * quadratic_to_cubic_bezier(groom.radius, counts)[0]).astype(np.float32)
+    extent = np.stack([points.min(0), points.max(0)]).astype(np.float32)
+    base = groom.base.triangulate()
+    faces = vtk_to_numpy(base.GetPolys().GetConnectivityArray()).astype(np.int32)
+    base_points = np.asarray(base.points, np.float32)
+    ids = np.arange(len(counts), dtype=np.int32)
+    clusters = groom.cluster_ids.astype(np.int32)
+
+    def write():
+        layer = Sdf.Layer.CreateNew(str(path), args={"format": "usdc"})
+        stage = Usd.Stage.Open(layer)
+        UsdGeom.SetStageUpAxis(stage, UsdGeom.Tokens.y)
+        UsdGeom.SetStageMetersPerUnit(stage, 0.01)
+        curves = UsdGeom.BasisCurves.Define(stage, "/Groom/Hair")
+        curves.CreateTypeAttr(UsdGeom.Tokens.cubic)
+        curves.CreateBasisAttr(UsdGeom.Tokens.bezier)
+        curves.CreateCurveVertexCountsAttr(Vt.IntArray.FromNumpy(bezier_counts.astype(np.int32)))
+        curves.CreatePointsAttr(Vt.Vec3fArray.FromNumpy(points))
+        curves.CreateWidthsAttr(Vt.FloatArray.FromNumpy(widths))
+        curves.SetWidthsInterpolation(UsdGeom.Tokens.vertex)
+        curves.CreateExtentAttr(Vt.Vec3fArray.FromNumpy(extent))
+        primvars = UsdGeom.PrimvarsAPI(curves.GetPrim())
+        for name, values in (("strand_id", ids), ("cluster_id", clusters)):
+            primvars.CreatePrimvar(name, Sdf.ValueTypeNames.IntArray, UsdGeom.Tokens.uniform) \
+                .Set(Vt.IntArray.FromNumpy(values))
+        mesh = UsdGeom.Mesh.Define(stage, "/Groom/Base")
+        mesh.CreatePointsAttr(Vt.Vec3fArray.FromNumpy(base_points))
+        mesh.CreateFaceVertexCountsAttr(Vt.IntArray.FromNumpy(np.full(len(faces) // 3, 3, np.int32)))
+        mesh.CreateFaceVertexIndicesAttr(Vt.IntArray.FromNumpy(faces))
+        layer.Save()
+
+    return write
+
+
+def _floor_abc(groom, path):
+    """alembic3d writing what ``write_groom_abc`` writes, from arrays made beforehand."""
+    import imath
+    import numpy as np
+    from alembic3d import Abc, AbcGeom
+
+    from hairvtk.io.alembic import groom_params
+    from hairvtk.nurbs.cubic import quadratic_polyline
+
+    counts = groom.strands.counts
+    points, curve_counts = quadratic_polyline(groom.control_points, counts)
+    values = {"points": points.astype(np.float32), "counts": curve_counts.astype(np.int32),
+              "widths": (2 * quadratic_polyline(groom.radius, counts)[0]).astype(np.float32)}
+    params = groom_params(groom, curve_counts)
+    kinds = {"groom_id": (imath.IntArray, "OInt32GeomParam", "OInt32GeomParamSample"),
+             "groom_group_id": (imath.IntArray, "OInt32GeomParam", "OInt32GeomParamSample"),
+             "groom_root_uv": (imath.V2fArray, "OV2fGeomParam", "OV2fGeomParamSample")}
+
+    def array(kind, data):
+        out = kind(len(data))
+        np.asarray(out)[...] = data
+        return out
+
+    def write():
+        archive = Abc.OArchive(str(path))
+        xform = AbcGeom.OXform(archive.getTop(), "groom")
+        user = xform.getSchema().getUserProperties()
+        Abc.OInt16Property(user, "groom_version_major").setValue(1)
+        Abc.OInt16Property(user, "groom_version_minor").setValue(5)
+        Abc.OStringProperty(user, "groom_tool").setValue("minimal")
+        schema = AbcGeom.OCurves(xform, "hair").getSchema()
+        positions, vertex_counts = (array(imath.V3fArray, values["points"]),
+                                    array(imath.IntArray, values["counts"]))
+        widths = array(imath.FloatArray, values["widths"])
+        schema.set(AbcGeom.OCurvesSchemaSample(
+            positions, vertex_counts, AbcGeom.CurveType.kLinear,
+            AbcGeom.CurvePeriodicity.kNonPeriodic,
+            AbcGeom.OFloatGeomParamSample(widths, AbcGeom.GeometryScope.kVertexScope),
+            AbcGeom.OV2fGeomParamSample(), AbcGeom.ON3fGeomParamSample(),
+            AbcGeom.BasisType.kNoBasis))
+        uniform = AbcGeom.GeometryScope.kUniformScope
+        for name, (data, _) in params.items():
+            kind, param, sample = kinds[name]
+            held = array(kind, data)
+            getattr(AbcGeom, param)(schema.getArbGeomParams(), name, False, uniform, 1).set(
+                getattr(AbcGeom, sample)(held, uniform))
+
+    return write
+
+
+def _floor_blend(groom, path, folder):
+    """A fresh Blender process writing what ``write_groom_blend`` writes, from its arrays."""
+    import subprocess
+
+    import numpy as np
+
+    from hairvtk.io.blender import blend_arrays, blender_python
+
+    python = blender_python()
+    arrays = Path(folder) / "floor.npz"
+    np.savez(arrays, **blend_arrays(groom))
+    script = Path(folder) / "minimal_blend.py"
+    script.write_text(_MINIMAL_BLEND)
+
+    def write():
+        subprocess.run([python, str(script), str(arrays), str(path)], check=True,
+                       capture_output=True)
+
+    return write
+
+
+def bench_curves(n_strands: int = 100_000, n_points: int = 32, rounds: int = 3) -> dict:
+    """``Groom.save`` to ``.usdc``, ``.abc``, ``.blend`` against minimal writers (module text)."""
+    from hairvtk import grow
+
+    per_cluster = 100
+    groom = grow(clusters=max(1, n_strands // per_cluster), strands_per_cluster=per_cluster,
+                 parts=n_points - 1, seed=1)
+    results = {}
+    with tempfile.TemporaryDirectory() as folder:
+        for suffix, floor in ((".usdc", _floor_usdc), (".abc", _floor_abc),
+                              (".blend", lambda g, p: _floor_blend(g, p, folder))):
+            ours, theirs = Path(folder) / f"hairvtk{suffix}", Path(folder) / f"floor{suffix}"
+            try:
+                minimal = floor(groom, theirs)
+            except Exception as error:  # noqa: BLE001 - a missing library: said, not timed
+                results[suffix] = {"error": f"{type(error).__name__}: {error}"}
+                continue
+            times = {"hairvtk": [], "floor": []}
+            for _ in range(rounds):
+                start = time.perf_counter()
+                groom.save(ours)
+                times["hairvtk"].append(time.perf_counter() - start)
+                start = time.perf_counter()
+                minimal()
+                times["floor"].append(time.perf_counter() - start)
+            best = {name: min(values) for name, values in times.items()}
+            target = FACTOR * best["floor"] + SLACK
+            results[suffix] = {"seconds": best, "target": target,
+                               "ratio": best["hairvtk"] / best["floor"],
+                               "met": best["hairvtk"] <= target,
+                               "bytes": {"hairvtk": ours.stat().st_size,
+                                         "floor": theirs.stat().st_size}}
+    return {"n_strands": groom.n_strands, "n_points": n_points, "formats": results}
+
+
+def markdown_curves(result: dict) -> list:
+    lines = [f"{result['n_strands']:,} strands of {result['n_points']} points, "
+             f"`Groom.save` against a minimal writer of the same values with the same library "
+             f"(target: {FACTOR:g}x the floor + {SLACK:g} s):", "",
+             "| file | hairvtk (s) | floor (s) | ratio | target (s) | met | size (MB) |",
+             "|---|---:|---:|---:|---:|:---:|---:|"]
+    for suffix, r in result["formats"].items():
+        if "error" in r:
+            lines.append(f"| `{suffix}` | not run: {r['error']} | | | | | |")
+            continue
+        s = r["seconds"]
+        lines.append(f"| `{suffix}` | {s['hairvtk']:.2f} | {s['floor']:.2f} | {r['ratio']:.1f}x | "
+                     f"{r['target']:.2f} | {'yes' if r['met'] else '**no**'} | "
+                     f"{r['bytes']['hairvtk'] / 1e6:.0f} |")
+    return lines
+
+
 def markdown(result: dict) -> list:
     s, b = result["seconds"], result["bytes"]
     return ["| writer | time (s) | size (MB) |", "|---|---:|---:|",
@@ -57,14 +266,29 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--preset", default="fig14")
     parser.add_argument("--rounds", type=int, default=3)
+    parser.add_argument("--strands", type=int, default=100_000)
+    parser.add_argument("--points", type=int, default=32)
+    parser.add_argument("--only", choices=("obj", "curves"), default=None)
     parser.add_argument("--json", default=None)
     args = parser.parse_args(argv)
-    result = bench(args.preset, args.rounds)
-    s, b = result["seconds"], result["bytes"]
-    print(f"OBJ of {args.preset} ({result['n_points']:,} points): hairvtk {s['hairvtk']:.2f} s, "
-          f"{b['hairvtk'] / 1e6:.0f} MB; VTK {s['vtk']:.2f} s, {b['vtk'] / 1e6:.0f} MB; "
-          f"{result['speedup']:.1f}x faster, {b['hairvtk'] / b['vtk']:.2f} of the size")
-    result["markdown"] = markdown(result)
+    from threadpoolctl import threadpool_limits
+
+    result = {"markdown": []}
+    with threadpool_limits(1):
+        if args.only != "curves":
+            result = bench(args.preset, args.rounds)
+            s, b = result["seconds"], result["bytes"]
+            print(f"OBJ of {args.preset} ({result['n_points']:,} points): hairvtk "
+                  f"{s['hairvtk']:.2f} s, {b['hairvtk'] / 1e6:.0f} MB; VTK {s['vtk']:.2f} s, "
+                  f"{b['vtk'] / 1e6:.0f} MB; {result['speedup']:.1f}x faster, "
+                  f"{b['hairvtk'] / b['vtk']:.2f} of the size")
+            result["markdown"] = markdown(result) + [""]
+        if args.only != "obj":
+            curves = bench_curves(args.strands, args.points, args.rounds)
+            result["curves"] = curves
+            table = markdown_curves(curves)
+            print("\n".join(table))
+            result["markdown"] += table
     if args.json:
         Path(args.json).write_text(json.dumps(result, indent=2))
     return result
