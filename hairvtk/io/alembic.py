@@ -318,8 +318,10 @@ def write_groom_abc(groom, path):
     counts = groom.strands.counts
     points, curve_counts = quadratic_polyline(groom.control_points, counts)
     radius = np.asarray(groom.radius, dtype=np.float64)
+    radius = (float(radius[0]) if radius.size and np.all(radius == radius[0])  # one for all
+              else quadratic_polyline(radius, counts)[0])
     up_axis, meters_per_unit = stage_axes(groom.metadata)
-    return write_abc(path, points, curve_counts, radius=quadratic_polyline(radius, counts)[0],
+    return write_abc(path, points, curve_counts, radius=radius,
                      up_axis=up_axis, meters_per_unit=meters_per_unit,
                      params=groom_params(groom, curve_counts), tool=f"hairvtk {__version__}")
 

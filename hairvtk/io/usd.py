@@ -621,8 +621,10 @@ def _extent(points, radius):
     from pxr import Vt
 
     pad = float(np.max(radius)) if np.size(radius) else 0.0
-    return Vt.Vec3fArray.FromNumpy(np.stack([points.min(axis=0) - pad,
-                                             points.max(axis=0) + pad]).astype(np.float32))
+    # column by column: a reduction over the rows of an (n, 3) array is many times slower
+    low = [points[:, i].min() - pad for i in range(3)]
+    high = [points[:, i].max() + pad for i in range(3)]
+    return Vt.Vec3fArray.FromNumpy(np.array([low, high], dtype=np.float32))
 
 
 def _write_frames(stage, layer, curves, frames, fps, radius):
@@ -722,8 +724,8 @@ def write_groom_usd(groom, path) -> Path:
     counts = strands.counts
     bezier, bezier_counts = quadratic_to_cubic_bezier(control, counts)
     radius = np.asarray(groom.radius, dtype=np.float64)
-    bezier_radius, _ = quadratic_to_cubic_bezier(radius, counts)
     constant = radius.size and np.all(radius == radius[0])
+    bezier_radius = None if constant else quadratic_to_cubic_bezier(radius, counts)[0]
     look = {}  # a loaded groom's own colour and opacity: B-splines too, converted the same way
     for key, values in (("color", groom.color), ("opacity", groom.opacity)):
         if values is not None:

@@ -209,20 +209,17 @@ def quadratic_to_cubic_bezier(control, counts):
     (n_curves,) int64 ndarray
         Their counts.
     """
-    control = np.asarray(control, dtype=np.float64)
-    if control.ndim == 1:
-        out, cubic_counts = quadratic_to_cubic_bezier(control[:, None], counts)
-        return out[:, 0], cubic_counts
+    control = np.asarray(control, dtype=np.float64)  # (n_points,) or (n_points, d)
     control, counts, offsets = _as_quadratics(control, np.asarray(counts, dtype=np.int64))
-    n, d = len(counts), control.shape[1]
+    n, tail = len(counts), control.shape[1:]
     # Per curve of k points the Bezier vertices are the k - 1 "knot" vertices K (c_0, the
     # midpoints (c_j + c_j+1) / 2 between, c_k-1) every third row, and between K_j and K_j+1
     # (K_j + 2 c_j+1) / 3 and (2 c_j+1 + K_j+1) / 3: a few whole-array sums, no gathers.
     cubic_counts = 3 * counts - 5
     if n and np.all(counts == counts[0]):  # one count (a grown groom): strided views
         k = int(counts[0])
-        c = control.reshape(n, k, d)
-        out = np.empty((n, 3 * k - 5, d))
+        c = control.reshape(n, k, *tail)
+        out = np.empty((n, 3 * k - 5, *tail))
         knots = out[:, ::3]
         np.add(c[:, :-1], c[:, 1:], out=knots)
         knots /= 2
@@ -231,12 +228,12 @@ def quadratic_to_cubic_bezier(control, counts):
         for rows, knot in ((out[:, 1::3], knots[:, :-1]), (out[:, 2::3], knots[:, 1:])):
             np.add(knot, twice, out=rows)
             rows /= 3
-        return out.reshape(-1, d), cubic_counts
+        return out.reshape(-1, *tail), cubic_counts
     knots, twice, not_last, not_first = _knots(control, counts, offsets)  # any counts: masks
     out_offsets = np.zeros(n + 1, dtype=np.int64)
     np.cumsum(cubic_counts, out=out_offsets[1:])
     phase = (np.arange(int(out_offsets[-1])) - np.repeat(out_offsets[:-1], cubic_counts)) % 3
-    out = np.empty((int(out_offsets[-1]), d))
+    out = np.empty((int(out_offsets[-1]), *tail))
     out[phase == 0] = knots
     out[phase == 1] = (knots[not_last] + twice) / 3
     out[phase == 2] = (twice + knots[not_first]) / 3
@@ -275,17 +272,27 @@ def quadratic_polyline(control, counts):
     >>> points.tolist(), counts.tolist()
     ([[0.0, 0.0], [1.0, 1.0], [2.0, 0.0]], [3])
     """
-    control = np.asarray(control, dtype=np.float64)
-    if control.ndim == 1:
-        out, out_counts = quadratic_polyline(control[:, None], counts)
-        return out[:, 0], out_counts
-    control, counts, offsets = _as_quadratics(control, counts)
-    knots, twice, not_last, not_first = _knots(control, counts, offsets)
+    control = np.asarray(control, dtype=np.float64)  # (n_points,) or (n_points, d)
+    control, counts, offsets = _as_quadratics(control, np.asarray(counts, dtype=np.int64))
+    n, tail = len(counts), control.shape[1:]
     out_counts = 2 * counts - 3
-    out_offsets = np.zeros(len(counts) + 1, dtype=np.int64)
+    if n and np.all(counts == counts[0]):  # one count (a grown groom): strided views
+        k = int(counts[0])
+        c = control.reshape(n, k, *tail)
+        out = np.empty((n, 2 * k - 3, *tail))
+        knots, middles = out[:, ::2], out[:, 1::2]
+        np.add(c[:, :-1], c[:, 1:], out=knots)
+        knots /= 2
+        knots[:, 0], knots[:, -1] = c[:, 0], c[:, -1]
+        np.add(knots[:, :-1], c[:, 1:-1] * 2, out=middles)
+        middles += knots[:, 1:]
+        middles /= 4
+        return out.reshape(-1, *tail), out_counts
+    knots, twice, not_last, not_first = _knots(control, counts, offsets)  # any counts: masks
+    out_offsets = np.zeros(n + 1, dtype=np.int64)
     np.cumsum(out_counts, out=out_offsets[1:])
     odd = (np.arange(int(out_offsets[-1])) - np.repeat(out_offsets[:-1], out_counts)) % 2 == 1
-    out = np.empty((int(out_offsets[-1]), control.shape[1]))
+    out = np.empty((int(out_offsets[-1]), *tail))
     out[~odd] = knots
     out[odd] = (knots[not_last] + twice + knots[not_first]) / 4
     return out, out_counts
