@@ -310,7 +310,29 @@ def write_abc(path, points, counts, *, radius, up_axis: str = "Y", meters_per_un
 
 def write_groom_abc(groom, path):
     """A groom as Alembic: its centrelines as polylines on them, widths and ``groom_*``
-    parameters (see the module text)."""
+    parameters (see the module text), atomically.
+
+    Parameters
+    ----------
+    groom : hairvtk.Groom
+    path : str or Path
+        ``.abc``.
+
+    Returns
+    -------
+    Path
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> from hairvtk import grow
+    >>> from hairvtk.io import read_curves
+    >>> groom = grow(clusters=2, strands_per_cluster=2, parts=3)
+    >>> path = write_groom_abc(groom, pathlib.Path(tempfile.mkdtemp()) / "groom.abc")
+    >>> hair = read_curves(path)
+    >>> hair.n_strands, hair.counts.tolist(), sorted(hair.curve_data)
+    (4, [5, 5, 5, 5], ['cluster_id', 'groom_id', 'root_uv'])
+    """
     from .. import __version__
     from ..nurbs.cubic import quadratic_polyline
     from .usd import stage_axes
@@ -366,6 +388,31 @@ def read_abc_curves(path, *, max_memory=None, samples_per_segment: int = 4,
     Read in a child process (``isolate=True``, :func:`hairvtk.io.load.read_isolated`):
     a crash of Alembic's reader on a damaged file becomes one
     :class:`HairFormatError` line.
+
+    Parameters
+    ----------
+    path : str or Path
+        An ``.abc`` file (Ogawa).
+    max_memory : float, optional
+        Bytes the read may allocate (default: half the available memory).
+    samples_per_segment : int, default: 4
+        Points per segment of cubic curves (linear curves are read as they are).
+    isolate : bool, default: True
+        Read in a child process.
+
+    Returns
+    -------
+    HairArrays
+        Points in world space (Y up, centimetres: ``metadata["up_axis"]``,
+        ``["meters_per_unit"]``), the radius (half the widths), the
+        ``groom_*`` parameters as curve data (``cluster_id``, ``root_uv``,
+        ``guide``, ``groom_id``, others by name) and ``groom_color`` as the
+        colour; the groom schema's version and tool in the metadata.
+
+    Raises
+    ------
+    HairFormatError
+        One line naming the file and the fault.
     """
     from .load import read_isolated, read_limit
 

@@ -191,5 +191,23 @@ def write_blend(path, arrays: dict, *, python: str | None = None) -> Path:
 
 
 def write_groom_blend(groom, path) -> Path:
-    """A groom as a ``.blend``, its curves attached to its base (see the module text)."""
+    """A groom as a ``.blend``, its curves attached to its base (see the module text), atomically.
+
+    Parameters
+    ----------
+    groom : hairvtk.Groom
+    path : str or Path
+        ``.blend``.
+
+    Returns
+    -------
+    Path
+
+    Raises
+    ------
+    HairFormatError
+        No Python with ``bpy`` (:data:`BLENDER_HINT`).
+    OSError
+        Blender could not write the file (one line, its last message).
+    """
     return write_blend(path, blend_arrays(groom))
