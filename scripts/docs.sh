@@ -17,6 +17,9 @@ export PYTHONPATH="$PWD${PYTHONPATH:+:$PYTHONPATH}"
 export VTK_DEFAULT_OPENGL_WINDOW=vtkEGLRenderWindow  # off-screen through Mesa's EGL, no X
 export PYVISTA_OFF_SCREEN=true MPLBACKEND=agg
 export OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1      # the examples' Dask workers and notebooks share 2 cores
+if [ -z "${HAIRVTK_BPY_PYTHON:-}" ] && [ -x .venv-blender/bin/python ]; then
+  export HAIRVTK_BPY_PYTHON="$PWD/.venv-blender/bin/python"  # Blender for the .blend example
+fi
 start=$(date +%s)
 "$python" -m sphinx -b html -W --keep-going -n -q -j 2 "$@" docs docs/_build/html
 echo "docs: built docs/_build/html in $(( $(date +%s) - start )) s" >&2
