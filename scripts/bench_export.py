@@ -142,7 +142,7 @@ def _floor_abc(groom, path):
     points, curve_counts = quadratic_polyline(groom.control_points, counts)
     values = {"points": points.astype(np.float32), "counts": curve_counts.astype(np.int32),
               "widths": (2 * quadratic_polyline(groom.radius, counts)[0]).astype(np.float32)}
-    params = groom_params(groom, curve_counts)
+    params = groom_params(groom)
     kinds = {"groom_id": (imath.IntArray, "OInt32GeomParam", "OInt32GeomParamSample"),
              "groom_group_id": (imath.IntArray, "OInt32GeomParam", "OInt32GeomParamSample"),
              "groom_root_uv": (imath.V2fArray, "OV2fGeomParam", "OV2fGeomParamSample")}

@@ -214,3 +214,12 @@ def test_without_the_extra_abc_is_one_line_saying_what_to_install(tmp_path, groo
     error = capsys.readouterr().err
     assert len(error.strip().splitlines()) == 1 and "pip install hairvtk[alembic]" in error
     assert not (tmp_path / "g.abc").exists()
+
+
+def test_the_memory_guard_refuses_an_archive_over_the_limit(tmp_path, groom):
+    from hairvtk.groom.memory import MemoryLimitError
+
+    path = export(groom, tmp_path / "groom.abc")
+    with pytest.raises(MemoryLimitError, match="groom.abc"):
+        read_curves(path, max_memory=1000)
+    assert read_curves(path, max_memory=1e9).n_strands == groom.n_strands

@@ -21,10 +21,12 @@ SETTINGS = {"seconds": "--seconds", "fps": "--fps", "substeps": "--substeps", "g
 
 def add_parser(commands):
     parser = add_command(
-        commands, "simulate", "simulate the groom's motion and write it (USD, npz, mp4, gif)",
+        commands, "simulate", "simulate the groom's motion and write it (USD, abc, npz, mp4, gif)",
         "Simulate the groom under gravity and wind (its guides as inextensible chains with bending "
         "stiffness, children following through interpolate) and write the frames: .usdc/.usda "
-        "(time-sampled BasisCurves with widths and the base, which Blender plays), .npz, or "
+        "(time-sampled BasisCurves with widths and the base, which Blender plays), .abc "
+        "(Alembic time samples in the layout of Unreal's groom importer, its groom cache; "
+        "needs hairvtk[alembic]), .npz, or "
         f".mp4/.gif (frames rendered off-screen, {VIDEO_SIZE[0]} x {VIDEO_SIZE[1]} unless "
         "--window-size says; needs pip install 'hairvtk[video]'). Lengths are "
         "in the groom's units: a unit is a centimetre (the USD export's metersPerUnit 0.01), so "

@@ -39,6 +39,8 @@ crash on a damaged file.
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 
 from .hair import HairFormatError
@@ -112,9 +114,10 @@ def to_alembic_frame(points, *, up_axis: str, meters_per_unit: float) -> np.ndar
     return out
 
 
-def groom_params(groom, counts) -> dict:
+def groom_params(groom) -> dict:
     """The ``groom_*`` parameters of ``groom``: ``{name: (values, scope)}``, scope
-    ``"uniform"`` (per strand) or ``"vertex"`` (per point of curves of ``counts``).
+    ``"uniform"`` (per strand) or ``"vertex"`` (per point of its polylines,
+    :func:`hairvtk.nurbs.cubic.quadratic_polyline`).
 
     .. note:: A stand-in for ``hairvtk.io.pipeline.groom_attributes`` (issue 33's USD
        part), with its names; to be replaced by it.
@@ -206,7 +209,7 @@ def _write_param(schema, name, values, scope):
 
 
 def write_abc(path, points, counts, *, radius, up_axis: str = "Y", meters_per_unit: float = 0.01,
-              params=None, frames=None, fps=None, tool: str = "") -> "Path":
+              params=None, frames=None, fps=None, tool: str = "") -> Path:
     """Linear curves with vertex widths under a groom ``Xform`` in an Ogawa archive, atomically.
 
     Parameters
@@ -237,8 +240,6 @@ def write_abc(path, points, counts, *, radius, up_axis: str = "Y", meters_per_un
     -------
     Path
     """
-    from pathlib import Path  # noqa: F401
-
     try:
         _alembic()
     except HairFormatError:
@@ -345,7 +346,7 @@ def write_groom_abc(groom, path):
     up_axis, meters_per_unit = stage_axes(groom.metadata)
     return write_abc(path, points, curve_counts, radius=radius,
                      up_axis=up_axis, meters_per_unit=meters_per_unit,
-                     params=groom_params(groom, curve_counts), tool=f"hairvtk {__version__}")
+                     params=groom_params(groom), tool=f"hairvtk {__version__}")
 
 
 def write_animation_abc(animation, path):
@@ -374,7 +375,7 @@ def write_animation_abc(animation, path):
     meters_per_unit = float(animation.settings.get("meters_per_unit", meters_per_unit))
     return write_abc(path, points, curve_counts, radius=quadratic_polyline(rest_radius, counts)[0],
                      up_axis=up_axis, meters_per_unit=meters_per_unit,
-                     params=groom_params(rest, curve_counts), frames=frames(), fps=animation.fps,
+                     params=groom_params(rest), frames=frames(), fps=animation.fps,
                      tool=f"hairvtk {__version__}")
 
 
@@ -475,8 +476,9 @@ def _read_abc(path, limit, samples_per_segment):
         magic = handle.read(5)
     if magic != b"Ogawa":
         raise _bad(path, "it is not an Alembic (Ogawa) archive")
-    # Ogawa stores arrays uncompressed: what a read can hold is bounded by the file's size
-    check_read_memory(path, 8.0 * size * (1 + samples_per_segment), max_memory=limit)
+    # Ogawa stores arrays uncompressed: what a read holds is bounded by the file's size (float32
+    # points read as float64 and kept as float32), and cubic curves by their evaluation (below)
+    check_read_memory(path, 4.0 * size, max_memory=limit)
     archive = Abc.IArchive(str(path))
     wrap = Abc.WrapExistingFlag.kWrapExisting
     found = []  # (object, world matrix)
@@ -538,7 +540,8 @@ def _read_abc(path, limit, samples_per_segment):
                     color = _per_vertex(values.astype(np.float64), counts, path, where, name)
                 elif len(values) == len(counts) and values.dtype.kind in "fiu":
                     uniform[GROOM_PARAMS.get(name, name)] = values
-        if kind.endswith("kCubic"):
+        if kind.endswith("kCubic"):  # as the USD reader counts an evaluation
+            check_read_memory(path, 64.0 * samples_per_segment * len(points), max_memory=limit)
             fields = [v.reshape(len(points), -1) for v in (radius, color) if v is not None]
             try:
                 points, new_counts, out = evaluate_cubic(
