@@ -8,8 +8,13 @@ import pytest
 
 from hairvtk import grow, load
 from hairvtk.io import HairFormatError, convert, export, read_curves
-from hairvtk.io.alembic import (GROOM_VERSION, read_abc_curves, to_alembic_frame, unreal_guides,
-                                write_abc)
+from hairvtk.io.alembic import (
+    GROOM_VERSION,
+    read_abc_curves,
+    to_alembic_frame,
+    unreal_guides,
+    write_abc,
+)
 from hairvtk.nurbs.cubic import quadratic_polyline
 
 Abc = pytest.importorskip("alembic3d.Abc")
@@ -63,7 +68,8 @@ def test_the_archive_is_unreal_s_groom_layout(tmp_path, groom):
         assert kinds[name].getDataType().getExtent() == extent
     uv = AbcGeom.IV2fGeomParam(arb, "groom_root_uv")
     assert str(uv.getScope()).endswith("kUniformScope")
-    np.testing.assert_allclose(np.asarray(uv.getExpandedValue().getVals()), groom.root_uv, atol=1e-7)
+    np.testing.assert_allclose(np.asarray(uv.getExpandedValue().getVals()), groom.root_uv,
+                               atol=1e-7)
     ids = np.asarray(AbcGeom.IInt32GeomParam(arb, "groom_group_id").getExpandedValue().getVals())
     assert ids.tolist() == groom.cluster_ids.tolist()
 

@@ -1,4 +1,4 @@
-"""Run by a Python that has Blender's ``bpy`` (:mod:`hairvtk.io.blender`): arrays in, ``.blend`` out.
+"""Run by a Python that has Blender's ``bpy`` (:mod:`hairvtk.io.blender`): arrays in, a file out.
 
     python _blender_child.py ARRAYS.npz OUT.blend
 

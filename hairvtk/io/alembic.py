@@ -192,7 +192,8 @@ def _write_param(schema, name, values, scope):
     width = 1 if values.ndim == 1 else values.shape[1]
     kind = "i" if values.dtype.kind in "iub" else "f"
     if name == "groom_color" and width == 3:  # a colour, as Unreal's and Houdini's are
-        imath_array, param, sample, dtype = "C3fArray", "OC3fGeomParam", "OC3fGeomParamSample", np.float32
+        imath_array, param, sample = "C3fArray", "OC3fGeomParam", "OC3fGeomParamSample"
+        dtype = np.float32
     elif (kind, width) in _KINDS:
         imath_array, param, sample, dtype = _KINDS[kind, width]
     else:
@@ -260,7 +261,8 @@ def write_abc(path, points, counts, *, radius, up_axis: str = "Y", meters_per_un
 
     def widths(values):
         """The widths' array (held by the caller until written: a sample does not keep its
-        array alive) and their sample."""
+        array alive) and their sample.
+        """
         values = np.broadcast_to(np.asarray(values, dtype=np.float64), (n_points,))
         array = _array(imath.FloatArray, values * (2 * scale), np.float32)
         return array, AbcGeom.OFloatGeomParamSample(array, AbcGeom.GeometryScope.kVertexScope)
@@ -352,7 +354,8 @@ def write_groom_abc(groom, path):
 def write_animation_abc(animation, path):
     """An :class:`~hairvtk.groom.dynamics.Animation` as Alembic: one time sample per frame
     of the points (and of the widths when a frame's radius differs), the rest groom's
-    ``groom_*`` parameters; frames are made one at a time."""
+    ``groom_*`` parameters; frames are made one at a time.
+    """
     from .. import __version__
     from ..nurbs.cubic import quadratic_polyline
     from .usd import stage_axes

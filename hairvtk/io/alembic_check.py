@@ -128,7 +128,8 @@ def _check(path, target, Abc, AbcGeom):
 
 def _check_groom_properties(xforms, curves, reads, findings, Abc):
     """Groom-scope properties: on the first Xform's user properties (schema 1.1+) or its
-    arbGeomParams (1.0), else on the Curves' user properties (1.3+) (UE ``ParseObject``)."""
+    arbGeomParams (1.0), else on the Curves' user properties (1.3+) (UE ``ParseObject``).
+    """
     found = {}
     for source in [x.getSchema().getUserProperties() for x in xforms[:1]] + \
                   [x.getSchema().getArbGeomParams() for x in xforms[:1]] + \
@@ -216,7 +217,8 @@ def _check_curves(obj, target, reads, findings):
                             f"are arrays (UE ConvertAlembicAttributes)")
             continue
         expected = UNREAL_ATTRIBUTES.get(name)
-        kind_of = "int" if pod in _INT else "float" if pod in ("kFloat32POD", "kFloat64POD") else pod
+        kind_of = ("int" if pod in _INT else "float" if pod in ("kFloat32POD", "kFloat64POD")
+                   else pod)
         if expected is not None and (kind_of, extent) != expected:
             findings.append(f"{where}.{name} is {pod[1:-3].lower()}[{extent}]: Unreal reads it as "
                             f"{expected[0]}[{expected[1]}] and ignores this one (HairAttributes.h)")
