@@ -59,7 +59,7 @@ def main(kind, *args):
     out["names"] = np.array(sorted(a.name for a in curves.attributes))
     offsets, points = curve_arrays(curves, hair.matrix_world)
     out["offsets"], out["points"] = offsets, points
-    for name in ("radius", "strand_id", "cluster_id", "surface_uv_coordinate"):
+    for name in ("radius", "strand_id", "cluster_id", "surface_uv_coordinate", "color"):
         if name in curves.attributes:
             out[name] = attribute(curves, name)
     bpy.context.view_layer.objects.active = hair

@@ -143,6 +143,17 @@ def test_simulate_writes_the_animation_as_time_samples(tmp_path):
                                                              counts)[0], atol=1e-4)
 
 
+def test_the_simulate_command_writes_an_abc(tmp_path, capsys):
+    from hairvtk.cli import main
+
+    out = tmp_path / "anim.abc"
+    assert main(["simulate", "--clusters", "2", "--strands-per-cluster", "2", "--parts", "3",
+                 "--seconds", "0.1", "--fps", "20", "-o", str(out)]) == 0
+    assert "wrote" in capsys.readouterr().out
+    schema = _curves(out)[2].getSchema()
+    assert schema.getNumSamples() == 3 and schema.getTimeSampling().getSampleTime(1) == 0.05
+
+
 @pytest.mark.parametrize("middle", [".usdc", ".vtp"])
 def test_convert_takes_abc_both_ways(tmp_path, groom, middle):
     start = export(groom, tmp_path / "groom.abc")

@@ -36,7 +36,11 @@ def _probe(*args):
 def groom():
     # a plane: the base mesh holds the roots exactly (the roots' UVs on a curved base's
     # triangles are issue 33's USD part: hairvtk.io.pipeline)
-    return grow(clusters=12, strands_per_cluster=8, parts=6, base="plane", seed=5)
+    groom = grow(clusters=12, strands_per_cluster=8, parts=6, base="plane", seed=5)
+    rows = np.repeat(groom.cluster_ids % 2, groom.strands.counts)  # two tones, by cluster
+    groom.strands.point_data["color"] = np.where(rows[:, None] == 1, [0.9, 0.7, 0.4],
+                                                 [0.3, 0.2, 0.1])
+    return groom
 
 
 @pytest.fixture(scope="module")
@@ -63,6 +67,9 @@ def test_the_blend_opens_with_the_curves_attached(groom, blend, tmp_path):
     assert seen["cluster_id"].tolist() == groom.cluster_ids.tolist()
     assert seen["strand_id"].tolist() == list(range(groom.n_strands))
     np.testing.assert_allclose(seen["surface_uv_coordinate"], groom.root_uv, atol=1e-7)
+    color = quadratic_polyline(groom.color, groom.strands.counts)[0]
+    np.testing.assert_allclose(seen["color"], np.column_stack([color, np.ones(len(color))]),
+                               atol=1e-6)
 
 
 @pytest.mark.subprocess
