@@ -636,7 +636,8 @@ class Groom:
         """Write the groom to a file as pyvista datasets' ``save`` does; the format follows the suffix.
 
         :func:`hairvtk.io.export`: ``.vtp`` ``.vtk`` ``.ply`` ``.obj`` ``.stl``
-        ``.gltf`` ``.hair`` ``.usd*``; keywords ``centerlines`` and ``with_base``.
+        ``.gltf`` ``.hair`` ``.usd*`` ``.abc`` ``.blend``; keywords ``centerlines`` and
+        ``with_base``.
         Returns the path written.
 
         Parameters
