@@ -2,7 +2,9 @@
 # Install what hairvtk needs on a fresh Debian 12 machine, into ./.venv.
 #   scripts/bootstrap.sh          the package (off-screen rendering through Mesa's EGL)
 #   scripts/bootstrap.sh test     plus the test tools, Xvfb for the window tests and, in
-#                                 .venv-blender, the bpy wheel (a real Blender for the tests)
+#                                 .venv-blender, the bpy wheel (a real Blender for the tests
+#                                 and .blend exports: bpy pins numpy < 2; tests/conftest.py
+#                                 finds it there, or through HAIRVTK_BPY_PYTHON)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 extras="${1:-}"

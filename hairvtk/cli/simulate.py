@@ -11,7 +11,7 @@ from .options import (CommandError, add_command, add_view_options, add_window, o
                       view_options, window_size)
 
 #: Outputs, by suffix.
-SUFFIXES = (".usdc", ".usda", ".usd", ".npz", ".mp4", ".gif")
+SUFFIXES = (".usdc", ".usda", ".usd", ".abc", ".npz", ".mp4", ".gif")
 #: Options named after simulate()'s settings (the settings' errors name them).
 SETTINGS = {"seconds": "--seconds", "fps": "--fps", "substeps": "--substeps", "gravity": "--gravity",
             "wind": "--wind", "turbulence": "--turbulence", "stiffness": "--stiffness",
@@ -21,10 +21,12 @@ SETTINGS = {"seconds": "--seconds", "fps": "--fps", "substeps": "--substeps", "g
 
 def add_parser(commands):
     parser = add_command(
-        commands, "simulate", "simulate the groom's motion and write it (USD, npz, mp4, gif)",
+        commands, "simulate", "simulate the groom's motion and write it (USD, abc, npz, mp4, gif)",
         "Simulate the groom under gravity and wind (its guides as inextensible chains with bending "
         "stiffness, children following through interpolate) and write the frames: .usdc/.usda "
-        "(time-sampled BasisCurves with widths and the base, which Blender plays), .npz, or "
+        "(time-sampled BasisCurves with widths and the base, which Blender plays), .abc "
+        "(Alembic time samples in the layout of Unreal's groom importer, its groom cache; "
+        "needs hairvtk[alembic]), .npz, or "
         f".mp4/.gif (frames rendered off-screen, {VIDEO_SIZE[0]} x {VIDEO_SIZE[1]} unless "
         "--window-size says; needs pip install 'hairvtk[video]'). Lengths are "
         "in the groom's units: a unit is a centimetre (the USD export's metersPerUnit 0.01), so "
@@ -135,6 +137,14 @@ def run(args) -> int:
             from ..io.usd import USD_HINT
 
             raise CommandError(f"cannot write {str(output)!r}: {USD_HINT}") from None
+    if suffix == ".abc":
+        from ..io.alembic import _alembic
+        from ..io.hair import HairFormatError
+
+        try:
+            _alembic()
+        except HairFormatError as error:
+            raise CommandError(f"cannot write {str(output)!r}: {error}") from None
     if workers is not None or args.scheduler is not None:
         from ..sweep.engine import MissingExtraError, require_extra
 

@@ -781,8 +781,10 @@ def _extent(points, widths):
     from pxr import Vt
 
     pad = float(np.max(widths)) / 2 if np.size(widths) else 0.0
-    return Vt.Vec3fArray.FromNumpy(np.stack([points.min(axis=0) - pad,
-                                             points.max(axis=0) + pad]).astype(np.float32))
+    # column by column: a reduction over the rows of an (n, 3) array is many times slower
+    low = [points[:, i].min() - pad for i in range(3)]
+    high = [points[:, i].max() + pad for i in range(3)]
+    return Vt.Vec3fArray.FromNumpy(np.array([low, high], dtype=np.float32))
 
 
 def _write_frames(stage, layer, strands, guides, values, frames, fps):

@@ -211,40 +211,127 @@ def quadratic_to_cubic_bezier(control, counts):
     (n_curves,) int64 ndarray
         Their counts.
     """
-    control = np.asarray(control, dtype=np.float64)
-    if control.ndim == 1:
-        return tuple(a[:, 0] if i == 0 else a for i, a in
-                     enumerate(quadratic_to_cubic_bezier(control[:, None], counts)))
+    control = np.asarray(control, dtype=np.float64)  # (n_points,) or (n_points, d)
+    control, counts, offsets = _as_quadratics(control, np.asarray(counts, dtype=np.int64))
+    n, tail = len(counts), control.shape[1:]
+    # Per curve of k points the Bezier vertices are the k - 1 "knot" vertices K (c_0, the
+    # midpoints (c_j + c_j+1) / 2 between, c_k-1) every third row, and between K_j and K_j+1
+    # (K_j + 2 c_j+1) / 3 and (2 c_j+1 + K_j+1) / 3: a few whole-array sums, no gathers.
+    cubic_counts = 3 * counts - 5
+    if n and np.all(counts == counts[0]):  # one count (a grown groom): strided views
+        k = int(counts[0])
+        c = control.reshape(n, k, *tail)
+        out = np.empty((n, 3 * k - 5, *tail))
+        knots = out[:, ::3]
+        np.add(c[:, :-1], c[:, 1:], out=knots)
+        knots /= 2
+        knots[:, 0], knots[:, -1] = c[:, 0], c[:, -1]
+        twice = c[:, 1:-1] * 2
+        for rows, knot in ((out[:, 1::3], knots[:, :-1]), (out[:, 2::3], knots[:, 1:])):
+            np.add(knot, twice, out=rows)
+            rows /= 3
+        return out.reshape(-1, *tail), cubic_counts
+    knots, twice, not_last, not_first = _knots(control, counts, offsets)  # any counts: masks
+    out_offsets = np.zeros(n + 1, dtype=np.int64)
+    np.cumsum(cubic_counts, out=out_offsets[1:])
+    phase = (np.arange(int(out_offsets[-1])) - np.repeat(out_offsets[:-1], cubic_counts)) % 3
+    out = np.empty((int(out_offsets[-1]), *tail))
+    out[phase == 0] = knots
+    out[phase == 1] = (knots[not_last] + twice) / 3
+    out[phase == 2] = (twice + knots[not_first]) / 3
+    return out, cubic_counts
+
+
+
+
+def quadratic_polyline(control, counts):
+    """Clamped uniform degree-2 B-splines as polylines of points on them: every knot and the
+    middle of every knot span.
+
+    At its knots a clamped uniform quadratic is at ``c_0``, the midpoints
+    ``(c_j + c_{j+1}) / 2`` and ``c_{k-1}`` (the Bezier end points of each
+    span, :func:`quadratic_to_cubic_bezier`); in the middle of span ``j``
+    it is ``(K_j + 2 c_{j+1} + K_{j+1}) / 4``. Hair formats whose readers
+    take curve vertices as a polyline (Unreal's groom importers) get these.
+
+    Parameters
+    ----------
+    control : (n_points, d) or (n_points,) ndarray
+        Control points (or any values on the same B-spline: the radius).
+    counts : (n_curves,) array_like of int, each >= 2
+
+    Returns
+    -------
+    (m, d) or (m,) ndarray
+        ``2 * (k - 2) + 1`` points per curve of ``k`` (3 for ``k = 2``, its
+        two ends and middle).
+    (n_curves,) int64 ndarray
+        Their counts.
+
+    Examples
+    --------
+    >>> points, counts = quadratic_polyline(np.array([[0.0, 0], [1, 2], [2, 0]]), [3])
+    >>> points.tolist(), counts.tolist()
+    ([[0.0, 0.0], [1.0, 1.0], [2.0, 0.0]], [3])
+    """
+    control = np.asarray(control, dtype=np.float64)  # (n_points,) or (n_points, d)
+    control, counts, offsets = _as_quadratics(control, np.asarray(counts, dtype=np.int64))
+    n, tail = len(counts), control.shape[1:]
+    out_counts = 2 * counts - 3
+    if n and np.all(counts == counts[0]):  # one count (a grown groom): strided views
+        k = int(counts[0])
+        c = control.reshape(n, k, *tail)
+        out = np.empty((n, 2 * k - 3, *tail))
+        knots, middles = out[:, ::2], out[:, 1::2]
+        np.add(c[:, :-1], c[:, 1:], out=knots)
+        knots /= 2
+        knots[:, 0], knots[:, -1] = c[:, 0], c[:, -1]
+        np.add(knots[:, :-1], c[:, 1:-1] * 2, out=middles)
+        middles += knots[:, 1:]
+        middles /= 4
+        return out.reshape(-1, *tail), out_counts
+    knots, twice, not_last, not_first = _knots(control, counts, offsets)  # any counts: masks
+    out_offsets = np.zeros(n + 1, dtype=np.int64)
+    np.cumsum(out_counts, out=out_offsets[1:])
+    odd = (np.arange(int(out_offsets[-1])) - np.repeat(out_offsets[:-1], out_counts)) % 2 == 1
+    out = np.empty((int(out_offsets[-1]), *tail))
+    out[~odd] = knots
+    out[odd] = (knots[not_last] + twice + knots[not_first]) / 4
+    return out, out_counts
+
+
+def _as_quadratics(control, counts):
+    """Curves of two points as the quadratic with the midpoint inserted (the same line);
+    returns ``control, counts, offsets``."""
     counts = np.asarray(counts, dtype=np.int64)
     offsets = np.zeros(len(counts) + 1, dtype=np.int64)
     np.cumsum(counts, out=offsets[1:])
     two = counts == 2
-    if two.any():  # degree 1 -> the same line as a quadratic: insert each midpoint
+    if two.any():
         mids = (control[offsets[:-1][two]] + control[offsets[:-1][two] + 1]) / 2
         control = np.insert(control, offsets[:-1][two] + 1, mids, axis=0)
         counts = counts + two
         np.cumsum(counts, out=offsets[1:])
-    n_spans = counts - 2
-    curve = np.repeat(np.arange(len(counts)), n_spans)
-    span_start = np.zeros(len(counts) + 1, dtype=np.int64)
-    np.cumsum(n_spans, out=span_start[1:])
-    j = np.arange(int(span_start[-1])) - span_start[:-1][curve]
-    base = offsets[:-1][curve] + j  # c_j of every span
-    first, last = j == 0, j == n_spans[curve] - 1
-    b0 = np.where(first[:, None], control[base], (control[base] + control[base + 1]) / 2)
-    b1 = control[base + 1]
-    b2 = np.where(last[:, None], control[base + 2], (control[base + 1] + control[base + 2]) / 2)
-    cubic_counts = 3 * n_spans + 1
-    out_offsets = np.zeros(len(counts) + 1, dtype=np.int64)
-    np.cumsum(cubic_counts, out=out_offsets[1:])
-    out = np.empty((int(out_offsets[-1]), control.shape[1]))
-    rows = out_offsets[:-1][curve] + 3 * j
-    out[rows] = b0
-    out[rows + 1] = (b0 + 2 * b1) / 3
-    out[rows + 2] = (2 * b1 + b2) / 3
-    out[out_offsets[1:] - 1] = control[offsets[1:] - 1]
-    return out, cubic_counts
+    return control, counts, offsets
 
+
+def _knots(control, counts, offsets):
+    """Clamped quadratics' points at their knots (``k - 1`` per curve: ``c_0``, the midpoints,
+    ``c_{k-1}``), twice their inner control points (``k - 2``), and masks of the knots that
+    are not a curve's last / first."""
+    n = len(counts)
+    knot_offsets = np.zeros(n + 1, dtype=np.int64)
+    np.cumsum(counts - 1, out=knot_offsets[1:])
+    between = np.ones(max(len(control) - 1, 0), dtype=bool)
+    between[offsets[1:-1] - 1] = False  # the midpoint across two curves
+    knots = ((control[:-1] + control[1:]) / 2)[between]
+    knots[knot_offsets[:-1]] = control[offsets[:-1]]
+    knots[knot_offsets[1:] - 1] = control[offsets[1:] - 1]
+    inner = np.ones(len(control), dtype=bool)
+    inner[offsets[:-1]] = inner[offsets[1:] - 1] = False
+    not_last, not_first = np.ones(len(knots), dtype=bool), np.ones(len(knots), dtype=bool)
+    not_last[knot_offsets[1:] - 1] = not_first[knot_offsets[:-1]] = False
+    return knots, control[inner] * 2, not_last, not_first
 
 
 #: Samples per cubic segment at which :func:`quadratic_to_uniform_bspline` fits, and twice
