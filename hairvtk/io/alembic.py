@@ -6,22 +6,24 @@ reads (``AlembicHairTranslator.cpp``, Epic's "Alembic for Grooms" schema 1.5):
 
 - ``/groom``, an ``Xform`` whose user properties are ``groom_version_major``
   and ``groom_version_minor`` (``int16``, 1 and 5) and ``groom_tool``;
-- ``/groom/hair``, one ``Curves`` object: linear curves, ``widths`` in
-  ``vertex`` scope (diameters), and the ``groom_*`` arbGeomParams of
-  :data:`GROOM_PARAMS` (strand id, cluster as group id, guide flags, root UV,
-  colour, closest guides and their weights);
+- ``/groom/hair``, a ``Curves`` object of the strands: linear curves,
+  ``widths`` in ``vertex`` scope (diameters), and the arbGeomParams of
+  :data:`ARB_PARAMS`, the values the USD stage holds
+  (:func:`hairvtk.io.pipeline.groom_attributes`: strand id, cluster as group
+  id, guide flags, root UV, colour, closest guides and their weights);
+- ``/groom/guides``, where the groom has guides: the guides again, apart
+  (``groom_guide`` 1: what Unreal simulates; the strands all have 0);
 - an animation as time samples of the points (and widths once they change),
   one per frame at ``1 / fps`` seconds.
 
 Unreal's importer takes curve vertices as a polyline whatever their basis
-(its translator records the basis and nothing evaluates it), so a groom's
-clamped quadratic centrelines are written as points on them: every knot and
-every knot span's middle (:func:`hairvtk.nurbs.cubic.quadratic_polyline`).
-No mesh goes in: the importer refuses an archive holding a ``PolyMesh``.
-Alembic has no units or up axis; the convention it is read with, by Unreal
-(centimetres, its ``UNIT_TO_CM`` = 1) and by Blender (Y up), is what is
-written: points in centimetres, Y up (a Z-up groom is turned, ``(x, y, z) ->
-(x, z, -y)``), and read back as such.
+(its translator records the basis and nothing evaluates it), so the points
+are those the USD stage holds: on the centreline, at the tube's samples
+along it (a loaded file's own points). No mesh goes in: the importer refuses
+an archive holding a ``PolyMesh``. Alembic has no units or up axis; the
+convention it is read with, by Unreal (centimetres, its ``UNIT_TO_CM`` = 1)
+and by Blender (Y up), is what is written: points in centimetres, Y up (a
+Z-up groom is turned, ``(x, y, z) -> (x, z, -y)``), and read back as such.
 
 Arrays go to Alembic through Imath arrays whose memory numpy fills in place
 (``numpy.asarray`` of an ``imath.V3fArray`` is a writable view), with no Python
@@ -30,9 +32,9 @@ loop over strands or points.
 Reading takes every ``Curves`` object (in world space, its ``Xform`` parents'
 matrices applied), linear or cubic (``bezier``, ``bspline``, ``catmullrom``
 bases, evaluated as USD's are), its ``widths`` (halved: the radius), and the
-``groom_*`` arbGeomParams: ``groom_group_id`` as ``cluster_id``,
-``groom_root_uv`` as ``root_uv``, ``groom_guide`` as ``guide``,
-``groom_color`` as the strands' colour; other per-curve numbers keep their
+arbGeomParams under hairvtk's names (:func:`hairvtk.io.pipeline.pipeline_names`:
+``groom_root_uv`` as ``root_uv``, ``groom_group_id`` as ``cluster_id``, the
+closest guides), ``groom_color`` as the strands' colour; other per-curve numbers keep their
 name. The archive is read in a child process: Alembic's Ogawa reader can
 crash on a damaged file.
 """
@@ -53,14 +55,6 @@ ALEMBIC_SUFFIXES = (".abc",)
 GROOM_VERSION = (1, 5)
 #: Alembic's convention as Unreal reads it: centimetres (Unreal's ``UNIT_TO_CM`` is 1).
 METERS_PER_UNIT = 0.01
-#: The groom parameters written per strand (``uniform``) or per vertex, and hairvtk's names
-#: for them when read back.
-GROOM_PARAMS = {"groom_id": "groom_id", "groom_group_id": "cluster_id", "groom_guide": "guide",
-                "groom_root_uv": "root_uv", "groom_color": "color",
-                "groom_closest_guides": "closest_guides", "groom_guide_weights": "guide_weights"}
-#: Guides per child Unreal reads (``groom_closest_guides`` is an ``int32[3]``).
-UNREAL_GUIDES = 3
-
 
 def _alembic():
     try:
@@ -114,67 +108,6 @@ def to_alembic_frame(points, *, up_axis: str, meters_per_unit: float) -> np.ndar
     return out
 
 
-def groom_params(groom) -> dict:
-    """The ``groom_*`` parameters of ``groom``: ``{name: (values, scope)}``, scope
-    ``"uniform"`` (per strand) or ``"vertex"`` (per point of its polylines,
-    :func:`hairvtk.nurbs.cubic.quadratic_polyline`).
-
-    .. note:: A stand-in for ``hairvtk.io.pipeline.groom_attributes`` (issue 33's USD
-       part), with its names; to be replaced by it.
-    """
-    n = groom.n_strands
-    data = groom.strands.curve_data
-    params = {"groom_id": (np.arange(n, dtype=np.int32), "uniform"),
-              "groom_group_id": (np.maximum(groom.cluster_ids, 0).astype(np.int32), "uniform")}
-    if "guide" in data:
-        params["groom_guide"] = (np.asarray(data["guide"], dtype=np.int32), "uniform")
-    if groom.root_uv is not None:
-        params["groom_root_uv"] = (np.asarray(groom.root_uv, dtype=np.float32), "uniform")
-    if groom.color is not None:
-        from ..nurbs.cubic import quadratic_polyline
-
-        color = np.asarray(groom.color, dtype=np.float64)
-        params["groom_color"] = (np.clip(quadratic_polyline(color, groom.strands.counts)[0], 0, 1)
-                                 .astype(np.float32), "vertex")
-    if "closest_guides" in data and "guide_weights" in data:
-        guides, weights = unreal_guides(data["closest_guides"], data["guide_weights"])
-        params["groom_closest_guides"] = (guides, "uniform")
-        params["groom_guide_weights"] = (weights, "uniform")
-    return params
-
-
-def unreal_guides(closest, weights):
-    """Closest guides and weights as Unreal reads them: :data:`UNREAL_GUIDES` per child.
-
-    More guides keep the heaviest three, their weights summing to 1 again;
-    fewer are padded with the first guide at weight 0.
-
-    Parameters
-    ----------
-    closest : (n, K) array_like of int
-    weights : (n, K) array_like of float
-
-    Returns
-    -------
-    (n, 3) int32 ndarray, (n, 3) float32 ndarray
-    """
-    closest = np.asarray(closest, dtype=np.int64).reshape(len(closest), -1)
-    weights = np.asarray(weights, dtype=np.float64).reshape(len(closest), -1)
-    k = closest.shape[1]
-    if k > UNREAL_GUIDES:
-        order = np.argsort(-weights, axis=1, kind="stable")[:, :UNREAL_GUIDES]
-        closest = np.take_along_axis(closest, order, axis=1)
-        weights = np.take_along_axis(weights, order, axis=1)
-        total = weights.sum(axis=1, keepdims=True)
-        weights = np.divide(weights, total, out=np.full_like(weights, 1 / UNREAL_GUIDES),
-                            where=total > 0)
-    elif k < UNREAL_GUIDES:
-        pad = UNREAL_GUIDES - k
-        closest = np.hstack([closest, np.repeat(closest[:, :1], pad, axis=1)])
-        weights = np.hstack([weights, np.zeros((len(weights), pad))])
-    return closest.astype(np.int32), weights.astype(np.float32)
-
-
 _KINDS = {  # (dtype kind, width) -> (Imath array, GeomParam, its sample, numpy dtype)
     ("i", 1): ("IntArray", "OInt32GeomParam", "OInt32GeomParamSample", np.int32),
     ("i", 3): ("V3iArray", "OV3iGeomParam", "OV3iGeomParamSample", np.int32),
@@ -210,8 +143,12 @@ def _write_param(schema, name, values, scope):
 
 
 def write_abc(path, points, counts, *, radius, up_axis: str = "Y", meters_per_unit: float = 0.01,
-              params=None, frames=None, fps=None, tool: str = "") -> Path:
-    """Linear curves with vertex widths under a groom ``Xform`` in an Ogawa archive, atomically.
+              curve_data=None, color=None, frames=None, fps=None, metadata=None) -> Path:
+    """Strands given as arrays, as a groom archive (:func:`write_groom_archive`), atomically.
+
+    The points are the curves' (linear): a file's strands as read (``hairvtk
+    convert``), or any polylines. The values are those of
+    :func:`hairvtk.io.pipeline.groom_attributes`, as for USD's :func:`~hairvtk.io.usd.write_usd`.
 
     Parameters
     ----------
@@ -219,23 +156,82 @@ def write_abc(path, points, counts, *, radius, up_axis: str = "Y", meters_per_un
         ``.abc``.
     points : (n_points, 3) array_like
         Curve vertices, one curve after another (an animation's frame 0), in
-        the groom's frame (``up_axis``, ``meters_per_unit``): written Y up in
+        the frame ``up_axis``, ``meters_per_unit`` says: written Y up in
         centimetres.
     counts : (n_curves,) array_like of int
     radius : float or (n_points,) array_like
-        Written as ``widths = 2 * radius`` (in centimetres), ``vertex`` scope.
+        Written as vertex ``widths = 2 * radius`` (in centimetres).
     up_axis : {"Y", "Z"}, default: "Y"
     meters_per_unit : float, default: 0.01
-    params : dict, optional
-        ``{name: (values, scope)}`` arbGeomParams, scope ``"uniform"`` or
-        ``"vertex"`` (:func:`groom_params`).
+    curve_data : dict, optional
+        Curve attributes: ``cluster_id``, ``root_uv``, ``guide``,
+        ``closest_guides``, ``guide_weights`` (hairvtk's names, written as
+        Unreal's ``groom_*``).
+    color : (3,) or (n_points, 3) array_like, optional
+        RGB in [0, 1]: ``groom_color``, per vertex.
     frames : iterable of ((n_points, 3) array_like, radius or None), optional
-        An animation, one frame at a time, as :func:`hairvtk.io.usd.write_usd`'s:
-        time samples at ``0, 1 / fps, ...`` seconds.
+        An animation (:func:`write_groom_archive`).
     fps : float, optional
         With ``frames``.
-    tool : str, default: ""
-        The ``groom_tool`` user property.
+    metadata : dict, optional
+        ``groom_tool`` kept from a file read.
+
+    Returns
+    -------
+    Path
+    """
+    from ..groom.curves import COLOR
+    from .load import HairArrays
+    from .pipeline import groom_attributes
+
+    if up_axis not in ("Y", "Z"):
+        raise ValueError(f"up_axis must be 'Y' or 'Z', got {up_axis!r}")
+    points = np.asarray(points, dtype=np.float32).reshape(-1, 3)
+    looks = {}
+    if color is not None:
+        looks[COLOR] = np.broadcast_to(np.asarray(color, np.float32), (len(points), 3))
+    hair = HairArrays(points, np.asarray(counts, np.int64), radius, looks,
+                      {k: np.asarray(v) for k, v in (curve_data or {}).items()},
+                      {"up_axis": up_axis, "meters_per_unit": float(meters_per_unit)})
+    values = groom_attributes(hair)
+    if metadata and metadata.get("groom_tool"):
+        values["groom_tool"] = str(metadata["groom_tool"])
+    return write_groom_archive(path, values, frames=frames, fps=fps)
+
+
+#: The Alembic objects of a groom archive: the groom ``Xform`` and, under it, its strands and
+#: its guides apart (``groom_guide`` 1, what Unreal simulates).
+GROOM_OBJECT, STRANDS_OBJECT, GUIDES_OBJECT = "groom", "hair", "guides"
+#: The pipeline's values written as arbGeomParams (:func:`hairvtk.io.pipeline.groom_attributes`):
+#: Unreal's ``groom_*`` and hairvtk's own ``guide`` and ``cluster_id``.
+ARB_PARAMS = ("groom_id", "groom_group_id", "groom_guide", "groom_root_uv", "groom_color",
+              "groom_closest_guides", "groom_guide_weights", "guide", "cluster_id")
+
+
+def write_groom_archive(path, values, *, frames=None, fps=None) -> Path:
+    """A groom's values (:func:`hairvtk.io.pipeline.groom_attributes`) as an Ogawa archive,
+    atomically.
+
+    ``/groom`` is an ``Xform`` with the user properties ``groom_version_major``,
+    ``_minor`` (int16) and ``groom_tool``; ``/groom/hair`` the strands and, where
+    the groom has guides, ``/groom/guides`` (``groom_guide`` 1), each a linear
+    ``Curves`` with ``vertex`` widths (diameters, centimetres) and the
+    arbGeomParams of :data:`ARB_PARAMS` that the values hold. Points are
+    written Y up in centimetres (:func:`to_alembic_frame`).
+
+    Parameters
+    ----------
+    path : str or Path
+        ``.abc``.
+    values : dict
+        :func:`~hairvtk.io.pipeline.groom_attributes`.
+    frames : iterable of ((n_points, 3) array_like, radius or None), optional
+        An animation, one frame at a time, as :func:`hairvtk.io.usd.write_groom_stage`
+        takes it: the strands' points (the guides' follow) and radius
+        (``None``: the first frame's), time samples at ``0, 1 / fps, ...``
+        seconds, the same counts on every frame.
+    fps : float, optional
+        With ``frames``.
 
     Returns
     -------
@@ -250,22 +246,15 @@ def write_abc(path, points, counts, *, radius, up_axis: str = "Y", meters_per_un
 
     from .atomic import atomic_path, check_output_path
 
-    if up_axis not in ("Y", "Z"):
-        raise ValueError(f"up_axis must be 'Y' or 'Z', got {up_axis!r}")
     if frames is not None and fps is None:
         raise ValueError("fps: an animation's frames need their frames per second")
     path = check_output_path(path, suffixes=set(ALEMBIC_SUFFIXES))
-    counts = np.asarray(counts, dtype=np.int32)
-    scale = float(meters_per_unit) / METERS_PER_UNIT
-    n_points = int(counts.sum())
-
-    def widths(values):
-        """The widths' array (held by the caller until written: a sample does not keep its
-        array alive) and their sample.
-        """
-        values = np.broadcast_to(np.asarray(values, dtype=np.float64), (n_points,))
-        array = _array(imath.FloatArray, values * (2 * scale), np.float32)
-        return array, AbcGeom.OFloatGeomParamSample(array, AbcGeom.GeometryScope.kVertexScope)
+    up_axis, meters_per_unit = values["up_axis"], float(values["meters_per_unit"])
+    scale = meters_per_unit / METERS_PER_UNIT
+    parts = [(STRANDS_OBJECT, values, None)]
+    if values.get("guides") is not None:
+        parts.append((GUIDES_OBJECT, values["guides"], values["guides"]["point_rows"]))
+    n_all = len(values["points"])
 
     with atomic_path(path) as tmp:
         # every Alembic object is let go inside this function, so the archive is complete
@@ -275,45 +264,60 @@ def write_abc(path, points, counts, *, radius, up_axis: str = "Y", meters_per_un
             sampling = 0
             if frames is not None:
                 sampling = archive.addTimeSampling(AbcCoreAbstract.TimeSampling(1.0 / fps, 0.0))
-            groom = AbcGeom.OXform(archive.getTop(), "groom")
+            groom = AbcGeom.OXform(archive.getTop(), GROOM_OBJECT)
             user = groom.getSchema().getUserProperties()
-            Abc.OInt16Property(user, "groom_version_major").setValue(GROOM_VERSION[0])
-            Abc.OInt16Property(user, "groom_version_minor").setValue(GROOM_VERSION[1])
-            Abc.OStringProperty(user, "groom_tool").setValue(tool or "hairvtk")
-            curves = AbcGeom.OCurves(groom, "hair", sampling)
-            schema = curves.getSchema()
-            vertex_counts = _array(imath.IntArray, counts, np.int32)
-            positions = imath.V3fArray(n_points)
-            view = np.asarray(positions) if n_points else None
-            rest = np.asarray(radius, dtype=np.float64)
+            Abc.OInt16Property(user, "groom_version_major").setValue(
+                int(values["groom_version_major"]))
+            Abc.OInt16Property(user, "groom_version_minor").setValue(
+                int(values["groom_version_minor"]))
+            Abc.OStringProperty(user, "groom_tool").setValue(str(values["groom_tool"]))
+            written = []  # (schema, counts, positions, its view, point rows, rest diameters)
+            for name, part, rows in parts:
+                schema = AbcGeom.OCurves(groom, name, sampling).getSchema()
+                counts = np.asarray(part["counts"], np.int32)
+                n_points = int(counts.sum())
+                positions = imath.V3fArray(n_points)
+                widths = part["widths"].values
+                rest = np.broadcast_to(np.asarray(widths, np.float32), (n_points,)) \
+                    if widths.size == 1 else np.asarray(widths, np.float32)
+                written.append((schema, _array(imath.IntArray, counts, np.int32), positions,
+                                np.asarray(positions) if n_points else None, rows, rest))
+                for key in ARB_PARAMS:
+                    if key in part:
+                        _write_param(schema, key, part[key].values, part[key].interpolation)
 
-            def sample(frame, frame_radius):
-                if n_points:
-                    view[...] = to_alembic_frame(frame, up_axis=up_axis,
-                                                 meters_per_unit=meters_per_unit)
-                held, widths_sample = widths(frame_radius)
-                schema.set(AbcGeom.OCurvesSchemaSample(
-                    positions, vertex_counts, AbcGeom.CurveType.kLinear,
-                    AbcGeom.CurvePeriodicity.kNonPeriodic, widths_sample,
-                    AbcGeom.OV2fGeomParamSample(), AbcGeom.ON3fGeomParamSample(),
-                    AbcGeom.BasisType.kNoBasis))
-                del held
+            def sample(frame, diameters):
+                frame = to_alembic_frame(frame, up_axis=up_axis, meters_per_unit=meters_per_unit)
+                for schema, counts, positions, view, rows, rest in written:
+                    if view is not None:
+                        view[...] = frame if rows is None else frame[rows]
+                    here = rest if diameters is None else (
+                        diameters if rows is None or diameters.size == 1 else diameters[rows])
+                    held = _array(imath.FloatArray, np.broadcast_to(
+                        here, (len(positions),)) * scale, np.float32)  # until written
+                    schema.set(AbcGeom.OCurvesSchemaSample(
+                        positions, counts, AbcGeom.CurveType.kLinear,
+                        AbcGeom.CurvePeriodicity.kNonPeriodic,
+                        AbcGeom.OFloatGeomParamSample(held, AbcGeom.GeometryScope.kVertexScope),
+                        AbcGeom.OV2fGeomParamSample(), AbcGeom.ON3fGeomParamSample(),
+                        AbcGeom.BasisType.kNoBasis))
+                    del held
 
             if frames is None:
-                sample(points, rest)
+                sample(values["points"], None)
             else:
                 for frame, frame_radius in frames:  # over the frames: one sample each
-                    sample(frame, rest if frame_radius is None else frame_radius)
-            for name, (values, scope) in (params or {}).items():
-                _write_param(schema, name, values, scope)
+                    frame = np.asarray(frame, np.float32).reshape(n_all, 3)
+                    sample(frame, None if frame_radius is None else
+                           2 * np.broadcast_to(np.asarray(frame_radius, np.float32), (n_all,)))
 
         write()
     return path
 
 
 def write_groom_abc(groom, path):
-    """A groom as Alembic: its centrelines as polylines on them, widths and ``groom_*``
-    parameters (see the module text), atomically.
+    """A groom as Alembic: :func:`write_groom_archive` of
+    :func:`hairvtk.io.pipeline.groom_attributes` (the values its USD has), atomically.
 
     Parameters
     ----------
@@ -334,52 +338,35 @@ def write_groom_abc(groom, path):
     >>> path = write_groom_abc(groom, pathlib.Path(tempfile.mkdtemp()) / "groom.abc")
     >>> hair = read_curves(path)
     >>> hair.n_strands, hair.counts.tolist(), sorted(hair.curve_data)
-    (4, [5, 5, 5, 5], ['cluster_id', 'groom_id', 'root_uv'])
+    (4, [20, 20, 20, 20], ['cluster_id', 'guide', 'root_uv'])
     """
-    from .. import __version__
-    from ..nurbs.cubic import quadratic_polyline
-    from .usd import stage_axes
+    from .pipeline import groom_attributes
 
-    counts = groom.strands.counts
-    points, curve_counts = quadratic_polyline(groom.control_points, counts)
-    radius = np.asarray(groom.radius, dtype=np.float64)
-    radius = (float(radius[0]) if radius.size and np.all(radius == radius[0])  # one for all
-              else quadratic_polyline(radius, counts)[0])
-    up_axis, meters_per_unit = stage_axes(groom.metadata)
-    return write_abc(path, points, curve_counts, radius=radius,
-                     up_axis=up_axis, meters_per_unit=meters_per_unit,
-                     params=groom_params(groom), tool=f"hairvtk {__version__}")
+    return write_groom_archive(path, groom_attributes(groom))
 
 
 def write_animation_abc(animation, path):
-    """An :class:`~hairvtk.groom.dynamics.Animation` as Alembic: one time sample per frame
-    of the points (and of the widths when a frame's radius differs), the rest groom's
-    ``groom_*`` parameters; frames are made one at a time.
+    """An :class:`~hairvtk.groom.dynamics.Animation` as Alembic: one time sample per frame of
+    the points (and of the widths when a frame's radius differs), frame 0's values otherwise
+    (:func:`hairvtk.io.pipeline.groom_attributes`, as the USD animation); frames are made one
+    at a time.
     """
-    from .. import __version__
-    from ..nurbs.cubic import quadratic_polyline
-    from .usd import stage_axes
+    from .pipeline import groom_attributes, strand_points
 
     rest = animation.rest
-    counts = rest.strands.counts
-    rest_radius = np.asarray(rest.radius, dtype=np.float64)
-    points, curve_counts = quadratic_polyline(rest.control_points, counts)
+    values = groom_attributes(rest)
+    meters_per_unit = animation.settings.get("meters_per_unit")
+    if meters_per_unit is not None:
+        values["meters_per_unit"] = float(meters_per_unit)
 
     def frames():
-        yield points, None
-        for i in range(1, animation.n_frames):  # over the frames, one at a time
-            groom = animation.frame(i)
-            frame_radius = np.asarray(groom.radius, dtype=np.float64)
-            yield (quadratic_polyline(groom.control_points, counts)[0],
-                   None if np.array_equal(frame_radius, rest_radius)
-                   else quadratic_polyline(frame_radius, counts)[0])
+        for i in range(animation.n_frames):  # over the frames, one at a time
+            groom = rest if i == 0 else animation.frame(i)
+            points, _, radius = strand_points(groom)
+            same = i == 0 or np.array_equal(np.asarray(groom.radius), np.asarray(rest.radius))
+            yield points, None if same else radius
 
-    up_axis, meters_per_unit = stage_axes(rest.metadata)
-    meters_per_unit = float(animation.settings.get("meters_per_unit", meters_per_unit))
-    return write_abc(path, points, curve_counts, radius=quadratic_polyline(rest_radius, counts)[0],
-                     up_axis=up_axis, meters_per_unit=meters_per_unit,
-                     params=groom_params(rest), frames=frames(), fps=animation.fps,
-                     tool=f"hairvtk {__version__}")
+    return write_groom_archive(path, values, frames=frames(), fps=animation.fps)
 
 
 # ---------------------------------------------------------------- reading
@@ -471,6 +458,7 @@ def _read_abc(path, limit, samples_per_segment):
     from ..groom.curves import COLOR
     from ..nurbs.cubic import evaluate_cubic
     from .load import HairArrays, check_read_memory
+    from .pipeline import pipeline_names
 
     size = Path(path).stat().st_size
     if size == 0:
@@ -499,7 +487,7 @@ def _read_abc(path, limit, samples_per_segment):
     walk(archive.getTop(), np.eye(4))
     if not found:
         raise _bad(path, "it has no Curves object, so no strands")
-    parts, radii, colors, curve_parts, names = [], [], [], {}, []
+    parts, radii, colors, curve_parts, names, uniforms = [], [], [], {}, [], []
     for curves, matrix in found:
         where = curves.getFullName()
         schema = curves.getSchema()
@@ -542,7 +530,7 @@ def _read_abc(path, limit, samples_per_segment):
                 if name == "groom_color" and values.ndim == 2 and values.shape[1] == 3:
                     color = _per_vertex(values.astype(np.float64), counts, path, where, name)
                 elif len(values) == len(counts) and values.dtype.kind in "fiu":
-                    uniform[GROOM_PARAMS.get(name, name)] = values
+                    uniform[name] = values
         if kind.endswith("kCubic"):  # as the USD reader counts an evaluation
             check_read_memory(path, 64.0 * samples_per_segment * len(points), max_memory=limit)
             fields = [v.reshape(len(points), -1) for v in (radius, color) if v is not None]
@@ -563,9 +551,19 @@ def _read_abc(path, limit, samples_per_segment):
         parts.append((points, counts))
         radii.append(radius)
         colors.append(color)
+        uniforms.append(uniform)
+        names.append(where)
+    # the guides again, apart (groom_guide 1 on every curve, as written beside the strands):
+    # left out as USD's purpose "guide" curves are, when other curves hold the strands
+    guide_only = [len(u.get("groom_guide", ())) > 0 and bool(np.all(u["groom_guide"] == 1))
+                  for u in uniforms]
+    if not all(guide_only):
+        keep = [i for i, g in enumerate(guide_only) if not g]
+        parts, radii, colors, uniforms, names = ([seq[i] for i in keep] for seq in
+                                                 (parts, radii, colors, uniforms, names))
+    for uniform in uniforms:
         for key, values in uniform.items():
             curve_parts.setdefault(key, []).append(values)
-        names.append(where)
     points = np.concatenate([p for p, _ in parts]).astype(np.float32)
     counts = np.concatenate([c for _, c in parts])
     radius = None
@@ -573,8 +571,9 @@ def _read_abc(path, limit, samples_per_segment):
         fill = float(np.median(np.concatenate([r for r in radii if r is not None])))
         radius = np.concatenate([r if r is not None else np.full(int(c.sum()), fill)
                                  for r, (_, c) in zip(radii, parts)])
-    curve_data = {key: np.concatenate(pieces) for key, pieces in curve_parts.items()
-                  if len(pieces) == len(parts) and len({v.dtype.kind for v in pieces}) == 1}
+    curve_data = pipeline_names({key: np.concatenate(pieces) for key, pieces in
+                                 curve_parts.items() if len(pieces) == len(parts)
+                                 and len({v.dtype.kind for v in pieces}) == 1})
     point_data = {}
     if all(c is not None for c in colors):
         point_data[COLOR] = np.clip(np.concatenate(colors), 0.0, 1.0).astype(np.float32)

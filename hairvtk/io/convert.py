@@ -148,27 +148,16 @@ def _save_tfx(hair: HairArrays, path, vertices_per_strand):
 
 
 def _save_abc(hair, path, radius, color):
-    """Strands as Alembic linear curves, in the file's frame (Y up, centimetres)."""
-    from .alembic import GROOM_PARAMS, write_abc
+    """Strands as an Alembic groom (:func:`hairvtk.io.alembic.write_abc`: the values a USD
+    groom stage holds), in Alembic's frame (Y up, centimetres)."""
+    from .alembic import write_abc
     from .usd import stage_axes
 
-    names = {ours: theirs for theirs, ours in GROOM_PARAMS.items()}
-    params = {"groom_id": (np.arange(hair.n_strands, dtype=np.int32), "uniform")}
-    for key, values in hair.curve_data.items():
-        values = np.asarray(values)
-        if key in (COLOR, OPACITY) or values.dtype.kind not in "iuf" or values.ndim > 2:
-            continue
-        width = 1 if values.ndim == 1 else values.shape[1]
-        if width in (1, 2, 3) and not (values.dtype.kind in "iu" and width == 2):
-            params[names.get(key, key)] = (values, "uniform")
-    if color is not None:
-        params["groom_color"] = (np.broadcast_to(np.asarray(color, np.float32),
-                                                 (len(hair.points), 3)), "vertex")
+    curve_data = {k: v for k, v in hair.curve_data.items() if k not in (COLOR, OPACITY)}
     up_axis, meters_per_unit = stage_axes(hair.metadata)
     return write_abc(path, hair.points, hair.counts, up_axis=up_axis,
-                     meters_per_unit=meters_per_unit,
-                     radius=1.0 if radius is None else radius, params=params,
-                     tool=str(hair.metadata.get("groom_tool", "hairvtk")))
+                     meters_per_unit=meters_per_unit, radius=1.0 if radius is None else radius,
+                     curve_data=curve_data, color=color, metadata=hair.metadata)
 
 
 def polylines_mesh(points, counts, *, point_data=None, cell_data=None):

@@ -38,7 +38,7 @@ import numpy as np
 from ..groom.curves import CLOSEST_GUIDES, COLOR, GUIDE, GUIDE_WEIGHTS
 
 __all__ = ["Attribute", "GROOM_VERSION", "ROOT_TOLERANCE", "groom_attributes", "groom_size",
-           "strand_points", "unreal_guides"]
+           "pipeline_names", "strand_points", "unreal_guides"]
 
 #: Unreal's groom specification that the attributes follow (``groom_version_major``, ``_minor``).
 GROOM_VERSION = (1, 5)
@@ -333,3 +333,32 @@ def _base(shape, roots, root_uv, tolerance) -> dict:
             "face_counts": np.full(len(faces), 3, np.int32),
             "face_indices": np.ascontiguousarray(faces.reshape(-1)),
             "inserted": mesh["inserted"], "missed": mesh["missed"]}
+
+
+def pipeline_names(curve_data) -> dict:
+    """A groom file's curve attributes (USD primvars, Alembic arbGeomParams) under hairvtk's names: ``root_uv`` (from
+    ``surface_uv_coordinate`` or ``groom_root_uv``), ``cluster_id`` (``groom_group_id``),
+    ``guide`` int8, ``closest_guides`` int32 and ``guide_weights`` float32 (from Unreal's
+    triplets); the other ``groom_*`` and ids written from these are left out."""
+    from ..groom.curves import CLOSEST_GUIDES, GUIDE, GUIDE_WEIGHTS
+
+    data = dict(curve_data)
+    for name in ("surface_uv_coordinate", "groom_root_uv"):
+        value = data.pop(name, None)
+        if value is not None and np.ndim(value) == 2 and np.shape(value)[1] == 2:
+            data.setdefault("root_uv", np.asarray(value, np.float64))
+    group = data.pop("groom_group_id", None)
+    if group is not None and np.ndim(group) == 1:
+        data.setdefault("cluster_id", np.asarray(group, np.int32))
+    closest, weights = data.pop("groom_closest_guides", None), data.pop("groom_guide_weights", None)
+    if GUIDE in data:
+        data[GUIDE] = np.asarray(data[GUIDE]).astype(np.int8)
+        if closest is not None and weights is not None and np.ndim(closest) == 2:
+            ids = np.rint(np.asarray(closest)).astype(np.int32)
+            weights = np.asarray(weights, np.float32).reshape(ids.shape).copy()
+            ids[(weights <= 0) | (data[GUIDE][:, None] == 1)] = -1  # a guide follows none
+            weights[ids < 0] = 0
+            data[CLOSEST_GUIDES], data[GUIDE_WEIGHTS] = ids, weights
+    for name in [k for k in data if k.startswith("groom_") or k == "strand_id"]:
+        del data[name]
+    return data

@@ -230,7 +230,9 @@ def _read_usd_curves(path, *, max_memory=None, samples_per_segment: int = 4):
     for key, pieces in curve_parts.items():
         if len(pieces) == len(parts) and len({v.dtype.kind for _, v in pieces}) == 1:
             curve_data[key] = np.concatenate([v for _, v in pieces])
-    curve_data = _pipeline_names(curve_data)
+    from .pipeline import pipeline_names
+
+    curve_data = pipeline_names(curve_data)
     point_data = {}
     for key, fill in ((COLOR, HAIR_DEFAULT_COLOR), (OPACITY, 1.0)):
         if any(key in look for look in looks):  # prims without it: the format's default
@@ -243,35 +245,6 @@ def _read_usd_curves(path, *, max_memory=None, samples_per_segment: int = 4):
     if stage.HasAuthoredMetadata("upAxis"):  # and which way is up (gravity points down it)
         metadata["up_axis"] = str(stage.GetMetadata("upAxis"))
     return HairArrays(points, counts, radius, point_data, curve_data, metadata)
-
-
-def _pipeline_names(curve_data) -> dict:
-    """A groom stage's primvars under hairvtk's curve attribute names: ``root_uv`` (from
-    ``surface_uv_coordinate`` or ``groom_root_uv``), ``cluster_id`` (``groom_group_id``),
-    ``guide`` int8, ``closest_guides`` int32 and ``guide_weights`` float32 (from Unreal's
-    triplets); the other ``groom_*`` and ids written from these are left out."""
-    from ..groom.curves import CLOSEST_GUIDES, GUIDE, GUIDE_WEIGHTS
-
-    data = dict(curve_data)
-    for name in ("surface_uv_coordinate", "groom_root_uv"):
-        value = data.pop(name, None)
-        if value is not None and np.ndim(value) == 2 and np.shape(value)[1] == 2:
-            data.setdefault("root_uv", np.asarray(value, np.float64))
-    group = data.pop("groom_group_id", None)
-    if group is not None and np.ndim(group) == 1:
-        data.setdefault("cluster_id", np.asarray(group, np.int32))
-    closest, weights = data.pop("groom_closest_guides", None), data.pop("groom_guide_weights", None)
-    if GUIDE in data:
-        data[GUIDE] = np.asarray(data[GUIDE]).astype(np.int8)
-        if closest is not None and weights is not None and np.ndim(closest) == 2:
-            ids = np.rint(np.asarray(closest)).astype(np.int32)
-            weights = np.asarray(weights, np.float32).reshape(ids.shape).copy()
-            ids[(weights <= 0) | (data[GUIDE][:, None] == 1)] = -1  # a guide follows none
-            weights[ids < 0] = 0
-            data[CLOSEST_GUIDES], data[GUIDE_WEIGHTS] = ids, weights
-    for name in [k for k in data if k.startswith("groom_") or k == "strand_id"]:
-        del data[name]
-    return data
 
 
 def _said(value) -> str:
