@@ -46,7 +46,10 @@ def main(kind, *args):
         bpy.data.objects.remove(bpy.data.objects["Hair"])
         before = set(bpy.data.objects)
         bpy.ops.wm.alembic_import(filepath=path, scale=0.01)  # Alembic's centimetres to metres
-        (hair,) = [o for o in bpy.data.objects if o not in before and o.type == "CURVES"]
+        new = {o.name: o for o in bpy.data.objects if o not in before and o.type == "CURVES"}
+        out["imported"] = np.array(sorted(len(o.data.curves) for o in new.values()))
+        # the strands, and the guides again beside them (Blender names both after their Xform)
+        hair = max(new.values(), key=lambda o: len(o.data.curves))
         out["imported_type"] = np.array(hair.type)
         bpy.context.view_layer.update()
         out["matrix"] = np.array(hair.matrix_world)
@@ -59,7 +62,7 @@ def main(kind, *args):
     out["names"] = np.array(sorted(a.name for a in curves.attributes))
     offsets, points = curve_arrays(curves, hair.matrix_world)
     out["offsets"], out["points"] = offsets, points
-    for name in ("radius", "strand_id", "cluster_id", "surface_uv_coordinate", "color"):
+    for name in ("radius", "groom_id", "guide", "cluster_id", "surface_uv_coordinate", "color"):
         if name in curves.attributes:
             out[name] = attribute(curves, name)
     bpy.context.view_layer.objects.active = hair

@@ -8,10 +8,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from hairvtk import grow
+from hairvtk import HairParams, grow
 from hairvtk.io import HairFormatError, export
 from hairvtk.io.blender import BLENDER_HINT, blender_python, to_blender_frame
-from hairvtk.nurbs.cubic import quadratic_polyline
+from hairvtk.io.pipeline import groom_attributes
 
 PROBE = Path(__file__).with_name("blender_probe.py")
 
@@ -34,9 +34,10 @@ def _probe(*args):
 
 @pytest.fixture(scope="module")
 def groom():
-    # a plane: the base mesh holds the roots exactly (the roots' UVs on a curved base's
-    # triangles are issue 33's USD part: hairvtk.io.pipeline)
-    groom = grow(clusters=12, strands_per_cluster=8, parts=6, base="plane", seed=5)
+    # a sphere, whose roots lie between its tessellation's flat triangles (the base mesh gets a
+    # vertex at each: hairvtk.groom.attach.mesh_through_roots), with children and their guides
+    groom = grow(HairParams(base="sphere", clusters=8, strands_per_cluster=4, parts=4, seed=5,
+                            modifiers=[{"type": "interpolate", "count": 60, "keep_guides": True}]))
     rows = np.repeat(groom.cluster_ids % 2, groom.strands.counts)  # two tones, by cluster
     groom.strands.point_data["color"] = np.where(rows[:, None] == 1, [0.9, 0.7, 0.4],
                                                  [0.3, 0.2, 0.1])
@@ -57,17 +58,19 @@ def test_the_blend_opens_with_the_curves_attached(groom, blend, tmp_path):
     seen = _probe("blend", blend, tmp_path / "seen.npz")
     assert (str(seen["surface"]), str(seen["surface_uv_map"]), str(seen["parent"])) == (
         "Base", "UVMap", "Base")
-    assert {"radius", "strand_id", "cluster_id", "surface_uv_coordinate"} <= set(seen["names"])
-    points, counts = quadratic_polyline(groom.control_points, groom.strands.counts)
-    assert np.diff(seen["offsets"]).tolist() == counts.tolist()
-    np.testing.assert_allclose(seen["points"], to_blender_frame(points, up_axis="Y",
-                                                                meters_per_unit=0.01), atol=1e-6)
-    np.testing.assert_allclose(seen["radius"], quadratic_polyline(
-        groom.radius, groom.strands.counts)[0] * 0.01, rtol=1e-6)
+    assert {"radius", "groom_id", "groom_group_id", "guide", "cluster_id",
+            "surface_uv_coordinate", "rest_position"} <= set(seen["names"])
+    values = groom_attributes(groom)  # what the USD and the Alembic hold too
+    assert np.diff(seen["offsets"]).tolist() == values["counts"].tolist()
+    np.testing.assert_allclose(seen["points"], to_blender_frame(
+        values["points"], up_axis="Y", meters_per_unit=0.01), atol=1e-6)
+    np.testing.assert_allclose(seen["radius"], np.broadcast_to(
+        values["widths"].values / 2 * 0.01, (len(values["points"]),)), rtol=1e-6)
     assert seen["cluster_id"].tolist() == groom.cluster_ids.tolist()
-    assert seen["strand_id"].tolist() == list(range(groom.n_strands))
+    assert seen["groom_id"].tolist() == list(range(groom.n_strands))
+    assert seen["guide"].tolist() == groom.strands.curve_data["guide"].tolist()
     np.testing.assert_allclose(seen["surface_uv_coordinate"], groom.root_uv, atol=1e-7)
-    color = quadratic_polyline(groom.color, groom.strands.counts)[0]
+    color = values["groom_color"].values
     np.testing.assert_allclose(seen["color"], np.column_stack([color, np.ones(len(color))]),
                                atol=1e-6)
 
@@ -90,14 +93,16 @@ def test_the_alembic_imports_as_hair_curves_with_the_groom_s_root_uv(groom, blen
     abc = export(groom, tmp_path / "groom.abc")
     seen = _probe("abc", abc, blend, tmp_path / "seen.npz")
     assert str(seen["imported_type"]) == "CURVES"
+    guides = int(groom.strands.curve_data["guide"].sum())  # /groom/guides, beside the strands
+    assert seen["imported"].tolist() == [guides, groom.n_strands]
     # the importer's scale (Alembic's centimetres as metres) is the object's
     np.testing.assert_allclose(seen["matrix"], np.diag([0.01, 0.01, 0.01, 1]), rtol=1e-6)
-    points, counts = quadratic_polyline(groom.control_points, groom.strands.counts)
-    assert np.diff(seen["offsets"]).tolist() == counts.tolist()
-    expected = to_blender_frame(points, up_axis="Y", meters_per_unit=0.01)
+    values = groom_attributes(groom)
+    assert np.diff(seen["offsets"]).tolist() == values["counts"].tolist()
+    expected = to_blender_frame(values["points"], up_axis="Y", meters_per_unit=0.01)
     np.testing.assert_allclose(seen["points"], expected, atol=1e-6)
-    np.testing.assert_allclose(seen["radius"], quadratic_polyline(  # in the object's units
-        groom.radius, groom.strands.counts)[0], rtol=1e-5)
+    np.testing.assert_allclose(seen["radius"], np.broadcast_to(  # in the object's units
+        values["widths"].values / 2, (len(values["points"]),)), rtol=1e-5)
     roots = seen["offsets"][:-1]
     moved = np.linalg.norm(seen["snapped_points"][roots] - seen["points"][roots], axis=1)
     assert moved.max() <= 1e-5 * _size(expected)

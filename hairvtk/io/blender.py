@@ -11,15 +11,17 @@ variable ``HAIRVTK_BPY_PYTHON``), from arrays handed over in a temporary
 What the file holds, in Blender's frame (Z up, metres: a Y-up groom is
 turned ``(x, y, z) -> (x, -z, y)`` and scaled by its metres per unit):
 
-- ``Base``, a ``Mesh`` object: the groom's base with its UV map ``UVMap``;
+- ``Base``, a ``Mesh`` object: the base as the USD stage has it, a vertex at
+  every root its tessellation misses (:func:`hairvtk.groom.attach.mesh_through_roots`),
+  with its UV map ``UVMap``;
 - ``Hair``, a hair ``Curves`` object parented to it and attached as
   Blender's "Add Empty Hair" attaches one (``surface`` the base,
   ``surface_uv_map`` ``"UVMap"``), each curve's root UV in the
-  ``surface_uv_coordinate`` curve attribute; poly curves through points on
-  the groom's centrelines (every knot and knot span's middle, as the
-  Alembic export's); ``radius`` per point (metres), ``strand_id`` and
-  ``cluster_id`` per curve, ``guide`` where the groom has guides, and
-  ``color`` / ``opacity`` where it has its own.
+  ``surface_uv_coordinate`` curve attribute; poly curves through the points the
+  USD and Alembic files hold (:func:`hairvtk.io.pipeline.groom_attributes`),
+  ``radius`` per point (metres), ``rest_position``, the ids of
+  :data:`CURVE_ATTRIBUTES` per curve (``groom_id``, ``groom_group_id``, ...),
+  and ``color`` (RGBA) where the groom has its own.
 
 Blender's hair tools then work on it as on a groom made in Blender: Snap to
 Nearest Surface, Deform Curves on Surface, the sculpt brushes.
@@ -98,60 +100,58 @@ def to_blender_frame(points, *, up_axis: str, meters_per_unit: float) -> np.ndar
     return out
 
 
-def base_with_uv(groom):
-    """The base as triangles with one UV per point: ``(points, faces, uv)`` or ``None``.
-
-    .. note:: A stand-in for the base mesh of ``hairvtk.io.pipeline.groom_attributes``
-       (issue 33's USD part), to be replaced by it.
-    """
-    from ..mesh._vtk import vtk_to_numpy
-
-    mesh = groom.base
-    if mesh is None or not mesh.n_cells:
-        return None
-    triangles = mesh.triangulate()
-    faces = vtk_to_numpy(triangles.GetPolys().GetConnectivityArray()).reshape(-1, 3)
-    uv = triangles.point_data.get("TCoords")
-    if uv is None:
-        return None
-    return (np.asarray(triangles.points, dtype=np.float64), faces.astype(np.int32),
-            np.asarray(uv, dtype=np.float32))
+#: Curve attributes of the ``.blend`` from :func:`hairvtk.io.pipeline.groom_attributes`: the
+#: names Blender's USD import gives the same values (uniform primvars become curve attributes).
+CURVE_ATTRIBUTES = ("groom_id", "groom_group_id", "groom_guide", "guide", "cluster_id",
+                    "groom_closest_guides", "groom_guide_weights")
 
 
 def blend_arrays(groom) -> dict:
-    """What :mod:`hairvtk.io._blender_child` makes the file of (see the module text)."""
-    from ..nurbs.cubic import quadratic_polyline
-    from .usd import stage_axes
+    """What :mod:`hairvtk.io._blender_child` makes the file of (see the module text): the
+    values of :func:`hairvtk.io.pipeline.groom_attributes`, in Blender's frame.
 
-    up_axis, meters_per_unit = stage_axes(groom.metadata)
-    counts = groom.strands.counts
-    points, curve_counts = quadratic_polyline(groom.control_points, counts)
-    radius = quadratic_polyline(np.asarray(groom.radius, dtype=np.float64), counts)[0]
-    arrays = {"points": to_blender_frame(points, up_axis=up_axis, meters_per_unit=meters_per_unit),
-              "counts": curve_counts.astype(np.int32), "uv_map": np.array(UV_MAP),
-              "point:radius": (radius * meters_per_unit).astype(np.float32),
-              "curve:strand_id": np.arange(groom.n_strands, dtype=np.int32),
-              "curve:cluster_id": groom.cluster_ids.astype(np.int32)}
-    data = groom.strands.curve_data
-    if "guide" in data:
-        arrays["curve:guide"] = np.asarray(data["guide"], dtype=np.int32)
-    if groom.color is not None:
-        color = np.clip(quadratic_polyline(np.asarray(groom.color, np.float64), counts)[0], 0, 1)
-        opacity = (np.ones(len(color)) if groom.opacity is None else
-                   np.clip(quadratic_polyline(np.asarray(groom.opacity, np.float64), counts)[0],
-                           0, 1))
+    Parameters
+    ----------
+    groom : hairvtk.Groom
+
+    Returns
+    -------
+    dict
+        ``points``, ``counts``, ``uv_map``; ``point:NAME`` and ``curve:NAME``
+        attributes; with a base, ``base_points``, ``base_faces``,
+        ``base_loop_uv`` and ``curve:surface_uv_coordinate``.
+    """
+    from .pipeline import groom_attributes
+
+    values = groom_attributes(groom)
+    up_axis, meters_per_unit = values["up_axis"], float(values["meters_per_unit"])
+    points = to_blender_frame(values["points"], up_axis=up_axis, meters_per_unit=meters_per_unit)
+    n_points = len(points)
+    widths = np.broadcast_to(np.asarray(values["widths"].values, np.float32), (n_points,))
+    arrays = {"points": points, "counts": values["counts"].astype(np.int32),
+              "uv_map": np.array(UV_MAP),
+              "point:radius": (widths * (meters_per_unit / 2)).astype(np.float32),
+              "point:rest_position": points}
+    for key in CURVE_ATTRIBUTES:
+        if key in values:
+            column = values[key].values
+            arrays[f"curve:{key}"] = (column.astype(np.int32) if column.ndim == 1 else
+                                      column.astype(np.float32))  # Blender has no int triplets
+    if "groom_color" in values:
+        color = values["groom_color"].values
+        opacity = (values["opacity"].values if "opacity" in values
+                   else np.ones(n_points, np.float32))
         arrays["point:color"] = np.column_stack([color, opacity]).astype(np.float32)
-    if groom.opacity is not None:
-        arrays["point:opacity"] = np.clip(quadratic_polyline(
-            np.asarray(groom.opacity, np.float64), counts)[0], 0, 1).astype(np.float32)
-    base = base_with_uv(groom)
-    if base is not None and groom.root_uv is not None:
-        base_points, faces, uv = base
-        arrays["base_points"] = to_blender_frame(base_points, up_axis=up_axis,
+    if "opacity" in values:
+        arrays["point:opacity"] = values["opacity"].values.astype(np.float32)
+    base = values["base"]
+    if base is not None:  # the base through the roots: its point at a root's uv is the root
+        faces = base["face_indices"].reshape(-1, 3)
+        arrays["base_points"] = to_blender_frame(base["points"], up_axis=up_axis,
                                                  meters_per_unit=meters_per_unit)
-        arrays["base_faces"] = faces
-        arrays["base_loop_uv"] = uv[faces.reshape(-1)]
-        arrays["curve:surface_uv_coordinate"] = np.asarray(groom.root_uv, dtype=np.float32)
+        arrays["base_faces"] = faces.astype(np.int32)
+        arrays["base_loop_uv"] = base["uv"][faces.reshape(-1)].astype(np.float32)
+        arrays["curve:surface_uv_coordinate"] = values["groom_root_uv"].values.astype(np.float32)
     return arrays
 
 
