@@ -6,16 +6,11 @@ import sys
 import numpy as np
 import pytest
 
-from hairvtk import grow, load
+from hairvtk import HairParams, grow, load
 from hairvtk.io import HairFormatError, convert, export, read_curves
-from hairvtk.io.alembic import (
-    GROOM_VERSION,
-    read_abc_curves,
-    to_alembic_frame,
-    unreal_guides,
-    write_abc,
-)
-from hairvtk.nurbs.cubic import quadratic_polyline
+from hairvtk.io.alembic import GROOM_VERSION, read_abc_curves, to_alembic_frame, write_abc
+from hairvtk.io.pipeline import GROOM_VERSION as PIPELINE_VERSION
+from hairvtk.io.pipeline import groom_attributes, strand_points
 
 Abc = pytest.importorskip("alembic3d.Abc")
 from alembic3d import AbcGeom  # noqa: E402
@@ -48,7 +43,9 @@ def test_the_archive_is_unreal_s_groom_layout(tmp_path, groom):
     assert Abc.IStringProperty(user, "groom_tool").getValue().startswith("hairvtk ")
     schema = curves.getSchema()
     sample = schema.getValue()
-    points, counts = quadratic_polyline(groom.control_points, groom.strands.counts)
+    values = groom_attributes(groom)  # what the USD stage holds too
+    points, counts = values["points"], values["counts"]
+    assert GROOM_VERSION == PIPELINE_VERSION == (1, 5)
     assert np.asarray(sample.getCurvesNumVertices()).tolist() == counts.tolist()
     assert str(sample.getType()).endswith("kLinear")
     # Y up and centimetres, as the groom is: the points as they are
@@ -56,14 +53,14 @@ def test_the_archive_is_unreal_s_groom_layout(tmp_path, groom):
     widths = schema.getWidthsParam()
     assert str(widths.getScope()).endswith("kVertexScope")
     np.testing.assert_allclose(np.asarray(widths.getExpandedValue().getVals()),
-                               2 * quadratic_polyline(groom.radius, groom.strands.counts)[0],
-                               rtol=1e-6)
+                               values["widths"].values, rtol=1e-6)
     arb = schema.getArbGeomParams()
     kinds = {arb.getPropertyHeader(i).getName(): arb.getPropertyHeader(i)
              for i in range(arb.getNumProperties())}
-    assert set(kinds) == {"groom_id", "groom_group_id", "groom_root_uv"}
+    assert set(kinds) == {"groom_id", "groom_group_id", "groom_guide", "groom_root_uv", "guide",
+                          "cluster_id"}
     for name, pod, extent in (("groom_id", "kInt32POD", 1), ("groom_group_id", "kInt32POD", 1),
-                              ("groom_root_uv", "kFloat32POD", 2)):
+                              ("groom_guide", "kInt32POD", 1), ("groom_root_uv", "kFloat32POD", 2)):
         assert str(kinds[name].getDataType().getPod()).endswith(pod)
         assert kinds[name].getDataType().getExtent() == extent
     uv = AbcGeom.IV2fGeomParam(arb, "groom_root_uv")
@@ -77,14 +74,13 @@ def test_the_archive_is_unreal_s_groom_layout(tmp_path, groom):
 def test_load_reads_points_widths_ids_and_root_uv(tmp_path, groom):
     path = export(groom, tmp_path / "groom.abc")
     back = load(path)
-    points, counts = quadratic_polyline(groom.control_points, groom.strands.counts)
+    points, counts, radius = strand_points(groom)
     assert back.strands.counts.tolist() == counts.tolist()
     np.testing.assert_allclose(back.strands.points, points, atol=1e-4)
-    np.testing.assert_allclose(back.radius, quadratic_polyline(groom.radius,
-                                                               groom.strands.counts)[0], rtol=1e-6)
+    np.testing.assert_allclose(back.radius, radius, rtol=1e-6)
     assert back.cluster_ids.tolist() == groom.cluster_ids.tolist()
     np.testing.assert_allclose(back.strands.curve_data["root_uv"], groom.root_uv, atol=1e-7)
-    assert back.strands.curve_data["groom_id"].tolist() == list(range(groom.n_strands))
+    assert back.strands.curve_data["guide"].tolist() == [0] * groom.n_strands
     assert back.metadata["format"] == "Alembic"
     assert (back.metadata["up_axis"], back.metadata["meters_per_unit"]) == ("Y", 0.01)
     assert back.metadata["groom_version_minor"] == 5
@@ -96,31 +92,41 @@ def test_a_z_up_groom_is_written_y_up_and_a_metre_groom_in_centimetres():
     assert to_alembic_frame(points, up_axis="Y", meters_per_unit=1.0).tolist() == [[100, 200, 300]]
 
 
-def test_guides_beyond_three_keep_the_heaviest_and_fewer_are_padded():
-    guides, weights = unreal_guides([[4, 5, 6, 7]], [[0.1, 0.4, 0.2, 0.3]])
-    assert guides.tolist() == [[5, 7, 6]]
-    np.testing.assert_allclose(weights, [[4 / 9, 3 / 9, 2 / 9]], rtol=1e-6)
-    guides, weights = unreal_guides([[4]], [[1.0]])
-    assert guides.tolist() == [[4, 4, 4]] and weights.tolist() == [[1, 0, 0]]
-
-
 def test_guides_children_and_colour_go_in_as_unreal_reads_them(tmp_path):
-    groom = grow(clusters=2, strands_per_cluster=3, parts=4, seed=1)
-    data = groom.strands.curve_data
-    data["guide"] = (np.arange(6) % 3 == 0).astype(np.int8)
-    data["closest_guides"] = np.zeros((6, 2), np.int32) + [0, 3]
-    data["guide_weights"] = np.zeros((6, 2), np.float32) + [0.75, 0.25]
+    groom = grow(HairParams(clusters=3, strands_per_cluster=3, parts=4, seed=1, modifiers=[
+        {"type": "interpolate", "count": 30, "keep_guides": True}]))
     groom.strands.point_data["color"] = np.tile([0.5, 0.25, 0.125], (groom.strands.n_points, 1))
+    values = groom_attributes(groom)
     path = export(groom, tmp_path / "kids.abc")
-    arb = _curves(path)[2].getSchema().getArbGeomParams()
-    guide = AbcGeom.IInt32GeomParam(arb, "groom_guide")
-    assert np.asarray(guide.getExpandedValue().getVals()).tolist() == [1, 0, 0, 1, 0, 0]
+    archive = Abc.IArchive(str(path))
+    xform = archive.getTop().getChild("groom")
+    assert [xform.getChild(i).getName() for i in range(xform.getNumChildren())] == [
+        "hair", "guides"]
+    arb = AbcGeom.ICurves(xform.getChild("hair"), WRAP).getSchema().getArbGeomParams()
+    guide = AbcGeom.IInt32GeomParam(arb, "groom_guide")  # every strand is drawn
+    assert np.asarray(guide.getExpandedValue().getVals()).tolist() == [0] * groom.n_strands
     closest = AbcGeom.IV3iGeomParam(arb, "groom_closest_guides")
-    assert np.asarray(closest.getExpandedValue().getVals()).tolist() == [[0, 3, 0]] * 6
+    np.testing.assert_array_equal(np.asarray(closest.getExpandedValue().getVals()),
+                                  values["groom_closest_guides"].values)
+    weights = AbcGeom.IV3fGeomParam(arb, "groom_guide_weights")
+    np.testing.assert_allclose(np.asarray(weights.getExpandedValue().getVals()),
+                               values["groom_guide_weights"].values)
     color = arb.getPropertyHeader("groom_color")
     assert color.getMetaData().get("interpretation") == "rgb"
-    back = read_curves(path)
-    assert back.curve_data["guide"].tolist() == [1, 0, 0, 1, 0, 0]
+    guides = AbcGeom.ICurves(xform.getChild("guides"), WRAP).getSchema()
+    arb = guides.getArbGeomParams()  # the guides again, simulated: groom_guide 1, their own ids
+    n_guides = int(groom.strands.curve_data["guide"].sum())
+    assert np.asarray(AbcGeom.IInt32GeomParam(arb, "groom_guide").getExpandedValue()
+                      .getVals()).tolist() == [1] * n_guides
+    assert np.asarray(AbcGeom.IInt32GeomParam(arb, "groom_id").getExpandedValue()
+                      .getVals()).tolist() == np.flatnonzero(
+                          groom.strands.curve_data["guide"]).tolist()
+    back = read_curves(path)  # the strands, not the guides again
+    assert back.n_strands == groom.n_strands
+    assert back.curve_data["guide"].tolist() == groom.strands.curve_data["guide"].tolist()
+    children = groom.strands.curve_data["guide"] == 0  # (a guide follows none: -1)
+    np.testing.assert_array_equal(back.curve_data["closest_guides"][children] >= 0,
+                                  values["groom_guide_weights"].values[children] > 0)
     np.testing.assert_allclose(back.point_data["color"][0], [0.5, 0.25, 0.125])
 
 
@@ -135,12 +141,10 @@ def test_simulate_writes_the_animation_as_time_samples(tmp_path):
     assert schema.getNumSamples() == animation.n_frames
     sampling = schema.getTimeSampling()
     assert sampling.getSampleTime(1) == pytest.approx(1 / 12)
-    counts = animation.rest.strands.counts
     for i in (0, animation.n_frames - 1):
         frame = np.asarray(schema.getValue(Abc.ISampleSelector(sampling.getSampleTime(i)))
                            .getPositions())
-        np.testing.assert_allclose(frame, quadratic_polyline(animation.frame(i).control_points,
-                                                             counts)[0], atol=1e-4)
+        np.testing.assert_allclose(frame, strand_points(animation.frame(i))[0], atol=1e-4)
 
 
 def test_the_simulate_command_writes_an_abc(tmp_path, capsys):
@@ -164,8 +168,7 @@ def test_convert_takes_abc_both_ways(tmp_path, groom, middle):
     np.testing.assert_allclose(a.points, b.points, atol=1e-4)
     np.testing.assert_allclose(a.radius, b.radius, rtol=1e-6)
     assert b.curve_data["cluster_id"].tolist() == groom.cluster_ids.tolist()
-    if middle == ".vtp":  # (the USD writer keeps one number per curve: no root UV yet)
-        np.testing.assert_allclose(b.curve_data["root_uv"], groom.root_uv, atol=1e-7)
+    np.testing.assert_allclose(b.curve_data["root_uv"], groom.root_uv, atol=1e-7)
 
 
 def test_an_empty_groom_and_a_file_with_no_curves(tmp_path):

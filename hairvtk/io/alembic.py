@@ -618,8 +618,9 @@ def _param_values(arb, header):
         return None
     param = getattr(AbcGeom, kind)(arb, header.getName())
     values = np.asarray(param.getExpandedValue().getVals()).copy()
-    return values.reshape(len(values), -1)[:, 0] if extent == 1 else values.reshape(len(values),
-                                                                                    extent)
+    if extent == 1:
+        return values.reshape(-1)
+    return values.reshape(len(values), extent)
 
 
 def _groom_user_properties(curves) -> dict:
