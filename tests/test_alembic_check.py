@@ -6,6 +6,7 @@ import pytest
 from hairvtk import grow
 from hairvtk.io import HairFormatError, export
 from hairvtk.io.alembic_check import check_alembic
+from hairvtk.io.check import check_groom, check_report
 
 Abc = pytest.importorskip("alembic3d.Abc")
 import imath  # noqa: E402
@@ -51,26 +52,41 @@ def _archive(path, *, version=True, width_scope="kVertexScope", guide_kind="int"
 
 
 def test_our_own_files_pass_for_both_targets(tmp_path):
-    from hairvtk.groom.dynamics import simulate
-
-    groom = grow(clusters=3, strands_per_cluster=3, parts=4, seed=1)
-    groom.strands.curve_data["guide"] = (np.arange(9) % 3 == 0).astype(np.int8)
-    groom.strands.curve_data["closest_guides"] = np.zeros((9, 3), np.int32)
-    groom.strands.curve_data["guide_weights"] = np.full((9, 3), 1 / 3, np.float32)
-    files = [export(groom, tmp_path / "grown.abc"), _archive(tmp_path / "plain.abc"),
-             simulate(grow(clusters=2, strands_per_cluster=2, parts=3), seconds=0.1)
-             .save(tmp_path / "anim.abc")]
+    """A grown groom with children (and its guides apart), a loaded file on a fitted base, an
+    animation and a converted file: nothing either importer would drop or misread."""
+    from hairvtk import HairParams, load, simulate
     from hairvtk.io import convert
+    from hairvtk.io.hair import write_hair
 
-    files.append(convert(export(groom, tmp_path / "g.vtp", centerlines=True), tmp_path / "c.abc"))
+    children = [{"type": "interpolate", "count": 60, "keep_guides": True}]
+    groom = grow(HairParams(base="sphere", clusters=4, strands_per_cluster=3, parts=4, seed=1,
+                            modifiers=children))
+    rng = np.random.default_rng(8)
+    d = rng.normal(size=(40, 3))
+    d /= np.linalg.norm(d, axis=1, keepdims=True)
+    scan = write_hair(tmp_path / "scan.hair", np.stack([30 * d + 3 * k * d for k in range(4)],
+                                                       axis=1).reshape(-1, 3),
+                      counts=np.full(40, 4), thickness=0.1)
+    animated = grow(HairParams(base="sphere", clusters=2, strands_per_cluster=2, parts=3,
+                               modifiers=children))
+    files = [export(groom, tmp_path / "grown.abc"),
+             export(load(scan, base="sphere"), tmp_path / "loaded.abc"),
+             simulate(animated, seconds=0.1).save(tmp_path / "anim.abc"),
+             convert(scan, tmp_path / "converted.abc"), _archive(tmp_path / "plain.abc")]
     for path in files:
         for target in ("unreal", "blender"):
-            reads, findings = check_alembic(path, target=target)
+            reads, findings = check_report(path, target)
             assert findings == [], (path.name, target, findings)
+            assert check_groom(path, target) == []
             assert any("curves" in line for line in reads)
-    reads, _ = check_alembic(files[0], target="unreal")
+    reads, _ = check_report(files[0], "unreal")
     assert "groom_version_minor = 5" in reads
-    assert any(line.endswith("groom_closest_guides: int[3], uniform") for line in reads)
+    assert any(line.endswith("/groom/hair.groom_closest_guides: int[3], uniform")
+               for line in reads)
+    assert any(line.startswith("/groom/guides: 12 curves") for line in reads)
+    reads, _ = check_report(files[2], "unreal")
+    assert any("time sample(s)" in line and "/groom/hair" in line and " 1 time" not in line
+               for line in reads)
 
 
 @pytest.mark.parametrize("fault, words", [
@@ -80,7 +96,7 @@ def test_our_own_files_pass_for_both_targets(tmp_path):
     (dict(mesh=True), "/scalp is a PolyMesh: Unreal's groom importer refuses"),
 ])
 def test_the_usual_faults_are_caught_for_unreal(tmp_path, fault, words):
-    reads, findings = check_alembic(_archive(tmp_path / "bad.abc", **fault), target="unreal")
+    findings = check_groom(_archive(tmp_path / "bad.abc", **fault), "unreal")  # hairvtk check
     assert findings and words in findings[0], findings
     assert all("\n" not in line for line in findings)
 
@@ -102,3 +118,20 @@ def test_a_bad_file_is_one_line(tmp_path):
         check_alembic(tmp_path / "x.abc", target="unreal")
     with pytest.raises(ValueError, match="target must be 'unreal' or 'blender', got 'maya'"):
         check_alembic(tmp_path / "x.abc", target="maya")
+
+
+def test_the_command_takes_alembic_exit_0_1_2(tmp_path, capsys):
+    from hairvtk.cli import main
+
+    good = export(grow(clusters=2, strands_per_cluster=2, parts=3), tmp_path / "good.abc")
+    assert main(["check", str(good), "--for", "unreal"]) == 0
+    out = capsys.readouterr().out
+    assert "unreal reads: groom_version_major = 1" in out and "takes it whole" in out
+    bad = _archive(tmp_path / "old.abc", version=False)
+    assert main(["check", str(bad), "--for", "unreal"]) == 1
+    found = [line for line in capsys.readouterr().out.splitlines() if line.startswith("unreal: ")]
+    assert len(found) == 2 and "no groom_version_major" in found[0]
+    (tmp_path / "broken.abc").write_bytes(b"Ogawa" + bytes(40))
+    assert main(["check", str(tmp_path / "broken.abc"), "--for", "blender"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "broken.abc" in err[0]

@@ -61,9 +61,19 @@ def test_our_own_grooms_pass(tmp_path, grown, target):
         assert check_groom(path, target) == [], path.name
 
 
+def findings_of(out, target):
+    """The command's findings, one a line (what the importer reads comes before them)."""
+    return [line for line in out.splitlines() if line.startswith(f"{target}: ")]
+
+
 def test_the_command_says_clean_with_status_0(grown, capsys):
     assert main(["check", str(grown), "--for", "unreal"]) == 0
-    assert "unreal takes it whole" in capsys.readouterr().out
+    out = capsys.readouterr().out
+    assert "unreal takes it whole" in out and findings_of(out, "unreal") == []
+    # what Unreal reads: the strands and guides, their groom_* primvars, the units
+    assert "unreal reads: /Groom/Hair/Strands: 174 curves, 3480 points, linear, widths vertex" in out
+    assert "groom_closest_guides (float3, uniform)" in out
+    assert "unreal reads: units and axes: metersPerUnit 0.01 (widths x 1 in cm), upAxis Y" in out
 
 
 def test_a_wrong_width_scope_is_caught_for_each_importer(tmp_path, grown, capsys):
@@ -86,7 +96,7 @@ def test_a_wrong_width_scope_is_caught_for_each_importer(tmp_path, grown, capsys
     findings = check_groom(path, "blender")
     assert len(findings) == 1 and "uniform widths" in findings[0], findings
     assert main(["check", str(path), "--for", "blender"]) == 1
-    out = capsys.readouterr().out.strip().splitlines()
+    out = findings_of(capsys.readouterr().out, "blender")
     assert len(out) == 1 and out[0].startswith("blender: /Groom/Hair/Strands:")
 
 
@@ -98,7 +108,7 @@ def test_a_missing_version_is_caught(tmp_path, grown, capsys):
     findings = check_groom(path, "unreal")
     assert len(findings) == 1 and "no userProperties:groom_version_major" in findings[0]
     assert main(["check", str(path), "--for", "unreal"]) == 1
-    assert len(capsys.readouterr().out.strip().splitlines()) == 1
+    assert len(findings_of(capsys.readouterr().out, "unreal")) == 1
 
 
 @pytest.mark.parametrize("kind, says", [("float", "looks it up as int"),
@@ -189,7 +199,7 @@ def test_a_bad_file_is_status_2_in_one_line(tmp_path, capsys):
     assert main(["check", str(broken), "--for", "unreal"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "broken.usda" in err[0]
-    with pytest.raises(HairFormatError, match="check reads USD files"):
+    with pytest.raises(HairFormatError, match="check reads USD and Alembic files"):
         check_groom(tmp_path / "x.hair", "unreal")
     with pytest.raises(ValueError, match="--for must be one of unreal, blender, got 'maya'"):
         check_groom(broken, "maya")

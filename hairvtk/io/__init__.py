@@ -10,12 +10,11 @@ from .convert import convert, save_curves
 from .pipeline import groom_attributes
 from .check import check_groom
 from .alembic import read_abc_curves, write_groom_abc
-from .alembic_check import check_alembic
 from .blender import write_groom_blend
 
 __all__ = ["EXPORT_SUFFIXES", "HairFormatError", "OutputError", "atomic_path", "check_output_path",
            "export", "read_hair", "read_hair_arrays", "read_png_metadata", "save_png",
            "write_bytes_atomic", "write_hair", "write_mesh", "write_text_atomic",
            "HairArrays", "HairFormatWarning", "LOAD_SUFFIXES", "convert", "load", "read_curves",
-           "save_curves", "check_alembic", "check_groom", "groom_attributes", "read_abc_curves",
+           "save_curves", "check_groom", "groom_attributes", "read_abc_curves",
            "write_groom_abc", "write_groom_blend"]

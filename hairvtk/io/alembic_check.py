@@ -29,6 +29,8 @@ UNREAL_ATTRIBUTES = {"groom_guide": ("int", 1), "groom_id": ("int", 1),
                      "groom_width": ("float", 1), "groom_closest_guides": ("int", 3),
                      "groom_guide_weights": ("float", 3)}
 _INT = ("kInt8POD", "kInt16POD", "kInt32POD")
+#: Unreal's ``HAIR_MAX_NUM_POINT_PER_CURVE``: points beyond it are trimmed.
+UNREAL_MAX_POINTS = 255
 
 
 def _pod(header):
@@ -173,6 +175,11 @@ def _check_curves(obj, target, reads, findings):
     if int(counts.sum()) != n_points:  # UE: the curves from the first overflow are skipped
         findings.append(f"{where}: the vertex counts add up to {int(counts.sum())}, the points "
                         f"are {n_points}: the curves past the points are skipped (UE ParseObject)")
+    # UE GroomBuilder.cpp, BuildHairDescriptionGroups: HAIR_MAX_NUM_POINT_PER_CURVE (255)
+    if target == "unreal" and counts.size and counts.max() > UNREAL_MAX_POINTS:
+        findings.append(f"{where}: {int(np.count_nonzero(counts > UNREAL_MAX_POINTS))} strands "
+                        f"have more than {UNREAL_MAX_POINTS} points (up to {int(counts.max())}): "
+                        f"Unreal trims the points beyond")
     if target == "unreal" and kind != "kLinear":
         findings.append(f"{where}: {kind[1:].lower()} {basis[1:].lower()} curves: Unreal takes "
                         f"their vertices as a polyline (it records the basis, nothing evaluates "

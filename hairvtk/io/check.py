@@ -1,12 +1,14 @@
-"""What a groom pipeline's importer takes from a USD groom, and what it drops or misreads.
+"""What a groom pipeline's importer takes from a USD or Alembic groom, and what it drops or misreads.
 
-:func:`check_groom` reads a ``.usd``/``.usda``/``.usdc`` file as Unreal's USD
-groom translator or Blender's USD importer would, and returns one line for
+:func:`check_report` reads a ``.usd``/``.usda``/``.usdc`` file as Unreal's USD
+groom translator or Blender's USD importer would (an ``.abc`` file as their
+Alembic importers would: :mod:`hairvtk.io.alembic_check`), and returns what
+it reads and one line for
 each thing that importer would drop or misread: names, types, scopes
 (interpolation), units, counts, axes, roots off their surface. An empty list
-means the file goes through whole. ``hairvtk check FILE --for unreal|blender``
-prints them (exit status 0 clean, 1 with findings, 2 for a file that is no
-hair USD at all).
+means the file goes through whole (:func:`check_groom` gives the findings
+alone). ``hairvtk check FILE --for unreal|blender`` prints them (exit status 0
+clean, 1 with findings, 2 for a file that is no hair USD or Alembic at all).
 
 Every rule names where the importer does what it says (the source files of
 Unreal Engine 5's ``USDImporter`` and ``HairStrands`` plugins, and of
@@ -42,7 +44,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["TARGETS", "check_groom"]
+__all__ = ["TARGETS", "check_groom", "check_report"]
 
 #: The importers :func:`check_groom` knows.
 TARGETS = ("unreal", "blender")
@@ -75,23 +77,24 @@ _BLENDER_TYPES = {
 
 
 def check_groom(path, target: str) -> list[str]:
-    """What ``target``'s importer would drop or misread in the USD groom ``path``.
+    """What ``target``'s importer would drop or misread in the groom file ``path``.
 
     Parameters
     ----------
     path : str or Path
-        A ``.usd``, ``.usda`` or ``.usdc`` file.
+        A ``.usd``, ``.usda``, ``.usdc`` or ``.abc`` file.
     target : {"unreal", "blender"}
 
     Returns
     -------
     list of str
-        One line a finding, empty when the importer takes the file whole.
+        One line a finding, empty when the importer takes the file whole
+        (:func:`check_report`'s findings).
 
     Raises
     ------
     HairFormatError
-        The file is no hair USD (damaged, no curves, or usd-core missing).
+        The file is no hair USD or Alembic (damaged, no curves, or the library missing).
     ValueError
         ``target`` is not one of :data:`TARGETS`.
 
@@ -105,8 +108,39 @@ def check_groom(path, target: str) -> list[str]:
     >>> check_groom(path, "unreal"), check_groom(path, "blender")
     ([], [])
     """
+    return check_report(path, target)[1]
+
+
+def check_report(path, target: str) -> tuple[list[str], list[str]]:
+    """What ``target``'s importer reads of the groom file ``path``, and what it drops or misreads.
+
+    USD files are read with usd-core (the rules below), Alembic ones with
+    alembic3d (:func:`hairvtk.io.alembic_check.check_alembic`: Unreal's
+    ``AlembicHairTranslator`` and Blender's ``abc_reader_curves.cc``).
+
+    Parameters
+    ----------
+    path : str or Path
+        A ``.usd``, ``.usda``, ``.usdc`` or ``.abc`` file.
+    target : {"unreal", "blender"}
+
+    Returns
+    -------
+    reads : list of str
+        What the importer takes: objects, counts, units and axes, attributes.
+    findings : list of str
+        One line each: what it would drop or misread; empty when clean.
+
+    Raises
+    ------
+    HairFormatError
+        The file is no hair USD or Alembic.
+    ValueError
+        ``target`` is not one of :data:`TARGETS`.
+    """
     from pathlib import Path
 
+    from .alembic import ALEMBIC_SUFFIXES
     from .hair import HairFormatError
     from .load import read_curves
     from .usd import USD_SUFFIXES
@@ -114,14 +148,56 @@ def check_groom(path, target: str) -> list[str]:
     if target not in TARGETS:
         raise ValueError(f"--for must be one of {', '.join(TARGETS)}, got {target!r}")
     path = Path(path)
-    if path.suffix.lower() not in USD_SUFFIXES:
-        raise HairFormatError(f"check reads USD files ({', '.join(USD_SUFFIXES)}), got "
-                              f"{str(path)!r}")
+    suffix = path.suffix.lower()
+    if suffix in ALEMBIC_SUFFIXES:
+        from .alembic_check import check_alembic
+
+        read_curves(path)  # a damaged or curve-less archive is one line (read in a child)
+        return check_alembic(path, target=target)
+    if suffix not in USD_SUFFIXES:
+        raise HairFormatError(f"check reads USD and Alembic files "
+                              f"({', '.join(USD_SUFFIXES + ALEMBIC_SUFFIXES)}), got {str(path)!r}")
     read_curves(path)  # a damaged or curve-less file is one line (read in a child process)
     from pxr import Usd
 
     stage = Usd.Stage.Open(str(path))
-    return _unreal(stage) if target == "unreal" else _blender(stage)
+    findings = _unreal(stage) if target == "unreal" else _blender(stage)
+    return _reads(stage, target), findings
+
+
+def _reads(stage, target) -> list[str]:
+    """What the importer takes of a stage, a line each: the curves, their widths and the
+    primvars it converts (the rules of :func:`_unreal` and :func:`_blender`), units and axes."""
+    from pxr import UsdGeom
+
+    out = []
+    for curves in _curves(stage):
+        guide = UsdGeom.Imageable(curves.GetPrim()).ComputePurpose() == UsdGeom.Tokens.guide
+        if guide and target == "blender":
+            continue  # usd_import's import_guide is off by default
+        counts, points = _counts_points(curves)
+        kind = curves.GetTypeAttr().Get() or "cubic"
+        samples = curves.GetPointsAttr().GetNumTimeSamples()
+        out.append(f"{curves.GetPath()}: {len(counts)} curves, {len(points)} points, {kind}"
+                   f"{'' if kind == 'linear' else ' ' + str(curves.GetBasisAttr().Get())}, "
+                   f"widths {curves.GetWidthsInterpolation()}, "
+                   f"{max(samples, 1)} time sample(s)")
+        primvars = UsdGeom.PrimvarsAPI(curves.GetPrim()).GetPrimvarsWithValues()
+        names = sorted(f"{p.GetPrimvarName()} ({p.GetTypeName().scalarType}, "
+                       f"{p.GetInterpolation()})" for p in primvars
+                       if target == "blender" or str(p.GetPrimvarName()).startswith("groom_"))
+        if names:
+            out.append(f"{curves.GetPath()}: {'attributes' if target == 'blender' else 'groom'} "
+                       f"{', '.join(names)}")
+    meters = float(UsdGeom.GetStageMetersPerUnit(stage))
+    up = str(UsdGeom.GetStageUpAxis(stage))
+    if target == "unreal":
+        out.append(f"units and axes: metersPerUnit {meters:g} (widths x {meters / 0.01:g} in cm), "
+                   f"upAxis {up} (USDGroomConversion.cpp; the stage's axes converted to Unreal's)")
+    else:
+        out.append(f"units and axes: metersPerUnit {meters:g} (the object's scale), upAxis {up}"
+                   f"{' turned to Z up' if up == 'Y' else ''} (usd_reader_stage.cc)")
+    return out
 
 
 # ---------------------------------------------------------------- reading the stage
