@@ -1,6 +1,6 @@
 """Writing hair: OBJ against VTK's writer, and ``.usdc``, ``.abc``, ``.blend`` against floors.
 
-    python scripts/bench_export.py [--preset fig14] [--rounds 3] [--strands 100000]
+    python scripts/bench_export.py [--preset fig14] [--rounds 3] [--strands 100000] [--base B]
                                    [--points 32] [--only obj|curves] [--json out.json]
 
 Curve files: a groom of ``--strands`` strands of ``--points`` control points is
@@ -75,9 +75,9 @@ hair.position_data.foreach_set("vector", a["points"].ravel())
 for key in a.files:
     if key.startswith(("point:", "curve:")):
         domain, name = key.split(":", 1); v = a[key]
-        kind = {1: "INT" if v.dtype.kind == "i" else "FLOAT", 2: "FLOAT2", 4: "FLOAT_COLOR"}[1 if v.ndim == 1 else v.shape[1]]
+        kind = {1: "INT" if v.dtype.kind == "i" else "FLOAT", 2: "FLOAT2", 3: "FLOAT_VECTOR", 4: "FLOAT_COLOR"}[1 if v.ndim == 1 else v.shape[1]]
         at = hair.attributes.new(name, kind, "POINT" if domain == "point" else "CURVE")
-        at.data.foreach_set("value" if v.ndim == 1 else "vector" if v.shape[1] == 2 else "color", v.ravel())
+        at.data.foreach_set("value" if v.ndim == 1 else "color" if v.shape[1] == 4 else "vector", v.ravel())
 obj = bpy.data.objects.new("Hair", hair); bpy.context.scene.collection.objects.link(obj)
 hair.surface = base; hair.surface_uv_map = "UVMap"; obj.parent = base
 bpy.ops.wm.save_as_mainfile(filepath=sys.argv[2], check_existing=False, compress=False)
@@ -85,67 +85,93 @@ bpy.ops.wm.save_as_mainfile(filepath=sys.argv[2], check_existing=False, compress
 
 
 def _floor_usdc(groom, path):
-    """usd-core writing what ``write_groom_usd`` writes, from arrays made beforehand."""
+    """usd-core writing what ``write_groom_usd`` writes (the values of
+    :func:`hairvtk.io.pipeline.groom_attributes`, made beforehand) with the plainest calls."""
     import numpy as np
     from pxr import Sdf, Usd, UsdGeom, Vt
 
-    from hairvtk.nurbs.cubic import quadratic_to_cubic_bezier
-    from hairvtk.mesh._vtk import vtk_to_numpy
+    from hairvtk.io.pipeline import groom_attributes
 
-    counts = groom.strands.counts
-    points, bezier_counts = quadratic_to_cubic_bezier(groom.control_points, counts)
-    points = points.astype(np.float32)
-    widths = (2 * quadratic_to_cubic_bezier(groom.radius, counts)[0]).astype(np.float32)
-    extent = np.stack([points.min(0), points.max(0)]).astype(np.float32)
-    base = groom.base.triangulate()
-    faces = vtk_to_numpy(base.GetPolys().GetConnectivityArray()).astype(np.int32)
-    base_points = np.asarray(base.points, np.float32)
-    ids = np.arange(len(counts), dtype=np.int32)
-    clusters = groom.cluster_ids.astype(np.int32)
+    values = groom_attributes(groom)
+    points = values["points"]
+    widths = np.ascontiguousarray(values["widths"].values, np.float32)
+    pad = float(widths.max()) / 2
+    extent = np.stack([points.min(0) - pad, points.max(0) + pad]).astype(np.float32)
+    base = values["base"]
+    types = {"texCoord2f": (Sdf.ValueTypeNames.TexCoord2fArray, Vt.Vec2fArray),
+             "float3": (Sdf.ValueTypeNames.Float3Array, Vt.Vec3fArray),
+             "point3f": (Sdf.ValueTypeNames.Point3fArray, Vt.Vec3fArray),
+             "int": (Sdf.ValueTypeNames.IntArray, Vt.IntArray)}
+    primvars = [(key, "int", values[key].values.astype(np.int32), "uniform")
+                for key in ("groom_id", "groom_group_id", "groom_guide", "guide", "cluster_id")
+                if key in values]
+    if "groom_root_uv" in values:
+        uv = np.ascontiguousarray(values["groom_root_uv"].values, np.float32)
+        primvars += [("groom_root_uv", "texCoord2f", uv, "uniform"),
+                     ("surface_uv_coordinate", "texCoord2f", uv, "uniform")]
+    if "groom_color" in values:
+        primvars.append(("groom_color", "float3", np.ascontiguousarray(
+            values["groom_color"].values, np.float32), "vertex"))
+    primvars.append(("rest_position", "point3f", points, "vertex"))
 
     def write():
         layer = Sdf.Layer.CreateNew(str(path), args={"format": "usdc"})
         stage = Usd.Stage.Open(layer)
         UsdGeom.SetStageUpAxis(stage, UsdGeom.Tokens.y)
         UsdGeom.SetStageMetersPerUnit(stage, 0.01)
-        curves = UsdGeom.BasisCurves.Define(stage, "/Groom/Hair")
-        curves.CreateTypeAttr(UsdGeom.Tokens.cubic)
-        curves.CreateBasisAttr(UsdGeom.Tokens.bezier)
-        curves.CreateCurveVertexCountsAttr(Vt.IntArray.FromNumpy(bezier_counts.astype(np.int32)))
+        stage.SetDefaultPrim(UsdGeom.Xform.Define(stage, "/Groom").GetPrim())
+        hair = UsdGeom.Xform.Define(stage, "/Groom/Hair").GetPrim()
+        hair.AddAppliedSchema("GroomAPI")
+        for name, value in (("groom_version_major", 1), ("groom_version_minor", 5)):
+            hair.CreateAttribute(f"userProperties:{name}", Sdf.ValueTypeNames.Int).Set(value)
+        hair.CreateAttribute("userProperties:groom_tool", Sdf.ValueTypeNames.String).Set("floor")
+        curves = UsdGeom.BasisCurves.Define(stage, "/Groom/Hair/Strands")
+        curves.CreateTypeAttr(UsdGeom.Tokens.linear)
+        curves.CreateCurveVertexCountsAttr(Vt.IntArray.FromNumpy(values["counts"]))
         curves.CreatePointsAttr(Vt.Vec3fArray.FromNumpy(points))
         curves.CreateWidthsAttr(Vt.FloatArray.FromNumpy(widths))
-        curves.SetWidthsInterpolation(UsdGeom.Tokens.vertex)
+        curves.SetWidthsInterpolation(values["widths"].interpolation)
         curves.CreateExtentAttr(Vt.Vec3fArray.FromNumpy(extent))
-        primvars = UsdGeom.PrimvarsAPI(curves.GetPrim())
-        for name, values in (("strand_id", ids), ("cluster_id", clusters)):
-            primvars.CreatePrimvar(name, Sdf.ValueTypeNames.IntArray, UsdGeom.Tokens.uniform) \
-                .Set(Vt.IntArray.FromNumpy(values))
-        mesh = UsdGeom.Mesh.Define(stage, "/Groom/Base")
-        mesh.CreatePointsAttr(Vt.Vec3fArray.FromNumpy(base_points))
-        mesh.CreateFaceVertexCountsAttr(Vt.IntArray.FromNumpy(np.full(len(faces) // 3, 3, np.int32)))
-        mesh.CreateFaceVertexIndicesAttr(Vt.IntArray.FromNumpy(faces))
+        api = UsdGeom.PrimvarsAPI(curves.GetPrim())
+        for name, kind, data, interpolation in primvars:
+            type_name, array = types[kind]
+            api.CreatePrimvar(name, type_name, interpolation).Set(array.FromNumpy(data))
+        if base is not None:
+            mesh = UsdGeom.Mesh.Define(stage, "/Groom/Base")
+            mesh.CreatePointsAttr(Vt.Vec3fArray.FromNumpy(base["points"]))
+            mesh.CreateFaceVertexCountsAttr(Vt.IntArray.FromNumpy(base["face_counts"]))
+            mesh.CreateFaceVertexIndicesAttr(Vt.IntArray.FromNumpy(base["face_indices"]))
+            mesh.CreateNormalsAttr(Vt.Vec3fArray.FromNumpy(base["normals"]))
+            UsdGeom.PrimvarsAPI(mesh.GetPrim()).CreatePrimvar(
+                "st", Sdf.ValueTypeNames.TexCoord2fArray, "vertex").Set(
+                Vt.Vec2fArray.FromNumpy(base["uv"]))
+            mesh.GetPrim().AddAppliedSchema("GroomBindingAPI")
+            mesh.GetPrim().CreateRelationship("unreal:groomBinding:groom").SetTargets(
+                [Sdf.Path("/Groom/Hair")])
         layer.Save()
 
     return write
 
 
 def _floor_abc(groom, path):
-    """alembic3d writing what ``write_groom_abc`` writes, from arrays made beforehand."""
+    """alembic3d writing what ``write_groom_abc`` writes (the values of
+    :func:`hairvtk.io.pipeline.groom_attributes`, made beforehand, in centimetres, Y up)."""
     import imath
     import numpy as np
     from alembic3d import Abc, AbcGeom
 
-    from hairvtk.io.alembic import groom_params
-    from hairvtk.nurbs.cubic import quadratic_polyline
+    from hairvtk.io.pipeline import groom_attributes
 
-    counts = groom.strands.counts
-    points, curve_counts = quadratic_polyline(groom.control_points, counts)
-    values = {"points": points.astype(np.float32), "counts": curve_counts.astype(np.int32),
-              "widths": (2 * quadratic_polyline(groom.radius, counts)[0]).astype(np.float32)}
-    params = groom_params(groom)
-    kinds = {"groom_id": (imath.IntArray, "OInt32GeomParam", "OInt32GeomParamSample"),
-             "groom_group_id": (imath.IntArray, "OInt32GeomParam", "OInt32GeomParamSample"),
-             "groom_root_uv": (imath.V2fArray, "OV2fGeomParam", "OV2fGeomParamSample")}
+    values = groom_attributes(groom)
+    points = values["points"]
+    widths = np.broadcast_to(values["widths"].values, (len(points),)).astype(np.float32)
+    params = [(key, imath.IntArray, "OInt32GeomParam", "OInt32GeomParamSample",
+               values[key].values.astype(np.int32), "uniform")
+              for key in ("groom_id", "groom_group_id", "groom_guide", "guide", "cluster_id")
+              if key in values]
+    if "groom_root_uv" in values:
+        params.append(("groom_root_uv", imath.V2fArray, "OV2fGeomParam", "OV2fGeomParamSample",
+                       values["groom_root_uv"].values, "uniform"))
 
     def array(kind, data):
         out = kind(len(data))
@@ -160,18 +186,17 @@ def _floor_abc(groom, path):
         Abc.OInt16Property(user, "groom_version_minor").setValue(5)
         Abc.OStringProperty(user, "groom_tool").setValue("minimal")
         schema = AbcGeom.OCurves(xform, "hair").getSchema()
-        positions, vertex_counts = (array(imath.V3fArray, values["points"]),
+        positions, vertex_counts = (array(imath.V3fArray, points),
                                     array(imath.IntArray, values["counts"]))
-        widths = array(imath.FloatArray, values["widths"])
+        held = array(imath.FloatArray, widths)
         schema.set(AbcGeom.OCurvesSchemaSample(
             positions, vertex_counts, AbcGeom.CurveType.kLinear,
             AbcGeom.CurvePeriodicity.kNonPeriodic,
-            AbcGeom.OFloatGeomParamSample(widths, AbcGeom.GeometryScope.kVertexScope),
+            AbcGeom.OFloatGeomParamSample(held, AbcGeom.GeometryScope.kVertexScope),
             AbcGeom.OV2fGeomParamSample(), AbcGeom.ON3fGeomParamSample(),
             AbcGeom.BasisType.kNoBasis))
         uniform = AbcGeom.GeometryScope.kUniformScope
-        for name, (data, _) in params.items():
-            kind, param, sample = kinds[name]
+        for name, kind, param, sample, data, _ in params:
             held = array(kind, data)
             getattr(AbcGeom, param)(schema.getArbGeomParams(), name, False, uniform, 1).set(
                 getattr(AbcGeom, sample)(held, uniform))
@@ -200,13 +225,22 @@ def _floor_blend(groom, path, folder):
     return write
 
 
-def bench_curves(n_strands: int = 100_000, n_points: int = 32, rounds: int = 3) -> dict:
+def bench_curves(n_strands: int = 100_000, n_points: int = 32, rounds: int = 3,
+                 base: str = "plane") -> dict:
     """``Groom.save`` to ``.usdc``, ``.abc``, ``.blend`` against minimal writers (module text)."""
+    import os
+    import warnings
+
     from hairvtk import grow
 
-    per_cluster = 100
-    groom = grow(clusters=max(1, n_strands // per_cluster), strands_per_cluster=per_cluster,
-                 parts=n_points - 1, seed=1)
+    blender = Path(__file__).resolve().parents[1] / ".venv-blender" / "bin" / "python"
+    if blender.exists():  # as tests/conftest.py: scripts/bootstrap.sh test's Blender
+        os.environ.setdefault("HAIRVTK_BPY_PYTHON", str(blender))
+    per_cluster = 100  # the file holds n_points points a strand (samples_along)
+    with warnings.catch_warnings():  # long strands on a small base: said, not wanted here
+        warnings.simplefilter("ignore")
+        groom = grow(clusters=max(1, n_strands // per_cluster), strands_per_cluster=per_cluster,
+                     parts=n_points - 1, samples_along=n_points, base=base, seed=1)
     results = {}
     with tempfile.TemporaryDirectory() as folder:
         for suffix, floor in ((".usdc", _floor_usdc), (".abc", _floor_abc),
@@ -232,11 +266,13 @@ def bench_curves(n_strands: int = 100_000, n_points: int = 32, rounds: int = 3) 
                                "met": best["hairvtk"] <= target,
                                "bytes": {"hairvtk": ours.stat().st_size,
                                          "floor": theirs.stat().st_size}}
-    return {"n_strands": groom.n_strands, "n_points": n_points, "formats": results}
+    return {"n_strands": groom.n_strands, "n_points": n_points, "base": base,
+            "formats": results}
 
 
 def markdown_curves(result: dict) -> list:
-    lines = [f"{result['n_strands']:,} strands of {result['n_points']} points, "
+    lines = [f"{result['n_strands']:,} strands of {result['n_points']} points on a "
+             f"{result['base']}, "
              f"`Groom.save` against a minimal writer of the same values with the same library "
              f"(target: {FACTOR:g}x the floor + {SLACK:g} s):", "",
              "| file | hairvtk (s) | floor (s) | ratio | target (s) | met | size (MB) |",
@@ -268,6 +304,9 @@ def main(argv=None):
     parser.add_argument("--rounds", type=int, default=3)
     parser.add_argument("--strands", type=int, default=100_000)
     parser.add_argument("--points", type=int, default=32)
+    parser.add_argument("--base", action="append", choices=("plane", "sphere", "torus"),
+                        help="the base(s) grown on (default: plane and sphere; a sphere's mesh "
+                             "gets a vertex at every root)")
     parser.add_argument("--only", choices=("obj", "curves"), default=None)
     parser.add_argument("--json", default=None)
     args = parser.parse_args(argv)
@@ -284,11 +323,13 @@ def main(argv=None):
                   f"{b['hairvtk'] / b['vtk']:.2f} of the size")
             result["markdown"] = markdown(result) + [""]
         if args.only != "obj":
-            curves = bench_curves(args.strands, args.points, args.rounds)
-            result["curves"] = curves
-            table = markdown_curves(curves)
-            print("\n".join(table))
-            result["markdown"] += table
+            result["curves"] = []
+            for base in args.base or ("plane", "sphere"):
+                curves = bench_curves(args.strands, args.points, args.rounds, base)
+                result["curves"].append(curves)
+                table = markdown_curves(curves)
+                print("\n".join(table), flush=True)
+                result["markdown"] += table + [""]
     if args.json:
         Path(args.json).write_text(json.dumps(result, indent=2))
     return result

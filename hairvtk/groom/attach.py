@@ -272,27 +272,35 @@ def locate_uv(uv, faces, queries, *, points=None, near=None):
     triangle = np.full(n, -1, np.int64)
     weights = np.zeros((n, 3))
     best = np.full(n, -np.inf)  # the smallest weight of the best candidate (>= 0 inside)
-    gap = np.full(n, np.inf)  # its point's distance to ``near``
     todo = np.arange(n)
     k = min(NEAREST, len(faces))
+    vertices = None if points is None or near is None else np.asarray(points, float)
+    near = None if vertices is None else np.asarray(near, float)
+    frames = _uv_frames(corners)
     while todo.size and len(faces):  # rounds of wider searches for the queries not found
         _, index = tree.query(queries[todo], k=k)
         index = index.reshape(len(todo), k)
-        for j in range(k):  # over the candidates, all queries at once
-            bary = _barycentric_2d(queries[todo], corners[index[:, j]])
-            low = bary.min(axis=1)
-            inside = low >= -INSIDE
-            if points is not None and near is not None:
-                at = np.einsum("nk,nkd->nd", bary, np.asarray(points, float)[faces[index[:, j]]])
-                here = np.linalg.norm(at - np.asarray(near, float)[todo], axis=1)
-            else:
-                here = np.zeros(len(todo))
-            was_inside = best[todo] >= -INSIDE
-            better = np.where(inside, ~was_inside | (here < gap[todo]), ~was_inside &
-                              (low > best[todo]))
-            rows = todo[better]
-            best[rows], gap[rows] = low[better], here[better]
-            triangle[rows], weights[rows] = index[better, j], bary[better]
+        # every candidate's weights, all queries and candidates at once: (t, k) each
+        alpha, beta, gamma = _barycentric_frames(frames, index, queries[todo])
+        low = np.minimum(np.minimum(alpha, beta), gamma)
+        inside = low >= -INSIDE
+        n_inside = np.count_nonzero(inside, axis=1)
+        pick = np.where(n_inside > 0, np.argmax(inside, axis=1), np.argmax(low, axis=1))
+        several = np.flatnonzero(n_inside > 1)
+        if several.size and vertices is not None:  # a seam, overlapping islands: the nearest
+            rows = todo[several]
+            bary = np.stack([alpha[several], beta[several], gamma[several]], axis=2)
+            at = np.einsum("nkc,nkcd->nkd", bary, vertices[faces[index[several]]])
+            here = np.linalg.norm(at - near[rows, None], axis=2)
+            here[~inside[several]] = np.inf
+            pick[several] = np.argmin(here, axis=1)
+        chosen = np.arange(len(todo))
+        low_pick = low[chosen, pick]
+        better = (low_pick >= -INSIDE) | (low_pick > best[todo])
+        rows, at = todo[better], (chosen[better], pick[better])
+        best[rows] = low_pick[better]
+        triangle[rows] = index[at]
+        weights[rows] = np.column_stack([alpha[at], beta[at], gamma[at]])
         found = best[todo] >= -INSIDE
         if k >= len(faces):
             break
@@ -304,6 +312,31 @@ def locate_uv(uv, faces, queries, *, points=None, near=None):
     weights = np.where(outside[:, None], clipped / np.maximum(clipped.sum(1, keepdims=True),
                                                              1e-300), weights)
     return triangle, weights
+
+
+def _uv_frames(corners):
+    """Each 2-D triangle's first corner and the inverse of its edge matrix, as columns
+    ``(6, m)``: ``(ax, ay, i00, i01, i10, i11)`` (NaN for a triangle of no area)."""
+    a = corners[:, 0]
+    e1, e2 = corners[:, 1] - a, corners[:, 2] - a
+    det = e1[:, 0] * e2[:, 1] - e2[:, 0] * e1[:, 1]
+    scale = np.maximum(np.abs(e1).max(axis=1) * np.abs(e2).max(axis=1), 1e-300)
+    det = np.where(np.abs(det) <= 1e-15 * scale, np.nan, det)
+    return np.stack([a[:, 0], a[:, 1], e2[:, 1] / det, -e2[:, 0] / det, -e1[:, 1] / det,
+                     e1[:, 0] / det])
+
+
+def _barycentric_frames(frames, index, q):
+    """Barycentric weights ``(alpha, beta, gamma)``, each ``(n, k)``, of ``q[i]`` in the
+    triangles ``index[i, :]`` (:func:`_uv_frames`; -inf for a triangle of no area)."""
+    ax, ay, i00, i01, i10, i11 = (row[index] for row in frames)
+    dx, dy = q[:, :1] - ax, q[:, 1:] - ay
+    beta = i00 * dx + i01 * dy
+    gamma = i10 * dx + i11 * dy
+    alpha = 1.0 - beta - gamma
+    for values in (alpha, beta, gamma):
+        values[np.isnan(values)] = -np.inf
+    return alpha, beta, gamma
 
 
 def _barycentric_2d(q, corners):
@@ -415,8 +448,9 @@ def mesh_through_roots(shape, roots, root_uv, *, tolerance: float):
     off = (host >= 0) & (np.linalg.norm(at - roots, axis=1) > tolerance)
     # one vertex for roots at the same (u, v) (the first one's position)
     rows = np.flatnonzero(off)
-    _, first = np.unique(root_uv[rows], axis=0, return_index=True)
-    rows = rows[np.sort(first)]
+    order = np.lexsort((root_uv[rows, 1], root_uv[rows, 0]))  # sorted by (u, v)
+    same = np.all(np.diff(root_uv[rows[order]], axis=0) == 0, axis=1)
+    rows = rows[np.sort(order[np.concatenate([[True], ~same])[:len(rows)]])]
     new_normals = np.einsum("nk,nkd->nd", weights[rows], normals[faces[host[rows]]])
     new_normals /= np.maximum(np.linalg.norm(new_normals, axis=1, keepdims=True), 1e-300)
     faces = _split(faces, len(points), host[rows], weights[rows])
@@ -430,38 +464,53 @@ def _split(faces, n_vertices, host, weights):
     """``faces`` with new vertices ``n_vertices + i`` inside triangle ``host[i]`` at barycentric
     ``weights[i]``: each splits the triangle holding it into three, one per triangle a round.
 
-    Where a point lies is followed in its original triangle's barycentric plane: every
-    triangle keeps its corners' coordinates in that plane, ``(beta, gamma)``."""
-    faces = faces.copy()
-    corner = np.zeros((len(faces), 3, 2))
-    corner[:, 1, 0] = corner[:, 2, 1] = 1.0  # (beta, gamma) of an original triangle's corners
-    where = np.asarray(weights, dtype=float)[:, 1:]
+    Every point left to insert keeps its barycentric weights in the triangle that now holds
+    it: splitting triangle ``(a, b, c)`` at ``q`` makes children that put ``q`` in place of
+    ``a``, ``b`` or ``c``; a point ``l`` goes to the child ``j`` of the smallest ``l_j / q_j``,
+    where its weights are ``l - t q`` with ``t = l_j / q_j`` in place of ``j``."""
+    n_new = len(host)
+    out = np.empty((len(faces) + 2 * n_new, 3), dtype=np.int64)
+    out[:len(faces)] = faces
+    m = len(faces)
+    lam = np.array(weights, dtype=float).reshape(-1, 3)
     current = np.asarray(host, dtype=np.int64).copy()
-    vertex = n_vertices + np.arange(len(current))
-    pending = np.arange(len(current))
+    vertex = n_vertices + np.arange(n_new)
+    pending = np.arange(n_new)
+    first = np.full(len(out), -1, np.int64)
+    split = np.full(len(out), -1, np.int64)
     while pending.size:  # rounds: one new vertex in each triangle that holds one
-        _, first = np.unique(current[pending], return_index=True)
-        now = pending[first]
+        first[current[pending[::-1]]] = pending[::-1]  # the first pending point of each
+        now = np.sort(first[current[pending]])
+        now = now[np.concatenate([[True], now[1:] != now[:-1]])]
         t = current[now]
-        a, b, c = faces[t, 0], faces[t, 1], faces[t, 2]
-        ca, cb, cc = corner[t, 0], corner[t, 1], corner[t, 2]
-        q, v = where[now], vertex[now]
-        m = len(faces)
-        children = np.stack([t, m + np.arange(len(t)), m + len(t) + np.arange(len(t))], axis=1)
-        faces[t] = np.column_stack([v, b, c])
-        corner[t] = np.stack([q, cb, cc], axis=1)
-        faces = np.concatenate([faces, np.column_stack([a, v, c]), np.column_stack([a, b, v])])
-        corner = np.concatenate([corner, np.stack([ca, q, cc], axis=1), np.stack([ca, cb, q], axis=1)])
-        done = np.zeros(len(current), bool)
+        first[t] = -1
+        q, v = lam[now], vertex[now]
+        a, b, c = out[t, 0].copy(), out[t, 1].copy(), out[t, 2].copy()
+        k = len(t)
+        out[t] = np.column_stack([v, b, c])
+        out[m:m + k] = np.column_stack([a, v, c])
+        out[m + k:m + 2 * k] = np.column_stack([a, b, v])
+        children = np.stack([t, m + np.arange(k), m + k + np.arange(k)], axis=1)
+        m += 2 * k
+        done = np.zeros(n_new, bool)
         done[now] = True
         pending = pending[~done[pending]]
         # the points left in a split triangle: into the child that holds them
-        split = np.full(m, -1, np.int64)
-        split[t] = np.arange(len(t))
-        moved = pending[split[current[pending]] >= 0]
+        split[t] = np.arange(k)
+        which = split[current[pending]]
+        split[t] = -1
+        moved, which = pending[which >= 0], which[which >= 0]
         if moved.size:
-            kids = children[split[current[moved]]]  # (k, 3)
-            low = np.stack([_barycentric_2d(where[moved], corner[kids[:, j]]).min(axis=1)
-                            for j in range(3)], axis=1)
-            current[moved] = kids[np.arange(len(moved)), np.argmax(low, axis=1)]
-    return faces
+            qm, lm = q[which], lam[moved]
+            with np.errstate(divide="ignore", invalid="ignore"):
+                ratio = np.where(qm > 0, lm / np.where(qm > 0, qm, 1.0), np.inf)
+            j = np.where(ratio[:, 0] <= ratio[:, 1],
+                         np.where(ratio[:, 0] <= ratio[:, 2], 0, 2),
+                         np.where(ratio[:, 1] <= ratio[:, 2], 1, 2))
+            rows = np.arange(len(moved))
+            step = ratio[rows, j]
+            lm = lm - step[:, None] * qm
+            lm[rows, j] = step
+            lam[moved] = lm
+            current[moved] = children[which, j]
+    return out[:m]

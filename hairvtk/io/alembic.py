@@ -96,9 +96,12 @@ def to_alembic_frame(points, *, up_axis: str, meters_per_unit: float) -> np.ndar
     -------
     (n, 3) float32 ndarray
     """
-    points = np.asarray(points, dtype=np.float64)
+    points = np.asarray(points)
     scale = float(meters_per_unit) / METERS_PER_UNIT
     out = np.empty(points.shape, dtype=np.float32)
+    if up_axis != "Z" and scale == 1.0:  # hairvtk's own frame: the points as they are
+        out[...] = points
+        return out
     if up_axis == "Z":  # (x, y, z) -> (x, z, -y)
         np.multiply(points[:, 0], scale, out=out[:, 0])
         np.multiply(points[:, 2], scale, out=out[:, 1])

@@ -75,11 +75,16 @@ def groom_size(groom) -> float:
     -------
     float
     """
-    parts = [np.asarray(groom.strands.points, dtype=float)]
+    parts = [np.asarray(groom.strands.points)]
     if groom.shape is not None:
-        parts.append(np.asarray(groom.shape.points, dtype=float))
-    stacked = np.concatenate(parts) if parts[0].size or len(parts) > 1 else np.zeros((1, 3))
-    return float(np.linalg.norm(np.ptp(stacked, axis=0))) or 1.0
+        parts.append(np.asarray(groom.shape.points))
+    parts = [p.reshape(-1, 3) for p in parts if np.size(p)]
+    if not parts:
+        return 1.0
+    # column by column: a reduction over the rows of an (n, 3) array is many times slower
+    low = [min(float(p[:, i].min()) for p in parts) for i in range(3)]
+    high = [max(float(p[:, i].max()) for p in parts) for i in range(3)]
+    return float(np.linalg.norm(np.subtract(high, low))) or 1.0
 
 
 def strand_points(groom):
