@@ -162,7 +162,7 @@ def _floor_abc(groom, path):
 
     from hairvtk.io.pipeline import groom_attributes
 
-    values = groom_attributes(groom)
+    values = groom_attributes(groom, base=False)
     points = values["points"]
     widths = np.broadcast_to(values["widths"].values, (len(points),)).astype(np.float32)
     params = [(key, imath.IntArray, "OInt32GeomParam", "OInt32GeomParamSample",

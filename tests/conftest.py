@@ -47,8 +47,9 @@ from hairvtk import HairParams, grow
 
 SMALL = dict(clusters=4, strands_per_cluster=5, parts=4)
 
-#: The Python with Blender's bpy that scripts/bootstrap.sh test makes (bpy pins numpy < 2):
-#: the .blend export and tests/test_blender.py use it unless HAIRVTK_BPY_PYTHON says otherwise.
+#: The Python with Blender's bpy that scripts/bootstrap.sh test makes (the bpy wheel pins
+#: numpy < 2, hairvtk's venv has numpy 2): the .blend export, tests/test_blender.py and
+#: tests/test_usd_blender.py use it unless HAIRVTK_BPY_PYTHON names another.
 BLENDER_PYTHON = Path(__file__).resolve().parents[1] / ".venv-blender" / "bin" / "python"
 if not os.environ.get("HAIRVTK_BPY_PYTHON") and BLENDER_PYTHON.exists():
     os.environ["HAIRVTK_BPY_PYTHON"] = str(BLENDER_PYTHON)
@@ -432,17 +433,12 @@ def local_client():
     cluster.close()
 
 
-#: The Python of the ``bpy`` wheel (Blender as a module), in a venv of its own: ``bpy`` pins
-#: ``numpy < 2``, hairvtk's venv has numpy 2. ``scripts/bootstrap.sh test`` makes it;
-#: ``HAIRVTK_BPY_PYTHON`` names another (as for scripts/bench.py).
-BLENDER_PYTHON = os.environ.get("HAIRVTK_BPY_PYTHON") or os.path.join(
-    os.path.dirname(os.path.dirname(os.path.abspath(__file__))), ".venv-blender", "bin", "python")
-
-
 @pytest.fixture(scope="session")
 def blender_python():
-    """The bpy wheel's Python; a test that needs it fails (not skips) when it is missing."""
-    if not os.access(BLENDER_PYTHON, os.X_OK):
-        pytest.fail(f"Blender's Python (the bpy wheel) is missing: {BLENDER_PYTHON}; "
+    """The bpy wheel's Python (:data:`BLENDER_PYTHON`, or ``HAIRVTK_BPY_PYTHON``'s); a test
+    that needs it fails (not skips) when it is missing."""
+    python = os.environ.get("HAIRVTK_BPY_PYTHON") or str(BLENDER_PYTHON)
+    if not os.access(python, os.X_OK):
+        pytest.fail(f"Blender's Python (the bpy wheel) is missing: {python}; "
                     f"scripts/bootstrap.sh test makes it, or set HAIRVTK_BPY_PYTHON")
-    return BLENDER_PYTHON
+    return python

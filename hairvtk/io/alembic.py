@@ -83,7 +83,7 @@ def _array(kind, values, dtype):
     return array
 
 
-def to_alembic_frame(points, *, up_axis: str, meters_per_unit: float) -> np.ndarray:
+def to_alembic_frame(points, *, up_axis: str, meters_per_unit: float, out=None) -> np.ndarray:
     """Points of a groom's frame as Alembic's: Y up, centimetres, float32.
 
     Parameters
@@ -91,17 +91,31 @@ def to_alembic_frame(points, *, up_axis: str, meters_per_unit: float) -> np.ndar
     points : (n, 3) array_like
     up_axis : {"Y", "Z"}
     meters_per_unit : float
+    out : (n, 3) float32 ndarray, optional
+        Where to write them (an Imath array's memory).
 
     Returns
     -------
     (n, 3) float32 ndarray
+
+    Examples
+    --------
+    >>> to_alembic_frame([[1.0, 2.0, 3.0]], up_axis="Z", meters_per_unit=0.01).tolist()
+    [[1.0, 3.0, -2.0]]
     """
     points = np.asarray(points)
     scale = float(meters_per_unit) / METERS_PER_UNIT
-    out = np.empty(points.shape, dtype=np.float32)
-    if up_axis != "Z" and scale == 1.0:  # hairvtk's own frame: the points as they are
+    if out is None:
+        out = np.empty(points.shape, dtype=np.float32)
+    if up_axis == "Z":  # (x, y, z) -> (x, z, -y)
+        np.multiply(points[:, 0], scale, out=out[:, 0])
+        np.multiply(points[:, 2], scale, out=out[:, 1])
+        np.multiply(points[:, 1], -scale, out=out[:, 2])
+    elif scale == 1.0:  # hairvtk's own frame: the points as they are
         out[...] = points
-        return out
+    else:
+        np.multiply(points, scale, out=out)
+    return out
     if up_axis == "Z":  # (x, y, z) -> (x, z, -y)
         np.multiply(points[:, 0], scale, out=out[:, 0])
         np.multiply(points[:, 2], scale, out=out[:, 1])
@@ -196,7 +210,7 @@ def write_abc(path, points, counts, *, radius, up_axis: str = "Y", meters_per_un
     hair = HairArrays(points, np.asarray(counts, np.int64), radius, looks,
                       {k: np.asarray(v) for k, v in (curve_data or {}).items()},
                       {"up_axis": up_axis, "meters_per_unit": float(meters_per_unit)})
-    values = groom_attributes(hair)
+    values = groom_attributes(hair, base=False)
     if metadata and metadata.get("groom_tool"):
         values["groom_tool"] = str(metadata["groom_tool"])
     return write_groom_archive(path, values, frames=frames, fps=fps)
@@ -290,10 +304,10 @@ def write_groom_archive(path, values, *, frames=None, fps=None) -> Path:
                         _write_param(schema, key, part[key].values, part[key].interpolation)
 
             def sample(frame, diameters):
-                frame = to_alembic_frame(frame, up_axis=up_axis, meters_per_unit=meters_per_unit)
                 for schema, counts, positions, view, rows, rest in written:
-                    if view is not None:
-                        view[...] = frame if rows is None else frame[rows]
+                    if view is not None:  # into the Imath array's memory
+                        to_alembic_frame(frame if rows is None else frame[rows], out=view,
+                                         up_axis=up_axis, meters_per_unit=meters_per_unit)
                     here = rest if diameters is None else (
                         diameters if rows is None or diameters.size == 1 else diameters[rows])
                     held = _array(imath.FloatArray, np.broadcast_to(
@@ -345,7 +359,7 @@ def write_groom_abc(groom, path):
     """
     from .pipeline import groom_attributes
 
-    return write_groom_archive(path, groom_attributes(groom))
+    return write_groom_archive(path, groom_attributes(groom, base=False))
 
 
 def write_animation_abc(animation, path):
@@ -357,7 +371,7 @@ def write_animation_abc(animation, path):
     from .pipeline import groom_attributes, strand_points
 
     rest = animation.rest
-    values = groom_attributes(rest)
+    values = groom_attributes(rest, base=False)
     meters_per_unit = animation.settings.get("meters_per_unit")
     if meters_per_unit is not None:
         values["meters_per_unit"] = float(meters_per_unit)

@@ -187,7 +187,8 @@ def _reads(stage, target) -> list[str]:
                        f"{p.GetInterpolation()})" for p in primvars
                        if target == "blender" or str(p.GetPrimvarName()).startswith("groom_"))
         if names:
-            out.append(f"{curves.GetPath()}: {'attributes' if target == 'blender' else 'groom'} "
+            out.append(f"{curves.GetPath()}: "
+                       f"{'attributes' if target == 'blender' else 'groom_* primvars'} "
                        f"{', '.join(names)}")
     meters = float(UsdGeom.GetStageMetersPerUnit(stage))
     up = str(UsdGeom.GetStageUpAxis(stage))

@@ -142,7 +142,7 @@ def _along(groom, values):
     return np.clip(sampled.reshape((-1,) + values.shape[1:]), 0.0, 1.0)
 
 
-def groom_attributes(groom) -> dict:
+def groom_attributes(groom, *, base: bool = True) -> dict:
     """A groom's values for a groom pipeline, as numpy arrays (see the module's notes).
 
     Parameters
@@ -150,6 +150,9 @@ def groom_attributes(groom) -> dict:
     groom : hairvtk.Groom or hairvtk.io.HairArrays
         A groom, or a file's strands as read (``hairvtk convert``: no base;
         its points are the curves).
+    base : bool, default: True
+        Make the base mesh (``False`` for a writer that has no room for one:
+        Alembic, whose groom importer refuses a mesh).
 
     Returns
     -------
@@ -242,7 +245,7 @@ def groom_attributes(groom) -> dict:
         out["groom_guide_weights"] = Attribute(weights3, "uniform")
         out["guides"] = _guides(out, np.flatnonzero(guide == 1))
     shape = getattr(groom, "shape", None)
-    if shape is not None and root_uv is not None:
+    if base and shape is not None and root_uv is not None:
         out["base"] = _base(shape, groom.roots, root_uv, ROOT_TOLERANCE * groom_size(groom))
     return out
 
