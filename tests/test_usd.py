@@ -248,24 +248,3 @@ def test_quadratic_to_cubic_bezier_one_count_and_mixed_counts_agree():
     assert two_counts.tolist() == [4, 4, 4]
     np.testing.assert_allclose(two[:4, 0], [0, 1 / 3, 2 / 3, 1])
 
-
-def test_quadratic_polyline_is_on_the_curve_and_its_two_paths_agree():
-    """Every knot and knot span's middle of the clamped quadratic (the Bezier curve at t = 0,
-    1/2, 1 of each segment); equal counts (strided views) and mixed counts (masks) alike."""
-    from hairvtk.nurbs.cubic import quadratic_polyline
-
-    rng = np.random.default_rng(3)
-    counts = np.array([2, 3, 4, 7])
-    control = rng.normal(size=(counts.sum(), 3))
-    points, point_counts = quadratic_polyline(control, counts)
-    bezier, bezier_counts = quadratic_to_cubic_bezier(control, counts)
-    expected, expected_counts, _ = evaluate_cubic(bezier, bezier_counts, basis="bezier",
-                                                  wrap="nonperiodic", samples_per_segment=2)
-    assert point_counts.tolist() == expected_counts.tolist() == [3, 3, 5, 11]
-    np.testing.assert_allclose(points, expected, atol=1e-12)
-    same = np.full(40, 5)
-    control = rng.normal(size=(same.sum(), 3))
-    one = quadratic_polyline(control, same)[0]
-    mixed = quadratic_polyline(np.vstack([control, rng.normal(size=(3, 3))]), np.append(same, 3))[0]
-    np.testing.assert_array_equal(mixed[:len(one)], one)
-    np.testing.assert_array_equal(quadratic_polyline(control[:, 0], same)[0], one[:, 0])

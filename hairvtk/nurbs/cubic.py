@@ -244,62 +244,6 @@ def quadratic_to_cubic_bezier(control, counts):
 
 
 
-def quadratic_polyline(control, counts):
-    """Clamped uniform degree-2 B-splines as polylines of points on them: every knot and the
-    middle of every knot span.
-
-    At its knots a clamped uniform quadratic is at ``c_0``, the midpoints
-    ``(c_j + c_{j+1}) / 2`` and ``c_{k-1}`` (the Bezier end points of each
-    span, :func:`quadratic_to_cubic_bezier`); in the middle of span ``j``
-    it is ``(K_j + 2 c_{j+1} + K_{j+1}) / 4``. Hair formats whose readers
-    take curve vertices as a polyline (Unreal's groom importers) get these.
-
-    Parameters
-    ----------
-    control : (n_points, d) or (n_points,) ndarray
-        Control points (or any values on the same B-spline: the radius).
-    counts : (n_curves,) array_like of int, each >= 2
-
-    Returns
-    -------
-    (m, d) or (m,) ndarray
-        ``2 * (k - 2) + 1`` points per curve of ``k`` (3 for ``k = 2``, its
-        two ends and middle).
-    (n_curves,) int64 ndarray
-        Their counts.
-
-    Examples
-    --------
-    >>> points, counts = quadratic_polyline(np.array([[0.0, 0], [1, 2], [2, 0]]), [3])
-    >>> points.tolist(), counts.tolist()
-    ([[0.0, 0.0], [1.0, 1.0], [2.0, 0.0]], [3])
-    """
-    control = np.asarray(control, dtype=np.float64)  # (n_points,) or (n_points, d)
-    control, counts, offsets = _as_quadratics(control, np.asarray(counts, dtype=np.int64))
-    n, tail = len(counts), control.shape[1:]
-    out_counts = 2 * counts - 3
-    if n and np.all(counts == counts[0]):  # one count (a grown groom): strided views
-        k = int(counts[0])
-        c = control.reshape(n, k, *tail)
-        out = np.empty((n, 2 * k - 3, *tail))
-        knots, middles = out[:, ::2], out[:, 1::2]
-        np.add(c[:, :-1], c[:, 1:], out=knots)
-        knots /= 2
-        knots[:, 0], knots[:, -1] = c[:, 0], c[:, -1]
-        np.add(knots[:, :-1], c[:, 1:-1] * 2, out=middles)
-        middles += knots[:, 1:]
-        middles /= 4
-        return out.reshape(-1, *tail), out_counts
-    knots, twice, not_last, not_first = _knots(control, counts, offsets)  # any counts: masks
-    out_offsets = np.zeros(n + 1, dtype=np.int64)
-    np.cumsum(out_counts, out=out_offsets[1:])
-    odd = (np.arange(int(out_offsets[-1])) - np.repeat(out_offsets[:-1], out_counts)) % 2 == 1
-    out = np.empty((int(out_offsets[-1]), *tail))
-    out[~odd] = knots
-    out[odd] = (knots[not_last] + twice + knots[not_first]) / 4
-    return out, out_counts
-
-
 def _as_quadratics(control, counts):
     """Curves of two points as the quadratic with the midpoint inserted (the same line);
     returns ``control, counts, offsets``."""
