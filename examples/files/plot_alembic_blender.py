@@ -5,7 +5,7 @@ Alembic for Unreal, a .blend for Blender
 A groom with children exported as ``.abc`` is the archive Unreal's Alembic groom importer reads
 (a ``groom`` ``Xform`` with the schema's version, linear ``Curves`` with vertex widths and the
 ``groom_*`` parameters, the guides apart): the same values as its USD stage
-(:func:`hairvtk.io.pipeline.groom_attributes`). :func:`hairvtk.io.check.check_report` (``hairvtk
+(:func:`hairvtk.io.groom_attributes`). :func:`hairvtk.io.check_report` (``hairvtk
 check FILE --for unreal|blender``) says what Unreal's and Blender's importers read of it and
 what they would drop. Read back, it is the same hair as the USD read back: root UVs, clusters,
 guides and widths come with it. A ``.blend`` (needs Blender's ``bpy``: ``pip install

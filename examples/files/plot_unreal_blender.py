@@ -8,7 +8,7 @@ linear curves with Unreal's ``groom_*`` attributes, the guides apart, and the ba
 whose texture coordinates hold the roots. On a sphere the roots lie on the exact surface,
 between the tessellation's flat triangles, so each becomes a vertex of the base mesh: at its
 ``surface_uv_coordinate`` the mesh is the root, and Blender's Snap to Surface moves none.
-:func:`hairvtk.io.check.check_groom` (``hairvtk check FILE --for unreal|blender``) says what
+:func:`hairvtk.io.check_groom` (``hairvtk check FILE --for unreal|blender``) says what
 either importer would drop or misread; here, nothing. USD needs ``pip install hairvtk[usd]``.
 """
 

@@ -6,6 +6,7 @@ from .options import CommandError, add_command
 
 
 def add_parser(commands):
+    """The ``check`` command's parser, added to ``commands``."""
     from ..io.check import TARGETS
 
     parser = add_command(
@@ -23,7 +24,18 @@ def add_parser(commands):
 
 
 def run(args) -> int:
-    """Print what the importer reads, then the findings, one a line; 0 clean, 1 with findings."""
+    """Print what the importer reads, then the findings, one a line.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        ``file`` and ``target``.
+
+    Returns
+    -------
+    int
+        0 clean, 1 with findings (a bad file raises: exit status 2).
+    """
     from ..io.check import check_report
 
     try:

@@ -32,6 +32,9 @@ __all__ = ["locate_uv", "mesh_through_roots", "points_at_uv", "project_roots", "
 MAX_STEPS = 30
 #: Triangles (by centroid) first tried for each query of :func:`locate_uv` and the mesh projection.
 NEAREST = 8
+#: Triangles (by centroid) first tried for each ``(u, v)`` of :func:`locate_uv`; the queries
+#: none of them holds are tried again among eight times as many.
+UV_NEAREST = 4
 #: Barycentric coordinates this far below 0 still count as inside a triangle (round-off on edges).
 INSIDE = 1e-9
 
@@ -273,7 +276,7 @@ def locate_uv(uv, faces, queries, *, points=None, near=None):
     weights = np.zeros((n, 3))
     best = np.full(n, -np.inf)  # the smallest weight of the best candidate (>= 0 inside)
     todo = np.arange(n)
-    k = min(NEAREST, len(faces))
+    k = min(UV_NEAREST, len(faces))
     vertices = None if points is None or near is None else np.asarray(points, float)
     near = None if vertices is None else np.asarray(near, float)
     frames = _uv_frames(corners)

@@ -8,7 +8,7 @@ from .hair import HairFormatWarning
 from .load import LOAD_SUFFIXES, HairArrays, load, read_curves
 from .convert import convert, save_curves
 from .pipeline import groom_attributes
-from .check import check_groom
+from .check import check_groom, check_report
 from .alembic import read_abc_curves, write_groom_abc
 from .blender import write_groom_blend
 
@@ -16,5 +16,5 @@ __all__ = ["EXPORT_SUFFIXES", "HairFormatError", "OutputError", "atomic_path", "
            "export", "read_hair", "read_hair_arrays", "read_png_metadata", "save_png",
            "write_bytes_atomic", "write_hair", "write_mesh", "write_text_atomic",
            "HairArrays", "HairFormatWarning", "LOAD_SUFFIXES", "convert", "load", "read_curves",
-           "save_curves", "check_groom", "groom_attributes", "read_abc_curves",
+           "save_curves", "check_groom", "check_report", "groom_attributes", "read_abc_curves",
            "write_groom_abc", "write_groom_blend"]

@@ -365,8 +365,18 @@ def write_groom_abc(groom, path):
 def write_animation_abc(animation, path):
     """An :class:`~hairvtk.groom.dynamics.Animation` as Alembic: one time sample per frame of
     the points (and of the widths when a frame's radius differs), frame 0's values otherwise
-    (:func:`hairvtk.io.pipeline.groom_attributes`, as the USD animation); frames are made one
+    (:func:`hairvtk.io.groom_attributes`, as the USD animation); frames are made one
     at a time.
+
+    Parameters
+    ----------
+    animation : hairvtk.groom.dynamics.Animation
+    path : str or Path
+        ``.abc``.
+
+    Returns
+    -------
+    Path
     """
     from .pipeline import groom_attributes, strand_points
 
@@ -449,6 +459,15 @@ def _read_guarded(path, limit, samples_per_segment):
 
 def alembic_reason(error) -> str:
     """Alembic's error as a few words: the innermost of its ``ERROR: EXCEPTION:`` chain.
+
+    Parameters
+    ----------
+    error : Exception
+        What Alembic raised.
+
+    Returns
+    -------
+    str
 
     Examples
     --------

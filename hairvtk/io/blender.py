@@ -53,6 +53,11 @@ UV_MAP = "UVMap"
 def blender_python() -> str:
     """The Python that runs Blender: this one if it has ``bpy``, else ``$HAIRVTK_BPY_PYTHON``.
 
+    Returns
+    -------
+    str
+        The program's path.
+
     Raises
     ------
     HairFormatError

@@ -113,8 +113,13 @@ def strand_points(groom):
         return (np.asarray(groom.strands.points, np.float32), groom.strands.counts.astype(np.int32),
                 np.asarray(groom.radius, np.float32))
     n, m = groom.n_strands, groom.samples_along
+    radius = np.asarray(groom.radius)
+    if radius.size and np.all(radius == radius.flat[0]):  # one radius: the same all along
+        along = np.full(n * m, radius.flat[0], np.float32)
+    else:
+        along = np.asarray(groom.spine_radius, np.float32).reshape(n * m)
     return (np.asarray(groom.spines, np.float32).reshape(n * m, 3), np.full(n, m, np.int32),
-            np.asarray(groom.spine_radius, np.float32).reshape(n * m))
+            along)
 
 
 def _widths(radius) -> Attribute:
@@ -347,7 +352,18 @@ def pipeline_names(curve_data) -> dict:
     """A groom file's curve attributes (USD primvars, Alembic arbGeomParams) under hairvtk's names: ``root_uv`` (from
     ``surface_uv_coordinate`` or ``groom_root_uv``), ``cluster_id`` (``groom_group_id``),
     ``guide`` int8, ``closest_guides`` int32 and ``guide_weights`` float32 (from Unreal's
-    triplets); the other ``groom_*`` and ids written from these are left out."""
+    triplets); the other ``groom_*`` and ids written from these are left out.
+
+    Parameters
+    ----------
+    curve_data : dict
+        Name -> one value per curve, as the file names them.
+
+    Returns
+    -------
+    dict
+        The same values under hairvtk's names.
+    """
     from ..groom.curves import CLOSEST_GUIDES, GUIDE, GUIDE_WEIGHTS
 
     data = dict(curve_data)
