@@ -337,10 +337,16 @@ def _point_rows(offsets, rows):
 
 
 def _base(shape, roots, root_uv, tolerance) -> dict:
+    """The base mesh written: through the roots, without the triangles of no area in space
+    (a sphere's pole quads, whose two pole corners are one point: an importer's nearest-point
+    search may land on such a sliver and read a (u, v) anywhere along its edge)."""
     from ..groom.attach import mesh_through_roots
 
     mesh = mesh_through_roots(shape, roots, root_uv, tolerance=tolerance)
-    faces = mesh["faces"].astype(np.int32)
+    corners = mesh["points"][mesh["faces"]]
+    double_area = np.linalg.norm(np.cross(corners[:, 1] - corners[:, 0],
+                                          corners[:, 2] - corners[:, 0]), axis=1)
+    faces = mesh["faces"][double_area > tolerance ** 2].astype(np.int32)
     return {"points": mesh["points"].astype(np.float32), "uv": mesh["uv"].astype(np.float32),
             "normals": mesh["normals"].astype(np.float32),
             "face_counts": np.full(len(faces), 3, np.int32),
