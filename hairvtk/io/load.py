@@ -310,7 +310,7 @@ def read_curves(path, *, max_memory: float | None = None) -> HairArrays:
     ----------
     path : str or Path
         ``.hair``, ``.data``, ``.vtp``, ``.vtk``, ``.usd``, ``.usda``,
-        ``.usdc``, ``.abc`` or ``.npz``.
+        ``.usdc`` or ``.npz``.
     max_memory : float, optional
         Bytes the read may allocate (default: half the available memory).
 
@@ -745,8 +745,7 @@ def load(path, *, base=None, radius=None, through_points: bool = True,
     path : str or Path
         ``.hair`` (Cem Yuksel's format), ``.data`` (USC-HairSalon), ``.vtp``
         or ``.vtk`` (polylines), ``.usd``, ``.usda``, ``.usdc`` (every
-        ``BasisCurves`` prim; needs ``pip install hairvtk[usd]``), ``.abc``
-        (every ``Curves`` object; needs ``pip install hairvtk[alembic]``) or ``.npz``
+        ``BasisCurves`` prim; needs ``pip install hairvtk[usd]``) or ``.npz``
         (``points``, ``counts``, optional ``radius``).
     base : {"plane", "sphere", "torus"}, mesh file path, or None, default: None
         The surface under the hair. ``None``: nothing is drawn under it and
