@@ -6,7 +6,17 @@ from .options import CommandError, add_command
 
 
 def add_parser(commands):
-    """The ``check`` command's parser, added to ``commands``."""
+    """The ``check`` command's parser, added to ``commands``.
+
+    Parameters
+    ----------
+    commands : argparse._SubParsersAction
+        The command line's sub-commands.
+
+    Returns
+    -------
+    argparse.ArgumentParser
+    """
     from ..io.check import TARGETS
 
     parser = add_command(

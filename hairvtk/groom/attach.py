@@ -79,7 +79,7 @@ def project_roots(shape, points):
     Returns
     -------
     uv : (n, 2) float64 ndarray
-        Texture coordinates, as the base's own (:attr:`Shape.uv`) and a grown
+        Texture coordinates, as the base's own (``Shape.uv``) and a grown
         groom's ``root_uv`` are laid out.
     normals : (n, 3) float64 ndarray
         Unit normals there.

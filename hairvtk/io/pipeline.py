@@ -52,7 +52,7 @@ ROOT_TOLERANCE = 1e-7
 class Attribute(NamedTuple):
     """Values and how they spread over the curves, as USD and Alembic say it.
 
-    Attributes
+    Parameters
     ----------
     values : ndarray
         One row per strand (``"uniform"``), per point (``"vertex"``) or one
