@@ -54,6 +54,9 @@ BLENDER_PYTHON = Path(__file__).resolve().parents[1] / ".venv-blender" / "bin" /
 if not os.environ.get("HAIRVTK_BPY_PYTHON") and BLENDER_PYTHON.exists():
     os.environ["HAIRVTK_BPY_PYTHON"] = str(BLENDER_PYTHON)
 
+#: Scripts that Blender's own Python runs (they import bpy): not collected (no doctests here).
+collect_ignore = ["blender_probe.py", "blender_usd.py"]
+
 #: The markers that keep a test out of the quick set (each registered in setup.cfg).
 FULL_RUN = ("slow", "window", "browser", "cluster", "notebook", "subprocess")
 

@@ -161,8 +161,10 @@ def read_mesh(path):
     return mesh.combine() if isinstance(mesh, pv.MultiBlock) else mesh
 
 
-@pytest.mark.parametrize("suffix", [s for s in EXPORT_SUFFIXES if not s.startswith(".usd")])
-def test_export_every_format_reads_back(tmp_path, groom, suffix):  # USD: tests/test_usd.py
+@pytest.mark.parametrize("suffix", [s for s in EXPORT_SUFFIXES
+                                    if not s.startswith(".usd") and s not in (".abc", ".blend")])
+def test_export_every_format_reads_back(tmp_path, groom, suffix):
+    """The mesh formats (USD: tests/test_usd.py; .abc: test_alembic.py; .blend: test_blender.py)."""
     path = export(groom, tmp_path / f"hair{suffix}")
     assert names(tmp_path) == [path.name]
     mesh = read_mesh(path)
