@@ -391,7 +391,8 @@ def check_memory(params: HairParams, *, output: str = "tubes") -> int:
     that makes the groom large and how to raise the limit
     (``--max-memory``); the command line and the web page show it as it is.
     """
-    from .groom.memory import MemoryLimitError, check_memory as guard, largest_field
+    from .groom.errors import MemoryLimitError
+    from .groom.memory import check_memory as guard, largest_field
 
     try:
         return guard(params, output=output)

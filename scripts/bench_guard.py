@@ -12,7 +12,7 @@ Three measurements, each against a baseline run the same way:
   from ``wait4``); and in this process, warm, ``hairvtk.cli.main`` on both,
   with the part spent growing the guides. Every ``--max-memory`` is given
   (16G), so the refusal does not depend on the machine's free memory.
-* **The count**: the guard's estimate (``hairvtk.groom.memory.estimate_bytes``)
+* **The count**: the guard's estimate (``hairvtk.estimate_bytes``)
   against the peak of numpy's arrays while the groom is made
   (``tracemalloc``), for a few stacks and outputs: the estimate must be above
   the peak, and not far above it.
@@ -89,11 +89,11 @@ def refusal(rounds: int) -> dict:
                 fresh[name].append(_child(argv, folder, env))
         left = sorted(os.listdir(folder))
     from hairvtk.cli import main
-    from hairvtk.groom import model
+    from hairvtk.groom import growing
 
     line = fresh["film"][0][3].strip()
     guides = []
-    grow_guides = model.grow_guides
+    grow_guides = growing.grow_guides
 
     def timed(params):
         start = time.perf_counter()
@@ -103,7 +103,7 @@ def refusal(rounds: int) -> dict:
             guides.append(time.perf_counter() - start)
 
     warm = {"film": [], "floor": []}
-    model.grow_guides = timed
+    growing.grow_guides = timed
     try:
         with contextlib.redirect_stderr(io.StringIO()), tempfile.TemporaryDirectory() as folder:
             here = os.getcwd()
@@ -119,7 +119,7 @@ def refusal(rounds: int) -> dict:
             finally:
                 os.chdir(here)
     finally:
-        model.grow_guides = grow_guides
+        growing.grow_guides = grow_guides
     best = {name: min(run[0] for run in runs) for name, runs in fresh.items()}
     return {
         "line": line, "statuses": sorted({run[2] for runs in fresh.values() for run in runs}),
@@ -148,7 +148,7 @@ CASES = [  # (what, changes, output)
 
 def count() -> list:
     from hairvtk import grow, load_preset
-    from hairvtk.groom.memory import estimate_bytes
+    from hairvtk import estimate_bytes
 
     warnings.filterwarnings("ignore", "hair up to")
     rows = []

@@ -252,7 +252,7 @@ def read_in_process(module, function, path, limit, *args, library):
     import tempfile
     from pathlib import Path
 
-    from hairvtk.groom.memory import MemoryLimitError
+    from hairvtk.groom.errors import MemoryLimitError
     from hairvtk.io import HairFormatError
     from hairvtk.io.load import load_arrays, save_arrays
 

@@ -6,7 +6,7 @@ import pyvista as pv
 
 from hairvtk.mesh import bases
 from hairvtk.mesh import tessellate
-from hairvtk.groom.params import ParamError
+from hairvtk.groom.errors import ParamError
 from hairvtk.groom.shapes import sphere_surface, torus_surface
 
 

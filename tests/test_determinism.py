@@ -18,7 +18,7 @@ import numpy as np
 import pytest
 
 from hairvtk import Groom, HairParams, grow
-from hairvtk.groom.modifiers import Clump, Curl, Cut, Frizz, Gravity, base
+from hairvtk.groom.modifiers import Clump, Curl, Cut, Frizz, Gravity, pool
 from hairvtk.nurbs import sweep
 from hairvtk.groom import tubes
 
@@ -60,10 +60,10 @@ def test_a_strand_is_the_same_alone_and_beside_others():
 def test_stack_does_not_depend_on_the_block_size_or_the_threads(monkeypatch):
     params = HairParams(clusters=4, strands_per_cluster=5, parts=4, modifiers=STACK)
     default = grow(params).strands.points
-    monkeypatch.setattr(base, "BLOCK_POINTS", 64)  # a block of one strand, shared by two threads
-    monkeypatch.setattr(base, "THREADS", 2)
+    monkeypatch.setattr(pool, "BLOCK_POINTS", 64)  # a block of one strand, shared by two threads
+    monkeypatch.setattr(pool, "THREADS", 2)
     assert grow(params).strands.points.tobytes() == default.tobytes()
-    monkeypatch.setattr(base, "THREADS", 1)  # the same on one thread
+    monkeypatch.setattr(pool, "THREADS", 1)  # the same on one thread
     assert grow(params).strands.points.tobytes() == default.tobytes()
 
 
@@ -71,17 +71,17 @@ def test_the_stack_obeys_the_process_thread_limit(monkeypatch):
     monkeypatch.delenv("HAIRVTK_THREADS", raising=False)
     monkeypatch.delenv("OPENBLAS_NUM_THREADS", raising=False)
     monkeypatch.setenv("OMP_NUM_THREADS", "1")  # as a Dask worker pinned to one thread
-    assert base.modifier_threads() == 1
+    assert pool.modifier_threads() == 1
     monkeypatch.setenv("HAIRVTK_THREADS", "1")
     monkeypatch.setenv("OMP_NUM_THREADS", "8")
-    assert base.modifier_threads() == 1  # hairvtk's own setting first
+    assert pool.modifier_threads() == 1  # hairvtk's own setting first
     seen = []
-    monkeypatch.setattr(base, "_POOL", [])
-    base.each_block(lambda block: seen.append(block.start), 10, base.BLOCK_POINTS)
-    assert seen == list(range(10)) and base._POOL == []  # all here, in order, no pool made
+    monkeypatch.setattr(pool, "_POOL", [])
+    pool.each_block(lambda block: seen.append(block.start), 10, pool.BLOCK_POINTS)
+    assert seen == list(range(10)) and pool._POOL == []  # all here, in order, no pool made
     monkeypatch.setenv("HAIRVTK_THREADS", "two")
     with pytest.raises(ValueError, match="HAIRVTK_THREADS must be a whole number of threads, got 'two'"):
-        base.modifier_threads()
+        pool.modifier_threads()
 
 
 CHILD = r"""

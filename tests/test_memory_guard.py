@@ -25,8 +25,8 @@ from hypothesis import strategies as st
 from hairvtk import Groom, HairParams, MemoryLimitError, grow
 from hairvtk.cli import main
 from hairvtk.groom import memory
-from hairvtk.groom.memory import estimate_bytes
-from hairvtk.groom.model import base_shape
+from hairvtk import estimate_bytes
+from hairvtk.groom.shapes import base_shape
 from hairvtk.groom.modifiers import MODIFIERS, modify, stack_memory
 
 try:  # numpy 2
@@ -101,7 +101,7 @@ def test_the_film_command_is_refused_in_one_line_before_the_work(tmp_path, monke
 
 def test_the_stack_steps_name_interpolate_and_the_points_curl_asks_for():
     from hairvtk import load_preset
-    from hairvtk.groom.model import grow_guides
+    from hairvtk.groom.growing import grow_guides
 
     params = load_preset("fig13").replace(
         clusters=250, strands_per_cluster=100, parts=15,

@@ -175,14 +175,14 @@ def test_a_forked_child_shares_its_blocks_on_its_own_thread(monkeypatch):
     import os
     import time
 
-    from hairvtk.groom.modifiers import base
+    from hairvtk.groom.modifiers import pool
 
-    monkeypatch.setattr(base, "THREADS", 2)
-    base.each_block(lambda block: None, 8, base.BLOCK_POINTS)  # the pool exists here
+    monkeypatch.setattr(pool, "THREADS", 2)
+    pool.each_block(lambda block: None, 8, pool.BLOCK_POINTS)  # the pool exists here
     pid = os.fork()
     if pid == 0:  # the child: the parent's pool thread is not here; a hang would fail the wait
         done = []
-        base.each_block(lambda block: done.append(block.start), 8, base.BLOCK_POINTS)
+        pool.each_block(lambda block: done.append(block.start), 8, pool.BLOCK_POINTS)
         os._exit(0 if sorted(done) == list(range(8)) else 1)
     for _ in range(200):  # up to 20 s
         finished, status = os.waitpid(pid, os.WNOHANG)
@@ -197,9 +197,9 @@ def test_a_forked_child_shares_its_blocks_on_its_own_thread(monkeypatch):
 
 
 def test_an_error_in_a_shared_block_is_raised(monkeypatch):
-    from hairvtk.groom.modifiers import base
+    from hairvtk.groom.modifiers import pool
 
-    monkeypatch.setattr(base, "THREADS", 2)
+    monkeypatch.setattr(pool, "THREADS", 2)
     seen = []
 
     def work(block):
@@ -208,7 +208,7 @@ def test_an_error_in_a_shared_block_is_raised(monkeypatch):
             raise ValueError("block 3")
 
     with pytest.raises(ValueError, match="block 3"):
-        base.each_block(work, 8, base.BLOCK_POINTS)  # eight blocks of one strand
+        pool.each_block(work, 8, pool.BLOCK_POINTS)  # eight blocks of one strand
     assert 3 in seen
 
 

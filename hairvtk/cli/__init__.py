@@ -39,7 +39,7 @@ import signal
 import sys
 import threading
 
-from ..groom.params import ParamError
+from ..groom.errors import ParamError
 from ..values import FIELDS, TextError, option_message, option_name  # noqa: F401 (the CLI's words)
 from . import (compare, convert, dataset, export, figures, render, serve, show, simulate, stats,
                sweep)
@@ -54,7 +54,7 @@ COMMANDS = {"render": render, "show": show, "export": export, "stats": stats, "c
 
 def build_parser() -> Parser:
     """The ``hairvtk`` argument parser."""
-    from .. import __version__
+    from .._version import __version__
 
     parser = Parser(prog=PROG, formatter_class=formatter,
                     description="Hair and fur as twisted NURBS cylinders (Sokol, 'Modeling Hair "

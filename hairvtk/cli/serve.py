@@ -66,16 +66,16 @@ def run(args) -> int:
     source.check_memory()
     groom = None if source.params is not None else source.groom(lod="auto")
     if args.simulate:
-        from ..groom.dynamics import Simulation
+        from ..mesh.grooms import simulation
         from ..view.web_player import serve_animation
 
         if groom is not None:  # a file's --modifier stack runs in the simulation
             from ..io.load import load
 
-            live = Simulation(load(source.path, **source.load_options),
+            live = simulation(load(source.path, **source.load_options),
                               modifiers=list(source.modifiers) or None)
         else:
-            live = Simulation(source.params)
+            live = simulation(source.params)
         try:
             return serve_animation(live, host=host, port=port, token=not args.no_token,
                                    lod=args.lod, **view)

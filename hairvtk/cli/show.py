@@ -44,14 +44,14 @@ def run(args) -> int:
         raise CommandError(NO_DISPLAY if source.params is not None else NO_DISPLAY_FILE)
     source.check_memory()
     if args.simulate:
-        from ..groom.dynamics import Simulation
+        from ..mesh.grooms import simulation
 
         if source.params is not None:
-            groom = Simulation(source.params)
+            groom = simulation(source.params)
         else:  # a file's --modifier stack runs in the simulation: children follow their guides
             from ..io.load import load
 
-            groom = Simulation(load(source.path, **source.load_options),
+            groom = simulation(load(source.path, **source.load_options),
                                modifiers=list(source.modifiers) or None)
     else:
         groom = source.params if source.params is not None else source.groom(lod="auto")

@@ -152,8 +152,8 @@ def run(args) -> int:
 
         groom = load(source.path, **source.load_options)
         stack = list(source.modifiers) or None
-    from ..groom.dynamics import simulate
-    from ..groom.params import ParamError
+    from ..groom.errors import ParamError
+    from ..mesh.grooms import simulate
 
     progress = sys.stderr.isatty()
     try:

@@ -175,7 +175,7 @@ class Source:
 
 def grow(params, *, tessellate: bool = True, output: str = "tubes"):
     """``hairvtk.grow`` (the one place the commands grow hair)."""
-    from ..groom.model import grow as grow_groom
+    from ..mesh.grooms import grow as grow_groom
 
     return grow_groom(params, tessellate=tessellate, output=output)
 

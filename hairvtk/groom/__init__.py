@@ -1,13 +1,17 @@
 """The groom as numpy arrays: curves, parameters, bases as NURBS data, roots, growth.
 
-Nothing here imports VTK or pyvista; :mod:`hairvtk.mesh` turns a groom into
-``pyvista.PolyData``.
+Nothing here imports VTK or pyvista, nor any layer above this one (not even
+inside a function): a mesh file as base is read above
+(:mod:`hairvtk.mesh.grooms`) and handed in as arrays, and the meshes, files
+and pictures of a groom (``Groom.surface``, ``Groom.save``, ``Groom.plot``)
+are attached from above (:mod:`hairvtk._conveniences`).
 """
 
 from .curves import Curves
-from .memory import MemoryLimitError, estimate_bytes
-from .model import Groom, grow
-from .params import HairParams, ParamError
+from .errors import MemoryLimitError, ParamError
+from .growing import estimate_bytes, grow
+from .model import Groom
+from .params import HairParams
 from .presets import load_preset
 
 __all__ = ["Curves", "Groom", "HairParams", "MemoryLimitError", "ParamError", "estimate_bytes", "grow",

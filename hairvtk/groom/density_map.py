@@ -6,7 +6,7 @@ import warnings
 
 import numpy as np
 
-from .params import ParamError
+from .errors import ParamError
 
 
 def read_density_map(path: str) -> np.ndarray:

@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .params import ParamError
+from .errors import ParamError
 from .shapes import Shape, place, plane_shape, sphere_shape, torus_shape
 
 #: The fitted plane's square is this much wider than the roots' extent in it.

@@ -19,7 +19,8 @@ import dataclasses
 import numpy as np
 
 from .._checks import check_choice
-from .params import HairParams, ParamError
+from .errors import MemoryLimitError
+from .params import HairParams
 from ..nurbs.sweep import GENERAL_POINTS, SPAN
 from .tubes import BLOCK
 
@@ -38,14 +39,6 @@ GROWTH_STRAND_BYTES = 96
 #: Bytes any groom takes however small: the bases' samplers, the small arrays of a plan, the
 #: Python objects around them.
 FLOOR = 1 << 20
-
-
-class MemoryLimitError(ParamError):
-    """The groom would take more memory than allowed (``need`` and ``limit`` in bytes)."""
-
-    def __init__(self, message, *, need: int = 0, limit: float = 0.0):
-        super().__init__(message)
-        self.need, self.limit = need, limit
 
 
 def tube_bytes(n_strands: int, n_points: int, samples_along: int, samples_around: int, *,
@@ -119,49 +112,7 @@ def bytes_per_strand(params: HairParams) -> int:
                       working=False)
 
 
-def estimate_bytes(params: HairParams, *, output: str = "tubes") -> int:
-    """Estimated bytes of the groom at its peak, before it is grown (arrays and working space).
-
-    Parameters
-    ----------
-    params : HairParams
-        Its strands (``clusters * strands_per_cluster``), ``parts``,
-        tessellation (``samples_along``, ``samples_around``) and modifier stack.
-    output : str, default: "tubes"
-        What the groom is made for (:data:`OUTPUTS`): its tubes, its curves,
-        or a curve file (``".usdc"``, a key of :data:`WRITERS`).
-
-    Returns
-    -------
-    int
-        Without a stack, the growth and what is made: :func:`tube_bytes` of
-        the tubes plus the random draws and one block's working space, or
-        the larger of :func:`growth_bytes` and the curves with their
-        writer's bytes (:func:`output_bytes`). With a stack, the largest step of
-        :func:`hairvtk.groom.modifiers.stack_memory`, which needs the guides:
-        they are grown here (the paper's growth, a small part of the groom).
-
-    Examples
-    --------
-    >>> from hairvtk import HairParams
-    >>> from hairvtk.groom.modifiers import Curl
-    >>> params = HairParams(clusters=10, strands_per_cluster=10, parts=4)
-    >>> curled = params.replace(modifiers=[Curl(radius=1, frequency=0.5)])
-    >>> estimate_bytes(params, output="curves") < estimate_bytes(params) < estimate_bytes(curled)
-    True
-    """
-    check_output(output)
-    if not params.modifiers:
-        return _params_bytes(params, output)
-    from .model import grow_guides
-    from .modifiers import stack_memory
-
-    guides, shape = grow_guides(params)
-    steps = stack_memory(guides, params, shape=shape, output=output)
-    return max([growth_bytes(params)] + [step.n_bytes for step in steps])
-
-
-def _params_bytes(params: HairParams, output: str) -> int:
+def params_bytes(params: HairParams, output: str) -> int:
     """What the parameters alone say: the growth, and without a stack what is made of it."""
     if params.modifiers:  # a stack's part is counted once the guides exist
         return growth_bytes(params)
@@ -186,8 +137,8 @@ def largest_field(params: HairParams, *, output: str = "tubes") -> str:
 
     def saved(name):
         small = min(getattr(params, name), getattr(defaults, name))
-        return (_params_bytes(params, output)
-                - _params_bytes(dataclasses.replace(params, **{name: small}), output))
+        return (params_bytes(params, output)
+                - params_bytes(dataclasses.replace(params, **{name: small}), output))
 
     return max(SIZE_FIELDS, key=saved)
 
@@ -218,7 +169,7 @@ def check_memory(params: HairParams, *, output: str = "tubes") -> int:
     The message names the field that makes the groom large (:func:`largest_field`).
     """
     check_output(output)
-    need = _params_bytes(params, output)
+    need = params_bytes(params, output)
     limit = memory_limit(params)
     if need > limit:
         field = largest_field(params, output=output)

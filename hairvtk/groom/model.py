@@ -1,6 +1,6 @@
 """The groom: strand curves, the base they stand on, and their NURBS tubes.
 
-:func:`grow` makes the paper's groom; :meth:`Groom.from_curves` makes one from
+:func:`~hairvtk.groom.growing.grow` makes the paper's groom; :meth:`Groom.from_curves` makes one from
 any curves (a file, a tracker, guides). Both give the same :class:`Groom`: a
 :class:`~hairvtk.groom.Curves` of strands plus the tube settings. The
 tessellation (:mod:`hairvtk.groom.tubes`) is evaluated on first use, and
@@ -10,9 +10,7 @@ are built by :mod:`hairvtk.mesh` on first access: nothing here imports VTK.
 
 from __future__ import annotations
 
-import functools
 import json
-import os
 import sys
 from functools import cached_property
 
@@ -21,169 +19,13 @@ import numpy as np
 from .._checks import check_array, check_choice, check_int
 from ..nurbs.sweep import SPAN
 from .curves import COLOR, OPACITY, Curves
-from .density_map import read_density_map, sample_density
-from .growth import combed_directions, ring_offsets
 from ._pages import alongside
-from .memory import check_memory, check_output, check_tube_memory, tube_bytes
-from .params import BASES, RINGS, HairParams, ParamError
-from .roots import place_roots
+from .memory import check_tube_memory, tube_bytes
+from .params import BASES, RINGS
+from .shapes import base_shape
 from . import topology, tubes
 
-__all__ = ["Groom", "base_shape", "grow", "make_shape"]
-
-
-def make_shape(params: HairParams):
-    """The base :class:`hairvtk.groom.shapes.Shape` for ``params``."""
-    return base_shape(params.base, size=params.base_size, resolution=params.base_resolution,
-                      minor_radius=params.minor_radius)
-
-
-def base_shape(base, *, size=None, resolution: int = 20, minor_radius=None):
-    """A base :class:`~hairvtk.groom.shapes.Shape`: ``"plane"``, ``"sphere"``, ``"torus"`` or a mesh file.
-
-    Plane, sphere and torus shapes are built once per size and resolution and
-    shared by every groom on them (their arrays are read-only). A mesh file
-    is read through pyvista (:func:`hairvtk.mesh.bases.mesh_shape`), the one
-    place the groom layer reaches the VTK edge, and only for a file base.
-    """
-    if base in BASES:
-        return _builtin_shape(base, size, resolution, minor_radius)
-    from ..mesh.bases import mesh_shape
-
-    return mesh_shape(base, size=size)
-
-
-@functools.lru_cache(maxsize=16)
-def _builtin_shape(base, base_size, resolution, minor_radius):
-    from . import shapes
-
-    # Without base_size, each factory's own default (plane 400, sphere and torus 100).
-    sized = (lambda name: {}) if base_size is None else (lambda name: {name: base_size})
-    if base == "plane":
-        shape = shapes.plane_shape(**sized("size"), resolution=(resolution + 1,) * 2)
-    elif base == "sphere":
-        shape = shapes.sphere_shape(**sized("radius"), resolution=(resolution, resolution))
-    else:
-        shape = shapes.torus_shape(**sized("major_radius"), minor_radius=minor_radius,
-                                   resolution=(resolution, resolution))
-    for array in (shape.points, shape.normals, shape.uv, shape.faces):
-        array.setflags(write=False)
-    return shape
-
-
-def grow(params: HairParams | None = None, *, progress: bool | None = None,
-         tessellate: bool | None = None, output: str = "tubes", **changes) -> "Groom":
-    """Grow the paper's groom: clusters of twisted NURBS strands on a base.
-
-    The memory guard refuses a groom over the limit (``params.max_memory``,
-    default half the available memory) before its work: the growth from the
-    parameters alone, a modifier stack once the guides are grown and before
-    any modifier runs (:mod:`hairvtk.groom.memory`).
-
-    Parameters
-    ----------
-    params : HairParams, optional
-        The parameters (default ``HairParams()``); keyword ``changes`` replace fields.
-    progress : bool, optional
-        Show a tqdm bar while tessellating; by default only for large grooms on a terminal.
-    tessellate : bool, optional
-        Evaluate the strand surfaces now (default: for ``output="tubes"``).
-        With ``False`` the curves, roots and centrelines are ready at once and
-        :attr:`Groom.points` / :attr:`Groom.normals` are evaluated on first
-        use (a level-of-detail render that never needs the full tessellation
-        skips it).
-    output : str, default: "tubes"
-        What the groom is made for, which the memory guard counts: its tubes
-        (a mesh, a picture), only its curves (``"curves"``), or a curve file
-        (its suffix, ``".hair"``, ``".usdc"``: the curves and what its writer
-        takes, :data:`~hairvtk.groom.memory.WRITERS`); only tubes are tessellated here.
-
-    Returns
-    -------
-    Groom
-
-    Raises
-    ------
-    MemoryLimitError
-        The groom, or a step of its modifier stack, would take more than the limit.
-
-    Examples
-    --------
-    >>> from hairvtk import HairParams, grow
-    >>> groom = grow(HairParams(clusters=4, strands_per_cluster=3, parts=4))
-    >>> groom.roots.shape, groom.ring_centers.shape, groom.strands.n_curves
-    ((12, 3), (12, 5, 3), 12)
-    """
-    if params is None:
-        params = HairParams()
-    if not isinstance(params, HairParams):
-        raise TypeError(f"params must be a HairParams, got {type(params).__name__}")
-    if changes:
-        params = params.replace(**changes)
-    check_output(output)
-    if tessellate is None:
-        tessellate = output == "tubes"
-    elif tessellate and output != "tubes":
-        raise ValueError(f"tessellate=True makes tubes, which output={output!r} does not count")
-    check_memory(params, output=output)
-    strands, shape = grow_guides(params)
-    from .modifiers import apply_modifiers  # the modifier stack (and length_scale)
-
-    strands, samples_along = apply_modifiers(strands, params, shape=shape, output=output)
-    groom = Groom(strands, through_points=False, base=shape, params=params,
-                  samples_along=samples_along, samples_around=params.samples_around,
-                  rings=params.rings)
-    if tessellate:
-        groom.tessellate(progress=progress)
-    return groom
-
-
-def grow_guides(params: HairParams):
-    """The paper's strands of ``params``, before its modifier stack: ``(Curves, Shape)``.
-
-    Parameters
-    ----------
-    params : HairParams
-
-    Returns
-    -------
-    strands : Curves
-        ``parts + 1`` ring centres a strand, ``point_data["radius"]`` and
-        ``curve_data`` ``root``, ``direction``, ``cluster_id``, ``root_uv``
-        (in absolute lengths: ``length_scale`` is the stack's).
-    shape : Shape
-        The base.
-    """
-    shape = make_shape(params)
-    root_rng, twist_rng, density_rng = (np.random.default_rng(s)
-                                        for s in np.random.SeedSequence(params.seed).spawn(3))
-    n_c, per = params.clusters, params.strands_per_cluster
-    cluster_ids = np.repeat(np.arange(n_c, dtype=np.int32), per)
-    roots, normals, uv = place_roots(shape, n_c, per, root_rng, mode=params.roots)
-    if params.style == "messy":
-        draws = twist_rng.random((n_c * per, params.parts, 3))
-    else:  # combed: one draw per cluster, shared by its strands
-        draws = np.repeat(twist_rng.random((n_c, params.parts, 3)), per, axis=0)
-    keep_draws = density_rng.random(n_c * per)
-    if params.density_map is not None:
-        keep = keep_draws < sample_density(read_density_map(params.density_map), uv)
-        if not keep.any():
-            raise ParamError(f"density_map leaves no strand: {params.density_map!r} is black "
-                             f"wherever the {len(keep)} roots fall; lighten it or add clusters")
-        roots, normals, uv, draws, cluster_ids = (a[keep] for a in (roots, normals, uv, draws,
-                                                                     cluster_ids))
-    if params.style == "combed":  # parallel copies within a cluster (see combed_directions)
-        normals = combed_directions(normals, cluster_ids)
-    offsets = ring_offsets(normals, draws, length_range=params.length_range,
-                           rest_angle_range=params.rest_angle_range, twist=params.twist)
-    centers = roots[:, None, :] + offsets
-    k = params.parts + 1
-    radius = np.broadcast_to(tubes.taper_radii(params.thickness, params.taper, k),
-                             (len(roots), k)).reshape(-1)
-    strands = Curves.from_array(centers, point_data={"radius": radius},
-                                curve_data={"root": roots, "direction": normals,
-                                            "cluster_id": cluster_ids, "root_uv": uv})
-    return strands, shape
+__all__ = ["Groom"]
 
 
 class Groom:
@@ -199,7 +41,7 @@ class Groom:
         The centreline passes through the points (``True``) or takes them as
         its control points (``False``, the paper's ring centres).
     base : Shape or None, default: None
-        The base as arrays (:func:`base_shape`); ``None``: no base.
+        The base as arrays (:func:`~hairvtk.groom.shapes.base_shape`); ``None``: no base.
     params : HairParams or None, default: None
         The parameters a grown groom was grown from.
     samples_along, samples_around : int, default: 20
@@ -255,14 +97,15 @@ class Groom:
             Points per strand, each >= 2.
         radius : float, (n_strands,) or (n_points,) array_like, default: 1.0
             Tube radius: one for all, per strand, or per point (taper).
-        base : {"plane", "sphere", "torus"}, path, Shape or None, default: None
+        base : {"plane", "sphere", "torus"}, Shape or None, default: None
             The base under the hair; the roots' directions and texture
             coordinates are its normal and ``uv`` at the nearest base
             vertex. A named base is fitted to the roots
             (:func:`hairvtk.groom.fit.fit_base`: the least-squares sphere,
             the roots' plane, the torus around their axis); a
             :class:`~hairvtk.groom.shapes.Shape` (``base_shape("sphere",
-            size=...)``) or a mesh file is used as it is. ``None``: no base.
+            size=...)``, a mesh file's :func:`hairvtk.mesh.bases.mesh_shape`)
+            is used as it is. ``None``: no base.
         cluster_ids : (n_strands,) array_like of int, optional
             Clusters of the strands (default: none, ``-1``).
         through_points : bool, default: True
@@ -336,9 +179,14 @@ class Groom:
                 from .fit import fit_base
 
                 shape = fit_base(base, roots, directions)
+            elif hasattr(base, "faces"):
+                shape = base
+            elif isinstance(base, str) and base in BASES:  # no strands to fit it to
+                shape = base_shape(base)
             else:
-                shape = base if hasattr(base, "faces") else base_shape(
-                    os.fspath(base) if isinstance(base, os.PathLike) else base)
+                raise ValueError(f"base must be one of {', '.join(BASES)}, a Shape or None, got "
+                                 f"{base!r}; a mesh file is read above the groom layer: "
+                                 f"hairvtk.mesh.bases.mesh_shape(path) (hairvtk.load reads it)")
             if n:
                 from scipy.spatial import cKDTree
 
@@ -518,31 +366,6 @@ class Groom:
         """Unit surface normals ``S_u x S_v``, same shape as :attr:`points`, float32."""
         return self.tessellate()._normals
 
-    # ------------------------------------------------------------ meshes (hairvtk.mesh)
-
-    @cached_property
-    def surface(self):
-        """Every strand in one ``pyvista.PolyData`` (see :func:`hairvtk.mesh.strands_mesh`)."""
-        from ..mesh import strands_mesh
-
-        return strands_mesh(self)
-
-    @cached_property
-    def centerlines(self):
-        """One polyline per strand, point data ``strand_id``, ``cluster_id``, ``s``."""
-        from ..mesh import centerlines_mesh
-
-        return centerlines_mesh(self)
-
-    @cached_property
-    def base(self):
-        """The base as ``pyvista.PolyData`` with normals, texture coordinates and area (``None`` without one)."""
-        if self.shape is None:
-            return None
-        from ..mesh import shape_mesh
-
-        return shape_mesh(self.shape)
-
     @property
     def base_kind(self) -> str | None:
         """``"plane"``, ``"sphere"``, ``"torus"``, ``"mesh"`` or ``None``."""
@@ -618,52 +441,6 @@ class Groom:
                        f"<td style='text-align:left'>{html.escape(value)}</td></tr>"
                        for name, value in rows)
         return f"<table><caption>hairvtk.Groom</caption>{body}</table>"
-
-    def plot(self, **kwargs):
-        """Show the groom as pyvista datasets' ``plot`` does (a window, or inline in a notebook).
-
-        Keyword arguments of :func:`hairvtk.view.plotter` (``window_size``,
-        ``lod``, ``camera``, ``color``, ``shading``, ...) make the scene; the
-        rest go to ``pyvista.Plotter.show`` (``screenshot``, ``jupyter_backend``,
-        ``return_img``, ``return_cpos``, ...). ``off_screen`` defaults to
-        ``pyvista.OFF_SCREEN``, and to ``True`` without a display
-        (:func:`hairvtk.view.figure.show_groom`).
-
-        Parameters
-        ----------
-        **kwargs
-            Keywords of :func:`hairvtk.view.plotter` and of ``pyvista.Plotter.show``.
-
-        Returns
-        -------
-        What ``pyvista.Plotter.show`` returns.
-        """
-        from ..view.figure import show_groom
-
-        return show_groom(self, **kwargs)
-
-    def save(self, path, **kwargs):
-        """Write the groom to a file as pyvista datasets' ``save`` does; the format follows the suffix.
-
-        :func:`hairvtk.io.export`: ``.vtp`` ``.vtk`` ``.ply`` ``.obj`` ``.stl``
-        ``.gltf`` ``.hair`` ``.usd*``; keywords ``centerlines`` and ``with_base``.
-        Returns the path written.
-
-        Parameters
-        ----------
-        path : str or Path
-            The file; its suffix picks the format.
-        **kwargs
-            ``centerlines`` and ``with_base``, as for :func:`hairvtk.io.export`.
-
-        Returns
-        -------
-        Path
-            The path written.
-        """
-        from ..io import export
-
-        return export(self, path, **kwargs)
 
 
 def _look_per_point(values, name, counts, n_points, width) -> np.ndarray:

@@ -9,6 +9,7 @@ from dataclasses import dataclass, fields
 from pathlib import Path
 
 from .._checks import check_choice, check_float, check_int
+from .errors import ParamError
 
 BASES = ("plane", "sphere", "torus")
 STYLES = ("messy", "combed")
@@ -19,10 +20,6 @@ LENGTH_SCALES = ("absolute", "base")
 
 #: Largest count accepted for any one integer field (the memory guard judges the product).
 MAX_COUNT = 10**9
-
-
-class ParamError(ValueError):
-    """A parameter has a bad value; the message names the parameter and the value."""
 
 
 @dataclass(frozen=True)
@@ -130,7 +127,7 @@ class HairParams:
         check_choice(self.rings, "rings", RINGS)
         check_choice(self.roots, "roots", ROOTS)
         check_choice(self.length_scale, "length_scale", LENGTH_SCALES)
-        from .modifiers.base import check_modifiers
+        from .modifiers.schema import check_modifiers
 
         put("modifiers", check_modifiers(self.modifiers))
         for name in ("clusters", "strands_per_cluster", "parts"):

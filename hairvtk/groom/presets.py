@@ -10,7 +10,8 @@ import json
 import sys
 from pathlib import Path
 
-from .params import HairParams, ParamError
+from .errors import ParamError
+from .params import HairParams
 
 _DIRS = (
     Path(__file__).resolve().parents[2] / "data" / "presets",  # a source checkout

@@ -9,6 +9,7 @@ a shape into ``pyvista.PolyData``, reading mesh files) is in
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -192,3 +193,56 @@ def plane_shape(size: float = 400.0, *, resolution=(11, 11)) -> Shape:
     normals = np.tile([0.0, 1.0, 0.0], (t.size, 1))
     uv = np.column_stack([t.ravel(), s.ravel()])
     return Shape("plane", points, normals, uv, grid_faces(n_z, n_x), size**2, None, size, (n_z, n_x))
+
+
+#: The bases made here by name (every other base is a mesh, made at the VTK edge).
+NAMED_BASES = ("plane", "sphere", "torus")
+
+
+def base_shape(base, *, size=None, resolution: int = 20, minor_radius=None) -> Shape:
+    """A named base as a :class:`Shape`: ``"plane"``, ``"sphere"`` or ``"torus"``.
+
+    The shapes are built once per size and resolution and shared by every
+    groom on them (their arrays are read-only). A mesh file is not read here
+    (the groom layer reads no mesh files): :func:`hairvtk.mesh.bases.mesh_shape`
+    makes its shape.
+
+    Parameters
+    ----------
+    base : {"plane", "sphere", "torus"}
+    size : float, optional
+        Plane side, sphere radius or torus major radius (defaults 400, 100, 100).
+    resolution : int, default: 20
+        Tessellation (n x n; the plane's vertices a side minus one).
+    minor_radius : float, optional
+        The torus's tube radius (default ``0.4 * size``).
+
+    Returns
+    -------
+    Shape
+
+    Raises
+    ------
+    ValueError
+        For any other ``base`` (a mesh file names the function that reads it).
+    """
+    if base not in NAMED_BASES:
+        raise ValueError(f"base must be one of {', '.join(NAMED_BASES)}, got {base!r}; a mesh "
+                         f"file's shape is made by hairvtk.mesh.bases.mesh_shape")
+    return _builtin_shape(base, size, resolution, minor_radius)
+
+
+@functools.lru_cache(maxsize=16)
+def _builtin_shape(base, base_size, resolution, minor_radius):
+    # Without base_size, each factory's own default (plane 400, sphere and torus 100).
+    sized = (lambda name: {}) if base_size is None else (lambda name: {name: base_size})
+    if base == "plane":
+        shape = plane_shape(**sized("size"), resolution=(resolution + 1,) * 2)
+    elif base == "sphere":
+        shape = sphere_shape(**sized("radius"), resolution=(resolution, resolution))
+    else:
+        shape = torus_shape(**sized("major_radius"), minor_radius=minor_radius,
+                                   resolution=(resolution, resolution))
+    for array in (shape.points, shape.normals, shape.uv, shape.faces):
+        array.setflags(write=False)
+    return shape

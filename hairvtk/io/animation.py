@@ -72,7 +72,7 @@ def write_animation_usd(animation, path, *, tolerance: float = CURVE_TOLERANCE) 
     time-sampled: the points and the extent, and the widths only if a frame's
     radius differs from frame 0's.
     """
-    from .. import __version__
+    from .._version import __version__
     from ..nurbs.cubic import fit_strands
     from .usd import stage_axes, write_usd
 

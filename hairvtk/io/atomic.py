@@ -28,7 +28,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..groom.params import ParamError
+from ..groom.errors import ParamError
 
 
 class OutputError(ParamError):

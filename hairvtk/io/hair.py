@@ -455,7 +455,7 @@ def write_groom_hair(groom, path) -> Path:
     """A groom's centrelines as a ``.hair`` file; thickness is the strand radius
     (per point when it varies: the taper); the groom's own colour and opacity (a loaded
     file's) as the colour and transparency, the header's defaults when uniform."""
-    from .. import __version__
+    from .._version import __version__
 
     p = getattr(groom, "params", None)
     info = (f"hairvtk {__version__} {p.base} {p.style} seed={p.seed}" if p is not None

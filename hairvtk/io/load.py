@@ -33,6 +33,7 @@ from pathlib import Path
 import numpy as np
 
 from ..groom.curves import COLOR, OPACITY
+from ..groom.params import BASES
 from .hair import HairFormatError, HairFormatWarning
 
 #: Suffixes :func:`load` reads, and the name of each format.
@@ -174,7 +175,7 @@ def check_read_memory(path, need: float, *, max_memory: float | None = None) -> 
     hairvtk.groom.MemoryLimitError
         Naming the file, the bytes its header asks for and the limit.
     """
-    from ..groom.memory import MemoryLimitError
+    from ..groom.errors import MemoryLimitError
 
     limit = read_limit(max_memory)
     if need > limit:
@@ -221,7 +222,7 @@ def read_isolated(module: str, function: str, path, limit: float, *args, library
     import sys
     import tempfile
 
-    from ..groom.memory import MemoryLimitError
+    from ..groom.errors import MemoryLimitError
 
     with tempfile.TemporaryDirectory(prefix="hairvtk-read-") as folder:
         out = Path(folder) / "curves.npz"
@@ -829,7 +830,7 @@ def control_points_only(groom):
 def groom_from_arrays(hair: HairArrays, *, base=None, radius=None, through_points: bool = True,
                       samples_along: int | None = None, samples_around: int = 20):
     """A groom from :class:`HairArrays` (see :func:`load`)."""
-    from ..groom import MemoryLimitError
+    from ..groom.errors import MemoryLimitError
     from ..groom.model import Groom
 
     where = repr(hair.metadata.get("source", "the curves"))
@@ -852,6 +853,11 @@ def groom_from_arrays(hair: HairArrays, *, base=None, radius=None, through_point
         cluster_ids = None
     # the file's own look; values outside [0, 1] (a high-dynamic-range displayColor) are clipped
     color, opacity = (None if v is None else np.clip(v, 0.0, 1.0) for v in look_arrays(hair))
+    if base is not None and not hasattr(base, "faces") and not (isinstance(base, str)
+                                                                and base in BASES):
+        from ..mesh.bases import mesh_shape  # a mesh file, read here: the groom reads none
+
+        base = mesh_shape(os.fspath(base) if isinstance(base, os.PathLike) else base)
     try:
         groom = Groom.from_curves(hair.points, hair.counts, radius=radius, base=base,
                                   cluster_ids=cluster_ids, through_points=through_points,

@@ -89,7 +89,7 @@ def read_usd_curves(path, *, max_memory=None, samples_per_segment: int = 4,
 
 def _read_guarded(path, limit, samples_per_segment):
     """:func:`_read_usd_curves` with usd-core's errors turned into :class:`HairFormatError`."""
-    from ..groom.memory import MemoryLimitError
+    from ..groom.errors import MemoryLimitError
 
     try:
         return _read_usd_curves(path, max_memory=limit, samples_per_segment=samples_per_segment)
@@ -715,7 +715,7 @@ def _write_base(stage, mesh):
 
 def write_groom_usd(groom, path) -> Path:
     """A groom as USD: its NURBS centrelines as exact cubic Bezier ``BasisCurves``, the base a ``Mesh``."""
-    from .. import __version__
+    from .._version import __version__
 
     strands = groom.strands
     control = np.asarray(groom.control_points, dtype=np.float64)

@@ -14,7 +14,7 @@ import pyvista as pv
 
 from .messages import quiet_vtk
 from .polydata import shape_mesh
-from ..groom.params import ParamError
+from ..groom.errors import ParamError
 from ..groom.shapes import (Shape, plane_shape, sphere_shape, sphere_surface, torus_shape,
                      torus_surface)
 

@@ -39,7 +39,7 @@ def density_mesh(groom, *, resolution: int | None = None):
         resolution = check_int(resolution, "resolution", minimum=3, maximum=4096)
         if shape.kind not in ("plane", "sphere", "torus"):
             raise ValueError(f"resolution applies to the plane, sphere and torus, not a {shape.kind} base")
-        from ..groom.model import make_shape
+        from ..groom.growing import make_shape
 
         shape = make_shape(groom.params.replace(base_resolution=resolution))
     counts, areas = cell_counts(shape, groom.roots, groom.root_uv)

@@ -20,7 +20,7 @@ import time
 import traceback
 from pathlib import Path
 
-from ..groom.params import ParamError
+from ..groom.errors import ParamError
 from .spec import Task, default_render, load_spec
 
 #: Modules a sweep needs beyond hairvtk's own (``pip install hairvtk[sweep]``).
@@ -154,15 +154,12 @@ def run_task(task: Task, outdir, render: dict | None, reference: dict | None = N
 
 def _make_groom(task: Task, render):
     if task.kind == "file":
-        import hairvtk
+        from ..io.load import load
 
-        loader = getattr(hairvtk, "load", None)
-        if loader is None:
-            raise ParamError(f"reading hair files needs hairvtk.load, which this hairvtk "
-                             f"({hairvtk.__version__}) does not have: {task.file!r}")
         options = {k: v for k, v in task.params.items() if k != "scale"}  # scale: for scores
-        return loader(task.file, **options)
-    from .. import HairParams, grow
+        return load(task.file, **options)
+    from ..groom.params import HairParams
+    from ..mesh.grooms import grow
 
     params = HairParams.from_dict(task.params)
     _memory_guard(params)
@@ -180,7 +177,8 @@ def _reference_groom(reference: dict):
     text = json.dumps({k: reference.get(k) for k in ("params", "file")}, sort_keys=True)
     if _REFERENCE[0] != text:
         if "params" in reference:
-            from .. import HairParams, grow
+            from ..groom.params import HairParams
+            from ..mesh.grooms import grow
 
             groom = grow(HairParams.from_dict(reference["params"]), tessellate=False,
                          progress=False)

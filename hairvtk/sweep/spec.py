@@ -47,7 +47,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ..groom.params import HairParams, ParamError
+from ..groom.errors import ParamError
+from ..groom.params import HairParams
 
 #: Top-level keys a spec may have.
 SPEC_KEYS = ("description", "params", "grid", "random", "seeds", "render", "files", "reference")
@@ -529,13 +530,10 @@ def _render(value, fail) -> dict:
 
 
 def load_options() -> list[str]:
-    """The keyword options ``hairvtk.load`` accepts (from its signature; empty without it)."""
-    import hairvtk
+    """The keyword options ``hairvtk.load`` accepts (from its signature)."""
+    from ..io.load import load
 
-    loader = getattr(hairvtk, "load", None)
-    if loader is None:
-        return []
-    return [name for name, p in inspect.signature(loader).parameters.items()
+    return [name for name, p in inspect.signature(load).parameters.items()
             if p.kind == p.KEYWORD_ONLY]
 
 

@@ -787,7 +787,7 @@ def show_groom(groom, **kwargs):
 
 
 def _metadata(params_json: str, window_size, **options) -> dict:
-    from .. import __version__
+    from .._version import __version__
 
     data = {"hairvtk:params": params_json, "hairvtk:window_size": f"{window_size[0]}x{window_size[1]}",
             "Software": f"hairvtk {__version__}"}

@@ -158,7 +158,7 @@ def draw_circle(figure: Figure, path: Path, window_size, view=None) -> None:
 
 def draw_strand(figure: Figure, path: Path, window_size, view=None) -> None:
     """Figure 2: one strand as (a) wireframe and (b) smooth, side by side."""
-    from ..groom.model import grow
+    from ..groom.growing import grow
     from .figure import plotter
 
     look = _view(view)["look"]
@@ -188,7 +188,7 @@ def _side_view(scene, groom) -> None:
 
 def draw_cluster(figure: Figure, path: Path, window_size, view=None) -> None:
     """Figures 3 and 4: one cluster of 50 strands, messy or combed."""
-    from ..groom.model import grow
+    from ..groom.growing import grow
     from .figure import render
 
     groom = grow(figure.params)
@@ -198,7 +198,7 @@ def draw_cluster(figure: Figure, path: Path, window_size, view=None) -> None:
 
 def draw_base(figure: Figure, path: Path, window_size, view=None) -> None:
     """Figures 5-7: the plane, the sphere and the torus with their tessellation."""
-    from ..groom.model import make_shape
+    from ..groom.growing import make_shape
     from ..mesh.polydata import shape_mesh
 
     look = _view(view)["look"]
@@ -223,7 +223,7 @@ def draw_vertex_strand(figure: Figure, path: Path, window_size, view=None) -> No
     """Figure 8: a strand rooted on a vertex of the tessellated sphere, its normal as an arrow."""
     import pyvista as pv
 
-    from ..groom.model import grow
+    from ..groom.growing import grow
     from .figure import plotter
 
     groom = grow(figure.params)
@@ -258,7 +258,7 @@ def draw_vertex_strand(figure: Figure, path: Path, window_size, view=None) -> No
 
 def draw_preset(figure: Figure, path: Path, window_size, view=None) -> None:
     """Figures 11-16: the paper's 5,000-strand results."""
-    from ..groom.model import grow
+    from ..groom.growing import grow
     from .figure import render
 
     groom = grow(figure.params)
@@ -421,7 +421,7 @@ def make_figures(outdir, *, force: bool = False, only=None, window_size=(1024, 7
         ``seconds``, ``inputs_hash`` and ``status`` (``"written"``,
         ``"up to date"`` or ``"skipped"`` with a ``reason``).
     """
-    from .. import __version__
+    from .._version import __version__
     from .._checks import check_int
 
     from .camera import check_camera

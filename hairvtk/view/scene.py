@@ -217,7 +217,7 @@ class Scene:
         self.base_sizes = {}
         start = time.perf_counter()
         if params is not None and groom is None:
-            from ..groom import grow
+            from ..mesh.grooms import grow
 
             groom = grow(params, tessellate=False)  # each level of detail samples its own
         #: The groom before the scene's modifiers (a loaded one; for a grown one, None).
@@ -458,7 +458,7 @@ class Scene:
         bool
             Whether the groom was regrown.
         """
-        from ..groom import grow
+        from ..mesh.grooms import grow
 
         if not self.regrowable:
             raise ValueError("this groom was loaded from a file and is not regrown")

@@ -8,7 +8,11 @@ import numpy as np
 
 from ..._checks import check_float, check_int
 from ..curves import Curves
-from ..memory import MemoryLimitError, available_memory
+from ..errors import MemoryLimitError
+from ..growing import grow
+from ..memory import available_memory
+from ..model import Groom
+from ..modifiers import Modifier, apply_modifiers, check_modifiers, modify
 from ..params import HairParams
 from .colliders import collider_for
 from .follow import Follower, chains
@@ -169,6 +173,15 @@ class Rig:
     frames are kept. The guides' own points follow them by arc length
     (:class:`~hairvtk.groom.dynamics.follow.Follower`), so frame 0 is the groom.
 
+    Parameters
+    ----------
+    source : Groom or HairParams
+    modifiers : sequence of dict, optional
+        A stack to run on a groom's strands (as for :func:`simulate`).
+    shape : Shape, optional
+        The base of ``HairParams`` whose base is a mesh file, read above the
+        groom layer (as for :func:`simulate`).
+
     Attributes
     ----------
     guides : Curves
@@ -177,8 +190,7 @@ class Rig:
         The solver's chains at rest, one a guide, of its point count up to 32.
     """
 
-    def __init__(self, source, *, modifiers=None):
-        from ..model import Groom, grow
+    def __init__(self, source, *, modifiers=None, shape=None):
 
         params = source if isinstance(source, HairParams) else getattr(source, "params", None)
         if not isinstance(source, (HairParams, Groom)):
@@ -199,7 +211,7 @@ class Rig:
         self.params = params
         prefix = params.replace(modifiers=params.modifiers[:split] if split is not None
                                 else params.modifiers)
-        guide_groom = grow(prefix, tessellate=False)
+        guide_groom = grow(prefix, tessellate=False, shape=shape)
         self.template, self.shape = guide_groom, guide_groom.shape
         self._chains(guide_groom.strands)
         self.metadata = dict(getattr(source, "metadata", {}) or {})
@@ -207,8 +219,6 @@ class Rig:
         if split is None:
             self.suffix = None
             return
-        from ..modifiers import Modifier
-
         suffix = [Modifier.from_dict(m, name=f"modifiers[{split + i}]")
                   for i, m in enumerate(params.modifiers[split:])]
         if params.length_scale == "base" and self.shape is not None:
@@ -226,8 +236,6 @@ class Rig:
     def _loaded(self, groom, modifiers):
         """A groom with a stack of its own to run (a loaded file's ``--modifier``): the strands
         before ``interpolate`` are the guides, its children follow them."""
-        from ..modifiers import check_modifiers, modify
-
         stack = list(check_modifiers(modifiers))
         split = _interpolate_index(stack)
         before = stack if split is None else stack[:split]
@@ -257,16 +265,12 @@ class Rig:
             from them by the modifiers after ``interpolate`` (the plan computed once,
             kept in ``memo``). With the chains at rest, the groom itself, bit for bit.
         """
-        from ..model import Groom
-
         strands = self.guides.replace(points=self.follower.points(chain_points))
         t = self.template
         if self.suffix is None:
             return Groom(strands, through_points=t.through_points, base=t.shape, params=t.params,
                          samples_along=t.samples_along, samples_around=t.samples_around,
                          rings=t.rings, metadata=t.metadata)
-        from ..modifiers import apply_modifiers
-
         params = self.params
         out, along = apply_modifiers(strands, params, modifiers=self.suffix, shape=self.shape,
                                      length_scale="absolute", first_index=self.split, memo=self.memo,
@@ -321,14 +325,14 @@ class Simulation:
 
     def __init__(self, groom_or_params, *, fps=30.0, substeps=None, gravity=None, wind=None,
                  turbulence=0.0, stiffness=STIFFNESS, damping=DAMPING, seed=None, rigidity=None,
-                 thickness=None, sdf=None, collide=True, modifiers=None):
+                 thickness=None, sdf=None, collide=True, modifiers=None, shape=None):
         settings = check_settings(seconds=1.0, fps=fps, substeps=substeps, gravity=gravity,
                                   wind=wind, turbulence=turbulence, stiffness=stiffness,
                                   damping=damping, seed=seed, rigidity=rigidity,
                                   thickness=thickness)
         self.settings = settings
         self.rig = rig = (groom_or_params if isinstance(groom_or_params, Rig)
-                          else Rig(groom_or_params, modifiers=modifiers))
+                          else Rig(groom_or_params, modifiers=modifiers, shape=shape))
         self.fps = settings["fps"]
         g0 = STANDARD_GRAVITY / meters_per_unit(rig)
         self.gravity = (up_axis(rig) * -g0 + 0.0 if settings["gravity"] is None
@@ -349,10 +353,6 @@ class Simulation:
         shape = rig.shape
         self.collider = None
         if collide and shape is not None:
-            if shape.kind == "mesh" and sdf is None:
-                from ...mesh.sdf import signed_distance_grid  # the VTK edge, once
-
-                sdf = signed_distance_grid(shape)
             self.collider = collider_for(shape, sdf=sdf)
             # a point the groom puts nearer the base than the thickness keeps its own distance:
             # the groom at rest is never pushed
@@ -439,7 +439,7 @@ def _across(push, x):
 def simulate(groom_or_params, *, seconds, fps=30, substeps=None, gravity=None, wind=None,
              turbulence=0.0, stiffness=STIFFNESS, damping=DAMPING, seed=None, rigidity=None,
              thickness=None, sdf=None, collide=True, progress=None, max_memory=None,
-             modifiers=None):
+             modifiers=None, shape=None):
     """Hair that moves: the groom's guides as inextensible XPBD chains, children following.
 
     Parameters
@@ -476,8 +476,10 @@ def simulate(groom_or_params, *, seconds, fps=30, substeps=None, gravity=None, w
     thickness : float, optional
         Collision thickness: how far points stay from the base (default: the strand radius).
     sdf : (origin, spacing, values), optional
-        A mesh base's signed-distance grid (default: built at the mesh edge,
-        :func:`hairvtk.mesh.sdf.signed_distance_grid`).
+        A mesh base's signed-distance grid, needed to collide with a mesh
+        base: the groom layer does not build it (VTK does,
+        :func:`hairvtk.mesh.sdf.signed_distance_grid`; :func:`hairvtk.simulate`
+        builds it).
     collide : bool, default: True
         Collide with the base.
     progress : bool, optional
@@ -489,6 +491,10 @@ def simulate(groom_or_params, *, seconds, fps=30, substeps=None, gravity=None, w
         A stack to run on a :class:`~hairvtk.Groom`'s strands (a loaded file's, as
         :func:`~hairvtk.groom.modifiers.modify` would): with ``interpolate``, the
         strands before it are simulated and its children follow them.
+    shape : Shape, optional
+        The base of ``HairParams`` whose base is a mesh file, read above the
+        groom layer (:func:`~hairvtk.groom.growing.make_shape`; :func:`hairvtk.simulate`
+        reads it).
 
     Returns
     -------
@@ -506,7 +512,8 @@ def simulate(groom_or_params, *, seconds, fps=30, substeps=None, gravity=None, w
                               rigidity=rigidity, thickness=thickness)
     n_frames = int(round(settings["seconds"] * settings["fps"])) + 1
     rig = groom_or_params if isinstance(groom_or_params, Rig) else Rig(groom_or_params,
-                                                                       modifiers=modifiers)
+                                                                       modifiers=modifiers,
+                                                                       shape=shape)
     limit = _limit(rig, max_memory)
     n_guide = rig.chains.n_points
     need = n_frames * n_guide * 12
@@ -628,34 +635,3 @@ class Animation:
                 out[i] = self.frame(i).strands.points if i else self.rest.strands.points
             self._points = out
         return self._points
-
-    def save(self, path, **options):
-        """Write the animation: ``.npz``, ``.usd``/``.usda``/``.usdc`` (time-sampled), ``.mp4``/``.gif``.
-
-        Video options (``window_size``, ``look``, ``camera``, ``lod``, ``client``, ``workers``,
-        ``progress``) go to :func:`hairvtk.view.animation.write_video`.
-
-        Parameters
-        ----------
-        path : str or Path
-            Its suffix picks the format.
-        **options
-            For a video only (others raise ``TypeError``).
-
-        Returns
-        -------
-        Path
-            The path written.
-        """
-        from pathlib import Path
-
-        from ...io.animation import VIDEO_SUFFIXES, save_animation
-
-        if Path(path).suffix.lower() in VIDEO_SUFFIXES:  # pictures: the view layer draws them
-            from ...view.animation import write_video
-
-            return write_video(self, path, **options)
-        if options:
-            raise TypeError(f"{', '.join(sorted(options))}: options of a video, not of "
-                            f"{Path(path).suffix or path!r}")
-        return save_animation(self, path)

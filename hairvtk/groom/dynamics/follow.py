@@ -87,7 +87,7 @@ def chains(curves: Curves, *, through_points: bool):
     arcs : (n_points,) float ndarray
         Every point's arc length along its centreline (0 at the root), laid out as ``curves``.
     """
-    from ..modifiers.base import arc_lengths, resample
+    from ..modifiers.state import arc_lengths, resample
 
     counts = chain_counts(curves.counts)
     starts = np.zeros(len(counts) + 1, np.int64)

@@ -5,8 +5,9 @@ from __future__ import annotations
 import numpy as np
 
 from ..growth import tangent_frames
-from .base import (PER_STRAND, Modifier, Param, each_block, keep_length, per_strand, register,
-                   value_max)
+from .pool import each_block
+from .schema import PER_STRAND, Modifier, Param, register, value_max
+from .state import keep_length, per_strand
 
 #: With ``shape="root"``, the pull rises from 0 at the root over this fraction of the strand.
 ROOT_RAMP = 0.1

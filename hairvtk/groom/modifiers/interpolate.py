@@ -6,7 +6,8 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from ..growth import tangent_frames
-from .base import Modifier, Param, State, register, state_bytes
+from .schema import Modifier, Param, register
+from .state import State, state_bytes
 
 #: Rounds of candidate roots drawn to place ``count`` children under a density map.
 MAX_ROUNDS = 200

@@ -4,7 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from .base import Modifier, Param, each_block, dot, per_strand, register, resample
+from .pool import each_block
+from .schema import Modifier, Param, register
+from .state import dot, per_strand, resample
 
 #: Points per span of the paper's centreline when a modifier needs points on the curve.
 POINTS_PER_SPAN = 4

@@ -5,11 +5,12 @@ from __future__ import annotations
 import numpy as np
 
 from ..growth import tangent_frames
-from .base import (PER_STRAND, Modifier, Param, arc_lengths, each_block, dot, edge_lengths,
-                   register, smoothstep, tangents, value_max)
+from .pool import each_block
+from .schema import PER_STRAND, Modifier, Param, register, value_max
+from .state import arc_lengths, dot, edge_lengths, smoothstep, tangents
 
 #: Points per curl turn: the centreline through 16 points a turn (sharpened, see
-#: :func:`hairvtk.groom.modifiers.sharpen`) keeps the helix's radius to 0.1 %.
+#: :func:`hairvtk.groom.modifiers.stack.sharpen`) keeps the helix's radius to 0.1 %.
 POINTS_PER_TURN = 16
 #: With ``start > 0``, a curl's radius grows from 0 over this many turns after it.
 RAMP_TURNS = 0.25
@@ -144,7 +145,7 @@ class Curl(Modifier):
             frequency radius)^2)`` times, and up to ``4 radius`` more where the
             curl begins (the largest ``radius`` and ``frequency``, a map's larger end).
         n_bytes : int
-            :data:`~hairvtk.groom.modifiers.base.PER_STRAND` bytes a strand (the
+            :data:`~hairvtk.groom.modifiers.schema.PER_STRAND` bytes a strand (the
             phases and the first frames) and one a parameter given as a map.
         """
         radius, frequency = value_max(self.values["radius"]), value_max(self.values["frequency"])

@@ -1,0 +1,320 @@
+"""The strands while a modifier stack runs, and the kernels that work on them.
+
+While a stack runs the strands are a :class:`State`: planar arrays
+``(3, n, m)`` of points relative to their roots (the roots float64, apart),
+:data:`DENSE_DTYPE` for points on the curve. The kernels here (arc lengths,
+tangents, resampling by arc length, keeping lengths) are vectorized over all
+the strands of a block and their points: numpy only, no loop over strands.
+:class:`Sizes` and :func:`state_bytes` are how the memory guard counts a state
+before it is made.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from ...nurbs.exact import dot3
+from .schema import map_values
+
+#: Working precision of points on the curve (``State.dense``): float32, relative to the
+#: root. Its rounding (6e-8 of a strand's length) is far below the dense samples' own
+#: error (the chords of :data:`~hairvtk.groom.modifiers.stack.FINE` samples a span, 1e-3 of a
+#: span); the roots stay float64, exact. A control polygon (not dense) stays float64.
+DENSE_DTYPE = np.float32
+
+
+
+@dataclasses.dataclass(frozen=True)
+class Sizes:
+    """The strands a modifier is handed, as the memory guard counts them.
+
+    Attributes
+    ----------
+    n : int
+        Strands.
+    m : int
+        Points along each.
+    width : int
+        Values carried along them besides the radius (:data:`CARRIED`: colour 3,
+        opacity 1).
+    itemsize : int
+        Bytes of a coordinate: 4 for points on the curve (:data:`DENSE_DTYPE`),
+        8 for a control polygon.
+    clusters : int
+        Most clusters among them (``cluster_id`` + 1; 0 without clusters).
+    longest : float
+        Length of the longest strand, or a bound on it (frizz's kinks follow it).
+    extent : float
+        Diagonal of the box around the roots and the base (how far clump moves a root).
+    curve_bytes : int
+        Bytes of the curve attributes of one strand (``direction``, ``cluster_id``, ...).
+    """
+
+    n: int
+    m: int
+    width: int = 0
+    itemsize: int = 4
+    clusters: int = 0
+    longest: float = 0.0
+    extent: float = 0.0
+    curve_bytes: int = 0
+
+    def replace(self, **changes) -> "Sizes":
+        """A copy with some fields changed.
+
+        Parameters
+        ----------
+        **changes
+            Fields and their new values.
+
+        Returns
+        -------
+        Sizes
+        """
+        return dataclasses.replace(self, **changes)
+
+
+def state_bytes(sizes: Sizes) -> int:
+    """Bytes of a :class:`State` of ``sizes``: the roots and curve attributes a strand,
+    and points, radius and carried values a point."""
+    points = sizes.n * sizes.m * sizes.itemsize * (4 + sizes.width)
+    return sizes.n * (3 * 8 + sizes.curve_bytes) + points
+
+
+class State:
+    """The strands while a stack runs: every strand ``m`` points.
+
+    The modifiers change ``xyz`` and ``radius`` in place (the stack owns them).
+
+    Attributes
+    ----------
+    roots : (n, 3) float64 ndarray
+    xyz : (3, n, m) ndarray
+        Centreline control points relative to the root, planar (one
+        ``(n, m)`` array per coordinate): :data:`DENSE_DTYPE` when ``dense``
+        (points on the curve at even arc length, what most modifiers need),
+        float64 for the original control polygon.
+    radius : (n, m) ndarray
+    curve_data : dict of (n, ...) ndarray
+        ``root``, ``direction``, ``cluster_id``, ``root_uv`` (and any other).
+    shape : Shape or None
+        The base.
+    dense : bool
+    point_data : dict of (w, n, m) ndarray
+        The other values along the strands the stack carries (:data:`CARRIED`:
+        colour, ``w = 3``, and opacity, ``w = 1``), planar as ``xyz``; every
+        modifier that resamples or combines the radius does the same to them.
+    """
+
+    def __init__(self, roots, xyz, radius, curve_data, *, shape=None, dense=False, params=None,
+                 point_data=None):
+        self.roots, self.xyz, self.radius = roots, xyz, radius
+        self.curve_data = curve_data
+        self.shape, self.dense, self.params = shape, dense, params
+        self.point_data = {} if point_data is None else point_data
+        #: What a modifier may keep between frames of an animation (``{key: value}``), or None.
+        self.memo, self.memo_key = None, 0
+
+    @classmethod
+    def from_points(cls, points, radius, curve_data, *, dtype=float, **options) -> "State":
+        """A state from points ``(n, m, 3)`` (copied)."""
+        points = np.asarray(points, dtype=float)
+        roots = points[:, 0].copy()
+        xyz = np.ascontiguousarray((points - roots[:, None]).transpose(2, 0, 1), dtype=dtype)
+        return cls(roots, xyz, np.asarray(radius, dtype=dtype).copy(), curve_data, **options)
+
+    @property
+    def n(self) -> int:
+        return self.xyz.shape[1]
+
+    @property
+    def m(self) -> int:
+        return self.xyz.shape[2]
+
+    @property
+    def dtype(self):
+        return self.xyz.dtype
+
+    @property
+    def root_uv(self):
+        return self.curve_data.get("root_uv")
+
+    @property
+    def directions(self):
+        direction = self.curve_data.get("direction")
+        if direction is None:
+            first = self.xyz[:, :, 1].T.astype(float)
+            direction = first / np.maximum(np.linalg.norm(first, axis=1, keepdims=True), 1e-300)
+        return direction
+
+    def values(self, modifier, key):
+        """Parameter ``key`` of ``modifier`` per strand: a float or ``(n,)`` from its map."""
+        return map_values(modifier.values[key], self.root_uv, self.n, f"{modifier.kind}.{key}")
+
+    def per_strand(self, modifier, key):
+        """Parameter ``key`` per strand as ``(n, 1)`` in the working dtype."""
+        return per_strand(self.values(modifier, key), self.n, self.dtype)
+
+
+#: Point attributes the stack carries besides the radius: the strands' own colour and opacity.
+CARRIED = ("color", "opacity")
+
+
+def carried_rows(strands) -> dict:
+    """The :data:`CARRIED` point attributes of ``strands`` (a Curves), ``{name: (n_points, w)}`` float."""
+    out = {}
+    for name in CARRIED:
+        if name in strands.point_data or name in strands.curve_data:
+            values = np.asarray(strands.point_attribute_per_point(name, 0.0), dtype=float)
+            out[name] = values.reshape(len(values), -1)
+    return out
+
+
+def per_strand(value, n, dtype=float):
+    """A float or ``(n,)`` array as ``(n, 1)`` for broadcasting along the strands."""
+    return np.broadcast_to(np.asarray(value, dtype=dtype), (n,))[:, None]
+
+
+def edge_lengths(edges):
+    """Lengths ``(c, m - 1)`` of planar edge vectors ``(3, c, m - 1)`` (``xyz[..., 1:] - xyz[..., :-1]``)."""
+    return np.sqrt(dot(edges, edges))
+
+
+def arc_lengths(xyz, lengths=None):
+    """Cumulative arc length ``(c, m)`` of planar polylines ``(3, c, m)``, 0 at the root."""
+    if lengths is None:
+        lengths = edge_lengths(xyz[..., 1:] - xyz[..., :-1])
+    out = np.empty(xyz.shape[1:], xyz.dtype)
+    out[:, 0] = 0.0
+    np.cumsum(lengths, axis=1, out=out[:, 1:])
+    return out
+
+
+def dot(a, b):
+    """Dot products of planar vectors, the coordinates first (``(3, c, m)``: ``(c, m)``)."""
+    return dot3(a, b)
+
+
+def normalize(vectors):
+    """Planar vectors (coordinates first) scaled to unit length in place (zero ones stay zero)."""
+    inverse = dot(vectors, vectors)
+    np.sqrt(inverse, out=inverse)
+    np.maximum(inverse, np.finfo(vectors.dtype).tiny, out=inverse)
+    np.divide(1.0, inverse, out=inverse)
+    vectors *= inverse
+    return vectors
+
+
+def tangents(xyz, edges=None):
+    """Unit tangents ``(3, c, m)`` of planar polylines by central differences (one-sided at the ends).
+
+    The same rule as :func:`hairvtk.groom.tubes.centerline_tangents`;
+    ``edges`` are ``xyz[..., 1:] - xyz[..., :-1]`` when known.
+    """
+    out = np.empty_like(xyz)
+    if edges is None:
+        np.subtract(xyz[..., 2:], xyz[..., :-2], out=out[..., 1:-1])
+        np.subtract(xyz[..., 1], xyz[..., 0], out=out[..., 0])
+        np.subtract(xyz[..., -1], xyz[..., -2], out=out[..., -1])
+    else:
+        np.add(edges[..., 1:], edges[..., :-1], out=out[..., 1:-1])
+        out[..., 0], out[..., -1] = edges[..., 0], edges[..., -1]
+    return normalize(out)
+
+
+def resample(xyz, m, *, stop=None, extra=None, lengths=None, out=None):
+    """Planar polylines resampled at ``m`` points of even arc length, vectorized over all of them.
+
+    Parameters
+    ----------
+    xyz : (d, c, k) ndarray
+        The points (``d = 3``), or the points and more values (``d > 3``:
+        resampled alike; the lengths are those of the first three).
+    m : int
+    stop : (c,) ndarray, optional
+        Fraction of each polyline's length to keep (default 1: all of it).
+    extra : (c, k) or (e, c, k) ndarray, optional
+        Values along the polylines (radius; colour) resampled the same way.
+    lengths : (c, k) ndarray, optional
+        The polylines' :func:`arc_lengths`, when known.
+    out : (d, c, m) ndarray, optional
+        Where to write the points (it may be ``xyz`` itself when ``k == m``).
+
+    Returns
+    -------
+    xyz : (d, c, m) ndarray
+    extra : (c, m) or (e, c, m) ndarray or None
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> line = np.array([[[0, 0, 0], [1, 0, 0], [3, 0, 0.0]]]).transpose(2, 0, 1)  # planar
+    >>> resample(line, 4)[0][0].tolist()
+    [[0.0, 1.0, 2.0, 3.0]]
+    """
+    _, c, k = xyz.shape
+    cumulative = arc_lengths(xyz[:3]) if lengths is None else lengths
+    step = cumulative[:, -1] / (m - 1)
+    if stop is not None:
+        step = step * np.asarray(stop, dtype=xyz.dtype)
+    step = np.maximum(step, np.finfo(xyz.dtype).tiny)[:, None]
+    # target j (at j * step) lies on edge i when first[i] <= j < first[i + 1], first[i] the first
+    # target at or after point i: each edge repeated for its targets (no search), the targets
+    # past the last point on the last edge
+    first = np.ceil(cumulative / step)
+    np.minimum(first, m, out=first)
+    first = first.astype(np.intp)
+    counts = np.zeros((c, k), np.intp)
+    np.subtract(first[:, 1:], first[:, :-1], out=counts[:, :-1])
+    counts[:, -2] += m - first[:, -1]
+    index = np.repeat(np.arange(c * k), counts.ravel()).reshape(c, m)  # into the flat (c * k) rows
+    after = index + 1
+    low = cumulative.take(index)
+    span = cumulative.take(after)
+    span -= low
+    np.maximum(span, np.finfo(xyz.dtype).tiny, out=span)
+    t = np.arange(m, dtype=xyz.dtype) * step
+    t -= low
+    t /= span
+    np.clip(t, 0.0, 1.0, out=t)
+
+    def lerp(values, out=None):
+        flat = values.reshape(*values.shape[:-2], c * k)
+        a = flat.take(index, axis=-1)
+        b = flat.take(after, axis=-1)
+        b -= a
+        b *= t
+        return np.add(b, a, out=b if out is None else out)
+
+    if extra is None:
+        return lerp(xyz, out), None
+    if np.all(extra == extra[..., :1]):  # constant along every polyline: it stays so, exactly
+        return lerp(xyz, out), np.repeat(extra[..., :1], m, axis=-1)
+    return lerp(xyz, out), lerp(extra)
+
+
+def keep_length(new, old):
+    """Planar ``new`` polylines ``(3, c, m)`` with every edge scaled back to its length in ``old``.
+
+    Both relative to the same root (``[..., 0]`` is 0). The edges keep their
+    new directions, so the shape is the new one and the length the old one.
+    """
+    old_length = edge_lengths(old[..., 1:] - old[..., :-1])
+    edges = new[..., 1:] - new[..., :-1]
+    length = np.sqrt(dot(edges, edges))
+    np.maximum(length, np.finfo(new.dtype).tiny, out=length)
+    np.divide(old_length, length, out=length)
+    edges *= length
+    out = np.empty_like(new)
+    out[..., 0] = new[..., 0]
+    np.cumsum(edges, axis=-1, out=out[..., 1:])
+    out[..., 1:] += new[..., :1]
+    return out
+
+
+def smoothstep(x):
+    """``3x^2 - 2x^3`` on ``[0, 1]``, 0 below and 1 above."""
+    x = np.clip(x, 0.0, 1.0)
+    return x * x * (3.0 - 2.0 * x)
