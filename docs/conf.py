@@ -144,6 +144,7 @@ DOCSTRINGS_TO_COMPLETE = [
     "io/atomic.py",
     "io/convert.py",
     "io/hair.py",
+    "io/arrays.py",
     "io/load.py",
     "io/meshes.py",
     "io/salon.py",

@@ -20,7 +20,7 @@ test on, two kernels at a time, beside the other tests (which mostly keep one
 core of the two busy); each notebook's test waits for its own.
 
 Readers that run in a child process (VTK's legacy reader, usd-core: see
-``hairvtk.io.load.read_isolated``) run in this process instead, on the valid
+``hairvtk.io.sandbox.read_isolated``) run in this process instead, on the valid
 files the tests write, with the same arrays and errors back; tests marked
 ``subprocess`` get the real child (the damaged-file tests, and one test that
 the two agree).
@@ -242,19 +242,19 @@ def _readers_in_process(request, monkeypatch):
     except in tests marked ``subprocess``."""
     if request.node.get_closest_marker("subprocess"):
         return
-    load = importlib.import_module("hairvtk.io.load")  # hairvtk.io.load is also a function
-    monkeypatch.setattr(load, "read_isolated", read_in_process)
+    monkeypatch.setattr(importlib.import_module("hairvtk.io.sandbox"), "read_isolated",
+                        read_in_process)
 
 
 def read_in_process(module, function, path, limit, *args, library):
-    """:func:`hairvtk.io.load.read_isolated` without the child: the same call as the child
+    """:func:`hairvtk.io.sandbox.read_isolated` without the child: the same call as the child
     makes, the same round trip of the arrays through ``.npz``, the same errors."""
     import tempfile
     from pathlib import Path
 
     from hairvtk.groom.errors import MemoryLimitError
     from hairvtk.io import HairFormatError
-    from hairvtk.io.load import load_arrays, save_arrays
+    from hairvtk.io.arrays import load_arrays, save_arrays
 
     read = getattr(importlib.import_module(module), function)
     try:

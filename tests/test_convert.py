@@ -66,7 +66,8 @@ def test_the_child_reader_gives_what_the_reader_in_process_gives(tmp_path):
     """The readers that run in a child process (VTK's legacy reader, usd-core's) give the same
     arrays through the child as in this process, where the rest of the suite reads the files
     it writes (tests/conftest.py)."""
-    from hairvtk.io.load import read_isolated, read_limit
+    from hairvtk.io.arrays import read_limit
+    from hairvtk.io.sandbox import read_isolated
 
     rng = np.random.default_rng(3)
     counts = np.array([2, 7, 3])
@@ -74,7 +75,7 @@ def test_the_child_reader_gives_what_the_reader_in_process_gives(tmp_path):
                       rng.random(counts.sum()) + 0.05, {},
                       {"cluster_id": np.array([0, 1, 1], np.int32)}, {})
     pytest.importorskip("pxr")  # usd-core's readers are two of the three (a failure under CI)
-    readers = {".vtk": ("hairvtk.io.load", "_read_polylines_child", (), "VTK")}
+    readers = {".vtk": ("hairvtk.io.vtk_lines", "_read_polylines_child", (), "VTK")}
     readers.update({suffix: ("hairvtk.io.usd", "_read_guarded", (4,), "usd-core")
                     for suffix in (".usda", ".usdc")})
     for suffix, (module, function, args, library) in readers.items():

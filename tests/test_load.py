@@ -14,7 +14,8 @@ from hairvtk import Groom, MemoryLimitError, grow
 from hairvtk.io import HairArrays, HairFormatError, HairFormatWarning, load, read_curves
 from hairvtk.io.convert import curves_of_groom, save_curves
 from hairvtk.io.hair import write_hair
-from hairvtk.io.load import DEFAULT_RADIUS_FRACTION, read_polylines
+from hairvtk.io.load import DEFAULT_RADIUS_FRACTION
+from hairvtk.io.vtk_lines import read_polylines
 from hairvtk.io.salon import MAX_POINTS, read_salon_arrays, strand_headers, write_salon
 
 
@@ -413,7 +414,7 @@ def test_memory_guard_on_a_huge_header(tmp_path):
     tracemalloc.stop()
     assert peak < 1 << 20
     with pytest.raises(MemoryLimitError):
-        from hairvtk.io.load import check_read_memory
+        from hairvtk.io.arrays import check_read_memory
 
         check_read_memory(path, 2.0**50)
 

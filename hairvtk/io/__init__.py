@@ -2,10 +2,11 @@
 
 from .atomic import (OutputError, atomic_path, check_output_path, read_png_metadata, save_png,
                      write_bytes_atomic, write_text_atomic)
-from .hair import HairFormatError, read_hair, read_hair_arrays, write_hair
+from .arrays import HairArrays
+from .errors import HairFormatError, HairFormatWarning
+from .hair import read_hair, read_hair_arrays, write_hair
 from .meshes import EXPORT_SUFFIXES, export, write_mesh
-from .hair import HairFormatWarning
-from .load import LOAD_SUFFIXES, HairArrays, load, read_curves
+from .load import LOAD_SUFFIXES, load, read_curves
 from .convert import convert, save_curves
 
 __all__ = ["EXPORT_SUFFIXES", "HairFormatError", "OutputError", "atomic_path", "check_output_path",

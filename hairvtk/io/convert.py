@@ -1,4 +1,4 @@
-"""Hair files to hair files: :func:`save_curves` writes :class:`~hairvtk.io.load.HairArrays`
+"""Hair files to hair files: :func:`save_curves` writes :class:`~hairvtk.io.arrays.HairArrays`
 to any format :func:`~hairvtk.io.load.load` reads, and :func:`convert` joins the two.
 
 The strands are written as read (their points, not a resampled centreline),
@@ -24,7 +24,8 @@ import numpy as np
 
 from .atomic import check_output_path, write_bytes_atomic
 from ..groom.curves import COLOR, OPACITY
-from .load import SAVE_SUFFIXES, HairArrays, look_arrays, read_curves
+from .arrays import HairArrays, look_arrays
+from .load import SAVE_SUFFIXES, read_curves
 
 
 def curves_of_groom(groom) -> HairArrays:

@@ -26,7 +26,8 @@ import warnings
 
 import numpy as np
 
-from .hair import BinaryReader, HairFormatWarning
+from .errors import HairFormatWarning
+from .hair import BinaryReader
 from .salon import strand_headers
 
 #: ``float32`` words per point: position, direction, label.
@@ -85,7 +86,7 @@ def read_ct2hair_arrays(path, *, max_memory: float | None = None) -> tuple[dict,
         if n_strands > n_words:
             raise bad(f"truncated: the count says {n_strands} strands (at least "
                       f"{4 + 4 * n_strands} bytes), the file has {size} bytes")
-        from .load import check_read_memory
+        from .arrays import check_read_memory
 
         check_read_memory(path, 3 * size + 32 * n_strands, max_memory=max_memory)
         words = np.empty(n_words, dtype="<i4")
@@ -124,7 +125,7 @@ def read_ct2hair_arrays(path, *, max_memory: float | None = None) -> tuple[dict,
 
 
 def read_ct2hair(path, *, max_memory: float | None = None):
-    """A CT2Hair ``.bin`` file as :class:`~hairvtk.io.load.HairArrays` (what :func:`hairvtk.load`
+    """A CT2Hair ``.bin`` file as :class:`~hairvtk.io.arrays.HairArrays` (what :func:`hairvtk.load`
     reads).
 
     Parameters
@@ -139,7 +140,7 @@ def read_ct2hair(path, *, max_memory: float | None = None):
         No radius (the file has none); point data ``orientation`` and ``label``;
         metadata ``n_strands_in_file`` and what was skipped.
     """
-    from .load import HairArrays
+    from .arrays import HairArrays
 
     arrays, info = read_ct2hair_arrays(path, max_memory=max_memory)
     metadata = {key: value for key, value in info.items() if value or key == "n_strands_in_file"}

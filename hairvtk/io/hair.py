@@ -45,14 +45,7 @@ from pathlib import Path
 import numpy as np
 
 from .atomic import check_output_path, write_bytes_atomic
-
-
-class HairFormatError(ValueError):
-    """A hair file is malformed; the message names the file and what is wrong."""
-
-
-class HairFormatWarning(UserWarning):
-    """A hair file has something the reference reader ignores (trailing bytes, unknown flags)."""
+from .errors import HairFormatError, HairFormatWarning
 
 
 HAIR_HEADER = struct.Struct("<4sIIIIff3f88s")  # 128 bytes
@@ -328,7 +321,7 @@ def read_hair_arrays(path, *, max_memory: float | None = None) -> tuple[dict, di
             raise bad(f"the header's default values are not finite: {defaults.tolist()}")
         if default_thickness < 0:
             raise bad(f"the header's default thickness is negative ({default_thickness})")
-        from .load import check_read_memory
+        from .arrays import check_read_memory
 
         check_read_memory(path, expected - HAIR_HEADER.size + 8 * n_hairs, max_memory=max_memory)
         body = np.empty(expected - HAIR_HEADER.size, dtype=np.uint8)

@@ -32,7 +32,8 @@ from pathlib import Path
 import numpy as np
 
 from .atomic import check_output_path, write_bytes_atomic
-from .hair import BinaryReader, HairFormatError, HairFormatWarning
+from .errors import HairFormatError, HairFormatWarning
+from .hair import BinaryReader
 
 #: The largest point count one strand may have.
 MAX_POINTS = 1 << 24
@@ -219,7 +220,7 @@ def read_salon_arrays(path, *, max_memory: float | None = None) -> tuple[dict, d
         if n_strands > n_words:
             raise bad(f"truncated: the count says {n_strands} strands (at least "
                       f"{4 + 4 * n_strands} bytes), the file has {size} bytes")
-        from .load import check_read_memory
+        from .arrays import check_read_memory
 
         check_read_memory(path, 2 * size + 32 * n_strands, max_memory=max_memory)
         words = np.empty(n_words, dtype="<i4")

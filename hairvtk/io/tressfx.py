@@ -45,7 +45,8 @@ from pathlib import Path
 import numpy as np
 
 from .atomic import check_output_path, write_bytes_atomic
-from .hair import BinaryReader, HairFormatWarning
+from .errors import HairFormatWarning
+from .hair import BinaryReader
 
 #: The header: version, strands, vertices per strand, five array offsets, 32 reserved words.
 TFX_HEADER = struct.Struct("<fII5I32I")  # 160 bytes
@@ -306,7 +307,7 @@ def read_tfx_arrays(path, *, max_memory: float | None = None) -> tuple[dict, dic
                           f"vertices need bytes {offset} to {offset + sizes[key]}, the file has "
                           f"{size}")
             end = max(end, offset + sizes[key])
-        from .load import check_read_memory
+        from .arrays import check_read_memory
 
         check_read_memory(path, 2 * sum(sizes[key] for key, offset in offsets.items()
                                         if offset or key == "positions") + 8 * n_strands,
@@ -348,7 +349,7 @@ def read_tfx_arrays(path, *, max_memory: float | None = None) -> tuple[dict, dic
 
 
 def read_tfx(path, *, max_memory: float | None = None):
-    """A TressFX ``.tfx`` file as :class:`~hairvtk.io.load.HairArrays` (what :func:`hairvtk.load`
+    """A TressFX ``.tfx`` file as :class:`~hairvtk.io.arrays.HairArrays` (what :func:`hairvtk.load`
     reads).
 
     Parameters
@@ -364,7 +365,7 @@ def read_tfx(path, *, max_memory: float | None = None):
         file has them, ``uv`` and ``color`` (RGBA); curve data ``strand_uv`` and
         ``thickness``; metadata ``version`` and ``vertices_per_strand``.
     """
-    from .load import HairArrays
+    from .arrays import HairArrays
 
     arrays, header = read_tfx_arrays(path, max_memory=max_memory)
     point_data = {"inverse_mass": arrays["inverse_mass"]}

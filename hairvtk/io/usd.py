@@ -38,7 +38,8 @@ import numpy as np
 from ..nurbs.cubic import (BASIS_MATRICES, basis_weights, evaluate_cubic,  # noqa: F401 (basis_weights)
                            quadratic_to_cubic_bezier, segment_layout, varying_at_samples)
 from ..groom.curves import COLOR, OPACITY
-from .hair import HAIR_DEFAULT_COLOR, HairFormatError
+from .errors import HairFormatError
+from .hair import HAIR_DEFAULT_COLOR
 
 #: What to install for USD files.
 USD_HINT = "USD files need usd-core: pip install hairvtk[usd] (or pip install usd-core)"
@@ -61,7 +62,7 @@ def _bad(path, what):
 
 def read_usd_curves(path, *, max_memory=None, samples_per_segment: int = 4,
                     isolate: bool = True):
-    """Every ``BasisCurves`` prim of a USD stage as :class:`~hairvtk.io.load.HairArrays`.
+    """Every ``BasisCurves`` prim of a USD stage as :class:`~hairvtk.io.arrays.HairArrays`.
 
     Points are taken to world space (each prim's local-to-world transform at
     the default time); the radius is half the ``widths``; cubic curves are
@@ -69,12 +70,13 @@ def read_usd_curves(path, *, max_memory=None, samples_per_segment: int = 4,
     (``uniform``) primvars are kept as curve attributes.
 
     The stage is read in a child process (``isolate=True``,
-    :func:`hairvtk.io.load.read_isolated`): usd-core's crate reader can crash
+    :func:`hairvtk.io.sandbox.read_isolated`): usd-core's crate reader can crash
     or exhaust memory on a damaged ``.usdc`` file (seen here: SIGSEGV and
     terabyte ``madvise`` calls on flipped bytes), and that must not take the
     caller with it. Any failure comes back as one :class:`HairFormatError` line.
     """
-    from .load import read_isolated, read_limit
+    from .arrays import read_limit
+    from .sandbox import read_isolated
 
     try:
         _pxr()
@@ -105,7 +107,7 @@ def _read_usd_curves(path, *, max_memory=None, samples_per_segment: int = 4):
     _pxr()
     from pxr import Tf, Usd, UsdGeom
 
-    from .load import HairArrays, check_read_memory
+    from .arrays import HairArrays, check_read_memory
 
     try:
         stage = Usd.Stage.Open(str(path))
