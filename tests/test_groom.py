@@ -340,3 +340,25 @@ def test_strand_surfaces_are_the_control_nets_nurbs_surfaces(changes):
         np.testing.assert_allclose(g.points[k], surface.evaluate(u, v), rtol=0, atol=2e-6 * scale)
         np.testing.assert_allclose(g.normals[k], surface.normals(u, v), rtol=0, atol=1e-3)
     np.testing.assert_allclose(np.linalg.norm(g.normals, axis=-1), 1.0, rtol=0, atol=1e-6)
+
+
+def test_presets_are_package_data_found_through_importlib_resources():
+    """The bundled presets are the package's own files (not ``sys.prefix``'s), and setup.cfg's
+    package data installs every one of them."""
+    import configparser
+    import fnmatch
+    from importlib import resources
+    from pathlib import Path
+
+    from hairvtk.groom import presets
+
+    folder = resources.files("hairvtk.groom") / "data"
+    files = sorted(p.name for p in folder.iterdir() if p.name.endswith(".json"))
+    assert len(files) == 10 and [f[:-len(".json")] for f in files] == presets.preset_names()
+    assert str(presets.preset_dir()) == str(folder)
+    assert "sys.prefix" not in Path(presets.__file__).read_text()
+    setup = configparser.ConfigParser()
+    setup.read(Path(__file__).resolve().parent.parent / "setup.cfg")
+    patterns = [p.strip() for p in setup["options.package_data"]["hairvtk.groom.data"].split(",")]
+    assert all(any(fnmatch.fnmatch(f, p) for p in patterns) for f in files)
+    assert not setup.has_section("options.data_files")  # nothing installed beside the package

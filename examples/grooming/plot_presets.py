@@ -2,7 +2,7 @@
 Presets made of modifiers
 =========================
 
-``data/presets/`` holds, beside the paper's Figures 11-16, grooms made only of modifiers:
+``hairvtk/groom/data/`` holds, beside the paper's Figures 11-16, grooms made only of modifiers:
 ``curly`` (clump, curl, frizz), ``wet`` (a tight clump and gravity), ``windblown`` (sideways
 gravity) and ``short_fur`` (12,000 children interpolated from guides, cut short).
 :func:`hairvtk.load_preset` reads them; their stacks are plain dicts.

@@ -1,40 +1,42 @@
-"""Named parameter sets: the paper's Figures 11-16, in ``data/presets/``.
+"""Named parameter sets: the paper's Figures 11-16 and grooms made of modifiers.
 
-A preset file is JSON, either ``{"description": ..., "params": {...}}`` or a
-bare object of :class:`~hairvtk.groom.params.HairParams` fields.
+The bundled presets are JSON files of the package (``hairvtk/groom/data/``,
+package data in ``setup.cfg``), found through :mod:`importlib.resources`
+wherever hairvtk is installed. A preset file is JSON, either
+``{"description": ..., "params": {...}}`` or a bare object of
+:class:`~hairvtk.groom.params.HairParams` fields.
 """
 
 from __future__ import annotations
 
 import json
-import sys
+from importlib import resources
 from pathlib import Path
 
 from .errors import ParamError
 from .params import HairParams
 
-_DIRS = (
-    Path(__file__).resolve().parents[2] / "data" / "presets",  # a source checkout
-    Path(sys.prefix) / "share" / "hairvtk" / "presets",  # an installed wheel
-)
 
+def preset_dir():
+    """The folder holding the bundled presets (an :mod:`importlib.resources` traversable).
 
-def preset_dir() -> Path:
-    """The folder holding the bundled presets."""
-    for folder in _DIRS:
-        if folder.is_dir():
-            return folder
-    raise ParamError("no preset folder found (looked in " + ", ".join(map(str, _DIRS)) + ")")
+    Returns
+    -------
+    importlib.resources.abc.Traversable
+        ``hairvtk/groom/data``, in a source checkout or an installed package.
+    """
+    return resources.files(__package__) / "data"
 
 
 def preset_names() -> list[str]:
     """Names of the bundled presets, e.g. ``["fig11", ..., "fig16"]``."""
-    return sorted(p.stem for p in preset_dir().glob("*.json"))
+    return sorted(p.name[:-len(".json")] for p in preset_dir().iterdir()
+                  if p.name.endswith(".json"))
 
 
 def read_preset_file(path) -> tuple[dict, str]:
-    """``(fields, description)`` from a preset JSON file."""
-    path = Path(path)
+    """``(fields, description)`` from a preset JSON file (a path or a bundled preset's traversable)."""
+    path = path if hasattr(path, "read_text") else Path(path)
     try:
         text = path.read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as error:
@@ -90,7 +92,7 @@ def load_preset(name_or_path, **changes) -> HairParams:
             raise ParamError(f"preset file does not exist: {str(name_or_path)!r}")
     else:
         path = preset_dir() / f"{name_or_path}.json"
-        if not path.is_file():
+        if str(name_or_path) not in preset_names():
             raise ParamError(f"unknown preset {str(name_or_path)!r} (known: {', '.join(preset_names())})")
     fields, _ = read_preset_file(path)
     fields = {**fields, **changes}
