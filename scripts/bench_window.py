@@ -170,7 +170,7 @@ def where_the_time_goes(pl):
     """One regrow of Figure 13 split: grow (no tessellation), the moving mesh, the auto mesh."""
     from hairvtk.groom import grow
     from hairvtk.mesh.lod import as_view, level_of_detail
-    from hairvtk.view.window import moving_mesh
+    from hairvtk.view.scene import moving_mesh
 
     params = pl.hair_params
     t0 = time.perf_counter()

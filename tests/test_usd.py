@@ -10,8 +10,8 @@ from pxr import Gf, Sdf, Usd, UsdGeom, Vt  # noqa: E402
 from hairvtk import grow  # noqa: E402
 from hairvtk.io import HairFormatError, export, load, read_curves  # noqa: E402
 from hairvtk.io.convert import curves_of_groom, save_curves  # noqa: E402
-from hairvtk.io.usd import (basis_weights, check_compliance, evaluate_cubic,  # noqa: E402
-                            quadratic_to_cubic_bezier, read_usd_curves)
+from hairvtk.io.usd import check_compliance, read_usd_curves  # noqa: E402
+from hairvtk.nurbs.cubic import basis_weights, evaluate_cubic, quadratic_to_cubic_bezier  # noqa: E402
 from hairvtk.nurbs import basis_matrix  # noqa: E402
 from hairvtk.groom.tubes import centerline_degree, centerline_knots  # noqa: E402
 

@@ -9,7 +9,7 @@ import pytest
 
 from hairvtk import HairParams, grow
 from hairvtk.io import read_png_metadata
-from hairvtk.view.figure import BASE_COLOR, HAIR_COLOR
+from hairvtk.view.look import BASE_COLOR, HAIR_COLOR
 from hairvtk.view import (default_camera, frame_view, has_display,
                           plotter, render, show)
 

@@ -35,8 +35,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ..nurbs.cubic import (BASIS_MATRICES, basis_weights, evaluate_cubic,  # noqa: F401 (basis_weights)
-                           quadratic_to_cubic_bezier, segment_layout, varying_at_samples)
+from ..nurbs.cubic import (BASIS_MATRICES, evaluate_cubic, quadratic_to_cubic_bezier,
+                           segment_layout, varying_at_samples)
 from ..groom.curves import COLOR, OPACITY
 from .errors import HairFormatError
 from .hair import HAIR_DEFAULT_COLOR

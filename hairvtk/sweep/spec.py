@@ -509,7 +509,7 @@ def _render(value, fail) -> dict:
              f"got {size!r}")
     options["window_size"] = [int(v) for v in size]
     from ..mesh.lod import LODS
-    from ..view.figure import VIEWS
+    from ..view.camera import VIEWS
 
     if options["lod"] not in LODS:
         fail(f"render: lod must be one of {', '.join(LODS)}, got {options['lod']!r}")

@@ -9,7 +9,7 @@ The only layer that opens plotters. Names load their module on first use
 from .._lazy import lazy_exports
 
 _EXPORTS = {
-    "HairPlotter": "figure", "default_camera": "figure", "frame_view": "figure",
+    "HairPlotter": "figure", "default_camera": "camera", "frame_view": "camera",
     "plotter": "figure", "render": "figure",
     "interactive": "window", "show": "window", "Scene": "scene",
     "has_display": "options", "off_screen_plotter": "options",

@@ -24,9 +24,8 @@ import pyvista as pv
 
 from .._checks import check_choice
 from ..mesh.lod import LODS, View, as_view, check_window_size, level_of_detail
-from .camera import (DEFAULT_VIEWS, FILL, VIEWS, default_camera, frame_view,  # noqa: F401
-                     resolve_camera)
-from .look import BASE_COLOR, HAIR_COLOR, Look, as_look, groom_look, make_look  # noqa: F401
+from .camera import resolve_camera
+from .look import Look, as_look, groom_look, make_look
 from .options import COLOR_BY, BlankPictureError, render_window_env
 
 #: Colormaps for ``color_by``: ids cycle through 10 distinct hues; ``s`` is continuous.

@@ -892,7 +892,7 @@ def add_moving_actor(pl, mesh):
     With the plotter's look (``pl.hair_look``), every point gets the hair's own
     root-to-tip colour and per-strand variation; otherwise the hair actor's colour.
     """
-    from .figure import HAIR_COLOR
+    from .look import HAIR_COLOR
     from .look import groom_point_colors
 
     look = getattr(pl, "hair_look", None)

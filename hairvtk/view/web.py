@@ -9,7 +9,7 @@ A drag on the view goes back to the render window's interactor through
 ``orbit.js`` (next to this module), as fast as the server draws: vtk.js's own
 remote style sends at most 30 mouse moves a second and the page cannot change
 that. While the camera moves the page gets the centrelines
-(:func:`hairvtk.view.window.moving_mesh`) at :data:`MOVING_RATIO` of the
+(:func:`hairvtk.view.scene.moving_mesh`) at :data:`MOVING_RATIO` of the
 view's size, and the full level of detail, full size, when the mouse is
 released. :class:`_Pictures` draws each picture, makes it a JPEG and sends it
 in one step (trame-vtk's own delivery sent the picture drawn before).

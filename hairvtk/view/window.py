@@ -18,9 +18,7 @@ from ..mesh.lod import LODS, check_window_size
 from ..groom.params import BASES
 from .figure import _metadata
 from .options import check_display
-from .scene import (MOVING_ACTOR, MOVING_SAMPLES, PARAM_SLIDERS, Scene,  # noqa: F401
-                    add_moving_actor, camera_key as _camera_key, moving_mesh,
-                    next_free as _next_free, quiet as _quiet, _preset_sizes)
+from .scene import PARAM_SLIDERS, Scene, next_free as _next_free, quiet as _quiet
 
 #: The interactive window's sliders, in the paper's order: name, range, integer?
 SLIDERS = PARAM_SLIDERS
@@ -304,10 +302,6 @@ class _Window:
         # VTK's own 'w'/'s' keys switch every actor's representation: keep the toggle's.
         if interactor.GetKeySym() in ("w", "s") and self.lod != "lines":
             self.pl.hair_actor.prop.style = "wireframe" if self.wireframe else "surface"
-
-    def on_interaction_end(self, *_):
-        """The camera stopped moving (kept for callers of the old name)."""
-        self.end_interaction()
 
     def on_render_start(self, *_):
         self._frame_start = time.perf_counter()
