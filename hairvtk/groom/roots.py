@@ -147,7 +147,7 @@ def _inverse(x, cdf, grid):
 
     ``np.interp`` searches each ``x`` from where the previous one was found:
     in sorted order that is a step or two, in random order a whole binary
-    search of the table (7,850 draws: 0.57 ms unsorted, 0.10 ms sorted).
+    search of the table, several times slower.
     Each value is found in the one interval that holds it either way.
     """
     order = np.argsort(x)

@@ -21,8 +21,8 @@ import numpy as np
 
 #: ``_GROUPS[k]`` is the four ASCII digits of ``k``, zero-padded, as one 4-byte word: numbers are
 #: split in base 10,000 and each group is one gather.
-#: Rows per call of :func:`format_rows` in the writer: 3x faster than 65,536, whose matrix
-#: of characters falls out of the cache (measured with ``scripts/bench_export.py``).
+#: Rows per call of :func:`format_rows` in the writer: faster than 65,536, whose matrix
+#: of characters falls out of the cache (``scripts/bench_export.py`` measures it).
 BLOCK_ROWS = 4096
 
 _GROUPS = np.frombuffer("".join(f"{k:04d}" for k in range(10_000)).encode("ascii"), dtype=np.uint32)

@@ -41,7 +41,7 @@ from .surface import _degenerate_tolerance, grid_normals
 #: interleaved output stay fast: 0.6-0.7 ns a value up to 128 surfaces of 20 x 20, 2-3 at 256).
 BLOCK = 64
 #: Surfaces per span: a span's curves and terms (scratch made once per call) stay in the
-#: cache (5,000 strands into fresh memory: 27 ms in spans of 1,024 against 34 ms at once).
+#: cache, which is faster than all at once into fresh memory (``scripts/bench.py``).
 SPAN = 1024
 
 #: Rows of a frame: ``f`` (x, y, z), ``g`` (x, y, z), ``c`` (x, y, z).

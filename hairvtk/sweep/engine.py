@@ -32,8 +32,8 @@ WORKER_ENV = {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THRE
               "LP_NUM_THREADS": "1", "VTK_DEFAULT_OPENGL_WINDOW": "vtkEGLRenderWindow"}
 #: Dask's nanny sets ``MALLOC_TRIM_THRESHOLD_=65536`` for its workers, which turns off glibc's
 #: dynamic mmap threshold: every large numpy temporary of a groom is then mapped afresh and
-#: page-faulted (measured: 88-106 ms of system time more per 5,000-strand groom, a third more
-#: time). The workers of :func:`local_client` keep glibc's default, as a plain process has.
+#: page-faulted, which costs system time on every groom. The workers of :func:`local_client`
+#: keep glibc's default, as a plain process has.
 UNSET_WORKER_ENV = ("MALLOC_TRIM_THRESHOLD_",)
 #: Seconds between rewrites of the tables while rows arrive.
 TABLE_EVERY = 2.0
