@@ -149,6 +149,8 @@ DOCSTRINGS_TO_COMPLETE = [
     "io/meshes.py",
     "io/salon.py",
     "io/usd.py",
+    "io/usd_write.py",
+    "io/vtk_lines.py",
     "mesh/bases.py",
     "mesh/lod.py",
     "mesh/polydata.py",

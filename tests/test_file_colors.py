@@ -245,7 +245,7 @@ def test_opacity_makes_the_hair_lighter(tmp_path):
 
 def test_usd_display_color_renders_blond(tmp_path):
     pytest.importorskip("pxr")
-    from hairvtk.io.usd import write_usd
+    from hairvtk.io.usd_write import write_usd
     from hairvtk.view import render
 
     points = strands().reshape(-1, 3)
@@ -313,7 +313,8 @@ def test_usd_writes_the_smallest_interpolation(tmp_path):
     pytest.importorskip("pxr")
     from pxr import Usd, UsdGeom
 
-    from hairvtk.io.usd import check_compliance, write_usd
+    from hairvtk.io.usd import check_compliance
+    from hairvtk.io.usd_write import write_usd
 
     points, counts = strands().reshape(-1, 3), np.full(N_STRANDS, N_POINTS)
     per_strand = np.repeat(np.random.default_rng(2).random((N_STRANDS, 3)), N_POINTS, axis=0)

@@ -118,7 +118,7 @@ def test_mp4_rendered_on_the_dask_cluster(tmp_path, local_client):
 def test_a_usd_file_says_its_unit_and_gravity_follows_it(tmp_path):
     pytest.importorskip("pxr")
     from hairvtk import HairParams, grow, load, simulate
-    from hairvtk.io.usd import write_usd
+    from hairvtk.io.usd_write import write_usd
 
     groom = grow(HairParams(clusters=2, strands_per_cluster=2, parts=4))
     path = tmp_path / "metres.usda"

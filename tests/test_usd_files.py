@@ -18,8 +18,8 @@ from hairvtk.io import HairFormatError, export, read_curves  # noqa: E402
 from hairvtk.io.animation import CURVE_TOLERANCE  # noqa: E402
 from hairvtk.io.convert import curves_of_groom, save_curves  # noqa: E402
 from hairvtk.io.hair import write_hair  # noqa: E402
-from hairvtk.io.usd import (REASON_LENGTH, check_compliance, read_usd_curves,  # noqa: E402
-                            write_usd)
+from hairvtk.io.usd import REASON_LENGTH, check_compliance, read_usd_curves  # noqa: E402
+from hairvtk.io.usd_write import write_usd  # noqa: E402
 from hairvtk.nurbs.cubic import evaluate_cubic, fit_strands, quadratic_to_cubic_bezier  # noqa: E402
 
 SMALL = dict(clusters=2, strands_per_cluster=2, parts=4)

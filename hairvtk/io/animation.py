@@ -61,20 +61,20 @@ def write_animation_usd(animation, path, *, tolerance: float = CURVE_TOLERANCE) 
     more than the groom has, where that stays within ``tolerance`` of each
     strand's largest radius on every frame, else two or three per span. When
     a strand needs more (or the fit is no smaller), the frames are the exact
-    cubic Bezier segments that :func:`hairvtk.io.usd.write_groom_usd` writes.
+    cubic Bezier segments that :func:`hairvtk.io.usd_write.write_groom_usd` writes.
     The largest error over the strands and frames is the layer's
     ``customLayerData["hairvtk:curve_error"]`` (a fraction of the radius; 0
     for Bezier), beside ``"hairvtk:curve_tolerance"``.
 
     Frames are made one at a time (once per fit tried, and once to write)
-    and the layer is saved as it grows (:func:`hairvtk.io.usd.write_usd`), so
+    and the layer is saved as it grows (:func:`hairvtk.io.usd_write.write_usd`), so
     the write holds a few frames, never all. Only what changes is
     time-sampled: the points and the extent, and the widths only if a frame's
     radius differs from frame 0's.
     """
     from .._version import __version__
     from ..nurbs.cubic import fit_strands
-    from .usd import stage_axes, write_usd
+    from .usd_write import stage_axes, write_usd
 
     rest = animation.rest
     counts = rest.strands.counts

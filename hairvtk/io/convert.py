@@ -108,7 +108,7 @@ def save_curves(hair: HairArrays, path, *, vertices_per_strand: int | None = Non
             if key in hair.metadata:
                 mesh.field_data[key] = [hair.metadata[key]]
         return write_mesh(mesh, path)
-    from .usd import stage_axes, write_usd
+    from .usd_write import stage_axes, write_usd
 
     curve_data = {k: v for k, v in hair.curve_data.items() if k not in (COLOR, OPACITY)}
     up_axis, meters_per_unit = stage_axes(hair.metadata)  # the file's own, else hairvtk's (+y, cm)

@@ -73,7 +73,7 @@ def export(groom, path, *, centerlines: bool = False, with_base: bool = False) -
 
         return write_groom_hair(groom, path)
     if suffix in (".usd", ".usda", ".usdc"):  # the centrelines, exactly, as cubic Bezier curves
-        from .usd import write_groom_usd
+        from .usd_write import write_groom_usd
 
         return write_groom_usd(groom, path)
     if centerlines and suffix in (".stl", ".ply"):
