@@ -160,6 +160,7 @@ DOCSTRINGS_TO_COMPLETE = [
     "nurbs/exact.py",
     "nurbs/knots.py",
     "nurbs/revolution.py",
+    "nurbs/batch.py",
     "nurbs/surface.py",
     "nurbs/sweep.py",
     "stats/alignment.py",

@@ -18,7 +18,7 @@ from hairvtk.nurbs import (
     evaluate_surfaces,
     find_spans,
 )
-from hairvtk.nurbs.surface import CHUNK
+from hairvtk.nurbs.batch import CHUNK
 from hairvtk.groom.shapes import place, sphere_shape, sphere_surface, torus_shape, torus_surface
 
 from test_nurbs_basis import knot_vectors, parameters

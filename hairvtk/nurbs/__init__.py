@@ -7,7 +7,8 @@ from .basis import basis_matrix
 from .curve import NurbsCurve, circle
 from .knots import clamped_uniform_knots, find_spans, validate_knots
 from .revolution import RevolvedSurface
-from .surface import GridEvaluator, NurbsSurface, evaluate_surfaces, unit_normals
+from .batch import GridEvaluator, evaluate_surfaces
+from .surface import NurbsSurface, unit_normals
 
 __all__ = [
     "GridEvaluator",

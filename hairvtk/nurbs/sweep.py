@@ -35,7 +35,8 @@ from ._validate import check_degree
 from .._checks import check_int
 from .exact import band_matrix, matmul
 from ._validate import homogeneous
-from .surface import _degenerate_tolerance, grid_normals
+from .batch import degenerate_tolerance
+from .surface import grid_normals
 
 #: Surfaces per block (a block's planes stay in the L2 cache, and the copies into the
 #: interleaved output stay fast: 0.6-0.7 ns a value up to 128 surfaces of 20 x 20, 2-3 at 256).
@@ -212,7 +213,7 @@ class SweepEvaluator:
             terms = np.empty((6, 3, span * m_u), dtype)
             scratch = np.empty(span * m_u, dtype)
         plane, tmp = np.empty((2, m_v, min(BLOCK, n) * m_u), dtype)
-        tolerance2 = _degenerate_tolerance(dtype) ** 2
+        tolerance2 = degenerate_tolerance(dtype) ** 2
         bad_strands = []
         for span_start in range(0, n, span):
             span_stop = min(span_start + span, n)
