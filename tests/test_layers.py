@@ -239,6 +239,29 @@ def test_the_groom_layer_reads_no_mesh_file_and_attaches_nothing_itself():
                         if rank(m) > LAYERS.index("groom")}, module
 
 
+#: Most lines a module of hairvtk may have (``wc -l``).
+MAX_LINES = 700
+#: Modules over :data:`MAX_LINES`, each with its reason (the list only shrinks).
+LONG_MODULES = {
+    "view/figure.py": "issue 31 section 1 (i31-view) makes it a thin public face",
+    "view/scene.py": "issue 31 section 1 (i31-view) splits it into the scene model and its "
+                     "presenter",
+    "view/web.py": "issue 31 section 2 (i31-view) shrinks HairApp to the page's layout and "
+                   "bindings",
+    "mesh/lod.py": "issue 31 section 1 (i31-view) moves the moving mesh into it and owns it "
+                   "meanwhile",
+}
+
+
+def test_no_module_is_over_the_line_limit():
+    lines = {str(p.relative_to(PACKAGE)): len(p.read_text(encoding="utf-8").splitlines())
+             for p in SOURCES}
+    over = {name: n for name, n in lines.items() if n > MAX_LINES and name not in LONG_MODULES}
+    assert not over, f"modules over {MAX_LINES} lines: {over}"
+    done = sorted(name for name in LONG_MODULES if lines.get(name, 0) <= MAX_LINES)
+    assert not done, f"no longer over {MAX_LINES} lines, take them off LONG_MODULES: {done}"
+
+
 def test_the_resolver_reads_relative_imports(tmp_path):
     path = PACKAGE / "view" / "web.py"
     modules = imported_modules(path)
