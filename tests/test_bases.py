@@ -123,3 +123,30 @@ def test_unreadable_mesh_file(tmp_path):
     bad.write_bytes(b"not a mesh")
     with pytest.raises(ParamError, match="bad.stl"):
         bases.from_mesh(bad)
+
+
+def test_a_mesh_file_base_is_read_above_the_groom_layer(tmp_path):
+    """hairvtk.grow, estimate_bytes and simulate read a mesh-file base (mesh.grooms) and hand the
+    groom layer its Shape; the groom layer itself reads no file and says who does."""
+    import hairvtk
+    from hairvtk import Groom, HairParams
+    from hairvtk.groom import growing
+    from hairvtk.groom.dynamics import simulate as groom_simulate
+
+    path = tmp_path / "ball.stl"
+    pv.Sphere(radius=50.0).save(path)
+    params = HairParams(base=str(path), clusters=3, strands_per_cluster=2, parts=4)
+    with pytest.raises(ParamError, match="mesh_shape"):
+        growing.grow(params)
+    with pytest.raises(ParamError, match="mesh_shape"):
+        groom_simulate(params, seconds=0.1)
+    with pytest.raises(ValueError, match="mesh_shape"):
+        Groom.from_curves(np.zeros((4, 3)) + np.arange(4)[:, None], [4], base=str(path))
+    grown = hairvtk.grow(params)
+    shape = bases.mesh_shape(str(path))
+    assert grown.shape.kind == "mesh"
+    np.testing.assert_array_equal(grown.strands.points,
+                                  growing.grow(params, shape=shape).strands.points)
+    assert hairvtk.estimate_bytes(params) > 0
+    moving = hairvtk.simulate(params, seconds=0.1)  # the distance grid built at the VTK edge
+    assert moving.n_frames == 4

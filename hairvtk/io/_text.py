@@ -1,6 +1,6 @@
 """Text rows of numbers formatted by numpy, for the OBJ writer.
 
-Python's ``%`` formats one number at a time (about 5 million a second);
+Python's ``%`` formats one number at a time, in the interpreter;
 an OBJ of Figure 14 holds 40 million. Here a block of rows becomes one
 ``uint8`` matrix of characters (every number right-aligned in a column as
 wide as the block's widest) and a mask of the characters to keep, so the
