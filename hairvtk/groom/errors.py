@@ -17,7 +17,17 @@ class ParamError(ValueError):
 
 
 class MemoryLimitError(ParamError):
-    """The groom would take more memory than allowed (``need`` and ``limit`` in bytes)."""
+    """The groom would take more memory than allowed (``need`` and ``limit`` in bytes).
+
+    Parameters
+    ----------
+    message : str
+        The one line: what would take the memory, and how to raise the limit.
+    need : int, default: 0
+        Bytes the groom, file or step would take.
+    limit : float, default: 0.0
+        Bytes allowed.
+    """
 
     def __init__(self, message, *, need: int = 0, limit: float = 0.0):
         super().__init__(message)

@@ -65,10 +65,20 @@ warning.
 from .clump import Clump
 from .interpolate import Interpolate
 from .length import Cut, Gravity
-from .schema import MODIFIERS, SLIDERS, Modifier, check_modifiers
+from .schema import MODIFIERS, Modifier, check_modifiers
 from .shape import Curl, Frizz
 from .stack import apply_modifiers, modifier_rng, modify, stack_memory, strand_points
 from .state import Sizes
+
+#: The window's slider for each modifier's main parameter: ``{type: (key, (low, high), integer)}``.
+SLIDERS = {
+    "interpolate": ("count", (100, 50000), True),
+    "clump": ("tightness", (0.0, 1.0), False),
+    "curl": ("radius", (0.0, 20.0), False),
+    "frizz": ("amplitude", (0.0, 10.0), False),
+    "cut": ("fraction", (0.05, 1.0), False),
+    "gravity": ("strength", (0.0, 5.0), False),
+}
 
 __all__ = ["MODIFIERS", "SLIDERS", "Clump", "Curl", "Cut", "Frizz", "Gravity", "Interpolate", "Modifier",
            "Sizes", "apply_modifiers", "check_modifiers", "modify", "modifier_rng", "stack_memory",

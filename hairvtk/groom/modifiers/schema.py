@@ -31,16 +31,6 @@ MODIFIERS: dict = {}
 #: Spawn key that separates the modifiers' generators from grow's own.
 SEED_KEY = 13
 
-#: The window's slider for each modifier's main parameter: ``{type: (key, (low, high), integer)}``.
-SLIDERS = {
-    "interpolate": ("count", (100, 50000), True),
-    "clump": ("tightness", (0.0, 1.0), False),
-    "curl": ("radius", (0.0, 20.0), False),
-    "frizz": ("amplitude", (0.0, 10.0), False),
-    "cut": ("fraction", (0.05, 1.0), False),
-    "gravity": ("strength", (0.0, 5.0), False),
-}
-
 
 def register(cls):
     """Class decorator: make ``cls`` a modifier type named ``cls.kind``."""
