@@ -20,7 +20,7 @@ import time
 import traceback
 from pathlib import Path
 
-from ..groom.params import ParamError
+from ..groom.errors import ParamError
 from .spec import Task, default_render, load_spec
 
 #: Modules a sweep needs beyond hairvtk's own (``pip install hairvtk[sweep]``).
@@ -32,8 +32,8 @@ WORKER_ENV = {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THRE
               "LP_NUM_THREADS": "1", "VTK_DEFAULT_OPENGL_WINDOW": "vtkEGLRenderWindow"}
 #: Dask's nanny sets ``MALLOC_TRIM_THRESHOLD_=65536`` for its workers, which turns off glibc's
 #: dynamic mmap threshold: every large numpy temporary of a groom is then mapped afresh and
-#: page-faulted (measured: 88-106 ms of system time more per 5,000-strand groom, a third more
-#: time). The workers of :func:`local_client` keep glibc's default, as a plain process has.
+#: page-faulted, which costs system time on every groom. The workers of :func:`local_client`
+#: keep glibc's default, as a plain process has.
 UNSET_WORKER_ENV = ("MALLOC_TRIM_THRESHOLD_",)
 #: Seconds between rewrites of the tables while rows arrive.
 TABLE_EVERY = 2.0
@@ -154,15 +154,12 @@ def run_task(task: Task, outdir, render: dict | None, reference: dict | None = N
 
 def _make_groom(task: Task, render):
     if task.kind == "file":
-        import hairvtk
+        from ..io.load import load
 
-        loader = getattr(hairvtk, "load", None)
-        if loader is None:
-            raise ParamError(f"reading hair files needs hairvtk.load, which this hairvtk "
-                             f"({hairvtk.__version__}) does not have: {task.file!r}")
         options = {k: v for k, v in task.params.items() if k != "scale"}  # scale: for scores
-        return loader(task.file, **options)
-    from .. import HairParams, grow
+        return load(task.file, **options)
+    from ..groom.params import HairParams
+    from ..mesh.grooms import grow
 
     params = HairParams.from_dict(task.params)
     _memory_guard(params)
@@ -180,7 +177,8 @@ def _reference_groom(reference: dict):
     text = json.dumps({k: reference.get(k) for k in ("params", "file")}, sort_keys=True)
     if _REFERENCE[0] != text:
         if "params" in reference:
-            from .. import HairParams, grow
+            from ..groom.params import HairParams
+            from ..mesh.grooms import grow
 
             groom = grow(HairParams.from_dict(reference["params"]), tessellate=False,
                          progress=False)
