@@ -237,7 +237,7 @@ def test_without_the_extra_abc_is_one_line_saying_what_to_install(tmp_path, groo
 
 
 def test_the_memory_guard_refuses_an_archive_over_the_limit(tmp_path, groom):
-    from hairvtk.groom.memory import MemoryLimitError
+    from hairvtk.groom.errors import MemoryLimitError
 
     path = export(groom, tmp_path / "groom.abc")
     with pytest.raises(MemoryLimitError, match="groom.abc"):

@@ -11,7 +11,7 @@ from hairvtk.cli import main  # noqa: E402
 from hairvtk.io import HairFormatError, export  # noqa: E402
 from hairvtk.io.check import check_groom  # noqa: E402
 from hairvtk.io.hair import write_hair  # noqa: E402
-from hairvtk.io.usd import GROOM_PATH, STRANDS_PATH  # noqa: E402
+from hairvtk.io.usd_write import GROOM_PATH, STRANDS_PATH  # noqa: E402
 
 CHILDREN = [{"type": "interpolate", "count": 150, "keep_guides": True, "neighbors": 4}]
 
@@ -162,7 +162,7 @@ def test_roots_off_their_surface_are_caught(tmp_path):
     """The base tessellation alone (no vertex at the roots): both importers move the roots."""
     from hairvtk.groom.attach import triangles
     from hairvtk.io.pipeline import groom_attributes
-    from hairvtk.io.usd import write_groom_stage
+    from hairvtk.io.usd_write import write_groom_stage
 
     groom = grow(HairParams(base="sphere", clusters=4, strands_per_cluster=4, parts=3))
     values = groom_attributes(groom)

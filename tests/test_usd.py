@@ -10,9 +10,9 @@ from pxr import Gf, Sdf, Usd, UsdGeom, Vt  # noqa: E402
 from hairvtk import grow  # noqa: E402
 from hairvtk.io import HairFormatError, export, load, read_curves  # noqa: E402
 from hairvtk.io.convert import curves_of_groom, save_curves  # noqa: E402
-from hairvtk.io.usd import (STRANDS_PATH, basis_weights, check_compliance,  # noqa: E402
-                            evaluate_cubic, read_usd_curves)
-from hairvtk.nurbs.cubic import quadratic_to_cubic_bezier  # noqa: E402
+from hairvtk.io.usd import check_compliance, read_usd_curves  # noqa: E402
+from hairvtk.io.usd_write import STRANDS_PATH  # noqa: E402
+from hairvtk.nurbs.cubic import basis_weights, evaluate_cubic, quadratic_to_cubic_bezier  # noqa: E402
 from hairvtk.nurbs import basis_matrix  # noqa: E402
 from hairvtk.groom.tubes import centerline_degree, centerline_knots  # noqa: E402
 

@@ -45,7 +45,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .hair import HairFormatError
+from .errors import HairFormatError
 
 #: What to install for Alembic files.
 ALEMBIC_HINT = ("Alembic files need alembic3d: pip install hairvtk[alembic] "
@@ -165,7 +165,7 @@ def write_abc(path, points, counts, *, radius, up_axis: str = "Y", meters_per_un
 
     The points are the curves' (linear): a file's strands as read (``hairvtk
     convert``), or any polylines. The values are those of
-    :func:`hairvtk.io.pipeline.groom_attributes`, as for USD's :func:`~hairvtk.io.usd.write_usd`.
+    :func:`hairvtk.io.pipeline.groom_attributes`, as for USD's :func:`~hairvtk.io.usd_write.write_usd`.
 
     Parameters
     ----------
@@ -198,7 +198,7 @@ def write_abc(path, points, counts, *, radius, up_axis: str = "Y", meters_per_un
     Path
     """
     from ..groom.curves import COLOR
-    from .load import HairArrays
+    from .arrays import HairArrays
     from .pipeline import groom_attributes
 
     if up_axis not in ("Y", "Z"):
@@ -243,7 +243,7 @@ def write_groom_archive(path, values, *, frames=None, fps=None) -> Path:
     values : dict
         :func:`~hairvtk.io.pipeline.groom_attributes`.
     frames : iterable of ((n_points, 3) array_like, radius or None), optional
-        An animation, one frame at a time, as :func:`hairvtk.io.usd.write_groom_stage`
+        An animation, one frame at a time, as :func:`hairvtk.io.usd_write.write_groom_stage`
         takes it: the strands' points (the guides' follow) and radius
         (``None``: the first frame's), time samples at ``0, 1 / fps, ...``
         seconds, the same counts on every frame.
@@ -432,7 +432,8 @@ def read_abc_curves(path, *, max_memory=None, samples_per_segment: int = 4,
     HairFormatError
         One line naming the file and the fault.
     """
-    from .load import read_isolated, read_limit
+    from .arrays import read_limit
+    from .sandbox import read_isolated
 
     try:
         _alembic()
@@ -447,7 +448,7 @@ def read_abc_curves(path, *, max_memory=None, samples_per_segment: int = 4,
 
 def _read_guarded(path, limit, samples_per_segment):
     """:func:`_read_abc` with Alembic's errors as one :class:`HairFormatError` line."""
-    from ..groom.memory import MemoryLimitError
+    from ..groom.errors import MemoryLimitError
 
     try:
         return _read_abc(path, limit, samples_per_segment)
@@ -493,7 +494,7 @@ def _read_abc(path, limit, samples_per_segment):
 
     from ..groom.curves import COLOR
     from ..nurbs.cubic import evaluate_cubic
-    from .load import HairArrays, check_read_memory
+    from .arrays import HairArrays, check_read_memory
     from .pipeline import pipeline_names
 
     size = Path(path).stat().st_size

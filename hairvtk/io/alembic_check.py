@@ -15,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 
 from .alembic import ALEMBIC_HINT, _alembic, _bad
-from .hair import HairFormatError
+from .errors import HairFormatError
 
 #: Targets :func:`check_alembic` knows.
 TARGETS = ("unreal", "blender")

@@ -52,7 +52,7 @@ def write_animation_npz(animation, path) -> Path:
 def write_animation_usd(animation, path) -> Path:
     """Time-sampled linear ``BasisCurves``: every frame's strands, their widths, the base.
 
-    The stage is the groom's (:func:`hairvtk.io.usd.write_groom_stage` of
+    The stage is the groom's (:func:`hairvtk.io.usd_write.write_groom_stage` of
     :func:`hairvtk.io.pipeline.groom_attributes` of frame 0), and each frame
     gives its strands' points on the centreline
     (:func:`hairvtk.io.pipeline.strand_points`, the same counts every
@@ -62,9 +62,9 @@ def write_animation_usd(animation, path) -> Path:
     frames, never all. Only what changes is time-sampled: the points and the
     extent, and the widths only if a frame's radius differs from frame 0's.
     """
-    from .. import __version__
+    from .._version import __version__
     from .pipeline import groom_attributes, strand_points
-    from .usd import write_groom_stage
+    from .usd_write import write_groom_stage
 
     rest = animation.rest
     values = groom_attributes(rest)

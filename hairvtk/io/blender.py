@@ -39,7 +39,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .hair import HairFormatError
+from .errors import HairFormatError
 
 #: What to install for Blender files.
 BLENDER_HINT = (".blend files need Blender's bpy: pip install hairvtk[blender] (bpy 5.0.1, "

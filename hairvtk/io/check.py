@@ -141,7 +141,7 @@ def check_report(path, target: str) -> tuple[list[str], list[str]]:
     from pathlib import Path
 
     from .alembic import ALEMBIC_SUFFIXES
-    from .hair import HairFormatError
+    from .errors import HairFormatError
     from .load import read_curves
     from .usd import USD_SUFFIXES
 

@@ -1,4 +1,4 @@
-"""Hair files to hair files: :func:`save_curves` writes :class:`~hairvtk.io.load.HairArrays`
+"""Hair files to hair files: :func:`save_curves` writes :class:`~hairvtk.io.arrays.HairArrays`
 to any format :func:`~hairvtk.io.load.load` reads, and :func:`convert` joins the two.
 
 The strands are written as read (their points, not a resampled centreline),
@@ -25,7 +25,8 @@ import numpy as np
 
 from .atomic import check_output_path, write_bytes_atomic
 from ..groom.curves import COLOR, OPACITY
-from .load import SAVE_SUFFIXES, HairArrays, look_arrays, read_curves
+from .arrays import HairArrays, look_arrays
+from .load import SAVE_SUFFIXES, read_curves
 
 
 def curves_of_groom(groom) -> HairArrays:
@@ -110,7 +111,7 @@ def save_curves(hair: HairArrays, path, *, vertices_per_strand: int | None = Non
         return write_mesh(mesh, path)
     if suffix == ".abc":
         return _save_abc(hair, path, radius, color)
-    from .usd import stage_axes, write_usd
+    from .usd_write import stage_axes, write_usd
 
     curve_data = {k: v for k, v in hair.curve_data.items() if k not in (COLOR, OPACITY)}
     up_axis, meters_per_unit = stage_axes(hair.metadata)  # the file's own, else hairvtk's (+y, cm)
@@ -151,7 +152,7 @@ def _save_abc(hair, path, radius, color):
     """Strands as an Alembic groom (:func:`hairvtk.io.alembic.write_abc`: the values a USD
     groom stage holds), in Alembic's frame (Y up, centimetres)."""
     from .alembic import write_abc
-    from .usd import stage_axes
+    from .usd_write import stage_axes
 
     curve_data = {k: v for k, v in hair.curve_data.items() if k not in (COLOR, OPACITY)}
     up_axis, meters_per_unit = stage_axes(hair.metadata)

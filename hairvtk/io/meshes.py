@@ -48,7 +48,7 @@ def export(groom, path, *, centerlines: bool = False, with_base: bool = False) -
         ``params`` kept), ``.vtk`` (legacy, binary), ``.ply``, ``.obj``,
         ``.stl`` (triangles), ``.gltf`` (buffers inlined), or ``.hair`` (Cem
         Yuksel's format: the strands' centrelines, see :func:`write_hair`),
-        ``.usd``/``.usda``/``.usdc`` (:func:`hairvtk.io.usd.write_groom_usd`),
+        ``.usd``/``.usda``/``.usdc`` (:func:`hairvtk.io.usd_write.write_groom_usd`),
         ``.abc`` (Alembic, :func:`hairvtk.io.alembic.write_groom_abc`) or ``.blend``
         (a Blender file, the curves attached to the base:
         :func:`hairvtk.io.blender.write_groom_blend`).
@@ -78,7 +78,7 @@ def export(groom, path, *, centerlines: bool = False, with_base: bool = False) -
 
         return write_groom_hair(groom, path)
     if suffix in (".usd", ".usda", ".usdc"):  # a groom stage for Unreal and Blender
-        from .usd import write_groom_usd
+        from .usd_write import write_groom_usd
 
         return write_groom_usd(groom, path)
     if suffix == ".abc":  # Unreal's groom layout (hairvtk.io.alembic)

@@ -183,7 +183,7 @@ def groom_attributes(groom, *, base: bool = True) -> dict:
         ``face_counts`` ``(f,)`` and ``face_indices`` ``(3 f,)`` (int32),
         ``inserted`` and ``missed`` (:func:`~hairvtk.groom.attach.mesh_through_roots`);
         ``up_axis`` (``"Y"`` or ``"Z"``) and ``meters_per_unit`` (float), the
-        stage's (:func:`hairvtk.io.usd.stage_axes`).
+        stage's (:func:`hairvtk.io.usd_write.stage_axes`).
 
     Examples
     --------
@@ -196,8 +196,8 @@ def groom_attributes(groom, *, base: bool = True) -> dict:
     >>> values["base"]["inserted"]  # the sphere's roots lie between its flat triangles
     4
     """
-    from .. import __version__
-    from .usd import stage_axes
+    from .._version import __version__
+    from .usd_write import stage_axes
 
     if hasattr(groom, "strands"):  # a Groom
         points, counts, radius = strand_points(groom)
@@ -207,7 +207,7 @@ def groom_attributes(groom, *, base: bool = True) -> dict:
             color, opacity = (None if v is None else _along(groom, v) for v in (color, opacity))
         metadata = groom.metadata
     else:  # a file's strands as read: its points are the curves
-        from .load import look_arrays
+        from .arrays import look_arrays
 
         points = np.asarray(groom.points, np.float32)
         counts = np.asarray(groom.counts, np.int32)

@@ -7,7 +7,8 @@ from scipy.spatial import cKDTree
 
 from ..curves import CLOSEST_GUIDES, GUIDE, GUIDE_WEIGHTS
 from ..growth import tangent_frames
-from .base import Modifier, Param, State, register, state_bytes
+from .schema import Modifier, Param, register
+from .state import State, state_bytes
 
 #: Rounds of candidate roots drawn to place ``count`` children under a density map.
 MAX_ROUNDS = 200
