@@ -107,7 +107,9 @@ def test_a_loaded_file_on_a_given_mesh_file(tmp_path):
     xy = rng.uniform(-9, 9, size=(200, 2))
     roots = np.column_stack([xy, 0.05 * (xy[:, 0] ** 2 - xy[:, 1] ** 2) + 0.05])
     points = np.stack([roots, roots + [0, 0, 2], roots + [0, 0, 4]], axis=1).reshape(-1, 3)
-    groom = Groom.from_curves(points, np.full(200, 3), base=tmp_path / "saddle.vtp")
+    from hairvtk.mesh.bases import mesh_shape  # a mesh file is read above the groom layer
+
+    groom = Groom.from_curves(points, np.full(200, 3), base=mesh_shape(tmp_path / "saddle.vtp"))
     uv, _, nearest = project_roots(groom.shape, roots)
     np.testing.assert_array_equal(groom.root_uv, uv)
     assert np.linalg.norm(nearest - roots, axis=1).max() < 0.2  # on the saddle, by the root

@@ -37,9 +37,12 @@ import numpy as np
 
 from ..groom.curves import CLOSEST_GUIDES, COLOR, GUIDE, GUIDE_WEIGHTS
 
-__all__ = ["Attribute", "GROOM_VERSION", "ROOT_TOLERANCE", "groom_attributes", "groom_size",
-           "pipeline_names", "strand_points", "unreal_guides"]
+__all__ = ["Attribute", "GROOM_VERSION", "ROOT_TOLERANCE", "UP_AXIS", "groom_attributes",
+           "groom_size", "pipeline_names", "stage_axes", "strand_points", "unreal_guides"]
 
+#: The up axis and unit of hairvtk's own hair (the bases, the simulation's gravity: see
+#: :data:`hairvtk.groom.dynamics.animation.UP`), when a groom or file does not say.
+UP_AXIS = "Y"
 #: Unreal's groom specification that the attributes follow (``groom_version_major``, ``_minor``).
 GROOM_VERSION = (1, 5)
 #: Guides a child names in ``groom_closest_guides`` (Unreal reads one or three).
@@ -47,6 +50,28 @@ UNREAL_GUIDES = 3
 #: A root this far (a fraction of the groom's size) from the tessellated base at its ``root_uv``
 #: becomes a vertex of the base mesh (:func:`hairvtk.groom.attach.mesh_through_roots`).
 ROOT_TOLERANCE = 1e-7
+
+
+def stage_axes(metadata) -> tuple[str, float]:
+    """The up axis and metres per unit that hair with ``metadata`` means.
+
+    A USD file's own (``metadata["up_axis"]``, ``["meters_per_unit"]``, as
+    :func:`hairvtk.io.usd.read_usd_curves` reads them), else hairvtk's: :data:`UP_AXIS`
+    and a centimetre (:data:`hairvtk.groom.dynamics.animation.METERS_PER_UNIT`).
+
+    Parameters
+    ----------
+    metadata : dict
+
+    Returns
+    -------
+    up_axis : {"Y", "Z"}
+    meters_per_unit : float
+    """
+    from ..groom.dynamics.animation import METERS_PER_UNIT
+
+    up = str(metadata.get("up_axis", UP_AXIS)).upper()
+    return ("Z" if up == "Z" else "Y"), float(metadata.get("meters_per_unit", METERS_PER_UNIT))
 
 
 class Attribute(NamedTuple):
@@ -183,7 +208,7 @@ def groom_attributes(groom, *, base: bool = True) -> dict:
         ``face_counts`` ``(f,)`` and ``face_indices`` ``(3 f,)`` (int32),
         ``inserted`` and ``missed`` (:func:`~hairvtk.groom.attach.mesh_through_roots`);
         ``up_axis`` (``"Y"`` or ``"Z"``) and ``meters_per_unit`` (float), the
-        stage's (:func:`hairvtk.io.usd_write.stage_axes`).
+        stage's (:func:`stage_axes`).
 
     Examples
     --------
@@ -197,7 +222,6 @@ def groom_attributes(groom, *, base: bool = True) -> dict:
     4
     """
     from .._version import __version__
-    from .usd_write import stage_axes
 
     if hasattr(groom, "strands"):  # a Groom
         points, counts, radius = strand_points(groom)

@@ -21,39 +21,15 @@ from pathlib import Path
 import numpy as np
 
 from .errors import HairFormatError
+from .pipeline import UP_AXIS, stage_axes  # noqa: F401 (the writers' names for them)
 from .usd import USD_HINT, USD_SUFFIXES, require_pxr
 
 
 # ---------------------------------------------------------------- writing
 
 
-#: The up axis and unit of hairvtk's own hair (the bases, the simulation's gravity: see
-#: :data:`hairvtk.groom.dynamics.animation.UP`), when a groom or file does not say.
-UP_AXIS = "Y"
 #: Frames of an animation set between two saves of the layer: the memory a write holds.
 FRAMES_PER_SAVE = 4
-
-
-def stage_axes(metadata) -> tuple[str, float]:
-    """The up axis and metres per unit that hair with ``metadata`` means.
-
-    A USD file's own (``metadata["up_axis"]``, ``["meters_per_unit"]``, as
-    :func:`read_usd_curves` reads them), else hairvtk's: :data:`UP_AXIS`
-    and a centimetre (:data:`hairvtk.groom.dynamics.animation.METERS_PER_UNIT`).
-
-    Parameters
-    ----------
-    metadata : dict
-
-    Returns
-    -------
-    up_axis : {"Y", "Z"}
-    meters_per_unit : float
-    """
-    from ..groom.dynamics.animation import METERS_PER_UNIT
-
-    up = str(metadata.get("up_axis", UP_AXIS)).upper()
-    return ("Z" if up == "Z" else "Y"), float(metadata.get("meters_per_unit", METERS_PER_UNIT))
 
 
 #: The prims of a groom stage: the groom (an ``Xform`` applying Unreal's ``GroomAPI``), its
