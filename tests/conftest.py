@@ -37,6 +37,7 @@ skips left standing are those in ``CI_SKIPS``, tests that cannot run there
 
 import importlib
 import os
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -45,6 +46,16 @@ from hairvtk import HairParams, grow
 
 
 SMALL = dict(clusters=4, strands_per_cluster=5, parts=4)
+
+#: The Python with Blender's bpy that scripts/bootstrap.sh test makes (the bpy wheel pins
+#: numpy < 2, hairvtk's venv has numpy 2): the .blend export, tests/test_blender.py and
+#: tests/test_usd_blender.py use it unless HAIRVTK_BPY_PYTHON names another.
+BLENDER_PYTHON = Path(__file__).resolve().parents[1] / ".venv-blender" / "bin" / "python"
+if not os.environ.get("HAIRVTK_BPY_PYTHON") and BLENDER_PYTHON.exists():
+    os.environ["HAIRVTK_BPY_PYTHON"] = str(BLENDER_PYTHON)
+
+#: Scripts that Blender's own Python runs (they import bpy): not collected (no doctests here).
+collect_ignore = ["blender_probe.py", "blender_usd.py"]
 
 #: The markers that keep a test out of the quick set (each registered in setup.cfg).
 FULL_RUN = ("slow", "window", "browser", "cluster", "notebook", "subprocess")
@@ -59,6 +70,7 @@ FIXTURES = {
     "local_client": ["cluster"],           # the session's LocalCluster (conftest.py)
     "cluster": ["cluster", "subprocess"],  # dask scheduler and workers (test_sweep.py)
     "executions": ["notebook"],            # the notebooks in their own kernels (test_notebooks.py)
+    "blender_python": ["subprocess"],      # the bpy wheel's own Python (test_usd_blender.py)
 }
 
 #: Test modules, tests (``module::name``, any parameters) or single parameter sets
@@ -422,3 +434,14 @@ def local_client():
     cluster = client.cluster
     client.close()
     cluster.close()
+
+
+@pytest.fixture(scope="session")
+def blender_python():
+    """The bpy wheel's Python (:data:`BLENDER_PYTHON`, or ``HAIRVTK_BPY_PYTHON``'s); a test
+    that needs it fails (not skips) when it is missing."""
+    python = os.environ.get("HAIRVTK_BPY_PYTHON") or str(BLENDER_PYTHON)
+    if not os.access(python, os.X_OK):
+        pytest.fail(f"Blender's Python (the bpy wheel) is missing: {python}; "
+                    f"scripts/bootstrap.sh test makes it, or set HAIRVTK_BPY_PYTHON")
+    return python

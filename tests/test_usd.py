@@ -1,5 +1,5 @@
-"""USD BasisCurves through usd-core: cubic bases, exact export of the NURBS centrelines,
-compliance, round trips and damaged stages."""
+"""USD BasisCurves through usd-core: cubic bases, the export's linear curves on the NURBS
+centrelines, compliance, round trips and damaged stages."""
 
 import numpy as np
 import pytest
@@ -11,6 +11,7 @@ from hairvtk import grow  # noqa: E402
 from hairvtk.io import HairFormatError, export, load, read_curves  # noqa: E402
 from hairvtk.io.convert import curves_of_groom, save_curves  # noqa: E402
 from hairvtk.io.usd import check_compliance, read_usd_curves  # noqa: E402
+from hairvtk.io.usd_write import STRANDS_PATH  # noqa: E402
 from hairvtk.nurbs.cubic import basis_weights, evaluate_cubic, quadratic_to_cubic_bezier  # noqa: E402
 from hairvtk.nurbs import basis_matrix  # noqa: E402
 from hairvtk.groom.tubes import centerline_degree, centerline_knots  # noqa: E402
@@ -95,24 +96,24 @@ def test_quadratic_to_cubic_bezier_is_exact():
 
 
 @pytest.mark.parametrize("suffix", [".usda", ".usdc", ".usd"])
-def test_groom_export_is_compliant_and_exact(tmp_path, suffix):
+def test_groom_export_is_compliant_and_on_the_centrelines(tmp_path, suffix):
     groom = grow(clusters=2, strands_per_cluster=3, parts=5, taper=0.5, seed=2)
     path = export(groom, tmp_path / f"g{suffix}")
     assert check_compliance(path) == []
     stage = Usd.Stage.Open(str(path))
     assert UsdGeom.GetStageUpAxis(stage) == UsdGeom.Tokens.y
     assert UsdGeom.GetStageMetersPerUnit(stage) == pytest.approx(0.01)
-    curves = UsdGeom.BasisCurves(stage.GetPrimAtPath("/Groom/Hair"))
-    assert curves.GetTypeAttr().Get() == "cubic" and curves.GetBasisAttr().Get() == "bezier"
-    assert list(curves.GetCurveVertexCountsAttr().Get()) == [3 * 4 + 1] * 6
+    curves = UsdGeom.BasisCurves(stage.GetPrimAtPath(STRANDS_PATH))
+    assert curves.GetTypeAttr().Get() == "linear"  # importers read points as the strand's
+    m = groom.samples_along
+    assert list(curves.GetCurveVertexCountsAttr().Get()) == [m] * 6
     primvars = UsdGeom.PrimvarsAPI(curves.GetPrim())
     assert list(primvars.GetPrimvar("cluster_id").Get()) == groom.cluster_ids.tolist()
-    assert list(primvars.GetPrimvar("strand_id").Get()) == list(range(6))
+    assert list(primvars.GetPrimvar("groom_id").Get()) == list(range(6))
     assert primvars.GetPrimvar("cluster_id").GetInterpolation() == "uniform"
     assert stage.GetPrimAtPath("/Groom/Base").IsA(UsdGeom.Mesh)
-    # read back: the cubic evaluated lies on the groom's own centreline, radius (taper) too
-    read = read_usd_curves(path, samples_per_segment=4, isolate=False)
-    m = read.counts[0]
+    # read back: the points lie on the groom's own centreline, radius (taper) too
+    read = read_usd_curves(path, isolate=False)
     np.testing.assert_allclose(read.points.reshape(6, m, 3), groom.sample_centerlines(m),
                                atol=1e-4, rtol=1e-5)
     u = np.linspace(0, 1, m)
@@ -226,3 +227,24 @@ def test_random_corruption_of_usda_in_process(tmp_path):
         else:
             assert int(read.counts.sum()) == len(read.points)
             assert np.isfinite(read.points).all()
+
+
+def test_quadratic_to_cubic_bezier_one_count_and_mixed_counts_agree():
+    """The equal-counts path (strided views) and the mixed-counts path (masks) give the same
+    bits for the same curves, for points and for 1-D values (the radius)."""
+    rng = np.random.default_rng(4)
+    counts = np.full(50, 6)
+    control = rng.normal(size=(counts.sum(), 3))
+    one, one_counts = quadratic_to_cubic_bezier(control, counts)
+    mixed, mixed_counts = quadratic_to_cubic_bezier(np.vstack([control, rng.normal(size=(4, 3))]),
+                                                    np.append(counts, 4))
+    np.testing.assert_array_equal(mixed[:len(one)], one)
+    np.testing.assert_array_equal(mixed_counts[:-1], one_counts)
+    radius = rng.random(counts.sum())
+    np.testing.assert_array_equal(
+        quadratic_to_cubic_bezier(np.append(radius, [1, 2, 3.0]), np.append(counts, 3))[0][:len(one)],
+        quadratic_to_cubic_bezier(radius, counts)[0])
+    two, two_counts = quadratic_to_cubic_bezier(np.zeros((6, 3)) + np.arange(6)[:, None], [2, 2, 2])
+    assert two_counts.tolist() == [4, 4, 4]
+    np.testing.assert_allclose(two[:4, 0], [0, 1 / 3, 2 / 3, 1])
+

@@ -7,6 +7,7 @@ and pictures of a groom (``Groom.surface``, ``Groom.save``, ``Groom.plot``)
 are attached from above (:mod:`hairvtk._conveniences`).
 """
 
+from .attach import mesh_through_roots, project_roots
 from .curves import Curves
 from .errors import MemoryLimitError, ParamError
 from .growing import estimate_bytes, grow
@@ -15,4 +16,4 @@ from .params import HairParams
 from .presets import load_preset
 
 __all__ = ["Curves", "Groom", "HairParams", "MemoryLimitError", "ParamError", "estimate_bytes", "grow",
-           "load_preset"]
+           "load_preset", "mesh_through_roots", "project_roots"]

@@ -1,4 +1,4 @@
-"""Files: atomic writes, PNG with metadata, mesh export, hair formats."""
+"""Files: atomic writes, PNG with metadata, mesh export, hair formats, grooms for pipelines."""
 
 from .atomic import (OutputError, atomic_path, check_output_path, read_png_metadata, save_png,
                      write_bytes_atomic, write_text_atomic)
@@ -8,9 +8,14 @@ from .hair import read_hair, read_hair_arrays, write_hair
 from .meshes import EXPORT_SUFFIXES, export, write_mesh
 from .load import LOAD_SUFFIXES, load, read_curves
 from .convert import convert, save_curves
+from .pipeline import groom_attributes
+from .check import check_groom, check_report
+from .alembic import read_abc_curves, write_groom_abc
+from .blender import write_groom_blend
 
 __all__ = ["EXPORT_SUFFIXES", "HairFormatError", "OutputError", "atomic_path", "check_output_path",
            "export", "read_hair", "read_hair_arrays", "read_png_metadata", "save_png",
            "write_bytes_atomic", "write_hair", "write_mesh", "write_text_atomic",
            "HairArrays", "HairFormatWarning", "LOAD_SUFFIXES", "convert", "load", "read_curves",
-           "save_curves"]
+           "save_curves", "check_groom", "check_report", "groom_attributes", "read_abc_curves",
+           "write_groom_abc", "write_groom_blend"]

@@ -8,7 +8,8 @@ as twice the radius, a ``radius`` array in ``.vtp``/``.vtk``/``.npz``), and
 so do the strands' own colour and opacity (``.hair`` colour array, or the
 header's default colour when every point has one colour, and transparency
 ``1 - opacity``; USD ``displayColor`` and ``displayOpacity``, ``constant``,
-``uniform`` or ``vertex`` as the values vary; ``color`` and ``opacity`` point
+``uniform`` or ``vertex`` as the values vary; Alembic ``widths``, ``groom_color``
+and the ``groom_*`` ids and root UVs of the curve data; ``color`` and ``opacity`` point
 arrays in ``.vtp``/``.vtk``/``.npz``). ``.data`` keeps only the points.
 TressFX's ``.tfx`` holds strands of one power-of-two point count: they are
 resampled to it (``vertices_per_strand``, default 32), colours and UVs alike.
@@ -48,8 +49,8 @@ def save_curves(hair: HairArrays, path, *, vertices_per_strand: int | None = Non
     ----------
     hair : HairArrays
     path : str or Path
-        ``.hair``, ``.data``, ``.vtp``, ``.vtk``, ``.usd``, ``.usda``, ``.usdc``, ``.npz`` or
-        ``.tfx``.
+        ``.hair``, ``.data``, ``.vtp``, ``.vtk``, ``.usd``, ``.usda``, ``.usdc``, ``.abc``,
+        ``.npz`` or ``.tfx``.
     vertices_per_strand : {4, 8, 16, 32, 64}, optional
         ``.tfx`` only: the points every strand is resampled to (default 32).
 
@@ -108,14 +109,15 @@ def save_curves(hair: HairArrays, path, *, vertices_per_strand: int | None = Non
             if key in hair.metadata:
                 mesh.field_data[key] = [hair.metadata[key]]
         return write_mesh(mesh, path)
+    if suffix == ".abc":
+        return _save_abc(hair, path, radius, color)
     from .usd_write import stage_axes, write_usd
 
     curve_data = {k: v for k, v in hair.curve_data.items() if k not in (COLOR, OPACITY)}
     up_axis, meters_per_unit = stage_axes(hair.metadata)  # the file's own, else hairvtk's (+y, cm)
     return write_usd(path, hair.points, hair.counts, up_axis=up_axis,
                      meters_per_unit=meters_per_unit,
-                     radius=1.0 if radius is None else _compact(radius),
-                     cluster_ids=hair.curve_data.get("cluster_id"), curve_data=curve_data,
+                     radius=1.0 if radius is None else _compact(radius), curve_data=curve_data,
                      color=color, opacity=opacity)
 
 
@@ -144,6 +146,19 @@ def _save_tfx(hair: HairArrays, path, vertices_per_strand):
                      vertices_per_strand=(DEFAULT_VERTICES if vertices_per_strand is None
                                           else vertices_per_strand),
                      vertex_uv=uv, vertex_color=rgba, **extra)
+
+
+def _save_abc(hair, path, radius, color):
+    """Strands as an Alembic groom (:func:`hairvtk.io.alembic.write_abc`: the values a USD
+    groom stage holds), in Alembic's frame (Y up, centimetres)."""
+    from .alembic import write_abc
+    from .usd_write import stage_axes
+
+    curve_data = {k: v for k, v in hair.curve_data.items() if k not in (COLOR, OPACITY)}
+    up_axis, meters_per_unit = stage_axes(hair.metadata)
+    return write_abc(path, hair.points, hair.counts, up_axis=up_axis,
+                     meters_per_unit=meters_per_unit, radius=1.0 if radius is None else radius,
+                     curve_data=curve_data, color=color, metadata=hair.metadata)
 
 
 def polylines_mesh(points, counts, *, point_data=None, cell_data=None):
@@ -180,7 +195,7 @@ def convert(source, target, *, max_memory: float | None = None,
     ----------
     source : str or Path
         A hair file :func:`read_curves` reads (``.hair``, ``.data``, ``.vtp``, ``.vtk``,
-        ``.usd``/``.usda``/``.usdc``, ``.npz``, ``.bin``, ``.tfx``).
+        ``.usd``/``.usda``/``.usdc``, ``.abc``, ``.npz``, ``.bin``, ``.tfx``).
     target : str or Path
         The file to write, one of the same suffixes but ``.bin`` (checked before reading).
     max_memory : float, optional

@@ -19,6 +19,7 @@ suffix              reader
 ``.data``           :func:`hairvtk.io.salon.read_salon_arrays` (USC-HairSalon)
 ``.vtp``, ``.vtk``  VTK polylines (line cells), through VTK's readers
 ``.usd[a|c]``       every ``BasisCurves`` prim (:mod:`hairvtk.io.usd`, needs usd-core)
+``.abc``            every ``Curves`` object (:mod:`hairvtk.io.alembic`, needs alembic3d)
 ``.npz``            ``points``, ``counts`` and optional ``radius``
 ``.bin``            :func:`hairvtk.io.ct2hair.read_ct2hair_arrays` (CT2Hair; read only)
 ``.tfx``            :func:`hairvtk.io.tressfx.read_tfx_arrays` (AMD TressFX 4)
@@ -45,7 +46,8 @@ from .errors import HairFormatError, HairFormatWarning
 LOAD_SUFFIXES = {".hair": "Cem Yuksel's .hair", ".data": "USC-HairSalon .data",
                  ".vtp": "VTK XML polylines", ".vtk": "legacy VTK polylines",
                  ".usd": "USD", ".usda": "USD (text)", ".usdc": "USD (crate)",
-                 ".npz": "numpy .npz", ".bin": "CT2Hair .bin", ".tfx": "TressFX .tfx"}
+                 ".abc": "Alembic", ".npz": "numpy .npz", ".bin": "CT2Hair .bin",
+                 ".tfx": "TressFX .tfx"}
 #: Suffixes :func:`save_curves` writes (CT2Hair's ``.bin`` is read only).
 SAVE_SUFFIXES = tuple(suffix for suffix in LOAD_SUFFIXES if suffix != ".bin")
 #: Without a radius in the file or from the caller: this fraction of the bounding box's diagonal.
@@ -122,6 +124,10 @@ def read_curves(path, *, max_memory: float | None = None) -> HairArrays:
 
         hair = read_isolated("hairvtk.io.vtk_lines", "_read_polylines_child", path,
                              read_limit(max_memory), library="VTK")
+    elif suffix == ".abc":
+        from .alembic import read_abc_curves
+
+        hair = read_abc_curves(path, max_memory=max_memory)
     else:
         from .usd import read_usd_curves
 

@@ -12,7 +12,10 @@ not, evaluated along cubic curves as the widths are) into the point
 attributes ``color`` and ``opacity``; prims without them get
 :data:`~hairvtk.io.hair.HAIR_DEFAULT_COLOR` and opacity 1 when others have them.
 
-:func:`check_compliance` runs usd-core's validators on a stage.
+:func:`check_compliance` runs usd-core's validators on a stage. Reading back a groom
+stage skips its guides (``purpose = "guide"``) and gives the pipeline's primvars hairvtk's
+names (``root_uv``, ``cluster_id``, ``guide``, ``closest_guides``:
+:func:`hairvtk.io.pipeline.pipeline_names`).
 """
 
 from __future__ import annotations
@@ -107,6 +110,8 @@ def _read_usd_curves(path, *, max_memory=None, samples_per_segment: int = 4):
     for prim in stage.Traverse():
         if not prim.IsA(UsdGeom.BasisCurves):
             continue
+        if UsdGeom.Imageable(prim).ComputePurpose() == UsdGeom.Tokens.guide:
+            continue  # guides (a groom's, again apart): not hair to draw
         curves = UsdGeom.BasisCurves(prim)
         where = str(prim.GetPath())
         try:
@@ -218,7 +223,9 @@ def _read_usd_curves(path, *, max_memory=None, samples_per_segment: int = 4):
     for key, pieces in curve_parts.items():
         if len(pieces) == len(parts) and len({v.dtype.kind for _, v in pieces}) == 1:
             curve_data[key] = np.concatenate([v for _, v in pieces])
-    curve_data.pop("strand_id", None)
+    from .pipeline import pipeline_names
+
+    curve_data = pipeline_names(curve_data)
     point_data = {}
     for key, fill in ((COLOR, HAIR_DEFAULT_COLOR), (OPACITY, 1.0)):
         if any(key in look for look in looks):  # prims without it: the format's default
