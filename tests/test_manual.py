@@ -20,9 +20,9 @@ DOCS = ROOT / "docs"
 EXAMPLES = ROOT / "examples"
 GUIDE = sorted(p for p in (DOCS / "guide").glob("*.md") if p.name != "index.md")
 SCRIPTS = sorted(EXAMPLES.glob("*/plot_*.py"))
-#: The user guide's pages, as the issue lists them.
+#: The user guide's pages: the issue's list, and two for capabilities landed since.
 TASKS = ["growing", "bases", "grooming", "files", "pictures", "window", "web", "path_tracing",
-         "dynamics", "statistics", "sweeps", "determinism"]
+         "dynamics", "statistics", "comparing", "dataset", "sweeps", "determinism"]
 
 
 def gallery_label(script: Path) -> str:
