@@ -32,7 +32,7 @@ Under CI (``CI=true``, which ``.ci/run`` sets) a skip is a failure: there every
 dependency is installed (``scripts/bootstrap.sh test``), so a missing display,
 browser, LLVM, usd-core, Mitsuba, selenium or trame is a broken install. The
 skips left standing are those in ``CI_SKIPS``, tests that cannot run there
-(README, "Tests").
+(CONTRIBUTING.md, "The loop").
 """
 
 import importlib
@@ -144,14 +144,15 @@ CLASSIFIED = {
 }
 
 #: The skips CI lets stand (their reasons' beginnings): each test cannot run there. Every
-#: other skip fails under CI (README, "Tests", has this list too).
+#: other skip fails under CI (CONTRIBUTING.md, "The loop", has this list too).
 CI_SKIPS = (
     "full run only: use --all",  # the quick set run with CI=true: the rest is the full run's
     "madvise and /proc are Linux's",  # tests/test_pages.py on another system
     "no user to run as but root",  # root where setpriv or the user nobody is missing
 )
 
-#: README blocks (tests/test_readme.py) holding one of these run in the full run only: a
+#: Blocks of tests/test_readme.py (the README's, and the manual's that state results) holding
+#: one of these run in the full run only: a
 #: sweep (its plots), the paper's 5,000-strand groom drawn at 1024x768, a path-traced picture.
 SLOW_README_BLOCKS = ("hairvtk.sweep", "clusters=100", 'engine="mitsuba"')
 

@@ -3,7 +3,7 @@
 In one process (one configuration) the comparisons are exact: the block
 sizes, the threads and the other strands in the call change nothing. Across
 OpenBLAS kernels (``OPENBLAS_CORETYPE``) the runs are subprocesses and are
-compared within the bound the README states (:data:`BOUND`, relative to the
+compared within the bound the README and the manual state (:data:`BOUND`, relative to the
 groom's size); hairvtk's results call no BLAS, so the kernels agree exactly
 here, but the bound is what is promised across CPUs.
 """

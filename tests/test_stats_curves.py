@@ -2,6 +2,7 @@
 lengths of strands of mixed counts, neighbourhood alignment, loaded files, the keys' help."""
 
 import json
+import re
 
 import numpy as np
 import pytest
@@ -352,10 +353,16 @@ def test_stats_help_lists_every_key_with_its_unit(capsys):
         assert any(line.split()[:2] == [key, f"[{unit}]"] for line in out.splitlines()), key
 
 
-def test_readme_documents_every_key():
+def test_the_manual_documents_every_key_with_its_unit():
     from pathlib import Path
 
-    readme = (Path(__file__).resolve().parent.parent / "README.md").read_text()
-    section = readme.split("## Statistics", 1)[1].split("\n## ", 1)[0]
+    page = (Path(__file__).resolve().parent.parent / "docs" / "guide" / "statistics.md").read_text()
+    table = page.split("## The keys", 1)[1].split("\n## ", 1)[0]
+    rows = {}
+    for line in table.splitlines():
+        cells = [cell.strip() for cell in line.strip("|").split("|")]
+        if len(cells) == 3:
+            for name in re.findall(r"`(\w+)`", cells[0]):
+                rows[name] = cells[1]
     for key, unit, _ in KEYS:
-        assert f"`{key}`" in section, key
+        assert rows.get(key) == unit, (key, rows.get(key), unit)

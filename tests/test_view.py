@@ -281,9 +281,9 @@ def test_readme_shows_every_argument_of_render():
     import re
     from pathlib import Path
 
-    text = (Path(__file__).resolve().parents[1] / "README.md").read_text()
+    text = (Path(__file__).resolve().parents[1] / "docs" / "guide" / "pictures.md").read_text()
     match = re.search(r"`hairvtk\.view\.render\((.*?)\)`", text, re.S)
-    assert match, "README has no render(...) signature"
+    assert match, "the manual's pictures page has no render(...) signature"
     shown = " ".join(match.group(1).split())
     parts = []
     for parameter in inspect.signature(render).parameters.values():
