@@ -91,6 +91,24 @@ def basis_matrices(knots: np.ndarray, degree: int, t: np.ndarray, *, derivative:
     ``derivative`` is false. Sharing the table halves the work of building
     both, which :class:`~hairvtk.nurbs.GridEvaluator` needs.
 
+    Parameters
+    ----------
+    knots : (n_knots,) ndarray
+        The knot vector, non-decreasing.
+    degree : int
+        The basis functions' degree.
+    t : (n,) ndarray
+        Parameters inside the knot domain.
+    derivative : bool, default: True
+        Whether to build ``dB`` too.
+
+    Returns
+    -------
+    B : (n, n_control) ndarray
+        The basis matrix: ``B[k, i] = N_{i, degree}(t[k])``.
+    dB : (n, n_control) ndarray or None
+        Its first derivative, or ``None`` when ``derivative`` is false.
+
     Examples
     --------
     >>> import numpy as np
@@ -122,6 +140,26 @@ def local_basis(knots: np.ndarray, degree: int, t: np.ndarray, *, derivative: bo
     first derivatives (``None`` when ``derivative`` is false). Scattered
     parameters are evaluated from these directly (a few products a point
     instead of a row of the dense matrix).
+
+    Parameters
+    ----------
+    knots : (n_knots,) ndarray
+        The knot vector, non-decreasing.
+    degree : int
+        The basis functions' degree.
+    t : (n,) ndarray
+        Parameters inside the knot domain.
+    derivative : bool, default: True
+        Whether to return ``d_values`` too.
+
+    Returns
+    -------
+    columns : (n, degree + 1) int ndarray
+        The indices of the non-zero basis functions at each parameter.
+    values : (n, degree + 1) ndarray
+        Their values.
+    d_values : (n, degree + 1) ndarray or None
+        Their first derivatives, or ``None`` when ``derivative`` is false.
 
     Examples
     --------

@@ -35,14 +35,44 @@ SEGMENT_STEP = {"bezier": 3, "bspline": 1, "catmullRom": 1}
 
 
 def basis_weights(basis: str, t: np.ndarray) -> np.ndarray:
-    """Weights ``(len(t), 4)`` of a segment's 4 control points at parameters ``t`` in ``[0, 1]``."""
+    """Weights ``(len(t), 4)`` of a segment's 4 control points at parameters ``t`` in ``[0, 1]``.
+
+    Parameters
+    ----------
+    basis : {"bezier", "bspline", "catmullRom"}
+        The segment's basis (USD's names).
+    t : (n,) array_like
+        Parameters along the segment.
+
+    Returns
+    -------
+    (n, 4) ndarray
+        The weights of the segment's four control points at each parameter.
+    """
     t = np.asarray(t, dtype=np.float64)
     powers = np.stack([t**3, t**2, t, np.ones_like(t)], axis=1)
     return powers @ BASIS_MATRICES[basis]
 
 
 def segment_layout(counts, basis, wrap):
-    """Per curve: number of segments, and the control-point index of each segment's 4 points."""
+    """Per curve: number of segments, and the control-point index of each segment's 4 points.
+
+    Parameters
+    ----------
+    counts : (n_curves,) array_like of int
+        Control vertices per curve.
+    basis : {"bezier", "bspline", "catmullRom"}
+        The curves' basis.
+    wrap : {"nonperiodic", "periodic", "pinned"}
+        The curves' wrap (USD's rules).
+
+    Returns
+    -------
+    n_segments : (n_curves,) int64 ndarray
+        Segments of each curve (0 for a curve whose count the basis cannot take).
+    bad : (n_curves,) bool ndarray
+        The curves whose vertex count does not fit the basis and wrap.
+    """
     step = SEGMENT_STEP[basis]
     counts = np.asarray(counts, dtype=np.int64)
     if wrap == "periodic":
@@ -446,6 +476,17 @@ class StrandFit:
     error : (n_curves,) ndarray
         Each strand's error on the control points it was fitted to (see
         :meth:`miss`), as a fraction of its largest radius.
+
+    Parameters
+    ----------
+    in_counts : (n_curves,) array_like of int
+        Quadratic control points per strand, as fitted.
+    groups : list of tuple
+        The fit's maps, one per (strand length, segments) group: ``(k, q, strands, fit, rows)``.
+    counts : (n_curves,) int64 ndarray
+        B-spline control points per strand.
+    error : (n_curves,) ndarray
+        Each strand's fitting error, as a fraction of its largest radius.
     """
 
     def __init__(self, in_counts, groups, counts, error):
@@ -457,7 +498,18 @@ class StrandFit:
 
     def points(self, control) -> np.ndarray:
         """``(counts.sum(), d)``: the B-spline control points (or any values: the radius) of
-        strands whose quadratic control values are ``control (n_points, d)``."""
+        strands whose quadratic control values are ``control (n_points, d)``.
+
+        Parameters
+        ----------
+        control : (n_points, ...) array_like
+            The strands' quadratic control values, one strand after another, in the layout fitted.
+
+        Returns
+        -------
+        (counts.sum(), ...) ndarray
+            The B-spline control values, one strand after another.
+        """
         control = np.asarray(control, dtype=np.float64)
         flat = control.reshape(len(control), -1)
         out = np.empty((int(self.counts.sum()), flat.shape[1]))

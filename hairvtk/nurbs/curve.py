@@ -56,6 +56,16 @@ class NurbsCurve:
 
         The homogeneous curve ``sum N_i [w_i P_i, w_i]`` is one matrix product
         (Algorithm A4.1 for all parameters at once); the weight is divided out.
+
+        Parameters
+        ----------
+        t : float or (n,) array_like
+            Parameters inside the knot domain.
+
+        Returns
+        -------
+        (n, dim) ndarray
+            The curve's points.
         """
         a = self._contract(t, 0)
         return a[:, :-1] / a[:, -1:]
@@ -64,6 +74,16 @@ class NurbsCurve:
         """First derivative ``C'(t)``, shape ``(len(t), dim)`` (The NURBS Book eq. 4.8).
 
         ``C' = (A' - w' C) / w`` with ``A = sum N_i w_i P_i`` and ``w = sum N_i w_i``.
+
+        Parameters
+        ----------
+        t : float or (n,) array_like
+            Parameters inside the knot domain.
+
+        Returns
+        -------
+        (n, dim) ndarray
+            The first derivative at each parameter.
 
         Examples
         --------
@@ -104,6 +124,11 @@ def circle(radius: float = 1.0, *, center=(0.0, 0.0, 0.0)) -> NurbsCurve:
         Circle radius, > 0.
     center : (3,) sequence of float, default: (0.0, 0.0, 0.0)
         Centre of the circle.
+
+    Returns
+    -------
+    NurbsCurve
+        The circle: 9 control points in 3-D, degree 2.
 
     Examples
     --------

@@ -75,6 +75,22 @@ def band_matrix(columns, values, n: int, dtype):
     ``0 + values[j, 0] a_0 + values[j, 1] a_1 + ...`` in the row's order
     (``columns`` increasing along each row), whatever the other columns of
     ``array``.
+
+    Parameters
+    ----------
+    columns : (m, p) int array_like
+        Each row's columns, increasing along the row.
+    values : (m, p) array_like
+        Each row's values at those columns.
+    n : int
+        The matrix's number of columns.
+    dtype : numpy dtype
+        The matrix's type.
+
+    Returns
+    -------
+    scipy.sparse.csr_array
+        The ``(m, n)`` matrix.
     """
     from scipy.sparse import csr_array
 
@@ -89,6 +105,20 @@ def matmul(a, b, *, out=None):
 
     For small inner sizes (a frame's 3, a basis's few control points): each
     term is a pass over the output.
+
+    Parameters
+    ----------
+    a : (..., m, k) ndarray
+        The left factor.
+    b : (..., k, n) ndarray
+        The right factor.
+    out : (..., m, n) ndarray, optional
+        Where to write the product.
+
+    Returns
+    -------
+    (..., m, n) ndarray
+        The product (``out`` when given).
 
     Examples
     --------
@@ -113,6 +143,16 @@ def matmul(a, b, *, out=None):
 
 def dot3(a, b):
     """Dot products of vectors stored coordinates first (``(3, ...)``): ``a_x b_x + a_y b_y + a_z b_z``.
+
+    Parameters
+    ----------
+    a, b : (3, ...) ndarray
+        Vectors, coordinates first.
+
+    Returns
+    -------
+    (...) ndarray
+        Their dot products.
 
     Examples
     --------

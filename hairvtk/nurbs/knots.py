@@ -102,6 +102,18 @@ def validate_knots(knots, degree: int, n_control: int, name: str = "knots") -> n
 def domain(knots: np.ndarray, degree: int) -> tuple[float, float]:
     """The parameter interval ``[knots[degree], knots[-degree - 1]]``.
 
+    Parameters
+    ----------
+    knots : (n_knots,) ndarray
+        The knot vector.
+    degree : int
+        The basis functions' degree.
+
+    Returns
+    -------
+    (float, float)
+        The domain's first and last parameter.
+
     Examples
     --------
     >>> import numpy as np
@@ -116,6 +128,22 @@ def check_parameters(t, knots: np.ndarray, degree: int, name: str = "t") -> np.n
 
     Values within ``1e-12`` (relative) outside the domain, as ``linspace`` can
     produce, are clipped onto it; anything further out is an error.
+
+    Parameters
+    ----------
+    t : float or array_like
+        The parameters.
+    knots : (n_knots,) ndarray
+        The knot vector.
+    degree : int
+        The basis functions' degree.
+    name : str, default: "t"
+        The parameters' name, for the error.
+
+    Returns
+    -------
+    (n,) float64 ndarray
+        The parameters, clipped onto the domain where they were within rounding of it.
 
     Examples
     --------
@@ -147,6 +175,20 @@ def find_spans(knots: np.ndarray, degree: int, t: np.ndarray) -> np.ndarray:
     Returns ``i`` with ``knots[i] <= t < knots[i + 1]`` and a non-empty span;
     the end of the domain belongs to the last non-empty span, as in
     *The NURBS Book* (Piegl and Tiller, 2nd ed.), Algorithm A2.1.
+
+    Parameters
+    ----------
+    knots : (n_knots,) ndarray
+        The knot vector.
+    degree : int
+        The basis functions' degree.
+    t : (n,) ndarray
+        Parameters inside the knot domain.
+
+    Returns
+    -------
+    (n,) int ndarray
+        Each parameter's knot span.
 
     Examples
     --------

@@ -80,7 +80,20 @@ class RevolvedSurface(NurbsSurface):
         self._circle = np.column_stack([c * CIRCLE_UNIT_POINTS[:, 0], c * CIRCLE_UNIT_POINTS[:, 1], c])
 
     def moved(self, axes, origin) -> "RevolvedSurface":
-        """:meth:`NurbsSurface.moved`, kept a surface of revolution (the profile, new axes)."""
+        """:meth:`NurbsSurface.moved`, kept a surface of revolution (the profile, new axes).
+
+        Parameters
+        ----------
+        axes : (3, 3) array_like
+            A rotation (columns: the surface's own axes in the world).
+        origin : (3,) array_like
+            Where the surface's origin goes.
+
+        Returns
+        -------
+        RevolvedSurface
+            The moved surface.
+        """
         axes, origin = np.asarray(axes, dtype=float), np.asarray(origin, dtype=float)
         return RevolvedSurface(self.profile_xz, self.profile_weights, self.knots_u,
                                axes=axes @ self.axes, origin=self.origin @ axes.T + origin)

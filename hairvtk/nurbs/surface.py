@@ -147,7 +147,20 @@ class NurbsSurface:
                                  self.degree_v, u, v)
 
     def evaluate(self, u, v) -> np.ndarray:
-        """Points on the grid ``u x v``, shape ``(len(u), len(v), 3)``."""
+        """Points on the grid ``u x v``, shape ``(len(u), len(v), 3)``.
+
+        Parameters
+        ----------
+        u : (n_u,) array_like
+            Parameters in ``u``, inside the knot domain.
+        v : (n_v,) array_like
+            Parameters in ``v``, inside the knot domain.
+
+        Returns
+        -------
+        (n_u, n_v, 3) ndarray
+            The surface's points.
+        """
         u, v = self._params(u, v)
         a = _grid(local_basis(self.knots_u, self.degree_u, u, derivative=False)[:2],
                   local_basis(self.knots_v, self.degree_v, v, derivative=False)[:2],
@@ -159,6 +172,18 @@ class NurbsSurface:
 
         Equation (4.20) of The NURBS Book: ``S_u = (A_u - w_u S) / w``, likewise
         in v, with ``A`` the homogeneous surface and ``w`` its weight.
+
+        Parameters
+        ----------
+        u : (n_u,) array_like
+            Parameters in ``u``, inside the knot domain.
+        v : (n_v,) array_like
+            Parameters in ``v``, inside the knot domain.
+
+        Returns
+        -------
+        S_u, S_v : (n_u, n_v, 3) ndarray
+            The first partial derivatives.
 
         Examples
         --------
@@ -181,6 +206,18 @@ class NurbsSurface:
         ``S_uv x S_v`` with the sign of the step inward; see
         :func:`unit_normals`.
 
+        Parameters
+        ----------
+        u : (n_u,) array_like
+            Parameters in ``u``, inside the knot domain.
+        v : (n_v,) array_like
+            Parameters in ``v``, inside the knot domain.
+
+        Returns
+        -------
+        (n_u, n_v, 3) ndarray
+            The unit normals.
+
         Examples
         --------
         >>> from hairvtk.groom.shapes import sphere_surface
@@ -197,6 +234,16 @@ class NurbsSurface:
         """Points and unit normals at scattered parameter pairs ``(u[k], v[k])``.
 
         Returns ``(points, normals)``, each ``(len(u), 3)``.
+
+        Parameters
+        ----------
+        u, v : (n,) array_like
+            The parameter pairs, inside the knot domains.
+
+        Returns
+        -------
+        points, normals : (n, 3) ndarray
+            The points and their unit normals.
 
         Examples
         --------
@@ -228,6 +275,16 @@ class NurbsSurface:
 
     def points_at(self, u, v) -> np.ndarray:
         """Points at scattered parameter pairs ``(u[k], v[k])``, ``(len(u), 3)``.
+
+        Parameters
+        ----------
+        u, v : (n,) array_like
+            The parameter pairs, inside the knot domains.
+
+        Returns
+        -------
+        (n, 3) ndarray
+            The points.
 
         Examples
         --------
@@ -280,6 +337,16 @@ class NurbsSurface:
     def derivatives_at(self, u, v):
         """``(S_u, S_v)`` at scattered parameter pairs, each ``(len(u), 3)``.
 
+        Parameters
+        ----------
+        u, v : (n,) array_like
+            The parameter pairs, inside the knot domains.
+
+        Returns
+        -------
+        S_u, S_v : (n, 3) ndarray
+            The first partial derivatives.
+
         Examples
         --------
         >>> import numpy as np
@@ -295,6 +362,18 @@ class NurbsSurface:
 
     def area_elements(self, u, v) -> np.ndarray:
         """``|S_u x S_v|`` on the grid ``u x v`` (the surface's area density).
+
+        Parameters
+        ----------
+        u : (n_u,) array_like
+            Parameters in ``u``, inside the knot domain.
+        v : (n_v,) array_like
+            Parameters in ``v``, inside the knot domain.
+
+        Returns
+        -------
+        (n_u, n_v) ndarray
+            ``|S_u x S_v|`` at each grid point.
 
         Examples
         --------
@@ -346,6 +425,24 @@ def grid_normals(homogeneous, knots_u, knots_v, degree_u, degree_v, u, v):
     ``homogeneous`` is ``(..., n_u, n_v, 4)`` (weight last). Degenerate points
     take their limit from inside the domain (:func:`unit_normals`). Summed in
     a fixed order, so each surface's normals depend on its own net only.
+
+    Parameters
+    ----------
+    homogeneous : (..., n_u, n_v, 4) ndarray
+        The control nets, the weight last (``w P, w``).
+    knots_u, knots_v : (n_knots,) ndarray
+        The knot vectors in ``u`` and ``v``.
+    degree_u, degree_v : int
+        The degrees in ``u`` and ``v``.
+    u : (len_u,) ndarray
+        Parameters in ``u``.
+    v : (len_v,) ndarray
+        Parameters in ``v``.
+
+    Returns
+    -------
+    (..., len_u, len_v, 3) ndarray
+        The unit normals.
     """
     _, s_u, s_v, s_uv = _grid_derivatives(homogeneous, knots_u, knots_v, degree_u, degree_v, u, v)
     shape = s_u.shape[:-1]

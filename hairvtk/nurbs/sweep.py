@@ -125,7 +125,18 @@ class SweepEvaluator:
         return self.u.size, self.v.size
 
     def control_nets(self, frames) -> np.ndarray:
-        """The equivalent control nets ``(n, n_u, n_v, 3)`` of ``frames`` ``(n_u, 9, n)``."""
+        """The equivalent control nets ``(n, n_u, n_v, 3)`` of ``frames`` ``(n_u, 9, n)``.
+
+        Parameters
+        ----------
+        frames : (n_u, 9, n) ndarray
+            Each ring's frame and centre, rows ``[f | g | c]``, for ``n`` strands.
+
+        Returns
+        -------
+        (n, n_u, n_v, 3) ndarray
+            The full control nets of the strands.
+        """
         frames = np.asarray(frames)
         nets = matmul(frames.transpose(2, 0, 1), self._section_map.astype(frames.dtype))
         return nets.reshape(frames.shape[2], self.n_u, -1, 3)
