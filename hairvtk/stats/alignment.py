@@ -34,6 +34,11 @@ def nearest_neighbors(points, n_neighbors: int = ALIGNMENT_NEIGHBORS) -> np.ndar
         of each other, never of themselves.
     n_neighbors : int, default: ALIGNMENT_NEIGHBORS
 
+    Returns
+    -------
+    (n, n_neighbors) int ndarray
+        Each point's neighbours' indices, nearest first.
+
     Examples
     --------
     >>> import numpy as np
@@ -117,6 +122,20 @@ def strand_directions(groom, *, samples: int = ALIGNMENT_SAMPLES):
 
     The tangents are the centreline's derivative at ``samples`` even
     parameters ``u`` from root to tip, the same ``u`` on every strand.
+
+    Parameters
+    ----------
+    groom : hairvtk.Groom
+        The groom (any number of points per strand).
+    samples : int, default: 16
+        Parameters ``u`` along each strand.
+
+    Returns
+    -------
+    chords : (n, 3) ndarray
+        Each strand's root-to-tip vector.
+    tangents : (n, samples, 3) ndarray
+        The unit tangents at the same ``u`` on every strand.
     """
     from ..groom import tubes
 

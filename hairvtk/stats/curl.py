@@ -256,6 +256,18 @@ def fine_parameters(n_control: int, *, samples_per_span: int = SAMPLES_PER_SPAN)
     knot is a sample (``samples_per_span * n_spans + 1`` in all, even for the
     clamped uniform knots).
 
+    Parameters
+    ----------
+    n_control : int
+        The centreline's control points.
+    samples_per_span : int, default: 8
+        Even samples in every knot span.
+
+    Returns
+    -------
+    (samples_per_span * n_spans + 1,) ndarray
+        The parameters, increasing from 0 to 1.
+
     Examples
     --------
     >>> fine_parameters(4, samples_per_span=2)  # knots 0, 0.5, 1

@@ -43,6 +43,16 @@ def base_perimeter(shape) -> float:
 
     A mesh base's boundary is the total length of the edges used by only one face.
 
+    Parameters
+    ----------
+    shape : hairvtk.groom.shapes.BaseShape
+        The base.
+
+    Returns
+    -------
+    float
+        The boundary's length, in the base's units.
+
     Examples
     --------
     >>> from hairvtk.groom.shapes import plane_shape, sphere_shape
@@ -309,6 +319,16 @@ def nearest_neighbor_distances(points, *, sphere_radius: float | None = None) ->
 def root_spacing(groom) -> np.ndarray:
     """Nearest-neighbour distances between a groom's roots (great-circle on the sphere).
 
+    Parameters
+    ----------
+    groom : hairvtk.Groom
+        A groom with a base.
+
+    Returns
+    -------
+    (n_strands,) ndarray
+        Each root's distance to its nearest other root.
+
     Examples
     --------
     >>> from hairvtk import HairParams, grow
@@ -328,6 +348,20 @@ def expected_nn_distance(n: int, area: float, *, perimeter: float = 0.0) -> floa
     ``(0.0514 + 0.041 / sqrt(n)) P / n`` for a region of perimeter ``P``
     (K. P. Donnelly, "Simulations to determine the variance and edge effect
     of total nearest neighbour distance", 1978; fitted for rectangles).
+
+    Parameters
+    ----------
+    n : int
+        The number of points.
+    area : float
+        The region's area.
+    perimeter : float, default: 0.0
+        The region's boundary length (0 for a closed surface).
+
+    Returns
+    -------
+    float
+        The expected mean nearest-neighbour distance.
 
     Examples
     --------

@@ -29,6 +29,11 @@ def _as_float_rgb(image, name="image"):
 def border_color(image) -> np.ndarray:
     """The most frequent colour on the image's border (its background, for a render).
 
+    Parameters
+    ----------
+    image : (height, width, c) ndarray
+        A picture.
+
     Returns
     -------
     (c,) ndarray
@@ -108,6 +113,21 @@ def hair_mask(image, *, background=None, threshold: float | None = None) -> np.n
 
 def image_coverage(image, *, background=None, threshold: float | None = None) -> float:
     """Fraction of the image's pixels that show hair (see :func:`hair_mask`).
+
+    Parameters
+    ----------
+    image : (height, width, c) ndarray
+        A render.
+    background : sequence of float, optional
+        Background colour in the image's units; by default the most frequent border colour
+        (:func:`border_color`).
+    threshold : float, optional
+        Colour distance (RGB scaled to ``[0, 1]``) above which a pixel is hair, instead of Otsu's.
+
+    Returns
+    -------
+    float
+        The fraction of the pixels that show hair, in [0, 1].
 
     Examples
     --------

@@ -165,6 +165,18 @@ def polyline_tangents(points, offsets) -> np.ndarray:
 
     A point whose neighbours coincide gets the zero vector (it matches no direction).
 
+    Parameters
+    ----------
+    points : (n_points, 3) array_like
+        The polylines' points, one after another.
+    offsets : (n_polylines + 1,) array_like of int
+        Polyline ``i`` is ``points[offsets[i]:offsets[i + 1]]``.
+
+    Returns
+    -------
+    (n_points, 3) ndarray
+        The unit tangents (zero where a point's neighbours coincide).
+
     Examples
     --------
     >>> polyline_tangents([[0, 0, 0], [1, 0, 0], [1, 1, 0]], [0, 3]).round(4).tolist()
@@ -182,7 +194,25 @@ def polyline_tangents(points, offsets) -> np.ndarray:
 
 
 def check_thresholds(thresholds, name: str = "thresholds") -> tuple:
-    """``((distance, angle), ...)`` as floats: distances > 0 mm, angles in (0, 180] degrees."""
+    """``((distance, angle), ...)`` as floats: distances > 0 mm, angles in (0, 180] degrees.
+
+    Parameters
+    ----------
+    thresholds : sequence of (float, float)
+        ``(distance mm, angle degrees)`` pairs.
+    name : str, default: "thresholds"
+        The parameter's name, for the error.
+
+    Returns
+    -------
+    tuple of (float, float)
+        The pairs, as floats.
+
+    Raises
+    ------
+    ValueError
+        A pair that is not two numbers in range, naming ``name`` and the value.
+    """
     try:
         pairs = [tuple(pair) for pair in thresholds]
     except TypeError:
@@ -246,6 +276,11 @@ METRICS = ("precision", "recall", "f1", "strand_consistency")
 def score_names(thresholds=DEFAULT_THRESHOLDS) -> list:
     """Flat names of every score at every threshold (a sweep's columns): ``precision_2mm_20deg``.
 
+    Parameters
+    ----------
+    thresholds : sequence of (float, float), default: DEFAULT_THRESHOLDS
+        ``(distance mm, angle degrees)`` pairs.
+
     Returns
     -------
     list of (str, str, float, float)
@@ -282,6 +317,13 @@ class Scores(dict):
 
     Keys are :data:`COLUMNS`, each a ``(n_thresholds,)`` ndarray; ``attrs``
     holds what was compared (as ``DataFrame.attrs`` does).
+
+    Parameters
+    ----------
+    columns : dict of str to (n_thresholds,) ndarray
+        The table's columns, :data:`COLUMNS`.
+    attrs : dict, optional
+        What was compared.
     """
 
     def __init__(self, columns, attrs=None):

@@ -73,6 +73,16 @@ IMAGE_DESCRIPTIONS = {key: f"{text} [{unit}]" for key, unit, text in IMAGE_KEYS}
 def keys_help(*, width: int = 100) -> str:
     """Every key of :func:`summarize` with its unit and meaning, as text (``hairvtk stats --help``).
 
+    Parameters
+    ----------
+    width : int, default: 100
+        The text's width.
+
+    Returns
+    -------
+    str
+        The help text.
+
     Examples
     --------
     >>> print(keys_help().splitlines()[0])
@@ -253,6 +263,16 @@ def _as_summary(item, name):
 
 def format_summary(summary) -> str:
     """A summary (or a groom) as a readable two-column table.
+
+    Parameters
+    ----------
+    summary : dict or hairvtk.Groom
+        What :func:`summarize` returns, or a groom to summarize.
+
+    Returns
+    -------
+    str
+        The table.
 
     Examples
     --------

@@ -131,6 +131,13 @@ def winding(ring_centers, directions=None) -> np.ndarray:
     The sum of :func:`twist_per_part` over ``2 pi``: positive counter-clockwise
     from ``t1`` to ``t2``.
 
+    Parameters
+    ----------
+    ring_centers : (n, parts + 1, 3) ndarray or hairvtk.Groom
+        Each strand's ring centres, the root first (or a groom, which holds both).
+    directions : (n, 3) ndarray, optional
+        Each strand's growth axis; required unless a Groom is passed.
+
     Returns
     -------
     (n,) ndarray
@@ -153,6 +160,13 @@ def lateral_rms(ring_centers, directions=None) -> np.ndarray:
 
     With the twist draws uniform in ``[-r/2, r/2]`` on both tangent axes
     (``r`` the rest angle range) the expected square is ``r**2 / 6``.
+
+    Parameters
+    ----------
+    ring_centers : (n, parts + 1, 3) ndarray or hairvtk.Groom
+        Each strand's ring centres, the root first (or a groom, which holds both).
+    directions : (n, 3) ndarray, optional
+        Each strand's growth axis; required unless a Groom is passed.
 
     Returns
     -------
