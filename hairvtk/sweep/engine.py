@@ -224,6 +224,11 @@ def local_client(n_workers: int | None = None):
     Parameters
     ----------
     n_workers : int, default: the number of cores
+
+    Returns
+    -------
+    distributed.Client
+        A client of the new cluster (closing it closes the cluster).
     """
     require_extra()
     import dask
@@ -241,7 +246,20 @@ def local_client(n_workers: int | None = None):
 
 
 def connect(address: str, *, timeout: float = 10.0):
-    """A ``distributed.Client`` on an existing cluster's scheduler (``tcp://host:8786``)."""
+    """A ``distributed.Client`` on an existing cluster's scheduler (``tcp://host:8786``).
+
+    Parameters
+    ----------
+    address : str
+        The scheduler's address.
+    timeout : float, default: 10.0
+        Seconds to wait for the scheduler.
+
+    Returns
+    -------
+    distributed.Client
+        A client of that cluster.
+    """
     require_extra()
     from distributed import Client
 
@@ -263,7 +281,18 @@ def _check_workers(n_workers):
 
 
 def prepare_outdir(outdir) -> Path:
-    """Make the sweep's folder (and ``rows/``, ``thumbnails/``); errors name the folder."""
+    """Make the sweep's folder (and ``rows/``, ``thumbnails/``); errors name the folder.
+
+    Parameters
+    ----------
+    outdir : str or Path
+        The sweep's folder (made if missing).
+
+    Returns
+    -------
+    Path
+        The folder.
+    """
     outdir = Path(outdir)
     if outdir.exists() and not outdir.is_dir():
         raise SweepError(f"outdir is not a folder: {str(outdir)!r}")
@@ -279,7 +308,18 @@ def prepare_outdir(outdir) -> Path:
 
 
 def read_rows(outdir) -> dict:
-    """The finished rows in ``outdir/rows``, by key (unreadable files are left out)."""
+    """The finished rows in ``outdir/rows``, by key (unreadable files are left out).
+
+    Parameters
+    ----------
+    outdir : str or Path
+        The sweep's folder.
+
+    Returns
+    -------
+    dict of str to dict
+        Each finished row by its key.
+    """
     rows = {}
     for path in sorted((Path(outdir) / ROWS).glob("*.json")):
         try:

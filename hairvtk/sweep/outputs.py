@@ -84,7 +84,18 @@ def table(spec, tasks, rows):
 
 def score_columns(spec) -> dict:
     """``{column: description}`` of the scores against the spec's reference (empty without one):
-    ``precision_2mm_20deg``, ``recall_...``, ``f1_...``, ``strand_consistency_...``."""
+    ``precision_2mm_20deg``, ``recall_...``, ``f1_...``, ``strand_consistency_...``.
+
+    Parameters
+    ----------
+    spec : hairvtk.sweep.spec.Spec
+        The sweep's spec.
+
+    Returns
+    -------
+    dict of str to str
+        Each score column and what it holds.
+    """
     from ..stats.matching import score_names
 
     if spec.reference is None:
@@ -108,7 +119,15 @@ def _cell(value):
 
 
 def write_tables(frame, outdir) -> None:
-    """``results.parquet`` and ``results.csv`` in ``outdir``, each written atomically."""
+    """``results.parquet`` and ``results.csv`` in ``outdir``, each written atomically.
+
+    Parameters
+    ----------
+    frame : pandas.DataFrame
+        The results table.
+    outdir : str or Path
+        The sweep's folder.
+    """
     from ..io import write_bytes_atomic, write_text_atomic
 
     buffer = io.BytesIO()
@@ -125,7 +144,20 @@ def _value_text(value, *, width: int = 28) -> str:
 
 
 def row_label(record, swept) -> list[str]:
-    """Text lines naming a row: ``field=value`` per swept field, then the seed (or the file)."""
+    """Text lines naming a row: ``field=value`` per swept field, then the seed (or the file).
+
+    Parameters
+    ----------
+    record : dict
+        A row of the results table.
+    swept : sequence of str
+        The swept fields.
+
+    Returns
+    -------
+    list of str
+        The label's lines.
+    """
     if record.get("kind") == "file":
         return [Path(str(record["file"])).name]
     lines = [f"{name}={_value_text(record[name])}" for name in swept]
@@ -139,6 +171,17 @@ def contact_sheet(frame, spec, outdir, *, tile_width: int = 240):
     One line of tiles per grid combination when there are several seeds (up to
     12 seeds a line), else a square-ish sheet. Rows that failed, or have no
     thumbnail yet, are grey tiles saying so.
+
+    Parameters
+    ----------
+    frame : pandas.DataFrame
+        The results table.
+    spec : hairvtk.sweep.spec.Spec
+        The sweep's spec (its grid's order).
+    outdir : str or Path
+        The sweep's folder (``thumbnails/`` in, ``contact_sheet.png`` out).
+    tile_width : int, default: 240
+        Each tile's width in pixels.
 
     Returns
     -------
@@ -189,7 +232,20 @@ def contact_sheet(frame, spec, outdir, *, tile_width: int = 240):
 
 
 def plotted_statistics(frame, spec) -> list[str]:
-    """Numeric statistics that vary over the rows that succeeded (what :func:`plots` draws)."""
+    """Numeric statistics that vary over the rows that succeeded (what :func:`plots` draws).
+
+    Parameters
+    ----------
+    frame : pandas.DataFrame
+        The results table.
+    spec : hairvtk.sweep.spec.Spec
+        The sweep's spec.
+
+    Returns
+    -------
+    list of str
+        The statistics' column names.
+    """
     from pandas.api.types import is_numeric_dtype
 
     from ..stats.summary import DESCRIPTIONS, IMAGE_DESCRIPTIONS
@@ -211,6 +267,15 @@ def plots(frame, spec, outdir) -> list[Path]:
     Points are the mean over seeds, bars the standard deviation; one line per
     combination of the other swept fields (pooled when there are more than
     :data:`MAX_LINES`).
+
+    Parameters
+    ----------
+    frame : pandas.DataFrame
+        The results table.
+    spec : hairvtk.sweep.spec.Spec
+        The sweep's spec (its swept fields).
+    outdir : str or Path
+        The sweep's folder (``plots/`` is written there).
 
     Returns
     -------

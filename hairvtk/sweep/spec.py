@@ -110,6 +110,29 @@ class Spec:
     None, ``render`` the thumbnail options (or None if the spec has no
     ``render``), ``files`` ``(path, load options)`` pairs, ``data`` the spec
     as plain JSON.
+
+    Parameters
+    ----------
+    base : hairvtk.HairParams or None
+        The starting parameters, or None for a spec of files only.
+    preset : str or None
+        The preset ``params`` starts from.
+    overrides : dict
+        The fields ``params`` gives.
+    grid : dict
+        Field (or ``"preset"``) -> list of values.
+    random : tuple or None
+        ``(n, {field: (low, high, kind)}, seed)``, or None.
+    seeds : tuple of int
+        The seeds every combination is grown with.
+    render : dict or None
+        The thumbnail options, or None.
+    files : tuple
+        ``(path, load options)`` pairs.
+    data : dict
+        The spec as plain JSON.
+    reference : dict or None, default: None
+        The groom every row is scored against, and the scoring's options.
     """
 
     base: HairParams | None
@@ -133,7 +156,13 @@ class Spec:
         return names
 
     def tasks(self) -> list[Task]:
-        """Every row, in the grid's order (the last field fastest), then samples, then seeds."""
+        """Every row, in the grid's order (the last field fastest), then samples, then seeds.
+
+        Returns
+        -------
+        list of Task
+            The rows' tasks.
+        """
         tasks = []
         if self.base is not None:
             for combination, start in self._combinations():
@@ -149,7 +178,18 @@ class Spec:
         return tasks
 
     def params_for(self, combination: dict) -> HairParams:
-        """The parameters of one grid combination (its preset, ``params``' fields, the grid's)."""
+        """The parameters of one grid combination (its preset, ``params``' fields, the grid's).
+
+        Parameters
+        ----------
+        combination : dict
+            One grid combination: field -> value.
+
+        Returns
+        -------
+        hairvtk.HairParams
+            Its parameters.
+        """
         fields = {k: v for k, v in combination.items() if k != "preset"}
         if "preset" not in combination:
             return self.base.replace(**fields)
@@ -185,6 +225,16 @@ class Spec:
 def groom_key(params: dict) -> str:
     """Hash of a groom's parameters and seed (the memory limit left out: it changes no geometry).
 
+    Parameters
+    ----------
+    params : dict
+        The groom's parameters as JSON (with its seed).
+
+    Returns
+    -------
+    str
+        16 hex digits.
+
     Examples
     --------
     >>> a = groom_key({"parts": 5, "seed": 0, "max_memory": None})
@@ -197,7 +247,20 @@ def groom_key(params: dict) -> str:
 
 
 def file_key(path, options=None) -> str:
-    """Hash of a hair file's path, bytes and ``hairvtk.load`` options."""
+    """Hash of a hair file's path, bytes and ``hairvtk.load`` options.
+
+    Parameters
+    ----------
+    path : str or Path
+        The hair file.
+    options : dict, optional
+        Its ``hairvtk.load`` options.
+
+    Returns
+    -------
+    str
+        16 hex digits.
+    """
     digest = hashlib.sha256(b"file:" + str(Path(path).resolve()).encode()
                             + json.dumps(options or {}, sort_keys=True, default=str).encode())
     with open(path, "rb") as handle:
@@ -214,6 +277,18 @@ def load_spec(spec, *, name: str | None = None) -> Spec:
 
     Relative paths in the spec (``files``, a preset file, a base mesh, a
     density map) are read relative to the spec file's folder.
+
+    Parameters
+    ----------
+    spec : str, Path, dict or Spec
+        The spec.
+    name : str, optional
+        How error messages name a dictionary spec (default: ``"spec"``; a file is named by its path).
+
+    Returns
+    -------
+    Spec
+        The validated spec.
     """
     if isinstance(spec, Spec):
         return spec
@@ -247,6 +322,11 @@ def validate_spec(data, *, name: str = "spec", folder=None) -> Spec:
         How error messages name the spec.
     folder : str or Path, optional
         Folder that relative paths are read from (default: the current folder).
+
+    Returns
+    -------
+    Spec
+        The validated spec.
 
     Raises
     ------
@@ -459,12 +539,24 @@ def _seeds(value, base, fail) -> tuple:
 
 
 def default_render() -> dict:
-    """The thumbnail options of a spec without ``render`` (:data:`RENDER_DEFAULTS`)."""
+    """The thumbnail options of a spec without ``render`` (:data:`RENDER_DEFAULTS`).
+
+    Returns
+    -------
+    dict
+        A copy of the default thumbnail options.
+    """
     return {**RENDER_DEFAULTS, "window_size": list(RENDER_DEFAULTS["window_size"])}
 
 
 def render_options() -> list[str]:
-    """The keyword options :func:`hairvtk.view.render` accepts (from its signature)."""
+    """The keyword options :func:`hairvtk.view.render` accepts (from its signature).
+
+    Returns
+    -------
+    list of str
+        The option names.
+    """
     from ..view import render
 
     return [name for name, p in inspect.signature(render).parameters.items()
@@ -530,7 +622,13 @@ def _render(value, fail) -> dict:
 
 
 def load_options() -> list[str]:
-    """The keyword options ``hairvtk.load`` accepts (from its signature)."""
+    """The keyword options ``hairvtk.load`` accepts (from its signature).
+
+    Returns
+    -------
+    list of str
+        The option names.
+    """
     from ..io.load import load
 
     return [name for name, p in inspect.signature(load).parameters.items()
