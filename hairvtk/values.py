@@ -55,6 +55,16 @@ def _show(value) -> str:
 def option_name(field: str) -> str:
     """``strands_per_cluster`` -> ``--strands-per-cluster``.
 
+    Parameters
+    ----------
+    field : str
+        A HairParams field.
+
+    Returns
+    -------
+    str
+        Its option.
+
     Examples
     --------
     >>> option_name("strands_per_cluster")
@@ -68,6 +78,18 @@ def option_message(message: str, names=FIELDS) -> str:
 
     The first word is made an option if it is one of ``names``; every
     HairParams field with an underscore is renamed wherever it appears.
+
+    Parameters
+    ----------
+    message : str
+        An error message in the parameters' words.
+    names : sequence of str, default: the HairParams fields
+        The names made options when they start the message.
+
+    Returns
+    -------
+    str
+        The message in the options' words.
 
     Examples
     --------
@@ -94,6 +116,23 @@ def _text(value, name: str, what: str) -> str:
 def parse_int(text: str, name: str) -> int:
     """An integer from ``text`` (``"1e3"`` is an integer written as a float).
 
+    Parameters
+    ----------
+    text : str
+        What was typed.
+    name : str
+        The option's name, for the error.
+
+    Returns
+    -------
+    int
+        The integer.
+
+    Raises
+    ------
+    TextError
+        One line naming ``name`` and the text.
+
     Examples
     --------
     >>> parse_int("1e3", "--parts")
@@ -118,7 +157,25 @@ def parse_int(text: str, name: str) -> int:
 
 
 def parse_float(text: str, name: str) -> float:
-    """A number from ``text`` (``inf`` and ``nan`` are read: the parameter's check refuses them)."""
+    """A number from ``text`` (``inf`` and ``nan`` are read: the parameter's check refuses them).
+
+    Parameters
+    ----------
+    text : str
+        What was typed.
+    name : str
+        The option's name, for the error.
+
+    Returns
+    -------
+    float
+        The number.
+
+    Raises
+    ------
+    TextError
+        One line naming ``name`` and the text.
+    """
     text = _text(text, name, "a number")
     try:
         return float(text)
@@ -128,6 +185,23 @@ def parse_float(text: str, name: str) -> float:
 
 def parse_vector(text: str, name: str) -> tuple:
     """Three finite numbers ``X,Y,Z`` from ``text`` (``--gravity 0,-981,0``).
+
+    Parameters
+    ----------
+    text : str
+        What was typed.
+    name : str
+        The option's name, for the error.
+
+    Returns
+    -------
+    (float, float, float)
+        The vector.
+
+    Raises
+    ------
+    TextError
+        One line naming ``name`` and the text.
 
     Examples
     --------
@@ -152,6 +226,23 @@ def parse_vector(text: str, name: str) -> tuple:
 def parse_bytes(text: str, name: str) -> float:
     """A number of bytes: ``8G``, ``512M``, ``1.5k``, ``2GiB`` (powers of 1024).
 
+    Parameters
+    ----------
+    text : str
+        What was typed.
+    name : str
+        The option's name, for the error.
+
+    Returns
+    -------
+    float
+        The bytes.
+
+    Raises
+    ------
+    TextError
+        One line naming ``name`` and the text.
+
     Examples
     --------
     >>> parse_bytes("512M", "--max-memory")
@@ -168,7 +259,18 @@ def parse_bytes(text: str, name: str) -> float:
 
 
 def field_kind(field: str) -> str:
-    """``"int"``, ``"float"`` or ``"str"``: how a HairParams field is read from text."""
+    """``"int"``, ``"float"`` or ``"str"``: how a HairParams field is read from text.
+
+    Parameters
+    ----------
+    field : str
+        A HairParams field.
+
+    Returns
+    -------
+    str
+        ``"int"``, ``"float"`` or ``"str"``.
+    """
     hint = typing.get_type_hints(HairParams)[field]
     args = set(typing.get_args(hint)) - {type(None)}
     base = args.pop() if args else hint
@@ -176,12 +278,41 @@ def field_kind(field: str) -> str:
 
 
 def field_optional(field: str) -> bool:
-    """Whether a HairParams field takes None (written ``none``)."""
+    """Whether a HairParams field takes None (written ``none``).
+
+    Parameters
+    ----------
+    field : str
+        A HairParams field.
+
+    Returns
+    -------
+    bool
+        Whether ``none`` is one of its values.
+    """
     return type(None) in typing.get_args(typing.get_type_hints(HairParams)[field])
 
 
 def parse_field(field: str, text: str):
-    """The value of HairParams field ``field`` written as ``text``; errors name its option."""
+    """The value of HairParams field ``field`` written as ``text``; errors name its option.
+
+    Parameters
+    ----------
+    field : str
+        A HairParams field (not ``modifiers``: see :func:`parse_modifier`).
+    text : str
+        What was typed.
+
+    Returns
+    -------
+    int, float, str or None
+        The value, read as the field's kind (:func:`field_kind`).
+
+    Raises
+    ------
+    TextError
+        One line naming the field's option and the text.
+    """
     if field not in FIELDS or field == "modifiers":
         raise TextError(f"unknown parameter {_show(field)}")
     name = option_name(field)
@@ -202,6 +333,17 @@ def param_changes(texts) -> dict:
 
     The values are read, not checked against their ranges: that is
     ``HairParams``' own work (``params.replace(**changes)``).
+
+    Parameters
+    ----------
+    texts : dict of str to str
+        Field -> text; ``"modifiers"`` -> a list of ``TYPE:key=value,...`` texts (``none`` drops
+        them).
+
+    Returns
+    -------
+    dict
+        Field -> value, for ``HairParams.replace``.
     """
     changes = {}
     for field, text in texts.items():
@@ -218,6 +360,21 @@ def parse_modifier(text: str) -> dict:
 
     Values: numbers, ``true``/``false``, ``x/y/z`` (three numbers: a
     direction), ``map:IMAGE:MIN:MAX`` (a texture map), else a word.
+
+    Parameters
+    ----------
+    text : str
+        What was typed after ``--modifier``.
+
+    Returns
+    -------
+    dict
+        The modifier's spec: ``{"type": TYPE, key: value, ...}``, checked.
+
+    Raises
+    ------
+    TextError
+        One line naming ``--modifier``, the text and what is wrong.
 
     Examples
     --------
@@ -272,6 +429,23 @@ def parse_color(text, name: str) -> tuple:
     ``R,G,B`` of numbers from 0 to 1. Values from 0 to 255 are not guessed
     (``1,1,1`` would be ambiguous): write them as ``#rrggbb``. Anything else,
     a five-digit hex among them, is refused naming ``name``.
+
+    Parameters
+    ----------
+    text : str
+        The colour as typed (anything else is refused).
+    name : str
+        The option's name, for the error.
+
+    Returns
+    -------
+    (float, float, float)
+        RGB, each in [0, 1].
+
+    Raises
+    ------
+    TextError
+        One line naming ``name`` and the text.
 
     Examples
     --------
@@ -341,6 +515,23 @@ def _named_color(value: str):
 def parse_window_size(values, name: str = "--window-size") -> tuple[int, int]:
     """Two integers ``W H`` within :data:`hairvtk.mesh.lod.WINDOW_LIMITS`.
 
+    Parameters
+    ----------
+    values : sequence of str
+        ``W`` and ``H`` as typed.
+    name : str, default: "--window-size"
+        The option's name, for the error.
+
+    Returns
+    -------
+    (int, int)
+        The width and height.
+
+    Raises
+    ------
+    TextError
+        One line naming ``name`` and the values.
+
     Examples
     --------
     >>> parse_window_size(["320", "240"])
@@ -361,7 +552,25 @@ def parse_window_size(values, name: str = "--window-size") -> tuple[int, int]:
 
 
 def parse_camera(values, name: str = "--camera"):
-    """``AZIMUTH ELEVATION ZOOM`` as three floats, or one ``FILE.json`` (a camera file's path)."""
+    """``AZIMUTH ELEVATION ZOOM`` as three floats, or one ``FILE.json`` (a camera file's path).
+
+    Parameters
+    ----------
+    values : str or sequence of str
+        Three numbers, or one path ending in ``.json``.
+    name : str, default: "--camera"
+        The option's name, for the error.
+
+    Returns
+    -------
+    (float, float, float) or str
+        The orbit ``(azimuth, elevation, zoom)``, or the camera file's path.
+
+    Raises
+    ------
+    TextError
+        One line naming ``name`` and the values.
+    """
     values = [values] if isinstance(values, str) else list(values)
     text = " ".join(str(v) for v in values)
     if len(values) == 1 and str(values[0]).lower().endswith(".json"):
@@ -373,7 +582,27 @@ def parse_camera(values, name: str = "--camera"):
 
 
 def parse_choice(text, name: str, choices) -> str:
-    """``text`` if it is one of ``choices``."""
+    """``text`` if it is one of ``choices``.
+
+    Parameters
+    ----------
+    text : str
+        What was typed.
+    name : str
+        The option's name, for the error.
+    choices : sequence of str
+        The values it may take.
+
+    Returns
+    -------
+    str
+        ``text``.
+
+    Raises
+    ------
+    TextError
+        One line naming ``name``, the choices and the text.
+    """
     if not isinstance(text, str) or text not in choices:
         raise TextError(f"{name} must be one of {', '.join(choices)}, got {_show(text)}")
     return text
@@ -390,6 +619,24 @@ def check_memory(params: HairParams, *, output: str = "tubes") -> int:
     :func:`hairvtk.groom.memory.check_memory`. The message names the option
     that makes the groom large and how to raise the limit
     (``--max-memory``); the command line and the web page show it as it is.
+
+    Parameters
+    ----------
+    params : hairvtk.HairParams
+        The groom's parameters.
+    output : str, default: "tubes"
+        What the command makes of it (:data:`hairvtk.groom.memory.OUTPUTS`, or a curve file's
+        suffix).
+
+    Returns
+    -------
+    int
+        The estimate, in bytes.
+
+    Raises
+    ------
+    TextError
+        The groom is over the limit: the option that makes it large, and how to raise the limit.
     """
     from .groom.errors import MemoryLimitError
     from .groom.memory import check_memory as guard, largest_field
