@@ -24,6 +24,18 @@ __all__ = ["plane", "sphere", "torus", "from_mesh", "mesh_shape", "sphere_surfac
 def plane(size: float = 400.0, *, resolution: int = 10) -> pv.PolyData:
     """A polygonal square at ``y = 0`` of side ``size`` with ``resolution x resolution`` quads.
 
+    Parameters
+    ----------
+    size : float, default: 400.0
+        The square's side.
+    resolution : int, default: 10
+        Quads along each side.
+
+    Returns
+    -------
+    pyvista.PolyData
+        The base: point ``Normals``, texture coordinates and field data ``area``.
+
     Examples
     --------
     >>> mesh = plane(2.0, resolution=4)
@@ -35,6 +47,18 @@ def plane(size: float = 400.0, *, resolution: int = 10) -> pv.PolyData:
 
 def sphere(radius: float = 100.0, *, resolution=(20, 20)) -> pv.PolyData:
     """The exact NURBS sphere, tessellated ``resolution`` points (u from pole to pole, v around).
+
+    Parameters
+    ----------
+    radius : float, default: 100.0
+        The sphere's radius.
+    resolution : int or (int, int), default: (20, 20)
+        Points in u (pole to pole) and in v (around); one number for both.
+
+    Returns
+    -------
+    pyvista.PolyData
+        The base: point ``Normals``, texture coordinates and field data ``area``.
 
     Examples
     --------
@@ -48,7 +72,22 @@ def sphere(radius: float = 100.0, *, resolution=(20, 20)) -> pv.PolyData:
 
 def torus(major_radius: float = 100.0, minor_radius: float | None = None, *,
           resolution=(20, 20)) -> pv.PolyData:
-    """The exact NURBS torus around the z axis, tessellated ``resolution`` points."""
+    """The exact NURBS torus around the z axis, tessellated ``resolution`` points.
+
+    Parameters
+    ----------
+    major_radius : float, default: 100.0
+        The distance from the z axis to the tube's centre.
+    minor_radius : float, optional
+        The tube's radius (default: 0.4 x ``major_radius``).
+    resolution : int or (int, int), default: (20, 20)
+        Points in u and in v of the NURBS torus; one number for both.
+
+    Returns
+    -------
+    pyvista.PolyData
+        The base: point ``Normals``, texture coordinates and field data ``area``.
+    """
     return shape_mesh(torus_shape(major_radius, minor_radius, resolution=_pair(resolution)))
 
 
@@ -59,7 +98,18 @@ def _pair(resolution):
 
 
 def read_mesh(source) -> pv.PolyData:
-    """A surface from ``pyvista.PolyData`` (or any dataset) or a mesh file pyvista reads."""
+    """A surface from ``pyvista.PolyData`` (or any dataset) or a mesh file pyvista reads.
+
+    Parameters
+    ----------
+    source : pyvista.DataSet, str or Path
+        A dataset, or a mesh file pyvista reads.
+
+    Returns
+    -------
+    pyvista.PolyData
+        Its surface, triangulated.
+    """
     if isinstance(source, pv.DataSet):
         mesh = source
     else:
@@ -88,6 +138,18 @@ def mesh_shape(source, *, size: float | None = None) -> Shape:
     Texture coordinates are kept if the mesh has them, else made by VTK's
     planar texture mapping. ``size`` rescales the mesh so that its bounding
     box diagonal is ``size``.
+
+    Parameters
+    ----------
+    source : pyvista.DataSet, str or Path
+        A dataset, or a mesh file pyvista reads.
+    size : float, optional
+        The bounding box diagonal to rescale it to (default: as it is).
+
+    Returns
+    -------
+    hairvtk.groom.shapes.Shape
+        The base's points, faces, normals, texture coordinates and areas.
     """
     mesh = read_mesh(source)
     if size is not None:
@@ -107,5 +169,18 @@ def _closed(mesh: pv.PolyData) -> bool:
 
 
 def from_mesh(source, *, size: float | None = None) -> pv.PolyData:
-    """Any surface as a base ``PolyData`` (normals from VTK, texture coordinates, area)."""
+    """Any surface as a base ``PolyData`` (normals from VTK, texture coordinates, area).
+
+    Parameters
+    ----------
+    source : pyvista.DataSet, str or Path
+        A dataset, or a mesh file pyvista reads.
+    size : float, optional
+        The bounding box diagonal to rescale it to (default: as it is).
+
+    Returns
+    -------
+    pyvista.PolyData
+        The base: point ``Normals``, texture coordinates and field data ``area``.
+    """
     return shape_mesh(mesh_shape(source, size=size))
