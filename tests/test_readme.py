@@ -71,7 +71,7 @@ STATED = {
     'groom = hairvtk.load("style.data", radius=0.2)': _salon_read_back,
     "print(f\"{estimate_bytes(params)": lambda n: (
         __import__("hairvtk").estimate_bytes(n["params"]) > n["params"].max_memory
-        and n["curves"].strands.n_curves == 5000),
+        and n["curves"].strands.n_curves == 1000),
     "groom.surface ": lambda n: _one_mesh_of_every_strand(n["groom"]),
     "groom.centerlines ": lambda n: n["groom"].centerlines.n_lines == n["groom"].n_strands,
     "groom.base ": lambda n: _a_base_with_normals_texture_and_area(n["groom"].base),

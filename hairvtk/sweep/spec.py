@@ -144,7 +144,7 @@ class Spec:
     render: dict | None
     files: tuple
     data: dict = field(repr=False)
-    #: The groom every row is scored against (see :func:`_reference`), or None.
+    # the groom every row is scored against (see _reference), or None: in the docstring
     reference: dict | None = None
 
     @property
