@@ -132,7 +132,8 @@ FULL_RUN = "scripts/bootstrap.sh test && .venv/bin/python -m pytest --all"
 
 def test_readme_has_the_two_quick_start_commands():
     text = README.read_text(encoding="utf-8")
-    assert "\nscripts/bootstrap.sh && .venv/bin/hairvtk render --preset fig13 -o fig13.png\n" in text
+    quick_start = "scripts/bootstrap.sh && .venv/bin/hairvtk render --preset fig13 -o fig13.png"
+    assert f"\n{quick_start}\n" in text
     assert f"\n{FULL_RUN}\n" in text
     assert "\n## Tests\n" in text  # the full run's command, and where the runs are described
     ci = (README.parent / ".ci" / "run").read_text(encoding="utf-8")

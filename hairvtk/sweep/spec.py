@@ -283,7 +283,8 @@ def load_spec(spec, *, name: str | None = None) -> Spec:
     spec : str, Path, dict or Spec
         The spec.
     name : str, optional
-        How error messages name a dictionary spec (default: ``"spec"``; a file is named by its path).
+        How error messages name a dictionary spec (default: ``"spec"``; a file is named by
+        its path).
 
     Returns
     -------
