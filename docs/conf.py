@@ -156,7 +156,6 @@ DOCSTRINGS_TO_COMPLETE = [
     "io/vtk_lines.py",
     "mesh/lod.py",
     "mesh/polydata.py",
-    "nurbs/batch.py",
     "view/animation.py",
     "view/camera.py",
     "view/figure.py",

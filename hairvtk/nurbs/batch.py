@@ -305,6 +305,16 @@ def degenerate_tolerance(dtype) -> float:
     derivative is larger, so the threshold grows with the machine epsilon
     (``1.2e-3`` for float32). Points under it are recomputed exactly, in float64,
     by the homogeneous path, so a generous threshold costs time, never accuracy.
+
+    Parameters
+    ----------
+    dtype : numpy dtype
+        The evaluation's float type.
+
+    Returns
+    -------
+    float
+        The threshold, relative to the largest ``|S_u x S_v|`` of the block.
     """
     return max(1e-10, 1e4 * float(np.finfo(dtype).eps))
 

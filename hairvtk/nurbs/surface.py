@@ -80,6 +80,25 @@ def unit_normals(s_u, s_v, s_uv, u_side, v_side):
 
 
 def span_side(t, knots, degree):
+    """The side of the domain each parameter lies nearer: ``+1`` towards its start, ``-1`` its end.
+
+    The sign of a step from ``t`` into the domain: a degenerate normal's limit is taken on that
+    side.
+
+    Parameters
+    ----------
+    t : (n,) ndarray
+        Parameters inside the knot domain.
+    knots : (n_knots,) ndarray
+        The knot vector.
+    degree : int
+        The basis functions' degree.
+
+    Returns
+    -------
+    (n,) ndarray
+        ``1.0`` where ``t`` is nearer the domain's start (or midway), else ``-1.0``.
+    """
     start, end = domain(knots, degree)
     return np.where(t - start <= end - t, 1.0, -1.0)
 
@@ -389,7 +408,20 @@ class NurbsSurface:
 
 
 def rational_derivatives(a, a_u, a_v, a_uv):
-    """Rational point and first derivatives from homogeneous ones (weight last)."""
+    """Rational point and first derivatives from homogeneous ones (weight last).
+
+    Parameters
+    ----------
+    a : (..., 4) ndarray
+        The homogeneous surface ``(w S, w)``.
+    a_u, a_v, a_uv : (..., 4) ndarray
+        Its derivatives in ``u``, ``v`` and the mixed one.
+
+    Returns
+    -------
+    s, s_u, s_v, s_uv : (..., 3) ndarray
+        The point and its derivatives in ``u``, ``v`` and the mixed one.
+    """
     w, w_u, w_v, w_uv = a[..., 3:], a_u[..., 3:], a_v[..., 3:], a_uv[..., 3:]
     s = a[..., :3] / w
     s_u = (a_u[..., :3] - w_u * s) / w
