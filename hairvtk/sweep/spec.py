@@ -103,14 +103,6 @@ class Task:
 class Spec:
     """A validated sweep spec (see :func:`validate_spec`).
 
-    ``base`` is the starting :class:`~hairvtk.HairParams` (or None for a spec
-    of files only): ``preset`` (or HairParams' defaults) with ``overrides``,
-    the fields ``params`` gives; ``grid`` maps fields (and maybe ``"preset"``)
-    to value lists, ``random`` is ``(n, {field: (low, high, kind)}, seed)`` or
-    None, ``render`` the thumbnail options (or None if the spec has no
-    ``render``), ``files`` ``(path, load options)`` pairs, ``data`` the spec
-    as plain JSON.
-
     Parameters
     ----------
     base : hairvtk.HairParams or None
@@ -161,7 +153,6 @@ class Spec:
         Returns
         -------
         list of Task
-            The rows' tasks.
         """
         tasks = []
         if self.base is not None:
@@ -169,11 +160,11 @@ class Spec:
                 for seed in self.seeds:
                     params = {**start, **combination, "seed": seed}
                     params.pop("preset", None)
-                    tasks.append(Task(key=groom_key(params), kind="groom", params=params,
+                    tasks.append(Task(key=_groom_key(params), kind="groom", params=params,
                                       swept=dict(combination), seed=seed, file=None,
                                       index=len(tasks)))
         for path, options in self.files:
-            tasks.append(Task(key=file_key(path, options), kind="file", params=dict(options),
+            tasks.append(Task(key=_file_key(path, options), kind="file", params=dict(options),
                               swept={}, seed=None, file=str(path), index=len(tasks)))
         return tasks
 
@@ -222,23 +213,13 @@ class Spec:
         return [({**c, **s}, start) for c, start in grid for s in samples]
 
 
-def groom_key(params: dict) -> str:
+def _groom_key(params: dict) -> str:
     """Hash of a groom's parameters and seed (the memory limit left out: it changes no geometry).
-
-    Parameters
-    ----------
-    params : dict
-        The groom's parameters as JSON (with its seed).
-
-    Returns
-    -------
-    str
-        16 hex digits.
 
     Examples
     --------
-    >>> a = groom_key({"parts": 5, "seed": 0, "max_memory": None})
-    >>> a == groom_key({"seed": 0, "parts": 5, "max_memory": 2e9}), len(a)
+    >>> a = _groom_key({"parts": 5, "seed": 0, "max_memory": None})
+    >>> a == _groom_key({"seed": 0, "parts": 5, "max_memory": 2e9}), len(a)
     (True, 16)
     """
     data = {k: v for k, v in params.items() if k != "max_memory"}
@@ -246,21 +227,8 @@ def groom_key(params: dict) -> str:
     return hashlib.sha256(("groom:" + text).encode()).hexdigest()[:16]
 
 
-def file_key(path, options=None) -> str:
-    """Hash of a hair file's path, bytes and ``hairvtk.load`` options.
-
-    Parameters
-    ----------
-    path : str or Path
-        The hair file.
-    options : dict, optional
-        Its ``hairvtk.load`` options.
-
-    Returns
-    -------
-    str
-        16 hex digits.
-    """
+def _file_key(path, options=None) -> str:
+    """Hash of a hair file's path, bytes and ``hairvtk.load`` options."""
     digest = hashlib.sha256(b"file:" + str(Path(path).resolve()).encode()
                             + json.dumps(options or {}, sort_keys=True, default=str).encode())
     with open(path, "rb") as handle:
@@ -289,7 +257,6 @@ def load_spec(spec, *, name: str | None = None) -> Spec:
     Returns
     -------
     Spec
-        The validated spec.
     """
     if isinstance(spec, Spec):
         return spec
@@ -327,7 +294,6 @@ def validate_spec(data, *, name: str = "spec", folder=None) -> Spec:
     Returns
     -------
     Spec
-        The validated spec.
 
     Raises
     ------
@@ -545,7 +511,6 @@ def default_render() -> dict:
     Returns
     -------
     dict
-        A copy of the default thumbnail options.
     """
     return {**RENDER_DEFAULTS, "window_size": list(RENDER_DEFAULTS["window_size"])}
 
@@ -556,7 +521,6 @@ def render_options() -> list[str]:
     Returns
     -------
     list of str
-        The option names.
     """
     from ..view import render
 
@@ -628,7 +592,6 @@ def load_options() -> list[str]:
     Returns
     -------
     list of str
-        The option names.
     """
     from ..io.load import load
 
