@@ -80,6 +80,25 @@ def unit_normals(s_u, s_v, s_uv, u_side, v_side):
 
 
 def span_side(t, knots, degree):
+    """The side of the domain each parameter lies nearer: ``+1`` towards its start, ``-1`` its end.
+
+    The sign of a step from ``t`` into the domain: a degenerate normal's limit is taken on that
+    side.
+
+    Parameters
+    ----------
+    t : (n,) ndarray
+        Parameters inside the knot domain.
+    knots : (n_knots,) ndarray
+        The knot vector.
+    degree : int
+        The basis functions' degree.
+
+    Returns
+    -------
+    (n,) ndarray
+        ``1.0`` where ``t`` is nearer the domain's start (or midway), else ``-1.0``.
+    """
     start, end = domain(knots, degree)
     return np.where(t - start <= end - t, 1.0, -1.0)
 
@@ -147,7 +166,20 @@ class NurbsSurface:
                                  self.degree_v, u, v)
 
     def evaluate(self, u, v) -> np.ndarray:
-        """Points on the grid ``u x v``, shape ``(len(u), len(v), 3)``."""
+        """Points on the grid ``u x v``, shape ``(len(u), len(v), 3)``.
+
+        Parameters
+        ----------
+        u : (n_u,) array_like
+            Parameters in ``u``, inside the knot domain.
+        v : (n_v,) array_like
+            Parameters in ``v``, inside the knot domain.
+
+        Returns
+        -------
+        (n_u, n_v, 3) ndarray
+            The surface's points.
+        """
         u, v = self._params(u, v)
         a = _grid(local_basis(self.knots_u, self.degree_u, u, derivative=False)[:2],
                   local_basis(self.knots_v, self.degree_v, v, derivative=False)[:2],
@@ -159,6 +191,18 @@ class NurbsSurface:
 
         Equation (4.20) of The NURBS Book: ``S_u = (A_u - w_u S) / w``, likewise
         in v, with ``A`` the homogeneous surface and ``w`` its weight.
+
+        Parameters
+        ----------
+        u : (n_u,) array_like
+            Parameters in ``u``, inside the knot domain.
+        v : (n_v,) array_like
+            Parameters in ``v``, inside the knot domain.
+
+        Returns
+        -------
+        S_u, S_v : (n_u, n_v, 3) ndarray
+            The first partial derivatives.
 
         Examples
         --------
@@ -181,6 +225,18 @@ class NurbsSurface:
         ``S_uv x S_v`` with the sign of the step inward; see
         :func:`unit_normals`.
 
+        Parameters
+        ----------
+        u : (n_u,) array_like
+            Parameters in ``u``, inside the knot domain.
+        v : (n_v,) array_like
+            Parameters in ``v``, inside the knot domain.
+
+        Returns
+        -------
+        (n_u, n_v, 3) ndarray
+            The unit normals.
+
         Examples
         --------
         >>> from hairvtk.groom.shapes import sphere_surface
@@ -197,6 +253,16 @@ class NurbsSurface:
         """Points and unit normals at scattered parameter pairs ``(u[k], v[k])``.
 
         Returns ``(points, normals)``, each ``(len(u), 3)``.
+
+        Parameters
+        ----------
+        u, v : (n,) array_like
+            The parameter pairs, inside the knot domains.
+
+        Returns
+        -------
+        points, normals : (n, 3) ndarray
+            The points and their unit normals.
 
         Examples
         --------
@@ -228,6 +294,16 @@ class NurbsSurface:
 
     def points_at(self, u, v) -> np.ndarray:
         """Points at scattered parameter pairs ``(u[k], v[k])``, ``(len(u), 3)``.
+
+        Parameters
+        ----------
+        u, v : (n,) array_like
+            The parameter pairs, inside the knot domains.
+
+        Returns
+        -------
+        (n, 3) ndarray
+            The points.
 
         Examples
         --------
@@ -280,6 +356,16 @@ class NurbsSurface:
     def derivatives_at(self, u, v):
         """``(S_u, S_v)`` at scattered parameter pairs, each ``(len(u), 3)``.
 
+        Parameters
+        ----------
+        u, v : (n,) array_like
+            The parameter pairs, inside the knot domains.
+
+        Returns
+        -------
+        S_u, S_v : (n, 3) ndarray
+            The first partial derivatives.
+
         Examples
         --------
         >>> import numpy as np
@@ -296,6 +382,18 @@ class NurbsSurface:
     def area_elements(self, u, v) -> np.ndarray:
         """``|S_u x S_v|`` on the grid ``u x v`` (the surface's area density).
 
+        Parameters
+        ----------
+        u : (n_u,) array_like
+            Parameters in ``u``, inside the knot domain.
+        v : (n_v,) array_like
+            Parameters in ``v``, inside the knot domain.
+
+        Returns
+        -------
+        (n_u, n_v) ndarray
+            ``|S_u x S_v|`` at each grid point.
+
         Examples
         --------
         >>> import numpy as np
@@ -310,7 +408,20 @@ class NurbsSurface:
 
 
 def rational_derivatives(a, a_u, a_v, a_uv):
-    """Rational point and first derivatives from homogeneous ones (weight last)."""
+    """Rational point and first derivatives from homogeneous ones (weight last).
+
+    Parameters
+    ----------
+    a : (..., 4) ndarray
+        The homogeneous surface ``(w S, w)``.
+    a_u, a_v, a_uv : (..., 4) ndarray
+        Its derivatives in ``u``, ``v`` and the mixed one.
+
+    Returns
+    -------
+    s, s_u, s_v, s_uv : (..., 3) ndarray
+        The point and its derivatives in ``u``, ``v`` and the mixed one.
+    """
     w, w_u, w_v, w_uv = a[..., 3:], a_u[..., 3:], a_v[..., 3:], a_uv[..., 3:]
     s = a[..., :3] / w
     s_u = (a_u[..., :3] - w_u * s) / w
@@ -346,6 +457,24 @@ def grid_normals(homogeneous, knots_u, knots_v, degree_u, degree_v, u, v):
     ``homogeneous`` is ``(..., n_u, n_v, 4)`` (weight last). Degenerate points
     take their limit from inside the domain (:func:`unit_normals`). Summed in
     a fixed order, so each surface's normals depend on its own net only.
+
+    Parameters
+    ----------
+    homogeneous : (..., n_u, n_v, 4) ndarray
+        The control nets, the weight last (``w P, w``).
+    knots_u, knots_v : (n_knots,) ndarray
+        The knot vectors in ``u`` and ``v``.
+    degree_u, degree_v : int
+        The degrees in ``u`` and ``v``.
+    u : (len_u,) ndarray
+        Parameters in ``u``.
+    v : (len_v,) ndarray
+        Parameters in ``v``.
+
+    Returns
+    -------
+    (..., len_u, len_v, 3) ndarray
+        The unit normals.
     """
     _, s_u, s_v, s_uv = _grid_derivatives(homogeneous, knots_u, knots_v, degree_u, degree_v, u, v)
     shape = s_u.shape[:-1]

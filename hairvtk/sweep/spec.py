@@ -103,13 +103,28 @@ class Task:
 class Spec:
     """A validated sweep spec (see :func:`validate_spec`).
 
-    ``base`` is the starting :class:`~hairvtk.HairParams` (or None for a spec
-    of files only): ``preset`` (or HairParams' defaults) with ``overrides``,
-    the fields ``params`` gives; ``grid`` maps fields (and maybe ``"preset"``)
-    to value lists, ``random`` is ``(n, {field: (low, high, kind)}, seed)`` or
-    None, ``render`` the thumbnail options (or None if the spec has no
-    ``render``), ``files`` ``(path, load options)`` pairs, ``data`` the spec
-    as plain JSON.
+    Parameters
+    ----------
+    base : hairvtk.HairParams or None
+        The starting parameters, or None for a spec of files only.
+    preset : str or None
+        The preset ``params`` starts from.
+    overrides : dict
+        The fields ``params`` gives.
+    grid : dict
+        Field (or ``"preset"``) -> list of values.
+    random : tuple or None
+        ``(n, {field: (low, high, kind)}, seed)``, or None.
+    seeds : tuple of int
+        The seeds every combination is grown with.
+    render : dict or None
+        The thumbnail options, or None.
+    files : tuple
+        ``(path, load options)`` pairs.
+    data : dict
+        The spec as plain JSON.
+    reference : dict or None, default: None
+        The groom every row is scored against, and the scoring's options.
     """
 
     base: HairParams | None
@@ -121,7 +136,7 @@ class Spec:
     render: dict | None
     files: tuple
     data: dict = field(repr=False)
-    #: The groom every row is scored against (see :func:`_reference`), or None.
+    # the groom every row is scored against (see _reference), or None: in the docstring
     reference: dict | None = None
 
     @property
@@ -133,23 +148,39 @@ class Spec:
         return names
 
     def tasks(self) -> list[Task]:
-        """Every row, in the grid's order (the last field fastest), then samples, then seeds."""
+        """Every row, in the grid's order (the last field fastest), then samples, then seeds.
+
+        Returns
+        -------
+        list of Task
+        """
         tasks = []
         if self.base is not None:
             for combination, start in self._combinations():
                 for seed in self.seeds:
                     params = {**start, **combination, "seed": seed}
                     params.pop("preset", None)
-                    tasks.append(Task(key=groom_key(params), kind="groom", params=params,
+                    tasks.append(Task(key=_groom_key(params), kind="groom", params=params,
                                       swept=dict(combination), seed=seed, file=None,
                                       index=len(tasks)))
         for path, options in self.files:
-            tasks.append(Task(key=file_key(path, options), kind="file", params=dict(options),
+            tasks.append(Task(key=_file_key(path, options), kind="file", params=dict(options),
                               swept={}, seed=None, file=str(path), index=len(tasks)))
         return tasks
 
     def params_for(self, combination: dict) -> HairParams:
-        """The parameters of one grid combination (its preset, ``params``' fields, the grid's)."""
+        """The parameters of one grid combination (its preset, ``params``' fields, the grid's).
+
+        Parameters
+        ----------
+        combination : dict
+            One grid combination: field -> value.
+
+        Returns
+        -------
+        hairvtk.HairParams
+            Its parameters.
+        """
         fields = {k: v for k, v in combination.items() if k != "preset"}
         if "preset" not in combination:
             return self.base.replace(**fields)
@@ -182,13 +213,13 @@ class Spec:
         return [({**c, **s}, start) for c, start in grid for s in samples]
 
 
-def groom_key(params: dict) -> str:
+def _groom_key(params: dict) -> str:
     """Hash of a groom's parameters and seed (the memory limit left out: it changes no geometry).
 
     Examples
     --------
-    >>> a = groom_key({"parts": 5, "seed": 0, "max_memory": None})
-    >>> a == groom_key({"seed": 0, "parts": 5, "max_memory": 2e9}), len(a)
+    >>> a = _groom_key({"parts": 5, "seed": 0, "max_memory": None})
+    >>> a == _groom_key({"seed": 0, "parts": 5, "max_memory": 2e9}), len(a)
     (True, 16)
     """
     data = {k: v for k, v in params.items() if k != "max_memory"}
@@ -196,7 +227,7 @@ def groom_key(params: dict) -> str:
     return hashlib.sha256(("groom:" + text).encode()).hexdigest()[:16]
 
 
-def file_key(path, options=None) -> str:
+def _file_key(path, options=None) -> str:
     """Hash of a hair file's path, bytes and ``hairvtk.load`` options."""
     digest = hashlib.sha256(b"file:" + str(Path(path).resolve()).encode()
                             + json.dumps(options or {}, sort_keys=True, default=str).encode())
@@ -214,6 +245,18 @@ def load_spec(spec, *, name: str | None = None) -> Spec:
 
     Relative paths in the spec (``files``, a preset file, a base mesh, a
     density map) are read relative to the spec file's folder.
+
+    Parameters
+    ----------
+    spec : str, Path, dict or Spec
+        The spec.
+    name : str, optional
+        How error messages name a dictionary spec (default: ``"spec"``; a file is named by
+        its path).
+
+    Returns
+    -------
+    Spec
     """
     if isinstance(spec, Spec):
         return spec
@@ -247,6 +290,10 @@ def validate_spec(data, *, name: str = "spec", folder=None) -> Spec:
         How error messages name the spec.
     folder : str or Path, optional
         Folder that relative paths are read from (default: the current folder).
+
+    Returns
+    -------
+    Spec
 
     Raises
     ------
@@ -459,12 +506,22 @@ def _seeds(value, base, fail) -> tuple:
 
 
 def default_render() -> dict:
-    """The thumbnail options of a spec without ``render`` (:data:`RENDER_DEFAULTS`)."""
+    """The thumbnail options of a spec without ``render`` (:data:`RENDER_DEFAULTS`).
+
+    Returns
+    -------
+    dict
+    """
     return {**RENDER_DEFAULTS, "window_size": list(RENDER_DEFAULTS["window_size"])}
 
 
 def render_options() -> list[str]:
-    """The keyword options :func:`hairvtk.view.render` accepts (from its signature)."""
+    """The keyword options :func:`hairvtk.view.render` accepts (from its signature).
+
+    Returns
+    -------
+    list of str
+    """
     from ..view import render
 
     return [name for name, p in inspect.signature(render).parameters.items()
@@ -530,7 +587,12 @@ def _render(value, fail) -> dict:
 
 
 def load_options() -> list[str]:
-    """The keyword options ``hairvtk.load`` accepts (from its signature)."""
+    """The keyword options ``hairvtk.load`` accepts (from its signature).
+
+    Returns
+    -------
+    list of str
+    """
     from ..io.load import load
 
     return [name for name, p in inspect.signature(load).parameters.items()
