@@ -84,7 +84,11 @@ class Sampler:
     """
 
     def __call__(self, n, rng):
-        return self.finish(self.propose(n, rng)[1])
+        return self.finish(self.draw(n, rng))
+
+    def draw(self, n, rng):
+        """The draws of ``n`` points, what ``finish`` completes (``propose``'s state)."""
+        return self.propose(n, rng)[1]
 
     def stratified(self, n, rng):
         """``n`` points spread more evenly than independent draws (default: independent)."""
@@ -118,6 +122,9 @@ class _NurbsSampler(Sampler):
     def propose(self, n, rng):
         u, v = self.parameters(n, rng)
         return _surface_points(self.surface, u, v), (u, v)
+
+    def draw(self, n, rng):
+        return self.parameters(n, rng)  # the same draws as propose, no points to throw away
 
     def stratified(self, n, rng):
         """Jittered-grid points: the map from the unit square of the two distribution
@@ -418,8 +425,17 @@ def sample_base(shape, n, rng):
     >>> points.shape, bool(np.all(points[:, 1] == 0))
     ((5, 3), True)
     """
+    return base_sampler(shape)(n, rng)
+
+
+def base_sampler(shape) -> Sampler:
+    """The area-uniform :class:`Sampler` of any base (:func:`sample_base` calls it).
+
+    ``finish(take(draw(n, rng), rows))`` completes any rows of the draws on their
+    own, the same values as all of them at once (blocks of roots on two threads).
+    """
     if shape.kind == "plane":
-        return _plane_sampler(shape)(n, rng)
+        return _plane_sampler(shape)
     if shape.surface is not None:
-        return _nurbs_sampler(shape)(n, rng)
-    return _mesh_sampler(shape)(n, rng)
+        return _nurbs_sampler(shape)
+    return _mesh_sampler(shape)

@@ -7,6 +7,7 @@ from scipy.spatial import cKDTree
 
 from ..curves import CLOSEST_GUIDES, GUIDE, GUIDE_WEIGHTS
 from ..growth import tangent_frames
+from .pool import each_block, modifier_threads
 from .schema import Modifier, Param, register
 from .state import State, state_bytes
 
@@ -24,11 +25,23 @@ def frames(directions):
 
 
 def child_roots(shape, count, rng, density_map=None):
-    """``count`` roots ``(points, normals, uv)`` area-uniform on the base, thinned by a density map."""
-    from ..roots import sample_base
+    """``count`` roots ``(points, normals, uv)`` area-uniform on the base, thinned by a density map.
+
+    Without a map, the draws are made first and the roots completed from them in blocks
+    of :data:`~hairvtk.groom.modifiers.pool.BLOCK_POINTS` roots on the stack's threads:
+    the same roots as :func:`~hairvtk.groom.roots.sample_base`'s.
+    """
+    from ..roots import base_sampler, sample_base
 
     if density_map is None:
-        return sample_base(shape, count, rng)
+        sampler = base_sampler(shape)
+        draws = sampler.draw(count, rng)
+        points, normals, uv = np.empty((count, 3)), np.empty((count, 3)), np.empty((count, 2))
+
+        def work(block):  # one block of roots
+            points[block], normals[block], uv[block] = sampler.finish(sampler.take(draws, block))
+        each_block(work, count, 1)
+        return points, normals, uv
     from ..density_map import read_density_map, sample_density
 
     image = read_density_map(density_map)
@@ -46,13 +59,17 @@ def child_roots(shape, count, rng, density_map=None):
     return tuple(np.concatenate([p[i] for p in pieces])[:count] for i in range(3))
 
 
-def rotated(xyz, matrices):
-    """Planar vectors ``(3, n, m)`` times each strand's matrix ``(n, 3, 3)``: ``out_d = sum_i x_i M[i, d]``."""
-    out = np.empty_like(xyz)
+def rotated(xyz, matrices, out=None):
+    """Planar vectors ``(3, n, m)`` times each strand's matrix ``(n, 3, 3)``.
+
+    ``out_d = sum_i x_i M[i, d]``, into ``out`` ``(3, n, m)`` when given (not ``xyz`` itself).
+    """
+    out = np.empty_like(xyz) if out is None else out
+    term = np.empty_like(xyz[0])
     for d in range(3):  # over the coordinates
         np.multiply(xyz[0], matrices[:, 0, d, None], out=out[d])
-        out[d] += xyz[1] * matrices[:, 1, d, None]
-        out[d] += xyz[2] * matrices[:, 2, d, None]
+        out[d] += np.multiply(xyz[1], matrices[:, 1, d, None], out=term)
+        out[d] += np.multiply(xyz[2], matrices[:, 2, d, None], out=term)
     return out
 
 
@@ -73,7 +90,6 @@ class Interpolate(Modifier):
     ``guide_group`` (a curve attribute, e.g. ``cluster_id``), a child only
     takes guides of its nearest guide's group, so partings stay apart.
     ``keep_guides`` keeps the guides in the groom (first).
-
     Guides and children are told apart in the curve attributes
     (:data:`~hairvtk.groom.curves.GUIDE` and the others): ``guide`` is 1 for
     a guide and 0 for a child; with ``keep_guides`` each child also has
@@ -112,25 +128,20 @@ class Interpolate(Modifier):
             weighted mean of its guides' shapes).
         n_bytes : int
             The plan (roots, guides, weights), the guides in their root frames,
-            the children's state, and the largest of: the sampling of the roots,
-            two temporaries of all children's points while the guides are
-            summed, the rotation out of the root frames, and (``keep_guides``)
-            the state of guides and children together.
+            the new state (of the children, after the guides with
+            ``keep_guides``), and the larger of the sampling of the roots and the
+            children's root frames. The children are made block by block into the
+            new state: a block's sums are the blocks' working space.
         """
         count, k = self.values["count"], max(1, min(self.values["neighbors"], sizes.n))
         # the guide flag, and the guides named and their weights (int32 and float32 each)
         children = sizes.replace(n=count, curve_bytes=sizes.curve_bytes + 1 + 8 * k)
-        cms = count * sizes.m * sizes.itemsize  # one value a point of every child
+        after = children.replace(n=count + (sizes.n if self.values["keep_guides"] else 0))
         plan = count * (8 * (3 + 3 + 2 + 1) + 16 * k)
         local = 3 * sizes.n * sizes.m * sizes.itemsize + sizes.n * 9 * (8 + sizes.itemsize)
-        held = plan + local + state_bytes(children)
         steps = [count * (ROOT_BYTES + 24 * k),  # the roots' samples, the k-nearest query
-                 2 * cms * max(3, sizes.width),  # a neighbour's points, weighted
-                 4 * cms + count * 9 * (8 + sizes.itemsize) + count * 96]  # rotated, the frames
-        if not self.values["keep_guides"]:
-            return children, held + max(steps)
-        both = children.replace(n=sizes.n + count)
-        return both, held + max(max(steps), 3 * cms + state_bytes(both))
+                 count * (9 * (8 + sizes.itemsize) + 96 + 8 * k)]  # the frames, the weights
+        return after, plan + local + state_bytes(after) + max(steps)
 
     def apply(self, state, rng):
         """Grow the children from the strands as guides.
@@ -169,14 +180,16 @@ class Interpolate(Modifier):
         roots, normals, uv = child_roots(state.shape, count, rng, density)
         guide_roots = state.roots
         tree = cKDTree(guide_roots)
-        _, nearest = tree.query(roots)
-        index = np.empty((count, k), np.int64)
-        dist = np.empty((count, k))
         group_key = self.values["guide_group"]
+        workers = modifier_threads()  # the same neighbours on any number of threads
         if group_key is None:
-            d, i = tree.query(roots, k=k)
-            dist[:], index[:] = np.reshape(d, (count, k)), np.reshape(i, (count, k))
+            dist, index = tree.query(roots, k=k, workers=workers)
+            dist, index = np.reshape(dist, (count, k)), np.reshape(index, (count, k))
+            nearest = index[:, 0]  # the k nearest, nearest first
         else:
+            index = np.empty((count, k), np.int64)
+            dist = np.empty((count, k))
+            _, nearest = tree.query(roots, workers=workers)
             if group_key not in state.curve_data:
                 raise ValueError(f"interpolate.guide_group must be a curve attribute "
                                  f"({', '.join(state.curve_data)}), got {group_key!r}")
@@ -192,43 +205,67 @@ class Interpolate(Modifier):
                 dist[children] = np.pad(d, ((0, 0), (0, pad)), constant_values=np.inf)
                 index[children] = members[np.pad(i, ((0, 0), (0, pad)), mode="edge")]
         scale = max(float(np.max(np.abs(guide_roots), initial=1.0)), 1e-300)
+        weights = np.square(dist)  # 1 / (d^2 + (1e-9 scale)^2), in place
+        weights += (1e-9 * scale) ** 2
         with np.errstate(divide="ignore"):
-            weights = 1.0 / (dist**2 + (1e-9 * scale) ** 2)
+            np.divide(1.0, weights, out=weights)
         weights /= weights.sum(axis=1, keepdims=True)
         return roots, normals, uv, nearest, index, weights
 
     def _follow(self, state, count, k, roots, normals, uv, nearest, index, weights):
-        """The children from the guides' shapes, by the plan's weights."""
+        """The children from the guides' shapes, by the plan's weights, block by block.
+
+        Each block of children (:func:`~hairvtk.groom.modifiers.pool.each_block`) sums its
+        guides' shapes in their root frames and turns the sum into its own frames, straight
+        into the new state: no array of all children is made but the state itself, and a
+        child's bits do not depend on its block or thread (the same operations, in the same
+        order, on each of its values).
+        """
+        dtype, m = state.dtype, state.m
+        keep = state.n if self.values["keep_guides"] else 0  # the guides first
         # offsets from the root in the guide's root frame (rows t1, n, t2), planar (3, n, m)
-        guide_frames = frames(state.directions).astype(state.dtype)
+        guide_frames = frames(state.directions).astype(dtype)
         local = rotated(state.xyz, guide_frames.transpose(0, 2, 1))
-        child_local = np.zeros((3, count, state.m), state.dtype)
-        child_radius = np.zeros((count, state.m), state.dtype)
-        child_data = {key: np.zeros((len(v), count, state.m), v.dtype)
+        child_frames = frames(normals).astype(dtype, copy=False)
+        summing = weights.astype(dtype, copy=False)
+        xyz = np.empty((3, keep + count, m), dtype)
+        radius = np.empty((keep + count, m), dtype)
+        point_data = {key: np.empty((len(v), keep + count, m), v.dtype)
                       for key, v in state.point_data.items()}
-        for j in range(k):  # over the (few) neighbours, all children at once
-            w = weights[:, j].astype(state.dtype)
-            child_local += w[:, None] * np.take(local, index[:, j], axis=1)
-            child_radius += w[:, None] * np.take(state.radius, index[:, j], axis=0)
-            for key, values in state.point_data.items():  # colour, opacity: as the radius
-                child_data[key] += w[:, None] * np.take(values, index[:, j], axis=1)
-        xyz = rotated(child_local, frames(normals).astype(state.dtype))
+        if keep:
+            xyz[:, :keep], radius[:keep] = state.xyz, state.radius
+            for key, values in state.point_data.items():
+                point_data[key][:, :keep] = values
+
+        # what a child sums of its guides: their offsets in their root frames, their radius and
+        # carried values, as rows of one array (one gather a neighbour for all of them)
+        rows = np.concatenate([local, state.radius[None], *state.point_data.values()])
+
+        def work(block):  # one block of children
+            into = slice(keep + block.start, keep + block.stop)
+            guides, w = index[block], summing[block]
+            summed = np.zeros((len(rows), len(guides), m), dtype)
+            for j in range(k):  # over the (few) neighbours
+                summed += w[:, j, None] * rows.take(guides[:, j], axis=1)
+            rotated(summed[:3], child_frames[block], out=xyz[:, into])
+            radius[into] = summed[3]
+            row = 4
+            for values in point_data.values():  # colour, opacity: as the radius
+                values[:, into] = summed[row:row + len(values)]
+                row += len(values)
+        each_block(work, count, m)
         own = ("root", "direction", "root_uv", GUIDE, CLOSEST_GUIDES, GUIDE_WEIGHTS)
         curve_data = {key: np.asarray(value)[nearest] for key, value in state.curve_data.items()
                       if key not in own}
         curve_data.update(root=roots, direction=normals, root_uv=uv)
         curve_data[GUIDE] = np.zeros(count, np.int8)
-        if self.values["keep_guides"]:  # the children name their guides: strands 0 .. n - 1
+        if keep:  # the children name their guides: strands 0 .. n - 1
             curve_data[CLOSEST_GUIDES] = np.where(weights > 0, index, -1).astype(np.int32)
             curve_data[GUIDE_WEIGHTS] = weights.astype(np.float32)
             guide_data = {GUIDE: np.ones(state.n, np.int8),
                           CLOSEST_GUIDES: np.full((state.n, k), -1, np.int32),
                           GUIDE_WEIGHTS: np.zeros((state.n, k), np.float32)}
             roots = np.concatenate([state.roots, roots])
-            xyz = np.concatenate([state.xyz, xyz], axis=1)
-            child_radius = np.concatenate([state.radius, child_radius])
-            child_data = {key: np.concatenate([state.point_data[key], values], axis=1)
-                          for key, values in child_data.items()}
             merged = {}
             for key, value in curve_data.items():
                 guide_value = guide_data.get(key, state.curve_data.get(key))
@@ -239,6 +276,6 @@ class Interpolate(Modifier):
                 if guide_value is not None:
                     merged[key] = np.concatenate([np.asarray(guide_value), value])
             curve_data = merged
-        return State(np.asarray(roots, dtype=float), xyz, child_radius, curve_data,
+        return State(np.asarray(roots, dtype=float), xyz, radius, curve_data,
                      shape=state.shape, dense=state.dense, params=state.params,
-                     point_data=child_data)
+                     point_data=point_data)
