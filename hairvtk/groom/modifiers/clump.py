@@ -109,8 +109,9 @@ class Clump(Modifier):
         n_clusters = int(ids.max()) + 1 if n and ids.max() >= 0 else 0
         tightness = per_strand(state.values(self, "tightness"), n)[:, 0]
         spread = per_strand(state.values(self, "tip_spread"), n)
-        angle = rng.random((n, 1)) * 2 * np.pi  # the tips' offsets d in the disc, drawn here
-        reach = np.sqrt(rng.random((n, 1)))
+        t1, t2 = tangent_frames(state.directions)
+        angle = rng.random((n, 1)) * 2 * np.pi
+        disc = spread * np.sqrt(rng.random((n, 1))) * (np.cos(angle) * t1 + np.sin(angle) * t2)
         if not member.any():
             return state
         # the guides: the mean of each cluster's members (one sparse product a coordinate), as
@@ -124,18 +125,14 @@ class Clump(Modifier):
                                 for i in range(3)], axis=1) / np.maximum(counts, 1)[:, None]
         # T - R = (G(s) - G(0)) + w(s) (G(0) - R + d): the target relative to the strand's root
         ids = np.maximum(ids, 0)
+        towards = (guide_roots[ids] - state.roots + disc).T.astype(dtype)  # (3, n)
         pull = (tightness * member).astype(dtype)
         w = profile(self.values["shape"], np.linspace(0.0, 1.0, m)).astype(dtype)
-        directions = state.directions
 
         def work(block):  # one block of strands
             xyz = state.xyz[:, block]
-            t1, t2 = tangent_frames(directions[block])
-            a = angle[block]
-            disc = spread[block] * reach[block] * (np.cos(a) * t1 + np.sin(a) * t2)
-            towards = (guide_roots[ids[block]] - state.roots[block] + disc).T.astype(dtype)
             step = guide_shapes.take(ids[block], axis=1)
-            step += towards[:, :, None] * w
+            step += towards[:, block, None] * w
             step -= xyz
             step *= pull[block, None]
             if self.values["preserve_length"]:
