@@ -402,6 +402,7 @@ def against_blender(python, rounds, first_rounds):
             calls, first = sides[side][i], firsts[side][i]
             row[side] = {
                 "wall_s": _median([c["wall_s"] for c in calls]),
+                "cpu_s": _median([c["cpu_s"] for c in calls]),
                 "cpu_per_wall": _median([c["cpu_s"] / c["wall_s"] for c in calls]),
                 "first_s": _median([c["wall_s"] for c in first]),
                 "first_cpu_per_wall": _median([c["cpu_s"] / c["wall_s"] for c in first]),
@@ -410,12 +411,14 @@ def against_blender(python, rounds, first_rounds):
                 "rounds_s": [c["wall_s"] for c in calls]}
         row["ratio"] = row["blender"]["wall_s"] / row["hairvtk"]["wall_s"]
         row["first_ratio"] = row["blender"]["first_s"] / row["hairvtk"]["first_s"]
+        row["cpu_ratio"] = row["blender"]["cpu_s"] / row["hairvtk"]["cpu_s"]
         rows.append(row)
         h, b = row["hairvtk"], row["blender"]
         print(f"  {name:12s} hairvtk {h['wall_s']:.3f} s (CPU/wall {h['cpu_per_wall']:.2f}; "
               f"{h['curves']:,} curves, {h['points']:,} points), Blender {b['wall_s']:.3f} s "
               f"(CPU/wall {b['cpu_per_wall']:.2f}; {b['curves']:,} curves, {b['points']:,} "
-              f"points): {row['ratio']:.2f}x (target >= 2x)")
+              f"points): {row['ratio']:.2f}x (target >= 2x); CPU {h['cpu_s']:.3f} s against "
+              f"{b['cpu_s']:.3f} s ({row['cpu_ratio']:.2f}x)")
         print(f"  {'':12s} first call in a fresh process: hairvtk {h['first_s']:.3f} s, "
               f"Blender {b['first_s']:.3f} s: {row['first_ratio']:.2f}x (target >= 1.5x); "
               f"peak RSS {h['first_peak_rss_mb']:.0f} MB against {b['first_peak_rss_mb']:.0f} MB")
@@ -434,13 +437,15 @@ def blender_markdown(result) -> list:
         f"load average {result['load'][0]:.1f}-{result['load'][1]:.1f}.",
         "",
         "| stage | hairvtk | Blender | hairvtk / Blender | CPU/wall hairvtk / Blender | "
-        "first call hairvtk / Blender | first call ratio | curves, points (both) |",
-        "|---|---:|---:|---:|---:|---:|---:|---|"]
+        "CPU s hairvtk / Blender | first call hairvtk / Blender | first call ratio | "
+        "curves, points (both) |",
+        "|---|---:|---:|---:|---:|---:|---:|---:|---|"]
     for row in result["rows"]:
         h, b = row["hairvtk"], row["blender"]
         lines.append(
             f"| {row['stage']} | {h['wall_s']:.3f} s | {b['wall_s']:.3f} s | "
             f"{row['ratio']:.2f}x | {h['cpu_per_wall']:.2f} / {b['cpu_per_wall']:.2f} | "
+            f"{h['cpu_s']:.3f} / {b['cpu_s']:.3f} ({row['cpu_ratio']:.2f}x) | "
             f"{h['first_s']:.3f} s / {b['first_s']:.3f} s | {row['first_ratio']:.2f}x | "
             f"{h['curves']:,}, {h['points']:,} / {b['curves']:,}, {b['points']:,} |")
     full = result["rows"][-1]
@@ -463,6 +468,7 @@ def main(argv=None):
                         help="fresh processes for each stage's first call on each side")
     parser.add_argument("--sections", nargs="+", default=["blender", "interpolate", "stack"],
                         choices=["blender", "interpolate", "stack"])
+    parser.add_argument("--json", default=None, help="write the results here")
     args = parser.parse_args(argv)
     from threadpoolctl import threadpool_limits
 
@@ -483,6 +489,9 @@ def main(argv=None):
     if "interpolate" in result and "stack" in result:
         lines += markdown(result)
     result["markdown"] = lines
+    if args.json:
+        Path(args.json).write_text(json.dumps(result, indent=1))
+    print("\n".join(lines))
     return result
 
 
