@@ -117,7 +117,7 @@ def test_interpolate_holds_no_temporary_of_all_children():
     finally:
         tracemalloc.stop()
     points = out.points.nbytes  # (n m, 3) float64: the state is one of these, the output two
-    assert peak <= 3.6 * points, peak / points
+    assert peak <= 3.3 * points, peak / points  # 3.76 before the blocks, 3.05 with them
 
 
 if __name__ == "__main__" and sys.argv[1:] == ["write"]:
