@@ -322,7 +322,7 @@ HAIRVTK_FIRST = PEAK + r"""
 import json, sys, time
 job = json.loads(sys.argv[1])
 from hairvtk import HairParams
-from hairvtk.groom.model import grow_guides
+from hairvtk.groom.growing import grow_guides
 from hairvtk.groom.modifiers import apply_modifiers
 guides, shape = grow_guides(HairParams(**job["guides"]))
 cpu, start = time.process_time(), time.perf_counter()
@@ -353,7 +353,7 @@ def _load():
 def against_blender(python, rounds, first_rounds):
     """Each stage on both sides, taking turns: medians of repeated calls, first calls apart."""
     from hairvtk import HairParams
-    from hairvtk.groom.model import grow_guides
+    from hairvtk.groom.growing import grow_guides
     from hairvtk.groom.modifiers import apply_modifiers
 
     guides, shape = grow_guides(HairParams(**GUIDES))

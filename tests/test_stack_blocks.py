@@ -15,8 +15,8 @@ import numpy as np
 import pytest
 
 from hairvtk import HairParams
-from hairvtk.groom.model import grow_guides
-from hairvtk.groom.modifiers import apply_modifiers, base
+from hairvtk.groom.growing import grow_guides
+from hairvtk.groom.modifiers import apply_modifiers, pool
 
 REFERENCE = Path(__file__).with_name("baseline") / "stack_before_blocks.npz"
 #: The results agree with the stack before the blocks within this fraction of the groom's size.
@@ -96,9 +96,9 @@ def test_the_children_do_not_depend_on_the_threads_or_the_block_size(monkeypatch
     # blocks of one strand, of a few and of part of one (a block is at least a strand), on
     # one thread and on two
     for threads in ("1", "2"):
-        for points in (1, 61 * 7 + 3, 1 << 12, base.BLOCK_POINTS):
+        for points in (1, 61 * 7 + 3, 1 << 12, pool.BLOCK_POINTS):
             monkeypatch.setenv("HAIRVTK_THREADS", threads)
-            monkeypatch.setattr(base, "BLOCK_POINTS", points)
+            monkeypatch.setattr(pool, "BLOCK_POINTS", points)
             again = arrays(run(name)[0])
             for key, value in again.items():
                 assert value.tobytes() == reference[key], (threads, points, key)
