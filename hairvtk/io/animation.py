@@ -34,15 +34,20 @@ def save_animation(animation, path) -> Path:
 
 def write_animation_npz(animation, path) -> Path:
     """``points (n_frames, n_points, 3)`` float32, ``counts``, ``radius``, ``times``, ``fps``,
-    ``guides`` (the simulated chains' frames), ``guide_counts`` (their counts) and ``settings``
-    (JSON)."""
+    ``guides`` (the simulated chains' frames), ``guide_counts`` (their counts), ``settings``
+    (JSON) and ``groom`` (JSON: ``through_points``, ``samples_along``, ``samples_around`` and the
+    ``params`` that make the base, for :func:`hairvtk.io.frames.read_animation`)."""
     path = Path(path)
     rest = animation.rest
+    groom = {"through_points": bool(rest.through_points), "samples_along": int(rest.samples_along),
+             "samples_around": int(rest.samples_around),
+             "params": None if rest.params is None else rest.params.to_dict()}
     arrays = dict(points=animation.points, counts=rest.strands.counts.astype(np.int64),
                   radius=np.asarray(rest.radius, np.float32), times=animation.times,
                   fps=np.float64(animation.fps), guides=animation.guides,
                   guide_counts=animation.rig.chains.counts.astype(np.int64),
-                  settings=np.array(json.dumps(animation.settings, default=float)))
+                  settings=np.array(json.dumps(animation.settings, default=float)),
+                  groom=np.array(json.dumps(groom, default=float)))
     with atomic_path(path) as tmp:
         with open(tmp, "wb") as handle:
             np.savez_compressed(handle, **arrays)

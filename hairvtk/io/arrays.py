@@ -196,6 +196,14 @@ def load_arrays(out) -> "HairArrays":
 
 
 
+def _animation_first_frame(points, arrays):
+    """An animation's ``.npz`` (``hairvtk simulate``'s): its frame 0's points; the frames' own
+    arrays dropped (:func:`hairvtk.io.frames.read_animation` reads every frame)."""
+    for name in ("times", "fps", "guides", "guide_counts", "settings", "groom"):
+        arrays.pop(name, None)
+    return points[0] if len(points) else points.reshape(0, 3)
+
+
 def read_npz(path, *, max_memory: float | None = None) -> HairArrays:
     """``points (n_points, 3)``, ``counts (n_strands,)`` and optional ``radius`` from a ``.npz``.
 
@@ -238,6 +246,8 @@ def read_npz(path, *, max_memory: float | None = None) -> HairArrays:
             except Exception as error:  # noqa: BLE001 - any damage is one line
                 raise bad(f"array {name!r}: {type(error).__name__}: {error}") from None
     points, counts = arrays.pop("points"), arrays.pop("counts")
+    if points.ndim == 3 and "fps" in arrays:
+        points = _animation_first_frame(points, arrays)
     if points.ndim != 2 or points.shape[1:] != (3,) or points.dtype.kind not in "fiu":
         raise bad(f"points must be a (n_points, 3) number array, got {points.dtype} "
                   f"{points.shape}")

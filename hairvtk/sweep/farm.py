@@ -1,0 +1,554 @@
+"""Rendering on many machines: an animation's frames as Dask tasks.
+
+Each frame is one task. The client sends every task the frame's guides (a
+simulation's chains, :class:`~hairvtk.groom.dynamics.Animation`) or the
+frame's points (a saved animation, :mod:`hairvtk.io.frames`), and the scene
+(:class:`FrameJob`: engine, size, look, the camera fixed on frame 0, level of
+detail, samples); what is the same on every frame (the rig that makes the
+children, or the strands' counts and radius) goes once to each worker. The
+worker makes the frame's groom, draws it (VTK or Mitsuba) and sends back the
+PNG, which the client writes to ``DIR/frame_00000.png`` atomically as it
+arrives.
+
+- **Resuming.** Every PNG carries its job's key (a hash of the animation and
+  the scene, ``hairvtk:farm``); a run skips the frames already in ``DIR`` with
+  its key, and says how many.
+- **Failures.** Dask retries a task whose worker died under it on another
+  worker; a task that raises is tried once more; a frame that fails twice is
+  reported by number with its error (:class:`FramesFailedError`), and no video
+  is assembled while a frame is missing.
+- **Progress.** A tqdm bar over the frames, with done, left and failed.
+
+The workers are a ``distributed.LocalCluster`` (:func:`~hairvtk.sweep.local_client`,
+one single-threaded process per core) or any cluster through its scheduler's
+address (:func:`~hairvtk.sweep.connect`); no scheduler of hairvtk's own.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import copy
+import dataclasses
+import hashlib
+import json
+import sys
+import uuid
+from pathlib import Path
+
+import numpy as np
+
+from ..groom.params import ParamError
+from .engine import _one_line
+
+#: The file name of frame ``i`` in a frames folder.
+FRAME_NAME = "frame_{:05d}.png"
+#: The PNG text key holding the job's key (what a rerun compares).
+JOB_KEY = "hairvtk:farm"
+#: Tries of a frame that raises (Dask's ``retries``: one more after the first).
+RETRIES = 1
+#: Frames in flight per worker thread (the rest wait on the client, not in the scheduler).
+IN_FLIGHT = 2
+
+
+class FarmError(ParamError):
+    """A bad argument of the farm (folder, engine, options); one line naming it."""
+
+
+class FramesFailedError(RuntimeError):
+    """Frames failed twice: ``failed`` maps each frame's number to its error (one line)."""
+
+    def __init__(self, failed: dict, n_frames: int):
+        self.failed = dict(sorted(failed.items()))
+        self.n_frames = n_frames
+        numbers = ", ".join(str(i) for i in self.failed)
+        super().__init__(f"{len(self.failed)} of {n_frames} frames failed twice ({numbers}); "
+                         f"rerun to retry them")
+
+
+@dataclasses.dataclass(frozen=True)
+class FrameJob:
+    """How every frame is drawn: the scene without the groom.
+
+    Attributes
+    ----------
+    engine : {"vtk", "mitsuba"}
+    window_size : (int, int)
+    look : hairvtk.view.look.Look
+    view : hairvtk.mesh.lod.View
+        The camera, fixed for every frame (frame 0's framing).
+    lod : {"full", "auto", "lines"}
+    anti_aliasing : bool
+        VTK's SSAA (``engine="vtk"``).
+    spp : int or None
+        Samples per pixel (``engine="mitsuba"``).
+    melanin : float or None
+    variant : str or None
+        Mitsuba's variant (None: the fastest that works on the worker).
+    show_base : bool
+    """
+
+    engine: str
+    window_size: tuple
+    look: object
+    view: object
+    lod: str
+    anti_aliasing: bool = False
+    spp: int | None = None
+    melanin: float | None = None
+    variant: str | None = None
+    show_base: bool = True
+
+    def describe(self) -> dict:
+        """The job as JSON-ready values (hashed into :meth:`key`, written into every PNG)."""
+        from ..view.camera import camera_dict
+
+        return {"engine": self.engine, "window_size": list(self.window_size),
+                "look": self.look.to_dict(), "camera": camera_dict(self.view), "lod": self.lod,
+                "anti_aliasing": self.anti_aliasing, "spp": self.spp, "melanin": self.melanin,
+                "variant": self.variant, "show_base": self.show_base}
+
+
+def job_key(job: FrameJob, identity: str) -> str:
+    """The key of ``job`` on the animation ``identity``: a SHA-256 of both, hex."""
+    text = json.dumps({"job": job.describe(), "animation": identity}, sort_keys=True)
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
+# ---------------------------------------------------------------- what the frames are made of
+
+
+class SimulatedFrames:
+    """The frames of a :class:`~hairvtk.groom.dynamics.Animation`: each task gets the frame's
+    chains (its simulated guides); the rig that makes the groom from them goes once to each
+    worker, without what the worker makes again itself (the groom at rest, the children's plan)."""
+
+    def __init__(self, animation):
+        self.animation = animation
+        self.n_frames = animation.n_frames
+        self.fps = animation.fps
+
+    def rest(self):
+        return self.animation.rest
+
+    def shared(self):
+        rig = copy.copy(self.animation.rig)
+        rig.memo = {}  # the children's plan: the worker computes it again, from the same seeds
+        rig.__dict__.pop("rest", None)
+        return ("rig", rig)
+
+    def payload(self, i: int):
+        return np.asarray(self.animation.guides[i])
+
+    def identity(self) -> str:
+        digest = hashlib.sha256()
+        digest.update(np.ascontiguousarray(self.animation.guides).tobytes())
+        digest.update(self.animation.rest.describe().encode())
+        digest.update(repr(self.fps).encode())
+        return digest.hexdigest()
+
+
+class FileFrames:
+    """The frames of an animation file (:func:`hairvtk.io.frames.read_animation`): each task gets
+    the frame's points; the strands' counts, radius and base go once to each worker."""
+
+    def __init__(self, animation_file):
+        self.file = animation_file
+        self.n_frames = animation_file.n_frames
+        self.fps = animation_file.fps
+
+    def rest(self):
+        return self.file.frame(0)
+
+    def shared(self):
+        return ("file", self.file.topology())
+
+    def payload(self, i: int):
+        return self.file.points(i)
+
+    def identity(self) -> str:
+        return self.file.identity()
+
+
+def frame_source(animation):
+    """:class:`SimulatedFrames` or :class:`FileFrames` for ``animation``."""
+    from ..groom.dynamics import Animation
+
+    if isinstance(animation, Animation):
+        return SimulatedFrames(animation)
+    if hasattr(animation, "topology") and hasattr(animation, "points"):
+        return FileFrames(animation)
+    raise TypeError(f"animation must be a hairvtk.Animation or an animation file "
+                    f"(hairvtk.io.frames.read_animation), got {type(animation).__name__}")
+
+
+# ---------------------------------------------------------------- one frame (on a worker)
+
+#: The shared part this worker holds: ``[key, builder]`` (one animation at a time).
+_SHARED: list = [None, None]
+
+
+def _frame_groom(shared, payload):
+    """Frame's groom from the shared part (the rig, or a file's topology) and the frame's data."""
+    kind, value = shared
+    if kind == "rig":
+        return value.groom(payload)
+    from ..io.frames import groom_at
+
+    return groom_at(value, payload)
+
+
+def _worker_threads() -> int:
+    try:
+        from distributed import get_worker
+
+        worker = get_worker()
+    except (ImportError, ValueError):
+        return 1
+    threads = getattr(worker, "nthreads", None) or getattr(getattr(worker, "state", None),
+                                                           "nthreads", None)
+    return max(1, int(threads or 1))
+
+
+def draw_frame(groom, job: FrameJob) -> np.ndarray:
+    """One frame's picture ``(height, width, 3)`` uint8, as ``job`` says (VTK or Mitsuba)."""
+    from ..view.scene import Scene
+
+    scene = Scene(groom, lod=job.lod, look=job.look, camera=job.view,
+                  window_size=job.window_size, show_base=job.show_base)
+    if job.engine == "vtk":
+        return scene.render(anti_aliasing=job.anti_aliasing)
+    from ..view import pbr
+
+    threads = _worker_threads()
+    with _drjit_threads(threads):
+        return pbr.render_scene(scene, spp=job.spp, melanin=job.melanin, variant=job.variant,
+                                progress=False)
+
+
+@contextlib.contextmanager
+def _drjit_threads(n: int):
+    """Dr.Jit's (Mitsuba's) thread pool held to ``n`` threads: the worker's own."""
+    try:
+        import drjit
+    except ImportError:
+        yield
+        return
+    before = drjit.thread_count()
+    drjit.set_thread_count(n)
+    try:
+        yield
+    finally:
+        drjit.set_thread_count(before)
+
+
+def frame_png(image, job: FrameJob, key: str, index: int) -> bytes:
+    """``image`` as PNG bytes with the job's key, the frame's number and the scene as text."""
+    import io
+
+    from PIL import Image, PngImagePlugin
+
+    from .. import __version__
+
+    info = PngImagePlugin.PngInfo()
+    text = {JOB_KEY: key, "hairvtk:frame": str(index), "hairvtk:job": json.dumps(job.describe()),
+            "Software": f"hairvtk {__version__}"}
+    for name, value in text.items():
+        info.add_text(name, value)
+    buffer = io.BytesIO()
+    Image.fromarray(np.ascontiguousarray(image)).save(buffer, format="PNG", pnginfo=info)
+    return buffer.getvalue()
+
+
+def render_frame(shared, payload, index: int, job: FrameJob, key: str) -> bytes:
+    """A frame task: make the frame's groom, draw it, return its PNG bytes."""
+    from threadpoolctl import threadpool_limits
+
+    with threadpool_limits(_worker_threads()):
+        groom = _frame_groom(shared, payload)
+        return frame_png(draw_frame(groom, job), job, key, index)
+
+
+# ---------------------------------------------------------------- the client side
+
+
+def frame_path(folder, index: int) -> Path:
+    """``folder/frame_00000.png`` for frame ``index``."""
+    return Path(folder) / FRAME_NAME.format(index)
+
+
+def finished_frames(folder, key: str, n_frames: int) -> set:
+    """The frames of ``folder`` whose PNG holds job ``key`` (readable, its text chunk matching)."""
+    from ..io import read_png_metadata
+
+    done = set()
+    for i in range(n_frames):  # over the frames: a header read each
+        path = frame_path(folder, i)
+        if not path.is_file():
+            continue
+        try:
+            if read_png_metadata(path).get(JOB_KEY) == key:
+                done.add(i)
+        except (OSError, ValueError, SyntaxError):  # a damaged file is redrawn
+            continue
+    return done
+
+
+def prepare_folder(folder) -> Path:
+    """Make the frames folder; errors name it."""
+    import os
+
+    folder = Path(folder)
+    if folder.exists() and not folder.is_dir():
+        raise FarmError(f"frames folder is not a folder: {str(folder)!r}")
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        raise FarmError(f"frames folder cannot be made: {str(folder)!r} "
+                        f"({error.strerror or error})") from None
+    if not os.access(folder, os.W_OK):
+        raise FarmError(f"frames folder is not writable: {str(folder)!r}")
+    return folder
+
+
+@dataclasses.dataclass
+class FramesReport:
+    """What :func:`render_frames` did: ``folder``, ``n_frames``, ``skipped`` (already there),
+    ``rendered`` (drawn now) and ``failed`` (frame -> error, for :class:`FramesFailedError`)."""
+
+    folder: Path
+    n_frames: int
+    skipped: int
+    rendered: int
+    failed: dict
+
+
+def render_frames(animation, folder, job: FrameJob, *, client, progress: bool = False,
+                  retries: int = RETRIES) -> FramesReport:
+    """Draw every frame of ``animation`` on ``client``'s workers into ``folder``, one task a frame.
+
+    Parameters
+    ----------
+    animation : hairvtk.Animation or animation file
+        A simulation (:func:`hairvtk.simulate`) or a saved animation
+        (:func:`hairvtk.io.frames.read_animation`).
+    folder : str or Path
+        Where ``frame_00000.png``, ... go (made if missing).
+    job : FrameJob
+        The scene: engine, size, look, the fixed camera, level of detail, samples.
+    client : distributed.Client
+    progress : bool, default: False
+        A tqdm bar on stderr over the frames (done, left, failed).
+    retries : int, default: 1
+        Tries of a frame that raises, after the first.
+
+    Returns
+    -------
+    FramesReport
+        Frames that fail every try are in ``failed`` (nothing raised here:
+        :func:`write_frames_video` refuses to assemble a video while any is missing).
+    """
+    from distributed import as_completed
+
+    from ..io import write_bytes_atomic
+
+    source = frame_source(animation)
+    folder = prepare_folder(folder)
+    key = job_key(job, source.identity())
+    done = finished_frames(folder, key, source.n_frames)
+    todo = [i for i in range(source.n_frames) if i not in done]
+    failed = {}
+    bar = _progress_bar(source.n_frames, len(done), progress)
+    if not todo:
+        bar.close()
+        return FramesReport(folder, source.n_frames, len(done), 0, failed)
+    shared = client.scatter(source.shared(), broadcast=True, hash=False)
+    run = uuid.uuid4().hex[:8]
+    window = max(2, IN_FLIGHT * _cluster_threads(client))
+    pending = iter(todo)
+    by_key = {}
+
+    def submit(i):
+        future = client.submit(render_frame, shared, source.payload(i), i, job, key,
+                               key=f"hairvtk-frame-{run}-{i:05d}", retries=retries, pure=False)
+        by_key[future.key] = i
+        return future
+
+    started = [submit(i) for _, i in zip(range(window), pending)]
+    queue = as_completed(started)
+    rendered = 0
+    try:
+        for future in queue:
+            i = by_key.pop(future.key)
+            try:
+                data = future.result()
+            except Exception as error:  # the task's own error, twice; or KilledWorker
+                failed[i] = _one_line(error)
+            else:
+                write_bytes_atomic(frame_path(folder, i), data)
+                rendered += 1
+            future.release()
+            bar.advance(failed=len(failed))
+            following = next(pending, None)
+            if following is not None:
+                queue.add(submit(following))
+    except BaseException:
+        client.cancel([f for f in queue.futures] if hasattr(queue, "futures") else [])
+        raise
+    finally:
+        bar.close()
+        with contextlib.suppress(Exception):
+            client.cancel(shared)
+    return FramesReport(folder, source.n_frames, len(done), rendered, failed)
+
+
+def _cluster_threads(client) -> int:
+    try:
+        return max(1, sum(client.nthreads().values()))
+    except Exception:  # noqa: BLE001 - a scheduler that cannot say: assume one
+        return 1
+
+
+class _Bar:
+    """tqdm over the frames: done (skipped ones included), left and failed in its postfix."""
+
+    def __init__(self, total, skipped, enabled):
+        self.total, self.done, self.failed = total, skipped, 0
+        self.bar = None
+        if enabled:
+            from tqdm import tqdm
+
+            self.bar = tqdm(total=total, initial=skipped, desc="frames", unit="frame",
+                            file=sys.stderr, dynamic_ncols=True)
+            self._postfix()
+
+    def _postfix(self):
+        self.bar.set_postfix(done=self.done, left=self.total - self.done - self.failed,
+                             failed=self.failed, refresh=False)
+
+    def advance(self, *, failed: int):
+        if failed > self.failed:
+            self.failed = failed
+        else:
+            self.done += 1
+        if self.bar is not None:
+            self._postfix()
+            self.bar.update(1)
+
+    def close(self):
+        if self.bar is not None:
+            self.bar.close()
+
+
+def _progress_bar(total, skipped, enabled):
+    return _Bar(total, skipped, enabled)
+
+
+def write_frames_video(folder, path, n_frames: int, fps: float, key: str | None = None) -> Path:
+    """Assemble ``folder``'s frames ``0 .. n_frames - 1`` into ``path`` (``.mp4``/``.gif``),
+    atomically; refused (:class:`FramesFailedError`) while any frame is missing."""
+    import imageio.v3 as iio
+
+    from ..io import write_bytes_atomic
+    from ..view.animation import encode
+
+    missing = [i for i in range(n_frames) if not frame_path(folder, i).is_file()]
+    if key is not None:
+        present = finished_frames(folder, key, n_frames)
+        missing = [i for i in range(n_frames) if i not in present]
+    if missing:
+        raise FramesFailedError({i: "missing from the frames folder" for i in missing}, n_frames)
+    images = np.stack([iio.imread(frame_path(folder, i))[..., :3] for i in range(n_frames)])
+    return write_bytes_atomic(path, encode(images, Path(path).suffix, fps))
+
+
+def frames_folder(path) -> Path:
+    """The frames folder beside a video ``path``: ``shot.mp4`` -> ``shot.frames``."""
+    path = Path(path)
+    return path.with_name(path.stem + ".frames")
+
+
+def check_output(output):
+    """``(folder, video)`` of an output: a video (``.mp4``/``.gif``, its frames in
+    :func:`frames_folder`) or a folder (a path ending in ``/``, an existing folder, or one with
+    no suffix); errors name it."""
+    from ..io import check_output_path
+
+    text = str(output)
+    path = Path(output)
+    if text.endswith(("/", "\\")) or path.is_dir() or not path.suffix:
+        return prepare_folder(path), None
+    video = check_output_path(path, suffixes={".mp4", ".gif"})
+    return frames_folder(video), video
+
+
+def make_job(rest, *, engine="vtk", window_size=(640, 480), look=None, camera=None, lod=None,
+             anti_aliasing=False, spp=None, melanin=None, variant=None,
+             show_base=True) -> FrameJob:
+    """The :class:`FrameJob` of an animation whose frame 0 is ``rest``: the camera resolved on
+    frame 0 and fixed; ``lod`` by default ``"lines"`` for VTK (as videos) and ``"full"`` for
+    Mitsuba (the strands' exact cubic curves)."""
+    from ..view import pbr
+    from ..view.look import as_look
+    from ..view.scene import Scene
+
+    engine = pbr.check_engine(engine)
+    if lod is None:
+        lod = "full" if engine == "mitsuba" else "lines"
+    if engine == "mitsuba":
+        spp = pbr.check_spp(pbr.DEFAULT_SPP if spp is None else spp)
+        melanin, variant = pbr.check_melanin(melanin), pbr.check_variant(variant)
+    elif spp is not None or melanin is not None or variant is not None:
+        raise FarmError("spp, melanin and variant apply to engine 'mitsuba', not 'vtk'")
+    look = as_look(look)
+    scene = Scene(rest, lod=lod, look=look, camera=camera, window_size=window_size,
+                  show_base=show_base)
+    return FrameJob(engine, tuple(int(n) for n in scene.window_size), look, scene.view(), lod,
+                    bool(anti_aliasing), spp, melanin, variant, bool(show_base))
+
+
+def render_animation(animation, output, job: FrameJob, *, client, progress: bool = False,
+                     retries: int = RETRIES) -> FramesReport:
+    """Render ``animation``'s frames on ``client`` into ``output`` (a video or a folder).
+
+    The frames go to ``output`` itself when it is a folder, else to
+    :func:`frames_folder` beside the video, which is assembled (atomically)
+    once every frame is there.
+
+    Parameters
+    ----------
+    animation : hairvtk.Animation or hairvtk.io.frames.AnimationFile
+    output : str or Path
+        ``OUT.mp4``, ``OUT.gif`` or a folder (``DIR/``).
+    job : FrameJob
+        :func:`make_job`.
+    client : distributed.Client
+    progress : bool, default: False
+    retries : int, default: 1
+
+    Returns
+    -------
+    FramesReport
+        With ``video`` set to the video written (None for a folder).
+
+    Raises
+    ------
+    FramesFailedError
+        Frames failed twice (by number, with their errors); no video is written.
+    """
+    folder, video = check_output(output)
+    if video is not None:
+        from ..view.animation import require_video
+
+        require_video(video.suffix)
+    report = render_frames(animation, folder, job, client=client, progress=progress,
+                           retries=retries)
+    report.video = None
+    if report.failed:
+        error = FramesFailedError(report.failed, report.n_frames)
+        error.report = report
+        raise error
+    if video is not None:
+        source = frame_source(animation)
+        report.video = write_frames_video(folder, video, report.n_frames, source.fps,
+                                          key=job_key(job, source.identity()))
+    return report
