@@ -11,9 +11,14 @@ from .options import (CommandError, add_command, add_engine_options, add_lod, ad
 def add_parser(commands):
     parser = add_command(commands, "render", "render a groom to a PNG file (off-screen)",
                          "Grow a groom, or read a hair file, and render it off-screen to a PNG "
-                         "file, with the parameters in the PNG's text metadata (hairvtk:params).")
+                         "file, with the parameters in the PNG's text metadata (hairvtk:params). "
+                         "A saved animation (hairvtk simulate's .npz, a time-sampled .usdc) is "
+                         "rendered frame by frame on Dask, one task a frame, to OUT.mp4, OUT.gif "
+                         "or DIR/. With --workers or --scheduler a groom is split into chunks of "
+                         "strands drawn on the workers and composited by depth (VTK), or its "
+                         "samples split between them (Mitsuba).")
     parser.add_argument("-o", "--output", required=True, metavar="FILE.png",
-                        help="the PNG file to write")
+                        help="the PNG file to write (an animation: OUT.mp4, OUT.gif or DIR/)")
     add_window(parser)
     add_lod(parser)
     parser.add_argument("--color-by", choices=COLOR_BY, default=None,
@@ -23,12 +28,19 @@ def add_parser(commands):
     parser.add_argument("--no-base", action="store_true", help="do not draw the base surface")
     add_view_options(parser)
     add_engine_options(parser)
+    from .farm import add_cluster_options
+
+    add_cluster_options(parser, "an animation's frames (one task a frame) or a groom's chunks")
     groom_source.add_groom_options(parser)
     return parser
 
 
 def run(args) -> int:
     """Grow (or load) the groom and render it to a PNG file."""
+    from ..io.frames import is_animation_file
+
+    if args.source is not None and is_animation_file(args.source):
+        return _run_animation(args)
     source = groom_source.source(args)
     output = output_path(args.output, {".png"})
     size = window_size(args.window_size)
@@ -45,3 +57,29 @@ def run(args) -> int:
     how = f", mitsuba {engine['spp']} spp" if engine else ""
     print(f"wrote {output} ({size[0]}x{size[1]}, {groom.n_strands} strands{source.from_file}{how})")
     return 0
+
+
+def _run_animation(args) -> int:
+    """A saved animation's frames, one Dask task a frame (:mod:`hairvtk.sweep.farm`)."""
+    from ..io.frames import read_animation
+    from ..sweep.farm import make_job
+    from .farm import check_cluster, is_folder_output, parse_workers, render_frames
+
+    if not is_folder_output(args.output):
+        output_path(args.output, {".mp4", ".gif"})
+    given = [name for name, value in (("--color-by", args.color_by),
+                                      ("--wireframe", args.wireframe)) if value]
+    if given:
+        raise CommandError(f"{given[0]} applies to a still groom, not to an animation's frames")
+    workers = parse_workers(args.workers)
+    check_cluster(workers, args.scheduler)
+    size = window_size(args.window_size, (640, 480))
+    view = view_options(args)
+    engine = engine_options(args)
+    animation = read_animation(args.source)
+    job = make_job(animation.frame(0), window_size=size, show_base=not args.no_base,
+                   lod=args.lod,
+                   **view, **engine)
+    print(f"{args.source}: {animation.n_frames} frames at {animation.fps:g} fps")
+    return render_frames(animation, args.output, job, workers=workers, scheduler=args.scheduler)
+

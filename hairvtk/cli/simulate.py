@@ -4,11 +4,11 @@ from __future__ import annotations
 
 import sys
 
-from ..values import TextError, parse_float, parse_int, parse_vector
+from ..values import parse_float, parse_int, parse_vector
 from ..view.animation import VIDEO_SIZE
 from . import source as groom_source
-from .options import (CommandError, add_command, add_view_options, add_window, output_path,
-                      view_options, window_size)
+from .options import (CommandError, add_command, add_engine_options, add_view_options,
+                      add_window, engine_options, output_path, view_options, window_size)
 
 #: Outputs, by suffix.
 SUFFIXES = (".usdc", ".usda", ".usd", ".abc", ".npz", ".mp4", ".gif")
@@ -28,11 +28,14 @@ def add_parser(commands):
         "(Alembic time samples in the layout of Unreal's groom importer, its groom cache; "
         "needs hairvtk[alembic]), .npz, or "
         f".mp4/.gif (frames rendered off-screen, {VIDEO_SIZE[0]} x {VIDEO_SIZE[1]} unless "
-        "--window-size says; needs pip install 'hairvtk[video]'). Lengths are "
+        "--window-size says; needs pip install 'hairvtk[video]'), or a folder DIR/ of "
+        "frame_00000.png, ... With --engine mitsuba, --workers or --scheduler, or a folder, every "
+        "frame is one Dask task (a rerun skips the frames already drawn). Lengths are "
         "in the groom's units: a unit is a centimetre (the USD export's metersPerUnit 0.01), so "
         "gravity defaults to 0,-980.665,0.")
     parser.add_argument("-o", "--output", required=True, metavar="OUT",
-                        help="the file to write: " + ", ".join(SUFFIXES))
+                        help="the file to write: " + ", ".join(SUFFIXES) + ", or a folder DIR/ "
+                             "for the frames as PNG files")
     group = parser.add_argument_group("simulation")
     group.add_argument("--seconds", required=True, metavar="S", help="simulated time in seconds")
     group.add_argument("--fps", default="30", metavar="F", help="frames per second (default: 30)")
@@ -58,14 +61,12 @@ def add_parser(commands):
     group.add_argument("--collision-thickness", default=None, metavar="X",
                        help="how far points keep from the base (default: the strand radius)")
     group.add_argument("--no-collide", action="store_true", help="no collisions with the base")
-    video = parser.add_argument_group("video (.mp4, .gif)")
-    video.add_argument("--workers", default=None, metavar="N",
-                       help="render the frames on a local Dask cluster of N workers")
-    video.add_argument("--scheduler", default=None, metavar="ADDRESS",
-                       help="render the frames on an existing Dask scheduler, e.g. "
-                            "tcp://host:8786")
+    from .farm import add_cluster_options
+
+    add_cluster_options(parser, "the video's frames, one task a frame,")
     add_window(parser, VIDEO_SIZE, "video frame size")
     add_view_options(parser)
+    add_engine_options(parser)
     groom_source.add_groom_options(parser)
     return parser
 
@@ -97,33 +98,27 @@ def _settings(args) -> dict:
     return values
 
 
-def _workers(text):
-    if text is None:
-        return None
-    try:
-        value = parse_int(text, "--workers")
-    except TextError:
-        value = None
-    if value is None or not 1 <= value <= 1024:
-        raise CommandError(f"--workers must be an integer between 1 and 1024, got {text!r}")
-    return value
-
-
 def run(args) -> int:
     """Simulate the groom and write the frames; returns the exit status."""
-    output = output_path(args.output, set(SUFFIXES))
-    suffix = output.suffix.lower()
+    from .farm import check_cluster, is_folder_output, parse_workers
+
+    folder = is_folder_output(args.output)
+    output = None if folder else output_path(args.output, set(SUFFIXES))
+    suffix = "" if folder else output.suffix.lower()
     settings = _settings(args)
-    workers = _workers(args.workers)
-    video = suffix in (".mp4", ".gif")
-    if (workers is not None or args.scheduler is not None) and not video:
-        raise CommandError(f"--workers and --scheduler render video frames; {output.name!r} is "
-                           f"not .mp4 or .gif")
-    if workers is not None and args.scheduler is not None:
-        raise CommandError("--workers applies to a local cluster, not with --scheduler")
+    workers = parse_workers(args.workers)
+    video = folder or suffix in (".mp4", ".gif")
+    engine = engine_options(args)
+    if (workers is not None or args.scheduler is not None or engine) and not video:
+        given = "--engine mitsuba" if engine else "--workers and --scheduler"
+        raise CommandError(f"{given} render video frames; {output.name!r} is not .mp4, .gif "
+                           f"or a folder")
+    farm = folder or bool(engine) or workers is not None or args.scheduler is not None
+    if farm:
+        check_cluster(workers, args.scheduler)
     size = window_size(args.window_size, VIDEO_SIZE)
     view = view_options(args) if video else {}
-    if video:
+    if video and not folder:
         from ..view.animation import MissingVideoError, require_video
 
         try:
@@ -145,13 +140,6 @@ def run(args) -> int:
             _alembic()
         except HairFormatError as error:
             raise CommandError(f"cannot write {str(output)!r}: {error}") from None
-    if workers is not None or args.scheduler is not None:
-        from ..sweep.engine import MissingExtraError, require_extra
-
-        try:
-            require_extra()
-        except MissingExtraError as error:
-            raise CommandError(str(error)) from None
     source = groom_source.source(args)
     source.check_memory()
     stack = None
@@ -173,24 +161,19 @@ def run(args) -> int:
         raise
     except (TypeError, ValueError) as error:
         raise CommandError(str(error)) from None
-    client = None
-    try:
-        if video and (workers is not None or args.scheduler is not None):
-            from ..sweep.engine import SweepError, connect, local_client
+    if farm:
+        from ..sweep.farm import make_job
+        from .farm import render_frames
 
-            try:
-                client = connect(args.scheduler) if args.scheduler is not None else local_client(
-                    workers)
-            except SweepError as error:
-                raise CommandError(f"--{error}") from None
-        options = dict(window_size=size, client=client, progress=progress, **view) if video else {}
-        animation.save(output, **options)
-    finally:
-        if client is not None:
-            cluster = getattr(client, "cluster", None)
-            client.close()
-            if cluster is not None and args.scheduler is None:
-                cluster.close()
+        job = make_job(animation.rest, window_size=size, **view, **engine)
+        status = render_frames(animation, args.output, job, workers=workers,
+                               scheduler=args.scheduler)
+        print(f"simulated {animation.n_frames} frames at {animation.fps:g} fps, "
+              f"{animation.rest.n_strands} strands from {animation.rig.guides.n_curves} guides, "
+              f"{animation.substeps} substeps a frame{source.from_file}")
+        return status
+    options = dict(window_size=size, progress=progress, **view) if video else {}
+    animation.save(output, **options)
     print(f"wrote {output} ({animation.n_frames} frames at {animation.fps:g} fps, "
           f"{animation.rest.n_strands} strands from {animation.rig.guides.n_curves} guides, "
           f"{animation.substeps} substeps a frame{source.from_file})")

@@ -183,6 +183,26 @@ def is_animation_npz(path) -> bool:
         return False
 
 
+def is_animation_file(path) -> bool:
+    """Whether ``path`` is an animation :func:`read_animation` reads: an animation ``.npz``, or a
+    USD file whose curves' points are time-sampled (a still groom's file is not)."""
+    path = Path(str(path))
+    suffix = path.suffix.lower()
+    if suffix not in ANIMATION_READ_SUFFIXES or not path.is_file():
+        return False
+    if suffix == ".npz":
+        return is_animation_npz(path)
+    try:
+        from pxr import Usd, UsdGeom
+    except ImportError:
+        return False
+    stage = Usd.Stage.Open(str(path))
+    if stage is None:
+        return False
+    return any(UsdGeom.BasisCurves(p).GetPointsAttr().GetNumTimeSamples() > 1
+               for p in stage.Traverse() if p.IsA(UsdGeom.BasisCurves))
+
+
 def read_animation(path, *, max_memory: float | None = None) -> AnimationFile:
     """Open an animation file: ``.npz`` (``hairvtk simulate``'s) or time-sampled USD.
 
@@ -290,7 +310,7 @@ def _read_usd(path, max_memory):
     # along a tapered strand; the farm draws them at their median, said in the metadata)
     fps = stage.GetTimeCodesPerSecond() or 24.0
 
-    def frame(i):
+    def frame(i, stage=stage):  # the stage kept open with its prims
         return np.concatenate([np.asarray(a.Get(Usd.TimeCode(times[i])), dtype=np.float32)
                                for a in attributes])
 
