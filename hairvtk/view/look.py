@@ -557,19 +557,34 @@ class Density:
 
 def hair_density(groom) -> Density | None:
     """The strands' blurred length density (``None`` for a groom without strands)."""
-    from scipy.ndimage import gaussian_filter
-
     if groom.n_strands == 0:
         return None
     spines = np.asarray(groom.spines, dtype=float)  # (n, m, 3)
-    radius = float(np.median(groom.spine_radius))
-    n, m, _ = spines.shape
     points = spines.reshape(-1, 3)
-    low, high = points.min(axis=0), points.max(axis=0)
+    layout = density_layout(points.min(axis=0), points.max(axis=0),
+                            float(np.median(groom.spine_radius)))
+    return finish_density(length_grid(groom, layout), layout)
+
+
+def density_layout(low, high, radius: float) -> tuple:
+    """The density grid of spines within ``low``..``high`` (3,) of median radius ``radius``:
+    ``(origin, cell, shape, radius)`` (what :func:`length_grid` and :func:`finish_density`
+    take; a groom in chunks gets the same grid from its chunks' bounds)."""
+    low, high = np.asarray(low, dtype=float), np.asarray(high, dtype=float)
     cell = max(float((high - low).max()) / GRID, 4.0 * radius, 1e-9)
     pad = 3
     origin = low - pad * cell
     shape = np.ceil((high - low) / cell).astype(int) + 1 + 2 * pad
+    return origin, cell, tuple(int(n) for n in shape), float(radius)
+
+
+def length_grid(groom, layout) -> np.ndarray:
+    """The strands' length in every cell of ``layout``'s grid (flat, float64, unblurred): the
+    sum over strands, so a groom's grid is the sum of its chunks' grids."""
+    origin, cell, shape, _ = layout
+    shape = np.asarray(shape)
+    spines = np.asarray(groom.spines, dtype=float)  # (n, m, 3)
+    n, m, _ = spines.shape
     # Each sample's cell and the length around it, in blocks of strands (bounded
     # temporaries); one bincount over all of them, so the sums are the same.
     flat = np.empty((n, m), dtype=np.intp)
@@ -585,9 +600,15 @@ def hair_density(groom) -> Density | None:
     opacity = sample_opacity(groom)
     if opacity is not None:  # a translucent strand blocks that share of the light
         length *= opacity
-    grid = np.bincount(flat.ravel(), weights=length.ravel(), minlength=int(np.prod(shape)))
-    del flat, length
-    grid = gaussian_filter(grid.reshape(shape) / cell**3, BLUR, mode="constant")
+    return np.bincount(flat.ravel(), weights=length.ravel(), minlength=int(np.prod(shape)))
+
+
+def finish_density(grid, layout) -> Density:
+    """The :class:`Density` of a :func:`length_grid` (blurred, per unit volume)."""
+    from scipy.ndimage import gaussian_filter
+
+    origin, cell, shape, radius = layout
+    grid = gaussian_filter(np.asarray(grid).reshape(shape) / cell**3, BLUR, mode="constant")
     return Density(grid.astype(np.float32), origin, cell, radius)
 
 

@@ -1,0 +1,329 @@
+"""One large groom drawn across Dask workers: chunks of strands composited by depth.
+
+``hairvtk render GROOM --workers N|--scheduler ADDR`` (:func:`render_groom`):
+
+1. **Chunks.** Each of ``K`` tasks makes its chunk on its worker: it grows the
+   groom's curves (no tubes) from the parameters, or reads the file, and keeps
+   strands ``[k n / K, (k + 1) n / K)``. The chunk stays on the worker (a Dask
+   future) for the tasks below; the client sends only the recipe (the
+   parameters or the file's path) and the chunk's number.
+2. **What is global, computed once.** Each chunk sends back its spines' bounds,
+   its radii (as values and counts), and the strands the framing camera looks
+   at (every ``n // 20000``-th). The client makes the framing camera and the
+   occlusion's density grid from them (:func:`hairvtk.view.look.density_layout`),
+   each chunk bins its strands' length on that grid
+   (:func:`hairvtk.view.look.length_grid`), and the client sums the grids and
+   blurs them once (:func:`hairvtk.view.look.finish_density`): the density is
+   scattered to every worker once. The colour table is the whole groom's
+   (its strand count and seed), each worker taking its chunk's rows.
+3. **Drawing.** Each chunk is drawn off-screen (VTK, no anti-aliasing) at the
+   full camera with one clipping range for all, and sends back its picture and
+   its depth; the client keeps the nearest chunk's colour at every pixel. With
+   anti-aliasing the chunks are drawn at :data:`SUPERSAMPLE` times the size each
+   way, composited there and averaged down.
+
+For Mitsuba (:func:`render_groom_samples`) the samples are split instead:
+each worker path-traces the whole groom with its share of the samples and its
+own seeds, and the client averages the linear pictures: equal to one render
+in expectation (``scripts/bench_farm.py`` reports the noise against one
+render with as many samples).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import weakref
+
+import numpy as np
+
+from .farm import FarmError
+
+#: Each way, how much larger the chunks are drawn with anti-aliasing (then averaged down).
+SUPERSAMPLE = 2
+
+
+@dataclasses.dataclass(frozen=True)
+class GroomRecipe:
+    """How a worker makes the groom: ``params`` (a HairParams dict) or ``path`` and ``load`` options."""
+
+    params: dict | None = None
+    path: str | None = None
+    load: dict = dataclasses.field(default_factory=dict)
+    modifiers: tuple = ()
+
+    def groom(self):
+        """The whole groom's curves (not tessellated)."""
+        if self.params is not None:
+            from ..groom import HairParams, grow
+
+            return grow(HairParams.from_dict(self.params), tessellate=False, progress=False)
+        from ..io.load import load
+
+        groom = load(self.path, **self.load)
+        if self.modifiers:
+            from ..groom.modifiers import modify
+
+            groom = modify(groom, list(self.modifiers))
+        return groom
+
+
+def subset(groom, start: int, stop: int):
+    """Strands ``start .. stop - 1`` of ``groom`` as a groom of their own (same base, parameters)."""
+    from ..groom.model import Groom
+
+    strands = groom.strands.subset(np.arange(start, stop))
+    return Groom(strands, through_points=groom.through_points, base=groom.shape,
+                 params=groom.params, samples_along=groom.samples_along,
+                 samples_around=groom.samples_around, rings=groom.rings,
+                 metadata=groom.metadata)
+
+
+# ---------------------------------------------------------------- tasks (on the workers)
+
+
+def make_chunk(recipe: GroomRecipe, k: int, n_chunks: int) -> dict:
+    """Task: chunk ``k`` of ``n_chunks``: ``{"groom", "start", "stop", "n", "colors_n"}``."""
+    from threadpoolctl import threadpool_limits
+
+    with threadpool_limits(1):
+        groom = recipe.groom()
+        n = groom.n_strands
+        start, stop = k * n // n_chunks, (k + 1) * n // n_chunks
+        chunk = subset(groom, start, stop)
+    del groom
+    return {"groom": chunk, "start": start, "stop": stop, "n": n}
+
+
+def chunk_summary(chunk: dict, look) -> dict:
+    """Task: what the global things need of a chunk (bounds, radii, the framing's strands)."""
+    from ..view.look import groom_look, has_own_values
+
+    groom, start = chunk["groom"], chunk["start"]
+    out = {"start": start, "stop": chunk["stop"], "n": chunk["n"], "own": False,
+           "n_points": int(groom.strands.n_points),
+           "low": None, "high": None, "radii": np.zeros(0), "counts": np.zeros(0, np.int64)}
+    if groom.n_strands:
+        out["own"] = has_own_values(groom, groom_look(look, groom))
+        points = np.asarray(groom.spines, dtype=float).reshape(-1, 3)
+        out["low"], out["high"] = points.min(axis=0), points.max(axis=0)
+        out["radii"], out["counts"] = np.unique(np.asarray(groom.spine_radius), return_counts=True)
+    step = max(1, chunk["n"] // 20000)
+    first = -start % step  # the chunk's first strand of the framing's every step-th
+    out["framing"] = groom.strands.subset(np.arange(first, groom.n_strands, step))
+    if start == 0:
+        out["template"] = subset(groom, 0, 0)  # the base, parameters and detail, no strands
+    return out
+
+
+def chunk_grid(chunk: dict, layout) -> np.ndarray:
+    """Task: the chunk's strand length on the global density grid (:func:`length_grid`)."""
+    from ..view.look import length_grid
+
+    return length_grid(chunk["groom"], layout)
+
+
+def _seed_colors(groom, look, start: int, n: int, layers: int) -> None:
+    """The whole groom's colour table (``n`` strands, its seed), its chunk's rows kept as
+    ``groom``'s (:func:`hairvtk.view.look.groom_sample_colors` gives them back)."""
+    from ..view import look as looks
+
+    look = looks.groom_look(look, groom)
+    m = groom.samples_along
+    table = looks.sample_colors(look, n, m, looks.groom_seed(groom, look))
+    rows = np.array(table[start * m:(start + groom.n_strands) * m])
+    rows.flags.writeable = False
+    looks._last_table = (weakref.ref(groom), look, layers, rows)
+
+
+def draw_chunk(chunk: dict, density, job, clip) -> tuple:
+    """Task: the chunk drawn at the full camera: ``(rgb (h, w, 3) uint8, depth (h, w) float32)``,
+    depth the distance from the camera (inf where nothing is)."""
+    from threadpoolctl import threadpool_limits
+
+    from ..view.figure import _apply_camera, _new_plotter
+    from ..view.options import SERIAL_RASTER_TRIANGLES
+    from ..view.scene import Scene
+
+    groom = chunk["groom"]
+    scale = SUPERSAMPLE if job.anti_aliasing else 1
+    size = (job.window_size[0] * scale, job.window_size[1] * scale)
+    if not groom.n_strands:  # more chunks than strands: nothing here (the others draw the base)
+        return (np.zeros((size[1], size[0], 3), np.uint8),
+                np.full((size[1], size[0]), np.inf, np.float32))
+    with threadpool_limits(1):
+        scene = Scene(groom, lod=job.lod, look=job.look, camera=job.view, window_size=size,
+                      show_base=job.show_base)
+        _seed_colors(groom, job.look, chunk["start"], chunk["n"], 2 if job.lod == "full" else 1)
+        pl = _new_plotter(off_screen=True, window_size=size,
+                          serial=scene.triangles() > SERIAL_RASTER_TRIANGLES)
+        try:
+            pl.hair_scene, pl.hair_look, pl.hair_margins = scene, scene.look, (0.0, 0.0)
+            pl.hair_line_scale = float(scale)
+            pl.set_background(scene.look.background)
+            _apply_camera(pl, job.view)
+            pl.hair_view = job.view
+            pl._hair_density = (groom, density)  # the whole groom's, shared
+            scene.draw(pl, job.view)
+            # VTK shifts and scales a mapper's coordinates by its own data's bounds, which the
+            # hair shader's tangents pass through: a chunk would be lit by its own bounds
+            pl.hair_actor.GetMapper().SetVBOShiftScaleMethod(0)  # DISABLE_SHIFT_SCALE
+            pl.disable_anti_aliasing()
+            pl.camera.clipping_range = clip
+            pl.render()
+            rgb = np.array(pl.screenshot(return_img=True)[..., :3])
+            depth = pl.get_image_depth(fill_value=np.nan, reset_camera_clipping_range=False)
+        finally:
+            pl.close()
+    distance = np.where(np.isnan(depth), np.inf, -depth).astype(np.float32)
+    return rgb, distance
+
+
+# ---------------------------------------------------------------- the client side
+
+
+def _median(radii, counts) -> float:
+    """The median of values given as sorted unique ``radii`` and their ``counts``."""
+    order = np.argsort(radii, kind="stable")
+    radii, counts = np.asarray(radii)[order], np.asarray(counts)[order]
+    total = int(counts.sum())
+    ends = np.cumsum(counts)
+
+    def at(i):
+        return float(radii[np.searchsorted(ends, i, side="right")])
+
+    return at(total // 2) if total % 2 else 0.5 * (at(total // 2 - 1) + at(total // 2))
+
+
+def _clip(low, high, view, base_points=None, radius=0.0) -> tuple:
+    """Near and far clipping distances around the bounds for ``view`` (the same for every chunk)."""
+    corners = np.array([[x, y, z] for x in (low[0], high[0]) for y in (low[1], high[1])
+                        for z in (low[2], high[2])], dtype=float)
+    if base_points is not None and len(base_points):
+        corners = np.concatenate([corners, np.asarray(base_points, dtype=float)])
+    _, _, forward = view.axes()
+    depth = (corners - np.asarray(view.position, dtype=float)) @ forward
+    extent = float(np.linalg.norm(high - low)) + 2 * radius
+    far = float(depth.max()) + 2 * radius + 1e-3 * extent
+    near = max(float(depth.min()) - 2 * radius - 1e-3 * extent, 1e-3 * far)
+    return near, far
+
+
+@dataclasses.dataclass
+class CompositeReport:
+    """What :func:`render_groom` did: the picture, the chunks, the bytes sent."""
+
+    image: np.ndarray
+    n_chunks: int
+    n_strands: int
+    task_bytes: list
+    shared_bytes: int
+    chunk_strand_bytes: list
+
+
+def composite(pictures) -> np.ndarray:
+    """The nearest of ``pictures`` ``[(rgb, distance), ...]`` at every pixel, ``(h, w, 3)`` uint8."""
+    depths = np.stack([d for _, d in pictures])
+    nearest = np.argmin(depths, axis=0)
+    colors = np.stack([c for c, _ in pictures])
+    return np.take_along_axis(colors, nearest[None, :, :, None], axis=0)[0]
+
+
+def downsample(image, factor: int) -> np.ndarray:
+    """``image`` averaged over ``factor x factor`` blocks (rounded), uint8."""
+    if factor == 1:
+        return image
+    h, w = image.shape[0] // factor, image.shape[1] // factor
+    blocks = image[:h * factor, :w * factor].reshape(h, factor, w, factor, -1).astype(np.float64)
+    return np.clip(np.rint(blocks.mean(axis=(1, 3))), 0, 255).astype(np.uint8)
+
+
+def render_groom(recipe: GroomRecipe, *, client, n_chunks: int | None = None,
+                 window_size=(1024, 768), look=None, camera=None, lod: str = "auto",
+                 anti_aliasing: bool = True, show_base: bool = True) -> CompositeReport:
+    """Draw the groom of ``recipe`` (VTK) in ``n_chunks`` chunks on ``client``'s workers.
+
+    Parameters
+    ----------
+    recipe : GroomRecipe
+    client : distributed.Client
+    n_chunks : int, optional
+        Default: one per worker thread.
+    window_size, look, camera, lod, show_base
+        As :func:`hairvtk.view.render`.
+    anti_aliasing : bool, default: True
+        Chunks drawn :data:`SUPERSAMPLE` times larger each way, composited, averaged down.
+
+    Returns
+    -------
+    CompositeReport
+    """
+    import pickle
+
+    from ..groom.model import Groom
+    from ..view.camera import resolve_camera
+    from ..view.look import as_look, density_layout, finish_density, groom_look
+    from .farm import FrameJob, _cluster_threads
+
+    look = as_look(look)
+    if n_chunks is None:
+        n_chunks = _cluster_threads(client)
+    if isinstance(n_chunks, bool) or not isinstance(n_chunks, int) or n_chunks < 1:
+        raise FarmError(f"n_chunks must be an integer >= 1, got {n_chunks!r}")
+    chunks = [client.submit(make_chunk, recipe, k, n_chunks, pure=False, retries=1)
+              for k in range(n_chunks)]
+    task_bytes = [len(pickle.dumps((recipe, k, n_chunks))) for k in range(n_chunks)]
+    summaries = client.gather([client.submit(chunk_summary, c, look, pure=False, retries=1)
+                               for c in chunks])
+    if any(s["own"] for s in summaries):
+        raise FarmError("a groom with colours or opacity of its own per point is drawn in one "
+                        "process (hairvtk render without --workers)")
+    n = summaries[0]["n"]
+    template = summaries[0]["template"]
+    drawn = [s for s in summaries if s["low"] is not None]
+    if not drawn:
+        raise FarmError("the groom has no strands to draw")
+    low = np.min([s["low"] for s in drawn], axis=0)
+    high = np.max([s["high"] for s in drawn], axis=0)
+    radius = _median(np.concatenate([s["radii"] for s in drawn]),
+                     np.concatenate([s["counts"] for s in drawn]))
+    from ..groom.curves import Curves
+
+    pieces = [s["framing"] for s in summaries if s["framing"].n_curves]
+    framing_curves = Curves.from_counts(
+        np.concatenate([c.points for c in pieces]), np.concatenate([c.counts for c in pieces]),
+        point_data={k: np.concatenate([c.point_data[k] for c in pieces])
+                    for k in pieces[0].point_data},
+        curve_data={k: np.concatenate([c.curve_data[k] for c in pieces])
+                    for k in pieces[0].curve_data})
+    framing = Groom(framing_curves, through_points=template.through_points, base=template.shape,
+                    params=template.params, samples_along=template.samples_along,
+                    samples_around=template.samples_around, rings=template.rings,
+                    metadata=template.metadata)
+    from .._checks import check_choice
+    from ..mesh.lod import check_window_size
+
+    window_size = check_window_size(window_size)
+    lod = check_choice(lod, "lod", ("full", "auto", "lines"))
+    view = resolve_camera(framing, camera, window_size)
+    layout = density_layout(low, high, radius)
+    used = groom_look(look, framing)
+    density = None
+    if used.shading == "hair" and used.occlusion == "groom":
+        grids = client.gather([client.submit(chunk_grid, c, layout, pure=False, retries=1)
+                               for c in chunks])
+        density = finish_density(np.sum(grids, axis=0), layout)
+    base_points = template.shape.points if template.shape is not None and show_base else None
+    clip = _clip(low, high, view, base_points, radius)
+    job = FrameJob("vtk", window_size, look, view, lod, bool(anti_aliasing), show_base=show_base)
+    shared = client.scatter(density, broadcast=True, hash=False) if density is not None else None
+    shared_bytes = len(pickle.dumps(density))
+    pictures = client.gather([client.submit(draw_chunk, c, shared, job, clip, pure=False,
+                                            retries=1) for c in chunks])
+    task_bytes = [b + len(pickle.dumps((job, clip))) + len(pickle.dumps(layout))
+                  for b in task_bytes]
+    image = composite(pictures)
+    image = downsample(image, SUPERSAMPLE if anti_aliasing else 1)
+    strand_bytes = [s["n_points"] * 3 * 8 for s in summaries]  # float64 points
+    client.cancel(chunks)
+    return CompositeReport(image, n_chunks, n, task_bytes, shared_bytes, strand_bytes)
+
