@@ -41,6 +41,8 @@ def run(args) -> int:
 
     if args.source is not None and is_animation_file(args.source):
         return _run_animation(args)
+    if args.workers is not None or args.scheduler is not None:
+        return _run_chunks(args)
     source = groom_source.source(args)
     output = output_path(args.output, {".png"})
     size = window_size(args.window_size)
@@ -83,3 +85,34 @@ def _run_animation(args) -> int:
     print(f"{args.source}: {animation.n_frames} frames at {animation.fps:g} fps")
     return render_frames(animation, args.output, job, workers=workers, scheduler=args.scheduler)
 
+
+
+def _run_chunks(args) -> int:
+    """One groom in chunks on Dask, composited by depth (:mod:`hairvtk.sweep.composite`)."""
+    from ..io import save_png
+    from ..sweep.composite import GroomRecipe, render_groom
+    from .farm import check_cluster, cluster, parse_workers
+
+    source = groom_source.source(args)
+    output = output_path(args.output, {".png"})
+    size = window_size(args.window_size)
+    view = view_options(args)
+    if engine_options(args):
+        raise CommandError("--workers and --scheduler split a groom into chunks for --engine vtk; "
+                           "--engine mitsuba renders one groom in one process")
+    if args.color_by is not None or args.wireframe:
+        raise CommandError(f"--{'color-by' if args.color_by is not None else 'wireframe'} "
+                           f"applies to a groom drawn in one process, not with --workers")
+    workers = parse_workers(args.workers)
+    check_cluster(workers, args.scheduler)
+    source.check_memory(output="curves")
+    recipe = (GroomRecipe(params=source.params.to_dict()) if source.params is not None else
+              GroomRecipe(path=str(source.path), load=dict(source.load_options),
+                          modifiers=tuple(source.modifiers)))
+    with cluster(workers, args.scheduler) as client:
+        report = render_groom(recipe, client=client, window_size=size, lod=args.lod,
+                              show_base=not args.no_base, **view)
+    save_png(output, report.image, metadata={"hairvtk:chunks": str(report.n_chunks)})
+    print(f"wrote {output} ({size[0]}x{size[1]}, {report.n_strands} strands{source.from_file} in "
+          f"{report.n_chunks} chunks composited by depth)")
+    return 0
