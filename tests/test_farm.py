@@ -1,0 +1,109 @@
+"""Frames as Dask tasks (hairvtk.sweep.farm) and one groom in chunks (hairvtk.sweep.composite).
+
+The cluster tests share the session's LocalCluster of two workers (``local_client``, classified
+as cluster tests in conftest.py); the animation read-back tests are quick.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from hairvtk import HairParams
+from hairvtk.groom.dynamics import simulate
+
+SIZE = (96, 72)
+
+
+@pytest.fixture(scope="module")
+def animation():
+    return simulate(HairParams(clusters=4, strands_per_cluster=3, parts=4), seconds=0.15, fps=20)
+
+
+def test_load_reads_a_simulated_npz_and_read_animation_every_frame(animation, tmp_path):
+    import hairvtk
+    from hairvtk.io.frames import is_animation_file, read_animation
+
+    path = animation.save(tmp_path / "shot.npz")
+    groom = hairvtk.load(path)
+    assert groom.n_strands == animation.rest.n_strands
+    assert np.allclose(groom.strands.points, animation.rest.strands.points, atol=1e-6)
+    assert is_animation_file(path)
+    frames = read_animation(path)
+    assert frames.n_frames == animation.n_frames and frames.fps == animation.fps
+    last = frames.frame(frames.n_frames - 1)
+    assert np.allclose(last.control_points, animation.frame(-1).control_points, atol=1e-5)
+    assert last.shape is not None  # the base, from the parameters kept in the archive
+
+
+def test_a_still_npz_is_not_an_animation(tmp_path):
+    from hairvtk.io.frames import is_animation_file
+
+    path = tmp_path / "still.npz"
+    np.savez(path, points=np.zeros((4, 3)), counts=np.array([2, 2]))
+    assert not is_animation_file(path)
+
+
+def test_frames_are_tasks_resumed_and_assembled(animation, local_client, tmp_path):
+    from hairvtk.sweep import farm
+
+    job = farm.make_job(animation.rest, window_size=SIZE)
+    report = farm.render_animation(animation, tmp_path / "shot.gif", job, client=local_client)
+    folder = tmp_path / "shot.frames"
+    assert report.rendered == animation.n_frames and report.skipped == 0 and not report.failed
+    assert sorted(p.name for p in folder.iterdir()) == [f"frame_{i:05d}.png"
+                                                       for i in range(animation.n_frames)]
+    assert (tmp_path / "shot.gif").stat().st_size > 0
+    before = (folder / "frame_00001.png").read_bytes()
+    (folder / "frame_00001.png").unlink()
+    again = farm.render_animation(animation, tmp_path / "shot.gif", job, client=local_client)
+    assert (again.skipped, again.rendered) == (animation.n_frames - 1, 1)
+    assert (folder / "frame_00001.png").read_bytes() == before  # the same frame again
+    # another scene is another job: nothing of the first is taken for it
+    other = farm.make_job(animation.rest, window_size=(SIZE[0] + 8, SIZE[1]))
+    assert farm.render_animation(animation, folder, other, client=local_client).skipped == 0
+
+
+def test_a_frame_failing_twice_is_named_and_no_video_is_made(animation, local_client, tmp_path):
+    from hairvtk.io.frames import read_animation
+    from hairvtk.sweep import farm
+
+    path = animation.save(tmp_path / "shot.npz")
+    with np.load(path) as archive:
+        arrays = dict(archive)
+    arrays["points"][2] = np.nan  # frame 2 cannot be drawn
+    np.savez(path, **arrays)
+    frames = read_animation(path)
+    job = farm.make_job(frames.frame(0), window_size=SIZE)
+    with pytest.raises(farm.FramesFailedError) as caught:
+        farm.render_animation(frames, tmp_path / "out.gif", job, client=local_client)
+    assert list(caught.value.failed) == [2]
+    assert "ValueError" in caught.value.failed[2] or "Error" in caught.value.failed[2]
+    assert not (tmp_path / "out.gif").exists()
+    assert len(list((tmp_path / "out.frames").iterdir())) == animation.n_frames - 1
+
+
+def test_cli_renders_a_saved_animation_on_a_scheduler(animation, local_client, tmp_path, capsys):
+    from hairvtk.cli import main
+
+    path = animation.save(tmp_path / "shot.npz")
+    command = ["render", str(path), "--scheduler", local_client.scheduler.address,
+               "--window-size", str(SIZE[0]), str(SIZE[1]), "--lod", "lines",
+               "-o", str(tmp_path / "frames") + "/"]
+    assert main(command) == 0
+    assert len(list((tmp_path / "frames").glob("frame_*.png"))) == animation.n_frames
+    assert main(command) == 0
+    assert f"skipped {animation.n_frames} of {animation.n_frames} frames" in capsys.readouterr().out
+
+
+def test_composite_of_chunks_equals_one_chunk(local_client):
+    from hairvtk.sweep.composite import GroomRecipe, render_groom
+
+    recipe = GroomRecipe(params=HairParams(clusters=12, strands_per_cluster=10, parts=5).to_dict())
+    options = dict(client=local_client, window_size=(160, 120), lod="auto")
+    one = render_groom(recipe, n_chunks=1, **options)
+    three = render_groom(recipe, n_chunks=3, **options)
+    differ = np.abs(three.image.astype(int) - one.image.astype(int)).max(axis=2) > 2
+    assert differ.mean() <= 0.001
+    assert three.n_chunks == 3 and three.n_strands == 120
+    assert max(three.task_bytes) < 4096  # a recipe and a number, not strands
