@@ -107,3 +107,22 @@ def test_composite_of_chunks_equals_one_chunk(local_client):
     assert differ.mean() <= 0.001
     assert three.n_chunks == 3 and three.n_strands == 120
     assert max(three.task_bytes) < 4096  # a recipe and a number, not strands
+
+
+def test_mitsuba_samples_split_between_tasks(local_client):
+    pytest.importorskip("mitsuba")
+    from hairvtk import grow
+    from hairvtk.sweep.composite import GroomRecipe, render_groom_samples
+    from hairvtk.view import pbr
+    from hairvtk.view.scene import Scene
+
+    params = HairParams(clusters=3, strands_per_cluster=4, parts=4)
+    recipe = GroomRecipe(params=params.to_dict())
+    options = dict(client=local_client, spp=4, window_size=(48, 36), variant="scalar_rgb")
+    one_task = render_groom_samples(recipe, n_tasks=1, **options)
+    scene = Scene(grow(params, tessellate=False), lod="full", window_size=(48, 36))
+    alone = pbr.render_scene(scene, spp=4, variant="scalar_rgb", progress=False)
+    assert np.array_equal(one_task, alone)  # one task: the very render of one process
+    split = render_groom_samples(recipe, n_tasks=2, **options)
+    assert split.shape == alone.shape and not np.array_equal(split, alone)  # other seeds
+    assert np.abs(split.astype(float) - alone.astype(float)).mean() < 12  # the same picture

@@ -1,4 +1,4 @@
-"""What ``hairvtk simulate`` and ``hairvtk render`` share to draw frames on Dask (:mod:`hairvtk.sweep.farm`)."""
+"""What ``hairvtk simulate`` and ``render`` share to draw on Dask (:mod:`hairvtk.sweep.farm`)."""
 
 from __future__ import annotations
 
@@ -34,7 +34,7 @@ def parse_workers(text):
 
 
 def is_folder_output(text) -> bool:
-    """Whether ``-o`` names a folder of frames: ending in ``/``, an existing folder, or no suffix."""
+    """Whether ``-o`` names a folder of frames: ending in ``/``, a folder, or no suffix."""
     path = Path(text)
     return str(text).endswith(("/", "\\")) or path.is_dir() or not path.suffix
 
@@ -53,7 +53,7 @@ def check_cluster(workers, scheduler) -> None:
 
 @contextlib.contextmanager
 def cluster(workers, scheduler):
-    """A ``distributed.Client``: on ``scheduler``, or a new LocalCluster of ``workers`` (closed after)."""
+    """A ``distributed.Client`` on ``scheduler``, or on a new LocalCluster of ``workers``."""
     from ..sweep.engine import SweepError, _close, connect, local_client
 
     try:

@@ -90,16 +90,14 @@ def _run_animation(args) -> int:
 def _run_chunks(args) -> int:
     """One groom in chunks on Dask, composited by depth (:mod:`hairvtk.sweep.composite`)."""
     from ..io import save_png
-    from ..sweep.composite import GroomRecipe, render_groom
+    from ..sweep.composite import GroomRecipe, render_groom, render_groom_samples
     from .farm import check_cluster, cluster, parse_workers
 
     source = groom_source.source(args)
     output = output_path(args.output, {".png"})
     size = window_size(args.window_size)
     view = view_options(args)
-    if engine_options(args):
-        raise CommandError("--workers and --scheduler split a groom into chunks for --engine vtk; "
-                           "--engine mitsuba renders one groom in one process")
+    engine = engine_options(args)
     if args.color_by is not None or args.wireframe:
         raise CommandError(f"--{'color-by' if args.color_by is not None else 'wireframe'} "
                            f"applies to a groom drawn in one process, not with --workers")
@@ -110,9 +108,20 @@ def _run_chunks(args) -> int:
               GroomRecipe(path=str(source.path), load=dict(source.load_options),
                           modifiers=tuple(source.modifiers)))
     with cluster(workers, args.scheduler) as client:
-        report = render_groom(recipe, client=client, window_size=size, lod=args.lod,
-                              show_base=not args.no_base, **view)
-    save_png(output, report.image, metadata={"hairvtk:chunks": str(report.n_chunks)})
-    print(f"wrote {output} ({size[0]}x{size[1]}, {report.n_strands} strands{source.from_file} in "
-          f"{report.n_chunks} chunks composited by depth)")
+        if engine:
+            from ..sweep.farm import _cluster_threads
+
+            n_tasks = min(_cluster_threads(client), engine["spp"])
+            image = render_groom_samples(recipe, client=client, spp=engine["spp"],
+                                         n_tasks=n_tasks, window_size=size, lod=args.lod,
+                                         melanin=engine["melanin"], variant=engine["variant"],
+                                         show_base=not args.no_base, **view)
+            how = f"mitsuba {engine['spp']} spp split between {n_tasks} tasks"
+        else:
+            report = render_groom(recipe, client=client, window_size=size, lod=args.lod,
+                                  show_base=not args.no_base, **view)
+            image = report.image
+            how = f"{report.n_chunks} chunks composited by depth"
+    save_png(output, image, metadata={"hairvtk:cluster": how})
+    print(f"wrote {output} ({size[0]}x{size[1]}{source.from_file}, {how})")
     return 0

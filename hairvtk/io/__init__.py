@@ -12,10 +12,12 @@ from .pipeline import groom_attributes
 from .check import check_groom, check_report
 from .alembic import read_abc_curves, write_groom_abc
 from .blender import write_groom_blend
+from .frames import AnimationFile, is_animation_file, read_animation
 
 __all__ = ["EXPORT_SUFFIXES", "HairFormatError", "OutputError", "atomic_path", "check_output_path",
            "export", "read_hair", "read_hair_arrays", "read_png_metadata", "save_png",
            "write_bytes_atomic", "write_hair", "write_mesh", "write_text_atomic",
            "HairArrays", "HairFormatWarning", "LOAD_SUFFIXES", "convert", "load", "read_curves",
            "save_curves", "check_groom", "check_report", "groom_attributes", "read_abc_curves",
-           "write_groom_abc", "write_groom_blend"]
+           "write_groom_abc", "write_groom_blend", "AnimationFile", "is_animation_file",
+           "read_animation"]

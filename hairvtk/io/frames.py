@@ -1,4 +1,4 @@
-"""Saved animations read back frame by frame: ``.npz`` (``hairvtk simulate``'s) and time-sampled USD.
+"""Saved animations read frame by frame: ``.npz`` (``hairvtk simulate``'s), time-sampled USD.
 
 :func:`read_animation` opens an animation file and gives an
 :class:`AnimationFile`: its frame count, frames per second, and each frame's
@@ -168,7 +168,7 @@ def _file_digest(path) -> str:
 
 
 def is_animation_npz(path) -> bool:
-    """Whether ``path`` is an ``.npz`` of an animation (``points`` of three dimensions and ``fps``)."""
+    """Whether ``path`` is an animation ``.npz`` (``points`` of three dimensions, ``fps``)."""
     try:
         with np.load(path, allow_pickle=False) as archive:
             if "fps" not in archive.files or "points" not in archive.files:

@@ -6,10 +6,21 @@ a thumbnail, and writes ``results.parquet``, ``results.csv``, ``spec.json``,
 ``contact_sheet.png`` and ``plots/`` (see :func:`run`). The tasks run on a
 ``distributed.LocalCluster`` by default, or on any Dask cluster through its
 client. Needs ``pip install hairvtk[sweep]`` (dask[distributed], pandas, pyarrow).
+
+The same clusters draw an animation's frames, one task a frame, resumed and
+retried (:func:`render_animation`, :mod:`hairvtk.sweep.farm`), and one large
+groom in chunks composited by depth (:func:`render_groom`,
+:mod:`hairvtk.sweep.composite`).
 """
 
 from .engine import MissingExtraError, SweepError, connect, local_client, run
 from .spec import Spec, SpecError, Task, load_spec, validate_spec
+from .farm import (FarmError, FrameJob, FramesFailedError, FramesReport, make_job,
+                   render_animation, render_frames)
+from .composite import CompositeReport, GroomRecipe, render_groom, render_groom_samples
 
 __all__ = ["MissingExtraError", "Spec", "SpecError", "SweepError", "Task", "connect",
-           "load_spec", "local_client", "run", "validate_spec"]
+           "load_spec", "local_client", "run", "validate_spec",
+           "CompositeReport", "FarmError", "FrameJob", "FramesFailedError", "FramesReport",
+           "GroomRecipe", "make_job", "render_animation", "render_frames", "render_groom",
+           "render_groom_samples"]
