@@ -78,6 +78,7 @@ FIXTURES = {
 CLASSIFIED = {
     # Dask clusters of their own: the command line's LocalCluster, in-process and interrupted
     "test_sweep.py::test_cli_sweep_on_a_local_cluster": ["cluster"],
+    "test_farm.py::test_a_killed_worker_loses_no_frame": ["cluster"],
     "test_sweep.py::test_ctrl_c_keeps_the_finished_rows_and_stops_the_local_cluster":
         ["cluster", "subprocess"],
     # new processes: the console script, a fresh interpreter, kill -9 and Ctrl-C, child readers

@@ -126,3 +126,41 @@ def test_mitsuba_samples_split_between_tasks(local_client):
     split = render_groom_samples(recipe, n_tasks=2, **options)
     assert split.shape == alone.shape and not np.array_equal(split, alone)  # other seeds
     assert np.abs(split.astype(float) - alone.astype(float)).mean() < 12  # the same picture
+
+
+@pytest.mark.timeout(600)
+def test_a_killed_worker_loses_no_frame(animation, local_client, tmp_path):
+    import os
+    import signal
+    import threading
+    import time
+
+    from hairvtk.sweep import farm, local_client as make_client
+
+    job = farm.make_job(animation.rest, window_size=SIZE, lod="full")
+    clean = farm.render_animation(animation, tmp_path / "clean", job, client=local_client)
+    assert clean.rendered == animation.n_frames
+    folder = tmp_path / "killed"
+    folder.mkdir()
+    client = make_client(2)
+    killed = []
+
+    def kill_one():
+        while not list(folder.glob("frame_*.png")):
+            time.sleep(0.05)
+        address, pid = sorted(client.run(os.getpid).items())[0]
+        os.kill(pid, signal.SIGKILL)
+        killed.append(address)
+
+    watcher = threading.Thread(target=kill_one, daemon=True)
+    try:
+        watcher.start()
+        report = farm.render_animation(animation, folder, job, client=client)
+    finally:
+        client.close()
+        client.cluster.close()
+    watcher.join(timeout=10)
+    assert killed and not report.failed
+    for i in range(animation.n_frames):
+        name = farm.FRAME_NAME.format(i)
+        assert (folder / name).read_bytes() == (tmp_path / "clean" / name).read_bytes()
