@@ -38,7 +38,8 @@ def simulated(frames):
 
     params = load_preset("fig13")
     assert isinstance(params, HairParams)
-    return simulate(params, seconds=frames / 24.0, fps=24, wind=(300.0, 0.0, 0.0), turbulence=0.5)
+    return simulate(params, seconds=(frames - 1) / 24.0, fps=24, wind=(300.0, 0.0, 0.0),
+                    turbulence=0.5)
 
 
 def frames_run(animation, job, client, folder):
@@ -64,11 +65,43 @@ def main():
     from hairvtk.sweep.composite import GroomRecipe, render_groom
 
     out = {}
+    # the composite
+    from hairvtk.groom.presets import load_preset
+
+    recipe = GroomRecipe(params=load_preset("fig13").to_dict())
+    client = local_client(2)
+    try:
+        rows = {}
+        for aa in (False, True):
+            options = dict(client=client, window_size=(640, 480), lod="auto", anti_aliasing=aa)
+            one = render_groom(recipe, n_chunks=1, **options)
+            start = time.perf_counter()
+            two = render_groom(recipe, n_chunks=2, **options)
+            seconds = time.perf_counter() - start
+            differ = np.abs(two.image.astype(int) - one.image.astype(int)).max(axis=2)
+            rows["anti_aliasing" if aa else "plain"] = {
+                "fraction_over_2": float((differ > 2).mean()), "max": int(differ.max()),
+                "seconds_2_chunks": seconds}
+            print(f"composite of 2 chunks, anti-aliasing {aa}: {(differ > 2).mean() * 100:.4f} % "
+                  f"of pixels differ by more than 2/255 (max {differ.max()}) from one chunk",
+                  flush=True)
+        ratio = max(b / s for b, s in zip(two.task_bytes, two.chunk_strand_bytes))
+        rows["task_bytes"] = two.task_bytes
+        rows["chunk_strand_bytes"] = two.chunk_strand_bytes
+        rows["task_to_strand_bytes"] = ratio
+        rows["density_bytes_once_per_worker"] = two.shared_bytes
+        print(f"bytes a task receives: {max(two.task_bytes)} against {min(two.chunk_strand_bytes)} "
+              f"bytes of its chunk's strands ({ratio * 100:.3f} %, target 1 %); the density grid, "
+              f"{two.shared_bytes} bytes, once per worker", flush=True)
+        out["composite"] = rows
+    finally:
+        client.close()
+        client.cluster.close()
     animation = simulated(args.frames)
     job = farm.make_job(animation.rest, engine="mitsuba", spp=args.spp,
                         window_size=tuple(args.size))
     work = Path(tempfile.mkdtemp(prefix="bench-farm-"))
-    warm = simulated(1)
+    warm = simulated(2)
     times = {}
     for workers in (2, 1):
         client = local_client(workers)
@@ -76,7 +109,7 @@ def main():
             frames_run(warm, farm.make_job(warm.rest, engine="mitsuba", spp=1,
                                            window_size=(32, 24)), client, work / f"warm{workers}")
             seconds, report = frames_run(animation, job, client, work / f"clean{workers}")
-            assert report.rendered == args.frames and not report.failed
+            assert report.rendered == animation.n_frames and not report.failed, report.failed
             times[workers] = seconds
         finally:
             client.close()
@@ -122,38 +155,6 @@ def main():
           f"of {args.frames} frames there, {equal} equal to the clean run's, "
           f"{len(report.failed)} failed", flush=True)
 
-    # the composite
-    from hairvtk.groom.presets import load_preset
-
-    recipe = GroomRecipe(params=load_preset("fig13").to_dict())
-    client = local_client(2)
-    try:
-        rows = {}
-        for aa in (False, True):
-            options = dict(client=client, window_size=(640, 480), lod="auto", anti_aliasing=aa)
-            one = render_groom(recipe, n_chunks=1, **options)
-            start = time.perf_counter()
-            two = render_groom(recipe, n_chunks=2, **options)
-            seconds = time.perf_counter() - start
-            differ = np.abs(two.image.astype(int) - one.image.astype(int)).max(axis=2)
-            rows["anti_aliasing" if aa else "plain"] = {
-                "fraction_over_2": float((differ > 2).mean()), "max": int(differ.max()),
-                "seconds_2_chunks": seconds}
-            print(f"composite of 2 chunks, anti-aliasing {aa}: {(differ > 2).mean() * 100:.4f} % "
-                  f"of pixels differ by more than 2/255 (max {differ.max()}) from one chunk",
-                  flush=True)
-        ratio = max(b / s for b, s in zip(two.task_bytes, two.chunk_strand_bytes))
-        rows["task_bytes"] = two.task_bytes
-        rows["chunk_strand_bytes"] = two.chunk_strand_bytes
-        rows["task_to_strand_bytes"] = ratio
-        rows["density_bytes_once_per_worker"] = two.shared_bytes
-        print(f"bytes a task receives: {max(two.task_bytes)} against {min(two.chunk_strand_bytes)} "
-              f"bytes of its chunk's strands ({ratio * 100:.3f} %, target 1 %); the density grid, "
-              f"{two.shared_bytes} bytes, once per worker", flush=True)
-        out["composite"] = rows
-    finally:
-        client.close()
-        client.cluster.close()
     if args.json:
         Path(args.json).write_text(json.dumps(out, indent=2) + "\n")
 

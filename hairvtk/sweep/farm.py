@@ -367,9 +367,12 @@ def render_frames(animation, folder, job: FrameJob, *, client, progress: bool = 
     pending = iter(todo)
     by_key = {}
 
-    def submit(i):
+    lost = set()  # frames the cluster lost (their workers died), run once more alone
+
+    def submit(i, tag=""):
         future = client.submit(render_frame, shared, source.payload(i), i, job, key,
-                               key=f"hairvtk-frame-{run}-{i:05d}", retries=retries, pure=False)
+                               key=f"hairvtk-frame-{run}-{i:05d}{tag}", retries=retries,
+                               pure=False)
         by_key[future.key] = i
         return future
 
@@ -382,6 +385,13 @@ def render_frames(animation, folder, job: FrameJob, *, client, progress: bool = 
             try:
                 data = future.result()
             except Exception as error:  # the task's own error, twice; or KilledWorker
+                if _lost_by_cluster(error) and i not in lost:
+                    # Dask blames a dead worker on every task it held (as sweeps see, engine.py):
+                    # a frame that only stood in its queue is drawn once more
+                    lost.add(i)
+                    future.release()
+                    queue.add(submit(i, "-again"))
+                    continue
                 failed[i] = _one_line(error)
             else:
                 write_bytes_atomic(frame_path(folder, i), data)
@@ -399,6 +409,17 @@ def render_frames(animation, folder, job: FrameJob, *, client, progress: bool = 
         with contextlib.suppress(Exception):
             client.cancel(shared)
     return FramesReport(folder, source.n_frames, len(done), rendered, failed)
+
+
+def _lost_by_cluster(error) -> bool:
+    """Whether a frame's error is the cluster's (its workers died, it was cancelled)."""
+    try:
+        from distributed.scheduler import KilledWorker
+    except ImportError:  # pragma: no cover - distributed is what runs the frames
+        return False
+    from concurrent.futures import CancelledError
+
+    return isinstance(error, (KilledWorker, CancelledError))
 
 
 def _cluster_threads(client) -> int:
