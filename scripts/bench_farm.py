@@ -1,12 +1,14 @@
 """Frames and chunks on Dask: path-traced frames on 2 workers against 1, killed worker, composite.
 
-    python scripts/bench_farm.py [--frames 24] [--spp 16] [--size 320 240] [--json FILE]
+    python scripts/bench_farm.py [--frames 24] [--spp 16] [--size 320 240] [--rounds 1]
+        [--parts composite frames killed] [--json FILE]
 
 - **Frames.** ``--frames`` frames of a simulated Figure 13 (5,000 strands on
   the sphere, wind), path-traced by Mitsuba at ``--size`` and ``--spp``
   through :func:`hairvtk.sweep.farm.render_animation`, on a LocalCluster of 2
-  single-threaded workers and of 1, in this script (the machine's load
-  cancels in the ratio). Both clusters are warm (a one-frame job first).
+  single-threaded workers and of 1, in turn for ``--rounds`` rounds, in this
+  script (the machine's load cancels in the ratio); the best of each. Both
+  clusters are warm (a two-frame job first).
 - **Killed worker.** The same frames into a fresh folder on 2 workers; once
   half the frames are written one worker process is killed (SIGKILL). Every
   frame must be there at the end, each equal to the clean run's.
@@ -56,17 +58,37 @@ def main():
     parser.add_argument("--spp", type=int, default=16)
     parser.add_argument("--size", type=int, nargs=2, default=(320, 240))
     parser.add_argument("--json", default=None)
+    parser.add_argument("--parts", nargs="+", default=["composite", "frames", "killed"],
+                        choices=["composite", "frames", "killed"], help="what to measure")
+    parser.add_argument("--rounds", type=int, default=1,
+                        help="rounds of the frames (2 workers and 1 in turn; the best of each)")
     args = parser.parse_args()
 
-    import imageio.v3 as iio
-    import numpy as np
 
-    from hairvtk.sweep import farm, local_client
-    from hairvtk.sweep.composite import GroomRecipe, render_groom
+    from hairvtk.sweep import farm
 
     out = {}
-    # the composite
+    if "composite" in args.parts:
+        out["composite"] = composite_part()
+    animation = simulated(args.frames)
+    job = farm.make_job(animation.rest, engine="mitsuba", spp=args.spp,
+                        window_size=tuple(args.size))
+    work = Path(tempfile.mkdtemp(prefix="bench-farm-"))
+    warm = simulated(2)
+    if "frames" in args.parts or "killed" in args.parts:
+        out["frames"] = frames_part(args, animation, job, warm, work)
+    if "killed" in args.parts:
+        out["killed"] = killed_part(args, animation, job, warm, work)
+    if args.json:
+        Path(args.json).write_text(json.dumps(out, indent=2) + "\n")
+
+
+def composite_part():
+    import numpy as np
+
     from hairvtk.groom.presets import load_preset
+    from hairvtk.sweep import local_client
+    from hairvtk.sweep.composite import GroomRecipe, render_groom
 
     recipe = GroomRecipe(params=load_preset("fig13").to_dict())
     client = local_client(2)
@@ -93,33 +115,44 @@ def main():
         print(f"bytes a task receives: {max(two.task_bytes)} against {min(two.chunk_strand_bytes)} "
               f"bytes of its chunk's strands ({ratio * 100:.3f} %, target 1 %); the density grid, "
               f"{two.shared_bytes} bytes, once per worker", flush=True)
-        out["composite"] = rows
     finally:
         client.close()
         client.cluster.close()
-    animation = simulated(args.frames)
-    job = farm.make_job(animation.rest, engine="mitsuba", spp=args.spp,
-                        window_size=tuple(args.size))
-    work = Path(tempfile.mkdtemp(prefix="bench-farm-"))
-    warm = simulated(2)
-    times = {}
-    for workers in (2, 1):
-        client = local_client(workers)
-        try:
-            frames_run(warm, farm.make_job(warm.rest, engine="mitsuba", spp=1,
-                                           window_size=(32, 24)), client, work / f"warm{workers}")
-            seconds, report = frames_run(animation, job, client, work / f"clean{workers}")
-            assert report.rendered == animation.n_frames and not report.failed, report.failed
-            times[workers] = seconds
-        finally:
-            client.close()
-            client.cluster.close() if client.cluster is not None else None
-        print(f"{args.frames} frames, {workers} worker(s): {seconds:.1f} s "
-              f"({seconds / args.frames:.2f} s a frame)", flush=True)
-    out["frames"] = {"n": args.frames, "spp": args.spp, "size": list(args.size),
-                     "seconds_2": times[2], "seconds_1": times[1],
-                     "speedup": times[1] / times[2]}
-    print(f"2 workers against 1: {times[1] / times[2]:.2f}x (target 1.7x)", flush=True)
+    return rows
+
+
+def frames_part(args, animation, job, warm, work):
+    from hairvtk.sweep import farm, local_client
+
+    times = {2: [], 1: []}
+    for round_ in range(args.rounds):
+        for workers in (2, 1):
+            client = local_client(workers)
+            try:
+                frames_run(warm, farm.make_job(warm.rest, engine="mitsuba", spp=1,
+                                               window_size=(32, 24)), client,
+                           work / f"warm{workers}-{round_}")
+                seconds, report = frames_run(animation, job, client,
+                                             work / f"clean{workers}-{round_}")
+                assert report.rendered == animation.n_frames and not report.failed, report.failed
+            finally:
+                client.close()
+                client.cluster.close()
+            times[workers].append(seconds)
+            print(f"{animation.n_frames} frames, {workers} worker(s): {seconds:.1f} s "
+                  f"({seconds / animation.n_frames:.2f} s a frame), load "
+                  f"{os.getloadavg()[0]:.1f}", flush=True)
+    best = {k: min(v) for k, v in times.items()}
+    print(f"2 workers against 1: {best[1] / best[2]:.2f}x (target 1.7x)", flush=True)
+    return {"n": animation.n_frames, "spp": args.spp, "size": list(args.size),
+            "seconds_2": times[2], "seconds_1": times[1], "speedup": best[1] / best[2]}
+
+
+def killed_part(args, animation, job, warm, work):
+    import imageio.v3 as iio
+    import numpy as np
+
+    from hairvtk.sweep import farm, local_client
 
     # a worker killed halfway
     client = local_client(2)
@@ -146,17 +179,15 @@ def main():
         client.cluster.close()
     thread.join(timeout=5)
     equal = sum(np.array_equal(iio.imread(folder / farm.FRAME_NAME.format(i)),
-                               iio.imread(work / "clean2" / farm.FRAME_NAME.format(i)))
+                               iio.imread(work / "clean2-0" / farm.FRAME_NAME.format(i)))
                 for i in range(args.frames) if (folder / farm.FRAME_NAME.format(i)).is_file())
-    out["killed"] = {"killed_after_frames": killed.get("at"), "frames_present":
-                     len(list(folder.glob("frame_*.png"))), "equal_to_clean": int(equal),
-                     "failed": len(report.failed), "seconds": seconds}
-    print(f"killed a worker after {killed.get('at')} frames: {out['killed']['frames_present']} "
-          f"of {args.frames} frames there, {equal} equal to the clean run's, "
+    result = {"killed_after_frames": killed.get("at"), "frames_present":
+              len(list(folder.glob("frame_*.png"))), "equal_to_clean": int(equal),
+              "failed": len(report.failed), "seconds": seconds}
+    print(f"killed a worker after {killed.get('at')} frames: {result['frames_present']} "
+          f"of {animation.n_frames} frames there, {equal} equal to the clean run's, "
           f"{len(report.failed)} failed", flush=True)
-
-    if args.json:
-        Path(args.json).write_text(json.dumps(out, indent=2) + "\n")
+    return result
 
 
 if __name__ == "__main__":

@@ -113,6 +113,7 @@ CLASSIFIED = {
     # progress bars, each command under a pseudo-terminal (the sweep on its LocalCluster)
     "test_progress.py": ["subprocess"],
     "test_progress.py::test_sweep_shows_its_bar": ["cluster"],
+    "test_progress.py::test_frames_on_dask_show_their_bar": ["cluster"],
     "test_conftest.py": ["subprocess"],  # pytest run on a small suite, under CI and not
     # large renders and long loops
     "test_image_regression.py": ["slow"],  # the paper's figures, 5,000 strands each

@@ -85,6 +85,15 @@ def test_simulate_shows_its_bars(tmp_path):
     assert (tmp_path / "hair.gif").is_file()
 
 
+def test_frames_on_dask_show_their_bar(tmp_path):
+    status, text = run_in_pty(["simulate", "none", *TINY, "--seconds", "0.2", "--window-size",
+                               "64", "48", "--workers", "1", "-o", "frames/"], tmp_path)
+    assert status == 0, text
+    assert_a_bar(text, "frames")
+    assert re.search(r"done=\d+, failed=0, left=0", text), text[-600:]
+    assert len(list((tmp_path / "frames").glob("frame_*.png"))) >= 2
+
+
 def test_mitsuba_render_shows_its_bar(tmp_path):
     pytest.importorskip("mitsuba")
     status, text = run_in_pty(["render", "--engine", "mitsuba", "--variant", "scalar_rgb",
