@@ -77,7 +77,8 @@ def groom_at(topology: Topology, points):
     hairvtk.Groom
     """
     from ..groom.curves import Curves
-    from ..groom.model import Groom, make_shape
+    from ..groom.growing import make_shape
+    from ..groom.model import Groom
     from ..groom.params import HairParams
 
     points = np.asarray(points, dtype=np.float64)

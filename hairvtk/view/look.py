@@ -559,37 +559,26 @@ def hair_density(groom) -> Density | None:
     """The strands' blurred length density (``None`` for a groom without strands)."""
     if groom.n_strands == 0:
         return None
-    spines = np.asarray(groom.spines, dtype=float)  # (n, m, 3)
-    points = spines.reshape(-1, 3)
+    points = np.asarray(groom.spines, dtype=float).reshape(-1, 3)
     layout = density_layout(points.min(axis=0), points.max(axis=0),
                             float(np.median(groom.spine_radius)))
     return finish_density(length_grid(groom, layout), layout)
 
 
 def density_layout(low, high, radius: float) -> tuple:
-    """The density grid of spines within ``low``..``high`` (3,) of median radius ``radius``:
-    ``(origin, cell, shape, radius)`` (what :func:`length_grid` and :func:`finish_density`
-    take; a groom in chunks gets the same grid from its chunks' bounds)."""
+    """``(origin, cell, shape, radius)`` of the grid of spines in ``low..high``, median ``radius``."""
     low, high = np.asarray(low, dtype=float), np.asarray(high, dtype=float)
     cell = max(float((high - low).max()) / GRID, 4.0 * radius, 1e-9)
-    pad = 3
-    origin = low - pad * cell
-    shape = np.ceil((high - low) / cell).astype(int) + 1 + 2 * pad
-    return origin, cell, tuple(int(n) for n in shape), float(radius)
+    shape = np.ceil((high - low) / cell).astype(int) + 1 + 2 * 3  # 3 cells of pad each side
+    return low - 3 * cell, cell, tuple(int(n) for n in shape), float(radius)
 
 
 def length_grid(groom, layout) -> np.ndarray:
-    """The strands' length in every cell of ``layout``'s grid (flat, float64, unblurred): the
-    sum over strands, so a groom's grid is the sum of its chunks' grids."""
-    origin, cell, shape, _ = layout
-    shape = np.asarray(shape)
+    """The strands' length in each cell of ``layout`` (flat, unblurred; chunks' grids add up)."""
+    origin, cell, shape = layout[0], layout[1], np.asarray(layout[2])
     spines = np.asarray(groom.spines, dtype=float)  # (n, m, 3)
-    n, m, _ = spines.shape
-    # Each sample's cell and the length around it, in blocks of strands (bounded
-    # temporaries); one bincount over all of them, so the sums are the same.
-    flat = np.empty((n, m), dtype=np.intp)
-    length = np.zeros((n, m))
-    per = max(1, COLOR_BLOCK // m)
+    (n, m, _), per = spines.shape, max(1, COLOR_BLOCK // spines.shape[1])
+    flat, length = np.empty((n, m), dtype=np.intp), np.zeros((n, m))
     for start in range(0, n, per):
         block = spines[start:start + per]
         segment = np.linalg.norm(np.diff(block, axis=1), axis=-1)  # (b, m-1)
