@@ -557,24 +557,28 @@ class Density:
 
 def hair_density(groom) -> Density | None:
     """The strands' blurred length density (``None`` for a groom without strands)."""
-    from scipy.ndimage import gaussian_filter
-
     if groom.n_strands == 0:
         return None
-    spines = np.asarray(groom.spines, dtype=float)  # (n, m, 3)
-    radius = float(np.median(groom.spine_radius))
-    n, m, _ = spines.shape
-    points = spines.reshape(-1, 3)
-    low, high = points.min(axis=0), points.max(axis=0)
+    points = np.asarray(groom.spines, dtype=float).reshape(-1, 3)
+    layout = density_layout(points.min(axis=0), points.max(axis=0),
+                            float(np.median(groom.spine_radius)))
+    return finish_density(length_grid(groom, layout), layout)
+
+
+def density_layout(low, high, radius: float) -> tuple:
+    """``(origin, cell, shape, radius)`` of the grid of spines in ``low..high``, median ``radius``."""
+    low, high = np.asarray(low, dtype=float), np.asarray(high, dtype=float)
     cell = max(float((high - low).max()) / GRID, 4.0 * radius, 1e-9)
-    pad = 3
-    origin = low - pad * cell
-    shape = np.ceil((high - low) / cell).astype(int) + 1 + 2 * pad
-    # Each sample's cell and the length around it, in blocks of strands (bounded
-    # temporaries); one bincount over all of them, so the sums are the same.
-    flat = np.empty((n, m), dtype=np.intp)
-    length = np.zeros((n, m))
-    per = max(1, COLOR_BLOCK // m)
+    shape = np.ceil((high - low) / cell).astype(int) + 1 + 2 * 3  # 3 cells of pad each side
+    return low - 3 * cell, cell, tuple(int(n) for n in shape), float(radius)
+
+
+def length_grid(groom, layout) -> np.ndarray:
+    """The strands' length in each cell of ``layout`` (flat, unblurred; chunks' grids add up)."""
+    origin, cell, shape = layout[0], layout[1], np.asarray(layout[2])
+    spines = np.asarray(groom.spines, dtype=float)  # (n, m, 3)
+    (n, m, _), per = spines.shape, max(1, COLOR_BLOCK // spines.shape[1])
+    flat, length = np.empty((n, m), dtype=np.intp), np.zeros((n, m))
     for start in range(0, n, per):
         block = spines[start:start + per]
         segment = np.linalg.norm(np.diff(block, axis=1), axis=-1)  # (b, m-1)
@@ -585,9 +589,15 @@ def hair_density(groom) -> Density | None:
     opacity = sample_opacity(groom)
     if opacity is not None:  # a translucent strand blocks that share of the light
         length *= opacity
-    grid = np.bincount(flat.ravel(), weights=length.ravel(), minlength=int(np.prod(shape)))
-    del flat, length
-    grid = gaussian_filter(grid.reshape(shape) / cell**3, BLUR, mode="constant")
+    return np.bincount(flat.ravel(), weights=length.ravel(), minlength=int(np.prod(shape)))
+
+
+def finish_density(grid, layout) -> Density:
+    """The :class:`Density` of a :func:`length_grid` (blurred, per unit volume)."""
+    from scipy.ndimage import gaussian_filter
+
+    origin, cell, shape, radius = layout
+    grid = gaussian_filter(np.asarray(grid).reshape(shape) / cell**3, BLUR, mode="constant")
     return Density(grid.astype(np.float32), origin, cell, radius)
 
 
