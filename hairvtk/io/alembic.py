@@ -403,7 +403,7 @@ def read_abc_curves(path, *, max_memory=None, samples_per_segment: int = 4,
                     isolate: bool = True):
     """Every ``Curves`` object of an Alembic archive as :class:`~hairvtk.io.load.HairArrays`.
 
-    Read in a child process (``isolate=True``, :func:`hairvtk.io.load.read_isolated`):
+    Read in a child process (``isolate=True``, :func:`hairvtk.io.sandbox.read_isolated`):
     a crash of Alembic's reader on a damaged file becomes one
     :class:`HairFormatError` line.
 
