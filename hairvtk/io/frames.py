@@ -141,22 +141,56 @@ class AnimationFile:
                 f"{len(self._topology.counts)} strands)")
 
     def topology(self) -> Topology:
-        """What every frame shares (:class:`Topology`)."""
+        """What every frame shares.
+
+        Returns
+        -------
+        Topology
+            The strands' counts, radius and how their points are taken.
+        """
         return self._topology
 
     def points(self, i: int) -> np.ndarray:
-        """Frame ``i``'s points ``(n_points, 3)`` float32 (control points for USD curves)."""
+        """Frame ``i``'s points.
+
+        Parameters
+        ----------
+        i : int
+            The frame, from 0 to ``n_frames - 1``.
+
+        Returns
+        -------
+        (n_points, 3) float32 ndarray
+            The points (control points for USD curves).
+        """
         from .._checks import check_int
 
         i = check_int(i, "frame", minimum=0, maximum=self.n_frames - 1)
         return self._frames(i)
 
     def frame(self, i: int):
-        """Frame ``i`` as a :class:`~hairvtk.Groom`."""
+        """Frame ``i`` as a groom.
+
+        Parameters
+        ----------
+        i : int
+            The frame, from 0 to ``n_frames - 1``.
+
+        Returns
+        -------
+        Groom
+            The frame's strands with the file's topology.
+        """
         return groom_at(self._topology, self.points(i))
 
     def identity(self) -> str:
-        """A SHA-256 (hex) of the file's bytes: what a rerun's frames are checked against."""
+        """The file's identity: what a rerun's frames are checked against.
+
+        Returns
+        -------
+        str
+            A SHA-256 (hex) of the file's bytes.
+        """
         return self._digest
 
 
@@ -185,8 +219,19 @@ def is_animation_npz(path) -> bool:
 
 
 def is_animation_file(path) -> bool:
-    """Whether ``path`` is an animation :func:`read_animation` reads: an animation ``.npz``, or a
-    USD file whose curves' points are time-sampled (a still groom's file is not)."""
+    """Whether ``path`` is an animation that :func:`read_animation` reads.
+
+    Parameters
+    ----------
+    path : str or Path
+        The file.
+
+    Returns
+    -------
+    bool
+        True for an animation ``.npz``, or a USD file whose curves' points are
+        time-sampled (a still groom's file is not).
+    """
     path = Path(str(path))
     suffix = path.suffix.lower()
     if suffix not in ANIMATION_READ_SUFFIXES or not path.is_file():
