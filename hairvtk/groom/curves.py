@@ -10,6 +10,8 @@ this one shape.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from .._checks import check_array
@@ -263,6 +265,39 @@ class Curves:
         span = (f"{int(counts.min())}-{int(counts.max())} points each" if counts.size else "empty")
         return (f"Curves({self.n_curves} curves, {self.n_points} points, {span}; "
                 f"point_data {sorted(self.point_data)}, curve_data {sorted(self.curve_data)})")
+
+
+def median_length(curves: Curves) -> float:
+    """The median length of the curves' polygons (1 without curves, or when it is not positive).
+
+    What the views scale lengths by: a loaded groom's modifier sliders and its curl
+    frequency (:class:`hairvtk.view.scene.Scene`).
+
+    Parameters
+    ----------
+    curves : Curves
+
+    Returns
+    -------
+    float
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> curves = Curves.from_counts(np.array([[0, 0, 0], [0, 2, 0], [0, 0, 0], [0, 1, 0],
+    ...                                       [0, 0, 0], [0, 3, 0.0]]), [2, 2, 2])
+    >>> median_length(curves)
+    2.0
+    """
+    if not curves.n_curves:
+        return 1.0
+    points = np.asarray(curves.points, dtype=float)
+    edges = np.linalg.norm(np.diff(points, axis=0), axis=1)
+    offsets = np.asarray(curves.offsets)
+    cumulative = np.concatenate([[0.0], np.cumsum(edges)])
+    lengths = cumulative[offsets[1:] - 1] - cumulative[offsets[:-1]]
+    value = float(np.median(lengths))
+    return value if value > 0 and math.isfinite(value) else 1.0
 
 
 def _checked_data(data, n, name) -> dict:

@@ -98,13 +98,14 @@ def save_curves(hair: HairArrays, path, *, vertices_per_strand: int | None = Non
         np.savez(buffer, **arrays)
         return write_bytes_atomic(path, buffer.getvalue())
     if suffix in (".vtp", ".vtk"):
+        from ..mesh.polydata import polylines
         from .meshes import write_mesh
 
         point_data = dict(hair.point_data)
         if radius is not None:
             point_data["radius"] = np.broadcast_to(np.asarray(radius, np.float64), (n_points,))
-        mesh = polylines_mesh(hair.points, hair.counts, point_data=point_data,
-                              cell_data=hair.curve_data)
+        mesh = polylines(hair.points, hair.counts, point_data=point_data,
+                         cell_data=hair.curve_data)
         for key in ("up_axis", "meters_per_unit"):  # a USD file's own frame, as field data
             if key in hair.metadata:
                 mesh.field_data[key] = [hair.metadata[key]]
@@ -159,24 +160,6 @@ def _save_abc(hair, path, radius, color):
     return write_abc(path, hair.points, hair.counts, up_axis=up_axis,
                      meters_per_unit=meters_per_unit, radius=1.0 if radius is None else radius,
                      curve_data=curve_data, color=color, metadata=hair.metadata)
-
-
-def polylines_mesh(points, counts, *, point_data=None, cell_data=None):
-    """Strands as ``pyvista.PolyData`` polylines (one line cell each), arrays handed over as views."""
-    import pyvista as pv
-
-    counts = np.asarray(counts, dtype=np.int64)
-    offsets = np.zeros(len(counts) + 1, dtype=np.int64)
-    np.cumsum(counts, out=offsets[1:])
-    mesh = pv.PolyData()
-    mesh.SetPoints(pv.vtk_points(np.ascontiguousarray(points, dtype=np.float32), deep=False))
-    if len(counts):
-        mesh.lines = pv.CellArray.from_arrays(offsets, np.arange(int(offsets[-1]), dtype=np.int64))
-    for key, values in (point_data or {}).items():
-        mesh.point_data[key] = np.ascontiguousarray(values)
-    for key, values in (cell_data or {}).items():
-        mesh.cell_data[key] = np.ascontiguousarray(values)
-    return mesh
 
 
 def _compact(radius):

@@ -400,24 +400,19 @@ def read_hair(path):
     HairFormatError
         See :func:`read_hair_arrays`.
     """
-    import pyvista as pv
+    from ..mesh.polydata import polylines
 
     arrays, header = read_hair_arrays(path)
     points, counts = arrays["points"], arrays["counts"]
-    offsets = np.zeros(len(counts) + 1, dtype=np.int64)
-    np.cumsum(counts, out=offsets[1:])
-    mesh = pv.PolyData()
-    mesh.points = points
-    mesh.lines = pv.CellArray.from_arrays(offsets, np.arange(len(points), dtype=np.int64))
-    mesh.point_data["strand_id"] = np.repeat(np.arange(len(counts), dtype=np.int32), counts)
+    point_data = {"strand_id": np.repeat(np.arange(len(counts), dtype=np.int32), counts)}
     for name in ("thickness", "transparency", "color"):
         if arrays[name] is not None and len(points):
-            mesh.point_data[name] = arrays[name]
-    mesh.field_data["info"] = [header["info"]]
+            point_data[name] = arrays[name]
+    field_data = {"info": [header["info"]]}
     for name in ("default_thickness", "default_transparency", "default_segments"):
-        mesh.field_data[name] = [header[name]]
-    mesh.field_data["default_color"] = np.asarray(header["default_color"], dtype=np.float32)
-    return mesh
+        field_data[name] = [header[name]]
+    field_data["default_color"] = np.asarray(header["default_color"], dtype=np.float32)
+    return polylines(points, counts, point_data=point_data, field_data=field_data)
 
 
 def hair_thickness(groom) -> np.ndarray | float:

@@ -8,7 +8,8 @@ from .._lazy import lazy_exports
 
 _EXPORTS = {
     "centerlines_mesh": "polydata", "polydata": "polydata", "shape_mesh": "polydata",
-    "strands_mesh": "polydata", "tessellate": "polydata", "density_mesh": "density",
+    "strands_mesh": "polydata", "tessellate": "polydata", "polylines": "polydata",
+    "density_mesh": "density",
     "level_of_detail": "lod",
 }
 

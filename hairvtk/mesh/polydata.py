@@ -60,6 +60,48 @@ def polydata(points, *, faces=None, strips=None, lines=None, normals=None, tcoor
     return mesh
 
 
+def polylines(points, counts, *, point_data=None, cell_data=None, field_data=None) -> pv.PolyData:
+    """Curves of any point counts as ``pyvista.PolyData``: one polyline cell each, no copies.
+
+    The points (as float32) and the data arrays are handed to VTK as views; the
+    cells are built from the counts' running sum (VTK's offsets and connectivity).
+
+    Parameters
+    ----------
+    points : (n_points, 3) array_like
+        Every curve's points, one after the other.
+    counts : (n_curves,) array_like of int
+        Points per curve (summing to ``n_points``).
+    point_data, cell_data, field_data : dict, optional
+        Arrays per point, per curve (cell) and for the whole mesh.
+
+    Returns
+    -------
+    pyvista.PolyData
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> mesh = polylines(np.zeros((5, 3)), [2, 3], cell_data={"cluster_id": [0, 1]})
+    >>> mesh.n_cells, mesh.n_points, mesh.lines.tolist()
+    (2, 5, [2, 0, 1, 3, 2, 3, 4])
+    """
+    counts = np.asarray(counts, dtype=np.int64)
+    offsets = np.zeros(len(counts) + 1, dtype=np.int64)
+    np.cumsum(counts, out=offsets[1:])
+    mesh = pv.PolyData()
+    mesh.SetPoints(pv.vtk_points(np.ascontiguousarray(points, dtype=np.float32), deep=False))
+    if len(counts):
+        mesh.lines = pv.CellArray.from_arrays(offsets, np.arange(int(offsets[-1]), dtype=np.int64))
+    for name, values in (point_data or {}).items():
+        mesh.point_data[name] = np.ascontiguousarray(values)
+    for name, values in (cell_data or {}).items():
+        mesh.cell_data[name] = np.ascontiguousarray(values)
+    for name, values in (field_data or {}).items():
+        mesh.field_data[name] = values
+    return mesh
+
+
 def strands_mesh(groom, *, cells: str = "strips") -> pv.PolyData:
     """All strands of a groom in one ``PolyData`` (one actor, never one per strand).
 
