@@ -75,6 +75,23 @@ def check_float(value, name: str, *, minimum: float | None = None, maximum: floa
     return value
 
 
+def check_bool(value, name: str) -> bool:
+    """Return ``value`` as a ``bool`` if it is one (numpy's too) or raise naming ``name``.
+
+    Examples
+    --------
+    >>> check_bool(True, "wireframe")
+    True
+    >>> check_bool(1, "wireframe")
+    Traceback (most recent call last):
+    ...
+    TypeError: wireframe must be True or False, got 1
+    """
+    if not isinstance(value, (bool, np.bool_)):
+        raise TypeError(f"{name} must be True or False, got {_show(value)}")
+    return bool(value)
+
+
 def check_choice(value, name: str, choices) -> str:
     """Return ``value`` if it is one of ``choices`` or raise naming ``name``.
 

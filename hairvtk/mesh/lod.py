@@ -36,6 +36,11 @@ spends most of them on strands one or two pixels wide. Three levels:
     The centrelines (:attr:`hairvtk.Groom.spines`) drawn as flat ribbons facing
     the camera, all of the strands' median projected width (no NURBS frames:
     the cheapest to build and to draw).
+
+One more level is drawn while the camera moves (never a still choice):
+
+``"moving"``
+    The centrelines coarsely, as one-pixel polylines (:func:`moving_mesh`).
 """
 
 from __future__ import annotations
@@ -49,6 +54,8 @@ import numpy as np
 from .._checks import check_choice, check_float, check_int
 
 LODS = ("full", "auto", "lines")
+#: Every level :func:`level_of_detail` makes: the still ones, and the one drawn while moving.
+LEVELS = LODS + ("moving",)
 #: Strands narrower than this (pixels) are drawn by ``auto`` as flat facing ribbons. Under
 #: llvmpipe a frame's time and memory go with its triangles: 50,000 strands 13 px wide took
 #: 20 s a frame as half tubes of 9 segments, 2.4 s as ribbons (``docs/benchmarks.md``).
@@ -63,6 +70,13 @@ ALONG_TOLERANCE = 0.5
 #: Strands handled per block when building an ``auto`` mesh (bounds temporaries: 2,048
 #: strands keep them under 10 MiB and take no longer than larger blocks).
 BLOCK = 2048
+#: Samples kept along each strand by the ``"moving"`` level (ends included).
+MOVING_SAMPLES = 8
+#: Most line the ``"moving"`` level draws, in sizes of the groom (the largest side of its
+#: box): a one-pixel line costs llvmpipe about its length in pixels whatever its segments,
+#: and the framing camera shows the groom about a window high. Figure 13's 5,000 strands
+#: come to 1,050 (all drawn); a groom of more draws an even subset of its strands.
+MOVING_LENGTH = 1200.0
 
 
 @dataclass(frozen=True)
@@ -690,15 +704,81 @@ def lines_mesh(groom, window_size, camera):
     return mesh
 
 
+def moving_samples(samples_along: int) -> np.ndarray:
+    """Indices of the spine samples the ``"moving"`` level keeps along a strand.
+
+    At most :data:`MOVING_SAMPLES` of the ``samples_along`` samples, evenly
+    spaced, ends included (7 of 20).
+
+    Examples
+    --------
+    >>> moving_samples(20).tolist()
+    [0, 3, 6, 10, 13, 16, 19]
+    """
+    return next((c for c in along_candidates(samples_along) if len(c) <= MOVING_SAMPLES),
+                np.arange(samples_along))
+
+
+def moving_mesh(groom):
+    """The ``"moving"`` level: the strands' centrelines, coarsely, drawn while the camera moves.
+
+    :func:`moving_samples` of each strand's own spine samples as one polyline
+    drawn one pixel wide: 30,000 line segments for the paper's 5,000 strands
+    (``scripts/bench_window.py`` measures the window drawing them). A groom
+    whose centrelines add up to more than :data:`MOVING_LENGTH` times its size
+    gets an even subset of its strands (every strand's share of the length the
+    same), so a frame costs about the same whatever the groom: a 50,000-strand
+    file of curly strands draws about 2,000 while moving.
+
+    Parameters
+    ----------
+    groom : hairvtk.Groom
+
+    Returns
+    -------
+    pyvista.PolyData
+        Polylines, point data ``strand_id`` and ``s``; field data ``lod`` = ``"moving"``.
+
+    Examples
+    --------
+    >>> from hairvtk import HairParams, grow
+    >>> mesh = moving_mesh(grow(HairParams(clusters=2, strands_per_cluster=3, parts=4)))
+    >>> mesh.n_cells, mesh.n_points
+    (6, 42)
+    """
+    from .polydata import polydata
+
+    spines = groom.spines
+    n, m, _ = spines.shape
+    keep = moving_samples(m)
+    k = len(keep)
+    lines = np.asarray(spines[:, keep], dtype=np.float32)
+    strands = np.arange(n, dtype=np.int32)
+    if n:
+        size = float(np.ptp(lines.reshape(-1, 3), axis=0).max())
+        length = float(np.linalg.norm(np.diff(lines, axis=1), axis=2).sum())
+        if size > 0 and length > MOVING_LENGTH * size:  # an even subset of the strands
+            shown = max(1, int(n * MOVING_LENGTH * size / length))
+            strands = (np.arange(shown, dtype=np.int64) * n // shown).astype(np.int32)
+            lines = lines[strands]
+    count = len(strands)
+    points = np.ascontiguousarray(lines).reshape(-1, 3)
+    s_values = (keep / max(1, m - 1)).astype(np.float32)
+    return polydata(points, lines=np.arange(count * k, dtype=np.int32).reshape(count, k),
+                    point_data={"strand_id": np.repeat(strands, k), "s": np.tile(s_values, count)},
+                    field_data={"lod": ["moving"]})
+
+
 def level_of_detail(groom, lod: str, window_size, camera, *, cells: str = "strips"):
     """The strands' mesh at level ``lod`` for ``window_size`` pixels seen by ``camera``.
 
     Parameters
     ----------
     groom : hairvtk.Groom
-    lod : {"full", "auto", "lines"}
+    lod : {"full", "auto", "lines", "moving"}
     window_size : (int, int)
     camera : pyvista.Camera, View or [position, focal_point, up]
+        (The ``"moving"`` level does not depend on it, nor on ``window_size``.)
     cells : {"strips", "quads"}, default: "strips"
         Cells of the ``"full"`` and ``"auto"`` meshes (quads show the sampling
         grid in a wireframe).
@@ -709,7 +789,8 @@ def level_of_detail(groom, lod: str, window_size, camera, *, cells: str = "strip
         ``"full"``: ``groom.surface`` itself (with quads, the same points on the
         grid's quadrilaterals). ``"auto"``: see :func:`auto_mesh`.
         ``"lines"``: :func:`lines_mesh` (camera-facing ribbons along the
-        centrelines, field data ``line_width`` in pixels).
+        centrelines, field data ``line_width`` in pixels). ``"moving"``:
+        :func:`moving_mesh`.
 
     Examples
     --------
@@ -721,8 +802,10 @@ def level_of_detail(groom, lod: str, window_size, camera, *, cells: str = "strip
     >>> auto.n_cells < full.n_cells
     True
     """
-    check_choice(lod, "lod", LODS)
+    check_choice(lod, "lod", LEVELS)
     window_size = check_window_size(window_size)
+    if lod == "moving":
+        return moving_mesh(groom)
     if lod == "full":
         if cells == "quads":
             from .polydata import strands_mesh

@@ -1,36 +1,38 @@
-"""One scene, many ways to show it: the groom, its base, the look, the camera, the level of
-detail and the controls that apply.
+"""What is shown: the groom (or its parameters, or hair that moves), the look, the camera, the
+level of detail and the controls that apply. A model, with no toolkit in it.
 
 A :class:`Scene` is made from a :class:`~hairvtk.Groom`, a
-:class:`~hairvtk.HairParams` (grown) or a hair file's path (read with
-:func:`hairvtk.load`). The interactive window (:mod:`hairvtk.view.window`),
-the web page (:mod:`hairvtk.view.web`), off-screen renders
-(:func:`hairvtk.view.render`), :meth:`hairvtk.Groom.plot` and the notebooks
-all draw through one: the same still level of detail (``lod``), the same
-:func:`moving_mesh` while the camera moves, the same refinement when it
-stops, the same look and camera options.
+:class:`~hairvtk.HairParams` (grown), a hair file's path (read with
+:func:`hairvtk.load`), an :class:`~hairvtk.groom.dynamics.Animation` or a live
+:class:`~hairvtk.groom.dynamics.Simulation`. It imports neither VTK nor
+pyvista: what a scene looks like on screen is drawn by a presenter,
+:class:`hairvtk.view.scene_view.SceneView`, which owns the actors (napari's
+``components/`` and ``_vispy/`` are the model). Every front end changes a
+scene through one door, :meth:`Scene.set`: the window's sliders
+(:mod:`hairvtk.view.window`), the web page (:mod:`hairvtk.view.web`, which
+reads a browser's values with :mod:`hairvtk.values` first), the player of
+hair that moves and its page, and the notebooks.
 
 A grown groom and a loaded one differ only in the controls they offer
 (:meth:`Scene.controls`): the paper's sliders, messy/combed and the base
 regrow a grown groom (its ``HairParams``); the modifier sliders (clump, curl,
 cut, and any modifier of a grown groom's own stack) apply to every groom,
 a loaded one too (:func:`hairvtk.groom.modifiers.modify` on its curves).
+Hair that moves offers its time (an animation) or its wind and gravity (a
+live simulation, whose time only runs forward).
 """
 
 from __future__ import annotations
 
-import contextlib
 import dataclasses
-import math
 import os
 import time
-from pathlib import Path
 
 import numpy as np
 
-from .._checks import check_choice
-from ..mesh.lod import LODS, as_view, check_window_size
-from .options import DEFAULT_WINDOW, SERIAL_RASTER_TRIANGLES
+from .._checks import check_bool, check_choice, check_float, check_int
+from ..mesh.lod import LODS, check_window_size
+from .options import COLOR_BY, DEFAULT_WINDOW
 
 #: The paper's sliders (its Figure 17), in its order: name, range, integer?
 PARAM_SLIDERS = (
@@ -48,27 +50,28 @@ CURL_TURNS = 5.0
 #: Length the modifier sliders' ranges of lengths are made for (the paper's hair, about 200
 #: long): a loaded groom's ranges are scaled by its median strand length over this.
 REFERENCE_LENGTH = 200.0
-#: Strands a cluster has, about, when a loaded groom without clusters is clumped.
-STRANDS_PER_CLUMP = 20
-#: Samples kept along each strand in the mesh drawn while the camera moves (ends included).
-MOVING_SAMPLES = 8
-#: Most line the moving mesh draws, in sizes of the groom (the largest side of its box): a
-#: one-pixel line costs llvmpipe about its length in pixels whatever its segments, and the
-#: framing camera shows the groom about a window high. Figure 13's 5,000 strands come to
-#: 1,050 (all drawn, 34 frames/s); a groom of more draws an even subset of its strands.
-MOVING_LENGTH = 1200.0
-#: Name of the actor drawn while moving.
-MOVING_ACTOR = "hair_moving"
+#: Range of a live simulation's wind sliders (length units / s^2) and of its gravity slider
+#: (times the gravity it started with).
+WIND_RANGE, GRAVITY_RANGE = (-3000.0, 3000.0), (0.0, 3.0)
+#: Longest control name a scene looks at (a browser can send anything).
+MAX_NAME = 64
+
+
+class ControlError(ValueError):
+    """A name that is not one of the scene's controls (the message names it)."""
 
 
 @dataclasses.dataclass(frozen=True)
 class Control:
     """One control a scene offers.
 
-    ``kind`` is ``"slider"`` (``low``, ``high``, ``integer``), ``"toggle"`` or
-    ``"choice"`` (``choices``); ``group`` is ``"params"`` (regrows the paper's
-    hair), ``"modifier"`` (the modifier stack) or ``"view"``; ``main`` marks a
-    modifier's main parameter (the window shows those only).
+    ``kind`` is ``"slider"`` (``low``, ``high``, ``integer``), ``"toggle"``,
+    ``"choice"`` (``choices``), ``"color"`` (a colour's text) or ``"clock"`` (a
+    live simulation's time: set forward only, shown by no slider); ``group`` is
+    ``"params"`` (regrows the paper's hair), ``"modifier"`` (the modifier stack),
+    ``"motion"`` (hair that moves) or ``"view"``; ``main`` marks a modifier's main
+    parameter (the window shows those only); ``bounded`` makes ``low``-``high`` a
+    limit, not only the slider's range.
     """
 
     name: str
@@ -80,10 +83,18 @@ class Control:
     choices: tuple = ()
     group: str = "view"
     main: bool = True
+    bounded: bool = False
 
 
-def _preset_sizes() -> dict:
-    """Base sizes per base (the paper's figures' presets), used when the base is switched."""
+def preset_sizes() -> dict:
+    """Base sizes per base (the paper's figures' presets), used when the base is switched.
+
+    Returns
+    -------
+    dict
+        ``{base: {"base_size": ..., "minor_radius": ..., "thickness": ...}}`` for the
+        plane, the sphere and the torus.
+    """
     from ..groom.presets import load_preset
 
     sizes = {}
@@ -117,54 +128,24 @@ def as_source(source):
                     f"got {type(source).__name__}")
 
 
-def median_length(groom) -> float:
-    """The median length of the strands' control polygons (1 without strands)."""
-    strands = groom.strands
-    if not strands.n_curves:
-        return 1.0
-    points = np.asarray(strands.points, dtype=float)
-    edges = np.linalg.norm(np.diff(points, axis=0), axis=1)
-    offsets = np.asarray(strands.offsets)
-    cumulative = np.concatenate([[0.0], np.cumsum(edges)])
-    lengths = cumulative[offsets[1:] - 1] - cumulative[offsets[:-1]]
-    value = float(np.median(lengths))
-    return value if value > 0 and math.isfinite(value) else 1.0
+def framing_camera(groom, window_size, view=None, *, margins=(0.0, 0.0)):
+    """:func:`~hairvtk.view.camera.default_camera` framing ``groom`` between ``margins``
+    (fractions of the width kept free on the left and on the right)."""
+    from .camera import default_camera
+
+    left, right = (float(m) for m in margins)
+    width, height = check_window_size(window_size)
+    framed = default_camera(groom, (max(16, round(width * (1.0 - left - right))), height), view)
+    if left or right:  # the free band's centre, in the view's normalized coordinates
+        framed = dataclasses.replace(framed, window_center=(right - left, 0.0))
+    return framed
 
 
-def with_clusters(groom):
-    """``groom`` with a ``cluster_id`` per strand if it has none: the nearest of about
-    ``n / STRANDS_PER_CLUMP`` roots drawn with a fixed seed (so clump gathers neighbours)."""
-    from scipy.spatial import cKDTree
+def _motion(source):
+    """``source`` if it is hair that moves (an Animation or a Simulation), else None."""
+    from ..groom.dynamics import Animation, Simulation
 
-    from ..groom.model import Groom
-
-    strands = groom.strands
-    n = strands.n_curves
-    if n == 0 or "cluster_id" in strands.curve_data:
-        return groom
-    roots = np.asarray(groom.roots, dtype=float)
-    rng = np.random.default_rng(0)
-    centres = roots[np.sort(rng.choice(n, max(1, n // STRANDS_PER_CLUMP), replace=False))]
-    ids = cKDTree(centres).query(roots)[1].astype(np.int32)
-    strands = strands.replace(curve_data={**strands.curve_data, "cluster_id": ids})
-    return Groom(strands, through_points=groom.through_points, base=groom.shape,
-                 samples_along=groom.samples_along, samples_around=groom.samples_around,
-                 rings=groom.rings, metadata=dict(groom.metadata))
-
-
-@contextlib.contextmanager
-def quiet(pl):
-    """No render while actors are added (pyvista renders on every ``add_mesh``/``add_text``)."""
-    saved = pl.suppress_rendering
-    pl.suppress_rendering = True
-    try:
-        yield
-    finally:
-        pl.suppress_rendering = saved
-
-
-def camera_key(camera) -> tuple:
-    return (tuple(camera.position), tuple(camera.focal_point), tuple(camera.up), camera.view_angle)
+    return source if isinstance(source, (Animation, Simulation)) else None
 
 
 class Scene:
@@ -172,12 +153,15 @@ class Scene:
 
     Parameters
     ----------
-    source : hairvtk.Groom, HairParams, str or Path
+    source : hairvtk.Groom, HairParams, str, Path, Animation or Simulation
         A groom; parameters to grow (and regrow with the paper's controls: so is
-        a grown ``Groom``, one with ``params``); or a hair file, read with
-        :func:`hairvtk.load`.
+        a grown ``Groom``, one with ``params``); a hair file, read with
+        :func:`hairvtk.load`; or hair that moves: an animation's frames (its
+        ``time`` control) or a simulation run live (``wind_x``, ``wind_z``,
+        ``gravity``, and its ``time`` set forward).
     lod : {"full", "auto", "lines"}, default: "auto"
-        The still level of detail (``auto`` is redone when the camera stops).
+        The still level of detail (``auto`` is redone when the camera stops); while
+        the camera moves the presenter draws the ``"moving"`` level.
     look : hairvtk.view.look.Look, optional
     camera : optional
         As ``render``'s ``camera=``.
@@ -198,50 +182,68 @@ class Scene:
     def __init__(self, source, *, lod: str = "auto", look=None, camera=None,
                  window_size=DEFAULT_WINDOW, wireframe: bool = False, show_base: bool = True,
                  color_by=None):
+        from ..groom.curves import median_length
+        from ..groom.modifiers import check_modifiers
         from .camera import check_camera
-        from .figure import _check_bool
         from .look import as_look
-        from .options import COLOR_BY
 
-        params, groom = as_source(source)
+        #: Hair that moves (an Animation or a Simulation), or None.
+        self.motion = _motion(source)
+        params, groom = (None, None) if self.motion is not None else as_source(source)
         self.lod = check_choice(lod, "lod", LODS)
         self.look = as_look(look)
         self.camera = check_camera(camera)
         self.window_size = check_window_size(window_size)
-        self.wireframe = _check_bool(wireframe, "wireframe")
-        self.show_base = _check_bool(show_base, "show_base")
+        self.wireframe = check_bool(wireframe, "wireframe")
+        self.show_base = check_bool(show_base, "show_base")
         if color_by is not None:
             check_choice(color_by, "color_by", COLOR_BY)
         self.color_by = color_by
         self.params = params
+        #: The colour last set through the ``color`` control (None: the look's).
+        self.color = None
         self.base_sizes = {}
+        #: How many times the base changed (a presenter frames the groom again when it does).
+        self.reframes = 0
+        #: The frame shown of an animation (a simulation: frames run).
+        self.frame = 0
         start = time.perf_counter()
-        if params is not None and groom is None:
+        if self.motion is not None:
+            groom = self._first_frame()
+        elif params is not None and groom is None:
             from ..mesh.grooms import grow
 
             groom = grow(params, tessellate=False)  # each level of detail samples its own
         #: The groom before the scene's modifiers (a loaded one; for a grown one, None).
-        self.loaded = groom if params is None else None
+        self.loaded = groom if params is None and self.motion is None else None
         self.groom = groom
         self._clustered = None
-        self._scale = 1.0 if params is not None else median_length(groom) / REFERENCE_LENGTH
+        self._scale = 1.0 if params is not None else median_length(groom.strands) / REFERENCE_LENGTH
         own = tuple(dict(m) for m in params.modifiers) if params is not None else ()
         self._n_own = len(own)
-        frequency = CURL_TURNS / median_length(groom)
-        present = {m["type"] for m in own}
         added = []
-        for kind, key, value in VIEW_STACK:
-            if kind not in present:
-                added.append({"type": kind, key: value,
-                              **({"frequency": frequency} if kind == "curl" else {})})
-        from ..groom.modifiers import check_modifiers
-
+        if self.motion is None:  # (hair that moves is its simulation's: no stack of the view's)
+            frequency = CURL_TURNS / median_length(groom.strands)
+            present = {m["type"] for m in own}
+            for kind, key, value in VIEW_STACK:
+                if kind not in present:
+                    added.append({"type": kind, key: value,
+                                  **({"frequency": frequency} if kind == "curl" else {})})
         #: The modifier stack the modifier controls act on: a grown groom's own, then
         #: :data:`VIEW_STACK`'s modifiers it lacks (left out while they change nothing).
         self.modifiers = own + check_modifiers(added)
-        self.reframe = False
-        #: Seconds the last grow (or modifier stack) took.
+        #: Seconds the last grow (or modifier stack, or frame) took.
         self.regrow_seconds = time.perf_counter() - start if params is not None else 0.0
+
+    def _first_frame(self):
+        from ..groom.dynamics import Animation
+
+        motion = self.motion
+        if isinstance(motion, Animation):
+            return motion.rest
+        self._gravity0 = np.array(motion.gravity, dtype=float)
+        self._gravity = 1.0
+        return motion.rig.groom(motion.chain_points())
 
     # -- what it offers
 
@@ -250,6 +252,17 @@ class Scene:
         """Whether the paper's controls regrow it (a grown groom)."""
         return self.params is not None
 
+    @property
+    def time(self) -> float:
+        """Seconds into hair that moves: the animation's frame, or the simulation's clock."""
+        from ..groom.dynamics import Animation
+
+        if self.motion is None:
+            return 0.0
+        if isinstance(self.motion, Animation):
+            return float(self.motion.times[self.frame])
+        return float(self.motion.time)
+
     def controls(self) -> list[Control]:
         """The controls that apply: the paper's for grown grooms, the modifiers' for all.
 
@@ -257,8 +270,8 @@ class Scene:
         -------
         list of Control
             For a grown groom, the paper's sliders (:data:`PARAM_SLIDERS`), ``combed``
-            and ``base`` (group ``"params"``); then :meth:`modifier_controls`; then
-            the ``wireframe`` toggle.
+            and ``base`` (group ``"params"``); for hair that moves, its own (group
+            ``"motion"``); then :meth:`modifier_controls`; then ``wireframe`` and ``color``.
         """
         from ..groom.params import BASES
 
@@ -270,9 +283,39 @@ class Scene:
                                         integer=integer, group="params"))
             controls.append(Control("combed", "combed (off: messy)", "toggle", group="params"))
             controls.append(Control("base", "base", "choice", choices=BASES, group="params"))
+        controls += self.motion_controls()
         controls += self.modifier_controls()
         controls.append(Control("wireframe", "wireframe (off: smooth)", "toggle"))
+        controls.append(Control("color", "hair colour", "color"))
         return controls
+
+    def control(self, name) -> Control | None:
+        """The control named ``name`` (:meth:`controls`), or None."""
+        return next((c for c in self.controls() if c.name == name), None)
+
+    def motion_controls(self) -> list[Control]:
+        """Hair that moves: an animation's ``time`` slider (seconds), or a live simulation's
+        ``wind_x``, ``wind_z`` and ``gravity`` sliders and its ``time`` clock.
+
+        Returns
+        -------
+        list of Control
+            Group ``"motion"``, ``bounded`` (values outside the range are refused).
+        """
+        from ..groom.dynamics import Animation
+
+        if self.motion is None:
+            return []
+        if isinstance(self.motion, Animation):
+            return [Control("time", "time (s)", low=0.0, high=float(self.motion.times[-1]),
+                            group="motion", bounded=True)]
+        return [Control("wind_x", "wind x", low=WIND_RANGE[0], high=WIND_RANGE[1],
+                        group="motion", bounded=True),
+                Control("wind_z", "wind z", low=WIND_RANGE[0], high=WIND_RANGE[1],
+                        group="motion", bounded=True),
+                Control("gravity", "gravity", low=GRAVITY_RANGE[0], high=GRAVITY_RANGE[1],
+                        group="motion", bounded=True),
+                Control("time", "time (s)", "clock", group="motion")]
 
     def modifier_controls(self) -> list[Control]:
         """A slider for each number of each modifier of :attr:`modifiers` (not texture maps).
@@ -318,9 +361,10 @@ class Scene:
         Returns
         -------
         dict
-            Control name (as in :meth:`controls`) -> current value.
+            Control name (as in :meth:`controls`) -> current value (``color``: the
+            colour last set through it, or None).
         """
-        values = {"wireframe": self.wireframe}
+        values = {"wireframe": self.wireframe, "color": self.color}
         if self.regrowable:
             from ..groom.params import BASES
 
@@ -328,6 +372,12 @@ class Scene:
                 values[name] = getattr(self.params, name)
             values["combed"] = self.params.style == "combed"
             values["base"] = self.params.base if self.params.base in BASES else None
+        if self.motion is not None:
+            values["time"] = self.time
+            if "gravity" in (c.name for c in self.motion_controls()):
+                wind = self.motion.wind_vector
+                values.update(wind_x=float(wind[0]), wind_z=float(wind[2]),
+                              gravity=self._gravity)
         for control in self.modifier_controls():
             index, key = _modifier_key(control.name)
             values[control.name] = self.modifiers[index][key]
@@ -338,60 +388,121 @@ class Scene:
     def set(self, name: str, value) -> bool:
         """Set control ``name``; ``True`` if the groom or the picture changed.
 
-        Raises ``ValueError`` (``ParamError`` for the groom's own checks) or
-        ``TypeError`` for a bad value, and keeps everything as it was.
+        The one door into a scene: every front end changes it through here. Raises
+        :class:`ControlError` for a name that is no control, ``ValueError``
+        (``ParamError`` for the groom's own checks, ``MemoryLimitError`` for a groom
+        too large) or ``TypeError`` for a bad value, and keeps everything as it was.
 
         Parameters
         ----------
         name : str
-            A control's name (:meth:`controls`): ``"wireframe"``, ``"modifier_{index}_{key}"``,
-            or for a grown groom one of :data:`PARAM_SLIDERS`, ``"combed"``, ``"base"``
-            (or ``"style"``).
+            A control's name (:meth:`controls`): ``"wireframe"``, ``"color"``,
+            ``"modifier_{index}_{key}"``; for a grown groom one of
+            :data:`PARAM_SLIDERS`, ``"combed"``, ``"base"`` (or ``"style"``); for
+            hair that moves ``"time"``, and for a live simulation ``"wind_x"``,
+            ``"wind_z"``, ``"gravity"``.
         value
-            Its new value: a number for a slider (rounded for an integer one), a bool
-            for a toggle, a base name for ``"base"``.
+            Its new value: a number for a slider (an integer one takes integers:
+            ``3.0`` is 3), a bool for a toggle, a base name for ``"base"``, a colour
+            (text, a palette's name; ``None`` or ``""``: the groom's own) for
+            ``"color"``, seconds for ``"time"``.
 
         Returns
         -------
         bool
-            Whether the groom or the picture changed.
+            Whether the groom or the picture changed (the wind and gravity of a live
+            simulation change the frames to come: ``True``).
         """
         from ..groom.params import BASES
 
+        if not isinstance(name, str) or len(name) > MAX_NAME:
+            raise ControlError(f"unknown control {_show(name)}")
         if name == "wireframe":
-            from .figure import _check_bool
-
-            wireframe = _check_bool(value, "wireframe")
+            wireframe = check_bool(value, "wireframe")
             changed, self.wireframe = wireframe != self.wireframe, wireframe
             return changed
-        if isinstance(name, str) and name.startswith("modifier_"):
-            index, key = _modifier_key(name)
+        if name == "color":
+            return self._set_color(value)
+        if name.startswith("modifier_"):
             control = next((c for c in self.modifier_controls() if c.name == name), None)
             if control is None:
-                raise ValueError(f"unknown control {name!r}")
-            value = _number(value, name, control.integer)
+                raise ControlError(f"unknown control {name!r}")
+            index, key = _modifier_key(name)
             stack = [dict(m) for m in self.modifiers]
-            stack[index][key] = value
+            stack[index][key] = _number(value, control)
             return self.set_modifiers(stack)
+        motion = {c.name: c for c in self.motion_controls()}
+        if name in motion:
+            return self._set_motion(motion[name], value)
+        sliders = {slider: integer for slider, _, integer in PARAM_SLIDERS}
+        if name not in sliders and name not in ("combed", "base", "style"):
+            raise ControlError(f"unknown control {name!r}")
         if not self.regrowable:
-            raise ValueError(f"{name}: this groom was loaded from a file and is not regrown")
+            what = "moves (its frames are simulated)" if self.motion is not None else \
+                "was loaded from a file"
+            raise ValueError(f"{name}: this groom {what} and is not regrown")
         if name == "combed":
-            from .figure import _check_bool
-
             return self.set_params(self.params.replace(
-                style="combed" if _check_bool(value, "combed") else "messy"))
+                style="combed" if check_bool(value, "combed") else "messy"))
         if name == "base":
             if value not in BASES:
-                raise ValueError(f"base must be one of {', '.join(BASES)}, got {value!r}")
-            sizes = self.base_sizes.get(value) or _preset_sizes().get(value) or {
+                raise ValueError(f"base must be one of {', '.join(BASES)}, got {_show(value)}")
+            sizes = self.base_sizes.get(value) or preset_sizes().get(value) or {
                 "base_size": None, "minor_radius": None}
             return self.set_params(self.params.replace(base=value, **sizes))
-        sliders = {slider: integer for slider, _, integer in PARAM_SLIDERS}
-        if name not in sliders and name not in ("style",):
-            raise ValueError(f"unknown control {name!r}")
         if name != "style":
-            value = _number(value, name, sliders[name])
+            value = _number(value, self.control(name))
         return self.set_params(self.params.replace(**{name: value}))
+
+    def _set_color(self, value) -> bool:
+        """The ``color`` control: the look's root and tip colours from ``value`` (as
+        :func:`~hairvtk.view.look.make_look` reads ``color=``), the rest of the look kept."""
+        from .look import make_look
+
+        text = value.strip() if isinstance(value, str) else value
+        text = text if text not in ("", None) else None
+        fresh = make_look(color=text, shading=self.look.shading)
+        look = dataclasses.replace(self.look, color=fresh.color, tip_color=fresh.tip_color,
+                                   own_color=fresh.own_color, own_tip=fresh.own_tip)
+        self.color = text if isinstance(text, str) else None
+        changed, self.look = look != self.look, look
+        return changed
+
+    def _set_motion(self, control, value) -> bool:
+        """A control of hair that moves: the animation's frame at ``time``, the simulation
+        run forward to ``time``, or its forces."""
+        from ..groom.dynamics import Animation
+
+        motion = self.motion
+        value = _number(value, control)
+        start = time.perf_counter()
+        if isinstance(motion, Animation):  # "time": the frame nearest it
+            frame = min(int(round(value * motion.fps)), motion.n_frames - 1)
+            if frame == self.frame:
+                return False
+            self.groom, self.frame = motion.frame(frame), frame
+        elif control.name == "time":
+            steps = int(round((value - motion.time) * motion.fps))
+            if steps < 0:
+                raise ValueError(f"time: a live simulation runs forward only, from "
+                                 f"{motion.time:g} s, got {value!r}")
+            if steps == 0:
+                return False
+            for _ in range(steps):  # over the frames run
+                points = motion.advance()
+            self.groom = motion.rig.groom(points)
+            self.frame += steps
+        elif control.name == "gravity":
+            motion.set_forces(gravity=self._gravity0 * value)
+            self._gravity = value
+            return True
+        else:
+            wind = np.array(motion.wind_vector, dtype=float)
+            wind[0 if control.name == "wind_x" else 2] = value
+            motion.set_forces(wind=wind)
+            return True
+        self.regrow_seconds = time.perf_counter() - start
+        return True
 
     def set_modifiers(self, stack) -> bool:
         """Apply a new modifier stack (as :attr:`modifiers`: the own ones, then the view's).
@@ -409,17 +520,15 @@ class Scene:
             ``False`` if the stack is the current one (or not as long); ``True`` when the
             groom was regrown or modified.
         """
-        from ..groom.modifiers import check_modifiers
+        from ..groom.clusters import with_clusters
+        from ..groom.modifiers import check_modifiers, modify
 
         stack = check_modifiers(stack)
         if len(stack) != len(self.modifiers) or stack == self.modifiers:
             return False
         active = self._active(stack)
         if self.regrowable:
-            changed = self.set_params(self.params.replace(modifiers=active), modifiers=stack)
-            return changed
-        from ..groom.modifiers import modify
-
+            return self.set_params(self.params.replace(modifiers=active), modifiers=stack)
         start = time.perf_counter()
         if active:
             if any(m["type"] == "clump" for m in active):
@@ -477,8 +586,9 @@ class Scene:
                 modifiers = own + tuple(added)
             else:
                 modifiers = own + self.modifiers[self._n_own:]
-        self.reframe = self.reframe or params.base != self.params.base
         old = self.params
+        if params.base != old.base:
+            self.reframes += 1
         self.params, self.groom, self.modifiers = params, groom, tuple(modifiers)
         if old.base in ("plane", "sphere", "torus"):
             self.base_sizes[old.base] = {"base_size": old.base_size,
@@ -488,7 +598,7 @@ class Scene:
         return True
 
     def set_look(self, look) -> None:
-        """Change the look (:attr:`look`); drawn at the next :meth:`draw`.
+        """Change the look (:attr:`look`); drawn at the presenter's next draw.
 
         Parameters
         ----------
@@ -499,21 +609,7 @@ class Scene:
 
         self.look = as_look(look)
 
-    # -- meshes
-
-    def moving_mesh(self):
-        """:func:`moving_mesh` of the current groom (made once per groom).
-
-        Returns
-        -------
-        pyvista.PolyData
-            Polylines, point data ``strand_id`` and ``s``.
-        """
-        cached = getattr(self, "_moving", None)
-        if cached is None or cached[0] is not self.groom:
-            cached = (self.groom, moving_mesh(self.groom))
-            self._moving = cached
-        return cached[1]
+    # -- what a presenter asks
 
     def view(self, window_size=None, *, margins=(0.0, 0.0)):
         """The :class:`~hairvtk.mesh.lod.View` of :attr:`camera` on the current groom; a framing
@@ -541,243 +637,6 @@ class Scene:
             return orbit(framed, *camera) if isinstance(camera, tuple) else framed
         return resolve_camera(self.groom, camera, size)
 
-    # -- drawing into a plotter
-
-    def plotter(self, *, off_screen: bool = True, anti_aliasing: bool = True,
-                margins=(0.0, 0.0), serial: bool = False):
-        """A :class:`~hairvtk.view.figure.HairPlotter` holding the scene, framed by its camera
-        (off-screen with ``serial``: Mesa rasterizing in this thread, for memory).
-
-        Parameters
-        ----------
-        off_screen : bool, default: True
-            Off-screen through EGL; ``False`` for a window.
-        anti_aliasing : bool, default: True
-            SSAA off-screen, VTK's FXAA in a window.
-        margins : (float, float), default: (0.0, 0.0)
-            As for :meth:`view`.
-        serial : bool, default: False
-            Off-screen, Mesa rasterizes in the calling thread (less memory).
-
-        Returns
-        -------
-        hairvtk.view.figure.HairPlotter
-            With ``hair_scene`` (this scene), ``hair_look``, ``hair_view``, ``hair_params``
-            and the scene drawn (:meth:`draw`).
-        """
-        from .figure import _apply_camera, _enable_ssao, _new_plotter
-
-        pl = _new_plotter(off_screen=off_screen, window_size=self.window_size, serial=serial)
-        try:
-            pl.hair_scene = self
-            pl.hair_look = self.look
-            pl.hair_margins = tuple(margins)
-            pl.hair_line_scale = _line_scale(off_screen, anti_aliasing)
-            pl.set_background(self.look.background)
-            view = self.view(margins=margins)
-            _apply_camera(pl, view)
-            pl.hair_view = view
-            pl.hair_params = self.params
-            self.draw(pl, view)
-            pl.hair_style = {"color_by": self.color_by, "wireframe": self.wireframe,
-                             "show_base": self.show_base, "lod": self.lod}
-            if self.look.occlusion == "ssao":
-                _enable_ssao(pl, self.groom)
-            if anti_aliasing and off_screen:
-                pl.enable_anti_aliasing("ssaa")
-            elif anti_aliasing:  # the window: VTK's FXAA pass, cheap enough to keep up
-                # (pyvista refuses FXAA on EGL/OSMesa builds of VTK with a warning and
-                # runs SSAA, 2-4x the cost of a frame; the renderer's own switch works)
-                pl.renderer.SetUseFXAA(True)
-            else:
-                pl.disable_anti_aliasing()
-        except BaseException:
-            pl.close()
-            raise
-        return pl
-
-    def draw(self, pl, view=None):
-        """The still scene in ``pl``: the hair at :attr:`lod` for ``view`` (default: ``pl``'s
-        camera) and the base; the moving mesh hidden.
-
-        Parameters
-        ----------
-        pl : hairvtk.view.figure.HairPlotter
-            A plotter from :meth:`plotter`.
-        view : hairvtk.mesh.lod.View, optional
-            The camera the level of detail is made for (default: ``pl``'s).
-        """
-        from .figure import _build_scene
-
-        if self.reframe:
-            self.frame(pl)
-        with quiet(pl):
-            pl.hair_look = self.look
-            _build_scene(pl, self.groom, window_size=self.window_size, color_by=self.color_by,
-                         wireframe=self.wireframe, show_base=self.show_base, lod=self.lod,
-                         view=view if view is not None else as_view(pl.camera),
-                         line_scale=getattr(pl, "hair_line_scale", 1.0), look=self.look)
-        pl.hair_params = self.params
-        pl.hair_drawn = (self.groom, self.wireframe, self.look, self.color_by)
-        pl.hair_still = pl.hair_mesh
-        pl.hair_lod_camera = camera_key(pl.camera)
-        actor = pl.actors.get(MOVING_ACTOR)
-        if actor is not None:
-            actor.SetVisibility(False)
-        pl.renderer.ResetCameraClippingRange()
-
-    def frame(self, pl):
-        """Frame the current groom (after a change of base).
-
-        Parameters
-        ----------
-        pl : hairvtk.view.figure.HairPlotter
-            Its camera is set (and its ``hair_view``), between its ``hair_margins``.
-        """
-        from .figure import _apply_camera
-
-        self.reframe = False
-        pl.hair_view = framing_camera(self.groom, self.window_size,
-                                      margins=getattr(pl, "hair_margins", (0.0, 0.0)))
-        _apply_camera(pl, pl.hair_view)
-
-    def stale(self, pl) -> bool:
-        """Whether ``pl``'s still mesh is out of date (another groom, look or camera for auto).
-
-        Parameters
-        ----------
-        pl : hairvtk.view.figure.HairPlotter
-
-        Returns
-        -------
-        bool
-        """
-        drawn = getattr(pl, "hair_drawn", None)
-        if drawn is None or drawn[0] is not self.groom or drawn[1] != self.wireframe \
-                or drawn[2] is not self.look or drawn[3] != self.color_by:
-            return True
-        return self.lod == "auto" and camera_key(pl.camera) != pl.hair_lod_camera
-
-    def moving(self, pl) -> bool:
-        """Whether ``pl`` shows the moving mesh.
-
-        Parameters
-        ----------
-        pl : hairvtk.view.figure.HairPlotter
-
-        Returns
-        -------
-        bool
-        """
-        return pl.hair_mesh is not None and pl.hair_mesh is getattr(self, "_moving", (0, 0))[1]
-
-    def show_moving(self, pl):
-        """Draw :func:`moving_mesh` instead of the still hair (the camera moves, or a new groom
-        waits for its still mesh).
-
-        Parameters
-        ----------
-        pl : hairvtk.view.figure.HairPlotter
-        """
-        from .figure import _base_actor
-
-        if self.reframe:
-            self.frame(pl)
-        drawn = getattr(pl, "hair_drawn", None)
-        if drawn is not None and drawn[0] is not self.groom and pl.groom is not None \
-                and pl.groom.shape is not self.groom.shape:
-            with quiet(pl):
-                if self.groom.base is not None and self.show_base:
-                    pl.base_actor = _base_actor(pl, self.groom, self.look)
-                else:
-                    pl.remove_actor("base")
-                    pl.base_actor = None
-        mesh = self.moving_mesh()
-        actor = pl.actors.get(MOVING_ACTOR)
-        if getattr(pl, "hair_moving_for", None) is not mesh or actor is None \
-                or getattr(pl, "hair_moving_look", None) is not self.look:
-            pl.hair_look = self.look
-            pl.groom = self.groom
-            actor = add_moving_actor(pl, mesh)
-            pl.hair_moving_for, pl.hair_moving_look = mesh, self.look
-        pl.groom = self.groom
-        pl.hair_params = self.params
-        actor.SetVisibility(True)
-        if pl.hair_actor is not None:
-            pl.hair_actor.SetVisibility(False)
-        pl.hair_mesh = mesh
-        pl.renderer.SetUseFXAA(False)
-        pl.renderer.ResetCameraClippingRange()
-
-    def refine(self, pl, *, fxaa: bool = True) -> bool:
-        """The still level of detail in ``pl`` again: rebuilt if :meth:`stale`; ``True`` if so.
-
-        Parameters
-        ----------
-        pl : hairvtk.view.figure.HairPlotter
-        fxaa : bool, default: True
-            In a window, turn VTK's FXAA back on (it is off while moving).
-
-        Returns
-        -------
-        bool
-            Whether the still mesh was rebuilt.
-        """
-        rebuilt = self.stale(pl)
-        if rebuilt:
-            self.draw(pl)
-        else:
-            pl.hair_mesh = pl.hair_still
-            actor = pl.actors.get(MOVING_ACTOR)
-            if actor is not None:
-                actor.SetVisibility(False)
-            pl.hair_actor.SetVisibility(True)
-        if not pl.off_screen:
-            pl.renderer.SetUseFXAA(fxaa)
-        pl.renderer.ResetCameraClippingRange()
-        return rebuilt
-
-    # -- pictures
-
-    def render(self, filename=None, *, anti_aliasing: bool = True) -> np.ndarray:
-        """An off-screen picture, ``(height, width, 3)`` uint8; written as PNG to ``filename``
-        (atomically, with the groom's description, look and camera as text metadata).
-
-        Parameters
-        ----------
-        filename : str or Path, optional
-            A ``.png`` file to write (checked before drawing).
-        anti_aliasing : bool, default: True
-            SSAA.
-
-        Returns
-        -------
-        (height, width, 3) uint8 ndarray
-        """
-        import json
-
-        from ..io import check_output_path, save_png
-        from .camera import camera_dict
-        from .figure import _metadata, screenshot
-        from .look import groom_look
-
-        if filename is not None:
-            filename = check_output_path(filename, suffixes={".png"}, name="filename")
-        pl = self.plotter(off_screen=True, anti_aliasing=anti_aliasing,
-                          serial=self.triangles() > SERIAL_RASTER_TRIANGLES)
-        try:
-            image = screenshot(pl)
-            view = pl.hair_view
-        finally:
-            pl.close()
-        if filename is not None:
-            save_png(filename, image, metadata=_metadata(
-                self.groom.describe(), self.window_size, lod=self.lod, color_by=self.color_by,
-                wireframe=self.wireframe,
-                look=json.dumps(groom_look(self.look, self.groom).to_dict()),
-                camera=json.dumps(camera_dict(view))))
-        return image
-
     def triangles(self) -> int:
         """About how many triangles the still hair has: tubes at ``full``, otherwise a
         ribbon (two triangles a segment along) per strand.
@@ -792,28 +651,10 @@ class Scene:
         return 2 * int(groom.n_strands) * along * across
 
     def __repr__(self) -> str:
-        kind = "grown" if self.regrowable else "loaded"
+        kind = ("moving" if self.motion is not None else "grown" if self.regrowable
+                else "loaded")
         return (f"Scene({kind}, {self.groom.n_strands:,} strands, lod={self.lod!r}, "
                 f"{len(self.controls())} controls)")
-
-
-def framing_camera(groom, window_size, view=None, *, margins=(0.0, 0.0)):
-    """:func:`~hairvtk.view.camera.default_camera` framing ``groom`` between ``margins``
-    (fractions of the width kept free on the left and on the right)."""
-    from .camera import default_camera
-
-    left, right = (float(m) for m in margins)
-    width, height = check_window_size(window_size)
-    framed = default_camera(groom, (max(16, round(width * (1.0 - left - right))), height), view)
-    if left or right:  # the free band's centre, in the view's normalized coordinates
-        framed = dataclasses.replace(framed, window_center=(right - left, 0.0))
-    return framed
-
-
-def _line_scale(off_screen, anti_aliasing) -> float:
-    from .figure import SSAA_SCALE
-
-    return SSAA_SCALE if off_screen and anti_aliasing else 1.0
 
 
 def _modifier_key(name: str) -> tuple[int, str]:
@@ -821,101 +662,17 @@ def _modifier_key(name: str) -> tuple[int, str]:
     return int(index), key
 
 
-def _number(value, name, integer):
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
-        raise TypeError(f"{name} must be a number, got {value!r}")
-    value = float(value)
-    if not math.isfinite(value):
-        raise ValueError(f"{name} must be a finite number, got {value!r}")
-    if integer:
-        if not value.is_integer():
-            raise ValueError(f"{name} must be an integer, got {value!r}")
-        return int(value)
+def _number(value, control: Control):
+    """The scene's one number check: ``value`` as an int (integer controls) or a finite float,
+    within ``low``-``high`` for a ``bounded`` control."""
+    name = control.name
+    value = check_int(value, name) if control.integer else check_float(value, name)
+    if control.bounded and not control.low <= value <= control.high:
+        raise ValueError(f"{control.label} must be a number from {control.low:g} to "
+                         f"{control.high:g}, got {value!r}")
     return value
 
 
-def moving_mesh(groom):
-    """What a scene draws while the camera moves: the strands' centrelines, coarsely.
-
-    At most :data:`MOVING_SAMPLES` of the strand's own spine samples, evenly
-    spaced, ends included (7 of 20), as one polyline drawn one pixel wide:
-    30,000 line segments for the paper's 5,000 strands, which software
-    rendering draws well over 10 times a second (``scripts/bench_window.py``).
-    A groom whose centrelines add up to more than :data:`MOVING_LENGTH` times
-    its size gets an even subset of its strands (every strand's share of the
-    length the same), so a frame costs about the same whatever the groom:
-    a 50,000-strand file of curly strands draws about 2,000 while moving.
-
-    Parameters
-    ----------
-    groom : hairvtk.Groom
-
-    Returns
-    -------
-    pyvista.PolyData
-        Polylines, point data ``strand_id`` and ``s``; field data ``lod`` = ``"moving"``.
-
-    Examples
-    --------
-    >>> from hairvtk import HairParams, grow
-    >>> mesh = moving_mesh(grow(HairParams(clusters=2, strands_per_cluster=3, parts=4)))
-    >>> mesh.n_cells, mesh.n_points
-    (6, 42)
-    """
-    from ..mesh.lod import along_candidates
-    from ..mesh.polydata import polydata
-
-    spines = groom.spines
-    n, m, _ = spines.shape
-    keep = next((c for c in along_candidates(m) if len(c) <= MOVING_SAMPLES), np.arange(m))
-    k = len(keep)
-    lines = np.asarray(spines[:, keep], dtype=np.float32)
-    strands = np.arange(n, dtype=np.int32)
-    if n:
-        size = float(np.ptp(lines.reshape(-1, 3), axis=0).max())
-        length = float(np.linalg.norm(np.diff(lines, axis=1), axis=2).sum())
-        if size > 0 and length > MOVING_LENGTH * size:  # an even subset of the strands
-            shown = max(1, int(n * MOVING_LENGTH * size / length))
-            strands = (np.arange(shown, dtype=np.int64) * n // shown).astype(np.int32)
-            lines = lines[strands]
-    count = len(strands)
-    points = np.ascontiguousarray(lines).reshape(-1, 3)
-    s_values = (keep / max(1, m - 1)).astype(np.float32)
-    return polydata(points, lines=np.arange(count * k, dtype=np.int32).reshape(count, k),
-                    point_data={"strand_id": np.repeat(strands, k), "s": np.tile(s_values, count)},
-                    field_data={"lod": ["moving"]})
-
-
-def add_moving_actor(pl, mesh):
-    """Add :func:`moving_mesh` ``mesh`` to ``pl`` (hidden), coloured as the hair is.
-
-    With the plotter's look (``pl.hair_look``), every point gets the hair's own
-    root-to-tip colour and per-strand variation; otherwise the hair actor's colour.
-    """
-    from .look import HAIR_COLOR
-    from .look import groom_point_colors
-
-    look = getattr(pl, "hair_look", None)
-    kwargs = dict(name=MOVING_ACTOR, line_width=1.0, ambient=0.4, diffuse=0.6, specular=0.0,
-                  reset_camera=False, show_scalar_bar=False)
-    if look is not None and pl.groom is not None:  # the groom's own colours too
-        colors = groom_point_colors(pl.groom, look, np.asarray(mesh.point_data["strand_id"]),
-                                    np.asarray(mesh.point_data["s"]))
-        kwargs.update(scalars=colors, rgb=True)
-    else:
-        kwargs["color"] = pl.hair_actor.prop.color if pl.hair_actor is not None else HAIR_COLOR
-    with quiet(pl):
-        actor = pl.add_mesh(mesh.copy(deep=False), **kwargs)
-    actor.SetVisibility(False)
-    return actor
-
-
-def next_free(path: Path) -> Path:
-    """``path`` itself if free, else the first free ``stem-001.png``, ``stem-002.png``, ..."""
-    if not path.exists():
-        return path
-    for number in range(1, 100000):
-        candidate = path.with_name(f"{path.stem}-{number:03d}{path.suffix}")
-        if not candidate.exists():
-            return candidate
-    raise ValueError(f"screenshot_path: no free name left beside {str(path)!r}")
+def _show(value) -> str:
+    text = repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
