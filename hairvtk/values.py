@@ -661,3 +661,69 @@ def check_memory(params: HairParams, *, output: str = "tubes") -> int:
 
 def _gib(n_bytes: float) -> str:
     return f"{n_bytes / 2**30:.3g} GiB"
+
+
+# ---------------------------------------------------------------- a page's controls
+
+
+def control_value(value, kind: str, name: str, *, integer: bool = False, choices=()):
+    """The value of a control of ``kind`` from what a page sent, read as the command line reads.
+
+    A browser sends numbers, text, booleans, or anything at all: this types
+    them (the scene then checks them, as it checks every front end's).
+
+    Parameters
+    ----------
+    value
+        What the page sent.
+    kind : {"slider", "toggle", "choice", "color"}
+        A slider takes a number or its text (``"1e1"``, as ``--parts 1e1``), read by
+        :func:`parse_int` (``integer``) or :func:`parse_float`; a toggle ``True`` or
+        ``False``; a choice one of ``choices``; a colour the text :func:`parse_color`
+        reads, or one of ``choices`` (palette names), ``""`` for none.
+    name : str
+        What the messages call it (an option, ``--parts``, or the control's name).
+    integer : bool, default: False
+    choices : sequence of str, default: ()
+
+    Returns
+    -------
+    int, float, bool or str
+        A colour's text comes back stripped (None for ``""``).
+
+    Raises
+    ------
+    TextError
+        One line naming ``name`` and the value.
+
+    Examples
+    --------
+    >>> control_value("1e1", "slider", "--parts", integer=True)
+    10
+    >>> control_value(0.25, "slider", "modifier_2_fraction")
+    0.25
+    >>> control_value(1, "toggle", "wireframe")
+    Traceback (most recent call last):
+    ...
+    hairvtk.values.TextError: wireframe must be true or false, got 1
+    """
+    if kind == "slider":
+        if isinstance(value, bool) or not isinstance(value, (int, float, str)) \
+                or (isinstance(value, str) and len(value) > MAX_TEXT):
+            raise TextError(f"{name} must be a number, got {_show(value)}")
+        text = value if isinstance(value, str) else repr(value)
+        return parse_int(text, name) if integer else parse_float(text, name)
+    if kind == "toggle":
+        if not isinstance(value, bool):
+            raise TextError(f"{name} must be true or false, got {_show(value)}")
+        return value
+    if kind == "choice":
+        return parse_choice(value, name, choices)
+    if kind == "color":
+        if isinstance(value, str) and value.strip().lower() in choices:
+            return value.strip()
+        if isinstance(value, str) and not value.strip():
+            return None
+        parse_color(value, name)
+        return value.strip()
+    raise ValueError(f"kind must be slider, toggle, choice or color, got {_show(kind)}")

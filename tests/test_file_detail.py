@@ -218,6 +218,7 @@ def test_the_full_tubes_follow_the_files_polyline(curly):
     the page's): their centrelines within 5 % of the strand's radius of the file's
     polyline, both ways (up to 8.6 radii at 20 samples along)."""
     from hairvtk.view.scene import Scene
+    from hairvtk.view.scene_view import SceneView
 
     _, path = curly
     polylines, radii = file_polylines(path)
@@ -226,11 +227,11 @@ def test_the_full_tubes_follow_the_files_polyline(curly):
     mesh = level_of_detail(groom, "full", WINDOW, [(500, 500, 500), (0, 0, 0), (0, 1, 0)])
     assert worst_in_radii(full_centrelines(mesh, groom, some), polylines, radii, some)[1] < WITHIN
     scene = Scene(path, lod="full", window_size=WINDOW)
-    pl = scene.plotter()
+    shown = SceneView.open(scene)
     try:
-        lines = full_centrelines(pl.hair_mesh, scene.groom, some)
+        lines = full_centrelines(shown.mesh, scene.groom, some)
     finally:
-        pl.close()
+        shown.close()
     assert worst_in_radii(lines, polylines, radii, some)[1] < WITHIN
     coarse = load(path, samples_along=20)  # what every file got before
     lines = full_centrelines(coarse.surface, coarse, some)
@@ -243,17 +244,18 @@ def test_auto_follows_the_files_polyline(curly):
     (over a pixel at 20 samples along); in a camera that frames one strand (4-8 px a
     radius), within 5 % of its radius in space."""
     from hairvtk.view.scene import Scene
+    from hairvtk.view.scene_view import SceneView
 
     _, path = curly
     polylines, radii = file_polylines(path)
     some = range(0, len(polylines), 6)
     scene = Scene(command_groom(path, "show"), window_size=WINDOW)
     assert scene.lod == "auto"
-    pl = scene.plotter()
+    shown = SceneView.open(scene)
     try:
-        view, lines = pl.hair_view, auto_centrelines(pl.hair_mesh)
+        view, lines = shown.camera, auto_centrelines(shown.mesh)
     finally:
-        pl.close()
+        shown.close()
     assert worst_on_screen(lines, polylines, view, some)[1] <= ALONG_TOLERANCE + 0.01
     coarse = load(path, samples_along=20)
     lines = auto_centrelines(level_of_detail(coarse, "auto", WINDOW, view))
@@ -357,11 +359,13 @@ def test_the_window_and_pictures_show_it_up_through_vtk(tmp_path):
     """The scene's plotter (pictures; the window with its panel's margins): VTK's own camera
     maps the up axis to the screen's up, at the framed groom's focal point."""
     from hairvtk.view.scene import Scene
+    from hairvtk.view.scene_view import SceneView
 
     groom = grow(load_preset("fig13", clusters=10), tessellate=False)
     for margins in ((0.0, 0.0), (0.25, 0.05)):
         scene = Scene(groom, lod="lines", window_size=WINDOW)
-        pl = scene.plotter(margins=margins)
+        shown = SceneView.open(scene, margins=margins)
+        pl = shown.plotter
         try:
             renderer = pl.renderer
             focal = np.array(pl.camera.focal_point)

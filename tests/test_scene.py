@@ -131,45 +131,50 @@ def test_bad_values_keep_the_scene(hair_file):
 def test_the_same_moving_mesh_and_refinement_for_every_groom(kind, hair_file):
     """Grown or loaded (and modified): centrelines while moving, the still LOD when stopped,
     redone for the new camera at lod auto."""
+    from hairvtk.view.scene_view import SceneView
+
     scene = _scene(PARAMS if kind == "grown" else hair_file, lod="auto")
-    pl = scene.plotter(off_screen=True, anti_aliasing=False)
+    view = SceneView.open(scene, off_screen=True, anti_aliasing=False)
+    pl = view.plotter
     try:
-        assert pl.hair_scene is scene and pl.hair_mesh.field_data["lod"][0] == "auto"
-        still = pl.hair_mesh
-        scene.show_moving(pl)  # the camera starts moving
-        assert pl.hair_mesh.field_data["lod"][0] == "moving" and scene.moving(pl)
-        assert pl.hair_mesh.n_cells == scene.groom.n_strands and not pl.hair_actor.GetVisibility()
-        assert not scene.refine(pl) and pl.hair_mesh is still  # stopped where it was: kept
-        scene.show_moving(pl)
+        assert view.scene is scene and view.mesh.field_data["lod"][0] == "auto"
+        still = view.mesh
+        view.show_moving()  # the camera starts moving
+        assert view.mesh.field_data["lod"][0] == "moving" and view.moving
+        assert view.mesh.n_cells == scene.groom.n_strands and not view.hair_actor.GetVisibility()
+        assert not view.refine() and view.mesh is still  # stopped where it was: kept
+        view.show_moving()
         pl.camera.azimuth += 60
-        assert scene.refine(pl) and pl.hair_mesh is not still  # a new camera: auto redone
-        assert pl.hair_actor.GetVisibility() and not pl.actors["hair_moving"].GetVisibility()
+        assert view.refine() and view.mesh is not still  # a new camera: auto redone
+        assert view.hair_actor.GetVisibility() and not pl.actors["hair_moving"].GetVisibility()
         # a modifier: the new groom's centrelines at once, its still mesh on refine
         assert scene.set("modifier_2_fraction", 0.5)
-        scene.show_moving(pl)
-        assert pl.groom is scene.groom and pl.hair_mesh.n_cells == scene.groom.n_strands
-        assert scene.stale(pl) and scene.refine(pl) and not scene.stale(pl)
-        assert pl.hair_mesh.field_data["lod"][0] == "auto"
+        view.show_moving()
+        assert view.groom is scene.groom and view.mesh.n_cells == scene.groom.n_strands
+        assert view.stale() and view.refine() and not view.stale()
+        assert view.mesh.field_data["lod"][0] == "auto"
+        assert not [name for name in vars(pl) if name.startswith("hair")]  # no state of ours
     finally:
-        pl.close()
+        view.close()
 
 
 def test_a_loaded_file_renders_through_the_scene(hair_file, tmp_path):
     from hairvtk.io import read_png_metadata
     from hairvtk.view import render
     from hairvtk.view.scene import Scene
+    from hairvtk.view.scene_view import still_picture
 
     out = tmp_path / "file.png"
     image = render(hair_file, out, window_size=SIZE, lod="auto")  # a path, as a Groom is
     assert image.shape == (120, 160, 3)
     assert np.mean(np.any(image < 235, axis=-1)) > 0.02  # hair and base on white
     assert np.array_equal(image, render(load(hair_file), window_size=SIZE, lod="auto"))
-    assert np.array_equal(image, Scene(hair_file, window_size=SIZE, lod="auto").render())
+    assert np.array_equal(image, still_picture(Scene(hair_file, window_size=SIZE, lod="auto")))
     assert "hairvtk:camera" in read_png_metadata(out)
     # a modified file differs: cut to half
     scene = Scene(hair_file, window_size=SIZE, lod="auto")
     scene.set("modifier_2_fraction", 0.4)
-    cut = scene.render()
+    cut = still_picture(scene)
     assert np.mean(np.any(cut < 235, axis=-1)) < np.mean(np.any(image < 235, axis=-1))
 
 
@@ -198,6 +203,7 @@ SERIAL_CHILD = r"""
 import glob, json, os
 from hairvtk import HairParams
 from hairvtk.view.scene import Scene
+from hairvtk.view.scene_view import SceneView
 
 def threads():
     names = []
@@ -211,10 +217,10 @@ def threads():
 scene = Scene(HairParams(clusters=2, strands_per_cluster=3, parts=4), window_size=(64, 48))
 seen = {}
 for serial in (True, False):
-    pl = scene.plotter(off_screen=True, serial=serial)
-    pl.screenshot(return_img=True)
+    view = SceneView.open(scene, off_screen=True, serial=serial)
+    view.plotter.screenshot(return_img=True)
     seen[str(serial)] = [threads(), os.environ.get("LP_NUM_THREADS")]
-    pl.close()
+    view.close()
 print(json.dumps(seen))
 """
 
@@ -236,17 +242,18 @@ def test_serial_pictures_start_mesa_without_its_threads():
 
 
 def test_large_pictures_rasterize_serially_with_the_same_pixels(monkeypatch):
-    from hairvtk.view import scene as scene_module
+    from hairvtk.view import scene_view
+    from hairvtk.view.scene_view import still_picture
 
     scene = _scene(PARAMS, lod="full")
     assert scene.triangles() == 2 * 20 * 19 * 19
-    threaded = scene.render()
-    monkeypatch.setattr(scene_module, "SERIAL_RASTER_TRIANGLES", scene.triangles() - 1)
-    assert np.array_equal(scene.render(), threaded)
+    threaded = still_picture(scene)
+    monkeypatch.setattr(scene_view, "SERIAL_RASTER_TRIANGLES", scene.triangles() - 1)
+    assert np.array_equal(still_picture(scene), threaded)
 
 
 def test_a_large_groom_moves_as_an_even_subset_of_its_strands(monkeypatch):
-    from hairvtk.view import scene as scene_module
+    from hairvtk.mesh import lod as scene_module
 
     groom = grow(PARAMS)
     whole = scene_module.moving_mesh(groom)

@@ -44,7 +44,7 @@ def _hue_spread(image):
 
 @pytest.mark.parametrize("lod", ["full", "auto", "lines"])
 def test_every_level_of_detail_is_shaded_with_unit_nurbs_tangents(groom, lod):
-    from hairvtk.view.figure import hair_mesh
+    from hairvtk.view.actors import hair_mesh
     from hairvtk.view.look import as_look
 
     mesh = hair_mesh(level_of_detail(groom, lod, SIZE, default_camera(groom, SIZE)), groom,
@@ -95,15 +95,15 @@ def test_hair_shading_renders_off_screen_and_differs_from_phong(groom, pictures)
 def test_phong_keeps_a_single_colour_and_hair_gets_per_point_arrays(groom):
     pl = plotter(groom, window_size=SIZE, shading="phong")
     try:
-        mesh = pl.hair_actor.GetMapper().GetInput()
-        assert "HairColor" not in mesh.point_data.keys() and not pl.hair_actor.mapper.GetScalarVisibility()
+        mesh = pl.actors['hair'].GetMapper().GetInput()
+        assert "HairColor" not in mesh.point_data.keys() and not pl.actors['hair'].mapper.GetScalarVisibility()
     finally:
         pl.close()
     pl = plotter(groom, window_size=SIZE)
     try:
-        mesh = pl.hair_actor.GetMapper().GetInput()
+        mesh = pl.actors['hair'].GetMapper().GetInput()
         assert {"HairColor", "HairOcclusion", "Tangents"} <= set(mesh.point_data.keys())
-        assert pl.hair_actor.GetShaderProperty().GetNumberOfShaderReplacements() >= 6
+        assert pl.actors['hair'].GetShaderProperty().GetNumberOfShaderReplacements() >= 6
         assert "HairColor" not in groom.surface.point_data.keys()  # the groom's mesh is not touched
     finally:
         pl.close()

@@ -19,10 +19,11 @@ import hairvtk.mesh._vtk as vtk_edge
 from hairvtk import HairParams, grow
 from hairvtk.cli import main
 from hairvtk.view import render
-from hairvtk.view.figure import (SSAA_SCALE, drawable_size, hair_in_view, tile_layout,
-                                 TILE_MARGIN)
+from hairvtk.view.pictures import (SSAA_SCALE, drawable_size, hair_in_view, tile_layout,
+                                   TILE_MARGIN)
 from hairvtk.view.options import BlankPictureError, off_screen_plotter
 from hairvtk.view.scene import Scene
+from hairvtk.view.scene_view import still_picture
 
 SIZE = (640, 480)
 #: A context limit small enough that 640 x 480 takes several tiles (the real one is 16384 here).
@@ -127,9 +128,9 @@ def test_stitched_tiles_are_the_single_frame_without_anti_aliasing(monkeypatch, 
     286 with the scalar bar (its '0.0' label placed a pixel over)."""
     lod = options.pop("lod", "full")
     scene = Scene(groom, window_size=SIZE, lod=lod, **options)
-    one = scene.render(anti_aliasing=False)
+    one = still_picture(scene, anti_aliasing=False)
     _limited(monkeypatch, SMALL_LIMIT)
-    stitched = scene.render(anti_aliasing=False)
+    stitched = still_picture(scene, anti_aliasing=False)
     differ = int((one != stitched).any(axis=-1).sum())
     assert stitched.shape == one.shape == (SIZE[1], SIZE[0], 3)
     assert differ <= (400 if "color_by" in options else 150), differ
@@ -150,13 +151,13 @@ def test_stitched_tiles_under_ssaa_differ_as_a_quarter_pixel_shift_does(monkeypa
     levels a pixel on average (a tile one pixel out would be about 10); no seam."""
     lod = options.pop("lod", "full")
     scene = Scene(groom, window_size=SIZE, lod=lod, **options)
-    one = scene.render()
+    one = still_picture(scene)
     view = scene.view()
     shifted = Scene(groom, window_size=SIZE, lod=lod, camera=dataclasses.replace(
         view, window_center=(view.window_center[0] + 0.5 / SIZE[0],
                              view.window_center[1] + 0.5 / SIZE[1]))).render()
     _limited(monkeypatch, SMALL_LIMIT)
-    stitched = scene.render()
+    stitched = still_picture(scene)
     quarter = _mean_difference(one, shifted)
     assert 1.0 < quarter < 8.0
     assert _mean_difference(one, stitched) <= 1.25 * quarter

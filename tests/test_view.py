@@ -80,7 +80,7 @@ def test_the_looks_arrays_are_the_samples_values_at_the_points(groom, lod, monke
     """Colours, occlusion and tangents gathered in blocks: each point gets its spine sample's."""
     from hairvtk.mesh.lod import level_of_detail
     from hairvtk.view import look as looks
-    from hairvtk.view.figure import hair_mesh
+    from hairvtk.view.actors import hair_mesh
 
     monkeypatch.setattr(looks, "COLOR_BLOCK", 1000)  # several blocks, a short last one
     look = looks.as_look(None)
@@ -144,12 +144,13 @@ def test_wireframe_differs_from_smooth(groom, picture):
     assert np.mean(np.any(wire != picture, axis=-1)) > 0.005
     pl = plotter(groom, window_size=SIZE, wireframe=True)
     try:
-        assert pl.hair_actor.prop.style == "Wireframe"
+        assert pl.actors["hair"].prop.style == "Wireframe"
     finally:
         pl.close()
     pl = plotter(groom, window_size=SIZE, wireframe=True, lod="auto")
     try:  # the auto wireframe shows its sampling grid as quads
-        assert pl.hair_mesh.GetNumberOfPolys() > 0 and pl.hair_mesh.GetNumberOfStrips() == 0
+        mesh = pl.actors["hair"].GetMapper().GetInput()
+        assert mesh.GetNumberOfPolys() > 0 and mesh.GetNumberOfStrips() == 0
     finally:
         pl.close()
 
@@ -186,7 +187,7 @@ def test_png_is_written_atomically_with_the_parameters(groom, picture, tmp_path)
 
 
 def test_a_failed_render_leaves_the_old_file(groom, tmp_path, monkeypatch):
-    import hairvtk.view as view
+    import pyvista as pv
 
     path = tmp_path / "hair.png"
     path.write_bytes(b"old picture")
@@ -194,7 +195,7 @@ def test_a_failed_render_leaves_the_old_file(groom, tmp_path, monkeypatch):
     def broken(*args, **kwargs):
         raise RuntimeError("the renderer broke")
 
-    monkeypatch.setattr(view.HairPlotter, "screenshot", broken)
+    monkeypatch.setattr(pv.Plotter, "screenshot", broken)
     with pytest.raises(RuntimeError, match="renderer broke"):
         render(groom, path, window_size=SIZE)
     assert path.read_bytes() == b"old picture"
@@ -257,11 +258,13 @@ def test_show_without_a_display_says_so(monkeypatch, tmp_path):
 
 
 def test_offscreen_plotter_uses_egl_and_restores_the_environment(groom, monkeypatch):
+    import pyvista as pv
+
     monkeypatch.delenv("VTK_DEFAULT_OPENGL_WINDOW", raising=False)
     pl = plotter(groom, window_size=SIZE)
     try:
         assert type(pl.render_window).__name__ == "vtkEGLRenderWindow"
-        assert pl.groom is groom and pl.hair_view is not None
+        assert type(pl) is pv.Plotter and not [k for k in vars(pl) if k.startswith("hair")]
     finally:
         pl.close()
     assert "VTK_DEFAULT_OPENGL_WINDOW" not in os.environ

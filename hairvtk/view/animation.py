@@ -1,8 +1,10 @@
 """An :class:`~hairvtk.groom.dynamics.Animation` as pictures: video files, and playing in a notebook.
 
 Every frame is drawn off-screen through one :class:`~hairvtk.view.scene.Scene`
-(the look and the level of detail of every other picture), from one camera
-fixed on frame 0, and written with imageio (``.gif`` by Pillow, ``.mp4`` by
+of the animation (the look and the level of detail of every other picture),
+its frame chosen through :meth:`~hairvtk.view.scene.Scene.set` (``"time"``) and
+drawn by a :class:`~hairvtk.view.scene_view.SceneView`, from one camera fixed on
+frame 0, and written with imageio (``.gif`` by Pillow, ``.mp4`` by
 imageio-ffmpeg's own ffmpeg binary) atomically. With a Dask ``client`` the
 frames are drawn on its workers, a run of frames per task, as sweeps draw
 their thumbnails.
@@ -60,21 +62,20 @@ def render_frames(animation, indices, *, window_size=VIDEO_SIZE, look=None, came
     ``camera`` should be fixed (a View, :func:`fixed_camera`): a framing
     camera would follow the hair.
     """
-    from .figure import screenshot
+    from .scene_view import SceneView
 
     indices = list(indices)
-    scene = _scene(animation.frame(indices[0]), window_size=window_size, look=look, camera=camera,
-                   lod=lod)
-    pl = scene.plotter(off_screen=True, anti_aliasing=ANTI_ALIASING)
+    scene = _scene(animation, window_size=window_size, look=look, camera=camera, lod=lod)
+    scene.set("time", float(animation.times[indices[0]]))
+    view = SceneView.open(scene, off_screen=True, anti_aliasing=ANTI_ALIASING)
     try:
         images = []
         for n, i in enumerate(indices):  # over the frames of this run
-            if n:
-                scene.groom = animation.frame(i)
-                scene.draw(pl, pl.hair_view)
-            images.append(screenshot(pl))
+            if n and scene.set("time", float(animation.times[i])):
+                view.draw(view.camera)
+            images.append(view.screenshot())
     finally:
-        pl.close()
+        view.close()
     return np.stack(images)
 
 

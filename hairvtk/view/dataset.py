@@ -497,9 +497,11 @@ def write_dataset(groom, folder, *, n_views: int, window_size=DATASET_WINDOW, se
     """
     from ..io.atomic import atomic_folder, save_png, write_bytes_atomic
     from ..io.colmap import write_colmap_text
-    from .figure import _check_groom
+    from ..groom.model import Groom
 
-    _check_groom(groom)
+    if not isinstance(groom, Groom):
+        raise TypeError(f"groom must be a hairvtk.Groom (from hairvtk.grow), got "
+                        f"{type(groom).__name__}")
     options = check_dataset_options(n_views=n_views, window_size=window_size, seed=seed,
                                     depth_format=depth_format)
     n_views, size, seed = options["n_views"], options["window_size"], options["seed"]
@@ -607,16 +609,17 @@ class _Renders:
     :data:`CODE_SCALE` times the size, reduced by :func:`reduce_code`)."""
 
     def __init__(self, groom, base, size, look, first):
-        from .figure import _new_plotter
+        from .pictures import new_plotter
         from .scene import Scene
+        from .scene_view import SceneView
 
         self.color = self.code = None
         self.scene = Scene(groom, lod="auto", window_size=size, look=look, camera=first)
         self.drawn = first  # the scene's plotter starts drawn for the first view
         self.code_size = (CODE_SCALE * size[0], CODE_SCALE * size[1])
         try:
-            self.color = self.scene.plotter(off_screen=True, anti_aliasing=True)
-            self.code = _new_plotter(off_screen=True, window_size=self.code_size)
+            self.color = SceneView.open(self.scene, off_screen=True, anti_aliasing=True)
+            self.code = new_plotter(off_screen=True, window_size=self.code_size)
             self.code.render_window.SetMultiSamples(0)
             self.code.disable_anti_aliasing()
             self.code.set_background("black")
@@ -630,12 +633,12 @@ class _Renders:
     def view(self, view, camera):
         """Colour image, mask, angles and depth ``(h, w)`` (0 where nothing is seen)."""
         from ..mesh.lod import level_of_detail
-        from .figure import _apply_camera
+        from .actors import apply_camera
 
-        pl = self.color
+        pl = self.color.plotter
         if view is not self.drawn:
-            _apply_camera(pl, view)
-            self.scene.draw(pl, view)  # the auto level of detail for this camera
+            apply_camera(pl, view)
+            self.color.draw(view)  # the auto level of detail for this camera
         self.drawn = None
         pl.render_window.Render()
         color = np.asarray(pl.screenshot(return_img=True))[..., :3].copy()
@@ -650,7 +653,7 @@ class _Renders:
         code = self.code
         code.add_mesh(mesh, scalars="angle_code", rgb=True, lighting=False, name="hair",
                       reset_camera=False, render=False, show_scalar_bar=False)
-        _apply_camera(code, view)
+        apply_camera(code, view)
         code.render_window.Render()
         image = np.asarray(code.screenshot(return_img=True))[..., :3]
         return (color, *reduce_code(image, zbuffer_depth(code), CODE_SCALE))

@@ -69,11 +69,11 @@ def _plotter(window_size, **kwargs):
     return plotter
 
 
-def _screenshot(plotter) -> np.ndarray:
-    from .figure import screenshot
+def _screenshot(plotter, groom=None) -> np.ndarray:
+    from .pictures import screenshot
 
     try:
-        return screenshot(plotter)  # in tiles above the OpenGL context's limit
+        return screenshot(plotter, groom=groom)  # in tiles above the OpenGL context's limit
     finally:
         plotter.close()
 
@@ -168,7 +168,7 @@ def draw_strand(figure: Figure, path: Path, window_size, view=None) -> None:
     for wireframe, text in ((True, "(a) wireframe"), (False, "(b) smooth")):
         scene = plotter(groom, window_size=half, wireframe=wireframe, show_base=False, look=look)
         _side_view(scene, groom)
-        images.append(_label(_screenshot(scene), text))
+        images.append(_label(_screenshot(scene, groom), text))
     image = np.concatenate(images, axis=1)
     _save(figure, path, image)
 
@@ -253,7 +253,7 @@ def draw_vertex_strand(figure: Figure, path: Path, window_size, view=None) -> No
     scene.camera_position = [tuple(eye), tuple(focus), tuple(up / np.linalg.norm(up))]
     scene.camera.view_angle = 30.0
     scene.camera.clipping_range = (0.05 * length, 20.0 * radius)
-    _save(figure, path, _screenshot(scene))
+    _save(figure, path, _screenshot(scene, groom))
 
 
 def draw_preset(figure: Figure, path: Path, window_size, view=None) -> None:

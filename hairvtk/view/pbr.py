@@ -511,13 +511,13 @@ def render_scene(scene, filename=None, *, spp: int = DEFAULT_SPP, melanin=None, 
     ------
     hairvtk.view.options.BlankPictureError
         The picture came back of one colour where the hair should show
-        (:func:`hairvtk.view.figure.check_picture`); nothing is written.
+        (:func:`hairvtk.view.pictures.check_picture`); nothing is written.
     """
     import json
 
     from ..io import check_output_path, save_png
     from .camera import camera_dict
-    from .figure import _metadata, check_picture
+    from .pictures import check_picture, png_metadata
     from .look import groom_look
 
     spp, melanin, variant = check_spp(spp), check_melanin(melanin), check_variant(variant)
@@ -558,7 +558,7 @@ def render_scene(scene, filename=None, *, spp: int = DEFAULT_SPP, melanin=None, 
     check_picture(picture, scene.groom, view, scene.window_size, engine=f"Mitsuba {chosen}")
     if filename is not None:
         look = groom_look(scene.look, scene.groom)
-        save_png(filename, picture, metadata=_metadata(
+        save_png(filename, picture, metadata=png_metadata(
             scene.groom.describe(), scene.window_size, lod=scene.lod, color_by=None,
             wireframe=False, look=json.dumps(look.to_dict()), camera=json.dumps(camera_dict(view)),
             engine="mitsuba", variant=chosen, spp=spp,

@@ -377,7 +377,7 @@ def png_metadata(params_json: str, window_size, **options) -> dict:
     >>> png_metadata("{}", (320, 240), lod="auto")["hairvtk:window_size"]
     '320x240'
     """
-    from .. import __version__
+    from .._version import __version__
 
     data = {"hairvtk:params": params_json,
             "hairvtk:window_size": f"{window_size[0]}x{window_size[1]}",

@@ -1,9 +1,10 @@
 """Hair that moves in the window: an :class:`~hairvtk.groom.dynamics.Animation` played, or a
 simulation run live.
 
-The window draws the scene (:class:`~hairvtk.view.scene.Scene`: base, look,
-camera) and, while the hair moves, every strand's centreline (at most 8 of
-its spine samples, ends included, as the window's moving mesh: on the curves
+The window draws the scene (:class:`~hairvtk.view.scene.Scene` of the
+animation or simulation: base, look, camera), through a
+:class:`~hairvtk.view.scene_view.SceneView`, and, while the hair moves, every
+strand's centreline (at most 8 of its spine samples, ends included, as the window's moving mesh: on the curves
 the still picture draws, so nothing jumps when play starts) as one
 polyline actor whose points are overwritten in place each frame (one array
 copy and a ``Modified``, no new actors): 5,000 strands from 100 simulated
@@ -12,7 +13,10 @@ guides keep well over 10 frames a second in software rendering
 the scene's level of detail. Controls: *play* (a checkbox), for an animation
 a *time* slider (drag to scrub), for a live simulation *wind x*, *wind z*
 and *gravity* sliders (gravity as a multiple of the default), applied from
-the next substep.
+the next substep. Every control changes the scene through
+:meth:`~hairvtk.view.scene.Scene.set` (``time``, ``wind_x``, ``wind_z``,
+``gravity``), as the page of ``hairvtk serve --simulate`` does
+(:mod:`hairvtk.view.web_player`).
 """
 
 from __future__ import annotations
@@ -21,23 +25,21 @@ import time
 
 import numpy as np
 
+from .scene import GRAVITY_RANGE, WIND_RANGE
+
 #: Name of the moving hair's actor.
 PLAYER_ACTOR = "hair_playing"
-#: Range of the wind sliders (length units / s^2) and of the gravity slider (x the default).
-WIND_RANGE, GRAVITY_RANGE = (-3000.0, 3000.0), (0.0, 3.0)
 
 
 def _along(groom):
-    """Where the moving lines sample every strand's centreline: at most
-    :data:`~hairvtk.view.scene.MOVING_SAMPLES` of the groom's own spine samples, ends included
-    (the samples of the scene's moving mesh, on the centrelines the still picture draws)."""
+    """Where the moving lines sample every strand's centreline: the samples of the
+    ``"moving"`` level of detail (:func:`hairvtk.mesh.lod.moving_samples`), on the
+    centrelines the still picture draws."""
     from ..groom.tubes import along_parameters
-    from ..mesh.lod import along_candidates
-    from .scene import MOVING_SAMPLES
+    from ..mesh.lod import moving_samples
 
     m = groom.samples_along
-    keep = next((c for c in along_candidates(m) if len(c) <= MOVING_SAMPLES), np.arange(m))
-    return along_parameters(m)[keep]
+    return along_parameters(m)[moving_samples(m)]
 
 
 def _moving_points(groom, along):
@@ -76,25 +78,25 @@ class Player:
     def __init__(self, source, *, window_size=(1280, 900), look=None, camera=None, lod="auto",
                  off_screen=False):
         from ..groom.dynamics import Animation, Simulation
+        from .actors import quiet
         from .look import groom_point_colors
-        from .scene import Scene, quiet
+        from .scene import Scene
+        from .scene_view import SceneView
 
         if isinstance(source, Animation):
             self.animation, self.simulation = source, None
-            first = source.rest
-            self.fps = source.fps
         elif isinstance(source, Simulation):
             self.animation, self.simulation = None, source
-            first = source.rig.groom(source.chain_points())
-            self.fps = source.fps
         else:
             raise TypeError(f"source must be an Animation or a Simulation, got "
                             f"{type(source).__name__}")
-        self.scene = Scene(first, lod=lod, look=look, camera=camera, window_size=window_size)
-        self.pl = pl = self.scene.plotter(off_screen=off_screen, margins=(0.0, 0.0))
-        self.index = 0
+        self.fps = source.fps
+        #: The scene (its groom is the frame shown) and the presenter drawing it.
+        self.scene = Scene(source, lod=lod, look=look, camera=camera, window_size=window_size)
+        self.view = SceneView.open(self.scene, off_screen=off_screen)
+        self.pl = pl = self.view.plotter
+        first = self.scene.groom
         self.playing = False
-        self.groom = first
         self.frames_drawn = 0
         self.advance_seconds = []
         self.along = _along(first)
@@ -109,7 +111,30 @@ class Player:
         self._timer = None
         self.widgets = {}
         self._add_controls()
-        pl._hair_player = self  # (a private name: HairPlotter takes no new public ones)
+
+    @property
+    def groom(self):
+        """The frame shown (the scene's groom)."""
+        return self.scene.groom
+
+    @property
+    def index(self) -> int:
+        """The frame's number: the animation's, or the frames a simulation has run."""
+        return self.scene.frame
+
+    def set(self, name, value) -> bool:
+        """Set the scene's control ``name`` (:meth:`hairvtk.view.scene.Scene.set`: ``time``,
+        ``wind_x``, ``wind_z``, ``gravity``) and show the frame it makes.
+
+        Returns
+        -------
+        bool
+            Whether the scene changed.
+        """
+        changed = self.scene.set(name, value)
+        if changed and name == "time":
+            self.show_frame(self.scene.groom)
+        return changed
 
     # -- frames
 
@@ -124,12 +149,11 @@ class Player:
         groom : hairvtk.Groom
             A frame of the animation or simulation (the same strands as the first).
         """
-        self.groom = groom
         view = self.mesh.points  # a numpy view of the VTK points
         view[:] = _moving_points(groom, self.along)
         self._points().Modified()
-        if self.pl.hair_actor is not None:
-            self.pl.hair_actor.SetVisibility(False)
+        if self.view.hair_actor is not None:
+            self.view.hair_actor.SetVisibility(False)
         self.actor.SetVisibility(True)
         self.frames_drawn += 1
 
@@ -137,14 +161,13 @@ class Player:
         """The next frame: the animation's next (looping), or the simulation advanced once."""
         start = time.perf_counter()
         if self.animation is not None:
-            self.index = (self.index + 1) % self.animation.n_frames
-            groom = self.animation.frame(self.index)
+            index = (self.index + 1) % self.animation.n_frames
+            self.scene.set("time", float(self.animation.times[index]))
             self._set_time_slider()
         else:
-            groom = self.simulation.rig.groom(self.simulation.advance())
-            self.index += 1
+            self.scene.set("time", self.scene.time + 1.0 / self.fps)
         self.advance_seconds.append(time.perf_counter() - start)
-        self.show_frame(groom)
+        self.show_frame(self.scene.groom)
 
     def seek(self, index):
         """Show frame ``index`` of the animation (the time slider).
@@ -157,15 +180,15 @@ class Player:
         """
         if self.animation is None:
             return
-        self.index = int(np.clip(index, 0, self.animation.n_frames - 1))
-        self.show_frame(self.animation.frame(self.index))
+        index = int(np.clip(index, 0, self.animation.n_frames - 1))
+        self.scene.set("time", float(self.animation.times[index]))
+        self.show_frame(self.scene.groom)
         if not self.playing:
             self.still()
 
     def still(self):
         """The current frame at the scene's level of detail (when paused)."""
-        self.scene.groom = self.groom
-        self.scene.draw(self.pl, self.pl.hair_view)
+        self.view.draw(self.view.camera)
         self.actor.SetVisibility(False)
 
     def play(self, on=True):
@@ -179,8 +202,8 @@ class Player:
         """
         self.playing = bool(on)
         if self.playing:
-            if self.pl.hair_actor is not None:
-                self.pl.hair_actor.SetVisibility(False)
+            if self.view.hair_actor is not None:
+                self.view.hair_actor.SetVisibility(False)
             self.actor.SetVisibility(True)
             self.pl.renderer.SetUseFXAA(False)  # one-pixel lines: FXAA would take half a frame
             self._start_timer()
@@ -234,10 +257,9 @@ class Player:
                 title_height=0.018, fmt="%.2f", color="black", style="modern")
             return
         sim = self.simulation
-        rows = (("wind x", WIND_RANGE, float(sim.wind_vector[0]), self._wind(0)),
-                ("wind z", WIND_RANGE, float(sim.wind_vector[2]), self._wind(2)),
-                ("gravity", GRAVITY_RANGE, 1.0, self._gravity))
-        self._gravity0 = np.array(sim.gravity, dtype=float)
+        rows = (("wind x", WIND_RANGE, float(sim.wind_vector[0]), self._control("wind_x")),
+                ("wind z", WIND_RANGE, float(sim.wind_vector[2]), self._control("wind_z")),
+                ("gravity", GRAVITY_RANGE, 1.0, self._control("gravity")))
         for row, (title, span, value, callback) in enumerate(rows):
             y = 0.93 - 0.115 * row
             self.widgets[title] = pl.add_slider_widget(
@@ -260,15 +282,11 @@ class Player:
         finally:
             self._updating = False
 
-    def _wind(self, axis):
+    def _control(self, name):
+        """A slider's callback setting the scene's control ``name``."""
         def callback(value):
-            wind = np.array(self.simulation.wind_vector, dtype=float)
-            wind[axis] = float(value)
-            self.simulation.set_forces(wind=wind)
+            self.set(name, float(value))
         return callback
-
-    def _gravity(self, value):
-        self.simulation.set_forces(gravity=self._gravity0 * float(value))
 
     def close(self):
         self._stop_timer()

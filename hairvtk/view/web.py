@@ -1,36 +1,39 @@
 """``hairvtk serve``: the interactive window's controls in a web page, rendered on the server.
 
 A trame application (``pip install hairvtk[web]``: trame, trame-vtk,
-trame-vuetify). The scene is the off-screen plotter of
-:func:`hairvtk.view.figure.plotter`, made through Mesa's EGL
+trame-vuetify). The scene is drawn off-screen by a
+:class:`~hairvtk.view.scene_view.SceneView`, made through Mesa's EGL
 (:func:`hairvtk.view.options.render_window_env`), so it needs no display and
 no GPU; trame-vtk's remote view streams its frames to the page as images.
 A drag on the view goes back to the render window's interactor through
 ``orbit.js`` (next to this module), as fast as the server draws: vtk.js's own
 remote style sends at most 30 mouse moves a second and the page cannot change
-that. While the camera moves the page gets the centrelines
-(:func:`hairvtk.view.scene.moving_mesh`) at :data:`MOVING_RATIO` of the
-view's size, and the full level of detail, full size, when the mouse is
+that. While the camera moves the page gets the centrelines (the ``"moving"``
+level of :func:`hairvtk.mesh.lod.level_of_detail`) at :data:`MOVING_RATIO` of
+the view's size, and the full level of detail, full size, when the mouse is
 released. :class:`_Pictures` draws each picture, makes it a JPEG and sends it
 in one step (trame-vtk's own delivery sent the picture drawn before).
 
-The page draws through a :class:`hairvtk.view.scene.Scene`, as the window
-does, and offers its controls: for grown hair the paper's five sliders, messy
-or combed and the base (plane, sphere, torus); for every groom, a loaded one
-too, a slider for every number of the scene's modifier stack (the groom's own,
-then clump, curl and cut), wireframe, and the hair colour. The hair changes
-when a slider is released.
+The page draws a :class:`hairvtk.view.scene.Scene`, as the window does, and
+offers its controls (:meth:`~hairvtk.view.scene.Scene.controls`): for grown
+hair the paper's five sliders, messy or combed and the base (plane, sphere,
+torus); for every groom, a loaded one too, a slider for every number of the
+scene's modifier stack (the groom's own, then clump, curl and cut),
+wireframe, and the hair colour. The hair changes when a slider is released.
+:class:`HairApp` is the page's layout and its bindings: no logic of the
+scene is written here.
 
 A client can send anything. Every value goes through :meth:`HairApp.apply`,
-which reads it with the command line's own reader, :mod:`hairvtk.values`
-(:func:`~hairvtk.values.param_changes`, :func:`~hairvtk.values.parse_color`,
-``HairParams`` and :func:`~hairvtk.values.check_memory`), and
-answers a bad one with one line shown in the page, leaving the hair as it
-was; controls other than these do not exist, the base is one of the built-in
-shapes, and no value names a file (the server never reads or writes a file a
-client names). The server binds to 127.0.0.1 unless told otherwise, and only
-a client holding the token printed in the page's URL, from the page's own
-origin, may use it (:mod:`hairvtk.view.web_access`). The command ``hairvtk
+which types it with the command line's own reader, :mod:`hairvtk.values`
+(:func:`~hairvtk.values.control_value`), and sets it through
+:meth:`~hairvtk.view.scene.Scene.set`, the door every front end uses; a bad
+one is answered with one line shown in the page (in the command line's
+words), leaving the hair as it was. Controls other than the scene's do not
+exist, the base is one of the built-in shapes, and no value names a file (the
+server never reads or writes a file a client names). The server binds to
+127.0.0.1 unless told otherwise, and only a client holding the token printed
+in the page's URL, from the page's own origin, may use it
+(:mod:`hairvtk.view.web_access`). The command ``hairvtk
 serve`` is :mod:`hairvtk.cli.serve`.
 """
 
@@ -39,7 +42,6 @@ from __future__ import annotations
 import asyncio
 import contextlib
 import io
-import math
 import signal
 import sys
 import time
@@ -47,8 +49,9 @@ from pathlib import Path
 
 import numpy as np
 
-from ..groom.params import BASES, HairParams
-from ..values import COLOR_FORMS, TextError, option_message, param_changes, parse_color
+from ..groom.params import HairParams
+from ..values import TextError, option_message
+from .actors import quiet
 
 #: What a missing trame says.
 MISSING = "hairvtk serve needs trame: pip install hairvtk[web]"
@@ -95,12 +98,6 @@ def require_trame():
         raise RuntimeError(MISSING) from None
 
 
-def _sliders():
-    from .scene import PARAM_SLIDERS
-
-    return PARAM_SLIDERS
-
-
 def modifier_controls(source) -> list:
     """``(name, label, low, high, integer)`` for each number of the scene's modifier stack.
 
@@ -114,30 +111,13 @@ def modifier_controls(source) -> list:
     return [(c.name, c.label, c.low, c.high, c.integer) for c in scene.modifier_controls()]
 
 
-def _number_text(value, option: str) -> str:
-    """A client's number as the text the command line would have read (bool and others refused)."""
-    if isinstance(value, bool) or not isinstance(value, (int, float, str)):
-        raise RejectedValue(f"{option} must be a number, got {_show(value)}")
-    if isinstance(value, str):
-        if len(value) > MAX_TEXT:
-            raise RejectedValue(f"{option} must be a number, got {_show(value)}")
-        return value
-    return repr(value)
-
-
-def _show(value) -> str:
-    text = repr(value)
-    return text if len(text) <= 60 else text[:57] + "..."
-
-
-def _check_bool(value, name) -> bool:
-    if not isinstance(value, bool):
-        raise RejectedValue(f"{name} must be true or false, got {_show(value)}")
-    return value
-
-
 class HairApp:
-    """The web view's state: the :class:`~hairvtk.view.scene.Scene`, its plotter, and the checks.
+    """The web page's scene, the presenter drawing it, and the page's bindings to them.
+
+    A client's values are typed by :func:`hairvtk.values.control_value` (as the
+    command line reads its options) and go to the scene through
+    :meth:`~hairvtk.view.scene.Scene.set`, as the window's sliders do; what is
+    drawn is the :class:`~hairvtk.view.scene_view.SceneView`'s (:attr:`view`).
 
     Parameters
     ----------
@@ -154,6 +134,7 @@ class HairApp:
     def __init__(self, params=None, groom=None, *, lod: str = "auto", window_size=VIEW_SIZE,
                  look=None, camera=None):
         from .scene import Scene
+        from .scene_view import SceneView
 
         if (params is None) == (groom is None):
             raise TypeError("HairApp takes params (a HairParams) or groom (a loaded Groom)")
@@ -165,12 +146,12 @@ class HairApp:
                            camera=camera, window_size=window_size)
         self.lod = self.scene.lod
         self.window_size = self.scene.window_size
-        self.color = None
         self.message = ""
         self.refine_pending = False
         # anti-aliased as the window is, by FXAA: SSAA made every frame of a drag 5x the
-        # pixels (140-300 ms a frame for a few dozen strands at 800 x 600 here)
-        self.pl = self.scene.plotter(off_screen=True, anti_aliasing=False)
+        # pixels (``docs/benchmarks.md``)
+        self.view = SceneView.open(self.scene, off_screen=True, anti_aliasing=False)
+        self.pl = self.view.plotter
         self.pl.renderer.SetUseFXAA(True)
         interactor = self.pl.iren.interactor
         # trame-vtk sends a picture after a mouse call that moved the render window's modified
@@ -191,15 +172,11 @@ class HairApp:
         return self.scene.params
 
     @property
-    def wireframe(self) -> bool:
-        return self.scene.wireframe
-
-    @property
     def modifiers(self) -> list:
         """``(name, label, low, high, integer)`` of each modifier control (:func:`modifier_controls`)."""
         return modifier_controls(self.scene)
 
-    # -- the checks
+    # -- a client's values
 
     def apply(self, name, value, *, moving_first: bool = False) -> bool:
         """Set control ``name`` to ``value`` from a client; ``False`` (and :attr:`message`) if refused.
@@ -211,8 +188,8 @@ class HairApp:
         still level of detail by :meth:`finish`.
         """
         try:
-            changed = self._apply(name, value)
-        except (RejectedValue, ValueError, TypeError) as error:
+            changed = self._set(name, value)
+        except (ValueError, TypeError) as error:
             self.message = " ".join(str(error).split())
             return False
         except MemoryError:
@@ -220,8 +197,8 @@ class HairApp:
             return False
         self.message = ""
         if changed and moving_first:
-            with _quiet(self.pl):
-                self.scene.show_moving(self.pl)
+            with quiet(self.pl):
+                self.view.show_moving()
             self.refine_pending = True
         elif changed:
             self._redraw()
@@ -235,100 +212,46 @@ class HairApp:
         self._redraw()
         return True
 
-    def _apply(self, name, value) -> bool:
+    def _set(self, name, value) -> bool:
+        """``scene.set(name, value)`` with ``value`` typed by :func:`hairvtk.values.control_value`
+        and the scene's refusals in the command line's words."""
+        from ..groom.memory import MemoryLimitError
         from ..groom.params import ParamError
-        from .look import make_look
+        from ..values import control_value, option_name
+        from .look import PALETTES
 
-        if not isinstance(name, str) or len(name) > MAX_TEXT:
-            raise RejectedValue(f"unknown control {_show(name)}")
         scene = self.scene
-        if name == "wireframe":
-            scene.set("wireframe", _check_bool(value, "wireframe"))
-            return True
-        if name == "color":
-            from .look import PALETTES
-
-            if not isinstance(value, str) or len(value) > MAX_TEXT:
-                raise RejectedValue(f"--color must be a colour ({COLOR_FORMS}), got {_show(value)}")
-            if value.strip().lower() not in PALETTES:
-                parse_color(value, "--color")  # as the command line reads --color
-            # an empty colour: the groom's own (a file's), else the default brown
-            scene.set_look(make_look(color=value.strip() or None))
-            self.color = value.strip() or None
-            return True
-        for control, _, _, _, integer in self.modifiers:
-            if name == control:
-                try:
-                    return scene.set(name, self._modifier_number(name, value, integer))
-                except ParamError as error:
-                    raise RejectedValue(f"not changed: {option_message(str(error))}") from None
-        if self.params is None:
-            raise RejectedValue(f"{name}: this groom was loaded from a file and is not regrown")
-        changes = self._param_changes(name, value)
+        control = scene.control(name) if isinstance(name, str) and len(name) <= MAX_TEXT else None
+        if control is None:  # the scene says why (no such control, or not for this groom)
+            return scene.set(name, value)
+        option = (option_name(name) if control.group == "params" and control.kind != "toggle"
+                  else f"--{name}" if control.kind == "color" else name)
+        value = control_value(value, control.kind, option, integer=control.integer,
+                              choices=tuple(PALETTES) if control.kind == "color"
+                              else control.choices)
         try:
-            params = self.params.replace(**changes)
-        except ParamError as error:  # HairParams' own checks, in the command line's words
-            raise RejectedValue(option_message(str(error))) from None
-        if params == self.params:
-            return False
-        _check_memory(params)
-        try:
-            changed = scene.set_params(params)
+            return scene.set(name, value)
+        except MemoryLimitError:  # in the command line's words (--clusters ... too large)
+            _check_memory(self.params.replace(**{name: value}))
+            raise
         except ParamError as error:
-            raise RejectedValue(f"not regrown: {option_message(str(error))}") from None
-        scene.reframe = scene.reframe or "base" in changes
-        return changed
-
-    def _param_changes(self, name, value) -> dict:
-        from ..values import option_name
-        from .scene import _preset_sizes
-
-        if name == "combed":
-            return {"style": "combed" if _check_bool(value, "combed") else "messy"}
-        if name == "style":
-            if not isinstance(value, str):
-                raise RejectedValue(f"--style must be messy or combed, got {_show(value)}")
-            return {"style": value}
-        if name == "base":
-            if not isinstance(value, str) or value not in BASES:
-                raise RejectedValue(f"--base must be one of {', '.join(BASES)} here (no files), "
-                                    f"got {_show(value)}")
-            sizes = self.scene.base_sizes.get(value) or _preset_sizes().get(value) or {
-                "base_size": None, "minor_radius": None}
-            return {"base": value, **sizes}
-        sliders = {slider_name for slider_name, _, _ in _sliders()}
-        if name in sliders:
-            return param_changes({name: _number_text(value, option_name(name))})
-        raise RejectedValue(f"unknown control {_show(name)}")
-
-    @staticmethod
-    def _modifier_number(name, value, integer):
-        text = _number_text(value, name)
-        try:
-            number = float(text)
-        except ValueError:
-            raise RejectedValue(f"{name} must be a number, got {_show(value)}") from None
-        if not math.isfinite(number):
-            raise RejectedValue(f"{name} must be a finite number, got {_show(value)}")
-        if integer:
-            if not number.is_integer():
-                raise RejectedValue(f"{name} must be an integer, got {_show(value)}")
-            number = int(number)
-        return number
+            what = "not regrown: " if control.group == "params" else "not changed: "
+            raise RejectedValue(what + option_message(str(error))) from None
+        except (ValueError, TypeError) as error:
+            raise RejectedValue(option_message(str(error))) from None
 
     # -- drawing
 
     def _redraw(self):
         """The still level of detail of the new groom or look (the page has no event loop
         of its own to wait for: the next image is the still one)."""
-        pl = self.pl
-        with _quiet(pl):
-            self.scene.refine(pl)
-        pl.renderer.SetUseFXAA(True)
+        with quiet(self.pl):
+            self.view.refine()
+        self.pl.renderer.SetUseFXAA(True)
 
     def _start_interaction(self, *_):
-        with _quiet(self.pl):
-            self.scene.show_moving(self.pl)
+        with quiet(self.pl):
+            self.view.show_moving()
 
     def _interaction(self, *_):
         self.pl.render_window.Modified()
@@ -340,7 +263,7 @@ class HairApp:
     def values(self) -> dict:
         """The controls' current values (what the page shows)."""
         values = self.scene.values()
-        values.update({"color": self.color or "", "error": self.message,
+        values.update({"color": values["color"] or "", "error": self.message,
                        "status": self.status()})
         return values
 
@@ -357,13 +280,7 @@ class HairApp:
         return np.asarray(self.pl.screenshot(return_img=True))[..., :3].copy()
 
     def close(self):
-        self.pl.close()
-
-
-def _quiet(pl):
-    from .scene import quiet
-
-    return quiet(pl)
+        self.view.close()
 
 
 def _check_memory(params):
@@ -404,7 +321,8 @@ def build_page(app: HairApp, server):
             pictures.after_sent(refine)
 
     ctrl.hair_apply = on_apply
-    regrowable = app.params is not None
+    controls = {c.name: c for c in app.scene.controls()}
+    sliders = [c for c in controls.values() if c.group == "params" and c.kind == "slider"]
     with SinglePageWithDrawerLayout(server, full_height=True) as layout:
         layout.title.set_text("hairvtk")
         layout.toolbar.density = "compact"
@@ -413,12 +331,11 @@ def build_page(app: HairApp, server):
             with v3.VContainer(classes="pa-3"):
                 v3.VAlert(v_show="error", text=("error",), type="error", density="compact",
                           classes="mb-2", id="hair-error")
-                for name, (low, high), integer in _sliders():
-                    if not regrowable:
-                        continue
-                    value = getattr(app.params, name)
+                for slider in sliders:  # the paper's, for grown hair
+                    name = slider.name
                     v3.VSlider(v_model=(name,), label=(f"'{name.replace('_', ' ')} ' + {name}",),
-                               min=min(low, value), max=max(high, value), step=1 if integer else 0.5,
+                               min=slider.low, max=slider.high,
+                               step=1 if slider.integer else 0.5,
                                thumb_label=True, hide_details=True, density="compact",
                                id=f"slider-{name}", classes="mb-1",
                                end=(ctrl.hair_apply, f"['{name}', $event]"))
@@ -433,14 +350,14 @@ def build_page(app: HairApp, server):
                                     end=(ctrl.hair_apply, f"['{control}', $event]")):
                         with v3.Template(v_slot_thumb_label="{ modelValue }"):
                             html.Span(f"{{{{ {_PRECISION.format('modelValue')} }}}}")
-                if regrowable:
+                if "base" in controls:
                     v3.VSwitch(v_model=("combed",), label="combed (off: messy)", hide_details=True,
                                density="compact", id="switch-combed",
                                update_modelValue=(ctrl.hair_apply, "['combed', $event]"))
                     with v3.VRadioGroup(v_model=("base",), inline=True, hide_details=True,
                                         label="base", id="radio-base",
                                         update_modelValue=(ctrl.hair_apply, "['base', $event]")):
-                        for base in BASES:
+                        for base in controls["base"].choices:
                             v3.VRadio(label=base, value=base, id=f"radio-{base}")
                 v3.VSwitch(v_model=("wireframe",), label="wireframe (off: smooth)",
                            hide_details=True, density="compact", id="switch-wireframe",

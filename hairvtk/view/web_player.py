@@ -7,16 +7,16 @@ switch), for an animation a *time* slider, for a live simulation *wind x*,
 *wind z* and *gravity* sliders. While playing, a task on the server's event
 loop steps the player at the frame rate (as the window's timer does) and
 pushes each frame. Every value a client sends goes through
-:meth:`AnimationApp.apply`: a bad one gets one line in the page and changes nothing.
+:meth:`AnimationApp.apply` to the player's scene, through
+:meth:`~hairvtk.view.scene.Scene.set` (its one number check): a bad one gets one
+line in the page and changes nothing.
 """
 
 from __future__ import annotations
 
 import asyncio
-import math
 import sys
 
-from .player import GRAVITY_RANGE, WIND_RANGE
 from .web import (DEFAULT_HOST, DEFAULT_PORT, VIEW_SIZE, RejectedValue, check_address, remote_view,
                   require_trame, run)
 
@@ -38,10 +38,11 @@ class AnimationApp:
         return self.player.simulation is not None
 
     def controls(self) -> dict:
-        """``{name: (low, high)}`` of the sliders the page offers."""
-        if not self.live:
-            return {"time": (0.0, float(self.player.animation.times[-1]))}
-        return {"wind_x": WIND_RANGE, "wind_z": WIND_RANGE, "gravity": GRAVITY_RANGE}
+        """``{name: (low, high)}`` of the sliders the page offers: the scene's sliders of hair
+        that moves (an animation's ``time``; a live simulation's ``wind_x``, ``wind_z``,
+        ``gravity``)."""
+        return {c.name: (c.low, c.high) for c in self.player.scene.motion_controls()
+                if c.kind == "slider"}
 
     def apply(self, name, value) -> bool:
         """Set ``name`` (``playing``, a slider) from a client's value; a bad one is refused in
@@ -60,30 +61,21 @@ class AnimationApp:
                 raise RejectedValue(f"playing must be true or false, got {value!r}")
             self.player.play(value)
             return
-        span = self.controls().get(name)
-        if span is None:
+        if not isinstance(name, str) or name not in self.controls():
             raise RejectedValue(f"there is no control {name!r}")
-        if isinstance(value, bool) or not isinstance(value, (int, float)) \
-                or not math.isfinite(value) or not span[0] <= value <= span[1]:
-            raise RejectedValue(f"{name.replace('_', ' ')} must be a number from {span[0]:g} to "
-                                f"{span[1]:g}, got {value!r}")
-        player = self.player
-        if name == "time":
-            player.seek(int(round(value * player.animation.fps)))
-        elif name == "gravity":
-            player._gravity(value)
-        else:
-            player._wind(0 if name == "wind_x" else 2)(value)
+        try:
+            self.player.set(name, value)
+        except (ValueError, TypeError) as error:
+            raise RejectedValue(" ".join(str(error).split())) from None
+        if name == "time" and not self.player.playing:
+            self.player.still()
 
     def values(self) -> dict:
         player = self.player
+        shown = player.scene.values()
         values = {"playing": player.playing, "error": self.message,
                   "status": f"{player.groom.n_strands:,} strands, frame {player.index}"}
-        if self.live:
-            wind = player.simulation.wind_vector
-            values.update(wind_x=float(wind[0]), wind_z=float(wind[2]))
-        else:
-            values["time"] = player.index / player.animation.fps
+        values.update({name: shown[name] for name in self.controls()})
         return values
 
     def close(self):

@@ -2,7 +2,10 @@
 
 ``hairvtk.view.interactive`` and ``hairvtk.view.show`` are these functions;
 the window is made without ``VTK_DEFAULT_OPENGL_WINDOW`` and needs a display
-(Xvfb in the tests).
+(Xvfb in the tests). A :class:`Window` is the window's state and event loop: it
+changes its :class:`~hairvtk.view.scene.Scene` only through
+:meth:`~hairvtk.view.scene.Scene.set` and draws it through a
+:class:`~hairvtk.view.scene_view.SceneView`.
 """
 
 from __future__ import annotations
@@ -16,12 +19,11 @@ import numpy as np
 from .._checks import check_choice
 from ..mesh.lod import LODS, check_window_size
 from ..groom.params import BASES
-from .figure import _metadata
+from .actors import quiet
 from .options import check_display
-from .scene import PARAM_SLIDERS, Scene, next_free as _next_free, quiet as _quiet
-
-#: The interactive window's sliders, in the paper's order: name, range, integer?
-SLIDERS = PARAM_SLIDERS
+from .pictures import png_metadata
+from .scene import Scene
+from .scene_view import SceneView
 #: Fraction of the interactive window's width taken by the controls on the left (the paper's).
 PANEL = 0.3
 #: Fraction of the width taken by the modifier sliders on the right.
@@ -33,26 +35,50 @@ SETTLE_MS = 150
 MODIFIER_ROWS = 6
 
 
-class _Window:
-    """State and callbacks of the interactive window (kept on the plotter as ``hair_window``).
+def next_free(path: Path) -> Path:
+    """``path`` itself if free, else the first free ``stem-001.png``, ``stem-002.png``, ..."""
+    if not path.exists():
+        return path
+    for number in range(1, 100000):
+        candidate = path.with_name(f"{path.stem}-{number:03d}{path.suffix}")
+        if not candidate.exists():
+            return candidate
+    raise ValueError(f"screenshot_path: no free name left beside {str(path)!r}")
 
-    What is drawn is the :class:`~hairvtk.view.scene.Scene`'s (``scene``); this
-    adds the event loop: the moving mesh while the camera moves or a slider is
-    dragged, the still level of detail :data:`SETTLE_MS` after it stops.
+
+class Window:
+    """The interactive window: its scene, the presenter drawing it, its controls and event loop.
+
+    What is drawn is the :class:`~hairvtk.view.scene.Scene`'s (:attr:`scene`),
+    through :attr:`view` (a :class:`~hairvtk.view.scene_view.SceneView` on the
+    window's plotter, :attr:`pl`); this adds the event loop: the moving mesh
+    while the camera moves or a slider is dragged, the still level of detail
+    :data:`SETTLE_MS` after it stops. Made by :func:`interactive`.
+
+    Attributes
+    ----------
+    pl : pyvista.Plotter
+        The window's plotter (``show``, ``close``, ``camera``, ``iren``, ...).
+    view : hairvtk.view.scene_view.SceneView
+    scene : hairvtk.view.scene.Scene
+    checkboxes : dict
+        Checkbox widgets by name (``combed``, ``wireframe``, the bases).
     """
 
-    def __init__(self, pl, scene, screenshot_path):
-        self.pl = pl
-        self.scene = scene
+    def __init__(self, view, screenshot_path):
+        self.view = view
+        self.pl = view.plotter
+        self.scene = scene = view.scene
+        self.checkboxes = {}
         self.window_size = scene.window_size
         self.lod = scene.lod
         self.screenshot_base = Path(screenshot_path)
-        self.screenshot_path = _next_free(self.screenshot_base)
+        self.screenshot_path = next_free(self.screenshot_base)
         self.frame_seconds = None
         self.message = ""
         self.updating = False
         self._frame_start = None
-        #: Draw :func:`moving_mesh` while the camera moves or a slider is dragged, and after a
+        #: Draw the moving mesh while the camera moves or a slider is dragged, and after a
         #: regrow until the full level of detail is ready (``False``: the old window, always the
         #: full one; ``scripts/bench_window.py`` measures both).
         self.coarse_while_moving = True
@@ -62,6 +88,19 @@ class _Window:
         self.fxaa = True
         self._timer = None
         self._grown_at = None
+
+    @property
+    def slider_widgets(self) -> list:
+        """The slider widgets, in the order they were added."""
+        return self.pl.widgets.slider_widgets
+
+    def show(self, **kwargs):
+        """``pyvista.Plotter.show`` of the window (``auto_close=False`` to keep it)."""
+        return self.pl.show(**kwargs)
+
+    def close(self) -> None:
+        self._cancel_timer()
+        self.pl.close()
 
     @property
     def wireframe(self) -> bool:
@@ -76,7 +115,7 @@ class _Window:
     def apply(self, name, value) -> bool:
         """Set a scene control and show the result; on a bad value keep the hair and say why.
 
-        A new groom is drawn at once as :func:`moving_mesh` (its centrelines), and
+        A new groom is drawn at once as its moving mesh (its centrelines), and
         at the window's level of detail right after (:meth:`refine`, from the event
         loop), so a slider's release shows the new groom without waiting for its
         full tessellation.
@@ -100,47 +139,14 @@ class _Window:
         if self.scene.groom is not groom:
             self._grown_at = start
             if self.coarse_while_moving:
-                self.scene.show_moving(pl)
+                self.view.show_moving()
                 self.update_text()
                 pl.render()
                 self.schedule_refine(1)
                 return
-        self.scene.refine(pl, fxaa=self.fxaa)
+        self.view.refine(fxaa=self.fxaa)
         self.update_text()
         pl.render()
-
-    def regrow(self, params, *, reframe=False):
-        """Grow ``params`` and show it (a grown groom's window); ``False`` if refused."""
-        start = time.perf_counter()
-        groom = self.scene.groom
-        try:
-            changed = self.scene.set_params(params)
-        except ValueError as error:
-            self.message = f"not regrown: {error}"
-            self.update_text()
-            return False
-        self.scene.reframe = self.scene.reframe or reframe
-        if changed:
-            self.message = ""
-            self._show_change(start, groom)
-        return True
-
-    def change(self, **changes):
-        """Regrow with some fields changed, unless they are already the current values."""
-        params = self.scene.params
-        if params is None:
-            self.message = "not regrown: this groom was loaded from a file"
-            self.update_text()
-            return False
-        if all(getattr(params, key) == value for key, value in changes.items()):
-            return False
-        try:
-            new = params.replace(**changes)
-        except ValueError as error:
-            self.message = f"not regrown: {error}"
-            self.update_text()
-            return False
-        return self.regrow(new, reframe="base" in changes)
 
     # -- level of detail while moving
 
@@ -148,8 +154,8 @@ class _Window:
         """The camera starts moving (or a slider is grabbed): draw the moving mesh."""
         self.interacting = True
         self._cancel_timer()
-        if self.coarse_while_moving and self.pl.groom is not None:
-            self.scene.show_moving(self.pl)
+        if self.coarse_while_moving and self.view.groom is not None:
+            self.view.show_moving()
 
     def end_interaction(self, *_):
         """The camera stopped: the full level of detail once it has been still a moment."""
@@ -186,20 +192,20 @@ class _Window:
     @property
     def refining(self) -> bool:
         """Whether the full level of detail is still to be drawn."""
-        return self._timer is not None or self.scene.moving(self.pl)
+        return self._timer is not None or self.view.moving
 
     @property
     def stale(self) -> bool:
-        return self.scene.stale(self.pl)
+        return self.view.stale()
 
     def refine(self):
         """Draw the still level of detail: rebuilt for a new groom, or ``auto`` for a new camera."""
         pl = self.pl
         self._cancel_timer()
-        if self.interacting or pl.groom is None:
+        if self.interacting or self.view.groom is None:
             return
         start = time.perf_counter()
-        if self.scene.refine(pl, fxaa=self.fxaa):
+        if self.view.refine(fxaa=self.fxaa):
             self.refine_seconds = time.perf_counter() - start
             self.message = f"level of detail redone in {self.refine_seconds:.2f} s"
         self.update_text()
@@ -236,7 +242,7 @@ class _Window:
         if self.updating:
             return
         if self.scene.set("wireframe", bool(state)) and self.lod != "lines":
-            self.scene.refine(self.pl, fxaa=self.fxaa)
+            self.view.refine(fxaa=self.fxaa)
         self.update_text()
         self.pl.render()
 
@@ -256,18 +262,18 @@ class _Window:
     def _set_base_boxes(self, base):
         self.updating = True
         try:
-            for name in self.pl.hair_checkboxes:
+            for name in self.checkboxes:
                 if name in BASES:
-                    self.pl.hair_checkboxes[name].GetRepresentation().SetState(int(name == base))
+                    self.checkboxes[name].GetRepresentation().SetState(int(name == base))
         finally:
             self.updating = False
 
     # -- text, screenshots, level of detail
 
     def status(self) -> str:
-        groom = self.pl.groom
+        groom = self.view.groom
         what = "regrown" if self.scene.regrowable else "modified"
-        lines = [f"{groom.n_strands:,} strands, {_count(self.pl.hair_mesh)} (lod {self.lod})",
+        lines = [f"{groom.n_strands:,} strands, {_count(self.view.mesh)} (lod {self.lod})",
                  f"{what} in {self.regrow_seconds:.2f} s"
                  + (f" (full detail {self.detail_seconds:.2f} s)" if self.detail_seconds else "")
                  + (f", last frame {self.frame_seconds:.2f} s" if self.frame_seconds else ""),
@@ -277,7 +283,7 @@ class _Window:
         return "\n".join(lines)
 
     def update_text(self):
-        with _quiet(self.pl):
+        with quiet(self.pl):
             self.pl.add_text(self.status(), position="lower_right", font_size=10, color="black",
                              name="status")
 
@@ -288,20 +294,21 @@ class _Window:
         path = check_output_path(path if path is not None else self.screenshot_path,
                                  suffixes={".png"}, name="screenshot")
         image = np.asarray(self.pl.screenshot(return_img=True))[..., :3].copy()
-        save_png(path, image, metadata=_metadata(self.pl.groom.describe(), image.shape[1::-1],
-                                                 lod=self.lod, wireframe=self.wireframe))
+        save_png(path, image, metadata=png_metadata(self.view.groom.describe(),
+                                                    image.shape[1::-1], lod=self.lod,
+                                                    wireframe=self.wireframe))
         from .camera import save_camera
 
         camera_file = save_camera(self.pl.camera, path.with_suffix(".json"))  # for --camera FILE
         self.message = f"saved {path} and {camera_file.name}"
-        self.screenshot_path = _next_free(self.screenshot_base)
+        self.screenshot_path = next_free(self.screenshot_base)
         self.update_text()
         return path
 
     def on_char(self, interactor, _event):
         # VTK's own 'w'/'s' keys switch every actor's representation: keep the toggle's.
         if interactor.GetKeySym() in ("w", "s") and self.lod != "lines":
-            self.pl.hair_actor.prop.style = "wireframe" if self.wireframe else "surface"
+            self.view.hair_actor.prop.style = "wireframe" if self.wireframe else "surface"
 
     def on_render_start(self, *_):
         self._frame_start = time.perf_counter()
@@ -364,7 +371,7 @@ def interactive(groom, *, window_size=(1280, 900), lod: str = "auto", screenshot
         The still level of detail; ``"auto"`` is rebuilt for the new camera when
         a rotation ends. While the camera moves (and a slider is dragged), and
         after a change until the still mesh is ready, the window draws
-        :func:`moving_mesh` instead.
+        the ``"moving"`` level of :func:`hairvtk.mesh.lod.level_of_detail` instead.
     screenshot_path : str or Path, optional
     look : hairvtk.view.look.Look, optional
         Colours and shading (:func:`hairvtk.view.look.make_look`; default: hair shading).
@@ -374,10 +381,11 @@ def interactive(groom, *, window_size=(1280, 900), lod: str = "auto", screenshot
 
     Returns
     -------
-    pyvista.Plotter
-        With ``hair_scene`` (the :class:`~hairvtk.view.scene.Scene`), ``hair_params``
-        (current parameters, None for a loaded groom), ``groom``, ``hair_checkboxes``
-        (name -> widget), ``hair_window`` (state; ``hair_window.save_screenshot()``).
+    Window
+        Its ``pl`` (the plotter: ``window.show()``, ``window.close()``), ``scene``
+        (:class:`~hairvtk.view.scene.Scene`), ``view`` (the
+        :class:`~hairvtk.view.scene_view.SceneView` drawing it), ``checkboxes``
+        (name -> widget), ``save_screenshot()``.
     """
     from ..io import check_output_path
     from .camera import check_camera
@@ -397,11 +405,11 @@ def interactive(groom, *, window_size=(1280, 900), lod: str = "auto", screenshot
 def _window(scene, screenshot_path):
     """The window of ``scene`` (see :func:`interactive`)."""
     right = RIGHT_PANEL if any(c.group == "modifier" and c.main for c in scene.controls()) else 0.0
-    pl = scene.plotter(off_screen=False, margins=(PANEL if scene.regrowable else 0.0, right))
+    view = SceneView.open(scene, off_screen=False,
+                          margins=(PANEL if scene.regrowable else 0.0, right))
+    pl = view.plotter
     try:
-        state = _Window(pl, scene, screenshot_path)
-        pl.hair_window = state
-        pl.hair_checkboxes = {}
+        state = Window(view, screenshot_path)
         _add_controls(pl, state, scene)
         pl.add_key_event("s", state.save_screenshot)
         if pl.iren is not None:
@@ -411,7 +419,7 @@ def _window(scene, screenshot_path):
             for source in filter(None, [iren, iren.GetInteractorStyle()]):
                 source.AddObserver("StartInteractionEvent", state.start_interaction)
                 source.AddObserver("EndInteractionEvent", state.end_interaction, -1.0)
-            for slider in pl.slider_widgets:  # after the slider's own callback (the change)
+            for slider in state.slider_widgets:  # after the slider's own callback (the change)
                 slider.AddObserver("StartInteractionEvent", state.start_interaction)
                 slider.AddObserver("EndInteractionEvent", state.end_slider, -1.0)
         pl.render_window.AddObserver("StartEvent", state.on_render_start)
@@ -421,7 +429,7 @@ def _window(scene, screenshot_path):
     except BaseException:
         pl.close()
         raise
-    return pl
+    return state
 
 
 def _add_controls(pl, state, scene):
@@ -463,7 +471,7 @@ def _add_controls(pl, state, scene):
             widget = pl.add_checkbox_button_widget(callback, value=value, position=(x, y), size=size,
                                                    border_size=3, color_on="#7b4a2a",
                                                    color_off="#dddddd")
-            pl.hair_checkboxes[name] = widget
+            state.checkboxes[name] = widget
             pl.add_text(label, position=(x + size + 10, y + 3), font_size=10, color="black",
                         name=f"label_{name}")
     finally:
@@ -507,14 +515,14 @@ def show(groom, *, screenshot=None, window_size=(1280, 900), lod: str = "auto", 
 
         return play_window(groom, screenshot=screenshot, window_size=window_size, lod=lod,
                            look=look, camera=camera)
-    pl = interactive(groom, window_size=window_size, lod=lod, look=look, camera=camera)
+    window = interactive(groom, window_size=window_size, lod=lod, look=look, camera=camera)
     try:
         if screenshot is not None:
-            pl.show(interactive=False, auto_close=False)
-            pl.hair_window.save_screenshot(screenshot)
+            window.show(interactive=False, auto_close=False)
+            window.save_screenshot(screenshot)
         else:
             named = isinstance(groom, (str, os.PathLike))
-            pl.show(title=f"hairvtk {groom}" if named else "hairvtk", auto_close=False)
+            window.show(title=f"hairvtk {groom}" if named else "hairvtk", auto_close=False)
     finally:
-        pl.close()
+        window.close()
     return 0
