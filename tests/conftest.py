@@ -83,6 +83,7 @@ CLASSIFIED = {
     # new processes: the console script, a fresh interpreter, kill -9 and Ctrl-C, child readers
     "test_cli.py::test_help_does_not_import_vtk": ["subprocess"],
     "test_scene.py::test_serial_pictures_start_mesa_without_its_threads": ["subprocess"],
+    "test_view_rules.py::test_the_scene_model_works_without_a_renderer": ["subprocess"],
     "test_cli.py::test_real_render_command": ["subprocess"],
     "test_errors_cli.py::test_real_command_exit_status_and_one_line": ["subprocess"],
     "test_errors_cli.py::test_a_corrupt_base_mesh_in_the_real_command": ["subprocess"],

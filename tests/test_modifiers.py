@@ -313,8 +313,8 @@ def test_the_window_has_a_slider_per_modifier_and_regrows_with_it(display, tmp_p
         widget = pl.slider_widgets[titles.index("2. curl radius")]
         widget.GetRepresentation().SetValue(3.0)
         widget.InvokeEvent("EndInteractionEvent")
-        assert pl.hair_params.modifiers[1]["radius"] == 3.0
-        assert pl.hair_params.modifiers[0] == params.modifiers[0]
-        assert pl.groom.params == pl.hair_params and pl.groom.samples_along > 20
+        assert pl.scene.params.modifiers[1]["radius"] == 3.0
+        assert pl.scene.params.modifiers[0] == params.modifiers[0]
+        assert pl.view.groom.params == pl.scene.params and pl.view.groom.samples_along > 20
     finally:
         pl.close()

@@ -197,10 +197,10 @@ def test_each_picture_is_the_view_just_drawn_as_a_jpeg():
     import pyvista as pv
     from PIL import Image
 
-    from hairvtk.view.figure import _new_plotter
+    from hairvtk.view.pictures import new_plotter
     from hairvtk.view.web import _Pictures
 
-    pl = _new_plotter(off_screen=True, window_size=(200, 150))
+    pl = new_plotter(off_screen=True, window_size=(200, 150))
     try:
         pl.set_background("black")
         pl.add_mesh(pv.Plane(center=(0, 0.25, 0), i_size=2, j_size=0.5), color="red",

@@ -39,10 +39,10 @@ def window(tmp_path):
 def _settle(pl, seconds=5.0):
     """Run the window's event loop until the still level of detail is drawn (bounded)."""
     deadline = time.monotonic() + seconds
-    while pl.hair_window.refining and time.monotonic() < deadline:
-        pl.iren.interactor.ProcessEvents()
+    while pl.refining and time.monotonic() < deadline:
+        pl.pl.iren.interactor.ProcessEvents()
         time.sleep(0.005)
-    assert not pl.hair_window.refining, "the still level of detail was not drawn in time"
+    assert not pl.refining, "the still level of detail was not drawn in time"
 
 
 def _slider(pl, name):
@@ -74,16 +74,16 @@ def _click(widget, state):
 
 
 def test_it_is_a_real_window_with_the_papers_sliders(window):
-    assert type(window.render_window).__name__ == "vtkXOpenGLRenderWindow"
-    assert not window.off_screen
+    assert type(window.pl.render_window).__name__ == "vtkXOpenGLRenderWindow"
+    assert not window.pl.off_screen
     titles = [w.GetRepresentation().GetTitleText() for w in window.slider_widgets]
     assert titles == ["rest_angle_range", "parts", "length_range", "strands_per_cluster",
                       "clusters",  # the paper's, then the modifiers every groom gets
                       "1. clump tightness", "2. curl radius", "3. cut fraction"]
     values = [w.GetRepresentation().GetValue() for w in window.slider_widgets]
     assert values == pytest.approx([10.0, 4, 10.0, 5, 4, 0.0, 0.0, 1.0])
-    assert set(window.hair_checkboxes) == {"combed", "wireframe", "plane", "sphere", "torus"}
-    assert window.hair_params == PARAMS and window.groom.n_strands == 20
+    assert set(window.checkboxes) == {"combed", "wireframe", "plane", "sphere", "torus"}
+    assert window.scene.params == PARAMS and window.view.groom.n_strands == 20
 
 
 def test_creating_the_sliders_does_not_regrow(tmp_path, monkeypatch):
@@ -109,121 +109,123 @@ def test_creating_the_sliders_does_not_regrow(tmp_path, monkeypatch):
                                                     g.roots[:, None][..., [0, 2]])),
 ])
 def test_releasing_a_slider_regrows_with_its_value(window, name, value, check):
-    before = window.groom
+    before = window.view.groom
     _release(_slider(window, name), value)
-    assert getattr(window.hair_params, name) == value
-    assert window.groom is not before and check(window.groom)
+    assert getattr(window.scene.params, name) == value
+    assert window.view.groom is not before and check(window.view.groom)
     # at once the new hair's centrelines, then (from the event loop) its full mesh
-    assert window.hair_mesh.field_data["lod"][0] == "moving"
-    assert window.hair_mesh.n_cells == window.groom.n_strands
+    assert window.view.mesh.field_data["lod"][0] == "moving"
+    assert window.view.mesh.n_cells == window.view.groom.n_strands
     _settle(window)
-    assert window.hair_mesh.n_points == window.groom.surface.n_points
-    assert window.hair_actor.GetVisibility() and not window.actors["hair_moving"].GetVisibility()
-    assert f"{window.groom.n_strands:,} strands" in window.hair_window.status()
+    assert window.view.mesh.n_points == window.view.groom.surface.n_points
+    assert window.view.hair_actor.GetVisibility() and not window.pl.actors["hair_moving"].GetVisibility()
+    assert f"{window.view.groom.n_strands:,} strands" in window.status()
 
 
 def test_a_dragged_slider_moves_with_centrelines(window):
     widget = _slider(window, "parts")
     widget.InvokeEvent("StartInteractionEvent")  # the handle grabbed: the window redraws on moves
-    assert window.hair_mesh.field_data["lod"][0] == "moving"
+    assert window.view.mesh.field_data["lod"][0] == "moving"
     _release(widget, 6)
     _settle(window)
-    assert window.hair_params.parts == 6 and window.hair_mesh is window.groom.surface
+    assert window.scene.params.parts == 6 and window.view.mesh is window.view.groom.surface
 
 
 def test_integer_sliders_round(window):
     _release(_slider(window, "parts"), 6.4)
-    assert window.hair_params.parts == 6
+    assert window.scene.params.parts == 6
 
 
 def test_messy_and_combed_toggle(window):
-    _click(window.hair_checkboxes["combed"], True)
-    assert window.hair_params.style == "combed"
-    groom = window.groom
+    _click(window.checkboxes["combed"], True)
+    assert window.scene.params.style == "combed"
+    groom = window.view.groom
     # combed: every strand of a cluster shares its twist, so offsets from the root agree
     offsets = groom.ring_centers - groom.roots[:, None]
     for cluster in range(4):
         members = offsets[groom.cluster_ids == cluster]
         assert np.allclose(members, members[0])
-    _click(window.hair_checkboxes["combed"], False)
-    assert window.hair_params.style == "messy"
-    offsets = window.groom.ring_centers - window.groom.roots[:, None]
+    _click(window.checkboxes["combed"], False)
+    assert window.scene.params.style == "messy"
+    offsets = window.view.groom.ring_centers - window.view.groom.roots[:, None]
     assert not np.allclose(offsets[0], offsets[1])
 
 
 def test_wireframe_toggle(window):
     window.show(interactive=False, auto_close=False)
-    smooth = window.screenshot(return_img=True)
-    _click(window.hair_checkboxes["wireframe"], True)
-    assert window.hair_actor.prop.style == "Wireframe"
-    wire = window.screenshot(return_img=True)
+    smooth = window.pl.screenshot(return_img=True)
+    _click(window.checkboxes["wireframe"], True)
+    assert window.view.hair_actor.prop.style == "Wireframe"
+    wire = window.pl.screenshot(return_img=True)
     assert np.mean(np.any(wire != smooth, axis=-1)) > 0.002
-    _click(window.hair_checkboxes["wireframe"], False)
-    assert window.hair_actor.prop.style == "Surface"
+    _click(window.checkboxes["wireframe"], False)
+    assert window.view.hair_actor.prop.style == "Surface"
 
 
 def test_the_base_is_a_radio_choice(window):
-    _click(window.hair_checkboxes["sphere"], True)
-    assert window.hair_params.base == "sphere"
-    states = {b: window.hair_checkboxes[b].GetRepresentation().GetState()
+    _click(window.checkboxes["sphere"], True)
+    assert window.scene.params.base == "sphere"
+    states = {b: window.checkboxes[b].GetRepresentation().GetState()
               for b in ("plane", "sphere", "torus")}
     assert states == {"plane": 0, "sphere": 1, "torus": 0}
-    assert np.allclose(np.linalg.norm(window.groom.roots, axis=1), window.groom.shape.size, rtol=1e-3)
-    _click(window.hair_checkboxes["sphere"], False)  # clicking the chosen base keeps it
-    assert window.hair_params.base == "sphere"
-    assert window.hair_checkboxes["sphere"].GetRepresentation().GetState() == 1
-    _click(window.hair_checkboxes["torus"], True)
-    assert window.hair_params.base == "torus" and window.groom.base.n_points > 0
+    assert np.allclose(np.linalg.norm(window.view.groom.roots, axis=1), window.view.groom.shape.size, rtol=1e-3)
+    _click(window.checkboxes["sphere"], False)  # clicking the chosen base keeps it
+    assert window.scene.params.base == "sphere"
+    assert window.checkboxes["sphere"].GetRepresentation().GetState() == 1
+    _click(window.checkboxes["torus"], True)
+    assert window.scene.params.base == "torus" and window.view.groom.base.n_points > 0
 
 
 def test_a_bad_value_keeps_the_hair_and_says_why(window):
-    before = window.groom
-    window.hair_window.change(thickness=-1.0)
-    assert window.groom is before and "thickness" in window.hair_window.message
+    before = window.view.groom
+    assert not window.apply("rest_angle_range", -1.0)  # the scene's own check refuses it
+    assert window.view.groom is before and "rest_angle_range" in window.message
+    assert not window.apply("parts", "7")  # a slider's value is a number: the one door checks
+    assert window.view.groom is before and "parts must be" in window.message
 
 
 def test_key_s_saves_the_window_with_its_widgets(window, tmp_path):
     window.show(interactive=False, auto_close=False)
-    name = window.hair_window.screenshot_path
-    assert name == tmp_path / "window.png" and name.name in window.hair_window.status()
-    window.iren.interactor.SetKeySym("s")
-    window.iren.interactor.InvokeEvent("KeyPressEvent")
+    name = window.screenshot_path
+    assert name == tmp_path / "window.png" and name.name in window.status()
+    window.pl.iren.interactor.SetKeySym("s")
+    window.pl.iren.interactor.InvokeEvent("KeyPressEvent")
     assert name.exists()
     from PIL import Image
 
     with Image.open(name) as png:
         assert png.size == SIZE
         image = np.asarray(png.convert("RGB"))
-    assert HairParams.from_json(read_png_metadata(name)["hairvtk:params"]) == window.hair_params
+    assert HairParams.from_json(read_png_metadata(name)["hairvtk:params"]) == window.scene.params
     # the slider panel on the left is drawn (grey tubes on white)
     panel = image[: SIZE[1] // 2, : int(SIZE[0] * 0.25)]
     assert np.mean(np.any(panel != 255, axis=-1)) > 0.05
     # atomic: no temporary; the camera beside it (for --camera FILE)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["window.json", "window.png"]
     # the next press goes to a new, numbered file named in the window
-    assert window.hair_window.screenshot_path == tmp_path / "window-001.png"
-    assert "window-001.png" in window.hair_window.status()
-    window.iren.interactor.InvokeEvent("KeyPressEvent")
+    assert window.screenshot_path == tmp_path / "window-001.png"
+    assert "window-001.png" in window.status()
+    window.pl.iren.interactor.InvokeEvent("KeyPressEvent")
     assert (tmp_path / "window-001.png").exists()
 
 
 def test_vtk_key_s_does_not_undo_the_wireframe(window):
-    _click(window.hair_checkboxes["wireframe"], True)
-    window.iren.interactor.SetKeyCode("s")
-    window.iren.interactor.SetKeySym("s")
-    window.iren.interactor.CharEvent()  # VTK's own 's' turns every actor to surface
-    assert window.hair_actor.prop.style == "Wireframe"
+    _click(window.checkboxes["wireframe"], True)
+    window.pl.iren.interactor.SetKeyCode("s")
+    window.pl.iren.interactor.SetKeySym("s")
+    window.pl.iren.interactor.CharEvent()  # VTK's own 's' turns every actor to surface
+    assert window.view.hair_actor.prop.style == "Wireframe"
 
 
 def test_the_camera_moves_with_centrelines_and_stops_with_the_full_mesh(window):
     window.show(interactive=False, auto_close=False)
-    still = window.screenshot(return_img=True)
-    style = window.iren.interactor.GetInteractorStyle()
+    still = window.pl.screenshot(return_img=True)
+    style = window.pl.iren.interactor.GetInteractorStyle()
     style.InvokeEvent("StartInteractionEvent")  # what a mouse button down on the view does
-    assert window.hair_mesh.field_data["lod"][0] == "moving"
-    assert not window.hair_actor.GetVisibility()
-    window.render()  # as the style does on every move
-    moving = window.screenshot(return_img=True)
+    assert window.view.mesh.field_data["lod"][0] == "moving"
+    assert not window.view.hair_actor.GetVisibility()
+    window.pl.render()  # as the style does on every move
+    moving = window.pl.screenshot(return_img=True)
     hair = np.array([123, 74, 42])
 
     def coverage(image):
@@ -231,11 +233,11 @@ def test_the_camera_moves_with_centrelines_and_stops_with_the_full_mesh(window):
 
     assert 0.1 * coverage(still) < coverage(moving) < coverage(still)  # thinner, same place
     style.InvokeEvent("EndInteractionEvent")
-    assert window.hair_window.refining  # not yet: a wheel's many short moves stay coarse
+    assert window.refining  # not yet: a wheel's many short moves stay coarse
     _settle(window)
-    assert window.hair_actor.GetVisibility() and window.hair_mesh is window.groom.surface
+    assert window.view.hair_actor.GetVisibility() and window.view.mesh is window.view.groom.surface
     above_text = slice(0, SIZE[1] - 80)  # the status text (lower right) gives the frame time
-    assert np.array_equal(window.screenshot(return_img=True)[above_text], still[above_text])
+    assert np.array_equal(window.pl.screenshot(return_img=True)[above_text], still[above_text])
 
 
 def test_auto_lod_is_redone_when_a_rotation_ends(tmp_path):
@@ -244,17 +246,17 @@ def test_auto_lod_is_redone_when_a_rotation_ends(tmp_path):
     pl = interactive(PARAMS, window_size=SIZE, lod="auto", screenshot_path=tmp_path / "w.png")
     try:
         pl.show(interactive=False, auto_close=False)
-        before = pl.hair_mesh
+        before = pl.view.mesh
         assert before.field_data["lod"][0] == "auto"
-        style = pl.iren.interactor.GetInteractorStyle()
+        style = pl.pl.iren.interactor.GetInteractorStyle()
         style.InvokeEvent("StartInteractionEvent")
-        pl.camera.azimuth += 60
+        pl.pl.camera.azimuth += 60
         style.InvokeEvent("EndInteractionEvent")
         _settle(pl)
-        assert pl.hair_mesh is not before and pl.hair_mesh.field_data["lod"][0] == "auto"
+        assert pl.view.mesh is not before and pl.view.mesh.field_data["lod"][0] == "auto"
         # the new mesh faces the new camera: no normal points away from it (the
         # silhouettes' are perpendicular to the ray), and the old mesh's do
-        position = np.array(pl.camera.position)
+        position = np.array(pl.pl.camera.position)
 
         def facing(mesh):
             normals = np.asarray(mesh.point_data["Normals"])
@@ -262,7 +264,7 @@ def test_auto_lod_is_redone_when_a_rotation_ends(tmp_path):
             toward /= np.linalg.norm(toward, axis=1, keepdims=True)
             return np.sum(normals * toward, axis=1)
 
-        assert np.mean(facing(pl.hair_mesh) > -0.2) > 0.99
+        assert np.mean(facing(pl.view.mesh) > -0.2) > 0.99
         assert np.mean(facing(before) > -0.2) < 0.9
     finally:
         pl.close()
@@ -301,32 +303,32 @@ def test_a_loaded_file_gets_the_modifier_sliders_and_is_modified_at_once(file_wi
     pl = file_window
     titles = [w.GetRepresentation().GetTitleText() for w in pl.slider_widgets]
     assert titles == ["1. clump tightness", "2. curl radius", "3. cut fraction"]
-    assert set(pl.hair_checkboxes) == {"wireframe"} and pl.hair_params is None
-    loaded = pl.groom
-    assert loaded.n_strands == 20 and pl.hair_mesh.field_data["lod"][0] == "auto"
+    assert set(pl.checkboxes) == {"wireframe"} and pl.scene.params is None
+    loaded = pl.view.groom
+    assert loaded.n_strands == 20 and pl.view.mesh.field_data["lod"][0] == "auto"
     _release(_slider(pl, "3. cut fraction"), 0.5)
-    assert pl.groom is not loaded and pl.groom.n_strands == 20
-    assert pl.hair_mesh.field_data["lod"][0] == "moving"  # the cut hair's centrelines at once
+    assert pl.view.groom is not loaded and pl.view.groom.n_strands == 20
+    assert pl.view.mesh.field_data["lod"][0] == "moving"  # the cut hair's centrelines at once
     _settle(pl)
-    assert pl.hair_mesh.field_data["lod"][0] == "auto" and pl.hair_mesh is not None
-    assert np.ptp(pl.groom.spines[..., 1]) < 0.7 * np.ptp(loaded.spines[..., 1])
-    assert "modified in" in pl.hair_window.status()
-    _click(pl.hair_checkboxes["wireframe"], True)
-    assert pl.hair_actor.prop.style == "Wireframe"
+    assert pl.view.mesh.field_data["lod"][0] == "auto" and pl.view.mesh is not None
+    assert np.ptp(pl.view.groom.spines[..., 1]) < 0.7 * np.ptp(loaded.spines[..., 1])
+    assert "modified in" in pl.status()
+    _click(pl.checkboxes["wireframe"], True)
+    assert pl.view.hair_actor.prop.style == "Wireframe"
 
 
 def test_a_loaded_file_moves_and_refines_as_grown_hair_does(file_window):
     pl = file_window
-    before = pl.hair_mesh
-    style = pl.iren.interactor.GetInteractorStyle()
+    before = pl.view.mesh
+    style = pl.pl.iren.interactor.GetInteractorStyle()
     style.InvokeEvent("StartInteractionEvent")
-    assert pl.hair_mesh.field_data["lod"][0] == "moving" and not pl.hair_actor.GetVisibility()
-    pl.camera.azimuth += 60
+    assert pl.view.mesh.field_data["lod"][0] == "moving" and not pl.view.hair_actor.GetVisibility()
+    pl.pl.camera.azimuth += 60
     style.InvokeEvent("EndInteractionEvent")
-    assert pl.hair_window.refining
+    assert pl.refining
     _settle(pl)
-    assert pl.hair_mesh is not before and pl.hair_mesh.field_data["lod"][0] == "auto"
-    path = pl.hair_window.save_screenshot()
+    assert pl.view.mesh is not before and pl.view.mesh.field_data["lod"][0] == "auto"
+    path = pl.save_screenshot()
     assert path.exists() and path.with_suffix(".json").exists()
 
 
