@@ -30,11 +30,12 @@ def bench(preset: str = "fig13", views: int = 16, size=(1000, 1000), rounds: int
 
     from hairvtk import grow, load_preset
     from hairvtk.view import dataset
-    from hairvtk.view.figure import _apply_camera
+    from hairvtk.view.actors import apply_camera
     from hairvtk.view.scene import Scene
+    from hairvtk.view.scene_view import SceneView, still_picture
 
     groom = grow(load_preset(preset), tessellate=False)
-    Scene(groom, lod="auto", window_size=size).render()  # warm: EGL, imports, shaders
+    still_picture(Scene(groom, lod="auto", window_size=size))  # warm: EGL, imports, shaders
     times = {"pictures": [], "dataset": []}
     with tempfile.TemporaryDirectory() as folder:
         for r in range(rounds):
@@ -45,13 +46,14 @@ def bench(preset: str = "fig13", views: int = 16, size=(1000, 1000), rounds: int
                                            window_size=size)
             start = time.perf_counter()
             scene = Scene(drawn, lod="auto", window_size=size)
-            pl = scene.plotter(off_screen=True)
+            shown = SceneView.open(scene, off_screen=True)
+            pl = shown.plotter
             for view in cameras:
-                _apply_camera(pl, view)
-                scene.draw(pl, view)
+                apply_camera(pl, view)
+                shown.draw(view)
                 pl.render_window.Render()
                 pl.screenshot(return_img=True)
-            pl.close()
+            shown.close()
             times["pictures"].append(time.perf_counter() - start)
             start = time.perf_counter()
             dataset.write_dataset(groom, Path(folder) / f"d{r}", n_views=views, window_size=size,

@@ -45,19 +45,20 @@ def main(argv=None) -> dict:
     import hairvtk.mesh._vtk as vtk_edge
     from hairvtk import grow
     from hairvtk.groom.presets import load_preset
-    from hairvtk.view.figure import SSAA_SCALE, tile_layout
+    from hairvtk.view.pictures import SSAA_SCALE, tile_layout
     from hairvtk.view.scene import Scene
+    from hairvtk.view.scene_view import still_picture
 
     size = tuple(args.window_size)
     with threadpool_limits(1):
         groom = grow(load_preset("fig13"))
         scene = Scene(groom, window_size=size, lod=args.lod)
-        scene.render()  # warm-up: shaders, EGL
-        one_time, one = timed(scene.render, args.repeats)
+        still_picture(scene)  # warm-up: shaders, EGL
+        one_time, one = timed(lambda: still_picture(scene), args.repeats)
         real = vtk_edge.framebuffer_limit
         vtk_edge.framebuffer_limit = lambda render_window: (args.limit, args.limit)
         try:
-            tiles_time, tiled = timed(scene.render, args.repeats)
+            tiles_time, tiled = timed(lambda: still_picture(scene), args.repeats)
         finally:
             vtk_edge.framebuffer_limit = real
     side = int(args.limit / SSAA_SCALE)

@@ -23,7 +23,7 @@ the time from the release to the end of the first frame that shows the new
 hair, then to the frame at the window's full level of detail.
 
 Baseline, in the same process: the same window with
-``hair_window.coarse_while_moving = False`` (the window before issue 14: the
+``window.coarse_while_moving = False`` (the window before issue 14: the
 still mesh drawn while moving, the regrow built in full before its frame).
 With ``--against-samples-along N`` (and ``--file``), the baseline is instead
 the same window on the file read at ``N`` samples along (``load(FILE,
@@ -78,9 +78,9 @@ def _drag_command(window_id, seconds, *, step_ms=15):
     return command + ["mouseup", "1", "sleep", "0.6"]
 
 
-def orbit(pl, seconds):
+def orbit(window, seconds):
     """Drag the camera with xdotool; frames per second while moving, and the release."""
-    state = pl.hair_window
+    state, pl = window, window.pl
     events = []
     iren = pl.iren.interactor
     style = iren.GetInteractorStyle()
@@ -123,8 +123,9 @@ def orbit(pl, seconds):
             "release_to_still_s": (after[-1] - end) if after else None}
 
 
-def still_fps(pl, n=5):
+def still_fps(window, n=5):
     """The scene at rest, rendered ``n`` times (the camera nudged by 0.2 degrees)."""
+    pl = window.pl
     times, cpu = [], []
     for _ in range(n):
         pl.camera.Azimuth(0.2)
@@ -135,27 +136,27 @@ def still_fps(pl, n=5):
     return 1.0 / sorted(times)[n // 2], sorted(cpu)[n // 2]
 
 
-def regrow_latency(pl):
+def regrow_latency(window):
     """Release each slider of :data:`CHANGES` (a file: :data:`FILE_CHANGES`); seconds to the
     first new frame and to full detail."""
-    state = pl.hair_window
-    titles = [w.GetRepresentation().GetTitleText() for w in pl.slider_widgets]
-    changes = CHANGES if pl.hair_params is not None else FILE_CHANGES
+    state, pl = window, window.pl
+    titles = [w.GetRepresentation().GetTitleText() for w in state.slider_widgets]
+    changes = CHANGES if state.scene.params is not None else FILE_CHANGES
     frames = []
     tag = pl.render_window.AddObserver("EndEvent", lambda *_: frames.append(time.perf_counter()))
     shown, detailed = [], []
     try:
         for name, value in changes:
-            widget = pl.slider_widgets[titles.index(name)]
+            widget = state.slider_widgets[titles.index(name)]
             _pump(pl, lambda: not state.refining, 10)
             frames.clear()
-            before = pl.groom
+            before = state.view.groom
             t0 = time.perf_counter()
             widget.GetRepresentation().SetValue(value)
             widget.InvokeEvent("EndInteractionEvent")
             if not frames:  # the window renders once the callback returns
                 pl.render()
-            if pl.groom is before:
+            if state.view.groom is before:
                 raise RuntimeError(f"the {name} slider did not change the groom")
             shown.append(frames[0] - t0)
             _pump(pl, lambda: not state.refining, 10)
@@ -166,19 +167,18 @@ def regrow_latency(pl):
             "detail_s": sorted(detailed)[len(detailed) // 2], "runs": len(shown)}
 
 
-def where_the_time_goes(pl):
+def where_the_time_goes(window):
     """One regrow of Figure 13 split: grow (no tessellation), the moving mesh, the auto mesh."""
     from hairvtk.groom import grow
     from hairvtk.mesh.lod import as_view, level_of_detail
-    from hairvtk.view.scene import moving_mesh
 
-    params = pl.hair_params
+    params = window.scene.params
     t0 = time.perf_counter()
-    groom = grow(params, tessellate=False) if params is not None else pl.hair_scene.loaded
+    groom = grow(params, tessellate=False) if params is not None else window.scene.loaded
     t1 = time.perf_counter()
-    moving_mesh(groom)
+    level_of_detail(groom, "moving", SIZE, None)
     t2 = time.perf_counter()
-    level_of_detail(groom, "auto", SIZE, as_view(pl.camera))
+    level_of_detail(groom, "auto", SIZE, as_view(window.pl.camera))
     t3 = time.perf_counter()
     groom.surface
     t4 = time.perf_counter()
@@ -218,19 +218,19 @@ def measure(seconds, file=None, against_along=None):
         sources = {"baseline": source, "window": source}
     for mode, coarse in (("baseline", against_along is not None), ("window", True)):
         with tempfile.TemporaryDirectory() as folder:
-            pl = interactive(sources[mode], window_size=SIZE, lod="auto",
-                             screenshot_path=Path(folder) / "w.png")
+            window = interactive(sources[mode], window_size=SIZE, lod="auto",
+                                 screenshot_path=Path(folder) / "w.png")
             try:
-                pl.hair_window.coarse_while_moving = coarse
-                pl.show(title=f"hairvtk-bench-{mode}", interactive=False, auto_close=False)
-                row = orbit(pl, seconds)
-                row["still_fps"], row["still_cpu_per_frame_s"] = still_fps(pl)
-                row.update(regrow_latency(pl))
+                window.coarse_while_moving = coarse
+                window.show(title=f"hairvtk-bench-{mode}", interactive=False, auto_close=False)
+                row = orbit(window, seconds)
+                row["still_fps"], row["still_cpu_per_frame_s"] = still_fps(window)
+                row.update(regrow_latency(window))
                 if coarse:
-                    row["split"] = where_the_time_goes(pl)
+                    row["split"] = where_the_time_goes(window)
                 results[mode] = row
             finally:
-                pl.close()
+                window.close()
         print(f"  {mode}: {row['moving_fps']:.1f} frames/s moving ({row['moving_frames']} in "
               f"{row['moving_seconds']:.1f} s), {row['still_fps']:.1f} still, full look "
               f"{_seconds(row['release_to_still_s'])} after the mouse stops; regrow shown in "

@@ -6,13 +6,15 @@ What the window shows
 :class:`hairvtk.view.Scene`, whose controls are the paper's sliders for a grown groom and a
 slider for the main parameter of each modifier for every groom. While the camera moves the
 window draws each strand's centreline as a one-pixel line; when it stops, the still level of
-detail. Here the same scene, off-screen: its controls, a change, and both meshes.
+detail. Here the same scene, off-screen: its controls, a change through
+:meth:`~hairvtk.view.scene.Scene.set` (the one door every front end uses), and both meshes,
+drawn by a :class:`hairvtk.view.SceneView` (the presenter: the scene itself holds no VTK).
 """
 
 import matplotlib.pyplot as plt
 
 from hairvtk import load_preset
-from hairvtk.view import Scene
+from hairvtk.view import Scene, SceneView
 
 scene = Scene(load_preset("fig13"), window_size=(480, 360))
 for control in scene.controls():
@@ -20,12 +22,12 @@ for control in scene.controls():
         print(f"{control.group:9s} {control.name:28s} {control.label!r}")
 
 scene.set("modifier_0_tightness", 0.8)        # the window's "1. clump tightness" slider
-pl = scene.plotter()
-scene.show_moving(pl)                          # what the window draws while the camera moves
-moving = pl.screenshot(return_img=True)
-scene.refine(pl)                               # and when it stops
-still = pl.screenshot(return_img=True)
-pl.close()
+view = SceneView.open(scene)
+view.show_moving()                             # what the window draws while the camera moves
+moving = view.plotter.screenshot(return_img=True)
+view.refine()                                  # and when it stops
+still = view.plotter.screenshot(return_img=True)
+view.close()
 
 fig, axes = plt.subplots(1, 2, figsize=(10, 3.9))
 for ax, image, title in [(axes[0], moving, "while the camera moves"),
