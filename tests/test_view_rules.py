@@ -114,8 +114,8 @@ def test_figure_is_a_thin_public_face():
     from hairvtk.view import figure
 
     tree = ast.parse((VIEW / "figure.py").read_text(encoding="utf-8"))
-    public = [node.name for node in tree.body
-              if isinstance(node, (ast.FunctionDef, ast.ClassDef)) and not node.name.startswith("_")]
+    public = [node.name for node in tree.body if isinstance(node, (ast.FunctionDef, ast.ClassDef))
+              and not node.name.startswith("_")]
     assert public == ["plotter", "render", "show_groom"]
     assert all(callable(getattr(figure, name)) for name in public)
 

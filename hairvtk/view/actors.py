@@ -31,7 +31,12 @@ SSAO = {"radius": 0.08, "bias": 0.002, "kernel_size": 64, "blur": True}
 
 @contextlib.contextmanager
 def quiet(pl):
-    """No render while actors are added (pyvista renders on every ``add_mesh``/``add_text``)."""
+    """No render while actors are added (pyvista renders on every ``add_mesh``/``add_text``).
+
+    Parameters
+    ----------
+    pl : pyvista.Plotter
+    """
     saved = pl.suppress_rendering
     pl.suppress_rendering = True
     try:
@@ -196,6 +201,16 @@ def colormap_actor(pl, mesh, *, lod, color_by, wireframe=False, line_scale=1.0):
     """The hair (:data:`HAIR_ACTOR`) coloured by point array ``color_by`` through a colormap
     (:data:`COLORMAPS`), under Phong lighting; ``s`` with a scalar bar.
 
+    Parameters
+    ----------
+    pl : pyvista.Plotter
+    mesh : pyvista.PolyData
+        A level of detail, with point array ``color_by``.
+    lod : {"full", "auto", "lines"}
+    color_by : {"strand_id", "cluster_id", "s"}
+    wireframe : bool, default: False
+    line_scale : float, default: 1.0
+
     Returns
     -------
     pyvista.Actor
@@ -268,6 +283,14 @@ def moving_actor(pl, mesh, groom, look):
     :data:`MOVING_ACTOR`, hidden, one pixel wide, every point in the hair's own root-to-tip
     colour and per-strand variation.
 
+    Parameters
+    ----------
+    pl : pyvista.Plotter
+    mesh : pyvista.PolyData
+        The ``"moving"`` level of ``groom``.
+    groom : hairvtk.Groom
+    look : hairvtk.view.look.Look
+
     Returns
     -------
     pyvista.Actor
@@ -285,7 +308,13 @@ def moving_actor(pl, mesh, groom, look):
 
 
 def enable_ssao(pl, groom) -> None:
-    """pyvista's screen-space ambient occlusion (:data:`SSAO`), scaled to the groom's size."""
+    """pyvista's screen-space ambient occlusion (:data:`SSAO`), scaled to the groom's size.
+
+    Parameters
+    ----------
+    pl : pyvista.Plotter
+    groom : hairvtk.Groom
+    """
     size = float(np.ptp(np.asarray(groom.spines).reshape(-1, 3), axis=0).max()) if groom.n_strands \
         else 1.0
     pl.enable_ssao(radius=SSAO["radius"] * size, bias=SSAO["bias"] * size,

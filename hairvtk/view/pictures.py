@@ -60,7 +60,16 @@ def new_plotter(*, off_screen: bool, window_size, serial: bool = False):
 
 def supersampled(pl) -> bool:
     """Whether ``pl`` draws through VTK's SSAA pass (a frame :data:`SSAA_SCALE` times as wide
-    and tall as its window), as pyvista's ``enable_anti_aliasing("ssaa")`` sets it up."""
+    and tall as its window), as pyvista's ``enable_anti_aliasing("ssaa")`` sets it up.
+
+    Parameters
+    ----------
+    pl : pyvista.Plotter
+
+    Returns
+    -------
+    bool
+    """
     passes = getattr(pl.renderer, "_render_passes", None)  # pyvista's record of its passes
     return getattr(passes, "_ssaa_pass", None) is not None
 
@@ -82,6 +91,14 @@ def drawable_size(pl):
     The OpenGL context's own limit (:func:`hairvtk.mesh._vtk.framebuffer_limit`:
     its largest renderbuffer, texture and viewport), divided by :data:`SSAA_SCALE`
     when the picture is super-sampled. ``None`` when the context does not say.
+
+    Parameters
+    ----------
+    pl : pyvista.Plotter
+
+    Returns
+    -------
+    (int, int) or None
     """
     from ..mesh._vtk import framebuffer_limit
 
@@ -303,7 +320,18 @@ def _one_colour(image) -> bool:
 
 def hair_in_view(groom, view, window_size) -> bool:
     """Whether any point of the groom's centrelines lies in front of ``view`` and inside a
-    picture of ``window_size`` (:meth:`hairvtk.mesh.lod.View.project`)."""
+    picture of ``window_size`` (:meth:`hairvtk.mesh.lod.View.project`).
+
+    Parameters
+    ----------
+    groom : hairvtk.Groom
+    view : hairvtk.mesh.lod.View
+    window_size : (int, int)
+
+    Returns
+    -------
+    bool
+    """
     if not groom.n_strands:
         return False
     points = np.asarray(groom.spines, dtype=float).reshape(-1, 3)
@@ -352,7 +380,6 @@ def check_picture(image, groom, view, window_size, *, engine: str, reason=None) 
     raise BlankPictureError(f"{engine} gave back {what} at {window_size[0]} x {window_size[1]} "
                             f"where {groom.n_strands:,} strands should show{said}; "
                             f"nothing was written")
-
 
 
 def png_metadata(params_json: str, window_size, **options) -> dict:

@@ -4,9 +4,9 @@ simulation run live.
 The window draws the scene (:class:`~hairvtk.view.scene.Scene` of the
 animation or simulation: base, look, camera), through a
 :class:`~hairvtk.view.scene_view.SceneView`, and, while the hair moves, every
-strand's centreline (at most 8 of its spine samples, ends included, as the window's moving mesh: on the curves
-the still picture draws, so nothing jumps when play starts) as one
-polyline actor whose points are overwritten in place each frame (one array
+strand's centreline (at most 8 of its spine samples, ends included, as the
+window's moving mesh: on the curves the still picture draws, so nothing jumps
+when play starts) as one polyline actor whose points are overwritten in place each frame (one array
 copy and a ``Modified``, no new actors): 5,000 strands from 100 simulated
 guides keep well over 10 frames a second in software rendering
 (``scripts/bench_dynamics.py``). When paused, the current frame is drawn at

@@ -23,8 +23,15 @@ import json
 import numpy as np
 
 from ..mesh.lod import as_view, level_of_detail
-from .actors import (BASE_ACTOR, apply_camera, base_actor, enable_ssao, hair_actor,
-                     moving_actor, quiet)
+from .actors import (
+    BASE_ACTOR,
+    apply_camera,
+    base_actor,
+    enable_ssao,
+    hair_actor,
+    moving_actor,
+    quiet,
+)
 from .options import SERIAL_RASTER_TRIANGLES
 from .pictures import SSAA_SCALE, new_plotter, png_metadata, screenshot
 from .scene import framing_camera
@@ -32,7 +39,16 @@ from .scene import framing_camera
 
 def camera_key(camera) -> tuple:
     """What a level of detail depends on of a ``pyvista.Camera``: its position, focal point,
-    up and view angle."""
+    up and view angle.
+
+    Parameters
+    ----------
+    camera : pyvista.Camera
+
+    Returns
+    -------
+    tuple
+    """
     return (tuple(camera.position), tuple(camera.focal_point), tuple(camera.up), camera.view_angle)
 
 

@@ -298,7 +298,8 @@ def _check_memory(params):
 def build_page(app: HairApp, server):
     """The trame page: controls in a drawer, the server-rendered view beside them."""
     from trame.ui.vuetify3 import SinglePageWithDrawerLayout
-    from trame.widgets import html, vuetify3 as v3
+    from trame.widgets import html
+    from trame.widgets import vuetify3 as v3
 
     state, ctrl = server.state, server.controller
     state.update(app.values())
@@ -392,7 +393,8 @@ def remote_view(server, render_window, window_size):
     _Pictures
         The view's picture stream (:meth:`_Pictures.send` sends the view's picture).
     """
-    from trame.widgets import html, vtk as vtk_widgets
+    from trame.widgets import html
+    from trame.widgets import vtk as vtk_widgets
 
     server.enable_module({"serve": {"hairvtk": str(Path(__file__).parent)},
                           "scripts": ["hairvtk/orbit.js"], "styles": ["hairvtk/page.css"]})

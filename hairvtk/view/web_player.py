@@ -17,8 +17,16 @@ from __future__ import annotations
 import asyncio
 import sys
 
-from .web import (DEFAULT_HOST, DEFAULT_PORT, VIEW_SIZE, RejectedValue, check_address, remote_view,
-                  require_trame, run)
+from .web import (
+    DEFAULT_HOST,
+    DEFAULT_PORT,
+    VIEW_SIZE,
+    RejectedValue,
+    check_address,
+    remote_view,
+    require_trame,
+    run,
+)
 
 
 class AnimationApp:
@@ -85,7 +93,8 @@ class AnimationApp:
 def build_animation_page(app: AnimationApp, server):
     """The trame page: play, the sliders, the server-rendered view."""
     from trame.ui.vuetify3 import SinglePageWithDrawerLayout
-    from trame.widgets import html, vuetify3 as v3
+    from trame.widgets import html
+    from trame.widgets import vuetify3 as v3
 
     state, ctrl = server.state, server.controller
     state.update(app.values())

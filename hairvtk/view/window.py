@@ -17,13 +17,14 @@ from pathlib import Path
 import numpy as np
 
 from .._checks import check_choice
-from ..mesh.lod import LODS, check_window_size
 from ..groom.params import BASES
+from ..mesh.lod import LODS, check_window_size
 from .actors import quiet
 from .options import check_display
 from .pictures import png_metadata
 from .scene import Scene
 from .scene_view import SceneView
+
 #: Fraction of the interactive window's width taken by the controls on the left (the paper's).
 PANEL = 0.3
 #: Fraction of the width taken by the modifier sliders on the right.
@@ -36,7 +37,16 @@ MODIFIER_ROWS = 6
 
 
 def next_free(path: Path) -> Path:
-    """``path`` itself if free, else the first free ``stem-001.png``, ``stem-002.png``, ..."""
+    """``path`` itself if free, else the first free ``stem-001.png``, ``stem-002.png``, ...
+
+    Parameters
+    ----------
+    path : Path
+
+    Returns
+    -------
+    Path
+    """
     if not path.exists():
         return path
     for number in range(1, 100000):
@@ -54,6 +64,13 @@ class Window:
     window's plotter, :attr:`pl`); this adds the event loop: the moving mesh
     while the camera moves or a slider is dragged, the still level of detail
     :data:`SETTLE_MS` after it stops. Made by :func:`interactive`.
+
+    Parameters
+    ----------
+    view : hairvtk.view.scene_view.SceneView
+        The presenter on the window's plotter (``SceneView.open(scene, off_screen=False)``).
+    screenshot_path : str or Path
+        Where key ``s`` saves the window (numbered when it exists).
 
     Attributes
     ----------
@@ -95,19 +112,33 @@ class Window:
         return self.pl.widgets.slider_widgets
 
     def show(self, **kwargs):
-        """``pyvista.Plotter.show`` of the window (``auto_close=False`` to keep it)."""
+        """``pyvista.Plotter.show`` of the window (``auto_close=False`` to keep it).
+
+        Parameters
+        ----------
+        **kwargs
+            As for ``pyvista.Plotter.show``.
+
+        Returns
+        -------
+        object
+            What ``pyvista.Plotter.show`` returns.
+        """
         return self.pl.show(**kwargs)
 
     def close(self) -> None:
+        """Stop the window's timer and close its plotter."""
         self._cancel_timer()
         self.pl.close()
 
     @property
     def wireframe(self) -> bool:
+        """The scene's wireframe toggle."""
         return self.scene.wireframe
 
     @property
     def regrow_seconds(self) -> float:
+        """Seconds the scene's last regrow (or modifier stack) took."""
         return self.scene.regrow_seconds
 
     # -- changing the groom
@@ -119,6 +150,18 @@ class Window:
         at the window's level of detail right after (:meth:`refine`, from the event
         loop), so a slider's release shows the new groom without waiting for its
         full tessellation.
+
+        Parameters
+        ----------
+        name : str
+            A control of the scene (:meth:`hairvtk.view.scene.Scene.controls`).
+        value
+            Its new value, as :meth:`hairvtk.view.scene.Scene.set` takes it.
+
+        Returns
+        -------
+        bool
+            Whether the scene changed (``False`` too when refused: :attr:`message` says why).
         """
         start = time.perf_counter()
         groom = self.scene.groom
@@ -126,7 +169,7 @@ class Window:
             changed = self.scene.set(name, value)
         except (ValueError, TypeError) as error:
             self.message = f"not regrown: {error}"
-            self.update_text()
+            self._update_text()
             return False
         if not changed:
             return False
@@ -140,37 +183,37 @@ class Window:
             self._grown_at = start
             if self.coarse_while_moving:
                 self.view.show_moving()
-                self.update_text()
+                self._update_text()
                 pl.render()
-                self.schedule_refine(1)
+                self._schedule_refine(1)
                 return
         self.view.refine(fxaa=self.fxaa)
-        self.update_text()
+        self._update_text()
         pl.render()
 
     # -- level of detail while moving
 
-    def start_interaction(self, *_):
+    def _start_interaction(self, *_):
         """The camera starts moving (or a slider is grabbed): draw the moving mesh."""
         self.interacting = True
         self._cancel_timer()
         if self.coarse_while_moving and self.view.groom is not None:
             self.view.show_moving()
 
-    def end_interaction(self, *_):
+    def _end_interaction(self, *_):
         """The camera stopped: the full level of detail once it has been still a moment."""
         self.interacting = False
         if self.coarse_while_moving:
-            self.schedule_refine(SETTLE_MS)
+            self._schedule_refine(SETTLE_MS)
         else:
             self.refine()
 
-    def end_slider(self, *_):
+    def _end_slider(self, *_):
         """A slider was released (and the hair regrown, if its value changed): refine at once."""
         self.interacting = False
-        self.schedule_refine(1)
+        self._schedule_refine(1)
 
-    def schedule_refine(self, milliseconds):
+    def _schedule_refine(self, milliseconds):
         """Call :meth:`refine` from the event loop after ``milliseconds`` (at once without one)."""
         iren = self.pl.iren.interactor if self.pl.iren is not None else None
         if iren is None or not iren.GetInitialized():  # no event loop yet (not shown)
@@ -184,7 +227,7 @@ class Window:
             self.pl.iren.interactor.DestroyTimer(self._timer)
         self._timer = None
 
-    def on_timer(self, timer_id):
+    def _on_timer(self, timer_id):
         if self._timer is not None and timer_id == self._timer:
             self._timer = None
             self.refine()
@@ -196,6 +239,8 @@ class Window:
 
     @property
     def stale(self) -> bool:
+        """Whether the still mesh is out of date
+        (:meth:`hairvtk.view.scene_view.SceneView.stale`)."""
         return self.view.stale()
 
     def refine(self):
@@ -208,16 +253,16 @@ class Window:
         if self.view.refine(fxaa=self.fxaa):
             self.refine_seconds = time.perf_counter() - start
             self.message = f"level of detail redone in {self.refine_seconds:.2f} s"
-        self.update_text()
+        self._update_text()
         pl.render()
         if self._grown_at is not None:
             self.detail_seconds = time.perf_counter() - self._grown_at
             self._grown_at = None
-            self.update_text()
+            self._update_text()
 
     # -- controls
 
-    def slider(self, name, integer):
+    def _slider(self, name, integer):
         def callback(value):
             if self.updating:
                 return
@@ -225,7 +270,7 @@ class Window:
             self.apply(name, value)
         return callback
 
-    def modifier_slider(self, name, integer):
+    def _modifier_slider(self, name, integer):
         """A slider's callback for modifier control ``name`` (``modifier_<index>_<key>``)."""
         def callback(value):
             if self.updating:
@@ -234,19 +279,19 @@ class Window:
             self.apply(name, value)
         return callback
 
-    def style_toggle(self, state):
+    def _style_toggle(self, state):
         if not self.updating:
             self.apply("combed", bool(state))
 
-    def wireframe_toggle(self, state):
+    def _wireframe_toggle(self, state):
         if self.updating:
             return
         if self.scene.set("wireframe", bool(state)) and self.lod != "lines":
             self.view.refine(fxaa=self.fxaa)
-        self.update_text()
+        self._update_text()
         self.pl.render()
 
-    def base_toggle(self, base):
+    def _base_toggle(self, base):
         def callback(state):
             if self.updating:
                 return
@@ -271,6 +316,12 @@ class Window:
     # -- text, screenshots, level of detail
 
     def status(self) -> str:
+        """The window's text: strands and triangles, the regrow's time, the screenshot's name.
+
+        Returns
+        -------
+        str
+        """
         groom = self.view.groom
         what = "regrown" if self.scene.regrowable else "modified"
         lines = [f"{groom.n_strands:,} strands, {_count(self.view.mesh)} (lod {self.lod})",
@@ -282,13 +333,24 @@ class Window:
             lines.append(self.message)
         return "\n".join(lines)
 
-    def update_text(self):
+    def _update_text(self):
         with quiet(self.pl):
             self.pl.add_text(self.status(), position="lower_right", font_size=10, color="black",
                              name="status")
 
     def save_screenshot(self, path=None) -> Path:
-        """Save the window (widgets included) as PNG, atomically; returns the path."""
+        """Save the window (widgets included) as PNG, atomically, and its camera beside it.
+
+        Parameters
+        ----------
+        path : str or Path, optional
+            Default: :attr:`screenshot_path` (then the next free name).
+
+        Returns
+        -------
+        Path
+            The PNG written.
+        """
         from ..io import check_output_path, save_png
 
         path = check_output_path(path if path is not None else self.screenshot_path,
@@ -302,18 +364,18 @@ class Window:
         camera_file = save_camera(self.pl.camera, path.with_suffix(".json"))  # for --camera FILE
         self.message = f"saved {path} and {camera_file.name}"
         self.screenshot_path = next_free(self.screenshot_base)
-        self.update_text()
+        self._update_text()
         return path
 
-    def on_char(self, interactor, _event):
+    def _on_char(self, interactor, _event):
         # VTK's own 'w'/'s' keys switch every actor's representation: keep the toggle's.
         if interactor.GetKeySym() in ("w", "s") and self.lod != "lines":
             self.view.hair_actor.prop.style = "wireframe" if self.wireframe else "surface"
 
-    def on_render_start(self, *_):
+    def _on_render_start(self, *_):
         self._frame_start = time.perf_counter()
 
-    def on_render_end(self, *_):
+    def _on_render_end(self, *_):
         if self._frame_start is not None:
             self.frame_seconds = time.perf_counter() - self._frame_start
             self._frame_start = None
@@ -324,7 +386,7 @@ def _timer_callback(state):
     from ..mesh._vtk import VTK_INT
 
     def callback(_interactor, _event, timer_id):
-        state.on_timer(timer_id)
+        state._on_timer(timer_id)
 
     callback.CallDataType = VTK_INT
     return callback
@@ -414,18 +476,18 @@ def _window(scene, screenshot_path):
         pl.add_key_event("s", state.save_screenshot)
         if pl.iren is not None:
             iren = pl.iren.interactor
-            iren.AddObserver("CharEvent", state.on_char, -1.0)
+            iren.AddObserver("CharEvent", state._on_char, -1.0)
             iren.AddObserver("TimerEvent", _timer_callback(state))
             for source in filter(None, [iren, iren.GetInteractorStyle()]):
-                source.AddObserver("StartInteractionEvent", state.start_interaction)
-                source.AddObserver("EndInteractionEvent", state.end_interaction, -1.0)
+                source.AddObserver("StartInteractionEvent", state._start_interaction)
+                source.AddObserver("EndInteractionEvent", state._end_interaction, -1.0)
             for slider in state.slider_widgets:  # after the slider's own callback (the change)
-                slider.AddObserver("StartInteractionEvent", state.start_interaction)
-                slider.AddObserver("EndInteractionEvent", state.end_slider, -1.0)
-        pl.render_window.AddObserver("StartEvent", state.on_render_start)
-        pl.render_window.AddObserver("EndEvent", state.on_render_end)
+                slider.AddObserver("StartInteractionEvent", state._start_interaction)
+                slider.AddObserver("EndInteractionEvent", state._end_slider, -1.0)
+        pl.render_window.AddObserver("StartEvent", state._on_render_start)
+        pl.render_window.AddObserver("EndEvent", state._on_render_end)
         pl.renderer.SetUseFXAA(True)  # FXAA itself (pyvista may take this VTK for EGL and run SSAA)
-        state.update_text()
+        state._update_text()
     except BaseException:
         pl.close()
         raise
@@ -440,7 +502,7 @@ def _add_controls(pl, state, scene):
         for row, control in enumerate(params):
             value = getattr(scene.params, control.name)
             y = 0.93 - 0.115 * row
-            pl.add_slider_widget(state.slider(control.name, control.integer),
+            pl.add_slider_widget(state._slider(control.name, control.integer),
                                  [control.low, control.high], value=value, title=control.name,
                                  pointa=(0.02, y), pointb=(0.26, y), interaction_event="end",
                                  title_height=0.018, fmt="%.0f" if control.integer else "%.1f",
@@ -449,7 +511,7 @@ def _add_controls(pl, state, scene):
         modifiers = [c for c in controls if c.group == "modifier" and c.main][:MODIFIER_ROWS]
         for row, control in enumerate(modifiers):  # the stack's main parameters, top right
             y = 0.93 - 0.115 * row
-            pl.add_slider_widget(state.modifier_slider(control.name, control.integer),
+            pl.add_slider_widget(state._modifier_slider(control.name, control.integer),
                                  [control.low, control.high], value=values[control.name],
                                  title=control.label, pointa=(1.0 - RIGHT_PANEL + 0.02, y),
                                  pointb=(0.98, y),
@@ -459,12 +521,12 @@ def _add_controls(pl, state, scene):
         size, gap, x = 24, 34, 12
         boxes = []
         if scene.regrowable:
-            boxes.append(("combed", scene.params.style == "combed", state.style_toggle,
+            boxes.append(("combed", scene.params.style == "combed", state._style_toggle,
                           "combed (off: messy)"))
-        boxes.append(("wireframe", scene.wireframe, state.wireframe_toggle,
+        boxes.append(("wireframe", scene.wireframe, state._wireframe_toggle,
                       "wireframe (off: smooth)"))
         if scene.regrowable:
-            boxes += [(base, scene.params.base == base, state.base_toggle(base), f"base: {base}")
+            boxes += [(base, scene.params.base == base, state._base_toggle(base), f"base: {base}")
                       for base in BASES]
         for row, (name, value, callback, label) in enumerate(reversed(boxes)):
             y = 12 + gap * row
