@@ -82,7 +82,7 @@ class SceneView:
     >>> from hairvtk.view.scene import Scene
     >>> view = SceneView.open(Scene(HairParams(clusters=2, strands_per_cluster=3, parts=4),
     ...                             window_size=(64, 48)), anti_aliasing=False)
-    >>> view.mesh.field_data["lod"][0], view.moving
+    >>> str(view.mesh.field_data["lod"][0]), view.moving
     ('auto', False)
     >>> view.show_moving(); view.moving, view.refine()
     (True, False)
