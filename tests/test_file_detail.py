@@ -302,7 +302,7 @@ def test_the_page_draws_the_same_mesh(curly):
     polylines, _ = file_polylines(path)
     app = HairApp(groom=command_groom(path, "serve"), window_size=WINDOW)
     try:
-        lines, view = auto_centrelines(app.pl.hair_mesh), app.pl.hair_view
+        lines, view = auto_centrelines(app.view.mesh), app.view.camera
     finally:
         app.close()
     assert worst_on_screen(lines, polylines, view, range(0, len(polylines), 6))[1] \

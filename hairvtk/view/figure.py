@@ -170,9 +170,17 @@ def show_groom(groom, **kwargs):
     ``return_img``, ``return_cpos``, ...). ``off_screen`` defaults to
     ``pyvista.OFF_SCREEN``, and to ``True`` without a display.
 
+    Parameters
+    ----------
+    groom : hairvtk.Groom, HairParams, str or Path
+        As for :func:`plotter`.
+    **kwargs
+        :func:`plotter`'s options, then ``pyvista.Plotter.show``'s.
+
     Returns
     -------
-    What ``pyvista.Plotter.show`` returns.
+    object
+        What ``pyvista.Plotter.show`` returns.
     """
     import inspect
 

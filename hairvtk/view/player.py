@@ -126,6 +126,11 @@ class Player:
         """Set the scene's control ``name`` (:meth:`hairvtk.view.scene.Scene.set`: ``time``,
         ``wind_x``, ``wind_z``, ``gravity``) and show the frame it makes.
 
+        Parameters
+        ----------
+        name : str
+        value : float
+
         Returns
         -------
         bool

@@ -290,7 +290,16 @@ class Scene:
         return controls
 
     def control(self, name) -> Control | None:
-        """The control named ``name`` (:meth:`controls`), or None."""
+        """The control named ``name`` (:meth:`controls`), or None.
+
+        Parameters
+        ----------
+        name : str
+
+        Returns
+        -------
+        Control or None
+        """
         return next((c for c in self.controls() if c.name == name), None)
 
     def motion_controls(self) -> list[Control]:
