@@ -153,9 +153,9 @@ def test_stitched_tiles_under_ssaa_differ_as_a_quarter_pixel_shift_does(monkeypa
     scene = Scene(groom, window_size=SIZE, lod=lod, **options)
     one = still_picture(scene)
     view = scene.view()
-    shifted = Scene(groom, window_size=SIZE, lod=lod, camera=dataclasses.replace(
+    shifted = still_picture(Scene(groom, window_size=SIZE, lod=lod, camera=dataclasses.replace(
         view, window_center=(view.window_center[0] + 0.5 / SIZE[0],
-                             view.window_center[1] + 0.5 / SIZE[1]))).render()
+                             view.window_center[1] + 0.5 / SIZE[1]))))
     _limited(monkeypatch, SMALL_LIMIT)
     stitched = still_picture(scene)
     quarter = _mean_difference(one, shifted)
