@@ -195,7 +195,7 @@ def _checked_view(position, focal_point, up, view_angle, parallel_scale) -> View
 
 #: Smallest and largest picture width and height, in pixels. The largest is a poster's (a
 #: 16384 x 16384 RGB picture is 768 MiB), not the OpenGL context's limit: off-screen pictures
-#: above that are drawn in tiles and stitched (:func:`hairvtk.view.figure.screenshot`).
+#: above that are drawn in tiles and stitched (:func:`hairvtk.view.pictures.screenshot`).
 WINDOW_LIMITS = (16, 16384)
 
 
