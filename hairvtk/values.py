@@ -663,67 +663,38 @@ def _gib(n_bytes: float) -> str:
     return f"{n_bytes / 2**30:.3g} GiB"
 
 
-# ---------------------------------------------------------------- a page's controls
-
 
 def control_value(value, kind: str, name: str, *, integer: bool = False, choices=()):
-    """The value of a control of ``kind`` from what a page sent, read as the command line reads.
-
-    A browser sends numbers, text, booleans, or anything at all: this types
-    them (the scene then checks them, as it checks every front end's).
+    """A page's value for a control of ``kind``, read as the command line reads its options.
 
     Parameters
     ----------
-    value
-        What the page sent.
+    value : object
     kind : {"slider", "toggle", "choice", "color"}
-        A slider takes a number or its text (``"1e1"``, as ``--parts 1e1``), read by
-        :func:`parse_int` (``integer``) or :func:`parse_float`; a toggle ``True`` or
-        ``False``; a choice one of ``choices``; a colour the text :func:`parse_color`
-        reads, or one of ``choices`` (palette names), ``""`` for none.
+        A number or its text (``"1e1"``, as ``--parts 1e1``); ``True`` or ``False``; one
+        of ``choices``; a colour :func:`parse_color` reads, a palette of ``choices`` or "".
     name : str
-        What the messages call it (an option, ``--parts``, or the control's name).
+        What the messages call it (``--parts``, or the control's name).
     integer : bool, default: False
     choices : sequence of str, default: ()
 
     Returns
     -------
-    int, float, bool or str
-        A colour's text comes back stripped (None for ``""``).
-
-    Raises
-    ------
-    TextError
-        One line naming ``name`` and the value.
-
-    Examples
-    --------
-    >>> control_value("1e1", "slider", "--parts", integer=True)
-    10
-    >>> control_value(0.25, "slider", "modifier_2_fraction")
-    0.25
-    >>> control_value(1, "toggle", "wireframe")
-    Traceback (most recent call last):
-    ...
-    hairvtk.values.TextError: wireframe must be true or false, got 1
+    int, float, bool, str or None
     """
     if kind == "slider":
         if isinstance(value, bool) or not isinstance(value, (int, float, str)) \
                 or (isinstance(value, str) and len(value) > MAX_TEXT):
             raise TextError(f"{name} must be a number, got {_show(value)}")
-        text = value if isinstance(value, str) else repr(value)
-        return parse_int(text, name) if integer else parse_float(text, name)
+        return (parse_int if integer else parse_float)(
+            value if isinstance(value, str) else repr(value), name)
     if kind == "toggle":
         if not isinstance(value, bool):
             raise TextError(f"{name} must be true or false, got {_show(value)}")
         return value
     if kind == "choice":
         return parse_choice(value, name, choices)
-    if kind == "color":
-        if isinstance(value, str) and value.strip().lower() in choices:
-            return value.strip()
-        if isinstance(value, str) and not value.strip():
-            return None
-        parse_color(value, name)
-        return value.strip()
-    raise ValueError(f"kind must be slider, toggle, choice or color, got {_show(kind)}")
+    if isinstance(value, str) and (value.strip().lower() in choices or not value.strip()):
+        return value.strip() or None  # a palette's name, or none: the groom's own colour
+    parse_color(value, name)
+    return value.strip()

@@ -51,12 +51,7 @@ BESIDE = {
 #: Imports against the order, allowed: ``(importer, imported): reason``.
 ALLOWED_IMPORTS = {}
 #: Import cycles allowed: ``frozenset of modules: reason``.
-ALLOWED_CYCLES = {
-    frozenset({"hairvtk.view.figure", "hairvtk.view.pbr", "hairvtk.view.scene"}):
-        "Scene (scene.py) is model and presenter in one and takes figure.py's private drawing "
-        "helpers, while figure.py and pbr.py make Scenes; issue 31 section 1 (branch "
-        "i31-view) splits it into a scene model and its presenter",
-}
+ALLOWED_CYCLES = {}
 
 
 def _module_name(path: Path) -> str:
