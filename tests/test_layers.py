@@ -238,11 +238,6 @@ def test_the_groom_layer_reads_no_mesh_file_and_attaches_nothing_itself():
 MAX_LINES = 700
 #: Modules over :data:`MAX_LINES`, each with its reason (the list only shrinks).
 LONG_MODULES = {
-    "view/figure.py": "issue 31 section 1 (i31-view) makes it a thin public face",
-    "view/scene.py": "issue 31 section 1 (i31-view) splits it into the scene model and its "
-                     "presenter",
-    "view/web.py": "issue 31 section 2 (i31-view) shrinks HairApp to the page's layout and "
-                   "bindings",
     "mesh/lod.py": "issue 31 section 1 (i31-view) moves the moving mesh into it and owns it "
                    "meanwhile",
 }
