@@ -87,12 +87,13 @@ def test_it_is_a_real_window_with_the_papers_sliders(window):
 
 
 def test_creating_the_sliders_does_not_regrow(tmp_path, monkeypatch):
-    import hairvtk.groom
+    import hairvtk.mesh.grooms
     from hairvtk.view import interactive
 
     calls = []
-    real = hairvtk.groom.grow
-    monkeypatch.setattr(hairvtk.groom, "grow", lambda p, **k: calls.append(p) or real(p, **k))
+    real = hairvtk.mesh.grooms.grow  # what a scene grows with
+    monkeypatch.setattr(hairvtk.mesh.grooms, "grow",
+                        lambda p, **k: calls.append(p) or real(p, **k))
     pl = interactive(PARAMS, window_size=SIZE, screenshot_path=tmp_path / "w.png")
     try:
         assert len(calls) == 1
