@@ -6,10 +6,10 @@ An OpenGL context draws frames up to a size of its own (16384 pixels a side unde
 llvmpipe), and super-sampling draws a frame sqrt(5) times as wide and tall as the picture, so
 one frame holds a picture up to 7327 pixels a side. A larger picture, up to 16384 x 16384 (an A0
 poster at 300 dpi is 9933 x 14043), is drawn in tiles, each a window onto the same projection
-(:func:`hairvtk.view.figure.tile_layout`), and stitched: ``hairvtk render --window-size 9933
+(:func:`hairvtk.view.pictures.tile_layout`), and stitched: ``hairvtk render --window-size 9933
 14043 -o poster.png``. Here the poster's layout is drawn over a small picture of the same
 groom at the poster's shape. And a picture that comes back of one colour where the hair lies in
-view is refused (:func:`hairvtk.view.figure.check_picture`), never written.
+view is refused (:func:`hairvtk.view.pictures.check_picture`), never written.
 """
 
 import matplotlib.pyplot as plt
@@ -19,7 +19,7 @@ from matplotlib.patches import Rectangle
 from hairvtk import grow, load_preset
 from hairvtk.view import render
 from hairvtk.view.camera import resolve_camera
-from hairvtk.view.figure import check_picture, tile_layout
+from hairvtk.view.pictures import check_picture, tile_layout
 from hairvtk.view.options import BlankPictureError
 
 poster, frame_limit, scale = (9933, 14043), (7327, 7327), 30
