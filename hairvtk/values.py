@@ -661,3 +661,40 @@ def check_memory(params: HairParams, *, output: str = "tubes") -> int:
 
 def _gib(n_bytes: float) -> str:
     return f"{n_bytes / 2**30:.3g} GiB"
+
+
+
+def control_value(value, kind: str, name: str, *, integer: bool = False, choices=()):
+    """A page's value for a control of ``kind``, read as the command line reads its options.
+
+    Parameters
+    ----------
+    value : object
+    kind : {"slider", "toggle", "choice", "color"}
+        A number or its text (``"1e1"``, as ``--parts 1e1``); ``True`` or ``False``; one
+        of ``choices``; a colour :func:`parse_color` reads, a palette of ``choices`` or "".
+    name : str
+        What the messages call it (``--parts``, or the control's name).
+    integer : bool, default: False
+    choices : sequence of str, default: ()
+
+    Returns
+    -------
+    int, float, bool, str or None
+    """
+    if kind == "slider":
+        if isinstance(value, bool) or not isinstance(value, (int, float, str)) \
+                or (isinstance(value, str) and len(value) > MAX_TEXT):
+            raise TextError(f"{name} must be a number, got {_show(value)}")
+        return (parse_int if integer else parse_float)(
+            value if isinstance(value, str) else repr(value), name)
+    if kind == "toggle":
+        if not isinstance(value, bool):
+            raise TextError(f"{name} must be true or false, got {_show(value)}")
+        return value
+    if kind == "choice":
+        return parse_choice(value, name, choices)
+    if isinstance(value, str) and (value.strip().lower() in choices or not value.strip()):
+        return value.strip() or None  # a palette's name, or none: the groom's own colour
+    parse_color(value, name)
+    return value.strip()

@@ -2,7 +2,10 @@
 
 ``hairvtk.view.interactive`` and ``hairvtk.view.show`` are these functions;
 the window is made without ``VTK_DEFAULT_OPENGL_WINDOW`` and needs a display
-(Xvfb in the tests).
+(Xvfb in the tests). A :class:`Window` is the window's state and event loop: it
+changes its :class:`~hairvtk.view.scene.Scene` only through
+:meth:`~hairvtk.view.scene.Scene.set` and draws it through a
+:class:`~hairvtk.view.scene_view.SceneView`.
 """
 
 from __future__ import annotations
@@ -14,14 +17,14 @@ from pathlib import Path
 import numpy as np
 
 from .._checks import check_choice
-from ..mesh.lod import LODS, check_window_size
 from ..groom.params import BASES
-from .figure import _metadata
+from ..mesh.lod import LODS, check_window_size
+from .actors import quiet
 from .options import check_display
-from .scene import PARAM_SLIDERS, Scene, next_free as _next_free, quiet as _quiet
+from .pictures import png_metadata
+from .scene import Scene
+from .scene_view import SceneView
 
-#: The interactive window's sliders, in the paper's order: name, range, integer?
-SLIDERS = PARAM_SLIDERS
 #: Fraction of the interactive window's width taken by the controls on the left (the paper's).
 PANEL = 0.3
 #: Fraction of the width taken by the modifier sliders on the right.
@@ -33,26 +36,66 @@ SETTLE_MS = 150
 MODIFIER_ROWS = 6
 
 
-class _Window:
-    """State and callbacks of the interactive window (kept on the plotter as ``hair_window``).
+def next_free(path: Path) -> Path:
+    """``path`` itself if free, else the first free ``stem-001.png``, ``stem-002.png``, ...
 
-    What is drawn is the :class:`~hairvtk.view.scene.Scene`'s (``scene``); this
-    adds the event loop: the moving mesh while the camera moves or a slider is
-    dragged, the still level of detail :data:`SETTLE_MS` after it stops.
+    Parameters
+    ----------
+    path : Path
+
+    Returns
+    -------
+    Path
+    """
+    if not path.exists():
+        return path
+    for number in range(1, 100000):
+        candidate = path.with_name(f"{path.stem}-{number:03d}{path.suffix}")
+        if not candidate.exists():
+            return candidate
+    raise ValueError(f"screenshot_path: no free name left beside {str(path)!r}")
+
+
+class Window:
+    """The interactive window: its scene, the presenter drawing it, its controls and event loop.
+
+    What is drawn is the :class:`~hairvtk.view.scene.Scene`'s (:attr:`scene`),
+    through :attr:`view` (a :class:`~hairvtk.view.scene_view.SceneView` on the
+    window's plotter, :attr:`pl`); this adds the event loop: the moving mesh
+    while the camera moves or a slider is dragged, the still level of detail
+    :data:`SETTLE_MS` after it stops. Made by :func:`interactive`.
+
+    Parameters
+    ----------
+    view : hairvtk.view.scene_view.SceneView
+        The presenter on the window's plotter (``SceneView.open(scene, off_screen=False)``).
+    screenshot_path : str or Path
+        Where key ``s`` saves the window (numbered when it exists).
+
+    Attributes
+    ----------
+    pl : pyvista.Plotter
+        The window's plotter (``show``, ``close``, ``camera``, ``iren``, ...).
+    view : hairvtk.view.scene_view.SceneView
+    scene : hairvtk.view.scene.Scene
+    checkboxes : dict
+        Checkbox widgets by name (``combed``, ``wireframe``, the bases).
     """
 
-    def __init__(self, pl, scene, screenshot_path):
-        self.pl = pl
-        self.scene = scene
+    def __init__(self, view, screenshot_path):
+        self.view = view
+        self.pl = view.plotter
+        self.scene = scene = view.scene
+        self.checkboxes = {}
         self.window_size = scene.window_size
         self.lod = scene.lod
         self.screenshot_base = Path(screenshot_path)
-        self.screenshot_path = _next_free(self.screenshot_base)
+        self.screenshot_path = next_free(self.screenshot_base)
         self.frame_seconds = None
         self.message = ""
         self.updating = False
         self._frame_start = None
-        #: Draw :func:`moving_mesh` while the camera moves or a slider is dragged, and after a
+        #: Draw the moving mesh while the camera moves or a slider is dragged, and after a
         #: regrow until the full level of detail is ready (``False``: the old window, always the
         #: full one; ``scripts/bench_window.py`` measures both).
         self.coarse_while_moving = True
@@ -64,11 +107,38 @@ class _Window:
         self._grown_at = None
 
     @property
+    def slider_widgets(self) -> list:
+        """The slider widgets, in the order they were added."""
+        return self.pl.widgets.slider_widgets
+
+    def show(self, **kwargs):
+        """``pyvista.Plotter.show`` of the window (``auto_close=False`` to keep it).
+
+        Parameters
+        ----------
+        **kwargs
+            As for ``pyvista.Plotter.show``.
+
+        Returns
+        -------
+        object
+            What ``pyvista.Plotter.show`` returns.
+        """
+        return self.pl.show(**kwargs)
+
+    def close(self) -> None:
+        """Stop the window's timer and close its plotter."""
+        self._cancel_timer()
+        self.pl.close()
+
+    @property
     def wireframe(self) -> bool:
+        """The scene's wireframe toggle."""
         return self.scene.wireframe
 
     @property
     def regrow_seconds(self) -> float:
+        """Seconds the scene's last regrow (or modifier stack) took."""
         return self.scene.regrow_seconds
 
     # -- changing the groom
@@ -76,10 +146,22 @@ class _Window:
     def apply(self, name, value) -> bool:
         """Set a scene control and show the result; on a bad value keep the hair and say why.
 
-        A new groom is drawn at once as :func:`moving_mesh` (its centrelines), and
+        A new groom is drawn at once as its moving mesh (its centrelines), and
         at the window's level of detail right after (:meth:`refine`, from the event
         loop), so a slider's release shows the new groom without waiting for its
         full tessellation.
+
+        Parameters
+        ----------
+        name : str
+            A control of the scene (:meth:`hairvtk.view.scene.Scene.controls`).
+        value
+            Its new value, as :meth:`hairvtk.view.scene.Scene.set` takes it.
+
+        Returns
+        -------
+        bool
+            Whether the scene changed (``False`` too when refused: :attr:`message` says why).
         """
         start = time.perf_counter()
         groom = self.scene.groom
@@ -87,7 +169,7 @@ class _Window:
             changed = self.scene.set(name, value)
         except (ValueError, TypeError) as error:
             self.message = f"not regrown: {error}"
-            self.update_text()
+            self._update_text()
             return False
         if not changed:
             return False
@@ -100,71 +182,38 @@ class _Window:
         if self.scene.groom is not groom:
             self._grown_at = start
             if self.coarse_while_moving:
-                self.scene.show_moving(pl)
-                self.update_text()
+                self.view.show_moving()
+                self._update_text()
                 pl.render()
-                self.schedule_refine(1)
+                self._schedule_refine(1)
                 return
-        self.scene.refine(pl, fxaa=self.fxaa)
-        self.update_text()
+        self.view.refine(fxaa=self.fxaa)
+        self._update_text()
         pl.render()
-
-    def regrow(self, params, *, reframe=False):
-        """Grow ``params`` and show it (a grown groom's window); ``False`` if refused."""
-        start = time.perf_counter()
-        groom = self.scene.groom
-        try:
-            changed = self.scene.set_params(params)
-        except ValueError as error:
-            self.message = f"not regrown: {error}"
-            self.update_text()
-            return False
-        self.scene.reframe = self.scene.reframe or reframe
-        if changed:
-            self.message = ""
-            self._show_change(start, groom)
-        return True
-
-    def change(self, **changes):
-        """Regrow with some fields changed, unless they are already the current values."""
-        params = self.scene.params
-        if params is None:
-            self.message = "not regrown: this groom was loaded from a file"
-            self.update_text()
-            return False
-        if all(getattr(params, key) == value for key, value in changes.items()):
-            return False
-        try:
-            new = params.replace(**changes)
-        except ValueError as error:
-            self.message = f"not regrown: {error}"
-            self.update_text()
-            return False
-        return self.regrow(new, reframe="base" in changes)
 
     # -- level of detail while moving
 
-    def start_interaction(self, *_):
+    def _start_interaction(self, *_):
         """The camera starts moving (or a slider is grabbed): draw the moving mesh."""
         self.interacting = True
         self._cancel_timer()
-        if self.coarse_while_moving and self.pl.groom is not None:
-            self.scene.show_moving(self.pl)
+        if self.coarse_while_moving and self.view.groom is not None:
+            self.view.show_moving()
 
-    def end_interaction(self, *_):
+    def _end_interaction(self, *_):
         """The camera stopped: the full level of detail once it has been still a moment."""
         self.interacting = False
         if self.coarse_while_moving:
-            self.schedule_refine(SETTLE_MS)
+            self._schedule_refine(SETTLE_MS)
         else:
             self.refine()
 
-    def end_slider(self, *_):
+    def _end_slider(self, *_):
         """A slider was released (and the hair regrown, if its value changed): refine at once."""
         self.interacting = False
-        self.schedule_refine(1)
+        self._schedule_refine(1)
 
-    def schedule_refine(self, milliseconds):
+    def _schedule_refine(self, milliseconds):
         """Call :meth:`refine` from the event loop after ``milliseconds`` (at once without one)."""
         iren = self.pl.iren.interactor if self.pl.iren is not None else None
         if iren is None or not iren.GetInitialized():  # no event loop yet (not shown)
@@ -178,7 +227,7 @@ class _Window:
             self.pl.iren.interactor.DestroyTimer(self._timer)
         self._timer = None
 
-    def on_timer(self, timer_id):
+    def _on_timer(self, timer_id):
         if self._timer is not None and timer_id == self._timer:
             self._timer = None
             self.refine()
@@ -186,32 +235,34 @@ class _Window:
     @property
     def refining(self) -> bool:
         """Whether the full level of detail is still to be drawn."""
-        return self._timer is not None or self.scene.moving(self.pl)
+        return self._timer is not None or self.view.moving
 
     @property
     def stale(self) -> bool:
-        return self.scene.stale(self.pl)
+        """Whether the still mesh is out of date
+        (:meth:`hairvtk.view.scene_view.SceneView.stale`)."""
+        return self.view.stale()
 
     def refine(self):
         """Draw the still level of detail: rebuilt for a new groom, or ``auto`` for a new camera."""
         pl = self.pl
         self._cancel_timer()
-        if self.interacting or pl.groom is None:
+        if self.interacting or self.view.groom is None:
             return
         start = time.perf_counter()
-        if self.scene.refine(pl, fxaa=self.fxaa):
+        if self.view.refine(fxaa=self.fxaa):
             self.refine_seconds = time.perf_counter() - start
             self.message = f"level of detail redone in {self.refine_seconds:.2f} s"
-        self.update_text()
+        self._update_text()
         pl.render()
         if self._grown_at is not None:
             self.detail_seconds = time.perf_counter() - self._grown_at
             self._grown_at = None
-            self.update_text()
+            self._update_text()
 
     # -- controls
 
-    def slider(self, name, integer):
+    def _slider(self, name, integer):
         def callback(value):
             if self.updating:
                 return
@@ -219,7 +270,7 @@ class _Window:
             self.apply(name, value)
         return callback
 
-    def modifier_slider(self, name, integer):
+    def _modifier_slider(self, name, integer):
         """A slider's callback for modifier control ``name`` (``modifier_<index>_<key>``)."""
         def callback(value):
             if self.updating:
@@ -228,19 +279,19 @@ class _Window:
             self.apply(name, value)
         return callback
 
-    def style_toggle(self, state):
+    def _style_toggle(self, state):
         if not self.updating:
             self.apply("combed", bool(state))
 
-    def wireframe_toggle(self, state):
+    def _wireframe_toggle(self, state):
         if self.updating:
             return
         if self.scene.set("wireframe", bool(state)) and self.lod != "lines":
-            self.scene.refine(self.pl, fxaa=self.fxaa)
-        self.update_text()
+            self.view.refine(fxaa=self.fxaa)
+        self._update_text()
         self.pl.render()
 
-    def base_toggle(self, base):
+    def _base_toggle(self, base):
         def callback(state):
             if self.updating:
                 return
@@ -256,18 +307,24 @@ class _Window:
     def _set_base_boxes(self, base):
         self.updating = True
         try:
-            for name in self.pl.hair_checkboxes:
+            for name in self.checkboxes:
                 if name in BASES:
-                    self.pl.hair_checkboxes[name].GetRepresentation().SetState(int(name == base))
+                    self.checkboxes[name].GetRepresentation().SetState(int(name == base))
         finally:
             self.updating = False
 
     # -- text, screenshots, level of detail
 
     def status(self) -> str:
-        groom = self.pl.groom
+        """The window's text: strands and triangles, the regrow's time, the screenshot's name.
+
+        Returns
+        -------
+        str
+        """
+        groom = self.view.groom
         what = "regrown" if self.scene.regrowable else "modified"
-        lines = [f"{groom.n_strands:,} strands, {_count(self.pl.hair_mesh)} (lod {self.lod})",
+        lines = [f"{groom.n_strands:,} strands, {_count(self.view.mesh)} (lod {self.lod})",
                  f"{what} in {self.regrow_seconds:.2f} s"
                  + (f" (full detail {self.detail_seconds:.2f} s)" if self.detail_seconds else "")
                  + (f", last frame {self.frame_seconds:.2f} s" if self.frame_seconds else ""),
@@ -276,37 +333,49 @@ class _Window:
             lines.append(self.message)
         return "\n".join(lines)
 
-    def update_text(self):
-        with _quiet(self.pl):
+    def _update_text(self):
+        with quiet(self.pl):
             self.pl.add_text(self.status(), position="lower_right", font_size=10, color="black",
                              name="status")
 
     def save_screenshot(self, path=None) -> Path:
-        """Save the window (widgets included) as PNG, atomically; returns the path."""
+        """Save the window (widgets included) as PNG, atomically, and its camera beside it.
+
+        Parameters
+        ----------
+        path : str or Path, optional
+            Default: :attr:`screenshot_path` (then the next free name).
+
+        Returns
+        -------
+        Path
+            The PNG written.
+        """
         from ..io import check_output_path, save_png
 
         path = check_output_path(path if path is not None else self.screenshot_path,
                                  suffixes={".png"}, name="screenshot")
         image = np.asarray(self.pl.screenshot(return_img=True))[..., :3].copy()
-        save_png(path, image, metadata=_metadata(self.pl.groom.describe(), image.shape[1::-1],
-                                                 lod=self.lod, wireframe=self.wireframe))
+        save_png(path, image, metadata=png_metadata(self.view.groom.describe(),
+                                                    image.shape[1::-1], lod=self.lod,
+                                                    wireframe=self.wireframe))
         from .camera import save_camera
 
         camera_file = save_camera(self.pl.camera, path.with_suffix(".json"))  # for --camera FILE
         self.message = f"saved {path} and {camera_file.name}"
-        self.screenshot_path = _next_free(self.screenshot_base)
-        self.update_text()
+        self.screenshot_path = next_free(self.screenshot_base)
+        self._update_text()
         return path
 
-    def on_char(self, interactor, _event):
+    def _on_char(self, interactor, _event):
         # VTK's own 'w'/'s' keys switch every actor's representation: keep the toggle's.
         if interactor.GetKeySym() in ("w", "s") and self.lod != "lines":
-            self.pl.hair_actor.prop.style = "wireframe" if self.wireframe else "surface"
+            self.view.hair_actor.prop.style = "wireframe" if self.wireframe else "surface"
 
-    def on_render_start(self, *_):
+    def _on_render_start(self, *_):
         self._frame_start = time.perf_counter()
 
-    def on_render_end(self, *_):
+    def _on_render_end(self, *_):
         if self._frame_start is not None:
             self.frame_seconds = time.perf_counter() - self._frame_start
             self._frame_start = None
@@ -317,7 +386,7 @@ def _timer_callback(state):
     from ..mesh._vtk import VTK_INT
 
     def callback(_interactor, _event, timer_id):
-        state.on_timer(timer_id)
+        state._on_timer(timer_id)
 
     callback.CallDataType = VTK_INT
     return callback
@@ -364,7 +433,7 @@ def interactive(groom, *, window_size=(1280, 900), lod: str = "auto", screenshot
         The still level of detail; ``"auto"`` is rebuilt for the new camera when
         a rotation ends. While the camera moves (and a slider is dragged), and
         after a change until the still mesh is ready, the window draws
-        :func:`moving_mesh` instead.
+        the ``"moving"`` level of :func:`hairvtk.mesh.lod.level_of_detail` instead.
     screenshot_path : str or Path, optional
     look : hairvtk.view.look.Look, optional
         Colours and shading (:func:`hairvtk.view.look.make_look`; default: hair shading).
@@ -374,10 +443,11 @@ def interactive(groom, *, window_size=(1280, 900), lod: str = "auto", screenshot
 
     Returns
     -------
-    pyvista.Plotter
-        With ``hair_scene`` (the :class:`~hairvtk.view.scene.Scene`), ``hair_params``
-        (current parameters, None for a loaded groom), ``groom``, ``hair_checkboxes``
-        (name -> widget), ``hair_window`` (state; ``hair_window.save_screenshot()``).
+    Window
+        Its ``pl`` (the plotter: ``window.show()``, ``window.close()``), ``scene``
+        (:class:`~hairvtk.view.scene.Scene`), ``view`` (the
+        :class:`~hairvtk.view.scene_view.SceneView` drawing it), ``checkboxes``
+        (name -> widget), ``save_screenshot()``.
     """
     from ..io import check_output_path
     from .camera import check_camera
@@ -397,31 +467,31 @@ def interactive(groom, *, window_size=(1280, 900), lod: str = "auto", screenshot
 def _window(scene, screenshot_path):
     """The window of ``scene`` (see :func:`interactive`)."""
     right = RIGHT_PANEL if any(c.group == "modifier" and c.main for c in scene.controls()) else 0.0
-    pl = scene.plotter(off_screen=False, margins=(PANEL if scene.regrowable else 0.0, right))
+    view = SceneView.open(scene, off_screen=False,
+                          margins=(PANEL if scene.regrowable else 0.0, right))
+    pl = view.plotter
     try:
-        state = _Window(pl, scene, screenshot_path)
-        pl.hair_window = state
-        pl.hair_checkboxes = {}
+        state = Window(view, screenshot_path)
         _add_controls(pl, state, scene)
         pl.add_key_event("s", state.save_screenshot)
         if pl.iren is not None:
             iren = pl.iren.interactor
-            iren.AddObserver("CharEvent", state.on_char, -1.0)
+            iren.AddObserver("CharEvent", state._on_char, -1.0)
             iren.AddObserver("TimerEvent", _timer_callback(state))
             for source in filter(None, [iren, iren.GetInteractorStyle()]):
-                source.AddObserver("StartInteractionEvent", state.start_interaction)
-                source.AddObserver("EndInteractionEvent", state.end_interaction, -1.0)
-            for slider in pl.slider_widgets:  # after the slider's own callback (the change)
-                slider.AddObserver("StartInteractionEvent", state.start_interaction)
-                slider.AddObserver("EndInteractionEvent", state.end_slider, -1.0)
-        pl.render_window.AddObserver("StartEvent", state.on_render_start)
-        pl.render_window.AddObserver("EndEvent", state.on_render_end)
+                source.AddObserver("StartInteractionEvent", state._start_interaction)
+                source.AddObserver("EndInteractionEvent", state._end_interaction, -1.0)
+            for slider in state.slider_widgets:  # after the slider's own callback (the change)
+                slider.AddObserver("StartInteractionEvent", state._start_interaction)
+                slider.AddObserver("EndInteractionEvent", state._end_slider, -1.0)
+        pl.render_window.AddObserver("StartEvent", state._on_render_start)
+        pl.render_window.AddObserver("EndEvent", state._on_render_end)
         pl.renderer.SetUseFXAA(True)  # FXAA itself (pyvista may take this VTK for EGL and run SSAA)
-        state.update_text()
+        state._update_text()
     except BaseException:
         pl.close()
         raise
-    return pl
+    return state
 
 
 def _add_controls(pl, state, scene):
@@ -432,7 +502,7 @@ def _add_controls(pl, state, scene):
         for row, control in enumerate(params):
             value = getattr(scene.params, control.name)
             y = 0.93 - 0.115 * row
-            pl.add_slider_widget(state.slider(control.name, control.integer),
+            pl.add_slider_widget(state._slider(control.name, control.integer),
                                  [control.low, control.high], value=value, title=control.name,
                                  pointa=(0.02, y), pointb=(0.26, y), interaction_event="end",
                                  title_height=0.018, fmt="%.0f" if control.integer else "%.1f",
@@ -441,7 +511,7 @@ def _add_controls(pl, state, scene):
         modifiers = [c for c in controls if c.group == "modifier" and c.main][:MODIFIER_ROWS]
         for row, control in enumerate(modifiers):  # the stack's main parameters, top right
             y = 0.93 - 0.115 * row
-            pl.add_slider_widget(state.modifier_slider(control.name, control.integer),
+            pl.add_slider_widget(state._modifier_slider(control.name, control.integer),
                                  [control.low, control.high], value=values[control.name],
                                  title=control.label, pointa=(1.0 - RIGHT_PANEL + 0.02, y),
                                  pointb=(0.98, y),
@@ -451,19 +521,19 @@ def _add_controls(pl, state, scene):
         size, gap, x = 24, 34, 12
         boxes = []
         if scene.regrowable:
-            boxes.append(("combed", scene.params.style == "combed", state.style_toggle,
+            boxes.append(("combed", scene.params.style == "combed", state._style_toggle,
                           "combed (off: messy)"))
-        boxes.append(("wireframe", scene.wireframe, state.wireframe_toggle,
+        boxes.append(("wireframe", scene.wireframe, state._wireframe_toggle,
                       "wireframe (off: smooth)"))
         if scene.regrowable:
-            boxes += [(base, scene.params.base == base, state.base_toggle(base), f"base: {base}")
+            boxes += [(base, scene.params.base == base, state._base_toggle(base), f"base: {base}")
                       for base in BASES]
         for row, (name, value, callback, label) in enumerate(reversed(boxes)):
             y = 12 + gap * row
             widget = pl.add_checkbox_button_widget(callback, value=value, position=(x, y), size=size,
                                                    border_size=3, color_on="#7b4a2a",
                                                    color_off="#dddddd")
-            pl.hair_checkboxes[name] = widget
+            state.checkboxes[name] = widget
             pl.add_text(label, position=(x + size + 10, y + 3), font_size=10, color="black",
                         name=f"label_{name}")
     finally:
@@ -507,14 +577,14 @@ def show(groom, *, screenshot=None, window_size=(1280, 900), lod: str = "auto", 
 
         return play_window(groom, screenshot=screenshot, window_size=window_size, lod=lod,
                            look=look, camera=camera)
-    pl = interactive(groom, window_size=window_size, lod=lod, look=look, camera=camera)
+    window = interactive(groom, window_size=window_size, lod=lod, look=look, camera=camera)
     try:
         if screenshot is not None:
-            pl.show(interactive=False, auto_close=False)
-            pl.hair_window.save_screenshot(screenshot)
+            window.show(interactive=False, auto_close=False)
+            window.save_screenshot(screenshot)
         else:
             named = isinstance(groom, (str, os.PathLike))
-            pl.show(title=f"hairvtk {groom}" if named else "hairvtk", auto_close=False)
+            window.show(title=f"hairvtk {groom}" if named else "hairvtk", auto_close=False)
     finally:
-        pl.close()
+        window.close()
     return 0
