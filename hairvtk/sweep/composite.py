@@ -140,9 +140,11 @@ def draw_chunk(chunk: dict, density, job, clip) -> tuple:
     depth the distance from the camera (inf where nothing is)."""
     from threadpoolctl import threadpool_limits
 
-    from ..view.figure import _apply_camera, _new_plotter
+    from ..view.actors import apply_camera
     from ..view.options import SERIAL_RASTER_TRIANGLES
+    from ..view.pictures import new_plotter
     from ..view.scene import Scene
+    from ..view.scene_view import SceneView
 
     groom = chunk["groom"]
     scale = SUPERSAMPLE if job.anti_aliasing else 1
@@ -154,19 +156,18 @@ def draw_chunk(chunk: dict, density, job, clip) -> tuple:
         scene = Scene(groom, lod=job.lod, look=job.look, camera=job.view, window_size=size,
                       show_base=job.show_base)
         _seed_colors(groom, job.look, chunk["start"], chunk["n"], 2 if job.lod == "full" else 1)
-        pl = _new_plotter(off_screen=True, window_size=size,
-                          serial=scene.triangles() > SERIAL_RASTER_TRIANGLES)
+        pl = new_plotter(off_screen=True, window_size=size,
+                         serial=scene.triangles() > SERIAL_RASTER_TRIANGLES)
         try:
-            pl.hair_scene, pl.hair_look, pl.hair_margins = scene, scene.look, (0.0, 0.0)
-            pl.hair_line_scale = float(scale)
+            # darkened by the whole groom's density, shared by every chunk
+            view = SceneView(scene, pl, line_scale=float(scale), density=density)
             pl.set_background(scene.look.background)
-            _apply_camera(pl, job.view)
-            pl.hair_view = job.view
-            pl._hair_density = (groom, density)  # the whole groom's, shared
-            scene.draw(pl, job.view)
+            apply_camera(pl, job.view)
+            view.camera = job.view
+            view.draw(job.view)
             # VTK shifts and scales a mapper's coordinates by its own data's bounds, which the
             # hair shader's tangents pass through: a chunk would be lit by its own bounds
-            pl.hair_actor.GetMapper().SetVBOShiftScaleMethod(0)  # DISABLE_SHIFT_SCALE
+            view.hair_actor.GetMapper().SetVBOShiftScaleMethod(0)  # DISABLE_SHIFT_SCALE
             pl.disable_anti_aliasing()
             pl.camera.clipping_range = clip
             pl.render()

@@ -216,7 +216,9 @@ def draw_frame(groom, job: FrameJob) -> np.ndarray:
     scene = Scene(groom, lod=job.lod, look=job.look, camera=job.view,
                   window_size=job.window_size, show_base=job.show_base)
     if job.engine == "vtk":
-        return scene.render(anti_aliasing=job.anti_aliasing)
+        from ..view.scene_view import still_picture
+
+        return still_picture(scene, anti_aliasing=job.anti_aliasing)
     from ..view import pbr
 
     threads = _worker_threads()

@@ -65,6 +65,10 @@ class SceneView:
         when the groom is framed again (a new base).
     line_scale : float, default: 1.0
         Line widths times this (:data:`~hairvtk.view.pictures.SSAA_SCALE` under SSAA).
+    density : hairvtk.view.look.Density, optional
+        The hair density that groom occlusion darkens by, when it is not the scene's
+        groom's own: a chunk of a larger groom drawn on a cluster is darkened by the whole
+        groom's (:mod:`hairvtk.sweep.composite`). Default: made from the scene's groom.
 
     Attributes
     ----------
@@ -89,7 +93,8 @@ class SceneView:
     >>> view.close()
     """
 
-    def __init__(self, scene, plotter, *, margins=(0.0, 0.0), line_scale: float = 1.0):
+    def __init__(self, scene, plotter, *, margins=(0.0, 0.0), line_scale: float = 1.0,
+                 density=None):
         self.scene = scene
         self.plotter = plotter
         self.margins = tuple(float(m) for m in margins)
@@ -101,7 +106,8 @@ class SceneView:
         self._lod_camera = None  # the camera (camera_key) its level of detail was made for
         self._moving = None  # (groom, the "moving" level of it)
         self._moving_for = None  # (mesh, look) the moving actor was made for
-        self._density = None  # (groom, its hair density)
+        # (groom, the hair density it is darkened by)
+        self._density = None if density is None else (scene.groom, density)
         self._reframes = scene.reframes
 
     @classmethod
