@@ -513,7 +513,7 @@ def _named_color(value: str):
 
 
 def parse_window_size(values, name: str = "--window-size") -> tuple[int, int]:
-    """Two integers ``W H`` within :data:`hairvtk.mesh.lod.WINDOW_LIMITS`.
+    """Two integers ``W H`` within :data:`hairvtk.mesh.camera.WINDOW_LIMITS`.
 
     Parameters
     ----------
@@ -537,7 +537,7 @@ def parse_window_size(values, name: str = "--window-size") -> tuple[int, int]:
     >>> parse_window_size(["320", "240"])
     (320, 240)
     """
-    from .mesh.lod import WINDOW_LIMITS
+    from .mesh.camera import WINDOW_LIMITS
 
     low, high = WINDOW_LIMITS
     values = [values] if isinstance(values, str) else list(values)

@@ -170,7 +170,8 @@ def regrow_latency(window):
 def where_the_time_goes(window):
     """One regrow of Figure 13 split: grow (no tessellation), the moving mesh, the auto mesh."""
     from hairvtk.groom import grow
-    from hairvtk.mesh.lod import as_view, level_of_detail
+    from hairvtk.mesh.camera import as_view
+    from hairvtk.mesh.lod import level_of_detail
 
     params = window.scene.params
     t0 = time.perf_counter()

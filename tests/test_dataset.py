@@ -12,7 +12,7 @@ from PIL import Image
 from hairvtk import grow, load_preset
 from hairvtk.cli import main
 from hairvtk.io.colmap import quaternion_to_rotation, rotation_to_quaternion
-from hairvtk.mesh.lod import View
+from hairvtk.mesh.camera import View
 from hairvtk.view.dataset import (angle_colors, decode_angles, image_angles, orientation_image,
                                   pinhole, project, sphere_views, write_dataset)
 

@@ -237,10 +237,7 @@ def test_the_groom_layer_reads_no_mesh_file_and_attaches_nothing_itself():
 #: Most lines a module of hairvtk may have (``wc -l``).
 MAX_LINES = 700
 #: Modules over :data:`MAX_LINES`, each with its reason (the list only shrinks).
-LONG_MODULES = {
-    "mesh/lod.py": "issue 31 section 1 (i31-view) moves the moving mesh into it and owns it "
-                   "meanwhile",
-}
+LONG_MODULES: dict[str, str] = {}
 
 
 def test_no_module_is_over_the_line_limit():

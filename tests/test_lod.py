@@ -5,8 +5,9 @@ import numpy as np
 import pytest
 
 from hairvtk import HairParams, grow
-from hairvtk.mesh.lod import (RIBBON_WIDTH, View, along_candidates, around_segments, as_view,
-                              auto_mesh, choose_samples, level_of_detail, line_width, near_to_far,
+from hairvtk.mesh.camera import View, as_view
+from hairvtk.mesh.lod import (RIBBON_WIDTH, along_candidates, around_segments, auto_mesh,
+                              choose_samples, level_of_detail, line_width, near_to_far,
                               plan_samples)
 from hairvtk.groom.tubes import centerline_knots, control_nets
 from hairvtk.nurbs import circle, evaluate_surfaces

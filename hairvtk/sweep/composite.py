@@ -301,7 +301,7 @@ def render_groom(recipe: GroomRecipe, *, client, n_chunks: int | None = None,
                     samples_around=template.samples_around, rings=template.rings,
                     metadata=template.metadata)
     from .._checks import check_choice
-    from ..mesh.lod import check_window_size
+    from ..mesh.camera import check_window_size
 
     window_size = check_window_size(window_size)
     lod = check_choice(lod, "lod", ("full", "auto", "lines"))
@@ -405,7 +405,7 @@ def render_groom_samples(recipe: GroomRecipe, *, client, spp: int = 64, n_tasks:
     -------
     (height, width, 3) uint8 ndarray
     """
-    from ..mesh.lod import check_window_size
+    from ..mesh.camera import check_window_size
     from ..view import pbr
     from ..view.look import as_look
     from .farm import FrameJob, _cluster_threads

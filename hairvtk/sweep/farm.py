@@ -74,7 +74,7 @@ class FrameJob:
     engine : {"vtk", "mitsuba"}
     window_size : (int, int)
     look : hairvtk.view.look.Look
-    view : hairvtk.mesh.lod.View
+    view : hairvtk.mesh.camera.View
         The camera, fixed for every frame (frame 0's framing).
     lod : {"full", "auto", "lines"}
     anti_aliasing : bool

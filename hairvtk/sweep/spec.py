@@ -555,7 +555,7 @@ def _render(value, fail) -> dict:
             pbr.require()
         except ValueError as error:
             fail(f"render: {error}")
-    from ..mesh.lod import WINDOW_LIMITS
+    from ..mesh.camera import WINDOW_LIMITS
 
     size = options["window_size"]
     low, high = WINDOW_LIMITS

@@ -46,12 +46,12 @@ def quiet(pl):
 
 
 def apply_camera(pl, view) -> None:
-    """Set ``pl``'s camera to ``view`` (a :class:`hairvtk.mesh.lod.View`).
+    """Set ``pl``'s camera to ``view`` (a :class:`hairvtk.mesh.camera.View`).
 
     Parameters
     ----------
     pl : pyvista.Plotter
-    view : hairvtk.mesh.lod.View
+    view : hairvtk.mesh.camera.View
     """
     pl.camera_position = view.camera_position()
     pl.camera.view_angle = view.view_angle

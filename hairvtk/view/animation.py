@@ -50,7 +50,7 @@ def _scene(groom, *, window_size, look, camera, lod):
 
 
 def fixed_camera(animation, *, window_size=VIDEO_SIZE, camera=None, look=None, lod=LOD):
-    """The camera of frame 0 (framing it, or ``camera`` resolved on it): a :class:`~hairvtk.mesh.lod.View`."""
+    """The camera of frame 0 (framing it, or ``camera`` resolved on it): a :class:`~hairvtk.mesh.camera.View`."""
     return _scene(animation.rest, window_size=window_size, look=look, camera=camera,
                   lod=lod).view()
 

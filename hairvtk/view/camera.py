@@ -15,7 +15,7 @@ which gravity pulls against, or the file's own up axis).
 - a ``.json`` file with keys ``position``, ``focal_point``, ``view_up`` and
   ``view_angle`` (:func:`save_camera` writes one; ``s`` in the interactive
   window saves the current camera next to the screenshot);
-- a ``pyvista.Camera``, a :class:`~hairvtk.mesh.lod.View`, or
+- a ``pyvista.Camera``, a :class:`~hairvtk.mesh.camera.View`, or
   ``[position, focal_point, view_up]``.
 """
 
@@ -30,7 +30,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..mesh.lod import View, as_view, check_window_size
+from ..mesh.camera import View, as_view, check_window_size
 
 #: Named view directions (towards the camera) and up vectors for ``camera=`` (in world
 #: axes; the default view takes only the direction, and the groom's up, :func:`groom_up`).

@@ -50,7 +50,7 @@ from pathlib import Path
 import numpy as np
 
 from .._checks import check_choice, check_int
-from ..mesh.lod import View, check_window_size
+from ..mesh.camera import View, check_window_size
 from .options import DATASET_WINDOW, DEPTH_FORMATS, MAX_DATASET_SIDE, MAX_VIEWS
 
 #: Vertical field of view of the cameras, in degrees.
@@ -97,7 +97,7 @@ def sphere_views(center, radius: float, n_views: int, *, rng, window_size,
 
     Returns
     -------
-    list of hairvtk.mesh.lod.View
+    list of hairvtk.mesh.camera.View
         All at the same distance, up ``+y`` (``+z`` when a view is within about 8
         degrees of ``y``).
 
@@ -122,11 +122,11 @@ def sphere_views(center, radius: float, n_views: int, *, rng, window_size,
 
 
 def pinhole(view: View, window_size) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """COLMAP's (and OpenCV's) camera of a perspective :class:`~hairvtk.mesh.lod.View`.
+    """COLMAP's (and OpenCV's) camera of a perspective :class:`~hairvtk.mesh.camera.View`.
 
     Parameters
     ----------
-    view : hairvtk.mesh.lod.View
+    view : hairvtk.mesh.camera.View
         Perspective, centred (``window_center`` (0, 0)).
     window_size : (int, int)
 

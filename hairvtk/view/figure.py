@@ -18,7 +18,8 @@ from __future__ import annotations
 import numpy as np
 
 from .._checks import check_bool, check_choice
-from ..mesh.lod import LODS, check_window_size
+from ..mesh.camera import check_window_size
+from ..mesh.lod import LODS
 from .look import as_look
 from .options import COLOR_BY
 

@@ -429,8 +429,7 @@ def _own_sample_colors(look: Look, colors, seed: int, t) -> np.ndarray:
 
 #: The last groom's colour table, ``(weakref to the groom, look, layers, table)``: at
 #: ``auto`` every stop of the camera makes the same groom's still mesh again, and a groom's
-#: own colours cost the table's HSV spread at every sample each time (0.18 s for a
-#: 10,000-strand file of 61 samples a strand).
+#: own colours cost the table's HSV spread at every sample each time.
 _last_table = None
 
 

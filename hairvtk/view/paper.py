@@ -24,7 +24,7 @@ from typing import Callable
 import numpy as np
 
 from ..groom.params import HairParams
-from ..mesh.lod import WINDOW_LIMITS
+from ..mesh.camera import WINDOW_LIMITS
 from .options import has_display, render_window_env
 
 MANIFEST = "manifest.json"

@@ -257,7 +257,7 @@ def screenshot(pl, *, groom=None, engine: str = "VTK") -> np.ndarray:
     In one frame where the OpenGL context can draw it (:func:`drawable_size`),
     else in tiles of that size, each drawn through the same projection (a
     window onto it: :func:`tile_layout`) and stitched: a picture of any size
-    within :data:`hairvtk.mesh.lod.WINDOW_LIMITS`, never a black one. Then
+    within :data:`hairvtk.mesh.camera.WINDOW_LIMITS`, never a black one. Then
     :func:`check_picture` for ``groom`` (when given: the groom ``pl`` shows).
 
     Parameters
@@ -279,7 +279,7 @@ def screenshot(pl, *, groom=None, engine: str = "VTK") -> np.ndarray:
     """
     import logging
 
-    from ..mesh.lod import as_view
+    from ..mesh.camera import as_view
 
     size = tuple(int(n) for n in pl.window_size)
     view = as_view(pl.camera)
@@ -320,12 +320,12 @@ def _one_colour(image) -> bool:
 
 def hair_in_view(groom, view, window_size) -> bool:
     """Whether any point of the groom's centrelines lies in front of ``view`` and inside a
-    picture of ``window_size`` (:meth:`hairvtk.mesh.lod.View.project`).
+    picture of ``window_size`` (:meth:`hairvtk.mesh.camera.View.project`).
 
     Parameters
     ----------
     groom : hairvtk.Groom
-    view : hairvtk.mesh.lod.View
+    view : hairvtk.mesh.camera.View
     window_size : (int, int)
 
     Returns
@@ -350,7 +350,7 @@ def check_picture(image, groom, view, window_size, *, engine: str, reason=None) 
     ----------
     image : (height, width, 3) uint8 ndarray
     groom : hairvtk.Groom
-    view : hairvtk.mesh.lod.View
+    view : hairvtk.mesh.camera.View
         The camera the picture was drawn through.
     window_size : (int, int)
     engine : str

@@ -31,7 +31,8 @@ import time
 import numpy as np
 
 from .._checks import check_bool, check_choice, check_float, check_int
-from ..mesh.lod import LODS, check_window_size
+from ..mesh.camera import check_window_size
+from ..mesh.lod import LODS
 from .options import COLOR_BY, DEFAULT_WINDOW
 
 #: The paper's sliders (its Figure 17), in its order: name, range, integer?
@@ -621,7 +622,7 @@ class Scene:
     # -- what a presenter asks
 
     def view(self, window_size=None, *, margins=(0.0, 0.0)):
-        """The :class:`~hairvtk.mesh.lod.View` of :attr:`camera` on the current groom; a framing
+        """The :class:`~hairvtk.mesh.camera.View` of :attr:`camera` on the current groom; a framing
         camera (None, a name, an orbit) frames it between ``margins`` (fractions of the width
         kept free on the left and on the right, for controls).
 
@@ -634,7 +635,7 @@ class Scene:
 
         Returns
         -------
-        hairvtk.mesh.lod.View
+        hairvtk.mesh.camera.View
         """
         from .camera import orbit, resolve_camera
 

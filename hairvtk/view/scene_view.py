@@ -22,7 +22,8 @@ import json
 
 import numpy as np
 
-from ..mesh.lod import as_view, level_of_detail
+from ..mesh.camera import as_view
+from ..mesh.lod import level_of_detail
 from .actors import (
     BASE_ACTOR,
     apply_camera,
@@ -76,7 +77,7 @@ class SceneView:
         The groom drawn (the scene's, once drawn).
     mesh : pyvista.PolyData or None
         The hair mesh shown: the still level of detail, or the moving one.
-    camera : hairvtk.mesh.lod.View or None
+    camera : hairvtk.mesh.camera.View or None
         The camera the scene was framed for.
     hair_actor, base_actor, moving_actor : pyvista.Actor or None
 
@@ -181,7 +182,7 @@ class SceneView:
 
         Parameters
         ----------
-        view : hairvtk.mesh.lod.View, optional
+        view : hairvtk.mesh.camera.View, optional
             The camera the level of detail is made for.
         """
         scene, pl = self.scene, self.plotter

@@ -65,8 +65,8 @@ SEND_WAIT = 0.5
 #: The view's JPEG quality while the camera turns, and still.
 MOVING_QUALITY, STILL_QUALITY = 70, 95
 #: The picture's scale while the camera turns (the still picture is full size). Every pixel
-#: costs here: the render, its read-back, the JPEG and the browser's decoding of it (at full
-#: size 0.039 s of server CPU a picture, 26 a second; at 0.6, 0.021 s and 40 a second).
+#: costs here: the render, its read-back, the JPEG and the browser's decoding of it
+#: (``scripts/bench_web.py`` measures pictures a second at each scale).
 MOVING_RATIO = 0.5
 #: trame's own command-line options for both pages: no permessage-deflate on the websocket.
 #: Nearly every byte sent is a JPEG already, and deflating each picture cost the server
@@ -549,7 +549,7 @@ class _Pictures:
                 # While the mouse is down trame-vtk would send pictures from a loop of its
                 # own (at most 30 a second, each leaving 5 ms to spare). orbit.js's calls
                 # each end in a push (the mouse handler's UpdateEvent), one call in flight,
-                # which keeps up with the server: 52-54 pictures a second against 49.
+                # which keeps up with the server (``scripts/bench_web.py``).
                 link.start_view_animation = _no_animation
                 # Each picture is rendered after the call that asked for it has been answered:
                 # orbit.js sends its next move while the server draws (54.6 -> 58.0 pictures a

@@ -18,7 +18,8 @@ import numpy as np
 
 from .._checks import check_choice
 from ..groom.params import BASES
-from ..mesh.lod import LODS, check_window_size
+from ..mesh.camera import check_window_size
+from ..mesh.lod import LODS
 from .actors import quiet
 from .options import check_display
 from .pictures import png_metadata
