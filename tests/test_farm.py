@@ -128,6 +128,40 @@ def test_mitsuba_samples_split_between_tasks(local_client):
     assert np.abs(split.astype(float) - alone.astype(float)).mean() < 12  # the same picture
 
 
+def test_a_mitsuba_frame_runs_on_the_threads_it_was_given(animation):
+    """Dr.Jit's pool (Mitsuba's render threads) is held to the worker's threads during a frame."""
+    pytest.importorskip("mitsuba")
+    import threading
+
+    import drjit
+
+    from hairvtk.sweep import farm
+
+    job = farm.make_job(animation.rest, engine="mitsuba", spp=1, window_size=(24, 18),
+                        variant="scalar_rgb")
+    seen, done = set(), threading.Event()
+
+    def watch():
+        while not done.is_set():
+            seen.add(drjit.thread_count())
+            done.wait(0.002)
+
+    drjit.set_thread_count(3)  # more than one worker thread, whatever the cores
+    watcher = threading.Thread(target=watch, daemon=True)
+    try:
+        watcher.start()
+        while 3 not in seen:
+            done.wait(0.001)
+        seen.clear()
+        farm.draw_frame(animation.rest, job)  # outside a worker: one thread
+    finally:
+        done.set()
+        watcher.join()
+        after = drjit.thread_count()
+        drjit.set_thread_count(2)
+    assert 1 in seen and after == 3
+
+
 @pytest.mark.timeout(600)
 def test_a_killed_worker_loses_no_frame(animation, local_client, tmp_path):
     import os
