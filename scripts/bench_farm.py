@@ -1,7 +1,7 @@
 """Frames and chunks on Dask: path-traced frames on 2 workers against 1, killed worker, composite.
 
     python scripts/bench_farm.py [--frames 24] [--spp 16] [--size 320 240] [--rounds 1]
-        [--parts composite frames killed] [--json FILE]
+        [--parts composite frames killed film] [--film-count N] [--json FILE]
 
 - **Frames.** ``--frames`` frames of a simulated Figure 13 (5,000 strands on
   the sphere, wind), path-traced by Mitsuba at ``--size`` and ``--spp``
@@ -12,6 +12,12 @@
 - **Killed worker.** The same frames into a fresh folder on 2 workers; once
   half the frames are written one worker process is killed (SIGKILL). Every
   frame must be there at the end, each equal to the clean run's.
+- **Film scale.** ``hairvtk export fig13`` of 25,000 guides (250 clusters of
+  100, 15 parts: 16 points a strand) with ``interpolate`` (``--film-count``
+  children, 2,500,000 by default), ``clump`` and a ``curl`` slow enough to
+  keep 16 points, to ``.usdc``, in a fresh process under ``/usr/bin/time -v``:
+  wall time and peak memory (maximum resident set), against the same stack
+  with 100,000 children in the same run.
 - **Composite.** Figure 13 at 640 x 480 (VTK, ``--lod auto``) in 2 chunks
   composited by depth against the same groom in one chunk (the single-process
   drawing of the same path); the pixels differing by more than 2/255, with
@@ -52,6 +58,45 @@ def frames_run(animation, job, client, folder):
     return time.perf_counter() - start, report
 
 
+def _cpu_seconds():
+    import resource
+
+    usage = resource.getrusage(resource.RUSAGE_SELF)
+    return usage.ru_utime + usage.ru_stime
+
+
+def _busy_threads():
+    """Threads of this process with CPU time (user + system, in clock ticks)."""
+    ticks = {}
+    for task in os.listdir("/proc/self/task"):
+        try:
+            fields = Path(f"/proc/self/task/{task}/stat").read_text().rsplit(")", 1)[1].split()
+        except OSError:
+            continue
+        ticks[task] = int(fields[11]) + int(fields[12])
+    return ticks
+
+
+class LoadWatch:
+    """/proc/loadavg's 1-minute figure, sampled every second in a side thread."""
+
+    def __init__(self):
+        self.samples, self._stop = [], threading.Event()
+        self._thread = threading.Thread(target=self._run, daemon=True)
+
+    def _run(self):
+        while not self._stop.wait(1.0):
+            self.samples.append(float(Path("/proc/loadavg").read_text().split()[0]))
+
+    def __enter__(self):
+        self._thread.start()
+        return self
+
+    def __exit__(self, *exc):
+        self._stop.set()
+        self._thread.join()
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--frames", type=int, default=24)
@@ -59,7 +104,10 @@ def main():
     parser.add_argument("--size", type=int, nargs=2, default=(320, 240))
     parser.add_argument("--json", default=None)
     parser.add_argument("--parts", nargs="+", default=["composite", "frames", "killed"],
-                        choices=["composite", "frames", "killed"], help="what to measure")
+                        choices=["composite", "frames", "killed", "film"],
+                        help="what to measure")
+    parser.add_argument("--film-count", type=int, nargs="+", default=[2_500_000],
+                        help="children of the film-scale export (each against 100,000)")
     parser.add_argument("--rounds", type=int, default=1,
                         help="rounds of the frames (2 workers and 1 in turn; the best of each)")
     args = parser.parse_args()
@@ -68,8 +116,14 @@ def main():
     from hairvtk.sweep import farm
 
     out = {}
+    if "film" in args.parts:
+        out["film"] = film_part(args)
     if "composite" in args.parts:
         out["composite"] = composite_part()
+    if not {"frames", "killed"} & set(args.parts):
+        if args.json:
+            Path(args.json).write_text(json.dumps(out, indent=2) + "\n")
+        return
     animation = simulated(args.frames)
     job = farm.make_job(animation.rest, engine="mitsuba", spp=args.spp,
                         window_size=tuple(args.size))
@@ -81,6 +135,54 @@ def main():
         out["killed"] = killed_part(args, animation, job, warm, work)
     if args.json:
         Path(args.json).write_text(json.dumps(out, indent=2) + "\n")
+
+
+#: The film-scale stack after the 25,000 guides: a curl of 16 points a strand (Figure 13's
+#: strands are up to about 1,500 units long: 0.0005 turns a unit needs 13 points).
+FILM_STACK = ("clump:tightness=0.5", "curl:radius=0.5,frequency=0.0005")
+
+
+def film_export(count, folder):
+    """``hairvtk export`` of ``count`` children in a fresh process: seconds, peak RSS, bytes."""
+    import re
+    import subprocess
+    import sys
+
+    out = Path(folder) / f"film-{count}.usdc"
+    command = [sys.executable, "-m", "hairvtk", "export", "fig13", "--clusters", "250",
+               "--strands-per-cluster", "100", "--parts", "15",
+               "--modifier", f"interpolate:count={count}"]
+    for modifier in FILM_STACK:
+        command += ["--modifier", modifier]
+    command += ["-o", str(out)]
+    with LoadWatch() as load:
+        start = time.perf_counter()
+        done = subprocess.run(["/usr/bin/time", "-v", *command], capture_output=True, text=True)
+        seconds = time.perf_counter() - start
+    if done.returncode:
+        raise SystemExit(f"film export of {count} failed: {done.stderr[-2000:]}")
+    rss = int(re.search(r"Maximum resident set size \(kbytes\): (\d+)", done.stderr)[1]) * 1024
+    size = out.stat().st_size
+    out.unlink()
+    return {"count": count, "seconds": seconds, "peak_rss": rss, "file_bytes": size,
+            "load": [min(load.samples, default=0), max(load.samples, default=0)]}
+
+
+def film_part(args):
+    folder = Path(tempfile.mkdtemp(prefix="bench-film-"))
+    base = film_export(100_000, folder)
+    rows = {"baseline": base, "runs": []}
+    print(f"film baseline, 100,000 children: {base['seconds']:.1f} s, peak "
+          f"{base['peak_rss'] / 2**30:.2f} GiB", flush=True)
+    for count in args.film_count:
+        run = film_export(count, folder)
+        rows["runs"].append(run)
+        print(f"film, {count:,} children of 16 points to .usdc: {run['seconds']:.1f} s "
+              f"({run['seconds'] / base['seconds']:.1f}x the 100,000's), peak "
+              f"{run['peak_rss'] / 2**30:.2f} GiB (target 8 GB), file "
+              f"{run['file_bytes'] / 2**30:.2f} GiB; load {run['load'][0]:.1f}-{run['load'][1]:.1f}",
+              flush=True)
+    return rows
 
 
 def composite_part():
@@ -125,6 +227,8 @@ def frames_part(args, animation, job, warm, work):
     from hairvtk.sweep import farm, local_client
 
     times = {2: [], 1: []}
+    cores = {2: [], 1: []}
+    loads = []
     for round_ in range(args.rounds):
         for workers in (2, 1):
             client = local_client(workers)
@@ -132,20 +236,36 @@ def frames_part(args, animation, job, warm, work):
                 frames_run(warm, farm.make_job(warm.rest, engine="mitsuba", spp=1,
                                                window_size=(32, 24)), client,
                            work / f"warm{workers}-{round_}")
-                seconds, report = frames_run(animation, job, client,
-                                             work / f"clean{workers}-{round_}")
+                cpu_before = sum(client.run(_cpu_seconds).values())
+                ticks_before = client.run(_busy_threads)
+                with LoadWatch() as load:
+                    seconds, report = frames_run(animation, job, client,
+                                                 work / f"clean{workers}-{round_}")
+                cpu = sum(client.run(_cpu_seconds).values()) - cpu_before
+                busy = [sum(t - before.get(k, 0) > 0.05 * seconds * 100
+                            for k, t in after.items())
+                        for (before, after) in zip(ticks_before.values(),
+                                                   client.run(_busy_threads).values())]
                 assert report.rendered == animation.n_frames and not report.failed, report.failed
             finally:
                 client.close()
                 client.cluster.close()
             times[workers].append(seconds)
+            cores[workers].append(cpu / seconds)
+            loads.extend(load.samples)
             print(f"{animation.n_frames} frames, {workers} worker(s): {seconds:.1f} s "
-                  f"({seconds / animation.n_frames:.2f} s a frame), load "
-                  f"{os.getloadavg()[0]:.1f}", flush=True)
+                  f"({seconds / animation.n_frames:.2f} s a frame); the workers' CPU "
+                  f"{cpu:.1f} s ({cpu / animation.n_frames:.2f} s a frame, {cpu / seconds:.2f} "
+                  f"cores obtained); threads busy over 5 % of the run per worker: {busy}; "
+                  f"load {min(load.samples, default=0):.1f}-{max(load.samples, default=0):.1f}",
+                  flush=True)
     best = {k: min(v) for k, v in times.items()}
-    print(f"2 workers against 1: {best[1] / best[2]:.2f}x (target 1.7x)", flush=True)
+    print(f"2 workers against 1: {best[1] / best[2]:.2f}x (target 1.7x); cores obtained "
+          f"{max(cores[2]):.2f} against {max(cores[1]):.2f}; load "
+          f"{min(loads, default=0):.1f}-{max(loads, default=0):.1f}", flush=True)
     return {"n": animation.n_frames, "spp": args.spp, "size": list(args.size),
-            "seconds_2": times[2], "seconds_1": times[1], "speedup": best[1] / best[2]}
+            "seconds_2": times[2], "seconds_1": times[1], "speedup": best[1] / best[2],
+            "cores_2": cores[2], "cores_1": cores[1], "load": [min(loads), max(loads)]}
 
 
 def killed_part(args, animation, job, warm, work):
