@@ -14,10 +14,11 @@
   frame must be there at the end, each equal to the clean run's.
 - **Film scale.** ``hairvtk export fig13`` of 25,000 guides (250 clusters of
   100, 15 parts: 16 points a strand) with ``interpolate`` (``--film-count``
-  children, 2,500,000 by default), ``clump`` and a ``curl`` slow enough to
-  keep 16 points, to ``.usdc``, in a fresh process under ``/usr/bin/time -v``:
-  wall time and peak memory (maximum resident set), against the same stack
-  with 100,000 children in the same run.
+  children, 2,500,000 by default) and ``clump`` (16 points a strand), then
+  with a ``curl`` after them (61 points a strand), to ``.usdc``, each in a
+  fresh process under ``/usr/bin/time -v``: wall time and peak memory
+  (maximum resident set), or the memory guard's refusal, against the same
+  stack with 100,000 children in the same run.
 - **Composite.** Figure 13 at 640 x 480 (VTK, ``--lod auto``) in 2 chunks
   composited by depth against the same groom in one chunk (the single-process
   drawing of the same path); the pixels differing by more than 2/255, with
@@ -137,13 +138,18 @@ def main():
         Path(args.json).write_text(json.dumps(out, indent=2) + "\n")
 
 
-#: The film-scale stack after the 25,000 guides: a curl of 16 points a strand (Figure 13's
-#: strands are up to about 1,500 units long: 0.0005 turns a unit needs 13 points).
-FILM_STACK = ("clump:tightness=0.5", "curl:radius=0.5,frequency=0.0005")
+#: The film-scale stacks after the 25,000 guides of 16 points: the clump keeps 16 points a
+#: strand; a curl (a modifier on points along the curve) resamples to 4 points a span, 61.
+#: The 16-point export is run past the guard (``--max-memory 16G``: its estimate for the
+#: writer is about twice the peak measured) to measure it; the curled one is left to the guard.
+FILM_STACKS = {"16 points": (("clump:tightness=0.5",), ["--max-memory", "16G"]),
+               "61 points, curled": (("clump:tightness=0.5",
+                                      "curl:radius=0.5,frequency=0.0005"), [])}
 
 
-def film_export(count, folder):
-    """``hairvtk export`` of ``count`` children in a fresh process: seconds, peak RSS, bytes."""
+def film_export(count, stack, folder, options=()):
+    """``hairvtk export`` of ``count`` children in a fresh process: seconds, peak RSS, bytes
+    (or the guard's refusal)."""
     import re
     import subprocess
     import sys
@@ -152,36 +158,46 @@ def film_export(count, folder):
     command = [sys.executable, "-m", "hairvtk", "export", "fig13", "--clusters", "250",
                "--strands-per-cluster", "100", "--parts", "15",
                "--modifier", f"interpolate:count={count}"]
-    for modifier in FILM_STACK:
+    for modifier in stack:
         command += ["--modifier", modifier]
-    command += ["-o", str(out)]
+    command += [*options, "-o", str(out)]
     with LoadWatch() as load:
         start = time.perf_counter()
         done = subprocess.run(["/usr/bin/time", "-v", *command], capture_output=True, text=True)
         seconds = time.perf_counter() - start
-    if done.returncode:
-        raise SystemExit(f"film export of {count} failed: {done.stderr[-2000:]}")
     rss = int(re.search(r"Maximum resident set size \(kbytes\): (\d+)", done.stderr)[1]) * 1024
-    size = out.stat().st_size
+    row = {"count": count, "stack": list(stack), "seconds": seconds, "peak_rss": rss,
+           "load": [min(load.samples, default=0), max(load.samples, default=0)]}
+    if done.returncode:
+        refused = [line for line in done.stderr.splitlines() if "hairvtk: error" in line]
+        if not refused:
+            raise SystemExit(f"film export of {count} failed: {done.stderr[-2000:]}")
+        return {**row, "refused": refused[0]}
+    row["file_bytes"] = out.stat().st_size
     out.unlink()
-    return {"count": count, "seconds": seconds, "peak_rss": rss, "file_bytes": size,
-            "load": [min(load.samples, default=0), max(load.samples, default=0)]}
+    return row
 
 
 def film_part(args):
     folder = Path(tempfile.mkdtemp(prefix="bench-film-"))
-    base = film_export(100_000, folder)
-    rows = {"baseline": base, "runs": []}
-    print(f"film baseline, 100,000 children: {base['seconds']:.1f} s, peak "
-          f"{base['peak_rss'] / 2**30:.2f} GiB", flush=True)
-    for count in args.film_count:
-        run = film_export(count, folder)
-        rows["runs"].append(run)
-        print(f"film, {count:,} children of 16 points to .usdc: {run['seconds']:.1f} s "
-              f"({run['seconds'] / base['seconds']:.1f}x the 100,000's), peak "
-              f"{run['peak_rss'] / 2**30:.2f} GiB (target 8 GB), file "
-              f"{run['file_bytes'] / 2**30:.2f} GiB; load {run['load'][0]:.1f}-{run['load'][1]:.1f}",
-              flush=True)
+    rows = {}
+    for name, (stack, options) in FILM_STACKS.items():
+        base = film_export(100_000, stack, folder, options)
+        rows[name] = {"baseline": base, "runs": []}
+        print(f"film, {name}: 100,000 children {base['seconds']:.1f} s, peak "
+              f"{base['peak_rss'] / 2**30:.2f} GiB", flush=True)
+        for count in args.film_count:
+            run = film_export(count, stack, folder, options)
+            rows[name]["runs"].append(run)
+            if "refused" in run:
+                print(f"film, {name}: {count:,} children refused in {run['seconds']:.1f} s: "
+                      f"{run['refused']}", flush=True)
+                continue
+            print(f"film, {name}: {count:,} children to .usdc {run['seconds']:.1f} s "
+                  f"({run['seconds'] / base['seconds']:.1f}x the 100,000's), peak "
+                  f"{run['peak_rss'] / 2**30:.2f} GiB (target 8 GB), file "
+                  f"{run['file_bytes'] / 2**30:.2f} GiB; load "
+                  f"{run['load'][0]:.1f}-{run['load'][1]:.1f}", flush=True)
     return rows
 
 
