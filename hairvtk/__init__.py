@@ -20,12 +20,12 @@ attached to it here (:mod:`hairvtk._conveniences`). ``import hairvtk`` loads
 neither VTK nor pyvista.
 """
 
+from . import _conveniences
 from ._version import __version__
 from .groom import Groom, HairParams, MemoryLimitError, ParamError, load_preset
 from .groom.dynamics import Animation
 from .io.load import load
 from .mesh.grooms import estimate_bytes, grow, simulate
-from . import _conveniences
 
 _conveniences.attach()
 

@@ -37,7 +37,8 @@ def centerlines(self):
 
 def base(self):
     """The base as ``pyvista.PolyData`` with normals, texture coordinates and area
-    (``None`` without one)."""
+    (``None`` without one).
+    """
     if self.shape is None:
         return None
     from .mesh import shape_mesh
@@ -111,7 +112,8 @@ def save_animation(self, path, **options):
     Path
         The path written.
     """
-    from .io.animation import VIDEO_SUFFIXES, save_animation as write
+    from .io.animation import VIDEO_SUFFIXES
+    from .io.animation import save_animation as write
 
     if Path(path).suffix.lower() in VIDEO_SUFFIXES:  # pictures: the view layer draws them
         from .view.animation import write_video

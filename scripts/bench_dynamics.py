@@ -131,11 +131,9 @@ WINDOW_CHILD = "--window-only"
 
 def window(seconds=6.0):
     """The player live in a real window (run under Xvfb): frames a second and the split."""
-    from hairvtk import HairParams
+    from hairvtk import load_preset
     from hairvtk.groom.dynamics import Simulation
     from hairvtk.view.player import Player
-
-    from hairvtk import load_preset
 
     # the paper's Figure 13 (5,000 strands on a sphere), its strands children of 100 guides
     params = load_preset("fig13").replace(clusters=100, strands_per_cluster=1, modifiers=(

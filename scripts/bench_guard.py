@@ -147,8 +147,7 @@ CASES = [  # (what, changes, output)
 
 
 def count() -> list:
-    from hairvtk import grow, load_preset
-    from hairvtk import estimate_bytes
+    from hairvtk import estimate_bytes, grow, load_preset
 
     warnings.filterwarnings("ignore", "hair up to")
     rows = []

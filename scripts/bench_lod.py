@@ -63,8 +63,8 @@ def main(argv=None) -> int:
     except ImportError:
         pass
     import hairvtk
-    from hairvtk.mesh.lod import plan_samples
     from hairvtk.groom.presets import load_preset
+    from hairvtk.mesh.lod import plan_samples
     from hairvtk.view import default_camera, render
 
     size = tuple(args.window_size)

@@ -4,10 +4,9 @@ import numpy as np
 import pytest
 import pyvista as pv
 
-from hairvtk.mesh import bases
-from hairvtk.mesh import tessellate
 from hairvtk.groom.errors import ParamError
 from hairvtk.groom.shapes import sphere_surface, torus_surface
+from hairvtk.mesh import bases, tessellate
 
 
 @pytest.mark.parametrize("radius", [0.5, 1.0, 150.0])

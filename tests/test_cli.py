@@ -12,8 +12,8 @@ import pyvista as pv
 
 from hairvtk import HairParams
 from hairvtk.cli import FIELDS, build_parser, main, option_message, option_name
-from hairvtk.io import read_hair, read_png_metadata
 from hairvtk.groom.presets import load_preset
+from hairvtk.io import read_hair, read_png_metadata
 
 HAIRVTK = Path(sys.executable).with_name("hairvtk")
 SMALL = ["--clusters", "4", "--strands-per-cluster", "5", "--parts", "4"]

@@ -2,13 +2,13 @@
 
 import json
 
-import numpy as np
 import pytest
 
 from hairvtk import HairParams, grow
 from hairvtk.cli import main
 from hairvtk.io.salon import write_salon
 from hairvtk.stats import precision_recall
+
 
 @pytest.fixture
 def grooms(tmp_path):

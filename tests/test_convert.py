@@ -1,8 +1,6 @@
 """Round trips between every hair format, both ways, and the command line on hair files."""
 
 import json
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest

@@ -10,8 +10,12 @@ from hypothesis import strategies as st
 
 from hairvtk import Groom, HairParams, grow
 from hairvtk.groom import Curves
-from hairvtk.groom.tubes import (centerline_knots, interpolation_parameters, interpolation_matrix,
-                                 sample_centerlines)
+from hairvtk.groom.tubes import (
+    centerline_knots,
+    interpolation_matrix,
+    interpolation_parameters,
+    sample_centerlines,
+)
 from hairvtk.nurbs import basis_matrix
 
 SMALL = dict(clusters=4, strands_per_cluster=5, parts=4)

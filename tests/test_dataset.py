@@ -13,8 +13,16 @@ from hairvtk import grow, load_preset
 from hairvtk.cli import main
 from hairvtk.io.colmap import quaternion_to_rotation, rotation_to_quaternion
 from hairvtk.mesh.lod import View
-from hairvtk.view.dataset import (angle_colors, decode_angles, image_angles, orientation_image,
-                                  pinhole, project, sphere_views, write_dataset)
+from hairvtk.view.dataset import (
+    angle_colors,
+    decode_angles,
+    image_angles,
+    orientation_image,
+    pinhole,
+    project,
+    sphere_views,
+    write_dataset,
+)
 
 SIZE = (480, 360)  # not square: fx = fy, cx != cy
 SPHERE = 250.0  # the paper's Figure 13 base

@@ -8,7 +8,6 @@ groom's size); hairvtk's results call no BLAS, so the kernels agree exactly
 here, but the bound is what is promised across CPUs.
 """
 
-import hashlib
 import json
 import os
 import subprocess
@@ -20,7 +19,6 @@ import pytest
 from hairvtk import Groom, HairParams, grow
 from hairvtk.groom.modifiers import Clump, Curl, Cut, Frizz, Gravity, pool
 from hairvtk.nurbs import sweep
-from hairvtk.groom import tubes
 
 #: Across CPUs and BLAS kernels, results agree within this fraction of the groom's size.
 BOUND = 1e-6

@@ -5,8 +5,14 @@ import pytest
 
 from hairvtk import Groom, HairParams, grow, simulate
 from hairvtk.groom import Curves
-from hairvtk.groom.dynamics import (Chains, GridCollider, SphereCollider, TorusCollider,
-                                    default_gravity, rigidity_of)
+from hairvtk.groom.dynamics import (
+    Chains,
+    GridCollider,
+    SphereCollider,
+    TorusCollider,
+    default_gravity,
+    rigidity_of,
+)
 from hairvtk.groom.errors import MemoryLimitError
 
 SMALL = dict(clusters=3, strands_per_cluster=3, parts=6, seed=3)

@@ -12,8 +12,8 @@ from PIL import Image
 import hairvtk.view.paper as figures
 from hairvtk import HairParams
 from hairvtk.cli import main
-from hairvtk.view.paper import FIGURES, MANIFEST, inputs_hash, make_figures, read_manifest
 from hairvtk.io import read_png_metadata
+from hairvtk.view.paper import FIGURES, MANIFEST, inputs_hash, make_figures, read_manifest
 
 SIZE = (320, 240)
 CHEAP = ["fig01", "fig05", "fig06"]  # no hair: quick

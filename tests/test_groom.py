@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from hairvtk import HairParams, grow
-from hairvtk.groom.presets import load_preset, preset_names
 from hairvtk.groom.growth import PAPER_EPSILON, ring_centers, tangent_frames
+from hairvtk.groom.presets import load_preset, preset_names
 
 SMALL = dict(clusters=4, strands_per_cluster=5, parts=4)
 
@@ -262,10 +262,12 @@ def test_density_map_black_means_no_hair(tmp_path):
 
 def test_mesh_base_grows_on_the_mesh():
     import pyvista as pv
+
     from hairvtk.mesh import bases
     mesh = pv.Icosphere(radius=80.0, nsub=3)
     base = bases.from_mesh(mesh)
-    import tempfile, os
+    import os
+    import tempfile
     with tempfile.TemporaryDirectory() as folder:
         path = os.path.join(folder, "ball.vtp")
         mesh.save(path)
@@ -313,6 +315,7 @@ def test_full_paper_groom_has_5000_strands():
 
 def test_all_black_density_map_is_a_clear_error(tmp_path):
     from skimage import io
+
     from hairvtk import ParamError
     path = tmp_path / "black.png"
     io.imsave(path, np.zeros((8, 8), dtype=np.uint8), check_contrast=False)
@@ -325,8 +328,8 @@ def test_all_black_density_map_is_a_clear_error(tmp_path):
 def test_strand_surfaces_are_the_control_nets_nurbs_surfaces(changes):
     """The groom's factored evaluation (hairvtk.nurbs.sweep) against the full NURBS surface
     of each strand's control net, in float64."""
-    from hairvtk.nurbs import NurbsSurface, circle, clamped_uniform_knots
     from hairvtk.groom.tubes import control_nets
+    from hairvtk.nurbs import NurbsSurface, circle, clamped_uniform_knots
 
     g = grow(HairParams(**{**SMALL, **changes}))
     p = g.params

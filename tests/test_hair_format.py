@@ -9,10 +9,15 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from hairvtk import HairParams, grow
-from hairvtk.io import HairFormatWarning
+from hairvtk.io import (
+    HairFormatError,
+    HairFormatWarning,
+    export,
+    read_hair,
+    read_hair_arrays,
+    write_hair,
+)
 from hairvtk.io.hair import HAIR_HEADER
-from hairvtk.io import (HairFormatError, export, read_hair, read_hair_arrays,
-                        write_hair)
 
 HEADER = 128
 

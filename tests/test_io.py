@@ -13,10 +13,19 @@ import pytest
 import pyvista as pv
 
 from hairvtk import HairParams, grow
+from hairvtk.io import (
+    EXPORT_SUFFIXES,
+    OutputError,
+    atomic_path,
+    check_output_path,
+    export,
+    read_hair,
+    read_png_metadata,
+    save_png,
+    write_bytes_atomic,
+    write_text_atomic,
+)
 from hairvtk.io.atomic import remove_stale_temporaries
-from hairvtk.io import (EXPORT_SUFFIXES, OutputError, atomic_path, check_output_path, export,
-                        read_hair, read_png_metadata, save_png,
-                        write_bytes_atomic, write_text_atomic)
 
 HAIRVTK = Path(sys.executable).with_name("hairvtk")
 SMALL = dict(clusters=4, strands_per_cluster=5, parts=4)

@@ -15,8 +15,8 @@ from hairvtk.io import HairArrays, HairFormatError, HairFormatWarning, load, rea
 from hairvtk.io.convert import curves_of_groom, save_curves
 from hairvtk.io.hair import write_hair
 from hairvtk.io.load import DEFAULT_RADIUS_FRACTION
-from hairvtk.io.vtk_lines import read_polylines
 from hairvtk.io.salon import MAX_POINTS, read_salon_arrays, strand_headers, write_salon
+from hairvtk.io.vtk_lines import read_polylines
 
 
 def small_curves(seed=1):

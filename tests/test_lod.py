@@ -5,10 +5,20 @@ import numpy as np
 import pytest
 
 from hairvtk import HairParams, grow
-from hairvtk.mesh.lod import (RIBBON_WIDTH, View, along_candidates, around_segments, as_view,
-                              auto_mesh, choose_samples, level_of_detail, line_width, near_to_far,
-                              plan_samples)
 from hairvtk.groom.tubes import centerline_knots, control_nets
+from hairvtk.mesh.lod import (
+    RIBBON_WIDTH,
+    View,
+    along_candidates,
+    around_segments,
+    as_view,
+    auto_mesh,
+    choose_samples,
+    level_of_detail,
+    line_width,
+    near_to_far,
+    plan_samples,
+)
 from hairvtk.nurbs import circle, evaluate_surfaces
 
 SIZE = (320, 240)

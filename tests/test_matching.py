@@ -14,8 +14,13 @@ import pytest
 from hairvtk import Groom, HairParams, grow
 from hairvtk.groom import Curves
 from hairvtk.stats import matching
-from hairvtk.stats.matching import (DEFAULT_THRESHOLDS, SPACING, mm_per_unit, precision_recall,
-                                    resample_polylines)
+from hairvtk.stats.matching import (
+    DEFAULT_THRESHOLDS,
+    SPACING,
+    mm_per_unit,
+    precision_recall,
+    resample_polylines,
+)
 
 COLUMNS = ("precision", "recall", "f1", "strand_consistency")
 

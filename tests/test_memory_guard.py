@@ -22,12 +22,11 @@ import pytest
 from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
 
-from hairvtk import Groom, HairParams, MemoryLimitError, grow
+from hairvtk import Groom, HairParams, MemoryLimitError, estimate_bytes, grow
 from hairvtk.cli import main
 from hairvtk.groom import memory
-from hairvtk import estimate_bytes
-from hairvtk.groom.shapes import base_shape
 from hairvtk.groom.modifiers import MODIFIERS, modify, stack_memory
+from hairvtk.groom.shapes import base_shape
 
 try:  # numpy 2
     from numpy._core._exceptions import _ArrayMemoryError

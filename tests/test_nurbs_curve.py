@@ -6,11 +6,10 @@ from geomdl import NURBS
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.interpolate import BSpline
+from test_nurbs_basis import knot_vectors, parameters
 
 from hairvtk.nurbs import NurbsCurve, circle, find_spans
 from hairvtk.nurbs.knots import domain
-
-from test_nurbs_basis import knot_vectors, parameters
 
 SETTINGS = settings(max_examples=40, deadline=None)
 

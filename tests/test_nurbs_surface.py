@@ -7,7 +7,9 @@ import pytest
 from geomdl import NURBS
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from test_nurbs_basis import knot_vectors, parameters
 
+from hairvtk.groom.shapes import place, sphere_shape, sphere_surface, torus_shape, torus_surface
 from hairvtk.nurbs import (
     GridEvaluator,
     NurbsCurve,
@@ -19,9 +21,6 @@ from hairvtk.nurbs import (
     find_spans,
 )
 from hairvtk.nurbs.batch import CHUNK
-from hairvtk.groom.shapes import place, sphere_shape, sphere_surface, torus_shape, torus_surface
-
-from test_nurbs_basis import knot_vectors, parameters
 
 SETTINGS = settings(max_examples=25, deadline=None)
 

@@ -5,7 +5,8 @@ import tracemalloc
 
 import numpy as np
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from hairvtk import HairParams, MemoryLimitError, ParamError, estimate_bytes, grow
 from hairvtk.groom.memory import bytes_per_strand

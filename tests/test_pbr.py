@@ -16,8 +16,13 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from hairvtk import HairParams, grow
-from hairvtk.nurbs.cubic import (BASIS_MATRICES, BEZIER_TO_BSPLINE, evaluate_cubic,
-                                 quadratic_to_cubic_bezier, quadratic_to_uniform_bspline)
+from hairvtk.nurbs.cubic import (
+    BASIS_MATRICES,
+    BEZIER_TO_BSPLINE,
+    evaluate_cubic,
+    quadratic_to_cubic_bezier,
+    quadratic_to_uniform_bspline,
+)
 from hairvtk.view import pbr
 
 mitsuba = pytest.importorskip("mitsuba")

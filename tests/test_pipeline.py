@@ -4,8 +4,14 @@ import numpy as np
 import pytest
 
 from hairvtk import Groom, HairParams, grow
-from hairvtk.groom.attach import (_closest_on_triangles, locate_uv, mesh_through_roots,
-                                  points_at_uv, project_roots, triangles)
+from hairvtk.groom.attach import (
+    _closest_on_triangles,
+    locate_uv,
+    mesh_through_roots,
+    points_at_uv,
+    project_roots,
+    triangles,
+)
 from hairvtk.groom.shapes import Shape, sphere_shape, torus_shape
 from hairvtk.io.pipeline import ROOT_TOLERANCE, groom_attributes, groom_size, unreal_guides
 

@@ -23,7 +23,6 @@ from hairvtk.io.convert import save_curves
 from hairvtk.io.ct2hair import read_ct2hair_arrays
 from hairvtk.io.tressfx import read_tfx_arrays, resample_strands, write_tfx
 
-
 # ---------------------------------------------------------------- the published layouts
 
 

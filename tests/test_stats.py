@@ -8,8 +8,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from hairvtk import HairParams, grow
-from hairvtk import stats
+from hairvtk import HairParams, grow, stats
 from hairvtk.groom.growth import ring_centers
 from hairvtk.mesh import density_mesh
 

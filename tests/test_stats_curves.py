@@ -9,8 +9,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from hairvtk import Groom, HairParams, grow
-from hairvtk import stats
+from hairvtk import Groom, HairParams, grow, stats
 from hairvtk.stats import curl
 from hairvtk.stats.summary import KEYS
 

@@ -5,16 +5,16 @@ import numpy as np
 import pytest
 
 pxr = pytest.importorskip("pxr")
-from pxr import Gf, Sdf, Usd, UsdGeom, Vt  # noqa: E402
+from pxr import Gf, Usd, UsdGeom, Vt  # noqa: E402
 
 from hairvtk import grow  # noqa: E402
+from hairvtk.groom.tubes import centerline_degree, centerline_knots  # noqa: E402
 from hairvtk.io import HairFormatError, export, load, read_curves  # noqa: E402
 from hairvtk.io.convert import curves_of_groom, save_curves  # noqa: E402
 from hairvtk.io.usd import check_compliance, read_usd_curves  # noqa: E402
 from hairvtk.io.usd_write import STRANDS_PATH  # noqa: E402
-from hairvtk.nurbs.cubic import basis_weights, evaluate_cubic, quadratic_to_cubic_bezier  # noqa: E402
 from hairvtk.nurbs import basis_matrix  # noqa: E402
-from hairvtk.groom.tubes import centerline_degree, centerline_knots  # noqa: E402
+from hairvtk.nurbs.cubic import basis_weights, evaluate_cubic, quadratic_to_cubic_bezier  # noqa: E402
 
 
 def stage_with(path, counts, points, *, kind="cubic", basis="bspline", wrap="nonperiodic",

@@ -8,8 +8,15 @@ from pathlib import Path
 import pytest
 
 from hairvtk import values
-from hairvtk.values import (TextError, param_changes, parse_bytes, parse_camera, parse_color,
-                            parse_int, parse_window_size)
+from hairvtk.values import (
+    TextError,
+    param_changes,
+    parse_bytes,
+    parse_camera,
+    parse_color,
+    parse_int,
+    parse_window_size,
+)
 
 
 @pytest.mark.parametrize("text, rgb", [

@@ -41,8 +41,20 @@ import threading
 
 from ..groom.errors import ParamError
 from ..values import FIELDS, TextError, option_message, option_name  # noqa: F401 (the CLI's words)
-from . import (check, compare, convert, dataset, export, figures, render, serve, show, simulate,
-               stats, sweep)
+from . import (
+    check,
+    compare,
+    convert,
+    dataset,
+    export,
+    figures,
+    render,
+    serve,
+    show,
+    simulate,
+    stats,
+    sweep,
+)
 from .options import PROG, CommandError, Parser, formatter, join_negative_values
 from .source import DEFAULT_PRESET  # noqa: F401
 
@@ -80,7 +92,8 @@ def _terminate(signum, frame):
 def _takes_sigterm(args) -> bool:
     """Whether the command takes SIGTERM as Ctrl-C: every one but the interactive window, whose
     event loop runs in VTK's C++ (a Python handler would wait for the next event; SIGTERM
-    closes it at once, as before)."""
+    closes it at once, as before).
+    """
     return not (args.command == "show" and getattr(args, "screenshot", None) is None)
 
 

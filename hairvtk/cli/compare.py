@@ -76,8 +76,7 @@ def _positive(text, name):
 
 def run(args) -> int:
     """Print the scores of B against A as a table, or as JSON."""
-    from ..stats.matching import (DEFAULT_THRESHOLDS, SPACING, Scores, mm_per_unit,
-                                  precision_recall)
+    from ..stats.matching import DEFAULT_THRESHOLDS, SPACING, Scores, mm_per_unit, precision_recall
 
     texts = args.source or []
     if len(texts) != 2:

@@ -4,8 +4,16 @@ from __future__ import annotations
 
 import os
 
-from .options import (CommandError, add_command, add_engine_options, add_view_options, add_window,
-                      engine_options, view_options, window_size)
+from .options import (
+    CommandError,
+    add_command,
+    add_engine_options,
+    add_view_options,
+    add_window,
+    engine_options,
+    view_options,
+    window_size,
+)
 
 
 def add_parser(commands):

@@ -60,7 +60,8 @@ def plain(text: str) -> str:
 
 def add_window(parser, default=DEFAULT_WINDOW, what="image size") -> None:
     """``--window-size W H``; its help gives ``default``, the size :func:`window_size` takes
-    without it."""
+    without it.
+    """
     parser.add_argument("--window-size", nargs=2, metavar=("W", "H"), default=None,
                         help=f"{what} in pixels (default: {default[0]} {default[1]})")
 
@@ -137,7 +138,8 @@ def add_engine_options(parser) -> None:
 
 def engine_options(args) -> dict:
     """``{engine, spp, melanin, variant}`` for :func:`hairvtk.view.render`, validated before any
-    work (Mitsuba importable too); errors name the option. VTK's picture gets ``{}``."""
+    work (Mitsuba importable too); errors name the option. VTK's picture gets ``{}``.
+    """
     from ..values import parse_choice, parse_int
 
     engine = parse_choice(getattr(args, "engine", None) or "vtk", "--engine", ("vtk", "mitsuba"))

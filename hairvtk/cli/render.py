@@ -4,8 +4,18 @@ from __future__ import annotations
 
 from ..view.options import COLOR_BY
 from . import source as groom_source
-from .options import (CommandError, add_command, add_engine_options, add_lod, add_view_options,
-                      add_window, engine_options, output_path, view_options, window_size)
+from .options import (
+    CommandError,
+    add_command,
+    add_engine_options,
+    add_lod,
+    add_view_options,
+    add_window,
+    engine_options,
+    output_path,
+    view_options,
+    window_size,
+)
 
 
 def add_parser(commands):

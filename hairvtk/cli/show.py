@@ -4,8 +4,16 @@ from __future__ import annotations
 
 from ..view.options import NO_DISPLAY, has_display
 from . import source as groom_source
-from .options import (CommandError, add_command, add_lod, add_view_options, add_window, output_path,
-                      view_options, window_size)
+from .options import (
+    CommandError,
+    add_command,
+    add_lod,
+    add_view_options,
+    add_window,
+    output_path,
+    view_options,
+    window_size,
+)
 
 #: What ``show FILE`` says without a display.
 NO_DISPLAY_FILE = ("show needs a display and DISPLAY is not set; render off-screen with "
@@ -35,7 +43,8 @@ def add_parser(commands):
 
 def run(args) -> int:
     """Open the window on the groom: grown or read from a file, through the same scene (a file
-    offers the modifier sliders, grown hair the paper's too)."""
+    offers the modifier sliders, grown hair the paper's too).
+    """
     source = groom_source.source(args)
     screenshot = output_path(args.screenshot, {".png"}, "--screenshot") if args.screenshot else None
     size = window_size(args.window_size)

@@ -7,8 +7,17 @@ import sys
 from ..values import parse_float, parse_int, parse_vector
 from ..view.animation import VIDEO_SIZE
 from . import source as groom_source
-from .options import (CommandError, add_command, add_engine_options, add_view_options,
-                      add_window, engine_options, output_path, view_options, window_size)
+from .options import (
+    CommandError,
+    add_command,
+    add_engine_options,
+    add_view_options,
+    add_window,
+    engine_options,
+    output_path,
+    view_options,
+    window_size,
+)
 
 #: Outputs, by suffix.
 SUFFIXES = (".usdc", ".usda", ".usd", ".abc", ".npz", ".mp4", ".gif")

@@ -20,10 +20,24 @@ import dataclasses
 import textwrap
 from pathlib import Path
 
-from ..groom.params import (BASES, LENGTH_SCALES, RINGS, ROOTS, STYLES, TWISTS, HairParams,
-                            ParamError)
-from ..values import (check_memory, field_kind, field_optional, option_message, option_name,
-                      param_changes)
+from ..groom.params import (
+    BASES,
+    LENGTH_SCALES,
+    RINGS,
+    ROOTS,
+    STYLES,
+    TWISTS,
+    HairParams,
+    ParamError,
+)
+from ..values import (
+    check_memory,
+    field_kind,
+    field_optional,
+    option_message,
+    option_name,
+    param_changes,
+)
 from .options import CommandError, plain
 
 DEFAULT_PRESET = "fig13"
@@ -66,7 +80,8 @@ def add_groom_options(parser, *, compare: bool = False,
                       second: str = "a second groom is shown side by side", omit=()) -> None:
     """The positional ``PRESET|PARAMS.json|FILE`` (two with ``compare``, ``second`` saying what
     the second is), ``--preset`` and one option per HairParams field but those in ``omit`` (a
-    command's own option of that name)."""
+    command's own option of that name).
+    """
     from ..groom.presets import preset_names
     from ..io.load import LOAD_SUFFIXES
 
@@ -143,14 +158,16 @@ class Source:
         """The memory guard on the parameters, before any work, counting what the command makes
         (``output``: ``"tubes"``, or a curve file's suffix, see
         :data:`hairvtk.groom.memory.OUTPUTS`). A modifier stack is checked as soon as its guides
-        exist, before it runs; a file's memory is its reader's (given --max-memory)."""
+        exist, before it runs; a file's memory is its reader's (given --max-memory).
+        """
         if self.params is not None:
             check_memory(self.params, output=output)
 
     def groom(self, *, lod: str = "full", keep_points: bool = True, output: str = "tubes"):
         """Grow the parameters or load the file; tessellated for ``lod="full"`` when the output
         is tubes (a curve file's suffix, ``".usdc"``: never tessellated, the guard counts the
-        curves and the file's writer)."""
+        curves and the file's writer).
+        """
         tessellate = lod == "full" and output == "tubes"  # auto and lines sample their own
         if self.params is not None:
             self.check_memory(output=output)
@@ -203,7 +220,8 @@ def sources(args, *, at_most: int = 1) -> list[Source]:
 
 def _is_file_name(text: str, is_hair_file) -> bool:
     """A hair file's suffix, or any suffix but ``.json``: a file (its reader names a bad suffix);
-    a bare name or ``.json``: a preset or parameters file."""
+    a bare name or ``.json``: a preset or parameters file.
+    """
     suffix = Path(text).suffix.lower()
     return is_hair_file(text) or (bool(suffix) and suffix != ".json")
 

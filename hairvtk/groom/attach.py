@@ -118,7 +118,8 @@ def _project_plane(shape, points):
 
 def _project_nurbs(shape, points):
     """Gauss-Newton on ``|S(u, v) - p|^2`` from the nearest tessellation vertex; ``v`` wraps
-    (both bases revolve), ``u`` wraps on the torus and stops at the sphere's poles."""
+    (both bases revolve), ``u`` wraps on the torus and stops at the sphere's poles.
+    """
     surface = shape.surface
     (u0, u1), (v0, v1) = surface.domain_u, surface.domain_v
     n_u, n_v = shape.grid_shape
@@ -156,7 +157,8 @@ def _wrap(t, low, high):
 
 def _project_mesh(shape, points):
     """The nearest point of a triangle mesh: the triangles nearest by centroid first, more
-    until no other triangle can be nearer (centroid distance less its reach)."""
+    until no other triangle can be nearer (centroid distance less its reach).
+    """
     tri = triangles(shape)
     corners = np.asarray(shape.points, dtype=float)[tri]  # (m, 3, 3)
     centroids = corners.mean(axis=1)
@@ -189,7 +191,8 @@ def _project_mesh(shape, points):
 def _closest_on_triangles(p, corners):
     """The nearest point of triangle ``corners[i]`` to ``p[i]`` and its barycentric weights
     (Ericson, *Real-Time Collision Detection*, 5.1.5: the Voronoi regions of the corners,
-    edges and face, tested in order)."""
+    edges and face, tested in order).
+    """
     a, b, c = corners[:, 0], corners[:, 1], corners[:, 2]
 
     def dot(x, y):
@@ -319,7 +322,8 @@ def locate_uv(uv, faces, queries, *, points=None, near=None):
 
 def _uv_frames(corners):
     """Each 2-D triangle's first corner and the inverse of its edge matrix, as columns
-    ``(6, m)``: ``(ax, ay, i00, i01, i10, i11)`` (NaN for a triangle of no area)."""
+    ``(6, m)``: ``(ax, ay, i00, i01, i10, i11)`` (NaN for a triangle of no area).
+    """
     a = corners[:, 0]
     e1, e2 = corners[:, 1] - a, corners[:, 2] - a
     det = e1[:, 0] * e2[:, 1] - e2[:, 0] * e1[:, 1]
@@ -331,7 +335,8 @@ def _uv_frames(corners):
 
 def _barycentric_frames(frames, index, q):
     """Barycentric weights ``(alpha, beta, gamma)``, each ``(n, k)``, of ``q[i]`` in the
-    triangles ``index[i, :]`` (:func:`_uv_frames`; -inf for a triangle of no area)."""
+    triangles ``index[i, :]`` (:func:`_uv_frames`; -inf for a triangle of no area).
+    """
     ax, ay, i00, i01, i10, i11 = (row[index] for row in frames)
     dx, dy = q[:, :1] - ax, q[:, 1:] - ay
     beta = i00 * dx + i01 * dy
@@ -344,7 +349,8 @@ def _barycentric_frames(frames, index, q):
 
 def _barycentric_2d(q, corners):
     """Barycentric weights of ``q[i]`` in the 2-D triangle ``corners[i]`` (-inf for none: a
-    triangle of no area)."""
+    triangle of no area).
+    """
     a = corners[:, 0]
     v0, v1, v2 = corners[:, 1] - a, corners[:, 2] - a, q - a
     d00 = np.einsum("ij,ij->i", v0, v0)
@@ -470,7 +476,8 @@ def _split(faces, n_vertices, host, weights):
     Every point left to insert keeps its barycentric weights in the triangle that now holds
     it: splitting triangle ``(a, b, c)`` at ``q`` makes children that put ``q`` in place of
     ``a``, ``b`` or ``c``; a point ``l`` goes to the child ``j`` of the smallest ``l_j / q_j``,
-    where its weights are ``l - t q`` with ``t = l_j / q_j`` in place of ``j``."""
+    where its weights are ``l - t q`` with ``t = l_j / q_j`` in place of ``j``.
+    """
     n_new = len(host)
     out = np.empty((len(faces) + 2 * n_new, 3), dtype=np.int64)
     out[:len(faces)] = faces

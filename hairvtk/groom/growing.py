@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from . import tubes
 from .curves import Curves
 from .density_map import read_density_map, sample_density
 from .errors import ParamError
@@ -24,7 +25,6 @@ from .modifiers import apply_modifiers, stack_memory
 from .params import BASES, HairParams
 from .roots import place_roots
 from .shapes import base_shape
-from . import tubes
 
 __all__ = ["estimate_bytes", "grow", "grow_guides", "make_shape"]
 

@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import numpy as np
 
-
 #: Strands per block of the per-strand arithmetic (its temporaries stay in the cache).
 BLOCK = 8192
 

@@ -18,12 +18,12 @@ import numpy as np
 
 from .._checks import check_array, check_choice, check_int
 from ..nurbs.sweep import SPAN
-from .curves import COLOR, OPACITY, Curves
+from . import topology, tubes
 from ._pages import alongside
+from .curves import COLOR, OPACITY, Curves
 from .memory import check_tube_memory, tube_bytes
 from .params import BASES, RINGS
 from .shapes import base_shape
-from . import topology, tubes
 
 __all__ = ["Groom"]
 
@@ -242,7 +242,8 @@ class Groom:
     @property
     def color(self) -> np.ndarray | None:
         """The strands' own RGB colour at every point of :attr:`strands`, ``(n_points, 3)``
-        (a file's, or given to :meth:`from_curves`); ``None`` when they have none."""
+        (a file's, or given to :meth:`from_curves`); ``None`` when they have none.
+        """
         if COLOR not in self.strands.point_data and COLOR not in self.strands.curve_data:
             return None
         return self.strands.point_attribute_per_point(COLOR, 0.0)
@@ -449,7 +450,8 @@ class Groom:
 
 def _look_per_point(values, name, counts, n_points, width) -> np.ndarray:
     """A colour (``width`` 3) or opacity (1) for every point: one for all (a read-only
-    broadcast view, nothing stored per point), per strand, or per point; finite, in [0, 1]."""
+    broadcast view, nothing stored per point), per strand, or per point; finite, in [0, 1].
+    """
     values = check_array(values, name)
     one = values.shape == ((3,) if width == 3 else ())
     row = (width,) if width == 3 else ()

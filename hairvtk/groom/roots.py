@@ -43,9 +43,9 @@ from __future__ import annotations
 import functools
 
 import numpy as np
+from scipy.spatial import cKDTree
 
 from ..nurbs.exact import matmul
-from scipy.spatial import cKDTree
 
 #: Lloyd relaxation steps of the cluster centres (blue-noise cells of near-equal area).
 LLOYD_STEPS = 4
@@ -129,7 +129,8 @@ class _NurbsSampler(Sampler):
     def stratified(self, n, rng):
         """Jittered-grid points: the map from the unit square of the two distribution
         functions to the surface preserves area, so ``n`` of the ``k x k`` squares
-        (``k = ceil(sqrt(n))``), a random point in each, are stratified by area."""
+        (``k = ceil(sqrt(n))``), a random point in each, are stratified by area.
+        """
         k = int(np.ceil(np.sqrt(n)))
         cells = rng.choice(k * k, size=n, replace=False) if k * k > n else np.arange(n)
         square = (np.column_stack([cells // k, cells % k]) + rng.random((n, 2))) / k

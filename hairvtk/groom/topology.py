@@ -8,8 +8,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .shapes import grid_faces
 from ._pages import empty
+from .shapes import grid_faces
 from .tubes import along_parameters, around_parameters
 
 

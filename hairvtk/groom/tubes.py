@@ -23,8 +23,8 @@ import numpy as np
 
 from ..nurbs import basis_matrix, circle, clamped_uniform_knots
 from ..nurbs.basis import local_basis
-from ..nurbs.exact import banded, dot3, matmul
 from ..nurbs.curve import CIRCLE_UNIT_POINTS
+from ..nurbs.exact import banded, dot3, matmul
 from ..nurbs.sweep import SweepEvaluator
 from ._pages import empty as fresh_array
 

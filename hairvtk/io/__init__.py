@@ -1,18 +1,25 @@
 """Files: atomic writes, PNG with metadata, mesh export, hair formats, grooms for pipelines."""
 
-from .atomic import (OutputError, atomic_path, check_output_path, read_png_metadata, save_png,
-                     write_bytes_atomic, write_text_atomic)
-from .arrays import HairArrays
-from .errors import HairFormatError, HairFormatWarning
-from .hair import read_hair, read_hair_arrays, write_hair
-from .meshes import EXPORT_SUFFIXES, export, write_mesh
-from .load import LOAD_SUFFIXES, load, read_curves
-from .convert import convert, save_curves
-from .pipeline import groom_attributes
-from .check import check_groom, check_report
 from .alembic import read_abc_curves, write_groom_abc
+from .arrays import HairArrays
+from .atomic import (
+    OutputError,
+    atomic_path,
+    check_output_path,
+    read_png_metadata,
+    save_png,
+    write_bytes_atomic,
+    write_text_atomic,
+)
 from .blender import write_groom_blend
+from .check import check_groom, check_report
+from .convert import convert, save_curves
+from .errors import HairFormatError, HairFormatWarning
 from .frames import AnimationFile, is_animation_file, read_animation
+from .hair import read_hair, read_hair_arrays, write_hair
+from .load import LOAD_SUFFIXES, load, read_curves
+from .meshes import EXPORT_SUFFIXES, export, write_mesh
+from .pipeline import groom_attributes
 
 __all__ = ["EXPORT_SUFFIXES", "HairFormatError", "OutputError", "atomic_path", "check_output_path",
            "export", "read_hair", "read_hair_arrays", "read_png_metadata", "save_png",

@@ -36,7 +36,8 @@ def write_animation_npz(animation, path) -> Path:
     """``points (n_frames, n_points, 3)`` float32, ``counts``, ``radius``, ``times``, ``fps``,
     ``guides`` (the simulated chains' frames), ``guide_counts`` (their counts), ``settings``
     (JSON) and ``groom`` (JSON: ``through_points``, ``samples_along``, ``samples_around`` and the
-    ``params`` that make the base, for :func:`hairvtk.io.frames.read_animation`)."""
+    ``params`` that make the base, for :func:`hairvtk.io.frames.read_animation`).
+    """
     path = Path(path)
     rest = animation.rest
     groom = {"through_points": bool(rest.through_points), "samples_along": int(rest.samples_along),

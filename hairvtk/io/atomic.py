@@ -107,7 +107,8 @@ def _pid_alive(pid: int) -> bool:
 
 def _started(pid: int) -> float | None:
     """When process ``pid`` started (seconds since the epoch, to a second), from ``/proc``;
-    ``None`` where that cannot be read."""
+    ``None`` where that cannot be read.
+    """
     try:
         with open(f"/proc/{pid}/stat", "rb") as handle:
             fields = handle.read().rsplit(b")", 1)[1].split()
@@ -126,7 +127,8 @@ REUSED_PID_SLACK = 60.0
 def _owner_alive(pid: int, written: float) -> bool:
     """Whether the process that wrote a temporary (``pid``, last written at ``written``) may
     still be writing it: a process of that PID exists and did not start after the write
-    (if it did, the PID was given to a new process and the owner is gone)."""
+    (if it did, the PID was given to a new process and the owner is gone).
+    """
     if not _pid_alive(pid):
         return False
     started = _started(pid)
@@ -322,7 +324,7 @@ _AT_SYMLINK_FOLLOW = 0x400
 
 
 def _linkat():
-    """libc ``linkat`` (Python's ``os.link`` does not follow ``/proc/self/fd`` links)."""
+    """Libc ``linkat`` (Python's ``os.link`` does not follow ``/proc/self/fd`` links)."""
     try:
         libc = ctypes.CDLL(None, use_errno=True)
         function = libc.linkat

@@ -132,8 +132,9 @@ def _base_arrays(mesh, base):
 
 def with_base_mesh(mesh, base):
     """``mesh`` and the ``base`` in one ``PolyData`` (point arrays kept: see the module text)."""
-    from ..mesh import _vtk as vtk
     import pyvista as pv
+
+    from ..mesh import _vtk as vtk
 
     append = vtk.vtkAppendPolyData()
     append.AddInputData(mesh)
@@ -153,7 +154,7 @@ def _linear(hex_color: str) -> list:
 
 
 def write_gltf(mesh, path, *, base=None) -> Path:
-    """glTF with the buffers inlined, normals (``NORMAL``) and coloured materials, atomically.
+    """GlTF with the buffers inlined, normals (``NORMAL``) and coloured materials, atomically.
 
     VTK's writer makes the file (one glTF mesh per block: the hair, then the
     base); its JSON is then given :data:`GLTF_MATERIALS`, one per mesh.

@@ -35,7 +35,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ..groom.curves import CLOSEST_GUIDES, COLOR, GUIDE, GUIDE_WEIGHTS
+from ..groom.curves import CLOSEST_GUIDES, GUIDE, GUIDE_WEIGHTS
 
 __all__ = ["Attribute", "GROOM_VERSION", "ROOT_TOLERANCE", "UP_AXIS", "groom_attributes",
            "groom_size", "pipeline_names", "stage_axes", "strand_points", "unreal_guides"]
@@ -163,7 +163,8 @@ def _per_point(values, n_points):
 
 def _along(groom, values):
     """Per-point values of a groom's strands (B-spline control values, as the radius) at the
-    tube's samples along them, clipped to [0, 1] (a colour, an opacity)."""
+    tube's samples along them, clipped to [0, 1] (a colour, an opacity).
+    """
     from ..groom import tubes
 
     values = np.asarray(values, float)
@@ -363,7 +364,8 @@ def _point_rows(offsets, rows):
 def _base(shape, roots, root_uv, tolerance) -> dict:
     """The base mesh written: through the roots, without the triangles of no area in space
     (a sphere's pole quads, whose two pole corners are one point: an importer's nearest-point
-    search may land on such a sliver and read a (u, v) anywhere along its edge)."""
+    search may land on such a sliver and read a (u, v) anywhere along its edge).
+    """
     from ..groom.attach import mesh_through_roots
 
     mesh = mesh_through_roots(shape, roots, root_uv, tolerance=tolerance)

@@ -24,8 +24,8 @@ import re
 
 import numpy as np
 
-from ..nurbs.cubic import BASIS_MATRICES, evaluate_cubic, segment_layout, varying_at_samples
 from ..groom.curves import COLOR, OPACITY
+from ..nurbs.cubic import BASIS_MATRICES, evaluate_cubic, segment_layout, varying_at_samples
 from .errors import HairFormatError
 from .hair import HAIR_DEFAULT_COLOR
 
@@ -255,7 +255,8 @@ def _close(points, counts, radius):
 def _widths_per_vertex(radius, interpolation, counts, kind, basis, wrap, path, where,
                        name="widths"):
     """USD widths as one radius per control vertex (``vertex`` interpolation's layout);
-    any other primvar ``name`` too (``displayColor``: rows of 3)."""
+    any other primvar ``name`` too (``displayColor``: rows of 3).
+    """
     from pxr import UsdGeom
 
     n_points = int(counts.sum())

@@ -12,10 +12,15 @@ It also reads the one fact about the OpenGL context that hairvtk needs
 """
 
 # ruff: noqa: F401
+import vtkmodules.vtkRenderingOpenGL2  # the OpenGL implementations of the rendering classes
 from vtkmodules.util.numpy_support import vtk_to_numpy
 from vtkmodules.util.vtkConstants import VTK_INT
-from vtkmodules.vtkCommonCore import (vtkFloatArray, vtkLogger, vtkOutputWindow,
-                                      vtkStringOutputWindow)
+from vtkmodules.vtkCommonCore import (
+    vtkFloatArray,
+    vtkLogger,
+    vtkOutputWindow,
+    vtkStringOutputWindow,
+)
 from vtkmodules.vtkCommonDataModel import vtkMultiBlockDataSet
 from vtkmodules.vtkFiltersCore import vtkAppendPolyData
 from vtkmodules.vtkIOGeometry import vtkGLTFWriter, vtkOBJWriter, vtkSTLWriter
@@ -23,7 +28,6 @@ from vtkmodules.vtkIOLegacy import vtkPolyDataReader, vtkPolyDataWriter
 from vtkmodules.vtkIOPLY import vtkPLYWriter
 from vtkmodules.vtkIOXML import vtkXMLPolyDataReader, vtkXMLPolyDataWriter
 from vtkmodules.vtkRenderingCore import vtkPolyDataMapper, vtkWindowToImageFilter
-import vtkmodules.vtkRenderingOpenGL2  # the OpenGL implementations of the rendering classes
 
 __all__ = [
     "VTK_INT",

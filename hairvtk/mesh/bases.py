@@ -12,11 +12,17 @@ from pathlib import Path
 import numpy as np
 import pyvista as pv
 
+from ..groom.errors import ParamError
+from ..groom.shapes import (
+    Shape,
+    plane_shape,
+    sphere_shape,
+    sphere_surface,
+    torus_shape,
+    torus_surface,
+)
 from .messages import quiet_vtk
 from .polydata import shape_mesh
-from ..groom.errors import ParamError
-from ..groom.shapes import (Shape, plane_shape, sphere_shape, sphere_surface, torus_shape,
-                     torus_surface)
 
 __all__ = ["plane", "sphere", "torus", "from_mesh", "mesh_shape", "sphere_surface", "torus_surface"]
 

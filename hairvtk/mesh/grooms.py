@@ -170,7 +170,8 @@ def _params(params, changes) -> HairParams:
 
 def _ready(source, sdf, collide):
     """``(shape, sdf)``: a mesh-file base of parameters read (for the groom layer's ``shape=``),
-    and the distance grid of a mesh base the hair collides with."""
+    and the distance grid of a mesh base the hair collides with.
+    """
     shape = read_base(source) if isinstance(source, HairParams) else None
     base = shape if isinstance(source, HairParams) else getattr(source, "shape", None)
     if collide and sdf is None and base is not None and base.kind == "mesh":

@@ -4,10 +4,10 @@ References: L. Piegl and W. Tiller, *The NURBS Book*, 2nd ed., Springer 1997.
 """
 
 from .basis import basis_matrix
+from .batch import GridEvaluator, evaluate_surfaces
 from .curve import NurbsCurve, circle
 from .knots import clamped_uniform_knots, find_spans, validate_knots
 from .revolution import RevolvedSurface
-from .batch import GridEvaluator, evaluate_surfaces
 from .surface import NurbsSurface, unit_normals
 
 __all__ = [

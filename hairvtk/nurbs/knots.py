@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .._checks import check_array, check_int, check_float
+from .._checks import check_array, check_float, check_int
 
 
 def clamped_uniform_knots(n_control: int, degree: int, *, domain=(0.0, 1.0)) -> np.ndarray:

@@ -28,14 +28,13 @@ from __future__ import annotations
 
 import numpy as np
 
-from .basis import local_basis
-from .curve import NurbsCurve
-from .knots import check_parameters, validate_knots
-from ._validate import check_degree
 from .._checks import check_int
-from .exact import band_matrix, matmul
-from ._validate import homogeneous
+from ._validate import check_degree, homogeneous
+from .basis import local_basis
 from .batch import degenerate_tolerance
+from .curve import NurbsCurve
+from .exact import band_matrix, matmul
+from .knots import check_parameters, validate_knots
 from .surface import grid_normals
 
 #: Surfaces per block (a block's planes stay in the L2 cache, and the copies into the

@@ -20,14 +20,31 @@ Small pure functions in the manner of ``skimage.measure``:
 
 from .alignment import nearest_neighbors, neighbor_alignment, strand_directions
 from .curl import curl_measures, polyline_angles, strand_measures
-from .density import (base_perimeter, cell_counts, clark_evans, cluster_areas, cluster_density,
-                      expected_nn_distance, nearest_neighbor_distances, root_spacing,
-                      strands_per_area)
-from .matching import DEFAULT_THRESHOLDS, SPACING, mm_per_unit, precision_recall
+from .density import (
+    base_perimeter,
+    cell_counts,
+    clark_evans,
+    cluster_areas,
+    cluster_density,
+    expected_nn_distance,
+    nearest_neighbor_distances,
+    root_spacing,
+    strands_per_area,
+)
 from .image import border_color, hair_mask, image_coverage, orientation_coherence
+from .matching import DEFAULT_THRESHOLDS, SPACING, mm_per_unit, precision_recall
 from .summary import DESCRIPTIONS, KEYS, UNITS, compare, format_summary, keys_help, summarize
-from .twist import (cluster_coherence, curvature, lateral_offsets, lateral_rms, offset_angles,
-                    torsion, tortuosity, twist_per_part, winding)
+from .twist import (
+    cluster_coherence,
+    curvature,
+    lateral_offsets,
+    lateral_rms,
+    offset_angles,
+    torsion,
+    tortuosity,
+    twist_per_part,
+    winding,
+)
 
 __all__ = [
     "DEFAULT_THRESHOLDS", "DESCRIPTIONS", "KEYS", "SPACING", "UNITS", "base_perimeter",

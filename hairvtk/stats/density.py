@@ -7,11 +7,10 @@ shows :func:`cell_counts` on the base as ``pyvista.PolyData``.
 from __future__ import annotations
 
 import numpy as np
-
-from ..nurbs.exact import dot3
 from scipy.spatial import ConvexHull, cKDTree
 
 from .._checks import check_array, check_float, check_int
+from ..nurbs.exact import dot3
 
 #: Gauss-Legendre points per direction when integrating a NURBS cell's area.
 GAUSS_POINTS = 6

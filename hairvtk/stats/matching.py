@@ -512,7 +512,8 @@ def _match(ref_points, ref_tangents, ref_strand, cand_points, cand_tangents, can
 
 def _spatial_order(points, others, reach):
     """The points in the order of cells of side ``reach`` (so that a block of them is compact),
-    and for each an upper bound of its pairs: the ``others`` in the 27 cells around its own."""
+    and for each an upper bound of its pairs: the ``others`` in the 27 cells around its own.
+    """
     low = np.minimum(points.min(axis=0), others.min(axis=0))
     extent = np.maximum(points.max(axis=0), others.max(axis=0)) - low
     side = max(reach, float(extent.max()) / (1 << 20))  # at most 2^20 cells along an axis
@@ -541,7 +542,8 @@ def _spatial_order(points, others, reach):
 
 def _blocks(bound, limit, most_points):
     """``(start, stop)`` ranges of consecutive points whose bounds add up to at most ``limit``
-    (a point with more is a block of its own), each of at most ``most_points`` points."""
+    (a point with more is a block of its own), each of at most ``most_points`` points.
+    """
     n = len(bound)
     total = np.cumsum(bound, dtype=np.int64)
     blocks, start = [], 0
@@ -556,7 +558,8 @@ def _blocks(bound, limit, most_points):
 
 def _consistency(pair_keys, n_cand, ref_counts) -> float:
     """Mean over reference strands of the largest share of its points matched by one candidate
-    strand, from one ``reference strand * n_cand + candidate strand`` key per matched point."""
+    strand, from one ``reference strand * n_cand + candidate strand`` key per matched point.
+    """
     best = np.zeros(len(ref_counts))
     if len(pair_keys):
         keys, counts = np.unique(pair_keys, return_counts=True)

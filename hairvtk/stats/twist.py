@@ -12,9 +12,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..nurbs.exact import dot3, matmul
-
 from .._checks import check_array
+from ..nurbs.exact import dot3, matmul
 
 #: Lateral offsets shorter than this fraction of the coordinates' scale count as zero.
 RELATIVE_TOLERANCE = 1e-9

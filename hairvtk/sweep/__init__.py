@@ -13,11 +13,18 @@ groom in chunks composited by depth (:func:`render_groom`,
 :mod:`hairvtk.sweep.composite`).
 """
 
-from .engine import MissingExtraError, SweepError, connect, local_client, run
-from .spec import Spec, SpecError, Task, load_spec, validate_spec
-from .farm import (FarmError, FrameJob, FramesFailedError, FramesReport, make_job,
-                   render_animation, render_frames)
 from .composite import CompositeReport, GroomRecipe, render_groom, render_groom_samples
+from .engine import MissingExtraError, SweepError, connect, local_client, run
+from .farm import (
+    FarmError,
+    FrameJob,
+    FramesFailedError,
+    FramesReport,
+    make_job,
+    render_animation,
+    render_frames,
+)
+from .spec import Spec, SpecError, Task, load_spec, validate_spec
 
 __all__ = ["MissingExtraError", "Spec", "SpecError", "SweepError", "Task", "connect",
            "load_spec", "local_client", "run", "validate_spec",

@@ -15,11 +15,28 @@ evenly spaced chains it steps, and how the guides' own points follow them, in
 :mod:`.wind`. Self-collision is not modelled.
 """
 
-from .animation import (DAMPING, METERS_PER_UNIT, STIFFNESS, Animation, Rig, Simulation,
-                        auto_substeps, check_settings, default_gravity, meters_per_unit,
-                        rigidity_of, simulate)
-from .colliders import (Collider, GridCollider, PlaneCollider, SphereCollider, TorusCollider,
-                        collider_for)
+from .animation import (
+    DAMPING,
+    METERS_PER_UNIT,
+    STIFFNESS,
+    Animation,
+    Rig,
+    Simulation,
+    auto_substeps,
+    check_settings,
+    default_gravity,
+    meters_per_unit,
+    rigidity_of,
+    simulate,
+)
+from .colliders import (
+    Collider,
+    GridCollider,
+    PlaneCollider,
+    SphereCollider,
+    TorusCollider,
+    collider_for,
+)
 from .solver import Chains
 from .wind import Wind
 

@@ -189,7 +189,8 @@ class Follower:
 
     def _places(self, chain_points):
         """Where every guide point sits on the chains ``(3, m, n)``, and the chains' unit edges
-        ``(3, k - 1, n)``."""
+        ``(3, k - 1, n)``.
+        """
         x = np.asarray(chain_points, dtype=float)
         low = x[self._chain_index].transpose(2, 0, 1)  # (3, k, n)
         edges = low[:, 1:] - low[:, :-1]

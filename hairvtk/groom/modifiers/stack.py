@@ -24,7 +24,16 @@ from ..model import Groom
 from .length import POINTS_PER_SPAN
 from .pool import block_work, each_block
 from .schema import SEED_KEY, Modifier, check_modifiers
-from .state import CARRIED, DENSE_DTYPE, Sizes, State, arc_lengths, carried_rows, resample, state_bytes
+from .state import (
+    CARRIED,
+    DENSE_DTYPE,
+    Sizes,
+    State,
+    arc_lengths,
+    carried_rows,
+    resample,
+    state_bytes,
+)
 
 __all__ = ["apply_modifiers", "modify", "modifier_rng", "stack_memory", "strand_points"]
 
@@ -82,7 +91,8 @@ def strand_points(modifiers, lengths, n_points: int) -> int:
 
 def _points_along(modifiers, lengths, n_points: int, first_index: int = 0):
     """``(m, key)``: :func:`strand_points` and the parameter that asks for the most points
-    (``"modifiers[1].frequency"``), or None when the strands' own count (or 4 a span) rules."""
+    (``"modifiers[1].frequency"``), or None when the strands' own count (or 4 a span) rules.
+    """
     m, key = n_points, None
     for i, modifier in enumerate(modifiers):
         if modifier.dense:
@@ -350,7 +360,8 @@ class _Plan:
 def _plan(strands, params, *, modifiers, shape, through_points, samples_along, samples_around,
           length_scale, first_index, output, held, memo=None) -> _Plan:
     """The stack of :func:`apply_modifiers` resolved and counted, before anything is allocated
-    for its output (the scaled strands and their control points are of the input's size)."""
+    for its output (the scaled strands and their control points are of the input's size).
+    """
     check_output(output)
     if modifiers is None:
         modifiers = () if params is None else params.modifiers
