@@ -49,7 +49,8 @@ def tangent_frames(normals: np.ndarray):
     return t1, t2
 
 
-#: A combed strand grows at most this many degrees from its root's normal (see :func:`combed_directions`).
+#: A combed strand grows at most this many degrees from its root's normal (see
+#: :func:`combed_directions`).
 SHARED_MAX_ANGLE = 45.0
 
 

@@ -64,8 +64,8 @@ def _check_appended(path, head, size, bad):
     """Each appended array's block header (``offset``) lies in the file and describes blocks that do.
 
     VTK trusts these headers: a damaged offset or header made it read a made-up block count
-    for a long time before refusing a file of a few kilobytes. Raw appended data only; base64 and inline arrays are
-    checked by VTK as it parses them.
+    for a long time before refusing a file of a few kilobytes. Raw appended data only; base64 and
+    inline arrays are checked by VTK as it parses them.
     """
     offsets = [match.group(1) for match in _XML_OFFSET.finditer(head)]
     for value in offsets:

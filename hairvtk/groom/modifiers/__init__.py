@@ -39,16 +39,13 @@ centreline*: the stack first samples every strand's centreline at ``m``
 points of even arc length, ``m`` the largest of the strand's own count,
 ``4 parts + 1`` (:data:`~hairvtk.groom.modifiers.length.POINTS_PER_SPAN`
 per span of the paper's centreline), 16 points per curl turn and 6 per
-frizz kink over the longest strand (capped at :data:`~hairvtk.groom.modifiers.stack.MAX_POINTS`). Clump
-and interpolate alone combine control points linearly, which combines the
-curves exactly, and keep the strands' own points. The result is the
-tube's control polygon (``through_points=False``, as the paper's ring
-centres are): a polygon of 16 points a turn is within 0.1 % of its
-degree-2 B-spline's radius once widened (see :class:`Curl`), and the tube
-needs no interpolation matrix per point count. The tessellation along the
-strand follows: ``samples_along = max(params.samples_along, m)``, one ring
-of the tube per control point, so what a modifier asks for is what the
-tube shows.
+frizz kink over the longest strand (capped at :data:`~hairvtk.groom.modifiers.stack.MAX_POINTS`).
+Clump and interpolate alone combine control points linearly, which combines the curves exactly, and
+keep the strands' own points. The result is the tube's control polygon (``through_points=False``, as
+the paper's ring centres are): a polygon of 16 points a turn is within 0.1 % of its degree-2
+B-spline's radius once widened (see :class:`Curl`), and the tube needs no interpolation matrix per
+point count. The tessellation along the strand follows: ``samples_along = max(params.samples_along,
+m)``, one ring of the tube per control point, so what a modifier asks for is what the tube shows.
 
 **Seeds.** Modifier ``i`` of the stack draws from its own generator,
 ``SeedSequence(seed, spawn_key=(13, i))``: changing one modifier changes

@@ -96,7 +96,8 @@ def each_block(work, n: int, m: int):
 
 
 #: Bytes a point of a block the blocks' working space takes at most (every modifier's
-#: temporaries of a block, and the fine samples of :func:`~hairvtk.groom.modifiers.stack._dense_state`).
+#: temporaries of a block, and the fine samples of
+#: :func:`~hairvtk.groom.modifiers.stack._dense_state`).
 BLOCK_POINT_BYTES = 160
 
 
