@@ -22,6 +22,18 @@ DESCRIPTION = (
 
 
 def add_parser(commands):
+    """Add the ``hairvtk compare`` command and its options to ``commands``.
+
+    Parameters
+    ----------
+    commands : argparse._SubParsersAction
+        The subcommands of the ``hairvtk`` parser (what ``add_subparsers`` returns).
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        The ``compare`` command's parser.
+    """
     from ..stats.matching import DEFAULT_THRESHOLDS, SPACING  # numpy only: no VTK for --help
 
     defaults = " ".join(f"{d:g},{a:g}" for d, a in DEFAULT_THRESHOLDS)

@@ -7,6 +7,18 @@ from .options import CommandError, add_command, output_path
 
 
 def add_parser(commands):
+    """Add the ``hairvtk convert`` command and its options to ``commands``.
+
+    Parameters
+    ----------
+    commands : argparse._SubParsersAction
+        The subcommands of the ``hairvtk`` parser (what ``add_subparsers`` returns).
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        The ``convert`` command's parser.
+    """
     from ..io.load import LOAD_SUFFIXES, SAVE_SUFFIXES
 
     kinds = " ".join(LOAD_SUFFIXES)

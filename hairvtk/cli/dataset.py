@@ -9,6 +9,18 @@ from .options import CommandError, add_command, add_window, window_size
 
 
 def add_parser(commands):
+    """Add the ``hairvtk dataset`` command and its options to ``commands``.
+
+    Parameters
+    ----------
+    commands : argparse._SubParsersAction
+        The subcommands of the ``hairvtk`` parser (what ``add_subparsers`` returns).
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        The ``dataset`` command's parser.
+    """
     parser = add_command(
         commands, "dataset", "render a multi-view dataset for strand reconstruction",
         "Render N views of a groom from seeded cameras on a sphere around it, looking at its "

@@ -9,6 +9,18 @@ SUFFIXES = ".vtp .vtk .ply .obj .stl .gltf .hair .usd* .abc .blend"
 
 
 def add_parser(commands):
+    """Add the ``hairvtk export`` command and its options to ``commands``.
+
+    Parameters
+    ----------
+    commands : argparse._SubParsersAction
+        The subcommands of the ``hairvtk`` parser (what ``add_subparsers`` returns).
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        The ``export`` command's parser.
+    """
     parser = add_command(commands, "export", f"write a groom to a mesh file ({SUFFIXES})",
                          "Grow a groom, or read a hair file, and write it to a mesh file; the "
                          "format follows the suffix: .vtp (every point array and the parameters "

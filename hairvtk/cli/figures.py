@@ -17,6 +17,18 @@ from .options import (
 
 
 def add_parser(commands):
+    """Add the ``hairvtk figures`` command and its options to ``commands``.
+
+    Parameters
+    ----------
+    commands : argparse._SubParsersAction
+        The subcommands of the ``hairvtk`` parser (what ``add_subparsers`` returns).
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        The ``figures`` command's parser.
+    """
     parser = add_command(commands, "figures", "regenerate the paper's figures into a folder",
                          "Regenerate the paper's figures (fig01 ... fig16, and fig17 when a "
                          "display is available) with a manifest.json of their captions, "

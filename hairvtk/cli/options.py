@@ -25,6 +25,18 @@ class Parser(argparse.ArgumentParser):
     """argparse with one-line errors raised as :class:`CommandError`."""
 
     def error(self, message):
+        """Raise the parser's error as a :class:`CommandError` that names ``--help``.
+
+        Parameters
+        ----------
+        message : str
+            argparse's message (the option or value it refused).
+
+        Raises
+        ------
+        CommandError
+            Always: the message and where to look.
+        """
         raise CommandError(f"{message} (see '{self.prog} --help')")
 
 

@@ -19,6 +19,18 @@ from .options import (
 
 
 def add_parser(commands):
+    """Add the ``hairvtk render`` command and its options to ``commands``.
+
+    Parameters
+    ----------
+    commands : argparse._SubParsersAction
+        The subcommands of the ``hairvtk`` parser (what ``add_subparsers`` returns).
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        The ``render`` command's parser.
+    """
     parser = add_command(commands, "render", "render a groom to a PNG file (off-screen)",
                          "Grow a groom, or read a hair file, and render it off-screen to a PNG "
                          "file, with the parameters in the PNG's text metadata (hairvtk:params). "

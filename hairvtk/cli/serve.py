@@ -15,6 +15,18 @@ from .options import CommandError, add_command, add_view_options, view_options
 
 
 def add_parser(commands):
+    """Add the ``hairvtk serve`` command and its options to ``commands``.
+
+    Parameters
+    ----------
+    commands : argparse._SubParsersAction
+        The subcommands of the ``hairvtk`` parser (what ``add_subparsers`` returns).
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        The ``serve`` command's parser.
+    """
     parser = add_command(
         commands, "serve", "serve the interactive window as a web page (trame)",
         "Serve the window's controls (the paper's five sliders, messy/combed, the base, "

@@ -21,6 +21,18 @@ NO_DISPLAY_FILE = ("show needs a display and DISPLAY is not set; render off-scre
 
 
 def add_parser(commands):
+    """Add the ``hairvtk show`` command and its options to ``commands``.
+
+    Parameters
+    ----------
+    commands : argparse._SubParsersAction
+        The subcommands of the ``hairvtk`` parser (what ``add_subparsers`` returns).
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        The ``show`` command's parser.
+    """
     parser = add_command(commands, "show", "open the interactive window (the paper's Figure 17)",
                          "Open the interactive window: sliders for the rest angle range, parts, "
                          "length range, strands per cluster and clusters; toggles for "

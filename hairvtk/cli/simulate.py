@@ -29,6 +29,18 @@ SETTINGS = {"seconds": "--seconds", "fps": "--fps", "substeps": "--substeps", "g
 
 
 def add_parser(commands):
+    """Add the ``hairvtk simulate`` command and its options to ``commands``.
+
+    Parameters
+    ----------
+    commands : argparse._SubParsersAction
+        The subcommands of the ``hairvtk`` parser (what ``add_subparsers`` returns).
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        The ``simulate`` command's parser.
+    """
     parser = add_command(
         commands, "simulate", "simulate the groom's motion and write it (USD, abc, npz, mp4, gif)",
         "Simulate the groom under gravity and wind (its guides as inextensible chains with bending "

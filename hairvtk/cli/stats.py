@@ -10,6 +10,18 @@ from .options import add_command, plain
 
 
 def add_parser(commands):
+    """Add the ``hairvtk stats`` command and its options to ``commands``.
+
+    Parameters
+    ----------
+    commands : argparse._SubParsersAction
+        The subcommands of the ``hairvtk`` parser (what ``add_subparsers`` returns).
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        The ``stats`` command's parser.
+    """
     from ..stats.summary import keys_help  # numpy and scipy only: no VTK for --help
 
     parser = add_command(

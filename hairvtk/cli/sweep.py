@@ -22,6 +22,18 @@ DESCRIPTION = (
 
 
 def add_parser(commands):
+    """Add the ``hairvtk sweep`` command and its options to ``commands``.
+
+    Parameters
+    ----------
+    commands : argparse._SubParsersAction
+        The subcommands of the ``hairvtk`` parser (what ``add_subparsers`` returns).
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        The ``sweep`` command's parser.
+    """
     sweep = add_command(commands, "sweep", "run a parameter sweep of grooms on Dask", DESCRIPTION)
     sweep.add_argument("spec", metavar="SPEC.json", help="the sweep spec (JSON)")
     sweep.add_argument("--outdir", required=True, metavar="DIR",

@@ -84,6 +84,21 @@ class Sampler:
     """
 
     def __call__(self, n, rng):
+        """Draw ``n`` roots and complete them (``finish(draw(n, rng))``).
+
+        Parameters
+        ----------
+        n : int
+            The number of roots.
+        rng : numpy.random.Generator
+            The random generator the draws come from.
+
+        Returns
+        -------
+        tuple
+            What ``finish`` returns: points ``(n, 3)``, normals ``(n, 3)`` and texture
+            coordinates.
+        """
         return self.finish(self.draw(n, rng))
 
     def draw(self, n, rng):

@@ -44,6 +44,7 @@ class HairArrays:
 
     @property
     def n_strands(self) -> int:
+        """The number of strands (the length of ``counts``)."""
         return len(self.counts)
 
     def without_short_strands(self) -> "HairArrays":
@@ -291,6 +292,22 @@ def read_npz(path, *, max_memory: float | None = None) -> HairArrays:
 
 
 def check_finite(values, name, bad):
+    """Refuse points with a NaN or infinite coordinate, naming the first such point.
+
+    Parameters
+    ----------
+    values : numpy.ndarray, shape (n, ...)
+        The values read, one row a point.
+    name : str
+        What the values are, for the message (``"points"``).
+    bad : callable
+        Makes the exception to raise from a message (the reader's format error).
+
+    Raises
+    ------
+    Exception
+        ``bad(message)`` when a value is not finite.
+    """
     finite = np.isfinite(values)
     if not finite.all():
         index = int(np.argmax(~finite.reshape(len(values), -1).all(axis=1)))
@@ -298,6 +315,20 @@ def check_finite(values, name, bad):
 
 
 def check_radius(radius, bad):
+    """Refuse radii that are not finite or not above zero.
+
+    Parameters
+    ----------
+    radius : array_like
+        The radii read (one per point or per strand).
+    bad : callable
+        Makes the exception to raise from a message (the reader's format error).
+
+    Raises
+    ------
+    Exception
+        ``bad(message)`` when a radius is NaN, infinite or at most zero.
+    """
     values = np.asarray(radius, dtype=np.float64)
     if not np.all(np.isfinite(values)):
         raise bad("radius has NaN or infinite values")

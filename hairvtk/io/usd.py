@@ -35,6 +35,18 @@ USD_SUFFIXES = (".usd", ".usda", ".usdc")
 
 
 def require_pxr():
+    """The ``pxr`` package (usd-core), or a one-line error saying what to install.
+
+    Returns
+    -------
+    module
+        ``pxr``, with ``Gf``, ``Sdf``, ``Usd``, ``UsdGeom`` and ``Vt`` imported.
+
+    Raises
+    ------
+    HairFormatError
+        When usd-core is not installed (the message is :data:`USD_HINT`).
+    """
     try:
         from pxr import Gf, Sdf, Usd, UsdGeom, Vt  # noqa: F401
     except ImportError:

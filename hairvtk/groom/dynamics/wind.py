@@ -46,6 +46,7 @@ class Wind:
 
     @property
     def active(self) -> bool:
+        """Whether the wind blows at all (its strength is above zero)."""
         return self.strength > 0
 
     def at(self, t):

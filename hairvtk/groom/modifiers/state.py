@@ -128,22 +128,27 @@ class State:
 
     @property
     def n(self) -> int:
+        """The number of strands."""
         return self.xyz.shape[1]
 
     @property
     def m(self) -> int:
+        """The number of points of every strand."""
         return self.xyz.shape[2]
 
     @property
     def dtype(self):
+        """The floating-point type of the points and radius (``numpy.dtype``)."""
         return self.xyz.dtype
 
     @property
     def root_uv(self):
+        """The roots' texture coordinates ``(n, 2)``, or None when the groom has none."""
         return self.curve_data.get("root_uv")
 
     @property
     def directions(self):
+        """Unit growth directions ``(n, 3)``: the groom's own, else each strand's first segment."""
         direction = self.curve_data.get("direction")
         if direction is None:
             first = self.xyz[:, :, 1].T.astype(float)
