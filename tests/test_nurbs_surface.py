@@ -52,7 +52,7 @@ def geomdl_surface(surface):
 def geomdl_grid(reference, u, v):
     """Points, S_u and S_v on the grid u x v, each (len(u), len(v), 3)."""
     table = [[reference.derivatives(float(a), float(b), order=1) for b in v] for a in u]
-    pick = lambda k, l: np.array([[d[k][l] for d in row] for row in table])  # noqa: E731
+    pick = lambda du, dv: np.array([[d[du][dv] for d in row] for row in table])  # noqa: E731
     return pick(0, 0), pick(1, 0), pick(0, 1)
 
 

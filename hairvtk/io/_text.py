@@ -68,7 +68,7 @@ def _fill(chars, keep, scaled, digits, places):
 
 
 def format_rows(prefix: str, columns, separators) -> bytes:
-    """Rows ``prefix + col0 + sep0 + col1 + ... + "\\n"`` as ASCII bytes.
+    r"""Rows ``prefix + col0 + sep0 + col1 + ... + "\n"`` as ASCII bytes.
 
     Parameters
     ----------
@@ -83,7 +83,7 @@ def format_rows(prefix: str, columns, separators) -> bytes:
     --------
     >>> import numpy as np
     >>> format_rows("v ", [(np.array([1.25, -0.5]), 2), (np.array([10.0, 0.004]), 2)], [" "])
-    b'v 1.25 10.00\\nv -0.50 0.00\\n'
+    b'v 1.25 10.00\nv -0.50 0.00\n'
     """
     n = len(columns[0][0])
     once = {(id(values), decimals): (values, decimals) for values, decimals in columns}

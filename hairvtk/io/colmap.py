@@ -60,13 +60,13 @@ def rotation_to_quaternion(rotation) -> np.ndarray:
                                        (m[:, 1, 0] - m[:, 0, 1]) / s])
         else:
             i = k - 1
-            j, l = (i + 1) % 3, (i + 2) % 3
-            s = 2.0 * np.sqrt(1.0 + m[:, i, i] - m[:, j, j] - m[:, l, l])
+            j, last = (i + 1) % 3, (i + 2) % 3
+            s = 2.0 * np.sqrt(1.0 + m[:, i, i] - m[:, j, j] - m[:, last, last])
             part = np.empty((len(m), 4))
-            part[:, 0] = (m[:, l, j] - m[:, j, l]) / s
+            part[:, 0] = (m[:, last, j] - m[:, j, last]) / s
             part[:, 1 + i] = 0.25 * s
             part[:, 1 + j] = (m[:, j, i] + m[:, i, j]) / s
-            part[:, 1 + l] = (m[:, l, i] + m[:, i, l]) / s
+            part[:, 1 + last] = (m[:, last, i] + m[:, i, last]) / s
             q[rows] = part
     q /= np.linalg.norm(q, axis=1, keepdims=True)
     q[q[:, 0] < 0] *= -1.0

@@ -19,7 +19,7 @@ _SENDER = re.compile(r"^vtk\w+ \(0x[0-9a-fA-F]+\): ")
 
 
 def vtk_alerts(text: str) -> list:
-    """The first line of each message's text in what VTK's output window wrote.
+    r"""The first line of each message's text in what VTK's output window wrote.
 
     Parameters
     ----------
@@ -34,8 +34,8 @@ def vtk_alerts(text: str) -> list:
 
     Examples
     --------
-    >>> vtk_alerts("ERROR: In a.cxx, line 3\\nvtkXMLParser (0x1f): Error parsing XML\\nat 1\\n\\n"
-    ...            "Generic Warning: In b.cxx, line 9\\nError reading binary data!\\n\\n")
+    >>> vtk_alerts("ERROR: In a.cxx, line 3\nvtkXMLParser (0x1f): Error parsing XML\nat 1\n\n"
+    ...            "Generic Warning: In b.cxx, line 9\nError reading binary data!\n\n")
     ['Error parsing XML', 'Error reading binary data!']
     """
     alerts = []

@@ -330,7 +330,7 @@ class NurbsSurface:
         return np.einsum("nij,nijk->nk", bu[:, :, None] * bv[:, None, :], net)
 
     def moved(self, axes, origin) -> "NurbsSurface":
-        """This surface after the rigid motion ``world = axes @ p + origin``.
+        """The surface after the rigid motion ``world = axes @ p + origin``.
 
         Parameters
         ----------
