@@ -29,5 +29,5 @@ from .mesh.grooms import estimate_bytes, grow, simulate
 
 _conveniences.attach()
 
-__all__ = ["Animation", "Groom", "HairParams", "MemoryLimitError", "ParamError", "estimate_bytes", "grow",
-           "load", "load_preset", "simulate", "__version__"]
+__all__ = ["Animation", "Groom", "HairParams", "MemoryLimitError", "ParamError", "estimate_bytes",
+           "grow", "load", "load_preset", "simulate", "__version__"]

@@ -22,8 +22,8 @@ from .options import (
 #: Outputs, by suffix.
 SUFFIXES = (".usdc", ".usda", ".usd", ".abc", ".npz", ".mp4", ".gif")
 #: Options named after simulate()'s settings (the settings' errors name them).
-SETTINGS = {"seconds": "--seconds", "fps": "--fps", "substeps": "--substeps", "gravity": "--gravity",
-            "wind": "--wind", "turbulence": "--turbulence", "stiffness": "--stiffness",
+SETTINGS = {"seconds": "--seconds", "fps": "--fps", "substeps": "--substeps",
+            "gravity": "--gravity", "wind": "--wind", "turbulence": "--turbulence", "stiffness": "--stiffness",
             "damping": "--damping", "seed": "--wind-seed", "rigidity": "--rigidity",
             "thickness": "--collision-thickness"}
 

@@ -15,5 +15,5 @@ from .model import Groom
 from .params import HairParams
 from .presets import load_preset
 
-__all__ = ["Curves", "Groom", "HairParams", "MemoryLimitError", "ParamError", "estimate_bytes", "grow",
-           "load_preset", "mesh_through_roots", "project_roots"]
+__all__ = ["Curves", "Groom", "HairParams", "MemoryLimitError", "ParamError", "estimate_bytes",
+           "grow", "load_preset", "mesh_through_roots", "project_roots"]

@@ -19,14 +19,16 @@ def read_density_map(path: str) -> np.ndarray:
             warnings.simplefilter("ignore")  # plugin chatter while probing a non-image
             image = io.imread(path)
     except Exception as error:  # noqa: BLE001 - any reader failure means "not an image"
-        raise ParamError(f"density_map is not a readable image: {path!r} ({type(error).__name__})") from None
+        raise ParamError(f"density_map is not a readable image: {path!r} "
+                         f"({type(error).__name__})") from None
     image = np.asarray(image)
     if image.ndim == 3 and image.shape[-1] == 4:
         image = rgba2rgb(image)
     if image.ndim == 3 and image.shape[-1] == 3:
         image = rgb2gray(image)
     if image.ndim != 2 or image.size == 0:
-        raise ParamError(f"density_map must be a 2-D grayscale image, got shape {image.shape} from {path!r}")
+        raise ParamError(f"density_map must be a 2-D grayscale image, got shape {image.shape} "
+                         f"from {path!r}")
     return np.clip(util.img_as_float(image), 0.0, 1.0)
 
 

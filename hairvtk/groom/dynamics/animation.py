@@ -155,7 +155,8 @@ def check_settings(*, seconds, fps, substeps, gravity, wind, turbulence, stiffne
 
 def _interpolate_index(modifiers):
     for i, modifier in enumerate(modifiers):
-        kind = modifier.get("type") if isinstance(modifier, dict) else getattr(modifier, "kind", None)
+        kind = (modifier.get("type") if isinstance(modifier, dict)
+                else getattr(modifier, "kind", None))
         if kind == "interpolate":
             return i
     return None
@@ -195,7 +196,8 @@ class Rig:
 
         params = source if isinstance(source, HairParams) else getattr(source, "params", None)
         if not isinstance(source, (HairParams, Groom)):
-            raise TypeError(f"groom must be a hairvtk.Groom or HairParams, got {type(source).__name__}")
+            raise TypeError("groom must be a hairvtk.Groom or HairParams, "
+                            f"got {type(source).__name__}")
         self.memo = {}
         if modifiers is not None:
             if not isinstance(source, Groom):
@@ -424,7 +426,8 @@ def _flat_index(curves, m, *, inverse=False):
     if inverse:
         return (np.repeat(np.arange(n) * m, counts)
                 + (np.arange(int(counts.sum())) - np.repeat(curves.offsets[:-1], counts)))
-    return (curves.offsets[:-1, None] + np.minimum(np.arange(m)[None, :], counts[:, None] - 1)).ravel()
+    return (curves.offsets[:-1, None]
+            + np.minimum(np.arange(m)[None, :], counts[:, None] - 1)).ravel()
 
 
 def _across(push, x):

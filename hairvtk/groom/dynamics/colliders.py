@@ -266,5 +266,6 @@ def collider_for(shape, *, sdf=None):
         minor = float(np.median(np.hypot(rho - shape.size, z)))
         return TorusCollider(origin, axis, shape.size, minor)
     if sdf is None:
-        raise ValueError(f"a {shape.kind} base needs its signed-distance grid (sdf=) to collide with")
+        raise ValueError(f"a {shape.kind} base needs its signed-distance grid (sdf=) to collide "
+                         "with")
     return GridCollider(*sdf)

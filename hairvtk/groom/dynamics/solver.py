@@ -111,7 +111,8 @@ class Chains:
         self.ghost = self.x[:, 0] - edges[:, 0] / safe * length[0]
         # bends i = 0 .. m-2: points i-1 (the ghost for i = 0), i, i+1
         prev_length = np.concatenate([length[:1], length[:-1]])
-        self.rho = np.where(prev_length > 0, length / np.where(prev_length > 0, prev_length, 1.0), 0.0)
+        self.rho = np.where(prev_length > 0,
+                            length / np.where(prev_length > 0, prev_length, 1.0), 0.0)
         self._one_rho = 1.0 + self.rho
         self._prev = np.zeros((3, m - 1, n))
         # b_i, (3, m - 1, n): the rest bends by the very sums bend_residual makes, so that a chain
