@@ -124,7 +124,8 @@ def _project_nurbs(shape, points):
     (u0, u1), (v0, v1) = surface.domain_u, surface.domain_v
     n_u, n_v = shape.grid_shape
     wrap_u = shape.kind == "torus"
-    # start at the nearest vertex off the sphere's poles (where v says nothing, and no step moves it)
+    # start at the nearest vertex off the sphere's poles (where v says nothing, and no step
+    # moves it)
     rows = np.arange(n_u) if wrap_u else np.arange(1, n_u - 1)
     grid = np.asarray(shape.points).reshape(n_u, n_v, 3)[rows].reshape(-1, 3)
     _, vertex = cKDTree(grid).query(points)

@@ -1,4 +1,6 @@
-"""Named bases fitted under hair that was not grown on them: a plane, sphere or torus through the roots.
+"""Named bases fitted under hair that was not grown on them.
+
+A plane, sphere or torus through the roots.
 
 A loaded groom (:func:`hairvtk.load`, :meth:`hairvtk.Groom.from_curves`)
 asked for ``base="sphere"`` gets the sphere its roots lie on, not a sphere
@@ -86,7 +88,10 @@ def fit_base(kind: str, roots, growth=None, *, resolution: int = 20) -> Shape:
 
 
 def _frame(first, normal, up_column):
-    """A rotation with ``normal`` as column ``up_column`` and ``first`` (made orthogonal) before it."""
+    """A rotation with ``normal`` as column ``up_column``.
+
+    ``first``, made orthogonal to ``normal``, is the column before it.
+    """
     first = first - (first @ normal) * normal
     first /= np.linalg.norm(first)
     if up_column == 1:  # the plane: (x, normal, x cross normal)
@@ -101,13 +106,13 @@ def _fit_sphere(roots, resolution):
     radius2 = d + centre @ centre
     size = np.ptp(roots, axis=0).max()
     if rank < 4 or not radius2 > 0 or np.sqrt(radius2) > MAX_FLAT * max(size, 1e-300):
-        raise ParamError(f"base 'sphere': the {len(roots)} roots lie on no sphere (on a plane, or nearly: "
-                         f"{size:.4g} across); use base='plane' or a mesh file")
+        raise ParamError(f"base 'sphere': the {len(roots)} roots lie on no sphere (on a plane, "
+                         f"or nearly: {size:.4g} across); use base='plane' or a mesh file")
     radius = float(np.sqrt(radius2))
     off = np.sqrt(np.mean((np.linalg.norm(roots - centre, axis=1) - radius) ** 2))
     if off > MAX_OFF * radius:
-        raise ParamError(f"base 'sphere': the {len(roots)} roots lie on no sphere (the nearest, radius "
-                         f"{radius:.4g}, has them {off:.3g} off it, RMS); use base='plane' or a "
+        raise ParamError(f"base 'sphere': the {len(roots)} roots lie on no sphere (the nearest, "
+                         f"radius {radius:.4g}, has them {off:.3g} off it, RMS); use base='plane' or a "
                          f"mesh file")
     return place(sphere_shape(radius, resolution=(resolution, resolution)), np.eye(3), centre)
 
@@ -151,8 +156,8 @@ def _fit_torus(roots, centre, first, axis, resolution):
     centre, axis, (major, minor) = x[:3], x[3:6] / np.linalg.norm(x[3:6]), x[6:]
     off = np.sqrt(np.mean(fit.fun**2))
     if not 0 < minor < major or off > MAX_OFF * minor:
-        raise ParamError(f"base 'torus': the {len(roots)} roots lie on no torus (the nearest, radii "
-                         f"{major:.4g} and {minor:.4g}, has them {off:.3g} off it, RMS); use "
+        raise ParamError(f"base 'torus': the {len(roots)} roots lie on no torus (the nearest, "
+                         f"radii {major:.4g} and {minor:.4g}, has them {off:.3g} off it, RMS); use "
                          f"base='sphere' or a mesh file")
     shape = torus_shape(float(major), float(minor), resolution=(resolution, resolution))
     return place(shape, _frame(first, axis, 2), centre)

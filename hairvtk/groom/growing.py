@@ -199,8 +199,8 @@ def estimate_bytes(params: HairParams, *, output: str = "tubes", shape=None) -> 
         Without a stack, the growth and what is made: :func:`~hairvtk.groom.memory.tube_bytes` of
         the tubes plus the random draws and one block's working space, or
         the larger of :func:`~hairvtk.groom.memory.growth_bytes` and the curves with their
-        writer's bytes (:func:`~hairvtk.groom.memory.output_bytes`). With a stack, the largest step of
-        :func:`hairvtk.groom.modifiers.stack_memory`, which needs the guides:
+        writer's bytes (:func:`~hairvtk.groom.memory.output_bytes`). With a stack, the largest
+        step of :func:`hairvtk.groom.modifiers.stack_memory`, which needs the guides:
         they are grown here (the paper's growth, a small part of the groom).
 
     Examples

@@ -55,7 +55,10 @@ SHARED_MAX_ANGLE = 45.0
 
 
 def combed_directions(normals, cluster_ids):
-    """Growth directions of combed strands: their cluster's mean normal, turned towards their own where needed.
+    """Growth directions of combed strands: their cluster's mean normal, turned where needed.
+
+    Each is turned towards its root's own normal when the mean is more than
+    :data:`SHARED_MAX_ANGLE` from it.
 
     A combed cluster shares its twist; grown along each root's own normal,
     its strands fan out with a curved base and cross where it is concave, so
@@ -96,7 +99,8 @@ def combed_directions(normals, cluster_ids):
     array([[0.316, 0.949, 0.   ],
            [0.316, 0.949, 0.   ],
            [1.   , 0.   , 0.   ]])
-    >>> wide = np.array([[0.0, 1, 0], [0.866, -0.5, 0]])  # 120 degrees apart: each turns to 45 of its own
+    >>> # 120 degrees apart: each turns to 45 of its own
+    >>> wide = np.array([[0.0, 1, 0], [0.866, -0.5, 0]])
     >>> combed_directions(wide, np.array([0, 0])).round(3)
     array([[0.707, 0.707, 0.   ],
            [0.966, 0.259, 0.   ]])

@@ -1,7 +1,7 @@
 """The groom: strand curves, the base they stand on, and their NURBS tubes.
 
-:func:`~hairvtk.groom.growing.grow` makes the paper's groom; :meth:`Groom.from_curves` makes one from
-any curves (a file, a tracker, guides). Both give the same :class:`Groom`: a
+:func:`~hairvtk.groom.growing.grow` makes the paper's groom; :meth:`Groom.from_curves` makes one
+from any curves (a file, a tracker, guides). Both give the same :class:`Groom`: a
 :class:`~hairvtk.groom.Curves` of strands plus the tube settings. The
 tessellation (:mod:`hairvtk.groom.tubes`) is evaluated on first use, and
 meshes (:attr:`Groom.surface`, :attr:`Groom.centerlines`, :attr:`Groom.base`)
@@ -66,8 +66,8 @@ class Groom:
             raise TypeError(f"strands must be a hairvtk.groom.Curves, got {type(strands).__name__}")
         if strands.n_curves and strands.counts.min() < 2:
             index = int(np.argmin(strands.counts))
-            raise ValueError(f"counts must be >= 2 points per strand, got {int(strands.counts[index])} "
-                             f"for strand {index}")
+            raise ValueError(f"counts must be >= 2 points per strand, "
+                             f"got {int(strands.counts[index])} for strand {index}")
         self.strands = strands
         self.through_points = bool(through_points)
         self.shape = base
@@ -231,7 +231,7 @@ class Groom:
 
     @property
     def root_uv(self) -> np.ndarray | None:
-        """Texture coordinates ``(n_strands, 2)`` of the roots on the base (``None`` without one)."""
+        """Texture coordinates ``(n_strands, 2)`` of the roots on the base (None without one)."""
         return self.strands.curve_data.get("root_uv")
 
     @property
@@ -250,7 +250,7 @@ class Groom:
 
     @property
     def opacity(self) -> np.ndarray | None:
-        """The strands' own opacity at every point, ``(n_points,)``; ``None`` when they have none."""
+        """The strands' own opacity at every point, ``(n_points,)``; None when they have none."""
         if OPACITY not in self.strands.point_data and OPACITY not in self.strands.curve_data:
             return None
         return self.strands.point_attribute_per_point(OPACITY, 1.0)
@@ -262,7 +262,10 @@ class Groom:
 
     @property
     def ring_centers(self) -> np.ndarray:
-        """Control points ``(n_strands, k, 3)`` when every strand has ``k`` (the paper's ``parts + 1``)."""
+        """Control points ``(n_strands, k, 3)`` when every strand has ``k``.
+
+        ``k`` is the paper's ``parts + 1``.
+        """
         return self.strands.replace(points=self.control_points).as_array()
 
     @property
@@ -293,13 +296,19 @@ class Groom:
 
     @cached_property
     def tangents(self) -> np.ndarray:
-        """Unit centreline tangents at the tessellation's ``u`` (the NURBS derivative), like :attr:`spines`."""
+        """Unit centreline tangents at the tessellation's ``u``, like :attr:`spines`.
+
+        They are the NURBS derivative, normalized.
+        """
         u = tubes.along_parameters(self.samples_along)
         return tubes.sample_centerlines(self.strands, self.control_points, u, derivative=True)
 
     @property
     def spine_radius(self) -> np.ndarray:
-        """Tube radius at every spine sample, ``(n_strands, samples_along)`` (the radii's B-spline)."""
+        """Tube radius at every spine sample, ``(n_strands, samples_along)``.
+
+        The radii's B-spline, evaluated at the tessellation's ``u``.
+        """
         u = tubes.along_parameters(self.samples_along)
         return tubes.sample_centerlines(self.strands, self.radius, u)
 
@@ -415,10 +424,12 @@ class Groom:
                                  f"surface points), rings {self.rings!r}"),
                 ("base", repr(self.base_kind))]
         if self.params is not None:
-            rows.append(("parameters", ", ".join(f"{k}={v!r}" for k, v in self.params.to_dict().items()
+            rows.append(("parameters", ", ".join(f"{k}={v!r}"
+                                                 for k, v in self.params.to_dict().items()
                                                  if v is not None)))
         elif self.metadata:
-            rows.append(("metadata", ", ".join(f"{k}={v!r}" for k, v in self.metadata.items())[:300]))
+            metadata = ", ".join(f"{k}={v!r}" for k, v in self.metadata.items())
+            rows.append(("metadata", metadata[:300]))
         rows.append(("bounds", self._bounds_text()))
         return rows
 

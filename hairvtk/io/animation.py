@@ -1,4 +1,7 @@
-"""An :class:`~hairvtk.groom.dynamics.Animation` to files: ``.npz``, time-sampled USD, ``.mp4``/``.gif``."""
+"""An :class:`~hairvtk.groom.dynamics.Animation` to files.
+
+``.npz``, time-sampled USD, ``.mp4``/``.gif``.
+"""
 
 from __future__ import annotations
 

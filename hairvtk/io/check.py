@@ -1,4 +1,4 @@
-"""What a groom pipeline's importer takes from a USD or Alembic groom, and what it drops or misreads.
+"""What a groom pipeline's importer takes from a USD or Alembic groom, drops or misreads.
 
 :func:`check_report` reads a ``.usd``/``.usda``/``.usdc`` file as Unreal's USD
 groom translator or Blender's USD importer would (an ``.abc`` file as their

@@ -1,4 +1,6 @@
-"""USD hair: ``BasisCurves`` read, through usd-core (``pxr``); writing is :mod:`hairvtk.io.usd_write`.
+"""USD hair: ``BasisCurves`` read through usd-core (``pxr``).
+
+Writing is :mod:`hairvtk.io.usd_write`.
 
 Reading takes every ``BasisCurves`` prim of the stage (in world space),
 its ``curveVertexCounts``, ``points`` and ``widths`` (halved: USD widths are

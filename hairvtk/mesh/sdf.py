@@ -1,4 +1,6 @@
-"""A mesh base's signed distances on a regular grid, built once here (VTK) and handed down as arrays.
+"""A mesh base's signed distances on a regular grid.
+
+Built once here (VTK) and handed down as arrays.
 
 :mod:`hairvtk.groom.dynamics` collides hair with a mesh base through this
 grid (trilinear, numpy). The distances come from VTK's implicit polydata

@@ -526,7 +526,8 @@ def simulate(groom_or_params, *, seconds, fps=30, substeps=None, gravity=None, w
     if need > limit:
         raise MemoryLimitError(f"the simulation's frames need about {need / 2**30:.3g} GiB "
                                f"({n_frames} frames of {n_guide} chain points), over the limit of "
-                               f"{limit / 2**30:.3g} GiB: lower seconds or fps", need=need, limit=limit)
+                               f"{limit / 2**30:.3g} GiB: lower seconds or fps",
+                               need=need, limit=limit)
     simulation = Simulation(rig, fps=settings["fps"], substeps=settings["substeps"], gravity=gravity,
                             wind=wind, turbulence=turbulence, stiffness=stiffness, damping=damping,
                             seed=seed, rigidity=rigidity, thickness=thickness, sdf=sdf,

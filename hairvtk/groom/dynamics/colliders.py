@@ -1,4 +1,6 @@
-"""Collisions with the base: exact signed distances for the plane, sphere and torus, a grid for a mesh.
+"""Collisions with the base: exact signed distances, or a grid's for a mesh.
+
+The plane, sphere and torus have exact signed distances; a mesh base has them on a grid.
 
 Every collider gives the signed distance of points to the base (negative
 inside) and its gradient, and pushes points closer than the collision
@@ -16,7 +18,10 @@ from .solver import dot
 
 
 def _length(vector) -> float:
-    """``|vector|`` of a 3-vector, element-wise (``np.linalg.norm`` of a vector calls BLAS's dot)."""
+    """``|vector|`` of a 3-vector, element-wise.
+
+    ``np.linalg.norm`` of a vector calls BLAS's dot.
+    """
     x, y, z = (float(v) for v in vector)
     return (x * x + y * y + z * z) ** 0.5
 
@@ -161,7 +166,9 @@ class TorusCollider(Collider):
 
 
 class GridCollider(Collider):
-    """Outside a mesh, by its signed distances on a regular grid (trilinear; far outside the grid: none).
+    """Outside a mesh, by its signed distances on a regular grid.
+
+    Trilinear; far outside the grid, no collision.
 
     Parameters
     ----------
@@ -216,8 +223,10 @@ class GridCollider(Collider):
         c0 = c00 + fy * (c10 - c00)
         c1 = c01 + fy * (c11 - c01)
         d = c0 + fz * (c1 - c0)
-        dx0 = (c[1, 0, 0] - c[0, 0, 0]) + fy * ((c[1, 1, 0] - c[0, 1, 0]) - (c[1, 0, 0] - c[0, 0, 0]))
-        dx1 = (c[1, 0, 1] - c[0, 0, 1]) + fy * ((c[1, 1, 1] - c[0, 1, 1]) - (c[1, 0, 1] - c[0, 0, 1]))
+        dx0 = ((c[1, 0, 0] - c[0, 0, 0])
+               + fy * ((c[1, 1, 0] - c[0, 1, 0]) - (c[1, 0, 0] - c[0, 0, 0])))
+        dx1 = ((c[1, 0, 1] - c[0, 0, 1])
+               + fy * ((c[1, 1, 1] - c[0, 1, 1]) - (c[1, 0, 1] - c[0, 0, 1])))
         gx = (dx0 + fz * (dx1 - dx0)) / self.spacing[0]
         gy = ((c10 - c00) + fz * ((c11 - c01) - (c10 - c00))) / self.spacing[1]
         gz = (c1 - c0) / self.spacing[2]

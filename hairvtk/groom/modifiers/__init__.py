@@ -77,6 +77,6 @@ SLIDERS = {
     "gravity": ("strength", (0.0, 5.0), False),
 }
 
-__all__ = ["MODIFIERS", "SLIDERS", "Clump", "Curl", "Cut", "Frizz", "Gravity", "Interpolate", "Modifier",
-           "Sizes", "apply_modifiers", "check_modifiers", "modify", "modifier_rng", "stack_memory",
+__all__ = ["MODIFIERS", "SLIDERS", "Clump", "Curl", "Cut", "Frizz", "Gravity", "Interpolate",
+           "Modifier", "Sizes", "apply_modifiers", "check_modifiers", "modify", "modifier_rng", "stack_memory",
            "strand_points"]

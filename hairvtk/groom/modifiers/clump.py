@@ -17,7 +17,10 @@ CLUMP_BYTES = 384
 
 
 def profile(shape: str, s):
-    """The pull along the strand: ``"tip"`` ``w = s``; ``"root"`` ``w = (1 - s) min(1, s / ROOT_RAMP)``."""
+    """The pull along the strand, ``w`` at arc-length fractions ``s``.
+
+    ``"tip"``: ``w = s``; ``"root"``: ``w = (1 - s) min(1, s / ROOT_RAMP)``.
+    """
     if shape == "tip":
         return s
     return (1.0 - s) * np.minimum(1.0, s / ROOT_RAMP)

@@ -51,7 +51,8 @@ def modifier_threads() -> int:
             try:
                 limit = min(limit, max(1, int(value)))
             except ValueError:
-                raise ValueError(f"{name} must be a whole number of threads, got {value!r}") from None
+                raise ValueError(f"{name} must be a whole number of threads, "
+                                 f"got {value!r}") from None
             break
     try:
         cpus = len(os.sched_getaffinity(0))
@@ -66,7 +67,9 @@ os.register_at_fork(after_in_child=_POOL.clear)
 
 
 def each_block(work, n: int, m: int):
-    """``work(block)`` for every one of :func:`blocks`, shared among :func:`modifier_threads` threads.
+    """``work(block)`` for every one of :func:`blocks`, shared among threads.
+
+    :func:`modifier_threads` says how many.
 
     This thread takes the even blocks and one pooled thread the odd ones
     (two long tasks, not one a block: the threads then seldom wait for each

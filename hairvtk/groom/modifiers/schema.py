@@ -67,14 +67,18 @@ class Param:
         self.doc = doc
 
     def check(self, value, name):
-        """``value`` validated (a map as a dict with ``map``, ``min``, ``max``), or raise naming ``name``."""
+        """``value`` validated, or an error naming ``name``.
+
+        A map is a dict with ``map``, ``min`` and ``max``.
+        """
         if isinstance(value, dict):
             if not self.mappable:
                 raise TypeError(f"{name} cannot be a map, got {_show(value)}")
             return check_map(value, name, self)
         if self.kind == "float":
             return check_float(value, name, minimum=self.minimum, maximum=self.maximum,
-                               strict_minimum=self.strict_minimum, strict_maximum=self.strict_maximum)
+                               strict_minimum=self.strict_minimum,
+                               strict_maximum=self.strict_maximum)
         if self.kind == "int":
             return check_int(value, name, minimum=self.minimum, maximum=self.maximum)
         if self.kind == "bool":
@@ -237,7 +241,8 @@ class Modifier:
             raise TypeError(f"{name} must be a dict with a 'type' or a modifier, got {_show(data)}")
         kind = data.get("type")
         if kind not in MODIFIERS:
-            raise ValueError(f"{name}.type must be one of {', '.join(MODIFIERS)}, got {_show(kind)}")
+            raise ValueError(f"{name}.type must be one of {', '.join(MODIFIERS)}, "
+                             f"got {_show(kind)}")
         cls = MODIFIERS[kind]
         rest = {k: v for k, v in data.items() if k != "type"}
         unknown = sorted(set(rest) - set(cls.PARAMS))

@@ -63,7 +63,8 @@ def frame_angles(tangent, normal, binormal, first, plus=None):
     ``plus`` ``(c, m - 1)`` adds to every ``d`` (one cumulative sum for both).
     """
     ahead, here = tangent[..., 1:], tangent[..., :-1]
-    # the minimal rotation from t to t': v -> v - (v . t') / (1 + t . t') (t + t'), for v normal to t
+    # the minimal rotation from t to t', for v normal to t:
+    # v -> v - (v . t') / (1 + t . t') (t + t')
     scale = dot(normal[..., :-1], ahead)
     bend = dot(here, ahead)
     bend += 1.0
@@ -78,7 +79,8 @@ def frame_angles(tangent, normal, binormal, first, plus=None):
     root_tangent, root_normal = tangent[..., 0].copy(), normal[..., 0].copy()  # (3, c)
     start = first - (first * root_tangent).sum(axis=0) * root_tangent
     angles = np.empty(tangent.shape[1:], tangent.dtype)
-    angles[:, 0] = np.arctan2((start * binormal[..., 0]).sum(axis=0), (start * root_normal).sum(axis=0))
+    angles[:, 0] = np.arctan2((start * binormal[..., 0]).sum(axis=0),
+                              (start * root_normal).sum(axis=0))
     np.cumsum(step, axis=1, out=angles[:, 1:])
     angles[:, 1:] += angles[:, :1]
     return angles
@@ -225,7 +227,8 @@ class Frizz(Modifier):
     kind = "frizz"
     PARAMS = {
         "amplitude": Param("float", 1.0, minimum=0.0, length=1, doc="offset at the tip (std)"),
-        "shape": Param("float", 1.0, minimum=0.0, doc="exponent of s of the growth along the strand"),
+        "shape": Param("float", 1.0, minimum=0.0,
+                       doc="exponent of s of the growth along the strand"),
         "frequency": Param("float", 0.2, minimum=0.0, strict_minimum=True, length=-1,
                            doc="kinks per unit length"),
     }
