@@ -95,7 +95,9 @@ def save(self, path, **kwargs):
 
 
 def save_animation(self, path, **options):
-    """Write the animation: ``.npz``, ``.usd``/``.usda``/``.usdc`` (time-sampled), ``.mp4``/``.gif``.
+    """Write the animation to a file chosen by its suffix.
+
+    ``.npz``, ``.usd``/``.usda``/``.usdc`` (time-sampled), ``.mp4``/``.gif``.
 
     Video options (``window_size``, ``look``, ``camera``, ``lod``, ``client``, ``workers``,
     ``progress``) go to :func:`hairvtk.view.animation.write_video`.

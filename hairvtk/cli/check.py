@@ -20,7 +20,8 @@ def add_parser(commands):
     from ..io.check import TARGETS
 
     parser = add_command(
-        commands, "check", "say what Unreal's or Blender's importer reads, drops or misreads in a groom",
+        commands, "check",
+        "say what Unreal's or Blender's importer reads, drops or misreads in a groom",
         "Read a USD (.usd, .usda, .usdc) or Alembic (.abc) groom as Unreal's groom import or "
         "Blender's import reads it: print what it reads, then one line for each thing that "
         "importer would drop or misread: names, types, scopes, units, counts, axes, roots off "

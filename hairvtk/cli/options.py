@@ -130,7 +130,10 @@ def add_view_options(parser) -> None:
 
 
 def add_engine_options(parser) -> None:
-    """``--engine {vtk,mitsuba}``, ``--spp``, ``--melanin``, ``--variant`` (:func:`engine_options`)."""
+    """The renderer's options: ``--engine {vtk,mitsuba}``, ``--spp``, ``--melanin``, ``--variant``.
+
+    :func:`engine_options` reads them.
+    """
     group = parser.add_argument_group(
         "renderer", "VTK (the default: Kajiya-Kay hair shading, a second or two) or Mitsuba 3's "
                     "path tracer (Chiang et al.'s physically based hair BSDF; pip install "

@@ -1,4 +1,7 @@
-"""``hairvtk simulate``: hair that moves, written as time-sampled USD, ``.npz``, ``.mp4`` or ``.gif``."""
+"""``hairvtk simulate``: hair that moves.
+
+Written as time-sampled USD, ``.npz``, ``.mp4`` or ``.gif``.
+"""
 
 from __future__ import annotations
 
@@ -23,9 +26,9 @@ from .options import (
 SUFFIXES = (".usdc", ".usda", ".usd", ".abc", ".npz", ".mp4", ".gif")
 #: Options named after simulate()'s settings (the settings' errors name them).
 SETTINGS = {"seconds": "--seconds", "fps": "--fps", "substeps": "--substeps",
-            "gravity": "--gravity", "wind": "--wind", "turbulence": "--turbulence", "stiffness": "--stiffness",
-            "damping": "--damping", "seed": "--wind-seed", "rigidity": "--rigidity",
-            "thickness": "--collision-thickness"}
+            "gravity": "--gravity", "wind": "--wind", "turbulence": "--turbulence",
+            "stiffness": "--stiffness", "damping": "--damping", "seed": "--wind-seed",
+            "rigidity": "--rigidity", "thickness": "--collision-thickness"}
 
 
 def add_parser(commands):

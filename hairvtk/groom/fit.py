@@ -112,8 +112,8 @@ def _fit_sphere(roots, resolution):
     off = np.sqrt(np.mean((np.linalg.norm(roots - centre, axis=1) - radius) ** 2))
     if off > MAX_OFF * radius:
         raise ParamError(f"base 'sphere': the {len(roots)} roots lie on no sphere (the nearest, "
-                         f"radius {radius:.4g}, has them {off:.3g} off it, RMS); use base='plane' or a "
-                         f"mesh file")
+                         f"radius {radius:.4g}, has them {off:.3g} off it, RMS); use "
+                         f"base='plane' or a mesh file")
     return place(sphere_shape(radius, resolution=(resolution, resolution)), np.eye(3), centre)
 
 

@@ -73,7 +73,8 @@ def default_gravity(groom=None) -> np.ndarray:
         Length units / s^2.
     """
     up = UP if groom is None else up_axis(groom)
-    return up * (-STANDARD_GRAVITY / (METERS_PER_UNIT if groom is None else meters_per_unit(groom))) + 0.0
+    meters = METERS_PER_UNIT if groom is None else meters_per_unit(groom)
+    return up * (-STANDARD_GRAVITY / meters) + 0.0
 
 
 def rigidity_of(stiffness, lengths, g0):
@@ -277,8 +278,9 @@ class Rig:
                          rings=t.rings, metadata=t.metadata)
         params = self.params
         out, along = apply_modifiers(strands, params, modifiers=self.suffix, shape=self.shape,
-                                     length_scale="absolute", first_index=self.split, memo=self.memo,
-                                     through_points=t.through_points, samples_along=t.samples_along)
+                                     length_scale="absolute", first_index=self.split,
+                                     memo=self.memo, through_points=t.through_points,
+                                     samples_along=t.samples_along)
         return Groom(out, through_points=False, base=self.shape, params=params, samples_along=along,
                      samples_around=t.samples_around, rings=t.rings,
                      metadata=t.metadata if params is None else None)
@@ -345,7 +347,8 @@ class Simulation:
         rest, counts = _padded(rig.chains)
         self.counts = counts
         lengths = np.linalg.norm(np.diff(rest, axis=1), axis=-1).sum(axis=1)
-        self.rigidity = (np.full(len(rest), settings["rigidity"]) if settings["rigidity"] is not None
+        self.rigidity = (np.full(len(rest), settings["rigidity"])
+                         if settings["rigidity"] is not None
                          else rigidity_of(settings["stiffness"], lengths, g0))
         self.chains = Chains(rest, self.rigidity, counts=counts)
         self.substeps = (settings["substeps"] if settings["substeps"] is not None
@@ -387,7 +390,9 @@ class Simulation:
                              self.size, self.settings["seed"])
 
     def advance(self) -> np.ndarray:
-        """One frame: ``substeps`` XPBD substeps; the chains' points ``(n_chain_points, 3)`` float32.
+        """One frame: ``substeps`` XPBD substeps.
+
+        The chains' points after them, ``(n_chain_points, 3)`` float32.
 
         Returns
         -------
@@ -513,9 +518,9 @@ def simulate(groom_or_params, *, seconds, fps=30, substeps=None, gravity=None, w
     >>> animation.n_frames, animation.points.shape
     (7, (7, 20, 3))
     """
-    settings = check_settings(seconds=seconds, fps=fps, substeps=substeps, gravity=gravity, wind=wind,
-                              turbulence=turbulence, stiffness=stiffness, damping=damping, seed=seed,
-                              rigidity=rigidity, thickness=thickness)
+    settings = check_settings(seconds=seconds, fps=fps, substeps=substeps, gravity=gravity,
+                              wind=wind, turbulence=turbulence, stiffness=stiffness,
+                              damping=damping, seed=seed, rigidity=rigidity, thickness=thickness)
     n_frames = int(round(settings["seconds"] * settings["fps"])) + 1
     rig = groom_or_params if isinstance(groom_or_params, Rig) else Rig(groom_or_params,
                                                                        modifiers=modifiers,
@@ -528,10 +533,10 @@ def simulate(groom_or_params, *, seconds, fps=30, substeps=None, gravity=None, w
                                f"({n_frames} frames of {n_guide} chain points), over the limit of "
                                f"{limit / 2**30:.3g} GiB: lower seconds or fps",
                                need=need, limit=limit)
-    simulation = Simulation(rig, fps=settings["fps"], substeps=settings["substeps"], gravity=gravity,
-                            wind=wind, turbulence=turbulence, stiffness=stiffness, damping=damping,
-                            seed=seed, rigidity=rigidity, thickness=thickness, sdf=sdf,
-                            collide=collide)
+    simulation = Simulation(rig, fps=settings["fps"], substeps=settings["substeps"],
+                            gravity=gravity, wind=wind, turbulence=turbulence,
+                            stiffness=stiffness, damping=damping, seed=seed, rigidity=rigidity,
+                            thickness=thickness, sdf=sdf, collide=collide)
     frames = np.empty((n_frames, n_guide, 3), np.float32)
     energy = np.zeros(n_frames)
     frames[0] = simulation.chain_points()

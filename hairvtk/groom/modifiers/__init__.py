@@ -78,5 +78,5 @@ SLIDERS = {
 }
 
 __all__ = ["MODIFIERS", "SLIDERS", "Clump", "Curl", "Cut", "Frizz", "Gravity", "Interpolate",
-           "Modifier", "Sizes", "apply_modifiers", "check_modifiers", "modify", "modifier_rng", "stack_memory",
-           "strand_points"]
+           "Modifier", "Sizes", "apply_modifiers", "check_modifiers", "modify", "modifier_rng",
+           "stack_memory", "strand_points"]
