@@ -116,11 +116,13 @@ class HairParams:
     def _validate(self):
         put = lambda name, value: object.__setattr__(self, name, value)  # noqa: E731
         if not isinstance(self.base, (str, os.PathLike)) or not str(self.base):
-            raise ValueError(f"base must be one of {', '.join(BASES)} or a mesh file, got {self.base!r}")
+            raise ValueError(f"base must be one of {', '.join(BASES)} or a mesh file, "
+                             f"got {self.base!r}")
         put("base", str(self.base))
         if self.base not in BASES and not Path(self.base).is_file():
             raise ValueError(
-                f"base must be one of {', '.join(BASES)} or an existing mesh file, got {self.base!r}"
+                f"base must be one of {', '.join(BASES)} or an existing mesh file, "
+                f"got {self.base!r}"
             )
         check_choice(self.style, "style", STYLES)
         check_choice(self.twist, "twist", TWISTS)
@@ -141,7 +143,8 @@ class HairParams:
                                         strict_minimum=True))
         put("rest_angle_range", check_float(self.rest_angle_range, "rest_angle_range", minimum=0.0))
         put("thickness", check_float(self.thickness, "thickness", minimum=0.0, strict_minimum=True))
-        put("taper", check_float(self.taper, "taper", minimum=0.0, maximum=1.0, strict_maximum=True))
+        put("taper", check_float(self.taper, "taper", minimum=0.0, maximum=1.0,
+                                 strict_maximum=True))
         for name in ("base_size", "minor_radius", "max_memory"):
             value = getattr(self, name)
             if value is not None:
@@ -149,13 +152,15 @@ class HairParams:
         if self.minor_radius is not None and self.base == "torus":
             major = self.base_size if self.base_size is not None else 100.0
             if self.minor_radius >= major:
-                raise ValueError(f"minor_radius must be < base_size = {major}, got {self.minor_radius}")
+                raise ValueError(f"minor_radius must be < base_size = {major}, "
+                                 f"got {self.minor_radius}")
         if self.density_map is not None:
             if not isinstance(self.density_map, (str, os.PathLike)):
                 raise TypeError(f"density_map must be an image path, got {self.density_map!r}")
             put("density_map", str(self.density_map))
             if not Path(self.density_map).is_file():
-                raise ValueError(f"density_map must be an existing image file, got {self.density_map!r}")
+                raise ValueError(f"density_map must be an existing image file, "
+                                 f"got {self.density_map!r}")
 
     @property
     def n_strands(self) -> int:
@@ -221,7 +226,8 @@ class HairParams:
         known = {f.name for f in fields(cls)}
         unknown = sorted(set(data) - known)
         if unknown:
-            raise ParamError(f"unknown parameter {unknown[0]!r} (known: {', '.join(sorted(known))})")
+            raise ParamError(f"unknown parameter {unknown[0]!r} "
+                             f"(known: {', '.join(sorted(known))})")
         return cls(**data)
 
     def to_json(self) -> str:
@@ -255,5 +261,6 @@ class HairParams:
         try:
             data = json.loads(text)
         except json.JSONDecodeError as error:
-            raise ParamError(f"parameters are not valid JSON: {error.msg} at line {error.lineno}") from None
+            raise ParamError(f"parameters are not valid JSON: {error.msg} "
+                             f"at line {error.lineno}") from None
         return cls.from_dict(data)

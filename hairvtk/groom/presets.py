@@ -35,18 +35,24 @@ def preset_names() -> list[str]:
 
 
 def read_preset_file(path) -> tuple[dict, str]:
-    """``(fields, description)`` from a preset JSON file (a path or a bundled preset's traversable)."""
+    """``(fields, description)`` from a preset JSON file.
+
+    ``path`` is a path or a bundled preset's traversable.
+    """
     path = path if hasattr(path, "read_text") else Path(path)
     try:
         text = path.read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as error:
-        raise ParamError(f"preset file cannot be read: {str(path)!r} ({type(error).__name__})") from None
+        raise ParamError(f"preset file cannot be read: {str(path)!r} "
+                         f"({type(error).__name__})") from None
     try:
         data = json.loads(text)
     except json.JSONDecodeError as error:
-        raise ParamError(f"preset file {str(path)!r} is not valid JSON: {error.msg} at line {error.lineno}") from None
+        raise ParamError(f"preset file {str(path)!r} is not valid JSON: {error.msg} "
+                         f"at line {error.lineno}") from None
     if not isinstance(data, dict):
-        raise ParamError(f"preset file {str(path)!r} must hold a JSON object, got {type(data).__name__}")
+        raise ParamError(f"preset file {str(path)!r} must hold a JSON object, "
+                         f"got {type(data).__name__}")
     if "params" in data:
         fields, description = data["params"], str(data.get("description", ""))
     else:
@@ -93,7 +99,8 @@ def load_preset(name_or_path, **changes) -> HairParams:
     else:
         path = preset_dir() / f"{name_or_path}.json"
         if str(name_or_path) not in preset_names():
-            raise ParamError(f"unknown preset {str(name_or_path)!r} (known: {', '.join(preset_names())})")
+            raise ParamError(f"unknown preset {str(name_or_path)!r} "
+                             f"(known: {', '.join(preset_names())})")
     fields, _ = read_preset_file(path)
     fields = {**fields, **changes}
     return HairParams.from_dict(fields)

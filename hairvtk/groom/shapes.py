@@ -68,7 +68,8 @@ def torus_surface(major_radius: float = 1.0, minor_radius: float = 0.4) -> Revol
         )
     # Clockwise in (x, z): flip the circle's second coordinate.
     square = CIRCLE_UNIT_POINTS * [1.0, -1.0]
-    profile = np.column_stack([major_radius + minor_radius * square[:, 0], minor_radius * square[:, 1]])
+    profile = np.column_stack([major_radius + minor_radius * square[:, 0],
+                               minor_radius * square[:, 1]])
     return RevolvedSurface(profile, CIRCLE_WEIGHTS, CIRCLE_KNOTS)
 
 
@@ -136,7 +137,8 @@ def place(shape: Shape, axes, origin) -> Shape:
     origin = np.asarray(origin, dtype=float)
     if axes.shape != (3, 3) or not np.allclose(axes.T @ axes, np.eye(3), atol=1e-9) \
             or np.linalg.det(axes) < 0:
-        raise ValueError(f"axes must be a rotation (3 x 3, orthonormal, det +1), got {axes.tolist()}")
+        raise ValueError(f"axes must be a rotation (3 x 3, orthonormal, det +1), "
+                         f"got {axes.tolist()}")
     surface = shape.surface if shape.surface is None else shape.surface.moved(axes, origin)
     return replace(shape, points=shape.points @ axes.T + origin, normals=shape.normals @ axes.T,
                    surface=surface, origin=shape.origin @ axes.T + origin, axes=axes @ shape.axes)
@@ -170,7 +172,10 @@ def sphere_shape(radius: float = 100.0, *, resolution=(20, 20)) -> Shape:
 
 def torus_shape(major_radius: float = 100.0, minor_radius: float | None = None, *,
                 resolution=(20, 20)) -> Shape:
-    """The NURBS torus as a :class:`Shape`, area ``4 pi^2 R r``; ``minor_radius`` defaults to ``0.4 R``."""
+    """The NURBS torus as a :class:`Shape`, area ``4 pi^2 R r``.
+
+    ``minor_radius`` defaults to ``0.4 R``.
+    """
     major_radius = check_float(major_radius, "major_radius", minimum=0.0, strict_minimum=True)
     if minor_radius is None:
         minor_radius = 0.4 * major_radius
@@ -192,7 +197,8 @@ def plane_shape(size: float = 400.0, *, resolution=(11, 11)) -> Shape:
     points = np.column_stack([(t.ravel() - 0.5) * size, np.zeros(t.size), (s.ravel() - 0.5) * size])
     normals = np.tile([0.0, 1.0, 0.0], (t.size, 1))
     uv = np.column_stack([t.ravel(), s.ravel()])
-    return Shape("plane", points, normals, uv, grid_faces(n_z, n_x), size**2, None, size, (n_z, n_x))
+    return Shape("plane", points, normals, uv, grid_faces(n_z, n_x), size**2, None, size,
+                 (n_z, n_x))
 
 
 #: The bases made here by name (every other base is a mesh, made at the VTK edge).

@@ -161,17 +161,22 @@ class TubeEvaluator:
         self.knots_u = centerline_knots(n_control)
         self.u = along_parameters(samples_along)
         self.v = around_parameters(samples_around)
-        self.sweep = SweepEvaluator(circle(), self.knots_u, self.degree_u, n_control, self.u, self.v)
+        self.sweep = SweepEvaluator(circle(), self.knots_u, self.degree_u, n_control,
+                                    self.u, self.v)
 
 
 @functools.lru_cache(maxsize=64)
-def tube_evaluator(n_control: int, samples_along: int = 20, samples_around: int = 20) -> TubeEvaluator:
+def tube_evaluator(n_control: int, samples_along: int = 20,
+                   samples_around: int = 20) -> TubeEvaluator:
     """The shared :class:`TubeEvaluator` of a grid (it is never modified)."""
     return TubeEvaluator(n_control, samples_along, samples_around)
 
 
 def count_groups(counts: np.ndarray):
-    """``[(count, strands)]``: the strands of each point count, ``strands`` a slice when all share one."""
+    """``[(count, strands)]``: the strands of each point count.
+
+    ``strands`` is a slice when all strands share one count.
+    """
     counts = np.asarray(counts)
     if counts.size and np.all(counts == counts[0]):
         return [(int(counts[0]), slice(None))]
@@ -186,7 +191,10 @@ def _rows(offsets, strands, k):
 
 
 def _gather(values, offsets, strands, k):
-    """Values ``(n_points, d)`` of ``strands`` (all of ``k`` points) as ``(n, k, d)``; a view for all."""
+    """Values ``(n_points, d)`` of ``strands`` (all of ``k`` points) as ``(n, k, d)``.
+
+    A view when ``strands`` is all of them.
+    """
     if isinstance(strands, slice):
         return values.reshape(-1, k, *values.shape[1:])
     return values[_rows(offsets, strands, k)]
@@ -240,7 +248,9 @@ def sample_centerlines(curves, control, u, *, derivative: bool = False) -> np.nd
 
 def tessellate(curves, control, radius, *, rings: str = "aligned", samples_along: int = 20,
                samples_around: int = 20, dtype=np.float32, progress: bool = False):
-    """Points and unit normals of every strand's tube: two ``(n, samples_along, samples_around, 3)``.
+    """Points and unit normals of every strand's tube.
+
+    Two arrays ``(n, samples_along, samples_around, 3)``.
 
     Parameters
     ----------
@@ -287,7 +297,10 @@ def tessellate(curves, control, radius, *, rings: str = "aligned", samples_along
 
 
 def centerline_tangents(centers: np.ndarray) -> np.ndarray:
-    """Unit tangents ``(n, k, 3)`` of the control polygon at every ring centre (central differences)."""
+    """Unit tangents ``(n, k, 3)`` of the control polygon at every ring centre.
+
+    By central differences.
+    """
     planar = np.ascontiguousarray(centers.transpose(1, 2, 0))  # (k, 3, n)
     return _planar_tangents(planar).transpose(2, 0, 1)
 
@@ -310,7 +323,9 @@ def _dot(a, b):
 
 def _cross(a, b):
     """Cross product of planar vectors ``(3, n)``."""
-    return np.stack([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
+    return np.stack([a[1] * b[2] - a[2] * b[1],
+                     a[2] * b[0] - a[0] * b[2],
+                     a[0] * b[1] - a[1] * b[0]])
 
 
 def _reflect(x, normal, norm2):
@@ -321,7 +336,10 @@ def _reflect(x, normal, norm2):
 
 
 def _planar_rmf(centers, tangents, first):
-    """Double-reflection frames on planar arrays: centres and tangents ``(k, 3, n)``, first ``(3, n)``."""
+    """Double-reflection frames on planar arrays.
+
+    Centres and tangents ``(k, 3, n)``, ``first`` ``(3, n)``.
+    """
     frames = np.empty_like(centers)
     r = first - _dot(first, tangents[0]) * tangents[0]
     frames[0] = r / np.sqrt(_dot(r, r))

@@ -239,8 +239,10 @@ def apply_modifiers(strands: Curves, params=None, *, modifiers=None, shape=None,
     >>> groom = grow(HairParams(clusters=2, strands_per_cluster=2, parts=4,
     ...                         modifiers=[Curl(radius=2, frequency=0.1)]))
     >>> plain = grow(HairParams(clusters=2, strands_per_cluster=2, parts=4))
-    >>> longest = max(np.linalg.norm(np.diff(plain.sample_centerlines(400), axis=1), axis=-1).sum(axis=1))
-    >>> bool(groom.samples_along == groom.strands.uniform_count() >= 16 * 0.1 * longest)  # 16 a turn
+    >>> steps = np.diff(plain.sample_centerlines(400), axis=1)
+    >>> longest = max(np.linalg.norm(steps, axis=-1).sum(axis=1))
+    >>> # 16 points a turn
+    >>> bool(groom.samples_along == groom.strands.uniform_count() >= 16 * 0.1 * longest)
     True
     """
     plan = _plan(strands, params, modifiers=modifiers, shape=shape, through_points=through_points,
@@ -341,8 +343,12 @@ def stack_memory(strands: Curves, params=None, *, modifiers=None, shape=None,
     >>> params = HairParams(clusters=10, strands_per_cluster=10, parts=4,
     ...                     modifiers=[{"type": "interpolate", "count": 5000}])
     >>> guides, shape = grow_guides(params)
-    >>> [step.what for step in stack_memory(guides, params, shape=shape, output="curves")]
-    ['the working state (100 strands of 5 points)', 'modifiers[0] (interpolate: 5000 strands of 5 points)', 'the modified strands (5000 strands of 5 points)', 'their curves']
+    >>> for step in stack_memory(guides, params, shape=shape, output="curves"):
+    ...     print(step.what)
+    the working state (100 strands of 5 points)
+    modifiers[0] (interpolate: 5000 strands of 5 points)
+    the modified strands (5000 strands of 5 points)
+    their curves
     """
     return _plan(strands, params, modifiers=modifiers, shape=shape, through_points=through_points,
                  samples_along=samples_along, samples_around=samples_around,
@@ -477,7 +483,9 @@ def _steps(stack, strands, lengths, m, *, dense, key, shape, first_index, output
 
 
 def sharpen(xyz):
-    """Control points whose degree-2 B-spline passes (nearly) through points ``xyz`` ``(..., m)`` (planar).
+    """Control points whose degree-2 B-spline passes (nearly) through points ``xyz``.
+
+    ``xyz`` is planar, ``(..., m)``.
 
     A uniform quadratic B-spline runs at ``(P_{i-1} + 6 P_i + P_{i+1}) / 8``
     near control point ``i``, a quarter of the polygon's second difference
@@ -557,7 +565,8 @@ def modify(groom, modifiers, *, seed: int = 0, length_scale: str = "absolute",
     --------
     >>> from hairvtk import HairParams, grow
     >>> from hairvtk.groom.modifiers import Cut, modify
-    >>> short = modify(grow(HairParams(clusters=2, strands_per_cluster=2, parts=4)), [Cut(fraction=0.5)])
+    >>> groom = grow(HairParams(clusters=2, strands_per_cluster=2, parts=4))
+    >>> short = modify(groom, [Cut(fraction=0.5)])
     >>> short.n_strands
     4
     """

@@ -169,7 +169,10 @@ CARRIED = ("color", "opacity")
 
 
 def carried_rows(strands) -> dict:
-    """The :data:`CARRIED` point attributes of ``strands`` (a Curves), ``{name: (n_points, w)}`` float."""
+    """The :data:`CARRIED` point attributes of ``strands`` (a Curves).
+
+    A dict ``{name: (n_points, w)}`` of floats.
+    """
     out = {}
     for name in CARRIED:
         if name in strands.point_data or name in strands.curve_data:
@@ -184,7 +187,10 @@ def per_strand(value, n, dtype=float):
 
 
 def edge_lengths(edges):
-    """Lengths ``(c, m - 1)`` of planar edge vectors ``(3, c, m - 1)`` (``xyz[..., 1:] - xyz[..., :-1]``)."""
+    """Lengths ``(c, m - 1)`` of planar edge vectors ``(3, c, m - 1)``.
+
+    The edges are ``xyz[..., 1:] - xyz[..., :-1]``.
+    """
     return np.sqrt(dot(edges, edges))
 
 
@@ -214,7 +220,9 @@ def normalize(vectors):
 
 
 def tangents(xyz, edges=None):
-    """Unit tangents ``(3, c, m)`` of planar polylines by central differences (one-sided at the ends).
+    """Unit tangents ``(3, c, m)`` of planar polylines by central differences.
+
+    One-sided at the ends.
 
     The same rule as :func:`hairvtk.groom.tubes.centerline_tangents`;
     ``edges`` are ``xyz[..., 1:] - xyz[..., :-1]`` when known.
