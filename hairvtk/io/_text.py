@@ -36,7 +36,8 @@ def _scaled(values, decimals):
         scaled = np.asarray(values).astype(np.int64)
     else:
         values = np.asarray(values, dtype=np.float64)
-        if not np.isfinite(values).all() or np.abs(values).max(initial=0) * 10.0 ** decimals >= 2**62:
+        too_big = np.abs(values).max(initial=0) * 10.0 ** decimals >= 2**62
+        if not np.isfinite(values).all() or too_big:
             return None
         scaled = np.rint(values * 10.0 ** decimals).astype(np.int64)
     places = decimals or 0
@@ -95,7 +96,8 @@ def format_rows(prefix: str, columns, separators) -> bytes:
         table = np.column_stack([values for values, _ in columns]).astype(object)
         return ((row * n) % tuple(table.ravel().tolist())).encode("ascii")
     texts = [prefix, *separators, "\n"]
-    width = sum(len(t) for t in texts) + sum(1 + digits + (places > 0) for _, digits, places in scaled)
+    width = (sum(len(t) for t in texts)
+             + sum(1 + digits + (places > 0) for _, digits, places in scaled))
     chars = np.empty((n, width), np.uint8)
     keep = np.empty((n, width), bool)
     at = 0

@@ -165,7 +165,8 @@ def write_abc(path, points, counts, *, radius, up_axis: str = "Y", meters_per_un
 
     The points are the curves' (linear): a file's strands as read (``hairvtk
     convert``), or any polylines. The values are those of
-    :func:`hairvtk.io.pipeline.groom_attributes`, as for USD's :func:`~hairvtk.io.usd_write.write_usd`.
+    :func:`hairvtk.io.pipeline.groom_attributes`, as for USD's
+    :func:`~hairvtk.io.usd_write.write_usd`.
 
     Parameters
     ----------

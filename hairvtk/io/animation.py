@@ -20,7 +20,9 @@ ANIMATION_SUFFIXES = (".npz",) + tuple(s for s in USD_SUFFIXES) + (".abc",) + VI
 
 
 def save_animation(animation, path) -> Path:
-    """Write ``animation`` to ``path`` (``.npz``, USD or Alembic ``.abc``) by its suffix, atomically.
+    """Write ``animation`` to ``path`` by its suffix, atomically.
+
+    ``.npz``, USD or Alembic ``.abc``.
 
     Videos are pictures: :func:`hairvtk.view.animation.write_video` (what
     :meth:`~hairvtk.groom.dynamics.Animation.save` calls for ``.mp4`` and ``.gif``).

@@ -301,7 +301,8 @@ def groom_from_arrays(hair: HairArrays, *, base=None, radius=None, through_point
         # one radius for every point as a read-only view: nothing per point is stored
         radius = np.broadcast_to(np.float64(radius), (len(hair.points),))
     cluster_ids = hair.curve_data.get("cluster_id")
-    if cluster_ids is not None and (np.ndim(cluster_ids) != 1 or cluster_ids.dtype.kind not in "iu"):
+    if cluster_ids is not None and (np.ndim(cluster_ids) != 1
+                                    or cluster_ids.dtype.kind not in "iu"):
         cluster_ids = None
     # the file's own look; values outside [0, 1] (a high-dynamic-range displayColor) are clipped
     color, opacity = (None if v is None else np.clip(v, 0.0, 1.0) for v in look_arrays(hair))

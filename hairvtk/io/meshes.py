@@ -25,8 +25,8 @@ import numpy as np
 from .atomic import OutputError, _atomic_target, atomic_path, check_output_path
 
 #: Suffixes :func:`export` writes.
-EXPORT_SUFFIXES = (".vtp", ".vtk", ".ply", ".obj", ".stl", ".gltf", ".hair", ".usd", ".usda", ".usdc",
-                   ".abc", ".blend")
+EXPORT_SUFFIXES = (".vtp", ".vtk", ".ply", ".obj", ".stl", ".gltf", ".hair", ".usd", ".usda",
+                   ".usdc", ".abc", ".blend")
 #: Suffixes written by VTK's writers (:func:`write_mesh`).
 MESH_SUFFIXES = (".vtp", ".vtk", ".ply", ".obj", ".stl", ".gltf")
 

@@ -381,8 +381,10 @@ def _base(shape, roots, root_uv, tolerance) -> dict:
 
 
 def pipeline_names(curve_data) -> dict:
-    """A groom file's curve attributes (USD primvars, Alembic arbGeomParams) under hairvtk's names: ``root_uv`` (from
-    ``surface_uv_coordinate`` or ``groom_root_uv``), ``cluster_id`` (``groom_group_id``),
+    """A groom file's curve attributes (USD primvars, Alembic arbGeomParams) under hairvtk's names.
+
+    ``root_uv`` (from ``surface_uv_coordinate`` or ``groom_root_uv``), ``cluster_id``
+    (``groom_group_id``),
     ``guide`` int8, ``closest_guides`` int32 and ``guide_weights`` float32 (from Unreal's
     triplets); the other ``groom_*`` and ids written from these are left out.
 

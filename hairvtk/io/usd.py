@@ -244,7 +244,8 @@ def _read_usd_curves(path, *, max_memory=None, samples_per_segment: int = 4):
     for key, fill in ((COLOR, HAIR_DEFAULT_COLOR), (OPACITY, 1.0)):
         if any(key in look for look in looks):  # prims without it: the format's default
             point_data[key] = np.concatenate([
-                look[key] if key in look else np.broadcast_to(fill, (int(c.sum()),) + np.shape(fill))
+                look[key] if key in look
+                else np.broadcast_to(fill, (int(c.sum()),) + np.shape(fill))
                 for look, (_, c) in zip(looks, parts)]).astype(np.float32)
     metadata = {"prims": names}
     if UsdGeom.StageHasAuthoredMetersPerUnit(stage):  # the unit (simulate's gravity follows it)
@@ -354,11 +355,13 @@ def usd_reason(error) -> str:
 
     Examples
     --------
-    >>> usd_reason("Error in 'pxrInternal_v0_26_11__pxrReserved__::Sdf_TextFileFormatParser::"
-    ...            "_RaiseErrorPEGTL' at line 48 in file /opt/USD/textParserHelpers.h : '/tmp/h.usda:14:35: "
-    ...            "parse error matching pxrInternal_v0_26_11__pxrReserved__::Sdf_TextFileFormatParser::"
-    ...            "TupleValueClose at '' in </Groom/Hair.points>'")
-    "line 14, column 35: expected ')' closing a tuple, at the end of the text, in /Groom/Hair.points"
+    >>> print(usd_reason(
+    ...     "Error in 'pxrInternal_v0_26_11__pxrReserved__::Sdf_TextFileFormatParser::"
+    ...     "_RaiseErrorPEGTL' at line 48 in file /opt/USD/textParserHelpers.h : "
+    ...     "'/tmp/h.usda:14:35: parse error matching "
+    ...     "pxrInternal_v0_26_11__pxrReserved__::Sdf_TextFileFormatParser::"
+    ...     "TupleValueClose at '' in </Groom/Hair.points>'"))
+    line 14, column 35: expected ')' closing a tuple, at the end of the text, in /Groom/Hair.points
     """
     text = str(error)
     entries = [(m["function"], m["message"].strip()) for m in _USD_ERROR.finditer(text)]

@@ -61,7 +61,9 @@ _XML_OFFSET = re.compile(rb"\boffset=\"([^\"]*)\"")
 
 
 def _check_appended(path, head, size, bad):
-    """Each appended array's block header (``offset``) lies in the file and describes blocks that do.
+    """Check each appended array's block header (``offset``) against the file.
+
+    Each must lie in the file and describe blocks that do.
 
     VTK trusts these headers: a damaged offset or header made it read a made-up block count
     for a long time before refusing a file of a few kilobytes. Raw appended data only; base64 and

@@ -166,8 +166,8 @@ def mesh_shape(source, *, size: float | None = None) -> Shape:
         mesh = mesh.texture_map_to_plane(inplace=False)
     faces = mesh.regular_faces
     uv = np.clip(np.asarray(mesh.active_texture_coordinates, dtype=float), 0.0, 1.0)
-    return Shape("mesh", np.asarray(mesh.points, dtype=float), np.asarray(mesh.point_data["Normals"], dtype=float),
-                 uv, np.asarray(faces), float(mesh.area), None, float(mesh.length))
+    return Shape("mesh", np.asarray(mesh.points, dtype=float),
+                 np.asarray(mesh.point_data["Normals"], dtype=float), uv, np.asarray(faces), float(mesh.area), None, float(mesh.length))
 
 
 def _closed(mesh: pv.PolyData) -> bool:

@@ -48,7 +48,9 @@ def read_base(params: HairParams):
 
 def grow(params: HairParams | None = None, *, progress: bool | None = None,
          tessellate: bool | None = None, output: str = "tubes", **changes):
-    """Grow the paper's groom on any base: :func:`hairvtk.groom.growing.grow`, a mesh base read first.
+    """Grow the paper's groom on any base: :func:`hairvtk.groom.growing.grow`.
+
+    A mesh base is read first.
 
     Parameters
     ----------

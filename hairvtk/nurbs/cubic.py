@@ -176,7 +176,9 @@ def evaluate_cubic(points, counts, *, basis: str, wrap: str, samples_per_segment
 
 
 def varying_at_samples(values, n_segments, samples_per_segment: int, *, periodic: bool):
-    """Values given at segment ends, linear within each segment, at :func:`evaluate_cubic`'s samples.
+    """Values given at segment ends at :func:`evaluate_cubic`'s samples.
+
+    Linear within each segment.
 
     USD's ``varying`` interpolation on cubic curves: one value per segment
     boundary (``n_segments + 1`` per curve, ``n_segments`` when periodic).

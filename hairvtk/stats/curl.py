@@ -68,9 +68,11 @@ BLOCK_SAMPLES = 1 << 15
 CURLY_FRACTION = 0.25
 #: The strand's own curvature scale: this quantile of its span-averaged curvatures.
 REFERENCE_QUANTILE = 0.9
-#: Strands whose curvature scale turns them by less than this over their length (radians) are straight.
+#: Strands whose curvature scale turns them by less than this over their length (radians) are
+#: straight.
 MIN_CURL_TURNING = 0.25
-#: Consecutive edges whose cross product is below this fraction of their lengths' product are collinear.
+#: Consecutive edges whose cross product is below this fraction of their lengths' product are
+#: collinear.
 COLLINEAR_SINE = 1e-9
 
 #: The per-strand measures of :func:`curl_measures` and :func:`strand_measures`.
@@ -249,7 +251,9 @@ def _planar_measures(points, window):
 
 
 def fine_parameters(n_control: int, *, samples_per_span: int = SAMPLES_PER_SPAN) -> np.ndarray:
-    """The ``u`` at which a centreline of ``n_control`` points is measured: on its knots and between.
+    """The ``u`` at which a centreline of ``n_control`` points is measured.
+
+    On its knots and between them.
 
     ``samples_per_span`` even samples in every knot span of
     :func:`hairvtk.groom.tubes.centerline_knots`, and the last knot: every
@@ -307,7 +311,9 @@ def strand_measures(groom, *, samples_per_span: int = SAMPLES_PER_SPAN) -> dict:
     >>> groom = grow(HairParams(rest_angle_range=0.0, clusters=2, strands_per_cluster=3))
     >>> measures = strand_measures(groom)
     >>> measures["tortuosity"], np.round(measures["curvature"], 9), measures["curl_diameter"]
-    (array([1., 1., 1., 1., 1., 1.]), array([0., 0., 0., 0., 0., 0.]), array([nan, nan, nan, nan, nan, nan]))
+    ... # doctest: +NORMALIZE_WHITESPACE
+    (array([1., 1., 1., 1., 1., 1.]), array([0., 0., 0., 0., 0., 0.]),
+     array([nan, nan, nan, nan, nan, nan]))
     """
     from ..groom.tubes import centerline_degree, centerline_knots, count_groups
     from ..nurbs import basis_matrix

@@ -85,8 +85,9 @@ def keys_help(*, width: int = 100) -> str:
 
     Examples
     --------
-    >>> print(keys_help().splitlines()[0])
-    statistics (L: the length unit of the groom's coordinates; 1: dimensionless; undefined for a groom: null in JSON, - in the table):
+    >>> print(keys_help().splitlines()[0])  # doctest: +NORMALIZE_WHITESPACE
+    statistics (L: the length unit of the groom's coordinates; 1: dimensionless; undefined for a
+    groom: null in JSON, - in the table):
     """
     import textwrap
 
