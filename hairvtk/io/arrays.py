@@ -121,7 +121,10 @@ def look_arrays(hair) -> tuple:
 
 
 def _uniform(values):
-    """``values[0]`` when every row is the same (a broadcast view is seen at once), else ``values``."""
+    """``values[0]`` when every row is the same, else ``values``.
+
+    A broadcast view is seen at once.
+    """
     values = np.asarray(values)
     if len(values) == 0:
         return values

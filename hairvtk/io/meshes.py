@@ -176,7 +176,8 @@ def write_gltf(mesh, path, *, base=None) -> Path:
     writer.SetInputData(scene)
     import tempfile
 
-    with tempfile.TemporaryDirectory(prefix="hairvtk-gltf-") as scratch:  # VTK's JSON, completed below
+    # VTK's JSON, completed below
+    with tempfile.TemporaryDirectory(prefix="hairvtk-gltf-") as scratch:
         scratch_file = Path(scratch) / "scene.gltf"
         _run_writer(writer, str(scratch_file), path)
         data = json.loads(scratch_file.read_text(encoding="utf-8"))
@@ -244,7 +245,9 @@ def _vtk_to_numpy(array):
 
 
 def write_ply(mesh, path, *, base=None) -> Path:
-    """Binary little-endian PLY with normals, texture coordinates, ``strand_id``, ``cluster_id``, ``s``.
+    """Write a binary little-endian PLY file.
+
+    With normals, texture coordinates, ``strand_id``, ``cluster_id`` and ``s``.
 
     Vertex properties ``x y z nx ny nz u v`` (float), ``strand_id cluster_id``
     (int), ``s`` (float); faces as ``vertex_indices`` lists (quads for strands).
@@ -297,7 +300,10 @@ def write_obj(mesh, path, *, base=None, decimals: int = 3) -> Path:
 
 
 def _write_rows(handle, prefix, array, decimals, *, separators=None, repeat: int = 1) -> None:
-    """Write ``array``'s rows after ``prefix``, ``decimals`` places (None: integers), a block at a time."""
+    """Write ``array``'s rows after ``prefix``, a block at a time.
+
+    With ``decimals`` places (None: integers).
+    """
     from ._text import BLOCK_ROWS, format_rows
 
     separators = separators or [" "] * (array.shape[1] - 1)

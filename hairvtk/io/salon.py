@@ -96,7 +96,10 @@ def write_salon(path, points, counts) -> Path:
 
 
 def _chain(table: np.ndarray, start: int, n: int) -> np.ndarray:
-    """``table^j(start)`` for ``j = 0 .. n - 1`` by pointer jumping (``table`` maps a sink to itself)."""
+    """``table^j(start)`` for ``j = 0 .. n - 1`` by pointer jumping.
+
+    ``table`` maps a sink to itself.
+    """
     steps = np.arange(n, dtype=np.int64)
     nodes = np.full(n, start, dtype=np.int64)
     jump, bit = table, 0

@@ -37,7 +37,10 @@ _XML_COUNTS = re.compile(rb"(NumberOf\w+|offset)=\"(\d+)\"")
 
 
 def _check_vtk_header(path, size, max_memory, bad):
-    """Counts a VTK file's header gives, against its size and the memory guard, before VTK reads it."""
+    """Check the counts a VTK file's header gives, before VTK reads it.
+
+    Against the file's size and the memory guard.
+    """
     with open(path, "rb") as handle:
         head = handle.read(1 << 16) if _suffix(path) == ".vtp" else handle.read()
     pattern = _XML_COUNTS if _suffix(path) == ".vtp" else _LEGACY_COUNTS
@@ -72,7 +75,8 @@ def _check_appended(path, head, size, bad):
     offsets = [match.group(1) for match in _XML_OFFSET.finditer(head)]
     for value in offsets:
         if not value.isdigit():
-            raise bad(f"an array's offset is not a whole number: {value[:40].decode(errors='replace')!r}")
+            raise bad("an array's offset is not a whole number: "
+                      f"{value[:40].decode(errors='replace')!r}")
     marker = head.find(b"<AppendedData")
     if not offsets or marker < 0:
         return
@@ -247,8 +251,9 @@ def _check_legacy_read(path, mesh, n_lines, bad):
         raise bad("truncated: it ends after a POINT_DATA or CELL_DATA line, before its arrays")
     names = {m.group(2).decode("ascii", "replace") for m in re.finditer(
         rb"(?m)^(SCALARS|VECTORS|NORMALS|TEXTURE_COORDINATES|TENSORS)[ \t]+(\S+)", data)}
-    have = {mesh.GetPointData().GetArrayName(i) for i in range(mesh.GetPointData().GetNumberOfArrays())}
-    have |= {mesh.GetCellData().GetArrayName(i) for i in range(mesh.GetCellData().GetNumberOfArrays())}
+    point_data, cell_data = mesh.GetPointData(), mesh.GetCellData()
+    have = {point_data.GetArrayName(i) for i in range(point_data.GetNumberOfArrays())}
+    have |= {cell_data.GetArrayName(i) for i in range(cell_data.GetNumberOfArrays())}
     missing = sorted(names - have)
     if missing:
         raise bad(f"VTK did not read its array {missing[0]!r} (truncated or damaged)")

@@ -131,7 +131,8 @@ def read_mesh(source) -> pv.PolyData:
                              f"({reason or type(error).__name__})") from None
     if isinstance(mesh, pv.MultiBlock):
         mesh = mesh.combine()
-    mesh = mesh.extract_surface(algorithm="dataset_surface") if not isinstance(mesh, pv.PolyData) else mesh
+    if not isinstance(mesh, pv.PolyData):
+        mesh = mesh.extract_surface(algorithm="dataset_surface")
     mesh = mesh.triangulate().clean()
     if mesh.n_cells == 0 or mesh.area <= 0:
         raise ParamError(f"base mesh has no surface area: {str(source)!r}")
@@ -167,7 +168,8 @@ def mesh_shape(source, *, size: float | None = None) -> Shape:
     faces = mesh.regular_faces
     uv = np.clip(np.asarray(mesh.active_texture_coordinates, dtype=float), 0.0, 1.0)
     return Shape("mesh", np.asarray(mesh.points, dtype=float),
-                 np.asarray(mesh.point_data["Normals"], dtype=float), uv, np.asarray(faces), float(mesh.area), None, float(mesh.length))
+                 np.asarray(mesh.point_data["Normals"], dtype=float), uv, np.asarray(faces),
+                 float(mesh.area), None, float(mesh.length))
 
 
 def _closed(mesh: pv.PolyData) -> bool:

@@ -38,7 +38,8 @@ def density_mesh(groom, *, resolution: int | None = None):
     if resolution is not None:
         resolution = check_int(resolution, "resolution", minimum=3, maximum=4096)
         if shape.kind not in ("plane", "sphere", "torus"):
-            raise ValueError(f"resolution applies to the plane, sphere and torus, not a {shape.kind} base")
+            raise ValueError("resolution applies to the plane, sphere and torus, "
+                             f"not a {shape.kind} base")
         from ..groom.growing import make_shape
 
         shape = make_shape(groom.params.replace(base_resolution=resolution))

@@ -414,7 +414,8 @@ def quadratic_to_uniform_bspline(control, counts, radius, *, tolerance: float = 
     Examples
     --------
     >>> control = np.array([[0, 0, 0], [0, 1, 0], [1, 2, 0], [2, 2, 0]], float)
-    >>> points, radii, n, strand, error = quadratic_to_uniform_bspline(control, [4], np.full(4, 0.5))
+    >>> points, radii, n, strand, error = quadratic_to_uniform_bspline(control, [4],
+    ...                                                                np.full(4, 0.5))
     >>> n.tolist(), strand.tolist(), bool(error[0] <= 0.01)
     ([5], [0], True)
     """

@@ -142,7 +142,9 @@ def matmul(a, b, *, out=None):
 
 
 def dot3(a, b):
-    """Dot products of vectors stored coordinates first (``(3, ...)``): ``a_x b_x + a_y b_y + a_z b_z``.
+    """Dot products of vectors stored coordinates first (``(3, ...)``).
+
+    ``a_x b_x + a_y b_y + a_z b_z``.
 
     Parameters
     ----------

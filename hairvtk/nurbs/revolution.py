@@ -77,7 +77,8 @@ class RevolvedSurface(NurbsSurface):
         self.axes, self.origin = axes, origin
         w, c = profile_weights, CIRCLE_WEIGHTS
         self._profile = np.column_stack([w * x, w * z, w])  # homogeneous (x, z, 1)
-        self._circle = np.column_stack([c * CIRCLE_UNIT_POINTS[:, 0], c * CIRCLE_UNIT_POINTS[:, 1], c])
+        self._circle = np.column_stack([c * CIRCLE_UNIT_POINTS[:, 0], c * CIRCLE_UNIT_POINTS[:, 1],
+                                        c])
 
     def moved(self, axes, origin) -> "RevolvedSurface":
         """:meth:`NurbsSurface.moved`, kept a surface of revolution (the profile, new axes).
@@ -99,7 +100,10 @@ class RevolvedSurface(NurbsSurface):
                                axes=axes @ self.axes, origin=self.origin @ axes.T + origin)
 
     def _factors(self, u, v, *, derivative: bool):
-        """The profile's and the circle's homogeneous sums ``(3, n)`` at ``u`` and ``v`` (and derivatives)."""
+        """The profile's and the circle's homogeneous sums ``(3, n)`` at ``u`` and ``v``.
+
+        And their derivatives when ``derivative``.
+        """
         cu, bu, dbu = local_basis(self.knots_u, self.degree_u, u, derivative=derivative)
         cv, bv, dbv = local_basis(self.knots_v, self.degree_v, v, derivative=derivative)
         p, q = (_sum(cu, bu, self._profile),), (_sum(cv, bv, self._circle),)
@@ -108,7 +112,10 @@ class RevolvedSurface(NurbsSurface):
         return p, q
 
     def _homogeneous_point(self, p, q):
-        """``A`` ``(n, 4)`` from the profile's ``p`` and the circle's ``q`` (either may be a derivative)."""
+        """``A`` ``(n, 4)`` from the profile's ``p`` and the circle's ``q``.
+
+        Either may be a derivative.
+        """
         a = np.empty((4, p.shape[1]))
         local = (p[0] * q[0], p[0] * q[1], p[1] * q[2])
         np.multiply(p[2], q[2], out=a[3])

@@ -448,7 +448,8 @@ def _grid_derivatives(homogeneous, knots_u, knots_v, degree_u, degree_v, u, v):
     columns_v, b_v, db_v = local_basis(knots_v, degree_v, v)
     u0, u1, v0, v1 = (columns_u, b_u), (columns_u, db_u), (columns_v, b_v), (columns_v, db_v)
     h = homogeneous
-    return rational_derivatives(_grid(u0, v0, h), _grid(u1, v0, h), _grid(u0, v1, h), _grid(u1, v1, h))
+    return rational_derivatives(_grid(u0, v0, h), _grid(u1, v0, h), _grid(u0, v1, h),
+                                _grid(u1, v1, h))
 
 
 def grid_normals(homogeneous, knots_u, knots_v, degree_u, degree_v, u, v):

@@ -235,7 +235,8 @@ class SweepEvaluator:
                 _rows(self._along(part, d_values, along[:, :, :s]), d_curves[:, rows])
                 _cross_terms(curves[:, rows], d_curves[:, rows], terms[:, :, rows],
                              scratch[rows])
-            for start in range(span_start, span_stop, BLOCK):  # blocks, each vectorized over its points
+            # blocks, each vectorized over its points
+            for start in range(span_start, span_stop, BLOCK):
                 stop = min(start + BLOCK, span_stop)
                 c = stop - start
                 r = c * m_u
@@ -278,7 +279,10 @@ class SweepEvaluator:
                                                   self.section.degree, self.u, self.v)
 
     def _along(self, frames, values, out):
-        """``sum_t values[j, t] frames[columns[j, t]]`` into ``out`` ``(m_u, 9, n)`` from ``(n_u, 9, n)``."""
+        """``sum_t values[j, t] frames[columns[j, t]]`` into ``out`` ``(m_u, 9, n)``.
+
+        ``frames`` is ``(n_u, 9, n)``.
+        """
         columns = self._local[0]
         tmp = np.empty(frames.shape[1:], frames.dtype)
         for j in range(len(columns)):  # over the u samples, all surfaces at once
@@ -290,7 +294,9 @@ class SweepEvaluator:
 
 
 def _plane_matrix(table, dtype):
-    """``(3 m_v, 3 t)`` sparse: row ``(k, j)`` is ``table[i, j]`` at column ``3 i + k``, for each ``i``.
+    """A sparse ``(3 m_v, 3 t)`` matrix of ``table``.
+
+    Row ``(k, j)`` is ``table[i, j]`` at column ``3 i + k``, for each ``i``.
 
     Times sources laid out ``(t, 3, rows)`` (source ``i``'s coordinate ``k`` at
     row ``3 i + k``), it gives the coordinate planes ``(3, m_v, rows)`` of
@@ -304,7 +310,10 @@ def _plane_matrix(table, dtype):
 
 
 def _rows(along, out):
-    """Curves ``(m_u, 9, c)`` into contiguous planes ``out`` ``(9, c m_u)``, rows in ``(surface, u)`` order."""
+    """Curves ``(m_u, 9, c)`` into contiguous planes ``out`` ``(9, c m_u)``.
+
+    Rows in ``(surface, u)`` order.
+    """
     m_u, rows, c = along.shape
     np.copyto(out.reshape(rows, c, m_u), along.transpose(1, 2, 0))
     return out
@@ -319,7 +328,10 @@ def _cross(a, b, out, tmp):
 
 
 def _cross_terms(curves, d_curves, terms, tmp):
-    """``C' x F, C' x G, F' x F, F' x G, G' x F, G' x G`` on planar rows into ``terms`` ``(6, 3, m)``."""
+    """The cross products ``C' x F, C' x G, F' x F, F' x G, G' x F, G' x G``.
+
+    On planar rows, into ``terms`` ``(6, 3, m)``.
+    """
     f, g = curves[0:3], curves[3:6]
     d_f, d_g, d_c = d_curves[0:3], d_curves[3:6], d_curves[6:9]
     for t, (a, b) in enumerate(((d_c, f), (d_c, g), (d_f, f), (d_f, g), (d_g, f), (d_g, g))):

@@ -92,7 +92,10 @@ def _cross(a, b):
 
 
 def _planar_angles(points):
-    """:func:`polyline_angles` of planar polylines ``(3, m, n)``: along axis 1, strands on axis 2."""
+    """:func:`polyline_angles` of planar polylines ``(3, m, n)``.
+
+    Along axis 1, strands on axis 2.
+    """
     edges = np.diff(points, axis=1)  # (3, m - 1, n)
     lengths = np.sqrt(_dot(edges, edges))
     e0, e1 = edges[:, :-1], edges[:, 1:]

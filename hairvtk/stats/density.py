@@ -166,7 +166,10 @@ def cluster_density(groom) -> np.ndarray:
 
 
 def _grid_axes(shape):
-    """Sorted distinct texture coordinates ``(xs, ys)`` if the base is a quad grid in uv, else None."""
+    """Sorted distinct texture coordinates ``(xs, ys)`` of a base's uv grid.
+
+    None if the base is not a quad grid in uv.
+    """
     faces = np.asarray(shape.faces)
     if faces.ndim != 2 or faces.shape[1] != 4:
         return None
@@ -182,7 +185,8 @@ def _grid_lookup(shape, xs, ys):
     """``table[ix, iy]`` = the face whose uv rectangle starts at ``(xs[ix], ys[iy])``."""
     corner = np.round(shape.uv[shape.faces], 12).min(axis=1)  # (n_faces, 2)
     table = np.full((len(xs) - 1, len(ys) - 1), -1, dtype=np.int64)
-    table[np.searchsorted(xs, corner[:, 0]), np.searchsorted(ys, corner[:, 1])] = np.arange(len(shape.faces))
+    rows, columns = np.searchsorted(xs, corner[:, 0]), np.searchsorted(ys, corner[:, 1])
+    table[rows, columns] = np.arange(len(shape.faces))
     return table
 
 
@@ -300,7 +304,8 @@ def nearest_neighbor_distances(points, *, sphere_radius: float | None = None) ->
     >>> import numpy as np
     >>> nearest_neighbor_distances(np.array([[0, 0, 0], [3, 0, 0], [3, 4, 0]], float))
     array([3., 3., 4.])
-    >>> quarter = nearest_neighbor_distances(np.array([[1, 0, 0], [0, 1, 0]], float), sphere_radius=1.0)
+    >>> quarter = nearest_neighbor_distances(np.array([[1, 0, 0], [0, 1, 0]], float),
+    ...                                      sphere_radius=1.0)
     >>> bool(np.allclose(quarter, np.pi / 2))
     True
     """
@@ -373,7 +378,8 @@ def expected_nn_distance(n: int, area: float, *, perimeter: float = 0.0) -> floa
     return float(0.5 * np.sqrt(area / n) + (0.0514 + 0.041 / np.sqrt(n)) * perimeter / n)
 
 
-def clark_evans(points, area: float, *, perimeter: float = 0.0, sphere_radius: float | None = None) -> float:
+def clark_evans(points, area: float, *, perimeter: float = 0.0,
+                sphere_radius: float | None = None) -> float:
     """Clark-Evans ratio: mean nearest-neighbour distance over its value for uniform random points.
 
     ``R < 1``: clustered; ``R ~ 1``: uniform random (Poisson); ``R > 1``:

@@ -17,7 +17,8 @@ def _as_float_rgb(image, name="image"):
     if array.ndim == 2:
         array = array[..., None]
     if array.ndim != 3 or array.shape[-1] not in (1, 3) or array.size == 0:
-        raise ValueError(f"{name} must be (h, w), (h, w, 3) or (h, w, 4), got shape {np.shape(image)}")
+        raise ValueError(f"{name} must be (h, w), (h, w, 3) or (h, w, 4), "
+                         f"got shape {np.shape(image)}")
     if array.dtype.kind not in "uifb":
         raise TypeError(f"{name} must hold numbers, got dtype {array.dtype}")
     if array.dtype.kind == "f":
@@ -52,7 +53,8 @@ def border_color(image) -> np.ndarray:
     if array.ndim == 2:
         array = array[..., None]
     if array.ndim != 3 or min(array.shape[:2]) == 0:
-        raise ValueError(f"image must be (h, w), (h, w, 3) or (h, w, 4), got shape {np.shape(image)}")
+        raise ValueError(f"image must be (h, w), (h, w, 3) or (h, w, 4), "
+                         f"got shape {np.shape(image)}")
     border = np.concatenate([array[0], array[-1], array[:, 0], array[:, -1]])
     colours, counts = np.unique(border, axis=0, return_counts=True)
     return colours[np.argmax(counts)].astype(float)
@@ -100,7 +102,8 @@ def hair_mask(image, *, background=None, threshold: float | None = None) -> np.n
     if rgb.shape[-1] == 1 and bg.size == 3:
         bg = bg.mean(keepdims=True)
     if bg.size != rgb.shape[-1]:
-        raise ValueError(f"background must have {rgb.shape[-1]} components, got {np.size(background)}")
+        raise ValueError(f"background must have {rgb.shape[-1]} components, "
+                         f"got {np.size(background)}")
     distance = np.linalg.norm(rgb - bg, axis=-1)
     if threshold is None:
         if distance.min() > BACKGROUND_TOLERANCE:

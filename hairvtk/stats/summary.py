@@ -28,7 +28,8 @@ KEYS = (
     ("cluster_density_mean", "1/L^2", "mean strands per unit area of a cluster's hull of roots"),
     ("nn_distance_mean", "L",
      "mean distance from a root to its nearest neighbour (great-circle on the sphere)"),
-    ("nn_distance_expected", "L", "the same for uniform random roots (Clark-Evans, edge-corrected)"),
+    ("nn_distance_expected", "L",
+     "the same for uniform random roots (Clark-Evans, edge-corrected)"),
     ("clark_evans", "1", "Clark-Evans ratio: nn_distance_mean / nn_distance_expected "
                          "(<1 clustered, 1 random, >1 regular)"),
     ("alignment_mean", "1", "mean |cos| of the angle between a strand's chord (root to tip) and "

@@ -26,7 +26,8 @@ def _centers_and_directions(ring_centers, directions):
         ring_centers, directions = ring_centers.ring_centers, ring_centers.directions
     centers = check_array(ring_centers, "ring_centers", ndim=3)
     if centers.shape[1] < 2 or centers.shape[2] != 3:
-        raise ValueError(f"ring_centers must have shape (n, parts + 1 >= 2, 3), got {centers.shape}")
+        raise ValueError(f"ring_centers must have shape (n, parts + 1 >= 2, 3), "
+                         f"got {centers.shape}")
     directions = check_array(directions, "directions", shape=(len(centers), 3))
     return centers, directions
 
@@ -260,7 +261,8 @@ def torsion(curves) -> np.ndarray:
     b0, b1 = binormals[..., :-1, :], binormals[..., 1:, :]
     middle = edges[..., 1:-1, :]
     length = np.linalg.norm(middle, axis=-1)
-    unit = np.divide(middle, length[..., None], out=np.zeros_like(middle), where=length[..., None] > 0)
+    unit = np.divide(middle, length[..., None], out=np.zeros_like(middle),
+                     where=length[..., None] > 0)
     angle = np.arctan2(np.sum(np.cross(b0, b1) * unit, axis=-1), np.sum(b0 * b1, axis=-1))
     defined = ~(straight[..., :-1, 0] | straight[..., 1:, 0]) & (length > 0)
     return np.where(defined, angle / np.where(length > 0, length, 1.0), 0.0)
