@@ -36,8 +36,9 @@ def centerlines(self):
 
 
 def base(self):
-    """The base as ``pyvista.PolyData`` with normals, texture coordinates and area
-    (``None`` without one).
+    """The base as ``pyvista.PolyData`` with normals, texture coordinates and area.
+
+    ``None`` without one.
     """
     if self.shape is None:
         return None

@@ -90,9 +90,10 @@ def _terminate(signum, frame):
 
 
 def _takes_sigterm(args) -> bool:
-    """Whether the command takes SIGTERM as Ctrl-C: every one but the interactive window, whose
-    event loop runs in VTK's C++ (a Python handler would wait for the next event; SIGTERM
-    closes it at once, as before).
+    """Whether the command takes SIGTERM as Ctrl-C: every one but the interactive window.
+
+    The window's event loop runs in VTK's C++ (a Python handler would wait for the next event;
+    SIGTERM closes it at once, as before).
     """
     return not (args.command == "show" and getattr(args, "screenshot", None) is None)
 

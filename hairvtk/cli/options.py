@@ -71,8 +71,9 @@ def plain(text: str) -> str:
 
 
 def add_window(parser, default=DEFAULT_WINDOW, what="image size") -> None:
-    """``--window-size W H``; its help gives ``default``, the size :func:`window_size` takes
-    without it.
+    """The ``--window-size W H`` option.
+
+    Its help gives ``default``, the size :func:`window_size` takes without it.
     """
     parser.add_argument("--window-size", nargs=2, metavar=("W", "H"), default=None,
                         help=f"{what} in pixels (default: {default[0]} {default[1]})")
@@ -152,8 +153,10 @@ def add_engine_options(parser) -> None:
 
 
 def engine_options(args) -> dict:
-    """``{engine, spp, melanin, variant}`` for :func:`hairvtk.view.render`, validated before any
-    work (Mitsuba importable too); errors name the option. VTK's picture gets ``{}``.
+    """``{engine, spp, melanin, variant}`` for :func:`hairvtk.view.render`, validated.
+
+    Validated before any work (Mitsuba importable too); errors name the option. VTK's picture gets
+    ``{}``.
     """
     from ..values import parse_choice, parse_int
 

@@ -54,8 +54,9 @@ def add_parser(commands):
 
 
 def run(args) -> int:
-    """Open the window on the groom: grown or read from a file, through the same scene (a file
-    offers the modifier sliders, grown hair the paper's too).
+    """Open the window on the groom, grown or read from a file, through the same scene.
+
+    A file offers the modifier sliders, grown hair the paper's too.
     """
     source = groom_source.source(args)
     screenshot = output_path(args.screenshot, {".png"}, "--screenshot") if args.screenshot else None

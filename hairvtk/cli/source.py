@@ -78,9 +78,11 @@ def _field_docs() -> dict:
 
 def add_groom_options(parser, *, compare: bool = False,
                       second: str = "a second groom is shown side by side", omit=()) -> None:
-    """The positional ``PRESET|PARAMS.json|FILE`` (two with ``compare``, ``second`` saying what
-    the second is), ``--preset`` and one option per HairParams field but those in ``omit`` (a
-    command's own option of that name).
+    """The options that say which groom a command takes.
+
+    The positional ``PRESET|PARAMS.json|FILE`` (two with ``compare``, ``second`` saying what the
+    second is), ``--preset`` and one option per HairParams field but those in ``omit`` (a command's
+    own option of that name).
     """
     from ..groom.presets import preset_names
     from ..io.load import LOAD_SUFFIXES
@@ -155,8 +157,9 @@ class Source:
         return f" from {self.path}" if self.path is not None else ""
 
     def check_memory(self, *, output: str = "tubes") -> None:
-        """The memory guard on the parameters, before any work, counting what the command makes
-        (``output``: ``"tubes"``, or a curve file's suffix, see
+        """The memory guard on the parameters, before any work.
+
+        It counts what the command makes (``output``: ``"tubes"``, or a curve file's suffix, see
         :data:`hairvtk.groom.memory.OUTPUTS`). A modifier stack is checked as soon as its guides
         exist, before it runs; a file's memory is its reader's (given --max-memory).
         """
@@ -164,9 +167,10 @@ class Source:
             check_memory(self.params, output=output)
 
     def groom(self, *, lod: str = "full", keep_points: bool = True, output: str = "tubes"):
-        """Grow the parameters or load the file; tessellated for ``lod="full"`` when the output
-        is tubes (a curve file's suffix, ``".usdc"``: never tessellated, the guard counts the
-        curves and the file's writer).
+        """Grow the parameters or load the file.
+
+        Tessellated for ``lod="full"`` when the output is tubes (a curve file's suffix, ``".usdc"``:
+        never tessellated, the guard counts the curves and the file's writer).
         """
         tessellate = lod == "full" and output == "tubes"  # auto and lines sample their own
         if self.params is not None:
@@ -219,8 +223,10 @@ def sources(args, *, at_most: int = 1) -> list[Source]:
 
 
 def _is_file_name(text: str, is_hair_file) -> bool:
-    """A hair file's suffix, or any suffix but ``.json``: a file (its reader names a bad suffix);
-    a bare name or ``.json``: a preset or parameters file.
+    """Whether ``text`` names a file rather than a preset or parameters file.
+
+    A hair file's suffix, or any suffix but ``.json``: a file (its reader names a bad suffix); a
+    bare name or ``.json``: a preset or parameters file.
     """
     suffix = Path(text).suffix.lower()
     return is_hair_file(text) or (bool(suffix) and suffix != ".json")

@@ -117,8 +117,9 @@ def _project_plane(shape, points):
 
 
 def _project_nurbs(shape, points):
-    """Gauss-Newton on ``|S(u, v) - p|^2`` from the nearest tessellation vertex; ``v`` wraps
-    (both bases revolve), ``u`` wraps on the torus and stops at the sphere's poles.
+    """Gauss-Newton on ``|S(u, v) - p|^2`` from the nearest tessellation vertex.
+
+    ``v`` wraps (both bases revolve), ``u`` wraps on the torus and stops at the sphere's poles.
     """
     surface = shape.surface
     (u0, u1), (v0, v1) = surface.domain_u, surface.domain_v
@@ -157,8 +158,10 @@ def _wrap(t, low, high):
 
 
 def _project_mesh(shape, points):
-    """The nearest point of a triangle mesh: the triangles nearest by centroid first, more
-    until no other triangle can be nearer (centroid distance less its reach).
+    """The nearest point of a triangle mesh.
+
+    The triangles nearest by centroid come first, more until no other triangle can be nearer
+    (centroid distance less its reach).
     """
     tri = triangles(shape)
     corners = np.asarray(shape.points, dtype=float)[tri]  # (m, 3, 3)
@@ -190,9 +193,10 @@ def _project_mesh(shape, points):
 
 
 def _closest_on_triangles(p, corners):
-    """The nearest point of triangle ``corners[i]`` to ``p[i]`` and its barycentric weights
-    (Ericson, *Real-Time Collision Detection*, 5.1.5: the Voronoi regions of the corners,
-    edges and face, tested in order).
+    """The nearest point of triangle ``corners[i]`` to ``p[i]`` and its barycentric weights.
+
+    Ericson, *Real-Time Collision Detection*, 5.1.5: the Voronoi regions of the corners, edges and
+    face, tested in order.
     """
     a, b, c = corners[:, 0], corners[:, 1], corners[:, 2]
 
@@ -322,8 +326,9 @@ def locate_uv(uv, faces, queries, *, points=None, near=None):
 
 
 def _uv_frames(corners):
-    """Each 2-D triangle's first corner and the inverse of its edge matrix, as columns
-    ``(6, m)``: ``(ax, ay, i00, i01, i10, i11)`` (NaN for a triangle of no area).
+    """Each 2-D triangle's first corner and the inverse of its edge matrix.
+
+    As columns ``(6, m)``: ``(ax, ay, i00, i01, i10, i11)`` (NaN for a triangle of no area).
     """
     a = corners[:, 0]
     e1, e2 = corners[:, 1] - a, corners[:, 2] - a
@@ -335,8 +340,9 @@ def _uv_frames(corners):
 
 
 def _barycentric_frames(frames, index, q):
-    """Barycentric weights ``(alpha, beta, gamma)``, each ``(n, k)``, of ``q[i]`` in the
-    triangles ``index[i, :]`` (:func:`_uv_frames`; -inf for a triangle of no area).
+    """Barycentric weights ``(alpha, beta, gamma)``, each ``(n, k)``, of ``q[i]``.
+
+    In the triangles ``index[i, :]`` (:func:`_uv_frames`; -inf for a triangle of no area).
     """
     ax, ay, i00, i01, i10, i11 = (row[index] for row in frames)
     dx, dy = q[:, :1] - ax, q[:, 1:] - ay
@@ -349,8 +355,9 @@ def _barycentric_frames(frames, index, q):
 
 
 def _barycentric_2d(q, corners):
-    """Barycentric weights of ``q[i]`` in the 2-D triangle ``corners[i]`` (-inf for none: a
-    triangle of no area).
+    """Barycentric weights of ``q[i]`` in the 2-D triangle ``corners[i]``.
+
+    -inf for none: a triangle of no area.
     """
     a = corners[:, 0]
     v0, v1, v2 = corners[:, 1] - a, corners[:, 2] - a, q - a
@@ -471,8 +478,10 @@ def mesh_through_roots(shape, roots, root_uv, *, tolerance: float):
 
 
 def _split(faces, n_vertices, host, weights):
-    """``faces`` with new vertices ``n_vertices + i`` inside triangle ``host[i]`` at barycentric
-    ``weights[i]``: each splits the triangle holding it into three, one per triangle a round.
+    """``faces`` with new vertices ``n_vertices + i`` inside triangle ``host[i]``.
+
+    Each sits at barycentric ``weights[i]`` and splits the triangle holding it into three, one per
+    triangle a round.
 
     Every point left to insert keeps its barycentric weights in the triangle that now holds
     it: splitting triangle ``(a, b, c)`` at ``q`` makes children that put ``q`` in place of

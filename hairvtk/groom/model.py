@@ -241,8 +241,9 @@ class Groom:
 
     @property
     def color(self) -> np.ndarray | None:
-        """The strands' own RGB colour at every point of :attr:`strands`, ``(n_points, 3)``
-        (a file's, or given to :meth:`from_curves`); ``None`` when they have none.
+        """The strands' own RGB colour at every point of :attr:`strands`, ``(n_points, 3)``.
+
+        A file's, or given to :meth:`from_curves`; ``None`` when they have none.
         """
         if COLOR not in self.strands.point_data and COLOR not in self.strands.curve_data:
             return None
@@ -460,8 +461,9 @@ class Groom:
 
 
 def _look_per_point(values, name, counts, n_points, width) -> np.ndarray:
-    """A colour (``width`` 3) or opacity (1) for every point: one for all (a read-only
-    broadcast view, nothing stored per point), per strand, or per point; finite, in [0, 1].
+    """A colour (``width`` 3) or opacity (1) for every point, finite, in [0, 1].
+
+    One for all (a read-only broadcast view, nothing stored per point), per strand, or per point.
     """
     values = check_array(values, name)
     one = values.shape == ((3,) if width == 3 else ())

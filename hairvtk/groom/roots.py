@@ -142,9 +142,11 @@ class _NurbsSampler(Sampler):
         return self.parameters(n, rng)  # the same draws as propose, no points to throw away
 
     def stratified(self, n, rng):
-        """Jittered-grid points: the map from the unit square of the two distribution
-        functions to the surface preserves area, so ``n`` of the ``k x k`` squares
-        (``k = ceil(sqrt(n))``), a random point in each, are stratified by area.
+        """Jittered-grid points, stratified by area.
+
+        The map from the unit square of the two distribution functions to the surface preserves
+        area, so ``n`` of the ``k x k`` squares (``k = ceil(sqrt(n))``), a random point in each, are
+        stratified by area.
         """
         k = int(np.ceil(np.sqrt(n)))
         cells = rng.choice(k * k, size=n, replace=False) if k * k > n else np.arange(n)

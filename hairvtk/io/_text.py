@@ -29,8 +29,9 @@ _GROUPS = np.frombuffer("".join(f"{k:04d}" for k in range(10_000)).encode("ascii
 
 
 def _scaled(values, decimals):
-    """The column as integers (``values * 10**decimals`` to the nearest) and its text's widest
-    width, or None for a float column that is not finite or too large for int64.
+    """The column as integers (``values * 10**decimals`` to the nearest) and its widest text.
+
+    None for a float column that is not finite or too large for int64.
     """
     if decimals is None:
         scaled = np.asarray(values).astype(np.int64)

@@ -1,5 +1,6 @@
-"""Alembic hair: ``.abc`` out and in, through alembic3d (Alembic's own ``alembic`` and
-``imath`` Python bindings, built for PyPI).
+"""Alembic hair: ``.abc`` out and in, through alembic3d.
+
+alembic3d holds Alembic's own ``alembic`` and ``imath`` Python bindings, built for PyPI.
 
 Writing makes an Ogawa archive in the layout Unreal's Alembic groom importer
 reads (``AlembicHairTranslator.cpp``, Epic's "Alembic for Grooms" schema 1.5):
@@ -227,8 +228,9 @@ ARB_PARAMS = ("groom_id", "groom_group_id", "groom_guide", "groom_root_uv", "gro
 
 
 def write_groom_archive(path, values, *, frames=None, fps=None) -> Path:
-    """A groom's values (:func:`hairvtk.io.pipeline.groom_attributes`) as an Ogawa archive,
-    atomically.
+    """A groom's values as an Ogawa archive, atomically.
+
+    The values are those of :func:`hairvtk.io.pipeline.groom_attributes`.
 
     ``/groom`` is an ``Xform`` with the user properties ``groom_version_major``,
     ``_minor`` (int16) and ``groom_tool``; ``/groom/hair`` the strands and, where
@@ -334,8 +336,10 @@ def write_groom_archive(path, values, *, frames=None, fps=None) -> Path:
 
 
 def write_groom_abc(groom, path):
-    """A groom as Alembic: :func:`write_groom_archive` of
-    :func:`hairvtk.io.pipeline.groom_attributes` (the values its USD has), atomically.
+    """A groom as Alembic, atomically.
+
+    :func:`write_groom_archive` of :func:`hairvtk.io.pipeline.groom_attributes` (the values its USD
+    has).
 
     Parameters
     ----------
@@ -364,10 +368,11 @@ def write_groom_abc(groom, path):
 
 
 def write_animation_abc(animation, path):
-    """An :class:`~hairvtk.groom.dynamics.Animation` as Alembic: one time sample per frame of
-    the points (and of the widths when a frame's radius differs), frame 0's values otherwise
-    (:func:`hairvtk.io.groom_attributes`, as the USD animation); frames are made one
-    at a time.
+    """An :class:`~hairvtk.groom.dynamics.Animation` as Alembic: one time sample per frame.
+
+    A sample of the points (and of the widths when a frame's radius differs) per frame, frame 0's
+    values otherwise (:func:`hairvtk.io.groom_attributes`, as the USD animation); frames are made
+    one at a time.
 
     Parameters
     ----------

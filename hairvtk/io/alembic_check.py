@@ -129,8 +129,10 @@ def _check(path, target, Abc, AbcGeom):
 
 
 def _check_groom_properties(xforms, curves, reads, findings, Abc):
-    """Groom-scope properties: on the first Xform's user properties (schema 1.1+) or its
-    arbGeomParams (1.0), else on the Curves' user properties (1.3+) (UE ``ParseObject``).
+    """Groom-scope properties, where Unreal's ``ParseObject`` looks for them.
+
+    On the first Xform's user properties (schema 1.1+) or its arbGeomParams (1.0), else on the
+    Curves' user properties (1.3+).
     """
     found = {}
     for source in [x.getSchema().getUserProperties() for x in xforms[:1]] + \

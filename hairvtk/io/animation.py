@@ -38,10 +38,12 @@ def save_animation(animation, path) -> Path:
 
 
 def write_animation_npz(animation, path) -> Path:
-    """``points (n_frames, n_points, 3)`` float32, ``counts``, ``radius``, ``times``, ``fps``,
-    ``guides`` (the simulated chains' frames), ``guide_counts`` (their counts), ``settings``
-    (JSON) and ``groom`` (JSON: ``through_points``, ``samples_along``, ``samples_around`` and the
-    ``params`` that make the base, for :func:`hairvtk.io.frames.read_animation`).
+    """The arrays of an animation's ``.npz``, for :func:`hairvtk.io.frames.read_animation`.
+
+    ``points (n_frames, n_points, 3)`` float32, ``counts``, ``radius``, ``times``, ``fps``,
+    ``guides`` (the simulated chains' frames), ``guide_counts`` (their counts), ``settings`` (JSON)
+    and ``groom`` (JSON: ``through_points``, ``samples_along``, ``samples_around`` and the
+    ``params`` that make the base).
     """
     path = Path(path)
     rest = animation.rest

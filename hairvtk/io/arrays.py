@@ -201,8 +201,9 @@ def load_arrays(out) -> "HairArrays":
 
 
 def _animation_first_frame(points, arrays):
-    """An animation's ``.npz`` (``hairvtk simulate``'s): its frame 0's points; the frames' own
-    arrays dropped (:func:`hairvtk.io.frames.read_animation` reads every frame).
+    """An animation's ``.npz`` (``hairvtk simulate``'s): its frame 0's points.
+
+    The frames' own arrays are dropped (:func:`hairvtk.io.frames.read_animation` reads every frame).
     """
     for name in ("times", "fps", "guides", "guide_counts", "settings", "groom"):
         arrays.pop(name, None)

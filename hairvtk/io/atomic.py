@@ -106,7 +106,8 @@ def _pid_alive(pid: int) -> bool:
 
 
 def _started(pid: int) -> float | None:
-    """When process ``pid`` started (seconds since the epoch, to a second), from ``/proc``;
+    """When process ``pid`` started (seconds since the epoch, to a second), from ``/proc``.
+
     ``None`` where that cannot be read.
     """
     try:
@@ -125,9 +126,10 @@ REUSED_PID_SLACK = 60.0
 
 
 def _owner_alive(pid: int, written: float) -> bool:
-    """Whether the process that wrote a temporary (``pid``, last written at ``written``) may
-    still be writing it: a process of that PID exists and did not start after the write
-    (if it did, the PID was given to a new process and the owner is gone).
+    """Whether the process that wrote a temporary may still be writing it.
+
+    ``pid`` wrote it, last at ``written``: a process of that PID exists and did not start after the
+    write (if it did, the PID was given to a new process and the owner is gone).
     """
     if not _pid_alive(pid):
         return False
@@ -450,8 +452,9 @@ def write_text_atomic(path, text: str) -> Path:
 
 
 def save_png(path, image, *, metadata: dict | None = None) -> Path:
-    """Write an RGB(A) ``uint8`` image, or a grey one of 8 or 16 bits, as PNG atomically, with
-    text ``metadata`` chunks.
+    """Write an image as PNG atomically, with text ``metadata`` chunks.
+
+    An RGB(A) ``uint8`` image, or a grey one of 8 or 16 bits.
 
     Parameters
     ----------

@@ -112,8 +112,9 @@ CURVE_ATTRIBUTES = ("groom_id", "groom_group_id", "groom_guide", "guide", "clust
 
 
 def blend_arrays(groom) -> dict:
-    """What :mod:`hairvtk.io._blender_child` makes the file of (see the module text): the
-    values of :func:`hairvtk.io.pipeline.groom_attributes`, in Blender's frame.
+    """What :mod:`hairvtk.io._blender_child` makes the file of (see the module text).
+
+    The values of :func:`hairvtk.io.pipeline.groom_attributes`, in Blender's frame.
 
     Parameters
     ----------

@@ -166,8 +166,10 @@ def check_report(path, target: str) -> tuple[list[str], list[str]]:
 
 
 def _reads(stage, target) -> list[str]:
-    """What the importer takes of a stage, a line each: the curves, their widths and the
-    primvars it converts (the rules of :func:`_unreal` and :func:`_blender`), units and axes.
+    """What the importer takes of a stage, a line each.
+
+    The curves, their widths and the primvars it converts (the rules of :func:`_unreal` and
+    :func:`_blender`), units and axes.
     """
     from pxr import UsdGeom
 
@@ -213,8 +215,9 @@ def _curves(stage):
 
 
 def _applies(prim, schema: str) -> bool:
-    """Whether ``prim``'s ``apiSchemas`` list ``schema`` (read from the metadata: Unreal's schemas
-    are registered only inside Unreal).
+    """Whether ``prim``'s ``apiSchemas`` list ``schema``.
+
+    Read from the metadata: Unreal's schemas are registered only inside Unreal.
     """
     listop = prim.GetMetadata("apiSchemas")
     return bool(listop) and schema in listop.ApplyOperations([])
@@ -255,8 +258,10 @@ def _world(prim, points):
 
 
 def _mesh_corners(mesh):
-    """A mesh's triangles as corners: points ``(3 t, 3)`` and ``st`` ``(3 t, 2)`` (fanned
-    polygons; ``st`` vertex, varying or faceVarying, indexed or not), or ``None`` without st.
+    """A mesh's triangles as corners: points ``(3 t, 3)`` and ``st`` ``(3 t, 2)``.
+
+    Polygons are fanned; ``st`` is vertex, varying or faceVarying, indexed or not. ``None`` without
+    st.
     """
     from pxr import UsdGeom
 
@@ -476,8 +481,9 @@ def _unreal_time(curves, where, counts):
 
 
 def _unreal_primvar(primvar, where, n_curves, n_points):
-    """One ``groom_*`` primvar as Unreal converts it: ``(findings, scope)`` (scope ``None``:
-    dropped).
+    """One ``groom_*`` primvar as Unreal converts it: ``(findings, scope)``.
+
+    ``scope`` is ``None`` when it is dropped.
     """
     from pxr import UsdGeom
 
@@ -508,8 +514,9 @@ def _unreal_primvar(primvar, where, n_curves, n_points):
 
 
 def _unreal_lookups(data, where):
-    """The groom builder's lookups by name, scope and type (GroomBuilder.cpp,
-    BuildHairDescriptionGroups; HairDescription.cpp, HasAttribute).
+    """The groom builder's lookups by name, scope and type.
+
+    GroomBuilder.cpp, BuildHairDescriptionGroups; HairDescription.cpp, HasAttribute.
     """
     out = []
     for name, (scope, kinds) in _UNREAL_EXPECTED.items():
@@ -551,9 +558,10 @@ def _strand_values(data, name, n_curves, default):
 
 
 def _unreal_guides(curves_list, ids, guides, groups, closest):
-    """Guides and the children's closest guides over the groom's curves (GroomBuilder.cpp:
-    ``groom_guide == 1`` is a guide; FillInterpolationData looks a child's closest guides up
-    by groom_id among its group's guides).
+    """Guides and the children's closest guides over the groom's curves.
+
+    GroomBuilder.cpp: ``groom_guide == 1`` is a guide; FillInterpolationData looks a child's closest
+    guides up by groom_id among its group's guides.
     """
     where = str(curves_list[0].GetPath().GetParentPath())
     ids = np.concatenate([np.asarray(v).reshape(-1) for v in ids]).astype(np.int64)

@@ -125,8 +125,9 @@ def read_ct2hair_arrays(path, *, max_memory: float | None = None) -> tuple[dict,
 
 
 def read_ct2hair(path, *, max_memory: float | None = None):
-    """A CT2Hair ``.bin`` file as :class:`~hairvtk.io.arrays.HairArrays` (what :func:`hairvtk.load`
-    reads).
+    """A CT2Hair ``.bin`` file as :class:`~hairvtk.io.arrays.HairArrays`.
+
+    What :func:`hairvtk.load` reads.
 
     Parameters
     ----------

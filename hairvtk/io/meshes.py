@@ -1,5 +1,7 @@
-"""Mesh export, atomically: ``.vtp``, ``.vtk``, ``.stl`` and ``.gltf`` through VTK's writers,
-``.ply`` and ``.obj`` written here with numpy.
+"""Mesh export, atomically.
+
+``.vtp``, ``.vtk``, ``.stl`` and ``.gltf`` through VTK's writers, ``.ply`` and ``.obj`` written here
+with numpy.
 
 - glTF keeps the normals (``NORMAL``) and gets hair- and base-coloured PBR
   materials (:data:`GLTF_MATERIALS`; the JSON VTK writes is completed here).

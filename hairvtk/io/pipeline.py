@@ -162,8 +162,9 @@ def _per_point(values, n_points):
 
 
 def _along(groom, values):
-    """Per-point values of a groom's strands (B-spline control values, as the radius) at the
-    tube's samples along them, clipped to [0, 1] (a colour, an opacity).
+    """Per-point values of a groom's strands at the tube's samples along them.
+
+    B-spline control values, as the radius, clipped to [0, 1] (a colour, an opacity).
     """
     from ..groom import tubes
 
@@ -362,9 +363,10 @@ def _point_rows(offsets, rows):
 
 
 def _base(shape, roots, root_uv, tolerance) -> dict:
-    """The base mesh written: through the roots, without the triangles of no area in space
-    (a sphere's pole quads, whose two pole corners are one point: an importer's nearest-point
-    search may land on such a sliver and read a (u, v) anywhere along its edge).
+    """The base mesh written: through the roots, without the triangles of no area in space.
+
+    Those are a sphere's pole quads, whose two pole corners are one point: an importer's
+    nearest-point search may land on such a sliver and read a (u, v) anywhere along its edge.
     """
     from ..groom.attach import mesh_through_roots
 

@@ -349,8 +349,9 @@ def read_tfx_arrays(path, *, max_memory: float | None = None) -> tuple[dict, dic
 
 
 def read_tfx(path, *, max_memory: float | None = None):
-    """A TressFX ``.tfx`` file as :class:`~hairvtk.io.arrays.HairArrays` (what :func:`hairvtk.load`
-    reads).
+    """A TressFX ``.tfx`` file as :class:`~hairvtk.io.arrays.HairArrays`.
+
+    What :func:`hairvtk.load` reads.
 
     Parameters
     ----------

@@ -269,8 +269,9 @@ def _close(points, counts, radius):
 
 def _widths_per_vertex(radius, interpolation, counts, kind, basis, wrap, path, where,
                        name="widths"):
-    """USD widths as one radius per control vertex (``vertex`` interpolation's layout);
-    any other primvar ``name`` too (``displayColor``: rows of 3).
+    """USD widths as one radius per control vertex (``vertex`` interpolation's layout).
+
+    Any other primvar ``name`` too (``displayColor``: rows of 3).
     """
     from pxr import UsdGeom
 

@@ -171,8 +171,10 @@ def _params(params, changes) -> HairParams:
 
 
 def _ready(source, sdf, collide):
-    """``(shape, sdf)``: a mesh-file base of parameters read (for the groom layer's ``shape=``),
-    and the distance grid of a mesh base the hair collides with.
+    """``(shape, sdf)``: a mesh-file base and its distance grid.
+
+    The mesh-file base of parameters read (for the groom layer's ``shape=``), and the distance grid
+    of a mesh base the hair collides with.
     """
     shape = read_base(source) if isinstance(source, HairParams) else None
     base = shape if isinstance(source, HairParams) else getattr(source, "shape", None)

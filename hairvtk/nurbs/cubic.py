@@ -277,8 +277,9 @@ def quadratic_to_cubic_bezier(control, counts):
 
 
 def _as_quadratics(control, counts):
-    """Curves of two points as the quadratic with the midpoint inserted (the same line);
-    returns ``control, counts, offsets``.
+    """Curves of two points as the quadratic with the midpoint inserted (the same line).
+
+    Returns ``control, counts, offsets``.
     """
     counts = np.asarray(counts, dtype=np.int64)
     offsets = np.zeros(len(counts) + 1, dtype=np.int64)
@@ -293,9 +294,10 @@ def _as_quadratics(control, counts):
 
 
 def _knots(control, counts, offsets):
-    """Clamped quadratics' points at their knots (``k - 1`` per curve: ``c_0``, the midpoints,
-    ``c_{k-1}``), twice their inner control points (``k - 2``), and masks of the knots that
-    are not a curve's last / first.
+    """Clamped quadratics' points at their knots, twice their inner control points, and masks.
+
+    The points at the knots are ``k - 1`` per curve (``c_0``, the midpoints, ``c_{k-1}``), the inner
+    control points ``k - 2``; the masks mark the knots that are not a curve's last / first.
     """
     n = len(counts)
     knot_offsets = np.zeros(n + 1, dtype=np.int64)
@@ -332,9 +334,11 @@ BEZIER_TO_BSPLINE = np.linalg.solve(BASIS_MATRICES["bspline"], BASIS_MATRICES["b
 
 
 def _polyline_miss(points, reference, step: int, window: int, block: int = 256) -> np.ndarray:
-    """Per curve, the largest distance from ``points`` ``(c, p, 4)`` (xyz and radius) to the
-    ``reference`` polyline ``(c, r, 4)`` near them (point ``i`` against the reference's
-    segments within ``window`` of its sample ``step * i``), plus the radius's difference there.
+    """Per curve, the largest distance from ``points`` to the ``reference`` polyline near them.
+
+    ``points`` ``(c, p, 4)`` hold xyz and radius, ``reference`` ``(c, r, 4)``: point ``i`` is
+    measured against the reference's segments within ``window`` of its sample ``step * i``. The
+    radius's difference there comes with it.
     """
     c, p, _ = points.shape
     n_segments = reference.shape[1] - 1
@@ -356,9 +360,10 @@ def _polyline_miss(points, reference, step: int, window: int, block: int = 256) 
 
 
 def _bspline_basis(n_control: int, samples_per_segment: int) -> np.ndarray:
-    """``(samples, n_control)``: a uniform cubic B-spline of ``n_control`` points at
-    ``samples_per_segment`` even parameters per segment (end included): :func:`evaluate_cubic`
-    of the identity.
+    """``(samples, n_control)``: a uniform cubic B-spline of ``n_control`` points at its samples.
+
+    ``samples_per_segment`` even parameters per segment (end included): :func:`evaluate_cubic` of
+    the identity.
     """
     _, _, basis = evaluate_cubic(np.zeros((n_control, 3)), [n_control], basis="bspline",
                                  wrap="nonperiodic", samples_per_segment=samples_per_segment,

@@ -511,8 +511,10 @@ def _match(ref_points, ref_tangents, ref_strand, cand_points, cand_tangents, can
 
 
 def _spatial_order(points, others, reach):
-    """The points in the order of cells of side ``reach`` (so that a block of them is compact),
-    and for each an upper bound of its pairs: the ``others`` in the 27 cells around its own.
+    """The points in the order of cells of side ``reach``, and an upper bound of each's pairs.
+
+    The order makes a block of them compact; the bound counts the ``others`` in the 27 cells around
+    its own.
     """
     low = np.minimum(points.min(axis=0), others.min(axis=0))
     extent = np.maximum(points.max(axis=0), others.max(axis=0)) - low
@@ -541,8 +543,9 @@ def _spatial_order(points, others, reach):
 
 
 def _blocks(bound, limit, most_points):
-    """``(start, stop)`` ranges of consecutive points whose bounds add up to at most ``limit``
-    (a point with more is a block of its own), each of at most ``most_points`` points.
+    """``(start, stop)`` ranges of consecutive points whose bounds add up to at most ``limit``.
+
+    A point with more is a block of its own; each range holds at most ``most_points`` points.
     """
     n = len(bound)
     total = np.cumsum(bound, dtype=np.int64)
@@ -557,8 +560,9 @@ def _blocks(bound, limit, most_points):
 
 
 def _consistency(pair_keys, n_cand, ref_counts) -> float:
-    """Mean over reference strands of the largest share of its points matched by one candidate
-    strand, from one ``reference strand * n_cand + candidate strand`` key per matched point.
+    """Mean over reference strands of the largest share of its points one candidate matched.
+
+    From one ``reference strand * n_cand + candidate strand`` key per matched point.
     """
     best = np.zeros(len(ref_counts))
     if len(pair_keys):

@@ -332,8 +332,9 @@ def read_rows(outdir) -> dict:
 
 
 def _finished(row, outdir, render, reference=None) -> bool:
-    """Whether a stored row answers the task as asked now (a thumbnail if one is wanted, the
-    scores against this reference if there is one).
+    """Whether a stored row answers the task as asked now.
+
+    A thumbnail if one is wanted, the scores against this reference if there is one.
     """
     if row is None:
         return False
@@ -478,9 +479,11 @@ def _run_distributed(client, todo, outdir, options, arrived, reference=None) -> 
 
 
 def _submit(client, tasks, outdir, options, arrived, *, defer_failures, tag="", reference=None):
-    """Run ``tasks`` on the cluster; rows arrive as they finish. ``run_task`` makes a row of
-    every error of its own, so a future that fails was lost by the cluster (its workers died,
-    it was cancelled): those tasks are returned instead of arriving when ``defer_failures``.
+    """Run ``tasks`` on the cluster; rows arrive as they finish.
+
+    ``run_task`` makes a row of every error of its own, so a future that fails was lost by the
+    cluster (its workers died, it was cancelled): those tasks are returned instead of arriving when
+    ``defer_failures``.
     """
     from distributed import as_completed
 

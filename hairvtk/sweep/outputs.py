@@ -83,8 +83,10 @@ def table(spec, tasks, rows):
 
 
 def score_columns(spec) -> dict:
-    """``{column: description}`` of the scores against the spec's reference (empty without one):
-    ``precision_2mm_20deg``, ``recall_...``, ``f1_...``, ``strand_consistency_...``.
+    """``{column: description}`` of the scores against the spec's reference.
+
+    The columns are ``precision_2mm_20deg``, ``recall_...``, ``f1_...`` and
+    ``strand_consistency_...``; the dict is empty when the spec has no reference.
 
     Parameters
     ----------

@@ -600,8 +600,10 @@ def load_options() -> list[str]:
 
 
 def _files(value, folder, fail, *, scales: bool = False) -> tuple:
-    """``((path, load options), ...)`` from ``files``: paths, or ``{"path": ..., option: ...}``
-    (and ``"scale"``, kept with the options, when the spec has a reference).
+    """``((path, load options), ...)`` from ``files``.
+
+    ``files`` are paths, or ``{"path": ..., option: ...}`` (and ``"scale"``, kept with the options,
+    when the spec has a reference).
     """
     if not isinstance(value, list):
         fail(f"files must be a list of hair file paths, got {value!r}")
@@ -644,8 +646,10 @@ def _scale(value, where, fail) -> float:
 
 
 def _reference(value, folder, fail) -> dict:
-    """The ``reference`` as plain JSON: ``{"params": {every HairParams field}}`` or ``{"file":
-    path, "scale": mm or None}``, with ``thresholds``, ``directed`` and ``spacing``.
+    """The ``reference`` as plain JSON.
+
+    ``{"params": {every HairParams field}}`` or ``{"file": path, "scale": mm or None}``, with
+    ``thresholds``, ``directed`` and ``spacing``.
     """
     from ..io.load import is_hair_file
     from ..stats.matching import DEFAULT_THRESHOLDS, SPACING, check_thresholds

@@ -52,8 +52,10 @@ def meters_per_unit(groom) -> float:
 
 
 def up_axis(groom) -> np.ndarray:
-    """The groom's up: ``+z`` for a file whose ``metadata["up_axis"]`` is ``"Z"`` (a Z-up USD
-    stage), else :data:`UP` (``+y``: the bases and the USD export).
+    """The groom's up: ``+z`` for a Z-up file, else :data:`UP`.
+
+    ``+z`` for a file whose ``metadata["up_axis"]`` is ``"Z"`` (a Z-up USD stage), else :data:`UP`
+    (``+y``: the bases and the USD export).
     """
     axis = str(getattr(groom, "metadata", {}).get("up_axis", "Y")).upper()
     return np.array([0.0, 0.0, 1.0]) if axis == "Z" else UP
@@ -238,8 +240,9 @@ class Rig:
         self.follower = Follower(guides, self.chains, arcs)
 
     def _loaded(self, groom, modifiers):
-        """A groom with a stack of its own to run (a loaded file's ``--modifier``): the strands
-        before ``interpolate`` are the guides, its children follow them.
+        """A groom with a stack of its own to run (a loaded file's ``--modifier``).
+
+        The strands before ``interpolate`` are the guides, its children follow them.
         """
         stack = list(check_modifiers(modifiers))
         split = _interpolate_index(stack)
@@ -423,8 +426,9 @@ class Simulation:
 
 
 def _flat_index(curves, m, *, inverse=False):
-    """Rows of the padded ``(n * m)`` layout for every point of ``curves`` (``inverse``), or the
-    point of ``curves`` behind every padded row.
+    """Rows of the padded ``(n * m)`` layout for every point of ``curves`` (``inverse``).
+
+    Or, with ``inverse`` false, the point of ``curves`` behind every padded row.
     """
     counts = curves.counts
     n = len(counts)

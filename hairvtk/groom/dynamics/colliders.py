@@ -47,8 +47,9 @@ class Collider:
         raise NotImplementedError
 
     def push(self, x, thickness, free):
-        """Move points of ``x`` (planar, in place) closer than ``thickness`` out to it (``free``
-        ones); whether any moved.
+        """Move points of ``x`` closer than ``thickness`` out to it; whether any moved.
+
+        ``x`` is planar and moved in place; only the ``free`` points move.
 
         Parameters
         ----------

@@ -188,8 +188,9 @@ class Follower:
         self._lengths = Chains(self.rest.transpose(2, 1, 0), 0.0, counts=counts)
 
     def _places(self, chain_points):
-        """Where every guide point sits on the chains ``(3, m, n)``, and the chains' unit edges
-        ``(3, k - 1, n)``.
+        """Where every guide point sits on the chains ``(3, m, n)``.
+
+        And the chains' unit edges ``(3, k - 1, n)``.
         """
         x = np.asarray(chain_points, dtype=float)
         low = x[self._chain_index].transpose(2, 0, 1)  # (3, k, n)

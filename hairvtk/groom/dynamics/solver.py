@@ -337,8 +337,9 @@ class Chains:
         return out
 
     def _newton(self, x, rows, *, apply):
-        """One Newton step on the strands ``rows`` (all for None) whose planar points are ``x``
-        (moved in place); which of them were not at their lengths before it.
+        """One Newton step on the strands ``rows`` (all for None) whose planar points are ``x``.
+
+        ``x`` is moved in place; returns which of them were not at their lengths before it.
         """
         def of(a):
             return a if rows is None else a[..., rows]

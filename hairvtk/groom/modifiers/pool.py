@@ -105,7 +105,8 @@ BLOCK_POINT_BYTES = 160
 
 
 def block_work(n: int, m: int) -> int:
-    """Bytes of the blocks' working space for ``n`` strands of ``m`` points (:func:`each_block`):
-    one block a thread, each :data:`BLOCK_POINTS` points or one strand, at most all of them.
+    """Bytes of the blocks' working space for ``n`` strands of ``m`` points (:func:`each_block`).
+
+    One block a thread, each :data:`BLOCK_POINTS` points or one strand, at most all of them.
     """
     return min(THREADS, n) * min(n * m, max(BLOCK_POINTS, m)) * BLOCK_POINT_BYTES

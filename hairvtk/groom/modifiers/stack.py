@@ -90,8 +90,10 @@ def strand_points(modifiers, lengths, n_points: int) -> int:
 
 
 def _points_along(modifiers, lengths, n_points: int, first_index: int = 0):
-    """``(m, key)``: :func:`strand_points` and the parameter that asks for the most points
-    (``"modifiers[1].frequency"``), or None when the strands' own count (or 4 a span) rules.
+    """``(m, key)``: :func:`strand_points` and the parameter that asks for the most points.
+
+    ``key`` is such as ``"modifiers[1].frequency"``, or None when the strands' own count (or 4 a
+    span) rules.
     """
     m, key = n_points, None
     for i, modifier in enumerate(modifiers):
@@ -110,8 +112,9 @@ def _points_along(modifiers, lengths, n_points: int, first_index: int = 0):
 
 
 def _dense_state(strands, control, m, *, shape, params, curve_data, carried=None):
-    """Every strand's centreline at ``m`` points of even arc length, and its radius there
-    (and the ``carried`` values, ``{name: (n_points, w)}``: the strands' colour, opacity).
+    """Every strand's centreline at ``m`` points of even arc length, and its radius there.
+
+    And the ``carried`` values, ``{name: (n_points, w)}``: the strands' colour, opacity.
 
     The centreline is sampled at :data:`FINE` points a span and those chords
     resampled by arc length, block by block (:func:`~hairvtk.groom.modifiers.pool.blocks`),
@@ -365,8 +368,10 @@ class _Plan:
 
 def _plan(strands, params, *, modifiers, shape, through_points, samples_along, samples_around,
           length_scale, first_index, output, held, memo=None) -> _Plan:
-    """The stack of :func:`apply_modifiers` resolved and counted, before anything is allocated
-    for its output (the scaled strands and their control points are of the input's size).
+    """The stack of :func:`apply_modifiers` resolved and counted, before anything is allocated.
+
+    Nothing is allocated for its output (the scaled strands and their control points are of the
+    input's size).
     """
     check_output(output)
     if modifiers is None:

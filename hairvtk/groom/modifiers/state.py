@@ -77,8 +77,9 @@ class Sizes:
 
 
 def state_bytes(sizes: Sizes) -> int:
-    """Bytes of a :class:`State` of ``sizes``: the roots and curve attributes a strand,
-    and points, radius and carried values a point.
+    """Bytes of a :class:`State` of ``sizes``.
+
+    The roots and curve attributes a strand, and points, radius and carried values a point.
     """
     points = sizes.n * sizes.m * sizes.itemsize * (4 + sizes.width)
     return sizes.n * (3 * 8 + sizes.curve_bytes) + points
