@@ -165,7 +165,8 @@ def render_split(window_size=(1024, 768)):
     row = {"n_strands": groom.n_strands, "triangles": n_triangles, "grow_s": t1 - t0,
            "mesh_s": t2 - t1, "render_s": t3 - t2, "plain_vtk_render_s": t5 - t4,
            "plain_triangles": plain.n_cells, "render_overhead": (t3 - t2) / (t5 - t4)}
-    print(f"  grow {row['grow_s']:.3f} s, mesh {row['mesh_s']:.3f} s, render {row['render_s']:.3f} s "
+    print(f"  grow {row['grow_s']:.3f} s, mesh {row['mesh_s']:.3f} s, render "
+          f"{row['render_s']:.3f} s "
           f"({n_triangles} triangles); plain VTK mesh of {plain.n_cells} triangles: "
           f"{row['plain_vtk_render_s']:.3f} s -> overhead {row['render_overhead']:.2f}x")
     return row
@@ -187,7 +188,8 @@ def markdown(results):
                   "| | time |", "|---|---|",
                   f"| hairvtk grow (arrays) | {g['hairvtk_grow_s'] * 1e3:.1f} ms |",
                   f"| hairvtk grow + PolyData | {g['hairvtk_grow_and_mesh_s'] * 1e3:.1f} ms |",
-                  f"| pyvista Spline + tube per strand, merge | {g['pyvista_spline_tube_merge_s'] * 1e3:.0f} ms |",
+                  "| pyvista Spline + tube per strand, merge | "
+                  f"{g['pyvista_spline_tube_merge_s'] * 1e3:.0f} ms |",
                   f"| **speedup** | **{g['speedup']:.0f}x** |", ""]
     r = results.get("render")
     if r:
@@ -203,15 +205,18 @@ def markdown(results):
                   "Time: one process, the sizes taking turns, best of five rounds (the first "
                   "round, which also pays for this machine's first touch of fresh memory, "
                   "separately). Peak memory: a fresh process per size (tracemalloc).", "",
-                  "| strands | grow | mesh | time vs previous | first round | first round vs previous "
+                  "| strands | grow | mesh | time vs previous | first round | first "
+                  "round vs previous "
                   "| final mesh | peak / final |",
                   "|---|---|---|---|---|---|---|---|"]
         for row in s:
             ratio, first = row.get("time_ratio_to_previous"), row.get("first_round_ratio_to_previous")
             lines.append(f"| {row['n_strands']} | {row['grow_s']:.3f} s | {row['mesh_s']:.3f} s | "
                          f"{'' if ratio is None else f'{ratio:.1f}x'} | "
-                         f"{row['first_round_s']:.3f} s | {'' if first is None else f'{first:.1f}x'} | "
-                         f"{row['final_mesh_bytes'] / 2**20:.0f} MiB | {row['peak_over_final']:.2f}x |")
+                         f"{row['first_round_s']:.3f} s | "
+                         f"{'' if first is None else f'{first:.1f}x'} | "
+                         f"{row['final_mesh_bytes'] / 2**20:.0f} MiB | "
+                         f"{row['peak_over_final']:.2f}x |")
         lines.append("")
     lod = results.get("lod")
     if lod and isinstance(lod, dict) and lod.get("markdown"):

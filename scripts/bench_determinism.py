@@ -98,7 +98,8 @@ def main(argv=None):
         "",
         f"| what | fixed order | BLAS ({args.baseline}) | ratio | target |",
         "|---|---:|---:|---:|---|",
-        *(f"| {labels[k]} | {result[k]['fixed_s'] * 1e3:.1f} ms | {result[k]['blas_s'] * 1e3:.1f} ms "
+        *(f"| {labels[k]} | {result[k]['fixed_s'] * 1e3:.1f} ms | "
+          f"{result[k]['blas_s'] * 1e3:.1f} ms "
           f"| {result[k]['ratio']:.2f}x | <= 1.10x |" for k in labels)]
     return result
 

@@ -208,7 +208,8 @@ def markdown(result) -> list:
         f"| cantilever tip droop (m) | {c['hairvtk']:.4f} ({c['hairvtk_error']:+.1%}) | "
         f"{c['pyelastica']:.4f} ({c['pyelastica_error']:+.1%}) | {c['euler_bernoulli']:.4f} |",
         f"| {s['rods']} strands: wall s per simulated s | {s['hairvtk_s']:.3f} "
-        f"({s['substeps']} substeps a frame at 30 fps) | {s['pyelastica_s']:.2f} (dt {s['dt']:g}) | |",
+        f"({s['substeps']} substeps a frame at 30 fps) | {s['pyelastica_s']:.2f} (dt "
+        f"{s['dt']:g}) | |",
         "",
         f"- speed on the same strands: hairvtk {s['ratio']:.0f}x faster than PyElastica;",
         f"- {g['guides']:,} guides of {g['points']} points on a sphere (collisions, wind and "

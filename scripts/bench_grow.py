@@ -79,7 +79,8 @@ def main(argv=None):
     print(f"{groom.n_strands} strands ({args.preset}), best of {args.repeat}, BLAS 1 thread")
     print(f"  hairvtk grow (arrays)            {t_grow * 1e3:8.1f} ms")
     print(f"  hairvtk grow + PolyData          {t_ours * 1e3:8.1f} ms  ({mesh.n_points} points)")
-    print(f"  pyvista Spline+tube+merge        {t_base * 1e3:8.1f} ms  ({base_mesh.n_points} points)")
+    print(f"  pyvista Spline+tube+merge        {t_base * 1e3:8.1f} ms  "
+          f"({base_mesh.n_points} points)")
     print(f"  writing the {out_bytes / 2**20:.0f} MiB of output arrays into fresh memory: "
           f"{t_floor * 1e3:.1f} ms (the floor: at most {t_base / t_floor:.0f} x the baseline)")
     print(f"  speedup                          {result['speedup']:8.1f} x  (target >= 50 x)")

@@ -215,13 +215,15 @@ def main(argv=None):
         print(f"| {row['what']} | {row['strands']:,} | {row['estimate'] / 2**20:.1f} | "
               f"{row['peak'] / 2**20:.1f} | {row['ratio']:.2f} |")
     if "writers" in result:
-        print("\n| writer | strands x points | measured (MiB) | estimate (MiB) | estimate / measured |")
+        print("\n| writer | strands x points | measured (MiB) | estimate (MiB) | "
+              "estimate / measured |")
         print("|---|---|---:|---:|---:|")
         for row in result["writers"]:
             if "error" in row:
                 print(f"| {row['suffix']} | {row['n']:,} x {row['k']} | failed: {row['error']} |")
                 continue
-            print(f"| {row['suffix']} | {row['n']:,} x {row['k']} | {row['measured'] / 2**20:.0f} | "
+            print(f"| {row['suffix']} | {row['n']:,} x {row['k']} | "
+                  f"{row['measured'] / 2**20:.0f} | "
                   f"{row['estimate'] / 2**20:.0f} | {row['ratio']:.2f} |")
     if args.json:
         Path(args.json).write_text(json.dumps(result, indent=2))

@@ -201,7 +201,8 @@ def main(argv=None) -> dict:
         _, seconds = timed(render, warm, window_size=(64, 48), engine="mitsuba", spp=2,
                            variant="llvm_ad_rgb")
         results["llvm_warm_up_s"] = seconds
-        print(f"llvm_ad_rgb warm-up (64 x 48, 2 spp, kernels compiled or read back): {seconds:.1f} s")
+        print("llvm_ad_rgb warm-up (64 x 48, 2 spp, kernels compiled or read "
+              f"back): {seconds:.1f} s")
     for name in args.scenes:
         if name == "fig13":
             groom = grow(load_preset("fig13"))
@@ -210,7 +211,8 @@ def main(argv=None) -> dict:
         row = {"strands": groom.n_strands}
         _, row["vtk_s"] = timed(render, groom, images / f"{name}_vtk.png", window_size=size)
         _, row["vtk_auto_s"] = timed(render, groom, window_size=size, lod="auto")
-        print(f"{name}: {groom.n_strands} strands, VTK {row['vtk_s']:.2f} s (auto {row['vtk_auto_s']:.2f} s)")
+        print(f"{name}: {groom.n_strands} strands, VTK {row['vtk_s']:.2f} s (auto "
+              f"{row['vtk_auto_s']:.2f} s)")
         for variant in args.variants:
             chosen = pbr.choose_variant(variant)
             if chosen != variant:
@@ -254,7 +256,8 @@ def markdown(results) -> list:
             cycles_cell = f"failed: {cyc['error'][:80]}"
         else:
             cycles_cell = f"{cyc['render_s']:.1f} s (+{cyc['setup_s']:.1f} s import)"
-        lines.append(f"| {name} | {row['strands']:,} | {row['vtk_s']:.2f} s / {row['vtk_auto_s']:.2f} s "
+        lines.append(f"| {name} | {row['strands']:,} | {row['vtk_s']:.2f} s / "
+                     f"{row['vtk_auto_s']:.2f} s "
                      f"| {cell('llvm_ad_rgb')} | {cell('scalar_rgb')} | {cycles_cell} |")
     if "llvm_warm_up_s" in results:
         lines += ["", f"llvm_ad_rgb's first render in a process (64 x 48, 2 spp: its kernels "

@@ -53,7 +53,8 @@ def main(argv=None):
         coarse = render(path, folder / "coarse.png", "--base", "sphere", "--samples-along", "20",
                         lod=args.lod)
     for name, image in (("own detail", own), ("20 samples along", coarse)):
-        print(f"{name}: mean |difference| from the preset {np.abs(image.astype(int) - preset).mean():.2f} "
+        print(f"{name}: mean |difference| from the preset "
+              f"{np.abs(image.astype(int) - preset).mean():.2f} "
               f"grey levels")
     def labelled(picture, text):  # the label on a white band above the picture
         band = np.full((picture.shape[0] // 12, picture.shape[1], 3), 255, dtype=np.uint8)

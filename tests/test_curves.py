@@ -193,7 +193,8 @@ def test_a_base_gives_directions_and_texture_coordinates():
     (dict(points=np.zeros((3, 3)), counts=[2, 2]), "counts add up to 4 points, but points has 3"),
     (dict(points=np.zeros((3, 2)), counts=[3]), r"points must have shape \(any, 3\)"),
     (dict(points=np.full((2, 3), np.nan), counts=[2]), "points must be finite"),
-    (dict(points=np.zeros((4, 3)), counts=[2, 2], radius=[1, 2, 3]), "radius must be a number, one per strand"),
+    (dict(points=np.zeros((4, 3)), counts=[2, 2], radius=[1, 2, 3]),
+     "radius must be a number, one per strand"),
     (dict(points=np.zeros((2, 3)), counts=[2], radius=-1.0), "radius must be > 0"),
     (dict(points=np.zeros((2, 3)), counts=[2.0]), "counts must be a 1-d array of integers"),
     (dict(points=np.zeros((2, 3)), counts=[2], base="cube"), "base"),
@@ -249,7 +250,8 @@ def test_the_numpy_layers_load_no_vtk():
             "hairvtk.stats.summarize(g)\n"
             "h = hairvtk.Groom.from_curves(g.ring_centers.reshape(-1, 3), [4] * 6)\n"
             "h.points, hairvtk.stats.summarize(h)\n"
-            "print(sorted(m for m in sys.modules if m.split('.')[0] in ('vtk', 'vtkmodules', 'pyvista')))")
+            "print(sorted(m for m in sys.modules if m.split('.')[0] in ('vtk', "
+            "'vtkmodules', 'pyvista')))")
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert result.returncode == 0, result.stderr
     assert result.stdout.strip() == "[]"

@@ -78,7 +78,8 @@ def test_the_stack_obeys_the_process_thread_limit(monkeypatch):
     pool.each_block(lambda block: seen.append(block.start), 10, pool.BLOCK_POINTS)
     assert seen == list(range(10)) and pool._POOL == []  # all here, in order, no pool made
     monkeypatch.setenv("HAIRVTK_THREADS", "two")
-    with pytest.raises(ValueError, match="HAIRVTK_THREADS must be a whole number of threads, got 'two'"):
+    with pytest.raises(ValueError, match="HAIRVTK_THREADS must be a whole number of "
+                                         "threads, got 'two'"):
         pool.modifier_threads()
 
 

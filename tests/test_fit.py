@@ -86,7 +86,8 @@ def test_a_shape_given_is_used_as_it_is():
     ("sphere", np.zeros((3, 3)), "base 'sphere': fitting it needs at least 4 strands, got 3"),
     ("sphere", np.column_stack([np.arange(10.0), np.arange(10.0) ** 2, np.zeros(10)]),
      "base 'sphere': the 10 roots lie on no sphere"),
-    ("torus", np.random.default_rng(0).normal(size=(50, 3)), "base 'torus': the 50 roots lie on no torus"),
+    ("torus", np.random.default_rng(0).normal(size=(50, 3)),
+     "base 'torus': the 50 roots lie on no torus"),
 ])
 def test_roots_that_give_no_such_base_get_one_line(kind, roots, message):
     with pytest.raises(ValueError, match=message):

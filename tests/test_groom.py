@@ -287,7 +287,8 @@ def test_same_seed_same_hair_other_seed_other_hair():
 
 def test_identical_in_two_processes():
     code = ("import hashlib; from hairvtk import HairParams, grow; "
-            "g = grow(HairParams(base='torus', clusters=4, strands_per_cluster=5, parts=4, seed=3)); "
+            "g = grow(HairParams(base='torus', clusters=4, strands_per_cluster=5, "
+            "parts=4, seed=3)); "
             "print(hashlib.sha256(g.points.tobytes() + g.ring_centers.tobytes()).hexdigest())")
     digests = {subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                               check=True).stdout.strip() for _ in range(2)}

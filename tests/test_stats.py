@@ -489,7 +489,8 @@ def test_compare_puts_two_summaries_side_by_side():
 @pytest.mark.parametrize("call, error, match", [
     (lambda: stats.summarize("groom"), TypeError, "groom must be a hairvtk.Groom, got str"),
     (lambda: stats.tortuosity(np.zeros((2, 1, 3))), ValueError, "at least 2 points"),
-    (lambda: stats.curvature(np.zeros((4, 2))), ValueError, r"curves must have shape \(\.\.\., m, 3\)"),
+    (lambda: stats.curvature(np.zeros((4, 2))), ValueError,
+     r"curves must have shape \(\.\.\., m, 3\)"),
 ])
 def test_more_bad_inputs(call, error, match):
     with pytest.raises(error, match=match):
