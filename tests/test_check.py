@@ -71,7 +71,8 @@ def test_the_command_says_clean_with_status_0(grown, capsys):
     out = capsys.readouterr().out
     assert "unreal takes it whole" in out and findings_of(out, "unreal") == []
     # what Unreal reads: the strands and guides, their groom_* primvars, the units
-    assert "unreal reads: /Groom/Hair/Strands: 174 curves, 3480 points, linear, widths vertex" in out
+    assert ("unreal reads: /Groom/Hair/Strands: 174 curves, 3480 points, linear, widths vertex"
+            in out)
     assert "groom_closest_guides (float3, uniform)" in out
     assert "unreal reads: units and axes: metersPerUnit 0.01 (widths x 1 in cm), upAxis Y" in out
 

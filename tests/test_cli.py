@@ -86,7 +86,8 @@ def test_help_does_not_import_vtk():
             f"for command in {COMMANDS!r}: main([command, '--help'])\n"
             "print('VTK', any(m.startswith(('vtkmodules', 'pyvista', 'trame'))\n"
             "                 for m in sys.modules))")
-    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                            timeout=60)
     assert result.returncode == 0, result.stderr
     assert result.stdout.strip().endswith("VTK False")
 
@@ -207,7 +208,7 @@ def test_none_unsets_and_memory_units(workdir):
 
 
 def test_negative_looking_values_are_values(workdir):
-    """``--length-range 1e1`` and ``--seed 0`` parse; ``-inf`` reaches the validator (see errors)."""
+    """``--length-range 1e1`` and ``--seed 0`` parse; ``-inf`` reaches the validator."""
     assert main(["export", "--preset", "none", *SMALL, "--length-range", "1e1", "--seed", "0",
                  "-o", "a.vtp"]) == 0
     assert exported_params("a.vtp").length_range == 10.0

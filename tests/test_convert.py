@@ -174,8 +174,8 @@ def test_cli_errors_are_one_line(tmp_path, hair_file, capsys, argv, match):
     bad.write_bytes(b"HAIR" + bytes(20))
     txt = tmp_path / "notes.txt"
     txt.write_text("hello")
-    values = {"bad": bad, "txt": txt, "missing": tmp_path / "missing.hair", "out": tmp_path / "o.png",
-              "good": hair_file, "tmp": tmp_path}
+    values = {"bad": bad, "txt": txt, "missing": tmp_path / "missing.hair",
+              "out": tmp_path / "o.png", "good": hair_file, "tmp": tmp_path}
     argv = [a.format(**values) for a in argv]
     assert main(argv) == 2
     err = capsys.readouterr().err

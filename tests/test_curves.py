@@ -91,7 +91,8 @@ def test_interpolation_passes_through_the_points(k):
     rng = np.random.default_rng(k)
     points = rng.normal(size=(3, k, 3))
     control = np.matmul(interpolation_matrix(k), points)
-    through = basis_matrix(centerline_knots(k), min(2, k - 1), interpolation_parameters(k)) @ control
+    through = (basis_matrix(centerline_knots(k), min(2, k - 1), interpolation_parameters(k))
+               @ control)
     np.testing.assert_allclose(through, points, atol=1e-9)
 
 
@@ -139,7 +140,8 @@ def test_through_points_passes_through_every_point(rng):
     groom = Groom.from_curves(points, counts, radius=0.2)
     offsets = groom.strands.offsets
     for i, k in enumerate(counts):
-        curve = sample_centerlines(groom.strands.subset([i]), groom.control_points[offsets[i]:offsets[i + 1]],
+        curve = sample_centerlines(groom.strands.subset([i]),
+                                   groom.control_points[offsets[i]:offsets[i + 1]],
                                    interpolation_parameters(k))[0]
         np.testing.assert_allclose(curve, points[offsets[i]:offsets[i + 1]], atol=1e-9)
     np.testing.assert_allclose(groom.spines[:, 0], groom.roots, atol=1e-12)
@@ -165,16 +167,18 @@ def test_tube_radius_is_the_given_radius(rng):
     # distance of the surface from the centreline, for a per-strand radius: exact at the
     # ends, within a few per cent between the rings (the rings are frames at control points)
     distance = np.linalg.norm(groom.points - groom.spines[:, :, None, :], axis=-1)
-    np.testing.assert_allclose(distance[:, [0, -1]], np.broadcast_to(radius[:, None, None], (7, 2, 20)),
-                               rtol=1e-5)
-    np.testing.assert_allclose(distance, np.broadcast_to(radius[:, None, None], distance.shape), rtol=0.05)
+    np.testing.assert_allclose(distance[:, [0, -1]],
+                               np.broadcast_to(radius[:, None, None], (7, 2, 20)), rtol=1e-5)
+    np.testing.assert_allclose(distance, np.broadcast_to(radius[:, None, None], distance.shape),
+                               rtol=0.05)
 
 
 def test_directions_without_a_base_are_the_first_segments(rng):
     points, counts = mixed_curves(rng)
     groom = Groom.from_curves(points, counts)
     first = points[groom.strands.offsets[:-1] + 1] - points[groom.strands.offsets[:-1]]
-    np.testing.assert_allclose(groom.directions, first / np.linalg.norm(first, axis=1, keepdims=True))
+    np.testing.assert_allclose(groom.directions,
+                               first / np.linalg.norm(first, axis=1, keepdims=True))
     assert groom.shape is None and groom.base is None and groom.root_uv is None
     assert (groom.cluster_ids == -1).all()
 
@@ -252,6 +256,7 @@ def test_the_numpy_layers_load_no_vtk():
             "h.points, hairvtk.stats.summarize(h)\n"
             "print(sorted(m for m in sys.modules if m.split('.')[0] in ('vtk', "
             "'vtkmodules', 'pyvista')))")
-    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                            timeout=120)
     assert result.returncode == 0, result.stderr
     assert result.stdout.strip() == "[]"

@@ -102,7 +102,8 @@ out = sys.argv[1]
 np.savez(out, grown=groom.points, grown_normals=groom.normals, loaded=loaded.points,
          loaded_control=loaded.control_points)
 stats = {k: v for k, v in summarize(groom).items() if isinstance(v, (int, float))}
-kernels = sorted({str(i.get("architecture")) for i in threadpool_info() if i.get("internal_api") == "openblas"})
+kernels = sorted({str(i.get("architecture")) for i in threadpool_info()
+                  if i.get("internal_api") == "openblas"})
 print(json.dumps({"stats": stats, "kernels": kernels,
                   "hash": hashlib.sha1(groom.points.tobytes()).hexdigest()}))
 """

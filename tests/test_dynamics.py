@@ -263,7 +263,7 @@ def test_a_loaded_groom_with_its_own_stack_simulates_its_guides():
     assert np.array_equal(animation.frame(0).strands.offsets, animation.frame(-1).strands.offsets)
 
 
-# ------------------------------------------------------------------ issue 30: it starts from the groom
+# ------------------------------------------------------------- issue 30: it starts from the groom
 
 #: The issue's groom: its control polygons zig-zag, edges within a strand up to 22x apart.
 ISSUE30 = dict(base="sphere", base_size=100.0, clusters=20, strands_per_cluster=5, parts=19,

@@ -96,12 +96,14 @@ CASES = [
     (["render", *OUT, *SMALL, "--density-map", "in/text.png"], ["--density-map", "in/text.png"]),
     (["render", *OUT, "--preset", "fig99"], ["--preset", "'fig99'"]),
     (["render", *OUT, "--preset", "in/missing.json"], ["--preset", "in/missing.json"]),
-    (["render", *OUT, "--preset", "in/empty.json"], ["--preset", "in/empty.json", "not valid JSON"]),
+    (["render", *OUT, "--preset", "in/empty.json"],
+     ["--preset", "in/empty.json", "not valid JSON"]),
     (["render", *OUT, "--preset", "in/malformed.json"], ["--preset", "in/malformed.json", "JSON"]),
     (["render", *OUT, "--preset", "in/list.json"], ["--preset", "in/list.json", "object"]),
     (["render", *OUT, "--preset", "in/params_not_object.json"], ["--preset", "params"]),
     (["render", *OUT, "--preset", "in/unknown_key.json"], ["--preset", "'colour'"]),
-    (["render", *OUT, "--preset", "in/bad_value.json"], ["--preset", "in/bad_value.json", "parts", "0"]),
+    (["render", *OUT, "--preset", "in/bad_value.json"],
+     ["--preset", "in/bad_value.json", "parts", "0"]),
     # files out
     (["render", "-o", "missing/hair.png"], ["--output", "'missing'", "does not exist"]),
     (["render", "-o", "in/afile/hair.png"], ["--output", "in/afile"]),
@@ -127,7 +129,8 @@ CASES = [
     (["figures", "--outdir", "out/figs", "--base-color", "#12345"], ["--base-color", "'#12345'"]),
     (["export", *EXPORT, "--preset", "none", "--modifier", "curl:radius=x/1"], ["--modifier"]),
     # the groom, named once
-    (["render", *OUT, "fig11", "--preset", "fig12"], ["--preset fig12", "'fig11'", "one or the other"]),
+    (["render", *OUT, "fig11", "--preset", "fig12"],
+     ["--preset fig12", "'fig11'", "one or the other"]),
     (["render", *OUT, "fig99"], ["'fig99'", "neither a hair file", "unknown preset"]),
     (["export", *EXPORT, "in/malformed.json"], ["in/malformed.json", "JSON"]),
     (["stats", "fig11", "fig12", "fig13"], ["stats takes one groom, or two", "got 3"]),
@@ -139,7 +142,8 @@ CASES = [
     (["render", *OUT, "--window-size", "320", "abc"], ["--window-size", "'320 abc'"]),
     (["render", *OUT, "--window-size", "100000", "100"], ["--window-size", "'100000 100'"]),
     (["render", *OUT, "--window-size", "320"], ["--window-size", "2 arguments"]),
-    (["figures", "--outdir", "out/figs", "--window-size", "-5", "10"], ["--window-size", "'-5 10'"]),
+    (["figures", "--outdir", "out/figs", "--window-size", "-5", "10"],
+     ["--window-size", "'-5 10'"]),
     # memory
     (["render", *OUT, "--max-memory", "0"], ["--max-memory", "0"]),
     (["render", *OUT, "--max-memory", "lots"], ["--max-memory", "'lots'"]),
@@ -149,7 +153,8 @@ CASES = [
      ["--clusters 1000000", "--strands-per-cluster 1000", "1000000000 strands", "--max-memory"]),
     (["export", *EXPORT, "--clusters", "1", "--strands-per-cluster", "1", "--parts", "1000000000"],
      ["--max-memory", "limit"]),
-    (["stats", "--samples-along", "4096", "--samples-around", "4096"], ["--max-memory", "4096x4096"]),
+    (["stats", "--samples-along", "4096", "--samples-around", "4096"],
+     ["--max-memory", "4096x4096"]),
 ]
 
 

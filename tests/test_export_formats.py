@@ -14,8 +14,8 @@ from hairvtk.io.meshes import GLTF_MATERIALS, obj_decimals
 
 @pytest.fixture(scope="module")
 def groom():
-    return grow(HairParams(base="sphere", clusters=3, strands_per_cluster=4, parts=4, base_size=50.0,
-                           seed=3))
+    return grow(HairParams(base="sphere", clusters=3, strands_per_cluster=4, parts=4,
+                           base_size=50.0, seed=3))
 
 
 def read_ply(path):
@@ -124,11 +124,14 @@ def test_obj_numbers_are_printf_numbers(decimals):
     rng = np.random.default_rng(decimals)
     scale = rng.choice([1e-5, 1.0, 250.0, 1e6], size=(5000, 1))
     values = (rng.normal(size=(5000, 3)) * scale).astype(np.float32)
-    values[:4] = [[0.0, -0.0, 1e-12], [0.5, -0.5, 1.5], [999.9996, -999.9996, 9.99995], [-1e6, 1e6, -7.0]]
+    values[:4] = [[0.0, -0.0, 1e-12], [0.5, -0.5, 1.5], [999.9996, -999.9996, 9.99995],
+                  [-1e6, 1e6, -7.0]]
     text = format_rows("v ", [(values[:, i], decimals) for i in range(3)], [" ", " "]).decode()
-    printf = "".join(f"v %.{decimals}f %.{decimals}f %.{decimals}f\n" % tuple(row) for row in values.tolist())
+    printf = "".join(f"v %.{decimals}f %.{decimals}f %.{decimals}f\n" % tuple(row)
+                     for row in values.tolist())
     # the same numbers, printed alike; only zero's sign differs ("-0.000" is written "0.000")
-    assert text.split() == [t[1:] if t.startswith("-") and float(t) == 0 else t for t in printf.split()]
+    assert text.split() == [t[1:] if t.startswith("-") and float(t) == 0 else t
+                            for t in printf.split()]
     assert text.count("\n") == len(values) and text.endswith("\n")
     # what int64 cannot hold, or not a number, is printed by printf
     odd = np.array([[np.nan, np.inf, 1e30]])

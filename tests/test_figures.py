@@ -186,7 +186,8 @@ def test_hair_figures(tmp_path):
         assert manifest["figures"][name]["status"] == "written"
         assert image.shape == (240, 320, 3), name
         assert image.std() > 10, name
-    messy, combed = (HairParams.from_dict(manifest["figures"][n]["params"]) for n in ("fig03", "fig04"))
+    messy, combed = (HairParams.from_dict(manifest["figures"][n]["params"])
+                     for n in ("fig03", "fig04"))
     assert (messy.style, combed.style) == ("messy", "combed")
     assert messy.clusters == 1 and messy.strands_per_cluster == 50
     assert np.abs(images["fig03"].astype(int) - images["fig04"]).mean() > 1

@@ -1,4 +1,4 @@
-"""Named bases fitted under loaded hair (hairvtk.groom.fit): plane, sphere and torus through the roots."""
+"""Named bases fitted under loaded hair (hairvtk.groom.fit): plane, sphere, torus through roots."""
 
 import numpy as np
 import pytest

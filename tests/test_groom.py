@@ -142,12 +142,14 @@ def test_combed_strands_grow_near_parallel_and_never_far_from_their_normal(prese
 
         return np.array([widest(v[ids == c]) for c in range(ids.max() + 1)])
 
-    # every cell of the sphere's 100 grows one direction; the torus's fan far less than their normals
+    # every cell of the sphere's 100 grows one direction; the torus's fan far less than their
+    # normals
     if preset == "fig14":
         assert spread(d).max() < 1e-6
     else:
         x = g.roots  # the torus's exact normals, about the z axis
-        rim = params.base_size * np.c_[x[:, :2] / np.hypot(x[:, 0], x[:, 1])[:, None], np.zeros(len(x))]
+        rim = params.base_size * np.c_[x[:, :2] / np.hypot(x[:, 0], x[:, 1])[:, None],
+                                       np.zeros(len(x))]
         normals = (x - rim) / params.minor_radius
         fan, normal_spread = spread(d), spread(normals)
         assert np.mean(fan < 1e-6) > 0.3 and np.all(fan <= 0.5 * normal_spread)
@@ -156,7 +158,8 @@ def test_combed_strands_grow_near_parallel_and_never_far_from_their_normal(prese
         # and the strands stay out of the base: the rest angle's wander puts a few ring centres
         # just below the surface (as it does, fewer, in messy hair), none deep
         c = g.ring_centers[:, 1:].reshape(-1, 3)
-        depth = params.minor_radius - np.hypot(np.hypot(c[:, 0], c[:, 1]) - params.base_size, c[:, 2])
+        depth = params.minor_radius - np.hypot(np.hypot(c[:, 0], c[:, 1]) - params.base_size,
+                                               c[:, 2])
         assert np.mean(depth > 0) < 0.01 and depth.max() < params.minor_radius / 4
     # against the base's own normals: never more than SHARED_MAX_ANGLE (45 degrees) off
     rng = np.random.default_rng(0)
@@ -172,7 +175,8 @@ def test_combed_strands_grow_near_parallel_and_never_far_from_their_normal(prese
 def test_rest_angle_zero_gives_straight_strands(base):
     g = grow(HairParams(base=base, rest_angle_range=0.0, **SMALL))
     off = g.ring_centers - g.roots[:, None]
-    lateral = off - np.sum(off * g.directions[:, None], axis=-1, keepdims=True) * g.directions[:, None]
+    lateral = (off - np.sum(off * g.directions[:, None], axis=-1, keepdims=True)
+               * g.directions[:, None])
     assert np.abs(lateral).max() < 1e-9
     heights = np.sum(off * g.directions[:, None], axis=-1)
     assert np.all(np.diff(heights, axis=1) >= 0)

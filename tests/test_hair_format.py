@@ -66,7 +66,8 @@ def test_round_trip_with_every_array(tmp_path):
     np.testing.assert_allclose(mesh.point_data["thickness"], thickness.astype(np.float32))
     np.testing.assert_allclose(mesh.point_data["transparency"], transparency.astype(np.float32))
     np.testing.assert_allclose(mesh.point_data["color"], color.astype(np.float32))
-    np.testing.assert_array_equal(mesh.point_data["strand_id"], np.repeat(np.arange(4), segments + 1))
+    np.testing.assert_array_equal(mesh.point_data["strand_id"],
+                                  np.repeat(np.arange(4), segments + 1))
     assert mesh.field_data["info"][0] == "round trip"
     lengths = np.diff(mesh.lines_offsets if hasattr(mesh, "lines_offsets") else
                       _offsets(mesh.lines))
@@ -161,7 +162,8 @@ def test_bad_signature(tmp_path, signature):
     assert str(path) in str(info.value)
 
 
-@pytest.mark.parametrize("n_hairs, n_points", [(2**32 - 1, 7), (3, 2**32 - 1), (2**32 - 1, 2**32 - 1),
+@pytest.mark.parametrize("n_hairs, n_points", [(2**32 - 1, 7), (3, 2**32 - 1),
+                                               (2**32 - 1, 2**32 - 1),
                                                (4, 7), (2, 7), (3, 8), (3, 6)])
 def test_counts_inconsistent_with_file_size(tmp_path, n_hairs, n_points):
     path, _ = full_file(tmp_path)
@@ -302,7 +304,8 @@ def test_random_corruption_never_crashes(tmp_path_factory, flips):
     (dict(points=np.zeros((5, 3)), segments=np.array([1, 1])), "segments add up to 4 points"),
     (dict(points=np.zeros((5, 3)), segments=np.array([1.0, 2.0])), "integer array"),
     (dict(points=np.zeros((5, 3)), segments=np.array([-1, 4])), r"\[0, 65535\]"),
-    (dict(points=np.zeros((1, 2, 3)), thickness=np.array([1.0, np.nan])), "thickness must be finite"),
+    (dict(points=np.zeros((1, 2, 3)), thickness=np.array([1.0, np.nan])),
+     "thickness must be finite"),
 ])
 def test_write_hair_rejects_bad_input(tmp_path, kwargs, match):
     with pytest.raises(ValueError, match=match):

@@ -90,7 +90,8 @@ def test_the_film_command_is_refused_in_one_line_before_the_work(tmp_path, monke
     status, peak = traced_peak(lambda: main(FILM))
     err = capsys.readouterr().err
     assert status == 2 and one_line(err.strip()), err
-    for part in ("hairvtk: error: the groom needs about", "GiB at", "2500000 strands of 1000 points",
+    for part in ("hairvtk: error: the groom needs about", "GiB at",
+                 "2500000 strands of 1000 points",
                  "over the memory limit of 16 GiB (half the available memory)",
                  "lower modifiers[0].count or modifiers[1].frequency", "--max-memory"):
         assert part in err, (part, err)

@@ -18,8 +18,8 @@ nbformat = pytest.importorskip("nbformat")
 nbclient = pytest.importorskip("nbclient")
 
 NOTEBOOKS = Path(__file__).resolve().parent.parent / "notebooks"
-NAMES = ["messy_vs_combed.ipynb", "density.ipynb", "sweep.ipynb", "real_hair.ipynb", "grooming.ipynb",
-         "dynamics.ipynb"]
+NAMES = ["messy_vs_combed.ipynb", "density.ipynb", "sweep.ipynb", "real_hair.ipynb",
+         "grooming.ipynb", "dynamics.ipynb"]
 FORBIDDEN = ("warning", "bad x server", "traceback")
 
 

@@ -372,7 +372,7 @@ def test_tiny_surface_among_big_ones_gets_exact_float32_normals():
 @pytest.mark.parametrize("make", [lambda: sphere_shape(250.0), lambda: torus_shape(100.0, 40.0)])
 @pytest.mark.parametrize("moved", [False, True])
 def test_revolved_surface_agrees_with_its_net_at_scattered_points(make, moved):
-    """The factored sums (profile times circle) give the tensor product's points, S_u, S_v, normals."""
+    """The factored sums (profile times circle) give the tensor product's S, S_u, S_v, normals."""
     from hairvtk.nurbs.revolution import RevolvedSurface
 
     shape = make()

@@ -119,7 +119,8 @@ def test_degenerate_surfaces_take_the_general_paths_limit():
 
 def sweep_nets(frames, u, v):
     n_u = frames.shape[0]
-    return SweepEvaluator(circle(), clamped_uniform_knots(n_u, 2), 2, n_u, u, v).control_nets(frames)
+    evaluator = SweepEvaluator(circle(), clamped_uniform_knots(n_u, 2), 2, n_u, u, v)
+    return evaluator.control_nets(frames)
 
 
 def test_points_only_and_non_contiguous_outputs():

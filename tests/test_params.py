@@ -147,7 +147,8 @@ def test_memory_guard_limit_is_configurable():
     assert grow(p.replace(max_memory=1e9)).n_strands == 20
 
 
-@pytest.mark.filterwarnings("ignore:hair up to")  # long hair on a small base is drawn here on purpose
+# long hair on a small base is drawn here on purpose
+@pytest.mark.filterwarnings("ignore:hair up to")
 @settings(max_examples=25, deadline=None)
 @given(
     base=st.sampled_from(["plane", "sphere", "torus"]),

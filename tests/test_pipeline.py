@@ -105,7 +105,8 @@ def test_a_loaded_file_on_a_given_mesh_file(tmp_path):
     import pyvista as pv
 
     x, y = np.meshgrid(np.linspace(-10, 10, 15), np.linspace(-10, 10, 15))
-    surface = pv.StructuredGrid(x, y, 0.05 * (x**2 - y**2)).extract_surface(algorithm="dataset_surface")
+    surface = pv.StructuredGrid(x, y, 0.05 * (x**2 - y**2)).extract_surface(
+        algorithm="dataset_surface")
     surface.active_texture_coordinates = np.column_stack([(surface.points[:, 0] + 10) / 20,
                                                           (surface.points[:, 1] + 10) / 20])
     surface.save(tmp_path / "saddle.vtp")

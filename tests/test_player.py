@@ -183,7 +183,8 @@ def browser():
     import test_web
 
     test_web._needs(os.path.exists(test_web.CHROMIUM) and os.path.exists(test_web.CHROMEDRIVER),
-                    "Debian's chromium and chromium-driver are needed ('scripts/bootstrap.sh test')")
+                    "Debian's chromium and chromium-driver are needed "
+                    "('scripts/bootstrap.sh test')")
     webdriver = pytest.importorskip("selenium.webdriver")
     from selenium.webdriver.chrome.service import Service
 
@@ -234,7 +235,8 @@ def test_the_page_plays_the_live_simulation_in_a_browser(tmp_path, browser):
         assert _wait(lambda: frame() == 0, 30, "the page at frame 0")
         assert browser.find_elements(By.ID, "slider-wind_x")
         def toggle():  # the switch's input (vuetify puts the id on it)
-            browser.execute_script("arguments[0].click()", browser.find_element(By.ID, "switch-play"))
+            browser.execute_script("arguments[0].click()",
+                                   browser.find_element(By.ID, "switch-play"))
 
         toggle()
         _wait(lambda: (frame() or 0) >= 3, 30, "frames played")

@@ -9,7 +9,8 @@ from hairvtk.groom import roots
 from hairvtk.groom.shapes import plane_shape, sphere_shape, torus_shape
 
 
-@pytest.mark.parametrize("shape", [sphere_shape(100.0), torus_shape(100.0, 40.0), plane_shape(400.0)])
+@pytest.mark.parametrize("shape", [sphere_shape(100.0), torus_shape(100.0, 40.0),
+                                   plane_shape(400.0)])
 def test_every_root_is_in_its_own_centres_cell(shape):
     rng = np.random.default_rng(1)
     clusters, per = 30, 12  # 30 is not a square: the plane takes the Voronoi rule too
@@ -47,7 +48,8 @@ def test_square_cluster_counts_keep_the_planes_grid_and_vertex_roots_stay():
     col = np.floor((grid.roots[:, 0] + 200) / cell).astype(int)
     row = np.floor((grid.roots[:, 2] + 200) / cell).astype(int)
     np.testing.assert_array_equal(row * 4 + col, grid.cluster_ids)
-    vertex = grow(HairParams(base="torus", roots="vertex", clusters=4, strands_per_cluster=5, parts=2))
+    vertex = grow(HairParams(base="torus", roots="vertex", clusters=4, strands_per_cluster=5,
+                             parts=2))
     d, _ = cKDTree(vertex.shape.points).query(vertex.roots)
     assert d.max() < 1e-9
 

@@ -24,7 +24,8 @@ BASES = ["plane", "sphere", "torus"]
 @pytest.mark.parametrize("base", BASES)
 def test_strands_per_area_is_count_over_area(base):
     groom = grow(HairParams(base=base, clusters=7, strands_per_cluster=11, base_size=30.0, **CHEAP))
-    area = {"plane": 30.0**2, "sphere": 4 * np.pi * 30.0**2, "torus": 4 * np.pi**2 * 30.0 * 12.0}[base]
+    area = {"plane": 30.0**2, "sphere": 4 * np.pi * 30.0**2,
+            "torus": 4 * np.pi**2 * 30.0 * 12.0}[base]
     assert stats.strands_per_area(groom) == pytest.approx(77 / area, rel=1e-12)
 
 
@@ -44,7 +45,8 @@ def test_density_map_of_a_known_layout_is_strands_over_cell_area():
 
 @pytest.mark.parametrize("base", ["sphere", "torus"])
 def test_density_map_cell_areas_are_the_exact_surface_area(base):
-    groom = grow(HairParams(base=base, clusters=20, strands_per_cluster=10, base_resolution=9, **CHEAP))
+    groom = grow(HairParams(base=base, clusters=20, strands_per_cluster=10, base_resolution=9,
+                            **CHEAP))
     counts, areas = stats.cell_counts(groom.shape, groom.roots, groom.root_uv)
     assert counts.sum() == 200
     # the cells are integrated on the exact NURBS surface: they sum to 4 pi r^2 / 4 pi^2 R r
@@ -56,7 +58,8 @@ def test_density_map_cell_areas_are_the_exact_surface_area(base):
 
 
 def test_density_map_cells_contain_their_roots():
-    groom = grow(HairParams(base="sphere", clusters=30, strands_per_cluster=20, base_resolution=12, **CHEAP))
+    groom = grow(HairParams(base="sphere", clusters=30, strands_per_cluster=20,
+                            base_resolution=12, **CHEAP))
     mesh = density_mesh(groom)
     centres = mesh.cell_centers().points
     # each root lies nearer to its own cell's centre than the cell's diameter (on a 12 x 12 sphere)
@@ -70,7 +73,8 @@ def test_density_map_cells_contain_their_roots():
     corners = groom.shape.points[groom.shape.faces[cell]]
     diameter = np.linalg.norm(corners[:, 0] - corners[:, 2], axis=1)
     other = np.linalg.norm(corners[:, 1] - corners[:, 3], axis=1)
-    assert np.all(np.linalg.norm(groom.roots - centres[cell], axis=1) <= np.maximum(diameter, other))
+    assert np.all(np.linalg.norm(groom.roots - centres[cell], axis=1)
+                  <= np.maximum(diameter, other))
 
 
 @pytest.mark.parametrize("base", ["plane", "sphere"])
@@ -141,13 +145,15 @@ def test_clark_evans_of_lattices():
     i, j = np.meshgrid(np.arange(20.0), np.arange(20.0))
     square = np.column_stack([i.ravel(), np.zeros(400), j.ravel()])
     assert stats.clark_evans(square, 400.0) == pytest.approx(2.0)
-    hexagonal = np.column_stack([(i + 0.5 * (j % 2)).ravel(), np.zeros(400), (j * np.sqrt(3) / 2).ravel()])
+    hexagonal = np.column_stack([(i + 0.5 * (j % 2)).ravel(), np.zeros(400),
+                                 (j * np.sqrt(3) / 2).ravel()])
     assert stats.clark_evans(hexagonal, 400 * np.sqrt(3) / 2) == pytest.approx(2.1491, abs=1e-4)
 
 
 def test_clark_evans_area_uniform_roots_are_random_and_clusters_are_clustered():
     uniform = grow(HairParams(base="sphere", clusters=2000, strands_per_cluster=1, seed=1, **CHEAP))
-    clustered = grow(HairParams(base="sphere", clusters=10, strands_per_cluster=200, seed=1, **CHEAP))
+    clustered = grow(HairParams(base="sphere", clusters=10, strands_per_cluster=200, seed=1,
+                                **CHEAP))
     r = uniform.shape.size
     ratio = stats.clark_evans(uniform.roots, uniform.shape.area, sphere_radius=r)
     assert 0.95 < ratio < 1.05  # the standard error is 0.523 / sqrt(2000) = 0.012
@@ -170,7 +176,9 @@ def test_clark_evans_edge_correction_on_the_plane():
 @given(st.integers(0, 2**32 - 1), st.floats(0.01, 100.0), st.floats(0.0, 2 * np.pi))
 def test_clark_evans_is_invariant_to_scale_and_rotation(seed, scale, angle):
     points = np.random.default_rng(seed).random((200, 3)) * [1, 0, 1]
-    rotation = np.array([[np.cos(angle), 0, -np.sin(angle)], [0, 1, 0], [np.sin(angle), 0, np.cos(angle)]])
+    rotation = np.array([[np.cos(angle), 0, -np.sin(angle)],
+                         [0, 1, 0],
+                         [np.sin(angle), 0, np.cos(angle)]])
     base = stats.clark_evans(points, 1.0, perimeter=4.0)
     moved = stats.clark_evans(scale * points @ rotation.T, scale**2, perimeter=4.0 * scale)
     assert moved == pytest.approx(base, rel=1e-9)
@@ -214,7 +222,8 @@ def test_lateral_offsets_recover_the_twist_draws(seed, parts, rest_angle_range):
     normals /= np.linalg.norm(normals, axis=1, keepdims=True)
     roots = rng.normal(scale=50.0, size=(12, 3))
     draws = rng.random((12, parts, 3))
-    centers = ring_centers(roots, normals, draws, length_range=10.0, rest_angle_range=rest_angle_range)
+    centers = ring_centers(roots, normals, draws, length_range=10.0,
+                           rest_angle_range=rest_angle_range)
     expected = (draws[..., [0, 2]] - 0.5) * rest_angle_range
     np.testing.assert_allclose(stats.lateral_offsets(centers, normals), expected, atol=1e-9)
     angles = stats.offset_angles(centers, normals)
@@ -464,17 +473,20 @@ def test_summary_is_json_ready_and_consistent(base):
 
 def test_summary_with_one_strand_and_with_an_image():
     one = stats.summarize(grow(HairParams(clusters=1, strands_per_cluster=1, parts=3)))
-    assert one["n_strands"] == 1 and one["clark_evans"] is None and one["cluster_coherence_mean"] is None
+    assert (one["n_strands"] == 1 and one["clark_evans"] is None
+            and one["cluster_coherence_mean"] is None)
     json.dumps(one, allow_nan=False)
     image = np.full((20, 20, 3), 255, np.uint8)
     image[5:15, 5:10] = 0
-    with_image = stats.summarize(grow(HairParams(clusters=2, strands_per_cluster=2, parts=3)), image=image)
+    with_image = stats.summarize(grow(HairParams(clusters=2, strands_per_cluster=2, parts=3)),
+                                 image=image)
     assert with_image["image_coverage"] == 0.125
 
 
 def test_compare_puts_two_summaries_side_by_side():
     kwargs = dict(clusters=6, strands_per_cluster=10, parts=6, seed=9)
-    messy, combed = grow(HairParams(style="messy", **kwargs)), grow(HairParams(style="combed", **kwargs))
+    messy = grow(HairParams(style="messy", **kwargs))
+    combed = grow(HairParams(style="combed", **kwargs))
     table = stats.compare(messy, combed, labels=("messy", "combed"))
     lines = table.splitlines()
     assert lines[0].split() == ["statistic", "messy", "combed", "combed", "/", "messy"]

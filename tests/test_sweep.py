@@ -70,7 +70,8 @@ def small_spec(**extra):
     ({"grid": {"parts": [2, 2.0]}}, r"grid: parts repeats a value"),
     ({"params": {"base": "torus", "base_size": 100}, "grid": {"minor_radius": [50, 120]}},
      r"grid: minor_radius=120: minor_radius must be < base_size"),
-    ({"random": {"n": 0, "ranges": {"parts": [1, 3]}}}, r"random: n must be an integer >= 1, got 0"),
+    ({"random": {"n": 0, "ranges": {"parts": [1, 3]}}},
+     r"random: n must be an integer >= 1, got 0"),
     ({"random": {"n": 2, "ranges": {}}}, r"random: ranges must be a non-empty object"),
     ({"random": {"n": 2, "ranges": {"parts": [3, 1]}}}, r"random.ranges: parts must be \[lo, hi\]"),
     ({"random": {"n": 2, "ranges": {"parts": [1, 2.5]}}}, r"parts is an integer field"),
@@ -133,7 +134,8 @@ def test_the_grid_may_sweep_presets():
     assert [t.params["base_size"] for t in tasks[::2]] == [400.0, 250.0, 400.0]  # the presets'
     assert all(t.params["clusters"] == 4 for t in tasks)  # params' own fields over the presets'
     assert spec.swept_fields == ["preset", "style"]
-    with pytest.raises(SpecError, match=r"grid: preset must be a preset name or a JSON file, got 3"):
+    with pytest.raises(SpecError,
+                       match=r"grid: preset must be a preset name or a JSON file, got 3"):
         validate_spec({"grid": {"preset": ["fig11", 3]}})
     with pytest.raises(SpecError, match=r"grid: preset='fig99': unknown preset 'fig99'"):
         validate_spec({"grid": {"preset": ["fig11", "fig99"]}})
@@ -197,7 +199,8 @@ def test_tables_and_spec_are_written(serial_sweep):
     assert json.loads((outdir / "spec.json").read_text()) == small_spec()
     assert len(list((outdir / "rows").glob("*.json"))) == 8
     plots = sorted(p.name for p in (outdir / "plots").glob("*.png"))
-    assert "tortuosity_mean_vs_parts.png" in plots and "cluster_coherence_mean_vs_style.png" in plots
+    assert "tortuosity_mean_vs_parts.png" in plots
+    assert "cluster_coherence_mean_vs_style.png" in plots
     assert "n_strands_vs_parts.png" not in plots  # constant over the sweep: nothing to plot
     assert not (outdir / "contact_sheet.png").exists()  # no thumbnails asked for
 

@@ -88,7 +88,8 @@ def test_quadratic_to_cubic_bezier_is_exact():
     for k, m in zip(counts, sample_counts):
         n_segments = max(k - 2, 1)
         u = np.linspace(0, 1, m)
-        expected = basis_matrix(centerline_knots(k), centerline_degree(k), u) @ control[start:start + k]
+        expected = (basis_matrix(centerline_knots(k), centerline_degree(k), u)
+                    @ control[start:start + k])
         np.testing.assert_allclose(points[sample_start:sample_start + m], expected, atol=1e-12)
         assert m == 6 * n_segments + 1
         start += k
@@ -242,7 +243,8 @@ def test_quadratic_to_cubic_bezier_one_count_and_mixed_counts_agree():
     np.testing.assert_array_equal(mixed_counts[:-1], one_counts)
     radius = rng.random(counts.sum())
     np.testing.assert_array_equal(
-        quadratic_to_cubic_bezier(np.append(radius, [1, 2, 3.0]), np.append(counts, 3))[0][:len(one)],
+        quadratic_to_cubic_bezier(np.append(radius, [1, 2, 3.0]),
+                                  np.append(counts, 3))[0][:len(one)],
         quadratic_to_cubic_bezier(radius, counts)[0])
     two, two_counts = quadratic_to_cubic_bezier(np.zeros((6, 3)) + np.arange(6)[:, None], [2, 2, 2])
     assert two_counts.tolist() == [4, 4, 4]

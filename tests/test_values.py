@@ -85,7 +85,8 @@ def test_reading_values_loads_no_vtk():
             "values.parse_color('#abc', '--color'); values.parse_color('0,0,1', '--color')\n"
             "print(sorted(m for m in sys.modules if m.split('.')[0] in "
             "('vtk', 'vtkmodules', 'pyvista')))")
-    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                            timeout=60)
     assert result.returncode == 0, result.stderr
     assert result.stdout.strip() == "[]"
     source = Path(values.__file__).read_text(encoding="utf-8")
