@@ -123,7 +123,8 @@ def scaling(sizes, rounds=5):
         rows.append(row)
         print(f"  {n:>7} strands: grow {grow_s:.3f} s, mesh {mesh_s:.3f} s (best of {rounds}; "
               f"first round {row['first_round_s']:.3f} s), final mesh "
-              f"{row['final_mesh_bytes'] / 2**20:.0f} MiB, peak {row['peak_over_final']:.2f}x of it")
+              f"{row['final_mesh_bytes'] / 2**20:.0f} MiB, "
+              f"peak {row['peak_over_final']:.2f}x of it")
     for a, b in zip(rows, rows[1:]):
         ratio = (b["grow_s"] + b["mesh_s"]) / (a["grow_s"] + a["mesh_s"])
         first = b["first_round_s"] / a["first_round_s"]
@@ -180,7 +181,8 @@ def markdown(results):
     nurbs = results.get("nurbs")
     if nurbs:
         lines += ["## NURBS evaluation (1,000 strand surfaces, 11 x 9 nets, 20 x 20 grid)", ""]
-        lines += nurbs.get("markdown", ["(see scripts/bench_nurbs.py)"]) if isinstance(nurbs, dict) else []
+        if isinstance(nurbs, dict):
+            lines += nurbs.get("markdown", ["(see scripts/bench_nurbs.py)"])
         lines.append("")
     g = results.get("grow")
     if g:
@@ -210,7 +212,8 @@ def markdown(results):
                   "| final mesh | peak / final |",
                   "|---|---|---|---|---|---|---|---|"]
         for row in s:
-            ratio, first = row.get("time_ratio_to_previous"), row.get("first_round_ratio_to_previous")
+            ratio = row.get("time_ratio_to_previous")
+            first = row.get("first_round_ratio_to_previous")
             lines.append(f"| {row['n_strands']} | {row['grow_s']:.3f} s | {row['mesh_s']:.3f} s | "
                          f"{'' if ratio is None else f'{ratio:.1f}x'} | "
                          f"{row['first_round_s']:.3f} s | "
@@ -235,7 +238,8 @@ def markdown(results):
         lines += [files["markdown"]]
     export = results.get("export")
     if export and isinstance(export, dict) and export.get("markdown"):
-        lines += ["## Exports: OBJ (Figure 14), .usdc, .abc, .blend", ""] + export["markdown"] + [""]
+        lines += (["## Exports: OBJ (Figure 14), .usdc, .abc, .blend", ""]
+                  + export["markdown"] + [""])
     sweep = results.get("sweep")
     if sweep and isinstance(sweep, dict) and sweep.get("markdown"):
         lines += ["## Sweeps on Dask (32 grooms of 5,000 strands)", ""] + sweep["markdown"] + [""]
@@ -312,7 +316,8 @@ def main(argv=None):
         dynamics = load_script("bench_dynamics")
         if dynamics is not None:
             print("\n== hair that moves ==")
-            results["dynamics"] = dynamics.main(["--elastica-seconds", "0.02"] if args.quick else [])
+            results["dynamics"] = dynamics.main(["--elastica-seconds", "0.02"] if args.quick
+                                                else [])
     write_text_atomic(args.json, json.dumps(results, indent=2, default=str) + "\n")
     write_text_atomic(args.markdown, markdown(results))
     print(f"\nwrote {args.json} and {args.markdown}")

@@ -42,7 +42,8 @@ STACK = [{"type": "clump", "tightness": 0.6}, {"type": "curl", "radius": 2.0, "f
 def import_revision(revision, folder):
     """The package ``hairvtk`` at git ``revision``, imported as ``hairvtk_<revision>``."""
     name = f"hairvtk_{revision}"
-    archive = subprocess.run(["git", "-C", str(ROOT), "archive", revision, "hairvtk", "data/presets"],
+    archive = subprocess.run(["git", "-C", str(ROOT), "archive", revision, "hairvtk",
+                              "data/presets"],
                              check=True, capture_output=True).stdout
     with tarfile.open(fileobj=io.BytesIO(archive)) as tar:
         tar.extractall(folder, filter="data")

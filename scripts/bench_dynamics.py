@@ -75,7 +75,8 @@ def elastica_system(n, dt, damping):
         system.append(rod)
         system.constrain(rod).using(ea.OneEndFixedBC, constrained_position_idx=(0,),
                                     constrained_director_idx=(0,))
-        system.add_forcing_to(rod).using(ea.GravityForces, acc_gravity=np.array([0.0, -GRAVITY, 0.0]))
+        system.add_forcing_to(rod).using(ea.GravityForces,
+                                         acc_gravity=np.array([0.0, -GRAVITY, 0.0]))
         if damping:
             system.dampen(rod).using(ea.AnalyticalLinearDamper, damping_constant=damping,
                                      time_step=dt)
@@ -179,7 +180,8 @@ def window(seconds=6.0):
     player.close()
     return {"strands": strands, "guides": 100, "frames_per_second": frames / elapsed,
             "cap": player.fps, "cpu_s_per_frame": cpu / max(frames, 1),
-            "load": os.getloadavg()[0], "step_ms": 1e3 * float(np.median(timing)) if timing else None,
+            "load": os.getloadavg()[0],
+            "step_ms": 1e3 * float(np.median(timing)) if timing else None,
             "renders": len(renders), "simulate_ms": 1e3 * float(np.median(sim_s)),
             "children_ms": 1e3 * float(np.median(child_s)),
             "draw_ms": 1e3 * float(np.median(draw_s))}
@@ -201,7 +203,8 @@ def markdown(result) -> list:
     lines = [
         "Measured by `scripts/bench_dynamics.py`: hairvtk's solver (implicit bending, fast "
         "projection, numpy) against PyElastica (Cosserat rods, numba) in the same process on "
-        f"the same strands: straight, {POINTS} points, 1 m, EI/mu = {RIGIDITY:g} m^4/s^2, g = 9.81.",
+        f"the same strands: straight, {POINTS} points, 1 m, EI/mu = {RIGIDITY:g} m^4/s^2, "
+        "g = 9.81.",
         "",
         "| | hairvtk | PyElastica | Euler-Bernoulli |",
         "|---|---:|---:|---:|",

@@ -67,7 +67,8 @@ bpy.context.preferences.filepaths.save_version = 0
 mesh = bpy.data.meshes.new("Base")
 mesh.vertices.add(len(a["base_points"])); mesh.vertices.foreach_set("co", a["base_points"].ravel())
 f = a["base_faces"]; mesh.loops.add(f.size); mesh.loops.foreach_set("vertex_index", f.ravel())
-mesh.polygons.add(len(f)); mesh.polygons.foreach_set("loop_start", np.arange(0, f.size, 3, dtype=np.int32))
+mesh.polygons.add(len(f))
+mesh.polygons.foreach_set("loop_start", np.arange(0, f.size, 3, dtype=np.int32))
 mesh.uv_layers.new(name="UVMap").data.foreach_set("uv", a["base_loop_uv"].ravel())
 base = bpy.data.objects.new("Base", mesh); bpy.context.scene.collection.objects.link(base)
 hair = bpy.data.hair_curves.new("Hair"); hair.add_curves(a["counts"].tolist())
@@ -75,9 +76,11 @@ hair.position_data.foreach_set("vector", a["points"].ravel())
 for key in a.files:
     if key.startswith(("point:", "curve:")):
         domain, name = key.split(":", 1); v = a[key]
-        kind = {1: "INT" if v.dtype.kind == "i" else "FLOAT", 2: "FLOAT2", 3: "FLOAT_VECTOR", 4: "FLOAT_COLOR"}[1 if v.ndim == 1 else v.shape[1]]
+        kind = {1: "INT" if v.dtype.kind == "i" else "FLOAT", 2: "FLOAT2", 3: "FLOAT_VECTOR",
+                4: "FLOAT_COLOR"}[1 if v.ndim == 1 else v.shape[1]]
         at = hair.attributes.new(name, kind, "POINT" if domain == "point" else "CURVE")
-        at.data.foreach_set("value" if v.ndim == 1 else "color" if v.shape[1] == 4 else "vector", v.ravel())
+        at.data.foreach_set("value" if v.ndim == 1 else "color" if v.shape[1] == 4 else "vector",
+                            v.ravel())
 obj = bpy.data.objects.new("Hair", hair); bpy.context.scene.collection.objects.link(obj)
 hair.surface = base; hair.surface_uv_map = "UVMap"; obj.parent = base
 bpy.ops.wm.save_as_mainfile(filepath=sys.argv[2], check_existing=False, compress=False)
@@ -291,7 +294,8 @@ def markdown_curves(result: dict) -> list:
 def markdown(result: dict) -> list:
     s, b = result["seconds"], result["bytes"]
     return ["| writer | time (s) | size (MB) |", "|---|---:|---:|",
-            f"| VTK `vtkOBJWriter` (17 digits, triangles) | {s['vtk']:.2f} | {b['vtk'] / 1e6:.0f} |",
+            f"| VTK `vtkOBJWriter` (17 digits, triangles) | {s['vtk']:.2f} | "
+            f"{b['vtk'] / 1e6:.0f} |",
             f"| hairvtk `export(..., '.obj')` (numpy text, quads) | {s['hairvtk']:.2f} | "
             f"{b['hairvtk'] / 1e6:.0f} |",
             f"| **hairvtk against VTK** | **{result['speedup']:.1f}x faster** | "

@@ -252,7 +252,8 @@ def file_markdown(result: dict) -> str:
         old = f"{name}, 20 along"
         lines.append(f"| `{name}` | {b[name]:.2f} | {b[old]:.2f} | "
                      f"{result['against_before'][name]:.2f}x | "
-                     f"{m[name]['max_rss_bytes'] / mib:.0f} / {m[old]['max_rss_bytes'] / mib:.0f} |")
+                     f"{m[name]['max_rss_bytes'] / mib:.0f} / "
+                     f"{m[old]['max_rss_bytes'] / mib:.0f} |")
     return "\n".join(lines + [""])
 
 

@@ -200,7 +200,8 @@ def main(argv=None):
         result["writers"] = writers()
     r = result["refusal"]
     print(f"refused: {r['line']}")
-    print(f"exit statuses {r['statuses']}, one line: {r['one_line']}, files left: {r['files_left']}")
+    print(f"exit statuses {r['statuses']}, one line: {r['one_line']}, "
+          f"files left: {r['files_left']}")
     print(f"fresh process: {r['fresh_seconds']['film']:.2f} s against the floor's "
           f"{r['fresh_seconds']['floor']:.2f} s ({r['fresh_over_floor']:.2f}x, "
           f"+{r['fresh_extra_seconds']:.2f} s); peak memory "

@@ -79,12 +79,15 @@ def main(argv=None) -> int:
 
     view = default_camera(groom, size)
     plan = plan_samples(groom, size, view)
-    results["triangles_5k"] = {"full": groom.n_strands * 2 * (groom.params.samples_along - 1) * (groom.params.samples_around - 1), "auto": plan.n_triangles,
+    full_triangles = (groom.n_strands * 2 * (groom.params.samples_along - 1)
+                      * (groom.params.samples_around - 1))
+    results["triangles_5k"] = {"full": full_triangles, "auto": plan.n_triangles,
                                "auto_samples_along": np.bincount(plan.samples_along).tolist(),
                                "auto_samples_around": np.bincount(plan.samples_around).tolist()}
     images = {}
     for lod in ("full", "auto", "lines"):
-        wall, cpu, images[lod] = timed(lambda: render(groom, window_size=size, lod=lod), args.repeats)
+        wall, cpu, images[lod] = timed(lambda: render(groom, window_size=size, lod=lod),
+                                       args.repeats)
         results[f"render_5k_{lod}"] = {"wall_s": wall, "cpu_s": cpu}
         print(f"5,000 strands  {lod:5s}  wall {wall:6.2f} s  cpu {cpu:6.2f} s", flush=True)
     for lod in ("auto", "lines"):
@@ -115,9 +118,11 @@ def main(argv=None) -> int:
     big_plan = plan_samples(big, size, default_camera(big, size))
     results["triangles_big_auto"] = big_plan.n_triangles
     for lod in ("auto", "lines"):
-        wall, cpu, image = timed(lambda: render(big, window_size=size, lod=lod), max(1, args.repeats - 1))
+        wall, cpu, image = timed(lambda: render(big, window_size=size, lod=lod),
+                                 max(1, args.repeats - 1))
         results[f"render_big_{lod}"] = {"wall_s": wall, "cpu_s": cpu}
-        print(f"{big.n_strands:,} strands  {lod:5s}  wall {wall:6.2f} s  cpu {cpu:6.2f} s", flush=True)
+        print(f"{big.n_strands:,} strands  {lod:5s}  wall {wall:6.2f} s  cpu {cpu:6.2f} s",
+              flush=True)
         if args.save:
             save_png(f"{args.save}/lod_big_{lod}.png", image)
 

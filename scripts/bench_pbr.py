@@ -79,7 +79,8 @@ bsdf.inputs["Melanin Redness"].default_value = job["redness"]
 out = nodes.new("ShaderNodeOutputMaterial")
 hair.node_tree.links.new(bsdf.outputs[0], out.inputs["Surface"])
 base = bpy.data.materials.new("base"); base.use_nodes = True
-base.node_tree.nodes["Principled BSDF"].inputs["Base Color"].default_value = (*job["base_color"], 1.0)
+base_color = base.node_tree.nodes["Principled BSDF"].inputs["Base Color"]
+base_color.default_value = (*job["base_color"], 1.0)
 base.node_tree.nodes["Principled BSDF"].inputs["Roughness"].default_value = 1.0
 counts = {"curves": 0, "meshes": 0}
 to_blender = None  # the importer's Y-up -> Z-up turn: the hair's world matrix (identity in USD)
@@ -98,13 +99,16 @@ scene.collection.objects.link(cam)
 scene.camera = cam
 from mathutils import Matrix, Vector
 eye, focus, up = (Vector(v) for v in (job["position"], job["focal_point"], job["view_up"]))
-forward = (focus - eye).normalized(); right = forward.cross(up).normalized(); true_up = right.cross(forward)
-cam.matrix_world = to_blender @ Matrix((( right.x, true_up.x, -forward.x, eye.x), (right.y, true_up.y, -forward.y, eye.y),
-                           (right.z, true_up.z, -forward.z, eye.z), (0, 0, 0, 1)))
+forward = (focus - eye).normalized(); right = forward.cross(up).normalized()
+true_up = right.cross(forward)
+cam.matrix_world = to_blender @ Matrix(((right.x, true_up.x, -forward.x, eye.x),
+                                        (right.y, true_up.y, -forward.y, eye.y),
+                                        (right.z, true_up.z, -forward.z, eye.z), (0, 0, 0, 1)))
 sun = bpy.data.lights.new("key", "SUN"); sun.energy = job["key"]; sun.angle = 0.0
 key = bpy.data.objects.new("key", sun); scene.collection.objects.link(key)
 d = (to_blender.to_3x3() @ Vector(job["key_direction"])).normalized()
-key.rotation_mode = "QUATERNION"; key.rotation_quaternion = Vector((0, 0, -1)).rotation_difference(d)
+key.rotation_mode = "QUATERNION"
+key.rotation_quaternion = Vector((0, 0, -1)).rotation_difference(d)
 world = bpy.data.worlds.new("world"); scene.world = world; world.use_nodes = True
 world.node_tree.nodes["Background"].inputs["Color"].default_value = (1, 1, 1, 1)
 world.node_tree.nodes["Background"].inputs["Strength"].default_value = job["environment"]
@@ -126,7 +130,8 @@ def straight_file(path: Path, n_strands: int, n_points: int = 25) -> Path:
     t = np.linspace(0.0, 1.0, n_points)
     drop = 6.0 * side
     bend = np.c_[np.zeros(n_points), -drop * t, 0.1 * drop * t**2]
-    strands = roots[:, None, :] + bend[None] + rng.normal(scale=0.02 * side, size=(n_strands, 1, 3)) * t[None, :, None]
+    jitter = rng.normal(scale=0.02 * side, size=(n_strands, 1, 3))
+    strands = roots[:, None, :] + bend[None] + jitter * t[None, :, None]
     return write_hair(path, strands, thickness=0.15, color=BLOND)
 
 

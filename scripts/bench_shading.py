@@ -1,4 +1,4 @@
-"""Hair shading, measured: Kajiya-Kay with the groom's occlusion against VTK's Phong, in one process.
+"""Hair shading, measured in one process: Kajiya-Kay with the groom's occlusion against Phong.
 
 Renders the paper's Figure 13 (preset ``fig13``, 5,000 strands) off-screen at
 1024x768, at ``lod="full"`` and ``"auto"``, with
@@ -17,7 +17,8 @@ writes phong and hair side by side.
 
 Usage::
 
-    .venv/bin/python scripts/bench_shading.py [--repeats 2] [--json out.json] [--compare docs/images/shading.png]
+    .venv/bin/python scripts/bench_shading.py [--repeats 2] [--json out.json]
+        [--compare docs/images/shading.png]
 """
 
 from __future__ import annotations
@@ -81,7 +82,8 @@ def main(argv=None) -> dict:
                 rows.append({"lod": lod, "variant": name, "seconds": round(seconds, 3),
                              "vs_phong": round(seconds / base, 2),
                              "mean_brightness": round(float(image.mean()), 1)})
-                print(f"{lod:5s} {name:20s} {seconds:6.2f} s  {seconds / base:5.2f}x phong", flush=True)
+                print(f"{lod:5s} {name:20s} {seconds:6.2f} s  {seconds / base:5.2f}x phong",
+                      flush=True)
     if args.compare:
         side_by_side(pictures[("full", "phong")], pictures[("full", "hair")], args.compare)
     lines = ["Figure 13 (5,000 strands), 1024 x 768, best of "

@@ -1,4 +1,4 @@
-"""The web page against the window: frames per second while the camera turns, and a change's latency.
+"""The web page against the window: frames per second as the camera turns, a change's latency.
 
     python scripts/bench_web.py [--seconds 3] [--rounds 3] [--file FILE] [--json out.json]
 
@@ -156,7 +156,8 @@ def _cpu_seconds(match) -> float:
     total, tick = 0.0, os.sysconf("SC_CLK_TCK")
     for entry in Path("/proc").iterdir():
         try:
-            if match in (entry / "cmdline").read_bytes().replace(b"\0", b" ").decode(errors="replace"):
+            command = (entry / "cmdline").read_bytes().replace(b"\0", b" ")
+            if match in command.decode(errors="replace"):
                 fields = (entry / "stat").read_text().rsplit(")", 1)[1].split()
                 total += (int(fields[11]) + int(fields[12])) / tick  # utime, stime
         except (OSError, ValueError, IndexError):

@@ -1,7 +1,8 @@
 #!/usr/bin/env python
 """Regenerate the paper's figures: the same as ``hairvtk figures --outdir DIR``.
 
-Usage: python scripts/paper_figures.py [--outdir DIR] [--force] [--only fig01 ...] [--window-size W H]
+Usage: python scripts/paper_figures.py [--outdir DIR] [--force] [--only fig01 ...]
+                                       [--window-size W H]
 """
 
 import sys
