@@ -20,14 +20,14 @@ attached to it here (:mod:`hairvtk._conveniences`). ``import hairvtk`` loads
 neither VTK nor pyvista.
 """
 
+from . import _conveniences
 from ._version import __version__
 from .groom import Groom, HairParams, MemoryLimitError, ParamError, load_preset
 from .groom.dynamics import Animation
 from .io.load import load
 from .mesh.grooms import estimate_bytes, grow, simulate
-from . import _conveniences
 
 _conveniences.attach()
 
-__all__ = ["Animation", "Groom", "HairParams", "MemoryLimitError", "ParamError", "estimate_bytes", "grow",
-           "load", "load_preset", "simulate", "__version__"]
+__all__ = ["Animation", "Groom", "HairParams", "MemoryLimitError", "ParamError", "estimate_bytes",
+           "grow", "load", "load_preset", "simulate", "__version__"]

@@ -36,8 +36,10 @@ def centerlines(self):
 
 
 def base(self):
-    """The base as ``pyvista.PolyData`` with normals, texture coordinates and area
-    (``None`` without one)."""
+    """The base as ``pyvista.PolyData`` with normals, texture coordinates and area.
+
+    ``None`` without one.
+    """
     if self.shape is None:
         return None
     from .mesh import shape_mesh
@@ -94,7 +96,9 @@ def save(self, path, **kwargs):
 
 
 def save_animation(self, path, **options):
-    """Write the animation: ``.npz``, ``.usd``/``.usda``/``.usdc`` (time-sampled), ``.mp4``/``.gif``.
+    """Write the animation to a file chosen by its suffix.
+
+    ``.npz``, ``.usd``/``.usda``/``.usdc`` (time-sampled), ``.mp4``/``.gif``.
 
     Video options (``window_size``, ``look``, ``camera``, ``lod``, ``client``, ``workers``,
     ``progress``) go to :func:`hairvtk.view.animation.write_video`.
@@ -111,7 +115,8 @@ def save_animation(self, path, **options):
     Path
         The path written.
     """
-    from .io.animation import VIDEO_SUFFIXES, save_animation as write
+    from .io.animation import VIDEO_SUFFIXES
+    from .io.animation import save_animation as write
 
     if Path(path).suffix.lower() in VIDEO_SUFFIXES:  # pictures: the view layer draws them
         from .view.animation import write_video

@@ -42,7 +42,8 @@ STACK = [{"type": "clump", "tightness": 0.6}, {"type": "curl", "radius": 2.0, "f
 def import_revision(revision, folder):
     """The package ``hairvtk`` at git ``revision``, imported as ``hairvtk_<revision>``."""
     name = f"hairvtk_{revision}"
-    archive = subprocess.run(["git", "-C", str(ROOT), "archive", revision, "hairvtk", "data/presets"],
+    archive = subprocess.run(["git", "-C", str(ROOT), "archive", revision, "hairvtk",
+                              "data/presets"],
                              check=True, capture_output=True).stdout
     with tarfile.open(fileobj=io.BytesIO(archive)) as tar:
         tar.extractall(folder, filter="data")
@@ -98,7 +99,8 @@ def main(argv=None):
         "",
         f"| what | fixed order | BLAS ({args.baseline}) | ratio | target |",
         "|---|---:|---:|---:|---|",
-        *(f"| {labels[k]} | {result[k]['fixed_s'] * 1e3:.1f} ms | {result[k]['blas_s'] * 1e3:.1f} ms "
+        *(f"| {labels[k]} | {result[k]['fixed_s'] * 1e3:.1f} ms | "
+          f"{result[k]['blas_s'] * 1e3:.1f} ms "
           f"| {result[k]['ratio']:.2f}x | <= 1.10x |" for k in labels)]
     return result
 

@@ -75,7 +75,8 @@ def elastica_system(n, dt, damping):
         system.append(rod)
         system.constrain(rod).using(ea.OneEndFixedBC, constrained_position_idx=(0,),
                                     constrained_director_idx=(0,))
-        system.add_forcing_to(rod).using(ea.GravityForces, acc_gravity=np.array([0.0, -GRAVITY, 0.0]))
+        system.add_forcing_to(rod).using(ea.GravityForces,
+                                         acc_gravity=np.array([0.0, -GRAVITY, 0.0]))
         if damping:
             system.dampen(rod).using(ea.AnalyticalLinearDamper, damping_constant=damping,
                                      time_step=dt)
@@ -131,11 +132,9 @@ WINDOW_CHILD = "--window-only"
 
 def window(seconds=6.0):
     """The player live in a real window (run under Xvfb): frames a second and the split."""
-    from hairvtk import HairParams
+    from hairvtk import load_preset
     from hairvtk.groom.dynamics import Simulation
     from hairvtk.view.player import Player
-
-    from hairvtk import load_preset
 
     # the paper's Figure 13 (5,000 strands on a sphere), its strands children of 100 guides
     params = load_preset("fig13").replace(clusters=100, strands_per_cluster=1, modifiers=(
@@ -181,7 +180,8 @@ def window(seconds=6.0):
     player.close()
     return {"strands": strands, "guides": 100, "frames_per_second": frames / elapsed,
             "cap": player.fps, "cpu_s_per_frame": cpu / max(frames, 1),
-            "load": os.getloadavg()[0], "step_ms": 1e3 * float(np.median(timing)) if timing else None,
+            "load": os.getloadavg()[0],
+            "step_ms": 1e3 * float(np.median(timing)) if timing else None,
             "renders": len(renders), "simulate_ms": 1e3 * float(np.median(sim_s)),
             "children_ms": 1e3 * float(np.median(child_s)),
             "draw_ms": 1e3 * float(np.median(draw_s))}
@@ -203,14 +203,16 @@ def markdown(result) -> list:
     lines = [
         "Measured by `scripts/bench_dynamics.py`: hairvtk's solver (implicit bending, fast "
         "projection, numpy) against PyElastica (Cosserat rods, numba) in the same process on "
-        f"the same strands: straight, {POINTS} points, 1 m, EI/mu = {RIGIDITY:g} m^4/s^2, g = 9.81.",
+        f"the same strands: straight, {POINTS} points, 1 m, EI/mu = {RIGIDITY:g} m^4/s^2, "
+        "g = 9.81.",
         "",
         "| | hairvtk | PyElastica | Euler-Bernoulli |",
         "|---|---:|---:|---:|",
         f"| cantilever tip droop (m) | {c['hairvtk']:.4f} ({c['hairvtk_error']:+.1%}) | "
         f"{c['pyelastica']:.4f} ({c['pyelastica_error']:+.1%}) | {c['euler_bernoulli']:.4f} |",
         f"| {s['rods']} strands: wall s per simulated s | {s['hairvtk_s']:.3f} "
-        f"({s['substeps']} substeps a frame at 30 fps) | {s['pyelastica_s']:.2f} (dt {s['dt']:g}) | |",
+        f"({s['substeps']} substeps a frame at 30 fps) | {s['pyelastica_s']:.2f} (dt "
+        f"{s['dt']:g}) | |",
         "",
         f"- speed on the same strands: hairvtk {s['ratio']:.0f}x faster than PyElastica;",
         f"- {g['guides']:,} guides of {g['points']} points on a sphere (collisions, wind and "

@@ -147,8 +147,7 @@ CASES = [  # (what, changes, output)
 
 
 def count() -> list:
-    from hairvtk import grow, load_preset
-    from hairvtk import estimate_bytes
+    from hairvtk import estimate_bytes, grow, load_preset
 
     warnings.filterwarnings("ignore", "hair up to")
     rows = []
@@ -201,7 +200,8 @@ def main(argv=None):
         result["writers"] = writers()
     r = result["refusal"]
     print(f"refused: {r['line']}")
-    print(f"exit statuses {r['statuses']}, one line: {r['one_line']}, files left: {r['files_left']}")
+    print(f"exit statuses {r['statuses']}, one line: {r['one_line']}, "
+          f"files left: {r['files_left']}")
     print(f"fresh process: {r['fresh_seconds']['film']:.2f} s against the floor's "
           f"{r['fresh_seconds']['floor']:.2f} s ({r['fresh_over_floor']:.2f}x, "
           f"+{r['fresh_extra_seconds']:.2f} s); peak memory "
@@ -216,13 +216,15 @@ def main(argv=None):
         print(f"| {row['what']} | {row['strands']:,} | {row['estimate'] / 2**20:.1f} | "
               f"{row['peak'] / 2**20:.1f} | {row['ratio']:.2f} |")
     if "writers" in result:
-        print("\n| writer | strands x points | measured (MiB) | estimate (MiB) | estimate / measured |")
+        print("\n| writer | strands x points | measured (MiB) | estimate (MiB) | "
+              "estimate / measured |")
         print("|---|---|---:|---:|---:|")
         for row in result["writers"]:
             if "error" in row:
                 print(f"| {row['suffix']} | {row['n']:,} x {row['k']} | failed: {row['error']} |")
                 continue
-            print(f"| {row['suffix']} | {row['n']:,} x {row['k']} | {row['measured'] / 2**20:.0f} | "
+            print(f"| {row['suffix']} | {row['n']:,} x {row['k']} | "
+                  f"{row['measured'] / 2**20:.0f} | "
                   f"{row['estimate'] / 2**20:.0f} | {row['ratio']:.2f} |")
     if args.json:
         Path(args.json).write_text(json.dumps(result, indent=2))

@@ -8,7 +8,6 @@ groom's size); hairvtk's results call no BLAS, so the kernels agree exactly
 here, but the bound is what is promised across CPUs.
 """
 
-import hashlib
 import json
 import os
 import subprocess
@@ -20,7 +19,6 @@ import pytest
 from hairvtk import Groom, HairParams, grow
 from hairvtk.groom.modifiers import Clump, Curl, Cut, Frizz, Gravity, pool
 from hairvtk.nurbs import sweep
-from hairvtk.groom import tubes
 
 #: Across CPUs and BLAS kernels, results agree within this fraction of the groom's size.
 BOUND = 1e-6
@@ -80,7 +78,8 @@ def test_the_stack_obeys_the_process_thread_limit(monkeypatch):
     pool.each_block(lambda block: seen.append(block.start), 10, pool.BLOCK_POINTS)
     assert seen == list(range(10)) and pool._POOL == []  # all here, in order, no pool made
     monkeypatch.setenv("HAIRVTK_THREADS", "two")
-    with pytest.raises(ValueError, match="HAIRVTK_THREADS must be a whole number of threads, got 'two'"):
+    with pytest.raises(ValueError, match="HAIRVTK_THREADS must be a whole number of "
+                                         "threads, got 'two'"):
         pool.modifier_threads()
 
 
@@ -103,7 +102,8 @@ out = sys.argv[1]
 np.savez(out, grown=groom.points, grown_normals=groom.normals, loaded=loaded.points,
          loaded_control=loaded.control_points)
 stats = {k: v for k, v in summarize(groom).items() if isinstance(v, (int, float))}
-kernels = sorted({str(i.get("architecture")) for i in threadpool_info() if i.get("internal_api") == "openblas"})
+kernels = sorted({str(i.get("architecture")) for i in threadpool_info()
+                  if i.get("internal_api") == "openblas"})
 print(json.dumps({"stats": stats, "kernels": kernels,
                   "hash": hashlib.sha1(groom.points.tobytes()).hexdigest()}))
 """

@@ -12,8 +12,8 @@ from PIL import Image
 import hairvtk.view.paper as figures
 from hairvtk import HairParams
 from hairvtk.cli import main
-from hairvtk.view.paper import FIGURES, MANIFEST, inputs_hash, make_figures, read_manifest
 from hairvtk.io import read_png_metadata
+from hairvtk.view.paper import FIGURES, MANIFEST, inputs_hash, make_figures, read_manifest
 
 SIZE = (320, 240)
 CHEAP = ["fig01", "fig05", "fig06"]  # no hair: quick
@@ -186,7 +186,8 @@ def test_hair_figures(tmp_path):
         assert manifest["figures"][name]["status"] == "written"
         assert image.shape == (240, 320, 3), name
         assert image.std() > 10, name
-    messy, combed = (HairParams.from_dict(manifest["figures"][n]["params"]) for n in ("fig03", "fig04"))
+    messy, combed = (HairParams.from_dict(manifest["figures"][n]["params"])
+                     for n in ("fig03", "fig04"))
     assert (messy.style, combed.style) == ("messy", "combed")
     assert messy.clusters == 1 and messy.strands_per_cluster == 50
     assert np.abs(images["fig03"].astype(int) - images["fig04"]).mean() > 1

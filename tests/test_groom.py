@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from hairvtk import HairParams, grow
-from hairvtk.groom.presets import load_preset, preset_names
 from hairvtk.groom.growth import PAPER_EPSILON, ring_centers, tangent_frames
+from hairvtk.groom.presets import load_preset, preset_names
 
 SMALL = dict(clusters=4, strands_per_cluster=5, parts=4)
 
@@ -142,12 +142,14 @@ def test_combed_strands_grow_near_parallel_and_never_far_from_their_normal(prese
 
         return np.array([widest(v[ids == c]) for c in range(ids.max() + 1)])
 
-    # every cell of the sphere's 100 grows one direction; the torus's fan far less than their normals
+    # every cell of the sphere's 100 grows one direction; the torus's fan far less than their
+    # normals
     if preset == "fig14":
         assert spread(d).max() < 1e-6
     else:
         x = g.roots  # the torus's exact normals, about the z axis
-        rim = params.base_size * np.c_[x[:, :2] / np.hypot(x[:, 0], x[:, 1])[:, None], np.zeros(len(x))]
+        rim = params.base_size * np.c_[x[:, :2] / np.hypot(x[:, 0], x[:, 1])[:, None],
+                                       np.zeros(len(x))]
         normals = (x - rim) / params.minor_radius
         fan, normal_spread = spread(d), spread(normals)
         assert np.mean(fan < 1e-6) > 0.3 and np.all(fan <= 0.5 * normal_spread)
@@ -156,7 +158,8 @@ def test_combed_strands_grow_near_parallel_and_never_far_from_their_normal(prese
         # and the strands stay out of the base: the rest angle's wander puts a few ring centres
         # just below the surface (as it does, fewer, in messy hair), none deep
         c = g.ring_centers[:, 1:].reshape(-1, 3)
-        depth = params.minor_radius - np.hypot(np.hypot(c[:, 0], c[:, 1]) - params.base_size, c[:, 2])
+        depth = params.minor_radius - np.hypot(np.hypot(c[:, 0], c[:, 1]) - params.base_size,
+                                               c[:, 2])
         assert np.mean(depth > 0) < 0.01 and depth.max() < params.minor_radius / 4
     # against the base's own normals: never more than SHARED_MAX_ANGLE (45 degrees) off
     rng = np.random.default_rng(0)
@@ -172,7 +175,8 @@ def test_combed_strands_grow_near_parallel_and_never_far_from_their_normal(prese
 def test_rest_angle_zero_gives_straight_strands(base):
     g = grow(HairParams(base=base, rest_angle_range=0.0, **SMALL))
     off = g.ring_centers - g.roots[:, None]
-    lateral = off - np.sum(off * g.directions[:, None], axis=-1, keepdims=True) * g.directions[:, None]
+    lateral = (off - np.sum(off * g.directions[:, None], axis=-1, keepdims=True)
+               * g.directions[:, None])
     assert np.abs(lateral).max() < 1e-9
     heights = np.sum(off * g.directions[:, None], axis=-1)
     assert np.all(np.diff(heights, axis=1) >= 0)
@@ -262,10 +266,12 @@ def test_density_map_black_means_no_hair(tmp_path):
 
 def test_mesh_base_grows_on_the_mesh():
     import pyvista as pv
+
     from hairvtk.mesh import bases
     mesh = pv.Icosphere(radius=80.0, nsub=3)
     base = bases.from_mesh(mesh)
-    import tempfile, os
+    import os
+    import tempfile
     with tempfile.TemporaryDirectory() as folder:
         path = os.path.join(folder, "ball.vtp")
         mesh.save(path)
@@ -285,7 +291,8 @@ def test_same_seed_same_hair_other_seed_other_hair():
 
 def test_identical_in_two_processes():
     code = ("import hashlib; from hairvtk import HairParams, grow; "
-            "g = grow(HairParams(base='torus', clusters=4, strands_per_cluster=5, parts=4, seed=3)); "
+            "g = grow(HairParams(base='torus', clusters=4, strands_per_cluster=5, "
+            "parts=4, seed=3)); "
             "print(hashlib.sha256(g.points.tobytes() + g.ring_centers.tobytes()).hexdigest())")
     digests = {subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                               check=True).stdout.strip() for _ in range(2)}
@@ -313,6 +320,7 @@ def test_full_paper_groom_has_5000_strands():
 
 def test_all_black_density_map_is_a_clear_error(tmp_path):
     from skimage import io
+
     from hairvtk import ParamError
     path = tmp_path / "black.png"
     io.imsave(path, np.zeros((8, 8), dtype=np.uint8), check_contrast=False)
@@ -325,8 +333,8 @@ def test_all_black_density_map_is_a_clear_error(tmp_path):
 def test_strand_surfaces_are_the_control_nets_nurbs_surfaces(changes):
     """The groom's factored evaluation (hairvtk.nurbs.sweep) against the full NURBS surface
     of each strand's control net, in float64."""
-    from hairvtk.nurbs import NurbsSurface, circle, clamped_uniform_knots
     from hairvtk.groom.tubes import control_nets
+    from hairvtk.nurbs import NurbsSurface, circle, clamped_uniform_knots
 
     g = grow(HairParams(**{**SMALL, **changes}))
     p = g.params

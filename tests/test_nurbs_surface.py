@@ -7,7 +7,9 @@ import pytest
 from geomdl import NURBS
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from test_nurbs_basis import knot_vectors, parameters
 
+from hairvtk.groom.shapes import place, sphere_shape, sphere_surface, torus_shape, torus_surface
 from hairvtk.nurbs import (
     GridEvaluator,
     NurbsCurve,
@@ -19,9 +21,6 @@ from hairvtk.nurbs import (
     find_spans,
 )
 from hairvtk.nurbs.batch import CHUNK
-from hairvtk.groom.shapes import place, sphere_shape, sphere_surface, torus_shape, torus_surface
-
-from test_nurbs_basis import knot_vectors, parameters
 
 SETTINGS = settings(max_examples=25, deadline=None)
 
@@ -53,7 +52,7 @@ def geomdl_surface(surface):
 def geomdl_grid(reference, u, v):
     """Points, S_u and S_v on the grid u x v, each (len(u), len(v), 3)."""
     table = [[reference.derivatives(float(a), float(b), order=1) for b in v] for a in u]
-    pick = lambda k, l: np.array([[d[k][l] for d in row] for row in table])  # noqa: E731
+    pick = lambda du, dv: np.array([[d[du][dv] for d in row] for row in table])  # noqa: E731
     return pick(0, 0), pick(1, 0), pick(0, 1)
 
 
@@ -373,7 +372,7 @@ def test_tiny_surface_among_big_ones_gets_exact_float32_normals():
 @pytest.mark.parametrize("make", [lambda: sphere_shape(250.0), lambda: torus_shape(100.0, 40.0)])
 @pytest.mark.parametrize("moved", [False, True])
 def test_revolved_surface_agrees_with_its_net_at_scattered_points(make, moved):
-    """The factored sums (profile times circle) give the tensor product's points, S_u, S_v, normals."""
+    """The factored sums (profile times circle) give the tensor product's S, S_u, S_v, normals."""
     from hairvtk.nurbs.revolution import RevolvedSurface
 
     shape = make()

@@ -5,7 +5,8 @@ import tracemalloc
 
 import numpy as np
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from hairvtk import HairParams, MemoryLimitError, ParamError, estimate_bytes, grow
 from hairvtk.groom.memory import bytes_per_strand
@@ -146,7 +147,8 @@ def test_memory_guard_limit_is_configurable():
     assert grow(p.replace(max_memory=1e9)).n_strands == 20
 
 
-@pytest.mark.filterwarnings("ignore:hair up to")  # long hair on a small base is drawn here on purpose
+# long hair on a small base is drawn here on purpose
+@pytest.mark.filterwarnings("ignore:hair up to")
 @settings(max_examples=25, deadline=None)
 @given(
     base=st.sampled_from(["plane", "sphere", "torus"]),

@@ -4,8 +4,14 @@ import numpy as np
 import pytest
 
 from hairvtk import Groom, HairParams, grow
-from hairvtk.groom.attach import (_closest_on_triangles, locate_uv, mesh_through_roots,
-                                  points_at_uv, project_roots, triangles)
+from hairvtk.groom.attach import (
+    _closest_on_triangles,
+    locate_uv,
+    mesh_through_roots,
+    points_at_uv,
+    project_roots,
+    triangles,
+)
 from hairvtk.groom.shapes import Shape, sphere_shape, torus_shape
 from hairvtk.io.pipeline import ROOT_TOLERANCE, groom_attributes, groom_size, unreal_guides
 
@@ -99,7 +105,8 @@ def test_a_loaded_file_on_a_given_mesh_file(tmp_path):
     import pyvista as pv
 
     x, y = np.meshgrid(np.linspace(-10, 10, 15), np.linspace(-10, 10, 15))
-    surface = pv.StructuredGrid(x, y, 0.05 * (x**2 - y**2)).extract_surface(algorithm="dataset_surface")
+    surface = pv.StructuredGrid(x, y, 0.05 * (x**2 - y**2)).extract_surface(
+        algorithm="dataset_surface")
     surface.active_texture_coordinates = np.column_stack([(surface.points[:, 0] + 10) / 20,
                                                           (surface.points[:, 1] + 10) / 20])
     surface.save(tmp_path / "saddle.vtp")

@@ -4,11 +4,31 @@ from __future__ import annotations
 
 import os
 
-from .options import (CommandError, add_command, add_engine_options, add_view_options, add_window,
-                      engine_options, view_options, window_size)
+from .options import (
+    CommandError,
+    add_command,
+    add_engine_options,
+    add_view_options,
+    add_window,
+    engine_options,
+    view_options,
+    window_size,
+)
 
 
 def add_parser(commands):
+    """Add the ``hairvtk figures`` command and its options to ``commands``.
+
+    Parameters
+    ----------
+    commands : argparse._SubParsersAction
+        The subcommands of the ``hairvtk`` parser (what ``add_subparsers`` returns).
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        The ``figures`` command's parser.
+    """
     parser = add_command(commands, "figures", "regenerate the paper's figures into a folder",
                          "Regenerate the paper's figures (fig01 ... fig16, and fig17 when a "
                          "display is available) with a manifest.json of their captions, "

@@ -25,6 +25,18 @@ class Parser(argparse.ArgumentParser):
     """argparse with one-line errors raised as :class:`CommandError`."""
 
     def error(self, message):
+        """Raise the parser's error as a :class:`CommandError` that names ``--help``.
+
+        Parameters
+        ----------
+        message : str
+            argparse's message (the option or value it refused).
+
+        Raises
+        ------
+        CommandError
+            Always: the message and where to look.
+        """
         raise CommandError(f"{message} (see '{self.prog} --help')")
 
 
@@ -59,8 +71,10 @@ def plain(text: str) -> str:
 
 
 def add_window(parser, default=DEFAULT_WINDOW, what="image size") -> None:
-    """``--window-size W H``; its help gives ``default``, the size :func:`window_size` takes
-    without it."""
+    """The ``--window-size W H`` option.
+
+    Its help gives ``default``, the size :func:`window_size` takes without it.
+    """
     parser.add_argument("--window-size", nargs=2, metavar=("W", "H"), default=None,
                         help=f"{what} in pixels (default: {default[0]} {default[1]})")
 
@@ -117,7 +131,10 @@ def add_view_options(parser) -> None:
 
 
 def add_engine_options(parser) -> None:
-    """``--engine {vtk,mitsuba}``, ``--spp``, ``--melanin``, ``--variant`` (:func:`engine_options`)."""
+    """The renderer's options: ``--engine {vtk,mitsuba}``, ``--spp``, ``--melanin``, ``--variant``.
+
+    :func:`engine_options` reads them.
+    """
     group = parser.add_argument_group(
         "renderer", "VTK (the default: Kajiya-Kay hair shading, a second or two) or Mitsuba 3's "
                     "path tracer (Chiang et al.'s physically based hair BSDF; pip install "
@@ -136,8 +153,11 @@ def add_engine_options(parser) -> None:
 
 
 def engine_options(args) -> dict:
-    """``{engine, spp, melanin, variant}`` for :func:`hairvtk.view.render`, validated before any
-    work (Mitsuba importable too); errors name the option. VTK's picture gets ``{}``."""
+    """``{engine, spp, melanin, variant}`` for :func:`hairvtk.view.render`, validated.
+
+    Validated before any work (Mitsuba importable too); errors name the option. VTK's picture gets
+    ``{}``.
+    """
     from ..values import parse_choice, parse_int
 
     engine = parse_choice(getattr(args, "engine", None) or "vtk", "--engine", ("vtk", "mitsuba"))

@@ -4,11 +4,33 @@ from __future__ import annotations
 
 from ..view.options import COLOR_BY
 from . import source as groom_source
-from .options import (CommandError, add_command, add_engine_options, add_lod, add_view_options,
-                      add_window, engine_options, output_path, view_options, window_size)
+from .options import (
+    CommandError,
+    add_command,
+    add_engine_options,
+    add_lod,
+    add_view_options,
+    add_window,
+    engine_options,
+    output_path,
+    view_options,
+    window_size,
+)
 
 
 def add_parser(commands):
+    """Add the ``hairvtk render`` command and its options to ``commands``.
+
+    Parameters
+    ----------
+    commands : argparse._SubParsersAction
+        The subcommands of the ``hairvtk`` parser (what ``add_subparsers`` returns).
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        The ``render`` command's parser.
+    """
     parser = add_command(commands, "render", "render a groom to a PNG file (off-screen)",
                          "Grow a groom, or read a hair file, and render it off-screen to a PNG "
                          "file, with the parameters in the PNG's text metadata (hairvtk:params). "

@@ -1,4 +1,7 @@
-"""``hairvtk simulate``: hair that moves, written as time-sampled USD, ``.npz``, ``.mp4`` or ``.gif``."""
+"""``hairvtk simulate``: hair that moves.
+
+Written as time-sampled USD, ``.npz``, ``.mp4`` or ``.gif``.
+"""
 
 from __future__ import annotations
 
@@ -7,19 +10,40 @@ import sys
 from ..values import parse_float, parse_int, parse_vector
 from ..view.animation import VIDEO_SIZE
 from . import source as groom_source
-from .options import (CommandError, add_command, add_engine_options, add_view_options,
-                      add_window, engine_options, output_path, view_options, window_size)
+from .options import (
+    CommandError,
+    add_command,
+    add_engine_options,
+    add_view_options,
+    add_window,
+    engine_options,
+    output_path,
+    view_options,
+    window_size,
+)
 
 #: Outputs, by suffix.
 SUFFIXES = (".usdc", ".usda", ".usd", ".abc", ".npz", ".mp4", ".gif")
 #: Options named after simulate()'s settings (the settings' errors name them).
-SETTINGS = {"seconds": "--seconds", "fps": "--fps", "substeps": "--substeps", "gravity": "--gravity",
-            "wind": "--wind", "turbulence": "--turbulence", "stiffness": "--stiffness",
-            "damping": "--damping", "seed": "--wind-seed", "rigidity": "--rigidity",
-            "thickness": "--collision-thickness"}
+SETTINGS = {"seconds": "--seconds", "fps": "--fps", "substeps": "--substeps",
+            "gravity": "--gravity", "wind": "--wind", "turbulence": "--turbulence",
+            "stiffness": "--stiffness", "damping": "--damping", "seed": "--wind-seed",
+            "rigidity": "--rigidity", "thickness": "--collision-thickness"}
 
 
 def add_parser(commands):
+    """Add the ``hairvtk simulate`` command and its options to ``commands``.
+
+    Parameters
+    ----------
+    commands : argparse._SubParsersAction
+        The subcommands of the ``hairvtk`` parser (what ``add_subparsers`` returns).
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        The ``simulate`` command's parser.
+    """
     parser = add_command(
         commands, "simulate", "simulate the groom's motion and write it (USD, abc, npz, mp4, gif)",
         "Simulate the groom under gravity and wind (its guides as inextensible chains with bending "

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from . import tubes
 from .curves import Curves
 from .density_map import read_density_map, sample_density
 from .errors import ParamError
@@ -24,7 +25,6 @@ from .modifiers import apply_modifiers, stack_memory
 from .params import BASES, HairParams
 from .roots import place_roots
 from .shapes import base_shape
-from . import tubes
 
 __all__ = ["estimate_bytes", "grow", "grow_guides", "make_shape"]
 
@@ -199,8 +199,8 @@ def estimate_bytes(params: HairParams, *, output: str = "tubes", shape=None) -> 
         Without a stack, the growth and what is made: :func:`~hairvtk.groom.memory.tube_bytes` of
         the tubes plus the random draws and one block's working space, or
         the larger of :func:`~hairvtk.groom.memory.growth_bytes` and the curves with their
-        writer's bytes (:func:`~hairvtk.groom.memory.output_bytes`). With a stack, the largest step of
-        :func:`hairvtk.groom.modifiers.stack_memory`, which needs the guides:
+        writer's bytes (:func:`~hairvtk.groom.memory.output_bytes`). With a stack, the largest
+        step of :func:`hairvtk.groom.modifiers.stack_memory`, which needs the guides:
         they are grown here (the paper's growth, a small part of the groom).
 
     Examples

@@ -43,9 +43,9 @@ from __future__ import annotations
 import functools
 
 import numpy as np
+from scipy.spatial import cKDTree
 
 from ..nurbs.exact import matmul
-from scipy.spatial import cKDTree
 
 #: Lloyd relaxation steps of the cluster centres (blue-noise cells of near-equal area).
 LLOYD_STEPS = 4
@@ -84,6 +84,21 @@ class Sampler:
     """
 
     def __call__(self, n, rng):
+        """Draw ``n`` roots and complete them (``finish(draw(n, rng))``).
+
+        Parameters
+        ----------
+        n : int
+            The number of roots.
+        rng : numpy.random.Generator
+            The random generator the draws come from.
+
+        Returns
+        -------
+        tuple
+            What ``finish`` returns: points ``(n, 3)``, normals ``(n, 3)`` and texture
+            coordinates.
+        """
         return self.finish(self.draw(n, rng))
 
     def draw(self, n, rng):
@@ -127,9 +142,12 @@ class _NurbsSampler(Sampler):
         return self.parameters(n, rng)  # the same draws as propose, no points to throw away
 
     def stratified(self, n, rng):
-        """Jittered-grid points: the map from the unit square of the two distribution
-        functions to the surface preserves area, so ``n`` of the ``k x k`` squares
-        (``k = ceil(sqrt(n))``), a random point in each, are stratified by area."""
+        """Jittered-grid points, stratified by area.
+
+        The map from the unit square of the two distribution functions to the surface preserves
+        area, so ``n`` of the ``k x k`` squares (``k = ceil(sqrt(n))``), a random point in each, are
+        stratified by area.
+        """
         k = int(np.ceil(np.sqrt(n)))
         cells = rng.choice(k * k, size=n, replace=False) if k * k > n else np.arange(n)
         square = (np.column_stack([cells // k, cells % k]) + rng.random((n, 2))) / k

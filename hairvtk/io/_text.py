@@ -29,13 +29,16 @@ _GROUPS = np.frombuffer("".join(f"{k:04d}" for k in range(10_000)).encode("ascii
 
 
 def _scaled(values, decimals):
-    """The column as integers (``values * 10**decimals`` to the nearest) and its text's widest
-    width, or None for a float column that is not finite or too large for int64."""
+    """The column as integers (``values * 10**decimals`` to the nearest) and its widest text.
+
+    None for a float column that is not finite or too large for int64.
+    """
     if decimals is None:
         scaled = np.asarray(values).astype(np.int64)
     else:
         values = np.asarray(values, dtype=np.float64)
-        if not np.isfinite(values).all() or np.abs(values).max(initial=0) * 10.0 ** decimals >= 2**62:
+        too_big = np.abs(values).max(initial=0) * 10.0 ** decimals >= 2**62
+        if not np.isfinite(values).all() or too_big:
             return None
         scaled = np.rint(values * 10.0 ** decimals).astype(np.int64)
     places = decimals or 0
@@ -67,7 +70,7 @@ def _fill(chars, keep, scaled, digits, places):
 
 
 def format_rows(prefix: str, columns, separators) -> bytes:
-    """Rows ``prefix + col0 + sep0 + col1 + ... + "\\n"`` as ASCII bytes.
+    r"""Rows ``prefix + col0 + sep0 + col1 + ... + "\n"`` as ASCII bytes.
 
     Parameters
     ----------
@@ -82,7 +85,7 @@ def format_rows(prefix: str, columns, separators) -> bytes:
     --------
     >>> import numpy as np
     >>> format_rows("v ", [(np.array([1.25, -0.5]), 2), (np.array([10.0, 0.004]), 2)], [" "])
-    b'v 1.25 10.00\\nv -0.50 0.00\\n'
+    b'v 1.25 10.00\nv -0.50 0.00\n'
     """
     n = len(columns[0][0])
     once = {(id(values), decimals): (values, decimals) for values, decimals in columns}
@@ -94,7 +97,8 @@ def format_rows(prefix: str, columns, separators) -> bytes:
         table = np.column_stack([values for values, _ in columns]).astype(object)
         return ((row * n) % tuple(table.ravel().tolist())).encode("ascii")
     texts = [prefix, *separators, "\n"]
-    width = sum(len(t) for t in texts) + sum(1 + digits + (places > 0) for _, digits, places in scaled)
+    width = (sum(len(t) for t in texts)
+             + sum(1 + digits + (places > 0) for _, digits, places in scaled))
     chars = np.empty((n, width), np.uint8)
     keep = np.empty((n, width), bool)
     at = 0

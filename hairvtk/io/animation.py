@@ -1,4 +1,7 @@
-"""An :class:`~hairvtk.groom.dynamics.Animation` to files: ``.npz``, time-sampled USD, ``.mp4``/``.gif``."""
+"""An :class:`~hairvtk.groom.dynamics.Animation` to files.
+
+``.npz``, time-sampled USD, ``.mp4``/``.gif``.
+"""
 
 from __future__ import annotations
 
@@ -17,7 +20,9 @@ ANIMATION_SUFFIXES = (".npz",) + tuple(s for s in USD_SUFFIXES) + (".abc",) + VI
 
 
 def save_animation(animation, path) -> Path:
-    """Write ``animation`` to ``path`` (``.npz``, USD or Alembic ``.abc``) by its suffix, atomically.
+    """Write ``animation`` to ``path`` by its suffix, atomically.
+
+    ``.npz``, USD or Alembic ``.abc``.
 
     Videos are pictures: :func:`hairvtk.view.animation.write_video` (what
     :meth:`~hairvtk.groom.dynamics.Animation.save` calls for ``.mp4`` and ``.gif``).
@@ -33,10 +38,13 @@ def save_animation(animation, path) -> Path:
 
 
 def write_animation_npz(animation, path) -> Path:
-    """``points (n_frames, n_points, 3)`` float32, ``counts``, ``radius``, ``times``, ``fps``,
-    ``guides`` (the simulated chains' frames), ``guide_counts`` (their counts), ``settings``
-    (JSON) and ``groom`` (JSON: ``through_points``, ``samples_along``, ``samples_around`` and the
-    ``params`` that make the base, for :func:`hairvtk.io.frames.read_animation`)."""
+    """The arrays of an animation's ``.npz``, for :func:`hairvtk.io.frames.read_animation`.
+
+    ``points (n_frames, n_points, 3)`` float32, ``counts``, ``radius``, ``times``, ``fps``,
+    ``guides`` (the simulated chains' frames), ``guide_counts`` (their counts), ``settings`` (JSON)
+    and ``groom`` (JSON: ``through_points``, ``samples_along``, ``samples_around`` and the
+    ``params`` that make the base).
+    """
     path = Path(path)
     rest = animation.rest
     groom = {"through_points": bool(rest.through_points), "samples_along": int(rest.samples_along),

@@ -1,5 +1,7 @@
-"""Mesh export, atomically: ``.vtp``, ``.vtk``, ``.stl`` and ``.gltf`` through VTK's writers,
-``.ply`` and ``.obj`` written here with numpy.
+"""Mesh export, atomically.
+
+``.vtp``, ``.vtk``, ``.stl`` and ``.gltf`` through VTK's writers, ``.ply`` and ``.obj`` written here
+with numpy.
 
 - glTF keeps the normals (``NORMAL``) and gets hair- and base-coloured PBR
   materials (:data:`GLTF_MATERIALS`; the JSON VTK writes is completed here).
@@ -25,8 +27,8 @@ import numpy as np
 from .atomic import OutputError, _atomic_target, atomic_path, check_output_path
 
 #: Suffixes :func:`export` writes.
-EXPORT_SUFFIXES = (".vtp", ".vtk", ".ply", ".obj", ".stl", ".gltf", ".hair", ".usd", ".usda", ".usdc",
-                   ".abc", ".blend")
+EXPORT_SUFFIXES = (".vtp", ".vtk", ".ply", ".obj", ".stl", ".gltf", ".hair", ".usd", ".usda",
+                   ".usdc", ".abc", ".blend")
 #: Suffixes written by VTK's writers (:func:`write_mesh`).
 MESH_SUFFIXES = (".vtp", ".vtk", ".ply", ".obj", ".stl", ".gltf")
 
@@ -132,8 +134,9 @@ def _base_arrays(mesh, base):
 
 def with_base_mesh(mesh, base):
     """``mesh`` and the ``base`` in one ``PolyData`` (point arrays kept: see the module text)."""
-    from ..mesh import _vtk as vtk
     import pyvista as pv
+
+    from ..mesh import _vtk as vtk
 
     append = vtk.vtkAppendPolyData()
     append.AddInputData(mesh)
@@ -153,7 +156,7 @@ def _linear(hex_color: str) -> list:
 
 
 def write_gltf(mesh, path, *, base=None) -> Path:
-    """glTF with the buffers inlined, normals (``NORMAL``) and coloured materials, atomically.
+    """GlTF with the buffers inlined, normals (``NORMAL``) and coloured materials, atomically.
 
     VTK's writer makes the file (one glTF mesh per block: the hair, then the
     base); its JSON is then given :data:`GLTF_MATERIALS`, one per mesh.
@@ -175,7 +178,8 @@ def write_gltf(mesh, path, *, base=None) -> Path:
     writer.SetInputData(scene)
     import tempfile
 
-    with tempfile.TemporaryDirectory(prefix="hairvtk-gltf-") as scratch:  # VTK's JSON, completed below
+    # VTK's JSON, completed below
+    with tempfile.TemporaryDirectory(prefix="hairvtk-gltf-") as scratch:
         scratch_file = Path(scratch) / "scene.gltf"
         _run_writer(writer, str(scratch_file), path)
         data = json.loads(scratch_file.read_text(encoding="utf-8"))
@@ -243,7 +247,9 @@ def _vtk_to_numpy(array):
 
 
 def write_ply(mesh, path, *, base=None) -> Path:
-    """Binary little-endian PLY with normals, texture coordinates, ``strand_id``, ``cluster_id``, ``s``.
+    """Write a binary little-endian PLY file.
+
+    With normals, texture coordinates, ``strand_id``, ``cluster_id`` and ``s``.
 
     Vertex properties ``x y z nx ny nz u v`` (float), ``strand_id cluster_id``
     (int), ``s`` (float); faces as ``vertex_indices`` lists (quads for strands).
@@ -296,7 +302,10 @@ def write_obj(mesh, path, *, base=None, decimals: int = 3) -> Path:
 
 
 def _write_rows(handle, prefix, array, decimals, *, separators=None, repeat: int = 1) -> None:
-    """Write ``array``'s rows after ``prefix``, ``decimals`` places (None: integers), a block at a time."""
+    """Write ``array``'s rows after ``prefix``, a block at a time.
+
+    With ``decimals`` places (None: integers).
+    """
     from ._text import BLOCK_ROWS, format_rows
 
     separators = separators or [" "] * (array.shape[1] - 1)

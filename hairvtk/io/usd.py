@@ -1,4 +1,6 @@
-"""USD hair: ``BasisCurves`` read, through usd-core (``pxr``); writing is :mod:`hairvtk.io.usd_write`.
+"""USD hair: ``BasisCurves`` read through usd-core (``pxr``).
+
+Writing is :mod:`hairvtk.io.usd_write`.
 
 Reading takes every ``BasisCurves`` prim of the stage (in world space),
 its ``curveVertexCounts``, ``points`` and ``widths`` (halved: USD widths are
@@ -24,8 +26,8 @@ import re
 
 import numpy as np
 
-from ..nurbs.cubic import BASIS_MATRICES, evaluate_cubic, segment_layout, varying_at_samples
 from ..groom.curves import COLOR, OPACITY
+from ..nurbs.cubic import BASIS_MATRICES, evaluate_cubic, segment_layout, varying_at_samples
 from .errors import HairFormatError
 from .hair import HAIR_DEFAULT_COLOR
 
@@ -35,6 +37,18 @@ USD_SUFFIXES = (".usd", ".usda", ".usdc")
 
 
 def require_pxr():
+    """The ``pxr`` package (usd-core), or a one-line error saying what to install.
+
+    Returns
+    -------
+    module
+        ``pxr``, with ``Gf``, ``Sdf``, ``Usd``, ``UsdGeom`` and ``Vt`` imported.
+
+    Raises
+    ------
+    HairFormatError
+        When usd-core is not installed (the message is :data:`USD_HINT`).
+    """
     try:
         from pxr import Gf, Sdf, Usd, UsdGeom, Vt  # noqa: F401
     except ImportError:
@@ -230,7 +244,8 @@ def _read_usd_curves(path, *, max_memory=None, samples_per_segment: int = 4):
     for key, fill in ((COLOR, HAIR_DEFAULT_COLOR), (OPACITY, 1.0)):
         if any(key in look for look in looks):  # prims without it: the format's default
             point_data[key] = np.concatenate([
-                look[key] if key in look else np.broadcast_to(fill, (int(c.sum()),) + np.shape(fill))
+                look[key] if key in look
+                else np.broadcast_to(fill, (int(c.sum()),) + np.shape(fill))
                 for look, (_, c) in zip(looks, parts)]).astype(np.float32)
     metadata = {"prims": names}
     if UsdGeom.StageHasAuthoredMetersPerUnit(stage):  # the unit (simulate's gravity follows it)
@@ -254,8 +269,10 @@ def _close(points, counts, radius):
 
 def _widths_per_vertex(radius, interpolation, counts, kind, basis, wrap, path, where,
                        name="widths"):
-    """USD widths as one radius per control vertex (``vertex`` interpolation's layout);
-    any other primvar ``name`` too (``displayColor``: rows of 3)."""
+    """USD widths as one radius per control vertex (``vertex`` interpolation's layout).
+
+    Any other primvar ``name`` too (``displayColor``: rows of 3).
+    """
     from pxr import UsdGeom
 
     n_points = int(counts.sum())
@@ -339,11 +356,13 @@ def usd_reason(error) -> str:
 
     Examples
     --------
-    >>> usd_reason("Error in 'pxrInternal_v0_26_11__pxrReserved__::Sdf_TextFileFormatParser::"
-    ...            "_RaiseErrorPEGTL' at line 48 in file /opt/USD/textParserHelpers.h : '/tmp/h.usda:14:35: "
-    ...            "parse error matching pxrInternal_v0_26_11__pxrReserved__::Sdf_TextFileFormatParser::"
-    ...            "TupleValueClose at '' in </Groom/Hair.points>'")
-    "line 14, column 35: expected ')' closing a tuple, at the end of the text, in /Groom/Hair.points"
+    >>> print(usd_reason(
+    ...     "Error in 'pxrInternal_v0_26_11__pxrReserved__::Sdf_TextFileFormatParser::"
+    ...     "_RaiseErrorPEGTL' at line 48 in file /opt/USD/textParserHelpers.h : "
+    ...     "'/tmp/h.usda:14:35: parse error matching "
+    ...     "pxrInternal_v0_26_11__pxrReserved__::Sdf_TextFileFormatParser::"
+    ...     "TupleValueClose at '' in </Groom/Hair.points>'"))
+    line 14, column 35: expected ')' closing a tuple, at the end of the text, in /Groom/Hair.points
     """
     text = str(error)
     entries = [(m["function"], m["message"].strip()) for m in _USD_ERROR.finditer(text)]

@@ -48,7 +48,9 @@ def read_base(params: HairParams):
 
 def grow(params: HairParams | None = None, *, progress: bool | None = None,
          tessellate: bool | None = None, output: str = "tubes", **changes):
-    """Grow the paper's groom on any base: :func:`hairvtk.groom.growing.grow`, a mesh base read first.
+    """Grow the paper's groom on any base: :func:`hairvtk.groom.growing.grow`.
+
+    A mesh base is read first.
 
     Parameters
     ----------
@@ -169,8 +171,11 @@ def _params(params, changes) -> HairParams:
 
 
 def _ready(source, sdf, collide):
-    """``(shape, sdf)``: a mesh-file base of parameters read (for the groom layer's ``shape=``),
-    and the distance grid of a mesh base the hair collides with."""
+    """``(shape, sdf)``: a mesh-file base and its distance grid.
+
+    The mesh-file base of parameters read (for the groom layer's ``shape=``), and the distance grid
+    of a mesh base the hair collides with.
+    """
     shape = read_base(source) if isinstance(source, HairParams) else None
     base = shape if isinstance(source, HairParams) else getattr(source, "shape", None)
     if collide and sdf is None and base is not None and base.kind == "mesh":

@@ -176,7 +176,9 @@ def evaluate_cubic(points, counts, *, basis: str, wrap: str, samples_per_segment
 
 
 def varying_at_samples(values, n_segments, samples_per_segment: int, *, periodic: bool):
-    """Values given at segment ends, linear within each segment, at :func:`evaluate_cubic`'s samples.
+    """Values given at segment ends at :func:`evaluate_cubic`'s samples.
+
+    Linear within each segment.
 
     USD's ``varying`` interpolation on cubic curves: one value per segment
     boundary (``n_segments + 1`` per curve, ``n_segments`` when periodic).
@@ -275,8 +277,10 @@ def quadratic_to_cubic_bezier(control, counts):
 
 
 def _as_quadratics(control, counts):
-    """Curves of two points as the quadratic with the midpoint inserted (the same line);
-    returns ``control, counts, offsets``."""
+    """Curves of two points as the quadratic with the midpoint inserted (the same line).
+
+    Returns ``control, counts, offsets``.
+    """
     counts = np.asarray(counts, dtype=np.int64)
     offsets = np.zeros(len(counts) + 1, dtype=np.int64)
     np.cumsum(counts, out=offsets[1:])
@@ -290,9 +294,11 @@ def _as_quadratics(control, counts):
 
 
 def _knots(control, counts, offsets):
-    """Clamped quadratics' points at their knots (``k - 1`` per curve: ``c_0``, the midpoints,
-    ``c_{k-1}``), twice their inner control points (``k - 2``), and masks of the knots that
-    are not a curve's last / first."""
+    """Clamped quadratics' points at their knots, twice their inner control points, and masks.
+
+    The points at the knots are ``k - 1`` per curve (``c_0``, the midpoints, ``c_{k-1}``), the inner
+    control points ``k - 2``; the masks mark the knots that are not a curve's last / first.
+    """
     n = len(counts)
     knot_offsets = np.zeros(n + 1, dtype=np.int64)
     np.cumsum(counts - 1, out=knot_offsets[1:])
@@ -328,9 +334,12 @@ BEZIER_TO_BSPLINE = np.linalg.solve(BASIS_MATRICES["bspline"], BASIS_MATRICES["b
 
 
 def _polyline_miss(points, reference, step: int, window: int, block: int = 256) -> np.ndarray:
-    """Per curve, the largest distance from ``points`` ``(c, p, 4)`` (xyz and radius) to the
-    ``reference`` polyline ``(c, r, 4)`` near them (point ``i`` against the reference's
-    segments within ``window`` of its sample ``step * i``), plus the radius's difference there."""
+    """Per curve, the largest distance from ``points`` to the ``reference`` polyline near them.
+
+    ``points`` ``(c, p, 4)`` hold xyz and radius, ``reference`` ``(c, r, 4)``: point ``i`` is
+    measured against the reference's segments within ``window`` of its sample ``step * i``. The
+    radius's difference there comes with it.
+    """
     c, p, _ = points.shape
     n_segments = reference.shape[1] - 1
     offsets = np.arange(-window, window)
@@ -351,9 +360,11 @@ def _polyline_miss(points, reference, step: int, window: int, block: int = 256) 
 
 
 def _bspline_basis(n_control: int, samples_per_segment: int) -> np.ndarray:
-    """``(samples, n_control)``: a uniform cubic B-spline of ``n_control`` points at
-    ``samples_per_segment`` even parameters per segment (end included): :func:`evaluate_cubic`
-    of the identity."""
+    """``(samples, n_control)``: a uniform cubic B-spline of ``n_control`` points at its samples.
+
+    ``samples_per_segment`` even parameters per segment (end included): :func:`evaluate_cubic` of
+    the identity.
+    """
     _, _, basis = evaluate_cubic(np.zeros((n_control, 3)), [n_control], basis="bspline",
                                  wrap="nonperiodic", samples_per_segment=samples_per_segment,
                                  values=np.eye(n_control))
@@ -408,7 +419,8 @@ def quadratic_to_uniform_bspline(control, counts, radius, *, tolerance: float = 
     Examples
     --------
     >>> control = np.array([[0, 0, 0], [0, 1, 0], [1, 2, 0], [2, 2, 0]], float)
-    >>> points, radii, n, strand, error = quadratic_to_uniform_bspline(control, [4], np.full(4, 0.5))
+    >>> points, radii, n, strand, error = quadratic_to_uniform_bspline(control, [4],
+    ...                                                                np.full(4, 0.5))
     >>> n.tolist(), strand.tolist(), bool(error[0] <= 0.01)
     ([5], [0], True)
     """

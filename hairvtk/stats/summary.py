@@ -28,7 +28,8 @@ KEYS = (
     ("cluster_density_mean", "1/L^2", "mean strands per unit area of a cluster's hull of roots"),
     ("nn_distance_mean", "L",
      "mean distance from a root to its nearest neighbour (great-circle on the sphere)"),
-    ("nn_distance_expected", "L", "the same for uniform random roots (Clark-Evans, edge-corrected)"),
+    ("nn_distance_expected", "L",
+     "the same for uniform random roots (Clark-Evans, edge-corrected)"),
     ("clark_evans", "1", "Clark-Evans ratio: nn_distance_mean / nn_distance_expected "
                          "(<1 clustered, 1 random, >1 regular)"),
     ("alignment_mean", "1", "mean |cos| of the angle between a strand's chord (root to tip) and "
@@ -85,8 +86,9 @@ def keys_help(*, width: int = 100) -> str:
 
     Examples
     --------
-    >>> print(keys_help().splitlines()[0])
-    statistics (L: the length unit of the groom's coordinates; 1: dimensionless; undefined for a groom: null in JSON, - in the table):
+    >>> print(keys_help().splitlines()[0])  # doctest: +NORMALIZE_WHITESPACE
+    statistics (L: the length unit of the groom's coordinates; 1: dimensionless; undefined for a
+    groom: null in JSON, - in the table):
     """
     import textwrap
 

@@ -52,8 +52,11 @@ def meters_per_unit(groom) -> float:
 
 
 def up_axis(groom) -> np.ndarray:
-    """The groom's up: ``+z`` for a file whose ``metadata["up_axis"]`` is ``"Z"`` (a Z-up USD
-    stage), else :data:`UP` (``+y``: the bases and the USD export)."""
+    """The groom's up: ``+z`` for a Z-up file, else :data:`UP`.
+
+    ``+z`` for a file whose ``metadata["up_axis"]`` is ``"Z"`` (a Z-up USD stage), else :data:`UP`
+    (``+y``: the bases and the USD export).
+    """
     axis = str(getattr(groom, "metadata", {}).get("up_axis", "Y")).upper()
     return np.array([0.0, 0.0, 1.0]) if axis == "Z" else UP
 
@@ -72,7 +75,8 @@ def default_gravity(groom=None) -> np.ndarray:
         Length units / s^2.
     """
     up = UP if groom is None else up_axis(groom)
-    return up * (-STANDARD_GRAVITY / (METERS_PER_UNIT if groom is None else meters_per_unit(groom))) + 0.0
+    meters = METERS_PER_UNIT if groom is None else meters_per_unit(groom)
+    return up * (-STANDARD_GRAVITY / meters) + 0.0
 
 
 def rigidity_of(stiffness, lengths, g0):
@@ -154,7 +158,8 @@ def check_settings(*, seconds, fps, substeps, gravity, wind, turbulence, stiffne
 
 def _interpolate_index(modifiers):
     for i, modifier in enumerate(modifiers):
-        kind = modifier.get("type") if isinstance(modifier, dict) else getattr(modifier, "kind", None)
+        kind = (modifier.get("type") if isinstance(modifier, dict)
+                else getattr(modifier, "kind", None))
         if kind == "interpolate":
             return i
     return None
@@ -194,7 +199,8 @@ class Rig:
 
         params = source if isinstance(source, HairParams) else getattr(source, "params", None)
         if not isinstance(source, (HairParams, Groom)):
-            raise TypeError(f"groom must be a hairvtk.Groom or HairParams, got {type(source).__name__}")
+            raise TypeError("groom must be a hairvtk.Groom or HairParams, "
+                            f"got {type(source).__name__}")
         self.memo = {}
         if modifiers is not None:
             if not isinstance(source, Groom):
@@ -234,8 +240,10 @@ class Rig:
         self.follower = Follower(guides, self.chains, arcs)
 
     def _loaded(self, groom, modifiers):
-        """A groom with a stack of its own to run (a loaded file's ``--modifier``): the strands
-        before ``interpolate`` are the guides, its children follow them."""
+        """A groom with a stack of its own to run (a loaded file's ``--modifier``).
+
+        The strands before ``interpolate`` are the guides, its children follow them.
+        """
         stack = list(check_modifiers(modifiers))
         split = _interpolate_index(stack)
         before = stack if split is None else stack[:split]
@@ -273,8 +281,9 @@ class Rig:
                          rings=t.rings, metadata=t.metadata)
         params = self.params
         out, along = apply_modifiers(strands, params, modifiers=self.suffix, shape=self.shape,
-                                     length_scale="absolute", first_index=self.split, memo=self.memo,
-                                     through_points=t.through_points, samples_along=t.samples_along)
+                                     length_scale="absolute", first_index=self.split,
+                                     memo=self.memo, through_points=t.through_points,
+                                     samples_along=t.samples_along)
         return Groom(out, through_points=False, base=self.shape, params=params, samples_along=along,
                      samples_around=t.samples_around, rings=t.rings,
                      metadata=t.metadata if params is None else None)
@@ -341,7 +350,8 @@ class Simulation:
         rest, counts = _padded(rig.chains)
         self.counts = counts
         lengths = np.linalg.norm(np.diff(rest, axis=1), axis=-1).sum(axis=1)
-        self.rigidity = (np.full(len(rest), settings["rigidity"]) if settings["rigidity"] is not None
+        self.rigidity = (np.full(len(rest), settings["rigidity"])
+                         if settings["rigidity"] is not None
                          else rigidity_of(settings["stiffness"], lengths, g0))
         self.chains = Chains(rest, self.rigidity, counts=counts)
         self.substeps = (settings["substeps"] if settings["substeps"] is not None
@@ -383,7 +393,9 @@ class Simulation:
                              self.size, self.settings["seed"])
 
     def advance(self) -> np.ndarray:
-        """One frame: ``substeps`` XPBD substeps; the chains' points ``(n_chain_points, 3)`` float32.
+        """One frame: ``substeps`` XPBD substeps.
+
+        The chains' points after them, ``(n_chain_points, 3)`` float32.
 
         Returns
         -------
@@ -414,14 +426,17 @@ class Simulation:
 
 
 def _flat_index(curves, m, *, inverse=False):
-    """Rows of the padded ``(n * m)`` layout for every point of ``curves`` (``inverse``), or the
-    point of ``curves`` behind every padded row."""
+    """Rows of the padded ``(n * m)`` layout for every point of ``curves`` (``inverse``).
+
+    Or, with ``inverse`` false, the point of ``curves`` behind every padded row.
+    """
     counts = curves.counts
     n = len(counts)
     if inverse:
         return (np.repeat(np.arange(n) * m, counts)
                 + (np.arange(int(counts.sum())) - np.repeat(curves.offsets[:-1], counts)))
-    return (curves.offsets[:-1, None] + np.minimum(np.arange(m)[None, :], counts[:, None] - 1)).ravel()
+    return (curves.offsets[:-1, None]
+            + np.minimum(np.arange(m)[None, :], counts[:, None] - 1)).ravel()
 
 
 def _across(push, x):
@@ -507,9 +522,9 @@ def simulate(groom_or_params, *, seconds, fps=30, substeps=None, gravity=None, w
     >>> animation.n_frames, animation.points.shape
     (7, (7, 20, 3))
     """
-    settings = check_settings(seconds=seconds, fps=fps, substeps=substeps, gravity=gravity, wind=wind,
-                              turbulence=turbulence, stiffness=stiffness, damping=damping, seed=seed,
-                              rigidity=rigidity, thickness=thickness)
+    settings = check_settings(seconds=seconds, fps=fps, substeps=substeps, gravity=gravity,
+                              wind=wind, turbulence=turbulence, stiffness=stiffness,
+                              damping=damping, seed=seed, rigidity=rigidity, thickness=thickness)
     n_frames = int(round(settings["seconds"] * settings["fps"])) + 1
     rig = groom_or_params if isinstance(groom_or_params, Rig) else Rig(groom_or_params,
                                                                        modifiers=modifiers,
@@ -520,11 +535,12 @@ def simulate(groom_or_params, *, seconds, fps=30, substeps=None, gravity=None, w
     if need > limit:
         raise MemoryLimitError(f"the simulation's frames need about {need / 2**30:.3g} GiB "
                                f"({n_frames} frames of {n_guide} chain points), over the limit of "
-                               f"{limit / 2**30:.3g} GiB: lower seconds or fps", need=need, limit=limit)
-    simulation = Simulation(rig, fps=settings["fps"], substeps=settings["substeps"], gravity=gravity,
-                            wind=wind, turbulence=turbulence, stiffness=stiffness, damping=damping,
-                            seed=seed, rigidity=rigidity, thickness=thickness, sdf=sdf,
-                            collide=collide)
+                               f"{limit / 2**30:.3g} GiB: lower seconds or fps",
+                               need=need, limit=limit)
+    simulation = Simulation(rig, fps=settings["fps"], substeps=settings["substeps"],
+                            gravity=gravity, wind=wind, turbulence=turbulence,
+                            stiffness=stiffness, damping=damping, seed=seed, rigidity=rigidity,
+                            thickness=thickness, sdf=sdf, collide=collide)
     frames = np.empty((n_frames, n_guide, 3), np.float32)
     energy = np.zeros(n_frames)
     frames[0] = simulation.chain_points()

@@ -111,7 +111,8 @@ class Chains:
         self.ghost = self.x[:, 0] - edges[:, 0] / safe * length[0]
         # bends i = 0 .. m-2: points i-1 (the ghost for i = 0), i, i+1
         prev_length = np.concatenate([length[:1], length[:-1]])
-        self.rho = np.where(prev_length > 0, length / np.where(prev_length > 0, prev_length, 1.0), 0.0)
+        self.rho = np.where(prev_length > 0,
+                            length / np.where(prev_length > 0, prev_length, 1.0), 0.0)
         self._one_rho = 1.0 + self.rho
         self._prev = np.zeros((3, m - 1, n))
         # b_i, (3, m - 1, n): the rest bends by the very sums bend_residual makes, so that a chain
@@ -336,8 +337,10 @@ class Chains:
         return out
 
     def _newton(self, x, rows, *, apply):
-        """One Newton step on the strands ``rows`` (all for None) whose planar points are ``x``
-        (moved in place); which of them were not at their lengths before it."""
+        """One Newton step on the strands ``rows`` (all for None) whose planar points are ``x``.
+
+        ``x`` is moved in place; returns which of them were not at their lengths before it.
+        """
         def of(a):
             return a if rows is None else a[..., rows]
 

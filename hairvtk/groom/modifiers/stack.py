@@ -24,7 +24,16 @@ from ..model import Groom
 from .length import POINTS_PER_SPAN
 from .pool import block_work, each_block
 from .schema import SEED_KEY, Modifier, check_modifiers
-from .state import CARRIED, DENSE_DTYPE, Sizes, State, arc_lengths, carried_rows, resample, state_bytes
+from .state import (
+    CARRIED,
+    DENSE_DTYPE,
+    Sizes,
+    State,
+    arc_lengths,
+    carried_rows,
+    resample,
+    state_bytes,
+)
 
 __all__ = ["apply_modifiers", "modify", "modifier_rng", "stack_memory", "strand_points"]
 
@@ -81,8 +90,11 @@ def strand_points(modifiers, lengths, n_points: int) -> int:
 
 
 def _points_along(modifiers, lengths, n_points: int, first_index: int = 0):
-    """``(m, key)``: :func:`strand_points` and the parameter that asks for the most points
-    (``"modifiers[1].frequency"``), or None when the strands' own count (or 4 a span) rules."""
+    """``(m, key)``: :func:`strand_points` and the parameter that asks for the most points.
+
+    ``key`` is such as ``"modifiers[1].frequency"``, or None when the strands' own count (or 4 a
+    span) rules.
+    """
     m, key = n_points, None
     for i, modifier in enumerate(modifiers):
         if modifier.dense:
@@ -100,8 +112,9 @@ def _points_along(modifiers, lengths, n_points: int, first_index: int = 0):
 
 
 def _dense_state(strands, control, m, *, shape, params, curve_data, carried=None):
-    """Every strand's centreline at ``m`` points of even arc length, and its radius there
-    (and the ``carried`` values, ``{name: (n_points, w)}``: the strands' colour, opacity).
+    """Every strand's centreline at ``m`` points of even arc length, and its radius there.
+
+    And the ``carried`` values, ``{name: (n_points, w)}``: the strands' colour, opacity.
 
     The centreline is sampled at :data:`FINE` points a span and those chords
     resampled by arc length, block by block (:func:`~hairvtk.groom.modifiers.pool.blocks`),
@@ -229,8 +242,10 @@ def apply_modifiers(strands: Curves, params=None, *, modifiers=None, shape=None,
     >>> groom = grow(HairParams(clusters=2, strands_per_cluster=2, parts=4,
     ...                         modifiers=[Curl(radius=2, frequency=0.1)]))
     >>> plain = grow(HairParams(clusters=2, strands_per_cluster=2, parts=4))
-    >>> longest = max(np.linalg.norm(np.diff(plain.sample_centerlines(400), axis=1), axis=-1).sum(axis=1))
-    >>> bool(groom.samples_along == groom.strands.uniform_count() >= 16 * 0.1 * longest)  # 16 a turn
+    >>> steps = np.diff(plain.sample_centerlines(400), axis=1)
+    >>> longest = max(np.linalg.norm(steps, axis=-1).sum(axis=1))
+    >>> # 16 points a turn
+    >>> bool(groom.samples_along == groom.strands.uniform_count() >= 16 * 0.1 * longest)
     True
     """
     plan = _plan(strands, params, modifiers=modifiers, shape=shape, through_points=through_points,
@@ -331,8 +346,12 @@ def stack_memory(strands: Curves, params=None, *, modifiers=None, shape=None,
     >>> params = HairParams(clusters=10, strands_per_cluster=10, parts=4,
     ...                     modifiers=[{"type": "interpolate", "count": 5000}])
     >>> guides, shape = grow_guides(params)
-    >>> [step.what for step in stack_memory(guides, params, shape=shape, output="curves")]
-    ['the working state (100 strands of 5 points)', 'modifiers[0] (interpolate: 5000 strands of 5 points)', 'the modified strands (5000 strands of 5 points)', 'their curves']
+    >>> for step in stack_memory(guides, params, shape=shape, output="curves"):
+    ...     print(step.what)
+    the working state (100 strands of 5 points)
+    modifiers[0] (interpolate: 5000 strands of 5 points)
+    the modified strands (5000 strands of 5 points)
+    their curves
     """
     return _plan(strands, params, modifiers=modifiers, shape=shape, through_points=through_points,
                  samples_along=samples_along, samples_around=samples_around,
@@ -349,8 +368,11 @@ class _Plan:
 
 def _plan(strands, params, *, modifiers, shape, through_points, samples_along, samples_around,
           length_scale, first_index, output, held, memo=None) -> _Plan:
-    """The stack of :func:`apply_modifiers` resolved and counted, before anything is allocated
-    for its output (the scaled strands and their control points are of the input's size)."""
+    """The stack of :func:`apply_modifiers` resolved and counted, before anything is allocated.
+
+    Nothing is allocated for its output (the scaled strands and their control points are of the
+    input's size).
+    """
     check_output(output)
     if modifiers is None:
         modifiers = () if params is None else params.modifiers
@@ -466,7 +488,9 @@ def _steps(stack, strands, lengths, m, *, dense, key, shape, first_index, output
 
 
 def sharpen(xyz):
-    """Control points whose degree-2 B-spline passes (nearly) through points ``xyz`` ``(..., m)`` (planar).
+    """Control points whose degree-2 B-spline passes (nearly) through points ``xyz``.
+
+    ``xyz`` is planar, ``(..., m)``.
 
     A uniform quadratic B-spline runs at ``(P_{i-1} + 6 P_i + P_{i+1}) / 8``
     near control point ``i``, a quarter of the polygon's second difference
@@ -546,7 +570,8 @@ def modify(groom, modifiers, *, seed: int = 0, length_scale: str = "absolute",
     --------
     >>> from hairvtk import HairParams, grow
     >>> from hairvtk.groom.modifiers import Cut, modify
-    >>> short = modify(grow(HairParams(clusters=2, strands_per_cluster=2, parts=4)), [Cut(fraction=0.5)])
+    >>> groom = grow(HairParams(clusters=2, strands_per_cluster=2, parts=4))
+    >>> short = modify(groom, [Cut(fraction=0.5)])
     >>> short.n_strands
     4
     """

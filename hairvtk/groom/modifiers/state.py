@@ -77,8 +77,10 @@ class Sizes:
 
 
 def state_bytes(sizes: Sizes) -> int:
-    """Bytes of a :class:`State` of ``sizes``: the roots and curve attributes a strand,
-    and points, radius and carried values a point."""
+    """Bytes of a :class:`State` of ``sizes``.
+
+    The roots and curve attributes a strand, and points, radius and carried values a point.
+    """
     points = sizes.n * sizes.m * sizes.itemsize * (4 + sizes.width)
     return sizes.n * (3 * 8 + sizes.curve_bytes) + points
 
@@ -127,22 +129,27 @@ class State:
 
     @property
     def n(self) -> int:
+        """The number of strands."""
         return self.xyz.shape[1]
 
     @property
     def m(self) -> int:
+        """The number of points of every strand."""
         return self.xyz.shape[2]
 
     @property
     def dtype(self):
+        """The floating-point type of the points and radius (``numpy.dtype``)."""
         return self.xyz.dtype
 
     @property
     def root_uv(self):
+        """The roots' texture coordinates ``(n, 2)``, or None when the groom has none."""
         return self.curve_data.get("root_uv")
 
     @property
     def directions(self):
+        """Unit growth directions ``(n, 3)``: the groom's own, else each strand's first segment."""
         direction = self.curve_data.get("direction")
         if direction is None:
             first = self.xyz[:, :, 1].T.astype(float)
@@ -163,7 +170,10 @@ CARRIED = ("color", "opacity")
 
 
 def carried_rows(strands) -> dict:
-    """The :data:`CARRIED` point attributes of ``strands`` (a Curves), ``{name: (n_points, w)}`` float."""
+    """The :data:`CARRIED` point attributes of ``strands`` (a Curves).
+
+    A dict ``{name: (n_points, w)}`` of floats.
+    """
     out = {}
     for name in CARRIED:
         if name in strands.point_data or name in strands.curve_data:
@@ -178,7 +188,10 @@ def per_strand(value, n, dtype=float):
 
 
 def edge_lengths(edges):
-    """Lengths ``(c, m - 1)`` of planar edge vectors ``(3, c, m - 1)`` (``xyz[..., 1:] - xyz[..., :-1]``)."""
+    """Lengths ``(c, m - 1)`` of planar edge vectors ``(3, c, m - 1)``.
+
+    The edges are ``xyz[..., 1:] - xyz[..., :-1]``.
+    """
     return np.sqrt(dot(edges, edges))
 
 
@@ -208,7 +221,9 @@ def normalize(vectors):
 
 
 def tangents(xyz, edges=None):
-    """Unit tangents ``(3, c, m)`` of planar polylines by central differences (one-sided at the ends).
+    """Unit tangents ``(3, c, m)`` of planar polylines by central differences.
+
+    One-sided at the ends.
 
     The same rule as :func:`hairvtk.groom.tubes.centerline_tangents`;
     ``edges`` are ``xyz[..., 1:] - xyz[..., :-1]`` when known.
