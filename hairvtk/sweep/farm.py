@@ -55,7 +55,15 @@ class FarmError(ParamError):
 
 
 class FramesFailedError(RuntimeError):
-    """Frames failed twice: ``failed`` maps each frame's number to its error (one line)."""
+    """Frames failed twice: ``failed`` maps each frame's number to its error (one line).
+
+    Parameters
+    ----------
+    failed : dict
+        Frame number (int) -> its error (str, one line); kept sorted by number.
+    n_frames : int
+        Frames in the animation (the message says ``len(failed)`` of them).
+    """
 
     def __init__(self, failed: dict, n_frames: int):
         self.failed = dict(sorted(failed.items()))
@@ -69,22 +77,32 @@ class FramesFailedError(RuntimeError):
 class FrameJob:
     """How every frame is drawn: the scene without the groom.
 
-    Attributes
+    Parameters
     ----------
     engine : {"vtk", "mitsuba"}
+        The renderer every frame is drawn with.
     window_size : (int, int)
+        The picture's ``(width, height)`` in pixels.
     look : hairvtk.view.look.Look
+        Colours, shading and background.
     view : hairvtk.mesh.camera.View
         The camera, fixed for every frame (frame 0's framing).
     lod : {"full", "auto", "lines"}
-    anti_aliasing : bool
+        The strands' level of detail.
+    anti_aliasing : bool, default: False
         VTK's SSAA (``engine="vtk"``).
-    spp : int or None
+    spp : int or None, default: None
         Samples per pixel (``engine="mitsuba"``).
-    melanin : float or None
-    variant : str or None
+    melanin : float or None, default: None
+        The hair's melanin for Mitsuba's hair material (``engine="mitsuba"``).
+    variant : str or None, default: None
         Mitsuba's variant (None: the fastest that works on the worker).
-    show_base : bool
+    show_base : bool, default: True
+        Whether the base surface is drawn.
+
+    See Also
+    --------
+    make_job : The job of an animation, its camera resolved on frame 0.
     """
 
     engine: str
@@ -99,7 +117,15 @@ class FrameJob:
     show_base: bool = True
 
     def describe(self) -> dict:
-        """The job as JSON-ready values (hashed into :meth:`key`, written into every PNG)."""
+        """The job as JSON-ready values (hashed by :func:`job_key`, written into every PNG).
+
+        Returns
+        -------
+        dict
+            ``engine``, ``window_size`` (a list), ``look`` (its ``to_dict()``),
+            ``camera`` (:func:`hairvtk.view.camera.camera_dict` of ``view``), ``lod``,
+            ``anti_aliasing``, ``spp``, ``melanin``, ``variant`` and ``show_base``.
+        """
         from ..view.camera import camera_dict
 
         return {"engine": self.engine, "window_size": list(self.window_size),
@@ -109,7 +135,20 @@ class FrameJob:
 
 
 def job_key(job: FrameJob, identity: str) -> str:
-    """The key of ``job`` on the animation ``identity``: a SHA-256 of both, hex."""
+    """The key of ``job`` on the animation ``identity``: a SHA-256 of both, hex.
+
+    Parameters
+    ----------
+    job : FrameJob
+        The scene (its :meth:`FrameJob.describe` is hashed).
+    identity : str
+        The animation's identity (``identity()`` of :func:`frame_source`'s result).
+
+    Returns
+    -------
+    str
+        64 hex digits; every PNG of the job carries it under ``hairvtk:farm``.
+    """
     text = json.dumps({"job": job.describe(), "animation": identity}, sort_keys=True)
     return hashlib.sha256(text.encode()).hexdigest()
 
@@ -120,7 +159,14 @@ def job_key(job: FrameJob, identity: str) -> str:
 class SimulatedFrames:
     """The frames of a :class:`~hairvtk.groom.dynamics.Animation`: each task gets the frame's
     chains (its simulated guides); the rig that makes the groom from them goes once to each
-    worker, without what the worker makes again itself (the groom at rest, the children's plan)."""
+    worker, without what the worker makes again itself (the groom at rest, the children's plan).
+
+    Parameters
+    ----------
+    animation : hairvtk.groom.dynamics.Animation
+        A simulation (:func:`hairvtk.simulate`); its ``n_frames`` and ``fps`` are
+        this source's.
+    """
 
     def __init__(self, animation):
         self.animation = animation
@@ -128,18 +174,52 @@ class SimulatedFrames:
         self.fps = animation.fps
 
     def rest(self):
+        """The groom at rest (frame 0's, what the camera is framed on).
+
+        Returns
+        -------
+        hairvtk.Groom
+            The animation's ``rest`` groom.
+        """
         return self.animation.rest
 
     def shared(self):
+        """What every worker gets once: the rig, without its cached plan and rest groom.
+
+        Returns
+        -------
+        tuple
+            ``("rig", rig)``: a shallow copy of the animation's rig, its ``memo`` emptied
+            and its ``rest`` dropped (the worker makes them again from the same seeds).
+        """
         rig = copy.copy(self.animation.rig)
         rig.memo = {}  # the children's plan: the worker computes it again, from the same seeds
         rig.__dict__.pop("rest", None)
         return ("rig", rig)
 
     def payload(self, i: int):
+        """Frame ``i``'s task data: its simulated guides.
+
+        Parameters
+        ----------
+        i : int
+            The frame's number, ``0 <= i < n_frames``.
+
+        Returns
+        -------
+        ndarray
+            The animation's ``guides[i]``: the frame's chains' points.
+        """
         return np.asarray(self.animation.guides[i])
 
     def identity(self) -> str:
+        """A hash of the animation: its guides of every frame, its rest groom and fps.
+
+        Returns
+        -------
+        str
+            SHA-256, 64 hex digits (what :func:`job_key` hashes with the job).
+        """
         digest = hashlib.sha256()
         digest.update(np.ascontiguousarray(self.animation.guides).tobytes())
         digest.update(self.animation.rest.describe().encode())
@@ -149,7 +229,13 @@ class SimulatedFrames:
 
 class FileFrames:
     """The frames of an animation file (:func:`hairvtk.io.frames.read_animation`): each task gets
-    the frame's points; the strands' counts, radius and base go once to each worker."""
+    the frame's points; the strands' counts, radius and base go once to each worker.
+
+    Parameters
+    ----------
+    animation_file : hairvtk.io.frames.AnimationFile
+        The file read; its ``n_frames`` and ``fps`` are this source's.
+    """
 
     def __init__(self, animation_file):
         self.file = animation_file
@@ -157,20 +243,72 @@ class FileFrames:
         self.fps = animation_file.fps
 
     def rest(self):
+        """The groom of frame 0 (what the camera is framed on).
+
+        Returns
+        -------
+        hairvtk.Groom
+            The file's ``frame(0)``.
+        """
         return self.file.frame(0)
 
     def shared(self):
+        """What every worker gets once: the file's topology.
+
+        Returns
+        -------
+        tuple
+            ``("file", topology)``, the :class:`hairvtk.io.frames.Topology` (counts,
+            radius, base) that every frame's points are made into a groom with.
+        """
         return ("file", self.file.topology())
 
     def payload(self, i: int):
+        """Frame ``i``'s task data: its points.
+
+        Parameters
+        ----------
+        i : int
+            The frame's number, ``0 <= i < n_frames``.
+
+        Returns
+        -------
+        (n_points, 3) ndarray
+            The file's ``points(i)``.
+        """
         return self.file.points(i)
 
     def identity(self) -> str:
+        """The file's identity (:meth:`hairvtk.io.frames.AnimationFile.identity`).
+
+        Returns
+        -------
+        str
+            What :func:`job_key` hashes with the job.
+        """
         return self.file.identity()
 
 
 def frame_source(animation):
-    """:class:`SimulatedFrames` or :class:`FileFrames` for ``animation``."""
+    """:class:`SimulatedFrames` or :class:`FileFrames` for ``animation``.
+
+    Parameters
+    ----------
+    animation : hairvtk.Animation or hairvtk.io.frames.AnimationFile
+        A simulation, or an animation file (anything with ``topology`` and
+        ``points``).
+
+    Returns
+    -------
+    SimulatedFrames or FileFrames
+        The frames' source: ``n_frames``, ``fps``, ``rest()``, ``shared()``,
+        ``payload(i)`` and ``identity()``.
+
+    Raises
+    ------
+    TypeError
+        ``animation`` is neither.
+    """
     from ..groom.dynamics import Animation
 
     if isinstance(animation, Animation):
@@ -210,7 +348,21 @@ def _worker_threads() -> int:
 
 
 def draw_frame(groom, job: FrameJob) -> np.ndarray:
-    """One frame's picture ``(height, width, 3)`` uint8, as ``job`` says (VTK or Mitsuba)."""
+    """One frame's picture ``(height, width, 3)`` uint8, as ``job`` says (VTK or Mitsuba).
+
+    Parameters
+    ----------
+    groom : hairvtk.Groom
+        The frame's groom.
+    job : FrameJob
+        The scene; with ``engine="mitsuba"`` Dr.Jit's threads are held to the
+        worker's.
+
+    Returns
+    -------
+    (height, width, 3) ndarray of uint8
+        The picture, ``job.window_size`` in size.
+    """
     from ..view.scene import Scene
 
     scene = Scene(groom, lod=job.lod, look=job.look, camera=job.view,
@@ -244,7 +396,24 @@ def _drjit_threads(n: int):
 
 
 def frame_png(image, job: FrameJob, key: str, index: int) -> bytes:
-    """``image`` as PNG bytes with the job's key, the frame's number and the scene as text."""
+    """``image`` as PNG bytes with the job's key, the frame's number and the scene as text.
+
+    Parameters
+    ----------
+    image : (height, width, 3) ndarray of uint8
+        The frame's picture (:func:`draw_frame`).
+    job : FrameJob
+        Written as JSON (:meth:`FrameJob.describe`) under ``hairvtk:job``.
+    key : str
+        The job's key (:func:`job_key`), written under ``hairvtk:farm``.
+    index : int
+        The frame's number, written under ``hairvtk:frame``.
+
+    Returns
+    -------
+    bytes
+        The PNG file's bytes (with ``Software`` set to hairvtk and its version).
+    """
     import io
 
     from PIL import Image, PngImagePlugin
@@ -262,7 +431,29 @@ def frame_png(image, job: FrameJob, key: str, index: int) -> bytes:
 
 
 def render_frame(shared, payload, index: int, job: FrameJob, key: str) -> bytes:
-    """A frame task: make the frame's groom, draw it, return its PNG bytes."""
+    """A frame task: make the frame's groom, draw it, return its PNG bytes.
+
+    Runs on a worker, its BLAS and OpenMP threads held to the worker's.
+
+    Parameters
+    ----------
+    shared : tuple
+        What every worker holds (``shared()`` of :func:`frame_source`'s result):
+        ``("rig", rig)`` or ``("file", topology)``.
+    payload : ndarray
+        The frame's data (``payload(index)``): its guides or its points.
+    index : int
+        The frame's number.
+    job : FrameJob
+        The scene.
+    key : str
+        The job's key (:func:`job_key`).
+
+    Returns
+    -------
+    bytes
+        The frame's PNG (:func:`frame_png`).
+    """
     from threadpoolctl import threadpool_limits
 
     with threadpool_limits(_worker_threads()):
@@ -274,12 +465,41 @@ def render_frame(shared, payload, index: int, job: FrameJob, key: str) -> bytes:
 
 
 def frame_path(folder, index: int) -> Path:
-    """``folder/frame_00000.png`` for frame ``index``."""
+    """``folder/frame_00000.png`` for frame ``index``.
+
+    Parameters
+    ----------
+    folder : str or Path
+        The frames folder.
+    index : int
+        The frame's number.
+
+    Returns
+    -------
+    Path
+        ``folder`` joined with ``FRAME_NAME`` formatted with ``index``.
+    """
     return Path(folder) / FRAME_NAME.format(index)
 
 
 def finished_frames(folder, key: str, n_frames: int) -> set:
-    """The frames of ``folder`` whose PNG holds job ``key`` (readable, its text chunk matching)."""
+    """The frames of ``folder`` whose PNG holds job ``key`` (readable, its text chunk matching).
+
+    Parameters
+    ----------
+    folder : str or Path
+        The frames folder.
+    key : str
+        The job's key (:func:`job_key`).
+    n_frames : int
+        Frames ``0 .. n_frames - 1`` are looked for.
+
+    Returns
+    -------
+    set of int
+        The numbers of the frames already drawn for this job; a missing, damaged
+        or other job's PNG is not among them.
+    """
     from ..io import read_png_metadata
 
     done = set()
@@ -296,7 +516,23 @@ def finished_frames(folder, key: str, n_frames: int) -> set:
 
 
 def prepare_folder(folder) -> Path:
-    """Make the frames folder; errors name it."""
+    """Make the frames folder; errors name it.
+
+    Parameters
+    ----------
+    folder : str or Path
+        The folder, made with its parents if missing.
+
+    Returns
+    -------
+    Path
+        ``folder``.
+
+    Raises
+    ------
+    FarmError
+        ``folder`` is a file, cannot be made, or is not writable.
+    """
     import os
 
     folder = Path(folder)
@@ -314,8 +550,21 @@ def prepare_folder(folder) -> Path:
 
 @dataclasses.dataclass
 class FramesReport:
-    """What :func:`render_frames` did: ``folder``, ``n_frames``, ``skipped`` (already there),
-    ``rendered`` (drawn now) and ``failed`` (frame -> error, for :class:`FramesFailedError`)."""
+    """What :func:`render_frames` did.
+
+    Parameters
+    ----------
+    folder : Path
+        The frames folder.
+    n_frames : int
+        Frames in the animation.
+    skipped : int
+        Frames already there with the job's key (not drawn again).
+    rendered : int
+        Frames drawn now.
+    failed : dict
+        Frame number (int) -> its error (str, one line), for :class:`FramesFailedError`.
+    """
 
     folder: Path
     n_frames: int
@@ -468,7 +717,32 @@ def _progress_bar(total, skipped, enabled):
 
 def write_frames_video(folder, path, n_frames: int, fps: float, key: str | None = None) -> Path:
     """Assemble ``folder``'s frames ``0 .. n_frames - 1`` into ``path`` (``.mp4``/``.gif``),
-    atomically; refused (:class:`FramesFailedError`) while any frame is missing."""
+    atomically; refused (:class:`FramesFailedError`) while any frame is missing.
+
+    Parameters
+    ----------
+    folder : str or Path
+        The frames folder.
+    path : str or Path
+        The video, ``.mp4`` or ``.gif``.
+    n_frames : int
+        Frames in the animation.
+    fps : float
+        Frames per second of the video.
+    key : str or None, default: None
+        The job's key (:func:`job_key`): a frame whose PNG holds another counts as
+        missing. None: any PNG there counts.
+
+    Returns
+    -------
+    Path
+        ``path``, written.
+
+    Raises
+    ------
+    FramesFailedError
+        A frame is missing (by number).
+    """
     import imageio.v3 as iio
 
     from ..io import write_bytes_atomic
@@ -485,7 +759,18 @@ def write_frames_video(folder, path, n_frames: int, fps: float, key: str | None 
 
 
 def frames_folder(path) -> Path:
-    """The frames folder beside a video ``path``: ``shot.mp4`` -> ``shot.frames``."""
+    """The frames folder beside a video ``path``: ``shot.mp4`` -> ``shot.frames``.
+
+    Parameters
+    ----------
+    path : str or Path
+        The video.
+
+    Returns
+    -------
+    Path
+        ``path`` with its suffix replaced by ``.frames``.
+    """
     path = Path(path)
     return path.with_name(path.stem + ".frames")
 
@@ -493,7 +778,20 @@ def frames_folder(path) -> Path:
 def check_output(output):
     """``(folder, video)`` of an output: a video (``.mp4``/``.gif``, its frames in
     :func:`frames_folder`) or a folder (a path ending in ``/``, an existing folder, or one with
-    no suffix); errors name it."""
+    no suffix); errors name it.
+
+    Parameters
+    ----------
+    output : str or Path
+        ``OUT.mp4``, ``OUT.gif`` or a folder.
+
+    Returns
+    -------
+    folder : Path
+        The frames folder (made, for a folder output: :func:`prepare_folder`).
+    video : Path or None
+        The video to assemble, or None for a folder output.
+    """
     from ..io import check_output_path
 
     text = str(output)
@@ -509,7 +807,45 @@ def make_job(rest, *, engine="vtk", window_size=(640, 480), look=None, camera=No
              show_base=True) -> FrameJob:
     """The :class:`FrameJob` of an animation whose frame 0 is ``rest``: the camera resolved on
     frame 0 and fixed; ``lod`` by default ``"lines"`` for VTK (as videos) and ``"full"`` for
-    Mitsuba (the strands' exact cubic curves)."""
+    Mitsuba (the strands' exact cubic curves).
+
+    Parameters
+    ----------
+    rest : hairvtk.Groom
+        Frame 0's groom (``rest()`` of :func:`frame_source`'s result).
+    engine : {"vtk", "mitsuba"}, default: "vtk"
+        The renderer.
+    window_size : (int, int), default: (640, 480)
+        The picture's ``(width, height)`` in pixels.
+    look : hairvtk.view.look.Look, str, dict or None, default: None
+        Anything :func:`hairvtk.view.look.as_look` takes.
+    camera : optional, default: None
+        Anything :class:`hairvtk.view.scene.Scene` takes as ``camera`` (None: framed
+        on ``rest``).
+    lod : {"full", "auto", "lines"} or None, default: None
+        None: ``"full"`` for Mitsuba, ``"lines"`` for VTK.
+    anti_aliasing : bool, default: False
+        VTK's SSAA.
+    spp : int or None, default: None
+        Mitsuba's samples per pixel (None: its default).
+    melanin : float or None, default: None
+        Mitsuba's hair melanin.
+    variant : str or None, default: None
+        Mitsuba's variant.
+    show_base : bool, default: True
+        Whether the base surface is drawn.
+
+    Returns
+    -------
+    FrameJob
+        The checked job, its ``view`` fixed on ``rest``.
+
+    Raises
+    ------
+    FarmError
+        ``spp``, ``melanin`` or ``variant`` given with ``engine="vtk"``.
+    """
+
     from ..view import pbr
     from ..view.look import as_look
     from ..view.scene import Scene
