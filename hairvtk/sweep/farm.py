@@ -817,11 +817,12 @@ def make_job(rest, *, engine="vtk", window_size=(640, 480), look=None, camera=No
         The renderer.
     window_size : (int, int), default: (640, 480)
         The picture's ``(width, height)`` in pixels.
-    look : hairvtk.view.look.Look, str, dict or None, default: None
-        Anything :func:`hairvtk.view.look.as_look` takes.
+    look : hairvtk.view.look.Look or None, default: None
+        Colours and shading (None: :func:`hairvtk.view.look.make_look`'s default).
     camera : optional, default: None
-        Anything :class:`hairvtk.view.scene.Scene` takes as ``camera`` (None: framed
-        on ``rest``).
+        As :class:`hairvtk.view.scene.Scene`'s ``camera`` (None, a name, an orbit, a
+        view): resolved on ``rest`` once, then fixed for every frame.
+
     lod : {"full", "auto", "lines"} or None, default: None
         None: ``"full"`` for Mitsuba, ``"lines"`` for VTK.
     anti_aliasing : bool, default: False
