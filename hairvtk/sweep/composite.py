@@ -44,7 +44,24 @@ SUPERSAMPLE = 2
 
 @dataclasses.dataclass(frozen=True)
 class GroomRecipe:
-    """How a worker makes the groom: ``params`` (HairParams as a dict), or ``path`` and ``load``."""
+    """How a worker makes the groom: ``params`` (HairParams as a dict), or ``path`` and ``load``.
+
+    What the client sends each chunk task instead of the groom: a few hundred bytes.
+
+    Parameters
+    ----------
+    params : dict or None, default: None
+        :meth:`hairvtk.HairParams.to_dict` of the parameters to grow the groom
+        from; None for a file.
+    path : str or None, default: None
+        The groom file to read (when ``params`` is None).
+    load : dict, default: {}
+        Keyword arguments of :func:`hairvtk.load` for ``path``.
+    modifiers : tuple of dict or Modifier, default: ()
+        The modifier stack applied to the file's groom, in order
+        (:func:`hairvtk.groom.modifiers.modify`).
+
+    """
 
     params: dict | None = None
     path: str | None = None
@@ -52,7 +69,14 @@ class GroomRecipe:
     modifiers: tuple = ()
 
     def groom(self):
-        """The whole groom's curves (not tessellated)."""
+        """The whole groom's curves (not tessellated).
+
+        Returns
+        -------
+        hairvtk.Groom
+            Grown from ``params`` (``tessellate=False``), or loaded from ``path``
+            with ``load`` and then ``modifiers`` applied.
+        """
         if self.params is not None:
             from ..groom import HairParams, grow
 
@@ -68,7 +92,23 @@ class GroomRecipe:
 
 
 def subset(groom, start: int, stop: int):
-    """Strands ``start .. stop - 1`` of ``groom`` as a groom (the same base and parameters)."""
+    """Strands ``start .. stop - 1`` of ``groom`` as a groom (the same base and parameters).
+
+    Parameters
+    ----------
+    groom : hairvtk.Groom
+        The whole groom.
+    start : int
+        The first strand kept.
+    stop : int
+        One past the last strand kept (``start == stop``: no strands, the rest kept).
+
+    Returns
+    -------
+    hairvtk.Groom
+        The strands with ``groom``'s through points, base, parameters, samples
+        along and around, rings and metadata.
+    """
     from ..groom.model import Groom
 
     strands = groom.strands.subset(np.arange(start, stop))
@@ -82,7 +122,23 @@ def subset(groom, start: int, stop: int):
 
 
 def make_chunk(recipe: GroomRecipe, k: int, n_chunks: int) -> dict:
-    """Task: chunk ``k`` of ``n_chunks``: ``{"groom", "start", "stop", "n", "colors_n"}``."""
+    """Task: chunk ``k`` of ``n_chunks``: ``{"groom", "start", "stop", "n"}``.
+
+    Parameters
+    ----------
+    recipe : GroomRecipe
+        How to make the whole groom (made on the worker, one BLAS thread).
+    k : int
+        The chunk's number, ``0 <= k < n_chunks``.
+    n_chunks : int
+        Chunks the groom is split into.
+
+    Returns
+    -------
+    dict
+        ``groom``: strands ``[k n / n_chunks, (k + 1) n / n_chunks)`` (:func:`subset`);
+        ``start`` and ``stop``: those bounds; ``n``: the whole groom's strand count.
+    """
     from threadpoolctl import threadpool_limits
 
     with threadpool_limits(1):
@@ -95,7 +151,26 @@ def make_chunk(recipe: GroomRecipe, k: int, n_chunks: int) -> dict:
 
 
 def chunk_summary(chunk: dict, look) -> dict:
-    """Task: what the global things need of a chunk (bounds, radii, the framing's strands)."""
+    """Task: what the global things need of a chunk (bounds, radii, the framing's strands).
+
+    Parameters
+    ----------
+    chunk : dict
+        A chunk (:func:`make_chunk`).
+    look : hairvtk.view.look.Look
+        The look (to tell whether the groom has colours or opacity of its own).
+
+    Returns
+    -------
+    dict
+        ``start``, ``stop``, ``n``; ``own`` (bool: colours or opacity per point of its
+        own); ``n_points``; ``low`` and ``high`` (``(3,)`` ndarrays, the spines' bounds,
+        None without strands); ``radii`` and ``counts`` (the spine radii's unique values
+        and how many of each); ``framing`` (:class:`hairvtk.groom.Curves`, every
+        ``n // 20000``-th strand of the whole groom that falls in the chunk); and for
+        the first chunk ``template`` (the groom without strands: base, parameters,
+        detail).
+    """
     from ..view.look import groom_look, has_own_values
 
     groom, start = chunk["groom"], chunk["start"]
@@ -116,7 +191,22 @@ def chunk_summary(chunk: dict, look) -> dict:
 
 
 def chunk_grid(chunk: dict, layout) -> np.ndarray:
-    """Task: the chunk's strand length on the global density grid (:func:`length_grid`)."""
+    """Task: the chunk's strand length on the global density grid (:func:`length_grid`).
+
+    Parameters
+    ----------
+    chunk : dict
+        A chunk (:func:`make_chunk`).
+    layout : tuple
+        The whole groom's grid ``(origin, cell, shape, radius)``
+        (:func:`hairvtk.view.look.density_layout`).
+
+    Returns
+    -------
+    ndarray
+        The chunk's strand length binned on ``layout``
+        (:func:`hairvtk.view.look.length_grid`); the chunks' grids add up to the groom's.
+    """
     from ..view.look import length_grid
 
     return length_grid(chunk["groom"], layout)
@@ -137,7 +227,28 @@ def _seed_colors(groom, look, start: int, n: int, layers: int) -> None:
 
 def draw_chunk(chunk: dict, density, job, clip) -> tuple:
     """Task: the chunk drawn at the full camera: ``(rgb (h, w, 3) uint8, depth (h, w) float32)``,
-    depth the distance from the camera (inf where nothing is)."""
+    depth the distance from the camera (inf where nothing is).
+
+    Parameters
+    ----------
+    chunk : dict
+        A chunk (:func:`make_chunk`).
+    density : hairvtk.view.look.Density or None
+        The whole groom's occlusion density (:func:`hairvtk.view.look.finish_density`),
+        or None when the look does not use it.
+    job : hairvtk.sweep.farm.FrameJob
+        The scene (``engine="vtk"``); with ``anti_aliasing`` the chunk is drawn
+        :data:`SUPERSAMPLE` times larger each way.
+    clip : (float, float)
+        The camera's near and far clipping distances, the same for every chunk.
+
+    Returns
+    -------
+    rgb : (h, w, 3) ndarray of uint8
+        The chunk's picture (black without strands).
+    depth : (h, w) ndarray of float32
+        Distance from the camera at every pixel, inf where nothing is drawn.
+    """
     from threadpoolctl import threadpool_limits
 
     from ..view.actors import apply_camera
@@ -211,7 +322,23 @@ def _clip(low, high, view, base_points=None, radius=0.0) -> tuple:
 
 @dataclasses.dataclass
 class CompositeReport:
-    """What :func:`render_groom` did: the picture, the chunks, the bytes sent."""
+    """What :func:`render_groom` did: the picture, the chunks, the bytes sent.
+
+    Parameters
+    ----------
+    image : (height, width, 3) ndarray of uint8
+        The composited picture.
+    n_chunks : int
+        Chunks the groom was drawn in.
+    n_strands : int
+        Strands of the whole groom.
+    task_bytes : list of int
+        Bytes the client sent each chunk (pickled recipe, job, clipping range, grid).
+    shared_bytes : int
+        Bytes of the density scattered once to every worker (pickled).
+    chunk_strand_bytes : list of int
+        Bytes of each chunk's strand points (float64), which stay on the workers.
+    """
 
     image: np.ndarray
     n_chunks: int
@@ -222,7 +349,20 @@ class CompositeReport:
 
 
 def composite(pictures) -> np.ndarray:
-    """The nearest of ``pictures`` ``[(rgb, distance), ...]`` at every pixel, ``(h, w, 3)``."""
+    """The nearest of ``pictures`` ``[(rgb, distance), ...]`` at every pixel, ``(h, w, 3)``.
+
+    Parameters
+    ----------
+    pictures : list of tuple
+        ``(rgb, distance)`` pairs (:func:`draw_chunk`): ``(h, w, 3)`` colours and
+        ``(h, w)`` distances, all of one size.
+
+    Returns
+    -------
+    (h, w, 3) ndarray
+        At every pixel, the colour of the picture with the smallest distance
+        (the first on ties).
+    """
     depths = np.stack([d for _, d in pictures])
     nearest = np.argmin(depths, axis=0)
     colors = np.stack([c for c, _ in pictures])
@@ -230,7 +370,20 @@ def composite(pictures) -> np.ndarray:
 
 
 def downsample(image, factor: int) -> np.ndarray:
-    """``image`` averaged over ``factor x factor`` blocks (rounded), uint8."""
+    """``image`` averaged over ``factor x factor`` blocks (rounded), uint8.
+
+    Parameters
+    ----------
+    image : (h, w, c) ndarray of uint8
+        The picture.
+    factor : int
+        Block size each way; rows and columns beyond a whole block are dropped.
+
+    Returns
+    -------
+    (h // factor, w // factor, c) ndarray of uint8
+        The block means, rounded; ``image`` itself when ``factor`` is 1.
+    """
     if factor == 1:
         return image
     h, w = image.shape[0] // factor, image.shape[1] // factor
@@ -339,7 +492,26 @@ SEED_STRIDE = 1_000_003
 
 def trace_samples(recipe: GroomRecipe, job, spp: int, first_seed: int) -> np.ndarray:
     """Task: the whole groom path-traced with ``spp`` samples, seeds from ``first_seed``: the
-    linear RGBA picture times ``spp`` ``(h, w, 4)`` float64 (a sum, so the client adds them)."""
+    linear RGBA picture times ``spp`` ``(h, w, 4)`` float64 (a sum, so the client adds them).
+
+    Parameters
+    ----------
+    recipe : GroomRecipe
+        How to make the groom (on the worker).
+    job : hairvtk.sweep.farm.FrameJob
+        The scene (``engine="mitsuba"``): size, look, camera, level of detail,
+        melanin, variant.
+    spp : int
+        This task's samples per pixel, traced in passes of at most
+        :data:`hairvtk.view.pbr.PASS_SPP`.
+    first_seed : int
+        The first pass's seed; pass ``k`` uses ``first_seed + k``.
+
+    Returns
+    -------
+    (h, w, 4) ndarray of float64
+        The passes' linear RGBA pictures, each times its samples, summed.
+    """
     import tempfile
 
     from threadpoolctl import threadpool_limits
@@ -372,7 +544,21 @@ def trace_samples(recipe: GroomRecipe, job, spp: int, first_seed: int) -> np.nda
 
 def finish_linear(rgba, look) -> np.ndarray:
     """A linear RGBA picture (the samples' mean) over the look's background, in sRGB uint8 (as
-    :func:`hairvtk.view.pbr.render_scene` finishes its own)."""
+    :func:`hairvtk.view.pbr.render_scene` finishes its own).
+
+    Parameters
+    ----------
+    rgba : (h, w, 4) ndarray of float
+        Linear RGB and alpha.
+    look : hairvtk.view.look.Look
+        Its ``background`` (sRGB) is composited under the picture.
+
+    Returns
+    -------
+    (h, w, 3) ndarray of uint8
+        The picture in sRGB (NaN as black).
+    """
+
     from ..view import pbr
 
     background = pbr.srgb_to_linear(look.background)
