@@ -11,7 +11,15 @@ from .options import CommandError
 
 
 def add_cluster_options(parser, what: str = "the frames") -> None:
-    """``--workers N`` and ``--scheduler ADDRESS``."""
+    """``--workers N`` and ``--scheduler ADDRESS``.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The command's parser; the options go in a group "cluster (Dask)".
+    what : str, default: "the frames"
+        What is rendered, in the options' help (``render WHAT on ...``).
+    """
     group = parser.add_argument_group("cluster (Dask)")
     group.add_argument("--workers", default=None, metavar="N",
                        help=f"render {what} on a local Dask cluster of N single-threaded worker "
@@ -21,7 +29,23 @@ def add_cluster_options(parser, what: str = "the frames") -> None:
 
 
 def parse_workers(text):
-    """``--workers`` as an int (or None); errors name it."""
+    """``--workers`` as an int (or None); errors name it.
+
+    Parameters
+    ----------
+    text : str or None
+        The option's text, None when it was not given.
+
+    Returns
+    -------
+    int or None
+        The worker count, ``1 <= n <= 1024``; None for None.
+
+    Raises
+    ------
+    CommandError
+        ``text`` is not an integer between 1 and 1024.
+    """
     if text is None:
         return None
     try:
@@ -34,13 +58,37 @@ def parse_workers(text):
 
 
 def is_folder_output(text) -> bool:
-    """Whether ``-o`` names a folder of frames: ending in ``/``, a folder, or no suffix."""
+    """Whether ``-o`` names a folder of frames: ending in ``/``, a folder, or no suffix.
+
+    Parameters
+    ----------
+    text : str or Path
+        The ``-o`` option's value.
+
+    Returns
+    -------
+    bool
+        True when it ends in ``/`` (or ``\\``), is an existing folder, or has no suffix.
+    """
     path = Path(text)
     return str(text).endswith(("/", "\\")) or path.is_dir() or not path.suffix
 
 
 def check_cluster(workers, scheduler) -> None:
-    """``--workers`` with ``--scheduler`` refused; the sweep extra required."""
+    """``--workers`` with ``--scheduler`` refused; the sweep extra required.
+
+    Parameters
+    ----------
+    workers : int or None
+        ``--workers`` (:func:`parse_workers`).
+    scheduler : str or None
+        ``--scheduler``.
+
+    Raises
+    ------
+    CommandError
+        Both are given, or the sweep extra (Dask) is not installed.
+    """
     if workers is not None and scheduler is not None:
         raise CommandError("--workers applies to a local cluster, not with --scheduler")
     from ..sweep.engine import MissingExtraError, require_extra
@@ -53,7 +101,27 @@ def check_cluster(workers, scheduler) -> None:
 
 @contextlib.contextmanager
 def cluster(workers, scheduler):
-    """A ``distributed.Client`` on ``scheduler``, or on a new LocalCluster of ``workers``."""
+    """A ``distributed.Client`` on ``scheduler``, or on a new LocalCluster of ``workers``.
+
+    Parameters
+    ----------
+    workers : int or None
+        Worker processes of the local cluster (None: the default of
+        :func:`hairvtk.sweep.local_client`); unused with ``scheduler``.
+    scheduler : str or None
+        An existing scheduler's address (``tcp://host:8786``), or None for a local
+        cluster.
+
+    Yields
+    ------
+    distributed.Client
+        Closed on leaving (with its local cluster, if one was made).
+
+    Raises
+    ------
+    CommandError
+        The cluster cannot be made or reached.
+    """
     from ..sweep.engine import SweepError, _close, connect, local_client
 
     try:
@@ -72,9 +140,26 @@ def cluster(workers, scheduler):
 def render_frames(animation, output, job, *, workers, scheduler) -> int:
     """Draw ``animation``'s frames on the cluster into ``output``; print what was done.
 
-    Returns the exit status: 0, or 1 when frames failed twice (each named with its error on
-    stderr; no video is written).
+    Parameters
+    ----------
+    animation : hairvtk.Animation or hairvtk.io.frames.AnimationFile
+        A simulation or a saved animation.
+    output : str or Path
+        ``OUT.mp4``, ``OUT.gif`` or a folder of frames.
+    job : hairvtk.sweep.farm.FrameJob
+        The scene (:func:`hairvtk.sweep.farm.make_job`).
+    workers : int or None
+        Worker processes of a local cluster (:func:`cluster`).
+    scheduler : str or None
+        An existing scheduler's address, or None.
+
+    Returns
+    -------
+    int
+        The exit status: 0, or 1 when frames failed twice (each named with its error on
+        stderr; no video is written).
     """
+
     from ..sweep.farm import FramesFailedError, render_animation
 
     progress = sys.stderr.isatty()
