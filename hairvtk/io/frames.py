@@ -38,19 +38,23 @@ USD_SAMPLES = 4
 class Topology:
     """What every frame of an animation file shares: enough, with a frame's points, for its groom.
 
-    Attributes
+    Parameters
     ----------
     counts : (n_strands,) int64 ndarray
+        Points per strand.
     radius : float or (n_points,) ndarray
+        The strands' radius, one for all or one per point.
     through_points : bool
         Whether the centrelines pass through the points (else the points are control points).
     samples_along, samples_around : int or None
+        The tubes' samples along and around each strand (None: the defaults).
     params : dict or None
         The parameters of a grown groom (its base is made from them).
     cubic : list or None
         A USD file's curves: ``[(basis, wrap, counts, n_points), ...]`` per prim, to sample
         each frame's control points as :func:`hairvtk.load` does.
     metadata : dict
+        The file's metadata, given to every frame's groom.
     """
 
     counts: np.ndarray
@@ -118,11 +122,22 @@ def groom_at(topology: Topology, points):
 class AnimationFile:
     """An animation file's frames (:func:`read_animation`).
 
-    Attributes
+    Made by :func:`read_animation`, not by hand.
+
+    Parameters
     ----------
-    path : Path
+    path : str or Path
+        The file (kept as ``path``, a Path).
     n_frames : int
+        Frames in the file (kept as ``n_frames``).
     fps : float
+        Frames per second (kept as ``fps``).
+    topology : Topology
+        What every frame shares (:meth:`topology`).
+    frames : callable
+        ``frames(i)`` gives frame ``i``'s ``(n_points, 3)`` float32 points.
+    digest : str
+        The SHA-256 (hex) of the file's bytes (:meth:`identity`).
     """
 
     def __init__(self, path, n_frames, fps, topology, frames, digest):
@@ -203,7 +218,23 @@ def _file_digest(path) -> str:
 
 
 def is_animation_npz(path) -> bool:
-    """Whether ``path`` is an animation ``.npz`` (``points`` of three dimensions, ``fps``)."""
+    """Whether ``path`` is an animation ``.npz`` (``points`` of three dimensions, ``fps``).
+
+    Reads only the archive's member list and ``points``' header, not the points.
+
+    Parameters
+    ----------
+    path : str or Path
+        The file.
+
+    Returns
+    -------
+    bool
+        True when it is an ``.npz`` with ``fps`` and a three-dimensional ``points``
+        (frames, points, xyz); False otherwise, and for anything that is not a
+        readable archive.
+    """
+
     try:
         with np.load(path, allow_pickle=False) as archive:
             if "fps" not in archive.files or "points" not in archive.files:
