@@ -68,7 +68,7 @@ def is_folder_output(text) -> bool:
     Returns
     -------
     bool
-        True when it ends in ``/`` (or ``\\``), is an existing folder, or has no suffix.
+        True when it ends in ``/`` (or a backslash), is an existing folder, or has no suffix.
     """
     path = Path(text)
     return str(text).endswith(("/", "\\")) or path.is_dir() or not path.suffix
