@@ -135,7 +135,7 @@ def test_a_mitsuba_frame_runs_on_the_threads_it_was_given(animation):
 
     import drjit
 
-    from hairvtk.sweep import farm
+    from hairvtk.sweep import farm, frame_tasks
 
     job = farm.make_job(animation.rest, engine="mitsuba", spp=1, window_size=(24, 18),
                         variant="scalar_rgb")
@@ -153,7 +153,7 @@ def test_a_mitsuba_frame_runs_on_the_threads_it_was_given(animation):
         while 3 not in seen:
             done.wait(0.001)
         seen.clear()
-        farm.draw_frame(animation.rest, job)  # outside a worker: one thread
+        frame_tasks.draw_frame(animation.rest, job)  # outside a worker: one thread
     finally:
         done.set()
         watcher.join()

@@ -518,7 +518,7 @@ def trace_samples(recipe: GroomRecipe, job, spp: int, first_seed: int) -> np.nda
 
     from ..view import pbr
     from ..view.scene import Scene
-    from .farm import _drjit_threads, _worker_threads
+    from .frame_tasks import _drjit_threads, _worker_threads
 
     with threadpool_limits(_worker_threads()), _drjit_threads(_worker_threads()):
         groom = recipe.groom()
