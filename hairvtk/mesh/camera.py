@@ -55,7 +55,13 @@ class View:
         return f / np.linalg.norm(f)
 
     def axes(self):
-        """Unit ``(right, up, forward)`` of the screen."""
+        """The screen's axes in world space.
+
+        Returns
+        -------
+        right, up, forward : (3,) ndarray
+            Unit vectors: to the right of the screen, up it, and into it.
+        """
         forward = self.forward
         right = np.cross(forward, self.up)
         norm = np.linalg.norm(right)
@@ -66,11 +72,35 @@ class View:
         return right, np.cross(right, forward), forward
 
     def depth(self, points) -> np.ndarray:
-        """Distance of ``points`` in front of the camera along the view direction."""
+        """Distance of ``points`` in front of the camera along the view direction.
+
+        Parameters
+        ----------
+        points : (..., 3) array_like
+            World positions.
+
+        Returns
+        -------
+        (...) ndarray
+            Their depths (negative behind the camera).
+        """
         return _dot3(np.asarray(points) - self.position, self.forward)
 
     def pixels_per_unit(self, points, height: int) -> np.ndarray:
-        """Pixels per world unit at ``points`` (their depth), for an image ``height`` tall."""
+        """Pixels per world unit at ``points`` (their depth), for an image ``height`` tall.
+
+        Parameters
+        ----------
+        points : (..., 3) array_like
+            World positions.
+        height : int
+            The picture's height in pixels.
+
+        Returns
+        -------
+        (...) ndarray
+            How many pixels one world unit spans at each point.
+        """
         if self.parallel_scale is not None:
             return np.full(np.shape(points)[:-1], height / (2.0 * self.parallel_scale))
         depth = _dot3(np.asarray(points) - self.position, self.forward)
@@ -78,7 +108,20 @@ class View:
         return height / (2.0 * depth * math.tan(math.radians(self.view_angle) / 2.0))
 
     def project(self, points, window_size) -> np.ndarray:
-        """Pixel coordinates ``(..., 2)`` of ``points`` (x right, y up, origin at the centre)."""
+        """Where ``points`` land in a picture of ``window_size``.
+
+        Parameters
+        ----------
+        points : (..., 3) array_like
+            World positions.
+        window_size : (int, int)
+            The picture's width and height in pixels.
+
+        Returns
+        -------
+        (..., 2) ndarray
+            Pixel coordinates: x to the right, y up, the origin at the picture's centre.
+        """
         right, up, _ = self.axes()
         relative = np.asarray(points) - self.position
         scale = self.pixels_per_unit(points, window_size[1])
@@ -88,13 +131,29 @@ class View:
                         axis=-1)
 
     def camera_position(self):
-        """``[position, focal_point, up]`` as pyvista's ``camera_position`` takes it."""
+        """The camera as pyvista's ``camera_position`` takes it.
+
+        Returns
+        -------
+        list of tuple
+            ``[position, focal_point, up]``, each three floats.
+        """
         return [tuple(map(float, self.position)), tuple(map(float, self.focal_point)),
                 tuple(map(float, self.up))]
 
 
 def as_view(camera) -> View:
     """A :class:`View` from a ``pyvista.Camera``, a ``[position, focal, up]`` triple or a View.
+
+    Parameters
+    ----------
+    camera : pyvista.Camera, View or [position, focal_point, up]
+        The camera; a triple gets VTK's default 30 degree view angle.
+
+    Returns
+    -------
+    View
+        The camera as numbers (``camera`` itself when it is one).
 
     Examples
     --------
@@ -145,7 +204,25 @@ WINDOW_LIMITS = (16, 16384)
 
 
 def check_window_size(window_size, name: str = "window_size") -> tuple[int, int]:
-    """``(width, height)`` as two integers within :data:`WINDOW_LIMITS`, or raise naming ``name``."""
+    """A picture's size checked against :data:`WINDOW_LIMITS`.
+
+    Parameters
+    ----------
+    window_size : (int, int)
+        Width and height in pixels.
+    name : str, default: "window_size"
+        The parameter's name in the error.
+
+    Returns
+    -------
+    (int, int)
+        ``(width, height)`` as two integers.
+
+    Raises
+    ------
+    TypeError, ValueError
+        Naming ``name`` and the value, when it is not two integers within the limits.
+    """
     try:
         width, height = window_size
     except (TypeError, ValueError):
