@@ -6,8 +6,8 @@ for instance ``parts must be an integer >= 1, got 0``.
 
 from __future__ import annotations
 
-import numbers
 import math
+import numbers
 
 import numpy as np
 

@@ -639,7 +639,8 @@ def check_memory(params: HairParams, *, output: str = "tubes") -> int:
         The groom is over the limit: the option that makes it large, and how to raise the limit.
     """
     from .groom.errors import MemoryLimitError
-    from .groom.memory import check_memory as guard, largest_field
+    from .groom.memory import check_memory as guard
+    from .groom.memory import largest_field
 
     try:
         return guard(params, output=output)

@@ -44,7 +44,6 @@ import pytest
 
 from hairvtk import HairParams, grow
 
-
 SMALL = dict(clusters=4, strands_per_cluster=5, parts=4)
 
 #: The Python with Blender's bpy that scripts/bootstrap.sh test makes (the bpy wheel pins

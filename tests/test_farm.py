@@ -169,7 +169,8 @@ def test_a_killed_worker_loses_no_frame(animation, local_client, tmp_path):
     import threading
     import time
 
-    from hairvtk.sweep import farm, local_client as make_client
+    from hairvtk.sweep import farm
+    from hairvtk.sweep import local_client as make_client
 
     job = farm.make_job(animation.rest, window_size=SIZE, lod="full")
     clean = farm.render_animation(animation, tmp_path / "clean", job, client=local_client)

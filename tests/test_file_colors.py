@@ -206,8 +206,8 @@ def test_the_moving_meshs_colours_are_the_tables_at_its_few_samples(tmp_path, rn
     """The moving mesh (7 of the spine samples) gets its colours from a table of those
     samples alone, value for value those of the whole table (RGB, or RGBA with an opacity)."""
     import hairvtk.view.look as looks
-    from hairvtk.view.look import groom_point_colors, groom_sample_colors, make_look
     from hairvtk.mesh.lod import moving_mesh
+    from hairvtk.view.look import groom_point_colors, groom_sample_colors, make_look
 
     transparency = rng.uniform(0.0, 0.6, N_STRANDS * N_POINTS) if see_through else 0.0
     path = write_hair(tmp_path / "ombre.hair", strands(), thickness=0.15, color=gradient_colors(),

@@ -10,8 +10,16 @@ from skimage import io
 from hairvtk import Groom, HairParams, ParamError, grow, stats
 from hairvtk.cli import main
 from hairvtk.groom.growth import tangent_frames
-from hairvtk.groom.modifiers import (Clump, Curl, Cut, Frizz, Gravity, Interpolate, apply_modifiers,
-                                     modify)
+from hairvtk.groom.modifiers import (
+    Clump,
+    Curl,
+    Cut,
+    Frizz,
+    Gravity,
+    Interpolate,
+    apply_modifiers,
+    modify,
+)
 from hairvtk.groom.presets import load_preset
 
 SMALL = dict(base="sphere", clusters=6, strands_per_cluster=8, parts=6, seed=2)

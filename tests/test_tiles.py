@@ -19,9 +19,8 @@ import hairvtk.mesh._vtk as vtk_edge
 from hairvtk import HairParams, grow
 from hairvtk.cli import main
 from hairvtk.view import render
-from hairvtk.view.pictures import (SSAA_SCALE, drawable_size, hair_in_view, tile_layout,
-                                   TILE_MARGIN)
 from hairvtk.view.options import BlankPictureError, off_screen_plotter
+from hairvtk.view.pictures import SSAA_SCALE, TILE_MARGIN, drawable_size, hair_in_view, tile_layout
 from hairvtk.view.scene import Scene
 from hairvtk.view.scene_view import still_picture
 

@@ -9,9 +9,8 @@ import pytest
 
 from hairvtk import HairParams, grow
 from hairvtk.io import read_png_metadata
+from hairvtk.view import default_camera, frame_view, has_display, plotter, render, show
 from hairvtk.view.look import BASE_COLOR, HAIR_COLOR
-from hairvtk.view import (default_camera, frame_view, has_display,
-                          plotter, render, show)
 
 SIZE = (320, 240)
 WHITE = np.array([255, 255, 255])

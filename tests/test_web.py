@@ -8,11 +8,9 @@ reason, except under CI (``CI=true``), where they fail.
 """
 
 import io
-import json
 import math
 import os
 import re
-import shutil
 import signal
 import socket
 import subprocess

@@ -358,7 +358,6 @@ def test_show_file_takes_the_view_options_of_grown_hair(tmp_path, monkeypatch):
     from hairvtk import grow
     from hairvtk.cli import main
     from hairvtk.io import export
-
     from hairvtk.view.camera import load_camera, orbit
 
     monkeypatch.chdir(tmp_path)

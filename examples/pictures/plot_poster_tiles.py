@@ -19,8 +19,8 @@ from matplotlib.patches import Rectangle
 from hairvtk import grow, load_preset
 from hairvtk.view import render
 from hairvtk.view.camera import resolve_camera
-from hairvtk.view.pictures import check_picture, tile_layout
 from hairvtk.view.options import BlankPictureError
+from hairvtk.view.pictures import check_picture, tile_layout
 
 poster, frame_limit, scale = (9933, 14043), (7327, 7327), 30
 frame, tiles = tile_layout(poster, frame_limit)

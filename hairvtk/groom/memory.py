@@ -19,9 +19,9 @@ import dataclasses
 import numpy as np
 
 from .._checks import check_choice
+from ..nurbs.sweep import GENERAL_POINTS, SPAN
 from .errors import MemoryLimitError
 from .params import HairParams
-from ..nurbs.sweep import GENERAL_POINTS, SPAN
 from .tubes import BLOCK
 
 #: What a groom is made for, which the guard counts: ``"tubes"`` (a mesh, a picture: the
@@ -46,7 +46,8 @@ FLOOR = 1 << 20
 def tube_bytes(n_strands: int, n_points: int, samples_along: int, samples_around: int, *,
                working: bool = True) -> int:
     """Bytes of ``n_strands`` tubes of ``n_points`` control points in all: the mesh and its arrays,
-    and (``working``) the tessellation's working space."""
+    and (``working``) the tessellation's working space.
+    """
     m = samples_along * samples_around
     strips = (samples_along - 1) * 2 * samples_around
     # float32 points, normals, (s, around) tcoords, s; int32 strand and cluster ids; int32 strips
@@ -70,7 +71,8 @@ def tube_bytes(n_strands: int, n_points: int, samples_along: int, samples_around
 def curve_bytes(n_strands: int, n_points: int, *, width: int = 0, strand_bytes: int = 68) -> int:
     """Bytes of strands' curves (:class:`~hairvtk.groom.Curves`): float64 points, radius and
     ``width`` carried values (colour, opacity) a point; offsets and ``strand_bytes`` of curve
-    attributes a strand (root, direction, texture coordinates, cluster id)."""
+    attributes a strand (root, direction, texture coordinates, cluster id).
+    """
     return n_points * 8 * (3 + 1 + width) + n_strands * (8 + strand_bytes)
 
 
@@ -82,7 +84,8 @@ def check_output(output: str) -> str:
 def output_bytes(output: str, n_strands: int, n_points: int, samples_along: int,
                  samples_around: int) -> int:
     """Bytes of what is made of the strands' curves beside them: their tubes
-    (:func:`tube_bytes`), a curve file's writer (:data:`WRITERS`), or nothing (``"curves"``)."""
+    (:func:`tube_bytes`), a curve file's writer (:data:`WRITERS`), or nothing (``"curves"``).
+    """
     if output == "tubes":
         return tube_bytes(n_strands, n_points, samples_along, samples_around)
     per_strand, per_point = WRITERS.get(output, (0, 0))

@@ -23,9 +23,9 @@ from pathlib import Path
 
 import numpy as np
 
-from .atomic import check_output_path, write_bytes_atomic
 from ..groom.curves import COLOR, OPACITY
 from .arrays import HairArrays, look_arrays
+from .atomic import check_output_path, write_bytes_atomic
 from .load import SAVE_SUFFIXES, read_curves
 
 
@@ -151,7 +151,8 @@ def _save_tfx(hair: HairArrays, path, vertices_per_strand):
 
 def _save_abc(hair, path, radius, color):
     """Strands as an Alembic groom (:func:`hairvtk.io.alembic.write_abc`: the values a USD
-    groom stage holds), in Alembic's frame (Y up, centimetres)."""
+    groom stage holds), in Alembic's frame (Y up, centimetres).
+    """
     from .alembic import write_abc
     from .usd_write import stage_axes
 

@@ -47,7 +47,6 @@ import numpy as np
 from .atomic import check_output_path, write_bytes_atomic
 from .errors import HairFormatError, HairFormatWarning
 
-
 HAIR_HEADER = struct.Struct("<4sIIIIff3f88s")  # 128 bytes
 #: Bits of the header's flags: which arrays follow the header, in this order.
 HAIR_SEGMENTS, HAIR_POINTS, HAIR_THICKNESS, HAIR_TRANSPARENCY, HAIR_COLOR = (
@@ -417,7 +416,8 @@ def read_hair(path):
 
 def hair_thickness(groom) -> np.ndarray | float:
     """Strand radius at every centreline sample of a groom (:attr:`~hairvtk.Groom.spines`):
-    a float when it is the same everywhere, else ``(n_strands * samples_along,)``."""
+    a float when it is the same everywhere, else ``(n_strands * samples_along,)``.
+    """
     radius = np.asarray(groom.spine_radius, dtype=np.float64).reshape(-1)
     if radius.size and np.allclose(radius, radius[0], rtol=1e-12, atol=0):
         return float(radius[0])
@@ -427,7 +427,8 @@ def hair_thickness(groom) -> np.ndarray | float:
 def spine_values(groom, values):
     """Per-point ``values`` of a groom's strands (its colour, opacity) at every centreline
     sample, as the radius is (:attr:`~hairvtk.Groom.spine_radius`): a float or a triple when
-    they are the same everywhere, else ``(n_strands * samples_along, ...)``."""
+    they are the same everywhere, else ``(n_strands * samples_along, ...)``.
+    """
     from ..groom import tubes
 
     values = np.asarray(values, dtype=np.float64)
@@ -442,7 +443,8 @@ def spine_values(groom, values):
 def write_groom_hair(groom, path) -> Path:
     """A groom's centrelines as a ``.hair`` file; thickness is the strand radius
     (per point when it varies: the taper); the groom's own colour and opacity (a loaded
-    file's) as the colour and transparency, the header's defaults when uniform."""
+    file's) as the colour and transparency, the header's defaults when uniform.
+    """
     from .._version import __version__
 
     p = getattr(groom, "params", None)

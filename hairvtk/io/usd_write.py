@@ -24,7 +24,6 @@ from .errors import HairFormatError
 from .pipeline import UP_AXIS, stage_axes  # noqa: F401 (the writers' names for them)
 from .usd import USD_HINT, USD_SUFFIXES, require_pxr
 
-
 # ---------------------------------------------------------------- writing
 
 
@@ -298,7 +297,8 @@ def _define_curves(stage, where, part, *, blender):
 
 def _primvar(primvars, name, values, interpolation, kind=None):
     """A primvar of ``values``: int or float arrays, or ``kind`` (``texCoord2f``, ``float3``,
-    ``point3f``) rows."""
+    ``point3f``) rows.
+    """
     from pxr import Sdf, UsdGeom, Vt
 
     values = np.ascontiguousarray(values)
@@ -340,7 +340,8 @@ def _write_frames(stage, layer, strands, guides, values, frames, fps):
     change, on the strands and their guides; the layer saved every :data:`FRAMES_PER_SAVE`
     frames that differ from the one before (a crate layer then holds the frames written in its
     file, not in memory; a frame like the one before is the same value again, which a crate file
-    keeps once)."""
+    keeps once).
+    """
     from pxr import Usd, Vt
 
     if fps is None:
@@ -405,7 +406,8 @@ def _rows(widths, rows):
 
 def _look_interpolation(values, counts, width):
     """A colour (``width`` 3) or opacity (1) as a USD interpolation and its values, float32:
-    ``constant`` (one value), ``uniform`` (one per curve) or ``vertex``."""
+    ``constant`` (one value), ``uniform`` (one per curve) or ``vertex``.
+    """
     from pxr import UsdGeom
 
     values = np.asarray(values, dtype=np.float32)
@@ -424,7 +426,8 @@ def _write_base(stage, base, groom=GROOM_PATH):
     """The base :data:`BASE_PATH`: a triangle ``Mesh`` with vertex normals and ``primvars:st``
     (texCoord2f, vertex: Blender's UV map "st", Unreal's UV channel 0) that hold the roots,
     applying ``GroomBindingAPI`` with ``unreal:groomBinding:groom`` aimed at the groom (Unreal's
-    ``UsdGroomTranslatorUtils::GetGroomPrimPath``)."""
+    ``UsdGroomTranslatorUtils::GetGroomPrimPath``).
+    """
     from pxr import Sdf, UsdGeom, Vt
 
     prim = UsdGeom.Mesh.Define(stage, BASE_PATH)
@@ -448,7 +451,8 @@ def _write_base(stage, base, groom=GROOM_PATH):
 def write_groom_usd(groom, path) -> Path:
     """A groom as a USD groom stage (:func:`write_groom_stage` of
     :func:`hairvtk.io.pipeline.groom_attributes`): linear curves on the centrelines, the base
-    a ``Mesh`` through the roots."""
+    a ``Mesh`` through the roots.
+    """
     from .._version import __version__
     from .pipeline import groom_attributes
 

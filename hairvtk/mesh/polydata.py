@@ -11,9 +11,9 @@ from __future__ import annotations
 import numpy as np
 import pyvista as pv
 
-from ..groom.tubes import along_parameters
 from ..groom import topology
 from ..groom.topology import grid_cells
+from ..groom.tubes import along_parameters
 
 
 def grid_strips(n_grids: int, n_rows: int, n_cols: int) -> pv.CellArray:

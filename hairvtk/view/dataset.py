@@ -495,9 +495,9 @@ def write_dataset(groom, folder, *, n_views: int, window_size=DATASET_WINDOW, se
     >>> sorted(p.name for p in (folder / "sparse" / "0").iterdir())
     ['cameras.txt', 'images.txt', 'points3D.txt']
     """
+    from ..groom.model import Groom
     from ..io.atomic import atomic_folder, save_png, write_bytes_atomic
     from ..io.colmap import write_colmap_text
-    from ..groom.model import Groom
 
     if not isinstance(groom, Groom):
         raise TypeError(f"groom must be a hairvtk.Groom (from hairvtk.grow), got "
@@ -606,7 +606,8 @@ def _manifest(groom, options, names, views, intrinsics, center, radius, distance
 
 class _Renders:
     """The two plotters of a dataset: the scene's colour picture and the code pass (at
-    :data:`CODE_SCALE` times the size, reduced by :func:`reduce_code`)."""
+    :data:`CODE_SCALE` times the size, reduced by :func:`reduce_code`).
+    """
 
     def __init__(self, groom, base, size, look, first):
         from .pictures import new_plotter

@@ -319,7 +319,8 @@ def _blend(roots, tips, strand_id, s, out):
 
 def own_color(groom):
     """The groom's own colour (:attr:`hairvtk.Groom.color`) clipped to [0, 1]: ``None``, one
-    RGB triple ``(3,)`` when every point has it, or ``(n_points, 3)``."""
+    RGB triple ``(3,)`` when every point has it, or ``(n_points, 3)``.
+    """
     color = getattr(groom, "color", None)
     if color is None or groom.n_strands == 0:
         return None
@@ -377,7 +378,8 @@ def varying_colors(groom, look: Look, samples=None) -> np.ndarray | None:
     """The groom's own colours at every spine sample, ``(n_strands, samples_along, 3)``, when
     the look takes them and they vary (else ``None``): the B-spline of the point colours
     over the centreline's knots, as the radius is (:attr:`hairvtk.Groom.spine_radius`).
-    With ``samples`` (indices of spine samples), at those samples only."""
+    With ``samples`` (indices of spine samples), at those samples only.
+    """
     from ..groom.tubes import sample_centerlines
 
     if not look.own_color:
@@ -392,7 +394,8 @@ def varying_colors(groom, look: Look, samples=None) -> np.ndarray | None:
 def sample_opacity(groom, samples=None) -> np.ndarray | None:
     """The groom's own opacity at every spine sample, ``(n_strands, samples_along)`` in [0, 1]
     (``None`` when it has none, or every point is opaque); with ``samples`` (indices of spine
-    samples), at those samples only."""
+    samples), at those samples only.
+    """
     from ..groom.tubes import sample_centerlines
 
     opacity = getattr(groom, "opacity", None)
@@ -410,7 +413,8 @@ def sample_opacity(groom, samples=None) -> np.ndarray | None:
 def _own_sample_colors(look: Look, colors, seed: int, t) -> np.ndarray:
     """RGB uint8 ``(n * m, 3)`` from the groom's colours at the samples ``(n, m, 3)`` of
     parameters ``t``: blended to a given tip, then the per-strand spread (the draws of
-    :func:`strand_colors`)."""
+    :func:`strand_colors`).
+    """
     from matplotlib.colors import hsv_to_rgb, rgb_to_hsv
 
     n, m, _ = colors.shape
@@ -485,14 +489,16 @@ def _sample_color_table(groom, look: Look, layers: int, samples=None) -> np.ndar
 
 def has_own_values(groom, look: Look) -> bool:
     """Whether the groom's points need colours of their own: the look takes the groom's
-    colours and they vary from point to point, or the groom has an opacity below 1."""
+    colours and they vary from point to point, or the groom has an opacity below 1.
+    """
     color = own_color(groom) if look.own_color else None
     return (color is not None and color.ndim == 2) or sample_opacity(groom) is not None
 
 
 def groom_point_colors(groom, look: Look, strand_id, s, *, layers: int = 1) -> np.ndarray:
     """:func:`groom_sample_colors` at mesh points of strands ``strand_id`` at ``s`` (uint8, 3 or 4
-    columns): :func:`point_colors` itself when the groom has no colours or opacity of its own."""
+    columns): :func:`point_colors` itself when the groom has no colours or opacity of its own.
+    """
     look = groom_look(look, groom)
     if not has_own_values(groom, look):
         return point_colors(look, strand_id, s, groom.n_strands, groom_seed(groom, look))

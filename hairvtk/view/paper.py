@@ -114,9 +114,9 @@ def draw_circle(figure: Figure, path: Path, window_size, view=None) -> None:
     import matplotlib
 
     matplotlib.use("Agg", force=False)
-    import matplotlib.pyplot as plt
     from io import BytesIO
 
+    import matplotlib.pyplot as plt
     from PIL import Image
 
     from ..nurbs import circle
@@ -421,12 +421,10 @@ def make_figures(outdir, *, force: bool = False, only=None, window_size=(1024, 7
         ``seconds``, ``inputs_hash`` and ``status`` (``"written"``,
         ``"up to date"`` or ``"skipped"`` with a ``reason``).
     """
-    from .._version import __version__
     from .._checks import check_int
-
+    from .._version import __version__
     from .camera import check_camera
     from .look import as_look
-
     from .pbr import check_engine, check_melanin, check_spp, check_variant
 
     view = {"look": as_look(look), "camera": check_camera(camera)}

@@ -292,7 +292,8 @@ def groom_melanin(groom, look, *, melanin=None) -> np.ndarray:
     """Eumelanin and pheomelanin ``(2,)`` of the groom's hair: the colours of its strands in
     the look (:func:`hairvtk.view.look.groom_sample_colors`: root, tip and per-strand
     spread, or a file's own colours), averaged in linear RGB, through
-    :func:`melanin_from_color`."""
+    :func:`melanin_from_color`.
+    """
     from .look import groom_look, groom_sample_colors
 
     look = groom_look(look, groom)
@@ -517,8 +518,8 @@ def render_scene(scene, filename=None, *, spp: int = DEFAULT_SPP, melanin=None, 
 
     from ..io import check_output_path, save_png
     from .camera import camera_dict
-    from .pictures import check_picture, png_metadata
     from .look import groom_look
+    from .pictures import check_picture, png_metadata
 
     spp, melanin, variant = check_spp(spp), check_melanin(melanin), check_variant(variant)
     if filename is not None:

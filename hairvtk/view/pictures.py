@@ -76,7 +76,8 @@ def supersampled(pl) -> bool:
 
 def _supersampled_limit(limit: int) -> int:
     """The largest window side whose SSAA frame (``int(side * sqrt(5))``, VTK's
-    ``vtkSSAAPass``) is at most ``limit`` pixels."""
+    ``vtkSSAAPass``) is at most ``limit`` pixels.
+    """
     side = int(limit / SSAA_SCALE)
     while int((side + 1) * SSAA_SCALE) <= limit:
         side += 1
@@ -160,7 +161,8 @@ def _frame_tile(camera, saved, size, corner, frame) -> None:
     """Set ``camera`` to draw the part of the whole picture (``size``, seen through the camera
     state ``saved``) that a ``frame`` with its top-left corner at picture pixel ``corner``
     covers: the same projection, a smaller window onto it (vtkCamera's view angle or
-    parallel scale and its window centre)."""
+    parallel scale and its window centre).
+    """
     view_angle, (center_x, center_y), parallel_scale, horizontal = saved
     width, height = size
     (x, y), (frame_width, frame_height) = corner, frame
@@ -193,7 +195,8 @@ _PIXELS, _NORMALIZED = (0, 2), (1, 3)
 
 def _actors_2d(renderer):
     """Every 2-D actor's position coordinates (vtkCoordinate) and their values, to move and
-    restore (a scalar bar: its place in the whole picture, not in every tile)."""
+    restore (a scalar bar: its place in the whole picture, not in every tile).
+    """
     kept = []
     props = renderer.GetViewProps()
     props.InitTraversal()

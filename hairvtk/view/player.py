@@ -34,7 +34,8 @@ PLAYER_ACTOR = "hair_playing"
 def _along(groom):
     """Where the moving lines sample every strand's centreline: the samples of the
     ``"moving"`` level of detail (:func:`hairvtk.mesh.lod.moving_samples`), on the
-    centrelines the still picture draws."""
+    centrelines the still picture draws.
+    """
     from ..groom.tubes import along_parameters
     from ..mesh.lod import moving_samples
 

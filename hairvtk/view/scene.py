@@ -131,7 +131,8 @@ def as_source(source):
 
 def framing_camera(groom, window_size, view=None, *, margins=(0.0, 0.0)):
     """:func:`~hairvtk.view.camera.default_camera` framing ``groom`` between ``margins``
-    (fractions of the width kept free on the left and on the right)."""
+    (fractions of the width kept free on the left and on the right).
+    """
     from .camera import default_camera
 
     left, right = (float(m) for m in margins)
@@ -466,7 +467,8 @@ class Scene:
 
     def _set_color(self, value) -> bool:
         """The ``color`` control: the look's root and tip colours from ``value`` (as
-        :func:`~hairvtk.view.look.make_look` reads ``color=``), the rest of the look kept."""
+        :func:`~hairvtk.view.look.make_look` reads ``color=``), the rest of the look kept.
+        """
         from .look import make_look
 
         text = value.strip() if isinstance(value, str) else value
@@ -480,7 +482,8 @@ class Scene:
 
     def _set_motion(self, control, value) -> bool:
         """A control of hair that moves: the animation's frame at ``time``, the simulation
-        run forward to ``time``, or its forces."""
+        run forward to ``time``, or its forces.
+        """
         from ..groom.dynamics import Animation
 
         motion = self.motion
@@ -674,7 +677,8 @@ def _modifier_key(name: str) -> tuple[int, str]:
 
 def _number(value, control: Control):
     """The scene's one number check: ``value`` as an int (integer controls) or a finite float,
-    within ``low``-``high`` for a ``bounded`` control."""
+    within ``low``-``high`` for a ``bounded`` control.
+    """
     name = control.name
     value = check_int(value, name) if control.integer else check_float(value, name)
     if control.bounded and not control.low <= value <= control.high:

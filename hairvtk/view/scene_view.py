@@ -248,7 +248,8 @@ class SceneView:
 
     def show_moving(self) -> None:
         """Draw the moving hair instead of the still (the camera moves, or a new groom waits
-        for its still mesh)."""
+        for its still mesh).
+        """
         scene, pl = self.scene, self.plotter
         if scene.reframes != self._reframes:
             self.frame()

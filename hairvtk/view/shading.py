@@ -88,7 +88,8 @@ def fragment_lighting() -> str:
 
 def apply_hair_shader(actor) -> None:
     """Give ``actor`` (a ``vtkPolyDataMapper``'s, whose input has :data:`TANGENTS` and
-    :data:`OCCLUSION` point arrays) the hair shading of the module text."""
+    :data:`OCCLUSION` point arrays) the hair shading of the module text.
+    """
     mapper = actor.GetMapper()
     mapper.MapDataArrayToVertexAttribute("hairTangentMC", TANGENTS, 0, -1)
     mapper.MapDataArrayToVertexAttribute("hairOcclusionMC", OCCLUSION, 0, -1)

@@ -214,7 +214,8 @@ class HairApp:
 
     def _set(self, name, value) -> bool:
         """``scene.set(name, value)`` with ``value`` typed by :func:`hairvtk.values.control_value`
-        and the scene's refusals in the command line's words."""
+        and the scene's refusals in the command line's words.
+        """
         from ..groom.memory import MemoryLimitError
         from ..groom.params import ParamError
         from ..values import control_value, option_name
@@ -244,7 +245,8 @@ class HairApp:
 
     def _redraw(self):
         """The still level of detail of the new groom or look (the page has no event loop
-        of its own to wait for: the next image is the still one)."""
+        of its own to wait for: the next image is the still one).
+        """
         with quiet(self.pl):
             self.view.refine()
         self.pl.renderer.SetUseFXAA(True)
@@ -571,7 +573,8 @@ class _Pictures:
 
     def _still_render(self, options: dict) -> dict:
         """trame-vtk's ``still_render``: the view drawn now at ``options``' size, as a JPEG
-        of ``options``' quality (never stale: the picture is the one just drawn)."""
+        of ``options``' quality (never stale: the picture is the one just drawn).
+        """
         began = time.perf_counter()
         window = self.link.get_view(options["view"])
         if not window:  # the view is gone: nothing to send
@@ -601,7 +604,8 @@ class _Pictures:
 
     def moving(self, moving: bool):
         """The next pictures at :data:`MOVING_RATIO` and :data:`MOVING_QUALITY`, as while the
-        camera turns, or (``False``) full size at :data:`STILL_QUALITY`."""
+        camera turns, or (``False``) full size at :data:`STILL_QUALITY`.
+        """
         view = self._tracked()
         if view is not None:
             quality, ratio = (MOVING_QUALITY, MOVING_RATIO) if moving else (STILL_QUALITY, 1)
@@ -684,7 +688,8 @@ def address_warning(host: str) -> str | None:
 def check_address(host, port, *, token: bool = True) -> tuple[str, int]:
     """``host`` and ``port`` checked: a host name or address, a port in 1-65535; without a
     ``token`` (``--no-token``), a loopback host
-    (:func:`~hairvtk.view.web_access.check_token`)."""
+    (:func:`~hairvtk.view.web_access.check_token`).
+    """
     from .web_access import check_token
 
     if not isinstance(host, str) or len(host) > 255 or any(c.isspace() for c in host):

@@ -43,7 +43,8 @@ def make_token() -> str:
 
 def cookie_name(port: int) -> str:
     """The name of the cookie holding the token of the server on ``port`` (cookies do not
-    tell ports apart: two servers of one machine each keep their own)."""
+    tell ports apart: two servers of one machine each keep their own).
+    """
     return f"hairvtk-token-{port}"
 
 

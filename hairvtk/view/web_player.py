@@ -48,13 +48,15 @@ class AnimationApp:
     def controls(self) -> dict:
         """``{name: (low, high)}`` of the sliders the page offers: the scene's sliders of hair
         that moves (an animation's ``time``; a live simulation's ``wind_x``, ``wind_z``,
-        ``gravity``)."""
+        ``gravity``).
+        """
         return {c.name: (c.low, c.high) for c in self.player.scene.motion_controls()
                 if c.kind == "slider"}
 
     def apply(self, name, value) -> bool:
         """Set ``name`` (``playing``, a slider) from a client's value; a bad one is refused in
-        one line (:attr:`message`) and changes nothing."""
+        one line (:attr:`message`) and changes nothing.
+        """
         try:
             self._apply(name, value)
         except RejectedValue as error:

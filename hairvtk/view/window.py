@@ -241,7 +241,8 @@ class Window:
     @property
     def stale(self) -> bool:
         """Whether the still mesh is out of date
-        (:meth:`hairvtk.view.scene_view.SceneView.stale`)."""
+        (:meth:`hairvtk.view.scene_view.SceneView.stale`).
+        """
         return self.view.stale()
 
     def refine(self):
