@@ -117,7 +117,9 @@ class Curves:
         """
         curves = np.asarray(curves)
         if curves.ndim != 3 or curves.shape[2] != 3:
-            raise ValueError(f"curves must have shape (n_curves, n_per_curve, 3), got {curves.shape}")
+            raise ValueError(
+                f"curves must have shape (n_curves, n_per_curve, 3), got {curves.shape}"
+            )
         n, k, _ = curves.shape
         return cls(curves.reshape(n * k, 3), np.arange(n + 1, dtype=np.int64) * k,
                    point_data=point_data, curve_data=curve_data)

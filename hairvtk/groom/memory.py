@@ -45,8 +45,9 @@ FLOOR = 1 << 20
 
 def tube_bytes(n_strands: int, n_points: int, samples_along: int, samples_around: int, *,
                working: bool = True) -> int:
-    """Bytes of ``n_strands`` tubes of ``n_points`` control points in all: the mesh and its arrays,
-    and (``working``) the tessellation's working space.
+    """Bytes of ``n_strands`` tubes of ``n_points`` control points in all.
+
+    The mesh and its arrays, and (``working``) the tessellation's working space.
     """
     m = samples_along * samples_around
     strips = (samples_along - 1) * 2 * samples_around
@@ -69,9 +70,11 @@ def tube_bytes(n_strands: int, n_points: int, samples_along: int, samples_around
 
 
 def curve_bytes(n_strands: int, n_points: int, *, width: int = 0, strand_bytes: int = 68) -> int:
-    """Bytes of strands' curves (:class:`~hairvtk.groom.Curves`): float64 points, radius and
-    ``width`` carried values (colour, opacity) a point; offsets and ``strand_bytes`` of curve
-    attributes a strand (root, direction, texture coordinates, cluster id).
+    """Bytes of strands' curves (:class:`~hairvtk.groom.Curves`).
+
+    Float64 points, radius and ``width`` carried values (colour, opacity) a point; offsets
+    and ``strand_bytes`` of curve attributes a strand (root, direction, texture coordinates,
+    cluster id).
     """
     return n_points * 8 * (3 + 1 + width) + n_strands * (8 + strand_bytes)
 
@@ -83,8 +86,10 @@ def check_output(output: str) -> str:
 
 def output_bytes(output: str, n_strands: int, n_points: int, samples_along: int,
                  samples_around: int) -> int:
-    """Bytes of what is made of the strands' curves beside them: their tubes
-    (:func:`tube_bytes`), a curve file's writer (:data:`WRITERS`), or nothing (``"curves"``).
+    """Bytes of what is made of the strands' curves beside them.
+
+    Their tubes (:func:`tube_bytes`), a curve file's writer (:data:`WRITERS`), or nothing
+    (``"curves"``).
     """
     if output == "tubes":
         return tube_bytes(n_strands, n_points, samples_along, samples_around)
@@ -250,8 +255,10 @@ def _size(n_bytes: float) -> str:
 
 def check_writer_memory(strands, output: str, *, limit: float | None = None,
                         source: str = "the curves") -> int:
-    """Refuse writing ``strands`` (a Curves) to a curve file when the curves and the writer's
-    arrays (:func:`output_bytes`) are over ``limit``; returns the estimate.
+    """Refuse writing ``strands`` (a Curves) to a curve file that would not fit in ``limit``.
+
+    The curves and the writer's arrays (:func:`output_bytes`) are compared with ``limit``;
+    returns the estimate.
 
     ``limit`` defaults to half the available memory; the message names ``source``.
     """

@@ -1,5 +1,7 @@
-"""Hair files to hair files: :func:`save_curves` writes :class:`~hairvtk.io.arrays.HairArrays`
-to any format :func:`~hairvtk.io.load.load` reads, and :func:`convert` joins the two.
+"""Hair files to hair files.
+
+:func:`save_curves` writes :class:`~hairvtk.io.arrays.HairArrays` to any format
+:func:`~hairvtk.io.load.load` reads, and :func:`convert` joins the two.
 
 The strands are written as read (their points, not a resampled centreline),
 so ``convert`` between any two formats keeps counts and float32 points; the
@@ -150,8 +152,9 @@ def _save_tfx(hair: HairArrays, path, vertices_per_strand):
 
 
 def _save_abc(hair, path, radius, color):
-    """Strands as an Alembic groom (:func:`hairvtk.io.alembic.write_abc`: the values a USD
-    groom stage holds), in Alembic's frame (Y up, centimetres).
+    """Strands as an Alembic groom, in Alembic's frame (Y up, centimetres).
+
+    Written by :func:`hairvtk.io.alembic.write_abc`: the values a USD groom stage holds.
     """
     from .alembic import write_abc
     from .usd_write import stage_axes

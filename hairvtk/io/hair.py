@@ -415,8 +415,9 @@ def read_hair(path):
 
 
 def hair_thickness(groom) -> np.ndarray | float:
-    """Strand radius at every centreline sample of a groom (:attr:`~hairvtk.Groom.spines`):
-    a float when it is the same everywhere, else ``(n_strands * samples_along,)``.
+    """Strand radius at every centreline sample of a groom (:attr:`~hairvtk.Groom.spines`).
+
+    A float when it is the same everywhere, else ``(n_strands * samples_along,)``.
     """
     radius = np.asarray(groom.spine_radius, dtype=np.float64).reshape(-1)
     if radius.size and np.allclose(radius, radius[0], rtol=1e-12, atol=0):
@@ -425,8 +426,9 @@ def hair_thickness(groom) -> np.ndarray | float:
 
 
 def spine_values(groom, values):
-    """Per-point ``values`` of a groom's strands (its colour, opacity) at every centreline
-    sample, as the radius is (:attr:`~hairvtk.Groom.spine_radius`): a float or a triple when
+    """Per-point ``values`` of a groom's strands (its colour, opacity) at every centreline sample.
+
+    As the radius is (:attr:`~hairvtk.Groom.spine_radius`): a float or a triple when
     they are the same everywhere, else ``(n_strands * samples_along, ...)``.
     """
     from ..groom import tubes
@@ -441,9 +443,11 @@ def spine_values(groom, values):
 
 
 def write_groom_hair(groom, path) -> Path:
-    """A groom's centrelines as a ``.hair`` file; thickness is the strand radius
-    (per point when it varies: the taper); the groom's own colour and opacity (a loaded
-    file's) as the colour and transparency, the header's defaults when uniform.
+    """A groom's centrelines as a ``.hair`` file.
+
+    Thickness is the strand radius (per point when it varies: the taper); the groom's own
+    colour and opacity (a loaded file's) as the colour and transparency, the header's
+    defaults when uniform.
     """
     from .._version import __version__
 

@@ -19,7 +19,10 @@ ROOT_BYTES = 256
 
 
 def frames(directions):
-    """Root frames ``(n, 3, 3)``, rows ``(t1, n, t2)`` (:func:`hairvtk.groom.growth.tangent_frames`)."""
+    """Root frames ``(n, 3, 3)``, rows ``(t1, n, t2)``.
+
+    As :func:`hairvtk.groom.growth.tangent_frames` makes them.
+    """
     t1, t2 = tangent_frames(directions)
     return np.stack([t1, directions, t2], axis=1)
 
@@ -160,7 +163,9 @@ class Interpolate(Modifier):
             an animation's frames reuse the first frame's plan (``state.memo``).
         """
         if state.shape is None:
-            raise ValueError("interpolate: children need a base to grow on, got strands without one")
+            raise ValueError(
+                "interpolate: children need a base to grow on, got strands without one"
+            )
         count, k = self.values["count"], min(self.values["neighbors"], state.n)
         if state.n == 0:
             raise ValueError("interpolate: there are no guides to interpolate")
