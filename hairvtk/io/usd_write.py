@@ -1,5 +1,7 @@
-"""USD hair written: a groom stage for Unreal and Blender, of a groom or of curves, and its
-time samples for an animation.
+"""USD hair written.
+
+A groom stage for Unreal and Blender, of a groom or of curves, and its time samples for an
+animation.
 
 Writing makes a groom stage that Unreal's USD groom import and Blender's USD
 import take whole (:func:`write_groom_stage`, from
@@ -296,8 +298,9 @@ def _define_curves(stage, where, part, *, blender):
 
 
 def _primvar(primvars, name, values, interpolation, kind=None):
-    """A primvar of ``values``: int or float arrays, or ``kind`` (``texCoord2f``, ``float3``,
-    ``point3f``) rows.
+    """A primvar of ``values``.
+
+    Int or float arrays, or ``kind`` (``texCoord2f``, ``float3``, ``point3f``) rows.
     """
     from pxr import Sdf, UsdGeom, Vt
 
@@ -336,11 +339,12 @@ def _extent(points, widths):
 
 
 def _write_frames(stage, layer, strands, guides, values, frames, fps):
-    """Time samples of ``points`` and the extent, one per frame, and of ``widths`` once they
-    change, on the strands and their guides; the layer saved every :data:`FRAMES_PER_SAVE`
-    frames that differ from the one before (a crate layer then holds the frames written in its
-    file, not in memory; a frame like the one before is the same value again, which a crate file
-    keeps once).
+    """Time samples of the strands' and guides' points, extent and widths.
+
+    ``points`` and the extent one per frame, and ``widths`` once they change, on the strands
+    and their guides; the layer saved every :data:`FRAMES_PER_SAVE` frames that differ from the
+    one before (a crate layer then holds the frames written in its file, not in memory; a frame
+    like the one before is the same value again, which a crate file keeps once).
     """
     from pxr import Usd, Vt
 
@@ -405,7 +409,8 @@ def _rows(widths, rows):
 
 
 def _look_interpolation(values, counts, width):
-    """A colour (``width`` 3) or opacity (1) as a USD interpolation and its values, float32:
+    """A colour (``width`` 3) or opacity (1) as a USD interpolation and its values, float32.
+
     ``constant`` (one value), ``uniform`` (one per curve) or ``vertex``.
     """
     from pxr import UsdGeom
@@ -423,9 +428,11 @@ def _look_interpolation(values, counts, width):
 
 
 def _write_base(stage, base, groom=GROOM_PATH):
-    """The base :data:`BASE_PATH`: a triangle ``Mesh`` with vertex normals and ``primvars:st``
-    (texCoord2f, vertex: Blender's UV map "st", Unreal's UV channel 0) that hold the roots,
-    applying ``GroomBindingAPI`` with ``unreal:groomBinding:groom`` aimed at the groom (Unreal's
+    """The base :data:`BASE_PATH`.
+
+    A triangle ``Mesh`` with vertex normals and ``primvars:st`` (texCoord2f, vertex: Blender's
+    UV map "st", Unreal's UV channel 0) that hold the roots, applying ``GroomBindingAPI`` with
+    ``unreal:groomBinding:groom`` aimed at the groom (Unreal's
     ``UsdGroomTranslatorUtils::GetGroomPrimPath``).
     """
     from pxr import Sdf, UsdGeom, Vt
@@ -449,9 +456,10 @@ def _write_base(stage, base, groom=GROOM_PATH):
 
 
 def write_groom_usd(groom, path) -> Path:
-    """A groom as a USD groom stage (:func:`write_groom_stage` of
-    :func:`hairvtk.io.pipeline.groom_attributes`): linear curves on the centrelines, the base
-    a ``Mesh`` through the roots.
+    """A groom as a USD groom stage.
+
+    :func:`write_groom_stage` of :func:`hairvtk.io.pipeline.groom_attributes`: linear curves
+    on the centrelines, the base a ``Mesh`` through the roots.
     """
     from .._version import __version__
     from .pipeline import groom_attributes

@@ -84,8 +84,8 @@ class View:
         scale = self.pixels_per_unit(points, window_size[1])
         shift_x = -self.window_center[0] * window_size[0] / 2.0
         shift_y = -self.window_center[1] * window_size[1] / 2.0
-        return np.stack([_dot3(relative, right) * scale + shift_x, _dot3(relative, up) * scale + shift_y],
-                        axis=-1)
+        return np.stack([_dot3(relative, right) * scale + shift_x,
+                         _dot3(relative, up) * scale + shift_y], axis=-1)
 
     def camera_position(self):
         """``[position, focal_point, up]`` as pyvista's ``camera_position`` takes it."""
@@ -145,7 +145,10 @@ WINDOW_LIMITS = (16, 16384)
 
 
 def check_window_size(window_size, name: str = "window_size") -> tuple[int, int]:
-    """``(width, height)`` as two integers within :data:`WINDOW_LIMITS`, or raise naming ``name``."""
+    """``(width, height)`` as two integers within :data:`WINDOW_LIMITS`.
+
+    Raises naming ``name`` otherwise.
+    """
     try:
         width, height = window_size
     except (TypeError, ValueError):

@@ -17,7 +17,10 @@ from ..groom.tubes import along_parameters
 
 
 def grid_strips(n_grids: int, n_rows: int, n_cols: int) -> pv.CellArray:
-    """Triangle strips, one per pair of rows of each grid (:func:`hairvtk.groom.topology.grid_strips`)."""
+    """Triangle strips, one per pair of rows of each grid.
+
+    As :func:`hairvtk.groom.topology.grid_strips` numbers them.
+    """
     return pv.CellArray.from_regular_cells(topology.grid_strips(n_grids, n_rows, n_cols))
 
 
@@ -159,7 +162,10 @@ def centerlines_mesh(groom) -> pv.PolyData:
 
 
 def shape_mesh(shape) -> pv.PolyData:
-    """A base :class:`~hairvtk.groom.shapes.Shape` as ``PolyData``; field data ``area`` and ``base``."""
+    """A base :class:`~hairvtk.groom.shapes.Shape` as ``PolyData``.
+
+    Its field data holds ``area`` and ``base``.
+    """
     return polydata(shape.points, faces=shape.faces.astype(np.int32), normals=shape.normals,
                     tcoords=shape.uv, field_data={"area": [shape.area], "base": [shape.kind]})
 
@@ -198,5 +204,6 @@ def tessellate(surface, resolution=(20, 20), *, cells: str = "quads") -> pv.Poly
     uu, vv = np.meshgrid(np.linspace(0, 1, n_u), np.linspace(0, 1, n_v), indexing="ij")
     kwargs = {"faces": grid_cells(1, n_u, n_v)} if cells == "quads" else {
         "strips": grid_strips(1, n_u, n_v)}
-    return polydata(surface.evaluate(u, v).reshape(-1, 3), normals=surface.normals(u, v).reshape(-1, 3),
+    return polydata(surface.evaluate(u, v).reshape(-1, 3),
+                    normals=surface.normals(u, v).reshape(-1, 3),
                     tcoords=np.column_stack([uu.ravel(), vv.ravel()]), **kwargs)
