@@ -94,7 +94,8 @@ def orbit(window, seconds):
 
     tags = [style.AddObserver("StartInteractionEvent", mark("start"), 10.0),
             style.AddObserver("EndInteractionEvent", mark("end"), 10.0),
-            pl.render_window.AddObserver("EndEvent", lambda *_: events.append(("frame", time.perf_counter())))]
+            pl.render_window.AddObserver(
+                "EndEvent", lambda *_: events.append(("frame", time.perf_counter())))]
     before = pl.camera.GetPosition()
     drag = subprocess.Popen(_drag_command(_window_id(pl.render_window), seconds))
     try:
@@ -295,14 +296,15 @@ def markdown(r) -> list:
     lines = [f"{what} in the real window, {r['window_size'][0]} x "
              f"{r['window_size'][1]} under Xvfb (llvmpipe), `lod=\"auto\"` when still; camera "
              f"dragged with xdotool, sliders released through their callbacks. Load average "
-             f"{r['load_average_before']:.1f} before, {r['load_average_after']:.1f} after (2 cores, "
-             f"shared).",
+             f"{r['load_average_before']:.1f} before, {r['load_average_after']:.1f} after "
+             f"(2 cores, shared).",
              "",
              "| window | frames/s moving | CPU s per moving frame | frames/s still | CPU s per "
              "still frame | full look after the mouse stops | new hair shown after a release | "
              "full detail after a release |",
              "|---|---|---|---|---|---|---|---|",
-             f"| before (still mesh while moving, regrow built in full) | {base['moving_fps']:.1f} | "
+             f"| before (still mesh while moving, regrow built in full) "
+             f"| {base['moving_fps']:.1f} | "
              f"{base['moving_cpu_per_frame_s']:.3f} | {base['still_fps']:.1f} | "
              f"{base['still_cpu_per_frame_s']:.3f} | {_seconds(base['release_to_still_s'])} | "
              f"{base['shown_s']:.2f} s | "
@@ -312,7 +314,8 @@ def markdown(r) -> list:
              f"{new['still_fps']:.1f} | {new['still_cpu_per_frame_s']:.3f} | "
              f"{_seconds(new['release_to_still_s'])} | {new['shown_s']:.2f} s "
              f"(worst {new['shown_max_s']:.2f} s) | {new['detail_s']:.2f} s |",
-             f"| **ratio** | **{r['moving_speedup']:.1f}x** | | | | | **{r['regrow_speedup']:.1f}x** | |",
+             f"| **ratio** | **{r['moving_speedup']:.1f}x** | | | | "
+             f"| **{r['regrow_speedup']:.1f}x** | |",
              "",
              "CPU seconds are this process's (VTK and llvmpipe's threads, not Xvfb's copy of "
              "the image), which do not grow with the other work on the machine: on two idle "

@@ -147,14 +147,17 @@ class Plan:
 
     @property
     def samples_along(self) -> np.ndarray:
+        """Samples kept along each strand, ``(n,)`` int: the length of its candidate."""
         return np.array([len(c) for c in self.candidates])[self.along]
 
     @property
     def samples_around(self) -> np.ndarray:
+        """Samples around each strand, ``(n,)`` int: its half-circle segments plus one."""
         return self.segments + 1
 
     @property
     def n_triangles(self) -> int:
+        """Triangles of the planned mesh, all strands together."""
         return int(np.sum(2 * (self.samples_along - 1) * self.segments))
 
 
@@ -163,7 +166,8 @@ def plan_samples(groom, window_size, camera, *, along_tolerance: float = ALONG_T
     """The per-strand sampling :func:`level_of_detail` uses for ``"auto"``."""
     width, height = check_window_size(window_size)
     view = as_view(camera)
-    along_tolerance = check_float(along_tolerance, "along_tolerance", minimum=0.0, strict_minimum=True)
+    along_tolerance = check_float(along_tolerance, "along_tolerance", minimum=0.0,
+                                  strict_minimum=True)
     around_pixels = check_float(around_pixels, "around_pixels", minimum=0.0, strict_minimum=True)
     ribbon_width = check_float(ribbon_width, "ribbon_width", minimum=0.0)
     spines = groom.spines
@@ -181,7 +185,8 @@ def plan_samples(groom, window_size, camera, *, along_tolerance: float = ALONG_T
         screen = view.project(block, (width, height))
         along[start:start + BLOCK], _ = _along_choice(screen, along_tolerance)
         in_front = view.depth(block) > 0
-        radius_px = np.where(in_front, radii[start:start + BLOCK] * view.pixels_per_unit(block, height),
+        radius_px = np.where(in_front,
+                             radii[start:start + BLOCK] * view.pixels_per_unit(block, height),
                              0.0)
         inside = np.all(np.abs(screen) <= half + radius_px[..., None] + 1.0, axis=-1) & in_front
         visible = inside.any(axis=1)
@@ -264,7 +269,10 @@ def _dot(x, y):
 
 
 def _along(bases, frames):
-    """``bases (2m, k) @ frames (n, k, 9)`` as a sparse product: each row's terms in order, no BLAS."""
+    """``bases (2m, k) @ frames (n, k, 9)`` as a sparse product.
+
+    Each row's terms are summed in order, without BLAS.
+    """
     from scipy.sparse import csr_array
 
     n, k, width = frames.shape
@@ -462,7 +470,8 @@ def auto_mesh(groom, window_size, camera, *, plan: Plan | None = None, cells: st
             first = point_start[strands[0]]
             if len(strands) == len(chunk):  # one layout: the chunk's slices are contiguous
                 where = slice(first, first + len(strands) * size)
-                slots = slice(index_start[strands[0]], index_start[strands[0]] + len(strands) * local.size)
+                slots = slice(index_start[strands[0]],
+                              index_start[strands[0]] + len(strands) * local.size)
             else:
                 where = (point_start[strands][:, None] + np.arange(size)).ravel()
                 slots = (index_start[strands][:, None] + np.arange(local.size)).ravel()
@@ -476,7 +485,8 @@ def auto_mesh(groom, window_size, camera, *, plan: Plan | None = None, cells: st
             tangents[where] = block_tangents.reshape(-1, 3)
             strand_id[where] = np.repeat(strands.astype(np.int32), size)
             s_values[where] = np.tile(u, len(strands) * n_v)
-            connectivity[slots] = (local[None, :] + point_start[strands][:, None].astype(dtype)).ravel()
+            connectivity[slots] = (local[None, :]
+                                   + point_start[strands][:, None].astype(dtype)).ravel()
     sizes = np.repeat(cell_sizes[order], cell_counts[order]).astype(dtype)
     offsets = np.zeros(len(sizes) + 1, dtype=dtype)
     np.cumsum(sizes, out=offsets[1:])
@@ -548,7 +558,8 @@ def lines_mesh(groom, window_size, camera):
         length = np.where(end_on[..., None], np.sqrt(_dot(side, side))[..., None], length)
         side = side / np.maximum(length, 1e-30)
         front = _cross(side, t)  # toward the camera, across the strand
-        half = (0.5 * width_px / view.pixels_per_unit(c[..., 0, :, :], window_size[1]))[:, None, :, None]
+        per_unit = view.pixels_per_unit(c[..., 0, :, :], window_size[1])
+        half = (0.5 * width_px / per_unit)[:, None, :, None]
         points[rows] = c + across * half * side
         normals[rows] = np.cos(edges)[None, :, None, None] * side \
             + np.sin(edges)[None, :, None, None] * front
