@@ -376,6 +376,7 @@ def test_the_window_and_pictures_show_it_up_through_vtk(tmp_path):
                 renderer.WorldToDisplay()
                 return np.array(renderer.GetDisplayPoint()[:2])  # VTK's display: y up
 
-            assert_points_up(display(focal + [0.0, step, 0.0]) - display(focal), f"margins {margins}")
+            assert_points_up(display(focal + [0.0, step, 0.0]) - display(focal),
+                             f"margins {margins}")
         finally:
             pl.close()

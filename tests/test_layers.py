@@ -98,7 +98,10 @@ def _lazy_modules(path: Path) -> set:
 
 
 def _owner(name: str):
-    """The hairvtk module a dotted name is, or is in (``hairvtk.groom.Groom``: ``hairvtk.groom``)."""
+    """The hairvtk module a dotted name is, or is in.
+
+    ``hairvtk.groom.Groom`` gives ``hairvtk.groom``.
+    """
     while name and name not in MODULES:
         name = name.rpartition(".")[0]
     return name or None

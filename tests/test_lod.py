@@ -68,7 +68,8 @@ def test_nearer_camera_gets_more_samples(groom, view):
     near = View(view.focal_point + 0.5 * (view.position - view.focal_point), view.focal_point,
                 view.up)
     fine = dict(ribbon_width=2.5, around_pixels=1.5)  # tubes from 2.5 px (default: close-ups)
-    far_plan, near_plan = plan_samples(groom, SIZE, view, **fine), plan_samples(groom, SIZE, near, **fine)
+    far_plan = plan_samples(groom, SIZE, view, **fine)
+    near_plan = plan_samples(groom, SIZE, near, **fine)
     along_far, around_far = far_plan.samples_along, far_plan.samples_around
     around_near = near_plan.samples_around
     assert np.array_equal(choose_samples(groom, SIZE, view)[0], along_far)

@@ -221,7 +221,8 @@ def test_an_error_in_a_shared_block_is_raised(monkeypatch):
 
 
 def test_modifiers_round_trip_through_json_and_presets(tmp_path):
-    params = HairParams(**SMALL, modifiers=[Curl(radius=2, frequency=0.1), {"type": "cut", "fraction": 0.5}])
+    params = HairParams(**SMALL, modifiers=[Curl(radius=2, frequency=0.1),
+                                            {"type": "cut", "fraction": 0.5}])
     assert params.modifiers[0] == {"type": "curl", "radius": 2.0, "frequency": 0.1, "start": 0.0}
     assert HairParams.from_json(params.to_json()) == params
     path = tmp_path / "mine.json"
@@ -237,7 +238,8 @@ def test_maps_give_per_strand_values(tmp_path):
     path = tmp_path / "half.png"
     io.imsave(path, image, check_contrast=False)
     params = HairParams(base="plane", clusters=16, strands_per_cluster=4, parts=4,
-                        modifiers=[{"type": "cut", "fraction": {"map": str(path), "min": 0.2, "max": 1.0}}])
+                        modifiers=[{"type": "cut",
+                                    "fraction": {"map": str(path), "min": 0.2, "max": 1.0}}])
     groom = grow(params)
     full = grow(params.replace(modifiers=[Cut(fraction=1.0)]))
     ratio = (np.linalg.norm(np.diff(groom.strands.as_array(), axis=1), axis=-1).sum(1)
@@ -268,11 +270,13 @@ def test_length_scale_base_and_the_size_warning():
 @pytest.mark.parametrize("modifiers, message", [
     ([{"type": "curl", "radius": -1}], r"modifiers\[0\]\.radius must be >= 0.0, got -1"),
     ([{"type": "curly"}], r"modifiers\[0\]\.type must be one of"),
-    ([{"type": "cut"}, {"type": "cut", "fractoin": 1}], r"modifiers\[1\]\.fractoin is not a parameter"),
+    ([{"type": "cut"}, {"type": "cut", "fractoin": 1}],
+     r"modifiers\[1\]\.fractoin is not a parameter"),
     ([{"type": "clump", "shape": "middle"}], r"modifiers\[0\]\.shape must be one of"),
     ([{"type": "gravity", "direction": [0, 0, 0]}], r"modifiers\[0\]\.direction must not be zero"),
     ([{"type": "curl", "radius": {"map": "missing.png"}}], r"modifiers\[0\]\.radius: map must be"),
-    ([{"type": "interpolate", "count": {"map": "x.png"}}], r"modifiers\[0\]\.count cannot be a map"),
+    ([{"type": "interpolate", "count": {"map": "x.png"}}],
+     r"modifiers\[0\]\.count cannot be a map"),
     ({"type": "curl"}, r"modifiers must be a list"),
     ([3], r"modifiers\[0\] must be a dict"),
 ])
@@ -312,7 +316,8 @@ def test_apply_modifiers_without_a_stack_changes_nothing():
 def test_the_window_has_a_slider_per_modifier_and_regrows_with_it(display, tmp_path):
     from hairvtk.view import interactive
 
-    params = HairParams(base="sphere", clusters=4, strands_per_cluster=5, parts=4, length_range=10.0,
+    params = HairParams(base="sphere", clusters=4, strands_per_cluster=5, parts=4,
+                        length_range=10.0,
                         modifiers=[Clump(tightness=0.5), Curl(radius=1.0, frequency=0.1)])
     pl = interactive(params, window_size=(640, 480), lod="full", screenshot_path=tmp_path / "w.png")
     try:

@@ -28,8 +28,8 @@ WHITE = np.array([255, 255, 255])
 
 @pytest.fixture(scope="module")
 def groom():
-    return grow(HairParams(base="sphere", clusters=6, strands_per_cluster=8, parts=5, base_size=40.0,
-                           length_range=12.0, rest_angle_range=12.0, seed=5))
+    return grow(HairParams(base="sphere", clusters=6, strands_per_cluster=8, parts=5,
+                           base_size=40.0, length_range=12.0, rest_angle_range=12.0, seed=5))
 
 
 def _hair(image):
@@ -102,7 +102,8 @@ def test_phong_keeps_a_single_colour_and_hair_gets_per_point_arrays(groom):
     pl = plotter(groom, window_size=SIZE, shading="phong")
     try:
         mesh = pl.actors['hair'].GetMapper().GetInput()
-        assert "HairColor" not in mesh.point_data.keys() and not pl.actors['hair'].mapper.GetScalarVisibility()
+        assert "HairColor" not in mesh.point_data.keys()
+        assert not pl.actors['hair'].mapper.GetScalarVisibility()
     finally:
         pl.close()
     pl = plotter(groom, window_size=SIZE)

@@ -94,7 +94,8 @@ def test_values_are_read_as_the_command_line_reads_them(app):
 def test_modifiers_present_get_controls():
     from hairvtk.view.web import HairApp
 
-    params = SMALL.replace(clusters=4, modifiers=({"type": "curl", "radius": 2.0, "frequency": 0.1},))
+    params = SMALL.replace(clusters=4,
+                           modifiers=({"type": "curl", "radius": 2.0, "frequency": 0.1},))
     app = HairApp(params, window_size=(160, 120))
     try:
         names = [c[0] for c in app.modifiers]
@@ -129,7 +130,8 @@ def test_a_hair_file_is_shown_not_regrown(tmp_path):
         assert app.values()["modifier_2_fraction"] == 0.4 and app.groom.n_strands == 30
         assert not np.array_equal(app.image(), image)
         assert not app.apply("modifier_2_fraction", 0) and "fraction" in app.message
-        assert not app.apply("modifier_2_fraction", "nan") and app.values()["modifier_2_fraction"] == 0.4
+        assert not app.apply("modifier_2_fraction", "nan")
+        assert app.values()["modifier_2_fraction"] == 0.4
     finally:
         app.close()
 
@@ -287,7 +289,8 @@ def test_every_address_warns_and_bad_addresses_are_refused():
     from hairvtk.cli import main
     from hairvtk.view.web import address_warning, check_address
 
-    assert "every address" in address_warning("0.0.0.0") and "every address" in address_warning("::")
+    assert "every address" in address_warning("0.0.0.0")
+    assert "every address" in address_warning("::")
     assert address_warning("127.0.0.1") is None and address_warning("localhost") is None
 
     with pytest.raises(ValueError, match="--port must be an integer between 1 and 65535, got 0"):
@@ -354,8 +357,8 @@ class Server:
         self.reader.start()
         if not self.ready.wait(60):
             self.stop()
-            raise RuntimeError(f"hairvtk serve did not start: {self.lines} "
-                               f"{self.process.stderr.read() if self.process.poll() is not None else ''}")
+            stderr = self.process.stderr.read() if self.process.poll() is not None else ""
+            raise RuntimeError(f"hairvtk serve did not start: {self.lines} {stderr}")
         self.url = printed_url(self.lines)  # with its token
         self.token = parse_qs(urlsplit(self.url).query).get("token", [None])[0]
 
@@ -539,7 +542,8 @@ def test_the_page_regrows_on_a_slider_and_shows_the_servers_render(own_server, b
 FRAME_OBSERVER = """
 window.hairFrames = [];
 new MutationObserver(() => window.hairFrames.push(performance.now()))
-    .observe(document.querySelector('#hair-view img'), {attributes: true, attributeFilter: ['src']});
+    .observe(document.querySelector('#hair-view img'),
+             {attributes: true, attributeFilter: ['src']});
 """
 
 
@@ -558,7 +562,8 @@ def test_the_page_streams_pictures_while_the_camera_turns(server, browser):
         chain = chain.move_by_offset(3, 0)
     chain.perform()  # the button still down
     during = len(browser.execute_script("return window.hairFrames"))
-    natural = "const i = document.querySelector('#hair-view img'); return [i.naturalWidth, i.naturalHeight];"
+    natural = ("const i = document.querySelector('#hair-view img'); "
+               "return [i.naturalWidth, i.naturalHeight];")
     moving_size = browser.execute_script(natural)
     ActionChains(browser).release().perform()
     # before: none until the release (the server drew each step unseen, and trame-vtk sent a
@@ -566,9 +571,11 @@ def test_the_page_streams_pictures_while_the_camera_turns(server, browser):
     assert during >= 3, during
     # the drag went through orbit.js (its own element over the view), at MOVING_RATIO, and
     # the still picture after the release is full size again
-    assert browser.execute_script("return document.querySelector('#hair-orbit').dataset.hairOrbit") == "on"
+    orbit = "return document.querySelector('#hair-orbit').dataset.hairOrbit"
+    assert browser.execute_script(orbit) == "on"
     # and the pictures came as ArrayBuffers, not Blobs (orbit.js switched trame's socket)
-    assert browser.execute_script("return document.documentElement.dataset.hairSocket") == "arraybuffer"
+    socket_kind = "return document.documentElement.dataset.hairSocket"
+    assert browser.execute_script(socket_kind) == "arraybuffer"
     assert moving_size == [round(MOVING_RATIO * n) for n in VIEW_SIZE], moving_size
     _wait(lambda: browser.execute_script(natural) == list(VIEW_SIZE) or None, 30,
           "the full-size still picture after the release")
@@ -640,8 +647,10 @@ def test_the_page_for_a_hair_file_has_the_modifier_sliders_and_cuts_at_once(tmp_
                  for e in browser.find_elements(By.CSS_SELECTOR, "label[id^='slider-modifier_']")}
         numbers = {name: text.split()[-1] for name, text in shown.items()}
         assert len(numbers) >= 5 and all(
-            len(n.replace(".", "").replace("-", "").lstrip("0")) <= 3 for n in numbers.values()), shown
-        assert float(numbers["slider-modifier_2_fraction"]) == float(f"{value:.3g}"), (numbers, value)
+            len(n.replace(".", "").replace("-", "").lstrip("0")) <= 3
+            for n in numbers.values()), shown
+        assert float(numbers["slider-modifier_2_fraction"]) == float(f"{value:.3g}"), (
+            numbers, value)
         after = _settled_image(browser, unlike=before)
         assert _hair(after).mean() < _hair(before).mean()  # shorter hair, less of it
         assert browser.find_element(By.ID, "hair-status").text.startswith("200 strands")

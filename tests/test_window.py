@@ -119,7 +119,8 @@ def test_releasing_a_slider_regrows_with_its_value(window, name, value, check):
     assert window.view.mesh.n_cells == window.view.groom.n_strands
     _settle(window)
     assert window.view.mesh.n_points == window.view.groom.surface.n_points
-    assert window.view.hair_actor.GetVisibility() and not window.pl.actors["hair_moving"].GetVisibility()
+    assert window.view.hair_actor.GetVisibility()
+    assert not window.pl.actors["hair_moving"].GetVisibility()
     assert f"{window.view.groom.n_strands:,} strands" in window.status()
 
 
@@ -169,7 +170,8 @@ def test_the_base_is_a_radio_choice(window):
     states = {b: window.checkboxes[b].GetRepresentation().GetState()
               for b in ("plane", "sphere", "torus")}
     assert states == {"plane": 0, "sphere": 1, "torus": 0}
-    assert np.allclose(np.linalg.norm(window.view.groom.roots, axis=1), window.view.groom.shape.size, rtol=1e-3)
+    assert np.allclose(np.linalg.norm(window.view.groom.roots, axis=1),
+                       window.view.groom.shape.size, rtol=1e-3)
     _click(window.checkboxes["sphere"], False)  # clicking the chosen base keeps it
     assert window.scene.params.base == "sphere"
     assert window.checkboxes["sphere"].GetRepresentation().GetState() == 1
