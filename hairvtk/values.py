@@ -653,8 +653,7 @@ def check_memory(params: HairParams, *, output: str = "tubes") -> int:
             f"{option_name(field)} {getattr(params, field)} makes the groom too large: "
             f"{params.n_strands} strands (--clusters {params.clusters} x --strands-per-cluster "
             f"{params.strands_per_cluster}) of {params.parts} parts{made} need about "
-            f"{_gib(need)}, over "
-            f"the memory limit of {_gib(limit)}"
+            f"{_gib(need)}, over the memory limit of {_gib(limit)}"
             f"{' (half the available memory)' if params.max_memory is None else ''}; lower "
             f"{option_name(field)}, or raise the limit with --max-memory BYTES "
             f"(e.g. --max-memory {max(1, int(need / 2**30) + 1)}G)") from None
