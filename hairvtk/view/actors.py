@@ -198,8 +198,9 @@ def hair_actor(pl, mesh, *, lod, color_by=None, wireframe=False, line_scale=1.0,
 
 
 def colormap_actor(pl, mesh, *, lod, color_by, wireframe=False, line_scale=1.0):
-    """The hair (:data:`HAIR_ACTOR`) coloured by point array ``color_by`` through a colormap
-    (:data:`COLORMAPS`), under Phong lighting; ``s`` with a scalar bar.
+    """The hair (:data:`HAIR_ACTOR`) coloured by point array ``color_by`` through a colormap.
+
+    The colormaps are :data:`COLORMAPS`, under Phong lighting; ``s`` with a scalar bar.
 
     Parameters
     ----------
@@ -242,8 +243,10 @@ def colormap_actor(pl, mesh, *, lod, color_by, wireframe=False, line_scale=1.0):
 
 
 def base_actor(pl, groom, look=None, *, density=None):
-    """The base (:data:`BASE_ACTOR`), in the look's base colour, darkened under the hair for
-    hair shading with the groom's occlusion (the scalp takes the roots' colour there).
+    """The base (:data:`BASE_ACTOR`), in the look's base colour.
+
+    Darkened under the hair for hair shading with the groom's occlusion (the scalp takes the
+    roots' colour there).
 
     Parameters
     ----------
@@ -279,9 +282,10 @@ def base_actor(pl, groom, look=None, *, density=None):
 
 
 def moving_actor(pl, mesh, groom, look):
-    """Add the ``"moving"`` level ``mesh`` (:func:`hairvtk.mesh.lod.moving_mesh`) as
-    :data:`MOVING_ACTOR`, hidden, one pixel wide, every point in the hair's own root-to-tip
-    colour and per-strand variation.
+    """Add the ``"moving"`` level ``mesh`` as :data:`MOVING_ACTOR`, hidden, one pixel wide.
+
+    ``mesh`` is :func:`hairvtk.mesh.lod.moving_mesh`'s; every point is in the hair's own
+    root-to-tip colour and per-strand variation.
 
     Parameters
     ----------
@@ -308,7 +312,7 @@ def moving_actor(pl, mesh, groom, look):
 
 
 def enable_ssao(pl, groom) -> None:
-    """pyvista's screen-space ambient occlusion (:data:`SSAO`), scaled to the groom's size.
+    """Turn on pyvista's screen-space ambient occlusion (:data:`SSAO`), scaled to the groom.
 
     Parameters
     ----------

@@ -1,4 +1,6 @@
-"""An :class:`~hairvtk.groom.dynamics.Animation` as pictures: video files, and playing in a notebook.
+"""An :class:`~hairvtk.groom.dynamics.Animation` as pictures.
+
+Video files, and playing in a notebook.
 
 Every frame is drawn off-screen through one :class:`~hairvtk.view.scene.Scene`
 of the animation (the look and the level of detail of every other picture),
@@ -50,7 +52,10 @@ def _scene(groom, *, window_size, look, camera, lod):
 
 
 def fixed_camera(animation, *, window_size=VIDEO_SIZE, camera=None, look=None, lod=LOD):
-    """The camera of frame 0 (framing it, or ``camera`` resolved on it): a :class:`~hairvtk.mesh.camera.View`."""
+    """The camera of frame 0, a :class:`~hairvtk.mesh.camera.View`.
+
+    It frames frame 0, or is ``camera`` resolved on it.
+    """
     return _scene(animation.rest, window_size=window_size, look=look, camera=camera,
                   lod=lod).view()
 

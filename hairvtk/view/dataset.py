@@ -1,5 +1,6 @@
-"""Datasets for strand reconstruction: views of a groom with COLMAP cameras, masks, depth and
-orientation maps (``hairvtk dataset``).
+"""Datasets for strand reconstruction (``hairvtk dataset``).
+
+Views of a groom with COLMAP cameras, masks, depth and orientation maps.
 
 Multi-view strand reconstruction (NeuralHaircut, GaussianHaircut, Hair-GS) trains on images
 with known cameras, hair masks and 2D orientation maps. :func:`write_dataset` makes them
@@ -77,8 +78,9 @@ CODE_SCALE = 2
 
 def sphere_views(center, radius: float, n_views: int, *, rng, window_size,
                  view_angle: float = VIEW_ANGLE, fill: float = FILL) -> list[View]:
-    """``n_views`` cameras on a sphere around ``center``, looking at it, their directions drawn
-    by ``rng``.
+    """``n_views`` cameras on a sphere around ``center``, looking at it.
+
+    Their directions are drawn by ``rng``.
 
     Parameters
     ----------
@@ -334,8 +336,9 @@ def zbuffer_depth(plotter) -> np.ndarray:
 
 
 def orientation_image(angles, mask) -> np.ndarray:
-    """Angles as NeuralHaircut's orientation map: ``round(theta / pi * 180) mod 180``, 0 off
-    ``mask``.
+    """Angles as NeuralHaircut's orientation map.
+
+    ``round(theta / pi * 180) mod 180``, 0 off ``mask``.
 
     Parameters
     ----------
@@ -605,8 +608,9 @@ def _manifest(groom, options, names, views, intrinsics, center, radius, distance
 
 
 class _Renders:
-    """The two plotters of a dataset: the scene's colour picture and the code pass (at
-    :data:`CODE_SCALE` times the size, reduced by :func:`reduce_code`).
+    """The two plotters of a dataset: the scene's colour picture and the code pass.
+
+    The code pass is :data:`CODE_SCALE` times the size, reduced by :func:`reduce_code`.
     """
 
     def __init__(self, groom, base, size, look, first):

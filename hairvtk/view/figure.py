@@ -48,10 +48,11 @@ def plotter(groom, *, off_screen: bool = True, window_size=(1024, 768), color_by
     show_base : bool, default: True
     lod : {"full", "auto", "lines"}, default: "full"
         See :mod:`hairvtk.mesh.lod`; ``"auto"`` is tessellated for this camera and size.
-    camera : None, str, (azimuth, elevation, zoom), path, pyvista.Camera or [position, focal_point, view_up]
+    camera : None, str, (azimuth, elevation, zoom), path, pyvista.Camera or list
         ``None`` frames the groom; a name from :data:`hairvtk.view.camera.VIEWS`
         frames it from there; three numbers orbit the framing camera (degrees,
-        degrees, zoom factor); a ``.json`` camera file (:mod:`hairvtk.view.camera`).
+        degrees, zoom factor); a ``.json`` camera file (:mod:`hairvtk.view.camera`);
+        a pyvista camera or ``[position, focal_point, view_up]``.
     background : colour, default: "white"
     anti_aliasing : bool, default: True
         Super-sampling (SSAA) off-screen, FXAA in a window.
@@ -112,7 +113,9 @@ def render(groom, filename=None, *, window_size=(1024, 768), color_by=None, wire
     filename : str or Path, optional
         Write the picture there as PNG (atomically), with the parameters as
         ``hairvtk:params`` text metadata (and the look and camera used).
-    window_size, color_by, wireframe, show_base, lod, background, camera, color, tip_color, color_spread, base_color, shading, occlusion, look
+    window_size, color_by, wireframe, show_base, lod, background, camera
+        As for :func:`plotter`.
+    color, tip_color, color_spread, base_color, shading, occlusion, look
         As for :func:`plotter`.
     engine : {"vtk", "mitsuba"}, default: "vtk"
         ``"mitsuba"``: the same scene path-traced with Chiang et al.'s hair BSDF

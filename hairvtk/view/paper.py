@@ -48,10 +48,12 @@ class Figure:
 
     @property
     def file(self) -> str:
+        """The figure's PNG file name, ``<name>.png``."""
         return f"{self.name}.png"
 
     @property
     def seed(self):
+        """The seed of the figure's parameters, ``None`` without parameters."""
         return None if self.params is None else self.params.seed
 
 
@@ -347,7 +349,10 @@ def code_hash() -> str:
 
 
 def inputs_hash(figure: Figure, window_size, code: str, view=None) -> str:
-    """Hash of everything a figure depends on: caption, parameters, window size, look, camera, code."""
+    """Hash of everything a figure depends on.
+
+    Its caption, parameters, window size, look, camera and code.
+    """
     from .camera import camera_dict
 
     view = _view(view)

@@ -1,13 +1,14 @@
-"""Hair that moves in the window: an :class:`~hairvtk.groom.dynamics.Animation` played, or a
-simulation run live.
+"""Hair that moves in the window.
+
+An :class:`~hairvtk.groom.dynamics.Animation` played, or a simulation run live.
 
 The window draws the scene (:class:`~hairvtk.view.scene.Scene` of the
 animation or simulation: base, look, camera), through a
 :class:`~hairvtk.view.scene_view.SceneView`, and, while the hair moves, every
 strand's centreline (at most 8 of its spine samples, ends included, as the
 window's moving mesh: on the curves the still picture draws, so nothing jumps
-when play starts) as one polyline actor whose points are overwritten in place each frame (one array
-copy and a ``Modified``, no new actors): 5,000 strands from 100 simulated
+when play starts) as one polyline actor whose points are overwritten in place
+each frame (one array copy and a ``Modified``, no new actors): 5,000 strands from 100 simulated
 guides keep well over 10 frames a second in software rendering
 (``scripts/bench_dynamics.py``). When paused, the current frame is drawn at
 the scene's level of detail. Controls: *play* (a checkbox), for an animation
@@ -32,9 +33,10 @@ PLAYER_ACTOR = "hair_playing"
 
 
 def _along(groom):
-    """Where the moving lines sample every strand's centreline: the samples of the
-    ``"moving"`` level of detail (:func:`hairvtk.mesh.lod.moving_samples`), on the
-    centrelines the still picture draws.
+    """Where the moving lines sample every strand's centreline.
+
+    The samples of the ``"moving"`` level of detail (:func:`hairvtk.mesh.lod.moving_samples`),
+    on the centrelines the still picture draws.
     """
     from ..groom.tubes import along_parameters
     from ..mesh.lod import moving_samples
@@ -124,8 +126,10 @@ class Player:
         return self.scene.frame
 
     def set(self, name, value) -> bool:
-        """Set the scene's control ``name`` (:meth:`hairvtk.view.scene.Scene.set`: ``time``,
-        ``wind_x``, ``wind_z``, ``gravity``) and show the frame it makes.
+        """Set the scene's control ``name`` and show the frame it makes.
+
+        The controls of :meth:`hairvtk.view.scene.Scene.set`: ``time``, ``wind_x``,
+        ``wind_z``, ``gravity``.
 
         Parameters
         ----------
@@ -295,6 +299,7 @@ class Player:
         return callback
 
     def close(self):
+        """Stop playing and close the plotter."""
         self._stop_timer()
         self.pl.close()
 

@@ -73,7 +73,8 @@ def fragment_lighting() -> str:
         lines += [
             f"  hairL = {_vec(direction, unit=True)};",
             "  hairTL = dot(hairT, hairL);",
-            f"  hairWrap = clamp((dot(hairN, hairL) + {m['wrap']}) / (1.0 + {m['wrap']}), 0.0, 1.0);",
+            f"  hairWrap = clamp((dot(hairN, hairL) + {m['wrap']}) / (1.0 + {m['wrap']}),"
+            " 0.0, 1.0);",
             "  hairH = normalize(hairL + hairV);",
             f"  hairS = {m['specular1']} * pow(sqrt(max(0.0, 1.0 - pow(dot(hairT1, hairH), 2.0))), "
             f"{m['power1']});",
@@ -87,8 +88,10 @@ def fragment_lighting() -> str:
 
 
 def apply_hair_shader(actor) -> None:
-    """Give ``actor`` (a ``vtkPolyDataMapper``'s, whose input has :data:`TANGENTS` and
-    :data:`OCCLUSION` point arrays) the hair shading of the module text.
+    """Give ``actor`` the hair shading of the module text.
+
+    ``actor`` is a ``vtkPolyDataMapper``'s, whose input has :data:`TANGENTS` and
+    :data:`OCCLUSION` point arrays.
     """
     mapper = actor.GetMapper()
     mapper.MapDataArrayToVertexAttribute("hairTangentMC", TANGENTS, 0, -1)
@@ -101,13 +104,15 @@ def apply_hair_shader(actor) -> None:
         "in float hairOcclusionMC;\nout float hairOcclusionVCVSOutput;\n", False)
     sp.AddVertexShaderReplacement(
         "//VTK::Normal::Impl", True,
-        "//VTK::Normal::Impl\n  hairTangentVCVSOutput = (MCVCMatrix * vec4(hairTangentMC, 0.0)).xyz;\n"
+        "//VTK::Normal::Impl\n"
+        "  hairTangentVCVSOutput = (MCVCMatrix * vec4(hairTangentMC, 0.0)).xyz;\n"
         "  hairOcclusionVCVSOutput = hairOcclusionMC;\n", False)
     # lines wider than a pixel go through VTK's geometry shader: pass both through it
     sp.AddGeometryShaderReplacement(
         "void main()", False,
         "in vec3 hairTangentVCVSOutput[];\nout vec3 hairTangentVCGSOutput;\n"
-        "in float hairOcclusionVCVSOutput[];\nout float hairOcclusionVCGSOutput;\nvoid main()", False)
+        "in float hairOcclusionVCVSOutput[];\nout float hairOcclusionVCGSOutput;\n"
+        "void main()", False)
     sp.AddGeometryShaderReplacement(
         "vertexVCGSOutput = vertexVCVSOutput[i];", False,
         "vertexVCGSOutput = vertexVCVSOutput[i];\n"

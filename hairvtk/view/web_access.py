@@ -42,15 +42,17 @@ def make_token() -> str:
 
 
 def cookie_name(port: int) -> str:
-    """The name of the cookie holding the token of the server on ``port`` (cookies do not
-    tell ports apart: two servers of one machine each keep their own).
+    """The name of the cookie holding the token of the server on ``port``.
+
+    Cookies do not tell ports apart: two servers of one machine each keep their own.
     """
     return f"hairvtk-token-{port}"
 
 
 def is_loopback(host) -> bool:
-    """Whether ``host`` (an address or a name, IPv6 with or without brackets) is this
-    machine's loopback: ``localhost``, 127.0.0.0/8 or ``::1``.
+    """Whether ``host`` is this machine's loopback: ``localhost``, 127.0.0.0/8 or ``::1``.
+
+    ``host`` is an address or a name, IPv6 with or without brackets.
 
     Examples
     --------

@@ -240,8 +240,9 @@ class Window:
 
     @property
     def stale(self) -> bool:
-        """Whether the still mesh is out of date
-        (:meth:`hairvtk.view.scene_view.SceneView.stale`).
+        """Whether the still mesh is out of date.
+
+        As :meth:`hairvtk.view.scene_view.SceneView.stale` tells.
         """
         return self.view.stale()
 
@@ -532,9 +533,9 @@ def _add_controls(pl, state, scene):
                       for base in BASES]
         for row, (name, value, callback, label) in enumerate(reversed(boxes)):
             y = 12 + gap * row
-            widget = pl.add_checkbox_button_widget(callback, value=value, position=(x, y), size=size,
-                                                   border_size=3, color_on="#7b4a2a",
-                                                   color_off="#dddddd")
+            widget = pl.add_checkbox_button_widget(callback, value=value, position=(x, y),
+                                                   size=size, border_size=3,
+                                                   color_on="#7b4a2a", color_off="#dddddd")
             state.checkboxes[name] = widget
             pl.add_text(label, position=(x + size + 10, y + 3), font_size=10, color="black",
                         name=f"label_{name}")
