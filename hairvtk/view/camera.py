@@ -131,7 +131,8 @@ def groom_up(groom) -> np.ndarray:
     return np.asarray(up_axis(groom), dtype=float)
 
 
-def default_camera(groom, window_size, view: str | None = None, *, left_margin: float = 0.0) -> View:
+def default_camera(groom, window_size, view: str | None = None, *,
+                   left_margin: float = 0.0) -> View:
     """The camera that frames ``groom``, from ``view`` (default: :data:`DEFAULT_VIEWS`).
 
     The default view's direction is in the base's own frame (``shape.axes``:
@@ -175,7 +176,8 @@ def default_camera(groom, window_size, view: str | None = None, *, left_margin: 
         points.append(np.asarray(groom.shape.points, dtype=float).reshape(-1, 3))
     points = np.concatenate(points)
     width, height = check_window_size(window_size)
-    framed = frame_view(points, direction, up, (max(16, round(width * (1.0 - left_margin))), height))
+    framed = frame_view(points, direction, up,
+                        (max(16, round(width * (1.0 - left_margin))), height))
     if left_margin:
         framed = dataclasses.replace(framed, window_center=(-left_margin, 0.0))
     return framed
@@ -184,7 +186,8 @@ def default_camera(groom, window_size, view: str | None = None, *, left_margin: 
 def _up_across(up, direction, fallback):
     """``up``, unless the view looks along it (within a degree): then ``fallback``."""
     up, direction = np.asarray(up, dtype=float), np.asarray(direction, dtype=float)
-    sine = np.linalg.norm(np.cross(up, direction)) / (np.linalg.norm(up) * np.linalg.norm(direction))
+    sine = (np.linalg.norm(np.cross(up, direction))
+            / (np.linalg.norm(up) * np.linalg.norm(direction)))
     return up if sine > math.sin(math.radians(1.0)) else np.asarray(fallback, dtype=float)
 
 
@@ -235,7 +238,10 @@ def orbit(view: View, azimuth: float = 0.0, elevation: float = 0.0, zoom: float 
 
 
 def load_camera(path) -> View:
-    """A :class:`View` from a camera JSON file (keys :data:`CAMERA_KEYS`); errors name the file and key."""
+    """A :class:`View` from a camera JSON file (keys :data:`CAMERA_KEYS`).
+
+    Errors name the file and the key.
+    """
     from .._checks import check_array, check_float
 
     path = Path(path)
@@ -309,7 +315,8 @@ def check_camera(camera):
     """
     if camera is None or isinstance(camera, View) or hasattr(camera, "GetPosition"):
         return camera
-    if isinstance(camera, os.PathLike) or (isinstance(camera, str) and camera.lower().endswith(".json")):
+    if isinstance(camera, os.PathLike) or (isinstance(camera, str)
+                                           and camera.lower().endswith(".json")):
         return load_camera(camera)
     if isinstance(camera, str):
         if camera not in VIEWS:

@@ -103,6 +103,22 @@ class PbrError(ParamError):
 
 
 def check_engine(engine) -> str:
+    """The renderer ``engine``, one of :data:`ENGINES`.
+
+    Parameters
+    ----------
+    engine : str
+
+    Returns
+    -------
+    str
+        ``engine`` itself.
+
+    Raises
+    ------
+    ValueError
+        ``engine`` is not one of :data:`ENGINES`.
+    """
     if engine not in ENGINES:
         raise ValueError(f"engine must be one of {', '.join(ENGINES)}, got {engine!r}")
     return engine
@@ -223,7 +239,7 @@ def choose_variant(variant=None, *, quiet: bool = False) -> str:
 
 
 def srgb_to_linear(rgb) -> np.ndarray:
-    """sRGB values in [0, 1] -> linear RGB (IEC 61966-2-1)."""
+    """Linear RGB of sRGB values in [0, 1] (IEC 61966-2-1)."""
     rgb = np.asarray(rgb, dtype=np.float64)
     return np.where(rgb <= 0.04045, rgb / 12.92, ((rgb + 0.055) / 1.055) ** 2.4)
 
@@ -255,9 +271,9 @@ def melanin_from_color(rgb, *, melanin=None) -> np.ndarray:
     al. 2016), and the non-negative eumelanin and pheomelanin concentrations
     whose absorption (:data:`EUMELANIN_SIGMA_A`, :data:`PHEOMELANIN_SIGMA_A`) is
     nearest to it in the least-squares sense are taken (two unknowns, three
-    equations), then scaled by :data:`MELANIN_SCALE`. ``melanin`` replaces their sum and keeps the colour's share of
-    pheomelanin (its redness). For scale: blond about 0.3, brown 1.3, black 8
-    (pbrt's examples).
+    equations), then scaled by :data:`MELANIN_SCALE`. ``melanin`` replaces their
+    sum and keeps the colour's share of pheomelanin (its redness). For scale:
+    blond about 0.3, brown 1.3, black 8 (pbrt's examples).
 
     Examples
     --------
@@ -289,10 +305,11 @@ def melanin_from_color(rgb, *, melanin=None) -> np.ndarray:
 
 
 def groom_melanin(groom, look, *, melanin=None) -> np.ndarray:
-    """Eumelanin and pheomelanin ``(2,)`` of the groom's hair: the colours of its strands in
-    the look (:func:`hairvtk.view.look.groom_sample_colors`: root, tip and per-strand
-    spread, or a file's own colours), averaged in linear RGB, through
-    :func:`melanin_from_color`.
+    """Eumelanin and pheomelanin ``(2,)`` of the groom's hair.
+
+    The colours of its strands in the look (:func:`hairvtk.view.look.groom_sample_colors`:
+    root, tip and per-strand spread, or a file's own colours), averaged in linear RGB,
+    through :func:`melanin_from_color`.
     """
     from .look import groom_look, groom_sample_colors
 
@@ -316,7 +333,10 @@ def _decimals(radii) -> int:
 
 
 def write_curves(path, points, radii, counts) -> Path:
-    """A Mitsuba curve file: one control point ``x y z radius`` a line, a blank line between curves."""
+    """A Mitsuba curve file.
+
+    One control point ``x y z radius`` a line, a blank line between curves.
+    """
     from ..io._text import BLOCK_ROWS, format_rows
 
     points = np.asarray(points, dtype=np.float64).reshape(-1, 3)

@@ -59,8 +59,10 @@ def new_plotter(*, off_screen: bool, window_size, serial: bool = False):
 
 
 def supersampled(pl) -> bool:
-    """Whether ``pl`` draws through VTK's SSAA pass (a frame :data:`SSAA_SCALE` times as wide
-    and tall as its window), as pyvista's ``enable_anti_aliasing("ssaa")`` sets it up.
+    """Whether ``pl`` draws through VTK's SSAA pass.
+
+    A frame :data:`SSAA_SCALE` times as wide and tall as its window, as pyvista's
+    ``enable_anti_aliasing("ssaa")`` sets it up.
 
     Parameters
     ----------
@@ -75,8 +77,9 @@ def supersampled(pl) -> bool:
 
 
 def _supersampled_limit(limit: int) -> int:
-    """The largest window side whose SSAA frame (``int(side * sqrt(5))``, VTK's
-    ``vtkSSAAPass``) is at most ``limit`` pixels.
+    """The largest window side whose SSAA frame is at most ``limit`` pixels.
+
+    The frame is ``int(side * sqrt(5))`` wide, as VTK's ``vtkSSAAPass`` makes it.
     """
     side = int(limit / SSAA_SCALE)
     while int((side + 1) * SSAA_SCALE) <= limit:
@@ -158,10 +161,12 @@ def tile_layout(size, limit, *, margin: int = TILE_MARGIN):
 
 
 def _frame_tile(camera, saved, size, corner, frame) -> None:
-    """Set ``camera`` to draw the part of the whole picture (``size``, seen through the camera
-    state ``saved``) that a ``frame`` with its top-left corner at picture pixel ``corner``
-    covers: the same projection, a smaller window onto it (vtkCamera's view angle or
-    parallel scale and its window centre).
+    """Set ``camera`` to draw one tile of the whole picture.
+
+    The part of the whole picture (``size``, seen through the camera state ``saved``) that
+    a ``frame`` with its top-left corner at picture pixel ``corner`` covers: the same
+    projection, a smaller window onto it (vtkCamera's view angle or parallel scale and its
+    window centre).
     """
     view_angle, (center_x, center_y), parallel_scale, horizontal = saved
     width, height = size
@@ -194,8 +199,10 @@ _PIXELS, _NORMALIZED = (0, 2), (1, 3)
 
 
 def _actors_2d(renderer):
-    """Every 2-D actor's position coordinates (vtkCoordinate) and their values, to move and
-    restore (a scalar bar: its place in the whole picture, not in every tile).
+    """Every 2-D actor's position coordinates (vtkCoordinate) and their values.
+
+    To move and restore them (a scalar bar: its place in the whole picture, not in every
+    tile).
     """
     kept = []
     props = renderer.GetViewProps()
@@ -322,8 +329,10 @@ def _one_colour(image) -> bool:
 
 
 def hair_in_view(groom, view, window_size) -> bool:
-    """Whether any point of the groom's centrelines lies in front of ``view`` and inside a
-    picture of ``window_size`` (:meth:`hairvtk.mesh.camera.View.project`).
+    """Whether any point of the groom's centrelines is seen by ``view``.
+
+    In front of it and inside a picture of ``window_size``
+    (:meth:`hairvtk.mesh.camera.View.project`).
 
     Parameters
     ----------
@@ -386,8 +395,10 @@ def check_picture(image, groom, view, window_size, *, engine: str, reason=None) 
 
 
 def png_metadata(params_json: str, window_size, **options) -> dict:
-    """hairvtk's PNG text metadata: the groom's description, the size, the software, and
-    ``options`` (each as ``hairvtk:<key>``, its ``str``).
+    """The PNG text metadata of a hairvtk picture.
+
+    The groom's description, the size, the software, and ``options`` (each as
+    ``hairvtk:<key>``, its ``str``).
 
     Parameters
     ----------

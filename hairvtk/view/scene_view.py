@@ -39,8 +39,9 @@ from .scene import framing_camera
 
 
 def camera_key(camera) -> tuple:
-    """What a level of detail depends on of a ``pyvista.Camera``: its position, focal point,
-    up and view angle.
+    """What a level of detail depends on of a ``pyvista.Camera``.
+
+    Its position, focal point, up and view angle.
 
     Parameters
     ----------
@@ -177,8 +178,10 @@ class SceneView:
             self.base_actor = None
 
     def draw(self, view=None) -> None:
-        """The still scene: the hair at the scene's ``lod`` for ``view`` (default: the
-        plotter's camera) and the base; the moving hair hidden.
+        """Draw the still scene; the moving hair hidden.
+
+        The hair at the scene's ``lod`` for ``view`` (default: the plotter's camera) and the
+        base.
 
         Parameters
         ----------
@@ -215,8 +218,9 @@ class SceneView:
         apply_camera(self.plotter, self.camera)
 
     def stale(self) -> bool:
-        """Whether the still mesh is out of date (another groom, look, wireframe or colouring;
-        for ``lod="auto"``, another camera).
+        """Whether the still mesh is out of date.
+
+        Another groom, look, wireframe or colouring; for ``lod="auto"``, another camera.
 
         Returns
         -------
@@ -247,8 +251,9 @@ class SceneView:
         return self._moving[1]
 
     def show_moving(self) -> None:
-        """Draw the moving hair instead of the still (the camera moves, or a new groom waits
-        for its still mesh).
+        """Draw the moving hair instead of the still.
+
+        The camera moves, or a new groom waits for its still mesh.
         """
         scene, pl = self.scene, self.plotter
         if scene.reframes != self._reframes:
@@ -302,8 +307,9 @@ class SceneView:
     # -- pictures
 
     def screenshot(self) -> np.ndarray:
-        """The plotter's picture, checked against the groom drawn
-        (:func:`hairvtk.view.pictures.screenshot`).
+        """The plotter's picture, checked against the groom drawn.
+
+        As :func:`hairvtk.view.pictures.screenshot` checks it.
 
         Returns
         -------
@@ -317,8 +323,9 @@ class SceneView:
 
 
 def still_picture(scene, filename=None, *, anti_aliasing: bool = True) -> np.ndarray:
-    """An off-screen picture of ``scene``; written as PNG to ``filename`` (atomically, with the
-    groom's description, look and camera as text metadata).
+    """An off-screen picture of ``scene``, written as PNG to ``filename``.
+
+    Written atomically, with the groom's description, look and camera as text metadata.
 
     Parameters
     ----------

@@ -43,19 +43,22 @@ class AnimationApp:
 
     @property
     def live(self) -> bool:
+        """Whether the hair is a live simulation, not an animation."""
         return self.player.simulation is not None
 
     def controls(self) -> dict:
-        """``{name: (low, high)}`` of the sliders the page offers: the scene's sliders of hair
-        that moves (an animation's ``time``; a live simulation's ``wind_x``, ``wind_z``,
-        ``gravity``).
+        """``{name: (low, high)}`` of the sliders the page offers.
+
+        The scene's sliders of hair that moves (an animation's ``time``; a live simulation's
+        ``wind_x``, ``wind_z``, ``gravity``).
         """
         return {c.name: (c.low, c.high) for c in self.player.scene.motion_controls()
                 if c.kind == "slider"}
 
     def apply(self, name, value) -> bool:
-        """Set ``name`` (``playing``, a slider) from a client's value; a bad one is refused in
-        one line (:attr:`message`) and changes nothing.
+        """Set ``name`` (``playing``, a slider) from a client's value.
+
+        A bad one is refused in one line (:attr:`message`) and changes nothing.
         """
         try:
             self._apply(name, value)
@@ -81,6 +84,13 @@ class AnimationApp:
             self.player.still()
 
     def values(self) -> dict:
+        """The page's state: ``playing``, ``error``, ``status`` and the sliders' values.
+
+        Returns
+        -------
+        dict
+            Name -> value, the sliders' as the scene holds them.
+        """
         player = self.player
         shown = player.scene.values()
         values = {"playing": player.playing, "error": self.message,
@@ -89,6 +99,7 @@ class AnimationApp:
         return values
 
     def close(self):
+        """Close the player and its plotter."""
         self.player.close()
 
 
