@@ -1,5 +1,4 @@
-"""What is shown: the groom (or its parameters, or hair that moves), the look, the camera, the
-level of detail and the controls that apply. A model, with no toolkit in it.
+"""What is shown (groom, look, camera, level of detail, controls): a model, no toolkit in it.
 
 A :class:`Scene` is made from a :class:`~hairvtk.Groom`, a
 :class:`~hairvtk.HairParams` (grown), a hair file's path (read with
@@ -130,8 +129,9 @@ def as_source(source):
 
 
 def framing_camera(groom, window_size, view=None, *, margins=(0.0, 0.0)):
-    """:func:`~hairvtk.view.camera.default_camera` framing ``groom`` between ``margins``
-    (fractions of the width kept free on the left and on the right).
+    """:func:`~hairvtk.view.camera.default_camera` framing ``groom`` between ``margins``.
+
+    ``margins`` are the fractions of the width kept free on the left and on the right.
     """
     from .camera import default_camera
 
@@ -305,8 +305,10 @@ class Scene:
         return next((c for c in self.controls() if c.name == name), None)
 
     def motion_controls(self) -> list[Control]:
-        """Hair that moves: an animation's ``time`` slider (seconds), or a live simulation's
-        ``wind_x``, ``wind_z`` and ``gravity`` sliders and its ``time`` clock.
+        """The controls of hair that moves.
+
+        An animation's ``time`` slider (seconds), or a live simulation's ``wind_x``,
+        ``wind_z`` and ``gravity`` sliders and its ``time`` clock.
 
         Returns
         -------
@@ -466,8 +468,9 @@ class Scene:
         return self.set_params(self.params.replace(**{name: value}))
 
     def _set_color(self, value) -> bool:
-        """The ``color`` control: the look's root and tip colours from ``value`` (as
-        :func:`~hairvtk.view.look.make_look` reads ``color=``), the rest of the look kept.
+        """The ``color`` control: the look's root and tip colours from ``value``.
+
+        As :func:`~hairvtk.view.look.make_look` reads ``color=``; the rest of the look kept.
         """
         from .look import make_look
 
@@ -481,8 +484,9 @@ class Scene:
         return changed
 
     def _set_motion(self, control, value) -> bool:
-        """A control of hair that moves: the animation's frame at ``time``, the simulation
-        run forward to ``time``, or its forces.
+        """Set a control of hair that moves.
+
+        The animation's frame at ``time``, the simulation run on to ``time``, or its forces.
         """
         from ..groom.dynamics import Animation
 
@@ -625,9 +629,10 @@ class Scene:
     # -- what a presenter asks
 
     def view(self, window_size=None, *, margins=(0.0, 0.0)):
-        """The :class:`~hairvtk.mesh.camera.View` of :attr:`camera` on the current groom; a framing
-        camera (None, a name, an orbit) frames it between ``margins`` (fractions of the width
-        kept free on the left and on the right, for controls).
+        """The :class:`~hairvtk.mesh.camera.View` of :attr:`camera` on the current groom.
+
+        A framing camera (None, a name, an orbit) frames it between ``margins`` (kept free for
+        controls).
 
         Parameters
         ----------
@@ -651,8 +656,9 @@ class Scene:
         return resolve_camera(self.groom, camera, size)
 
     def triangles(self) -> int:
-        """About how many triangles the still hair has: tubes at ``full``, otherwise a
-        ribbon (two triangles a segment along) per strand.
+        """About how many triangles the still hair has.
+
+        Tubes at ``full``, otherwise a ribbon (two triangles a segment along) per strand.
 
         Returns
         -------
@@ -676,8 +682,9 @@ def _modifier_key(name: str) -> tuple[int, str]:
 
 
 def _number(value, control: Control):
-    """The scene's one number check: ``value`` as an int (integer controls) or a finite float,
-    within ``low``-``high`` for a ``bounded`` control.
+    """The scene's one number check.
+
+    ``value`` as an int (integer controls) or a finite float, in ``low``-``high`` if ``bounded``.
     """
     name = control.name
     value = check_int(value, name) if control.integer else check_float(value, name)
