@@ -165,21 +165,23 @@ class HairApp:
 
     @property
     def groom(self):
+        """The scene's groom (:attr:`hairvtk.view.scene.Scene.groom`)."""
         return self.scene.groom
 
     @property
     def params(self):
+        """The scene's parameters (:attr:`hairvtk.view.scene.Scene.params`)."""
         return self.scene.params
 
     @property
     def modifiers(self) -> list:
-        """``(name, label, low, high, integer)`` of each modifier control (:func:`modifier_controls`)."""
+        """Modifier controls: ``(name, label, low, high, integer)`` (:func:`modifier_controls`)."""
         return modifier_controls(self.scene)
 
     # -- a client's values
 
     def apply(self, name, value, *, moving_first: bool = False) -> bool:
-        """Set control ``name`` to ``value`` from a client; ``False`` (and :attr:`message`) if refused.
+        """Set control ``name`` to a client's ``value``; ``False`` (and :attr:`message`) if refused.
 
         Never raises for a client's input: every refusal is one line in
         :attr:`message`, and the hair stays as it was. The new hair is drawn at
@@ -205,7 +207,7 @@ class HairApp:
         return changed
 
     def finish(self) -> bool:
-        """The still level of detail after :meth:`apply` drew the centrelines; ``True`` if it did."""
+        """Draw the still level of detail after :meth:`apply` drew centrelines; ``True`` if so."""
         if not self.refine_pending:
             return False
         self.refine_pending = False
@@ -213,9 +215,7 @@ class HairApp:
         return True
 
     def _set(self, name, value) -> bool:
-        """``scene.set(name, value)`` with ``value`` typed by :func:`hairvtk.values.control_value`
-        and the scene's refusals in the command line's words.
-        """
+        """``scene.set(name, value)``, the value typed and refused in the command line's words."""
         from ..groom.memory import MemoryLimitError
         from ..groom.params import ParamError
         from ..values import control_value, option_name
@@ -244,9 +244,7 @@ class HairApp:
     # -- drawing
 
     def _redraw(self):
-        """The still level of detail of the new groom or look (the page has no event loop
-        of its own to wait for: the next image is the still one).
-        """
+        """Draw the still level of detail now (the page has no event loop of its own to wait)."""
         with quiet(self.pl):
             self.view.refine()
         self.pl.renderer.SetUseFXAA(True)
@@ -270,7 +268,7 @@ class HairApp:
         return values
 
     def status(self) -> str:
-        """The strands and what is drawn: ``"(centrelines, lod auto next)"`` until :meth:`finish`."""
+        """Strands and what is drawn: ``"(centrelines, lod auto next)"`` until :meth:`finish`."""
         groom = self.groom
         if self.refine_pending:
             return f"{groom.n_strands:,} strands (centrelines, lod {self.lod} next)"
@@ -282,6 +280,7 @@ class HairApp:
         return np.asarray(self.pl.screenshot(return_img=True))[..., :3].copy()
 
     def close(self):
+        """Close the scene view and its plotter."""
         self.view.close()
 
 
@@ -572,9 +571,7 @@ class _Pictures:
         self._render(view, ignore_animation, stale_count)
 
     def _still_render(self, options: dict) -> dict:
-        """trame-vtk's ``still_render``: the view drawn now at ``options``' size, as a JPEG
-        of ``options``' quality (never stale: the picture is the one just drawn).
-        """
+        """trame-vtk's ``still_render``: the view drawn now (never stale), JPEG per ``options``."""
         began = time.perf_counter()
         window = self.link.get_view(options["view"])
         if not window:  # the view is gone: nothing to send
@@ -603,8 +600,10 @@ class _Pictures:
             self._render(view)
 
     def moving(self, moving: bool):
-        """The next pictures at :data:`MOVING_RATIO` and :data:`MOVING_QUALITY`, as while the
-        camera turns, or (``False``) full size at :data:`STILL_QUALITY`.
+        """Set the size and quality of the next pictures, moving or (``False``) still.
+
+        Moving: :data:`MOVING_RATIO` and :data:`MOVING_QUALITY`, as while the camera turns;
+        still: full size at :data:`STILL_QUALITY`.
         """
         view = self._tracked()
         if view is not None:
@@ -686,8 +685,9 @@ def address_warning(host: str) -> str | None:
 
 
 def check_address(host, port, *, token: bool = True) -> tuple[str, int]:
-    """``host`` and ``port`` checked: a host name or address, a port in 1-65535; without a
-    ``token`` (``--no-token``), a loopback host
+    """``host`` and ``port`` checked: a host name or address, a port in 1-65535.
+
+    Without a ``token`` (``--no-token``), a loopback host
     (:func:`~hairvtk.view.web_access.check_token`).
     """
     from .web_access import check_token
