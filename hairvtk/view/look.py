@@ -1,9 +1,9 @@
 """How hair looks: colours, root-to-tip gradient, per-strand variation, occlusion, shading.
 
-Everything here is numbers (numpy, scipy): what colour every point of a hair
-mesh gets and how much of the light reaches it. :mod:`hairvtk.view.shading`
-turns them into an actor; :mod:`hairvtk.view.figure`, the interactive window
-and the web view all call :func:`make_look` with the user's options.
+Everything here is numbers (numpy, scipy): what colour every point of a hair mesh gets and how
+much of the light reaches it. :mod:`hairvtk.view.shading` turns them into an actor;
+:mod:`hairvtk.view.figure`, the interactive window and the web view all call :func:`make_look`
+with the user's options.
 
 A :class:`Look` is validated once (every error names the option) and is the
 same for the command line and Python:
@@ -26,33 +26,29 @@ same for the command line and Python:
 - ``occlusion``: ``"groom"`` (per point, from the groom itself, the default),
   ``"ssao"`` (pyvista's screen-space ambient occlusion) or ``"none"``.
 
-**The groom's own colour.** A groom read from a file carries the file's
-colour and opacity as point attributes (:attr:`hairvtk.Groom.color`,
-:attr:`~hairvtk.Groom.opacity`). Without ``color``, :func:`groom_look` makes
-the look for that groom: a groom of one colour (a ``.hair`` header's default
-colour, a ``constant`` ``displayColor``) is drawn exactly as ``color=`` that
-colour would draw it (the lighter tip, the per-strand spread, the shading);
-colours that vary (per point or per strand) are used as they are at every
-point, with the per-strand spread around them and no tip of their own (the
-file has painted its own), blended to ``tip_color`` only when that is given.
-A ``color`` given wins over the file's. Opacity (kept whatever the colour) is
-drawn as the alpha of every vertex: VTK blends the hair as translucent
-geometry (order-independent, one pass; no slower here), the tubes of the
-``full`` level of detail, whose front and back both cover a pixel, get
-``1 - sqrt(1 - opacity)`` each so that the strand shows ``opacity``; and the
-occlusion counts each strand's length times its opacity, so translucent hair
-also darkens itself less.
+**The groom's own colour.** A groom read from a file carries the file's colour and opacity as
+point attributes (:attr:`hairvtk.Groom.color`, :attr:`~hairvtk.Groom.opacity`). Without
+``color``, :func:`groom_look` makes the look for that groom: a groom of one colour (a ``.hair``
+header's default colour, a ``constant`` ``displayColor``) is drawn exactly as ``color=`` that
+colour would draw it (the lighter tip, the per-strand spread, the shading); colours that vary
+(per point or per strand) are used as they are at every point, with the per-strand spread
+around them and no tip of their own (the file has painted its own), blended to ``tip_color``
+only when that is given. A ``color`` given wins over the file's. Opacity (kept whatever the
+colour) is drawn as the alpha of every vertex: VTK blends the hair as translucent geometry
+(order-independent, one pass; no slower here), the tubes of the ``full`` level of detail, whose
+front and back both cover a pixel, get ``1 - sqrt(1 - opacity)`` each so that the strand shows
+``opacity``; and the occlusion counts each strand's length times its opacity, so translucent
+hair also darkens itself less.
 
-The groom's occlusion (:func:`occlusion_samples`) darkens towards the root
-and inside dense hair: the strands' length per unit volume is binned on a
-grid (cells of :data:`GRID` across the groom, at least 4 strand radii),
-blurred, and turned into an optical depth ``tau = density x 2 r x reach``
-over :data:`REACH` cells, minus a lone strand's own share; a point keeps
-``1 - DENSITY_OCCLUSION (1 - exp(-tau))`` of the light, times
+The groom's occlusion (:func:`occlusion_samples`) darkens towards the root and inside dense
+hair: the strands' length per unit volume is binned on a grid (cells of :data:`GRID` across the
+groom, at least 4 strand radii), blurred, and turned into an optical depth
+``tau = density x 2 r x reach`` over :data:`REACH` cells, minus a lone strand's own share; a
+point keeps ``1 - DENSITY_OCCLUSION (1 - exp(-tau))`` of the light, times
 ``1 - ROOT_OCCLUSION c (1 - s)^2`` towards the root, where
-``c = 1 - exp(-tau_root / ROOT_CROWD)`` says how crowded the root is (a lone
-strand is not darkened). The base under the hair is
-darkened by the same density (the scalp in the hair's shadow).
+``c = 1 - exp(-tau_root / ROOT_CROWD)`` says how crowded the root is (a lone strand is not
+darkened). The base under the hair is darkened by the same density (the scalp in the hair's
+shadow).
 """
 
 from __future__ import annotations
@@ -147,21 +143,21 @@ def to_hex(rgb) -> str:
 
 
 def parse_color(value, name: str) -> tuple:
-    """An RGB float triple from a colour name, ``#rgb``, ``#rrggbb`` or a triple; errors name ``name``.
+    """An RGB float triple from a colour name, ``#rgb``, ``#rrggbb`` or a triple.
 
-    Text is read by :func:`hairvtk.values.parse_color` (as the command line
-    and the web page read it: ``R,G,B`` from 0 to 1, a five-digit hex
-    refused); a sequence of three numbers as pyvista reads it (floats from 0
-    to 1, integers from 0 to 255).
+    Text is read by :func:`hairvtk.values.parse_color` (as the command line and the web page
+    read it: ``R,G,B`` from 0 to 1, a five-digit hex refused); a sequence of three numbers as
+    pyvista reads it (floats from 0 to 1, integers from 0 to 255). Errors name ``name``.
 
     Examples
     --------
     >>> parse_color("#ff8000", "color")
     (1.0, 0.502, 0.0)
-    >>> parse_color("plaid", "tip_color")
+    >>> parse_color("plaid", "tip_color")  # doctest: +NORMALIZE_WHITESPACE
     Traceback (most recent call last):
     ...
-    hairvtk.values.TextError: tip_color must be a colour (a name, #rgb, #rrggbb, or R,G,B with each from 0 to 1), got 'plaid'
+    hairvtk.values.TextError: tip_color must be a colour (a name, #rgb, #rrggbb, or R,G,B
+    with each from 0 to 1), got 'plaid'
     """
     if isinstance(value, str):
         from ..values import parse_color as parse_text
@@ -267,7 +263,7 @@ def strand_colors(look: Look, n_strands: int, seed: int = 0) -> tuple[np.ndarray
 
 
 def gradient(s) -> np.ndarray:
-    """Weight of the tip colour at ``s`` (0 root, 1 tip): smoothstep, so roots and tips stay their colour."""
+    """Weight of the tip colour at ``s`` (0 root, 1 tip): a smoothstep, flat at root and tip."""
     s = np.clip(np.asarray(s, dtype=np.float32), 0.0, 1.0)
     return s * s * (3.0 - 2.0 * s)
 
@@ -318,9 +314,7 @@ def _blend(roots, tips, strand_id, s, out):
 
 
 def own_color(groom):
-    """The groom's own colour (:attr:`hairvtk.Groom.color`) clipped to [0, 1]: ``None``, one
-    RGB triple ``(3,)`` when every point has it, or ``(n_points, 3)``.
-    """
+    """The groom's colour clipped to [0, 1]: ``None``, ``(3,)`` if uniform, or ``(n_points, 3)``."""
     color = getattr(groom, "color", None)
     if color is None or groom.n_strands == 0:
         return None
@@ -375,10 +369,11 @@ def _parameters(samples_along: int, samples=None) -> np.ndarray:
 
 
 def varying_colors(groom, look: Look, samples=None) -> np.ndarray | None:
-    """The groom's own colours at every spine sample, ``(n_strands, samples_along, 3)``, when
-    the look takes them and they vary (else ``None``): the B-spline of the point colours
-    over the centreline's knots, as the radius is (:attr:`hairvtk.Groom.spine_radius`).
-    With ``samples`` (indices of spine samples), at those samples only.
+    """The groom's own colours at every spine sample, ``(n_strands, samples_along, 3)``.
+
+    When the look takes them and they vary (else ``None``): the B-spline of the point colours
+    over the centreline's knots, as the radius is (:attr:`hairvtk.Groom.spine_radius`). With
+    ``samples`` (indices of spine samples), at those samples only.
     """
     from ..groom.tubes import sample_centerlines
 
@@ -392,8 +387,9 @@ def varying_colors(groom, look: Look, samples=None) -> np.ndarray | None:
 
 
 def sample_opacity(groom, samples=None) -> np.ndarray | None:
-    """The groom's own opacity at every spine sample, ``(n_strands, samples_along)`` in [0, 1]
-    (``None`` when it has none, or every point is opaque); with ``samples`` (indices of spine
+    """The groom's own opacity at every spine sample, ``(n_strands, samples_along)`` in [0, 1].
+
+    ``None`` when it has none, or every point is opaque; with ``samples`` (indices of spine
     samples), at those samples only.
     """
     from ..groom.tubes import sample_centerlines
@@ -411,9 +407,9 @@ def sample_opacity(groom, samples=None) -> np.ndarray | None:
 
 
 def _own_sample_colors(look: Look, colors, seed: int, t) -> np.ndarray:
-    """RGB uint8 ``(n * m, 3)`` from the groom's colours at the samples ``(n, m, 3)`` of
-    parameters ``t``: blended to a given tip, then the per-strand spread (the draws of
-    :func:`strand_colors`).
+    """RGB uint8 ``(n * m, 3)`` from the groom's colours at the samples ``(n, m, 3)``.
+
+    Of parameters ``t``: blended to a given tip, then the per-strand spread (:func:`strand_colors`).
     """
     from matplotlib.colors import hsv_to_rgb, rgb_to_hsv
 
@@ -446,14 +442,14 @@ def _kept_table(groom, look: Look, layers: int):
 
 
 def groom_sample_colors(groom, look: Look, *, layers: int = 1) -> np.ndarray:
-    """The hair's colours at every spine sample of ``groom``: ``(n_strands * samples_along, 3)``
-    uint8 RGB, or ``(..., 4)`` RGBA when the groom has an opacity below 1 (read-only).
+    """The hair's colours at every spine sample of ``groom`` (read-only).
 
-    The look's gradient and spread (:func:`sample_colors`), around the
-    groom's own colours where the look takes them (:func:`groom_look`). The
-    alpha is the groom's opacity, for a surface seen through ``layers`` times
-    (2 for closed tubes: ``1 - sqrt(1 - opacity)`` each). The last groom's
-    table is kept and given again for the same groom, look and ``layers``.
+    ``(n_strands * samples_along, 3)`` uint8 RGB, or ``(..., 4)`` RGBA when the groom has an
+    opacity below 1: the look's gradient and spread (:func:`sample_colors`), around the groom's
+    own colours where the look takes them (:func:`groom_look`). The alpha is the groom's
+    opacity, for a surface seen through ``layers`` times (2 for closed tubes:
+    ``1 - sqrt(1 - opacity)`` each). The last groom's table is kept and given again for the
+    same groom, look and ``layers``.
     """
     global _last_table
     look = groom_look(look, groom)
@@ -488,16 +484,15 @@ def _sample_color_table(groom, look: Look, layers: int, samples=None) -> np.ndar
 
 
 def has_own_values(groom, look: Look) -> bool:
-    """Whether the groom's points need colours of their own: the look takes the groom's
-    colours and they vary from point to point, or the groom has an opacity below 1.
-    """
+    """Whether the points need colours of their own: taken own colours that vary, or opacity < 1."""
     color = own_color(groom) if look.own_color else None
     return (color is not None and color.ndim == 2) or sample_opacity(groom) is not None
 
 
 def groom_point_colors(groom, look: Look, strand_id, s, *, layers: int = 1) -> np.ndarray:
-    """:func:`groom_sample_colors` at mesh points of strands ``strand_id`` at ``s`` (uint8, 3 or 4
-    columns): :func:`point_colors` itself when the groom has no colours or opacity of its own.
+    """:func:`groom_sample_colors` at mesh points of strands ``strand_id`` at ``s``.
+
+    Uint8, 3 or 4 columns: :func:`point_colors` itself if the groom has no own colours or opacity.
     """
     look = groom_look(look, groom)
     if not has_own_values(groom, look):
@@ -554,7 +549,7 @@ class Density:
         return out * (2.0 * self.radius)
 
     def tau(self, points) -> np.ndarray:
-        """Optical depth over :data:`REACH` cells at ``points``, a lone strand's own share removed."""
+        """Optical depth over :data:`REACH` cells at ``points``, less a lone strand's own share."""
         reach = REACH * self.cell
         lone = 2.0 * self.radius / (2.0 * math.pi * (BLUR * self.cell) ** 2)
         return np.maximum(self.sigma(points) * reach - lone * reach, 0.0)
@@ -571,7 +566,7 @@ def hair_density(groom) -> Density | None:
 
 
 def density_layout(low, high, radius: float) -> tuple:
-    """``(origin, cell, shape, radius)`` of the grid of spines in ``low..high``, median ``radius``."""
+    """The grid of spines in ``low..high``, median ``radius``: ``(origin, cell, shape, radius)``."""
     low, high = np.asarray(low, dtype=float), np.asarray(high, dtype=float)
     cell = max(float((high - low).max()) / GRID, 4.0 * radius, 1e-9)
     shape = np.ceil((high - low) / cell).astype(int) + 1 + 2 * 3  # 3 cells of pad each side
@@ -631,7 +626,7 @@ def occlusion_samples(groom, density: Density | None = None) -> np.ndarray:
     for start in range(0, n, per):  # blocks of strands: bounded float64 temporaries
         block = spines[start:start + per]
         tau = density.tau(block.reshape(-1, 3)).reshape(len(block), m)
-        # the root term as strong as the hair around the root is dense (a lone strand keeps its light)
+        # root term as strong as the hair about the root is dense (a lone strand keeps its light)
         crowd = 1.0 - np.exp(-tau[:, :1] / ROOT_CROWD)
         out[start:start + per] = ((1.0 - ROOT_OCCLUSION * crowd * (1.0 - s) ** 2)
                                   * (1.0 - DENSITY_OCCLUSION * (1.0 - np.exp(-tau))))
@@ -639,7 +634,7 @@ def occlusion_samples(groom, density: Density | None = None) -> np.ndarray:
 
 
 def on_samples(s, samples_along: int) -> bool:
-    """Whether every ``s`` lies on one of the ``samples_along`` spine samples (within 1e-3 of a step)."""
+    """Whether each ``s`` is one of the ``samples_along`` spine samples, within 1e-3 of a step."""
     s = np.asarray(s)
     scale = np.float32(samples_along - 1)
     for rows in _blocks(len(s)):  # blocks: no temporaries the size of the mesh
