@@ -159,7 +159,6 @@ def render_frames(animation, output, job, *, workers, scheduler) -> int:
         The exit status: 0, or 1 when frames failed twice (each named with its error on
         stderr; no video is written).
     """
-
     from ..sweep.farm import FramesFailedError, render_animation
 
     progress = sys.stderr.isatty()

@@ -234,7 +234,6 @@ def is_animation_npz(path) -> bool:
         (frames, points, xyz); False otherwise, and for anything that is not a
         readable archive.
     """
-
     try:
         with np.load(path, allow_pickle=False) as archive:
             if "fps" not in archive.files or "points" not in archive.files:

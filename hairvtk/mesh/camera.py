@@ -127,8 +127,9 @@ class View:
         scale = self.pixels_per_unit(points, window_size[1])
         shift_x = -self.window_center[0] * window_size[0] / 2.0
         shift_y = -self.window_center[1] * window_size[1] / 2.0
-        return np.stack([_dot3(relative, right) * scale + shift_x, _dot3(relative, up) * scale + shift_y],
-                        axis=-1)
+        x = _dot3(relative, right) * scale + shift_x
+        y = _dot3(relative, up) * scale + shift_y
+        return np.stack([x, y], axis=-1)
 
     def camera_position(self):
         """The camera as pyvista's ``camera_position`` takes it.

@@ -213,8 +213,11 @@ def chunk_grid(chunk: dict, layout) -> np.ndarray:
 
 
 def _seed_colors(groom, look, start: int, n: int, layers: int) -> None:
-    """The whole groom's colour table (``n`` strands, its seed), its chunk's rows kept as
-    ``groom``'s (:func:`hairvtk.view.look.groom_sample_colors` gives them back)."""
+    """Keep the whole groom's colour table's rows of this chunk as ``groom``'s.
+
+    The table is the whole groom's (``n`` strands, its seed);
+    :func:`hairvtk.view.look.groom_sample_colors` gives the chunk's rows back.
+    """
     from ..view import look as looks
 
     look = looks.groom_look(look, groom)
@@ -226,8 +229,9 @@ def _seed_colors(groom, look, start: int, n: int, layers: int) -> None:
 
 
 def draw_chunk(chunk: dict, density, job, clip) -> tuple:
-    """Task: the chunk drawn at the full camera: ``(rgb (h, w, 3) uint8, depth (h, w) float32)``,
-    depth the distance from the camera (inf where nothing is).
+    """Task: the chunk drawn at the full camera, with its depth.
+
+    Depth is the distance from the camera (inf where nothing is).
 
     Parameters
     ----------
@@ -491,8 +495,10 @@ SEED_STRIDE = 1_000_003
 
 
 def trace_samples(recipe: GroomRecipe, job, spp: int, first_seed: int) -> np.ndarray:
-    """Task: the whole groom path-traced with ``spp`` samples, seeds from ``first_seed``: the
-    linear RGBA picture times ``spp`` ``(h, w, 4)`` float64 (a sum, so the client adds them).
+    """Task: the whole groom path-traced with ``spp`` samples, seeds from ``first_seed``.
+
+    The linear RGBA picture times ``spp`` ``(h, w, 4)`` float64: a sum, so the client adds
+    the tasks' pictures.
 
     Parameters
     ----------
@@ -543,8 +549,9 @@ def trace_samples(recipe: GroomRecipe, job, spp: int, first_seed: int) -> np.nda
 
 
 def finish_linear(rgba, look) -> np.ndarray:
-    """A linear RGBA picture (the samples' mean) over the look's background, in sRGB uint8 (as
-    :func:`hairvtk.view.pbr.render_scene` finishes its own).
+    """A linear RGBA picture (the samples' mean) over the look's background, in sRGB uint8.
+
+    As :func:`hairvtk.view.pbr.render_scene` finishes its own.
 
     Parameters
     ----------
@@ -558,7 +565,6 @@ def finish_linear(rgba, look) -> np.ndarray:
     (h, w, 3) ndarray of uint8
         The picture in sRGB (NaN as black).
     """
-
     from ..view import pbr
 
     background = pbr.srgb_to_linear(look.background)

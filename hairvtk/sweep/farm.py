@@ -406,8 +406,9 @@ def _progress_bar(total, skipped, enabled):
 
 
 def write_frames_video(folder, path, n_frames: int, fps: float, key: str | None = None) -> Path:
-    """Assemble ``folder``'s frames ``0 .. n_frames - 1`` into ``path`` (``.mp4``/``.gif``),
-    atomically; refused (:class:`FramesFailedError`) while any frame is missing.
+    """Assemble ``folder``'s frames ``0 .. n_frames - 1`` into ``path`` (``.mp4``/``.gif``).
+
+    Written atomically; refused (:class:`FramesFailedError`) while any frame is missing.
 
     Parameters
     ----------
@@ -466,9 +467,10 @@ def frames_folder(path) -> Path:
 
 
 def check_output(output):
-    """``(folder, video)`` of an output: a video (``.mp4``/``.gif``, its frames in
-    :func:`frames_folder`) or a folder (a path ending in ``/``, an existing folder, or one with
-    no suffix); errors name it.
+    """``(folder, video)`` of an output; errors name it.
+
+    An output is a video (``.mp4``/``.gif``, its frames in :func:`frames_folder`) or a
+    folder (a path ending in ``/``, an existing folder, or one with no suffix).
 
     Parameters
     ----------
@@ -495,9 +497,10 @@ def check_output(output):
 def make_job(rest, *, engine="vtk", window_size=(640, 480), look=None, camera=None, lod=None,
              anti_aliasing=False, spp=None, melanin=None, variant=None,
              show_base=True) -> FrameJob:
-    """The :class:`FrameJob` of an animation whose frame 0 is ``rest``: the camera resolved on
-    frame 0 and fixed; ``lod`` by default ``"lines"`` for VTK (as videos) and ``"full"`` for
-    Mitsuba (the strands' exact cubic curves).
+    """The :class:`FrameJob` of an animation whose frame 0 is ``rest``.
+
+    The camera is resolved on frame 0 and fixed; ``lod`` is by default ``"lines"`` for VTK
+    (as videos) and ``"full"`` for Mitsuba (the strands' exact cubic curves).
 
     Parameters
     ----------
@@ -512,7 +515,6 @@ def make_job(rest, *, engine="vtk", window_size=(640, 480), look=None, camera=No
     camera : optional, default: None
         As :class:`hairvtk.view.scene.Scene`'s ``camera`` (None, a name, an orbit, a
         view): resolved on ``rest`` once, then fixed for every frame.
-
     lod : {"full", "auto", "lines"} or None, default: None
         None: ``"full"`` for Mitsuba, ``"lines"`` for VTK.
     anti_aliasing : bool, default: False
@@ -536,7 +538,6 @@ def make_job(rest, *, engine="vtk", window_size=(640, 480), look=None, camera=No
     FarmError
         ``spp``, ``melanin`` or ``variant`` given with ``engine="vtk"``.
     """
-
     from ..view import pbr
     from ..view.look import as_look
     from ..view.scene import Scene

@@ -24,9 +24,11 @@ JOB_KEY = "hairvtk:farm"
 
 
 class SimulatedFrames:
-    """The frames of a :class:`~hairvtk.groom.dynamics.Animation`: each task gets the frame's
-    chains (its simulated guides); the rig that makes the groom from them goes once to each
-    worker, without what the worker makes again itself (the groom at rest, the children's plan).
+    """The frames of a :class:`~hairvtk.groom.dynamics.Animation`, as tasks.
+
+    Each task gets the frame's chains (its simulated guides); the rig that makes the groom
+    from them goes once to each worker, without what the worker makes again itself (the
+    groom at rest, the children's plan).
 
     Parameters
     ----------
@@ -95,8 +97,10 @@ class SimulatedFrames:
 
 
 class FileFrames:
-    """The frames of an animation file (:func:`hairvtk.io.frames.read_animation`): each task gets
-    the frame's points; the strands' counts, radius and base go once to each worker.
+    """The frames of an animation file (:func:`hairvtk.io.frames.read_animation`), as tasks.
+
+    Each task gets the frame's points; the strands' counts, radius and base go once to
+    each worker.
 
     Parameters
     ----------

@@ -48,10 +48,12 @@ class Figure:
 
     @property
     def file(self) -> str:
+        """The figure's PNG file name, ``<name>.png``."""
         return f"{self.name}.png"
 
     @property
     def seed(self):
+        """The seed of the figure's parameters, ``None`` without parameters."""
         return None if self.params is None else self.params.seed
 
 
@@ -114,9 +116,9 @@ def draw_circle(figure: Figure, path: Path, window_size, view=None) -> None:
     import matplotlib
 
     matplotlib.use("Agg", force=False)
-    import matplotlib.pyplot as plt
     from io import BytesIO
 
+    import matplotlib.pyplot as plt
     from PIL import Image
 
     from ..nurbs import circle
@@ -347,7 +349,10 @@ def code_hash() -> str:
 
 
 def inputs_hash(figure: Figure, window_size, code: str, view=None) -> str:
-    """Hash of everything a figure depends on: caption, parameters, window size, look, camera, code."""
+    """Hash of everything a figure depends on.
+
+    Its caption, parameters, window size, look, camera and code.
+    """
     from .camera import camera_dict
 
     view = _view(view)
@@ -421,12 +426,10 @@ def make_figures(outdir, *, force: bool = False, only=None, window_size=(1024, 7
         ``seconds``, ``inputs_hash`` and ``status`` (``"written"``,
         ``"up to date"`` or ``"skipped"`` with a ``reason``).
     """
-    from .._version import __version__
     from .._checks import check_int
-
+    from .._version import __version__
     from .camera import check_camera
     from .look import as_look
-
     from .pbr import check_engine, check_melanin, check_spp, check_variant
 
     view = {"look": as_look(look), "camera": check_camera(camera)}
