@@ -1,6 +1,7 @@
 """The command line's happy paths: options from HairParams, presets, render, export, stats."""
 
 import json
+import os
 import re
 import subprocess
 import sys
@@ -356,6 +357,21 @@ def test_show_without_display_is_a_clear_error(workdir, capsys, monkeypatch):
     assert list(workdir.iterdir()) == []
 
 
+def test_show_on_a_display_that_does_not_answer_is_a_clear_error(tmp_path):
+    """VTK falls back to an off-screen EGL window when its X connection fails (a display
+    nobody serves, or its first connection on a loaded machine): that window's event loop
+    returns at once, and show exited 0 without a window. Now it asks again, then says so.
+    (Its own process: VTK remembers a failed X connection for the rest of one.)"""
+    env = {**os.environ, "DISPLAY": ":4077"}  # no X server there
+    env.pop("WAYLAND_DISPLAY", None)
+    result = subprocess.run([str(HAIRVTK), "show", *SMALL], cwd=tmp_path, env=env,
+                            capture_output=True, text=True, timeout=120)
+    assert result.returncode == 2, result.stderr
+    assert len(result.stderr.splitlines()) == 1, result.stderr
+    assert "DISPLAY=':4077'" in result.stderr
+    assert list(tmp_path.iterdir()) == []
+
+
 def test_show_screenshot_with_a_display(workdir, capsys, display):
     assert main(["show", *SMALL, "--window-size", "640", "480", "--screenshot", "window.png"]) == 0
     from PIL import Image
@@ -384,7 +400,8 @@ def test_sigterm_closes_the_interactive_window_at_once(display, tmp_path):
                 break
             time.sleep(0.2)
         else:
-            raise AssertionError(f"no window appeared (status {process.poll()})")
+            out, err = process.communicate(timeout=20) if process.poll() is not None else ("", "")
+            raise AssertionError(f"no window appeared (status {process.poll()}): {out!r} {err!r}")
         time.sleep(1.0)  # its event loop started
         process.send_signal(signal.SIGTERM)
         try:

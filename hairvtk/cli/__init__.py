@@ -107,7 +107,7 @@ def main(argv=None) -> int:
     finished writing).
     """
     from ..io import HairFormatError
-    from ..view.options import BlankPictureError
+    from ..view.options import BlankPictureError, NoWindowError
 
     parser = build_parser()
     taken, previous = False, None
@@ -129,7 +129,7 @@ def main(argv=None) -> int:
         return _fail(option_message(str(error)), 2)
     except MemoryError as error:  # numpy's ArrayMemoryError too: what the guard did not foresee
         return _fail(out_of_memory(error), 2)
-    except BlankPictureError as error:
+    except (BlankPictureError, NoWindowError) as error:
         return _fail(str(error), 2)
     except Terminated:
         print(f"{PROG}: terminated", file=sys.stderr)

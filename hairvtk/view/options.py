@@ -35,6 +35,15 @@ class BlankPictureError(RuntimeError):
     """
 
 
+class NoWindowError(RuntimeError):
+    """VTK could not open a window on the display the environment names.
+
+    Its X connection failed (no server there, or not yet answering), and VTK would
+    have fallen back to an off-screen window that never shows. The command line
+    makes it one line and exit status 2.
+    """
+
+
 def has_display() -> bool:
     """Whether an X (or Wayland) display is named in the environment.
 

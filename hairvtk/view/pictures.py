@@ -15,10 +15,11 @@ without it and needs a display.
 from __future__ import annotations
 
 import math
+import os
 
 import numpy as np
 
-from .options import BlankPictureError, render_window_env
+from .options import BlankPictureError, NoWindowError, render_window_env
 
 #: vtkSSAAPass draws at this many times the window's width and height, so line widths
 #: (in its pixels) are scaled by it (measured: a 12 px line comes out 5.35 px wide).
@@ -49,13 +50,46 @@ def new_plotter(*, off_screen: bool, window_size, serial: bool = False):
     """
     import pyvista as pv
 
+    if not off_screen:
+        return _window_plotter(window_size)
     with render_window_env(off_screen, serial=serial):
         pl = pv.Plotter(off_screen=off_screen, window_size=list(window_size))
-        if serial and off_screen:
+        if serial:
             pl.render_window.Initialize()
-    if not off_screen:
-        pl.render_window.SetMultiSamples(0)
     return pl
+
+
+#: How many times a window is asked of VTK before its X connection is taken as failed.
+WINDOW_ATTEMPTS = 5
+
+
+def _window_plotter(window_size):
+    """A plotter on a real window, or :class:`~hairvtk.view.options.NoWindowError`.
+
+    VTK's first X connection in a process fails now and then on a loaded machine
+    (measured here: about one start in three with four busy loops on the two cores),
+    and VTK then falls back silently to an off-screen EGL window whose event loop
+    returns at once: the window would never show and ``show`` would exit 0. A
+    window that is not an X window is closed and asked for again.
+    """
+    import time
+
+    import pyvista as pv
+
+    for attempt in range(WINDOW_ATTEMPTS):
+        with render_window_env(False), pv.vtk_verbosity("off"):
+            pl = pv.Plotter(off_screen=False, window_size=list(window_size))
+        made = pl.render_window.GetClassName()
+        if os.environ.get("WAYLAND_DISPLAY") or "XOpenGL" in made:
+            pl.render_window.SetMultiSamples(0)
+            return pl
+        pl.close()
+        time.sleep(0.05 * 2 ** attempt)
+    raise NoWindowError(f"show could not open a window on the display DISPLAY="
+                       f"{os.environ.get('DISPLAY')!r} (VTK made a "
+                       f"{made} instead, {WINDOW_ATTEMPTS} times); "
+                       "is its X server running? Render off-screen with "
+                       "'hairvtk render -o FILE.png'")
 
 
 def supersampled(pl) -> bool:
