@@ -10,7 +10,27 @@ from .errors import ParamError
 
 
 def read_density_map(path: str) -> np.ndarray:
-    """Grayscale image as floats in ``[0, 1]``, row 0 at the top (v = 1)."""
+    """Grayscale image as floats in ``[0, 1]``, row 0 at the top (v = 1).
+
+    Colour images are turned to gray (an alpha channel is composited on
+    black first), and any bit depth is scaled to ``[0, 1]``.
+
+    Parameters
+    ----------
+    path : str or path-like
+        An image file scikit-image can read (PNG, JPEG, TIFF, ...).
+
+    Returns
+    -------
+    (n_rows, n_cols) float64 ndarray
+        Values in ``[0, 1]``; row 0 is the top of the image, where ``v = 1``.
+
+    Raises
+    ------
+    ParamError
+        If ``path`` is not a readable image, or not a 2-D grayscale, RGB or
+        RGBA one (the message names ``density_map`` and the path).
+    """
     from skimage import io, util
     from skimage.color import rgb2gray, rgba2rgb
 
@@ -33,7 +53,27 @@ def read_density_map(path: str) -> np.ndarray:
 
 
 def sample_density(image: np.ndarray, uv: np.ndarray) -> np.ndarray:
-    """Nearest-pixel lookup of ``image`` at texture coordinates ``uv`` (black stays exactly 0)."""
+    """Nearest-pixel lookup of ``image`` at texture coordinates ``uv`` (black stays exactly 0).
+
+    Parameters
+    ----------
+    image : (n_rows, n_cols) ndarray
+        A density map as :func:`read_density_map` returns it (row 0 at ``v = 1``).
+    uv : (n, 2) ndarray
+        Texture coordinates in ``[0, 1]``; values outside are clamped to the edge.
+
+    Returns
+    -------
+    (n,) ndarray
+        The nearest pixel's value at each ``(u, v)``, of ``image``'s dtype.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> image = np.array([[0.0, 1.0], [0.25, 0.5]])  # top row at v = 1
+    >>> sample_density(image, np.array([[0.0, 1.0], [1.0, 0.0], [0.9, 0.1]]))
+    array([0. , 0.5, 0.5])
+    """
     rows, cols = image.shape
     col = np.clip(np.rint(uv[:, 0] * (cols - 1)), 0, cols - 1).astype(int)
     row = np.clip(np.rint((1.0 - uv[:, 1]) * (rows - 1)), 0, rows - 1).astype(int)

@@ -19,6 +19,20 @@ def strip_pattern(n_rows: int, n_cols: int, *, dtype=np.int32) -> np.ndarray:
     Strip ``i`` zig-zags between rows ``i`` and ``i + 1``, so its triangles turn
     the way the grid's quads (:func:`grid_cells`) do.
 
+    Parameters
+    ----------
+    n_rows : int
+        Rows of the grid (rings of samples along a strand), at least 2.
+    n_cols : int
+        Columns of the grid (samples around a strand).
+    dtype : numpy integer type, default: numpy.int32
+        Type of the indices.
+
+    Returns
+    -------
+    (n_rows - 1, 2 n_cols) ndarray of ``dtype``
+        Point indices into the grid, stored row by row.
+
     Examples
     --------
     >>> strip_pattern(2, 3)
@@ -30,7 +44,30 @@ def strip_pattern(n_rows: int, n_cols: int, *, dtype=np.int32) -> np.ndarray:
 
 
 def grid_strips(n_grids: int, n_rows: int, n_cols: int, *, dtype=np.int32) -> np.ndarray:
-    """Triangle strips ``(n_grids * (n_rows - 1), 2 n_cols)`` of grids stored one after another."""
+    """Triangle strips ``(n_grids * (n_rows - 1), 2 n_cols)`` of grids stored one after another.
+
+    Parameters
+    ----------
+    n_grids : int
+        Number of grids (strands), their points stored grid after grid.
+    n_rows : int
+        Rows of each grid, at least 2.
+    n_cols : int
+        Columns of each grid.
+    dtype : numpy integer type, default: numpy.int32
+        Type of the indices.
+
+    Returns
+    -------
+    (n_grids * (n_rows - 1), 2 n_cols) ndarray of ``dtype``
+        :func:`strip_pattern` of one grid, offset by ``n_rows * n_cols`` per grid.
+
+    Examples
+    --------
+    >>> grid_strips(2, 2, 2)
+    array([[0, 2, 1, 3],
+           [4, 6, 5, 7]], dtype=int32)
+    """
     one = strip_pattern(n_rows, n_cols, dtype=dtype).ravel()
     offsets = np.arange(n_grids, dtype=dtype) * dtype(n_rows * n_cols)
     return np.add(one[None, :], offsets[:, None]).reshape(-1, 2 * n_cols)
@@ -38,6 +75,22 @@ def grid_strips(n_grids: int, n_rows: int, n_cols: int, *, dtype=np.int32) -> np
 
 def grid_cells(n_grids: int, n_rows: int, n_cols: int, *, dtype=np.int32) -> np.ndarray:
     """Quads ``(n_grids * (n_rows - 1) * (n_cols - 1), 4)`` of grids stored one after another.
+
+    Parameters
+    ----------
+    n_grids : int
+        Number of grids (strands), their points stored grid after grid.
+    n_rows : int
+        Rows of each grid, at least 2.
+    n_cols : int
+        Columns of each grid, at least 2.
+    dtype : numpy integer type, default: numpy.int32
+        Type of the indices.
+
+    Returns
+    -------
+    (n_grids * (n_rows - 1) * (n_cols - 1), 4) ndarray of ``dtype``
+        Point indices of each quad, turning as :func:`hairvtk.groom.shapes.grid_faces`.
 
     Examples
     --------
@@ -61,6 +114,23 @@ class StrandTopology:
     pattern with broadcast copies and adds, which release the GIL, so spans
     fill in parallel with each other and with the strands' evaluation, and
     each thread first-touches the memory it writes.
+
+    Parameters
+    ----------
+    n : int
+        Number of strands.
+    samples_along : int
+        Rings of samples along each strand (rows of its grid), at least 2.
+    samples_around : int
+        Samples around each strand (columns of its grid).
+    cluster_ids : (n,) array_like of int
+        Each strand's cluster, copied to every point of it as ``cluster_id``.
+
+    Attributes
+    ----------
+    arrays : dict of str to ndarray
+        The mesh arrays named above, allocated but not yet written until
+        :meth:`fill` covers their rows.
 
     Examples
     --------
@@ -86,7 +156,20 @@ class StrandTopology:
         }
 
     def fill(self, start: int = 0, stop: int | None = None) -> "StrandTopology":
-        """Write the rows of strands ``start:stop`` (default: all); returns ``self``."""
+        """Write the rows of strands ``start:stop`` (default: all); returns ``self``.
+
+        Parameters
+        ----------
+        start : int, default: 0
+            First strand to write.
+        stop : int or None, default: None
+            One past the last strand to write; ``None`` means all ``n`` strands.
+
+        Returns
+        -------
+        StrandTopology
+            ``self``, its ``arrays`` rows of strands ``start:stop`` written.
+        """
         stop = self.n if stop is None else stop
         rows = {name: array.reshape(self.n, -1)[start:stop] for name, array in self.arrays.items()}
         np.add(self._strips[None, :],
@@ -101,6 +184,25 @@ class StrandTopology:
 
 def strand_topology(n: int, samples_along: int, samples_around: int, cluster_ids) -> dict:
     """Everything but the points and normals of the strands' mesh (see :class:`StrandTopology`).
+
+    Parameters
+    ----------
+    n : int
+        Number of strands.
+    samples_along : int
+        Rings of samples along each strand, at least 2.
+    samples_around : int
+        Samples around each strand.
+    cluster_ids : (n,) array_like of int
+        Each strand's cluster.
+
+    Returns
+    -------
+    dict of str to ndarray
+        ``strips`` ``(n * (samples_along - 1), 2 samples_around)`` int32,
+        ``TCoords`` ``(n * samples_along * samples_around, 2)`` float32, and
+        ``s``, ``strand_id``, ``cluster_id`` with one value per point
+        (float32, int32, int32), strand-major.
 
     Examples
     --------

@@ -41,6 +41,17 @@ MAX_SAMPLES = 4096
 def centerline_knots(n_control: int) -> np.ndarray:
     """The knot rule: clamped uniform, degree ``min(2, n_control - 1)``.
 
+    Parameters
+    ----------
+    n_control : int
+        Control points of the centreline, at least 2.
+
+    Returns
+    -------
+    (n_control + degree + 1,) float64 ndarray
+        Knots from 0 to 1, the ends repeated ``degree + 1`` times and the
+        inner knots evenly spaced (:func:`centerline_degree` gives ``degree``).
+
     Examples
     --------
     >>> centerline_knots(4)
@@ -50,12 +61,39 @@ def centerline_knots(n_control: int) -> np.ndarray:
 
 
 def centerline_degree(n_control: int) -> int:
-    """Degree of a centreline of ``n_control`` points: 2, or 1 for a single segment."""
+    """Degree of a centreline of ``n_control`` points: 2, or 1 for a single segment.
+
+    Parameters
+    ----------
+    n_control : int
+        Control points of the centreline, at least 2.
+
+    Returns
+    -------
+    int
+        ``min(2, n_control - 1)``.
+
+    Examples
+    --------
+    >>> centerline_degree(2), centerline_degree(5)
+    (1, 2)
+    """
     return min(DEGREE, n_control - 1)
 
 
 def along_parameters(samples_along: int) -> np.ndarray:
-    """The ``u`` (and ``s``) samples along every strand: ``samples_along`` evenly from 0 to 1."""
+    """The ``u`` (and ``s``) samples along every strand: ``samples_along`` evenly from 0 to 1.
+
+    Parameters
+    ----------
+    samples_along : int
+        Number of samples (rings of the tube), at least 2.
+
+    Returns
+    -------
+    (samples_along,) float64 ndarray
+        From 0 (the root) to 1 (the tip).
+    """
     return np.linspace(0.0, 1.0, samples_along)
 
 
@@ -75,10 +113,12 @@ def own_samples_along(counts, minimum: int = SAMPLES_ALONG) -> int:
     counts : (n_strands,) array_like of int
         Points per strand.
     minimum : int, default: :data:`SAMPLES_ALONG`
+        Fewest samples along, whatever the counts.
 
     Returns
     -------
     int
+        Samples along, in ``[minimum, MAX_SAMPLES]``.
 
     Examples
     --------
@@ -91,12 +131,40 @@ def own_samples_along(counts, minimum: int = SAMPLES_ALONG) -> int:
 
 
 def around_parameters(samples_around: int) -> np.ndarray:
-    """The ``v`` samples around every strand: ``samples_around`` evenly from 0 to 1."""
+    """The ``v`` samples around every strand: ``samples_around`` evenly from 0 to 1.
+
+    Parameters
+    ----------
+    samples_around : int
+        Number of samples around the tube's circle, at least 2 (the first and
+        last are the same point of the closed circle).
+
+    Returns
+    -------
+    (samples_around,) float64 ndarray
+        From 0 to 1.
+    """
     return np.linspace(0.0, 1.0, samples_around)
 
 
 def taper_radii(thickness, taper: float, n_rings: int) -> np.ndarray:
     """The taper rule: radius ``thickness * (1 - taper * i / (n_rings - 1))`` at ring ``i``.
+
+    Parameters
+    ----------
+    thickness : float, (n_rings,) or (n, n_rings) array_like
+        Radius before the taper: one for all rings, or per ring, or per
+        strand and ring (then the result is ``(n, n_rings)``).
+    taper : float
+        Fraction by which the radius shrinks to the last ring: 0 keeps it,
+        1 brings it to 0 at the tip.
+    n_rings : int
+        Number of rings.
+
+    Returns
+    -------
+    (n_rings,) or (n, n_rings) ndarray
+        Radius at each ring, the shape of ``thickness`` broadcast with ``(n_rings,)``.
 
     Examples
     --------
@@ -126,6 +194,16 @@ def interpolation_matrix(n_points: int) -> np.ndarray:
     (25-590 % with Greville parameters) and the end tangents within 0.03
     degrees (2.8).
 
+    Parameters
+    ----------
+    n_points : int
+        Points each centreline passes through, at least 2.
+
+    Returns
+    -------
+    (n_points, n_points) float64 ndarray
+        ``control = matrix @ points``. Cached and shared: do not modify it.
+
     Examples
     --------
     >>> import numpy as np
@@ -141,7 +219,18 @@ def interpolation_matrix(n_points: int) -> np.ndarray:
 
 
 def interpolation_parameters(n_points: int) -> np.ndarray:
-    """Where a centreline through ``n_points`` points passes them: ``i / (n_points - 1)``."""
+    """Where a centreline through ``n_points`` points passes them: ``i / (n_points - 1)``.
+
+    Parameters
+    ----------
+    n_points : int
+        Points the centreline passes through, at least 2.
+
+    Returns
+    -------
+    (n_points,) float64 ndarray
+        Evenly spaced parameters from 0 to 1.
+    """
     return np.linspace(0.0, 1.0, n_points)
 
 
@@ -153,6 +242,19 @@ class TubeEvaluator:
     n_control : int
         Control points of every centreline (the paper's ``parts + 1``), >= 2.
     samples_along, samples_around : int, default: 20
+        Samples along (rings) and around each tube.
+
+    Attributes
+    ----------
+    knots_u : ndarray
+        The centreline's knots (:func:`centerline_knots`).
+    degree_u : int
+        The centreline's degree (:func:`centerline_degree`).
+    u, v : ndarray
+        Parameters along (:func:`along_parameters`) and around
+        (:func:`around_parameters`).
+    sweep : hairvtk.nurbs.sweep.SweepEvaluator
+        Evaluates the tubes of ring frames (:func:`ring_frames`) on this grid.
     """
 
     def __init__(self, n_control: int, samples_along: int = 20, samples_around: int = 20):
@@ -168,7 +270,20 @@ class TubeEvaluator:
 @functools.lru_cache(maxsize=64)
 def tube_evaluator(n_control: int, samples_along: int = 20,
                    samples_around: int = 20) -> TubeEvaluator:
-    """The shared :class:`TubeEvaluator` of a grid (it is never modified)."""
+    """The shared :class:`TubeEvaluator` of a grid (it is never modified).
+
+    Parameters
+    ----------
+    n_control : int
+        Control points of every centreline, at least 2.
+    samples_along, samples_around : int, default: 20
+        Samples along (rings) and around each tube.
+
+    Returns
+    -------
+    TubeEvaluator
+        One per argument tuple, cached: do not modify it.
+    """
     return TubeEvaluator(n_control, samples_along, samples_around)
 
 
@@ -176,6 +291,25 @@ def count_groups(counts: np.ndarray):
     """``[(count, strands)]``: the strands of each point count.
 
     ``strands`` is a slice when all strands share one count.
+
+    Parameters
+    ----------
+    counts : (n_strands,) array_like of int
+        Points per strand.
+
+    Returns
+    -------
+    list of (int, slice or ndarray)
+        Each distinct count in increasing order with its strands: ``slice(None)``
+        when every strand has that count, else the int64 indices of the
+        strands, in their order.
+
+    Examples
+    --------
+    >>> count_groups([3, 3])
+    [(3, slice(None, None, None))]
+    >>> count_groups([4, 3, 4])
+    [(3, array([1])), (4, array([0, 2]))]
     """
     counts = np.asarray(counts)
     if counts.size and np.all(counts == counts[0]):
@@ -206,6 +340,20 @@ def control_points(curves, *, through_points: bool) -> np.ndarray:
     ``through_points=False``: the points themselves. ``True``: the control
     points of the centreline through them, :func:`interpolation_matrix`
     applied to all curves of a point count at once.
+
+    Parameters
+    ----------
+    curves : hairvtk.groom.Curves
+        The strands, each of at least 2 points.
+    through_points : bool
+        Whether the centrelines pass through the points (measured hair) or
+        take them as control points (grown hair, the paper's ring centres).
+
+    Returns
+    -------
+    (n_points, 3) ndarray
+        Control points laid out as ``curves.points`` (``curves.points`` itself
+        when ``through_points`` is False).
     """
     if not through_points:
         return curves.points
@@ -227,6 +375,23 @@ def sample_centerlines(curves, control, u, *, derivative: bool = False) -> np.nd
     ``control`` holds the control values ``(n_points, d)`` laid out as
     ``curves`` (points, or any per-point quantity: radius, colour).
     ``derivative=True`` gives unit tangents ``C'(u) / |C'(u)|`` instead.
+
+    Parameters
+    ----------
+    curves : hairvtk.groom.Curves
+        The strands (their ``offsets`` and ``counts`` say which control values are whose).
+    control : (n_points, d) or (n_points,) array_like
+        Control values of every strand's centreline (:func:`control_points`).
+    u : (n_u,) array_like
+        Parameters in ``[0, 1]`` along every centreline.
+    derivative : bool, default: False
+        Return unit tangents instead of values.
+
+    Returns
+    -------
+    (n_curves, n_u, d) or (n_curves, n_u) float64 ndarray
+        The centrelines' values (or unit tangents) at ``u``, 2-D when
+        ``control`` is 1-D.
     """
     u = np.asarray(u, dtype=float)
     control = np.asarray(control)
@@ -263,13 +428,17 @@ def tessellate(curves, control, radius, *, rings: str = "aligned", samples_along
     rings : {"aligned", "translate"}, default: "aligned"
         See :func:`ring_frames`.
     samples_along, samples_around : int, default: 20
+        Samples along (rings) and around each tube.
     dtype : numpy dtype, default: float32
+        Type of the points and normals.
     progress : bool, default: False
         Show a tqdm bar.
 
     Returns
     -------
     points, normals : (n, samples_along, samples_around, 3) ndarray
+        The tubes' points and unit normals ``S_u x S_v``
+        (:meth:`hairvtk.nurbs.sweep.SweepEvaluator.evaluate`), of ``dtype``.
     """
     n = curves.n_curves
     shape = (n, samples_along, samples_around, 3)
@@ -299,7 +468,17 @@ def tessellate(curves, control, radius, *, rings: str = "aligned", samples_along
 def centerline_tangents(centers: np.ndarray) -> np.ndarray:
     """Unit tangents ``(n, k, 3)`` of the control polygon at every ring centre.
 
-    By central differences.
+    By central differences (one-sided at the ends).
+
+    Parameters
+    ----------
+    centers : (n, k, 3) ndarray
+        Ring centres of ``n`` strands, ``k >= 2`` each.
+
+    Returns
+    -------
+    (n, k, 3) ndarray
+        Unit tangents; a zero step gives a zero tangent.
     """
     planar = np.ascontiguousarray(centers.transpose(1, 2, 0))  # (k, 3, n)
     return _planar_tangents(planar).transpose(2, 0, 1)
@@ -365,6 +544,7 @@ def rotation_minimizing_frames(centers, tangents, first):
     Parameters
     ----------
     centers, tangents : (n, k, 3) ndarray
+        Ring centres and unit tangents there (:func:`centerline_tangents`).
     first : (n, 3) ndarray
         Initial reference vectors, projected perpendicular to ``tangents[:, 0]``.
 
@@ -408,6 +588,7 @@ def ring_frames(centers, radius, *, rings="aligned", taper=0.0, first_reference=
         Start of the rotation-minimizing frames (default: the x axis, or the
         z axis where the first tangent is within 45 degrees of x).
     dtype : numpy dtype, default: float32
+        Type of the frames.
 
     Returns
     -------
@@ -460,7 +641,20 @@ def control_nets(centers, radius, *, rings="aligned", taper=0.0, first_reference
                  dtype=np.float32):
     """The paper's Figure 10: a 9-point circle at every ring centre.
 
-    Parameters are those of :func:`ring_frames`.
+    Parameters
+    ----------
+    centers : (n, k, 3) ndarray
+        Ring centres (centreline control points).
+    radius : float, (k,) or (n, k) ndarray
+        Circle radius: one for all, per ring, or per strand and ring.
+    rings : {"aligned", "translate"}, default: "aligned"
+        How the circles turn (:func:`ring_frames`).
+    taper : float, default: 0.0
+        Fraction by which the radius shrinks to the last ring (:func:`taper_radii`).
+    first_reference : (n, 3) ndarray, optional
+        Start of the rotation-minimizing frames (:func:`ring_frames`).
+    dtype : numpy dtype, default: float32
+        Type of the control points.
 
     Returns
     -------
