@@ -58,7 +58,30 @@ MAX_ROUNDS = 200
 
 
 def plane_grid_roots(shape, clusters, per_cluster, rng):
-    """Roots uniform in each cluster's square of a ``sqrt(clusters)``-wide grid on the plane."""
+    """Roots uniform in each cluster's square of a ``sqrt(clusters)``-wide grid on the plane.
+
+    Cluster ``k`` is the square in column ``k % n_cols`` and row
+    ``k // n_cols`` (``n_cols = ceil(sqrt(clusters))``), counted from the
+    corner at ``(-size / 2, -size / 2)`` of the plane's own ``(x, z)``.
+
+    Parameters
+    ----------
+    shape : hairvtk.groom.shapes.Shape
+        A plane base (``kind="plane"``).
+    clusters : int
+        Number of clusters (squares), a square number for a full grid.
+    per_cluster : int
+        Roots per cluster.
+    rng : numpy.random.Generator
+        The random generator the roots are drawn from.
+
+    Returns
+    -------
+    points, normals : (clusters * per_cluster, 3) ndarray
+        Roots in the world and the plane's normal at each.
+    uv : (clusters * per_cluster, 2) ndarray
+        Texture coordinates; strand ``i`` belongs to cluster ``i // per_cluster``.
+    """
     side = shape.size
     n_cols = int(np.ceil(np.sqrt(clusters)))
     cell = side / n_cols
@@ -102,15 +125,54 @@ class Sampler:
         return self.finish(self.draw(n, rng))
 
     def draw(self, n, rng):
-        """The draws of ``n`` points, what ``finish`` completes (``propose``'s state)."""
+        """The draws of ``n`` points, what ``finish`` completes (``propose``'s state).
+
+        Parameters
+        ----------
+        n : int
+            The number of points.
+        rng : numpy.random.Generator
+            The random generator the draws come from.
+
+        Returns
+        -------
+        tuple of ndarray
+            The state, rows matching the points (for :meth:`take` and ``finish``).
+        """
         return self.propose(n, rng)[1]
 
     def stratified(self, n, rng):
-        """``n`` points spread more evenly than independent draws (default: independent)."""
+        """``n`` points spread more evenly than independent draws (default: independent).
+
+        Parameters
+        ----------
+        n : int
+            The number of points.
+        rng : numpy.random.Generator
+            The random generator the draws come from.
+
+        Returns
+        -------
+        (n, 3) ndarray
+            Points on the base (the cluster centres before relaxation).
+        """
         return self.propose(n, rng)[0]
 
     def take(self, state, rows):
-        """The rows ``rows`` of a ``state``."""
+        """The rows ``rows`` of a ``state``.
+
+        Parameters
+        ----------
+        state : tuple of ndarray
+            What :meth:`draw` (or ``propose``) returned.
+        rows : int ndarray or slice
+            The rows to keep.
+
+        Returns
+        -------
+        tuple of ndarray
+            ``state`` with each array cut to ``rows``, for ``finish``.
+        """
         return tuple(array[rows] for array in state)
 
 
@@ -123,6 +185,11 @@ class _NurbsSampler(Sampler):
     densities by inverting tabulated distribution functions (:data:`TABLE`
     intervals each, linear in between), and the points are evaluated on the
     exact surface.
+
+    Parameters
+    ----------
+    shape : hairvtk.groom.shapes.Shape
+        A NURBS base (its ``surface`` set).
     """
 
     def __init__(self, shape):
@@ -131,14 +198,58 @@ class _NurbsSampler(Sampler):
         self.tables = _area_tables(self.surface)
 
     def parameters(self, n, rng):
+        """Surface parameters ``(u, v)`` of ``n`` area-uniform points.
+
+        Parameters
+        ----------
+        n : int
+            The number of points.
+        rng : numpy.random.Generator
+            The random generator the draws come from.
+
+        Returns
+        -------
+        u, v : (n,) ndarray
+            Parameters in the surface's domains.
+        """
         (u_grid, u_cdf), (v_grid, v_cdf) = self.tables
         return _inverse(rng.random(n), u_cdf, u_grid), _inverse(rng.random(n), v_cdf, v_grid)
 
     def propose(self, n, rng):
+        """``n`` area-uniform points and their parameters.
+
+        Parameters
+        ----------
+        n : int
+            The number of points.
+        rng : numpy.random.Generator
+            The random generator the draws come from.
+
+        Returns
+        -------
+        points : (n, 3) ndarray
+            Points on the exact surface.
+        state : (ndarray, ndarray)
+            Their parameters ``(u, v)``.
+        """
         u, v = self.parameters(n, rng)
         return _surface_points(self.surface, u, v), (u, v)
 
     def draw(self, n, rng):
+        """The parameters ``(u, v)`` of ``n`` points, as :meth:`propose` draws them.
+
+        Parameters
+        ----------
+        n : int
+            The number of points.
+        rng : numpy.random.Generator
+            The random generator the draws come from.
+
+        Returns
+        -------
+        u, v : (n,) ndarray
+            Parameters in the surface's domains.
+        """
         return self.parameters(n, rng)  # the same draws as propose, no points to throw away
 
     def stratified(self, n, rng):
@@ -147,6 +258,18 @@ class _NurbsSampler(Sampler):
         The map from the unit square of the two distribution functions to the surface preserves
         area, so ``n`` of the ``k x k`` squares (``k = ceil(sqrt(n))``), a random point in each, are
         stratified by area.
+
+        Parameters
+        ----------
+        n : int
+            The number of points.
+        rng : numpy.random.Generator
+            The random generator the draws come from.
+
+        Returns
+        -------
+        (n, 3) ndarray
+            Points on the exact surface.
         """
         k = int(np.ceil(np.sqrt(n)))
         cells = rng.choice(k * k, size=n, replace=False) if k * k > n else np.arange(n)
@@ -156,6 +279,20 @@ class _NurbsSampler(Sampler):
         return _surface_points(self.surface, u, v)
 
     def finish(self, state):
+        """Points, unit normals and texture coordinates at the parameters ``state``.
+
+        Parameters
+        ----------
+        state : (ndarray, ndarray)
+            Parameters ``(u, v)``, each ``(n,)``.
+
+        Returns
+        -------
+        points, normals : (n, 3) ndarray
+            On the exact surface.
+        uv : (n, 2) ndarray
+            Texture coordinates, laid out as :func:`hairvtk.groom.shapes.nurbs_shape`'s.
+        """
         u, v = state
         points, normals = self.surface.sample(u, v)
         uv = np.column_stack([(v - self.v0) / (self.v1 - self.v0),
@@ -209,17 +346,53 @@ def _nurbs_sampler(shape):
 
 
 class _PlaneSampler(Sampler):
-    """Uniform on the square plane ``y = 0`` of the base's own frame."""
+    """Uniform on the square plane ``y = 0`` of the base's own frame.
+
+    Parameters
+    ----------
+    shape : hairvtk.groom.shapes.Shape
+        A plane base.
+    """
 
     def __init__(self, shape):
         self.side = shape.size
         self.origin, self.axes = np.asarray(shape.origin), np.asarray(shape.axes)
 
     def propose(self, n, rng):
+        """``n`` uniform points of the square and their own ``(x, z)``.
+
+        Parameters
+        ----------
+        n : int
+            The number of points.
+        rng : numpy.random.Generator
+            The random generator the draws come from.
+
+        Returns
+        -------
+        points : (n, 3) ndarray
+            Points in the world.
+        state : tuple of one (n, 2) ndarray
+            Their ``(x, z)`` in the plane's own frame.
+        """
         xz = (rng.random((n, 2)) - 0.5) * self.side
         return _plane_points(xz, self.origin, self.axes), (xz,)
 
     def finish(self, state):
+        """Points, normals and texture coordinates at the plane's own ``(x, z)``.
+
+        Parameters
+        ----------
+        state : tuple of one (n, 2) ndarray
+            ``(x, z)`` in the plane's own frame.
+
+        Returns
+        -------
+        points, normals : (n, 3) ndarray
+            Points in the world and the plane's normal.
+        uv : (n, 2) ndarray
+            ``(x, z) / size + 0.5``.
+        """
         (xz,) = state
         normals = np.tile(self.axes[:, 1], (len(xz), 1))
         return _plane_points(xz, self.origin, self.axes), normals, xz / self.side + 0.5
@@ -251,7 +424,13 @@ def _triangle_points(shape, tri, rng):
 
 
 class _MeshSampler(Sampler):
-    """Area-uniform on a triangle mesh."""
+    """Area-uniform on a triangle mesh.
+
+    Parameters
+    ----------
+    shape : hairvtk.groom.shapes.Shape
+        A mesh base, its faces triangles.
+    """
 
     def __init__(self, shape):
         self.shape = shape
@@ -261,11 +440,42 @@ class _MeshSampler(Sampler):
         self.cdf = np.cumsum(areas) / areas.sum()
 
     def propose(self, n, rng):
+        """``n`` area-uniform points, complete (the state is the whole result).
+
+        Parameters
+        ----------
+        n : int
+            The number of points.
+        rng : numpy.random.Generator
+            The random generator the draws come from.
+
+        Returns
+        -------
+        points : (n, 3) ndarray
+            Points on the triangles.
+        state : (points, normals, uv)
+            The points, their blended unit vertex normals ``(n, 3)`` and texture
+            coordinates ``(n, 2)``.
+        """
         tri = np.minimum(np.searchsorted(self.cdf, rng.random(n), side="right"), len(self.cdf) - 1)
         points, normals, uv = _triangle_points(self.shape, tri, rng)
         return points, (points, normals, uv)
 
     def finish(self, state):
+        """The state itself: :meth:`propose` completes the points.
+
+        Parameters
+        ----------
+        state : (ndarray, ndarray, ndarray)
+            Points, normals and texture coordinates.
+
+        Returns
+        -------
+        points, normals : (n, 3) ndarray
+            The roots and unit normals.
+        uv : (n, 2) ndarray
+            Texture coordinates.
+        """
         return state
 
 
@@ -301,8 +511,11 @@ def relaxed_centers(sample, clusters, rng, *, steps=LLOYD_STEPS, pool=None):
     sample : Sampler
         Area-uniform points on the base.
     clusters : int
+        Number of centres.
     rng : numpy.random.Generator
+        The random generator the centres (and the cloud) are drawn from.
     steps : int, default: LLOYD_STEPS
+        Lloyd steps; 0 keeps the stratified draws.
     pool : (m, 3) ndarray, optional
         The area-uniform cloud the steps average over (default: drawn,
         :data:`CLOUD_PER_CLUSTER` points per cluster).
@@ -327,12 +540,34 @@ def voronoi_roots(sample, clusters, per_cluster, rng, *, return_centers=False):
     rounds of more for the cells still short of ``per_cluster``, each round
     sized for the emptiest short cell by its share so far.
 
+    Parameters
+    ----------
+    sample : Sampler
+        Area-uniform points on the base (:func:`base_sampler`).
+    clusters : int
+        Number of clusters (cells).
+    per_cluster : int
+        Roots per cluster.
+    rng : numpy.random.Generator
+        The random generator the centres and roots are drawn from.
+    return_centers : bool, default: False
+        Also return the cluster centres.
+
     Returns
     -------
     points, normals : (clusters * per_cluster, 3) ndarray
+        Roots and unit normals there; strand ``i`` belongs to cluster
+        ``i // per_cluster``.
     uv : (clusters * per_cluster, 2) ndarray
+        Texture coordinates of the roots.
     centers : (clusters, 3) ndarray
         With ``return_centers=True``.
+
+    Raises
+    ------
+    ValueError
+        If some cell is still short of ``per_cluster`` candidates after
+        :data:`MAX_ROUNDS` rounds.
     """
     if per_cluster == 1:  # each root is its own cell's centre: area-uniform, not relaxed
         roots = sample(clusters, rng)
@@ -369,7 +604,30 @@ def voronoi_roots(sample, clusters, per_cluster, rng, *, return_centers=False):
 
 
 def nurbs_roots(shape, clusters, per_cluster, rng, *, mode="area"):
-    """Roots, normals and texture coordinates on a NURBS base."""
+    """Roots, normals and texture coordinates on a NURBS base.
+
+    Parameters
+    ----------
+    shape : hairvtk.groom.shapes.Shape
+        A sphere or torus (its ``surface`` set).
+    clusters : int
+        Number of clusters.
+    per_cluster : int
+        Roots per cluster.
+    rng : numpy.random.Generator
+        The random generator the roots are drawn from.
+    mode : {"area", "vertex"}, default: "area"
+        ``"area"``: roots uniform in the clusters' Voronoi cells
+        (:func:`voronoi_roots`); ``"vertex"``: the paper's rule, each root
+        on a random vertex of the tessellation.
+
+    Returns
+    -------
+    points, normals : (clusters * per_cluster, 3) ndarray
+        Roots and unit normals there.
+    uv : (clusters * per_cluster, 2) ndarray
+        Texture coordinates; strand ``i`` belongs to cluster ``i // per_cluster``.
+    """
     if mode == "vertex":
         surface = shape.surface
         (u0, u1), (v0, v1) = surface.domain_u, surface.domain_v
@@ -384,7 +642,30 @@ def nurbs_roots(shape, clusters, per_cluster, rng, *, mode="area"):
 
 
 def mesh_roots(shape, clusters, per_cluster, rng, *, mode="area"):
-    """Roots on a triangulated mesh base."""
+    """Roots on a triangulated mesh base.
+
+    Parameters
+    ----------
+    shape : hairvtk.groom.shapes.Shape
+        A mesh base, its faces triangles.
+    clusters : int
+        Number of clusters.
+    per_cluster : int
+        Roots per cluster.
+    rng : numpy.random.Generator
+        The random generator the roots are drawn from.
+    mode : {"area", "vertex"}, default: "area"
+        ``"area"``: roots uniform in the clusters' Voronoi cells
+        (:func:`voronoi_roots`); ``"vertex"``: the paper's rule, each root
+        on a random vertex of the tessellation.
+
+    Returns
+    -------
+    points, normals : (clusters * per_cluster, 3) ndarray
+        Roots and unit normals there.
+    uv : (clusters * per_cluster, 2) ndarray
+        Texture coordinates; strand ``i`` belongs to cluster ``i // per_cluster``.
+    """
     if mode == "vertex":
         pick = rng.integers(0, len(shape.points), clusters * per_cluster)
         return shape.points[pick], shape.normals[pick], shape.uv[pick]
@@ -392,7 +673,26 @@ def mesh_roots(shape, clusters, per_cluster, rng, *, mode="area"):
 
 
 def plane_roots(shape, clusters, per_cluster, rng):
-    """Roots on the plane: the grid for a square number of clusters, else Voronoi cells."""
+    """Roots on the plane: the grid for a square number of clusters, else Voronoi cells.
+
+    Parameters
+    ----------
+    shape : hairvtk.groom.shapes.Shape
+        A plane base.
+    clusters : int
+        Number of clusters.
+    per_cluster : int
+        Roots per cluster.
+    rng : numpy.random.Generator
+        The random generator the roots are drawn from.
+
+    Returns
+    -------
+    points, normals : (clusters * per_cluster, 3) ndarray
+        Roots and unit normals there.
+    uv : (clusters * per_cluster, 2) ndarray
+        Texture coordinates; strand ``i`` belongs to cluster ``i // per_cluster``.
+    """
     if int(np.sqrt(clusters)) ** 2 == clusters:
         return plane_grid_roots(shape, clusters, per_cluster, rng)
     return voronoi_roots(_plane_sampler(shape), clusters, per_cluster, rng)
@@ -404,8 +704,11 @@ def place_roots(shape, clusters, per_cluster, rng, *, mode="area"):
     Parameters
     ----------
     shape : hairvtk.groom.shapes.Shape
+        The base.
     clusters, per_cluster : int
+        Number of clusters, and roots in each.
     rng : numpy.random.Generator
+        The random generator the roots are drawn from.
     mode : {"area", "vertex"}, default: "area"
         ``"area"``: clusters are the Voronoi cells of relaxed centres (see
         the module's notes); ``"vertex"``: the paper's random vertices
@@ -414,8 +717,9 @@ def place_roots(shape, clusters, per_cluster, rng, *, mode="area"):
     Returns
     -------
     points, normals : (clusters * per_cluster, 3) ndarray
+        Roots and unit normals there.
     uv : (clusters * per_cluster, 2) ndarray
-        Strand ``i`` belongs to cluster ``i // per_cluster``.
+        Texture coordinates. Strand ``i`` belongs to cluster ``i // per_cluster``.
 
     Examples
     --------
@@ -435,6 +739,22 @@ def place_roots(shape, clusters, per_cluster, rng, *, mode="area"):
 def sample_base(shape, n, rng):
     """``n`` points ``(points, normals, uv)`` area-uniform on any base (exact on NURBS bases).
 
+    Parameters
+    ----------
+    shape : hairvtk.groom.shapes.Shape
+        The base.
+    n : int
+        The number of points.
+    rng : numpy.random.Generator
+        The random generator the points are drawn from.
+
+    Returns
+    -------
+    points, normals : (n, 3) ndarray
+        Points on the base and unit normals there.
+    uv : (n, 2) ndarray
+        Texture coordinates.
+
     Examples
     --------
     >>> import numpy as np
@@ -451,6 +771,16 @@ def base_sampler(shape) -> Sampler:
 
     ``finish(take(draw(n, rng), rows))`` completes any rows of the draws on their
     own, the same values as all of them at once (blocks of roots on two threads).
+
+    Parameters
+    ----------
+    shape : hairvtk.groom.shapes.Shape
+        The base: a plane, a NURBS base or a triangle mesh.
+
+    Returns
+    -------
+    Sampler
+        A new sampler of the base.
     """
     if shape.kind == "plane":
         return _plane_sampler(shape)

@@ -31,6 +31,21 @@ def sphere_surface(radius: float = 1.0) -> RevolvedSurface:
     rational half circle, v once around the z axis, so ``S_u x S_v`` points
     outward.
 
+    Parameters
+    ----------
+    radius : float, default: 1.0
+        Radius, > 0.
+
+    Returns
+    -------
+    hairvtk.nurbs.revolution.RevolvedSurface
+        The sphere, its domain ``[0, 1] x [0, 1]``.
+
+    Raises
+    ------
+    ValueError
+        If ``radius`` is not > 0.
+
     Examples
     --------
     >>> import numpy as np
@@ -50,6 +65,23 @@ def torus_surface(major_radius: float = 1.0, minor_radius: float = 0.4) -> Revol
     u runs once around the tube, clockwise in the ``(x, z)`` profile plane
     starting at the outer equator, v once around the z axis, so that
     ``S_u x S_v`` points outward.
+
+    Parameters
+    ----------
+    major_radius : float, default: 1.0
+        Distance from the z axis to the centre of the tube, > 0.
+    minor_radius : float, default: 0.4
+        Radius of the tube, > 0 and < ``major_radius``.
+
+    Returns
+    -------
+    hairvtk.nurbs.revolution.RevolvedSurface
+        The torus, its domain ``[0, 1] x [0, 1]``.
+
+    Raises
+    ------
+    ValueError
+        If a radius is not > 0, or ``minor_radius >= major_radius``.
 
     Examples
     --------
@@ -126,6 +158,25 @@ def place(shape: Shape, axes, origin) -> Shape:
     being affinely invariant); normals turn with the base, texture
     coordinates, area and size stay.
 
+    Parameters
+    ----------
+    shape : Shape
+        The base to move.
+    axes : (3, 3) array_like
+        A rotation: orthonormal columns, determinant +1.
+    origin : (3,) array_like
+        Where the base's own origin goes.
+
+    Returns
+    -------
+    Shape
+        A new shape; ``shape`` is unchanged.
+
+    Raises
+    ------
+    ValueError
+        If ``axes`` is not a rotation.
+
     Examples
     --------
     >>> import numpy as np
@@ -145,14 +196,57 @@ def place(shape: Shape, axes, origin) -> Shape:
 
 
 def grid_faces(n_rows: int, n_cols: int) -> np.ndarray:
-    """Quads of an ``n_rows x n_cols`` point grid (row-major), counter-clockwise in (row, col)."""
+    """Quads of an ``n_rows x n_cols`` point grid (row-major), counter-clockwise in (row, col).
+
+    Parameters
+    ----------
+    n_rows, n_cols : int
+        Rows and columns of the grid, each at least 2.
+
+    Returns
+    -------
+    ((n_rows - 1) * (n_cols - 1), 4) int ndarray
+        Point indices ``(i, j), (i + 1, j), (i + 1, j + 1), (i, j + 1)`` of
+        each quad, as ``i * n_cols + j``.
+
+    Examples
+    --------
+    >>> grid_faces(2, 3).tolist()
+    [[0, 3, 4, 1], [1, 4, 5, 2]]
+    """
     i, j = np.meshgrid(np.arange(n_rows - 1), np.arange(n_cols - 1), indexing="ij")
     first = (i * n_cols + j).ravel()
     return np.column_stack([first, first + n_cols, first + n_cols + 1, first + 1])
 
 
 def nurbs_shape(kind: str, surface: NurbsSurface, area: float, size: float, resolution) -> Shape:
-    """Tessellate a NURBS base ``resolution = (n_u, n_v)`` points, ends included."""
+    """Tessellate a NURBS base ``resolution = (n_u, n_v)`` points, ends included.
+
+    Parameters
+    ----------
+    kind : str
+        The shape's ``kind`` (``"sphere"``, ``"torus"``).
+    surface : NurbsSurface
+        The exact surface, sampled evenly over its domain.
+    area : float
+        Its exact area.
+    size : float
+        Its length scale (:attr:`Shape.size`).
+    resolution : (int, int)
+        Points along ``u`` and ``v``, each at least 3.
+
+    Returns
+    -------
+    Shape
+        Vertices, unit normals and texture coordinates ``(v', 1 - u')`` of the
+        grid (``u'``, ``v'``: the surface's parameters scaled to ``[0, 1]``),
+        with quads (:func:`grid_faces`).
+
+    Raises
+    ------
+    ValueError
+        If a resolution is below 3 (named ``base_resolution``).
+    """
     n_u = check_int(resolution[0], "base_resolution", minimum=3)
     n_v = check_int(resolution[1], "base_resolution", minimum=3)
     u = np.linspace(*surface.domain_u, n_u)
@@ -165,7 +259,26 @@ def nurbs_shape(kind: str, surface: NurbsSurface, area: float, size: float, reso
 
 
 def sphere_shape(radius: float = 100.0, *, resolution=(20, 20)) -> Shape:
-    """The NURBS sphere as a :class:`Shape`, area ``4 pi r^2``."""
+    """The NURBS sphere as a :class:`Shape`, area ``4 pi r^2``.
+
+    Parameters
+    ----------
+    radius : float, default: 100.0
+        Radius, > 0.
+    resolution : (int, int), default: (20, 20)
+        Tessellation points from pole to pole and around, each at least 3.
+
+    Returns
+    -------
+    Shape
+        ``kind="sphere"``, its ``surface`` :func:`sphere_surface`.
+
+    Examples
+    --------
+    >>> ball = sphere_shape(2.0, resolution=(5, 9))
+    >>> ball.points.shape, round(ball.area, 6)
+    ((45, 3), 50.265482)
+    """
     radius = check_float(radius, "radius", minimum=0.0, strict_minimum=True)
     return nurbs_shape("sphere", sphere_surface(radius), 4 * np.pi * radius**2, radius, resolution)
 
@@ -174,7 +287,19 @@ def torus_shape(major_radius: float = 100.0, minor_radius: float | None = None, 
                 resolution=(20, 20)) -> Shape:
     """The NURBS torus as a :class:`Shape`, area ``4 pi^2 R r``.
 
-    ``minor_radius`` defaults to ``0.4 R``.
+    Parameters
+    ----------
+    major_radius : float, default: 100.0
+        Distance ``R`` from the z axis to the centre of the tube, > 0.
+    minor_radius : float, optional
+        Radius ``r`` of the tube, < ``major_radius`` (default ``0.4 R``).
+    resolution : (int, int), default: (20, 20)
+        Tessellation points around the tube and around the z axis, each at least 3.
+
+    Returns
+    -------
+    Shape
+        ``kind="torus"``, its ``surface`` :func:`torus_surface`.
     """
     major_radius = check_float(major_radius, "major_radius", minimum=0.0, strict_minimum=True)
     if minor_radius is None:
@@ -188,6 +313,25 @@ def plane_shape(size: float = 400.0, *, resolution=(11, 11)) -> Shape:
     """A square in the ``y = 0`` plane, side ``size``, centred at the origin, normal ``+y``.
 
     Polygonal, as in the paper; hair on it grows along ``+y``.
+
+    Parameters
+    ----------
+    size : float, default: 400.0
+        Side of the square, > 0.
+    resolution : (int, int), default: (11, 11)
+        Vertices along x and along z, each at least 2.
+
+    Returns
+    -------
+    Shape
+        ``kind="plane"``, area ``size ** 2``, no ``surface``; ``uv`` is
+        ``(x / size + 0.5, z / size + 0.5)``.
+
+    Examples
+    --------
+    >>> square = plane_shape(2.0, resolution=(2, 2))
+    >>> square.points.tolist(), square.area
+    ([[-1.0, 0.0, -1.0], [1.0, 0.0, -1.0], [-1.0, 0.0, 1.0], [1.0, 0.0, 1.0]], 4.0)
     """
     size = check_float(size, "size", minimum=0.0, strict_minimum=True)
     n_x = check_int(resolution[0], "base_resolution", minimum=2)
@@ -216,6 +360,7 @@ def base_shape(base, *, size=None, resolution: int = 20, minor_radius=None) -> S
     Parameters
     ----------
     base : {"plane", "sphere", "torus"}
+        Which base.
     size : float, optional
         Plane side, sphere radius or torus major radius (defaults 400, 100, 100).
     resolution : int, default: 20
@@ -226,6 +371,7 @@ def base_shape(base, *, size=None, resolution: int = 20, minor_radius=None) -> S
     Returns
     -------
     Shape
+        Shared between calls with the same arguments; its arrays are read-only.
 
     Raises
     ------
