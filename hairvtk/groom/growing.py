@@ -90,10 +90,15 @@ def grow(params: HairParams | None = None, *, progress: bool | None = None,
         takes, :data:`~hairvtk.groom.memory.WRITERS`); only tubes are tessellated here.
     shape : Shape, optional
         A mesh-file base, read (:func:`make_shape`); :func:`hairvtk.grow` reads it.
+    **changes
+        Fields of :class:`HairParams` to replace in ``params`` (e.g. ``clusters=10``),
+        validated as :meth:`HairParams.replace` does.
 
     Returns
     -------
     Groom
+        The grown groom: its guides' roots and ring centres, the strands after
+        the modifier stack, and (with ``tessellate``) their tube surfaces.
 
     Raises
     ------

@@ -35,6 +35,28 @@ def tangent_frames(normals: np.ndarray):
     normal is +-x (two points of the sphere, four of the torus), where
     ``t1`` turns about the point like the whorl of a crown (at exactly +-x
     it is the z axis). On the plane the frame is exactly ``(x, y, z)``.
+
+    Parameters
+    ----------
+    normals : (n, 3) float ndarray
+        Unit normals (of the base at the roots).
+
+    Returns
+    -------
+    t1, t2 : (n, 3) float64 ndarray
+        Unit tangents perpendicular to each normal and to each other, with
+        ``t2 = t1 x n``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> t1, t2 = tangent_frames(np.array([[0.0, 1.0, 0.0], [0.6, 0.8, 0.0]]))
+    >>> t1.round(6) + 0.0
+    array([[ 1. ,  0. ,  0. ],
+           [ 0.8, -0.6,  0. ]])
+    >>> t2.round(6) + 0.0
+    array([[0., 0., 1.],
+           [0., 0., 1.]])
     """
     t1 = -normals[:, :1] * normals
     t1[:, 0] += 1.0
@@ -156,8 +178,8 @@ def ring_centers(roots, normals, draws, *, length_range, rest_angle_range, twist
 
     Returns
     -------
-    (n, parts + 1, 3) ndarray
-        With ``[:, 0] == roots``.
+    (n, parts + 1, 3) float64 ndarray
+        Ring centres of every strand, with ``[:, 0] == roots``.
 
     Examples
     --------
@@ -178,6 +200,22 @@ def ring_offsets(normals, draws, *, length_range, rest_angle_range, twist="frame
 
     Depends on the draws and the normals only, so strands sharing both (a
     combed cluster on the plane) share their offsets bit for bit.
+
+    Parameters
+    ----------
+    normals : (n, 3) ndarray
+        Unit growth directions at the roots.
+    draws : (n, parts, 3) ndarray
+        Uniform numbers in ``[0, 1)``, one per part and component.
+    length_range, rest_angle_range : float
+        The paper's length range and rest angle range.
+    twist : {"frame", "paper"}, default: "frame"
+        Which components wander and which grow (:func:`ring_centers`).
+
+    Returns
+    -------
+    (n, parts + 1, 3) float64 ndarray
+        Offsets from each root; ``[:, 0]`` is zero.
     """
     n, parts, _ = draws.shape
     offsets = np.empty((n, parts + 1, 3))

@@ -29,7 +29,20 @@ def preset_dir():
 
 
 def preset_names() -> list[str]:
-    """Names of the bundled presets, e.g. ``["fig11", ..., "fig16"]``."""
+    """Names of the bundled presets, e.g. ``["fig11", ..., "fig16"]``.
+
+    Returns
+    -------
+    list of str
+        The names, sorted, each usable in :func:`load_preset` and
+        :func:`describe_preset`.
+
+    Examples
+    --------
+    >>> names = preset_names()
+    >>> names[:3], "fig16" in names
+    (['curly', 'fig11', 'fig12'], True)
+    """
     return sorted(p.name[:-len(".json")] for p in preset_dir().iterdir()
                   if p.name.endswith(".json"))
 
@@ -37,7 +50,23 @@ def preset_names() -> list[str]:
 def read_preset_file(path) -> tuple[dict, str]:
     """``(fields, description)`` from a preset JSON file.
 
-    ``path`` is a path or a bundled preset's traversable.
+    Parameters
+    ----------
+    path : str, Path or importlib.resources.abc.Traversable
+        A JSON file, or a bundled preset's traversable (``preset_dir() / "fig13.json"``).
+
+    Returns
+    -------
+    fields : dict
+        The :class:`~hairvtk.groom.params.HairParams` fields, as written (not validated).
+    description : str
+        The file's ``"description"``, or ``""`` for a bare object of fields.
+
+    Raises
+    ------
+    ParamError
+        If the file cannot be read, is not valid JSON, does not hold a JSON
+        object, or its ``"params"`` is not an object.
     """
     path = path if hasattr(path, "read_text") else Path(path)
     try:
@@ -76,6 +105,7 @@ def load_preset(name_or_path, **changes) -> HairParams:
     Returns
     -------
     HairParams
+        The preset's fields with ``changes`` applied, validated.
 
     Raises
     ------
@@ -107,5 +137,26 @@ def load_preset(name_or_path, **changes) -> HairParams:
 
 
 def describe_preset(name: str) -> str:
-    """The description stored with a bundled preset."""
+    """The description stored with a bundled preset.
+
+    Parameters
+    ----------
+    name : str
+        A bundled preset's name (:func:`preset_names`).
+
+    Returns
+    -------
+    str
+        Its ``"description"`` (``""`` when it has none).
+
+    Raises
+    ------
+    ParamError
+        If there is no bundled preset of that name (its file cannot be read).
+
+    Examples
+    --------
+    >>> describe_preset("fig13")[:40]
+    'Figure 13: Messy hair on a sphere with 5'
+    """
     return read_preset_file(preset_dir() / f"{name}.json")[1]
