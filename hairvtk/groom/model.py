@@ -47,16 +47,21 @@ class Groom:
     samples_along, samples_around : int, default: 20
         Tessellation of every tube.
     rings : {"aligned", "translate"}, default: "aligned"
+        How each tube's circles turn (:func:`hairvtk.groom.tubes.ring_frames`):
+        perpendicular to the centreline, or the paper's translated circle.
     metadata : dict, optional
         Anything worth keeping with the groom (its source, counts a reader skipped).
 
     Attributes
     ----------
     strands : Curves
+        The strands, as given.
     params : HairParams or None
+        The parameters of a grown groom.
     shape : Shape or None
         The base as arrays.
     metadata : dict
+        A copy of ``metadata`` (empty by default).
     """
 
     def __init__(self, strands: Curves, *, through_points: bool = False, base=None, params=None,
@@ -136,6 +141,8 @@ class Groom:
         Returns
         -------
         Groom
+            Untessellated: its tubes are made on first use of :attr:`points`
+            (or by :meth:`tessellate`).
 
         Examples
         --------
@@ -210,33 +217,70 @@ class Groom:
 
     @property
     def n_strands(self) -> int:
-        """Number of strands."""
+        """Number of strands.
+
+        Returns
+        -------
+        int
+            ``strands.n_curves``.
+        """
         return self.strands.n_curves
 
     @property
     def roots(self) -> np.ndarray:
-        """Root points ``(n_strands, 3)``: on the base, the first point of each strand."""
+        """Root points ``(n_strands, 3)``: on the base, the first point of each strand.
+
+        Returns
+        -------
+        (n_strands, 3) ndarray
+            ``strands.curve_data["root"]`` when set, else each strand's first point.
+        """
         return self.strands.curve_data.get("root", self.strands.points[self.strands.offsets[:-1]])
 
     @property
     def directions(self) -> np.ndarray:
-        """Unit growth directions ``(n_strands, 3)``: the base normal at the root."""
+        """Unit growth directions ``(n_strands, 3)``: the base normal at the root.
+
+        Returns
+        -------
+        (n_strands, 3) ndarray
+            ``strands.curve_data["direction"]`` (a :exc:`KeyError` when the groom has none).
+        """
         return self.strands.curve_data["direction"]
 
     @property
     def cluster_ids(self) -> np.ndarray:
-        """Cluster of every strand ``(n_strands,)`` int32; ``-1`` where there are no clusters."""
+        """Cluster of every strand ``(n_strands,)`` int32; ``-1`` where there are no clusters.
+
+        Returns
+        -------
+        (n_strands,) int32 ndarray
+            Cluster ids, all ``-1`` for a groom without clusters.
+        """
         ids = self.strands.curve_data.get("cluster_id")
         return np.full(self.n_strands, -1, dtype=np.int32) if ids is None else ids
 
     @property
     def root_uv(self) -> np.ndarray | None:
-        """Texture coordinates ``(n_strands, 2)`` of the roots on the base (None without one)."""
+        """Texture coordinates ``(n_strands, 2)`` of the roots on the base (None without one).
+
+        Returns
+        -------
+        (n_strands, 2) ndarray or None
+            ``(u, v)`` in ``[0, 1]`` of each root on the base.
+        """
         return self.strands.curve_data.get("root_uv")
 
     @property
     def radius(self) -> np.ndarray:
-        """Tube radius at every point of :attr:`strands`, ``(n_points,)``."""
+        """Tube radius at every point of :attr:`strands`, ``(n_points,)``.
+
+        Returns
+        -------
+        (n_points,) ndarray
+            The strands' ``radius`` point attribute (or curve attribute, repeated
+            per point); 1 where they have none.
+        """
         return self.strands.point_attribute_per_point("radius", 1.0)
 
     @property
@@ -244,6 +288,11 @@ class Groom:
         """The strands' own RGB colour at every point of :attr:`strands`, ``(n_points, 3)``.
 
         A file's, or given to :meth:`from_curves`; ``None`` when they have none.
+
+        Returns
+        -------
+        (n_points, 3) ndarray or None
+            RGB in ``[0, 1]``.
         """
         if COLOR not in self.strands.point_data and COLOR not in self.strands.curve_data:
             return None
@@ -251,14 +300,28 @@ class Groom:
 
     @property
     def opacity(self) -> np.ndarray | None:
-        """The strands' own opacity at every point, ``(n_points,)``; None when they have none."""
+        """The strands' own opacity at every point, ``(n_points,)``; None when they have none.
+
+        Returns
+        -------
+        (n_points,) ndarray or None
+            Opacity in ``[0, 1]``, 1 opaque.
+        """
         if OPACITY not in self.strands.point_data and OPACITY not in self.strands.curve_data:
             return None
         return self.strands.point_attribute_per_point(OPACITY, 1.0)
 
     @cached_property
     def control_points(self) -> np.ndarray:
-        """Centreline control points ``(n_points, 3)``, laid out as :attr:`strands`."""
+        """Centreline control points ``(n_points, 3)``, laid out as :attr:`strands`.
+
+        Returns
+        -------
+        (n_points, 3) ndarray
+            The points themselves, or the control points of the centrelines
+            through them (``through_points``, :func:`hairvtk.groom.tubes.control_points`);
+            computed once.
+        """
         return tubes.control_points(self.strands, through_points=self.through_points)
 
     @property
@@ -266,17 +329,39 @@ class Groom:
         """Control points ``(n_strands, k, 3)`` when every strand has ``k``.
 
         ``k`` is the paper's ``parts + 1``.
+
+        Returns
+        -------
+        (n_strands, k, 3) ndarray
+            :attr:`control_points` strand by strand.
+
+        Raises
+        ------
+        ValueError
+            If the strands do not all have the same number of points.
         """
         return self.strands.replace(points=self.control_points).as_array()
 
     @property
     def offsets(self) -> np.ndarray:
-        """Ring centres relative to the root, ``(n_strands, k, 3)``."""
+        """Ring centres relative to the root, ``(n_strands, k, 3)``.
+
+        Returns
+        -------
+        (n_strands, k, 3) ndarray
+            :attr:`ring_centers` minus :attr:`roots`.
+        """
         return self.ring_centers - self.roots[:, None, :]
 
     @cached_property
     def spines(self) -> np.ndarray:
-        """Centrelines at the tessellation's ``u``: ``(n_strands, samples_along, 3)``."""
+        """Centrelines at the tessellation's ``u``: ``(n_strands, samples_along, 3)``.
+
+        Returns
+        -------
+        (n_strands, samples_along, 3) float64 ndarray
+            ``sample_centerlines(samples_along)``, computed once.
+        """
         return self.sample_centerlines(self.samples_along)
 
     def sample_centerlines(self, n_samples: int) -> np.ndarray:
@@ -290,6 +375,7 @@ class Groom:
         Returns
         -------
         (n_strands, n_samples, 3) float ndarray
+            Points of every centreline at ``u = i / (n_samples - 1)``.
         """
         n_samples = check_int(n_samples, "n_samples", minimum=2)
         return tubes.sample_centerlines(self.strands, self.control_points,
@@ -300,6 +386,11 @@ class Groom:
         """Unit centreline tangents at the tessellation's ``u``, like :attr:`spines`.
 
         They are the NURBS derivative, normalized.
+
+        Returns
+        -------
+        (n_strands, samples_along, 3) float64 ndarray
+            Unit tangents, computed once.
         """
         u = tubes.along_parameters(self.samples_along)
         return tubes.sample_centerlines(self.strands, self.control_points, u, derivative=True)
@@ -309,6 +400,11 @@ class Groom:
         """Tube radius at every spine sample, ``(n_strands, samples_along)``.
 
         The radii's B-spline, evaluated at the tessellation's ``u``.
+
+        Returns
+        -------
+        (n_strands, samples_along) float64 ndarray
+            Radii along every spine.
         """
         u = tubes.along_parameters(self.samples_along)
         return tubes.sample_centerlines(self.strands, self.radius, u)
@@ -373,17 +469,35 @@ class Groom:
 
     @property
     def points(self) -> np.ndarray:
-        """Strand surface points ``(n_strands, samples_along, samples_around, 3)`` float32."""
+        """Strand surface points ``(n_strands, samples_along, samples_around, 3)`` float32.
+
+        Returns
+        -------
+        (n_strands, samples_along, samples_around, 3) float32 ndarray
+            The tubes' points, tessellated on first use (:meth:`tessellate`).
+        """
         return self.tessellate()._points
 
     @property
     def normals(self) -> np.ndarray:
-        """Unit surface normals ``S_u x S_v``, same shape as :attr:`points`, float32."""
+        """Unit surface normals ``S_u x S_v``, same shape as :attr:`points`, float32.
+
+        Returns
+        -------
+        (n_strands, samples_along, samples_around, 3) float32 ndarray
+            The tubes' unit normals, tessellated on first use (:meth:`tessellate`).
+        """
         return self.tessellate()._normals
 
     @property
     def base_kind(self) -> str | None:
-        """``"plane"``, ``"sphere"``, ``"torus"``, ``"mesh"`` or ``None``."""
+        """``"plane"``, ``"sphere"``, ``"torus"``, ``"mesh"`` or ``None``.
+
+        Returns
+        -------
+        str or None
+            The base's ``shape.kind``; ``None`` without a base.
+        """
         return None if self.shape is None else self.shape.kind
 
     def describe(self) -> str:
