@@ -56,6 +56,16 @@ def up_axis(groom) -> np.ndarray:
 
     ``+z`` for a file whose ``metadata["up_axis"]`` is ``"Z"`` (a Z-up USD stage), else :data:`UP`
     (``+y``: the bases and the USD export).
+
+    Parameters
+    ----------
+    groom : hairvtk.Groom or Rig
+        Anything with a ``metadata`` dict (none: ``+y``).
+
+    Returns
+    -------
+    (3,) float ndarray
+        The unit up vector, ``(0, 0, 1)`` or ``(0, 1, 0)``.
     """
     axis = str(getattr(groom, "metadata", {}).get("up_axis", "Y")).upper()
     return np.array([0.0, 0.0, 1.0]) if axis == "Z" else UP
@@ -181,6 +191,7 @@ class Rig:
     Parameters
     ----------
     source : Groom or HairParams
+        The groom, or the parameters to grow its guides from.
     modifiers : sequence of dict, optional
         A stack to run on a groom's strands (as for :func:`simulate`).
     shape : Shape, optional
@@ -327,9 +338,58 @@ def auto_substeps(fps: float) -> int:
 class Simulation:
     """A groom's guides, stepped frame by frame (what :func:`simulate` and the live window run).
 
-    Parameters are those of :func:`simulate`; :meth:`advance` steps one frame
-    and returns the chains' points ``(n_chain_points, 3)`` float32 (for
-    :meth:`Rig.groom`); ``gravity`` and ``wind`` may be changed between frames.
+    :meth:`advance` steps one frame and returns the chains' points
+    ``(n_chain_points, 3)`` float32 (for :meth:`Rig.groom`); ``gravity`` and
+    ``wind`` may be changed between frames (:meth:`set_forces`).
+
+    Parameters
+    ----------
+    groom_or_params : Groom, HairParams or Rig
+        What to simulate, as for :func:`simulate` (a :class:`Rig` already made is used as it is).
+    fps : float, default: 30.0
+        Frames per second: :meth:`advance` steps ``1 / fps`` seconds.
+    substeps : int, optional
+        XPBD substeps per frame (default: :func:`auto_substeps`).
+    gravity : (3,) array_like, optional
+        Length units / s^2 (default: :func:`default_gravity` of the groom).
+    wind : (3,) array_like, optional
+        A push across the strands, length units / s^2 (default none).
+    turbulence : float, default: 0.0
+        Gusts and sideways swirl, a fraction of the wind's strength.
+    stiffness : float, default: 0.2
+        Relative bending stiffness (:func:`rigidity_of`).
+    damping : float, default: 2.0
+        Velocity damping, 1 / s.
+    seed : int, optional
+        The turbulence's seed (default 0).
+    rigidity : float, optional
+        The bending rigidity ``EI / mu`` itself, in place of ``stiffness``.
+    thickness : float, optional
+        Collision thickness (default: the strand radius).
+    sdf : (origin, spacing, values), optional
+        A mesh base's signed-distance grid (as for :func:`simulate`).
+    collide : bool, default: True
+        Collide with the base.
+    modifiers : sequence of dict, optional
+        A stack to run on a groom's strands (as for :func:`simulate`).
+    shape : Shape, optional
+        The base of ``HairParams`` whose base is a mesh file (as for :func:`simulate`).
+
+    Attributes
+    ----------
+    rig : Rig
+        The guides and how the groom is made from them.
+    chains : hairvtk.groom.dynamics.solver.Chains
+        The solver's state.
+    substeps : int
+        Substeps a frame, as chosen.
+    time : float
+        Simulated seconds so far.
+
+    Raises
+    ------
+    TypeError, ValueError
+        For a setting of the wrong kind or out of range (:func:`check_settings`).
     """
 
     def __init__(self, groom_or_params, *, fps=30.0, substeps=None, gravity=None, wind=None,
@@ -514,6 +574,15 @@ def simulate(groom_or_params, *, seconds, fps=30, substeps=None, gravity=None, w
     Returns
     -------
     Animation
+        ``round(seconds * fps) + 1`` frames of the guides; :meth:`Animation.frame`
+        makes the groom of any frame.
+
+    Raises
+    ------
+    TypeError, ValueError
+        For a setting of the wrong kind or out of range (:func:`check_settings`).
+    MemoryLimitError
+        When the frames would take more than ``max_memory``.
 
     Examples
     --------
@@ -575,12 +644,33 @@ def _limit(rig, max_memory):
 class Animation:
     """Frames of a simulated groom: its guides stepped in time, the groom made from them on demand.
 
+    Made by :func:`simulate`.
+
+    Parameters
+    ----------
+    rig : Rig
+        The guides and how the groom is made from them.
+    guides : (n_frames, n_chain_points, 3) float32 ndarray
+        The chains' points of every frame, laid out as ``rig.chains``.
+    fps : float
+        Frames per second.
+    energy : (n_frames,) ndarray, optional
+        The guides' kinetic energy at every frame (default zeros).
+    substeps : int, optional
+        Substeps a frame the simulation took.
+    settings : dict, optional
+        What the simulation was given (kept as :attr:`settings`).
+    max_memory : float, optional
+        Bytes :attr:`points` may take (default: half the available memory).
+
     Attributes
     ----------
     n_frames : int
+        Number of frames.
     times : (n_frames,) ndarray
         Seconds, ``i / fps``.
     fps : float
+        Frames per second.
     guides : (n_frames, n_chain_points, 3) float32 ndarray
         The simulated strands: the solver's chains (the guides' centrelines at even arc
         length, laid out as ``rig.chains``); :meth:`frame` makes the guides' own points
@@ -623,20 +713,38 @@ class Animation:
         Returns
         -------
         hairvtk.Groom
+            Made afresh from the frame's chains (:meth:`Rig.groom`).
         """
         i = check_int(i, "frame", minimum=-self.n_frames, maximum=self.n_frames - 1) % self.n_frames
         return self.rig.groom(self.guides[i])
 
     @property
     def rest(self):
-        """Frame 0's groom."""
+        """Frame 0's groom.
+
+        Returns
+        -------
+        hairvtk.Groom
+            Made once and kept.
+        """
         if self._rest is None:
             self._rest = self.frame(0)
         return self._rest
 
     @property
     def points(self) -> np.ndarray:
-        """Every frame's strand points ``(n_frames, n_points, 3)`` float32 (memory-guarded)."""
+        """Every frame's strand points ``(n_frames, n_points, 3)`` float32 (memory-guarded).
+
+        Returns
+        -------
+        (n_frames, n_points, 3) float32 ndarray
+            ``frame(i).strands.points`` for every frame, made once and kept.
+
+        Raises
+        ------
+        MemoryLimitError
+            When they would take more than ``max_memory``: use :meth:`frame`.
+        """
         if self._points is None:
             n = self.rest.strands.n_points
             need = self.n_frames * n * 12

@@ -77,7 +77,15 @@ class Collider:
 
 
 class PlaneCollider(Collider):
-    """The half space above a plane through ``origin`` with unit ``normal``."""
+    """The half space above a plane through ``origin`` with unit ``normal``.
+
+    Parameters
+    ----------
+    origin : (3,) array_like
+        A point of the plane.
+    normal : (3,) array_like
+        The side points are kept on; normalized here (not zero).
+    """
 
     def __init__(self, origin, normal):
         self.origin = np.asarray(origin, float).reshape(3, 1, 1)
@@ -104,7 +112,15 @@ class PlaneCollider(Collider):
 
 
 class SphereCollider(Collider):
-    """Outside a sphere of ``radius`` about ``center``."""
+    """Outside a sphere of ``radius`` about ``center``.
+
+    Parameters
+    ----------
+    center : (3,) array_like
+        The sphere's centre.
+    radius : float
+        Its radius.
+    """
 
     def __init__(self, center, radius):
         self.center = np.asarray(center, float).reshape(3, 1, 1)
@@ -132,7 +148,19 @@ class SphereCollider(Collider):
 
 
 class TorusCollider(Collider):
-    """Outside a torus of radii ``major`` and ``minor`` about ``center``, around unit ``axis``."""
+    """Outside a torus of radii ``major`` and ``minor`` about ``center``, around unit ``axis``.
+
+    Parameters
+    ----------
+    center : (3,) array_like
+        The torus's centre.
+    axis : (3,) array_like
+        Its axis of revolution; normalized here (not zero).
+    major : float
+        Distance from the axis to the centre of the tube.
+    minor : float
+        Radius of the tube.
+    """
 
     def __init__(self, center, axis, major, minor):
         self.center = np.asarray(center, float).reshape(3, 1, 1)

@@ -65,7 +65,26 @@ TOLERANCE = 1e-6
 
 
 def dot(a, b):
-    """Dot products of planar vectors ``(3, ...)``."""
+    """Dot products of planar vectors ``(3, ...)``.
+
+    In a fixed order (x, then y, then z), with no BLAS: the same bits whatever the layout.
+
+    Parameters
+    ----------
+    a, b : (3, ...) ndarray
+        Planar vectors (one array per coordinate), broadcast against each other.
+
+    Returns
+    -------
+    (...) ndarray
+        ``a[0] * b[0] + a[1] * b[1] + a[2] * b[2]``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> dot(np.array([[1.0, 2.0], [0.0, 1.0], [2.0, 0.0]]), np.array([[3.0], [1.0], [1.0]]))
+    array([5., 7.])
+    """
     out = a[0] * b[0]
     out += a[1] * b[1]
     out += a[2] * b[2]
