@@ -105,11 +105,16 @@ def torus_surface(major_radius: float = 1.0, minor_radius: float = 0.4) -> Revol
     return RevolvedSurface(profile, CIRCLE_WEIGHTS, CIRCLE_KNOTS)
 
 
+# numpydoc's lint reads no dataclass __init__: the fields are the Parameters (PR02).
 @dataclass(frozen=True, eq=False)
-class Shape:
+class Shape:  # numpydoc ignore=PR02
     """A base as arrays: tessellation, exact area and root sampling.
 
-    Attributes
+    Made by :func:`base_shape` (or :func:`sphere_shape`, :func:`torus_shape`,
+    :func:`plane_shape`) and, for a mesh file, :func:`hairvtk.mesh.bases.mesh_shape`;
+    every field is kept as the attribute of its name.
+
+    Parameters
     ----------
     kind : str
         ``"plane"``, ``"sphere"``, ``"torus"`` or ``"mesh"``.
@@ -123,15 +128,15 @@ class Shape:
         Quads (NURBS and plane) or triangles (meshes), indices into ``points``.
     area : float
         Surface area (exact for plane, sphere and torus).
-    surface : NurbsSurface or None
+    surface : NurbsSurface or None, default: None
         The exact surface of a NURBS base.
-    size : float
+    size : float, default: 1.0
         A length scale: plane side, sphere radius, torus major radius, mesh diagonal.
-    grid_shape : (int, int)
+    grid_shape : (int, int), default: (0, 0)
         Rows and columns of a grid tessellation.
-    origin : (3,) ndarray
+    origin : (3,) ndarray, default: zeros
         Where the base's own frame sits (0 for the factories' bases).
-    axes : (3, 3) ndarray
+    axes : (3, 3) ndarray, default: identity
         The base's own axes as columns (the identity for the factories'
         bases): ``world = origin + axes @ local``. :func:`place` moves a
         base; the plane's samplers work in its own frame (the square in its
