@@ -13,7 +13,8 @@ def read_density_map(path: str) -> np.ndarray:
     """Grayscale image as floats in ``[0, 1]``, row 0 at the top (v = 1).
 
     Colour images are turned to gray (an alpha channel is composited on
-    black first), and any bit depth is scaled to ``[0, 1]``.
+    white first, scikit-image's ``rgba2rgb``), and any bit depth is scaled
+    to ``[0, 1]``.
 
     Parameters
     ----------

@@ -40,8 +40,8 @@ def preset_names() -> list[str]:
     Examples
     --------
     >>> names = preset_names()
-    >>> names[:3], "fig16" in names
-    (['curly', 'fig11', 'fig12'], True)
+    >>> [name for name in names if name.startswith("fig")], names == sorted(names)
+    (['fig11', 'fig12', 'fig13', 'fig14', 'fig15', 'fig16'], True)
     """
     return sorted(p.name[:-len(".json")] for p in preset_dir().iterdir()
                   if p.name.endswith(".json"))
