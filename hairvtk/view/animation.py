@@ -35,7 +35,18 @@ class MissingVideoError(ImportError):
 
 
 def require_video(suffix: str = ".mp4") -> None:
-    """Raise :class:`MissingVideoError` (one line) if what ``suffix`` needs is missing."""
+    """Raise :class:`MissingVideoError` (one line) if what ``suffix`` needs is missing.
+
+    Parameters
+    ----------
+    suffix : {".mp4", ".gif"}, default: ".mp4"
+        The video's file suffix: a GIF needs imageio, an MP4 imageio-ffmpeg too.
+
+    Raises
+    ------
+    MissingVideoError
+        Naming what to install (:data:`VIDEO_HINT`).
+    """
     try:
         import imageio  # noqa: F401
 
@@ -55,6 +66,23 @@ def fixed_camera(animation, *, window_size=VIDEO_SIZE, camera=None, look=None, l
     """The camera of frame 0, a :class:`~hairvtk.mesh.camera.View`.
 
     It frames frame 0, or is ``camera`` resolved on it.
+
+    Parameters
+    ----------
+    animation : hairvtk.groom.dynamics.Animation
+    window_size : (int, int), default: (640, 480)
+        The video's picture size (:data:`VIDEO_SIZE`).
+    camera : optional
+        As :func:`hairvtk.view.render`'s ``camera=`` (None: the framing camera).
+    look : hairvtk.view.look.Look, optional
+        The look (it does not move the camera; taken for the scene it frames).
+    lod : {"full", "auto", "lines"}, default: "lines"
+        The level of detail of the frames (:data:`LOD`).
+
+    Returns
+    -------
+    hairvtk.mesh.camera.View
+        Fixed: every frame is drawn from it.
     """
     return _scene(animation.rest, window_size=window_size, look=look, camera=camera,
                   lod=lod).view()
@@ -66,6 +94,22 @@ def render_frames(animation, indices, *, window_size=VIDEO_SIZE, look=None, came
 
     ``camera`` should be fixed (a View, :func:`fixed_camera`): a framing
     camera would follow the hair.
+
+    Parameters
+    ----------
+    animation : hairvtk.groom.dynamics.Animation
+    indices : sequence of int
+        The frames to draw, in this order, through one plotter.
+    window_size : (int, int), default: (640, 480)
+    look : hairvtk.view.look.Look, optional
+    camera : hairvtk.mesh.camera.View, optional
+        As :func:`hairvtk.view.render`'s ``camera=``.
+    lod : {"full", "auto", "lines"}, default: "lines"
+
+    Returns
+    -------
+    (len(indices), height, width, 3) uint8 ndarray
+        One RGB picture per frame.
     """
     from .scene_view import SceneView
 
@@ -90,7 +134,28 @@ def _render_chunk(animation, indices, options):
 
 def frames_images(animation, *, window_size=VIDEO_SIZE, look=None, camera=None, lod=LOD,
                   client=None, progress=None, every: int = 1) -> np.ndarray:
-    """Every ``every``-th frame's picture ``(n, height, width, 3)`` uint8, here or on ``client``."""
+    """Every ``every``-th frame's picture ``(n, height, width, 3)`` uint8, here or on ``client``.
+
+    Parameters
+    ----------
+    animation : hairvtk.groom.dynamics.Animation
+    window_size : (int, int), default: (640, 480)
+    look : hairvtk.view.look.Look, optional
+    camera : optional
+        As :func:`hairvtk.view.render`'s; resolved on frame 0 (:func:`fixed_camera`) and kept.
+    lod : {"full", "auto", "lines"}, default: "lines"
+    client : distributed.Client, optional
+        Draw runs of :data:`CHUNK` frames on its workers (default: here, in this process).
+    progress : bool, optional
+        A tqdm bar of the frames drawn.
+    every : int, default: 1
+        Draw frames ``0, every, 2 every, ...``.
+
+    Returns
+    -------
+    (n, height, width, 3) uint8 ndarray
+        The pictures in frame order, ``n = ceil(n_frames / every)``.
+    """
     camera = fixed_camera(animation, window_size=window_size, camera=camera, look=look, lod=lod)
     options = dict(window_size=window_size, look=look, camera=camera, lod=lod)
     indices = list(range(0, animation.n_frames, int(every)))
@@ -126,7 +191,26 @@ def frames_images(animation, *, window_size=VIDEO_SIZE, look=None, camera=None, 
 
 
 def encode(images, suffix: str, fps: float) -> bytes:
-    """Pictures ``(n, h, w, 3)`` as ``.gif`` or ``.mp4`` bytes (imageio)."""
+    """Pictures ``(n, h, w, 3)`` as ``.gif`` or ``.mp4`` bytes (imageio).
+
+    Parameters
+    ----------
+    images : (n, h, w, 3) uint8 ndarray
+        The frames; an MP4 (H.264, yuv420p) drops an odd last row or column.
+    suffix : {".gif", ".mp4"}
+    fps : float
+        Frames per second of the video.
+
+    Returns
+    -------
+    bytes
+        The file's contents.
+
+    Raises
+    ------
+    MissingVideoError
+        Without imageio (or imageio-ffmpeg for ``.mp4``).
+    """
     require_video(suffix)
     import imageio.v3 as iio
 

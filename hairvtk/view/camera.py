@@ -201,7 +201,26 @@ def _rotate(vectors, axis, degrees):
 
 
 def check_orbit(azimuth, elevation, zoom, name: str = "camera") -> tuple[float, float, float]:
-    """``(azimuth, elevation, zoom)`` as floats: any azimuth, elevation in (-90, 90), zoom > 0."""
+    """``(azimuth, elevation, zoom)`` as floats: any azimuth, elevation in (-90, 90), zoom > 0.
+
+    Parameters
+    ----------
+    azimuth, elevation : float
+        Degrees.
+    zoom : float
+    name : str, default: "camera"
+        Named by the errors (``"camera elevation must be < 90.0, got ..."``).
+
+    Returns
+    -------
+    tuple of float
+        ``(azimuth, elevation, zoom)``.
+
+    Raises
+    ------
+    ValueError
+        For a value out of range or not a number.
+    """
     from .._checks import check_float
 
     return (check_float(azimuth, f"{name} azimuth"),
@@ -216,6 +235,21 @@ def orbit(view: View, azimuth: float = 0.0, elevation: float = 0.0, zoom: float 
     Azimuth turns about the view-up axis, elevation about the screen's
     horizontal axis (up is turned with it); ``zoom`` divides the view angle
     (``vtkCamera.Zoom``), so ``zoom=2`` shows half the height.
+
+    Parameters
+    ----------
+    view : hairvtk.mesh.camera.View
+    azimuth : float, default: 0.0
+        Degrees about the view-up axis.
+    elevation : float, default: 0.0
+        Degrees about the screen's horizontal axis, in (-90, 90).
+    zoom : float, default: 1.0
+        Divides the view angle (and a parallel scale); > 0.
+
+    Returns
+    -------
+    hairvtk.mesh.camera.View
+        The same focal point and ``window_center``; the view angle at most 179 degrees.
 
     Examples
     --------
@@ -240,7 +274,22 @@ def orbit(view: View, azimuth: float = 0.0, elevation: float = 0.0, zoom: float 
 def load_camera(path) -> View:
     """A :class:`View` from a camera JSON file (keys :data:`CAMERA_KEYS`).
 
-    Errors name the file and the key.
+    ``view_angle`` defaults to 30; ``parallel_scale`` and ``window_center`` may be given too.
+
+    Parameters
+    ----------
+    path : str or Path
+        A file such as :func:`save_camera` writes.
+
+    Returns
+    -------
+    hairvtk.mesh.camera.View
+
+    Raises
+    ------
+    ValueError
+        A file that cannot be read, is not a JSON object, lacks a key, has an unknown one
+        or a bad value; the message names the file and the key.
     """
     from .._checks import check_array, check_float
 
@@ -279,7 +328,19 @@ def load_camera(path) -> View:
 
 
 def camera_dict(camera) -> dict:
-    """A camera (``pyvista.Camera``, View, ...) as the JSON-ready dictionary of a camera file."""
+    """A camera (``pyvista.Camera``, View, ...) as the JSON-ready dictionary of a camera file.
+
+    Parameters
+    ----------
+    camera : pyvista.Camera, hairvtk.mesh.camera.View or [position, focal_point, view_up]
+        Anything :func:`hairvtk.mesh.camera.as_view` reads.
+
+    Returns
+    -------
+    dict
+        ``position``, ``focal_point``, ``view_up`` (lists of 3 floats) and ``view_angle``;
+        ``parallel_scale`` and ``window_center`` when set.
+    """
     view = as_view(camera)
     data = {"position": [float(x) for x in view.position],
             "focal_point": [float(x) for x in view.focal_point],
@@ -292,7 +353,20 @@ def camera_dict(camera) -> dict:
 
 
 def save_camera(camera, path) -> Path:
-    """Write ``camera`` as a camera JSON file, atomically; returns the path."""
+    """Write ``camera`` as a camera JSON file, atomically; returns the path.
+
+    Parameters
+    ----------
+    camera : pyvista.Camera, hairvtk.mesh.camera.View or [position, focal_point, view_up]
+        As for :func:`camera_dict`.
+    path : str or Path
+        A ``.json`` file.
+
+    Returns
+    -------
+    Path
+        ``path``, written (:func:`load_camera` reads it back).
+    """
     from ..io import check_output_path, write_text_atomic
 
     path = check_output_path(path, suffixes={".json"}, name="camera file")
@@ -312,6 +386,21 @@ def check_camera(camera):
 
     File names become :class:`View`, orbits a tuple of floats; names, views
     and pyvista cameras are returned as they are (checked when used).
+
+    Parameters
+    ----------
+    camera : None, str, Path, (float, float, float), pyvista.Camera or View
+        Any ``camera=`` of the module text.
+
+    Returns
+    -------
+    None, str, tuple of float, pyvista.Camera or hairvtk.mesh.camera.View
+
+    Raises
+    ------
+    ValueError
+        For an unknown view name, a bad camera file, an orbit out of range, or anything else
+        that is not a camera.
     """
     if camera is None or isinstance(camera, View) or hasattr(camera, "GetPosition"):
         return camera
@@ -330,7 +419,20 @@ def check_camera(camera):
 
 
 def resolve_camera(groom, camera, window_size) -> View:
-    """The :class:`View` for ``camera=`` (see the module text) on ``groom`` at ``window_size``."""
+    """The :class:`View` for ``camera=`` (see the module text) on ``groom`` at ``window_size``.
+
+    Parameters
+    ----------
+    groom : hairvtk.Groom
+        Framed by a name, an orbit or None (:func:`default_camera`).
+    camera : None, str, Path, (float, float, float), pyvista.Camera or View
+        As for :func:`check_camera`.
+    window_size : (int, int)
+
+    Returns
+    -------
+    hairvtk.mesh.camera.View
+    """
     camera = check_camera(camera)
     if camera is None or isinstance(camera, str):
         return default_camera(groom, window_size, camera)

@@ -78,6 +78,18 @@ def render_window_env(off_screen: bool = True, *, serial: bool = False):
     also ``LP_NUM_THREADS=0``, so that an off-screen window initialized
     inside (Mesa reads it when EGL starts) rasterizes in the calling thread,
     one scene of binned triangles at a time. Restores both after.
+
+    Parameters
+    ----------
+    off_screen : bool, default: True
+        Off-screen through EGL; ``False`` for a window on the display.
+    serial : bool, default: False
+        Off-screen, Mesa rasterizes in the calling thread (less memory).
+
+    Yields
+    ------
+    None
+        The environment is set inside the ``with`` block.
     """
     settings = {"VTK_DEFAULT_OPENGL_WINDOW": EGL_WINDOW if off_screen else None}
     if serial and off_screen:

@@ -116,12 +116,12 @@ class Player:
         self._add_controls()
 
     @property
-    def groom(self):
+    def groom(self):  # numpydoc ignore=RT01
         """The frame shown (the scene's groom)."""
         return self.scene.groom
 
     @property
-    def index(self) -> int:
+    def index(self) -> int:  # numpydoc ignore=RT01
         """The frame's number: the animation's, or the frames a simulation has run."""
         return self.scene.frame
 
@@ -305,7 +305,19 @@ class Player:
 
 
 def player(source, **options) -> Player:
-    """A :class:`Player` (its plotter is ``.pl``), built but not shown."""
+    """A :class:`Player` (its plotter is ``.pl``), built but not shown.
+
+    Parameters
+    ----------
+    source : hairvtk.groom.dynamics.Animation or hairvtk.groom.dynamics.Simulation
+        As for :class:`Player`.
+    **options
+        ``window_size``, ``look``, ``camera``, ``lod``, ``off_screen``: as for :class:`Player`.
+
+    Returns
+    -------
+    Player
+    """
     return Player(source, **options)
 
 

@@ -58,7 +58,14 @@ def _vec(values, *, unit: bool = False) -> str:
 
 
 def fragment_lighting() -> str:
-    """The GLSL that replaces ``//VTK::Light::Impl`` in the hair actor's fragment shader."""
+    """The GLSL that replaces ``//VTK::Light::Impl`` in the hair actor's fragment shader.
+
+    Returns
+    -------
+    str
+        Kajiya-Kay's two shifted specular lobes and the wrapped diffuse term for each of
+        :data:`LIGHTS`, with :data:`MATERIAL`'s constants, times the point's occlusion.
+    """
     m = {key: f"{value:.6f}" for key, value in MATERIAL.items()}
     lines = [
         "  vec3 hairT = normalize(hairTangentVCVSOutput);",
@@ -90,8 +97,11 @@ def fragment_lighting() -> str:
 def apply_hair_shader(actor) -> None:
     """Give ``actor`` the hair shading of the module text.
 
-    ``actor`` is a ``vtkPolyDataMapper``'s, whose input has :data:`TANGENTS` and
-    :data:`OCCLUSION` point arrays.
+    Parameters
+    ----------
+    actor : vtkActor
+        A ``vtkPolyDataMapper``'s actor, whose input has :data:`TANGENTS` and
+        :data:`OCCLUSION` point arrays; its shader replacements are set anew.
     """
     mapper = actor.GetMapper()
     mapper.MapDataArrayToVertexAttribute("hairTangentMC", TANGENTS, 0, -1)
@@ -128,7 +138,20 @@ def apply_hair_shader(actor) -> None:
 
 
 def hair_mapper(mesh, *, colors: bool):
-    """A ``vtkPolyDataMapper`` for ``mesh``; with ``colors``, its :data:`COLORS` RGB drawn as is."""
+    """A ``vtkPolyDataMapper`` for ``mesh``; with ``colors``, its :data:`COLORS` RGB drawn as is.
+
+    Parameters
+    ----------
+    mesh : pyvista.PolyData
+        The hair mesh (point arrays :data:`TANGENTS`, :data:`OCCLUSION`, and with ``colors``
+        :data:`COLORS`).
+    colors : bool
+        Whether the points' own colours are drawn (else the actor's single colour).
+
+    Returns
+    -------
+    vtkPolyDataMapper
+    """
     from ..mesh._vtk import vtkPolyDataMapper
 
     mapper = vtkPolyDataMapper()
