@@ -20,6 +20,18 @@ def grid_strips(n_grids: int, n_rows: int, n_cols: int) -> pv.CellArray:
     """Triangle strips, one per pair of rows of each grid.
 
     As :func:`hairvtk.groom.topology.grid_strips` numbers them.
+
+    Parameters
+    ----------
+    n_grids : int
+        Grids of points, one after the other (a strand's grid each).
+    n_rows, n_cols : int
+        Each grid's rows and columns of points.
+
+    Returns
+    -------
+    pyvista.CellArray
+        ``n_grids * (n_rows - 1)`` strips of ``2 * n_cols`` points.
     """
     return pv.CellArray.from_regular_cells(topology.grid_strips(n_grids, n_rows, n_cols))
 
@@ -40,6 +52,11 @@ def polydata(points, *, faces=None, strips=None, lines=None, normals=None, tcoor
     normals : (n, 3) ndarray, optional
     tcoords : (n, 2) ndarray, optional
     point_data, field_data : dict, optional
+
+    Returns
+    -------
+    pyvista.PolyData
+        Normals and texture coordinates (``Normals``, ``TCoords``) active, no active scalars.
     """
     mesh = pv.PolyData()
     mesh.SetPoints(pv.vtk_points(np.ascontiguousarray(points), deep=False))
@@ -124,6 +141,11 @@ def strands_mesh(groom, *, cells: str = "strips") -> pv.PolyData:
         filter makes, drawn as the same triangles as the quads, in about half
         their connectivity memory). ``"quads"``: the sampling grid's
         quadrilaterals, built here (what a wireframe of the grid shows).
+
+    Returns
+    -------
+    pyvista.PolyData
+        ``n_strands * samples_along * samples_around`` points.
     """
     from .._checks import check_choice
 
@@ -145,7 +167,18 @@ def strands_mesh(groom, *, cells: str = "strips") -> pv.PolyData:
 
 
 def centerlines_mesh(groom) -> pv.PolyData:
-    """One polyline per strand along its spine."""
+    """One polyline per strand along its spine.
+
+    Parameters
+    ----------
+    groom : hairvtk.Groom
+
+    Returns
+    -------
+    pyvista.PolyData
+        ``n_strands`` lines of ``samples_along`` points; point data ``strand_id``,
+        ``cluster_id``, ``s`` and ``Tangents``, field data ``params``.
+    """
     n, m, _ = groom.spines.shape
     lines = np.arange(n * m, dtype=np.int32).reshape(n, m)
     return polydata(
@@ -164,7 +197,14 @@ def centerlines_mesh(groom) -> pv.PolyData:
 def shape_mesh(shape) -> pv.PolyData:
     """A base :class:`~hairvtk.groom.shapes.Shape` as ``PolyData``.
 
-    Its field data holds ``area`` and ``base``.
+    Parameters
+    ----------
+    shape : hairvtk.groom.shapes.Shape
+
+    Returns
+    -------
+    pyvista.PolyData
+        Its faces, normals and ``uv`` texture coordinates; field data ``area`` and ``base``.
     """
     return polydata(shape.points, faces=shape.faces.astype(np.int32), normals=shape.normals,
                     tcoords=shape.uv, field_data={"area": [shape.area], "base": [shape.kind]})

@@ -37,7 +37,12 @@ PARAMETER = "token"
 
 
 def make_token() -> str:
-    """A new random token: 48 hex digits (192 bits, from :mod:`secrets`)."""
+    """A new random token: 48 hex digits (192 bits, from :mod:`secrets`).
+
+    Returns
+    -------
+    str
+    """
     return secrets.token_hex(24)
 
 
@@ -45,6 +50,15 @@ def cookie_name(port: int) -> str:
     """The name of the cookie holding the token of the server on ``port``.
 
     Cookies do not tell ports apart: two servers of one machine each keep their own.
+
+    Parameters
+    ----------
+    port : int
+
+    Returns
+    -------
+    str
+        ``"hairvtk-token-PORT"``.
     """
     return f"hairvtk-token-{port}"
 
@@ -52,7 +66,14 @@ def cookie_name(port: int) -> str:
 def is_loopback(host) -> bool:
     """Whether ``host`` is this machine's loopback: ``localhost``, 127.0.0.0/8 or ``::1``.
 
-    ``host`` is an address or a name, IPv6 with or without brackets.
+    Parameters
+    ----------
+    host : str
+        An address or a name, IPv6 with or without brackets (anything else: False).
+
+    Returns
+    -------
+    bool
 
     Examples
     --------
@@ -71,7 +92,20 @@ def is_loopback(host) -> bool:
 
 
 def check_token(host: str, token: bool) -> None:
-    """Raise ``ValueError`` for ``token=False`` (``--no-token``) off a loopback ``host``."""
+    """Raise ``ValueError`` for ``token=False`` (``--no-token``) off a loopback ``host``.
+
+    Parameters
+    ----------
+    host : str
+        The address the server binds to.
+    token : bool
+        Whether the server asks for a token.
+
+    Raises
+    ------
+    ValueError
+        Naming ``--host`` and its value, for no token on an address that is not a loopback one.
+    """
     if not token and not is_loopback(host):
         raise ValueError(f"--no-token needs a loopback --host (127.0.0.1, ::1 or localhost), "
                          f"got {host!r}")
@@ -100,14 +134,14 @@ def guard(*, token: str | None, host: str, port: int):
     loopback = is_loopback(host)
     expected = None if token is None else token.encode()
 
-    def refuse(reason: str):
+    def refuse(reason: str):  # numpydoc ignore=GL08
         return web.Response(status=403, text=f"hairvtk serve: refused: {reason}\n")
 
-    def matches(given) -> bool:
+    def matches(given) -> bool:  # numpydoc ignore=GL08
         return hmac.compare_digest(given.encode("utf-8", "replace"), expected)
 
     @web.middleware
-    async def middleware(request, handler):
+    async def middleware(request, handler):  # numpydoc ignore=GL08
         sent_to = request.headers.get("Host", "")
         if loopback and not _loopback_host(sent_to):
             return refuse(f"Host {sent_to!r} is not a loopback name of this machine (the "

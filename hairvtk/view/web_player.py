@@ -30,7 +30,18 @@ from .web import (
 
 
 class AnimationApp:
-    """The page's state: an off-screen :class:`~hairvtk.view.player.Player` and the checks."""
+    """The page's state: an off-screen :class:`~hairvtk.view.player.Player` and the checks.
+
+    Parameters
+    ----------
+    source : hairvtk.groom.dynamics.Animation or hairvtk.groom.dynamics.Simulation
+        Frames to play (a time slider), or a simulation to run live (wind and gravity).
+    lod : {"full", "auto", "lines"}, default: "auto"
+        The level of detail of a paused frame.
+    window_size : (int, int), default: :data:`~hairvtk.view.web.VIEW_SIZE`
+    look, camera : optional
+        As for :func:`hairvtk.view.render`.
+    """
 
     def __init__(self, source, *, lod="auto", window_size=VIEW_SIZE, look=None, camera=None):
         from .player import Player
@@ -42,7 +53,7 @@ class AnimationApp:
         self.message = ""
 
     @property
-    def live(self) -> bool:
+    def live(self) -> bool:  # numpydoc ignore=RT01
         """Whether the hair is a live simulation, not an animation."""
         return self.player.simulation is not None
 
@@ -51,6 +62,11 @@ class AnimationApp:
 
         The scene's sliders of hair that moves (an animation's ``time``; a live simulation's
         ``wind_x``, ``wind_z``, ``gravity``).
+
+        Returns
+        -------
+        dict
+            Control name -> ``(low, high)``, floats.
         """
         return {c.name: (c.low, c.high) for c in self.player.scene.motion_controls()
                 if c.kind == "slider"}
@@ -59,6 +75,18 @@ class AnimationApp:
         """Set ``name`` (``playing``, a slider) from a client's value.
 
         A bad one is refused in one line (:attr:`message`) and changes nothing.
+
+        Parameters
+        ----------
+        name : str
+            ``"playing"`` or a name of :meth:`controls`.
+        value : bool or float
+            A bool for ``playing``, a number in the slider's range otherwise.
+
+        Returns
+        -------
+        bool
+            ``False`` if refused.
         """
         try:
             self._apply(name, value)
@@ -104,7 +132,19 @@ class AnimationApp:
 
 
 def build_animation_page(app: AnimationApp, server):
-    """The trame page: play, the sliders, the server-rendered view."""
+    """The trame page: play, the sliders, the server-rendered view.
+
+    Parameters
+    ----------
+    app : AnimationApp
+    server : trame_server.Server
+        A trame server (``client_type="vue3"``) whose state and controller the page binds.
+
+    Returns
+    -------
+    trame.ui.vuetify3.SinglePageWithDrawerLayout
+        The page's layout.
+    """
     from trame.ui.vuetify3 import SinglePageWithDrawerLayout
     from trame.widgets import html
     from trame.widgets import vuetify3 as v3
@@ -112,18 +152,19 @@ def build_animation_page(app: AnimationApp, server):
     state, ctrl = server.state, server.controller
     state.update(app.values())
 
-    def push():
+    def push():  # numpydoc ignore=GL08
         pictures.send()
         state.update(app.values())
 
-    async def playing():  # steps the player while it plays, as the window's timer does
+    # steps the player while it plays, as the window's timer does
+    async def playing():  # numpydoc ignore=GL08
         while app.player.playing:
             app.player.step()
             with state:
                 push()
             await asyncio.sleep(1.0 / app.player.fps)
 
-    def on_apply(name, value):
+    def on_apply(name, value):  # numpydoc ignore=GL08
         was = app.player.playing
         app.apply(name, value)
         push()
@@ -156,8 +197,32 @@ def serve_animation(source, *, host: str = DEFAULT_HOST, port: int = DEFAULT_POR
                     camera=None) -> int:
     """Serve an Animation (or a live Simulation) as a page until Ctrl-C or SIGTERM; returns 0.
 
-    ``host``, ``port`` and ``token`` as for :func:`hairvtk.view.web.serve` (the URL printed
-    holds the page's token).
+    Parameters
+    ----------
+    source : hairvtk.groom.dynamics.Animation or hairvtk.groom.dynamics.Simulation
+    host : str, default: "127.0.0.1"
+    port : int, default: 8080
+    token : bool, default: True
+        ``host``, ``port`` and ``token`` as for :func:`hairvtk.view.web.serve` (the URL
+        printed holds the page's token).
+    lod : {"full", "auto", "lines"}, default: "auto"
+    window_size : (int, int), default: :data:`~hairvtk.view.web.VIEW_SIZE`
+    out : file, optional
+        Where the URL is printed (default: ``sys.stdout``).
+    look, camera : optional
+        As for :func:`hairvtk.view.render`.
+
+    Returns
+    -------
+    int
+        0 once the server has stopped.
+
+    Raises
+    ------
+    RuntimeError
+        Without trame (:func:`~hairvtk.view.web.require_trame`'s one line).
+    ValueError
+        For a bad ``host`` or ``port``, or no token off a loopback address.
     """
     require_trame()
     from trame.app import get_server
