@@ -37,8 +37,23 @@ SHOW_EDGES = True
 
 
 @dataclass(frozen=True)
-class Figure:
-    """One of the paper's figures: caption, parameters and how to draw it."""
+class Figure:  # numpydoc ignore=PR02
+    """One of the paper's figures: caption, parameters and how to draw it.
+
+    Parameters
+    ----------
+    name : str
+        ``"fig01"`` ... ``"fig17"`` (:data:`FIGURES`): the PNG file's stem.
+    caption : str
+        The paper's caption.
+    draw : callable
+        ``draw(figure, path, window_size, view)`` writes the figure's PNG (the ``draw_*``
+        functions here).
+    params : hairvtk.HairParams, optional
+        The hair's parameters (None for the diagrams).
+    needs_display : bool, default: False
+        Drawn only where there is a display (Figure 17, the window).
+    """
 
     name: str
     caption: str
@@ -47,12 +62,12 @@ class Figure:
     needs_display: bool = False
 
     @property
-    def file(self) -> str:
+    def file(self) -> str:  # numpydoc ignore=RT01
         """The figure's PNG file name, ``<name>.png``."""
         return f"{self.name}.png"
 
     @property
-    def seed(self):
+    def seed(self):  # numpydoc ignore=RT01
         """The seed of the figure's parameters, ``None`` without parameters."""
         return None if self.params is None else self.params.seed
 
@@ -112,7 +127,20 @@ def _label(image: np.ndarray, text: str) -> np.ndarray:
 
 
 def draw_circle(figure: Figure, path: Path, window_size, view=None) -> None:
-    """Figure 1: the rational circle, its 9 control points and their weights."""
+    """Figure 1: the rational circle, its 9 control points and their weights.
+
+    Parameters
+    ----------
+    figure : Figure
+        Its caption and parameters (also written into the PNG's metadata).
+    path : Path
+        The PNG file, written atomically.
+    window_size : (int, int)
+        The picture's size in pixels.
+    view : dict, optional
+        ``{"look": ..., "camera": ...}`` (and ``"engine"``) as :func:`make_figures` makes it;
+        default: the default look and the framing camera.
+    """
     import matplotlib
 
     matplotlib.use("Agg", force=False)
@@ -159,7 +187,20 @@ def draw_circle(figure: Figure, path: Path, window_size, view=None) -> None:
 
 
 def draw_strand(figure: Figure, path: Path, window_size, view=None) -> None:
-    """Figure 2: one strand as (a) wireframe and (b) smooth, side by side."""
+    """Figure 2: one strand as (a) wireframe and (b) smooth, side by side.
+
+    Parameters
+    ----------
+    figure : Figure
+        Its caption and parameters (also written into the PNG's metadata).
+    path : Path
+        The PNG file, written atomically.
+    window_size : (int, int)
+        The picture's size in pixels.
+    view : dict, optional
+        ``{"look": ..., "camera": ...}`` (and ``"engine"``) as :func:`make_figures` makes it;
+        default: the default look and the framing camera.
+    """
     from ..groom.growing import grow
     from .figure import plotter
 
@@ -189,7 +230,20 @@ def _side_view(scene, groom) -> None:
 
 
 def draw_cluster(figure: Figure, path: Path, window_size, view=None) -> None:
-    """Figures 3 and 4: one cluster of 50 strands, messy or combed."""
+    """Figures 3 and 4: one cluster of 50 strands, messy or combed.
+
+    Parameters
+    ----------
+    figure : Figure
+        Its caption and parameters (also written into the PNG's metadata).
+    path : Path
+        The PNG file, written atomically.
+    window_size : (int, int)
+        The picture's size in pixels.
+    view : dict, optional
+        ``{"look": ..., "camera": ...}`` (and ``"engine"``) as :func:`make_figures` makes it;
+        default: the default look and the framing camera.
+    """
     from ..groom.growing import grow
     from .figure import render
 
@@ -199,7 +253,20 @@ def draw_cluster(figure: Figure, path: Path, window_size, view=None) -> None:
 
 
 def draw_base(figure: Figure, path: Path, window_size, view=None) -> None:
-    """Figures 5-7: the plane, the sphere and the torus with their tessellation."""
+    """Figures 5-7: the plane, the sphere and the torus with their tessellation.
+
+    Parameters
+    ----------
+    figure : Figure
+        Its caption and parameters (also written into the PNG's metadata).
+    path : Path
+        The PNG file, written atomically.
+    window_size : (int, int)
+        The picture's size in pixels.
+    view : dict, optional
+        ``{"look": ..., "camera": ...}`` (and ``"engine"``) as :func:`make_figures` makes it;
+        default: the default look and the framing camera.
+    """
     from ..groom.growing import make_shape
     from ..mesh.polydata import shape_mesh
 
@@ -222,7 +289,20 @@ def draw_base(figure: Figure, path: Path, window_size, view=None) -> None:
 
 
 def draw_vertex_strand(figure: Figure, path: Path, window_size, view=None) -> None:
-    """Figure 8: a strand rooted on a vertex of the tessellated sphere, its normal as an arrow."""
+    """Figure 8: a strand rooted on a vertex of the tessellated sphere, its normal as an arrow.
+
+    Parameters
+    ----------
+    figure : Figure
+        Its caption and parameters (also written into the PNG's metadata).
+    path : Path
+        The PNG file, written atomically.
+    window_size : (int, int)
+        The picture's size in pixels.
+    view : dict, optional
+        ``{"look": ..., "camera": ...}`` (and ``"engine"``) as :func:`make_figures` makes it;
+        default: the default look and the framing camera.
+    """
     import pyvista as pv
 
     from ..groom.growing import grow
@@ -259,7 +339,20 @@ def draw_vertex_strand(figure: Figure, path: Path, window_size, view=None) -> No
 
 
 def draw_preset(figure: Figure, path: Path, window_size, view=None) -> None:
-    """Figures 11-16: the paper's 5,000-strand results."""
+    """Figures 11-16: the paper's 5,000-strand results.
+
+    Parameters
+    ----------
+    figure : Figure
+        Its caption and parameters (also written into the PNG's metadata).
+    path : Path
+        The PNG file, written atomically.
+    window_size : (int, int)
+        The picture's size in pixels.
+    view : dict, optional
+        ``{"look": ..., "camera": ...}`` (and ``"engine"``) as :func:`make_figures` makes it;
+        default: the default look and the framing camera.
+    """
     from ..groom.growing import grow
     from .figure import render
 
@@ -269,7 +362,20 @@ def draw_preset(figure: Figure, path: Path, window_size, view=None) -> None:
 
 
 def draw_window(figure: Figure, path: Path, window_size, view=None) -> None:
-    """Figure 17: the interactive window, saved once with its widgets."""
+    """Figure 17: the interactive window, saved once with its widgets.
+
+    Parameters
+    ----------
+    figure : Figure
+        Its caption and parameters (also written into the PNG's metadata).
+    path : Path
+        The PNG file, written atomically.
+    window_size : (int, int)
+        The picture's size in pixels.
+    view : dict, optional
+        ``{"look": ..., "camera": ...}`` (and ``"engine"``) as :func:`make_figures` makes it;
+        default: the default look and the framing camera.
+    """
     from .window import show
 
     status = show(figure.params, screenshot=str(path), window_size=window_size, **_view(view))
@@ -337,7 +443,13 @@ FIGURES = ("fig01", "fig02", "fig03", "fig04", "fig05", "fig06", "fig07", "fig08
 
 
 def code_hash() -> str:
-    """Hash of the package's source that shapes the pictures (every module but the CLI)."""
+    """Hash of the package's source that shapes the pictures (every module but the CLI).
+
+    Returns
+    -------
+    str
+        SHA-256 (hex) of every ``.py`` file's path and bytes under ``hairvtk/``.
+    """
     digest = hashlib.sha256()
     root = Path(__file__).resolve().parents[1]
     for path in sorted(root.rglob("*.py")):
@@ -352,6 +464,20 @@ def inputs_hash(figure: Figure, window_size, code: str, view=None) -> str:
     """Hash of everything a figure depends on.
 
     Its caption, parameters, window size, look, camera and code.
+
+    Parameters
+    ----------
+    figure : Figure
+    window_size : (int, int)
+    code : str
+        :func:`code_hash`.
+    view : dict, optional
+        As for the ``draw_*`` functions (with ``"engine"``, the renderer's options too).
+
+    Returns
+    -------
+    str
+        SHA-256 (hex); :func:`make_figures` redoes a figure whose hash changed.
     """
     from .camera import camera_dict
 
@@ -374,7 +500,17 @@ def inputs_hash(figure: Figure, window_size, code: str, view=None) -> str:
 
 
 def read_manifest(outdir) -> dict:
-    """The manifest in ``outdir``, or an empty one if missing or unreadable."""
+    """The manifest in ``outdir``, or an empty one if missing or unreadable.
+
+    Parameters
+    ----------
+    outdir : str or Path
+
+    Returns
+    -------
+    dict
+        ``manifest.json``'s contents, or ``{"figures": {}}``.
+    """
     path = Path(outdir) / MANIFEST
     try:
         manifest = json.loads(path.read_text(encoding="utf-8"))
@@ -414,9 +550,12 @@ def make_figures(outdir, *, force: bool = False, only=None, window_size=(1024, 7
         As ``render``'s ``camera=``, for the figures framed by the default
         camera (3, 4, 11-16, 17); the others keep the views the paper shows.
     engine : {"vtk", "mitsuba"}, default: "vtk"
-        The renderer of the figures of hair (3, 4, 11-16), with ``spp``, ``melanin``
-        and ``variant`` as :func:`hairvtk.view.render` takes them; the diagrams
-        (1, 2, 5-8) and the window (17) are VTK's.
+        The renderer of the figures of hair (3, 4, 11-16); the diagrams (1, 2, 5-8) and
+        the window (17) are VTK's.
+    spp : int, optional
+        Samples per pixel of ``engine="mitsuba"`` (default: 64).
+    melanin, variant : optional
+        As :func:`hairvtk.view.render` takes them, for ``engine="mitsuba"`` only.
 
     Returns
     -------
@@ -425,6 +564,12 @@ def make_figures(outdir, *, force: bool = False, only=None, window_size=(1024, 7
         each entry has ``name``, ``file``, ``caption``, ``params``, ``seed``,
         ``seconds``, ``inputs_hash`` and ``status`` (``"written"``,
         ``"up to date"`` or ``"skipped"`` with a ``reason``).
+
+    Raises
+    ------
+    ValueError
+        For an unknown figure in ``only``, a bad ``window_size``, or ``spp``, ``melanin``
+        or ``variant`` without ``engine="mitsuba"``.
     """
     from .._checks import check_int
     from .._version import __version__
