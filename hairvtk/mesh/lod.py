@@ -82,7 +82,24 @@ MOVING_LENGTH = 1200.0
 
 
 def along_candidates(n_samples: int) -> list[np.ndarray]:
-    """Subsets of ``range(n_samples)`` tried along a strand, densest first, ends always kept."""
+    """Subsets of ``range(n_samples)`` tried along a strand, densest first, ends always kept.
+
+    Parameters
+    ----------
+    n_samples : int
+        The groom's own samples along a strand.
+
+    Returns
+    -------
+    list of int ndarray
+        Sorted indices: every ``k``-th sample for ``k = 1, 2, ...`` (the last sample always
+        kept), down to the two ends.
+
+    Examples
+    --------
+    >>> [c.tolist() for c in along_candidates(5)]
+    [[0, 1, 2, 3, 4], [0, 2, 4], [0, 4]]
+    """
     counts = sorted({(n_samples - 1) // k + 1 for k in range(1, n_samples)} | {2}, reverse=True)
     return [np.unique(np.rint(np.linspace(0, n_samples - 1, c)).astype(int)) for c in counts]
 
@@ -124,6 +141,19 @@ def around_segments(width_px, max_segments: int, pixels: float = AROUND_PIXELS,
     segment: their shading is not resolved anyway), wider ones get one
     segment per ``pixels`` of width (at least 2, at most ``max_segments``).
 
+    Parameters
+    ----------
+    width_px : (n,) array_like
+        Projected widths in pixels.
+    max_segments : int
+        The most segments (half the groom's own around).
+    pixels : float, default: :data:`AROUND_PIXELS`
+    ribbon : float, default: :data:`RIBBON_WIDTH`
+
+    Returns
+    -------
+    (n,) int ndarray
+
     Examples
     --------
     >>> around_segments(np.array([1.0, 2.4, 2.6, 10.0, 100.0]), 9, pixels=1.5, ribbon=2.5)
@@ -138,32 +168,60 @@ def around_segments(width_px, max_segments: int, pixels: float = AROUND_PIXELS,
 
 
 @dataclass(frozen=True)
-class Plan:
-    """Per-strand samples of an ``auto`` mesh: kept ``u`` indices and half-circle segments."""
+class Plan:  # numpydoc ignore=PR02
+    """Per-strand samples of an ``auto`` mesh: kept ``u`` indices and half-circle segments.
+
+    Parameters
+    ----------
+    candidates : list of int ndarray
+        :func:`along_candidates` of the groom's samples along.
+    along : (n_strands,) int ndarray
+        Each strand's index into ``candidates``.
+    segments : (n_strands,) int ndarray
+        Each strand's half-circle segments (samples around = segments + 1).
+    """
 
     candidates: list  # list of index arrays into the groom's u samples
     along: np.ndarray  # (n,) index into candidates
     segments: np.ndarray  # (n,) half-circle segments (samples around = segments + 1)
 
     @property
-    def samples_along(self) -> np.ndarray:
+    def samples_along(self) -> np.ndarray:  # numpydoc ignore=RT01
         """Samples kept along each strand, ``(n,)`` int: the length of its candidate."""
         return np.array([len(c) for c in self.candidates])[self.along]
 
     @property
-    def samples_around(self) -> np.ndarray:
+    def samples_around(self) -> np.ndarray:  # numpydoc ignore=RT01
         """Samples around each strand, ``(n,)`` int: its half-circle segments plus one."""
         return self.segments + 1
 
     @property
-    def n_triangles(self) -> int:
+    def n_triangles(self) -> int:  # numpydoc ignore=RT01
         """Triangles of the planned mesh, all strands together."""
         return int(np.sum(2 * (self.samples_along - 1) * self.segments))
 
 
 def plan_samples(groom, window_size, camera, *, along_tolerance: float = ALONG_TOLERANCE,
                  around_pixels: float = AROUND_PIXELS, ribbon_width: float = RIBBON_WIDTH) -> Plan:
-    """The per-strand sampling :func:`level_of_detail` uses for ``"auto"``."""
+    """The per-strand sampling :func:`level_of_detail` uses for ``"auto"``.
+
+    Parameters
+    ----------
+    groom : hairvtk.Groom
+    window_size : (int, int)
+    camera : pyvista.Camera, hairvtk.mesh.camera.View or [position, focal_point, up]
+    along_tolerance : float, default: :data:`ALONG_TOLERANCE`
+        Pixels a strand's kept polyline may stray from the full one on screen (> 0).
+    around_pixels : float, default: :data:`AROUND_PIXELS`
+        Projected width per segment across wide strands (> 0).
+    ribbon_width : float, default: :data:`RIBBON_WIDTH`
+        Strands narrower than this (pixels) are flat ribbons.
+
+    Returns
+    -------
+    Plan
+        Strands off screen get the fewest samples along and one segment.
+    """
     width, height = check_window_size(window_size)
     view = as_view(camera)
     along_tolerance = check_float(along_tolerance, "along_tolerance", minimum=0.0,
@@ -230,7 +288,19 @@ def choose_samples(groom, window_size, camera) -> tuple[np.ndarray, np.ndarray]:
 
 
 def line_width(groom, window_size, camera) -> float:
-    """Median projected strand width in pixels (at least 1), for ``"lines"``."""
+    """Median projected strand width in pixels (at least 1), for ``"lines"``.
+
+    Parameters
+    ----------
+    groom : hairvtk.Groom
+        Measured on every ``n_strands // 4096``-th strand.
+    window_size : (int, int)
+    camera : pyvista.Camera, hairvtk.mesh.camera.View or [position, focal_point, up]
+
+    Returns
+    -------
+    float
+    """
     _, height = check_window_size(window_size)
     view = as_view(camera)
     if groom.n_strands == 0:
@@ -383,6 +453,15 @@ def near_to_far(groom, view) -> np.ndarray:
     Drawing opaque strands front to back lets the rasterizer's depth test
     discard hidden fragments before they are shaded (about 2x faster for
     dense hair in llvmpipe).
+
+    Parameters
+    ----------
+    groom : hairvtk.Groom
+    view : hairvtk.mesh.camera.View
+
+    Returns
+    -------
+    (n_strands,) int ndarray
     """
     if groom.n_strands == 0:
         return np.zeros(0, dtype=np.int64)
@@ -450,7 +529,7 @@ def auto_mesh(groom, window_size, camera, *, plan: Plan | None = None, cells: st
     keys = (groom.strands.counts * 1000 + plan.along) * 1000 + segments
     cache = {}
 
-    def layout(key):
+    def layout(key):  # numpydoc ignore=GL08
         if key not in cache:
             k, along_index, n_segments = int(key // 10**6), int(key // 1000 % 1000), int(key % 1000)
             bases, u = _bases(k, groom.samples_along, plan.candidates[along_index])
@@ -518,6 +597,12 @@ def lines_mesh(groom, window_size, camera):
     several times faster than wide GL lines (``render_lines_as_tubes`` goes
     through a geometry shader: 50,000 strands 13 px wide took 19 s a frame as
     lines, 2.5 s as ribbons).
+
+    Parameters
+    ----------
+    groom : hairvtk.Groom
+    window_size : (int, int)
+    camera : pyvista.Camera, hairvtk.mesh.camera.View or [position, focal_point, up]
 
     Returns
     -------
@@ -588,6 +673,14 @@ def moving_samples(samples_along: int) -> np.ndarray:
 
     At most :data:`MOVING_SAMPLES` of the ``samples_along`` samples, evenly
     spaced, ends included (7 of 20).
+
+    Parameters
+    ----------
+    samples_along : int
+
+    Returns
+    -------
+    int ndarray
 
     Examples
     --------

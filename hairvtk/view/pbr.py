@@ -125,14 +125,42 @@ def check_engine(engine) -> str:
 
 
 def check_spp(spp) -> int:
-    """Samples per pixel: an integer >= 1."""
+    """Samples per pixel: an integer >= 1.
+
+    Parameters
+    ----------
+    spp : int
+
+    Returns
+    -------
+    int
+
+    Raises
+    ------
+    ValueError
+        Naming ``spp`` and the value (a bool is no integer here).
+    """
     if isinstance(spp, bool) or not isinstance(spp, (int, np.integer)) or spp < 1:
         raise ValueError(f"spp must be an integer >= 1, got {spp!r}")
     return int(spp)
 
 
 def check_melanin(melanin):
-    """``None`` (from the colour) or a finite number >= 0."""
+    """``None`` (from the colour) or a finite number >= 0.
+
+    Parameters
+    ----------
+    melanin : float or None
+
+    Returns
+    -------
+    float or None
+
+    Raises
+    ------
+    ValueError
+        Naming ``melanin`` and the value.
+    """
     if melanin is None:
         return None
     if isinstance(melanin, bool) or not isinstance(melanin, (int, float, np.integer, np.floating)) \
@@ -142,7 +170,22 @@ def check_melanin(melanin):
 
 
 def check_variant(variant):
-    """``None`` (the fastest that works) or one of :data:`VARIANTS`."""
+    """``None`` (the fastest that works) or one of :data:`VARIANTS`.
+
+    Parameters
+    ----------
+    variant : {None, "llvm_ad_rgb", "scalar_rgb"}
+
+    Returns
+    -------
+    str or None
+        ``variant`` itself.
+
+    Raises
+    ------
+    ValueError
+        Naming ``variant`` and the value.
+    """
     if variant is not None and variant not in VARIANTS:
         raise ValueError(f"variant must be one of {', '.join(VARIANTS)}, got {variant!r}")
     return variant
@@ -162,6 +205,16 @@ def require() -> None:
 def llvm_version(path) -> int | None:
     """The major version in a ``libLLVM`` file name (``libLLVM-19.so``, ``libLLVM.so.19.1``).
 
+    Parameters
+    ----------
+    path : str or Path
+        A library's path; a folder ``llvm-N`` in it also says the version.
+
+    Returns
+    -------
+    int or None
+        None when neither says one.
+
     Examples
     --------
     >>> llvm_version("/usr/lib/x86_64-linux-gnu/libLLVM.so.19.1"), llvm_version("libLLVM-15.so.1")
@@ -175,7 +228,13 @@ def llvm_version(path) -> int | None:
 
 
 def llvm_library() -> str | None:
-    """``DRJIT_LIBLLVM_PATH`` if set, else the newest ``libLLVM`` of version >= :data:`MIN_LLVM`."""
+    """``DRJIT_LIBLLVM_PATH`` if set, else the newest ``libLLVM`` of version >= :data:`MIN_LLVM`.
+
+    Returns
+    -------
+    str or None
+        A path among :data:`LLVM_GLOBS`' matches; None when there is none.
+    """
     given = os.environ.get("DRJIT_LIBLLVM_PATH")
     if given:
         return given
@@ -197,6 +256,23 @@ def choose_variant(variant=None, *, quiet: bool = False) -> str:
     ``llvm_ad_rgb`` is tried with :func:`llvm_library` (``DRJIT_LIBLLVM_PATH`` set to
     it); when there is none, or Dr.Jit's LLVM backend does not start, the render falls
     back to ``scalar_rgb`` and one line on stderr says why (once per process).
+
+    Parameters
+    ----------
+    variant : {None, "llvm_ad_rgb", "scalar_rgb"}, optional
+        None: the fastest that works.
+    quiet : bool, default: False
+        No line on stderr when ``llvm_ad_rgb`` falls back.
+
+    Returns
+    -------
+    str
+        The variant set.
+
+    Raises
+    ------
+    PbrError
+        Without Mitsuba (what to install).
     """
     check_variant(variant)
     require()
@@ -239,13 +315,31 @@ def choose_variant(variant=None, *, quiet: bool = False) -> str:
 
 
 def srgb_to_linear(rgb) -> np.ndarray:
-    """Linear RGB of sRGB values in [0, 1] (IEC 61966-2-1)."""
+    """Linear RGB of sRGB values in [0, 1] (IEC 61966-2-1).
+
+    Parameters
+    ----------
+    rgb : (..., 3) array_like
+
+    Returns
+    -------
+    (..., 3) float64 ndarray
+    """
     rgb = np.asarray(rgb, dtype=np.float64)
     return np.where(rgb <= 0.04045, rgb / 12.92, ((rgb + 0.055) / 1.055) ** 2.4)
 
 
 def linear_to_srgb(rgb) -> np.ndarray:
-    """Linear RGB -> sRGB values in [0, 1] (clipped)."""
+    """Linear RGB -> sRGB values in [0, 1] (clipped).
+
+    Parameters
+    ----------
+    rgb : (..., 3) array_like
+
+    Returns
+    -------
+    (..., 3) float64 ndarray
+    """
     rgb = np.clip(np.asarray(rgb, dtype=np.float64), 0.0, 1.0)
     return np.where(rgb <= 0.0031308, 12.92 * rgb, 1.055 * rgb ** (1.0 / 2.4) - 0.055)
 
@@ -256,6 +350,16 @@ def sigma_a_from_color(linear_rgb, azimuthal_roughness: float = AZIMUTHAL_ROUGHN
     ``sigma_a = (ln(c) / (5.969 - 0.215 b + 2.532 b^2 - 10.73 b^3 + 5.574 b^4 + 0.245 b^5))^2``
     with ``b`` the azimuthal roughness; ``c`` is the colour of the hair's multiple
     scattering, linear RGB (clipped to [1e-4, 1]).
+
+    Parameters
+    ----------
+    linear_rgb : (..., 3) array_like
+    azimuthal_roughness : float, default: :data:`AZIMUTHAL_ROUGHNESS`
+
+    Returns
+    -------
+    (..., 3) float64 ndarray
+        ``sigma_a`` per channel.
     """
     b = float(azimuthal_roughness)
     c = np.clip(np.asarray(linear_rgb, dtype=np.float64), 1e-4, 1.0)
@@ -274,6 +378,18 @@ def melanin_from_color(rgb, *, melanin=None) -> np.ndarray:
     equations), then scaled by :data:`MELANIN_SCALE`. ``melanin`` replaces their
     sum and keeps the colour's share of pheomelanin (its redness). For scale:
     blond about 0.3, brown 1.3, black 8 (pbrt's examples).
+
+    Parameters
+    ----------
+    rgb : (..., 3) array_like
+        sRGB colours in [0, 1].
+    melanin : float >= 0, optional
+        The total to scale to.
+
+    Returns
+    -------
+    (..., 2) float64 ndarray
+        Eumelanin, pheomelanin.
 
     Examples
     --------
@@ -310,6 +426,17 @@ def groom_melanin(groom, look, *, melanin=None) -> np.ndarray:
     The colours of its strands in the look (:func:`hairvtk.view.look.groom_sample_colors`:
     root, tip and per-strand spread, or a file's own colours), averaged in linear RGB,
     through :func:`melanin_from_color`.
+
+    Parameters
+    ----------
+    groom : hairvtk.Groom
+    look : hairvtk.view.look.Look
+    melanin : float >= 0, optional
+        As for :func:`melanin_from_color`.
+
+    Returns
+    -------
+    (2,) float64 ndarray
     """
     from .look import groom_look, groom_sample_colors
 
@@ -336,6 +463,21 @@ def write_curves(path, points, radii, counts) -> Path:
     """A Mitsuba curve file.
 
     One control point ``x y z radius`` a line, a blank line between curves.
+
+    Parameters
+    ----------
+    path : str or Path
+    points : (n_points, 3) array_like
+        Every curve's control points, one curve after the other.
+    radii : (n_points,) array_like
+        The radius at each (negative ones written as 0).
+    counts : (n_curves,) array_like of int
+        Control points per curve.
+
+    Returns
+    -------
+    Path
+        ``path``, written (to a thousandth of the thinnest radius).
     """
     from ..io._text import BLOCK_ROWS, format_rows
 
@@ -361,7 +503,20 @@ def write_curves(path, points, radii, counts) -> Path:
 
 
 def write_ply(path, points, faces, normals=None) -> Path:
-    """A binary little-endian PLY of triangles (float32 positions, optional normals)."""
+    """A binary little-endian PLY of triangles (float32 positions, optional normals).
+
+    Parameters
+    ----------
+    path : str or Path
+    points : (n, 3) array_like
+    faces : (m, 3) array_like of int
+    normals : (n, 3) array_like, optional
+
+    Returns
+    -------
+    Path
+        ``path``, written.
+    """
     points = np.asarray(points, dtype="<f4").reshape(-1, 3)
     faces = np.asarray(faces, dtype="<i4").reshape(-1, 3)
     columns = [points] if normals is None else [points, np.asarray(normals, dtype="<f4")]
@@ -383,11 +538,26 @@ def write_ply(path, points, faces, normals=None) -> Path:
 def strand_curves(groom, lod: str, window_size, view):
     """Every strand's centreline as Mitsuba curves: ``(kind, points, radii, counts, strand)``.
 
-    ``kind`` is ``"bsplinecurve"`` (``lod="full"``: the uniform cubic B-splines of
-    :func:`hairvtk.nurbs.cubic.quadratic_to_uniform_bspline`, within 1 % of each
-    strand's radius) or ``"linearcurve"`` (``"auto"``/``"lines"``: the level of
-    detail's samples along each strand, :func:`hairvtk.mesh.lod.plan_samples`).
-    ``strand`` is the strand of each curve.
+    Parameters
+    ----------
+    groom : hairvtk.Groom
+    lod : {"full", "auto", "lines"}
+    window_size : (int, int)
+    view : hairvtk.mesh.camera.View
+        The camera the level of detail's samples are planned for (not used at ``"full"``).
+
+    Returns
+    -------
+    kind : {"bsplinecurve", "linearcurve"}
+        ``"bsplinecurve"`` (``lod="full"``: the uniform cubic B-splines of
+        :func:`hairvtk.nurbs.cubic.quadratic_to_uniform_bspline`, within 1 % of each
+        strand's radius) or ``"linearcurve"`` (``"auto"``/``"lines"``: the level of
+        detail's samples along each strand, :func:`hairvtk.mesh.lod.plan_samples`).
+    points : (n_points, 3) ndarray
+    radii : (n_points,) ndarray
+    counts : (n_curves,) int64 ndarray
+    strand : (n_curves,) int ndarray
+        The strand of each curve.
     """
     if lod == "full":
         from ..nurbs.cubic import quadratic_to_uniform_bspline
@@ -439,8 +609,25 @@ def _key_direction(view) -> np.ndarray:
 def scene_dict(scene, folder, *, spp: int, melanin=None, view=None) -> dict:
     """The Mitsuba scene (``mitsuba.load_dict``'s dictionary) of a hairvtk ``scene``.
 
-    Curve and mesh files are written into ``folder``. ``view`` defaults to the
-    scene's own camera (:meth:`hairvtk.view.scene.Scene.view`).
+    Curve and mesh files are written into ``folder``.
+
+    Parameters
+    ----------
+    scene : hairvtk.view.scene.Scene
+    folder : str or Path
+        Where ``hair.txt`` and ``base.ply`` go; they must outlive the render.
+    spp : int
+        Samples per pixel of the sampler.
+    melanin : float >= 0, optional
+        As for :func:`groom_melanin`.
+    view : hairvtk.mesh.camera.View, optional
+        Default: the scene's own camera (:meth:`hairvtk.view.scene.Scene.view`).
+
+    Returns
+    -------
+    dict
+        The integrator, the sensor (perspective, or orthographic for a parallel scale), the
+        environment and key lights, the hair and the base.
     """
     import mitsuba as mi
 
