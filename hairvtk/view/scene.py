@@ -1,26 +1,22 @@
 """What is shown (groom, look, camera, level of detail, controls): a model, no toolkit in it.
 
-A :class:`Scene` is made from a :class:`~hairvtk.Groom`, a
-:class:`~hairvtk.HairParams` (grown), a hair file's path (read with
-:func:`hairvtk.load`), an :class:`~hairvtk.groom.dynamics.Animation` or a live
-:class:`~hairvtk.groom.dynamics.Simulation`. It imports neither VTK nor
-pyvista: what a scene looks like on screen is drawn by a presenter,
-:class:`hairvtk.view.scene_view.SceneView`, which owns the actors (napari's
-``components/`` and ``_vispy/`` are the model). Every front end changes a
-scene through one door, :meth:`Scene.set`: the window's sliders
-(:mod:`hairvtk.view.window`), the web page (:mod:`hairvtk.view.web`, which
-reads a browser's values with :mod:`hairvtk.values` first), the player of
-hair that moves and its page, and the notebooks.
+A :class:`Scene` is made from a :class:`~hairvtk.Groom`, a :class:`~hairvtk.HairParams`
+(grown), a hair file's path (read with :func:`hairvtk.load`), an
+:class:`~hairvtk.groom.dynamics.Animation` or a live :class:`~hairvtk.groom.dynamics.Simulation`.
+It imports neither VTK nor pyvista: a presenter, :class:`hairvtk.view.scene_view.SceneView`,
+draws it and owns the actors (napari's ``components/`` and ``_vispy/`` are the model). Every
+front end changes a scene through one door, :meth:`Scene.set`: the window's sliders
+(:mod:`hairvtk.view.window`), the web page (:mod:`hairvtk.view.web`, which reads a browser's
+values with :mod:`hairvtk.values` first), the player of hair that moves and its page, and the
+notebooks.
 
-A grown groom and a loaded one differ only in the controls they offer
-(:meth:`Scene.controls`): the paper's sliders, messy/combed and the base
-regrow a grown groom (its ``HairParams``); the modifier sliders (clump, curl,
-cut, and any modifier of a grown groom's own stack) apply to every groom,
-a loaded one too (:func:`hairvtk.groom.modifiers.modify` on its curves).
-Hair that moves offers its time (an animation) or its wind and gravity (a
-live simulation, whose time only runs forward).
+A grown groom and a loaded one differ only in the controls they offer (:meth:`Scene.controls`):
+the paper's sliders, messy/combed and the base regrow a grown groom (its ``HairParams``); the
+modifier sliders (clump, curl, cut, and any modifier of a grown groom's own stack) apply to
+every groom, a loaded one too (:func:`hairvtk.groom.modifiers.modify` on its curves). Hair that
+moves offers its time (an animation) or its wind and gravity (a live simulation, whose time
+only runs forward).
 """
-
 from __future__ import annotations
 
 import dataclasses
@@ -62,16 +58,26 @@ class ControlError(ValueError):
 
 
 @dataclasses.dataclass(frozen=True)
-class Control:
+class Control:  # numpydoc ignore=PR02
     """One control a scene offers.
 
-    ``kind`` is ``"slider"`` (``low``, ``high``, ``integer``), ``"toggle"``,
-    ``"choice"`` (``choices``), ``"color"`` (a colour's text) or ``"clock"`` (a
-    live simulation's time: set forward only, shown by no slider); ``group`` is
-    ``"params"`` (regrows the paper's hair), ``"modifier"`` (the modifier stack),
-    ``"motion"`` (hair that moves) or ``"view"``; ``main`` marks a modifier's main
-    parameter (the window shows those only); ``bounded`` makes ``low``-``high`` a
-    limit, not only the slider's range.
+    Parameters
+    ----------
+    name, label : str
+        What :meth:`Scene.set` takes, and what a front end shows.
+    kind : {"slider", "toggle", "choice", "color", "clock"}, default: "slider"
+        ``"color"`` takes a colour's text; ``"clock"`` is a live simulation's time (forward only).
+    low, high : float, default: 0.0, 1.0
+        A slider's range (a limit too when ``bounded``).
+    integer : bool, default: False
+    choices : tuple of str, default: ()
+        A ``"choice"``'s values.
+    group : {"view", "params", "modifier", "motion"}, default: "view"
+        ``"params"`` regrows the paper's hair, ``"modifier"`` sets the stack, ``"motion"``.
+    main : bool, default: True
+        A modifier's main parameter (the window shows those only).
+    bounded : bool, default: False
+        Values outside ``low``-``high`` are refused.
     """
 
     name: str
@@ -111,7 +117,18 @@ def preset_sizes() -> dict:
 def as_source(source):
     """``(params, groom)`` of a ``Groom``, a ``HairParams`` or a hair file's path.
 
-    A grown ``Groom`` (one with ``params``) gives both: it is regrown from them.
+    A grown ``Groom`` (one with ``params``) gives both: it is regrown from them. Anything
+    else is a ``TypeError``.
+
+    Parameters
+    ----------
+    source : hairvtk.Groom, hairvtk.HairParams, str or Path
+
+    Returns
+    -------
+    params : hairvtk.HairParams or None
+    groom : hairvtk.Groom or None
+        None for ``HairParams`` (grown later); a file read with :func:`hairvtk.load`.
     """
     from ..groom.model import Groom
     from ..groom.params import HairParams
@@ -131,7 +148,18 @@ def as_source(source):
 def framing_camera(groom, window_size, view=None, *, margins=(0.0, 0.0)):
     """:func:`~hairvtk.view.camera.default_camera` framing ``groom`` between ``margins``.
 
-    ``margins`` are the fractions of the width kept free on the left and on the right.
+    Parameters
+    ----------
+    groom : hairvtk.Groom
+    window_size : (int, int)
+    view : str, optional
+        A key of :data:`hairvtk.view.camera.VIEWS` (default: the base's own view).
+    margins : (float, float), default: (0.0, 0.0)
+        Fractions of the width kept free on the left and on the right.
+
+    Returns
+    -------
+    hairvtk.mesh.camera.View
     """
     from .camera import default_camera
 
@@ -250,12 +278,12 @@ class Scene:
     # -- what it offers
 
     @property
-    def regrowable(self) -> bool:
+    def regrowable(self) -> bool:  # numpydoc ignore=RT01
         """Whether the paper's controls regrow it (a grown groom)."""
         return self.params is not None
 
     @property
-    def time(self) -> float:
+    def time(self) -> float:  # numpydoc ignore=RT01
         """Seconds into hair that moves: the animation's frame, or the simulation's clock."""
         from ..groom.dynamics import Animation
 

@@ -101,9 +101,18 @@ def require_trame():
 def modifier_controls(source) -> list:
     """``(name, label, low, high, integer)`` for each number of the scene's modifier stack.
 
-    ``source`` is a :class:`~hairvtk.view.scene.Scene` (or what makes one: a
-    ``HairParams``, a ``Groom``). Only parameters holding plain numbers (not
-    texture maps) get a slider; the name is ``modifier_<index>_<parameter>``.
+    Only parameters holding plain numbers (not texture maps) get a slider; the name is
+    ``modifier_<index>_<parameter>``.
+
+    Parameters
+    ----------
+    source : hairvtk.view.scene.Scene, hairvtk.HairParams or hairvtk.Groom
+        A scene, or what makes one.
+
+    Returns
+    -------
+    list of tuple
+        ``(str, str, float, float, bool)`` per slider, in the stack's order.
     """
     from .scene import Scene
 
@@ -164,17 +173,17 @@ class HairApp:
         style.AddObserver("EndInteractionEvent", self._end_interaction)
 
     @property
-    def groom(self):
+    def groom(self):  # numpydoc ignore=RT01
         """The scene's groom (:attr:`hairvtk.view.scene.Scene.groom`)."""
         return self.scene.groom
 
     @property
-    def params(self):
+    def params(self):  # numpydoc ignore=RT01
         """The scene's parameters (:attr:`hairvtk.view.scene.Scene.params`)."""
         return self.scene.params
 
     @property
-    def modifiers(self) -> list:
+    def modifiers(self) -> list:  # numpydoc ignore=RT01
         """Modifier controls: ``(name, label, low, high, integer)`` (:func:`modifier_controls`)."""
         return modifier_controls(self.scene)
 
@@ -188,6 +197,20 @@ class HairApp:
         the still level of detail; with ``moving_first`` (the page), as the
         window does, first as its centrelines (the moving mesh), and at the
         still level of detail by :meth:`finish`.
+
+        Parameters
+        ----------
+        name : str
+            A control of the scene (:meth:`hairvtk.view.scene.Scene.controls`).
+        value : object
+            As the browser sent it: typed by :func:`hairvtk.values.control_value`.
+        moving_first : bool, default: False
+            Draw the centrelines first, the still level of detail at :meth:`finish`.
+
+        Returns
+        -------
+        bool
+            Whether the hair or the picture changed.
         """
         try:
             changed = self._set(name, value)
@@ -207,7 +230,13 @@ class HairApp:
         return changed
 
     def finish(self) -> bool:
-        """Draw the still level of detail after :meth:`apply` drew centrelines; ``True`` if so."""
+        """Draw the still level of detail after :meth:`apply` drew centrelines; ``True`` if so.
+
+        Returns
+        -------
+        bool
+            ``False`` when nothing was pending.
+        """
         if not self.refine_pending:
             return False
         self.refine_pending = False
@@ -261,21 +290,40 @@ class HairApp:
         self.pl.render_window.Modified()
 
     def values(self) -> dict:
-        """The controls' current values (what the page shows)."""
+        """The controls' current values (what the page shows).
+
+        Returns
+        -------
+        dict
+            :meth:`hairvtk.view.scene.Scene.values`, with ``color`` as text, ``error``
+            (:attr:`message`) and ``status`` (:meth:`status`).
+        """
         values = self.scene.values()
         values.update({"color": values["color"] or "", "error": self.message,
                        "status": self.status()})
         return values
 
     def status(self) -> str:
-        """Strands and what is drawn: ``"(centrelines, lod auto next)"`` until :meth:`finish`."""
+        """Strands and what is drawn: ``"(centrelines, lod auto next)"`` until :meth:`finish`.
+
+        Returns
+        -------
+        str
+            Such as ``"5,000 strands (lod auto)"``.
+        """
         groom = self.groom
         if self.refine_pending:
             return f"{groom.n_strands:,} strands (centrelines, lod {self.lod} next)"
         return f"{groom.n_strands:,} strands (lod {self.lod})"
 
     def image(self) -> np.ndarray:
-        """The current picture, ``(height, width, 3)`` uint8 (for tests and thumbnails)."""
+        """The current picture, ``(height, width, 3)`` uint8 (for tests and thumbnails).
+
+        Returns
+        -------
+        (height, width, 3) uint8 ndarray
+            Drawn now.
+        """
         self.pl.render()  # the screenshot alone would give the last frame drawn
         return np.asarray(self.pl.screenshot(return_img=True))[..., :3].copy()
 
@@ -297,7 +345,19 @@ def _check_memory(params):
 
 
 def build_page(app: HairApp, server):
-    """The trame page: controls in a drawer, the server-rendered view beside them."""
+    """The trame page: controls in a drawer, the server-rendered view beside them.
+
+    Parameters
+    ----------
+    app : HairApp
+    server : trame_server.Server
+        A trame server (``client_type="vue3"``) whose state and controller the page binds.
+
+    Returns
+    -------
+    trame.ui.vuetify3.SinglePageWithDrawerLayout
+        The page's layout.
+    """
     from trame.ui.vuetify3 import SinglePageWithDrawerLayout
     from trame.widgets import html
     from trame.widgets import vuetify3 as v3
@@ -305,18 +365,19 @@ def build_page(app: HairApp, server):
     state, ctrl = server.state, server.controller
     state.update(app.values())
 
-    def push():
+    def push():  # numpydoc ignore=GL08
         # a change's centrelines as the camera's moving pictures are (smaller, sooner)
         pictures.moving(app.refine_pending)
         pictures.send()  # before the state: the browser shows it before redrawing the drawer
         state.update(app.values())
 
-    def refine():  # on the event loop, outside a client's call: flush the state by hand
+    # on the event loop, outside a client's call: flush the state by hand
+    def refine():  # numpydoc ignore=GL08
         if app.finish():
             with state:
                 push()
 
-    def on_apply(name, value):
+    def on_apply(name, value):  # numpydoc ignore=GL08
         app.apply(name, value, moving_first=True)
         push()
         if app.refine_pending:  # it holds the event loop: after the centrelines' picture
@@ -441,6 +502,20 @@ def serve(params=None, groom=None, *, host: str = DEFAULT_HOST, port: int = DEFA
         Where the URL is printed.
     look, camera : optional
         As for :func:`hairvtk.view.render`.
+
+    Returns
+    -------
+    int
+        0 once the server has stopped.
+
+    Raises
+    ------
+    RuntimeError
+        Without trame (:data:`MISSING`).
+    ValueError
+        For a bad ``host`` or ``port``, or no token off a loopback address.
+    ListenError
+        When the port is taken, or the address is not this machine's.
     """
     require_trame()
     host, port = check_address(host, port, token=token)
@@ -469,11 +544,14 @@ def run(server, host: str, port: int, *, out, close, token: bool = True) -> int:
 
     Parameters
     ----------
-    server : trame server
+    server : trame_server.Server
+        With its page built.
     host : str
     port : int
     out : file
+        Where the URL (and ``stopped``) is printed.
     close : callable
+        Called with no arguments once the server stops (the page's plotter closed).
     token : bool, default: True
         ``False`` (``--no-token``) asks for no token: on a loopback ``host`` only
         (``ValueError`` otherwise); the Origin and Host checks stay.
@@ -481,6 +559,12 @@ def run(server, host: str, port: int, *, out, close, token: bool = True) -> int:
     Returns
     -------
     int
+        0.
+
+    Raises
+    ------
+    ListenError
+        When the port is taken, or the address is not this machine's.
     """
     from .web_access import check_token, guard, make_token
 
@@ -489,13 +573,14 @@ def run(server, host: str, port: int, *, out, close, token: bool = True) -> int:
     shown = f"[{host}]" if ":" in host else (host or "0.0.0.0")
     url = f"http://{shown}:{port}/" + (f"?token={secret}" if secret else "")
 
-    def bind(web_server):  # wslink's server, its aiohttp application not started yet
+    # wslink's server, its aiohttp application not started yet
+    def bind(web_server):  # numpydoc ignore=GL08
         web_server.app.middlewares.insert(0, guard(token=secret, host=host, port=port))
 
-    def ready(**_):
+    def ready(**_):  # numpydoc ignore=GL08
         print(f"hairvtk serve: {url} (Ctrl-C to stop)", file=out, flush=True)
 
-    def stop(*_):
+    def stop(*_):  # numpydoc ignore=GL08
         raise KeyboardInterrupt
 
     server.controller.on_server_bind.add(bind)
@@ -535,6 +620,11 @@ class _Pictures:
     it has been answered; asks made before then make one picture. While the
     camera turns each of ``orbit.js``'s calls pushes its picture (trame-vtk's own
     animation loop is not started).
+
+    Parameters
+    ----------
+    render_window : vtkRenderWindow
+        The view's, drawn off-screen.
     """
 
     def __init__(self, render_window):
@@ -543,6 +633,13 @@ class _Pictures:
         self._waiting = {}  # views to render on the loop's next turn, with push_render's options
 
     def configure(self, protocol):
+        """Take over trame-vtk's image delivery of ``protocol`` (at the server's configure step).
+
+        Parameters
+        ----------
+        protocol : wslink protocol
+            The server's root protocol, holding trame-vtk's link protocols.
+        """
         # wslink's count of messages being handled or written out (the pictures among them)
         self.monitor = getattr(protocol, "network_monitor", None)
         for link in protocol.linkProtocols:
@@ -604,6 +701,10 @@ class _Pictures:
 
         Moving: :data:`MOVING_RATIO` and :data:`MOVING_QUALITY`, as while the camera turns;
         still: full size at :data:`STILL_QUALITY`.
+
+        Parameters
+        ----------
+        moving : bool
         """
         view = self._tracked()
         if view is not None:
@@ -616,8 +717,13 @@ class _Pictures:
         The still level of detail holds the event loop, and a picture still
         queued would wait for it. wslink counts what it has in hand; ``then``
         runs when that count is back to zero, or after :data:`SEND_WAIT` seconds.
+
+        Parameters
+        ----------
+        then : callable
+            Called with no arguments.
         """
-        async def wait():
+        async def wait():  # numpydoc ignore=GL08
             if self.monitor is not None:
                 with contextlib.suppress(asyncio.TimeoutError):
                     await asyncio.wait_for(self.monitor.completion(), SEND_WAIT)
@@ -670,6 +776,15 @@ def jpeg(render_window, quality: int) -> bytes:
 def address_warning(host: str) -> str | None:
     """What ``serve`` warns about listening on ``host`` (None for one address).
 
+    Parameters
+    ----------
+    host : str
+
+    Returns
+    -------
+    str or None
+        The warning for a host of :data:`EVERY_ADDRESS`.
+
     Examples
     --------
     >>> address_warning("127.0.0.1") is None
@@ -689,6 +804,22 @@ def check_address(host, port, *, token: bool = True) -> tuple[str, int]:
 
     Without a ``token`` (``--no-token``), a loopback host
     (:func:`~hairvtk.view.web_access.check_token`).
+
+    Parameters
+    ----------
+    host : str
+    port : int
+    token : bool, default: True
+
+    Returns
+    -------
+    (str, int)
+        ``host`` and ``port``.
+
+    Raises
+    ------
+    ValueError
+        Naming ``--host`` or ``--port`` and the value.
     """
     from .web_access import check_token
 
