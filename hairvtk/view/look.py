@@ -102,11 +102,28 @@ BLUR = 1.25
 
 
 @dataclass(frozen=True)
-class Look:
+class Look:  # numpydoc ignore=PR02
     """Validated picture options (see the module text); colours are RGB floats in [0, 1].
 
     Make one with :func:`make_look` (the defaults there: a lighter tip and a
     spread for hair shading); the field defaults here are only the plain values.
+
+    Parameters
+    ----------
+    color, tip_color : (3,) tuple of float
+        The hair's colour at the root and at the tip.
+    color_spread : float, default: 0.0
+        Per-strand variation, 0 to 1.
+    base_color, background : (3,) tuple of float
+    shading : {"hair", "phong"}, default: "hair"
+    occlusion : {"groom", "ssao", "none"}, default: "groom"
+    seed : int, optional
+        Seed of the per-strand variation (None: the groom's own seed, or 0).
+    own_color : bool, default: False
+        Whether the groom's own colour (:attr:`hairvtk.Groom.color`), where it has one, takes
+        the place of ``color`` (``make_look(color=None)``; see :func:`groom_look`).
+    own_tip : bool, default: False
+        With ``own_color``: whether the tip follows that colour (no ``tip_color`` given).
     """
 
     color: tuple = (0.482, 0.290, 0.165)
@@ -116,21 +133,23 @@ class Look:
     background: tuple = (1.0, 1.0, 1.0)
     shading: str = "hair"
     occlusion: str = "groom"
-    #: Seed of the per-strand variation (None: the groom's own seed, or 0).
     seed: int | None = None
-    #: Whether the groom's own colour (:attr:`hairvtk.Groom.color`), where it has one, takes
-    #: the place of ``color`` (``make_look(color=None)``; see :func:`groom_look`).
     own_color: bool = False
-    #: With ``own_color``: whether the tip follows that colour (no ``tip_color`` given).
     own_tip: bool = False
 
     @property
-    def graded(self) -> bool:
+    def graded(self) -> bool:  # numpydoc ignore=RT01
         """Whether the hair needs per-point colours (a gradient or a spread)."""
         return self.color_spread > 0 or not np.allclose(self.color, self.tip_color)
 
     def to_dict(self) -> dict:
-        """Plain JSON-ready values (colours as ``#rrggbb``), for PNG metadata and hashes."""
+        """Plain JSON-ready values (colours as ``#rrggbb``), for PNG metadata and hashes.
+
+        Returns
+        -------
+        dict
+            Every field but ``own_tip``.
+        """
         return {"color": to_hex(self.color), "tip_color": to_hex(self.tip_color),
                 "color_spread": self.color_spread, "base_color": to_hex(self.base_color),
                 "background": to_hex(self.background), "shading": self.shading,
@@ -138,7 +157,17 @@ class Look:
 
 
 def to_hex(rgb) -> str:
-    """``(r, g, b)`` floats in [0, 1] as ``#rrggbb``."""
+    """``(r, g, b)`` floats in [0, 1] as ``#rrggbb``.
+
+    Parameters
+    ----------
+    rgb : (3,) sequence of float
+        Clipped to [0, 1].
+
+    Returns
+    -------
+    str
+    """
     return "#" + "".join(f"{int(round(255 * min(1.0, max(0.0, c)))):02x}" for c in rgb)
 
 
@@ -147,7 +176,23 @@ def parse_color(value, name: str) -> tuple:
 
     Text is read by :func:`hairvtk.values.parse_color` (as the command line and the web page
     read it: ``R,G,B`` from 0 to 1, a five-digit hex refused); a sequence of three numbers as
-    pyvista reads it (floats from 0 to 1, integers from 0 to 255). Errors name ``name``.
+    pyvista reads it (floats from 0 to 1, integers from 0 to 255).
+
+    Parameters
+    ----------
+    value : str or (3,) sequence of float or int
+    name : str
+        The option the errors name.
+
+    Returns
+    -------
+    (3,) tuple of float
+        In [0, 1], rounded to 3 decimals.
+
+    Raises
+    ------
+    ValueError
+        Naming ``name`` and the value (``hairvtk.values.TextError`` for text).
 
     Examples
     --------
@@ -183,8 +228,35 @@ def make_look(*, color=None, tip_color=None, color_spread=None, base_color=None,
               shading: str = "hair", occlusion: str | None = None, seed=None) -> Look:
     """A validated :class:`Look` from the picture options (``None``: the default).
 
-    ``color=None`` means the groom's own colour where it has one (``own_color``,
-    :func:`groom_look`), else :data:`HAIR_COLOR`.
+    Parameters
+    ----------
+    color : str or (3,) sequence, optional
+        The root colour: a colour (:func:`parse_color`) or a name of :data:`PALETTES` (which
+        sets the tip too). None: the groom's own colour where it has one (``own_color``,
+        :func:`groom_look`), else :data:`HAIR_COLOR`.
+    tip_color : str or (3,) sequence, optional
+        Default: the palette's, or (hair shading) the root colour lighter and less saturated.
+    color_spread : float, optional
+        Per-strand variation, 0 to 1 (default: :data:`COLOR_SPREAD` for hair shading, 0 for
+        phong).
+    base_color : str or (3,) sequence, optional
+        Default: :data:`BASE_COLOR`.
+    background : str or (3,) sequence, optional
+        Default: :data:`BACKGROUND`.
+    shading : {"hair", "phong"}, default: "hair"
+    occlusion : {"groom", "ssao", "none"}, optional
+        Default: ``"groom"`` for hair shading, ``"none"`` for phong.
+    seed : int >= 0, optional
+        Seed of the per-strand variation (default: the groom's).
+
+    Returns
+    -------
+    Look
+
+    Raises
+    ------
+    ValueError
+        Naming the option and the value.
 
     Examples
     --------
@@ -229,7 +301,23 @@ def make_look(*, color=None, tip_color=None, color_spread=None, base_color=None,
 
 
 def as_look(look=None, **options) -> Look:
-    """``look`` itself (a :class:`Look`), or :func:`make_look` of the options."""
+    """``look`` itself (a :class:`Look`), or :func:`make_look` of the options.
+
+    Parameters
+    ----------
+    look : Look, optional
+    **options
+        :func:`make_look`'s, when ``look`` is None.
+
+    Returns
+    -------
+    Look
+
+    Raises
+    ------
+    TypeError
+        For a ``look`` that is not a :class:`Look`.
+    """
     if look is None:
         return make_look(**options)
     if not isinstance(look, Look):
@@ -248,6 +336,17 @@ def strand_colors(look: Look, n_strands: int, seed: int = 0) -> tuple[np.ndarray
     ``numpy.random.default_rng(seed)``: one scales the value (brightness) by
     ``1 + color_spread u``, the other turns the hue by ``color_spread v / 10``;
     root and tip move together, so a strand keeps its own shade along its length.
+
+    Parameters
+    ----------
+    look : Look
+    n_strands : int
+    seed : int, default: 0
+
+    Returns
+    -------
+    roots, tips : (n_strands, 3) float32 ndarray
+        RGB in [0, 1].
     """
     from matplotlib.colors import hsv_to_rgb, rgb_to_hsv
 
@@ -263,7 +362,18 @@ def strand_colors(look: Look, n_strands: int, seed: int = 0) -> tuple[np.ndarray
 
 
 def gradient(s) -> np.ndarray:
-    """Weight of the tip colour at ``s`` (0 root, 1 tip): a smoothstep, flat at root and tip."""
+    """Weight of the tip colour at ``s`` (0 root, 1 tip): a smoothstep, flat at root and tip.
+
+    Parameters
+    ----------
+    s : array_like
+        Clipped to [0, 1].
+
+    Returns
+    -------
+    float32 ndarray
+        ``3 s^2 - 2 s^3``, the shape of ``s``.
+    """
     s = np.clip(np.asarray(s, dtype=np.float32), 0.0, 1.0)
     return s * s * (3.0 - 2.0 * s)
 
@@ -273,7 +383,22 @@ COLOR_BLOCK = 65536
 
 
 def point_colors(look: Look, strand_id, s, n_strands: int, seed: int = 0) -> np.ndarray:
-    """RGB ``(n_points, 3)`` uint8 for mesh points of strands ``strand_id`` at ``s``."""
+    """RGB ``(n_points, 3)`` uint8 for mesh points of strands ``strand_id`` at ``s``.
+
+    Parameters
+    ----------
+    look : Look
+    strand_id : (n_points,) array_like of int
+    s : (n_points,) array_like
+        Each point's parameter along its strand, 0 at the root.
+    n_strands : int
+    seed : int, default: 0
+        As for :func:`strand_colors`.
+
+    Returns
+    -------
+    (n_points, 3) uint8 ndarray
+    """
     roots, tips = strand_colors(look, n_strands, seed)
     strand_id, s = np.asarray(strand_id), np.asarray(s)
     out = np.empty((len(strand_id), 3), dtype=np.uint8)
@@ -286,8 +411,19 @@ def sample_colors(look: Look, n_strands: int, samples_along: int, seed: int = 0,
     """RGB ``(n_strands * samples_along, 3)`` uint8 at every spine sample, strand by strand.
 
     The values of :func:`point_colors` for the spine samples' strand ids and
-    ``s``, without making those arrays (blocks of strands); with ``samples``
-    (indices of spine samples), at those samples only: ``(n_strands * len(samples), 3)``.
+    ``s``, without making those arrays (blocks of strands).
+
+    Parameters
+    ----------
+    look : Look
+    n_strands, samples_along : int
+    seed : int, default: 0
+    samples : array_like of int, optional
+        Indices of spine samples: at those samples only, ``(n_strands * len(samples), 3)``.
+
+    Returns
+    -------
+    (n_strands * samples_along, 3) uint8 ndarray
     """
     roots, tips = strand_colors(look, n_strands, seed)
     s = _parameters(samples_along, samples)
@@ -314,7 +450,17 @@ def _blend(roots, tips, strand_id, s, out):
 
 
 def own_color(groom):
-    """The groom's colour clipped to [0, 1]: ``None``, ``(3,)`` if uniform, or ``(n_points, 3)``."""
+    """The groom's colour clipped to [0, 1]: ``None``, ``(3,)`` if uniform, or ``(n_points, 3)``.
+
+    Parameters
+    ----------
+    groom : hairvtk.Groom
+
+    Returns
+    -------
+    (3,) or (n_points, 3) ndarray, or None
+        None for a groom without a colour (or without strands).
+    """
     color = getattr(groom, "color", None)
     if color is None or groom.n_strands == 0:
         return None
@@ -332,8 +478,17 @@ def groom_look(look: Look, groom) -> Look:
     :func:`make_look` gives that colour; so it is drawn as ``color=`` it. For
     colours that vary, ``color`` is their mean at the roots (the base's tint
     under the hair, the actor's colour); the points get their own colours
-    (:func:`groom_sample_colors`). Without ``own_color`` or a colour of the
-    groom's: ``look`` itself.
+    (:func:`groom_sample_colors`).
+
+    Parameters
+    ----------
+    look : Look
+    groom : hairvtk.Groom
+
+    Returns
+    -------
+    Look
+        ``look`` itself without ``own_color`` or a colour of the groom's.
 
     Examples
     --------
@@ -372,8 +527,19 @@ def varying_colors(groom, look: Look, samples=None) -> np.ndarray | None:
     """The groom's own colours at every spine sample, ``(n_strands, samples_along, 3)``.
 
     When the look takes them and they vary (else ``None``): the B-spline of the point colours
-    over the centreline's knots, as the radius is (:attr:`hairvtk.Groom.spine_radius`). With
-    ``samples`` (indices of spine samples), at those samples only.
+    over the centreline's knots, as the radius is (:attr:`hairvtk.Groom.spine_radius`).
+
+    Parameters
+    ----------
+    groom : hairvtk.Groom
+    look : Look
+    samples : array_like of int, optional
+        Indices of spine samples: at those samples only.
+
+    Returns
+    -------
+    (n_strands, samples_along, 3) ndarray or None
+        In [0, 1].
     """
     from ..groom.tubes import sample_centerlines
 
@@ -389,8 +555,16 @@ def varying_colors(groom, look: Look, samples=None) -> np.ndarray | None:
 def sample_opacity(groom, samples=None) -> np.ndarray | None:
     """The groom's own opacity at every spine sample, ``(n_strands, samples_along)`` in [0, 1].
 
-    ``None`` when it has none, or every point is opaque; with ``samples`` (indices of spine
-    samples), at those samples only.
+    Parameters
+    ----------
+    groom : hairvtk.Groom
+    samples : array_like of int, optional
+        Indices of spine samples: at those samples only.
+
+    Returns
+    -------
+    (n_strands, samples_along) ndarray or None
+        None when the groom has no opacity, or every point is opaque.
     """
     from ..groom.tubes import sample_centerlines
 
@@ -444,12 +618,22 @@ def _kept_table(groom, look: Look, layers: int):
 def groom_sample_colors(groom, look: Look, *, layers: int = 1) -> np.ndarray:
     """The hair's colours at every spine sample of ``groom`` (read-only).
 
-    ``(n_strands * samples_along, 3)`` uint8 RGB, or ``(..., 4)`` RGBA when the groom has an
-    opacity below 1: the look's gradient and spread (:func:`sample_colors`), around the groom's
-    own colours where the look takes them (:func:`groom_look`). The alpha is the groom's
-    opacity, for a surface seen through ``layers`` times (2 for closed tubes:
-    ``1 - sqrt(1 - opacity)`` each). The last groom's table is kept and given again for the
-    same groom, look and ``layers``.
+    The look's gradient and spread (:func:`sample_colors`), around the groom's own colours
+    where the look takes them (:func:`groom_look`). The last groom's table is kept and given
+    again for the same groom, look and ``layers``.
+
+    Parameters
+    ----------
+    groom : hairvtk.Groom
+    look : Look
+    layers : int, default: 1
+        Surfaces a ray crosses per strand (2 for closed tubes): each gets an alpha of
+        ``1 - (1 - opacity)^(1 / layers)``.
+
+    Returns
+    -------
+    (n_strands * samples_along, 3 or 4) uint8 ndarray
+        RGB, or RGBA when the groom has an opacity below 1 (the alpha its opacity).
     """
     global _last_table
     look = groom_look(look, groom)
@@ -484,7 +668,17 @@ def _sample_color_table(groom, look: Look, layers: int, samples=None) -> np.ndar
 
 
 def has_own_values(groom, look: Look) -> bool:
-    """Whether the points need colours of their own: taken own colours that vary, or opacity < 1."""
+    """Whether the points need colours of their own: taken own colours that vary, or opacity < 1.
+
+    Parameters
+    ----------
+    groom : hairvtk.Groom
+    look : Look
+
+    Returns
+    -------
+    bool
+    """
     color = own_color(groom) if look.own_color else None
     return (color is not None and color.ndim == 2) or sample_opacity(groom) is not None
 
@@ -492,7 +686,19 @@ def has_own_values(groom, look: Look) -> bool:
 def groom_point_colors(groom, look: Look, strand_id, s, *, layers: int = 1) -> np.ndarray:
     """:func:`groom_sample_colors` at mesh points of strands ``strand_id`` at ``s``.
 
-    Uint8, 3 or 4 columns: :func:`point_colors` itself if the groom has no own colours or opacity.
+    Parameters
+    ----------
+    groom : hairvtk.Groom
+    look : Look
+    strand_id : (n_points,) array_like of int
+    s : (n_points,) array_like
+    layers : int, default: 1
+        As for :func:`groom_sample_colors`.
+
+    Returns
+    -------
+    (n_points, 3 or 4) uint8 ndarray
+        :func:`point_colors` itself if the groom has no own colours or opacity.
     """
     look = groom_look(look, groom)
     if not has_own_values(groom, look):
@@ -517,7 +723,17 @@ def groom_point_colors(groom, look: Look, strand_id, s, *, layers: int = 1) -> n
 
 
 def groom_seed(groom, look: Look) -> int:
-    """The variation's seed: the look's, else the groom's parameters' seed, else 0."""
+    """The variation's seed: the look's, else the groom's parameters' seed, else 0.
+
+    Parameters
+    ----------
+    groom : hairvtk.Groom
+    look : Look
+
+    Returns
+    -------
+    int
+    """
     if look.seed is not None:
         return look.seed
     params = getattr(groom, "params", None)
@@ -528,8 +744,20 @@ def groom_seed(groom, look: Look) -> int:
 
 
 @dataclass(frozen=True)
-class Density:
-    """Hair length per unit volume on a grid, blurred; looked up by :meth:`tau`."""
+class Density:  # numpydoc ignore=PR02
+    """Hair length per unit volume on a grid, blurred; looked up by :meth:`tau`.
+
+    Parameters
+    ----------
+    grid : (nx, ny, nz) float32 ndarray
+        Length per unit volume in each cell.
+    origin : (3,) ndarray
+        The corner of the grid's first cell.
+    cell : float
+        The cells' side.
+    radius : float
+        The median strand radius.
+    """
 
     grid: np.ndarray  # (nx, ny, nz) float32, length per unit volume
     origin: np.ndarray  # (3,)
@@ -537,7 +765,17 @@ class Density:
     radius: float  # median strand radius
 
     def sigma(self, points) -> np.ndarray:
-        """Extinction (projected strand area per unit volume) at ``points`` ``(k, 3)``."""
+        """Extinction (projected strand area per unit volume) at ``points`` ``(k, 3)``.
+
+        Parameters
+        ----------
+        points : (k, 3) array_like
+
+        Returns
+        -------
+        (k,) float64 ndarray
+            The grid interpolated (trilinear) times the strand diameter.
+        """
         from scipy.ndimage import map_coordinates
 
         points = np.asarray(points, dtype=float)
@@ -549,14 +787,33 @@ class Density:
         return out * (2.0 * self.radius)
 
     def tau(self, points) -> np.ndarray:
-        """Optical depth over :data:`REACH` cells at ``points``, less a lone strand's own share."""
+        """Optical depth over :data:`REACH` cells at ``points``, less a lone strand's own share.
+
+        Parameters
+        ----------
+        points : (k, 3) array_like
+
+        Returns
+        -------
+        (k,) float64 ndarray
+            At least 0.
+        """
         reach = REACH * self.cell
         lone = 2.0 * self.radius / (2.0 * math.pi * (BLUR * self.cell) ** 2)
         return np.maximum(self.sigma(points) * reach - lone * reach, 0.0)
 
 
 def hair_density(groom) -> Density | None:
-    """The strands' blurred length density (``None`` for a groom without strands)."""
+    """The strands' blurred length density (``None`` for a groom without strands).
+
+    Parameters
+    ----------
+    groom : hairvtk.Groom
+
+    Returns
+    -------
+    Density or None
+    """
     if groom.n_strands == 0:
         return None
     points = np.asarray(groom.spines, dtype=float).reshape(-1, 3)
@@ -566,7 +823,23 @@ def hair_density(groom) -> Density | None:
 
 
 def density_layout(low, high, radius: float) -> tuple:
-    """The grid of spines in ``low..high``, median ``radius``: ``(origin, cell, shape, radius)``."""
+    """The grid of spines in ``low..high``, median ``radius``: ``(origin, cell, shape, radius)``.
+
+    Cells of :data:`GRID` across the largest extent, at least 4 radii, 3 cells of pad on
+    each side.
+
+    Parameters
+    ----------
+    low, high : (3,) array_like
+        The spines' bounding box.
+    radius : float
+        The median strand radius.
+
+    Returns
+    -------
+    tuple
+        ``(origin, cell, shape, radius)``: a ``(3,)`` ndarray, a float, three ints, a float.
+    """
     low, high = np.asarray(low, dtype=float), np.asarray(high, dtype=float)
     cell = max(float((high - low).max()) / GRID, 4.0 * radius, 1e-9)
     shape = np.ceil((high - low) / cell).astype(int) + 1 + 2 * 3  # 3 cells of pad each side
@@ -574,7 +847,19 @@ def density_layout(low, high, radius: float) -> tuple:
 
 
 def length_grid(groom, layout) -> np.ndarray:
-    """The strands' length in each cell of ``layout`` (flat, unblurred; chunks' grids add up)."""
+    """The strands' length in each cell of ``layout`` (flat, unblurred; chunks' grids add up).
+
+    Parameters
+    ----------
+    groom : hairvtk.Groom
+        Its length times its opacity, where it has one.
+    layout : tuple
+        From :func:`density_layout`.
+
+    Returns
+    -------
+    (prod(shape),) float64 ndarray
+    """
     origin, cell, shape = layout[0], layout[1], np.asarray(layout[2])
     spines = np.asarray(groom.spines, dtype=float)  # (n, m, 3)
     (n, m, _), per = spines.shape, max(1, COLOR_BLOCK // spines.shape[1])
@@ -593,7 +878,19 @@ def length_grid(groom, layout) -> np.ndarray:
 
 
 def finish_density(grid, layout) -> Density:
-    """The :class:`Density` of a :func:`length_grid` (blurred, per unit volume)."""
+    """The :class:`Density` of a :func:`length_grid` (blurred, per unit volume).
+
+    Parameters
+    ----------
+    grid : array_like
+        :func:`length_grid`'s (or the sum of several).
+    layout : tuple
+        The :func:`density_layout` it was binned on.
+
+    Returns
+    -------
+    Density
+    """
     from scipy.ndimage import gaussian_filter
 
     origin, cell, shape, radius = layout
@@ -603,6 +900,16 @@ def finish_density(grid, layout) -> Density:
 
 def occlusion_samples(groom, density: Density | None = None) -> np.ndarray:
     """Light kept at every spine sample, ``(n_strands, samples_along)`` float32 in (0, 1].
+
+    Parameters
+    ----------
+    groom : hairvtk.Groom
+    density : Density, optional
+        The hair density (default: :func:`hair_density` of ``groom``).
+
+    Returns
+    -------
+    (n_strands, samples_along) float32 ndarray
 
     Examples
     --------
@@ -634,7 +941,17 @@ def occlusion_samples(groom, density: Density | None = None) -> np.ndarray:
 
 
 def on_samples(s, samples_along: int) -> bool:
-    """Whether each ``s`` is one of the ``samples_along`` spine samples, within 1e-3 of a step."""
+    """Whether each ``s`` is one of the ``samples_along`` spine samples, within 1e-3 of a step.
+
+    Parameters
+    ----------
+    s : array_like
+    samples_along : int
+
+    Returns
+    -------
+    bool
+    """
     s = np.asarray(s)
     scale = np.float32(samples_along - 1)
     for rows in _blocks(len(s)):  # blocks: no temporaries the size of the mesh
@@ -646,11 +963,24 @@ def on_samples(s, samples_along: int) -> bool:
 
 
 def gather_samples(tables, strand_id, s, samples_along: int) -> list:
-    """Values per spine sample (each table ``(n_strands * samples_along, ...)``) at mesh points.
+    """Values per spine sample at mesh points, one array per table.
 
-    Each point's flat index ``strand * samples_along + sample`` is made and
-    used block by block (the points' index is never made whole); the points must lie on the samples
-    (:func:`on_samples`).
+    Each point's flat index ``strand * samples_along + sample`` is made and used block by
+    block (the points' index is never made whole).
+
+    Parameters
+    ----------
+    tables : sequence of ndarray
+        Each ``(n_strands * samples_along, ...)``.
+    strand_id : (n_points,) array_like of int
+    s : (n_points,) array_like
+        On the samples (:func:`on_samples`).
+    samples_along : int
+
+    Returns
+    -------
+    list of ndarray
+        Each ``(n_points, ...)``, of its table's dtype.
     """
     strand_id, s = np.asarray(strand_id), np.asarray(s)
     dtype = _index_dtype(strand_id, samples_along)
@@ -678,7 +1008,19 @@ def _sample_index(strand_id, s, samples_along: int, dtype) -> np.ndarray:
 
 
 def point_values(samples, strand_id, s) -> np.ndarray:
-    """Values at the spine samples ``(n, m)`` interpolated to mesh points (``strand_id``, ``s``)."""
+    """Values at the spine samples ``(n, m)`` interpolated to mesh points (``strand_id``, ``s``).
+
+    Parameters
+    ----------
+    samples : (n, m) array_like
+    strand_id : (n_points,) array_like of int
+    s : (n_points,) array_like
+
+    Returns
+    -------
+    (n_points,) float32 ndarray
+        Linear in ``s`` between samples.
+    """
     samples = np.asarray(samples, dtype=np.float32)
     m = samples.shape[1]
     position = np.clip(np.asarray(s, dtype=np.float32), 0.0, 1.0) * (m - 1)
@@ -689,7 +1031,18 @@ def point_values(samples, strand_id, s) -> np.ndarray:
 
 
 def base_occlusion(groom, density: Density | None) -> np.ndarray | None:
-    """Light kept at every base vertex under the hair (``None`` without a base)."""
+    """Light kept at every base vertex under the hair (``None`` without a base).
+
+    Parameters
+    ----------
+    groom : hairvtk.Groom
+    density : Density or None
+        The hair density (None: no darkening).
+
+    Returns
+    -------
+    (n_base_points,) float32 ndarray or None
+    """
     if groom.shape is None:
         return None
     points = np.asarray(groom.shape.points, dtype=float)
