@@ -219,7 +219,9 @@ def check_orbit(azimuth, elevation, zoom, name: str = "camera") -> tuple[float, 
     Raises
     ------
     ValueError
-        For a value out of range or not a number.
+        For a value out of range.
+    TypeError
+        For a value that is not a number.
     """
     from .._checks import check_float
 
@@ -399,8 +401,9 @@ def check_camera(camera):
     Raises
     ------
     ValueError
-        For an unknown view name, a bad camera file, an orbit out of range, or anything else
-        that is not a camera.
+        For an unknown view name, a bad camera file or an orbit out of range.
+    TypeError
+        For anything else that is not a camera.
     """
     if camera is None or isinstance(camera, View) or hasattr(camera, "GetPosition"):
         return camera

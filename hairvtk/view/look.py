@@ -256,7 +256,7 @@ def make_look(*, color=None, tip_color=None, color_spread=None, base_color=None,
     Raises
     ------
     ValueError
-        Naming the option and the value.
+        Naming the option and the value (``TypeError`` for a number that is not one).
 
     Examples
     --------
