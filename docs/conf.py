@@ -142,21 +142,6 @@ DOCSTRINGS_TO_COMPLETE = [
     "io/usd.py",
     "io/usd_write.py",
     "io/vtk_lines.py",
-    "mesh/lod.py",
-    "mesh/polydata.py",
-    "view/animation.py",
-    "view/camera.py",
-    "view/figure.py",
-    "view/look.py",
-    "view/options.py",
-    "view/paper.py",
-    "view/pbr.py",
-    "view/player.py",
-    "view/scene.py",
-    "view/shading.py",
-    "view/web.py",
-    "view/web_access.py",
-    "view/web_player.py",
 ]
 # (By documented name, not numpydoc_validation_exclude_files: numpydoc 1.11 leaves the
 # docstrings of an excluded file unformatted.)
