@@ -65,7 +65,15 @@ COMMANDS = {"render": render, "show": show, "export": export, "stats": stats, "c
 
 
 def build_parser() -> Parser:
-    """The ``hairvtk`` argument parser."""
+    """The ``hairvtk`` argument parser, with every command's sub-parser.
+
+    Returns
+    -------
+    Parser
+        The parser (an :class:`argparse.ArgumentParser` whose errors are one line and exit
+        status 2); ``parse_args`` gives a namespace whose ``command`` names the module of
+        :data:`COMMANDS` that runs it.
+    """
     from .._version import __version__
 
     parser = Parser(prog=PROG, formatter_class=formatter,
@@ -101,10 +109,19 @@ def _takes_sigterm(args) -> bool:
 def main(argv=None) -> int:
     """Run the command line; returns the exit status.
 
-    0 on success, 2 on bad input or too little memory (one line on stderr),
-    1 when a file cannot be written, 130 on Ctrl-C, 143 on SIGTERM (taken as
-    Ctrl-C is: the command stops where it is and removes what it had not
-    finished writing).
+    Parameters
+    ----------
+    argv : list of str or None, default: None
+        The arguments after the program's name (other values are turned into text);
+        None reads ``sys.argv[1:]``.
+
+    Returns
+    -------
+    int
+        The exit status: 0 on success, 2 on bad input or too little memory (one line on
+        stderr), 1 when a file cannot be written, 130 on Ctrl-C, 143 on SIGTERM (taken as
+        Ctrl-C is: the command stops where it is and removes what it had not finished
+        writing). ``--help`` and ``--version`` return 0.
     """
     from ..io import HairFormatError
     from ..view.options import BlankPictureError, NoWindowError
@@ -147,6 +164,16 @@ def main(argv=None) -> int:
 
 def out_of_memory(error: MemoryError) -> str:
     """The one line for an allocation that failed (numpy's ``ArrayMemoryError`` names its size).
+
+    Parameters
+    ----------
+    error : MemoryError
+        The failed allocation; numpy's ``ArrayMemoryError`` gives its size, shape and dtype.
+
+    Returns
+    -------
+    str
+        One line: what could not be allocated and what to do about it.
 
     Examples
     --------

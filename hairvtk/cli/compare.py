@@ -60,7 +60,29 @@ def add_parser(commands):
 
 
 def parse_threshold(text: str) -> tuple:
-    """``(mm, degrees)`` from ``"MM,DEG"``."""
+    """``(mm, degrees)`` from ``"MM,DEG"``.
+
+    Parameters
+    ----------
+    text : str
+        One ``--threshold``: a distance in millimetres and an angle in degrees, e.g. ``"2,20"``.
+
+    Returns
+    -------
+    tuple of (float, float)
+        The distance in millimetres and the angle in degrees.
+
+    Raises
+    ------
+    CommandError
+        When ``text`` is not two numbers or they are out of range (the message names
+        ``--threshold`` and the text).
+
+    Examples
+    --------
+    >>> parse_threshold("2,20")
+    (2.0, 20.0)
+    """
     from ..stats.matching import check_thresholds
 
     parts = text.split(",") if isinstance(text, str) else []
@@ -87,7 +109,21 @@ def _positive(text, name):
 
 
 def run(args) -> int:
-    """Print the scores of B against A as a table, or as JSON."""
+    """Print the scores of B against A as a table, or as JSON.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed ``compare`` command: ``source`` (the two grooms, A then B), ``threshold``,
+        ``directed``, ``spacing``, ``scale_a``, ``scale_b``, ``json`` and the groom options
+        of :mod:`hairvtk.cli.source`.
+
+    Returns
+    -------
+    int
+        The exit status: 0 (bad input raises :class:`~hairvtk.cli.options.CommandError`,
+        which :func:`hairvtk.cli.main` turns into one line and exit status 2).
+    """
     from ..stats.matching import DEFAULT_THRESHOLDS, SPACING, Scores, mm_per_unit, precision_recall
 
     texts = args.source or []

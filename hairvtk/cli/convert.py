@@ -41,7 +41,20 @@ def add_parser(commands):
 
 
 def run(args) -> int:
-    """Read IN, write OUT."""
+    """Read IN, write OUT.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed ``convert`` command: ``input``, ``output``, ``max_memory`` and
+        ``vertices_per_strand``.
+
+    Returns
+    -------
+    int
+        The exit status: 0 (bad input raises :class:`~hairvtk.cli.options.CommandError`,
+        which :func:`hairvtk.cli.main` turns into one line and exit status 2).
+    """
     from ..io.convert import convert
     from ..io.load import SAVE_SUFFIXES
     from ..io.tressfx import check_vertices

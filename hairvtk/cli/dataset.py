@@ -48,7 +48,20 @@ def add_parser(commands):
 
 
 def run(args) -> int:
-    """Grow (or load) the groom and write its dataset."""
+    """Grow (or load) the groom and write its dataset.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed ``dataset`` command: ``output`` (the folder), ``views``, ``camera_seed``,
+        ``depth``, ``window_size`` and the groom options of :mod:`hairvtk.cli.source`.
+
+    Returns
+    -------
+    int
+        The exit status: 0 (bad input raises :class:`~hairvtk.cli.options.CommandError`,
+        which :func:`hairvtk.cli.main` turns into one line and exit status 2).
+    """
     from ..io.atomic import OutputError
     from ..view.dataset import check_dataset_folder
 

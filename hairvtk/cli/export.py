@@ -42,7 +42,20 @@ def add_parser(commands):
 
 
 def run(args) -> int:
-    """Grow (or load) the groom and write it."""
+    """Grow (or load) the groom and write it.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed ``export`` command: ``output``, ``centerlines``, ``with_base`` and the
+        groom options of :mod:`hairvtk.cli.source`.
+
+    Returns
+    -------
+    int
+        The exit status: 0 (bad input raises :class:`~hairvtk.cli.options.CommandError`,
+        which :func:`hairvtk.cli.main` turns into one line and exit status 2).
+    """
     from ..groom.memory import WRITERS
     from ..io import EXPORT_SUFFIXES, export
 

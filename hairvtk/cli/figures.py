@@ -46,7 +46,21 @@ def add_parser(commands):
 
 
 def run(args) -> int:
-    """Make the figures that are not up to date."""
+    """Make the figures that are not up to date.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed ``figures`` command: ``outdir``, ``only`` (figure names or None for all),
+        ``force``, ``window_size`` and the picture and engine options of
+        :mod:`hairvtk.cli.options`.
+
+    Returns
+    -------
+    int
+        The exit status: 0 (bad input raises :class:`~hairvtk.cli.options.CommandError`,
+        which :func:`hairvtk.cli.main` turns into one line and exit status 2).
+    """
     from pathlib import Path
 
     from ..view.paper import FIGURES, make_figures

@@ -58,7 +58,26 @@ def add_parser(commands):
 
 
 def run(args) -> int:
-    """Grow (or load) the groom and render it to a PNG file."""
+    """Grow (or load) the groom and render it to a PNG file.
+
+    A saved animation (``.npz`` or time-sampled USD, :mod:`hairvtk.io.frames`) is rendered
+    frame by frame instead, and ``--workers`` or ``--scheduler`` render one groom in chunks
+    on Dask.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed ``render`` command: ``output``, ``window_size``, ``color_by``,
+        ``wireframe``, ``no_base``, ``lod``, ``workers``, ``scheduler``, the picture and
+        engine options of :mod:`hairvtk.cli.options` and the groom options of
+        :mod:`hairvtk.cli.source`.
+
+    Returns
+    -------
+    int
+        The exit status: 0, or for an animation 1 when frames failed twice (bad input raises :class:`~hairvtk.cli.options.CommandError`,
+        which :func:`hairvtk.cli.main` turns into one line and exit status 2).
+    """
     from ..io.frames import is_animation_file
 
     if args.source is not None and is_animation_file(args.source):

@@ -56,7 +56,21 @@ def add_parser(commands):
 
 
 def run(args) -> int:
-    """Check everything, then serve until stopped."""
+    """Check everything, then serve until stopped.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed ``serve`` command: ``host``, ``port``, ``no_token``, ``lod``,
+        ``simulate``, the picture options of :mod:`hairvtk.cli.options` and the groom
+        options of :mod:`hairvtk.cli.source`.
+
+    Returns
+    -------
+    int
+        The exit status: 0 once the server is stopped (Ctrl-C or SIGTERM) (bad input raises :class:`~hairvtk.cli.options.CommandError`,
+        which :func:`hairvtk.cli.main` turns into one line and exit status 2).
+    """
     from ..view import web
 
     try:

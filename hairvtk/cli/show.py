@@ -57,6 +57,20 @@ def run(args) -> int:
     """Open the window on the groom, grown or read from a file, through the same scene.
 
     A file offers the modifier sliders, grown hair the paper's too.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed ``show`` command: ``screenshot`` (a PNG path, or None for the window),
+        ``window_size``, ``lod``, ``simulate``, the picture options of
+        :mod:`hairvtk.cli.options` and the groom options of :mod:`hairvtk.cli.source`.
+
+    Returns
+    -------
+    int
+        The exit status: 0 when the window was closed or the screenshot written; no display
+        is bad input too (bad input raises :class:`~hairvtk.cli.options.CommandError`,
+        which :func:`hairvtk.cli.main` turns into one line and exit status 2).
     """
     source = groom_source.source(args)
     screenshot = output_path(args.screenshot, {".png"}, "--screenshot") if args.screenshot else None

@@ -123,7 +123,24 @@ def _settings(args) -> dict:
 
 
 def run(args) -> int:
-    """Simulate the groom and write the frames; returns the exit status."""
+    """Simulate the groom and write the frames; returns the exit status.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed ``simulate`` command: ``output`` (an animation file, a video or a folder
+        of frames), ``seconds``, ``fps``, ``substeps``, ``gravity``, ``wind``,
+        ``wind_seed``, ``turbulence``, ``stiffness``, ``rigidity``, ``damping``,
+        ``no_collide``, ``collision_thickness``, ``window_size``, ``workers``,
+        ``scheduler``, the picture and engine options of :mod:`hairvtk.cli.options` and the
+        groom options of :mod:`hairvtk.cli.source`.
+
+    Returns
+    -------
+    int
+        The exit status: 0, or when frames are rendered on Dask 1 when frames failed twice (bad input raises :class:`~hairvtk.cli.options.CommandError`,
+        which :func:`hairvtk.cli.main` turns into one line and exit status 2).
+    """
     from .farm import check_cluster, is_folder_output, parse_workers
 
     folder = is_folder_output(args.output)

@@ -38,7 +38,20 @@ def add_parser(commands):
 
 
 def run(args) -> int:
-    """Print the statistics of one groom, or of two side by side."""
+    """Print the statistics of one groom, or of two side by side.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed ``stats`` command: ``json`` and the groom options of
+        :mod:`hairvtk.cli.source` (one groom or two in ``source``).
+
+    Returns
+    -------
+    int
+        The exit status: 0 (bad input raises :class:`~hairvtk.cli.options.CommandError`,
+        which :func:`hairvtk.cli.main` turns into one line and exit status 2).
+    """
     from ..stats import compare, format_summary, summarize
 
     sources = groom_source.sources(args, at_most=2)

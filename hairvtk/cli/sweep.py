@@ -64,7 +64,20 @@ def _workers(text):
 
 
 def run(args) -> int:
-    """Run ``hairvtk sweep``; returns the exit status (0, also when some rows failed)."""
+    """Run ``hairvtk sweep``; returns the exit status (0, also when some rows failed).
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed ``sweep`` command: ``spec`` (the sweep's file), ``outdir``, ``render``,
+        ``force``, ``workers`` and ``scheduler``.
+
+    Returns
+    -------
+    int
+        The exit status: 0, also when some rows failed (``results.csv`` names them) (bad input raises :class:`~hairvtk.cli.options.CommandError`,
+        which :func:`hairvtk.cli.main` turns into one line and exit status 2).
+    """
     from ..sweep.engine import MissingExtraError, SweepError, connect, require_extra
     from ..sweep.spec import SpecError, load_spec
 
