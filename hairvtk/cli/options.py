@@ -22,7 +22,15 @@ class CommandError(Exception):
 
 
 class Parser(argparse.ArgumentParser):
-    """argparse with one-line errors raised as :class:`CommandError`."""
+    """argparse with one-line errors raised as :class:`CommandError`.
+
+    Parameters
+    ----------
+    prog, usage, description, epilog, parents, formatter_class, prefix_chars, \
+fromfile_prefix_chars, argument_default, conflict_handler, add_help, allow_abbrev, \
+exit_on_error : optional
+        As for :class:`argparse.ArgumentParser`.
+    """
 
     def error(self, message):
         """Raise the parser's error as a :class:`CommandError` that names ``--help``.
@@ -41,12 +49,43 @@ class Parser(argparse.ArgumentParser):
 
 
 def formatter(prog):
-    """The help layout of every command."""
+    """The help layout of every command.
+
+    Parameters
+    ----------
+    prog : str
+        The program's (or the command's) name, as argparse passes it.
+
+    Returns
+    -------
+    argparse.HelpFormatter
+        Help at 100 columns, the options' help from column 34.
+    """
     return argparse.HelpFormatter(prog, max_help_position=34, width=100)
 
 
 def add_command(commands, name: str, help_text: str, description: str, **kwargs):
-    """A subcommand parser of ``hairvtk`` (``commands`` is the subparsers action)."""
+    """A subcommand parser of ``hairvtk`` (``commands`` is the subparsers action).
+
+    Parameters
+    ----------
+    commands : argparse._SubParsersAction
+        The subcommands of the ``hairvtk`` parser (what ``add_subparsers`` returns).
+    name : str
+        The command's name (``"render"``).
+    help_text : str
+        Its one line in ``hairvtk --help``.
+    description : str
+        Its paragraph at the top of ``hairvtk NAME --help``.
+    **kwargs
+        Passed to ``commands.add_parser`` (``formatter_class`` is :func:`formatter` unless
+        given).
+
+    Returns
+    -------
+    Parser
+        The command's parser.
+    """
     kwargs.setdefault("formatter_class", formatter)
     return commands.add_parser(name, help=help_text, description=description, **kwargs)
 
@@ -56,6 +95,17 @@ _ROLE = re.compile(r":[a-z]+(?::[a-z]+)?:`~?([^`<]*?)(?:\s*<[^>]*>)?`")
 
 def plain(text: str) -> str:
     """Docstring text as plain help: no ``literal`` quotes, no ``:func:`roles```.
+
+    Parameters
+    ----------
+    text : str
+        reStructuredText from a docstring.
+
+    Returns
+    -------
+    str
+        ``text`` without double backquotes, backquotes and roles (a role's ``~`` keeps the
+        last part of the dotted name only).
 
     Examples
     --------
@@ -74,18 +124,60 @@ def add_window(parser, default=DEFAULT_WINDOW, what="image size") -> None:
     """The ``--window-size W H`` option.
 
     Its help gives ``default``, the size :func:`window_size` takes without it.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The command's parser; the option is added to it.
+    default : (int, int), default: :data:`~hairvtk.view.options.DEFAULT_WINDOW`
+        The width and height, in pixels, that the help names.
+    what : str, default: "image size"
+        What the size is of, in the help.
     """
     parser.add_argument("--window-size", nargs=2, metavar=("W", "H"), default=None,
                         help=f"{what} in pixels (default: {default[0]} {default[1]})")
 
 
 def window_size(values, default=DEFAULT_WINDOW) -> tuple[int, int]:
-    """``--window-size W H`` (or ``default``, the size :func:`add_window`'s help gives)."""
+    """``--window-size W H`` (or ``default``, the size :func:`add_window`'s help gives).
+
+    Parameters
+    ----------
+    values : list of str or None
+        The option's two texts, or None when it was not given.
+    default : (int, int), default: :data:`~hairvtk.view.options.DEFAULT_WINDOW`
+        The size without the option.
+
+    Returns
+    -------
+    tuple of (int, int)
+        The width and height in pixels.
+
+    Raises
+    ------
+    hairvtk.values.TextError
+        When a value is not a whole number in range (the message names ``--window-size``).
+
+    Examples
+    --------
+    >>> window_size(["640", "480"])
+    (640, 480)
+    >>> window_size(None, (320, 240))
+    (320, 240)
+    """
     return tuple(default) if values is None else parse_window_size(values, "--window-size")
 
 
 def add_lod(parser, default: str = "full") -> None:
-    """``--lod {full,auto,lines}``."""
+    """``--lod {full,auto,lines}``.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The command's parser; the option is added to it.
+    default : {"full", "auto", "lines"}, default: "full"
+        The level of detail without the option.
+    """
     parser.add_argument("--lod", default=default, choices=LODS,
                         help="level of detail: full (the 20 x 20 strand surfaces), auto "
                              "(samples from each strand's width in pixels: the same picture, "
@@ -99,7 +191,13 @@ COLOR_TEXT = ("a CSS or matplotlib colour name (e.g. saddlebrown, tab:brown), #r
 
 
 def add_view_options(parser) -> None:
-    """The picture options: colours, shading and the camera (:func:`view_options` reads them)."""
+    """The picture options: colours, shading and the camera (:func:`view_options` reads them).
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The command's parser; the options are added to it as the group ``picture``.
+    """
     group = parser.add_argument_group(
         "picture", "How the hair looks (see hairvtk.view.look) and where the camera is. "
                    f"A COLOR is {COLOR_TEXT}.")
@@ -134,6 +232,11 @@ def add_engine_options(parser) -> None:
     """The renderer's options: ``--engine {vtk,mitsuba}``, ``--spp``, ``--melanin``, ``--variant``.
 
     :func:`engine_options` reads them.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The command's parser; the options are added to it as the group ``renderer``.
     """
     group = parser.add_argument_group(
         "renderer", "VTK (the default: Kajiya-Kay hair shading, a second or two) or Mitsuba 3's "
@@ -157,6 +260,25 @@ def engine_options(args) -> dict:
 
     Validated before any work (Mitsuba importable too); errors name the option. VTK's picture gets
     ``{}``.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command; ``engine``, ``spp``, ``melanin`` and ``variant`` are read where it
+        has them (a missing one is as if not given).
+
+    Returns
+    -------
+    dict
+        ``{}`` for ``--engine vtk``; else ``{"engine": "mitsuba", "spp": int, "melanin":
+        float or None, "variant": str or None}``.
+
+    Raises
+    ------
+    CommandError
+        A Mitsuba option with ``--engine vtk``, a value out of range, or Mitsuba missing.
+    hairvtk.values.TextError
+        A value that is not a number or not one of the choices (the message names the option).
     """
     from ..values import parse_choice, parse_int
 
@@ -198,6 +320,24 @@ def view_options(args) -> dict:
 
     ``--color`` left out is None: the groom's own colour where it has one
     (else the default hair colour), as :func:`hairvtk.view.look.make_look` says.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command; the options of :data:`LOOK_OPTIONS` and ``camera`` are read where
+        it has them (a missing one is as if not given).
+
+    Returns
+    -------
+    dict
+        ``{"look": Look, "camera": camera or None}``, the keywords of
+        :func:`hairvtk.view.render` (the camera checked by
+        :func:`hairvtk.view.camera.check_camera`: a file read as a view, an orbit a tuple).
+
+    Raises
+    ------
+    CommandError
+        A bad colour, shading, occlusion or camera, naming its option and the value.
     """
     from ..view.camera import check_camera
     from ..view.look import make_look
@@ -226,7 +366,27 @@ def view_options(args) -> dict:
 
 
 def output_path(path: str, suffixes, option: str = "--output"):
-    """Check an output path before any work (suffix, existing writable folder)."""
+    """Check an output path before any work (suffix, existing writable folder).
+
+    Parameters
+    ----------
+    path : str
+        The path given on the command line.
+    suffixes : set of str
+        The suffixes the command writes, lower case with the dot (``{".png"}``).
+    option : str, default: "--output"
+        The option named in the error.
+
+    Returns
+    -------
+    pathlib.Path
+        ``path``, checked.
+
+    Raises
+    ------
+    CommandError
+        A suffix not in ``suffixes``, or a folder that is missing or not writable.
+    """
     from ..io import OutputError, check_output_path
 
     try:
@@ -246,6 +406,16 @@ def join_negative_values(argv):
 
     Only for values argparse does not already take as negative numbers
     (``-inf``, ``-nan``, ``-1e5``) after a single-value option.
+
+    Parameters
+    ----------
+    argv : list of str
+        The command line's arguments, after the program's name.
+
+    Returns
+    -------
+    list of str
+        ``argv`` with each such option and its value joined by ``=``.
 
     Examples
     --------

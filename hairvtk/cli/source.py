@@ -83,6 +83,17 @@ def add_groom_options(parser, *, compare: bool = False,
     The positional ``PRESET|PARAMS.json|FILE`` (two with ``compare``, ``second`` saying what the
     second is), ``--preset`` and one option per HairParams field but those in ``omit`` (a command's
     own option of that name).
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The command's parser; the positional and the group ``hair parameters`` are added to it.
+    compare : bool, default: False
+        Take any number of positionals (the command checks how many), not one.
+    second : str, default: "a second groom is shown side by side"
+        With ``compare``, what the positional's help says of the second groom.
+    omit : iterable of str, default: ()
+        HairParams fields that get no option here (the command has its own of that name).
     """
     from ..groom.presets import preset_names
     from ..io.load import LOAD_SUFFIXES
@@ -132,7 +143,19 @@ def add_groom_options(parser, *, compare: bool = False,
 
 
 def option_texts(args) -> dict:
-    """``{field: text}`` of the parameter options given (``modifiers``: the list of specs)."""
+    """``{field: text}`` of the parameter options given (``modifiers``: the list of specs).
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command (an option not given is not in it: its default is suppressed).
+
+    Returns
+    -------
+    dict
+        HairParams field name -> the option's text, as given; ``"modifiers"`` -> the list of
+        ``--modifier`` specs.
+    """
     fields = (f.name for f in dataclasses.fields(HairParams) if f.name != "modifiers")
     texts = {field: getattr(args, field) for field in fields if hasattr(args, field)}
     if getattr(args, "modifier_specs", None) is not None:
@@ -142,7 +165,22 @@ def option_texts(args) -> dict:
 
 @dataclasses.dataclass(frozen=True)
 class Source:
-    """One groom named on the command line: parameters to grow, or a hair file to load."""
+    """One groom named on the command line: parameters to grow, or a hair file to load.
+
+    Parameters
+    ----------
+    text : str
+        What the command line said (a preset, a parameters file or a hair file), for messages.
+    params : HairParams or None, default: None
+        The parameters to grow, or None for a file.
+    path : str or None, default: None
+        The hair file to load, or None for grown hair.
+    load_options : dict, default: {}
+        Keywords of :func:`hairvtk.load` from the file options (``--thickness`` is
+        ``radius``, ``--max-memory`` is ``max_memory``).
+    modifiers : tuple, default: ()
+        A file's modifier stack (``--modifier``), checked, applied to its curves after reading.
+    """
 
     text: str
     params: HairParams | None = None
@@ -153,7 +191,13 @@ class Source:
 
     @property
     def from_file(self) -> str:
-        """`` from FILE`` for a file's messages, else empty."""
+        """`` from FILE`` for a file's messages, else empty.
+
+        Returns
+        -------
+        str
+            ``" from PATH"`` for a hair file, ``""`` for grown hair.
+        """
         return f" from {self.path}" if self.path is not None else ""
 
     def check_memory(self, *, output: str = "tubes") -> None:
@@ -162,6 +206,17 @@ class Source:
         It counts what the command makes (``output``: ``"tubes"``, or a curve file's suffix, see
         :data:`hairvtk.groom.memory.OUTPUTS`). A modifier stack is checked as soon as its guides
         exist, before it runs; a file's memory is its reader's (given --max-memory).
+
+        Parameters
+        ----------
+        output : str, default: "tubes"
+            What the command makes: ``"tubes"``, ``"curves"`` or a curve file's suffix.
+
+        Raises
+        ------
+        hairvtk.groom.memory.MemoryLimitError
+            When grown hair would need more than the memory limit (the message names the
+            parameter to lower).
         """
         if self.params is not None:
             check_memory(self.params, output=output)
@@ -171,6 +226,20 @@ class Source:
 
         Tessellated for ``lod="full"`` when the output is tubes (a curve file's suffix, ``".usdc"``:
         never tessellated, the guard counts the curves and the file's writer).
+
+        Parameters
+        ----------
+        lod : {"full", "auto", "lines"}, default: "full"
+            The level of detail it is drawn at: only ``"full"`` tessellates here.
+        keep_points : bool, default: True
+            Keep a file's points in the groom (a modifier stack keeps them always).
+        output : str, default: "tubes"
+            What the command makes: ``"tubes"``, ``"curves"`` or a curve file's suffix.
+
+        Returns
+        -------
+        hairvtk.Groom
+            The grown or loaded groom, with its modifier stack applied.
         """
         tessellate = lod == "full" and output == "tubes"  # auto and lines sample their own
         if self.params is not None:
@@ -195,14 +264,50 @@ class Source:
 
 
 def grow(params, *, tessellate: bool = True, output: str = "tubes"):
-    """``hairvtk.grow`` (the one place the commands grow hair)."""
+    """``hairvtk.grow`` (the one place the commands grow hair).
+
+    Parameters
+    ----------
+    params : HairParams
+        The parameters to grow.
+    tessellate : bool, default: True
+        Make the strands' surfaces now (as :func:`hairvtk.grow`).
+    output : str, default: "tubes"
+        What the command makes: ``"tubes"``, ``"curves"`` or a curve file's suffix.
+
+    Returns
+    -------
+    hairvtk.Groom
+        The grown groom.
+    """
     from ..mesh.grooms import grow as grow_groom
 
     return grow_groom(params, tessellate=tessellate, output=output)
 
 
 def sources(args, *, at_most: int = 1) -> list[Source]:
-    """The grooms named by the positional(s) and ``--preset``, with the parameter options."""
+    """The grooms named by the positional(s) and ``--preset``, with the parameter options.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command, with the options of :func:`add_groom_options`.
+    at_most : int, default: 1
+        How many grooms the command takes.
+
+    Returns
+    -------
+    list of Source
+        One per positional, or the preset (``--preset``, else :data:`DEFAULT_PRESET`) when
+        none is given.
+
+    Raises
+    ------
+    CommandError
+        More than ``at_most`` grooms, a positional and ``--preset`` both, a name that is
+        neither a file nor a preset, or an option that does not apply (a grown-hair option on
+        a file).
+    """
     from ..io.load import LOAD_SUFFIXES, is_hair_file
 
     texts = args.source if isinstance(args.source, list) else (
@@ -233,7 +338,18 @@ def _is_file_name(text: str, is_hair_file) -> bool:
 
 
 def source(args) -> Source:
-    """The one groom of a command (see :func:`sources`)."""
+    """The one groom of a command (see :func:`sources`).
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command, with the options of :func:`add_groom_options`.
+
+    Returns
+    -------
+    Source
+        The groom the positional or ``--preset`` names.
+    """
     return sources(args)[0]
 
 
