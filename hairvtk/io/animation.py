@@ -26,6 +26,23 @@ def save_animation(animation, path) -> Path:
 
     Videos are pictures: :func:`hairvtk.view.animation.write_video` (what
     :meth:`~hairvtk.groom.dynamics.Animation.save` calls for ``.mp4`` and ``.gif``).
+
+    Parameters
+    ----------
+    animation : hairvtk.groom.dynamics.Animation
+        The simulated frames.
+    path : str or Path
+        ``.npz``, ``.usd``, ``.usda``, ``.usdc`` or ``.abc`` (any case).
+
+    Returns
+    -------
+    Path
+        ``path``, written.
+
+    Raises
+    ------
+    hairvtk.io.OutputError
+        Another suffix, or a folder that is missing or not writable (nothing is written).
     """
     path = check_output_path(path, suffixes={".npz", ".abc", *USD_SUFFIXES})
     if path.suffix.lower() == ".npz":
@@ -44,6 +61,19 @@ def write_animation_npz(animation, path) -> Path:
     ``guides`` (the simulated chains' frames), ``guide_counts`` (their counts), ``settings`` (JSON)
     and ``groom`` (JSON: ``through_points``, ``samples_along``, ``samples_around`` and the
     ``params`` that make the base).
+
+    Parameters
+    ----------
+    animation : hairvtk.groom.dynamics.Animation
+        The simulated frames.
+    path : str or Path
+        The ``.npz`` file, written atomically (the suffix is not checked here:
+        :func:`save_animation` does).
+
+    Returns
+    -------
+    Path
+        ``path``, written.
     """
     path = Path(path)
     rest = animation.rest
@@ -74,6 +104,18 @@ def write_animation_usd(animation, path) -> Path:
     at a time and the layer is saved as it grows, so the write holds a few
     frames, never all. Only what changes is time-sampled: the points and the
     extent, and the widths only if a frame's radius differs from frame 0's.
+
+    Parameters
+    ----------
+    animation : hairvtk.groom.dynamics.Animation
+        The simulated frames; ``settings["meters_per_unit"]``, where given, is the stage's.
+    path : str or Path
+        ``.usd``, ``.usda`` or ``.usdc``, written atomically.
+
+    Returns
+    -------
+    Path
+        ``path``, written.
     """
     from .._version import __version__
     from .pipeline import groom_attributes, strand_points
@@ -86,6 +128,7 @@ def write_animation_usd(animation, path) -> Path:
         values["meters_per_unit"] = float(meters_per_unit)
 
     def frames():
+        """Each frame's ``(n_points, 3)`` points and its radius (None: frame 0's), in order."""
         for i in range(animation.n_frames):  # over the frames, one at a time
             groom = rest if i == 0 else animation.frame(i)
             points, _, radius = strand_points(groom)

@@ -23,15 +23,19 @@ from .errors import HairFormatError
 class HairArrays:
     """Strands as a reader gives them, before they become a groom.
 
-    Attributes
+    Parameters
     ----------
     points : (n_points, 3) float32 ndarray
+        Every strand's points, one strand after another.
     counts : (n_strands,) int64 ndarray
-    radius : float, (n_strands,) or (n_points,) ndarray, or None
+        Points per strand (they add up to ``n_points``).
+    radius : float, (n_strands,) or (n_points,) ndarray, or None, default: None
         The file's radius (``None``: the file says none).
-    point_data : dict of str to (n_points, ...) ndarray
-    curve_data : dict of str to (n_strands, ...) ndarray
-    metadata : dict
+    point_data : dict of str to (n_points, ...) ndarray, default: {}
+        Named per-point attributes (``color``, ``opacity``, ...).
+    curve_data : dict of str to (n_strands, ...) ndarray, default: {}
+        Named per-strand attributes.
+    metadata : dict, default: {}
         ``source``, ``format``, and what the reader skipped or noted.
     """
 
@@ -44,7 +48,13 @@ class HairArrays:
 
     @property
     def n_strands(self) -> int:
-        """The number of strands (the length of ``counts``)."""
+        """The number of strands (the length of ``counts``).
+
+        Returns
+        -------
+        int
+            ``len(counts)``, strands of fewer than two points included.
+        """
         return len(self.counts)
 
     def without_short_strands(self) -> "HairArrays":
@@ -95,6 +105,18 @@ def look_arrays(hair) -> tuple:
     counts = np.diff(hair.offsets) if hasattr(hair, "offsets") else hair.counts
 
     def per_point(name):
+        """Attribute ``name`` with one row per point (a curve's repeated), or None.
+
+        Parameters
+        ----------
+        name : str
+            The attribute (``color`` or ``opacity``).
+
+        Returns
+        -------
+        ndarray or None
+            One row per point, or None when neither the points nor the curves have it.
+        """
         if name in point_data:
             return np.asarray(point_data[name])
         if name in curve_data:
@@ -138,7 +160,18 @@ def _uniform(values):
 
 
 def read_limit(max_memory: float | None = None) -> float:
-    """Bytes a read may allocate: ``max_memory``, else half the available memory."""
+    """Bytes a read may allocate: ``max_memory``, else half the available memory.
+
+    Parameters
+    ----------
+    max_memory : float or None, default: None
+        The limit in bytes (``--max-memory``); None: half the memory available now.
+
+    Returns
+    -------
+    float
+        The limit in bytes.
+    """
     from ..groom.memory import available_memory
 
     return available_memory() / 2 if max_memory is None else float(max_memory)
@@ -146,6 +179,20 @@ def read_limit(max_memory: float | None = None) -> float:
 
 def check_read_memory(path, need: float, *, max_memory: float | None = None) -> float:
     """Refuse to read ``path`` when its header asks for ``need`` bytes, over the limit.
+
+    Parameters
+    ----------
+    path : str or Path
+        The file, for the message.
+    need : float
+        The bytes the read would allocate, from the file's header.
+    max_memory : float or None, default: None
+        The limit in bytes (None: :func:`read_limit`'s half of the available memory).
+
+    Returns
+    -------
+    float
+        ``need``, when it is within the limit.
 
     Raises
     ------
@@ -168,7 +215,15 @@ def check_read_memory(path, need: float, *, max_memory: float | None = None) -> 
 
 
 def save_arrays(hair: "HairArrays", out) -> None:
-    """:class:`HairArrays` to an uncompressed ``.npz`` (the child's answer)."""
+    """:class:`HairArrays` to an uncompressed ``.npz`` (the child's answer).
+
+    Parameters
+    ----------
+    hair : HairArrays
+        The arrays to write; the metadata is written as JSON (what JSON cannot hold as text).
+    out : str, Path or file
+        Where :func:`numpy.savez` writes (not atomically: the child writes a temporary file).
+    """
     import json
 
     arrays = {"points": hair.points, "counts": hair.counts}
@@ -182,7 +237,18 @@ def save_arrays(hair: "HairArrays", out) -> None:
 
 
 def load_arrays(out) -> "HairArrays":
-    """The :class:`HairArrays` :func:`save_arrays` wrote."""
+    """The :class:`HairArrays` :func:`save_arrays` wrote.
+
+    Parameters
+    ----------
+    out : str, Path or file
+        The ``.npz`` (pickled objects are refused).
+
+    Returns
+    -------
+    HairArrays
+        The arrays, a 0-d radius as a float.
+    """
     import json
 
     with np.load(out, allow_pickle=False) as archive:
@@ -215,10 +281,46 @@ def read_npz(path, *, max_memory: float | None = None) -> HairArrays:
 
     Other arrays of ``n_points`` or ``n_strands`` rows are kept as point or
     curve attributes (``cluster_id`` among them). Pickled objects are refused.
+
+    Parameters
+    ----------
+    path : str or Path
+        The ``.npz``: ``points`` ``(n_points, 3)``, ``counts`` ``(n_strands,)``, optional
+        ``radius`` (a number, one per strand or one per point), ``up_axis``,
+        ``meters_per_unit``; an animation's ``.npz`` (``points`` ``(n_frames, n_points, 3)``
+        with ``fps``) gives its frame 0.
+    max_memory : float or None, default: None
+        The memory guard's limit in bytes (None: half the available memory).
+
+    Returns
+    -------
+    HairArrays
+        The points as float32, counts as int64, the radius, the other arrays of ``n_points``
+        or ``n_strands`` rows as attributes, ``up_axis`` and ``meters_per_unit`` in the metadata.
+
+    Raises
+    ------
+    HairFormatError
+        A damaged archive, a missing or badly shaped array, counts that do not add up, or a
+        value that is not finite; the message names the file.
+    hairvtk.groom.MemoryLimitError
+        When the arrays' headers ask for more than the limit (before they are read).
     """
     where = repr(str(path))
 
     def bad(what):
+        """The format error naming the file.
+
+        Parameters
+        ----------
+        what : str
+            What is wrong with it.
+
+        Returns
+        -------
+        HairFormatError
+            To raise.
+        """
         return HairFormatError(f"{where} is not a valid hair .npz file: {what}")
 
     try:

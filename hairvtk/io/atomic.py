@@ -144,6 +144,16 @@ def remove_stale_temporaries(folder) -> list[Path]:
     whose owner is gone are removed: no process of that PID exists, or the one that
     does started after the file was last written (the PID was reused). Returns the
     removed paths.
+
+    Parameters
+    ----------
+    folder : str or Path
+        The folder to clean (a missing or unreadable one: nothing is removed).
+
+    Returns
+    -------
+    list of Path
+        The files and folders removed.
     """
     removed = []
     try:

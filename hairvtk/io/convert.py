@@ -32,7 +32,19 @@ from .load import SAVE_SUFFIXES, read_curves
 
 
 def curves_of_groom(groom) -> HairArrays:
-    """A groom's strands (points, counts, radius, cluster ids) as :class:`HairArrays`."""
+    """A groom's strands (points, counts, radius, cluster ids) as :class:`HairArrays`.
+
+    Parameters
+    ----------
+    groom : hairvtk.Groom
+        A grown or loaded groom.
+
+    Returns
+    -------
+    HairArrays
+        Its points as float32, its counts, its radius (one for all or one per point), its
+        point attributes but ``radius``, its ``cluster_id`` where it has one, and its metadata.
+    """
     strands = groom.strands
     curve_data = {}
     ids = strands.curve_data.get("cluster_id")
