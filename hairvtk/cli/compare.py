@@ -121,8 +121,8 @@ def run(args) -> int:
     Returns
     -------
     int
-        The exit status: 0 (bad input raises :class:`~hairvtk.cli.options.CommandError`,
-        which :func:`hairvtk.cli.main` turns into one line and exit status 2).
+        The exit status: 0 (bad input raises :class:`~hairvtk.cli.options.CommandError`, which
+        :func:`hairvtk.cli.main` turns into one line and exit status 2).
     """
     from ..stats.matching import DEFAULT_THRESHOLDS, SPACING, Scores, mm_per_unit, precision_recall
 

@@ -52,8 +52,8 @@ def run(args) -> int:
     Returns
     -------
     int
-        The exit status: 0 (bad input raises :class:`~hairvtk.cli.options.CommandError`,
-        which :func:`hairvtk.cli.main` turns into one line and exit status 2).
+        The exit status: 0 (bad input raises :class:`~hairvtk.cli.options.CommandError`, which
+        :func:`hairvtk.cli.main` turns into one line and exit status 2).
     """
     from ..io.convert import convert
     from ..io.load import SAVE_SUFFIXES

@@ -59,8 +59,8 @@ def run(args) -> int:
     Returns
     -------
     int
-        The exit status: 0 (bad input raises :class:`~hairvtk.cli.options.CommandError`,
-        which :func:`hairvtk.cli.main` turns into one line and exit status 2).
+        The exit status: 0 (bad input raises :class:`~hairvtk.cli.options.CommandError`, which
+        :func:`hairvtk.cli.main` turns into one line and exit status 2).
     """
     from ..io.atomic import OutputError
     from ..view.dataset import check_dataset_folder

@@ -75,8 +75,9 @@ def run(args) -> int:
     Returns
     -------
     int
-        The exit status: 0, or for an animation 1 when frames failed twice (bad input raises :class:`~hairvtk.cli.options.CommandError`,
-        which :func:`hairvtk.cli.main` turns into one line and exit status 2).
+        The exit status: 0, or for an animation 1 when frames failed twice. Bad input raises
+        :class:`~hairvtk.cli.options.CommandError`, which :func:`hairvtk.cli.main` turns into
+        one line and exit status 2.
     """
     from ..io.frames import is_animation_file
 

@@ -68,8 +68,9 @@ def run(args) -> int:
     Returns
     -------
     int
-        The exit status: 0 once the server is stopped (Ctrl-C or SIGTERM) (bad input raises :class:`~hairvtk.cli.options.CommandError`,
-        which :func:`hairvtk.cli.main` turns into one line and exit status 2).
+        The exit status: 0 once the server is stopped (Ctrl-C or SIGTERM). Bad input raises
+        :class:`~hairvtk.cli.options.CommandError`, which :func:`hairvtk.cli.main` turns into
+        one line and exit status 2.
     """
     from ..view import web
 

@@ -68,9 +68,9 @@ def run(args) -> int:
     Returns
     -------
     int
-        The exit status: 0 when the window was closed or the screenshot written; no display
-        is bad input too (bad input raises :class:`~hairvtk.cli.options.CommandError`,
-        which :func:`hairvtk.cli.main` turns into one line and exit status 2).
+        The exit status: 0 when the window was closed or the screenshot written; no display is
+        bad input too (bad input raises :class:`~hairvtk.cli.options.CommandError`, which
+        :func:`hairvtk.cli.main` turns into one line and exit status 2).
     """
     source = groom_source.source(args)
     screenshot = output_path(args.screenshot, {".png"}, "--screenshot") if args.screenshot else None

@@ -138,8 +138,9 @@ def run(args) -> int:
     Returns
     -------
     int
-        The exit status: 0, or when frames are rendered on Dask 1 when frames failed twice (bad input raises :class:`~hairvtk.cli.options.CommandError`,
-        which :func:`hairvtk.cli.main` turns into one line and exit status 2).
+        The exit status: 0, or when frames are rendered on Dask 1 when frames failed twice. Bad
+        input raises :class:`~hairvtk.cli.options.CommandError`, which :func:`hairvtk.cli.main`
+        turns into one line and exit status 2.
     """
     from .farm import check_cluster, is_folder_output, parse_workers
 

@@ -75,8 +75,9 @@ def run(args) -> int:
     Returns
     -------
     int
-        The exit status: 0, also when some rows failed (``results.csv`` names them) (bad input raises :class:`~hairvtk.cli.options.CommandError`,
-        which :func:`hairvtk.cli.main` turns into one line and exit status 2).
+        The exit status: 0, also when some rows failed (``results.csv`` names them). Bad input
+        raises :class:`~hairvtk.cli.options.CommandError`, which :func:`hairvtk.cli.main` turns
+        into one line and exit status 2.
     """
     from ..sweep.engine import MissingExtraError, SweepError, connect, require_extra
     from ..sweep.spec import SpecError, load_spec

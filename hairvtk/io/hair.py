@@ -203,13 +203,32 @@ class BinaryReader:
     ``kind`` (``".hair"``, ``".data"``) names the format in the messages:
     ``cannot read .hair file 'x': ...`` for the system's errors, ``'x' is not
     a valid .hair file: ...`` for :meth:`bad`.
+
+    Parameters
+    ----------
+    path : str or Path
+        The file, opened by ``with`` (which gives the reader, its ``handle`` and ``size`` in
+        bytes set).
+    kind : str
+        The format's name in the messages (``".hair"``, ``".data"``, ``".tfx"``).
     """
 
     def __init__(self, path, kind: str):
         self.path, self.kind, self.where = path, kind, _where(path)
 
     def bad(self, what) -> HairFormatError:
-        """The error for a malformed file: ``what`` is wrong."""
+        """The error for a malformed file: ``what`` is wrong.
+
+        Parameters
+        ----------
+        what : str
+            What is wrong, as the end of the message.
+
+        Returns
+        -------
+        HairFormatError
+            ``'x' is not a valid KIND file: WHAT``, to raise.
+        """
         return HairFormatError(f"{self.where} is not a valid {self.kind} file: {what}")
 
     def _cannot(self, error) -> HairFormatError:
@@ -232,14 +251,46 @@ class BinaryReader:
         self.handle.close()
 
     def read(self, n: int) -> bytes:
-        """Up to ``n`` bytes."""
+        """Up to ``n`` bytes.
+
+        Parameters
+        ----------
+        n : int
+            How many bytes to read.
+
+        Returns
+        -------
+        bytes
+            The bytes read: fewer than ``n`` at the end of the file.
+
+        Raises
+        ------
+        HairFormatError
+            When the system cannot read the file.
+        """
         try:
             return self.handle.read(n)
         except OSError as error:
             raise self._cannot(error) from None
 
     def readinto(self, array) -> int:
-        """Fill ``array``'s bytes; returns the bytes read."""
+        """Fill ``array``'s bytes; returns the bytes read.
+
+        Parameters
+        ----------
+        array : ndarray
+            A C-contiguous array, filled from the file's next bytes.
+
+        Returns
+        -------
+        int
+            The bytes read: fewer than ``array.nbytes`` at the end of the file.
+
+        Raises
+        ------
+        HairFormatError
+            When the system cannot read the file.
+        """
         try:
             return self.handle.readinto(memoryview(array).cast("B"))
         except OSError as error:
@@ -418,6 +469,16 @@ def hair_thickness(groom) -> np.ndarray | float:
     """Strand radius at every centreline sample of a groom (:attr:`~hairvtk.Groom.spines`).
 
     A float when it is the same everywhere, else ``(n_strands * samples_along,)``.
+
+    Parameters
+    ----------
+    groom : hairvtk.Groom
+        A grown or loaded groom.
+
+    Returns
+    -------
+    float or (n_strands * samples_along,) float64 ndarray
+        The radius, as a ``.hair`` file's thickness.
     """
     radius = np.asarray(groom.spine_radius, dtype=np.float64).reshape(-1)
     if radius.size and np.allclose(radius, radius[0], rtol=1e-12, atol=0):
@@ -430,6 +491,20 @@ def spine_values(groom, values):
 
     As the radius is (:attr:`~hairvtk.Groom.spine_radius`): a float or a triple when
     they are the same everywhere, else ``(n_strands * samples_along, ...)``.
+
+    Parameters
+    ----------
+    groom : hairvtk.Groom
+        A grown or loaded groom.
+    values : (n_points,) or (n_points, 3) array_like
+        One value (an opacity) or one RGB triple (a colour) per point of the groom's strands,
+        from 0 to 1.
+
+    Returns
+    -------
+    float, (3,) ndarray or (n_strands * samples_along, ...) float64 ndarray
+        The one value when every point has it, else the values sampled along the centrelines
+        as the points are, clipped to [0, 1].
     """
     from ..groom import tubes
 
@@ -448,6 +523,19 @@ def write_groom_hair(groom, path) -> Path:
     Thickness is the strand radius (per point when it varies: the taper); the groom's own
     colour and opacity (a loaded file's) as the colour and transparency, the header's
     defaults when uniform.
+
+    Parameters
+    ----------
+    groom : hairvtk.Groom
+        A grown or loaded groom; its info line names hairvtk's version (and a grown groom's
+        base, style and seed).
+    path : str or Path
+        The ``.hair`` file, written atomically.
+
+    Returns
+    -------
+    Path
+        ``path``, written.
     """
     from .._version import __version__
 

@@ -265,6 +265,17 @@ def control_points_only(groom):
     points (the very array), per-strand data (roots, directions, from the
     points) and description, so the same tubes and pictures; its
     ``strands.points`` are the control polygon.
+
+    Parameters
+    ----------
+    groom : hairvtk.Groom
+        A loaded (or grown) groom.
+
+    Returns
+    -------
+    hairvtk.Groom
+        ``groom`` itself when its points are already control points, else the new groom
+        (``through_points`` False, ``metadata["through_points"]`` True).
     """
     from ..groom.model import Groom
 
@@ -281,7 +292,38 @@ def control_points_only(groom):
 
 def groom_from_arrays(hair: HairArrays, *, base=None, radius=None, through_points: bool = True,
                       samples_along: int | None = None, samples_around: int = 20):
-    """A groom from :class:`HairArrays` (see :func:`load`)."""
+    """A groom from :class:`HairArrays` (see :func:`load`).
+
+    Parameters
+    ----------
+    hair : HairArrays
+        What a reader gave; its point and curve attributes go to the groom's strands
+        (``color`` and ``opacity``, clipped to [0, 1], are the groom's own look).
+    base : {"plane", "sphere", "torus"}, mesh, mesh file path, or None, default: None
+        The surface under the hair (a mesh file is read here).
+    radius : float or array_like, optional
+        Tube radius, overriding the file's; without either,
+        :data:`DEFAULT_RADIUS_FRACTION` of the bounding box's diagonal.
+    through_points : bool, default: True
+        The centrelines pass through the points (``False``: they are control points).
+    samples_along : int, optional
+        Samples along every tube (default: the file's own detail, as for :func:`load`).
+    samples_around : int, default: 20
+        Samples around every tube.
+
+    Returns
+    -------
+    hairvtk.Groom
+        With ``metadata`` the reader's, and ``radius_source`` (``"given"``, ``"file"`` or
+        the default).
+
+    Raises
+    ------
+    HairFormatError
+        Strands the groom refuses (the message names the file).
+    hairvtk.groom.MemoryLimitError
+        When the tubes would need more than the memory limit (naming the file).
+    """
     from ..groom.errors import MemoryLimitError
     from ..groom.model import Groom
 
@@ -341,5 +383,21 @@ def _default_radius(points) -> float:
 
 
 def is_hair_file(text) -> bool:
-    """Whether ``text`` names a file by a suffix :func:`load` reads (the CLI's ``FILE``)."""
+    """Whether ``text`` names a file by a suffix :func:`load` reads (the CLI's ``FILE``).
+
+    Parameters
+    ----------
+    text : object
+        A command-line text or a path; anything else is not a file name.
+
+    Returns
+    -------
+    bool
+        True when its suffix (any case) is one of :data:`LOAD_SUFFIXES`.
+
+    Examples
+    --------
+    >>> is_hair_file("strands00001.data"), is_hair_file("fig13")
+    (True, False)
+    """
     return isinstance(text, (str, os.PathLike)) and _suffix(text) in LOAD_SUFFIXES

@@ -121,6 +121,8 @@ def strand_headers(words: np.ndarray, n_strands: int, *, where: str = "the file"
         The file after the strand count.
     n_strands : int
         The strand count from the file's first word.
+    where : str, default: "the file"
+        The file, as the messages name it (its path's ``repr``).
     width : int, default: 3
         Words per point after each header: 3 in a ``.data`` file (xyz), 7 in
         CT2Hair's ``.bin`` (:mod:`hairvtk.io.ct2hair`).
@@ -140,6 +142,18 @@ def strand_headers(words: np.ndarray, n_strands: int, *, where: str = "the file"
     size = len(words)
 
     def bad(what):
+        """The format error naming the file.
+
+        Parameters
+        ----------
+        what : str
+            What is wrong with it.
+
+        Returns
+        -------
+        HairFormatError
+            To raise.
+        """
         return HairFormatError(f"{where} is not a valid {kind} file: {what}")
 
     if n_strands == 0:

@@ -62,7 +62,30 @@ TFX_ARRAYS = (("strand_uv", True, 2), ("vertex_uv", False, 2), ("thickness", Tru
 
 
 def check_vertices(value, name: str = "vertices_per_strand") -> int:
-    """``value`` as one of :data:`TFX_VERTICES`, or raise ``ValueError`` naming ``name``."""
+    """``value`` as one of :data:`TFX_VERTICES`, or raise ``ValueError`` naming ``name``.
+
+    Parameters
+    ----------
+    value : int
+        The vertices per strand asked for (a bool is refused).
+    name : str, default: "vertices_per_strand"
+        The parameter or option named in the error (``--vertices-per-strand``).
+
+    Returns
+    -------
+    int
+        ``value``, one of 4, 8, 16, 32 and 64.
+
+    Raises
+    ------
+    ValueError
+        When ``value`` is not one of them.
+
+    Examples
+    --------
+    >>> check_vertices(16)
+    16
+    """
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)) \
             or int(value) not in TFX_VERTICES:
         raise ValueError(f"{name} must be a power of two from 4 to 64 (4, 8, 16, 32 or 64), "
@@ -127,6 +150,18 @@ def resample_strands(points, counts, n: int, values=()):
         t[same] = 0.0
 
     def lerp(array):
+        """``array``'s rows at the resampled positions, interpolated linearly.
+
+        Parameters
+        ----------
+        array : (n_points, ...) array_like
+            Per-point values of the strands (the points themselves, colours, UVs).
+
+        Returns
+        -------
+        (n_strands, n, ...) float64 ndarray
+            The values at the ``n`` positions of every strand.
+        """
         array = np.asarray(array, dtype=np.float64)
         a, b = array[index], array[np.minimum(index + 1, len(array) - 1)]
         weight = t.reshape(t.shape + (1,) * (array.ndim - 1))

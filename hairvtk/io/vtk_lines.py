@@ -122,6 +122,27 @@ def read_polylines(path, *, max_memory: float | None = None) -> HairArrays:
     radius; other point and cell arrays are kept as attributes (cell arrays
     are the strands' ``curve_data``). VTK's error messages become one
     :class:`HairFormatError`.
+
+    Parameters
+    ----------
+    path : str or Path
+        A ``.vtp`` (VTK XML) or legacy ``.vtk`` file of polylines.
+    max_memory : float or None, default: None
+        Bytes the read may allocate (None: half the available memory); checked from the
+        file's array headers before VTK reads it.
+
+    Returns
+    -------
+    HairArrays
+        One strand per line cell, with the radius where the file has one.
+
+    Raises
+    ------
+    HairFormatError
+        An empty or damaged file, one VTK cannot read, one without points or line cells, or
+        bad radii (the message names the file).
+    hairvtk.groom.MemoryLimitError
+        When the arrays' headers ask for more than the limit.
     """
     from ..mesh import _vtk as vtk
     from ..mesh._vtk import vtk_to_numpy
@@ -129,6 +150,18 @@ def read_polylines(path, *, max_memory: float | None = None) -> HairArrays:
     where = repr(str(path))
 
     def bad(what):
+        """The format error naming the file.
+
+        Parameters
+        ----------
+        what : str
+            What is wrong with it.
+
+        Returns
+        -------
+        HairFormatError
+            To raise.
+        """
         return HairFormatError(f"{where} is not a valid hair {_suffix(path)} file: {what}")
 
     size = Path(path).stat().st_size
@@ -145,6 +178,15 @@ def read_polylines(path, *, max_memory: float | None = None) -> HairArrays:
     events = []
 
     def note(caller, event):
+        """Keep the reader's error or warning event (a VTK observer).
+
+        Parameters
+        ----------
+        caller : vtkObject
+            The reader.
+        event : str
+            ``"ErrorEvent"`` or ``"WarningEvent"``.
+        """
         events.append(event)
 
     for event in ("ErrorEvent", "WarningEvent"):  # the reader's own, which VTK then keeps
