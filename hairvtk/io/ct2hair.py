@@ -9,8 +9,8 @@ direction (the strand's orientation where the scan gave one, zeros where the
 writer had none) and a label.
 
 Every field is 4 bytes, as in USC-HairSalon's ``.data`` (rows of 3 there),
-so the strand headers are found the same way
-(:func:`hairvtk.io.salon.strand_headers` with rows of 7 words).
+so the file is read the same way, strand headers and all
+(:func:`hairvtk.io.salon.read_counted_strands` with rows of 7 words).
 
 CT2Hair's own reader skips strands with a NaN among their positions or
 directions (its optimizer saved some); so does this one, with a
@@ -27,8 +27,7 @@ import warnings
 import numpy as np
 
 from .errors import HairFormatWarning
-from .hair import BinaryReader
-from .salon import strand_headers
+from .salon import read_counted_strands
 
 #: ``float32`` words per point: position, direction, label.
 ROW_WIDTH = 7
@@ -74,36 +73,9 @@ def read_ct2hair_arrays(path, *, max_memory: float | None = None) -> tuple[dict,
     >>> arrays["counts"].tolist(), arrays["points"][:, 0].tolist()
     ([3], [0.0, 1.0, 2.0])
     """
-    with BinaryReader(path, ".bin") as reader:
-        where, bad, size = reader.where, reader.bad, reader.size
-        head = reader.read(4)
-        if len(head) < 4:
-            raise bad(f"truncated: {len(head)} bytes, shorter than the 4-byte strand count")
-        n_strands = int(np.frombuffer(head, dtype="<i4")[0])
-        if n_strands < 0:
-            raise bad(f"negative strand count {n_strands}")
-        n_words = (size - 4) // 4
-        if n_strands > n_words:
-            raise bad(f"truncated: the count says {n_strands} strands (at least "
-                      f"{4 + 4 * n_strands} bytes), the file has {size} bytes")
-        from .arrays import check_read_memory
-
-        check_read_memory(path, 3 * size + 32 * n_strands, max_memory=max_memory)
-        words = np.empty(n_words, dtype="<i4")
-        got = reader.readinto(words)
-        if got != words.nbytes:
-            raise bad(f"truncated: read {4 + got} bytes of {size}")
-    heads = strand_headers(words, n_strands, where=where, width=ROW_WIDTH, kind=".bin")
-    end = int(heads[-1])
-    heads = heads[:-1]
-    trailing = size - 4 - 4 * end
-    if trailing:
-        warnings.warn(f"{where}: ignoring {trailing} trailing bytes after the {n_strands} strands",
-                      HairFormatWarning, stacklevel=2)
-    counts = words[heads].astype(np.int64)
-    values = np.ones(end, dtype=bool)
-    values[heads] = False
-    rows = words[:end].view("<f4")[values].reshape(-1, ROW_WIDTH)
+    reader, n_strands, counts, rows, trailing = read_counted_strands(
+        path, ".bin", width=ROW_WIDTH, copies=3, max_memory=max_memory)
+    where = reader.where
     finite = np.isfinite(rows[:, :6]).all(axis=1)
     skipped = 0
     if not finite.all():

@@ -273,6 +273,32 @@ class BinaryReader:
         except OSError as error:
             raise self._cannot(error) from None
 
+    def read_header(self, n: int, what: str = "header") -> bytes:
+        """The file's first ``n`` bytes, its fixed header (or strand count), whole.
+
+        Parameters
+        ----------
+        n : int
+            The header's size in bytes.
+        what : str, default: "header"
+            What the bytes are, in the message (``"strand count"``).
+
+        Returns
+        -------
+        bytes
+            ``n`` bytes.
+
+        Raises
+        ------
+        HairFormatError
+            ``'x' is not a valid KIND file: truncated: M bytes, shorter than the N-byte WHAT``
+            when the file is shorter, or when the system cannot read it.
+        """
+        head = self.read(n)
+        if len(head) < n:
+            raise self.bad(f"truncated: {len(head)} bytes, shorter than the {n}-byte {what}")
+        return head
+
     def readinto(self, array) -> int:
         """Fill ``array``'s bytes; returns the bytes read.
 
@@ -339,10 +365,7 @@ def read_hair_arrays(path, *, max_memory: float | None = None) -> tuple[dict, di
     """
     with BinaryReader(path, ".hair") as reader:
         where, bad, size = reader.where, reader.bad, reader.size
-        head = reader.read(HAIR_HEADER.size)
-        if len(head) < HAIR_HEADER.size:
-            raise bad(f"truncated: {len(head)} bytes, shorter than the {HAIR_HEADER.size}-byte "
-                      f"header")
+        head = reader.read_header(HAIR_HEADER.size)
         (signature, n_hairs, n_points, flags, default_segments, default_thickness,
          default_transparency, r, g, b, info) = HAIR_HEADER.unpack(head)
         if signature != b"HAIR":

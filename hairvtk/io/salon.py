@@ -197,6 +197,83 @@ def strand_headers(words: np.ndarray, n_strands: int, *, where: str = "the file"
     return np.append(heads, end)
 
 
+def read_counted_strands(path, kind: str, *, width: int, copies: int,
+                         max_memory: float | None = None) -> tuple:
+    """The rows of a file of 32-bit words: a strand count, then per strand a count and its rows.
+
+    What USC-HairSalon's ``.data`` (rows of 3) and CT2Hair's ``.bin`` (rows of 7,
+    :mod:`hairvtk.io.ct2hair`) share: the little-endian ``int32`` strand count read and
+    checked, the memory guard, the words read at once, the strand headers found
+    (:func:`strand_headers`) and trailing bytes warned about; the rows are the float32 words
+    that are not headers.
+
+    Parameters
+    ----------
+    path : str or Path
+        The file.
+    kind : str
+        The format's name in the messages (``".data"``, ``".bin"``).
+    width : int
+        Words per row (per point) after each strand's header.
+    copies : int
+        Bytes the read holds per byte of the file, for the memory guard (with 32 per strand).
+    max_memory : float or None, default: None
+        Bytes the read may allocate (None: half the available memory); checked from the
+        file's size and strand count before any array is allocated.
+
+    Returns
+    -------
+    reader : hairvtk.io.hair.BinaryReader
+        The reader (closed), for its ``where`` and :meth:`~hairvtk.io.hair.BinaryReader.bad`.
+    n_strands : int
+        The strand count the file says.
+    counts : (n_strands,) int64 ndarray
+        Rows per strand, as the file says (zero and one included).
+    rows : (counts.sum(), width) float32 ndarray
+        Every strand's rows, one strand after another (a view of the words read).
+    trailing : int
+        The bytes after the last strand, ignored with a
+        :class:`~hairvtk.io.errors.HairFormatWarning`.
+
+    Raises
+    ------
+    HairFormatError
+        Naming the file and the fault: truncated, a negative strand count, a count that does
+        not fit the file.
+    hairvtk.groom.MemoryLimitError
+        If the file needs more memory than ``max_memory``.
+    """
+    with BinaryReader(path, kind) as reader:
+        where, bad, size = reader.where, reader.bad, reader.size
+        head = reader.read_header(4, "strand count")
+        n_strands = int(np.frombuffer(head, dtype="<i4")[0])
+        if n_strands < 0:
+            raise bad(f"negative strand count {n_strands}")
+        n_words = (size - 4) // 4
+        if n_strands > n_words:
+            raise bad(f"truncated: the count says {n_strands} strands (at least "
+                      f"{4 + 4 * n_strands} bytes), the file has {size} bytes")
+        from .arrays import check_read_memory
+
+        check_read_memory(path, copies * size + 32 * n_strands, max_memory=max_memory)
+        words = np.empty(n_words, dtype="<i4")
+        got = reader.readinto(words)
+        if got != words.nbytes:
+            raise bad(f"truncated: read {4 + got} bytes of {size}")
+    heads = strand_headers(words, n_strands, where=where, width=width, kind=kind)
+    end = int(heads[-1])
+    heads = heads[:-1]
+    trailing = size - 4 - 4 * end
+    if trailing:  # stacklevel: the reader's caller, as the format's reader warns
+        warnings.warn(f"{where}: ignoring {trailing} trailing bytes after the {n_strands} strands",
+                      HairFormatWarning, stacklevel=3)
+    counts = words[heads].astype(np.int64)
+    values = np.ones(end, dtype=bool)
+    values[heads] = False
+    rows = words[:end].view("<f4")[values].reshape(-1, width)
+    return reader, n_strands, counts, rows, trailing
+
+
 def read_salon_arrays(path, *, max_memory: float | None = None) -> tuple[dict, dict]:
     """The strands of a USC-HairSalon ``.data`` file, validated; roots without hair skipped.
 
@@ -225,36 +302,9 @@ def read_salon_arrays(path, *, max_memory: float | None = None) -> tuple[dict, d
     hairvtk.groom.MemoryLimitError
         If the file needs more memory than ``max_memory``.
     """
-    with BinaryReader(path, ".data") as reader:
-        where, bad, size = reader.where, reader.bad, reader.size
-        head = reader.read(4)
-        if len(head) < 4:
-            raise bad(f"truncated: {len(head)} bytes, shorter than the 4-byte strand count")
-        n_strands = int(np.frombuffer(head, dtype="<i4")[0])
-        if n_strands < 0:
-            raise bad(f"negative strand count {n_strands}")
-        n_words = (size - 4) // 4
-        if n_strands > n_words:
-            raise bad(f"truncated: the count says {n_strands} strands (at least "
-                      f"{4 + 4 * n_strands} bytes), the file has {size} bytes")
-        from .arrays import check_read_memory
-
-        check_read_memory(path, 2 * size + 32 * n_strands, max_memory=max_memory)
-        words = np.empty(n_words, dtype="<i4")
-        got = reader.readinto(words)
-        if got != words.nbytes:
-            raise bad(f"truncated: read {4 + got} bytes of {size}")
-    heads = strand_headers(words, n_strands, where=where)
-    end = int(heads[-1])
-    heads = heads[:-1]
-    trailing = size - 4 - 4 * end
-    if trailing:
-        warnings.warn(f"{where}: ignoring {trailing} trailing bytes after the {n_strands} strands",
-                      HairFormatWarning, stacklevel=2)
-    counts = words[heads].astype(np.int64)
-    coordinates = np.ones(end, dtype=bool)
-    coordinates[heads] = False
-    points = words[:end].view("<f4")[coordinates].reshape(-1, 3)
+    reader, n_strands, counts, points, trailing = read_counted_strands(
+        path, ".data", width=3, copies=2, max_memory=max_memory)
+    bad = reader.bad
     finite = np.isfinite(points).all(axis=1)
     if not finite.all():
         index = int(np.argmax(~finite))

@@ -313,10 +313,7 @@ def read_tfx_arrays(path, *, max_memory: float | None = None) -> tuple[dict, dic
     """
     with BinaryReader(path, ".tfx") as reader:
         where, bad, size = reader.where, reader.bad, reader.size
-        head = reader.read(TFX_HEADER.size)
-        if len(head) < TFX_HEADER.size:
-            raise bad(f"truncated: {len(head)} bytes, shorter than the {TFX_HEADER.size}-byte "
-                      f"header")
+        head = reader.read_header(TFX_HEADER.size)
         version, n_strands, n, *rest = TFX_HEADER.unpack(head)
         offsets = dict(zip(["positions"] + [key for key, _, _ in TFX_ARRAYS], rest[:5]))
         if not np.isfinite(version) or version < 4:
