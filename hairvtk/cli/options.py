@@ -338,6 +338,9 @@ def view_options(args) -> dict:
     ------
     CommandError
         A bad colour, shading, occlusion or camera, naming its option and the value.
+    hairvtk.values.TextError
+        A ``--color-spread`` that is not a number, or a ``--camera`` that is neither three
+        numbers nor a ``.json`` file (the message names the option).
     """
     from ..view.camera import check_camera
     from ..view.look import make_look
