@@ -307,6 +307,8 @@ def sources(args, *, at_most: int = 1) -> list[Source]:
         More than ``at_most`` grooms, a positional and ``--preset`` both, a name that is
         neither a file nor a preset, or an option that does not apply (a grown-hair option on
         a file).
+    hairvtk.values.TextError
+        A parameter option whose text is not a value of its kind (``--parts x``).
     """
     from ..io.load import LOAD_SUFFIXES, is_hair_file
 
