@@ -106,20 +106,6 @@ numpydoc_validation_checks = {"GL08", "SS01", "PR01", "PR02", "RT01"}
 # validated now, so a new fault there fails the build. HAIRVTK_DOCS_VALIDATE_ALL=1 validates
 # these too (and the build lists what each still lacks).
 DOCSTRINGS_TO_COMPLETE = [
-    "cli/__init__.py",
-    "cli/compare.py",
-    "cli/convert.py",
-    "cli/dataset.py",
-    "cli/export.py",
-    "cli/figures.py",
-    "cli/options.py",
-    "cli/render.py",
-    "cli/serve.py",
-    "cli/show.py",
-    "cli/simulate.py",
-    "cli/source.py",
-    "cli/stats.py",
-    "cli/sweep.py",
     "groom/memory.py",
     "groom/modifiers/__init__.py",
     "groom/modifiers/clump.py",
@@ -130,18 +116,9 @@ DOCSTRINGS_TO_COMPLETE = [
     "groom/modifiers/shape.py",
     "groom/modifiers/stack.py",
     "groom/modifiers/state.py",
-    "io/animation.py",
-    "io/arrays.py",
-    "io/atomic.py",
-    "io/convert.py",
-    "io/hair.py",
-    "io/load.py",
     "io/meshes.py",
-    "io/salon.py",
-    "io/tressfx.py",
     "io/usd.py",
     "io/usd_write.py",
-    "io/vtk_lines.py",
 ]
 # (By documented name, not numpydoc_validation_exclude_files: numpydoc 1.11 leaves the
 # docstrings of an excluded file unformatted.)
