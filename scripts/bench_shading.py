@@ -63,7 +63,7 @@ def main(argv=None) -> dict:
     from hairvtk import grow
     from hairvtk.groom.presets import load_preset
     from hairvtk.view import render
-    from hairvtk.view.look import occlusion_samples
+    from hairvtk.view.occlusion import occlusion_samples
 
     size = tuple(args.window_size)
     with threadpool_limits(1):

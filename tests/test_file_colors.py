@@ -158,7 +158,8 @@ def test_a_blond_header_renders_blond_not_brown(blond_file):
 
 def test_per_point_colours_are_drawn_at_their_points(tmp_path):
     from hairvtk.view import render
-    from hairvtk.view.look import groom_sample_colors, make_look
+    from hairvtk.view.groom_colors import groom_sample_colors
+    from hairvtk.view.look import make_look
 
     path = write_hair(tmp_path / "ombre.hair", strands(), thickness=0.15, color=gradient_colors())
     groom = hairvtk.load(path)
@@ -178,7 +179,8 @@ def test_a_grooms_colour_table_is_made_once_for_its_moving_and_still_meshes(tmp_
     import gc
     import weakref
 
-    from hairvtk.view.look import groom_sample_colors, make_look
+    from hairvtk.view.groom_colors import groom_sample_colors
+    from hairvtk.view.look import make_look
 
     path = write_hair(tmp_path / "ombre.hair", strands(), thickness=0.15, color=gradient_colors())
     groom, look = hairvtk.load(path), make_look(color_spread=0.2)
@@ -205,9 +207,10 @@ def test_a_grooms_colour_table_is_made_once_for_its_moving_and_still_meshes(tmp_
 def test_the_moving_meshs_colours_are_the_tables_at_its_few_samples(tmp_path, rng, see_through):
     """The moving mesh (7 of the spine samples) gets its colours from a table of those
     samples alone, value for value those of the whole table (RGB, or RGBA with an opacity)."""
-    import hairvtk.view.look as looks
+    import hairvtk.view.groom_colors as groom_colors
     from hairvtk.mesh.lod import moving_mesh
-    from hairvtk.view.look import groom_point_colors, groom_sample_colors, make_look
+    from hairvtk.view.groom_colors import groom_point_colors, groom_sample_colors
+    from hairvtk.view.look import make_look
 
     transparency = rng.uniform(0.0, 0.6, N_STRANDS * N_POINTS) if see_through else 0.0
     path = write_hair(tmp_path / "ombre.hair", strands(), thickness=0.15, color=gradient_colors(),
@@ -218,9 +221,9 @@ def test_the_moving_meshs_colours_are_the_tables_at_its_few_samples(tmp_path, rn
     assert len(np.unique(s)) * 2 <= groom.samples_along
     for look in (make_look(color_spread=0.3), make_look(color="#804020", color_spread=0.3),
                  make_look(tip_color="white", color_spread=0.0)):
-        looks._last_table = None
+        groom_colors._last_table = None
         few = groom_point_colors(groom, look, strand_id, s)
-        assert looks._last_table is None  # no whole table was made for them
+        assert groom_colors._last_table is None  # no whole table was made for them
         table = groom_sample_colors(groom, look)
         assert few.shape == (mesh.n_points, 4 if see_through else 3)
         np.testing.assert_array_equal(few, groom_point_colors(groom, look, strand_id, s))

@@ -13,14 +13,8 @@ from hairvtk.mesh.lod import level_of_detail
 from hairvtk.view import render
 from hairvtk.view.camera import default_camera, load_camera, orbit, resolve_camera, save_camera
 from hairvtk.view.figure import plotter
-from hairvtk.view.look import (
-    hair_density,
-    make_look,
-    occlusion_samples,
-    point_colors,
-    strand_colors,
-    to_hex,
-)
+from hairvtk.view.look import make_look, point_colors, strand_colors, to_hex
+from hairvtk.view.occlusion import hair_density, occlusion_samples
 
 SIZE = (240, 180)
 WHITE = np.array([255, 255, 255])

@@ -79,9 +79,11 @@ def test_the_looks_arrays_are_the_samples_values_at_the_points(groom, lod, monke
     """Colours, occlusion and tangents gathered in blocks: each point gets its spine sample's."""
     from hairvtk.mesh.lod import level_of_detail
     from hairvtk.view import look as looks
+    from hairvtk.view import occlusion, spine_samples
     from hairvtk.view.actors import hair_mesh
 
-    monkeypatch.setattr(looks, "COLOR_BLOCK", 1000)  # several blocks, a short last one
+    for module in (looks, occlusion, spine_samples):  # several blocks, a short last one
+        monkeypatch.setattr(module, "COLOR_BLOCK", 1000)
     look = looks.as_look(None)
     mesh = level_of_detail(groom, lod, (320, 240), default_camera(groom, (320, 240)))
     if lod == "full" and "Tangents" in mesh.point_data:  # without them: gathered from the groom's
@@ -96,8 +98,8 @@ def test_the_looks_arrays_are_the_samples_values_at_the_points(groom, lod, monke
     np.testing.assert_array_equal(shaded.point_data["HairColor"], colors[flat])
     np.testing.assert_array_equal(looks.sample_colors(look, n, m, looks.groom_seed(groom, look)),
                                   colors)
-    occlusion = looks.occlusion_samples(groom).reshape(-1)
-    np.testing.assert_array_equal(shaded.point_data["HairOcclusion"], occlusion[flat])
+    kept = occlusion.occlusion_samples(groom).reshape(-1)
+    np.testing.assert_array_equal(shaded.point_data["HairOcclusion"], kept[flat])
     if lod == "full":
         np.testing.assert_array_equal(shaded.point_data["Tangents"],
                                       groom.tangents.astype(np.float32).reshape(-1, 3)[flat])

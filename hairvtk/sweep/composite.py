@@ -10,10 +10,10 @@
 2. **What is global, computed once.** Each chunk sends back its spines' bounds,
    its radii (as values and counts), and the strands the framing camera looks
    at (every ``n // 20000``-th). The client makes the framing camera and the
-   occlusion's density grid from them (:func:`hairvtk.view.look.density_layout`),
+   occlusion's density grid from them (:func:`hairvtk.view.occlusion.density_layout`),
    each chunk bins its strands' length on that grid
-   (:func:`hairvtk.view.look.length_grid`), and the client sums the grids and
-   blurs them once (:func:`hairvtk.view.look.finish_density`): the density is
+   (:func:`hairvtk.view.occlusion.length_grid`), and the client sums the grids and
+   blurs them once (:func:`hairvtk.view.occlusion.finish_density`): the density is
    scattered to every worker once. The colour table is the whole groom's
    (its strand count and seed), each worker taking its chunk's rows.
 3. **Drawing.** Each chunk is drawn off-screen (VTK, no anti-aliasing) at the
@@ -171,7 +171,8 @@ def chunk_summary(chunk: dict, look) -> dict:
         the first chunk ``template`` (the groom without strands: base, parameters,
         detail).
     """
-    from ..view.look import groom_look, has_own_values
+    from ..view.groom_colors import has_own_values
+    from ..view.look import groom_look
 
     groom, start = chunk["groom"], chunk["start"]
     out = {"start": start, "stop": chunk["stop"], "n": chunk["n"], "own": False,
@@ -199,15 +200,15 @@ def chunk_grid(chunk: dict, layout) -> np.ndarray:
         A chunk (:func:`make_chunk`).
     layout : tuple
         The whole groom's grid ``(origin, cell, shape, radius)``
-        (:func:`hairvtk.view.look.density_layout`).
+        (:func:`hairvtk.view.occlusion.density_layout`).
 
     Returns
     -------
     ndarray
         The chunk's strand length binned on ``layout``
-        (:func:`hairvtk.view.look.length_grid`); the chunks' grids add up to the groom's.
+        (:func:`hairvtk.view.occlusion.length_grid`); the chunks' grids add up to the groom's.
     """
-    from ..view.look import length_grid
+    from ..view.occlusion import length_grid
 
     return length_grid(chunk["groom"], layout)
 
@@ -216,8 +217,9 @@ def _seed_colors(groom, look, start: int, n: int, layers: int) -> None:
     """Keep the whole groom's colour table's rows of this chunk as ``groom``'s.
 
     The table is the whole groom's (``n`` strands, its seed);
-    :func:`hairvtk.view.look.groom_sample_colors` gives the chunk's rows back.
+    :func:`hairvtk.view.groom_colors.groom_sample_colors` gives the chunk's rows back.
     """
+    from ..view import groom_colors
     from ..view import look as looks
 
     look = looks.groom_look(look, groom)
@@ -225,7 +227,7 @@ def _seed_colors(groom, look, start: int, n: int, layers: int) -> None:
     table = looks.sample_colors(look, n, m, looks.groom_seed(groom, look))
     rows = np.array(table[start * m:(start + groom.n_strands) * m])
     rows.flags.writeable = False
-    looks._last_table = (weakref.ref(groom), look, layers, rows)
+    groom_colors._last_table = (weakref.ref(groom), look, layers, rows)
 
 
 def draw_chunk(chunk: dict, density, job, clip) -> tuple:
@@ -237,8 +239,8 @@ def draw_chunk(chunk: dict, density, job, clip) -> tuple:
     ----------
     chunk : dict
         A chunk (:func:`make_chunk`).
-    density : hairvtk.view.look.Density or None
-        The whole groom's occlusion density (:func:`hairvtk.view.look.finish_density`),
+    density : hairvtk.view.occlusion.Density or None
+        The whole groom's occlusion density (:func:`hairvtk.view.occlusion.finish_density`),
         or None when the look does not use it.
     job : hairvtk.sweep.farm.FrameJob
         The scene (``engine="vtk"``); with ``anti_aliasing`` the chunk is drawn
@@ -419,7 +421,8 @@ def render_groom(recipe: GroomRecipe, *, client, n_chunks: int | None = None,
 
     from ..groom.model import Groom
     from ..view.camera import resolve_camera
-    from ..view.look import as_look, density_layout, finish_density, groom_look
+    from ..view.look import as_look, groom_look
+    from ..view.occlusion import density_layout, finish_density
     from .farm import FrameJob, _cluster_threads
 
     look = as_look(look)

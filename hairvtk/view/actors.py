@@ -67,7 +67,7 @@ def hair_mesh(mesh, groom, look: Look, *, density=None):
 
     Point data added: ``HairColor`` (RGB uint8: the gradient and per-strand
     variation, around the groom's own colours where the look takes them; RGBA
-    with the groom's opacity, :func:`hairvtk.view.look.groom_sample_colors`),
+    with the groom's opacity, :func:`hairvtk.view.groom_colors.groom_sample_colors`),
     and for hair shading ``HairOcclusion`` (float32, the light kept) and
     ``Tangents`` when the mesh has none.
 
@@ -77,13 +77,14 @@ def hair_mesh(mesh, groom, look: Look, *, density=None):
         A level of detail of ``groom`` (point data ``strand_id`` and ``s``).
     groom : hairvtk.Groom
     look : hairvtk.view.look.Look
-    density : hairvtk.view.look.Density, optional
-        The groom's hair density (:func:`hairvtk.view.look.hair_density`), if made already.
+    density : hairvtk.view.occlusion.Density, optional
+        The groom's hair density (:func:`hairvtk.view.occlusion.hair_density`), if made already.
 
     Returns
     -------
     pyvista.PolyData
     """
+    from . import groom_colors, occlusion, spine_samples
     from . import look as looks
     from .shading import COLORS, OCCLUSION, TANGENTS
 
@@ -92,27 +93,27 @@ def hair_mesh(mesh, groom, look: Look, *, density=None):
     s = np.asarray(mesh.point_data["s"])
     m = groom.samples_along
     # points on the spine samples: values per sample reach them by one gather each
-    on_samples = looks.on_samples(s, m)
+    on_samples = spine_samples.on_samples(s, m)
     tables, names = [], []  # per spine sample, gathered together below
     look = looks.groom_look(look, groom)  # the groom's own colour, unless one was given
-    if look.graded or look.shading == "hair" or looks.has_own_values(groom, look):
+    if look.graded or look.shading == "hair" or groom_colors.has_own_values(groom, look):
         # the full level of detail's closed tubes cover a pixel twice (front and back)
         layers = 1 if "lod" in mesh.field_data else 2
         if on_samples:
-            tables.append(looks.groom_sample_colors(groom, look, layers=layers))
+            tables.append(groom_colors.groom_sample_colors(groom, look, layers=layers))
             names.append(COLORS)
         else:
-            mesh.point_data[COLORS] = looks.groom_point_colors(groom, look, strand_id, s,
-                                                               layers=layers)
+            mesh.point_data[COLORS] = groom_colors.groom_point_colors(groom, look, strand_id, s,
+                                                                      layers=layers)
     if look.shading == "hair":
         if look.occlusion == "groom" and groom.n_strands:
-            samples = looks.occlusion_samples(groom, density)
+            samples = occlusion.occlusion_samples(groom, density)
             if on_samples:
                 tables.append(samples.reshape(-1))
                 names.append(OCCLUSION)
             else:
-                mesh.point_data[OCCLUSION] = looks.point_values(samples, strand_id,
-                                                                s).astype(np.float32)
+                mesh.point_data[OCCLUSION] = spine_samples.point_values(samples, strand_id,
+                                                                        s).astype(np.float32)
         else:
             mesh.point_data[OCCLUSION] = np.ones(mesh.n_points, dtype=np.float32)
         if TANGENTS not in mesh.point_data:  # the full mesh (or one made elsewhere)
@@ -121,11 +122,11 @@ def hair_mesh(mesh, groom, look: Look, *, density=None):
                 tables.append(tangents.reshape(-1, 3))
                 names.append(TANGENTS)
             else:
-                t = np.stack([looks.point_values(tangents[..., i], strand_id, s)
+                t = np.stack([spine_samples.point_values(tangents[..., i], strand_id, s)
                               for i in range(3)], 1)
                 t /= np.maximum(np.linalg.norm(t, axis=1, keepdims=True), 1e-12)
                 mesh.point_data[TANGENTS] = t.astype(np.float32, copy=False)
-    for name, values in zip(names, looks.gather_samples(tables, strand_id, s, m)):
+    for name, values in zip(names, spine_samples.gather_samples(tables, strand_id, s, m)):
         mesh.point_data[name] = values
     mesh.set_active_scalars(None)
     return mesh
@@ -150,7 +151,7 @@ def hair_actor(pl, mesh, *, lod, color_by=None, wireframe=False, line_scale=1.0,
     look : hairvtk.view.look.Look, optional
     groom : hairvtk.Groom, optional
         The groom of ``mesh``: its colours, occlusion and tangents (:func:`hair_mesh`).
-    density : hairvtk.view.look.Density, optional
+    density : hairvtk.view.occlusion.Density, optional
         The groom's hair density, if made already.
 
     Returns
@@ -254,14 +255,14 @@ def base_actor(pl, groom, look=None, *, density=None):
     groom : hairvtk.Groom
         With a base (``groom.base``).
     look : hairvtk.view.look.Look, optional
-    density : hairvtk.view.look.Density, optional
+    density : hairvtk.view.occlusion.Density, optional
         The groom's hair density, if made already.
 
     Returns
     -------
     pyvista.Actor
     """
-    from .look import base_occlusion, hair_density
+    from .occlusion import base_occlusion, hair_density
 
     look = groom_look(look if look is not None else make_look(), groom)
     mesh = groom.base
@@ -299,7 +300,7 @@ def moving_actor(pl, mesh, groom, look):
     -------
     pyvista.Actor
     """
-    from .look import groom_point_colors
+    from .groom_colors import groom_point_colors
 
     colors = groom_point_colors(groom, look, np.asarray(mesh.point_data["strand_id"]),
                                 np.asarray(mesh.point_data["s"]))

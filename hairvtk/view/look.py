@@ -3,7 +3,8 @@
 Everything here is numbers (numpy, scipy): what colour every point of a hair mesh gets and how
 much of the light reaches it. :mod:`hairvtk.view.shading` turns them into an actor;
 :mod:`hairvtk.view.figure`, the interactive window and the web view all call :func:`make_look`
-with the user's options.
+with the user's options. The colours laid on a groom's spine samples and mesh points are in
+:mod:`hairvtk.view.groom_colors`, the groom's occlusion in :mod:`hairvtk.view.occlusion`.
 
 A :class:`Look` is validated once (every error names the option) and is the
 same for the command line and Python:
@@ -21,8 +22,8 @@ same for the command line and Python:
   groom's seed (same groom, same colours);
 - ``base_color``, ``background``;
 - ``shading``: ``"hair"`` (Kajiya-Kay along the strands' tangents, with the
-  occlusion below) or ``"phong"`` (VTK's Phong lighting and one colour: the
-  look before hair shading);
+  occlusion of :mod:`hairvtk.view.occlusion`) or ``"phong"`` (VTK's Phong lighting
+  and one colour: the look before hair shading);
 - ``occlusion``: ``"groom"`` (per point, from the groom itself, the default),
   ``"ssao"`` (pyvista's screen-space ambient occlusion) or ``"none"``.
 
@@ -39,29 +40,18 @@ colour) is drawn as the alpha of every vertex: VTK blends the hair as translucen
 front and back both cover a pixel, get ``1 - sqrt(1 - opacity)`` each so that the strand shows
 ``opacity``; and the occlusion counts each strand's length times its opacity, so translucent
 hair also darkens itself less.
-
-The groom's occlusion (:func:`occlusion_samples`) darkens towards the root and inside dense
-hair: the strands' length per unit volume is binned on a grid (cells of :data:`GRID` across the
-groom, at least 4 strand radii), blurred, and turned into an optical depth
-``tau = density x 2 r x reach`` over :data:`REACH` cells, minus a lone strand's own share; a
-point keeps ``1 - DENSITY_OCCLUSION (1 - exp(-tau))`` of the light, times
-``1 - ROOT_OCCLUSION c (1 - s)^2`` towards the root, where
-``c = 1 - exp(-tau_root / ROOT_CROWD)`` says how crowded the root is (a lone strand is not
-darkened). The base under the hair is darkened by the same density (the scalp in the hair's
-shadow).
 """
 
 from __future__ import annotations
 
 import colorsys
 import dataclasses
-import math
-import weakref
 from dataclasses import dataclass
 
 import numpy as np
 
 from .._checks import check_choice, check_float, check_int
+from .spine_samples import COLOR_BLOCK, sample_parameters
 
 #: Warm brown hair (the root colour by default).
 HAIR_COLOR = "#7b4a2a"
@@ -85,20 +75,6 @@ PALETTES = {
     "ginger": ("#9a4a1c", "#d98a4e"),
     "grey": ("#6d6a66", "#c9c6c0"),
 }
-#: Darkening at the root (fraction of the light lost at s = 0, falling off as (1 - s)^2).
-ROOT_OCCLUSION = 0.45
-#: Optical depth at the root at which the root term is at 63 % of its strength.
-ROOT_CROWD = 0.3
-#: Largest darkening inside dense hair (fraction of the light lost as tau grows).
-DENSITY_OCCLUSION = 0.6
-#: Largest darkening of the base under dense hair.
-BASE_OCCLUSION = 0.75
-#: Grid cells across the groom's largest extent for the density.
-GRID = 48
-#: Distance, in grid cells, over which the density's optical depth is taken.
-REACH = 3.0
-#: Gaussian blur of the binned density, in grid cells.
-BLUR = 1.25
 
 
 @dataclass(frozen=True)
@@ -378,10 +354,6 @@ def gradient(s) -> np.ndarray:
     return s * s * (3.0 - 2.0 * s)
 
 
-#: Points coloured per block (the float64 temporaries stay a few MiB).
-COLOR_BLOCK = 65536
-
-
 def point_colors(look: Look, strand_id, s, n_strands: int, seed: int = 0) -> np.ndarray:
     """RGB ``(n_points, 3)`` uint8 for mesh points of strands ``strand_id`` at ``s``.
 
@@ -426,7 +398,7 @@ def sample_colors(look: Look, n_strands: int, samples_along: int, seed: int = 0,
     (n_strands * samples_along, 3) uint8 ndarray
     """
     roots, tips = strand_colors(look, n_strands, seed)
-    s = _parameters(samples_along, samples)
+    s = sample_parameters(samples_along, samples)
     m = len(s)
     out = np.empty((n_strands * m, 3), dtype=np.uint8)
     per = max(1, COLOR_BLOCK // m)
@@ -478,7 +450,7 @@ def groom_look(look: Look, groom) -> Look:
     :func:`make_look` gives that colour; so it is drawn as ``color=`` it. For
     colours that vary, ``color`` is their mean at the roots (the base's tint
     under the hair, the actor's colour); the points get their own colours
-    (:func:`groom_sample_colors`).
+    (:func:`~hairvtk.view.groom_colors.groom_sample_colors`).
 
     Parameters
     ----------
@@ -515,213 +487,6 @@ def groom_look(look: Look, groom) -> Look:
     return dataclasses.replace(look, color=root, tip_color=tip)
 
 
-def _parameters(samples_along: int, samples=None) -> np.ndarray:
-    """The spine samples' parameters along the strand (those of indices ``samples`` only)."""
-    from ..groom.tubes import along_parameters
-
-    t = along_parameters(samples_along)
-    return t if samples is None else t[np.asarray(samples)]
-
-
-def varying_colors(groom, look: Look, samples=None) -> np.ndarray | None:
-    """The groom's own colours at every spine sample, ``(n_strands, samples_along, 3)``.
-
-    When the look takes them and they vary (else ``None``): the B-spline of the point colours
-    over the centreline's knots, as the radius is (:attr:`hairvtk.Groom.spine_radius`).
-
-    Parameters
-    ----------
-    groom : hairvtk.Groom
-    look : Look
-    samples : array_like of int, optional
-        Indices of spine samples: at those samples only.
-
-    Returns
-    -------
-    (n_strands, samples_along, 3) ndarray or None
-        In [0, 1].
-    """
-    from ..groom.tubes import sample_centerlines
-
-    if not look.own_color:
-        return None
-    color = own_color(groom)
-    if color is None or color.ndim == 1:
-        return None
-    t = _parameters(groom.samples_along, samples)
-    return np.clip(sample_centerlines(groom.strands, color, t), 0.0, 1.0)
-
-
-def sample_opacity(groom, samples=None) -> np.ndarray | None:
-    """The groom's own opacity at every spine sample, ``(n_strands, samples_along)`` in [0, 1].
-
-    Parameters
-    ----------
-    groom : hairvtk.Groom
-    samples : array_like of int, optional
-        Indices of spine samples: at those samples only.
-
-    Returns
-    -------
-    (n_strands, samples_along) ndarray or None
-        None when the groom has no opacity, or every point is opaque.
-    """
-    from ..groom.tubes import sample_centerlines
-
-    opacity = getattr(groom, "opacity", None)
-    if opacity is None or groom.n_strands == 0:
-        return None
-    opacity = np.asarray(opacity, dtype=float)
-    if np.all(opacity >= 1.0):
-        return None
-    t = _parameters(groom.samples_along, samples)
-    if opacity.strides[0] == 0 or np.all(opacity == opacity[0]):
-        return np.full((groom.n_strands, len(t)), float(np.clip(opacity[0], 0, 1)))
-    return np.clip(sample_centerlines(groom.strands, opacity, t), 0.0, 1.0)
-
-
-def _own_sample_colors(look: Look, colors, seed: int, t) -> np.ndarray:
-    """RGB uint8 ``(n * m, 3)`` from the groom's colours at the samples ``(n, m, 3)``.
-
-    Of parameters ``t``: blended to a given tip, then the per-strand spread (:func:`strand_colors`).
-    """
-    from matplotlib.colors import hsv_to_rgb, rgb_to_hsv
-
-    n, m, _ = colors.shape
-    out = np.array(colors, dtype=float)
-    if not look.own_tip:
-        w = gradient(t).astype(float)[None, :, None]
-        out = out * (1.0 - w) + np.asarray(look.tip_color, dtype=float) * w
-    if look.color_spread > 0 and n:
-        draws = np.random.default_rng(seed).uniform(-1.0, 1.0, size=(n, 2))
-        hsv = rgb_to_hsv(np.clip(out, 0.0, 1.0))
-        hsv[..., 0] = (hsv[..., 0] + look.color_spread * 0.1 * draws[:, 1, None]) % 1.0
-        hsv[..., 2] = np.clip(hsv[..., 2] * (1.0 + look.color_spread * draws[:, 0, None]), 0.0, 1.0)
-        out = hsv_to_rgb(hsv)
-    return np.clip(np.rint(out.reshape(n * m, 3) * 255.0), 0, 255).astype(np.uint8)
-
-
-#: The last groom's colour table, ``(weakref to the groom, look, layers, table)``: at
-#: ``auto`` every stop of the camera makes the same groom's still mesh again, and a groom's
-#: own colours cost the table's HSV spread at every sample each time.
-_last_table = None
-
-
-def _kept_table(groom, look: Look, layers: int):
-    """The kept table (:data:`_last_table`) if it is ``groom``'s for ``look`` and ``layers``."""
-    last = _last_table
-    if last is not None and last[0]() is groom and last[1] == look and last[2] == layers:
-        return last[3]
-    return None
-
-
-def groom_sample_colors(groom, look: Look, *, layers: int = 1) -> np.ndarray:
-    """The hair's colours at every spine sample of ``groom`` (read-only).
-
-    The look's gradient and spread (:func:`sample_colors`), around the groom's own colours
-    where the look takes them (:func:`groom_look`). The last groom's table is kept and given
-    again for the same groom, look and ``layers``.
-
-    Parameters
-    ----------
-    groom : hairvtk.Groom
-    look : Look
-    layers : int, default: 1
-        Surfaces a ray crosses per strand (2 for closed tubes): each gets an alpha of
-        ``1 - (1 - opacity)^(1 / layers)``.
-
-    Returns
-    -------
-    (n_strands * samples_along, 3 or 4) uint8 ndarray
-        RGB, or RGBA when the groom has an opacity below 1 (the alpha its opacity).
-    """
-    global _last_table
-    look = groom_look(look, groom)
-    kept = _kept_table(groom, look, layers)
-    if kept is not None:
-        return kept
-    table = _sample_color_table(groom, look, layers)
-    table.flags.writeable = False
-    _last_table = (weakref.ref(groom), look, layers, table)
-    return table
-
-
-def _sample_color_table(groom, look: Look, layers: int, samples=None) -> np.ndarray:
-    """:func:`groom_sample_colors`' table (at spine samples ``samples`` only, if given)."""
-    n, m = groom.n_strands, groom.samples_along
-    seed = groom_seed(groom, look)
-    colors = varying_colors(groom, look, samples)
-    if colors is None:
-        rgb = sample_colors(look, n, m, seed, samples=samples)
-    else:
-        rgb = _own_sample_colors(look, colors, seed, _parameters(m, samples))
-    opacity = sample_opacity(groom, samples)
-    if opacity is None:
-        return rgb
-    alpha = opacity.reshape(-1)
-    if layers > 1:
-        alpha = 1.0 - (1.0 - alpha) ** (1.0 / layers)
-    rgba = np.empty((len(rgb), 4), dtype=np.uint8)
-    rgba[:, :3] = rgb
-    rgba[:, 3] = np.clip(np.rint(alpha * 255.0), 0, 255)
-    return rgba
-
-
-def has_own_values(groom, look: Look) -> bool:
-    """Whether the points need colours of their own: taken own colours that vary, or opacity < 1.
-
-    Parameters
-    ----------
-    groom : hairvtk.Groom
-    look : Look
-
-    Returns
-    -------
-    bool
-    """
-    color = own_color(groom) if look.own_color else None
-    return (color is not None and color.ndim == 2) or sample_opacity(groom) is not None
-
-
-def groom_point_colors(groom, look: Look, strand_id, s, *, layers: int = 1) -> np.ndarray:
-    """:func:`groom_sample_colors` at mesh points of strands ``strand_id`` at ``s``.
-
-    Parameters
-    ----------
-    groom : hairvtk.Groom
-    look : Look
-    strand_id : (n_points,) array_like of int
-    s : (n_points,) array_like
-    layers : int, default: 1
-        As for :func:`groom_sample_colors`.
-
-    Returns
-    -------
-    (n_points, 3 or 4) uint8 ndarray
-        :func:`point_colors` itself if the groom has no own colours or opacity.
-    """
-    look = groom_look(look, groom)
-    if not has_own_values(groom, look):
-        return point_colors(look, strand_id, s, groom.n_strands, groom_seed(groom, look))
-    n, m = groom.n_strands, groom.samples_along
-    if _kept_table(groom, look, layers) is None and n and on_samples(s, m):
-        # on a few of the spine samples (the moving mesh's 7): a table of those alone
-        index = np.rint(np.asarray(s, dtype=np.float32) * np.float32(m - 1)).astype(np.int64)
-        present = np.zeros(m, dtype=bool)
-        present[index] = True
-        used = np.flatnonzero(present)
-        if 0 < 2 * len(used) <= m:
-            table = _sample_color_table(groom, look, layers, used)
-            column = np.cumsum(present) - 1  # each used sample's column in that table
-            return table[np.asarray(strand_id, dtype=np.int64) * len(used) + column[index]]
-    table = groom_sample_colors(groom, look, layers=layers)
-    table = table.reshape(n, m, -1).astype(np.float32)
-    out = np.empty((len(np.asarray(s)), table.shape[2]), dtype=np.uint8)
-    for i in range(table.shape[2]):  # over the 3 or 4 channels
-        out[:, i] = np.clip(np.rint(point_values(table[..., i], strand_id, s)), 0, 255)
-    return out
-
-
 def groom_seed(groom, look: Look) -> int:
     """The variation's seed: the look's, else the groom's parameters' seed, else 0.
 
@@ -738,316 +503,3 @@ def groom_seed(groom, look: Look) -> int:
         return look.seed
     params = getattr(groom, "params", None)
     return int(params.seed) if params is not None else 0
-
-
-# ------------------------------------------------------------------ occlusion
-
-
-@dataclass(frozen=True)
-class Density:  # numpydoc ignore=PR02
-    """Hair length per unit volume on a grid, blurred; looked up by :meth:`tau`.
-
-    Parameters
-    ----------
-    grid : (nx, ny, nz) float32 ndarray
-        Length per unit volume in each cell.
-    origin : (3,) ndarray
-        The corner of the grid's first cell.
-    cell : float
-        The cells' side.
-    radius : float
-        The median strand radius.
-    """
-
-    grid: np.ndarray  # (nx, ny, nz) float32, length per unit volume
-    origin: np.ndarray  # (3,)
-    cell: float
-    radius: float  # median strand radius
-
-    def sigma(self, points) -> np.ndarray:
-        """Extinction (projected strand area per unit volume) at ``points`` ``(k, 3)``.
-
-        Parameters
-        ----------
-        points : (k, 3) array_like
-
-        Returns
-        -------
-        (k,) float64 ndarray
-            The grid interpolated (trilinear) times the strand diameter.
-        """
-        from scipy.ndimage import map_coordinates
-
-        points = np.asarray(points, dtype=float)
-        out = np.empty(len(points))
-        for start in range(0, len(points), COLOR_BLOCK):  # blocks: bounded temporaries
-            coords = ((points[start:start + COLOR_BLOCK] - self.origin) / self.cell - 0.5).T
-            out[start:start + COLOR_BLOCK] = map_coordinates(self.grid, coords, order=1,
-                                                             mode="nearest")
-        return out * (2.0 * self.radius)
-
-    def tau(self, points) -> np.ndarray:
-        """Optical depth over :data:`REACH` cells at ``points``, less a lone strand's own share.
-
-        Parameters
-        ----------
-        points : (k, 3) array_like
-
-        Returns
-        -------
-        (k,) float64 ndarray
-            At least 0.
-        """
-        reach = REACH * self.cell
-        lone = 2.0 * self.radius / (2.0 * math.pi * (BLUR * self.cell) ** 2)
-        return np.maximum(self.sigma(points) * reach - lone * reach, 0.0)
-
-
-def hair_density(groom) -> Density | None:
-    """The strands' blurred length density (``None`` for a groom without strands).
-
-    Parameters
-    ----------
-    groom : hairvtk.Groom
-
-    Returns
-    -------
-    Density or None
-    """
-    if groom.n_strands == 0:
-        return None
-    points = np.asarray(groom.spines, dtype=float).reshape(-1, 3)
-    layout = density_layout(points.min(axis=0), points.max(axis=0),
-                            float(np.median(groom.spine_radius)))
-    return finish_density(length_grid(groom, layout), layout)
-
-
-def density_layout(low, high, radius: float) -> tuple:
-    """The grid of spines in ``low..high``, median ``radius``: ``(origin, cell, shape, radius)``.
-
-    Cells of :data:`GRID` across the largest extent, at least 4 radii, 3 cells of pad on
-    each side.
-
-    Parameters
-    ----------
-    low, high : (3,) array_like
-        The spines' bounding box.
-    radius : float
-        The median strand radius.
-
-    Returns
-    -------
-    tuple
-        ``(origin, cell, shape, radius)``: a ``(3,)`` ndarray, a float, three ints, a float.
-    """
-    low, high = np.asarray(low, dtype=float), np.asarray(high, dtype=float)
-    cell = max(float((high - low).max()) / GRID, 4.0 * radius, 1e-9)
-    shape = np.ceil((high - low) / cell).astype(int) + 1 + 2 * 3  # 3 cells of pad each side
-    return low - 3 * cell, cell, tuple(int(n) for n in shape), float(radius)
-
-
-def length_grid(groom, layout) -> np.ndarray:
-    """The strands' length in each cell of ``layout`` (flat, unblurred; chunks' grids add up).
-
-    Parameters
-    ----------
-    groom : hairvtk.Groom
-        Its length times its opacity, where it has one.
-    layout : tuple
-        From :func:`density_layout`.
-
-    Returns
-    -------
-    (prod(shape),) float64 ndarray
-    """
-    origin, cell, shape = layout[0], layout[1], np.asarray(layout[2])
-    spines = np.asarray(groom.spines, dtype=float)  # (n, m, 3)
-    (n, m, _), per = spines.shape, max(1, COLOR_BLOCK // spines.shape[1])
-    flat, length = np.empty((n, m), dtype=np.intp), np.zeros((n, m))
-    for start in range(0, n, per):
-        block = spines[start:start + per]
-        segment = np.linalg.norm(np.diff(block, axis=1), axis=-1)  # (b, m-1)
-        length[start:start + per, :-1] += 0.5 * segment
-        length[start:start + per, 1:] += 0.5 * segment
-        index = np.clip(((block.reshape(-1, 3) - origin) / cell).astype(int), 0, shape - 1)
-        flat[start:start + per] = np.ravel_multi_index(index.T, shape).reshape(-1, m)
-    opacity = sample_opacity(groom)
-    if opacity is not None:  # a translucent strand blocks that share of the light
-        length *= opacity
-    return np.bincount(flat.ravel(), weights=length.ravel(), minlength=int(np.prod(shape)))
-
-
-def finish_density(grid, layout) -> Density:
-    """The :class:`Density` of a :func:`length_grid` (blurred, per unit volume).
-
-    Parameters
-    ----------
-    grid : array_like
-        :func:`length_grid`'s (or the sum of several).
-    layout : tuple
-        The :func:`density_layout` it was binned on.
-
-    Returns
-    -------
-    Density
-    """
-    from scipy.ndimage import gaussian_filter
-
-    origin, cell, shape, radius = layout
-    grid = gaussian_filter(np.asarray(grid).reshape(shape) / cell**3, BLUR, mode="constant")
-    return Density(grid.astype(np.float32), origin, cell, radius)
-
-
-def occlusion_samples(groom, density: Density | None = None) -> np.ndarray:
-    """Light kept at every spine sample, ``(n_strands, samples_along)`` float32 in (0, 1].
-
-    Parameters
-    ----------
-    groom : hairvtk.Groom
-    density : Density, optional
-        The hair density (default: :func:`hair_density` of ``groom``).
-
-    Returns
-    -------
-    (n_strands, samples_along) float32 ndarray
-
-    Examples
-    --------
-    >>> from hairvtk import HairParams, grow
-    >>> groom = grow(HairParams(clusters=20, strands_per_cluster=20, parts=5, base="sphere"))
-    >>> ao = occlusion_samples(groom)
-    >>> bool(ao[:, 0].mean() < ao[:, -1].mean() <= 1.0)   # darker at the roots
-    True
-    """
-    from ..groom.tubes import along_parameters
-
-    n, m = groom.n_strands, groom.samples_along
-    s = along_parameters(m)
-    if density is None:
-        density = hair_density(groom)
-    if density is None:
-        return np.ones((n, m), dtype=np.float32)
-    spines = groom.spines
-    out = np.empty((n, m), dtype=np.float32)
-    per = max(1, COLOR_BLOCK // m)
-    for start in range(0, n, per):  # blocks of strands: bounded float64 temporaries
-        block = spines[start:start + per]
-        tau = density.tau(block.reshape(-1, 3)).reshape(len(block), m)
-        # root term as strong as the hair about the root is dense (a lone strand keeps its light)
-        crowd = 1.0 - np.exp(-tau[:, :1] / ROOT_CROWD)
-        out[start:start + per] = ((1.0 - ROOT_OCCLUSION * crowd * (1.0 - s) ** 2)
-                                  * (1.0 - DENSITY_OCCLUSION * (1.0 - np.exp(-tau))))
-    return out
-
-
-def on_samples(s, samples_along: int) -> bool:
-    """Whether each ``s`` is one of the ``samples_along`` spine samples, within 1e-3 of a step.
-
-    Parameters
-    ----------
-    s : array_like
-    samples_along : int
-
-    Returns
-    -------
-    bool
-    """
-    s = np.asarray(s)
-    scale = np.float32(samples_along - 1)
-    for rows in _blocks(len(s)):  # blocks: no temporaries the size of the mesh
-        position = np.asarray(s[rows], dtype=np.float32) * scale
-        np.abs(np.subtract(position, np.rint(position), out=position), out=position)
-        if position.size and position.max() > 1e-3:
-            return False
-    return True
-
-
-def gather_samples(tables, strand_id, s, samples_along: int) -> list:
-    """Values per spine sample at mesh points, one array per table.
-
-    Each point's flat index ``strand * samples_along + sample`` is made and used block by
-    block (the points' index is never made whole).
-
-    Parameters
-    ----------
-    tables : sequence of ndarray
-        Each ``(n_strands * samples_along, ...)``.
-    strand_id : (n_points,) array_like of int
-    s : (n_points,) array_like
-        On the samples (:func:`on_samples`).
-    samples_along : int
-
-    Returns
-    -------
-    list of ndarray
-        Each ``(n_points, ...)``, of its table's dtype.
-    """
-    strand_id, s = np.asarray(strand_id), np.asarray(s)
-    dtype = _index_dtype(strand_id, samples_along)
-    outs = [np.empty((len(s),) + table.shape[1:], dtype=table.dtype) for table in tables]
-    for rows in _blocks(len(s)):
-        flat = _sample_index(strand_id[rows], s[rows], samples_along, dtype)
-        for table, out in zip(tables, outs):
-            np.take(table, flat, axis=0, out=out[rows])
-    return outs
-
-
-def _blocks(n: int):
-    return (slice(start, start + COLOR_BLOCK) for start in range(0, n, COLOR_BLOCK))
-
-
-def _index_dtype(strand_id, samples_along: int):
-    return np.int32 if (int(strand_id.max(initial=0)) + 1) * samples_along < 2**31 else np.int64
-
-
-def _sample_index(strand_id, s, samples_along: int, dtype) -> np.ndarray:
-    flat = strand_id.astype(dtype)
-    flat *= samples_along
-    flat += np.rint(np.asarray(s, dtype=np.float32) * np.float32(samples_along - 1)).astype(dtype)
-    return flat
-
-
-def point_values(samples, strand_id, s) -> np.ndarray:
-    """Values at the spine samples ``(n, m)`` interpolated to mesh points (``strand_id``, ``s``).
-
-    Parameters
-    ----------
-    samples : (n, m) array_like
-    strand_id : (n_points,) array_like of int
-    s : (n_points,) array_like
-
-    Returns
-    -------
-    (n_points,) float32 ndarray
-        Linear in ``s`` between samples.
-    """
-    samples = np.asarray(samples, dtype=np.float32)
-    m = samples.shape[1]
-    position = np.clip(np.asarray(s, dtype=np.float32), 0.0, 1.0) * (m - 1)
-    first = np.minimum(position.astype(np.int64), m - 2)
-    frac = position - first
-    strand_id = np.asarray(strand_id)
-    return samples[strand_id, first] * (1.0 - frac) + samples[strand_id, first + 1] * frac
-
-
-def base_occlusion(groom, density: Density | None) -> np.ndarray | None:
-    """Light kept at every base vertex under the hair (``None`` without a base).
-
-    Parameters
-    ----------
-    groom : hairvtk.Groom
-    density : Density or None
-        The hair density (None: no darkening).
-
-    Returns
-    -------
-    (n_base_points,) float32 ndarray or None
-    """
-    if groom.shape is None:
-        return None
-    points = np.asarray(groom.shape.points, dtype=float)
-    if density is None:
-        return np.ones(len(points), dtype=np.float32)
-    lifted = points + np.asarray(groom.shape.normals, dtype=float) * density.cell
-    tau = 1.5 * density.tau(lifted)
-    return (1.0 - BASE_OCCLUSION * (1.0 - np.exp(-tau))).astype(np.float32)

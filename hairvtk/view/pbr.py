@@ -423,7 +423,7 @@ def melanin_from_color(rgb, *, melanin=None) -> np.ndarray:
 def groom_melanin(groom, look, *, melanin=None) -> np.ndarray:
     """Eumelanin and pheomelanin ``(2,)`` of the groom's hair.
 
-    The colours of its strands in the look (:func:`hairvtk.view.look.groom_sample_colors`:
+    The colours of its strands in the look (:func:`hairvtk.view.groom_colors.groom_sample_colors`:
     root, tip and per-strand spread, or a file's own colours), averaged in linear RGB,
     through :func:`melanin_from_color`.
 
@@ -438,7 +438,8 @@ def groom_melanin(groom, look, *, melanin=None) -> np.ndarray:
     -------
     (2,) float64 ndarray
     """
-    from .look import groom_look, groom_sample_colors
+    from .groom_colors import groom_sample_colors
+    from .look import groom_look
 
     look = groom_look(look, groom)
     if groom.n_strands == 0:

@@ -82,7 +82,7 @@ class Player:
                  off_screen=False):
         from ..groom.dynamics import Animation, Simulation
         from .actors import quiet
-        from .look import groom_point_colors
+        from .groom_colors import groom_point_colors
         from .scene import Scene
         from .scene_view import SceneView
 

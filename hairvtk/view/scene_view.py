@@ -67,7 +67,7 @@ class SceneView:
         when the groom is framed again (a new base).
     line_scale : float, default: 1.0
         Line widths times this (:data:`~hairvtk.view.pictures.SSAA_SCALE` under SSAA).
-    density : hairvtk.view.look.Density, optional
+    density : hairvtk.view.occlusion.Density, optional
         The hair density that groom occlusion darkens by, when it is not the scene's
         groom's own: a chunk of a larger groom drawn on a cluster is darkened by the whole
         groom's (:mod:`hairvtk.sweep.composite`). Default: made from the scene's groom.
@@ -161,7 +161,7 @@ class SceneView:
 
     def _density_of(self, groom):
         """The groom's hair density for occlusion (made once per groom)."""
-        from .look import hair_density
+        from .occlusion import hair_density
 
         if self._density is None or self._density[0] is not groom:
             self._density = (groom, hair_density(groom))
