@@ -137,7 +137,7 @@ def test_a_hair_file_is_shown_not_regrown(tmp_path):
 
 
 class _FakeDelivery:
-    """trame-vtk's image delivery as :class:`hairvtk.view.web._Pictures` sees it."""
+    """trame-vtk's image delivery as :class:`hairvtk.view.web_pictures._Pictures` sees it."""
 
     def __init__(self, window=None):
         self.tracking_views, self.views_in_animations = {"7": {}}, []
@@ -169,7 +169,7 @@ def test_a_picture_is_drawn_after_the_call_that_asked_for_it_is_answered():
     import asyncio
     from types import SimpleNamespace
 
-    from hairvtk.view.web import _Pictures
+    from hairvtk.view.web_pictures import _Pictures
 
     delivery = _FakeDelivery()
     pictures = _Pictures(render_window=object())
@@ -198,7 +198,7 @@ def test_each_picture_is_the_view_just_drawn_as_a_jpeg():
     from PIL import Image
 
     from hairvtk.view.pictures import new_plotter
-    from hairvtk.view.web import _Pictures
+    from hairvtk.view.web_pictures import _Pictures
 
     pl = new_plotter(off_screen=True, window_size=(200, 150))
     try:
@@ -257,7 +257,7 @@ def test_the_still_look_is_made_once_the_first_picture_is_written(writing, waite
     import asyncio
     from types import SimpleNamespace
 
-    from hairvtk.view.web import SEND_WAIT, _Pictures
+    from hairvtk.view.web_pictures import SEND_WAIT, _Pictures
 
     assert SEND_WAIT == 0.5
     monitor = _FakeMonitor(writing)
@@ -551,7 +551,8 @@ def test_the_page_streams_pictures_while_the_camera_turns(server, browser):
     from selenium.webdriver.common.action_chains import ActionChains
     from selenium.webdriver.common.by import By
 
-    from hairvtk.view.web import MOVING_RATIO, VIEW_SIZE
+    from hairvtk.view.web import VIEW_SIZE
+    from hairvtk.view.web_pictures import MOVING_RATIO
 
     browser.get(server.url)
     _settled_image(browser)

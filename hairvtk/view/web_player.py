@@ -23,10 +23,10 @@ from .web import (
     VIEW_SIZE,
     RejectedValue,
     check_address,
-    remote_view,
     require_trame,
     run,
 )
+from .web_pictures import remote_view
 
 
 class AnimationApp:
