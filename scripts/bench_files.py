@@ -87,7 +87,7 @@ def make_files(folder: Path, n_strands: int, n_points: int, width_px: float = 1.
     """
     from hairvtk import grow
     from hairvtk.io.convert import curves_of_groom, save_curves
-    from hairvtk.mesh.lod import line_width
+    from hairvtk.mesh.lod_plan import line_width
     from hairvtk.view.camera import resolve_camera
 
     clusters = max(1, n_strands // 50)

@@ -64,7 +64,7 @@ def main(argv=None) -> int:
         pass
     import hairvtk
     from hairvtk.groom.presets import load_preset
-    from hairvtk.mesh.lod import plan_samples
+    from hairvtk.mesh.lod_plan import plan_samples
     from hairvtk.view import default_camera, render
 
     size = tuple(args.window_size)

@@ -16,7 +16,8 @@ from scipy.spatial import cKDTree
 from hairvtk import Groom, grow, load
 from hairvtk.groom.presets import load_preset
 from hairvtk.io import export
-from hairvtk.mesh.lod import ALONG_TOLERANCE, level_of_detail
+from hairvtk.mesh.lod import level_of_detail
+from hairvtk.mesh.lod_plan import ALONG_TOLERANCE
 from hairvtk.view.camera import frame_view
 
 #: The curly preset with fewer clusters: 96 strands of 156 points, quick to tessellate.

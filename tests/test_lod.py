@@ -7,15 +7,13 @@ import pytest
 from hairvtk import HairParams, grow
 from hairvtk.groom.tubes import centerline_knots, control_nets
 from hairvtk.mesh.camera import View, as_view
-from hairvtk.mesh.lod import (
+from hairvtk.mesh.lod import auto_mesh, level_of_detail, near_to_far
+from hairvtk.mesh.lod_plan import (
     RIBBON_WIDTH,
     along_candidates,
     around_segments,
-    auto_mesh,
     choose_samples,
-    level_of_detail,
     line_width,
-    near_to_far,
     plan_samples,
 )
 from hairvtk.nurbs import circle, evaluate_surfaces
@@ -214,9 +212,11 @@ def test_auto_is_stored_near_to_far(groom, view):
 
 def test_auto_is_the_same_whatever_the_block_of_strands(groom, view, monkeypatch):
     import hairvtk.mesh.lod as lod
+    import hairvtk.mesh.lod_plan as lod_plan
 
     whole = auto_mesh(groom, SIZE, view)
-    monkeypatch.setattr(lod, "BLOCK", 7)  # blocks of several layouts, and a short last one
+    for module in (lod, lod_plan):  # blocks of several layouts, and a short last one
+        monkeypatch.setattr(module, "BLOCK", 7)
     blocks = auto_mesh(groom, SIZE, view)
     for name in ("Normals", "Tangents", "strand_id", "s", "cluster_id"):
         np.testing.assert_array_equal(blocks.point_data[name], whole.point_data[name])

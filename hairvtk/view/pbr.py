@@ -10,7 +10,7 @@ becomes a Mitsuba scene:
   (:func:`hairvtk.nurbs.cubic.quadratic_to_uniform_bspline`); the radius per
   control point comes from the groom's radii (the taper included). At ``"auto"``
   and ``"lines"`` each strand is a ``linearcurve`` through the level of detail's
-  samples along it (:func:`hairvtk.mesh.lod.plan_samples`).
+  samples along it (:func:`hairvtk.mesh.lod_plan.plan_samples`).
 - **Hair.** Mitsuba's ``hair`` BSDF, the model of Chiang et al. 2016 (Cycles'
   Principled Hair, MaterialX's ``chiang_hair_bsdf``): light scattered through the
   fibre, its colour from melanin. The colour of each strand (the look's root and
@@ -553,7 +553,7 @@ def strand_curves(groom, lod: str, window_size, view):
         ``"bsplinecurve"`` (``lod="full"``: the uniform cubic B-splines of
         :func:`hairvtk.nurbs.cubic.quadratic_to_uniform_bspline`, within 1 % of each
         strand's radius) or ``"linearcurve"`` (``"auto"``/``"lines"``: the level of
-        detail's samples along each strand, :func:`hairvtk.mesh.lod.plan_samples`).
+        detail's samples along each strand, :func:`hairvtk.mesh.lod_plan.plan_samples`).
     points : (n_points, 3) ndarray
     radii : (n_points,) ndarray
     counts : (n_curves,) int64 ndarray
@@ -566,7 +566,7 @@ def strand_curves(groom, lod: str, window_size, view):
         points, radii, counts, strand, _ = quadratic_to_uniform_bspline(
             groom.control_points, groom.strands.counts, groom.radius)
         return "bsplinecurve", points, radii, counts, strand
-    from ..mesh.lod import plan_samples
+    from ..mesh.lod_plan import plan_samples
 
     plan = plan_samples(groom, window_size, view)
     spines, radius = groom.spines, groom.spine_radius
