@@ -144,7 +144,7 @@ def timed(function, *args, **kwargs):
 def cycles(python, groom, usd_dir: Path, size, spp, png: Path):
     """Cycles rendering the USD export of ``groom`` in ``python`` (with bpy); its timings."""
     from hairvtk.io import export
-    from hairvtk.view import pbr
+    from hairvtk.view import melanin, pbr
     from hairvtk.view.camera import camera_dict
     from hairvtk.view.look import groom_look, make_look
     from hairvtk.view.scene import Scene
@@ -153,14 +153,14 @@ def cycles(python, groom, usd_dir: Path, size, spp, png: Path):
     view = scene.view()
     usd = usd_dir / "groom.usdc"
     export(groom, usd, with_base=groom.base is not None)
-    eumelanin, pheomelanin = pbr.groom_melanin(groom, groom_look(scene.look, groom))
+    eumelanin, pheomelanin = melanin.groom_melanin(groom, groom_look(scene.look, groom))
     total = eumelanin + pheomelanin
     points = np.asarray(groom.spines).reshape(-1, 3)
     distance = float(np.max(np.linalg.norm(points - view.position, axis=1)))
     job = {"usd": str(usd), "png": str(png), "spp": int(spp), "size": list(size),
            "max_depth": pbr.MAX_DEPTH, "melanin": float(1.0 - np.exp(-total)),
            "redness": float(pheomelanin / total) if total > 0 else 0.0,
-           "base_color": [float(c) for c in pbr.srgb_to_linear(scene.look.base_color)],
+           "base_color": [float(c) for c in melanin.srgb_to_linear(scene.look.base_color)],
            "clip": [1e-3 * distance, 4.0 * distance], "key": pbr.KEY_IRRADIANCE,
            "key_direction": [float(x) for x in pbr._key_direction(view)],
            "environment": pbr.ENVIRONMENT, **camera_dict(view)}

@@ -245,7 +245,6 @@ LONG_MODULES: dict[str, str] = {
     # split along its sections (look: colours / own colours / occlusion; web: the page /
     # its picture stream; lod: planning / building; pbr: options / melanin / scene files;
     # scene: controls / the scene), a move of code the docstring branch left alone
-    "view/pbr.py": "numpydoc sections (issue 32); to split: colour to melanin out of pbr",
     "view/scene.py": "numpydoc sections (issue 32); to split once the speed fix there lands",
 }
 

@@ -23,6 +23,7 @@ from hairvtk.nurbs.cubic import (
     quadratic_to_cubic_bezier,
     quadratic_to_uniform_bspline,
 )
+from hairvtk.view import melanin as pigment
 from hairvtk.view import pbr
 
 mitsuba = pytest.importorskip("mitsuba")
@@ -129,7 +130,7 @@ def test_curve_file_has_a_blank_line_between_curves(tmp_path):
 # ---------------------------------------------------------------- colour -> melanin
 
 
-_B = pbr.AZIMUTHAL_ROUGHNESS
+_B = pigment.AZIMUTHAL_ROUGHNESS
 _DENOMINATOR = 5.969 - 0.215 * _B + 2.532 * _B**2 - 10.73 * _B**3 + 5.574 * _B**4 + 0.245 * _B**5
 #: The most blue absorption whose colour the mapping does not clip: linear blue 2e-4 (twice
 #: sigma_a_from_color's floor); blue absorbs most, for either melanin.
@@ -139,7 +140,7 @@ _BLUE_LIMIT = (np.log(1 / 2e-4) / _DENOMINATOR) ** 2
 @st.composite
 def unclipped_melanins(draw):
     """Eumelanin and pheomelanin (each up to 3) whose colour is not clipped by the mapping."""
-    eu_blue, pheo_blue = pbr.EUMELANIN_SIGMA_A[2], pbr.PHEOMELANIN_SIGMA_A[2]
+    eu_blue, pheo_blue = pigment.EUMELANIN_SIGMA_A[2], pigment.PHEOMELANIN_SIGMA_A[2]
     eumelanin = draw(st.floats(0.0, min(3.0, _BLUE_LIMIT / eu_blue)))
     room = max(0.0, _BLUE_LIMIT - eu_blue * eumelanin)
     return eumelanin, draw(st.floats(0.0, min(3.0, room / pheo_blue)))
@@ -149,20 +150,20 @@ def unclipped_melanins(draw):
 @given(unclipped_melanins())
 def test_melanin_mapping_recovers_the_melanin_that_made_the_colour(melanins):
     eumelanin, pheomelanin = melanins
-    sigma = (eumelanin * np.array(pbr.EUMELANIN_SIGMA_A)
-             + pheomelanin * np.array(pbr.PHEOMELANIN_SIGMA_A))
+    sigma = (eumelanin * np.array(pigment.EUMELANIN_SIGMA_A)
+             + pheomelanin * np.array(pigment.PHEOMELANIN_SIGMA_A))
     linear = np.exp(-np.sqrt(sigma) * _DENOMINATOR)  # eq. 9 turned round
     assert linear.min() >= 2e-4 * (1 - 1e-9)  # inside what the mapping keeps
-    got = pbr.melanin_from_color(pbr.linear_to_srgb(linear))
-    np.testing.assert_allclose(got / pbr.MELANIN_SCALE, [eumelanin, pheomelanin], atol=2e-3)
+    got = pigment.melanin_from_color(pigment.linear_to_srgb(linear))
+    np.testing.assert_allclose(got / pigment.MELANIN_SCALE, [eumelanin, pheomelanin], atol=2e-3)
 
 
 def test_melanin_is_non_negative_darker_for_darker_hair_and_overridden():
     colors = np.array([[0.9, 0.8, 0.6], [0.48, 0.29, 0.17], [0.1, 0.08, 0.07], [0.0, 0.5, 1.0]])
-    melanin = pbr.melanin_from_color(colors)
+    melanin = pigment.melanin_from_color(colors)
     assert (melanin >= 0).all()
     assert melanin[0].sum() < melanin[1].sum() < melanin[2].sum()
-    over = pbr.melanin_from_color(colors[1], melanin=4.0)
+    over = pigment.melanin_from_color(colors[1], melanin=4.0)
     assert over.sum() == pytest.approx(4.0)
     assert over[1] / over.sum() == pytest.approx(melanin[1, 1] / melanin[1].sum())
 
@@ -170,7 +171,7 @@ def test_melanin_is_non_negative_darker_for_darker_hair_and_overridden():
 @pytest.mark.parametrize("value", [-1.0, float("nan"), float("inf"), "1", True])
 def test_bad_melanin_is_refused(value):
     with pytest.raises(ValueError, match="melanin must be a number >= 0"):
-        pbr.check_melanin(value)
+        pigment.check_melanin(value)
 
 
 # ---------------------------------------------------------------- variants

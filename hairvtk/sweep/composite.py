@@ -568,12 +568,12 @@ def finish_linear(rgba, look) -> np.ndarray:
     (h, w, 3) ndarray of uint8
         The picture in sRGB (NaN as black).
     """
-    from ..view import pbr
+    from ..view import melanin
 
-    background = pbr.srgb_to_linear(look.background)
+    background = melanin.srgb_to_linear(look.background)
     alpha = np.clip(rgba[..., 3:4], 0.0, 1.0)
     linear = np.nan_to_num(rgba[..., :3] + (1.0 - alpha) * background[None, None, :], nan=0.0)
-    return np.clip(np.rint(pbr.linear_to_srgb(linear) * 255.0), 0, 255).astype(np.uint8)
+    return np.clip(np.rint(melanin.linear_to_srgb(linear) * 255.0), 0, 255).astype(np.uint8)
 
 
 def render_groom_samples(recipe: GroomRecipe, *, client, spp: int = 64, n_tasks: int | None = None,
@@ -603,9 +603,10 @@ def render_groom_samples(recipe: GroomRecipe, *, client, spp: int = 64, n_tasks:
     from ..mesh.camera import check_window_size
     from ..view import pbr
     from ..view.look import as_look
+    from ..view.melanin import check_melanin
     from .farm import FrameJob, _cluster_threads
 
-    spp, melanin = pbr.check_spp(spp), pbr.check_melanin(melanin)
+    spp, melanin = pbr.check_spp(spp), check_melanin(melanin)
     variant = pbr.check_variant(variant)
     look = as_look(look)
     window_size = check_window_size(window_size)

@@ -540,6 +540,7 @@ def make_job(rest, *, engine="vtk", window_size=(640, 480), look=None, camera=No
     """
     from ..view import pbr
     from ..view.look import as_look
+    from ..view.melanin import check_melanin
     from ..view.scene import Scene
 
     engine = pbr.check_engine(engine)
@@ -547,7 +548,7 @@ def make_job(rest, *, engine="vtk", window_size=(640, 480), look=None, camera=No
         lod = "full" if engine == "mitsuba" else "lines"
     if engine == "mitsuba":
         spp = pbr.check_spp(pbr.DEFAULT_SPP if spp is None else spp)
-        melanin, variant = pbr.check_melanin(melanin), pbr.check_variant(variant)
+        melanin, variant = check_melanin(melanin), pbr.check_variant(variant)
     elif spp is not None or melanin is not None or variant is not None:
         raise FarmError("spp, melanin and variant apply to engine 'mitsuba', not 'vtk'")
     look = as_look(look)

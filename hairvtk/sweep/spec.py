@@ -541,7 +541,7 @@ def _render(value, fail) -> dict:
     options = {**RENDER_DEFAULTS, **value}
     if options.get("engine", "vtk") != "vtk" or any(
             options.get(key) is not None for key in ("spp", "melanin", "variant")):
-        from ..view import pbr  # numpy only until a picture is made
+        from ..view import melanin, pbr  # numpy only until a picture is made
 
         try:
             pbr.check_engine(options.get("engine", "vtk"))
@@ -550,7 +550,7 @@ def _render(value, fail) -> dict:
                              is not None)
                 raise ValueError(f"{given} applies to engine 'mitsuba', not 'vtk'")
             pbr.check_spp(options.get("spp", pbr.DEFAULT_SPP))
-            pbr.check_melanin(options.get("melanin"))
+            melanin.check_melanin(options.get("melanin"))
             pbr.check_variant(options.get("variant"))
             pbr.require()
         except ValueError as error:

@@ -141,7 +141,8 @@ def render(groom, filename=None, *, window_size=(1024, 768), color_by=None, wire
     ((120, 160, 3), dtype('uint8'))
     """
     from ..io import check_output_path
-    from .pbr import check_engine, check_melanin, check_spp, check_variant
+    from .melanin import check_melanin
+    from .pbr import check_engine, check_spp, check_variant
 
     if filename is not None:  # before any work (a file is read after every check)
         filename = check_output_path(filename, suffixes={".png"}, name="filename")

@@ -575,7 +575,8 @@ def make_figures(outdir, *, force: bool = False, only=None, window_size=(1024, 7
     from .._version import __version__
     from .camera import check_camera
     from .look import as_look
-    from .pbr import check_engine, check_melanin, check_spp, check_variant
+    from .melanin import check_melanin
+    from .pbr import check_engine, check_spp, check_variant
 
     view = {"look": as_look(look), "camera": check_camera(camera)}
     if check_engine(engine) == "mitsuba":
