@@ -240,13 +240,7 @@ def test_the_groom_layer_reads_no_mesh_file_and_attaches_nothing_itself():
 #: Most lines a module of hairvtk may have (``wc -l``).
 MAX_LINES = 700
 #: Modules over :data:`MAX_LINES`, each with its reason (the list only shrinks).
-LONG_MODULES: dict[str, str] = {
-    # issue 32: their numpydoc sections (Parameters, Returns) took them over; each is to be
-    # split along its sections (look: colours / own colours / occlusion; web: the page /
-    # its picture stream; lod: planning / building; pbr: options / melanin / scene files;
-    # scene: controls / the scene), a move of code the docstring branch left alone
-    "view/scene.py": "numpydoc sections (issue 32); to split once the speed fix there lands",
-}
+LONG_MODULES: dict[str, str] = {}
 
 
 def test_no_module_is_over_the_line_limit():

@@ -26,7 +26,7 @@ import time
 
 import numpy as np
 
-from .scene import GRAVITY_RANGE, WIND_RANGE
+from .controls import GRAVITY_RANGE, WIND_RANGE
 
 #: Name of the moving hair's actor.
 PLAYER_ACTOR = "hair_playing"

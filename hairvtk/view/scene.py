@@ -10,7 +10,8 @@ front end changes a scene through one door, :meth:`Scene.set`: the window's slid
 values with :mod:`hairvtk.values` first), the player of hair that moves and its page, and the
 notebooks.
 
-A grown groom and a loaded one differ only in the controls they offer (:meth:`Scene.controls`):
+A grown groom and a loaded one differ only in the controls they offer (:meth:`Scene.controls`,
+each a :class:`~hairvtk.view.controls.Control`):
 the paper's sliders, messy/combed and the base regrow a grown groom (its ``HairParams``); the
 modifier sliders (clump, curl, cut, and any modifier of a grown groom's own stack) apply to
 every groom, a loaded one too (:func:`hairvtk.groom.modifiers.modify` on its curves). Hair that
@@ -28,16 +29,9 @@ import numpy as np
 from .._checks import check_bool, check_choice, check_float, check_int
 from ..mesh.camera import check_window_size
 from ..mesh.lod import LODS
+from .controls import GRAVITY_RANGE, MAX_NAME, PARAM_SLIDERS, WIND_RANGE, Control, ControlError
 from .options import COLOR_BY, DEFAULT_WINDOW
 
-#: The paper's sliders (its Figure 17), in its order: name, range, integer?
-PARAM_SLIDERS = (
-    ("rest_angle_range", (0.0, 120.0), False),
-    ("parts", (1, 30), True),
-    ("length_range", (1.0, 120.0), False),
-    ("strands_per_cluster", (1, 200), True),
-    ("clusters", (1, 400), True),
-)
 #: Modifiers every groom gets a slider for (their main parameter, as in
 #: :data:`hairvtk.groom.modifiers.SLIDERS`), at the value that changes nothing.
 VIEW_STACK = (("clump", "tightness", 0.0), ("curl", "radius", 0.0), ("cut", "fraction", 1.0))
@@ -46,50 +40,6 @@ CURL_TURNS = 5.0
 #: Length the modifier sliders' ranges of lengths are made for (the paper's hair, about 200
 #: long): a loaded groom's ranges are scaled by its median strand length over this.
 REFERENCE_LENGTH = 200.0
-#: Range of a live simulation's wind sliders (length units / s^2) and of its gravity slider
-#: (times the gravity it started with).
-WIND_RANGE, GRAVITY_RANGE = (-3000.0, 3000.0), (0.0, 3.0)
-#: Longest control name a scene looks at (a browser can send anything).
-MAX_NAME = 64
-
-
-class ControlError(ValueError):
-    """A name that is not one of the scene's controls (the message names it)."""
-
-
-@dataclasses.dataclass(frozen=True)
-class Control:  # numpydoc ignore=PR02
-    """One control a scene offers.
-
-    Parameters
-    ----------
-    name, label : str
-        What :meth:`Scene.set` takes, and what a front end shows.
-    kind : {"slider", "toggle", "choice", "color", "clock"}, default: "slider"
-        ``"color"`` takes a colour's text; ``"clock"`` is a live simulation's time (forward only).
-    low, high : float, default: 0.0, 1.0
-        A slider's range (a limit too when ``bounded``).
-    integer : bool, default: False
-    choices : tuple of str, default: ()
-        A ``"choice"``'s values.
-    group : {"view", "params", "modifier", "motion"}, default: "view"
-        ``"params"`` regrows the paper's hair, ``"modifier"`` sets the stack, ``"motion"``.
-    main : bool, default: True
-        A modifier's main parameter (the window shows those only).
-    bounded : bool, default: False
-        Values outside ``low``-``high`` are refused.
-    """
-
-    name: str
-    label: str
-    kind: str = "slider"
-    low: float = 0.0
-    high: float = 1.0
-    integer: bool = False
-    choices: tuple = ()
-    group: str = "view"
-    main: bool = True
-    bounded: bool = False
 
 
 def preset_sizes() -> dict:
