@@ -5,7 +5,7 @@ import pytest
 from scipy.spatial import cKDTree
 
 from hairvtk import HairParams, grow
-from hairvtk.groom import roots
+from hairvtk.groom import roots, voronoi
 from hairvtk.groom.shapes import plane_shape, sphere_shape, torus_shape
 
 
@@ -15,8 +15,8 @@ def test_every_root_is_in_its_own_centres_cell(shape):
     rng = np.random.default_rng(1)
     clusters, per = 30, 12  # 30 is not a square: the plane takes the Voronoi rule too
     sample = roots._plane_sampler(shape) if shape.kind == "plane" else roots._nurbs_sampler(shape)
-    points, normals, uv, centers = roots.voronoi_roots(sample, clusters, per, rng,
-                                                       return_centers=True)
+    points, normals, uv, centers = voronoi.voronoi_roots(sample, clusters, per, rng,
+                                                         return_centers=True)
     assert points.shape == (clusters * per, 3) and uv.shape == (clusters * per, 2)
     _, owner = cKDTree(centers).query(points)
     np.testing.assert_array_equal(owner, np.repeat(np.arange(clusters), per))
@@ -31,8 +31,8 @@ def test_cells_cover_the_sphere_without_gaps_and_have_near_equal_areas():
     assert distance.max() < 3 * spacing  # no bare patch
     sample = roots._nurbs_sampler(groom.shape)
     spreads = []
-    for steps in (0, roots.LLOYD_STEPS):  # relaxed (blue-noise) centres: near-equal cells
-        centers = roots.relaxed_centers(sample, 100, np.random.default_rng(4), steps=steps)
+    for steps in (0, voronoi.LLOYD_STEPS):  # relaxed (blue-noise) centres: near-equal cells
+        centers = voronoi.relaxed_centers(sample, 100, np.random.default_rng(4), steps=steps)
         area = np.bincount(cKDTree(centers).query(probe)[1], minlength=100) / len(probe)
         spreads.append(area.std() / area.mean())
     assert spreads[1] < 0.7 * spreads[0]
