@@ -11,7 +11,8 @@ returns an :class:`Animation` whose frame 0 is the groom; the children of an
 ``interpolate`` modifier follow their guides, and the modifiers after it run
 on every frame. The model and its references are in :mod:`.solver`; the
 evenly spaced chains it steps, and how the guides' own points follow them, in
-:mod:`.follow`; collisions with the base in :mod:`.colliders`; wind in
+:mod:`.follow`; what is stepped and how each frame's groom is made from it (the
+:class:`Rig`) in :mod:`.rig`; collisions with the base in :mod:`.colliders`; wind in
 :mod:`.wind`. Self-collision is not modelled.
 """
 
@@ -20,7 +21,6 @@ from .animation import (
     METERS_PER_UNIT,
     STIFFNESS,
     Animation,
-    Rig,
     Simulation,
     auto_substeps,
     check_settings,
@@ -37,6 +37,7 @@ from .colliders import (
     TorusCollider,
     collider_for,
 )
+from .rig import Rig
 from .solver import Chains
 from .wind import Wind
 
