@@ -35,6 +35,10 @@ NEAREST = 8
 #: Triangles (by centroid) first tried for each ``(u, v)`` of :func:`locate_uv`; the queries
 #: none of them holds are tried again among eight times as many.
 UV_NEAREST = 4
+#: Cells a triangle in the grid :func:`locate_uv` first looks a ``(u, v)`` up in (at most
+#: ``MAX_SIDE`` a side), and the most triangles a cell may list (more: that grid is not used,
+#: the search alone is).
+CELLS_PER_TRIANGLE, MAX_SIDE, CELL_WIDTH = 16, 2048, 32
 #: Barycentric coordinates this far below 0 still count as inside a triangle (round-off on edges).
 INSIDE = 1e-9
 
@@ -278,16 +282,20 @@ def locate_uv(uv, faces, queries, *, points=None, near=None):
     faces = np.asarray(faces, dtype=np.int64)
     queries = np.asarray(queries, dtype=float).reshape(-1, 2)
     corners = uv[faces]  # (m, 3, 2)
-    tree = cKDTree(corners.mean(axis=1))
     n = len(queries)
     triangle = np.full(n, -1, np.int64)
     weights = np.zeros((n, 3))
     best = np.full(n, -np.inf)  # the smallest weight of the best candidate (>= 0 inside)
-    todo = np.arange(n)
-    k = min(UV_NEAREST, len(faces))
     vertices = None if points is None or near is None else np.asarray(points, float)
     near = None if vertices is None else np.asarray(near, float)
     frames = _uv_frames(corners)
+    # the queries one triangle alone holds, found at once; the search below for the others
+    held, held_weights, held_low = _held_once(frames, corners, queries)
+    once = held >= 0
+    triangle[once], weights[once], best[once] = held[once], held_weights[once], held_low[once]
+    todo = np.flatnonzero(~once)
+    k = min(UV_NEAREST, len(faces))
+    tree = cKDTree(corners.mean(axis=1)) if todo.size and len(faces) else None
     while todo.size and len(faces):  # rounds of wider searches for the queries not found
         _, index = tree.query(queries[todo], k=k)
         index = index.reshape(len(todo), k)
@@ -323,6 +331,77 @@ def locate_uv(uv, faces, queries, *, points=None, near=None):
     weights = np.where(outside[:, None], clipped / np.maximum(clipped.sum(1, keepdims=True),
                                                              1e-300), weights)
     return triangle, weights
+
+
+def _held_once(frames, corners, queries):
+    """The triangle that alone holds each query (``-1``: none or several), found through cells.
+
+    A grid of about :data:`CELLS_PER_TRIANGLE` square-ish cells a triangle over the UV box lists
+    the triangles whose box (padded well past :data:`INSIDE`) meets each cell; a query is tried
+    against its cell's triangles only, as :func:`locate_uv`'s search would weigh them
+    (:func:`_barycentric_frames`). Every triangle that could hold a query is among them, so
+    where exactly one holds it, it is the triangle the search finds, with the same weights.
+    Nothing is found (all ``-1``) where a cell would list more than :data:`CELL_WIDTH`.
+
+    Returns
+    -------
+    triangle : (n,) int64 ndarray
+    weights : (n, 3) float64 ndarray
+    low : (n,) float64 ndarray
+        The smallest of the weights.
+    """
+    n, m = len(queries), len(corners)
+    triangle, weights, low = np.full(n, -1, np.int64), np.zeros((n, 3)), np.full(n, -np.inf)
+    if n == 0 or m == 0:
+        return triangle, weights, low
+    box_low, box_high = corners.min(axis=1), corners.max(axis=1)  # (m, 2) each
+    finite = np.all(np.isfinite(box_low) & np.isfinite(box_high), axis=1)
+    if not finite.any():
+        return triangle, weights, low
+    origin = box_low[finite].min(axis=0)
+    span = np.maximum(box_high[finite].max(axis=0) - origin, 1e-300)
+    side = max(1, min(MAX_SIDE, int(np.ceil(np.sqrt(CELLS_PER_TRIANGLE * m)))))
+    cell = span / side
+    pad = 1e-6 * (box_high - box_low).max(axis=1, keepdims=True) + 1e-12 * span.max()
+
+    def index(at):  # (., 2) UV -> cell row and column, clipped into the grid
+        at = np.where(np.isfinite(at), (at - origin) / cell, 0.0)
+        return np.clip(np.floor(at), 0, side - 1).astype(np.int64)
+
+    first, last = index(box_low - pad), index(box_high + pad)
+    first[~finite], last[~finite] = 0, -1  # a triangle with a NaN corner: in no cell
+    wide = last - first + 1
+    count = wide[:, 0] * wide[:, 1]
+    if int(count.sum()) > CELL_WIDTH * max(m, side * side):
+        return triangle, weights, low
+    owner = np.repeat(np.arange(m), count)
+    local = np.arange(owner.size) - np.repeat(np.cumsum(count) - count, count)
+    cells = ((first[owner, 0] + local // wide[owner, 1]) * side
+             + first[owner, 1] + local % wide[owner, 1])
+    listed = owner[np.argsort(cells, kind="stable")]
+    per_cell = np.bincount(cells, minlength=side * side)
+    width = int(per_cell.max(initial=0))
+    if width == 0 or width > CELL_WIDTH:
+        return triangle, weights, low
+    start = np.cumsum(per_cell) - per_cell
+    at = index(queries)
+    home = at[:, 0] * side + at[:, 1]
+    listed_here, start_here = per_cell[home], start[home]
+    holders = np.zeros(n, np.int64)
+    for slot in range(width):  # over a cell's triangles, the queries of every cell at once
+        rows = np.flatnonzero(listed_here > slot)
+        candidate = listed[start_here[rows] + slot]
+        alpha, beta, gamma = _barycentric_frames(frames, candidate[:, None], queries[rows])
+        alpha, beta, gamma = alpha[:, 0], beta[:, 0], gamma[:, 0]
+        lows = np.minimum(np.minimum(alpha, beta), gamma)
+        inside = lows >= -INSIDE
+        holders[rows] += inside
+        rows, inside = rows[inside], np.flatnonzero(inside)
+        triangle[rows] = candidate[inside]
+        weights[rows] = np.column_stack([alpha[inside], beta[inside], gamma[inside]])
+        low[rows] = lows[inside]
+    triangle[holders != 1] = -1
+    return triangle, weights, low
 
 
 def _uv_frames(corners):
@@ -486,51 +565,46 @@ def _split(faces, n_vertices, host, weights):
     Every point left to insert keeps its barycentric weights in the triangle that now holds
     it: splitting triangle ``(a, b, c)`` at ``q`` makes children that put ``q`` in place of
     ``a``, ``b`` or ``c``; a point ``l`` goes to the child ``j`` of the smallest ``l_j / q_j``,
-    where its weights are ``l - t q`` with ``t = l_j / q_j`` in place of ``j``.
+    where its weights are ``l - t q`` with ``t = l_j / q_j`` in place of ``j``. The points
+    still to insert are kept packed (their ids, triangles and weights side by side, in id
+    order), so a round filters them rather than gathering and scattering.
     """
     n_new = len(host)
     out = np.empty((len(faces) + 2 * n_new, 3), dtype=np.int64)
     out[:len(faces)] = faces
     m = len(faces)
-    lam = np.array(weights, dtype=float).reshape(-1, 3)
-    current = np.asarray(host, dtype=np.int64).copy()
-    vertex = n_vertices + np.arange(n_new)
-    pending = np.arange(n_new)
+    pending = np.arange(n_new)  # the points still to insert, in id order
+    current = np.array(host, dtype=np.int64).reshape(-1)  # the triangle holding each
+    lam = np.array(weights, dtype=float).reshape(-1, 3)  # its weights there
     first = np.full(len(out), -1, np.int64)
-    split = np.full(len(out), -1, np.int64)
+    split = np.empty(len(out), np.int64)
     while pending.size:  # rounds: one new vertex in each triangle that holds one
-        first[current[pending[::-1]]] = pending[::-1]  # the first pending point of each
-        now = np.sort(first[current[pending]])
-        now = now[np.concatenate([[True], now[1:] != now[:-1]])]
-        t = current[now]
-        first[t] = -1
-        q, v = lam[now], vertex[now]
-        a, b, c = out[t, 0].copy(), out[t, 1].copy(), out[t, 2].copy()
+        # the first pending point of each triangle (of repeated indices, the last write stays)
+        first[current[::-1]] = pending[::-1]
+        lead = first[current] == pending
+        t, q, v = current[lead], lam[lead], n_vertices + pending[lead]
         k = len(t)
-        out[t] = np.column_stack([v, b, c])
-        out[m:m + k] = np.column_stack([a, v, c])
-        out[m + k:m + 2 * k] = np.column_stack([a, b, v])
-        children = np.stack([t, m + np.arange(k), m + k + np.arange(k)], axis=1)
+        corners = out[t]
+        out[t, 0] = v  # (v, b, c)
+        out[m:m + k] = corners
+        out[m:m + k, 1] = v  # (a, v, c)
+        out[m + k:m + 2 * k] = corners
+        out[m + k:m + 2 * k, 2] = v  # (a, b, v)
+        rest = ~lead
+        pending, current, lam = pending[rest], current[rest], lam[rest]
+        if pending.size:  # every triangle holding one was split: into the child holding it
+            split[t] = np.arange(k)
+            which = split[current]
+            qm = q[which]
+            ratio = np.full_like(lam, np.inf)
+            np.divide(lam, qm, out=ratio, where=qm > 0)
+            r0, r1, r2 = ratio.T
+            j = np.where(r0 <= r1, np.where(r0 <= r2, 0, 2), np.where(r1 <= r2, 1, 2))[:, None]
+            step = np.take_along_axis(ratio, j, axis=1)
+            qm *= step
+            lam -= qm
+            np.put_along_axis(lam, j, step, axis=1)
+            j = j[:, 0]
+            current = np.where(j == 0, t[which], m + (j - 1) * k + which)
         m += 2 * k
-        done = np.zeros(n_new, bool)
-        done[now] = True
-        pending = pending[~done[pending]]
-        # the points left in a split triangle: into the child that holds them
-        split[t] = np.arange(k)
-        which = split[current[pending]]
-        split[t] = -1
-        moved, which = pending[which >= 0], which[which >= 0]
-        if moved.size:
-            qm, lm = q[which], lam[moved]
-            with np.errstate(divide="ignore", invalid="ignore"):
-                ratio = np.where(qm > 0, lm / np.where(qm > 0, qm, 1.0), np.inf)
-            j = np.where(ratio[:, 0] <= ratio[:, 1],
-                         np.where(ratio[:, 0] <= ratio[:, 2], 0, 2),
-                         np.where(ratio[:, 1] <= ratio[:, 2], 1, 2))
-            rows = np.arange(len(moved))
-            step = ratio[rows, j]
-            lm = lm - step[:, None] * qm
-            lm[rows, j] = step
-            lam[moved] = lm
-            current[moved] = children[which, j]
     return out[:m]
