@@ -544,9 +544,11 @@ def mesh_through_roots(shape, roots, root_uv, *, tolerance: float):
     off = (host >= 0) & (np.linalg.norm(at - roots, axis=1) > tolerance)
     # one vertex for roots at the same (u, v) (the first one's position)
     rows = np.flatnonzero(off)
-    order = np.lexsort((root_uv[rows, 1], root_uv[rows, 0]))  # sorted by (u, v)
-    same = np.all(np.diff(root_uv[rows[order]], axis=0) == 0, axis=1)
-    rows = rows[np.sort(order[np.concatenate([[True], ~same])[:len(rows)]])]
+    u = np.sort(root_uv[rows, 0])
+    if np.any(u[1:] == u[:-1]):  # some share a u (else no two share a (u, v))
+        order = np.lexsort((root_uv[rows, 1], root_uv[rows, 0]))  # sorted by (u, v)
+        same = np.all(np.diff(root_uv[rows[order]], axis=0) == 0, axis=1)
+        rows = rows[np.sort(order[np.concatenate([[True], ~same])[:len(rows)]])]
     new_normals = np.einsum("nk,nkd->nd", weights[rows], normals[faces[host[rows]]])
     new_normals /= np.maximum(np.linalg.norm(new_normals, axis=1, keepdims=True), 1e-300)
     faces = _split(faces, len(points), host[rows], weights[rows])
@@ -596,8 +598,11 @@ def _split(faces, n_vertices, host, weights):
             split[t] = np.arange(k)
             which = split[current]
             qm = q[which]
-            ratio = np.full_like(lam, np.inf)
-            np.divide(lam, qm, out=ratio, where=qm > 0)
+            if qm.min() > 0:  # (a point on an edge of its triangle has a 0)
+                ratio = lam / qm
+            else:
+                ratio = np.full_like(lam, np.inf)
+                np.divide(lam, qm, out=ratio, where=qm > 0)
             r0, r1, r2 = ratio.T
             j = np.where(r0 <= r1, np.where(r0 <= r2, 0, 2), np.where(r1 <= r2, 1, 2))[:, None]
             step = np.take_along_axis(ratio, j, axis=1)

@@ -133,7 +133,21 @@ def _base_arrays(mesh, base):
 
 
 def with_base_mesh(mesh, base):
-    """``mesh`` and the ``base`` in one ``PolyData`` (point arrays kept: see the module text)."""
+    """``mesh`` and the ``base`` in one ``PolyData`` (point arrays kept: see the module text).
+
+    Parameters
+    ----------
+    mesh : pyvista.PolyData
+        The hair.
+    base : pyvista.PolyData
+        The base surface; its points get ``mesh``'s point arrays (ids and
+        ``s`` -1, others 0).
+
+    Returns
+    -------
+    pyvista.PolyData
+        The hair's cells, then the base's, with ``mesh``'s field data.
+    """
     import pyvista as pv
 
     from ..mesh import _vtk as vtk
@@ -160,6 +174,20 @@ def write_gltf(mesh, path, *, base=None) -> Path:
 
     VTK's writer makes the file (one glTF mesh per block: the hair, then the
     base); its JSON is then given :data:`GLTF_MATERIALS`, one per mesh.
+
+    Parameters
+    ----------
+    mesh : pyvista.PolyData
+        The hair.
+    path : str or Path
+        A ``.gltf`` file.
+    base : pyvista.PolyData, optional
+        The base surface, a second glTF mesh.
+
+    Returns
+    -------
+    Path
+        ``path``.
     """
     from ..mesh import _vtk as vtk
 
@@ -253,6 +281,20 @@ def write_ply(mesh, path, *, base=None) -> Path:
 
     Vertex properties ``x y z nx ny nz u v`` (float), ``strand_id cluster_id``
     (int), ``s`` (float); faces as ``vertex_indices`` lists (quads for strands).
+
+    Parameters
+    ----------
+    mesh : pyvista.PolyData
+        The hair's surface (its ``Normals``, ``TCoords``, ids and ``s`` point arrays).
+    path : str or Path
+        A ``.ply`` file.
+    base : pyvista.PolyData, optional
+        The base surface, appended (ids and ``s`` -1).
+
+    Returns
+    -------
+    Path
+        ``path``.
     """
     path = check_output_path(path, suffixes={".ply"})
     arrays, faces = _surface_arrays(mesh, base)
@@ -282,12 +324,45 @@ def write_ply(mesh, path, *, base=None) -> Path:
 
 
 def obj_decimals(radius: float) -> int:
-    """Decimals for OBJ positions: a thousandth of ``radius`` (3 for radius 1)."""
+    """Decimals for OBJ positions: a thousandth of ``radius`` (3 for radius 1).
+
+    Parameters
+    ----------
+    radius : float
+        The thinnest strand's radius.
+
+    Returns
+    -------
+    int
+        Between 0 and 9.
+
+    Examples
+    --------
+    >>> obj_decimals(1.0), obj_decimals(0.05)
+    (3, 5)
+    """
     return int(min(9, max(0, math.ceil(-math.log10(1e-3 * max(radius, 1e-12)) - 1e-9))))
 
 
 def write_obj(mesh, path, *, base=None, decimals: int = 3) -> Path:
-    """Wavefront OBJ: ``v`` to ``decimals`` places, ``vn``/``vt`` to 4, faces ``f v/vt/vn``."""
+    """Wavefront OBJ: ``v`` to ``decimals`` places, ``vn``/``vt`` to 4, faces ``f v/vt/vn``.
+
+    Parameters
+    ----------
+    mesh : pyvista.PolyData
+        The hair's surface (its ``Normals`` and ``TCoords`` point arrays).
+    path : str or Path
+        A ``.obj`` file, written atomically.
+    base : pyvista.PolyData, optional
+        The base surface, appended.
+    decimals : int, default: 3
+        Places of the positions (:func:`obj_decimals`).
+
+    Returns
+    -------
+    Path
+        ``path``.
+    """
     path = check_output_path(path, suffixes={".obj"})
     arrays, faces = _surface_arrays(mesh, base)
     with _atomic_target(path) as target, open(target, "wb") as handle:

@@ -76,6 +76,24 @@ def read_usd_curves(path, *, max_memory=None, samples_per_segment: int = 4,
     or exhaust memory on a damaged ``.usdc`` file (seen here: SIGSEGV and
     terabyte ``madvise`` calls on flipped bytes), and that must not take the
     caller with it. Any failure comes back as one :class:`HairFormatError` line.
+
+    Parameters
+    ----------
+    path : str or Path
+        A USD stage (``.usd``, ``.usda``, ``.usdc``).
+    max_memory : float, optional
+        Bytes the arrays read may take (:func:`hairvtk.io.arrays.read_limit`:
+        by default half the available memory).
+    samples_per_segment : int, default: 4
+        Points per segment of a cubic curve.
+    isolate : bool, default: True
+        Read in a child process (``False``: in this one).
+
+    Returns
+    -------
+    HairArrays
+        The curves' points, counts and radius, their curve attributes and the
+        stage's metadata.
     """
     from .arrays import read_limit
     from .sandbox import read_isolated
@@ -302,13 +320,34 @@ def _widths_per_vertex(radius, interpolation, counts, kind, basis, wrap, path, w
 
 
 class _Varying:
-    """Cubic curves' ``varying`` widths: one per segment boundary, linear within a segment."""
+    """Cubic curves' ``varying`` widths: one per segment boundary, linear within a segment.
+
+    Parameters
+    ----------
+    values : (n_values,) ndarray
+        One per segment boundary of each curve, curve after curve.
+    n_segments : (n_curves,) ndarray of int
+        Each curve's segments.
+    periodic : bool
+        Closed curves (``n_segments`` values each, not ``n_segments + 1``).
+    """
 
     def __init__(self, values, n_segments, periodic):
         self.values, self.n_segments, self.periodic = values, n_segments, periodic
 
     def at_samples(self, m: int) -> np.ndarray:
-        """The values at :func:`evaluate_cubic`'s ``m * n_segments + 1`` samples per curve."""
+        """The values at :func:`evaluate_cubic`'s ``m * n_segments + 1`` samples per curve.
+
+        Parameters
+        ----------
+        m : int
+            Samples per segment.
+
+        Returns
+        -------
+        (n_samples,) ndarray
+            Linear within each segment, curve after curve.
+        """
         return varying_at_samples(self.values, self.n_segments, m, periodic=self.periodic)
 
 
@@ -442,6 +481,16 @@ def check_compliance(path) -> list[str]:
 
     Runs every registered validator that applies to a plain layer (the
     ``usdz`` package rules are left out: the stage is not a package).
+
+    Parameters
+    ----------
+    path : str or Path
+        The stage.
+
+    Returns
+    -------
+    list of str
+        ``"NAME: MESSAGE"``, one for each error or warning.
     """
     require_pxr()
     from pxr import Usd, UsdValidation

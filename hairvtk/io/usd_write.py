@@ -72,6 +72,8 @@ def write_usd(path, points, counts, *, radius, up_axis: str, meters_per_unit: fl
         More curve attributes: ``root_uv``, ``guide``, ``closest_guides``,
         ``guide_weights`` (:func:`hairvtk.io.pipeline.groom_attributes`), and
         any other numbers one per curve, written as ``uniform`` primvars.
+    comment : str, default: ""
+        The layer's comment.
     color : (3,) or (n_points, 3) array_like, optional
         RGB in [0, 1]: ``groom_color`` (vertex) and the ``displayColor``
         primvar, ``constant`` when one colour, ``uniform`` when each curve has
@@ -460,6 +462,17 @@ def write_groom_usd(groom, path) -> Path:
 
     :func:`write_groom_stage` of :func:`hairvtk.io.pipeline.groom_attributes`: linear curves
     on the centrelines, the base a ``Mesh`` through the roots.
+
+    Parameters
+    ----------
+    groom : hairvtk.Groom
+    path : str or Path
+        ``.usda`` (text), ``.usdc`` or ``.usd`` (crate), written atomically.
+
+    Returns
+    -------
+    Path
+        ``path``.
     """
     from .._version import __version__
     from .pipeline import groom_attributes
