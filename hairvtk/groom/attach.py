@@ -36,9 +36,9 @@ NEAREST = 8
 #: none of them holds are tried again among eight times as many.
 UV_NEAREST = 4
 #: Cells a triangle in the grid :func:`locate_uv` first looks a ``(u, v)`` up in (at most
-#: ``MAX_SIDE`` a side), and the most triangles a cell may list (more: that grid is not used,
-#: the search alone is).
-CELLS_PER_TRIANGLE, MAX_SIDE, CELL_WIDTH = 16, 2048, 32
+#: ``MAX_SIDE`` a side), and the most triangles a cell may list, and list on average (more:
+#: that grid is not used, the search alone is).
+CELLS_PER_TRIANGLE, MAX_SIDE, CELL_WIDTH, CELL_LISTINGS = 16, 1024, 32, 4
 #: Barycentric coordinates this far below 0 still count as inside a triangle (round-off on edges).
 INSIDE = 1e-9
 
@@ -341,7 +341,8 @@ def _held_once(frames, corners, queries):
     against its cell's triangles only, as :func:`locate_uv`'s search would weigh them
     (:func:`_barycentric_frames`). Every triangle that could hold a query is among them, so
     where exactly one holds it, it is the triangle the search finds, with the same weights.
-    Nothing is found (all ``-1``) where a cell would list more than :data:`CELL_WIDTH`.
+    Nothing is found (all ``-1``) where a cell would list more than :data:`CELL_WIDTH`, or the
+    cells :data:`CELL_LISTINGS` on average.
 
     Returns
     -------
@@ -372,7 +373,7 @@ def _held_once(frames, corners, queries):
     first[~finite], last[~finite] = 0, -1  # a triangle with a NaN corner: in no cell
     wide = last - first + 1
     count = wide[:, 0] * wide[:, 1]
-    if int(count.sum()) > CELL_WIDTH * max(m, side * side):
+    if int(count.sum()) > CELL_LISTINGS * side * side:  # long slivers: the search alone
         return triangle, weights, low
     owner = np.repeat(np.arange(m), count)
     local = np.arange(owner.size) - np.repeat(np.cumsum(count) - count, count)
