@@ -12,7 +12,9 @@ run: usd-core's ``BasisCurves`` with its ``Vt`` arrays, alembic3d's
 ``OCurves`` with Imath arrays, and for ``.blend`` a fresh Blender process
 that loads the arrays and saves them with the plainest bpy calls (hairvtk's
 export starts one too). Target: at most 2x the floor plus 0.3 s. Taking
-turns, best of ``--rounds``.
+turns, best of ``--rounds``. Then where ``.usdc``'s time goes: the pipeline's
+values, what the base mesh through the roots adds, and
+``mesh_through_roots`` alone.
 
 OBJ:
 The preset's groom is grown once; then, in this process and taking turns,
@@ -269,8 +271,37 @@ def bench_curves(n_strands: int = 100_000, n_points: int = 32, rounds: int = 3,
                                "met": best["hairvtk"] <= target,
                                "bytes": {"hairvtk": ours.stat().st_size,
                                          "floor": theirs.stat().st_size}}
+    if "error" not in results[".usdc"]:
+        results[".usdc"]["parts"] = _save_parts(groom, rounds)
     return {"n_strands": groom.n_strands, "n_points": n_points, "base": base,
             "formats": results}
+
+
+def _save_parts(groom, rounds):
+    """Where ``Groom.save`` to ``.usdc`` spends its time: best of ``rounds``, taking turns.
+
+    ``values`` is :func:`hairvtk.io.pipeline.groom_attributes` without the base mesh, ``base``
+    what the base adds to it (:func:`hairvtk.groom.attach.mesh_through_roots` and the faces of
+    no area dropped), ``attach`` that function alone.
+    """
+    from hairvtk.groom.attach import mesh_through_roots
+    from hairvtk.io.pipeline import ROOT_TOLERANCE, groom_attributes, groom_size
+
+    root_uv = groom.strands.curve_data.get("root_uv")
+    tolerance = ROOT_TOLERANCE * groom_size(groom)
+    steps = {"values": lambda: groom_attributes(groom, base=False),
+             "with base": lambda: groom_attributes(groom),
+             "attach": lambda: mesh_through_roots(groom.shape, groom.roots, root_uv,
+                                                  tolerance=tolerance)}
+    times = {name: [] for name in steps}
+    for _ in range(rounds):
+        for name, step in steps.items():
+            start = time.perf_counter()
+            step()
+            times[name].append(time.perf_counter() - start)
+    best = {name: min(values) for name, values in times.items()}
+    return {"values": best["values"], "base": best["with base"] - best["values"],
+            "attach": best["attach"]}
 
 
 def markdown_curves(result: dict) -> list:
@@ -288,6 +319,11 @@ def markdown_curves(result: dict) -> list:
         lines.append(f"| `{suffix}` | {s['hairvtk']:.2f} | {s['floor']:.2f} | {r['ratio']:.1f}x | "
                      f"{r['target']:.2f} | {'yes' if r['met'] else '**no**'} | "
                      f"{r['bytes']['hairvtk'] / 1e6:.0f} |")
+    parts = result["formats"].get(".usdc", {}).get("parts")
+    if parts:
+        lines += ["", f"Of `.usdc`'s time: the values {parts['values']:.2f} s, the base mesh "
+                      f"{parts['base']:.2f} s more (`mesh_through_roots` alone "
+                      f"{parts['attach']:.2f} s)."]
     return lines
 
 
