@@ -116,9 +116,6 @@ DOCSTRINGS_TO_COMPLETE = [
     "groom/modifiers/shape.py",
     "groom/modifiers/stack.py",
     "groom/modifiers/state.py",
-    "io/meshes.py",
-    "io/usd.py",
-    "io/usd_write.py",
 ]
 # (By documented name, not numpydoc_validation_exclude_files: numpydoc 1.11 leaves the
 # docstrings of an excluded file unformatted.)
