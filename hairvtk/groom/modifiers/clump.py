@@ -7,13 +7,17 @@ import numpy as np
 from ..growth import tangent_frames
 from .pool import each_block
 from .schema import PER_STRAND, Modifier, Param, register, value_max
-from .state import keep_length, per_strand
+from .state import keep_length, per_strand, strand_random
 
 #: With ``shape="root"``, the pull rises from 0 at the root over this fraction of the strand.
 ROOT_RAMP = 0.1
 #: Bytes a strand clump takes over all strands: its draws, frames, offsets and the sparse
 #: mean's entries (float64), beside the guides' shapes.
 CLUMP_BYTES = 384
+#: Strands in one block of the clusters' sums: the sums are made a block at a time (in
+#: float64) and added in the groom's order, so they are the same when the groom is grown in
+#: chunks of any size (:mod:`hairvtk.groom.chunks`; its chunks are cut at these blocks).
+SUM_BLOCK = 4096
 
 
 def profile(shape: str, s):
@@ -76,11 +80,11 @@ class Clump(Modifier):
             moves towards its guide (at most ``tightness`` times the roots'
             extent and ``tip_spread``, twice over the profile's rise and fall).
         n_bytes : int
-            The guides' shapes (the mean of each cluster, twice while they are
-            stacked) and :data:`CLUMP_BYTES` a strand.
+            The guides' shapes (each cluster's sums in float64, and their means)
+            and :data:`CLUMP_BYTES` a strand.
         """
         clusters = min(sizes.clusters, sizes.n)
-        guides = 2 * 3 * clusters * sizes.m * sizes.itemsize
+        guides = 3 * clusters * sizes.m * (8 + sizes.itemsize)  # the sums, the means
         move = value_max(self.values["tightness"]) * (sizes.extent + value_max(
             self.values["tip_spread"]))
         return (sizes.replace(longest=sizes.longest + 2 * move),
@@ -101,31 +105,36 @@ class Clump(Modifier):
         State
             ``state``, changed.
         """
-        from scipy.sparse import csr_array
-
         n, m, dtype = state.n, state.m, state.dtype
         ids = state.curve_data.get("cluster_id")
         ids = np.full(n, -1, np.int64) if ids is None else np.asarray(ids, np.int64)
         stray_fraction = per_strand(state.values(self, "stray"), n)[:, 0]
-        stray = rng.random(n) < stray_fraction
+        stray = strand_random(rng, state)[:, 0] < stray_fraction
         member = (ids >= 0) & ~stray
-        n_clusters = int(ids.max()) + 1 if n and ids.max() >= 0 else 0
         tightness = per_strand(state.values(self, "tightness"), n)[:, 0]
         spread = per_strand(state.values(self, "tip_spread"), n)
         t1, t2 = tangent_frames(state.directions)
-        angle = rng.random((n, 1)) * 2 * np.pi
-        disc = spread * np.sqrt(rng.random((n, 1))) * (np.cos(angle) * t1 + np.sin(angle) * t2)
+        angle = strand_random(rng, state) * 2 * np.pi
+        disc = spread * np.sqrt(strand_random(rng, state)) * (np.cos(angle) * t1
+                                                                 + np.sin(angle) * t2)
+        memo = state.memo if state.memo is not None else {}
+        gather = memo.get(("clump-sums", state.memo_key))
+        if gather is not None:  # a chunk of the groom adds its sums, and is not pulled yet
+            cluster_sums(state, ids, member, into=gather)
+            return state
         if not member.any():
             return state
-        # the guides: the mean of each cluster's members (one sparse product a coordinate), as
-        # the mean root G(0) and the mean shape G(s) - G(0) of the points relative to their roots
-        rows = np.flatnonzero(member)
-        counts = np.bincount(ids[rows], minlength=n_clusters)
-        mean = csr_array(((1.0 / counts[ids[rows]]).astype(dtype), (ids[rows], rows)),
-                         shape=(n_clusters, n))
-        guide_shapes = np.stack([mean @ state.xyz[i] for i in range(3)])  # (3, clusters, m)
-        guide_roots = np.stack([np.bincount(ids[rows], state.roots[rows, i], n_clusters)
-                                for i in range(3)], axis=1) / np.maximum(counts, 1)[:, None]
+        sums = memo.get(("clump-means", state.memo_key))
+        if sums is None:
+            if state.span is not None and state.span[1] != n:
+                raise ValueError("clump: a chunk of the groom needs the whole groom's cluster "
+                                 "means (hairvtk.groom.chunks gathers them first)")
+            sums = cluster_sums(state, ids, member)
+        # the guides: the mean of each cluster's members, as the mean root G(0) and the mean
+        # shape G(s) - G(0) of the points relative to their roots
+        counts = sums["counts"]
+        guide_shapes = (sums["shapes"] / np.maximum(counts, 1)[:, None]).astype(dtype)
+        guide_roots = sums["roots"] / np.maximum(counts, 1)[:, None]
         # T - R = (G(s) - G(0)) + w(s) (G(0) - R + d): the target relative to the strand's root
         ids = np.maximum(ids, 0)
         towards = (guide_roots[ids] - state.roots + disc).T.astype(dtype)  # (3, n)
@@ -144,3 +153,60 @@ class Clump(Modifier):
                 xyz += step
         each_block(work, n, m)
         return state
+
+
+def cluster_sums(state, ids, member, *, into=None):
+    """The sums of each cluster's members: their shapes, roots and count, block by block.
+
+    Every block of :data:`SUM_BLOCK` strands of the groom (counted from strand
+    0 of the whole groom, ``state.span``) is summed in float64 on its own and
+    added to the running sums in the groom's order, so the sums of a groom
+    grown in chunks cut at the blocks are the very sums of the groom grown
+    whole.
+
+    Parameters
+    ----------
+    state : State
+        The strands (the whole groom, or a chunk starting at a block).
+    ids : (n,) int64 ndarray
+        The strands' clusters (``-1``: none).
+    member : (n,) bool ndarray
+        The strands that make their cluster's guide.
+    into : dict, optional
+        Running sums to add to (empty at first); a new dict without.
+
+    Returns
+    -------
+    dict
+        ``shapes`` ``(3, clusters, m)``, ``roots`` ``(clusters, 3)`` (float64) and
+        ``counts`` ``(clusters,)``, grown to the largest cluster seen.
+    """
+    from scipy.sparse import csr_array
+
+    sums = {} if into is None else into
+    start = 0 if state.span is None else state.span[0]
+    if start % SUM_BLOCK:
+        raise ValueError(f"clump: a chunk's sums must start at a block of {SUM_BLOCK} strands, "
+                         f"got strand {start}")
+    n, m = state.n, state.m
+    clusters = max(int(ids.max(initial=-1)) + 1, len(sums.get("counts", ())))
+    shapes = sums.get("shapes")
+    if shapes is None or shapes.shape[1] < clusters:
+        grown = np.zeros((3, clusters, m))
+        roots, counts = np.zeros((clusters, 3)), np.zeros(clusters, np.int64)
+        if shapes is not None:
+            grown[:, :shapes.shape[1]] = shapes
+            roots[:len(sums["roots"])], counts[:len(sums["counts"])] = sums["roots"], sums["counts"]
+        sums.update(shapes=grown, roots=roots, counts=counts)
+    for begin in range(0, n, SUM_BLOCK):  # over blocks of strands, in the groom's order
+        rows = begin + np.flatnonzero(member[begin:begin + SUM_BLOCK])
+        if not len(rows):
+            continue
+        ones = csr_array((np.ones(len(rows)), (ids[rows], rows - begin)),
+                         shape=(clusters, min(SUM_BLOCK, n - begin)))
+        block = slice(begin, begin + SUM_BLOCK)
+        for i in range(3):  # over the coordinates
+            sums["shapes"][i] += ones @ state.xyz[i, block].astype(float)
+            sums["roots"][:, i] += ones @ state.roots[block, i]
+        sums["counts"] += np.bincount(ids[rows], minlength=clusters)
+    return sums

@@ -16,6 +16,10 @@ MAX_ROUNDS = 200
 #: Bytes a child takes while its root is drawn and its guides found (the base's samples, the
 #: nearest guides' distances), float64, besides the plan kept (:meth:`Interpolate.memory`).
 ROOT_BYTES = 256
+#: The key of a stack's ``memo`` that asks for a chunk ``(start, stop)`` of the children
+#: (:mod:`hairvtk.groom.chunks`): the same children as the whole groom's strands
+#: ``start .. stop - 1``.
+CHUNK = "chunk"
 
 
 def frames(directions):
@@ -27,22 +31,37 @@ def frames(directions):
     return np.stack([t1, directions, t2], axis=1)
 
 
-def child_roots(shape, count, rng, density_map=None):
+def child_roots(shape, count, rng, density_map=None, *, chunk=None, kept=None):
     """``count`` roots ``(points, normals, uv)`` area-uniform on the base, thinned by a density map.
 
     Without a map, the draws are made first and the roots completed from them in blocks
     of :data:`~hairvtk.groom.modifiers.pool.BLOCK_POINTS` roots on the stack's threads:
-    the same roots as :func:`~hairvtk.groom.roots.sample_base`'s.
+    the same roots as :func:`~hairvtk.groom.roots.sample_base`'s. With ``chunk``
+    ``(start, stop)``, only those roots: the draws (or, with a map, the roots) of all
+    ``count`` are made once and kept in ``kept`` (a dict) for the next chunks.
     """
     from ..roots import base_sampler, sample_base
 
-    if density_map is None:
-        sampler = base_sampler(shape)
+    if chunk is not None:
+        if "draws" not in kept:
+            if density_map is None:
+                kept["sampler"] = base_sampler(shape)
+                kept["draws"] = kept["sampler"].draw(count, rng)
+            else:
+                kept["draws"] = child_roots(shape, count, rng, density_map)
+        start, stop = chunk
+        if density_map is not None:
+            return tuple(values[start:stop] for values in kept["draws"])
+        sampler, draws, count = kept["sampler"], kept["draws"], stop - start
+    elif density_map is None:
+        sampler, start = base_sampler(shape), 0
         draws = sampler.draw(count, rng)
+    if density_map is None:
         points, normals, uv = np.empty((count, 3)), np.empty((count, 3)), np.empty((count, 2))
 
         def work(block):  # one block of roots
-            points[block], normals[block], uv[block] = sampler.finish(sampler.take(draws, block))
+            rows = slice(start + block.start, start + block.stop)
+            points[block], normals[block], uv[block] = sampler.finish(sampler.take(draws, rows))
         each_block(work, count, 1)
         return points, normals, uv
     from ..density_map import read_density_map, sample_density
@@ -169,6 +188,15 @@ class Interpolate(Modifier):
         count, k = self.values["count"], min(self.values["neighbors"], state.n)
         if state.n == 0:
             raise ValueError("interpolate: there are no guides to interpolate")
+        chunk = None if state.memo is None else state.memo.get(CHUNK)
+        if chunk is not None:  # children start .. stop of the groom's count
+            if self.values["keep_guides"]:
+                raise ValueError("interpolate.keep_guides: the guides cannot be kept in a groom "
+                                 "grown in chunks, got True")
+            plan = self._plan(state, rng, count, k, chunk=chunk)
+            out = self._follow(state, chunk[1] - chunk[0], k, *plan)
+            out.span = (chunk[0], count)
+            return out
         key = ("interpolate", state.memo_key)
         if state.memo is not None and key in state.memo:  # an animation's frame: the same plan
             plan = state.memo[key]
@@ -179,10 +207,13 @@ class Interpolate(Modifier):
         roots, normals, uv, nearest, index, weights = plan
         return self._follow(state, count, k, roots, normals, uv, nearest, index, weights)
 
-    def _plan(self, state, rng, count, k):
+    def _plan(self, state, rng, count, k, chunk=None):
         """The children's roots, nearest guide, guides and weights (from the guides' roots only)."""
         density = None if state.params is None else state.params.density_map
-        roots, normals, uv = child_roots(state.shape, count, rng, density)
+        kept = None if chunk is None else state.memo.setdefault(
+            ("interpolate-roots", state.memo_key), {})
+        roots, normals, uv = child_roots(state.shape, count, rng, density, chunk=chunk, kept=kept)
+        count = len(roots)
         guide_roots = state.roots
         tree = cKDTree(guide_roots)
         group_key = self.values["guide_group"]

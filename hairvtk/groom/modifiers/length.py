@@ -6,7 +6,7 @@ import numpy as np
 
 from .pool import each_block
 from .schema import Modifier, Param, register
-from .state import dot, per_strand, resample
+from .state import dot, per_strand, resample, strand_random
 
 #: Points per span of the paper's centreline when a modifier needs points on the curve.
 POINTS_PER_SPAN = 4
@@ -51,7 +51,7 @@ class Cut(Modifier):
         n, m = state.n, state.m
         fraction = per_strand(state.values(self, "fraction"), n)[:, 0]
         spread = per_strand(state.values(self, "random"), n)[:, 0]
-        keep = fraction * (1.0 - spread * rng.random(n))
+        keep = fraction * (1.0 - spread * strand_random(rng, state)[:, 0])
 
         carried = list(state.point_data.values())  # colour, opacity: cut as the radius is
 

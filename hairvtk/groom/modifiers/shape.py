@@ -7,7 +7,7 @@ import numpy as np
 from ..growth import tangent_frames
 from .pool import each_block
 from .schema import PER_STRAND, Modifier, Param, register, value_max
-from .state import arc_lengths, dot, edge_lengths, smoothstep, tangents
+from .state import arc_lengths, dot, edge_lengths, smoothstep, strand_random, tangents
 
 #: Points per curl turn: the centreline through 16 points a turn (sharpened, see
 #: :func:`hairvtk.groom.modifiers.stack.sharpen`) keeps the helix's radius to 0.1 %.
@@ -174,7 +174,7 @@ class Curl(Modifier):
         radius = state.per_strand(self, "radius")
         frequency = state.per_strand(self, "frequency")
         start = state.per_strand(self, "start")
-        phase0 = (rng.random((n, 1)) * 2 * np.pi).astype(dtype)
+        phase0 = (strand_random(rng, state) * 2 * np.pi).astype(dtype)
         # the frames start from the root's t1, so neighbouring strands start their curls alike
         first = tangent_frames(state.directions)[0].T.astype(dtype)  # (3, n)
         angular = (2 * np.pi * frequency).astype(dtype)
@@ -294,6 +294,9 @@ class Frizz(Modifier):
             ``state``, changed.
         """
         n, m, dtype = state.n, state.m, state.dtype
+        if state.span is not None and state.span[1] != n:  # its kinks are drawn for all at once
+            raise ValueError("frizz: cannot be grown in chunks (its kinks are drawn for the "
+                             "whole groom); export the groom whole, without --chunk")
         amplitude = state.per_strand(self, "amplitude")
         shape = state.per_strand(self, "shape")
         frequency = state.per_strand(self, "frequency")

@@ -85,6 +85,38 @@ def state_bytes(sizes: Sizes) -> int:
     return sizes.n * (3 * 8 + sizes.curve_bytes) + points
 
 
+def strand_random(rng, state, columns: int = 1):
+    """Uniform draws ``(n, columns)`` for the state's strands, as the whole groom draws them.
+
+    The whole groom's ``rng.random((total, columns))`` cut to the rows of the
+    state's :attr:`State.span`: the generator (numpy's PCG64) is advanced past
+    the rows before and after, so a chunk of strands draws what the same
+    strands draw in the whole groom, and ``rng`` is left where the whole draw
+    leaves it.
+
+    Parameters
+    ----------
+    rng : numpy.random.Generator
+        A PCG64 generator (:func:`~hairvtk.groom.modifiers.modifier_rng`).
+    state : State
+        The strands (``state.span``: where they sit in the groom).
+    columns : int, default: 1
+        Draws a strand.
+
+    Returns
+    -------
+    (n, columns) float64 ndarray
+    """
+    n = state.n
+    start, total = (0, n) if state.span is None else state.span
+    if start:
+        rng.bit_generator.advance(start * columns)
+    out = rng.random((n, columns))
+    if total - start - n:
+        rng.bit_generator.advance((total - start - n) * columns)
+    return out
+
+
 class State:
     """The strands while a stack runs: every strand ``m`` points.
 
@@ -118,6 +150,9 @@ class State:
         self.point_data = {} if point_data is None else point_data
         #: What a modifier may keep between frames of an animation (``{key: value}``), or None.
         self.memo, self.memo_key = None, 0
+        #: ``(start, total)``: these strands are strands ``start ..`` of a groom of ``total``
+        #: grown in chunks (:mod:`hairvtk.groom.chunks`), or None for the whole groom.
+        self.span = None
 
     @classmethod
     def from_points(cls, points, radius, curve_data, *, dtype=float, **options) -> "State":

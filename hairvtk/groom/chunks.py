@@ -1,0 +1,217 @@
+"""A groom's children grown chunk by chunk: film-scale fur in bounded memory.
+
+A groom whose stack starts with ``interpolate`` is its guides' children.
+:func:`grow_chunks` grows them ``chunk`` at a time, each chunk a
+:class:`~hairvtk.Groom` of the children ``start .. stop - 1``, so what is held
+grows with the chunk, not with the groom. A chunk's children are the very
+children of the groom grown whole, bit for bit, whatever the chunk size:
+
+- every modifier draws its randomness per strand from the whole groom's
+  stream (:func:`~hairvtk.groom.modifiers.state.strand_random` advances the
+  generator past the other strands' draws); the children's roots are drawn
+  once for all of them and kept (16 bytes a child on a NURBS base);
+- a ``clump`` pulls towards each cluster's mean, which is the whole groom's:
+  before the chunks are grown, one pass over the groom (chunks cut at
+  :data:`~hairvtk.groom.modifiers.clump.SUM_BLOCK`) sums each cluster block
+  by block in the groom's order (:func:`~hairvtk.groom.modifiers.clump.cluster_sums`),
+  as the whole groom does;
+- ``frizz`` (its kinks are drawn for all strands at once) and
+  ``interpolate:keep_guides`` are refused in chunks.
+
+:func:`hairvtk.io.stream.write_chunked` writes the chunks to one ``.usdc`` or
+``.abc`` file as they are made (``hairvtk export ... --chunk N``).
+"""
+
+from __future__ import annotations
+
+from .memory import Step, check_steps
+from .model import Groom
+
+__all__ = ["DRAW_BYTES", "chunk_memory", "chunk_spans", "grow_chunks"]
+
+#: Bytes a child's root draws take, kept for all children while the chunks are grown (a
+#: NURBS base: two float64; a mesh base: a triangle and two float64; with a density map:
+#: the roots themselves, 64).
+DRAW_BYTES = 64
+
+
+def _stack(params):
+    """The stack's modifiers, checked for chunks: ``(modifiers, count)``."""
+    from .modifiers import Modifier
+
+    stack = [Modifier.from_dict(m, name=f"modifiers[{i}]")
+             for i, m in enumerate(params.modifiers)]
+    if not stack or stack[0].kind != "interpolate":
+        kinds = ", ".join(m.kind for m in stack) or "none"
+        raise ValueError(f"chunk: a groom is grown in chunks as the children of its guides, so "
+                         f"its first modifier must be interpolate, got {kinds}")
+    if stack[0].values["keep_guides"]:
+        raise ValueError("modifiers[0].keep_guides: the guides cannot be kept in a groom grown "
+                         "in chunks, got True")
+    for i, modifier in enumerate(stack):
+        if modifier.kind == "frizz":
+            raise ValueError(f"modifiers[{i}]: frizz cannot be grown in chunks (its kinks are "
+                             f"drawn for the whole groom at once); export the groom whole")
+    return stack, int(stack[0].values["count"])
+
+
+def chunk_spans(count: int, chunk: int, *, align: int = 1) -> list:
+    """The chunks ``(start, stop)`` of ``count`` children, ``chunk`` a chunk.
+
+    Parameters
+    ----------
+    count : int
+        The children.
+    chunk : int
+        Children a chunk (the last may have fewer).
+    align : int, default: 1
+        Round ``chunk`` up to a multiple of this.
+
+    Returns
+    -------
+    list of (int, int)
+    """
+    if chunk < 1:
+        raise ValueError(f"chunk must be at least 1 strand, got {chunk}")
+    step = -(-chunk // align) * align
+    return [(start, min(start + step, count)) for start in range(0, count, step)]
+
+
+def _aligned(chunk: int) -> int:
+    """The chunk of the clumps' pass: ``chunk`` rounded up to the clumps' sum blocks."""
+    from .modifiers.clump import SUM_BLOCK
+
+    return -(-chunk // SUM_BLOCK) * SUM_BLOCK
+
+
+def chunk_memory(params, chunk: int, *, output: str = "curves", guides=None,
+                 shape=None) -> list:
+    """What every step of growing (and writing) one chunk holds, before any runs.
+
+    The stack's steps (:func:`~hairvtk.groom.modifiers.stack_memory`) with
+    ``interpolate`` making one chunk of children (rounded up to the clumps'
+    sum blocks where the stack has a clump), each with the root draws of all
+    children (:data:`DRAW_BYTES` a child) that stay for the whole groom.
+
+    Parameters
+    ----------
+    params : HairParams
+        The groom; its stack starts with ``interpolate``.
+    chunk : int
+        Children a chunk.
+    output : str, default: "curves"
+        What a chunk is made into (a curve file's suffix: its writer's arrays).
+    guides, shape : optional
+        The guides and base (:func:`~hairvtk.groom.growing.grow_guides`), if grown.
+
+    Returns
+    -------
+    list of Step
+    """
+    from .growing import grow_guides
+    from .modifiers import stack_memory
+
+    stack, count = _stack(params)
+    if guides is None:
+        guides, shape = grow_guides(params, shape=shape)
+    size = min(count, _aligned(chunk) if any(m.kind == "clump" for m in stack) else chunk)
+    first = {"type": "interpolate", **stack[0].values, "count": size}
+    steps = stack_memory(guides, params, modifiers=[first, *stack[1:]], shape=shape,
+                         output=output)
+    kept = count * DRAW_BYTES
+    return [Step(f"{step.what}, in chunks of {size} of {count} strands", step.n_bytes + kept,
+                 step.lower + ("--chunk",)) for step in steps]
+
+
+def grow_chunks(params, *, chunk: int, shape=None, output: str = "curves",
+                max_memory: float | None = None):
+    """The children of a groom, grown and handed out one chunk at a time.
+
+    Parameters
+    ----------
+    params : HairParams
+        The groom; its stack starts with ``interpolate`` (its ``count`` the
+        groom's strands).
+    chunk : int
+        Children a chunk (the last may have fewer).
+    shape : Shape, optional
+        A mesh-file base, read.
+    output : str, default: "curves"
+        What the caller makes of each chunk, for the memory guard (a curve
+        file's suffix).
+    max_memory : float, optional
+        The guard's limit (default ``params.max_memory``, else half the
+        available memory), checked against one chunk (:func:`chunk_memory`)
+        before anything is grown.
+
+    Yields
+    ------
+    start : int
+        The chunk's first strand in the groom.
+    groom : Groom
+        Strands ``start .. start + n - 1`` of the groom grown whole, its curves
+        only (not tessellated).
+
+    Raises
+    ------
+    MemoryLimitError
+        One chunk would take more than the limit.
+    ValueError
+        The stack cannot be grown in chunks (its first modifier is not
+        ``interpolate``; ``frizz``; ``keep_guides``).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from hairvtk import HairParams, grow
+    >>> params = HairParams(clusters=4, strands_per_cluster=5, parts=4, modifiers=[
+    ...     {"type": "interpolate", "count": 50}, {"type": "clump", "tightness": 0.8}])
+    >>> parts = [groom.strands.points for _, groom in grow_chunks(params, chunk=20)]
+    >>> whole = grow(params, output="curves").strands.points
+    >>> bool((np.concatenate(parts) == whole).all())
+    True
+    """
+    from .growing import grow_guides
+    from .memory import check_memory
+    from .modifiers import apply_modifiers
+    from .modifiers.interpolate import CHUNK
+
+    stack, count = _stack(params)
+    check_memory(params, output=output)
+    guides, shape = grow_guides(params, shape=shape)
+    limit = params.max_memory if max_memory is None else max_memory
+    check_steps(chunk_memory(params, chunk, output=output, guides=guides, shape=shape),
+                limit=limit)
+    memo = {}
+    unlimited = float("inf")  # the chunk was checked above, not the whole groom
+
+    def run(span, modifiers):
+        memo[CHUNK] = span
+        return apply_modifiers(guides, params, shape=shape, modifiers=modifiers, memo=memo,
+                               output=output, max_memory=unlimited)
+
+    # the points along every strand are the whole stack's, in every pass
+    _points_along(guides, params, shape, stack, memo)
+    for j, modifier in enumerate(stack):
+        if modifier.kind != "clump":
+            continue
+        sums = memo[("clump-sums", j)] = {}
+        for span in chunk_spans(count, _aligned(chunk)):  # over the groom, up to the clump
+            run(span, stack[:j + 1])
+        del memo[("clump-sums", j)]
+        memo[("clump-means", j)] = sums
+    for span in chunk_spans(count, chunk):  # over the chunks, in order
+        strands, samples_along = run(span, stack)
+        yield span[0], Groom(strands, through_points=False, base=shape, params=params,
+                             samples_along=samples_along, samples_around=params.samples_around,
+                             rings=params.rings)
+
+
+def _points_along(guides, params, shape, stack, memo) -> None:
+    """Put the whole stack's points along a strand in ``memo`` (every pass makes as many)."""
+    from .modifiers.stack import _plan
+
+    _plan(guides, params, modifiers=stack, shape=shape, through_points=False,
+          samples_along=None, samples_around=None, length_scale=None, first_index=0,
+          output="curves", held=0, memo=memo)
+
