@@ -124,7 +124,7 @@ def chunk_memory(params, chunk: int, *, output: str = "curves", guides=None,
 
 
 def grow_chunks(params, *, chunk: int, shape=None, output: str = "curves",
-                max_memory: float | None = None):
+                max_memory: float | None = None, before=None):
     """The children of a groom, grown and handed out one chunk at a time.
 
     Parameters
@@ -143,6 +143,10 @@ def grow_chunks(params, *, chunk: int, shape=None, output: str = "curves",
         The guard's limit (default ``params.max_memory``, else half the
         available memory), checked against one chunk (:func:`chunk_memory`)
         before anything is grown.
+    before : callable, optional
+        ``before(n_strands, n_points)``, the groom's strands and the points
+        along each, once the guides are grown and the chunk checked, before
+        any child is (a writer checks its disk).
 
     Yields
     ------
@@ -192,6 +196,8 @@ def grow_chunks(params, *, chunk: int, shape=None, output: str = "curves",
 
     # the points along every strand are the whole stack's, in every pass
     _points_along(guides, params, shape, stack, memo)
+    if before is not None:
+        before(count, memo["points_along"])
     for j, modifier in enumerate(stack):
         if modifier.kind != "clump":
             continue
