@@ -1,7 +1,8 @@
 """Frames and chunks on Dask: path-traced frames on 2 workers against 1, killed worker, composite.
 
     python scripts/bench_farm.py [--frames 24] [--spp 16] [--size 320 240] [--rounds 1]
-        [--parts composite frames killed film] [--film-count N] [--json FILE]
+        [--parts composite frames killed film] [--film-count N ...] [--film-chunk N]
+        [--film-stacks NAME ...] [--json FILE]
 
 - **Frames.** ``--frames`` frames of a simulated Figure 13 (5,000 strands on
   the sphere, wind), path-traced by Mitsuba at ``--size`` and ``--spp``
@@ -14,11 +15,13 @@
   frame must be there at the end, each equal to the clean run's.
 - **Film scale.** ``hairvtk export fig13`` of 25,000 guides (250 clusters of
   100, 15 parts: 16 points a strand) with ``interpolate`` (``--film-count``
-  children, 2,500,000 by default) and ``clump`` (16 points a strand), then
-  with a ``curl`` after them (61 points a strand), to ``.usdc``, each in a
-  fresh process under ``/usr/bin/time -v``: wall time and peak memory
-  (maximum resident set), or the memory guard's refusal, against the same
-  stack with 100,000 children in the same run.
+  children, 2,500,000 and 9,000,000 by default) and ``clump`` (16 points a
+  strand), then with a ``curl`` after them (61 points a strand), written
+  streamed (``--chunk``, ``--film-chunk`` strands a chunk) to ``.usdc`` and,
+  for 2,500,000, to ``.abc``, each in a fresh process under
+  ``/usr/bin/time -v``: grow plus write as wall time and peak memory (maximum
+  resident set), or the memory guard's refusal, against the same stack with
+  100,000 children written whole in the same run.
 - **Composite.** Figure 13 at 640 x 480 (VTK, ``--lod auto``) in 2 chunks
   composited by depth against the same groom in one chunk (the single-process
   drawing of the same path); the pixels differing by more than 2/255, with
@@ -107,8 +110,12 @@ def main():
     parser.add_argument("--parts", nargs="+", default=["composite", "frames", "killed"],
                         choices=["composite", "frames", "killed", "film"],
                         help="what to measure")
-    parser.add_argument("--film-count", type=int, nargs="+", default=[2_500_000],
+    parser.add_argument("--film-count", type=int, nargs="+", default=[2_500_000, 9_000_000],
                         help="children of the film-scale export (each against 100,000)")
+    parser.add_argument("--film-chunk", type=int, default=500_000,
+                        help="strands a chunk of the film-scale exports")
+    parser.add_argument("--film-stacks", nargs="+", default=list(FILM_STACKS),
+                        choices=list(FILM_STACKS), help="the film-scale stacks to run")
     parser.add_argument("--rounds", type=int, default=1,
                         help="rounds of the frames (2 workers and 1 in turn; the best of each)")
     args = parser.parse_args()
@@ -140,21 +147,20 @@ def main():
 
 #: The film-scale stacks after the 25,000 guides of 16 points: the clump keeps 16 points a
 #: strand; a curl (a modifier on points along the curve) resamples to 4 points a span, 61.
-#: The 16-point export is run past the guard (``--max-memory 16G``: its estimate for the
-#: writer is about twice the peak measured) to measure it; the curled one is left to the guard.
-FILM_STACKS = {"16 points": (("clump:tightness=0.5",), ["--max-memory", "16G"]),
-               "61 points, curled": (("clump:tightness=0.5",
-                                      "curl:radius=0.5,frequency=0.0005"), [])}
+FILM_STACKS = {"16 points": ("clump:tightness=0.8",),
+               "61 points, curled": ("clump:tightness=0.8", "curl:radius=0.5,frequency=0.0005")}
+#: Strands written to ``.abc`` too (the largest the issue names for Alembic).
+FILM_ABC = 2_500_000
 
 
-def film_export(count, stack, folder, options=()):
+def film_export(count, stack, folder, options=(), suffix=".usdc"):
     """``hairvtk export`` of ``count`` children in a fresh process: seconds, peak RSS, bytes
     (or the guard's refusal)."""
     import re
     import subprocess
     import sys
 
-    out = Path(folder) / f"film-{count}.usdc"
+    out = Path(folder) / f"film-{count}{suffix}"
     command = [sys.executable, "-m", "hairvtk", "export", "fig13", "--clusters", "250",
                "--strands-per-cluster", "100", "--parts", "15",
                "--modifier", f"interpolate:count={count}"]
@@ -166,7 +172,8 @@ def film_export(count, stack, folder, options=()):
         done = subprocess.run(["/usr/bin/time", "-v", *command], capture_output=True, text=True)
         seconds = time.perf_counter() - start
     rss = int(re.search(r"Maximum resident set size \(kbytes\): (\d+)", done.stderr)[1]) * 1024
-    row = {"count": count, "stack": list(stack), "seconds": seconds, "peak_rss": rss,
+    row = {"count": count, "stack": list(stack), "options": list(options), "suffix": suffix,
+           "seconds": seconds, "peak_rss": rss,
            "load": [min(load.samples, default=0), max(load.samples, default=0)]}
     if done.returncode:
         refused = [line for line in done.stderr.splitlines() if "hairvtk: error" in line]
@@ -181,23 +188,28 @@ def film_export(count, stack, folder, options=()):
 def film_part(args):
     folder = Path(tempfile.mkdtemp(prefix="bench-film-"))
     rows = {}
-    for name, (stack, options) in FILM_STACKS.items():
-        base = film_export(100_000, stack, folder, options)
+    for name in args.film_stacks:
+        stack = FILM_STACKS[name]
+        base = film_export(100_000, stack, folder, ["--chunk", "100000"])
         rows[name] = {"baseline": base, "runs": []}
-        print(f"film, {name}: 100,000 children {base['seconds']:.1f} s, peak "
+        print(f"film, {name}: 100,000 children (one chunk) {base['seconds']:.1f} s, peak "
               f"{base['peak_rss'] / 2**30:.2f} GiB", flush=True)
         for count in args.film_count:
-            run = film_export(count, stack, folder, options)
-            rows[name]["runs"].append(run)
-            if "refused" in run:
-                print(f"film, {name}: {count:,} children refused in {run['seconds']:.1f} s: "
-                      f"{run['refused']}", flush=True)
-                continue
-            print(f"film, {name}: {count:,} children to .usdc {run['seconds']:.1f} s "
-                  f"({run['seconds'] / base['seconds']:.1f}x the 100,000's), peak "
-                  f"{run['peak_rss'] / 2**30:.2f} GiB (target 8 GB), file "
-                  f"{run['file_bytes'] / 2**30:.2f} GiB; load "
-                  f"{run['load'][0]:.1f}-{run['load'][1]:.1f}", flush=True)
+            for suffix in (".usdc", ".abc") if count <= FILM_ABC else (".usdc",):
+                run = film_export(count, stack, folder, ["--chunk", str(args.film_chunk)],
+                                  suffix)
+                rows[name]["runs"].append(run)
+                if "refused" in run:
+                    print(f"film, {name}: {count:,} children refused in {run['seconds']:.1f} s: "
+                          f"{run['refused']}", flush=True)
+                    continue
+                print(f"film, {name}: {count:,} children to {suffix} in chunks of "
+                      f"{args.film_chunk:,}: {run['seconds']:.1f} s "
+                      f"({run['seconds'] / base['seconds']:.1f}x the 100,000's, "
+                      f"{run['seconds'] / base['seconds'] * 100_000 / count:.2f}x a strand), peak "
+                      f"{run['peak_rss'] / 2**30:.2f} GiB (target 8 GB), file "
+                      f"{run['file_bytes'] / 2**30:.2f} GiB; load "
+                      f"{run['load'][0]:.1f}-{run['load'][1]:.1f}", flush=True)
     return rows
 
 

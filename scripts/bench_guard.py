@@ -173,7 +173,7 @@ def writers() -> list:
     rows = []
     env = dict(os.environ, PYTHONPATH=str(Path(__file__).resolve().parents[1]))
     with tempfile.TemporaryDirectory() as folder:
-        for suffix in (".hair", ".usdc", ".usda"):
+        for suffix in (".hair", ".usdc", ".usda", ".abc"):
             for n, k in ((100000, 3), (100000, 16), (400000, 16), (25000, 200)):
                 out = subprocess.run([sys.executable, "-c", WRITE, str(n), str(k),
                                       str(Path(folder) / f"w{suffix}")], env=env,

@@ -37,12 +37,12 @@ def add_parser(commands):
                              "surfaces (.vtp, .vtk, .obj, .gltf)")
     parser.add_argument("--with-base", action="store_true",
                         help="add the base surface to the mesh (.vtp .vtk .ply .obj .stl .gltf)")
-    parser.add_argument("--chunk", default="auto", metavar="STRANDS|auto",
+    parser.add_argument("--chunk", default=None, metavar="STRANDS|auto",
                         help="grow the children of an interpolate stack STRANDS at a time and "
                              "write each chunk before the next (.usdc, .usd, .abc: one curves "
-                             "prim a chunk under the one groom), so memory grows with the chunk; "
-                             "auto (the default) writes the groom whole when the memory guard "
-                             "lets it, else in chunks that it lets")
+                             "prim a chunk under the one groom), so memory grows with the chunk, "
+                             "not the groom; auto: the groom whole when the memory guard lets "
+                             "it, else in chunks that it lets (default: the groom whole)")
     groom_source.add_groom_options(parser)
     return parser
 
@@ -54,13 +54,13 @@ MIN_CHUNK = 4096
 
 
 def run(args) -> int:
-    """Grow (or load) the groom and write it.
+    """Grow (or load) the groom and write it, whole or chunk by chunk (``--chunk``).
 
     Parameters
     ----------
     args : argparse.Namespace
-        The parsed ``export`` command: ``output``, ``centerlines``, ``with_base`` and the
-        groom options of :mod:`hairvtk.cli.source`.
+        The parsed ``export`` command: ``output``, ``centerlines``, ``with_base``,
+        ``chunk`` and the groom options of :mod:`hairvtk.cli.source`.
 
     Returns
     -------
@@ -68,7 +68,7 @@ def run(args) -> int:
         The exit status: 0 (bad input raises :class:`~hairvtk.cli.options.CommandError`, which
         :func:`hairvtk.cli.main` turns into one line and exit status 2).
     """
-    from ..groom.memory import WRITERS
+    from ..groom.memory import WRITERS, MemoryLimitError
     from ..io import EXPORT_SUFFIXES, export
 
     source = groom_source.source(args)
@@ -83,8 +83,14 @@ def run(args) -> int:
     chunk = _chunk(args, source, output, made)
     if chunk:
         return _write_chunks(source, output, chunk)
-    source.check_memory(output=made)
-    groom = source.groom(output=made)
+    try:
+        source.check_memory(output=made)
+        groom = source.groom(output=made)
+    except MemoryLimitError as error:
+        if not _streams(source, output):
+            raise
+        raise MemoryLimitError(f"{error}; or grow and write it in chunks (--chunk auto)",
+                               need=error.need, limit=error.limit) from None
     export(groom, output, centerlines=args.centerlines, with_base=args.with_base)
     print(f"wrote {output} ({groom.n_strands} strands{source.from_file}, "
           f"{output.stat().st_size} bytes)")
@@ -114,6 +120,8 @@ def _chunk(args, source, output, made) -> int:
     from ..groom.memory import MemoryLimitError, check_steps
     from ..io.stream import STREAM_SUFFIXES
 
+    if args.chunk is None:
+        return 0
     text = str(args.chunk).strip().lower()
     if text != "auto":
         try:
@@ -131,11 +139,7 @@ def _chunk(args, source, output, made) -> int:
                                f"file {source.path!r}")
         _chunkable(source.params)
         return chunk
-    if output.suffix.lower() not in STREAM_SUFFIXES or source.params is None:
-        return 0
-    try:
-        _chunkable(source.params)
-    except CommandError:
+    if not _streams(source, output):
         return 0
     from ..groom.chunks import chunk_memory
     from ..groom.growing import grow_guides
@@ -161,6 +165,19 @@ def _chunk(args, source, output, made) -> int:
             if chunk // 2 < MIN_CHUNK:
                 raise
             chunk //= 2
+
+
+def _streams(source, output) -> bool:
+    """Whether the groom can be written in chunks: its stack's and the file's kind."""
+    from ..io.stream import STREAM_SUFFIXES
+
+    if output.suffix.lower() not in STREAM_SUFFIXES or source.params is None:
+        return False
+    try:
+        _chunkable(source.params)
+    except CommandError:
+        return False
+    return True
 
 
 def _chunkable(params) -> None:

@@ -29,11 +29,13 @@ from .tubes import BLOCK
 #: :data:`WRITERS`: the curves and what its writer takes beside them).
 OUTPUTS = ("tubes", "curves")
 #: Bytes a strand and a point of the curves that a curve file's writer takes beside them, by the
-#: file's suffix (the Bezier conversion, usd-core's arrays, the text of ``.usda``): measured by
-#: ``scripts/bench_guard.py``, with a margin.
-WRITERS = {".hair": (1536, 24), ".usd": (512, 224), ".usdc": (512, 224), ".usda": (512, 576),
-           # not measured: taken as .usdc's (the same centreline conversion and arrays)
-           ".abc": (512, 224), ".blend": (512, 224)}
+#: file's suffix (the Bezier conversion, usd-core's and Imath's arrays, the text of ``.usda``):
+#: measured by ``scripts/bench_guard.py`` (``.usdc`` and ``.abc`` alike: 76 bytes a point and
+#: some 200 a strand, and a fixed share that a small groom's strands carry), with a margin.
+WRITERS = {".hair": (1536, 24), ".usd": (768, 84), ".usdc": (768, 84), ".usda": (512, 576),
+           ".abc": (768, 84),
+           # not measured: taken as the crate file's before (the same conversion and arrays)
+           ".blend": (512, 224)}
 #: Bytes a point and a strand of the paper's growth take at its peak (the draws, offsets,
 #: ring centres and radius; roots, normals, texture coordinates and cluster ids), float64.
 GROWTH_POINT_BYTES = 96

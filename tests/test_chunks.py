@@ -1,0 +1,189 @@
+"""A groom grown and written in chunks: the same hair as the whole groom, memory by the chunk."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import hairvtk
+from hairvtk import HairParams, grow
+from hairvtk.cli import main
+from hairvtk.groom.chunks import chunk_memory, chunk_spans, grow_chunks
+from hairvtk.groom.growing import grow_guides
+from hairvtk.groom.memory import MemoryLimitError, check_steps
+from hairvtk.groom.modifiers import clump, modifier_rng, stack_memory
+from hairvtk.groom.modifiers.state import State, strand_random
+
+STACK = [{"type": "clump", "tightness": 0.8, "stray": 0.2, "tip_spread": 2.0},
+         {"type": "curl", "radius": 0.5, "frequency": 0.05},
+         {"type": "cut", "random": 0.3}]
+
+
+def params(count, stack=STACK, **changes):
+    return HairParams(clusters=10, strands_per_cluster=10, parts=6,
+                      modifiers=[{"type": "interpolate", "count": count}, *stack], **changes)
+
+
+def joined(chunks):
+    """The chunks' strands as one: points, every point and curve attribute."""
+    grooms = [groom for _, groom in chunks]
+    strands = [g.strands for g in grooms]
+    out = {"points": np.concatenate([s.points for s in strands])}
+    for key in strands[0].point_data:
+        out[key] = np.concatenate([s.point_data[key] for s in strands])
+    for key in strands[0].curve_data:
+        out["curve " + key] = np.concatenate([s.curve_data[key] for s in strands])
+    return out
+
+
+def whole(p):
+    strands = grow(p, output="curves").strands
+    out = {"points": strands.points, **strands.point_data}
+    out.update({"curve " + key: value for key, value in strands.curve_data.items()})
+    return out
+
+
+def assert_same(a, b):
+    assert a.keys() == b.keys()
+    for key in a:  # bit for bit
+        assert a[key].dtype == b[key].dtype and np.array_equal(a[key], b[key]), key
+
+
+@pytest.mark.parametrize("chunk", [1, 7, 400])
+def test_chunks_are_the_whole_groom_bit_for_bit(chunk):
+    p = params(400)
+    assert_same(joined(grow_chunks(p, chunk=chunk)), whole(p))
+
+
+def test_the_clumps_sums_gathered_over_many_chunks(monkeypatch):
+    """Sum blocks of 64 strands: the clumps' pass runs over 32 chunks, the groom's sums alike."""
+    monkeypatch.setattr(clump, "SUM_BLOCK", 64)
+    p = params(2000)
+    assert_same(joined(grow_chunks(p, chunk=300)), whole(p))
+
+
+def test_chunk_draws_are_the_whole_groom_draws():
+    n, columns = 50, 3
+    everything = modifier_rng(3, 1).random((n, columns))
+    following = modifier_rng(3, 1).random(n * columns + 1)[-1]  # the draw after the groom's
+    for start, stop in chunk_spans(n, 7):
+        state = State(np.zeros((stop - start, 3)), np.zeros((3, stop - start, 2)),
+                      np.zeros((stop - start, 2)), {})
+        state.span = (start, n)
+        rng = modifier_rng(3, 1)
+        assert np.array_equal(strand_random(rng, state, columns), everything[start:stop])
+        assert rng.random() == following  # the generator left where the whole draw leaves it
+
+
+def test_the_guard_counts_a_chunk_not_the_groom():
+    """9,000,000 children of Figure 13's 25,000 guides: the whole groom is refused, a chunk not."""
+    p = hairvtk.load_preset("fig13").replace(
+        clusters=250, strands_per_cluster=100, parts=15,
+        modifiers=[{"type": "interpolate", "count": 9_000_000},
+                   {"type": "clump", "tightness": 0.8}])
+    guides, shape = grow_guides(p)
+    limit = 8 * 10**9
+    with pytest.raises(MemoryLimitError):
+        check_steps(stack_memory(guides, p, shape=shape, output=".usdc"), limit=limit)
+    steps = chunk_memory(p, 500_000, output=".usdc", guides=guides, shape=shape)
+    assert check_steps(steps, limit=limit) < limit / 2
+    bigger = chunk_memory(p, 1_000_000, output=".usdc", guides=guides, shape=shape)
+    assert max(s.n_bytes for s in bigger) > 1.5 * max(s.n_bytes for s in steps)
+
+
+@pytest.mark.parametrize("suffix", [".usdc", ".abc"])
+def test_the_file_of_chunks_reads_as_one_groom(tmp_path, suffix, capsys):
+    if suffix == ".abc":
+        pytest.importorskip("alembic3d")
+    from hairvtk.io import export
+    from hairvtk.io.stream import write_chunked
+
+    p = params(2000)
+    export(grow(p, output="curves"), tmp_path / f"whole{suffix}")
+    path, n, n_chunks = write_chunked(p, tmp_path / f"film{suffix}", chunk=300)
+    assert (n, n_chunks) == (2000, 7)
+    one, chunked = hairvtk.load(tmp_path / f"whole{suffix}"), hairvtk.load(path)
+    assert np.array_equal(one.strands.points, chunked.strands.points)
+    assert np.array_equal(one.strands.offsets, chunked.strands.offsets)
+    for key in one.strands.curve_data:
+        assert np.array_equal(one.strands.curve_data[key], chunked.strands.curve_data[key]), key
+    for importer in ("unreal", "blender"):  # takes it whole
+        assert main(["check", "--for", importer, str(path)]) == 0
+    if suffix == ".usdc":
+        from pxr import Usd, UsdGeom
+
+        stage = Usd.Stage.Open(str(path))
+        prims = [prim for prim in stage.Traverse() if prim.IsA(UsdGeom.BasisCurves)]
+        assert [prim.GetName() for prim in prims] == ["Strands"] + [f"Strands_{i}"
+                                                                   for i in range(1, 7)]
+        assert {str(prim.GetParent().GetPath()) for prim in prims} == {"/Groom/Hair"}
+        ids = np.concatenate([np.asarray(UsdGeom.PrimvarsAPI(prim).GetPrimvar("groom_id").Get())
+                              for prim in prims])
+        assert np.array_equal(ids, np.arange(2000))
+
+
+def test_export_chunk_command(tmp_path, capsys):
+    common = ["export", "fig13", "--clusters", "10", "--strands-per-cluster", "10", "--parts", "6",
+              "--modifier", "interpolate:count=900", "--modifier", "clump:tightness=0.8"]
+    out = tmp_path / "film.usdc"
+    assert main([*common, "--chunk", "400", "-o", str(out)]) == 0
+    assert "900 strands in 3 chunks of up to 400" in capsys.readouterr().out
+    assert hairvtk.load(out).n_strands == 900
+    for bad, words in ((["--chunk", "0"], "--chunk must be a whole number"),
+                       (["--chunk", "many"], "got 'many'"),
+                       (["--chunk", "100", "--modifier", "frizz"], "frizz cannot be grown in "
+                                                                  "chunks"),
+                       (["--chunk", "100", "--modifier", "interpolate:count=9,keep_guides=true"],
+                        "the guides cannot be kept")):
+        target = tmp_path / "bad.usdc"
+        assert main([*common, *bad, "-o", str(target)]) == 2
+        err = capsys.readouterr().err.strip()
+        assert len(err.splitlines()) == 1 and words in err, err
+        assert not target.exists()
+    assert main([*common, "--chunk", "100", "-o", str(tmp_path / "film.vtp")]) == 2
+    assert "--chunk writes .usdc, .usd, .abc only" in capsys.readouterr().err
+    assert main([*common[:-4], "--modifier", "clump", "--chunk", "9", "-o", str(target)]) == 2
+    assert "its first modifier must be interpolate, got clump" in capsys.readouterr().err
+    assert not target.exists()
+
+
+def test_auto_chunks_when_the_guard_refuses_the_whole_groom(tmp_path, capsys, monkeypatch):
+    from hairvtk.cli import export as export_command
+
+    monkeypatch.setattr(export_command, "AUTO_CHUNK", 8192)
+    monkeypatch.setattr(export_command, "MIN_CHUNK", 4096)
+    p = params(20000, stack=[{"type": "clump", "tightness": 0.8}])
+    guides, shape = grow_guides(p)
+    whole_bytes = max(s.n_bytes for s in stack_memory(guides, p, shape=shape, output=".usdc"))
+    chunk_bytes = max(s.n_bytes for s in chunk_memory(p, 8192, output=".usdc", guides=guides,
+                                                       shape=shape))
+    assert chunk_bytes < whole_bytes / 1.5
+    limit = str(int((whole_bytes + chunk_bytes) / 2))
+    common = ["export", "fig13", "--clusters", "10", "--strands-per-cluster", "10", "--parts", "6",
+              "--modifier", "interpolate:count=20000", "--modifier", "clump:tightness=0.8",
+              "--max-memory", limit]
+    assert main([*common, "-o", str(tmp_path / "refused.usdc")]) == 2  # whole, without --chunk
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and err.endswith("or grow and write it in chunks "
+                                                       "(--chunk auto)"), err
+    assert main([*common, "--chunk", "auto", "-o", str(tmp_path / "a.usdc")]) == 0
+    assert "20000 strands in 3 chunks of up to 8192" in capsys.readouterr().out
+    assert main([*common[:-1], str(whole_bytes + 1), "--chunk", "auto",
+                 "-o", str(tmp_path / "b.usdc")]) == 0
+    assert "(20000 strands, " in capsys.readouterr().out  # it fits whole: written whole
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a.usdc", "b.usdc"]
+
+
+def test_a_file_too_big_for_its_disk_is_refused_before_any_child(tmp_path, monkeypatch):
+    import shutil
+    from collections import namedtuple
+
+    from hairvtk.io.stream import write_chunked
+
+    usage = namedtuple("usage", "total used free")
+    monkeypatch.setattr(shutil, "disk_usage", lambda path: usage(10**6, 0, 10**6))
+    with pytest.raises(ValueError, match=r"--output: 2000 strands of \d+ points take at least"):
+        write_chunked(params(2000), tmp_path / "film.usdc", chunk=300)
+    assert list(Path(tmp_path).iterdir()) == []
