@@ -8,6 +8,7 @@ are attached from above (:mod:`hairvtk._conveniences`).
 """
 
 from .attach import mesh_through_roots, project_roots
+from .chunks import grow_chunks
 from .curves import Curves
 from .errors import MemoryLimitError, ParamError
 from .growing import estimate_bytes, grow
@@ -16,4 +17,4 @@ from .params import HairParams
 from .presets import load_preset
 
 __all__ = ["Curves", "Groom", "HairParams", "MemoryLimitError", "ParamError", "estimate_bytes",
-           "grow", "load_preset", "mesh_through_roots", "project_roots"]
+           "grow", "grow_chunks", "load_preset", "mesh_through_roots", "project_roots"]

@@ -190,6 +190,20 @@ def grow_chunks(params, *, chunk: int, shape=None, output: str = "curves",
     unlimited = float("inf")  # the chunk was checked above, not the whole groom
 
     def run(span, modifiers):
+        """The stack on some children.
+
+        Parameters
+        ----------
+        span : (int, int)
+            The children ``start .. stop - 1``.
+        modifiers : list of Modifier
+            The stack, or its first part.
+
+        Returns
+        -------
+        strands : Curves
+        samples_along : int
+        """
         memo[CHUNK] = span
         return apply_modifiers(guides, params, shape=shape, modifiers=modifiers, memo=memo,
                                output=output, max_memory=unlimited)

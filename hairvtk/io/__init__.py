@@ -20,6 +20,7 @@ from .hair import read_hair, read_hair_arrays, write_hair
 from .load import LOAD_SUFFIXES, load, read_curves
 from .meshes import EXPORT_SUFFIXES, export, write_mesh
 from .pipeline import groom_attributes
+from .stream import write_chunked
 
 __all__ = ["EXPORT_SUFFIXES", "HairFormatError", "OutputError", "atomic_path", "check_output_path",
            "export", "read_hair", "read_hair_arrays", "read_png_metadata", "save_png",
@@ -27,4 +28,4 @@ __all__ = ["EXPORT_SUFFIXES", "HairFormatError", "OutputError", "atomic_path", "
            "HairArrays", "HairFormatWarning", "LOAD_SUFFIXES", "convert", "load", "read_curves",
            "save_curves", "check_groom", "check_report", "groom_attributes", "read_abc_curves",
            "write_groom_abc", "write_groom_blend", "AnimationFile", "is_animation_file",
-           "read_animation"]
+           "read_animation", "write_chunked"]

@@ -355,6 +355,7 @@ def write_chunk_archive(path, parts) -> None:
     from alembic3d import Abc, AbcGeom
 
     def write():  # every Alembic object let go inside, so the archive is complete after
+        """Write every chunk, then let the archive go."""
         archive = Abc.OArchive(str(path), asOgawa=True)
         groom = None
         for i, values in enumerate(parts):  # over the chunks: each sample written, then let go
@@ -449,6 +450,7 @@ def write_animation_abc(animation, path):
         values["meters_per_unit"] = float(meters_per_unit)
 
     def frames():
+        """Yield every frame's points and radius, one at a time."""
         for i in range(animation.n_frames):  # over the frames, one at a time
             groom = rest if i == 0 else animation.frame(i)
             points, _, radius = strand_points(groom)

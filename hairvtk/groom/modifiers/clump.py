@@ -24,6 +24,17 @@ def profile(shape: str, s):
     """The pull along the strand, ``w`` at arc-length fractions ``s``.
 
     ``"tip"``: ``w = s``; ``"root"``: ``w = (1 - s) min(1, s / ROOT_RAMP)``.
+
+    Parameters
+    ----------
+    shape : {"tip", "root"}
+        Where the pull is tight.
+    s : (m,) ndarray
+        Arc-length fractions along the strand.
+
+    Returns
+    -------
+    (m,) ndarray
     """
     if shape == "tip":
         return s
@@ -142,6 +153,13 @@ class Clump(Modifier):
         w = profile(self.values["shape"], np.linspace(0.0, 1.0, m)).astype(dtype)
 
         def work(block):  # one block of strands
+            """Pull the strands of one block.
+
+            Parameters
+            ----------
+            block : slice
+                The block's strands.
+            """
             xyz = state.xyz[:, block]
             step = guide_shapes.take(ids[block], axis=1)
             step += towards[:, block, None] * w

@@ -39,6 +39,26 @@ def child_roots(shape, count, rng, density_map=None, *, chunk=None, kept=None):
     the same roots as :func:`~hairvtk.groom.roots.sample_base`'s. With ``chunk``
     ``(start, stop)``, only those roots: the draws (or, with a map, the roots) of all
     ``count`` are made once and kept in ``kept`` (a dict) for the next chunks.
+
+    Parameters
+    ----------
+    shape : Shape
+        The base.
+    count : int
+        The children of the whole groom.
+    rng : numpy.random.Generator
+        The draws' generator.
+    density_map : str, optional
+        The groom's density map.
+    chunk : (int, int), optional
+        The children ``start .. stop - 1`` only.
+    kept : dict, optional
+        With ``chunk``: the draws of all children, made by the first chunk.
+
+    Returns
+    -------
+    points, normals : (n, 3) ndarray
+    uv : (n, 2) ndarray
     """
     from ..roots import base_sampler, sample_base
 
