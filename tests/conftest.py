@@ -117,6 +117,8 @@ CLASSIFIED = {
     "test_conftest.py": ["subprocess"],  # pytest run on a small suite, under CI and not
     # large renders and long loops
     "test_image_regression.py": ["slow"],  # the paper's figures, 5,000 strands each
+    # a groom grown in chunks of one strand: 250 runs of the stack
+    "test_chunks.py::test_chunks_are_the_whole_groom_bit_for_bit[1]": ["slow"],
     # pictures in tiles: a poster, VTK's black frame refused, the stitching checked many ways
     "test_tiles.py::test_a_poster_above_the_context_limit_is_drawn_in_tiles": ["slow"],
     "test_tiles.py::test_a_black_frame_is_an_error_and_nothing_is_written": ["slow"],

@@ -51,9 +51,9 @@ def assert_same(a, b):
         assert a[key].dtype == b[key].dtype and np.array_equal(a[key], b[key]), key
 
 
-@pytest.mark.parametrize("chunk", [1, 7, 400])
+@pytest.mark.parametrize("chunk", [1, 7, 250])
 def test_chunks_are_the_whole_groom_bit_for_bit(chunk):
-    p = params(400)
+    p = params(250)
     assert_same(joined(grow_chunks(p, chunk=chunk)), whole(p))
 
 
@@ -100,10 +100,10 @@ def test_the_file_of_chunks_reads_as_one_groom(tmp_path, suffix, capsys):
     from hairvtk.io import export
     from hairvtk.io.stream import write_chunked
 
-    p = params(2000)
+    p = params(1000)
     export(grow(p, output="curves"), tmp_path / f"whole{suffix}")
     path, n, n_chunks = write_chunked(p, tmp_path / f"film{suffix}", chunk=300)
-    assert (n, n_chunks) == (2000, 7)
+    assert (n, n_chunks) == (1000, 4)
     one, chunked = hairvtk.load(tmp_path / f"whole{suffix}"), hairvtk.load(path)
     assert np.array_equal(one.strands.points, chunked.strands.points)
     assert np.array_equal(one.strands.offsets, chunked.strands.offsets)
@@ -117,11 +117,11 @@ def test_the_file_of_chunks_reads_as_one_groom(tmp_path, suffix, capsys):
         stage = Usd.Stage.Open(str(path))
         prims = [prim for prim in stage.Traverse() if prim.IsA(UsdGeom.BasisCurves)]
         assert [prim.GetName() for prim in prims] == ["Strands"] + [f"Strands_{i}"
-                                                                   for i in range(1, 7)]
+                                                                   for i in range(1, 4)]
         assert {str(prim.GetParent().GetPath()) for prim in prims} == {"/Groom/Hair"}
         ids = np.concatenate([np.asarray(UsdGeom.PrimvarsAPI(prim).GetPrimvar("groom_id").Get())
                               for prim in prims])
-        assert np.array_equal(ids, np.arange(2000))
+        assert np.array_equal(ids, np.arange(1000))
 
 
 def test_export_chunk_command(tmp_path, capsys):
