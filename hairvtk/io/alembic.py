@@ -335,63 +335,6 @@ def write_groom_archive(path, values, *, frames=None, fps=None) -> Path:
     return path
 
 
-def write_chunk_archive(path, parts) -> None:
-    """Chunks of one groom's values as one Ogawa archive, each written as it comes.
-
-    ``/groom`` is the ``Xform`` of :func:`write_groom_archive` (its user
-    properties from the first chunk); chunk ``i`` is the linear ``OCurves``
-    ``/groom/hair`` (the first), ``/groom/hair_1``, ... with the same widths
-    and arbGeomParams, one sample each, set before the next chunk is made.
-    Not atomic: :func:`hairvtk.io.stream.write_chunked` writes to a temporary path.
-
-    Parameters
-    ----------
-    path : str or Path
-        The archive to write.
-    parts : iterable of dict
-        Each chunk's :func:`~hairvtk.io.pipeline.groom_attributes` (no guides).
-    """
-    import imath
-    from alembic3d import Abc, AbcGeom
-
-    def write():  # every Alembic object let go inside, so the archive is complete after
-        """Write every chunk, then let the archive go."""
-        archive = Abc.OArchive(str(path), asOgawa=True)
-        groom = None
-        for i, values in enumerate(parts):  # over the chunks: each sample written, then let go
-            if groom is None:
-                groom = AbcGeom.OXform(archive.getTop(), GROOM_OBJECT)
-                user = groom.getSchema().getUserProperties()
-                for key in ("groom_version_major", "groom_version_minor"):
-                    Abc.OInt16Property(user, key).setValue(int(values[key]))
-                Abc.OStringProperty(user, "groom_tool").setValue(str(values["groom_tool"]))
-            name = STRANDS_OBJECT if i == 0 else f"{STRANDS_OBJECT}_{i}"
-            schema = AbcGeom.OCurves(groom, name, 0).getSchema()
-            counts = np.asarray(values["counts"], np.int32)
-            n_points = int(counts.sum())
-            positions = imath.V3fArray(n_points)
-            if n_points:
-                to_alembic_frame(values["points"], out=np.asarray(positions),
-                                 up_axis=values["up_axis"],
-                                 meters_per_unit=float(values["meters_per_unit"]))
-            scale = float(values["meters_per_unit"]) / METERS_PER_UNIT
-            widths = np.broadcast_to(np.asarray(values["widths"].values, np.float32),
-                                     (n_points,)) * scale
-            for key in ARB_PARAMS:
-                if key in values:
-                    _write_param(schema, key, values[key].values, values[key].interpolation)
-            held = _array(imath.FloatArray, widths, np.float32)
-            schema.set(AbcGeom.OCurvesSchemaSample(
-                positions, _array(imath.IntArray, counts, np.int32), AbcGeom.CurveType.kLinear,
-                AbcGeom.CurvePeriodicity.kNonPeriodic,
-                AbcGeom.OFloatGeomParamSample(held, AbcGeom.GeometryScope.kVertexScope),
-                AbcGeom.OV2fGeomParamSample(), AbcGeom.ON3fGeomParamSample(),
-                AbcGeom.BasisType.kNoBasis))
-            del schema, positions, held, values
-
-    write()
-
-
 def write_groom_abc(groom, path):
     """A groom as Alembic, atomically.
 
