@@ -50,6 +50,20 @@ def tube_bytes(n_strands: int, n_points: int, samples_along: int, samples_around
     """Bytes of ``n_strands`` tubes of ``n_points`` control points in all.
 
     The mesh and its arrays, and (``working``) the tessellation's working space.
+
+    Parameters
+    ----------
+    n_strands : int
+    n_points : int
+        Control points of all strands.
+    samples_along, samples_around : int
+        The tubes' samples.
+    working : bool, default: True
+        Count the tessellation's working space too.
+
+    Returns
+    -------
+    int
     """
     m = samples_along * samples_around
     strips = (samples_along - 1) * 2 * samples_around
@@ -77,12 +91,36 @@ def curve_bytes(n_strands: int, n_points: int, *, width: int = 0, strand_bytes: 
     Float64 points, radius and ``width`` carried values (colour, opacity) a point; offsets
     and ``strand_bytes`` of curve attributes a strand (root, direction, texture coordinates,
     cluster id).
+
+    Parameters
+    ----------
+    n_strands : int
+    n_points : int
+        Points of all strands.
+    width : int, default: 0
+        Carried values a point.
+    strand_bytes : int, default: 68
+        Bytes of curve attributes a strand.
+
+    Returns
+    -------
+    int
     """
     return n_points * 8 * (3 + 1 + width) + n_strands * (8 + strand_bytes)
 
 
 def check_output(output: str) -> str:
-    """``output`` if it is one of :data:`OUTPUTS` or a key of :data:`WRITERS`."""
+    """``output`` if it is one of :data:`OUTPUTS` or a key of :data:`WRITERS`.
+
+    Parameters
+    ----------
+    output : str
+
+    Returns
+    -------
+    str
+        ``output``; a ValueError naming it otherwise.
+    """
     return check_choice(output, "output", OUTPUTS + tuple(WRITERS))
 
 
@@ -92,6 +130,20 @@ def output_bytes(output: str, n_strands: int, n_points: int, samples_along: int,
 
     Their tubes (:func:`tube_bytes`), a curve file's writer (:data:`WRITERS`), or nothing
     (``"curves"``).
+
+    Parameters
+    ----------
+    output : str
+        ``"tubes"``, ``"curves"`` or a curve file's suffix.
+    n_strands : int
+    n_points : int
+        Points of all strands.
+    samples_along, samples_around : int
+        The tubes' samples.
+
+    Returns
+    -------
+    int
     """
     if output == "tubes":
         return tube_bytes(n_strands, n_points, samples_along, samples_around)
@@ -119,13 +171,33 @@ def growth_bytes(params: HairParams) -> int:
 
 
 def bytes_per_strand(params: HairParams) -> int:
-    """Bytes one strand of ``params`` takes in the final mesh and its arrays."""
+    """Bytes one strand of ``params`` takes in the final mesh and its arrays.
+
+    Parameters
+    ----------
+    params : HairParams
+
+    Returns
+    -------
+    int
+    """
     return tube_bytes(1, params.parts + 1, params.samples_along, params.samples_around,
                       working=False)
 
 
 def params_bytes(params: HairParams, output: str) -> int:
-    """What the parameters alone say: the growth, and without a stack what is made of it."""
+    """What the parameters alone say: the growth, and without a stack what is made of it.
+
+    Parameters
+    ----------
+    params : HairParams
+    output : str
+        What is made (:data:`OUTPUTS`, or a key of :data:`WRITERS`).
+
+    Returns
+    -------
+    int
+    """
     if params.modifiers:  # a stack's part is counted once the guides exist
         return growth_bytes(params)
     n = params.n_strands
@@ -144,10 +216,33 @@ SIZE_FIELDS = ("clusters", "strands_per_cluster", "parts", "samples_along", "sam
 
 
 def largest_field(params: HairParams, *, output: str = "tubes") -> str:
-    """The field that makes ``params``' groom large: the one whose default value saves the most."""
+    """The field that makes ``params``' groom large: the one whose default value saves the most.
+
+    Parameters
+    ----------
+    params : HairParams
+    output : str, default: "tubes"
+        What is made.
+
+    Returns
+    -------
+    str
+        One of :data:`SIZE_FIELDS`.
+    """
     defaults = HairParams()
 
     def saved(name):
+        """Bytes saved with a field at its default.
+
+        Parameters
+        ----------
+        name : str
+            The field.
+
+        Returns
+        -------
+        int
+        """
         small = min(getattr(params, name), getattr(defaults, name))
         return (params_bytes(params, output)
                 - params_bytes(dataclasses.replace(params, **{name: small}), output))
@@ -156,7 +251,12 @@ def largest_field(params: HairParams, *, output: str = "tubes") -> str:
 
 
 def available_memory() -> int:
-    """Bytes of memory available now (``MemAvailable``), or 8 GiB if unknown."""
+    """Bytes of memory available now (``MemAvailable``), or 8 GiB if unknown.
+
+    Returns
+    -------
+    int
+    """
     try:
         with open("/proc/meminfo") as handle:
             for line in handle:
@@ -168,7 +268,16 @@ def available_memory() -> int:
 
 
 def memory_limit(params: HairParams) -> float:
-    """Bytes a groom may take: ``params.max_memory``, else half the available memory."""
+    """Bytes a groom may take: ``params.max_memory``, else half the available memory.
+
+    Parameters
+    ----------
+    params : HairParams
+
+    Returns
+    -------
+    float
+    """
     return params.max_memory if params.max_memory is not None else available_memory() / 2
 
 
@@ -179,6 +288,17 @@ def check_memory(params: HairParams, *, output: str = "tubes") -> int:
     (``output``, as for :func:`estimate_bytes`); a stack is checked once the
     guides are grown, before it runs (:func:`hairvtk.groom.modifiers.stack_memory`).
     The message names the field that makes the groom large (:func:`largest_field`).
+
+    Parameters
+    ----------
+    params : HairParams
+    output : str, default: "tubes"
+        What is made.
+
+    Returns
+    -------
+    int
+        The estimate in bytes.
     """
     check_output(output)
     need = params_bytes(params, output)
@@ -263,6 +383,20 @@ def check_writer_memory(strands, output: str, *, limit: float | None = None,
     returns the estimate.
 
     ``limit`` defaults to half the available memory; the message names ``source``.
+
+    Parameters
+    ----------
+    strands : Curves
+    output : str
+        The curve file's suffix (a key of :data:`WRITERS`).
+    limit : float, optional
+        Bytes allowed.
+    source : str, default: "the curves"
+        What the message calls the strands.
+
+    Returns
+    -------
+    int
     """
     check_output(output)
     n, n_points = strands.n_curves, len(strands.points)
@@ -279,6 +413,22 @@ def check_tube_memory(n_strands: int, n_points: int, samples_along: int, samples
     """Refuse tubes for curves whose estimate (:func:`tube_bytes`) is over ``limit``.
 
     ``limit`` defaults to half the available memory; returns the estimate.
+
+    Parameters
+    ----------
+    n_strands : int
+    n_points : int
+        Control points of all strands.
+    samples_along, samples_around : int
+        The tubes' samples.
+    limit : float, optional
+        Bytes allowed.
+    source : str, default: "the curves"
+        What the message calls the strands.
+
+    Returns
+    -------
+    int
     """
     need = tube_bytes(n_strands, n_points, samples_along, samples_around)
     limit = available_memory() / 2 if limit is None else limit
