@@ -11,10 +11,13 @@ chunk is one curves object of the one groom, in the order of the strands:
   ``BasisCurves``, the same primvars; ``groom_id`` numbers the strands of the
   whole groom, ``groom_group_id`` their cluster); the base is written once.
   The crate layer is saved after every chunk, so it holds one chunk's arrays.
-  Unreal's groom import makes one groom of every curves prim under the
-  groom prim; Blender makes one curves object a prim; :func:`hairvtk.load`
-  reads every ``BasisCurves`` in order, so the strands come back in the order
-  they were grown.
+  Unreal's groom translator reads every curves prim under the groom prim
+  into the one groom (``ConvertGroomHierarchy`` walks its children);
+  Blender's USD import makes one ``CURVES`` object a prim, all under the
+  groom's empty ``Hair`` (a 1,000-strand file in chunks of 300: ``Strands``
+  to ``Strands_3``, 300 + 300 + 300 + 100 curves, in bpy 4.2);
+  :func:`hairvtk.load` reads every ``BasisCurves`` in order, so the strands
+  come back in the order they were grown.
 - ``.abc``: the ``Xform`` ``/groom`` holds ``hair``, ``hair_1``, ... (linear
   ``OCurves``, the parameters of
   :func:`hairvtk.io.alembic.write_groom_archive`); Ogawa writes each sample
