@@ -56,6 +56,13 @@ class Cut(Modifier):
         carried = list(state.point_data.values())  # colour, opacity: cut as the radius is
 
         def work(block):  # one block of strands
+            """Work on one block of strands.
+
+            Parameters
+            ----------
+            block : slice
+                The block's strands.
+            """
             xyz = state.xyz[:, block]
             if not carried:
                 state.radius[block] = resample(xyz, m, stop=keep[block], extra=state.radius[block],
@@ -118,6 +125,13 @@ class Gravity(Modifier):
         g = (g / np.linalg.norm(g)).astype(dtype)
 
         def work(block):  # one block of strands
+            """Work on one block of strands.
+
+            Parameters
+            ----------
+            block : slice
+                The block's strands.
+            """
             xyz = state.xyz[:, block]
             edges = xyz[..., 1:] - xyz[..., :-1]
             length = np.sqrt(dot(edges, edges))  # (c, m - 1), kept

@@ -26,6 +26,17 @@ def reference_frame(tangent):
     is never below 0.36. Returns ``(normal, binormal, 1 / l)``: the two at
     every point span the plane normal to the tangent (any such field does for
     :func:`frame_angles`; this one may jump where the axis changes).
+
+    Parameters
+    ----------
+    tangent : (3, c, m) ndarray
+        Unit tangents, planar.
+
+    Returns
+    -------
+    normal, binormal : (3, c, m) ndarray
+    inverse : (c, m) ndarray
+        ``1 / l``.
     """
     tx, ty, tz = tangent
     use_x = (np.abs(tx) < 0.6).astype(tangent.dtype)  # 1 or 0: arithmetic, no masked writes
@@ -61,6 +72,22 @@ def frame_angles(tangent, normal, binormal, first, plus=None):
     rotation, ``normal_j`` arrives at angle ``d_j`` from ``normal_{j+1}``,
     a local quantity: so ``a = a_0 + cumsum(d)``, for all points at once.
     ``plus`` ``(c, m - 1)`` adds to every ``d`` (one cumulative sum for both).
+
+    Parameters
+    ----------
+    tangent : (3, c, m) ndarray
+        Unit tangents, planar.
+    normal, binormal : (3, c, m) ndarray
+        A normal field and its binormals (:func:`reference_frame`).
+    first : (3, c) ndarray
+        The frame's start at the root.
+    plus : (c, m - 1) ndarray, optional
+        Added to every step's angle.
+
+    Returns
+    -------
+    (c, m) ndarray
+        The angles.
     """
     ahead, here = tangent[..., 1:], tangent[..., :-1]
     # the minimal rotation from t to t', for v normal to t:
@@ -180,6 +207,13 @@ class Curl(Modifier):
         angular = (2 * np.pi * frequency).astype(dtype)
 
         def work(block):  # one block of strands
+            """Work on one block of strands.
+
+            Parameters
+            ----------
+            block : slice
+                The block's strands.
+            """
             xyz = state.xyz[:, block]
             edges = xyz[..., 1:] - xyz[..., :-1]
             lengths = edge_lengths(edges)
@@ -303,6 +337,13 @@ class Frizz(Modifier):
         t = np.empty((n, m), dtype)
 
         def work(block):  # one block of strands
+            """Work on one block of strands.
+
+            Parameters
+            ----------
+            block : slice
+                The block's strands.
+            """
             t[block] = arc_lengths(state.xyz[:, block])
         each_block(work, n, m)
         x = t * frequency  # position in kinks
@@ -313,6 +354,13 @@ class Frizz(Modifier):
         power = shape[0, 0] if np.all(shape == shape[0, 0]) else None
 
         def work(block):  # one block of strands
+            """Work on one block of strands.
+
+            Parameters
+            ----------
+            block : slice
+                The block's strands.
+            """
             xyz = state.xyz[:, block]
             c = xyz.shape[1]
             xb = x[block]
