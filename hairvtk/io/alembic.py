@@ -393,6 +393,7 @@ def write_animation_abc(animation, path):
         values["meters_per_unit"] = float(meters_per_unit)
 
     def frames():
+        """Yield every frame's points and radius, one at a time."""
         for i in range(animation.n_frames):  # over the frames, one at a time
             groom = rest if i == 0 else animation.frame(i)
             points, _, radius = strand_points(groom)
