@@ -106,14 +106,10 @@ numpydoc_validation_checks = {"GL08", "SS01", "PR01", "PR02", "RT01"}
 # validated now, so a new fault there fails the build. HAIRVTK_DOCS_VALIDATE_ALL=1 validates
 # these too (and the build lists what each still lacks).
 DOCSTRINGS_TO_COMPLETE = [
-    "groom/memory.py",
     "groom/modifiers/__init__.py",
-    "groom/modifiers/clump.py",
     "groom/modifiers/interpolate.py",
-    "groom/modifiers/length.py",
     "groom/modifiers/pool.py",
     "groom/modifiers/schema.py",
-    "groom/modifiers/shape.py",
     "groom/modifiers/stack.py",
     "groom/modifiers/state.py",
 ]
