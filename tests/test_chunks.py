@@ -57,6 +57,40 @@ def test_chunks_are_the_whole_groom_bit_for_bit(chunk):
     assert_same(joined(grow_chunks(p, chunk=chunk)), whole(p))
 
 
+def test_a_span_alone_is_its_part_of_the_whole_groom():
+    """A worker of a groom split between workers grows only its share (its memory grows
+    with it, not with the groom): the same strands as the whole groom's, bit for bit."""
+    p = params(250)
+    grown = whole(p)
+    for span in [(0, 83), (83, 166), (166, 250), (101, 102)]:
+        ((start, groom),) = grow_chunks(p, chunk=span[1] - span[0], span=span)
+        assert start == span[0] and groom.n_strands == span[1] - span[0]
+        sliced = {key: value[grown["points"].shape[0] // 250 * span[0]:
+                             grown["points"].shape[0] // 250 * span[1]]
+                  if not key.startswith("curve ") else value[span[0]:span[1]]
+                  for key, value in grown.items()}
+        assert_same(joined([(start, groom)]), sliced)
+    with pytest.raises(ValueError, match=r"span must be .* got \(5, 5\)"):
+        next(grow_chunks(p, chunk=1, span=(5, 5)))
+
+
+def test_the_composites_workers_grow_their_chunk_alone(monkeypatch):
+    """render GROOM --workers: a chunk task grows its own strands, not the groom to slice."""
+    from hairvtk.sweep import composite
+
+    p = params(120)
+    recipe = composite.GroomRecipe(params=p.to_dict())
+    monkeypatch.setattr(composite.GroomRecipe, "groom", lambda self: pytest.fail("grew all"))
+    chunks = [composite.make_chunk(recipe, k, 3) for k in range(3)]
+    assert [(c["start"], c["stop"], c["n"]) for c in chunks] == [(0, 40, 120), (40, 80, 120),
+                                                                   (80, 120, 120)]
+    assert_same(joined([(c["start"], c["groom"]) for c in chunks]), whole(p))
+    monkeypatch.undo()
+    plain = composite.GroomRecipe(params=HairParams(clusters=4, strands_per_cluster=5,
+                                                    parts=4).to_dict())
+    assert composite.make_chunk(plain, 1, 2)["groom"].n_strands == 10  # no stack: sliced
+
+
 def test_the_clumps_sums_gathered_over_many_chunks(monkeypatch):
     """Sum blocks of 64 strands: the clumps' pass runs over 32 chunks, the groom's sums alike."""
     monkeypatch.setattr(clump, "SUM_BLOCK", 64)

@@ -27,7 +27,7 @@ from __future__ import annotations
 from .memory import Step, check_steps
 from .model import Groom
 
-__all__ = ["DRAW_BYTES", "chunk_memory", "chunk_spans", "grow_chunks"]
+__all__ = ["DRAW_BYTES", "chunk_memory", "chunk_spans", "chunked_count", "grow_chunks"]
 
 #: Bytes a child's root draws take, kept for all children while the chunks are grown (a
 #: NURBS base: two float64; a mesh base: a triangle and two float64; with a density map:
@@ -53,6 +53,26 @@ def _stack(params):
             raise ValueError(f"modifiers[{i}]: frizz cannot be grown in chunks (its kinks are "
                              f"drawn for the whole groom at once); export the groom whole")
     return stack, int(stack[0].values["count"])
+
+
+def chunked_count(params) -> int:
+    """The strands of a groom grown in chunks: its ``interpolate``'s count.
+
+    Parameters
+    ----------
+    params : HairParams
+
+    Returns
+    -------
+    int
+
+    Raises
+    ------
+    ValueError
+        The stack cannot be grown in chunks (its first modifier is not
+        ``interpolate``; ``frizz``; ``keep_guides``).
+    """
+    return _stack(params)[1]
 
 
 def chunk_spans(count: int, chunk: int, *, align: int = 1) -> list:
@@ -124,7 +144,7 @@ def chunk_memory(params, chunk: int, *, output: str = "curves", guides=None,
 
 
 def grow_chunks(params, *, chunk: int, shape=None, output: str = "curves",
-                max_memory: float | None = None, before=None):
+                max_memory: float | None = None, before=None, span=None):
     """The children of a groom, grown and handed out one chunk at a time.
 
     Parameters
@@ -147,6 +167,9 @@ def grow_chunks(params, *, chunk: int, shape=None, output: str = "curves",
         ``before(n_strands, n_points)``, the groom's strands and the points
         along each, once the guides are grown and the chunk checked, before
         any child is (a writer checks its disk).
+    span : (int, int), optional
+        Only the children ``start .. stop - 1``, as one chunk (a worker's share
+        of a groom split between workers); ``chunk`` is then its size.
 
     Yields
     ------
@@ -216,15 +239,25 @@ def grow_chunks(params, *, chunk: int, shape=None, output: str = "curves",
         if modifier.kind != "clump":
             continue
         sums = memo[("clump-sums", j)] = {}
-        for span in chunk_spans(count, _aligned(chunk)):  # over the groom, up to the clump
-            run(span, stack[:j + 1])
+        for part in chunk_spans(count, _aligned(chunk)):  # over the groom, up to the clump
+            run(part, stack[:j + 1])
         del memo[("clump-sums", j)]
         memo[("clump-means", j)] = sums
-    for span in chunk_spans(count, chunk):  # over the chunks, in order
-        strands, samples_along = run(span, stack)
-        yield span[0], Groom(strands, through_points=False, base=shape, params=params,
+    spans = chunk_spans(count, chunk) if span is None else [_check_span(span, count)]
+    for start, stop in spans:  # over the chunks, in order
+        strands, samples_along = run((start, stop), stack)
+        yield start, Groom(strands, through_points=False, base=shape, params=params,
                              samples_along=samples_along, samples_around=params.samples_around,
                              rings=params.rings)
+
+
+def _check_span(span, count: int):
+    """``span`` as ``(start, stop)`` within the ``count`` children, or ``ValueError``."""
+    start, stop = (int(v) for v in span)
+    if not 0 <= start < stop <= count:
+        raise ValueError(f"span must be (start, stop) with 0 <= start < stop <= {count}, "
+                         f"got {tuple(span)!r}")
+    return start, stop
 
 
 def _points_along(guides, params, shape, stack, memo) -> None:

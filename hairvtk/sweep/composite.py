@@ -91,6 +91,42 @@ class GroomRecipe:
         return groom
 
 
+    def span(self, k: int, n_chunks: int):
+        """Chunk ``k`` of ``n_chunks`` grown alone, when the groom is the children of guides.
+
+        The worker then holds its chunk's strands, not the groom's: the same strands,
+        bit for bit, as the whole groom's (:func:`hairvtk.groom.grow_chunks`).
+
+        Parameters
+        ----------
+        k : int
+            The chunk's number, ``0 <= k < n_chunks``.
+        n_chunks : int
+            Chunks the groom is split into.
+
+        Returns
+        -------
+        dict or None
+            As :func:`make_chunk`; None for a file, for a stack that cannot be grown
+            in chunks (see :func:`~hairvtk.groom.grow_chunks`) and for an empty chunk.
+        """
+        if self.params is None:
+            return None
+        from ..groom import HairParams, grow_chunks
+        from ..groom.chunks import chunked_count
+
+        params = HairParams.from_dict(self.params)
+        try:
+            n = chunked_count(params)
+        except ValueError:
+            return None
+        start, stop = k * n // n_chunks, (k + 1) * n // n_chunks
+        if start == stop:
+            return None
+        ((_, groom),) = grow_chunks(params, chunk=stop - start, span=(start, stop))
+        return {"groom": groom, "start": start, "stop": stop, "n": n}
+
+
 def subset(groom, start: int, stop: int):
     """Strands ``start .. stop - 1`` of ``groom`` as a groom (the same base and parameters).
 
@@ -142,6 +178,9 @@ def make_chunk(recipe: GroomRecipe, k: int, n_chunks: int) -> dict:
     from threadpoolctl import threadpool_limits
 
     with threadpool_limits(1):
+        grown = recipe.span(k, n_chunks)
+        if grown is not None:
+            return grown
         groom = recipe.groom()
         n = groom.n_strands
         start, stop = k * n // n_chunks, (k + 1) * n // n_chunks
