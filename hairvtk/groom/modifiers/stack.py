@@ -285,18 +285,25 @@ def apply_modifiers(strands: Curves, params=None, *, modifiers=None, shape=None,
                              f"modifiers[{i}]: {text}") from None
     n, m = state.n, state.m
     out_along = max(samples_along, m) if dense else samples_along
+    # the output's arrays, filled block by block: the points, radius and carried values in
+    # float64, each written once, on both threads (no whole-array conversion after the blocks)
     points = np.empty((n, m, 3))
+    radius = np.empty((n, m))
+    carried = {name: np.empty((n, m, len(values))) for name, values in state.point_data.items()}
 
     def work(block):  # one block of strands
         xyz = sharpen(state.xyz[:, block]) if dense else state.xyz[:, block]
         for i in range(3):  # over the coordinates
             np.add(xyz[i], state.roots[block, i, None], out=points[block, :, i])
+        radius[block] = state.radius[block]
+        for name, values in state.point_data.items():  # (w, n, m) -> (n, m, w), within [0, 1]
+            np.clip(values[:, block].transpose(1, 2, 0), 0.0, 1.0, out=carried[name][block])
     each_block(work, n, m)
     curve_data = dict(state.curve_data)
     curve_data["root"] = state.roots.copy()
-    point_data = {"radius": state.radius.astype(float).reshape(-1)}
-    for name, values in state.point_data.items():  # (w, n, m) -> (n * m, w), or (n * m,)
-        values = np.clip(values.astype(float), 0.0, 1.0).transpose(1, 2, 0).reshape(n * m, -1)
+    point_data = {"radius": radius.reshape(-1)}
+    for name, values in carried.items():  # (n * m, w), or (n * m,)
+        values = values.reshape(n * m, -1)
         point_data[name] = values[:, 0] if values.shape[1] == 1 else values
     out = Curves.from_array(points, point_data=point_data, curve_data=curve_data)
     if shape is not None and n:  # the size warning on the planar state (_warn_size's sample)
