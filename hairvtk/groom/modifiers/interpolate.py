@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.spatial import cKDTree
 
+from .._pages import empty as fresh_array
 from ..curves import CLOSEST_GUIDES, GUIDE, GUIDE_WEIGHTS
 from ..growth import tangent_frames
 from .pool import each_block, modifier_threads
@@ -284,8 +285,8 @@ class Interpolate(Modifier):
         local = rotated(state.xyz, guide_frames.transpose(0, 2, 1))
         child_frames = frames(normals).astype(dtype, copy=False)
         summing = weights.astype(dtype, copy=False)
-        xyz = np.empty((3, keep + count, m), dtype)
-        radius = np.empty((keep + count, m), dtype)
+        xyz = fresh_array((3, keep + count, m), dtype)  # on ordinary pages when large (_pages)
+        radius = fresh_array((keep + count, m), dtype)
         point_data = {key: np.empty((len(v), keep + count, m), v.dtype)
                       for key, v in state.point_data.items()}
         if keep:

@@ -18,6 +18,7 @@ import numpy as np
 from ...nurbs.basis import local_basis
 from ...nurbs.exact import banded
 from .. import tubes
+from .._pages import empty as fresh_array
 from ..curves import Curves
 from ..memory import FLOOR, Step, check_output, check_steps, curve_bytes, output_bytes
 from ..model import Groom
@@ -126,13 +127,13 @@ def _dense_state(strands, control, m, *, shape, params, curve_data, carried=None
     u = tubes.along_parameters(fine_count)
     roots = np.array(control[offsets[:-1]], dtype=float)
     radius_control = strands.point_attribute_per_point("radius", 1.0)
-    xyz = np.empty((3, n, m), DENSE_DTYPE)
-    radius = np.empty((n, m), DENSE_DTYPE)
+    xyz = fresh_array((3, n, m), DENSE_DTYPE)  # large and fresh: on ordinary pages (_pages)
+    radius = fresh_array((n, m), DENSE_DTYPE)
     carried = carried or {}
     # the carried values follow the radius as more rows: the same B-spline, the same resampling
     widths = [values.shape[1] for values in carried.values()]
     extra = np.concatenate(list(carried.values()), axis=1) if carried else None
-    extra_out = np.empty((sum(widths), n, m), DENSE_DTYPE)
+    extra_out = fresh_array((sum(widths), n, m), DENSE_DTYPE)
     for k, group in tubes.count_groups(strands.counts):  # over the (few) point counts
         # the basis's band (fixed-order sums, no BLAS: a strand's bits do not depend on its block)
         columns, weights, _ = local_basis(tubes.centerline_knots(k), tubes.centerline_degree(k), u,
@@ -286,10 +287,12 @@ def apply_modifiers(strands: Curves, params=None, *, modifiers=None, shape=None,
     n, m = state.n, state.m
     out_along = max(samples_along, m) if dense else samples_along
     # the output's arrays, filled block by block: the points, radius and carried values in
-    # float64, each written once, on both threads (no whole-array conversion after the blocks)
-    points = np.empty((n, m, 3))
-    radius = np.empty((n, m))
-    carried = {name: np.empty((n, m, len(values))) for name, values in state.point_data.items()}
+    # float64, each written once, on both threads (no whole-array conversion after the blocks),
+    # on ordinary pages when large (a fresh process's first touch of huge pages stalls: _pages)
+    points = fresh_array((n, m, 3), float)
+    radius = fresh_array((n, m), float)
+    carried = {name: fresh_array((n, m, len(values)), float)
+               for name, values in state.point_data.items()}
 
     def work(block):  # one block of strands
         xyz = sharpen(state.xyz[:, block]) if dense else state.xyz[:, block]
