@@ -69,32 +69,64 @@ os.register_at_fork(after_in_child=_POOL.clear)
 def each_block(work, n: int, m: int):
     """``work(block)`` for every one of :func:`blocks`, shared among threads.
 
-    :func:`modifier_threads` says how many.
+    :func:`modifier_threads` says how many (:func:`each_part` shares them).
+    The blocks are disjoint slices of strands and every random draw is made
+    before them, so the result is the same whatever the threads; the first
+    error of a block is raised. The one place the stack uses threads.
 
-    This thread takes the even blocks and one pooled thread the odd ones
-    (two long tasks, not one a block: the threads then seldom wait for each
-    other's interpreter). The blocks are disjoint slices of strands and
-    every random draw is made before them, so the result is the same
-    whatever the threads; the first error of a block is raised. The one
-    place the stack uses threads.
+    Parameters
+    ----------
+    work : callable
+        ``work(block)`` for a slice ``block`` of strands; writes its results
+        into arrays made before.
+    n : int
+        Strands.
+    m : int
+        Points a strand.
     """
     chunks = blocks(n, m)
-    threads = modifier_threads()
-    if threads < 2 or len(chunks) < 2 * threads:
+    if len(chunks) < 2 * modifier_threads():  # too few blocks to share
         for block in chunks:  # over blocks of strands
             work(block)
         return
-    if not _POOL:
-        from concurrent.futures import ThreadPoolExecutor
+    each_part(work, chunks)
 
+
+def each_part(work, parts):
+    """``work(part)`` for every one of ``parts``, shared between this thread and a pooled one.
+
+    This thread takes the even parts and one pooled thread the odd ones (two
+    long tasks, not one a part: the threads then seldom wait for each other's
+    interpreter), when :func:`modifier_threads` allows two. The parts must be
+    independent (disjoint writes), so the result does not depend on how they
+    are shared; the first error is raised.
+
+    Parameters
+    ----------
+    work : callable
+        ``work(part)`` for one of ``parts``.
+    parts : sequence
+        What ``work`` is called on, such as :func:`blocks` or slices of clusters.
+    """
+    if modifier_threads() < 2 or len(parts) < 2:
+        for part in parts:  # over the (few) parts or blocks
+            work(part)
+        return
+    from concurrent.futures import ThreadPoolExecutor, wait
+
+    if not _POOL:
         _POOL.append(ThreadPoolExecutor(THREADS - 1, thread_name_prefix="hairvtk-modifiers"))
 
-    def share(part):
-        for block in part:  # over this thread's blocks of strands
-            work(block)
+    def share(own):
+        for part in own:  # over this thread's parts or blocks of strands
+            work(part)
 
-    other = _POOL[0].submit(share, chunks[1::2])
-    share(chunks[::2])
+    other = _POOL[0].submit(share, parts[1::2])
+    try:
+        share(parts[::2])
+    except BaseException:
+        wait([other])  # the pooled thread's writes end before the error
+        raise
     other.result()
 
 
