@@ -283,7 +283,6 @@ class Interpolate(Modifier):
         # offsets from the root in the guide's root frame (rows t1, n, t2), planar (3, n, m)
         guide_frames = frames(state.directions).astype(dtype)
         local = rotated(state.xyz, guide_frames.transpose(0, 2, 1))
-        child_frames = frames(normals).astype(dtype, copy=False)
         summing = weights.astype(dtype, copy=False)
         xyz = fresh_array((3, keep + count, m), dtype)  # on ordinary pages when large (_pages)
         radius = fresh_array((keep + count, m), dtype)
@@ -304,7 +303,8 @@ class Interpolate(Modifier):
             summed = np.zeros((len(rows), len(guides), m), dtype)
             for j in range(k):  # over the (few) neighbours
                 summed += w[:, j, None] * rows.take(guides[:, j], axis=1)
-            rotated(summed[:3], child_frames[block], out=xyz[:, into])
+            child_frames = frames(normals[block]).astype(dtype, copy=False)  # (c, 3, 3)
+            rotated(summed[:3], child_frames, out=xyz[:, into])
             radius[into] = summed[3]
             row = 4
             for values in point_data.values():  # colour, opacity: as the radius

@@ -202,8 +202,7 @@ class Curl(Modifier):
         frequency = state.per_strand(self, "frequency")
         start = state.per_strand(self, "start")
         phase0 = (strand_random(rng, state) * 2 * np.pi).astype(dtype)
-        # the frames start from the root's t1, so neighbouring strands start their curls alike
-        first = tangent_frames(state.directions)[0].T.astype(dtype)  # (3, n)
+        directions = state.directions
         angular = (2 * np.pi * frequency).astype(dtype)
 
         def work(block):  # one block of strands
@@ -215,6 +214,8 @@ class Curl(Modifier):
                 The block's strands.
             """
             xyz = state.xyz[:, block]
+            # the frames start from the root's t1, so neighbouring strands start their curls alike
+            first = tangent_frames(directions[block])[0].T.astype(dtype)  # (3, c)
             edges = xyz[..., 1:] - xyz[..., :-1]
             lengths = edge_lengths(edges)
             t0 = start[block] * lengths.sum(axis=1, keepdims=True)  # where the curl begins
@@ -223,7 +224,7 @@ class Curl(Modifier):
             # the phase phi0 + 2 pi f (t - t0) in the rotation-minimizing frame, as an angle from
             # the reference normal: one cumulative sum of the frame's steps and 2 pi f |e|
             lengths *= angular[block]
-            phi = frame_angles(tangent, normal, binormal, first[:, block], plus=lengths)
+            phi = frame_angles(tangent, normal, binormal, first, plus=lengths)
             phi += phase0[block] - angular[block] * t0
             inverse *= radius[block]  # normal and binormal scaled to the radius
             normal *= np.cos(phi) * inverse
