@@ -2,7 +2,8 @@
 
     python scripts/bench_groom.py [--rounds 3] [--strands 100000] [--blender-python PYTHON]
                                   [--blender-rounds 5] [--first-rounds 3]
-                                  [--sections blender interpolate stack]
+                                  [--thread-rounds 7]
+                                  [--sections blender threads interpolate stack]
 
 0. Against Blender (issue 36): 1,000 guides of 16 points on a sphere of radius
    10 (grown by hairvtk, :data:`GUIDES`), then 100,000 children, stage by
@@ -27,6 +28,12 @@
    ``./.venv-blender/bin/python`` names (``pip install bpy==5.0.1`` in a
    virtual environment of its own: its numpy pin would downgrade the
    project's); without one this part says so and is skipped.
+
+   Threads: the full stack of hairvtk alone on one thread (``HAIRVTK_THREADS=1``)
+   and with the default threads, taking turns, medians of ``--thread-rounds``:
+   the second core's gain, which other work on the shared machine depresses
+   far less than CPU/wall. The first calls also print their kernel (system)
+   CPU seconds, where a fresh process's page faults show.
 
 1. Interpolating ``strands`` children from 1,000 guides and tessellating
    them, against growing ``strands`` paper strands directly (both tessellated
@@ -319,16 +326,18 @@ class BlenderChild:
 
 
 HAIRVTK_FIRST = PEAK + r"""
-import json, sys, time
+import json, resource, sys, time
 job = json.loads(sys.argv[1])
 from hairvtk import HairParams
 from hairvtk.groom.growing import grow_guides
 from hairvtk.groom.modifiers import apply_modifiers
 guides, shape = grow_guides(HairParams(**job["guides"]))
+kernel = resource.getrusage(resource.RUSAGE_SELF).ru_stime
 cpu, start = time.process_time(), time.perf_counter()
 out, _ = apply_modifiers(guides, modifiers=job["stack"], shape=shape, output="curves")
 wall = time.perf_counter() - start
-print("@@" + json.dumps({"wall_s": wall, "cpu_s": time.process_time() - cpu,
+kernel = resource.getrusage(resource.RUSAGE_SELF).ru_stime - kernel
+print("@@" + json.dumps({"wall_s": wall, "cpu_s": time.process_time() - cpu, "sys_s": kernel,
                          "curves": int(out.n_curves), "points": int(len(out.points)),
                          "peak_rss_mb": peak_mb()}))
 """
@@ -406,6 +415,7 @@ def against_blender(python, rounds, first_rounds):
                 "cpu_per_wall": _median([c["cpu_s"] / c["wall_s"] for c in calls]),
                 "first_s": _median([c["wall_s"] for c in first]),
                 "first_cpu_per_wall": _median([c["cpu_s"] / c["wall_s"] for c in first]),
+                "first_sys_s": _median([c.get("sys_s", float("nan")) for c in first]),
                 "curves": calls[-1]["curves"], "points": calls[-1]["points"],
                 "first_peak_rss_mb": max(c["peak_rss_mb"] for c in first),
                 "rounds_s": [c["wall_s"] for c in calls]}
@@ -420,12 +430,75 @@ def against_blender(python, rounds, first_rounds):
               f"points): {row['ratio']:.2f}x (target >= 2x); CPU {h['cpu_s']:.3f} s against "
               f"{b['cpu_s']:.3f} s ({row['cpu_ratio']:.2f}x)")
         print(f"  {'':12s} first call in a fresh process: hairvtk {h['first_s']:.3f} s, "
-              f"Blender {b['first_s']:.3f} s: {row['first_ratio']:.2f}x (target >= 1.5x); "
+              f"Blender {b['first_s']:.3f} s: {row['first_ratio']:.2f}x (target >= 1.5x; "
+              f"hairvtk's kernel time {h['first_sys_s']:.3f} s); "
               f"peak RSS {h['first_peak_rss_mb']:.0f} MB against {b['first_peak_rss_mb']:.0f} MB")
     print(f"  load average over the run: {min(loads):.1f}-{max(loads):.1f} "
           f"(/proc/loadavg, {os.cpu_count()} CPUs)")
     return {"rows": rows, "density": density, "load": [min(loads), max(loads)],
             "rounds": rounds, "first_rounds": first_rounds}
+
+
+def threads_ratio(rounds):
+    """hairvtk alone, the full stack on one thread and on two, taking turns (load-robust).
+
+    ``HAIRVTK_THREADS=1`` against the default, alternately in this process:
+    the ratio of the medians of the walls is the gain of the second core,
+    which other work on the machine depresses far less than CPU/wall.
+    """
+    from hairvtk import HairParams
+    from hairvtk.groom.growing import grow_guides
+    from hairvtk.groom.modifiers import apply_modifiers
+
+    guides, shape = grow_guides(HairParams(**GUIDES))
+    saved = os.environ.get("HAIRVTK_THREADS")
+    runs = {"1": [], "default": []}
+    loads = [_load()]
+    try:
+        for _ in range(rounds + 1):  # the first round warms both up, not counted
+            for threads, calls in runs.items():
+                if threads == "default":
+                    os.environ.pop("HAIRVTK_THREADS", None)
+                    if saved is not None:
+                        os.environ["HAIRVTK_THREADS"] = saved
+                else:
+                    os.environ["HAIRVTK_THREADS"] = threads
+                gc.collect()
+                cpu, start = time.process_time(), time.perf_counter()
+                out, _ = apply_modifiers(guides, modifiers=HAIRVTK_STAGES, shape=shape,
+                                         output="curves")
+                wall = time.perf_counter() - start
+                calls.append({"wall_s": wall, "cpu_s": time.process_time() - cpu})
+                del out
+            loads.append(_load())
+    finally:
+        os.environ.pop("HAIRVTK_THREADS", None)
+        if saved is not None:
+            os.environ["HAIRVTK_THREADS"] = saved
+    from hairvtk.groom.modifiers.pool import modifier_threads
+
+    row = {"threads": modifier_threads(), "load": [min(loads), max(loads)], "rounds": rounds}
+    for threads, calls in runs.items():
+        calls = calls[1:]
+        row[threads] = {"wall_s": _median([c["wall_s"] for c in calls]),
+                        "cpu_per_wall": _median([c["cpu_s"] / c["wall_s"] for c in calls]),
+                        "rounds_s": [c["wall_s"] for c in calls]}
+    row["ratio"] = row["1"]["wall_s"] / row["default"]["wall_s"]
+    print(f"  the full stack, hairvtk alone: one thread {row['1']['wall_s']:.3f} s (CPU/wall "
+          f"{row['1']['cpu_per_wall']:.2f}), {row['threads']} threads "
+          f"{row['default']['wall_s']:.3f} s (CPU/wall {row['default']['cpu_per_wall']:.2f}): "
+          f"{row['ratio']:.2f}x, medians of {rounds}, taking turns, load average "
+          f"{min(loads):.1f}-{max(loads):.1f}")
+    return row
+
+
+def threads_markdown(row) -> list:
+    return [f"The full stack, hairvtk alone, one thread against {row['threads']} "
+            f"(`HAIRVTK_THREADS=1` and the default taking turns, medians of {row['rounds']}, "
+            f"load average {row['load'][0]:.1f}-{row['load'][1]:.1f}): "
+            f"{row['1']['wall_s']:.3f} s against {row['default']['wall_s']:.3f} s, "
+            f"{row['ratio']:.2f}x (CPU/wall {row['1']['cpu_per_wall']:.2f} and "
+            f"{row['default']['cpu_per_wall']:.2f})."]
 
 
 def blender_markdown(result) -> list:
@@ -466,8 +539,11 @@ def main(argv=None):
                         help="repeated calls of each stage on each side")
     parser.add_argument("--first-rounds", type=int, default=3,
                         help="fresh processes for each stage's first call on each side")
-    parser.add_argument("--sections", nargs="+", default=["blender", "interpolate", "stack"],
-                        choices=["blender", "interpolate", "stack"])
+    parser.add_argument("--sections", nargs="+",
+                        default=["blender", "threads", "interpolate", "stack"],
+                        choices=["blender", "threads", "interpolate", "stack"])
+    parser.add_argument("--thread-rounds", type=int, default=7,
+                        help="calls of the full stack on one thread and on two, taking turns")
     parser.add_argument("--json", default=None, help="write the results here")
     args = parser.parse_args(argv)
     from threadpoolctl import threadpool_limits
@@ -481,6 +557,9 @@ def main(argv=None):
         else:
             result["blender"] = against_blender(python, args.blender_rounds, args.first_rounds)
             lines += blender_markdown(result["blender"]) + [""]
+    if "threads" in args.sections:
+        result["threads"] = threads_ratio(args.thread_rounds)
+        lines += threads_markdown(result["threads"]) + [""]
     with threadpool_limits(1):
         if "interpolate" in args.sections:
             result["interpolate"] = interpolate_vs_grow(args.strands, args.rounds)
