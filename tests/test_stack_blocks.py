@@ -8,6 +8,7 @@ and is not to be written again: it is the reference the new code is held to.
 """
 
 import sys
+import threading
 import tracemalloc
 from pathlib import Path
 
@@ -118,6 +119,82 @@ def test_interpolate_holds_no_temporary_of_all_children():
         tracemalloc.stop()
     points = out.points.nbytes  # (n m, 3) float64: the state is one of these, the output two
     assert peak <= 3.3 * points, peak / points  # 3.76 before the blocks, 3.05 with them
+
+
+def colored_guides(changes):
+    """Issue 36's guides with the changes, a colour along every guide."""
+    guides, shape = grow_guides(HairParams(**{**GUIDES, **changes}))
+    s = np.tile(np.linspace(0.0, 1.0, guides.counts[0]), guides.n_curves)
+    guides.point_data["color"] = np.stack([s, 1.0 - s, 0.5 + 0.0 * s], axis=1)
+    return guides, shape
+
+
+def test_the_output_is_made_in_the_blocks_without_copies_of_all_strands():
+    """The output's radius and colour are written once, into their arrays, in the blocks: the
+    colour was converted, clipped and reordered after them in three copies of every point's."""
+    changes, stack, _ = CASES["options"]
+    guides, shape = colored_guides(changes)
+    stack = [{**stack[0], "count": 20000}, *stack[1:]]
+    tracemalloc.start()
+    try:
+        out, _ = apply_modifiers(guides, modifiers=stack, shape=shape, output="curves")
+        _, peak = tracemalloc.get_traced_memory()
+    finally:
+        tracemalloc.stop()
+    color = out.point_data["color"]
+    assert color.dtype == np.float64 and color.min() >= 0.0 and color.max() <= 1.0
+    assert out.point_data["radius"].dtype == np.float64
+    points = out.points.nbytes
+    assert peak <= 4.0 * points, peak / points  # 4.60 before, 3.73 with the blocks
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="madvise and /proc are Linux's")
+def test_the_stacks_large_arrays_are_on_ordinary_pages(monkeypatch):
+    """The output's and the children's large arrays come from ``_pages.empty`` (no transparent
+    huge pages: their first touch in a fresh process stalled on the kernel's compaction)."""
+    from test_pages import vm_flags
+
+    from hairvtk.groom import _pages
+    from hairvtk.groom.modifiers import interpolate
+
+    made = []
+    real = _pages.empty
+
+    def empty(shape, dtype):
+        made.append(real(shape, dtype))
+        return made[-1]
+    monkeypatch.setattr(_pages, "SMALL_PAGES_ABOVE", 2**20)
+    changes, stack, _ = CASES["options"]
+    guides, shape = colored_guides(changes)
+    stack = [{**stack[0], "count": 5000}, *stack[1:]]
+    out, _ = apply_modifiers(guides, modifiers=stack, shape=shape, output="curves")
+    for name, values in (("points", out.points), ("radius", out.point_data["radius"]),
+                         ("color", out.point_data["color"])):
+        assert values.nbytes > 2**20 and "nh" in vm_flags(values), name
+    monkeypatch.setattr(interpolate, "fresh_array", empty)  # the children's state
+    apply_modifiers(guides, modifiers=[{**stack[0], "count": 20000}], shape=shape,
+                    output="curves")  # 16 points a child: xyz 3.7 MiB, radius 1.2 MiB
+    assert len(made) == 2
+    assert all(array.nbytes > 2**20 and "nh" in vm_flags(array) for array in made)
+
+
+def test_each_part_shares_the_parts_and_raises_the_first_error(monkeypatch):
+    monkeypatch.setenv("HAIRVTK_THREADS", "2")
+    threads, done = set(), np.zeros(9, int)
+
+    def work(part):
+        threads.add(threading.get_ident())
+        done[part] += 1
+    pool.each_part(work, [slice(i, i + 1) for i in range(9)])
+    assert done.tolist() == [1] * 9
+    if pool.modifier_threads() == 2:
+        assert len(threads) == 2
+
+    def failing(part):
+        if part == 3:
+            raise ValueError("part 3")
+    with pytest.raises(ValueError, match="part 3"):
+        pool.each_part(failing, list(range(6)))
 
 
 if __name__ == "__main__" and sys.argv[1:] == ["write"]:
