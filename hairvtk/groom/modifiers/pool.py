@@ -22,6 +22,18 @@ def blocks(n: int, m: int):
 
     Every modifier runs over these blocks, each block vectorized over its
     strands and points; the loop runs over blocks, not over strands.
+
+    Parameters
+    ----------
+    n : int
+        Strands.
+    m : int
+        Points a strand.
+
+    Returns
+    -------
+    list of slice
+        Consecutive, disjoint slices covering ``range(n)``, each at least one strand.
     """
     step = max(1, BLOCK_POINTS // max(m, 1))
     return [slice(start, min(start + step, n)) for start in range(0, n, step)]
@@ -43,6 +55,16 @@ def modifier_threads() -> int:
     worker pinned to one thread sets ``OMP_NUM_THREADS=1``) and the CPUs the
     process may run on. The result does not depend on it (every draw is made
     before the blocks), only the speed.
+
+    Returns
+    -------
+    int
+        From 1 to :data:`THREADS`.
+
+    Raises
+    ------
+    ValueError
+        When the first limit set is not a whole number.
     """
     limit = THREADS
     for name in THREAD_LIMITS:
@@ -117,13 +139,13 @@ def each_part(work, parts):
     if not _POOL:
         _POOL.append(ThreadPoolExecutor(THREADS - 1, thread_name_prefix="hairvtk-modifiers"))
 
-    def share(own):
+    def _share(own):
         for part in own:  # over this thread's parts or blocks of strands
             work(part)
 
-    other = _POOL[0].submit(share, parts[1::2])
+    other = _POOL[0].submit(_share, parts[1::2])
     try:
-        share(parts[::2])
+        _share(parts[::2])
     except BaseException:
         wait([other])  # the pooled thread's writes end before the error
         raise
@@ -140,5 +162,17 @@ def block_work(n: int, m: int) -> int:
     """Bytes of the blocks' working space for ``n`` strands of ``m`` points (:func:`each_block`).
 
     One block a thread, each :data:`BLOCK_POINTS` points or one strand, at most all of them.
+
+    Parameters
+    ----------
+    n : int
+        Strands.
+    m : int
+        Points a strand.
+
+    Returns
+    -------
+    int
+        Bytes, at :data:`BLOCK_POINT_BYTES` a point of a block.
     """
     return min(THREADS, n) * min(n * m, max(BLOCK_POINTS, m)) * BLOCK_POINT_BYTES

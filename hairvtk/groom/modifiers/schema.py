@@ -33,7 +33,18 @@ SEED_KEY = 13
 
 
 def register(cls):
-    """Class decorator: make ``cls`` a modifier type named ``cls.kind``."""
+    """Class decorator: make ``cls`` a modifier type named ``cls.kind``.
+
+    Parameters
+    ----------
+    cls : type
+        A :class:`Modifier` subclass.
+
+    Returns
+    -------
+    type
+        ``cls`` itself, now in :data:`MODIFIERS`.
+    """
     MODIFIERS[cls.kind] = cls
     return cls
 
@@ -70,6 +81,23 @@ class Param:
         """``value`` validated, or an error naming ``name``.
 
         A map is a dict with ``map``, ``min`` and ``max``.
+
+        Parameters
+        ----------
+        value : object
+            The value given: a number, a name, a flag, or a map.
+        name : str
+            The parameter as the user spelled it (``"modifiers[1].radius"``), for the error.
+
+        Returns
+        -------
+        object
+            The value, converted (a float, an int, a bool, a name, or the checked map).
+
+        Raises
+        ------
+        ValueError, TypeError
+            One line naming ``name`` and the value.
         """
         if isinstance(value, dict):
             if not self.mappable:
@@ -102,7 +130,22 @@ class Param:
 
 
 def check_map(value, name, param):
-    """A texture-map value ``{"map": path, "min": a, "max": b}``, checked (the file must exist)."""
+    """A texture-map value ``{"map": path, "min": a, "max": b}``, checked (the file must exist).
+
+    Parameters
+    ----------
+    value : dict
+        The map as given.
+    name : str
+        The parameter, for the error.
+    param : Param
+        The parameter the map stands for: its kind and range check ``min`` and ``max``.
+
+    Returns
+    -------
+    dict
+        ``{"map": str, "min": float, "max": float}``.
+    """
     unknown = sorted(set(value) - {"map", "min", "max"})
     if unknown or "map" not in value:
         raise ValueError(f"{name} must be a number or {{'map': image, 'min': a, 'max': b}}, "
@@ -152,7 +195,17 @@ def map_values(value, root_uv, n, name):
 
 
 def value_max(value) -> float:
-    """The largest value a parameter takes (a map's larger end)."""
+    """The largest value a parameter takes (a map's larger end).
+
+    Parameters
+    ----------
+    value : float or dict
+        A parameter's value, or its checked map.
+
+    Returns
+    -------
+    float
+    """
     if isinstance(value, dict):
         return max(value["min"], value["max"])
     return float(value)
@@ -169,6 +222,12 @@ class Modifier:
     Subclasses set ``kind`` (the dict's ``type``), ``PARAMS`` (``{name:
     Param}``) and implement :meth:`apply` (and :meth:`points_needed` when
     they need more points along a strand than it has).
+
+    Parameters
+    ----------
+    **values
+        The parameters by name, each checked by its :class:`Param`; the ones
+        not given take their defaults.
     """
 
     kind = ""
@@ -325,7 +384,12 @@ class Modifier:
 
     @property
     def n_maps(self) -> int:
-        """How many of the parameters are texture maps (each a value a strand)."""
+        """How many of the parameters are texture maps (each a value a strand).
+
+        Returns
+        -------
+        int
+        """
         return sum(isinstance(value, dict) for value in self.values.values())
 
     def apply(self, state, rng: np.random.Generator):

@@ -294,14 +294,14 @@ def apply_modifiers(strands: Curves, params=None, *, modifiers=None, shape=None,
     carried = {name: fresh_array((n, m, len(values)), float)
                for name, values in state.point_data.items()}
 
-    def work(block):  # one block of strands
+    def _work(block):  # one block of strands
         xyz = sharpen(state.xyz[:, block]) if dense else state.xyz[:, block]
         for i in range(3):  # over the coordinates
             np.add(xyz[i], state.roots[block, i, None], out=points[block, :, i])
         radius[block] = state.radius[block]
         for name, values in state.point_data.items():  # (w, n, m) -> (n, m, w), within [0, 1]
             np.clip(values[:, block].transpose(1, 2, 0), 0.0, 1.0, out=carried[name][block])
-    each_block(work, n, m)
+    each_block(_work, n, m)
     curve_data = dict(state.curve_data)
     curve_data["root"] = state.roots.copy()
     point_data = {"radius": radius.reshape(-1)}
@@ -370,7 +370,14 @@ def stack_memory(strands: Curves, params=None, *, modifiers=None, shape=None,
 
 
 class _Plan:
-    """A stack ready to run: its strands (scaled), modifiers, control points, points, steps."""
+    """A stack ready to run: its strands (scaled), modifiers, control points, points, steps.
+
+    Parameters
+    ----------
+    **values
+        Its attributes by name (``strands``, ``stack``, ``samples_along``, ``steps``, and
+        for a stack that runs ``control``, ``k``, ``m``, ``dense``).
+    """
 
     def __init__(self, **values):
         self.__dict__.update(values)
@@ -507,6 +514,16 @@ def sharpen(xyz):
     in from it; moving every interior point out by that amount (one step of
     the inverse) leaves the curve within ``O(h^4)`` of the points instead of
     ``O(h^2)``: a curl's radius and a cut's length are what was asked for.
+
+    Parameters
+    ----------
+    xyz : (..., m) ndarray
+        Points along strands, planar (a coordinate, then strands, then points).
+
+    Returns
+    -------
+    (..., m) ndarray
+        A new array of ``xyz``'s dtype; the two ends stay.
     """
     out = xyz.copy()
     inner = out[..., 1:-1]

@@ -80,6 +80,15 @@ def state_bytes(sizes: Sizes) -> int:
     """Bytes of a :class:`State` of ``sizes``.
 
     The roots and curve attributes a strand, and points, radius and carried values a point.
+
+    Parameters
+    ----------
+    sizes : Sizes
+        The strands' sizes.
+
+    Returns
+    -------
+    int
     """
     points = sizes.n * sizes.m * sizes.itemsize * (4 + sizes.width)
     return sizes.n * (3 * 8 + sizes.curve_bytes) + points
@@ -121,8 +130,9 @@ class State:
     """The strands while a stack runs: every strand ``m`` points.
 
     The modifiers change ``xyz`` and ``radius`` in place (the stack owns them).
+    The parameters are kept as attributes of the same names.
 
-    Attributes
+    Parameters
     ----------
     roots : (n, 3) float64 ndarray
     xyz : (3, n, m) ndarray
@@ -136,10 +146,20 @@ class State:
     shape : Shape or None
         The base.
     dense : bool
-    point_data : dict of (w, n, m) ndarray
+        Whether the points are on the curve (resampled), not the control polygon.
+    params : HairParams or None
+        The groom's parameters (a density map for ``interpolate``).
+    point_data : dict of (w, n, m) ndarray, optional
         The other values along the strands the stack carries (:data:`CARRIED`:
         colour, ``w = 3``, and opacity, ``w = 1``), planar as ``xyz``; every
         modifier that resamples or combines the radius does the same to them.
+
+    Attributes
+    ----------
+    memo : dict or None
+        What a modifier may keep between frames of an animation.
+    memo_key : int
+        The running modifier's place in the stack, its key in ``memo``.
     """
 
     def __init__(self, roots, xyz, radius, curve_data, *, shape=None, dense=False, params=None,
@@ -156,7 +176,25 @@ class State:
 
     @classmethod
     def from_points(cls, points, radius, curve_data, *, dtype=float, **options) -> "State":
-        """A state from points ``(n, m, 3)`` (copied)."""
+        """A state from points ``(n, m, 3)`` (copied).
+
+        Parameters
+        ----------
+        points : (n, m, 3) array_like
+            Every strand's points.
+        radius : (n, m) array_like
+            The radius at every point.
+        curve_data : dict of (n, ...) ndarray
+            As for :class:`State`.
+        dtype : numpy.dtype, default: float
+            Of ``xyz`` and ``radius``.
+        **options
+            ``shape``, ``dense``, ``params``, ``point_data`` (as for :class:`State`).
+
+        Returns
+        -------
+        State
+        """
         points = np.asarray(points, dtype=float)
         roots = points[:, 0].copy()
         xyz = np.ascontiguousarray((points - roots[:, None]).transpose(2, 0, 1), dtype=dtype)
@@ -164,27 +202,52 @@ class State:
 
     @property
     def n(self) -> int:
-        """The number of strands."""
+        """The number of strands.
+
+        Returns
+        -------
+        int
+        """
         return self.xyz.shape[1]
 
     @property
     def m(self) -> int:
-        """The number of points of every strand."""
+        """The number of points of every strand.
+
+        Returns
+        -------
+        int
+        """
         return self.xyz.shape[2]
 
     @property
     def dtype(self):
-        """The floating-point type of the points and radius (``numpy.dtype``)."""
+        """The floating-point type of the points and radius.
+
+        Returns
+        -------
+        numpy.dtype
+        """
         return self.xyz.dtype
 
     @property
     def root_uv(self):
-        """The roots' texture coordinates ``(n, 2)``, or None when the groom has none."""
+        """The roots' texture coordinates, or None when the groom has none.
+
+        Returns
+        -------
+        (n, 2) ndarray or None
+        """
         return self.curve_data.get("root_uv")
 
     @property
     def directions(self):
-        """Unit growth directions ``(n, 3)``: the groom's own, else each strand's first segment."""
+        """Unit growth directions: the groom's own, else each strand's first segment.
+
+        Returns
+        -------
+        (n, 3) float64 ndarray
+        """
         direction = self.curve_data.get("direction")
         if direction is None:
             first = self.xyz[:, :, 1].T.astype(float)
@@ -192,11 +255,37 @@ class State:
         return direction
 
     def values(self, modifier, key):
-        """Parameter ``key`` of ``modifier`` per strand: a float or ``(n,)`` from its map."""
+        """Parameter ``key`` of ``modifier`` per strand: a float or ``(n,)`` from its map.
+
+        Parameters
+        ----------
+        modifier : Modifier
+            The modifier running.
+        key : str
+            One of its parameters.
+
+        Returns
+        -------
+        float or (n,) ndarray
+            The number itself, or the map read at the roots' texture coordinates.
+        """
         return map_values(modifier.values[key], self.root_uv, self.n, f"{modifier.kind}.{key}")
 
     def per_strand(self, modifier, key):
-        """Parameter ``key`` per strand as ``(n, 1)`` in the working dtype."""
+        """Parameter ``key`` per strand as ``(n, 1)`` in the working dtype.
+
+        Parameters
+        ----------
+        modifier : Modifier
+            The modifier running.
+        key : str
+            One of its parameters.
+
+        Returns
+        -------
+        (n, 1) ndarray
+            Of :attr:`dtype` (a read-only broadcast view for a number).
+        """
         return per_strand(self.values(modifier, key), self.n, self.dtype)
 
 
@@ -205,9 +294,17 @@ CARRIED = ("color", "opacity")
 
 
 def carried_rows(strands) -> dict:
-    """The :data:`CARRIED` point attributes of ``strands`` (a Curves).
+    """The :data:`CARRIED` point attributes of ``strands``, per point.
 
-    A dict ``{name: (n_points, w)}`` of floats.
+    Parameters
+    ----------
+    strands : Curves
+        Their colour and opacity may be point or curve attributes.
+
+    Returns
+    -------
+    dict of (n_points, w) float64 ndarray
+        ``{name: values}`` for the attributes the strands have.
     """
     out = {}
     for name in CARRIED:
@@ -218,20 +315,54 @@ def carried_rows(strands) -> dict:
 
 
 def per_strand(value, n, dtype=float):
-    """A float or ``(n,)`` array as ``(n, 1)`` for broadcasting along the strands."""
+    """A float or ``(n,)`` array as ``(n, 1)`` for broadcasting along the strands.
+
+    Parameters
+    ----------
+    value : float or (n,) array_like
+        A parameter's value.
+    n : int
+        Strands.
+    dtype : numpy.dtype, default: float
+
+    Returns
+    -------
+    (n, 1) ndarray
+        A read-only broadcast view.
+    """
     return np.broadcast_to(np.asarray(value, dtype=dtype), (n,))[:, None]
 
 
 def edge_lengths(edges):
     """Lengths ``(c, m - 1)`` of planar edge vectors ``(3, c, m - 1)``.
 
-    The edges are ``xyz[..., 1:] - xyz[..., :-1]``.
+    Parameters
+    ----------
+    edges : (3, c, m - 1) ndarray
+        ``xyz[..., 1:] - xyz[..., :-1]``.
+
+    Returns
+    -------
+    (c, m - 1) ndarray
     """
     return np.sqrt(dot(edges, edges))
 
 
 def arc_lengths(xyz, lengths=None):
-    """Cumulative arc length ``(c, m)`` of planar polylines ``(3, c, m)``, 0 at the root."""
+    """Cumulative arc length ``(c, m)`` of planar polylines ``(3, c, m)``, 0 at the root.
+
+    Parameters
+    ----------
+    xyz : (3, c, m) ndarray
+        The polylines, planar.
+    lengths : (c, m - 1) ndarray, optional
+        Their edges' lengths, when known (:func:`edge_lengths`).
+
+    Returns
+    -------
+    (c, m) ndarray
+        Of ``xyz``'s dtype.
+    """
     if lengths is None:
         lengths = edge_lengths(xyz[..., 1:] - xyz[..., :-1])
     out = np.empty(xyz.shape[1:], xyz.dtype)
@@ -241,12 +372,33 @@ def arc_lengths(xyz, lengths=None):
 
 
 def dot(a, b):
-    """Dot products of planar vectors, the coordinates first (``(3, c, m)``: ``(c, m)``)."""
+    """Dot products of planar vectors, the coordinates first.
+
+    Parameters
+    ----------
+    a, b : (3, c, m) ndarray
+        The vectors.
+
+    Returns
+    -------
+    (c, m) ndarray
+    """
     return dot3(a, b)
 
 
 def normalize(vectors):
-    """Planar vectors (coordinates first) scaled to unit length in place (zero ones stay zero)."""
+    """Planar vectors (coordinates first) scaled to unit length in place (zero ones stay zero).
+
+    Parameters
+    ----------
+    vectors : (3, c, m) ndarray
+        Changed in place.
+
+    Returns
+    -------
+    (3, c, m) ndarray
+        ``vectors``.
+    """
     inverse = dot(vectors, vectors)
     np.sqrt(inverse, out=inverse)
     np.maximum(inverse, np.finfo(vectors.dtype).tiny, out=inverse)
@@ -260,8 +412,18 @@ def tangents(xyz, edges=None):
 
     One-sided at the ends.
 
-    The same rule as :func:`hairvtk.groom.tubes.centerline_tangents`;
-    ``edges`` are ``xyz[..., 1:] - xyz[..., :-1]`` when known.
+    The same rule as :func:`hairvtk.groom.tubes.centerline_tangents`.
+
+    Parameters
+    ----------
+    xyz : (3, c, m) ndarray
+        The polylines, planar.
+    edges : (3, c, m - 1) ndarray, optional
+        ``xyz[..., 1:] - xyz[..., :-1]``, when known.
+
+    Returns
+    -------
+    (3, c, m) ndarray
     """
     out = np.empty_like(xyz)
     if edges is None:
@@ -330,7 +492,7 @@ def resample(xyz, m, *, stop=None, extra=None, lengths=None, out=None):
     t /= span
     np.clip(t, 0.0, 1.0, out=t)
 
-    def lerp(values, out=None):
+    def _lerp(values, out=None):
         flat = values.reshape(*values.shape[:-2], c * k)
         a = flat.take(index, axis=-1)
         b = flat.take(after, axis=-1)
@@ -339,10 +501,10 @@ def resample(xyz, m, *, stop=None, extra=None, lengths=None, out=None):
         return np.add(b, a, out=b if out is None else out)
 
     if extra is None:
-        return lerp(xyz, out), None
+        return _lerp(xyz, out), None
     if np.all(extra == extra[..., :1]):  # constant along every polyline: it stays so, exactly
-        return lerp(xyz, out), np.repeat(extra[..., :1], m, axis=-1)
-    return lerp(xyz, out), lerp(extra)
+        return _lerp(xyz, out), np.repeat(extra[..., :1], m, axis=-1)
+    return _lerp(xyz, out), _lerp(extra)
 
 
 def keep_length(new, old):
@@ -350,6 +512,17 @@ def keep_length(new, old):
 
     Both relative to the same root (``[..., 0]`` is 0). The edges keep their
     new directions, so the shape is the new one and the length the old one.
+
+    Parameters
+    ----------
+    new : (3, c, m) ndarray
+        The changed polylines.
+    old : (3, c, m) ndarray
+        The polylines before, whose edges' lengths are kept.
+
+    Returns
+    -------
+    (3, c, m) ndarray
     """
     old_length = edge_lengths(old[..., 1:] - old[..., :-1])
     edges = new[..., 1:] - new[..., :-1]
@@ -365,6 +538,15 @@ def keep_length(new, old):
 
 
 def smoothstep(x):
-    """``3x^2 - 2x^3`` on ``[0, 1]``, 0 below and 1 above."""
+    """``3x^2 - 2x^3`` on ``[0, 1]``, 0 below and 1 above.
+
+    Parameters
+    ----------
+    x : ndarray
+
+    Returns
+    -------
+    ndarray
+    """
     x = np.clip(x, 0.0, 1.0)
     return x * x * (3.0 - 2.0 * x)
