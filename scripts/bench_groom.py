@@ -32,7 +32,10 @@
    Threads: the full stack of hairvtk alone on one thread (``HAIRVTK_THREADS=1``)
    and with the default threads, taking turns, medians of ``--thread-rounds``:
    the second core's gain, which other work on the shared machine depresses
-   far less than CPU/wall. The first calls also print their kernel (system)
+   far less than CPU/wall; and the CPU time of all threads over the calling
+   thread's (its own is the critical path on an idle machine, the others' work
+   runs beside it), the most CPU/wall an idle machine allows, whatever the
+   load. The first calls also print their kernel (system)
    CPU seconds, where a fresh process's page faults show.
 
 1. Interpolating ``strands`` children from 1,000 guides and tessellating
@@ -464,11 +467,12 @@ def threads_ratio(rounds):
                 else:
                     os.environ["HAIRVTK_THREADS"] = threads
                 gc.collect()
-                cpu, start = time.process_time(), time.perf_counter()
+                own, cpu, start = time.thread_time(), time.process_time(), time.perf_counter()
                 out, _ = apply_modifiers(guides, modifiers=HAIRVTK_STAGES, shape=shape,
                                          output="curves")
                 wall = time.perf_counter() - start
-                calls.append({"wall_s": wall, "cpu_s": time.process_time() - cpu})
+                calls.append({"wall_s": wall, "cpu_s": time.process_time() - cpu,
+                              "own_s": time.thread_time() - own})
                 del out
             loads.append(_load())
     finally:
@@ -482,13 +486,21 @@ def threads_ratio(rounds):
         calls = calls[1:]
         row[threads] = {"wall_s": _median([c["wall_s"] for c in calls]),
                         "cpu_per_wall": _median([c["cpu_s"] / c["wall_s"] for c in calls]),
+                        "cpu_s": _median([c["cpu_s"] for c in calls]),
+                        "own_s": _median([c["own_s"] for c in calls]),
                         "rounds_s": [c["wall_s"] for c in calls]}
     row["ratio"] = row["1"]["wall_s"] / row["default"]["wall_s"]
+    # the calling thread's CPU time is the critical path on an idle machine (the other
+    # threads' work runs beside it): all threads' CPU over it bounds CPU/wall, whatever the load
+    row["cpu_per_own"] = row["default"]["cpu_s"] / row["default"]["own_s"]
     print(f"  the full stack, hairvtk alone: one thread {row['1']['wall_s']:.3f} s (CPU/wall "
           f"{row['1']['cpu_per_wall']:.2f}), {row['threads']} threads "
           f"{row['default']['wall_s']:.3f} s (CPU/wall {row['default']['cpu_per_wall']:.2f}): "
           f"{row['ratio']:.2f}x, medians of {rounds}, taking turns, load average "
           f"{min(loads):.1f}-{max(loads):.1f}")
+    print(f"  CPU of all threads over the calling thread's: {row['cpu_per_own']:.2f} "
+          f"({row['default']['cpu_s']:.3f} s over {row['default']['own_s']:.3f} s): the "
+          f"CPU/wall an idle machine allows at most (target >= 1.6)")
     return row
 
 
@@ -498,7 +510,9 @@ def threads_markdown(row) -> list:
             f"load average {row['load'][0]:.1f}-{row['load'][1]:.1f}): "
             f"{row['1']['wall_s']:.3f} s against {row['default']['wall_s']:.3f} s, "
             f"{row['ratio']:.2f}x (CPU/wall {row['1']['cpu_per_wall']:.2f} and "
-            f"{row['default']['cpu_per_wall']:.2f})."]
+            f"{row['default']['cpu_per_wall']:.2f}). CPU of all threads over the calling "
+            f"thread's, the most CPU/wall an idle machine allows: {row['cpu_per_own']:.2f} "
+            f"({row['default']['cpu_s']:.3f} s over {row['default']['own_s']:.3f} s)."]
 
 
 def blender_markdown(result) -> list:
