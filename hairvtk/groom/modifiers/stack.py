@@ -486,10 +486,10 @@ def _steps(stack, strands, lengths, m, *, dense, key, shape, first_index, output
     n = sizes.n
     w = sizes.width
     made = curve_bytes(n, n * m, width=w, strand_bytes=sizes.curve_bytes + 24)
-    # the points (float64), radius, carried values (two copies on the way), finite checks; the
-    # size warning's sample of strands, sharpened and measured
+    # the points (float64), radius and carried values, each made once in the blocks; the points'
+    # finite check; the size warning's sample of strands, sharpened and measured
     warn = min(n, WARN_SAMPLE) * m * sizes.itemsize * 11 if shape is not None else 0
-    out = made + 16 * w * n * m + 3 * n * m + warn
+    out = made + 3 * n * m + warn
     steps.append(Step(f"the modified strands ({n} strands of {m} points)",
                       base + state_bytes(sizes) + out + block_work(n, m), lower))
     out_along = max(samples_along, m) if dense else samples_along
