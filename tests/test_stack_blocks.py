@@ -178,6 +178,23 @@ def test_the_stacks_large_arrays_are_on_ordinary_pages(monkeypatch):
     assert all(array.nbytes > 2**20 and "nh" in vm_flags(array) for array in made)
 
 
+def test_the_output_is_checked_finite_in_its_blocks(monkeypatch):
+    """The output's points are checked where the blocks make them (Curves does not check them
+    again): a point that is not finite is still the one-line error naming it."""
+    from hairvtk.groom.modifiers import stack
+
+    real = stack.sharpen
+
+    def spoiled(xyz):
+        out = real(xyz)
+        out[1, -1, 5] = np.inf  # the last strand of every block, its sixth point
+        return out
+    monkeypatch.setattr(stack, "sharpen", spoiled)
+    guides, shape = grow_guides(HairParams(**GUIDES))
+    with pytest.raises(ValueError, match=r"^points must be finite \(no NaN or inf\), got inf$"):
+        apply_modifiers(guides, modifiers=ISSUE, shape=shape, output="curves")
+
+
 def test_each_part_shares_the_parts_and_raises_the_first_error(monkeypatch):
     monkeypatch.setenv("HAIRVTK_THREADS", "2")
     threads, done = set(), np.zeros(9, int)

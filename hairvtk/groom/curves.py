@@ -124,6 +124,19 @@ class Curves:
         return cls(curves.reshape(n * k, 3), np.arange(n + 1, dtype=np.int64) * k,
                    point_data=point_data, curve_data=curve_data)
 
+    @classmethod
+    def _from_checked(cls, points, offsets, *, point_data=None, curve_data=None) -> "Curves":
+        """Curves from float64 ``points`` ``(n_points, 3)`` and ``offsets`` checked by the caller.
+
+        For outputs whose points were checked finite where they were made (the modifier
+        stack's, block by block): no second pass over them.
+        """
+        curves = cls.__new__(cls)
+        curves.points, curves.offsets = points, offsets
+        curves.point_data = _checked_data(point_data, len(points), "point_data")
+        curves.curve_data = _checked_data(curve_data, len(offsets) - 1, "curve_data")
+        return curves
+
     @property
     def counts(self) -> np.ndarray:
         """Points per curve, ``(n_curves,)`` int64."""

@@ -15,6 +15,7 @@ import warnings
 
 import numpy as np
 
+from ..._checks import check_array
 from ...nurbs.basis import local_basis
 from ...nurbs.exact import banded
 from .. import tubes
@@ -293,22 +294,28 @@ def apply_modifiers(strands: Curves, params=None, *, modifiers=None, shape=None,
     radius = fresh_array((n, m), float)
     carried = {name: fresh_array((n, m, len(values)), float)
                for name, values in state.point_data.items()}
+    infinite = []  # blocks whose points are not all finite (the output's one finite check)
 
     def _work(block):  # one block of strands
         xyz = sharpen(state.xyz[:, block]) if dense else state.xyz[:, block]
         for i in range(3):  # over the coordinates
             np.add(xyz[i], state.roots[block, i, None], out=points[block, :, i])
+        if not np.isfinite(points[block]).all():
+            infinite.append(block)
         radius[block] = state.radius[block]
         for name, values in state.point_data.items():  # (w, n, m) -> (n, m, w), within [0, 1]
             np.clip(values[:, block].transpose(1, 2, 0), 0.0, 1.0, out=carried[name][block])
     each_block(_work, n, m)
+    if infinite:  # Curves' own message, naming a value
+        check_array(points[min(infinite, key=lambda block: block.start)], "points")
     curve_data = dict(state.curve_data)
     curve_data["root"] = state.roots.copy()
     point_data = {"radius": radius.reshape(-1)}
     for name, values in carried.items():  # (n * m, w), or (n * m,)
         values = values.reshape(n * m, -1)
         point_data[name] = values[:, 0] if values.shape[1] == 1 else values
-    out = Curves.from_array(points, point_data=point_data, curve_data=curve_data)
+    out = Curves._from_checked(points.reshape(n * m, 3), np.arange(n + 1, dtype=np.int64) * m,
+                               point_data=point_data, curve_data=curve_data)
     if shape is not None and n:  # the size warning on the planar state (_warn_size's sample)
         sample = state.xyz[:, ::-(-n // WARN_SAMPLE)]
         sample = sharpen(sample) if dense else sample
@@ -486,10 +493,10 @@ def _steps(stack, strands, lengths, m, *, dense, key, shape, first_index, output
     n = sizes.n
     w = sizes.width
     made = curve_bytes(n, n * m, width=w, strand_bytes=sizes.curve_bytes + 24)
-    # the points (float64), radius and carried values, each made once in the blocks; the points'
-    # finite check; the size warning's sample of strands, sharpened and measured
+    # the points (float64), radius and carried values, each made once in the blocks (and checked
+    # finite there); the size warning's sample of strands, sharpened and measured
     warn = min(n, WARN_SAMPLE) * m * sizes.itemsize * 11 if shape is not None else 0
-    out = made + 3 * n * m + warn
+    out = made + warn
     steps.append(Step(f"the modified strands ({n} strands of {m} points)",
                       base + state_bytes(sizes) + out + block_work(n, m), lower))
     out_along = max(samples_along, m) if dense else samples_along
