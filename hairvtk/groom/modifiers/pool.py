@@ -3,10 +3,10 @@
 Every modifier works through its strands in blocks that stay in the CPU
 cache (:func:`blocks`), and :func:`each_block` shares the blocks between
 this thread and one pooled thread (:func:`each_part`, which shares any
-independent parts, such as clump's halves of the clusters). The blocks are
-disjoint and every random draw is made before them, so the result does not
-depend on the block size or the threads, only the speed. This is the one
-place the stack uses threads (its measured gain is in ``docs/benchmarks.md``).
+independent parts). The blocks are disjoint and every random draw is made
+before them, so the result does not depend on the block size or the threads,
+only the speed. This is the one place the stack uses threads (its measured
+gain is in ``docs/benchmarks.md``).
 """
 
 from __future__ import annotations
