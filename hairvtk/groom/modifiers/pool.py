@@ -2,10 +2,11 @@
 
 Every modifier works through its strands in blocks that stay in the CPU
 cache (:func:`blocks`), and :func:`each_block` shares the blocks between
-this thread and one pooled thread. The blocks are disjoint and every random
-draw is made before them, so the result does not depend on the block size or
-the threads, only the speed. This is the one place the stack uses threads
-(its measured gain is in ``docs/benchmarks.md``).
+this thread and one pooled thread (:func:`each_part`, which shares any
+independent parts). The blocks are disjoint and every random draw is made
+before them, so the result does not depend on the block size or the threads,
+only the speed. This is the one place the stack uses threads (its measured
+gain is in ``docs/benchmarks.md``).
 """
 
 from __future__ import annotations
@@ -22,6 +23,18 @@ def blocks(n: int, m: int):
 
     Every modifier runs over these blocks, each block vectorized over its
     strands and points; the loop runs over blocks, not over strands.
+
+    Parameters
+    ----------
+    n : int
+        Strands.
+    m : int
+        Points a strand.
+
+    Returns
+    -------
+    list of slice
+        Consecutive, disjoint slices covering ``range(n)``, each at least one strand.
     """
     step = max(1, BLOCK_POINTS // max(m, 1))
     return [slice(start, min(start + step, n)) for start in range(0, n, step)]
@@ -43,6 +56,16 @@ def modifier_threads() -> int:
     worker pinned to one thread sets ``OMP_NUM_THREADS=1``) and the CPUs the
     process may run on. The result does not depend on it (every draw is made
     before the blocks), only the speed.
+
+    Returns
+    -------
+    int
+        From 1 to :data:`THREADS`.
+
+    Raises
+    ------
+    ValueError
+        When the first limit set is not a whole number.
     """
     limit = THREADS
     for name in THREAD_LIMITS:
@@ -69,32 +92,64 @@ os.register_at_fork(after_in_child=_POOL.clear)
 def each_block(work, n: int, m: int):
     """``work(block)`` for every one of :func:`blocks`, shared among threads.
 
-    :func:`modifier_threads` says how many.
+    :func:`modifier_threads` says how many (:func:`each_part` shares them).
+    The blocks are disjoint slices of strands and every random draw is made
+    before them, so the result is the same whatever the threads; the first
+    error of a block is raised. The one place the stack uses threads.
 
-    This thread takes the even blocks and one pooled thread the odd ones
-    (two long tasks, not one a block: the threads then seldom wait for each
-    other's interpreter). The blocks are disjoint slices of strands and
-    every random draw is made before them, so the result is the same
-    whatever the threads; the first error of a block is raised. The one
-    place the stack uses threads.
+    Parameters
+    ----------
+    work : callable
+        ``work(block)`` for a slice ``block`` of strands; writes its results
+        into arrays made before.
+    n : int
+        Strands.
+    m : int
+        Points a strand.
     """
     chunks = blocks(n, m)
-    threads = modifier_threads()
-    if threads < 2 or len(chunks) < 2 * threads:
+    if len(chunks) < 2 * modifier_threads():  # too few blocks to share
         for block in chunks:  # over blocks of strands
             work(block)
         return
-    if not _POOL:
-        from concurrent.futures import ThreadPoolExecutor
+    each_part(work, chunks)
 
+
+def each_part(work, parts):
+    """``work(part)`` for every one of ``parts``, shared between this thread and a pooled one.
+
+    This thread takes the even parts and one pooled thread the odd ones (two
+    long tasks, not one a part: the threads then seldom wait for each other's
+    interpreter), when :func:`modifier_threads` allows two. The parts must be
+    independent (disjoint writes), so the result does not depend on how they
+    are shared; the first error is raised.
+
+    Parameters
+    ----------
+    work : callable
+        ``work(part)`` for one of ``parts``.
+    parts : sequence
+        What ``work`` is called on, such as :func:`blocks` or slices of clusters.
+    """
+    if modifier_threads() < 2 or len(parts) < 2:
+        for part in parts:  # over the (few) parts or blocks
+            work(part)
+        return
+    from concurrent.futures import ThreadPoolExecutor, wait
+
+    if not _POOL:
         _POOL.append(ThreadPoolExecutor(THREADS - 1, thread_name_prefix="hairvtk-modifiers"))
 
-    def share(part):
-        for block in part:  # over this thread's blocks of strands
-            work(block)
+    def _share(own):
+        for part in own:  # over this thread's parts or blocks of strands
+            work(part)
 
-    other = _POOL[0].submit(share, chunks[1::2])
-    share(chunks[::2])
+    other = _POOL[0].submit(_share, parts[1::2])
+    try:
+        _share(parts[::2])
+    except BaseException:
+        wait([other])  # the pooled thread's writes end before the error
+        raise
     other.result()
 
 
@@ -108,5 +163,17 @@ def block_work(n: int, m: int) -> int:
     """Bytes of the blocks' working space for ``n`` strands of ``m`` points (:func:`each_block`).
 
     One block a thread, each :data:`BLOCK_POINTS` points or one strand, at most all of them.
+
+    Parameters
+    ----------
+    n : int
+        Strands.
+    m : int
+        Points a strand.
+
+    Returns
+    -------
+    int
+        Bytes, at :data:`BLOCK_POINT_BYTES` a point of a block.
     """
     return min(THREADS, n) * min(n * m, max(BLOCK_POINTS, m)) * BLOCK_POINT_BYTES

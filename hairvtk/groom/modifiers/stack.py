@@ -15,9 +15,11 @@ import warnings
 
 import numpy as np
 
+from ..._checks import check_array
 from ...nurbs.basis import local_basis
 from ...nurbs.exact import banded
 from .. import tubes
+from .._pages import empty as fresh_array
 from ..curves import Curves
 from ..memory import FLOOR, Step, check_output, check_steps, curve_bytes, output_bytes
 from ..model import Groom
@@ -126,13 +128,13 @@ def _dense_state(strands, control, m, *, shape, params, curve_data, carried=None
     u = tubes.along_parameters(fine_count)
     roots = np.array(control[offsets[:-1]], dtype=float)
     radius_control = strands.point_attribute_per_point("radius", 1.0)
-    xyz = np.empty((3, n, m), DENSE_DTYPE)
-    radius = np.empty((n, m), DENSE_DTYPE)
+    xyz = fresh_array((3, n, m), DENSE_DTYPE)  # large and fresh: on ordinary pages (_pages)
+    radius = fresh_array((n, m), DENSE_DTYPE)
     carried = carried or {}
     # the carried values follow the radius as more rows: the same B-spline, the same resampling
     widths = [values.shape[1] for values in carried.values()]
     extra = np.concatenate(list(carried.values()), axis=1) if carried else None
-    extra_out = np.empty((sum(widths), n, m), DENSE_DTYPE)
+    extra_out = fresh_array((sum(widths), n, m), DENSE_DTYPE)
     for k, group in tubes.count_groups(strands.counts):  # over the (few) point counts
         # the basis's band (fixed-order sums, no BLAS: a strand's bits do not depend on its block)
         columns, weights, _ = local_basis(tubes.centerline_knots(k), tubes.centerline_degree(k), u,
@@ -285,20 +287,35 @@ def apply_modifiers(strands: Curves, params=None, *, modifiers=None, shape=None,
                              f"modifiers[{i}]: {text}") from None
     n, m = state.n, state.m
     out_along = max(samples_along, m) if dense else samples_along
-    points = np.empty((n, m, 3))
+    # the output's arrays, filled block by block: the points, radius and carried values in
+    # float64, each written once, on both threads (no whole-array conversion after the blocks),
+    # on ordinary pages when large (a fresh process's first touch of huge pages stalls: _pages)
+    points = fresh_array((n, m, 3), float)
+    radius = fresh_array((n, m), float)
+    carried = {name: fresh_array((n, m, len(values)), float)
+               for name, values in state.point_data.items()}
+    infinite = []  # blocks whose points are not all finite (the output's one finite check)
 
-    def work(block):  # one block of strands
+    def _work(block):  # one block of strands
         xyz = sharpen(state.xyz[:, block]) if dense else state.xyz[:, block]
         for i in range(3):  # over the coordinates
             np.add(xyz[i], state.roots[block, i, None], out=points[block, :, i])
-    each_block(work, n, m)
+        if not np.isfinite(points[block]).all():
+            infinite.append(block)
+        radius[block] = state.radius[block]
+        for name, values in state.point_data.items():  # (w, n, m) -> (n, m, w), within [0, 1]
+            np.clip(values[:, block].transpose(1, 2, 0), 0.0, 1.0, out=carried[name][block])
+    each_block(_work, n, m)
+    if infinite:  # Curves' own message, naming a value
+        check_array(points[min(infinite, key=lambda block: block.start)], "points")
     curve_data = dict(state.curve_data)
     curve_data["root"] = state.roots.copy()
-    point_data = {"radius": state.radius.astype(float).reshape(-1)}
-    for name, values in state.point_data.items():  # (w, n, m) -> (n * m, w), or (n * m,)
-        values = np.clip(values.astype(float), 0.0, 1.0).transpose(1, 2, 0).reshape(n * m, -1)
+    point_data = {"radius": radius.reshape(-1)}
+    for name, values in carried.items():  # (n * m, w), or (n * m,)
+        values = values.reshape(n * m, -1)
         point_data[name] = values[:, 0] if values.shape[1] == 1 else values
-    out = Curves.from_array(points, point_data=point_data, curve_data=curve_data)
+    out = Curves._from_checked(points.reshape(n * m, 3), np.arange(n + 1, dtype=np.int64) * m,
+                               point_data=point_data, curve_data=curve_data)
     if shape is not None and n:  # the size warning on the planar state (_warn_size's sample)
         sample = state.xyz[:, ::-(-n // WARN_SAMPLE)]
         sample = sharpen(sample) if dense else sample
@@ -360,7 +377,14 @@ def stack_memory(strands: Curves, params=None, *, modifiers=None, shape=None,
 
 
 class _Plan:
-    """A stack ready to run: its strands (scaled), modifiers, control points, points, steps."""
+    """A stack ready to run: its strands (scaled), modifiers, control points, points, steps.
+
+    Parameters
+    ----------
+    **values
+        Its attributes by name (``strands``, ``stack``, ``samples_along``, ``steps``, and
+        for a stack that runs ``control``, ``k``, ``m``, ``dense``).
+    """
 
     def __init__(self, **values):
         self.__dict__.update(values)
@@ -469,10 +493,10 @@ def _steps(stack, strands, lengths, m, *, dense, key, shape, first_index, output
     n = sizes.n
     w = sizes.width
     made = curve_bytes(n, n * m, width=w, strand_bytes=sizes.curve_bytes + 24)
-    # the points (float64), radius, carried values (two copies on the way), finite checks; the
-    # size warning's sample of strands, sharpened and measured
+    # the points (float64), radius and carried values, each made once in the blocks (and checked
+    # finite there); the size warning's sample of strands, sharpened and measured
     warn = min(n, WARN_SAMPLE) * m * sizes.itemsize * 11 if shape is not None else 0
-    out = made + 16 * w * n * m + 3 * n * m + warn
+    out = made + warn
     steps.append(Step(f"the modified strands ({n} strands of {m} points)",
                       base + state_bytes(sizes) + out + block_work(n, m), lower))
     out_along = max(samples_along, m) if dense else samples_along
@@ -497,6 +521,16 @@ def sharpen(xyz):
     in from it; moving every interior point out by that amount (one step of
     the inverse) leaves the curve within ``O(h^4)`` of the points instead of
     ``O(h^2)``: a curl's radius and a cut's length are what was asked for.
+
+    Parameters
+    ----------
+    xyz : (..., m) ndarray
+        Points along strands, planar (a coordinate, then strands, then points).
+
+    Returns
+    -------
+    (..., m) ndarray
+        A new array of ``xyz``'s dtype; the two ends stay.
     """
     out = xyz.copy()
     inner = out[..., 1:-1]
