@@ -12,7 +12,6 @@ without building, that every public name has its entry.
 from __future__ import annotations
 
 import ast
-import functools
 import importlib
 import inspect
 import pkgutil
@@ -286,30 +285,3 @@ def write_api_pages(folder: Path) -> list[Path]:
         if stale.name not in keep:
             stale.unlink()
     return written
-
-
-def documented_prefixes(path: str) -> list[str]:
-    """The documented names of what the module at ``path`` (under ``hairvtk/``, such as
-    ``"groom/params.py"``) defines: its own page's (``hairvtk.groom.params.``), and where its
-    public classes and functions are documented with their package (``hairvtk.groom.HairParams``).
-    ``docs/conf.py`` keeps these out of numpydoc's validation while their module's docstrings
-    are incomplete."""
-    module_name = "hairvtk." + path[:-3].replace("/", ".")
-    module_name = module_name.removesuffix(".__init__")
-    module = importlib.import_module(module_name)
-    home = _homes()
-    package = path.endswith("__init__.py")  # its submodules are not its own
-    prefixes = [] if package else [module_name + "."]
-    for name in defined_names(module_name):
-        where = home.get(id(getattr(module, name)))
-        if where is not None:
-            prefixes.append(where)
-        elif package:
-            prefixes.append(f"{module_name}.{name}")
-    return prefixes
-
-
-@functools.cache
-def _homes() -> dict[int, str]:
-    MODULES.update(all_modules())
-    return homes()

@@ -9,7 +9,6 @@ reads its sources, so a new public name gets its page and a removed one loses it
 from __future__ import annotations
 
 import os
-import re
 import sys
 from pathlib import Path
 
@@ -30,7 +29,7 @@ os.environ["PYTHONPATH"] = os.pathsep.join(
                                        if p])
 
 import pyvista  # noqa: E402
-from api_pages import documented_prefixes, write_api_pages  # noqa: E402
+from api_pages import write_api_pages  # noqa: E402
 
 import hairvtk  # noqa: E402
 
@@ -98,26 +97,10 @@ numpydoc_class_members_toctree = False
 numpydoc_xref_param_type = False
 numpydoc_attributes_as_param_list = True
 
-# Validated at build for every documented public callable (issue 32): a docstring with a
-# summary line, Parameters for every argument and none unknown, Returns where it returns.
+# Validated at build for every documented public callable of every module (issue 32): a
+# docstring with a summary line, Parameters for every argument and none unknown, Returns
+# where it returns. A fault fails the build.
 numpydoc_validation_checks = {"GL08", "SS01", "PR01", "PR02", "RT01"}
-# Modules (paths under hairvtk/) whose docstrings do not pass all of these yet: not
-# validated until they do. The list shrinks as they are completed; every other module is
-# validated now, so a new fault there fails the build. HAIRVTK_DOCS_VALIDATE_ALL=1 validates
-# these too (and the build lists what each still lacks).
-DOCSTRINGS_TO_COMPLETE = [
-    "groom/modifiers/__init__.py",
-    "groom/modifiers/interpolate.py",
-    "groom/modifiers/pool.py",
-    "groom/modifiers/schema.py",
-    "groom/modifiers/stack.py",
-    "groom/modifiers/state.py",
-]
-# (By documented name, not numpydoc_validation_exclude_files: numpydoc 1.11 leaves the
-# docstrings of an excluded file unformatted.)
-numpydoc_validation_exclude = set() if os.environ.get("HAIRVTK_DOCS_VALIDATE_ALL") == "1" else {
-    "^" + re.escape(prefix) + (r"(\.|$)" if not prefix.endswith(".") else "")
-    for path in DOCSTRINGS_TO_COMPLETE for prefix in documented_prefixes(path)}
 
 # -- MyST and notebooks -----------------------------------------------------------------------
 myst_enable_extensions = ["colon_fence", "deflist", "dollarmath", "attrs_inline"]

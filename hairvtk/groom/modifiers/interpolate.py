@@ -27,6 +27,17 @@ def frames(directions):
     """Root frames ``(n, 3, 3)``, rows ``(t1, n, t2)``.
 
     As :func:`hairvtk.groom.growth.tangent_frames` makes them.
+
+    Parameters
+    ----------
+    directions : (n, 3) ndarray
+        Unit root directions (the normals ``n``).
+
+    Returns
+    -------
+    (n, 3, 3) ndarray
+        Each root's frame, its rows the first tangent, the direction and the second
+        tangent.
     """
     t1, t2 = tangent_frames(directions)
     return np.stack([t1, directions, t2], axis=1)
@@ -105,7 +116,21 @@ def child_roots(shape, count, rng, density_map=None, *, chunk=None, kept=None):
 def rotated(xyz, matrices, out=None):
     """Planar vectors ``(3, n, m)`` times each strand's matrix ``(n, 3, 3)``.
 
-    ``out_d = sum_i x_i M[i, d]``, into ``out`` ``(3, n, m)`` when given (not ``xyz`` itself).
+    ``out_d = sum_i x_i M[i, d]``, into ``out`` when given (not ``xyz`` itself).
+
+    Parameters
+    ----------
+    xyz : (3, n, m) ndarray
+        The vectors' coordinates, ``m`` of them for each of ``n`` strands.
+    matrices : (n, 3, 3) ndarray
+        Each strand's matrix (its root frame, :func:`frames`).
+    out : (3, n, m) ndarray, optional
+        Where the result is written.
+
+    Returns
+    -------
+    (3, n, m) ndarray
+        The rotated vectors (``out`` when given).
     """
     out = np.empty_like(xyz) if out is None else out
     term = np.empty_like(xyz[0])
