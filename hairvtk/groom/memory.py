@@ -319,12 +319,13 @@ def check_memory(params: HairParams, *, output: str = "tubes") -> int:
 class Step:
     """One step of making a groom and the bytes held at its peak (all that is alive then).
 
-    Attributes
+    Parameters
     ----------
     what : str
         The step, in the words of the error: ``"modifiers[0] (interpolate: 2500000
         strands of 1000 points)"``.
     n_bytes : int
+        The bytes alive at the step's peak.
     lower : tuple of str
         The parameters that make it large (``"modifiers[0].count"``), the first first.
     """

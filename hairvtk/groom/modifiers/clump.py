@@ -64,6 +64,18 @@ class Clump(Modifier):
     whose tips (``"tip"``) meet. Clumping messy hair at tightness 1 makes it
     combed around the cluster's mean twist; clumping combed hair leaves the
     shape and only gathers the copies.
+
+    Parameters
+    ----------
+    **values
+        Its parameters, by name (the others keep their defaults):
+
+        - ``tightness`` (float, default ``0.5``): Pull towards the guide.
+        - ``shape`` (one of ``"tip"``, ``"root"``, default ``"tip"``): Where the pull is tight.
+        - ``tip_spread`` (float, default ``0.0``): Radius of the disc the tips end in
+          around the guide.
+        - ``stray`` (float, default ``0.0``): Fraction of strands left out.
+        - ``preserve_length`` (bool, default ``False``): Keep every strand's length.
     """
 
     kind = "clump"

@@ -166,6 +166,16 @@ class Interpolate(Modifier):
     weights, summing to 1), what Unreal's groom import takes as
     ``groom_closest_guides`` and ``groom_guide_weights``. Without the guides
     in the groom the children name none.
+
+    Parameters
+    ----------
+    **values
+        Its parameters, by name (the others keep their defaults):
+
+        - ``count`` (int, default ``1000``): Children to grow.
+        - ``neighbors`` (int, default ``4``): Guides each child follows.
+        - ``keep_guides`` (bool, default ``False``): Keep the guides as strands too.
+        - ``guide_group`` (str, default: none): Curve attribute that keeps groups of guides apart.
     """
 
     kind = "interpolate"

@@ -21,6 +21,14 @@ class Cut(Modifier):
     had; the radius is the one the kept part had (a taper stays a taper of
     the uncut strand), and so are the strands' own colour and opacity. It works
     in place, block by block (what it allocates: :meth:`Modifier.memory`).
+
+    Parameters
+    ----------
+    **values
+        Its parameters, by name (the others keep their defaults):
+
+        - ``fraction`` (float, default ``0.5``): Fraction of the length kept.
+        - ``random`` (float, default ``0.0``): Spread: fraction * (1 - random * U).
     """
 
     kind = "cut"
@@ -91,6 +99,15 @@ class Gravity(Modifier):
     and every edge's component along ``g`` grows with ``strength``: the tips
     sink monotonically as it rises. It works in place, block by block (what it
     allocates: :meth:`Modifier.memory`).
+
+    Parameters
+    ----------
+    **values
+        Its parameters, by name (the others keep their defaults):
+
+        - ``strength`` (float, default ``1.0``): Pull along direction.
+        - ``stiffness`` (float, default ``0.2``): Fraction of the length from the root that stands.
+        - ``direction`` ((x, y, z), default ``(0.0, -1.0, 0.0)``): The world direction (x, y, z).
     """
 
     kind = "gravity"

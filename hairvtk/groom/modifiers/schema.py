@@ -32,21 +32,21 @@ MODIFIERS: dict = {}
 SEED_KEY = 13
 
 
-def register(cls):
-    """Class decorator: make ``cls`` a modifier type named ``cls.kind``.
+def register(modifier_class):
+    """Class decorator: make ``modifier_class`` a modifier type named by its ``kind``.
 
     Parameters
     ----------
-    cls : type
+    modifier_class : type
         A :class:`Modifier` subclass.
 
     Returns
     -------
     type
-        ``cls`` itself, now in :data:`MODIFIERS`.
+        ``modifier_class`` itself, now in :data:`MODIFIERS`.
     """
-    MODIFIERS[cls.kind] = cls
-    return cls
+    MODIFIERS[modifier_class.kind] = modifier_class
+    return modifier_class
 
 
 class Param:

@@ -130,6 +130,15 @@ class Curl(Modifier):
     leaving it along the helix's tangent. On a straight strand it is the helix of radius
     ``r`` and pitch ``1 / frequency``: curvature ``r / (r^2 + c^2)``, torsion
     ``c / (r^2 + c^2)``, ``c = 1 / (2 pi frequency)``.
+
+    Parameters
+    ----------
+    **values
+        Its parameters, by name (the others keep their defaults):
+
+        - ``radius`` (float, default ``2.0``): Helix radius.
+        - ``frequency`` (float, default ``0.1``): Turns per unit length of the strand.
+        - ``start`` (float, default ``0.0``): Fraction of the length where the curl begins.
     """
 
     kind = "curl"
@@ -257,6 +266,15 @@ class Frizz(Modifier):
     ``1 / frequency`` along the strand, linear between kinks, less their
     component along the strand, scaled by ``s^shape`` (``s`` 0 at the root,
     1 at the tip: the root stays, the tip frizzes most).
+
+    Parameters
+    ----------
+    **values
+        Its parameters, by name (the others keep their defaults):
+
+        - ``amplitude`` (float, default ``1.0``): Offset at the tip (std).
+        - ``shape`` (float, default ``1.0``): Exponent of s of the growth along the strand.
+        - ``frequency`` (float, default ``0.2``): Kinks per unit length.
     """
 
     kind = "frizz"

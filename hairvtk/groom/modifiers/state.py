@@ -30,7 +30,7 @@ DENSE_DTYPE = np.float32
 class Sizes:
     """The strands a modifier is handed, as the memory guard counts them.
 
-    Attributes
+    Parameters
     ----------
     n : int
         Strands.
