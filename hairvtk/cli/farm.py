@@ -90,7 +90,8 @@ def check_cluster(workers, scheduler) -> None:
         Both are given, or the sweep extra (Dask) is not installed.
     """
     if workers is not None and scheduler is not None:
-        raise CommandError("--workers applies to a local cluster, not with --scheduler")
+        raise CommandError(f"--workers applies to the local cluster only, not with --scheduler "
+                           f"{scheduler!r} (its workers are started with 'dask worker')")
     from ..sweep.engine import MissingExtraError, require_extra
 
     try:

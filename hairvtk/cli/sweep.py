@@ -10,7 +10,6 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from ..values import TextError, parse_int
 from .options import CommandError, add_command
 
 DESCRIPTION = (
@@ -51,18 +50,6 @@ def add_parser(commands):
     return sweep
 
 
-def _workers(text):
-    if text is None:
-        return None
-    try:
-        value = parse_int(text, "--workers")
-    except TextError:
-        value = None
-    if value is None or not 1 <= value <= 1024:
-        raise CommandError(f"--workers must be an integer between 1 and 1024, got {text!r}")
-    return value
-
-
 def run(args) -> int:
     """Run ``hairvtk sweep``; returns the exit status (0, also when some rows failed).
 
@@ -79,20 +66,15 @@ def run(args) -> int:
         raises :class:`~hairvtk.cli.options.CommandError`, which :func:`hairvtk.cli.main` turns
         into one line and exit status 2.
     """
-    from ..sweep.engine import MissingExtraError, SweepError, connect, require_extra
+    from ..sweep.engine import SweepError, connect
     from ..sweep.spec import SpecError, load_spec
+    from .farm import check_cluster, parse_workers
 
-    workers = _workers(args.workers)
-    if workers is not None and args.scheduler is not None:
-        raise CommandError(f"--workers applies to the local cluster only, not with --scheduler "
-                           f"{args.scheduler!r} (its workers are started with 'dask worker')")
+    workers = parse_workers(args.workers)
+    check_cluster(workers, args.scheduler)
     try:
         spec = load_spec(args.spec)
     except SpecError as error:
-        raise CommandError(str(error)) from None
-    try:
-        require_extra()
-    except MissingExtraError as error:
         raise CommandError(str(error)) from None
     outdir = Path(args.outdir)
     if outdir.exists() and not outdir.is_dir():
