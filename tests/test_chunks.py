@@ -10,7 +10,7 @@ import pytest
 import hairvtk
 from hairvtk import HairParams, grow
 from hairvtk.cli import main
-from hairvtk.groom.chunks import chunk_memory, chunk_spans, grow_chunks
+from hairvtk.groom.chunks import chunk_globals, chunk_memory, chunk_spans, grow_chunks
 from hairvtk.groom.growing import grow_guides
 from hairvtk.groom.memory import MemoryLimitError, check_steps
 from hairvtk.groom.modifiers import clump, modifier_rng, stack_memory
@@ -89,6 +89,134 @@ def test_the_composites_workers_grow_their_chunk_alone(monkeypatch):
     plain = composite.GroomRecipe(params=HairParams(clusters=4, strands_per_cluster=5,
                                                     parts=4).to_dict())
     assert composite.make_chunk(plain, 1, 2)["groom"].n_strands == 10  # no stack: sliced
+
+
+class Made:
+    """Counts the children a stack makes and the root draws its samplers return.
+
+    ``draws``: the rows of each draw of ``total`` points (the children's count).
+    """
+
+    def __init__(self, monkeypatch, total):
+        from hairvtk.groom import roots
+        from hairvtk.groom.modifiers.interpolate import Interpolate
+
+        self.children, self.draws = [], []
+        follow = Interpolate._follow
+
+        def counted_follow(modifier, state, count, *args):
+            self.children.append(count)
+            return follow(modifier, state, count, *args)
+        monkeypatch.setattr(Interpolate, "_follow", counted_follow)
+        for sampler in (roots._PlaneSampler, roots._NurbsSampler, roots._MeshSampler):
+            draw = sampler.draw
+
+            def counted_draw(self_, n, rng, *args, _draw=draw, **kwargs):
+                out = _draw(self_, n, rng, *args, **kwargs)
+                if n == total:  # the children's, not the guides' growth
+                    self.draws.append(len(out[0]))
+                return out
+            monkeypatch.setattr(sampler, "draw", counted_draw)
+
+
+@pytest.mark.parametrize("base", ["plane", "sphere"])
+def test_a_span_draws_its_own_roots_alone(monkeypatch, base):
+    """A chunk holds its own children's root draws, none of the other children's."""
+    p = params(250, stack=[{"type": "curl", "radius": 0.5, "frequency": 0.05}], base=base)
+    grown = whole(p)
+    made = Made(monkeypatch, 250)
+    ((_, groom),) = grow_chunks(p, chunk=40, span=(100, 140))
+    assert made.children == [40] and made.draws == [40]
+    assert np.array_equal(groom.strands.curve_data["root"], grown["curve root"][100:140])
+    assert np.array_equal(groom.strands.curve_data["root_uv"], grown["curve root_uv"][100:140])
+
+
+def test_a_worker_with_the_shared_sums_grows_only_its_span(monkeypatch):
+    """render GROOM --workers: the clump's sums are made once (one task, a chunk at a time)
+    and handed to every chunk's task, which grows no child outside its span."""
+    from hairvtk.sweep import composite
+
+    monkeypatch.setattr(clump, "SUM_BLOCK", 8)  # the pass's chunks are the workers' (200)
+    p = params(600)
+    recipe = composite.GroomRecipe(params=p.to_dict())
+    made = Made(monkeypatch, 600)
+    shared = composite.make_shared(recipe, 3)
+    assert made.children == [200, 200, 200]  # the pass: a chunk at a time, once
+    made.children.clear()
+    made.draws.clear()
+    chunks = [composite.make_chunk(recipe, k, 3, shared) for k in range(3)]
+    assert made.children == [200, 200, 200] and made.draws == [200, 200, 200]
+    assert_same(joined([(c["start"], c["groom"]) for c in chunks]), whole(p))
+    # the same sums whatever the pass's chunk
+    other = composite.make_shared(recipe, 7)
+    assert shared.keys() == other.keys() == {("clump-means", 1)}
+    for key in shared:
+        for name, values in shared[key].items():
+            assert np.array_equal(values, other[key][name]), name
+    with pytest.raises(ValueError, match="needs the whole groom's cluster means"):
+        composite.make_chunk(recipe, 0, 3, {})
+
+
+def test_nothing_is_shared_without_a_clump_or_a_map(monkeypatch):
+    from hairvtk.sweep import composite
+
+    recipe = composite.GroomRecipe(params=params(90, stack=[{"type": "cut", "random": 0.3}])
+                                   .to_dict())
+    made = Made(monkeypatch, 90)
+    assert composite.make_shared(recipe, 3) == {} and made.children == []
+    assert composite.GroomRecipe(path="groom.usdc").shared(3) is None
+
+
+@pytest.mark.parametrize("base", ["plane", "sphere"])
+def test_under_a_density_map_a_span_draws_its_own_blocks(tmp_path, monkeypatch, base):
+    """Child i is the i-th candidate the map keeps: the counts a block of candidates keeps
+    are made once; a span then draws only the blocks that hold its roots."""
+    from skimage import io
+
+    from hairvtk.groom.modifiers import interpolate
+
+    image = np.full((32, 32), 255, np.uint8)
+    image[:, :16] = 90  # a darker half
+    io.imsave(tmp_path / "map.png", image, check_contrast=False)
+    monkeypatch.setattr(interpolate, "CANDIDATE_BLOCK", 64)
+    p = params(1000, density_map=str(tmp_path / "map.png"), base=base)
+    grown = whole(p)
+    shared = chunk_globals(p, chunk=300)
+    made = Made(monkeypatch, 1000)
+    for span in [(0, 1), (130, 470), (999, 1000)]:
+        made.draws.clear()
+        ((_, groom),) = grow_chunks(p, chunk=span[1] - span[0], span=span, shared=shared)
+        assert made.children[-1] == span[1] - span[0]
+        assert sum(made.draws) <= span[1] - span[0] + 2 * 64 * 255 / 90  # its blocks, no more
+        sliced = {key: value[span[0]:span[1]] for key, value in grown.items()
+                  if key.startswith("curve ")}
+        assert_same({k: v for k, v in joined([(0, groom)]).items() if k.startswith("curve ")},
+                    sliced)
+    assert_same(joined(grow_chunks(p, chunk=300)), grown)
+
+
+@pytest.mark.parametrize("kind", ["plane", "sphere", "mesh"])
+def test_a_samplers_span_is_its_whole_draws_rows(kind):
+    from hairvtk.groom import roots
+    from hairvtk.groom.shapes import Shape, plane_shape, sphere_shape
+
+    if kind == "mesh":
+        ball = sphere_shape(50.0)
+        quads = ball.faces
+        faces = np.concatenate([quads[:, [0, 1, 2]], quads[:, [0, 2, 3]]])
+        shape = Shape("mesh", ball.points, ball.normals, ball.uv, faces, ball.area)
+    else:
+        shape = plane_shape(10.0) if kind == "plane" else sphere_shape(10.0)
+    sampler = roots.base_sampler(shape)
+    rng = np.random.default_rng(4)
+    everything = sampler.draw(100, rng)
+    after = rng.random()
+    for span in [(0, 100), (0, 1), (37, 62), (99, 100), (50, 50)]:
+        rng = np.random.default_rng(4)
+        part = sampler.draw(100, rng, span=span)
+        for a, b in zip(part, sampler.take(everything, slice(*span))):
+            assert np.array_equal(a, b)
+        assert rng.random() == after  # left where the whole draw leaves it
 
 
 def test_the_clumps_sums_gathered_over_many_chunks(monkeypatch):

@@ -8,7 +8,7 @@ are attached from above (:mod:`hairvtk._conveniences`).
 """
 
 from .attach import mesh_through_roots, project_roots
-from .chunks import grow_chunks
+from .chunks import chunk_globals, grow_chunks
 from .curves import Curves
 from .errors import MemoryLimitError, ParamError
 from .growing import estimate_bytes, grow
@@ -16,5 +16,6 @@ from .model import Groom
 from .params import HairParams
 from .presets import load_preset
 
-__all__ = ["Curves", "Groom", "HairParams", "MemoryLimitError", "ParamError", "estimate_bytes",
-           "grow", "grow_chunks", "load_preset", "mesh_through_roots", "project_roots"]
+__all__ = ["Curves", "Groom", "HairParams", "MemoryLimitError", "ParamError", "chunk_globals",
+           "estimate_bytes", "grow", "grow_chunks", "load_preset", "mesh_through_roots",
+           "project_roots"]

@@ -48,6 +48,49 @@ from ..nurbs.exact import matmul
 from .voronoi import voronoi_roots
 
 
+def uniform_rows(rng, total: int, span=None, columns: int = 1):
+    """Rows ``start .. stop - 1`` of ``rng.random((total, columns))``, drawn alone.
+
+    numpy's PCG64 makes a float64 of one step of its stream, so the rows before
+    ``start`` are skipped by advancing the generator past them, and the rows
+    after ``stop`` likewise: the rows are the whole draw's, bit for bit, and the
+    generator is left where the whole draw leaves it. A span of a groom's
+    strands is drawn alone so, in time and memory of the span.
+
+    Parameters
+    ----------
+    rng : numpy.random.Generator
+        A PCG64 generator (``numpy.random.default_rng``'s).
+    total : int
+        Rows of the whole draw.
+    span : (int, int), optional
+        ``(start, stop)``; default all the rows.
+    columns : int, default: 1
+        Draws a row.
+
+    Returns
+    -------
+    (stop - start, columns) float64 ndarray
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> whole = np.random.default_rng(1).random((10, 2))
+    >>> rng = np.random.default_rng(1)
+    >>> bool((uniform_rows(rng, 10, (3, 5), 2) == whole[3:5]).all())
+    True
+    >>> bool(rng.random() == np.random.default_rng(1).random(21)[-1])
+    True
+    """
+    start, stop = (0, total) if span is None else span
+    if start:
+        rng.bit_generator.advance(start * columns)
+    out = rng.random((stop - start, columns))
+    if total - stop:
+        rng.bit_generator.advance((total - stop) * columns)
+    return out
+
+
 def plane_grid_roots(shape, clusters, per_cluster, rng):
     """Roots uniform in each cluster's square of a ``sqrt(clusters)``-wide grid on the plane.
 
@@ -115,7 +158,7 @@ class Sampler:
         """
         return self.finish(self.draw(n, rng))
 
-    def draw(self, n, rng):
+    def draw(self, n, rng, *, span=None):
         """The draws of ``n`` points, what ``finish`` completes (``propose``'s state).
 
         Parameters
@@ -123,13 +166,20 @@ class Sampler:
         n : int
             The number of points.
         rng : numpy.random.Generator
-            The random generator the draws come from.
+            The random generator the draws come from (PCG64 with ``span``).
+        span : (int, int), optional
+            Only the rows ``start .. stop - 1`` of the ``n`` draws, the same values,
+            drawn alone: the generator is advanced past the other rows'
+            (:func:`uniform_rows`), and left where all ``n`` draws leave it. The
+            bases' samplers draw spans; this generic one does not.
 
         Returns
         -------
         tuple of ndarray
             The state, rows matching the points (for :meth:`take` and ``finish``).
         """
+        if span is not None:
+            raise NotImplementedError(f"{type(self).__name__} cannot draw a span of its points")
         return self.propose(n, rng)[1]
 
     def stratified(self, n, rng):
@@ -188,8 +238,10 @@ class _NurbsSampler(Sampler):
         (self.u0, self.u1), (self.v0, self.v1) = self.surface.domain_u, self.surface.domain_v
         self.tables = _area_tables(self.surface)
 
-    def parameters(self, n, rng):
+    def parameters(self, n, rng, *, span=None):
         """Surface parameters ``(u, v)`` of ``n`` area-uniform points.
+
+        ``n`` uniform draws for ``u``, then ``n`` for ``v``.
 
         Parameters
         ----------
@@ -197,14 +249,17 @@ class _NurbsSampler(Sampler):
             The number of points.
         rng : numpy.random.Generator
             The random generator the draws come from.
+        span : (int, int), optional
+            Only the points ``start .. stop - 1``, drawn alone (:func:`uniform_rows`).
 
         Returns
         -------
         u, v : (n,) ndarray
-            Parameters in the surface's domains.
+            Parameters in the surface's domains (``stop - start`` of each with ``span``).
         """
         (u_grid, u_cdf), (v_grid, v_cdf) = self.tables
-        return _inverse(rng.random(n), u_cdf, u_grid), _inverse(rng.random(n), v_cdf, v_grid)
+        u = uniform_rows(rng, n, span)[:, 0]
+        return _inverse(u, u_cdf, u_grid), _inverse(uniform_rows(rng, n, span)[:, 0], v_cdf, v_grid)
 
     def propose(self, n, rng):
         """``n`` area-uniform points and their parameters.
@@ -226,7 +281,7 @@ class _NurbsSampler(Sampler):
         u, v = self.parameters(n, rng)
         return _surface_points(self.surface, u, v), (u, v)
 
-    def draw(self, n, rng):
+    def draw(self, n, rng, *, span=None):
         """The parameters ``(u, v)`` of ``n`` points, as :meth:`propose` draws them.
 
         Parameters
@@ -235,13 +290,15 @@ class _NurbsSampler(Sampler):
             The number of points.
         rng : numpy.random.Generator
             The random generator the draws come from.
+        span : (int, int), optional
+            Only the points ``start .. stop - 1``, drawn alone (:func:`uniform_rows`).
 
         Returns
         -------
         u, v : (n,) ndarray
             Parameters in the surface's domains.
         """
-        return self.parameters(n, rng)  # the same draws as propose, no points to throw away
+        return self.parameters(n, rng, span=span)  # propose's draws, no points thrown away
 
     def stratified(self, n, rng):
         """Jittered-grid points, stratified by area.
@@ -366,8 +423,27 @@ class _PlaneSampler(Sampler):
         state : tuple of one (n, 2) ndarray
             Their ``(x, z)`` in the plane's own frame.
         """
-        xz = (rng.random((n, 2)) - 0.5) * self.side
-        return _plane_points(xz, self.origin, self.axes), (xz,)
+        (xz,) = state = self.draw(n, rng)
+        return _plane_points(xz, self.origin, self.axes), state
+
+    def draw(self, n, rng, *, span=None):
+        """The plane's own ``(x, z)`` of ``n`` uniform points (two draws a point).
+
+        Parameters
+        ----------
+        n : int
+            The number of points.
+        rng : numpy.random.Generator
+            The random generator the draws come from.
+        span : (int, int), optional
+            Only the points ``start .. stop - 1``, drawn alone (:func:`uniform_rows`).
+
+        Returns
+        -------
+        tuple of one (n, 2) ndarray
+            ``(x, z)`` in the plane's own frame.
+        """
+        return ((uniform_rows(rng, n, span, 2) - 0.5) * self.side,)
 
     def finish(self, state):
         """Points, normals and texture coordinates at the plane's own ``(x, z)``.
@@ -398,9 +474,8 @@ def _plane_sampler(shape):
     return _PlaneSampler(shape)
 
 
-def _triangle_points(shape, tri, rng):
-    """Area-uniform points in triangles ``tri`` with blended vertex normals and uv."""
-    a, b = rng.random((2, tri.size))
+def _triangle_points(shape, tri, a, b):
+    """Area-uniform points in triangles ``tri`` (uniform draws ``a``, ``b``), normals and uv."""
     flip = a + b > 1
     a, b = np.where(flip, 1 - a, a), np.where(flip, 1 - b, b)
     weights = np.column_stack([1 - a - b, a, b])  # (n, 3)
@@ -448,9 +523,35 @@ class _MeshSampler(Sampler):
             The points, their blended unit vertex normals ``(n, 3)`` and texture
             coordinates ``(n, 2)``.
         """
-        tri = np.minimum(np.searchsorted(self.cdf, rng.random(n), side="right"), len(self.cdf) - 1)
-        points, normals, uv = _triangle_points(self.shape, tri, rng)
-        return points, (points, normals, uv)
+        state = self.draw(n, rng)
+        return state[0], state
+
+    def draw(self, n, rng, *, span=None):
+        """``n`` area-uniform points, complete: a triangle by area, then two draws in it.
+
+        ``n`` uniform draws pick the triangles, ``n`` more and ``n`` more the
+        points in them.
+
+        Parameters
+        ----------
+        n : int
+            The number of points.
+        rng : numpy.random.Generator
+            The random generator the draws come from.
+        span : (int, int), optional
+            Only the points ``start .. stop - 1``, drawn alone (:func:`uniform_rows`).
+
+        Returns
+        -------
+        points, normals : (n, 3) ndarray
+            Points on the triangles and their blended unit vertex normals.
+        uv : (n, 2) ndarray
+            Texture coordinates.
+        """
+        pick = uniform_rows(rng, n, span)[:, 0]
+        tri = np.minimum(np.searchsorted(self.cdf, pick, side="right"), len(self.cdf) - 1)
+        a = uniform_rows(rng, n, span)[:, 0]
+        return _triangle_points(self.shape, tri, a, uniform_rows(rng, n, span)[:, 0])
 
     def finish(self, state):
         """The state itself: :meth:`propose` completes the points.

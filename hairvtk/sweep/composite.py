@@ -6,7 +6,11 @@
    groom's curves (no tubes) from the parameters, or reads the file, and keeps
    strands ``[k n / K, (k + 1) n / K)``. The chunk stays on the worker (a Dask
    future) for the tasks below; the client sends only the recipe (the
-   parameters or the file's path) and the chunk's number.
+   parameters or the file's path) and the chunk's number. A groom of
+   children is grown a span at a time: what its chunks need of the whole
+   groom (a clump's sums, a density map's counts) is made once by one task
+   (:func:`make_shared`) and handed to every chunk's task, so no worker grows
+   a child outside its chunk.
 2. **What is global, computed once.** Each chunk sends back its spines' bounds,
    its radii (as values and counts), and the strands the framing camera looks
    at (every ``n // 20000``-th). The client makes the framing camera and the
@@ -91,11 +95,50 @@ class GroomRecipe:
         return groom
 
 
-    def span(self, k: int, n_chunks: int):
+    def _children(self):
+        """``(params, n)`` when the groom is its guides' children, else None."""
+        if self.params is None:
+            return None
+        from ..groom import HairParams
+        from ..groom.chunks import chunked_count
+
+        params = HairParams.from_dict(self.params)
+        try:
+            return params, chunked_count(params)
+        except ValueError:
+            return None
+
+    def shared(self, n_chunks: int):
+        """What every chunk needs of the whole groom, made once (:func:`~hairvtk.groom.chunk_globals`).
+
+        A clump's sums of its clusters and a density map's counts of the
+        candidate roots: one pass over the groom, ``n / n_chunks`` children at a
+        time, so the task that makes them holds a chunk, not the groom.
+
+        Parameters
+        ----------
+        n_chunks : int
+            Chunks the groom is split into (the pass's chunk is one of them).
+
+        Returns
+        -------
+        dict or None
+            For :meth:`span`; None when the groom is not its guides' children.
+        """
+        children = self._children()
+        if children is None:
+            return None
+        from ..groom.chunks import chunk_globals
+
+        params, n = children
+        return chunk_globals(params, chunk=max(1, -(-n // n_chunks)))
+
+    def span(self, k: int, n_chunks: int, shared=None):
         """Chunk ``k`` of ``n_chunks`` grown alone, when the groom is the children of guides.
 
         The worker then holds its chunk's strands, not the groom's: the same strands,
-        bit for bit, as the whole groom's (:func:`hairvtk.groom.grow_chunks`).
+        bit for bit, as the whole groom's (:func:`hairvtk.groom.grow_chunks`). With
+        ``shared`` it grows no child outside its chunk.
 
         Parameters
         ----------
@@ -103,6 +146,9 @@ class GroomRecipe:
             The chunk's number, ``0 <= k < n_chunks``.
         n_chunks : int
             Chunks the groom is split into.
+        shared : dict, optional
+            What every chunk needs of the whole groom (:meth:`shared`), made once;
+            default: made here (a pass over the groom where the stack has a clump).
 
         Returns
         -------
@@ -110,20 +156,17 @@ class GroomRecipe:
             As :func:`make_chunk`; None for a file, for a stack that cannot be grown
             in chunks (see :func:`~hairvtk.groom.grow_chunks`) and for an empty chunk.
         """
-        if self.params is None:
+        children = self._children()
+        if children is None:
             return None
-        from ..groom import HairParams, grow_chunks
-        from ..groom.chunks import chunked_count
+        from ..groom import grow_chunks
 
-        params = HairParams.from_dict(self.params)
-        try:
-            n = chunked_count(params)
-        except ValueError:
-            return None
+        params, n = children
         start, stop = k * n // n_chunks, (k + 1) * n // n_chunks
         if start == stop:
             return None
-        ((_, groom),) = grow_chunks(params, chunk=stop - start, span=(start, stop))
+        ((_, groom),) = grow_chunks(params, chunk=stop - start, span=(start, stop),
+                                    shared=shared)
         return {"groom": groom, "start": start, "stop": stop, "n": n}
 
 
@@ -157,7 +200,28 @@ def subset(groom, start: int, stop: int):
 # ---------------------------------------------------------------- tasks (on the workers)
 
 
-def make_chunk(recipe: GroomRecipe, k: int, n_chunks: int) -> dict:
+def make_shared(recipe: GroomRecipe, n_chunks: int):
+    """Task: what every chunk needs of the whole groom (:meth:`GroomRecipe.shared`), once.
+
+    Parameters
+    ----------
+    recipe : GroomRecipe
+        How to make the groom (one BLAS thread).
+    n_chunks : int
+        Chunks the groom is split into.
+
+    Returns
+    -------
+    dict or None
+        For :func:`make_chunk`'s ``shared``.
+    """
+    from threadpoolctl import threadpool_limits
+
+    with threadpool_limits(1):
+        return recipe.shared(n_chunks)
+
+
+def make_chunk(recipe: GroomRecipe, k: int, n_chunks: int, shared=None) -> dict:
     """Task: chunk ``k`` of ``n_chunks``: ``{"groom", "start", "stop", "n"}``.
 
     Parameters
@@ -168,6 +232,8 @@ def make_chunk(recipe: GroomRecipe, k: int, n_chunks: int) -> dict:
         The chunk's number, ``0 <= k < n_chunks``.
     n_chunks : int
         Chunks the groom is split into.
+    shared : dict, optional
+        What every chunk needs of the whole groom (:func:`make_shared`), made once.
 
     Returns
     -------
@@ -178,7 +244,7 @@ def make_chunk(recipe: GroomRecipe, k: int, n_chunks: int) -> dict:
     from threadpoolctl import threadpool_limits
 
     with threadpool_limits(1):
-        grown = recipe.span(k, n_chunks)
+        grown = recipe.span(k, n_chunks, shared)
         if grown is not None:
             return grown
         groom = recipe.groom()
@@ -469,7 +535,9 @@ def render_groom(recipe: GroomRecipe, *, client, n_chunks: int | None = None,
         n_chunks = _cluster_threads(client)
     if isinstance(n_chunks, bool) or not isinstance(n_chunks, int) or n_chunks < 1:
         raise FarmError(f"n_chunks must be an integer >= 1, got {n_chunks!r}")
-    chunks = [client.submit(make_chunk, recipe, k, n_chunks, pure=False, retries=1)
+    # a clump's sums (and a density map's counts) made once, on one worker, for every chunk
+    sums = client.submit(make_shared, recipe, n_chunks, pure=False, retries=1)
+    chunks = [client.submit(make_chunk, recipe, k, n_chunks, sums, pure=False, retries=1)
               for k in range(n_chunks)]
     task_bytes = [len(pickle.dumps((recipe, k, n_chunks))) for k in range(n_chunks)]
     summaries = client.gather([client.submit(chunk_summary, c, look, pure=False, retries=1)
@@ -524,7 +592,7 @@ def render_groom(recipe: GroomRecipe, *, client, n_chunks: int | None = None,
     image = composite(pictures)
     image = downsample(image, SUPERSAMPLE if anti_aliasing else 1)
     strand_bytes = [s["n_points"] * 3 * 8 for s in summaries]  # float64 points
-    client.cancel(chunks)
+    client.cancel([sums, *chunks])
     return CompositeReport(image, n_chunks, n, task_bytes, shared_bytes, strand_bytes)
 
 

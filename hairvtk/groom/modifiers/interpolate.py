@@ -49,8 +49,13 @@ def child_roots(shape, count, rng, density_map=None, *, chunk=None, kept=None):
     Without a map, the draws are made first and the roots completed from them in blocks
     of :data:`~hairvtk.groom.modifiers.pool.BLOCK_POINTS` roots on the stack's threads:
     the same roots as :func:`~hairvtk.groom.roots.sample_base`'s. With ``chunk``
-    ``(start, stop)``, only those roots: the draws (or, with a map, the roots) of all
-    ``count`` are made once and kept in ``kept`` (a dict) for the next chunks.
+    ``(start, stop)``, only those roots, drawn alone: the sampler skips the other
+    children's draws (:func:`~hairvtk.groom.roots.uniform_rows`), so a chunk holds its
+    own roots' draws and no others. With a map, child ``i`` is the ``i``-th candidate
+    the map keeps, so where a chunk's children are depends on the candidates before
+    them: :func:`map_counts` counts, once, how many each block of
+    :data:`CANDIDATE_BLOCK` candidates keeps (kept in ``kept``, a few bytes a block),
+    and a chunk draws only the blocks that hold its children.
 
     Parameters
     ----------
@@ -65,40 +70,117 @@ def child_roots(shape, count, rng, density_map=None, *, chunk=None, kept=None):
     chunk : (int, int), optional
         The children ``start .. stop - 1`` only.
     kept : dict, optional
-        With ``chunk``: the draws of all children, made by the first chunk.
+        With ``chunk`` and a map: ``{"rounds": ...}``, the candidates' counts
+        (:func:`map_counts`), made by the first chunk when missing.
 
     Returns
     -------
     points, normals : (n, 3) ndarray
     uv : (n, 2) ndarray
     """
-    from ..roots import base_sampler, sample_base
+    from ..roots import base_sampler
 
-    if chunk is not None:
-        if "draws" not in kept:
-            if density_map is None:
-                kept["sampler"] = base_sampler(shape)
-                kept["draws"] = kept["sampler"].draw(count, rng)
-            else:
-                kept["draws"] = child_roots(shape, count, rng, density_map)
-        start, stop = chunk
-        if density_map is not None:
-            return tuple(values[start:stop] for values in kept["draws"])
-        sampler, draws, count = kept["sampler"], kept["draws"], stop - start
-    elif density_map is None:
-        sampler, start = base_sampler(shape), 0
-        draws = sampler.draw(count, rng)
-    if density_map is None:
-        points, normals, uv = np.empty((count, 3)), np.empty((count, 3)), np.empty((count, 2))
+    if density_map is not None:
+        from ..density_map import read_density_map
 
-        def work(block):  # one block of roots
-            rows = slice(start + block.start, start + block.stop)
-            points[block], normals[block], uv[block] = sampler.finish(sampler.take(draws, rows))
-        each_block(work, count, 1)
-        return points, normals, uv
-    from ..density_map import read_density_map, sample_density
+        image = read_density_map(density_map)
+        if chunk is None:
+            return _mapped_roots(shape, count, rng, image, density_map)
+        if "rounds" not in kept:
+            kept["rounds"] = map_counts(shape, count, rng, image, density_map)
+        return _mapped_span(shape, kept["rounds"], image, chunk)
+    sampler = base_sampler(shape)
+    start, stop = (0, count) if chunk is None else chunk
+    draws = sampler.draw(count, rng, span=chunk)  # the chunk's rows only
+    count = stop - start
+    points, normals, uv = np.empty((count, 3)), np.empty((count, 3)), np.empty((count, 2))
 
-    image = read_density_map(density_map)
+    def work(block):  # one block of roots
+        points[block], normals[block], uv[block] = sampler.finish(sampler.take(draws, block))
+    each_block(work, count, 1)
+    return points, normals, uv
+
+
+#: Candidate roots in one block of a density map's counts (:func:`map_counts`).
+CANDIDATE_BLOCK = 65536
+
+
+def _generator(state):
+    """A PCG64 generator at ``state`` (a ``bit_generator.state`` dict)."""
+    rng = np.random.Generator(np.random.PCG64())
+    rng.bit_generator.state = state
+    return rng
+
+
+def _candidates(sampler, size, state, block, image):
+    """The candidates ``block`` of a round of ``size`` from ``state`` that the map keeps."""
+    from ..density_map import sample_density
+    from ..roots import uniform_rows
+
+    rng = _generator(state)
+    points, normals, uv = sampler.finish(sampler.draw(size, rng, span=block))
+    keep = uniform_rows(rng, size, block)[:, 0] < sample_density(image, uv)
+    return points[keep], normals[keep], uv[keep]
+
+
+def map_counts(shape, count, rng, image, density_map="density_map") -> list:
+    """How many candidate roots the density map keeps, block by block, for ``count`` children.
+
+    The children's roots under a map are drawn in rounds of ``max(count, 64)``
+    area-uniform candidates, each round's keep draws after its candidates, each
+    candidate kept with the map's grey at its texture coordinates, until
+    ``count`` are kept: child ``i`` is the ``i``-th candidate kept. This pass
+    over the candidates (a block of :data:`CANDIDATE_BLOCK` at a time) keeps
+    only each round's generator state and each block's count, so a chunk of the
+    children is then drawn from its own blocks alone (:func:`child_roots`).
+
+    Parameters
+    ----------
+    shape : Shape
+        The base.
+    count : int
+        The children of the whole groom.
+    rng : numpy.random.Generator
+        The children's generator (PCG64), left where the rounds leave it.
+    image : ndarray
+        The density map (:func:`~hairvtk.groom.density_map.read_density_map`).
+    density_map : str, default: "density_map"
+        Its name, for the message.
+
+    Returns
+    -------
+    list of (dict, int, ndarray)
+        Each round's generator state, candidates and kept count of each block (int64).
+
+    Raises
+    ------
+    ValueError
+        The map keeps fewer than ``count`` candidates in :data:`MAX_ROUNDS` rounds.
+    """
+    from ..roots import base_sampler, uniform_rows
+
+    sampler, rounds, have = base_sampler(shape), [], 0
+    size = max(count, 64)
+    for _ in range(MAX_ROUNDS):  # rounds of candidates, each kept with the map's grey
+        state = rng.bit_generator.state
+        kept = np.array([len(_candidates(sampler, size, state, (begin, min(begin + CANDIDATE_BLOCK,
+                                                                            size)), image)[0])
+                         for begin in range(0, size, CANDIDATE_BLOCK)], np.int64)
+        sampler.draw(size, rng, span=(0, 0))  # past the round's candidates and keep draws
+        uniform_rows(rng, size, (0, 0))
+        rounds.append((state, size, kept))
+        have += int(kept.sum())
+        if have >= count:
+            return rounds
+    raise ValueError(f"interpolate.count: the density map {density_map!r} leaves too few roots "
+                     f"for {count} children")
+
+
+def _mapped_roots(shape, count, rng, image, density_map):
+    """The whole groom's ``count`` roots under the map, in rounds of all candidates at once."""
+    from ..density_map import sample_density
+    from ..roots import sample_base
+
     pieces, have = [], 0
     for _ in range(MAX_ROUNDS):  # rounds of candidates, each kept with the map's grey
         points, normals, uv = sample_base(shape, max(count, 64), rng)
@@ -111,6 +193,23 @@ def child_roots(shape, count, rng, density_map=None, *, chunk=None, kept=None):
         raise ValueError(f"interpolate.count: the density map {density_map!r} leaves too few roots "
                          f"for {count} children")
     return tuple(np.concatenate([p[i] for p in pieces])[:count] for i in range(3))
+
+
+def _mapped_span(shape, rounds, image, chunk):
+    """The kept candidates ``start .. stop - 1`` of ``rounds`` (:func:`map_counts`)."""
+    from ..roots import base_sampler
+
+    sampler, (start, stop) = base_sampler(shape), chunk
+    pieces, first, seen = [], None, 0
+    for state, size, kept in rounds:  # over the (few) rounds
+        for b, n_kept in enumerate(kept):  # over the round's blocks
+            if n_kept and seen < stop and seen + n_kept > start:  # some of the chunk's roots
+                first = seen if first is None else first
+                block = (b * CANDIDATE_BLOCK, min((b + 1) * CANDIDATE_BLOCK, size))
+                pieces.append(_candidates(sampler, size, state, block, image))
+            seen += int(n_kept)
+    rows = slice(start - first, stop - first)
+    return tuple(np.concatenate([p[i] for p in pieces])[rows] for i in range(3))
 
 
 def rotated(xyz, matrices, out=None):

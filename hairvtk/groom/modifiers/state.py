@@ -116,14 +116,12 @@ def strand_random(rng, state, columns: int = 1):
     -------
     (n, columns) float64 ndarray
     """
-    n = state.n
-    start, total = (0, n) if state.span is None else state.span
-    if start:
-        rng.bit_generator.advance(start * columns)
-    out = rng.random((n, columns))
-    if total - start - n:
-        rng.bit_generator.advance((total - start - n) * columns)
-    return out
+    from ..roots import uniform_rows
+
+    if state.span is None:
+        return rng.random((state.n, columns))
+    start, total = state.span
+    return uniform_rows(rng, total, (start, start + state.n), columns)
 
 
 class State:
