@@ -1,8 +1,8 @@
 """Frames and chunks on Dask: path-traced frames on 2 workers against 1, killed worker, composite.
 
     python scripts/bench_farm.py [--frames 24] [--spp 16] [--size 320 240] [--rounds 1]
-        [--parts composite frames killed film] [--film-count N ...] [--film-chunk N]
-        [--film-stacks NAME ...] [--json FILE]
+        [--parts composite frames killed film memory] [--film-count N ...]
+        [--film-chunk N] [--film-stacks NAME ...] [--memory-count N] [--json FILE]
 
 - **Frames.** ``--frames`` frames of a simulated Figure 13 (5,000 strands on
   the sphere, wind), path-traced by Mitsuba at ``--size`` and ``--spp``
@@ -22,6 +22,14 @@
   ``/usr/bin/time -v``: grow plus write as wall time and peak memory (maximum
   resident set), or the memory guard's refusal, against the same stack with
   100,000 children written whole in the same run.
+- **What a worker holds** (``--parts memory``, alone). A groom of
+  ``--memory-count`` children (1,000,000) of Figure 13's 25,000 guides (16
+  points a strand) with a clump, split into ``K`` = 1, 4 and 16 chunks as
+  ``hairvtk render GROOM --workers`` splits it: the peak memory (tracemalloc)
+  of making chunk ``K // 2`` of ``K`` (:meth:`GroomRecipe.span` with the
+  shared sums, what a chunk's task does), as ratios to ``K = 1``; and the
+  peak of the one task that makes the shared sums (a pass in chunks of
+  ``n / 16``), and their bytes.
 - **Composite.** Figure 13 at 640 x 480 (VTK, ``--lod auto``) in 2 chunks
   composited by depth against the same groom in one chunk (the single-process
   drawing of the same path); the pixels differing by more than 2/255, with
@@ -108,7 +116,7 @@ def main():
     parser.add_argument("--size", type=int, nargs=2, default=(320, 240))
     parser.add_argument("--json", default=None)
     parser.add_argument("--parts", nargs="+", default=["composite", "frames", "killed"],
-                        choices=["composite", "frames", "killed", "film"],
+                        choices=["composite", "frames", "killed", "film", "memory"],
                         help="what to measure")
     parser.add_argument("--film-count", type=int, nargs="+", default=[2_500_000, 9_000_000],
                         help="children of the film-scale export (each against 100,000)")
@@ -118,6 +126,8 @@ def main():
                         choices=list(FILM_STACKS), help="the film-scale stacks to run")
     parser.add_argument("--rounds", type=int, default=1,
                         help="rounds of the frames (2 workers and 1 in turn; the best of each)")
+    parser.add_argument("--memory-count", type=int, default=1_000_000,
+                        help="children of the groom whose chunks' memory is measured")
     args = parser.parse_args()
 
 
@@ -128,6 +138,8 @@ def main():
         out["film"] = film_part(args)
     if "composite" in args.parts:
         out["composite"] = composite_part()
+    if "memory" in args.parts:
+        out["memory"] = memory_part(args)
     if not {"frames", "killed"} & set(args.parts):
         if args.json:
             Path(args.json).write_text(json.dumps(out, indent=2) + "\n")
@@ -210,6 +222,59 @@ def film_part(args):
                       f"{run['peak_rss'] / 2**30:.2f} GiB (target 8 GB), file "
                       f"{run['file_bytes'] / 2**30:.2f} GiB; load "
                       f"{run['load'][0]:.1f}-{run['load'][1]:.1f}", flush=True)
+    return rows
+
+
+def _peak(work):
+    """``(result, peak bytes)`` of ``work()`` under tracemalloc (numpy's arrays included)."""
+    import tracemalloc
+
+    tracemalloc.start()
+    try:
+        result = work()
+        return result, tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+
+
+def memory_part(args):
+    import pickle
+
+    from hairvtk.groom.presets import load_preset
+    from hairvtk.sweep.composite import GroomRecipe
+
+    params = load_preset("fig13").replace(
+        clusters=250, strands_per_cluster=100, parts=15,
+        modifiers=[{"type": "interpolate", "count": args.memory_count},
+                   {"type": "clump", "tightness": 0.8}])
+    recipe = GroomRecipe(params=params.to_dict())
+    start = time.perf_counter()
+    shared, shared_peak = _peak(lambda: recipe.shared(16))
+    shared_seconds = time.perf_counter() - start
+    shared_bytes = len(pickle.dumps(shared))
+    recipe.span(0, args.memory_count, shared)  # warm: the caches (area tables, ...) are made
+    rows = {"count": args.memory_count, "shared_peak": shared_peak,
+            "shared_seconds": shared_seconds, "shared_bytes": shared_bytes, "chunks": []}
+    for n_chunks in (1, 4, 16):
+        k = n_chunks // 2
+        start = time.perf_counter()
+        chunk, peak = _peak(lambda: recipe.span(k, n_chunks, shared))
+        seconds = time.perf_counter() - start
+        strand_bytes = chunk["groom"].strands.points.nbytes
+        del chunk
+        rows["chunks"].append({"n_chunks": n_chunks, "k": k, "peak": peak, "seconds": seconds,
+                               "strand_bytes": strand_bytes})
+    first = rows["chunks"][0]
+    for row in rows["chunks"]:
+        print(f"worker making chunk {row['k']} of {row['n_chunks']} of {args.memory_count:,} "
+              f"children (interpolate + clump): peak {row['peak'] / 2**20:.0f} MiB, "
+              f"{row['peak'] / first['peak']:.3f} of one chunk's (1/K = "
+              f"{1 / row['n_chunks']:.3f}); its strands' points {row['strand_bytes'] / 2**20:.0f} "
+              f"MiB; {row['seconds']:.1f} s", flush=True)
+    print(f"the shared sums, made once (a pass in chunks of {args.memory_count // 16:,}): peak "
+          f"{shared_peak / 2**20:.0f} MiB, {shared_seconds:.1f} s; {shared_bytes / 2**20:.2f} MiB "
+          f"sent to each worker ({shared_bytes / rows['chunks'][-1]['strand_bytes'] * 100:.1f} % "
+          f"of a 16th's strands)", flush=True)
     return rows
 
 
