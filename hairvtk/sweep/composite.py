@@ -109,11 +109,12 @@ class GroomRecipe:
             return None
 
     def shared(self, n_chunks: int):
-        """What every chunk needs of the whole groom, made once (:func:`~hairvtk.groom.chunk_globals`).
+        """What every chunk needs of the whole groom, made once.
 
-        A clump's sums of its clusters and a density map's counts of the
-        candidate roots: one pass over the groom, ``n / n_chunks`` children at a
-        time, so the task that makes them holds a chunk, not the groom.
+        :func:`~hairvtk.groom.chunk_globals`: a clump's sums of its clusters and
+        a density map's counts of the candidate roots, in one pass over the groom,
+        ``n / n_chunks`` children at a time, so the task that makes them holds a
+        chunk, not the groom.
 
         Parameters
         ----------

@@ -95,7 +95,14 @@ def child_roots(shape, count, rng, density_map=None, *, chunk=None, kept=None):
     count = stop - start
     points, normals, uv = np.empty((count, 3)), np.empty((count, 3)), np.empty((count, 2))
 
-    def work(block):  # one block of roots
+    def work(block):
+        """Complete one block of roots.
+
+        Parameters
+        ----------
+        block : slice
+            The block's roots.
+        """
         points[block], normals[block], uv[block] = sampler.finish(sampler.take(draws, block))
     each_block(work, count, 1)
     return points, normals, uv
