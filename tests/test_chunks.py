@@ -149,12 +149,14 @@ def test_a_worker_with_the_shared_sums_grows_only_its_span(monkeypatch):
     assert_same(joined([(c["start"], c["groom"]) for c in chunks]), whole(p))
     # the same sums whatever the pass's chunk
     other = composite.make_shared(recipe, 7)
-    assert shared.keys() == other.keys() == {("clump-means", 1)}
-    for key in shared:
-        for name, values in shared[key].items():
-            assert np.array_equal(values, other[key][name]), name
+    assert shared.keys() == other.keys() == {"params", ("clump-means", 1)}
+    for name, values in shared[("clump-means", 1)].items():
+        assert np.array_equal(values, other[("clump-means", 1)][name]), name
     with pytest.raises(ValueError, match="needs the whole groom's cluster means"):
-        composite.make_chunk(recipe, 0, 3, {})
+        composite.make_chunk(recipe, 0, 3, {"params": shared["params"]})
+    with pytest.raises(ValueError, match="shared: what the chunks share was made for other"):
+        composite.make_chunk(composite.GroomRecipe(params=params(600, seed=2).to_dict()), 0, 3,
+                             shared)
 
 
 def test_nothing_is_shared_without_a_clump_or_a_map(monkeypatch):
@@ -163,7 +165,7 @@ def test_nothing_is_shared_without_a_clump_or_a_map(monkeypatch):
     recipe = composite.GroomRecipe(params=params(90, stack=[{"type": "cut", "random": 0.3}])
                                    .to_dict())
     made = Made(monkeypatch, 90)
-    assert composite.make_shared(recipe, 3) == {} and made.children == []
+    assert composite.make_shared(recipe, 3).keys() == {"params"} and made.children == []
     assert composite.GroomRecipe(path="groom.usdc").shared(3) is None
 
 

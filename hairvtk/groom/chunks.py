@@ -217,6 +217,8 @@ class _Growth:
             The memo's entries of :data:`GLOBAL_KEYS`.
         """
         clumps = [j for j, modifier in enumerate(self.stack) if modifier.kind == "clump"]
+        if self.params.density_map is None and not clumps:
+            return {}
         for j in clumps:
             sums = self.memo[("clump-sums", j)] = {}
             for part in chunk_spans(self.count, _aligned(chunk)):  # over the groom, to the clump
@@ -254,8 +256,9 @@ def chunk_globals(params, *, chunk: int, shape=None, max_memory: float | None = 
     Returns
     -------
     dict
-        Opaque to the caller, for ``grow_chunks(..., shared=)``; empty when the
-        stack has no clump and the groom no density map (nothing is made then).
+        Opaque to the caller, for ``grow_chunks(..., shared=)`` of the same
+        parameters; only the parameters when the stack has no clump and the
+        groom no density map (nothing is grown then).
 
     Raises
     ------
@@ -278,10 +281,11 @@ def chunk_globals(params, *, chunk: int, shape=None, max_memory: float | None = 
     True
     """
     stack, _ = _stack(params)
+    shared = {"params": params.to_dict()}  # what they were made for
     if params.density_map is None and not any(m.kind == "clump" for m in stack):
-        return {}
-    return _Growth(params, chunk, shape=shape, output="curves",
-                   max_memory=max_memory).gather(chunk)
+        return shared
+    growth = _Growth(params, chunk, shape=shape, output="curves", max_memory=max_memory)
+    return {**shared, **growth.gather(chunk)}
 
 
 def grow_chunks(params, *, chunk: int, shape=None, output: str = "curves",
@@ -313,9 +317,9 @@ def grow_chunks(params, *, chunk: int, shape=None, output: str = "curves",
         of a groom split between workers); ``chunk`` is then its size.
     shared : dict, optional
         What the chunks need of the whole groom (:func:`chunk_globals` of the
-        same parameters), made once elsewhere: then no child outside the chunks
-        is grown. Default: made here first (a pass over the groom where the
-        stack has a clump).
+        same parameters, else ``ValueError``), made once elsewhere: then no child
+        outside the chunks is grown. Default: made here first (a pass over the
+        groom where the stack has a clump).
 
     Yields
     ------
@@ -331,7 +335,8 @@ def grow_chunks(params, *, chunk: int, shape=None, output: str = "curves",
         One chunk would take more than the limit.
     ValueError
         The stack cannot be grown in chunks (its first modifier is not
-        ``interpolate``; ``frizz``; ``keep_guides``).
+        ``interpolate``; ``frizz``; ``keep_guides``); ``shared`` was made for
+        other parameters.
 
     Examples
     --------
@@ -351,7 +356,10 @@ def grow_chunks(params, *, chunk: int, shape=None, output: str = "curves",
     if shared is None:
         growth.gather(chunk)
     else:
-        growth.memo.update(shared)
+        if shared.get("params") != params.to_dict():
+            raise ValueError("shared: what the chunks share was made for other parameters "
+                             "(chunk_globals of the same params)")
+        growth.memo.update({key: value for key, value in shared.items() if key != "params"})
     spans = chunk_spans(count, chunk) if span is None else [_check_span(span, count)]
     for start, stop in spans:  # over the chunks, in order
         strands, samples_along = growth.run((start, stop), growth.stack)
