@@ -227,8 +227,8 @@ class _Growth:
             self.memo[("clump-means", j)] = sums
         if self.params.density_map is not None and not clumps:  # the map's counts, alone
             self.run((0, 1), self.stack[:1])
-        return {key: value for key, value in self.memo.items()
-                if key[0] in GLOBAL_KEYS and value}  # (no map: its entry is empty)
+        return {key: value for key, value in self.memo.items()  # (no map: its entry is empty)
+                if isinstance(key, tuple) and key[0] in GLOBAL_KEYS and value}
 
 
 def chunk_globals(params, *, chunk: int, shape=None, max_memory: float | None = None) -> dict:
