@@ -96,15 +96,18 @@ def test_cli_renders_a_saved_animation_on_a_scheduler(animation, local_client, t
     assert f"skipped {animation.n_frames} of {animation.n_frames} frames" in capsys.readouterr().out
 
 
+@pytest.mark.parametrize("anti_aliasing", [False, True], ids=["plain", "anti-aliased"])
+@pytest.mark.parametrize("lod", ["auto", "lines"])
 @pytest.mark.parametrize("stack", [[], [{"type": "interpolate", "count": 300},
                                        {"type": "clump", "tightness": 0.8}]],
                          ids=["grown", "children grown by each worker"])
-def test_composite_of_chunks_equals_one_chunk(local_client, stack):
+def test_composite_of_chunks_equals_one_chunk(local_client, stack, lod, anti_aliasing):
     from hairvtk.sweep.composite import GroomRecipe, render_groom
 
     recipe = GroomRecipe(params=HairParams(clusters=12, strands_per_cluster=10, parts=5,
                                            modifiers=stack).to_dict())
-    options = dict(client=local_client, window_size=(160, 120), lod="auto")
+    options = dict(client=local_client, window_size=(160, 120), lod=lod,
+                   anti_aliasing=anti_aliasing)
     one = render_groom(recipe, n_chunks=1, **options)
     three = render_groom(recipe, n_chunks=3, **options)
     differ = np.abs(three.image.astype(int) - one.image.astype(int)).max(axis=2) > 2

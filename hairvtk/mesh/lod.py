@@ -50,9 +50,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from .._checks import check_choice
+from .._checks import check_choice, check_float
 from .camera import as_view, check_window_size
-from .lod_plan import BLOCK, Plan, along_candidates, line_width, plan_samples
+from .lod_plan import BLOCK, Plan, along_candidates, plan_samples
+from .lod_plan import line_width as median_line_width
 
 LODS = ("full", "auto", "lines")
 #: Every level :func:`level_of_detail` makes: the still ones, and the one drawn while moving.
@@ -343,11 +344,11 @@ def auto_mesh(groom, window_size, camera, *, plan: Plan | None = None, cells: st
     return mesh
 
 
-def lines_mesh(groom, window_size, camera):
+def lines_mesh(groom, window_size, camera, *, line_width: float | None = None):
     """The ``"lines"`` mesh: each centreline a flat ribbon facing the camera.
 
-    Every strand is :func:`~hairvtk.mesh.lod_plan.line_width` pixels wide (the median projected
-    width) at every point, whatever its radius: two points across each of the
+    Every strand is ``line_width`` pixels wide (by default the groom's median projected
+    width, :func:`~hairvtk.mesh.lod_plan.line_width`) at every point, whatever its radius: two points across each of the
     groom's ``u`` samples, ``C +- w side`` with ``side`` across the tangent and
     the view ray, one triangle strip per strand, nearest strand first. The
     edges carry normals :data:`RIBBON_NORMALS` of the way round from one
@@ -361,6 +362,10 @@ def lines_mesh(groom, window_size, camera):
     groom : hairvtk.Groom
     window_size : (int, int)
     camera : pyvista.Camera, hairvtk.mesh.camera.View or [position, focal_point, up]
+    line_width : float, optional
+        The ribbons' width in pixels. A chunk of a larger groom is drawn at the whole
+        groom's (:func:`~hairvtk.mesh.lod_plan.median_width` of its chunks'
+        :func:`~hairvtk.mesh.lod_plan.line_widths`), as one process draws it.
 
     Returns
     -------
@@ -376,7 +381,10 @@ def lines_mesh(groom, window_size, camera):
 
     window_size = check_window_size(window_size)
     view = as_view(camera)
-    width_px = line_width(groom, window_size, view)
+    if line_width is None:
+        width_px = median_line_width(groom, window_size, view)
+    else:
+        width_px = check_float(line_width, "line_width", minimum=0.0, strict_minimum=True)
     n, m = groom.n_strands, groom.samples_along
     order = near_to_far(groom, view)
     points = np.empty((n, 2, m, 3), dtype=np.float32)  # across, then along (as auto's bands)
@@ -499,7 +507,8 @@ def moving_mesh(groom):
                     field_data={"lod": ["moving"]})
 
 
-def level_of_detail(groom, lod: str, window_size, camera, *, cells: str = "strips"):
+def level_of_detail(groom, lod: str, window_size, camera, *, cells: str = "strips",
+                    line_width: float | None = None):
     """The strands' mesh at level ``lod`` for ``window_size`` pixels seen by ``camera``.
 
     Parameters
@@ -512,6 +521,9 @@ def level_of_detail(groom, lod: str, window_size, camera, *, cells: str = "strip
     cells : {"strips", "quads"}, default: "strips"
         Cells of the ``"full"`` and ``"auto"`` meshes (quads show the sampling
         grid in a wireframe).
+    line_width : float, optional
+        The ``"lines"`` ribbons' width in pixels (default: the groom's median,
+        see :func:`lines_mesh`).
 
     Returns
     -------
@@ -544,4 +556,4 @@ def level_of_detail(groom, lod: str, window_size, camera, *, cells: str = "strip
         return groom.surface
     if lod == "auto":
         return auto_mesh(groom, window_size, camera, cells=cells)
-    return lines_mesh(groom, window_size, camera)
+    return lines_mesh(groom, window_size, camera, line_width=line_width)

@@ -29,6 +29,8 @@ ALONG_TOLERANCE = 0.5
 #: Strands handled per block when building an ``auto`` mesh (bounds temporaries: 2,048
 #: strands keep them under 10 MiB and take no longer than larger blocks).
 BLOCK = 2048
+#: :func:`line_width` measures every ``n_strands // WIDTH_STRANDS``-th strand.
+WIDTH_STRANDS = 4096
 
 
 def along_candidates(n_samples: int) -> list[np.ndarray]:
@@ -237,13 +239,70 @@ def choose_samples(groom, window_size, camera) -> tuple[np.ndarray, np.ndarray]:
     return plan.samples_along, plan.samples_around
 
 
+def line_widths(groom, window_size, camera, *, start: int = 0,
+                n_strands: int | None = None) -> np.ndarray:
+    """Projected widths (pixels) of the strands :func:`line_width` measures, ``groom``'s share.
+
+    :func:`line_width` measures every ``n_strands // WIDTH_STRANDS``-th strand of a groom of
+    ``n_strands``. ``groom`` may be a chunk of it, its strands ``start, start + 1, ...``:
+    the chunks' arrays, concatenated, are then the whole groom's, and :func:`median_width`
+    of them is the whole groom's width (:mod:`hairvtk.sweep.composite` draws every chunk
+    at it).
+
+    Parameters
+    ----------
+    groom : hairvtk.Groom
+        The groom, or strands ``start ..`` of it.
+    window_size : (int, int)
+    camera : pyvista.Camera, hairvtk.mesh.camera.View or [position, focal_point, up]
+    start : int, default: 0
+        The whole groom's index of ``groom``'s first strand.
+    n_strands : int, optional
+        Strands of the whole groom (default: ``groom``'s own).
+
+    Returns
+    -------
+    (k, samples_along) ndarray
+        Twice the spine radius times the pixels per unit at every spine point of the
+        ``k`` measured strands ``groom`` holds.
+    """
+    _, height = check_window_size(window_size)
+    view = as_view(camera)
+    if groom.n_strands == 0:
+        return np.zeros((0, groom.samples_along))
+    n = groom.n_strands if n_strands is None else n_strands
+    step = max(1, n // WIDTH_STRANDS)
+    first = -start % step  # groom's first strand of the whole groom's every step-th
+    sample = groom.spines[first::step]
+    return 2.0 * groom.spine_radius[first::step] * view.pixels_per_unit(sample, height)
+
+
+def median_width(widths) -> float:
+    """The ``"lines"`` width from :func:`line_widths`: their median, at least 1 pixel.
+
+    Parameters
+    ----------
+    widths : array_like or list of array_like
+        :func:`line_widths` of a groom, or of its chunks (in any order).
+
+    Returns
+    -------
+    float
+        The median (1.0 without widths, or below 1).
+    """
+    if isinstance(widths, (list, tuple)):
+        widths = np.concatenate([np.ravel(w) for w in widths]) if widths else np.zeros(0)
+    widths = np.ravel(widths)
+    return float(max(1.0, np.median(widths))) if widths.size else 1.0
+
+
 def line_width(groom, window_size, camera) -> float:
     """Median projected strand width in pixels (at least 1), for ``"lines"``.
 
     Parameters
     ----------
     groom : hairvtk.Groom
-        Measured on every ``n_strands // 4096``-th strand.
+        Measured on every ``n_strands // WIDTH_STRANDS``-th strand (:func:`line_widths`).
     window_size : (int, int)
     camera : pyvista.Camera, hairvtk.mesh.camera.View or [position, focal_point, up]
 
@@ -251,11 +310,4 @@ def line_width(groom, window_size, camera) -> float:
     -------
     float
     """
-    _, height = check_window_size(window_size)
-    view = as_view(camera)
-    if groom.n_strands == 0:
-        return 1.0
-    step = max(1, groom.n_strands // 4096)
-    sample = groom.spines[::step]
-    widths = 2.0 * groom.spine_radius[::step] * view.pixels_per_unit(sample, height)
-    return float(max(1.0, np.median(widths)))
+    return median_width(line_widths(groom, window_size, camera))

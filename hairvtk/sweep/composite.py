@@ -319,6 +319,31 @@ def chunk_grid(chunk: dict, layout) -> np.ndarray:
     return length_grid(chunk["groom"], layout)
 
 
+def chunk_widths(chunk: dict, view, window_size) -> np.ndarray:
+    """Task: the projected widths of the chunk's share of the strands ``"lines"`` measures.
+
+    Parameters
+    ----------
+    chunk : dict
+        A chunk (:func:`make_chunk`).
+    view : hairvtk.mesh.camera.View
+        The full camera.
+    window_size : (int, int)
+        The picture's size (not supersampled).
+
+    Returns
+    -------
+    (k, samples_along) ndarray
+        :func:`hairvtk.mesh.lod_plan.line_widths` of the chunk within the whole groom:
+        the chunks' arrays, concatenated, are the whole groom's, and their
+        :func:`~hairvtk.mesh.lod_plan.median_width` is the width one process draws at.
+    """
+    from ..mesh.lod_plan import line_widths
+
+    return line_widths(chunk["groom"], window_size, view, start=chunk["start"],
+                       n_strands=chunk["n"])
+
+
 def _seed_colors(groom, look, start: int, n: int, layers: int) -> None:
     """Keep the whole groom's colour table's rows of this chunk as ``groom``'s.
 
@@ -336,7 +361,7 @@ def _seed_colors(groom, look, start: int, n: int, layers: int) -> None:
     groom_colors._last_table = (weakref.ref(groom), look, layers, rows)
 
 
-def draw_chunk(chunk: dict, density, job, clip) -> tuple:
+def draw_chunk(chunk: dict, density, job, clip, line_width: float | None = None) -> tuple:
     """Task: the chunk drawn at the full camera, with its depth.
 
     Depth is the distance from the camera (inf where nothing is).
@@ -353,6 +378,9 @@ def draw_chunk(chunk: dict, density, job, clip) -> tuple:
         :data:`SUPERSAMPLE` times larger each way.
     clip : (float, float)
         The camera's near and far clipping distances, the same for every chunk.
+    line_width : float, optional
+        With ``lod="lines"``, the whole groom's ribbon width in pixels of the picture
+        (not supersampled; :func:`chunk_widths`). Default: the chunk's own median.
 
     Returns
     -------
@@ -383,7 +411,8 @@ def draw_chunk(chunk: dict, density, job, clip) -> tuple:
                          serial=scene.triangles() > SERIAL_RASTER_TRIANGLES)
         try:
             # darkened by the whole groom's density, shared by every chunk
-            view = SceneView(scene, pl, line_scale=float(scale), density=density)
+            view = SceneView(scene, pl, line_scale=float(scale), density=density,
+                             line_width=None if line_width is None else line_width * scale)
             pl.set_background(scene.look.background)
             apply_camera(pl, job.view)
             view.camera = job.view
@@ -586,9 +615,16 @@ def render_groom(recipe: GroomRecipe, *, client, n_chunks: int | None = None,
     job = FrameJob("vtk", window_size, look, view, lod, bool(anti_aliasing), show_base=show_base)
     shared = client.scatter(density, broadcast=True, hash=False) if density is not None else None
     shared_bytes = len(pickle.dumps(density))
-    pictures = client.gather([client.submit(draw_chunk, c, shared, job, clip, pure=False,
-                                            retries=1) for c in chunks])
-    task_bytes = [b + len(pickle.dumps((job, clip))) + len(pickle.dumps(layout))
+    width = None
+    if lod == "lines":  # the whole groom's median width, as one process draws it
+        from ..mesh.lod_plan import median_width
+
+        width = median_width(client.gather([
+            client.submit(chunk_widths, c, view, window_size, pure=False, retries=1)
+            for c in chunks]))
+    pictures = client.gather([client.submit(draw_chunk, c, shared, job, clip, width,
+                                            pure=False, retries=1) for c in chunks])
+    task_bytes = [b + len(pickle.dumps((job, clip, width))) + len(pickle.dumps(layout))
                   for b in task_bytes]
     image = composite(pictures)
     image = downsample(image, SUPERSAMPLE if anti_aliasing else 1)

@@ -71,6 +71,10 @@ class SceneView:
         The hair density that groom occlusion darkens by, when it is not the scene's
         groom's own: a chunk of a larger groom drawn on a cluster is darkened by the whole
         groom's (:mod:`hairvtk.sweep.composite`). Default: made from the scene's groom.
+    line_width : float, optional
+        The ``"lines"`` level's width in pixels when it is not the scene's groom's own median:
+        a chunk of a larger groom is drawn at the whole groom's
+        (:func:`hairvtk.mesh.lod.lines_mesh`). Default: the groom's median.
 
     Attributes
     ----------
@@ -96,11 +100,12 @@ class SceneView:
     """
 
     def __init__(self, scene, plotter, *, margins=(0.0, 0.0), line_scale: float = 1.0,
-                 density=None):
+                 density=None, line_width: float | None = None):
         self.scene = scene
         self.plotter = plotter
         self.margins = tuple(float(m) for m in margins)
         self.line_scale = float(line_scale)
+        self.line_width = line_width
         self.groom = self.mesh = self.camera = None
         self.hair_actor = self.base_actor = self.moving_actor = None
         self._still = None  # the still mesh
@@ -195,7 +200,8 @@ class SceneView:
         view = view if view is not None else as_view(pl.camera)
         with quiet(pl):
             mesh = level_of_detail(groom, scene.lod, scene.window_size, view,
-                                   cells="quads" if scene.wireframe else "strips")
+                                   cells="quads" if scene.wireframe else "strips",
+                                   line_width=self.line_width)
             occluded = look.shading == "hair" and look.occlusion == "groom" and groom.n_strands
             self.hair_actor = hair_actor(pl, mesh, lod=scene.lod, color_by=scene.color_by,
                                          wireframe=scene.wireframe, line_scale=self.line_scale,
