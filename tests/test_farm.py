@@ -104,7 +104,10 @@ def test_cli_renders_a_saved_animation_on_a_scheduler(animation, local_client, t
 def test_composite_of_chunks_equals_one_chunk(local_client, stack, lod, anti_aliasing):
     from hairvtk.sweep.composite import GroomRecipe, render_groom
 
+    # thick tapered strands: the lines level's ribbons wider than a pixel, each chunk's
+    # own median width another (every chunk must draw at the whole groom's)
     recipe = GroomRecipe(params=HairParams(clusters=12, strands_per_cluster=10, parts=5,
+                                           thickness=3.0, taper=0.5,
                                            modifiers=stack).to_dict())
     options = dict(client=local_client, window_size=(160, 120), lod=lod,
                    anti_aliasing=anti_aliasing)

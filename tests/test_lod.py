@@ -14,6 +14,8 @@ from hairvtk.mesh.lod_plan import (
     around_segments,
     choose_samples,
     line_width,
+    line_widths,
+    median_width,
     plan_samples,
 )
 from hairvtk.nurbs import circle, evaluate_surfaces
@@ -279,6 +281,35 @@ def test_lines_are_ribbons_along_the_centrelines_a_line_width_wide(groom, view):
     assert -projected[projected < 0].sum() < 0.01 * np.abs(projected).sum()
     agree = np.sum(normals[triangles].mean(axis=1) * geometric, axis=1)
     assert np.abs(projected)[agree < 0].sum() < 0.01 * np.abs(projected).sum()
+
+
+@pytest.mark.parametrize("measured", [4096, 16], ids=["every strand", "every 7th"])
+def test_chunks_of_a_groom_draw_lines_at_the_whole_groom_width(groom, view, monkeypatch,
+                                                               measured):
+    from hairvtk.mesh import lod_plan
+    from hairvtk.sweep.composite import subset
+
+    monkeypatch.setattr(lod_plan, "WIDTH_STRANDS", measured)
+    n = groom.n_strands
+    whole = line_width(groom, SIZE, view)
+    for k in (2, 3):
+        bounds = [(i * n // k, (i + 1) * n // k) for i in range(k)]
+        chunks = [subset(groom, a, b) for a, b in bounds]
+        widths = [line_widths(c, SIZE, view, start=a, n_strands=n)
+                  for c, (a, _) in zip(chunks, bounds)]
+        # the chunks' shares are the whole groom's measured strands, bit for bit
+        assert np.array_equal(np.concatenate(widths), line_widths(groom, SIZE, view))
+        assert median_width(widths[::-1]) == whole
+        # each chunk's own median is another width: drawn alone, it would be
+        assert any(line_width(c, SIZE, view) != whole for c in chunks)
+        mesh = level_of_detail(chunks[0], "lines", SIZE, view, line_width=whole)
+        assert float(mesh.field_data["line_width"][0]) == whole
+        points = np.asarray(mesh.points, dtype=float).reshape(chunks[0].n_strands, 2, -1, 3)
+        across = np.linalg.norm(np.diff(view.project(points, SIZE), axis=1), axis=-1)
+        np.testing.assert_allclose(np.median(across), whole, rtol=0.05)
+    assert median_width([]) == 1.0
+    with pytest.raises(ValueError, match="line_width must be > 0.0, got -1.0"):
+        level_of_detail(groom, "lines", SIZE, view, line_width=-1.0)
 
 
 # ------------------------------------------------------------------ cameras
