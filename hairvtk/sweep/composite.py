@@ -23,8 +23,11 @@
 3. **Drawing.** Each chunk is drawn off-screen (VTK, no anti-aliasing) at the
    full camera with one clipping range for all, and sends back its picture and
    its depth; the client keeps the nearest chunk's colour at every pixel. With
-   anti-aliasing the chunks are drawn at :data:`SUPERSAMPLE` times the size each
-   way, composited there and averaged down.
+   anti-aliasing the chunks are drawn in the frame VTK's SSAA pass draws the
+   picture in (:func:`hairvtk.view.pictures.ssaa_size`), composited there, and
+   the composite goes through that pass (:func:`hairvtk.view.pictures.ssaa_filter`):
+   the filter one process's picture goes through. With ``lod="lines"`` every
+   chunk's ribbons are the whole groom's width (:func:`chunk_widths`).
 
 For Mitsuba (:func:`render_groom_samples`) the samples are split instead:
 each worker path-traces the whole groom with its share of the samples and its
@@ -41,10 +44,6 @@ import weakref
 import numpy as np
 
 from .farm import FarmError
-
-#: Each way, how much larger the chunks are drawn with anti-aliasing (then averaged down).
-SUPERSAMPLE = 2
-
 
 @dataclasses.dataclass(frozen=True)
 class GroomRecipe:
@@ -374,18 +373,21 @@ def draw_chunk(chunk: dict, density, job, clip, line_width: float | None = None)
         The whole groom's occlusion density (:func:`hairvtk.view.occlusion.finish_density`),
         or None when the look does not use it.
     job : hairvtk.sweep.farm.FrameJob
-        The scene (``engine="vtk"``); with ``anti_aliasing`` the chunk is drawn
-        :data:`SUPERSAMPLE` times larger each way.
+        The scene (``engine="vtk"``); with ``anti_aliasing`` the chunk is drawn in the
+        frame VTK's SSAA pass draws the picture in
+        (:func:`hairvtk.view.pictures.ssaa_size`, about 2.24 times larger each way), as
+        one process draws it: the level of detail made for the picture's size, line
+        widths scaled, the frame's aspect the picture's.
     clip : (float, float)
         The camera's near and far clipping distances, the same for every chunk.
     line_width : float, optional
         With ``lod="lines"``, the whole groom's ribbon width in pixels of the picture
-        (not supersampled; :func:`chunk_widths`). Default: the chunk's own median.
+        (:func:`chunk_widths`). Default: the chunk's own median.
 
     Returns
     -------
     rgb : (h, w, 3) ndarray of uint8
-        The chunk's picture (black without strands).
+        The chunk's picture (black without strands), ``job.window_size`` or its SSAA frame.
     depth : (h, w) ndarray of float32
         Distance from the camera at every pixel, inf where nothing is drawn.
     """
@@ -393,28 +395,30 @@ def draw_chunk(chunk: dict, density, job, clip, line_width: float | None = None)
 
     from ..view.actors import apply_camera
     from ..view.options import SERIAL_RASTER_TRIANGLES
-    from ..view.pictures import new_plotter
+    from ..view.pictures import SSAA_SCALE, new_plotter, ssaa_size
     from ..view.scene import Scene
     from ..view.scene_view import SceneView
 
     groom = chunk["groom"]
-    scale = SUPERSAMPLE if job.anti_aliasing else 1
-    size = (job.window_size[0] * scale, job.window_size[1] * scale)
+    size = ssaa_size(job.window_size) if job.anti_aliasing else tuple(job.window_size)
     if not groom.n_strands:  # more chunks than strands: nothing here (the others draw the base)
         return (np.zeros((size[1], size[0], 3), np.uint8),
                 np.full((size[1], size[0]), np.inf, np.float32))
     with threadpool_limits(1):
-        scene = Scene(groom, lod=job.lod, look=job.look, camera=job.view, window_size=size,
-                      show_base=job.show_base)
+        scene = Scene(groom, lod=job.lod, look=job.look, camera=job.view,
+                      window_size=job.window_size, show_base=job.show_base)
         _seed_colors(groom, job.look, chunk["start"], chunk["n"], 2 if job.lod == "full" else 1)
         pl = new_plotter(off_screen=True, window_size=size,
                          serial=scene.triangles() > SERIAL_RASTER_TRIANGLES)
         try:
             # darkened by the whole groom's density, shared by every chunk
-            view = SceneView(scene, pl, line_scale=float(scale), density=density,
-                             line_width=None if line_width is None else line_width * scale)
+            view = SceneView(scene, pl, line_scale=SSAA_SCALE if job.anti_aliasing else 1.0,
+                             density=density, line_width=line_width)
             pl.set_background(scene.look.background)
             apply_camera(pl, job.view)
+            if job.anti_aliasing:  # the SSAA frame keeps the picture's aspect, not its own
+                pl.camera.SetUseExplicitAspectRatio(True)
+                pl.camera.SetExplicitAspectRatio(job.window_size[0] / job.window_size[1])
             view.camera = job.view
             view.draw(job.view)
             # VTK shifts and scales a mapper's coordinates by its own data's bounds, which the
@@ -510,28 +514,6 @@ def composite(pictures) -> np.ndarray:
     return np.take_along_axis(colors, nearest[None, :, :, None], axis=0)[0]
 
 
-def downsample(image, factor: int) -> np.ndarray:
-    """``image`` averaged over ``factor x factor`` blocks (rounded), uint8.
-
-    Parameters
-    ----------
-    image : (h, w, c) ndarray of uint8
-        The picture.
-    factor : int
-        Block size each way; rows and columns beyond a whole block are dropped.
-
-    Returns
-    -------
-    (h // factor, w // factor, c) ndarray of uint8
-        The block means, rounded; ``image`` itself when ``factor`` is 1.
-    """
-    if factor == 1:
-        return image
-    h, w = image.shape[0] // factor, image.shape[1] // factor
-    blocks = image[:h * factor, :w * factor].reshape(h, factor, w, factor, -1).astype(np.float64)
-    return np.clip(np.rint(blocks.mean(axis=(1, 3))), 0, 255).astype(np.uint8)
-
-
 def render_groom(recipe: GroomRecipe, *, client, n_chunks: int | None = None,
                  window_size=(1024, 768), look=None, camera=None, lod: str = "auto",
                  anti_aliasing: bool = True, show_base: bool = True) -> CompositeReport:
@@ -546,7 +528,9 @@ def render_groom(recipe: GroomRecipe, *, client, n_chunks: int | None = None,
     window_size, look, camera, lod, show_base
         As :func:`hairvtk.view.render`.
     anti_aliasing : bool, default: True
-        Chunks drawn :data:`SUPERSAMPLE` times larger each way, composited, averaged down.
+        Chunks drawn in VTK's SSAA frame (:func:`hairvtk.view.pictures.ssaa_size`),
+        composited there and filtered down by VTK's SSAA pass
+        (:func:`hairvtk.view.pictures.ssaa_filter`), as one process's picture is.
 
     Returns
     -------
@@ -627,7 +611,10 @@ def render_groom(recipe: GroomRecipe, *, client, n_chunks: int | None = None,
     task_bytes = [b + len(pickle.dumps((job, clip, width))) + len(pickle.dumps(layout))
                   for b in task_bytes]
     image = composite(pictures)
-    image = downsample(image, SUPERSAMPLE if anti_aliasing else 1)
+    if anti_aliasing:
+        from ..view.pictures import ssaa_filter
+
+        image = ssaa_filter(image, window_size)
     strand_bytes = [s["n_points"] * 3 * 8 for s in summaries]  # float64 points
     client.cancel([sums, *chunks])
     return CompositeReport(image, n_chunks, n, task_bytes, shared_bytes, strand_bytes)

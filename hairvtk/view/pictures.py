@@ -110,6 +110,66 @@ def supersampled(pl) -> bool:
     return getattr(passes, "_ssaa_pass", None) is not None
 
 
+def ssaa_size(window_size) -> tuple[int, int]:
+    """The frame VTK's SSAA pass draws a ``window_size`` picture in.
+
+    ``int(side * sqrt(5))`` each way, as ``vtkSSAAPass`` makes it.
+
+    Parameters
+    ----------
+    window_size : (int, int)
+        The picture's width and height.
+
+    Returns
+    -------
+    (int, int)
+        The frame's width and height.
+
+    Examples
+    --------
+    >>> ssaa_size((640, 480))
+    (1431, 1073)
+    """
+    return tuple(int(side * SSAA_SCALE) for side in window_size)
+
+
+def ssaa_filter(image, window_size) -> np.ndarray:
+    """``image``, drawn at :func:`ssaa_size` of ``window_size``, filtered down by VTK's SSAA pass.
+
+    The picture is the background of an empty scene (one texel a pixel of the SSAA
+    frame) drawn through ``vtkSSAAPass`` at ``window_size``: the very filter an
+    anti-aliased picture of one process goes through, so a frame composited at the
+    SSAA size (:mod:`hairvtk.sweep.composite`) comes out as one process draws it.
+
+    Parameters
+    ----------
+    image : (h, w, 3) ndarray of uint8
+        The frame, ``(w, h) == ssaa_size(window_size)``.
+    window_size : (int, int)
+        The picture's width and height.
+
+    Returns
+    -------
+    (window_size[1], window_size[0], 3) ndarray of uint8
+    """
+    import pyvista as pv
+
+    frame = ssaa_size(window_size)
+    if image.shape[:2] != (frame[1], frame[0]):
+        raise ValueError(f"image must be the SSAA frame of {tuple(window_size)}, "
+                         f"{frame[1]} x {frame[0]} pixels, got {image.shape[0]} x {image.shape[1]}")
+    pl = new_plotter(off_screen=True, window_size=window_size)
+    try:
+        texture = pv.Texture(np.ascontiguousarray(image[..., :3]))
+        texture.interpolate = False  # one texel a pixel of the SSAA frame
+        pl.renderer.SetBackgroundTexture(texture)
+        pl.renderer.TexturedBackgroundOn()
+        pl.enable_anti_aliasing("ssaa")
+        return np.array(pl.screenshot(return_img=True)[..., :3])
+    finally:
+        pl.close()
+
+
 def _supersampled_limit(limit: int) -> int:
     """The largest window side whose SSAA frame is at most ``limit`` pixels.
 
