@@ -103,6 +103,8 @@ def test_cli_renders_a_saved_animation_on_a_scheduler(animation, local_client, t
                          ids=["grown", "children grown by each worker"])
 def test_composite_of_chunks_equals_one_chunk(local_client, stack, lod, anti_aliasing):
     from hairvtk.sweep.composite import GroomRecipe, render_groom
+    from hairvtk.view.scene import Scene
+    from hairvtk.view.scene_view import still_picture
 
     # thick tapered strands: the lines level's ribbons wider than a pixel, each chunk's
     # own median width another (every chunk must draw at the whole groom's)
@@ -114,6 +116,11 @@ def test_composite_of_chunks_equals_one_chunk(local_client, stack, lod, anti_ali
     one = render_groom(recipe, n_chunks=1, **options)
     three = render_groom(recipe, n_chunks=3, **options)
     differ = np.abs(three.image.astype(int) - one.image.astype(int)).max(axis=2) > 2
+    assert differ.mean() <= 0.001
+    # and the picture one process draws (hairvtk render without --workers)
+    single = still_picture(Scene(HairParams.from_dict(recipe.params), lod=lod,
+                                 window_size=(160, 120)), anti_aliasing=anti_aliasing)
+    differ = np.abs(three.image.astype(int) - single.astype(int)).max(axis=2) > 2
     assert differ.mean() <= 0.001
     assert three.n_chunks == 3 and three.n_strands == (300 if stack else 120)
     assert max(three.task_bytes) < 4096  # a recipe and a number, not strands

@@ -421,9 +421,6 @@ def draw_chunk(chunk: dict, density, job, clip, line_width: float | None = None)
                 pl.camera.SetExplicitAspectRatio(job.window_size[0] / job.window_size[1])
             view.camera = job.view
             view.draw(job.view)
-            # VTK shifts and scales a mapper's coordinates by its own data's bounds, which the
-            # hair shader's tangents pass through: a chunk would be lit by its own bounds
-            view.hair_actor.GetMapper().SetVBOShiftScaleMethod(0)  # DISABLE_SHIFT_SCALE
             pl.disable_anti_aliasing()
             pl.camera.clipping_range = clip
             pl.render()

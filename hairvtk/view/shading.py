@@ -104,6 +104,11 @@ def apply_hair_shader(actor) -> None:
         :data:`OCCLUSION` point arrays; its shader replacements are set anew.
     """
     mapper = actor.GetMapper()
+    # VTK shifts and scales a large mesh's coordinates by its bounds, axis by axis, and folds
+    # that into MCVCMatrix, which the tangents pass through: they would be stretched by the
+    # groom's extents, and the shading would depend on the groom's size (and on a chunk's
+    # bounds, hairvtk.sweep.composite). The points are float32 already: nothing to gain.
+    mapper.SetVBOShiftScaleMethod(mapper.DISABLE_SHIFT_SCALE)
     mapper.MapDataArrayToVertexAttribute("hairTangentMC", TANGENTS, 0, -1)
     mapper.MapDataArrayToVertexAttribute("hairOcclusionMC", OCCLUSION, 0, -1)
     sp = actor.GetShaderProperty()
