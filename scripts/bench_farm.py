@@ -30,11 +30,13 @@
   shared sums, what a chunk's task does), as ratios to ``K = 1``; and the
   peak of the one task that makes the shared sums (a pass in chunks of
   ``n / 16``), and their bytes.
-- **Composite.** Figure 13 at 640 x 480 (VTK, ``--lod auto``) in 2 chunks
-  composited by depth against the same groom in one chunk (the single-process
-  drawing of the same path); the pixels differing by more than 2/255, with
-  and without anti-aliasing, and the bytes each task receives against the
-  bytes of its chunk's strands.
+- **Composite.** Figure 13 at 640 x 480 (VTK, ``--lod auto`` and ``lines``)
+  in 2 chunks composited by depth against the same groom in one chunk, and
+  against the picture one process draws (``hairvtk render`` without
+  ``--workers``: :func:`hairvtk.view.scene_view.still_picture`, SSAA when
+  anti-aliased); the pixels differing by more than 2/255, with and without
+  anti-aliasing, and the bytes each task receives against the bytes of its
+  chunk's strands. ``--parts composite`` runs it alone.
 """
 
 from __future__ import annotations
@@ -278,30 +280,51 @@ def memory_part(args):
     return rows
 
 
+#: The levels of detail the composite part measures (``full`` matches as ``auto`` does).
+COMPOSITE_LODS = ("auto", "lines")
+
+
 def composite_part():
     import numpy as np
 
     from hairvtk.groom.presets import load_preset
     from hairvtk.sweep import local_client
     from hairvtk.sweep.composite import GroomRecipe, render_groom
+    from hairvtk.view.scene import Scene
+    from hairvtk.view.scene_view import still_picture
 
-    recipe = GroomRecipe(params=load_preset("fig13").to_dict())
+    params = load_preset("fig13")
+    recipe = GroomRecipe(params=params.to_dict())
+    size = (640, 480)
     client = local_client(2)
+
+    def off(image, reference):  # numpydoc ignore=GL08
+        differ = np.abs(image.astype(int) - reference.astype(int)).max(axis=2)
+        return {"fraction_over_2": float((differ > 2).mean()), "pixels_over_2": int((differ > 2).sum()),
+                "max": int(differ.max())}
+
     try:
         rows = {}
-        for aa in (False, True):
-            options = dict(client=client, window_size=(640, 480), lod="auto", anti_aliasing=aa)
-            one = render_groom(recipe, n_chunks=1, **options)
-            start = time.perf_counter()
-            two = render_groom(recipe, n_chunks=2, **options)
-            seconds = time.perf_counter() - start
-            differ = np.abs(two.image.astype(int) - one.image.astype(int)).max(axis=2)
-            rows["anti_aliasing" if aa else "plain"] = {
-                "fraction_over_2": float((differ > 2).mean()), "max": int(differ.max()),
-                "seconds_2_chunks": seconds}
-            print(f"composite of 2 chunks, anti-aliasing {aa}: {(differ > 2).mean() * 100:.4f} % "
-                  f"of pixels differ by more than 2/255 (max {differ.max()}) from one chunk",
-                  flush=True)
+        for lod in COMPOSITE_LODS:
+            rows[lod] = {}
+            for aa in (False, True):
+                options = dict(client=client, window_size=size, lod=lod, anti_aliasing=aa)
+                one = render_groom(recipe, n_chunks=1, **options)
+                start = time.perf_counter()
+                two = render_groom(recipe, n_chunks=2, **options)
+                seconds = time.perf_counter() - start
+                # one process, as hairvtk render draws it (anti-aliased: its SSAA; plain: none)
+                single = still_picture(Scene(params, lod=lod, window_size=size), anti_aliasing=aa)
+                row = {"against_one_chunk": off(two.image, one.image),
+                       "against_one_process": off(two.image, single),
+                       "seconds_2_chunks": seconds}
+                rows[lod]["anti_aliasing" if aa else "plain"] = row
+                for name, key in (("one chunk", "against_one_chunk"),
+                                  ("one process", "against_one_process")):
+                    r = row[key]
+                    print(f"composite of 2 chunks, --lod {lod}, anti-aliasing {aa}: "
+                          f"{r['fraction_over_2'] * 100:.4f} % of pixels ({r['pixels_over_2']}) "
+                          f"differ by more than 2/255 (max {r['max']}) from {name}", flush=True)
         ratio = max(b / s for b, s in zip(two.task_bytes, two.chunk_strand_bytes))
         rows["task_bytes"] = two.task_bytes
         rows["chunk_strand_bytes"] = two.chunk_strand_bytes
