@@ -296,3 +296,40 @@ def test_readme_shows_every_argument_of_render():
         parts.append(str(parameter))
     wanted = ", ".join(parts)
     assert shown.replace("'", '"') == wanted.replace("'", '"')
+
+
+def test_ssaa_filter_is_vtks_own_anti_aliasing():
+    # a frame drawn plain at the SSAA pass's size, filtered: the picture that pass draws itself
+    import pyvista as pv
+
+    from hairvtk.view.pictures import new_plotter, ssaa_filter, ssaa_size
+
+    size = (96, 72)
+
+    def draw(window_size, anti_aliasing):
+        pl = new_plotter(off_screen=True, window_size=window_size)
+        try:
+            pl.add_mesh(pv.Sphere(theta_resolution=40, phi_resolution=40), color="tan",
+                        smooth_shading=True)
+            pl.add_mesh(pv.Line((-1, -1, 0), (1, 1, 0.2)).tube(radius=0.02), color="black")
+            pl.camera_position = [(3, 2, 4), (0, 0, 0), (0, 1, 0)]
+            pl.set_background("white")
+            pl.camera.SetUseExplicitAspectRatio(True)  # the SSAA frame keeps the window's
+            pl.camera.SetExplicitAspectRatio(size[0] / size[1])
+            if anti_aliasing:
+                pl.enable_anti_aliasing("ssaa")
+            else:
+                pl.disable_anti_aliasing()
+            return np.array(pl.screenshot(return_img=True)[..., :3])
+        finally:
+            pl.close()
+
+    assert ssaa_size((640, 480)) == (1431, 1073)
+    frame = draw(ssaa_size(size), False)
+    filtered = ssaa_filter(frame, size)
+    assert filtered.shape == (72, 96, 3)
+    assert np.array_equal(filtered, draw(size, True))
+    assert not np.array_equal(filtered, frame[::3, ::3][:72, :96])  # (a filter, not a pick)
+    with pytest.raises(ValueError, match=r"image must be the SSAA frame of \(96, 72\), "
+                                         r"214 x 160 pixels \(width x height\), got 96 x 72"):
+        ssaa_filter(np.zeros((72, 96, 3), np.uint8), size)

@@ -157,7 +157,8 @@ def ssaa_filter(image, window_size) -> np.ndarray:
     frame = ssaa_size(window_size)
     if image.shape[:2] != (frame[1], frame[0]):
         raise ValueError(f"image must be the SSAA frame of {tuple(window_size)}, "
-                         f"{frame[1]} x {frame[0]} pixels, got {image.shape[0]} x {image.shape[1]}")
+                         f"{frame[0]} x {frame[1]} pixels (width x height), "
+                         f"got {image.shape[1]} x {image.shape[0]}")
     pl = new_plotter(off_screen=True, window_size=window_size)
     try:
         texture = pv.Texture(np.ascontiguousarray(image[..., :3]))
