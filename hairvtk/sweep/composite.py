@@ -606,6 +606,7 @@ def render_groom(recipe: GroomRecipe, *, client, n_chunks: int | None = None,
     pictures = client.gather([client.submit(draw_chunk, c, shared, job, clip, width,
                                             pure=False, retries=1) for c in chunks])
     task_bytes = [b + len(pickle.dumps((job, clip, width))) + len(pickle.dumps(layout))
+                  + (len(pickle.dumps((view, window_size))) if width is not None else 0)
                   for b in task_bytes]
     image = composite(pictures)
     if anti_aliasing:
