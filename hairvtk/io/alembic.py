@@ -407,7 +407,7 @@ def write_animation_abc(animation, path):
 
 
 def read_abc_curves(path, *, max_memory=None, samples_per_segment: int = 4,
-                    isolate: bool = True):
+                    isolate: bool = True, span=None):
     """Every ``Curves`` object of an Alembic archive as :class:`~hairvtk.io.load.HairArrays`.
 
     Read in a child process (``isolate=True``, :func:`hairvtk.io.sandbox.read_isolated`):
@@ -424,6 +424,14 @@ def read_abc_curves(path, *, max_memory=None, samples_per_segment: int = 4,
         Points per segment of cubic curves (linear curves are read as they are).
     isolate : bool, default: True
         Read in a child process.
+    span : (int, int), optional
+        Only the curves ``start .. stop - 1`` (counted over every object, in
+        order): each object's counts, curve type and per-curve parameters are
+        read one object at a time, then only the objects that hold those
+        curves (a chunked file's ``hair``, ``hair_1``, ...) are read whole and
+        cut to them. The same arrays, bit for bit, as the whole archive's
+        :meth:`~hairvtk.io.arrays.HairArrays.span`. An archive whose objects
+        differ in having widths is read whole and cut.
 
     Returns
     -------
@@ -447,21 +455,63 @@ def read_abc_curves(path, *, max_memory=None, samples_per_segment: int = 4,
     except HairFormatError:
         raise HairFormatError(f"cannot read {str(path)!r}: {ALEMBIC_HINT}") from None
     limit = read_limit(max_memory)
+    lo, hi = (-1, -1) if span is None else span
     if not isolate:
-        return _read_guarded(path, limit, samples_per_segment)
+        return _read_guarded(path, limit, samples_per_segment, lo, hi)
     return read_isolated("hairvtk.io.alembic", "_read_guarded", path, limit, samples_per_segment,
-                         library="Alembic")
+                         lo, hi, library="Alembic")
 
 
-def _read_guarded(path, limit, samples_per_segment):
-    """:func:`_read_abc` with Alembic's errors as one :class:`HairFormatError` line."""
-    from ..groom.errors import MemoryLimitError
+def read_abc_counts(path, *, max_memory=None, samples_per_segment: int = 4,
+                    isolate: bool = True) -> np.ndarray:
+    """Points per curve of :func:`read_abc_curves`, one object at a time, no curve evaluated.
+
+    Parameters
+    ----------
+    path : str or Path
+        An ``.abc`` file (Ogawa).
+    max_memory : float, optional
+        Bytes the read may allocate (default: half the available memory).
+    samples_per_segment : int, default: 4
+        Points per segment of cubic curves (their count is their evaluation's).
+    isolate : bool, default: True
+        Read in a child process.
+
+    Returns
+    -------
+    (n_curves,) int64 ndarray
+        The curves' point counts, in :func:`read_abc_curves`' order (guides left out as it
+        leaves them out).
+    """
+    from .arrays import read_limit
+    from .sandbox import read_isolated
 
     try:
-        return _read_abc(path, limit, samples_per_segment)
+        _alembic()
+    except HairFormatError:
+        raise HairFormatError(f"cannot read {str(path)!r}: {ALEMBIC_HINT}") from None
+    limit = read_limit(max_memory)
+    if not isolate:
+        return _read_guarded(path, limit, samples_per_segment, -2, -2).counts
+    return read_isolated("hairvtk.io.alembic", "_read_guarded", path, limit, samples_per_segment,
+                         -2, -2, library="Alembic").counts
+
+
+def _read_guarded(path, limit, samples_per_segment, lo=-1, hi=-1):
+    """:func:`_read_abc` with Alembic's errors as one :class:`HairFormatError` line.
+
+    ``lo, hi``: the span (``-1, -1``: every curve; ``-2, -2``: the counts alone).
+    """
+    from ..groom.errors import MemoryLimitError
+
+    span = None if lo == -1 else "counts" if lo == -2 else (lo, hi)
+    try:
+        return _read_abc(path, limit, samples_per_segment, span)
     except (HairFormatError, MemoryLimitError):
         raise
     except Exception as error:  # noqa: BLE001 - Alembic's errors on damaged files vary
+        if isinstance(error, ValueError) and str(error).startswith("span must"):
+            raise  # a span outside the archive's curves (hairvtk.io.arrays.check_span)
         raise _bad(path, alembic_reason(error)) from None
 
 
@@ -493,15 +543,127 @@ def alembic_reason(error) -> str:
 _BASES = {"kBezierBasis": "bezier", "kBsplineBasis": "bspline", "kCatmullromBasis": "catmullRom"}
 
 
-def _read_abc(path, limit, samples_per_segment):
+def _abc_layout(path, curves, samples_per_segment):
+    """An object's sample, ``counts`` and curve kind, checked: ``(sample, counts, kind, basis,
+    periodic, counts read)`` (``counts read``: a cubic curve's evaluation's)."""
+    from ..nurbs.cubic import segment_layout
+
+    where = curves.getFullName()
+    sample = curves.getSchema().getValue()
+    counts = np.asarray(sample.getCurvesNumVertices(), dtype=np.int64).copy()
+    if counts.size and counts.min() < 0:
+        raise _bad(path, f"{where}: negative curve vertex counts ({int(counts.min())})")
+    kind, basis = str(sample.getType()), str(sample.getBasis())
+    periodic = str(sample.getWrap()).endswith("kPeriodic")
+    if kind.endswith("kVariableOrder") or (kind.endswith("kCubic") and
+                                            basis.split(".")[-1] not in _BASES):
+        raise _bad(path, f"{where}: curves of type {kind.split('.')[-1]} and basis "
+                         f"{basis.split('.')[-1]} are not read (linear, or cubic bezier, "
+                         f"bspline or catmullrom)")
+    out = counts
+    if kind.endswith("kCubic"):
+        name, wrap = _BASES[basis.split(".")[-1]], "periodic" if periodic else "nonperiodic"
+        n_segments, bad = segment_layout(counts, name, wrap)
+        if bad.any():
+            index = int(np.argmax(bad))
+            raise _bad(path, f"{where}: curve {index} has {int(counts[index])} vertices, which "
+                             f"is not a {wrap} cubic {name} curve")
+        out = samples_per_segment * n_segments + 1
+    return sample, counts, kind, basis, periodic, out
+
+
+def _abc_widths(path, curves, counts):
+    """An object's radius per vertex (half its widths), or None without widths."""
+    where = curves.getFullName()
+    widths_param = curves.getSchema().getWidthsParam()
+    if not widths_param.valid():
+        return None
+    widths = np.asarray(widths_param.getExpandedValue().getVals(), dtype=np.float64)
+    if not len(widths):
+        return None
+    if not np.all(np.isfinite(widths)) or widths.min() <= 0:
+        raise _bad(path, f"{where}: widths must be finite and > 0")
+    return _per_vertex(widths / 2, counts, path, where, "widths")
+
+
+def _abc_params(path, curves, counts):
+    """An object's ``groom_color`` per vertex (or None) and per-curve parameters."""
+    where = curves.getFullName()
+    arb = curves.getSchema().getArbGeomParams()
+    uniform, color = {}, None
+    if arb.valid():
+        for i in range(arb.getNumProperties()):
+            header = arb.getPropertyHeader(i)
+            name = header.getName()
+            values = _param_values(arb, header)
+            if values is None:
+                continue
+            if name == "groom_color" and values.ndim == 2 and values.shape[1] == 3:
+                color = _per_vertex(values.astype(np.float64), counts, path, where, name)
+            elif len(values) == len(counts) and values.dtype.kind in "fiu":
+                uniform[name] = values
+    return color, uniform
+
+
+def _guide_only(uniform) -> bool:
+    """Every curve a guide (``groom_guide`` 1): the guides written again beside the strands."""
+    return len(uniform.get("groom_guide", ())) > 0 and bool(np.all(uniform["groom_guide"] == 1))
+
+
+def _abc_info(path, curves, layout):
+    """What the whole read takes from an object it does not read: its counts and kinds."""
+    counts = layout[1]
+    color, uniform = _abc_params(path, curves, counts)
+    return {"counts": layout[5], "radius": _abc_widths(path, curves, counts) is not None,
+            "color": color is not None, "uniform": {k: v.dtype.kind for k, v in uniform.items()},
+            "guide": _guide_only(uniform)}
+
+
+def _read_abc_object(path, curves, matrix, layout, limit, samples_per_segment):
+    """One object's curves as read: ``(points, counts, radius, color, uniform)``."""
+    from ..nurbs.cubic import evaluate_cubic
+    from .arrays import check_read_memory
+
+    where = curves.getFullName()
+    sample, counts, kind, basis, periodic, _ = layout
+    points = np.asarray(sample.getPositions(), dtype=np.float64).reshape(-1, 3)
+    if int(counts.sum()) != len(points):
+        raise _bad(path, f"{where}: its vertex counts add up to {int(counts.sum())} points, "
+                         f"it has {len(points)}")
+    if not np.all(np.isfinite(points)):
+        raise _bad(path, f"{where}: points have NaN or infinite values")
+    if not np.allclose(matrix, np.eye(4)):
+        points = points @ matrix[:3, :3] + matrix[3, :3]  # row vectors, as Alembic's
+    radius = _abc_widths(path, curves, counts)
+    color, uniform = _abc_params(path, curves, counts)
+    if kind.endswith("kCubic"):  # as the USD reader counts an evaluation
+        check_read_memory(path, 64.0 * samples_per_segment * len(points), max_memory=limit)
+        fields = [v.reshape(len(points), -1) for v in (radius, color) if v is not None]
+        try:
+            points, new_counts, out = evaluate_cubic(
+                points, counts, basis=_BASES[basis.split(".")[-1]],
+                wrap="periodic" if periodic else "nonperiodic",
+                samples_per_segment=samples_per_segment,
+                values=np.hstack(fields) if fields else None)
+        except ValueError as error:
+            raise _bad(path, f"{where}: {error}") from None
+        column = 0
+        if radius is not None:
+            radius, column = out[:, 0], 1
+        if color is not None:
+            color = out[:, column:column + 3]
+        counts = new_counts
+    return points, counts, radius, color, uniform
+
+
+def _read_abc(path, limit, samples_per_segment, span=None):
     from pathlib import Path
 
     _alembic()
     from alembic3d import Abc, AbcGeom
 
     from ..groom.curves import COLOR
-    from ..nurbs.cubic import evaluate_cubic
-    from .arrays import HairArrays, check_read_memory
+    from .arrays import HairArrays, check_read_memory, check_span
     from .pipeline import pipeline_names
 
     size = Path(path).stat().st_size
@@ -531,101 +693,78 @@ def _read_abc(path, limit, samples_per_segment):
     walk(archive.getTop(), np.eye(4))
     if not found:
         raise _bad(path, "it has no Curves object, so no strands")
-    parts, radii, colors, curve_parts, names, uniforms = [], [], [], {}, [], []
-    for curves, matrix in found:
-        where = curves.getFullName()
-        schema = curves.getSchema()
-        sample = schema.getValue()
-        counts = np.asarray(sample.getCurvesNumVertices(), dtype=np.int64).copy()
-        points = np.asarray(sample.getPositions(), dtype=np.float64).reshape(-1, 3)
-        if counts.size and counts.min() < 0:
-            raise _bad(path, f"{where}: negative curve vertex counts ({int(counts.min())})")
-        if int(counts.sum()) != len(points):
-            raise _bad(path, f"{where}: its vertex counts add up to {int(counts.sum())} points, "
-                             f"it has {len(points)}")
-        if not np.all(np.isfinite(points)):
-            raise _bad(path, f"{where}: points have NaN or infinite values")
-        if not np.allclose(matrix, np.eye(4)):
-            points = points @ matrix[:3, :3] + matrix[3, :3]  # row vectors, as Alembic's
-        kind, basis = str(sample.getType()), str(sample.getBasis())
-        periodic = str(sample.getWrap()).endswith("kPeriodic")
-        if kind.endswith("kVariableOrder") or (kind.endswith("kCubic") and
-                                                basis.split(".")[-1] not in _BASES):
-            raise _bad(path, f"{where}: curves of type {kind.split('.')[-1]} and basis "
-                             f"{basis.split('.')[-1]} are not read (linear, or cubic bezier, "
-                             f"bspline or catmullrom)")
-        radius = None
-        widths_param = schema.getWidthsParam()
-        if widths_param.valid():
-            widths = np.asarray(widths_param.getExpandedValue().getVals(), dtype=np.float64)
-            if len(widths):
-                if not np.all(np.isfinite(widths)) or widths.min() <= 0:
-                    raise _bad(path, f"{where}: widths must be finite and > 0")
-                radius = _per_vertex(widths / 2, counts, path, where, "widths")
-        arb = schema.getArbGeomParams()
-        uniform, color = {}, None
-        if arb.valid():
-            for i in range(arb.getNumProperties()):
-                header = arb.getPropertyHeader(i)
-                name = header.getName()
-                values = _param_values(arb, header)
-                if values is None:
-                    continue
-                if name == "groom_color" and values.ndim == 2 and values.shape[1] == 3:
-                    color = _per_vertex(values.astype(np.float64), counts, path, where, name)
-                elif len(values) == len(counts) and values.dtype.kind in "fiu":
-                    uniform[name] = values
-        if kind.endswith("kCubic"):  # as the USD reader counts an evaluation
-            check_read_memory(path, 64.0 * samples_per_segment * len(points), max_memory=limit)
-            fields = [v.reshape(len(points), -1) for v in (radius, color) if v is not None]
-            try:
-                points, new_counts, out = evaluate_cubic(
-                    points, counts, basis=_BASES[basis.split(".")[-1]],
-                    wrap="periodic" if periodic else "nonperiodic",
-                    samples_per_segment=samples_per_segment,
-                    values=np.hstack(fields) if fields else None)
-            except ValueError as error:
-                raise _bad(path, f"{where}: {error}") from None
-            column = 0
-            if radius is not None:
-                radius, column = out[:, 0], 1
-            if color is not None:
-                color = out[:, column:column + 3]
-            counts = new_counts
-        parts.append((points, counts))
-        radii.append(radius)
-        colors.append(color)
-        uniforms.append(uniform)
-        names.append(where)
+    if span is None:
+        parts, infos = [], []
+        for curves, matrix in found:
+            layout = _abc_layout(path, curves, samples_per_segment)
+            part = _read_abc_object(path, curves, matrix, layout, limit, samples_per_segment)
+            parts.append(part)
+            infos.append({"counts": part[1], "radius": part[2] is not None,
+                          "color": part[3] is not None,
+                          "uniform": {k: v.dtype.kind for k, v in part[4].items()},
+                          "guide": _guide_only(part[4])})
+        objects = list(range(len(found)))
+    else:
+        layouts, infos = [], []
+        for curves, _ in found:  # one object at a time, its arrays let go
+            layout = _abc_layout(path, curves, samples_per_segment)
+            infos.append(_abc_info(path, curves, layout))
+            layouts.append(layout[1:])  # the counts and kind, not the sample's arrays
+            del layout
     # the guides again, apart (groom_guide 1 on every curve, as written beside the strands):
     # left out as USD's purpose "guide" curves are, when other curves hold the strands
-    guide_only = [len(u.get("groom_guide", ())) > 0 and bool(np.all(u["groom_guide"] == 1))
-                  for u in uniforms]
-    if not all(guide_only):
-        keep = [i for i, g in enumerate(guide_only) if not g]
-        parts, radii, colors, uniforms, names = ([seq[i] for i in keep] for seq in
-                                                 (parts, radii, colors, uniforms, names))
-    for uniform in uniforms:
+    guide_only = [info["guide"] for info in infos]
+    kept = [i for i, g in enumerate(guide_only) if not g] if not all(guide_only) else list(
+        range(len(found)))
+    infos = [infos[i] for i in kept]
+    names = [found[i][0].getFullName() for i in kept]
+    if span == "counts":
+        return HairArrays(np.empty((0, 3), np.float32),
+                          np.concatenate([info["counts"] for info in infos]))
+    first = 0
+    if span is None:
+        parts = [parts[i] for i in kept]
+    else:
+        ends = np.cumsum([len(info["counts"]) for info in infos])
+        start, stop = check_span(span, int(ends[-1]))
+        mixed = len({info["radius"] for info in infos}) > 1  # the median radius of all
+        low = min(int(np.searchsorted(ends, start, side="right")), len(ends) - 1)
+        high = max(low, int(np.searchsorted(ends, stop, side="left")))
+        chosen = range(len(kept)) if mixed else range(low, high + 1)
+        first = int(ends[chosen[0] - 1]) if chosen and chosen[0] else 0
+        parts = []
+        for j in chosen:
+            curves, matrix = found[kept[j]]
+            layout = _abc_layout(path, curves, samples_per_segment)
+            parts.append(_read_abc_object(path, curves, matrix, layout, limit,
+                                          samples_per_segment))
+    curve_parts = {}
+    for _, _, _, _, uniform in parts:
         for key, values in uniform.items():
             curve_parts.setdefault(key, []).append(values)
-    points = np.concatenate([p for p, _ in parts]).astype(np.float32)
-    counts = np.concatenate([c for _, c in parts])
+    points = np.concatenate([p for p, *_ in parts]).astype(np.float32)
+    counts = np.concatenate([c for _, c, *_ in parts])
     radius = None
-    if any(r is not None for r in radii):
-        fill = float(np.median(np.concatenate([r for r in radii if r is not None])))
+    if any(info["radius"] for info in infos):
+        radii = [r for _, _, r, *_ in parts]
+        fill = (float(np.median(np.concatenate([r for r in radii if r is not None])))
+                if any(r is None for r in radii) else None)
         radius = np.concatenate([r if r is not None else np.full(int(c.sum()), fill)
-                                 for r, (_, c) in zip(radii, parts)])
-    curve_data = pipeline_names({key: np.concatenate(pieces) for key, pieces in
-                                 curve_parts.items() if len(pieces) == len(parts)
-                                 and len({v.dtype.kind for v in pieces}) == 1})
+                                 for _, c, r, *_ in parts])
+    shared = [key for key in dict.fromkeys(k for info in infos for k in info["uniform"])
+              if all(key in info["uniform"] for info in infos)
+              and len({info["uniform"][key] for info in infos}) == 1]
+    curve_data = pipeline_names({key: np.concatenate(curve_parts[key]) for key in shared})
     point_data = {}
-    if all(c is not None for c in colors):
-        point_data[COLOR] = np.clip(np.concatenate(colors), 0.0, 1.0).astype(np.float32)
+    if all(info["color"] for info in infos):
+        point_data[COLOR] = np.clip(np.concatenate([c for _, _, _, c, _ in parts]), 0.0,
+                                    1.0).astype(np.float32)
     metadata = {"objects": names, "up_axis": "Y", "meters_per_unit": METERS_PER_UNIT}
     user = _groom_user_properties(found[0][0])
     if user:
         metadata.update(user)
-    return HairArrays(points, counts, radius, point_data, curve_data, metadata)
+    hair = HairArrays(points, counts, radius, point_data, curve_data, metadata)
+    return hair if span is None else hair.span(start - first, stop - first)
 
 
 def _per_vertex(values, counts, path, where, name):

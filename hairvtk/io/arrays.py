@@ -57,6 +57,34 @@ class HairArrays:
         """
         return len(self.counts)
 
+    def span(self, start: int, stop: int) -> "HairArrays":
+        """Strands ``start .. stop - 1`` (a contiguous run), their attributes alike.
+
+        Parameters
+        ----------
+        start : int
+            The first strand kept, ``0 <= start <= stop``.
+        stop : int
+            One past the last strand kept, ``stop <= n_strands``.
+
+        Returns
+        -------
+        HairArrays
+            Views of ``self``'s arrays (no copy); the radius, point and curve data
+            sliced alike; the same metadata (a copy of the dict).
+        """
+        offsets = np.zeros(len(self.counts) + 1, dtype=np.int64)
+        np.cumsum(self.counts, out=offsets[1:])
+        first, last = int(offsets[start]), int(offsets[stop])
+        radius = self.radius
+        if isinstance(radius, np.ndarray) and radius.ndim == 1:
+            radius = (radius[first:last] if len(radius) == len(self.points)
+                      else radius[start:stop])
+        return HairArrays(self.points[first:last], self.counts[start:stop], radius,
+                          {k: v[first:last] for k, v in self.point_data.items()},
+                          {k: v[start:stop] for k, v in self.curve_data.items()},
+                          dict(self.metadata))
+
     def without_short_strands(self) -> "HairArrays":
         """Strands of fewer than two points removed (vectorized), counted in ``skipped_roots``.
 
@@ -266,17 +294,54 @@ def load_arrays(out) -> "HairArrays":
 
 
 
+#: Arrays of a ``hairvtk simulate`` animation's ``.npz`` that are not the first frame's curves.
+_ANIMATION_ONLY = ("times", "fps", "guides", "guide_counts", "settings", "groom")
+
+
 def _animation_first_frame(points, arrays):
     """An animation's ``.npz`` (``hairvtk simulate``'s): its frame 0's points.
 
     The frames' own arrays are dropped (:func:`hairvtk.io.frames.read_animation` reads every frame).
     """
-    for name in ("times", "fps", "guides", "guide_counts", "settings", "groom"):
+    for name in _ANIMATION_ONLY:
         arrays.pop(name, None)
     return points[0] if len(points) else points.reshape(0, 3)
 
 
-def read_npz(path, *, max_memory: float | None = None) -> HairArrays:
+def _npz_header(member):
+    """``(shape, fortran_order, dtype)`` of an open ``.npy`` member, left at its data."""
+    version = np.lib.format.read_magic(member)
+    read_header = (np.lib.format.read_array_header_1_0 if version == (1, 0)
+                   else np.lib.format.read_array_header_2_0)
+    return read_header(member)
+
+
+def _npz_rows(archive, name, first: int, count: int, row_shape: tuple) -> np.ndarray:
+    """Rows ``first .. first + count - 1`` of an archive's array, read alone.
+
+    The rows are ``row_shape`` each, counted from the start of the array's data (C order:
+    an animation's points ``(n_frames, n_points, 3)`` read with ``row_shape=(3,)`` are its
+    frame 0's). The member is read forward to the rows (a stored member is skipped, a
+    compressed one decompressed in pieces), so what is held is the rows.
+    """
+    with archive.zip.open(name + ".npy") as member:
+        shape, fortran, dtype = _npz_header(member)
+        if fortran and len(shape) > 1:  # rows are not contiguous: the array whole, then its rows
+            whole = archive[name].reshape((-1,) + row_shape)
+            return np.array(whole[first:first + count])
+        row = int(np.prod(row_shape, dtype=np.int64)) * dtype.itemsize
+        out = np.empty((count,) + row_shape, dtype=dtype)
+        member.seek(first * row, 1)
+        view, done = memoryview(out.reshape(-1).view(np.uint8)), 0
+        while done < view.nbytes:
+            got = member.readinto(view[done:])
+            if not got:
+                raise ValueError(f"the array ends after {done} of {view.nbytes} bytes")
+            done += got
+    return out
+
+
+def read_npz(path, *, max_memory: float | None = None, span=None) -> HairArrays:
     """``points (n_points, 3)``, ``counts (n_strands,)`` and optional ``radius`` from a ``.npz``.
 
     Other arrays of ``n_points`` or ``n_strands`` rows are kept as point or
@@ -291,6 +356,10 @@ def read_npz(path, *, max_memory: float | None = None) -> HairArrays:
         with ``fps``) gives its frame 0.
     max_memory : float or None, default: None
         The memory guard's limit in bytes (None: half the available memory).
+    span : (int, int) or None, default: None
+        Read only the file's strands ``start .. stop - 1`` (``counts`` whole, then only
+        those strands' rows of the point and curve arrays, compressed or not): the same
+        arrays, bit for bit, as the whole file's :meth:`HairArrays.span`.
 
     Returns
     -------
@@ -335,24 +404,25 @@ def read_npz(path, *, max_memory: float | None = None) -> HairArrays:
         if missing:
             raise bad(f"it has no {' or '.join(sorted(missing))} array (it has "
                       f"{', '.join(sorted(names)) or 'none'})")
-        need = 0
+        headers = {}
         for name in archive.files:  # the memory guard, from the arrays' headers
             try:
                 with archive.zip.open(name + ".npy") as member:
-                    version = np.lib.format.read_magic(member)
-                    read_header = (np.lib.format.read_array_header_1_0 if version == (1, 0)
-                                   else np.lib.format.read_array_header_2_0)
-                    shape, _, dtype = read_header(member)
+                    headers[name] = _npz_header(member)
             except Exception as error:  # noqa: BLE001 - any damage is one line
                 raise bad(f"array {name!r}: {type(error).__name__}: {error}") from None
-            need += int(np.prod(shape, dtype=np.float64)) * max(dtype.itemsize, 4) * 2
-        check_read_memory(path, need, max_memory=max_memory)
-        arrays = {}
-        for name in archive.files:
-            try:
-                arrays[name] = archive[name]
-            except Exception as error:  # noqa: BLE001 - any damage is one line
-                raise bad(f"array {name!r}: {type(error).__name__}: {error}") from None
+        if span is None:
+            need = sum(int(np.prod(shape, dtype=np.float64)) * max(dtype.itemsize, 4) * 2
+                       for shape, _, dtype in headers.values())
+            check_read_memory(path, need, max_memory=max_memory)
+            arrays = {}
+            for name in archive.files:
+                try:
+                    arrays[name] = archive[name]
+                except Exception as error:  # noqa: BLE001 - any damage is one line
+                    raise bad(f"array {name!r}: {type(error).__name__}: {error}") from None
+        else:
+            arrays = _npz_span(archive, headers, span, path, max_memory, bad)
     points, counts = arrays.pop("points"), arrays.pop("counts")
     if points.ndim == 3 and "fps" in arrays:
         points = _animation_first_frame(points, arrays)
@@ -368,6 +438,8 @@ def read_npz(path, *, max_memory: float | None = None) -> HairArrays:
         raise bad(f"counts add up to {int(counts.sum())} points, points has {len(points)}")
     points = points.astype(np.float32, copy=False)
     check_finite(points, "points", bad)
+    # the whole file's sizes say which arrays are per point and per strand (a span's may agree)
+    n_points, n_strands = arrays.pop(_WHOLE, (len(points), len(counts)))
     radius = arrays.pop("radius", None)
     if radius is not None:
         radius = np.asarray(radius, dtype=np.float64)
@@ -389,12 +461,127 @@ def read_npz(path, *, max_memory: float | None = None) -> HairArrays:
             raise bad(f"meters_per_unit must be a number > 0, got {unit.tolist()!r}")
         metadata["meters_per_unit"] = float(unit)
     point_data, curve_data = {}, {}
-    for name, values in arrays.items():
-        if values.ndim >= 1 and len(values) == len(points) and values.dtype.kind in "fiub":
+    for name, item in arrays.items():
+        rows, values = item if isinstance(item, tuple) else (len(item) if item.ndim else 0, item)
+        if values.ndim >= 1 and rows == n_points and values.dtype.kind in "fiub":
             point_data[name] = values
-        elif values.ndim >= 1 and len(values) == len(counts) and values.dtype.kind in "fiub":
+        elif values.ndim >= 1 and rows == n_strands and values.dtype.kind in "fiub":
             curve_data[name] = values
     return HairArrays(points, counts, radius, point_data, curve_data, metadata)
+
+
+#: Key of the whole file's ``(n_points, n_strands)`` among a span's arrays (not an array name).
+_WHOLE = ("whole",)
+
+
+def _npz_span(archive, headers, span, path, max_memory, bad) -> dict:
+    """The arrays of strands ``span = (start, stop)`` of a hair ``.npz`` (see :func:`read_npz`).
+
+    ``counts`` is read whole; the point and curve arrays' rows of the span alone.
+    """
+    try:
+        counts = archive["counts"]
+    except Exception as error:  # noqa: BLE001 - any damage is one line
+        raise bad(f"array 'counts': {type(error).__name__}: {error}") from None
+    if counts.ndim != 1 or (counts.size and counts.dtype.kind not in "iu"):
+        raise bad(f"counts must be a 1-D integer array, got {counts.dtype} {counts.shape}")
+    counts = counts.astype(np.int64)
+    if counts.size and counts.min() < 0:
+        raise bad(f"counts must be >= 0, got {int(counts.min())}")
+    start, stop = check_span(span, len(counts))
+    shape, _, dtype = headers["points"]
+    animation = len(shape) == 3 and "fps" in headers
+    n_points = shape[1] if animation else (shape[0] if len(shape) else 0)
+    if len(shape) != (3 if animation else 2) or shape[-1] != 3 or dtype.kind not in "fiu":
+        raise bad(f"points must be a (n_points, 3) number array, got {dtype} {tuple(shape)}")
+    if int(counts.sum()) != n_points:
+        raise bad(f"counts add up to {int(counts.sum())} points, points has {n_points}")
+    offsets = np.zeros(len(counts) + 1, dtype=np.int64)
+    np.cumsum(counts, out=offsets[1:])
+    first, last = int(offsets[start]), int(offsets[stop])
+    plan = {"points": (first, last - first, (3,))}
+    for name, (shape, _, dtype) in headers.items():
+        if name in ("points", "counts") or (animation and name in _ANIMATION_ONLY):
+            continue
+        if len(shape) and shape[0] == n_points and dtype.kind in "fiub":
+            plan[name] = (first, last - first, tuple(shape[1:]))
+        elif len(shape) and shape[0] == len(counts) and dtype.kind in "fiub":
+            plan[name] = (start, stop - start, tuple(shape[1:]))
+        elif len(shape) == 0 or name == "radius":  # scalars; a radius of a wrong shape, said
+            plan[name] = None
+    need = 8 * len(counts) + sum(
+        (int(np.prod(headers[name][0], dtype=np.float64)) if rows is None else
+         rows[1] * int(np.prod(rows[2], dtype=np.float64))) * max(headers[name][2].itemsize, 4) * 2
+        for name, rows in plan.items())
+    check_read_memory(path, need, max_memory=max_memory)
+    arrays = {"counts": counts[start:stop], _WHOLE: (n_points, len(counts))}
+    for name, rows in plan.items():
+        try:
+            values = archive[name] if rows is None else _npz_rows(archive, name, *rows)
+        except Exception as error:  # noqa: BLE001 - any damage is one line
+            raise bad(f"array {name!r}: {type(error).__name__}: {error}") from None
+        whole_rows = headers[name][0][0] if len(headers[name][0]) else None
+        arrays[name] = values if name in ("points", "radius") or rows is None else (
+            whole_rows, values)
+    return arrays
+
+
+def read_npz_counts(path, *, max_memory: float | None = None) -> np.ndarray:
+    """A hair ``.npz``'s ``counts``, checked against its points' header (the points unread).
+
+    Parameters
+    ----------
+    path : str or Path
+        The ``.npz`` (see :func:`read_npz`).
+    max_memory : float or None, default: None
+        The memory guard's limit in bytes (None: half the available memory).
+
+    Returns
+    -------
+    (n_strands,) int64 ndarray
+        Points per strand, as :func:`read_npz` reads them.
+
+    Raises
+    ------
+    HairFormatError
+        As :func:`read_npz`.
+    """
+    read_npz(path, max_memory=max_memory, span=(0, 0))  # the archive and its arrays, checked
+    with np.load(path, allow_pickle=False) as archive:
+        return archive["counts"].astype(np.int64)
+
+
+def check_span(span, n_strands: int) -> tuple:
+    """``span = (start, stop)`` checked against a file's ``n_strands``: ``(start, stop)``.
+
+    Parameters
+    ----------
+    span : (int, int)
+        The first strand and one past the last, ``0 <= start <= stop <= n_strands``.
+    n_strands : int
+        The strands there are.
+
+    Returns
+    -------
+    (int, int)
+        ``span`` as two ints.
+
+    Raises
+    ------
+    ValueError
+        ``span must be (start, stop) with 0 <= start <= stop <= N, got ...``: one line
+        naming the parameter and the value.
+    """
+    try:
+        start, stop = span
+        ok = all(isinstance(v, (int, np.integer)) and not isinstance(v, bool)
+                 for v in (start, stop)) and 0 <= start <= stop <= n_strands
+    except (TypeError, ValueError):
+        ok = False
+    if not ok:
+        raise ValueError(f"span must be (start, stop) with 0 <= start <= stop <= {n_strands} "
+                         f"(the file's strands), got {span!r}")
+    return int(start), int(stop)
 
 
 def check_finite(values, name, bad):

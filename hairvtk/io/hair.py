@@ -323,7 +323,7 @@ class BinaryReader:
             raise self._cannot(error) from None
 
 
-def read_hair_arrays(path, *, max_memory: float | None = None) -> tuple[dict, dict]:
+def read_hair_arrays(path, *, max_memory: float | None = None, span=None) -> tuple[dict, dict]:
     """The arrays and header of a ``.hair`` file, validated.
 
     Thickness is read as given; hairvtk takes it for the strand **radius**
@@ -340,6 +340,11 @@ def read_hair_arrays(path, *, max_memory: float | None = None) -> tuple[dict, di
         Bytes the read may allocate; by default the loading memory guard's
         limit (half the available memory). Checked from the header, before
         any array is allocated.
+    span : (int, int) or None, default: None
+        Read only strands ``start .. stop - 1``: the header and the segments
+        array (two bytes a strand), then only those strands' bytes of each
+        per-point array (the file is seeked to them). The same arrays, bit
+        for bit, as the whole file's rows; ``header`` is the whole file's.
 
     Returns
     -------
@@ -351,7 +356,8 @@ def read_hair_arrays(path, *, max_memory: float | None = None) -> tuple[dict, di
     header : dict
         ``n_hairs``, ``n_points``, ``flags``, ``default_segments``,
         ``default_thickness``, ``default_transparency``, ``default_color``,
-        ``info`` (text up to the first NUL) and ``trailing_bytes``.
+        ``info`` (text up to the first NUL), ``trailing_bytes`` and ``counts``
+        (the whole file's points per strand, with a ``span`` too).
 
     Raises
     ------
@@ -396,34 +402,32 @@ def read_hair_arrays(path, *, max_memory: float | None = None) -> tuple[dict, di
             raise bad(f"the header's default thickness is negative ({default_thickness})")
         from .arrays import check_read_memory
 
-        check_read_memory(path, expected - HAIR_HEADER.size + 8 * n_hairs, max_memory=max_memory)
-        body = np.empty(expected - HAIR_HEADER.size, dtype=np.uint8)
-        got = reader.readinto(body)
-        if got != body.size:  # the file shrank while it was read
-            raise bad(f"truncated: read {HAIR_HEADER.size + got} bytes of {expected}")
+        if span is None:
+            check_read_memory(path, expected - HAIR_HEADER.size + 8 * n_hairs,
+                              max_memory=max_memory)
+            body = np.empty(expected - HAIR_HEADER.size, dtype=np.uint8)
+            got = reader.readinto(body)
+            if got != body.size:  # the file shrank while it was read
+                raise bad(f"truncated: read {HAIR_HEADER.size + got} bytes of {expected}")
+        else:
+            arrays, counts = _read_hair_span(reader, span, flags, n_hairs, n_points,
+                                             default_segments, max_memory)
     trailing = size - expected
     if trailing:
         warnings.warn(f"{where}: ignoring {trailing} trailing bytes after the arrays "
                       f"(as cyHairFile does)", HairFormatWarning, stacklevel=2)
-    arrays, offset = {}, 0
-    for key, bit, nbytes, width, dtype in HAIR_ARRAYS:
-        if not flags & bit:
-            arrays[key] = None
-            continue
-        count = items.get(key, n_points)
-        array = body[offset:offset + count * nbytes].view(dtype)
-        offset += count * nbytes
-        arrays[key] = array.reshape(count, 3) if width == 3 else array
-    if arrays["segments"] is None:
-        counts = np.full(n_hairs, default_segments + 1, dtype=np.int64)
-    else:
-        counts = arrays["segments"].astype(np.int64)
-        counts += 1
-        total = int(counts.sum())
-        if total != n_points:
-            raise bad(f"the segments array adds up to {total} points (segments + 1 per hair), "
-                      f"the header says {n_points}")
-    arrays["counts"] = counts
+    if span is None:
+        arrays, offset = {}, 0
+        for key, bit, nbytes, width, dtype in HAIR_ARRAYS:
+            if not flags & bit:
+                arrays[key] = None
+                continue
+            count = items.get(key, n_points)
+            array = body[offset:offset + count * nbytes].view(dtype)
+            offset += count * nbytes
+            arrays[key] = array.reshape(count, 3) if width == 3 else array
+        counts = arrays["counts"] = _hair_counts(arrays["segments"], n_hairs, n_points,
+                                                 default_segments, bad)
     if arrays["points"] is None:
         arrays["points"] = np.empty((0, 3), dtype=np.float32)
     for key in ("points", "thickness", "transparency", "color"):
@@ -448,9 +452,64 @@ def read_hair_arrays(path, *, max_memory: float | None = None) -> tuple[dict, di
         "default_segments": default_segments, "default_thickness": default_thickness,
         "default_transparency": default_transparency, "default_color": (r, g, b),
         "info": info.split(b"\0", 1)[0].decode("ascii", "backslashreplace"),
-        "trailing_bytes": trailing,
+        "trailing_bytes": trailing, "counts": counts,
     }
     return arrays, header
+
+
+def _hair_counts(segments, n_hairs, n_points, default_segments, bad):
+    """Points per strand from the segments array (or the header's default), checked."""
+    if segments is None:
+        return np.full(n_hairs, default_segments + 1, dtype=np.int64)
+    counts = segments.astype(np.int64)
+    counts += 1
+    total = int(counts.sum())
+    if total != n_points:
+        raise bad(f"the segments array adds up to {total} points (segments + 1 per hair), "
+                  f"the header says {n_points}")
+    return counts
+
+
+def _read_hair_span(reader, span, flags, n_hairs, n_points, default_segments, max_memory):
+    """The arrays of strands ``span`` of an open ``.hair`` file, its header read and checked.
+
+    The segments array is read whole (two bytes a strand); each per-point array's bytes of
+    the span's points alone, by seeking to them.
+    """
+    from .arrays import check_read_memory, check_span
+
+    segments = None
+    if flags & HAIR_SEGMENTS:
+        check_read_memory(reader.path, 10 * n_hairs, max_memory=max_memory)
+        segments = np.empty(n_hairs, dtype="<u2")
+        if n_hairs and reader.readinto(segments) != segments.nbytes:
+            raise reader.bad("truncated: the segments array ends early")
+    counts = _hair_counts(segments, n_hairs, n_points, default_segments, reader.bad)
+    start, stop = check_span(span, n_hairs)
+    first = int(counts[:start].sum())
+    n = int(counts[start:stop].sum())
+    check_read_memory(reader.path, 8 * n_hairs + n * sum(b for _, bit, b, _, _ in HAIR_ARRAYS
+                                                           if flags & bit), max_memory=max_memory)
+    arrays = {"segments": None if segments is None else segments[start:stop],
+              "counts": counts[start:stop]}
+    at = HAIR_HEADER.size + (2 * n_hairs if segments is not None else 0)
+    for key, bit, nbytes, width, dtype in HAIR_ARRAYS[1:]:
+        if not flags & bit:
+            arrays[key] = None
+            continue
+        array = np.empty((n, 3) if width == 3 else n, dtype=dtype)
+        if not n:
+            arrays[key] = array
+            continue
+        try:
+            reader.handle.seek(at + first * nbytes)
+        except OSError as error:
+            raise reader._cannot(error) from None
+        if reader.readinto(array) != array.nbytes:  # the file shrank while it was read
+            raise reader.bad(f"truncated: the {key} array ends early")
+        arrays[key] = array
+        at += n_points * nbytes
+    return arrays, counts
 
 
 def read_hair(path):

@@ -77,36 +77,61 @@ def _check_input(path) -> Path:
     return path
 
 
-def read_curves(path, *, max_memory: float | None = None) -> HairArrays:
+def read_curves(path, *, max_memory: float | None = None, span=None) -> HairArrays:
     """The strands of any hair file :func:`load` reads, as :class:`HairArrays`.
 
     Parameters
     ----------
     path : str or Path
         ``.hair``, ``.data``, ``.vtp``, ``.vtk``, ``.usd``, ``.usda``,
-        ``.usdc`` or ``.npz``.
+        ``.usdc``, ``.abc``, ``.npz``, ``.bin`` or ``.tfx``.
     max_memory : float, optional
         Bytes the read may allocate (default: half the available memory).
+    span : (int, int), optional
+        Only strands ``start .. stop - 1`` of the whole read's (strands of
+        fewer than two points left out first): the very arrays, bit for bit,
+        of ``read_curves(path).span(start, stop)``. The formats of
+        :data:`SPAN_SUFFIXES` read the strands' counts (:func:`strand_counts`)
+        and then those strands alone; the others are read whole and cut.
 
     Returns
     -------
     HairArrays
         Strands of fewer than two points are removed and counted in
-        ``metadata["skipped_roots"]``.
+        ``metadata["skipped_roots"]`` (the whole file's, with a span too).
 
     Raises
     ------
     HairFormatError
         One line naming the file and the fault.
+    ValueError
+        A ``span`` that is not ``(start, stop)`` with ``0 <= start <= stop <=``
+        the file's strands (one line naming ``span`` and the value).
     """
+    if span is not None:
+        return _read_span(path, span, max_memory)[0]
     path = _check_input(path)
+    return _described(_read(path, None, max_memory), path).without_short_strands()
+
+
+def _described(hair: HairArrays, path) -> HairArrays:
+    hair.metadata.setdefault("source", str(path))
+    hair.metadata.setdefault("format", LOAD_SUFFIXES[_suffix(path)])
+    return hair
+
+
+def _read(path, span, max_memory) -> HairArrays:
+    """The reader of ``path``'s format: the file's strands (``span``: the file's ``(lo, hi)``).
+
+    Formats outside :data:`SPAN_SUFFIXES` take no span.
+    """
     suffix = _suffix(path)
     if suffix == ".hair":
-        hair = _read_hair(path, max_memory)
+        hair = _read_hair(path, max_memory, span)
     elif suffix == ".data":
         hair = _read_salon(path, max_memory)
     elif suffix == ".npz":
-        hair = read_npz(path, max_memory=max_memory)
+        hair = read_npz(path, max_memory=max_memory, span=span)
     elif suffix == ".bin":
         from .ct2hair import read_ct2hair
 
@@ -127,22 +152,116 @@ def read_curves(path, *, max_memory: float | None = None) -> HairArrays:
     elif suffix == ".abc":
         from .alembic import read_abc_curves
 
-        hair = read_abc_curves(path, max_memory=max_memory)
+        hair = read_abc_curves(path, max_memory=max_memory, span=span)
     else:
         from .usd import read_usd_curves
 
-        hair = read_usd_curves(path, max_memory=max_memory)
-    hair.metadata.setdefault("source", str(path))
-    hair.metadata.setdefault("format", LOAD_SUFFIXES[suffix])
-    return hair.without_short_strands()
+        hair = read_usd_curves(path, max_memory=max_memory, span=span)
+    return hair
 
 
-def _read_hair(path, max_memory) -> HairArrays:
+def _file_counts(path, max_memory) -> np.ndarray:
+    """Points per strand as the format's reader gives them (before short strands are dropped)."""
+    suffix = _suffix(path)
+    if suffix == ".hair":
+        from .hair import read_hair_arrays
+
+        return read_hair_arrays(path, max_memory=max_memory, span=(0, 0))[1]["counts"]
+    if suffix == ".npz":
+        from .arrays import read_npz_counts
+
+        return read_npz_counts(path, max_memory=max_memory)
+    if suffix == ".abc":
+        from .alembic import read_abc_counts
+
+        return read_abc_counts(path, max_memory=max_memory)
+    from .usd import read_usd_counts
+
+    return read_usd_counts(path, max_memory=max_memory)
+
+
+def strand_counts(path, *, max_memory: float | None = None) -> np.ndarray:
+    """Points per strand of the groom :func:`load` makes of ``path``, its points unread.
+
+    What a worker learns before it reads its span (``load(path, span=...)``):
+    ``len(strand_counts(path))`` is the groom's strand count.
+
+    Parameters
+    ----------
+    path : str or Path
+        A hair file (:data:`LOAD_SUFFIXES`).
+    max_memory : float, optional
+        Bytes the read may allocate (default: half the available memory).
+
+    Returns
+    -------
+    (n_strands,) int64 ndarray
+        The strands' point counts (cubic curves' after their evaluation), strands of
+        fewer than two points left out. The formats of :data:`SPAN_SUFFIXES` read their
+        counts alone (``.hair``: the header and segments; ``.npz``: ``counts``; USD and
+        Alembic: every curves prim's vertex counts); the others are read whole.
+
+    Raises
+    ------
+    HairFormatError
+        One line naming the file and the fault.
+    """
+    path = _check_input(path)
+    if _suffix(path) not in SPAN_SUFFIXES:
+        return read_curves(path, max_memory=max_memory).counts
+    counts = np.asarray(_file_counts(path, max_memory), dtype=np.int64)
+    return counts[counts >= 2]
+
+
+def _read_span(path, span, max_memory, counts=None):
+    """``(the span's arrays, the groom's counts, a reader of file strands lo .. hi, their number)``.
+
+    See :func:`read_curves`; the reader takes the file's own strand numbers (short strands
+    included) and gives them with the short strands dropped. ``counts``: the file's counts
+    (:func:`_file_counts`), when known.
+    """
+    from .arrays import check_span
+
+    path = _check_input(path)
+    if _suffix(path) in SPAN_SUFFIXES:
+        if counts is None:
+            counts = np.asarray(_file_counts(path, max_memory), dtype=np.int64)
+
+        def block(lo, hi):
+            return _described(_read(path, (lo, hi), max_memory), path)
+    else:
+        whole = _described(_read(path, None, max_memory), path)
+        counts, block = whole.counts, whole.span
+    kept = np.flatnonzero(counts >= 2)
+    start, stop = check_span(span, len(kept))
+    lo, hi = (int(kept[start]), int(kept[stop - 1]) + 1) if stop > start else (0, 0)
+    hair = block(lo, hi)
+    metadata = dict(hair.metadata)  # the whole file's skipped strands, as its whole read says
+    if len(kept) < len(counts):
+        ones, empty = int((counts == 1).sum()), int((counts == 0).sum())
+        metadata["skipped_roots"] = metadata.get("skipped_roots", 0) + ones
+        if empty:
+            metadata["empty_strands"] = metadata.get("empty_strands", 0) + empty
+    hair = hair.without_short_strands()
+    hair.metadata = metadata
+    return hair, counts[kept], lambda lo, hi: block(lo, hi).without_short_strands(), len(counts)
+
+
+#: Suffixes whose readers read a span of strands alone (:func:`load` ``span=``): the header
+#: and counts, then the span's bytes (``.hair``, ``.npz``) or the curves prims that hold it
+#: (USD, Alembic). The others (text and VTK formats, ``.data``, ``.bin``, ``.tfx``) are read
+#: whole and then cut.
+SPAN_SUFFIXES = (".hair", ".npz", ".usd", ".usda", ".usdc", ".abc")
+#: Strands read at a time when a span's default radius needs the whole file's bounds.
+BOUNDS_BLOCK = 1 << 16
+
+
+def _read_hair(path, max_memory, span=None) -> HairArrays:
     from .hair import read_hair_arrays
 
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", HairFormatWarning)
-        arrays, header = read_hair_arrays(path, max_memory=max_memory)
+        arrays, header = read_hair_arrays(path, max_memory=max_memory, span=span)
     for warning in caught:
         warnings.warn(str(warning.message), HairFormatWarning, stacklevel=3)
     thickness = arrays["thickness"]
@@ -184,7 +303,7 @@ def _read_salon(path, max_memory) -> HairArrays:
 
 def load(path, *, base=None, radius=None, through_points: bool = True,
          max_memory: float | None = None, samples_along: int | None = None,
-         samples_around: int = 20, keep_points: bool = True):
+         samples_around: int = 20, keep_points: bool = True, span=None):
     """Read a hair file as a :class:`~hairvtk.Groom`: every strand a twisted NURBS cylinder.
 
     Parameters
@@ -220,6 +339,17 @@ def load(path, *, base=None, radius=None, through_points: bool = True,
         points in place of the file's points (one array of points, not two:
         the same tubes, pictures and description; statistics and exports of
         such a groom see the control polygon).
+    span : (int, int), optional
+        Only strands ``start .. stop - 1`` of the groom (what a render
+        worker holds, :mod:`hairvtk.sweep.composite`): the same strands, bit
+        for bit, as ``load(path)``'s, and the same tessellation (the default
+        ``samples_along`` and radius are the whole file's). The file's
+        strand counts are read first (:func:`strand_counts`), then the span
+        alone where the format allows it (:data:`SPAN_SUFFIXES`); the others
+        are read whole and cut. A file without a radius of its own is read
+        once more in blocks of :data:`BOUNDS_BLOCK` strands for its bounding
+        box (the default radius). A named ``base`` is fitted to all the
+        roots, so it is refused with a span.
 
     Returns
     -------
@@ -238,6 +368,9 @@ def load(path, *, base=None, radius=None, through_points: bool = True,
     HairFormatError
         The file is missing, not a hair file, or damaged (one line naming it
         and the fault).
+    ValueError
+        A ``span`` outside the groom's strands, or a span with a named ``base``
+        (one line naming the parameter and the value).
 
     Examples
     --------
@@ -249,10 +382,89 @@ def load(path, *, base=None, radius=None, through_points: bool = True,
     >>> groom.n_strands, groom.metadata["format"], groom.shape is None
     (2, "Cem Yuksel's .hair", True)
     """
+    if span is not None:
+        return _load_span(path, span, base=base, radius=radius, through_points=through_points,
+                          max_memory=max_memory, samples_along=samples_along,
+                          samples_around=samples_around, keep_points=keep_points)
     hair = read_curves(path, max_memory=max_memory)
     groom = groom_from_arrays(hair, base=base, radius=radius, through_points=through_points,
                               samples_along=samples_along, samples_around=samples_around)
     del hair  # the file's own arrays
+    return groom if keep_points else control_points_only(groom)
+
+
+def load_chunk(path, k: int, n_chunks: int, **options) -> tuple:
+    """Chunk ``k`` of ``n_chunks`` of a file's groom, read alone: what a render worker holds.
+
+    The file's strand counts are read (:func:`strand_counts`), then strands
+    ``[k n / n_chunks, (k + 1) n / n_chunks)`` of its ``n`` (:func:`load` with ``span``).
+
+    Parameters
+    ----------
+    path : str or Path
+        A hair file (:data:`LOAD_SUFFIXES`; read in part for :data:`SPAN_SUFFIXES`).
+    k : int
+        The chunk, ``0 <= k < n_chunks``.
+    n_chunks : int
+        Chunks the groom is split into, at least 1.
+    **options
+        Keywords of :func:`load` (not ``span``).
+
+    Returns
+    -------
+    groom : hairvtk.Groom
+        The chunk's strands, bit for bit those of ``load(path, **options)``.
+    start, stop : int
+        The chunk's strands in the whole groom.
+    n : int
+        The whole groom's strands.
+
+    Raises
+    ------
+    ValueError
+        ``n_chunks`` below 1, or ``k`` outside ``[0, n_chunks)`` (one line naming it).
+    """
+    from .._checks import check_int
+
+    n_chunks = check_int(n_chunks, "n_chunks", minimum=1)
+    k = check_int(k, "k", minimum=0, maximum=n_chunks - 1)
+    path = _check_input(path)
+    counts = None
+    if _suffix(path) in SPAN_SUFFIXES:
+        counts = np.asarray(_file_counts(path, options.get("max_memory")), dtype=np.int64)
+        n = int((counts >= 2).sum())
+    else:
+        n = len(strand_counts(path, max_memory=options.get("max_memory")))
+    start, stop = k * n // n_chunks, (k + 1) * n // n_chunks
+    return _load_span(path, (start, stop), counts=counts, **options), start, stop, n
+
+
+def _load_span(path, span, *, base=None, radius=None, through_points=True, max_memory=None,
+               samples_along=None, samples_around=20, keep_points=True, counts=None):
+    """:func:`load` of strands ``span`` alone, with the whole groom's defaults."""
+    from ..groom.tubes import own_samples_along
+
+    if isinstance(base, str) and base in BASES:
+        raise ValueError(f"span: a named base is fitted to every root of the file, so a span "
+                         f"is read with base=None or a mesh, got base={base!r} with "
+                         f"span={span!r}")
+    hair, counts, block, n = _read_span(path, span, max_memory, counts)
+    if samples_along is None:
+        samples_along = own_samples_along(counts)  # the whole file's longest strand
+    default = radius is None and hair.radius is None
+    if default:  # the whole file's bounding box, a block of strands at a time
+        low = high = None
+        for lo in range(0, n, BOUNDS_BLOCK):
+            points = block(lo, min(lo + BOUNDS_BLOCK, n)).points
+            if len(points):
+                low = points.min(axis=0) if low is None else np.minimum(low, points.min(axis=0))
+                high = points.max(axis=0) if high is None else np.maximum(high, points.max(axis=0))
+        radius = 1.0 if low is None else _diagonal_radius(low, high)
+    groom = groom_from_arrays(hair, base=base, radius=radius, through_points=through_points,
+                              samples_along=samples_along, samples_around=samples_around)
+    if default:
+        groom.metadata["radius_source"] = _DEFAULT_SOURCE
+    del hair
     return groom if keep_points else control_points_only(groom)
 
 
@@ -336,8 +548,7 @@ def groom_from_arrays(hair: HairArrays, *, base=None, radius=None, through_point
         metadata["radius_source"] = "file"
     else:
         radius = _default_radius(hair.points)
-        metadata["radius_source"] = (f"default: {DEFAULT_RADIUS_FRACTION:g} of the bounding "
-                                     f"box's diagonal")
+        metadata["radius_source"] = _DEFAULT_SOURCE
     if np.ndim(radius) == 0:
         metadata["radius"] = float(radius)
         # one radius for every point as a read-only view: nothing per point is stored
@@ -374,11 +585,18 @@ def groom_from_arrays(hair: HairArrays, *, base=None, radius=None, through_point
     return groom
 
 
+_DEFAULT_SOURCE = f"default: {DEFAULT_RADIUS_FRACTION:g} of the bounding box's diagonal"
+
+
 def _default_radius(points) -> float:
     if len(points) == 0:
         return 1.0
-    diagonal = float(np.linalg.norm(points.max(axis=0).astype(np.float64)
-                                    - points.min(axis=0).astype(np.float64)))
+    return _diagonal_radius(points.min(axis=0), points.max(axis=0))
+
+
+def _diagonal_radius(low, high) -> float:
+    """:data:`DEFAULT_RADIUS_FRACTION` of the diagonal from ``low`` to ``high`` (1 when flat)."""
+    diagonal = float(np.linalg.norm(high.astype(np.float64) - low.astype(np.float64)))
     return diagonal * DEFAULT_RADIUS_FRACTION if diagonal > 0 else 1.0
 
 

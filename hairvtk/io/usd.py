@@ -63,7 +63,7 @@ def _bad(path, what):
 
 
 def read_usd_curves(path, *, max_memory=None, samples_per_segment: int = 4,
-                    isolate: bool = True):
+                    isolate: bool = True, span=None):
     """Every ``BasisCurves`` prim of a USD stage as :class:`~hairvtk.io.arrays.HairArrays`.
 
     Points are taken to world space (each prim's local-to-world transform at
@@ -88,6 +88,14 @@ def read_usd_curves(path, *, max_memory=None, samples_per_segment: int = 4,
         Points per segment of a cubic curve.
     isolate : bool, default: True
         Read in a child process (``False``: in this one).
+    span : (int, int), optional
+        Only the curves ``start .. stop - 1`` (counted over every prim, in
+        order): every prim's ``curveVertexCounts`` are read, then only the
+        prims that hold those curves (a chunked file's ``Strands``,
+        ``Strands_1``, ...), cut to them. The same arrays, bit for bit, as
+        the whole stage's :meth:`~hairvtk.io.arrays.HairArrays.span`. A stage
+        whose prims differ in having ``widths`` (the others get the median
+        radius of all) is read whole and cut.
 
     Returns
     -------
@@ -103,31 +111,227 @@ def read_usd_curves(path, *, max_memory=None, samples_per_segment: int = 4,
     except HairFormatError:
         raise HairFormatError(f"cannot read {str(path)!r}: {USD_HINT}") from None
     limit = read_limit(max_memory)
+    lo, hi = (-1, -1) if span is None else span
     if not isolate:
-        return _read_guarded(path, limit, samples_per_segment)
+        return _read_guarded(path, limit, samples_per_segment, lo, hi)
     return read_isolated("hairvtk.io.usd", "_read_guarded", path, limit, samples_per_segment,
-                         library="usd-core")
+                         lo, hi, library="usd-core")
 
 
-def _read_guarded(path, limit, samples_per_segment):
-    """:func:`_read_usd_curves` with usd-core's errors turned into :class:`HairFormatError`."""
-    from ..groom.errors import MemoryLimitError
+def read_usd_counts(path, *, max_memory=None, samples_per_segment: int = 4,
+                    isolate: bool = True) -> np.ndarray:
+    """Points per curve of :func:`read_usd_curves`, from the prims' ``curveVertexCounts`` alone.
+
+    Parameters
+    ----------
+    path : str or Path
+        A USD stage.
+    max_memory : float, optional
+        Bytes the read may take (default: half the available memory).
+    samples_per_segment : int, default: 4
+        Points per segment of a cubic curve (its count is its evaluation's).
+    isolate : bool, default: True
+        Read in a child process.
+
+    Returns
+    -------
+    (n_curves,) int64 ndarray
+        Every prim's curves' point counts, in :func:`read_usd_curves`' order.
+    """
+    from .arrays import read_limit
+    from .sandbox import read_isolated
 
     try:
-        return _read_usd_curves(path, max_memory=limit, samples_per_segment=samples_per_segment)
+        require_pxr()
+    except HairFormatError:
+        raise HairFormatError(f"cannot read {str(path)!r}: {USD_HINT}") from None
+    limit = read_limit(max_memory)
+    if not isolate:
+        return _read_guarded(path, limit, samples_per_segment, -2, -2).counts
+    return read_isolated("hairvtk.io.usd", "_read_guarded", path, limit, samples_per_segment,
+                         -2, -2, library="usd-core").counts
+
+
+def _read_guarded(path, limit, samples_per_segment, lo=-1, hi=-1):
+    """:func:`_read_usd_curves` with usd-core's errors turned into :class:`HairFormatError`.
+
+    ``lo, hi``: the span (``-1, -1``: every curve; ``-2, -2``: the counts alone, as the
+    arrays' ``counts`` with no points).
+    """
+    from ..groom.errors import MemoryLimitError
+
+    span = None if lo == -1 else "counts" if lo == -2 else (lo, hi)
+    try:
+        return _read_usd_curves(path, max_memory=limit, samples_per_segment=samples_per_segment,
+                                span=span)
     except (HairFormatError, MemoryLimitError):
         raise
     except Exception as error:  # noqa: BLE001 - usd-core's errors on damaged files vary
+        if isinstance(error, ValueError) and str(error).startswith("span must"):
+            raise  # a span outside the stage's curves (hairvtk.io.arrays.check_span)
         raise _bad(path, usd_reason(error) if "Error in '" in str(error) else
                    _shorten(f"{type(error).__name__}: {error}")) from None
 
 
-def _read_usd_curves(path, *, max_memory=None, samples_per_segment: int = 4):
-    """The reading itself, in this process (see :func:`read_usd_curves`)."""
+def _usd_prim_layout(path, curves, where, samples_per_segment):
+    """A prim's ``(counts, kind, basis, wrap, counts read)``, checked; None for an empty prim.
+
+    ``counts read``: each curve's points as the reader gives them (a cubic curve's
+    evaluation's, a periodic linear curve closed).
+    """
+    from pxr import Tf
+
+    try:
+        counts = np.asarray(curves.GetCurveVertexCountsAttr().Get() or [], dtype=np.int64)
+    except Tf.ErrorException as error:
+        raise _bad(path, f"{where}: {usd_reason(error)}") from None
+    if counts.size == 0:
+        return None
+    if counts.min() < 0:
+        raise _bad(path, f"{where}: negative curveVertexCounts ({int(counts.min())})")
+    kind = curves.GetTypeAttr().Get() or "cubic"
+    basis = curves.GetBasisAttr().Get() or "bezier"
+    wrap = curves.GetWrapAttr().Get() or "nonperiodic"
+    if kind not in ("linear", "cubic") or basis not in BASIS_MATRICES or wrap not in (
+            "nonperiodic", "periodic", "pinned"):
+        raise _bad(path, f"{where}: unknown curve type {_said(kind)}, basis {_said(basis)} "
+                         f"or wrap {_said(wrap)}")
+    if kind == "linear":
+        out = counts + 1 if wrap == "periodic" else counts
+    else:
+        n_segments, bad = segment_layout(counts, basis, wrap)
+        if bad.any():
+            index = int(np.argmax(bad))
+            raise _bad(path, f"{where}: curve {index} has {int(counts[index])} vertices, which "
+                             f"is not a {wrap} cubic {basis} curve")
+        out = samples_per_segment * n_segments + 1
+    return counts, kind, basis, wrap, out
+
+
+def _usd_widths(path, curves, where):
+    """A prim's widths as float64, checked, or None without any."""
+    widths = curves.GetWidthsAttr().Get()
+    if widths is None or not len(widths):
+        return None
+    widths = np.asarray(widths, dtype=np.float64)
+    if not np.all(np.isfinite(widths)) or widths.min() <= 0:
+        raise _bad(path, f"{where}: widths must be finite and > 0")
+    return widths
+
+
+def _usd_looks(path, curves, where):
+    """A prim's ``displayColor`` and ``displayOpacity``: ``{key: (primvar, values)}``, checked."""
+    out = {}
+    for key, primvar in ((COLOR, curves.GetDisplayColorPrimvar()),
+                         (OPACITY, curves.GetDisplayOpacityPrimvar())):
+        values = primvar.ComputeFlattened() if primvar and primvar.HasValue() else None
+        if values is None or len(values) == 0:
+            continue
+        values = np.asarray(values, dtype=np.float64)
+        if not np.all(np.isfinite(values)):
+            raise _bad(path, f"{where}: {primvar.GetPrimvarName()} has NaN or infinite values")
+        out[key] = (primvar, values)
+    return out
+
+
+def _usd_uniform(prim, n_curves):
+    """A prim's per-curve (``uniform``) primvars other than the look, as numpy arrays."""
+    from pxr import UsdGeom
+
+    uniform = {}
+    for primvar in UsdGeom.PrimvarsAPI(prim).GetPrimvars():
+        if (primvar.GetInterpolation() != UsdGeom.Tokens.uniform
+                or primvar.GetPrimvarName() in ("displayColor", "displayOpacity")):
+            continue
+        values = primvar.Get()
+        if values is None:
+            continue
+        values = np.asarray(values)
+        if values.ndim >= 1 and len(values) == n_curves and values.dtype.kind in "fiub":
+            uniform[primvar.GetPrimvarName()] = values
+    return uniform
+
+
+def _usd_prim_info(path, prim, curves, where, layout):
+    """What the stage's whole read takes from a prim it does not read: its counts and kinds."""
+    return {"counts": layout[4], "radius": _usd_widths(path, curves, where) is not None,
+            "look": set(_usd_looks(path, curves, where)),
+            "uniform": {k: v.dtype.kind for k, v in _usd_uniform(prim, len(layout[0])).items()}}
+
+
+def _read_usd_prim(path, prim, curves, where, layout, cache, max_memory, samples_per_segment):
+    """One prim's curves as the reader gives them: ``(points, counts, radius, look, uniform)``."""
+    from pxr import Tf
+
+    from .arrays import check_read_memory
+
+    counts, kind, basis, wrap, _ = layout
+    try:
+        points = np.asarray(curves.GetPointsAttr().Get() or [], dtype=np.float64)
+    except Tf.ErrorException as error:
+        raise _bad(path, f"{where}: {usd_reason(error)}") from None
+    if points.ndim != 2 or points.shape[1] != 3 or int(counts.sum()) != len(points):
+        raise _bad(path, f"{where}: curveVertexCounts add up to {int(counts.sum())} points, "
+                         f"points has {len(points)}")
+    if not np.all(np.isfinite(points)):
+        raise _bad(path, f"{where}: points have NaN or infinite values")
+    factor = 1 if kind == "linear" else samples_per_segment
+    check_read_memory(path, 64 * factor * len(points) + 64 * len(counts),
+                      max_memory=max_memory)
+    widths = _usd_widths(path, curves, where)
+    radius = None
+    if widths is not None:
+        radius = _widths_per_vertex(widths / 2, curves.GetWidthsInterpolation(), counts, kind,
+                                    basis, wrap, path, where)
+    look = {}
+    for key, (primvar, values) in _usd_looks(path, curves, where).items():
+        look[key] = _widths_per_vertex(values, primvar.GetInterpolation(), counts, kind, basis,
+                                       wrap, path, where, name=primvar.GetPrimvarName())
+    matrix = np.asarray(cache.GetLocalToWorldTransform(prim), dtype=np.float64)
+    if not np.allclose(matrix, np.eye(4)):
+        points = points @ matrix[:3, :3] + matrix[3, :3]  # row vectors, as USD's
+    uniform = _usd_uniform(prim, len(counts))
+    if kind == "cubic":
+        # the radius, colour and opacity per vertex evaluated with the points, in one go
+        fields = {"radius": radius, **look}
+        vertex = {key: v.reshape(len(v), -1) for key, v in fields.items()
+                  if v is not None and not isinstance(v, _Varying)}
+        try:
+            points, new_counts, vertex_out = evaluate_cubic(
+                points, counts, basis=basis, wrap=wrap, samples_per_segment=samples_per_segment,
+                values=np.hstack(list(vertex.values())) if vertex else None)
+        except ValueError as error:
+            raise _bad(path, f"{where}: {error}") from None
+        column = 0
+        for key, v in vertex.items():
+            out = vertex_out[:, column:column + v.shape[1]]
+            fields[key] = out if fields[key].ndim == 2 else out[:, 0]
+            column += v.shape[1]
+        for key, v in fields.items():
+            if isinstance(v, _Varying):  # a colour's rows one at a time
+                fields[key] = (v.at_samples(samples_per_segment) if v.values.ndim == 1 else
+                               np.stack([_Varying(v.values[:, i], v.n_segments, v.periodic)
+                                         .at_samples(samples_per_segment)
+                                         for i in range(v.values.shape[1])], axis=1))
+        radius = fields.pop("radius")
+        look = fields
+        counts = new_counts
+    elif wrap == "periodic":  # a closed polyline: the first point again at the end
+        look = {key: _close(points, counts, v)[2] for key, v in look.items()}
+        points, counts, radius = _close(points, counts, radius)
+    return points, counts, radius, look, uniform
+
+
+def _read_usd_curves(path, *, max_memory=None, samples_per_segment: int = 4, span=None):
+    """The reading itself, in this process (see :func:`read_usd_curves`).
+
+    ``span``: None (every curve), ``(start, stop)``, or ``"counts"`` (the counts alone, as
+    the arrays' ``counts``, with no points).
+    """
     require_pxr()
     from pxr import Tf, Usd, UsdGeom
 
-    from .arrays import HairArrays, check_read_memory
+    from .arrays import HairArrays, check_span
 
     try:
         stage = Usd.Stage.Open(str(path))
@@ -138,7 +342,7 @@ def _read_usd_curves(path, *, max_memory=None, samples_per_segment: int = 4):
     if stage.HasAuthoredMetadata("upAxis") and stage.GetMetadata("upAxis") not in ("Y", "Z"):
         raise _bad(path, f"upAxis must be \"Y\" or \"Z\", got {_said(stage.GetMetadata('upAxis'))}")
     cache = UsdGeom.XformCache(Usd.TimeCode.Default())
-    parts, radii, looks, curve_parts, names, empty_prims = [], [], [], {}, [], []
+    found, empty_prims = [], []
     for prim in stage.Traverse():
         if not prim.IsA(UsdGeom.BasisCurves):
             continue
@@ -146,131 +350,81 @@ def _read_usd_curves(path, *, max_memory=None, samples_per_segment: int = 4):
             continue  # guides (a groom's, again apart): not hair to draw
         curves = UsdGeom.BasisCurves(prim)
         where = str(prim.GetPath())
-        try:
-            counts = np.asarray(curves.GetCurveVertexCountsAttr().Get() or [], dtype=np.int64)
-            points = np.asarray(curves.GetPointsAttr().Get() or [], dtype=np.float64)
-        except Tf.ErrorException as error:
-            raise _bad(path, f"{where}: {usd_reason(error)}") from None
-        if counts.size == 0:
-            empty_prims.append(where)
+        if span is None:  # read as it is found, so a damaged prim is named in order
+            layout = _usd_prim_layout(path, curves, where, samples_per_segment)
+            part = None if layout is None else _read_usd_prim(
+                path, prim, curves, where, layout, cache, max_memory, samples_per_segment)
+            if part is None:
+                empty_prims.append(where)
+            else:
+                found.append((prim, curves, where, layout, part))
             continue
-        if counts.min() < 0:
-            raise _bad(path, f"{where}: negative curveVertexCounts ({int(counts.min())})")
-        if points.ndim != 2 or points.shape[1] != 3 or int(counts.sum()) != len(points):
-            raise _bad(path, f"{where}: curveVertexCounts add up to {int(counts.sum())} points, "
-                             f"points has {len(points)}")
-        if not np.all(np.isfinite(points)):
-            raise _bad(path, f"{where}: points have NaN or infinite values")
-        kind = curves.GetTypeAttr().Get() or "cubic"
-        basis = curves.GetBasisAttr().Get() or "bezier"
-        wrap = curves.GetWrapAttr().Get() or "nonperiodic"
-        if kind not in ("linear", "cubic") or basis not in BASIS_MATRICES or wrap not in (
-                "nonperiodic", "periodic", "pinned"):
-            raise _bad(path, f"{where}: unknown curve type {_said(kind)}, basis {_said(basis)} "
-                             f"or wrap {_said(wrap)}")
-        factor = 1 if kind == "linear" else samples_per_segment
-        check_read_memory(path, 64 * factor * len(points) + 64 * len(counts),
-                          max_memory=max_memory)
-        widths = curves.GetWidthsAttr().Get()
-        interpolation = curves.GetWidthsInterpolation()
-        radius = None
-        if widths is not None and len(widths):
-            widths = np.asarray(widths, dtype=np.float64)
-            if not np.all(np.isfinite(widths)) or widths.min() <= 0:
-                raise _bad(path, f"{where}: widths must be finite and > 0")
-            radius = _widths_per_vertex(widths / 2, interpolation, counts, kind, basis, wrap,
-                                        path, where)
-        look = {}
-        for key, primvar in ((COLOR, curves.GetDisplayColorPrimvar()),
-                             (OPACITY, curves.GetDisplayOpacityPrimvar())):
-            values = primvar.ComputeFlattened() if primvar and primvar.HasValue() else None
-            if values is None or len(values) == 0:
-                continue
-            values = np.asarray(values, dtype=np.float64)
-            if not np.all(np.isfinite(values)):
-                raise _bad(path, f"{where}: {primvar.GetPrimvarName()} has NaN or infinite values")
-            look[key] = _widths_per_vertex(values, primvar.GetInterpolation(), counts, kind, basis,
-                                           wrap, path, where, name=primvar.GetPrimvarName())
-        matrix = np.asarray(cache.GetLocalToWorldTransform(prim), dtype=np.float64)
-        if not np.allclose(matrix, np.eye(4)):
-            points = points @ matrix[:3, :3] + matrix[3, :3]  # row vectors, as USD's
-        uniform = {}
-        for primvar in UsdGeom.PrimvarsAPI(prim).GetPrimvars():
-            if (primvar.GetInterpolation() != UsdGeom.Tokens.uniform
-                    or primvar.GetPrimvarName() in ("displayColor", "displayOpacity")):
-                continue
-            values = primvar.Get()
-            if values is None:
-                continue
-            values = np.asarray(values)
-            if values.ndim >= 1 and len(values) == len(counts) and values.dtype.kind in "fiub":
-                uniform[primvar.GetPrimvarName()] = values
-        if kind == "cubic":
-            # the radius, colour and opacity per vertex evaluated with the points, in one go
-            fields = {"radius": radius, **look}
-            vertex = {key: v.reshape(len(v), -1) for key, v in fields.items()
-                      if v is not None and not isinstance(v, _Varying)}
-            try:
-                points, new_counts, vertex_out = evaluate_cubic(
-                    points, counts, basis=basis, wrap=wrap, samples_per_segment=samples_per_segment,
-                    values=np.hstack(list(vertex.values())) if vertex else None)
-            except ValueError as error:
-                raise _bad(path, f"{where}: {error}") from None
-            column = 0
-            for key, v in vertex.items():
-                out = vertex_out[:, column:column + v.shape[1]]
-                fields[key] = out if fields[key].ndim == 2 else out[:, 0]
-                column += v.shape[1]
-            for key, v in fields.items():
-                if isinstance(v, _Varying):  # a colour's rows one at a time
-                    fields[key] = (v.at_samples(samples_per_segment) if v.values.ndim == 1 else
-                                   np.stack([_Varying(v.values[:, i], v.n_segments, v.periodic)
-                                             .at_samples(samples_per_segment)
-                                             for i in range(v.values.shape[1])], axis=1))
-            radius = fields.pop("radius")
-            look = fields
-            counts = new_counts
-        elif wrap == "periodic":  # a closed polyline: the first point again at the end
-            look = {key: _close(points, counts, v)[2] for key, v in look.items()}
-            points, counts, radius = _close(points, counts, radius)
-        parts.append((points, counts))
-        radii.append(radius)
-        looks.append(look)
-        for key, values in uniform.items():
-            curve_parts.setdefault(key, []).append((len(names), values))
-        names.append(where)
-    if not names and not empty_prims:
+        layout = _usd_prim_layout(path, curves, where, samples_per_segment)
+        if layout is None:
+            empty_prims.append(where)
+        else:
+            found.append((prim, curves, where, layout, None))
+    if not found and not empty_prims:
         raise _bad(path, "it has no BasisCurves prim, so no strands")
-    if not parts:
+    if span == "counts":
+        counts = [f[3][4] for f in found]
+        return HairArrays(np.empty((0, 3), np.float32),
+                          np.concatenate(counts) if counts else np.empty(0, np.int64))
+    if not found:
         return HairArrays(np.empty((0, 3), np.float32), np.empty(0, np.int64), None, {}, {},
                           {"prims": empty_prims})
-    points = np.concatenate([p for p, _ in parts]).astype(np.float32)
-    counts = np.concatenate([c for _, c in parts])
+    names = [f[2] for f in found]
+    first = 0
+    if span is None:
+        infos = [{"counts": part[1], "radius": part[2] is not None, "look": set(part[3]),
+                  "uniform": {k: v.dtype.kind for k, v in part[4].items()}}
+                 for *_, part in found]
+        parts = [f[4] for f in found]
+    else:
+        infos = [_usd_prim_info(path, prim, curves, where, layout)
+                 for prim, curves, where, layout, _ in found]
+        ends = np.cumsum([len(info["counts"]) for info in infos])
+        start, stop = check_span(span, int(ends[-1]))
+        # the prims holding curves start .. stop - 1; every prim when some lack widths (the
+        # radius they get is the median of all the others')
+        mixed = len({info["radius"] for info in infos}) > 1
+        low = min(int(np.searchsorted(ends, start, side="right")), len(ends) - 1)
+        high = max(low, int(np.searchsorted(ends, stop, side="left")))
+        chosen = range(len(found)) if mixed else range(low, high + 1)
+        first = int(ends[chosen[0] - 1]) if chosen and chosen[0] else 0
+        parts = [_read_usd_prim(path, *found[i][:4], cache, max_memory, samples_per_segment)
+                 for i in chosen]
+    points = np.concatenate([p for p, *_ in parts]).astype(np.float32)
+    counts = np.concatenate([c for _, c, *_ in parts])
     radius = None
-    if any(r is not None for r in radii):
-        fill = float(np.median(np.concatenate([r for r in radii if r is not None])))
+    if any(info["radius"] for info in infos):
+        radii = [r for _, _, r, *_ in parts]
+        fill = (float(np.median(np.concatenate([r for r in radii if r is not None])))
+                if any(r is None for r in radii) else None)
         radius = np.concatenate([r if r is not None else np.full(int(c.sum()), fill)
-                                 for r, (_, c) in zip(radii, parts)])
+                                 for _, c, r, *_ in parts])
     curve_data = {}
-    for key, pieces in curve_parts.items():
-        if len(pieces) == len(parts) and len({v.dtype.kind for _, v in pieces}) == 1:
-            curve_data[key] = np.concatenate([v for _, v in pieces])
+    for key in dict.fromkeys(key for info in infos for key in info["uniform"]):  # in order
+        kinds = [info["uniform"].get(key) for info in infos]
+        if None not in kinds and len(set(kinds)) == 1:
+            curve_data[key] = np.concatenate([part[4][key] for part in parts])
     from .pipeline import pipeline_names
 
     curve_data = pipeline_names(curve_data)
     point_data = {}
     for key, fill in ((COLOR, HAIR_DEFAULT_COLOR), (OPACITY, 1.0)):
-        if any(key in look for look in looks):  # prims without it: the format's default
+        if any(key in info["look"] for info in infos):  # prims without it: the format's default
             point_data[key] = np.concatenate([
                 look[key] if key in look
                 else np.broadcast_to(fill, (int(c.sum()),) + np.shape(fill))
-                for look, (_, c) in zip(looks, parts)]).astype(np.float32)
+                for _, c, _, look, _ in parts]).astype(np.float32)
     metadata = {"prims": names}
     if UsdGeom.StageHasAuthoredMetersPerUnit(stage):  # the unit (simulate's gravity follows it)
         metadata["meters_per_unit"] = float(UsdGeom.GetStageMetersPerUnit(stage))
     if stage.HasAuthoredMetadata("upAxis"):  # and which way is up (gravity points down it)
         metadata["up_axis"] = str(stage.GetMetadata("upAxis"))
-    return HairArrays(points, counts, radius, point_data, curve_data, metadata)
+    hair = HairArrays(points, counts, radius, point_data, curve_data, metadata)
+    return hair if span is None else hair.span(start - first, stop - first)
 
 
 def _said(value) -> str:

@@ -169,6 +169,40 @@ class GroomRecipe:
                                     shared=shared)
         return {"groom": groom, "start": start, "stop": stop, "n": n}
 
+    def read_span(self, k: int, n_chunks: int):
+        """Chunk ``k`` of ``n_chunks`` read alone from the file, when its format allows it.
+
+        The worker reads the file's strand counts, then only its strands
+        (:func:`hairvtk.io.load.load_chunk`): it holds its chunk, not the
+        groom, and the same strands, bit for bit, as the whole file's.
+
+        Parameters
+        ----------
+        k : int
+            The chunk's number, ``0 <= k < n_chunks``.
+        n_chunks : int
+            Chunks the groom is split into.
+
+        Returns
+        -------
+        dict or None
+            As :func:`make_chunk`; None for grown hair, a file with ``modifiers``
+            (a stack works on the whole groom: clumps' means, the longest strand's
+            points), a named base (fitted to all the roots) and a format read whole
+            (outside :data:`hairvtk.io.load.SPAN_SUFFIXES`).
+        """
+        from pathlib import Path
+
+        from ..groom.params import BASES
+        from ..io.load import SPAN_SUFFIXES, load_chunk
+
+        base = self.load.get("base")
+        if (self.path is None or self.modifiers or Path(self.path).suffix.lower()
+                not in SPAN_SUFFIXES or (isinstance(base, str) and base in BASES)):
+            return None
+        groom, start, stop, n = load_chunk(self.path, k, n_chunks, **self.load)
+        return {"groom": groom, "start": start, "stop": stop, "n": n}
+
 
 def subset(groom, start: int, stop: int):
     """Strands ``start .. stop - 1`` of ``groom`` as a groom (the same base and parameters).
@@ -247,6 +281,9 @@ def make_chunk(recipe: GroomRecipe, k: int, n_chunks: int, shared=None) -> dict:
         grown = recipe.span(k, n_chunks, shared)
         if grown is not None:
             return grown
+        read = recipe.read_span(k, n_chunks)
+        if read is not None:
+            return read
         groom = recipe.groom()
         n = groom.n_strands
         start, stop = k * n // n_chunks, (k + 1) * n // n_chunks
