@@ -126,6 +126,41 @@ def test_composite_of_chunks_equals_one_chunk(local_client, stack, lod, anti_ali
     assert max(three.task_bytes) < 4096  # a recipe and a number, not strands
 
 
+@pytest.mark.parametrize("suffix", [".npz", ".usdc"])
+def test_a_files_composite_of_chunks_read_in_part_equals_one_chunk(local_client, tmp_path,
+                                                                      suffix):
+    """render FILE --workers: each worker reads its strands of the file alone (a chunked .usdc:
+    the prims that hold them), and the composite is the one-chunk picture."""
+    from hairvtk import grow
+    from hairvtk.io import export
+    from hairvtk.sweep.composite import GroomRecipe, render_groom
+
+    if suffix == ".usdc":
+        pytest.importorskip("pxr")
+        from hairvtk.io.stream import write_chunked
+
+        params = HairParams(clusters=12, strands_per_cluster=10, parts=5,
+                            modifiers=[{"type": "interpolate", "count": 300}])
+        path = write_chunked(params, tmp_path / "film.usdc", chunk=70)[0]
+    else:
+        from hairvtk.io.convert import save_curves
+        from hairvtk.io.load import read_curves
+
+        hair = export(grow(HairParams(clusters=12, strands_per_cluster=10, parts=5),
+                           output="curves"), tmp_path / "groom.hair")
+        path = save_curves(read_curves(hair), tmp_path / "groom.npz")
+    recipe = GroomRecipe(path=str(path), load={"samples_along": 20})
+    options = dict(client=local_client, window_size=(160, 120), lod="auto")
+    one = render_groom(recipe, n_chunks=1, **options)
+    three = render_groom(recipe, n_chunks=3, **options)
+    differ = np.abs(three.image.astype(int) - one.image.astype(int)).max(axis=2) > 2
+    assert differ.mean() <= 0.001
+    assert three.n_strands == one.n_strands == (300 if suffix == ".usdc" else 120)
+    assert max(three.task_bytes) < 4096  # a recipe and a number, not strands
+    assert sum(three.chunk_strand_bytes) == one.chunk_strand_bytes[0]
+    assert max(three.chunk_strand_bytes) < 0.4 * one.chunk_strand_bytes[0]
+
+
 def test_mitsuba_samples_split_between_tasks(local_client):
     pytest.importorskip("mitsuba")
     from hairvtk import grow

@@ -350,7 +350,8 @@ def test_a_file_chunk_task_reads_its_strands_alone(large_npz, monkeypatch):
     chunk_peak, chunk = _peak(lambda: composite.make_chunk(recipe, 3, 8))
     assert (chunk["start"], chunk["stop"], chunk["n"]) == (7500, 10000, 20000)
     assert_same_groom(chunk["groom"], subset(whole["groom"], 7500, 10000))
-    assert chunk_peak < 0.25 * whole_peak  # an eighth of the strands, and the counts
+    # an eighth of the strands and the counts (the whole read in chunks: over a half of the whole)
+    assert chunk_peak < 0.35 * whole_peak
 
 
 def test_a_file_with_modifiers_is_still_read_whole(large_npz):
