@@ -1,8 +1,9 @@
 """Frames and chunks on Dask: path-traced frames on 2 workers against 1, killed worker, composite.
 
     python scripts/bench_farm.py [--frames 24] [--spp 16] [--size 320 240] [--rounds 1]
-        [--parts composite frames killed film memory] [--film-count N ...]
-        [--film-chunk N] [--film-stacks NAME ...] [--memory-count N] [--json FILE]
+        [--parts composite frames killed film memory file] [--film-count N ...]
+        [--film-chunk N] [--film-stacks NAME ...] [--memory-count N] [--file-count N]
+        [--file-chunks K] [--json FILE]
 
 - **Frames.** ``--frames`` frames of a simulated Figure 13 (5,000 strands on
   the sphere, wind), path-traced by Mitsuba at ``--size`` and ``--spp``
@@ -37,6 +38,14 @@
   anti-aliased); the pixels differing by more than 2/255, with and without
   anti-aliasing, and the bytes each task receives against the bytes of its
   chunk's strands. ``--parts composite`` runs it alone.
+- **A file's chunk** (``--parts file``). Figure 13's guides with
+  ``--file-count`` children (1,000,000), written in chunks to ``.usdc`` (four
+  prims) and as one ``.npz``; then a worker's chunk ``k`` of ``--file-chunks``
+  (8), each in a fresh process: the worker as it was (the file read whole,
+  its chunk kept, :func:`hairvtk.sweep.composite.subset`) and as it is (its
+  strands read alone, :func:`hairvtk.sweep.composite.make_chunk`), as peak
+  resident memory (the process's and its child reader's) over a process that
+  imports the same and reads nothing; printed as a ratio, with the time.
 """
 
 from __future__ import annotations
@@ -118,7 +127,7 @@ def main():
     parser.add_argument("--size", type=int, nargs=2, default=(320, 240))
     parser.add_argument("--json", default=None)
     parser.add_argument("--parts", nargs="+", default=["composite", "frames", "killed"],
-                        choices=["composite", "frames", "killed", "film", "memory"],
+                        choices=["composite", "frames", "killed", "film", "memory", "file"],
                         help="what to measure")
     parser.add_argument("--film-count", type=int, nargs="+", default=[2_500_000, 9_000_000],
                         help="children of the film-scale export (each against 100,000)")
@@ -130,6 +139,10 @@ def main():
                         help="rounds of the frames (2 workers and 1 in turn; the best of each)")
     parser.add_argument("--memory-count", type=int, default=1_000_000,
                         help="children of the groom whose chunks' memory is measured")
+    parser.add_argument("--file-count", type=int, default=1_000_000,
+                        help="strands of the file a worker reads its chunk of (--parts file)")
+    parser.add_argument("--file-chunks", type=int, default=8,
+                        help="chunks the file is split into (--parts file)")
     args = parser.parse_args()
 
 
@@ -142,6 +155,8 @@ def main():
         out["composite"] = composite_part()
     if "memory" in args.parts:
         out["memory"] = memory_part(args)
+    if "file" in args.parts:
+        out["file"] = file_part(args)
     if not {"frames", "killed"} & set(args.parts):
         if args.json:
             Path(args.json).write_text(json.dumps(out, indent=2) + "\n")
@@ -336,6 +351,84 @@ def composite_part():
     finally:
         client.close()
         client.cluster.close()
+    return rows
+
+
+#: A worker in a fresh process: ``how`` (``"nothing"``: the imports, and usd-core in a child for
+#: a USD file; ``"whole"``: the file read whole and its chunk kept; ``"span"``: make_chunk) for
+#: chunk K of N of PATH; prints its peak memory (its own or its child reader's, the larger).
+FILE_WORKER = """
+import json, resource, sys, time
+from hairvtk.sweep.composite import GroomRecipe, make_chunk, subset
+how, path, k, n_chunks = sys.argv[1], sys.argv[2], int(sys.argv[3]), int(sys.argv[4])
+recipe = GroomRecipe(path=path)
+start = time.perf_counter()
+if how == "whole":
+    groom = recipe.groom()
+    n = groom.n_strands
+    chunk = subset(groom, k * n // n_chunks, (k + 1) * n // n_chunks)
+    del groom
+elif how == "span":
+    chunk = make_chunk(recipe, k, n_chunks)["groom"]
+elif path.endswith((".usd", ".usda", ".usdc")):  # the child reader's own floor: usd-core loaded
+    import subprocess
+    subprocess.run([sys.executable, "-c", "import pxr.Usd, pxr.UsdGeom, hairvtk.io.usd"],
+                   check=True)
+seconds = time.perf_counter() - start
+# this process's own peak (VmHWM: ru_maxrss would keep the forking process's across exec) and
+# its child reader's (forked from this one after the imports)
+own = next(int(line.split()[1]) for line in open("/proc/self/status") if line.startswith("VmHWM"))
+peak = max(own, resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss) * 1024
+print(json.dumps({"peak": peak, "seconds": seconds,
+                  "strands": 0 if how == "nothing" else chunk.n_strands}))
+"""
+
+
+def _file_worker(how, path, k, n_chunks):
+    import subprocess
+    import sys
+
+    done = subprocess.run([sys.executable, "-c", FILE_WORKER, how, str(path), str(k),
+                           str(n_chunks)], capture_output=True, text=True, check=True)
+    return json.loads(done.stdout.strip().splitlines()[-1])
+
+
+def file_part(args):
+    """A worker's chunk of a file read alone against the file read whole (fresh processes)."""
+    from hairvtk.groom.presets import load_preset
+    from hairvtk.io.convert import save_curves
+    from hairvtk.io.load import read_curves
+    from hairvtk.io.stream import write_chunked
+
+    folder = Path(tempfile.mkdtemp(prefix="bench-file-"))
+    params = load_preset("fig13").replace(
+        clusters=250, strands_per_cluster=100, parts=15,
+        modifiers=[{"type": "interpolate", "count": args.file_count},
+                   {"type": "clump", "tightness": 0.8}])
+    start = time.perf_counter()
+    usdc, n, prims = write_chunked(params, folder / "groom.usdc",
+                                   chunk=-(-args.file_count // 4))
+    npz = save_curves(read_curves(usdc), folder / "groom.npz")
+    print(f"file: {n:,} strands written to .usdc ({prims} prims, "
+          f"{usdc.stat().st_size / 2**20:.0f} MiB) and .npz "
+          f"({npz.stat().st_size / 2**20:.0f} MiB) in {time.perf_counter() - start:.0f} s",
+          flush=True)
+    rows = {}
+    k, n_chunks = args.file_chunks // 2, args.file_chunks  # a chunk inside a prim's run
+    for path in (npz, usdc):
+        floor = _file_worker("nothing", path, k, n_chunks)
+        whole = _file_worker("whole", path, k, n_chunks)
+        span = _file_worker("span", path, k, n_chunks)
+        assert whole["strands"] == span["strands"]
+        ratio = (span["peak"] - floor["peak"]) / max(whole["peak"] - floor["peak"], 1)
+        rows[path.suffix] = {"floor": floor, "whole": whole, "span": span, "ratio": ratio}
+        print(f"file {path.suffix}: a worker's chunk {k} of {n_chunks} ({span['strands']:,} "
+              f"strands): peak {span['peak'] / 2**20:.0f} MiB reading its strands alone in "
+              f"{span['seconds']:.1f} s, against {whole['peak'] / 2**20:.0f} MiB reading the "
+              f"file whole in {whole['seconds']:.1f} s (imports alone: "
+              f"{floor['peak'] / 2**20:.0f} MiB): {ratio:.3f} of the memory over the imports, "
+              f"{span['peak'] / whole['peak']:.3f} in all; "
+              f"{span['seconds'] / whole['seconds']:.2f} of the time", flush=True)
     return rows
 
 

@@ -17,7 +17,7 @@ from .convert import convert, save_curves
 from .errors import HairFormatError, HairFormatWarning
 from .frames import AnimationFile, is_animation_file, read_animation
 from .hair import read_hair, read_hair_arrays, write_hair
-from .load import LOAD_SUFFIXES, load, read_curves
+from .load import LOAD_SUFFIXES, SPAN_SUFFIXES, load, load_chunk, read_curves, strand_counts
 from .meshes import EXPORT_SUFFIXES, export, write_mesh
 from .pipeline import groom_attributes
 from .stream import write_chunked
@@ -28,4 +28,4 @@ __all__ = ["EXPORT_SUFFIXES", "HairFormatError", "OutputError", "atomic_path", "
            "HairArrays", "HairFormatWarning", "LOAD_SUFFIXES", "convert", "load", "read_curves",
            "save_curves", "check_groom", "check_report", "groom_attributes", "read_abc_curves",
            "write_groom_abc", "write_groom_blend", "AnimationFile", "is_animation_file",
-           "read_animation", "write_chunked"]
+           "read_animation", "write_chunked", "SPAN_SUFFIXES", "load_chunk", "strand_counts"]

@@ -544,8 +544,11 @@ _BASES = {"kBezierBasis": "bezier", "kBsplineBasis": "bspline", "kCatmullromBasi
 
 
 def _abc_layout(path, curves, samples_per_segment):
-    """An object's sample, ``counts`` and curve kind, checked: ``(sample, counts, kind, basis,
-    periodic, counts read)`` (``counts read``: a cubic curve's evaluation's)."""
+    """An object's sample, ``counts`` and curve kind, checked.
+
+    ``(sample, counts, kind, basis, periodic, counts read)``; ``counts read``: a cubic
+    curve's evaluation's.
+    """
     from ..nurbs.cubic import segment_layout
 
     where = curves.getFullName()
@@ -703,14 +706,10 @@ def _read_abc(path, limit, samples_per_segment, span=None):
                           "color": part[3] is not None,
                           "uniform": {k: v.dtype.kind for k, v in part[4].items()},
                           "guide": _guide_only(part[4])})
-        objects = list(range(len(found)))
     else:
-        layouts, infos = [], []
+        infos = []
         for curves, _ in found:  # one object at a time, its arrays let go
-            layout = _abc_layout(path, curves, samples_per_segment)
-            infos.append(_abc_info(path, curves, layout))
-            layouts.append(layout[1:])  # the counts and kind, not the sample's arrays
-            del layout
+            infos.append(_abc_info(path, curves, _abc_layout(path, curves, samples_per_segment)))
     # the guides again, apart (groom_guide 1 on every curve, as written beside the strands):
     # left out as USD's purpose "guide" curves are, when other curves hold the strands
     guide_only = [info["guide"] for info in infos]

@@ -259,15 +259,20 @@ def _usd_prim_info(path, prim, curves, where, layout):
             "uniform": {k: v.dtype.kind for k, v in _usd_uniform(prim, len(layout[0])).items()}}
 
 
-def _read_usd_prim(path, prim, curves, where, layout, cache, max_memory, samples_per_segment):
-    """One prim's curves as the reader gives them: ``(points, counts, radius, look, uniform)``."""
+def _read_usd_prim(path, prim, curves, where, layout, cache, max_memory, samples_per_segment,
+                   rows=None):
+    """One prim's curves as the reader gives them: ``(points, counts, radius, look, uniform)``.
+
+    ``rows = (a, b)``: only the prim's curves ``a .. b - 1``. Linear curves in place (no
+    transform) are cut before their points are converted; others are read whole and cut.
+    """
     from pxr import Tf
 
     from .arrays import check_read_memory
 
     counts, kind, basis, wrap, _ = layout
     try:
-        points = np.asarray(curves.GetPointsAttr().Get() or [], dtype=np.float64)
+        points = np.asarray(curves.GetPointsAttr().Get() or [])  # usd-core's float32, a view
     except Tf.ErrorException as error:
         raise _bad(path, f"{where}: {usd_reason(error)}") from None
     if points.ndim != 2 or points.shape[1] != 3 or int(counts.sum()) != len(points):
@@ -275,9 +280,18 @@ def _read_usd_prim(path, prim, curves, where, layout, cache, max_memory, samples
                          f"points has {len(points)}")
     if not np.all(np.isfinite(points)):
         raise _bad(path, f"{where}: points have NaN or infinite values")
+    matrix = np.asarray(cache.GetLocalToWorldTransform(prim), dtype=np.float64)
+    moved = not np.allclose(matrix, np.eye(4))
+    cut = None  # the vertices and curves kept before the values are made
+    if rows is not None and kind == "linear" and not moved:
+        offsets = np.zeros(len(counts) + 1, dtype=np.int64)
+        np.cumsum(counts, out=offsets[1:])
+        cut = (slice(int(offsets[rows[0]]), int(offsets[rows[1]])), slice(*rows))
+        rows = None
     factor = 1 if kind == "linear" else samples_per_segment
-    check_read_memory(path, 64 * factor * len(points) + 64 * len(counts),
-                      max_memory=max_memory)
+    n_points = len(points) if cut is None else cut[0].stop - cut[0].start
+    check_read_memory(path, 64 * factor * n_points + 64 * len(counts), max_memory=max_memory)
+    points = np.asarray(points if cut is None else points[cut[0]], dtype=np.float64)
     widths = _usd_widths(path, curves, where)
     radius = None
     if widths is not None:
@@ -287,10 +301,14 @@ def _read_usd_prim(path, prim, curves, where, layout, cache, max_memory, samples
     for key, (primvar, values) in _usd_looks(path, curves, where).items():
         look[key] = _widths_per_vertex(values, primvar.GetInterpolation(), counts, kind, basis,
                                        wrap, path, where, name=primvar.GetPrimvarName())
-    matrix = np.asarray(cache.GetLocalToWorldTransform(prim), dtype=np.float64)
-    if not np.allclose(matrix, np.eye(4)):
+    if moved:
         points = points @ matrix[:3, :3] + matrix[3, :3]  # row vectors, as USD's
     uniform = _usd_uniform(prim, len(counts))
+    if cut is not None:  # linear curves: one value a vertex (or a curve) already
+        radius = None if radius is None else radius[cut[0]]
+        look = {key: v[cut[0]] for key, v in look.items()}
+        uniform = {key: v[cut[1]] for key, v in uniform.items()}
+        counts = counts[cut[1]]
     if kind == "cubic":
         # the radius, colour and opacity per vertex evaluated with the points, in one go
         fields = {"radius": radius, **look}
@@ -319,6 +337,14 @@ def _read_usd_prim(path, prim, curves, where, layout, cache, max_memory, samples
     elif wrap == "periodic":  # a closed polyline: the first point again at the end
         look = {key: _close(points, counts, v)[2] for key, v in look.items()}
         points, counts, radius = _close(points, counts, radius)
+    if rows is not None:  # read whole: cut to the curves
+        offsets = np.zeros(len(counts) + 1, dtype=np.int64)
+        np.cumsum(counts, out=offsets[1:])
+        vertices = slice(int(offsets[rows[0]]), int(offsets[rows[1]]))
+        points, radius = points[vertices], None if radius is None else radius[vertices]
+        look = {key: v[vertices] for key, v in look.items()}
+        uniform = {key: v[slice(*rows)] for key, v in uniform.items()}
+        counts = counts[slice(*rows)]
     return points, counts, radius, look, uniform
 
 
@@ -392,8 +418,18 @@ def _read_usd_curves(path, *, max_memory=None, samples_per_segment: int = 4, spa
         high = max(low, int(np.searchsorted(ends, stop, side="left")))
         chosen = range(len(found)) if mixed else range(low, high + 1)
         first = int(ends[chosen[0] - 1]) if chosen and chosen[0] else 0
-        parts = [_read_usd_prim(path, *found[i][:4], cache, max_memory, samples_per_segment)
-                 for i in chosen]
+        if mixed:  # every prim whole (the median radius of all), then the span
+            parts = [_read_usd_prim(path, *found[i][:4], cache, max_memory, samples_per_segment)
+                     for i in chosen]
+        else:  # each prim's curves of the span alone
+            parts = []
+            for i in chosen:
+                low = int(ends[i - 1]) if i else 0
+                a = max(start, low) - low
+                rows = (a, max(a, min(stop, int(ends[i])) - low))
+                parts.append(_read_usd_prim(path, *found[i][:4], cache, max_memory,
+                                            samples_per_segment, rows=rows))
+            first = start
     points = np.concatenate([p for p, *_ in parts]).astype(np.float32)
     counts = np.concatenate([c for _, c, *_ in parts])
     radius = None

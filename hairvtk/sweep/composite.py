@@ -4,7 +4,9 @@
 
 1. **Chunks.** Each of ``K`` tasks makes its chunk on its worker: it grows the
    groom's curves (no tubes) from the parameters, or reads the file, and keeps
-   strands ``[k n / K, (k + 1) n / K)``. The chunk stays on the worker (a Dask
+   strands ``[k n / K, (k + 1) n / K)``. A file is read in part where its
+   format allows it (:meth:`GroomRecipe.read_span`: the strand counts, then
+   the chunk's strands alone). The chunk stays on the worker (a Dask
    future) for the tasks below; the client sends only the recipe (the
    parameters or the file's path) and the chunk's number. A groom of
    children is grown a span at a time: what its chunks need of the whole
@@ -272,8 +274,10 @@ def make_chunk(recipe: GroomRecipe, k: int, n_chunks: int, shared=None) -> dict:
     Returns
     -------
     dict
-        ``groom``: strands ``[k n / n_chunks, (k + 1) n / n_chunks)`` (:func:`subset`);
-        ``start`` and ``stop``: those bounds; ``n``: the whole groom's strand count.
+        ``groom``: strands ``[k n / n_chunks, (k + 1) n / n_chunks)`` (grown alone,
+        :meth:`GroomRecipe.span`; read alone, :meth:`GroomRecipe.read_span`; else the
+        whole groom's :func:`subset`); ``start`` and ``stop``: those bounds; ``n``: the
+        whole groom's strand count.
     """
     from threadpoolctl import threadpool_limits
 
