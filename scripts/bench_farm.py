@@ -40,12 +40,13 @@
   chunk's strands. ``--parts composite`` runs it alone.
 - **A file's chunk** (``--parts file``). Figure 13's guides with
   ``--file-count`` children (1,000,000), written in chunks to ``.usdc`` (four
-  prims) and as one ``.npz``; then a worker's chunk ``k`` of ``--file-chunks``
+  prims) and as one ``.npz`` and ``.hair``; then a worker's chunk ``k`` of ``--file-chunks``
   (8), each in a fresh process: the worker as it was (the file read whole,
   its chunk kept, :func:`hairvtk.sweep.composite.subset`) and as it is (its
-  strands read alone, :func:`hairvtk.sweep.composite.make_chunk`), as peak
-  resident memory (the process's and its child reader's) over a process that
-  imports the same and reads nothing; printed as a ratio, with the time.
+  strands read alone, :func:`hairvtk.sweep.composite.make_chunk`), then the
+  chunk's spines made (what it draws from), as peak resident memory (the
+  process's and its child reader's) over a process that imports the same and
+  reads nothing; printed as a ratio, with the time.
 """
 
 from __future__ import annotations
@@ -53,6 +54,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import shutil
 import signal
 import tempfile
 import threading
@@ -356,11 +358,22 @@ def composite_part():
 
 #: A worker in a fresh process: ``how`` (``"nothing"``: the imports, and usd-core in a child for
 #: a USD file; ``"whole"``: the file read whole and its chunk kept; ``"span"``: make_chunk) for
-#: chunk K of N of PATH; prints its peak memory (its own or its child reader's, the larger).
+#: chunk K of N of PATH; prints its peak memory after the read and after the chunk's spines
+#: are made.
 FILE_WORKER = """
 import json, resource, sys, time
 from hairvtk.sweep.composite import GroomRecipe, make_chunk, subset
 how, path, k, n_chunks = sys.argv[1], sys.argv[2], int(sys.argv[3]), int(sys.argv[4])
+
+
+def peak():
+    # this process's own peak (VmHWM: ru_maxrss would keep the forking process's across exec)
+    # and its child reader's (forked from this one after the imports), the larger
+    own = next(int(line.split()[1]) for line in open("/proc/self/status")
+               if line.startswith("VmHWM"))
+    return max(own, resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss) * 1024
+
+
 recipe = GroomRecipe(path=path)
 start = time.perf_counter()
 if how == "whole":
@@ -374,12 +387,10 @@ elif path.endswith((".usd", ".usda", ".usdc")):  # the child reader's own floor:
     import subprocess
     subprocess.run([sys.executable, "-c", "import pxr.Usd, pxr.UsdGeom, hairvtk.io.usd"],
                    check=True)
-seconds = time.perf_counter() - start
-# this process's own peak (VmHWM: ru_maxrss would keep the forking process's across exec) and
-# its child reader's (forked from this one after the imports)
-own = next(int(line.split()[1]) for line in open("/proc/self/status") if line.startswith("VmHWM"))
-peak = max(own, resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss) * 1024
-print(json.dumps({"peak": peak, "seconds": seconds,
+seconds, read = time.perf_counter() - start, peak()
+if how != "nothing":
+    chunk.spines  # what the worker draws from: the centrelines' samples
+print(json.dumps({"peak": read, "drawn": peak(), "seconds": seconds,
                   "strands": 0 if how == "nothing" else chunk.n_strands}))
 """
 
@@ -408,27 +419,36 @@ def file_part(args):
     start = time.perf_counter()
     usdc, n, prims = write_chunked(params, folder / "groom.usdc",
                                    chunk=-(-args.file_count // 4))
-    npz = save_curves(read_curves(usdc), folder / "groom.npz")
+    hair = read_curves(usdc)
+    npz = save_curves(hair, folder / "groom.npz")
+    cy = save_curves(hair, folder / "groom.hair")
+    del hair
     print(f"file: {n:,} strands written to .usdc ({prims} prims, "
-          f"{usdc.stat().st_size / 2**20:.0f} MiB) and .npz "
-          f"({npz.stat().st_size / 2**20:.0f} MiB) in {time.perf_counter() - start:.0f} s",
+          f"{usdc.stat().st_size / 2**20:.0f} MiB), .npz "
+          f"({npz.stat().st_size / 2**20:.0f} MiB) and .hair "
+          f"({cy.stat().st_size / 2**20:.0f} MiB) in {time.perf_counter() - start:.0f} s",
           flush=True)
     rows = {}
     k, n_chunks = args.file_chunks // 2, args.file_chunks  # a chunk inside a prim's run
-    for path in (npz, usdc):
+    for path in (npz, cy, usdc):
         floor = _file_worker("nothing", path, k, n_chunks)
         whole = _file_worker("whole", path, k, n_chunks)
         span = _file_worker("span", path, k, n_chunks)
         assert whole["strands"] == span["strands"]
         ratio = (span["peak"] - floor["peak"]) / max(whole["peak"] - floor["peak"], 1)
-        rows[path.suffix] = {"floor": floor, "whole": whole, "span": span, "ratio": ratio}
+        drawn = (span["drawn"] - floor["peak"]) / max(whole["drawn"] - floor["peak"], 1)
+        rows[path.suffix] = {"floor": floor, "whole": whole, "span": span, "ratio": ratio,
+                             "ratio_drawn": drawn}
         print(f"file {path.suffix}: a worker's chunk {k} of {n_chunks} ({span['strands']:,} "
               f"strands): peak {span['peak'] / 2**20:.0f} MiB reading its strands alone in "
               f"{span['seconds']:.1f} s, against {whole['peak'] / 2**20:.0f} MiB reading the "
               f"file whole in {whole['seconds']:.1f} s (imports alone: "
-              f"{floor['peak'] / 2**20:.0f} MiB): {ratio:.3f} of the memory over the imports, "
-              f"{span['peak'] / whole['peak']:.3f} in all; "
-              f"{span['seconds'] / whole['seconds']:.2f} of the time", flush=True)
+              f"{floor['peak'] / 2**20:.0f} MiB): {ratio:.3f} of the memory over the imports "
+              f"({span['peak'] / whole['peak']:.3f} in all), "
+              f"{span['seconds'] / whole['seconds']:.2f} of the time; with the chunk's spines "
+              f"made, {span['drawn'] / 2**20:.0f} against {whole['drawn'] / 2**20:.0f} MiB "
+              f"({drawn:.3f} over the imports)", flush=True)
+    shutil.rmtree(folder)
     return rows
 
 
