@@ -8,7 +8,8 @@ import pytest
 
 from hairvtk import HairParams, grow, load
 from hairvtk.io import HairFormatError, convert, export, read_curves
-from hairvtk.io.alembic import GROOM_VERSION, read_abc_curves, to_alembic_frame, write_abc
+from hairvtk.io.alembic import GROOM_VERSION, to_alembic_frame, write_abc
+from hairvtk.io.alembic_read import read_abc_curves
 from hairvtk.io.pipeline import GROOM_VERSION as PIPELINE_VERSION
 from hairvtk.io.pipeline import groom_attributes, strand_points
 

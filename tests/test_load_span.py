@@ -294,7 +294,7 @@ def test_chunked_prims_read_in_part_in_process(chunked, suffix):
     if suffix == ".usdc":
         from hairvtk.io.usd import read_usd_curves as read
     else:
-        from hairvtk.io.alembic import read_abc_curves as read
+        from hairvtk.io.alembic_read import read_abc_curves as read
     whole = read(chunked[suffix], isolate=False)
     assert whole.n_strands == 1000
     for span in spans(1000) + [(299, 301), (1000, 1000)]:

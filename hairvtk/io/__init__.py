@@ -1,6 +1,7 @@
 """Files: atomic writes, PNG with metadata, mesh export, hair formats, grooms for pipelines."""
 
-from .alembic import read_abc_curves, write_groom_abc
+from .alembic import write_groom_abc
+from .alembic_read import read_abc_curves
 from .arrays import HairArrays
 from .atomic import (
     OutputError,

@@ -74,7 +74,7 @@ def check_alembic(path, *, target: str):
 
     from alembic3d import Abc, AbcGeom
 
-    from .alembic import alembic_reason
+    from .alembic_read import alembic_reason
 
     path = Path(path)
     if not path.is_file():

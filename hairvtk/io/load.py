@@ -150,7 +150,7 @@ def _read(path, span, max_memory) -> HairArrays:
         hair = read_isolated("hairvtk.io.vtk_lines", "_read_polylines_child", path,
                              read_limit(max_memory), library="VTK")
     elif suffix == ".abc":
-        from .alembic import read_abc_curves
+        from .alembic_read import read_abc_curves
 
         hair = read_abc_curves(path, max_memory=max_memory, span=span)
     else:
@@ -172,7 +172,7 @@ def _file_counts(path, max_memory) -> np.ndarray:
 
         return read_npz_counts(path, max_memory=max_memory)
     if suffix == ".abc":
-        from .alembic import read_abc_counts
+        from .alembic_read import read_abc_counts
 
         return read_abc_counts(path, max_memory=max_memory)
     from .usd import read_usd_counts

@@ -172,11 +172,7 @@ class GroomRecipe:
         return {"groom": groom, "start": start, "stop": stop, "n": n}
 
     def read_span(self, k: int, n_chunks: int):
-        """Chunk ``k`` of ``n_chunks`` read alone from the file, when its format allows it.
-
-        The worker reads the file's strand counts, then only its strands
-        (:func:`hairvtk.io.load.load_chunk`): it holds its chunk, not the
-        groom, and the same strands, bit for bit, as the whole file's.
+        """Chunk ``k`` of ``n_chunks`` read alone from the file: its counts, then its strands.
 
         Parameters
         ----------
@@ -188,10 +184,10 @@ class GroomRecipe:
         Returns
         -------
         dict or None
-            As :func:`make_chunk`; None for grown hair, a file with ``modifiers``
-            (a stack works on the whole groom: clumps' means, the longest strand's
-            points), a named base (fitted to all the roots) and a format read whole
-            (outside :data:`hairvtk.io.load.SPAN_SUFFIXES`).
+            As :func:`make_chunk` (:func:`hairvtk.io.load_chunk`: the whole file's strands,
+            bit for bit); None for grown hair, ``modifiers`` (a stack works on the whole
+            groom), a named base (fitted to all the roots) and a format read whole (outside
+            :data:`hairvtk.io.load.SPAN_SUFFIXES`).
         """
         from pathlib import Path
 
