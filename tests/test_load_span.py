@@ -354,12 +354,16 @@ def test_a_file_chunk_task_reads_its_strands_alone(large_npz, monkeypatch):
     assert chunk_peak < 0.35 * whole_peak
 
 
-def test_a_file_with_modifiers_is_still_read_whole(large_npz):
-    """A modifier stack works on the whole groom (clumps, the longest strand): read whole."""
+def test_a_file_with_modifiers_or_a_named_base_is_still_read_whole(large_npz, monkeypatch):
+    """A modifier stack works on the whole groom (clumps, the longest strand), and a named base
+    is fitted to all the roots: those chunks read the file whole, as before."""
+    import sys
+
     from hairvtk.sweep import composite
 
-    recipe = composite.GroomRecipe(path=str(large_npz), modifiers=({"type": "cut",
-                                                                    "fraction": 0.5},))
-    assert recipe.read_span(0, 2) is None
-    assert composite.GroomRecipe(path=str(large_npz), load={"base": "plane"}).read_span(0, 2) \
-        is None
+    monkeypatch.setattr(sys.modules["hairvtk.io.load"], "load_chunk", lambda *a, **k: pytest.fail("read in part"))
+    for recipe in (composite.GroomRecipe(path=str(large_npz), modifiers=(
+            {"type": "cut", "fraction": 0.5},)),
+            composite.GroomRecipe(path=str(large_npz), load={"base": "plane"})):
+        chunk = composite.make_chunk(recipe, 1, 2)
+        assert (chunk["start"], chunk["stop"], chunk["n"]) == (10000, 20000, 20000)

@@ -5,7 +5,7 @@
 1. **Chunks.** Each of ``K`` tasks makes its chunk on its worker: it grows the
    groom's curves (no tubes) from the parameters, or reads the file, and keeps
    strands ``[k n / K, (k + 1) n / K)``. A file is read in part where its
-   format allows it (:meth:`GroomRecipe.read_span`: the strand counts, then
+   format allows it (:func:`hairvtk.io.load_chunk`: the strand counts, then
    the chunk's strands alone). The chunk stays on the worker (a Dask
    future) for the tasks below; the client sends only the recipe (the
    parameters or the file's path) and the chunk's number. A groom of
@@ -171,36 +171,6 @@ class GroomRecipe:
                                     shared=shared)
         return {"groom": groom, "start": start, "stop": stop, "n": n}
 
-    def read_span(self, k: int, n_chunks: int):
-        """Chunk ``k`` of ``n_chunks`` read alone from the file: its counts, then its strands.
-
-        Parameters
-        ----------
-        k : int
-            The chunk's number, ``0 <= k < n_chunks``.
-        n_chunks : int
-            Chunks the groom is split into.
-
-        Returns
-        -------
-        dict or None
-            As :func:`make_chunk` (:func:`hairvtk.io.load_chunk`: the whole file's strands,
-            bit for bit); None for grown hair, ``modifiers`` (a stack works on the whole
-            groom), a named base (fitted to all the roots) and a format read whole (outside
-            :data:`hairvtk.io.load.SPAN_SUFFIXES`).
-        """
-        from pathlib import Path
-
-        from ..groom.params import BASES
-        from ..io.load import SPAN_SUFFIXES, load_chunk
-
-        base = self.load.get("base")
-        if (self.path is None or self.modifiers or Path(self.path).suffix.lower()
-                not in SPAN_SUFFIXES or (isinstance(base, str) and base in BASES)):
-            return None
-        groom, start, stop, n = load_chunk(self.path, k, n_chunks, **self.load)
-        return {"groom": groom, "start": start, "stop": stop, "n": n}
-
 
 def subset(groom, start: int, stop: int):
     """Strands ``start .. stop - 1`` of ``groom`` as a groom (the same base and parameters).
@@ -230,6 +200,21 @@ def subset(groom, start: int, stop: int):
 
 
 # ---------------------------------------------------------------- tasks (on the workers)
+
+
+def _reads_in_part(recipe) -> bool:
+    """A file a chunk reads alone: in a format read in part, no modifiers, no named base.
+
+    A stack works on the whole groom, and a named base is fitted to all the roots.
+    """
+    from pathlib import Path
+
+    from ..groom.params import BASES
+    from ..io.load import SPAN_SUFFIXES
+
+    return (recipe.path is not None and not recipe.modifiers
+            and Path(recipe.path).suffix.lower() in SPAN_SUFFIXES
+            and recipe.load.get("base") not in BASES)
 
 
 def make_shared(recipe: GroomRecipe, n_chunks: int):
@@ -271,7 +256,7 @@ def make_chunk(recipe: GroomRecipe, k: int, n_chunks: int, shared=None) -> dict:
     -------
     dict
         ``groom``: strands ``[k n / n_chunks, (k + 1) n / n_chunks)`` (grown alone,
-        :meth:`GroomRecipe.span`; read alone, :meth:`GroomRecipe.read_span`; else the
+        :meth:`GroomRecipe.span`; read alone, :func:`hairvtk.io.load_chunk`; else the
         whole groom's :func:`subset`); ``start`` and ``stop``: those bounds; ``n``: the
         whole groom's strand count.
     """
@@ -281,9 +266,11 @@ def make_chunk(recipe: GroomRecipe, k: int, n_chunks: int, shared=None) -> dict:
         grown = recipe.span(k, n_chunks, shared)
         if grown is not None:
             return grown
-        read = recipe.read_span(k, n_chunks)
-        if read is not None:
-            return read
+        if _reads_in_part(recipe):  # the file's counts, then its chunk alone, bit for bit
+            from ..io.load import load_chunk
+
+            groom, start, stop, n = load_chunk(recipe.path, k, n_chunks, **recipe.load)
+            return {"groom": groom, "start": start, "stop": stop, "n": n}
         groom = recipe.groom()
         n = groom.n_strands
         start, stop = k * n // n_chunks, (k + 1) * n // n_chunks
