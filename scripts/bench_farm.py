@@ -39,14 +39,15 @@
   anti-aliasing, and the bytes each task receives against the bytes of its
   chunk's strands. ``--parts composite`` runs it alone.
 - **A file's chunk** (``--parts file``). Figure 13's guides with
-  ``--file-count`` children (1,000,000), written in chunks to ``.usdc`` (four
-  prims) and as one ``.npz`` and ``.hair``; then a worker's chunk ``k`` of ``--file-chunks``
-  (8), each in a fresh process: the worker as it was (the file read whole,
-  its chunk kept, :func:`hairvtk.sweep.composite.subset`) and as it is (its
-  strands read alone, :func:`hairvtk.sweep.composite.make_chunk`), then the
-  chunk's spines made (what it draws from), as peak resident memory (the
-  process's and its child reader's) over a process that imports the same and
-  reads nothing; printed as a ratio, with the time.
+  ``--file-count`` children (1,000,000), written in chunks to ``.usdc`` and
+  ``.abc`` (four prims or objects) and as one ``.npz`` and ``.hair``; then a
+  worker's chunk ``k`` of ``--file-chunks`` (8), each in a fresh process: the
+  worker as it was (the file read whole, its chunk kept,
+  :func:`hairvtk.sweep.composite.subset`) and as it is (its strands read
+  alone, :func:`hairvtk.sweep.composite.make_chunk`), then the chunk's spines
+  made (what it draws from), as peak resident memory (the process's and its
+  child reader's) over a process that imports the same and reads nothing;
+  printed as a ratio, with the time.
 """
 
 from __future__ import annotations
@@ -356,10 +357,10 @@ def composite_part():
     return rows
 
 
-#: A worker in a fresh process: ``how`` (``"nothing"``: the imports, and usd-core in a child for
-#: a USD file; ``"whole"``: the file read whole and its chunk kept; ``"span"``: make_chunk) for
-#: chunk K of N of PATH; prints its peak memory after the read and after the chunk's spines
-#: are made.
+#: A worker in a fresh process: ``how`` (``"nothing"``: the imports, and usd-core or alembic3d
+#: in a child for a USD or Alembic file; ``"whole"``: the file read whole and its chunk kept;
+#: ``"span"``: make_chunk) for chunk K of N of PATH; prints its peak memory after the read and
+#: after the chunk's spines are made.
 FILE_WORKER = """
 import json, resource, sys, time
 from hairvtk.sweep.composite import GroomRecipe, make_chunk, subset
@@ -383,10 +384,10 @@ if how == "whole":
     del groom
 elif how == "span":
     chunk = make_chunk(recipe, k, n_chunks)["groom"]
-elif path.endswith((".usd", ".usda", ".usdc")):  # the child reader's own floor: usd-core loaded
+elif path.endswith((".usd", ".usda", ".usdc", ".abc")):  # the child reader's floor: its library
     import subprocess
-    subprocess.run([sys.executable, "-c", "import pxr.Usd, pxr.UsdGeom, hairvtk.io.usd"],
-                   check=True)
+    library = "alembic3d, hairvtk.io.alembic_read" if path.endswith(".abc") else "pxr.Usd"
+    subprocess.run([sys.executable, "-c", f"import {library}, hairvtk.io.usd"], check=True)
 seconds, read = time.perf_counter() - start, peak()
 if how != "nothing":
     chunk.spines  # what the worker draws from: the centrelines' samples
@@ -419,18 +420,20 @@ def file_part(args):
     start = time.perf_counter()
     usdc, n, prims = write_chunked(params, folder / "groom.usdc",
                                    chunk=-(-args.file_count // 4))
+    abc = write_chunked(params, folder / "groom.abc", chunk=-(-args.file_count // 4))[0]
     hair = read_curves(usdc)
     npz = save_curves(hair, folder / "groom.npz")
     cy = save_curves(hair, folder / "groom.hair")
     del hair
     print(f"file: {n:,} strands written to .usdc ({prims} prims, "
-          f"{usdc.stat().st_size / 2**20:.0f} MiB), .npz "
+          f"{usdc.stat().st_size / 2**20:.0f} MiB), .abc ({abc.stat().st_size / 2**20:.0f} "
+          f"MiB), .npz "
           f"({npz.stat().st_size / 2**20:.0f} MiB) and .hair "
           f"({cy.stat().st_size / 2**20:.0f} MiB) in {time.perf_counter() - start:.0f} s",
           flush=True)
     rows = {}
     k, n_chunks = args.file_chunks // 2, args.file_chunks  # a chunk inside a prim's run
-    for path in (npz, cy, usdc):
+    for path in (npz, cy, usdc, abc):
         floor = _file_worker("nothing", path, k, n_chunks)
         whole = _file_worker("whole", path, k, n_chunks)
         span = _file_worker("span", path, k, n_chunks)

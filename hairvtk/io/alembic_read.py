@@ -153,21 +153,28 @@ def alembic_reason(error) -> str:
 _BASES = {"kBezierBasis": "bezier", "kBsplineBasis": "bspline", "kCatmullromBasis": "catmullRom"}
 
 
-def _abc_layout(path, curves, samples_per_segment):
+def _abc_layout(path, curves, samples_per_segment, *, light: bool = False):
     """An object's sample, ``counts`` and curve kind, checked.
 
     ``(sample, counts, kind, basis, periodic, counts read)``; ``counts read``: a cubic
-    curve's evaluation's.
+    curve's evaluation's. ``light``: the vertex counts and the curve kind read alone, not
+    the sample's positions (``sample`` None).
     """
     from ..nurbs.cubic import segment_layout
 
     where = curves.getFullName()
-    sample = curves.getSchema().getValue()
-    counts = np.asarray(sample.getCurvesNumVertices(), dtype=np.int64).copy()
+    sample = None if light else curves.getSchema().getValue()
+    if light:
+        try:
+            kind, basis, periodic, counts = _abc_kind(curves)
+        except Exception:  # noqa: BLE001 - an archive without them: the sample says
+            return _abc_layout(path, curves, samples_per_segment)
+    else:
+        counts = np.asarray(sample.getCurvesNumVertices(), dtype=np.int64).copy()
+        kind, basis = str(sample.getType()), str(sample.getBasis())
+        periodic = str(sample.getWrap()).endswith("kPeriodic")
     if counts.size and counts.min() < 0:
         raise _bad(path, f"{where}: negative curve vertex counts ({int(counts.min())})")
-    kind, basis = str(sample.getType()), str(sample.getBasis())
-    periodic = str(sample.getWrap()).endswith("kPeriodic")
     if kind.endswith("kVariableOrder") or (kind.endswith("kCubic") and
                                             basis.split(".")[-1] not in _BASES):
         raise _bad(path, f"{where}: curves of type {kind.split('.')[-1]} and basis "
@@ -183,6 +190,21 @@ def _abc_layout(path, curves, samples_per_segment):
                              f"is not a {wrap} cubic {name} curve")
         out = samples_per_segment * n_segments + 1
     return sample, counts, kind, basis, periodic, out
+
+
+def _abc_kind(curves):
+    """``(kind, basis, periodic, counts)`` from the schema's properties, as the sample names them.
+
+    ``curveBasisAndType`` (type, wrap, basis) and ``nVertices``: the positions unread.
+    """
+    from alembic3d import Abc, AbcGeom
+
+    geom = Abc.ICompoundProperty(curves.getProperties(), ".geom")
+    kind, wrap, basis = list(Abc.IScalarProperty(geom, "curveBasisAndType").getValue())[:3]
+    counts = np.asarray(curves.getSchema().getNumVerticesProperty().getValue(),
+                        dtype=np.int64).copy()
+    return (str(AbcGeom.CurveType.values[int(kind)]), str(AbcGeom.BasisType.values[int(basis)]),
+            str(AbcGeom.CurvePeriodicity.values[int(wrap)]).endswith("kPeriodic"), counts)
 
 
 def _abc_widths(path, curves, counts):
@@ -232,23 +254,39 @@ def _abc_info(path, curves, layout):
             "guide": _guide_only(uniform)}
 
 
-def _read_abc_object(path, curves, matrix, layout, limit, samples_per_segment):
-    """One object's curves as read: ``(points, counts, radius, color, uniform)``."""
+def _read_abc_object(path, curves, matrix, layout, limit, samples_per_segment, rows=None):
+    """One object's curves as read: ``(points, counts, radius, color, uniform)``.
+
+    ``rows = (a, b)``: only its curves ``a .. b - 1``. Linear curves in place (no transform)
+    are cut before their points are converted; others are read whole and cut.
+    """
     from ..nurbs.cubic import evaluate_cubic
     from .arrays import check_read_memory
 
     where = curves.getFullName()
     sample, counts, kind, basis, periodic, _ = layout
-    points = np.asarray(sample.getPositions(), dtype=np.float64).reshape(-1, 3)
+    points = np.asarray(sample.getPositions()).reshape(-1, 3)  # Imath's float32, a view
     if int(counts.sum()) != len(points):
         raise _bad(path, f"{where}: its vertex counts add up to {int(counts.sum())} points, "
                          f"it has {len(points)}")
     if not np.all(np.isfinite(points)):
         raise _bad(path, f"{where}: points have NaN or infinite values")
-    if not np.allclose(matrix, np.eye(4)):
+    moved = not np.allclose(matrix, np.eye(4))
+    vertices = None
+    if rows is not None and not moved and not kind.endswith("kCubic"):
+        offsets = np.zeros(len(counts) + 1, dtype=np.int64)
+        np.cumsum(counts, out=offsets[1:])
+        vertices = slice(int(offsets[rows[0]]), int(offsets[rows[1]]))
+    points = np.asarray(points if vertices is None else points[vertices], dtype=np.float64)
+    if moved:
         points = points @ matrix[:3, :3] + matrix[3, :3]  # row vectors, as Alembic's
     radius = _abc_widths(path, curves, counts)
     color, uniform = _abc_params(path, curves, counts)
+    if vertices is not None:  # linear curves: one value a vertex (or a curve) already
+        radius = None if radius is None else radius[vertices]
+        color = None if color is None else color[vertices]
+        uniform = {key: v[slice(*rows)] for key, v in uniform.items()}
+        counts, rows = counts[slice(*rows)], None
     if kind.endswith("kCubic"):  # as the USD reader counts an evaluation
         check_read_memory(path, 64.0 * samples_per_segment * len(points), max_memory=limit)
         fields = [v.reshape(len(points), -1) for v in (radius, color) if v is not None]
@@ -266,6 +304,14 @@ def _read_abc_object(path, curves, matrix, layout, limit, samples_per_segment):
         if color is not None:
             color = out[:, column:column + 3]
         counts = new_counts
+    if rows is not None:  # read whole: cut to the curves
+        offsets = np.zeros(len(counts) + 1, dtype=np.int64)
+        np.cumsum(counts, out=offsets[1:])
+        vertices = slice(int(offsets[rows[0]]), int(offsets[rows[1]]))
+        points, counts = points[vertices], counts[slice(*rows)]
+        radius = None if radius is None else radius[vertices]
+        color = None if color is None else color[vertices]
+        uniform = {key: v[slice(*rows)] for key, v in uniform.items()}
     return points, counts, radius, color, uniform
 
 
@@ -318,8 +364,9 @@ def _read_abc(path, limit, samples_per_segment, span=None):
                           "guide": _guide_only(part[4])})
     else:
         infos = []
-        for curves, _ in found:  # one object at a time, its arrays let go
-            infos.append(_abc_info(path, curves, _abc_layout(path, curves, samples_per_segment)))
+        for curves, _ in found:  # one object at a time, its positions unread
+            infos.append(_abc_info(path, curves, _abc_layout(path, curves, samples_per_segment,
+                                                             light=True)))
     # the guides again, apart (groom_guide 1 on every curve, as written beside the strands):
     # left out as USD's purpose "guide" curves are, when other curves hold the strands
     guide_only = [info["guide"] for info in infos]
@@ -342,11 +389,15 @@ def _read_abc(path, limit, samples_per_segment, span=None):
         chosen = range(len(kept)) if mixed else range(low, high + 1)
         first = int(ends[chosen[0] - 1]) if chosen and chosen[0] else 0
         parts = []
-        for j in chosen:
+        for j in chosen:  # every object whole when mixed (the median radius), else its curves
             curves, matrix = found[kept[j]]
-            layout = _abc_layout(path, curves, samples_per_segment)
-            parts.append(_read_abc_object(path, curves, matrix, layout, limit,
-                                          samples_per_segment))
+            low = int(ends[j - 1]) if j else 0
+            a = max(start, low) - low
+            rows = None if mixed else (a, max(a, min(stop, int(ends[j])) - low))
+            parts.append(_read_abc_object(path, curves, matrix,
+                                          _abc_layout(path, curves, samples_per_segment), limit,
+                                          samples_per_segment, rows))
+        first = first if mixed else start
     curve_parts = {}
     for _, _, _, _, uniform in parts:
         for key, values in uniform.items():
