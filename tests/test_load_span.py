@@ -361,9 +361,60 @@ def test_a_file_with_modifiers_or_a_named_base_is_still_read_whole(large_npz, mo
 
     from hairvtk.sweep import composite
 
-    monkeypatch.setattr(sys.modules["hairvtk.io.load"], "load_chunk", lambda *a, **k: pytest.fail("read in part"))
+    monkeypatch.setattr(sys.modules["hairvtk.io.load"], "load_chunk",
+                        lambda *a, **k: pytest.fail("read in part"))
     for recipe in (composite.GroomRecipe(path=str(large_npz), modifiers=(
             {"type": "cut", "fraction": 0.5},)),
             composite.GroomRecipe(path=str(large_npz), load={"base": "plane"})):
         chunk = composite.make_chunk(recipe, 1, 2)
         assert (chunk["start"], chunk["stop"], chunk["n"]) == (10000, 20000, 20000)
+
+
+def _abc_archive(path):
+    """Cubic B-splines with widths, then linear curves under a moved Xform (read whole, cut)."""
+    import imath
+    from alembic3d import Abc, AbcGeom
+
+    rng = np.random.default_rng(11)
+
+    def write():
+        archive = Abc.OArchive(str(path), asOgawa=True)
+        moved = AbcGeom.OXform(archive.getTop(), "moved")
+        matrix = imath.M44d()
+        matrix.setTranslation(imath.V3d(1.0, 2.0, 3.0))
+        sample = AbcGeom.XformSample()
+        sample.setMatrix(matrix)
+        moved.getSchema().set(sample)
+        for parent, name, kind, basis, n in (
+                (archive.getTop(), "cubic", AbcGeom.CurveType.kCubic,
+                 AbcGeom.BasisType.kBsplineBasis, 9),
+                (moved, "linear", AbcGeom.CurveType.kLinear, AbcGeom.BasisType.kNoBasis, 8)):
+            counts = rng.integers(4, 8, n).astype(np.int32)
+            points = rng.normal(size=(int(counts.sum()), 3)).astype(np.float32)
+            positions = imath.V3fArray(len(points))
+            np.asarray(positions)[:] = points
+            numbers = imath.IntArray(n)
+            np.asarray(numbers)[:] = counts
+            widths = imath.FloatArray(len(points))
+            np.asarray(widths)[:] = rng.uniform(0.01, 0.03, len(points))
+            schema = AbcGeom.OCurves(parent, name).getSchema()
+            schema.set(AbcGeom.OCurvesSchemaSample(
+                positions, numbers, kind, AbcGeom.CurvePeriodicity.kNonPeriodic,
+                AbcGeom.OFloatGeomParamSample(widths, AbcGeom.GeometryScope.kVertexScope),
+                AbcGeom.OV2fGeomParamSample(), AbcGeom.ON3fGeomParamSample(), basis))
+
+    write()  # the archive is written when its last object goes
+    return path
+
+
+def test_alembic_objects_read_in_part_in_process(tmp_path):
+    """A cubic object (evaluated, then cut) and a moved linear one (read whole, then cut)."""
+    pytest.importorskip("alembic3d")
+    from hairvtk.io.alembic_read import read_abc_counts, read_abc_curves
+
+    path = _abc_archive(tmp_path / "hair.abc")
+    whole = read_abc_curves(path, isolate=False)
+    assert whole.metadata["objects"] == ["/moved/linear", "/cubic"] and whole.n_strands == 17
+    assert np.array_equal(read_abc_counts(path, isolate=False), whole.counts)
+    for span in spans(17) + [(17, 17), (9, 9), (0, 0)]:
+        assert_same_arrays(read_abc_curves(path, isolate=False, span=span), whole.span(*span))
