@@ -4,7 +4,9 @@
 
 1. **Chunks.** Each of ``K`` tasks makes its chunk on its worker: it grows the
    groom's curves (no tubes) from the parameters, or reads the file, and keeps
-   strands ``[k n / K, (k + 1) n / K)``. The chunk stays on the worker (a Dask
+   strands ``[k n / K, (k + 1) n / K)``. A file is read in part where its
+   format allows it (:func:`hairvtk.io.load_chunk`: the strand counts, then
+   the chunk's strands alone). The chunk stays on the worker (a Dask
    future) for the tasks below; the client sends only the recipe (the
    parameters or the file's path) and the chunk's number. A groom of
    children is grown a span at a time: what its chunks need of the whole
@@ -200,6 +202,21 @@ def subset(groom, start: int, stop: int):
 # ---------------------------------------------------------------- tasks (on the workers)
 
 
+def _reads_in_part(recipe) -> bool:
+    """A file a chunk reads alone: in a format read in part, no modifiers, no named base.
+
+    A stack works on the whole groom, and a named base is fitted to all the roots.
+    """
+    from pathlib import Path
+
+    from ..groom.params import BASES
+    from ..io.load import SPAN_SUFFIXES
+
+    return (recipe.path is not None and not recipe.modifiers
+            and Path(recipe.path).suffix.lower() in SPAN_SUFFIXES
+            and recipe.load.get("base") not in BASES)
+
+
 def make_shared(recipe: GroomRecipe, n_chunks: int):
     """Task: what every chunk needs of the whole groom (:meth:`GroomRecipe.shared`), once.
 
@@ -238,8 +255,10 @@ def make_chunk(recipe: GroomRecipe, k: int, n_chunks: int, shared=None) -> dict:
     Returns
     -------
     dict
-        ``groom``: strands ``[k n / n_chunks, (k + 1) n / n_chunks)`` (:func:`subset`);
-        ``start`` and ``stop``: those bounds; ``n``: the whole groom's strand count.
+        ``groom``: strands ``[k n / n_chunks, (k + 1) n / n_chunks)`` (grown alone,
+        :meth:`GroomRecipe.span`; read alone, :func:`hairvtk.io.load_chunk`; else the
+        whole groom's :func:`subset`); ``start`` and ``stop``: those bounds; ``n``: the
+        whole groom's strand count.
     """
     from threadpoolctl import threadpool_limits
 
@@ -247,6 +266,11 @@ def make_chunk(recipe: GroomRecipe, k: int, n_chunks: int, shared=None) -> dict:
         grown = recipe.span(k, n_chunks, shared)
         if grown is not None:
             return grown
+        if _reads_in_part(recipe):  # the file's counts, then its chunk alone, bit for bit
+            from ..io.load import load_chunk
+
+            groom, start, stop, n = load_chunk(recipe.path, k, n_chunks, **recipe.load)
+            return {"groom": groom, "start": start, "stop": stop, "n": n}
         groom = recipe.groom()
         n = groom.n_strands
         start, stop = k * n // n_chunks, (k + 1) * n // n_chunks
