@@ -318,8 +318,8 @@ def composite_part():
 
     def off(image, reference):  # numpydoc ignore=GL08
         differ = np.abs(image.astype(int) - reference.astype(int)).max(axis=2)
-        return {"fraction_over_2": float((differ > 2).mean()), "pixels_over_2": int((differ > 2).sum()),
-                "max": int(differ.max())}
+        return {"fraction_over_2": float((differ > 2).mean()),
+                "pixels_over_2": int((differ > 2).sum()), "max": int(differ.max())}
 
     try:
         rows = {}

@@ -98,7 +98,7 @@ class Made:
     """
 
     def __init__(self, monkeypatch, total):
-        from hairvtk.groom import roots
+        from hairvtk.groom import samplers
         from hairvtk.groom.modifiers.interpolate import Interpolate
 
         self.children, self.draws = [], []
@@ -108,7 +108,7 @@ class Made:
             self.children.append(count)
             return follow(modifier, state, count, *args)
         monkeypatch.setattr(Interpolate, "_follow", counted_follow)
-        for sampler in (roots._PlaneSampler, roots._NurbsSampler, roots._MeshSampler):
+        for sampler in (samplers._PlaneSampler, samplers._NurbsSampler, samplers._MeshSampler):
             draw = sampler.draw
 
             def counted_draw(self_, n, rng, *args, _draw=draw, **kwargs):
@@ -199,7 +199,7 @@ def test_under_a_density_map_a_span_draws_its_own_blocks(tmp_path, monkeypatch, 
 
 @pytest.mark.parametrize("kind", ["plane", "sphere", "mesh"])
 def test_a_samplers_span_is_its_whole_draws_rows(kind):
-    from hairvtk.groom import roots
+    from hairvtk.groom import samplers
     from hairvtk.groom.shapes import Shape, plane_shape, sphere_shape
 
     if kind == "mesh":
@@ -209,7 +209,7 @@ def test_a_samplers_span_is_its_whole_draws_rows(kind):
         shape = Shape("mesh", ball.points, ball.normals, ball.uv, faces, ball.area)
     else:
         shape = plane_shape(10.0) if kind == "plane" else sphere_shape(10.0)
-    sampler = roots.base_sampler(shape)
+    sampler = samplers.base_sampler(shape)
     rng = np.random.default_rng(4)
     everything = sampler.draw(100, rng)
     after = rng.random()

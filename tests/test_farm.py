@@ -164,7 +164,8 @@ def test_a_files_composite_of_chunks_read_in_part_equals_one_chunk(local_client,
 def test_mitsuba_samples_split_between_tasks(local_client):
     pytest.importorskip("mitsuba")
     from hairvtk import grow
-    from hairvtk.sweep.composite import GroomRecipe, render_groom_samples
+    from hairvtk.sweep.composite import GroomRecipe
+    from hairvtk.sweep.samples import render_groom_samples
     from hairvtk.view import pbr
     from hairvtk.view.scene import Scene
 

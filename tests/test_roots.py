@@ -5,7 +5,7 @@ import pytest
 from scipy.spatial import cKDTree
 
 from hairvtk import HairParams, grow
-from hairvtk.groom import roots, voronoi
+from hairvtk.groom import samplers, voronoi
 from hairvtk.groom.shapes import plane_shape, sphere_shape, torus_shape
 
 
@@ -14,7 +14,7 @@ from hairvtk.groom.shapes import plane_shape, sphere_shape, torus_shape
 def test_every_root_is_in_its_own_centres_cell(shape):
     rng = np.random.default_rng(1)
     clusters, per = 30, 12  # 30 is not a square: the plane takes the Voronoi rule too
-    sample = roots._plane_sampler(shape) if shape.kind == "plane" else roots._nurbs_sampler(shape)
+    sample = samplers.base_sampler(shape)
     points, normals, uv, centers = voronoi.voronoi_roots(sample, clusters, per, rng,
                                                          return_centers=True)
     assert points.shape == (clusters * per, 3) and uv.shape == (clusters * per, 2)
@@ -25,11 +25,11 @@ def test_every_root_is_in_its_own_centres_cell(shape):
 def test_cells_cover_the_sphere_without_gaps_and_have_near_equal_areas():
     groom = grow(HairParams(base="sphere", clusters=100, strands_per_cluster=20, parts=2,
                             samples_along=3, samples_around=3))
-    probe = roots.sample_base(groom.shape, 20000, np.random.default_rng(0))[0]
+    probe = samplers.sample_base(groom.shape, 20000, np.random.default_rng(0))[0]
     distance, nearest = cKDTree(groom.roots).query(probe)
     spacing = np.sqrt(groom.shape.area / groom.n_strands)
     assert distance.max() < 3 * spacing  # no bare patch
-    sample = roots._nurbs_sampler(groom.shape)
+    sample = samplers.base_sampler(groom.shape)
     spreads = []
     for steps in (0, voronoi.LLOYD_STEPS):  # relaxed (blue-noise) centres: near-equal cells
         centers = voronoi.relaxed_centers(sample, 100, np.random.default_rng(4), steps=steps)
@@ -55,7 +55,7 @@ def test_square_cluster_counts_keep_the_planes_grid_and_vertex_roots_stay():
 
 
 def test_sample_base_is_area_uniform_on_the_sphere():
-    points = roots.sample_base(sphere_shape(1.0), 40000, np.random.default_rng(3))[0]
+    points = samplers.sample_base(sphere_shape(1.0), 40000, np.random.default_rng(3))[0]
     # area-uniform on a sphere: z is uniform in [-1, 1] (Archimedes)
     hist, _ = np.histogram(points[:, 2], bins=10, range=(-1, 1))
     assert np.abs(hist / 4000 - 1).max() < 0.06

@@ -132,7 +132,8 @@ def _run_animation(args) -> int:
 def _run_chunks(args) -> int:
     """One groom in chunks on Dask, composited by depth (:mod:`hairvtk.sweep.composite`)."""
     from ..io import save_png
-    from ..sweep.composite import GroomRecipe, render_groom, render_groom_samples
+    from ..sweep.composite import GroomRecipe, render_groom
+    from ..sweep.samples import render_groom_samples
     from .farm import check_cluster, cluster, parse_workers
 
     source = groom_source.source(args)

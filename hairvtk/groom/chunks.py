@@ -7,7 +7,7 @@ grows with the chunk, not with the groom. A chunk's children are the very
 children of the groom grown whole, bit for bit, whatever the chunk size:
 
 - every draw is the whole groom's, made for the chunk's strands alone: the
-  children's roots (:func:`~hairvtk.groom.roots.uniform_rows` skips the other
+  children's roots (:func:`~hairvtk.groom.samplers.uniform_rows` skips the other
   children's draws) and every modifier's draws
   (:func:`~hairvtk.groom.modifiers.state.strand_random`);
 - what a chunk needs of the whole groom is made once, by

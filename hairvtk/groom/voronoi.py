@@ -1,6 +1,6 @@
 """Clusters as Voronoi cells of a base: centres relaxed towards blue noise, roots dealt to them.
 
-Given an area-uniform sampler of a base (a :class:`~hairvtk.groom.roots.Sampler`), the
+Given an area-uniform sampler of a base (a :class:`~hairvtk.groom.samplers.Sampler`), the
 cluster centres are stratified draws relaxed by :data:`LLOYD_STEPS` Lloyd steps
 (:func:`relaxed_centers`), and every cell gets the same number of roots, candidates given
 to their nearest centre in rounds (:func:`voronoi_roots`). :mod:`hairvtk.groom.roots` says
@@ -82,7 +82,7 @@ def voronoi_roots(sample, clusters, per_cluster, rng, *, return_centers=False):
     Parameters
     ----------
     sample : Sampler
-        Area-uniform points on the base (:func:`~hairvtk.groom.roots.base_sampler`).
+        Area-uniform points on the base (:func:`~hairvtk.groom.samplers.base_sampler`).
     clusters : int
         Number of clusters (cells).
     per_cluster : int

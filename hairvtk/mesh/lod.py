@@ -347,15 +347,15 @@ def auto_mesh(groom, window_size, camera, *, plan: Plan | None = None, cells: st
 def lines_mesh(groom, window_size, camera, *, line_width: float | None = None):
     """The ``"lines"`` mesh: each centreline a flat ribbon facing the camera.
 
-    Every strand is ``line_width`` pixels wide (by default the groom's median projected
-    width, :func:`~hairvtk.mesh.lod_plan.line_width`) at every point, whatever its radius: two points across each of the
-    groom's ``u`` samples, ``C +- w side`` with ``side`` across the tangent and
-    the view ray, one triangle strip per strand, nearest strand first. The
-    edges carry normals :data:`RIBBON_NORMALS` of the way round from one
-    silhouette to the other, as ``auto``'s ribbons do. Under llvmpipe this is
-    several times faster than wide GL lines (``render_lines_as_tubes`` goes
-    through a geometry shader: 50,000 strands 13 px wide took 19 s a frame as
-    lines, 2.5 s as ribbons).
+    Every strand is ``line_width`` pixels wide (by default the groom's median
+    projected width, :func:`~hairvtk.mesh.lod_plan.line_width`) at every point,
+    whatever its radius: two points across each of the groom's ``u`` samples,
+    ``C +- w side`` with ``side`` across the tangent and the view ray, one
+    triangle strip per strand, nearest strand first. The edges carry normals
+    :data:`RIBBON_NORMALS` of the way round from one silhouette to the other,
+    as ``auto``'s ribbons do. Under llvmpipe this is several times faster than
+    wide GL lines (``render_lines_as_tubes`` goes through a geometry shader;
+    ``docs/benchmarks.md`` has the figures).
 
     Parameters
     ----------

@@ -10,10 +10,11 @@ client. Needs ``pip install hairvtk[sweep]`` (dask[distributed], pandas, pyarrow
 The same clusters draw an animation's frames, one task a frame, resumed and
 retried (:func:`render_animation`, :mod:`hairvtk.sweep.farm`), and one large
 groom in chunks composited by depth (:func:`render_groom`,
-:mod:`hairvtk.sweep.composite`).
+:mod:`hairvtk.sweep.composite`), or path-traced with its samples split between
+tasks (:func:`render_groom_samples`, :mod:`hairvtk.sweep.samples`).
 """
 
-from .composite import CompositeReport, GroomRecipe, render_groom, render_groom_samples
+from .composite import CompositeReport, GroomRecipe, render_groom
 from .engine import MissingExtraError, SweepError, connect, local_client, run
 from .farm import (
     FarmError,
@@ -24,6 +25,7 @@ from .farm import (
     render_animation,
     render_frames,
 )
+from .samples import render_groom_samples
 from .spec import Spec, SpecError, Task, load_spec, validate_spec
 
 __all__ = ["MissingExtraError", "Spec", "SpecError", "SweepError", "Task", "connect",

@@ -48,9 +48,9 @@ def child_roots(shape, count, rng, density_map=None, *, chunk=None, kept=None):
 
     Without a map, the draws are made first and the roots completed from them in blocks
     of :data:`~hairvtk.groom.modifiers.pool.BLOCK_POINTS` roots on the stack's threads:
-    the same roots as :func:`~hairvtk.groom.roots.sample_base`'s. With ``chunk``
+    the same roots as :func:`~hairvtk.groom.samplers.sample_base`'s. With ``chunk``
     ``(start, stop)``, only those roots, drawn alone: the sampler skips the other
-    children's draws (:func:`~hairvtk.groom.roots.uniform_rows`), so a chunk holds its
+    children's draws (:func:`~hairvtk.groom.samplers.uniform_rows`), so a chunk holds its
     own roots' draws and no others. With a map, child ``i`` is the ``i``-th candidate
     the map keeps, so where a chunk's children are depends on the candidates before
     them: :func:`map_counts` counts, once, how many each block of
@@ -78,7 +78,7 @@ def child_roots(shape, count, rng, density_map=None, *, chunk=None, kept=None):
     points, normals : (n, 3) ndarray
     uv : (n, 2) ndarray
     """
-    from ..roots import base_sampler
+    from ..samplers import base_sampler
 
     if density_map is not None:
         from ..density_map import read_density_map
@@ -122,7 +122,7 @@ def _generator(state):
 def _candidates(sampler, size, state, block, image):
     """The candidates ``block`` of a round of ``size`` from ``state`` that the map keeps."""
     from ..density_map import sample_density
-    from ..roots import uniform_rows
+    from ..samplers import uniform_rows
 
     rng = _generator(state)
     points, normals, uv = sampler.finish(sampler.draw(size, rng, span=block))
@@ -164,7 +164,7 @@ def map_counts(shape, count, rng, image, density_map="density_map") -> list:
     ValueError
         The map keeps fewer than ``count`` candidates in :data:`MAX_ROUNDS` rounds.
     """
-    from ..roots import base_sampler, uniform_rows
+    from ..samplers import base_sampler, uniform_rows
 
     sampler, rounds, have = base_sampler(shape), [], 0
     size = max(count, 64)
@@ -186,7 +186,7 @@ def map_counts(shape, count, rng, image, density_map="density_map") -> list:
 def _mapped_roots(shape, count, rng, image, density_map):
     """The whole groom's ``count`` roots under the map, in rounds of all candidates at once."""
     from ..density_map import sample_density
-    from ..roots import sample_base
+    from ..samplers import sample_base
 
     pieces, have = [], 0
     for _ in range(MAX_ROUNDS):  # rounds of candidates, each kept with the map's grey
@@ -204,7 +204,7 @@ def _mapped_roots(shape, count, rng, image, density_map):
 
 def _mapped_span(shape, rounds, image, chunk):
     """The kept candidates ``start .. stop - 1`` of ``rounds`` (:func:`map_counts`)."""
-    from ..roots import base_sampler
+    from ..samplers import base_sampler
 
     sampler, (start, stop) = base_sampler(shape), chunk
     pieces, first, seen = [], None, 0

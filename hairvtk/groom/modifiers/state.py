@@ -116,7 +116,7 @@ def strand_random(rng, state, columns: int = 1):
     -------
     (n, columns) float64 ndarray
     """
-    from ..roots import uniform_rows
+    from ..samplers import uniform_rows
 
     if state.span is None:
         return rng.random((state.n, columns))
