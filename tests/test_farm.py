@@ -126,6 +126,63 @@ def test_composite_of_chunks_equals_one_chunk(local_client, stack, lod, anti_ali
     assert max(three.task_bytes) < 4096  # a recipe and a number, not strands
 
 
+@pytest.mark.parametrize("lod", ["auto", "lines", "full"])
+def test_a_chunk_drawn_in_batches_is_the_chunk_drawn_whole(monkeypatch, lod):
+    """A worker draws its chunk in batches of DRAW_POINTS drawn points, composited by depth:
+    the same picture as the chunk drawn in one batch, and no batch larger than the bound."""
+    from hairvtk.sweep import composite
+    from hairvtk.sweep.farm import FrameJob
+    from hairvtk.view.camera import default_camera
+    from hairvtk.view.look import as_look
+    from hairvtk.view.occlusion import density_layout, finish_density, length_grid
+
+    recipe = composite.GroomRecipe(params=HairParams(clusters=12, strands_per_cluster=10,
+                                                     parts=5, thickness=3.0).to_dict())
+    chunk = composite.make_chunk(recipe, 0, 1)
+    groom = chunk["groom"]
+    view = default_camera(groom, (160, 120))
+    job = FrameJob("vtk", (160, 120), as_look(None), view, lod, False)
+    points = np.asarray(groom.spines, dtype=float).reshape(-1, 3)
+    low, high = points.min(axis=0), points.max(axis=0)
+    clip = composite._clip(low, high, view)
+    # the whole groom's occlusion density, as render_groom shares it with every chunk
+    layout = density_layout(low, high, float(np.median(groom.spine_radius)))
+    density = finish_density(length_grid(groom, layout), layout)
+    whole_rgb, whole_depth = composite.draw_chunk(chunk, density, job, clip)
+    batches = []
+    draw = composite._draw
+    monkeypatch.setattr(composite, "_draw",
+                        lambda g, *a: batches.append(g.n_strands) or draw(g, *a))
+    per_strand = composite._drawn_points(groom, lod) // groom.n_strands
+    monkeypatch.setattr(composite, "DRAW_POINTS", 17 * per_strand)  # batches of 17 strands
+    rgb, depth = composite.draw_chunk(chunk, density, job, clip)
+    assert batches == [17] * 7 + [1]
+    assert (np.isfinite(depth) == np.isfinite(whole_depth)).all()
+    differ = np.abs(rgb.astype(int) - whole_rgb.astype(int)).max(axis=2) > 2
+    assert differ.mean() <= 0.001
+
+
+def test_a_chunk_lost_with_its_workers_is_one_line():
+    from distributed.client import FutureCancelledError
+
+    from hairvtk.sweep.composite import ChunksLostError, _gather
+
+    class Cluster:
+        def __init__(self, error):
+            self.error = error
+
+        def gather(self, futures):
+            raise self.error
+
+    lost = FutureCancelledError("draw_chunk-1", reason="already forgotten")
+    with pytest.raises(ChunksLostError, match="lost a chunk's task .*FutureCancelledError"
+                                              ".*already forgotten") as caught:
+        _gather(Cluster(lost), [])
+    assert "\n" not in str(caught.value)
+    with pytest.raises(ValueError, match="own error"):  # a task's own error is its own
+        _gather(Cluster(ValueError("the task's own error")), [])
+
+
 @pytest.mark.parametrize("suffix", [".npz", ".usdc"])
 def test_a_files_composite_of_chunks_read_in_part_equals_one_chunk(local_client, tmp_path,
                                                                       suffix):

@@ -181,6 +181,22 @@ def test_strand_variation_is_seeded_and_small():
     assert np.allclose(flat, flat[0])
 
 
+def test_a_span_of_strand_colours_is_drawn_alone():
+    """A chunk's colours are its rows of the whole groom's, without the groom's table."""
+    from hairvtk.view.look import sample_colors
+
+    look = make_look(color_spread=0.3)
+    roots, tips = strand_colors(look, 1000, seed=5)
+    part_roots, part_tips = strand_colors(look, 1000, seed=5, span=(123, 456))
+    assert len(part_roots) == 333
+    np.testing.assert_array_equal(part_roots, roots[123:456])
+    np.testing.assert_array_equal(part_tips, tips[123:456])
+    table = sample_colors(look, 1000, 7, 5)
+    np.testing.assert_array_equal(sample_colors(look, 1000, 7, 5, span=(990, 1000)),
+                                  table[990 * 7:])
+    assert sample_colors(look, 1000, 7, 5, span=(4, 4)).shape == (0, 3)
+
+
 def test_point_colors_run_from_root_to_tip():
     look = make_look(color="#000000", tip_color="#ffffff", color_spread=0)
     rgb = point_colors(look, np.zeros(3, int), np.array([0.0, 0.5, 1.0]), 1)

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import sys
+
 from ..view.options import COLOR_BY
 from . import source as groom_source
 from .options import (
@@ -132,7 +134,7 @@ def _run_animation(args) -> int:
 def _run_chunks(args) -> int:
     """One groom in chunks on Dask, composited by depth (:mod:`hairvtk.sweep.composite`)."""
     from ..io import save_png
-    from ..sweep.composite import GroomRecipe, render_groom
+    from ..sweep.composite import ChunksLostError, GroomRecipe, render_groom
     from ..sweep.samples import render_groom_samples
     from .farm import check_cluster, cluster, parse_workers
 
@@ -152,17 +154,21 @@ def _run_chunks(args) -> int:
                           modifiers=tuple(source.modifiers)))
     with cluster(workers, args.scheduler) as client:
         if engine:
-            from ..sweep.farm import _cluster_threads
+            from ..sweep.farm import cluster_threads
 
-            n_tasks = min(_cluster_threads(client), engine["spp"])
+            n_tasks = min(cluster_threads(client), engine["spp"])
             image = render_groom_samples(recipe, client=client, spp=engine["spp"],
                                          n_tasks=n_tasks, window_size=size, lod=args.lod,
                                          melanin=engine["melanin"], variant=engine["variant"],
                                          show_base=not args.no_base, **view)
             how = f"mitsuba {engine['spp']} spp split between {n_tasks} tasks"
         else:
-            report = render_groom(recipe, client=client, window_size=size, lod=args.lod,
-                                  show_base=not args.no_base, **view)
+            try:
+                report = render_groom(recipe, client=client, window_size=size, lod=args.lod,
+                                      show_base=not args.no_base, **view)
+            except ChunksLostError as error:
+                print(f"hairvtk: {error}; nothing written", file=sys.stderr)
+                return 1
             image = report.image
             how = f"{report.n_chunks} chunks composited by depth"
     save_png(output, image, metadata={"hairvtk:cluster": how})

@@ -14,7 +14,7 @@ groom in chunks composited by depth (:func:`render_groom`,
 tasks (:func:`render_groom_samples`, :mod:`hairvtk.sweep.samples`).
 """
 
-from .composite import CompositeReport, GroomRecipe, render_groom
+from .composite import ChunksLostError, CompositeReport, GroomRecipe, render_groom
 from .engine import MissingExtraError, SweepError, connect, local_client, run
 from .farm import (
     FarmError,
@@ -30,6 +30,6 @@ from .spec import Spec, SpecError, Task, load_spec, validate_spec
 
 __all__ = ["MissingExtraError", "Spec", "SpecError", "SweepError", "Task", "connect",
            "load_spec", "local_client", "run", "validate_spec",
-           "CompositeReport", "FarmError", "FrameJob", "FramesFailedError", "FramesReport",
-           "GroomRecipe", "make_job", "render_animation", "render_frames", "render_groom",
-           "render_groom_samples"]
+           "ChunksLostError", "CompositeReport", "FarmError", "FrameJob", "FramesFailedError",
+           "FramesReport", "GroomRecipe", "make_job", "render_animation", "render_frames",
+           "render_groom", "render_groom_samples"]

@@ -20,7 +20,7 @@
    each chunk bins its strands' length on that grid
    (:func:`hairvtk.view.occlusion.length_grid`), and the client sums the grids and
    blurs them once (:func:`hairvtk.view.occlusion.finish_density`): the density is
-   scattered to every worker once. The colour table is the whole groom's
+   sent to every worker once. The colour table is the whole groom's
    (its strand count and seed), each worker taking its chunk's rows.
 3. **Drawing.** Each chunk is drawn off-screen (VTK, no anti-aliasing) at the
    full camera with one clipping range for all, and sends back its picture and
@@ -29,7 +29,12 @@
    picture in (:func:`hairvtk.view.pictures.ssaa_size`), composited there, and
    the composite goes through that pass (:func:`hairvtk.view.pictures.ssaa_filter`):
    the filter one process's picture goes through. With ``lod="lines"`` every
-   chunk's ribbons are the whole groom's width (:func:`chunk_widths`).
+   chunk's ribbons are the whole groom's width (:func:`chunk_widths`). A worker
+   draws its chunk in batches of at most :data:`DRAW_POINTS` drawn points,
+   composited by depth there, so its drawing memory is a batch's.
+4. **A lost worker.** Every task is retried once elsewhere, and what is shared
+   (the sums, the density) are tasks' results, made again if their worker dies;
+   a task lost twice is :class:`ChunksLostError`, one line.
 
 For Mitsuba (:func:`hairvtk.sweep.samples.render_groom_samples`) the samples are split instead:
 each worker path-traces the whole groom with its share of the samples and its
@@ -378,9 +383,8 @@ def _seed_colors(groom, look, start: int, n: int, layers: int) -> None:
     from ..view import look as looks
 
     look = looks.groom_look(look, groom)
-    m = groom.samples_along
-    table = looks.sample_colors(look, n, m, looks.groom_seed(groom, look))
-    rows = np.array(table[start * m:(start + groom.n_strands) * m])
+    rows = looks.sample_colors(look, n, groom.samples_along, looks.groom_seed(groom, look),
+                               span=(start, start + groom.n_strands))
     rows.flags.writeable = False
     groom_colors._last_table = (weakref.ref(groom), look, layers, rows)
 
@@ -388,7 +392,11 @@ def _seed_colors(groom, look, start: int, n: int, layers: int) -> None:
 def draw_chunk(chunk: dict, density, job, clip, line_width: float | None = None) -> tuple:
     """Task: the chunk drawn at the full camera, with its depth.
 
-    Depth is the distance from the camera (inf where nothing is).
+    Depth is the distance from the camera (inf where nothing is). The chunk is
+    drawn in batches of strands of at most :data:`DRAW_POINTS` drawn points,
+    composited by depth here as the client composites the chunks
+    (:func:`composite`): a worker's drawing memory is a batch's, whatever the
+    chunk's size.
 
     Parameters
     ----------
@@ -416,23 +424,58 @@ def draw_chunk(chunk: dict, density, job, clip, line_width: float | None = None)
     depth : (h, w) ndarray of float32
         Distance from the camera at every pixel, inf where nothing is drawn.
     """
+    from ..view.pictures import ssaa_size
+
+    groom = chunk["groom"]
+    size = ssaa_size(job.window_size) if job.anti_aliasing else tuple(job.window_size)
+    if job.lod == "lines" and line_width is None:  # one width for every batch: the chunk's
+        from ..mesh.lod_plan import median_width
+
+        line_width = median_width(chunk_widths(chunk, job.view, job.window_size))
+    per = max(1, DRAW_POINTS // max(1, _drawn_points(groom, job.lod) // max(1, groom.n_strands)))
+    if not groom.n_strands:  # more chunks than strands: nothing here (the others draw the base)
+        return (np.zeros((size[1], size[0], 3), np.uint8),
+                np.full((size[1], size[0]), np.inf, np.float32))
+    rgb = distance = None
+    for first in range(0, groom.n_strands, per):  # batches: a few, each a whole picture
+        batch = subset(groom, first, min(groom.n_strands, first + per))
+        batch_rgb, batch_distance = _draw(batch, chunk["start"] + first, chunk["n"], density,
+                                          job, clip, line_width, size)
+        if rgb is None:  # the first batch's background where no batch draws
+            rgb, distance = batch_rgb, batch_distance
+            continue
+        nearer = batch_distance < distance  # the first on ties, as composite()
+        rgb[nearer], distance[nearer] = batch_rgb[nearer], batch_distance[nearer]
+    return rgb, distance
+
+
+#: A chunk is drawn in batches of at most this many drawn points (a strand's
+#: spine points at ``auto`` and ``lines``, its tube's ``samples_along *
+#: samples_around`` at ``full``); a batch's mesh, picture and VTK's copies take
+#: about 100 bytes a drawn point at ``auto``.
+DRAW_POINTS = 8_000_000
+
+
+def _drawn_points(groom, lod: str) -> int:
+    if lod == "full":
+        return groom.n_strands * groom.samples_along * groom.samples_around
+    return int(groom.strands.n_points)
+
+
+def _draw(groom, start: int, n: int, density, job, clip, line_width, size) -> tuple:
+    """One batch of a chunk (strands ``start ..`` of a groom of ``n``) drawn with its depth."""
     from threadpoolctl import threadpool_limits
 
     from ..view.actors import apply_camera
     from ..view.options import SERIAL_RASTER_TRIANGLES
-    from ..view.pictures import SSAA_SCALE, new_plotter, ssaa_size
+    from ..view.pictures import SSAA_SCALE, new_plotter
     from ..view.scene import Scene
     from ..view.scene_view import SceneView
 
-    groom = chunk["groom"]
-    size = ssaa_size(job.window_size) if job.anti_aliasing else tuple(job.window_size)
-    if not groom.n_strands:  # more chunks than strands: nothing here (the others draw the base)
-        return (np.zeros((size[1], size[0], 3), np.uint8),
-                np.full((size[1], size[0]), np.inf, np.float32))
     with threadpool_limits(1):
         scene = Scene(groom, lod=job.lod, look=job.look, camera=job.view,
                       window_size=job.window_size, show_base=job.show_base)
-        _seed_colors(groom, job.look, chunk["start"], chunk["n"], 2 if job.lod == "full" else 1)
+        _seed_colors(groom, job.look, start, n, 2 if job.lod == "full" else 1)
         pl = new_plotter(off_screen=True, window_size=size,
                          serial=scene.triangles() > SERIAL_RASTER_TRIANGLES)
         try:
@@ -453,11 +496,36 @@ def draw_chunk(chunk: dict, density, job, clip, line_width: float | None = None)
             depth = pl.get_image_depth(fill_value=np.nan, reset_camera_clipping_range=False)
         finally:
             pl.close()
-    distance = np.where(np.isnan(depth), np.inf, -depth).astype(np.float32)
-    return rgb, distance
+    return rgb, np.where(np.isnan(depth), np.inf, -depth).astype(np.float32)
 
 
 # ---------------------------------------------------------------- the client side
+
+
+class ChunksLostError(RuntimeError):
+    """The cluster lost a chunk's task for good: its worker died twice (out of memory?)."""
+
+
+def _given(value):
+    return value
+
+
+def _gather(client, futures):
+    """``client.gather(futures)``; a task lost with its workers is :class:`ChunksLostError`."""
+    from .farm import lost_by_cluster
+
+    try:
+        return client.gather(futures)
+    except Exception as error:
+        if not lost_by_cluster(error):
+            raise
+        try:
+            detail = f": {str(error).splitlines()[0]}" if str(error) else ""
+        except Exception:  # noqa: BLE001 - Dask's errors can fail to print
+            detail = ""
+        raise ChunksLostError(f"the cluster lost a chunk's task ({type(error).__name__}{detail}); "
+                              f"a worker died under it twice, often for memory: give the "
+                              f"workers more memory") from None
 
 
 def _median(radii, counts) -> float:
@@ -502,7 +570,7 @@ class CompositeReport:
     task_bytes : list of int
         Bytes the client sent each chunk (pickled recipe, job, clipping range, grid).
     shared_bytes : int
-        Bytes of the density scattered once to every worker (pickled).
+        Bytes of the density sent once to every worker (pickled).
     chunk_strand_bytes : list of int
         Bytes of each chunk's strand points (float64), which stay on the workers.
     """
@@ -557,6 +625,11 @@ def render_groom(recipe: GroomRecipe, *, client, n_chunks: int | None = None,
     Returns
     -------
     CompositeReport
+
+    Raises
+    ------
+    ChunksLostError
+        A task was lost with its worker twice (a worker out of memory, most often).
     """
     import pickle
 
@@ -564,11 +637,11 @@ def render_groom(recipe: GroomRecipe, *, client, n_chunks: int | None = None,
     from ..view.camera import resolve_camera
     from ..view.look import as_look, groom_look
     from ..view.occlusion import density_layout, finish_density
-    from .farm import FrameJob, _cluster_threads
+    from .farm import FrameJob, cluster_threads
 
     look = as_look(look)
     if n_chunks is None:
-        n_chunks = _cluster_threads(client)
+        n_chunks = cluster_threads(client)
     if isinstance(n_chunks, bool) or not isinstance(n_chunks, int) or n_chunks < 1:
         raise FarmError(f"n_chunks must be an integer >= 1, got {n_chunks!r}")
     # a clump's sums (and a density map's counts) made once, on one worker, for every chunk
@@ -576,7 +649,7 @@ def render_groom(recipe: GroomRecipe, *, client, n_chunks: int | None = None,
     chunks = [client.submit(make_chunk, recipe, k, n_chunks, sums, pure=False, retries=1)
               for k in range(n_chunks)]
     task_bytes = [len(pickle.dumps((recipe, k, n_chunks))) for k in range(n_chunks)]
-    summaries = client.gather([client.submit(chunk_summary, c, look, pure=False, retries=1)
+    summaries = _gather(client, [client.submit(chunk_summary, c, look, pure=False, retries=1)
                                for c in chunks])
     if any(s["own"] for s in summaries):
         raise FarmError("a groom with colours or opacity of its own per point is drawn in one "
@@ -613,22 +686,24 @@ def render_groom(recipe: GroomRecipe, *, client, n_chunks: int | None = None,
     used = groom_look(look, framing)
     density = None
     if used.shading == "hair" and used.occlusion == "groom":
-        grids = client.gather([client.submit(chunk_grid, c, layout, pure=False, retries=1)
+        grids = _gather(client, [client.submit(chunk_grid, c, layout, pure=False, retries=1)
                                for c in chunks])
         density = finish_density(np.sum(grids, axis=0), layout)
     base_points = template.shape.points if template.shape is not None and show_base else None
     clip = _clip(low, high, view, base_points, radius)
     job = FrameJob("vtk", window_size, look, view, lod, bool(anti_aliasing), show_base=show_base)
-    shared = client.scatter(density, broadcast=True, hash=False) if density is not None else None
+    # a task's result, not scattered data: Dask makes it again if its worker is lost
+    shared = (client.submit(_given, density, pure=False, retries=1)
+              if density is not None else None)
     shared_bytes = len(pickle.dumps(density))
     width = None
     if lod == "lines":  # the whole groom's median width, as one process draws it
         from ..mesh.lod_plan import median_width
 
-        width = median_width(client.gather([
+        width = median_width(_gather(client, [
             client.submit(chunk_widths, c, view, window_size, pure=False, retries=1)
             for c in chunks]))
-    pictures = client.gather([client.submit(draw_chunk, c, shared, job, clip, width,
+    pictures = _gather(client, [client.submit(draw_chunk, c, shared, job, clip, width,
                                             pure=False, retries=1) for c in chunks])
     task_bytes = [b + len(pickle.dumps((job, clip, width))) + len(pickle.dumps(layout))
                   + (len(pickle.dumps((view, window_size))) if width is not None else 0)
@@ -639,5 +714,5 @@ def render_groom(recipe: GroomRecipe, *, client, n_chunks: int | None = None,
 
         image = ssaa_filter(image, window_size)
     strand_bytes = [s["n_points"] * 3 * 8 for s in summaries]  # float64 points
-    client.cancel([sums, *chunks])
+    client.cancel([sums, *chunks] + ([shared] if shared is not None else []))
     return CompositeReport(image, n_chunks, n, task_bytes, shared_bytes, strand_bytes)

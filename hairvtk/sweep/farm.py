@@ -304,7 +304,7 @@ def render_frames(animation, folder, job: FrameJob, *, client, progress: bool = 
         return FramesReport(folder, source.n_frames, len(done), 0, failed)
     shared = client.scatter(source.shared(), broadcast=True, hash=False)
     run = uuid.uuid4().hex[:8]
-    window = max(2, IN_FLIGHT * _cluster_threads(client))
+    window = max(2, IN_FLIGHT * cluster_threads(client))
     pending = iter(todo)
     by_key = {}
 
@@ -326,7 +326,7 @@ def render_frames(animation, folder, job: FrameJob, *, client, progress: bool = 
             try:
                 data = future.result()
             except Exception as error:  # the task's own error, twice; or KilledWorker
-                if _lost_by_cluster(error) and i not in lost:
+                if lost_by_cluster(error) and i not in lost:
                     # Dask blames a dead worker on every task it held (as sweeps see, engine.py):
                     # a frame that only stood in its queue is drawn once more
                     lost.add(i)
@@ -352,8 +352,20 @@ def render_frames(animation, folder, job: FrameJob, *, client, progress: bool = 
     return FramesReport(folder, source.n_frames, len(done), rendered, failed)
 
 
-def _lost_by_cluster(error) -> bool:
-    """Whether a frame's error is the cluster's (its workers died, it was cancelled)."""
+def lost_by_cluster(error) -> bool:
+    """Whether a task's error is the cluster's (its workers died, it was cancelled).
+
+    Parameters
+    ----------
+    error : BaseException
+        What a task's future raised.
+
+    Returns
+    -------
+    bool
+        True for Dask's ``KilledWorker`` and a cancelled future (its data lost with a
+        worker), False for the task's own errors.
+    """
     try:
         from distributed.scheduler import KilledWorker
     except ImportError:  # pragma: no cover - distributed is what runs the frames
@@ -363,7 +375,19 @@ def _lost_by_cluster(error) -> bool:
     return isinstance(error, (KilledWorker, CancelledError))
 
 
-def _cluster_threads(client) -> int:
+def cluster_threads(client) -> int:
+    """The threads of ``client``'s workers, summed (1 when the scheduler cannot say).
+
+    Parameters
+    ----------
+    client : distributed.Client
+        A client of the cluster.
+
+    Returns
+    -------
+    int
+        At least 1.
+    """
     try:
         return max(1, sum(client.nthreads().values()))
     except Exception:  # noqa: BLE001 - a scheduler that cannot say: assume one

@@ -127,14 +127,14 @@ def render_groom_samples(recipe: GroomRecipe, *, client, spp: int = 64, n_tasks:
     from ..view import pbr
     from ..view.look import as_look
     from ..view.melanin import check_melanin
-    from .farm import FrameJob, _cluster_threads
+    from .farm import FrameJob, cluster_threads
 
     spp, melanin = pbr.check_spp(spp), check_melanin(melanin)
     variant = pbr.check_variant(variant)
     look = as_look(look)
     window_size = check_window_size(window_size)
     if n_tasks is None:
-        n_tasks = _cluster_threads(client)
+        n_tasks = cluster_threads(client)
     if isinstance(n_tasks, bool) or not isinstance(n_tasks, int) or n_tasks < 1:
         raise FarmError(f"n_tasks must be an integer >= 1, got {n_tasks!r}")
     n_tasks = min(n_tasks, spp)

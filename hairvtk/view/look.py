@@ -305,7 +305,8 @@ def as_look(look=None, **options) -> Look:
 # ------------------------------------------------------------------ colours
 
 
-def strand_colors(look: Look, n_strands: int, seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
+def strand_colors(look: Look, n_strands: int, seed: int = 0, *,
+                  span=None) -> tuple[np.ndarray, np.ndarray]:
     """Root and tip colour of every strand, ``(n_strands, 3)`` float32 each, with the spread.
 
     The spread draws two uniforms in ``[-1, 1]`` per strand from
@@ -318,18 +319,28 @@ def strand_colors(look: Look, n_strands: int, seed: int = 0) -> tuple[np.ndarray
     look : Look
     n_strands : int
     seed : int, default: 0
+    span : (int, int), optional
+        ``(start, stop)``: strands ``start .. stop - 1`` alone, the same values as
+        those rows of all of them (their draws alone,
+        :func:`hairvtk.groom.samplers.uniform_rows`): a chunk of a large groom holds
+        its own rows, not the groom's. Default: every strand.
 
     Returns
     -------
     roots, tips : (n_strands, 3) float32 ndarray
-        RGB in [0, 1].
+        RGB in [0, 1] (``stop - start`` rows with ``span``).
     """
     from matplotlib.colors import hsv_to_rgb, rgb_to_hsv
 
+    from ..groom.samplers import uniform_rows
+
+    start, stop = (0, n_strands) if span is None else span
     ends = np.array([look.color, look.tip_color], dtype=float)  # (2, 3)
-    out = np.broadcast_to(ends[:, None, :], (2, n_strands, 3)).copy()
-    if look.color_spread > 0 and n_strands:
-        draws = np.random.default_rng(seed).uniform(-1.0, 1.0, size=(n_strands, 2))
+    out = np.broadcast_to(ends[:, None, :], (2, stop - start, 3)).copy()
+    if look.color_spread > 0 and stop > start:
+        # Generator.uniform(-1, 1) is -1 + 2 u of the stream's doubles u: the same bits
+        draws = -1.0 + 2.0 * uniform_rows(np.random.default_rng(seed), n_strands,
+                                          (start, stop), 2)
         hsv = rgb_to_hsv(np.clip(out, 0.0, 1.0))
         hsv[..., 0] = (hsv[..., 0] + look.color_spread * 0.1 * draws[:, 1]) % 1.0
         hsv[..., 2] = np.clip(hsv[..., 2] * (1.0 + look.color_spread * draws[:, 0]), 0.0, 1.0)
@@ -379,7 +390,7 @@ def point_colors(look: Look, strand_id, s, n_strands: int, seed: int = 0) -> np.
 
 
 def sample_colors(look: Look, n_strands: int, samples_along: int, seed: int = 0, *,
-                  samples=None) -> np.ndarray:
+                  samples=None, span=None) -> np.ndarray:
     """RGB ``(n_strands * samples_along, 3)`` uint8 at every spine sample, strand by strand.
 
     The values of :func:`point_colors` for the spine samples' strand ids and
@@ -392,14 +403,19 @@ def sample_colors(look: Look, n_strands: int, samples_along: int, seed: int = 0,
     seed : int, default: 0
     samples : array_like of int, optional
         Indices of spine samples: at those samples only, ``(n_strands * len(samples), 3)``.
+    span : (int, int), optional
+        ``(start, stop)``: the rows of strands ``start .. stop - 1`` alone
+        (:func:`strand_colors`). Default: every strand.
 
     Returns
     -------
     (n_strands * samples_along, 3) uint8 ndarray
+        (``(stop - start) * samples_along`` rows with ``span``.)
     """
-    roots, tips = strand_colors(look, n_strands, seed)
+    roots, tips = strand_colors(look, n_strands, seed, span=span)
     s = sample_parameters(samples_along, samples)
     m = len(s)
+    n_strands = len(roots)
     out = np.empty((n_strands * m, 3), dtype=np.uint8)
     per = max(1, COLOR_BLOCK // m)
     for start in range(0, n_strands, per):
