@@ -162,6 +162,29 @@ def test_a_chunk_drawn_in_batches_is_the_chunk_drawn_whole(monkeypatch, lod):
     assert differ.mean() <= 0.001
 
 
+def test_a_chunks_summary_and_grid_in_batches_are_the_chunks(monkeypatch):
+    """The bounds, radii and density grid a chunk sends are made a batch at a time: the same
+    bounds and radii, the same grid but for the order of its sums."""
+    from hairvtk.sweep import composite
+    from hairvtk.view.look import as_look
+    from hairvtk.view.occlusion import density_layout
+
+    recipe = composite.GroomRecipe(params=HairParams(clusters=12, strands_per_cluster=10,
+                                                     parts=5, taper=0.5).to_dict())
+    chunk = composite.make_chunk(recipe, 0, 1)
+    whole = composite.chunk_summary(chunk, as_look(None))
+    layout = density_layout(whole["low"], whole["high"], 0.5)
+    grid = composite.chunk_grid(chunk, layout)
+    per_strand = composite._drawn_points(chunk["groom"], "auto") // 120
+    monkeypatch.setattr(composite, "DRAW_POINTS", 13 * per_strand)  # 10 batches
+    assert len(list(composite._batches(chunk["groom"], "auto"))) == 10
+    batched = composite.chunk_summary(chunk, as_look(None))
+    for key in ("low", "high", "radii", "counts"):
+        np.testing.assert_array_equal(batched[key], whole[key])
+    np.testing.assert_allclose(composite.chunk_grid(chunk, layout), grid, rtol=1e-12)
+    assert "spines" not in vars(chunk["groom"])  # what a task derives goes with the task
+
+
 def test_a_chunk_lost_with_its_workers_is_one_line():
     from distributed.client import FutureCancelledError
 

@@ -194,11 +194,13 @@ def subset(groom, start: int, stop: int):
     -------
     hairvtk.Groom
         The strands with ``groom``'s through points, base, parameters, samples
-        along and around, rings and metadata.
+        along and around, rings and metadata; all of them (``0, n_strands``) share
+        ``groom``'s curves, not its cached spines and tangents.
     """
     from ..groom.model import Groom
 
-    strands = groom.strands.subset(np.arange(start, stop))
+    whole = start == 0 and stop == groom.n_strands
+    strands = groom.strands if whole else groom.strands.subset(np.arange(start, stop))
     return Groom(strands, through_points=groom.through_points, base=groom.shape,
                  params=groom.params, samples_along=groom.samples_along,
                  samples_around=groom.samples_around, rings=groom.rings,
@@ -206,6 +208,16 @@ def subset(groom, start: int, stop: int):
 
 
 # ---------------------------------------------------------------- tasks (on the workers)
+
+
+def _unkept(chunk: dict):
+    """The chunk's groom for one task: its curves, with spines and tangents of its own.
+
+    What a task derives from the curves (spines, tangents: several times the curves' bytes)
+    goes with the task; the worker keeps only the chunk's curves between tasks.
+    """
+    groom = chunk["groom"]
+    return subset(groom, 0, groom.n_strands)
 
 
 def _reads_in_part(recipe) -> bool:
@@ -309,15 +321,23 @@ def chunk_summary(chunk: dict, look) -> dict:
     from ..view.groom_colors import has_own_values
     from ..view.look import groom_look
 
-    groom, start = chunk["groom"], chunk["start"]
+    groom, start = _unkept(chunk), chunk["start"]
     out = {"start": start, "stop": chunk["stop"], "n": chunk["n"], "own": False,
            "n_points": int(groom.strands.n_points),
            "low": None, "high": None, "radii": np.zeros(0), "counts": np.zeros(0, np.int64)}
     if groom.n_strands:
         out["own"] = has_own_values(groom, groom_look(look, groom))
-        points = np.asarray(groom.spines, dtype=float).reshape(-1, 3)
-        out["low"], out["high"] = points.min(axis=0), points.max(axis=0)
-        out["radii"], out["counts"] = np.unique(np.asarray(groom.spine_radius), return_counts=True)
+        lows, highs, radii, counts = [], [], [], []
+        for _, batch in _batches(groom, "auto"):  # the spines of a batch at a time
+            points = np.asarray(batch.spines, dtype=float).reshape(-1, 3)
+            lows.append(points.min(axis=0))
+            highs.append(points.max(axis=0))
+            values, n = np.unique(np.asarray(batch.spine_radius), return_counts=True)
+            radii.append(values)
+            counts.append(n)
+        out["low"], out["high"] = np.min(lows, axis=0), np.max(highs, axis=0)
+        out["radii"], where = np.unique(np.concatenate(radii), return_inverse=True)
+        out["counts"] = np.bincount(where, weights=np.concatenate(counts)).astype(np.int64)
     step = max(1, chunk["n"] // 20000)
     first = -start % step  # the chunk's first strand of the framing's every step-th
     out["framing"] = groom.strands.subset(np.arange(first, groom.n_strands, step))
@@ -345,7 +365,8 @@ def chunk_grid(chunk: dict, layout) -> np.ndarray:
     """
     from ..view.occlusion import length_grid
 
-    return length_grid(chunk["groom"], layout)
+    groom = chunk["groom"]
+    return sum(length_grid(batch, layout) for _, batch in _batches(groom, "auto"))
 
 
 def chunk_widths(chunk: dict, view, window_size) -> np.ndarray:
@@ -369,7 +390,7 @@ def chunk_widths(chunk: dict, view, window_size) -> np.ndarray:
     """
     from ..mesh.lod_plan import line_widths
 
-    return line_widths(chunk["groom"], window_size, view, start=chunk["start"],
+    return line_widths(_unkept(chunk), window_size, view, start=chunk["start"],
                        n_strands=chunk["n"])
 
 
@@ -432,13 +453,11 @@ def draw_chunk(chunk: dict, density, job, clip, line_width: float | None = None)
         from ..mesh.lod_plan import median_width
 
         line_width = median_width(chunk_widths(chunk, job.view, job.window_size))
-    per = max(1, DRAW_POINTS // max(1, _drawn_points(groom, job.lod) // max(1, groom.n_strands)))
     if not groom.n_strands:  # more chunks than strands: nothing here (the others draw the base)
         return (np.zeros((size[1], size[0], 3), np.uint8),
                 np.full((size[1], size[0]), np.inf, np.float32))
     rgb = distance = None
-    for first in range(0, groom.n_strands, per):  # batches: a few, each a whole picture
-        batch = subset(groom, first, min(groom.n_strands, first + per))
+    for first, batch in _batches(groom, job.lod):  # a few, each a whole picture
         batch_rgb, batch_distance = _draw(batch, chunk["start"] + first, chunk["n"], density,
                                           job, clip, line_width, size)
         if rgb is None:  # the first batch's background where no batch draws
@@ -454,6 +473,14 @@ def draw_chunk(chunk: dict, density, job, clip, line_width: float | None = None)
 #: samples_around`` at ``full``); a batch's mesh, picture and VTK's copies take
 #: about 100 bytes a drawn point at ``auto``.
 DRAW_POINTS = 8_000_000
+
+
+def _batches(groom, lod: str):
+    """``(first, batch)``: the groom's strands in batches of at most :data:`DRAW_POINTS`."""
+    drawn = _drawn_points(groom, lod) // max(1, groom.n_strands)
+    per = max(1, DRAW_POINTS // max(1, drawn))
+    for first in range(0, groom.n_strands, per):
+        yield first, subset(groom, first, min(groom.n_strands, first + per))
 
 
 def _drawn_points(groom, lod: str) -> int:
