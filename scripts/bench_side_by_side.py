@@ -6,12 +6,15 @@
 ``window`` is ``scripts/bench_window.py``, ``page`` is ``scripts/bench_web.py --rounds 1``
 and ``render`` is ``scripts/bench_lod.py``. Each side runs its own tree's script in a
 fresh process, with ``PYTHONPATH`` at its own tree (so ``--against`` is any checkout of
-hairvtk, for example ``git worktree add --detach ../before COMMIT``), taking turns: old,
-new, old, new, ... ``--pairs`` times. On a shared machine a slower minute then slows both
-sides of a pair alike, and each pair's ratio (new over old, above 1 is slower) is read
-against the other pairs': the medians of the figures and the median of the pairs' ratios
-are printed for CPU time (the process's, which counts llvmpipe's threads, and does not grow
-while the process waits for a core) and wall time.
+hairvtk, for example ``git worktree add --detach ../before COMMIT``), taking turns
+``--pairs`` times, the side that goes first alternating: old then new, new then old, old
+then new, ... (a run that always came second, after the other's run had just ended, would
+carry whatever that order costs: an A/A run, this checkout against itself, shows it). On a
+shared machine a slower minute then slows both sides of a pair alike, and each pair's
+ratio (new over old, above 1 is slower) is read against the other pairs': the medians of
+the figures and the median of the pairs' ratios are printed for CPU time (the process's,
+which counts llvmpipe's threads, and does not grow while the process waits for a core) and
+wall time.
 
 Times only: the figures are each bench's own (seconds per frame, per render, per release),
 taken from its ``--json``; a frame rate is turned into seconds per frame so that every ratio
@@ -101,8 +104,16 @@ def run_once(name: str, tree: Path, extra: list) -> dict:
     return row
 
 
+def _median(values):
+    return statistics.median(values) if values else float("nan")
+
+
 def paired(old_runs: list, new_runs: list) -> list:
-    """Rows ``(figure, kind, old median, new median, median ratio, min ratio, max ratio)``."""
+    """Rows ``(figure, kind, old median, new median, median ratio, min ratio, max ratio,
+    median ratio of the pairs run old first, of those run new first)``.
+
+    Pair ``k`` (from 0) ran old first when ``k`` is even (:func:`main`).
+    """
     rows = []
     for figure, kinds in new_runs[0].items():
         for kind in ("cpu", "wall"):
@@ -110,11 +121,14 @@ def paired(old_runs: list, new_runs: list) -> list:
                 continue
             old = [r[figure][kind] for r in old_runs]
             new = [r[figure][kind] for r in new_runs]
-            ratios = [n / o for o, n in zip(old, new) if o and n]
+            ratios = [(k, n / o) for k, (o, n) in enumerate(zip(old, new)) if o and n]
             if not ratios:
                 continue
+            values = [r for _, r in ratios]
             rows.append((figure, kind, statistics.median(old), statistics.median(new),
-                         statistics.median(ratios), min(ratios), max(ratios)))
+                         statistics.median(values), min(values), max(values),
+                         _median([r for k, r in ratios if k % 2 == 0]),
+                         _median([r for k, r in ratios if k % 2 == 1])))
     return rows
 
 
@@ -139,23 +153,28 @@ def main(argv=None) -> int:
     loads = [os.getloadavg()[0]]
     old_runs, new_runs = [], []
     for number in range(args.pairs):
-        old_runs.append(run_once(args.bench, old_tree, extra))
-        new_runs.append(run_once(args.bench, HERE, extra))
+        first = "old" if number % 2 == 0 else "new"  # the first side alternates
+        for side in ("old", "new") if first == "old" else ("new", "old"):
+            if side == "old":
+                old_runs.append(run_once(args.bench, old_tree, extra))
+            else:
+                new_runs.append(run_once(args.bench, HERE, extra))
         loads.append(os.getloadavg()[0])
         o, n = old_runs[-1]["whole run"], new_runs[-1]["whole run"]
-        print(f"pair {number + 1}: whole run CPU {o['cpu']:.1f} / {n['cpu']:.1f} s, wall "
-              f"{o['wall']:.1f} / {n['wall']:.1f} s (old / new), load {loads[-1]:.1f}",
-              flush=True)
+        print(f"pair {number + 1} ({first} first): whole run CPU {o['cpu']:.1f} / "
+              f"{n['cpu']:.1f} s, wall {o['wall']:.1f} / {n['wall']:.1f} s (old / new), "
+              f"load {loads[-1]:.1f}", flush=True)
     rows = paired(old_runs, new_runs)
     lines = [f"`{args.bench}`: {HERE} (new) against {old_tree} (old), {args.pairs} pairs in "
-             f"turn, load average {min(loads):.1f}-{max(loads):.1f}",
+             f"turn (the first side alternating), load average "
+             f"{min(loads):.1f}-{max(loads):.1f}",
              "",
              "| figure | clock | old (median) | new (median) | new / old, median of pairs "
-             "| range |",
-             "|---|---|---:|---:|---:|---:|"]
-    for figure, kind, old, new, ratio, low, high in rows:
+             "| range | old first / new first |",
+             "|---|---|---:|---:|---:|---:|---:|"]
+    for figure, kind, old, new, ratio, low, high, old_first, new_first in rows:
         lines.append(f"| {figure} | {kind} | {old:.4f} s | {new:.4f} s | {ratio:.3f} | "
-                     f"{low:.2f}-{high:.2f} |")
+                     f"{low:.2f}-{high:.2f} | {old_first:.2f} / {new_first:.2f} |")
     print("\n".join(lines))
     if args.json:
         Path(args.json).write_text(json.dumps({"old": old_runs, "new": new_runs,
