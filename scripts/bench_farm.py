@@ -1,7 +1,7 @@
 """Frames and chunks on Dask: path-traced frames on 2 workers against 1, killed worker, composite.
 
     python scripts/bench_farm.py [--frames 24] [--spp 16] [--size 320 240] [--rounds 1]
-        [--parts composite frames killed film memory file] [--film-count N ...]
+        [--parts composite frames killed film film-render memory file] [--film-count N ...]
         [--film-chunk N] [--film-stacks NAME ...] [--memory-count N] [--file-count N]
         [--file-chunks K] [--json FILE]
 
@@ -23,6 +23,13 @@
   ``/usr/bin/time -v``: grow plus write as wall time and peak memory (maximum
   resident set), or the memory guard's refusal, against the same stack with
   100,000 children written whole in the same run.
+- **Film scale, drawn** (``--parts film-render``). The curled film groom of
+  ``--film-render-count`` children (2,500,000), written streamed to
+  ``.usdc``, then ``hairvtk render FILE --workers 2 --lod auto`` at 1024 x 768
+  in a fresh process (each worker reads its half of the file, draws it in
+  batches, the client composites): wall time, and the process tree's memory
+  sampled every second (psutil: its largest process, and all of them), against
+  the same for 100,000 children in the same run.
 - **What a worker holds** (``--parts memory``, alone). A groom of
   ``--memory-count`` children (1,000,000) of Figure 13's 25,000 guides (16
   points a strand) with a clump, split into ``K`` = 1, 4 and 16 chunks as
@@ -43,8 +50,8 @@
   ``.abc`` (four prims or objects) and as one ``.npz`` and ``.hair``; then a
   worker's chunk ``k`` of ``--file-chunks`` (8), each in a fresh process: the
   worker as it was (the file read whole, its chunk kept,
-  :func:`hairvtk.sweep.composite.subset`) and as it is (its strands read
-  alone, :func:`hairvtk.sweep.composite.make_chunk`), then the chunk's spines
+  :func:`hairvtk.sweep.chunk_tasks.subset`) and as it is (its strands read
+  alone, :func:`hairvtk.sweep.chunk_tasks.make_chunk`), then the chunk's spines
   made (what it draws from), as peak resident memory (the process's and its
   child reader's) over a process that imports the same and reads nothing;
   printed as a ratio, with the time.
@@ -130,10 +137,13 @@ def main():
     parser.add_argument("--size", type=int, nargs=2, default=(320, 240))
     parser.add_argument("--json", default=None)
     parser.add_argument("--parts", nargs="+", default=["composite", "frames", "killed"],
-                        choices=["composite", "frames", "killed", "film", "memory", "file"],
+                        choices=["composite", "frames", "killed", "film", "film-render",
+                                 "memory", "file"],
                         help="what to measure")
     parser.add_argument("--film-count", type=int, nargs="+", default=[2_500_000, 9_000_000],
                         help="children of the film-scale export (each against 100,000)")
+    parser.add_argument("--film-render-count", type=int, default=2_500_000,
+                        help="children of the film groom drawn on 2 workers (--parts film-render)")
     parser.add_argument("--film-chunk", type=int, default=500_000,
                         help="strands a chunk of the film-scale exports")
     parser.add_argument("--film-stacks", nargs="+", default=list(FILM_STACKS),
@@ -156,6 +166,8 @@ def main():
         out["film"] = film_part(args)
     if "composite" in args.parts:
         out["composite"] = composite_part()
+    if "film-render" in args.parts:
+        out["film-render"] = film_render_part(args)
     if "memory" in args.parts:
         out["memory"] = memory_part(args)
     if "file" in args.parts:
@@ -242,6 +254,64 @@ def film_part(args):
                       f"{run['peak_rss'] / 2**30:.2f} GiB (target 8 GB), file "
                       f"{run['file_bytes'] / 2**30:.2f} GiB; load "
                       f"{run['load'][0]:.1f}-{run['load'][1]:.1f}", flush=True)
+    return rows
+
+
+def tree_memory(command):
+    """Run ``command``; ``(seconds, largest process's peak RSS, the tree's peak RSS, stdout)``,
+    the tree (the command, its Dask workers, their readers) sampled every second."""
+    import subprocess
+
+    import psutil
+
+    start = time.perf_counter()
+    done = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    top = psutil.Process(done.pid)
+    largest = total = 0
+    while done.poll() is None:
+        try:
+            sizes = [p.memory_info().rss for p in [top, *top.children(recursive=True)]]
+        except psutil.Error:
+            sizes = []
+        largest, total = max(largest, *sizes, 0), max(total, sum(sizes))
+        time.sleep(1.0)
+    out, err = done.communicate()
+    if done.returncode:
+        raise SystemExit(f"{' '.join(command)} failed: {err[-2000:]}")
+    return time.perf_counter() - start, largest, total, out
+
+
+def film_render_part(args):
+    import sys
+
+    folder = Path(tempfile.mkdtemp(prefix="bench-film-render-"))
+    stack = FILM_STACKS["61 points, curled"]
+    rows = {}
+    for count in (100_000, args.film_render_count):
+        path = folder / f"film-{count}.usdc"
+        command = [sys.executable, "-m", "hairvtk", "export", "fig13", "--clusters", "250",
+                   "--strands-per-cluster", "100", "--parts", "15",
+                   "--modifier", f"interpolate:count={count}"]
+        for modifier in stack:
+            command += ["--modifier", modifier]
+        tree_memory([*command, "--chunk", str(args.film_chunk), "-o", str(path)])
+        with LoadWatch() as load:
+            seconds, largest, total, _ = tree_memory(
+                [sys.executable, "-m", "hairvtk", "render", str(path), "--workers", "2",
+                 "--lod", "auto", "--window-size", "1024", "768",
+                 "-o", str(folder / f"film-{count}.png")])
+        rows[count] = {"seconds": seconds, "largest_rss": largest, "tree_rss": total,
+                       "file_bytes": path.stat().st_size,
+                       "load": [min(load.samples, default=0), max(load.samples, default=0)]}
+        path.unlink()
+        print(f"film render, {count:,} curled children (.usdc, 2 workers, auto, 1024 x 768): "
+              f"{seconds:.1f} s, largest process {largest / 2**30:.2f} GiB, all "
+              f"{total / 2**30:.2f} GiB; load {rows[count]['load'][0]:.1f}-"
+              f"{rows[count]['load'][1]:.1f}", flush=True)
+    base, film = rows[100_000], rows[args.film_render_count]
+    print(f"film render against 100,000: {film['seconds'] / base['seconds']:.1f}x the time for "
+          f"{args.film_render_count / 100_000:.0f}x the strands; largest process "
+          f"{film['largest_rss'] / base['largest_rss']:.1f}x (pictures in {folder})", flush=True)
     return rows
 
 
@@ -363,7 +433,8 @@ def composite_part():
 #: after the chunk's spines are made.
 FILE_WORKER = """
 import json, resource, sys, time
-from hairvtk.sweep.composite import GroomRecipe, make_chunk, subset
+from hairvtk.sweep.chunk_tasks import make_chunk, subset
+from hairvtk.sweep.composite import GroomRecipe
 how, path, k, n_chunks = sys.argv[1], sys.argv[2], int(sys.argv[3]), int(sys.argv[4])
 
 

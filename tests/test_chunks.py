@@ -76,19 +76,19 @@ def test_a_span_alone_is_its_part_of_the_whole_groom():
 
 def test_the_composites_workers_grow_their_chunk_alone(monkeypatch):
     """render GROOM --workers: a chunk task grows its own strands, not the groom to slice."""
-    from hairvtk.sweep import composite
+    from hairvtk.sweep import chunk_tasks, composite
 
     p = params(120)
     recipe = composite.GroomRecipe(params=p.to_dict())
     monkeypatch.setattr(composite.GroomRecipe, "groom", lambda self: pytest.fail("grew all"))
-    chunks = [composite.make_chunk(recipe, k, 3) for k in range(3)]
+    chunks = [chunk_tasks.make_chunk(recipe, k, 3) for k in range(3)]
     assert [(c["start"], c["stop"], c["n"]) for c in chunks] == [(0, 40, 120), (40, 80, 120),
                                                                    (80, 120, 120)]
     assert_same(joined([(c["start"], c["groom"]) for c in chunks]), whole(p))
     monkeypatch.undo()
     plain = composite.GroomRecipe(params=HairParams(clusters=4, strands_per_cluster=5,
                                                     parts=4).to_dict())
-    assert composite.make_chunk(plain, 1, 2)["groom"].n_strands == 10  # no stack: sliced
+    assert chunk_tasks.make_chunk(plain, 1, 2)["groom"].n_strands == 10  # no stack: sliced
 
 
 class Made:
@@ -134,38 +134,38 @@ def test_a_span_draws_its_own_roots_alone(monkeypatch, base):
 def test_a_worker_with_the_shared_sums_grows_only_its_span(monkeypatch):
     """render GROOM --workers: the clump's sums are made once (one task, a chunk at a time)
     and handed to every chunk's task, which grows no child outside its span."""
-    from hairvtk.sweep import composite
+    from hairvtk.sweep import chunk_tasks, composite
 
     monkeypatch.setattr(clump, "SUM_BLOCK", 8)  # the pass's chunks are the workers' (200)
     p = params(600)
     recipe = composite.GroomRecipe(params=p.to_dict())
     made = Made(monkeypatch, 600)
-    shared = composite.make_shared(recipe, 3)
+    shared = chunk_tasks.make_shared(recipe, 3)
     assert made.children == [200, 200, 200]  # the pass: a chunk at a time, once
     made.children.clear()
     made.draws.clear()
-    chunks = [composite.make_chunk(recipe, k, 3, shared) for k in range(3)]
+    chunks = [chunk_tasks.make_chunk(recipe, k, 3, shared) for k in range(3)]
     assert made.children == [200, 200, 200] and made.draws == [200, 200, 200]
     assert_same(joined([(c["start"], c["groom"]) for c in chunks]), whole(p))
     # the same sums whatever the pass's chunk
-    other = composite.make_shared(recipe, 7)
+    other = chunk_tasks.make_shared(recipe, 7)
     assert shared.keys() == other.keys() == {"params", ("clump-means", 1)}
     for name, values in shared[("clump-means", 1)].items():
         assert np.array_equal(values, other[("clump-means", 1)][name]), name
     with pytest.raises(ValueError, match="needs the whole groom's cluster means"):
-        composite.make_chunk(recipe, 0, 3, {"params": shared["params"]})
+        chunk_tasks.make_chunk(recipe, 0, 3, {"params": shared["params"]})
     with pytest.raises(ValueError, match="shared: what the chunks share was made for other"):
-        composite.make_chunk(composite.GroomRecipe(params=params(600, seed=2).to_dict()), 0, 3,
+        chunk_tasks.make_chunk(composite.GroomRecipe(params=params(600, seed=2).to_dict()), 0, 3,
                              shared)
 
 
 def test_nothing_is_shared_without_a_clump_or_a_map(monkeypatch):
-    from hairvtk.sweep import composite
+    from hairvtk.sweep import chunk_tasks, composite
 
     recipe = composite.GroomRecipe(params=params(90, stack=[{"type": "cut", "random": 0.3}])
                                    .to_dict())
     made = Made(monkeypatch, 90)
-    assert composite.make_shared(recipe, 3).keys() == {"params"} and made.children == []
+    assert chunk_tasks.make_shared(recipe, 3).keys() == {"params"} and made.children == []
     assert composite.GroomRecipe(path="groom.usdc").shared(3) is None
 
 

@@ -130,7 +130,7 @@ def test_composite_of_chunks_equals_one_chunk(local_client, stack, lod, anti_ali
 def test_a_chunk_drawn_in_batches_is_the_chunk_drawn_whole(monkeypatch, lod):
     """A worker draws its chunk in batches of DRAW_POINTS drawn points, composited by depth:
     the same picture as the chunk drawn in one batch, and no batch larger than the bound."""
-    from hairvtk.sweep import composite
+    from hairvtk.sweep import chunk_tasks, composite
     from hairvtk.sweep.farm import FrameJob
     from hairvtk.view.camera import default_camera
     from hairvtk.view.look import as_look
@@ -138,7 +138,7 @@ def test_a_chunk_drawn_in_batches_is_the_chunk_drawn_whole(monkeypatch, lod):
 
     recipe = composite.GroomRecipe(params=HairParams(clusters=12, strands_per_cluster=10,
                                                      parts=5, thickness=3.0).to_dict())
-    chunk = composite.make_chunk(recipe, 0, 1)
+    chunk = chunk_tasks.make_chunk(recipe, 0, 1)
     groom = chunk["groom"]
     view = default_camera(groom, (160, 120))
     job = FrameJob("vtk", (160, 120), as_look(None), view, lod, False)
@@ -148,14 +148,14 @@ def test_a_chunk_drawn_in_batches_is_the_chunk_drawn_whole(monkeypatch, lod):
     # the whole groom's occlusion density, as render_groom shares it with every chunk
     layout = density_layout(low, high, float(np.median(groom.spine_radius)))
     density = finish_density(length_grid(groom, layout), layout)
-    whole_rgb, whole_depth = composite.draw_chunk(chunk, density, job, clip)
+    whole_rgb, whole_depth = chunk_tasks.draw_chunk(chunk, density, job, clip)
     batches = []
-    draw = composite._draw
-    monkeypatch.setattr(composite, "_draw",
+    draw = chunk_tasks._draw
+    monkeypatch.setattr(chunk_tasks, "_draw",
                         lambda g, *a: batches.append(g.n_strands) or draw(g, *a))
-    per_strand = composite._drawn_points(groom, lod) // groom.n_strands
-    monkeypatch.setattr(composite, "DRAW_POINTS", 17 * per_strand)  # batches of 17 strands
-    rgb, depth = composite.draw_chunk(chunk, density, job, clip)
+    per_strand = chunk_tasks._drawn_points(groom, lod) // groom.n_strands
+    monkeypatch.setattr(chunk_tasks, "DRAW_POINTS", 17 * per_strand)  # batches of 17 strands
+    rgb, depth = chunk_tasks.draw_chunk(chunk, density, job, clip)
     assert batches == [17] * 7 + [1]
     assert (np.isfinite(depth) == np.isfinite(whole_depth)).all()
     differ = np.abs(rgb.astype(int) - whole_rgb.astype(int)).max(axis=2) > 2
@@ -165,23 +165,23 @@ def test_a_chunk_drawn_in_batches_is_the_chunk_drawn_whole(monkeypatch, lod):
 def test_a_chunks_summary_and_grid_in_batches_are_the_chunks(monkeypatch):
     """The bounds, radii and density grid a chunk sends are made a batch at a time: the same
     bounds and radii, the same grid but for the order of its sums."""
-    from hairvtk.sweep import composite
+    from hairvtk.sweep import chunk_tasks, composite
     from hairvtk.view.look import as_look
     from hairvtk.view.occlusion import density_layout
 
     recipe = composite.GroomRecipe(params=HairParams(clusters=12, strands_per_cluster=10,
                                                      parts=5, taper=0.5).to_dict())
-    chunk = composite.make_chunk(recipe, 0, 1)
-    whole = composite.chunk_summary(chunk, as_look(None))
+    chunk = chunk_tasks.make_chunk(recipe, 0, 1)
+    whole = chunk_tasks.chunk_summary(chunk, as_look(None))
     layout = density_layout(whole["low"], whole["high"], 0.5)
-    grid = composite.chunk_grid(chunk, layout)
-    per_strand = composite._drawn_points(chunk["groom"], "auto") // 120
-    monkeypatch.setattr(composite, "DRAW_POINTS", 13 * per_strand)  # 10 batches
-    assert len(list(composite._batches(chunk["groom"], "auto"))) == 10
-    batched = composite.chunk_summary(chunk, as_look(None))
+    grid = chunk_tasks.chunk_grid(chunk, layout)
+    per_strand = chunk_tasks._drawn_points(chunk["groom"], "auto") // 120
+    monkeypatch.setattr(chunk_tasks, "DRAW_POINTS", 13 * per_strand)  # 10 batches
+    assert len(list(chunk_tasks._batches(chunk["groom"], "auto"))) == 10
+    batched = chunk_tasks.chunk_summary(chunk, as_look(None))
     for key in ("low", "high", "radii", "counts"):
         np.testing.assert_array_equal(batched[key], whole[key])
-    np.testing.assert_allclose(composite.chunk_grid(chunk, layout), grid, rtol=1e-12)
+    np.testing.assert_allclose(chunk_tasks.chunk_grid(chunk, layout), grid, rtol=1e-12)
     assert "spines" not in vars(chunk["groom"])  # what a task derives goes with the task
 
 

@@ -14,7 +14,7 @@ import hairvtk
 from hairvtk import HairParams
 from hairvtk.io.hair import write_hair
 from hairvtk.io.load import SPAN_SUFFIXES, load, load_chunk, read_curves, strand_counts
-from hairvtk.sweep.composite import subset
+from hairvtk.sweep.chunk_tasks import subset
 
 CHUNKS = (1, 3, 7)
 
@@ -342,12 +342,12 @@ def _peak(function):
 
 def test_a_file_chunk_task_reads_its_strands_alone(large_npz, monkeypatch):
     """render FILE --workers: a chunk task neither loads the groom whole nor holds it."""
-    from hairvtk.sweep import composite
+    from hairvtk.sweep import chunk_tasks, composite
 
     recipe = composite.GroomRecipe(path=str(large_npz), load={"samples_along": 20})
-    whole_peak, whole = _peak(lambda: composite.make_chunk(recipe, 0, 1))
+    whole_peak, whole = _peak(lambda: chunk_tasks.make_chunk(recipe, 0, 1))
     monkeypatch.setattr(composite.GroomRecipe, "groom", lambda self: pytest.fail("read all"))
-    chunk_peak, chunk = _peak(lambda: composite.make_chunk(recipe, 3, 8))
+    chunk_peak, chunk = _peak(lambda: chunk_tasks.make_chunk(recipe, 3, 8))
     assert (chunk["start"], chunk["stop"], chunk["n"]) == (7500, 10000, 20000)
     assert_same_groom(chunk["groom"], subset(whole["groom"], 7500, 10000))
     # an eighth of the strands and the counts (the whole read in chunks: over a half of the whole)
@@ -359,14 +359,14 @@ def test_a_file_with_modifiers_or_a_named_base_is_still_read_whole(large_npz, mo
     is fitted to all the roots: those chunks read the file whole, as before."""
     import sys
 
-    from hairvtk.sweep import composite
+    from hairvtk.sweep import chunk_tasks, composite
 
     monkeypatch.setattr(sys.modules["hairvtk.io.load"], "load_chunk",
                         lambda *a, **k: pytest.fail("read in part"))
     for recipe in (composite.GroomRecipe(path=str(large_npz), modifiers=(
             {"type": "cut", "fraction": 0.5},)),
             composite.GroomRecipe(path=str(large_npz), load={"base": "plane"})):
-        chunk = composite.make_chunk(recipe, 1, 2)
+        chunk = chunk_tasks.make_chunk(recipe, 1, 2)
         assert (chunk["start"], chunk["stop"], chunk["n"]) == (10000, 20000, 20000)
 
 

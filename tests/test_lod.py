@@ -287,7 +287,7 @@ def test_lines_are_ribbons_along_the_centrelines_a_line_width_wide(groom, view):
 def test_chunks_of_a_groom_draw_lines_at_the_whole_groom_width(groom, view, monkeypatch,
                                                                measured):
     from hairvtk.mesh import lod_plan
-    from hairvtk.sweep.composite import subset
+    from hairvtk.sweep.chunk_tasks import subset
 
     monkeypatch.setattr(lod_plan, "WIDTH_STRANDS", measured)
     n = groom.n_strands

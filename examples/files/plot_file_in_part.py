@@ -18,7 +18,7 @@ import numpy as np
 
 import hairvtk
 from hairvtk.io import export, load_chunk, strand_counts
-from hairvtk.sweep.composite import subset
+from hairvtk.sweep.chunk_tasks import subset
 from hairvtk.view import render
 from hairvtk.view.camera import resolve_camera
 
