@@ -322,7 +322,7 @@ def _read_abc(path, limit, samples_per_segment, span=None):
     from alembic3d import Abc, AbcGeom
 
     from ..groom.curves import COLOR
-    from .arrays import HairArrays, check_read_memory, check_span
+    from .arrays import HairArrays, check_read_memory, join_parts, span_parts
     from .pipeline import pipeline_names
 
     size = Path(path).stat().st_size
@@ -380,37 +380,20 @@ def _read_abc(path, limit, samples_per_segment, span=None):
     first = 0
     if span is None:
         parts = [parts[i] for i in kept]
-    else:
-        ends = np.cumsum([len(info["counts"]) for info in infos])
-        start, stop = check_span(span, int(ends[-1]))
-        mixed = len({info["radius"] for info in infos}) > 1  # the median radius of all
-        low = min(int(np.searchsorted(ends, start, side="right")), len(ends) - 1)
-        high = max(low, int(np.searchsorted(ends, stop, side="left")))
-        chosen = range(len(kept)) if mixed else range(low, high + 1)
-        first = int(ends[chosen[0] - 1]) if chosen and chosen[0] else 0
+    else:  # every object whole when the radius is mixed (the median of all), else its curves
+        start, stop, first, picks = span_parts([len(info["counts"]) for info in infos],
+                                               [info["radius"] for info in infos], span)
         parts = []
-        for j in chosen:  # every object whole when mixed (the median radius), else its curves
+        for j, rows in picks:
             curves, matrix = found[kept[j]]
-            low = int(ends[j - 1]) if j else 0
-            a = max(start, low) - low
-            rows = None if mixed else (a, max(a, min(stop, int(ends[j])) - low))
             parts.append(_read_abc_object(path, curves, matrix,
                                           _abc_layout(path, curves, samples_per_segment), limit,
                                           samples_per_segment, rows))
-        first = first if mixed else start
     curve_parts = {}
     for _, _, _, _, uniform in parts:
         for key, values in uniform.items():
             curve_parts.setdefault(key, []).append(values)
-    points = np.concatenate([p for p, *_ in parts]).astype(np.float32)
-    counts = np.concatenate([c for _, c, *_ in parts])
-    radius = None
-    if any(info["radius"] for info in infos):
-        radii = [r for _, _, r, *_ in parts]
-        fill = (float(np.median(np.concatenate([r for r in radii if r is not None])))
-                if any(r is None for r in radii) else None)
-        radius = np.concatenate([r if r is not None else np.full(int(c.sum()), fill)
-                                 for _, c, r, *_ in parts])
+    points, counts, radius = join_parts(parts)
     shared = [key for key in dict.fromkeys(k for info in infos for k in info["uniform"])
               if all(key in info["uniform"] for info in infos)
               and len({info["uniform"][key] for info in infos}) == 1]

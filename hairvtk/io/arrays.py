@@ -584,6 +584,71 @@ def check_span(span, n_strands: int) -> tuple:
     return int(start), int(stop)
 
 
+def span_parts(sizes, radius, span) -> tuple:
+    """Which parts of a file (prims, objects) hold strands ``span``, and which of their rows.
+
+    Parameters
+    ----------
+    sizes : list of int
+        Strands in each part, in the file's order.
+    radius : list of bool
+        Whether each part has its own radius. When some have and some have not, the
+        others get the median radius of all of them: every part is then read whole.
+    span : (int, int)
+        ``(start, stop)`` of the whole file's strands (:func:`check_span`).
+
+    Returns
+    -------
+    start, stop : int
+        ``span``, checked.
+    first : int
+        The first strand of the parts read (``span`` is ``start - first`` on in them).
+    picks : list of (int, (int, int) or None)
+        Each part to read and its rows ``(a, b)``, or None for the whole part.
+    """
+    ends = np.cumsum(sizes)
+    start, stop = check_span(span, int(ends[-1]))
+    if len(set(radius)) > 1:  # every part whole (the median radius of all), then the span
+        return start, stop, 0, [(i, None) for i in range(len(sizes))]
+    low = min(int(np.searchsorted(ends, start, side="right")), len(ends) - 1)
+    high = max(low, int(np.searchsorted(ends, stop, side="left")))
+    picks = []
+    for i in range(low, high + 1):  # a few parts, each's rows of the span
+        begin = int(ends[i - 1]) if i else 0
+        a = max(start, begin) - begin
+        picks.append((i, (a, max(a, min(stop, int(ends[i])) - begin))))
+    return start, stop, start, picks
+
+
+def join_parts(parts) -> tuple:
+    """The parts' points, counts and radius as one groom's, in order.
+
+    Parameters
+    ----------
+    parts : list of tuple
+        Each ``(points, counts, radius, ...)``: ``(k, 3)`` points, its curves' counts and
+        its ``(k,)`` radius or None.
+
+    Returns
+    -------
+    points : (n, 3) float32 ndarray
+    counts : (n_curves,) ndarray
+    radius : (n,) ndarray or None
+        None when no part has one; a part without one gets the median radius of the
+        others' points.
+    """
+    points = np.concatenate([p for p, *_ in parts]).astype(np.float32)
+    counts = np.concatenate([c for _, c, *_ in parts])
+    radii = [r for _, _, r, *_ in parts]
+    if all(r is None for r in radii):
+        return points, counts, None
+    fill = (float(np.median(np.concatenate([r for r in radii if r is not None])))
+            if any(r is None for r in radii) else None)
+    radius = np.concatenate([r if r is not None else np.full(int(c.sum()), fill)
+                             for _, c, r, *_ in parts])
+    return points, counts, radius
+
+
 def check_finite(values, name, bad):
     """Refuse points with a NaN or infinite coordinate, naming the first such point.
 

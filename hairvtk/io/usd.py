@@ -357,7 +357,7 @@ def _read_usd_curves(path, *, max_memory=None, samples_per_segment: int = 4, spa
     require_pxr()
     from pxr import Tf, Usd, UsdGeom
 
-    from .arrays import HairArrays, check_span
+    from .arrays import HairArrays, join_parts, span_parts
 
     try:
         stage = Usd.Stage.Open(str(path))
@@ -409,36 +409,13 @@ def _read_usd_curves(path, *, max_memory=None, samples_per_segment: int = 4, spa
     else:
         infos = [_usd_prim_info(path, prim, curves, where, layout)
                  for prim, curves, where, layout, _ in found]
-        ends = np.cumsum([len(info["counts"]) for info in infos])
-        start, stop = check_span(span, int(ends[-1]))
-        # the prims holding curves start .. stop - 1; every prim when some lack widths (the
-        # radius they get is the median of all the others')
-        mixed = len({info["radius"] for info in infos}) > 1
-        low = min(int(np.searchsorted(ends, start, side="right")), len(ends) - 1)
-        high = max(low, int(np.searchsorted(ends, stop, side="left")))
-        chosen = range(len(found)) if mixed else range(low, high + 1)
-        first = int(ends[chosen[0] - 1]) if chosen and chosen[0] else 0
-        if mixed:  # every prim whole (the median radius of all), then the span
-            parts = [_read_usd_prim(path, *found[i][:4], cache, max_memory, samples_per_segment)
-                     for i in chosen]
-        else:  # each prim's curves of the span alone
-            parts = []
-            for i in chosen:
-                low = int(ends[i - 1]) if i else 0
-                a = max(start, low) - low
-                rows = (a, max(a, min(stop, int(ends[i])) - low))
-                parts.append(_read_usd_prim(path, *found[i][:4], cache, max_memory,
-                                            samples_per_segment, rows=rows))
-            first = start
-    points = np.concatenate([p for p, *_ in parts]).astype(np.float32)
-    counts = np.concatenate([c for _, c, *_ in parts])
-    radius = None
-    if any(info["radius"] for info in infos):
-        radii = [r for _, _, r, *_ in parts]
-        fill = (float(np.median(np.concatenate([r for r in radii if r is not None])))
-                if any(r is None for r in radii) else None)
-        radius = np.concatenate([r if r is not None else np.full(int(c.sum()), fill)
-                                 for _, c, r, *_ in parts])
+        # the prims holding curves start .. stop - 1 (each's curves of the span alone);
+        # every prim whole when some lack widths (theirs is the median of all the others')
+        start, stop, first, picks = span_parts([len(info["counts"]) for info in infos],
+                                               [info["radius"] for info in infos], span)
+        parts = [_read_usd_prim(path, *found[i][:4], cache, max_memory, samples_per_segment,
+                                rows=rows) for i, rows in picks]
+    points, counts, radius = join_parts(parts)
     curve_data = {}
     for key in dict.fromkeys(key for info in infos for key in info["uniform"]):  # in order
         kinds = [info["uniform"].get(key) for info in infos]
